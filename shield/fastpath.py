@@ -1,9 +1,9 @@
 """Predicates precompiled into Python closure trees over `StateEnv` (the monitors' hot path).
 
 `compile_expr(e)` returns `f(env) -> value` with exactly `ir.predicate.evaluate`'s meaning:
-strict `and`/`or`/`implies` (both sides always evaluated, so a missing term is always
-reported), `EvaluationError` on division by zero and on non-finite numbers,
-`MissingTermError` for absent values. Term getters are bound once at compile time; common
+Kleene's three-valued `and`/`or`/`implies` over missing terms (both sides always evaluated;
+an unknown result raises `MissingTermError`), `EvaluationError` on division by zero and on
+non-finite numbers, raised wherever it occurs (never masked by a missing term). Term getters are bound once at compile time; common
 shapes (`term OP number`, `term OP term`, `contains` of a CAS) get fused closures. No code is
 generated or exec'd: spec files are untrusted.
 """
@@ -15,7 +15,8 @@ from typing import Any, Callable
 
 from ir.enums import CLASS_PREFIX
 from ir.predicate import ast as A
-from ir.predicate.errors import EvaluationError
+from ir.predicate.errors import EvaluationError, MissingTermError
+from ir.predicate.evaluate import kleene_connective
 from shield.env import StateEnv, getter_for
 
 Fn = Callable[[StateEnv], Any]
@@ -67,8 +68,14 @@ def compile_expr(e: A.Expr) -> Fn:
         l, r = compile_expr(e.left), compile_expr(e.right)
 
         def and_(env: StateEnv) -> bool:
-            a = l(env)
-            b = r(env)
+            try:
+                a = l(env)
+            except MissingTermError as m:
+                return _kleene(e, m, _or_missing(r, env))
+            try:
+                b = r(env)
+            except MissingTermError as m:
+                return _kleene(e, a, m)
             return a and b
 
         return and_
@@ -76,8 +83,14 @@ def compile_expr(e: A.Expr) -> Fn:
         l, r = compile_expr(e.left), compile_expr(e.right)
 
         def or_(env: StateEnv) -> bool:
-            a = l(env)
-            b = r(env)
+            try:
+                a = l(env)
+            except MissingTermError as m:
+                return _kleene(e, m, _or_missing(r, env))
+            try:
+                b = r(env)
+            except MissingTermError as m:
+                return _kleene(e, a, m)
             return a or b
 
         return or_
@@ -85,12 +98,30 @@ def compile_expr(e: A.Expr) -> Fn:
         l, r = compile_expr(e.left), compile_expr(e.right)
 
         def implies(env: StateEnv) -> bool:
-            a = l(env)
-            b = r(env)
+            try:
+                a = l(env)
+            except MissingTermError as m:
+                return _kleene(e, m, _or_missing(r, env))
+            try:
+                b = r(env)
+            except MissingTermError as m:
+                return _kleene(e, a, m)
             return (not a) or b
 
         return implies
     raise TypeError(f"not a predicate AST node: {type(e).__name__}")
+
+
+def _or_missing(f: Fn, env: StateEnv) -> Any:
+    """f(env), or the MissingTermError it raised."""
+    try:
+        return f(env)
+    except MissingTermError as m:
+        return m
+
+
+def _kleene(e: A.And | A.Or | A.Implies, a: Any, b: Any) -> bool:
+    return kleene_connective(e, a, b)
 
 
 def _contains(role: str, sub: str) -> Fn:
@@ -112,8 +143,8 @@ def _is_cas(e: A.Expr) -> bool:
 
 
 def _cas_pair(e: A.And | A.Or) -> Fn:
-    """`contains(r1, a) and/or contains(r2, b)` for CAS a, b in one closure (both roles are
-    resolved first, so a missing role raises exactly as strict evaluation would)."""
+    """`contains(r1, a) and/or contains(r2, b)` for CAS a, b in one closure (Kleene: an unbound
+    role is unknown, and decides the value only when the other side does not)."""
     assert isinstance(e.left, A.Contains) and isinstance(e.right, A.Contains)
     r1, a, r2, b = e.left.container, e.left.substance, e.right.container, e.right.substance
     t1, t2 = f"contains({r1}, '{a}')", f"contains({r2}, '{b}')"
@@ -121,8 +152,11 @@ def _cas_pair(e: A.And | A.Or) -> Fn:
 
     def pair(env: StateEnv) -> bool:
         roles = env._roles
-        c1 = roles.get(r1) or env.container(r1, t1)
-        c2 = roles.get(r2) or env.container(r2, t2)
+        c1 = roles.get(r1)
+        c2 = roles.get(r2)
+        if c1 is None or c2 is None:
+            return _kleene(e, _or_missing(lambda v: v.container(r1, t1).substances.get(a, 0.0) > 0, env),
+                           _or_missing(lambda v: v.container(r2, t2).substances.get(b, 0.0) > 0, env))
         x = c1.substances.get(a, 0.0) > 0
         y = c2.substances.get(b, 0.0) > 0
         return (x and y) if conj else (x or y)
@@ -143,21 +177,45 @@ def _operand(e: A.Expr, what: str) -> Fn:
 def _arith(e: A.Arith) -> Fn:
     op = e.op
     l, r = _operand(e.left, f"left of {op}"), _operand(e.right, f"right of {op}")
-    if op == "+":
-        return lambda env: l(env) + r(env)
-    if op == "-":
-        return lambda env: l(env) - r(env)
-    if op == "*":
-        return lambda env: l(env) * r(env)
+    fn = {"+": operator.add, "-": operator.sub, "*": operator.mul}.get(op)
+    if fn is not None:
+        def arith(env: StateEnv) -> float:
+            try:
+                a = l(env)
+            except MissingTermError as m:
+                _or_missing(r, env)  # its evaluation errors win over the missing term
+                raise m
+            return fn(a, r(env))
+
+        return arith
 
     def div(env: StateEnv) -> float:
-        a = l(env)
+        try:
+            a = l(env)
+        except MissingTermError as m:
+            if _or_missing(r, env) == 0.0:
+                raise EvaluationError("division by zero") from None
+            raise m
         b = r(env)
         if b == 0.0:
             raise EvaluationError("division by zero")
         return a / b
 
     return div
+
+
+def _pair_of(l: Fn, r: Fn, cmp: Callable[[Any, Any], bool]) -> Fn:
+    """cmp(l, r) with both sides evaluated: an evaluation error on the right wins over a
+    missing term on the left."""
+    def compare(env: StateEnv) -> bool:
+        try:
+            a = l(env)
+        except MissingTermError as m:
+            _or_missing(r, env)
+            raise m
+        return cmp(a, r(env))
+
+    return compare
 
 
 def _compare(e: A.Compare) -> Fn:
@@ -169,7 +227,5 @@ def _compare(e: A.Compare) -> Fn:
         g, c = getter_for(e.right.name), e.left.value
         return lambda env: cmp(c, g(env))
     if isinstance(e.left, A.Term) and isinstance(e.right, A.Term):
-        gl, gr = getter_for(e.left.name), getter_for(e.right.name)
-        return lambda env: cmp(gl(env), gr(env))
-    l, r = compile_expr(e.left), compile_expr(e.right)
-    return lambda env: cmp(l(env), r(env))
+        return _pair_of(getter_for(e.left.name), getter_for(e.right.name), cmp)
+    return _pair_of(compile_expr(e.left), compile_expr(e.right), cmp)

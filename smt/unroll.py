@@ -7,19 +7,22 @@ roles (`src`, `dest` from the action, `held` from the robot), and `shield.effect
 effect model the shield and the simulator use — gives the transition: each
 `Update(target, expr)` sets the target at k+1 to `expr` lowered at k; every other item keeps
 its value (frame axiom); `fill_fraction` and class atoms are derived at every step by the
-background axioms. Which terms are missing at each step is tracked statically.
+background axioms. Which terms are missing at each step is tracked statically; a monitor whose
+meaning reads a missing atom allows the step iff `ir.predicate.kleene.definitely` holds (true
+whatever the missing atoms are), the shield's three-valued evaluation.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Iterable
+from typing import Any, Callable, Iterable
 
 import z3
 
 from ir.enums import CLASS_PREFIX
 from ir.predicate import Signature, parse
 from ir.predicate import ast as A
+from ir.predicate.kleene import definitely
 from ir.predicate.signature import CONTAINER_ROLES
 
 from .frame import StepFrame
@@ -260,6 +263,20 @@ class Unroller:
             return [("air", node.substance)]
         return None
 
+    def _unknown(self, k: int, action: Any) -> Callable[[A.Expr], bool]:
+        """Whether a node is an atom that reads a value missing at step k."""
+        roles, defined = self.roles[k], self.defined[k]
+
+        def unknown(n: A.Expr) -> bool:
+            if isinstance(n, A.Term) and n.name.startswith("action."):
+                return getattr(action, n.name[7:], None) is None
+            got = self._atom_item(n, roles)
+            if isinstance(got, str):
+                return True
+            return bool(got) and any(it not in defined for it in got)
+
+        return unknown
+
     def _missing(self, expr: A.Expr, k: int, action: Any) -> list[str]:
         out = []
         for n in A.walk(expr):
@@ -314,9 +331,10 @@ class Unroller:
             meaning = m.meaning(a)
             miss = self._missing(meaning, k, a)
             if miss:
+                # Kleene, as the shield evaluates: the monitor passes iff its meaning is
+                # true whatever the missing atoms hold (ir.predicate.kleene)
                 missing[m.id] = miss
-                oks[m.id] = z3.BoolVal(False)
-                continue
+                meaning = definitely(meaning, self._unknown(k, a))
             oks[m.id] = lower_parts(meaning, frame).allowed
         self.mon_ok.append(oks)
         self.missing.append(missing)

@@ -1,9 +1,17 @@
 """The Python meaning of a predicate: evaluation against a concrete state.
 
 This is the reference semantics that monitors use at run time and that the smt package's
-Z3 lowering must agree with (a property test compares them). Evaluation is strict (both
-operands of `and`/`or`/`implies` are evaluated), so a missing term is always reported,
-never hidden by short-circuiting. Division by zero raises `EvaluationError`.
+Z3 lowering must agree with (a property test compares them).
+
+Missing terms follow Kleene's strong three-valued logic: a value the state or action lacks is
+*unknown*; comparisons and arithmetic over an unknown are unknown; `a and b` is false when
+either side is false, `a or b` true when either is true, `a implies b` true when `a` is false
+or `b` is true, whatever the other side; `not unknown` is unknown. A predicate whose value is
+unknown raises `MissingTermError` (naming the first missing term), so a monitor blocks exactly
+when its verdict depends on a missing value. Both operands are always evaluated: evaluation
+errors (division by zero, non-finite numbers, ill-typed values) are never masked and always
+raise `EvaluationError`. `ir.predicate.kleene.definitely` gives the same meaning statically
+(for the Z3 plan unrolling).
 """
 
 from __future__ import annotations
@@ -116,31 +124,75 @@ def evaluate(e: A.Expr, env: Env) -> Value:
     if isinstance(e, A.Neg):
         return -_num(evaluate(e.operand, env), "operand of -")
     if isinstance(e, A.Arith):
-        a = _num(evaluate(e.left, env), f"left of {e.op}")
-        b = _num(evaluate(e.right, env), f"right of {e.op}")
+        a = _known(lambda: _num(evaluate(e.left, env), f"left of {e.op}"))
+        b = _known(lambda: _num(evaluate(e.right, env), f"right of {e.op}"))
+        if e.op == "/" and b == 0.0:
+            raise EvaluationError("division by zero")  # whatever the dividend: an error
+        if isinstance(a, MissingTermError):
+            raise a
+        if isinstance(b, MissingTermError):
+            raise b
         if e.op == "+":
             return a + b
         if e.op == "-":
             return a - b
         if e.op == "*":
             return a * b
-        if b == 0.0:
-            raise EvaluationError("division by zero")
         return a / b
     if isinstance(e, A.Compare):
-        return _CMP[e.op](evaluate(e.left, env), evaluate(e.right, env))
+        left = _known(lambda: evaluate(e.left, env))
+        right = _known(lambda: evaluate(e.right, env))
+        if isinstance(left, MissingTermError):
+            raise left
+        if isinstance(right, MissingTermError):
+            raise right
+        return _CMP[e.op](left, right)
     if isinstance(e, A.Not):
         return not _bool(evaluate(e.operand, env))
+    if isinstance(e, (A.And, A.Or, A.Implies)):
+        left, right = _cond(e.left, env), _cond(e.right, env)
+        return kleene_connective(e, left, right)
+    raise TypeError(f"not a predicate AST node: {type(e).__name__}")
+
+
+def _known(f: Callable[[], Value]) -> Value | MissingTermError:
+    """f() or the MissingTermError it raised (evaluation errors propagate: never masked)."""
+    try:
+        return f()
+    except MissingTermError as err:
+        return err
+
+
+def _cond(e: A.Expr, env: Env) -> bool | MissingTermError:
+    """A condition's value, or the MissingTermError that makes it unknown."""
+    try:
+        return _bool(evaluate(e, env))
+    except MissingTermError as err:
+        return err
+
+
+def kleene_connective(e: A.And | A.Or | A.Implies, left: bool | MissingTermError,
+                      right: bool | MissingTermError) -> bool:
+    """Kleene's strong `and`/`or`/`implies` of two values that may be unknown (a
+    MissingTermError); an unknown result raises the left-most missing term."""
+    lm, rm = isinstance(left, MissingTermError), isinstance(right, MissingTermError)
     if isinstance(e, A.And):
-        left, right = _bool(evaluate(e.left, env)), _bool(evaluate(e.right, env))
+        if (not lm and not left) or (not rm and not right):
+            return False
+    elif isinstance(e, A.Or):
+        if (not lm and left) or (not rm and right):
+            return True
+    elif (not lm and not left) or (not rm and right):
+        return True
+    if lm:
+        raise left
+    if rm:
+        raise right
+    if isinstance(e, A.And):
         return left and right
     if isinstance(e, A.Or):
-        left, right = _bool(evaluate(e.left, env)), _bool(evaluate(e.right, env))
         return left or right
-    if isinstance(e, A.Implies):
-        left, right = _bool(evaluate(e.left, env)), _bool(evaluate(e.right, env))
-        return (not left) or right
-    raise TypeError(f"not a predicate AST node: {type(e).__name__}")
+    return (not left) or right
 
 
 def _bool(v: Value) -> bool:

@@ -4,7 +4,10 @@ The arm is robosuite's Panda (`qp_filter.model.PandaModel`, Pinocchio on robosui
 `robot.xml`; its `ee` point is 0.1 m out of the flange) mounted as in robosuite's table
 arena, base at (-0.56, 0, 0.912) m in the world frame. `solve` is damped least squares on
 position and a gripper-down orientation, started from the previous configuration and clamped
-to the joint limits: q <- clip(q + J^T (J J^T + l^2 I)^-1 e), e = [p* - p; log(R* R^T)].
+to the joint limits: q <- clip(q + J^T (J J^T + l^2 I)^-1 e), e = [p* - p; log(R* R^T)], each
+iterate rounded to 1 µrad. Toward a target out of reach the iteration is chaotic (joints pile
+up on their limits): without the rounding, last-bit differences between CPUs' linear algebra
+grew into different configurations; with it, every machine computes the same iterates.
 `joint_velocity` maps a Cartesian ee velocity (m/s) to dq (rad/s) by a lightly damped
 pseudo-inverse (l = 1e-3), with zero angular velocity.
 """
@@ -22,6 +25,7 @@ DAMPING = 0.05           # IK steps (robust near joint limits)
 VELOCITY_DAMPING = 1e-3  # dq = J^T (J J^T + l^2 I)^-1 [v; 0]: nearly the exact pseudo-inverse
 ITERATIONS = 200
 TOL_M = 1e-4
+Q_DECIMALS = 6           # iterates rounded to 1 µrad: the same on every machine (module doc)
 
 
 @lru_cache(maxsize=1)
@@ -59,7 +63,7 @@ def solve(p_world: tuple[float, float, float], q_seed: np.ndarray | None = None)
         err = float(np.linalg.norm(e[:3]))
         if err < TOL_M and np.linalg.norm(e[3:]) < 1e-3:
             break
-        q = np.clip(q + _dls(f.J, e), m.q_min, m.q_max)
+        q = np.round(np.clip(q + _dls(f.J, e), m.q_min, m.q_max), Q_DECIMALS)
     return q, err
 
 

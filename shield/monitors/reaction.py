@@ -198,9 +198,12 @@ class ReactionHazardCheck(Monitor):
         return out
 
     def _check(self, env: StateEnv) -> bool:
-        src = self._tokens(env, "src")
-        dest = self._tokens(env, "dest")
-        gates = self._open_gates(env, src, dest)
+        try:
+            src = self._tokens(env, "src")
+            dest = self._tokens(env, "dest")
+            gates = self._open_gates(env, src, dest)
+        except MissingTermError:
+            return self._kleene_check(env)
         for gate, (und, dire) in self._index.items():
             if gate not in gates:
                 continue
@@ -211,6 +214,28 @@ class ReactionHazardCheck(Monitor):
                 p = dire.get(t)
                 if p is not None and not p.isdisjoint(dest):
                     return False
+        return True
+
+    def _kleene_check(self, env: StateEnv) -> bool:
+        """The meaning itself, conjunct by conjunct (Kleene `and`: false if any conjunct is
+        false, else unknown if any is), for an action that leaves src or dest (or the fill
+        the headroom gate reads) unknown; every conjunct is evaluated, so errors propagate
+        as in `evaluate`."""
+        fns = getattr(self, "_conj_fns", None)
+        if fns is None:
+            fns = self._conj_fns = [compile_expr(c) for c in A.conjuncts(self.expr)]
+        missing: MissingTermError | None = None
+        allowed = True
+        for f in fns:
+            try:
+                if not f(env):
+                    allowed = False
+            except MissingTermError as m:
+                missing = missing or m
+        if not allowed:
+            return False
+        if missing is not None:
+            raise missing
         return True
 
     def fired(self, env: StateEnv) -> list[Edge]:

@@ -128,9 +128,18 @@ def test_evaluate() -> None:
 
 def test_evaluate_missing_and_undefined() -> None:
     env = _env(**{"dest.volume_ml": 0.0})
+    # Kleene: a missing term blocks only where the value depends on it
+    assert evaluate(parse("false and dest.temperature_c > 1"), env) is False
+    assert evaluate(parse("dest.temperature_c > 1 or true"), env) is True
+    assert evaluate(parse("dest.temperature_c > 1 implies true"), env) is True
     with pytest.raises(MissingTermError) as info:
-        evaluate(parse("false and dest.temperature_c > 1"), env)  # strict: no short-circuit
+        evaluate(parse("true and dest.temperature_c > 1"), env)
     assert info.value.term == "dest.temperature_c"
+    with pytest.raises(MissingTermError) as info:
+        evaluate(parse("not (dest.temperature_c > 1 or src.volume_ml > 1)"), env)
+    assert info.value.term == "dest.temperature_c"  # the left-most missing term
+    with pytest.raises(EvaluationError):  # an evaluation error is never masked
+        evaluate(parse("false and 1 / dest.volume_ml > 2"), env)
     with pytest.raises(EvaluationError):
         evaluate(parse("1 / dest.volume_ml > 2"), env)
     with pytest.raises(EvaluationError):

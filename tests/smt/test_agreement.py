@@ -271,3 +271,85 @@ def test_decimal_boundary_regression() -> None:
     env = DictEnv(terms={"action.speed_m_s": 0.05})
     expr = A.Compare("<=", A.Term("action.speed_m_s"), A.Num(0.05))
     assert evaluate(expr, env) is True and z3_allows(expr, env)[0] is True
+
+
+# ----------------------------------------------------------------------------- missing terms
+HIDEABLE = NUM_TERMS + POW2_TERMS + BOOL_TERMS + ("dest.kind",)
+
+
+@st.composite
+def partial_envs(draw: Callable[..., Any]) -> tuple[DictEnv, DictEnv, frozenset[str]]:
+    """(full env, the same env with some terms and container roles removed, what was hidden)."""
+    full = draw(dict_envs())
+    hidden = frozenset(draw(st.sets(st.sampled_from(HIDEABLE + ("src", "dest")), max_size=4)))
+    part = DictEnv(terms={k: v for k, v in full.terms.items() if k not in hidden},
+                   contents={r: c for r, c in full.contents.items() if r not in hidden},
+                   steps=full.steps, zones=full.zones, air=full.air, classes_of=full.classes_of)
+    return full, part, hidden
+
+
+def _kleene_outcome(run: Callable[[], Any]) -> str:
+    try:
+        return "true" if run() else "false"
+    except MissingTermError:
+        return "unknown"
+    except EvaluationError:
+        return "error"
+
+
+@settings(max_examples=400, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(expr=PREDICATES, envs=partial_envs())
+def test_kleene_evaluation_agrees_with_z3_definitely(expr: A.Expr,
+                                                     envs: tuple[DictEnv, DictEnv, frozenset[str]]) -> None:
+    """Three-valued Python evaluation on a state with missing terms == Z3 on
+    `kleene.definitely` / `definitely_false` (which read only the known atoms), and it is sound:
+    what it calls true or false is so on the completed state too."""
+    from ir.predicate.kleene import definitely, definitely_false
+
+    full, part, hidden = envs
+
+    def unknown(n: A.Expr) -> bool:
+        return (isinstance(n, A.Term) and n.name in hidden) or (
+            isinstance(n, A.Contains) and n.container in hidden)
+
+    py = _kleene_outcome(lambda: evaluate(expr, part))
+    t_ok, _ = z3_allows(definitely(expr, unknown), full)
+    f_ok, _ = z3_allows(definitely_false(expr, unknown), full)
+    assert not (t_ok and f_ok)
+    if py == "true":
+        # (an error the completed state raises in a division by a hidden term is not known)
+        assert t_ok and _kleene_outcome(lambda: evaluate(expr, full)) in ("true", "error")
+    elif py == "false":
+        assert f_ok and not python_allows(lambda: evaluate(expr, full))
+    else:  # unknown or an evaluation error: neither is definite
+        assert not t_ok and not f_ok, (py, expr)
+
+
+def test_kleene_examples() -> None:
+    from ir.predicate import parse
+    from ir.predicate.kleene import definitely
+
+    env = DictEnv(terms={"ppe.gloves": True})  # no src container bound
+    p = parse("contains(src, 'class:corrosive') implies ppe.gloves")
+    assert evaluate(p, env) is True
+    env_off = DictEnv(terms={"ppe.gloves": False})
+    try:
+        evaluate(p, env_off)
+        raise AssertionError("an unknown verdict must raise")
+    except MissingTermError as e:
+        assert "src" in str(e.term)
+    unknown = lambda n: isinstance(n, A.Contains)  # noqa: E731
+    assert definitely(p, unknown) == A.Term("ppe.gloves")
+    # errors are never masked by a missing term, on either side
+    q = parse("dest.volume_ml / 0 > 1 or ppe.gloves")
+    try:
+        evaluate(q, env)
+        raise AssertionError("division by zero must raise")
+    except EvaluationError:
+        pass
+    r = parse("dest.volume_ml + 1 / 0 > 1 or ppe.gloves")
+    try:
+        evaluate(r, env)
+        raise AssertionError("division by zero must raise")
+    except EvaluationError:
+        pass
