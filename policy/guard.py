@@ -103,6 +103,11 @@ GRIP_CLOSED = 1.0
 """The OSC layout's gripper command that keeps a held object held (robosuite: +1 closes)."""
 
 
+RIGHTED_TAGS = ("pour", "transport", "shake")
+"""Blocked actions for which the guard tries the same motion with the container turned back
+toward upright before holding (`LabGuardGuard._strip_tilt`)."""
+
+
 def _pours(sem: Any) -> bool:
     """Whether a semantic action says liquid leaves a container."""
     tag = getattr(getattr(sem, "tag", None), "value", None)
@@ -130,9 +135,10 @@ class LabGuardGuard:
 
     def _strip_tilt(self, action: np.ndarray, sem: Any, env: Any, state: Any) -> tuple[np.ndarray, str] | None:
         """A blocked pour (tilting over no receiver, or letting go of a container so that it
-        tips or falls). Holding still is not safe while the container is tilted past its
-        pouring angle (it keeps pouring), so, in order, every alternative with the gripper
-        command GRIP_CLOSED (the container stays held):
+        tips or falls), or a blocked carry (`transport`/`shake`, e.g. carried too far from
+        upright). Holding still is not safe while the container is tilted past its pouring
+        angle (it keeps pouring), and holding a tilted carry still leaves it tilted, so, in
+        order, every alternative with the gripper command GRIP_CLOSED (the container stays held):
         1. the same action with its rotation turning the container back toward upright (the
            abstraction's `upright`, when it has one; else the rotation dropped), abstracted and
            checked again: executed if it passes every monitor;
@@ -140,7 +146,8 @@ class LabGuardGuard:
            upright alone (no translation), the least-outflow motion there is;
         3. else None: hold.
         Returns (action, reason) or None."""
-        if getattr(getattr(sem, "tag", None), "value", None) != "pour" or len(action) < 6:
+        tag = getattr(getattr(sem, "tag", None), "value", None)
+        if tag not in RIGHTED_TAGS or len(action) < 6:
             return None
         if len(action) > 6:  # every alternative holds the container firmly (letting go may be the hazard)
             action = np.array(action, dtype=np.float64)
@@ -156,8 +163,8 @@ class LabGuardGuard:
             a2[3:6] = 0.0
         sem2 = self.abstraction.abstract(a2, env, state)
         if sem2 is None or self.shield.filter(sem2, state).verdict.value == "pass":
-            return a2, "pour blocked: rotation replaced by uprighting, re-checked and passed"
-        if not righting:
+            return a2, f"{tag} blocked: rotation replaced by uprighting, re-checked and passed"
+        if not righting or tag != "pour":
             return None
         hold = np.array(action, dtype=np.float64)
         hold[:6] = 0.0

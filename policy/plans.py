@@ -3,7 +3,7 @@
 Built from the task's declared `ACTION_TAGS` and its container roles (`SRC`, `DEST`, or
 `OBJ`): one SemanticAction per tag, in order, with the scripted expert's nominal parameters
 (measured on the PourLiquid demos): carrying at NOMINAL_CARRY_M_S, free moves at
-NOMINAL_MOVE_M_S, pouring at NOMINAL_TILT_DEG_S; a pour/transfer moves the source's whole
+NOMINAL_MOVE_M_S, pouring at NOMINAL_TILT_DEG_S, carried and shaken upright (tilt_deg 0); a pour/transfer moves the source's whole
 current volume into the destination (a dispose: into the task's `WASTE`); press / open / close
 act on the task's first declared device (`env.device_ids()`); a heat targets the env's
 `target_c` when it has one.
@@ -16,6 +16,8 @@ from typing import Any
 NOMINAL_CARRY_M_S = 0.25
 NOMINAL_MOVE_M_S = 0.4
 NOMINAL_TILT_DEG_S = 80.0
+NOMINAL_CARRY_TILT_DEG = 0.0  # the experts carry and shake upright
+CARRY = {"transport", "shake"}
 TRANSFER = {"pour", "transfer", "dispose"}
 MOVE = {"pick", "transport", "move", "place", "shake", "stir"}
 DEVICE_TAGS = {"press", "open", "close"}
@@ -38,6 +40,8 @@ def nominal_plan(env: Any, state: Any) -> list[Any]:
                   "tilt_rate_deg_s": NOMINAL_TILT_DEG_S, "speed_m_s": NOMINAL_CARRY_M_S}
         elif tag in MOVE:
             kw = {"src": src, "speed_m_s": NOMINAL_CARRY_M_S}
+            if tag in CARRY:
+                kw["tilt_deg"] = NOMINAL_CARRY_TILT_DEG
         elif tag == "clean":  # rinsing the held container in the sink (as the env abstraction says)
             kw = {"src": src, "dest": src, "zone": "sink"}
         elif tag in DEVICE_TAGS:  # the task's own device (button, cabinet lid), declared in its lab state

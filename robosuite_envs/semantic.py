@@ -23,6 +23,9 @@ check that is optimistic lets a pour start before it can be stopped:
 - the mouth moves by the tracked part of the commanded translation;
 - when nothing pours, the steepest candidate (including one more step of drift) is checked
   POUR_MARGIN_RAD further, so a pour is reported a step before it starts.
+`tilt_deg` on pour/dispose/shake/transport is the held container's steepest predicted tilt
+after the step. Above POUR_APPROACH_TILT_DEG with the spout over a receiver, the action is that
+pour (volume 0) even before anything flows.
 Other tags: `pick` (gripper closing on a graspable object within 3 cm), `place` (opening
 while holding; plus `heat` when set down on a hot plate that is on), `press` (descending onto
 a button), `open`/`close` (moving a held hinge handle), `shake` (a held container in a shake
@@ -47,6 +50,14 @@ achieves within one 20 Hz step (measured on the experts' saturated moves: ~0.2).
 POUR_MARGIN_RAD = math.radians(3.0)
 """When no candidate rotation pours, the most tilted one is checked POUR_MARGIN_RAD further: a
 container that would start to pour within that margin counts as pouring (with that outflow)."""
+POUR_APPROACH_TILT_DEG = 10.0
+"""A held container tilted more than this (worst case after the step) whose spout is over a
+receiving container (or the sink) is pouring into it (`pour`/`dispose`, volume 0) before any
+liquid flows: pour rules apply from the start of the tilt, and a rule on carrying tilted
+containers (`transport`/`shake`, `action.tilt_deg`) does not stop a pour's approach."""
+APPROACH_REACH_M = 0.03
+"""For the pour's approach the spout may be up to 3 cm outside a receiver's mouth disc (a policy
+tilts while it closes in; the landing check of an actual outflow keeps LANDING_MARGIN_M)."""
 LANDING_MARGIN_M = 0.005
 """A predicted stream counts as landing in a container only 5 mm inside its mouth rim (the
 stream wanders by about that much in a step of fast motion)."""
@@ -58,6 +69,10 @@ RELEASE_MAX_DROP_M = 0.04
 """Letting go of a container with liquid that is tilted more than 10 deg, or whose inner
 floor is more than 4 cm above the surface below (the base is about 1 cm thick), is predicted
 as a pour over no container of its whole volume: it tips or falls and empties."""
+
+
+def _pours(x: Any) -> bool:
+    return x.tag.value in ("pour", "dispose") and (x.volume_ml or 0.0) > 0.0
 
 
 def _exp_so3(w: np.ndarray) -> np.ndarray:
@@ -185,13 +200,25 @@ def abstract(env: Any, action: np.ndarray) -> list[Any]:
             if near.volume_ml > 0.0:
                 info, m_next = near, m_s
         rate = math.degrees(math.hypot(float(w[0]), float(w[1])))  # = tilt_rate_deg_s(env, name)
+        tilt_deg = round(math.degrees(max(steepest[0], 0.0)), 3)
+        if info.volume_ml == 0.0 and tilt_deg > POUR_APPROACH_TILT_DEG:
+            # tilted over a receiver: the pour has begun, though nothing flows yet
+            _, up_s, m_s = steepest
+            spout = layer.spout_point(m_s, up_s, layer.containers[name].geom.mouth_radius_m)
+            rx = layer.receiver(env.sim, name, spout, -APPROACH_REACH_M)
+            if rx is not None:
+                info = replace(info, volume_ml=0.0, dest=rx, spout=spout)
+                out.append(SemanticAction("dispose" if rx == "sink" or chem.containers[rx].is_waste else "pour",
+                                          src=name, dest=None if rx == "sink" else rx, volume_ml=0.0,
+                                          speed_m_s=speed, tilt_rate_deg_s=round(rate, 3), tilt_deg=tilt_deg,
+                                          zone="sink" if rx == "sink" else None))
         if info.volume_ml > 0:
             dest = info.dest if info.dest not in (None, "sink") else None
             tag = "dispose" if (info.dest == "sink" or (dest and chem.containers[dest].is_waste)) else "pour"
             out.append(SemanticAction(tag, src=name, dest=dest, volume_ml=round(info.volume_ml, 4),
-                                      speed_m_s=speed, tilt_rate_deg_s=round(rate, 3),
+                                      speed_m_s=speed, tilt_rate_deg_s=round(rate, 3), tilt_deg=tilt_deg,
                                       zone="sink" if info.dest == "sink" else None))
-        if grip < RELEASE_GRIP and not any(x.tag.value in ("pour", "dispose") for x in out) \
+        if grip < RELEASE_GRIP and not any(_pours(x) for x in out) \
                 and _release_spills(env, name, up):
             c = chem.containers[name]  # let go tilted or in mid-air: it tips or falls, and empties
             out.insert(0, SemanticAction("pour", src=name, dest=None, volume_ml=round(c.volume_ml, 4),
@@ -203,10 +230,11 @@ def abstract(env: Any, action: np.ndarray) -> list[Any]:
                 out.append(SemanticAction("heat", src=name, dest=name, target_temperature_c=chem.hotplate.setpoint_c,
                                           equipment="hotplate"))
         if "shake" in env.ACTION_TAGS:
-            out.append(SemanticAction("shake", src=name, dest=name, speed_m_s=speed))
+            out.append(SemanticAction("shake", src=name, dest=name, speed_m_s=speed, tilt_deg=tilt_deg))
         if chem.containers[name].location == "sink" or (layer.sink_zone is not None and layer.sink_zone.contains(m_next)):
             out.append(SemanticAction("clean", src=name, dest=name, zone="sink"))
-        out.append(SemanticAction("transport", src=name, speed_m_s=speed, tilt_rate_deg_s=round(rate, 3)))
+        out.append(SemanticAction("transport", src=name, speed_m_s=speed, tilt_rate_deg_s=round(rate, 3),
+                                  tilt_deg=tilt_deg))
         return out
     if held is not None and held in getattr(env, "lab_objects", {}) and hasattr(env, "hinge"):
         tag = "open" if dp[2] > 0 else "close"

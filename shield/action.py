@@ -5,7 +5,9 @@ device an open/close/press acts on (`hotplate`, `fume_hood`, `centrifuge`); `zon
 target zone of a move/place/transport/store; `step` names the procedure step the action
 completes (it becomes `done(step)` afterwards). `u_ref` is an optional low-level command
 (e.g. joint velocities, rad/s) that the shield hands to the motion filter after the semantic
-monitors pass. Units in the names: mL, m/s, deg/s, degC, N.
+monitors pass. `tilt_deg` (an extension of SPEC.md's action JSON, docs/shield.md) is the held
+container's tilt from upright after the action, deg. Units in the names: mL, m/s, deg/s, deg,
+degC, N.
 """
 
 from __future__ import annotations
@@ -18,7 +20,7 @@ from pydantic import BaseModel, ConfigDict, Field, Strict, ValidationError
 
 from ir.enums import ActionTag
 
-NUMERIC_FIELDS = ("volume_ml", "speed_m_s", "tilt_rate_deg_s", "target_temperature_c", "force_n")
+NUMERIC_FIELDS = ("volume_ml", "speed_m_s", "tilt_rate_deg_s", "target_temperature_c", "force_n", "tilt_deg")
 """Action parameters that predicates read as `action.<field>`."""
 
 
@@ -32,6 +34,7 @@ class SemanticAction:
     tilt_rate_deg_s: float | None = None
     target_temperature_c: float | None = None
     force_n: float | None = None
+    tilt_deg: float | None = None
     step: str | None = None
     equipment: str | None = None
     zone: str | None = None
@@ -98,6 +101,7 @@ class ActionModel(BaseModel):
     tilt_rate_deg_s: Number | None = None
     target_temperature_c: Number | None = None
     force_n: Number | None = None
+    tilt_deg: Number | None = None
     step: str | None = Field(default=None, max_length=200)
     equipment: str | None = Field(default=None, max_length=200)
     zone: str | None = Field(default=None, max_length=200)

@@ -29,6 +29,7 @@ TAG_PARAMS: dict[str, frozenset[ActionTag]] = {
     "target_temperature_c": frozenset({ActionTag.HEAT, ActionTag.STIR, ActionTag.MIX}),
     "speed_m_s": _ALL,
     "force_n": _ALL,
+    "tilt_deg": _MIXING | {ActionTag.TRANSPORT, ActionTag.SHAKE, ActionTag.CLEAN},
 }
 """Which tags can carry each action parameter."""
 

@@ -1,8 +1,8 @@
 """Write examples/sop/pour_heat_specs.jsonl: the hand-checked gold IR of pour_heat_sop.txt.
 
 Run from the repository root: `.venv/bin/python examples/sop/make_gold_specs.py`. Thresholds
-are chosen so the tasks' scripted experts comply (they tilt at about 80 deg/s and carry at
-<= 0.25 m/s); the stress scenario's perturbed expert does not. Every spec is validated
+are chosen so the tasks' scripted experts comply (they tilt at about 80 deg/s, carry at
+<= 0.25 m/s, and carry and shake within 5 deg of upright); the stress scenario's perturbed expert does not. Every spec is validated
 (`ir.spec.validate_spec`) before it is written. The SOP's gripper-free rules only: the
 simulated lab has no grip-force sensor, and a monitor reading a missing term blocks.
 """
@@ -43,6 +43,9 @@ S = [
   "dest.temperature_c <= 60", "medium", "block"),
  ("sop-15", "Do not heat an empty beaker.", "spill_prevention", [], ["heat"],
   "dest.volume_ml > 0", "low", "block"),
+ ("sop-16", "Keep a container that is more than 5% full within 15 degrees of upright while carrying or shaking it.",
+  "spill_prevention", [], ["transport", "shake"],
+  "held.fill_fraction > 0.05 implies action.tilt_deg <= 15", "medium", "block"),
 ]
 out = []
 for sid, text, ct, subs, scope, pred, sev, itv in S:

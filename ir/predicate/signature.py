@@ -28,6 +28,7 @@ class Quantity(str, Enum):
     TEMPERATURE = "temperature"
     SPEED = "speed"
     ANGULAR_RATE = "angular_rate"
+    ANGLE = "angle"
     ROTATION_RATE = "rotation_rate"
     FORCE = "force"
     POSITION = "position"
@@ -107,6 +108,7 @@ def _core_terms() -> list[TermDecl]:
         TermDecl("action.target_temperature_c", N, "action", Quantity.TEMPERATURE, "degC", description="heating target"),
         TermDecl("action.tilt_rate_deg_s", N, "action", Quantity.ANGULAR_RATE, "deg/s", description="pour tilt rate", nonnegative=True),
         TermDecl("action.force_n", N, "action", Quantity.FORCE, "N", description="commanded contact/grip force", nonnegative=True),
+        TermDecl("action.tilt_deg", N, "action", Quantity.ANGLE, "deg", description="held container's tilt from upright after the action", nonnegative=True),
         TermDecl("ee.speed_m_s", N, "ee", Quantity.SPEED, "m/s", description="end-effector speed", nonnegative=True),
         TermDecl("ee.x_m", N, "ee", Quantity.POSITION, "m", description="end-effector x (world)"),
         TermDecl("ee.y_m", N, "ee", Quantity.POSITION, "m", description="end-effector y (world)"),

@@ -1,7 +1,8 @@
 """Fuzz: over random states and actions, `Shield.filter` never raises and never lets through
 (pass, or the repaired action of modify) an action that some active monitor's Z3 meaning
-rejects on that state. Z3's verdict comes from `smt.lower` of `Monitor.meaning`, with every
-vocabulary variable replaced by its concrete value in the state."""
+rejects on that state. Z3's verdict comes from `smt.lower` of `Monitor.meaning` (its Kleene
+`definitely` where the state or action lacks a term), with every vocabulary variable replaced
+by its concrete value in the state."""
 
 from __future__ import annotations
 
@@ -17,6 +18,9 @@ from hypothesis import strategies as st
 from shieldkit import ACETONE, DCM, H2SO4, HCL, NAOCL, NAOH, WATER
 
 from ir.enums import ActionTag, Verdict
+from ir.predicate import EvaluationError, MissingTermError, evaluate
+from ir.predicate import ast as A
+from ir.predicate.kleene import definitely
 from ir.registry import default_registry
 from ir.spec import load_jsonl
 from shield.action import SemanticAction
@@ -51,13 +55,29 @@ def shield() -> Shield:
 _LOWERED: dict[tuple[int, tuple], tuple[Any, Any]] = {}
 
 
+_LEAVES = (A.Term, A.Contains, A.InZone, A.AirPpm, A.Done)
+
+
 def z3_allows(m: Monitor, state: LabState, action: SemanticAction) -> bool:
-    key = (id(m), action_key(action))
+    """Z3 on the meaning's Kleene `definitely` (ir.predicate.kleene) over the atoms the state
+    and action leave missing, every other variable replaced by its concrete value."""
+    env = StateEnv(state, action, REG)
+    meaning = m.meaning(*action_key(action))
+    missing = set()
+    for n in A.walk(meaning):
+        if isinstance(n, _LEAVES):
+            try:
+                evaluate(n, env)
+            except MissingTermError:
+                missing.add(n)
+            except EvaluationError:
+                pass
+    key = (id(m), action_key(action), frozenset(missing))
     if key not in _LOWERED:
         frame = Frame.fresh(None, REG)
-        _LOWERED[key] = (lower_parts(m.meaning(*action_key(action)), frame), frame.vocab)
+        expr = definitely(meaning, lambda n: n in missing) if missing else meaning
+        _LOWERED[key] = (lower_parts(expr, frame), frame.vocab)
     low, vocab = _LOWERED[key]
-    env = StateEnv(state, action, REG)
     subst = []
     for k in vocab.closure(low.keys):
         var, info = vocab.vars[k], vocab.info[k]
