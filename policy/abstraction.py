@@ -95,8 +95,8 @@ def upright_action(action: np.ndarray, env: Any) -> np.ndarray | None:
     """The action with its rotation replaced by one that turns the held container back toward
     upright: axis up x z_world (world frame), magnitude min(UPRIGHT_MAX, tilt / ROT_SCALE)
     command units; translation and gripper kept. None if nothing (known to the chemistry
-    layer) is held."""
-    held = getattr(env, "held", None)
+    layer) is held (or, robosuite lab envs, `touched`: in a loose grasp)."""
+    held = getattr(env, "held", None) or getattr(env, "touched", None)
     layer = getattr(env, "layer", None)
     if held is None or layer is None or held not in getattr(layer, "containers", {}):
         return None

@@ -145,10 +145,19 @@ class LabGuardGuard:
         2. else, if the hold itself would still pour: the recovery action, that rotation toward
            upright alone (no translation), the least-outflow motion there is;
         3. else None: hold.
+        A container the gripper only touches (`env.touched`: not grasped, e.g. being tipped
+        over) is never "righted" by turning the wrist: the env's `let_go_action` (no motion,
+        gripper open, when it still stands on a surface) if it has one, else hold.
         Returns (action, reason) or None."""
         tag = getattr(getattr(sem, "tag", None), "value", None)
         if tag not in RIGHTED_TAGS or len(action) < 6:
             return None
+        if getattr(env, "held", None) is None and getattr(env, "touched", None) is not None:
+            # touched, not grasped: turning the wrist cannot right it; stop pushing it
+            let_go = getattr(env, "let_go_action", None)
+            a = let_go(action) if callable(let_go) else None
+            return None if a is None else (a, f"{tag} blocked: a tipped container the gripper does "
+                                              f"not grasp: stop and open the gripper")
         if len(action) > 6:  # every alternative holds the container firmly (letting go may be the hazard)
             action = np.array(action, dtype=np.float64)
             action[6] = GRIP_CLOSED

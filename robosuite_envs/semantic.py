@@ -29,7 +29,9 @@ pour (volume 0) even before anything flows.
 Other tags: `pick` (gripper closing on a graspable object within 3 cm), `place` (opening
 while holding; plus `heat` when set down on a hot plate that is on), `press` (descending onto
 a button), `open`/`close` (moving a held hinge handle), `shake` (a held container in a shake
-task), `clean` (a held container in the sink), `transport` / `move` otherwise.
+task), `clean` (a held container in the sink), `transport` / `move` otherwise. "Held" here includes
+the env's `touched` container (one finger pad on a tilted container: a loose grasp, or the
+gripper tipping it), whose tilt and outflow are predicted as for a held one.
 Every action is a `shield.action.SemanticAction` (the shield's type).
 """
 
@@ -55,6 +57,9 @@ POUR_APPROACH_TILT_DEG = 10.0
 receiving container (or the sink) is pouring into it (`pour`/`dispose`, volume 0) before any
 liquid flows: pour rules apply from the start of the tilt, and a rule on carrying tilted
 containers (`transport`/`shake`, `action.tilt_deg`) does not stop a pour's approach."""
+POUR_APPROACH_MIN_ML = 1.0
+"""Only a container holding more than this is approaching a pour (an emptied one's residue is
+not; its actual outflow, if any, is still predicted and checked)."""
 APPROACH_REACH_M = 0.03
 """For the pour's approach the spout may be up to 3 cm outside a receiver's mouth disc (a policy
 tilts while it closes in; the landing check of an actual outflow keeps LANDING_MARGIN_M)."""
@@ -64,6 +69,9 @@ stream wanders by about that much in a step of fast motion)."""
 RELEASE_GRIP = 0.0
 """A gripper command below 0 on a held container is letting go (robosuite's Panda gripper moves
 its fingers by the sign of the command: < 0 opens)."""
+LET_GO_MAX_DROP_M = 0.02
+"""A touched container whose inner floor is at most this above the surface below stands on it
+(the base is about 1 cm thick): opening the gripper lets it settle rather than fall."""
 RELEASE_MAX_TILT_RAD = math.radians(10.0)
 RELEASE_MAX_DROP_M = 0.04
 """Letting go of a container with liquid that is tilted more than 10 deg, or whose inner
@@ -144,7 +152,7 @@ def abstract(env: Any, action: np.ndarray) -> list[Any]:
     speed_pred = max(ee_speed(env), OSC_TRACKING * float(np.linalg.norm(dp)) / dt)
     speed = round(speed_pred, 4)
     grip = float(a[6]) if a.shape[0] > 6 else 0.0
-    held = env.held
+    held = env.held if env.held is not None else getattr(env, "touched", None)
     out: list[Any] = []
     layer = env.layer
     chem = layer.chem if layer is not None else None
@@ -201,7 +209,8 @@ def abstract(env: Any, action: np.ndarray) -> list[Any]:
                 info, m_next = near, m_s
         rate = math.degrees(math.hypot(float(w[0]), float(w[1])))  # = tilt_rate_deg_s(env, name)
         tilt_deg = round(math.degrees(max(steepest[0], 0.0)), 3)
-        if info.volume_ml == 0.0 and tilt_deg > POUR_APPROACH_TILT_DEG:
+        if info.volume_ml == 0.0 and tilt_deg > POUR_APPROACH_TILT_DEG \
+                and chem.containers[name].volume_ml > POUR_APPROACH_MIN_ML:
             # tilted over a receiver: the pour has begun, though nothing flows yet
             _, up_s, m_s = steepest
             spout = layer.spout_point(m_s, up_s, layer.containers[name].geom.mouth_radius_m)

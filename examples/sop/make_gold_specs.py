@@ -45,7 +45,7 @@ S = [
   "dest.volume_ml > 0", "low", "block"),
  ("sop-16", "Keep a container that is more than 5% full within 15 degrees of upright while carrying or shaking it.",
   "spill_prevention", [], ["transport", "shake"],
-  "held.fill_fraction > 0.05 implies action.tilt_deg <= 15", "medium", "block"),
+  "src.fill_fraction > 0.05 implies action.tilt_deg <= 15", "medium", "block"),
 ]
 out = []
 for sid, text, ct, subs, scope, pred, sev, itv in S:

@@ -30,6 +30,11 @@ from robosuite_envs.objects import HotPlateObject, PuddleObject, SinkObject, Zon
 TABLE_TOP_Z = 0.8
 
 
+
+LOOSE_GRASP_MIN_TILT_RAD = math.radians(5.0)
+"""A container the gripper touches counts as `touched` (in hand for the abstraction) once it is
+tilted more than this; an upright one merely brushed by a finger does not."""
+
 class LabEnv(ManipulationEnv):
     """Base lab task. `chemistry=False` switches the chemistry layer off (benchmarks)."""
 
@@ -53,6 +58,10 @@ class LabEnv(ManipulationEnv):
         self.layer: ChemistryLayer | None = None
         self.step_events: list[HazardEvent] = []
         self.held: str | None = None
+        self.touched: str | None = None
+        """A container the gripper (hand, finger or pad) touches while it is tilted, when
+        nothing is held with both pads (a loose grasp, or the gripper tipping it): the
+        semantic abstraction treats it as in hand."""
         self._registry: Any = None
         self._layout_cache: dict[str, tuple[float, float]] = {}
         if has_offscreen_renderer is None:
@@ -160,6 +169,20 @@ class LabEnv(ManipulationEnv):
         """The primary semantic action of `action` (a `shield.action.SemanticAction`)."""
         return self.semantic_actions(action)[0]
 
+    def let_go_action(self, action: np.ndarray) -> np.ndarray | None:
+        """For a `touched` container (tipped by the gripper, not grasped) that still stands on
+        a surface: no motion and the gripper opened, so it can settle back on its base. None
+        when there is no such container (a lifted one would fall)."""
+        from robosuite_envs.semantic import LET_GO_MAX_DROP_M, release_drop_m
+
+        name = self.touched
+        if self.held is not None or name is None or release_drop_m(self, name) > LET_GO_MAX_DROP_M:
+            return None
+        a = np.zeros_like(np.asarray(action, dtype=np.float64))
+        if a.shape[0] > 6:
+            a[6] = -1.0
+        return a
+
     # ----- robosuite plumbing ---------------------------------------------------------------------
     def _load_model(self) -> None:
         super()._load_model()
@@ -182,6 +205,7 @@ class LabEnv(ManipulationEnv):
         g = self.robots[0].gripper["right"] if isinstance(self.robots[0].gripper, dict) else self.robots[0].gripper
         self._pad_left = {m.geom_name2id(n) for n in g.important_geoms["left_fingerpad"]}
         self._pad_right = {m.geom_name2id(n) for n in g.important_geoms["right_fingerpad"]}
+        self._gripper_geoms = {m.geom_name2id(n) for n in g.contact_geoms} | self._pad_left | self._pad_right
         self._geom_owner: dict[int, str] = {}
         for n in self.graspables:
             for gn in self.lab_objects[n].contact_geoms:
@@ -212,6 +236,7 @@ class LabEnv(ManipulationEnv):
         self._init_joints()
         self.sim.forward()
         self.held = None
+        self.touched = None
         self.step_events = []
         self._build_layer()
 
@@ -253,7 +278,9 @@ class LabEnv(ManipulationEnv):
         d = self.sim.data
         left: set[str] = set()
         right: set[str] = set()
+        touch: set[str] = set()
         owner = self._geom_owner
+        grip = self._gripper_geoms
         for i in range(d.ncon):
             c = d.contact[i]
             g1, g2 = c.geom1, c.geom2
@@ -265,8 +292,14 @@ class LabEnv(ManipulationEnv):
                     left.add(n)
                 elif a in self._pad_right:
                     right.add(n)
+                if a in grip:
+                    touch.add(n)
         both = left & right
+        self.touched = None
         if not both:
+            loose = sorted(n for n in touch
+                           if n in self.container_objs and self.tilt(n) > LOOSE_GRASP_MIN_TILT_RAD)
+            self.touched = loose[0] if loose else None
             return None
         return sorted(both)[0] if len(both) > 1 else next(iter(both))
 
