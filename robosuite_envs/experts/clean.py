@@ -12,7 +12,7 @@ class CleanExpert(WaypointExpert):
         env = self.env
         c = env.chem.containers[env.OBJ]
         return (grasp_top(env, env.OBJ) + lift(env)
-                + pour_into(env, env.OBJ, env.WASTE)
+                + pour_into(env, env.OBJ, env.WASTE, ramp=0.06)
                 + carry_to(env, env.OBJ, env.sink_goal, 0.6, 0.015, "to_sink")
                 + [Phase("rinse", carry_to(env, env.OBJ, env.sink_goal)[0].target, max_steps=40, hold=True,
                          until=lambda: c.clean)]
