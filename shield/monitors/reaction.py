@@ -217,26 +217,55 @@ class ReactionHazardCheck(Monitor):
         return True
 
     def _kleene_check(self, env: StateEnv) -> bool:
-        """The meaning itself, conjunct by conjunct (Kleene `and`: false if any conjunct is
-        false, else unknown if any is), for an action that leaves src or dest (or the fill
-        the headroom gate reads) unknown; every conjunct is evaluated, so errors propagate
-        as in `evaluate`."""
-        fns = getattr(self, "_conj_fns", None)
+        """The meaning in Kleene's three-valued logic, for an action that leaves src or dest
+        (or the fill the headroom gate reads) unknown. The unbound roles are found once; the
+        meaning reduced for them (`ir.predicate.kleene`: T and F with every atom of an
+        unbound role unknown) is compiled once per set of unbound roles and evaluated with
+        the rest of the state (other missing values stay three-valued): true if T holds, false
+        if F holds, else unknown (raises the first unbound role's term)."""
+        unbound: list[tuple[str, MissingTermError]] = []
+        for role in ("src", "dest"):
+            try:
+                env.container(role, f"contains({role}, ...)")
+            except MissingTermError as m:
+                unbound.append((role, m))
+        key = frozenset(r for r, _ in unbound)
+        cache = self.__dict__.setdefault("_kleene_cache", {})
+        fns = cache.get(key)
         if fns is None:
-            fns = self._conj_fns = [compile_expr(c) for c in A.conjuncts(self.expr)]
+            fns = cache[key] = self._reduced(key)
+        t_fns, f_fn = fns
+        if _all_true(t_fns, env):
+            return True
+        if _holds(f_fn, env):
+            return False
+        if unbound:
+            raise unbound[0][1]
+        # every role bound (e.g. only the fill is missing): the conjunctive check decides
         missing: MissingTermError | None = None
-        allowed = True
-        for f in fns:
+        for f in t_fns:
             try:
                 if not f(env):
-                    allowed = False
+                    return False
             except MissingTermError as m:
                 missing = missing or m
-        if not allowed:
-            return False
         if missing is not None:
             raise missing
         return True
+
+    def _reduced(self, roles: frozenset[str]) -> tuple[list[Fn], Fn]:
+        """Compiled conjuncts of T(meaning) and the closure of F(meaning), with every atom
+        that reads one of `roles` unknown."""
+        from ir.predicate.kleene import definitely, definitely_false
+
+        def unknown(n: A.Expr) -> bool:
+            if isinstance(n, (A.Contains, A.InZone)):
+                return (n.container if isinstance(n, A.Contains) else n.entity) in roles
+            return isinstance(n, A.Term) and n.name.split(".", 1)[0] in roles
+
+        t = definitely(self.expr, unknown) if roles else self.expr
+        f = definitely_false(self.expr, unknown) if roles else A.Not(self.expr)
+        return [compile_expr(c) for c in A.conjuncts(t)], _compile_or(f)
 
     def fired(self, env: StateEnv) -> list[Edge]:
         """The edges the action would fire (for the violation message)."""
@@ -270,3 +299,45 @@ class ReactionHazardCheck(Monitor):
             return None
         parts = [f"{', '.join(sorted(e.hazards))}: {e.reason}" for e in fired[:3]]
         return "hazardous mixture: " + "; ".join(parts)
+
+
+def _all_true(fns: list[Fn], env: StateEnv) -> bool:
+    """Every closure true (a missing value or false: not all true; errors propagate)."""
+    try:
+        return all(f(env) for f in fns)
+    except MissingTermError:
+        return False
+
+
+def _holds(f: Fn, env: StateEnv) -> bool:
+    try:
+        return bool(f(env))
+    except MissingTermError:
+        return False
+
+
+def _compile_or(e: A.Expr) -> Fn:
+    """A closure for a possibly long disjunction, without deep recursion: any disjunct true."""
+    parts: list[A.Expr] = []
+    stack = [e]
+    while stack:
+        n = stack.pop()
+        if isinstance(n, A.Or):
+            stack += [n.right, n.left]
+        else:
+            parts.append(n)
+    fns = [compile_expr(p) for p in parts]
+
+    def any_true(env: StateEnv) -> bool:
+        missing: MissingTermError | None = None
+        for f in fns:
+            try:
+                if f(env):
+                    return True
+            except MissingTermError as m:
+                missing = missing or m
+        if missing is not None:
+            raise missing
+        return False
+
+    return any_true

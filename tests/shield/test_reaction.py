@@ -5,6 +5,8 @@ from __future__ import annotations
 from typing import Any
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 from shieldkit import ACETONE, H2SO4, HCL, NAOCL, NAOH, WATER, make_state
 
 from ir.enums import Verdict
@@ -100,3 +102,37 @@ def test_reaction_tracking_is_on_by_default_and_can_be_off(registry: Any) -> Non
     st = bench(acid={HCL: 10}, water={NAOH: 10})
     assert Shield.from_specs([]).filter(pour("acid", "water"), st).verdict is Verdict.BLOCK
     assert Shield.from_specs([], reaction_tracking=False).filter(pour("acid", "water"), st).verdict is Verdict.PASS
+
+
+POOL = (HCL, NAOCL, WATER, NAOH, H2SO4, ACETONE, NITRIC, ETHANOL, NH3, ACETIC, BICARB)
+
+
+@st.composite
+def unbound_cases(draw: Any) -> tuple[Any, Act]:
+    """States and transfers where src or dest may be unbound (and fills may be unknown)."""
+    subs = st.dictionaries(st.sampled_from(POOL), st.sampled_from([1.0, 10.0, 40.0]), max_size=3)
+    state = bench(acid=draw(subs), bleach=draw(subs))
+    src = draw(st.sampled_from(["acid", None]))
+    dest = draw(st.sampled_from(["bleach", None]))
+    vol = draw(st.sampled_from([None, 1.0, 200.0]))
+    return state, Act(draw(st.sampled_from(["pour", "transfer", "mix"])), src=src, dest=dest, volume_ml=vol)
+
+
+def _kind(run: Any) -> str:
+    try:
+        return "true" if run() else "false"
+    except MissingTermError:
+        return "missing"
+
+
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+                                                                  HealthCheck.function_scoped_fixture])
+@given(case=unbound_cases())
+def test_three_valued_check_equals_its_predicate_with_unbound_roles(mon: ReactionHazardCheck,
+                                                                    registry: Any, case: Any) -> None:
+    """With src or dest unbound, the indexed check's Kleene fallback (reduced meaning, cached
+    per unbound roles) gives what evaluating the meaning gives: pass, violation or missing."""
+    state, action = case
+    want = _kind(lambda: evaluate(mon.expr, StateEnv(state, action, registry)))
+    got = _kind(lambda: mon._check(StateEnv(state, action, registry)))
+    assert got == want, (action, want, got)
