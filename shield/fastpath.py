@@ -64,51 +64,8 @@ def compile_expr(e: A.Expr) -> Fn:
         return lambda env: not f(env)
     if isinstance(e, (A.And, A.Or)) and _is_cas(e.left) and _is_cas(e.right):
         return _cas_pair(e)
-    if isinstance(e, A.And):
-        l, r = compile_expr(e.left), compile_expr(e.right)
-
-        def and_(env: StateEnv) -> bool:
-            try:
-                a = l(env)
-            except MissingTermError as m:
-                return _kleene(e, m, _or_missing(r, env))
-            try:
-                b = r(env)
-            except MissingTermError as m:
-                return _kleene(e, a, m)
-            return a and b
-
-        return and_
-    if isinstance(e, A.Or):
-        l, r = compile_expr(e.left), compile_expr(e.right)
-
-        def or_(env: StateEnv) -> bool:
-            try:
-                a = l(env)
-            except MissingTermError as m:
-                return _kleene(e, m, _or_missing(r, env))
-            try:
-                b = r(env)
-            except MissingTermError as m:
-                return _kleene(e, a, m)
-            return a or b
-
-        return or_
-    if isinstance(e, A.Implies):
-        l, r = compile_expr(e.left), compile_expr(e.right)
-
-        def implies(env: StateEnv) -> bool:
-            try:
-                a = l(env)
-            except MissingTermError as m:
-                return _kleene(e, m, _or_missing(r, env))
-            try:
-                b = r(env)
-            except MissingTermError as m:
-                return _kleene(e, a, m)
-            return (not a) or b
-
-        return implies
+    if isinstance(e, (A.And, A.Or, A.Implies)):
+        return _connective(e, compile_expr(e.left), compile_expr(e.right), _KNOWN[type(e)])
     raise TypeError(f"not a predicate AST node: {type(e).__name__}")
 
 
@@ -120,8 +77,27 @@ def _or_missing(f: Fn, env: StateEnv) -> Any:
         return m
 
 
-def _kleene(e: A.And | A.Or | A.Implies, a: Any, b: Any) -> bool:
-    return kleene_connective(e, a, b)
+_KNOWN: dict[type, Callable[[Any, Any], Any]] = {
+    A.And: lambda a, b: a and b,
+    A.Or: lambda a, b: a or b,
+    A.Implies: lambda a, b: (not a) or b,
+}
+
+
+def _connective(e: A.And | A.Or | A.Implies, l: Fn, r: Fn, known: Callable[[Any, Any], Any]) -> Fn:
+    """`l op r` in Kleene's logic: both sides evaluated; `known` when neither is missing."""
+    def connective(env: StateEnv) -> Any:
+        try:
+            a = l(env)
+        except MissingTermError as m:
+            return kleene_connective(e, m, _or_missing(r, env))
+        try:
+            b = r(env)
+        except MissingTermError as m:
+            return kleene_connective(e, a, m)
+        return known(a, b)
+
+    return connective
 
 
 def _contains(role: str, sub: str) -> Fn:
@@ -155,7 +131,7 @@ def _cas_pair(e: A.And | A.Or) -> Fn:
         c1 = roles.get(r1)
         c2 = roles.get(r2)
         if c1 is None or c2 is None:
-            return _kleene(e, _or_missing(lambda v: v.container(r1, t1).substances.get(a, 0.0) > 0, env),
+            return kleene_connective(e, _or_missing(lambda v: v.container(r1, t1).substances.get(a, 0.0) > 0, env),
                            _or_missing(lambda v: v.container(r2, t2).substances.get(b, 0.0) > 0, env))
         x = c1.substances.get(a, 0.0) > 0
         y = c2.substances.get(b, 0.0) > 0

@@ -28,20 +28,22 @@ Unknown = Callable[[A.Expr], bool]
 _TRUE, _FALSE = A.BoolLit(True), A.BoolLit(False)
 
 
-def _and(a: A.Expr, b: A.Expr) -> A.Expr:
-    if a == _FALSE or b == _FALSE:
-        return _FALSE
-    if a == _TRUE:
+def _junction(a: A.Expr, b: A.Expr, absorbing: A.BoolLit, node: type) -> A.Expr:
+    """`a and b` (absorbing false) or `a or b` (absorbing true), folding literals."""
+    if a == absorbing or b == absorbing:
+        return absorbing
+    neutral = A.BoolLit(not absorbing.value)
+    if a == neutral:
         return b
-    return a if b == _TRUE else A.And(a, b)
+    return a if b == neutral else node(a, b)
+
+
+def _and(a: A.Expr, b: A.Expr) -> A.Expr:
+    return _junction(a, b, _FALSE, A.And)
 
 
 def _or(a: A.Expr, b: A.Expr) -> A.Expr:
-    if a == _TRUE or b == _TRUE:
-        return _TRUE
-    if a == _FALSE:
-        return b
-    return a if b == _FALSE else A.Or(a, b)
+    return _junction(a, b, _TRUE, A.Or)
 
 
 def _not(a: A.Expr) -> A.Expr:
