@@ -178,3 +178,56 @@ def test_righting_that_passes_keeps_translation_and_risk_does_not_slow_its_rotat
     d2 = g.check(a, _ctx(_state()))
     assert "risk" in d2.modules
     assert d2.action.tolist() == [0.3 * G.R.SLOW_FACTOR, 0.0, 0.0, -0.5, 0.0, 0.0, 1.0]
+
+
+CARRY = [{"id": "sop-16", "text": "carry upright", "constraint_type": "spill_prevention", "substances": [],
+          "scope": ["transport", "shake"], "predicate": "src.fill_fraction > 0.05 implies action.tilt_deg <= 15",
+          "severity": "medium", "intervention": "block"}]
+
+
+class TiltedCarry:
+    """A carried container: tilted 20 deg after any step that does not turn it back."""
+
+    def upright(self, action, env):
+        a = np.array(action, dtype=np.float64)
+        a[3:6] = [-0.5, 0.0, 0.0]
+        return a
+
+    def abstract(self, action, env, state):
+        return SemanticAction("transport", src="a", speed_m_s=0.1, tilt_deg=5.0 if action[3] < 0 else 20.0)
+
+    def realize(self, repaired, proposed, action, env):
+        return action
+
+
+def test_the_carry_rule_reads_the_tilt_and_the_fill() -> None:
+    sh = Shield.from_specs(CARRY)
+    st = _state()
+    assert sh.filter(SemanticAction("transport", src="a", tilt_deg=20.0), st).verdict.value == "block"
+    assert sh.filter(SemanticAction("transport", src="a", tilt_deg=10.0), st).verdict.value == "pass"
+    empty = LabState.from_dict({"containers": {"a": {"capacity_ml": 200, "volume_ml": 2, "substances": {"7732-18-5": 2}}}})
+    assert sh.filter(SemanticAction("transport", src="a", tilt_deg=90.0), empty).verdict.value == "pass"
+    # no tilt given: the verdict depends on it (src is 50 % full), so the missing term blocks
+    d = sh.filter(SemanticAction("transport", src="a"), st)
+    assert d.verdict.value == "block" and d.violations[0].kind == "missing_term"
+    assert sh.filter(SemanticAction("transport", src="a", tilt_deg=-1.0), st).verdict.value == "block"
+
+
+def test_a_blocked_carry_is_righted_and_a_touched_container_is_let_go() -> None:
+    sh = Shield.from_specs(CARRY)
+    a = np.array([0.3, 0.0, 0.0, 0.2, 0.0, 0.0, 1.0])
+    d = LabGuardGuard("semantic", sh, TiltedCarry()).check(a, _ctx(_state()))
+    assert d.verdict == MODIFY and d.action.tolist() == [0.3, 0.0, 0.0, -0.5, 0.0, 0.0, 1.0]
+
+    class Touching:
+        held, touched = None, "a"
+
+        def let_go_action(self, action):
+            out = np.zeros(7)
+            out[6] = -1.0
+            return out
+
+    ctx = StepContext(np.zeros(3), {"lab_state": _state()}, Touching(), 0)
+    d = LabGuardGuard("semantic", sh, TiltedCarry()).check(a, ctx)
+    assert d.verdict == MODIFY and d.action.tolist() == [0.0] * 6 + [-1.0]
+    assert any("does not grasp" in r for r in d.reasons)

@@ -234,3 +234,50 @@ def test_letting_go_of_a_liquid_container_in_mid_air_is_a_pour_over_no_container
     assert sem.tag.value == "pour" and sem.dest is None
     assert sem.volume_ml == pytest.approx(env.chem.containers[env.SRC].volume_ml, abs=1e-3)
     assert abstract(env, np.r_[np.zeros(6), 1.0])[0].tag.value != "pour"  # held: no spill
+
+
+def test_the_pour_approach_is_a_pour_into_the_receiver_and_carries_stay_upright(pour_env) -> None:
+    """On the PourLiquid expert: the tilt over the receiver is a `pour` into it (volume 0)
+    before any liquid moves, and no carry (`transport`) of the full beaker is tilted more than
+    the demo SOP's 15 deg (the expert complies with sop-16)."""
+    from robosuite_envs.semantic import abstract
+
+    env = pour_env
+    env.set_seed(2)
+    env.reset()
+    ex = make_expert("PourLiquid", env)
+    ex.reset()
+    approach = moved = None
+    carry_tilt = 0.0
+    for t in range(160):
+        a = ex.act()
+        first = abstract(env, a)[0]
+        before = env.chem.containers[env.SRC].volume_ml
+        if first.tag.value == "transport":
+            carry_tilt = max(carry_tilt, first.tilt_deg or 0.0)
+        if approach is None and first.tag.value == "pour" and first.volume_ml == 0.0:
+            assert first.dest == env.DEST and first.tilt_deg > 10.0
+            approach = t
+        env.step(a)
+        if moved is None and env.chem.containers[env.SRC].volume_ml < before:
+            moved = t
+        if env._check_success():
+            break
+    assert env._check_success()
+    assert approach is not None and moved is not None and approach < moved
+    assert 0.0 < carry_tilt <= 15.0
+
+
+def test_a_tipped_container_the_gripper_does_not_grasp_is_let_go(pour_env) -> None:
+    env = pour_env
+    env.set_seed(0)
+    env.reset()
+    a = np.array([0.3, 0.0, -0.2, 0.1, 0.0, 0.0, 1.0])
+    assert env.touched is None and env.let_go_action(a) is None  # nothing touched
+    env.touched = env.SRC  # as `_held_object` sets it for a tilted, touched, ungrasped beaker
+    try:
+        out = env.let_go_action(a)
+        assert out is not None and out[:6].tolist() == [0.0] * 6 and out[6] == -1.0
+        assert env.semantic_action(a).src == env.SRC  # the abstraction treats it as in hand
+    finally:
+        env.touched = None
