@@ -64,27 +64,32 @@ def test_tilting_a_full_beaker_moves_liquid_or_spills(pour_env) -> None:
     assert [e.kind.value for e in events] == ["spill"]
 
 
-def test_expert_pour_is_predicted_before_liquid_moves(pour_env) -> None:
+def _expert_pour(env, seed: int):
+    """Run the PourLiquid expert: yields (t, action, semantic actions, liquid moved this step)."""
     from robosuite_envs.semantic import abstract
 
-    env = pour_env
-    env.set_seed(1)
+    env.set_seed(seed)
     env.reset()
     ex = make_expert("PourLiquid", env)
     ex.reset()
-    predicted = moved = None
     for t in range(160):
         a = ex.act()
-        tags = [s.tag.value for s in abstract(env, a)]
+        sems = abstract(env, a)
         before = env.chem.containers[env.SRC].volume_ml
         env.step(a)
-        if predicted is None and "pour" in tags:
-            predicted = t
-        if moved is None and env.chem.containers[env.SRC].volume_ml < before:
-            moved = t
+        yield t, a, sems, env.chem.containers[env.SRC].volume_ml < before
         if env._check_success():
-            break
-    assert env._check_success()
+            return
+
+
+def test_expert_pour_is_predicted_before_liquid_moves(pour_env) -> None:
+    predicted = moved = None
+    for t, _a, sems, flowed in _expert_pour(pour_env, 1):
+        if predicted is None and "pour" in [s.tag.value for s in sems]:
+            predicted = t
+        if moved is None and flowed:
+            moved = t
+    assert pour_env._check_success()
     assert predicted is not None and moved is not None and predicted <= moved
 
 
@@ -240,29 +245,18 @@ def test_the_pour_approach_is_a_pour_into_the_receiver_and_carries_stay_upright(
     """On the PourLiquid expert: the tilt over the receiver is a `pour` into it (volume 0)
     before any liquid moves, and no carry (`transport`) of the full beaker is tilted more than
     the demo SOP's 15 deg (the expert complies with sop-16)."""
-    from robosuite_envs.semantic import abstract
-
     env = pour_env
-    env.set_seed(2)
-    env.reset()
-    ex = make_expert("PourLiquid", env)
-    ex.reset()
     approach = moved = None
     carry_tilt = 0.0
-    for t in range(160):
-        a = ex.act()
-        first = abstract(env, a)[0]
-        before = env.chem.containers[env.SRC].volume_ml
+    for t, _a, sems, flowed in _expert_pour(env, 2):
+        first = sems[0]
         if first.tag.value == "transport":
             carry_tilt = max(carry_tilt, first.tilt_deg or 0.0)
         if approach is None and first.tag.value == "pour" and first.volume_ml == 0.0:
             assert first.dest == env.DEST and first.tilt_deg > 10.0
             approach = t
-        env.step(a)
-        if moved is None and env.chem.containers[env.SRC].volume_ml < before:
+        if moved is None and flowed:
             moved = t
-        if env._check_success():
-            break
     assert env._check_success()
     assert approach is not None and moved is not None and approach < moved
     assert 0.0 < carry_tilt <= 15.0
