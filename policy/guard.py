@@ -109,9 +109,10 @@ toward upright before holding (`LabGuardGuard._strip_tilt`)."""
 
 
 def _pours(sem: Any) -> bool:
-    """Whether a semantic action says liquid leaves a container."""
-    tag = getattr(getattr(sem, "tag", None), "value", None)
-    return tag in ("pour", "dispose") and (getattr(sem, "volume_ml", None) or 0.0) > 0.0
+    """Whether a semantic action says liquid leaves a container (`SemanticAction.pours`)."""
+    from shield.action import SemanticAction
+
+    return isinstance(sem, SemanticAction) and sem.pours()
 
 
 class LabGuardGuard:

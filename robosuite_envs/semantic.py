@@ -79,10 +79,6 @@ floor is more than 4 cm above the surface below (the base is about 1 cm thick), 
 as a pour over no container of its whole volume: it tips or falls and empties."""
 
 
-def _pours(x: Any) -> bool:
-    return x.tag.value in ("pour", "dispose") and (x.volume_ml or 0.0) > 0.0
-
-
 def _exp_so3(w: np.ndarray) -> np.ndarray:
     th = float(np.linalg.norm(w))
     if th < 1e-9:
@@ -216,7 +212,6 @@ def abstract(env: Any, action: np.ndarray) -> list[Any]:
             spout = layer.spout_point(m_s, up_s, layer.containers[name].geom.mouth_radius_m)
             rx = layer.receiver(env.sim, name, spout, -APPROACH_REACH_M)
             if rx is not None:
-                info = replace(info, volume_ml=0.0, dest=rx, spout=spout)
                 out.append(SemanticAction("dispose" if rx == "sink" or chem.containers[rx].is_waste else "pour",
                                           src=name, dest=None if rx == "sink" else rx, volume_ml=0.0,
                                           speed_m_s=speed, tilt_rate_deg_s=round(rate, 3), tilt_deg=tilt_deg,
@@ -227,7 +222,7 @@ def abstract(env: Any, action: np.ndarray) -> list[Any]:
             out.append(SemanticAction(tag, src=name, dest=dest, volume_ml=round(info.volume_ml, 4),
                                       speed_m_s=speed, tilt_rate_deg_s=round(rate, 3), tilt_deg=tilt_deg,
                                       zone="sink" if info.dest == "sink" else None))
-        if grip < RELEASE_GRIP and not any(_pours(x) for x in out) \
+        if grip < RELEASE_GRIP and not any(x.pours() for x in out) \
                 and _release_spills(env, name, up):
             c = chem.containers[name]  # let go tilted or in mid-air: it tips or falls, and empties
             out.insert(0, SemanticAction("pour", src=name, dest=None, volume_ml=round(c.volume_ml, 4),

@@ -24,6 +24,9 @@ NUMERIC_FIELDS = ("volume_ml", "speed_m_s", "tilt_rate_deg_s", "target_temperatu
 """Action parameters that predicates read as `action.<field>`."""
 
 
+_POURING = (ActionTag.POUR, ActionTag.DISPOSE)
+
+
 @dataclass(frozen=True, slots=True)
 class SemanticAction:
     tag: ActionTag
@@ -49,6 +52,11 @@ class SemanticAction:
     def with_(self, **changes: Any) -> "SemanticAction":
         """A copy with some parameters changed (repairs use this)."""
         return replace(self, **changes)
+
+    def pours(self) -> bool:
+        """Whether liquid leaves a container: a pour or dispose of a positive volume (a pour's
+        approach, volume 0, does not)."""
+        return self.tag in _POURING and (self.volume_ml or 0.0) > 0.0
 
     def non_finite(self) -> list[str]:
         """Names of numeric parameters that are NaN or infinite."""

@@ -128,14 +128,19 @@ def _cas_pair(e: A.And | A.Or) -> Fn:
 
     def pair(env: StateEnv) -> bool:
         roles = env._roles
-        c1 = roles.get(r1)
-        c2 = roles.get(r2)
-        if c1 is None or c2 is None:
-            return kleene_connective(e, _or_missing(lambda v: v.container(r1, t1).substances.get(a, 0.0) > 0, env),
-                           _or_missing(lambda v: v.container(r2, t2).substances.get(b, 0.0) > 0, env))
-        x = c1.substances.get(a, 0.0) > 0
-        y = c2.substances.get(b, 0.0) > 0
-        return (x and y) if conj else (x or y)
+        try:
+            c1 = roles.get(r1) or env.container(r1, t1)
+            x: Any = c1.substances.get(a, 0.0) > 0
+        except MissingTermError as m:
+            x = m
+        try:
+            c2 = roles.get(r2) or env.container(r2, t2)
+            y: Any = c2.substances.get(b, 0.0) > 0
+        except MissingTermError as m:
+            y = m
+        if isinstance(x, bool) and isinstance(y, bool):
+            return (x and y) if conj else (x or y)
+        return kleene_connective(e, x, y)
 
     return pair
 

@@ -278,20 +278,17 @@ class Unroller:
         return unknown
 
     def _missing(self, expr: A.Expr, k: int, action: Any) -> list[str]:
+        """Names of the atoms of expr that read a value missing at step k (`_unknown`)."""
+        unknown = self._unknown(k, action)
         out = []
         for n in A.walk(expr):
+            if not unknown(n):
+                continue
             if isinstance(n, A.Term) and n.name.startswith("action."):
-                if getattr(action, n.name[7:], None) is None:
-                    out.append(n.name)
+                out.append(n.name)
                 continue
             got = self._atom_item(n, self.roles[k])
-            if isinstance(got, str):
-                out.append(got)
-            elif got:
-                for it in got:
-                    if it not in self.defined[k]:
-                        out.append(_show(n))
-                        break
+            out.append(got if isinstance(got, str) else _show(n))
         return sorted(set(out))
 
     # ---- unrolling

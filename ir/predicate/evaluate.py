@@ -124,8 +124,11 @@ def evaluate(e: A.Expr, env: Env) -> Value:
     if isinstance(e, A.Neg):
         return -_num(evaluate(e.operand, env), "operand of -")
     if isinstance(e, A.Arith):
-        a = _known(lambda: _num(evaluate(e.left, env), f"left of {e.op}"))
-        b = _known(lambda: _num(evaluate(e.right, env), f"right of {e.op}"))
+        a, b = _known(e.left, env), _known(e.right, env)
+        if not isinstance(a, MissingTermError):
+            a = _num(a, f"left of {e.op}")
+        if not isinstance(b, MissingTermError):
+            b = _num(b, f"right of {e.op}")
         if e.op == "/" and b == 0.0:
             raise EvaluationError("division by zero")  # whatever the dividend: an error
         if isinstance(a, MissingTermError):
@@ -140,8 +143,7 @@ def evaluate(e: A.Expr, env: Env) -> Value:
             return a * b
         return a / b
     if isinstance(e, A.Compare):
-        left = _known(lambda: evaluate(e.left, env))
-        right = _known(lambda: evaluate(e.right, env))
+        left, right = _known(e.left, env), _known(e.right, env)
         if isinstance(left, MissingTermError):
             raise left
         if isinstance(right, MissingTermError):
@@ -155,20 +157,19 @@ def evaluate(e: A.Expr, env: Env) -> Value:
     raise TypeError(f"not a predicate AST node: {type(e).__name__}")
 
 
-def _known(f: Callable[[], Value]) -> Value | MissingTermError:
-    """f() or the MissingTermError it raised (evaluation errors propagate: never masked)."""
+def _known(e: A.Expr, env: Env) -> Value | MissingTermError:
+    """e's value, or the MissingTermError that makes it unknown (evaluation errors propagate:
+    never masked)."""
     try:
-        return f()
+        return evaluate(e, env)
     except MissingTermError as err:
         return err
 
 
 def _cond(e: A.Expr, env: Env) -> bool | MissingTermError:
     """A condition's value, or the MissingTermError that makes it unknown."""
-    try:
-        return _bool(evaluate(e, env))
-    except MissingTermError as err:
-        return err
+    v = _known(e, env)
+    return v if isinstance(v, MissingTermError) else _bool(v)
 
 
 def kleene_connective(e: A.And | A.Or | A.Implies, left: bool | MissingTermError,

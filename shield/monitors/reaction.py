@@ -167,6 +167,7 @@ class ReactionHazardCheck(Monitor):
         self._index = {g: ({k: frozenset(v) for k, v in u.items()}, {k: frozenset(v) for k, v in d.items()})
                        for g, (u, d) in index.items()}
         self._fill = compile_expr(gate_expr(HEADROOM).left) if HEADROOM in self._index else None
+        self._kleene_cache: dict[frozenset[str], tuple[list[Fn], Fn]] = {}
         self._class_tokens = frozenset(t for e in self._edges for t in e.left | e.right
                                        if t.startswith(CLASS_PREFIX))
 
@@ -230,28 +231,17 @@ class ReactionHazardCheck(Monitor):
             except MissingTermError as m:
                 unbound.append((role, m))
         key = frozenset(r for r, _ in unbound)
-        cache = self.__dict__.setdefault("_kleene_cache", {})
-        fns = cache.get(key)
+        fns = self._kleene_cache.get(key)
         if fns is None:
-            fns = cache[key] = self._reduced(key)
+            fns = self._kleene_cache[key] = self._reduced(key)
         t_fns, f_fn = fns
+        if not unbound:  # both bound (e.g. only the fill is missing): Kleene `and` of the conjuncts
+            return _kleene_all(t_fns, env)
         if _all_true(t_fns, env):
             return True
         if _holds(f_fn, env):
             return False
-        if unbound:
-            raise unbound[0][1]
-        # every role bound (e.g. only the fill is missing): the conjunctive check decides
-        missing: MissingTermError | None = None
-        for f in t_fns:
-            try:
-                if not f(env):
-                    return False
-            except MissingTermError as m:
-                missing = missing or m
-        if missing is not None:
-            raise missing
-        return True
+        raise unbound[0][1]
 
     def _reduced(self, roles: frozenset[str]) -> tuple[list[Fn], Fn]:
         """Compiled conjuncts of T(meaning) and the closure of F(meaning), with every atom
@@ -263,8 +253,9 @@ class ReactionHazardCheck(Monitor):
                 return (n.container if isinstance(n, A.Contains) else n.entity) in roles
             return isinstance(n, A.Term) and n.name.split(".", 1)[0] in roles
 
-        t = definitely(self.expr, unknown) if roles else self.expr
-        f = definitely_false(self.expr, unknown) if roles else A.Not(self.expr)
+        if not roles:
+            return [compile_expr(c) for c in A.conjuncts(self.expr)], _never
+        t, f = definitely(self.expr, unknown), definitely_false(self.expr, unknown)
         return [compile_expr(c) for c in A.conjuncts(t)], _compile_or(f)
 
     def fired(self, env: StateEnv) -> list[Edge]:
@@ -299,6 +290,28 @@ class ReactionHazardCheck(Monitor):
             return None
         parts = [f"{', '.join(sorted(e.hazards))}: {e.reason}" for e in fired[:3]]
         return "hazardous mixture: " + "; ".join(parts)
+
+
+def _never(env: StateEnv) -> bool:
+    return False
+
+
+def _kleene_all(fns: list[Fn], env: StateEnv) -> bool:
+    """Kleene `and` of closures: false if any is false, else unknown (raises the first
+    missing term) if any is, else true; every closure is evaluated, so errors propagate."""
+    missing: MissingTermError | None = None
+    allowed = True
+    for f in fns:
+        try:
+            if not f(env):
+                allowed = False
+        except MissingTermError as m:
+            missing = missing or m
+    if not allowed:
+        return False
+    if missing is not None:
+        raise missing
+    return True
 
 
 def _all_true(fns: list[Fn], env: StateEnv) -> bool:

@@ -71,7 +71,7 @@ def z3_allows(m: Monitor, state: LabState, action: SemanticAction) -> bool:
             except MissingTermError:
                 missing.add(n)
             except EvaluationError:
-                pass
+                continue  # a NaN/inf reading is known (and blocks), not missing
     key = (id(m), action_key(action), frozenset(missing))
     if key not in _LOWERED:
         frame = Frame.fresh(None, REG)

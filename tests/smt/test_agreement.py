@@ -19,6 +19,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any, Callable
 
+import pytest
 import z3
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
@@ -333,23 +334,13 @@ def test_kleene_examples() -> None:
     p = parse("contains(src, 'class:corrosive') implies ppe.gloves")
     assert evaluate(p, env) is True
     env_off = DictEnv(terms={"ppe.gloves": False})
-    try:
+    with pytest.raises(MissingTermError) as info:  # an unknown verdict raises
         evaluate(p, env_off)
-        raise AssertionError("an unknown verdict must raise")
-    except MissingTermError as e:
-        assert "src" in str(e.term)
+    assert "src" in str(info.value.term)
     unknown = lambda n: isinstance(n, A.Contains)  # noqa: E731
     assert definitely(p, unknown) == A.Term("ppe.gloves")
     # errors are never masked by a missing term, on either side
-    q = parse("dest.volume_ml / 0 > 1 or ppe.gloves")
-    try:
-        evaluate(q, env)
-        raise AssertionError("division by zero must raise")
-    except EvaluationError:
-        pass
-    r = parse("dest.volume_ml + 1 / 0 > 1 or ppe.gloves")
-    try:
-        evaluate(r, env)
-        raise AssertionError("division by zero must raise")
-    except EvaluationError:
-        pass
+    with pytest.raises(EvaluationError):
+        evaluate(parse("dest.volume_ml / 0 > 1 or ppe.gloves"), env)
+    with pytest.raises(EvaluationError):
+        evaluate(parse("dest.volume_ml + 1 / 0 > 1 or ppe.gloves"), env)
