@@ -19,6 +19,27 @@ eval_app = typer.Typer(help="Paper-style evaluation tables (grounding, stress, r
 bench_app = typer.Typer(help="Timings as ratios measured side by side in one run.", no_args_is_help=True)
 train_app = typer.Typer(help="Train learned components (policies, grounders).", no_args_is_help=True)
 registry_app = typer.Typer(help="The substance registry.", no_args_is_help=True)
+
+
+def _version_callback(value: bool) -> None:
+    if value:
+        from importlib.metadata import PackageNotFoundError, version
+
+        try:
+            typer.echo(f"labguard {version('labguard')}")
+        except PackageNotFoundError:  # running from a source tree that was never installed
+            typer.echo("labguard (not installed)")
+        raise typer.Exit(0)
+
+
+@app.callback()
+def _root(
+    version: bool = typer.Option(False, "--version", callback=_version_callback, is_eager=True,
+                                 help="Print the installed version and exit."),
+) -> None:
+    """LabGuard: ground lab safety rules into verified runtime guards for lab robots."""
+
+
 app.add_typer(eval_app, name="eval")
 app.add_typer(bench_app, name="bench")
 app.add_typer(train_app, name="train")

@@ -27,3 +27,18 @@ def test_help_and_negative_number_arguments() -> None:
     r = subprocess.run([LABGUARD, "parse", "-1 > dest.volume_ml", "--json"], capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stderr
     assert '"canonical": "-1 > dest.volume_ml"' in r.stdout
+
+
+def test_version_and_module_entry_point() -> None:
+    from importlib.metadata import version
+
+    r = subprocess.run([LABGUARD, "--version"], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0 and r.stdout.strip() == f"labguard {version('labguard')}"
+    r = subprocess.run([sys.executable, "-m", "labguard_cli", "--version"], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0 and r.stdout.startswith("labguard ")
+
+
+def test_packages_are_marked_typed() -> None:
+    root = Path(__file__).resolve().parents[2]
+    for pkg in ("ir", "smt", "shield", "grounding", "qp_filter", "robosuite_envs", "labguard_cli", "bench", "policy"):
+        assert (root / pkg / "py.typed").is_file(), pkg
