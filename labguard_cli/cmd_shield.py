@@ -9,6 +9,34 @@ import typer
 
 from labguard_cli.common import JSON_OPTION, BadInput, emit, guarded, read_text_file
 
+ALLOW_REJECTED_OPTION = typer.Option(
+    False, "--allow-rejected",
+    help="run even when some specs do not compile (they are NOT enforced); default: exit 2")
+
+
+def rejected_or_fail(rejected: list[Any], origin: str, allow: bool, as_json: bool) -> list[dict[str, str]]:
+    """The rejected specs as {spec_id, reason}; without `allow`, any rejection is bad input:
+    the JSON form (with --json) lists them on stdout, and the command exits 2."""
+    rows = [{"spec_id": getattr(e, "spec_id", "?"), "reason": getattr(e, "reason", str(e))} for e in rejected]
+    if rows and not allow:
+        if as_json:
+            emit({"error": "rejected_specs", "rejected_specs": rows}, True)
+        ids = ", ".join(r["spec_id"] for r in rows[:5]) + (f" (+{len(rows) - 5} more)" if len(rows) > 5 else "")
+        raise BadInput(f"{origin}: {len(rows)} spec(s) rejected and so not enforceable: {ids}: "
+                       f"{rows[0]['reason']} (labguard compile {origin} lists every reason; "
+                       f"--allow-rejected runs without them)")
+    return rows
+
+
+def open_audit_log(path: str) -> Any:
+    """An AuditLog on a regular file or a new path (no symlink, FIFO or device), or BadInput."""
+    from shield.audit import AuditLog, AuditLogError
+
+    try:
+        return AuditLog(path)
+    except AuditLogError as e:
+        raise BadInput(f"--audit-log: {e.strerror}") from None
+
 
 def _load_specs(path: str) -> list[Any]:
     from ir.spec import SpecFileError, parse_jsonl
@@ -113,9 +141,11 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, **
         audit_log: str = typer.Option(None, "--audit-log", help="append the decision to this JSONL audit log"),
         no_reaction: bool = typer.Option(False, "--no-reaction-tracking",
                                          help="leave out the registry-driven reaction-hazard monitor"),
+        allow_rejected: bool = ALLOW_REJECTED_OPTION,
         as_json: bool = JSON_OPTION,
     ) -> int:
-        """One decision on one proposed action: exit 0 pass/modify, 1 block, 2 bad input."""
+        """One decision on one proposed action: exit 0 pass/modify, 1 block, 2 bad input
+        (a spec that does not compile is bad input unless --allow-rejected)."""
         from shield.shield import Shield
 
         lab = _load_state(state)
@@ -125,19 +155,22 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, **
             signature = lab.signature()
         except ValueError as e:
             raise BadInput(f"{state}: {e}") from None
-        shield = Shield.from_specs(spec_list, signature=signature, audit_log=audit_log,
+        shield = Shield.from_specs(spec_list, signature=signature, strict=False,
                                    reaction_tracking=not no_reaction)
+        rejected = rejected_or_fail(shield.rejected, specs, allow_rejected, as_json)
+        if audit_log:
+            shield.audit = open_audit_log(audit_log)
         try:
             d = shield.filter(act, lab)
         finally:
             shield.close()
         out = d.to_dict()
-        if shield.rejected:
-            out["rejected_specs"] = [{"spec_id": e.spec_id, "reason": e.reason} for e in shield.rejected]
+        if rejected:
+            out["rejected_specs"] = rejected
         emit(out, as_json, _check_human)
-        if shield.rejected and not as_json:
-            typer.echo(f"warning: {len(shield.rejected)} spec(s) rejected and not enforced "
-                       f"(run labguard compile {specs})", err=True)
+        if rejected and not as_json:
+            typer.echo(f"warning: {len(rejected)} spec(s) rejected and not enforced "
+                       f"(--allow-rejected; run labguard compile {specs})", err=True)
         return 1 if d.verdict.value == "block" else 0
 
     @app.command("effects")

@@ -43,6 +43,17 @@ class CompileError(ValueError):
         self.reason = reason
 
 
+class RejectedSpecsError(ValueError):
+    """Specs that did not compile, raised by a strict `Shield.from_specs`: a shield built
+    without them would silently not enforce them. `.rejected`: every CompileError."""
+
+    def __init__(self, rejected: Iterable[CompileError]) -> None:
+        self.rejected = list(rejected)
+        listing = "; ".join(f"{e.spec_id}: {e.reason}" for e in self.rejected)
+        super().__init__(f"{len(self.rejected)} spec(s) rejected and so not enforceable "
+                         f"(strict=False builds the shield without them): {listing}")
+
+
 @dataclass
 class CompileReport:
     monitors: list[Monitor] = field(default_factory=list)

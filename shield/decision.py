@@ -43,6 +43,8 @@ class Decision:
     """`action` is what to execute: the proposal (pass), the repaired one (modify) or None
     (block). `command` is the low-level command after the motion filter (None when none was
     given); on block `brake` is True and `command` the motion filter's brake, if it has one.
+    `audited`: None without an audit log, True once the record is written, False when the
+    write failed (the shield then blocks by default: an unaudited pass is not a pass).
     (Not frozen: built on every control step, and a frozen dataclass's __init__ is several
     times slower; treat it as read-only.)"""
 
@@ -56,6 +58,7 @@ class Decision:
     command: tuple[float, ...] | None = None
     brake: bool = False
     motion_status: str | None = None
+    audited: bool | None = None  # None: no audit log; False: the record could not be written
 
     @property
     def allowed(self) -> bool:
@@ -73,4 +76,5 @@ class Decision:
             "command": list(self.command) if self.command is not None else None,
             "brake": self.brake,
             "motion_status": self.motion_status,
+            **({} if self.audited is None else {"audited": self.audited}),
         }

@@ -12,7 +12,10 @@
 4. With a low-level command (`command=` or `action.u_ref`) and a `motion_filter`, the command
    then goes through `motion_filter.filter(q, dq, u_ref)`; a semantic block means no motion:
    `Decision.brake` is set and the command is the filter's `brake(q, dq)` when it has one.
-Every decision goes to the audit log (if any) and to the `labguard.shield` logger.
+Every decision goes to the audit log (if any) and to the `labguard.shield` logger. A record
+that cannot be written makes the decision unaudited (`Decision.audited` False), which blocks by
+default (`block_unaudited`); `deadline_s` covers the whole call, the audit record included
+(docs/shield.md, "Audit log and deadlines").
 """
 
 from __future__ import annotations
@@ -55,13 +58,16 @@ class Shield:
     def __init__(self, monitors: Sequence[Monitor], registry: Any = None,
                  audit_log: AuditLog | str | Path | None = None, motion_filter: Any = None,
                  rejected: Sequence[Any] = (), max_repair_rounds: int = 3,
-                 deadline_s: float | None = None) -> None:
-        """`deadline_s`: the control loop's budget for one `filter` call (s). A decision that
-        comes back later than that is void: the call returns a block (with the motion filter's
-        brake when there is a low-level command), and says why. None: no deadline."""
-        if deadline_s is not None and not (deadline_s > 0 and math.isfinite(deadline_s)):
-            raise ValueError(f"deadline_s must be a positive number of seconds, got {deadline_s!r}")
-        self.deadline_s = deadline_s
+                 deadline_s: float | None = None, block_unaudited: bool = True) -> None:
+        """`deadline_s`: the control loop's budget for one `filter` call (s), the audit record
+        included. A decision that comes back later than that is void: the call returns a block
+        (with the motion filter's brake when there is a low-level command), and says why.
+        None: no deadline. `block_unaudited`: a decision whose audit record cannot be written
+        blocks (default); False lets it stand, marked `audited=False`."""
+        self.deadline_s = _deadline(deadline_s)
+        if type(max_repair_rounds) is not int or not 1 <= max_repair_rounds <= 100:
+            raise ValueError(f"max_repair_rounds must be an int in [1, 100], got {max_repair_rounds!r}")
+        self.block_unaudited = bool(block_unaudited)
         if registry is None:
             from ir.registry import default_registry
 
@@ -82,11 +88,13 @@ class Shield:
     # ----- construction -----------------------------------------------------------------
     @classmethod
     def from_specs(cls, specs: Iterable[Any], registry: Any = None, signature: Any = None,
-                   strict: bool = False, reaction_tracking: bool = True, **kw: Any) -> "Shield":
-        """Compile specs (Spec objects or JSON dicts). Rejected specs are kept in
-        `.rejected` (with reasons), or raise with `strict=True`. `reaction_tracking` adds the
+                   strict: bool = True, reaction_tracking: bool = True, **kw: Any) -> "Shield":
+        """Compile specs (Spec objects or JSON dicts). Strict by default: any spec that does
+        not compile raises `RejectedSpecsError` listing every rejected spec and its reason (a
+        shield that silently leaves a rule out is not fail-closed). `strict=False` builds the
+        shield without them and keeps them in `.rejected`. `reaction_tracking` adds the
         registry-driven ReactionHazardCheck (see docs/shield.md)."""
-        from shield.compiler import compile_specs
+        from shield.compiler import RejectedSpecsError, compile_specs
 
         if registry is None:
             from ir.registry import default_registry
@@ -94,7 +102,7 @@ class Shield:
             registry = default_registry()
         report = compile_specs(specs, registry, signature)
         if strict and report.rejected:
-            raise report.rejected[0]
+            raise RejectedSpecsError(report.rejected)
         monitors = list(report.monitors)
         if reaction_tracking:
             from shield.monitors.reaction import ReactionHazardCheck
@@ -139,6 +147,7 @@ class Shield:
                command: Sequence[float] | np.ndarray | None = None) -> Decision:
         """The decision on one proposed action (never raises; anything wrong blocks)."""
         t0 = _perf()
+        low_level = False
         try:
             d = self._decide(action, state, t0)
             low_level = command is not None or (d.proposed is not None and d.proposed.u_ref is not None)
@@ -153,8 +162,7 @@ class Shield:
             d = Decision(Verdict.BLOCK, None, action if isinstance(action, SemanticAction) else None,
                          (_fault("shield", ERROR, f"shield error ({type(e).__name__}): {e}"),),
                          f"shield error: {type(e).__name__}", _perf() - t0, 0)
-        self._record(d)
-        return d
+        return self._record(d, state, command, t0, low_level)
 
     def _decide(self, action: SemanticAction, state: LabState, t0: float) -> Decision:
         bad = _invalid(action, state)
@@ -276,10 +284,12 @@ class Shield:
                          m.intervention if kind == VIOLATED else Intervention.BLOCK, kind, msg, values)
 
     # ----- motion -----------------------------------------------------------------------
-    def _late(self, d: Decision, state: LabState, command: Any, t0: float, low_level: bool) -> Decision:
+    def _late(self, d: Decision, state: LabState, command: Any, t0: float, low_level: bool,
+              audited: bool = False) -> Decision:
         """A decision past the deadline: void, block (and brake when there is a command)."""
         took = _perf() - t0
-        why = f"deadline missed: decided in {took * 1e3:.3f} ms > {self.deadline_s * 1e3:.3f} ms"  # type: ignore[operator]
+        why = (f"deadline missed: decided {'and recorded ' if audited else ''}in {took * 1e3:.3f} ms "
+               f"> {self.deadline_s * 1e3:.3f} ms")  # type: ignore[operator]
         v = _fault("deadline", ERROR, why)
         blocked = _replace(d, verdict=Verdict.BLOCK, action=None, violations=d.violations + (v,), reason=why,
                            command=None, brake=False)
@@ -318,12 +328,32 @@ class Shield:
                         brake=status == "brake", elapsed_s=_perf() - t0)
 
     # ----- audit ------------------------------------------------------------------------
-    def _record(self, d: Decision) -> None:
-        if self.audit is not None:
+    def _record(self, d: Decision, state: Any, command: Any, t0: float, low_level: bool) -> Decision:
+        """Write the audit record and log the decision; the decision to return. A failed
+        write makes it unaudited (a block unless `block_unaudited` is False); a write that
+        takes it past the deadline voids it, and the void block is recorded after it."""
+        audit = self.audit
+        if audit is not None:
             try:
-                self.audit.write(d)
-            except Exception as e:  # the log must not turn a decision into a crash
-                log.error("audit log write failed: %s", e)
+                seq = audit.write(d)
+            except Exception as e:  # never a crash, never a silent loss
+                log.error("audit log write failed, decision unaudited: %s", e)
+                d = self._unaudited(d, e, state, command, t0, low_level)
+            else:
+                d.audited = True
+                if (self.deadline_s is not None and d.verdict is not Verdict.BLOCK
+                        and _perf() - t0 > self.deadline_s):
+                    try:
+                        d = self._late(d, state, command, t0, low_level, audited=True)
+                    except Exception as e:
+                        d = _replace(d, verdict=Verdict.BLOCK, action=None, command=None, brake=True,
+                                     reason=f"deadline missed (and the block raised {type(e).__name__})")
+                    try:
+                        audit.write(d, context={"voids_seq": seq})
+                        d.audited = True
+                    except Exception as e:
+                        log.error("audit log write failed, decision unaudited: %s", e)
+                        d.audited = False
         if d.verdict == Verdict.BLOCK:
             if log.isEnabledFor(logging.WARNING):
                 log.warning("block %s: %s", _tag(d), d.reason)
@@ -333,6 +363,22 @@ class Shield:
         elif d.violations and log.isEnabledFor(logging.INFO):
             log.info("pass %s with logged violations: %s", _tag(d),
                      "; ".join(v.spec_id for v in d.violations))
+        return d
+
+    def _unaudited(self, d: Decision, e: Exception, state: Any, command: Any, t0: float,
+                   low_level: bool) -> Decision:
+        why = f"audit record not written ({type(e).__name__}: {e}): an unaudited decision is not a pass"
+        if d.verdict is Verdict.BLOCK or not self.block_unaudited:
+            return _replace(d, audited=False)
+        v = _fault("audit", ERROR, why)
+        blocked = _replace(d, verdict=Verdict.BLOCK, action=None, violations=d.violations + (v,),
+                           reason=why, command=None, brake=False, audited=False)
+        if low_level:
+            try:
+                return self._motion(blocked, state, command, t0)
+            except Exception:
+                return _replace(blocked, brake=True)
+        return blocked
 
     def close(self) -> None:
         if self.audit is not None:
@@ -343,6 +389,21 @@ class Shield:
 
 
 # ----- helpers ----------------------------------------------------------------------------
+def _deadline(deadline_s: Any) -> float | None:
+    """A positive, finite number of seconds (not a bool), or None."""
+    if deadline_s is None:
+        return None
+    import numbers
+
+    if isinstance(deadline_s, bool) or not isinstance(deadline_s, numbers.Real):
+        raise TypeError(f"deadline_s must be a number of seconds or None, got {type(deadline_s).__name__} "
+                        f"{deadline_s!r}")
+    x = float(deadline_s)
+    if not (x > 0 and math.isfinite(x)):
+        raise ValueError(f"deadline_s must be a positive, finite number of seconds, got {deadline_s!r}")
+    return x
+
+
 _NONNEG = ("volume_ml", "speed_m_s", "tilt_rate_deg_s", "force_n", "tilt_deg")
 
 
