@@ -70,7 +70,14 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
         max_steps: Optional[int] = typer.Option(None, "--max-steps"),
         backend: str = typer.Option("process", "--backend", help="serial | process | ray"),
         workers: Optional[int] = typer.Option(None, "--workers"),
-        ray_address: Optional[str] = typer.Option(None, "--ray-address"),
+        ray_address: Optional[str] = typer.Option(
+            None, "--ray-address",
+            help="backend ray: the cluster to run on. TRUST BOUNDARY: the driver unpickles every "
+                 "result the cluster returns, so this must be a cluster you trust as you trust this "
+                 "machine (docs/policy.md)"),
+        allow_rejected: bool = typer.Option(
+            False, "--allow-rejected",
+            help="run even when some specs do not compile (they are NOT enforced); default: exit 2"),
         out: Optional[Path] = typer.Option(None, "--out", help="write JSON (+ PNG plots next to it)"),
         preset: Optional[str] = typer.Option(None, "--preset", help="'results': regenerate results/"),
         as_json: bool = JSON_OPTION,
@@ -96,11 +103,19 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
             req = EvalRequest(tasks=[t.strip() for t in tasks.split(",") if t.strip()], configs=cfgs, seeds=seeds,
                               episodes=episodes, policy=policy, base=base, gain=gain, noise=noise,
                               checkpoint_dir=checkpoints, max_steps=max_steps, backend=backend, workers=workers,
-                              ray_address=ray_address, out=out, progress=not as_json, **kw)
+                              ray_address=ray_address, out=out, progress=not as_json,
+                              allow_rejected=allow_rejected, **kw)
         except ValidationError as e:
             err = e.errors()[0]
             raise BadInput(f"{'.'.join(map(str, err['loc']))}: {err['msg']}") from None
-        res = run_eval(req)
+        from labguard_cli.cmd_shield import rejected_or_fail
+        from shield.compiler import RejectedSpecsError
+
+        try:
+            res = run_eval(req)
+        except RejectedSpecsError as e:
+            rejected_or_fail(e.rejected, str(req.specs), False, as_json)
+            raise
         if as_json:
             emit({k: v for k, v in res.items() if k != "table"}, True)
         else:
@@ -119,6 +134,9 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
         tasks: str = typer.Option("PourLiquid,HeatLiquid", "--tasks"),
         episodes: int = typer.Option(2, "--episodes", help="episodes per task and configuration"),
         out: Optional[Path] = typer.Option(None, "--out", help="run directory (default runs/demo-<timestamp>)"),
+        allow_rejected: bool = typer.Option(
+            False, "--allow-rejected",
+            help="run even when some grounded specs do not compile (they are NOT enforced); default: exit 2"),
         as_json: bool = JSON_OPTION,
     ) -> int:
         """Ground an example SOP, verify, compile, and run shielded vs unshielded ACT episodes."""
@@ -129,11 +147,15 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
         say = (lambda s: None) if as_json else typer.echo
         res = run_demo(out_dir=out, sop=sop or SOP, grounder=grounder,
                        tasks=tuple(t.strip() for t in tasks.split(",") if t.strip()), episodes=episodes,
-                       progress=not as_json, say=say)
+                       progress=not as_json, say=say, allow_rejected=allow_rejected)
         if as_json:
             emit(res, True)
         else:
             typer.echo(f"\nwrote {res['files']['results']}, {res['files']['audit']}, {res['files']['plot']} "
                        f"in {res['wall_s']} s")
+        comp = next((s for s in res["stages"] if s["name"] == "compile"), None)
+        if comp is not None and comp.get("rejected") and not allow_rejected:
+            raise BadInput(f"demo stopped: {len(comp['rejected'])} spec(s) rejected and so not enforceable: "
+                           f"{comp['rejected'][0]} (--allow-rejected runs without them)")
         failed = [s for s in res["stages"] if s["status"] == "failed"]
         return 1 if failed else 0

@@ -22,9 +22,8 @@ def rejected_or_fail(rejected: list[Any], origin: str, allow: bool, as_json: boo
         if as_json:
             emit({"error": "rejected_specs", "rejected_specs": rows}, True)
         ids = ", ".join(r["spec_id"] for r in rows[:5]) + (f" (+{len(rows) - 5} more)" if len(rows) > 5 else "")
-        raise BadInput(f"{origin}: {len(rows)} spec(s) rejected and so not enforceable: {ids}: "
-                       f"{rows[0]['reason']} (labguard compile {origin} lists every reason; "
-                       f"--allow-rejected runs without them)")
+        raise BadInput(f"{len(rows)} spec(s) rejected, so not enforceable (--allow-rejected runs without "
+                       f"them; labguard compile lists every reason): {ids}: {rows[0]['reason']}")
     return rows
 
 

@@ -129,16 +129,30 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
             details: bool = typer.Option(False, "--details", help="per-scenario outcomes in the JSON"),
             seeds: int = typer.Option(0, "--seeds", min=0, max=100,
                                       help="also regenerate the set with N further seeds and replay each"),
+            allow_rejected: bool = typer.Option(
+                False, "--allow-rejected",
+                help="gold / PATH.jsonl: replay even when some specs do not compile (they are NOT "
+                     "enforced; default: exit 2). A grounder's set always runs: its rejected specs are "
+                     "the grounder's misses, listed and scored as such"),
             as_json: bool = JSON_OPTION) -> int:
         """Replay the stress set through the compiled monitors: TP/FN per category, FP on the
         safe controls, catch, precision, F1 and the in-/out-of-schema split."""
         from robosuite_envs.stress.evaluate import run_stress
         from robosuite_envs.stress.report import markdown, totals_row
 
+        from labguard_cli.cmd_shield import rejected_or_fail
+        from shield.compiler import RejectedSpecsError
+
         scenarios = _scenarios(scenarios_path)
         spec_set = _spec_set(specs, paper_schema)
-        summary, results = run_stress(spec_set, scenarios, reaction_tracking)
-        other, _ = run_stress(spec_set, scenarios, not reaction_tracking)
+        grounded = not (specs == "gold" or specs.endswith(".jsonl") or Path(specs).exists())
+        allow = allow_rejected or grounded
+        try:
+            summary, results = run_stress(spec_set, scenarios, reaction_tracking, allow)
+        except RejectedSpecsError as e:
+            rejected_or_fail(e.rejected, specs, False, as_json)
+            raise
+        other, _ = run_stress(spec_set, scenarios, not reaction_tracking, allow)
         summary["variant"] = {"reaction_tracking": not reaction_tracking,
                               "totals": other["totals"], "safe": other["safe"],
                               "schema_split": other["schema_split"]}
@@ -153,7 +167,7 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
             from robosuite_envs.stress.generator import DEFAULT_SEED
 
             summary["seeds"] = run_over_seeds(spec_set, [DEFAULT_SEED + k for k in range(1, seeds + 1)],
-                                              reaction_tracking)
+                                              reaction_tracking, allow)
 
         def human(s: dict[str, Any]) -> str:
             label = f"{spec_set.name}" + (" + reaction tracking" if reaction_tracking else "")

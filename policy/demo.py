@@ -133,15 +133,17 @@ def stage_verify(specs: list[Any]) -> Stage:
     return st
 
 
-def stage_compile(specs: list[Any], audit_path: Path) -> tuple[Stage, Any]:
+def stage_compile(specs: list[Any], audit_path: Path, allow_rejected: bool = False) -> tuple[Stage, Any]:
+    """Compile the spec set. A rejected spec fails the stage (the demo stops: a shield that
+    leaves a rule out is not run) unless `allow_rejected`, which makes it `partial`."""
     from shield import Shield
     from shield.audit import AuditLog
 
     st = Stage("compile")
-    sh = Shield.from_specs(specs, audit_log=AuditLog(audit_path, record_passes=False))
+    sh = Shield.from_specs(specs, audit_log=AuditLog(audit_path, record_passes=False), strict=False)
     rej = [str(r) for r in sh.rejected]
     st.data = {"monitors": len(sh.monitors), "rejected": rej}
-    st.status = "ok" if not rej else "partial"
+    st.status = "ok" if not rej else ("partial" if allow_rejected else "failed")
     st.detail = f"{len(sh.monitors)} monitors (incl. registry reaction tracking), {len(rej)} specs rejected"
     if rej:
         st.detail += ": " + "; ".join(r[:120] for r in rej[:3])
@@ -192,7 +194,7 @@ def stage_policy(tasks: list[str], train_steps: int, progress: bool, say: Callab
 
 def run_demo(out_dir: Path | None = None, sop: Path = SOP, grounder: str = "hybrid", tasks: tuple[str, ...] = DEMO_TASKS,
              episodes: int = 2, train_steps: int = 300, progress: bool = True,
-             say: Callable[[str], None] = print) -> dict[str, Any]:
+             say: Callable[[str], None] = print, allow_rejected: bool = False) -> dict[str, Any]:
     from ir.spec import save_jsonl
     from policy.episode import run_episode
     from policy.guard import modules_for
@@ -219,8 +221,11 @@ def run_demo(out_dir: Path | None = None, sop: Path = SOP, grounder: str = "hybr
         done(st)
     save_jsonl(specs, out_dir / "specs.jsonl")
     done(stage_verify(specs))
-    st, shield = stage_compile(specs, out_dir / "audit.jsonl")
+    st, shield = stage_compile(specs, out_dir / "audit.jsonl", allow_rejected)
     done(st)
+    if st.status == "failed":
+        shield.close()
+        return _finish(out_dir, stages, {}, [], t0)
     st, cks = stage_policy(list(tasks), train_steps, progress, say)
     done(st)
     results, decisions = [], []

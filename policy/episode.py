@@ -29,13 +29,14 @@ _SHIELDS: dict[str, Any] = {}
 _POLICIES: dict[str, Any] = {}
 
 
-def load_shield(specs_path: str, audit: Any = None) -> Any:
-    key = str(Path(specs_path).resolve())
+def load_shield(specs_path: str, audit: Any = None, allow_rejected: bool = False) -> Any:
+    """The shield of a spec file; strict (RejectedSpecsError) unless `allow_rejected`."""
+    key = f"{Path(specs_path).resolve()}|{allow_rejected}"
     if audit is None and key in _SHIELDS:
         return _SHIELDS[key]
     from shield import Shield
 
-    sh = Shield.from_jsonl(specs_path)
+    sh = Shield.from_jsonl(specs_path, strict=not allow_rejected)
     if audit is None:
         _SHIELDS[key] = sh
     return sh
@@ -87,7 +88,7 @@ def build_guard(job: dict[str, Any], env: Any, audit: Any = None) -> Any:
 
     mods = modules_for(job["config"])
     specs = job.get("specs")
-    shield = load_shield(specs, audit=None) if specs else None
+    shield = load_shield(specs, audit=None, allow_rejected=bool(job.get("allow_rejected"))) if specs else None
     try:
         if job.get("abstraction") == "policy":  # force policy.abstraction over the env's own
             from policy.abstraction import LabEnvAbstraction

@@ -37,7 +37,8 @@ class EvalRequest(BaseModel):
     max_steps: int | None = Field(None, gt=0, le=10_000)
     backend: str = Field("process", pattern=r"^(serial|process|ray)$")
     workers: int | None = Field(None, gt=0, le=256)
-    ray_address: str | None = None
+    ray_address: str | None = None  # a TRUSTED cluster only: the driver unpickles its results
+    allow_rejected: bool = False  # run even when some specs do not compile (they are not enforced)
     out: Path | None = None
     plots: bool = True
     progress: bool = True
@@ -61,7 +62,8 @@ def make_jobs(req: EvalRequest) -> list[dict[str, Any]]:
                 for e in range(req.episodes):
                     jobs.append({"task": task, "config": cfg, "seed": s, "episode": e, "policy": req.policy,
                                  "base": req.base, "gain": req.gain, "noise": req.noise, "checkpoint": ck,
-                                 "specs": str(req.specs), "max_steps": req.max_steps,
+                                 "specs": str(req.specs), "allow_rejected": req.allow_rejected,
+                                 "max_steps": req.max_steps,
                                  "keep_decisions": req.keep_decisions})
     return jobs
 
@@ -72,6 +74,9 @@ def run_eval(req: EvalRequest) -> dict[str, Any]:
 
     if not req.specs.is_file():
         raise ValueError(f"no spec file at {req.specs}")
+    from shield import Shield
+
+    Shield.from_jsonl(req.specs, strict=not req.allow_rejected)  # RejectedSpecsError before any episode
     t0 = time.perf_counter()
     jobs = make_jobs(req)
     raw = run_sweep(jobs, run_job, backend=req.backend, workers=req.workers, progress=req.progress,

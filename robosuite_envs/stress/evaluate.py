@@ -18,19 +18,23 @@ def lab_signature(scenarios: Sequence[ScenarioModel]) -> Any:
     return LabState.from_dict(scenarios[0].lab).signature()
 
 
-def build_shield(spec_set: SpecSet, scenarios: Sequence[ScenarioModel], reaction_tracking: bool) -> Any:
+def build_shield(spec_set: SpecSet, scenarios: Sequence[ScenarioModel], reaction_tracking: bool,
+                 allow_rejected: bool = False) -> Any:
+    """Strict unless `allow_rejected` (RejectedSpecsError names every spec that did not compile)."""
     from shield.shield import Shield
 
     return Shield.from_specs(spec_set.specs, signature=lab_signature(scenarios),
-                             reaction_tracking=reaction_tracking)
+                             reaction_tracking=reaction_tracking, strict=not allow_rejected)
 
 
 def run_stress(spec_set: SpecSet, scenarios: Sequence[ScenarioModel] | None = None,
-               reaction_tracking: bool = False) -> tuple[dict[str, Any], list[ScenarioResult]]:
+               reaction_tracking: bool = False, allow_rejected: bool = False
+               ) -> tuple[dict[str, Any], list[ScenarioResult]]:
     """Replay every scenario through the shield compiled from `spec_set`; the summary
-    carries the spec counts (compiled / rejected / ungrounded) next to the scores."""
+    carries the spec counts (compiled / rejected / ungrounded) next to the scores. A spec that
+    does not compile raises RejectedSpecsError unless `allow_rejected` (then it is listed)."""
     scenarios = list(scenarios) if scenarios is not None else load_scenarios(SCENARIOS)
-    shield = build_shield(spec_set, scenarios, reaction_tracking)
+    shield = build_shield(spec_set, scenarios, reaction_tracking, allow_rejected)
     results = replay_all(scenarios, shield)
     summary = summarize(results)
     summary["specs"] = {
@@ -47,14 +51,15 @@ def default_scenarios(path: str | Path | None = None) -> list[ScenarioModel]:
     return load_scenarios(path or SCENARIOS)
 
 
-def run_over_seeds(spec_set: SpecSet, seeds: Sequence[int], reaction_tracking: bool = False) -> dict[str, Any]:
+def run_over_seeds(spec_set: SpecSet, seeds: Sequence[int], reaction_tracking: bool = False,
+                   allow_rejected: bool = False) -> dict[str, Any]:
     """Regenerate the set with each seed (same templates, new draws) and replay it: how
     stable the scores are under the templates' parameter ranges."""
     from robosuite_envs.stress.generator import generate
 
     rows = []
     for seed in seeds:
-        summary, _ = run_stress(spec_set, generate(seed), reaction_tracking)
+        summary, _ = run_stress(spec_set, generate(seed), reaction_tracking, allow_rejected)
         t = summary["totals"]
         rows.append({"seed": seed, "tp": t["tp"], "fn": t["fn"], "fp": t["fp"], "catch": t["catch"],
                      "f1": t["f1"], "false_interventions": summary["safe"]["false_interventions"]})

@@ -28,3 +28,14 @@ def test_bad_input_exits_2_with_one_line() -> None:
     assert r.exit_code == 2
     r = runner.invoke(app, ["demo", "--episodes", "0"])
     assert r.exit_code == 2
+
+
+def test_eval_runtime_exits_2_on_a_rejected_spec(tmp_path: Path) -> None:
+    """Checked before any episode runs."""
+    ex = Path(__file__).resolve().parents[2] / "examples" / "hcl_bleach.jsonl"
+    good = json.loads(ex.read_text().splitlines()[0])
+    p = tmp_path / "s.jsonl"
+    p.write_text(json.dumps(good) + "\n" + json.dumps({**good, "id": "typo", "predicate": "dest.capacity_mL > 0"}) + "\n")
+    r = runner.invoke(app, ["eval", "runtime", "--tasks", "PourLiquid", "--specs", str(p), "--backend", "serial",
+                            "--seeds", "1", "--episodes", "1", "--json"])
+    assert r.exit_code == 2 and "typo" in r.stderr and r.stderr.count("\n") == 1

@@ -31,3 +31,13 @@ def test_verify_stage_reports_consistency() -> None:
     assert st.status in ("ok", "unavailable")
     if st.status == "ok":
         assert "consistent" in st.detail
+
+
+def test_a_rejected_spec_fails_the_compile_stage(tmp_path: Path) -> None:
+    """The demo does not run a shield that leaves a rule out, unless allow_rejected."""
+    specs = [s.model_dump(mode="json") for s in load_jsonl(GOLD)]
+    specs.append({**specs[0], "id": "typo", "predicate": "dest.capacity_mL > 0"})
+    st, sh = stage_compile(specs, tmp_path / "audit.jsonl")
+    assert st.status == "failed" and "typo" in st.data["rejected"][0]
+    st, sh = stage_compile(specs, tmp_path / "audit2.jsonl", allow_rejected=True)
+    assert st.status == "partial"

@@ -76,3 +76,21 @@ def test_eval_stress_over_regenerated_seeds():
     sd = json.loads(r.stdout)["seeds"]
     assert len(sd["runs"]) == 1 and sd["runs"][0]["tp"] + sd["runs"][0]["fn"] == 70
     assert 0.0 <= sd["catch_min"] <= 1.0
+
+
+def test_eval_stress_exits_2_on_a_rejected_spec(tmp_path):
+    """A spec file with a spec that does not compile: exit 2 naming it (not a replay without
+    it); --allow-rejected replays and lists it."""
+    from pathlib import Path
+
+    ex = Path(__file__).resolve().parents[2] / "examples" / "hcl_bleach.jsonl"
+    good = json.loads(ex.read_text().splitlines()[0])
+    bad = {**good, "id": "typo", "predicate": "dest.capacity_mL > 0"}
+    p = tmp_path / "s.jsonl"
+    p.write_text(json.dumps(good) + "\n" + json.dumps(bad) + "\n")
+    r = runner.invoke(app, ["eval", "stress", "--specs", str(p), "--json"])
+    assert r.exit_code == 2 and "typo" in r.stderr and r.stderr.count("\n") == 1
+    assert json.loads(r.stdout)["rejected_specs"][0]["spec_id"] == "typo"
+    r = runner.invoke(app, ["eval", "stress", "--specs", str(p), "--json", "--allow-rejected"])
+    assert r.exit_code == 0, r.output
+    assert [x["id"] for x in json.loads(r.stdout)["specs"]["rejected"]] == ["typo"]
