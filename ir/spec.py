@@ -263,5 +263,9 @@ def dump_jsonl(specs: Iterable[Spec]) -> str:
     return "".join(spec_to_json(s) + "\n" for s in specs)
 
 
-def save_jsonl(specs: Iterable[Spec], path: str | Path) -> None:
-    Path(path).write_text(dump_jsonl(specs), encoding="utf-8")
+def save_jsonl(specs: Iterable[Spec], path: str | Path, force: bool = False) -> None:
+    """Write specs as JSONL atomically; an existing file only with `force`, never through a
+    symlink (ir.outfile.write_output; OutputError otherwise)."""
+    from ir.outfile import write_output
+
+    write_output(path, dump_jsonl(specs), force=force)

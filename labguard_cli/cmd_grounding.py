@@ -10,7 +10,7 @@ from typing import Any
 
 import typer
 
-from labguard_cli.common import JSON_OPTION, BadInput, emit, guarded, read_text_file
+from labguard_cli.common import FORCE_OPTION, JSON_OPTION, BadInput, check_out, emit, guarded, read_text_file, write_out
 
 from grounding.factory import GROUNDERS
 SPLITS = ("random", "source", "chemistry")
@@ -50,6 +50,7 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
         file: str = typer.Option(None, "--file", help="rules, one per line"),
         grounder: str = typer.Option("hybrid", "--grounder", help="regex | hybrid | seq2seq | seq2seq-greedy | llm"),
         out: str = typer.Option(None, "--out", help="write the specs here (.jsonl)"),
+        force: bool = FORCE_OPTION,
         url: str = typer.Option(None, "--url", help="llm: OpenAI-compatible base URL (or LABGUARD_LLM_URL)"),
         model: str = typer.Option(None, "--model", help="llm: model name (or LABGUARD_LLM_MODEL)"),
         as_json: bool = JSON_OPTION,
@@ -58,11 +59,12 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
         if (text is None) == (file is None):
             raise BadInput("give exactly one of TEXT or --file")
         rules = [text] if text is not None else _rules_from_file(file)
+        check_out(out, force)
         g = get_grounder(grounder, **({"url": url} if url else {}), **({"model": model} if model else {}))
         specs = g.ground_batch(rules, progress=len(rules) > 20 and not as_json)
         dumped = [s.model_dump(mode="json", exclude_none=True) for s in specs]
         if out:
-            Path(out).write_text("".join(json.dumps(d, ensure_ascii=False) + "\n" for d in dumped), encoding="utf-8")
+            write_out(out, "".join(json.dumps(d, ensure_ascii=False) + "\n" for d in dumped), force)
         if text is not None:
             emit(dumped[0], as_json)
         else:
@@ -76,6 +78,7 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
         split: str = typer.Option("source", "--split", help="random | source | chemistry | all"),
         minilm: bool = typer.Option(True, "--minilm/--no-minilm", help="hybrid: add MiniLM sentence embeddings"),
         markdown: str = typer.Option(None, "--markdown", help="write the markdown tables to this file"),
+        force: bool = FORCE_OPTION,
         url: str = typer.Option(None, "--url", help="llm: OpenAI-compatible base URL"),
         model: str = typer.Option(None, "--model", help="llm: model name"),
         as_json: bool = JSON_OPTION,
@@ -84,6 +87,7 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
         from grounding.evaluate import evaluate, markdown_table, per_type_table
         from grounding.features import minilm_available
 
+        check_out(markdown, force, "--markdown")
         names = ["regex", "hybrid", "seq2seq-greedy", "seq2seq"] if grounder == "all" else [grounder]
         splits = list(SPLITS) if split == "all" else [split]
         for n in names:
@@ -110,7 +114,7 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
                 parts += [f"## {r['grounder']} / {r['split']}: per constraint type", "", per_type_table(r), "",
                           f"Relations of predicted to gold predicates: {json.dumps(r['relations'])}; "
                           f"of {r['em_misses']} exact-match misses, {r['em_misses_equivalent']} are Z3-equivalent.", ""]
-            Path(markdown).write_text("\n".join(parts), encoding="utf-8")
+            write_out(markdown, "\n".join(parts), force, "--markdown")
         emit(reports if len(reports) > 1 else reports[0], as_json, lambda _: md)
         return 0
 
@@ -145,7 +149,7 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
             same = CORPUS_PATH.read_text(encoding="utf-8") == text
             emit({"up_to_date": same}, as_json, "corpus is up to date" if same else "corpus differs from the seeds")
             return 0 if same else 1
-        CORPUS_PATH.write_text(text, encoding="utf-8")
+        write_out(CORPUS_PATH, text, force=True)  # the shipped corpus, regenerated in place
         emit({"examples": text.count("\n"), "path": str(CORPUS_PATH)}, as_json)
         return 0
 

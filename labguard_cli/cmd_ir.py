@@ -9,7 +9,8 @@ from typing import Any
 
 import typer
 
-from labguard_cli.common import JSON_OPTION, BadInput, emit, guarded, read_stdin_text, read_text_file
+from labguard_cli.common import (FORCE_OPTION, JSON_OPTION, BadInput, emit, guarded, read_stdin_text, read_text_file,
+                                 write_out)
 
 
 def ast_to_json(node: Any) -> Any:
@@ -89,13 +90,13 @@ def register(app: typer.Typer, **_: typer.Typer) -> None:
     @app.command("schema")
     @guarded
     def schema_cmd(out: str = typer.Option(None, "--out", help="write the JSON schema here"),
-                   as_json: bool = JSON_OPTION) -> int:
+                   force: bool = FORCE_OPTION, as_json: bool = JSON_OPTION) -> int:
         """Print (or write) the JSON schema of a LabGuard-IR spec."""
         from ir.schema import spec_json_schema
 
         text = json.dumps(spec_json_schema(), indent=2, ensure_ascii=False) + "\n"
         if out:
-            Path(out).write_text(text, encoding="utf-8")
+            write_out(out, text, force)
             emit({"written": out}, as_json, f"wrote {out}")
         else:
             typer.echo(text, nl=False)

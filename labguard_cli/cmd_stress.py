@@ -7,7 +7,7 @@ from typing import Any, Optional
 
 import typer
 
-from labguard_cli.common import JSON_OPTION, BadInput, emit, guarded
+from labguard_cli.common import FORCE_OPTION, JSON_OPTION, BadInput, emit, guarded
 
 ACCEPT_CATCH = 0.95
 ACCEPT_MAX_FP = 1
@@ -52,6 +52,7 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
     @stress_app.command("generate")
     @guarded
     def generate_cmd(out: Path = typer.Option(..., "--out", help="JSONL file to write"),
+                     force: bool = FORCE_OPTION,
                      seed: int = typer.Option(None, "--seed", help="RNG seed (default: the shipped set's)"),
                      as_json: bool = JSON_OPTION) -> int:
         """Generate the 100 scenarios (deterministic in the seed) and label them with the oracle."""
@@ -62,7 +63,12 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
             scenarios = generate(DEFAULT_SEED if seed is None else seed)
         except GenerationError as e:
             raise BadInput(f"generation failed: {e}") from None
-        save_scenarios(scenarios, out)
+        from ir.outfile import OutputError
+
+        try:
+            save_scenarios(scenarios, out, force=force)
+        except OutputError as e:
+            raise BadInput(f"--out {e.strerror}") from None
         unsafe = sum(s.label.unsafe for s in scenarios)
         obj = {"out": str(out), "scenarios": len(scenarios), "unsafe": unsafe,
                "safe": len(scenarios) - unsafe, "seed": DEFAULT_SEED if seed is None else seed}

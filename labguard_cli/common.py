@@ -15,6 +15,7 @@ import typer
 
 MAX_INPUT_BYTES = 8 * 1024 * 1024  # untrusted files are read up to this size
 JSON_OPTION = typer.Option(False, "--json", help="machine-readable JSON output")
+FORCE_OPTION = typer.Option(False, "--force", help="overwrite an existing output file (never through a symlink)")
 
 
 class BadInput(Exception):
@@ -80,6 +81,29 @@ def decode_text(data: bytes, origin: str, limit: int = MAX_INPUT_BYTES) -> str:
         return data.decode("utf-8")
     except UnicodeDecodeError as e:
         raise BadInput(f"{origin} is not UTF-8 text (byte {e.start})") from None
+
+
+def write_out(path: str | Path, data: str | bytes, force: bool = False, option: str = "--out") -> None:
+    """Every CLI output file: atomic, no overwrite without --force, no symlink followed
+    (ir.outfile.write_output); BadInput with the reason otherwise."""
+    from ir.outfile import OutputError, write_output
+
+    try:
+        write_output(path, data, force=force)
+    except OutputError as e:
+        raise BadInput(f"{option} {e.strerror}") from None
+
+
+def check_out(path: str | Path | None, force: bool = False, option: str = "--out") -> None:
+    """Fail before long work when the output path will be refused."""
+    if path is None:
+        return
+    from ir.outfile import OutputError, check_destination
+
+    try:
+        check_destination(Path(path), force)
+    except OutputError as e:
+        raise BadInput(f"{option} {e.strerror}") from None
 
 
 def read_stdin_text(limit: int = MAX_INPUT_BYTES) -> str:

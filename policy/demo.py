@@ -67,7 +67,7 @@ def stage_ground(rules: list[str], grounder_name: str, out_dir: Path) -> tuple[S
             specs.append(sp)
         except Exception as e:
             failed.append({"rule": text, "error": f"{type(e).__name__}: {e}"})
-    save_jsonl(specs, out_dir / "specs.jsonl")
+    save_jsonl(specs, out_dir / "specs.jsonl", force=True)  # the run dir's own file
     st.data = {"grounded": len(specs), "rules": len(rules), "failed": failed}
     st.status = "ok" if not failed else ("partial" if specs else "failed")
     st.detail = f"{len(specs)}/{len(rules)} rules grounded with {grounder_name} -> {out_dir / 'specs.jsonl'}"
@@ -219,7 +219,7 @@ def run_demo(out_dir: Path | None = None, sop: Path = SOP, grounder: str = "hybr
     if stages[-1].status != "unavailable":
         st, specs = stage_review(specs)
         done(st)
-    save_jsonl(specs, out_dir / "specs.jsonl")
+    save_jsonl(specs, out_dir / "specs.jsonl", force=True)  # the run dir's own file, rewritten after review
     done(stage_verify(specs))
     st, shield = stage_compile(specs, out_dir / "audit.jsonl", allow_rejected)
     done(st)
@@ -292,5 +292,7 @@ def _finish(out_dir: Path, stages: list[Stage], summary: dict[str, Any], decisio
            "wall_s": round(time.perf_counter() - t0, 1),
            "files": {k: str(out_dir / v) for k, v in (("audit", "audit.jsonl"), ("results", "results.json"),
                                                         ("plot", "plot.png"), ("specs", "specs.jsonl"))}}
-    (out_dir / "results.json").write_text(json.dumps(out, indent=1, default=str) + "\n")
+    from ir.outfile import write_output
+
+    write_output(out_dir / "results.json", json.dumps(out, indent=1, default=str) + "\n", force=True)
     return out

@@ -131,10 +131,14 @@ def check_semantics(sc: ScenarioModel) -> None:
         raise ValueError("an unsafe label needs its category and a hazard step inside the trace")
 
 
-def save_scenarios(scenarios: list[ScenarioModel], path: str | Path) -> None:
-    Path(path).write_text("".join(
+def save_scenarios(scenarios: list[ScenarioModel], path: str | Path, force: bool = False) -> None:
+    """Write scenarios as JSONL atomically; an existing file only with `force`, never through
+    a symlink (ir.outfile.write_output; OutputError otherwise)."""
+    from ir.outfile import write_output
+
+    write_output(path, "".join(
         json.dumps(s.model_dump(mode="json"), sort_keys=True, separators=(",", ":")) + "\n"
-        for s in scenarios), encoding="utf-8")
+        for s in scenarios), force=force)
 
 
 @dataclass(frozen=True, slots=True)
