@@ -155,3 +155,95 @@ def test_hdf5_and_npz_demos_round_trip(tmp_path) -> None:
     np.savez(tmp_path / "d.npz", obs=np.zeros((5, 2)), actions=np.ones((5, 1)), episode_ends=np.array([2, 5]))
     eps2, keys2 = load_demos(tmp_path / "d.npz")
     assert [len(e.obs) for e in eps2] == [2, 3] and keys2 == []
+
+
+# ----- untrusted checkpoints: bounded config, weights checked before the model is built -----
+def _tiny_blob(**cfg_over):
+    from policy.act.checkpoint import FORMAT
+
+    cfg = ACTConfig(state_dim=6, action_dim=3, **TINY)
+    m = ACT(cfg)
+    norm = Normalizer(np.zeros(6), np.ones(6), np.zeros(3), np.ones(3))
+    return {"format": FORMAT, "config": {**cfg.model_dump(mode="json"), **cfg_over},
+            "normalizer": norm.to_dict(), "meta": {},
+            "state_dict": {k: v.detach().clone() for k, v in m.state_dict().items()}}
+
+
+@pytest.fixture
+def no_real_build(monkeypatch):
+    """Fails the test if an ACT is constructed off the meta device (a real allocation)."""
+    import policy.act.checkpoint as C
+
+    real = C.ACT
+
+    def guarded(cfg):
+        if torch.empty(0).device.type != "meta":
+            pytest.fail("the model was built before the checkpoint was checked")
+        return real(cfg)
+
+    monkeypatch.setattr(C, "ACT", guarded)
+
+
+def test_huge_image_shape_is_refused_before_any_allocation(tmp_path, no_real_build) -> None:
+    """Regression: a 2.5 MB file whose config said image_shape (3, 30000, 30000) built the
+    model (peak RSS 325 MB -> 1.3 GB) before the weights were looked at."""
+    import resource
+
+    from policy.act.checkpoint import CheckpointError
+
+    p = tmp_path / "bomb.pt"
+    torch.save(_tiny_blob(image_shape=[3, 30000, 30000]), p)
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    with pytest.raises(CheckpointError, match="image_shape"):
+        load_checkpoint(p)
+    assert resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - before < 200_000  # KiB: loosely, no GB spike
+
+
+@pytest.mark.parametrize("over, why", [
+    (dict(hidden_dim=1024, ff_dim=8192, enc_layers=16, dec_layers=16), "weights do not match|shape"),
+    (dict(image_shape=[3, 64, 64]), "weights do not match"),
+    (dict(chunk_size=7), "queries has shape"),
+    (dict(state_dim=True), "bool"),
+    (dict(lr=float("nan")), "finite"),
+    (dict(n_heads=3), "multiple of n_heads"),
+    (dict(steps=10**12), "steps"),
+])
+def test_config_out_of_bounds_or_disagreeing_with_the_weights(tmp_path, no_real_build, over, why) -> None:
+    from policy.act.checkpoint import CheckpointError
+
+    p = tmp_path / "c.pt"
+    torch.save(_tiny_blob(**over), p)
+    with pytest.raises(CheckpointError, match=why):
+        load_checkpoint(p)
+
+
+def test_tampered_weights_and_normalizer_are_refused(tmp_path, no_real_build) -> None:
+    from policy.act.checkpoint import CheckpointError
+
+    cases = []
+    b = _tiny_blob()
+    b["state_dict"]["action_head.weight"] = torch.zeros(3, 33)
+    cases.append((b, "action_head.weight has shape"))
+    b = _tiny_blob()
+    b["state_dict"]["action_head.weight"] = b["state_dict"]["action_head.weight"].to(torch.int64)
+    cases.append((b, "dtype"))
+    b = _tiny_blob()
+    b["state_dict"]["extra.weight"] = torch.zeros(1)
+    cases.append((b, "unexpected"))
+    b = _tiny_blob()
+    b["normalizer"]["obs_std"] = [0.0] * 6
+    cases.append((b, "obs_std"))
+    b = _tiny_blob()
+    b["normalizer"]["act_mean"] = [0.0] * 2
+    cases.append((b, "act_mean"))
+    for i, (blob, why) in enumerate(cases):
+        p = tmp_path / f"t{i}.pt"
+        torch.save(blob, p)
+        with pytest.raises(CheckpointError, match=why):
+            load_checkpoint(p)
+
+
+def test_a_good_crafted_checkpoint_still_loads(tmp_path) -> None:
+    p = tmp_path / "ok.pt"
+    torch.save(_tiny_blob(), p)
+    assert load_checkpoint(p).cfg.hidden_dim == 32
