@@ -7,7 +7,7 @@ from typing import Any
 
 import typer
 
-from labguard_cli.common import JSON_OPTION, BadInput, emit, guarded
+from labguard_cli.common import JSON_OPTION, SEED_MAX, BadInput, emit, finite_in, guarded
 
 
 def _task(name: str) -> str:
@@ -37,8 +37,9 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
     @guarded
     def expert_cmd(task: str = typer.Option(..., "--task", help="task name or 'all'"),
                    episodes: int = typer.Option(20, "--episodes", min=1, max=1000),
-                   seed: int = typer.Option(0, "--seed"),
-                   min_rate: float = typer.Option(0.9, "--min-rate", help="exit 1 below this success rate"),
+                   seed: int = typer.Option(0, "--seed", min=0, max=SEED_MAX),
+                   min_rate: float = typer.Option(0.9, "--min-rate", callback=finite_in(0.0, 1.0),
+                                                  help="exit 1 below this success rate (0..1)"),
                    as_json: bool = JSON_OPTION) -> int:
         """Success rate of the scripted expert over seeded episodes (exit 1 if below --min-rate)."""
         from robosuite_envs.catalog import TASKS
@@ -60,7 +61,7 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
     @guarded
     def record_cmd(task: str = typer.Option(..., "--task"), episodes: int = typer.Option(50, "--episodes", min=1, max=10000),
                    out: str = typer.Option(..., "--out", help=".hdf5/.h5 or .npz"),
-                   seed: int = typer.Option(0, "--seed"),
+                   seed: int = typer.Option(0, "--seed", min=0, max=SEED_MAX),
                    camera: bool = typer.Option(False, "--camera", help="also record agentview images (EGL)"),
                    all_episodes: bool = typer.Option(False, "--all", help="keep failed episodes too"),
                    as_json: bool = JSON_OPTION) -> int:
@@ -75,7 +76,8 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
 
     @envs_app.command("render-pour")
     @guarded
-    def render_pour_cmd(out: str = typer.Option(..., "--out", help="PNG path"), seed: int = typer.Option(0, "--seed"),
+    def render_pour_cmd(out: str = typer.Option(..., "--out", help="PNG path"),
+                        seed: int = typer.Option(0, "--seed", min=0, max=SEED_MAX),
                         size: int = typer.Option(320, "--size", min=64, max=1024), as_json: bool = JSON_OPTION) -> int:
         """Tilt a full beaker over another (liquid moves) and over the table (spills); save both views."""
         _require_render()

@@ -183,7 +183,8 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
     def train_cmd(
         grounder: str = typer.Option("hybrid", "--grounder", help="hybrid | seq2seq"),
         minilm: bool = typer.Option(True, "--minilm/--no-minilm", help="hybrid: add MiniLM sentence embeddings"),
-        epochs: int = typer.Option(0, "--epochs", help="override the default number of epochs"),
+        epochs: int = typer.Option(0, "--epochs", min=0, max=10_000,
+                                   help="override the default number of epochs (0: the default)"),
         as_json: bool = JSON_OPTION,
     ) -> int:
         """Train a grounder on the whole corpus and write its weights to grounding/models/."""

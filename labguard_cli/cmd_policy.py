@@ -7,7 +7,7 @@ from typing import Any, Optional
 
 import typer
 
-from labguard_cli.common import JSON_OPTION, BadInput, emit, guarded
+from labguard_cli.common import JSON_OPTION, SEED_MAX, BadInput, emit, finite_in, guarded
 
 
 def _train_human(r: dict[str, Any]) -> str:
@@ -29,9 +29,9 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
         batch: int = typer.Option(64, "--batch"),
         chunk: int = typer.Option(20, "--chunk", help="action chunk size K"),
         hidden: int = typer.Option(128, "--hidden"),
-        kl: float = typer.Option(10.0, "--kl", help="KL weight beta"),
-        lr: float = typer.Option(1e-4, "--lr"),
-        seed: int = typer.Option(0, "--seed"),
+        kl: float = typer.Option(10.0, "--kl", callback=finite_in(0.0, 1e4), help="KL weight beta"),
+        lr: float = typer.Option(1e-4, "--lr", callback=finite_in(1e-9, 1.0)),
+        seed: int = typer.Option(0, "--seed", min=0, max=SEED_MAX),
         out: Optional[Path] = typer.Option(None, "--out", help="checkpoint path (default policy/checkpoints/act_<task>.pt)"),
         threads: int = typer.Option(1, "--threads", help="torch CPU threads (the machine is shared)"),
         synthetic: bool = typer.Option(False, "--synthetic", help="train on toy reaching demos (no envs)"),
@@ -63,8 +63,8 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
         episodes: int = typer.Option(10, "--episodes", help="episodes per seed"),
         policy: str = typer.Option("act", "--policy", help="act | scripted | perturbed"),
         base: str = typer.Option("act", "--base", help="the policy 'perturbed' perturbs: act | scripted"),
-        gain: float = typer.Option(1.6, "--gain", help="perturbed: action gain"),
-        noise: float = typer.Option(0.15, "--noise", help="perturbed: action noise std"),
+        gain: float = typer.Option(1.6, "--gain", callback=finite_in(0.0, 10.0), help="perturbed: action gain"),
+        noise: float = typer.Option(0.15, "--noise", callback=finite_in(0.0, 5.0), help="perturbed: action noise std"),
         checkpoints: Optional[Path] = typer.Option(None, "--checkpoints", help="folder with act_<task>.pt"),
         specs: Optional[Path] = typer.Option(None, "--specs", help="compiled rule set (.jsonl)"),
         max_steps: Optional[int] = typer.Option(None, "--max-steps"),

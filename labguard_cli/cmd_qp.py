@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import typer
 
-from labguard_cli.common import JSON_OPTION, BadInput, emit, guarded
+from labguard_cli.common import JSON_OPTION, SEED_MAX, BadInput, emit, guarded
 
 
 def _scaling(text: str) -> tuple[int, ...]:
@@ -39,7 +39,7 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
     @guarded
     def eval_invariance(episodes: int = typer.Option(1000, help="randomised adversarial episodes"),
                         steps: int = typer.Option(300, help="1 kHz steps per episode"),
-                        seed: int = typer.Option(0), tol: float = typer.Option(1e-3, help="violation threshold"),
+                        seed: int = typer.Option(0, min=0, max=SEED_MAX), tol: float = typer.Option(1e-3, help="violation threshold"),
                         progress: bool = typer.Option(False, help="print progress every 50 episodes"),
                         sim_payload_kg: float = typer.Option(
                             0.0, help="mass added to the simulated hand that the filter does not know"),

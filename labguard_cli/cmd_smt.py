@@ -11,7 +11,7 @@ from typing import Any
 
 import typer
 
-from labguard_cli.common import JSON_OPTION, BadInput, emit, guarded
+from labguard_cli.common import JSON_OPTION, SEED_MAX, TIMEOUT_MS_MAX, BadInput, emit, guarded
 
 
 def _signature(lab: str | None) -> Any:
@@ -85,7 +85,8 @@ def register(app: typer.Typer, bench_app: typer.Typer, **_: typer.Typer) -> None
         p: str = typer.Argument(..., help="first predicate"),
         q: str = typer.Argument(..., help="second predicate"),
         lab: str = typer.Option(None, "--lab", help="lab config whose extra_terms extend the signature"),
-        timeout_ms: int = typer.Option(5000, "--timeout-ms", help="Z3 timeout per query (ms)"),
+        timeout_ms: int = typer.Option(5000, "--timeout-ms", min=1, max=TIMEOUT_MS_MAX,
+                                       help="Z3 timeout per query (ms, 1..600000)"),
         as_json: bool = JSON_OPTION,
     ) -> int:
         """Decide whether two predicates allow the same states (SMT, background theory).
@@ -120,7 +121,8 @@ def register(app: typer.Typer, bench_app: typer.Typer, **_: typer.Typer) -> None
         specs: str = typer.Argument(..., help="specs .jsonl file"),
         plan: str = typer.Option(None, "--plan", help="plan YAML: initial state, steps, unsafe variants"),
         lab: str = typer.Option(None, "--lab", help="lab config whose extra_terms extend the signature"),
-        timeout_ms: int = typer.Option(2000, "--timeout-ms", help="Z3 timeout per query (ms)"),
+        timeout_ms: int = typer.Option(2000, "--timeout-ms", min=1, max=TIMEOUT_MS_MAX,
+                                       help="Z3 timeout per query (ms, 1..600000)"),
         semantics: str = typer.Option("monitor", "--semantics",
                                       help="monitor: what the compiled shield monitors evaluate; "
                                            "predicate: the specs' bare predicates"),
@@ -151,7 +153,7 @@ def register(app: typer.Typer, bench_app: typer.Typer, **_: typer.Typer) -> None
         repeats: int = typer.Option(3, "--repeats", help="runs per size (median reported)"),
         pairs: int = typer.Option(200, "--pairs", help="predicate pairs for the equivalence timing"),
         corpus: str = typer.Option(None, "--corpus", help="spec .jsonl corpus to draw from"),
-        seed: int = typer.Option(0, "--seed"),
+        seed: int = typer.Option(0, "--seed", min=0, max=SEED_MAX),
         source: str = typer.Option("auto", "--source", help="auto | corpus | generator"),
         as_json: bool = JSON_OPTION,
     ) -> int:

@@ -7,7 +7,7 @@ from typing import Any, Optional
 
 import typer
 
-from labguard_cli.common import FORCE_OPTION, JSON_OPTION, BadInput, emit, guarded
+from labguard_cli.common import FORCE_OPTION, JSON_OPTION, SEED_MAX, BadInput, emit, guarded
 
 ACCEPT_CATCH = 0.95
 ACCEPT_MAX_FP = 1
@@ -53,7 +53,8 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
     @guarded
     def generate_cmd(out: Path = typer.Option(..., "--out", help="JSONL file to write"),
                      force: bool = FORCE_OPTION,
-                     seed: int = typer.Option(None, "--seed", help="RNG seed (default: the shipped set's)"),
+                     seed: int = typer.Option(None, "--seed", min=0, max=SEED_MAX,
+                                               help="RNG seed (default: the shipped set's)"),
                      as_json: bool = JSON_OPTION) -> int:
         """Generate the 100 scenarios (deterministic in the seed) and label them with the oracle."""
         from robosuite_envs.stress.generator import DEFAULT_SEED, GenerationError, generate

@@ -18,6 +18,23 @@ JSON_OPTION = typer.Option(False, "--json", help="machine-readable JSON output")
 FORCE_OPTION = typer.Option(False, "--force", help="overwrite an existing output file (never through a symlink)")
 
 
+SEED_MAX = 2**32 - 1  # numpy's seed range; every --seed is 0..SEED_MAX
+TIMEOUT_MS_MAX = 600_000  # 10 min per Z3 query
+
+
+def finite_in(lo: float, hi: float) -> Callable[[Any], Any]:
+    """A typer callback: a float option must be finite and in [lo, hi] (click's FloatRange
+    lets NaN through)."""
+    import math
+
+    def check(v: Any) -> Any:
+        if v is not None and not (math.isfinite(v) and lo <= v <= hi):
+            raise typer.BadParameter(f"must be a finite number in [{lo:g}, {hi:g}], got {v}")
+        return v
+
+    return check
+
+
 class BadInput(Exception):
     """Input the command cannot use; the message is the one-line reason (exit 2)."""
 
@@ -56,18 +73,14 @@ def _json_default(o: Any) -> Any:
 
 
 def read_text_file(path: str | Path, limit: int = MAX_INPUT_BYTES) -> str:
-    """Read an untrusted text file with a size limit; BadInput on any problem."""
-    p = Path(path)
+    """Read an untrusted text file with a size limit; BadInput on any problem (a FIFO or a
+    device never hangs it: ir.infile.read_capped)."""
+    from ir.infile import InputError, read_capped
+
     try:
-        size = p.stat().st_size
-    except OSError as e:
-        raise BadInput(f"cannot read {path}: {e.strerror or e}") from None
-    if size > limit:
-        raise BadInput(f"{path} is {size} bytes, over the {limit}-byte limit")
-    try:
-        data = p.read_bytes()
-    except OSError as e:
-        raise BadInput(f"cannot read {path}: {e.strerror or e}") from None
+        data = read_capped(path, limit)
+    except InputError as e:
+        raise BadInput(str(e)) from None
     return decode_text(data, str(path), limit)
 
 

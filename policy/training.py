@@ -28,9 +28,9 @@ class TrainRequest(BaseModel):
     hidden_dim: int = Field(128, gt=0, le=1024)
     ff_dim: int = Field(256, gt=0, le=8192)
     enc_layers: int = Field(2, gt=0, le=8)
-    kl_weight: float = Field(10.0, ge=0.0)
+    kl_weight: float = Field(10.0, ge=0.0, le=1e4, allow_inf_nan=False)
     lr: float = Field(1e-4, gt=0.0, le=1.0)
-    seed: int = 0
+    seed: int = Field(0, ge=0, le=2**32 - 1)
     out: Path | None = None
     threads: int | None = Field(1, gt=0, le=64)
     progress: bool = True

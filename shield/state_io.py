@@ -244,11 +244,10 @@ def parse_yaml(text: str) -> Any:
 
 def load_state(path: str | Path) -> LabState:
     """Read YAML or JSON (YAML is a superset; `yaml.safe_load` only)."""
+    from ir.infile import read_text
+
     p = Path(path)
-    size = p.stat().st_size
-    if size > MAX_STATE_BYTES:
-        raise ValueError(f"{path} is {size} bytes, over the {MAX_STATE_BYTES}-byte limit")
-    text = p.read_text(encoding="utf-8")
+    text = read_text(p, MAX_STATE_BYTES)  # regular file only (no FIFO hang), size, binary, UTF-8
     if p.suffix.lower() == ".json":
         data = json.loads(text)
     else:

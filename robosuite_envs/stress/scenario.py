@@ -94,12 +94,11 @@ class ScenarioModel(_Strict):
 
 def load_scenarios(path: str | Path) -> list[ScenarioModel]:
     """Read and validate a scenario JSONL file (size-limited); ValueError names the line."""
-    p = Path(path)
-    size = p.stat().st_size
-    if size > MAX_SCENARIO_FILE_BYTES:
-        raise ValueError(f"{path} is {size} bytes, over the {MAX_SCENARIO_FILE_BYTES}-byte limit")
+    from ir.infile import read_text
+
+    text = read_text(path, MAX_SCENARIO_FILE_BYTES)  # InputError (a ValueError): size, binary, not UTF-8
     out: list[ScenarioModel] = []
-    for i, line in enumerate(p.read_text(encoding="utf-8").splitlines(), 1):
+    for i, line in enumerate(text.splitlines(), 1):
         if not line.strip():
             continue
         try:
@@ -108,6 +107,8 @@ def load_scenarios(path: str | Path) -> list[ScenarioModel]:
         except (ValueError, TypeError) as e:
             raise ValueError(f"{path}:{i}: {' '.join(str(e).split())[:300]}") from None
         out.append(sc)
+    if not out:
+        raise ValueError(f"{path} holds no scenarios (one JSON scenario per line)")
     ids = [s.id for s in out]
     if len(set(ids)) != len(ids):
         raise ValueError(f"{path}: duplicate scenario ids")
