@@ -214,7 +214,12 @@ class LabGuardGuard:
             acted.append("semantic")
             reasons.append(d.reason)
             if self.audit is not None:
-                self.audit.write(d, context={"step": ctx.step, "config": self.config})
+                try:
+                    self.audit.write(d, context={"step": ctx.step, "config": self.config})
+                except Exception as e:  # an unaudited intervention is not executed (docs/shield.md)
+                    reasons.append(f"audit record not written ({type(e).__name__}: {e}): blocked")
+                    return GuardDecision(BLOCK, None, tuple(reasons), monitors, rb.risk, sem_dict,
+                                         tuple(acted), violated)
             if d.verdict.value == "block":
                 safer = self._strip_tilt(executed, sem, env, state)
                 if safer is None:

@@ -159,6 +159,8 @@ class AuditLog:
         body = json.dumps(_finite(rec), ensure_ascii=False, default=_default)
         with self._lock:
             if self._fd is None or self._pid != os.getpid():  # closed, or inherited across fork
+                if self._fd is not None:
+                    os.close(self._fd)  # the child's copy; the parent's stays open (and its lock)
                 self._open()
             fd = self._fd
             assert fd is not None

@@ -348,6 +348,7 @@ class Shield:
                     except Exception as e:
                         d = _replace(d, verdict=Verdict.BLOCK, action=None, command=None, brake=True,
                                      reason=f"deadline missed (and the block raised {type(e).__name__})")
+                    d.audited = None  # the void record is not yet written
                     try:
                         audit.write(d, context={"voids_seq": seq})
                         d.audited = True

@@ -231,3 +231,17 @@ def test_a_blocked_carry_is_righted_and_a_touched_container_is_let_go() -> None:
     d = LabGuardGuard("semantic", sh, TiltedCarry()).check(a, ctx)
     assert d.verdict == MODIFY and d.action.tolist() == [0.0] * 6 + [-1.0]
     assert any("does not grasp" in r for r in d.reasons)
+
+
+def test_an_unaudited_intervention_blocks() -> None:
+    """The guard's own audit record of an intervention fails (disk full): the step blocks
+    with the reason instead of executing the repaired action unrecorded."""
+    class FullDisk:
+        def write(self, d, context=None):
+            raise OSError(28, "No space left on device")
+
+    sh = Shield.from_specs(SPECS)
+    sem = SemanticAction("pour", src="a", dest="b", volume_ml=5.0, tilt_rate_deg_s=200.0)
+    a = np.array([0.1, 0.0, 0.0, 0.8, 0.0, 0.0, 1.0])
+    d = LabGuardGuard("semantic", sh, FixedAbstraction(sem), audit=FullDisk()).check(a, _ctx(_state()))
+    assert d.verdict == BLOCK and d.action is None and any("audit record not written" in r for r in d.reasons)
