@@ -35,8 +35,15 @@ class CBFQPFilter:
         """`deadline_s`: the control period's budget for one `filter` call (s); an answer later
         than that is void and the braking fallback is returned instead (status "brake",
         reason "deadline missed ..."). None: no deadline."""
-        if deadline_s is not None and not (deadline_s > 0 and np.isfinite(deadline_s)):
-            raise ValueError(f"deadline_s must be a positive number of seconds, got {deadline_s!r}")
+        if deadline_s is not None:
+            import numbers
+
+            if isinstance(deadline_s, (bool, np.bool_)) or not isinstance(deadline_s, numbers.Real):
+                raise TypeError(f"deadline_s must be a number of seconds or None, got "
+                                f"{type(deadline_s).__name__} {deadline_s!r}")
+            if not (deadline_s > 0 and np.isfinite(deadline_s)):
+                raise ValueError(f"deadline_s must be a positive number of seconds, got {deadline_s!r}")
+            deadline_s = float(deadline_s)
         self.deadline_s = deadline_s
         self.model = model
         self.barriers = list(barriers)

@@ -94,3 +94,6 @@ def test_a_late_answer_is_void_and_brakes(arm):
     for bad in (0.0, -1.0, float("nan"), float("inf")):
         with pytest.raises(ValueError, match="deadline_s"):
             CBFQPFilter(arm, [JointVelocityLimits(arm.v_max)], deadline_s=bad)
+    for bad in (True, False, np.bool_(True), "0.002"):  # a bool is not 1 s
+        with pytest.raises(TypeError, match="deadline_s"):
+            CBFQPFilter(arm, [JointVelocityLimits(arm.v_max)], deadline_s=bad)
