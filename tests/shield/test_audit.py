@@ -255,7 +255,7 @@ def test_the_deadline_covers_the_audit_record() -> None:
         assert "recorded" in d.reason
 
 
-@pytest.mark.parametrize("bad, err", [(True, TypeError), (False, TypeError), ("1", TypeError),
+@pytest.mark.parametrize("bad, err", [(True, TypeError), (False, TypeError), ("1", TypeError), (__import__("numpy").bool_(True), TypeError),
                                       (float("nan"), ValueError), (-1.0, ValueError),
                                       (float("inf"), ValueError), (0, ValueError)])
 def test_deadline_must_be_a_positive_finite_number(bad: Any, err: type) -> None:
