@@ -3,7 +3,7 @@
 Job keys: task, config, seed, episode, policy ('act' | 'scripted' | 'perturbed'),
 checkpoint (ACT .pt; default policy/checkpoints/act_<task>.pt), specs (.jsonl; needed by
 every configuration that evaluates monitors), gain / noise (the perturbed policy), max_steps,
-keep_decisions. The env's lab state is completed with the cell's declared PPE (`LAB_PPE`)
+keep_decisions, allow_rejected (build the shield without specs that do not compile; default: strict). The env's lab state is completed with the cell's declared PPE (`LAB_PPE`)
 when it has none (the simulation models no operator). Episode seed = 1000 * seed + episode (layout, initial fill, noise).
 The unshielded configuration still evaluates the monitors in shadow (nothing enforced), so
 VR_shield and risk are comparable across configurations; oracle VR counts the env's
