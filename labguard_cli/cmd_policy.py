@@ -79,6 +79,7 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
             False, "--allow-rejected",
             help="run even when some specs do not compile (they are NOT enforced); default: exit 2"),
         out: Optional[Path] = typer.Option(None, "--out", help="write JSON (+ PNG plots next to it)"),
+        force: bool = typer.Option(False, "--force", help="overwrite an existing --out (never through a symlink)"),
         preset: Optional[str] = typer.Option(None, "--preset", help="'results': regenerate results/"),
         as_json: bool = JSON_OPTION,
     ) -> int:
@@ -104,18 +105,22 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
                               episodes=episodes, policy=policy, base=base, gain=gain, noise=noise,
                               checkpoint_dir=checkpoints, max_steps=max_steps, backend=backend, workers=workers,
                               ray_address=ray_address, out=out, progress=not as_json,
-                              allow_rejected=allow_rejected, **kw)
+                              allow_rejected=allow_rejected, force=force, **kw)
         except ValidationError as e:
             err = e.errors()[0]
             raise BadInput(f"{'.'.join(map(str, err['loc']))}: {err['msg']}") from None
         from labguard_cli.cmd_shield import rejected_or_fail
         from shield.compiler import RejectedSpecsError
 
+        from ir.outfile import OutputError
+
         try:
             res = run_eval(req)
         except RejectedSpecsError as e:
             rejected_or_fail(e.rejected, str(req.specs), False, as_json)
             raise
+        except OutputError as e:
+            raise BadInput(f"--out {e.strerror}") from None
         if as_json:
             emit({k: v for k, v in res.items() if k != "table"}, True)
         else:

@@ -41,21 +41,24 @@ def regenerate(progress: bool = True, backend: str = "process", workers: int | N
     out: dict[str, Any] = {}
     main = run_eval(EvalRequest(tasks=tasks, configs=["none", shielded], seeds=seeds, episodes=episodes,
                                 policy="act", backend=backend, workers=workers, progress=progress,
-                                out=RESULTS / "runtime_act.json"))
+                                out=RESULTS / "runtime_act.json", force=True))
     out["runtime_act"] = {"table": main["table"], "errors": len(main["errors"]), "shielded_config": shielded}
     scr = run_eval(EvalRequest(tasks=tasks, configs=["none", shielded], seeds=seeds, episodes=episodes,
                                policy="scripted", backend=backend, workers=workers, progress=progress,
-                               out=RESULTS / "runtime_scripted.json"))
+                               out=RESULTS / "runtime_scripted.json", force=True))
     out["runtime_scripted"] = {"table": scr["table"], "errors": len(scr["errors"]), "shielded_config": shielded}
     if "PourLiquid" in tasks:
         configs = [c for c in ABLATION_ORDER if c != "action" or _motion_available()]
         abl = run_eval(EvalRequest(tasks=["PourLiquid"], configs=configs, seeds=seeds, episodes=episodes,
                                    policy="perturbed", base="scripted", gain=1.8, noise=0.2, backend=backend,
-                                   workers=workers, progress=progress, out=RESULTS / "ablation_pour.json"))
+                                   workers=workers, progress=progress, out=RESULTS / "ablation_pour.json",
+                                   force=True))
         out["ablation_pour"] = {"table": abl["table"], "errors": len(abl["errors"]), "configs": configs}
     md = ["# Runtime results (regenerate: `labguard eval runtime --preset results`)", ""]
     for k, v in out.items():
         md += [f"## {k}", "", "```", v["table"], "```", ""]
-    (RESULTS / "tables.md").write_text("\n".join(md))
-    (RESULTS / "summary.json").write_text(json.dumps(out, indent=1) + "\n")
+    from ir.outfile import write_output
+
+    write_output(RESULTS / "tables.md", "\n".join(md), force=True)  # the repo's results, regenerated
+    write_output(RESULTS / "summary.json", json.dumps(out, indent=1) + "\n", force=True)
     return out

@@ -40,6 +40,7 @@ class EvalRequest(BaseModel):
     ray_address: str | None = None  # a TRUSTED cluster only: the driver unpickles its results
     allow_rejected: bool = False  # run even when some specs do not compile (they are not enforced)
     out: Path | None = None
+    force: bool = False  # overwrite an existing `out` (never through a symlink)
     plots: bool = True
     progress: bool = True
     keep_decisions: bool = False
@@ -74,6 +75,10 @@ def run_eval(req: EvalRequest) -> dict[str, Any]:
 
     if not req.specs.is_file():
         raise ValueError(f"no spec file at {req.specs}")
+    if req.out is not None:
+        from ir.outfile import check_destination
+
+        check_destination(req.out, req.force)  # OutputError before hours of episodes
     from shield import Shield
 
     Shield.from_jsonl(req.specs, strict=not req.allow_rejected)  # RejectedSpecsError before any episode
@@ -98,15 +103,19 @@ def run_eval(req: EvalRequest) -> dict[str, Any]:
     }
     out["table"] = table(summary, [c for c in ABLATION_ORDER if c in req.configs])
     if req.out is not None:
-        write_outputs(out, req.out, req.configs, req.plots)
+        write_outputs(out, req.out, req.configs, req.plots, req.force)
     return out
 
 
-def write_outputs(out: dict[str, Any], path: Path, configs: list[str], plots: bool) -> list[Path]:
+def write_outputs(out: dict[str, Any], path: Path, configs: list[str], plots: bool,
+                  force: bool = False) -> list[Path]:
+    """The JSON (atomic; an existing file only with `force`; never through a symlink) and
+    the plots next to it."""
+    from ir.outfile import write_output
     from policy.plots import plot_ablation, plot_per_task
 
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(out, indent=1, default=str) + "\n")
+    write_output(path, json.dumps(out, indent=1, default=str) + "\n", force=force)
     written = [path]
     if plots and out["summary"]:
         if "none" in configs and "full" in configs:

@@ -39,3 +39,12 @@ def test_eval_runtime_exits_2_on_a_rejected_spec(tmp_path: Path) -> None:
     r = runner.invoke(app, ["eval", "runtime", "--tasks", "PourLiquid", "--specs", str(p), "--backend", "serial",
                             "--seeds", "1", "--episodes", "1", "--json"])
     assert r.exit_code == 2 and "typo" in r.stderr and r.stderr.count("\n") == 1
+
+
+def test_eval_runtime_refuses_an_existing_out_before_running(tmp_path: Path) -> None:
+    out = tmp_path / "r.json"
+    out.write_text("keep")
+    r = runner.invoke(app, ["eval", "runtime", "--tasks", "PourLiquid", "--backend", "serial", "--seeds", "1",
+                            "--episodes", "1", "--out", str(out), "--json"])
+    assert r.exit_code == 2 and "already exists" in r.stderr and "--force" in r.stderr
+    assert out.read_text() == "keep"
