@@ -237,14 +237,12 @@ def parse_jsonl(text: str, origin: str = "<text>") -> list[Spec]:
 def load_jsonl(path: str | Path, validate: bool = False, registry: "Registry | None" = None,
                signature: Signature | None = None) -> list[Spec]:
     """Read specs from a `.jsonl` file (size-limited); optionally validate each one."""
-    p = Path(path)
+    from ir.infile import InputError, read_capped
+
     try:
-        size = p.stat().st_size
-    except OSError as e:
-        raise SpecFileError(f"cannot read {path}: {e.strerror or e}") from None
-    if size > MAX_SPEC_FILE_BYTES:
-        raise SpecFileError(f"{path} is {size} bytes, over the {MAX_SPEC_FILE_BYTES}-byte limit")
-    raw = p.read_bytes()
+        raw = read_capped(path, MAX_SPEC_FILE_BYTES)  # regular file only (no FIFO hang), capped
+    except InputError as e:
+        raise SpecFileError(str(e)) from None
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as e:

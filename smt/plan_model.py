@@ -121,13 +121,12 @@ def plan_from_dict(data: Any) -> Plan:
 
 def load_plan(path: str | Path) -> Plan:
     """Read a plan YAML/JSON file (yaml.safe_load, size-limited)."""
-    p = Path(path)
+    from ir.infile import InputError, read_capped
+
     try:
-        raw = p.read_bytes()
-    except OSError as e:
-        raise PlanError(f"cannot read {path}: {e.strerror or e}") from None
-    if len(raw) > MAX_PLAN_BYTES:
-        raise PlanError(f"{path} is over the {MAX_PLAN_BYTES}-byte limit")
+        raw = read_capped(path, MAX_PLAN_BYTES)  # regular file only, never more than the limit
+    except InputError as e:
+        raise PlanError(str(e)) from None
     try:
         data = yaml.safe_load(raw.decode("utf-8"))
     except (yaml.YAMLError, UnicodeDecodeError) as e:

@@ -106,3 +106,18 @@ def test_equiv_timeout_in_range_still_works(capsys: pytest.CaptureFixture) -> No
 ])
 def test_numeric_options_are_bounded(capsys: pytest.CaptureFixture, argv: list[str], opt: str) -> None:
     _exit2(capsys, argv, opt)
+
+
+def test_plans_and_libraries_do_not_hang_or_balloon(capsys: pytest.CaptureFixture, files: dict[str, str]) -> None:
+    """`--plan /dev/zero` used to be read whole before the size check; a FIFO hung the
+    library loaders."""
+    spec = str(EX / "hcl_bleach.jsonl")
+    for bad in ("/dev/zero", files["fifo"]):
+        _exit2(capsys, ["verify", spec, "--plan", bad], "not a regular file")
+    from ir.spec import SpecFileError, load_jsonl
+    from shield.state import LabState
+
+    with pytest.raises(SpecFileError, match="FIFO"):
+        load_jsonl(files["fifo"])
+    with pytest.raises(ValueError, match="FIFO"):
+        LabState.load(files["fifo"])
