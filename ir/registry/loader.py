@@ -20,11 +20,12 @@ MAX_DATA_BYTES = 16 * 1024 * 1024
 
 
 def _read_json(path: Path) -> object:
+    from ir.infile import InputError, read_text
+
     try:
-        size = path.stat().st_size
-        if size > MAX_DATA_BYTES:
-            raise RegistryDataError(f"{path}: {size} bytes, over the {MAX_DATA_BYTES}-byte limit")
-        return json.loads(path.read_text(encoding="utf-8"))
+        return json.loads(read_text(path, MAX_DATA_BYTES))  # regular file only, capped, UTF-8
+    except InputError as e:
+        raise RegistryDataError(f"registry data {e}") from None
     except (OSError, ValueError) as e:
         if isinstance(e, RegistryDataError):
             raise
