@@ -117,6 +117,21 @@ def test_concurrent_writers_never_repeat_a_seq(tmp_path: Path, inherit: bool) ->
     assert [r["seq"] for r in recs] == list(range(1, 601))  # taken under the lock: file order too
 
 
+def test_threads_sharing_one_shield_and_log(tmp_path: Path) -> None:
+    import threading
+
+    p = tmp_path / "threads.jsonl"
+    sh = _shield(audit_log=p)
+    st = make_state()
+    ts = [threading.Thread(target=lambda: [sh.filter(SAFE, st) for _ in range(100)]) for _ in range(4)]
+    for t in ts:
+        t.start()
+    for t in ts:
+        t.join(timeout=8)
+    sh.close()
+    assert [r["seq"] for r in read_audit(p)] == list(range(1, 401))
+
+
 # ----- crashes ------------------------------------------------------------------------------
 _WRITER = """
 import sys
