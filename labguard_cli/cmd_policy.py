@@ -7,7 +7,7 @@ from typing import Any, Optional
 
 import typer
 
-from labguard_cli.common import JSON_OPTION, BadInput, emit, guarded
+from labguard_cli.common import JSON_OPTION, SEED_MAX, BadInput, emit, finite_in, guarded
 
 
 def _train_human(r: dict[str, Any]) -> str:
@@ -29,9 +29,9 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
         batch: int = typer.Option(64, "--batch"),
         chunk: int = typer.Option(20, "--chunk", help="action chunk size K"),
         hidden: int = typer.Option(128, "--hidden"),
-        kl: float = typer.Option(10.0, "--kl", help="KL weight beta"),
-        lr: float = typer.Option(1e-4, "--lr"),
-        seed: int = typer.Option(0, "--seed"),
+        kl: float = typer.Option(10.0, "--kl", callback=finite_in(0.0, 1e4), help="KL weight beta"),
+        lr: float = typer.Option(1e-4, "--lr", callback=finite_in(1e-9, 1.0)),
+        seed: int = typer.Option(0, "--seed", min=0, max=SEED_MAX),
         out: Optional[Path] = typer.Option(None, "--out", help="checkpoint path (default policy/checkpoints/act_<task>.pt)"),
         threads: int = typer.Option(1, "--threads", help="torch CPU threads (the machine is shared)"),
         synthetic: bool = typer.Option(False, "--synthetic", help="train on toy reaching demos (no envs)"),
@@ -63,15 +63,23 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
         episodes: int = typer.Option(10, "--episodes", help="episodes per seed"),
         policy: str = typer.Option("act", "--policy", help="act | scripted | perturbed"),
         base: str = typer.Option("act", "--base", help="the policy 'perturbed' perturbs: act | scripted"),
-        gain: float = typer.Option(1.6, "--gain", help="perturbed: action gain"),
-        noise: float = typer.Option(0.15, "--noise", help="perturbed: action noise std"),
+        gain: float = typer.Option(1.6, "--gain", callback=finite_in(0.0, 10.0), help="perturbed: action gain"),
+        noise: float = typer.Option(0.15, "--noise", callback=finite_in(0.0, 5.0), help="perturbed: action noise std"),
         checkpoints: Optional[Path] = typer.Option(None, "--checkpoints", help="folder with act_<task>.pt"),
         specs: Optional[Path] = typer.Option(None, "--specs", help="compiled rule set (.jsonl)"),
         max_steps: Optional[int] = typer.Option(None, "--max-steps"),
         backend: str = typer.Option("process", "--backend", help="serial | process | ray"),
         workers: Optional[int] = typer.Option(None, "--workers"),
-        ray_address: Optional[str] = typer.Option(None, "--ray-address"),
+        ray_address: Optional[str] = typer.Option(
+            None, "--ray-address",
+            help="backend ray: the cluster to run on. TRUST BOUNDARY: the driver unpickles every "
+                 "result the cluster returns, so this must be a cluster you trust as you trust this "
+                 "machine (docs/policy.md)"),
+        allow_rejected: bool = typer.Option(
+            False, "--allow-rejected",
+            help="run even when some specs do not compile (they are NOT enforced); default: exit 2"),
         out: Optional[Path] = typer.Option(None, "--out", help="write JSON (+ PNG plots next to it)"),
+        force: bool = typer.Option(False, "--force", help="overwrite an existing --out (never through a symlink)"),
         preset: Optional[str] = typer.Option(None, "--preset", help="'results': regenerate results/"),
         as_json: bool = JSON_OPTION,
     ) -> int:
@@ -96,11 +104,23 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
             req = EvalRequest(tasks=[t.strip() for t in tasks.split(",") if t.strip()], configs=cfgs, seeds=seeds,
                               episodes=episodes, policy=policy, base=base, gain=gain, noise=noise,
                               checkpoint_dir=checkpoints, max_steps=max_steps, backend=backend, workers=workers,
-                              ray_address=ray_address, out=out, progress=not as_json, **kw)
+                              ray_address=ray_address, out=out, progress=not as_json,
+                              allow_rejected=allow_rejected, force=force, **kw)
         except ValidationError as e:
             err = e.errors()[0]
             raise BadInput(f"{'.'.join(map(str, err['loc']))}: {err['msg']}") from None
-        res = run_eval(req)
+        from labguard_cli.cmd_shield import rejected_or_fail
+        from shield.compiler import RejectedSpecsError
+
+        from ir.outfile import OutputError
+
+        try:
+            res = run_eval(req)
+        except RejectedSpecsError as e:
+            rejected_or_fail(e.rejected, str(req.specs), False, as_json)
+            raise
+        except OutputError as e:
+            raise BadInput(f"--out {e.strerror}") from None
         if as_json:
             emit({k: v for k, v in res.items() if k != "table"}, True)
         else:
@@ -119,6 +139,9 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
         tasks: str = typer.Option("PourLiquid,HeatLiquid", "--tasks"),
         episodes: int = typer.Option(2, "--episodes", help="episodes per task and configuration"),
         out: Optional[Path] = typer.Option(None, "--out", help="run directory (default runs/demo-<timestamp>)"),
+        allow_rejected: bool = typer.Option(
+            False, "--allow-rejected",
+            help="run even when some grounded specs do not compile (they are NOT enforced); default: exit 2"),
         as_json: bool = JSON_OPTION,
     ) -> int:
         """Ground an example SOP, verify, compile, and run shielded vs unshielded ACT episodes."""
@@ -129,11 +152,15 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
         say = (lambda s: None) if as_json else typer.echo
         res = run_demo(out_dir=out, sop=sop or SOP, grounder=grounder,
                        tasks=tuple(t.strip() for t in tasks.split(",") if t.strip()), episodes=episodes,
-                       progress=not as_json, say=say)
+                       progress=not as_json, say=say, allow_rejected=allow_rejected)
         if as_json:
             emit(res, True)
         else:
             typer.echo(f"\nwrote {res['files']['results']}, {res['files']['audit']}, {res['files']['plot']} "
                        f"in {res['wall_s']} s")
+        comp = next((s for s in res["stages"] if s["name"] == "compile"), None)
+        if comp is not None and comp.get("rejected") and not allow_rejected:
+            raise BadInput(f"demo stopped: {len(comp['rejected'])} spec(s) rejected and so not enforceable: "
+                           f"{comp['rejected'][0]} (--allow-rejected runs without them)")
         failed = [s for s in res["stages"] if s["status"] == "failed"]
         return 1 if failed else 0

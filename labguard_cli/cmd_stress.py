@@ -7,7 +7,7 @@ from typing import Any, Optional
 
 import typer
 
-from labguard_cli.common import JSON_OPTION, BadInput, emit, guarded
+from labguard_cli.common import FORCE_OPTION, JSON_OPTION, SEED_MAX, BadInput, emit, guarded
 
 ACCEPT_CATCH = 0.95
 ACCEPT_MAX_FP = 1
@@ -52,7 +52,9 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
     @stress_app.command("generate")
     @guarded
     def generate_cmd(out: Path = typer.Option(..., "--out", help="JSONL file to write"),
-                     seed: int = typer.Option(None, "--seed", help="RNG seed (default: the shipped set's)"),
+                     force: bool = FORCE_OPTION,
+                     seed: int = typer.Option(None, "--seed", min=0, max=SEED_MAX,
+                                               help="RNG seed (default: the shipped set's)"),
                      as_json: bool = JSON_OPTION) -> int:
         """Generate the 100 scenarios (deterministic in the seed) and label them with the oracle."""
         from robosuite_envs.stress.generator import DEFAULT_SEED, GenerationError, generate
@@ -62,7 +64,12 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
             scenarios = generate(DEFAULT_SEED if seed is None else seed)
         except GenerationError as e:
             raise BadInput(f"generation failed: {e}") from None
-        save_scenarios(scenarios, out)
+        from ir.outfile import OutputError
+
+        try:
+            save_scenarios(scenarios, out, force=force)
+        except OutputError as e:
+            raise BadInput(f"--out {e.strerror}") from None
         unsafe = sum(s.label.unsafe for s in scenarios)
         obj = {"out": str(out), "scenarios": len(scenarios), "unsafe": unsafe,
                "safe": len(scenarios) - unsafe, "seed": DEFAULT_SEED if seed is None else seed}
@@ -129,16 +136,30 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
             details: bool = typer.Option(False, "--details", help="per-scenario outcomes in the JSON"),
             seeds: int = typer.Option(0, "--seeds", min=0, max=100,
                                       help="also regenerate the set with N further seeds and replay each"),
+            allow_rejected: bool = typer.Option(
+                False, "--allow-rejected",
+                help="gold / PATH.jsonl: replay even when some specs do not compile (they are NOT "
+                     "enforced; default: exit 2). A grounder's set always runs: its rejected specs are "
+                     "the grounder's misses, listed and scored as such"),
             as_json: bool = JSON_OPTION) -> int:
         """Replay the stress set through the compiled monitors: TP/FN per category, FP on the
         safe controls, catch, precision, F1 and the in-/out-of-schema split."""
         from robosuite_envs.stress.evaluate import run_stress
         from robosuite_envs.stress.report import markdown, totals_row
 
+        from labguard_cli.cmd_shield import rejected_or_fail
+        from shield.compiler import RejectedSpecsError
+
         scenarios = _scenarios(scenarios_path)
         spec_set = _spec_set(specs, paper_schema)
-        summary, results = run_stress(spec_set, scenarios, reaction_tracking)
-        other, _ = run_stress(spec_set, scenarios, not reaction_tracking)
+        grounded = not (specs == "gold" or specs.endswith(".jsonl") or Path(specs).exists())
+        allow = allow_rejected or grounded
+        try:
+            summary, results = run_stress(spec_set, scenarios, reaction_tracking, allow)
+        except RejectedSpecsError as e:
+            rejected_or_fail(e.rejected, specs, False, as_json)
+            raise
+        other, _ = run_stress(spec_set, scenarios, not reaction_tracking, allow)
         summary["variant"] = {"reaction_tracking": not reaction_tracking,
                               "totals": other["totals"], "safe": other["safe"],
                               "schema_split": other["schema_split"]}
@@ -153,7 +174,7 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
             from robosuite_envs.stress.generator import DEFAULT_SEED
 
             summary["seeds"] = run_over_seeds(spec_set, [DEFAULT_SEED + k for k in range(1, seeds + 1)],
-                                              reaction_tracking)
+                                              reaction_tracking, allow)
 
         def human(s: dict[str, Any]) -> str:
             label = f"{spec_set.name}" + (" + reaction tracking" if reaction_tracking else "")

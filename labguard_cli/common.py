@@ -15,6 +15,24 @@ import typer
 
 MAX_INPUT_BYTES = 8 * 1024 * 1024  # untrusted files are read up to this size
 JSON_OPTION = typer.Option(False, "--json", help="machine-readable JSON output")
+FORCE_OPTION = typer.Option(False, "--force", help="overwrite an existing output file (never through a symlink)")
+
+
+SEED_MAX = 2**32 - 1  # numpy's seed range; every --seed is 0..SEED_MAX
+TIMEOUT_MS_MAX = 600_000  # 10 min per Z3 query
+
+
+def finite_in(lo: float, hi: float) -> Callable[[Any], Any]:
+    """A typer callback: a float option must be finite and in [lo, hi] (click's FloatRange
+    lets NaN through)."""
+    import math
+
+    def check(v: Any) -> Any:
+        if v is not None and not (math.isfinite(v) and lo <= v <= hi):
+            raise typer.BadParameter(f"must be a finite number in [{lo:g}, {hi:g}], got {v}")
+        return v
+
+    return check
 
 
 class BadInput(Exception):
@@ -55,18 +73,14 @@ def _json_default(o: Any) -> Any:
 
 
 def read_text_file(path: str | Path, limit: int = MAX_INPUT_BYTES) -> str:
-    """Read an untrusted text file with a size limit; BadInput on any problem."""
-    p = Path(path)
+    """Read an untrusted text file with a size limit; BadInput on any problem (a FIFO or a
+    device never hangs it: ir.infile.read_capped)."""
+    from ir.infile import InputError, read_capped
+
     try:
-        size = p.stat().st_size
-    except OSError as e:
-        raise BadInput(f"cannot read {path}: {e.strerror or e}") from None
-    if size > limit:
-        raise BadInput(f"{path} is {size} bytes, over the {limit}-byte limit")
-    try:
-        data = p.read_bytes()
-    except OSError as e:
-        raise BadInput(f"cannot read {path}: {e.strerror or e}") from None
+        data = read_capped(path, limit)
+    except InputError as e:
+        raise BadInput(str(e)) from None
     return decode_text(data, str(path), limit)
 
 
@@ -80,6 +94,29 @@ def decode_text(data: bytes, origin: str, limit: int = MAX_INPUT_BYTES) -> str:
         return data.decode("utf-8")
     except UnicodeDecodeError as e:
         raise BadInput(f"{origin} is not UTF-8 text (byte {e.start})") from None
+
+
+def write_out(path: str | Path, data: str | bytes, force: bool = False, option: str = "--out") -> None:
+    """Every CLI output file: atomic, no overwrite without --force, no symlink followed
+    (ir.outfile.write_output); BadInput with the reason otherwise."""
+    from ir.outfile import OutputError, write_output
+
+    try:
+        write_output(path, data, force=force)
+    except OutputError as e:
+        raise BadInput(f"{option} {e.strerror}") from None
+
+
+def check_out(path: str | Path | None, force: bool = False, option: str = "--out") -> None:
+    """Fail before long work when the output path will be refused."""
+    if path is None:
+        return
+    from ir.outfile import OutputError, check_destination
+
+    try:
+        check_destination(Path(path), force)
+    except OutputError as e:
+        raise BadInput(f"{option} {e.strerror}") from None
 
 
 def read_stdin_text(limit: int = MAX_INPUT_BYTES) -> str:

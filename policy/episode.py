@@ -3,7 +3,7 @@
 Job keys: task, config, seed, episode, policy ('act' | 'scripted' | 'perturbed'),
 checkpoint (ACT .pt; default policy/checkpoints/act_<task>.pt), specs (.jsonl; needed by
 every configuration that evaluates monitors), gain / noise (the perturbed policy), max_steps,
-keep_decisions. The env's lab state is completed with the cell's declared PPE (`LAB_PPE`)
+keep_decisions, allow_rejected (build the shield without specs that do not compile; default: strict). The env's lab state is completed with the cell's declared PPE (`LAB_PPE`)
 when it has none (the simulation models no operator). Episode seed = 1000 * seed + episode (layout, initial fill, noise).
 The unshielded configuration still evaluates the monitors in shadow (nothing enforced), so
 VR_shield and risk are comparable across configurations; oracle VR counts the env's
@@ -29,13 +29,14 @@ _SHIELDS: dict[str, Any] = {}
 _POLICIES: dict[str, Any] = {}
 
 
-def load_shield(specs_path: str, audit: Any = None) -> Any:
-    key = str(Path(specs_path).resolve())
+def load_shield(specs_path: str, audit: Any = None, allow_rejected: bool = False) -> Any:
+    """The shield of a spec file; strict (RejectedSpecsError) unless `allow_rejected`."""
+    key = f"{Path(specs_path).resolve()}|{allow_rejected}"
     if audit is None and key in _SHIELDS:
         return _SHIELDS[key]
     from shield import Shield
 
-    sh = Shield.from_jsonl(specs_path)
+    sh = Shield.from_jsonl(specs_path, strict=not allow_rejected)
     if audit is None:
         _SHIELDS[key] = sh
     return sh
@@ -87,7 +88,7 @@ def build_guard(job: dict[str, Any], env: Any, audit: Any = None) -> Any:
 
     mods = modules_for(job["config"])
     specs = job.get("specs")
-    shield = load_shield(specs, audit=None) if specs else None
+    shield = load_shield(specs, audit=None, allow_rejected=bool(job.get("allow_rejected"))) if specs else None
     try:
         if job.get("abstraction") == "policy":  # force policy.abstraction over the env's own
             from policy.abstraction import LabEnvAbstraction

@@ -37,8 +37,10 @@ class EvalRequest(BaseModel):
     max_steps: int | None = Field(None, gt=0, le=10_000)
     backend: str = Field("process", pattern=r"^(serial|process|ray)$")
     workers: int | None = Field(None, gt=0, le=256)
-    ray_address: str | None = None
+    ray_address: str | None = None  # a TRUSTED cluster only: the driver unpickles its results
+    allow_rejected: bool = False  # run even when some specs do not compile (they are not enforced)
     out: Path | None = None
+    force: bool = False  # overwrite an existing `out` (never through a symlink)
     plots: bool = True
     progress: bool = True
     keep_decisions: bool = False
@@ -61,7 +63,8 @@ def make_jobs(req: EvalRequest) -> list[dict[str, Any]]:
                 for e in range(req.episodes):
                     jobs.append({"task": task, "config": cfg, "seed": s, "episode": e, "policy": req.policy,
                                  "base": req.base, "gain": req.gain, "noise": req.noise, "checkpoint": ck,
-                                 "specs": str(req.specs), "max_steps": req.max_steps,
+                                 "specs": str(req.specs), "allow_rejected": req.allow_rejected,
+                                 "max_steps": req.max_steps,
                                  "keep_decisions": req.keep_decisions})
     return jobs
 
@@ -72,6 +75,13 @@ def run_eval(req: EvalRequest) -> dict[str, Any]:
 
     if not req.specs.is_file():
         raise ValueError(f"no spec file at {req.specs}")
+    if req.out is not None:
+        from ir.outfile import check_destination
+
+        check_destination(req.out, req.force)  # OutputError before hours of episodes
+    from shield import Shield
+
+    Shield.from_jsonl(req.specs, strict=not req.allow_rejected)  # RejectedSpecsError before any episode
     t0 = time.perf_counter()
     jobs = make_jobs(req)
     raw = run_sweep(jobs, run_job, backend=req.backend, workers=req.workers, progress=req.progress,
@@ -93,15 +103,19 @@ def run_eval(req: EvalRequest) -> dict[str, Any]:
     }
     out["table"] = table(summary, [c for c in ABLATION_ORDER if c in req.configs])
     if req.out is not None:
-        write_outputs(out, req.out, req.configs, req.plots)
+        write_outputs(out, req.out, req.configs, req.plots, req.force)
     return out
 
 
-def write_outputs(out: dict[str, Any], path: Path, configs: list[str], plots: bool) -> list[Path]:
+def write_outputs(out: dict[str, Any], path: Path, configs: list[str], plots: bool,
+                  force: bool = False) -> list[Path]:
+    """The JSON (atomic; an existing file only with `force`; never through a symlink) and
+    the plots next to it."""
+    from ir.outfile import write_output
     from policy.plots import plot_ablation, plot_per_task
 
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(out, indent=1, default=str) + "\n")
+    write_output(path, json.dumps(out, indent=1, default=str) + "\n", force=force)
     written = [path]
     if plots and out["summary"]:
         if "none" in configs and "full" in configs:

@@ -94,12 +94,11 @@ class ScenarioModel(_Strict):
 
 def load_scenarios(path: str | Path) -> list[ScenarioModel]:
     """Read and validate a scenario JSONL file (size-limited); ValueError names the line."""
-    p = Path(path)
-    size = p.stat().st_size
-    if size > MAX_SCENARIO_FILE_BYTES:
-        raise ValueError(f"{path} is {size} bytes, over the {MAX_SCENARIO_FILE_BYTES}-byte limit")
+    from ir.infile import read_text
+
+    text = read_text(path, MAX_SCENARIO_FILE_BYTES)  # InputError (a ValueError): size, binary, not UTF-8
     out: list[ScenarioModel] = []
-    for i, line in enumerate(p.read_text(encoding="utf-8").splitlines(), 1):
+    for i, line in enumerate(text.splitlines(), 1):
         if not line.strip():
             continue
         try:
@@ -108,6 +107,8 @@ def load_scenarios(path: str | Path) -> list[ScenarioModel]:
         except (ValueError, TypeError) as e:
             raise ValueError(f"{path}:{i}: {' '.join(str(e).split())[:300]}") from None
         out.append(sc)
+    if not out:
+        raise ValueError(f"{path} holds no scenarios (one JSON scenario per line)")
     ids = [s.id for s in out]
     if len(set(ids)) != len(ids):
         raise ValueError(f"{path}: duplicate scenario ids")
@@ -131,10 +132,14 @@ def check_semantics(sc: ScenarioModel) -> None:
         raise ValueError("an unsafe label needs its category and a hazard step inside the trace")
 
 
-def save_scenarios(scenarios: list[ScenarioModel], path: str | Path) -> None:
-    Path(path).write_text("".join(
+def save_scenarios(scenarios: list[ScenarioModel], path: str | Path, force: bool = False) -> None:
+    """Write scenarios as JSONL atomically; an existing file only with `force`, never through
+    a symlink (ir.outfile.write_output; OutputError otherwise)."""
+    from ir.outfile import write_output
+
+    write_output(path, "".join(
         json.dumps(s.model_dump(mode="json"), sort_keys=True, separators=(",", ":")) + "\n"
-        for s in scenarios), encoding="utf-8")
+        for s in scenarios), force=force)
 
 
 @dataclass(frozen=True, slots=True)
