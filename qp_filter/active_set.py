@@ -29,6 +29,7 @@ class ActiveSetGuess:
         self._E = np.vstack([np.eye(n), -np.eye(n)])
         self.hits = 0
         self.misses = 0
+        self.resid: np.ndarray | None = None  # C tau - d at the last verified answer
 
     def set_from_duals(self, y: np.ndarray | None) -> None:
         """OSQP duals of [A rows (m), box rows (n), slack]: y < 0 lower-active, y > 0 upper."""
@@ -43,33 +44,44 @@ class ActiveSetGuess:
     def solve(self, A: np.ndarray, lb: np.ndarray, u: np.ndarray, lo: np.ndarray,
               hi: np.ndarray) -> np.ndarray | None:
         """The QP's optimum if a few moves from the guess reach a verified KKT point, else None."""
-        C = np.concatenate((A, self._E))
-        d = np.concatenate((lb, lo, -hi))
-        act, tol = self.active, self.tol
-        for _ in range(self.moves + 1):
-            if act.size > self.n:
+        return self.solve_stacked(np.concatenate((A, self._E)), np.concatenate((lb, lo, -hi)), u)
+
+    def solve_stacked(self, C: np.ndarray, d: np.ndarray, u: np.ndarray,
+                      start: np.ndarray | None = None, moves: int | None = None) -> np.ndarray | None:
+        """As `solve`, on the stacked system (C, d) (m + 2n rows); `start` replaces the guess.
+        On success `self.resid` holds C tau - d (the caller's residual check reuses it)."""
+        act = self.active if start is None else start
+        tol, n = self.tol, self.n
+        for _ in range((self.moves if moves is None else moves) + 1):
+            k = act.size
+            if k > n:
                 break
-            if act.size == 0:
-                tau, lam = u, np.zeros(0)
+            if k == 0:
+                tau, lam = u, None
             else:
-                G, g = C[act], d[act]
+                G = C[act]
+                g = d[act]
                 _, lam, info = dposv(G @ G.T, g - G @ u)
                 if info != 0:  # G G^T not positive definite: dependent active rows
                     break
-                tau = u + G.T @ lam
-                if not np.abs(G @ tau - g).max() <= tol * (1.0 + np.abs(g).max()):  # also catches NaN
+                tau = u + lam @ G
+            resid = C @ tau
+            resid -= d
+            if k:  # G tau = g: |G tau - g|_2 <= tol (1 + |g|_2) (a NaN fails it)
+                ra = resid[act]
+                if not float(ra @ ra) <= tol * tol * (1.0 + float(g @ g)):
                     break
-            resid = C @ tau - d
             worst = int(resid.argmin())
-            lam_min = float(lam.min()) if lam.size else 0.0
+            lam_min = float(lam.min()) if k else 0.0
             if lam_min >= -tol and resid[worst] >= -tol:
-                pos = lam > 0.0
-                self.active = act if pos.all() else act[pos]
+                self.active = act if k == 0 or lam_min > 0.0 else act[lam > 0.0]
                 self.hits += 1
-                return tau.copy()
+                self.resid = resid
+                return tau.copy() if k == 0 else tau
             if lam_min < -tol:  # drop the most negative multiplier
                 act = np.delete(act, int(lam.argmin()))
             else:  # add the most violated constraint
                 act = np.append(act, worst)
         self.misses += 1
+        self.resid = None
         return None

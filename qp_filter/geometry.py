@@ -35,7 +35,7 @@ class Box:
 def sphere_distance(p: np.ndarray, c: np.ndarray, r: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """p (S,3), centers c (K,3), radii r (K,) -> distances (S,K), normals (S,K,3)."""
     diff = p[:, None, :] - c[None, :, :]
-    dist = np.sqrt(np.einsum("skj,skj->sk", diff, diff))
+    dist = np.sqrt(np.add.reduce(diff * diff, axis=2))
     n = diff / np.maximum(dist, 1e-12)[..., None]
     return dist - r[None, :], n
 
@@ -44,7 +44,7 @@ def box_distance(p: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndar
     """p (S,3), boxes lo/hi (K,3) -> signed distances (S,K) (negative inside), normals (S,K,3)."""
     P = p[:, None, :]
     diff = P - np.minimum(np.maximum(P, lo[None]), hi[None])
-    out = np.sqrt(np.einsum("skj,skj->sk", diff, diff))
+    out = np.sqrt(np.add.reduce(diff * diff, axis=2))
     n = diff / np.maximum(out, 1e-12)[..., None]
     inside = out <= 0.0
     if inside.any():
@@ -64,8 +64,10 @@ def obstacle_distance(p: np.ndarray, lo: np.ndarray, hi: np.ndarray, r: np.ndarr
     Equal, value for value, to `sphere_distance` / `box_distance` on the two groups."""
     P = p[:, None, :]
     diff = P - np.minimum(np.maximum(P, lo[None]), hi[None])
-    out = np.sqrt(np.einsum("skj,skj->sk", diff, diff))
+    out = np.sqrt(np.add.reduce(diff * diff, axis=2))
     n = diff / np.maximum(out, 1e-12)[..., None]
+    if out.all():  # no point on a box (or at a sphere centre): nothing inside
+        return out - r[None, :], n
     inside = (out <= 0.0) & is_box[None, :]
     if inside.any():  # inside a box: depth to the nearest face, its outward normal
         depth = np.concatenate([P - lo[None], hi[None] - P], axis=2)  # (S,K,6)

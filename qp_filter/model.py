@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from qp_filter.limits import PANDA_JOINT_NAMES, PANDA_TORQUE_LIMIT, PANDA_VELOCITY_LIMIT
-from qp_filter.terms import FrameTerms, Terms
+from qp_filter.terms import Terms
 
 
 @dataclass(frozen=True)
@@ -59,8 +59,7 @@ class RobotModel:
         self._frame_ids: dict[str, int] = {}
         self._pin = pin
         self._data = model.createData()
-        self._zero = np.zeros(self.nv)
-        self._lower = np.tril_indices(self.nv, -1)
+        self._plans: dict[tuple[str, ...], tuple[list[int], dict[str, int]]] = {}
 
     # ----------------------------------------------------------------- structure
     def set_armature(self, armature: np.ndarray) -> None:
@@ -78,6 +77,12 @@ class RobotModel:
         m = self.pin_model
         if not m.existFrame(body):
             raise ValueError(f"model has no body frame {body!r}")
+        same = PointFrame(name, body, tuple(float(x) for x in offset))
+        for other in self.points.values():  # same body and offset: share the Pinocchio frame
+            if (other.body, other.offset) == (same.body, same.offset):
+                self.points[name] = same
+                self._frame_ids[name] = self._frame_ids[other.name]
+                return name
         parent = m.frames[m.getFrameId(body)]
         placement = parent.placement * pin.SE3(np.eye(3), np.asarray(offset, float))
         m.addFrame(pin.Frame(f"pt:{name}", parent.parentJoint, m.getFrameId(body), placement,
@@ -102,32 +107,53 @@ class RobotModel:
     def compute(self, q: np.ndarray, dq: np.ndarray, frames: tuple[str, ...] | list[str] = ()) -> Terms:
         """All terms at (q, dq) from one `computeAllTerms` pass (CRBA M, RNEA nle, joint
         Jacobians, FK with velocities and the ddq = 0 drift accelerations); M^-1 from Pinocchio's
-        sparse Cholesky of that M (`cholesky.decompose` + `computeMinv`)."""
+        sparse Cholesky of that M (`cholesky.decompose` + `computeMinv`, no general inverse).
+
+        Frames come stacked (`Terms.P/R/J/V/A0`, one slot per distinct point: two names for the
+        same body and offset share one): per frame one pose, one `getFrameJacobian` and one
+        `getFrameClassicalAcceleration` call (LOCAL_WORLD_ALIGNED), velocities V = J dq for
+        all frames in one batched product."""
         pin = self._pin
         m, d = self.pin_model, self._data
         q = np.asarray(q, float)
         dq = np.asarray(dq, float)
         pin.computeAllTerms(m, d, q, dq)  # fills the upper triangle of d.M
-        M = d.M.copy()
-        il = self._lower
-        M[il] = M.T[il]  # mirror the upper triangle
+        M_upper = d.M.copy()
         pin.cholesky.decompose(m, d)
         Minv = pin.cholesky.computeMinv(m, d)
         bias = d.nle + self.damping * dq
-        out: dict[str, FrameTerms] = {}
-        if frames:
+        key = frames if isinstance(frames, tuple) else tuple(frames)
+        plan = self._plans.get(key)
+        if plan is None:
+            plan = self._plan(key)
+        fids, slot = plan
+        if fids:
             pin.updateFramePlacements(m, d)
             lwa = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
             oMf, jac, acc = d.oMf, pin.getFrameJacobian, pin.getFrameClassicalAcceleration
-            ids = self._frame_ids
-            for name in frames:
-                fid = ids[name]
-                H = oMf[fid].homogeneous  # a fresh 4x4 array: p and R without two copies
-                J = jac(m, d, fid, lwa)
-                vel = J @ dq
-                out[name] = FrameTerms(p=H[:3, 3], R=H[:3, :3], v=vel[:3], w=vel[3:],
-                                       J=J, a0=acc(m, d, fid, lwa).vector)
-        return Terms(q=q, dq=dq, frames=out, M=M, Minv=Minv, bias=bias)
+            nv = self.nv
+            H = np.array([oMf[i].homogeneous for i in fids])
+            K = np.empty((len(fids), 6, nv + 2))  # [J | V | A0] per frame
+            K[:, :, :nv] = np.array([jac(m, d, i, lwa) for i in fids])
+            K[:, :, nv + 1] = np.array([acc(m, d, i, lwa).vector for i in fids])
+            np.matmul(K[:, :, :nv], dq, out=K[:, :, nv])
+        else:
+            H, K = np.zeros((0, 4, 4)), np.zeros((0, 6, self.nv + 2))
+        return Terms.stacked(q, dq, slot, H, K, M_upper, Minv, bias)
+
+    def _plan(self, frames: tuple[str, ...]) -> tuple[list[int], dict[str, int]]:
+        """Pinocchio frame ids of the distinct points among `frames`, and name -> slot."""
+        fids: list[int] = []
+        slot: dict[str, int] = {}
+        for name in frames:
+            if name not in self._frame_ids:
+                raise KeyError(f"no point {name!r}; register it with add_point")
+            fid = self._frame_ids[name]
+            if fid not in fids:
+                fids.append(fid)
+            slot[name] = fids.index(fid)
+        self._plans[frames] = (fids, slot)
+        return fids, slot
 
     def forward_dynamics(self, q: np.ndarray, dq: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """ddq = M^-1 (tau - bias)."""

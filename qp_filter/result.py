@@ -18,7 +18,11 @@ class FilterResult:
     needed slack: a constraint cannot be met, so the braking fallback was applied).
     active: names of rows (and torque bounds) binding at u; slack: the largest slack the QP
     needed (normalised units, N m); unmet: rows that u_ref / the QP could not satisfy;
-    solve_time_s: the whole call (Pinocchio terms + build + solve); timings: the parts."""
+    solve_time_s: the whole call (Pinocchio terms + build + solve); timings: the parts.
+    path: which part of the filter decided: "pass test" (the nominal command met every row
+    in the cheap acceleration-space test), "pass" (it met every torque row), "active set"
+    (warm KKT solve), "osqp screened" / "osqp" (OSQP on a row subset, verified on all rows /
+    on all rows), "brake"."""
 
     u: np.ndarray
     status: str
@@ -30,6 +34,7 @@ class FilterResult:
     min_barrier: float = float("inf")
     reason: str = ""
     timings: dict[str, float] = field(default_factory=dict)
+    path: str = ""
 
     @property
     def intervened(self) -> bool:

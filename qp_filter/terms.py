@@ -4,11 +4,21 @@ Frames are expressed in the world-aligned frame at the frame origin (Pinocchio's
 LOCAL_WORLD_ALIGNED): `J` is 6 x nv with linear rows first, so that the point's
 acceleration is `J[:3] @ ddq + a0[:3]` and the angular acceleration `J[3:] @ ddq + a0[3:]`,
 where `a0` is the classical drift acceleration (the value at ddq = 0, i.e. dJ/dt dq).
+
+A model's `compute` stacks the frames (one slot per distinct point): `P` (F, 3), `R`
+(F, 3, 3) and `K` (F, 6, nv + 2) = [J | V | A0] per frame, i.e. the Jacobian, the velocity
+(linear then angular) and the drift acceleration side by side, so that one product n^T K_p
+gives a row's n^T J, n^T v and n^T a0 at once; `J`, `V`, `A0` are views of K, and
+`slot[name]` is the row of a named frame. The barriers' row fills read these arrays directly
+(no per-frame Python objects); `frames[name]` gives the same numbers as a `FrameTerms`,
+built on first access.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Iterator
 
 import numpy as np
 
@@ -26,16 +36,74 @@ class FrameTerms:
     a0: np.ndarray | None = None
 
 
-@dataclass
+class _StackedFrames(Mapping):
+    """name -> FrameTerms views into the stacked arrays, made when first asked for."""
+
+    def __init__(self, t: "Terms") -> None:
+        self._t = t
+        self._made: dict[str, FrameTerms] = {}
+
+    def __getitem__(self, name: str) -> FrameTerms:
+        f = self._made.get(name)
+        if f is None:
+            t = self._t
+            i = t.slot[name]  # KeyError for an unknown frame, as a dict would raise
+            f = FrameTerms(p=t.P[i], R=t.R[i], v=t.V[i, :3], w=t.V[i, 3:], J=t.J[i], a0=t.A0[i])
+            self._made[name] = f
+        return f
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._t.slot)
+
+    def __len__(self) -> int:
+        return len(self._t.slot)
+
+
 class Terms:
     """Robot state and dynamics at one step: M(q) ddq + bias(q, dq) = tau.
 
     bias = Coriolis/centrifugal + gravity + joint damping. Minv = M^-1. Dynamics entries
-    are None when the terms come from a simulator probe (barrier values only)."""
+    are None when the terms come from a simulator probe (barrier values only); such terms
+    carry `frames` as a plain dict and no stacked arrays."""
 
-    q: np.ndarray
-    dq: np.ndarray
-    frames: dict[str, FrameTerms] = field(default_factory=dict)
-    M: np.ndarray | None = None
-    Minv: np.ndarray | None = None
-    bias: np.ndarray | None = None
+    __slots__ = ("q", "dq", "_frames", "_M", "_M_upper", "Minv", "bias", "P", "R", "K", "J", "V", "A0", "slot")
+
+    def __init__(self, q: np.ndarray, dq: np.ndarray, frames: Mapping[str, FrameTerms] | None = None,
+                 M: np.ndarray | None = None, Minv: np.ndarray | None = None, bias: np.ndarray | None = None) -> None:
+        self.q, self.dq = q, dq
+        self._frames = {} if frames is None else frames
+        self._M, self._M_upper = M, None
+        self.Minv, self.bias = Minv, bias
+        self.P = self.R = self.K = self.J = self.V = self.A0 = None
+        self.slot: dict[str, int] | None = None
+
+    @classmethod
+    def stacked(cls, q: np.ndarray, dq: np.ndarray, slot: dict[str, int], H: np.ndarray, K: np.ndarray,
+                M_upper: np.ndarray, Minv: np.ndarray, bias: np.ndarray) -> "Terms":
+        """Terms from stacked frame arrays: H (F, 4, 4) homogeneous poses, K = [J | V | A0];
+        M given by its upper triangle (mirrored when `M` is first read)."""
+        t = cls(q, dq, None, None, Minv, bias)
+        t._M_upper = M_upper
+        t.slot = slot
+        nv = K.shape[2] - 2
+        t.P, t.R, t.K = H[:, :3, 3], H[:, :3, :3], K
+        t.J, t.V, t.A0 = K[:, :, :nv], K[:, :, nv], K[:, :, nv + 1]
+        t._frames = _StackedFrames(t)
+        return t
+
+    @property
+    def frames(self) -> Mapping[str, FrameTerms]:
+        return self._frames
+
+    @property
+    def M(self) -> np.ndarray | None:
+        if self._M is None and self._M_upper is not None:
+            M = self._M_upper
+            self._M = np.triu(M) + np.triu(M, 1).T
+        return self._M
+
+    def points(self, names: tuple[str, ...]) -> np.ndarray:
+        """Slot indices of `names` in the stacked arrays (stacked terms only)."""
+        if self.slot is None:
+            raise ValueError("these terms carry no stacked frame arrays (a simulator probe?)")
+        return np.fromiter((self.slot[n] for n in names), dtype=np.intp, count=len(names))

@@ -36,6 +36,13 @@ class Barrier(ABC):
     def row_names(self) -> list[str]:
         return [f"{self.name}[{i}]" for i in range(self.size)]
 
+    def affine(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
+        """For barriers whose rows A are constant and whose h and b are affine in x = [q; dq]:
+        (A, Lh, ch, Lb, cb) with h = Lh x + ch and b = Lb x + cb. The filter then writes A
+        once and computes h and b of all such barriers with one product per step (`fill`
+        must give the same numbers). None (the default): rows come from `fill`."""
+        return None
+
 
 def second_order_bound(c: np.ndarray, h: np.ndarray, hd: np.ndarray, k1: float, k2: float) -> np.ndarray:
     """b = -c - (k1 + k2) hd - k1 k2 h for relative-degree-2 rows."""

@@ -13,7 +13,7 @@ from typing import Sequence
 
 import numpy as np
 
-from qp_filter.barriers.base import Barrier, second_order_bound
+from qp_filter.barriers.base import Barrier
 from qp_filter.geometry import Box, Sphere, obstacle_distance
 from qp_filter.terms import Terms
 
@@ -43,29 +43,46 @@ class ClearanceBarrier(Barrier):
         self.n_obstacles = len(obstacles)
         self.size = len(self.points) * self.n_obstacles
         self.name = name
+        self._any_box = bool(self._is_box.any())
+        self._rr = self._r[None, :] + self.radii[:, None]  # (S,K) sphere + obstacle radii
+        self._cb = np.array([-(self.k1 + self.k2), -1.0])
+        self._slot_src: dict[str, int] | None = None  # the slot map _idx was made for
+        self._idx = np.zeros(0, dtype=np.intp)
 
     def _distances(self, p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        d, n = obstacle_distance(p, self._olo, self._ohi, self._r, self._is_box)
-        d -= self.radii[:, None]
-        return d, n
+        """Clearances h (S,K) = distance to each obstacle - sphere radius, and unit normals."""
+        P = p[:, None, :]
+        diff = P - np.minimum(np.maximum(P, self._olo), self._ohi) if self._any_box else P - self._olo
+        dist = np.sqrt(np.add.reduce(diff * diff, axis=2))
+        if not dist.all():  # a point on a box or at a sphere centre: the general signed distance
+            d, n = obstacle_distance(p, self._olo, self._ohi, self._r, self._is_box)
+            d -= self.radii[:, None]
+            return d, n
+        n = diff / dist[..., None]
+        dist -= self._rr
+        return dist, n
 
     def values(self, t: Terms) -> np.ndarray:
         p = np.array([t.frames[k].p for k in self.points])
         return self._distances(p)[0].ravel()
 
+    def _index(self, t: Terms) -> np.ndarray:
+        """Slots of the spheres' points in t's stacked arrays (cached per slot map)."""
+        if t.slot is not self._slot_src:
+            self._idx = t.points(self.points)
+            self._slot_src = t.slot
+        return self._idx
+
     def fill(self, t: Terms, A: np.ndarray, b: np.ndarray, h: np.ndarray) -> None:
-        fr = [t.frames[k] for k in self.points]
-        p = np.array([f.p for f in fr])
-        J = np.array([f.J for f in fr])[:, :3]  # (S,3,nv)
-        va = np.empty((len(fr), 3, 2))  # per sphere: [v, a0] as two columns
-        for i, f in enumerate(fr):
-            va[i, :, 0] = f.v
-            va[i, :, 1] = f.a0[:3]
-        d, n = self._distances(p)  # (S,K), (S,K,3)
+        idx = self._index(t)
+        d, n = self._distances(t.P[idx])  # (S,K), (S,K,3)
         h[:] = d.ravel()
-        A[:] = np.matmul(n, J).reshape(self.size, -1)
-        hc = np.matmul(n, va).reshape(self.size, 2)  # rows: [n^T v, n^T a0]
-        b[:] = second_order_bound(hc[:, 1], h, hc[:, 0], self.k1, self.k2)
+        R = np.matmul(n, t.K[idx, :3]).reshape(self.size, -1)  # rows [n^T J_s | n^T v_s | n^T a0_s]
+        nv = A.shape[1]
+        A[:] = R[:, :nv]
+        # b = -n^T a0 - (k1 + k2) n^T v - k1 k2 h
+        np.matmul(R[:, nv:], self._cb, out=b)
+        b -= (self.k1 * self.k2) * h
 
     def row_names(self) -> list[str]:
         obs = [f"sphere{i}" for i in range(len(self.spheres))] + [f"box{i}" for i in range(len(self.boxes))]

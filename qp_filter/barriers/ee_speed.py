@@ -37,12 +37,13 @@ class EESpeedLimit(Barrier):
         return np.array([self.max_speed ** 2 - float(s @ s)])
 
     def fill(self, t: Terms, A: np.ndarray, b: np.ndarray, h: np.ndarray) -> None:
-        f = t.frames[self.point]
-        s = f.w if self.angular else f.v
-        ss = float(s @ s)
+        K = t.K[t.slot[self.point], self._sl]  # [J | s | a0] rows of the linear or angular part
+        nv = A.shape[1]
+        r = K[:, nv] @ K  # [s^T J | s^T s | s^T a0]
+        ss, sa = r[nv:].tolist()
         h[0] = self.max_speed ** 2 - ss
-        A[0] = -2.0 * s @ f.J[self._sl]
-        b[0] = 2.0 * float(s @ f.a0[self._sl]) - self.k * (self.s_eff2 - ss)
+        np.multiply(r[:nv], -2.0, out=A[0])
+        b[0] = 2.0 * sa - self.k * (self.s_eff2 - ss)
 
     def row_names(self) -> list[str]:
         return [f"{self.name}:{self.point}"]

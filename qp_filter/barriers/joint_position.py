@@ -25,18 +25,28 @@ class JointPositionLimits(Barrier):
         self.size = 2 * n
         self.name = "joint_position"
         self._A = np.vstack([np.eye(n), -np.eye(n)])
+        self._sgn = np.r_[np.ones(n), -np.ones(n)]  # h = sgn * [q; q] + c,  hd = sgn * [dq; dq]
+        self._c = np.r_[-self.lo, self.hi]
+        self._kd_sgn = -(self.k1 + self.k2) * self._sgn
 
     def values(self, t: Terms) -> np.ndarray:
         return np.concatenate([t.q - self.lo, self.hi - t.q])
 
     def fill(self, t: Terms, A: np.ndarray, b: np.ndarray, h: np.ndarray) -> None:
-        n = self.lo.size
-        np.subtract(t.q, self.lo, out=h[:n])
-        np.subtract(self.hi, t.q, out=h[n:])
+        np.multiply(np.concatenate((t.q, t.q)), self._sgn, out=h)
+        h += self._c
         A[:] = self._A
-        kd, kp = self.k1 + self.k2, self.k1 * self.k2  # b = -(k1 + k2) hd - k1 k2 h, hd = +-dq
-        b[:n] = -kd * t.dq - kp * h[:n]
-        b[n:] = kd * t.dq - kp * h[n:]
+        # b = -(k1 + k2) hd - k1 k2 h with hd = sgn dq
+        np.multiply(np.concatenate((t.dq, t.dq)), self._kd_sgn, out=b)
+        b -= (self.k1 * self.k2) * h
+
+    def affine(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        n = self.lo.size
+        S = np.diag(self._sgn)
+        Sq = np.hstack([S[:, :n] + S[:, n:], np.zeros((2 * n, n))])  # h = sgn [q; q] + c
+        Sdq = np.hstack([np.zeros((2 * n, n)), S[:, :n] + S[:, n:]])
+        kd, kp = self.k1 + self.k2, self.k1 * self.k2
+        return self._A, Sq, self._c, -kd * Sdq - kp * Sq, -kp * self._c
 
     def row_names(self) -> list[str]:
         n = self.lo.size

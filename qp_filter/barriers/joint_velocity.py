@@ -20,16 +20,23 @@ class JointVelocityLimits(Barrier):
         self.size = 2 * n
         self.name = "joint_velocity"
         self._A = np.vstack([np.eye(n), -np.eye(n)])
+        self._sgn = np.r_[np.ones(n), -np.ones(n)]  # h = sgn * [dq; dq] + [v_max; v_max]
+        self._vv = np.tile(self.v_max, 2)
 
     def values(self, t: Terms) -> np.ndarray:
         return np.concatenate([t.dq + self.v_max, self.v_max - t.dq])
 
     def fill(self, t: Terms, A: np.ndarray, b: np.ndarray, h: np.ndarray) -> None:
-        n = self.v_max.size
-        np.add(t.dq, self.v_max, out=h[:n])
-        np.subtract(self.v_max, t.dq, out=h[n:])
+        np.multiply(np.concatenate((t.dq, t.dq)), self._sgn, out=h)
+        h += self._vv
         A[:] = self._A
         np.multiply(h, -self.k, out=b)
+
+    def affine(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        n = self.v_max.size
+        S = np.diag(self._sgn)
+        Sdq = np.hstack([np.zeros((2 * n, n)), S[:, :n] + S[:, n:]])  # h = sgn [dq; dq] + v_max
+        return self._A, Sdq, self._vv, -self.k * Sdq, -self.k * self._vv
 
     def row_names(self) -> list[str]:
         n = self.v_max.size

@@ -9,6 +9,8 @@ one-sphere, one-box `ClearanceBarrier`, computed on a scalar fast path.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from qp_filter.barriers.clearance import ClearanceBarrier
@@ -26,16 +28,24 @@ class KeepOutBox(ClearanceBarrier):
         super().__init__([(point, radius)], [box], k1, k2, name=name)
         self.point, self.radius = point, float(radius)
         self._lo, self._hi = np.asarray(box.lo, float), np.asarray(box.hi, float)
+        self._lo_t, self._hi_t = tuple(self._lo.tolist()), tuple(self._hi.tolist())
 
     def fill(self, t: Terms, A: np.ndarray, b: np.ndarray, h: np.ndarray) -> None:
-        f = t.frames[self.point]
-        diff = f.p - np.minimum(np.maximum(f.p, self._lo), self._hi)
-        d = float(np.sqrt(diff @ diff))
+        i = t.slot[self.point]
+        p = t.P[i]
+        x, y, z = p.tolist()
+        (lx, ly, lz), (hx, hy, hz) = self._lo_t, self._hi_t
+        dx, dy, dz = x - min(max(x, lx), hx), y - min(max(y, ly), hy), z - min(max(z, lz), hz)
+        d = math.sqrt(dx * dx + dy * dy + dz * dz)
         if d > 1e-12:
-            n = diff / d
+            n = np.array((dx / d, dy / d, dz / d))
         else:  # inside: nearest face
-            d, n = box_distance(f.p[None], self._lo[None], self._hi[None])
-            d, n = float(d[0, 0]), n[0, 0]
-        h[0] = d - self.radius
-        A[0] = n @ f.J[:3]
-        b[0] = -float(n @ f.a0[:3]) - (self.k1 + self.k2) * float(n @ f.v) - self.k1 * self.k2 * h[0]
+            dd, nn = box_distance(p[None], self._lo[None], self._hi[None])
+            d, n = float(dd[0, 0]), nn[0, 0]
+        hv = d - self.radius
+        h[0] = hv
+        nv = A.shape[1]
+        r = n @ t.K[i, :3]  # [n^T J | n^T v | n^T a0]
+        A[0] = r[:nv]
+        nd, na = r[nv:].tolist()
+        b[0] = -na - (self.k1 + self.k2) * nd - self.k1 * self.k2 * hv

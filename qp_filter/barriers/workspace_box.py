@@ -23,21 +23,25 @@ class WorkspaceBox(Barrier):
         self.k1, self.k2 = float(k1), float(k2)
         self.size = 6
         self.name = "workspace"
+        self._N = np.vstack([np.eye(3), -np.eye(3)])
+        self._cb = np.array([-(self.k1 + self.k2), -1.0])
 
     def values(self, t: Terms) -> np.ndarray:
         p = t.frames[self.point].p
         return np.concatenate([p - self.lo, self.hi - p])
 
     def fill(self, t: Terms, A: np.ndarray, b: np.ndarray, h: np.ndarray) -> None:
-        f = t.frames[self.point]
-        np.subtract(f.p, self.lo, out=h[:3])
-        np.subtract(self.hi, f.p, out=h[3:])
-        Jl, a0 = f.J[:3], f.a0[:3]
-        A[:3] = Jl
-        np.negative(Jl, out=A[3:])
-        kd, kp = self.k1 + self.k2, self.k1 * self.k2  # b = -c - (k1 + k2) hd - k1 k2 h
-        b[:3] = -a0 - kd * f.v - kp * h[:3]
-        b[3:] = a0 + kd * f.v - kp * h[3:]
+        i = t.slot[self.point]
+        p = t.P[i]
+        np.subtract(p, self.lo, out=h[:3])
+        np.subtract(self.hi, p, out=h[3:])
+        # six half-spaces n^T p >= c (n = +-e_k): rows [n^T J | n^T v | n^T a0] in one product
+        R = self._N @ t.K[i, :3]
+        nv = A.shape[1]
+        A[:] = R[:, :nv]
+        # b = -n^T a0 - (k1 + k2) n^T v - k1 k2 h
+        np.matmul(R[:, nv:], self._cb, out=b)
+        b -= (self.k1 * self.k2) * h
 
     def row_names(self) -> list[str]:
         return [f"{self.point}_{a}_min" for a in "xyz"] + [f"{self.point}_{a}_max" for a in "xyz"]
