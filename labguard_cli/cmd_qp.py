@@ -25,13 +25,16 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
                  steps: int = typer.Option(300, help="1 kHz steps per episode"),
                  scaling: str = typer.Option("10,50,100,400", help="clearance-row counts to time"),
                  naive: bool = typer.Option(True, "--naive/--no-naive", help="time qpsolvers rebuilt per step"),
+                 ref_every: int = typer.Option(5, help="check every Nth state against DAQP's optimum"),
                  as_json: bool = JSON_OPTION) -> int:
-        """Per-step time of the CBF-QP (Pinocchio terms + build + solve) vs clamp and naive QP."""
-        if not 1 <= episodes <= 100 or not 20 <= steps <= 5000:
-            raise BadInput("--episodes must be 1..100 and --steps 20..5000")
+        """Per-step time of the CBF-QP (Pinocchio terms + build + solve) by verdict path, vs OSQP
+        at eps 1e-6 with polish, the clamp and (with --naive) qpsolvers' defaults; accuracy
+        against DAQP; the machine and its load average."""
+        if not 1 <= episodes <= 100 or not 20 <= steps <= 5000 or not 1 <= ref_every <= 10000:
+            raise BadInput("--episodes must be 1..100, --steps 20..5000 and --ref-every 1..10000")
         from qp_filter.bench import run_bench
 
-        out = run_bench(episodes, steps, _scaling(scaling), naive)
+        out = run_bench(episodes, steps, _scaling(scaling), naive, ref_every)
         emit(out, as_json, _bench_text)
         return 0
 
@@ -90,16 +93,38 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
 
 
 def _bench_text(d: dict) -> str:
-    lines = [f"{d['states']} replayed states, {d['rows']} barrier rows ({', '.join(d['barriers'])})",
-             f"{'filter':<22}{'median us':>12}{'p99 us':>12}"]
-    for k in ("cbf_qp_osqp", "clamp", "naive_qpsolvers"):
-        if k in d:
-            lines.append(f"{k:<22}{d[k]['median_us']:>12}{d[k]['p99_us']:>12}")
+    m = d.get("machine", {})
+    lines = [f"machine: {m.get('cpu', '?')} ({d.get('cpu_count')} CPUs), load average 1 min "
+             f"{d['load_avg_1min'][0]} -> {d['load_avg_1min'][1]}",
+             f"{d['states']} replayed states, {d['rows']} barrier rows ({', '.join(d['barriers'])})",
+             f"{'filter / path':<34}{'n':>6}{'median us':>11}{'p99 us':>10}{'max us':>10}{'cpu med':>9}"]
+
+    def row(name: str, v: dict, cpu: bool = True) -> str:
+        c = f"{v['cpu_median_us']:>9}" if cpu and "cpu_median_us" in v else ""
+        return f"{name:<34}{v['n']:>6}{v['median_us']!s:>11}{v['p99_us']!s:>10}{v['max_us']!s:>10}{c}"
+
+    for k, label in (("cbf_qp_osqp", "CBF-QP, QP every step"), ("nominal", "CBF-QP, nominal u_ref (pass test)"),
+                     ("tail_forced_osqp", "CBF-QP, active set off (OSQP tail)"), ("osqp_1e-6", "OSQP eps 1e-6 + polish"),
+                     ("clamp", "paper-style clamp"), ("naive_qpsolvers", "naive qpsolvers (defaults)")):
+        if k not in d:
+            continue
+        lines.append(row(label, d[k]))
+        for p, v in d[k].get("paths", {}).items():
+            lines.append(row(f"  path {p}", v, cpu=False))
     for k, v in d.get("cbf_qp_parts", {}).items():
-        lines.append(f"  part {k:<15}{v['median_us']:>12}{v['p99_us']:>12}")
+        lines.append(row(f"  part {k}", v, cpu=False))
     if "naive_qpsolvers" in d:
-        lines.append(f"naive qpsolvers max row violation {d['naive_qpsolvers']['max_row_violation']:.3g}")
-    lines.append("scaling: clearance rows / total rows -> median, p99 (us)")
+        lines.append(f"naive qpsolvers: max row violation {d['naive_qpsolvers']['max_row_violation']:.3g} N m on "
+                     f"{d['naive_qpsolvers']['steps_violating_1e-5']} of {d['naive_qpsolvers']['n']} steps")
+    ref = d.get("reference_daqp")
+    if ref:
+        lines.append(f"accuracy vs DAQP on {ref['checked_states']} states (max |u - u_daqp|, max row violation, N m):")
+        for k, v in ref.items():
+            if isinstance(v, dict):
+                lines.append(f"  {k:<14}{v['max_abs_diff_nm']:.3g}  {v['max_row_violation_nm']:.3g}")
+    lines.append("scaling: clearance / total rows -> median, p99, max (us); forced OSQP tail median, max")
     for s in d["scaling"]:
-        lines.append(f"  {s['clearance_rows']:>5} / {s['total_rows']:>5} -> {s['median_us']}, {s['p99_us']}")
+        t = s.get("tail_forced_osqp", {})
+        lines.append(f"  {s['clearance_rows']:>5} / {s['total_rows']:>5} -> {s['median_us']}, {s['p99_us']}, "
+                     f"{s['max_us']}; tail {t.get('median_us')}, {t.get('max_us')}")
     return "\n".join(lines)

@@ -3,10 +3,15 @@
 - `ClampFilter`: the seed paper's 'barrier-style' filter: no QP and no dynamics. Joints near
   a position limit and moving towards it, or over the velocity limit, get their torque
   replaced by a velocity damper; then torques are clipped to the limits.
+- `osqp_baseline(reference)`: the honest QP baseline: the same rows, OSQP set up once and
+  updated in place, warm-started, eps_abs = eps_rel = 1e-6 with polish, and nothing else (no
+  pass test, no active-set warm start, no row screening).
 - `NaiveQPFilter`: the same CBF rows as `CBFQPFilter`, but handed to
   `qpsolvers.solve_qp(..., solver="osqp")` with its defaults, which rebuilds the solver
   every call (setup, symbolic factorisation, no warm start) and uses OSQP's default
   tolerance; it reports the row residual it leaves (the tolerance pitfall).
+- `daqp_reference(A, lb, u, lo, hi)`: the QP's optimum from DAQP (a dual active-set solver),
+  for the accuracy check only; never timed against the filter.
 """
 
 from __future__ import annotations
@@ -17,6 +22,7 @@ import numpy as np
 
 from qp_filter.filter import CBFQPFilter
 from qp_filter.model import RobotModel
+from qp_filter.qp import QPSettings
 from qp_filter.result import BRAKE, MODIFIED, PASS, FilterResult
 
 
@@ -55,3 +61,29 @@ class NaiveQPFilter:
                                 solve_time_s=dt, solver_status="failed")
         self.last_violation = float(max(0.0, -(A @ x - lb).min()))
         return FilterResult(u=x, status=MODIFIED, solve_time_s=dt, solver_status="qpsolvers")
+
+
+def osqp_baseline(reference: CBFQPFilter, eps: float = 1e-6) -> CBFQPFilter:
+    """Plain OSQP on the reference filter's barriers: eps_abs = eps_rel = `eps`, polish on,
+    set up once, warm-started; the QP solved at every step (no pass test, no active set,
+    no screening)."""
+    return CBFQPFilter(reference.model, reference.barriers, reference.torque,
+                       settings=QPSettings(eps_abs=eps, eps_rel=eps), skip_if_safe=False, pass_test=False,
+                       warm_active_set=False, screen_rows=1, screen_capacity=max(reference.m, 1))
+
+
+def daqp_reference(A: np.ndarray, lb: np.ndarray, u: np.ndarray, lo: np.ndarray,
+                   hi: np.ndarray) -> np.ndarray | None:
+    """argmin 1/2 |tau - u|^2 s.t. A tau >= lb, lo <= tau <= hi by DAQP; None if it fails
+    (or DAQP is not installed)."""
+    try:
+        import daqp
+    except ImportError:
+        return None
+    n = u.size
+    inf = 1e30
+    bupper = np.r_[hi, np.full(lb.size, inf)]
+    blower = np.r_[lo, np.maximum(lb, -inf)]
+    x, _, flag, _ = daqp.solve(np.eye(n), -np.asarray(u, float), np.ascontiguousarray(A, float), bupper, blower,
+                               np.zeros(n + lb.size, dtype=np.int32))
+    return np.asarray(x, float) if flag == 1 else None
