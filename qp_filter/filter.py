@@ -85,6 +85,7 @@ class CBFQPFilter:
         self._views = [(b, self._A[sl], self._b[sl], self._h[sl]) for (b, sl), (_, a)
                        in zip(zip(self.barriers, self._slices), aff) if a is None]
         self._lo, self._hi = self.torque.lower, self.torque.upper
+        self._umax = float(np.abs(np.r_[self._lo, self._hi]).max())
         # torque-space stacked system C tau >= d: C = [A M^-1 / |.|; I; -I], d = [lb; lo; -hi]
         self._C = np.zeros((m + 2 * n, n))
         self._C[m:m + n] = np.eye(n)
@@ -180,7 +181,7 @@ class CBFQPFilter:
                 u_ref = np.minimum(np.maximum(u_ref, self._lo), self._hi)
             terms = self._fill(q, dq)
             self._last_terms = terms
-            in_box = bool((np.abs(u_ref) <= self._hi).all())
+            in_box = self.saturate_reference or bool((np.abs(u_ref) <= self._hi).all())  # symmetric box
             h_min = float(self._h.min())
             if self.skip_if_safe and in_box and self.pass_test and self._passes(terms, u_ref):
                 t1 = time.perf_counter()
@@ -243,9 +244,11 @@ class CBFQPFilter:
         and positive elsewhere). delta = 1e-9 (1 + |b| + |M^-1| (|u_ref| + |bias|)) (max
         norms) dominates the rounding of both evaluations by orders of magnitude, so a pass
         here is a pass of the torque-row check as well; anything closer goes to that check."""
-        Minv, bias = t.Minv, t.bias  # type: ignore[attr-defined]
-        marg = self._A @ (Minv @ (u_ref - bias)) - self._b
-        scale = 1.0 + np.abs(self._b).max() + np.abs(Minv).max() * (np.abs(u_ref).max() + np.abs(bias).max())
+        Minv, bias, b = t.Minv, t.bias, self._b  # type: ignore[attr-defined]
+        marg = self._A @ (Minv @ (u_ref - bias))
+        marg -= b
+        # |M^-1|max = max diag (SPD), |u_ref| <= tau_max (u_ref is in the box here)
+        scale = 1.0 + max(b.max(), -b.min()) + Minv.diagonal().max() * (self._umax + max(bias.max(), -bias.min()))
         return bool(marg.min() >= 1e-9 * scale)  # NaN anywhere: False
 
     def _solve(self, u_ref: np.ndarray) -> tuple[np.ndarray, float, str, bool, str, SlackQP | None]:

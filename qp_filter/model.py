@@ -60,6 +60,7 @@ class RobotModel:
         self._pin = pin
         self._data = model.createData()
         self._plans: dict[tuple[str, ...], tuple[list[int], dict[str, int]]] = {}
+        self._lwa = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
     # ----------------------------------------------------------------- structure
     def set_armature(self, armature: np.ndarray) -> None:
@@ -115,8 +116,10 @@ class RobotModel:
         all frames in one batched product."""
         pin = self._pin
         m, d = self.pin_model, self._data
-        q = np.asarray(q, float)
-        dq = np.asarray(dq, float)
+        if type(q) is not np.ndarray or q.dtype != np.float64:
+            q = np.asarray(q, float)
+        if type(dq) is not np.ndarray or dq.dtype != np.float64:
+            dq = np.asarray(dq, float)
         pin.computeAllTerms(m, d, q, dq)  # fills the upper triangle of d.M
         M_upper = d.M.copy()
         pin.cholesky.decompose(m, d)
@@ -129,7 +132,7 @@ class RobotModel:
         fids, slot = plan
         if fids:
             pin.updateFramePlacements(m, d)
-            lwa = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+            lwa = self._lwa
             oMf, jac, acc = d.oMf, pin.getFrameJacobian, pin.getFrameClassicalAcceleration
             nv = self.nv
             H = np.array([oMf[i].homogeneous for i in fids])

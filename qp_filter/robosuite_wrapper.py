@@ -43,15 +43,20 @@ class FilterStats:
     modified: int = 0
     braked: int = 0
     max_solve_s: float = 0.0
+    total_s: float = 0.0  # wall time spent in filter calls (s)
     last: FilterResult | None = None
     statuses: dict[str, int] = field(default_factory=dict)
+    paths: dict[str, int] = field(default_factory=dict)
 
     def add(self, r: FilterResult) -> None:
         self.steps += 1
         self.modified += r.status == "modified"
         self.braked += r.braking
         self.max_solve_s = max(self.max_solve_s, r.solve_time_s)
+        self.total_s += r.solve_time_s
         self.statuses[r.status] = self.statuses.get(r.status, 0) + 1
+        if r.path:
+            self.paths[r.path] = self.paths.get(r.path, 0) + 1
         self.last = r
 
 

@@ -88,11 +88,13 @@ class Terms:
         nv = K.shape[2] - 2
         t.P, t.R, t.K = H[:, :3, 3], H[:, :3, :3], K
         t.J, t.V, t.A0 = K[:, :, :nv], K[:, :, nv], K[:, :, nv + 1]
-        t._frames = _StackedFrames(t)
+        t._frames = None  # made on first access
         return t
 
     @property
     def frames(self) -> Mapping[str, FrameTerms]:
+        if self._frames is None:
+            self._frames = _StackedFrames(self)
         return self._frames
 
     @property
