@@ -118,10 +118,12 @@ def _bench_text(d: dict) -> str:
                      f"{d['naive_qpsolvers']['steps_violating_1e-5']} of {d['naive_qpsolvers']['n']} steps")
     ref = d.get("reference_daqp")
     if ref:
-        lines.append(f"accuracy vs DAQP on {ref['checked_states']} states (max |u - u_daqp|, max row violation, N m):")
+        lines.append(f"accuracy vs DAQP on {ref['checked_states']} states (max |u - u_daqp| and max row "
+                     "violation in N m over non-brake answers; brakes where DAQP solved):")
         for k, v in ref.items():
             if isinstance(v, dict):
-                lines.append(f"  {k:<14}{v['max_abs_diff_nm']:.3g}  {v['max_row_violation_nm']:.3g}")
+                lines.append(f"  {k:<14}{v['max_abs_diff_nm']:.3g}  {v['max_row_violation_nm']:.3g}  "
+                             f"{v['brakes_on_feasible']}")
     lines.append("scaling: clearance / total rows -> median, p99, max (us); forced OSQP tail median, max")
     for s in d["scaling"]:
         t = s.get("tail_forced_osqp", {})

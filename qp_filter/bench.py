@@ -104,14 +104,16 @@ def nominal_states(f: CBFQPFilter, states: list[tuple[np.ndarray, ...]]) -> list
 def accuracy(f: CBFQPFilter, others: dict[str, object], states: list[tuple[np.ndarray, ...]],
              every: int = 5) -> dict:
     """DAQP's optimum against each filter's answer on every `every`-th state (answers taken
-    in replay order, so warm starts are as in the timed runs)."""
-    worst = {k: {"max_abs_diff_nm": 0.0, "max_row_violation_nm": 0.0, "steps_violating_1e-5": 0}
-             for k in ["cbf_qp", *others]}
+    in replay order, so warm starts are as in the timed runs). A brake is not an answer to
+    the QP: brakes on states where DAQP found the optimum are counted apart
+    (`brakes_on_feasible`), the differences are over the other answers."""
+    worst = {k: {"max_abs_diff_nm": 0.0, "max_row_violation_nm": 0.0, "steps_violating_1e-5": 0,
+                 "brakes_on_feasible": 0} for k in ["cbf_qp", *others]}
     checked = 0
     for i, (q, dq, u) in enumerate(states):
-        answers = {"cbf_qp": f.filter(q, dq, u).u}
+        answers = {"cbf_qp": f.filter(q, dq, u)}
         for k, o in others.items():
-            answers[k] = o.filter(q, dq, u).u  # type: ignore[attr-defined]
+            answers[k] = o.filter(q, dq, u)  # type: ignore[attr-defined]
         if i % every:
             continue
         A, lb, _, _ = f.rows(q, dq)
@@ -119,8 +121,12 @@ def accuracy(f: CBFQPFilter, others: dict[str, object], states: list[tuple[np.nd
         if ref is None:
             continue
         checked += 1
-        for k, x in answers.items():
+        for k, r in answers.items():
             w = worst[k]
+            if r.status == "brake":
+                w["brakes_on_feasible"] += 1
+                continue
+            x = r.u
             viol = float(max(0.0, -(A @ x - lb).min()))
             w["max_abs_diff_nm"] = max(w["max_abs_diff_nm"], float(np.abs(x - ref).max()))
             w["max_row_violation_nm"] = max(w["max_row_violation_nm"], viol)

@@ -48,7 +48,8 @@ class _StackedFrames(Mapping):
         if f is None:
             t = self._t
             i = t.slot[name]  # KeyError for an unknown frame, as a dict would raise
-            f = FrameTerms(p=t.P[i], R=t.R[i], v=t.V[i, :3], w=t.V[i, 3:], J=t.J[i], a0=t.A0[i])
+            K = t.K[i]
+            f = FrameTerms(p=t.P[i], R=t._H[i, :3, :3], v=K[:3, -2], w=K[3:, -2], J=K[:, :-2], a0=K[:, -1])
             self._made[name] = f
         return f
 
@@ -66,7 +67,7 @@ class Terms:
     are None when the terms come from a simulator probe (barrier values only); such terms
     carry `frames` as a plain dict and no stacked arrays."""
 
-    __slots__ = ("q", "dq", "_frames", "_M", "_M_upper", "Minv", "bias", "P", "R", "K", "J", "V", "A0", "slot")
+    __slots__ = ("q", "dq", "_frames", "_M", "_M_upper", "Minv", "bias", "P", "_H", "K", "slot")
 
     def __init__(self, q: np.ndarray, dq: np.ndarray, frames: Mapping[str, FrameTerms] | None = None,
                  M: np.ndarray | None = None, Minv: np.ndarray | None = None, bias: np.ndarray | None = None) -> None:
@@ -74,7 +75,7 @@ class Terms:
         self._frames = {} if frames is None else frames
         self._M, self._M_upper = M, None
         self.Minv, self.bias = Minv, bias
-        self.P = self.R = self.K = self.J = self.V = self.A0 = None
+        self.P = self._H = self.K = None
         self.slot: dict[str, int] | None = None
 
     @classmethod
@@ -85,11 +86,26 @@ class Terms:
         t = cls(q, dq, None, None, Minv, bias)
         t._M_upper = M_upper
         t.slot = slot
-        nv = K.shape[2] - 2
-        t.P, t.R, t.K = H[:, :3, 3], H[:, :3, :3], K
-        t.J, t.V, t.A0 = K[:, :, :nv], K[:, :, nv], K[:, :, nv + 1]
+        t.P, t._H, t.K = H[:, :3, 3], H, K
         t._frames = None  # made on first access
         return t
+
+    # views of the stacked arrays (None for probe terms)
+    @property
+    def R(self) -> np.ndarray | None:
+        return None if self._H is None else self._H[:, :3, :3]
+
+    @property
+    def J(self) -> np.ndarray | None:
+        return None if self.K is None else self.K[:, :, :-2]
+
+    @property
+    def V(self) -> np.ndarray | None:
+        return None if self.K is None else self.K[:, :, -2]
+
+    @property
+    def A0(self) -> np.ndarray | None:
+        return None if self.K is None else self.K[:, :, -1]
 
     @property
     def frames(self) -> Mapping[str, FrameTerms]:
