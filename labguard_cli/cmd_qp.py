@@ -124,9 +124,11 @@ def _bench_text(d: dict) -> str:
             if isinstance(v, dict):
                 lines.append(f"  {k:<14}{v['max_abs_diff_nm']:.3g}  {v['max_row_violation_nm']:.3g}  "
                              f"{v['brakes_on_feasible']}")
-    lines.append("scaling: clearance / total rows -> median, p99, max (us); forced OSQP tail median, max")
+    lines.append("scaling: clearance / total rows -> median, p99, max (us); forced OSQP tail (screened) "
+                 "median, max; unscreened tail median, max")
     for s in d["scaling"]:
-        t = s.get("tail_forced_osqp", {})
+        t, u = s.get("tail_forced_osqp", {}), s.get("tail_full_osqp", {})
         lines.append(f"  {s['clearance_rows']:>5} / {s['total_rows']:>5} -> {s['median_us']}, {s['p99_us']}, "
-                     f"{s['max_us']}; tail {t.get('median_us')}, {t.get('max_us')}")
+                     f"{s['max_us']}; tail {t.get('median_us')}, {t.get('max_us')}; "
+                     f"unscreened {u.get('median_us', '-')}, {u.get('max_us', '-')}")
     return "\n".join(lines)

@@ -17,7 +17,8 @@ of the calling thread (`time.thread_time_ns`, which a descheduled step does not 
   against ours and the baseline (largest torque difference, largest row violation);
 - `clamp` (the seed paper's filter) and, with `naive`, qpsolvers + OSQP at its defaults
   rebuilt each step (the tolerance pitfall: it violates rows);
-- `scaling`: the same at more clearance rows; plus the machine and its load average.
+- `scaling`: the same at more clearance rows, each with its forced OSQP tail (and, where
+  the rows are screened, the same tail on all rows); plus the machine and its load average.
 """
 
 from __future__ import annotations
@@ -196,8 +197,13 @@ def run_bench(episodes: int = 5, steps: int = 300, scaling: tuple[int, ...] = (1
         sub = states[: min(len(states), 800)]
         s, info = time_filter(f, sub)
         tail, tinfo = time_filter(full_filter(obstacles=k, warm_active_set=False)[0], sub[:300])
-        scale.append({"clearance_rows": clear, "total_rows": f.m, **s, **info,
-                      "tail_forced_osqp": {**tail, "paths": tinfo["paths"], "status": tinfo["status"]}})
+        entry = {"clearance_rows": clear, "total_rows": f.m, **s, **info,
+                 "tail_forced_osqp": {**tail, "paths": tinfo["paths"], "status": tinfo["status"]}}
+        if f.qp_screen is not None:  # the same tail without screening: OSQP on all rows
+            full_osqp = full_filter(obstacles=k, warm_active_set=False, screen_rows=1, screen_capacity=f.m)[0]
+            tail, tinfo = time_filter(full_osqp, sub[:300])
+            entry["tail_full_osqp"] = {**tail, "paths": tinfo["paths"], "status": tinfo["status"]}
+        scale.append(entry)
     out["scaling"] = scale
     load1 = os.getloadavg()
     out["load_avg_1min"] = [round(load0[0], 2), round(load1[0], 2)]  # start, end
