@@ -6,9 +6,12 @@ and the objective |tau - tau_ref|^2 measures the intervention in the command's o
 Each barrier row  a ddq >= b  becomes, with ddq = M^-1 (tau - bias),
     (a M^-1) tau >= b + a M^-1 bias,
 normalised to a unit row so one tolerance (N m) fits all. If u_ref already satisfies every
-row and the torque box it is returned unchanged (status "pass"); otherwise the slack QP of
-`qp.SlackQP` is solved; its status and the true row residuals are checked, and any failure
-or any needed slack yields the braking fallback (status "brake"), never an exception.
+row and the torque box it is returned unchanged (status "pass"): first by the certified
+acceleration-space test (`_passes`, no torque rows built), else by the torque-row check.
+Otherwise the QP is solved: the warm active set, a cold-start active set, then OSQP
+(`qp.SlackQP`; screened to a row subset when the rows are many); the true row residuals of
+the answer are checked on every row, and any failure or any needed slack yields the braking
+fallback (status "brake"), never an exception. `FilterResult.path` names what answered.
 """
 
 from __future__ import annotations
