@@ -16,7 +16,6 @@ fallback (status "brake"), never an exception. `FilterResult.path` names what an
 
 from __future__ import annotations
 
-
 import math
 import numbers
 import time
