@@ -1,0 +1,78 @@
+"""Per-step cost of the guard (semantic abstraction + shield + risk) against an env step.
+
+Runs one shielded scripted episode (config `full` without the torque-level filter, so the
+env step is the plain robosuite step) and times, per control step, `guard.check` and
+`env.step` with perf_counter; `--cprofile N` prints the N heaviest functions under the guard.
+    PYTHONPATH=$PWD .venv/bin/python scripts/profile_guard.py --task PourLiquid
+"""
+from __future__ import annotations
+
+import argparse
+import cProfile
+import pstats
+import time
+
+import numpy as np
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--task", default="PourLiquid")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--cprofile", type=int, default=0)
+    args = ap.parse_args()
+    from policy.episode import build_guard, build_policy, lab_state
+    from policy.envs_adapter import make_env
+    from policy.runtime_eval import DEFAULT_SPECS
+    from policy.shielded import ShieldedPolicy
+
+    env = make_env(args.task, args.seed)
+    obs = env.reset()
+    job = {"task": args.task, "config": "semantic", "seed": args.seed, "episode": 0, "policy": "scripted",
+           "specs": str(DEFAULT_SPECS)}
+    policy = build_policy(job, env)
+    guard = build_guard(job, env)
+    guard.modules = type(guard.modules)(planning=False, semantic=True, motion=False, risk=True)
+    sp = ShieldedPolicy(policy, guard)
+    sp.reset(args.seed)
+    t_guard: list[float] = []
+    t_step: list[float] = []
+    t_state: list[float] = []
+    check = guard.check
+
+    def timed(a, ctx):
+        t0 = time.perf_counter()
+        d = check(a, ctx)
+        t_guard.append(time.perf_counter() - t0)
+        return d
+
+    guard.check = timed
+    prof = cProfile.Profile() if args.cprofile else None
+    success = False
+    for _ in range(int(getattr(env, "horizon", 500))):
+        t0 = time.perf_counter()
+        info = {"lab_state": lab_state(env)}
+        t_state.append(time.perf_counter() - t0)
+        if prof:
+            prof.enable()
+        a = sp.act(obs, info, env)
+        if prof:
+            prof.disable()
+        t0 = time.perf_counter()
+        obs, _r, done, _ = env.step(a)
+        t_step.append(time.perf_counter() - t0)
+        success = bool(env._check_success())
+        if success or done:
+            break
+    g, s = 1000 * np.median(t_guard), 1000 * np.median(t_step)
+    print(f"{args.task} seed {args.seed}: steps {len(t_step)} success {success} changed {sp.changed_steps}")
+    print(f"guard.check median {g:.3f} ms (mean {1000 * np.mean(t_guard):.3f}, p99 {1000 * np.percentile(t_guard, 99):.3f}); "
+          f"env.step median {s:.2f} ms; guard/step {100 * g / s:.2f} %")
+    st = 1000 * np.median(t_state)
+    print(f"lab_state median {st:.3f} ms; guard + lab_state {g + st:.3f} ms = {100 * (g + st) / s:.2f} % of env.step")
+    if prof:
+        pstats.Stats(prof).sort_stats("tottime").print_stats(args.cprofile)
+
+
+if __name__ == "__main__":
+    main()
