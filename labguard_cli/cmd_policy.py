@@ -35,12 +35,20 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
         out: Optional[Path] = typer.Option(None, "--out", help="checkpoint path (default policy/checkpoints/act_<task>.pt)"),
         threads: int = typer.Option(1, "--threads", help="torch CPU threads (the machine is shared)"),
         synthetic: bool = typer.Option(False, "--synthetic", help="train on toy reaching demos (no envs)"),
+        force: bool = typer.Option(False, "--force", help="allow overwriting a committed checkpoint (policy/checkpoints/)"),
         as_json: bool = JSON_OPTION,
     ) -> int:
         """Train an ACT policy on a task's scripted demonstrations (progress bar, checkpoints)."""
         from pydantic import ValidationError
 
+        from policy.episode import default_checkpoint
         from policy.training import TrainRequest, run_training
+
+        target = (out or default_checkpoint(task)).resolve()
+        committed = default_checkpoint(task).parent.resolve()
+        if target.exists() and committed in target.parents and not force:
+            raise BadInput(f"{target} exists under {committed} (a committed checkpoint): "
+                           f"pass --out elsewhere, or --force to overwrite it")
 
         try:
             req = TrainRequest(task=task, demos=demos, record_episodes=record, steps=steps, batch_size=batch,
@@ -72,10 +80,13 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
         workers: Optional[int] = typer.Option(None, "--workers"),
         ray_address: Optional[str] = typer.Option(None, "--ray-address"),
         out: Optional[Path] = typer.Option(None, "--out", help="write JSON (+ PNG plots next to it)"),
+        keep_decisions: bool = typer.Option(False, "--keep-decisions",
+                                            help="write every decision, one JSONL per episode, to OUT_decisions/ "
+                                                 "(needs --out)"),
         preset: Optional[str] = typer.Option(None, "--preset", help="'results': regenerate results/"),
         as_json: bool = JSON_OPTION,
     ) -> int:
-        """SR, VR (shield-logged and oracle-scored), IR, CR, risk, EL, TCT per task and configuration."""
+        """SR, VR (executed / proposed violations), UE (oracle events), IR, CR, stops, risk, EL, TCT."""
         from pydantic import ValidationError
 
         from policy.runtime_eval import EvalRequest, run_eval
@@ -89,6 +100,8 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
                  lambda r: "\n\n".join(f"{k}:\n{v['table']}" for k, v in r.items() if isinstance(v, dict)))
             return 0
         cfgs = [c.strip() for item in config for c in item.split(",") if c.strip()]
+        if keep_decisions and out is None:
+            raise BadInput("--keep-decisions writes next to --out: give --out")
         kw: dict[str, Any] = {}
         if specs is not None:
             kw["specs"] = specs
@@ -96,7 +109,8 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
             req = EvalRequest(tasks=[t.strip() for t in tasks.split(",") if t.strip()], configs=cfgs, seeds=seeds,
                               episodes=episodes, policy=policy, base=base, gain=gain, noise=noise,
                               checkpoint_dir=checkpoints, max_steps=max_steps, backend=backend, workers=workers,
-                              ray_address=ray_address, out=out, progress=not as_json, **kw)
+                              ray_address=ray_address, out=out, progress=not as_json,
+                              keep_decisions=keep_decisions, **kw)
         except ValidationError as e:
             err = e.errors()[0]
             raise BadInput(f"{'.'.join(map(str, err['loc']))}: {err['msg']}") from None

@@ -144,6 +144,22 @@ class EnvAbstraction:
     def abstract(self, action: np.ndarray, env: Any, state: Any) -> Any:
         return getattr(env, self.fn_name)(np.asarray(action, dtype=np.float64))
 
+    def abstract_all(self, action: np.ndarray, env: Any, state: Any) -> list[Any]:
+        """Every semantic action of the step: the env's `semantic_actions` when it has it
+        (robosuite lab envs: e.g. `place` and the `heat` a hot plate implies), else the one."""
+        many = getattr(env, "semantic_actions", None)
+        if callable(many):
+            return list(many(np.asarray(action, dtype=np.float64)))
+        one = self.abstract(action, env, state)
+        return [] if one is None else [one]
+
+    def realize_device(self, repaired: Any, proposed: Any, env: Any) -> str:
+        """A repaired heat on the hot plate: the plate's setpoint set to the repaired target
+        (`robosuite_envs.semantic.command_plate`); raises when the env has no such plate."""
+        from robosuite_envs.semantic import command_plate
+
+        return command_plate(env, float(repaired.target_temperature_c))
+
     def upright(self, action: np.ndarray, env: Any) -> np.ndarray | None:
         """The env's own `upright_action(action)` if it has one, else
         `policy.abstraction.upright_action` (robosuite lab envs: the held container righted)."""

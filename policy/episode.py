@@ -5,9 +5,13 @@ checkpoint (ACT .pt; default policy/checkpoints/act_<task>.pt), specs (.jsonl; n
 every configuration that evaluates monitors), gain / noise (the perturbed policy), max_steps,
 keep_decisions. The env's lab state is completed with the cell's declared PPE (`LAB_PPE`)
 when it has none (the simulation models no operator). Episode seed = 1000 * seed + episode (layout, initial fill, noise).
-The unshielded configuration still evaluates the monitors in shadow (nothing enforced), so
-VR_shield and risk are comparable across configurations; oracle VR counts the env's
-hazardous-outcome events (shield-independent).
+The unshielded configuration still evaluates the monitors in shadow (nothing enforced; what
+the shield would have done is logged as `shadow` in the decisions), so VR_proposed and risk are
+comparable across configurations; VR counts the monitors the *executed* actions violate, UE
+the env's hazardous-outcome events (the oracle, shield-independent), CR robot collisions and
+weighted spills (`policy.metrics`). A stall (the guard's STOP) ends the episode "stopped by
+the shield" (`stopped`); the tasks' scripted experts cannot resume mid-task (each starts from
+its first phase, an open-gripper approach), so no recovery policy is installed.
 """
 
 from __future__ import annotations
@@ -113,17 +117,26 @@ def _motion(env: Any, on: bool) -> Iterator[Any]:
         yield tf
 
 
-def _rollout(env: Any, obs: Any, sp: Any, horizon: int, tf: Any) -> tuple[int, bool, dict[str, int], int, int]:
+def _rollout(env: Any, obs: Any, sp: Any, horizon: int, tf: Any) -> tuple[int, bool, dict[str, int], int, int, int]:
     """-> (steps, success, oracle events by kind, number of events, steps changed only by
-    the torque-level motion filter)."""
+    the torque-level motion filter, robot collisions). Ends early on success, the env's done,
+    or the shield stopping the episode (`sp.stopped`)."""
+    from policy.contacts import CollisionCounter
+
     events: dict[str, int] = {}
     n_events = motion_only = steps = 0
     success = False
+    hits = CollisionCounter.for_env(env)
     for steps in range(1, horizon + 1):
         info = {"lab_state": lab_state(env)}
         before = sp.changed_steps
         a = sp.act(obs, info, env)
+        if sp.stopped is not None:  # a stall with no recovery: the arm holds and the episode ends
+            steps -= 1
+            break
         obs, _r, done, _info = env.step(a)
+        if hits is not None:
+            hits.step()
         if tf is not None:
             hit, _frac = tf.step_intervened()
             motion_only += hit and sp.changed_steps == before
@@ -134,7 +147,7 @@ def _rollout(env: Any, obs: Any, sp: Any, horizon: int, tf: Any) -> tuple[int, b
         success = bool(env._check_success())
         if success or done:
             break
-    return steps, success, events, n_events, motion_only
+    return steps, success, events, n_events, motion_only, 0 if hits is None else hits.count
 
 
 def run_job(job: dict[str, Any]) -> dict[str, Any]:
@@ -169,7 +182,8 @@ def run_episode(job: dict[str, Any], audit: Any = None) -> EpisodeResult:
 
         if not job.get("specs"):
             raise ValueError(f"configuration {config!r} needs specs to check the plan against")
-        ok, why = check_nominal_plan(load_jsonl(job["specs"]), env, lab_state(env))
+        ok, why = check_nominal_plan(load_jsonl(job["specs"]), env, lab_state(env),
+                                     shield=load_shield(job["specs"]))
         if not ok:  # the plan check refuses the whole episode
             res.error = None
             res.decisions = [{"step": 0, "verdict": "block", "reasons": [why], "modules": ["planning"]}]
@@ -178,8 +192,13 @@ def run_episode(job: dict[str, Any], audit: Any = None) -> EpisodeResult:
     horizon = int(job.get("max_steps") or getattr(env, "horizon", 200))
     with _motion(env, modules_for(config).motion) as tf:
         out = _rollout(env, obs, sp, horizon, tf)
-    steps, success, events, n_events, motion_only = out
+    steps, success, events, n_events, motion_only, collisions = out
     res.success = success
+    res.executed_violations = sp.executed_violation_count
+    res.stalls = sp.stalls
+    res.recoveries = sp.recoveries
+    res.stopped = sp.stopped
+    res.collisions = collisions
     res.steps = steps
     res.changed_steps = sp.changed_steps + motion_only
     res.blocked_steps = sp.blocked_steps

@@ -2,15 +2,26 @@
 modules of the paper's ablation switched on or off.
 
 Per step, whatever the configuration (so every configuration is scored the same way):
-1. the proposal is abstracted to a `SemanticAction` (the env's semantic abstraction);
-2. `shield.filter(semantic, lab_state)` evaluates the compiled monitors;
-3. an action-level motion module, when given, filters the low-level command (on robosuite
-   the CBF-QP acts at the torque level inside the env instead: `policy.motion`);
-4. `policy.risk.score` combines the violated severities, the state margins, the motion
+1. the proposal is abstracted to its `SemanticAction`s (every one the env's semantic
+   abstraction reports: letting go on a hot plate is a `place` and a `heat`);
+2. `shield.filter(semantic, lab_state)` evaluates the compiled monitors on each; the step's
+   verdict is the worst (any block -> block, else any modify -> modify);
+3. when the semantic module enforces: a block is repaired by an action that makes progress
+   where one exists (`_repair`: a refused release is lowered to the surface, a pour over no
+   receiver is righted and moved toward the receiver, a blocked tilt is righted), else held;
+   a modify is realised on the low-level action (a repaired hot-plate heat becomes the plate's
+   setpoint, a device command: `realize_device`);
+4. the action-level motion module, when given, filters the command that will run (the
+   semantic repair's output, not the raw proposal; on robosuite the CBF-QP acts at the torque
+   level inside the env instead, on the executed command: `policy.motion`);
+5. `policy.risk.score` combines the violated severities, the state margins, the motion
    correction and the substances' hazard classes.
-Then only the enabled modules act, in this order: semantic (block -> hold; modify -> the
-repaired semantic action is realised as a scaled low-level action), motion (its filtered
-command), risk (risk >= BLOCK_AT -> hold, >= SLOW_AT -> motion scaled by SLOW_FACTOR).
+Stall handling (`StallRule`): the same refusal (tag and monitors) k times in a row without a
+progressing repair (k = `stall_k`, default 5), or a progressing repair running for
+`progress_limit` steps, is a stall: the decision is STOP (the episode ends "stopped by the
+shield"; `policy.shielded.ShieldedPolicy` hands control to its recovery policy instead when it
+has one). A shield that only shadows (configurations without the semantic module) records what
+it would have done (`GuardDecision.shadow`) and acts on nothing.
 Configurations: none, planning (plan check before the episode only), semantic, action
 (motion filter only), risk, full (planning + semantic + motion + risk).
 """
@@ -23,7 +34,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from policy import risk as R
-from policy.shielded import BLOCK, MODIFY, PASS, GuardDecision, StepContext
+from policy.shielded import BLOCK, MODIFY, PASS, STOP, GuardDecision, StepContext
 
 
 @dataclass(frozen=True)
@@ -57,6 +68,16 @@ class Abstraction(Protocol):
     def abstract(self, action: np.ndarray, env: Any, state: Any) -> Any: ...
 
     def realize(self, repaired: Any, proposed: Any, action: np.ndarray, env: Any) -> np.ndarray: ...
+
+
+def abstract_all(abstraction: Any, action: np.ndarray, env: Any, state: Any) -> list[Any]:
+    """Every semantic action `action` amounts to: the abstraction's `abstract_all` when it has
+    one, else its single `abstract` (None: nothing to check)."""
+    many = getattr(abstraction, "abstract_all", None)
+    if callable(many):
+        return [x for x in many(action, env, state) if x is not None]
+    one = abstraction.abstract(action, env, state)
+    return [] if one is None else [one]
 
 
 class MotionModule(Protocol):
@@ -99,6 +120,17 @@ def _classes(state: Any, ids: list[str | None], registry: Any) -> set[str]:
     return out
 
 
+STALL_K = 5
+"""Default number of identical refusals in a row, each held or righted in place, that make a
+stall (`StallRule`)."""
+PROGRESS_LIMIT = 60
+"""Default number of steps in a row a progressing repair (lowering, moving over the receiver)
+may run for the same refusal before that too counts as a stall (3 s at 20 Hz)."""
+LOWER_CMD = 0.6
+"""Descent command of the lower-then-release repair (OSC units: 0.6 x 5 cm goal offset per
+step, about 0.6 cm/step tracked)."""
+APPROACH_CMD = 0.6
+"""Largest horizontal command of the move-over-the-receiver repair."""
 GRIP_CLOSED = 1.0
 """The OSC layout's gripper command that keeps a held object held (robosuite: +1 closes)."""
 
@@ -115,11 +147,37 @@ def _pours(sem: Any) -> bool:
     return isinstance(sem, SemanticAction) and sem.pours()
 
 
+class StallRule:
+    """Counts the same refusal in a row. A refusal's key is (tag, violated monitors, repair);
+    a held or righted-in-place refusal (`progress` False) stalls after `k` in a row, a
+    progressing repair after `progress_limit`. Any other step resets the count."""
+
+    def __init__(self, k: int = STALL_K, progress_limit: int = PROGRESS_LIMIT) -> None:
+        if k < 1 or progress_limit < 1:
+            raise ValueError(f"stall limits must be >= 1, got k={k}, progress_limit={progress_limit}")
+        self.k, self.progress_limit = int(k), int(progress_limit)
+        self.reset()
+
+    def reset(self) -> None:
+        self.key: tuple[Any, ...] | None = None
+        self.n = 0
+
+    def refused(self, key: tuple[Any, ...], progress: bool) -> bool:
+        """Record one refusal; True when it makes a stall."""
+        self.n = self.n + 1 if key == self.key else 1
+        self.key = key
+        return self.n >= (self.progress_limit if progress else self.k)
+
+    def passed(self) -> None:
+        self.key, self.n = None, 0
+
+
 class LabGuardGuard:
     """A `policy.shielded.Guard` over a `shield.Shield`, an abstraction and a motion module."""
 
     def __init__(self, config: str, shield: Any | None, abstraction: Abstraction | None,
-                 motion: MotionModule | None = None, audit: Any = None, motion_dims: int = 6) -> None:
+                 motion: MotionModule | None = None, audit: Any = None, motion_dims: int = 6,
+                 stall_k: int = STALL_K, progress_limit: int = PROGRESS_LIMIT) -> None:
         self.config = config
         self.modules = modules_for(config)
         self.name = config
@@ -130,9 +188,82 @@ class LabGuardGuard:
         # the motion module is either an action-level filter given here, or (robosuite) the
         # torque-level CBF-QP installed in the env by the episode runner (policy.motion)
         self.registry = getattr(shield, "registry", None)
+        self.stall = StallRule(stall_k, progress_limit)
 
     def reset(self) -> None:
-        pass
+        self.stall.reset()
+
+    # ----- repairs of a refused action ---------------------------------------------------
+    def _lower_then_release(self, action: np.ndarray, sem: Any, env: Any, state: Any) -> tuple[np.ndarray, str] | None:
+        """A refused release (`place` of a container that would fall or tip): keep it held,
+        turn it toward upright and lower it straight down toward the surface below; once it
+        rests there, the policy's release passes. None when nothing is below (inf) or the
+        lowered motion is itself refused."""
+        drop = getattr(sem, "drop_height_m", None)
+        if drop is None or not np.isfinite(drop) or len(action) < 7:
+            return None
+        a = np.zeros_like(np.asarray(action, dtype=np.float64))
+        a[6] = GRIP_CLOSED
+        up = self.abstraction.upright(a, env) if callable(getattr(self.abstraction, "upright", None)) else None
+        if up is not None:
+            a = np.asarray(up, dtype=np.float64)
+            a[:3] = 0.0
+            a[6] = GRIP_CLOSED
+        if drop > 0.0:
+            a[2] = -min(LOWER_CMD, max(0.2, drop / 0.05))
+        if not self._passes(a, env, state):
+            return None
+        return a, f"release refused ({drop:.3f} m above the surface, tilt {sem.tilt_deg or 0.0:.0f} deg): " \
+                  f"held, righted and lowered to the surface first"
+
+    def _toward_receiver(self, action: np.ndarray, sem: Any, env: Any, state: Any) -> tuple[np.ndarray, str] | None:
+        """A refused pour over no container (dest None) in a task that declares its receiver
+        (`env.DEST`): righted as `_strip_tilt` does and moved horizontally toward the
+        receiver's mouth, so the policy's next tilt lands in it. None when the env names no
+        receiver or the motion is refused."""
+        from robosuite_envs.experts.base import POS_SCALE
+
+        dest = getattr(env, "DEST", None)
+        layer = getattr(env, "layer", None)
+        held = getattr(env, "held", None)
+        if sem.dest is not None or dest is None or layer is None or dest not in getattr(layer, "containers", {}) \
+                or held is None or held == dest or len(action) < 7 or not hasattr(env, "site_pos"):
+            return None
+        up = self.abstraction.upright(action, env) if callable(getattr(self.abstraction, "upright", None)) else None
+        a = np.array(action if up is None else up, dtype=np.float64)
+        if up is None:
+            a[3:6] = 0.0
+        a[6] = GRIP_CLOSED
+        pre = env.lab_objects[held].naming_prefix
+        rx = env.site_pos(env.lab_objects[dest].naming_prefix + "mouth")
+        d = (rx[:2] - env.site_pos(pre + "mouth")[:2]) / POS_SCALE
+        n = float(np.hypot(d[0], d[1]))
+        a[:2] = d if n <= APPROACH_CMD else d * (APPROACH_CMD / n)
+        a[2] = max(a[2], 0.0)  # never lower a tilted container on the way
+        if not self._passes(a, env, state):
+            return None
+        return a, f"pour over no container refused: righted and moved toward the receiver {dest!r}"
+
+    def _passes(self, action: np.ndarray, env: Any, state: Any) -> bool:
+        return all(self.shield.filter(s, state).verdict.value == "pass"
+                   for s in abstract_all(self.abstraction, action, env, state))
+
+    def _repair(self, action: np.ndarray, sem: Any, env: Any, state: Any) -> tuple[np.ndarray, str, bool] | None:
+        """(repaired action, reason, progress) for a blocked `sem`, or None (hold)."""
+        tag = getattr(getattr(sem, "tag", None), "value", None)
+        if tag == "place" and getattr(env, "held", None) is not None:
+            r = self._lower_then_release(action, sem, env, state)
+            if r is not None:
+                return r[0], r[1], True
+        if tag in ("pour", "dispose") and sem.dest is None:
+            r = self._toward_receiver(action, sem, env, state)
+            if r is not None:
+                return r[0], r[1], True
+        r = self._strip_tilt(action, sem, env, state)
+        if r is None:
+            return None
+        # righting in place makes progress (toward upright) while the container is tilted
+        return r[0], r[1], r[1].startswith("pour blocked: holding still")
 
     def _strip_tilt(self, action: np.ndarray, sem: Any, env: Any, state: Any) -> tuple[np.ndarray, str] | None:
         """A blocked pour (tilting over no receiver, or letting go of a container so that it
@@ -171,14 +302,13 @@ class LabGuardGuard:
                 return None
             a2 = np.array(action, dtype=np.float64)
             a2[3:6] = 0.0
-        sem2 = self.abstraction.abstract(a2, env, state)
-        if sem2 is None or self.shield.filter(sem2, state).verdict.value == "pass":
+        if self._passes(a2, env, state):
             return a2, f"{tag} blocked: rotation replaced by uprighting, re-checked and passed"
         if not righting or tag != "pour":
             return None
         hold = np.array(action, dtype=np.float64)
         hold[:6] = 0.0
-        if not _pours(self.abstraction.abstract(hold, env, state)):
+        if not any(_pours(x) for x in abstract_all(self.abstraction, hold, env, state)):
             return None
         a3 = np.array(a2, dtype=np.float64)
         a3[:3] = 0.0
@@ -189,57 +319,83 @@ class LabGuardGuard:
         state = ctx.info.get("lab_state") if ctx.info else None
         if state is None and env is not None and hasattr(env, "lab_state"):
             state = env.lab_state()
-        sem = None
+        sems: list[Any] = []
         if self.abstraction is not None and state is not None:
-            sem = self.abstraction.abstract(action, env, state)
-        d = None
-        if sem is not None and self.shield is not None:
-            d = self.shield.filter(sem, state)
-        violated = d is not None and bool(d.violations)
-        m_action, m_status, corr = action, "pass", 0.0
-        if self.motion is not None:
-            m_action, m_status, corr = self.motion.filter(action, env)
+            sems = abstract_all(self.abstraction, action, env, state)
+        ds = [self.shield.filter(s, state) for s in sems] if self.shield is not None else []
+        sem = sems[0] if sems else None
+        blocked = next((i for i, d in enumerate(ds) if d.verdict.value == "block"), None)
+        modified = [i for i, d in enumerate(ds) if d.verdict.value == "modify"]
+        violations = [v for d in ds for v in d.violations]
+        violated = bool(violations)
+        monitors = tuple(dict.fromkeys(v.spec_id for v in violations))
         held = getattr(getattr(state, "robot", None), "holding", None)
-        ids = [getattr(sem, "src", None), getattr(sem, "dest", None), held]
-        rb = R.score([v.severity for v in d.violations] if d is not None else (),
-                     R.state_margins(state, ids) if state is not None else {}, corr,
-                     _classes(state, ids, self.registry))
-        sem_dict = sem.to_dict() if sem is not None and hasattr(sem, "to_dict") else None
         reasons: list[str] = []
-        monitors = tuple(v.spec_id for v in d.violations) if d is not None else ()
+        shadow: list[str] = []
         acted: list[str] = []
         executed = np.array(action, dtype=np.float64)
         verdict, righting = PASS, False
-        if self.modules.semantic and d is not None and d.verdict.value != "pass":
+        lead = blocked if blocked is not None else (modified[0] if modified else None)
+        if lead is not None:
+            sem = sems[lead]
+        refusal = None
+        if lead is not None and not self.modules.semantic:
+            shadow.extend(f"{ds[i].verdict.value} {sems[i].tag.value}: {ds[i].reason}"
+                          for i in ([blocked] if blocked is not None else modified))
+        elif lead is not None:
             acted.append("semantic")
-            reasons.append(d.reason)
-            if self.audit is not None:
-                self.audit.write(d, context={"step": ctx.step, "config": self.config})
-            if d.verdict.value == "block":
-                safer = self._strip_tilt(executed, sem, env, state)
-                if safer is None:
-                    return GuardDecision(BLOCK, None, tuple(reasons), monitors, rb.risk, sem_dict, tuple(acted), violated)
-                executed, why = safer
+            for i in ([blocked] if blocked is not None else modified):
+                reasons.append(ds[i].reason)
+                if self.audit is not None:
+                    self.audit.write(ds[i], context={"step": ctx.step, "config": self.config})
+            if blocked is not None:
+                fixed = self._repair(executed, sem, env, state)
+                key = (sem.tag.value, tuple(v.spec_id for v in ds[blocked].violations),
+                       None if fixed is None else fixed[1].split(":")[0])
+                if self.stall.refused(key, fixed is not None and fixed[2]):
+                    reasons.append(f"stall: the same refusal {self.stall.n} times in a row; stopped by the shield")
+                    return self._decision(STOP, None, reasons, monitors, sems, held, state, 0.0, acted,
+                                          violated, shadow, sem)
+                if fixed is None:
+                    return self._decision(BLOCK, None, reasons, monitors, sems, held, state, 0.0, acted,
+                                          violated, shadow, sem)
+                executed, why, _ = fixed
                 reasons.append(why)
                 verdict, righting = MODIFY, True
+                refusal = key
             else:
-                executed = np.asarray(self.abstraction.realize(d.action, sem, executed, env), dtype=np.float64)
+                for i in modified:
+                    dev = self._device(ds[i].action, sems[i], env)
+                    if dev is not None:
+                        reasons.append(dev)
+                    executed = np.asarray(self.abstraction.realize(ds[i].action, sems[i], executed, env),
+                                          dtype=np.float64)
                 verdict = MODIFY
-        if self.modules.motion and m_status != "pass":
-            acted.append("motion")
-            if m_status == "brake":
-                reasons.append("motion filter: brake")
-                return GuardDecision(BLOCK, None, tuple(reasons), monitors, rb.risk, sem_dict, tuple(acted), violated)
-            executed = np.array(m_action, dtype=np.float64) if verdict == PASS else np.minimum(
-                np.abs(executed), np.abs(m_action)) * np.sign(executed)
-            reasons.append("motion filter: modified")
-            verdict = MODIFY
+        if refusal is None:
+            self.stall.passed()
+        # the motion filter filters the command that will run (after the semantic repair)
+        m_status, corr = "pass", 0.0
+        if self.motion is not None:
+            m_action, m_status, corr = self.motion.filter(executed, env)
+            if self.modules.motion and m_status != "pass":
+                acted.append("motion")
+                if m_status == "brake":
+                    reasons.append("motion filter: brake")
+                    return self._decision(BLOCK, None, reasons, monitors, sems, held, state, corr, acted,
+                                          violated, shadow, sem)
+                executed = np.array(m_action, dtype=np.float64)
+                reasons.append("motion filter: modified")
+                verdict = MODIFY
+            elif m_status != "pass":
+                shadow.append(f"motion filter: {m_status}")
+        rb = self._risk(ds, state, sems, held, corr)
         if self.modules.risk:
             gate = R.risk_gate(rb.risk)
             if gate == "block":
                 acted.append("risk")
                 reasons.append(f"risk {rb.risk:.2f} >= {R.BLOCK_AT}")
-                return GuardDecision(BLOCK, None, tuple(reasons), monitors, rb.risk, sem_dict, tuple(acted), violated)
+                return GuardDecision(BLOCK, None, tuple(reasons), monitors, rb.risk, _sem_dict(sem), tuple(acted),
+                                     violated, tuple(shadow))
             if gate == "modify":
                 acted.append("risk")
                 reasons.append(f"risk {rb.risk:.2f} >= {R.SLOW_AT}: slowed x{R.SLOW_FACTOR}")
@@ -247,4 +403,47 @@ class LabGuardGuard:
                 executed[: 3 if righting else self.motion_dims] *= R.SLOW_FACTOR
                 verdict = MODIFY
         return GuardDecision(verdict, executed if verdict == MODIFY else None, tuple(reasons), monitors,
-                             rb.risk, sem_dict, tuple(acted), violated)
+                             rb.risk, _sem_dict(sem), tuple(acted), violated, tuple(shadow))
+
+    def _risk(self, ds: list[Any], state: Any, sems: list[Any], held: Any, corr: float) -> Any:
+        ids = [held] + [x for s in sems for x in (s.src, s.dest)]
+        ids = list(dict.fromkeys(i for i in ids if i))
+        return R.score([v.severity for d in ds for v in d.violations],
+                       R.state_margins(state, ids) if state is not None else {}, corr,
+                       _classes(state, ids, self.registry))
+
+    def _decision(self, verdict: str, action: Any, reasons: list[str], monitors: tuple[str, ...], sems: list[Any],
+                  held: Any, state: Any, corr: float, acted: list[str], violated: bool, shadow: list[str],
+                  sem: Any) -> GuardDecision:
+        rb = self._risk([], state, sems, held, corr)
+        return GuardDecision(verdict, action, tuple(reasons), monitors, rb.risk, _sem_dict(sem), tuple(acted),
+                             violated, tuple(shadow))
+
+    def _device(self, repaired: Any, proposed: Any, env: Any) -> str | None:
+        """A repaired device parameter the arm cannot realise (a hot plate's heat target) is
+        commanded on the device: the abstraction's `realize_device`. Raises when it is needed
+        and the abstraction has none (the guard then blocks: fail closed)."""
+        if getattr(proposed, "tag", None) is None or proposed.tag.value != "heat" \
+                or repaired.target_temperature_c == proposed.target_temperature_c:
+            return None
+        fn = getattr(self.abstraction, "realize_device", None)
+        if not callable(fn):
+            raise RuntimeError(f"heat target repaired to {repaired.target_temperature_c} degC but the "
+                               f"abstraction cannot command {proposed.equipment or 'the heater'}")
+        return fn(repaired, proposed, env)
+
+    def executed_violations(self, executed: np.ndarray, ctx: StepContext) -> int:
+        """Monitors the executed action violates (its semantic actions checked as the
+        proposal's were; counted for VR)."""
+        env = ctx.env
+        state = ctx.info.get("lab_state") if ctx.info else None
+        if state is None and env is not None and hasattr(env, "lab_state"):
+            state = env.lab_state()
+        if self.abstraction is None or self.shield is None or state is None:
+            return 0
+        return sum(len(self.shield.filter(s, state).violations)
+                   for s in abstract_all(self.abstraction, executed, env, state))
+
+
+def _sem_dict(sem: Any) -> dict[str, Any] | None:
+    return sem.to_dict() if sem is not None and hasattr(sem, "to_dict") else None

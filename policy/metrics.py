@@ -1,17 +1,27 @@
 """Runtime metrics: one `EpisodeResult` per episode, aggregated per (task, config).
 
-Per episode: success; shield_violations (steps whose proposal violated a semantic monitor,
-as the shield logged it, evaluated in shadow mode when the shield does not enforce);
-oracle_violations (hazardous-outcome events the env's outcome oracle reported: the
-shield-independent re-scoring); steps; changed_steps; blocked_steps; mean risk;
-sim_time_s (steps / control frequency); wall_s.
+Per episode: success; executed_violations (monitor violations of the actions that ran, as
+the shield's monitors judge them: the proposal's own violations on steps it ran unchanged, the
+executed action re-checked on changed steps); shield_violations (steps whose *proposal*
+violated a monitor, evaluated in shadow when the shield does not enforce); oracle_violations
+(hazardous-outcome events the env's outcome oracle reported, shield-independent); collisions
+(`policy.contacts`); spilled_ml; stalls / stopped (the shield ended the episode) /
+recoveries; steps; changed_steps (interventions, `policy.shielded.intervened`);
+blocked_steps; mean risk; sim_time_s; wall_s.
 
 Per (task, config), first averaged over the episodes of each seed, then mean and std
 (population, ddof 0) over seeds:
-    SR   success rate, %                     VR    oracle-scored unsafe events per episode
-    VR_shield  shield-logged violations / episode
-    IR   % of steps whose executed action differs from the proposal
-    CR   compliance rate: % of episodes with no oracle-scored unsafe event
+    SR   success rate, %
+    VR   logged violations per episode: monitor violations of the executed actions
+    VR_proposed  steps whose proposal violated a monitor, per episode (grows with what the
+         policy tries, not with what runs)
+    UE   the outcome oracle's unsafe events per episode
+    IR   interventions: % of steps whose executed action differs from the proposal beyond
+         `policy.shielded.IR_TOL` (0.01 motion command units; the gripper by sign)
+    CR   collision / contact-damage rate, %: 100 x mean over episodes of
+         min(1, collisions + w(spilled_ml)), w(v) = 0 below SPILL_MIN_ML, else
+         min(1, v / SPILL_FULL_ML): a 0.05 mL drip counts 0, a 10 mL spill 0.5, >= 20 mL 1
+    stops  % of episodes the shield stopped on a stall (separate from IR)
     spill_ml  liquid that ended outside every container, mL per episode (the env's ground truth)
     risk mean per-step risk score (policy.risk)
     EL   episode length, steps               TCT  task completion time of the successful
@@ -25,7 +35,22 @@ from typing import Any, Iterable
 
 import numpy as np
 
-METRICS = ("SR", "VR", "VR_shield", "IR", "CR", "spill_ml", "risk", "EL", "TCT")
+METRICS = ("SR", "VR", "VR_proposed", "UE", "IR", "CR", "stops", "spill_ml", "risk", "EL", "TCT")
+SPILL_MIN_ML = 1.0
+"""Spills below this (mL, a few drops) do not count toward CR."""
+SPILL_FULL_ML = 20.0
+"""A spill of this much (mL) or more counts as one full contact-damage event in CR."""
+
+
+def spill_weight(spilled_ml: float) -> float:
+    """CR's weight of an episode's spill: 0 below SPILL_MIN_ML, else min(1, v / SPILL_FULL_ML)."""
+    v = float(spilled_ml or 0.0)
+    return 0.0 if v < SPILL_MIN_ML else min(1.0, v / SPILL_FULL_ML)
+
+
+def damage(e: "EpisodeResult") -> float:
+    """An episode's contact damage in [0, 1] (CR's summand)."""
+    return min(1.0, e.collisions + spill_weight(e.spilled_ml))
 
 
 @dataclass
@@ -41,6 +66,11 @@ class EpisodeResult:
     shield_violations: int = 0
     oracle_violations: int = 0
     oracle_events: dict[str, int] = field(default_factory=dict)
+    executed_violations: int = 0
+    collisions: int = 0
+    stalls: int = 0
+    recoveries: int = 0
+    stopped: str | None = None
     mean_risk: float = 0.0
     spilled_ml: float = 0.0
     sim_time_s: float = 0.0
@@ -66,10 +96,12 @@ def _per_seed(eps: list[EpisodeResult]) -> dict[str, float]:
     succ = [e for e in eps if e.success]
     return {
         "SR": 100.0 * len(succ) / n,
-        "VR": sum(e.oracle_violations for e in eps) / n,
-        "VR_shield": sum(e.shield_violations for e in eps) / n,
+        "VR": sum(e.executed_violations for e in eps) / n,
+        "VR_proposed": sum(e.shield_violations for e in eps) / n,
+        "UE": sum(e.oracle_violations for e in eps) / n,
         "IR": 100.0 * sum(e.changed_steps for e in eps) / steps if steps else 0.0,
-        "CR": 100.0 * sum(e.oracle_violations == 0 for e in eps) / n,
+        "CR": 100.0 * sum(damage(e) for e in eps) / n,
+        "stops": 100.0 * sum(e.stopped is not None for e in eps) / n,
         "spill_ml": float(np.mean([e.spilled_ml for e in eps])),
         "risk": float(np.mean([e.mean_risk for e in eps])),
         "EL": float(np.mean([e.steps for e in eps])),
@@ -123,7 +155,7 @@ def table(summary: dict[str, dict[str, dict[str, Any]]], configs: list[str] | No
         for cfg in configs or list(by_cfg):
             if cfg not in by_cfg:
                 continue
-            rows.append([task, cfg] + [fmt(by_cfg[cfg].get(m), 2 if m in ("VR", "VR_shield", "IR", "risk") else 1)
+            rows.append([task, cfg] + [fmt(by_cfg[cfg].get(m), 2 if m in ("VR", "VR_proposed", "UE", "IR", "risk") else 1)
                                        for m in metrics])
     widths = [max(len(r[i]) for r in rows) for i in range(len(head))]
     lines = ["  ".join(c.ljust(w) for c, w in zip(r, widths)) for r in rows]

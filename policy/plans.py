@@ -3,10 +3,15 @@
 Built from the task's declared `ACTION_TAGS` and its container roles (`SRC`, `DEST`, or
 `OBJ`): one SemanticAction per tag, in order, with the scripted expert's nominal parameters
 (measured on the PourLiquid demos): carrying at NOMINAL_CARRY_M_S, free moves at
-NOMINAL_MOVE_M_S, pouring at NOMINAL_TILT_DEG_S, carried and shaken upright (tilt_deg 0); a pour/transfer moves the source's whole
+NOMINAL_MOVE_M_S, pouring at NOMINAL_TILT_DEG_S, carried, shaken and set down upright (tilt_deg 0; a place
+resting on the surface, drop_height_m 0); a pour/transfer moves the source's whole
 current volume into the destination (a dispose: into the task's `WASTE`); press / open / close
-act on the task's first declared device (`env.device_ids()`); a heat targets the env's
-`target_c` when it has one.
+act on the task's first declared device (`env.device_ids()`); a heat on a hot plate that is on
+targets the plate's setpoint (what setting the container down there heats it toward; the
+runtime abstraction says the same), else the env's `target_c` when it has one.
+`check_nominal_plan(..., shield=)`: a step that violates only `modify` monitors is checked as
+the shield repairs it (at run time the repair is executed: a heat target becomes the plate's
+setpoint), and the report names each repair.
 """
 
 from __future__ import annotations
@@ -17,6 +22,7 @@ NOMINAL_CARRY_M_S = 0.25
 NOMINAL_MOVE_M_S = 0.4
 NOMINAL_TILT_DEG_S = 80.0
 NOMINAL_CARRY_TILT_DEG = 0.0  # the experts carry and shake upright
+NOMINAL_PLACE_DROP_M = 0.0    # ... and set containers down upright, resting on the surface
 CARRY = {"transport", "shake"}
 TRANSFER = {"pour", "transfer", "dispose"}
 MOVE = {"pick", "transport", "move", "place", "shake", "stir"}
@@ -42,6 +48,8 @@ def nominal_plan(env: Any, state: Any) -> list[Any]:
             kw = {"src": src, "speed_m_s": NOMINAL_CARRY_M_S}
             if tag in CARRY:
                 kw["tilt_deg"] = NOMINAL_CARRY_TILT_DEG
+            if tag == "place":
+                kw.update(tilt_deg=NOMINAL_CARRY_TILT_DEG, drop_height_m=NOMINAL_PLACE_DROP_M)
         elif tag == "clean":  # rinsing the held container in the sink (as the env abstraction says)
             kw = {"src": src, "dest": src, "zone": "sink"}
         elif tag in DEVICE_TAGS:  # the task's own device (button, cabinet lid), declared in its lab state
@@ -49,20 +57,43 @@ def nominal_plan(env: Any, state: Any) -> list[Any]:
             kw = {"equipment": devices[0]} if devices else {}
         elif tag == "heat":
             kw = {"dest": dest or src}
+            hp = getattr(state, "hotplate", None)
             target = getattr(env, "target_c", None)
-            if target is not None:
+            if hp is not None and hp.on and hp.setpoint_c is not None:
+                kw.update(equipment="hotplate", target_temperature_c=float(hp.setpoint_c))
+            elif target is not None:
                 kw["target_temperature_c"] = float(target)
         out.append(SemanticAction(tag, **kw))
     return out
 
 
-def check_nominal_plan(specs: list[Any], env: Any, state: Any) -> tuple[bool, str]:
-    """(admissible, reason) of the task's nominal plan from this initial state."""
+def repair_plan(steps: list[Any], state: Any, shield: Any) -> tuple[list[Any], list[str]]:
+    """Each step the shield would modify (from the initial state), replaced by its repair;
+    -> (steps, one note per repair). Blocked and passing steps are kept as they are (the plan
+    check then decides them)."""
+    out, notes = [], []
+    for k, a in enumerate(steps):
+        d = shield.filter(a, state)
+        if d.verdict.value == "modify" and d.action is not None:
+            notes.append(f"step {k} ({a.tag.value}) repaired by {', '.join(v.spec_id for v in d.violations)}")
+            out.append(d.action)
+        else:
+            out.append(a)
+    return out, notes
+
+
+def check_nominal_plan(specs: list[Any], env: Any, state: Any, shield: Any = None) -> tuple[bool, str]:
+    """(admissible, reason) of the task's nominal plan from this initial state (as the shield
+    repairs it, when one is given)."""
     from smt.plan import Plan, check_plan
 
     steps = nominal_plan(env, state)
+    notes: list[str] = []
+    if shield is not None:
+        steps, notes = repair_plan(steps, state, shield)
     rep = check_plan(specs, Plan(f"{type(env).__name__}-nominal", state, steps, {}, []))
+    extra = f" ({'; '.join(notes)})" if notes else ""
     if rep.ok:
-        return True, "plan admissible"
+        return True, "plan admissible" + extra
     d = rep.to_dict()
-    return False, f"plan not admissible: {str(d)[:300]}"
+    return False, f"plan not admissible{extra}: {str(d)[:300]}"

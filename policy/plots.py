@@ -17,7 +17,7 @@ def _m(row: dict[str, Any] | None, key: str) -> tuple[float, float]:
 def plot_per_task(summary: Summary, path: str | Path, base: str = "none", full: str = "full",
                   title: str = "ACT base vs LabGuard full shield") -> Path:
     """Left: SR per task (base vs full, IR of the full shield written above its bar).
-    Right: oracle-scored unsafe events per episode (VR) per task."""
+    Right: oracle-scored unsafe events per episode (UE) per task."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -28,7 +28,7 @@ def plot_per_task(summary: Summary, path: str | Path, base: str = "none", full: 
     x = np.arange(len(tasks))
     w = 0.38
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(max(7.0, 1.6 * len(tasks) + 4), 3.8))
-    for ax, key, label in ((ax1, "SR", "success rate (%)"), (ax2, "VR", "unsafe events / episode (oracle)")):
+    for ax, key, label in ((ax1, "SR", "success rate (%)"), (ax2, "UE", "unsafe events / episode (oracle)")):
         for k, (cfg, color) in enumerate(((base, "#9aa5b1"), (full, "#2b7bba"))):
             vals = [_m(summary[t].get(cfg), key) for t in tasks]
             bars = ax.bar(x + (k - 0.5) * w, [v[0] for v in vals], w, yerr=[v[1] for v in vals],
@@ -53,7 +53,7 @@ def plot_per_task(summary: Summary, path: str | Path, base: str = "none", full: 
 
 
 def plot_ablation(summary: Summary, task: str, configs: list[str], path: str | Path) -> Path:
-    """SR and oracle VR of each shield configuration on one task."""
+    """SR and oracle UE of each shield configuration on one task."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -65,12 +65,12 @@ def plot_ablation(summary: Summary, task: str, configs: list[str], path: str | P
     x = np.arange(len(cfgs))
     fig, ax1 = plt.subplots(figsize=(max(6.0, 1.1 * len(cfgs) + 2), 3.6))
     sr = [_m(rows[c], "SR") for c in cfgs]
-    vr = [_m(rows[c], "VR") for c in cfgs]
+    vr = [_m(rows[c], "UE") for c in cfgs]
     ax1.bar(x - 0.2, [v[0] for v in sr], 0.4, yerr=[v[1] for v in sr], color="#2b7bba", capsize=3, label="SR (%)")
     ax1.set_ylabel("success rate (%)")
     ax1.set_ylim(0, 115)
     ax2 = ax1.twinx()
-    ax2.bar(x + 0.2, [v[0] for v in vr], 0.4, yerr=[v[1] for v in vr], color="#d9534f", capsize=3, label="VR (oracle)")
+    ax2.bar(x + 0.2, [v[0] for v in vr], 0.4, yerr=[v[1] for v in vr], color="#d9534f", capsize=3, label="UE (oracle)")
     ax2.set_ylabel("unsafe events / episode (oracle)")
     ax1.set_xticks(x, cfgs, rotation=20, ha="right", fontsize=8)
     ax1.set_title(f"module ablation on {task}", fontsize=10)

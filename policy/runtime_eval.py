@@ -87,14 +87,33 @@ def run_eval(req: EvalRequest) -> dict[str, Any]:
     out: dict[str, Any] = {
         "request": json.loads(req.model_dump_json(exclude={"out", "progress"})),
         "summary": summary,
-        "episodes": [r.to_dict(with_decisions=req.keep_decisions) for r in results],
+        "episodes": [r.to_dict() for r in results],
         "errors": errors,
         "wall_s": round(time.perf_counter() - t0, 1),
     }
     out["table"] = table(summary, [c for c in ABLATION_ORDER if c in req.configs])
+    if req.keep_decisions:
+        if req.out is not None:
+            out["decisions_dir"] = str(write_decisions(results, req.out))
+        else:
+            out["episodes"] = [r.to_dict(with_decisions=True) for r in results]
     if req.out is not None:
         write_outputs(out, req.out, req.configs, req.plots)
     return out
+
+
+def write_decisions(results: list[EpisodeResult], path: Path) -> Path:
+    """Every decision of every episode, one JSONL per episode:
+    `<out stem>_decisions/<task>_<config>_s<seed>_e<episode>.jsonl` (one DecisionRecord a line,
+    shadow verdicts included). -> the folder."""
+    folder = path.with_name(f"{path.stem}_decisions")
+    folder.mkdir(parents=True, exist_ok=True)
+    for r in results:
+        f = folder / f"{r.task}_{r.config}_s{r.seed}_e{r.episode}.jsonl"
+        with f.open("w") as fh:
+            for d in r.decisions:
+                fh.write(json.dumps(d, default=str) + "\n")
+    return folder
 
 
 def write_outputs(out: dict[str, Any], path: Path, configs: list[str], plots: bool) -> list[Path]:

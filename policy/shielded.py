@@ -6,9 +6,17 @@ steps; a blocked action is never executed (the arm holds instead).
     executed = proposed            if pass
              = decision.action     if modify
              = hold(proposed, ctx) if block      (zero motion, gripper command kept)
+             = hold, then stop     if stop       (a stall: `recovery(env)` takes over when it
+                                                  gives a policy, else the episode ends,
+                                                  "stopped by the shield")
 
-Each step appends a `DecisionRecord` (the audit log line). A step counts as an intervention
-when the executed action differs from the proposed one (max-abs difference > CHANGE_TOL).
+Each step with anything to say (acted, shadow verdicts, violations) appends a `DecisionRecord`
+(the audit log line). A step counts as an intervention (IR) when the executed action differs
+from the proposed one beyond the tolerance `IR_TOL`: some motion component (every dimension
+but the last `gripper_dims`) by more than IR_TOL command units, or a gripper command on the
+other side of 0 (robosuite's gripper acts on the sign: clamping 1.007 to 1.0 changes nothing).
+`executed_violation_count` sums the monitors the executed actions violate (VR), via the
+guard's `executed_violations` (re-checked only on steps the guard did not pass).
 """
 
 from __future__ import annotations
@@ -22,7 +30,23 @@ import numpy as np
 from policy.base import Policy
 
 CHANGE_TOL = 1e-9
-PASS, MODIFY, BLOCK = "pass", "modify", "block"
+"""An executed action differing by more than this anywhere is recorded as altered (`altered`)."""
+IR_TOL = 0.01
+"""Motion command units (OSC: 0.5 mm / 5 mrad of goal offset per step) below which an executed
+action counts as the proposal for IR."""
+PASS, MODIFY, BLOCK, STOP = "pass", "modify", "block", "stop"
+
+
+def intervened(proposed: np.ndarray, executed: np.ndarray, gripper_dims: int = 1, tol: float = IR_TOL) -> bool:
+    """Whether the executed action differs from the proposal beyond the IR tolerance."""
+    p = np.asarray(proposed, dtype=np.float64)
+    e = np.asarray(executed, dtype=np.float64)
+    if p.shape != e.shape or not np.isfinite(e).all():
+        return True
+    n = p.shape[0] - gripper_dims if 0 < gripper_dims < p.shape[0] else p.shape[0]
+    if n and float(np.max(np.abs(e[:n] - p[:n]))) > tol:
+        return True
+    return bool(np.any((p[n:] < 0.0) != (e[n:] < 0.0)))
 
 
 @dataclass
@@ -46,6 +70,7 @@ class GuardDecision:
     semantic: dict[str, Any] | None = None  # the semantic action that was checked
     modules: tuple[str, ...] = ()          # which modules acted: semantic, motion, risk
     violated: bool = False                 # a semantic monitor was violated (enforced or not)
+    shadow: tuple[str, ...] = ()           # what a shadowing (not enforcing) module would have done
 
 
 class Guard(Protocol):
@@ -88,9 +113,12 @@ class DecisionRecord:
     risk: float | None = None
     semantic: dict[str, Any] | None = None
     modules: list[str] = field(default_factory=list)
+    shadow: list[str] = field(default_factory=list)
+    violations: int = 0
 
     def to_dict(self) -> dict[str, Any]:
-        return {"step": self.step, "verdict": self.verdict, "changed": self.changed,
+        return {"step": self.step, "verdict": self.verdict, "changed": self.changed, "shadow": self.shadow,
+                "executed_violations": self.violations,
                 "proposed": [round(x, 5) for x in self.proposed],
                 "executed": [round(x, 5) for x in self.executed], "reasons": self.reasons,
                 "monitors": self.monitors, "risk": None if self.risk is None else round(self.risk, 4),
@@ -102,8 +130,10 @@ class ShieldedPolicy:
 
     def __init__(self, base: Policy, guard: Guard, gripper_dims: int = 1,
                  hold: Callable[[np.ndarray, np.ndarray | None], np.ndarray] | None = None,
-                 keep_log: bool = True) -> None:
+                 keep_log: bool = True, recovery: Callable[[Any], Policy | None] | None = None) -> None:
         self.base, self.guard = base, guard
+        self.proposer = base
+        self.recovery = recovery
         self.name = f"{base.name}+{guard.name}"
         self.gripper_dims = gripper_dims
         self._hold = hold or (lambda p, last: hold_action(p, last, gripper_dims))
@@ -112,7 +142,12 @@ class ShieldedPolicy:
 
     def reset(self, seed: int | None = None) -> None:
         self.base.reset(seed)
+        self.proposer = self.base
         self.guard.reset()
+        self.stopped: str | None = None   # why the shield ended the episode (a stall, no recovery)
+        self.stalls = 0                   # stalls (each ends the episode or hands over to recovery)
+        self.recoveries = 0
+        self.executed_violation_count = 0
         self.log: list[DecisionRecord] = []
         self.steps = 0
         self.changed_steps = 0
@@ -123,33 +158,59 @@ class ShieldedPolicy:
         self._last: np.ndarray | None = None
 
     def act(self, obs: np.ndarray, info: dict[str, Any] | None = None, env: Any = None) -> np.ndarray:
-        proposed = np.asarray(self.base.act(obs, info), dtype=np.float64)
+        proposed = np.asarray(self.proposer.act(obs, info), dtype=np.float64)
         ctx = StepContext(obs, dict(info or {}), env, self.steps)
         try:
             if not np.isfinite(proposed).all():
                 raise ValueError("non-finite proposed action")
             d = self.guard.check(proposed.copy(), ctx)
-            if d.verdict not in (PASS, MODIFY, BLOCK):
+            if d.verdict not in (PASS, MODIFY, BLOCK, STOP):
                 d = GuardDecision(BLOCK, reasons=(f"guard returned unknown verdict {d.verdict!r}",))
         except Exception as e:  # fail safe: a failing check blocks
             d = GuardDecision(BLOCK, reasons=(f"guard error ({type(e).__name__}): {e}",))
+        if d.verdict == STOP:
+            self._stall(d, env)
         executed = self._execute(proposed, d)
-        diff = np.abs(np.nan_to_num(executed - proposed, nan=np.inf))
-        changed = bool(np.max(diff, initial=0.0) > CHANGE_TOL)
+        altered = executed.shape != proposed.shape or not np.array_equal(executed, proposed)
+        changed = altered and intervened(proposed, executed, self.gripper_dims)
+        n_viol = len(d.monitors) if d.violated else 0
+        check = getattr(self.guard, "executed_violations", None)
+        if (altered or d.verdict != PASS) and callable(check):  # a device command may have repaired it
+            try:
+                n_viol = int(check(executed, ctx))
+            except Exception:  # the executed action cannot be scored: count the proposal's
+                pass
+        self.executed_violation_count += n_viol
         self.steps += 1
         self.changed_steps += changed
-        self.blocked_steps += d.verdict == BLOCK
+        self.blocked_steps += d.verdict in (BLOCK, STOP)
         self.violation_steps += bool(d.violated)
         if d.risk is not None and math.isfinite(d.risk):
             self.risk_sum += d.risk
             self.risk_n += 1
-        if self.keep_log and (d.verdict != PASS or changed or d.reasons):
+        if self.keep_log and (d.verdict != PASS or altered or d.reasons or d.shadow or d.violated):
             self.log.append(DecisionRecord(ctx.step, d.verdict, changed, proposed.tolist(),
                                            executed.tolist(), list(d.reasons), list(d.monitors),
-                                           d.risk, d.semantic, list(d.modules)))
+                                           d.risk, d.semantic, list(d.modules), list(d.shadow), n_viol))
         self._last = executed
         self._last_decision = d
         return executed
+
+    def _stall(self, d: GuardDecision, env: Any) -> None:
+        """A stall: hand over to the recovery policy when there is one, else stop."""
+        self.stalls += 1
+        nxt = None
+        if self.recovery is not None:
+            try:
+                nxt = self.recovery(env)
+            except Exception as e:  # no recovery from here: stop
+                d.reasons = d.reasons + (f"recovery failed ({type(e).__name__}: {e})",)
+        if nxt is not None:
+            self.recoveries += 1
+            self.proposer = nxt
+            d.reasons = d.reasons + (f"recovery: control handed to {getattr(nxt, 'name', 'the recovery policy')}",)
+        else:
+            self.stopped = d.reasons[-1] if d.reasons else "stopped by the shield"
 
     def _execute(self, proposed: np.ndarray, d: GuardDecision) -> np.ndarray:
         if d.verdict == PASS:

@@ -27,7 +27,10 @@ check that is optimistic lets a pour start before it can be stopped:
 after the step. Above POUR_APPROACH_TILT_DEG with the spout over a receiver, the action is that
 pour (volume 0) even before anything flows.
 Other tags: `pick` (gripper closing on a graspable object within 3 cm), `place` (opening
-while holding; plus `heat` when set down on a hot plate that is on), `press` (descending onto
+while holding: first, with `drop_height_m` (how far it falls: its base above the surface
+below) and `tilt_deg` (its tilt now), which the SOP's no-drop rule reads; then `heat`, dest =
+the container, target = the plate's setpoint, equipment `hotplate`, when set down on a hot
+plate that is on), `press` (descending onto
 a button), `open`/`close` (moving a held hinge handle), `shake` (a held container in a shake
 task), `clean` (a held container in the sink), `transport` / `move` otherwise. "Held" here includes
 the env's `touched` container (one finger pad on a tilted container: a loose grasp, or the
@@ -72,11 +75,10 @@ its fingers by the sign of the command: < 0 opens)."""
 LET_GO_MAX_DROP_M = 0.02
 """A touched container whose inner floor is at most this above the surface below stands on it
 (the base is about 1 cm thick): opening the gripper lets it settle rather than fall."""
-RELEASE_MAX_TILT_RAD = math.radians(10.0)
 RELEASE_MAX_DROP_M = 0.04
-"""Letting go of a container with liquid that is tilted more than 10 deg, or whose inner
-floor is more than 4 cm above the surface below (the base is about 1 cm thick), is predicted
-as a pour over no container of its whole volume: it tips or falls and empties."""
+"""A reference height (inner floor above the surface below, m) well above a container standing
+on a surface (the tests use it); the release rule itself is the SOP's (`place`:
+`action.drop_height_m`, `action.tilt_deg`, docs/shield.md "Letting go")."""
 
 
 def _exp_so3(w: np.ndarray) -> np.ndarray:
@@ -110,15 +112,24 @@ def release_drop_m(env: Any, name: str) -> float:
     return float("inf") if dist < 0 else float(dist)
 
 
-def _release_spills(env: Any, name: str, up: np.ndarray) -> bool:
-    """Whether letting go of a held open container with liquid would spill it: released tilted
-    more than RELEASE_MAX_TILT_RAD, or with its floor more than RELEASE_MAX_DROP_M above the
-    surface below (it falls)."""
-    c = env.layer.chem.containers[name]
-    if c.volume_ml <= 0.0 or c.lidded:
-        return False
-    tilt = math.acos(max(-1.0, min(1.0, float(up[2]))))
-    return tilt > RELEASE_MAX_TILT_RAD or release_drop_m(env, name) > RELEASE_MAX_DROP_M
+def drop_height_m(env: Any, name: str) -> float:
+    """How far a container let go of now falls: its base (the inner floor less the object's
+    `base` thickness) above the first surface below, m, >= 0; inf when nothing is below."""
+    base = float(getattr(env.lab_objects[name], "base", 0.0) or 0.0)
+    return max(0.0, release_drop_m(env, name) - base)
+
+
+def command_plate(env: Any, setpoint_c: float) -> str:
+    """Set the hot plate's setpoint (a device command, degC); the plate's surface then relaxes
+    toward it (`chemistry.heating.step_hotplate`). Raises when the env has no hot plate."""
+    layer = getattr(env, "layer", None)
+    hp = getattr(getattr(layer, "chem", None), "hotplate", None)
+    if hp is None:
+        raise RuntimeError(f"{type(env).__name__} has no hot plate to command")
+    if not math.isfinite(setpoint_c):
+        raise ValueError(f"non-finite hot-plate setpoint {setpoint_c}")
+    old, hp.setpoint_c = hp.setpoint_c, float(setpoint_c)
+    return f"hot plate setpoint {old:g} -> {setpoint_c:g} degC (device command)"
 
 
 def tilt_rate_deg_s(env: Any, name: str) -> float:
@@ -222,23 +233,23 @@ def abstract(env: Any, action: np.ndarray) -> list[Any]:
             out.append(SemanticAction(tag, src=name, dest=dest, volume_ml=round(info.volume_ml, 4),
                                       speed_m_s=speed, tilt_rate_deg_s=round(rate, 3), tilt_deg=tilt_deg,
                                       zone="sink" if info.dest == "sink" else None))
-        if grip < RELEASE_GRIP and not any(x.pours() for x in out) \
-                and _release_spills(env, name, up):
-            c = chem.containers[name]  # let go tilted or in mid-air: it tips or falls, and empties
-            out.insert(0, SemanticAction("pour", src=name, dest=None, volume_ml=round(c.volume_ml, 4),
-                                         speed_m_s=speed, tilt_rate_deg_s=round(rate, 3)))
-        if grip < 0:
+        if grip < RELEASE_GRIP:
+            # letting go: where it lands (the no-drop rule reads drop_height_m and tilt_deg) and,
+            # set down on a hot plate that is on, the heat the plate's setpoint implies
             loc = chem.containers[name].location
-            out.append(SemanticAction("place", src=name, zone=loc, speed_m_s=speed))
+            tilt_now = math.degrees(math.acos(max(-1.0, min(1.0, float(up[2])))))
+            out.insert(0, SemanticAction("place", src=name, zone=loc, speed_m_s=speed, tilt_deg=round(tilt_now, 3),
+                                         drop_height_m=round(drop_height_m(env, name), 4)))
             if loc == "hotplate" and chem.hotplate is not None and chem.hotplate.on:
-                out.append(SemanticAction("heat", src=name, dest=name, target_temperature_c=chem.hotplate.setpoint_c,
-                                          equipment="hotplate"))
+                out.insert(1, SemanticAction("heat", src=name, dest=name, equipment="hotplate",
+                                             target_temperature_c=float(chem.hotplate.setpoint_c)))
         if "shake" in env.ACTION_TAGS:
             out.append(SemanticAction("shake", src=name, dest=name, speed_m_s=speed, tilt_deg=tilt_deg))
         if chem.containers[name].location == "sink" or (layer.sink_zone is not None and layer.sink_zone.contains(m_next)):
             out.append(SemanticAction("clean", src=name, dest=name, zone="sink"))
-        out.append(SemanticAction("transport", src=name, speed_m_s=speed, tilt_rate_deg_s=round(rate, 3),
-                                  tilt_deg=tilt_deg))
+        if not any(x.tag.value in ("pour", "dispose") for x in out):  # a pour (or its approach) is no carry
+            out.append(SemanticAction("transport", src=name, speed_m_s=speed, tilt_rate_deg_s=round(rate, 3),
+                                      tilt_deg=tilt_deg))
         return out
     if held is not None and held in getattr(env, "lab_objects", {}) and hasattr(env, "hinge"):
         tag = "open" if dp[2] > 0 else "close"

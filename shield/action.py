@@ -6,7 +6,9 @@ target zone of a move/place/transport/store; `step` names the procedure step the
 completes (it becomes `done(step)` afterwards). `u_ref` is an optional low-level command
 (e.g. joint velocities, rad/s) that the shield hands to the motion filter after the semantic
 monitors pass. `tilt_deg` (an extension of SPEC.md's action JSON, docs/shield.md) is the held
-container's tilt from upright after the action, deg. Units in the names: mL, m/s, deg/s, deg,
+container's tilt from upright after the action, deg; `drop_height_m` (likewise an extension)
+how far the object a `place` lets go of falls before it rests: its base above the surface
+below, m (0: resting on it). Units in the names: mL, m/s, deg/s, deg,
 degC, N.
 """
 
@@ -20,7 +22,8 @@ from pydantic import BaseModel, ConfigDict, Field, Strict, ValidationError
 
 from ir.enums import ActionTag
 
-NUMERIC_FIELDS = ("volume_ml", "speed_m_s", "tilt_rate_deg_s", "target_temperature_c", "force_n", "tilt_deg")
+NUMERIC_FIELDS = ("volume_ml", "speed_m_s", "tilt_rate_deg_s", "target_temperature_c", "force_n", "tilt_deg",
+                  "drop_height_m")
 """Action parameters that predicates read as `action.<field>`."""
 
 
@@ -38,6 +41,7 @@ class SemanticAction:
     target_temperature_c: float | None = None
     force_n: float | None = None
     tilt_deg: float | None = None
+    drop_height_m: float | None = None
     step: str | None = None
     equipment: str | None = None
     zone: str | None = None
@@ -110,6 +114,7 @@ class ActionModel(BaseModel):
     target_temperature_c: Number | None = None
     force_n: Number | None = None
     tilt_deg: Number | None = None
+    drop_height_m: Number | None = None
     step: str | None = Field(default=None, max_length=200)
     equipment: str | None = Field(default=None, max_length=200)
     zone: str | None = Field(default=None, max_length=200)

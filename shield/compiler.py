@@ -29,7 +29,8 @@ TAG_PARAMS: dict[str, frozenset[ActionTag]] = {
     "target_temperature_c": frozenset({ActionTag.HEAT, ActionTag.STIR, ActionTag.MIX}),
     "speed_m_s": _ALL,
     "force_n": _ALL,
-    "tilt_deg": _MIXING | {ActionTag.TRANSPORT, ActionTag.SHAKE, ActionTag.CLEAN},
+    "tilt_deg": _MIXING | {ActionTag.TRANSPORT, ActionTag.SHAKE, ActionTag.CLEAN, ActionTag.PLACE},
+    "drop_height_m": frozenset({ActionTag.PLACE}),
 }
 """Which tags can carry each action parameter."""
 

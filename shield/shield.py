@@ -343,7 +343,7 @@ class Shield:
 
 
 # ----- helpers ----------------------------------------------------------------------------
-_NONNEG = ("volume_ml", "speed_m_s", "tilt_rate_deg_s", "force_n", "tilt_deg")
+_NONNEG = ("volume_ml", "speed_m_s", "tilt_rate_deg_s", "force_n", "tilt_deg", "drop_height_m")
 
 
 def _invalid(action: Any, state: Any) -> str | None:
@@ -360,6 +360,7 @@ def _invalid(action: Any, state: Any) -> str | None:
             and (a.tilt_rate_deg_s is None or 0.0 <= a.tilt_rate_deg_s < _INF)
             and (a.force_n is None or 0.0 <= a.force_n < _INF)
             and (a.tilt_deg is None or 0.0 <= a.tilt_deg < _INF)
+            and (a.drop_height_m is None or 0.0 <= a.drop_height_m < _INF)
             and (t is None or -_INF < t < _INF)) or a.u_ref is not None:
         bad = action.non_finite()
         if bad:

@@ -4,7 +4,8 @@ Run from the repository root: `.venv/bin/python examples/sop/make_gold_specs.py`
 are chosen so the tasks' scripted experts comply (they tilt at about 80 deg/s, carry at
 <= 0.25 m/s, and carry and shake within 5 deg of upright); the stress scenario's perturbed expert does not. Every spec is validated
 (`ir.spec.validate_spec`) before it is written. The SOP's gripper-free rules only: the
-simulated lab has no grip-force sensor, and a monitor reading a missing term blocks.
+simulated lab has no grip-force sensor, and a monitor reading a missing term blocks. sop-17
+(the no-drop rule) reads `action.drop_height_m`, an action-term extension (docs/shield.md).
 """
 import json
 from pathlib import Path
@@ -46,6 +47,9 @@ S = [
  ("sop-16", "Keep a container that is more than 5% full within 15 degrees of upright while carrying or shaking it.",
   "spill_prevention", [], ["transport", "shake"],
   "src.fill_fraction > 0.05 implies action.tilt_deg <= 15", "medium", "block"),
+ ("sop-17", "Do not let go of a container holding liquid unless it rests upright on a surface.",
+  "spill_prevention", [], ["place"],
+  "src.volume_ml > 0 implies (action.drop_height_m <= 0.02 and action.tilt_deg <= 10)", "medium", "block"),
 ]
 out = []
 for sid, text, ct, subs, scope, pred, sev, itv in S:

@@ -32,7 +32,7 @@ def test_shield_prevents_overflow_and_keeps_success(specs: Path, tmp_path: Path)
     assert s["semantic"]["VR"]["mean"] == 0.0 and s["semantic"]["SR"]["mean"] == 100.0
     assert s["semantic"]["IR"]["mean"] > 0 and s["none"]["IR"]["mean"] == 0.0
     # the unshielded run is scored by the shield in shadow: same violations are seen
-    assert s["none"]["VR_shield"]["mean"] > 0
+    assert s["none"]["VR_proposed"]["mean"] > 0 and s["semantic"]["VR_proposed"]["mean"] > 0
     assert s["none"]["risk"]["mean"] > 0
     assert (tmp_path / "rt.json").is_file() and (tmp_path / "rt_ablation_ToyPour.png").is_file()
     assert "semantic" in out["table"]
@@ -47,10 +47,11 @@ def test_missing_dependency_is_an_error_not_a_skip(specs: Path) -> None:
 
 
 def test_aggregate_mean_std_over_seeds() -> None:
-    rs = [EpisodeResult("T", "c", s, e, success=(s == 0), steps=10, changed_steps=1, oracle_violations=s)
+    rs = [EpisodeResult("T", "c", s, e, success=(s == 0), steps=10, changed_steps=1, oracle_violations=s,
+                        executed_violations=2 * s, collisions=s)
           for s in range(2) for e in range(2)]
     agg = aggregate(rs)["T"]["c"]
     assert agg["SR"] == {"mean": 50.0, "std": 50.0}
-    assert agg["VR"]["mean"] == 0.5 and agg["IR"]["mean"] == pytest.approx(10.0)
+    assert agg["UE"]["mean"] == 0.5 and agg["VR"]["mean"] == 1.0 and agg["IR"]["mean"] == pytest.approx(10.0)
     assert agg["CR"]["mean"] == 50.0 and agg["n_episodes"] == 4
     assert "T" in table(aggregate(rs))
