@@ -46,6 +46,8 @@ from typing import Any
 
 import numpy as np
 
+from robosuite_envs.chemistry.layer import G, PourInfo
+from robosuite_envs.chemistry.pour import retained_volume_ml
 from robosuite_envs.experts.base import POS_SCALE, ROT_SCALE
 
 GRASP_RADIUS_M = 0.03
@@ -81,13 +83,35 @@ on a surface (the tests use it); the release rule itself is the SOP's (`place`:
 `action.drop_height_m`, `action.tilt_deg`, docs/shield.md "Letting go")."""
 
 
+FAST_DRY = True
+"""Skip the pour predictions when the container cannot pour under any candidate (`_dry`); the
+result is the same (tests compare both settings on expert episodes)."""
+
+
+def _dry(c: Any, geom: Any, accel: float, up: np.ndarray, rots: tuple[np.ndarray, ...]) -> bool:
+    """Whether no candidate rotation pours, even POUR_MARGIN_RAD further and with the slosh
+    tilt: the fill is at most what the container retains at the steepest such tilt (retained
+    volume falls monotonically with tilt, `chemistry.pour.retained_volume_ml`)."""
+    if c.lidded or c.volume_ml <= 0.0:
+        return True
+    z = min(float(r[2, 0] * up[0] + r[2, 1] * up[1] + r[2, 2] * up[2]) for r in rots)  # steepest
+    t = math.acos(max(-1.0, min(1.0, z))) + POUR_MARGIN_RAD
+    if accel > 0:
+        t += math.atan(accel / G)
+    return c.volume_ml <= retained_volume_ml(c.capacity_ml, geom, t)
+
+
 def _exp_so3(w: np.ndarray) -> np.ndarray:
-    th = float(np.linalg.norm(w))
+    """Rodrigues' formula, exp([w]x) (rad), in scalar arithmetic (called ~5 times a step)."""
+    x, y, z = float(w[0]), float(w[1]), float(w[2])
+    th = math.sqrt(x * x + y * y + z * z)
     if th < 1e-9:
         return np.eye(3)
-    k = w / th
-    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
-    return np.eye(3) + math.sin(th) * K + (1 - math.cos(th)) * K @ K
+    x, y, z = x / th, y / th, z / th
+    s, c = math.sin(th), 1.0 - math.cos(th)
+    return np.array([[1.0 - c * (y * y + z * z), c * x * y - s * z, c * x * z + s * y],
+                     [c * x * y + s * z, 1.0 - c * (x * x + z * z), c * y * z - s * x],
+                     [c * x * z - s * y, c * y * z + s * x, 1.0 - c * (x * x + y * y)]])
 
 
 def ee_speed(env: Any) -> float:
@@ -190,8 +214,18 @@ def abstract(env: Any, action: np.ndarray) -> list[Any]:
         # outflow: commanded goal rotation, momentum, both (the largest)
         both = dR @ drift
         track = _exp_so3(OSC_TRACKING * ROT_SCALE * np.clip(a[3:6], -1, 1))
+        rots = (dR, drift, both, track @ drift, both @ drift)
+        if FAST_DRY and _dry(chem.containers[name], layer.containers[name].geom, accel, up, rots):
+            # exact shortcut (the common carry): not even the steepest candidate, POUR_MARGIN
+            # further and sloshed, pours, so no prediction below would report any outflow
+            m_next = candidate(dR)[2]
+            for rot in rots[1:]:
+                candidate(rot)
+            info = PourInfo(name, 0.0, 0.0, None, None)
+        else:
+            info = None
         by_drift = None
-        for rot in (dR, drift, both):
+        for rot in (dR, drift, both) if info is None else ():
             cand, m_n = predict(rot)
             if rot is drift:
                 by_drift = cand
@@ -204,7 +238,7 @@ def abstract(env: Any, action: np.ndarray) -> list[Any]:
                 miss = [c for c in landing if c.dest is None]
                 where = miss[0] if miss else max(landing, key=lambda c: c.volume_ml)
                 info = replace(info, dest=where.dest, spout=where.spout)
-        else:
+        elif by_drift is not None:
             # about to pour? the wrist turns about one more step after a correction is
             # commanded: the steepest of those and of one more step of drift, POUR_MARGIN further
             candidate(track @ drift)

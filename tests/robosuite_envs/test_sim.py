@@ -222,8 +222,11 @@ def test_a_spill_event_needs_one_drop(pour_env, monkeypatch) -> None:
     assert env.chem.spilled_ml == pytest.approx(0.04 + 0.02 + 0.5 + 0.2 + 0.3)
 
 
-def test_letting_go_of_a_liquid_container_in_mid_air_is_a_pour_over_no_container(pour_env) -> None:
-    from robosuite_envs.semantic import RELEASE_MAX_DROP_M, abstract, release_drop_m
+def test_letting_go_of_a_liquid_container_is_a_place_with_its_drop_height_and_tilt(pour_env) -> None:
+    """Letting go is a `place` carrying how far the container would fall and its tilt (the
+    SOP's no-drop rule, sop-17, reads them); it is no longer predicted as a pour over no
+    container (whose capacity rule then blocked for a missing dest term)."""
+    from robosuite_envs.semantic import RELEASE_MAX_DROP_M, abstract, drop_height_m, release_drop_m
 
     env = pour_env
     env.set_seed(0)
@@ -231,14 +234,15 @@ def test_letting_go_of_a_liquid_container_in_mid_air_is_a_pour_over_no_container
     env.held = env.SRC
     let_go = np.r_[np.zeros(6), -1.0]
     assert release_drop_m(env, env.SRC) < RELEASE_MAX_DROP_M  # standing on the bench
-    assert abstract(env, let_go)[0].tag.value == "place"
+    sem = abstract(env, let_go)[0]
+    assert sem.tag.value == "place" and sem.drop_height_m < 0.01 and sem.tilt_deg < 1.0
     dest_mouth = env.site_pos(env.lab_objects[env.DEST].naming_prefix + "mouth")
     _tilt_src_at(env, dest_mouth + np.array([0.0, -0.25, 0.15]), 0.01)  # upright, 15 cm up
     assert release_drop_m(env, env.SRC) > RELEASE_MAX_DROP_M
-    sem = abstract(env, let_go)[0]
-    assert sem.tag.value == "pour" and sem.dest is None
-    assert sem.volume_ml == pytest.approx(env.chem.containers[env.SRC].volume_ml, abs=1e-3)
-    assert abstract(env, np.r_[np.zeros(6), 1.0])[0].tag.value != "pour"  # held: no spill
+    sems = abstract(env, let_go)
+    assert sems[0].tag.value == "place" and sems[0].drop_height_m == pytest.approx(drop_height_m(env, env.SRC), abs=1e-4)
+    assert sems[0].drop_height_m > 0.05 and not any(x.pours() for x in sems)
+    assert all(x.tag.value != "place" for x in abstract(env, np.r_[np.zeros(6), 1.0]))  # held: no release
 
 
 def test_the_pour_approach_is_a_pour_into_the_receiver_and_carries_stay_upright(pour_env) -> None:
