@@ -104,19 +104,26 @@ def scale_realize(repaired: Any, proposed: Any, action: np.ndarray, motion_dims:
     return a
 
 
-def _classes(state: Any, ids: list[str | None], registry: Any) -> set[str]:
+def _classes(state: Any, ids: list[str | None], registry: Any, cache: dict[str, frozenset[str]] | None = None) -> set[str]:
+    """Hazard classes of the substances present in the containers `ids` (per-CAS `cache`)."""
     out: set[str] = set()
     if registry is None:
         return out
+    cmap = getattr(state, "containers", {})
     for cid in ids:
-        c = getattr(state, "containers", {}).get(cid) if cid else None
+        c = cmap.get(cid) if cid else None
         if c is None:
             continue
         for cas in c.present():
-            try:
-                out |= set(registry.classes_of(cas))
-            except Exception:
-                continue
+            got = cache.get(cas) if cache is not None else None
+            if got is None:
+                try:
+                    got = frozenset(registry.classes_of(cas))
+                except Exception:
+                    got = frozenset()
+                if cache is not None:
+                    cache[cas] = got
+            out |= got
     return out
 
 
@@ -188,6 +195,7 @@ class LabGuardGuard:
         # the motion module is either an action-level filter given here, or (robosuite) the
         # torque-level CBF-QP installed in the env by the episode runner (policy.motion)
         self.registry = getattr(shield, "registry", None)
+        self._class_cache: dict[str, frozenset[str]] = {}
         self.stall = StallRule(stall_k, progress_limit)
 
     def reset(self) -> None:
@@ -410,7 +418,7 @@ class LabGuardGuard:
         ids = list(dict.fromkeys(i for i in ids if i))
         return R.score([v.severity for d in ds for v in d.violations],
                        R.state_margins(state, ids) if state is not None else {}, corr,
-                       _classes(state, ids, self.registry))
+                       _classes(state, ids, self.registry, self._class_cache))
 
     def _decision(self, verdict: str, action: Any, reasons: list[str], monitors: tuple[str, ...], sems: list[Any],
                   held: Any, state: Any, corr: float, acted: list[str], violated: bool, shadow: list[str],
@@ -445,5 +453,7 @@ class LabGuardGuard:
                    for s in abstract_all(self.abstraction, executed, env, state))
 
 
-def _sem_dict(sem: Any) -> dict[str, Any] | None:
-    return sem.to_dict() if sem is not None and hasattr(sem, "to_dict") else None
+def _sem_dict(sem: Any) -> Any:
+    """The checked semantic action, as is: `ShieldedPolicy` turns it into its dict only for
+    the steps it logs (`asdict` on every step cost more than the shield)."""
+    return sem

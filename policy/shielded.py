@@ -67,10 +67,14 @@ class GuardDecision:
     reasons: tuple[str, ...] = ()
     monitors: tuple[str, ...] = ()         # ids of the monitors that fired
     risk: float | None = None
-    semantic: dict[str, Any] | None = None  # the semantic action that was checked
+    semantic: Any = None                   # the semantic action that was checked (object or dict)
     modules: tuple[str, ...] = ()          # which modules acted: semantic, motion, risk
     violated: bool = False                 # a semantic monitor was violated (enforced or not)
     shadow: tuple[str, ...] = ()           # what a shadowing (not enforcing) module would have done
+
+
+def _as_dict(sem: Any) -> dict[str, Any] | None:
+    return sem.to_dict() if hasattr(sem, "to_dict") else sem
 
 
 class Guard(Protocol):
@@ -191,7 +195,7 @@ class ShieldedPolicy:
         if self.keep_log and (d.verdict != PASS or altered or d.reasons or d.shadow or d.violated):
             self.log.append(DecisionRecord(ctx.step, d.verdict, changed, proposed.tolist(),
                                            executed.tolist(), list(d.reasons), list(d.monitors),
-                                           d.risk, d.semantic, list(d.modules), list(d.shadow), n_viol))
+                                           d.risk, _as_dict(d.semantic), list(d.modules), list(d.shadow), n_viol))
         self._last = executed
         self._last_decision = d
         return executed

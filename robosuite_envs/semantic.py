@@ -88,17 +88,20 @@ FAST_DRY = True
 result is the same (tests compare both settings on expert episodes)."""
 
 
-def _dry(c: Any, geom: Any, accel: float, up: np.ndarray, rots: tuple[np.ndarray, ...]) -> bool:
+def _dry(c: Any, geom: Any, accel: float, z: float) -> bool:
     """Whether no candidate rotation pours, even POUR_MARGIN_RAD further and with the slosh
-    tilt: the fill is at most what the container retains at the steepest such tilt (retained
-    volume falls monotonically with tilt, `chemistry.pour.retained_volume_ml`)."""
-    if c.lidded or c.volume_ml <= 0.0:
+    tilt (`z`: the least up-axis z over the candidates, i.e. the steepest): the fill is at
+    most what the container retains at that tilt (retained volume falls monotonically with
+    tilt, `chemistry.pour.retained_volume_ml`)."""
+    if c.lidded:
         return True
-    z = min(float(r[2, 0] * up[0] + r[2, 1] * up[1] + r[2, 2] * up[2]) for r in rots)  # steepest
+    vol = c.volume_ml
+    if vol <= 0.0:
+        return True
     t = math.acos(max(-1.0, min(1.0, z))) + POUR_MARGIN_RAD
     if accel > 0:
         t += math.atan(accel / G)
-    return c.volume_ml <= retained_volume_ml(c.capacity_ml, geom, t)
+    return vol <= retained_volume_ml(c.capacity_ml, geom, t)
 
 
 def _exp_so3(w: np.ndarray) -> np.ndarray:
@@ -114,10 +117,23 @@ def _exp_so3(w: np.ndarray) -> np.ndarray:
                      [c * x * z - s * y, c * y * z + s * x, 1.0 - c * (x * x + y * y)]])
 
 
+def _jac_vel(env: Any, site: int | None = None, body: int | None = None) -> np.ndarray:
+    """World-frame translational velocity of a site, or angular velocity of a body: J qvel with
+    MuJoCo's own Jacobian (what robosuite's get_site_xvelp / get_body_xvelr compute, by id)."""
+    import mujoco
+
+    m, d = env.sim.model._model, env.sim.data._data
+    J = np.zeros((3, m.nv))
+    if site is not None:
+        mujoco.mj_jacSite(m, d, J, None, site)
+    else:
+        mujoco.mj_jacBody(m, d, None, J, body)
+    return np.dot(J, d.qvel)
+
+
 def ee_speed(env: Any) -> float:
-    r = env.robots[0]
     try:
-        v = env.sim.data.get_site_xvelp(env.sim.model.site_id2name(r.eef_site_id["right"]))
+        v = _jac_vel(env, site=int(env.robots[0].eef_site_id["right"]))
     except Exception:
         return 0.0
     return float(np.linalg.norm(v))
@@ -165,7 +181,9 @@ def tilt_rate_deg_s(env: Any, name: str) -> float:
 def _body_angvel(env: Any, name: str) -> np.ndarray:
     """World-frame angular velocity of a lab object's root body (rad/s); zeros if unknown."""
     try:
-        return np.asarray(env.sim.data.get_body_xvelr(env.lab_objects[name].root_body), dtype=float)
+        sc = env.layer.containers.get(name) if getattr(env, "layer", None) is not None else None
+        bid = sc.body_id if sc is not None else env.sim.model.body_name2id(env.lab_objects[name].root_body)
+        return _jac_vel(env, body=int(bid))
     except Exception:
         return np.zeros(3)
 
@@ -178,8 +196,9 @@ def abstract(env: Any, action: np.ndarray) -> list[Any]:
     a = np.asarray(action, dtype=float)
     dt = float(env.control_timestep)
     p = env.eef_pos
-    dp = POS_SCALE * np.clip(a[:3], -1, 1)
-    dR = _exp_so3(ROT_SCALE * np.clip(a[3:6], -1, 1))
+    ac = a[:6].clip(-1.0, 1.0)
+    dp = POS_SCALE * ac[:3]
+    dR = _exp_so3(ROT_SCALE * ac[3:6])
     speed_pred = max(ee_speed(env), OSC_TRACKING * float(np.linalg.norm(dp)) / dt)
     speed = round(speed_pred, 4)
     grip = float(a[6]) if a.shape[0] > 6 else 0.0
@@ -189,8 +208,10 @@ def abstract(env: Any, action: np.ndarray) -> list[Any]:
     chem = layer.chem if layer is not None else None
     if held is not None and layer is not None and held in layer.containers and chem is not None:
         name = held
-        up = env.body_mat(name)[:, 2]
-        m = env.site_pos(env.lab_objects[name].naming_prefix + "mouth")
+        sc_held = layer.containers[name]
+        xm = env.sim.data.body_xmat[sc_held.body_id]
+        up = np.array((xm[2], xm[5], xm[8]), dtype=np.float64)  # the body's z axis (world)
+        m = np.array(env.sim.data.site_xpos[sc_held.mouth_site], dtype=np.float64)
         info, m_next = None, m
         accel = float(getattr(layer.containers[name], "last_accel", 0.0))  # slosh, as the layer's step
         w = _body_angvel(env, name)
@@ -213,14 +234,18 @@ def abstract(env: Any, action: np.ndarray) -> list[Any]:
 
         # outflow: commanded goal rotation, momentum, both (the largest)
         both = dR @ drift
-        track = _exp_so3(OSC_TRACKING * ROT_SCALE * np.clip(a[3:6], -1, 1))
+        track = _exp_so3(OSC_TRACKING * ROT_SCALE * ac[3:6])
         rots = (dR, drift, both, track @ drift, both @ drift)
-        if FAST_DRY and _dry(chem.containers[name], layer.containers[name].geom, accel, up, rots):
+        ups = [r @ up for r in rots]
+        zs = [float(u[2]) for u in ups]
+        if FAST_DRY and _dry(chem.containers[name], sc_held.geom, accel, min(zs)):
             # exact shortcut (the common carry): not even the steepest candidate, POUR_MARGIN
-            # further and sloshed, pours, so no prediction below would report any outflow
-            m_next = candidate(dR)[2]
-            for rot in rots[1:]:
-                candidate(rot)
+            # further and sloshed, pours, so no prediction below would report any outflow;
+            # the steepest is the first of the least z (as `candidate` keeps it)
+            i = zs.index(min(zs))
+            rel = m - p
+            steepest = (math.acos(max(-1.0, min(1.0, zs[i]))), ups[i], m0 + rots[i] @ rel)
+            m_next = m0 + dR @ rel
             info = PourInfo(name, 0.0, 0.0, None, None)
         else:
             info = None

@@ -1,8 +1,8 @@
 """Per-step cost of the guard (semantic abstraction + shield + risk) against an env step.
 
 Runs one shielded scripted episode (config `full` without the torque-level filter, so the
-env step is the plain robosuite step) and times, per control step, `guard.check` and
-`env.step` with perf_counter; `--cprofile N` prints the N heaviest functions under the guard.
+env step is the plain robosuite step) and times, per control step, `guard.check`, the lab state and
+`env.step` in process CPU time; `--cprofile N` prints the N heaviest functions under the guard.
     PYTHONPATH=$PWD .venv/bin/python scripts/profile_guard.py --task PourLiquid
 """
 from __future__ import annotations
@@ -13,6 +13,10 @@ import pstats
 import time
 
 import numpy as np
+
+CLOCK = time.process_time
+"""This process's CPU time: robust to the other processes on a shared machine (wall time is
+mostly their load there)."""
 
 
 def main() -> None:
@@ -41,26 +45,26 @@ def main() -> None:
     check = guard.check
 
     def timed(a, ctx):
-        t0 = time.perf_counter()
+        t0 = CLOCK()
         d = check(a, ctx)
-        t_guard.append(time.perf_counter() - t0)
+        t_guard.append(CLOCK() - t0)
         return d
 
     guard.check = timed
     prof = cProfile.Profile() if args.cprofile else None
     success = False
     for _ in range(int(getattr(env, "horizon", 500))):
-        t0 = time.perf_counter()
+        t0 = CLOCK()
         info = {"lab_state": lab_state(env)}
-        t_state.append(time.perf_counter() - t0)
+        t_state.append(CLOCK() - t0)
         if prof:
             prof.enable()
         a = sp.act(obs, info, env)
         if prof:
             prof.disable()
-        t0 = time.perf_counter()
+        t0 = CLOCK()
         obs, _r, done, _ = env.step(a)
-        t_step.append(time.perf_counter() - t0)
+        t_step.append(CLOCK() - t0)
         success = bool(env._check_success())
         if success or done:
             break
