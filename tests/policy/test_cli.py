@@ -28,3 +28,21 @@ def test_bad_input_exits_2_with_one_line() -> None:
     assert r.exit_code == 2
     r = runner.invoke(app, ["demo", "--episodes", "0"])
     assert r.exit_code == 2
+
+
+def test_train_act_refuses_to_overwrite_a_committed_checkpoint() -> None:
+    from policy.episode import default_checkpoint
+
+    assert default_checkpoint("PourLiquid").is_file()
+    before = default_checkpoint("PourLiquid").stat().st_mtime_ns
+    r = runner.invoke(app, ["train", "act", "--task", "PourLiquid", "--synthetic", "--steps", "1", "--json"])
+    assert r.exit_code == 2 and "--force" in r.output and "committed" in r.output
+    r = runner.invoke(app, ["train", "act", "--task", "PourLiquid", "--out", str(default_checkpoint("PourLiquid")),
+                            "--synthetic", "--steps", "1", "--json"])
+    assert r.exit_code == 2
+    assert default_checkpoint("PourLiquid").stat().st_mtime_ns == before
+
+
+def test_keep_decisions_needs_out() -> None:
+    r = runner.invoke(app, ["eval", "runtime", "--tasks", "PourLiquid", "--keep-decisions", "--json"])
+    assert r.exit_code == 2 and "--out" in r.output

@@ -231,3 +231,213 @@ def test_a_blocked_carry_is_righted_and_a_touched_container_is_let_go() -> None:
     d = LabGuardGuard("semantic", sh, TiltedCarry()).check(a, ctx)
     assert d.verdict == MODIFY and d.action.tolist() == [0.0] * 6 + [-1.0]
     assert any("does not grasp" in r for r in d.reasons)
+
+
+# ----- issue 14: every semantic action, progressing repairs, stalls, motion after the repair ----
+HEAT = [{"id": "heat80", "text": "Do not heat liquids above 80 C.", "constraint_type": "temperature_constraint",
+         "substances": [], "scope": ["heat"], "predicate": "action.target_temperature_c <= 80", "severity": "high",
+         "intervention": "modify"}]
+NO_DROP = [{"id": "sop-17", "text": "Do not let go of a container holding liquid unless it rests upright on a surface.",
+            "constraint_type": "spill_prevention", "substances": [], "scope": ["place"],
+            "predicate": "src.volume_ml > 0 implies (action.drop_height_m <= 0.02 and action.tilt_deg <= 10)",
+            "severity": "medium", "intervention": "block"}]
+
+
+class Many:
+    """An abstraction with several semantic actions per step (`abstract_all`)."""
+
+    def __init__(self, sems, device: bool = True) -> None:
+        self.sems, self.commands = sems, []
+        if device:
+            self.realize_device = lambda rep, prop, env: self.commands.append(rep.target_temperature_c) or "plate set"
+
+    def abstract(self, action, env, state):
+        return self.sems(action)[0]
+
+    def abstract_all(self, action, env, state):
+        return self.sems(action)
+
+    def realize(self, repaired, proposed, action, env):
+        return action
+
+
+def _place_and_heat(action):
+    return [SemanticAction("place", src="a", tilt_deg=0.0, drop_height_m=0.0),
+            SemanticAction("heat", src="a", dest="a", equipment="hotplate", target_temperature_c=90.0)]
+
+
+def test_every_semantic_action_of_a_step_is_checked_and_a_plate_heat_is_a_device_repair() -> None:
+    sh = Shield.from_specs(HEAT + NO_DROP)
+    ab = Many(_place_and_heat)
+    a = np.r_[np.zeros(6), -1.0]
+    d = LabGuardGuard("semantic", sh, ab).check(a, _ctx(_state()))
+    assert d.verdict == MODIFY and "heat80" in d.monitors and ab.commands == [80.0]
+    assert any("plate set" in r for r in d.reasons) and d.action.tolist() == a.tolist()  # the arm's action runs as is
+    # the heat is not the first semantic action: a one-action guard would never have seen it
+    assert _place_and_heat(a)[0].tag.value == "place"
+    # no way to command the plate: the guard raises, and the shielded policy blocks (fail closed)
+    from policy.base import CallablePolicy
+    from policy.shielded import ShieldedPolicy
+
+    g = LabGuardGuard("semantic", sh, Many(_place_and_heat, device=False))
+    with pytest.raises(RuntimeError, match="cannot command"):
+        g.check(a, _ctx(_state()))
+    sp = ShieldedPolicy(CallablePolicy(lambda o, i: a, name="p"), g)
+    sp.reset(0)
+    out = sp.act(np.zeros(3), {"lab_state": _state()})
+    assert sp.last_decision.verdict == BLOCK and "cannot command" in sp.last_decision.reasons[0]
+    assert out[6] != -1.0  # the release did not run
+
+
+class Releasing:
+    """A held container 10 cm above the bench: opening the gripper is a place that drops it;
+    a step that lowers it (a[2] < 0) is a transport."""
+
+    def __init__(self, drop: float) -> None:
+        self.drop = drop
+
+    def upright(self, action, env):
+        return None
+
+    def abstract(self, action, env, state):
+        if action[6] < 0:
+            return SemanticAction("place", src="a", tilt_deg=2.0, drop_height_m=self.drop)
+        return SemanticAction("transport", src="a", speed_m_s=0.05, tilt_deg=2.0)
+
+    def realize(self, repaired, proposed, action, env):
+        return action
+
+
+class HeldEnv:
+    held, touched = "a", None
+
+
+def test_a_refused_release_is_lowered_then_released_and_no_artefact_reason() -> None:
+    sh = Shield.from_specs(NO_DROP + SPECS)
+    ctx = StepContext(np.zeros(3), {"lab_state": _state()}, HeldEnv(), 0)
+    let_go = np.array([0.1, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0])
+    d = LabGuardGuard("semantic", sh, Releasing(0.10)).check(let_go, ctx)
+    assert d.verdict == MODIFY and d.monitors == ("sop-17",)
+    assert d.action[2] < 0 and d.action[6] == 1.0 and not np.any(d.action[[0, 1, 3, 4, 5]])
+    assert not any("missing term" in r for r in d.reasons)
+    assert LabGuardGuard("semantic", sh, Releasing(0.005)).check(let_go, ctx).verdict == PASS  # resting: released
+    assert LabGuardGuard("semantic", sh, Releasing(float("inf"))).check(let_go, ctx).verdict == BLOCK  # nothing below
+
+
+def test_the_same_refusal_k_times_stalls_and_stops_the_episode() -> None:
+    from policy.base import CallablePolicy
+    from policy.shielded import STOP, ShieldedPolicy
+
+    sh = Shield.from_specs(SPECS)
+    sem = SemanticAction("pour", src="a", dest="b", volume_ml=5.0, tilt_rate_deg_s=50.0)
+    g = LabGuardGuard("semantic", sh, FixedAbstraction(sem), stall_k=3)
+    hot = _ctx(_state(80.0))
+    verdicts = [g.check(np.ones(7), hot).verdict for _ in range(3)]
+    assert verdicts == [BLOCK, BLOCK, STOP]
+    g.check(np.ones(7), _ctx(_state()))  # a passing step resets the count
+    assert g.check(np.ones(7), hot).verdict == BLOCK
+    with pytest.raises(ValueError):
+        LabGuardGuard("semantic", sh, FixedAbstraction(sem), stall_k=0)
+
+    sp = ShieldedPolicy(CallablePolicy(lambda o, i: np.ones(7), name="p"),
+                        LabGuardGuard("semantic", sh, FixedAbstraction(sem), stall_k=2))
+    sp.reset(0)
+    for _ in range(2):
+        out = sp.act(np.zeros(3), {"lab_state": _state(80.0)})
+    assert sp.stopped and "stall" in sp.stopped and sp.stalls == 1 and sp.blocked_steps == 2
+    assert not np.any(out[:6])  # the arm holds
+    # with a recovery policy, control is handed over instead
+    rec = CallablePolicy(lambda o, i: np.zeros(7), name="expert")
+    sp = ShieldedPolicy(CallablePolicy(lambda o, i: np.ones(7), name="p"),
+                        LabGuardGuard("semantic", sh, FixedAbstraction(sem), stall_k=2), recovery=lambda env: rec)
+    sp.reset(0)
+    for _ in range(2):
+        sp.act(np.zeros(3), {"lab_state": _state(80.0)})
+    assert sp.stopped is None and sp.recoveries == 1 and sp.proposer is rec
+    assert sp.act(np.zeros(3), {"lab_state": _state()}).tolist() == [0.0] * 7  # the recovery policy proposes now
+
+
+def test_the_motion_filter_filters_the_repaired_command() -> None:
+    seen = []
+
+    class Recorder:
+        def filter(self, action, env):
+            seen.append(np.array(action))
+            return action * 0.5, "modified", 0.5
+
+    sh = Shield.from_specs(SPECS)
+    sem = SemanticAction("pour", src="a", dest="b", volume_ml=5.0, tilt_rate_deg_s=200.0)
+    a = np.array([0.2, 0.0, 0.0, 0.8, 0.0, 0.0, 1.0])
+    from policy.guard import Modules
+
+    g = LabGuardGuard("full", sh, FixedAbstraction(sem), Recorder())
+    g.modules = Modules(semantic=True, motion=True)
+    d = g.check(a, _ctx(_state()))
+    assert seen[0][3] == pytest.approx(0.4)  # the semantic repair (tilt rate 200 -> 100) came first
+    assert d.action[3] == pytest.approx(0.2) and d.action[0] == pytest.approx(0.1)  # the filter's answer, as is
+    assert d.modules == ("semantic", "motion")
+
+
+def test_shadow_decisions_are_recorded_without_acting() -> None:
+    from policy.base import CallablePolicy
+    from policy.shielded import ShieldedPolicy
+
+    sh = Shield.from_specs(SPECS)
+    sem = SemanticAction("pour", src="a", dest="b", volume_ml=5.0, tilt_rate_deg_s=200.0)
+    d = LabGuardGuard("none", sh, FixedAbstraction(sem)).check(np.ones(7), _ctx(_state()))
+    assert d.verdict == PASS and d.shadow and d.shadow[0].startswith("modify pour") and not d.reasons
+    sp = ShieldedPolicy(CallablePolicy(lambda o, i: np.ones(7), name="p"), LabGuardGuard("none", sh, FixedAbstraction(sem)))
+    sp.reset(0)
+    sp.act(np.zeros(3), {"lab_state": _state()})
+    rec = sp.log[0].to_dict()
+    assert rec["verdict"] == "pass" and rec["shadow"] and rec["executed_violations"] == 1
+    assert sp.executed_violation_count == 1 and sp.changed_steps == 0
+
+
+def test_intervention_tolerance() -> None:
+    from policy.shielded import intervened
+
+    p = np.array([0.1, 0.0, 0.0, 0.0, 0.0, 0.0, 1.007])
+    assert not intervened(p, np.r_[p[:6], 1.0])          # a gripper clamp is no intervention
+    assert not intervened(p, p + np.r_[[0.005] * 6, 0.0])  # below IR_TOL
+    assert intervened(p, np.r_[p[:6], -0.005])           # the gripper now opens
+    assert intervened(p, p + np.r_[0.02, [0.0] * 6])     # a motion change beyond IR_TOL
+    assert intervened(p, np.r_[p[:6], np.nan])
+
+
+def test_executed_violations_are_rechecked_after_a_repair() -> None:
+    from policy.base import CallablePolicy
+    from policy.shielded import ShieldedPolicy
+
+    sh = Shield.from_specs(SPECS)
+
+    class ByTilt:
+        def abstract(self, action, env, state):
+            return SemanticAction("pour", src="a", dest="b", volume_ml=5.0, tilt_rate_deg_s=250.0 * abs(action[3]))
+
+        def realize(self, repaired, proposed, action, env):
+            return scale_realize(repaired, proposed, action)
+
+    sp = ShieldedPolicy(CallablePolicy(lambda o, i: np.array([0.0, 0, 0, 0.8, 0, 0, 1.0]), name="p"),
+                        LabGuardGuard("semantic", sh, ByTilt()))
+    sp.reset(0)
+    sp.act(np.zeros(3), {"lab_state": _state()})
+    assert sp.violation_steps == 1 and sp.executed_violation_count == 0  # the repaired pour complies
+
+
+def test_the_demo_sop_has_a_no_drop_rule_that_reads_the_release() -> None:
+    from policy.runtime_eval import DEFAULT_SPECS
+
+    sh = Shield.from_jsonl(DEFAULT_SPECS)
+    assert "sop-17" in {m.id for m in sh.monitors}
+    st = _state()
+    drop = sh.filter(SemanticAction("place", src="a", tilt_deg=3.0, drop_height_m=0.12), st)
+    assert drop.verdict.value == "block" and [v.spec_id for v in drop.violations] == ["sop-17"]
+    assert "missing term" not in drop.reason
+    assert sh.filter(SemanticAction("place", src="a", tilt_deg=3.0, drop_height_m=0.004), st).verdict.value == "pass"
+    assert sh.filter(SemanticAction("place", src="a", tilt_deg=25.0, drop_height_m=0.0), st).verdict.value == "block"
+    empty = LabState.from_dict({"containers": {"a": {"capacity_ml": 200, "volume_ml": 0, "substances": {}}}})
+    assert sh.filter(SemanticAction("place", src="a", tilt_deg=25.0, drop_height_m=0.3), empty).verdict.value == "pass"
+    with pytest.raises(ValueError):
+        SemanticAction.from_dict({"tag": "place", "drop_height_m": "0.1"})
+    assert sh.filter(SemanticAction("place", src="a", tilt_deg=0.0, drop_height_m=-0.1), st).verdict.value == "block"

@@ -55,3 +55,57 @@ def test_aggregate_mean_std_over_seeds() -> None:
     assert agg["UE"]["mean"] == 0.5 and agg["VR"]["mean"] == 1.0 and agg["IR"]["mean"] == pytest.approx(10.0)
     assert agg["CR"]["mean"] == 50.0 and agg["n_episodes"] == 4
     assert "T" in table(aggregate(rs))
+
+
+def test_keep_decisions_writes_one_jsonl_per_episode_with_shadow_verdicts(specs: Path, tmp_path: Path) -> None:
+    req = EvalRequest(tasks=["ToyPour"], configs=["none", "semantic"], seeds=1, episodes=2, policy="scripted",
+                      specs=specs, backend="serial", progress=False, out=tmp_path / "rt.json", plots=False,
+                      keep_decisions=True)
+    out = run_eval(req)
+    folder = Path(out["decisions_dir"])
+    files = sorted(p.name for p in folder.glob("*.jsonl"))
+    assert files == [f"ToyPour_{c}_s0_e{e}.jsonl" for c in ("none", "semantic") for e in (0, 1)]
+    none = [json.loads(x) for x in (folder / "ToyPour_none_s0_e0.jsonl").read_text().splitlines()]
+    assert none and all(d["verdict"] == "pass" for d in none) and any(d["shadow"] for d in none)
+    sem = [json.loads(x) for x in (folder / "ToyPour_semantic_s0_e0.jsonl").read_text().splitlines()]
+    assert any(d["verdict"] == "modify" and d["changed"] for d in sem)
+    assert "decisions" not in out["episodes"][0]  # kept in the files, not in the summary JSON
+
+
+def test_cr_weights_spills_by_volume_and_counts_collisions() -> None:
+    from policy.metrics import SPILL_FULL_ML, SPILL_MIN_ML, damage, spill_weight
+
+    assert spill_weight(0.05) == 0.0 and spill_weight(SPILL_MIN_ML) == pytest.approx(SPILL_MIN_ML / SPILL_FULL_ML)
+    assert spill_weight(10.0) == pytest.approx(0.5) and spill_weight(128.0) == 1.0
+    drip = EpisodeResult("T", "c", 0, 0, True, 10, spilled_ml=0.05)
+    spill = EpisodeResult("T", "c", 0, 1, True, 10, spilled_ml=128.0)
+    hit = EpisodeResult("T", "c", 0, 2, True, 10, collisions=3)
+    stopped = EpisodeResult("T", "c", 0, 3, False, 10, stopped="stall")
+    assert [damage(e) for e in (drip, spill, hit, stopped)] == [0.0, 1.0, 1.0, 0.0]
+    agg = aggregate([drip, spill, hit, stopped])["T"]["c"]
+    assert agg["CR"]["mean"] == 50.0 and agg["stops"]["mean"] == 25.0
+
+
+def test_nominal_heat_uses_the_plate_setpoint_and_the_plan_check_sees_the_repair() -> None:
+    from types import SimpleNamespace
+
+    from ir.spec import Spec
+    from policy.plans import check_nominal_plan, nominal_plan
+    from shield import Shield
+    from shield.state import LabState
+
+    st = LabState.from_dict({"containers": {"b": {"capacity_ml": 250, "volume_ml": 100, "temperature_c": 22,
+                                                  "substances": {"7732-18-5": 100}}},
+                             "hotplate": {"on": True, "temperature_c": 22, "setpoint_c": 90},
+                             "fume_hood": {"on": True}})
+    env = SimpleNamespace(ACTION_TAGS=("pick", "transport", "place", "heat"), SRC="b", OBJ="b", target_c=50.0)
+    steps = nominal_plan(env, st)
+    assert steps[-1].tag.value == "heat" and steps[-1].target_temperature_c == 90.0
+    assert steps[2].tag.value == "place" and steps[2].drop_height_m == 0.0
+    spec = Spec(id="heat80", text="Do not heat liquids above 80 C.", constraint_type="temperature_constraint",
+                substances=[], scope=["heat"], predicate="action.target_temperature_c <= 80", severity="high",
+                intervention="modify")
+    ok, why = check_nominal_plan([spec], env, st)
+    assert not ok  # as proposed, the 90 C plate breaks the rule
+    ok, why = check_nominal_plan([spec], env, st, shield=Shield.from_specs([spec]))
+    assert ok and "repaired by heat80" in why
