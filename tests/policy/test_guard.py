@@ -429,7 +429,7 @@ def test_the_demo_sop_has_a_no_drop_rule_that_reads_the_release() -> None:
     from policy.runtime_eval import DEFAULT_SPECS
 
     sh = Shield.from_jsonl(DEFAULT_SPECS)
-    assert "sop-17" in {m.id for m in sh.monitors}
+    assert "sop-17" in {m.spec_id for m in sh.monitors}
     st = _state()
     drop = sh.filter(SemanticAction("place", src="a", tilt_deg=3.0, drop_height_m=0.12), st)
     assert drop.verdict.value == "block" and [v.spec_id for v in drop.violations] == ["sop-17"]
