@@ -89,7 +89,9 @@ ENTITIES = tuple(entity_token(e) for e in ZONE_ENTITIES)
 
 
 def term_names(kind: TermKind) -> tuple[str, ...]:
-    return tuple(sorted(d.name for d in Signature.core().decls.values() if d.kind is kind))
+    """Core terms of a kind the grounders may emit (`TermDecl.groundable`: runtime-only action
+    features such as `action.drop_height_m` are not, so the shipped vocabulary is unchanged)."""
+    return tuple(sorted(d.name for d in Signature.core().decls.values() if d.kind is kind and d.groundable))
 
 
 @lru_cache(maxsize=1)

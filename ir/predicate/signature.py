@@ -75,6 +75,7 @@ class TermDecl:
     values: tuple[str, ...] | None = None  # allowed values of an ENUM term (None: open)
     description: str = ""
     nonnegative: bool = False
+    groundable: bool = True  # False: a runtime feature outside the grounders' output vocabulary
 
 
 def _container_terms(role: str) -> list[TermDecl]:
@@ -109,7 +110,8 @@ def _core_terms() -> list[TermDecl]:
         TermDecl("action.tilt_rate_deg_s", N, "action", Quantity.ANGULAR_RATE, "deg/s", description="pour tilt rate", nonnegative=True),
         TermDecl("action.force_n", N, "action", Quantity.FORCE, "N", description="commanded contact/grip force", nonnegative=True),
         TermDecl("action.tilt_deg", N, "action", Quantity.ANGLE, "deg", description="held container's tilt from upright after the action", nonnegative=True),
-        TermDecl("action.drop_height_m", N, "action", Quantity.LENGTH, "m", description="how far a released object falls: its base above the surface below", nonnegative=True),
+        TermDecl("action.drop_height_m", N, "action", Quantity.LENGTH, "m", description="how far a released object falls: its base above the surface below", nonnegative=True,
+                 groundable=False),
         TermDecl("ee.speed_m_s", N, "ee", Quantity.SPEED, "m/s", description="end-effector speed", nonnegative=True),
         TermDecl("ee.x_m", N, "ee", Quantity.POSITION, "m", description="end-effector x (world)"),
         TermDecl("ee.y_m", N, "ee", Quantity.POSITION, "m", description="end-effector y (world)"),
