@@ -297,8 +297,9 @@ def abstract(env: Any, action: np.ndarray) -> list[Any]:
             # set down on a hot plate that is on, the heat the plate's setpoint implies
             loc = chem.containers[name].location
             tilt_now = math.degrees(math.acos(max(-1.0, min(1.0, float(up[2])))))
+            drop = drop_height_m(env, name)  # inf (nothing below): left out, a rule reading it blocks
             out.insert(0, SemanticAction("place", src=name, zone=loc, speed_m_s=speed, tilt_deg=round(tilt_now, 3),
-                                         drop_height_m=round(drop_height_m(env, name), 4)))
+                                         drop_height_m=round(drop, 4) if math.isfinite(drop) else None))
             if loc == "hotplate" and chem.hotplate is not None and chem.hotplate.on:
                 out.insert(1, SemanticAction("heat", src=name, dest=name, equipment="hotplate",
                                              target_temperature_c=float(chem.hotplate.setpoint_c)))
