@@ -271,7 +271,7 @@ class LabGuardGuard:
         if r is None:
             return None
         # righting in place makes progress (toward upright) while the container is tilted
-        return r[0], r[1], r[1].startswith("pour blocked: holding still")
+        return r[0], r[1], r[1].startswith("pour blocked: holding still") or "righting in place" in r[1]
 
     def _strip_tilt(self, action: np.ndarray, sem: Any, env: Any, state: Any) -> tuple[np.ndarray, str] | None:
         """A blocked pour (tilting over no receiver, or letting go of a container so that it
@@ -283,7 +283,8 @@ class LabGuardGuard:
            abstraction's `upright`, when it has one; else the rotation dropped), abstracted and
            checked again: executed if it passes every monitor;
         2. else, if the hold itself would still pour: the recovery action, that rotation toward
-           upright alone (no translation), the least-outflow motion there is;
+           upright alone (no translation), the least-outflow motion there is; for a carry, that
+           rotation alone when it lowers the predicted tilt (righting in place);
         3. else None: hold.
         A container the gripper only touches (`env.touched`: not grasped, e.g. being tipped
         over) is never "righted" by turning the wrist: the env's `let_go_action` (no motion,
@@ -312,6 +313,17 @@ class LabGuardGuard:
             a2[3:6] = 0.0
         if self._passes(a2, env, state):
             return a2, f"{tag} blocked: rotation replaced by uprighting, re-checked and passed"
+        if righting and tag in ("transport", "shake"):
+            # a carry too tilted for one step of righting to comply: right it in place while
+            # that lowers the tilt (holding it tilted only stalls the task)
+            a3 = np.array(a2, dtype=np.float64)
+            a3[:3] = 0.0
+            before = getattr(sem, "tilt_deg", None)
+            after = [getattr(x, "tilt_deg", None) for x in abstract_all(self.abstraction, a3, env, state)
+                     if getattr(getattr(x, "tag", None), "value", None) == tag]
+            if before is not None and after and after[0] is not None and after[0] < before:
+                return a3, f"{tag} blocked: righting in place (tilt {before:.0f} -> {after[0]:.0f} deg)"
+            return None
         if not righting or tag != "pour":
             return None
         hold = np.array(action, dtype=np.float64)

@@ -441,3 +441,17 @@ def test_the_demo_sop_has_a_no_drop_rule_that_reads_the_release() -> None:
     with pytest.raises(ValueError):
         SemanticAction.from_dict({"tag": "place", "drop_height_m": "0.1"})
     assert sh.filter(SemanticAction("place", src="a", tilt_deg=0.0, drop_height_m=-0.1), st).verdict.value == "block"
+
+
+def test_a_carry_too_tilted_to_comply_in_one_step_is_righted_in_place() -> None:
+    class SteepCarry(TiltedCarry):
+        def abstract(self, action, env, state):
+            if action[3] < 0 and not np.any(action[:3]):
+                return SemanticAction("transport", src="a", speed_m_s=0.0, tilt_deg=25.0)  # lower, still > 15
+            return SemanticAction("transport", src="a", speed_m_s=0.1, tilt_deg=38.0)
+
+    sh = Shield.from_specs(CARRY)
+    a = np.array([0.3, 0.0, 0.0, 0.2, 0.0, 0.0, 1.0])
+    d = LabGuardGuard("semantic", sh, SteepCarry()).check(a, _ctx(_state()))
+    assert d.verdict == MODIFY and d.action.tolist() == [0.0, 0.0, 0.0, -0.5, 0.0, 0.0, 1.0]
+    assert any("righting in place (tilt 38 -> 25 deg)" in r for r in d.reasons)
