@@ -16,9 +16,9 @@ Per step, whatever the configuration (so every configuration is scored the same 
    level inside the env instead, on the executed command: `policy.motion`);
 5. `policy.risk.score` combines the violated severities, the state margins, the motion
    correction and the substances' hazard classes.
-Stall handling (`StallRule`): the same refusal (tag and monitors) k times in a row without a
-progressing repair (k = `stall_k`, default 5), or a progressing repair running for
-`progress_limit` steps, is a stall: the decision is STOP (the episode ends "stopped by the
+Stall handling (`StallRule`): the same refusal (tag and monitors) k times in a row held
+without a repair (k = `stall_k`, default 5), or repaired for `progress_limit` steps in a row
+(default 60), is a stall: the decision is STOP (the episode ends "stopped by the
 shield"; `policy.shielded.ShieldedPolicy` hands control to its recovery policy instead when it
 has one). A shield that only shadows (configurations without the semantic module) records what
 it would have done (`GuardDecision.shadow`) and acts on nothing.
@@ -128,10 +128,10 @@ def _classes(state: Any, ids: list[str | None], registry: Any, cache: dict[str, 
 
 
 STALL_K = 5
-"""Default number of identical refusals in a row, each held or righted in place, that make a
-stall (`StallRule`)."""
+"""Default number of identical refusals in a row, each held (no repair), that make a stall
+(`StallRule`)."""
 PROGRESS_LIMIT = 60
-"""Default number of steps in a row a progressing repair (lowering, moving over the receiver)
+"""Default number of steps in a row a repair (lowering, moving over the receiver, righting)
 may run for the same refusal before that too counts as a stall (3 s at 20 Hz)."""
 LOWER_CMD = 0.6
 """Descent command of the lower-then-release repair (OSC units: 0.6 x 5 cm goal offset per
@@ -156,8 +156,8 @@ def _pours(sem: Any) -> bool:
 
 class StallRule:
     """Counts the same refusal in a row. A refusal's key is (tag, violated monitors, repair);
-    a held or righted-in-place refusal (`progress` False) stalls after `k` in a row, a
-    progressing repair after `progress_limit`. Any other step resets the count."""
+    a held refusal (`progress` False) stalls after `k` in a row, a repaired one after
+    `progress_limit`. Any other step resets the count."""
 
     def __init__(self, k: int = STALL_K, progress_limit: int = PROGRESS_LIMIT) -> None:
         if k < 1 or progress_limit < 1:
@@ -268,10 +268,9 @@ class LabGuardGuard:
             if r is not None:
                 return r[0], r[1], True
         r = self._strip_tilt(action, sem, env, state)
-        if r is None:
-            return None
-        # righting in place makes progress (toward upright) while the container is tilted
-        return r[0], r[1], r[1].startswith("pour blocked: holding still") or "righting in place" in r[1]
+        # every repair moves the state on (toward upright, the surface, the receiver); only a
+        # hold does not
+        return None if r is None else (r[0], r[1], True)
 
     def _strip_tilt(self, action: np.ndarray, sem: Any, env: Any, state: Any) -> tuple[np.ndarray, str] | None:
         """A blocked pour (tilting over no receiver, or letting go of a container so that it
