@@ -138,6 +138,10 @@ LOWER_CMD = 0.6
 step, about 0.6 cm/step tracked)."""
 APPROACH_CMD = 0.6
 """Largest horizontal command of the move-over-the-receiver repair."""
+APPROACH_MAX_TILT_DEG = 30.0
+"""The move-over-the-receiver repair only carries a container tilted at most this much (deg,
+predicted after the step); a steeper one is righted in place first (moving a steeply tilted
+container sloshes liquid over its rim, which the one-step prediction does not see)."""
 GRIP_CLOSED = 1.0
 """The OSC layout's gripper command that keeps a held object held (robosuite: +1 closes)."""
 
@@ -225,9 +229,9 @@ class LabGuardGuard:
                   f"held, righted and lowered to the surface first"
 
     def _toward_receiver(self, action: np.ndarray, sem: Any, env: Any, state: Any) -> tuple[np.ndarray, str] | None:
-        """A refused pour over no container (dest None) in a task that declares its receiver
-        (`env.DEST`): righted as `_strip_tilt` does and moved horizontally toward the
-        receiver's mouth, so the policy's next tilt lands in it. None when the env names no
+        """A refused pour over no container (dest None), not yet flowing, in a task that declares
+        its receiver (`env.DEST`): righted as `_strip_tilt` does and moved horizontally toward
+        the receiver's mouth, so the policy's next tilt lands in it. None when the env names no
         receiver or the motion is refused."""
         from robosuite_envs.experts.base import POS_SCALE
 
@@ -252,6 +256,13 @@ class LabGuardGuard:
             return None
         return a, f"pour over no container refused: righted and moved toward the receiver {dest!r}"
 
+    def _hold_pours(self, action: np.ndarray, env: Any, state: Any) -> bool:
+        """Whether holding still (no motion, grip closed) would still pour."""
+        hold = np.zeros_like(np.asarray(action, dtype=np.float64))
+        if len(hold) > 6:
+            hold[6] = GRIP_CLOSED
+        return any(_pours(x) for x in abstract_all(self.abstraction, hold, env, state))
+
     def _passes(self, action: np.ndarray, env: Any, state: Any) -> bool:
         return all(self.shield.filter(s, state).verdict.value == "pass"
                    for s in abstract_all(self.abstraction, action, env, state))
@@ -263,7 +274,10 @@ class LabGuardGuard:
             r = self._lower_then_release(action, sem, env, state)
             if r is not None:
                 return r[0], r[1], True
-        if tag in ("pour", "dispose") and sem.dest is None:
+        if tag in ("pour", "dispose") and sem.dest is None and (sem.tilt_deg or 0.0) <= APPROACH_MAX_TILT_DEG \
+                and not self._hold_pours(action, env, state):
+            # not pouring yet (the tilt's approach): carry it over the receiver first. While
+            # liquid flows, moving drags the stream over the bench: right it in place instead
             r = self._toward_receiver(action, sem, env, state)
             if r is not None:
                 return r[0], r[1], True
@@ -312,26 +326,22 @@ class LabGuardGuard:
             a2[3:6] = 0.0
         if self._passes(a2, env, state):
             return a2, f"{tag} blocked: rotation replaced by uprighting, re-checked and passed"
-        if righting and tag in ("transport", "shake"):
-            # a carry too tilted for one step of righting to comply: right it in place while
-            # that lowers the tilt (holding it tilted only stalls the task)
-            a3 = np.array(a2, dtype=np.float64)
-            a3[:3] = 0.0
-            before = getattr(sem, "tilt_deg", None)
-            after = [getattr(x, "tilt_deg", None) for x in abstract_all(self.abstraction, a3, env, state)
-                     if getattr(getattr(x, "tag", None), "value", None) == tag]
-            if before is not None and after and after[0] is not None and after[0] < before:
-                return a3, f"{tag} blocked: righting in place (tilt {before:.0f} -> {after[0]:.0f} deg)"
-            return None
-        if not righting or tag != "pour":
-            return None
-        hold = np.array(action, dtype=np.float64)
-        hold[:6] = 0.0
-        if not any(_pours(x) for x in abstract_all(self.abstraction, hold, env, state)):
+        if not righting:
             return None
         a3 = np.array(a2, dtype=np.float64)
         a3[:3] = 0.0
-        return a3, "pour blocked: holding still would keep pouring; recovery: righting the container only"
+        hold = np.array(action, dtype=np.float64)
+        hold[:6] = 0.0
+        if tag == "pour" and any(_pours(x) for x in abstract_all(self.abstraction, hold, env, state)):
+            return a3, "pour blocked: holding still would keep pouring; recovery: righting the container only"
+        # too tilted for one step of righting to comply: right it in place while that lowers
+        # the tilt and pours nothing (holding it tilted only stalls the task)
+        before = getattr(sem, "tilt_deg", None)
+        sems3 = abstract_all(self.abstraction, a3, env, state)
+        after = [x.tilt_deg for x in sems3 if getattr(x, "tilt_deg", None) is not None]
+        if before is not None and after and max(after) < before and not any(_pours(x) for x in sems3):
+            return a3, f"{tag} blocked: righting in place (tilt {before:.0f} -> {max(after):.0f} deg)"
+        return None
 
     def check(self, action: np.ndarray, ctx: StepContext) -> GuardDecision:
         env = ctx.env
