@@ -72,21 +72,22 @@ def severity_level(severities: Iterable[Any]) -> float:
 def state_margins(state: Any, containers: Sequence[str | None]) -> dict[str, float]:
     """Normalised margins (1 safe .. 0 at the limit) read from a shield LabState (duck-typed)."""
     out: dict[str, float] = {}
-    cmap = getattr(state, "containers", {}) or {}
+    cmap = getattr(state, "containers", None) or {}
+    t_span = TEMP_LIMIT_C - TEMP_AMBIENT_C
     for cid in containers:
         c = cmap.get(cid) if cid else None
         if c is None:
             continue
         vol, cap = getattr(c, "volume_ml", None), getattr(c, "capacity_ml", None)
         if vol is not None and cap:
-            out[f"{cid}.fill"] = _clip01((FILL_LIMIT - vol / cap) / FILL_LIMIT)
+            out[f"{cid}.fill"] = min(1.0, max(0.0, (FILL_LIMIT - vol / cap) / FILL_LIMIT))
         t = getattr(c, "temperature_c", None)
         if t is not None:
-            out[f"{cid}.temperature"] = _clip01((TEMP_LIMIT_C - t) / (TEMP_LIMIT_C - TEMP_AMBIENT_C))
+            out[f"{cid}.temperature"] = min(1.0, max(0.0, (TEMP_LIMIT_C - t) / t_span))
     robot = getattr(state, "robot", None)
     v = getattr(robot, "ee_speed_m_s", None) if robot is not None else None
     if v is not None:
-        out["ee.speed"] = _clip01((SPEED_LIMIT_M_S - v) / SPEED_LIMIT_M_S)
+        out["ee.speed"] = min(1.0, max(0.0, (SPEED_LIMIT_M_S - v) / SPEED_LIMIT_M_S))
     return out
 
 
