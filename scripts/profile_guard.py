@@ -1,7 +1,7 @@
 """Per-step cost of the guard (semantic abstraction + shield + risk) against an env step.
 
-Runs one shielded scripted episode (config `full` without the torque-level filter, so the
-env step is the plain robosuite step) and times, per control step, `guard.check`, the lab state and
+Runs one shielded scripted episode (semantic + risk modules; `--motion` also installs the
+torque-level CBF-QP, so the env step is the full configuration's) and times, per control step, `guard.check`, the lab state and
 `env.step` in process CPU time; `--cprofile N` prints the N heaviest functions under the guard.
     PYTHONPATH=$PWD .venv/bin/python scripts/profile_guard.py --task PourLiquid
 """
@@ -24,6 +24,8 @@ def main() -> None:
     ap.add_argument("--task", default="PourLiquid")
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--cprofile", type=int, default=0)
+    ap.add_argument("--motion", action="store_true",
+                    help="install the torque-level CBF-QP (the full configuration's env step)")
     args = ap.parse_args()
     from policy.episode import build_guard, build_policy, lab_state
     from policy.envs_adapter import make_env
@@ -52,6 +54,12 @@ def main() -> None:
 
     guard.check = timed
     prof = cProfile.Profile() if args.cprofile else None
+    tf = None
+    if args.motion:
+        from policy.motion import torque_filter
+
+        tf = torque_filter(env)
+        tf.__enter__()
     success = False
     for _ in range(int(getattr(env, "horizon", 500))):
         t0 = CLOCK()
@@ -68,6 +76,8 @@ def main() -> None:
         success = bool(env._check_success())
         if success or done:
             break
+    if tf is not None:
+        tf.__exit__(None, None, None)
     g, s = 1000 * np.median(t_guard), 1000 * np.median(t_step)
     print(f"{args.task} seed {args.seed}: steps {len(t_step)} success {success} changed {sp.changed_steps}")
     print(f"guard.check median {g:.3f} ms (mean {1000 * np.mean(t_guard):.3f}, p99 {1000 * np.percentile(t_guard, 99):.3f}); "
