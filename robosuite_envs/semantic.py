@@ -136,7 +136,7 @@ def ee_speed(env: Any) -> float:
         v = _jac_vel(env, site=int(env.robots[0].eef_site_id["right"]))
     except Exception:
         return 0.0
-    return float(np.linalg.norm(v))
+    return math.hypot(float(v[0]), float(v[1]), float(v[2]))
 
 
 def release_drop_m(env: Any, name: str) -> float:
@@ -199,7 +199,7 @@ def abstract(env: Any, action: np.ndarray) -> list[Any]:
     ac = a[:6].clip(-1.0, 1.0)
     dp = POS_SCALE * ac[:3]
     dR = _exp_so3(ROT_SCALE * ac[3:6])
-    speed_pred = max(ee_speed(env), OSC_TRACKING * float(np.linalg.norm(dp)) / dt)
+    speed_pred = max(ee_speed(env), OSC_TRACKING * math.hypot(float(dp[0]), float(dp[1]), float(dp[2])) / dt)
     speed = round(speed_pred, 4)
     grip = float(a[6]) if a.shape[0] > 6 else 0.0
     held = env.held if env.held is not None else getattr(env, "touched", None)
@@ -233,22 +233,27 @@ def abstract(env: Any, action: np.ndarray) -> list[Any]:
             return layer.predict_pour(env.sim, name, tilt_n, up_n, accel, dt, mouth=m_n, landing_margin=LANDING_MARGIN_M), m_n
 
         # outflow: commanded goal rotation, momentum, both (the largest)
-        both = dR @ drift
         track = _exp_so3(OSC_TRACKING * ROT_SCALE * ac[3:6])
-        rots = (dR, drift, both, track @ drift, both @ drift)
-        ups = [r @ up for r in rots]
-        zs = [float(u[2]) for u in ups]
+        # candidate up axes without the matrix products: dR, drift, dR drift, track drift,
+        # dR drift drift applied to up (the rotations themselves only when needed)
+        ud = drift @ up
+        zs = [float(x @ up) for x in (dR[2], drift[2])] + [float(x @ ud) for x in (dR[2], track[2], dR[2] @ drift)]
         if FAST_DRY and _dry(chem.containers[name], sc_held.geom, accel, min(zs)):
             # exact shortcut (the common carry): not even the steepest candidate, POUR_MARGIN
             # further and sloshed, pours, so no prediction below would report any outflow;
             # the steepest is the first of the least z (as `candidate` keeps it)
             i = zs.index(min(zs))
+            rot = (dR, drift, lambda: dR @ drift, lambda: track @ drift, lambda: dR @ drift @ drift)[i]
+            rot = rot if i < 2 else rot()
+            up_i = rot @ up
             rel = m - p
-            steepest = (math.acos(max(-1.0, min(1.0, zs[i]))), ups[i], m0 + rots[i] @ rel)
+            steepest = (math.acos(max(-1.0, min(1.0, float(up_i[2])))), up_i, m0 + rot @ rel)
             m_next = m0 + dR @ rel
             info = PourInfo(name, 0.0, 0.0, None, None)
+            both = None
         else:
             info = None
+            both = dR @ drift
         by_drift = None
         for rot in (dR, drift, both) if info is None else ():
             cand, m_n = predict(rot)
