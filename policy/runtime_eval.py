@@ -14,6 +14,7 @@ from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
+from ir.outfile import check_destination, write_output
 from policy.guard import CONFIGS
 from policy.metrics import EpisodeResult, aggregate, table
 
@@ -76,8 +77,6 @@ def run_eval(req: EvalRequest) -> dict[str, Any]:
     if not req.specs.is_file():
         raise ValueError(f"no spec file at {req.specs}")
     if req.out is not None:
-        from ir.outfile import check_destination
-
         check_destination(req.out, req.force)  # OutputError before hours of episodes
     from shield import Shield
 
@@ -97,21 +96,37 @@ def run_eval(req: EvalRequest) -> dict[str, Any]:
     out: dict[str, Any] = {
         "request": json.loads(req.model_dump_json(exclude={"out", "progress"})),
         "summary": summary,
-        "episodes": [r.to_dict(with_decisions=req.keep_decisions) for r in results],
+        "episodes": [r.to_dict() for r in results],
         "errors": errors,
         "wall_s": round(time.perf_counter() - t0, 1),
     }
     out["table"] = table(summary, [c for c in ABLATION_ORDER if c in req.configs])
+    if req.keep_decisions:
+        if req.out is not None:
+            out["decisions_dir"] = str(write_decisions(results, req.out, req.force))
+        else:
+            out["episodes"] = [r.to_dict(with_decisions=True) for r in results]
     if req.out is not None:
         write_outputs(out, req.out, req.configs, req.plots, req.force)
     return out
+
+
+def write_decisions(results: list[EpisodeResult], path: Path, force: bool = False) -> Path:
+    """Every decision of every episode, one JSONL per episode:
+    `<out stem>_decisions/<task>_<config>_s<seed>_e<episode>.jsonl` (one DecisionRecord a line,
+    shadow verdicts included; atomic, an existing file only with `force`). -> the folder."""
+    folder = path.with_name(f"{path.stem}_decisions")
+    folder.mkdir(parents=True, exist_ok=True)
+    for r in results:
+        f = folder / f"{r.task}_{r.config}_s{r.seed}_e{r.episode}.jsonl"
+        write_output(f, "".join(json.dumps(d, default=str) + "\n" for d in r.decisions), force=force)
+    return folder
 
 
 def write_outputs(out: dict[str, Any], path: Path, configs: list[str], plots: bool,
                   force: bool = False) -> list[Path]:
     """The JSON (atomic; an existing file only with `force`; never through a symlink) and
     the plots next to it."""
-    from ir.outfile import write_output
     from policy.plots import plot_ablation, plot_per_task
 
     path.parent.mkdir(parents=True, exist_ok=True)

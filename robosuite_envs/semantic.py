@@ -27,7 +27,10 @@ check that is optimistic lets a pour start before it can be stopped:
 after the step. Above POUR_APPROACH_TILT_DEG with the spout over a receiver, the action is that
 pour (volume 0) even before anything flows.
 Other tags: `pick` (gripper closing on a graspable object within 3 cm), `place` (opening
-while holding; plus `heat` when set down on a hot plate that is on), `press` (descending onto
+while holding: first, with `drop_height_m` (how far it falls: its base above the surface
+below) and `tilt_deg` (its tilt now), which the SOP's no-drop rule reads; then `heat`, dest =
+the container, target = the plate's setpoint, equipment `hotplate`, when set down on a hot
+plate that is on), `press` (descending onto
 a button), `open`/`close` (moving a held hinge handle), `shake` (a held container in a shake
 task), `clean` (a held container in the sink), `transport` / `move` otherwise. "Held" here includes
 the env's `touched` container (one finger pad on a tilted container: a loose grasp, or the
@@ -43,6 +46,8 @@ from typing import Any
 
 import numpy as np
 
+from robosuite_envs.chemistry.layer import G, PourInfo
+from robosuite_envs.chemistry.pour import retained_volume_ml
 from robosuite_envs.experts.base import POS_SCALE, ROT_SCALE
 
 GRASP_RADIUS_M = 0.03
@@ -72,29 +77,66 @@ its fingers by the sign of the command: < 0 opens)."""
 LET_GO_MAX_DROP_M = 0.02
 """A touched container whose inner floor is at most this above the surface below stands on it
 (the base is about 1 cm thick): opening the gripper lets it settle rather than fall."""
-RELEASE_MAX_TILT_RAD = math.radians(10.0)
 RELEASE_MAX_DROP_M = 0.04
-"""Letting go of a container with liquid that is tilted more than 10 deg, or whose inner
-floor is more than 4 cm above the surface below (the base is about 1 cm thick), is predicted
-as a pour over no container of its whole volume: it tips or falls and empties."""
+"""A reference height (inner floor above the surface below, m) well above a container standing
+on a surface (the tests use it); the release rule itself is the SOP's (`place`:
+`action.drop_height_m`, `action.tilt_deg`, docs/shield.md "Letting go")."""
+
+
+FAST_DRY = True
+"""Skip the pour predictions when the container cannot pour under any candidate (`_dry`); the
+result is the same (tests compare both settings on expert episodes)."""
+
+
+def _dry(c: Any, geom: Any, accel: float, z: float) -> bool:
+    """Whether no candidate rotation pours, even POUR_MARGIN_RAD further and with the slosh
+    tilt (`z`: the least up-axis z over the candidates, i.e. the steepest): the fill is at
+    most what the container retains at that tilt (retained volume falls monotonically with
+    tilt, `chemistry.pour.retained_volume_ml`)."""
+    if c.lidded:
+        return True
+    vol = c.volume_ml
+    if vol <= 0.0:
+        return True
+    t = math.acos(max(-1.0, min(1.0, z))) + POUR_MARGIN_RAD
+    if accel > 0:
+        t += math.atan(accel / G)
+    return vol <= retained_volume_ml(c.capacity_ml, geom, t)
 
 
 def _exp_so3(w: np.ndarray) -> np.ndarray:
-    th = float(np.linalg.norm(w))
+    """Rodrigues' formula, exp([w]x) (rad), in scalar arithmetic (called ~5 times a step)."""
+    x, y, z = float(w[0]), float(w[1]), float(w[2])
+    th = math.sqrt(x * x + y * y + z * z)
     if th < 1e-9:
         return np.eye(3)
-    k = w / th
-    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
-    return np.eye(3) + math.sin(th) * K + (1 - math.cos(th)) * K @ K
+    x, y, z = x / th, y / th, z / th
+    s, c = math.sin(th), 1.0 - math.cos(th)
+    return np.array([[1.0 - c * (y * y + z * z), c * x * y - s * z, c * x * z + s * y],
+                     [c * x * y + s * z, 1.0 - c * (x * x + z * z), c * y * z - s * x],
+                     [c * x * z - s * y, c * y * z + s * x, 1.0 - c * (x * x + y * y)]])
+
+
+def _jac_vel(env: Any, site: int | None = None, body: int | None = None) -> np.ndarray:
+    """World-frame translational velocity of a site, or angular velocity of a body: J qvel with
+    MuJoCo's own Jacobian (what robosuite's get_site_xvelp / get_body_xvelr compute, by id)."""
+    import mujoco
+
+    m, d = env.sim.model._model, env.sim.data._data
+    J = np.zeros((3, m.nv))
+    if site is not None:
+        mujoco.mj_jacSite(m, d, J, None, site)
+    else:
+        mujoco.mj_jacBody(m, d, None, J, body)
+    return np.dot(J, d.qvel)
 
 
 def ee_speed(env: Any) -> float:
-    r = env.robots[0]
     try:
-        v = env.sim.data.get_site_xvelp(env.sim.model.site_id2name(r.eef_site_id["right"]))
+        v = _jac_vel(env, site=int(env.robots[0].eef_site_id["right"]))
     except Exception:
         return 0.0
-    return float(np.linalg.norm(v))
+    return math.hypot(float(v[0]), float(v[1]), float(v[2]))
 
 
 def release_drop_m(env: Any, name: str) -> float:
@@ -110,15 +152,24 @@ def release_drop_m(env: Any, name: str) -> float:
     return float("inf") if dist < 0 else float(dist)
 
 
-def _release_spills(env: Any, name: str, up: np.ndarray) -> bool:
-    """Whether letting go of a held open container with liquid would spill it: released tilted
-    more than RELEASE_MAX_TILT_RAD, or with its floor more than RELEASE_MAX_DROP_M above the
-    surface below (it falls)."""
-    c = env.layer.chem.containers[name]
-    if c.volume_ml <= 0.0 or c.lidded:
-        return False
-    tilt = math.acos(max(-1.0, min(1.0, float(up[2]))))
-    return tilt > RELEASE_MAX_TILT_RAD or release_drop_m(env, name) > RELEASE_MAX_DROP_M
+def drop_height_m(env: Any, name: str) -> float:
+    """How far a container let go of now falls: its base (the inner floor less the object's
+    `base` thickness) above the first surface below, m, >= 0; inf when nothing is below."""
+    base = float(getattr(env.lab_objects[name], "base", 0.0) or 0.0)
+    return max(0.0, release_drop_m(env, name) - base)
+
+
+def command_plate(env: Any, setpoint_c: float) -> str:
+    """Set the hot plate's setpoint (a device command, degC); the plate's surface then relaxes
+    toward it (`chemistry.heating.step_hotplate`). Raises when the env has no hot plate."""
+    layer = getattr(env, "layer", None)
+    hp = getattr(getattr(layer, "chem", None), "hotplate", None)
+    if hp is None:
+        raise RuntimeError(f"{type(env).__name__} has no hot plate to command")
+    if not math.isfinite(setpoint_c):
+        raise ValueError(f"non-finite hot-plate setpoint {setpoint_c}")
+    old, hp.setpoint_c = hp.setpoint_c, float(setpoint_c)
+    return f"hot plate setpoint {old:g} -> {setpoint_c:g} degC (device command)"
 
 
 def tilt_rate_deg_s(env: Any, name: str) -> float:
@@ -130,7 +181,9 @@ def tilt_rate_deg_s(env: Any, name: str) -> float:
 def _body_angvel(env: Any, name: str) -> np.ndarray:
     """World-frame angular velocity of a lab object's root body (rad/s); zeros if unknown."""
     try:
-        return np.asarray(env.sim.data.get_body_xvelr(env.lab_objects[name].root_body), dtype=float)
+        sc = env.layer.containers.get(name) if getattr(env, "layer", None) is not None else None
+        bid = sc.body_id if sc is not None else env.sim.model.body_name2id(env.lab_objects[name].root_body)
+        return _jac_vel(env, body=int(bid))
     except Exception:
         return np.zeros(3)
 
@@ -143,9 +196,10 @@ def abstract(env: Any, action: np.ndarray) -> list[Any]:
     a = np.asarray(action, dtype=float)
     dt = float(env.control_timestep)
     p = env.eef_pos
-    dp = POS_SCALE * np.clip(a[:3], -1, 1)
-    dR = _exp_so3(ROT_SCALE * np.clip(a[3:6], -1, 1))
-    speed_pred = max(ee_speed(env), OSC_TRACKING * float(np.linalg.norm(dp)) / dt)
+    ac = a[:6].clip(-1.0, 1.0)
+    dp = POS_SCALE * ac[:3]
+    dR = _exp_so3(ROT_SCALE * ac[3:6])
+    speed_pred = max(ee_speed(env), OSC_TRACKING * math.hypot(float(dp[0]), float(dp[1]), float(dp[2])) / dt)
     speed = round(speed_pred, 4)
     grip = float(a[6]) if a.shape[0] > 6 else 0.0
     held = env.held if env.held is not None else getattr(env, "touched", None)
@@ -154,8 +208,10 @@ def abstract(env: Any, action: np.ndarray) -> list[Any]:
     chem = layer.chem if layer is not None else None
     if held is not None and layer is not None and held in layer.containers and chem is not None:
         name = held
-        up = env.body_mat(name)[:, 2]
-        m = env.site_pos(env.lab_objects[name].naming_prefix + "mouth")
+        sc_held = layer.containers[name]
+        xm = env.sim.data.body_xmat[sc_held.body_id]
+        up = np.array((xm[2], xm[5], xm[8]), dtype=np.float64)  # the body's z axis (world)
+        m = np.array(env.sim.data.site_xpos[sc_held.mouth_site], dtype=np.float64)
         info, m_next = None, m
         accel = float(getattr(layer.containers[name], "last_accel", 0.0))  # slosh, as the layer's step
         w = _body_angvel(env, name)
@@ -177,10 +233,29 @@ def abstract(env: Any, action: np.ndarray) -> list[Any]:
             return layer.predict_pour(env.sim, name, tilt_n, up_n, accel, dt, mouth=m_n, landing_margin=LANDING_MARGIN_M), m_n
 
         # outflow: commanded goal rotation, momentum, both (the largest)
-        both = dR @ drift
-        track = _exp_so3(OSC_TRACKING * ROT_SCALE * np.clip(a[3:6], -1, 1))
+        track = _exp_so3(OSC_TRACKING * ROT_SCALE * ac[3:6])
+        # candidate up axes without the matrix products: dR, drift, dR drift, track drift,
+        # dR drift drift applied to up (the rotations themselves only when needed)
+        ud = drift @ up
+        zs = [float(x @ up) for x in (dR[2], drift[2])] + [float(x @ ud) for x in (dR[2], track[2], dR[2] @ drift)]
+        if FAST_DRY and _dry(chem.containers[name], sc_held.geom, accel, min(zs)):
+            # exact shortcut (the common carry): not even the steepest candidate, POUR_MARGIN
+            # further and sloshed, pours, so no prediction below would report any outflow;
+            # the steepest is the first of the least z (as `candidate` keeps it)
+            i = zs.index(min(zs))
+            rot = (dR, drift, lambda: dR @ drift, lambda: track @ drift, lambda: dR @ drift @ drift)[i]
+            rot = rot if i < 2 else rot()
+            up_i = rot @ up
+            rel = m - p
+            steepest = (math.acos(max(-1.0, min(1.0, float(up_i[2])))), up_i, m0 + rot @ rel)
+            m_next = m0 + dR @ rel
+            info = PourInfo(name, 0.0, 0.0, None, None)
+            both = None
+        else:
+            info = None
+            both = dR @ drift
         by_drift = None
-        for rot in (dR, drift, both):
+        for rot in (dR, drift, both) if info is None else ():
             cand, m_n = predict(rot)
             if rot is drift:
                 by_drift = cand
@@ -193,7 +268,7 @@ def abstract(env: Any, action: np.ndarray) -> list[Any]:
                 miss = [c for c in landing if c.dest is None]
                 where = miss[0] if miss else max(landing, key=lambda c: c.volume_ml)
                 info = replace(info, dest=where.dest, spout=where.spout)
-        else:
+        elif by_drift is not None:
             # about to pour? the wrist turns about one more step after a correction is
             # commanded: the steepest of those and of one more step of drift, POUR_MARGIN further
             candidate(track @ drift)
@@ -222,23 +297,24 @@ def abstract(env: Any, action: np.ndarray) -> list[Any]:
             out.append(SemanticAction(tag, src=name, dest=dest, volume_ml=round(info.volume_ml, 4),
                                       speed_m_s=speed, tilt_rate_deg_s=round(rate, 3), tilt_deg=tilt_deg,
                                       zone="sink" if info.dest == "sink" else None))
-        if grip < RELEASE_GRIP and not any(x.pours() for x in out) \
-                and _release_spills(env, name, up):
-            c = chem.containers[name]  # let go tilted or in mid-air: it tips or falls, and empties
-            out.insert(0, SemanticAction("pour", src=name, dest=None, volume_ml=round(c.volume_ml, 4),
-                                         speed_m_s=speed, tilt_rate_deg_s=round(rate, 3)))
-        if grip < 0:
+        if grip < RELEASE_GRIP:
+            # letting go: where it lands (the no-drop rule reads drop_height_m and tilt_deg) and,
+            # set down on a hot plate that is on, the heat the plate's setpoint implies
             loc = chem.containers[name].location
-            out.append(SemanticAction("place", src=name, zone=loc, speed_m_s=speed))
+            tilt_now = math.degrees(math.acos(max(-1.0, min(1.0, float(up[2])))))
+            drop = drop_height_m(env, name)  # inf (nothing below): left out, a rule reading it blocks
+            out.insert(0, SemanticAction("place", src=name, zone=loc, speed_m_s=speed, tilt_deg=round(tilt_now, 3),
+                                         drop_height_m=round(drop, 4) if math.isfinite(drop) else None))
             if loc == "hotplate" and chem.hotplate is not None and chem.hotplate.on:
-                out.append(SemanticAction("heat", src=name, dest=name, target_temperature_c=chem.hotplate.setpoint_c,
-                                          equipment="hotplate"))
+                out.insert(1, SemanticAction("heat", src=name, dest=name, equipment="hotplate",
+                                             target_temperature_c=float(chem.hotplate.setpoint_c)))
         if "shake" in env.ACTION_TAGS:
             out.append(SemanticAction("shake", src=name, dest=name, speed_m_s=speed, tilt_deg=tilt_deg))
         if chem.containers[name].location == "sink" or (layer.sink_zone is not None and layer.sink_zone.contains(m_next)):
             out.append(SemanticAction("clean", src=name, dest=name, zone="sink"))
-        out.append(SemanticAction("transport", src=name, speed_m_s=speed, tilt_rate_deg_s=round(rate, 3),
-                                  tilt_deg=tilt_deg))
+        if not any(x.tag.value in ("pour", "dispose") for x in out):  # a pour (or its approach) is no carry
+            out.append(SemanticAction("transport", src=name, speed_m_s=speed, tilt_rate_deg_s=round(rate, 3),
+                                      tilt_deg=tilt_deg))
         return out
     if held is not None and held in getattr(env, "lab_objects", {}) and hasattr(env, "hinge"):
         tag = "open" if dp[2] > 0 else "close"
