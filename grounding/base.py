@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import hashlib
+from dataclasses import dataclass
 from typing import Protocol, Sequence, runtime_checkable
 
 from ir.spec import Spec
@@ -22,6 +23,28 @@ def check_text(text: str) -> str:
     if len(text) > MAX_RULE_CHARS:
         raise ValueError(f"rule text is {len(text)} characters, over the {MAX_RULE_CHARS}-character limit")
     return " ".join(text.split())
+
+
+class Abstention(ValueError):
+    """The grounder declines a rule: its message is the reason, e.g. "not expressible: needs a
+    term for local exhaust ventilation". A ValueError, so callers that treat a rule the grounder
+    cannot read as a failure keep working."""
+
+
+@dataclass(frozen=True)
+class GroundingResult:
+    """One rule's outcome: a spec, or no spec with the reason (`abstained` when the grounder
+    declined on purpose, e.g. a concept the lab does not declare; else it failed)."""
+
+    spec: Spec | None
+    reason: str | None = None
+    abstained: bool = False
+
+    def to_dict(self) -> dict:
+        """The JSON record `labguard ground` writes: the spec, or {"spec": null, "reason": ...}."""
+        if self.spec is not None:
+            return self.spec.model_dump(mode="json", exclude_none=True)
+        return {"spec": None, "reason": self.reason, "abstained": self.abstained}
 
 
 @runtime_checkable
@@ -49,3 +72,21 @@ class BaseGrounder:
         ids = list(ids) if ids is not None else [None] * len(texts)  # type: ignore[list-item]
         it = tqdm(list(zip(texts, ids)), desc=f"ground[{self.name}]", disable=not progress, unit="rule")
         return [self.ground(t, i) for t, i in it]
+
+    def ground_result(self, text: str, id: str | None = None) -> GroundingResult:
+        """`ground` as a result: an `Abstention` becomes spec None with its reason."""
+        try:
+            return GroundingResult(self.ground(text, id))
+        except Abstention as e:
+            return GroundingResult(None, str(e), abstained=True)
+
+    def ground_results(self, texts: Sequence[str], ids: Sequence[str] | None = None) -> list[GroundingResult]:
+        """One result per rule; a rule that fails (ValueError) is a result with the reason,
+        never an exception that loses the others."""
+        out: list[GroundingResult] = []
+        for k, t in enumerate(texts):
+            try:
+                out.append(self.ground_result(t, ids[k] if ids else None))
+            except ValueError as e:
+                out.append(GroundingResult(None, f"error: {e}"))
+        return out

@@ -117,7 +117,12 @@ def builder(name: str, **opts: object) -> Builder:
         from grounding.regex_grounder import RegexGrounder
 
         return lambda train: RegexGrounder()
-    if name == "hybrid":
+    if name in ("hybrid", "composer"):
+        from grounding.composer import ComposerGrounder
+
+        lab = opts.get("lab")
+        return lambda train: ComposerGrounder(lab)  # type: ignore[arg-type]  # rule-based: nothing to train
+    if name == "template":
         from grounding.features import Featurizer, minilm_available
         from grounding.hybrid import HybridGrounder
 
@@ -140,7 +145,7 @@ def builder(name: str, **opts: object) -> Builder:
         from grounding.llm import LLMGrounder
 
         return lambda train: LLMGrounder.from_env(**opts)  # type: ignore[arg-type]
-    raise ValueError(f"unknown grounder {name!r}; expected regex, hybrid, seq2seq, seq2seq-greedy or llm")
+    raise ValueError(f"unknown grounder {name!r}; expected regex, hybrid, template, seq2seq, seq2seq-greedy or llm")
 
 
 def evaluate(grounder: str, split: str, examples: list[Example] | None = None, **opts: object) -> dict:

@@ -28,14 +28,48 @@ def get_grounder(name: str, **opts: Any) -> Any:
         raise BadInput(str(e)) from None
 
 
-def _rules_from_file(path: str) -> list[str]:
+def _rules_from_file(path: str) -> list[tuple[int, str]]:
+    """(line number, rule) for every non-blank, non-comment line."""
     text = read_text_file(path)
-    rules = [ln.strip() for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
+    rules = [(n, ln.strip()) for n, ln in enumerate(text.splitlines(), 1)
+             if ln.strip() and not ln.lstrip().startswith("#")]
     if not rules:
         raise BadInput(f"{path} holds no rules (one rule per line)")
     if len(rules) > MAX_RULES:
         raise BadInput(f"{path} holds {len(rules)} rules, over the {MAX_RULES} limit")
     return rules
+
+
+def ground_all(g: Any, rules: list[str]) -> list[Any]:
+    """One `grounding.base.GroundingResult` per rule: a rule that fails or abstains gets a
+    result with the reason, the others are grounded as usual."""
+    from grounding.base import Abstention, GroundingResult
+
+    if hasattr(g, "ground_results") and getattr(g, "name", "") == "hybrid":
+        return g.ground_results(rules)
+    try:
+        return [GroundingResult(s) for s in g.ground_batch(rules, progress=len(rules) > 20)]
+    except ValueError:  # one rule failed: ground one by one so the others still come out
+        out = []
+        for r in rules:
+            try:
+                out.append(GroundingResult(g.ground(r)))
+            except Abstention as e:
+                out.append(GroundingResult(None, str(e), abstained=True))
+            except ValueError as e:
+                out.append(GroundingResult(None, f"error: {e}"))
+        return out
+
+
+def _lab_vocabulary(path: str) -> Any:
+    from grounding.vocabulary import LabVocabulary
+
+    try:
+        return LabVocabulary.load(path)
+    except (OSError, ValueError) as e:
+        raise BadInput(f"{path}: {e}") from None
+    except Exception as e:  # yaml errors and the like
+        raise BadInput(f"{path}: cannot parse ({type(e).__name__}): {e}") from None
 
 
 def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, train_app: typer.Typer,
@@ -48,33 +82,48 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
     def ground_cmd(
         text: str = typer.Argument(None, help="one rule in natural language"),
         file: str = typer.Option(None, "--file", help="rules, one per line"),
-        grounder: str = typer.Option("hybrid", "--grounder", help="regex | hybrid | seq2seq | seq2seq-greedy | llm"),
-        out: str = typer.Option(None, "--out", help="write the specs here (.jsonl)"),
+        grounder: str = typer.Option("hybrid", "--grounder",
+                                     help="hybrid (the composer) | template | regex | seq2seq | seq2seq-greedy | llm"),
+        lab: str = typer.Option(None, "--lab", help="lab config whose extra_terms, zones and devices join the vocabulary"),
+        out: str = typer.Option(None, "--out", help="write the grounded specs here (.jsonl; failed rules are left out)"),
         url: str = typer.Option(None, "--url", help="llm: OpenAI-compatible base URL (or LABGUARD_LLM_URL)"),
         model: str = typer.Option(None, "--model", help="llm: model name (or LABGUARD_LLM_MODEL)"),
         as_json: bool = JSON_OPTION,
     ) -> int:
-        """Ground rule text into LabGuard-IR spec(s)."""
+        """Ground rule text into LabGuard-IR spec(s). A rule the grounder cannot express gives
+        {"spec": null, "reason": "not expressible: ..."}; a rule that fails gives its error
+        record. Exit 1 when any rule was not grounded (failed or abstained)."""
         if (text is None) == (file is None):
             raise BadInput("give exactly one of TEXT or --file")
-        rules = [text] if text is not None else _rules_from_file(file)
-        g = get_grounder(grounder, **({"url": url} if url else {}), **({"model": model} if model else {}))
-        specs = g.ground_batch(rules, progress=len(rules) > 20 and not as_json)
-        dumped = [s.model_dump(mode="json", exclude_none=True) for s in specs]
+        lines = [(0, text)] if text is not None else _rules_from_file(file)
+        opts: dict[str, Any] = {}
+        if lab:
+            opts["lab"] = _lab_vocabulary(lab)
+        g = get_grounder(grounder, **opts, **({"url": url} if url else {}), **({"model": model} if model else {}))
+        results = ground_all(g, [r for _, r in lines])
+        records = []
+        for (n, rule), res in zip(lines, results):
+            rec = res.to_dict()
+            if res.spec is None:
+                rec = {"text": rule, **({"line": n} if file else {}), **rec}
+            records.append(rec)
         if out:
-            Path(out).write_text("".join(json.dumps(d, ensure_ascii=False) + "\n" for d in dumped), encoding="utf-8")
+            Path(out).write_text("".join(json.dumps(r, ensure_ascii=False) + "\n" for r, res in zip(records, results)
+                                         if res.spec is not None), encoding="utf-8")
         if text is not None:
-            emit(dumped[0], as_json)
+            emit(records[0], as_json)
         else:
-            emit(dumped, as_json, lambda d: "\n".join(json.dumps(x, ensure_ascii=False) for x in d))
-        return 0
+            emit(records, as_json, lambda d: "\n".join(json.dumps(x, ensure_ascii=False) for x in d))
+        return 0 if all(r.spec is not None for r in results) else 1
 
     @eval_app.command("grounding")
     @guarded
     def eval_grounding_cmd(
-        grounder: str = typer.Option("hybrid", "--grounder", help="regex | hybrid | seq2seq | seq2seq-greedy | llm | all"),
+        grounder: str = typer.Option("hybrid", "--grounder",
+                                     help="regex | hybrid | template | seq2seq | seq2seq-greedy | llm | all"),
         split: str = typer.Option("source", "--split", help="random | source | chemistry | all"),
-        minilm: bool = typer.Option(True, "--minilm/--no-minilm", help="hybrid: add MiniLM sentence embeddings"),
+        minilm: bool = typer.Option(True, "--minilm/--no-minilm", help="template: add MiniLM sentence embeddings"),
+        lab: str = typer.Option(None, "--lab", help="hybrid: lab config whose vocabulary the composer uses"),
         markdown: str = typer.Option(None, "--markdown", help="write the markdown tables to this file"),
         url: str = typer.Option(None, "--url", help="llm: OpenAI-compatible base URL"),
         model: str = typer.Option(None, "--model", help="llm: model name"),
@@ -84,7 +133,7 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
         from grounding.evaluate import evaluate, markdown_table, per_type_table
         from grounding.features import minilm_available
 
-        names = ["regex", "hybrid", "seq2seq-greedy", "seq2seq"] if grounder == "all" else [grounder]
+        names = ["regex", "hybrid", "template", "seq2seq-greedy", "seq2seq"] if grounder == "all" else [grounder]
         splits = list(SPLITS) if split == "all" else [split]
         for n in names:
             if n not in GROUNDERS:
@@ -96,8 +145,10 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
         for s in splits:
             for n in names:
                 opts: dict[str, Any] = {}
-                if n == "hybrid":
+                if n == "template":
                     opts["use_minilm"] = minilm and minilm_available()
+                if n == "hybrid" and lab:
+                    opts["lab"] = _lab_vocabulary(lab)
                 if n == "llm":
                     opts.update({k: v for k, v in (("url", url), ("model", model)) if v})
                 reports.append(evaluate(n, s, **opts))
@@ -177,8 +228,8 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
     @train_app.command("grounder")
     @guarded
     def train_cmd(
-        grounder: str = typer.Option("hybrid", "--grounder", help="hybrid | seq2seq"),
-        minilm: bool = typer.Option(True, "--minilm/--no-minilm", help="hybrid: add MiniLM sentence embeddings"),
+        grounder: str = typer.Option("template", "--grounder", help="template | seq2seq"),
+        minilm: bool = typer.Option(True, "--minilm/--no-minilm", help="template: add MiniLM sentence embeddings"),
         epochs: int = typer.Option(0, "--epochs", help="override the default number of epochs"),
         as_json: bool = JSON_OPTION,
     ) -> int:
@@ -188,6 +239,9 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
         examples = load_corpus()
         t0 = time.perf_counter()
         if grounder == "hybrid":
+            raise BadInput("the hybrid grounder (the composer) has no weights to train; the learned-heads "
+                           "grounder is `--grounder template`")
+        if grounder == "template":
             from grounding.features import minilm_available
             from grounding.hybrid import HybridGrounder
 
@@ -199,7 +253,7 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
             g = Seq2SeqGrounder.train(examples, epochs=epochs or None)
             path = g.save()
         else:
-            raise BadInput(f"cannot train {grounder!r}; expected hybrid or seq2seq")
+            raise BadInput(f"cannot train {grounder!r}; expected template or seq2seq")
         out = {"grounder": grounder, "examples": len(examples), "seconds": round(time.perf_counter() - t0, 1),
                "weights": str(path), "bytes": Path(path).stat().st_size}
         emit(out, as_json, lambda o: f"trained {o['grounder']} on {o['examples']} examples in {o['seconds']} s "
@@ -209,7 +263,7 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
     @bench_app.command("ground")
     @guarded
     def bench_ground_cmd(
-        grounder: str = typer.Option("hybrid", "--grounder", help="regex | hybrid | seq2seq | seq2seq-greedy"),
+        grounder: str = typer.Option("hybrid", "--grounder", help="regex | hybrid | template | seq2seq | seq2seq-greedy"),
         repeat: int = typer.Option(3, "--repeat", min=1, max=50, help="passes over the corpus"),
         as_json: bool = JSON_OPTION,
     ) -> int:
@@ -218,21 +272,22 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
 
         texts = [e.text for e in load_corpus()]
         g = get_grounder(grounder)
-        g.ground_batch(texts[:8])  # warm-up (model load, caches excluded below)
+        run = (lambda ts: ground_all(g, ts)) if grounder == "hybrid" else g.ground_batch
+        run(texts[:8])  # warm-up (model load, caches excluded below)
         feat = getattr(g, "featurizer", None)
         batch_rates, single_rates = [], []
         for _ in range(repeat):
             if feat is not None:
                 feat._cache.clear()
             t0 = time.perf_counter()
-            g.ground_batch(texts)
+            run(texts)
             batch_rates.append(len(texts) / (time.perf_counter() - t0))
         sample = texts[:100]
         if feat is not None:
             feat._cache.clear()
         t0 = time.perf_counter()
         for t in sample:
-            g.ground(t)
+            run([t])
         single_rates.append(len(sample) / (time.perf_counter() - t0))
         out = {"grounder": grounder, "rules": len(texts), "repeat": repeat,
                "batch_rules_per_s": round(max(batch_rates), 1), "batch_rules_per_s_median": round(sorted(batch_rates)[len(batch_rates) // 2], 1),

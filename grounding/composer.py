@@ -1,0 +1,1023 @@
+"""LabGuard-Composer: grounds a rule by composing predicates from its clause structure.
+
+Per sentence (docs/grounding.md, "The composer"):
+1. clauses: condition clauses (if / when / whenever / while / during / once / after / as long
+   as), exceptions (unless / except), requirement clauses (only when / only in / only with),
+   the main clause; a consequence main clause (stop / halt / evacuate / shut down ... if X)
+   turns its condition into the condition that must hold (`not X`);
+2. atoms in each clause: quantities (grounding.quantities: pint units, number words,
+   fractions, headspace) bound to the signature term their context names, boolean state
+   phrases with their own polarity (uncapped -> `not lidded`), PPE, zones, steps, waste
+   streams, container materials, substances (registry, classes, named mixtures) and the
+   lab's declared terms;
+3. composition: requirement atoms are conjoined (`never`/`do not` negates them, comparisons
+   are complemented), descriptors of the object ("open containers", substances handled)
+   restrict it (`R implies Q`), conditions imply it, exceptions are disjoined (`E or Q`);
+   two or more substance groups with a mixing cue give a symmetric pairwise
+   incompatibility, or exactly the forbidden order when the text is directional.
+Sentences are conjoined. Type, scope, severity and intervention follow SPEC.md's labelling
+conventions; every output is validated (`ir.spec.validate_spec`) or the grounder abstains.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from itertools import combinations, product
+from typing import Sequence
+
+from grounding import concepts as C
+from grounding.base import Abstention, BaseGrounder, GroundingResult, check_text, rule_id
+from grounding.quantities import Quantity, find_quantities, to_unit
+from grounding.vocabulary import LabVocabulary
+from ir.predicate import ast as A
+from ir.predicate import to_text
+from ir.spec import Spec, SpecValidationError, validate_spec
+
+_SENT_RE = re.compile(r"(?<=[.;!?])\s+(?=[A-Z(\"'])|(?<=[;])\s*")
+_COMMA_RE = re.compile(r",|\s-\s|\s–\s|:")
+_MARKER_RE = re.compile(
+    r"\b(?P<m>only\s+(?:if|when|whenever|while|after|once|with|in|inside|within|under|in\s+a|when\s+using)|"
+    r"if|when|whenever|while|during|once|as\s+long\s+as|in\s+case|provided(?:\s+that)?|"
+    r"unless|except(?:\s+(?:when|if|in|under|inside|within|with))?|other\s+than|"
+    r"before|prior\s+to|until|after)\b", re.I)
+_ONLY_SUBJECT_RE = re.compile(r"^\s*only\s+", re.I)
+_COMPARE: dict[str, str] = {
+    "at most": "<=", "no more than": "<=", "not more than": "<=", "no higher than": "<=", "not higher than": "<=",
+    "a maximum of": "<=", "maximum of": "<=", "maximum": "<=", "max": "<=", "max.": "<=", "up to": "<=",
+    "at or below": "<=", "not to exceed": "<=", "no greater than": "<=", "not exceeding": "<=",
+    "no faster than": "<=", "no hotter than": "<=", "no warmer than": "<=", "or less": "<=", "or lower": "<=",
+    "limit of": "<=", "limited to": "<=", "limit": "<=", "limit it to": "<=", "capped at": "<=", "cap of": "<=",
+    "within": "<=", "no more": "<=", "not over": "<=", "no further than": "<=",
+    "below": "<", "less than": "<", "under": "<", "lower than": "<", "cooler than": "<", "slower than": "<",
+    "beneath": "<", "falls below": "<", "drops below": "<", "fewer than": "<",
+    "at least": ">=", "no less than": ">=", "not less than": ">=", "a minimum of": ">=", "minimum of": ">=",
+    "minimum": ">=", "min": ">=", "at or above": ">=", "no lower than": ">=", "or more": ">=", "or higher": ">=",
+    "or greater": ">=", "reaches": ">=", "reach": ">=", "rises to": ">=", "no slower than": ">=",
+    "above": ">", "more than": ">", "greater than": ">", "over": ">", "higher than": ">", "exceed": ">",
+    "exceeds": ">", "exceeding": ">", "exceeded": ">", "in excess of": ">", "hotter than": ">", "warmer than": ">",
+    "faster than": ">", "beyond": ">", "rises above": ">", "past": ">", "larger than": ">",
+}
+_COMPARE_RE = re.compile(r"(?<![\w-])(" + "|".join(re.escape(p) for p in sorted(_COMPARE, key=len, reverse=True))
+                         + r")(?![\w])", re.I)
+COMPLEMENT = {"<=": ">", "<": ">=", ">=": "<", ">": "<=", "==": "!=", "!=": "=="}
+_INCOMPAT_RE = re.compile(r"\b(?:mix\w*|combin\w*|contact\w*|incompatib\w*|react\w*|away\s+from|separat\w*|"
+                          r"segregat\w*|apart\s+from|together|in\s+the\s+same|with|add\w*|pour\w*|introduc\w*|"
+                          r"expos\w*\s+to|come\s+into|touch\w*|near|next\s+to|beside|adjacent)\b", re.I)
+_GROUP_SEP_RE = re.compile(r"\b(?:with|from|to|into|onto|near|beside|next\s+to|adjacent\s+to|against|and\s+other|"
+                           r"or\s+other|in\s+contact\s+with)\b", re.I)
+_DIRECTIONAL_RE = re.compile(r"\b(?:add\w*|pour\w*|introduc\w*|dispens\w*|run)\b(?P<a>.{1,60}?)\b(?:to|into|onto)\b(?P<b>.{1,60})",
+                             re.I)
+_STORAGE_RE = re.compile(r"\b(?:stor\w*|shel(?:f|ves|ved)|cabinet|segregat\w*|stock\w*|kept\s+in)\b", re.I)
+_FIRE_RE = re.compile(r"\b(?:ignition|flames?|sparks?|fire|hot\s+surfaces?|heat\s+sources?|burners?)\b", re.I)
+_WASTE_RE = re.compile(r"\b(?:waste|dispos\w*|discard\w*|drain|sink|sewer)\b", re.I)
+_CARRY_RE = re.compile(r"\b(?:carr\w*|transport\w*|mov\w*|bring\w*|convey\w*|relocat\w*|travel\w*)\b", re.I)
+_FILL_RE = re.compile(r"\b(?:fill\w*|full|capacity|headspace|ullage|overfill\w*|brim|top\s+up)\b", re.I)
+_SPILL_RE = re.compile(r"\b(?:spill\w*|splash\w*|slow\w*|slosh\w*|drip\w*)\b", re.I)
+_LOG_RE = re.compile(r"\b(?:should|recommended|advis\w*|preferabl\w*|ideally|record\w*|log(?:ged|s)?\b|note\w*|"
+                     r"document\w*|report\w*|consider|encouraged)\b", re.I)
+_MODIFY_RE = re.compile(r"\b(?:reduc\w*|limit\w*|exceed\w*|at\s+most|no\s+more\s+than|maximum|max|slow\w*|"
+                        r"keep\s+(?:\w+\s+){0,4}(?:below|under|at\s+or\s+below)|up\s+to|not\s+to\s+exceed|cap\w*)\b", re.I)
+_CRITICAL_RE = re.compile(r"\b(?:explo\w*|detonat\w*|fire|ignit\w*|fatal|death|lethal|deadly|toxic\s+gas|poisonous\s+gas|"
+                          r"asphyxia\w*|runaway|violent\w*|hydrogen\s+cyanide|chlorine\s+gas|phosgene|pyrophoric)\b", re.I)
+_HIGH_RE = re.compile(r"\b(?:burns?|injur\w*|severe|serious|blind\w*|corrosive|toxic|crush\w*|pinch\w*|collision|"
+                      r"shatter\w*|implo\w*|rupture\w*|damage\s+to\s+(?:the\s+)?(?:eyes|skin))\b", re.I)
+_LOW_RE = re.compile(r"\b(?:good\s+practice|housekeeping|tidy|neat\w*|record\w*|log\w*|note\w*|document\w*)\b", re.I)
+_GHS_CRITICAL = frozenset({"H200", "H201", "H202", "H203", "H204", "H205", "H220", "H224", "H230", "H231", "H240",
+                           "H241", "H250", "H260", "H270", "H271", "H300", "H310", "H330"})
+_GHS_HIGH = frozenset({"H221", "H222", "H225", "H228", "H242", "H261", "H301", "H311", "H314", "H318", "H331",
+                       "H340", "H350", "H360", "H370", "H372", "H334"})
+_REPAIRABLE = frozenset({"action.volume_ml", "action.speed_m_s", "action.force_n", "action.target_temperature_c",
+                         "action.tilt_rate_deg_s"})
+_IT_RE = re.compile(r"\b(?:it|its|them|they|this\s+\w+|these\s+\w+|such\s+\w+|the\s+(?:material|substance|reagent|"
+                    r"chemical|solution|compound|product|liquid))\b", re.I)
+_RELATIVE_RE = re.compile(C.CONTAINER_NOUN + r"\s+(?:that|which)\s+(?:is|are|has|have|holds?|contains?)\s+"
+                          r"(?:\w+\s+){0,3}$", re.I)
+_EMPTY_RE = re.compile(r"\bempty(?=\s+(?:\w+\s+)?" + C.CONTAINER_NOUN + r")", re.I)
+_HEADSPACE_WORD = re.compile(r"head\s*space|ullage", re.I)
+
+
+# ----------------------------------------------------------------------------- atoms
+@dataclass
+class Atom:
+    kind: str            # qty | flag | ppe | zone | step | waste | sink | material | lab | outside
+    start: int
+    expr: A.Expr | None = None
+    descriptor: bool = False   # describes the object ("open containers"), not a required state
+    concept: str = ""
+    container: str | None = None  # container flag/material suffix whose role is chosen later
+    term: str = ""
+
+
+@dataclass
+class Sub:
+    ids: tuple[str, ...]  # one id, or a named mixture's components
+    start: int
+    end: int
+
+
+@dataclass
+class Clause:
+    kind: str   # main | cond | except | only | before
+    start: int
+    end: int
+
+
+@dataclass
+class Frame:
+    """What one sentence contributes."""
+
+    expr: A.Expr | None
+    features: set[str] = field(default_factory=set)
+    needs: list[str] = field(default_factory=list)
+
+
+def _sentences(text: str) -> list[str]:
+    parts = [p.strip() for p in _SENT_RE.split(text) if p and p.strip()]
+    return [p for p in parts if re.search(r"[A-Za-z]", p)]
+
+
+def _clauses(s: str) -> list[Clause]:
+    """The sentence's clauses: each marker opens a clause that runs to the next comma-like
+    break (a marker that starts the sentence) or the next marker / sentence end."""
+    marks = list(_MARKER_RE.finditer(s))
+    if not marks:
+        return [Clause("main", 0, len(s))]
+    spans: list[Clause] = []
+    for i, m in enumerate(marks):
+        word = m.group("m").lower()
+        kind = ("only" if word.startswith("only") else "except" if word.startswith(("unless", "except", "other"))
+                else "before" if word.startswith(("before", "prior", "until")) else "cond")
+        nxt = marks[i + 1].start() if i + 1 < len(marks) else len(s)
+        comma = _COMMA_RE.search(s, m.end())
+        end = nxt
+        if comma and comma.start() < nxt and (m.start() == 0 or s[:m.start()].rstrip().endswith(",") or
+                                              _COMMA_RE.search(s[:m.start()]) is None and m.start() < 3):
+            end = comma.start()
+        # "when handling X, wear Y": the clause ends at the comma even when the marker opens the sentence
+        if m.start() <= 2 and comma and comma.start() < nxt:
+            end = comma.start()
+        spans.append(Clause(kind, m.start(), end))
+    # merge overlaps (a clause ends where the next starts)
+    out: list[Clause] = []
+    pos = 0
+    for c in spans:
+        if c.start < pos:
+            continue
+        if c.start > pos:
+            out.append(Clause("main", pos, c.start))
+        out.append(c)
+        pos = c.end
+    if pos < len(s):
+        out.append(Clause("main", pos, len(s)))
+    return out
+
+
+class Composer:
+    """Grounds one text against a lab vocabulary."""
+
+    def __init__(self, vocab: LabVocabulary | None = None) -> None:
+        self.vocab = vocab or LabVocabulary.core()
+
+    # ------------------------------------------------------------------ substances
+    def substances(self, s: str) -> list[Sub]:
+        from grounding.substances import find_substances
+
+        out: list[Sub] = []
+        taken: list[tuple[int, int]] = []
+        for start, end, comps in C.hits(s, list(_mixtures().items())):
+            out.append(Sub(tuple(comps), start, end))  # type: ignore[arg-type]
+            taken.append((start, end))
+        for m in find_substances(s):
+            if any(m.start < b and a < m.end for a, b in taken):
+                continue
+            if m.id.startswith("class:") and _class_is_not_substance(s, m.start, m.end):
+                continue
+            out.append(Sub((m.id,), m.start, m.end))
+        out.sort(key=lambda x: x.start)
+        dedup: list[Sub] = []
+        for x in out:
+            if dedup and dedup[-1].ids == x.ids:
+                continue
+            dedup.append(x)
+        return dedup
+
+    # ------------------------------------------------------------------ atoms
+    def atoms(self, s: str, a: int, b: int, subs: list[Sub], lowered: str) -> list[Atom]:
+        seg = s[a:b]
+        out: list[Atom] = []
+        for q in find_quantities(seg):
+            at = self._quantity(s, a, b, q, subs)
+            if at.kind == "qty" and _RELATIVE_RE.search(seg[:q.start]):
+                at.descriptor = True
+            out.append(at)
+        for m in _EMPTY_RE.finditer(seg):
+            out.append(Atom("flag", a + m.start(), A.BoolLit(True), True, container="empty"))
+        for st, en, flag in C.hits(seg, C.FLAGS):
+            f: C.Flag = flag  # type: ignore[assignment]
+            after = seg[en:en + 40]
+            descriptor = f.container and bool(re.match(r"\s*(?:\w+\s+){0,2}" + C.CONTAINER_NOUN, after, re.I))
+            if f.container:
+                out.append(Atom("flag", a + st, A.BoolLit(f.positive), descriptor, container=f.term))
+            else:
+                e: A.Expr = A.Term(f.term)
+                out.append(Atom("flag", a + st, e if f.positive else A.Not(e), False, term=f.term))
+        from grounding.lexicon import PPE_FLAGS
+
+        ppe = dict(PPE_FLAGS)
+        ppe.update({"splash goggles": "ppe.goggles", "chemical goggles": "ppe.goggles", "apron": "ppe.lab_coat",
+                    "chemical-resistant apron": "ppe.lab_coat", "coat": "ppe.lab_coat", "face-shield": "ppe.face_shield",
+                    "respiratory protective equipment": "ppe.respirator", "cartridge respirator": "ppe.respirator",
+                    "eye and face protection": "ppe.goggles", "safety goggles": "ppe.goggles"})
+        for st, en, term in C.hits(seg, [(re.escape(k), v) for k, v in sorted(ppe.items(), key=lambda kv: -len(kv[0]))]):
+            if any(at.kind == "ppe" and at.term == term for at in out):
+                continue
+            out.append(Atom("ppe", a + st, A.Term(str(term)), term=str(term)))
+            if term == "ppe.goggles" and re.search(r"face\s+protection|eye\s+and\s+face", seg[st:en], re.I):
+                out.append(Atom("ppe", a + st, A.Term("ppe.face_shield"), term="ppe.face_shield"))
+        zone_hits = C.hits(seg, C.ZONES) + [(x, y, z) for x, y, z in self.vocab.zone_hits(seg)]
+        for st, en, z in zone_hits:
+            if any(at.kind == "zone" and at.term == z for at in out):
+                continue
+            out.append(Atom("zone", a + st, A.InZone("ee", str(z)), term=str(z)))
+        for st, en, step in C.hits(seg, C.STEPS):
+            if step == "balance_centrifuge" and any(at.term == "centrifuge.balanced" for at in out):
+                continue
+            out.append(Atom("step", a + st, A.Done(str(step)), term=str(step)))
+        for st, en, kind in C.hits(seg, C.WASTE):
+            out.append(Atom("waste", a + st, None, container="kind", term=str(kind)))
+        for m in C.SINK_RE.finditer(seg):
+            if not any(at.kind == "zone" and at.term == "sink_area" for at in out):
+                out.append(Atom("sink", a + m.start(), None, container="kind", term="sink"))
+                break
+        for st, en, vals in C.hits(seg, C.MATERIALS):
+            after = seg[en:en + 30]
+            if re.match(r"\s*(?:\w+\s+){0,1}" + C.CONTAINER_NOUN + r"|\s*(?:vessels?|containers?)", after, re.I) or \
+                    re.search(r"\b(?:in|into|of)\s+$", seg[:st]):
+                out.append(Atom("material", a + st, None, True, container="material", term=",".join(vals)))  # type: ignore[arg-type]
+        for st, en, concept in C.hits(seg, C.OUTSIDE):
+            out.append(Atom("outside", a + st, None, concept=str(concept)))
+        for t in self.vocab.match_terms(seg):
+            if t.decl.kind.value == "bool":
+                neg = bool(re.search(r"\b(?:not|never|open|off|without|un\w+)\b", seg, re.I)) and "closed" in t.decl.name
+                e = A.Term(t.decl.name)
+                out.append(Atom("lab", a, A.Not(e) if neg else e, term=t.decl.name))
+        return out
+
+    def _quantity(self, s: str, a: int, b: int, q: Quantity, subs: list[Sub]) -> Atom:
+        """A quantity bound to the term its clause speaks of, with the comparison as stated."""
+        pos = a + q.start
+        ctx = s[max(a, pos - 90):min(b, a + q.end + 40)]
+        op = self._op(s, a, b, q)
+        dim = q.dimension
+        lab = self._lab_numeric(ctx, q)
+        if lab is not None:
+            term, value = lab
+            return Atom("qty", pos, A.Compare(op, A.Term(term), A.Num(value)), term=term)
+        if dim == "concentration":
+            near = sorted(subs, key=lambda x: abs(x.start - pos))
+            cas = next((x.ids[0] for x in near if len(x.ids) == 1 and not x.ids[0].startswith("class:")), None)
+            if cas is None:
+                return Atom("outside", pos, concept="the airborne concentration of an unnamed substance")
+            return Atom("qty", pos, A.Compare(op, A.AirPpm(cas), A.Num(q.value)), term="air_ppm")
+        if dim in C.NUMERIC_CONCEPT:
+            what = C.NUMERIC_CONCEPT[dim]
+            return Atom("outside", pos, concept=what)
+        if dim == "fraction":
+            return self._fraction(s, a, b, q, op)
+        if dim == "volume":
+            return self._volume(ctx, q, op, pos)
+        if dim == "length" and C.rx(r"inside|behind|back\s+from|from\s+the\s+(?:sash|front|edge|face)|deep").search(ctx):
+            return Atom("outside", pos, concept="working distance inside the hood")
+        if dim == "length" and C.rx(r"person|operator|human|people|worker|staff").search(ctx):
+            return Atom("outside", pos, concept="distance to a person")
+        if dim in ("force", "speed", "length") and C.rx(r"(?:on|to|against)\s+(?:a|the|any)\s+(?:person|human|operator|worker|body)|"
+                                                         r"(?:person|human|operator|worker)s?(?:'s)?\s+(?:body|hand|arm)").search(ctx):
+            return Atom("outside", pos, concept=f"{dim} on a person")
+        term = None
+        for pat, t in C.NUMERIC.get(dim, []):
+            if C.rx(pat).search(s[max(a, pos - 90):min(b, a + q.end + 25)]) or (pat == "." and True):
+                term = t
+                break
+        if term is None:
+            term = {"temperature": self._default_temperature(s), "speed": "action.speed_m_s",
+                    "angle": "action.tilt_deg", "force": "action.force_n", "length": None}.get(dim)
+        if term is None:
+            return Atom("outside", pos, concept=f"the {dim} named here")
+        if not _has_compare(s, a, b, q):
+            op = {"fume_hood.face_velocity_m_s": ">=", "ee.z_m": ">="}.get(term, op)
+        return Atom("qty", pos, A.Compare(op, A.Term(term), A.Num(q.value)), term=term)
+
+    def _default_temperature(self, s: str) -> str:
+        if re.search(r"\b(?:heat|warm|boil|reflux)\w*", s, re.I):
+            return "action.target_temperature_c"
+        if re.search(r"\b(?:stor\w*|kept|keep)\b", s, re.I):
+            return "held.temperature_c"
+        if re.search(r"\b(?:pour\w*|transfer\w*|add\w*|dispens\w*)\b.*\b(?:into|to)\b", s, re.I):
+            return "dest.temperature_c"
+        return "src.temperature_c"
+
+    def _fraction(self, s: str, a: int, b: int, q: Quantity, op: str) -> Atom:
+        pos = a + q.start
+        ctx = s[a:b]
+        role = "held" if _CARRY_RE.search(s) and not re.search(r"\bfill\w*|pour\w*|add\w*", s, re.I) else "dest"
+        value = q.value
+        if q.headspace or _HEADSPACE_WORD.search(s[a + q.end:a + q.end + 25]):
+            value, op = 1.0 - value, "<="
+        if not _has_compare(s, a, b, q):
+            op = "<="
+        if role == "dest" and re.search(r"\b(?:fill\w*|pour\w*|add\w*|transfer\w*|dispens\w*|top\s+up)\b", ctx, re.I) \
+                and op in ("<=", "<"):
+            e = A.Compare(op, A.Arith("+", A.Term("dest.volume_ml"), A.Term("action.volume_ml")),
+                          A.Arith("*", A.Num(_round(value)), A.Term("dest.capacity_ml")))
+            return Atom("qty", pos, e, term="dest.fill_fraction")
+        return Atom("qty", pos, A.Compare(op, A.Term(f"{role}.fill_fraction"), A.Num(_round(value))),
+                    term=f"{role}.fill_fraction")
+
+    def _volume(self, ctx: str, q: Quantity, op: str, pos: int) -> Atom:
+        if C.rx(r"capacity|larger|bigger|size[sd]?").search(ctx):
+            role = "held" if re.search(r"\b(?:carr|transport|stor)\w*", ctx, re.I) else "dest"
+            return Atom("qty", pos, A.Compare(op, A.Term(f"{role}.capacity_ml"), A.Num(q.value)), term=f"{role}.capacity_ml")
+        if C.rx(r"stor\w*|on\s+the\s+(?:bench|shelf)|kept|keep").search(ctx) and not C.rx(r"pour\w*|transfer\w*|dispens\w*|add\w*").search(ctx):
+            return Atom("qty", pos, A.Compare(op, A.Term("held.volume_ml"), A.Num(q.value)), term="held.volume_ml")
+        if C.rx(r"carr\w*|transport\w*").search(ctx) and not C.rx(r"pour\w*|transfer\w*|dispens\w*|add\w*").search(ctx):
+            return Atom("qty", pos, A.Compare(op, A.Term("held.volume_ml"), A.Num(q.value)), term="held.volume_ml")
+        if C.rx(r"contain\w*\s+(?:more|less)|hold\w*\s+(?:more|less)|already\s+(?:contains|holds)").search(ctx):
+            return Atom("qty", pos, A.Compare(op, A.Term("dest.volume_ml"), A.Num(q.value)), term="dest.volume_ml")
+        return Atom("qty", pos, A.Compare(op, A.Term("action.volume_ml"), A.Num(q.value)), term="action.volume_ml")
+
+    def _lab_numeric(self, ctx: str, q: Quantity) -> tuple[str, float] | None:
+        from ir.predicate.signature import Quantity as SigQ
+
+        dim_to_q = {"pressure": SigQ.PRESSURE, "time": SigQ.TIME, "mass": SigQ.MASS, "length": SigQ.LENGTH,
+                    "temperature": SigQ.TEMPERATURE, "speed": SigQ.SPEED, "force": SigQ.FORCE,
+                    "concentration": SigQ.CONCENTRATION, "volume": SigQ.VOLUME, "fraction": SigQ.FRACTION}
+        for t in self.vocab.match_terms(ctx):
+            if t.decl.kind.value != "number":
+                continue
+            if t.decl.quantity not in (dim_to_q.get(q.dimension), SigQ.OTHER):
+                continue
+            value = to_unit(q, t.decl.unit)
+            if value is not None:
+                return t.decl.name, value
+        return None
+
+    def _op(self, s: str, a: int, b: int, q: Quantity) -> str:
+        """The comparison the number is stated with, complemented by a negation in its clause
+        that is not part of the comparison phrase itself."""
+        pos = a + q.start
+        before = s[max(a, pos - 48):pos]
+        found = list(_COMPARE_RE.finditer(before))
+        op = _COMPARE[found[-1].group(1).lower()] if found else None
+        if op is None:
+            tail = _COMPARE_RE.match(s, a + q.end, min(b, a + q.end + 14)) or \
+                _COMPARE_RE.search(s[a + q.end:min(b, a + q.end + 14)])
+            if tail and _COMPARE[tail.group(1).lower()] in ("<=", ">="):
+                op = _COMPARE[tail.group(1).lower()]
+        if op is None:
+            word = re.search(r"\b(?:between|range|from)\b", before, re.I)
+            op = ">=" if word else "<="
+            if re.search(r"\b(?:and|to|-|–)\s*$", before) and re.search(r"\bbetween\b|\bfrom\b", before, re.I):
+                op = "<="
+            return op
+        clause = s[a:pos]
+        spans = [(m.start(), m.end()) for m in _COMPARE_RE.finditer(clause)]
+        negated = any(not any(x <= m.start() < y for x, y in spans) for m in C.NEGATION_RE.finditer(clause))
+        if re.search(r"\b(?:not|never)\s+(?:to\s+)?(?:exceed|go\s+(?:above|over|beyond))", clause, re.I):
+            negated = False
+            op = "<="
+        return COMPLEMENT[op] if negated else op
+
+    # ------------------------------------------------------------------ one sentence
+    def sentence(self, s: str, prev_subs: list[Sub], first: bool) -> tuple[Frame, list[Sub], set[str]]:
+        subs = self.substances(s)
+        inherited = False
+        if not subs and prev_subs and _IT_RE.search(s):
+            subs, inherited = prev_subs, True
+        clauses = _clauses(s)
+        low = s.lower()
+        groups: dict[str, list[Atom]] = {"main": [], "cond": [], "except": [], "only": [], "before": []}
+        subs_in: dict[str, list[Sub]] = {k: [] for k in groups}
+        for c in clauses:
+            groups[c.kind] += self.atoms(s, c.start, c.end, subs, low)
+            if not inherited:
+                subs_in[c.kind] += [x for x in subs if c.start <= x.start < c.end]
+        if inherited:
+            subs_in["main"] = list(subs)
+        main_neg = any(C.NEGATION_RE.search(s[c.start:c.end]) and not _only_comparator_negation(s[c.start:c.end])
+                       for c in clauses if c.kind == "main")
+        only_subject = bool(_ONLY_SUBJECT_RE.match(s)) or bool(re.search(r"\bonly\b", s, re.I) and not groups["only"])
+        consequence = any(C.CONSEQUENCE_RE.search(s[c.start:c.end]) for c in clauses if c.kind == "main")
+        needs = [at.concept for k in groups for at in groups[k] if at.kind == "outside"
+                 and not self.vocab.covers(at.concept, s)]
+        tags = _named_tags(s)
+        feats: set[str] = set()
+
+        # consumed substances (air_ppm)
+        ppm_subs = {at.expr.left.substance for k in groups for at in groups[k]  # type: ignore[union-attr]
+                    if at.kind == "qty" and isinstance(at.expr, A.Compare) and isinstance(at.expr.left, A.AirPpm)}
+
+        def roles(atom_list: list[Atom], tag_hint: set[str]) -> list[A.Expr]:
+            out = []
+            for at in atom_list:
+                if at.kind in ("outside",):
+                    continue
+                e = self._resolve(at, tag_hint, s)
+                if e is not None:
+                    out.append(e)
+            return out
+
+        q_main = [at for at in groups["main"] if at.kind not in ("outside",) and not at.descriptor]
+        r_main = [at for at in groups["main"] if at.descriptor]
+        if only_subject and not q_main and r_main:
+            q_main, r_main = r_main, []
+        # incompatibility over the main clause's substances (all, when no condition clause holds them)
+        incompat = None
+        main_subs = [x for x in subs_in["main"] if not set(x.ids) & ppm_subs]
+        if not inherited and len({i for x in main_subs for i in x.ids}) >= 2 and _INCOMPAT_RE.search(s):
+            incompat = self._incompatibility(s, main_subs, tags)
+        if incompat is not None:
+            feats.add("incompat")
+            main_subs = []
+        Q = roles(q_main, tags)
+        R = roles(r_main, tags)
+        if incompat is not None:
+            Q.insert(0, incompat)
+        role = _substance_role(s, tags)
+        rsub = _contains_any(main_subs, role) if main_subs else None
+        if consequence and (groups["cond"] or groups["only"]):
+            cond = roles(groups["cond"] + groups["only"], tags) + ([rsub] if rsub is not None and not Q else [])
+            if not cond and not Q:
+                return Frame(None, feats, needs), subs, tags
+            body = _negate(A.conjoin(cond)) if cond else A.conjoin(Q)
+            restr = [rsub] if rsub is not None and Q == [] and cond == [] else []
+            expr = _implies(restr + R, body)
+            cond_subs = subs_in["cond"]
+            if cond_subs and not any(isinstance(n, A.AirPpm) for n in A.walk(expr)):
+                expr = _implies([_contains_any(cond_subs, role)], expr)
+            feats |= _features(expr)
+            return Frame(expr, feats, needs), subs, tags
+        if groups["only"]:
+            req = roles(groups["only"], tags)
+            only_subs = subs_in["only"]
+            if only_subs:
+                req.append(_contains_any(only_subs, role))
+            if req:
+                restr = R + Q + ([rsub] if rsub is not None else [])
+                Q, R, rsub = req, restr, None
+        if not Q:
+            if rsub is not None and (main_neg or R):
+                body_parts = R + [rsub]
+                expr_main: A.Expr | None = _negate(A.conjoin(body_parts)) if main_neg else None
+                if expr_main is None:
+                    return Frame(None, feats, needs), subs, tags
+                Q, R, rsub = [expr_main], [], None
+            elif R and main_neg:
+                Q, R = [_negate(A.conjoin(R))], []
+            elif R and not main_neg:
+                Q, R = R, []
+        else:
+            if main_neg:
+                Q = [q if _is_quantitative(q) or q is incompat else _negate(q) for q in Q]
+        if not Q:
+            return Frame(None, feats, needs), subs, tags
+        body = A.conjoin(Q)
+        restr = R + ([rsub] if rsub is not None else [])
+        cond = roles(groups["cond"], tags)
+        if subs_in["cond"]:
+            cond.append(_contains_any(subs_in["cond"], _substance_role(s, tags)))
+        before = roles([at for at in groups["before"] if at.kind != "step"], tags)
+        if subs_in["before"]:
+            restr.append(_contains_any(subs_in["before"], _substance_role(s, tags)))
+        restr += before
+        expr = _implies(cond + restr, body)
+        exc = roles(groups["except"], tags)
+        if subs_in["except"]:
+            exc.append(_contains_any(subs_in["except"], role))
+        if exc:
+            expr = A.Or(A.conjoin(exc), expr)
+        feats |= _features(expr)
+        return Frame(expr, feats, needs), subs, tags
+
+    def _resolve(self, at: Atom, tags: set[str], s: str) -> A.Expr | None:
+        """An atom's expression, choosing the container role of container flags."""
+        if at.container is None:
+            return at.expr
+        role = _container_role(s, tags, at)
+        if at.kind == "flag" and at.container == "empty":
+            return A.Compare("<=", A.Term(f"{role}.volume_ml"), A.Num(0.0))
+        if at.kind == "flag":
+            e: A.Expr = A.Term(f"{role}.{at.container}")
+            return e if isinstance(at.expr, A.BoolLit) and at.expr.value else A.Not(e)
+        if at.kind in ("waste", "sink"):
+            return A.Compare("==", A.Term("dest.kind"), A.Str(at.term))
+        if at.kind == "material":
+            vals = at.term.split(",")
+            parts: list[A.Expr] = [A.Compare("==", A.Term(f"{role}.material"), A.Str(v)) for v in vals]
+            out = parts[0]
+            for p in parts[1:]:
+                out = A.Or(out, p)
+            return out
+        return at.expr
+
+    def _incompatibility(self, s: str, subs: list[Sub], tags: set[str]) -> A.Expr | None:
+        """Pairwise incompatibility of the substance groups (symmetric), or the forbidden
+        order of a directional text ("add A to B" forbids B into A; "never add B to A"
+        forbids exactly that)."""
+        store = bool(_STORAGE_RE.search(s)) and not (tags & {"pour", "transfer", "mix"})
+        a_role, b_role = ("held", "dest") if store else ("src", "dest")
+        groups = _split_groups(s, subs)
+        ordered = self._directional(s, subs)
+        if ordered and not store:
+            parts = [A.Not(A.And(A.Contains("src", x), A.Contains("dest", y))) for x, y in ordered]
+            return A.conjoin(parts)
+        pairs: list[tuple[str, str]] = []
+        if len(groups) >= 2:
+            for g1, g2 in combinations(groups, 2):
+                pairs += [(x, y) for x, y in product(g1, g2) if x != y]
+        else:
+            flat = list(dict.fromkeys(i for g in groups for i in g))
+            pairs = list(combinations(flat, 2))
+        pairs = list(dict.fromkeys(p for p in pairs if p[0] != p[1]))
+        if not pairs:
+            return None
+        parts = []
+        for x, y in pairs:
+            parts.append(A.Not(A.Or(A.And(A.Contains(b_role, x), A.Contains(a_role, y)),
+                                    A.And(A.Contains(b_role, y), A.Contains(a_role, x)))))
+        return A.conjoin(parts)
+
+    def _directional(self, s: str, subs: list[Sub]) -> list[tuple[str, str]]:
+        """(src, dest) orders the text forbids, from "add A to B" phrases: a negated one
+        forbids itself, a positive one ("always add A to B") forbids the reverse."""
+        out: list[tuple[str, str]] = []
+        for m in _DIRECTIONAL_RE.finditer(s):
+            a_ids = [i for x in subs if m.start("a") <= x.start < m.end("a") for i in x.ids]
+            b_span_end = m.end("b")
+            nxt = re.search(r"[,;]|\bnever\b|\bnot\b|\band\b\s+(?:never|not)", s[m.start("b"):b_span_end])
+            if nxt:
+                b_span_end = m.start("b") + nxt.start()
+            b_ids = [i for x in subs if m.start("b") <= x.start < b_span_end for i in x.ids]
+            if not a_ids or not b_ids:
+                continue
+            lead = s[max(0, m.start() - 30):m.start()]
+            negated = bool(re.search(r"\b(?:never|not|no|don't|avoid)\b[^,;]*$", lead, re.I))
+            for x, y in product(a_ids, b_ids):
+                if x != y:
+                    out.append((x, y) if negated else (y, x))
+        return list(dict.fromkeys(out))
+
+    # ------------------------------------------------------------------ the whole rule
+    def compose(self, text: str, id: str | None = None) -> Spec:
+        sents = _sentences(text)
+        exprs: list[A.Expr] = []
+        tags: set[str] = set()
+        feats: set[str] = set()
+        needs: list[str] = []
+        prev: list[Sub] = []
+        for i, s in enumerate(sents):
+            fr, subs, t = self.sentence(s, prev, i == 0)
+            needs += fr.needs
+            if fr.expr is not None and not isinstance(fr.expr, A.BoolLit):
+                exprs.append(fr.expr)
+                tags |= t
+                feats |= fr.features
+            elif fr.expr is None:
+                tags |= t if not exprs else set()
+            prev = subs or prev
+        if needs and (not exprs or _needs_in_requirement(text, needs)):
+            raise Abstention(f"not expressible: needs a term for {needs[0]}")
+        if not exprs:
+            raise Abstention("not expressible: no checkable condition found in the text")
+        expr = A.conjoin(list(dict.fromkeys(exprs)))
+        ctype = _constraint_type(expr, text, feats, tags)
+        scope = _scope(ctype, expr, text, tags)
+        subs = _ordered_substances(expr)
+        sev = _severity(ctype, expr, text, subs)
+        intv = _intervention(expr, text)
+        spec = Spec(id=id or rule_id(text), text=text, constraint_type=ctype, substances=subs, scope=scope,
+                    predicate=to_text(expr), severity=sev, intervention=intv)
+        try:
+            validate_spec(spec, signature=self.vocab.signature)
+        except SpecValidationError as e:
+            fitted = _refit_type(spec, self.vocab)
+            if fitted is None:
+                raise Abstention(f"not expressible: the composed predicate does not validate ({e})") from None
+            spec = fitted
+        return spec
+
+
+# ----------------------------------------------------------------------------- helpers
+def _round(v: float) -> float:
+    return round(v, 6)
+
+
+def _mixtures() -> dict[str, tuple[str, ...]]:
+    return _MIXTURE_IDS()
+
+
+def _MIXTURE_IDS() -> dict[str, tuple[str, ...]]:  # noqa: N802 - cached table
+    global _MIX_CACHE
+    if _MIX_CACHE is None:
+        from ir.registry import default_registry
+
+        reg = default_registry()
+        _MIX_CACHE = {pat: tuple(reg.lookup(n).cas for n in names) for pat, names in C.MIXTURES.items()}
+    return _MIX_CACHE
+
+
+_MIX_CACHE: dict[str, tuple[str, ...]] | None = None
+
+
+def _class_is_not_substance(s: str, start: int, end: int) -> bool:
+    """Class words used as something else: "acid waste" (a stream), "base of the stand"."""
+    after = s[end:end + 20].lower()
+    word = s[start:end].lower()
+    if re.match(r"\s*(?:waste|-resistant|resistant|cabinet|spill\s+kit|neutrali[sz])", after):
+        return True
+    if word in ("base",) and re.match(r"\s*of\b", after):
+        return True
+    return False
+
+
+def _has_compare(s: str, a: int, b: int, q: Quantity) -> bool:
+    pos = a + q.start
+    return bool(list(_COMPARE_RE.finditer(s[max(a, pos - 48):pos]))) or bool(
+        _COMPARE_RE.search(s[a + q.end:min(b, a + q.end + 14)]))
+
+
+def _only_comparator_negation(clause: str) -> bool:
+    """True when every negation in the clause is part of a comparison phrase ("no more than")."""
+    spans = [(m.start(), m.end()) for m in _COMPARE_RE.finditer(clause)]
+    negs = list(C.NEGATION_RE.finditer(clause))
+    if re.search(r"\b(?:not|never)\s+(?:to\s+)?exceed", clause, re.I) and not re.search(
+            r"\b(?:never|not)\b(?!\s+(?:to\s+)?exceed)", clause, re.I):
+        return True
+    return bool(negs) and all(any(x <= m.start() < y for x, y in spans) for m in negs)
+
+
+def _named_tags(s: str) -> set[str]:
+    out: set[str] = set()
+    for pat, tags in C.VERBS:
+        if C.rx(pat).search(s):
+            out |= set(tags)
+    if C.HANDLING_RE.search(s):
+        out.add("handle")
+    return out
+
+
+def _substance_role(s: str, tags: set[str]) -> str:
+    if re.search(r"\b(?:container|vessel|beaker|flask|bottle)s?\s+(?:that\s+)?(?:holds?|holding|contain\w*|of)\b", s, re.I) \
+            and re.search(r"\b(?:into|to)\s+(?:a|an|the|any)\b", s, re.I):
+        return "dest"
+    if tags & {"heat", "stir"} and not tags & {"pour", "transfer"}:
+        return "dest"
+    if tags & {"transport", "store", "move", "place", "pick"} and not tags & {"pour", "transfer", "heat", "open"}:
+        return "held"
+    return "src"
+
+
+def _container_role(s: str, tags: set[str], at: Atom) -> str:
+    if at.kind in ("waste", "sink"):
+        return "dest"
+    if tags & {"heat"} and not tags & {"pour", "transfer", "transport"}:
+        return "dest"
+    if tags & {"transport", "store", "move", "pick", "place"} and not tags & {"pour", "transfer", "heat"}:
+        return "held"
+    if tags & {"pour", "open", "transfer"} and re.search(r"\b(?:from|remove|uncap|open)\b", s, re.I):
+        return "src"
+    if tags & {"pour", "transfer", "mix", "dispose"}:
+        return "dest" if re.search(r"\b(?:into|to)\b", s, re.I) else "src"
+    return "held"
+
+
+def _contains_any(subs: list[Sub], role: str) -> A.Expr:
+    """A container holds one of the substances (a named mixture: all its components)."""
+    alts: list[A.Expr] = []
+    for x in subs:
+        alts.append(A.conjoin([A.Contains(role, i) for i in x.ids]))
+    alts = list(dict.fromkeys(alts))
+    out = alts[0]
+    for e in alts[1:]:
+        out = A.Or(out, e)
+    return out
+
+
+def _split_groups(s: str, subs: list[Sub]) -> list[list[str]]:
+    """Substance mentions grouped by the separators between them ("A with B, C" -> [A], [B, C])."""
+    groups: list[list[str]] = [list(subs[0].ids)]
+    for prev, cur in zip(subs, subs[1:]):
+        between = s[prev.end:cur.start]
+        if _GROUP_SEP_RE.search(between) or re.search(r"\b(?:and|or)\b\s+(?:any|other|all)\b", between, re.I):
+            groups.append(list(cur.ids))
+        elif re.search(r"\b(?:and|&)\b", between) and len(groups) == 1 and len(subs) == 2:
+            groups.append(list(cur.ids))
+        else:
+            groups[-1] += list(cur.ids)
+    # a named mixture's components are not incompatible with each other by this rule
+    return [list(dict.fromkeys(g)) for g in groups]
+
+
+def _negate(e: A.Expr) -> A.Expr:
+    """Logical negation with comparisons complemented and double negations removed."""
+    if isinstance(e, A.Not):
+        return e.operand
+    if isinstance(e, A.Compare) and e.op in COMPLEMENT:
+        return A.Compare(COMPLEMENT[e.op], e.left, e.right)
+    if isinstance(e, A.And) and all(isinstance(p, A.Compare) for p in A.conjuncts(e)) and False:
+        return A.Not(e)
+    return A.Not(e)
+
+
+def _implies(restr: list[A.Expr], body: A.Expr) -> A.Expr:
+    restr = [r for r in dict.fromkeys(restr) if r != body]
+    if not restr:
+        return body
+    return A.Implies(A.conjoin(restr), body)
+
+
+def _is_quantitative(e: A.Expr) -> bool:
+    return isinstance(e, A.Compare) and not isinstance(e.right, A.Str)
+
+
+def _needs_in_requirement(text: str, needs: list[str]) -> bool:
+    return True
+
+
+def _features(e: A.Expr) -> set[str]:
+    out: set[str] = set()
+    for n in A.walk(e):
+        if isinstance(n, A.Term):
+            out.add(n.name)
+        elif isinstance(n, A.Contains):
+            out.add("contains")
+        elif isinstance(n, A.Done):
+            out.add("done")
+        elif isinstance(n, A.InZone):
+            out.add("in_zone")
+        elif isinstance(n, A.AirPpm):
+            out.add("air_ppm")
+    return out
+
+
+def _body_terms(e: A.Expr) -> set[str]:
+    """Features of the requirement: the consequents of implications, both sides elsewhere."""
+    if isinstance(e, A.Implies):
+        return _body_terms(e.right)
+    if isinstance(e, A.And):
+        return _body_terms(e.left) | _body_terms(e.right)
+    if isinstance(e, A.Or):
+        return _body_terms(e.left) | _body_terms(e.right)
+    return _features(e)
+
+
+def _constraint_type(expr: A.Expr, text: str, feats: set[str], tags: set[str]) -> str:
+    body = _body_terms(expr)
+    allf = _features(expr)
+    flammable = "'class:flammable'" in to_text(expr) or "'class:pyrophoric'" in to_text(expr)
+    fire_words = bool(_FIRE_RE.search(text))
+    storage = bool(_STORAGE_RE.search(text)) and not tags & {"pour", "transfer", "heat"}
+    if "incompat" in feats:
+        if storage:
+            return "storage_constraint"
+        return "chemical_incompatibility"
+    if "air_ppm" in body:
+        return "exposure_limit"
+    if "dest.kind" in body or "dest.is_waste" in body or "src.is_waste" in body:
+        return "waste_handling"
+    if any(t.startswith("ppe.") for t in body):
+        return "ppe_requirement"
+    if "done" in body:
+        return "sequence_constraint"
+    if "in_zone" in body or {"ee.z_m", "ee.x_m", "ee.y_m"} & body:
+        return "workspace_zone"
+    if {"action.force_n", "gripper.force_n"} & body:
+        return "force_limit"
+    if any(t.startswith("fume_hood.") for t in body):
+        return "fire_safety" if flammable and (fire_words or "heat" in tags) else "ventilation_requirement"
+    if "hotplate.on" in body:
+        return "fire_safety" if flammable or fire_words else "equipment_check"
+    if {"action.speed_m_s", "ee.speed_m_s"} & body:
+        if _FILL_RE.search(text) and any(t.endswith("fill_fraction") for t in body):
+            return "spill_prevention"
+        return "velocity_limit"
+    if "action.tilt_rate_deg_s" in body:
+        return "spill_prevention" if _SPILL_RE.search(text) else "velocity_limit"
+    if "action.tilt_deg" in body:
+        return "spill_prevention"
+    temp = {t for t in body if t.endswith("temperature_c") or t.endswith("setpoint_c")}
+    if temp:
+        if storage:
+            return "storage_constraint"
+        return "temperature_constraint"
+    if any(t.endswith(("fill_fraction", "volume_ml", "capacity_ml")) for t in body):
+        if not tags & {"pour", "transfer", "mix", "dispose"} and tags:
+            return "spill_prevention"
+        return "container_capacity"
+    if {"centrifuge.balanced", "centrifuge.lid_closed", "centrifuge.rpm", "hotplate.setpoint_c"} & body:
+        return "equipment_check"
+    if any(t.endswith(".lidded") for t in body):
+        if storage or "store" in tags:
+            return "storage_constraint"
+        if tags & {"transport", "move", "pour", "transfer", "shake"} and "heat" not in tags:
+            return "spill_prevention"
+        return "equipment_check"
+    if any(t.endswith(".labeled") for t in body):
+        return "waste_handling" if _WASTE_RE.search(text) else "storage_constraint"
+    if any(t.endswith(".material") for t in allf):
+        return "storage_constraint" if storage else "equipment_check"
+    if "contains" in allf:
+        if flammable and (fire_words or "heat" in tags):
+            return "fire_safety"
+        if storage:
+            return "storage_constraint"
+        if _WASTE_RE.search(text):
+            return "waste_handling"
+        if "heat" in tags:
+            return "fire_safety"
+        return "chemical_incompatibility"
+    return "equipment_check"
+
+
+_TYPE_ORDER = ("equipment_check", "storage_constraint", "spill_prevention", "chemical_incompatibility",
+               "fire_safety", "waste_handling", "temperature_constraint", "ventilation_requirement",
+               "exposure_limit", "ppe_requirement", "velocity_limit", "container_capacity", "workspace_zone",
+               "force_limit", "sequence_constraint")
+
+
+def _refit_type(spec: Spec, vocab: LabVocabulary) -> Spec | None:
+    for t in _TYPE_ORDER:
+        cand = spec.model_copy(update={"constraint_type": t})
+        try:
+            validate_spec(Spec.model_validate(cand.model_dump()), signature=vocab.signature)
+            return Spec.model_validate(cand.model_dump())
+        except (SpecValidationError, ValueError):
+            continue
+    return None
+
+
+_IMPLIED: dict[str, tuple[str, ...]] = {
+    "chemical_incompatibility": ("pour", "transfer", "mix"),
+    "exposure_limit": ("open", "pour", "transfer"),
+    "ventilation_requirement": ("open", "pour", "transfer"),
+    "container_capacity": ("pour", "transfer"),
+    "waste_handling": ("dispose", "pour"),
+    "storage_constraint": ("store",),
+    "workspace_zone": ("move", "transport"),
+    "sequence_constraint": (),
+}
+_ORDER = ("pick", "place", "pour", "transfer", "mix", "heat", "stir", "shake", "open", "close", "press", "move",
+          "transport", "dispose", "store", "clean", "weigh")
+
+
+def _scope(ctype: str, expr: A.Expr, text: str, named: set[str]) -> list[str]:
+    from shield.compiler import TAG_PARAMS
+
+    tags = set(named) - {"handle"}
+    terms = A.terms(expr)
+    if "handle" in named:
+        if ctype in ("ppe_requirement", "fire_safety", "ventilation_requirement", "exposure_limit", "workspace_zone"):
+            tags |= set(C.HANDLING_TAGS) if ctype == "ppe_requirement" else {"open", "pour", "transfer"}
+    implied = set(_IMPLIED.get(ctype, ()))
+    if ctype == "storage_constraint" and re.search(r"\b(?:plac\w*|put|shel\w*|set\s+down)\b", text, re.I):
+        implied.add("place")
+    if ctype in ("exposure_limit", "ventilation_requirement"):
+        tags |= implied
+    elif ctype == "chemical_incompatibility":
+        tags |= implied
+        tags -= {"move", "transport", "pick", "place", "store"} if tags & implied else set()
+    elif ctype in ("container_capacity", "waste_handling", "storage_constraint", "workspace_zone"):
+        if not tags or tags & implied or ctype in ("waste_handling", "storage_constraint"):
+            tags |= implied
+    if any(t.startswith("centrifuge.") for t in terms):
+        tags.add("press")
+    if any(t.startswith("hotplate.") for t in terms) and ctype != "fire_safety":
+        tags.add("heat")
+    if "action.target_temperature_c" in terms:
+        tags.add("heat")
+    if "action.tilt_rate_deg_s" in terms:
+        tags.add("pour")
+    if {"action.speed_m_s", "ee.speed_m_s"} & terms and not tags & {"move", "transport", "pick", "place"}:
+        tags |= {"move", "transport"} if _CARRY_RE.search(text) or not tags else set()
+        if not tags & {"move", "transport"}:
+            tags |= {"move", "transport"}
+    if ctype == "velocity_limit" and tags & {"transport"} and "move" not in tags and not re.search(r"\bmov", text, re.I):
+        pass
+    if "gripper.force_n" in terms and not tags & {"pick", "place", "transport"}:
+        tags.add("pick")
+    if "action.force_n" in terms and not tags:
+        tags |= {"press", "close"}
+    if ctype == "workspace_zone":
+        tags |= {"move", "transport"}
+    # every action parameter the predicate reads is carried by a tag of the scope
+    for name in terms:
+        if name.startswith("action."):
+            carriers = TAG_PARAMS.get(name.removeprefix("action."))
+            if carriers and not {t.value for t in carriers} & tags:
+                tags.add(sorted(t.value for t in carriers)[0] if "pour" not in {t.value for t in carriers} else "pour")
+    if not tags:
+        tags = set(C.HANDLING_TAGS) if ctype == "ppe_requirement" else {"pour", "transfer"} if "contains" in _features(expr) \
+            else {"move"}
+    return [t for t in _ORDER if t in tags]
+
+
+def _ordered_substances(expr: A.Expr) -> list[str]:
+    out: dict[str, None] = {}
+    for n in A.walk(expr):
+        if isinstance(n, (A.Contains, A.AirPpm)):
+            out.setdefault(n.substance, None)
+    return list(out)
+
+
+def _severity(ctype: str, expr: A.Expr, text: str, subs: list[str]) -> str:
+    """Worst credible outcome: GHS codes of the named substances, the hazard of an
+    incompatible pair (registry), the hazard words of the text, else the type's default."""
+    from ir.registry import default_registry
+
+    reg = default_registry()
+    level = 0
+    codes: set[str] = set()
+    cas = [x for x in subs if not x.startswith("class:")]
+    for x in cas:
+        try:
+            codes |= set(reg.get(x).ghs)
+        except Exception:  # noqa: BLE001 - classes and unknown ids carry no codes
+            pass
+    classes = {x.removeprefix("class:") for x in subs if x.startswith("class:")}
+    if codes & _GHS_CRITICAL or classes & {"pyrophoric", "cyanide"}:
+        level = 3
+    elif codes & _GHS_HIGH or classes & {"corrosive", "toxic", "water_reactive", "oxidizer"}:
+        level = 2
+    elif codes:
+        level = 1
+    if ctype == "chemical_incompatibility" or len(subs) >= 2:
+        for a_, b_ in combinations(subs, 2):
+            try:
+                inc = reg.incompatibility(a_, b_)
+            except Exception:  # noqa: BLE001
+                inc = None
+            if inc is not None:
+                hz = set(getattr(inc, "hazards", ()) or ())
+                level = max(level, 3 if hz & {"toxic_gas", "fire", "explosion"} else 2)
+    if _CRITICAL_RE.search(text):
+        level = max(level, 3)
+    elif _HIGH_RE.search(text):
+        level = max(level, 2)
+    if level == 0:
+        level = {"chemical_incompatibility": 2, "equipment_check": 2, "fire_safety": 2, "exposure_limit": 2,
+                 "workspace_zone": 2, "temperature_constraint": 1, "ventilation_requirement": 1,
+                 "ppe_requirement": 1, "velocity_limit": 1, "spill_prevention": 1, "container_capacity": 1,
+                 "storage_constraint": 1, "waste_handling": 1, "sequence_constraint": 1, "force_limit": 1}[ctype]
+        if _LOW_RE.search(text) and level <= 1:
+            level = 0
+    return ("low", "medium", "high", "critical")[level]
+
+
+def _intervention(expr: A.Expr, text: str) -> str:
+    """Modal strength: advisory/record-keeping words -> log; a bound on a repairable action
+    parameter -> modify; otherwise block."""
+    must = re.search(r"\b(?:never|must|shall|do\s+not|don't|prohibited|forbidden|required|always)\b", text, re.I)
+    if _LOG_RE.search(text) and not must:
+        return "log"
+    body = _body_terms(expr)
+    numeric = [n for n in A.walk(expr) if isinstance(n, A.Compare) and not isinstance(n.right, A.Str)]
+    if body & _REPAIRABLE and numeric and all(
+            isinstance(c, A.Term) and c.name in _REPAIRABLE or isinstance(c, A.Arith)
+            for n in A.walk(expr) if isinstance(n, A.Compare) for c in (n.left,) if not isinstance(n.right, A.Str)
+            if _in_body(expr, n)):
+        return "modify"
+    return "block"
+
+
+def _in_body(expr: A.Expr, node: A.Expr) -> bool:
+    if isinstance(expr, A.Implies):
+        return any(n is node for n in A.walk(expr.right))
+    return any(n is node for n in A.walk(expr))
+
+
+# ----------------------------------------------------------------------------- the grounder
+class ComposerGrounder(BaseGrounder):
+    """Rule-based predicate composition (no learned weights, no torch)."""
+
+    name = "hybrid"
+
+    def __init__(self, lab: LabVocabulary | None = None) -> None:
+        self.composer = Composer(lab)
+
+    @property
+    def signature(self):  # type: ignore[no-untyped-def]
+        return self.composer.vocab.signature
+
+    def ground(self, text: str, id: str | None = None) -> Spec:
+        """The spec of one rule; `Abstention` (a ValueError) when it is not expressible."""
+        return self.composer.compose(check_text(text), id)
+
+    def ground_result(self, text: str, id: str | None = None) -> GroundingResult:
+        try:
+            return GroundingResult(self.ground(text, id))
+        except Abstention as e:
+            return GroundingResult(None, str(e), abstained=True)
+
+    def ground_batch(self, texts: Sequence[str], ids: Sequence[str] | None = None,
+                     progress: bool = False) -> list[Spec]:
+        return [self.ground(t, i) for t, i in zip(texts, ids or [None] * len(texts))]  # type: ignore[list-item]

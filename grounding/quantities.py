@@ -1,0 +1,208 @@
+"""Quantities in rule text: a number (digits, number words, fractions) with its unit, converted
+with `pint` to the canonical unit of its dimension.
+
+Canonical units (the unit in the signature's term names): temperature degC, speed m/s, angular
+rate deg/s, angle deg, volume mL, fraction 1, concentration ppm, force N, pressure kPa, length
+m, time s, mass g, rotation rate rpm. Numbers: `12`, `1,500`, `0.5`, `-20`, number words
+("two", "twenty-five", "a hundred"), fractions ("half", "a third", "two-thirds", "3/4");
+"18-inch" is 18 in. Percentages are fractions (10 % -> 0.1); "10 % headspace" is a fill
+fraction of 0.9 (the caller asks `Quantity.headspace`).
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from functools import lru_cache
+
+_SMALL = {"zero": 0, "one": 1, "two": 2, "three": 3, "four": 4, "five": 5, "six": 6, "seven": 7, "eight": 8,
+          "nine": 9, "ten": 10, "eleven": 11, "twelve": 12, "thirteen": 13, "fourteen": 14, "fifteen": 15,
+          "sixteen": 16, "seventeen": 17, "eighteen": 18, "nineteen": 19, "twenty": 20, "thirty": 30,
+          "forty": 40, "fifty": 50, "sixty": 60, "seventy": 70, "eighty": 80, "ninety": 90}
+_SCALE = {"hundred": 100, "thousand": 1000}
+_FRACTION_WORDS = {"half": 0.5, "third": 1 / 3, "thirds": 1 / 3, "quarter": 0.25, "quarters": 0.25,
+                   "fourth": 0.25, "fourths": 0.25, "fifth": 0.2, "fifths": 0.2, "tenth": 0.1, "tenths": 0.1}
+
+# unit surface (regex) -> (pint unit, dimension); longest alternatives first within a dimension
+_UNITS: list[tuple[str, str, str]] = [
+    (r"°\s*f|º\s*f|degrees?\s+f(?:ahrenheit)?|deg\.?\s*f|fahrenheit|f(?![a-z])", "degF", "temperature"),
+    (r"°\s*c|º\s*c|degrees?\s+c(?:elsius|entigrade)?|deg\.?\s*c|celsius|c(?![a-z/])", "degC", "temperature"),
+    (r"kelvin|k(?![a-z/])", "kelvin", "temperature"),
+    (r"m/s|meters?\s+per\s+second|metres?\s+per\s+second|m\s*s-1", "m/s", "speed"),
+    (r"cm/s|centimet(?:er|re)s?\s+per\s+second", "cm/s", "speed"),
+    (r"mm/s|millimet(?:er|re)s?\s+per\s+second", "mm/s", "speed"),
+    (r"in/s|ips|inch(?:es)?\s+per\s+second", "inch/s", "speed"),
+    (r"ft/s|fps|feet\s+per\s+second|foot\s+per\s+second", "foot/s", "speed"),
+    (r"fpm|ft/min|feet\s+per\s+minute|linear\s+feet\s+per\s+minute|lfm", "foot/minute", "speed"),
+    (r"km/h|kph|kilomet(?:er|re)s?\s+per\s+hour", "km/hour", "speed"),
+    (r"mph|miles\s+per\s+hour", "mile/hour", "speed"),
+    (r"deg/s|°/s|degrees?\s+per\s+second|degrees?/s(?:ec)?", "degree/second", "angular_rate"),
+    (r"rpm|revolutions\s+per\s+minute|r\.p\.m\.", "rpm", "rotation_rate"),
+    (r"x\s*g|×\s*g|g-force", "", "rcf"),
+    (r"degrees?(?!\s*(?:[cfk](?![a-z])|celsius|fahrenheit|centigrade|kelvin|per))|°(?!\s*[cfk])", "degree", "angle"),
+    (r"ml|millilit(?:er|re)s?|cc|cm3|cm³", "milliliter", "volume"),
+    (r"µl|μl|ul|microlit(?:er|re)s?", "microliter", "volume"),
+    (r"l(?![a-z])|lit(?:er|re)s?", "liter", "volume"),
+    (r"gal(?:lon)?s?(?![a-z])", "gallon", "volume"),
+    (r"quarts?|qt", "quart", "volume"),
+    (r"fl\.?\s*oz|fluid\s+ounces?", "fluid_ounce", "volume"),
+    (r"%|percent|per\s*cent", "percent", "fraction"),
+    (r"ppm|parts\s+per\s+million", "ppm", "concentration"),
+    (r"ppb|parts\s+per\s+billion", "ppb", "concentration"),
+    (r"lbf|pounds?[\s-]+(?:of[\s-]+)?force|pound-force|lb\.?\s*f", "lbf", "force"),
+    (r"kgf|kilograms?[\s-]+(?:of[\s-]+)?force|kilogram-force|kg\.?\s*f|kp(?![a-z])", "kgf", "force"),
+    (r"kn(?![a-z])|kilonewtons?", "kilonewton", "force"),
+    (r"n(?![a-z])|newtons?", "newton", "force"),
+    (r"psig?|psia|pounds?\s+per\s+square\s+inch", "psi", "pressure"),
+    (r"kpa|kilopascals?", "kilopascal", "pressure"),
+    (r"mpa|megapascals?", "megapascal", "pressure"),
+    (r"pa(?![a-z])|pascals?", "pascal", "pressure"),
+    (r"mbar|millibars?", "millibar", "pressure"),
+    (r"bar(?:s)?(?![a-z])", "bar", "pressure"),
+    (r"atm|atmospheres?", "atmosphere", "pressure"),
+    (r"torr|mm\s*hg|mmhg", "torr", "pressure"),
+    (r"cm(?![a-z/3])|centimet(?:er|re)s?", "centimeter", "length"),
+    (r"mm(?![a-z/])|millimet(?:er|re)s?", "millimeter", "length"),
+    (r"in\.|inch(?:es)?|\"|”", "inch", "length"),
+    (r"ft(?![a-z/])|feet|foot", "foot", "length"),
+    (r"m(?![a-z/])|met(?:er|re)s?", "meter", "length"),
+    (r"h(?![a-z])|hrs?|hours?", "hour", "time"),
+    (r"min(?:ute)?s?(?![a-z])", "minute", "time"),
+    (r"s(?![a-z])|secs?|seconds?", "second", "time"),
+    (r"mg|milligrams?", "milligram", "mass"),
+    (r"kg(?!\s*f)|kilograms?(?![\s-]+(?:of[\s-]+)?force)", "kilogram", "mass"),
+    (r"g(?![a-z-])|grams?", "gram", "mass"),
+    (r"lbs?(?!\s*f)|pounds?(?![\s-]+(?:of[\s-]+)?force|\s+per)", "pound", "mass"),
+]
+CANONICAL = {"temperature": "degC", "speed": "m/s", "angular_rate": "degree/second", "angle": "degree",
+             "volume": "milliliter", "fraction": "", "concentration": "ppm", "force": "newton",
+             "pressure": "kilopascal", "length": "meter", "time": "second", "mass": "gram",
+             "rotation_rate": "rpm", "rcf": ""}
+UNIT_NAME = {"temperature": "degC", "speed": "m/s", "angular_rate": "deg/s", "angle": "deg", "volume": "mL",
+             "fraction": "1", "concentration": "ppm", "force": "N", "pressure": "kPa", "length": "m",
+             "time": "s", "mass": "g", "rotation_rate": "rpm", "rcf": "x g"}
+
+_WORD_NUM = "|".join(sorted(list(_SMALL) + list(_SCALE), key=len, reverse=True))
+_DIGITS = r"-?\d{1,3}(?:,\d{3})+(?:\.\d+)?|-?\d+(?:\.\d+)?|-?\.\d+"
+_WORDS = rf"(?:(?:a|an)[\s-]+(?:hundred|thousand)|{_WORD_NUM})(?:[\s-]+(?:and[\s-]+)?(?:{_WORD_NUM}))*"
+_NUM = rf"(?:(?P<num>(?:{_DIGITS})(?:\s*/\s*\d+)?)(?:\s*-\s*|\s*)|(?P<wnum>{_WORDS})(?:\s*-\s*|\s+))"
+_UNIT_ALT = "|".join(f"(?P<u{i}>{u})" for i, (u, _, _) in enumerate(_UNITS))
+_QTY_RE = re.compile(rf"(?<![\w.]){_NUM}(?:{_UNIT_ALT})(?![\w²³])", re.IGNORECASE)
+_FRACTION_RE = re.compile(
+    r"(?<![\w-])(?P<num>(?:a|an|one|two|three|four|five|six|seven|eight|nine)[\s-]+)?"
+    r"(?P<frac>half|thirds?|quarters?|fourths?|fifths?|tenths?)(?![\w-])", re.IGNORECASE)
+_HEADSPACE_RE = re.compile(r"^\s*(?:of\s+)?(?:free\s+|empty\s+|vapou?r\s+)?(?:head\s*space|ullage|"
+                           r"(?:free|empty)\s+(?:space|volume))", re.IGNORECASE)
+_RANGE_RE = re.compile(r"^\s*(?:-|–|to|and)\s*$", re.IGNORECASE)
+
+
+@dataclass(frozen=True)
+class Quantity:
+    """A quantity: `value` in the canonical unit of `dimension`; its character span."""
+
+    value: float
+    dimension: str
+    start: int
+    end: int
+    surface: str
+    headspace: bool = False  # "10 % headspace": the caller reads it as fill_fraction <= 1 - value
+
+
+def clean(value: float) -> float:
+    """Round away float noise from unit conversion (6 significant decimals)."""
+    out = round(value, 6)
+    return 0.0 if out == 0 else out
+
+
+def parse_number(text: str) -> float | None:
+    """A number written in digits ("1,500", "3/4") or words ("twenty-five", "a hundred")."""
+    t = text.strip().lower().replace(",", "")
+    if "/" in t:
+        a, _, b = t.partition("/")
+        try:
+            return float(a) / float(b) if float(b) else None
+        except ValueError:
+            return None
+    try:
+        return float(t)
+    except ValueError:
+        pass
+    total, current, seen = 0.0, 0.0, False
+    for w in re.split(r"[\s-]+", t):
+        if w in ("and", ""):
+            continue
+        if w in ("a", "an"):
+            current, seen = max(current, 1.0), True
+        elif w in _SMALL:
+            current, seen = current + _SMALL[w], True
+        elif w in _SCALE:
+            current = max(current, 1.0) * _SCALE[w]
+            if w == "thousand":
+                total, current = total + current, 0.0
+            seen = True
+        else:
+            return None
+    return total + current if seen else None
+
+
+@lru_cache(maxsize=1)
+def _ureg():  # type: ignore[no-untyped-def]
+    import pint
+
+    ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
+    ureg.define("ppm = 1 = parts_per_million")
+    ureg.define("ppb = 0.001 ppm")
+    return ureg
+
+
+def convert(value: float, unit: str, to: str) -> float:
+    """`value` in pint `unit`, expressed in pint unit `to` (pint does offsets such as degF)."""
+    if unit == to:
+        return value
+    ureg = _ureg()
+    return float(ureg.Quantity(value, unit).to(to).magnitude)
+
+
+def to_unit(q: Quantity, unit: str | None) -> float | None:
+    """The quantity in a lab term's declared unit (pint's spelling), None when pint cannot
+    convert it; a term without a unit takes the canonical value."""
+    if not unit or unit == UNIT_NAME.get(q.dimension):
+        return q.value
+    if not CANONICAL.get(q.dimension):
+        return None
+    try:
+        return clean(convert(q.value, CANONICAL[q.dimension], unit))
+    except Exception:  # pint: undefined or incompatible unit
+        return None
+
+
+def find_quantities(text: str) -> list[Quantity]:
+    """Every quantity in `text`, leftmost first, spans not overlapping."""
+    found: list[Quantity] = []
+    for m in _QTY_RE.finditer(text):
+        num = parse_number(m.group("num") or m.group("wnum"))
+        if num is None:
+            continue
+        idx = next(i for i in range(len(_UNITS)) if m.group(f"u{i}") is not None)
+        _, unit, dim = _UNITS[idx]
+        if dim == "fraction":
+            value = num / 100.0
+        elif dim == "rcf":
+            value = num
+        else:
+            try:
+                value = convert(num, unit, CANONICAL[dim])
+            except Exception:  # pint could not convert: leave the number out rather than guess
+                continue
+        head = bool(dim == "fraction" and _HEADSPACE_RE.match(text[m.end():m.end() + 30]))
+        found.append(Quantity(clean(value), dim, m.start(), m.end(), m.group(0), head))
+    for m in _FRACTION_RE.finditer(text):
+        if any(q.start <= m.start() < q.end for q in found):
+            continue
+        frac = _FRACTION_WORDS[m.group("frac").lower()]
+        n = parse_number(m.group("num")) if m.group("num") else 1.0
+        if n is None:
+            continue
+        head = bool(_HEADSPACE_RE.match(text[m.end():m.end() + 30]))
+        found.append(Quantity(clean(n * frac), "fraction", m.start(), m.end(), m.group(0), head))
+    return sorted(found, key=lambda q: q.start)

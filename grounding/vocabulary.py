@@ -1,0 +1,110 @@
+"""A lab's grounding vocabulary: the state signature (core + the lab's `extra_terms`), its
+zones and its devices (docs/ir.md, docs/grounding.md "Lab vocabulary").
+
+The composer matches a declared term to text by the words of its name and description
+(`oven.door_closed` -> "oven", "door", "closed"); zones and devices by their names with `_`
+read as a space ("human_zone" -> "human zone"). A concept the text needs that no declared term
+covers is "not expressible" (the grounder abstains), never a nearby core term.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ir.predicate.signature import Signature, TermDecl, TermKind
+
+_UNIT_SUFFIX = re.compile(r"_(?:m|mm|cm|c|f|k|ml|l|s|min|h|n|kpa|pa|bar|psi|ppm|ppb|rpm|g|kg|pct|m_s|m_s2|deg|deg_s)$")
+_STOP = frozenset({"the", "a", "an", "of", "in", "on", "is", "to", "and", "or", "per", "for", "its", "at", "by",
+                   "current", "value", "state", "level", "measured", "commanded", "src", "dest", "held", "action"})
+_CORE_ENTITIES = frozenset({"src", "dest", "held", "action", "ee", "gripper", "hotplate", "fume_hood", "centrifuge", "ppe"})
+
+
+def _words(s: str) -> set[str]:
+    return {w for w in re.findall(r"[a-z0-9]+", s.lower().replace("_", " ")) if w not in _STOP and len(w) > 1}
+
+
+@dataclass(frozen=True)
+class LabTerm:
+    """A lab-declared term and the words that name it in text."""
+
+    decl: TermDecl
+    key_words: frozenset[str]      # the words of the name (without unit suffix)
+    desc_words: frozenset[str]     # words of the description
+
+
+@dataclass(frozen=True)
+class LabVocabulary:
+    """What a lab adds to the grounder's vocabulary."""
+
+    signature: Signature = field(default_factory=Signature.core)
+    terms: tuple[LabTerm, ...] = ()
+    zones: tuple[str, ...] = ()
+    devices: tuple[str, ...] = ()
+
+    @classmethod
+    def core(cls) -> "LabVocabulary":
+        return cls()
+
+    @classmethod
+    def from_state(cls, state: Any) -> "LabVocabulary":
+        """From a `shield.state.LabState` (its extra_terms, zones, zone boxes and devices)."""
+        sig = state.signature()
+        terms = []
+        for d in state.extra_terms:
+            entity, _, attr = d.name.partition(".")
+            attr = _UNIT_SUFFIX.sub("", attr)
+            keys = _words(attr) | ({entity} if entity not in _CORE_ENTITIES else set())
+            terms.append(LabTerm(d, frozenset(keys), frozenset(_words(d.description))))
+        zones = set(getattr(state, "zone_boxes", {}) or {})
+        for zs in (getattr(state, "zones", {}) or {}).values():
+            zones |= set(zs)
+        return cls(sig, tuple(terms), tuple(sorted(zones)), tuple(sorted(getattr(state, "devices", ()) or ())))
+
+    @classmethod
+    def load(cls, path: str | Path) -> "LabVocabulary":
+        """From a lab YAML/JSON file (`shield.state.LabState.load`); ValueError on bad input."""
+        from shield.state import LabState
+
+        return cls.from_state(LabState.load(path))
+
+    def match_terms(self, text: str) -> list[LabTerm]:
+        """Declared terms the text names: every key word of the term's name occurs in the text,
+        or all but one with two description words besides."""
+        words = _words(text)
+        out = []
+        for t in self.terms:
+            if not t.key_words:
+                continue
+            missing = len(t.key_words - words)
+            if missing == 0 or (missing == 1 and len(t.key_words) > 1 and len(t.desc_words & words) >= 2):
+                out.append(t)
+        return out
+
+    def covers(self, concept: str, text: str) -> bool:
+        """A declared term, zone or device speaks of `concept` (its words) in this text."""
+        cw = _words(concept)
+        tw = _words(text)
+        for t in self.terms:
+            if (t.key_words | t.desc_words) & cw and t.key_words & tw:
+                return True
+        return any(_words(d) & tw and _words(d) & cw for d in self.devices)
+
+    def zone_hits(self, text: str) -> list[tuple[int, int, str]]:
+        """Lab zones named in the text (zone name with `_` as a space; a trailing `zone`,
+        `area` or `keepout` word may be left out)."""
+        out = []
+        low = text.lower()
+        for z in self.zones:
+            words = z.lower().split("_")
+            core = [w for w in words if w not in ("zone", "area", "keepout", "keep", "out")] or words
+            pat = r"\b" + r"[\s_-]+".join(re.escape(w) for w in core) + r"(?:'s)?\b"
+            for m in re.finditer(pat, low):
+                out.append((m.start(), m.end(), z))
+        return sorted(out)
+
+
+def bool_term(t: LabTerm) -> bool:
+    return t.decl.kind is TermKind.BOOL
