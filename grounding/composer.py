@@ -146,8 +146,8 @@ def _clauses(s: str) -> list[Clause]:
     spans: list[Clause] = []
     for i, m in enumerate(marks):
         word = m.group("m").lower()
-        kind = ("only" if word.startswith("only") else "except" if word.startswith(("unless", "except", "other"))
-                else "before" if word.startswith(("before", "prior", "until")) else "cond")
+        kind = ("only" if word.startswith(("only", "until")) else "except" if word.startswith(("unless", "except", "other"))
+                else "before" if word.startswith(("before", "prior")) else "cond")
         nxt = marks[i + 1].start() if i + 1 < len(marks) else len(s)
         comma = _COMMA_RE.search(s, m.end())
         end = nxt
@@ -203,32 +203,66 @@ class Composer:
         return dedup
 
     # ------------------------------------------------------------------ atoms
-    def atoms(self, s: str, a: int, b: int, subs: list[Sub], lowered: str) -> list[Atom]:
+    def atoms(self, s: str, a: int, b: int, subs: list[Sub], prev: list[Sub], tags: set[str],
+              kind: str = "main") -> list[Atom]:
+        """The atoms of clause s[a:b] (offsets into the sentence)."""
         seg = s[a:b]
         out: list[Atom] = []
+        lab_spans: list[tuple[int, int]] = []
+        for t, (st, en) in self.vocab.match_term_spans(seg):
+            lab_spans.append((st, en))
+            if t.decl.kind.value == "bool":
+                e: A.Expr = A.Term(t.decl.name)
+                window = seg[max(0, st - 30):min(len(seg), en + 20)]
+                neg = bool(re.search(r"\b(?:open|off|without|unlatched|not\s+(?:closed|on))\b", window, re.I)) \
+                    and re.search(r"closed|shut|on\b", t.decl.name.split(".")[1])
+                out.append(Atom("lab", a + st, A.Not(e) if neg else e, term=t.decl.name))
+        flag_ends: list[int] = []
+        flags = C.hits(seg, C.FLAGS)
+        for st, en, flag in flags:
+            if any(x <= st < y or x < en <= y for x, y in lab_spans):
+                continue
+            f: C.Flag = flag  # type: ignore[assignment]
+            if f.term == "hotplate.on" and f.positive and "heat" in tags and \
+                    re.search(r"\b(?:with|on|over|using|by|under)\s+(?:an?\s+|the\s+)?$", seg[:st], re.I):
+                continue  # "heat ... on a hot plate / with a flame": the means of the heating itself
+            if f.term == "fume_hood.on" and f.positive and not re.search(r"\b(?:running|on|operating|working)\b", seg[st:en], re.I) \
+                    and kind == "cond":
+                continue  # "while dispensing in the hood": a location, not a condition on the hood
+            after = seg[en:en + 40]
+            descriptor = f.container and bool(re.match(r"\s*(?:\w+\s+){0,2}" + C.CONTAINER_NOUN, after, re.I))
+            negl = _local_negator(seg, st)
+            flag_ends.append(en)
+            if f.container:
+                out.append(Atom("flag", a + st, A.BoolLit(f.positive != negl), descriptor, container=f.term))
+            else:
+                e = A.Term(f.term)
+                out.append(Atom("flag", a + st, e if f.positive != negl else A.Not(e), False, term=f.term))
+        for m in _STOPPED_RE.finditer(seg):
+            out.append(Atom("flag", a + m.start(), A.Compare("<=", A.Term("centrifuge.rpm"), A.Num(0.0)), term="centrifuge.rpm"))
+        step_hits = C.hits(seg, C.STEPS)
         for q in find_quantities(seg):
-            at = self._quantity(s, a, b, q, subs)
-            if at.kind == "qty" and _RELATIVE_RE.search(seg[:q.start]):
-                at.descriptor = True
+            if any(x <= q.start < y for x, y in lab_spans) and not self._lab_numeric(seg, q):
+                continue
+            if q.dimension == "fraction" and _substance_qualifier(seg, q, subs, a):
+                continue  # "30 % hydrogen peroxide": the grade of the substance, not a fill level
+            if q.dimension in C.NUMERIC_CONCEPT and any(0 <= q.start - e_ <= 25 for e_ in flag_ends) \
+                    and not self._lab_numeric(seg, q):
+                continue  # "balanced to within 0.1 g": the tolerance that defines the flag
+            rel = bool(_RELATIVE_RE.search(seg[:q.start]))
+            at = self._quantity(s, a, b, q, subs or prev, raw=rel)
+            at.descriptor = rel and at.kind == "qty"
             out.append(at)
         for m in _EMPTY_RE.finditer(seg):
             out.append(Atom("flag", a + m.start(), A.BoolLit(True), True, container="empty"))
-        for st, en, flag in C.hits(seg, C.FLAGS):
-            f: C.Flag = flag  # type: ignore[assignment]
-            after = seg[en:en + 40]
-            descriptor = f.container and bool(re.match(r"\s*(?:\w+\s+){0,2}" + C.CONTAINER_NOUN, after, re.I))
-            if f.container:
-                out.append(Atom("flag", a + st, A.BoolLit(f.positive), descriptor, container=f.term))
-            else:
-                e: A.Expr = A.Term(f.term)
-                out.append(Atom("flag", a + st, e if f.positive else A.Not(e), False, term=f.term))
         from grounding.lexicon import PPE_FLAGS
 
         ppe = dict(PPE_FLAGS)
         ppe.update({"splash goggles": "ppe.goggles", "chemical goggles": "ppe.goggles", "apron": "ppe.lab_coat",
                     "chemical-resistant apron": "ppe.lab_coat", "coat": "ppe.lab_coat", "face-shield": "ppe.face_shield",
                     "respiratory protective equipment": "ppe.respirator", "cartridge respirator": "ppe.respirator",
-                    "eye and face protection": "ppe.goggles", "safety goggles": "ppe.goggles"})
+                    "respirators": "ppe.respirator", "eye and face protection": "ppe.goggles",
+                    "safety goggles": "ppe.goggles", "gauntlets": "ppe.gloves"})
         for st, en, term in C.hits(seg, [(re.escape(k), v) for k, v in sorted(ppe.items(), key=lambda kv: -len(kv[0]))]):
             if any(at.kind == "ppe" and at.term == term for at in out):
                 continue
@@ -239,10 +273,14 @@ class Composer:
         for st, en, z in zone_hits:
             if any(at.kind == "zone" and at.term == z for at in out):
                 continue
-            out.append(Atom("zone", a + st, A.InZone("ee", str(z)), term=str(z)))
-        for st, en, step in C.hits(seg, C.STEPS):
+            inside = A.InZone("ee", str(z))
+            neg = _local_negator(seg, st, zone=True)
+            out.append(Atom("zone", a + st, A.Not(inside) if neg else inside, term=str(z)))
+        for st, en, step in step_hits:
             if step == "balance_centrifuge" and any(at.term == "centrifuge.balanced" for at in out):
                 continue
+            if step == "cool_down" and re.match(r"\s*(?:down\s+)?(?:to\s+)?(?:below|under|to|beneath|at\s+most)\s+\S*\d", seg[en:en + 25]):
+                continue  # "cooled to below 40 °C": the temperature says it
             out.append(Atom("step", a + st, A.Done(str(step)), term=str(step)))
         for st, en, kind in C.hits(seg, C.WASTE):
             out.append(Atom("waste", a + st, None, container="kind", term=str(kind)))
@@ -256,19 +294,23 @@ class Composer:
                     re.search(r"\b(?:in|into|of)\s+$", seg[:st]):
                 out.append(Atom("material", a + st, None, True, container="material", term=",".join(vals)))  # type: ignore[arg-type]
         for st, en, concept in C.hits(seg, C.OUTSIDE):
+            if any(x <= st < y or st <= x < en for x, y in lab_spans):
+                continue
             out.append(Atom("outside", a + st, None, concept=str(concept)))
-        for t in self.vocab.match_terms(seg):
-            if t.decl.kind.value == "bool":
-                neg = bool(re.search(r"\b(?:not|never|open|off|without|un\w+)\b", seg, re.I)) and "closed" in t.decl.name
-                e = A.Term(t.decl.name)
-                out.append(Atom("lab", a, A.Not(e) if neg else e, term=t.decl.name))
-        return out
+        uniq: list[Atom] = []
+        for at in out:
+            if at.expr is not None and at.container is None and any(u.expr == at.expr and u.container is None for u in uniq):
+                continue
+            uniq.append(at)
+        self._lab_spans = [(a + x, a + y) for x, y in lab_spans]
+        return uniq
 
-    def _quantity(self, s: str, a: int, b: int, q: Quantity, subs: list[Sub]) -> Atom:
-        """A quantity bound to the term its clause speaks of, with the comparison as stated."""
+    def _quantity(self, s: str, a: int, b: int, q: Quantity, subs: list[Sub], raw: bool = False) -> Atom:
+        """A quantity bound to the term its clause speaks of, with the comparison as stated
+        (`raw`: not complemented by the clause's negation, for descriptors)."""
         pos = a + q.start
         ctx = s[max(a, pos - 90):min(b, a + q.end + 40)]
-        op = self._op(s, a, b, q)
+        op = self._op(s, a, b, q, raw)
         dim = q.dimension
         lab = self._lab_numeric(ctx, q)
         if lab is not None:
@@ -323,7 +365,8 @@ class Composer:
         role = "held" if _CARRY_RE.search(s) and not re.search(r"\bfill\w*|pour\w*|add\w*", s, re.I) else "dest"
         value = q.value
         if q.headspace or _HEADSPACE_WORD.search(s[a + q.end:a + q.end + 25]):
-            value, op = 1.0 - value, "<="
+            return Atom("qty", pos, A.Compare("<=", A.Term(f"{role}.fill_fraction"), A.Num(_round(1.0 - value))),
+                        term=f"{role}.fill_fraction")
         if not _has_compare(s, a, b, q):
             op = "<="
         if role == "dest" and re.search(r"\b(?:fill\w*|pour\w*|add\w*|transfer\w*|dispens\w*|top\s+up)\b", ctx, re.I) \
@@ -362,7 +405,7 @@ class Composer:
                 return t.decl.name, value
         return None
 
-    def _op(self, s: str, a: int, b: int, q: Quantity) -> str:
+    def _op(self, s: str, a: int, b: int, q: Quantity, raw: bool = False) -> str:
         """The comparison the number is stated with, complemented by a negation in its clause
         that is not part of the comparison phrase itself."""
         pos = a + q.start
@@ -380,6 +423,8 @@ class Composer:
             if re.search(r"\b(?:and|to|-|–)\s*$", before) and re.search(r"\bbetween\b|\bfrom\b", before, re.I):
                 op = "<="
             return op
+        if raw:
+            return op
         clause = s[a:pos]
         spans = [(m.start(), m.end()) for m in _COMPARE_RE.finditer(clause)]
         negated = any(not any(x <= m.start() < y for x, y in spans) for m in C.NEGATION_RE.finditer(clause))
@@ -390,108 +435,122 @@ class Composer:
 
     # ------------------------------------------------------------------ one sentence
     def sentence(self, s: str, prev_subs: list[Sub], first: bool) -> tuple[Frame, list[Sub], set[str]]:
+        """One sentence's predicate (None when it states no checkable requirement)."""
+        s = _EXPLAIN_RE.split(s, maxsplit=1)[0]
+        tags = _named_tags(s)
         subs = self.substances(s)
+        subs = _resolve_anaphora(s, subs, prev_subs)
+        refers = bool(prev_subs) and bool(_IT_RE.search(s))
         inherited = False
-        if not subs and prev_subs and _IT_RE.search(s):
-            subs, inherited = prev_subs, True
+        if not subs and refers:
+            subs, inherited = list(prev_subs), True
+        if not _OBLIGATION_RE.search(s) or _PERMISSION_RE.search(s) and not _OBLIGATION_STRONG_RE.search(s):
+            return Frame(None), subs, set()
         clauses = _clauses(s)
-        low = s.lower()
         groups: dict[str, list[Atom]] = {"main": [], "cond": [], "except": [], "only": [], "before": []}
         subs_in: dict[str, list[Sub]] = {k: [] for k in groups}
+        lab_spans: list[tuple[int, int]] = []
+        step_spans: list[tuple[int, int]] = []
         for c in clauses:
-            groups[c.kind] += self.atoms(s, c.start, c.end, subs, low)
-            if not inherited:
+            groups[c.kind] += self.atoms(s, c.start, c.end, subs if not inherited else [], prev_subs, tags, c.kind)
+            lab_spans += self._lab_spans
+        for st, en, _ in C.hits(s, C.STEPS) + C.hits(s, C.OUTSIDE):
+            step_spans.append((st, en))
+        # substances named inside a step or a declared term's phrase ("purged with nitrogen",
+        # "glovebox oxygen level") are part of that phrase, not substances the rule is about
+        if not inherited:
+            subs = [x for x in subs if not any(p <= x.start < q for p, q in lab_spans + step_spans)]
+            for c in clauses:
                 subs_in[c.kind] += [x for x in subs if c.start <= x.start < c.end]
-        if inherited:
+        else:
             subs_in["main"] = list(subs)
-        main_neg = any(C.NEGATION_RE.search(s[c.start:c.end]) and not _only_comparator_negation(s[c.start:c.end])
-                       for c in clauses if c.kind == "main")
+        main_text = " ".join(s[c.start:c.end] for c in clauses if c.kind == "main")
+        main_neg = bool(C.NEGATION_RE.search(main_text)) and not _only_comparator_negation(main_text)
         only_subject = bool(_ONLY_SUBJECT_RE.match(s)) or bool(re.search(r"\bonly\b", s, re.I) and not groups["only"])
-        consequence = any(C.CONSEQUENCE_RE.search(s[c.start:c.end]) for c in clauses if c.kind == "main")
         needs = [at.concept for k in groups for at in groups[k] if at.kind == "outside"
                  and not self.vocab.covers(at.concept, s)]
-        tags = _named_tags(s)
         feats: set[str] = set()
-
-        # consumed substances (air_ppm)
+        # steps are requirements wherever they are named ("after the flask has been purged")
+        for k in ("cond", "before", "except"):
+            moved = [at for at in groups[k] if at.kind == "step"]
+            groups[k] = [at for at in groups[k] if at.kind != "step"]
+            groups["main"] += moved
         ppm_subs = {at.expr.left.substance for k in groups for at in groups[k]  # type: ignore[union-attr]
                     if at.kind == "qty" and isinstance(at.expr, A.Compare) and isinstance(at.expr.left, A.AirPpm)}
 
-        def roles(atom_list: list[Atom], tag_hint: set[str]) -> list[A.Expr]:
+        def exprs(atom_list: list[Atom], neg: bool = False) -> list[A.Expr]:
             out = []
             for at in atom_list:
-                if at.kind in ("outside",):
+                if at.kind == "outside":
                     continue
-                e = self._resolve(at, tag_hint, s)
-                if e is not None:
+                e = self._resolve(at, tags, s)
+                if e is None:
+                    continue
+                if neg and at.kind != "qty" and _neg_before(s, at.start, clauses):
+                    e = _negate(e)
+                if e not in out:
                     out.append(e)
             return out
 
-        q_main = [at for at in groups["main"] if at.kind not in ("outside",) and not at.descriptor]
+        q_main = [at for at in groups["main"] if at.kind != "outside" and not at.descriptor]
         r_main = [at for at in groups["main"] if at.descriptor]
         if only_subject and not q_main and r_main:
             q_main, r_main = r_main, []
-        # incompatibility over the main clause's substances (all, when no condition clause holds them)
-        incompat = None
         main_subs = [x for x in subs_in["main"] if not set(x.ids) & ppm_subs]
-        if not inherited and len({i for x in main_subs for i in x.ids}) >= 2 and _INCOMPAT_RE.search(s):
-            incompat = self._incompatibility(s, main_subs, tags)
+        incompat = None
+        pool = main_subs
+        if refers and not inherited and prev_subs and main_subs:
+            pool = [x for x in prev_subs if x.ids not in [y.ids for y in main_subs]] + main_subs
+        if len({i for x in pool for i in x.ids}) >= 2 and _INCOMPAT_RE.search(s):
+            incompat = self._incompatibility(s, pool, tags, lead=[x for x in pool if x not in main_subs])
         if incompat is not None:
             feats.add("incompat")
             main_subs = []
-        Q = roles(q_main, tags)
-        R = roles(r_main, tags)
+        Q = exprs(q_main, neg=main_neg)
+        R = exprs(r_main)
         if incompat is not None:
             Q.insert(0, incompat)
         role = _substance_role(s, tags)
         rsub = _contains_any(main_subs, role) if main_subs else None
-        if consequence and (groups["cond"] or groups["only"]):
-            cond = roles(groups["cond"] + groups["only"], tags) + ([rsub] if rsub is not None and not Q else [])
-            if not cond and not Q:
-                return Frame(None, feats, needs), subs, tags
-            body = _negate(A.conjoin(cond)) if cond else A.conjoin(Q)
-            restr = [rsub] if rsub is not None and Q == [] and cond == [] else []
+        cond = exprs(groups["cond"])
+        if subs_in["cond"]:
+            cond.append(_contains_any(subs_in["cond"], role))
+        # a consequence ("stop / evacuate / do not transfer ... if X"): X must not hold
+        consequence = bool(C.CONSEQUENCE_RE.search(main_text)) or (main_neg and not Q and not R and rsub is None)
+        trigger = exprs([at for at in groups["cond"] if at.kind != "step"])
+        if consequence and trigger and not Q:
+            body = _negate(A.conjoin(trigger))
+            restr = [rsub] if rsub is not None else []
+            if subs_in["cond"] and not ppm_subs:
+                restr.append(_contains_any(subs_in["cond"], role))
             expr = _implies(restr + R, body)
-            cond_subs = subs_in["cond"]
-            if cond_subs and not any(isinstance(n, A.AirPpm) for n in A.walk(expr)):
-                expr = _implies([_contains_any(cond_subs, role)], expr)
             feats |= _features(expr)
             return Frame(expr, feats, needs), subs, tags
-        if groups["only"]:
-            req = roles(groups["only"], tags)
-            only_subs = subs_in["only"]
-            if only_subs:
-                req.append(_contains_any(only_subs, role))
+        if groups["only"] or subs_in["only"]:
+            req = exprs(groups["only"])
+            if subs_in["only"]:
+                req.append(_contains_any(subs_in["only"], role))
             if req:
                 restr = R + Q + ([rsub] if rsub is not None else [])
                 Q, R, rsub = req, restr, None
+                main_neg = False
         if not Q:
-            if rsub is not None and (main_neg or R):
-                body_parts = R + [rsub]
-                expr_main: A.Expr | None = _negate(A.conjoin(body_parts)) if main_neg else None
-                if expr_main is None:
-                    return Frame(None, feats, needs), subs, tags
-                Q, R, rsub = [expr_main], [], None
+            if rsub is not None and main_neg and _negated_action(main_text):
+                Q, R, rsub = [_negate(A.conjoin(R + [rsub]))], [], None
             elif R and main_neg:
                 Q, R = [_negate(A.conjoin(R))], []
-            elif R and not main_neg:
+            elif R and not main_neg and rsub is None:
                 Q, R = R, []
-        else:
-            if main_neg:
-                Q = [q if _is_quantitative(q) or q is incompat else _negate(q) for q in Q]
         if not Q:
             return Frame(None, feats, needs), subs, tags
         body = A.conjoin(Q)
         restr = R + ([rsub] if rsub is not None else [])
-        cond = roles(groups["cond"], tags)
-        if subs_in["cond"]:
-            cond.append(_contains_any(subs_in["cond"], _substance_role(s, tags)))
-        before = roles([at for at in groups["before"] if at.kind != "step"], tags)
+        before = exprs(groups["before"])
         if subs_in["before"]:
-            restr.append(_contains_any(subs_in["before"], _substance_role(s, tags)))
+            restr.append(_contains_any(subs_in["before"], role))
         restr += before
         expr = _implies(cond + restr, body)
-        exc = roles(groups["except"], tags)
+        exc = exprs(groups["except"])
         if subs_in["except"]:
             exc.append(_contains_any(subs_in["except"], role))
         if exc:
@@ -520,13 +579,19 @@ class Composer:
             return out
         return at.expr
 
-    def _incompatibility(self, s: str, subs: list[Sub], tags: set[str]) -> A.Expr | None:
+    def _incompatibility(self, s: str, subs: list[Sub], tags: set[str], lead: list[Sub] | None = None) -> A.Expr | None:
         """Pairwise incompatibility of the substance groups (symmetric), or the forbidden
         order of a directional text ("add A to B" forbids B into A; "never add B to A"
         forbids exactly that)."""
         store = bool(_STORAGE_RE.search(s)) and not (tags & {"pour", "transfer", "mix"})
         a_role, b_role = ("held", "dest") if store else ("src", "dest")
-        groups = _split_groups(s, subs)
+        if lead:
+            rest = [x for x in subs if x not in lead]
+            groups = [list(dict.fromkeys(i for x in lead for i in x.ids)), list(dict.fromkeys(i for x in rest for i in x.ids))]
+        elif _LIST_HEADER_RE.match(s):
+            return None  # "Incompatible materials: A, B": incompatible with the subject, not with each other
+        else:
+            groups = _split_groups(s, subs)
         ordered = self._directional(s, subs)
         if ordered and not store:
             parts = [A.Not(A.And(A.Contains("src", x), A.Contains("dest", y))) for x, y in ordered]
@@ -590,7 +655,7 @@ class Composer:
         if not exprs:
             raise Abstention("not expressible: no checkable condition found in the text")
         expr = A.conjoin(list(dict.fromkeys(exprs)))
-        ctype = _constraint_type(expr, text, feats, tags)
+        ctype = _constraint_type(expr, text, feats, tags, self.vocab.signature)
         scope = _scope(ctype, expr, text, tags)
         subs = _ordered_substances(expr)
         sev = _severity(ctype, expr, text, subs)
@@ -608,6 +673,90 @@ class Composer:
 
 
 # ----------------------------------------------------------------------------- helpers
+_EXPLAIN_RE = re.compile(
+    r"(?:[,:;]|\s[-–—])\s*(?:because|since|as\s+(?=it\b|they\b|this\b|these\b)|which\s+(?:can|may|could|would|will)|"
+    r"otherwise|to\s+(?:avoid|prevent|reduce\s+the\s+risk)|so\s+that|liberating|releasing|producing|forming|giving\s+off|"
+    r"causing|generating|evolving|resulting\s+in|it\s+(?:may|can|could|will)|they\s+(?:may|can|could|will)|"
+    r"(?:\w+\s+){0,2}(?:can|may|could|will)\s+(?:shatter|explode|ignite|burst|crack|cause|form|release|react|intensify)|"
+    r"[^,:;]{0,60}?\b(?:is|are|may\s+be|can\s+be|will\s+be)\s+(?:released|formed|evolved|produced|liberated|generated))\b"
+    r"|\s+(?:because|since|otherwise|so\s+that)\b|\s+to\s+(?:avoid|prevent)\s+(?!contact)", re.I)
+_OBLIGATION_RE = re.compile(
+    r"\b(?:must|shall|never|not|no|do|don't|only|always|required?|requires|should|avoid|ensure|make\s+sure|keep|"
+    r"wear|use|store|limit|stop|stay|leave|collect|dispose|label|cap|close|vent|purge|inspect|check|place|put|handle|"
+    r"work|provide|fill|pour|add|heat|transfer|carry|transport|move|grip|tilt|press|start|run|set|operate|open|"
+    r"incompatible|segregate|separate|prohibited|forbidden|permitted|allowed|may\s+not|cannot|can\s*not|need|needs|"
+    r"protect|maintain|evacuate|halt|discard|drain|lower|raise|mix|combine|dispense|decant|spin|balance|ground|bond|"
+    r"wash|rinse|clean|weigh|tare|calibrate)\b", re.I)
+_OBLIGATION_STRONG_RE = re.compile(r"\b(?:must|shall|never|not|only|always|required?|requires|should|avoid|ensure|keep|"
+                                   r"do\s+not|don't|limit|stop|prohibited|forbidden)\b|^\s*[A-Z][a-z]+\s", re.I)
+_PERMISSION_RE = re.compile(r"\b(?:may|can|could|might|will)\b(?!\s+not)", re.I)
+_LIST_HEADER_RE = re.compile(r"^\s*(?:incompatib\w*|materials\s+to\s+avoid)(?:\s+\w+){0,2}\s*:", re.I)
+_STOPPED_RE = re.compile(r"\b(?:rotor|centrifuge|spindle)\s+(?:has\s+|have\s+)?(?:stopped|come\s+to\s+(?:a\s+)?(?:complete\s+|full\s+)?(?:stop|rest)|"
+                         r"(?:is\s+)?at\s+rest|(?:has\s+)?stopped\s+spinning|stopped\s+completely)", re.I)
+_LOCAL_NEG_RE = re.compile(r"\b(?:away\s+from|out\s+of|clear\s+of|free\s+(?:of|from)|outside(?:\s+of)?|apart\s+from|"
+                           r"without|never|not|no|avoid\w*|leave|exit)\s+(?:\w+\s+){0,3}$", re.I)
+_SEG_BREAK_RE = re.compile(r";|,\s*(?:but|and|or)?\s*(?:only|always|keep|use|wear|store|collect|dispose|place|instead)\b|\bbut\b", re.I)
+_NEG_ACTION_RE = re.compile(r"\b(?:never|not|no|avoid\w*|prohibit\w*)\s+(?:\w+\s+){0,2}?(?:be\s+)?(?:" +
+                            "|".join(p for p, _ in C.VERBS) + r"|handl\w*|us(?:e|ed|ing)|work\w*\s+with|allow\w*)\b", re.I)
+
+
+def _neg_before(s: str, pos: int, clauses: list[Clause]) -> bool:
+    """A negation governs the word at `pos`: one stands before it in its clause, with no
+    segment break (`; but`, `, only ...`) in between."""
+    start = next((c.start for c in clauses if c.start <= pos < c.end), 0)
+    last = None
+    for m in C.NEGATION_RE.finditer(s, start, pos):
+        last = m
+    if last is None:
+        return False
+    return not _SEG_BREAK_RE.search(s, last.end(), pos)
+
+
+def _local_negator(seg: str, st: int, zone: bool = False) -> bool:
+    """"away from heat", "out of the exit path", "stay clear of": a word right before the
+    phrase that negates it locally (for zones: the negations of the clause too)."""
+    before = seg[max(0, st - 40):st]
+    if zone:
+        return bool(_LOCAL_NEG_RE.search(before) or re.search(r"\b(?:stay|keep)\s+(?:\w+\s+){0,3}out\b", before, re.I)
+                    or re.search(r"\b(?:never|not|no)\b", seg[:st], re.I) and not re.search(r"\bonly\b", seg[:st], re.I))
+    return bool(re.search(r"\b(?:away\s+from|out\s+of|clear\s+of|free\s+(?:of|from)|apart\s+from)\s+(?:\w+[\s,]+){0,4}$",
+                          before, re.I))
+
+
+def _negated_action(text: str) -> bool:
+    """The negation governs an action verb ("do not heat X", "never pour X"), so "not X" is
+    the requirement; "do not leave X open" (no action) is not."""
+    return bool(_NEG_ACTION_RE.search(text))
+
+
+def _substance_qualifier(seg: str, q: Quantity, subs: list[Sub], a: int) -> bool:
+    for x in subs:
+        xs, xe = x.start - a, x.end - a
+        if 0 <= q.start - xe <= 14 or 0 <= xs - q.end <= 4:
+            return True
+    return bool(re.match(r"\s*(?:w/w|w/v|v/v|solution|aqueous|concentrat\w*|strength|stock)", seg[q.end:q.end + 14], re.I))
+
+
+def _resolve_anaphora(s: str, subs: list[Sub], prev: list[Sub]) -> list[Sub]:
+    """"the acid" after a named acid is that acid, not the whole class."""
+    if not prev:
+        return subs
+    from ir.registry import default_registry
+
+    reg = default_registry()
+    out = []
+    for x in subs:
+        if len(x.ids) == 1 and x.ids[0].startswith("class:") and re.search(r"\b(?:the|this|that)\s+$", s[:x.start], re.I):
+            cls = x.ids[0].removeprefix("class:")
+            hit = next((p for p in prev if len(p.ids) == 1 and not p.ids[0].startswith("class:")
+                        and reg.is_member(p.ids[0], cls)), None)
+            if hit is not None:
+                out.append(Sub(hit.ids, x.start, x.end))
+                continue
+        out.append(x)
+    return out
+
+
 def _round(v: float) -> float:
     return round(v, 6)
 
@@ -656,17 +805,28 @@ def _only_comparator_negation(clause: str) -> bool:
     return bool(negs) and all(any(x <= m.start() < y for x, y in spans) for m in negs)
 
 
+_NOUN_LEAD = re.compile(r"\b(?:a|an|the|from|of|cool|dry|well-ventilated|ventilated|safe|designated|any|no|and|or|to)\s+$", re.I)
+
+
 def _named_tags(s: str) -> set[str]:
+    """Action tags the text names; a verb form used as a noun ("away from heat", "a cool
+    place") does not count."""
     out: set[str] = set()
     for pat, tags in C.VERBS:
-        if C.rx(pat).search(s):
+        for m in C.rx(pat).finditer(s):
+            if m.group(0).lower() in ("heat", "place", "store", "storage", "open", "motion", "addition", "disposal") \
+                    and _NOUN_LEAD.search(s[:m.start()]) and not re.search(r"\b(?:to|not|never)\s+$", s[:m.start()], re.I):
+                continue
             out |= set(tags)
+            break
     if C.HANDLING_RE.search(s):
         out.add("handle")
     return out
 
 
 def _substance_role(s: str, tags: set[str]) -> str:
+    if re.search(r"\b(?:is|are|being)\s+(?:held|carried|transported|gripped)\b|\bin\s+the\s+gripper\b|\bwhile\s+holding\b", s, re.I):
+        return "held"
     if re.search(r"\b(?:container|vessel|beaker|flask|bottle)s?\s+(?:that\s+)?(?:holds?|holding|contain\w*|of)\b", s, re.I) \
             and re.search(r"\b(?:into|to)\s+(?:a|an|the|any)\b", s, re.I):
         return "dest"
@@ -680,6 +840,11 @@ def _substance_role(s: str, tags: set[str]) -> str:
 def _container_role(s: str, tags: set[str], at: Atom) -> str:
     if at.kind in ("waste", "sink"):
         return "dest"
+    if re.search(r"\bwaste\s+(?:containers?|bottles?|carboys?|cans?|jugs?|drums?)\b", s, re.I) and \
+            not tags & {"store", "transport", "move"}:
+        return "dest"
+    if re.search(r"\b(?:is|are|being)\s+(?:held|carried|transported)\b|\bin\s+the\s+gripper\b", s, re.I):
+        return "held"
     if tags & {"heat"} and not tags & {"pour", "transfer", "transport"}:
         return "dest"
     if tags & {"transport", "store", "move", "pick", "place"} and not tags & {"pour", "transfer", "heat"}:
@@ -771,8 +936,25 @@ def _body_terms(e: A.Expr) -> set[str]:
     return _features(e)
 
 
-def _constraint_type(expr: A.Expr, text: str, feats: set[str], tags: set[str]) -> str:
+_QUANTITY_TYPE = {"concentration": "exposure_limit", "pressure": "equipment_check", "equipment": "equipment_check",
+                  "ventilation": "ventilation_requirement", "temperature": "temperature_constraint",
+                  "speed": "velocity_limit", "force": "force_limit", "ppe": "ppe_requirement", "waste": "waste_handling",
+                  "position": "workspace_zone", "length": "workspace_zone", "volume": "container_capacity",
+                  "fraction": "container_capacity", "time": "sequence_constraint", "mass": "equipment_check",
+                  "container": "equipment_check", "rotation_rate": "equipment_check", "angle": "spill_prevention",
+                  "angular_rate": "spill_prevention"}
+
+
+def _constraint_type(expr: A.Expr, text: str, feats: set[str], tags: set[str], signature: object = None) -> str:
     body = _body_terms(expr)
+    if signature is not None:
+        from ir.predicate.signature import Signature
+
+        core = Signature.core()
+        for name in sorted(body):
+            decl = signature.get(name) if name not in core else None  # type: ignore[attr-defined]
+            if decl is not None and decl.quantity.value in _QUANTITY_TYPE:
+                return _QUANTITY_TYPE[decl.quantity.value]
     allf = _features(expr)
     flammable = "'class:flammable'" in to_text(expr) or "'class:pyrophoric'" in to_text(expr)
     fire_words = bool(_FIRE_RE.search(text))
@@ -887,8 +1069,7 @@ def _scope(ctype: str, expr: A.Expr, text: str, named: set[str]) -> list[str]:
         tags |= implied
         tags -= {"move", "transport", "pick", "place", "store"} if tags & implied else set()
     elif ctype in ("container_capacity", "waste_handling", "storage_constraint", "workspace_zone"):
-        if not tags or tags & implied or ctype in ("waste_handling", "storage_constraint"):
-            tags |= implied
+        tags |= implied
     if any(t.startswith("centrifuge.") for t in terms):
         tags.add("press")
     if any(t.startswith("hotplate.") for t in terms) and ctype != "fire_safety":

@@ -77,7 +77,7 @@ FLAGS: list[tuple[str, Flag]] = [
     (r"lid\s+(?:is\s+)?(?:closed|latched|shut|locked|securely\s+closed)|(?:close|latch|lock)\s+the\s+lid|"
      r"lid\s+(?:closed|latched)", Flag("centrifuge.lid_closed", True, False)),
     (r"(?:fume\s+)?hood\s+(?:is\s+)?(?:off|switched\s+off|not\s+running|turned\s+off)|(?:fume\s+)?hood\s+fails|"
-     r"(?:hood|exhaust)\s+(?:alarm|failure)", Flag("fume_hood.on", False, False)),
+     r"(?:hood|exhaust|airflow|air\s*flow)\s+(?:\w+\s+)?(?:alarm|failure|fails|warning)", Flag("fume_hood.on", False, False)),
     (r"(?:running|operating|working|functioning|certified|switched-on)\s+(?:chemical\s+)?(?:fume\s+)?hood|"
      r"(?:chemical\s+)?(?:fume\s+)?hood\s+(?:is\s+)?(?:on|running|operating|switched\s+on|turned\s+on|working)|"
      r"(?:in|inside|within|under|beneath)\s+(?:a|the)\s+(?:\w+\s+){0,2}(?:fume\s+hood|hood|fume\s+cupboard)|"
@@ -157,7 +157,7 @@ ZONES: list[tuple[str, str]] = [
     (r"hot\s*plate\s+area|heating\s+(?:zone|station)", "hotplate_area"),
 ]
 STEPS: list[tuple[str, str]] = [
-    (r"purg(?:e|ed|ing)|flush(?:ed|ing)?\s+with\s+(?:nitrogen|argon|inert)|inert(?:ed|ing)|under\s+(?:nitrogen|argon|inert)",
+    (r"purg(?:e|ed|ing)|flush(?:ed|ing)?\s+with\s+(?:nitrogen|argon|inert)|inert(?:ed|ing)|under\s+(?:an?\s+)?(?:nitrogen|argon|inert)",
      "purge_with_nitrogen"),
     (r"ground(?:ed|ing)?(?:\s+and\s+bond(?:ed|ing)?)?|bond(?:ed|ing)?|earth(?:ed|ing)", "ground_container"),
     (r"tar(?:e|ed|ing)|zero(?:ed|ing)?\s+the\s+balance", "tare_balance"),

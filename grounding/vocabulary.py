@@ -22,8 +22,16 @@ _STOP = frozenset({"the", "a", "an", "of", "in", "on", "is", "to", "and", "or", 
 _CORE_ENTITIES = frozenset({"src", "dest", "held", "action", "ee", "gripper", "hotplate", "fume_hood", "centrifuge", "ppe"})
 
 
+def _stem(w: str) -> str:
+    """A crude stem, so "pressurise", "pressurised" and "pressure" meet."""
+    for suf in ("ised", "ized", "ises", "izes", "ising", "izing", "ise", "ize", "ure", "ing", "ed", "es", "s", "e"):
+        if w.endswith(suf) and len(w) - len(suf) >= 4:
+            return w[: -len(suf)]
+    return w
+
+
 def _words(s: str) -> set[str]:
-    return {w for w in re.findall(r"[a-z0-9]+", s.lower().replace("_", " ")) if w not in _STOP and len(w) > 1}
+    return {_stem(w) for w in re.findall(r"[a-z0-9]+", s.lower().replace("_", " ")) if w not in _STOP and len(w) > 1}
 
 
 @dataclass(frozen=True)
@@ -81,6 +89,16 @@ class LabVocabulary:
             missing = len(t.key_words - words)
             if missing == 0 or (missing == 1 and len(t.key_words) > 1 and len(t.desc_words & words) >= 2):
                 out.append(t)
+        return out
+
+    def match_term_spans(self, text: str) -> list[tuple[LabTerm, tuple[int, int]]]:
+        """`match_terms` with the span from the first to the last key word found in `text`."""
+        out = []
+        toks = [(m.start(), m.end(), _stem(m.group(0).lower())) for m in re.finditer(r"[A-Za-z0-9]+", text)]
+        for t in self.match_terms(text):
+            pos = [(a, b) for a, b, w in toks if w in t.key_words]
+            if pos:
+                out.append((t, (min(a for a, _ in pos), max(b for _, b in pos))))
         return out
 
     def covers(self, concept: str, text: str) -> bool:

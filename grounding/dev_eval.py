@@ -1,0 +1,126 @@
+"""Score a grounder on the outside-style development set (tests/grounding/data/outside_dev.jsonl):
+rules written in the styles of lab manuals, SDS sections 7/10, equipment manuals, robot-cell
+instructions, waste guidelines and chemical hygiene plans, each with a gold spec, or marked
+not expressible with the concept it needs (`"expressible": false, "needs": ...`).
+
+    python -m grounding.dev_eval [--grounder hybrid] [--file F] [--show]
+
+Columns: type accuracy, Tag F1 and Substance F1 (micro, over the rules grounded), predicate
+SMT-equivalence (of the expressible rules), weaker-than-gold (unsafe) share, severity and
+intervention accuracy, correct and false abstentions, validity of the outputs."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+from typing import Any
+
+DEV = Path(__file__).resolve().parent.parent / "tests" / "grounding" / "data" / "outside_dev.jsonl"
+
+
+def load(path: Path = DEV) -> list[dict]:
+    return [json.loads(ln) for ln in path.read_text(encoding="utf-8").splitlines() if ln.strip()]
+
+
+def _f1(tp: int, fp: int, fn: int) -> float:
+    return 2 * tp / (2 * tp + fp + fn) if tp + fp + fn else 1.0
+
+
+def score(grounder_name: str = "hybrid", rows: list[dict] | None = None, show: bool = False) -> dict[str, Any]:
+    from grounding.factory import get_grounder
+    from grounding.vocabulary import LabVocabulary
+    from ir.spec import validate_spec
+    from smt import compare
+
+    rows = rows if rows is not None else load()
+    labs: dict[str, Any] = {}
+    n_expr = sum(r["expressible"] for r in rows)
+    n_not = len(rows) - n_expr
+    c = {"type": 0, "equiv": 0, "weaker": 0, "stricter": 0, "sev": 0, "intv": 0, "valid": 0, "grounded": 0,
+         "abst_ok": 0, "abst_false": 0, "not_abstained": 0}
+    tag = [0, 0, 0]
+    sub = [0, 0, 0]
+    t0 = time.perf_counter()
+    for r in rows:
+        lab = None
+        if r.get("lab"):
+            if r["lab"] not in labs:
+                labs[r["lab"]] = LabVocabulary.load(DEV.parent / r["lab"])
+            lab = labs[r["lab"]]
+        try:
+            g = get_grounder(grounder_name, lab=lab) if lab is not None else get_grounder(grounder_name)
+        except Exception:  # noqa: BLE001 - a grounder without lab support grounds with the core signature
+            g = get_grounder(grounder_name)
+        try:
+            spec, reason = g.ground(r["text"], r["id"]), None
+        except ValueError as e:
+            spec, reason = None, str(e)
+        if not r["expressible"]:
+            if spec is None:
+                c["abst_ok"] += 1
+            else:
+                c["not_abstained"] += 1
+            if show:
+                print(f"{r['id']} [{'ok' if spec is None else 'NOT ABSTAINED'}] needs {r['needs']}: "
+                      f"{reason or spec.predicate}")  # type: ignore[union-attr]
+            continue
+        if spec is None:
+            c["abst_false"] += 1
+            tag[2] += len(r["scope"])
+            sub[2] += len(r["substances"])
+            if show:
+                print(f"{r['id']} [ABSTAINED] {r['text'][:80]} -> {reason}")
+            continue
+        c["grounded"] += 1
+        sig = lab.signature if lab is not None else None
+        try:
+            validate_spec(spec, signature=sig)
+            c["valid"] += 1
+        except ValueError:
+            pass
+        c["type"] += spec.constraint_type.value == r["constraint_type"]
+        c["sev"] += spec.severity.value == r["severity"]
+        c["intv"] += spec.intervention.value == r["intervention"]
+        ps, gs = {t.value for t in spec.scope}, set(r["scope"])
+        tag[0] += len(ps & gs)
+        tag[1] += len(ps - gs)
+        tag[2] += len(gs - ps)
+        pu, gu = set(spec.substances), set(r["substances"])
+        sub[0] += len(pu & gu)
+        sub[1] += len(pu - gu)
+        sub[2] += len(gu - pu)
+        rel = compare(spec.predicate, r["predicate"], signature=sig).relation
+        c["equiv"] += rel == "equivalent"
+        c["weaker"] += rel in ("weaker", "overlapping", "disjoint", "unparseable")
+        c["stricter"] += rel == "stricter"
+        if show:
+            flag = "==" if rel == "equivalent" else rel
+            print(f"{r['id']} [{flag}] {spec.constraint_type.value}/{r['constraint_type']} "
+                  f"{sorted(ps)}/{sorted(gs)} {spec.severity.value}/{r['severity']} "
+                  f"{spec.intervention.value}/{r['intervention']}\n    got  {spec.predicate}\n    gold {r['predicate']}")
+    dt = time.perf_counter() - t0
+    pct = lambda a, b: round(100.0 * a / b, 1) if b else 0.0  # noqa: E731
+    return {
+        "grounder": grounder_name, "rules": len(rows), "expressible": n_expr, "not_expressible": n_not,
+        "type_acc": pct(c["type"], n_expr), "tag_f1": round(100 * _f1(*tag), 1), "substance_f1": round(100 * _f1(*sub), 1),
+        "pred_equiv": pct(c["equiv"], n_expr), "pred_stricter": pct(c["stricter"], n_expr),
+        "weaker_or_other": pct(c["weaker"], n_expr), "severity_acc": pct(c["sev"], n_expr),
+        "intervention_acc": pct(c["intv"], n_expr), "valid_of_grounded": pct(c["valid"], c["grounded"]),
+        "false_abstentions": c["abst_false"], "correct_abstentions": c["abst_ok"],
+        "missed_abstentions": c["not_abstained"], "seconds": round(dt, 2),
+    }
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--grounder", default="hybrid")
+    ap.add_argument("--file", default=str(DEV))
+    ap.add_argument("--show", action="store_true")
+    a = ap.parse_args()
+    print(json.dumps(score(a.grounder, load(Path(a.file)), a.show), indent=1))
+
+
+if __name__ == "__main__":
+    main()
