@@ -66,7 +66,10 @@ def stage_ground(rules: list[str], grounder_name: str, out_dir: Path) -> tuple[S
             validate_spec(sp)
             specs.append(sp)
         except Exception as e:
-            failed.append({"rule": text, "error": f"{type(e).__name__}: {e}"})
+            from grounding.base import Abstention
+
+            failed.append({"id": f"sop-{i + 1:02d}", "rule": text, "error": f"{type(e).__name__}: {e}",
+                           "abstained": isinstance(e, Abstention)})
     save_jsonl(specs, out_dir / "specs.jsonl")
     st.data = {"grounded": len(specs), "rules": len(rules), "failed": failed}
     st.status = "ok" if not failed else ("partial" if specs else "failed")
@@ -76,8 +79,12 @@ def stage_ground(rules: list[str], grounder_name: str, out_dir: Path) -> tuple[S
     return st, specs
 
 
-def stage_review(specs: list[Any], reviewed_path: Path = GOLD) -> tuple[Stage, list[Any]]:
-    """Accept a grounded spec when it says what the reviewed spec with its id says."""
+def stage_review(specs: list[Any], reviewed_path: Path = GOLD,
+                 not_grounded: list[dict[str, Any]] | None = None) -> tuple[Stage, list[Any]]:
+    """Accept a grounded spec when it says what the reviewed spec with its id says; a rule the
+    grounder abstained on or failed is covered by its reviewed spec. Reports accepted /
+    replaced / abstained (and failed) counts; the stage is `ok` only when every grounded rule
+    was accepted, `partial` when some were replaced or not grounded, `failed` when most were."""
     from ir.spec import load_jsonl
     from smt import compare
 
@@ -103,12 +110,27 @@ def stage_review(specs: list[Any], reviewed_path: Path = GOLD) -> tuple[Stage, l
             replaced.append({"id": sp.id, "text": sp.text, "grounded": sp.predicate,
                              "grounded_scope": [t.value for t in sp.scope], "reviewed": ref.predicate,
                              "relation": why})
-    st.data = {"accepted": accepted, "replaced": replaced}
-    st.status = "ok"
-    st.detail = (f"{accepted}/{len(specs)} grounded specs accepted (SMT-equivalent or stricter, same type, "
-                 f"scope covering the reviewed one)")
+    abstained, failed = [], []
+    for f in not_grounded or []:
+        ref = reviewed.get(f.get("id", ""))
+        entry = {"id": f.get("id"), "text": f.get("rule"), "reason": f.get("error"),
+                 "reviewed": ref.predicate if ref is not None else None}
+        (abstained if f.get("abstained") else failed).append(entry)
+        if ref is not None:
+            out.append(ref)
+    total = len(specs) + len(abstained) + len(failed)
+    not_accepted = total - accepted
+    st.data = {"accepted": accepted, "replaced": replaced, "abstained": abstained, "failed": failed,
+               "counts": {"rules": total, "accepted": accepted, "replaced": len(replaced),
+                          "abstained": len(abstained), "failed": len(failed)}}
+    st.status = "ok" if not_accepted == 0 else ("failed" if 2 * not_accepted > total else "partial")
+    st.detail = (f"{accepted}/{total} grounded specs accepted (SMT-equivalent or stricter, same type, scope "
+                 f"covering the reviewed one), {len(replaced)} replaced, {len(abstained)} abstained"
+                 + (f", {len(failed)} failed" if failed else ""))
     if replaced:
         st.detail += "; replaced by the reviewed spec: " + ", ".join(f"{r['id']} ({r['relation']})" for r in replaced)
+    if abstained or failed:
+        st.detail += "; not grounded (reviewed spec used): " + ", ".join(str(r["id"]) for r in abstained + failed)
     return st, out
 
 
@@ -215,7 +237,7 @@ def run_demo(out_dir: Path | None = None, sop: Path = SOP, grounder: str = "hybr
     if not specs:
         return _finish(out_dir, stages, {}, [], t0)
     if stages[-1].status != "unavailable":
-        st, specs = stage_review(specs)
+        st, specs = stage_review(specs, not_grounded=stages[-1].data.get("failed", []))
         done(st)
     save_jsonl(specs, out_dir / "specs.jsonl")
     done(stage_verify(specs))
