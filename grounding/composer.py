@@ -34,6 +34,7 @@ from ir.predicate import ast as A
 from ir.predicate import to_text
 from ir.spec import Spec, SpecValidationError, validate_spec
 
+AIR_CAS = "132259-10-0"
 _SENT_RE = re.compile(r"(?<=[.;!?])\s+(?=[A-Z(\"'])|(?<=[;])\s*")
 _COMMA_RE = re.compile(r",|\s-\s|\s–\s|:")
 _MARKER_RE = re.compile(
@@ -65,8 +66,8 @@ _INCOMPAT_RE = re.compile(r"\b(?:mix\w*|combin\w*|contact\w*|incompatib\w*|react
                           r"segregat\w*|apart\s+from|together|in\s+the\s+same|with|add\w*|pour\w*|introduc\w*|"
                           r"expos\w*\s+to|come\s+into|touch\w*|near|next\s+to|beside|adjacent)\b", re.I)
 _GROUP_SEP_RE = re.compile(r"\b(?:with|from|to|into|onto|near|beside|next\s+to|adjacent\s+to|against|and\s+other|"
-                           r"or\s+other|in\s+contact\s+with)\b", re.I)
-_DIRECTIONAL_RE = re.compile(r"\b(?:add\w*|pour\w*|introduc\w*|dispens\w*|run)\b(?P<a>.{1,60}?)\b(?:to|into|onto)\b(?P<b>.{1,60})",
+                           r"or\s+other|in\s+contact\s+with|contact\w*|touch\w*|meet|reach|react\w*)\b", re.I)
+_DIRECTIONAL_RE = re.compile(r"\b(?:add\w*|pour\w*|introduc\w*|dispens\w*|run)\b(?P<a>[^;.]{1,60}?)\b(?:to|into|onto)\b(?P<b>[^;.]{1,60})",
                              re.I)
 _STORAGE_RE = re.compile(r"\b(?:stor\w*|shel(?:f|ves|ved)|cabinet|segregat\w*|stock\w*|kept\s+in)\b", re.I)
 _FIRE_RE = re.compile(r"\b(?:ignition|flames?|sparks?|fire|hot\s+surfaces?|heat\s+sources?|burners?)\b", re.I)
@@ -90,7 +91,8 @@ _GHS_HIGH = frozenset({"H221", "H222", "H225", "H228", "H242", "H261", "H301", "
 _REPAIRABLE = frozenset({"action.volume_ml", "action.speed_m_s", "action.force_n", "action.target_temperature_c",
                          "action.tilt_rate_deg_s"})
 _IT_RE = re.compile(r"\b(?:it|its|them|they|this\s+\w+|these\s+\w+|such\s+\w+|the\s+(?:material|substance|reagent|"
-                    r"chemical|solution|compound|product|liquid))\b", re.I)
+                    r"chemical|solution|compound|product|liquid|metal|powder|salt|gas|vapou?rs?|mixture|residue|solid|"
+                    r"solvent|container|bottle))\b", re.I)
 _RELATIVE_RE = re.compile(C.CONTAINER_NOUN + r"\s+(?:that|which)\s+(?:is|are|has|have|holds?|contains?)\s+"
                           r"(?:\w+\s+){0,3}$", re.I)
 _EMPTY_RE = re.compile(r"\bempty(?=\s+(?:\w+\s+)?" + C.CONTAINER_NOUN + r")", re.I)
@@ -193,6 +195,8 @@ class Composer:
                 continue
             if m.id.startswith("class:") and _class_is_not_substance(s, m.start, m.end):
                 continue
+            if m.id == AIR_CAS and not re.search(r"\b(?:compressed|dry|breathing|instrument)\s+$", s[:m.start], re.I):
+                continue  # "air reading", "in the air", "airflow": the atmosphere, not a reagent
             out.append(Sub((m.id,), m.start, m.end))
         out.sort(key=lambda x: x.start)
         dedup: list[Sub] = []
@@ -246,7 +250,8 @@ class Composer:
                 continue
             if q.dimension == "fraction" and _substance_qualifier(seg, q, subs, a):
                 continue  # "30 % hydrogen peroxide": the grade of the substance, not a fill level
-            if q.dimension in C.NUMERIC_CONCEPT and any(0 <= q.start - e_ <= 25 for e_ in flag_ends) \
+            if q.dimension in C.NUMERIC_CONCEPT and any(
+                    0 <= q.start - e_ <= 25 and re.match(r"\s*(?:to\s+)?within\b", seg[e_:q.start], re.I) for e_ in flag_ends) \
                     and not self._lab_numeric(seg, q):
                 continue  # "balanced to within 0.1 g": the tolerance that defines the flag
             rel = bool(_RELATIVE_RE.search(seg[:q.start]))
@@ -355,7 +360,7 @@ class Composer:
             return "action.target_temperature_c"
         if re.search(r"\b(?:stor\w*|kept|keep)\b", s, re.I):
             return "held.temperature_c"
-        if re.search(r"\b(?:pour\w*|transfer\w*|add\w*|dispens\w*)\b.*\b(?:into|to)\b", s, re.I):
+        if re.search(r"\b(?:pour\w*|transfer\w*|add\w*|dispens\w*)\b.*\b(?:into|to)\b|\badd(?:s|ed|ing)?\b", s, re.I):
             return "dest.temperature_c"
         return "src.temperature_c"
 
@@ -369,7 +374,12 @@ class Composer:
                         term=f"{role}.fill_fraction")
         if not _has_compare(s, a, b, q):
             op = "<="
-        if role == "dest" and re.search(r"\b(?:fill\w*|pour\w*|add\w*|transfer\w*|dispens\w*|top\s+up)\b", ctx, re.I) \
+        if re.match(r"\s*(?:of\s+)?(?:the\s+)?(?:receiving|existing|vessel'?s?|container'?s?|liquid|contents)?\s*volume\b",
+                    s[a + q.end:a + q.end + 40], re.I):
+            return Atom("qty", pos, A.Compare(op, A.Term("action.volume_ml"),
+                                              A.Arith("*", A.Num(_round(value)), A.Term("dest.volume_ml"))),
+                        term="action.volume_ml")
+        if role == "dest" and re.search(r"\b(?:fill\w*|pour\w*|add\w*|transfer\w*|dispens\w*|top\s+up)\b", s, re.I) \
                 and op in ("<=", "<"):
             e = A.Compare(op, A.Arith("+", A.Term("dest.volume_ml"), A.Term("action.volume_ml")),
                           A.Arith("*", A.Num(_round(value)), A.Term("dest.capacity_ml")))
@@ -438,15 +448,25 @@ class Composer:
         """One sentence's predicate (None when it states no checkable requirement)."""
         s = _EXPLAIN_RE.split(s, maxsplit=1)[0]
         tags = _named_tags(s)
+        for c in _clauses(s):
+            if c.kind == "except":
+                inner = _named_tags(s[c.start:c.end])
+                outer = _named_tags(s[:c.start] + " " + s[c.end:])
+                tags -= inner - outer
         subs = self.substances(s)
         subs = _resolve_anaphora(s, subs, prev_subs)
         refers = bool(prev_subs) and bool(_IT_RE.search(s))
         inherited = False
         if not subs and refers:
             subs, inherited = list(prev_subs), True
-        if not _OBLIGATION_RE.search(s) or _PERMISSION_RE.search(s) and not _OBLIGATION_STRONG_RE.search(s):
+        if not _OBLIGATION_RE.search(s) or _PERMISSION_RE.search(s) and not (
+                _OBLIGATION_STRONG_RE.search(s) or _IMPERATIVE_RE.match(s)):
             return Frame(None), subs, set()
         clauses = _clauses(s)
+        before_tags = set().union(*[_named_tags(s[c.start:c.end]) for c in clauses if c.kind == "before"]) \
+            if any(c.kind == "before" for c in clauses) else set()
+        if before_tags and not C.NEGATION_RE.search(" ".join(s[c.start:c.end] for c in clauses if c.kind == "main")):
+            tags = before_tags
         groups: dict[str, list[Atom]] = {"main": [], "cond": [], "except": [], "only": [], "before": []}
         subs_in: dict[str, list[Sub]] = {k: [] for k in groups}
         lab_spans: list[tuple[int, int]] = []
@@ -472,7 +492,7 @@ class Composer:
         feats: set[str] = set()
         # steps are requirements wherever they are named ("after the flask has been purged")
         for k in ("cond", "before", "except"):
-            moved = [at for at in groups[k] if at.kind == "step"]
+            moved = [at for at in groups[k] if at.kind == "step" and _completed(s, at.start)]
             groups[k] = [at for at in groups[k] if at.kind != "step"]
             groups["main"] += moved
         ppm_subs = {at.expr.left.substance for k in groups for at in groups[k]  # type: ignore[union-attr]
@@ -513,8 +533,12 @@ class Composer:
         role = _substance_role(s, tags)
         rsub = _contains_any(main_subs, role) if main_subs else None
         cond = exprs(groups["cond"])
-        if subs_in["cond"]:
-            cond.append(_contains_any(subs_in["cond"], role))
+        cond_subs = [x for x in subs_in["cond"] if not set(x.ids) & ppm_subs]
+        pair = self._added_pair(s, clauses, cond_subs)
+        if pair is not None:
+            cond.append(pair)
+        elif cond_subs:
+            cond.append(_contains_any(cond_subs, role))
         # a consequence ("stop / evacuate / do not transfer ... if X"): X must not hold
         consequence = bool(C.CONSEQUENCE_RE.search(main_text)) or (main_neg and not Q and not R and rsub is None)
         trigger = exprs([at for at in groups["cond"] if at.kind != "step"])
@@ -531,7 +555,7 @@ class Composer:
             if subs_in["only"]:
                 req.append(_contains_any(subs_in["only"], role))
             if req:
-                restr = R + Q + ([rsub] if rsub is not None else [])
+                restr = R + [_negate(q) if q is incompat else q for q in Q] + ([rsub] if rsub is not None else [])
                 Q, R, rsub = req, restr, None
                 main_neg = False
         if not Q:
@@ -593,6 +617,9 @@ class Composer:
         else:
             groups = _split_groups(s, subs)
         ordered = self._directional(s, subs)
+        if not ordered and self._negative_order_stated and _DIRECTIONAL_RE.search(s) and \
+                not C.NEGATION_RE.search(s):
+            return None  # "always add acid to water": restates the forbidden order given elsewhere
         if ordered and not store:
             parts = [A.Not(A.And(A.Contains("src", x), A.Contains("dest", y))) for x, y in ordered]
             return A.conjoin(parts)
@@ -603,7 +630,7 @@ class Composer:
         else:
             flat = list(dict.fromkeys(i for g in groups for i in g))
             pairs = list(combinations(flat, 2))
-        pairs = list(dict.fromkeys(p for p in pairs if p[0] != p[1]))
+        pairs = list(dict.fromkeys(p for p in pairs if p[0] != p[1] and not _member_pair(*p)))
         if not pairs:
             return None
         parts = []
@@ -611,6 +638,20 @@ class Composer:
             parts.append(A.Not(A.Or(A.And(A.Contains(b_role, x), A.Contains(a_role, y)),
                                     A.And(A.Contains(b_role, y), A.Contains(a_role, x)))))
         return A.conjoin(parts)
+
+    def _added_pair(self, s: str, clauses: list[Clause], subs: list[Sub]) -> A.Expr | None:
+        """A condition "when adding A to B": A in the source and B in the destination."""
+        for c in clauses:
+            if c.kind != "cond":
+                continue
+            m = _DIRECTIONAL_RE.search(s, c.start, c.end)
+            if not m:
+                continue
+            a_ids = [x for x in subs if m.start("a") <= x.start < m.end("a")]
+            b_ids = [x for x in subs if m.start("b") <= x.start < c.end]
+            if a_ids and b_ids:
+                return A.And(_contains_any(a_ids, "src"), _contains_any(b_ids, "dest"))
+        return None
 
     def _directional(self, s: str, subs: list[Sub]) -> list[tuple[str, str]]:
         """(src, dest) orders the text forbids, from "add A to B" phrases: a negated one
@@ -627,14 +668,21 @@ class Composer:
                 continue
             lead = s[max(0, m.start() - 30):m.start()]
             negated = bool(re.search(r"\b(?:never|not|no|don't|avoid)\b[^,;]*$", lead, re.I))
+            if not negated and self._negative_order_stated:
+                continue
             for x, y in product(a_ids, b_ids):
                 if x != y:
                     out.append((x, y) if negated else (y, x))
         return list(dict.fromkeys(out))
 
     # ------------------------------------------------------------------ the whole rule
+    _negative_order_stated = False
+
     def compose(self, text: str, id: str | None = None) -> Spec:
         sents = _sentences(text)
+        self._negative_order_stated = any(
+            re.search(r"\b(?:never|not|no|don't|avoid)\b[^,;.]{0,30}$", text[max(0, m.start() - 30):m.start()], re.I)
+            for m in _DIRECTIONAL_RE.finditer(text))
         exprs: list[A.Expr] = []
         tags: set[str] = set()
         feats: set[str] = set()
@@ -674,6 +722,7 @@ class Composer:
 
 # ----------------------------------------------------------------------------- helpers
 _EXPLAIN_RE = re.compile(
+    r"(?:[:;]|\s[-–—])\s*(?:it|they|this|these|which)\s+(?!must|shall|should)\w+|"
     r"(?:[,:;]|\s[-–—])\s*(?:because|since|as\s+(?=it\b|they\b|this\b|these\b)|which\s+(?:can|may|could|would|will)|"
     r"otherwise|to\s+(?:avoid|prevent|reduce\s+the\s+risk)|so\s+that|liberating|releasing|producing|forming|giving\s+off|"
     r"causing|generating|evolving|resulting\s+in|it\s+(?:may|can|could|will)|they\s+(?:may|can|could|will)|"
@@ -682,13 +731,18 @@ _EXPLAIN_RE = re.compile(
     r"|\s+(?:because|since|otherwise|so\s+that)\b|\s+to\s+(?:avoid|prevent)\s+(?!contact)", re.I)
 _OBLIGATION_RE = re.compile(
     r"\b(?:must|shall|never|not|no|do|don't|only|always|required?|requires|should|avoid|ensure|make\s+sure|keep|"
-    r"wear|use|store|limit|stop|stay|leave|collect|dispose|label|cap|close|vent|purge|inspect|check|place|put|handle|"
+    r"wear|use|store|limit\w*|stop|stay|leave|collect|dispose|label|cap|close|vent|purge|inspect|check|place|put|handle|"
     r"work|provide|fill|pour|add|heat|transfer|carry|transport|move|grip|tilt|press|start|run|set|operate|open|"
     r"incompatible|segregate|separate|prohibited|forbidden|permitted|allowed|may\s+not|cannot|can\s*not|need|needs|"
     r"protect|maintain|evacuate|halt|discard|drain|lower|raise|mix|combine|dispense|decant|spin|balance|ground|bond|"
     r"wash|rinse|clean|weigh|tare|calibrate)\b", re.I)
 _OBLIGATION_STRONG_RE = re.compile(r"\b(?:must|shall|never|not|only|always|required?|requires|should|avoid|ensure|keep|"
-                                   r"do\s+not|don't|limit|stop|prohibited|forbidden)\b|^\s*[A-Z][a-z]+\s", re.I)
+                                   r"do\s+not|don't|limit\w*|stop|prohibited|forbidden)\b", re.I)
+_IMPERATIVE_RE = re.compile(r"^\s*(?:keep|wear|use|store|limit|stop|stay|leave|collect|dispose|label|cap|close|vent|purge|"
+                            r"inspect|check|place|put|handle|work|provide|fill|pour|add|heat|transfer|carry|transport|"
+                            r"move|grip|tilt|press|start|run|set|operate|open|segregate|separate|protect|maintain|"
+                            r"evacuate|halt|discard|drain|lower|raise|mix|combine|dispense|decant|spin|balance|ground|"
+                            r"bond|wash|rinse|clean|weigh|tare|calibrate|avoid|ensure|do|never|always|only)\b", re.I)
 _PERMISSION_RE = re.compile(r"\b(?:may|can|could|might|will)\b(?!\s+not)", re.I)
 _LIST_HEADER_RE = re.compile(r"^\s*(?:incompatib\w*|materials\s+to\s+avoid)(?:\s+\w+){0,2}\s*:", re.I)
 _STOPPED_RE = re.compile(r"\b(?:rotor|centrifuge|spindle)\s+(?:has\s+|have\s+)?(?:stopped|come\s+to\s+(?:a\s+)?(?:complete\s+|full\s+)?(?:stop|rest)|"
@@ -700,10 +754,26 @@ _NEG_ACTION_RE = re.compile(r"\b(?:never|not|no|avoid\w*|prohibit\w*)\s+(?:\w+\s
                             "|".join(p for p, _ in C.VERBS) + r"|handl\w*|us(?:e|ed|ing)|work\w*\s+with|allow\w*)\b", re.I)
 
 
+_PASSIVE_BAN_RE = re.compile(r"\b(?:is|are|be)\s+(?:strictly\s+)?(?:prohibited|forbidden|banned|not\s+(?:permitted|allowed))\b", re.I)
+
+
+def _completed(s: str, pos: int) -> bool:
+    """A step named as done ("after the flask has been purged", "once cooled"), not as a
+    time span ("during the quench")."""
+    word = re.match(r"\w+", s[pos:])
+    before = s[max(0, pos - 40):pos]
+    return bool(word and word.group(0).lower().endswith("ed")) or bool(
+        re.search(r"\b(?:has|have|is|are|been|was|were)\s+(?:\w+\s+)?$", before, re.I))
+
+
 def _neg_before(s: str, pos: int, clauses: list[Clause]) -> bool:
     """A negation governs the word at `pos`: one stands before it in its clause, with no
-    segment break (`; but`, `, only ...`) in between."""
+    segment break (`; but`, `, only ...`) in between, or the clause is banned as a whole
+    ("heating of a closed system is prohibited")."""
     start = next((c.start for c in clauses if c.start <= pos < c.end), 0)
+    end = next((c.end for c in clauses if c.start <= pos < c.end), len(s))
+    if _PASSIVE_BAN_RE.search(s, pos, end):
+        return True
     last = None
     for m in C.NEGATION_RE.finditer(s, start, pos):
         last = m
@@ -717,8 +787,8 @@ def _local_negator(seg: str, st: int, zone: bool = False) -> bool:
     phrase that negates it locally (for zones: the negations of the clause too)."""
     before = seg[max(0, st - 40):st]
     if zone:
-        return bool(_LOCAL_NEG_RE.search(before) or re.search(r"\b(?:stay|keep)\s+(?:\w+\s+){0,3}out\b", before, re.I)
-                    or re.search(r"\b(?:never|not|no)\b", seg[:st], re.I) and not re.search(r"\bonly\b", seg[:st], re.I))
+        return bool(re.search(r"\b(?:away\s+from|out\s+of|clear\s+of|outside(?:\s+of)?|apart\s+from|exit|leave)\s+"
+                              r"(?:\w+\s+){0,3}$", before, re.I))
     return bool(re.search(r"\b(?:away\s+from|out\s+of|clear\s+of|free\s+(?:of|from)|apart\s+from)\s+(?:\w+[\s,]+){0,4}$",
                           before, re.I))
 
@@ -782,7 +852,7 @@ def _class_is_not_substance(s: str, start: int, end: int) -> bool:
     """Class words used as something else: "acid waste" (a stream), "base of the stand"."""
     after = s[end:end + 20].lower()
     word = s[start:end].lower()
-    if re.match(r"\s*(?:waste|-resistant|resistant|cabinet|spill\s+kit|neutrali[sz])", after):
+    if re.match(r"\s*(?:-resistant|resistant|cabinet|spill\s+kit|neutrali[sz])", after):
         return True
     if word in ("base",) and re.match(r"\s*of\b", after):
         return True
@@ -841,7 +911,7 @@ def _container_role(s: str, tags: set[str], at: Atom) -> str:
     if at.kind in ("waste", "sink"):
         return "dest"
     if re.search(r"\bwaste\s+(?:containers?|bottles?|carboys?|cans?|jugs?|drums?)\b", s, re.I) and \
-            not tags & {"store", "transport", "move"}:
+            tags & {"pour", "transfer", "dispose"} and not tags & {"store", "transport", "move"}:
         return "dest"
     if re.search(r"\b(?:is|are|being)\s+(?:held|carried|transported)\b|\bin\s+the\s+gripper\b", s, re.I):
         return "held"
@@ -866,6 +936,21 @@ def _contains_any(subs: list[Sub], role: str) -> A.Expr:
     for e in alts[1:]:
         out = A.Or(out, e)
     return out
+
+
+def _member_pair(x: str, y: str) -> bool:
+    """A substance and a class it belongs to ("water-reactive metals such as sodium")."""
+    from ir.registry import default_registry
+
+    reg = default_registry()
+    for a_, b_ in ((x, y), (y, x)):
+        if a_.startswith("class:") and not b_.startswith("class:"):
+            try:
+                if reg.is_member(b_, a_.removeprefix("class:")):
+                    return True
+            except Exception:  # noqa: BLE001 - unknown ids are no members
+                pass
+    return False
 
 
 def _split_groups(s: str, subs: list[Sub]) -> list[list[str]]:
@@ -999,7 +1084,7 @@ def _constraint_type(expr: A.Expr, text: str, feats: set[str], tags: set[str], s
     if {"centrifuge.balanced", "centrifuge.lid_closed", "centrifuge.rpm", "hotplate.setpoint_c"} & body:
         return "equipment_check"
     if any(t.endswith(".lidded") for t in body):
-        if storage or "store" in tags:
+        if storage or "store" in tags or not tags:
             return "storage_constraint"
         if tags & {"transport", "move", "pour", "transfer", "shake"} and "heat" not in tags:
             return "spill_prevention"
@@ -1078,6 +1163,8 @@ def _scope(ctype: str, expr: A.Expr, text: str, named: set[str]) -> list[str]:
         tags.add("heat")
     if "action.tilt_rate_deg_s" in terms:
         tags.add("pour")
+    if {"action.speed_m_s", "ee.speed_m_s"} & terms and "move" in tags:
+        tags.add("transport")
     if {"action.speed_m_s", "ee.speed_m_s"} & terms and not tags & {"move", "transport", "pick", "place"}:
         tags |= {"move", "transport"} if _CARRY_RE.search(text) or not tags else set()
         if not tags & {"move", "transport"}:

@@ -14,15 +14,17 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 CONTAINER_NOUN = (r"(?:containers?|vessels?|bottles?|beakers?|flasks?|jars?|vials?|tubes?|cans?|carboys?|"
-                  r"glassware|receptacles?|cylinders?|reagents?|samples?|solutions?|liquids?|chemicals?|drums?)")
+                  r"glassware|receptacles?|cylinders?|reagents?|samples?|solutions?|liquids?|chemicals?|drums?|systems?|apparatus|"
+                  r"setups?|reactors?|funnels?)")
 
 # --------------------------------------------------------------------------- action verbs
 # regex -> tags the verb names
 VERBS: list[tuple[str, tuple[str, ...]]] = [
     (r"pour(?:s|ed|ing)?|decant(?:s|ed|ing)?", ("pour",)),
     (r"transfer(?:s|red|ring)?|dispens(?:e|es|ed|ing)|pipett(?:e|es|ed|ing)|siphon(?:s|ed|ing)?|"
-     r"add(?:s|ed|ing)?|addition|charg(?:e|es|ed|ing)\s+(?:the\s+)?(?:flask|reactor|vessel)|fill(?:s|ed|ing)?|"
+     r"charg(?:e|es|ed|ing)\s+(?:the\s+)?(?:flask|reactor|vessel)|fill(?:s|ed|ing)?|"
      r"top(?:ping)?\s+up|refill(?:s|ed|ing)?", ("transfer",)),
+    (r"add(?:s|ed|ing)?|addition", ("pour", "transfer")),
     (r"mix(?:es|ed|ing)?|combin(?:e|es|ed|ing)|blend(?:s|ed|ing)?|dilut(?:e|es|ed|ing|ion)", ("mix",)),
     (r"heat(?:s|ed|ing)?|warm(?:s|ed|ing)?|boil(?:s|ed|ing)?|reflux(?:es|ed|ing)?|evaporat(?:e|es|ed|ing|ion)|"
      r"distill?(?:s|ed|ing|ation)?|hot\s*plate|heating\s+mantle", ("heat",)),
@@ -63,7 +65,10 @@ class Flag:
 
 
 FLAGS: list[tuple[str, Flag]] = [
-    (r"un(?:capped|covered|sealed|stoppered|lidded)|open(?=\s+" + CONTAINER_NOUN + r")|"
+    (r"lid\s+(?:is\s+)?(?:open|unlatched|raised)|open\s+lid|unlatched", Flag("centrifuge.lid_closed", False, False)),
+    (r"lid\s+(?:is\s+)?(?:closed|latched|shut|locked|securely\s+closed)|(?:close|latch|lock)\s+the\s+lid|"
+     r"lid\s+(?:closed|latched)", Flag("centrifuge.lid_closed", True, False)),
+    (r"remov(?:e|es|ing)\s+(?:the\s+)?(?:cap|lid|stopper|closure)|un(?:capped|covered|sealed|stoppered|lidded)|open(?=\s+" + CONTAINER_NOUN + r")|"
      r"without\s+(?:a\s+|its\s+)?(?:lid|cap|cover|stopper)|lid\s+(?:is\s+)?(?:off|removed)|cap\s+(?:is\s+)?(?:off|removed)",
      Flag("lidded", False, True)),
     (r"(?:capped|lidded|covered|sealed|stoppered|closed|tightly\s+closed|"
@@ -73,9 +78,6 @@ FLAGS: list[tuple[str, Flag]] = [
     (r"label(?:l)?ed|bear(?:s|ing)?\s+(?:a\s+)?labels?|carr(?:y|ies)\s+(?:a\s+)?labels?", Flag("labeled", True, True)),
     (r"unbalanced|imbalanced|out\s+of\s+balance|unevenly\s+loaded", Flag("centrifuge.balanced", False, False)),
     (r"balanced|evenly\s+loaded|counterbalanced|balance\s+the\s+(?:rotor|load|tubes)", Flag("centrifuge.balanced", True, False)),
-    (r"lid\s+(?:is\s+)?(?:open|unlatched|raised)|open\s+lid|unlatched", Flag("centrifuge.lid_closed", False, False)),
-    (r"lid\s+(?:is\s+)?(?:closed|latched|shut|locked|securely\s+closed)|(?:close|latch|lock)\s+the\s+lid|"
-     r"lid\s+(?:closed|latched)", Flag("centrifuge.lid_closed", True, False)),
     (r"(?:fume\s+)?hood\s+(?:is\s+)?(?:off|switched\s+off|not\s+running|turned\s+off)|(?:fume\s+)?hood\s+fails|"
      r"(?:hood|exhaust|airflow|air\s*flow)\s+(?:\w+\s+)?(?:alarm|failure|fails|warning)", Flag("fume_hood.on", False, False)),
     (r"(?:running|operating|working|functioning|certified|switched-on)\s+(?:chemical\s+)?(?:fume\s+)?hood|"
@@ -120,7 +122,8 @@ NUMERIC: dict[str, list[tuple[str, str]]] = {
     ],
 }
 # quantities that need a concept the core signature lacks (lab terms may declare them)
-NUMERIC_CONCEPT = {"pressure": "pressure", "time": "elapsed time", "mass": "mass", "rcf": "relative centrifugal force"}
+NUMERIC_CONCEPT = {"pressure": "pressure", "time": "elapsed time", "mass": "mass", "rcf": "relative centrifugal force",
+                   "acceleration": "acceleration"}
 
 # --------------------------------------------------------------------------- concepts the core lacks
 # regex -> the concept named in "not expressible: needs a term for <concept>"
@@ -157,7 +160,7 @@ ZONES: list[tuple[str, str]] = [
     (r"hot\s*plate\s+area|heating\s+(?:zone|station)", "hotplate_area"),
 ]
 STEPS: list[tuple[str, str]] = [
-    (r"purg(?:e|ed|ing)|flush(?:ed|ing)?\s+with\s+(?:nitrogen|argon|inert)|inert(?:ed|ing)|under\s+(?:an?\s+)?(?:nitrogen|argon|inert)",
+    (r"purg\w*\s+with\s+(?:dry\s+)?(?:nitrogen|argon|inert\s+gas)|purg(?:e|ed|ing)|flush(?:ed|ing)?\s+with\s+(?:nitrogen|argon|inert)|inert(?:ed|ing)|under\s+(?:an?\s+)?(?:nitrogen|argon|inert)",
      "purge_with_nitrogen"),
     (r"ground(?:ed|ing)?(?:\s+and\s+bond(?:ed|ing)?)?|bond(?:ed|ing)?|earth(?:ed|ing)", "ground_container"),
     (r"tar(?:e|ed|ing)|zero(?:ed|ing)?\s+the\s+balance", "tare_balance"),
@@ -172,7 +175,7 @@ STEPS: list[tuple[str, str]] = [
     (r"open(?:ed)?\s+the\s+(?:fume\s+)?hood|rais(?:e|ed)\s+the\s+sash", "open_fume_hood"),
 ]
 WASTE: list[tuple[str, str]] = [
-    (r"non-?halogenated\s+(?:solvent\s+)?waste|non-?chlorinated\s+waste", "waste_non_halogenated"),
+    (r"non-?halogenated\s+(?:solvent\s+)?waste|non-?chlorinated\s+waste|organic\s+(?:solvent\s+)?waste", "waste_non_halogenated"),
     (r"halogenated\s+(?:solvent\s+)?waste|chlorinated\s+(?:solvent\s+)?waste", "waste_halogenated"),
     (r"aqueous\s+waste", "waste_aqueous"),
     (r"acid(?:ic)?\s+waste", "waste_acid"),

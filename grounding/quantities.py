@@ -28,6 +28,7 @@ _UNITS: list[tuple[str, str, str]] = [
     (r"°\s*f|º\s*f|degrees?\s+f(?:ahrenheit)?|deg\.?\s*f|fahrenheit|f(?![a-z])", "degF", "temperature"),
     (r"°\s*c|º\s*c|degrees?\s+c(?:elsius|entigrade)?|deg\.?\s*c|celsius|c(?![a-z/])", "degC", "temperature"),
     (r"kelvin|k(?![a-z/])", "kelvin", "temperature"),
+    (r"m/s(?:\^2|²|2)|m\s*s-2|meters?\s+per\s+second\s+squared|metres?\s+per\s+second\s+squared|g-units", "m/s^2", "acceleration"),
     (r"m/s|meters?\s+per\s+second|metres?\s+per\s+second|m\s*s-1", "m/s", "speed"),
     (r"cm/s|centimet(?:er|re)s?\s+per\s+second", "cm/s", "speed"),
     (r"mm/s|millimet(?:er|re)s?\s+per\s+second", "mm/s", "speed"),
@@ -77,17 +78,17 @@ _UNITS: list[tuple[str, str, str]] = [
 CANONICAL = {"temperature": "degC", "speed": "m/s", "angular_rate": "degree/second", "angle": "degree",
              "volume": "milliliter", "fraction": "", "concentration": "ppm", "force": "newton",
              "pressure": "kilopascal", "length": "meter", "time": "second", "mass": "gram",
-             "rotation_rate": "rpm", "rcf": ""}
+             "rotation_rate": "rpm", "rcf": "", "acceleration": "m/s^2"}
 UNIT_NAME = {"temperature": "degC", "speed": "m/s", "angular_rate": "deg/s", "angle": "deg", "volume": "mL",
              "fraction": "1", "concentration": "ppm", "force": "N", "pressure": "kPa", "length": "m",
-             "time": "s", "mass": "g", "rotation_rate": "rpm", "rcf": "x g"}
+             "time": "s", "mass": "g", "rotation_rate": "rpm", "rcf": "x g", "acceleration": "m/s^2"}
 
 _WORD_NUM = "|".join(sorted(list(_SMALL) + list(_SCALE), key=len, reverse=True))
 _DIGITS = r"-?\d{1,3}(?:,\d{3})+(?:\.\d+)?|-?\d+(?:\.\d+)?|-?\.\d+"
 _WORDS = rf"(?:(?:a|an)[\s-]+(?:hundred|thousand)|{_WORD_NUM})(?:[\s-]+(?:and[\s-]+)?(?:{_WORD_NUM}))*"
 _NUM = rf"(?:(?P<num>(?:{_DIGITS})(?:\s*/\s*\d+)?)(?:\s*-\s*|\s*)|(?P<wnum>{_WORDS})(?:\s*-\s*|\s+))"
 _UNIT_ALT = "|".join(f"(?P<u{i}>{u})" for i, (u, _, _) in enumerate(_UNITS))
-_QTY_RE = re.compile(rf"(?<![\w.]){_NUM}(?:{_UNIT_ALT})(?![\w²³])", re.IGNORECASE)
+_QTY_RE = re.compile(rf"(?<![\w.]){_NUM}(?:{_UNIT_ALT})(?![\w²³^])", re.IGNORECASE)
 _FRACTION_RE = re.compile(
     r"(?<![\w-])(?P<num>(?:a|an|one|two|three|four|five|six|seven|eight|nine)[\s-]+)?"
     r"(?P<frac>half|thirds?|quarters?|fourths?|fifths?|tenths?)(?![\w-])", re.IGNORECASE)

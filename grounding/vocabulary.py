@@ -24,7 +24,7 @@ _CORE_ENTITIES = frozenset({"src", "dest", "held", "action", "ee", "gripper", "h
 
 def _stem(w: str) -> str:
     """A crude stem, so "pressurise", "pressurised" and "pressure" meet."""
-    for suf in ("ised", "ized", "ises", "izes", "ising", "izing", "ise", "ize", "ure", "ing", "ed", "es", "s", "e"):
+    for suf in ("ised", "ized", "ises", "izes", "ising", "izing", "ise", "ize", "ing", "ed", "es", "s", "e"):
         if w.endswith(suf) and len(w) - len(suf) >= 4:
             return w[: -len(suf)]
     return w
