@@ -64,8 +64,9 @@ _COMPARE_RE = re.compile(r"(?<![\w-])(" + "|".join(re.escape(p) for p in sorted(
 COMPLEMENT = {"<=": ">", "<": ">=", ">=": "<", ">": "<=", "==": "!=", "!=": "=="}
 _INCOMPAT_RE = re.compile(r"\b(?:mix\w*|combin\w*|contact\w*|incompatib\w*|react\w*|away\s+from|separat\w*|"
                           r"segregat\w*|apart\s+from|together|in\s+the\s+same|with|add\w*|pour\w*|introduc\w*|"
-                          r"expos\w*\s+to|come\s+into|touch\w*|near|next\s+to|beside|adjacent)\b", re.I)
+                          r"expos\w*\s+to|come\s+into|touch\w*|near|next\s+to|beside|adjacent|out\s+of|contain(?:s|ing|ed)?|hold(?:s|ing)?)\b", re.I)
 _GROUP_SEP_RE = re.compile(r"\b(?:with|from|to|into|onto|near|beside|next\s+to|adjacent\s+to|against|and\s+other|"
+                           r"out\s+of|containing|holding|that\s+(?:holds?|contains?)|"
                            r"or\s+other|in\s+contact\s+with|contact\w*|touch\w*|meet|reach|react\w*)\b", re.I)
 _DIRECTIONAL_RE = re.compile(r"\b(?:add\w*|pour\w*|introduc\w*|dispens\w*|run)\b(?P<a>[^;.]{1,60}?)\b(?:to|into|onto)\b(?P<b>[^;.]{1,60})",
                              re.I)
@@ -93,6 +94,9 @@ _REPAIRABLE = frozenset({"action.volume_ml", "action.speed_m_s", "action.force_n
 _IT_RE = re.compile(r"\b(?:it|its|them|they|this\s+\w+|these\s+\w+|such\s+\w+|the\s+(?:material|substance|reagent|"
                     r"chemical|solution|compound|product|liquid|metal|powder|salt|gas|vapou?rs?|mixture|residue|solid|"
                     r"solvent|container|bottle))\b", re.I)
+_OVERFILL_RE = re.compile(r"\b(?:overfill\w*|overflow\w*|fits?\s+(?:in|into|within)\s+the\s+(?:\w+\s+){0,2}(?:vessel|container|flask|beaker|bottle)|"
+                          r"room\s+for\s+the\s+(?:whole|entire|full)\s+volume|within\s+the\s+(?:\w+\s+){0,2}(?:vessel|container)'?s?\s+capacity|"
+                          r"more\s+(?:liquid\s+)?than\s+(?:the\s+)?(?:\w+\s+){0,3}can\s+hold)", re.I)
 _RELATIVE_RE = re.compile(C.CONTAINER_NOUN + r"\s+(?:that|which)\s+(?:is|are|has|have|holds?|contains?)\s+"
                           r"(?:\w+\s+){0,3}$", re.I)
 _EMPTY_RE = re.compile(r"\bempty(?=\s+(?:\w+\s+)?" + C.CONTAINER_NOUN + r")", re.I)
@@ -157,8 +161,14 @@ def _clauses(s: str) -> list[Clause]:
                                               _COMMA_RE.search(s[:m.start()]) is None and m.start() < 3):
             end = comma.start()
         # "when handling X, wear Y": the clause ends at the comma even when the marker opens the sentence
-        if m.start() <= 2 and comma and comma.start() < nxt:
+        if (m.start() <= 2 or marks[0].start() <= 2) and comma and comma.start() < nxt:
             end = comma.start()
+        elif m.start() <= 2 and i + 1 == len(marks):
+            modal = re.search(r"\b(?:must|shall|should|may|never|do\s+not|is\s+to|are\s+to)\b", s[m.end():])
+            if modal:
+                cut = m.end() + modal.start()
+                np_ = re.search(r"\b(?:the|a|an|any|all|each|every|no)\s+(?:[\w-]+\s+){0,2}$", s[m.end():cut], re.I)
+                end = m.end() + np_.start() if np_ else cut
         spans.append(Clause(kind, m.start(), end))
     # merge overlaps (a clause ends where the next starts)
     out: list[Clause] = []
@@ -234,7 +244,8 @@ class Composer:
                     and kind == "cond":
                 continue  # "while dispensing in the hood": a location, not a condition on the hood
             after = seg[en:en + 40]
-            descriptor = f.container and bool(re.match(r"\s*(?:\w+\s+){0,2}" + C.CONTAINER_NOUN, after, re.I))
+            descriptor = f.container and bool(re.match(r"\s*(?:\w+\s+){0,2}" + C.CONTAINER_NOUN, after, re.I)) \
+                and not re.match(r"(?:cap|close|seal|label|stopper|remove|lid)\b", seg[st:en], re.I)
             negl = _local_negator(seg, st)
             flag_ends.append(en)
             if f.container:
@@ -275,13 +286,23 @@ class Composer:
             if term == "ppe.goggles" and re.search(r"face\s+protection|eye\s+and\s+face", seg[st:en], re.I):
                 out.append(Atom("ppe", a + st, A.Term("ppe.face_shield"), term="ppe.face_shield"))
         zone_hits = C.hits(seg, C.ZONES) + [(x, y, z) for x, y, z in self.vocab.zone_hits(seg)]
+        robot_subject = bool(re.search(r"\b(?:gripper|arm|end[\s-]effector|robot|tool|wrist|confined)\b", seg, re.I))
         for st, en, z in zone_hits:
             if any(at.kind == "zone" and at.term == z for at in out):
                 continue
+            if z == "fume_hood" and not robot_subject:
+                continue  # "work in a fume hood": ventilation (fume_hood.on), not the robot's position
+            if z == "fume_hood":
+                out = [at for at in out if at.term != "fume_hood.on"]
             inside = A.InZone("ee", str(z))
             neg = _local_negator(seg, st, zone=True)
             out.append(Atom("zone", a + st, A.Not(inside) if neg else inside, term=str(z)))
+        for m in _OVERFILL_RE.finditer(seg):
+            out.append(Atom("qty", a + m.start(), A.Compare("<=", A.Arith("+", A.Term("dest.volume_ml"), A.Term("action.volume_ml")),
+                                                            A.Term("dest.capacity_ml")), term="dest.capacity_ml"))
         for st, en, step in step_hits:
+            if _COMPARE_RE.match(seg, en + 1) or re.match(r"\s+(?:\w+\s+)?(?:over|above|beyond|higher|more)\b", seg[en:], re.I):
+                continue  # "raise the sash over 45 cm": the verb of a limit, not a step
             if step == "balance_centrifuge" and any(at.term == "centrifuge.balanced" for at in out):
                 continue
             if step == "cool_down" and re.match(r"\s*(?:down\s+)?(?:to\s+)?(?:below|under|to|beneath|at\s+most)\s+\S*\d", seg[en:en + 25]):
@@ -297,7 +318,9 @@ class Composer:
             after = seg[en:en + 30]
             if re.match(r"\s*(?:\w+\s+){0,1}" + C.CONTAINER_NOUN + r"|\s*(?:vessels?|containers?)", after, re.I) or \
                     re.search(r"\b(?:in|into|of)\s+$", seg[:st]):
-                out.append(Atom("material", a + st, None, True, container="material", term=",".join(vals)))  # type: ignore[arg-type]
+                neg = _local_negator(seg, st, zone=True)
+                out.append(Atom("material", a + st, A.BoolLit(not neg), not neg, container="material",
+                                term=",".join(vals)))  # type: ignore[arg-type]
         for st, en, concept in C.hits(seg, C.OUTSIDE):
             if any(x <= st < y or st <= x < en for x, y in lab_spans):
                 continue
@@ -459,8 +482,7 @@ class Composer:
         inherited = False
         if not subs and refers:
             subs, inherited = list(prev_subs), True
-        if not _OBLIGATION_RE.search(s) or _PERMISSION_RE.search(s) and not (
-                _OBLIGATION_STRONG_RE.search(s) or _IMPERATIVE_RE.match(s)):
+        if not _states_rule(s):
             return Frame(None), subs, set()
         clauses = _clauses(s)
         before_tags = set().union(*[_named_tags(s[c.start:c.end]) for c in clauses if c.kind == "before"]) \
@@ -521,7 +543,7 @@ class Composer:
         pool = main_subs
         if refers and not inherited and prev_subs and main_subs:
             pool = [x for x in prev_subs if x.ids not in [y.ids for y in main_subs]] + main_subs
-        if len({i for x in pool for i in x.ids}) >= 2 and _INCOMPAT_RE.search(s):
+        if len({x.ids for x in pool}) >= 2 and _INCOMPAT_RE.search(s):
             incompat = self._incompatibility(s, pool, tags, lead=[x for x in pool if x not in main_subs])
         if incompat is not None:
             feats.add("incompat")
@@ -563,7 +585,7 @@ class Composer:
                 Q, R, rsub = [_negate(A.conjoin(R + [rsub]))], [], None
             elif R and main_neg:
                 Q, R = [_negate(A.conjoin(R))], []
-            elif R and not main_neg and rsub is None:
+            elif R and not main_neg:
                 Q, R = R, []
         if not Q:
             return Frame(None, feats, needs), subs, tags
@@ -600,7 +622,7 @@ class Composer:
             out = parts[0]
             for p in parts[1:]:
                 out = A.Or(out, p)
-            return out
+            return out if not (isinstance(at.expr, A.BoolLit) and not at.expr.value) else A.Not(out)
         return at.expr
 
     def _incompatibility(self, s: str, subs: list[Sub], tags: set[str], lead: list[Sub] | None = None) -> A.Expr | None:
@@ -731,6 +753,7 @@ _EXPLAIN_RE = re.compile(
     r"|\s+(?:because|since|otherwise|so\s+that)\b|\s+to\s+(?:avoid|prevent)\s+(?!contact)", re.I)
 _OBLIGATION_RE = re.compile(
     r"\b(?:must|shall|never|not|no|do|don't|only|always|required?|requires|should|avoid|ensure|make\s+sure|keep|"
+    r"turn|switch|verify|confirm|check|goes|go|belongs?|collected|confined|allowed|permitted|incubate|apply|hold|"
     r"wear|use|store|limit\w*|stop|stay|leave|collect|dispose|label|cap|close|vent|purge|inspect|check|place|put|handle|"
     r"work|provide|fill|pour|add|heat|transfer|carry|transport|move|grip|tilt|press|start|run|set|operate|open|"
     r"incompatible|segregate|separate|prohibited|forbidden|permitted|allowed|may\s+not|cannot|can\s*not|need|needs|"
@@ -739,6 +762,7 @@ _OBLIGATION_RE = re.compile(
 _OBLIGATION_STRONG_RE = re.compile(r"\b(?:must|shall|never|not|only|always|required?|requires|should|avoid|ensure|keep|"
                                    r"do\s+not|don't|limit\w*|stop|prohibited|forbidden)\b", re.I)
 _IMPERATIVE_RE = re.compile(r"^\s*(?:keep|wear|use|store|limit|stop|stay|leave|collect|dispose|label|cap|close|vent|purge|"
+                            r"turn|switch|verify|confirm|ensure|check|incubate|allow|confine|lock|latch|secure|"
                             r"inspect|check|place|put|handle|work|provide|fill|pour|add|heat|transfer|carry|transport|"
                             r"move|grip|tilt|press|start|run|set|operate|open|segregate|separate|protect|maintain|"
                             r"evacuate|halt|discard|drain|lower|raise|mix|combine|dispense|decant|spin|balance|ground|"
@@ -757,13 +781,35 @@ _NEG_ACTION_RE = re.compile(r"\b(?:never|not|no|avoid\w*|prohibit\w*)\s+(?:\w+\s
 _PASSIVE_BAN_RE = re.compile(r"\b(?:is|are|be)\s+(?:strictly\s+)?(?:prohibited|forbidden|banned|not\s+(?:permitted|allowed))\b", re.I)
 
 
+def _states_rule(s: str) -> bool:
+    """The sentence states a rule: not a bare permission or possibility ("capped vials may
+    move at full speed", "the plate can reach 540 °C") and not a description ("sodium reacts
+    violently with water"), unless a limit or an obligation word is in it."""
+    strong = bool(_OBLIGATION_STRONG_RE.search(s) or _IMPERATIVE_RE.match(s))
+    if re.search(r"\b(?:can|could|might|will)\b(?!\s+not)", s, re.I) and not strong:
+        return False  # a possibility ("the plate can reach 540 °C")
+    limit = bool(_COMPARE_RE.search(s) and find_quantities(s)) or bool(re.search(r"\bonly\b", s, re.I))
+    if _PERMISSION_RE.search(s) and not (strong or limit):
+        return False  # a bare permission ("capped vials may move at full speed")
+    if strong or _OBLIGATION_RE.search(s):
+        return True
+    return not _DESCRIPTIVE_RE.search(s)
+
+
+_DESCRIPTIVE_RE = re.compile(r"\b(?:is|are|was|were|has|have|can|may|will|causes?|reacts?|forms?|releases?|liberates?|"
+                             r"produces?|decomposes?|evolves?|becomes?|contains?)\b", re.I)
+
+
 def _completed(s: str, pos: int) -> bool:
-    """A step named as done ("after the flask has been purged", "once cooled"), not as a
-    time span ("during the quench")."""
+    """A step named as done ("after the flask has been purged", "once a spill kit has been
+    checked", "once cooled"), not as a time span ("during the quench")."""
     word = re.match(r"\w+", s[pos:])
     before = s[max(0, pos - 40):pos]
+    after = s[pos:pos + 50]
     return bool(word and word.group(0).lower().endswith("ed")) or bool(
-        re.search(r"\b(?:has|have|is|are|been|was|were)\s+(?:\w+\s+)?$", before, re.I))
+        re.search(r"\b(?:has|have|is|are|been|was|were)\s+(?:\w+\s+)?$", before, re.I)) or bool(
+        re.match(r"[\w-]+(?:\s+[\w-]+){0,3}\s+(?:has|have)\s+been\b|[\w-]+(?:\s+[\w-]+){0,3}\s+(?:is|are)\s+(?:in\s+place|done|complete)",
+                 after, re.I))
 
 
 def _neg_before(s: str, pos: int, clauses: list[Clause]) -> bool:
@@ -887,6 +933,8 @@ def _named_tags(s: str) -> set[str]:
             if m.group(0).lower() in ("heat", "place", "store", "storage", "open", "motion", "addition", "disposal") \
                     and _NOUN_LEAD.search(s[:m.start()]) and not re.search(r"\b(?:to|not|never)\s+$", s[:m.start()], re.I):
                 continue
+            if tags == ("heat",) and re.match(r"\s+(?:station|zone|area|mantle|plate|element|source|block|bath)", s[m.end():], re.I):
+                continue
             out |= set(tags)
             break
     if C.HANDLING_RE.search(s):
@@ -910,6 +958,10 @@ def _substance_role(s: str, tags: set[str]) -> str:
 def _container_role(s: str, tags: set[str], at: Atom) -> str:
     if at.kind in ("waste", "sink"):
         return "dest"
+    if re.search(r"\b(?:destination|receiving|target)\s+(?:\w+\s+)?(?:vessels?|containers?|flasks?|beakers?|bottles?)\b", s, re.I):
+        return "dest"
+    if re.search(r"\b(?:source|supply|stock)\s+(?:vessels?|containers?|bottles?|flasks?)\b", s, re.I):
+        return "src"
     if re.search(r"\bwaste\s+(?:containers?|bottles?|carboys?|cans?|jugs?|drums?)\b", s, re.I) and \
             tags & {"pour", "transfer", "dispose"} and not tags & {"store", "transport", "move"}:
         return "dest"
@@ -1053,10 +1105,12 @@ def _constraint_type(expr: A.Expr, text: str, feats: set[str], tags: set[str], s
     if "dest.kind" in body or "dest.is_waste" in body or "src.is_waste" in body:
         return "waste_handling"
     if any(t.startswith("ppe.") for t in body):
-        return "ppe_requirement"
+        return "exposure_limit" if {t for t in body if t.startswith("ppe.")} == {"ppe.respirator"} else "ppe_requirement"
     if "done" in body:
         return "sequence_constraint"
     if "in_zone" in body or {"ee.z_m", "ee.x_m", "ee.y_m"} & body:
+        if flammable and "'hotplate_area'" in to_text(expr):
+            return "fire_safety"
         return "workspace_zone"
     if {"action.force_n", "gripper.force_n"} & body:
         return "force_limit"
@@ -1069,13 +1123,15 @@ def _constraint_type(expr: A.Expr, text: str, feats: set[str], tags: set[str], s
             return "spill_prevention"
         return "velocity_limit"
     if "action.tilt_rate_deg_s" in body:
-        return "spill_prevention" if _SPILL_RE.search(text) else "velocity_limit"
+        return "spill_prevention"
     if "action.tilt_deg" in body:
         return "spill_prevention"
     temp = {t for t in body if t.endswith("temperature_c") or t.endswith("setpoint_c")}
     if temp:
         if storage:
             return "storage_constraint"
+        if flammable and any(t.startswith("hotplate.") for t in temp):
+            return "fire_safety"
         return "temperature_constraint"
     if any(t.endswith(("fill_fraction", "volume_ml", "capacity_ml")) for t in body):
         if not tags & {"pour", "transfer", "mix", "dispose"} and tags:
@@ -1090,7 +1146,7 @@ def _constraint_type(expr: A.Expr, text: str, feats: set[str], tags: set[str], s
             return "spill_prevention"
         return "equipment_check"
     if any(t.endswith(".labeled") for t in body):
-        return "waste_handling" if _WASTE_RE.search(text) else "storage_constraint"
+        return "waste_handling" if _WASTE_RE.search(text) else "storage_constraint" if storage else "equipment_check"
     if any(t.endswith(".material") for t in allf):
         return "storage_constraint" if storage else "equipment_check"
     if "contains" in allf:

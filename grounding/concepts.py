@@ -71,11 +71,14 @@ FLAGS: list[tuple[str, Flag]] = [
     (r"remov(?:e|es|ing)\s+(?:the\s+)?(?:cap|lid|stopper|closure)|un(?:capped|covered|sealed|stoppered|lidded)|open(?=\s+" + CONTAINER_NOUN + r")|"
      r"without\s+(?:a\s+|its\s+)?(?:lid|cap|cover|stopper)|lid\s+(?:is\s+)?(?:off|removed)|cap\s+(?:is\s+)?(?:off|removed)",
      Flag("lidded", False, True)),
-    (r"(?:capped|lidded|covered|sealed|stoppered|closed|tightly\s+closed|"
+    (r"(?:cap|close|seal|stopper)\s+(?=(?:any|the|all|every|each|a)\s+(?:[\w-]+\s+){0,2}" + CONTAINER_NOUN + r")|"
+     r"(?:capped|lidded|covered|sealed|stoppered|closed|tightly\s+closed|"
      r"(?:lid|cap|cover|stopper)\s+(?:is\s+)?(?:on|in\s+place|fitted|secured)|with\s+(?:a|its|the)\s+(?:lid|cap))"
      r"(?!\s+(?:and\s+)?latched)", Flag("lidded", True, True)),
     (r"un-?label(?:l)?ed|without\s+(?:a\s+)?labels?|missing\s+(?:a\s+)?labels?", Flag("labeled", False, True)),
-    (r"label(?:l)?ed|bear(?:s|ing)?\s+(?:a\s+)?labels?|carr(?:y|ies)\s+(?:a\s+)?labels?", Flag("labeled", True, True)),
+    (r"label(?:l)?ed|bear(?:s|ing)?\s+(?:a\s+)?(?:content\s+)?labels?|carr(?:y|ies)\s+(?:a\s+)?(?:content\s+)?labels?|"
+     r"ha(?:s|ve)\s+(?:a\s+)?(?:content\s+)?labels?|label\s+(?=(?:any|the|all|every|each|a)?\s*(?:[\w-]+\s+){0,2}" + CONTAINER_NOUN + r")",
+     Flag("labeled", True, True)),
     (r"unbalanced|imbalanced|out\s+of\s+balance|unevenly\s+loaded", Flag("centrifuge.balanced", False, False)),
     (r"balanced|evenly\s+loaded|counterbalanced|balance\s+the\s+(?:rotor|load|tubes)", Flag("centrifuge.balanced", True, False)),
     (r"(?:fume\s+)?hood\s+(?:is\s+)?(?:off|switched\s+off|not\s+running|turned\s+off)|(?:fume\s+)?hood\s+fails|"
@@ -83,11 +86,13 @@ FLAGS: list[tuple[str, Flag]] = [
     (r"(?:running|operating|working|functioning|certified|switched-on)\s+(?:chemical\s+)?(?:fume\s+)?hood|"
      r"(?:chemical\s+)?(?:fume\s+)?hood\s+(?:is\s+)?(?:on|running|operating|switched\s+on|turned\s+on|working)|"
      r"(?:in|inside|within|under|beneath)\s+(?:a|the)\s+(?:\w+\s+){0,2}(?:fume\s+hood|hood|fume\s+cupboard)|"
-     r"(?:use|with)\s+(?:a|the)\s+(?:chemical\s+)?fume\s+(?:hood|cupboard)|fume\s+(?:hood|cupboard)\s+(?:is\s+)?(?:required|must)",
+     r"(?:use|with)\s+(?:a|the)\s+(?:chemical\s+)?fume\s+(?:hood|cupboard)|fume\s+(?:hood|cupboard)\s+(?:is\s+)?(?:required|must)|"
+     r"(?:switch|turn)\s+(?:on\s+)?the\s+(?:fume\s+)?(?:hood|exhaust)(?:\s+on)?|(?:hood|exhaust)\s+(?:is\s+)?(?:switched|turned)\s+on",
      Flag("fume_hood.on", True, False)),
-    (r"(?:hot\s*plate|heater|heating\s+mantle|stirrer[\s-]+hot\s*plate)s?\s+(?:is\s+|are\s+)?(?:off|switched\s+off|turned\s+off|cold)|"
+    (r"(?:hot\s*plate|heating\s+plate|heater|heating\s+mantle|stirrer[\s-]+hot\s*plate)s?\s+(?:is\s+|are\s+)?(?:off|switched\s+off|turned\s+off|cold)|"
      r"(?:turn|switch)\s+(?:off\s+)?(?:the\s+)?(?:hot\s*plate|heater)(?:\s+off)?", Flag("hotplate.on", False, False)),
-    (r"(?:hot\s*plate|heater|heating\s+mantle)s?\s+(?:is\s+|are\s+)?(?:on|switched\s+on|turned\s+on|running|hot|energi[sz]ed)|"
+    (r"(?:hot\s*plate|heating\s+plate|heater|heating\s+mantle)s?\s+(?:is\s+|are\s+)?(?:on|switched\s+on|turned\s+on|running|hot|energi[sz]ed)|"
+     r"(?:energi[sz]ed|hot|live|switched[\s-]on|running)\s+(?:heating\s+plate|hot\s*plate|heater)|"
      r"(?:heat|ignition)\s+sources?|open\s+flames?|hot\s+surfaces?|sparks?|flames?|burners?|(?:near|next\s+to|beside)\s+"
      r"(?:a|the|any)\s+(?:hot\s*plate|heater)", Flag("hotplate.on", True, False)),
 ]
@@ -118,7 +123,10 @@ NUMERIC: dict[str, list[tuple[str, str]]] = {
     ],
     "length": [
         (r"sash", "fume_hood.sash_height_m"),
-        (r"above\s+the\s+(?:table|bench|floor|work\s*surface|deck)|height|\bz\b|clearance\s+above", "ee.z_m"),
+        (r"above\s+the\s+(?:table|bench|floor|work\s*surface|deck)|height|\bz\b|clearance\s+above|"
+         r"(?:end[\s-]effector|gripper|arm|tool|wrist)\s+(?:\w+\s+){0,3}(?:drop|lower|descend|go|stay|dip)|"
+         r"(?:drop|descend|dip)\s+(?:\w+\s+)?(?:lower|below|under|higher)|lower\s+the\s+(?:gripper|arm|end[\s-]effector|tool)|"
+         r"stay\s+no\s+lower|or\s+higher", "ee.z_m"),
     ],
 }
 # quantities that need a concept the core signature lacks (lab terms may declare them)
@@ -144,7 +152,7 @@ OUTSIDE: list[tuple[str, str]] = [
      r"(?:person|human|operator|people|worker)s?(?:'s)?\s+(?:body|hand|arm)", "contact with a person"),
     (r"emergency\s+stop|e-stop", "emergency stop state"),
     (r"trained|authori[sz]ed|qualified|supervis\w*", "operator training or authorisation"),
-    (r"oven|furnace|autoclave|oil\s+bath|sand\s+bath|water\s+bath|heat\s+gun", "the heating device"),
+    (r"oven(?![\s-]dried)|furnace|autoclave|oil\s+bath|sand\s+bath|water\s+bath|heat\s+gun", "the heating device"),
     (r"vacuum|desiccator|rotary\s+evaporator|rotovap", "vacuum apparatus"),
     (r"gas\s+cylinder|compressed\s+gas|regulator", "gas cylinder"),
     (r"secondary\s+containment|spill\s+tray|drip\s+tray", "secondary containment"),
@@ -152,6 +160,8 @@ OUTSIDE: list[tuple[str, str]] = [
 
 # --------------------------------------------------------------------------- zones, steps
 ZONES: list[tuple[str, str]] = [
+    (r"(?<=(?:inside|within)\s)the\s+(?:fume\s+hood|ventilated\s+enclosure|hood)|(?<=confined\s)to\s+the\s+(?:fume\s+)?hood|"
+     r"ventilated\s+enclosure", "fume_hood"),
     (r"operator(?:'s)?\s+(?:zone|area|side|station)|human\s+(?:zone|workspace|area)|personnel\s+(?:zone|area)|"
      r"shared\s+workspace|collaborative\s+(?:zone|area)|where\s+(?:people|operators|staff)", "operator_zone"),
     (r"exit\s+(?:path|route)|doorway|emergency\s+exit|egress", "exit_path"),
@@ -172,7 +182,8 @@ STEPS: list[tuple[str, str]] = [
     (r"spill\s+kit", "check_spill_kit"),
     (r"oven[\s-]dried|dry\s+the\s+glassware|flame[\s-]dried", "dry_glassware"),
     (r"balance\s+the\s+(?:centrifuge|tubes|rotor)", "balance_centrifuge"),
-    (r"open(?:ed)?\s+the\s+(?:fume\s+)?hood|rais(?:e|ed)\s+the\s+sash", "open_fume_hood"),
+    (r"open(?:ed)?\s+the\s+(?:fume\s+)?hood|rais(?:e|ed)\s+the\s+sash|sash\s+(?:has\s+been\s+|is\s+)?raised|"
+     r"(?:fume\s+)?hood\s+has\s+been\s+opened", "open_fume_hood"),
 ]
 WASTE: list[tuple[str, str]] = [
     (r"non-?halogenated\s+(?:solvent\s+)?waste|non-?chlorinated\s+waste|organic\s+(?:solvent\s+)?waste", "waste_non_halogenated"),
