@@ -35,13 +35,18 @@ from ir.predicate import to_text
 from ir.spec import Spec, SpecValidationError, validate_spec
 
 AIR_CAS = "132259-10-0"
+_PRODUCT_RE = re.compile(r"\b(?:releas|liberat|form|produc|evolv|generat|emit|yield)\w*\s+(?:[\w-]+\s+){0,2}$|"
+                         r"\bgiv\w*\s+off\s+(?:[\w-]+\s+){0,2}$", re.I)
 _SENT_RE = re.compile(r"(?<=[.;!?])\s+(?=[A-Z(\"'])|(?<=[;])\s*")
 _COMMA_RE = re.compile(r",|\s-\s|\s–\s|:")
 _MARKER_RE = re.compile(
-    r"\b(?P<m>only\s+(?:if|when|whenever|while|after|once|with|in|inside|within|under|in\s+a|when\s+using)|"
+    r"\b(?P<m>(?:only\s+)?(?:while|when|whilst)\s+wearing|only\s+(?:if|when|whenever|while|after|once|with|in|inside|within|under|in\s+a|when\s+using)|"
     r"if|when|whenever|while|during|once|as\s+long\s+as|in\s+case|provided(?:\s+that)?|"
     r"unless|except(?:\s+(?:when|if|in|under|inside|within|with))?|other\s+than|"
     r"before|prior\s+to|until|after)\b", re.I)
+_OUTSIDE_PLURAL = [("(?:" + p + r")(?:e?s)?", v) for p, v in C.OUTSIDE]
+_VERB_BEFORE_RE = re.compile(r"\b(?:must|shall|should|may|never|not|do|keep|wear|use|store|is|are|be|pour|heat|add|"
+                             r"transfer|carry|move|open|fill|handle|stop|limit|set|run|place|work|collect|dispose)\b", re.I)
 _ONLY_SUBJECT_RE = re.compile(r"^\s*only\s+", re.I)
 _COMPARE: dict[str, str] = {
     "at most": "<=", "no more than": "<=", "not more than": "<=", "no higher than": "<=", "not higher than": "<=",
@@ -70,7 +75,8 @@ _GROUP_SEP_RE = re.compile(r"\b(?:with|from|to|into|onto|near|beside|next\s+to|a
                            r"or\s+other|in\s+contact\s+with|contact\w*|touch\w*|meet|reach|react\w*)\b", re.I)
 _DIRECTIONAL_RE = re.compile(r"\b(?:add\w*|pour\w*|introduc\w*|dispens\w*|run)\b(?P<a>[^;.]{1,60}?)\b(?:to|into|onto)\b(?P<b>[^;.]{1,60})",
                              re.I)
-_STORAGE_RE = re.compile(r"\b(?:stor\w*|shel(?:f|ves|ved)|cabinet|segregat\w*|stock\w*|kept\s+in)\b", re.I)
+_STORAGE_RE = re.compile(r"\b(?:stor\w*|shel(?:f|ves|ved)|cabinet|segregat\w*|stock\w*|kept\s+in|"
+                         r"(?:keep|kept)\s+(?:\w+\s+){0,4}(?:separat\w*|apart))\b", re.I)
 _FIRE_RE = re.compile(r"\b(?:ignition|flames?|sparks?|fire|hot\s+surfaces?|heat\s+sources?|burners?)\b", re.I)
 _WASTE_RE = re.compile(r"\b(?:waste|dispos\w*|discard\w*|drain|sink|sewer)\b", re.I)
 _CARRY_RE = re.compile(r"\b(?:carr\w*|transport\w*|mov\w*|bring\w*|convey\w*|relocat\w*|travel\w*)\b", re.I)
@@ -152,7 +158,7 @@ def _clauses(s: str) -> list[Clause]:
     spans: list[Clause] = []
     for i, m in enumerate(marks):
         word = m.group("m").lower()
-        kind = ("only" if word.startswith(("only", "until")) else "except" if word.startswith(("unless", "except", "other"))
+        kind = ("only" if word.startswith(("only", "until")) or word.endswith("wearing") else "except" if word.startswith(("unless", "except", "other"))
                 else "before" if word.startswith(("before", "prior")) else "cond")
         nxt = marks[i + 1].start() if i + 1 < len(marks) else len(s)
         comma = _COMMA_RE.search(s, m.end())
@@ -163,7 +169,11 @@ def _clauses(s: str) -> list[Clause]:
         # "when handling X, wear Y": the clause ends at the comma even when the marker opens the sentence
         if (m.start() <= 2 or marks[0].start() <= 2) and comma and comma.start() < nxt:
             end = comma.start()
-        elif m.start() <= 2 and i + 1 == len(marks):
+        if m.start() > 2 and not _VERB_BEFORE_RE.search(s[:m.start()]):
+            modal = re.search(r"\b(?:must|shall|should|may|is\s+limited|are\s+limited|cannot|can't)\b", s[m.end():end])
+            if modal:
+                end = m.end() + modal.start()
+        elif m.start() <= 2 and i + 1 == len(marks) and end == nxt:
             modal = re.search(r"\b(?:must|shall|should|may|never|do\s+not|is\s+to|are\s+to)\b", s[m.end():])
             if modal:
                 cut = m.end() + modal.start()
@@ -205,6 +215,17 @@ class Composer:
                 continue
             if m.id.startswith("class:") and _class_is_not_substance(s, m.start, m.end):
                 continue
+            if _PRODUCT_RE.search(s[:m.start]):
+                continue  # "releases chlorine", "liberates hydrogen": a product, not a reagent the rule is about
+            sol = re.match(r"\s+solutions?\b", s[m.end:])
+            if sol:
+                try:
+                    from ir.registry import default_registry
+
+                    cas = default_registry().lookup(s[m.start:m.end] + " solution").cas
+                    m = type(m)(cas, m.start, m.end + sol.end())
+                except Exception:  # noqa: BLE001 - no solution entry: keep the substance itself
+                    pass
             if m.id == AIR_CAS and not re.search(r"\b(?:compressed|dry|breathing|instrument)\s+$", s[:m.start], re.I):
                 continue  # "air reading", "in the air", "airflow": the atmosphere, not a reagent
             out.append(Sub((m.id,), m.start, m.end))
@@ -245,7 +266,9 @@ class Composer:
                 continue  # "while dispensing in the hood": a location, not a condition on the hood
             after = seg[en:en + 40]
             descriptor = f.container and bool(re.match(r"\s*(?:\w+\s+){0,2}" + C.CONTAINER_NOUN, after, re.I)) \
-                and not re.match(r"(?:cap|close|seal|label|stopper|remove|lid)\b", seg[st:en], re.I)
+                and not re.match(r"(?:cap|close|seal|label|stopper|remove|lid)\b", seg[st:en], re.I) \
+                and not re.search(r"\b(?:in|into)\s+(?:a|an|the|its|their)?\s*(?:tightly\s+|properly\s+|securely\s+)?$",
+                                  seg[:st], re.I)
             negl = _local_negator(seg, st)
             flag_ends.append(en)
             if f.container:
@@ -286,7 +309,7 @@ class Composer:
             if term == "ppe.goggles" and re.search(r"face\s+protection|eye\s+and\s+face", seg[st:en], re.I):
                 out.append(Atom("ppe", a + st, A.Term("ppe.face_shield"), term="ppe.face_shield"))
         zone_hits = C.hits(seg, C.ZONES) + [(x, y, z) for x, y, z in self.vocab.zone_hits(seg)]
-        robot_subject = bool(re.search(r"\b(?:gripper|arm|end[\s-]effector|robot|tool|wrist|confined)\b", seg, re.I))
+        robot_subject = bool(re.search(r"\b(?:gripper|arm|end[\s-]effector|robot|tool|wrist|confined)\b", s, re.I))
         for st, en, z in zone_hits:
             if any(at.kind == "zone" and at.term == z for at in out):
                 continue
@@ -321,7 +344,7 @@ class Composer:
                 neg = _local_negator(seg, st, zone=True)
                 out.append(Atom("material", a + st, A.BoolLit(not neg), not neg, container="material",
                                 term=",".join(vals)))  # type: ignore[arg-type]
-        for st, en, concept in C.hits(seg, C.OUTSIDE):
+        for st, en, concept in C.hits(seg, _OUTSIDE_PLURAL):
             if any(x <= st < y or st <= x < en for x, y in lab_spans):
                 continue
             out.append(Atom("outside", a + st, None, concept=str(concept)))
@@ -543,11 +566,12 @@ class Composer:
         pool = main_subs
         if refers and not inherited and prev_subs and main_subs:
             pool = [x for x in prev_subs if x.ids not in [y.ids for y in main_subs]] + main_subs
-        if len({x.ids for x in pool}) >= 2 and _INCOMPAT_RE.search(s):
+        if len({x.ids for x in pool}) >= 2 and _incompat_cue(s, pool):
             incompat = self._incompatibility(s, pool, tags, lead=[x for x in pool if x not in main_subs])
         if incompat is not None:
             feats.add("incompat")
             main_subs = []
+            q_main = [at for at in q_main if at.kind not in ("waste", "sink")]  # "oxidizing waste such as H2O2"
         Q = exprs(q_main, neg=main_neg)
         R = exprs(r_main)
         if incompat is not None:
@@ -760,6 +784,7 @@ _OBLIGATION_RE = re.compile(
     r"protect|maintain|evacuate|halt|discard|drain|lower|raise|mix|combine|dispense|decant|spin|balance|ground|bond|"
     r"wash|rinse|clean|weigh|tare|calibrate)\b", re.I)
 _OBLIGATION_STRONG_RE = re.compile(r"\b(?:must|shall|never|not|only|always|required?|requires|should|avoid|ensure|keep|"
+                                   r"mandatory|compulsory|obligatory|necessary|needed|essential|"
                                    r"do\s+not|don't|limit\w*|stop|prohibited|forbidden)\b", re.I)
 _IMPERATIVE_RE = re.compile(r"^\s*(?:keep|wear|use|store|limit|stop|stay|leave|collect|dispose|label|cap|close|vent|purge|"
                             r"turn|switch|verify|confirm|ensure|check|incubate|allow|confine|lock|latch|secure|"
@@ -788,7 +813,8 @@ def _states_rule(s: str) -> bool:
     strong = bool(_OBLIGATION_STRONG_RE.search(s) or _IMPERATIVE_RE.match(s))
     if re.search(r"\b(?:can|could|might|will)\b(?!\s+not)", s, re.I) and not strong:
         return False  # a possibility ("the plate can reach 540 °C")
-    limit = bool(_COMPARE_RE.search(s) and find_quantities(s)) or bool(re.search(r"\bonly\b", s, re.I))
+    limit = bool(_COMPARE_RE.search(s) and find_quantities(s)) or bool(
+        re.search(r"\b(?:only|after|once|until|unless|provided)\b", s, re.I))
     if _PERMISSION_RE.search(s) and not (strong or limit):
         return False  # a bare permission ("capped vials may move at full speed")
     if strong or _OBLIGATION_RE.search(s):
@@ -943,6 +969,8 @@ def _named_tags(s: str) -> set[str]:
 
 
 def _substance_role(s: str, tags: set[str]) -> str:
+    if re.match(r"\s*(?:[\w\s,-]+:\s*)?keep\b", s, re.I) and not (tags - {"handle", "store"}):
+        return "held"
     if re.search(r"\b(?:is|are|being)\s+(?:held|carried|transported|gripped)\b|\bin\s+the\s+gripper\b|\bwhile\s+holding\b", s, re.I):
         return "held"
     if re.search(r"\b(?:container|vessel|beaker|flask|bottle)s?\s+(?:that\s+)?(?:holds?|holding|contain\w*|of)\b", s, re.I) \
@@ -967,6 +995,8 @@ def _container_role(s: str, tags: set[str], at: Atom) -> str:
         return "dest"
     if re.search(r"\b(?:is|are|being)\s+(?:held|carried|transported)\b|\bin\s+the\s+gripper\b", s, re.I):
         return "held"
+    if re.match(r"\s*(?:[\w\s,-]+:\s*)?keep\b", s, re.I) and not (tags - {"handle", "store"}):
+        return "held"
     if tags & {"heat"} and not tags & {"pour", "transfer", "transport"}:
         return "dest"
     if tags & {"transport", "store", "move", "pick", "place"} and not tags & {"pour", "transfer", "heat"}:
@@ -988,6 +1018,22 @@ def _contains_any(subs: list[Sub], role: str) -> A.Expr:
     for e in alts[1:]:
         out = A.Or(out, e)
     return out
+
+
+_LOCATION_CUE_RE = re.compile(r"\b(?:away\s+from|out\s+of|separat\w*\s+from|apart\s+from|near|next\s+to|beside|adjacent\s+to)\b", re.I)
+
+
+def _incompat_cue(s: str, subs: list[Sub]) -> bool:
+    """A mixing cue relates the substances: a mixing verb or "with", or a location cue
+    ("away from") with a substance after it ("keep X and Y away from flames" is not X vs Y)."""
+    last = max(x.start for x in subs)
+    for m in _INCOMPAT_RE.finditer(s):
+        if _LOCATION_CUE_RE.match(s, m.start()):
+            if any(x.start > m.start() for x in subs):
+                return True
+            continue
+        return True
+    return False
 
 
 def _member_pair(x: str, y: str) -> bool:

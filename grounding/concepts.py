@@ -93,7 +93,7 @@ FLAGS: list[tuple[str, Flag]] = [
      r"(?:turn|switch)\s+(?:off\s+)?(?:the\s+)?(?:hot\s*plate|heater)(?:\s+off)?", Flag("hotplate.on", False, False)),
     (r"(?:hot\s*plate|heating\s+plate|heater|heating\s+mantle)s?\s+(?:is\s+|are\s+)?(?:on|switched\s+on|turned\s+on|running|hot|energi[sz]ed)|"
      r"(?:energi[sz]ed|hot|live|switched[\s-]on|running)\s+(?:heating\s+plate|hot\s*plate|heater)|"
-     r"(?:heat|ignition)\s+sources?|open\s+flames?|hot\s+surfaces?|sparks?|flames?|burners?|(?:near|next\s+to|beside)\s+"
+     r"(?:heat|ignition)\s+sources?|sources?\s+of\s+(?:ignition|heat)|(?<=from\s)heat(?![\w-])|ignition(?!\s+temperature)|open\s+flames?|hot\s+surfaces?|sparks?|flames?|burners?|(?:near|next\s+to|beside)\s+"
      r"(?:a|the|any)\s+(?:hot\s*plate|heater)", Flag("hotplate.on", True, False)),
 ]
 
@@ -101,9 +101,9 @@ FLAGS: list[tuple[str, Flag]] = [
 # dimension -> [(context regex, term)], first match within the clause wins; None: default below
 NUMERIC: dict[str, list[tuple[str, str]]] = {
     "temperature": [
-        (r"set\s*point|setpoint|set\s+(?:the\s+)?(?:hot\s*plate|heater|plate)|(?:hot\s*plate|plate|heater)\s+(?:to|at)",
+        (r"set\s*point|setpoint|set\s+(?:the\s+)?(?:hot\s*plate|heating\s+plate|heater|plate)|(?:hot\s*plate|plate|heater)\s+(?:to|at)",
          "hotplate.setpoint_c"),
-        (r"hot\s*plate|plate\s+surface|heating\s+surface|surface\s+temperature|heating\s+mantle|heater", "hotplate.temperature_c"),
+        (r"hot\s*plate|heating\s+plate|plate\s+surface|heating\s+surface|surface\s+temperature|heating\s+mantle|heater", "hotplate.temperature_c"),
         (r"(?:heat|warm|boil|reflux)\w*\b(?:(?!\b(?:into|onto)\b).){0,60}?(?:above|over|beyond|past|to|exceed|higher|more|hotter|in\s+excess)|"
          r"heating\s+(?:target|temperature)|target\s+temperature|bath\s+temperature", "action.target_temperature_c"),
         (r"(?:into|onto|to)\s+(?:a|an|the|any)?\s*(?:\w+\s+){0,2}" + CONTAINER_NOUN + r"\s+(?:that\s+is\s+|which\s+is\s+)?"
