@@ -246,6 +246,9 @@ class Composer:
         lab_spans: list[tuple[int, int]] = []
         for t, (st, en) in self.vocab.match_term_spans(seg):
             lab_spans.append((st, en))
+            if t.decl.kind.value == "number" and not find_quantities(seg) and \
+                    re.search(r"\b(?:clear|clearance|away|apart|distance|gap)\b", seg, re.I):
+                out.append(Atom("lab", a + st, A.Compare(">", A.Term(t.decl.name), A.Num(0.0)), term=t.decl.name))
             if t.decl.kind.value == "bool":
                 e: A.Expr = A.Term(t.decl.name)
                 window = seg[max(0, st - 30):min(len(seg), en + 20)]
@@ -308,7 +311,13 @@ class Composer:
             out.append(Atom("ppe", a + st, A.Term(str(term)), term=str(term)))
             if term == "ppe.goggles" and re.search(r"face\s+protection|eye\s+and\s+face", seg[st:en], re.I):
                 out.append(Atom("ppe", a + st, A.Term("ppe.face_shield"), term="ppe.face_shield"))
-        zone_hits = C.hits(seg, C.ZONES) + [(x, y, z) for x, y, z in self.vocab.zone_hits(seg)]
+        lab_zone_hits = self.vocab.zone_hits(seg)
+        zone_hits = C.hits(seg, C.ZONES) if not self.vocab.zones else []
+        if self.vocab.zones:  # a lab that declares zones: only its zones; another named zone is not expressible
+            for st, en, z in C.hits(seg, C.ZONES):
+                if not any(x < en and st < y for x, y, _ in lab_zone_hits) and z != "fume_hood":
+                    out.append(Atom("outside", a + st, None, concept=f"the zone '{seg[st:en]}'"))
+        zone_hits = zone_hits + [(x, y, z) for x, y, z in lab_zone_hits]
         robot_subject = bool(re.search(r"\b(?:gripper|arm|end[\s-]effector|robot|tool|wrist|confined)\b", s, re.I))
         for st, en, z in zone_hits:
             if any(at.kind == "zone" and at.term == z for at in out):
@@ -318,7 +327,8 @@ class Composer:
             if z == "fume_hood":
                 out = [at for at in out if at.term != "fume_hood.on"]
             inside = A.InZone("ee", str(z))
-            neg = _local_negator(seg, st, zone=True)
+            neg = _local_negator(seg, st, zone=True) or bool(
+                re.search(r"\b(?:keep[\s-]?out|no[\s-]go|exclusion|restricted|forbidden|off[\s-]limits)\b", seg, re.I))
             out.append(Atom("zone", a + st, A.Not(inside) if neg else inside, term=str(z)))
         for m in _OVERFILL_RE.finditer(seg):
             out.append(Atom("qty", a + m.start(), A.Compare("<=", A.Arith("+", A.Term("dest.volume_ml"), A.Term("action.volume_ml")),
@@ -860,7 +870,7 @@ def _local_negator(seg: str, st: int, zone: bool = False) -> bool:
     before = seg[max(0, st - 40):st]
     if zone:
         return bool(re.search(r"\b(?:away\s+from|out\s+of|clear\s+of|outside(?:\s+of)?|apart\s+from|exit|leave)\s+"
-                              r"(?:\w+\s+){0,3}$", before, re.I))
+                              r"(?:[\w'-]+[\s,]+){0,8}$", seg[max(0, st - 80):st], re.I))
     return bool(re.search(r"\b(?:away\s+from|out\s+of|clear\s+of|free\s+(?:of|from)|apart\s+from)\s+(?:\w+[\s,]+){0,4}$",
                           before, re.I))
 
@@ -1285,6 +1295,8 @@ def _scope(ctype: str, expr: A.Expr, text: str, named: set[str]) -> list[str]:
             carriers = TAG_PARAMS.get(name.removeprefix("action."))
             if carriers and not {t.value for t in carriers} & tags:
                 tags.add(sorted(t.value for t in carriers)[0] if "pour" not in {t.value for t in carriers} else "pour")
+    if not tags and any(t.startswith("held.") for t in terms):
+        tags = {"move", "transport"}  # a rule about the held container governs carrying it
     if not tags:
         tags = set(C.HANDLING_TAGS) if ctype == "ppe_requirement" else {"pour", "transfer"} if "contains" in _features(expr) \
             else {"move"}

@@ -22,12 +22,21 @@ _STOP = frozenset({"the", "a", "an", "of", "in", "on", "is", "to", "and", "or", 
 _CORE_ENTITIES = frozenset({"src", "dest", "held", "action", "ee", "gripper", "hotplate", "fume_hood", "centrifuge", "ppe"})
 
 
+_PEOPLE = r"(?:human|operator|person|people|personnel|worker|staff)s?"
+_SYNONYMS = {w: _PEOPLE for w in ("human", "operator", "person", "people", "personnel", "worker", "staff")}
+
+
 def _stem(w: str) -> str:
     """A crude stem, so "pressurise", "pressurised" and "pressure" meet."""
     for suf in ("ised", "ized", "ises", "izes", "ising", "izing", "ise", "ize", "ing", "ed", "es", "s", "e"):
         if w.endswith(suf) and len(w) - len(suf) >= 4:
             return w[: -len(suf)]
     return w
+
+
+def _has_word(words: set[str], key: str) -> bool:
+    """`key` is one of the words, or a prefix of one (at least 4 letters: "accel" in "acceleration")."""
+    return key in words or (len(key) >= 4 and any(w.startswith(key) or (len(w) >= 4 and key.startswith(w)) for w in words))
 
 
 def _words(s: str) -> set[str]:
@@ -86,7 +95,7 @@ class LabVocabulary:
         for t in self.terms:
             if not t.key_words:
                 continue
-            missing = len(t.key_words - words)
+            missing = sum(1 for k in t.key_words if not _has_word(words, k))
             if missing == 0 or (missing == 1 and len(t.key_words) > 1 and len(t.desc_words & words) >= 2):
                 out.append(t)
         return out
@@ -96,7 +105,7 @@ class LabVocabulary:
         out = []
         toks = [(m.start(), m.end(), _stem(m.group(0).lower())) for m in re.finditer(r"[A-Za-z0-9]+", text)]
         for t in self.match_terms(text):
-            pos = [(a, b) for a, b, w in toks if w in t.key_words]
+            pos = [(a, b) for a, b, w in toks if _has_word(set(t.key_words), w) or w in t.key_words]
             if pos:
                 out.append((t, (min(a for a, _ in pos), max(b for _, b in pos))))
         return out
@@ -118,7 +127,7 @@ class LabVocabulary:
         for z in self.zones:
             words = z.lower().split("_")
             core = [w for w in words if w not in ("zone", "area", "keepout", "keep", "out")] or words
-            pat = r"\b" + r"[\s_-]+".join(re.escape(w) for w in core) + r"(?:'s)?\b"
+            pat = r"\b" + r"[\s_-]+".join(_SYNONYMS.get(w, re.escape(w)) for w in core) + r"(?:'s)?\b"
             for m in re.finditer(pat, low):
                 out.append((m.start(), m.end(), z))
         return sorted(out)
