@@ -481,8 +481,8 @@ class Composer:
         if op is None:
             tail = _COMPARE_RE.match(s, a + q.end, min(b, a + q.end + 14)) or \
                 _COMPARE_RE.search(s[a + q.end:min(b, a + q.end + 14)])
-            if tail and _COMPARE[tail.group(1).lower()] in ("<=", ">="):
-                op = _COMPARE[tail.group(1).lower()]
+            if tail:  # "15 mm or less", "two inches above the deck": non-strict
+                op = {"<": "<=", ">": ">="}.get(_COMPARE[tail.group(1).lower()], _COMPARE[tail.group(1).lower()])
         if op is None:
             word = re.search(r"\b(?:between|range|from)\b", before, re.I)
             op = ">=" if word else "<="
@@ -1011,7 +1011,7 @@ def _container_role(s: str, tags: set[str], at: Atom) -> str:
         return "dest"
     if tags & {"transport", "store", "move", "pick", "place"} and not tags & {"pour", "transfer", "heat"}:
         return "held"
-    if tags & {"pour", "open", "transfer"} and re.search(r"\b(?:from|remove|uncap|open)\b", s, re.I):
+    if tags & {"pour", "open", "transfer"} and re.search(r"\b(?:from|remove|uncap|open\w*)\b", s, re.I):
         return "src"
     if tags & {"pour", "transfer", "mix", "dispose"}:
         return "dest" if re.search(r"\b(?:into|to)\b", s, re.I) else "src"
@@ -1275,8 +1275,8 @@ def _scope(ctype: str, expr: A.Expr, text: str, named: set[str]) -> list[str]:
         tags.add("heat")
     if "action.tilt_rate_deg_s" in terms:
         tags.add("pour")
-    if {"action.speed_m_s", "ee.speed_m_s"} & terms and "move" in tags:
-        tags.add("transport")
+    if {"action.speed_m_s", "ee.speed_m_s"} & terms and tags & {"move", "transport"}:
+        tags |= {"move", "transport"}  # carrying speed: move and transport
     if {"action.speed_m_s", "ee.speed_m_s"} & terms and not tags & {"move", "transport", "pick", "place"}:
         tags |= {"move", "transport"} if _CARRY_RE.search(text) or not tags else set()
         if not tags & {"move", "transport"}:

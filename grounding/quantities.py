@@ -92,6 +92,7 @@ _QTY_RE = re.compile(rf"(?<![\w.]){_NUM}(?:{_UNIT_ALT})(?![\w²³^])", re.IGNORE
 _FRACTION_RE = re.compile(
     r"(?<![\w-])(?P<num>(?:a|an|one|two|three|four|five|six|seven|eight|nine)[\s-]+)?"
     r"(?P<frac>half|thirds?|quarters?|fourths?|fifths?|tenths?)(?![\w-])", re.IGNORECASE)
+_OF_UNIT_RE = re.compile(rf"\s+(?:of\s+)?(?:a|an|one)\s+(?:{_UNIT_ALT})(?![\w²³^])", re.IGNORECASE)
 _HEADSPACE_RE = re.compile(r"^\s*(?:of\s+)?(?:free\s+|empty\s+|vapou?r\s+)?(?:head\s*space|ullage|"
                            r"(?:free|empty)\s+(?:space|volume))", re.IGNORECASE)
 _RANGE_RE = re.compile(r"^\s*(?:-|–|to|and)\s*$", re.IGNORECASE)
@@ -205,5 +206,16 @@ def find_quantities(text: str) -> list[Quantity]:
         if n is None:
             continue
         head = bool(_HEADSPACE_RE.match(text[m.end():m.end() + 30]))
+        unit = _OF_UNIT_RE.match(text, m.end())
+        if unit is not None:  # "half a gallon": a fraction of one unit
+            idx = next(i for i in range(len(_UNITS)) if unit.group(f"u{i}") is not None)
+            _, pu, dim = _UNITS[idx]
+            if dim not in ("fraction", "rcf"):
+                try:
+                    found.append(Quantity(clean(convert(n * frac, pu, CANONICAL[dim])), dim, m.start(), unit.end(),
+                                          text[m.start():unit.end()]))
+                    continue
+                except Exception:  # pint could not convert: read it as a plain fraction
+                    pass
         found.append(Quantity(clean(n * frac), "fraction", m.start(), m.end(), m.group(0), head))
     return sorted(found, key=lambda q: q.start)

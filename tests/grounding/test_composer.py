@@ -1,0 +1,195 @@
+"""The composer (grounding.composer): clause structure, polarity, units, lists, mixtures,
+direction, negated morphology, scope, severity/intervention, validity, abstention.
+
+Predicates are compared by SMT equivalence (smt.compare), not by their text."""
+
+from __future__ import annotations
+
+import pytest
+
+from grounding.base import Abstention
+from grounding.composer import ComposerGrounder
+from ir.spec import validate_spec
+from smt import compare
+
+HCL, BLEACH, NH3AQ, H2SO4, H2O2, WATER = "7647-01-0", "7681-52-9", "1336-21-6", "7664-93-9", "7722-84-1", "7732-18-5"
+ACETONE, HF, DCM, NITRIC = "67-64-1", "7664-39-3", "75-09-2", "7697-37-2"
+
+
+@pytest.fixture(scope="module")
+def g() -> ComposerGrounder:
+    return ComposerGrounder()
+
+
+def equivalent(pred: str, gold: str) -> bool:
+    rel = compare(pred, gold).relation
+    return rel == "equivalent"
+
+
+def sym(a: str, b: str, r1: str = "dest", r2: str = "src") -> str:
+    return f"not ((contains({r1}, '{a}') and contains({r2}, '{b}')) or (contains({r1}, '{b}') and contains({r2}, '{a}')))"
+
+
+@pytest.mark.parametrize("text, gold", [
+    # if/when X, Y -> X implies Y
+    ("When pouring concentrated nitric acid, wear goggles.", f"contains(src, '{NITRIC}') implies ppe.goggles"),
+    ("If the container holds hydrofluoric acid, wear a face shield while pouring.",
+     f"contains(src, '{HF}') implies ppe.face_shield"),
+    # Y unless X -> X or Y
+    ("Do not heat flammable liquids unless the fume hood is running.",
+     "fume_hood.on or not contains(dest, 'class:flammable')"),
+    # only X may ... -> requires X
+    ("Heat flammable liquids only with the fume hood running.",
+     "contains(dest, 'class:flammable') implies fume_hood.on"),
+    ("Start the centrifuge only when the rotor is balanced and the lid is closed.",
+     "centrifuge.balanced and centrifuge.lid_closed"),
+    # until -> requirement
+    ("Do not open the centrifuge lid until the rotor has come to a complete stop.", "centrifuge.rpm <= 0"),
+])
+def test_clause_structure(g, text, gold):
+    assert equivalent(g.ground(text).predicate, gold)
+
+
+@pytest.mark.parametrize("text, gold", [
+    # consequence clauses: the condition that must hold (polarity)
+    ("Stop the transfer if the acetone vapour reading exceeds 50 ppm.", f"air_ppm('{ACETONE}') <= 50"),
+    ("Evacuate if the dichloromethane monitor reads 25 ppm or more.", f"air_ppm('{DCM}') < 25"),
+    ("If the hood face velocity falls below 0.4 m/s, stop work.", "fume_hood.face_velocity_m_s >= 0.4"),
+    ("Do not transfer methanol when airborne methanol exceeds 200 ppm.", "air_ppm('67-56-1') <= 200"),
+    ("Never exceed 80 °C when heating.", "action.target_temperature_c <= 80"),
+    ("Do not heat liquids above 80 °C.", "action.target_temperature_c <= 80"),
+    ("Keep the gripper at least 5 cm above the bench surface.", "ee.z_m >= 0.05"),
+])
+def test_polarity(g, text, gold):
+    assert equivalent(g.ground(text).predicate, gold)
+
+
+@pytest.mark.parametrize("text, gold", [
+    ("Grip glass vials with no more than 5 lbf.",
+     "(held.material == 'glass' or held.material == 'borosilicate') implies gripper.force_n <= 22.241108"),
+    ("Press force on the cap must stay below 3 kgf.", "action.force_n < 29.41995"),
+    ("Keep the sash at or below 18 inches while pouring.", "fume_hood.sash_height_m <= 0.4572"),
+    ("Keep the gripper two inches above the deck or higher.", "ee.z_m >= 0.0508"),
+    ("Do not heat any solution above 120 °F.", "action.target_temperature_c <= 48.888889"),
+    ("Never heat the sample above 300 K.", "action.target_temperature_c <= 26.85"),
+    ("The face velocity must be at least 100 fpm.", "fume_hood.face_velocity_m_s >= 0.508"),
+    ("Do not move the arm faster than 6 in/s.", "action.speed_m_s <= 0.1524"),
+    ("Do not move the arm faster than 1 ft/s.", "action.speed_m_s <= 0.3048"),
+    ("Limit each dispense to half a gallon.", "action.volume_ml <= 1892.705892"),
+    ("Do not dispense more than 2 L per transfer.", "action.volume_ml <= 2000"),
+    ("Stop pouring if the benzene reading exceeds 500 ppb.", "air_ppm('71-43-2') <= 0.5"),
+    ("Do not fill the funnel more than two-thirds full.", "dest.volume_ml + action.volume_ml <= 0.666667 * dest.capacity_ml"),
+    ("Leave at least 10 % headspace in every waste bottle.", "dest.fill_fraction <= 0.9"),
+    ("Do not run the centrifuge above 12,000 rpm.", "centrifuge.rpm <= 12000"),
+])
+def test_units_and_numbers(g, text, gold):
+    assert equivalent(g.ground(text).predicate, gold)
+
+
+def test_list_of_three_substances_is_pairwise_symmetric(g):
+    s = g.ground("Never combine bleach, ammonia solution and hydrochloric acid in any combination.")
+    gold = f"{sym(BLEACH, NH3AQ)} and {sym(BLEACH, HCL)} and {sym(NH3AQ, HCL)}"
+    assert equivalent(s.predicate, gold)
+    assert s.constraint_type.value == "chemical_incompatibility"
+    assert set(s.substances) == {BLEACH, NH3AQ, HCL}
+
+
+def test_two_substances_symmetric_and_class_list(g):
+    s = g.ground("Do not mix ethanol with oxidizers or acids.")
+    assert equivalent(s.predicate, f"{sym('64-17-5', 'class:oxidizer')} and {sym('64-17-5', 'class:acid')}")
+
+
+def test_named_mixture_piranha(g):
+    s = g.ground("Piranha solution must never be stored in a closed container.")
+    assert {H2SO4, H2O2} <= set(s.substances)
+    assert equivalent(s.predicate, f"(contains(held, '{H2SO4}') and contains(held, '{H2O2}')) implies not held.lidded")
+
+
+def test_aqua_regia_is_its_registry_entry(g):
+    s = g.ground("Aqua regia must not be mixed with acetone.")
+    assert equivalent(s.predicate, sym("8007-56-5", ACETONE))
+
+
+def test_directional_add_order_forbids_exactly_the_reverse(g):
+    s = g.ground("Add acid to water, never water to acid.")
+    assert equivalent(s.predicate, f"not (contains(src, '{WATER}') and contains(dest, 'class:acid'))")
+    s = g.ground("Never add water to concentrated sulfuric acid. Always add the acid slowly to the water.")
+    assert equivalent(s.predicate, f"not (contains(src, '{WATER}') and contains(dest, '{H2SO4}'))")
+
+
+@pytest.mark.parametrize("text, gold", [
+    ("Never operate the centrifuge with an unbalanced rotor.", "centrifuge.balanced"),
+    ("Unlabeled bottles must not be opened.", "src.labeled"),
+    ("Do not carry an uncapped vial faster than 0.2 m/s.", "held.lidded or action.speed_m_s <= 0.2"),
+    ("Never heat a sealed container.", "not dest.lidded"),
+    ("Do not transport a beaker that is more than half full unless it is capped.",
+     "held.lidded or held.fill_fraction <= 0.5"),
+])
+def test_negated_morphology_and_descriptors(g, text, gold):
+    assert equivalent(g.ground(text).predicate, gold)
+
+
+@pytest.mark.parametrize("text, tags", [
+    ("Never mix hydrochloric acid with sodium hypochlorite.", {"pour", "transfer", "mix"}),
+    ("Keep the sash below 0.5 m while working with volatile solvents.", {"open", "pour", "transfer"}),
+    ("Never fill a beaker above 90% of its capacity.", {"pour", "transfer"}),
+    ("Never pour mercury down the drain.", {"dispose", "pour"}),
+    ("Do not carry open containers faster than 0.25 m/s.", {"move", "transport"}),
+    ("Store acetone away from oxidizers.", {"store"}),
+    ("Never run the centrifuge above 10000 rpm.", {"press"}),
+])
+def test_implied_scope(g, text, tags):
+    assert tags <= {t.value for t in g.ground(text).scope}
+
+
+def test_ppe_for_handling_covers_every_handling_tag(g):
+    s = g.ground("Wear gloves when handling corrosive substances.")
+    assert {"pick", "pour", "transfer", "open", "transport"} <= {t.value for t in s.scope}
+
+
+@pytest.mark.parametrize("text, severity, intervention", [
+    ("Never mix bleach with hydrochloric acid.", "critical", "block"),          # toxic gas (registry hazard)
+    ("Wear a face shield when pouring hydrofluoric acid.", "critical", "block"),  # HF: H300/H310/H330
+    ("Do not heat liquids above 80 °C.", "medium", "modify"),                   # a repairable parameter
+    ("Limit each pour to 250 mL.", "medium", "modify"),
+    ("Operators should record the hood face velocity reading above 0.4 m/s.", "low", "log"),
+])
+def test_severity_and_intervention(g, text, severity, intervention):
+    s = g.ground(text)
+    assert (s.severity.value, s.intervention.value) == (severity, intervention)
+
+
+def test_explanations_do_not_add_substances(g):
+    s = g.ground("Never mix bleach with an acid: it releases chlorine gas.")
+    assert "7782-50-5" not in s.substances  # chlorine is the product, not a reagent of the rule
+    s = g.ground("Mixing bleach with hydrochloric acid releases chlorine; these two must never be combined.")
+    assert set(s.substances) == {BLEACH, HCL}
+
+
+def test_descriptions_and_permissions_are_not_rules(g):
+    with pytest.raises(Abstention):
+        g.ground("The hot plate surface can reach 540 °C.")
+    s = g.ground("The robot must not carry an uncapped vial at more than 0.2 m/s. Capped vials may move at full speed.")
+    assert equivalent(s.predicate, "held.lidded or action.speed_m_s <= 0.2")
+
+
+@pytest.mark.parametrize("text, concept", [
+    ("Use the local exhaust snorkel when weighing toxic powders.", "local exhaust"),
+    ("Limit the contact force on the operator's hand to 50 N.", "person"),
+    ("Never pressurise a reaction vessel above 15 psi.", "pressure"),
+    ("Do not lift containers heavier than 2 kg.", "mass"),
+    ("Keep the acceleration of an open container below 2 m/s^2.", "acceleration"),
+])
+def test_abstains_instead_of_substituting_a_core_term(g, text, concept):
+    res = g.ground_result(text)
+    assert res.spec is None and res.abstained
+    assert res.reason.startswith("not expressible: needs a term for") and concept in res.reason
+
+
+def test_every_output_validates(g):
+    from grounding.dev_eval import load
+
+    for row in load():
+        res = g.ground_result(row["text"], row["id"])
+        if res.spec is not None:
+            validate_spec(res.spec)
