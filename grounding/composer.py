@@ -518,7 +518,7 @@ class Composer:
         if not _states_rule(s):
             return Frame(None), subs, set()
         clauses = _clauses(s)
-        before_tags = set().union(*[_named_tags(s[c.start:c.end]) for c in clauses if c.kind == "before"]) \
+        before_tags = set().union(*[_named_tags(s[c.start:c.end]) for c in clauses if c.kind != "main"]) \
             if any(c.kind == "before" for c in clauses) else set()
         if before_tags and not C.NEGATION_RE.search(" ".join(s[c.start:c.end] for c in clauses if c.kind == "main")):
             tags = before_tags
@@ -1254,7 +1254,7 @@ def _scope(ctype: str, expr: A.Expr, text: str, named: set[str]) -> list[str]:
 
     tags = set(named) - {"handle"}
     terms = A.terms(expr)
-    if "handle" in named:
+    if "handle" in named and not tags:  # "when handling X" names no action: every tag that handles it
         if ctype in ("ppe_requirement", "fire_safety", "ventilation_requirement", "exposure_limit", "workspace_zone"):
             tags |= set(C.HANDLING_TAGS) if ctype == "ppe_requirement" else {"open", "pour", "transfer"}
     implied = set(_IMPLIED.get(ctype, ()))
