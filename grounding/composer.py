@@ -281,6 +281,8 @@ class Composer:
                 out.append(Atom("flag", a + st, e if f.positive != negl else A.Not(e), False, term=f.term))
         for m in _STOPPED_RE.finditer(seg):
             out.append(Atom("flag", a + m.start(), A.Compare("<=", A.Term("centrifuge.rpm"), A.Num(0.0)), term="centrifuge.rpm"))
+        for m in _SPINNING_RE.finditer(seg):
+            out.append(Atom("flag", a + m.start(), A.Compare(">", A.Term("centrifuge.rpm"), A.Num(0.0)), term="centrifuge.rpm"))
         step_hits = C.hits(seg, C.STEPS)
         for q in find_quantities(seg):
             if any(x <= q.start < y for x, y in lab_spans) and not self._lab_numeric(seg, q):
@@ -514,7 +516,8 @@ class Composer:
         refers = bool(prev_subs) and bool(_IT_RE.search(s))
         inherited = False
         if not subs and refers:
-            subs, inherited = list(prev_subs), True
+            named = [x for x in prev_subs if not any(i.startswith("class:") for i in x.ids)]
+            subs, inherited = (named or list(prev_subs)), True  # "X is highly flammable. Keep it ...": X
         if not _states_rule(s):
             return Frame(None), subs, set()
         clauses = _clauses(s)
@@ -576,8 +579,9 @@ class Composer:
         pool = main_subs
         if refers and not inherited and prev_subs and main_subs:
             pool = [x for x in prev_subs if x.ids not in [y.ids for y in main_subs]] + main_subs
-        if len({x.ids for x in pool}) >= 2 and _incompat_cue(s, pool):
-            incompat = self._incompatibility(s, pool, tags, lead=[x for x in pool if x not in main_subs])
+        lead = [x for x in pool if x not in main_subs]
+        if len({x.ids for x in pool}) >= 2 and _incompat_cue(s, main_subs, bool(lead)):
+            incompat = self._incompatibility(s, pool, tags, lead=lead)
         if incompat is not None:
             feats.add("incompat")
             main_subs = []
@@ -803,9 +807,10 @@ _IMPERATIVE_RE = re.compile(r"^\s*(?:keep|wear|use|store|limit|stop|stay|leave|c
                             r"evacuate|halt|discard|drain|lower|raise|mix|combine|dispense|decant|spin|balance|ground|"
                             r"bond|wash|rinse|clean|weigh|tare|calibrate|avoid|ensure|do|never|always|only)\b", re.I)
 _PERMISSION_RE = re.compile(r"\b(?:may|can|could|might|will)\b(?!\s+not)", re.I)
-_LIST_HEADER_RE = re.compile(r"^\s*(?:incompatib\w*|materials\s+to\s+avoid)(?:\s+\w+){0,2}\s*:", re.I)
+_LIST_HEADER_RE = re.compile(r"^\s*(?:(?:section\s+)?\d+(?:\.\d+)*\.?\s*)?(?:incompatib\w*|materials\s+to\s+avoid)(?:\s+\w+){0,2}\s*:", re.I)
 _STOPPED_RE = re.compile(r"\b(?:rotor|centrifuge|spindle)\s+(?:has\s+|have\s+)?(?:stopped|come\s+to\s+(?:a\s+)?(?:complete\s+|full\s+)?(?:stop|rest)|"
                          r"(?:is\s+)?at\s+rest|(?:has\s+)?stopped\s+spinning|stopped\s+completely)", re.I)
+_SPINNING_RE = re.compile(r"\b(?:rotor|centrifuge|spindle)\s+(?:is\s+|are\s+)?(?:still\s+)?(?:spinning|running|turning|rotating|in\s+motion)", re.I)
 _LOCAL_NEG_RE = re.compile(r"\b(?:away\s+from|out\s+of|clear\s+of|free\s+(?:of|from)|outside(?:\s+of)?|apart\s+from|"
                            r"without|never|not|no|avoid\w*|leave|exit)\s+(?:\w+\s+){0,3}$", re.I)
 _SEG_BREAK_RE = re.compile(r";|,\s*(?:but|and|or)?\s*(?:only|always|keep|use|wear|store|collect|dispose|place|instead)\b|\bbut\b", re.I)
@@ -1033,13 +1038,12 @@ def _contains_any(subs: list[Sub], role: str) -> A.Expr:
 _LOCATION_CUE_RE = re.compile(r"\b(?:away\s+from|out\s+of|separat\w*\s+from|apart\s+from|near|next\s+to|beside|adjacent\s+to)\b", re.I)
 
 
-def _incompat_cue(s: str, subs: list[Sub]) -> bool:
+def _incompat_cue(s: str, subs: list[Sub], referent: bool = False) -> bool:
     """A mixing cue relates the substances: a mixing verb or "with", or a location cue
     ("away from") with a substance after it ("keep X and Y away from flames" is not X vs Y)."""
-    last = max(x.start for x in subs)
     for m in _INCOMPAT_RE.finditer(s):
         if _LOCATION_CUE_RE.match(s, m.start()):
-            if any(x.start > m.start() for x in subs):
+            if any(x.start > m.start() for x in subs) and (referent or any(x.start < m.start() for x in subs)):
                 return True
             continue
         return True
@@ -1138,6 +1142,23 @@ _QUANTITY_TYPE = {"concentration": "exposure_limit", "pressure": "equipment_chec
                   "angular_rate": "spill_prevention"}
 
 
+def _any_member(expr: A.Expr, classes: tuple[str, ...]) -> bool:
+    """The predicate names a substance of one of the classes (or the class itself)."""
+    from ir.registry import default_registry
+
+    reg = default_registry()
+    for sub in A.substances(expr):
+        if sub.removeprefix("class:") in classes:
+            return True
+        if not sub.startswith("class:"):
+            try:
+                if any(reg.is_member(sub, c) for c in classes):
+                    return True
+            except Exception:  # noqa: BLE001 - unknown ids belong to no class
+                pass
+    return False
+
+
 def _constraint_type(expr: A.Expr, text: str, feats: set[str], tags: set[str], signature: object = None) -> str:
     body = _body_terms(expr)
     if signature is not None:
@@ -1149,7 +1170,7 @@ def _constraint_type(expr: A.Expr, text: str, feats: set[str], tags: set[str], s
             if decl is not None and decl.quantity.value in _QUANTITY_TYPE:
                 return _QUANTITY_TYPE[decl.quantity.value]
     allf = _features(expr)
-    flammable = "'class:flammable'" in to_text(expr) or "'class:pyrophoric'" in to_text(expr)
+    flammable = _any_member(expr, ("flammable", "pyrophoric"))
     fire_words = bool(_FIRE_RE.search(text))
     storage = bool(_STORAGE_RE.search(text)) and not tags & {"pour", "transfer", "heat"}
     if "incompat" in feats:

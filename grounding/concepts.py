@@ -27,7 +27,7 @@ VERBS: list[tuple[str, tuple[str, ...]]] = [
     (r"add(?:s|ed|ing)?|addition", ("pour", "transfer")),
     (r"mix(?:es|ed|ing)?|combin(?:e|es|ed|ing)|blend(?:s|ed|ing)?|dilut(?:e|es|ed|ing|ion)", ("mix",)),
     (r"heat(?:s|ed|ing)?|warm(?:s|ed|ing)?|boil(?:s|ed|ing)?|reflux(?:es|ed|ing)?|evaporat(?:e|es|ed|ing|ion)|"
-     r"distill?(?:s|ed|ing|ation)?|hot\s*plate|heating\s+mantle", ("heat",)),
+     r"distill?(?:s|ed|ing|ation)?", ("heat",)),
     (r"stir(?:s|red|ring)?", ("stir",)),
     (r"shak(?:e|es|ing|en)|swirl(?:s|ed|ing)?|vortex(?:es|ed|ing)?|agitat(?:e|es|ed|ing)", ("shake",)),
     (r"open(?:s|ed|ing)?(?!\s+(?:flame|container|vessel|beaker|bottle|flask|jar))|uncap(?:s|ped|ping)?|"
@@ -93,6 +93,7 @@ FLAGS: list[tuple[str, Flag]] = [
      r"(?:turn|switch)\s+(?:off\s+)?(?:the\s+)?(?:hot\s*plate|heater)(?:\s+off)?", Flag("hotplate.on", False, False)),
     (r"(?:hot\s*plate|heating\s+plate|heater|heating\s+mantle)s?\s+(?:is\s+|are\s+)?(?:on|switched\s+on|turned\s+on|running|hot|energi[sz]ed)|"
      r"(?:energi[sz]ed|hot|live|switched[\s-]on|running)\s+(?:heating\s+plate|hot\s*plate|heater)|"
+     r"(?:(?<=near\s)|(?<=from\s)|(?<=beside\s))(?:an?\s+|the\s+|any\s+)?(?:operating\s+|running\s+|hot\s+|lit\s+)?(?:hot\s*plates?|heaters?|burners?)|"
      r"(?:heat|ignition)\s+sources?|sources?\s+of\s+(?:ignition|heat)|(?<=from\s)heat(?![\w-])|ignition(?!\s+temperature)|open\s+flames?|hot\s+surfaces?|sparks?|flames?|burners?|(?:near|next\s+to|beside)\s+"
      r"(?:a|the|any)\s+(?:hot\s*plate|heater)", Flag("hotplate.on", True, False)),
 ]
@@ -219,7 +220,8 @@ NEGATION_RE = re.compile(r"\b(?:never|not|no|nor|don't|do\s+not|does\s+not|must\
                          r"refrain\s+from|under\s+no\s+circumstances|is\s+not\s+permitted|are\s+not\s+permitted)\b", re.I)
 CONSEQUENCE_RE = re.compile(r"\b(?:stop\w*|halt\w*|evacuat\w*|abort\w*|ceas\w*|discontinu\w*|suspend\w*|"
                             r"shut\s+(?:down|off)|turn\s+off|leave\s+the\s+(?:area|lab|room)|withdraw\w*|"
-                            r"pause\w*|terminat\w*|end\s+the\s+(?:run|work|task)|do\s+not\s+(?:continue|proceed|start|begin))\b", re.I)
+                            r"pause\w*|terminat\w*|end\s+the\s+(?:run|work|task)|releas\w*|let\s+go|"
+                            r"do\s+not\s+(?:continue|proceed|start|begin))\b", re.I)
 GENERIC_SUBSTANCE_RE = re.compile(r"\b(?:chemicals?|liquids?|solvents?|reagents?|solutions?|materials?|substances?)\b", re.I)
 
 
