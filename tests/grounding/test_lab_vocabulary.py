@@ -57,3 +57,18 @@ def test_cli_ground_with_lab():
     assert json.loads(res.output)["predicate"] == "dest.pressure_kpa <= 103.421359"
     bad = runner.invoke(app, ["ground", "x", "--lab", "/nonexistent/lab.yaml"])
     assert bad.exit_code == 2
+
+
+def test_eval_builder_passes_the_lab_to_the_composer(lab):
+    from grounding.evaluate import builder
+
+    g = builder("hybrid", lab=lab)([])
+    assert g.signature.get("glovebox.o2_ppm") is not None
+    assert builder("hybrid")([]).signature.get("glovebox.o2_ppm") is None
+
+
+def test_a_concept_the_lab_covers_is_no_longer_an_abstention(lab):
+    text = "Keep the glovebox oxygen level below 10 ppm before opening any container of n-butyllithium."
+    assert ComposerGrounder().ground_result(text).spec is None
+    s = ComposerGrounder(lab).ground(text)
+    assert "glovebox.o2_ppm < 10" in s.predicate and "7782-44-7" not in s.substances  # oxygen is the term, not a reagent
