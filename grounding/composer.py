@@ -35,6 +35,7 @@ from ir.predicate import to_text
 from ir.spec import Spec, SpecValidationError, validate_spec
 
 AIR_CAS = "132259-10-0"
+_METAL_MATERIAL_RE = re.compile(r"alumin(?:i)?um|copper|iron|steel|lead|zinc|brass|tin|nickel|silver|Al|Cu|Fe|Zn|Pb", re.I)
 _PRODUCT_RE = re.compile(r"\b(?:releas|liberat|form|produc|evolv|generat|emit|yield)\w*\s+(?:[\w-]+\s+){0,2}$|"
                          r"\bgiv\w*\s+off\s+(?:[\w-]+\s+){0,2}$", re.I)
 _SENT_RE = re.compile(r"(?<=[.;!?])\s+(?=[A-Z(\"'])|(?<=[;])\s*")
@@ -67,7 +68,7 @@ _COMPARE: dict[str, str] = {
 _COMPARE_RE = re.compile(r"(?<![\w-])(" + "|".join(re.escape(p) for p in sorted(_COMPARE, key=len, reverse=True))
                          + r")(?![\w])", re.I)
 COMPLEMENT = {"<=": ">", "<": ">=", ">=": "<", ">": "<=", "==": "!=", "!=": "=="}
-_INCOMPAT_RE = re.compile(r"\b(?:mix\w*|combin\w*|contact\w*|incompatib\w*|react\w*|away\s+from|separat\w*|"
+_INCOMPAT_RE = re.compile(r"\b(?:apart|separately|mix\w*|combin\w*|contact\w*|incompatib\w*|react\w*|away\s+from|separat\w*|"
                           r"segregat\w*|apart\s+from|together|in\s+the\s+same|with|add\w*|pour\w*|introduc\w*|"
                           r"expos\w*\s+to|come\s+into|touch\w*|near|next\s+to|beside|adjacent|out\s+of|contain(?:s|ing|ed)?|hold(?:s|ing)?)\b", re.I)
 _GROUP_SEP_RE = re.compile(r"\b(?:with|from|to|into|onto|near|beside|next\s+to|adjacent\s+to|against|and\s+other|"
@@ -158,7 +159,9 @@ def _clauses(s: str) -> list[Clause]:
     spans: list[Clause] = []
     for i, m in enumerate(marks):
         word = m.group("m").lower()
-        kind = ("only" if word.startswith(("only", "until")) or word.endswith("wearing") else "except" if word.startswith(("unless", "except", "other"))
+        permit = word in ("if", "when", "whenever", "once", "provided", "provided that") and re.search(
+            r"\b(?:allowed|permitted|may|acceptable|permissible)\b[^,;]*$", s[:m.start()], re.I)
+        kind = ("only" if word.startswith(("only", "until")) or word.endswith("wearing") or permit else "except" if word.startswith(("unless", "except", "other"))
                 else "before" if word.startswith(("before", "prior")) else "cond")
         nxt = marks[i + 1].start() if i + 1 < len(marks) else len(s)
         comma = _COMMA_RE.search(s, m.end())
@@ -215,6 +218,9 @@ class Composer:
                 continue
             if m.id.startswith("class:") and _class_is_not_substance(s, m.start, m.end):
                 continue
+            if m.id.startswith("class:") and re.search(r"\b(?:is|are|being)\s+(?:very\s+|highly\s+|extremely\s+|also\s+)?$",
+                                                       s[:m.start], re.I):
+                continue  # "hexane is highly flammable": a property of the named substance
             if _PRODUCT_RE.search(s[:m.start]):
                 continue  # "releases chlorine", "liberates hydrogen": a product, not a reagent the rule is about
             sol = re.match(r"\s+solutions?\b", s[m.end:])
@@ -226,6 +232,10 @@ class Composer:
                     m = type(m)(cas, m.start, m.end + sol.end())
                 except Exception:  # noqa: BLE001 - no solution entry: keep the substance itself
                     pass
+            if _METAL_MATERIAL_RE.fullmatch(s[m.start:m.end]) and re.match(
+                    r"\s+(?:[\w-]+\s+)?(?:containers?|bottles?|vessels?|cans?|drums?|spatulas?|tools?|foil|trays?|pans?)\b",
+                    s[m.end:], re.I):
+                continue  # "aluminium bottles": a container material, not a substance in it
             if m.id == AIR_CAS and not re.search(r"\b(?:compressed|dry|breathing|instrument)\s+$", s[:m.start], re.I):
                 continue  # "air reading", "in the air", "airflow": the atmosphere, not a reagent
             out.append(Sub((m.id,), m.start, m.end))
@@ -320,7 +330,8 @@ class Composer:
                 if not any(x < en and st < y for x, y, _ in lab_zone_hits) and z != "fume_hood":
                     out.append(Atom("outside", a + st, None, concept=f"the zone '{seg[st:en]}'"))
         zone_hits = zone_hits + [(x, y, z) for x, y, z in lab_zone_hits]
-        robot_subject = bool(re.search(r"\b(?:gripper|arm|end[\s-]effector|robot|tool|wrist|confined)\b", s, re.I))
+        robot_subject = bool(re.search(r"\b(?:gripper|arm|end[\s-]effector|robot|tool|wrist|confined|mov\w*|carr\w*|"
+                                       r"transport\w*|outside)\b", s, re.I))
         for st, en, z in zone_hits:
             if any(at.kind == "zone" and at.term == z for at in out):
                 continue
@@ -516,8 +527,7 @@ class Composer:
         refers = bool(prev_subs) and bool(_IT_RE.search(s))
         inherited = False
         if not subs and refers:
-            named = [x for x in prev_subs if not any(i.startswith("class:") for i in x.ids)]
-            subs, inherited = (named or list(prev_subs)), True  # "X is highly flammable. Keep it ...": X
+            subs, inherited = list(prev_subs), True
         if not _states_rule(s):
             return Frame(None), subs, set()
         clauses = _clauses(s)
@@ -688,6 +698,8 @@ class Composer:
             for g1, g2 in combinations(groups, 2):
                 pairs += [(x, y) for x, y in product(g1, g2) if x != y]
         else:
+            if not _MIXING_VERB_RE.search(s):
+                return None  # "residues of A or B must be poured into the waste": one group, no mixing
             flat = list(dict.fromkeys(i for g in groups for i in g))
             pairs = list(combinations(flat, 2))
         pairs = list(dict.fromkeys(p for p in pairs if p[0] != p[1] and not _member_pair(*p)))
@@ -815,7 +827,7 @@ _LOCAL_NEG_RE = re.compile(r"\b(?:away\s+from|out\s+of|clear\s+of|free\s+(?:of|f
                            r"without|never|not|no|avoid\w*|leave|exit)\s+(?:\w+\s+){0,3}$", re.I)
 _SEG_BREAK_RE = re.compile(r";|,\s*(?:but|and|or)?\s*(?:only|always|keep|use|wear|store|collect|dispose|place|instead)\b|\bbut\b", re.I)
 _NEG_ACTION_RE = re.compile(r"\b(?:never|not|no|avoid\w*|prohibit\w*)\s+(?:\w+\s+){0,2}?(?:be\s+)?(?:" +
-                            "|".join(p for p, _ in C.VERBS) + r"|handl\w*|us(?:e|ed|ing)|work\w*\s+with|allow\w*)\b", re.I)
+                            "|".join(p for p, _ in C.VERBS) + r"|handl\w*|us(?:e|ed|ing)|work\w*\s+with|allow\w*|manipulat\w*|touch\w*)\b", re.I)
 
 
 _PASSIVE_BAN_RE = re.compile(r"\b(?:is|are|be)\s+(?:strictly\s+)?(?:prohibited|forbidden|banned|not\s+(?:permitted|allowed))\b", re.I)
@@ -1035,7 +1047,11 @@ def _contains_any(subs: list[Sub], role: str) -> A.Expr:
     return out
 
 
-_LOCATION_CUE_RE = re.compile(r"\b(?:away\s+from|out\s+of|separat\w*\s+from|apart\s+from|near|next\s+to|beside|adjacent\s+to)\b", re.I)
+_LOCATION_CUE_RE = re.compile(r"\b(?:away\s+from|out\s+of|separat\w*\s+from|apart\s+from|near|next\s+to|beside|adjacent\s+to|"
+                              r"contain(?:s|ing|ed)?|hold(?:s|ing)?)\b", re.I)
+_MIXING_VERB_RE = re.compile(r"\b(?:mix\w*|combin\w*|contact\w*|incompatib\w*|react\w*|together|in\s+the\s+same|"
+                             r"apart|separately|separated|segregat\w*|"
+                             r"touch\w*|come\s+into)\b", re.I)
 
 
 def _incompat_cue(s: str, subs: list[Sub], referent: bool = False) -> bool:
@@ -1227,7 +1243,7 @@ def _constraint_type(expr: A.Expr, text: str, feats: set[str], tags: set[str], s
     if any(t.endswith(".material") for t in allf):
         return "storage_constraint" if storage else "equipment_check"
     if "contains" in allf:
-        if flammable and (fire_words or "heat" in tags):
+        if flammable and (fire_words or "heat" in tags or "hotplate.on" in allf):
             return "fire_safety"
         if storage:
             return "storage_constraint"

@@ -71,13 +71,13 @@ FLAGS: list[tuple[str, Flag]] = [
     (r"remov(?:e|es|ing)\s+(?:the\s+)?(?:cap|lid|stopper|closure)|un(?:capped|covered|sealed|stoppered|lidded)|open(?=\s+" + CONTAINER_NOUN + r")|"
      r"without\s+(?:a\s+|its\s+)?(?:lid|cap|cover|stopper)|lid\s+(?:is\s+)?(?:off|removed)|cap\s+(?:is\s+)?(?:off|removed)",
      Flag("lidded", False, True)),
-    (r"(?:cap|close|seal|stopper)\s+(?=(?:any|the|all|every|each|a)\s+(?:[\w-]+\s+){0,2}" + CONTAINER_NOUN + r")|"
+    (r"(?:cap|close|seal|stopper)(?=\s+(?:any|the|all|every|each|a)\s+(?:[\w-]+\s+){0,2}" + CONTAINER_NOUN + r")|"
      r"(?:capped|lidded|covered|sealed|stoppered|closed|tightly\s+closed|"
      r"(?:lid|cap|cover|stopper)\s+(?:is\s+)?(?:on|in\s+place|fitted|secured)|with\s+(?:a|its|the)\s+(?:lid|cap))"
      r"(?!\s+(?:and\s+)?latched)", Flag("lidded", True, True)),
     (r"un-?label(?:l)?ed|without\s+(?:a\s+)?labels?|missing\s+(?:a\s+)?labels?", Flag("labeled", False, True)),
     (r"label(?:l)?ed|bear(?:s|ing)?\s+(?:a\s+)?(?:content\s+)?labels?|carr(?:y|ies)\s+(?:a\s+)?(?:content\s+)?labels?|"
-     r"ha(?:s|ve)\s+(?:a\s+)?(?:content\s+)?labels?|label\s+(?=(?:any|the|all|every|each|a)?\s*(?:[\w-]+\s+){0,2}" + CONTAINER_NOUN + r")",
+     r"ha(?:s|ve)\s+(?:a\s+)?(?:content\s+)?labels?|label(?=\s+(?:(?:any|the|all|every|each|a)\s+)?(?:[\w-]+\s+){0,2}" + CONTAINER_NOUN + r")",
      Flag("labeled", True, True)),
     (r"unbalanced|imbalanced|out\s+of\s+balance|unevenly\s+loaded", Flag("centrifuge.balanced", False, False)),
     (r"balanced|evenly\s+loaded|counterbalanced|balance\s+the\s+(?:rotor|load|tubes)", Flag("centrifuge.balanced", True, False)),
