@@ -77,7 +77,7 @@ _GROUP_SEP_RE = re.compile(r"\b(?:with|from|to|into|onto|near|beside|next\s+to|a
 _DIRECTIONAL_RE = re.compile(r"\b(?:add\w*|pour\w*|introduc\w*|dispens\w*|run)\b(?P<a>[^;.]{1,60}?)\b(?:to|into|onto)\b(?P<b>[^;.]{1,60})",
                              re.I)
 _STORAGE_RE = re.compile(r"\b(?:stor\w*|shel(?:f|ves|ved)|cabinet|segregat\w*|stock\w*|kept\s+in|"
-                         r"(?:keep|kept)\s+(?:\w+\s+){0,4}(?:separat\w*|apart))\b", re.I)
+                         r"(?:keep|kept)\s+(?:[\w-]+\s+){0,4}separated)\b", re.I)
 _FIRE_RE = re.compile(r"\b(?:ignition|flames?|sparks?|fire|hot\s+surfaces?|heat\s+sources?|burners?)\b", re.I)
 _WASTE_RE = re.compile(r"\b(?:waste|dispos\w*|discard\w*|drain|sink|sewer)\b", re.I)
 _CARRY_RE = re.compile(r"\b(?:carr\w*|transport\w*|mov\w*|bring\w*|convey\w*|relocat\w*|travel\w*)\b", re.I)
@@ -101,11 +101,13 @@ _REPAIRABLE = frozenset({"action.volume_ml", "action.speed_m_s", "action.force_n
 _IT_RE = re.compile(r"\b(?:it|its|them|they|this\s+\w+|these\s+\w+|such\s+\w+|the\s+(?:material|substance|reagent|"
                     r"chemical|solution|compound|product|liquid|metal|powder|salt|gas|vapou?rs?|mixture|residue|solid|"
                     r"solvent|container|bottle))\b", re.I)
+_SECTION_RE = re.compile(r"^\s*(?:section\s+)?\d+(?:\.\d+)*\.?(?:\s+[A-Za-z][A-Za-z ,/&-]{0,60})?\s*[:.-]\s+", re.I)
+_ADVISORY_ALT_RE = re.compile(r"\b(?:instead|rather\s+than|alternatively|where\s+possible|if\s+possible)\b", re.I)
 _OVERFILL_RE = re.compile(r"\b(?:overfill\w*|overflow\w*|fits?\s+(?:in|into|within)\s+the\s+(?:\w+\s+){0,2}(?:vessel|container|flask|beaker|bottle)|"
                           r"room\s+for\s+the\s+(?:whole|entire|full)\s+volume|within\s+the\s+(?:\w+\s+){0,2}(?:vessel|container)'?s?\s+capacity|"
                           r"more\s+(?:liquid\s+)?than\s+(?:the\s+)?(?:\w+\s+){0,3}can\s+hold)", re.I)
-_RELATIVE_RE = re.compile(C.CONTAINER_NOUN + r"\s+(?:that|which)\s+(?:is|are|has|have|holds?|contains?)\s+"
-                          r"(?:\w+\s+){0,3}$", re.I)
+_RELATIVE_RE = re.compile(C.CONTAINER_NOUN + r"\s+(?:(?:that|which)\s+(?:is|are|has|have|holds?|contains?)|holding|containing|"
+                          r"filled\s+(?:to|with))\s+(?:\w+\s+){0,3}$", re.I)
 _EMPTY_RE = re.compile(r"\bempty(?=\s+(?:\w+\s+)?" + C.CONTAINER_NOUN + r")", re.I)
 _HEADSPACE_WORD = re.compile(r"head\s*space|ullage", re.I)
 
@@ -173,7 +175,8 @@ def _clauses(s: str) -> list[Clause]:
         if (m.start() <= 2 or marks[0].start() <= 2) and comma and comma.start() < nxt:
             end = comma.start()
         if m.start() > 2 and not _VERB_BEFORE_RE.search(s[:m.start()]):
-            modal = re.search(r"\b(?:must|shall|should|may|is\s+limited|are\s+limited|cannot|can't)\b", s[m.end():end])
+            modal = re.search(r"\b(?:must|shall|should|may|cannot|can't|(?:is|are)\s+(?:capped|limited|restricted|kept|held|set|"
+                              r"not|never|to\s+be|required|prohibited|forbidden))\b", s[m.end():end])
             if modal:
                 end = m.end() + modal.start()
         elif m.start() <= 2 and i + 1 == len(marks) and end == nxt:
@@ -218,8 +221,9 @@ class Composer:
                 continue
             if m.id.startswith("class:") and _class_is_not_substance(s, m.start, m.end):
                 continue
-            if m.id.startswith("class:") and re.search(r"\b(?:is|are|being)\s+(?:very\s+|highly\s+|extremely\s+|also\s+)?$",
-                                                       s[:m.start], re.I):
+            if m.id.startswith("class:") and re.search(
+                    r"\b(?:is|are|being)\s+(?:an?\s+)?(?:(?:very|highly|extremely|also|strong|powerful|potent|known)\s+)*$",
+                    s[:m.start], re.I):
                 continue  # "hexane is highly flammable": a property of the named substance
             if _PRODUCT_RE.search(s[:m.start]):
                 continue  # "releases chlorine", "liberates hydrogen": a product, not a reagent the rule is about
@@ -365,7 +369,9 @@ class Composer:
             if re.match(r"\s*(?:\w+\s+){0,1}" + C.CONTAINER_NOUN + r"|\s*(?:vessels?|containers?)", after, re.I) or \
                     re.search(r"\b(?:in|into|of)\s+$", seg[:st]):
                 neg = _local_negator(seg, st, zone=True)
-                out.append(Atom("material", a + st, A.BoolLit(not neg), not neg, container="material",
+                required = bool(re.search(r"\b(?:in|into)\s+(?:an?\s+|the\s+|its\s+)?(?:[\w-]+\s+)?$", seg[:st], re.I)) and \
+                    bool(re.search(r"\b(?:stor\w*|kept|keep|collect\w*|transport\w*|carr\w*)\b", s, re.I))
+                out.append(Atom("material", a + st, A.BoolLit(not neg), not (neg or required), container="material",
                                 term=",".join(vals)))  # type: ignore[arg-type]
         for st, en, concept in C.hits(seg, _OUTSIDE_PLURAL):
             if any(x <= st < y or st <= x < en for x, y in lab_spans):
@@ -515,7 +521,9 @@ class Composer:
     # ------------------------------------------------------------------ one sentence
     def sentence(self, s: str, prev_subs: list[Sub], first: bool) -> tuple[Frame, list[Sub], set[str]]:
         """One sentence's predicate (None when it states no checkable requirement)."""
-        s = _EXPLAIN_RE.split(s, maxsplit=1)[0]
+        s = _SECTION_RE.sub("", _EXPLAIN_RE.split(s, maxsplit=1)[0])
+        if _ADVISORY_ALT_RE.search(s) and not C.NEGATION_RE.search(s):
+            return Frame(None), self.substances(s), set()  # "use a water bath instead": an alternative, not a check
         tags = _named_tags(s)
         for c in _clauses(s):
             if c.kind == "except":
@@ -830,6 +838,7 @@ _NEG_ACTION_RE = re.compile(r"\b(?:never|not|no|avoid\w*|prohibit\w*)\s+(?:\w+\s
                             "|".join(p for p, _ in C.VERBS) + r"|handl\w*|us(?:e|ed|ing)|work\w*\s+with|allow\w*|manipulat\w*|touch\w*)\b", re.I)
 
 
+_SUBJECT_NEG_RE = re.compile(r"\b(?:must|shall|may|should|can|is|are)\s+(?:not|never)\b|\bcannot\b|\bmustn't\b", re.I)
 _PASSIVE_BAN_RE = re.compile(r"\b(?:is|are|be)\s+(?:strictly\s+)?(?:prohibited|forbidden|banned|not\s+(?:permitted|allowed))\b", re.I)
 
 
@@ -844,6 +853,8 @@ def _states_rule(s: str) -> bool:
         re.search(r"\b(?:only|after|once|until|unless|provided)\b", s, re.I))
     if _PERMISSION_RE.search(s) and not (strong or limit):
         return False  # a bare permission ("capped vials may move at full speed")
+    if _PERMISSION_RE.search(s) and limit:
+        return True  # a permission under a limit or a condition ("may be opened after quenching")
     if strong or _OBLIGATION_RE.search(s):
         return True
     return not _DESCRIPTIVE_RE.search(s)
@@ -873,6 +884,9 @@ def _neg_before(s: str, pos: int, clauses: list[Clause]) -> bool:
     end = next((c.end for c in clauses if c.start <= pos < c.end), len(s))
     if _PASSIVE_BAN_RE.search(s, pos, end):
         return True
+    if not C.NEGATION_RE.search(s, start, pos) and _SUBJECT_NEG_RE.search(s, pos, end) and \
+            not _VERB_BEFORE_RE.search(s, start, pos):
+        return True  # "an unbalanced rotor must not be spun": the subject's state is what is forbidden
     last = None
     for m in C.NEGATION_RE.finditer(s, start, pos):
         last = m

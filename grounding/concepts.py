@@ -85,9 +85,9 @@ FLAGS: list[tuple[str, Flag]] = [
      r"(?:hood|exhaust|airflow|air\s*flow)\s+(?:\w+\s+)?(?:alarm|failure|fails|warning)", Flag("fume_hood.on", False, False)),
     (r"(?:running|operating|working|functioning|certified|switched-on)\s+(?:chemical\s+)?(?:fume\s+)?hood|"
      r"(?:chemical\s+)?(?:fume\s+)?hood\s+(?:is\s+)?(?:on|running|operating|switched\s+on|turned\s+on|working)|"
-     r"(?:in|inside|within|under|beneath)\s+(?:a|the)\s+(?:\w+\s+){0,2}(?:fume\s+hood|hood|fume\s+cupboard)|"
+     r"(?:in|inside|within|under|beneath)\s+(?:a|the)\s+(?:[\w-]+\s+){0,2}(?:fume\s+hood|hood|fume\s+cupboard)|"
      r"(?:use|with)\s+(?:a|the)\s+(?:chemical\s+)?fume\s+(?:hood|cupboard)|fume\s+(?:hood|cupboard)\s+(?:is\s+)?(?:required|must)|"
-     r"(?:switch|turn)\s+(?:on\s+)?the\s+(?:fume\s+)?(?:hood|exhaust)(?:\s+on)?|(?:hood|exhaust)\s+(?:is\s+)?(?:switched|turned)\s+on",
+     r"(?:switch|turn)\s+(?:on\s+)?the\s+(?:fume\s+)?(?:hood|exhaust)(?:\s+on)?|(?:hood|exhaust)\s+(?:is\s+|has\s+been\s+|was\s+)?(?:switched|turned)\s+on",
      Flag("fume_hood.on", True, False)),
     (r"(?:hot\s*plate|heating\s+plate|heater|heating\s+mantle|stirrer[\s-]+hot\s*plate)s?\s+(?:is\s+|are\s+)?(?:off|switched\s+off|turned\s+off|cold)|"
      r"(?:turn|switch)\s+(?:off\s+)?(?:the\s+)?(?:hot\s*plate|heater)(?:\s+off)?", Flag("hotplate.on", False, False)),
@@ -102,7 +102,7 @@ FLAGS: list[tuple[str, Flag]] = [
 # dimension -> [(context regex, term)], first match within the clause wins; None: default below
 NUMERIC: dict[str, list[tuple[str, str]]] = {
     "temperature": [
-        (r"set\s*point|setpoint|set\s+(?:the\s+)?(?:hot\s*plate|heating\s+plate|heater|plate)|(?:hot\s*plate|plate|heater)\s+(?:to|at)",
+        (r"set\s*point|setpoint|set\s+(?:the\s+)?(?:[\w-]+\s+){0,2}(?:hot\s*plate|heating\s+plate|heater|plate)|(?:hot\s*plate|plate|heater)\s+(?:to|at)",
          "hotplate.setpoint_c"),
         (r"hot\s*plate|heating\s+plate|plate\s+surface|heating\s+surface|surface\s+temperature|heating\s+mantle|heater", "hotplate.temperature_c"),
         (r"(?:heat|warm|boil|reflux)\w*\b(?:(?!\b(?:into|onto)\b).){0,60}?(?:above|over|beyond|past|to|exceed|higher|more|hotter|in\s+excess)|"
