@@ -1300,9 +1300,20 @@ _ORDER = ("pick", "place", "pour", "transfer", "mix", "heat", "stir", "shake", "
           "transport", "dispose", "store", "clean", "weigh")
 
 
-def _scope(ctype: str, expr: A.Expr, text: str, named: set[str]) -> list[str]:
-    from shield.compiler import TAG_PARAMS
+_MIXING_TAGS = frozenset({"pour", "transfer", "mix", "dispose"})
+TAG_PARAMS: dict[str, frozenset[str]] = {
+    "volume_ml": _MIXING_TAGS | {"clean", "weigh"},
+    "tilt_rate_deg_s": _MIXING_TAGS,
+    "target_temperature_c": frozenset({"heat", "stir", "mix"}),
+    "speed_m_s": frozenset(_ORDER),
+    "force_n": frozenset(_ORDER),
+    "tilt_deg": _MIXING_TAGS | {"transport", "shake", "clean"},
+}
+"""Which tags carry each action parameter: `shield.compiler.TAG_PARAMS` by tag name (kept here
+so grounding does not import the shield at start-up; a test checks the two agree)."""
 
+
+def _scope(ctype: str, expr: A.Expr, text: str, named: set[str]) -> list[str]:
     tags = set(named) - {"handle"}
     terms = A.terms(expr)
     if "handle" in named and not tags:  # "when handling X" names no action: every tag that handles it
@@ -1344,8 +1355,8 @@ def _scope(ctype: str, expr: A.Expr, text: str, named: set[str]) -> list[str]:
     for name in terms:
         if name.startswith("action."):
             carriers = TAG_PARAMS.get(name.removeprefix("action."))
-            if carriers and not {t.value for t in carriers} & tags:
-                tags.add(sorted(t.value for t in carriers)[0] if "pour" not in {t.value for t in carriers} else "pour")
+            if carriers and not carriers & tags:
+                tags.add(sorted(carriers)[0] if "pour" not in carriers else "pour")
     if not tags and any(t.startswith("held.") for t in terms):
         tags = {"move", "transport"}  # a rule about the held container governs carrying it
     if not tags:

@@ -193,3 +193,10 @@ def test_every_output_validates(g):
         res = g.ground_result(row["text"], row["id"])
         if res.spec is not None:
             validate_spec(res.spec)
+
+
+def test_tag_carriers_agree_with_the_shield():
+    from grounding.composer import TAG_PARAMS
+    from shield.compiler import TAG_PARAMS as SHIELD
+
+    assert {k: {t.value for t in v} for k, v in SHIELD.items()} == {k: set(v) for k, v in TAG_PARAMS.items()}
