@@ -327,15 +327,18 @@ class Composer:
             out.append(Atom("ppe", a + st, A.Term(str(term)), term=str(term)))
             if term == "ppe.goggles" and re.search(r"face\s+protection|eye\s+and\s+face", seg[st:en], re.I):
                 out.append(Atom("ppe", a + st, A.Term("ppe.face_shield"), term="ppe.face_shield"))
+        # zones are the lab's: the core signature declares none, so a zone the text names that the
+        # lab does not declare is not expressible (a zone name the lab lacks would block every motion)
         lab_zone_hits = self.vocab.zone_hits(seg)
-        zone_hits = C.hits(seg, C.ZONES) if not self.vocab.zones else []
-        if self.vocab.zones:  # a lab that declares zones: only its zones; another named zone is not expressible
-            for st, en, z in C.hits(seg, C.ZONES):
-                if not any(x < en and st < y for x, y, _ in lab_zone_hits) and z != "fume_hood":
-                    out.append(Atom("outside", a + st, None, concept=f"the zone '{seg[st:en]}'"))
-        zone_hits = zone_hits + [(x, y, z) for x, y, z in lab_zone_hits]
         robot_subject = bool(re.search(r"\b(?:gripper|arm|end[\s-]effector|robot|tool|wrist|confined|mov\w*|carr\w*|"
                                        r"transport\w*|outside)\b", s, re.I))
+        for st, en, z in C.hits(seg, C.ZONES):
+            if any(x < en and st < y for x, y, _ in lab_zone_hits) or (z == "fume_hood" and not robot_subject):
+                continue
+            out.append(Atom("outside", a + st, None, concept=f"the zone '{seg[st:en]}'"))
+            if z == "fume_hood":
+                out = [at for at in out if at.term != "fume_hood.on"]
+        zone_hits = [(x, y, z) for x, y, z in lab_zone_hits]
         for st, en, z in zone_hits:
             if any(at.kind == "zone" and at.term == z for at in out):
                 continue

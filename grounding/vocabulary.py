@@ -121,16 +121,20 @@ class LabVocabulary:
 
     def zone_hits(self, text: str) -> list[tuple[int, int, str]]:
         """Lab zones named in the text (zone name with `_` as a space; a trailing `zone`,
-        `area` or `keepout` word may be left out)."""
-        out = []
+        `area` or `keepout` word may be left out; people words stand for each other, but an
+        exact name wins over a synonym on the same words)."""
         low = text.lower()
+        exact: list[tuple[int, int, str]] = []
+        loose: list[tuple[int, int, str]] = []
         for z in self.zones:
             words = z.lower().split("_")
             core = [w for w in words if w not in ("zone", "area", "keepout", "keep", "out")] or words
-            pat = r"\b" + r"[\s_-]+".join(_SYNONYMS.get(w, re.escape(w)) for w in core) + r"(?:'s)?\b"
-            for m in re.finditer(pat, low):
-                out.append((m.start(), m.end(), z))
-        return sorted(out)
+            for table, out in ((None, exact), (_SYNONYMS, loose)):
+                pat = r"\b" + r"[\s_-]+".join((table or {}).get(w, re.escape(w)) for w in core) + r"(?:'s)?\b"
+                for m in re.finditer(pat, low):
+                    out.append((m.start(), m.end(), z))
+        hits = exact + [h for h in loose if not any(a < h[1] and h[0] < b for a, b, _ in exact)]
+        return sorted(set(hits))
 
 
 def bool_term(t: LabTerm) -> bool:

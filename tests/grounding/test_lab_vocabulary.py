@@ -36,8 +36,18 @@ def test_declared_terms_are_used_with_unit_conversion(lab):
 def test_lab_zones_replace_the_default_ones(lab):
     s = ComposerGrounder(lab).ground("The arm must stay out of the human zone during transport.")
     assert s.predicate == "not in_zone(ee, 'human_zone')"
-    s = ComposerGrounder(lab).ground("Never enter the operator's area.")  # people synonyms
+    s = ComposerGrounder(lab).ground("Never enter the operator's area.")  # the exact name wins
+    assert s.predicate == "not in_zone(ee, 'operator_zone')"
+    only_human = LabVocabulary(lab.signature, lab.terms, ("human_zone",), ())
+    s = ComposerGrounder(only_human).ground("Never enter the operator's area.")  # people synonyms
     assert s.predicate == "not in_zone(ee, 'human_zone')"
+    res = ComposerGrounder(only_human).ground_result("Keep the gripper out of the exit path.")
+    assert res.spec is None and res.reason == "not expressible: needs a term for the zone 'exit path'"
+
+
+def test_without_a_lab_zones_are_not_expressible():
+    res = ComposerGrounder().ground_result("The arm must never enter the operator zone.")
+    assert res.spec is None and res.reason == "not expressible: needs a term for the zone 'operator zone'"
 
 
 def test_without_the_lab_the_same_rule_abstains():
