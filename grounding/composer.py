@@ -335,10 +335,18 @@ class Composer:
         for st, en, z in C.hits(seg, C.ZONES):
             if any(x < en and st < y for x, y, _ in lab_zone_hits) or (z == "fume_hood" and not robot_subject):
                 continue
+            if z in self.vocab.zones:  # a well-known zone phrase ("heating station") for a zone the lab declares
+                lab_zone_hits.append((st, en, str(z)))
+                continue
             out.append(Atom("outside", a + st, None, concept=f"the zone '{seg[st:en]}'"))
             if z == "fume_hood":
                 out = [at for at in out if at.term != "fume_hood.on"]
-        zone_hits = [(x, y, z) for x, y, z in lab_zone_hits]
+        device_flags = [(at.start - a, at.term) for at in out if at.kind == "flag" and at.term.split(".")[0] in
+                        ("fume_hood", "hotplate", "centrifuge")]
+        # a lab zone named like a device ("fume_hood"): the zone only when the robot's position is meant
+        zone_hits = [(x, y, z) for x, y, z in lab_zone_hits
+                     if robot_subject or not (any(z.startswith(t.split(".")[0]) for _, t in device_flags)
+                                              or re.search(r"hood|hot\s*plate|centrifuge", seg[x:y], re.I))]
         for st, en, z in zone_hits:
             if any(at.kind == "zone" and at.term == z for at in out):
                 continue
