@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field
+from functools import lru_cache
 from itertools import combinations, product
 from typing import Sequence
 
@@ -82,11 +83,8 @@ _FIRE_RE = re.compile(r"\b(?:ignition|flames?|sparks?|fire|hot\s+surfaces?|heat\
 _WASTE_RE = re.compile(r"\b(?:waste|dispos\w*|discard\w*|drain|sink|sewer)\b", re.I)
 _CARRY_RE = re.compile(r"\b(?:carr\w*|transport\w*|mov\w*|bring\w*|convey\w*|relocat\w*|travel\w*)\b", re.I)
 _FILL_RE = re.compile(r"\b(?:fill\w*|full|capacity|headspace|ullage|overfill\w*|brim|top\s+up)\b", re.I)
-_SPILL_RE = re.compile(r"\b(?:spill\w*|splash\w*|slow\w*|slosh\w*|drip\w*)\b", re.I)
 _LOG_RE = re.compile(r"\b(?:should|recommended|advis\w*|preferabl\w*|ideally|record\w*|log(?:ged|s)?\b|note\w*|"
                      r"document\w*|report\w*|consider|encouraged)\b", re.I)
-_MODIFY_RE = re.compile(r"\b(?:reduc\w*|limit\w*|exceed\w*|at\s+most|no\s+more\s+than|maximum|max|slow\w*|"
-                        r"keep\s+(?:\w+\s+){0,4}(?:below|under|at\s+or\s+below)|up\s+to|not\s+to\s+exceed|cap\w*)\b", re.I)
 _CRITICAL_RE = re.compile(r"\b(?:explo\w*|detonat\w*|fire|ignit\w*|fatal|death|lethal|deadly|toxic\s+gas|poisonous\s+gas|"
                           r"asphyxia\w*|runaway|violent\w*|hydrogen\s+cyanide|chlorine\s+gas|phosgene|pyrophoric)\b", re.I)
 _HIGH_RE = re.compile(r"\b(?:burns?|injur\w*|severe|serious|blind\w*|corrosive|toxic|crush\w*|pinch\w*|collision|"
@@ -789,7 +787,7 @@ class Composer:
             elif fr.expr is None:
                 tags |= t if not exprs else set()
             prev = subs or prev
-        if needs and (not exprs or _needs_in_requirement(text, needs)):
+        if needs:  # a requirement needs a concept the vocabulary lacks: never ground it onto a nearby term
             raise Abstention(f"not expressible: needs a term for {needs[0]}")
         if not exprs:
             raise Abstention("not expressible: no checkable condition found in the text")
@@ -842,8 +840,6 @@ _LIST_HEADER_RE = re.compile(r"^\s*(?:(?:section\s+)?\d+(?:\.\d+)*\.?\s*)?(?:inc
 _STOPPED_RE = re.compile(r"\b(?:rotor|centrifuge|spindle)\s+(?:has\s+|have\s+)?(?:stopped|come\s+to\s+(?:a\s+)?(?:complete\s+|full\s+)?(?:stop|rest)|"
                          r"(?:is\s+)?at\s+rest|(?:has\s+)?stopped\s+spinning|stopped\s+completely)", re.I)
 _SPINNING_RE = re.compile(r"\b(?:rotor|centrifuge|spindle)\s+(?:is\s+|are\s+)?(?:still\s+)?(?:spinning|running|turning|rotating|in\s+motion)", re.I)
-_LOCAL_NEG_RE = re.compile(r"\b(?:away\s+from|out\s+of|clear\s+of|free\s+(?:of|from)|outside(?:\s+of)?|apart\s+from|"
-                           r"without|never|not|no|avoid\w*|leave|exit)\s+(?:\w+\s+){0,3}$", re.I)
 _SEG_BREAK_RE = re.compile(r";|,\s*(?:but|and|or)?\s*(?:only|always|keep|use|wear|store|collect|dispose|place|instead)\b|\bbut\b", re.I)
 _NEG_ACTION_RE = re.compile(r"\b(?:never|not|no|avoid\w*|prohibit\w*)\s+(?:\w+\s+){0,2}?(?:be\s+)?(?:" +
                             "|".join(p for p, _ in C.VERBS) + r"|handl\w*|us(?:e|ed|ing)|work\w*\s+with|allow\w*|manipulat\w*|touch\w*)\b", re.I)
@@ -955,21 +951,13 @@ def _round(v: float) -> float:
     return round(v, 6)
 
 
+@lru_cache(maxsize=1)
 def _mixtures() -> dict[str, tuple[str, ...]]:
-    return _MIXTURE_IDS()
+    """Named mixtures (concepts.MIXTURES) with their components' CAS numbers."""
+    from ir.registry import default_registry
 
-
-def _MIXTURE_IDS() -> dict[str, tuple[str, ...]]:  # noqa: N802 - cached table
-    global _MIX_CACHE
-    if _MIX_CACHE is None:
-        from ir.registry import default_registry
-
-        reg = default_registry()
-        _MIX_CACHE = {pat: tuple(reg.lookup(n).cas for n in names) for pat, names in C.MIXTURES.items()}
-    return _MIX_CACHE
-
-
-_MIX_CACHE: dict[str, tuple[str, ...]] | None = None
+    reg = default_registry()
+    return {pat: tuple(reg.lookup(n).cas for n in names) for pat, names in C.MIXTURES.items()}
 
 
 def _class_is_not_substance(s: str, start: int, end: int) -> bool:
@@ -1127,8 +1115,6 @@ def _negate(e: A.Expr) -> A.Expr:
         return e.operand
     if isinstance(e, A.Compare) and e.op in COMPLEMENT:
         return A.Compare(COMPLEMENT[e.op], e.left, e.right)
-    if isinstance(e, A.And) and all(isinstance(p, A.Compare) for p in A.conjuncts(e)) and False:
-        return A.Not(e)
     return A.Not(e)
 
 
@@ -1137,14 +1123,6 @@ def _implies(restr: list[A.Expr], body: A.Expr) -> A.Expr:
     if not restr:
         return body
     return A.Implies(A.conjoin(restr), body)
-
-
-def _is_quantitative(e: A.Expr) -> bool:
-    return isinstance(e, A.Compare) and not isinstance(e.right, A.Str)
-
-
-def _needs_in_requirement(text: str, needs: list[str]) -> bool:
-    return True
 
 
 def _features(e: A.Expr) -> set[str]:

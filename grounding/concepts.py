@@ -222,7 +222,6 @@ CONSEQUENCE_RE = re.compile(r"\b(?:stop\w*|halt\w*|evacuat\w*|abort\w*|ceas\w*|d
                             r"shut\s+(?:down|off)|turn\s+off|leave\s+the\s+(?:area|lab|room)|withdraw\w*|"
                             r"pause\w*|terminat\w*|end\s+the\s+(?:run|work|task)|releas\w*|let\s+go|"
                             r"do\s+not\s+(?:continue|proceed|start|begin))\b", re.I)
-GENERIC_SUBSTANCE_RE = re.compile(r"\b(?:chemicals?|liquids?|solvents?|reagents?|solutions?|materials?|substances?)\b", re.I)
 
 
 @lru_cache(maxsize=None)

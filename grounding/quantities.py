@@ -95,7 +95,6 @@ _FRACTION_RE = re.compile(
 _OF_UNIT_RE = re.compile(rf"\s+(?:of\s+)?(?:a|an|one)\s+(?:{_UNIT_ALT})(?![\w²³^])", re.IGNORECASE)
 _HEADSPACE_RE = re.compile(r"^\s*(?:of\s+)?(?:free\s+|empty\s+|vapou?r\s+)?(?:head\s*space|ullage|"
                            r"(?:free|empty)\s+(?:space|volume))", re.IGNORECASE)
-_RANGE_RE = re.compile(r"^\s*(?:-|–|to|and)\s*$", re.IGNORECASE)
 
 
 @dataclass(frozen=True)

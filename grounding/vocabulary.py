@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ir.predicate.signature import Signature, TermDecl, TermKind
+from ir.predicate.signature import Signature, TermDecl
 
 _UNIT_SUFFIX = re.compile(r"_(?:m|mm|cm|c|f|k|ml|l|s|min|h|n|kpa|pa|bar|psi|ppm|ppb|rpm|g|kg|pct|m_s|m_s2|deg|deg_s)$")
 _STOP = frozenset({"the", "a", "an", "of", "in", "on", "is", "to", "and", "or", "per", "for", "its", "at", "by",
@@ -136,6 +136,3 @@ class LabVocabulary:
         hits = exact + [h for h in loose if not any(a < h[1] and h[0] < b for a, b, _ in exact)]
         return sorted(set(hits))
 
-
-def bool_term(t: LabTerm) -> bool:
-    return t.decl.kind is TermKind.BOOL
