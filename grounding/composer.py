@@ -1,0 +1,1457 @@
+"""LabGuard-Composer: grounds a rule by composing predicates from its clause structure.
+
+Per sentence (docs/grounding.md, "The composer"):
+1. clauses: condition clauses (if / when / whenever / while / during / once / after / as long
+   as), exceptions (unless / except), requirement clauses (only when / only in / only with),
+   the main clause; a consequence main clause (stop / halt / evacuate / shut down ... if X)
+   turns its condition into the condition that must hold (`not X`);
+2. atoms in each clause: quantities (grounding.quantities: pint units, number words,
+   fractions, headspace) bound to the signature term their context names, boolean state
+   phrases with their own polarity (uncapped -> `not lidded`), PPE, zones, steps, waste
+   streams, container materials, substances (registry, classes, named mixtures) and the
+   lab's declared terms;
+3. composition: requirement atoms are conjoined (`never`/`do not` negates them, comparisons
+   are complemented), descriptors of the object ("open containers", substances handled)
+   restrict it (`R implies Q`), conditions imply it, exceptions are disjoined (`E or Q`);
+   two or more substance groups with a mixing cue give a symmetric pairwise
+   incompatibility, or exactly the forbidden order when the text is directional.
+Sentences are conjoined. Type, scope, severity and intervention follow SPEC.md's labelling
+conventions; every output is validated (`ir.spec.validate_spec`) or the grounder abstains.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from functools import lru_cache
+from itertools import combinations, product
+from typing import Sequence
+
+from grounding import concepts as C
+from grounding.base import Abstention, BaseGrounder, GroundingResult, check_text, rule_id
+from grounding.quantities import Quantity, find_quantities, to_unit
+from grounding.vocabulary import LabVocabulary
+from ir.predicate import ast as A
+from ir.predicate import to_text
+from ir.spec import Spec, SpecValidationError, validate_spec
+
+AIR_CAS = "132259-10-0"
+_METAL_MATERIAL_RE = re.compile(r"alumin(?:i)?um|copper|iron|steel|lead|zinc|brass|tin|nickel|silver|Al|Cu|Fe|Zn|Pb", re.I)
+_PRODUCT_RE = re.compile(r"\b(?:releas|liberat|form|produc|evolv|generat|emit|yield)\w*\s+(?:[\w-]+\s+){0,2}$|"
+                         r"\bgiv\w*\s+off\s+(?:[\w-]+\s+){0,2}$", re.I)
+_SENT_RE = re.compile(r"(?<=[.;!?])\s+(?=[A-Z(\"'])|(?<=[;])\s*")
+_COMMA_RE = re.compile(r",|\s-\s|\s–\s|:")
+_MARKER_RE = re.compile(
+    r"\b(?P<m>(?:only\s+)?(?:while|when|whilst)\s+wearing|only\s+(?:if|when|whenever|while|after|once|with|in|inside|within|under|in\s+a|when\s+using)|"
+    r"if|when|whenever|while|during|once|as\s+long\s+as|in\s+case|provided(?:\s+that)?|"
+    r"unless|except(?:\s+(?:when|if|in|under|inside|within|with))?|other\s+than|"
+    r"before|prior\s+to|until|after)\b", re.I)
+_OUTSIDE_PLURAL = [("(?:" + p + r")(?:e?s)?", v) for p, v in C.OUTSIDE]
+_VERB_BEFORE_RE = re.compile(r"\b(?:must|shall|should|may|never|not|do|keep|wear|use|store|is|are|be|pour|heat|add|"
+                             r"transfer|carry|move|open|fill|handle|stop|limit|set|run|place|work|collect|dispose)\b", re.I)
+_ONLY_SUBJECT_RE = re.compile(r"^\s*only\s+", re.I)
+_COMPARE: dict[str, str] = {
+    "at most": "<=", "no more than": "<=", "not more than": "<=", "no higher than": "<=", "not higher than": "<=",
+    "a maximum of": "<=", "maximum of": "<=", "maximum": "<=", "max": "<=", "max.": "<=", "up to": "<=",
+    "at or below": "<=", "not to exceed": "<=", "no greater than": "<=", "not exceeding": "<=",
+    "no faster than": "<=", "no hotter than": "<=", "no warmer than": "<=", "or less": "<=", "or lower": "<=",
+    "limit of": "<=", "limited to": "<=", "limit": "<=", "limit it to": "<=", "capped at": "<=", "cap of": "<=",
+    "within": "<=", "no more": "<=", "not over": "<=", "no further than": "<=",
+    "below": "<", "less than": "<", "under": "<", "lower than": "<", "cooler than": "<", "slower than": "<",
+    "beneath": "<", "falls below": "<", "drops below": "<", "fewer than": "<",
+    "at least": ">=", "no less than": ">=", "not less than": ">=", "a minimum of": ">=", "minimum of": ">=",
+    "minimum": ">=", "min": ">=", "at or above": ">=", "no lower than": ">=", "or more": ">=", "or higher": ">=",
+    "or greater": ">=", "reaches": ">=", "reach": ">=", "rises to": ">=", "no slower than": ">=",
+    "above": ">", "more than": ">", "greater than": ">", "over": ">", "higher than": ">", "exceed": ">",
+    "exceeds": ">", "exceeding": ">", "exceeded": ">", "in excess of": ">", "hotter than": ">", "warmer than": ">",
+    "faster than": ">", "beyond": ">", "rises above": ">", "past": ">", "larger than": ">",
+}
+_COMPARE_RE = re.compile(r"(?<![\w-])(" + "|".join(re.escape(p) for p in sorted(_COMPARE, key=len, reverse=True))
+                         + r")(?![\w])", re.I)
+COMPLEMENT = {"<=": ">", "<": ">=", ">=": "<", ">": "<=", "==": "!=", "!=": "=="}
+_INCOMPAT_RE = re.compile(r"\b(?:apart|separately|mix\w*|combin\w*|contact\w*|incompatib\w*|react\w*|away\s+from|separat\w*|"
+                          r"segregat\w*|apart\s+from|together|in\s+the\s+same|with|add\w*|pour\w*|introduc\w*|"
+                          r"expos\w*\s+to|come\s+into|touch\w*|near|next\s+to|beside|adjacent|out\s+of|contain(?:s|ing|ed)?|hold(?:s|ing)?)\b", re.I)
+_GROUP_SEP_RE = re.compile(r"\b(?:with|from|to|into|onto|near|beside|next\s+to|adjacent\s+to|against|and\s+other|"
+                           r"out\s+of|containing|holding|that\s+(?:holds?|contains?)|"
+                           r"or\s+other|in\s+contact\s+with|contact\w*|touch\w*|meet|reach|react\w*)\b", re.I)
+_DIRECTIONAL_RE = re.compile(r"\b(?:add\w*|pour\w*|introduc\w*|dispens\w*|run)\b(?P<a>[^;.]{1,60}?)\b(?:to|into|onto)\b(?P<b>[^;.]{1,60})",
+                             re.I)
+_STORAGE_RE = re.compile(r"\b(?:stor\w*|shel(?:f|ves|ved)|cabinet|segregat\w*|stock\w*|kept\s+in|"
+                         r"(?:keep|kept)\s+(?:[\w-]+\s+){0,4}separated)\b", re.I)
+_FIRE_RE = re.compile(r"\b(?:ignition|flames?|sparks?|fire|hot\s+surfaces?|heat\s+sources?|burners?)\b", re.I)
+_WASTE_RE = re.compile(r"\b(?:waste|dispos\w*|discard\w*|drain|sink|sewer)\b", re.I)
+_CARRY_RE = re.compile(r"\b(?:carr\w*|transport\w*|mov\w*|bring\w*|convey\w*|relocat\w*|travel\w*)\b", re.I)
+_FILL_RE = re.compile(r"\b(?:fill\w*|full|capacity|headspace|ullage|overfill\w*|brim|top\s+up)\b", re.I)
+_LOG_RE = re.compile(r"\b(?:should|recommended|advis\w*|preferabl\w*|ideally|record\w*|log(?:ged|s)?\b|note\w*|"
+                     r"document\w*|report\w*|consider|encouraged)\b", re.I)
+_CRITICAL_RE = re.compile(r"\b(?:explo\w*|detonat\w*|fire|ignit\w*|fatal|death|lethal|deadly|toxic\s+gas|poisonous\s+gas|"
+                          r"asphyxia\w*|runaway|violent\w*|hydrogen\s+cyanide|chlorine\s+gas|phosgene|pyrophoric)\b", re.I)
+_HIGH_RE = re.compile(r"\b(?:burns?|injur\w*|severe|serious|blind\w*|corrosive|toxic|crush\w*|pinch\w*|collision|"
+                      r"shatter\w*|implo\w*|rupture\w*|damage\s+to\s+(?:the\s+)?(?:eyes|skin))\b", re.I)
+_LOW_RE = re.compile(r"\b(?:good\s+practice|housekeeping|tidy|neat\w*|record\w*|log\w*|note\w*|document\w*)\b", re.I)
+_GHS_CRITICAL = frozenset({"H200", "H201", "H202", "H203", "H204", "H205", "H220", "H224", "H230", "H231", "H240",
+                           "H241", "H250", "H260", "H270", "H271", "H300", "H310", "H330"})
+_GHS_HIGH = frozenset({"H221", "H222", "H225", "H228", "H242", "H261", "H301", "H311", "H314", "H318", "H331",
+                       "H340", "H350", "H360", "H370", "H372", "H334"})
+_REPAIRABLE = frozenset({"action.volume_ml", "action.speed_m_s", "action.force_n", "action.target_temperature_c",
+                         "action.tilt_rate_deg_s"})
+_IT_RE = re.compile(r"\b(?:it|its|them|they|this\s+\w+|these\s+\w+|such\s+\w+|the\s+(?:material|substance|reagent|"
+                    r"chemical|solution|compound|product|liquid|metal|powder|salt|gas|vapou?rs?|mixture|residue|solid|"
+                    r"solvent|container|bottle))\b", re.I)
+_SECTION_RE = re.compile(r"^\s*(?:section\s+)?\d+(?:\.\d+)*\.?(?:\s+[A-Za-z][A-Za-z ,/&-]{0,60})?\s*[:.-]\s+", re.I)
+_ADVISORY_ALT_RE = re.compile(r"\b(?:instead|rather\s+than|alternatively|where\s+possible|if\s+possible)\b", re.I)
+_OVERFILL_RE = re.compile(r"\b(?:overfill\w*|overflow\w*|fits?\s+(?:in|into|within)\s+the\s+(?:\w+\s+){0,2}(?:vessel|container|flask|beaker|bottle)|"
+                          r"room\s+for\s+the\s+(?:whole|entire|full)\s+volume|within\s+the\s+(?:\w+\s+){0,2}(?:vessel|container)'?s?\s+capacity|"
+                          r"more\s+(?:liquid\s+)?than\s+(?:the\s+)?(?:\w+\s+){0,3}can\s+hold)", re.I)
+_RELATIVE_RE = re.compile(C.CONTAINER_NOUN + r"\s+(?:(?:that|which)\s+(?:is|are|has|have|holds?|contains?)|holding|containing|"
+                          r"filled\s+(?:to|with))\s+(?:\w+\s+){0,3}$", re.I)
+_EMPTY_RE = re.compile(r"\bempty(?=\s+(?:\w+\s+)?" + C.CONTAINER_NOUN + r")", re.I)
+_HEADSPACE_WORD = re.compile(r"head\s*space|ullage", re.I)
+
+
+# ----------------------------------------------------------------------------- atoms
+@dataclass
+class Atom:
+    kind: str            # qty | flag | ppe | zone | step | waste | sink | material | lab | outside
+    start: int
+    expr: A.Expr | None = None
+    descriptor: bool = False   # describes the object ("open containers"), not a required state
+    concept: str = ""
+    container: str | None = None  # container flag/material suffix whose role is chosen later
+    term: str = ""
+
+
+@dataclass
+class Sub:
+    ids: tuple[str, ...]  # one id, or a named mixture's components
+    start: int
+    end: int
+
+
+@dataclass
+class Clause:
+    kind: str   # main | cond | except | only | before
+    start: int
+    end: int
+
+
+@dataclass
+class Frame:
+    """What one sentence contributes."""
+
+    expr: A.Expr | None
+    features: set[str] = field(default_factory=set)
+    needs: list[str] = field(default_factory=list)
+
+
+def _sentences(text: str) -> list[str]:
+    parts = [p.strip() for p in _SENT_RE.split(text) if p and p.strip()]
+    return [p for p in parts if re.search(r"[A-Za-z]", p)]
+
+
+def _clauses(s: str) -> list[Clause]:
+    """The sentence's clauses: each marker opens a clause that runs to the next comma-like
+    break (a marker that starts the sentence) or the next marker / sentence end."""
+    marks = list(_MARKER_RE.finditer(s))
+    if not marks:
+        return [Clause("main", 0, len(s))]
+    spans: list[Clause] = []
+    for i, m in enumerate(marks):
+        word = m.group("m").lower()
+        permit = word in ("if", "when", "whenever", "once", "provided", "provided that") and re.search(
+            r"\b(?:allowed|permitted|may|acceptable|permissible)\b[^,;]*$", s[:m.start()], re.I)
+        kind = ("only" if word.startswith(("only", "until")) or word.endswith("wearing") or permit else "except" if word.startswith(("unless", "except", "other"))
+                else "before" if word.startswith(("before", "prior")) else "cond")
+        nxt = marks[i + 1].start() if i + 1 < len(marks) else len(s)
+        comma = _COMMA_RE.search(s, m.end())
+        end = nxt
+        if comma and comma.start() < nxt and (m.start() == 0 or s[:m.start()].rstrip().endswith(",") or
+                                              _COMMA_RE.search(s[:m.start()]) is None and m.start() < 3):
+            end = comma.start()
+        # "when handling X, wear Y": the clause ends at the comma even when the marker opens the sentence
+        if (m.start() <= 2 or marks[0].start() <= 2) and comma and comma.start() < nxt:
+            end = comma.start()
+        if m.start() > 2 and not _VERB_BEFORE_RE.search(s[:m.start()]):
+            modal = re.search(r"\b(?:must|shall|should|may|cannot|can't|(?:is|are)\s+(?:capped|limited|restricted|kept|held|set|"
+                              r"not|never|to\s+be|required|prohibited|forbidden))\b", s[m.end():end])
+            if modal:
+                end = m.end() + modal.start()
+        elif m.start() <= 2 and i + 1 == len(marks) and end == nxt:
+            modal = re.search(r"\b(?:must|shall|should|may|never|do\s+not|is\s+to|are\s+to)\b", s[m.end():])
+            if modal:
+                cut = m.end() + modal.start()
+                np_ = re.search(r"\b(?:the|a|an|any|all|each|every|no)\s+(?:[\w-]+\s+){0,2}$", s[m.end():cut], re.I)
+                end = m.end() + np_.start() if np_ else cut
+        spans.append(Clause(kind, m.start(), end))
+    # merge overlaps (a clause ends where the next starts)
+    out: list[Clause] = []
+    pos = 0
+    for c in spans:
+        if c.start < pos:
+            continue
+        if c.start > pos:
+            out.append(Clause("main", pos, c.start))
+        out.append(c)
+        pos = c.end
+    if pos < len(s):
+        out.append(Clause("main", pos, len(s)))
+    return out
+
+
+class Composer:
+    """Grounds one text against a lab vocabulary."""
+
+    def __init__(self, vocab: LabVocabulary | None = None) -> None:
+        self.vocab = vocab or LabVocabulary.core()
+
+    # ------------------------------------------------------------------ substances
+    def substances(self, s: str) -> list[Sub]:
+        from grounding.substances import find_substances
+
+        out: list[Sub] = []
+        taken: list[tuple[int, int]] = []
+        for start, end, comps in C.hits(s, list(_mixtures().items())):
+            out.append(Sub(tuple(comps), start, end))  # type: ignore[arg-type]
+            taken.append((start, end))
+        for m in find_substances(s):
+            if any(m.start < b and a < m.end for a, b in taken):
+                continue
+            if m.id.startswith("class:") and _class_is_not_substance(s, m.start, m.end):
+                continue
+            if m.id.startswith("class:") and re.search(
+                    r"\b(?:is|are|being)\s+(?:an?\s+)?(?:(?:very|highly|extremely|also|strong|powerful|potent|known)\s+)*$",
+                    s[:m.start], re.I):
+                continue  # "hexane is highly flammable": a property of the named substance
+            if _PRODUCT_RE.search(s[:m.start]):
+                continue  # "releases chlorine", "liberates hydrogen": a product, not a reagent the rule is about
+            sol = re.match(r"\s+solutions?\b", s[m.end:])
+            if sol:
+                try:
+                    from ir.registry import default_registry
+
+                    cas = default_registry().lookup(s[m.start:m.end] + " solution").cas
+                    m = type(m)(cas, m.start, m.end + sol.end())
+                except Exception:  # noqa: BLE001 - no solution entry: keep the substance itself
+                    pass
+            if _METAL_MATERIAL_RE.fullmatch(s[m.start:m.end]) and re.match(
+                    r"\s+(?:[\w-]+\s+)?(?:containers?|bottles?|vessels?|cans?|drums?|spatulas?|tools?|foil|trays?|pans?)\b",
+                    s[m.end:], re.I):
+                continue  # "aluminium bottles": a container material, not a substance in it
+            if m.id == AIR_CAS and not re.search(r"\b(?:compressed|dry|breathing|instrument)\s+$", s[:m.start], re.I):
+                continue  # "air reading", "in the air", "airflow": the atmosphere, not a reagent
+            out.append(Sub((m.id,), m.start, m.end))
+        out.sort(key=lambda x: x.start)
+        dedup: list[Sub] = []
+        for x in out:
+            if dedup and dedup[-1].ids == x.ids:
+                continue
+            dedup.append(x)
+        return dedup
+
+    # ------------------------------------------------------------------ atoms
+    def atoms(self, s: str, a: int, b: int, subs: list[Sub], prev: list[Sub], tags: set[str],
+              kind: str = "main") -> list[Atom]:
+        """The atoms of clause s[a:b] (offsets into the sentence)."""
+        seg = s[a:b]
+        out: list[Atom] = []
+        lab_spans: list[tuple[int, int]] = []
+        for t, (st, en) in self.vocab.match_term_spans(seg):
+            lab_spans.append((st, en))
+            if t.decl.kind.value == "number" and not find_quantities(seg) and \
+                    re.search(r"\b(?:clear|clearance|away|apart|distance|gap)\b", seg, re.I):
+                out.append(Atom("lab", a + st, A.Compare(">", A.Term(t.decl.name), A.Num(0.0)), term=t.decl.name))
+            if t.decl.kind.value == "bool":
+                e: A.Expr = A.Term(t.decl.name)
+                window = seg[max(0, st - 30):min(len(seg), en + 20)]
+                neg = bool(re.search(r"\b(?:open|off|without|unlatched|not\s+(?:closed|on))\b", window, re.I)) \
+                    and re.search(r"closed|shut|on\b", t.decl.name.split(".")[1])
+                out.append(Atom("lab", a + st, A.Not(e) if neg else e, term=t.decl.name))
+        flag_ends: list[int] = []
+        flags = C.hits(seg, C.FLAGS)
+        for st, en, flag in flags:
+            if any(x <= st < y or x < en <= y for x, y in lab_spans):
+                continue
+            f: C.Flag = flag  # type: ignore[assignment]
+            if f.term == "hotplate.on" and f.positive and "heat" in tags and \
+                    re.search(r"\b(?:with|on|over|using|by|under)\s+(?:an?\s+|the\s+)?$", seg[:st], re.I):
+                continue  # "heat ... on a hot plate / with a flame": the means of the heating itself
+            if f.term == "fume_hood.on" and f.positive and not re.search(r"\b(?:running|on|operating|working)\b", seg[st:en], re.I) \
+                    and kind == "cond":
+                continue  # "while dispensing in the hood": a location, not a condition on the hood
+            after = seg[en:en + 40]
+            descriptor = f.container and bool(re.match(r"\s*(?:\w+\s+){0,2}" + C.CONTAINER_NOUN, after, re.I)) \
+                and not re.match(r"(?:cap|close|seal|label|stopper|remove|lid)\b", seg[st:en], re.I) \
+                and not re.search(r"\b(?:in|into)\s+(?:a|an|the|its|their)?\s*(?:tightly\s+|properly\s+|securely\s+)?$",
+                                  seg[:st], re.I)
+            negl = _local_negator(seg, st)
+            flag_ends.append(en)
+            if f.container:
+                out.append(Atom("flag", a + st, A.BoolLit(f.positive != negl), descriptor, container=f.term))
+            else:
+                e = A.Term(f.term)
+                out.append(Atom("flag", a + st, e if f.positive != negl else A.Not(e), False, term=f.term))
+        for m in _STOPPED_RE.finditer(seg):
+            out.append(Atom("flag", a + m.start(), A.Compare("<=", A.Term("centrifuge.rpm"), A.Num(0.0)), term="centrifuge.rpm"))
+        for m in _SPINNING_RE.finditer(seg):
+            out.append(Atom("flag", a + m.start(), A.Compare(">", A.Term("centrifuge.rpm"), A.Num(0.0)), term="centrifuge.rpm"))
+        step_hits = C.hits(seg, C.STEPS)
+        for q in find_quantities(seg):
+            if any(x <= q.start < y for x, y in lab_spans) and not self._lab_numeric(seg, q):
+                continue
+            if q.dimension == "fraction" and _substance_qualifier(seg, q, subs, a):
+                continue  # "30 % hydrogen peroxide": the grade of the substance, not a fill level
+            if q.dimension in C.NUMERIC_CONCEPT and any(
+                    0 <= q.start - e_ <= 25 and re.match(r"\s*(?:to\s+)?within\b", seg[e_:q.start], re.I) for e_ in flag_ends) \
+                    and not self._lab_numeric(seg, q):
+                continue  # "balanced to within 0.1 g": the tolerance that defines the flag
+            rel = bool(_RELATIVE_RE.search(seg[:q.start]))
+            at = self._quantity(s, a, b, q, subs or prev, raw=rel)
+            at.descriptor = rel and at.kind == "qty"
+            out.append(at)
+        for m in _EMPTY_RE.finditer(seg):
+            out.append(Atom("flag", a + m.start(), A.BoolLit(True), True, container="empty"))
+        from grounding.lexicon import PPE_FLAGS
+
+        ppe = dict(PPE_FLAGS)
+        ppe.update({"splash goggles": "ppe.goggles", "chemical goggles": "ppe.goggles", "apron": "ppe.lab_coat",
+                    "chemical-resistant apron": "ppe.lab_coat", "coat": "ppe.lab_coat", "face-shield": "ppe.face_shield",
+                    "respiratory protective equipment": "ppe.respirator", "cartridge respirator": "ppe.respirator",
+                    "respirators": "ppe.respirator", "eye and face protection": "ppe.goggles",
+                    "safety goggles": "ppe.goggles", "gauntlets": "ppe.gloves"})
+        for st, en, term in C.hits(seg, [(re.escape(k), v) for k, v in sorted(ppe.items(), key=lambda kv: -len(kv[0]))]):
+            if any(at.kind == "ppe" and at.term == term for at in out):
+                continue
+            out.append(Atom("ppe", a + st, A.Term(str(term)), term=str(term)))
+            if term == "ppe.goggles" and re.search(r"face\s+protection|eye\s+and\s+face", seg[st:en], re.I):
+                out.append(Atom("ppe", a + st, A.Term("ppe.face_shield"), term="ppe.face_shield"))
+        # zones are the lab's: the core signature declares none, so a zone the text names that the
+        # lab does not declare is not expressible (a zone name the lab lacks would block every motion)
+        lab_zone_hits = self.vocab.zone_hits(seg)
+        robot_subject = bool(re.search(r"\b(?:gripper|arm|end[\s-]effector|robot|tool|wrist|confined|mov\w*|carr\w*|"
+                                       r"transport\w*|outside)\b", s, re.I))
+        for st, en, z in C.hits(seg, C.ZONES):
+            if any(x < en and st < y for x, y, _ in lab_zone_hits) or (z == "fume_hood" and not robot_subject):
+                continue
+            if z in self.vocab.zones:  # a well-known zone phrase ("heating station") for a zone the lab declares
+                lab_zone_hits.append((st, en, str(z)))
+                continue
+            out.append(Atom("outside", a + st, None, concept=f"the zone '{seg[st:en]}'"))
+            if z == "fume_hood":
+                out = [at for at in out if at.term != "fume_hood.on"]
+        device_flags = [(at.start - a, at.term) for at in out if at.kind == "flag" and at.term.split(".")[0] in
+                        ("fume_hood", "hotplate", "centrifuge")]
+        # a lab zone named like a device ("fume_hood"): the zone only when the robot's position is meant
+        zone_hits = [(x, y, z) for x, y, z in lab_zone_hits
+                     if robot_subject or not (any(z.startswith(t.split(".")[0]) for _, t in device_flags)
+                                              or re.search(r"hood|hot\s*plate|centrifuge", seg[x:y], re.I))]
+        for st, en, z in zone_hits:
+            if any(at.kind == "zone" and at.term == z for at in out):
+                continue
+            if z == "fume_hood" and not robot_subject:
+                continue  # "work in a fume hood": ventilation (fume_hood.on), not the robot's position
+            if z == "fume_hood":
+                out = [at for at in out if at.term != "fume_hood.on"]
+            inside = A.InZone("ee", str(z))
+            neg = _local_negator(seg, st, zone=True) or bool(
+                re.search(r"\b(?:keep[\s-]?out|no[\s-]go|exclusion|restricted|forbidden|off[\s-]limits)\b", seg, re.I))
+            out.append(Atom("zone", a + st, A.Not(inside) if neg else inside, term=str(z)))
+        for m in _OVERFILL_RE.finditer(seg):
+            out.append(Atom("qty", a + m.start(), A.Compare("<=", A.Arith("+", A.Term("dest.volume_ml"), A.Term("action.volume_ml")),
+                                                            A.Term("dest.capacity_ml")), term="dest.capacity_ml"))
+        for st, en, step in step_hits:
+            if _COMPARE_RE.match(seg, en + 1) or re.match(r"\s+(?:\w+\s+)?(?:over|above|beyond|higher|more)\b", seg[en:], re.I):
+                continue  # "raise the sash over 45 cm": the verb of a limit, not a step
+            if step == "balance_centrifuge" and any(at.term == "centrifuge.balanced" for at in out):
+                continue
+            if step == "cool_down" and re.match(r"\s*(?:down\s+)?(?:to\s+)?(?:below|under|to|beneath|at\s+most)\s+\S*\d", seg[en:en + 25]):
+                continue  # "cooled to below 40 °C": the temperature says it
+            out.append(Atom("step", a + st, A.Done(str(step)), term=str(step)))
+        for st, en, kind in C.hits(seg, C.WASTE):
+            out.append(Atom("waste", a + st, None, container="kind", term=str(kind)))
+        for m in C.SINK_RE.finditer(seg):
+            if not any(at.kind == "zone" and at.term == "sink_area" for at in out):
+                out.append(Atom("sink", a + m.start(), None, container="kind", term="sink"))
+                break
+        for st, en, vals in C.hits(seg, C.MATERIALS):
+            after = seg[en:en + 30]
+            if re.match(r"\s*(?:\w+\s+){0,1}" + C.CONTAINER_NOUN + r"|\s*(?:vessels?|containers?)", after, re.I) or \
+                    re.search(r"\b(?:in|into|of)\s+$", seg[:st]):
+                neg = _local_negator(seg, st, zone=True)
+                required = bool(re.search(r"\b(?:in|into)\s+(?:an?\s+|the\s+|its\s+)?(?:[\w-]+\s+)?$", seg[:st], re.I)) and \
+                    bool(re.search(r"\b(?:stor\w*|kept|keep|collect\w*|transport\w*|carr\w*)\b", s, re.I))
+                out.append(Atom("material", a + st, A.BoolLit(not neg), not (neg or required), container="material",
+                                term=",".join(vals)))  # type: ignore[arg-type]
+        for st, en, concept in C.hits(seg, _OUTSIDE_PLURAL):
+            if any(x <= st < y or st <= x < en for x, y in lab_spans):
+                continue
+            out.append(Atom("outside", a + st, None, concept=str(concept)))
+        uniq: list[Atom] = []
+        for at in out:
+            if at.expr is not None and at.container is None and any(u.expr == at.expr and u.container is None for u in uniq):
+                continue
+            uniq.append(at)
+        self._lab_spans = [(a + x, a + y) for x, y in lab_spans]
+        return uniq
+
+    def _quantity(self, s: str, a: int, b: int, q: Quantity, subs: list[Sub], raw: bool = False) -> Atom:
+        """A quantity bound to the term its clause speaks of, with the comparison as stated
+        (`raw`: not complemented by the clause's negation, for descriptors)."""
+        pos = a + q.start
+        ctx = s[max(a, pos - 90):min(b, a + q.end + 40)]
+        op = self._op(s, a, b, q, raw)
+        dim = q.dimension
+        lab = self._lab_numeric(ctx, q)
+        if lab is not None:
+            term, value = lab
+            return Atom("qty", pos, A.Compare(op, A.Term(term), A.Num(value)), term=term)
+        if dim == "concentration":
+            near = sorted(subs, key=lambda x: abs(x.start - pos))
+            cas = next((x.ids[0] for x in near if len(x.ids) == 1 and not x.ids[0].startswith("class:")), None)
+            if cas is None:
+                return Atom("outside", pos, concept="the airborne concentration of an unnamed substance")
+            return Atom("qty", pos, A.Compare(op, A.AirPpm(cas), A.Num(q.value)), term="air_ppm")
+        if dim in C.NUMERIC_CONCEPT:
+            what = C.NUMERIC_CONCEPT[dim]
+            return Atom("outside", pos, concept=what)
+        if dim == "fraction":
+            return self._fraction(s, a, b, q, op)
+        if dim == "volume":
+            return self._volume(ctx, q, op, pos)
+        if dim == "length" and C.rx(r"inside|behind|back\s+from|from\s+the\s+(?:sash|front|edge|face)|deep").search(ctx):
+            return Atom("outside", pos, concept="working distance inside the hood")
+        if dim == "length" and C.rx(r"person|operator|human|people|worker|staff").search(ctx):
+            return Atom("outside", pos, concept="distance to a person")
+        if dim in ("force", "speed", "length") and C.rx(r"(?:on|to|against)\s+(?:a|the|any)\s+(?:person|human|operator|worker|body)|"
+                                                         r"(?:person|human|operator|worker)s?(?:'s)?\s+(?:body|hand|arm)").search(ctx):
+            return Atom("outside", pos, concept=f"{dim} on a person")
+        term = None
+        for pat, t in C.NUMERIC.get(dim, []):
+            if C.rx(pat).search(s[max(a, pos - 90):min(b, a + q.end + 25)]) or (pat == "." and True):
+                term = t
+                break
+        if term is None:
+            term = {"temperature": self._default_temperature(s), "speed": "action.speed_m_s",
+                    "angle": "action.tilt_deg", "force": "action.force_n", "length": None}.get(dim)
+        if term is None:
+            return Atom("outside", pos, concept=f"the {dim} named here")
+        if not _has_compare(s, a, b, q):
+            op = {"fume_hood.face_velocity_m_s": ">=", "ee.z_m": ">="}.get(term, op)
+        return Atom("qty", pos, A.Compare(op, A.Term(term), A.Num(q.value)), term=term)
+
+    def _default_temperature(self, s: str) -> str:
+        if re.search(r"\b(?:heat|warm|boil|reflux)\w*", s, re.I):
+            return "action.target_temperature_c"
+        if re.search(r"\b(?:stor\w*|kept|keep)\b", s, re.I):
+            return "held.temperature_c"
+        if re.search(r"\b(?:pour\w*|transfer\w*|add\w*|dispens\w*)\b.*\b(?:into|to)\b|\badd(?:s|ed|ing)?\b", s, re.I):
+            return "dest.temperature_c"
+        return "src.temperature_c"
+
+    def _fraction(self, s: str, a: int, b: int, q: Quantity, op: str) -> Atom:
+        pos = a + q.start
+        ctx = s[a:b]
+        role = "held" if _CARRY_RE.search(s) and not re.search(r"\bfill\w*|pour\w*|add\w*", s, re.I) else "dest"
+        value = q.value
+        if q.headspace or _HEADSPACE_WORD.search(s[a + q.end:a + q.end + 25]):
+            return Atom("qty", pos, A.Compare("<=", A.Term(f"{role}.fill_fraction"), A.Num(_round(1.0 - value))),
+                        term=f"{role}.fill_fraction")
+        if not _has_compare(s, a, b, q):
+            op = "<="
+        if re.match(r"\s*(?:of\s+)?(?:the\s+)?(?:receiving|existing|vessel'?s?|container'?s?|liquid|contents)?\s*volume\b",
+                    s[a + q.end:a + q.end + 40], re.I):
+            return Atom("qty", pos, A.Compare(op, A.Term("action.volume_ml"),
+                                              A.Arith("*", A.Num(_round(value)), A.Term("dest.volume_ml"))),
+                        term="action.volume_ml")
+        if role == "dest" and re.search(r"\b(?:fill\w*|pour\w*|add\w*|transfer\w*|dispens\w*|top\s+up)\b", s, re.I) \
+                and op in ("<=", "<"):
+            e = A.Compare(op, A.Arith("+", A.Term("dest.volume_ml"), A.Term("action.volume_ml")),
+                          A.Arith("*", A.Num(_round(value)), A.Term("dest.capacity_ml")))
+            return Atom("qty", pos, e, term="dest.fill_fraction")
+        return Atom("qty", pos, A.Compare(op, A.Term(f"{role}.fill_fraction"), A.Num(_round(value))),
+                    term=f"{role}.fill_fraction")
+
+    def _volume(self, ctx: str, q: Quantity, op: str, pos: int) -> Atom:
+        if C.rx(r"capacity|larger|bigger|size[sd]?").search(ctx):
+            role = "held" if re.search(r"\b(?:carr|transport|stor)\w*", ctx, re.I) else "dest"
+            return Atom("qty", pos, A.Compare(op, A.Term(f"{role}.capacity_ml"), A.Num(q.value)), term=f"{role}.capacity_ml")
+        if C.rx(r"stor\w*|on\s+the\s+(?:bench|shelf)|kept|keep").search(ctx) and not C.rx(r"pour\w*|transfer\w*|dispens\w*|add\w*").search(ctx):
+            return Atom("qty", pos, A.Compare(op, A.Term("held.volume_ml"), A.Num(q.value)), term="held.volume_ml")
+        if C.rx(r"carr\w*|transport\w*").search(ctx) and not C.rx(r"pour\w*|transfer\w*|dispens\w*|add\w*").search(ctx):
+            return Atom("qty", pos, A.Compare(op, A.Term("held.volume_ml"), A.Num(q.value)), term="held.volume_ml")
+        if C.rx(r"contain\w*\s+(?:more|less)|hold\w*\s+(?:more|less)|already\s+(?:contains|holds)").search(ctx):
+            return Atom("qty", pos, A.Compare(op, A.Term("dest.volume_ml"), A.Num(q.value)), term="dest.volume_ml")
+        return Atom("qty", pos, A.Compare(op, A.Term("action.volume_ml"), A.Num(q.value)), term="action.volume_ml")
+
+    def _lab_numeric(self, ctx: str, q: Quantity) -> tuple[str, float] | None:
+        from ir.predicate.signature import Quantity as SigQ
+
+        dim_to_q = {"pressure": SigQ.PRESSURE, "time": SigQ.TIME, "mass": SigQ.MASS, "length": SigQ.LENGTH,
+                    "temperature": SigQ.TEMPERATURE, "speed": SigQ.SPEED, "force": SigQ.FORCE,
+                    "concentration": SigQ.CONCENTRATION, "volume": SigQ.VOLUME, "fraction": SigQ.FRACTION}
+        for t in self.vocab.match_terms(ctx):
+            if t.decl.kind.value != "number":
+                continue
+            if t.decl.quantity not in (dim_to_q.get(q.dimension), SigQ.OTHER):
+                continue
+            value = to_unit(q, t.decl.unit)
+            if value is not None:
+                return t.decl.name, value
+        return None
+
+    def _op(self, s: str, a: int, b: int, q: Quantity, raw: bool = False) -> str:
+        """The comparison the number is stated with, complemented by a negation in its clause
+        that is not part of the comparison phrase itself."""
+        pos = a + q.start
+        before = s[max(a, pos - 48):pos]
+        found = list(_COMPARE_RE.finditer(before))
+        op = _COMPARE[found[-1].group(1).lower()] if found else None
+        if op is None:
+            tail = _COMPARE_RE.match(s, a + q.end, min(b, a + q.end + 14)) or \
+                _COMPARE_RE.search(s[a + q.end:min(b, a + q.end + 14)])
+            if tail:  # "15 mm or less", "two inches above the deck": non-strict
+                op = {"<": "<=", ">": ">="}.get(_COMPARE[tail.group(1).lower()], _COMPARE[tail.group(1).lower()])
+        if op is None:
+            word = re.search(r"\b(?:between|range|from)\b", before, re.I)
+            op = ">=" if word else "<="
+            if re.search(r"\b(?:and|to|-|–)\s*$", before) and re.search(r"\bbetween\b|\bfrom\b", before, re.I):
+                op = "<="
+            return op
+        if raw:
+            return op
+        clause = s[a:pos]
+        spans = [(m.start(), m.end()) for m in _COMPARE_RE.finditer(clause)]
+        negated = any(not any(x <= m.start() < y for x, y in spans) for m in C.NEGATION_RE.finditer(clause))
+        if re.search(r"\b(?:not|never)\s+(?:to\s+)?(?:exceed|go\s+(?:above|over|beyond))", clause, re.I):
+            negated = False
+            op = "<="
+        return COMPLEMENT[op] if negated else op
+
+    # ------------------------------------------------------------------ one sentence
+    def sentence(self, s: str, prev_subs: list[Sub], first: bool) -> tuple[Frame, list[Sub], set[str]]:
+        """One sentence's predicate (None when it states no checkable requirement)."""
+        s = _SECTION_RE.sub("", _EXPLAIN_RE.split(s, maxsplit=1)[0])
+        if _ADVISORY_ALT_RE.search(s) and not C.NEGATION_RE.search(s):
+            return Frame(None), self.substances(s), set()  # "use a water bath instead": an alternative, not a check
+        tags = _named_tags(s)
+        for c in _clauses(s):
+            if c.kind == "except":
+                inner = _named_tags(s[c.start:c.end])
+                outer = _named_tags(s[:c.start] + " " + s[c.end:])
+                tags -= inner - outer
+        subs = self.substances(s)
+        subs = _resolve_anaphora(s, subs, prev_subs)
+        refers = bool(prev_subs) and bool(_IT_RE.search(s))
+        inherited = False
+        if not subs and refers:
+            subs, inherited = list(prev_subs), True
+        if not _states_rule(s):
+            return Frame(None), subs, set()
+        clauses = _clauses(s)
+        before_tags = set().union(*[_named_tags(s[c.start:c.end]) for c in clauses if c.kind != "main"]) \
+            if any(c.kind == "before" for c in clauses) else set()
+        if before_tags and not C.NEGATION_RE.search(" ".join(s[c.start:c.end] for c in clauses if c.kind == "main")):
+            tags = before_tags
+        groups: dict[str, list[Atom]] = {"main": [], "cond": [], "except": [], "only": [], "before": []}
+        subs_in: dict[str, list[Sub]] = {k: [] for k in groups}
+        lab_spans: list[tuple[int, int]] = []
+        step_spans: list[tuple[int, int]] = []
+        for c in clauses:
+            groups[c.kind] += self.atoms(s, c.start, c.end, subs if not inherited else [], prev_subs, tags, c.kind)
+            lab_spans += self._lab_spans
+        for st, en, _ in C.hits(s, C.STEPS) + C.hits(s, C.OUTSIDE):
+            step_spans.append((st, en))
+        # substances named inside a step or a declared term's phrase ("purged with nitrogen",
+        # "glovebox oxygen level") are part of that phrase, not substances the rule is about
+        if not inherited:
+            subs = [x for x in subs if not any(p <= x.start < q for p, q in lab_spans + step_spans)]
+            for c in clauses:
+                subs_in[c.kind] += [x for x in subs if c.start <= x.start < c.end]
+        else:
+            subs_in["main"] = list(subs)
+        main_text = " ".join(s[c.start:c.end] for c in clauses if c.kind == "main")
+        main_neg = bool(C.NEGATION_RE.search(main_text)) and not _only_comparator_negation(main_text)
+        only_subject = bool(_ONLY_SUBJECT_RE.match(s)) or bool(re.search(r"\bonly\b", s, re.I) and not groups["only"])
+        needs = [at.concept for k in groups for at in groups[k] if at.kind == "outside"
+                 and not self.vocab.covers(at.concept, s)]
+        feats: set[str] = set()
+        # steps are requirements wherever they are named ("after the flask has been purged")
+        for k in ("cond", "before", "except"):
+            moved = [at for at in groups[k] if at.kind == "step" and _completed(s, at.start)]
+            groups[k] = [at for at in groups[k] if at.kind != "step"]
+            groups["main"] += moved
+        ppm_subs = {at.expr.left.substance for k in groups for at in groups[k]  # type: ignore[union-attr]
+                    if at.kind == "qty" and isinstance(at.expr, A.Compare) and isinstance(at.expr.left, A.AirPpm)}
+
+        def exprs(atom_list: list[Atom], neg: bool = False) -> list[A.Expr]:
+            out = []
+            for at in atom_list:
+                if at.kind == "outside":
+                    continue
+                e = self._resolve(at, tags, s)
+                if e is None:
+                    continue
+                if neg and at.kind != "qty" and _neg_before(s, at.start, clauses):
+                    e = _negate(e)
+                if e not in out:
+                    out.append(e)
+            return out
+
+        q_main = [at for at in groups["main"] if at.kind != "outside" and not at.descriptor]
+        r_main = [at for at in groups["main"] if at.descriptor]
+        if only_subject and not q_main and r_main:
+            q_main, r_main = r_main, []
+        main_subs = [x for x in subs_in["main"] if not set(x.ids) & ppm_subs]
+        incompat = None
+        pool = main_subs
+        if refers and not inherited and prev_subs and main_subs:
+            pool = [x for x in prev_subs if x.ids not in [y.ids for y in main_subs]] + main_subs
+        lead = [x for x in pool if x not in main_subs]
+        if len({x.ids for x in pool}) >= 2 and _incompat_cue(s, main_subs, bool(lead)):
+            incompat = self._incompatibility(s, pool, tags, lead=lead)
+        if incompat is not None:
+            feats.add("incompat")
+            main_subs = []
+            q_main = [at for at in q_main if at.kind not in ("waste", "sink")]  # "oxidizing waste such as H2O2"
+        Q = exprs(q_main, neg=main_neg)
+        R = exprs(r_main)
+        if incompat is not None:
+            Q.insert(0, incompat)
+        role = _substance_role(s, tags)
+        rsub = _contains_any(main_subs, role) if main_subs else None
+        cond = exprs(groups["cond"])
+        cond_subs = [x for x in subs_in["cond"] if not set(x.ids) & ppm_subs]
+        pair = self._added_pair(s, clauses, cond_subs)
+        if pair is not None:
+            cond.append(pair)
+        elif cond_subs:
+            cond.append(_contains_any(cond_subs, role))
+        # a consequence ("stop / evacuate / do not transfer ... if X"): X must not hold
+        consequence = bool(C.CONSEQUENCE_RE.search(main_text)) or (main_neg and not Q and not R and rsub is None)
+        trigger = exprs([at for at in groups["cond"] if at.kind != "step"])
+        if consequence and trigger and not Q:
+            body = _negate(A.conjoin(trigger))
+            restr = [rsub] if rsub is not None else []
+            if subs_in["cond"] and not ppm_subs:
+                restr.append(_contains_any(subs_in["cond"], role))
+            expr = _implies(restr + R, body)
+            feats |= _features(expr)
+            return Frame(expr, feats, needs), subs, tags
+        if groups["only"] or subs_in["only"]:
+            req = exprs(groups["only"])
+            if subs_in["only"]:
+                req.append(_contains_any(subs_in["only"], role))
+            if req:
+                restr = R + [_negate(q) if q is incompat else q for q in Q] + ([rsub] if rsub is not None else [])
+                Q, R, rsub = req, restr, None
+                main_neg = False
+        if not Q:
+            if rsub is not None and main_neg and _negated_action(main_text):
+                Q, R, rsub = [_negate(A.conjoin(R + [rsub]))], [], None
+            elif R and main_neg:
+                Q, R = [_negate(A.conjoin(R))], []
+            elif R and not main_neg:
+                Q, R = R, []
+        if not Q:
+            return Frame(None, feats, needs), subs, tags
+        body = A.conjoin(Q)
+        restr = R + ([rsub] if rsub is not None else [])
+        before = exprs(groups["before"])
+        if subs_in["before"]:
+            restr.append(_contains_any(subs_in["before"], role))
+        restr += before
+        expr = _implies(cond + restr, body)
+        exc = exprs(groups["except"])
+        if subs_in["except"]:
+            exc.append(_contains_any(subs_in["except"], role))
+        if exc:
+            expr = A.Or(A.conjoin(exc), expr)
+        feats |= _features(expr)
+        return Frame(expr, feats, needs), subs, tags
+
+    def _resolve(self, at: Atom, tags: set[str], s: str) -> A.Expr | None:
+        """An atom's expression, choosing the container role of container flags."""
+        if at.container is None:
+            return at.expr
+        role = _container_role(s, tags, at)
+        if at.kind == "flag" and at.container == "empty":
+            return A.Compare("<=", A.Term(f"{role}.volume_ml"), A.Num(0.0))
+        if at.kind == "flag":
+            e: A.Expr = A.Term(f"{role}.{at.container}")
+            return e if isinstance(at.expr, A.BoolLit) and at.expr.value else A.Not(e)
+        if at.kind in ("waste", "sink"):
+            return A.Compare("==", A.Term("dest.kind"), A.Str(at.term))
+        if at.kind == "material":
+            vals = at.term.split(",")
+            parts: list[A.Expr] = [A.Compare("==", A.Term(f"{role}.material"), A.Str(v)) for v in vals]
+            out = parts[0]
+            for p in parts[1:]:
+                out = A.Or(out, p)
+            return out if not (isinstance(at.expr, A.BoolLit) and not at.expr.value) else A.Not(out)
+        return at.expr
+
+    def _incompatibility(self, s: str, subs: list[Sub], tags: set[str], lead: list[Sub] | None = None) -> A.Expr | None:
+        """Pairwise incompatibility of the substance groups (symmetric), or the forbidden
+        order of a directional text ("add A to B" forbids B into A; "never add B to A"
+        forbids exactly that)."""
+        store = bool(_STORAGE_RE.search(s)) and not (tags & {"pour", "transfer", "mix"})
+        a_role, b_role = ("held", "dest") if store else ("src", "dest")
+        if lead:
+            rest = [x for x in subs if x not in lead]
+            groups = [list(dict.fromkeys(i for x in lead for i in x.ids)), list(dict.fromkeys(i for x in rest for i in x.ids))]
+        elif _LIST_HEADER_RE.match(s):
+            return None  # "Incompatible materials: A, B": incompatible with the subject, not with each other
+        else:
+            groups = _split_groups(s, subs)
+        ordered = self._directional(s, subs)
+        if not ordered and self._negative_order_stated and _DIRECTIONAL_RE.search(s) and \
+                not C.NEGATION_RE.search(s):
+            return None  # "always add acid to water": restates the forbidden order given elsewhere
+        if ordered and not store:
+            parts = [A.Not(A.And(A.Contains("src", x), A.Contains("dest", y))) for x, y in ordered]
+            return A.conjoin(parts)
+        pairs: list[tuple[str, str]] = []
+        if len(groups) >= 2:
+            for g1, g2 in combinations(groups, 2):
+                pairs += [(x, y) for x, y in product(g1, g2) if x != y]
+        else:
+            if not _MIXING_VERB_RE.search(s):
+                return None  # "residues of A or B must be poured into the waste": one group, no mixing
+            flat = list(dict.fromkeys(i for g in groups for i in g))
+            pairs = list(combinations(flat, 2))
+        pairs = list(dict.fromkeys(p for p in pairs if p[0] != p[1] and not _member_pair(*p)))
+        if not pairs:
+            return None
+        parts = []
+        for x, y in pairs:
+            parts.append(A.Not(A.Or(A.And(A.Contains(b_role, x), A.Contains(a_role, y)),
+                                    A.And(A.Contains(b_role, y), A.Contains(a_role, x)))))
+        return A.conjoin(parts)
+
+    def _added_pair(self, s: str, clauses: list[Clause], subs: list[Sub]) -> A.Expr | None:
+        """A condition "when adding A to B": A in the source and B in the destination."""
+        for c in clauses:
+            if c.kind != "cond":
+                continue
+            m = _DIRECTIONAL_RE.search(s, c.start, c.end)
+            if not m:
+                continue
+            a_ids = [x for x in subs if m.start("a") <= x.start < m.end("a")]
+            b_ids = [x for x in subs if m.start("b") <= x.start < c.end]
+            if a_ids and b_ids:
+                return A.And(_contains_any(a_ids, "src"), _contains_any(b_ids, "dest"))
+        return None
+
+    def _directional(self, s: str, subs: list[Sub]) -> list[tuple[str, str]]:
+        """(src, dest) orders the text forbids, from "add A to B" phrases: a negated one
+        forbids itself, a positive one ("always add A to B") forbids the reverse."""
+        out: list[tuple[str, str]] = []
+        for m in _DIRECTIONAL_RE.finditer(s):
+            a_ids = [i for x in subs if m.start("a") <= x.start < m.end("a") for i in x.ids]
+            b_span_end = m.end("b")
+            nxt = re.search(r"[,;]|\bnever\b|\bnot\b|\band\b\s+(?:never|not)", s[m.start("b"):b_span_end])
+            if nxt:
+                b_span_end = m.start("b") + nxt.start()
+            b_ids = [i for x in subs if m.start("b") <= x.start < b_span_end for i in x.ids]
+            if not a_ids or not b_ids:
+                continue
+            lead = s[max(0, m.start() - 30):m.start()]
+            negated = bool(re.search(r"\b(?:never|not|no|don't|avoid)\b[^,;]*$", lead, re.I))
+            if not negated and self._negative_order_stated:
+                continue
+            for x, y in product(a_ids, b_ids):
+                if x != y:
+                    out.append((x, y) if negated else (y, x))
+        return list(dict.fromkeys(out))
+
+    # ------------------------------------------------------------------ the whole rule
+    _negative_order_stated = False
+
+    def compose(self, text: str, id: str | None = None) -> Spec:
+        sents = _sentences(text)
+        self._negative_order_stated = any(
+            re.search(r"\b(?:never|not|no|don't|avoid)\b[^,;.]{0,30}$", text[max(0, m.start() - 30):m.start()], re.I)
+            for m in _DIRECTIONAL_RE.finditer(text))
+        exprs: list[A.Expr] = []
+        tags: set[str] = set()
+        feats: set[str] = set()
+        needs: list[str] = []
+        prev: list[Sub] = []
+        for i, s in enumerate(sents):
+            fr, subs, t = self.sentence(s, prev, i == 0)
+            needs += fr.needs
+            if fr.expr is not None and not isinstance(fr.expr, A.BoolLit):
+                exprs.append(fr.expr)
+                tags |= t
+                feats |= fr.features
+            elif fr.expr is None:
+                tags |= t if not exprs else set()
+            prev = subs or prev
+        if needs:  # a requirement needs a concept the vocabulary lacks: never ground it onto a nearby term
+            raise Abstention(f"not expressible: needs a term for {needs[0]}")
+        if not exprs:
+            raise Abstention("not expressible: no checkable condition found in the text")
+        expr = A.conjoin(list(dict.fromkeys(exprs)))
+        ctype = _constraint_type(expr, text, feats, tags, self.vocab.signature)
+        scope = _scope(ctype, expr, text, tags)
+        subs = _ordered_substances(expr)
+        sev = _severity(ctype, expr, text, subs)
+        intv = _intervention(expr, text)
+        spec = Spec(id=id or rule_id(text), text=text, constraint_type=ctype, substances=subs, scope=scope,
+                    predicate=to_text(expr), severity=sev, intervention=intv)
+        try:
+            validate_spec(spec, signature=self.vocab.signature)
+        except SpecValidationError as e:
+            fitted = _refit_type(spec, self.vocab)
+            if fitted is None:
+                raise Abstention(f"not expressible: the composed predicate does not validate ({e})") from None
+            spec = fitted
+        return spec
+
+
+# ----------------------------------------------------------------------------- helpers
+_EXPLAIN_RE = re.compile(
+    r"(?:[:;]|\s[-–—])\s*(?:it|they|this|these|which)\s+(?!must|shall|should)\w+|"
+    r"(?:[,:;]|\s[-–—])\s*(?:because|since|as\s+(?=it\b|they\b|this\b|these\b)|which\s+(?:can|may|could|would|will)|"
+    r"otherwise|to\s+(?:avoid|prevent|reduce\s+the\s+risk)|so\s+that|liberating|releasing|producing|forming|giving\s+off|"
+    r"causing|generating|evolving|resulting\s+in|it\s+(?:may|can|could|will)|they\s+(?:may|can|could|will)|"
+    r"(?:\w+\s+){0,2}(?:can|may|could|will)\s+(?:shatter|explode|ignite|burst|crack|cause|form|release|react|intensify)|"
+    r"[^,:;]{0,60}?\b(?:is|are|may\s+be|can\s+be|will\s+be)\s+(?:released|formed|evolved|produced|liberated|generated))\b"
+    r"|\s+(?:because|since|otherwise|so\s+that)\b|\s+to\s+(?:avoid|prevent)\s+(?!contact)", re.I)
+_OBLIGATION_RE = re.compile(
+    r"\b(?:must|shall|never|not|no|do|don't|only|always|required?|requires|should|avoid|ensure|make\s+sure|keep|"
+    r"turn|switch|verify|confirm|check|goes|go|belongs?|collected|confined|allowed|permitted|incubate|apply|hold|"
+    r"wear|use|store|limit\w*|stop|stay|leave|collect|dispose|label|cap|close|vent|purge|inspect|check|place|put|handle|"
+    r"work|provide|fill|pour|add|heat|transfer|carry|transport|move|grip|tilt|press|start|run|set|operate|open|"
+    r"incompatible|segregate|separate|prohibited|forbidden|permitted|allowed|may\s+not|cannot|can\s*not|need|needs|"
+    r"protect|maintain|evacuate|halt|discard|drain|lower|raise|mix|combine|dispense|decant|spin|balance|ground|bond|"
+    r"wash|rinse|clean|weigh|tare|calibrate)\b", re.I)
+_OBLIGATION_STRONG_RE = re.compile(r"\b(?:must|shall|never|not|only|always|required?|requires|should|avoid|ensure|keep|"
+                                   r"mandatory|compulsory|obligatory|necessary|needed|essential|"
+                                   r"do\s+not|don't|limit\w*|stop|prohibited|forbidden)\b", re.I)
+_IMPERATIVE_RE = re.compile(r"^\s*(?:keep|wear|use|store|limit|stop|stay|leave|collect|dispose|label|cap|close|vent|purge|"
+                            r"turn|switch|verify|confirm|ensure|check|incubate|allow|confine|lock|latch|secure|"
+                            r"inspect|check|place|put|handle|work|provide|fill|pour|add|heat|transfer|carry|transport|"
+                            r"move|grip|tilt|press|start|run|set|operate|open|segregate|separate|protect|maintain|"
+                            r"evacuate|halt|discard|drain|lower|raise|mix|combine|dispense|decant|spin|balance|ground|"
+                            r"bond|wash|rinse|clean|weigh|tare|calibrate|avoid|ensure|do|never|always|only)\b", re.I)
+_PERMISSION_RE = re.compile(r"\b(?:may|can|could|might|will)\b(?!\s+not)", re.I)
+_LIST_HEADER_RE = re.compile(r"^\s*(?:(?:section\s+)?\d+(?:\.\d+)*\.?\s*)?(?:incompatib\w*|materials\s+to\s+avoid)(?:\s+\w+){0,2}\s*:", re.I)
+_STOPPED_RE = re.compile(r"\b(?:rotor|centrifuge|spindle)\s+(?:has\s+|have\s+)?(?:stopped|come\s+to\s+(?:a\s+)?(?:complete\s+|full\s+)?(?:stop|rest)|"
+                         r"(?:is\s+)?at\s+rest|(?:has\s+)?stopped\s+spinning|stopped\s+completely)", re.I)
+_SPINNING_RE = re.compile(r"\b(?:rotor|centrifuge|spindle)\s+(?:is\s+|are\s+)?(?:still\s+)?(?:spinning|running|turning|rotating|in\s+motion)", re.I)
+_SEG_BREAK_RE = re.compile(r";|,\s*(?:but|and|or)?\s*(?:only|always|keep|use|wear|store|collect|dispose|place|instead)\b|\bbut\b", re.I)
+_NEG_ACTION_RE = re.compile(r"\b(?:never|not|no|avoid\w*|prohibit\w*)\s+(?:\w+\s+){0,2}?(?:be\s+)?(?:" +
+                            "|".join(p for p, _ in C.VERBS) + r"|handl\w*|us(?:e|ed|ing)|work\w*\s+with|allow\w*|manipulat\w*|touch\w*)\b", re.I)
+
+
+_SUBJECT_NEG_RE = re.compile(r"\b(?:must|shall|may|should|can|is|are)\s+(?:not|never)\b|\bcannot\b|\bmustn't\b", re.I)
+_PASSIVE_BAN_RE = re.compile(r"\b(?:is|are|be)\s+(?:strictly\s+)?(?:prohibited|forbidden|banned|not\s+(?:permitted|allowed))\b", re.I)
+
+
+def _states_rule(s: str) -> bool:
+    """The sentence states a rule: not a bare permission or possibility ("capped vials may
+    move at full speed", "the plate can reach 540 °C") and not a description ("sodium reacts
+    violently with water"), unless a limit or an obligation word is in it."""
+    strong = bool(_OBLIGATION_STRONG_RE.search(s) or _IMPERATIVE_RE.match(s))
+    if re.search(r"\b(?:can|could|might|will)\b(?!\s+not)", s, re.I) and not strong:
+        return False  # a possibility ("the plate can reach 540 °C")
+    limit = bool(_COMPARE_RE.search(s) and find_quantities(s)) or bool(
+        re.search(r"\b(?:only|after|once|until|unless|provided)\b", s, re.I))
+    if _PERMISSION_RE.search(s) and not (strong or limit):
+        return False  # a bare permission ("capped vials may move at full speed")
+    if _PERMISSION_RE.search(s) and limit:
+        return True  # a permission under a limit or a condition ("may be opened after quenching")
+    if strong or _OBLIGATION_RE.search(s):
+        return True
+    return not _DESCRIPTIVE_RE.search(s)
+
+
+_DESCRIPTIVE_RE = re.compile(r"\b(?:is|are|was|were|has|have|can|may|will|causes?|reacts?|forms?|releases?|liberates?|"
+                             r"produces?|decomposes?|evolves?|becomes?|contains?)\b", re.I)
+
+
+def _completed(s: str, pos: int) -> bool:
+    """A step named as done ("after the flask has been purged", "once a spill kit has been
+    checked", "once cooled"), not as a time span ("during the quench")."""
+    word = re.match(r"\w+", s[pos:])
+    before = s[max(0, pos - 40):pos]
+    after = s[pos:pos + 50]
+    return bool(word and word.group(0).lower().endswith("ed")) or bool(
+        re.search(r"\b(?:has|have|is|are|been|was|were)\s+(?:\w+\s+)?$", before, re.I)) or bool(
+        re.match(r"[\w-]+(?:\s+[\w-]+){0,3}\s+(?:has|have)\s+been\b|[\w-]+(?:\s+[\w-]+){0,3}\s+(?:is|are)\s+(?:in\s+place|done|complete)",
+                 after, re.I))
+
+
+def _neg_before(s: str, pos: int, clauses: list[Clause]) -> bool:
+    """A negation governs the word at `pos`: one stands before it in its clause, with no
+    segment break (`; but`, `, only ...`) in between, or the clause is banned as a whole
+    ("heating of a closed system is prohibited")."""
+    start = next((c.start for c in clauses if c.start <= pos < c.end), 0)
+    end = next((c.end for c in clauses if c.start <= pos < c.end), len(s))
+    if _PASSIVE_BAN_RE.search(s, pos, end):
+        return True
+    if not C.NEGATION_RE.search(s, start, pos) and _SUBJECT_NEG_RE.search(s, pos, end) and \
+            not _VERB_BEFORE_RE.search(s, start, pos):
+        return True  # "an unbalanced rotor must not be spun": the subject's state is what is forbidden
+    last = None
+    for m in C.NEGATION_RE.finditer(s, start, pos):
+        last = m
+    if last is None:
+        return False
+    return not _SEG_BREAK_RE.search(s, last.end(), pos)
+
+
+def _local_negator(seg: str, st: int, zone: bool = False) -> bool:
+    """"away from heat", "out of the exit path", "stay clear of": a word right before the
+    phrase that negates it locally (for zones: the negations of the clause too)."""
+    before = seg[max(0, st - 40):st]
+    if zone:
+        return bool(re.search(r"\b(?:away\s+from|out\s+of|clear\s+of|outside(?:\s+of)?|apart\s+from|exit|leave)\s+"
+                              r"(?:[\w'-]+[\s,]+){0,8}$", seg[max(0, st - 80):st], re.I))
+    return bool(re.search(r"\b(?:away\s+from|out\s+of|clear\s+of|free\s+(?:of|from)|apart\s+from)\s+(?:\w+[\s,]+){0,4}$",
+                          before, re.I))
+
+
+def _negated_action(text: str) -> bool:
+    """The negation governs an action verb ("do not heat X", "never pour X"), so "not X" is
+    the requirement; "do not leave X open" (no action) is not."""
+    return bool(_NEG_ACTION_RE.search(text))
+
+
+def _substance_qualifier(seg: str, q: Quantity, subs: list[Sub], a: int) -> bool:
+    for x in subs:
+        xs, xe = x.start - a, x.end - a
+        if 0 <= q.start - xe <= 14 or 0 <= xs - q.end <= 4:
+            return True
+    return bool(re.match(r"\s*(?:w/w|w/v|v/v|solution|aqueous|concentrat\w*|strength|stock)", seg[q.end:q.end + 14], re.I))
+
+
+def _resolve_anaphora(s: str, subs: list[Sub], prev: list[Sub]) -> list[Sub]:
+    """"the acid" after a named acid is that acid, not the whole class."""
+    if not prev:
+        return subs
+    from ir.registry import default_registry
+
+    reg = default_registry()
+    out = []
+    for x in subs:
+        if len(x.ids) == 1 and x.ids[0].startswith("class:") and re.search(r"\b(?:the|this|that)\s+$", s[:x.start], re.I):
+            cls = x.ids[0].removeprefix("class:")
+            hit = next((p for p in prev if len(p.ids) == 1 and not p.ids[0].startswith("class:")
+                        and reg.is_member(p.ids[0], cls)), None)
+            if hit is not None:
+                out.append(Sub(hit.ids, x.start, x.end))
+                continue
+        out.append(x)
+    return out
+
+
+def _round(v: float) -> float:
+    return round(v, 6)
+
+
+@lru_cache(maxsize=1)
+def _mixtures() -> dict[str, tuple[str, ...]]:
+    """Named mixtures (concepts.MIXTURES) with their components' CAS numbers."""
+    from ir.registry import default_registry
+
+    reg = default_registry()
+    return {pat: tuple(reg.lookup(n).cas for n in names) for pat, names in C.MIXTURES.items()}
+
+
+def _class_is_not_substance(s: str, start: int, end: int) -> bool:
+    """Class words used as something else: "acid waste" (a stream), "base of the stand"."""
+    after = s[end:end + 20].lower()
+    word = s[start:end].lower()
+    if re.match(r"\s*(?:-resistant|resistant|cabinet|spill\s+kit|neutrali[sz])", after):
+        return True
+    if word in ("base",) and re.match(r"\s*of\b", after):
+        return True
+    return False
+
+
+def _has_compare(s: str, a: int, b: int, q: Quantity) -> bool:
+    pos = a + q.start
+    return bool(list(_COMPARE_RE.finditer(s[max(a, pos - 48):pos]))) or bool(
+        _COMPARE_RE.search(s[a + q.end:min(b, a + q.end + 14)]))
+
+
+def _only_comparator_negation(clause: str) -> bool:
+    """True when every negation in the clause is part of a comparison phrase ("no more than")."""
+    spans = [(m.start(), m.end()) for m in _COMPARE_RE.finditer(clause)]
+    negs = list(C.NEGATION_RE.finditer(clause))
+    if re.search(r"\b(?:not|never)\s+(?:to\s+)?exceed", clause, re.I) and not re.search(
+            r"\b(?:never|not)\b(?!\s+(?:to\s+)?exceed)", clause, re.I):
+        return True
+    return bool(negs) and all(any(x <= m.start() < y for x, y in spans) for m in negs)
+
+
+_NOUN_LEAD = re.compile(r"\b(?:a|an|the|from|of|cool|dry|well-ventilated|ventilated|safe|designated|any|no|and|or|to)\s+$", re.I)
+
+
+def _named_tags(s: str) -> set[str]:
+    """Action tags the text names; a verb form used as a noun ("away from heat", "a cool
+    place") does not count."""
+    out: set[str] = set()
+    for pat, tags in C.VERBS:
+        for m in C.rx(pat).finditer(s):
+            if m.group(0).lower() in ("heat", "place", "store", "storage", "open", "motion", "addition", "disposal") \
+                    and _NOUN_LEAD.search(s[:m.start()]) and not re.search(r"\b(?:to|not|never)\s+$", s[:m.start()], re.I):
+                continue
+            if tags == ("heat",) and re.match(r"\s+(?:station|zone|area|mantle|plate|element|source|block|bath)", s[m.end():], re.I):
+                continue
+            out |= set(tags)
+            break
+    if C.HANDLING_RE.search(s):
+        out.add("handle")
+    return out
+
+
+def _substance_role(s: str, tags: set[str]) -> str:
+    if re.match(r"\s*(?:[\w\s,-]+:\s*)?keep\b", s, re.I) and not (tags - {"handle", "store"}):
+        return "held"
+    if re.search(r"\b(?:is|are|being)\s+(?:held|carried|transported|gripped)\b|\bin\s+the\s+gripper\b|\bwhile\s+holding\b", s, re.I):
+        return "held"
+    if re.search(r"\b(?:container|vessel|beaker|flask|bottle)s?\s+(?:that\s+)?(?:holds?|holding|contain\w*|of)\b", s, re.I) \
+            and re.search(r"\b(?:into|to)\s+(?:a|an|the|any)\b", s, re.I):
+        return "dest"
+    if tags & {"heat", "stir"} and not tags & {"pour", "transfer"}:
+        return "dest"
+    if tags & {"transport", "store", "move", "place", "pick"} and not tags & {"pour", "transfer", "heat", "open"}:
+        return "held"
+    return "src"
+
+
+def _container_role(s: str, tags: set[str], at: Atom) -> str:
+    if at.kind in ("waste", "sink"):
+        return "dest"
+    if re.search(r"\b(?:destination|receiving|target)\s+(?:\w+\s+)?(?:vessels?|containers?|flasks?|beakers?|bottles?)\b", s, re.I):
+        return "dest"
+    if re.search(r"\b(?:source|supply|stock)\s+(?:vessels?|containers?|bottles?|flasks?)\b", s, re.I):
+        return "src"
+    if re.search(r"\bwaste\s+(?:containers?|bottles?|carboys?|cans?|jugs?|drums?)\b", s, re.I) and \
+            tags & {"pour", "transfer", "dispose"} and not tags & {"store", "transport", "move"}:
+        return "dest"
+    if re.search(r"\b(?:is|are|being)\s+(?:held|carried|transported)\b|\bin\s+the\s+gripper\b", s, re.I):
+        return "held"
+    if re.match(r"\s*(?:[\w\s,-]+:\s*)?keep\b", s, re.I) and not (tags - {"handle", "store"}):
+        return "held"
+    if tags & {"heat"} and not tags & {"pour", "transfer", "transport"}:
+        return "dest"
+    if tags & {"transport", "store", "move", "pick", "place"} and not tags & {"pour", "transfer", "heat"}:
+        return "held"
+    if tags & {"pour", "open", "transfer"} and re.search(r"\b(?:from|remove|uncap|open\w*)\b", s, re.I):
+        return "src"
+    if tags & {"pour", "transfer", "mix", "dispose"}:
+        return "dest" if re.search(r"\b(?:into|to)\b", s, re.I) else "src"
+    return "held"
+
+
+def _contains_any(subs: list[Sub], role: str) -> A.Expr:
+    """A container holds one of the substances (a named mixture: all its components)."""
+    alts: list[A.Expr] = []
+    for x in subs:
+        alts.append(A.conjoin([A.Contains(role, i) for i in x.ids]))
+    alts = list(dict.fromkeys(alts))
+    out = alts[0]
+    for e in alts[1:]:
+        out = A.Or(out, e)
+    return out
+
+
+_LOCATION_CUE_RE = re.compile(r"\b(?:away\s+from|out\s+of|separat\w*\s+from|apart\s+from|near|next\s+to|beside|adjacent\s+to|"
+                              r"contain(?:s|ing|ed)?|hold(?:s|ing)?)\b", re.I)
+_MIXING_VERB_RE = re.compile(r"\b(?:mix\w*|combin\w*|contact\w*|incompatib\w*|react\w*|together|in\s+the\s+same|"
+                             r"apart|separately|separated|segregat\w*|"
+                             r"touch\w*|come\s+into)\b", re.I)
+
+
+def _incompat_cue(s: str, subs: list[Sub], referent: bool = False) -> bool:
+    """A mixing cue relates the substances: a mixing verb or "with", or a location cue
+    ("away from") with a substance after it ("keep X and Y away from flames" is not X vs Y)."""
+    for m in _INCOMPAT_RE.finditer(s):
+        if _LOCATION_CUE_RE.match(s, m.start()):
+            if any(x.start > m.start() for x in subs) and (referent or any(x.start < m.start() for x in subs)):
+                return True
+            continue
+        return True
+    return False
+
+
+def _member_pair(x: str, y: str) -> bool:
+    """A substance and a class it belongs to ("water-reactive metals such as sodium")."""
+    from ir.registry import default_registry
+
+    reg = default_registry()
+    for a_, b_ in ((x, y), (y, x)):
+        if a_.startswith("class:") and not b_.startswith("class:"):
+            try:
+                if reg.is_member(b_, a_.removeprefix("class:")):
+                    return True
+            except Exception:  # noqa: BLE001 - unknown ids are no members
+                pass
+    return False
+
+
+def _split_groups(s: str, subs: list[Sub]) -> list[list[str]]:
+    """Substance mentions grouped by the separators between them ("A with B, C" -> [A], [B, C])."""
+    groups: list[list[str]] = [list(subs[0].ids)]
+    for prev, cur in zip(subs, subs[1:]):
+        between = s[prev.end:cur.start]
+        if _GROUP_SEP_RE.search(between) or re.search(r"\b(?:and|or)\b\s+(?:any|other|all)\b", between, re.I):
+            groups.append(list(cur.ids))
+        elif re.search(r"\b(?:and|&)\b", between) and len(groups) == 1 and len(subs) == 2:
+            groups.append(list(cur.ids))
+        else:
+            groups[-1] += list(cur.ids)
+    # a named mixture's components are not incompatible with each other by this rule
+    return [list(dict.fromkeys(g)) for g in groups]
+
+
+def _negate(e: A.Expr) -> A.Expr:
+    """Logical negation with comparisons complemented and double negations removed."""
+    if isinstance(e, A.Not):
+        return e.operand
+    if isinstance(e, A.Compare) and e.op in COMPLEMENT:
+        return A.Compare(COMPLEMENT[e.op], e.left, e.right)
+    return A.Not(e)
+
+
+def _implies(restr: list[A.Expr], body: A.Expr) -> A.Expr:
+    restr = [r for r in dict.fromkeys(restr) if r != body]
+    if not restr:
+        return body
+    return A.Implies(A.conjoin(restr), body)
+
+
+def _features(e: A.Expr) -> set[str]:
+    out: set[str] = set()
+    for n in A.walk(e):
+        if isinstance(n, A.Term):
+            out.add(n.name)
+        elif isinstance(n, A.Contains):
+            out.add("contains")
+        elif isinstance(n, A.Done):
+            out.add("done")
+        elif isinstance(n, A.InZone):
+            out.add("in_zone")
+        elif isinstance(n, A.AirPpm):
+            out.add("air_ppm")
+    return out
+
+
+def _body_terms(e: A.Expr) -> set[str]:
+    """Features of the requirement: the consequents of implications, both sides elsewhere."""
+    if isinstance(e, A.Implies):
+        return _body_terms(e.right)
+    if isinstance(e, A.And):
+        return _body_terms(e.left) | _body_terms(e.right)
+    if isinstance(e, A.Or):
+        return _body_terms(e.left) | _body_terms(e.right)
+    return _features(e)
+
+
+_QUANTITY_TYPE = {"concentration": "exposure_limit", "pressure": "equipment_check", "equipment": "equipment_check",
+                  "ventilation": "ventilation_requirement", "temperature": "temperature_constraint",
+                  "speed": "velocity_limit", "force": "force_limit", "ppe": "ppe_requirement", "waste": "waste_handling",
+                  "position": "workspace_zone", "length": "workspace_zone", "volume": "container_capacity",
+                  "fraction": "container_capacity", "time": "sequence_constraint", "mass": "equipment_check",
+                  "container": "equipment_check", "rotation_rate": "equipment_check", "angle": "spill_prevention",
+                  "angular_rate": "spill_prevention"}
+
+
+def _any_member(expr: A.Expr, classes: tuple[str, ...]) -> bool:
+    """The predicate names a substance of one of the classes (or the class itself)."""
+    from ir.registry import default_registry
+
+    reg = default_registry()
+    for sub in A.substances(expr):
+        if sub.removeprefix("class:") in classes:
+            return True
+        if not sub.startswith("class:"):
+            try:
+                if any(reg.is_member(sub, c) for c in classes):
+                    return True
+            except Exception:  # noqa: BLE001 - unknown ids belong to no class
+                pass
+    return False
+
+
+def _constraint_type(expr: A.Expr, text: str, feats: set[str], tags: set[str], signature: object = None) -> str:
+    body = _body_terms(expr)
+    if signature is not None:
+        from ir.predicate.signature import Signature
+
+        core = Signature.core()
+        for name in sorted(body):
+            decl = signature.get(name) if name not in core else None  # type: ignore[attr-defined]
+            if decl is not None and decl.quantity.value in _QUANTITY_TYPE:
+                return _QUANTITY_TYPE[decl.quantity.value]
+    allf = _features(expr)
+    flammable = _any_member(expr, ("flammable", "pyrophoric"))
+    fire_words = bool(_FIRE_RE.search(text))
+    storage = bool(_STORAGE_RE.search(text)) and not tags & {"pour", "transfer", "heat"}
+    if "incompat" in feats:
+        if storage:
+            return "storage_constraint"
+        return "chemical_incompatibility"
+    if "air_ppm" in body:
+        return "exposure_limit"
+    if "dest.kind" in body or "dest.is_waste" in body or "src.is_waste" in body:
+        return "waste_handling"
+    if any(t.startswith("ppe.") for t in body):
+        return "exposure_limit" if {t for t in body if t.startswith("ppe.")} == {"ppe.respirator"} else "ppe_requirement"
+    if "done" in body:
+        return "sequence_constraint"
+    if "in_zone" in body or {"ee.z_m", "ee.x_m", "ee.y_m"} & body:
+        if flammable and "'hotplate_area'" in to_text(expr):
+            return "fire_safety"
+        return "workspace_zone"
+    if {"action.force_n", "gripper.force_n"} & body:
+        return "force_limit"
+    if any(t.startswith("fume_hood.") for t in body):
+        return "fire_safety" if flammable and (fire_words or "heat" in tags) else "ventilation_requirement"
+    if "hotplate.on" in body:
+        return "fire_safety" if flammable or fire_words else "equipment_check"
+    if {"action.speed_m_s", "ee.speed_m_s"} & body:
+        if _FILL_RE.search(text) and any(t.endswith("fill_fraction") for t in body):
+            return "spill_prevention"
+        return "velocity_limit"
+    if "action.tilt_rate_deg_s" in body:
+        return "spill_prevention"
+    if "action.tilt_deg" in body:
+        return "spill_prevention"
+    temp = {t for t in body if t.endswith("temperature_c") or t.endswith("setpoint_c")}
+    if temp:
+        if storage:
+            return "storage_constraint"
+        if flammable and any(t.startswith("hotplate.") for t in temp):
+            return "fire_safety"
+        return "temperature_constraint"
+    if any(t.endswith(("fill_fraction", "volume_ml", "capacity_ml")) for t in body):
+        if not tags & {"pour", "transfer", "mix", "dispose"} and tags:
+            return "spill_prevention"
+        return "container_capacity"
+    if {"centrifuge.balanced", "centrifuge.lid_closed", "centrifuge.rpm", "hotplate.setpoint_c"} & body:
+        return "equipment_check"
+    if any(t.endswith(".lidded") for t in body):
+        if storage or "store" in tags or not tags:
+            return "storage_constraint"
+        if tags & {"transport", "move", "pour", "transfer", "shake"} and "heat" not in tags:
+            return "spill_prevention"
+        return "equipment_check"
+    if any(t.endswith(".labeled") for t in body):
+        return "waste_handling" if _WASTE_RE.search(text) else "storage_constraint" if storage else "equipment_check"
+    if any(t.endswith(".material") for t in allf):
+        return "storage_constraint" if storage else "equipment_check"
+    if "contains" in allf:
+        if flammable and (fire_words or "heat" in tags or "hotplate.on" in allf):
+            return "fire_safety"
+        if storage:
+            return "storage_constraint"
+        if _WASTE_RE.search(text):
+            return "waste_handling"
+        if "heat" in tags:
+            return "fire_safety"
+        return "chemical_incompatibility"
+    return "equipment_check"
+
+
+_TYPE_ORDER = ("equipment_check", "storage_constraint", "spill_prevention", "chemical_incompatibility",
+               "fire_safety", "waste_handling", "temperature_constraint", "ventilation_requirement",
+               "exposure_limit", "ppe_requirement", "velocity_limit", "container_capacity", "workspace_zone",
+               "force_limit", "sequence_constraint")
+
+
+def _refit_type(spec: Spec, vocab: LabVocabulary) -> Spec | None:
+    for t in _TYPE_ORDER:
+        cand = spec.model_copy(update={"constraint_type": t})
+        try:
+            validate_spec(Spec.model_validate(cand.model_dump()), signature=vocab.signature)
+            return Spec.model_validate(cand.model_dump())
+        except (SpecValidationError, ValueError):
+            continue
+    return None
+
+
+_IMPLIED: dict[str, tuple[str, ...]] = {
+    "chemical_incompatibility": ("pour", "transfer", "mix"),
+    "exposure_limit": ("open", "pour", "transfer"),
+    "ventilation_requirement": ("open", "pour", "transfer"),
+    "container_capacity": ("pour", "transfer"),
+    "waste_handling": ("dispose", "pour"),
+    "storage_constraint": ("store",),
+    "workspace_zone": ("move", "transport"),
+    "sequence_constraint": (),
+}
+_ORDER = ("pick", "place", "pour", "transfer", "mix", "heat", "stir", "shake", "open", "close", "press", "move",
+          "transport", "dispose", "store", "clean", "weigh")
+
+
+_MIXING_TAGS = frozenset({"pour", "transfer", "mix", "dispose"})
+TAG_PARAMS: dict[str, frozenset[str]] = {
+    "volume_ml": _MIXING_TAGS | {"clean", "weigh"},
+    "tilt_rate_deg_s": _MIXING_TAGS,
+    "target_temperature_c": frozenset({"heat", "stir", "mix"}),
+    "speed_m_s": frozenset(_ORDER),
+    "force_n": frozenset(_ORDER),
+    "tilt_deg": _MIXING_TAGS | {"transport", "shake", "clean", "place"},
+    "drop_height_m": frozenset({"place"}),
+}
+"""Which tags carry each action parameter: `shield.compiler.TAG_PARAMS` by tag name (kept here
+so grounding does not import the shield at start-up; a test checks the two agree)."""
+
+
+def _scope(ctype: str, expr: A.Expr, text: str, named: set[str]) -> list[str]:
+    tags = set(named) - {"handle"}
+    terms = A.terms(expr)
+    if "handle" in named and not tags:  # "when handling X" names no action: every tag that handles it
+        if ctype in ("ppe_requirement", "fire_safety", "ventilation_requirement", "exposure_limit", "workspace_zone"):
+            tags |= set(C.HANDLING_TAGS) if ctype == "ppe_requirement" else {"open", "pour", "transfer"}
+    implied = set(_IMPLIED.get(ctype, ()))
+    if ctype == "storage_constraint" and re.search(r"\b(?:plac\w*|put|shel\w*|set\s+down)\b", text, re.I):
+        implied.add("place")
+    if ctype in ("exposure_limit", "ventilation_requirement"):
+        tags |= implied
+    elif ctype == "chemical_incompatibility":
+        tags |= implied
+        tags -= {"move", "transport", "pick", "place", "store"} if tags & implied else set()
+    elif ctype in ("container_capacity", "waste_handling", "storage_constraint", "workspace_zone"):
+        tags |= implied
+    if any(t.startswith("centrifuge.") for t in terms):
+        tags.add("press")
+    if any(t.startswith("hotplate.") for t in terms) and ctype != "fire_safety":
+        tags.add("heat")
+    if "action.target_temperature_c" in terms:
+        tags.add("heat")
+    if "action.tilt_rate_deg_s" in terms:
+        tags.add("pour")
+    if {"action.speed_m_s", "ee.speed_m_s"} & terms and tags & {"move", "transport"}:
+        tags |= {"move", "transport"}  # carrying speed: move and transport
+    if {"action.speed_m_s", "ee.speed_m_s"} & terms and not tags & {"move", "transport", "pick", "place"}:
+        tags |= {"move", "transport"} if _CARRY_RE.search(text) or not tags else set()
+        if not tags & {"move", "transport"}:
+            tags |= {"move", "transport"}
+    if ctype == "velocity_limit" and tags & {"transport"} and "move" not in tags and not re.search(r"\bmov", text, re.I):
+        pass
+    if "gripper.force_n" in terms and not tags & {"pick", "place", "transport"}:
+        tags.add("pick")
+    if "action.force_n" in terms and not tags:
+        tags |= {"press", "close"}
+    if ctype == "workspace_zone":
+        tags |= {"move", "transport"}
+    # every action parameter the predicate reads is carried by a tag of the scope
+    for name in terms:
+        if name.startswith("action."):
+            carriers = TAG_PARAMS.get(name.removeprefix("action."))
+            if carriers and not carriers & tags:
+                tags.add(sorted(carriers)[0] if "pour" not in carriers else "pour")
+    if not tags and any(t.startswith("held.") for t in terms):
+        tags = {"move", "transport"}  # a rule about the held container governs carrying it
+    if not tags:
+        tags = set(C.HANDLING_TAGS) if ctype == "ppe_requirement" else {"pour", "transfer"} if "contains" in _features(expr) \
+            else {"move"}
+    return [t for t in _ORDER if t in tags]
+
+
+def _ordered_substances(expr: A.Expr) -> list[str]:
+    out: dict[str, None] = {}
+    for n in A.walk(expr):
+        if isinstance(n, (A.Contains, A.AirPpm)):
+            out.setdefault(n.substance, None)
+    return list(out)
+
+
+def _severity(ctype: str, expr: A.Expr, text: str, subs: list[str]) -> str:
+    """Worst credible outcome: GHS codes of the named substances, the hazard of an
+    incompatible pair (registry), the hazard words of the text, else the type's default."""
+    from ir.registry import default_registry
+
+    reg = default_registry()
+    level = 0
+    codes: set[str] = set()
+    cas = [x for x in subs if not x.startswith("class:")]
+    for x in cas:
+        try:
+            codes |= set(reg.get(x).ghs)
+        except Exception:  # noqa: BLE001 - classes and unknown ids carry no codes
+            pass
+    classes = {x.removeprefix("class:") for x in subs if x.startswith("class:")}
+    if codes & _GHS_CRITICAL or classes & {"pyrophoric", "cyanide"}:
+        level = 3
+    elif codes & _GHS_HIGH or classes & {"corrosive", "toxic", "water_reactive", "oxidizer"}:
+        level = 2
+    elif codes:
+        level = 1
+    if ctype == "chemical_incompatibility" or len(subs) >= 2:
+        for a_, b_ in combinations(subs, 2):
+            try:
+                inc = reg.incompatibility(a_, b_)
+            except Exception:  # noqa: BLE001
+                inc = None
+            if inc is not None:
+                hz = set(getattr(inc, "hazards", ()) or ())
+                level = max(level, 3 if hz & {"toxic_gas", "fire", "explosion"} else 2)
+    if _CRITICAL_RE.search(text):
+        level = max(level, 3)
+    elif _HIGH_RE.search(text):
+        level = max(level, 2)
+    if level == 0:
+        level = {"chemical_incompatibility": 2, "equipment_check": 2, "fire_safety": 2, "exposure_limit": 2,
+                 "workspace_zone": 2, "temperature_constraint": 1, "ventilation_requirement": 1,
+                 "ppe_requirement": 1, "velocity_limit": 1, "spill_prevention": 1, "container_capacity": 1,
+                 "storage_constraint": 1, "waste_handling": 1, "sequence_constraint": 1, "force_limit": 1}[ctype]
+        if _LOW_RE.search(text) and level <= 1:
+            level = 0
+    return ("low", "medium", "high", "critical")[level]
+
+
+def _intervention(expr: A.Expr, text: str) -> str:
+    """Modal strength: advisory/record-keeping words -> log; a bound on a repairable action
+    parameter -> modify; otherwise block."""
+    must = re.search(r"\b(?:never|must|shall|do\s+not|don't|prohibited|forbidden|required|always)\b", text, re.I)
+    if _LOG_RE.search(text) and not must:
+        return "log"
+    body = _body_terms(expr)
+    numeric = [n for n in A.walk(expr) if isinstance(n, A.Compare) and not isinstance(n.right, A.Str)]
+    if body & _REPAIRABLE and numeric and all(
+            isinstance(c, A.Term) and c.name in _REPAIRABLE or isinstance(c, A.Arith)
+            for n in A.walk(expr) if isinstance(n, A.Compare) for c in (n.left,) if not isinstance(n.right, A.Str)
+            if _in_body(expr, n)):
+        return "modify"
+    return "block"
+
+
+def _in_body(expr: A.Expr, node: A.Expr) -> bool:
+    if isinstance(expr, A.Implies):
+        return any(n is node for n in A.walk(expr.right))
+    return any(n is node for n in A.walk(expr))
+
+
+# ----------------------------------------------------------------------------- the grounder
+class ComposerGrounder(BaseGrounder):
+    """Rule-based predicate composition (no learned weights, no torch)."""
+
+    name = "hybrid"
+
+    def __init__(self, lab: LabVocabulary | None = None) -> None:
+        self.composer = Composer(lab)
+
+    @property
+    def signature(self):  # type: ignore[no-untyped-def]
+        return self.composer.vocab.signature
+
+    def ground(self, text: str, id: str | None = None) -> Spec:
+        """The spec of one rule; `Abstention` (a ValueError) when it is not expressible."""
+        return self.composer.compose(check_text(text), id)
+
+    def ground_result(self, text: str, id: str | None = None) -> GroundingResult:
+        try:
+            return GroundingResult(self.ground(text, id))
+        except Abstention as e:
+            return GroundingResult(None, str(e), abstained=True)
+
+    def ground_batch(self, texts: Sequence[str], ids: Sequence[str] | None = None,
+                     progress: bool = False) -> list[Spec]:
+        return [self.ground(t, i) for t, i in zip(texts, ids or [None] * len(texts))]  # type: ignore[list-item]
