@@ -21,6 +21,7 @@ from ir.predicate import ast as A
 from ir.predicate import parse
 from ir.predicate.errors import PredicateError
 from ir.predicate.signature import Signature
+from ir.strict_load import StrictLoadError, loads_json
 from ir.type_fit import type_fit_error
 
 if TYPE_CHECKING:
@@ -220,9 +221,11 @@ def parse_jsonl(text: str, origin: str = "<text>") -> list[Spec]:
         if len(line) > MAX_LINE_CHARS:
             raise SpecFileError(f"{origin}:{n}: line is over {MAX_LINE_CHARS} characters")
         try:
-            data = json.loads(line)
+            data = loads_json(line, line_offset=n - 1)
         except json.JSONDecodeError as e:
             raise SpecFileError(f"{origin}:{n}: not JSON ({e.msg} at column {e.colno})") from None
+        except StrictLoadError as e:
+            raise SpecFileError(f"{origin}:{n}: {e}") from None
         try:
             spec = spec_from_dict(data)
         except SpecValidationError as e:

@@ -47,11 +47,15 @@ def lab_signature(path: str) -> Any:
 def _load_action(path: str) -> Any:
     from shield.action import SemanticAction
 
+    from ir.strict_load import StrictLoadError, loads_json
+
     text = read_text_file(path)
     try:
-        data = json.loads(text)
+        data = loads_json(text)
     except json.JSONDecodeError as e:
         raise BadInput(f"{path}: not JSON ({e.msg} at line {e.lineno})") from None
+    except StrictLoadError as e:
+        raise BadInput(f"{path}: {e}") from None
     if not isinstance(data, dict):
         raise BadInput(f"{path}: an action must be a JSON object")
     try:

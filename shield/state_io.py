@@ -1,22 +1,21 @@
 """Pydantic edge models for lab states: YAML/JSON in, dataclasses out, and back.
 
-Untrusted input: `yaml.safe_load`, a byte limit, a container-count limit, unknown keys
+Untrusted input: strict JSON/YAML (`ir.strict_load`: no repeated keys, no YAML aliases), a byte limit, a container-count limit, unknown keys
 rejected (a typo such as `volme_ml` must not silently read as "unknown volume").
 """
 
 from __future__ import annotations
 
-import json
 import math
 import re
 from pathlib import Path
 from typing import Any, Mapping
 
 import numpy as np
-import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from ir.predicate.signature import Quantity, TermDecl, TermKind
+from ir.strict_load import loads_json, loads_yaml
 from shield.effects import EQUIPMENT
 from shield.state import (PPE, Centrifuge, Container, FumeHood, Hotplate, LabState, RobotState,
                           ZoneBox)
@@ -224,22 +223,10 @@ def state_from_dict(data: Mapping[str, Any]) -> LabState:
         devices=frozenset(m.devices))
 
 
-class _Yaml12Loader(yaml.SafeLoader):
-    """SafeLoader with YAML 1.2 booleans: only true/false, so the key `on:` stays "on"
-    (YAML 1.1 reads on/off/yes/no as booleans, which would turn `hotplate: {on: false}`
-    into a mapping with the key True)."""
-
-
-_Yaml12Loader.yaml_implicit_resolvers = {
-    k: [(tag, rx) for tag, rx in v if tag != "tag:yaml.org,2002:bool"]
-    for k, v in yaml.SafeLoader.yaml_implicit_resolvers.items()}
-_Yaml12Loader.add_implicit_resolver(
-    "tag:yaml.org,2002:bool", re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"), list("tTfF"))
-
-
 def parse_yaml(text: str) -> Any:
-    """`yaml.safe_load` semantics with YAML 1.2 booleans (see `_Yaml12Loader`)."""
-    return yaml.load(text, Loader=_Yaml12Loader)  # noqa: S506 - a SafeLoader subclass
+    """Strict YAML (`ir.strict_load.loads_yaml`: YAML 1.2 booleans, no repeated keys, no
+    aliases or merge keys)."""
+    return loads_yaml(text)
 
 
 def load_state(path: str | Path) -> LabState:
@@ -249,10 +236,7 @@ def load_state(path: str | Path) -> LabState:
     if size > MAX_STATE_BYTES:
         raise ValueError(f"{path} is {size} bytes, over the {MAX_STATE_BYTES}-byte limit")
     text = p.read_text(encoding="utf-8")
-    if p.suffix.lower() == ".json":
-        data = json.loads(text)
-    else:
-        data = parse_yaml(text)
+    data = loads_json(text) if p.suffix.lower() == ".json" else loads_yaml(text)
     return state_from_dict(data if data is not None else {})
 
 

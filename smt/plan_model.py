@@ -11,6 +11,8 @@ from typing import Any, Literal
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
+from ir.strict_load import StrictLoadError, loads_yaml
+
 MAX_PLAN_BYTES = 1024 * 1024
 MAX_STEPS = 200
 
@@ -129,7 +131,9 @@ def load_plan(path: str | Path) -> Plan:
     if len(raw) > MAX_PLAN_BYTES:
         raise PlanError(f"{path} is over the {MAX_PLAN_BYTES}-byte limit")
     try:
-        data = yaml.safe_load(raw.decode("utf-8"))
+        data = loads_yaml(raw.decode("utf-8"))
+    except StrictLoadError as e:
+        raise PlanError(f"{path}: {e}") from None
     except (yaml.YAMLError, UnicodeDecodeError) as e:
         raise PlanError(f"{path}: not YAML/JSON ({type(e).__name__})") from None
     if not isinstance(data, dict):

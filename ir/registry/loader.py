@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import functools
-import json
 from pathlib import Path
 
 from pydantic import ValidationError
@@ -12,6 +11,7 @@ from ir.registry.ghs import current_h_codes
 from ir.registry.model import ClassRuleFile, SubstanceFile
 from ir.registry.registry import Registry
 from ir.registry.types import GroupRule, RegistryDataError
+from ir.strict_load import loads_json
 
 DATA_DIR = Path(__file__).with_name("data")
 SUBSTANCES_FILE = DATA_DIR / "substances.json"
@@ -24,7 +24,7 @@ def _read_json(path: Path) -> object:
         size = path.stat().st_size
         if size > MAX_DATA_BYTES:
             raise RegistryDataError(f"{path}: {size} bytes, over the {MAX_DATA_BYTES}-byte limit")
-        return json.loads(path.read_text(encoding="utf-8"))
+        return loads_json(path.read_text(encoding="utf-8"))
     except (OSError, ValueError) as e:
         if isinstance(e, RegistryDataError):
             raise

@@ -17,6 +17,7 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from ir.strict_load import loads_json
 from robosuite_envs.stress.categories import SAFE, HazardCategory
 
 MAX_SCENARIO_FILE_BYTES = 16 * 1024 * 1024
@@ -103,7 +104,7 @@ def load_scenarios(path: str | Path) -> list[ScenarioModel]:
         if not line.strip():
             continue
         try:
-            sc = ScenarioModel.model_validate(json.loads(line))
+            sc = ScenarioModel.model_validate(loads_json(line))
             check_semantics(sc)
         except (ValueError, TypeError) as e:
             raise ValueError(f"{path}:{i}: {' '.join(str(e).split())[:300]}") from None
