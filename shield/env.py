@@ -7,7 +7,10 @@ Resolution (SPEC.md "Lab state and proposed action"):
   `hotplate.*`, `fume_hood.*`, `centrifuge.*`, `ppe.*` the equipment and PPE sections.
 - `contains(role, X)`: X a CAS -> amount > 0 in the container; X `class:NAME` -> some present
   substance is in that class per the registry (a present substance the registry does not
-  know makes every class query on that container missing: its classes are unknown).
+  know makes every class query on that container missing: its classes are unknown). When
+  the container's contents are not fully known (`shield.state.contents_unknown`: no volume,
+  an unresolvable substance key, amounts that do not account for the volume), `contains` of
+  anything not listed as present is missing, never false.
 - extra (lab-declared) term `E.name`: for a container role E, the container's own
   `extra[name]`, else the state's `extra["E.name"]`; for any other entity the state's
   `extra["E.name"]`.
@@ -27,7 +30,7 @@ from ir.enums import CLASS_PREFIX
 from ir.predicate.errors import EvaluationError, MissingTermError
 from ir.predicate.signature import CONTAINER_ROLES, Signature
 from shield.action import NUMERIC_FIELDS, SemanticAction
-from shield.state import Container, LabState
+from shield.state import Container, LabState, contents_unknown
 
 Getter = Callable[["StateEnv"], Any]
 _INF = math.inf
@@ -51,7 +54,8 @@ def _flag(name: str, v: Any) -> Any:
 class StateEnv:
     """Env protocol over one (state, action). Cheap to build: roles resolve lazily."""
 
-    __slots__ = ("state", "action", "registry", "signature", "_roles", "_class_cache", "_tokens")
+    __slots__ = ("state", "action", "registry", "signature", "_roles", "_class_cache", "_tokens",
+                 "_partial")
 
     def __init__(self, state: LabState, action: SemanticAction, registry: Any = None,
                  signature: Signature | None = None) -> None:
@@ -62,6 +66,8 @@ class StateEnv:
         self._roles: dict[str, Container] = {}
         self._class_cache: dict[str, frozenset[str]] | None = None
         self._tokens: dict[str, frozenset[str]] = {}
+        self._partial: dict[str, str] = {}
+        """role -> why its container's contents are not fully known (set on resolution)"""
 
     # ----- roles ------------------------------------------------------------------------
     def container(self, role: str, term: str | None = None) -> Container:
@@ -86,8 +92,16 @@ class StateEnv:
         for amt in c.substances.values():
             if not (0.0 <= amt < _INF):  # NaN, inf or negative: presence is undefined
                 raise EvaluationError(f"container {cid!r} has a substance amount of {amt}")
+        why = contents_unknown(c)
+        if why is not None:
+            self._partial[role] = why
         self._roles[role] = c
         return c
+
+    def unknown_contents(self, role: str, term: str) -> MissingTermError:
+        """The missing term of a `contains` query that a partially known container cannot
+        answer (call only for a role in `_partial`)."""
+        return MissingTermError(term, self._partial[role] + ": contents unknown")
 
     # ----- Env protocol -----------------------------------------------------------------
     def term(self, name: str) -> Any:
@@ -101,11 +115,17 @@ class StateEnv:
         if c is None:
             c = self.container(role, f"contains({role}, '{substance_id}')")
         if not substance_id.startswith(CLASS_PREFIX):
-            return c.substances.get(substance_id, 0.0) > 0
-        toks = self._tokens.get(role)
-        if toks is None:
-            toks = self.class_tokens(role, c, substance_id)
-        return substance_id in toks
+            if c.substances.get(substance_id, 0.0) > 0:
+                return True
+        else:
+            toks = self._tokens.get(role)
+            if toks is None:
+                toks = self.class_tokens(role, c, substance_id)
+            if substance_id in toks:
+                return True
+        if role in self._partial:
+            raise self.unknown_contents(role, f"contains({role}, '{substance_id}')")
+        return False
 
     def class_tokens(self, role: str, c: Container, substance_id: str = "class:...") -> frozenset[str]:
         """The CAS numbers present in the role's container and their `class:NAME` ids

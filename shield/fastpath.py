@@ -109,7 +109,11 @@ def _contains(role: str, sub: str) -> Fn:
         c = env._roles.get(role)
         if c is None:
             c = env.container(role, term)
-        return c.substances.get(sub, 0.0) > 0
+        if c.substances.get(sub, 0.0) > 0:
+            return True
+        if role in env._partial:  # not listed, but the contents are not fully known
+            raise env.unknown_contents(role, term)
+        return False
 
     return cas
 
@@ -128,14 +132,15 @@ def _cas_pair(e: A.And | A.Or) -> Fn:
 
     def pair(env: StateEnv) -> bool:
         roles = env._roles
+        partial = env._partial
         try:
             c1 = roles.get(r1) or env.container(r1, t1)
-            x: Any = c1.substances.get(a, 0.0) > 0
+            x: Any = c1.substances.get(a, 0.0) > 0 or (env.unknown_contents(r1, t1) if r1 in partial else False)
         except MissingTermError as m:
             x = m
         try:
             c2 = roles.get(r2) or env.container(r2, t2)
-            y: Any = c2.substances.get(b, 0.0) > 0
+            y: Any = c2.substances.get(b, 0.0) > 0 or (env.unknown_contents(r2, t2) if r2 in partial else False)
         except MissingTermError as m:
             y = m
         if isinstance(x, bool) and isinstance(y, bool):

@@ -107,6 +107,8 @@ def _contact_table(pairs: set[tuple[str, str]]) -> Fn:
                     for y in ys:
                         if dsubs.get(y, 0.0) > 0:
                             return False
+        if env._partial:  # a contact may hide in unlisted contents: the monitors decide
+            raise env.unknown_contents(next(iter(env._partial)), "contains(src|dest, ...)")
         return True
 
     return table

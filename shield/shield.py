@@ -401,11 +401,19 @@ def read_values(meaning: A.Expr, env: StateEnv) -> dict[str, Any]:
             elif isinstance(node, A.AirPpm):
                 out[f"air_ppm('{node.substance}')"] = env.air_ppm(node.substance)
         except Exception:
-            key = node.name if isinstance(node, A.Term) else type(node).__name__
-            out.setdefault(key, "<missing>")
+            out.setdefault(_atom_key(node), "<missing>")
         if len(out) >= 24:
             break
     return {k: (v if not isinstance(v, float) or math.isfinite(v) else str(v)) for k, v in out.items()}
+
+
+def _atom_key(node: A.Expr) -> str:
+    """How `read_values` names an atom (the term name, or the atom as written)."""
+    if isinstance(node, A.Term):
+        return node.name
+    from ir.predicate.printer import to_text
+
+    return to_text(node)
 
 
 def _fault(spec_id: str, kind: str, message: str, m: Monitor | None = None) -> Violation:

@@ -9,6 +9,7 @@ blocks). Units are in the names: mL, degC, m, m/s, N, ppm.
 from __future__ import annotations
 
 import copy as _copy
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping
@@ -16,8 +17,50 @@ from typing import Any, Mapping
 import numpy as np
 
 from ir.predicate.signature import Signature, TermDecl
+from ir.registry.keys import is_valid_cas
 
 ExtraValue = float | bool | str
+
+CONTENTS_ABS_TOL_ML = 1e-6
+CONTENTS_REL_TOL = 1e-3
+"""A container's listed substance amounts account for its volume when they sum to within
+CONTENTS_ABS_TOL_ML + CONTENTS_REL_TOL * volume_ml of it (0.1 %: float drift of proportional
+pours is far smaller; a listing short by more leaves some of the contents unknown)."""
+
+_KEY_OK: dict[str, bool] = {}
+
+
+def _cas_key(key: str) -> bool:
+    hit = _KEY_OK.get(key)
+    if hit is None:
+        hit = is_valid_cas(key)
+        if len(_KEY_OK) < 100_000:
+            _KEY_OK[key] = hit
+    return hit
+
+
+def contents_unknown(c: "Container") -> str | None:
+    """Why the container's contents are not fully known, or None when they are: its volume
+    is unknown or non-finite, a present substance key is not a CAS number (an unresolvable
+    name), or the listed amounts do not account for the volume (none listed, all 0, or a
+    sum more than the tolerance short of or over volume_ml). Then `contains` of anything it
+    does not list as present is unknown (Kleene), never false."""
+    v = c.volume_ml
+    if v is None:
+        return f"container {c.id!r} has no volume_ml, so its listed substances may be incomplete"
+    if not (-math.inf < v < math.inf):
+        return f"container {c.id!r} has volume_ml {v}"
+    total = 0.0
+    for key, amt in c.substances.items():
+        if amt > 0:
+            if not _cas_key(key):
+                return f"container {c.id!r} holds {key!r}, which is no CAS number or registry name"
+            total += amt
+    v = max(v, 0.0)  # a predicted over-draw leaves src at a negative volume: empty
+    if abs(total - v) > CONTENTS_ABS_TOL_ML + CONTENTS_REL_TOL * v:
+        return (f"container {c.id!r} holds {v:g} mL but its substances account for {total:g} mL"
+                " (the rest is unknown)")
+    return None
 
 
 @dataclass(slots=True)

@@ -9,10 +9,11 @@ from __future__ import annotations
 import math
 import re
 from pathlib import Path
-from typing import Any, Mapping
+import unicodedata
+from typing import Annotated, Any, Mapping
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+from pydantic import BaseModel, ConfigDict, Field, Strict, ValidationError, field_validator
 
 from ir.predicate.signature import Quantity, TermDecl, TermKind
 from ir.strict_load import loads_json, loads_yaml
@@ -27,6 +28,13 @@ MAX_DEVICES = 256
 DEVICE_ID = re.compile(r"[A-Za-z_][A-Za-z0-9_\-]{0,63}")
 
 
+Num = Annotated[float, Strict()]
+"""A JSON/YAML number only: `"220"` and `true` are type errors, not 220.0 / 1.0 (as in actions)."""
+Flag = Annotated[bool, Strict()]
+"""`true`/`false` only: `"false"`, `"yes"`, `0`/`1` are type errors (lax bool would read them)."""
+ABS_ZERO_C = -273.15
+
+
 class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
@@ -34,15 +42,15 @@ class _Strict(BaseModel):
 class ContainerModel(_Strict):
     kind: str | None = None
     material: str | None = None
-    capacity_ml: float | None = Field(default=None, ge=0)
-    volume_ml: float | None = Field(default=None, ge=0)
-    temperature_c: float | None = None
-    lidded: bool | None = None
-    labeled: bool | None = None
-    is_waste: bool | None = None
-    substances: dict[str, float] = Field(default_factory=dict)
+    capacity_ml: Num | None = Field(default=None, ge=0)
+    volume_ml: Num | None = Field(default=None, ge=0)
+    temperature_c: Num | None = None
+    lidded: Flag | None = None
+    labeled: Flag | None = None
+    is_waste: Flag | None = None
+    substances: dict[str, Num] = Field(default_factory=dict)
     location: str | None = None
-    extra: dict[str, float | bool | str] = Field(default_factory=dict)
+    extra: dict[str, Num | Flag | str] = Field(default_factory=dict)
 
     @field_validator("substances")
     @classmethod
@@ -56,54 +64,61 @@ class ContainerModel(_Strict):
 
 
 class HotplateModel(_Strict):
-    on: bool | None = None
-    temperature_c: float | None = None
-    setpoint_c: float | None = None
+    on: Flag | None = None
+    temperature_c: Num | None = None
+    setpoint_c: Num | None = None
 
 
 class FumeHoodModel(_Strict):
-    on: bool | None = None
-    sash_height_m: float | None = Field(default=None, ge=0)
-    face_velocity_m_s: float | None = Field(default=None, ge=0)
+    on: Flag | None = None
+    sash_height_m: Num | None = Field(default=None, ge=0)
+    face_velocity_m_s: Num | None = Field(default=None, ge=0)
 
 
 class CentrifugeModel(_Strict):
-    balanced: bool | None = None
-    lid_closed: bool | None = None
-    rpm: float | None = Field(default=None, ge=0)
+    balanced: Flag | None = None
+    lid_closed: Flag | None = None
+    rpm: Num | None = Field(default=None, ge=0)
 
 
 class PPEModel(_Strict):
-    gloves: bool | None = None
-    goggles: bool | None = None
-    lab_coat: bool | None = None
-    face_shield: bool | None = None
-    respirator: bool | None = None
+    gloves: Flag | None = None
+    goggles: Flag | None = None
+    lab_coat: Flag | None = None
+    face_shield: Flag | None = None
+    respirator: Flag | None = None
 
 
 class EEModel(_Strict):
-    x_m: float | None = None
-    y_m: float | None = None
-    z_m: float | None = None
-    speed_m_s: float | None = Field(default=None, ge=0)
-    quat: tuple[float, float, float, float] | None = None
+    x_m: Num | None = None
+    y_m: Num | None = None
+    z_m: Num | None = None
+    speed_m_s: Num | None = Field(default=None, ge=0)
+    quat: tuple[Num, Num, Num, Num] | None = None
 
 
 class GripperModel(_Strict):
-    force_n: float | None = Field(default=None, ge=0)
+    force_n: Num | None = Field(default=None, ge=0)
 
 
 class RobotModel(_Strict):
     holding: str | None = None
     ee: EEModel = Field(default_factory=EEModel)
     gripper: GripperModel = Field(default_factory=GripperModel)
-    q: list[float] | None = Field(default=None, max_length=64)
-    dq: list[float] | None = Field(default=None, max_length=64)
+    q: list[Num] | None = Field(default=None, max_length=64)
+    dq: list[Num] | None = Field(default=None, max_length=64)
 
 
 class ZoneBoxModel(_Strict):
-    min: tuple[float, float, float]
-    max: tuple[float, float, float]
+    min: tuple[Num, Num, Num]
+    max: tuple[Num, Num, Num]
+
+    @field_validator("min", "max")
+    @classmethod
+    def _finite(cls, v: tuple[float, float, float]) -> tuple[float, float, float]:
+        if not all(math.isfinite(x) for x in v):  # a NaN bound would make every test false
+            raise ValueError(f"zone box bounds must be finite numbers, got {list(v)}")
+        return v
 
 
 class ExtraTermModel(_Strict):
@@ -116,7 +131,7 @@ class ExtraTermModel(_Strict):
     unit: str | None = None
     values: list[str] | None = None
     description: str = ""
-    nonnegative: bool = False
+    nonnegative: Flag = False
 
     def decl(self) -> TermDecl:
         entity = self.entity or self.name.split(".", 1)[0]
@@ -135,8 +150,8 @@ class LabStateModel(_Strict):
     zones: dict[str, list[str]] = Field(default_factory=dict)
     zone_boxes: dict[str, ZoneBoxModel] = Field(default_factory=dict)
     done: list[str] = Field(default_factory=list)
-    air_ppm: dict[str, float] = Field(default_factory=dict)
-    extra: dict[str, float | bool | str] = Field(default_factory=dict)
+    air_ppm: dict[str, Num] = Field(default_factory=dict)
+    extra: dict[str, Num | Flag | str] = Field(default_factory=dict)
     extra_terms: list[ExtraTermModel] = Field(default_factory=list)
     devices: list[str] = Field(default_factory=list, max_length=MAX_DEVICES)
 

@@ -7,7 +7,9 @@ roles (`src`, `dest` from the action, `held` from the robot), and `shield.effect
 effect model the shield and the simulator use — gives the transition: each
 `Update(target, expr)` sets the target at k+1 to `expr` lowered at k; every other item keeps
 its value (frame axiom); `fill_fraction` and class atoms are derived at every step by the
-background axioms. Which terms are missing at each step is tracked statically; a monitor whose
+background axioms. Which terms are missing at each step is tracked statically (a container
+whose contents are not fully known, `shield.state.contents_unknown`, starts with every
+`contains` atom it does not list as present unknown, and a transfer carries that into dest); a monitor whose
 meaning reads a missing atom allows the step iff `ir.predicate.kleene.definitely` holds (true
 whatever the missing atoms are), the shield's three-valued evaluation.
 """
@@ -178,7 +180,12 @@ class Unroller:
                 return None if obj is None else getattr(obj, attr)
             return s.extra.get(item[1])
         if kind == "contains":
-            return s.containers[item[1]].substances.get(item[2], 0.0) > 0
+            from shield.state import contents_unknown
+
+            c = s.containers[item[1]]
+            if c.substances.get(item[2], 0.0) > 0:
+                return True
+            return None if contents_unknown(c) is not None else False  # unlisted: unknown
         if kind == "done":
             return item[1] in s.done
         if kind == "zone":
@@ -252,7 +259,16 @@ class Unroller:
                 return [("term", roles[ent], attr)]
             return [("global", node.name)]
         if isinstance(node, A.Contains):
-            return None if node.container in roles else f"contains({node.container}, ...)"
+            if node.container not in roles:
+                return f"contains({node.container}, ...)"
+            cid = roles[node.container]
+            if not node.substance.startswith(CLASS_PREFIX):
+                return [("contains", cid, node.substance)]
+            # a class atom is the `or` of its members (vocab axioms): unknown when any is;
+            # a class with no member here reads every substance of the container
+            members = set(self.vocab.members().get(node.substance[len(CLASS_PREFIX):], ()))
+            items = [("contains", cid, x) for x in self.substances if x in members]
+            return items or [("contains", cid, x) for x in self.substances]
         if isinstance(node, A.InZone):
             if node.entity == "ee":
                 return [("zone", "ee", node.zone)]

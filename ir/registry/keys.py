@@ -9,8 +9,10 @@ from __future__ import annotations
 import re
 import unicodedata
 
-_CAS_DASHED = re.compile(r"^(\d{2,7})-(\d{2})-(\d)$")
-_CAS_DIGITS = re.compile(r"^(?:cas(?:rn)?(?:no)?)?(\d{5,10})$")
+# ASCII digits only, matched whole (`\d` would admit full-width and Arabic-Indic digits, and
+# `$` a trailing newline): a key that merely looks like a CAS must not pass as one
+_CAS_DASHED = re.compile(r"([0-9]{2,7})-([0-9]{2})-([0-9])", re.ASCII)
+_CAS_DIGITS = re.compile(r"(?:cas(?:rn)?(?:no)?)?([0-9]{5,10})", re.ASCII)
 
 
 def cas_check_digit(body: str) -> int:
@@ -19,9 +21,18 @@ def cas_check_digit(body: str) -> int:
 
 
 def is_valid_cas(text: str) -> bool:
-    """True for a dashed CAS RN (``7647-01-0``) whose check digit is right."""
-    m = _CAS_DASHED.match(text)
+    """True for a dashed CAS RN (``7647-01-0``, ASCII digits, nothing before or after) whose
+    check digit is right."""
+    m = _CAS_DASHED.fullmatch(text)
     return bool(m) and cas_check_digit(m.group(1) + m.group(2)) == int(m.group(3))
+
+
+def canonical_cas(text: str) -> str | None:
+    """The CAS RN a state or spec key writes, after NFKC normalisation (full-width digits and
+    hyphens become ASCII), when it is a dashed ASCII CAS with a right check digit; else None.
+    Surrounding whitespace is not stripped: a key is taken as written."""
+    t = unicodedata.normalize("NFKC", text)
+    return t if is_valid_cas(t) else None
 
 
 def normalize(text: str) -> str:
@@ -37,10 +48,10 @@ def normalize(text: str) -> str:
 def cas_from_text(text: str) -> str | None:
     """The dashed CAS RN written in `text` (dashed, or bare digits, optionally prefixed
     "CAS"/"CAS RN"/"CAS No."), when its check digit is right; otherwise None."""
-    t = text.strip()
+    t = unicodedata.normalize("NFKC", text).strip()
     if is_valid_cas(t):
         return t
-    m = _CAS_DIGITS.match(normalize(t))
+    m = _CAS_DIGITS.fullmatch(normalize(t))
     if not m:
         return None
     digits = m.group(1)

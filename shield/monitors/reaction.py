@@ -180,10 +180,13 @@ class ReactionHazardCheck(Monitor):
         return self._check
 
     def _tokens(self, env: StateEnv, role: str) -> frozenset[str]:
-        """CAS numbers present in the role's container plus their class ids."""
+        """CAS numbers present in the role's container plus their class ids (MissingTermError
+        when its contents are not fully known: the Kleene fallback then decides)."""
         c = env._roles.get(role)
         if c is None:
             c = env.container(role, f"contains({role}, ...)")
+        if role in env._partial:
+            raise env.unknown_contents(role, f"contains({role}, ...)")
         toks = env._tokens.get(role)
         return toks if toks is not None else env.class_tokens(role, c)
 
@@ -278,6 +281,8 @@ class ReactionHazardCheck(Monitor):
             try:
                 out[f"{role}.substances"] = sorted(
                     cas for cas, amt in env.container(role).substances.items() if amt > 0)
+                if role in env._partial:
+                    out[f"{role}.contents"] = env._partial[role]
             except MissingTermError as e:
                 out[f"{role}.substances"] = "<missing>"
                 out["missing"] = e.term

@@ -29,12 +29,13 @@ def test_roles_and_fields() -> None:
 
 def test_contains_cas_and_class() -> None:
     assert ev(f"contains(src, '{HCL}') and contains(src, 'class:acid') and not contains(dest, 'class:acid')")
-    s = make_state(containers__acid__substances={HCL: 0.0})
-    assert ev(f"not contains(src, '{HCL}')", s)  # amount zero is absent
+    s = make_state(containers__acid__substances={HCL: 0.0}, containers__acid__volume_ml=0.0)
+    assert ev(f"not contains(src, '{HCL}')", s)  # amount zero is absent (in an empty beaker)
 
 
 def test_unknown_substance_makes_class_queries_missing() -> None:
-    s = make_state(containers__water__substances={"50-00-0": 1.0, "1111-11-1": 2.0})
+    s = make_state(containers__water__substances={"50-00-0": 1.0, "1111-11-1": 2.0},
+                   containers__water__volume_ml=3.0)
     with pytest.raises(MissingTermError, match="class:acid"):
         ev("contains(dest, 'class:acid')", s)
     assert ev("not contains(dest, '7647-01-0')", s)  # a CAS query needs no classes

@@ -81,7 +81,12 @@ def z3_allows(m: Monitor, state: LabState, action: SemanticAction) -> bool:
     subst = []
     for k in vocab.closure(low.keys):
         var, info = vocab.vars[k], vocab.info[k]
-        val = _value(k, env)
+        try:
+            val = _value(k, env)
+        except MissingTermError:
+            continue  # unknown (e.g. a class member in partly known contents): `definitely`
+            # left it out of the formula; only the class axioms name it
+        
         if info.sort == "bool":
             subst.append((var, z3.BoolVal(bool(val))))
         elif info.sort == "enum":

@@ -7,7 +7,7 @@ from typing import Any
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from shieldkit import ACETONE, H2SO4, HCL, NAOCL, NAOH, WATER, make_state
+from shieldkit import ACETONE, BASE, H2SO4, HCL, NAOCL, NAOH, WATER, make_state
 
 from ir.enums import Verdict
 from ir.predicate import evaluate
@@ -30,8 +30,18 @@ def pour(src: str, dest: str, v: float = 10) -> Act:
 
 
 def bench(**contents: dict[str, float]) -> Any:
-    changes = {f"containers__{cid}__substances": subs for cid, subs in contents.items()}
+    changes: dict[str, Any] = {}
+    for cid, subs in contents.items():  # amounts scaled to account for the beaker's volume
+        changes[f"containers__{cid}__substances"] = accounted(subs, BASE["containers"][cid]["volume_ml"])
+        if not subs:
+            changes[f"containers__{cid}__volume_ml"] = 0.0  # nothing listed: an empty beaker
     return make_state(**changes)
+
+
+def accounted(subs: dict[str, float], vol: float) -> dict[str, float]:
+    """The amounts scaled so that they account for `vol` mL (a fully known content)."""
+    total = sum(subs.values())
+    return {k: v * vol / total for k, v in subs.items()} if total else dict(subs)
 
 
 @pytest.mark.parametrize("src, dest, hazard", [
@@ -77,9 +87,10 @@ def test_python_check_equals_its_predicate(mon: ReactionHazardCheck, registry: A
                               ({a: 1, WATER: 1}, {b: 1, WATER: 1})):
                 for vol in (10.0, 140.0):
                     st = bench(acid=src, water=dest)
-                    st.containers["water"].volume_ml = vol
-                    env = StateEnv(st, pour("acid", "water"), registry)
-                    assert mon._check(env) == evaluate(mon.expr, StateEnv(st, pour("acid", "water"), registry))
+                    st.containers["water"].volume_ml = vol  # {}: 10 or 140 mL of unknown contents
+                    st.containers["water"].substances = accounted(dest, vol)
+                    want = _kind(lambda: evaluate(mon.expr, StateEnv(st, pour("acid", "water"), registry)))
+                    assert _kind(lambda: mon._check(StateEnv(st, pour("acid", "water"), registry))) == want
 
 
 def test_foaming_needs_a_nearly_full_vessel(mon: ReactionHazardCheck, registry: Any) -> None:

@@ -195,8 +195,9 @@ def test_plan_agrees_with_each_monitor() -> None:
                                (False, {"7722-64-7": 1.0, "7732-18-5": 5.0})):
             st = base.copy()
             st.hotplate.on = hot
-            if dest_subs is not None:
-                st.containers["beaker_c"].substances = dest_subs
+            if dest_subs is not None:  # scaled to account for the beaker's volume (contents known)
+                c = st.containers["beaker_c"]
+                c.substances = {k: v * c.volume_ml / sum(dest_subs.values()) for k, v in dest_subs.items()}
             plan_ok = all(f(StateEnv(st, a, sh.registry)) for f in sh.plan(a.tag))
             each_ok = all(m.check(st, a, sh.registry) for m, _ in sh.active(a.tag))
             assert plan_ok == each_ok, a

@@ -206,15 +206,18 @@ def lab_cases(draw: Callable[..., Any]) -> tuple[Any, Any, Any]:
     tag = draw(st.sampled_from(sorted(m.scope, key=lambda t: t.value)))
 
     def container() -> dict[str, Any]:
+        vol = draw(st.sampled_from([0.0, 16.0, 32.0, 100.0, 250.0]))
+        subs = draw(st.sets(st.sampled_from(CAS_POOL), min_size=1 if vol else 0, max_size=3))
         return {"kind": draw(st.sampled_from(["beaker", "erlenmeyer_flask", "waste_oxidizer",
                                                "waste_halogenated"])),
                 "material": draw(st.sampled_from(["glass", "hdpe"])),
                 "capacity_ml": draw(st.sampled_from([64.0, 128.0, 256.0])),
-                "volume_ml": draw(st.sampled_from([0.0, 16.0, 32.0, 100.0, 250.0])),
+                "volume_ml": vol,
                 "temperature_c": draw(st.sampled_from([-10.0, 22.5, 40.0, 60.0, 70.0, 120.0])),
                 "lidded": draw(st.booleans()), "labeled": draw(st.booleans()),
                 "is_waste": draw(st.booleans()),
-                "substances": {c: 10.0 for c in draw(st.sets(st.sampled_from(CAS_POOL), max_size=3))}}
+                # amounts that account for the volume: contents known (Z3 reads a full state)
+                "substances": {c: vol / len(subs) for c in sorted(subs)}}
 
     flags = st.booleans()
     steps = sorted({n.step for n in A.walk(m.meaning(tag)) if isinstance(n, A.Done)})
