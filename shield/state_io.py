@@ -9,15 +9,15 @@ from __future__ import annotations
 import math
 import re
 from pathlib import Path
-import unicodedata
 from typing import Annotated, Any, Mapping
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, Strict, ValidationError, field_validator
+from pydantic import AllowInfNan, BaseModel, ConfigDict, Field, Strict, ValidationError, field_validator
 
 from ir.predicate.signature import Quantity, TermDecl, TermKind
 from ir.strict_load import loads_json, loads_yaml
 from shield.effects import EQUIPMENT
+from shield.state_checks import canonical_air, canonical_substances, check_extra, check_names
 from shield.state import (PPE, Centrifuge, Container, FumeHood, Hotplate, LabState, RobotState,
                           ZoneBox)
 
@@ -28,11 +28,14 @@ MAX_DEVICES = 256
 DEVICE_ID = re.compile(r"[A-Za-z_][A-Za-z0-9_\-]{0,63}")
 
 
-Num = Annotated[float, Strict()]
-"""A JSON/YAML number only: `"220"` and `true` are type errors, not 220.0 / 1.0 (as in actions)."""
+Num = Annotated[float, Strict(), AllowInfNan(False)]
+"""A finite JSON/YAML number only: `"220"` and `true` are type errors, not 220.0 / 1.0 (as in
+actions), and NaN/inf are rejected (a state file states values; a NaN set in a LabState by
+code blocks where a monitor reads it)."""
+Temp = Annotated[float, Strict(), AllowInfNan(False), Field(ge=-273.15)]
+"""A temperature (degC), at or above absolute zero."""
 Flag = Annotated[bool, Strict()]
 """`true`/`false` only: `"false"`, `"yes"`, `0`/`1` are type errors (lax bool would read them)."""
-ABS_ZERO_C = -273.15
 
 
 class _Strict(BaseModel):
@@ -44,7 +47,7 @@ class ContainerModel(_Strict):
     material: str | None = None
     capacity_ml: Num | None = Field(default=None, ge=0)
     volume_ml: Num | None = Field(default=None, ge=0)
-    temperature_c: Num | None = None
+    temperature_c: Temp | None = None
     lidded: Flag | None = None
     labeled: Flag | None = None
     is_waste: Flag | None = None
@@ -65,8 +68,8 @@ class ContainerModel(_Strict):
 
 class HotplateModel(_Strict):
     on: Flag | None = None
-    temperature_c: Num | None = None
-    setpoint_c: Num | None = None
+    temperature_c: Temp | None = None
+    setpoint_c: Temp | None = None
 
 
 class FumeHoodModel(_Strict):
@@ -177,25 +180,6 @@ def _opt(model: BaseModel | None, cls: type) -> Any:
     return None if model is None else cls(**model.model_dump())
 
 
-def _canonical_substances(subs: dict[str, float], where: str) -> dict[str, float]:
-    """Substance keys as CAS numbers: a CAS stays as it is, a registry name or synonym
-    ("bleach") becomes its CAS; anything else stays (class queries on it then block)."""
-    from ir.registry import UnknownSubstanceError, default_registry, is_valid_cas
-
-    out: dict[str, float] = {}
-    for key, amt in subs.items():
-        cas = key
-        if not is_valid_cas(key):
-            try:
-                cas = default_registry().lookup(key).cas
-            except UnknownSubstanceError:
-                cas = key
-        if cas in out:
-            raise ValueError(f"invalid lab state at {where}: {key!r} and another key name the same substance {cas}")
-        out[cas] = amt
-    return out
-
-
 def state_from_dict(data: Mapping[str, Any]) -> LabState:
     """Validate and convert; raises ValueError with a one-line reason."""
     if not isinstance(data, Mapping):
@@ -206,6 +190,9 @@ def state_from_dict(data: Mapping[str, Any]) -> LabState:
         err = e.errors()[0]
         where = ".".join(str(p) for p in err["loc"])
         raise ValueError(f"invalid lab state at {where}: {err['msg']}") from None
+    check_names(m.containers, m.zones, m.devices)
+    extra_terms = tuple(t.decl() for t in m.extra_terms)
+    check_extra(m.extra, {cid: c.extra for cid, c in m.containers.items()}, extra_terms)
     containers: dict[str, Container] = {}
     for cid, c in m.containers.items():
         is_waste = c.is_waste
@@ -215,7 +202,7 @@ def state_from_dict(data: Mapping[str, Any]) -> LabState:
             id=cid, kind=c.kind, material=c.material, capacity_ml=c.capacity_ml,
             volume_ml=c.volume_ml, temperature_c=c.temperature_c, lidded=c.lidded,
             labeled=c.labeled, is_waste=is_waste,
-            substances=_canonical_substances(c.substances, f"containers.{cid}.substances"),
+            substances=canonical_substances(c.substances, f"containers.{cid}.substances"),
             location=c.location, extra=dict(c.extra))
     robot = None
     if m.robot is not None:
@@ -227,14 +214,13 @@ def state_from_dict(data: Mapping[str, Any]) -> LabState:
             dq=None if r.dq is None else np.asarray(r.dq, dtype=float))
         if robot.holding is not None and robot.holding not in containers and robot.holding not in m.devices:
             raise ValueError(f"invalid lab state at robot.holding: unknown container or device {robot.holding!r}")
-    extra_terms = tuple(t.decl() for t in m.extra_terms)
     return LabState(
         containers=containers,
         hotplate=_opt(m.hotplate, Hotplate), fume_hood=_opt(m.fume_hood, FumeHood),
         centrifuge=_opt(m.centrifuge, Centrifuge), ppe=_opt(m.ppe, PPE), robot=robot,
         zones={k: frozenset(v) for k, v in m.zones.items()},
         zone_boxes={k: ZoneBox(tuple(b.min), tuple(b.max)) for k, b in m.zone_boxes.items()},
-        done=list(m.done), air_ppm=dict(m.air_ppm), extra=dict(m.extra), extra_terms=extra_terms,
+        done=list(m.done), air_ppm=canonical_air(m.air_ppm), extra=dict(m.extra), extra_terms=extra_terms,
         devices=frozenset(m.devices))
 
 
