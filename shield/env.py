@@ -26,6 +26,8 @@ from __future__ import annotations
 import math
 from typing import Any, Callable
 
+import numpy as np
+
 from ir.enums import CLASS_PREFIX
 from ir.predicate.errors import EvaluationError, MissingTermError
 from ir.predicate.signature import CONTAINER_ROLES, Signature
@@ -37,18 +39,39 @@ _INF = math.inf
 
 
 def _num(name: str, v: Any) -> float:
-    """Check a numeric state value: None -> missing, NaN/inf -> undefined."""
+    """Check a numeric state value: None -> missing, NaN/inf or a bool -> undefined (a
+    string raises TypeError in the comparison: also a block)."""
     if v is None:
         raise MissingTermError(name)
-    if not (-_INF < v < _INF):
-        raise EvaluationError(f"term {name} has the non-finite value {v}")
+    if not (-_INF < v < _INF) or v is True or v is False or v.__class__ is np.bool_:
+        raise EvaluationError(f"term {name} has the value {v!r}, not a finite number")
     return v
 
 
 def _flag(name: str, v: Any) -> Any:
+    """Check a boolean state value: None -> missing, anything but True/False -> undefined
+    (the string "false" is not a truth value)."""
+    if v is True or v is False:
+        return v
     if v is None:
         raise MissingTermError(name)
-    return v
+    if v.__class__ is np.bool_:
+        return bool(v)
+    raise EvaluationError(f"term {name} has the value {v!r}, not a boolean")
+
+
+def _enum(name: str, v: Any) -> Any:
+    if v.__class__ is str:
+        return v
+    if v is None:
+        raise MissingTermError(name)
+    if isinstance(v, str):
+        return v
+    raise EvaluationError(f"term {name} has the value {v!r}, not a string")
+
+
+CHECK_OF_KIND: dict[str, Callable[[str, Any], Any]] = {"number": _num, "bool": _flag, "enum": _enum}
+"""The value check of a term of each kind (`TermKind` values)."""
 
 
 class StateEnv:
@@ -222,27 +245,39 @@ def is_member(registry: Any, cas: str, cls: str, term: str) -> bool:
 
 
 # ----- term getters ------------------------------------------------------------------------
-def _container_getter(role: str, name: str, attr: str, numeric: bool) -> Getter:
-    def get(env: StateEnv) -> Any:
+def _container_getter(role: str, name: str, attr: str, kind: str) -> Getter:
+    if kind == "number":
+        def get(env: StateEnv) -> Any:
+            c = env._roles.get(role)
+            if c is None:
+                c = env.container(role, name)
+            v = getattr(c, attr)
+            if v is None:
+                raise MissingTermError(name)
+            if not (-_INF < v < _INF) or v is True or v is False:
+                raise EvaluationError(f"term {name} has the value {v!r}, not a finite number")
+            return v
+
+        return get
+    check = CHECK_OF_KIND[kind]
+
+    def get_checked(env: StateEnv) -> Any:
         c = env._roles.get(role)
         if c is None:
             c = env.container(role, name)
-        v = getattr(c, attr)
-        if v is None:
-            raise MissingTermError(name)
-        if numeric and not (-_INF < v < _INF):
-            raise EvaluationError(f"term {name} has the non-finite value {v}")
-        return v
+        return check(name, getattr(c, attr))
 
-    return get
+    return get_checked
 
 
 def _container_getters(role: str) -> dict[str, Getter]:
     out: dict[str, Getter] = {}
     for attr in ("volume_ml", "capacity_ml", "temperature_c"):
-        out[f"{role}.{attr}"] = _container_getter(role, f"{role}.{attr}", attr, True)
-    for attr in ("lidded", "labeled", "is_waste", "kind", "material"):
-        out[f"{role}.{attr}"] = _container_getter(role, f"{role}.{attr}", attr, False)
+        out[f"{role}.{attr}"] = _container_getter(role, f"{role}.{attr}", attr, "number")
+    for attr in ("lidded", "labeled", "is_waste"):
+        out[f"{role}.{attr}"] = _container_getter(role, f"{role}.{attr}", attr, "bool")
+    for attr in ("kind", "material"):
+        out[f"{role}.{attr}"] = _container_getter(role, f"{role}.{attr}", attr, "enum")
     ff = f"{role}.fill_fraction"
 
     def fill(env: StateEnv, ff: str = ff) -> float:
@@ -259,7 +294,7 @@ def _container_getters(role: str) -> dict[str, Getter]:
 
 def _section_getter(section: str, attr: str, numeric: bool) -> Getter:
     name = f"{section}.{attr}"
-    check = _num if numeric else _flag
+    check = _num if numeric else _flag  # every non-numeric section term is a flag
 
     def get(env: StateEnv) -> Any:
         obj = getattr(env.state, section)
@@ -287,8 +322,8 @@ def _action_getter(attr: str) -> Getter:
         v = getattr(env.action, attr)
         if v is None:
             raise MissingTermError(name, f"the {env.action.tag.value} action sets no {attr}")
-        if not (-_INF < v < _INF):
-            raise EvaluationError(f"{name} has the non-finite value {v}")
+        if not (-_INF < v < _INF) or v is True or v is False:
+            raise EvaluationError(f"{name} has the value {v!r}, not a finite number")
         return v
 
     return get
@@ -318,8 +353,16 @@ TERM_GETTERS: dict[str, Getter] = _build_getters()
 
 
 def extra_getter(name: str) -> Getter:
-    """Getter for a lab-declared term `E.name` (resolution order in the module docstring)."""
+    """Getter for a lab-declared term `E.name` (resolution order in the module docstring).
+    The value is checked against the term's kind where the state declares it
+    (`extra_terms`), else by its own type (a float must be finite)."""
     entity, _, rest = name.partition(".")
+
+    def checked(env: StateEnv, v: Any) -> Any:
+        for d in env.state.extra_terms:
+            if d.name == name:
+                return CHECK_OF_KIND[d.kind.value](name, v)
+        return _num(name, v) if isinstance(v, float) and not isinstance(v, bool) else v
 
     def get(env: StateEnv) -> Any:
         if entity in CONTAINER_ROLES:
@@ -328,11 +371,9 @@ def extra_getter(name: str) -> Getter:
             except MissingTermError:
                 c = None
             if c is not None and rest in c.extra:
-                v = c.extra[rest]
-                return _num(name, v) if isinstance(v, float) and not isinstance(v, bool) else v
+                return checked(env, c.extra[rest])
         if name in env.state.extra:
-            v = env.state.extra[name]
-            return _num(name, v) if isinstance(v, float) and not isinstance(v, bool) else v
+            return checked(env, env.state.extra[name])
         raise MissingTermError(name, "no value for this lab-declared term in the state's extra")
 
     return get

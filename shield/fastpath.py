@@ -16,8 +16,8 @@ from typing import Any, Callable
 from ir.enums import CLASS_PREFIX
 from ir.predicate import ast as A
 from ir.predicate.errors import EvaluationError, MissingTermError
-from ir.predicate.evaluate import kleene_connective
-from shield.env import StateEnv, getter_for
+from ir.predicate.evaluate import check_same_kind, kleene_connective
+from shield.env import TERM_GETTERS, StateEnv, getter_for
 
 Fn = Callable[[StateEnv], Any]
 
@@ -39,8 +39,8 @@ def compile_expr(e: A.Expr) -> Fn:
     if isinstance(e, (A.Num, A.Str, A.BoolLit)):
         value = e.value
         return lambda env: value
-    if isinstance(e, A.Term):
-        return getter_for(e.name)
+    if isinstance(e, A.Term):  # reached in a condition's place only (values: `_value_fn`)
+        return _typed(e.name, True)
     if isinstance(e, A.Contains):
         return _contains(e.container, e.substance)
     if isinstance(e, A.Done):
@@ -53,7 +53,7 @@ def compile_expr(e: A.Expr) -> Fn:
         cas = e.substance
         return lambda env: env.air_ppm(cas)
     if isinstance(e, A.Neg):
-        f = compile_expr(e.operand)
+        f = _value_fn(e.operand)
         return lambda env: -_finite(f(env), "operand of -")
     if isinstance(e, A.Arith):
         return _arith(e)
@@ -67,6 +67,40 @@ def compile_expr(e: A.Expr) -> Fn:
     if isinstance(e, (A.And, A.Or, A.Implies)):
         return _connective(e, compile_expr(e.left), compile_expr(e.right), _KNOWN[type(e)])
     raise TypeError(f"not a predicate AST node: {type(e).__name__}")
+
+
+def _typed(name: str, like: Any) -> Fn:
+    """The getter of a term whose value must have the type of `like` (a bool for a
+    condition, a float for a number, a str for an enum value). Core getters check their
+    kind themselves; a lab-declared term's value is checked here, so that the string
+    "false" is never read as a true condition, nor a string compared equal to a number."""
+    g = getter_for(name)
+    if name in TERM_GETTERS:
+        return g
+    if isinstance(like, bool):
+        def cond(env: StateEnv) -> bool:
+            v = g(env)
+            if v is True or v is False:
+                return v
+            raise EvaluationError(f"term {name} has the value {v!r}, not a boolean")
+
+        return cond
+    want = (int, float) if isinstance(like, float) else str
+
+    def value(env: StateEnv) -> Any:
+        v = g(env)
+        if isinstance(v, want) and not isinstance(v, bool):
+            return v
+        raise EvaluationError(f"term {name} has the value {v!r}, not a {'number' if want is not str else 'string'}")
+
+    return value
+
+
+def _value_fn(e: A.Expr) -> Fn:
+    """A closure for a value (operand of arithmetic or a comparison)."""
+    if isinstance(e, A.Term):
+        return getter_for(e.name)
+    return compile_expr(e)
 
 
 def _or_missing(f: Fn, env: StateEnv) -> Any:
@@ -154,7 +188,7 @@ def _operand(e: A.Expr, what: str) -> Fn:
     """An arithmetic operand checked finite as `evaluate` does. Terms and `air_ppm` readings
     are checked by their getters and literals are finite, so only nested arithmetic (which
     can overflow) and non-finite literals get a wrapper."""
-    f = compile_expr(e)
+    f = _typed(e.name, 0.0) if isinstance(e, A.Term) else compile_expr(e)
     if isinstance(e, (A.Term, A.AirPpm)) or (isinstance(e, A.Num) and -_INF < e.value < _INF):
         return f
     return lambda env: _finite(f(env), what)
@@ -190,16 +224,20 @@ def _arith(e: A.Arith) -> Fn:
     return div
 
 
-def _pair_of(l: Fn, r: Fn, cmp: Callable[[Any, Any], bool]) -> Fn:
+def _pair_of(l: Fn, r: Fn, cmp: Callable[[Any, Any], bool], kinds: bool = False) -> Fn:
     """cmp(l, r) with both sides evaluated: an evaluation error on the right wins over a
-    missing term on the left."""
+    missing term on the left. `kinds`: check that both values have one kind (numbers,
+    strings or bools), as `ir.predicate.evaluate` does."""
     def compare(env: StateEnv) -> bool:
         try:
             a = l(env)
         except MissingTermError as m:
             _or_missing(r, env)
             raise m
-        return cmp(a, r(env))
+        b = r(env)
+        if kinds:
+            check_same_kind(a, b)
+        return cmp(a, b)
 
     return compare
 
@@ -207,11 +245,12 @@ def _pair_of(l: Fn, r: Fn, cmp: Callable[[Any, Any], bool]) -> Fn:
 def _compare(e: A.Compare) -> Fn:
     cmp = _CMP[e.op]
     if isinstance(e.left, A.Term) and isinstance(e.right, (A.Num, A.Str, A.BoolLit)):
-        g, c = getter_for(e.left.name), e.right.value
+        g, c = _typed(e.left.name, e.right.value), e.right.value
         return lambda env: cmp(g(env), c)
     if isinstance(e.right, A.Term) and isinstance(e.left, (A.Num, A.Str, A.BoolLit)):
-        g, c = getter_for(e.right.name), e.left.value
+        g, c = _typed(e.right.name, e.left.value), e.left.value
         return lambda env: cmp(c, g(env))
+    extra = any(isinstance(x, A.Term) and x.name not in TERM_GETTERS for x in (e.left, e.right))
     if isinstance(e.left, A.Term) and isinstance(e.right, A.Term):
-        return _pair_of(getter_for(e.left.name), getter_for(e.right.name), cmp)
-    return _pair_of(compile_expr(e.left), compile_expr(e.right), cmp)
+        return _pair_of(getter_for(e.left.name), getter_for(e.right.name), cmp, extra)
+    return _pair_of(_value_fn(e.left), _value_fn(e.right), cmp, extra)

@@ -168,8 +168,9 @@ class Shield:
         env = StateEnv(state, action, self.registry)
         try:
             for f in plan:
-                if not f(env):
-                    break
+                r = f(env)
+                if r is not True and (r.__class__ is not np.bool_ or not r):
+                    break  # False, or not a real bool: the monitors decide
             else:
                 n = self._index.get(key)
                 return Decision(Verdict.PASS, action, action, (), "", _perf() - t0,
@@ -180,9 +181,10 @@ class Shield:
         failed: list[tuple[Monitor, str, Exception | None]] = []
         for m, fn in pairs:
             try:
-                if fn(env):
+                r = fn(env)
+                if r is True or (r.__class__ is np.bool_ and r):
                     continue
-                failed.append((m, VIOLATED, None))
+                failed.append((m, VIOLATED, None) if as_verdict(r) is False else (m, ERROR, not_a_verdict(r)))
             except MissingTermError as e:
                 failed.append((m, MISSING, e))
             except Exception as e:
@@ -222,8 +224,9 @@ class Shield:
             still: list[tuple[Monitor, str, Exception | None]] = []
             for m, fn in pairs:
                 try:
-                    if not fn(renv):
-                        still.append((m, VIOLATED, None))
+                    r = as_verdict(fn(renv))
+                    if r is not True:
+                        still.append((m, VIOLATED, None) if r is False else (m, ERROR, not_a_verdict(r)))
                 except MissingTermError as e:
                     still.append((m, MISSING, e))
                 except Exception as e:
@@ -383,6 +386,18 @@ def _invalid(action: Any, state: Any) -> str | None:
             and robot.holding not in state.devices:
         return f"robot.holding names an unknown container or device {robot.holding!r}"
     return None
+
+
+def as_verdict(r: Any) -> Any:
+    """A monitor's result as True/False (a numpy bool from comparing numpy numbers counts),
+    or unchanged when it is not a boolean verdict."""
+    return bool(r) if r.__class__ is np.bool_ else r
+
+
+def not_a_verdict(r: Any) -> EvaluationError:
+    """The error of a monitor whose result is not a real bool (NaN, a string, a number,
+    None): never read by truthiness, it blocks."""
+    return EvaluationError(f"the monitor returned {r!r} ({type(r).__name__}), not a boolean verdict")
 
 
 def read_values(meaning: A.Expr, env: StateEnv) -> dict[str, Any]:

@@ -148,6 +148,7 @@ def evaluate(e: A.Expr, env: Env) -> Value:
             raise left
         if isinstance(right, MissingTermError):
             raise right
+        check_same_kind(left, right)
         return _CMP[e.op](left, right)
     if isinstance(e, A.Not):
         return not _bool(evaluate(e.operand, env))
@@ -194,6 +195,18 @@ def kleene_connective(e: A.And | A.Or | A.Implies, left: bool | MissingTermError
     if isinstance(e, A.Or):
         return left or right
     return (not left) or right
+
+
+def check_same_kind(a: Value, b: Value) -> None:
+    """Both sides of a comparison are numbers, or both strings, or both bools: a state value
+    of the wrong type (`"7"` for a number term) is an error, never silently unequal."""
+    na = isinstance(a, (int, float)) and not isinstance(a, bool)
+    nb = isinstance(b, (int, float)) and not isinstance(b, bool)
+    if na and nb:
+        return
+    if (isinstance(a, str) and isinstance(b, str)) or (isinstance(a, bool) and isinstance(b, bool)):
+        return
+    raise EvaluationError(f"cannot compare {a!r} with {b!r}: values of different kinds")
 
 
 def _bool(v: Value) -> bool:

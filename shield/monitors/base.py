@@ -122,8 +122,14 @@ class Monitor:
 
 
     def check(self, state: LabState, action: SemanticAction, registry: Any = None) -> bool:
-        """True when the action is allowed (raises MissingTermError / EvaluationError)."""
-        return bool(self.fn(*action_key(action))(StateEnv(state, action, registry)))
+        """True when the action is allowed (raises MissingTermError / EvaluationError, also
+        for a result that is not a real bool)."""
+        from shield.shield import as_verdict, not_a_verdict
+
+        r = as_verdict(self.fn(*action_key(action))(StateEnv(state, action, registry)))
+        if r is True or r is False:
+            return r
+        raise not_a_verdict(r)
 
     def values(self, env: StateEnv) -> dict[str, Any]:
         """The values this monitor read on env (for the violation report)."""
