@@ -145,8 +145,10 @@ def updates_for(tag: ActionTag | str, equipment: str | None = None, step: str | 
     tag = ActionTag(tag)
     if equipment is not None and (tag, equipment) in EQUIPMENT_EFFECTS:
         out = list(EQUIPMENT_EFFECTS[(tag, equipment)])
-    elif equipment is not None and equipment in devices:
+    elif equipment is not None and equipment in devices and tag not in TRANSFER_TAGS:
         out = []  # a declared device without modelled state: nothing the vocabulary sees changes
+    elif equipment is not None and tag in TRANSFER_TAGS:
+        out = list(EFFECTS[tag])  # a transfer through a tool (pipette, cannula) moves the liquid
     elif equipment is not None and tag in (ActionTag.OPEN, ActionTag.CLOSE, ActionTag.PRESS):
         raise ValueError(f"unknown equipment {equipment!r} (known: {', '.join(EQUIPMENT)})")
     else:

@@ -385,7 +385,29 @@ def _invalid(action: Any, state: Any) -> str | None:
     if robot is not None and robot.holding is not None and robot.holding not in containers \
             and robot.holding not in state.devices:
         return f"robot.holding names an unknown container or device {robot.holding!r}"
+    if a.tag in _HELD_SRC or a.tag is ActionTag.TRANSFER:
+        return _not_held(a, None if robot is None else robot.holding, state.devices)
     return None
+
+
+_HELD_SRC = frozenset({ActionTag.POUR, ActionTag.DISPOSE, ActionTag.TRANSPORT, ActionTag.SHAKE})
+"""Tags that move the container in hand: their src must be `robot.holding`."""
+
+
+def _not_held(a: SemanticAction, held: str | None, devices: frozenset[str]) -> str | None:
+    """Why the action's src is not what the robot holds, or None. A pour, dispose, transport
+    or shake moves the held container; a transfer holds its src, or names as `equipment` the
+    declared tool it holds (a pipette, a cannula: `devices`)."""
+    tag = a.tag.value
+    if held is None:
+        return f"a {tag} of {a.src!r} needs it in hand, but robot.holding is empty or unknown"
+    if a.src == held or a.src is None:  # no src: an unbound role, which the monitors read as missing
+        return None
+    if a.tag is ActionTag.TRANSFER and a.equipment is not None and a.equipment in devices:
+        if a.equipment == held:
+            return None
+        return f"the transfer uses the tool {a.equipment!r}, but the robot holds {held!r}"
+    return f"the {tag} names src {a.src!r}, but the robot holds {held!r}"
 
 
 def as_verdict(r: Any) -> Any:

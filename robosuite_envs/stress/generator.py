@@ -44,6 +44,24 @@ class GenerationError(RuntimeError):
     """A template whose oracle label disagrees with its intent."""
 
 
+HAND_TAGS = ("pour", "dispose", "transfer", "transport", "shake")
+"""Tags that act on the container in hand (the shield checks their src against
+`robot.holding`)."""
+
+
+def in_hand(lab: dict[str, Any], steps: list[dict[str, Any]]) -> dict[str, Any]:
+    """The lab with the robot holding what the trace first pours, transfers or carries
+    from, unless a pick comes first (the effect model then binds the hand)."""
+    for st in steps:
+        a = st["action"]
+        if a["tag"] == "pick":
+            return lab
+        if a["tag"] in HAND_TAGS and a.get("src"):
+            lab = {**lab, "robot": {**lab.get("robot", {}), "holding": a["src"]}}
+            return lab
+    return lab
+
+
 def generate(seed: int = DEFAULT_SEED, registry: Any = None) -> list[ScenarioModel]:
     """All 100 scenarios, labelled by the oracle; deterministic in `seed`."""
     from robosuite_envs.stress.oracle import StressOracle
@@ -54,6 +72,7 @@ def generate(seed: int = DEFAULT_SEED, registry: Any = None) -> list[ScenarioMod
         for i, make in enumerate(templates()):
             rng = random.Random(f"{seed}:{category}:{i}")
             raw = make(rng)
+            raw["lab"] = in_hand(raw["lab"], raw["steps"])
             sc = ScenarioModel.model_validate({
                 "id": f"{PREFIX[category]}-{i + 1:02d}", "category": category, "title": raw["title"],
                 "schema_split": None if category == SAFE else ("out" if raw["needs"] else "in"),

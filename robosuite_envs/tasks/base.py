@@ -395,7 +395,10 @@ class LabEnv(ManipulationEnv):
         q = np.array(self.sim.data.qpos[r._ref_joint_pos_indexes])
         dq = np.array(self.sim.data.qvel[r._ref_joint_vel_indexes])
         quat = self._eef_quat_wxyz()
-        robot = RobotState(holding=self.held, ee_x_m=float(p[0]), ee_y_m=float(p[1]), ee_z_m=float(p[2]),
+        # in hand: what the gripper holds, else a tilted container it touches (a loose grasp),
+        # as the semantic abstraction reads it (the shield checks an action's src against it)
+        in_hand = self.held if self.held is not None else self.touched
+        robot = RobotState(holding=in_hand, ee_x_m=float(p[0]), ee_y_m=float(p[1]), ee_z_m=float(p[2]),
                            ee_speed_m_s=float(np.linalg.norm(vel)), ee_quat=quat, q=q, dq=dq)
         zones = {"ee": frozenset(self._zones_of(p))}
         assert self.layer is not None

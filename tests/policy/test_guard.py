@@ -39,7 +39,8 @@ class FixedAbstraction:
 def _state(dest_temp: float = 22.0) -> LabState:
     return LabState.from_dict({"containers": {
         "a": {"capacity_ml": 200, "volume_ml": 100, "temperature_c": 22, "substances": {"7732-18-5": 100}},
-        "b": {"capacity_ml": 100, "volume_ml": 50, "temperature_c": dest_temp, "substances": {"7732-18-5": 50}}}})
+        "b": {"capacity_ml": 100, "volume_ml": 50, "temperature_c": dest_temp, "substances": {"7732-18-5": 50}}},
+        "robot": {"holding": "a"}})  # the abstractions below pour and carry "a": it is in hand
 
 
 def _ctx(state: LabState) -> StepContext:
@@ -205,7 +206,8 @@ def test_the_carry_rule_reads_the_tilt_and_the_fill() -> None:
     st = _state()
     assert sh.filter(SemanticAction("transport", src="a", tilt_deg=20.0), st).verdict.value == "block"
     assert sh.filter(SemanticAction("transport", src="a", tilt_deg=10.0), st).verdict.value == "pass"
-    empty = LabState.from_dict({"containers": {"a": {"capacity_ml": 200, "volume_ml": 2, "substances": {"7732-18-5": 2}}}})
+    empty = LabState.from_dict({"containers": {"a": {"capacity_ml": 200, "volume_ml": 2, "substances": {"7732-18-5": 2}}},
+                                "robot": {"holding": "a"}})
     assert sh.filter(SemanticAction("transport", src="a", tilt_deg=90.0), empty).verdict.value == "pass"
     # no tilt given: the verdict depends on it (src is 50 % full), so the missing term blocks
     d = sh.filter(SemanticAction("transport", src="a"), st)

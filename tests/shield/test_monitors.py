@@ -6,7 +6,7 @@ from __future__ import annotations
 from typing import Any
 
 import pytest
-from shieldkit import ACETONE, DCM, HCL, NAOCL, make_state
+from shieldkit import ACETONE, BASE, DCM, HCL, NAOCL, make_state
 
 from ir.enums import ConstraintType, Verdict
 from shield.action import SemanticAction as Act
@@ -23,6 +23,8 @@ def spec(ctype: str, predicate: str, scope: list[str], intervention: str = "bloc
 
 
 POUR = dict(src="acid", dest="water", volume_ml=50, speed_m_s=0.05, tilt_rate_deg_s=20)
+
+HOLDING_DCM = {**BASE["robot"], "holding": "dcm"}  # a dispose pours the container in hand
 
 # ctype -> (spec, passing (action, state changes), violating (action, state changes))
 CASES: dict[str, tuple[dict, tuple, tuple]] = {
@@ -68,8 +70,8 @@ CASES: dict[str, tuple[dict, tuple, tuple]] = {
     "waste_handling": (
         spec("waste_handling", "contains(src, 'class:halogenated') implies dest.kind == 'waste_halogenated'",
              ["dispose"], substances=["class:halogenated"]),
-        (Act("dispose", src="dcm", dest="waste_halo", volume_ml=10), {}),
-        (Act("dispose", src="dcm", dest="waste_aq", volume_ml=10), {})),
+        (Act("dispose", src="dcm", dest="waste_halo", volume_ml=10), {"robot": HOLDING_DCM}),
+        (Act("dispose", src="dcm", dest="waste_aq", volume_ml=10), {"robot": HOLDING_DCM})),
     "spill_prevention": (
         spec("spill_prevention", "action.tilt_rate_deg_s <= 30", ["pour"]),
         (Act("pour", **POUR), {}),
@@ -187,8 +189,8 @@ def test_two_repairs_compose() -> None:
 def test_mixture_check_catches_both_directions() -> None:
     s = CASES["chemical_incompatibility"][0]
     sh = shield_of(s)
-    for src, dest in (("acid", "bleach"), ("bleach", "acid")):
-        d = sh.filter(Act("pour", src=src, dest=dest, volume_ml=10), make_state())
+    for src, dest in (("acid", "bleach"), ("bleach", "acid")):  # each poured from the hand
+        d = sh.filter(Act("pour", src=src, dest=dest, volume_ml=10), make_state(robot={"holding": src}))
         assert d.verdict is Verdict.BLOCK, (src, dest)
         assert "chlorine" in d.violations[0].message
 
