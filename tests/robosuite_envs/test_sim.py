@@ -273,5 +273,6 @@ def test_a_tipped_container_the_gripper_does_not_grasp_is_let_go(pour_env) -> No
         out = env.let_go_action(a)
         assert out is not None and out[:6].tolist() == [0.0] * 6 and out[6] == -1.0
         assert env.semantic_action(a).src == env.SRC  # the abstraction treats it as in hand
+        assert env.lab_state().robot.holding == env.SRC  # and so does the state the shield reads
     finally:
         env.touched = None
