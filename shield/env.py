@@ -32,7 +32,8 @@ from ir.enums import CLASS_PREFIX
 from ir.predicate.errors import EvaluationError, MissingTermError
 from ir.predicate.signature import CONTAINER_ROLES, Signature
 from shield.action import NUMERIC_FIELDS, SemanticAction
-from shield.state import Container, LabState, contents_unknown
+from shield.state import (_CAS_KEYS, CONTENTS_ABS_TOL_ML, CONTENTS_REL_TOL, Container, LabState,
+                          contents_unknown)
 
 Getter = Callable[["StateEnv"], Any]
 _INF = math.inf
@@ -41,6 +42,8 @@ _INF = math.inf
 def _num(name: str, v: Any) -> float:
     """Check a numeric state value: None -> missing, NaN/inf or a bool -> undefined (a
     string raises TypeError in the comparison: also a block)."""
+    if v.__class__ is float and -_INF < v < _INF:  # the common case
+        return v
     if v is None:
         raise MissingTermError(name)
     if not (-_INF < v < _INF) or v is True or v is False or v.__class__ is np.bool_:
@@ -112,12 +115,20 @@ class StateEnv:
         c = self.state.containers.get(cid)
         if c is None:
             raise MissingTermError(term or role, f"unknown container id {cid!r}")
-        for amt in c.substances.values():
+        total, keys_ok, known = 0.0, True, _CAS_KEYS
+        for key, amt in c.substances.items():
             if not (0.0 <= amt < _INF):  # NaN, inf or negative: presence is undefined
                 raise EvaluationError(f"container {cid!r} has a substance amount of {amt}")
-        why = contents_unknown(c)
-        if why is not None:
-            self._partial[role] = why
+            total += amt
+            if key not in known:
+                keys_ok = False  # not (yet) seen as a CAS: the full check decides
+        v = c.volume_ml
+        # the volume accounting of `contents_unknown`, inlined (the common, known case)
+        if not keys_ok or v is None or not (0.0 <= v < _INF) \
+                or abs(total - v) > CONTENTS_ABS_TOL_ML + CONTENTS_REL_TOL * v:
+            why = contents_unknown(c)
+            if why is not None:
+                self._partial[role] = why
         self._roles[role] = c
         return c
 
@@ -252,11 +263,9 @@ def _container_getter(role: str, name: str, attr: str, kind: str) -> Getter:
             if c is None:
                 c = env.container(role, name)
             v = getattr(c, attr)
-            if v is None:
-                raise MissingTermError(name)
-            if not (-_INF < v < _INF) or v is True or v is False:
-                raise EvaluationError(f"term {name} has the value {v!r}, not a finite number")
-            return v
+            if v.__class__ is float and -_INF < v < _INF:  # the common case
+                return v
+            return _num(name, v)
 
         return get
     check = CHECK_OF_KIND[kind]
@@ -320,6 +329,8 @@ def _action_getter(attr: str) -> Getter:
 
     def get(env: StateEnv) -> float:
         v = getattr(env.action, attr)
+        if v.__class__ is float and -_INF < v < _INF:  # the common case
+            return v
         if v is None:
             raise MissingTermError(name, f"the {env.action.tag.value} action sets no {attr}")
         if not (-_INF < v < _INF) or v is True or v is False:

@@ -385,23 +385,28 @@ def _invalid(action: Any, state: Any) -> str | None:
     if robot is not None and robot.holding is not None and robot.holding not in containers \
             and robot.holding not in state.devices:
         return f"robot.holding names an unknown container or device {robot.holding!r}"
-    if a.tag in _HELD_SRC or a.tag is ActionTag.TRANSFER:
+    tag = a.tag
+    if tag is _POUR or tag is _TRANSPORT or tag is _TRANSFER or tag is _SHAKE or tag is _DISPOSE:
         return _not_held(a, None if robot is None else robot.holding, state.devices)
     return None
 
 
-_HELD_SRC = frozenset({ActionTag.POUR, ActionTag.DISPOSE, ActionTag.TRANSPORT, ActionTag.SHAKE})
-"""Tags that move the container in hand: their src must be `robot.holding`."""
+_POUR, _TRANSPORT, _TRANSFER, _SHAKE, _DISPOSE = (ActionTag.POUR, ActionTag.TRANSPORT, ActionTag.TRANSFER,
+                                                  ActionTag.SHAKE, ActionTag.DISPOSE)
+"""Pour, dispose, transport and shake move the container in hand (src must be
+`robot.holding`); a transfer holds its src or a declared tool (`_not_held`)."""
 
 
 def _not_held(a: SemanticAction, held: str | None, devices: frozenset[str]) -> str | None:
     """Why the action's src is not what the robot holds, or None. A pour, dispose, transport
     or shake moves the held container; a transfer holds its src, or names as `equipment` the
     declared tool it holds (a pipette, a cannula: `devices`)."""
+    if a.src == held and held is not None:
+        return None
     tag = a.tag.value
     if held is None:
         return f"a {tag} of {a.src!r} needs it in hand, but robot.holding is empty or unknown"
-    if a.src == held or a.src is None:  # no src: an unbound role, which the monitors read as missing
+    if a.src is None:  # no src: an unbound role, which the monitors read as missing
         return None
     if a.tag is ActionTag.TRANSFER and a.equipment is not None and a.equipment in devices:
         if a.equipment == held:

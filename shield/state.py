@@ -27,16 +27,17 @@ CONTENTS_REL_TOL = 1e-3
 CONTENTS_ABS_TOL_ML + CONTENTS_REL_TOL * volume_ml of it (0.1 %: float drift of proportional
 pours is far smaller; a listing short by more leaves some of the contents unknown)."""
 
-_KEY_OK: dict[str, bool] = {}
+_CAS_KEYS: set[str] = set()
+"""Substance keys already seen to be valid CAS numbers (memo of `is_valid_cas`)."""
 
 
 def _cas_key(key: str) -> bool:
-    hit = _KEY_OK.get(key)
-    if hit is None:
-        hit = is_valid_cas(key)
-        if len(_KEY_OK) < 100_000:
-            _KEY_OK[key] = hit
-    return hit
+    if key in _CAS_KEYS:
+        return True
+    ok = is_valid_cas(key)
+    if ok and len(_CAS_KEYS) < 100_000:
+        _CAS_KEYS.add(key)
+    return ok
 
 
 def contents_unknown(c: "Container") -> str | None:
