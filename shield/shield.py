@@ -2,9 +2,11 @@
 
 `filter(action, state)` (SPEC.md "Verdict"):
 1. Fail-safe pre-checks: NaN/inf or negative action parameters, unknown container ids,
-   src == dest for a transfer, unknown equipment -> block with the reason.
+   src == dest for a transfer, unknown equipment, a src that is not the container (or tool)
+   in hand -> block with the reason.
 2. Every monitor whose scope holds the tag is evaluated (monitors are indexed by tag, so only
-   those run). A monitor that raises, or needs a term the state/action lacks -> block.
+   those run). A monitor that raises, returns anything but a bool, or needs a term the
+   state/action lacks -> block.
 3. Any violated `block` monitor -> block. Otherwise violated `modify` monitors repair the
    action, and the repaired action is checked again against every active monitor (up to
    `max_repair_rounds` rounds); a repair that cannot satisfy every monitor -> block.
