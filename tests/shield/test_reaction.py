@@ -147,3 +147,29 @@ def test_three_valued_check_equals_its_predicate_with_unbound_roles(mon: Reactio
     want = _kind(lambda: evaluate(mon.expr, StateEnv(state, action, registry)))
     got = _kind(lambda: mon._check(StateEnv(state, action, registry)))
     assert got == want, (action, want, got)
+
+
+@st.composite
+def partial_cases(draw: Any) -> tuple[Any, Act]:
+    """Transfers between containers whose listings may not account for their volumes (no
+    substances, amounts short or over, an unresolvable key): contents partly unknown."""
+    subs = st.dictionaries(st.sampled_from(POOL + ("unresolvable-key",)), st.sampled_from([0.0, 1.0, 10.0]),
+                           max_size=3)
+    state = make_state(containers__acid__substances=draw(subs), containers__bleach__substances=draw(subs),
+                       containers__acid__volume_ml=draw(st.sampled_from([0.0, 10.0, 20.0])),
+                       containers__bleach__volume_ml=draw(st.sampled_from([0.0, 10.0, 200.0])))
+    return state, Act(draw(st.sampled_from(["pour", "transfer", "mix"])), src="acid", dest="bleach",
+                      volume_ml=draw(st.sampled_from([1.0, 200.0])))
+
+
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+                                                                  HealthCheck.function_scoped_fixture])
+@given(case=partial_cases())
+def test_three_valued_check_equals_its_predicate_on_unknown_contents(mon: ReactionHazardCheck,
+                                                                    registry: Any, case: Any) -> None:
+    """Unknown contents (issue 13): the indexed check falls back to Kleene evaluation and
+    gives what evaluating the meaning gives; a hazard among the listed substances still fires."""
+    state, action = case
+    want = _kind(lambda: evaluate(mon.expr, StateEnv(state, action, registry)))
+    got = _kind(lambda: mon._check(StateEnv(state, action, registry)))
+    assert got == want, (action, want, got)
