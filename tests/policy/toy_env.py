@@ -46,7 +46,8 @@ class ToyPourEnv:
         return LabState.from_dict({"containers": {
             "src": {"capacity_ml": 100, "volume_ml": self.src, "substances": {WATER: self.src} if self.src > 0 else {}},
             "dest": {"capacity_ml": self.cap, "volume_ml": self.dest,
-                     "substances": {WATER: self.dest} if self.dest > 0 else {}}}})
+                     "substances": {WATER: self.dest} if self.dest > 0 else {}}},
+            "robot": {"holding": "src"}})  # the expert pours from the container in hand
 
     def semantic_action(self, action: np.ndarray) -> SemanticAction | None:
         vol = 20.0 * float(np.clip(action[0], 0.0, 1.0))
