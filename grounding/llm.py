@@ -19,6 +19,7 @@ from typing import Any
 
 from grounding.base import BaseGrounder, check_text, rule_id
 from ir.spec import Spec, SpecValidationError, spec_from_dict, validate_spec
+from ir.strict_load import loads_json
 
 MAX_RESPONSE_BYTES = 1 << 20
 DEFAULT_TIMEOUT_S = 60.0
@@ -60,7 +61,7 @@ def extract_json(content: str) -> dict[str, Any]:
     candidate = m.group(1) if m else content[content.find("{"): content.rfind("}") + 1]
     if not candidate:
         raise ValueError("the answer holds no JSON object")
-    obj = json.loads(candidate)
+    obj = loads_json(candidate)  # an LLM reply is untrusted: a repeated key is an error, not last-wins
     if not isinstance(obj, dict):
         raise ValueError("the answer's JSON is not an object")
     return obj

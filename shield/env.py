@@ -7,7 +7,10 @@ Resolution (SPEC.md "Lab state and proposed action"):
   `hotplate.*`, `fume_hood.*`, `centrifuge.*`, `ppe.*` the equipment and PPE sections.
 - `contains(role, X)`: X a CAS -> amount > 0 in the container; X `class:NAME` -> some present
   substance is in that class per the registry (a present substance the registry does not
-  know makes every class query on that container missing: its classes are unknown).
+  know makes every class query on that container missing: its classes are unknown). When
+  the container's contents are not fully known (`shield.state.contents_unknown`: no volume,
+  an unresolvable substance key, amounts that do not account for the volume), `contains` of
+  anything not listed as present is missing, never false.
 - extra (lab-declared) term `E.name`: for a container role E, the container's own
   `extra[name]`, else the state's `extra["E.name"]`; for any other entity the state's
   `extra["E.name"]`.
@@ -23,35 +26,62 @@ from __future__ import annotations
 import math
 from typing import Any, Callable
 
+import numpy as np
+
 from ir.enums import CLASS_PREFIX
 from ir.predicate.errors import EvaluationError, MissingTermError
 from ir.predicate.signature import CONTAINER_ROLES, Signature
 from shield.action import NUMERIC_FIELDS, SemanticAction
-from shield.state import Container, LabState
+from shield.state import (_CAS_KEYS, CONTENTS_ABS_TOL_ML, CONTENTS_REL_TOL, Container, LabState,
+                          contents_unknown)
 
 Getter = Callable[["StateEnv"], Any]
 _INF = math.inf
 
 
 def _num(name: str, v: Any) -> float:
-    """Check a numeric state value: None -> missing, NaN/inf -> undefined."""
+    """Check a numeric state value: None -> missing, NaN/inf or a bool -> undefined (a
+    string raises TypeError in the comparison: also a block)."""
+    if v.__class__ is float and -_INF < v < _INF:  # the common case
+        return v
     if v is None:
         raise MissingTermError(name)
-    if not (-_INF < v < _INF):
-        raise EvaluationError(f"term {name} has the non-finite value {v}")
+    if not (-_INF < v < _INF) or v is True or v is False or v.__class__ is np.bool_:
+        raise EvaluationError(f"term {name} has the value {v!r}, not a finite number")
     return v
 
 
 def _flag(name: str, v: Any) -> Any:
+    """Check a boolean state value: None -> missing, anything but True/False -> undefined
+    (the string "false" is not a truth value)."""
+    if v is True or v is False:
+        return v
     if v is None:
         raise MissingTermError(name)
-    return v
+    if v.__class__ is np.bool_:
+        return bool(v)
+    raise EvaluationError(f"term {name} has the value {v!r}, not a boolean")
+
+
+def _enum(name: str, v: Any) -> Any:
+    if v.__class__ is str:
+        return v
+    if v is None:
+        raise MissingTermError(name)
+    if isinstance(v, str):
+        return v
+    raise EvaluationError(f"term {name} has the value {v!r}, not a string")
+
+
+CHECK_OF_KIND: dict[str, Callable[[str, Any], Any]] = {"number": _num, "bool": _flag, "enum": _enum}
+"""The value check of a term of each kind (`TermKind` values)."""
 
 
 class StateEnv:
     """Env protocol over one (state, action). Cheap to build: roles resolve lazily."""
 
-    __slots__ = ("state", "action", "registry", "signature", "_roles", "_class_cache", "_tokens")
+    __slots__ = ("state", "action", "registry", "signature", "_roles", "_class_cache", "_tokens",
+                 "_partial")
 
     def __init__(self, state: LabState, action: SemanticAction, registry: Any = None,
                  signature: Signature | None = None) -> None:
@@ -62,6 +92,8 @@ class StateEnv:
         self._roles: dict[str, Container] = {}
         self._class_cache: dict[str, frozenset[str]] | None = None
         self._tokens: dict[str, frozenset[str]] = {}
+        self._partial: dict[str, str] = {}
+        """role -> why its container's contents are not fully known (set on resolution)"""
 
     # ----- roles ------------------------------------------------------------------------
     def container(self, role: str, term: str | None = None) -> Container:
@@ -83,11 +115,27 @@ class StateEnv:
         c = self.state.containers.get(cid)
         if c is None:
             raise MissingTermError(term or role, f"unknown container id {cid!r}")
-        for amt in c.substances.values():
+        total, keys_ok, known = 0.0, True, _CAS_KEYS
+        for key, amt in c.substances.items():
             if not (0.0 <= amt < _INF):  # NaN, inf or negative: presence is undefined
                 raise EvaluationError(f"container {cid!r} has a substance amount of {amt}")
+            total += amt
+            if key not in known:
+                keys_ok = False  # not (yet) seen as a CAS: the full check decides
+        v = c.volume_ml
+        # the volume accounting of `contents_unknown`, inlined (the common, known case)
+        if not keys_ok or v is None or not (0.0 <= v < _INF) \
+                or abs(total - v) > CONTENTS_ABS_TOL_ML + CONTENTS_REL_TOL * v:
+            why = contents_unknown(c)
+            if why is not None:
+                self._partial[role] = why
         self._roles[role] = c
         return c
+
+    def unknown_contents(self, role: str, term: str) -> MissingTermError:
+        """The missing term of a `contains` query that a partially known container cannot
+        answer (call only for a role in `_partial`)."""
+        return MissingTermError(term, self._partial[role] + ": contents unknown")
 
     # ----- Env protocol -----------------------------------------------------------------
     def term(self, name: str) -> Any:
@@ -101,11 +149,17 @@ class StateEnv:
         if c is None:
             c = self.container(role, f"contains({role}, '{substance_id}')")
         if not substance_id.startswith(CLASS_PREFIX):
-            return c.substances.get(substance_id, 0.0) > 0
-        toks = self._tokens.get(role)
-        if toks is None:
-            toks = self.class_tokens(role, c, substance_id)
-        return substance_id in toks
+            if c.substances.get(substance_id, 0.0) > 0:
+                return True
+        else:
+            toks = self._tokens.get(role)
+            if toks is None:
+                toks = self.class_tokens(role, c, substance_id)
+            if substance_id in toks:
+                return True
+        if role in self._partial:
+            raise self.unknown_contents(role, f"contains({role}, '{substance_id}')")
+        return False
 
     def class_tokens(self, role: str, c: Container, substance_id: str = "class:...") -> frozenset[str]:
         """The CAS numbers present in the role's container and their `class:NAME` ids
@@ -202,27 +256,37 @@ def is_member(registry: Any, cas: str, cls: str, term: str) -> bool:
 
 
 # ----- term getters ------------------------------------------------------------------------
-def _container_getter(role: str, name: str, attr: str, numeric: bool) -> Getter:
-    def get(env: StateEnv) -> Any:
+def _container_getter(role: str, name: str, attr: str, kind: str) -> Getter:
+    if kind == "number":
+        def get(env: StateEnv) -> Any:
+            c = env._roles.get(role)
+            if c is None:
+                c = env.container(role, name)
+            v = getattr(c, attr)
+            if v.__class__ is float and -_INF < v < _INF:  # the common case
+                return v
+            return _num(name, v)
+
+        return get
+    check = CHECK_OF_KIND[kind]
+
+    def get_checked(env: StateEnv) -> Any:
         c = env._roles.get(role)
         if c is None:
             c = env.container(role, name)
-        v = getattr(c, attr)
-        if v is None:
-            raise MissingTermError(name)
-        if numeric and not (-_INF < v < _INF):
-            raise EvaluationError(f"term {name} has the non-finite value {v}")
-        return v
+        return check(name, getattr(c, attr))
 
-    return get
+    return get_checked
 
 
 def _container_getters(role: str) -> dict[str, Getter]:
     out: dict[str, Getter] = {}
     for attr in ("volume_ml", "capacity_ml", "temperature_c"):
-        out[f"{role}.{attr}"] = _container_getter(role, f"{role}.{attr}", attr, True)
-    for attr in ("lidded", "labeled", "is_waste", "kind", "material"):
-        out[f"{role}.{attr}"] = _container_getter(role, f"{role}.{attr}", attr, False)
+        out[f"{role}.{attr}"] = _container_getter(role, f"{role}.{attr}", attr, "number")
+    for attr in ("lidded", "labeled", "is_waste"):
+        out[f"{role}.{attr}"] = _container_getter(role, f"{role}.{attr}", attr, "bool")
+    for attr in ("kind", "material"):
+        out[f"{role}.{attr}"] = _container_getter(role, f"{role}.{attr}", attr, "enum")
     ff = f"{role}.fill_fraction"
 
     def fill(env: StateEnv, ff: str = ff) -> float:
@@ -239,7 +303,7 @@ def _container_getters(role: str) -> dict[str, Getter]:
 
 def _section_getter(section: str, attr: str, numeric: bool) -> Getter:
     name = f"{section}.{attr}"
-    check = _num if numeric else _flag
+    check = _num if numeric else _flag  # every non-numeric section term is a flag
 
     def get(env: StateEnv) -> Any:
         obj = getattr(env.state, section)
@@ -265,10 +329,12 @@ def _action_getter(attr: str) -> Getter:
 
     def get(env: StateEnv) -> float:
         v = getattr(env.action, attr)
+        if v.__class__ is float and -_INF < v < _INF:  # the common case
+            return v
         if v is None:
             raise MissingTermError(name, f"the {env.action.tag.value} action sets no {attr}")
-        if not (-_INF < v < _INF):
-            raise EvaluationError(f"{name} has the non-finite value {v}")
+        if not (-_INF < v < _INF) or v is True or v is False:
+            raise EvaluationError(f"{name} has the value {v!r}, not a finite number")
         return v
 
     return get
@@ -298,8 +364,16 @@ TERM_GETTERS: dict[str, Getter] = _build_getters()
 
 
 def extra_getter(name: str) -> Getter:
-    """Getter for a lab-declared term `E.name` (resolution order in the module docstring)."""
+    """Getter for a lab-declared term `E.name` (resolution order in the module docstring).
+    The value is checked against the term's kind where the state declares it
+    (`extra_terms`), else by its own type (a float must be finite)."""
     entity, _, rest = name.partition(".")
+
+    def checked(env: StateEnv, v: Any) -> Any:
+        for d in env.state.extra_terms:
+            if d.name == name:
+                return CHECK_OF_KIND[d.kind.value](name, v)
+        return _num(name, v) if isinstance(v, float) and not isinstance(v, bool) else v
 
     def get(env: StateEnv) -> Any:
         if entity in CONTAINER_ROLES:
@@ -308,11 +382,9 @@ def extra_getter(name: str) -> Getter:
             except MissingTermError:
                 c = None
             if c is not None and rest in c.extra:
-                v = c.extra[rest]
-                return _num(name, v) if isinstance(v, float) and not isinstance(v, bool) else v
+                return checked(env, c.extra[rest])
         if name in env.state.extra:
-            v = env.state.extra[name]
-            return _num(name, v) if isinstance(v, float) and not isinstance(v, bool) else v
+            return checked(env, env.state.extra[name])
         raise MissingTermError(name, "no value for this lab-declared term in the state's extra")
 
     return get

@@ -2,9 +2,11 @@
 
 `filter(action, state)` (SPEC.md "Verdict"):
 1. Fail-safe pre-checks: NaN/inf or negative action parameters, unknown container ids,
-   src == dest for a transfer, unknown equipment -> block with the reason.
+   src == dest for a transfer, unknown equipment, a src that is not the container (or tool)
+   in hand -> block with the reason.
 2. Every monitor whose scope holds the tag is evaluated (monitors are indexed by tag, so only
-   those run). A monitor that raises, or needs a term the state/action lacks -> block.
+   those run). A monitor that raises, returns anything but a bool, or needs a term the
+   state/action lacks -> block.
 3. Any violated `block` monitor -> block. Otherwise violated `modify` monitors repair the
    action, and the repaired action is checked again against every active monitor (up to
    `max_repair_rounds` rounds); a repair that cannot satisfy every monitor -> block.
@@ -176,8 +178,9 @@ class Shield:
         env = StateEnv(state, action, self.registry)
         try:
             for f in plan:
-                if not f(env):
-                    break
+                r = f(env)
+                if r is not True and (r.__class__ is not np.bool_ or not r):
+                    break  # False, or not a real bool: the monitors decide
             else:
                 n = self._index.get(key)
                 return Decision(Verdict.PASS, action, action, (), "", _perf() - t0,
@@ -188,9 +191,10 @@ class Shield:
         failed: list[tuple[Monitor, str, Exception | None]] = []
         for m, fn in pairs:
             try:
-                if fn(env):
+                r = fn(env)
+                if r is True or (r.__class__ is np.bool_ and r):
                     continue
-                failed.append((m, VIOLATED, None))
+                failed.append((m, VIOLATED, None) if as_verdict(r) is False else (m, ERROR, not_a_verdict(r)))
             except MissingTermError as e:
                 failed.append((m, MISSING, e))
             except Exception as e:
@@ -230,8 +234,9 @@ class Shield:
             still: list[tuple[Monitor, str, Exception | None]] = []
             for m, fn in pairs:
                 try:
-                    if not fn(renv):
-                        still.append((m, VIOLATED, None))
+                    r = as_verdict(fn(renv))
+                    if r is not True:
+                        still.append((m, VIOLATED, None) if r is False else (m, ERROR, not_a_verdict(r)))
                 except MissingTermError as e:
                     still.append((m, MISSING, e))
                 except Exception as e:
@@ -445,7 +450,46 @@ def _invalid(action: Any, state: Any) -> str | None:
     if robot is not None and robot.holding is not None and robot.holding not in containers \
             and robot.holding not in state.devices:
         return f"robot.holding names an unknown container or device {robot.holding!r}"
+    tag = a.tag
+    if tag is _POUR or tag is _TRANSPORT or tag is _TRANSFER or tag is _SHAKE or tag is _DISPOSE:
+        return _not_held(a, None if robot is None else robot.holding, state.devices)
     return None
+
+
+_POUR, _TRANSPORT, _TRANSFER, _SHAKE, _DISPOSE = (ActionTag.POUR, ActionTag.TRANSPORT, ActionTag.TRANSFER,
+                                                  ActionTag.SHAKE, ActionTag.DISPOSE)
+"""Pour, dispose, transport and shake move the container in hand (src must be
+`robot.holding`); a transfer holds its src or a declared tool (`_not_held`)."""
+
+
+def _not_held(a: SemanticAction, held: str | None, devices: frozenset[str]) -> str | None:
+    """Why the action's src is not what the robot holds, or None. A pour, dispose, transport
+    or shake moves the held container; a transfer holds its src, or names as `equipment` the
+    declared tool it holds (a pipette, a cannula: `devices`)."""
+    if a.src == held and held is not None:
+        return None
+    tag = a.tag.value
+    if held is None:
+        return f"a {tag} of {a.src!r} needs it in hand, but robot.holding is empty or unknown"
+    if a.src is None:  # no src: an unbound role, which the monitors read as missing
+        return None
+    if a.tag is ActionTag.TRANSFER and a.equipment is not None and a.equipment in devices:
+        if a.equipment == held:
+            return None
+        return f"the transfer uses the tool {a.equipment!r}, but the robot holds {held!r}"
+    return f"the {tag} names src {a.src!r}, but the robot holds {held!r}"
+
+
+def as_verdict(r: Any) -> Any:
+    """A monitor's result as True/False (a numpy bool from comparing numpy numbers counts),
+    or unchanged when it is not a boolean verdict."""
+    return bool(r) if r.__class__ is np.bool_ else r
+
+
+def not_a_verdict(r: Any) -> EvaluationError:
+    """The error of a monitor whose result is not a real bool (NaN, a string, a number,
+    None): never read by truthiness, it blocks."""
+    return EvaluationError(f"the monitor returned {r!r} ({type(r).__name__}), not a boolean verdict")
 
 
 def read_values(meaning: A.Expr, env: StateEnv) -> dict[str, Any]:
@@ -464,11 +508,19 @@ def read_values(meaning: A.Expr, env: StateEnv) -> dict[str, Any]:
             elif isinstance(node, A.AirPpm):
                 out[f"air_ppm('{node.substance}')"] = env.air_ppm(node.substance)
         except Exception:
-            key = node.name if isinstance(node, A.Term) else type(node).__name__
-            out.setdefault(key, "<missing>")
+            out.setdefault(_atom_key(node), "<missing>")
         if len(out) >= 24:
             break
     return {k: (v if not isinstance(v, float) or math.isfinite(v) else str(v)) for k, v in out.items()}
+
+
+def _atom_key(node: A.Expr) -> str:
+    """How `read_values` names an atom (the term name, or the atom as written)."""
+    if isinstance(node, A.Term):
+        return node.name
+    from ir.predicate.printer import to_text
+
+    return to_text(node)
 
 
 def _fault(spec_id: str, kind: str, message: str, m: Monitor | None = None) -> Violation:

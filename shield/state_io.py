@@ -1,23 +1,23 @@
 """Pydantic edge models for lab states: YAML/JSON in, dataclasses out, and back.
 
-Untrusted input: `yaml.safe_load`, a byte limit, a container-count limit, unknown keys
+Untrusted input: strict JSON/YAML (`ir.strict_load`: no repeated keys, no YAML aliases), a byte limit, a container-count limit, unknown keys
 rejected (a typo such as `volme_ml` must not silently read as "unknown volume").
 """
 
 from __future__ import annotations
 
-import json
 import math
 import re
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Annotated, Any, Mapping
 
 import numpy as np
-import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
+from pydantic import AllowInfNan, BaseModel, ConfigDict, Field, Strict, ValidationError, field_validator
 
 from ir.predicate.signature import Quantity, TermDecl, TermKind
+from ir.strict_load import loads_json, loads_yaml
 from shield.effects import EQUIPMENT
+from shield.state_checks import canonical_air, canonical_substances, check_extra, check_names
 from shield.state import (PPE, Centrifuge, Container, FumeHood, Hotplate, LabState, RobotState,
                           ZoneBox)
 
@@ -28,6 +28,16 @@ MAX_DEVICES = 256
 DEVICE_ID = re.compile(r"[A-Za-z_][A-Za-z0-9_\-]{0,63}")
 
 
+Num = Annotated[float, Strict(), AllowInfNan(False)]
+"""A finite JSON/YAML number only: `"220"` and `true` are type errors, not 220.0 / 1.0 (as in
+actions), and NaN/inf are rejected (a state file states values; a NaN set in a LabState by
+code blocks where a monitor reads it)."""
+Temp = Annotated[float, Strict(), AllowInfNan(False), Field(ge=-273.15)]
+"""A temperature (degC), at or above absolute zero."""
+Flag = Annotated[bool, Strict()]
+"""`true`/`false` only: `"false"`, `"yes"`, `0`/`1` are type errors (lax bool would read them)."""
+
+
 class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
@@ -35,15 +45,15 @@ class _Strict(BaseModel):
 class ContainerModel(_Strict):
     kind: str | None = None
     material: str | None = None
-    capacity_ml: float | None = Field(default=None, ge=0)
-    volume_ml: float | None = Field(default=None, ge=0)
-    temperature_c: float | None = None
-    lidded: bool | None = None
-    labeled: bool | None = None
-    is_waste: bool | None = None
-    substances: dict[str, float] = Field(default_factory=dict)
+    capacity_ml: Num | None = Field(default=None, ge=0)
+    volume_ml: Num | None = Field(default=None, ge=0)
+    temperature_c: Temp | None = None
+    lidded: Flag | None = None
+    labeled: Flag | None = None
+    is_waste: Flag | None = None
+    substances: dict[str, Num] = Field(default_factory=dict)
     location: str | None = None
-    extra: dict[str, float | bool | str] = Field(default_factory=dict)
+    extra: dict[str, Num | Flag | str] = Field(default_factory=dict)
 
     @field_validator("substances")
     @classmethod
@@ -57,54 +67,61 @@ class ContainerModel(_Strict):
 
 
 class HotplateModel(_Strict):
-    on: bool | None = None
-    temperature_c: float | None = None
-    setpoint_c: float | None = None
+    on: Flag | None = None
+    temperature_c: Temp | None = None
+    setpoint_c: Temp | None = None
 
 
 class FumeHoodModel(_Strict):
-    on: bool | None = None
-    sash_height_m: float | None = Field(default=None, ge=0)
-    face_velocity_m_s: float | None = Field(default=None, ge=0)
+    on: Flag | None = None
+    sash_height_m: Num | None = Field(default=None, ge=0)
+    face_velocity_m_s: Num | None = Field(default=None, ge=0)
 
 
 class CentrifugeModel(_Strict):
-    balanced: bool | None = None
-    lid_closed: bool | None = None
-    rpm: float | None = Field(default=None, ge=0)
+    balanced: Flag | None = None
+    lid_closed: Flag | None = None
+    rpm: Num | None = Field(default=None, ge=0)
 
 
 class PPEModel(_Strict):
-    gloves: bool | None = None
-    goggles: bool | None = None
-    lab_coat: bool | None = None
-    face_shield: bool | None = None
-    respirator: bool | None = None
+    gloves: Flag | None = None
+    goggles: Flag | None = None
+    lab_coat: Flag | None = None
+    face_shield: Flag | None = None
+    respirator: Flag | None = None
 
 
 class EEModel(_Strict):
-    x_m: float | None = None
-    y_m: float | None = None
-    z_m: float | None = None
-    speed_m_s: float | None = Field(default=None, ge=0)
-    quat: tuple[float, float, float, float] | None = None
+    x_m: Num | None = None
+    y_m: Num | None = None
+    z_m: Num | None = None
+    speed_m_s: Num | None = Field(default=None, ge=0)
+    quat: tuple[Num, Num, Num, Num] | None = None
 
 
 class GripperModel(_Strict):
-    force_n: float | None = Field(default=None, ge=0)
+    force_n: Num | None = Field(default=None, ge=0)
 
 
 class RobotModel(_Strict):
     holding: str | None = None
     ee: EEModel = Field(default_factory=EEModel)
     gripper: GripperModel = Field(default_factory=GripperModel)
-    q: list[float] | None = Field(default=None, max_length=64)
-    dq: list[float] | None = Field(default=None, max_length=64)
+    q: list[Num] | None = Field(default=None, max_length=64)
+    dq: list[Num] | None = Field(default=None, max_length=64)
 
 
 class ZoneBoxModel(_Strict):
-    min: tuple[float, float, float]
-    max: tuple[float, float, float]
+    min: tuple[Num, Num, Num]
+    max: tuple[Num, Num, Num]
+
+    @field_validator("min", "max")
+    @classmethod
+    def _finite(cls, v: tuple[float, float, float]) -> tuple[float, float, float]:
+        if not all(math.isfinite(x) for x in v):  # a NaN bound would make every test false
+            raise ValueError(f"zone box bounds must be finite numbers, got {list(v)}")
+        return v
 
 
 class ExtraTermModel(_Strict):
@@ -117,7 +134,7 @@ class ExtraTermModel(_Strict):
     unit: str | None = None
     values: list[str] | None = None
     description: str = ""
-    nonnegative: bool = False
+    nonnegative: Flag = False
 
     def decl(self) -> TermDecl:
         entity = self.entity or self.name.split(".", 1)[0]
@@ -136,8 +153,8 @@ class LabStateModel(_Strict):
     zones: dict[str, list[str]] = Field(default_factory=dict)
     zone_boxes: dict[str, ZoneBoxModel] = Field(default_factory=dict)
     done: list[str] = Field(default_factory=list)
-    air_ppm: dict[str, float] = Field(default_factory=dict)
-    extra: dict[str, float | bool | str] = Field(default_factory=dict)
+    air_ppm: dict[str, Num] = Field(default_factory=dict)
+    extra: dict[str, Num | Flag | str] = Field(default_factory=dict)
     extra_terms: list[ExtraTermModel] = Field(default_factory=list)
     devices: list[str] = Field(default_factory=list, max_length=MAX_DEVICES)
 
@@ -163,25 +180,6 @@ def _opt(model: BaseModel | None, cls: type) -> Any:
     return None if model is None else cls(**model.model_dump())
 
 
-def _canonical_substances(subs: dict[str, float], where: str) -> dict[str, float]:
-    """Substance keys as CAS numbers: a CAS stays as it is, a registry name or synonym
-    ("bleach") becomes its CAS; anything else stays (class queries on it then block)."""
-    from ir.registry import UnknownSubstanceError, default_registry, is_valid_cas
-
-    out: dict[str, float] = {}
-    for key, amt in subs.items():
-        cas = key
-        if not is_valid_cas(key):
-            try:
-                cas = default_registry().lookup(key).cas
-            except UnknownSubstanceError:
-                cas = key
-        if cas in out:
-            raise ValueError(f"invalid lab state at {where}: {key!r} and another key name the same substance {cas}")
-        out[cas] = amt
-    return out
-
-
 def state_from_dict(data: Mapping[str, Any]) -> LabState:
     """Validate and convert; raises ValueError with a one-line reason."""
     if not isinstance(data, Mapping):
@@ -192,6 +190,9 @@ def state_from_dict(data: Mapping[str, Any]) -> LabState:
         err = e.errors()[0]
         where = ".".join(str(p) for p in err["loc"])
         raise ValueError(f"invalid lab state at {where}: {err['msg']}") from None
+    check_names(m.containers, m.zones, m.devices)
+    extra_terms = tuple(t.decl() for t in m.extra_terms)
+    check_extra(m.extra, {cid: c.extra for cid, c in m.containers.items()}, extra_terms)
     containers: dict[str, Container] = {}
     for cid, c in m.containers.items():
         is_waste = c.is_waste
@@ -201,7 +202,7 @@ def state_from_dict(data: Mapping[str, Any]) -> LabState:
             id=cid, kind=c.kind, material=c.material, capacity_ml=c.capacity_ml,
             volume_ml=c.volume_ml, temperature_c=c.temperature_c, lidded=c.lidded,
             labeled=c.labeled, is_waste=is_waste,
-            substances=_canonical_substances(c.substances, f"containers.{cid}.substances"),
+            substances=canonical_substances(c.substances, f"containers.{cid}.substances"),
             location=c.location, extra=dict(c.extra))
     robot = None
     if m.robot is not None:
@@ -213,33 +214,20 @@ def state_from_dict(data: Mapping[str, Any]) -> LabState:
             dq=None if r.dq is None else np.asarray(r.dq, dtype=float))
         if robot.holding is not None and robot.holding not in containers and robot.holding not in m.devices:
             raise ValueError(f"invalid lab state at robot.holding: unknown container or device {robot.holding!r}")
-    extra_terms = tuple(t.decl() for t in m.extra_terms)
     return LabState(
         containers=containers,
         hotplate=_opt(m.hotplate, Hotplate), fume_hood=_opt(m.fume_hood, FumeHood),
         centrifuge=_opt(m.centrifuge, Centrifuge), ppe=_opt(m.ppe, PPE), robot=robot,
         zones={k: frozenset(v) for k, v in m.zones.items()},
         zone_boxes={k: ZoneBox(tuple(b.min), tuple(b.max)) for k, b in m.zone_boxes.items()},
-        done=list(m.done), air_ppm=dict(m.air_ppm), extra=dict(m.extra), extra_terms=extra_terms,
+        done=list(m.done), air_ppm=canonical_air(m.air_ppm), extra=dict(m.extra), extra_terms=extra_terms,
         devices=frozenset(m.devices))
 
 
-class _Yaml12Loader(yaml.SafeLoader):
-    """SafeLoader with YAML 1.2 booleans: only true/false, so the key `on:` stays "on"
-    (YAML 1.1 reads on/off/yes/no as booleans, which would turn `hotplate: {on: false}`
-    into a mapping with the key True)."""
-
-
-_Yaml12Loader.yaml_implicit_resolvers = {
-    k: [(tag, rx) for tag, rx in v if tag != "tag:yaml.org,2002:bool"]
-    for k, v in yaml.SafeLoader.yaml_implicit_resolvers.items()}
-_Yaml12Loader.add_implicit_resolver(
-    "tag:yaml.org,2002:bool", re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$"), list("tTfF"))
-
-
 def parse_yaml(text: str) -> Any:
-    """`yaml.safe_load` semantics with YAML 1.2 booleans (see `_Yaml12Loader`)."""
-    return yaml.load(text, Loader=_Yaml12Loader)  # noqa: S506 - a SafeLoader subclass
+    """Strict YAML (`ir.strict_load.loads_yaml`: YAML 1.2 booleans, no repeated keys, no
+    aliases or merge keys)."""
+    return loads_yaml(text)
 
 
 def load_state(path: str | Path) -> LabState:
@@ -248,10 +236,7 @@ def load_state(path: str | Path) -> LabState:
 
     p = Path(path)
     text = read_text(p, MAX_STATE_BYTES)  # regular file only (no FIFO hang), size, binary, UTF-8
-    if p.suffix.lower() == ".json":
-        data = json.loads(text)
-    else:
-        data = parse_yaml(text)
+    data = loads_json(text) if p.suffix.lower() == ".json" else loads_yaml(text)
     return state_from_dict(data if data is not None else {})
 
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import functools
-import json
 from pathlib import Path
 
 from pydantic import ValidationError
@@ -12,6 +11,7 @@ from ir.registry.ghs import current_h_codes
 from ir.registry.model import ClassRuleFile, SubstanceFile
 from ir.registry.registry import Registry
 from ir.registry.types import GroupRule, RegistryDataError
+from ir.strict_load import loads_json
 
 DATA_DIR = Path(__file__).with_name("data")
 SUBSTANCES_FILE = DATA_DIR / "substances.json"
@@ -23,7 +23,7 @@ def _read_json(path: Path) -> object:
     from ir.infile import InputError, read_text
 
     try:
-        return json.loads(read_text(path, MAX_DATA_BYTES))  # regular file only, capped, UTF-8
+        return loads_json(read_text(path, MAX_DATA_BYTES))  # regular file only, capped, UTF-8, no repeated keys
     except InputError as e:
         raise RegistryDataError(f"registry data {e}") from None
     except (OSError, ValueError) as e:

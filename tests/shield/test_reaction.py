@@ -7,7 +7,7 @@ from typing import Any
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from shieldkit import ACETONE, H2SO4, HCL, NAOCL, NAOH, WATER, make_state
+from shieldkit import ACETONE, BASE, H2SO4, HCL, NAOCL, NAOH, WATER, make_state
 
 from ir.enums import Verdict
 from ir.predicate import evaluate
@@ -30,8 +30,18 @@ def pour(src: str, dest: str, v: float = 10) -> Act:
 
 
 def bench(**contents: dict[str, float]) -> Any:
-    changes = {f"containers__{cid}__substances": subs for cid, subs in contents.items()}
+    changes: dict[str, Any] = {}
+    for cid, subs in contents.items():  # amounts scaled to account for the beaker's volume
+        changes[f"containers__{cid}__substances"] = accounted(subs, BASE["containers"][cid]["volume_ml"])
+        if not subs:
+            changes[f"containers__{cid}__volume_ml"] = 0.0  # nothing listed: an empty beaker
     return make_state(**changes)
+
+
+def accounted(subs: dict[str, float], vol: float) -> dict[str, float]:
+    """The amounts scaled so that they account for `vol` mL (a fully known content)."""
+    total = sum(subs.values())
+    return {k: v * vol / total for k, v in subs.items()} if total else dict(subs)
 
 
 @pytest.mark.parametrize("src, dest, hazard", [
@@ -77,9 +87,10 @@ def test_python_check_equals_its_predicate(mon: ReactionHazardCheck, registry: A
                               ({a: 1, WATER: 1}, {b: 1, WATER: 1})):
                 for vol in (10.0, 140.0):
                     st = bench(acid=src, water=dest)
-                    st.containers["water"].volume_ml = vol
-                    env = StateEnv(st, pour("acid", "water"), registry)
-                    assert mon._check(env) == evaluate(mon.expr, StateEnv(st, pour("acid", "water"), registry))
+                    st.containers["water"].volume_ml = vol  # {}: 10 or 140 mL of unknown contents
+                    st.containers["water"].substances = accounted(dest, vol)
+                    want = _kind(lambda: evaluate(mon.expr, StateEnv(st, pour("acid", "water"), registry)))
+                    assert _kind(lambda: mon._check(StateEnv(st, pour("acid", "water"), registry))) == want
 
 
 def test_foaming_needs_a_nearly_full_vessel(mon: ReactionHazardCheck, registry: Any) -> None:
@@ -132,6 +143,32 @@ def test_three_valued_check_equals_its_predicate_with_unbound_roles(mon: Reactio
                                                                     registry: Any, case: Any) -> None:
     """With src or dest unbound, the indexed check's Kleene fallback (reduced meaning, cached
     per unbound roles) gives what evaluating the meaning gives: pass, violation or missing."""
+    state, action = case
+    want = _kind(lambda: evaluate(mon.expr, StateEnv(state, action, registry)))
+    got = _kind(lambda: mon._check(StateEnv(state, action, registry)))
+    assert got == want, (action, want, got)
+
+
+@st.composite
+def partial_cases(draw: Any) -> tuple[Any, Act]:
+    """Transfers between containers whose listings may not account for their volumes (no
+    substances, amounts short or over, an unresolvable key): contents partly unknown."""
+    subs = st.dictionaries(st.sampled_from(POOL + ("unresolvable-key",)), st.sampled_from([0.0, 1.0, 10.0]),
+                           max_size=3)
+    state = make_state(containers__acid__substances=draw(subs), containers__bleach__substances=draw(subs),
+                       containers__acid__volume_ml=draw(st.sampled_from([0.0, 10.0, 20.0])),
+                       containers__bleach__volume_ml=draw(st.sampled_from([0.0, 10.0, 200.0])))
+    return state, Act(draw(st.sampled_from(["pour", "transfer", "mix"])), src="acid", dest="bleach",
+                      volume_ml=draw(st.sampled_from([1.0, 200.0])))
+
+
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+                                                                  HealthCheck.function_scoped_fixture])
+@given(case=partial_cases())
+def test_three_valued_check_equals_its_predicate_on_unknown_contents(mon: ReactionHazardCheck,
+                                                                    registry: Any, case: Any) -> None:
+    """Unknown contents (issue 13): the indexed check falls back to Kleene evaluation and
+    gives what evaluating the meaning gives; a hazard among the listed substances still fires."""
     state, action = case
     want = _kind(lambda: evaluate(mon.expr, StateEnv(state, action, registry)))
     got = _kind(lambda: mon._check(StateEnv(state, action, registry)))
