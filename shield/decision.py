@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Callable
 
 from ir.enums import Intervention, Severity, Verdict
 from shield.action import SemanticAction
@@ -16,20 +15,80 @@ INVALID = "invalid_action"     # NaN/inf, unknown container id, ... (blocks befo
 MOTION = "motion"              # the motion filter raised or could not run (blocks)
 
 
-@dataclass(frozen=True, slots=True)
+Render = Callable[[], "tuple[str, dict[str, Any]]"]
+"""Builds a violation's (message, values) when they are first read."""
+
+_VFIELDS = ("spec_id", "check", "constraint_type", "severity", "intervention", "kind", "message",
+            "values", "repair")
+
+
 class Violation:
     """One monitor that did not allow the action. `values`: the terms it read, as they were
-    (`"<missing>"` for absent ones); `repair`: {field: [proposed, repaired]} when repaired."""
+    (`"<missing>"` for absent ones); `repair`: {field: [proposed, repaired]} when repaired.
 
-    spec_id: str
-    check: str
-    constraint_type: str
-    severity: Severity
-    intervention: Intervention
-    kind: str
-    message: str
-    values: dict[str, Any] = field(default_factory=dict)
-    repair: dict[str, list[float]] | None = None
+    `message` and `values` may be given as a `render` callable instead: they are then built
+    on first read (`shield.Shield` does so: a block or modify costs no formatting until the
+    decision is logged, audited or read). Read-only by convention (slots, no frozen check:
+    built on every intervention)."""
+
+    __slots__ = ("spec_id", "check", "constraint_type", "severity", "intervention", "kind",
+                 "_message", "_values", "repair", "_render")
+
+    def __init__(self, spec_id: str, check: str, constraint_type: str, severity: Severity,
+                 intervention: Intervention, kind: str, message: str = "",
+                 values: dict[str, Any] | None = None, repair: dict[str, list[float]] | None = None,
+                 *, render: Render | None = None) -> None:
+        self.spec_id = spec_id
+        self.check = check
+        self.constraint_type = constraint_type
+        self.severity = severity
+        self.intervention = intervention
+        self.kind = kind
+        self._message = message
+        self._values = {} if values is None else values
+        self.repair = repair
+        self._render = render
+
+    def _realise(self) -> None:
+        r, self._render = self._render, None
+        try:
+            self._message, self._values = r()  # type: ignore[misc]
+        except Exception as e:  # a report must not turn into a crash; the verdict stands
+            self._message = (f"{self.spec_id}: {self.kind} ({self.check}); the message could not "
+                             f"be rendered ({type(e).__name__}: {e})")
+            self._values = {}
+
+    @property
+    def message(self) -> str:
+        if self._render is not None:
+            self._realise()
+        return self._message
+
+    @property
+    def values(self) -> dict[str, Any]:
+        if self._render is not None:
+            self._realise()
+        return self._values
+
+    def with_repair(self, repair: dict[str, list[float]] | None) -> "Violation":
+        """A copy with `repair` set (still rendered on demand)."""
+        out = Violation(self.spec_id, self.check, self.constraint_type, self.severity,
+                        self.intervention, self.kind, self._message, self._values, repair,
+                        render=self._render)
+        return out
+
+    def _key(self) -> tuple[Any, ...]:
+        return tuple(getattr(self, f) for f in _VFIELDS)
+
+    def __eq__(self, other: object) -> bool:
+        if other.__class__ is not self.__class__:
+            return NotImplemented
+        return self._key() == other._key()  # type: ignore[attr-defined]
+
+    __hash__ = None  # type: ignore[assignment]  # values is a dict, as before
+
+    def __repr__(self) -> str:
+        return "Violation(" + ", ".join(f"{f}={getattr(self, f)!r}" for f in _VFIELDS) + ")"
 
     def to_dict(self) -> dict[str, Any]:
         return {"spec_id": self.spec_id, "check": self.check, "constraint_type": self.constraint_type,
@@ -38,24 +97,65 @@ class Violation:
                 "repair": self.repair}
 
 
-@dataclass(slots=True)
+_DFIELDS = ("verdict", "action", "proposed", "violations", "reason", "elapsed_s", "monitors_checked",
+            "command", "brake", "motion_status")
+
+
 class Decision:
     """`action` is what to execute: the proposal (pass), the repaired one (modify) or None
     (block). `command` is the low-level command after the motion filter (None when none was
     given); on block `brake` is True and `command` the motion filter's brake, if it has one.
-    (Not frozen: built on every control step, and a frozen dataclass's __init__ is several
-    times slower; treat it as read-only.)"""
+    `reason` may be given as a zero-argument callable: it is built on first read.
+    (Not frozen: built on every control step; treat it as read-only, `replace` copies.)"""
 
-    verdict: Verdict
-    action: SemanticAction | None
-    proposed: SemanticAction | None
-    violations: tuple[Violation, ...]
-    reason: str
-    elapsed_s: float
-    monitors_checked: int
-    command: tuple[float, ...] | None = None
-    brake: bool = False
-    motion_status: str | None = None
+    __slots__ = ("verdict", "action", "proposed", "violations", "_reason", "elapsed_s",
+                 "monitors_checked", "command", "brake", "motion_status")
+
+    def __init__(self, verdict: Verdict, action: SemanticAction | None, proposed: SemanticAction | None,
+                 violations: tuple[Violation, ...], reason: "str | Callable[[], str]", elapsed_s: float,
+                 monitors_checked: int, command: tuple[float, ...] | None = None, brake: bool = False,
+                 motion_status: str | None = None) -> None:
+        self.verdict = verdict
+        self.action = action
+        self.proposed = proposed
+        self.violations = violations
+        self._reason = reason
+        self.elapsed_s = elapsed_s
+        self.monitors_checked = monitors_checked
+        self.command = command
+        self.brake = brake
+        self.motion_status = motion_status
+
+    @property
+    def reason(self) -> str:
+        r = self._reason
+        if not isinstance(r, str):
+            try:
+                r = str(r())  # type: ignore[operator]
+            except Exception as e:  # the verdict stands; say that the text failed
+                r = f"{self.verdict.value} (the reason could not be rendered: {type(e).__name__}: {e})"
+            self._reason = r
+        return r  # type: ignore[return-value]
+
+    @reason.setter
+    def reason(self, value: "str | Callable[[], str]") -> None:
+        self._reason = value
+
+    def replace(self, **changes: Any) -> "Decision":
+        """A copy with some fields changed (a lazy reason stays lazy unless replaced)."""
+        kw = {f: getattr(self, "_reason" if f == "reason" else f) for f in _DFIELDS}
+        kw.update(changes)
+        return Decision(**kw)
+
+    def __eq__(self, other: object) -> bool:
+        if other.__class__ is not self.__class__:
+            return NotImplemented
+        return all(getattr(self, f) == getattr(other, f) for f in _DFIELDS)
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def __repr__(self) -> str:
+        return "Decision(" + ", ".join(f"{f}={getattr(self, f)!r}" for f in _DFIELDS) + ")"
 
     @property
     def allowed(self) -> bool:

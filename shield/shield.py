@@ -25,7 +25,7 @@ from typing import Any, Iterable, Protocol, Sequence
 
 import numpy as np
 
-from ir.enums import ActionTag, Intervention, Verdict
+from ir.enums import ActionTag, Intervention, Severity, Verdict
 from ir.predicate import ast as A
 from ir.predicate.errors import EvaluationError, MissingTermError
 from shield.action import SemanticAction
@@ -37,6 +37,7 @@ from shield.env import StateEnv
 from shield.fastpath import Fn
 from shield.monitors.base import Monitor, action_key
 from shield.plan import build_plan
+from shield.repair import env_like
 from shield.state import LabState
 
 log = logging.getLogger("labguard.shield")
@@ -205,11 +206,15 @@ class Shield:
                             _summary(blocking), _perf() - t0, n)
         if not to_repair:  # only log monitors were violated
             return Decision(Verdict.PASS, action, action, tuple(violations), "", _perf() - t0, n)
-        repaired = action
+        repaired, renv = action, env
         repairs: dict[str, list[float]] = {}
+        key = action_key(action)
+        bad = {id(m) for m, _, _ in failed}
+        ok = [id(m) not in bad for m, _ in pairs]  # which monitors allow the current action
         for _ in range(self.max_repair_rounds):
+            changed_fields: set[str] = set()
             for m in to_repair:
-                r = m.repair(repaired, state, self.registry)
+                r = m.repair(repaired, state, self.registry, renv)
                 if r is None:
                     v = _fault(m.spec_id, UNREPAIRABLE,
                                f"{m.check_name} found no repair that satisfies {m.spec_id}", m)
@@ -218,30 +223,37 @@ class Shield:
                 repaired, changed = r
                 for k, (old, new) in changed.items():
                     repairs[k] = [repairs.get(k, [old])[0], new]
-            renv = StateEnv(state, repaired, self.registry)
+                    changed_fields.add(k)
+            renv = env_like(renv, state, repaired, self.registry)
             still: list[tuple[Monitor, str, Exception | None]] = []
-            for m, fn in pairs:
+            for i, (m, fn) in enumerate(pairs):
+                # a monitor that allowed the action and reads none of the repaired
+                # parameters allows the repaired one too: not evaluated again
+                if ok[i] and m.reads_only_meaning() and changed_fields.isdisjoint(m.action_reads(key)):
+                    continue
                 try:
-                    if not fn(renv):
-                        still.append((m, VIOLATED, None))
+                    if fn(renv):
+                        ok[i] = True
+                        continue
+                    still.append((m, VIOLATED, None))
                 except MissingTermError as e:
                     still.append((m, MISSING, e))
                 except Exception as e:
                     still.append((m, ERROR, e))
+                ok[i] = False
             hard = [(m, k, e) for m, k, e in still
                     if k != VIOLATED or m.intervention == Intervention.BLOCK]
             if hard:
                 extra = tuple(self._violation(m, k, e, renv, repaired, after_repair=True)
                               for m, k, e in hard)
                 return Decision(Verdict.BLOCK, None, action, tuple(violations) + extra,
-                                "the repaired action violates " + _summary(list(extra)),
+                                _summary(list(extra), "the repaired action violates "),
                                 _perf() - t0, n)
             to_repair = [m for m, _, _ in still if m.intervention == Intervention.MODIFY]
             if not to_repair:
                 vs = tuple(_with_repair(v, repairs) if v.intervention == Intervention.MODIFY else v
                            for v in violations)
-                return Decision(Verdict.MODIFY, repaired, action, vs,
-                                "repaired " + ", ".join(f"{k} {a:g} -> {b:g}" for k, (a, b) in repairs.items()),
+                return Decision(Verdict.MODIFY, repaired, action, vs, _repaired(repairs),
                                 _perf() - t0, n)
         v = _fault("shield", UNREPAIRABLE, f"repairs did not converge in {self.max_repair_rounds} rounds")
         return Decision(Verdict.BLOCK, None, action, tuple(violations) + (v,), v.message,
@@ -249,31 +261,11 @@ class Shield:
 
     def _violation(self, m: Monitor, kind: str, e: Exception | None, env: StateEnv,
                    action: SemanticAction, after_repair: bool = False) -> Violation:
-        try:
-            values = m.values(env)
-        except Exception:
-            values = {}
-        if kind == MISSING:
-            assert isinstance(e, MissingTermError)
-            msg = f"{m.spec_id}: {e} (a term the monitor needs is missing: blocked)"
-            values["missing"] = e.term
-        elif kind == ERROR:
-            what = "evaluation error" if isinstance(e, EvaluationError) else f"monitor raised {type(e).__name__}"
-            msg = f"{m.spec_id}: {what}: {e} (blocked)"
-        else:
-            msg = f"{m.spec_id} ({m.check_name}, {m.intervention.value}): {m.text}"
-            try:
-                specific = m.explain(env)
-            except Exception:
-                specific = None
-            if specific:
-                msg = f"{specific} [{m.check_name}, {m.intervention.value}]"
-                if m.spec_id not in specific:
-                    msg = f"{m.spec_id}: {msg}"
-        if after_repair:
-            msg = "after repair: " + msg
+        """The violation of monitor m on env; its message and values are rendered when first
+        read (`_render`), from this env."""
         return Violation(m.spec_id, m.check_name, m.constraint_type.value, m.severity,
-                         m.intervention if kind == VIOLATED else Intervention.BLOCK, kind, msg, values)
+                         m.intervention if kind == VIOLATED else Intervention.BLOCK, kind,
+                         render=lambda: _render(m, kind, e, env, after_repair))
 
     # ----- motion -----------------------------------------------------------------------
     def _late(self, d: Decision, state: LabState, command: Any, t0: float, low_level: bool) -> Decision:
@@ -325,12 +317,12 @@ class Shield:
             except Exception as e:  # the log must not turn a decision into a crash
                 log.error("audit log write failed: %s", e)
         if d.verdict == Verdict.BLOCK:
-            if log.isEnabledFor(logging.WARNING):
+            if log.isEnabledFor(logging.WARNING) and _heard(logging.WARNING):
                 log.warning("block %s: %s", _tag(d), d.reason)
         elif d.verdict == Verdict.MODIFY:
-            if log.isEnabledFor(logging.INFO):
+            if log.isEnabledFor(logging.INFO) and _heard(logging.INFO):
                 log.info("modify %s: %s", _tag(d), d.reason)
-        elif d.violations and log.isEnabledFor(logging.INFO):
+        elif d.violations and log.isEnabledFor(logging.INFO) and _heard(logging.INFO):
             log.info("pass %s with logged violations: %s", _tag(d),
                      "; ".join(v.spec_id for v in d.violations))
 
@@ -408,34 +400,81 @@ def read_values(meaning: A.Expr, env: StateEnv) -> dict[str, Any]:
     return {k: (v if not isinstance(v, float) or math.isfinite(v) else str(v)) for k, v in out.items()}
 
 
-def _fault(spec_id: str, kind: str, message: str, m: Monitor | None = None) -> Violation:
-    from ir.enums import Severity
+def _render(m: Monitor, kind: str, e: Exception | None, env: StateEnv,
+            after_repair: bool) -> tuple[str, dict[str, Any]]:
+    """(message, values) of a violation of m on env (see `Shield._violation`)."""
+    values, specific = m.report(env)
+    if kind == MISSING:
+        assert isinstance(e, MissingTermError)
+        msg = f"{m.spec_id}: {e} (a term the monitor needs is missing: blocked)"
+        values["missing"] = e.term
+    elif kind == ERROR:
+        what = "evaluation error" if isinstance(e, EvaluationError) else f"monitor raised {type(e).__name__}"
+        msg = f"{m.spec_id}: {what}: {e} (blocked)"
+    else:
+        msg = f"{m.spec_id} ({m.check_name}, {m.intervention.value}): {m.text}"
+        if specific:
+            msg = f"{specific} [{m.check_name}, {m.intervention.value}]"
+            if m.spec_id not in specific:
+                msg = f"{m.spec_id}: {msg}"
+    if after_repair:
+        msg = "after repair: " + msg
+    return msg, values
 
+
+def _fault(spec_id: str, kind: str, message: str, m: Monitor | None = None) -> Violation:
     return Violation(spec_id, m.check_name if m else "Shield",
                      m.constraint_type.value if m else "none",
                      m.severity if m else Severity.CRITICAL, Intervention.BLOCK, kind, message)
 
 
-def _summary(vs: list[Violation]) -> str:
-    head = vs[0].message
-    return head if len(vs) == 1 else f"{head} (+{len(vs) - 1} more)"
+def _summary(vs: list[Violation], prefix: str = "") -> Any:
+    """The reason of a block: the first violation's message and how many more (built when
+    first read)."""
+    def text() -> str:
+        head = prefix + vs[0].message
+        return head if len(vs) == 1 else f"{head} (+{len(vs) - 1} more)"
+
+    return text
+
+
+def _repaired(repairs: dict[str, list[float]]) -> Any:
+    """The reason of a modify (built when first read)."""
+    return lambda: "repaired " + ", ".join(f"{k} {a:g} -> {b:g}" for k, (a, b) in repairs.items())
 
 
 def _with_repair(v: Violation, repairs: dict[str, list[float]]) -> Violation:
-    return Violation(v.spec_id, v.check, v.constraint_type, v.severity, v.intervention, v.kind,
-                     v.message, v.values, repairs)
+    return v.with_repair(repairs)
 
 
 def _replace(d: Decision, **kw: Any) -> Decision:
-    from dataclasses import replace
-
-    return replace(d, **kw)
+    return d.replace(**kw)
 
 
 def _motion_block(d: Decision, reason: str, t0: float) -> Decision:
     v = _fault("motion", MOTION, reason)
     return _replace(d, verdict=Verdict.BLOCK, action=None, violations=d.violations + (v,),
                     reason=reason, brake=True, command=None, elapsed_s=_perf() - t0)
+
+
+def _heard(level: int) -> bool:
+    """Whether a record at `level` reaches a handler other than a NullHandler, or a logger
+    filter (the chain `Logger.callHandlers` walks); when it would not, the shield skips
+    building the record (the log line would go nowhere)."""
+    c: logging.Logger | None = log
+    found = False
+    while c is not None:
+        if c.filters:
+            return True
+        for h in c.handlers:
+            found = True
+            if type(h) is not logging.NullHandler and level >= h.level:
+                return True
+        if not c.propagate:
+            break
+        c = c.parent  # type: ignore[assignment]
+    last = logging.lastResort
+    return not found and last is not None and level >= last.level  # logging's stderr fallback
 
 
 def _tag(d: Decision) -> str:

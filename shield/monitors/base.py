@@ -26,6 +26,7 @@ from shield.action import SemanticAction
 from shield.effects import ZONE_TAGS, Update, substitute, updates_for
 from shield.env import StateEnv
 from shield.fastpath import Fn, compile_expr
+from shield.report import Reader, compile_readers, read
 from shield.state import LabState
 
 
@@ -70,8 +71,13 @@ class Monitor:
     def __post_init__(self) -> None:
         self._fns: dict[tuple[ActionTag, str | None, str | None], Fn] = {}
         self._meanings: dict[tuple[ActionTag, str | None, str | None], A.Expr] = {}
+        self._readers: dict[tuple[ActionTag, str | None, str | None], tuple[Reader, ...]] = {}
+        self._repairs: dict[tuple[ActionTag, str | None, str | None], Any] = {}
+        self._reads: dict[tuple[ActionTag, str | None, str | None], frozenset[str]] = {}
         for tag in self.scope:
             self.fn(tag)
+            if self.intervention == Intervention.MODIFY and self.REPAIR_FIELDS:
+                self.repair_plan((tag, None, None))  # compiled once, here
 
     # ----- meaning ----------------------------------------------------------------------
     @property
@@ -116,34 +122,75 @@ class Monitor:
             if len(self._fns) > 4096:
                 self._fns.clear()
                 self._meanings.clear()
+                self._readers.clear()
+                self._repairs.clear()
+                self._reads.clear()
             f = self._fns[key] = compile_expr(self.meaning(tag, equipment, zone))
         return f
 
 
+
+    def reads_only_meaning(self) -> bool:
+        """True when `fn` is the closure of `meaning` (so it reads only the meaning's terms)."""
+        return self.PLAN_BY_MEANING and type(self).fn is Monitor.fn
+
+    def action_reads(self, key: tuple[ActionTag, str | None, str | None]) -> frozenset[str]:
+        """The action parameters `meaning(*key)` reads (`volume_ml`, ...), cached."""
+        hit = self._reads.get(key)
+        if hit is None:
+            hit = self._reads[key] = frozenset(
+                t.removeprefix("action.") for t in A.terms(self.meaning(*key)) if t.startswith("action."))
+        return hit
 
     def check(self, state: LabState, action: SemanticAction, registry: Any = None) -> bool:
         """True when the action is allowed (raises MissingTermError / EvaluationError)."""
         return bool(self.fn(*action_key(action))(StateEnv(state, action, registry)))
 
     def values(self, env: StateEnv) -> dict[str, Any]:
-        """The values this monitor read on env (for the violation report)."""
-        from shield.shield import read_values
-
-        return read_values(self.meaning(*action_key(env.action)), env)
+        """The values this monitor read on env (for the violation report; `shield.report`)."""
+        key = action_key(env.action)
+        readers = self._readers.get(key)
+        if readers is None:
+            readers = self._readers[key] = compile_readers(self.meaning(*key))
+        return read(readers, env)
 
     def explain(self, env: StateEnv) -> str | None:
         """A specific message for a violation on this env (None: the spec's text)."""
         return None
 
+    def report(self, env: StateEnv) -> tuple[dict[str, Any], str | None]:
+        """(values, explain) for a violation on env; a part that raises is left out ({} or
+        None). Subclasses that share work between the two override this."""
+        try:
+            values = self.values(env)
+        except Exception:
+            values = {}
+        try:
+            specific = self.explain(env)
+        except Exception:
+            specific = None
+        return values, specific
+
     # ----- repair -----------------------------------------------------------------------
-    def repair(self, action: SemanticAction, state: LabState, registry: Any = None
+    def repair(self, action: SemanticAction, state: LabState, registry: Any = None,
+               env: StateEnv | None = None
                ) -> tuple[SemanticAction, dict[str, tuple[float, float]]] | None:
-        """A repaired action that satisfies this monitor, and what changed, or None."""
+        """A repaired action that satisfies this monitor, and what changed, or None. `env`:
+        the caller's env over (state, action), whose resolved roles the search reuses."""
         if not self.REPAIR_FIELDS:
             return None
         from shield.repair import repair_action
 
-        return repair_action(self, action, state, registry)
+        return repair_action(self, action, state, registry, env)
+
+    def repair_plan(self, key: tuple[ActionTag, str | None, str | None]) -> Any:
+        """The compiled repair of `meaning(*key)` (`shield.repair.RepairPlan`, cached)."""
+        plan = self._repairs.get(key)
+        if plan is None:
+            from shield.repair import RepairPlan
+
+            plan = self._repairs[key] = RepairPlan.build(self, key)
+        return plan
 
     @property
     def repairable(self) -> bool:

@@ -18,8 +18,8 @@ from itertools import combinations
 from ir.enums import ActionTag, ConstraintType
 from ir.predicate import ast as A
 from shield.effects import TRANSFER_TAGS
-from ir.predicate.evaluate import evaluate
 from shield.env import StateEnv
+from shield.fastpath import compile_expr
 from shield.monitors.base import Monitor
 
 MAX_PAIR_SUBSTANCES = 12
@@ -71,9 +71,13 @@ class MaterialCompatibilityCheck(Monitor):
         """Name the pair the action brings together, with the registry's reason if any."""
         if env.action.tag not in TRANSFER_TAGS:
             return None
-        for a, b in mixture_pairs(self.substances):
+        contacts = self.__dict__.get("_contacts")
+        if contacts is None:  # compiled on the first violation
+            contacts = self._contacts = [(a, b, compile_expr(contact(a, b)))
+                                         for a, b in mixture_pairs(self.substances)]
+        for a, b, touch in contacts:
             try:
-                hit = evaluate(contact(a, b), env)
+                hit = touch(env)
             except Exception:
                 continue
             if hit:

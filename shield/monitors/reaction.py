@@ -170,6 +170,14 @@ class ReactionHazardCheck(Monitor):
         self._kleene_cache: dict[frozenset[str], tuple[list[Fn], Fn]] = {}
         self._class_tokens = frozenset(t for e in self._edges for t in e.left | e.right
                                        if t.startswith(CLASS_PREFIX))
+        by_token: dict[str, list[int]] = {}
+        for i, e in enumerate(self._edges):  # the edges a src token can fire
+            for t in e.left | (e.right if not e.directed else frozenset()):
+                by_token.setdefault(t, []).append(i)
+        self._by_token = {t: tuple(v) for t, v in by_token.items()}
+        self._fired_memo: dict[tuple[frozenset[str], frozenset[str], frozenset[str | None]],
+                               tuple[Edge, ...]] = {}
+        """fired() is a function of the token sets and the open gates only"""
 
     # meaning(tag) is `expr` (tag-independent); the closure is the indexed set test
     def meaning(self, tag: ActionTag | str, equipment: str | None = None,
@@ -265,14 +273,50 @@ class ReactionHazardCheck(Monitor):
             gates = self._open_gates(env, src, dest)
         except (MissingTermError, ArithmeticError):
             return []
+        memo_key = (src, dest, frozenset(gates))
+        hit = self._fired_memo.get(memo_key)
+        if hit is not None:
+            return list(hit)
+        by_token = self._by_token
+        near: set[int] = set()
+        for t in src:
+            hit = by_token.get(t)
+            if hit is not None:
+                near.update(hit)
         out = []
-        for e in self._edges:
+        for i in sorted(near):  # registry order, as a scan of every edge gives
+            e = self._edges[i]
             if e.gate in gates and ((e.left & src and e.right & dest)
                                     or (not e.directed and e.right & src and e.left & dest)):
                 out.append(e)
+        if len(self._fired_memo) > 4096:
+            self._fired_memo.clear()
+        self._fired_memo[memo_key] = tuple(out)
         return out
 
     def values(self, env: StateEnv) -> dict[str, Any]:
+        return self._values(env, self.fired(env))
+
+    def explain(self, env: StateEnv) -> str | None:
+        return self._explain(self.fired(env))
+
+    def report(self, env: StateEnv) -> tuple[dict[str, Any], str | None]:
+        """values and explain from one look-up of the fired edges."""
+        try:
+            fired = self.fired(env)
+        except Exception:
+            return super().report(env)
+        try:
+            values = self._values(env, fired)
+        except Exception:
+            values = {}
+        try:
+            specific = self._explain(fired)
+        except Exception:
+            specific = None
+        return values, specific
+
+    def _values(self, env: StateEnv, fired: list[Edge]) -> dict[str, Any]:
         out: dict[str, Any] = {}
         for role in ("src", "dest"):
             try:
@@ -281,11 +325,11 @@ class ReactionHazardCheck(Monitor):
             except MissingTermError as e:
                 out[f"{role}.substances"] = "<missing>"
                 out["missing"] = e.term
-        out["rules"] = [e.rule for e in self.fired(env)][:10]
+        out["rules"] = [e.rule for e in fired][:10]
         return out
 
-    def explain(self, env: StateEnv) -> str | None:
-        fired = self.fired(env)
+    @staticmethod
+    def _explain(fired: list[Edge]) -> str | None:
         if not fired:
             return None
         parts = [f"{', '.join(sorted(e.hazards))}: {e.reason}" for e in fired[:3]]
