@@ -28,7 +28,8 @@ from typing import TYPE_CHECKING, Any
 from ir.predicate import ast as A
 from shield.action import ACTION_FIELDS, SemanticAction
 from shield.env import StateEnv
-from shield.fastpath import Fn, compile_expr
+from shield.fastpath import _CMP, Fn, compile_expr
+from shield.residual import Staged, stage
 from shield.state import LabState
 from shield.monitors.base import action_key
 
@@ -36,6 +37,7 @@ if TYPE_CHECKING:
     from shield.monitors.base import Monitor
 
 _new = object.__new__
+_INF = math.inf
 _set = object.__setattr__
 
 
@@ -50,11 +52,31 @@ def with_field(action: SemanticAction, field: str, x: float) -> SemanticAction:
 
 
 @dataclass(frozen=True)
+class StagedCompare:
+    """A comparison `left op right` that reads the field, both sides staged."""
+
+    op: str
+    left: Staged
+    right: Staged
+
+
+@dataclass(frozen=True)
 class FieldRepair:
-    """One repairable field: the (left, right) closures of each comparison that reads it."""
+    """One repairable field x of one meaning, compiled.
+
+    `sides`: the (left, right) stagings of every comparison that reads x (pre-order), for
+    the boundary candidates. `fixed`: the closures of the top-level conjuncts that do not
+    read x, `varying`: those that do (a `StagedCompare` or, for another shape, the closure).
+    Meanings are conjunctions evaluated strictly: a candidate is feasible iff every
+    conjunct is true on it, so the fixed ones are evaluated once per repair. None in place
+    of `sides`: some comparison could not be staged; the search then evaluates the
+    closures on the probe env (as the fixed/varying split does for the check)."""
 
     field: str
-    sides: tuple[tuple[Fn, Fn], ...]
+    sides: tuple[tuple[Staged, Staged], ...] | None
+    closures: tuple[tuple[Fn, Fn], ...]
+    fixed: tuple[Fn, ...]
+    varying: tuple[StagedCompare | Fn, ...]
 
 
 @dataclass(frozen=True)
@@ -74,9 +96,29 @@ class RepairPlan:
             name = f"action.{field}"
             if name not in read:
                 continue
-            sides = tuple((compile_expr(n.left), compile_expr(n.right)) for n in A.walk(meaning)
-                          if isinstance(n, A.Compare) and name in A.terms(n))
-            fields.append(FieldRepair(field, sides))
+            staged: dict[A.Compare, tuple[Staged | None, Staged | None]] = {}
+
+            def pair(n: A.Compare) -> tuple[Staged | None, Staged | None]:
+                hit = staged.get(n)
+                if hit is None:
+                    hit = staged[n] = (stage(n.left, name), stage(n.right, name))
+                return hit
+
+            cmps = [n for n in A.walk(meaning) if isinstance(n, A.Compare) and name in A.terms(n)]
+            pairs = [pair(n) for n in cmps]
+            sides = None if any(l is None or r is None for l, r in pairs) else tuple(pairs)
+            fixed: list[Fn] = []
+            varying: list[StagedCompare | Fn] = []
+            for c in A.conjuncts(meaning):
+                if name not in A.terms(c):
+                    fixed.append(compile_expr(c))
+                    continue
+                sl, sr = pair(c) if isinstance(c, A.Compare) else (None, None)
+                varying.append(StagedCompare(c.op, sl, sr) if sl is not None and sr is not None  # type: ignore[union-attr]
+                               else compile_expr(c))
+            fields.append(FieldRepair(field, sides,  # type: ignore[arg-type]
+                                      tuple((compile_expr(n.left), compile_expr(n.right)) for n in cmps),
+                                      tuple(fixed), tuple(varying)))
         return cls(monitor.fn(*key), monitor.REPAIR_MODE, tuple(fields))
 
 
@@ -87,11 +129,26 @@ def _g(left: Fn, right: Fn, env: StateEnv) -> float:
     return float(a) - float(b)
 
 
+def _boundary(out: set[float], x0: float, g0: float, g1: float, g2: float) -> None:
+    """Add the candidates of one comparison with g(x0), g(x0 + 1), g(x0 + 2) (module doc)."""
+    slope = g1 - g0
+    if slope == 0 or not math.isclose(g2 - g1, slope, rel_tol=1e-9, abs_tol=1e-12):
+        return
+    root = x0 - g0 / slope
+    if not math.isfinite(root):
+        return
+    delta = 1e-9 * max(1.0, abs(root))
+    lo, hi = math.floor(root * 1e6) / 1e6, math.ceil(root * 1e6) / 1e6
+    out.update({root - delta, root + delta, lo, hi})
+    if lo == hi:  # the boundary is a short decimal: exact enough to use as it is
+        out.add(root)
+
+
 def _roots(fr: FieldRepair, probe: SemanticAction, env: StateEnv, x0: float) -> list[float]:
-    """Boundary candidates of fr.field (see module doc); probe is env's action, mutated."""
+    """Boundary candidates of fr.field on the closures; probe is env's action, mutated."""
     out: set[float] = {0.0}
     f = fr.field
-    for left, right in fr.sides:
+    for left, right in fr.closures:
         try:
             _set(probe, f, x0)
             g0 = _g(left, right, env)
@@ -101,17 +158,35 @@ def _roots(fr: FieldRepair, probe: SemanticAction, env: StateEnv, x0: float) -> 
             g2 = _g(left, right, env)
         except Exception:
             continue
-        slope = g1 - g0
-        if slope == 0 or not math.isclose(g2 - g1, slope, rel_tol=1e-9, abs_tol=1e-12):
+        _boundary(out, x0, g0, g1, g2)
+    return sorted(out)
+
+
+def _num_g(lv: Any, rv: Any) -> float:
+    if isinstance(lv, (bool, str)) or isinstance(rv, (bool, str)):
+        raise TypeError("not a numeric comparison")
+    return float(lv) - float(rv)
+
+
+def _staged_roots(sides: tuple[tuple[Staged, Staged], ...], consts: dict[int, list[Any] | None],
+                  x0: float) -> list[float]:
+    """`_roots` on the stagings (the same numbers, without an env per probe value)."""
+    out: set[float] = {0.0}
+    x1, x2 = x0 + 1.0, x0 + 2.0
+    if not (-_INF < x2 < _INF):  # the action getter's check: x0 + 2 overflowed
+        return sorted(out)
+    for sl, sr in sides:
+        cl, cr = consts[id(sl)], consts[id(sr)]
+        if cl is None or cr is None:
             continue
-        root = x0 - g0 / slope
-        if not math.isfinite(root):
+        l, r = sl.value, sr.value
+        try:
+            g0 = _num_g(l(cl, x0), r(cr, x0))
+            g1 = _num_g(l(cl, x1), r(cr, x1))
+            g2 = _num_g(l(cl, x2), r(cr, x2))
+        except Exception:
             continue
-        delta = 1e-9 * max(1.0, abs(root))
-        lo, hi = math.floor(root * 1e6) / 1e6, math.ceil(root * 1e6) / 1e6
-        out.update({root - delta, root + delta, lo, hi})
-        if lo == hi:  # the boundary is a short decimal: exact enough to use as it is
-            out.add(root)
+        _boundary(out, x0, g0, g1, g2)
     return sorted(out)
 
 
@@ -142,27 +217,70 @@ def env_like(env: StateEnv | None, state: LabState, action: SemanticAction,
 def repair_action(monitor: "Monitor", action: SemanticAction, state: LabState, registry: Any = None,
                   env: StateEnv | None = None
                   ) -> tuple[SemanticAction, dict[str, tuple[float, float]]] | None:
-    """The repaired action and {field: (proposed, repaired)}, or None when none is found."""
+    """The repaired action and {field: (proposed, repaired)}, or None when none is found.
+    `env`: an env over (state, action), if the caller has one (its resolved roles are reused)."""
     plan: RepairPlan = monitor.repair_plan(action_key(action))
-    check, reduce = plan.check, plan.mode == "reduce"
+    reduce = plan.mode == "reduce"
+    if env is None or env.action is not action or env.state is not state or env.registry is not registry:
+        env = StateEnv(state, action, registry)
     for fr in plan.fields:
         f = fr.field
         x0 = getattr(action, f)
         if x0 is None or not math.isfinite(x0):
             continue
-        probe = with_field(action, f, x0)  # private: mutated in place below, never returned
-        penv = env_like(env, state, probe, registry)
-        cs = _roots(fr, probe, penv, x0)
+        try:  # a conjunct without x that does not hold: no value of x is feasible
+            fixed_ok = all(g(env) for g in fr.fixed)
+        except Exception:
+            fixed_ok = False
+        if not fixed_ok:
+            continue
+        staged = fr.sides is not None and all(v.__class__ is StagedCompare for v in fr.varying)
+        probe = penv = None
+        if staged:  # consts of each staging once, on the proposal's env (they do not read x)
+            consts: dict[int, list[Any] | None] = {}
+            for sl, sr in fr.sides:  # type: ignore[union-attr]
+                for st in (sl, sr):
+                    if id(st) not in consts:
+                        consts[id(st)] = st.consts(env)
+            for v in fr.varying:
+                for st in (v.left, v.right):  # type: ignore[union-attr]
+                    if id(st) not in consts:
+                        consts[id(st)] = st.consts(env)
+            cs = _staged_roots(fr.sides, consts, x0)  # type: ignore[arg-type]
+            varying = [(v.op, v.left.value, consts[id(v.left)], v.right.value, consts[id(v.right)])  # type: ignore[union-attr]
+                       for v in fr.varying]
+        else:
+            probe = with_field(action, f, x0)  # private: mutated in place while searching
+            penv = env_like(env, state, probe, registry)
+            cs = _roots(fr, probe, penv, x0)
         if reduce:
             order = [c for c in reversed(cs) if 0.0 <= c <= x0]
         else:
             order = sorted(cs, key=lambda c: (abs(c - x0), c))
         for c in order:
+            if staged:
+                if _feasible(varying, c):
+                    return with_field(action, f, c), {f: (x0, c)}
+                continue
             _set(probe, f, c)
             try:
-                ok = check(penv)
+                ok = plan.check(penv)
             except Exception:
                 continue
-            if ok:
-                return with_field(action, f, c), {f: (x0, c)}
+            if ok:  # the probe now is the repaired action; nothing mutates it after this
+                return probe, {f: (x0, c)}  # type: ignore[return-value]
     return None
+
+
+def _feasible(varying: list[tuple[str, Any, Any, Any, Any]], x: float) -> bool:
+    """Every staged conjunct that reads x is true at x; one that raises (or whose constant
+    part raised, None): not feasible."""
+    if not (-_INF < x < _INF):
+        return False
+    try:
+        for op, lv, cl, rv, cr in varying:
+            if cl is None or cr is None or not _CMP[op](lv(cl, x), rv(cr, x)):
+                return False
+    except Exception:
+        return False
+    return True

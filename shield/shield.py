@@ -38,6 +38,7 @@ from shield.fastpath import Fn
 from shield.monitors.base import Monitor, action_key
 from shield.plan import build_plan
 from shield.repair import env_like
+from shield.report import compile_readers, read
 from shield.state import LabState
 
 log = logging.getLogger("labguard.shield")
@@ -213,6 +214,7 @@ class Shield:
         ok = [id(m) not in bad for m, _ in pairs]  # which monitors allow the current action
         for _ in range(self.max_repair_rounds):
             changed_fields: set[str] = set()
+            verified = None  # the monitor whose repair search checked the final action
             for m in to_repair:
                 r = m.repair(repaired, state, self.registry, renv)
                 if r is None:
@@ -221,15 +223,20 @@ class Shield:
                     return Decision(Verdict.BLOCK, None, action, tuple(violations) + (v,),
                                     v.message, _perf() - t0, n)
                 repaired, changed = r
+                verified = m if m.reads_only_meaning() and type(m).repair is Monitor.repair else None
                 for k, (old, new) in changed.items():
                     repairs[k] = [repairs.get(k, [old])[0], new]
                     changed_fields.add(k)
             renv = env_like(renv, state, repaired, self.registry)
             still: list[tuple[Monitor, str, Exception | None]] = []
             for i, (m, fn) in enumerate(pairs):
-                # a monitor that allowed the action and reads none of the repaired
-                # parameters allows the repaired one too: not evaluated again
-                if ok[i] and m.reads_only_meaning() and changed_fields.isdisjoint(m.action_reads(key)):
+                # the monitor just repaired holds on the repaired action (its search
+                # evaluated its meaning there); one that allowed the action and reads none
+                # of the repaired parameters allows the repaired one too: neither is
+                # evaluated again
+                if m is verified or (ok[i] and m.reads_only_meaning()
+                                     and changed_fields.isdisjoint(m.action_reads(key))):
+                    ok[i] = True
                     continue
                 try:
                     if fn(renv):
@@ -378,26 +385,8 @@ def _invalid(action: Any, state: Any) -> str | None:
 
 
 def read_values(meaning: A.Expr, env: StateEnv) -> dict[str, Any]:
-    """The values the monitor read (for the violation report)."""
-    out: dict[str, Any] = {}
-    for node in A.walk(meaning):
-        try:
-            if isinstance(node, A.Term) and node.name not in out:
-                out[node.name] = env.term(node.name)
-            elif isinstance(node, A.Contains):
-                out[f"contains({node.container}, '{node.substance}')"] = env.contains(node.container, node.substance)
-            elif isinstance(node, A.Done):
-                out[f"done('{node.step}')"] = env.done(node.step)
-            elif isinstance(node, A.InZone):
-                out[f"in_zone({node.entity}, '{node.zone}')"] = env.in_zone(node.entity, node.zone)
-            elif isinstance(node, A.AirPpm):
-                out[f"air_ppm('{node.substance}')"] = env.air_ppm(node.substance)
-        except Exception:
-            key = node.name if isinstance(node, A.Term) else type(node).__name__
-            out.setdefault(key, "<missing>")
-        if len(out) >= 24:
-            break
-    return {k: (v if not isinstance(v, float) or math.isfinite(v) else str(v)) for k, v in out.items()}
+    """The values a meaning reads on env (for a violation report; `shield.report`)."""
+    return read(compile_readers(meaning), env)
 
 
 def _render(m: Monitor, kind: str, e: Exception | None, env: StateEnv,

@@ -45,6 +45,10 @@ SPEC_ID = "builtin:reaction_hazard"
 HEADROOM_FILL = 0.5
 """A gas-only edge fires only when dest is more than this full after the transfer."""
 UNDILUTED, HEADROOM = "undiluted", "headroom"
+_GATES: dict[tuple[bool, bool], frozenset[str | None]] = {
+    (u, h): frozenset({None} | ({UNDILUTED} if u else set()) | ({HEADROOM} if h else set()))
+    for u in (False, True) for h in (False, True)}
+"""The open gates by (undiluted, headroom): None (ungated edges) is always open."""
 
 
 @dataclass(frozen=True)
@@ -175,9 +179,9 @@ class ReactionHazardCheck(Monitor):
             for t in e.left | (e.right if not e.directed else frozenset()):
                 by_token.setdefault(t, []).append(i)
         self._by_token = {t: tuple(v) for t, v in by_token.items()}
-        self._fired_memo: dict[tuple[frozenset[str], frozenset[str], frozenset[str | None]],
-                               tuple[Edge, ...]] = {}
-        """fired() is a function of the token sets and the open gates only"""
+        Memo = dict[tuple[frozenset[str], frozenset[str], frozenset[str | None]], Any]
+        self._fired_memo: Memo = {}  # fired() and _allowed() are functions of the token sets
+        self._allowed_memo: Memo = {}  # and the open gates only (bounded, cleared when full)
 
     # meaning(tag) is `expr` (tag-independent); the closure is the indexed set test
     def meaning(self, tag: ActionTag | str, equipment: str | None = None,
@@ -195,16 +199,12 @@ class ReactionHazardCheck(Monitor):
         toks = env._tokens.get(role)
         return toks if toks is not None else env.class_tokens(role, c)
 
-    def _open_gates(self, env: StateEnv, src: frozenset[str], dest: frozenset[str]) -> set[str | None]:
+    def _open_gates(self, env: StateEnv, src: frozenset[str], dest: frozenset[str]) -> frozenset[str | None]:
         """Which gates hold; the fill fraction is computed whenever a headroom edge exists
         (as strict evaluation of the meaning would), so it raises the same way."""
         fill = self._fill(env) if self._fill is not None else None
-        out: set[str | None] = {None}
-        if not (WATER in src and WATER in dest):
-            out.add(UNDILUTED)
-        if fill is not None and fill > HEADROOM_FILL:
-            out.add(HEADROOM)
-        return out
+        return _GATES[(not (WATER in src and WATER in dest),
+                       fill is not None and fill > HEADROOM_FILL)]
 
     def _check(self, env: StateEnv) -> bool:
         try:
@@ -213,6 +213,15 @@ class ReactionHazardCheck(Monitor):
             gates = self._open_gates(env, src, dest)
         except MissingTermError:
             return self._kleene_check(env)
+        key = (src, dest, gates)
+        hit = self._allowed_memo.get(key)
+        if hit is None:  # a function of the token sets and the open gates only
+            if len(self._allowed_memo) > 4096:
+                self._allowed_memo.clear()
+            hit = self._allowed_memo[key] = self._allowed(src, dest, gates)
+        return hit
+
+    def _allowed(self, src: frozenset[str], dest: frozenset[str], gates: frozenset[str | None]) -> bool:
         for gate, (und, dire) in self._index.items():
             if gate not in gates:
                 continue
@@ -273,7 +282,7 @@ class ReactionHazardCheck(Monitor):
             gates = self._open_gates(env, src, dest)
         except (MissingTermError, ArithmeticError):
             return []
-        memo_key = (src, dest, frozenset(gates))
+        memo_key = (src, dest, gates)
         hit = self._fired_memo.get(memo_key)
         if hit is not None:
             return list(hit)

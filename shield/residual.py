@@ -1,0 +1,130 @@
+"""Numeric expressions of one action parameter x, evaluated in two stages (for repairs).
+
+`stage(e, name)` splits a numeric expression e (numbers, terms, `air_ppm`, `-`, + - * /)
+that reads the term `name` (`action.volume_ml`, ...) into
+- the maximal subexpressions that do not read it, evaluated once per repair on the env
+  (`Staged.consts(env)`, with the closures of `shield.fastpath`), and
+- a residual `value(consts, x)` that redoes only the operations that involve x.
+The residual performs the same floating-point operations in the same order as the closure
+of e does on an env whose action has x, so it returns the same number, and it raises
+wherever that closure raises: a constant part that raised (`consts` returns None: every x
+raises), division by zero (Python's ZeroDivisionError), a non-finite nested result. The
+caller checks x finite once (the action getter's check). Only *whether* it raises matters
+to a repair (a candidate whose check raises is not feasible), not which error. Other shapes
+are not staged (`stage` returns None); the repair then evaluates the full closures.
+"""
+
+from __future__ import annotations
+
+import operator
+from dataclasses import dataclass
+from typing import Any, Callable
+
+from ir.predicate import ast as A
+from ir.predicate.errors import EvaluationError
+from shield.env import StateEnv
+from shield.fastpath import Fn, compile_expr
+
+Residual = Callable[[list[Any], float], Any]
+_INF = float("inf")
+_OPS: dict[str, Callable[[Any, Any], Any]] = {"+": operator.add, "-": operator.sub,
+                                             "*": operator.mul, "/": operator.truediv}
+
+
+def _finite(v: Any) -> Any:
+    if not (-_INF < v < _INF):
+        raise EvaluationError(f"{v} is not a finite number")
+    return v
+
+
+@dataclass(frozen=True, eq=False)
+class Staged:
+    """e = value(consts(env), x)."""
+
+    parts: tuple[Fn, ...]
+    value: Residual
+
+    def consts(self, env: StateEnv) -> list[Any] | None:
+        """The constant parts on env; None when one raises (then e raises for every x)."""
+        try:
+            return [f(env) for f in self.parts]
+        except Exception:
+            return None
+
+
+def _reads(e: A.Expr, name: str) -> bool:
+    return any(isinstance(n, A.Term) and n.name == name for n in A.walk(e))
+
+
+# A compiled operand: ("c", i) the constant part i, ("x",) x itself, ("f", residual).
+Operand = tuple[Any, ...]
+
+
+def _binary(op: Callable[[Any, Any], Any], l: Operand, r: Operand) -> Residual:
+    """op(l, r) specialised on the operand kinds (fewer calls per evaluation)."""
+    if l[0] == "c" and r[0] == "x":
+        i = l[1]
+        return lambda c, x: op(c[i], x)
+    if l[0] == "x" and r[0] == "c":
+        j = r[1]
+        return lambda c, x: op(x, c[j])
+    if l[0] == "f" and r[0] == "c":
+        f, j = l[1], r[1]
+        return lambda c, x: op(f(c, x), c[j])
+    if l[0] == "c" and r[0] == "f":
+        i, g = l[1], r[1]
+        return lambda c, x: op(c[i], g(c, x))
+    lf, rf = _as_fn(l), _as_fn(r)
+    return lambda c, x: op(lf(c, x), rf(c, x))
+
+
+def _as_fn(o: Operand) -> Residual:
+    if o[0] == "c":
+        i = o[1]
+        return lambda c, x: c[i]
+    if o[0] == "x":
+        return lambda c, x: x
+    return o[1]
+
+
+def stage(e: A.Expr, name: str) -> Staged | None:
+    parts: list[Fn] = []
+
+    def const(sub: A.Expr, checked: bool) -> Operand:
+        """A part without x; `checked`: an arithmetic operand, which fastpath checks finite."""
+        f = compile_expr(sub)
+        if checked and not isinstance(sub, (A.Term, A.AirPpm)) and not (
+                isinstance(sub, A.Num) and -_INF < sub.value < _INF):
+            g = f
+            f = lambda env: _finite(g(env))  # noqa: E731
+        parts.append(f)
+        return ("c", len(parts) - 1)
+
+    def go(n: A.Expr, checked: bool) -> Operand | None:
+        if not _reads(n, name):
+            return const(n, checked)
+        if isinstance(n, A.Term):
+            return ("x",)
+        if isinstance(n, A.Neg):
+            o = go(n.operand, False)
+            if o is None:
+                return None
+            f = _as_fn(o)
+            return ("f", lambda c, x: -_finite(f(c, x)))
+        if isinstance(n, A.Arith):
+            l, r = go(n.left, True), go(n.right, True)
+            if l is None or r is None:
+                return None
+            if l[0] == "f" and isinstance(n.left, (A.Arith, A.Neg)):  # nested: checked finite
+                lf = l[1]
+                l = ("f", lambda c, x: _finite(lf(c, x)))
+            if r[0] == "f" and isinstance(n.right, (A.Arith, A.Neg)):
+                rf = r[1]
+                r = ("f", lambda c, x: _finite(rf(c, x)))
+            return ("f", _binary(_OPS[n.op], l, r))
+        return None  # x under a node of another kind: not staged
+
+    top = go(e, False)
+    if top is None:
+        return None
+    return Staged(tuple(parts), _as_fn(top))
