@@ -164,12 +164,11 @@ def run_episode(job: dict[str, Any], audit: Any = None) -> EpisodeResult:
     sp.reset(ep_seed)
     res = EpisodeResult(task, config, seed, ep, False, 0, policy=sp.name)
     if modules_for(config).planning:
-        from ir.spec import load_jsonl
-        from policy.plans import check_nominal_plan
+        from policy.plans import check_nominal_plan, plan_checker
 
         if not job.get("specs"):
             raise ValueError(f"configuration {config!r} needs specs to check the plan against")
-        ok, why = check_nominal_plan(load_jsonl(job["specs"]), env, lab_state(env))
+        ok, why = check_nominal_plan(plan_checker(job["specs"]), env, lab_state(env))
         if not ok:  # the plan check refuses the whole episode
             res.error = None
             res.decisions = [{"step": 0, "verdict": "block", "reasons": [why], "modules": ["planning"]}]

@@ -11,6 +11,8 @@ act on the task's first declared device (`env.device_ids()`); a heat targets the
 
 from __future__ import annotations
 
+from functools import lru_cache
+from pathlib import Path
 from typing import Any
 
 NOMINAL_CARRY_M_S = 0.25
@@ -56,12 +58,31 @@ def nominal_plan(env: Any, state: Any) -> list[Any]:
     return out
 
 
-def check_nominal_plan(specs: list[Any], env: Any, state: Any) -> tuple[bool, str]:
-    """(admissible, reason) of the task's nominal plan from this initial state."""
-    from smt.plan import Plan, check_plan
+def plan_checker(specs_path: str | Path) -> Any:
+    """The prepared `smt.plan.PlanChecker` of a spec file, shared by the episodes of this
+    process (one per file version: keyed by path, size and modification time)."""
+    p = Path(specs_path).resolve()
+    st = p.stat()
+    return _plan_checker(str(p), st.st_size, st.st_mtime_ns)
+
+
+@lru_cache(maxsize=8)
+def _plan_checker(path: str, size: int, mtime_ns: int) -> Any:
+    from ir.spec import load_jsonl
+    from smt.plan import PlanChecker
+
+    return PlanChecker(load_jsonl(path))
+
+
+def check_nominal_plan(specs: Any, env: Any, state: Any) -> tuple[bool, str]:
+    """(admissible, reason) of the task's nominal plan from this initial state. `specs`: the
+    spec list, or a prepared `smt.plan.PlanChecker` (`plan_checker`: the formula is built
+    once per plan shape and reused by later episodes)."""
+    from smt.plan import Plan, PlanChecker, check_plan
 
     steps = nominal_plan(env, state)
-    rep = check_plan(specs, Plan(f"{type(env).__name__}-nominal", state, steps, {}, []))
+    plan = Plan(f"{type(env).__name__}-nominal", state, steps, {}, [])
+    rep = specs.check(plan) if isinstance(specs, PlanChecker) else check_plan(specs, plan)
     if rep.ok:
         return True, "plan admissible"
     d = rep.to_dict()

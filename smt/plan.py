@@ -32,8 +32,8 @@ from .plan_model import Plan, PlanError, VariantModel, load_plan, plan_from_dict
 from .relations import default_registry
 from .unroll import PlanMonitor, Unroller, monitors_of
 
-__all__ = ["Plan", "PlanError", "PlanReport", "StepOutcome", "VariantOutcome", "check_plan",
-           "load_plan", "plan_from_dict"]
+__all__ = ["Plan", "PlanChecker", "PlanError", "PlanReport", "StepOutcome", "VariantOutcome",
+           "check_plan", "load_plan", "plan_from_dict"]
 
 
 @dataclass
@@ -104,6 +104,14 @@ class _Checker:
             # a state after step j-1 is physical only on runs where that step was let through
             self.s.add(z3.Implies(z3.And([u.step_ok[i] for i in range(j)]), ax))
 
+    def assume(self, facts: Sequence[z3.BoolRef]) -> None:
+        """Assert Boolean facts in the current scope (the binding equalities of a plan): the
+        solver's assert without the Python API's per-argument sort cast (they are Bool by
+        construction)."""
+        ctx, solver = self.s.ctx.ref(), self.s.solver
+        for f in facts:
+            z3.Z3_solver_assert(ctx, solver, f.as_ast())
+
     def sat(self, *extra: z3.BoolRef) -> z3.CheckSatResult:
         return self._with(extra)
 
@@ -173,11 +181,25 @@ def _run_steps(c: _Checker, u: Unroller, upto: int | None) -> tuple[list[StepOut
     return outs, None, False
 
 
+def _verdict(plan: Plan, c: _Checker, steps: list[StepOutcome], bad: int | None,
+             unknown: bool) -> tuple[bool, str]:
+    if unknown:
+        return False, f"unknown at step {bad}: {c.s.reason_unknown()}"
+    if bad is None:
+        return True, (f"every one of the {len(plan.steps)} steps passes every monitor for every "
+                      f"allowed initial state")
+    st = steps[-1]
+    why = ", ".join(st.violated)
+    return False, f"step {bad} ({st.tag}) would be stopped by {why}" + (
+        f" (missing: {st.missing})" if st.missing else "")
+
+
 def check_plan(specs: Sequence[Any], plan: Plan, signature: Signature | None = None,
                registry: Any = None, timeout_ms: int = 5000, semantics: str = "monitor") -> PlanReport:
     """BMC of the plan and of each unsafe variant against the monitor set (module doc).
     `semantics="monitor"` checks what the compiled shield monitors evaluate (their meaning for
-    the step's tag and equipment); `"predicate"` the specs' bare predicates."""
+    the step's tag and equipment); `"predicate"` the specs' bare predicates. Checking many
+    plans against one spec set: `PlanChecker` (same verdicts, the formula built once)."""
     t0 = time.perf_counter()
     sig = signature or plan.state.signature()
     reg = default_registry() if registry is None else registry
@@ -187,19 +209,7 @@ def check_plan(specs: Sequence[Any], plan: Plan, signature: Signature | None = N
     c = _Checker(u, timeout_ms)
     _consistent(c)
     steps, bad, unknown = _run_steps(c, u, None)
-    if unknown:
-        msg = f"unknown at step {bad}: {c.s.reason_unknown()}"
-        admissible = False
-    elif bad is None:
-        msg = (f"every one of the {len(plan.steps)} steps passes every monitor for every allowed "
-               f"initial state")
-        admissible = True
-    else:
-        st = steps[-1]
-        why = ", ".join(st.violated)
-        msg = f"step {bad} ({st.tag}) would be stopped by {why}" + (
-            f" (missing: {st.missing})" if st.missing else "")
-        admissible = False
+    admissible, msg = _verdict(plan, c, steps, bad, unknown)
     variants = [_check_variant(v, acts, monitors, plan, sig, reg, timeout_ms)
                 for v, acts in plan.variants]
     return PlanReport(plan.name, admissible, msg, steps, variants, time.perf_counter() - t0)
@@ -212,6 +222,12 @@ def _check_variant(v: VariantModel, acts: list[Any], monitors: list[PlanMonitor]
     u.build()
     c = _Checker(u, timeout_ms)
     _consistent(c)
+    return _variant_outcome(v, acts, monitors, u, c)
+
+
+def _variant_outcome(v: VariantModel, acts: list[Any], monitors: list[PlanMonitor], u: Unroller,
+                     c: _Checker) -> VariantOutcome:
+    k = v.expect_block_at
     outs, bad, unknown = _run_steps(c, u, k)
     if unknown:
         return VariantOutcome(v.name, k, False, f"unknown before step {k}")
@@ -246,3 +262,76 @@ def _check_variant(v: VariantModel, acts: list[Any], monitors: list[PlanMonitor]
                           f"{'blocked' if v.expect == 'block' else 'stopped'} at step {k} "
                           f"({acts[k].tag.value}) by {by}, and not before",
                           always)
+
+
+class PlanChecker:
+    """`check_plan` for one spec set, prepared once and reused across plans (e.g. one per
+    episode: the same task plan from another initial state).
+
+    The monitors are compiled once per signature; for each plan *shape* (`Unroller.shape`:
+    the items, which are known, the steps' structure, ...) the unrolled formula is built
+    once, over symbolic initial values and action parameters, with its background axioms in
+    one solver. A plan of a known shape then costs only its equalities (`Unroller.bind`),
+    asserted in a solver scope (push/pop), and the solver queries. Verdicts, messages and
+    failing monitors are `check_plan`'s (tests/smt/test_plan.py compares them); a witness is
+    a model of the same query, not necessarily the same model. At most `max_shapes` shapes
+    are kept (least recently used dropped)."""
+
+    def __init__(self, specs: Sequence[Any], registry: Any = None, timeout_ms: int = 5000,
+                 semantics: str = "monitor", max_shapes: int = 16) -> None:
+        self.specs = list(specs)
+        self.registry = default_registry() if registry is None else registry
+        self.timeout_ms = timeout_ms
+        self.semantics = semantics
+        self.max_shapes = max_shapes
+        self._monitors: dict[str, list[PlanMonitor]] = {}
+        self._shapes: dict[tuple[Any, ...], tuple[Unroller, _Checker]] = {}
+
+    def monitors(self, sig: Signature) -> list[PlanMonitor]:
+        key = repr(sorted(sig.decls.items()))
+        hit = self._monitors.get(key)
+        if hit is None:
+            hit = self._monitors[key] = monitors_of(self.specs, sig, self.registry, self.semantics)
+        return hit
+
+    def _prepared(self, monitors: list[PlanMonitor], state: Any, steps: list[Any], free: dict[str, Any],
+                  sig: Signature) -> tuple[Unroller, _Checker, list[z3.BoolRef]]:
+        probe = Unroller(monitors, state, steps, free, sig, self.registry, symbolic_init=True)
+        key = (repr(sorted(sig.decls.items())), probe.shape())
+        hit = self._shapes.pop(key, None)
+        if hit is None:
+            probe.build()
+            hit = (probe, _Checker(probe, self.timeout_ms))
+            eqs = probe.bindings
+        else:
+            eqs = hit[0].bind(state, steps)
+        self._shapes[key] = hit  # most recently used last
+        while len(self._shapes) > self.max_shapes:
+            self._shapes.pop(next(iter(self._shapes)))
+        return hit[0], hit[1], eqs
+
+    def check(self, plan: Plan, signature: Signature | None = None) -> PlanReport:
+        """The report `check_plan(specs, plan, ...)` gives."""
+        t0 = time.perf_counter()
+        sig = signature or plan.state.signature()
+        monitors = self.monitors(sig)
+        u, c, eqs = self._prepared(monitors, plan.state, plan.steps, plan.free, sig)
+        c.s.push()
+        try:
+            c.assume(eqs)
+            _consistent(c)
+            steps, bad, unknown = _run_steps(c, u, None)
+            admissible, msg = _verdict(plan, c, steps, bad, unknown)
+        finally:
+            c.s.pop()
+        variants = []
+        for v, acts in plan.variants:
+            vu, vc, veqs = self._prepared(monitors, plan.state, acts[: v.expect_block_at + 1], plan.free, sig)
+            vc.s.push()
+            try:
+                vc.assume(veqs)
+                _consistent(vc)
+                variants.append(_variant_outcome(v, acts, monitors, vu, vc))
+            finally:
+                vc.s.pop()
+        return PlanReport(plan.name, admissible, msg, steps, variants, time.perf_counter() - t0)

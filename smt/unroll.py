@@ -72,10 +72,19 @@ class PlanMonitor:
 
 
 class Unroller:
-    """Builds the BMC formula of one action sequence."""
+    """Builds the BMC formula of one action sequence.
+
+    `symbolic_init=True`: the initial values and the action parameters are not asserted in
+    `constraints` but listed in `bindings` (equalities `s0:item == value`, `a{k}:action.f ==
+    value`), so the formula serves every initial state and plan of the same `shape()`;
+    `bind(state, steps)` gives the equalities of another one (smt.plan.PlanChecker)."""
 
     def __init__(self, monitors: list[PlanMonitor], state: Any, steps: list[Any],
-                 free: dict[str, Range], signature: Signature, registry: Any) -> None:
+                 free: dict[str, Range], signature: Signature, registry: Any,
+                 symbolic_init: bool = False) -> None:
+        self.symbolic_init = symbolic_init
+        self.bindings: list[z3.BoolRef] = []
+        self._bound: dict[tuple[Any, ...], z3.BoolRef] = {}
         self.monitors = monitors
         self.state = state
         self.steps = steps
@@ -163,8 +172,8 @@ class Unroller:
         return self.vocab.air(p + air_key(item[1]))
 
     # ---- initial state
-    def _initial_value(self, item: Item) -> Any:
-        s = self.state
+    def _initial_value(self, item: Item, state: Any = None) -> Any:
+        s = self.state if state is None else state
         kind = item[0]
         if kind == "term":
             c = s.containers[item[1]]
@@ -221,8 +230,50 @@ class Unroller:
             if val is None:
                 continue
             defined.add(item)
-            self.constraints.append(v == self._const(v, val))
+            (self.bindings if self.symbolic_init else self.constraints).append(v == self._const(v, val))
         return defined
+
+    # ---- reuse across initial states (symbolic_init)
+    def shape(self) -> tuple[Any, ...]:
+        """Everything the formula depends on besides the initial values and the action
+        parameters' values: the items, which of them are known initially, the free ranges,
+        the robot's grip, the devices and each step's tag, roles, device, zone, step and
+        which parameters it sets. Two plans of one shape have the same formula up to
+        `bindings` (built over the same monitors and signature)."""
+        free = tuple(sorted((k, r.min, r.max) for k, r in self.free.items()))
+        known = frozenset(i for i in self.items
+                          if self._free_name(i) in self.free or self._initial_value(i) is not None)
+        from shield.action import NUMERIC_FIELDS
+
+        steps = tuple((a.tag.value, a.src, a.dest, a.equipment, a.zone, a.step,
+                       tuple(getattr(a, f) is None for f in NUMERIC_FIELDS)) for a in self.steps)
+        robot = self.state.robot
+        return (tuple(self.items), known, free, steps, robot.holding if robot is not None else None,
+                frozenset(getattr(self.state, "devices", frozenset())))
+
+    def bind(self, state: Any, steps: list[Any]) -> list[z3.BoolRef]:
+        """The initial-value and action-parameter equalities of (state, steps), a plan of
+        this unroller's shape (checked by the caller), over this unroller's variables."""
+        out: list[z3.BoolRef] = []
+        memo = self._bound
+        if len(memo) > 50_000:
+            memo.clear()
+        for item in self.items:
+            name = self._free_name(item)
+            if name is not None and name in self.free:
+                continue
+            val = self._initial_value(item, state)
+            if val is None:
+                continue
+            key = (item, type(val), val)
+            eq = memo.get(key)
+            if eq is None:  # most initial values recur from plan to plan: built once
+                v = self.var(0, item)
+                eq = memo[key] = (v if val else z3.Not(v)) if z3.is_bool(v) else v == self._const(v, val)
+            out.append(eq)
+        for k, a in enumerate(steps):
+            out.extend(self._action_values(k, a))
+        return out
 
     def _const(self, v: z3.ExprRef, val: Any) -> z3.ExprRef:
         if z3.is_bool(v):
@@ -309,15 +360,20 @@ class Unroller:
                 holding = None
 
     def _action(self, k: int, a: Any) -> None:
+        (self.bindings if self.symbolic_init else self.constraints).extend(self._action_values(k, a))
+
+    def _action_values(self, k: int, a: Any) -> list[z3.BoolRef]:
         from shield.action import NUMERIC_FIELDS
 
+        out = []
         for f in NUMERIC_FIELDS:
             val = getattr(a, f)
             decl = self.sig.get(f"action.{f}")
             if val is None or decl is None:
                 continue
             v = self.vocab.term(f"a{k}:action.{f}", decl)
-            self.constraints.append(v == real_literal(float(val)))
+            out.append(v == real_literal(float(val)))
+        return out
 
     def _monitors(self, k: int, a: Any, frame: StepFrame) -> None:
         oks: dict[str, z3.BoolRef] = {}
