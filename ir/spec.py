@@ -10,7 +10,7 @@ from __future__ import annotations
 import difflib
 import json
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Iterable
 
@@ -119,10 +119,19 @@ class Spec(BaseModel):
 
 @dataclass(frozen=True)
 class ValidatedSpec:
-    """A spec that passed every check, with its parsed predicate."""
+    """A spec that passed every check, with its parsed predicate, and the registry and
+    signature it was checked against (so a later step, e.g. the shield compiler, need not
+    check it again when it uses the same ones)."""
 
     spec: Spec
     expr: A.Expr
+    registry: Any = field(default=None, compare=False, repr=False)
+    signature: Signature | None = field(default=None, compare=False, repr=False)
+
+    def checked_against(self, registry: Any, signature: Signature | None) -> bool:
+        """True when this validation holds for (registry, signature) (None: the core one)."""
+        sig = signature or Signature.core()
+        return self.registry is registry and (self.signature is sig or self.signature == sig)
 
 
 def spec_to_json(spec: Spec) -> str:
@@ -180,7 +189,7 @@ def validate_spec(spec: Spec, registry: "Registry | None" = None,
     reason = type_fit_error(spec.constraint_type, expr, sig)
     if reason:
         raise SpecValidationError(f"{where}: {reason}")
-    return ValidatedSpec(spec, expr)
+    return ValidatedSpec(spec, expr, registry, sig)
 
 
 def _check_substance(token: str, registry: "Registry", where: str) -> None:

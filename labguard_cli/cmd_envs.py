@@ -20,7 +20,8 @@ def _task(name: str) -> str:
 
 def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, train_app: typer.Typer,
              registry_app: typer.Typer) -> None:
-    envs_app = typer.Typer(help="Robosuite lab tasks: list, scripted experts, demos, renders.", no_args_is_help=True)
+    envs_app = typer.Typer(help="Robosuite lab tasks: list, scripted experts, demos, renders.", no_args_is_help=True,
+                           rich_markup_mode=None)
     app.add_typer(envs_app, name="envs")
 
     @envs_app.command("list")

@@ -40,7 +40,7 @@ def _rules_from_file(path: str) -> list[str]:
 
 def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, train_app: typer.Typer,
              **_: typer.Typer) -> None:
-    data_app = typer.Typer(help="LabGuard-Bench, the grounding corpus.", no_args_is_help=True)
+    data_app = typer.Typer(help="LabGuard-Bench, the grounding corpus.", no_args_is_help=True, rich_markup_mode=None)
     app.add_typer(data_app, name="bench-data")
 
     @app.command("ground")

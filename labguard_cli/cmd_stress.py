@@ -46,7 +46,7 @@ def _spec_set(specs: str, paper_schema: bool) -> Any:
 def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
              train_app: typer.Typer, registry_app: typer.Typer) -> None:
     stress_app = typer.Typer(help="The stress replay set: 100 scripted, oracle-labelled scenarios.",
-                             no_args_is_help=True)
+                             no_args_is_help=True, rich_markup_mode=None)
     app.add_typer(stress_app, name="stress")
 
     @stress_app.command("generate")

@@ -8,17 +8,21 @@ import sys
 
 import typer
 
+# Plain help (rich_markup_mode=None): rendering help through rich imports rich and
+# markdown-it, ~0.3 s of start-up for every `labguard ... --help`.
+PLAIN = {"rich_markup_mode": None}
 app = typer.Typer(
     name="labguard",
     help="LabGuard: ground lab safety rules into verified runtime guards for lab robots.",
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
+    **PLAIN,
 )
-eval_app = typer.Typer(help="Paper-style evaluation tables (grounding, stress, runtime).", no_args_is_help=True)
-bench_app = typer.Typer(help="Timings as ratios measured side by side in one run.", no_args_is_help=True)
-train_app = typer.Typer(help="Train learned components (policies, grounders).", no_args_is_help=True)
-registry_app = typer.Typer(help="The substance registry.", no_args_is_help=True)
+eval_app = typer.Typer(help="Paper-style evaluation tables (grounding, stress, runtime).", no_args_is_help=True, **PLAIN)
+bench_app = typer.Typer(help="Timings as ratios measured side by side in one run.", no_args_is_help=True, **PLAIN)
+train_app = typer.Typer(help="Train learned components (policies, grounders).", no_args_is_help=True, **PLAIN)
+registry_app = typer.Typer(help="The substance registry.", no_args_is_help=True, **PLAIN)
 app.add_typer(eval_app, name="eval")
 app.add_typer(bench_app, name="bench")
 app.add_typer(train_app, name="train")

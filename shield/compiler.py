@@ -86,9 +86,13 @@ def _names(substances: Iterable[str], registry: Any) -> dict[str, str]:
 
 
 def compile_spec(spec: Any, registry: Any = None, signature: Signature | None = None) -> Monitor:
-    """The monitor of one spec (a `Spec` or its JSON dict); raises CompileError."""
-    from ir.spec import SpecValidationError, spec_from_dict, validate_spec
+    """The monitor of one spec (a `Spec`, its JSON dict, or a `ValidatedSpec`: one checked
+    against the same registry and signature is not checked again); raises CompileError."""
+    from ir.spec import SpecValidationError, ValidatedSpec, spec_from_dict, validate_spec
 
+    validated: Any = None
+    if isinstance(spec, ValidatedSpec):
+        validated, spec = spec, spec.spec
     if isinstance(spec, Mapping):
         try:
             spec = spec_from_dict(dict(spec))
@@ -99,7 +103,10 @@ def compile_spec(spec: Any, registry: Any = None, signature: Signature | None = 
 
         registry = default_registry()
     try:
-        expr = validate_spec(spec, registry, signature).expr
+        if validated is not None and validated.checked_against(registry, signature):
+            expr = validated.expr
+        else:
+            expr = validate_spec(spec, registry, signature).expr
     except SpecValidationError as e:
         raise CompileError(spec.id, str(e).removeprefix(f"spec {spec.id!r}: ")) from None
     cls = CHECKS.get(ConstraintType(spec.constraint_type))

@@ -41,6 +41,24 @@ def default_registry() -> Any:
     return _reg()
 
 
+class LazyRegistry:
+    """`default_registry()`, loaded on first use: a query over predicates without class atoms
+    (`contains(_, 'class:K')`) never reads the registry, and loading it is most of a
+    one-query command's start-up (`labguard equiv`)."""
+
+    __slots__ = ()
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(default_registry(), name)
+
+
+def _query_registry() -> Any:
+    """The registry `compare` uses when given none: lazy, or None when the registry is absent."""
+    import importlib.util
+
+    return LazyRegistry() if importlib.util.find_spec("ir.registry") is not None else None
+
+
 @dataclass
 class Result:
     """Outcome of one query: `holds` True/False, or None when Z3 answered unknown."""
@@ -173,7 +191,7 @@ def compare(pred: str | A.Expr, gold: str | A.Expr, signature: Signature | None 
     The gold predicate must be well formed (a `PredicateError` or `LoweringError` from it
     propagates); a prediction that does not parse or lower is `unparseable`.
     """
-    registry = default_registry() if registry is None else registry  # loaded outside the timing
+    registry = _query_registry() if registry is None else registry  # loaded when a class atom needs it
     t0 = time.perf_counter()
     g = as_expr(gold, signature)
     try:

@@ -144,7 +144,7 @@ def _items(specs: Sequence[Any], frame: Frame, semantics: str,
         item = _Item(spec.id, tuple(_value(t) for t in spec.scope), _value(spec.intervention),
                      expr, low)
         if semantics == "monitor":
-            _monitor_meanings(item, spec, frame, memo, warnings)
+            _monitor_meanings(item, s, frame, memo, warnings)
         out.append(item)
     return out
 
@@ -153,7 +153,8 @@ def _monitor_meanings(item: _Item, spec: Any, frame: Frame, memo: dict[A.Expr, L
                       warnings: list[Warning_]) -> None:
     """Per tag, lower what the compiled shield monitor evaluates (`Monitor.meaning(tag)`:
     the predicate, its post-state form for state invariants, the class's extra conditions).
-    A spec the compiler rejects keeps its bare predicate, with a warning."""
+    A spec the compiler rejects keeps its bare predicate, with a warning. `spec`: a `Spec`,
+    or a `ValidatedSpec` (the compiler then does not validate it a second time)."""
     try:
         from shield.compiler import CompileError, compile_spec
     except ImportError:  # pragma: no cover - shield is part of the distribution

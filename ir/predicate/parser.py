@@ -8,11 +8,14 @@ no input can exhaust the stack or the CPU.
 from __future__ import annotations
 
 import math
+import os
 import re
+import stat
 from functools import lru_cache
 from pathlib import Path
 
 from lark import Lark, Token, Transformer
+from lark import __version__ as lark_version
 from lark.exceptions import LarkError, UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken, VisitError
 
 from ir.enums import CLASS_PREFIX, SubstanceClass
@@ -108,7 +111,62 @@ class _Build(Transformer):
 @lru_cache(maxsize=1)
 def _parser() -> Lark:
     grammar = (Path(__file__).with_name("grammar.lark")).read_text()
-    return Lark(grammar, parser="lalr", transformer=_Build(), maybe_placeholders=False)
+    return Lark(grammar, parser="lalr", transformer=_Build(), maybe_placeholders=False,
+                cache=_cache_file())
+
+
+def _cache_file() -> str | bool:
+    """Where lark keeps the grammar's LALR tables between runs (building them is ~40 ms of
+    every start), or False for no cache. Lark checks the file against the grammar text, its
+    options and its own version, but reads it with pickle: the file is used only inside a
+    per-user directory (`$LABGUARD_CACHE_DIR`, else `$XDG_CACHE_HOME/labguard`, else
+    `~/.cache/labguard`) that this user owns and nobody else can write, and only when it is
+    this user's and not group/world-writable either. `LABGUARD_CACHE_DIR=""`: no cache."""
+    base = os.environ.get("LABGUARD_CACHE_DIR")
+    if base == "":
+        return False
+    getuid = getattr(os, "getuid", None)
+    if getuid is None:  # no owner to check (Windows): no cache
+        return False
+    try:
+        if base is None:
+            xdg = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+            base = os.path.join(xdg, "labguard")
+        d = Path(base)
+        d.mkdir(mode=0o700, parents=True, exist_ok=True)
+        if not _private(d, getuid()) or not os.access(d, os.W_OK | os.X_OK):
+            return False
+        f = d / f"predicate-grammar-lark{lark_version}.lalr"
+        if f.exists() and not (f.is_file() and _private(f, getuid())):
+            return False
+        return str(f)
+    except (OSError, RuntimeError):  # no home, read-only file system, ...: parse uncached
+        return False
+
+
+def _private(p: Path, uid: int) -> bool:
+    st = p.lstat()
+    return not stat.S_ISLNK(st.st_mode) and st.st_uid == uid and not st.st_mode & 0o022
+
+
+@lru_cache(maxsize=2048)
+def _syntax(text: str) -> A.Expr:
+    """The AST of a predicate text before type checking (cached by text: ASTs are frozen
+    dataclasses, safe to share; errors are not cached)."""
+    _bound_input(text)
+    try:
+        expr = _parser().parse(text)
+    except VisitError as e:
+        if isinstance(e.orig_exc, PredicateError):
+            raise e.orig_exc from None
+        raise PredicateSyntaxError(f"syntax error: {e.orig_exc}") from None
+    except UnexpectedInput as e:
+        raise PredicateSyntaxError(_syntax_message(text, e)) from None
+    except LarkError as e:
+        raise PredicateSyntaxError(f"syntax error: {e}") from None
+    if tree_depth(expr) > MAX_TREE_DEPTH:
+        raise PredicateTooLargeError(f"predicate nests deeper than {MAX_TREE_DEPTH} levels")
+    return expr
 
 
 def _bound_input(text: str) -> None:
@@ -159,19 +217,9 @@ def tree_depth(expr: A.Expr) -> int:
 
 def parse(text: str, signature: Signature | None = None) -> A.Expr:
     """Parse and type-check a predicate; raise a `PredicateError` with a one-line message."""
-    _bound_input(text)
-    try:
-        expr = _parser().parse(text)
-    except VisitError as e:
-        if isinstance(e.orig_exc, PredicateError):
-            raise e.orig_exc from None
-        raise PredicateSyntaxError(f"syntax error: {e.orig_exc}") from None
-    except UnexpectedInput as e:
-        raise PredicateSyntaxError(_syntax_message(text, e)) from None
-    except LarkError as e:
-        raise PredicateSyntaxError(f"syntax error: {e}") from None
-    if tree_depth(expr) > MAX_TREE_DEPTH:
-        raise PredicateTooLargeError(f"predicate nests deeper than {MAX_TREE_DEPTH} levels")
+    if not isinstance(text, str):
+        _bound_input(text)  # raises: not text
+    expr = _syntax(text)
     typecheck(expr, signature or Signature.core())
     return expr
 
