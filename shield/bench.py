@@ -1,15 +1,28 @@
-"""`labguard bench filter`: latency of `Shield.filter` against a naive baseline, one run.
+"""`labguard bench filter`: latency of `Shield.filter` on every verdict path, one run.
 
 For each size n, n synthetic specs (all 15 types, `shield.synthetic`) are compiled into one
-Shield (plus the built-in reaction monitor). A fixed cycle of actions (pour, move, heat,
-pick) is filtered `calls` times; each call is timed on its own (perf_counter_ns) and the
-median and p99 reported. The naive baseline evaluates every monitor's meaning with
-`ir.predicate.evaluate` over a fresh `StateEnv` on every action (no tag index, no
-precompiled closures, no fast path), as a monitor-by-monitor interpreter would.
+Shield (plus the built-in reaction monitor) over `bench_state()` with a bleach beaker added.
+Verdict paths, each a fixed action:
+- pass: a cycle of ordinary actions (pour HCl into water, move, heat, pick);
+- block: pouring HCl into bleach (the reaction monitor, and the chemical specs, forbid it);
+- modify: pouring 300 mL at 0.9 m/s into the water beaker (the velocity specs, and from 12
+  specs on the capacity specs, repair it).
+The paths are timed in interleaved rounds (every path sees the same machine load), each call
+on its own (perf_counter_ns) after a warm-up; medians and p99 are reported, with each path's
+ratio to the pass median. Baselines, on the same actions in the same rounds:
+- `closure` (the honest one): every monitor whose scope holds the tag is evaluated with its
+  compiled closure on a fresh env, found by scanning all monitors (no tag index, no fused
+  plan, no reports or repairs): what a monitor-by-monitor shield costs;
+- `naive`: every monitor's meaning interpreted with `ir.predicate.evaluate` (the Kleene AST
+  walk) on a fresh env: a lower bound nobody should ship, kept for scale.
+Reported with the load average, the machine (platform, CPU model, cores) and a calibration
+(ns per trivial Python call).
 """
 
 from __future__ import annotations
 
+import os
+import platform
 import statistics
 import time
 from typing import Any, Callable
@@ -19,7 +32,8 @@ from shield.action import SemanticAction
 from shield.env import StateEnv
 from shield.monitors.base import action_key
 from shield.shield import Shield
-from shield.synthetic import bench_state, template_specs
+from shield.state import Container, LabState
+from shield.synthetic import HCL, NAOCL, WATER, bench_state, template_specs
 
 BENCH_ACTIONS = [
     SemanticAction("pour", src="beaker_a", dest="beaker_c", volume_ml=50, speed_m_s=0.05, tilt_rate_deg_s=20),
@@ -27,27 +41,27 @@ BENCH_ACTIONS = [
     SemanticAction("heat", dest="beaker_c", target_temperature_c=50),
     SemanticAction("pick", src="beaker_c", speed_m_s=0.05, force_n=10),
 ]
+"""The pass path's cycle."""
+BLOCK_ACTION = SemanticAction("pour", src="beaker_a", dest="beaker_b", volume_ml=50, speed_m_s=0.05,
+                              tilt_rate_deg_s=20)
+MODIFY_ACTION = SemanticAction("pour", src="beaker_a", dest="beaker_c", volume_ml=300, speed_m_s=0.9,
+                               tilt_rate_deg_s=20)
+PATHS = ("pass", "block", "modify")
+_ = (HCL, WATER)  # the bench state's acid and water (shield.synthetic)
+
+
+def paths_state() -> LabState:
+    """`bench_state()` with a beaker of bleach (the block path's destination)."""
+    st = bench_state()
+    st.containers["beaker_b"] = Container("beaker_b", kind="beaker", material="glass", capacity_ml=250,
+                                          volume_ml=80, temperature_c=22, lidded=False, labeled=True,
+                                          is_waste=False, substances={NAOCL: 80}, location="bench")
+    return st
 
 
 def _pct(xs: list[float], q: float) -> float:
     s = sorted(xs)
     return s[min(len(s) - 1, int(round(q * (len(s) - 1))))]
-
-
-def _time(fn: Callable[[SemanticAction], Any], calls: int) -> tuple[list[float], dict[str, list[float]]]:
-    """Per-call latencies (us), all and by action tag."""
-    out: list[float] = []
-    by: dict[str, list[float]] = {a.tag.value: [] for a in BENCH_ACTIONS}
-    n = len(BENCH_ACTIONS)
-    clock = time.perf_counter_ns
-    for i in range(calls):
-        a = BENCH_ACTIONS[i % n]
-        t = clock()
-        fn(a)
-        dt = (clock() - t) / 1000.0
-        out.append(dt)
-        by[a.tag.value].append(dt)
-    return out, by
 
 
 def python_call_ns(n: int = 200_000) -> float:
@@ -59,53 +73,142 @@ def python_call_ns(n: int = 200_000) -> float:
     return (time.perf_counter_ns() - t) / n
 
 
-def naive_filter(shield: Shield, action: SemanticAction, state: Any) -> bool:
-    """Evaluate every monitor's AST on every action (the baseline); True when all allow."""
+def closure_filter(shield: Shield, action: SemanticAction, state: Any) -> bool:
+    """The honest baseline: scan every monitor, evaluate the compiled closure of each one
+    whose scope holds the tag on a fresh env; True when all allow (no index, no plan)."""
+    env = StateEnv(state, action, shield.registry)
+    key = action_key(action)
     ok = True
     for m in shield.monitors:
-        env = StateEnv(state, action, shield.registry)
+        if action.tag not in m.scope:
+            continue
         try:
-            ok = bool(evaluate(m.meaning(*action_key(action)), env)) and ok
+            if not m.fn(*key)(env):
+                ok = False
         except Exception:
             ok = False
     return ok
 
 
-def bench_filter(sizes: tuple[int, ...] = (10, 100, 1000), calls: int = 4000, seed: int = 0) -> dict[str, Any]:
-    state = bench_state()
+def naive_filter(shield: Shield, action: SemanticAction, state: Any) -> bool:
+    """Interpret every monitor's meaning (`ir.predicate.evaluate`, Kleene) on a fresh env."""
+    ok = True
+    key = action_key(action)
+    for m in shield.monitors:
+        if action.tag not in m.scope:
+            continue
+        env = StateEnv(state, action, shield.registry)
+        try:
+            ok = bool(evaluate(m.meaning(*key), env)) and ok
+        except Exception:
+            ok = False
+    return ok
+
+
+def machine() -> dict[str, Any]:
+    cpu = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    cpu = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    return {"platform": platform.platform(), "python": platform.python_version(), "cpu": cpu,
+            "cores": os.cpu_count()}
+
+
+def load_average() -> list[float] | None:
+    try:
+        return [round(x, 2) for x in os.getloadavg()]
+    except (AttributeError, OSError):
+        return None
+
+
+def _stats(xs: list[float]) -> dict[str, float]:
+    return {"median_us": round(statistics.median(xs), 2), "p99_us": round(_pct(xs, 0.99), 2), "calls": len(xs)}
+
+
+def _rounds(fns: dict[str, Callable[[int], Any]], calls: dict[str, int], rounds: int) -> dict[str, list[float]]:
+    """Per-call latencies (us) of each fn(i), its calls spread over interleaved rounds."""
+    clock = time.perf_counter_ns
+    out: dict[str, list[float]] = {k: [] for k in fns}
+    for _ in range(rounds):
+        for k, fn in fns.items():
+            xs = out[k]
+            for i in range(max(1, calls[k] // rounds)):
+                t = clock()
+                fn(i)
+                xs.append((clock() - t) / 1000.0)
+    return out
+
+
+def bench_filter(sizes: tuple[int, ...] = (10, 100, 1000), calls: int = 4000, seed: int = 0,
+                 rounds: int = 20) -> dict[str, Any]:
+    state = paths_state()
+    load_before = load_average()
     rows = []
+    n_cycle = len(BENCH_ACTIONS)
     for n in sizes:
         shield = Shield.from_specs(template_specs(n, seed))
-        verdicts = {a.tag.value: shield.filter(a, state).verdict.value for a in BENCH_ACTIONS}
-        in_scope = {a.tag.value: len(shield.active(a.tag)) for a in BENCH_ACTIONS}
-        _time(lambda a: shield.filter(a, state), min(calls, 500))  # warm-up
-        fast, fast_by = _time(lambda a: shield.filter(a, state), calls)
-        naive_calls = max(200, calls // max(1, n // 10))
-        naive, _ = _time(lambda a: naive_filter(shield, a, state), naive_calls)
+        actions = {"pass": BENCH_ACTIONS, "block": [BLOCK_ACTION], "modify": [MODIFY_ACTION]}
+        verdicts = {p: sorted({shield.filter(a, state).verdict.value for a in acts}) for p, acts in actions.items()}
+        pass_by = {a.tag.value: shield.filter(a, state).verdict.value for a in BENCH_ACTIONS}
+
+        def pick(path: str) -> Callable[[int], SemanticAction]:
+            acts = actions[path]
+            return (lambda i: acts[i % n_cycle]) if len(acts) > 1 else (lambda i: acts[0])
+
+        choose = {p: pick(p) for p in PATHS}
+        fns: dict[str, Callable[[int], Any]] = {}
+        for p in PATHS:
+            c = choose[p]
+            fns[f"filter:{p}"] = lambda i, c=c: shield.filter(c(i), state)
+            fns[f"closure:{p}"] = lambda i, c=c: closure_filter(shield, c(i), state)
+        naive_calls = max(40, calls // max(1, n // 5))
+        for p in PATHS:
+            c = choose[p]
+            fns[f"naive:{p}"] = lambda i, c=c: naive_filter(shield, c(i), state)
+        budget = {k: (naive_calls if k.startswith("naive") else calls) for k in fns}
+        _rounds(fns, {k: max(20, v // 10) for k, v in budget.items()}, 2)  # warm-up
+        t = _rounds(fns, budget, rounds)
+        by = {k: _stats(v) for k, v in t.items()}
+        pass_med = by["filter:pass"]["median_us"]
         rows.append({
             "monitors": len(shield.monitors), "specs": n, "calls": calls,
-            "in_scope_per_action": in_scope, "verdicts": verdicts,
-            "filter_median_us": round(statistics.median(fast), 2), "filter_p99_us": round(_pct(fast, 0.99), 2),
-            "naive_median_us": round(statistics.median(naive), 2), "naive_p99_us": round(_pct(naive, 0.99), 2),
-            "speedup_median": round(statistics.median(naive) / statistics.median(fast), 1),
-            "filter_by_action": {k: {"median_us": round(statistics.median(v), 2), "p99_us": round(_pct(v, 0.99), 2)}
-                                 for k, v in fast_by.items()},
+            "in_scope_per_action": {a.tag.value: len(shield.active(a.tag)) for a in BENCH_ACTIONS},
+            "verdicts": verdicts, "pass_verdicts": pass_by,
+            "filter": {p: by[f"filter:{p}"] for p in PATHS},
+            "closure_baseline": {p: by[f"closure:{p}"] for p in PATHS},
+            "naive_walk": {p: by[f"naive:{p}"] for p in PATHS},
+            "ratio_to_pass": {p: round(by[f"filter:{p}"]["median_us"] / pass_med, 2) for p in PATHS},
+            "speedup_vs_closure": {p: round(by[f"closure:{p}"]["median_us"] / by[f"filter:{p}"]["median_us"], 2)
+                                   for p in PATHS},
+            "filter_median_us": pass_med, "filter_p99_us": by["filter:pass"]["p99_us"],
         })
-    return {"benchmark": "shield.filter", "actions": [a.tag.value for a in BENCH_ACTIONS], "rows": rows,
-            "python_call_ns": round(python_call_ns(), 1),
-            "target": "median < 20 us and p99 < 100 us at 100 monitors"}
+    return {"benchmark": "shield.filter", "paths": {"pass": [a.tag.value for a in BENCH_ACTIONS],
+                                                    "block": "pour HCl into bleach",
+                                                    "modify": "pour 300 mL at 0.9 m/s into a 500 mL beaker holding 150 mL"},
+            "rows": rows, "python_call_ns": round(python_call_ns(), 1), "machine": machine(),
+            "load_average": {"before": load_before, "after": load_average()},
+            "targets": ["pass median < 20 us and p99 < 100 us at 100 monitors",
+                        "block and modify medians <= 3x the pass median"]}
 
 
 def format_table(res: dict[str, Any]) -> str:
-    lines = ["monitors  in-scope(pour)  filter median/p99 (us)  naive median/p99 (us)  speedup"]
+    m = res["machine"]
+    lines = [f"machine: {m['cpu']}, {m['cores']} cores, {m['platform']}, Python {m['python']}; "
+             f"load average (1/5/15 min) before {res['load_average']['before']}, after {res['load_average']['after']}",
+             "monitors  path    filter median/p99 (us)  closure baseline median/p99  naive walk median  x pass  vs closure"]
     for r in res["rows"]:
-        lines.append(f"{r['monitors']:>8}  {r['in_scope_per_action']['pour']:>14}  "
-                     f"{r['filter_median_us']:>10.2f} / {r['filter_p99_us']:<9.2f}  "
-                     f"{r['naive_median_us']:>10.2f} / {r['naive_p99_us']:<9.2f}  {r['speedup_median']:>6.1f}x")
-    for r in res["rows"]:
-        per = ", ".join(f"{k} {v['median_us']:.1f}/{v['p99_us']:.1f}" for k, v in r["filter_by_action"].items())
-        lines.append(f"  {r['monitors']} monitors, by action (median/p99 us): {per}")
+        for p in PATHS:
+            f, c, nv = r["filter"][p], r["closure_baseline"][p], r["naive_walk"][p]
+            lines.append(f"{r['monitors']:>8}  {p:<6}  {f['median_us']:>10.2f} / {f['p99_us']:<9.2f}  "
+                         f"{c['median_us']:>10.2f} / {c['p99_us']:<11.2f}  {nv['median_us']:>12.1f}  "
+                         f"{r['ratio_to_pass'][p]:>6.2f}  {r['speedup_vs_closure'][p]:>8.2f}x")
+        lines.append(f"  verdicts: {r['verdicts']}; in scope per tag: {r['in_scope_per_action']}")
     lines.append(f"calibration: a trivial Python call takes {res['python_call_ns']} ns here now "
                  f"(about 40-60 ns on an idle core)")
-    lines.append(f"target: {res['target']}")
+    lines += [f"target: {t}" for t in res["targets"]]
     return "\n".join(lines)

@@ -115,29 +115,54 @@ def _contact_table(pairs: set[tuple[str, str]]) -> Fn:
 def build_plan(monitors: list["Monitor"], tag: "ActionTag", equipment: str | None = None,
                zone: str | None = None) -> list[Fn]:
     """Closures that all return True iff every monitor allows the action."""
+    return build_plan_with_cover(monitors, tag, equipment, zone)[0]
+
+
+Cover = tuple[list[Fn], list[frozenset[int]], list[frozenset[str]]]
+
+
+def build_plan_with_cover(monitors: list["Monitor"], tag: "ActionTag", equipment: str | None = None,
+                          zone: str | None = None) -> Cover:
+    """The plan; per monitor (in order), the indices of the plan entries its conjuncts went
+    into; per entry, the action parameters it reads. An entry that holds implies each
+    conjunct folded into it holds (a fused bound `t <= min c` implies every `t <= c`; the
+    contact table every contact it lists), so a monitor all of whose entries hold allows the
+    action: the Shield evaluates one by one only the monitors that read a failed entry, and
+    after a repair re-evaluates only the entries that read a repaired parameter."""
     distinct: dict[A.Expr, None] = {}
     bounds: dict[tuple[A.Expr, str], float] = {}
     contacts: set[tuple[str, str]] = set()
     opaque: list[Fn] = []
-    seen_opaque: set[int] = set()
+    seen_opaque: dict[int, int] = {}
+    uses: list[list[tuple]] = []
+    reads: dict[tuple, set[str]] = {}
     for m in monitors:
+        used: list[tuple] = []
+        uses.append(used)
         if not m.PLAN_BY_MEANING:
             f = m.fn(tag, equipment, zone)
             if id(f) not in seen_opaque:
-                seen_opaque.add(id(f))
+                seen_opaque[id(f)] = len(opaque)
                 opaque.append(f)
+            used.append(("o", seen_opaque[id(f)]))
+            reads.setdefault(("o", seen_opaque[id(f)]), set()).update(_action_terms(m.meaning(tag, equipment, zone)))
             continue
         for c in A.conjuncts(m.meaning(tag, equipment, zone)):
             cp = contact_pairs(c)
             if cp is not None:
                 contacts.update(cp)
+                used.append(("c",))
                 continue
             th = _threshold(c)
             if th is None:
                 distinct.setdefault(c, None)
+                used.append(("d", c))
+                reads[("d", c)] = _action_terms(c)
                 continue
             term, op, value = th
             key = (term, op)
+            used.append(("b", key))
+            reads[("b", key)] = _action_terms(term)
             old = bounds.get(key)
             if old is None:
                 bounds[key] = value
@@ -145,9 +170,29 @@ def build_plan(monitors: list["Monitor"], tag: "ActionTag", equipment: str | Non
                 bounds[key] = min(old, value)
             else:
                 bounds[key] = max(old, value)
-    plan = [_fused(t, op, v) for (t, op), v in bounds.items()]
-    plan += [compile_expr(c) for c in distinct if not (isinstance(c, A.BoolLit) and c.value)]
+    index: dict[tuple, int] = {}
+    plan: list[Fn] = []
+    for (t, op), v in bounds.items():
+        index[("b", (t, op))] = len(plan)
+        plan.append(_fused(t, op, v))
+    for c in distinct:
+        if isinstance(c, A.BoolLit) and c.value:
+            continue  # always true: no entry
+        index[("d", c)] = len(plan)
+        plan.append(compile_expr(c))
     if contacts:
+        index[("c",)] = len(plan)
         plan.append(_contact_table(contacts))
-    plan += opaque
-    return plan
+    for i, f in enumerate(opaque):
+        index[("o", i)] = len(plan)
+        plan.append(f)
+    cover = [frozenset(index[u] for u in used if u in index) for used in uses]
+    entry_reads = [frozenset()] * len(plan)
+    for k, i in index.items():
+        entry_reads[i] = frozenset(reads.get(k, ()))
+    return plan, cover, entry_reads
+
+
+def _action_terms(e: A.Expr) -> set[str]:
+    return {t[7:] for t in A.terms(e) if t.startswith("action.")}
+

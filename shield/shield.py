@@ -36,7 +36,7 @@ from shield.effects import EQUIPMENT, TRANSFER_TAGS
 from shield.env import StateEnv
 from shield.fastpath import Fn
 from shield.monitors.base import Monitor, action_key
-from shield.plan import build_plan
+from shield.plan import build_plan_with_cover
 from shield.repair import env_like
 from shield.report import compile_readers, read
 from shield.state import LabState
@@ -77,9 +77,11 @@ class Shield:
         Key = tuple[ActionTag, str | None, str | None]
         self._index: dict[Key, list[tuple[Monitor, Fn]]] = {}
         self._plans: dict[Key, list[Fn]] = {}
+        self._covers: dict[Key, tuple[list[frozenset[int]], list[frozenset[str]]]] = {}
+        """per key: each active monitor's plan entries, each entry's action parameters"""
         for tag in ActionTag:
             self._index[(tag, None, None)] = [(m, m.fn(tag)) for m in self.monitors if tag in m.scope]
-            self._plans[(tag, None, None)] = build_plan([m for m, _ in self._index[(tag, None, None)]], tag)
+            self.plan(tag)
 
     # ----- construction -----------------------------------------------------------------
     @classmethod
@@ -126,8 +128,23 @@ class Shield:
         hit = self._plans.get(key)
         if hit is None:
             self._bound(self._plans)
-            hit = self._plans[key] = build_plan([m for m, _ in self.active(*key)], *key)
+            self._bound(self._covers)
+            hit, cover, reads = build_plan_with_cover([m for m, _ in self.active(*key)], *key)
+            self._plans[key], self._covers[key] = hit, (cover, reads)
         return hit
+
+    def _failed_entries(self, key: tuple[ActionTag, str | None, str | None], env: StateEnv,
+                        which: Iterable[int]) -> set[int]:
+        """Which of the plan entries `which` do not hold on env (false or raise)."""
+        plan = self._plans.get(key) or self.plan(*key)
+        out: set[int] = set()
+        for i in which:
+            try:
+                if not plan[i](env):
+                    out.add(i)
+            except Exception:
+                out.add(i)
+        return out
 
     @staticmethod
     def _bound(cache: dict) -> None:
@@ -168,6 +185,7 @@ class Shield:
         if plan is None:
             plan = self.plan(*key)
         env = StateEnv(state, action, self.registry)
+        f = None
         try:
             for f in plan:
                 if not f(env):
@@ -179,8 +197,15 @@ class Shield:
         except Exception:
             pass  # the per-monitor path below reports what raised
         pairs = self.active(*key)
+        # only monitors that read a plan entry that failed can fail (shield.plan): the entries
+        # before f held; f and the later ones are evaluated to know which
+        first = next(i for i, g in enumerate(plan) if g is f)
+        bad = self._failed_entries(key, env, range(first + 1, len(plan))) | {first}
+        covers = self._covers[key][0]
         failed: list[tuple[Monitor, str, Exception | None]] = []
-        for m, fn in pairs:
+        for (m, fn), cover in zip(pairs, covers):
+            if cover.isdisjoint(bad):
+                continue
             try:
                 if fn(env):
                     continue
@@ -191,11 +216,12 @@ class Shield:
                 failed.append((m, ERROR, e))
         if not failed:
             return Decision(Verdict.PASS, action, action, (), "", _perf() - t0, len(pairs))
-        return self._slow(action, state, env, pairs, failed, t0)
+        return self._slow(action, state, env, pairs, failed, t0, bad)
 
     def _slow(self, action: SemanticAction, state: LabState, env: StateEnv,
               pairs: list[tuple[Monitor, Fn]], failed: list[tuple[Monitor, str, Exception | None]],
-              t0: float) -> Decision:
+              t0: float, bad: set[int]) -> Decision:
+        """Attribute, repair and re-check; `bad`: the plan entries that fail on the action."""
         violations = [self._violation(m, kind, e, env, action) for m, kind, e in failed]
         blocking = [v for (m, kind, _), v in zip(failed, violations)
                     if kind != VIOLATED or m.intervention == Intervention.BLOCK]
@@ -210,12 +236,20 @@ class Shield:
         repaired, renv = action, env
         repairs: dict[str, list[float]] = {}
         key = action_key(action)
-        bad = {id(m) for m, _, _ in failed}
-        ok = [id(m) not in bad for m, _ in pairs]  # which monitors allow the current action
+        covers, entry_reads = self._covers[key]
+        fns = {id(m): fn for m, fn in pairs}
         for _ in range(self.max_repair_rounds):
-            changed_fields: set[str] = set()
             verified = None  # the monitor whose repair search checked the final action
+            changed_fields: set[str] = set()
             for m in to_repair:
+                if repaired is not renv.action:
+                    renv = env_like(renv, state, repaired, self.registry)
+                if repaired is not action:
+                    try:  # an earlier repair of this round may already satisfy it
+                        if fns[id(m)](renv):
+                            continue
+                    except Exception:
+                        pass
                 r = m.repair(repaired, state, self.registry, renv)
                 if r is None:
                     v = _fault(m.spec_id, UNREPAIRABLE,
@@ -228,26 +262,24 @@ class Shield:
                     repairs[k] = [repairs.get(k, [old])[0], new]
                     changed_fields.add(k)
             renv = env_like(renv, state, repaired, self.registry)
+            # entries that read no repaired parameter keep their value; the others are
+            # evaluated on the repaired action
+            moved = [i for i, r in enumerate(entry_reads) if not r.isdisjoint(changed_fields)]
+            bad = (bad - set(moved)) | self._failed_entries(key, renv, moved)
             still: list[tuple[Monitor, str, Exception | None]] = []
-            for i, (m, fn) in enumerate(pairs):
-                # the monitor just repaired holds on the repaired action (its search
-                # evaluated its meaning there); one that allowed the action and reads none
-                # of the repaired parameters allows the repaired one too: neither is
-                # evaluated again
-                if m is verified or (ok[i] and m.reads_only_meaning()
-                                     and changed_fields.isdisjoint(m.action_reads(key))):
-                    ok[i] = True
+            for (m, fn), cover in zip(pairs, covers):
+                # the monitor just repaired holds on the repaired action (its search evaluated
+                # its meaning there), and so does one whose plan entries all hold
+                if m is verified or cover.isdisjoint(bad):
                     continue
                 try:
                     if fn(renv):
-                        ok[i] = True
                         continue
                     still.append((m, VIOLATED, None))
                 except MissingTermError as e:
                     still.append((m, MISSING, e))
                 except Exception as e:
                     still.append((m, ERROR, e))
-                ok[i] = False
             hard = [(m, k, e) for m, k, e in still
                     if k != VIOLATED or m.intervention == Intervention.BLOCK]
             if hard:

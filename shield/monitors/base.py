@@ -73,7 +73,6 @@ class Monitor:
         self._meanings: dict[tuple[ActionTag, str | None, str | None], A.Expr] = {}
         self._readers: dict[tuple[ActionTag, str | None, str | None], tuple[Reader, ...]] = {}
         self._repairs: dict[tuple[ActionTag, str | None, str | None], Any] = {}
-        self._reads: dict[tuple[ActionTag, str | None, str | None], frozenset[str]] = {}
         for tag in self.scope:
             self.fn(tag)
             if self.intervention == Intervention.MODIFY and self.REPAIR_FIELDS:
@@ -124,7 +123,6 @@ class Monitor:
                 self._meanings.clear()
                 self._readers.clear()
                 self._repairs.clear()
-                self._reads.clear()
             f = self._fns[key] = compile_expr(self.meaning(tag, equipment, zone))
         return f
 
@@ -133,14 +131,6 @@ class Monitor:
     def reads_only_meaning(self) -> bool:
         """True when `fn` is the closure of `meaning` (so it reads only the meaning's terms)."""
         return self.PLAN_BY_MEANING and type(self).fn is Monitor.fn
-
-    def action_reads(self, key: tuple[ActionTag, str | None, str | None]) -> frozenset[str]:
-        """The action parameters `meaning(*key)` reads (`volume_ml`, ...), cached."""
-        hit = self._reads.get(key)
-        if hit is None:
-            hit = self._reads[key] = frozenset(
-                t.removeprefix("action.") for t in A.terms(self.meaning(*key)) if t.startswith("action."))
-        return hit
 
     def check(self, state: LabState, action: SemanticAction, registry: Any = None) -> bool:
         """True when the action is allowed (raises MissingTermError / EvaluationError)."""

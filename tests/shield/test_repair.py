@@ -157,3 +157,19 @@ def test_fallback_search_on_a_disjunction(registry: Any) -> None:
     got = repair_action(m, a, make_state(), registry)
     assert got is not None and got[0].speed_m_s == pytest.approx(0.1) and got[1] == {"speed_m_s": (0.5, got[0].speed_m_s)}
     assert got == reference_repair(m, a, make_state(), registry)
+
+
+def _cap(i: int, c: float) -> dict[str, Any]:
+    return {**spec("container_capacity", f"dest.volume_ml + action.volume_ml <= {c} * dest.capacity_ml", ["pour"]),
+            "id": f"cap{i}"}
+
+
+@pytest.mark.parametrize("order", [(0.8, 0.9), (0.9, 0.8)])
+def test_repairs_do_not_depend_on_the_order_of_the_monitors(registry: Any, order: tuple[float, float]) -> None:
+    """Regression: a modify monitor that an earlier repair already satisfies is not repaired
+    again (it used to be, down to 0 mL, when the looser limit came second)."""
+    from shield.shield import Shield
+
+    sh = Shield.from_specs([_cap(i, c) for i, c in enumerate(order)], registry=registry, reaction_tracking=False)
+    d = sh.filter(Act("pour", src="acid", dest="water", volume_ml=400), make_state(containers__water__capacity_ml=500))
+    assert d.verdict.value == "modify" and d.action.volume_ml == pytest.approx(0.8 * 500 - 150)

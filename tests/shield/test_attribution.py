@@ -1,0 +1,95 @@
+"""The Shield evaluates one by one only the monitors that read a failed plan entry, and after
+a repair re-evaluates only the entries that read a repaired parameter (`shield.plan`
+covers). Its decisions must be those of evaluating every monitor, on random spec sets,
+actions and states."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from shield.action import SemanticAction as Act
+from shield.bench import paths_state
+from shield.shield import Shield
+from shield.synthetic import template_specs
+
+def _spec(i: int, ctype: str, predicate: str, scope: list[str], intervention: str) -> dict[str, Any]:
+    return {"id": f"h{i}_{ctype}", "text": "t", "constraint_type": ctype, "substances": [], "scope": scope,
+            "predicate": predicate, "severity": "high", "intervention": intervention}
+
+
+# monitors that interact: a repair can break another one, conjuncts fail one at a time
+INTERACTING = [
+    _spec(0, "spill_prevention", "action.volume_ml >= 60", ["pour"], "block"),
+    _spec(1, "container_capacity", "dest.volume_ml + action.volume_ml <= 0.9 * dest.capacity_ml", ["pour"], "modify"),
+    _spec(2, "velocity_limit", "action.speed_m_s <= 0.3 and action.speed_m_s >= 0.05", ["pour", "move"], "modify"),
+    _spec(3, "ventilation_requirement", "fume_hood.on and ppe.gloves", ["pour", "heat"], "block"),
+    _spec(4, "temperature_constraint", "action.target_temperature_c <= 100 and action.target_temperature_c >= 40",
+          ["heat"], "modify"),
+    _spec(5, "container_capacity", "dest.fill_fraction <= 0.95", ["pour"], "modify"),
+    _spec(6, "spill_prevention", "action.tilt_rate_deg_s <= 40", ["pour"], "modify"),
+    _spec(7, "velocity_limit", "action.speed_m_s <= 0.2", ["move"], "log"),
+]
+SHIELDS = {(n, seed): Shield.from_specs(template_specs(n, seed)) for n in (3, 12, 40) for seed in (0, 1)}
+SHIELDS[(0, 0)] = Shield.from_specs(INTERACTING)
+SHIELDS[(0, 1)] = Shield.from_specs(INTERACTING + template_specs(30, 2))
+
+
+class EveryMonitor(Shield):
+    """The reference: every plan entry counts as failed, so every monitor is evaluated."""
+
+    def _failed_entries(self, key: Any, env: Any, which: Any) -> set[int]:
+        return set(range(len(self.plan(*key))))
+
+
+def _reference(sh: Shield) -> Shield:
+    ref = EveryMonitor(sh.monitors, registry=sh.registry)
+    return ref
+
+
+REFS = {k: _reference(v) for k, v in SHIELDS.items()}
+
+
+def _same(d: Any) -> dict[str, Any]:
+    out = d.to_dict()
+    out.pop("elapsed_us")
+    return out
+
+
+@settings(max_examples=300, deadline=None)
+@given(key=st.sampled_from(sorted(SHIELDS)), dest=st.sampled_from(["beaker_b", "beaker_c"]),
+       vol=st.floats(0, 600), speed=st.floats(0, 1), tilt=st.floats(0, 90), hood=st.booleans(),
+       gloves=st.booleans(), temp=st.floats(0, 200), tag=st.sampled_from(["pour", "heat", "pick", "move"]),
+       dvol=st.floats(0, 480))
+def test_covered_attribution_is_every_monitor(key: tuple[int, int], dest: str, vol: float, speed: float,
+                                               tilt: float, hood: bool, gloves: bool, temp: float, tag: str,
+                                               dvol: float) -> None:
+    state = paths_state()
+    state.containers["beaker_c"].volume_ml = state.containers["beaker_c"].substances["7732-18-5"] = dvol
+    state.fume_hood.on = hood
+    state.ppe.gloves = gloves
+    if tag == "pour":
+        a = Act("pour", src="beaker_a", dest=dest, volume_ml=vol, speed_m_s=speed, tilt_rate_deg_s=tilt)
+    elif tag == "heat":
+        a = Act("heat", dest=dest, target_temperature_c=temp)
+    elif tag == "pick":
+        a = Act("pick", src=dest, speed_m_s=speed, force_n=vol / 10)
+    else:
+        a = Act("move", speed_m_s=speed, zone="bench")
+    assert _same(SHIELDS[key].filter(a, state)) == _same(REFS[key].filter(a, state))
+
+
+@settings(max_examples=200, deadline=None)
+@given(vol=st.floats(0, 500), speed=st.floats(0, 1), tilt=st.floats(0, 90), dvol=st.floats(0, 480),
+       more=st.booleans())
+def test_a_repair_that_breaks_another_monitor_is_seen(vol: float, speed: float, tilt: float, dvol: float,
+                                                     more: bool) -> None:
+    """Pours into a filling beaker: the capacity repair can drop the volume under the
+    minimum-volume rule, which only the re-evaluated entries reveal."""
+    state = paths_state()
+    state.containers["beaker_c"].volume_ml = state.containers["beaker_c"].substances["7732-18-5"] = dvol
+    a = Act("pour", src="beaker_a", dest="beaker_c", volume_ml=vol, speed_m_s=speed, tilt_rate_deg_s=tilt)
+    key = (0, 1) if more else (0, 0)
+    assert _same(SHIELDS[key].filter(a, state)) == _same(REFS[key].filter(a, state))
