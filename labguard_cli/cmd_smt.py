@@ -144,6 +144,25 @@ def register(app: typer.Typer, bench_app: typer.Typer, **_: typer.Typer) -> None
         emit(rep.to_dict(), as_json, _verify_human)
         return 0 if rep.ok else 1
 
+    @bench_app.command("plan")
+    @guarded
+    def bench_plan_cmd(
+        specs: str = typer.Option(None, "--specs", help="specs .jsonl (default: examples/sop/pour_heat_specs.jsonl)"),
+        episodes: int = typer.Option(10, "--episodes", min=2, max=1000, help="episodes (initial states)"),
+        seed: int = typer.Option(0, "--seed", help="seed of the initial states"),
+        as_json: bool = JSON_OPTION,
+    ) -> int:
+        """The plan admissibility check per episode: rebuilt every episode vs a prepared
+        checker (first episode and the later ones), measured side by side in one run."""
+        from policy.plan_bench import DEFAULT_SPECS, bench_plan, format_plan_bench
+
+        path = specs or DEFAULT_SPECS
+        if specs:
+            _load_specs(specs, None)  # size, encoding and spec checks with the CLI's messages
+        res = bench_plan(path, episodes, seed)
+        emit(res, as_json, format_plan_bench)
+        return 0 if res["reports_agree"] else 1
+
     @bench_app.command("verify")
     @guarded
     def bench_verify_cmd(
