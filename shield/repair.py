@@ -77,6 +77,15 @@ class FieldRepair:
     closures: tuple[tuple[Fn, Fn], ...]
     fixed: tuple[Fn, ...]
     varying: tuple[StagedCompare | Fn, ...]
+    stagings: tuple[Staged, ...] = ()
+    """Fully staged (sides, and every varying conjunct a StagedCompare): the distinct
+    stagings, and below the sides and the varying comparisons as indices into them."""
+    side_ix: tuple[tuple[int, int], ...] = ()
+    varying_ix: tuple[tuple[str, int, int], ...] = ()
+
+    @property
+    def staged(self) -> bool:
+        return bool(self.stagings)
 
 
 @dataclass(frozen=True)
@@ -116,9 +125,24 @@ class RepairPlan:
                 sl, sr = pair(c) if isinstance(c, A.Compare) else (None, None)
                 varying.append(StagedCompare(c.op, sl, sr) if sl is not None and sr is not None  # type: ignore[union-attr]
                                else compile_expr(c))
+            stagings: list[Staged] = []
+            side_ix: list[tuple[int, int]] = []
+            varying_ix: list[tuple[str, int, int]] = []
+            if sides is not None and all(isinstance(v, StagedCompare) for v in varying):
+                where: dict[int, int] = {}
+
+                def ix(st: Staged) -> int:
+                    if id(st) not in where:
+                        where[id(st)] = len(stagings)
+                        stagings.append(st)
+                    return where[id(st)]
+
+                side_ix = [(ix(l), ix(r)) for l, r in sides]  # type: ignore[arg-type]
+                varying_ix = [(v.op, ix(v.left), ix(v.right)) for v in varying]  # type: ignore[union-attr]
             fields.append(FieldRepair(field, sides,  # type: ignore[arg-type]
                                       tuple((compile_expr(n.left), compile_expr(n.right)) for n in cmps),
-                                      tuple(fixed), tuple(varying)))
+                                      tuple(fixed), tuple(varying), tuple(stagings), tuple(side_ix),
+                                      tuple(varying_ix)))
         return cls(monitor.fn(*key), monitor.REPAIR_MODE, tuple(fields))
 
 
@@ -168,18 +192,18 @@ def _num_g(lv: Any, rv: Any) -> float:
     return float(lv) - float(rv)
 
 
-def _staged_roots(sides: tuple[tuple[Staged, Staged], ...], consts: dict[int, list[Any] | None],
-                  x0: float) -> list[float]:
+def _staged_roots(fr: FieldRepair, consts: list[list[Any] | None], x0: float) -> list[float]:
     """`_roots` on the stagings (the same numbers, without an env per probe value)."""
     out: set[float] = {0.0}
     x1, x2 = x0 + 1.0, x0 + 2.0
     if not (-_INF < x2 < _INF):  # the action getter's check: x0 + 2 overflowed
         return sorted(out)
-    for sl, sr in sides:
-        cl, cr = consts[id(sl)], consts[id(sr)]
+    st = fr.stagings
+    for i, j in fr.side_ix:
+        cl, cr = consts[i], consts[j]
         if cl is None or cr is None:
             continue
-        l, r = sl.value, sr.value
+        l, r = st[i].value, st[j].value
         try:
             g0 = _num_g(l(cl, x0), r(cr, x0))
             g1 = _num_g(l(cl, x1), r(cr, x1))
@@ -234,21 +258,12 @@ def repair_action(monitor: "Monitor", action: SemanticAction, state: LabState, r
             fixed_ok = False
         if not fixed_ok:
             continue
-        staged = fr.sides is not None and all(v.__class__ is StagedCompare for v in fr.varying)
         probe = penv = None
-        if staged:  # consts of each staging once, on the proposal's env (they do not read x)
-            consts: dict[int, list[Any] | None] = {}
-            for sl, sr in fr.sides:  # type: ignore[union-attr]
-                for st in (sl, sr):
-                    if id(st) not in consts:
-                        consts[id(st)] = st.consts(env)
-            for v in fr.varying:
-                for st in (v.left, v.right):  # type: ignore[union-attr]
-                    if id(st) not in consts:
-                        consts[id(st)] = st.consts(env)
-            cs = _staged_roots(fr.sides, consts, x0)  # type: ignore[arg-type]
-            varying = [(v.op, v.left.value, consts[id(v.left)], v.right.value, consts[id(v.right)])  # type: ignore[union-attr]
-                       for v in fr.varying]
+        if fr.staged:  # the constant parts once, on the proposal's env (they do not read x)
+            consts = [st.consts(env) for st in fr.stagings]
+            cs = _staged_roots(fr, consts, x0)
+            varying = [(op, fr.stagings[i].value, consts[i], fr.stagings[j].value, consts[j])
+                       for op, i, j in fr.varying_ix]
         else:
             probe = with_field(action, f, x0)  # private: mutated in place while searching
             penv = env_like(env, state, probe, registry)
@@ -258,7 +273,7 @@ def repair_action(monitor: "Monitor", action: SemanticAction, state: LabState, r
         else:
             order = sorted(cs, key=lambda c: (abs(c - x0), c))
         for c in order:
-            if staged:
+            if fr.staged:
                 if _feasible(varying, c):
                     return with_field(action, f, c), {f: (x0, c)}
                 continue

@@ -199,8 +199,14 @@ class Shield:
         pairs = self.active(*key)
         # only monitors that read a plan entry that failed can fail (shield.plan): the entries
         # before f held; f and the later ones are evaluated to know which
-        first = next(i for i, g in enumerate(plan) if g is f)
-        bad = self._failed_entries(key, env, range(first + 1, len(plan))) | {first}
+        first = plan.index(f)  # type: ignore[arg-type]
+        bad = {first}
+        for i in range(first + 1, len(plan)):
+            try:
+                if not plan[i](env):
+                    bad.add(i)
+            except Exception:
+                bad.add(i)
         covers = self._covers[key][0]
         failed: list[tuple[Monitor, str, Exception | None]] = []
         for (m, fn), cover in zip(pairs, covers):
