@@ -70,6 +70,12 @@ class Violation:
             self._realise()
         return self._values
 
+    def __getstate__(self) -> dict[str, Any]:  # pickled rendered (a render closure is not)
+        return {f: getattr(self, f) for f in _VFIELDS}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__init__(**state)  # type: ignore[misc]
+
     def with_repair(self, repair: dict[str, list[float]] | None) -> "Violation":
         """A copy with `repair` set (still rendered on demand)."""
         out = Violation(self.spec_id, self.check, self.constraint_type, self.severity,
@@ -140,6 +146,12 @@ class Decision:
     @reason.setter
     def reason(self, value: "str | Callable[[], str]") -> None:
         self._reason = value
+
+    def __getstate__(self) -> dict[str, Any]:  # pickled rendered (a lazy reason is a closure)
+        return {f: getattr(self, f) for f in _DFIELDS}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__init__(**state)  # type: ignore[misc]
 
     def replace(self, **changes: Any) -> "Decision":
         """A copy with some fields changed (a lazy reason stays lazy unless replaced)."""

@@ -86,3 +86,11 @@ def test_a_report_that_fails_to_render_says_so() -> None:
     d = Decision(Verdict.BLOCK, None, None, (v,), lambda: 1 / 0, 0.0, 1)  # type: ignore[arg-type, return-value]
     assert d.reason.startswith("block (the reason could not be rendered")
     assert v.with_repair({"volume_ml": [1.0, 0.5]}).repair == {"volume_ml": [1.0, 0.5]}
+
+
+def test_decisions_pickle_rendered() -> None:
+    import pickle
+
+    d = SHIELD.filter(ACTIONS[3], make_state())
+    back = pickle.loads(pickle.dumps(d))
+    assert back == d and back.reason == d.reason and back.violations[0].message == d.violations[0].message
