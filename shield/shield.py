@@ -186,6 +186,8 @@ class Shield:
             plan = self.plan(*key)
         env = StateEnv(state, action, self.registry)
         f = None
+        why: dict[int, Exception | None] = {}  # failed entries: None (false) or what they raised
+        raised: Exception | None = None
         try:
             for f in plan:
                 if not f(env):
@@ -194,23 +196,29 @@ class Shield:
                 n = self._index.get(key)
                 return Decision(Verdict.PASS, action, action, (), "", _perf() - t0,
                                 len(n) if n is not None else len(self.active(*key)))
-        except Exception:
-            pass  # the per-monitor path below reports what raised
+        except Exception as e:  # the per-monitor path below reports what raised
+            raised = e
         pairs = self.active(*key)
         # only monitors that read a plan entry that failed can fail (shield.plan): the entries
         # before f held; f and the later ones are evaluated to know which
         first = plan.index(f)  # type: ignore[arg-type]
-        bad = {first}
+        why[first] = raised
         for i in range(first + 1, len(plan)):
             try:
                 if not plan[i](env):
-                    bad.add(i)
-            except Exception:
-                bad.add(i)
+                    why[i] = None
+            except Exception as e:
+                why[i] = e
+        bad = set(why)
         covers = self._covers[key][0]
         failed: list[tuple[Monitor, str, Exception | None]] = []
         for (m, fn), cover in zip(pairs, covers):
             if cover.isdisjoint(bad):
+                continue
+            if not m.PLAN_BY_MEANING and len(cover) == 1:  # its check is a plan entry: its outcome
+                e = why[next(iter(cover))]
+                failed.append((m, VIOLATED if e is None else MISSING if isinstance(e, MissingTermError)
+                               else ERROR, e))
                 continue
             try:
                 if fn(env):
@@ -243,7 +251,7 @@ class Shield:
         repairs: dict[str, list[float]] = {}
         key = action_key(action)
         covers, entry_reads = self._covers[key]
-        fns = {id(m): fn for m, fn in pairs}
+        fns: dict[int, Fn] | None = None
         for _ in range(self.max_repair_rounds):
             verified = None  # the monitor whose repair search checked the final action
             changed_fields: set[str] = set()
@@ -251,7 +259,9 @@ class Shield:
                 if repaired is not renv.action:
                     renv = env_like(renv, state, repaired, self.registry)
                 if repaired is not action:
-                    try:  # an earlier repair of this round may already satisfy it
+                    if fns is None:
+                        fns = {id(p): fn for p, fn in pairs}
+                    try:  # an earlier repair may already satisfy it
                         if fns[id(m)](renv):
                             continue
                     except Exception:

@@ -30,6 +30,9 @@ from shield.report import Reader, compile_readers, read
 from shield.state import LabState
 
 
+_repair_action: Any = None
+
+
 def post_updates(tag: ActionTag, equipment: str | None = None, zone: str | None = None) -> list[Update]:
     """The required updates of an action with this tag, device and target zone (the step it
     completes is left out: an action is not credited with its own step)."""
@@ -169,9 +172,10 @@ class Monitor:
         the caller's env over (state, action), whose resolved roles the search reuses."""
         if not self.REPAIR_FIELDS:
             return None
-        from shield.repair import repair_action
-
-        return repair_action(self, action, state, registry, env)
+        global _repair_action
+        if _repair_action is None:  # shield.repair imports this module: bound on first use
+            from shield.repair import repair_action as _repair_action
+        return _repair_action(self, action, state, registry, env)
 
     def repair_plan(self, key: tuple[ActionTag, str | None, str | None]) -> Any:
         """The compiled repair of `meaning(*key)` (`shield.repair.RepairPlan`, cached)."""
