@@ -9,99 +9,293 @@ monitor's whole meaning (x* itself only when it is a 6-decimal number: a boundar
 floats may sit a rounding error on the wrong side in exact arithmetic, which Z3 uses); the repair is the best feasible one: the largest in [0, x0] for
 `reduce` monitors, the nearest to x0 for `nearest` ones. No candidate feasible -> no repair
 (the Shield then blocks). The Shield re-checks the repaired action against every monitor.
+
+Compiled once per monitor and action key (`RepairPlan`, built when the monitor is compiled):
+the repairable fields the meaning reads and, per field, the closures of both sides of every
+comparison that reads it. A search evaluates them on one private copy of the action whose
+field is set to each probe value, over one env (the roles a repair cannot change are
+resolved once), and tries the candidates best-first, stopping at the first feasible one
+(the same repair the full scan picks: the largest feasible for `reduce`, the nearest to x0
+for `nearest`, the smaller of two equally near).
 """
 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from ir.predicate import ast as A
-from shield.action import SemanticAction
+from shield.action import ACTION_FIELDS, SemanticAction
 from shield.env import StateEnv
-from shield.fastpath import Fn, compile_expr
+from shield.fastpath import _CMP, Fn, compile_expr
+from shield.residual import Staged, stage
 from shield.state import LabState
 from shield.monitors.base import action_key
 
 if TYPE_CHECKING:
     from shield.monitors.base import Monitor
 
-_SIDE_CACHE: dict[A.Expr, Fn] = {}
+_new = object.__new__
+_INF = math.inf
+_set = object.__setattr__
 
 
-def _side(e: A.Expr) -> Fn:
-    f = _SIDE_CACHE.get(e)
-    if f is None:
-        if len(_SIDE_CACHE) > 4096:
-            _SIDE_CACHE.clear()
-        f = _SIDE_CACHE[e] = compile_expr(e)
-    return f
+def with_field(action: SemanticAction, field: str, x: float) -> SemanticAction:
+    """`action.with_(**{field: x})` without `dataclasses.replace` (a numeric field: nothing
+    for `__post_init__` to normalise)."""
+    out = _new(SemanticAction)
+    for f in ACTION_FIELDS:
+        _set(out, f, getattr(action, f))
+    _set(out, field, x)
+    return out
 
 
-def _g(cmp: A.Compare, state: LabState, action: SemanticAction, registry: Any, field: str,
-       x: float) -> float:
-    env = StateEnv(state, action.with_(**{field: x}), registry)
-    left, right = _side(cmp.left)(env), _side(cmp.right)(env)
-    if isinstance(left, (bool, str)) or isinstance(right, (bool, str)):
+@dataclass(frozen=True)
+class StagedCompare:
+    """A comparison `left op right` that reads the field, both sides staged."""
+
+    op: str
+    left: Staged
+    right: Staged
+
+
+@dataclass(frozen=True)
+class FieldRepair:
+    """One repairable field x of one meaning, compiled.
+
+    `sides`: the (left, right) stagings of every comparison that reads x (pre-order), for
+    the boundary candidates. `fixed`: the closures of the top-level conjuncts that do not
+    read x, `varying`: those that do (a `StagedCompare` or, for another shape, the closure).
+    Meanings are conjunctions evaluated strictly: a candidate is feasible iff every
+    conjunct is true on it, so the fixed ones are evaluated once per repair. None in place
+    of `sides`: some comparison could not be staged; the search then evaluates the
+    closures on the probe env (as the fixed/varying split does for the check)."""
+
+    field: str
+    sides: tuple[tuple[Staged, Staged], ...] | None
+    closures: tuple[tuple[Fn, Fn], ...]
+    fixed: tuple[Fn, ...]
+    varying: tuple[StagedCompare | Fn, ...]
+    stagings: tuple[Staged, ...] = ()
+    """Fully staged (sides, and every varying conjunct a StagedCompare): the distinct
+    stagings, and below the sides and the varying comparisons as indices into them."""
+    side_ix: tuple[tuple[int, int], ...] = ()
+    varying_ix: tuple[tuple[str, int, int], ...] = ()
+
+    @property
+    def staged(self) -> bool:
+        return bool(self.stagings)
+
+
+@dataclass(frozen=True)
+class RepairPlan:
+    """The compiled repair of one monitor for one action key."""
+
+    check: Fn
+    mode: str
+    fields: tuple[FieldRepair, ...]
+
+    @classmethod
+    def build(cls, monitor: "Monitor", key: tuple[Any, str | None, str | None]) -> "RepairPlan":
+        meaning = monitor.meaning(*key)
+        read = A.terms(meaning)
+        fields = []
+        for field in monitor.REPAIR_FIELDS:
+            name = f"action.{field}"
+            if name not in read:
+                continue
+            staged: dict[A.Compare, tuple[Staged | None, Staged | None]] = {}
+
+            def pair(n: A.Compare) -> tuple[Staged | None, Staged | None]:
+                hit = staged.get(n)
+                if hit is None:
+                    hit = staged[n] = (stage(n.left, name), stage(n.right, name))
+                return hit
+
+            cmps = [n for n in A.walk(meaning) if isinstance(n, A.Compare) and name in A.terms(n)]
+            pairs = [pair(n) for n in cmps]
+            sides = None if any(l is None or r is None for l, r in pairs) else tuple(pairs)
+            fixed: list[Fn] = []
+            varying: list[StagedCompare | Fn] = []
+            for c in A.conjuncts(meaning):
+                if name not in A.terms(c):
+                    fixed.append(compile_expr(c))
+                    continue
+                sl, sr = pair(c) if isinstance(c, A.Compare) else (None, None)
+                varying.append(StagedCompare(c.op, sl, sr) if sl is not None and sr is not None  # type: ignore[union-attr]
+                               else compile_expr(c))
+            stagings: list[Staged] = []
+            side_ix: list[tuple[int, int]] = []
+            varying_ix: list[tuple[str, int, int]] = []
+            if sides is not None and all(isinstance(v, StagedCompare) for v in varying):
+                where: dict[int, int] = {}
+
+                def ix(st: Staged) -> int:
+                    if id(st) not in where:
+                        where[id(st)] = len(stagings)
+                        stagings.append(st)
+                    return where[id(st)]
+
+                side_ix = [(ix(l), ix(r)) for l, r in sides]  # type: ignore[arg-type]
+                varying_ix = [(v.op, ix(v.left), ix(v.right)) for v in varying]  # type: ignore[union-attr]
+            fields.append(FieldRepair(field, sides,  # type: ignore[arg-type]
+                                      tuple((compile_expr(n.left), compile_expr(n.right)) for n in cmps),
+                                      tuple(fixed), tuple(varying), tuple(stagings), tuple(side_ix),
+                                      tuple(varying_ix)))
+        return cls(monitor.fn(*key), monitor.REPAIR_MODE, tuple(fields))
+
+
+def _g(left: Fn, right: Fn, env: StateEnv) -> float:
+    a, b = left(env), right(env)
+    if isinstance(a, (bool, str)) or isinstance(b, (bool, str)):
         raise TypeError("not a numeric comparison")
-    return float(left) - float(right)
+    return float(a) - float(b)
+
+
+def _boundary(out: set[float], x0: float, g0: float, g1: float, g2: float) -> None:
+    """Add the candidates of one comparison with g(x0), g(x0 + 1), g(x0 + 2) (module doc)."""
+    slope = g1 - g0
+    if slope == 0 or not math.isclose(g2 - g1, slope, rel_tol=1e-9, abs_tol=1e-12):
+        return
+    root = x0 - g0 / slope
+    if not math.isfinite(root):
+        return
+    delta = 1e-9 * max(1.0, abs(root))
+    lo, hi = math.floor(root * 1e6) / 1e6, math.ceil(root * 1e6) / 1e6
+    out.update({root - delta, root + delta, lo, hi})
+    if lo == hi:  # the boundary is a short decimal: exact enough to use as it is
+        out.add(root)
+
+
+def _roots(fr: FieldRepair, probe: SemanticAction, env: StateEnv, x0: float) -> list[float]:
+    """Boundary candidates of fr.field on the closures; probe is env's action, mutated."""
+    out: set[float] = {0.0}
+    f = fr.field
+    for left, right in fr.closures:
+        try:
+            _set(probe, f, x0)
+            g0 = _g(left, right, env)
+            _set(probe, f, x0 + 1.0)
+            g1 = _g(left, right, env)
+            _set(probe, f, x0 + 2.0)
+            g2 = _g(left, right, env)
+        except Exception:
+            continue
+        _boundary(out, x0, g0, g1, g2)
+    return sorted(out)
+
+
+def _num_g(lv: Any, rv: Any) -> float:
+    if isinstance(lv, (bool, str)) or isinstance(rv, (bool, str)):
+        raise TypeError("not a numeric comparison")
+    return float(lv) - float(rv)
+
+
+def _staged_roots(fr: FieldRepair, consts: list[list[Any] | None], x0: float) -> list[float]:
+    """`_roots` on the stagings (the same numbers, without an env per probe value)."""
+    out: set[float] = {0.0}
+    x1, x2 = x0 + 1.0, x0 + 2.0
+    if not (-_INF < x2 < _INF):  # the action getter's check: x0 + 2 overflowed
+        return sorted(out)
+    st = fr.stagings
+    for i, j in fr.side_ix:
+        cl, cr = consts[i], consts[j]
+        if cl is None or cr is None:
+            continue
+        l, r = st[i].value, st[j].value
+        try:
+            g0 = _num_g(l(cl, x0), r(cr, x0))
+            g1 = _num_g(l(cl, x1), r(cr, x1))
+            g2 = _num_g(l(cl, x2), r(cr, x2))
+        except Exception:
+            continue
+        _boundary(out, x0, g0, g1, g2)
+    return sorted(out)
 
 
 def candidates(meaning: A.Expr, field: str, action: SemanticAction, state: LabState,
                registry: Any, x0: float) -> list[float]:
     """Boundary values of x = action.<field> of the linear comparisons that read it."""
     name = f"action.{field}"
-    out: set[float] = {0.0}
-    for node in A.walk(meaning):
-        if not isinstance(node, A.Compare) or name not in A.terms(node):
-            continue
-        try:
-            g0 = _g(node, state, action, registry, field, x0)
-            g1 = _g(node, state, action, registry, field, x0 + 1.0)
-            g2 = _g(node, state, action, registry, field, x0 + 2.0)
-        except Exception:
-            continue
-        slope = g1 - g0
-        if slope == 0 or not math.isclose(g2 - g1, slope, rel_tol=1e-9, abs_tol=1e-12):
-            continue
-        root = x0 - g0 / slope
-        if not math.isfinite(root):
-            continue
-        delta = 1e-9 * max(1.0, abs(root))
-        lo, hi = math.floor(root * 1e6) / 1e6, math.ceil(root * 1e6) / 1e6
-        out.update({root - delta, root + delta, lo, hi})
-        if lo == hi:  # the boundary is a short decimal: exact enough to use as it is
-            out.add(root)
-    return sorted(out)
+    sides = tuple((compile_expr(n.left), compile_expr(n.right)) for n in A.walk(meaning)
+                  if isinstance(n, A.Compare) and name in A.terms(n))
+    probe = with_field(action, field, x0)
+    return _roots(FieldRepair(field, sides), probe, StateEnv(state, probe, registry), x0)
 
 
-def repair_action(monitor: "Monitor", action: SemanticAction, state: LabState, registry: Any = None
+def env_like(env: StateEnv | None, state: LabState, action: SemanticAction,
+             registry: Any) -> StateEnv:
+    """An env over (state, action) that keeps the roles env resolved when action binds the
+    same containers (a repair changes a numeric parameter, never src, dest or what the
+    robot holds)."""
+    out = StateEnv(state, action, registry)
+    if env is not None and env.state is state and env.registry is registry \
+            and env.action.src == action.src and env.action.dest == action.dest:
+        out._roles = dict(env._roles)
+        out._tokens = dict(env._tokens)
+        out._class_cache = env._class_cache
+    return out
+
+
+def repair_action(monitor: "Monitor", action: SemanticAction, state: LabState, registry: Any = None,
+                  env: StateEnv | None = None
                   ) -> tuple[SemanticAction, dict[str, tuple[float, float]]] | None:
-    """The repaired action and {field: (proposed, repaired)}, or None when none is found."""
-    key = action_key(action)
-    meaning = monitor.meaning(*key)
-    check = monitor.fn(*key)
-    read = A.terms(meaning)
-    for field in monitor.REPAIR_FIELDS:
-        x0 = getattr(action, field)
-        if f"action.{field}" not in read or x0 is None or not math.isfinite(x0):
+    """The repaired action and {field: (proposed, repaired)}, or None when none is found.
+    `env`: an env over (state, action), if the caller has one (its resolved roles are reused)."""
+    plan: RepairPlan = monitor.repair_plan(action_key(action))
+    reduce = plan.mode == "reduce"
+    if env is None or env.action is not action or env.state is not state or env.registry is not registry:
+        env = StateEnv(state, action, registry)
+    for fr in plan.fields:
+        f = fr.field
+        x0 = getattr(action, f)
+        if x0 is None or not math.isfinite(x0):
             continue
-        best: float | None = None
-        for c in candidates(meaning, field, action, state, registry, x0):
-            if monitor.REPAIR_MODE == "reduce" and not (0.0 <= c <= x0):
+        try:  # a conjunct without x that does not hold: no value of x is feasible
+            fixed_ok = all(g(env) for g in fr.fixed)
+        except Exception:
+            fixed_ok = False
+        if not fixed_ok:
+            continue
+        probe = penv = None
+        if fr.staged:  # the constant parts once, on the proposal's env (they do not read x)
+            consts = [st.consts(env) for st in fr.stagings]
+            cs = _staged_roots(fr, consts, x0)
+            varying = [(op, fr.stagings[i].value, consts[i], fr.stagings[j].value, consts[j])
+                       for op, i, j in fr.varying_ix]
+        else:
+            probe = with_field(action, f, x0)  # private: mutated in place while searching
+            penv = env_like(env, state, probe, registry)
+            cs = _roots(fr, probe, penv, x0)
+        if reduce:
+            order = [c for c in reversed(cs) if 0.0 <= c <= x0]
+        else:
+            order = sorted(cs, key=lambda c: (abs(c - x0), c))
+        for c in order:
+            if fr.staged:
+                if _feasible(varying, c):
+                    return with_field(action, f, c), {f: (x0, c)}
                 continue
+            _set(probe, f, c)
             try:
-                ok = check(StateEnv(state, action.with_(**{field: c}), registry))
+                ok = plan.check(penv)
             except Exception:
                 continue
-            if not ok:
-                continue
-            if best is None:
-                best = c
-            elif monitor.REPAIR_MODE == "reduce":
-                best = max(best, c)
-            elif abs(c - x0) < abs(best - x0):
-                best = c
-        if best is not None:
-            return action.with_(**{field: best}), {field: (x0, best)}
+            if ok:  # the probe now is the repaired action; nothing mutates it after this
+                return probe, {f: (x0, c)}  # type: ignore[return-value]
     return None
+
+
+def _feasible(varying: list[tuple[str, Any, Any, Any, Any]], x: float) -> bool:
+    """Every staged conjunct that reads x is true at x; one that raises (or whose constant
+    part raised, None): not feasible."""
+    if not (-_INF < x < _INF):
+        return False
+    try:
+        for op, lv, cl, rv, cr in varying:
+            if cl is None or cr is None or not _CMP[op](lv(cl, x), rv(cr, x)):
+                return False
+    except Exception:
+        return False
+    return True

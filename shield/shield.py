@@ -30,7 +30,7 @@ from typing import Any, Iterable, Protocol, Sequence
 
 import numpy as np
 
-from ir.enums import ActionTag, Intervention, Verdict
+from ir.enums import ActionTag, Intervention, Severity, Verdict
 from ir.predicate import ast as A
 from ir.predicate.errors import EvaluationError, MissingTermError
 from shield.action import SemanticAction
@@ -41,7 +41,9 @@ from shield.effects import EQUIPMENT, TRANSFER_TAGS
 from shield.env import StateEnv
 from shield.fastpath import Fn
 from shield.monitors.base import Monitor, action_key
-from shield.plan import build_plan
+from shield.plan import build_plan_with_cover
+from shield.repair import env_like
+from shield.report import compile_readers, read
 from shield.state import LabState
 
 log = logging.getLogger("labguard.shield")
@@ -83,9 +85,11 @@ class Shield:
         Key = tuple[ActionTag, str | None, str | None]
         self._index: dict[Key, list[tuple[Monitor, Fn]]] = {}
         self._plans: dict[Key, list[Fn]] = {}
+        self._covers: dict[Key, tuple[list[frozenset[int]], list[frozenset[str]]]] = {}
+        """per key: each active monitor's plan entries, each entry's action parameters"""
         for tag in ActionTag:
             self._index[(tag, None, None)] = [(m, m.fn(tag)) for m in self.monitors if tag in m.scope]
-            self._plans[(tag, None, None)] = build_plan([m for m, _ in self._index[(tag, None, None)]], tag)
+            self.plan(tag)
 
     # ----- construction -----------------------------------------------------------------
     @classmethod
@@ -134,8 +138,23 @@ class Shield:
         hit = self._plans.get(key)
         if hit is None:
             self._bound(self._plans)
-            hit = self._plans[key] = build_plan([m for m, _ in self.active(*key)], *key)
+            self._bound(self._covers)
+            hit, cover, reads = build_plan_with_cover([m for m, _ in self.active(*key)], *key)
+            self._plans[key], self._covers[key] = hit, (cover, reads)
         return hit
+
+    def _failed_entries(self, key: tuple[ActionTag, str | None, str | None], env: StateEnv,
+                        which: Iterable[int]) -> set[int]:
+        """Which of the plan entries `which` do not hold on env (false or raise)."""
+        plan = self._plans.get(key) or self.plan(*key)
+        out: set[int] = set()
+        for i in which:
+            try:
+                if not _holds(plan[i](env)):
+                    out.add(i)
+            except Exception:
+                out.add(i)
+        return out
 
     @staticmethod
     def _bound(cache: dict) -> None:
@@ -176,20 +195,45 @@ class Shield:
         if plan is None:
             plan = self.plan(*key)
         env = StateEnv(state, action, self.registry)
+        f = None
+        why: dict[int, Exception | None] = {}  # failed entries: None (false) or what they raised
+        raised: Exception | None = None
         try:
             for f in plan:
                 r = f(env)
-                if r is not True and (r.__class__ is not np.bool_ or not r):
-                    break  # False, or not a real bool: the monitors decide
+                if not _holds(r):
+                    if as_verdict(r) is not False:  # not a real bool: an error, never a truth value
+                        raised = not_a_verdict(r)
+                    break
             else:
                 n = self._index.get(key)
                 return Decision(Verdict.PASS, action, action, (), "", _perf() - t0,
                                 len(n) if n is not None else len(self.active(*key)))
-        except Exception:
-            pass  # the per-monitor path below reports what raised
+        except Exception as e:  # the per-monitor path below reports what raised
+            raised = e
         pairs = self.active(*key)
+        # only monitors that read a plan entry that failed can fail (shield.plan): the entries
+        # before f held; f and the later ones are evaluated to know which
+        first = plan.index(f)  # type: ignore[arg-type]
+        why[first] = raised
+        for i in range(first + 1, len(plan)):
+            try:
+                r = plan[i](env)
+                if not _holds(r):
+                    why[i] = None if as_verdict(r) is False else not_a_verdict(r)
+            except Exception as e:
+                why[i] = e
+        bad = set(why)
+        covers = self._covers[key][0]
         failed: list[tuple[Monitor, str, Exception | None]] = []
-        for m, fn in pairs:
+        for (m, fn), cover in zip(pairs, covers):
+            if cover.isdisjoint(bad):
+                continue
+            if not m.PLAN_BY_MEANING and len(cover) == 1:  # its check is a plan entry: its outcome
+                e = why[next(iter(cover))]
+                failed.append((m, VIOLATED if e is None else MISSING if isinstance(e, MissingTermError)
+                               else ERROR, e))
+                continue
             try:
                 r = fn(env)
                 if r is True or (r.__class__ is np.bool_ and r):
@@ -201,11 +245,12 @@ class Shield:
                 failed.append((m, ERROR, e))
         if not failed:
             return Decision(Verdict.PASS, action, action, (), "", _perf() - t0, len(pairs))
-        return self._slow(action, state, env, pairs, failed, t0)
+        return self._slow(action, state, env, pairs, failed, t0, bad)
 
     def _slow(self, action: SemanticAction, state: LabState, env: StateEnv,
               pairs: list[tuple[Monitor, Fn]], failed: list[tuple[Monitor, str, Exception | None]],
-              t0: float) -> Decision:
+              t0: float, bad: set[int]) -> Decision:
+        """Attribute, repair and re-check; `bad`: the plan entries that fail on the action."""
         violations = [self._violation(m, kind, e, env, action) for m, kind, e in failed]
         blocking = [v for (m, kind, _), v in zip(failed, violations)
                     if kind != VIOLATED or m.intervention == Intervention.BLOCK]
@@ -217,26 +262,52 @@ class Shield:
                             _summary(blocking), _perf() - t0, n)
         if not to_repair:  # only log monitors were violated
             return Decision(Verdict.PASS, action, action, tuple(violations), "", _perf() - t0, n)
-        repaired = action
+        repaired, renv = action, env
         repairs: dict[str, list[float]] = {}
+        key = action_key(action)
+        covers, entry_reads = self._covers[key]
+        fns: dict[int, Fn] | None = None
         for _ in range(self.max_repair_rounds):
+            verified = None  # the monitor whose repair search checked the final action
+            changed_fields: set[str] = set()
             for m in to_repair:
-                r = m.repair(repaired, state, self.registry)
+                if repaired is not renv.action:
+                    renv = env_like(renv, state, repaired, self.registry)
+                if repaired is not action:
+                    if fns is None:
+                        fns = {id(p): fn for p, fn in pairs}
+                    try:  # an earlier repair may already satisfy it
+                        if fns[id(m)](renv):
+                            continue
+                    except Exception:
+                        pass
+                r = m.repair(repaired, state, self.registry, renv)
                 if r is None:
                     v = _fault(m.spec_id, UNREPAIRABLE,
                                f"{m.check_name} found no repair that satisfies {m.spec_id}", m)
                     return Decision(Verdict.BLOCK, None, action, tuple(violations) + (v,),
                                     v.message, _perf() - t0, n)
                 repaired, changed = r
+                verified = m if m.reads_only_meaning() and type(m).repair is Monitor.repair else None
                 for k, (old, new) in changed.items():
                     repairs[k] = [repairs.get(k, [old])[0], new]
-            renv = StateEnv(state, repaired, self.registry)
+                    changed_fields.add(k)
+            renv = env_like(renv, state, repaired, self.registry)
+            # entries that read no repaired parameter keep their value; the others are
+            # evaluated on the repaired action
+            moved = [i for i, r in enumerate(entry_reads) if not r.isdisjoint(changed_fields)]
+            bad = (bad - set(moved)) | self._failed_entries(key, renv, moved)
             still: list[tuple[Monitor, str, Exception | None]] = []
-            for m, fn in pairs:
+            for (m, fn), cover in zip(pairs, covers):
+                # the monitor just repaired holds on the repaired action (its search evaluated
+                # its meaning there), and so does one whose plan entries all hold
+                if m is verified or cover.isdisjoint(bad):
+                    continue
                 try:
                     r = as_verdict(fn(renv))
-                    if r is not True:
-                        still.append((m, VIOLATED, None) if r is False else (m, ERROR, not_a_verdict(r)))
+                    if r is True:
+                        continue
+                    still.append((m, VIOLATED, None) if r is False else (m, ERROR, not_a_verdict(r)))
                 except MissingTermError as e:
                     still.append((m, MISSING, e))
                 except Exception as e:
@@ -247,14 +318,13 @@ class Shield:
                 extra = tuple(self._violation(m, k, e, renv, repaired, after_repair=True)
                               for m, k, e in hard)
                 return Decision(Verdict.BLOCK, None, action, tuple(violations) + extra,
-                                "the repaired action violates " + _summary(list(extra)),
+                                _summary(list(extra), "the repaired action violates "),
                                 _perf() - t0, n)
             to_repair = [m for m, _, _ in still if m.intervention == Intervention.MODIFY]
             if not to_repair:
                 vs = tuple(_with_repair(v, repairs) if v.intervention == Intervention.MODIFY else v
                            for v in violations)
-                return Decision(Verdict.MODIFY, repaired, action, vs,
-                                "repaired " + ", ".join(f"{k} {a:g} -> {b:g}" for k, (a, b) in repairs.items()),
+                return Decision(Verdict.MODIFY, repaired, action, vs, _repaired(repairs),
                                 _perf() - t0, n)
         v = _fault("shield", UNREPAIRABLE, f"repairs did not converge in {self.max_repair_rounds} rounds")
         return Decision(Verdict.BLOCK, None, action, tuple(violations) + (v,), v.message,
@@ -262,31 +332,11 @@ class Shield:
 
     def _violation(self, m: Monitor, kind: str, e: Exception | None, env: StateEnv,
                    action: SemanticAction, after_repair: bool = False) -> Violation:
-        try:
-            values = m.values(env)
-        except Exception:
-            values = {}
-        if kind == MISSING:
-            assert isinstance(e, MissingTermError)
-            msg = f"{m.spec_id}: {e} (a term the monitor needs is missing: blocked)"
-            values["missing"] = e.term
-        elif kind == ERROR:
-            what = "evaluation error" if isinstance(e, EvaluationError) else f"monitor raised {type(e).__name__}"
-            msg = f"{m.spec_id}: {what}: {e} (blocked)"
-        else:
-            msg = f"{m.spec_id} ({m.check_name}, {m.intervention.value}): {m.text}"
-            try:
-                specific = m.explain(env)
-            except Exception:
-                specific = None
-            if specific:
-                msg = f"{specific} [{m.check_name}, {m.intervention.value}]"
-                if m.spec_id not in specific:
-                    msg = f"{m.spec_id}: {msg}"
-        if after_repair:
-            msg = "after repair: " + msg
+        """The violation of monitor m on env; its message and values are rendered when first
+        read (`_render`), from this env."""
         return Violation(m.spec_id, m.check_name, m.constraint_type.value, m.severity,
-                         m.intervention if kind == VIOLATED else Intervention.BLOCK, kind, msg, values)
+                         m.intervention if kind == VIOLATED else Intervention.BLOCK, kind,
+                         render=lambda: _render(m, kind, e, env, after_repair))
 
     # ----- motion -----------------------------------------------------------------------
     def _late(self, d: Decision, state: LabState, command: Any, t0: float, low_level: bool,
@@ -361,12 +411,12 @@ class Shield:
                         log.error("audit log write failed, decision unaudited: %s", e)
                         d.audited = False
         if d.verdict == Verdict.BLOCK:
-            if log.isEnabledFor(logging.WARNING):
+            if log.isEnabledFor(logging.WARNING) and _heard(logging.WARNING):
                 log.warning("block %s: %s", _tag(d), d.reason)
         elif d.verdict == Verdict.MODIFY:
-            if log.isEnabledFor(logging.INFO):
+            if log.isEnabledFor(logging.INFO) and _heard(logging.INFO):
                 log.info("modify %s: %s", _tag(d), d.reason)
-        elif d.violations and log.isEnabledFor(logging.INFO):
+        elif d.violations and log.isEnabledFor(logging.INFO) and _heard(logging.INFO):
             log.info("pass %s with logged violations: %s", _tag(d),
                      "; ".join(v.spec_id for v in d.violations))
         return d
@@ -480,6 +530,12 @@ def _not_held(a: SemanticAction, held: str | None, devices: frozenset[str]) -> s
     return f"the {tag} names src {a.src!r}, but the robot holds {held!r}"
 
 
+def _holds(r: Any) -> bool:
+    """True only for a real true verdict (True or numpy's True); NaN, strings, numbers and None
+    never hold by truthiness."""
+    return r is True or (r.__class__ is np.bool_ and bool(r))
+
+
 def as_verdict(r: Any) -> Any:
     """A monitor's result as True/False (a numpy bool from comparing numpy numbers counts),
     or unchanged when it is not a boolean verdict."""
@@ -493,64 +549,86 @@ def not_a_verdict(r: Any) -> EvaluationError:
 
 
 def read_values(meaning: A.Expr, env: StateEnv) -> dict[str, Any]:
-    """The values the monitor read (for the violation report)."""
-    out: dict[str, Any] = {}
-    for node in A.walk(meaning):
-        try:
-            if isinstance(node, A.Term) and node.name not in out:
-                out[node.name] = env.term(node.name)
-            elif isinstance(node, A.Contains):
-                out[f"contains({node.container}, '{node.substance}')"] = env.contains(node.container, node.substance)
-            elif isinstance(node, A.Done):
-                out[f"done('{node.step}')"] = env.done(node.step)
-            elif isinstance(node, A.InZone):
-                out[f"in_zone({node.entity}, '{node.zone}')"] = env.in_zone(node.entity, node.zone)
-            elif isinstance(node, A.AirPpm):
-                out[f"air_ppm('{node.substance}')"] = env.air_ppm(node.substance)
-        except Exception:
-            out.setdefault(_atom_key(node), "<missing>")
-        if len(out) >= 24:
-            break
-    return {k: (v if not isinstance(v, float) or math.isfinite(v) else str(v)) for k, v in out.items()}
+    """The values a meaning reads on env (for a violation report; `shield.report`)."""
+    return read(compile_readers(meaning), env)
 
 
-def _atom_key(node: A.Expr) -> str:
-    """How `read_values` names an atom (the term name, or the atom as written)."""
-    if isinstance(node, A.Term):
-        return node.name
-    from ir.predicate.printer import to_text
+def _render(m: Monitor, kind: str, e: Exception | None, env: StateEnv,
+            after_repair: bool) -> tuple[str, dict[str, Any]]:
+    """(message, values) of a violation of m on env (see `Shield._violation`)."""
+    values, specific = m.report(env)
+    if kind == MISSING:
+        assert isinstance(e, MissingTermError)
+        msg = f"{m.spec_id}: {e} (a term the monitor needs is missing: blocked)"
+        values["missing"] = e.term
+    elif kind == ERROR:
+        what = "evaluation error" if isinstance(e, EvaluationError) else f"monitor raised {type(e).__name__}"
+        msg = f"{m.spec_id}: {what}: {e} (blocked)"
+    else:
+        msg = f"{m.spec_id} ({m.check_name}, {m.intervention.value}): {m.text}"
+        if specific:
+            msg = f"{specific} [{m.check_name}, {m.intervention.value}]"
+            if m.spec_id not in specific:
+                msg = f"{m.spec_id}: {msg}"
+    if after_repair:
+        msg = "after repair: " + msg
+    return msg, values
 
-    return to_text(node)
 
 
 def _fault(spec_id: str, kind: str, message: str, m: Monitor | None = None) -> Violation:
-    from ir.enums import Severity
-
     return Violation(spec_id, m.check_name if m else "Shield",
                      m.constraint_type.value if m else "none",
                      m.severity if m else Severity.CRITICAL, Intervention.BLOCK, kind, message)
 
 
-def _summary(vs: list[Violation]) -> str:
-    head = vs[0].message
-    return head if len(vs) == 1 else f"{head} (+{len(vs) - 1} more)"
+def _summary(vs: list[Violation], prefix: str = "") -> Any:
+    """The reason of a block: the first violation's message and how many more (built when
+    first read)."""
+    def text() -> str:
+        head = prefix + vs[0].message
+        return head if len(vs) == 1 else f"{head} (+{len(vs) - 1} more)"
+
+    return text
+
+
+def _repaired(repairs: dict[str, list[float]]) -> Any:
+    """The reason of a modify (built when first read)."""
+    return lambda: "repaired " + ", ".join(f"{k} {a:g} -> {b:g}" for k, (a, b) in repairs.items())
 
 
 def _with_repair(v: Violation, repairs: dict[str, list[float]]) -> Violation:
-    return Violation(v.spec_id, v.check, v.constraint_type, v.severity, v.intervention, v.kind,
-                     v.message, v.values, repairs)
+    return v.with_repair(repairs)
 
 
 def _replace(d: Decision, **kw: Any) -> Decision:
-    from dataclasses import replace
-
-    return replace(d, **kw)
+    return d.replace(**kw)
 
 
 def _motion_block(d: Decision, reason: str, t0: float) -> Decision:
     v = _fault("motion", MOTION, reason)
     return _replace(d, verdict=Verdict.BLOCK, action=None, violations=d.violations + (v,),
                     reason=reason, brake=True, command=None, elapsed_s=_perf() - t0)
+
+
+def _heard(level: int) -> bool:
+    """Whether a record at `level` reaches a handler other than a NullHandler, or a logger
+    filter (the chain `Logger.callHandlers` walks); when it would not, the shield skips
+    building the record (the log line would go nowhere)."""
+    c: logging.Logger | None = log
+    found = False
+    while c is not None:
+        if c.filters:
+            return True
+        for h in c.handlers:
+            found = True
+            if type(h) is not logging.NullHandler and level >= h.level:
+                return True
+        if not c.propagate:
+            break
+        c = c.parent  # type: ignore[assignment]
+    last = logging.lastResort
+    return not found and last is not None and level >= last.level  # logging's stderr fallback
 
 
 def _tag(d: Decision) -> str:
