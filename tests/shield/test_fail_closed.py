@@ -359,3 +359,23 @@ def test_nan_set_by_code_still_blocks_where_read() -> None:
     st.containers["beaker_c"].volume_ml = math.nan
     d = Shield.from_jsonl(EX / "hcl_bleach.jsonl").filter(Act("pour", src="beaker_a", dest="beaker_c", volume_ml=5), st)
     assert d.verdict is Verdict.BLOCK
+
+
+@pytest.mark.parametrize("value", [float("nan"), "false", 1, None])
+def test_a_later_plan_entry_that_is_not_a_bool_blocks(value: Any) -> None:
+    """The fast path stops at the first failed entry and then evaluates the later ones to
+    know which monitors to check; the reaction monitor's outcome IS its entry's. A later
+    entry's non-bool result is an error there too, never read by truthiness (else the
+    reaction monitor would be skipped and the action pass)."""
+    sh = Shield.from_jsonl(EX / "hcl_bleach.jsonl", reaction_tracking=True)
+    st = LabState.load(EX / "lab_state.yaml")
+    a = Act("pour", src="beaker_a", dest="beaker_c", volume_ml=5)
+    key = (a.tag, None, None)
+    assert sh.filter(a, st).verdict is Verdict.PASS
+    m_chem = next(m for m in sh.monitors if m.PLAN_BY_MEANING)
+    m_reac = next(m for m in sh.monitors if not m.PLAN_BY_MEANING)
+    sh._index[key] = [(m_chem, lambda env: True), (m_reac, lambda env: True)]
+    sh._plans[key] = [lambda env: False, lambda env: value]
+    sh._covers[key] = ([frozenset({0}), frozenset({1})], [frozenset(), frozenset()])
+    d = sh.filter(a, st)
+    assert d.verdict is Verdict.BLOCK and "not a boolean verdict" in d.reason
