@@ -37,6 +37,7 @@ _TYPE_ABBR = {
     "spill_prevention": "sp", "container_capacity": "cc", "storage_constraint": "st",
     "workspace_zone": "wz", "force_limit": "fl",
 }
+GHS_LEAD_PATTERN = "ghs_lead"  # "<name> (Hxxx: statement). Pxxx: statement"
 _TAG_ORDER = {t.value: i for i, t in enumerate(ActionTag)}
 _FLIP = {"<": ">", "<=": ">=", ">": "<", ">=": "<=", "==": "==", "!=": "!="}
 
@@ -106,9 +107,10 @@ def _render(row: Row, pattern: tuple[str, str, frozenset[str]], i: int, j: int) 
     return _cap(text.format(**vals))
 
 
-def _patterns(row: Row) -> list[tuple[str, str, frozenset[str]]]:
+def _patterns(row: Row) -> list[tuple[int, tuple[str, str, frozenset[str]]]]:
+    """(index in PHRASINGS[template], pattern) of the patterns that fit the row."""
     pats = PHRASINGS[row.template or ""]
-    return [p for p in pats if p[1] != "fixneg" or row.op == "<="]
+    return [(k, p) for k, p in enumerate(pats) if p[1] != "fixneg" or row.op == "<="]
 
 
 def _ghs_lead(row: Row) -> str:
@@ -132,6 +134,7 @@ def seed_examples(row: Row, ctype: str, i: int, seed_id: str, styled: bool) -> I
     if row.template is None:
         expr = parse(row.predicate or "")
         texts = list(row.texts)
+        patterns: list[str | None] = [None] * len(texts)
         ctype_out = row.ctype or ctype
     else:
         expr = BY_ID[row.template].build(_slots(row))
@@ -140,9 +143,11 @@ def seed_examples(row: Row, ctype: str, i: int, seed_id: str, styled: bool) -> I
         pats = _patterns(row)
         start = i % len(pats)
         chosen = [pats[(start + j) % len(pats)] for j in range(PER_SEED)]
-        texts = [_render(row, p, i, j) for j, p in enumerate(chosen)]
+        texts = [_render(row, p, i, j) for j, (_, p) in enumerate(chosen)]
+        patterns = [f"{row.template}#{k}" for k, _ in chosen]
         if row.ghs is not None:
             texts[0] = _ghs_lead(row)
+            patterns[0] = GHS_LEAD_PATTERN
         ctype_out = ctype
     if len(texts) != PER_SEED or len(set(texts)) != PER_SEED:
         raise ValueError(f"seed {seed_id}: needs {PER_SEED} distinct texts, got {texts}")
@@ -154,7 +159,7 @@ def seed_examples(row: Row, ctype: str, i: int, seed_id: str, styled: bool) -> I
             "difficulty": _difficulty(row, j, j == 0 and row.ghs is not None), "text": text,
             "constraint_type": ctype_out, "substances": ordered_substances(expr), "scope": scope,
             "predicate": predicate, "severity": row.severity, "intervention": row.intervention,
-            "template": row.template, "ghs": list(row.ghs) if row.ghs else None,
+            "template": row.template, "ghs": list(row.ghs) if row.ghs else None, "pattern": patterns[j],
         }
 
 

@@ -1,7 +1,8 @@
 """Load LabGuard-Bench: one `Example` per line of bench/data/corpus.jsonl.
 
 An example is a labelled rule: its text, the gold spec fields (SPEC.md's JSON form), and
-bench metadata (seed, source family, difficulty, the predicate template of the gold label).
+bench metadata (seed, source family, difficulty, the predicate template of the gold label, and
+the sentence pattern of bench/seeds/phrasings.py the text was rendered from).
 """
 
 from __future__ import annotations
@@ -38,6 +39,7 @@ class Example(BaseModel):
     intervention: Intervention
     template: str | None = None
     ghs: list[str] | None = None
+    pattern: str | None = None  # "TEMPLATE#K" (K-th entry of PHRASINGS[TEMPLATE]), "ghs_lead", None: hand-written
 
     def to_spec(self) -> Spec:
         """The gold spec of this example."""
