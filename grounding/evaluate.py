@@ -1,5 +1,12 @@
 """`labguard eval grounding`: train per fold, ground the fold's test rules, score them, and
-report mean ± std over folds, per constraint type, in the paper's table layout."""
+report mean ± std over folds, per constraint type, in the paper's table layout.
+
+Splits: the corpus splits of `bench.splits` (random, source, chemistry: in-distribution;
+pattern: held-out phrasing families) and `documents` (train on the corpus plus the documents
+tier's train part, test on its test part, under the tier's lab signature). Beside every
+score the report gives the test-to-train similarity (`bench.skeleton.similarity_report`:
+nearest-neighbour TF-IDF cosine, share of test texts with a training sentence skeleton).
+A grounder may abstain (`grounding.base.Abstention`); abstentions are counted (Abstain)."""
 
 from __future__ import annotations
 
@@ -10,15 +17,20 @@ from functools import lru_cache
 from typing import Callable, Sequence
 
 from bench.corpus import Example, load_corpus
+from bench.splits import SPLITS as CORPUS_SPLITS
 from bench.splits import Fold, get_split
-from grounding.metrics import ExampleScore, aggregate, score_example
+from grounding.base import as_result
+from grounding.metrics import ExampleScore, Gold, aggregate, score_example
 from ir.spec import Spec
 
-TABLE_COLUMNS = ("type_acc", "substance_f1", "tag_f1", "pred_soft", "pred_em", "pred_equiv", "schema_valid",
-                 "compile_ready")
-COLUMN_TITLES = {"type_acc": "Type", "substance_f1": "Subst F1", "tag_f1": "Tag F1", "pred_soft": "Pred Soft",
-                 "pred_em": "Pred EM", "pred_equiv": "Pred Equiv", "schema_valid": "Schema Valid",
-                 "compile_ready": "Compile Ready"}
+SPLITS = (*CORPUS_SPLITS, "documents")
+IN_DISTRIBUTION = ("random", "source", "chemistry")
+TABLE_COLUMNS = ("type_acc", "substance_f1", "tag_f1", "severity_acc", "pred_soft", "pred_em", "pred_equiv",
+                 "unsafe", "abstain", "schema_valid", "compile_ready")
+COLUMN_TITLES = {"type_acc": "Type", "substance_f1": "Subst F1", "tag_f1": "Tag F1", "severity_acc": "Sev",
+                 "pred_soft": "Pred Soft", "pred_em": "Pred EM", "pred_equiv": "Pred Equiv", "unsafe": "Unsafe",
+                 "abstain": "Abstain", "schema_valid": "Schema Valid", "compile_ready": "Compile Ready"}
+SIMILARITY_TITLES = {"nn_mean": "NN cos", "skeleton_seen": "Skel seen"}
 
 
 @lru_cache(maxsize=20000)
@@ -26,6 +38,19 @@ def _relation(pred: str, gold: str) -> str:
     from smt import relation
 
     return relation(pred, gold)
+
+
+def _relation_under(signature: object | None) -> Callable[[str, str], str]:
+    """`smt.relation` under a lab signature (memoised per signature)."""
+    if signature is None:
+        return _relation
+    from smt import relation
+
+    @lru_cache(maxsize=20000)
+    def rel(pred: str, gold: str) -> str:
+        return relation(pred, gold, signature)  # type: ignore[arg-type]
+
+    return rel
 
 
 def _compile_check() -> Callable[[Spec], bool] | None:
@@ -63,36 +88,64 @@ class FoldResult:
     train_s: float
     ground_s: float
     scores: list[ExampleScore] = field(repr=False, default_factory=list)
+    similarity: dict = field(default_factory=dict)
 
 
-def run_fold(fold: Fold, build: Builder, compile_check: Callable[[Spec], bool] | None) -> FoldResult:
+def run_fold(fold: Fold, build: Builder, compile_check: Callable[[Spec], bool] | None,
+             signature: object | None = None, similarity: bool = True) -> FoldResult:
+    """Train on the fold, ground its test rules, score them (under `signature`, core if None).
+
+    Test items are corpus `Example`s or documents-tier `DocRule`s (gold predicate None =
+    not expressible). Grounder results may be Specs or abstentions (`grounding.base`)."""
+    from bench.skeleton import similarity_report
+
     t0 = time.perf_counter()
     grounder = build(fold.train)
     t1 = time.perf_counter()
     try:
-        preds = grounder.ground_batch([e.text for e in fold.test], [e.id for e in fold.test])  # type: ignore[attr-defined]
+        raw = grounder.ground_batch([e.text for e in fold.test], [e.id for e in fold.test])  # type: ignore[attr-defined]
+        if len(raw) != len(fold.test):
+            raise ValueError(f"ground_batch returned {len(raw)} results for {len(fold.test)} rules")
     except ValueError:  # one rule failed (e.g. an llm answer rejected): ground one by one
-        preds = [_ground_or_reject(grounder, e) for e in fold.test]
+        raw = [_ground_or_reject(grounder, e) for e in fold.test]
     t2 = time.perf_counter()
-    scores = [score_example(p, e.to_spec(), _relation, compile_check) for p, e in zip(preds, fold.test)]
-    return FoldResult(fold.name, len(fold.train), aggregate(scores), t1 - t0, t2 - t1, scores)
+    rel = _relation_under(signature)
+    scores = []
+    for r, e in zip(raw, fold.test):
+        try:
+            spec, reason = as_result(r)
+        except TypeError as err:
+            spec, reason = _rejected(e, str(err)), None
+        scores.append(score_example(spec, Gold.of(e), rel, compile_check, signature, reason))
+    sim = similarity_report([e.text for e in fold.test], [e.text for e in fold.train]) if similarity else {}
+    return FoldResult(fold.name, len(fold.train), aggregate(scores), t1 - t0, t2 - t1, scores, sim)
 
 
-def _ground_or_reject(grounder: object, e: Example) -> Spec:
-    """The grounder's spec, or a rejection placeholder that scores as invalid."""
+def _rejected(e: object, why: str) -> Spec:
+    """A placeholder for a rule the grounder failed on: it scores as invalid, never as an abstention."""
+    return Spec(id=getattr(e, "id"), text=getattr(e, "text"), constraint_type="equipment_check", substances=[],
+                scope=["move"], predicate=f"<rejected: {why[:80]}>", severity="low", intervention="log")
+
+
+def _ground_or_reject(grounder: object, e: Example) -> object:
+    """The grounder's result, or a rejection placeholder that scores as invalid."""
     try:
         return grounder.ground(e.text, e.id)  # type: ignore[attr-defined]
     except ValueError as err:
-        return Spec(id=e.id, text=e.text, constraint_type="equipment_check", substances=[], scope=["move"],
-                    predicate=f"<rejected: {str(err)[:80]}>", severity="low", intervention="log")
+        return _rejected(e, str(err))
 
 
 def summarize(results: list[FoldResult]) -> dict:
     """mean / std over folds of each column, plus per-type rows over the pooled test sets."""
     cols = [c for c in TABLE_COLUMNS if all(c in r.metrics for r in results)]
-    extra = ["severity_acc", "intervention_acc"]
+    extra = [c for c in ("intervention_acc", "abstain_expressible", "abstain_not_expressible", "substituted")
+             if all(c in r.metrics for r in results)]
     mean = {c: statistics.fmean(r.metrics[c] for r in results) for c in cols + extra}
     std = {c: (statistics.stdev(r.metrics[c] for r in results) if len(results) > 1 else 0.0) for c in cols + extra}
+    sim_keys = [k for k in (results[0].similarity if results else {}) if all(k in r.similarity for r in results)]
+    similarity = {k: round(statistics.fmean(r.similarity[k] for r in results), 3) for k in sim_keys}
+    counts = {k: sum(int(r.metrics.get(k, 0)) for r in results)
+              for k in ("n", "n_answered", "n_expressible", "n_abstained")}
     pooled = [s for r in results for s in r.scores]
     rel: dict[str, int] = {}
     for s in pooled:
@@ -104,10 +157,11 @@ def summarize(results: list[FoldResult]) -> dict:
     misses = [s for s in pooled if not s.pred_em]
     return {
         "columns": cols, "mean": mean, "std": std, "relations": rel, "per_type": per_type,
+        "similarity": similarity, "counts": counts,
         "em_misses": len(misses), "em_misses_equivalent": sum(s.relation == "equivalent" for s in misses),
         "folds": [{"name": r.name, "n_train": r.n_train, "n_test": r.metrics.get("n", 0), "train_s": round(r.train_s, 2),
                    "ground_s": round(r.ground_s, 2), **{c: r.metrics.get(c) for c in cols},
-                   "relations": r.metrics.get("relations")} for r in results],
+                   "relations": r.metrics.get("relations"), "similarity": r.similarity} for r in results],
     }
 
 
@@ -143,22 +197,76 @@ def builder(name: str, **opts: object) -> Builder:
     raise ValueError(f"unknown grounder {name!r}; expected regex, hybrid, seq2seq, seq2seq-greedy or llm")
 
 
+def documents_folds(examples: list[Example] | None = None) -> list[Fold]:
+    """One fold: train = the corpus + the documents tier's train rules that the core signature
+    expresses (every grounder can train on those), test = the tier's test part."""
+    from bench.documents import load_documents
+    from ir.predicate import PredicateError, parse
+
+    train: list[Example] = list(examples if examples is not None else load_corpus())
+    for r in load_documents("train"):
+        if r.predicate is None:
+            continue
+        try:
+            parse(r.predicate)
+        except PredicateError:
+            continue  # needs a lab term: not trainable by a core-signature grounder
+        train.append(r.to_example())
+    return [Fold("documents:test", tuple(train), tuple(load_documents("test")))]  # type: ignore[arg-type]
+
+
 def evaluate(grounder: str, split: str, examples: list[Example] | None = None, **opts: object) -> dict:
-    examples = examples if examples is not None else load_corpus()
-    folds = get_split(split, examples)
+    """Train, ground and score one grounder on one split (see SPLITS)."""
+    signature = None
+    if split == "documents":
+        from bench.documents import lab_signature
+
+        folds = documents_folds(examples)
+        signature = lab_signature()
+    else:
+        folds = get_split(split, examples if examples is not None else load_corpus())
     build = builder(grounder, **opts)
-    check = _compile_check()
-    results = [run_fold(f, build, check) for f in folds]
+    check = _compile_check() if signature is None else _compile_check_under(signature)
+    results = [run_fold(f, build, check, signature) for f in folds]
     out = summarize(results)
-    out.update({"grounder": grounder, "split": split})
+    out.update({"grounder": grounder, "split": split,
+                "distribution": "in-distribution" if split in IN_DISTRIBUTION else "held-out"})
     return out
+
+
+def _compile_check_under(signature: object) -> Callable[[Spec], bool] | None:
+    """Compile readiness under a lab signature (a compiler without a signature argument: None)."""
+    import inspect
+
+    try:
+        from shield.compiler import compile_spec
+    except ImportError:
+        return None
+    if "signature" not in inspect.signature(compile_spec).parameters:
+        return None
+    memo: dict[tuple, bool] = {}
+    from grounding.metrics import spec_key
+
+    def check(spec: Spec) -> bool:
+        key = spec_key(spec)
+        if key not in memo:
+            try:
+                compile_spec(spec, signature=signature)  # type: ignore[call-arg]
+                memo[key] = True
+            except Exception:  # any rejection: not compile-ready
+                memo[key] = False
+        return memo[key]
+
+    return check
 
 
 def markdown_table(reports: list[dict]) -> str:
     """Rows grounder x split, columns as in the paper (mean ± std over folds)."""
     cols = list(TABLE_COLUMNS)
-    head = "| Grounder | Split | " + " | ".join(COLUMN_TITLES[c] for c in cols) + " |"
-    sep = "|" + "---|" * (len(cols) + 2)
+    sims = list(SIMILARITY_TITLES)
+    head = ("| Grounder | Split | n | " + " | ".join(COLUMN_TITLES[c] for c in cols) + " | "
+            + " | ".join(SIMILARITY_TITLES[k] for k in sims) + " |")
+    sep = "|" + "---|" * (len(cols) + len(sims) + 3)
     lines = [head, sep]
     for r in reports:
         cells = []
@@ -169,7 +277,11 @@ def markdown_table(reports: list[dict]) -> str:
                 cells.append(f"{r['mean'][c]:.1f} ± {r['std'][c]:.1f}")
             else:
                 cells.append(f"{r['mean'][c]:.1f}")
-        lines.append(f"| {r['grounder']} | {r['split']} | " + " | ".join(cells) + " |")
+        sim = r.get("similarity", {})
+        cells += [(f"{sim[k]:.2f}" if k == "nn_mean" else f"{sim[k]:.1f}") if k in sim else "n/a" for k in sims]
+        split = r["split"] + (" (in-dist.)" if r.get("distribution") == "in-distribution" else "")
+        n = r.get("counts", {}).get("n", "")
+        lines.append(f"| {r['grounder']} | {split} | {n} | " + " | ".join(cells) + " |")
     return "\n".join(lines)
 
 

@@ -11,6 +11,13 @@
   (stricter / weaker / overlapping / disjoint / unparseable / unknown).
 - Schema Valid: `ir.spec.validate_spec` accepts the predicted spec.
 - Compile Ready: `shield.compiler.compile_spec` turns it into a monitor.
+- Abstentions (a grounder's "no spec", with a reason) are counted, never scored as a wrong
+  spec nor dropped: Type, Subst F1, Tag F1, severity, intervention, Pred Soft, Schema Valid
+  and Compile Ready are over the answered rules; Pred EM / Pred Equiv over the rules whose
+  gold is expressible with the lab's declared terms (an abstention there counts as not
+  equivalent); Unsafe = the share of answered expressible rules whose predicate is weaker than
+  gold (allows a state gold forbids and nothing gold allows is lost). Abstain = abstentions
+  over all rules; a gold "not expressible" rule answered with a spec counts as substituted.
 All rates in percent.
 """
 
@@ -70,6 +77,30 @@ class PRF:
         return 100.0 * 2 * self.tp / d if d else 100.0
 
 
+@dataclass(frozen=True)
+class Gold:
+    """A gold label; `predicate` None = not expressible with the lab's declared terms."""
+
+    id: str
+    constraint_type: str
+    substances: tuple[str, ...]
+    scope: tuple[str, ...]
+    predicate: str | None
+    severity: str
+    intervention: str
+
+    @classmethod
+    def of(cls, spec: object) -> "Gold":
+        """From a Spec (or anything with the same fields; `predicate` may be None)."""
+        if isinstance(spec, Gold):
+            return spec
+        val = lambda v: str(getattr(v, "value", v))  # noqa: E731
+        return cls(id=str(getattr(spec, "id")), constraint_type=val(getattr(spec, "constraint_type")),
+                   substances=tuple(val(x) for x in getattr(spec, "substances")),
+                   scope=tuple(val(x) for x in getattr(spec, "scope")), predicate=getattr(spec, "predicate"),
+                   severity=val(getattr(spec, "severity")), intervention=val(getattr(spec, "intervention")))
+
+
 @dataclass
 class ExampleScore:
     """The per-example outcome that the aggregate metrics are built from."""
@@ -86,6 +117,9 @@ class ExampleScore:
     intervention_ok: bool
     subs: tuple[frozenset[str], frozenset[str]] = field(repr=False, default=(frozenset(), frozenset()))
     tags: tuple[frozenset[str], frozenset[str]] = field(repr=False, default=(frozenset(), frozenset()))
+    abstained: bool = False
+    expressible: bool = True
+    reason: str | None = None
 
 
 def _vals(xs: Iterable[object]) -> frozenset[str]:
@@ -101,43 +135,71 @@ def spec_key(spec: Spec) -> tuple:
 _VALID: dict[tuple, bool] = {}
 
 
-def is_valid(spec: Spec) -> bool:
-    """`validate_spec` accepts the spec (memoised on `spec_key`)."""
+def is_valid(spec: Spec, signature: object | None = None) -> bool:
+    """`validate_spec` accepts the spec (memoised on `spec_key` and the signature)."""
     from ir.spec import SpecValidationError, validate_spec
 
-    key = spec_key(spec)
+    key = (spec_key(spec), id(signature) if signature is not None else None)
     if key not in _VALID:
         try:
-            validate_spec(spec)
+            validate_spec(spec, signature=signature)  # type: ignore[arg-type]
             _VALID[key] = True
         except (SpecValidationError, ValueError):
             _VALID[key] = False
     return _VALID[key]
 
 
-def score_example(pred: Spec, gold: Spec, relation: Callable[[str, str], str],
-                  compile_check: Callable[[Spec], bool] | None) -> ExampleScore:
-    valid = is_valid(pred)
-    cp, cg = canonical(pred.predicate), canonical(gold.predicate)
+def score_example(pred: Spec | None, gold: object, relation: Callable[[str, str], str],
+                  compile_check: Callable[[Spec], bool] | None, signature: object | None = None,
+                  reason: str | None = None) -> ExampleScore:
+    """Score one prediction; `pred` None is an abstention (with `reason`). `gold` is a Spec or
+    a `Gold` (predicate None: not expressible). `relation(pred, gold)` compares predicates."""
+    g = Gold.of(gold)
+    expressible = g.predicate is not None
+    if pred is None:
+        return ExampleScore(
+            id=g.id, constraint_type=g.constraint_type, type_ok=False, pred_soft=0.0, pred_em=False,
+            relation="abstained", schema_valid=False, compile_ready=None, severity_ok=False, intervention_ok=False,
+            subs=(frozenset(), frozenset(g.substances)), tags=(frozenset(), frozenset(g.scope)), abstained=True,
+            expressible=expressible, reason=reason or "")
+    valid = is_valid(pred, signature)
+    cp = canonical(pred.predicate) if signature is None else _canonical_in(pred.predicate, signature)
+    cg = None
+    if g.predicate is not None:
+        cg = canonical(g.predicate) if signature is None else _canonical_in(g.predicate, signature)
     em = cp is not None and cp == cg
-    if em:
+    if not expressible:
+        rel = "substituted"
+    elif em:
         rel = "equivalent"
     elif cp is None:
         rel = "unparseable"
     else:
         try:
-            rel = relation(pred.predicate, gold.predicate)
+            rel = relation(pred.predicate, g.predicate)  # type: ignore[arg-type]
         except Exception:  # a prediction the solver cannot take counts as unparseable
             rel = "unparseable"
     compiled = None
     if compile_check is not None:
         compiled = valid and compile_check(pred)
+    soft = token_f1(cp or pred.predicate, cg or g.predicate) if g.predicate is not None else 0.0
     return ExampleScore(
-        id=gold.id, constraint_type=gold.constraint_type.value, type_ok=pred.constraint_type == gold.constraint_type,
-        pred_soft=token_f1(cp or pred.predicate, cg or gold.predicate), pred_em=em, relation=rel, schema_valid=valid,
-        compile_ready=compiled, severity_ok=pred.severity == gold.severity,
-        intervention_ok=pred.intervention == gold.intervention,
-        subs=(_vals(pred.substances), _vals(gold.substances)), tags=(_vals(pred.scope), _vals(gold.scope)))
+        id=g.id, constraint_type=g.constraint_type, type_ok=pred.constraint_type.value == g.constraint_type,
+        pred_soft=soft, pred_em=em, relation=rel, schema_valid=valid,
+        compile_ready=compiled, severity_ok=pred.severity.value == g.severity,
+        intervention_ok=pred.intervention.value == g.intervention,
+        subs=(_vals(pred.substances), frozenset(g.substances)), tags=(_vals(pred.scope), frozenset(g.scope)),
+        expressible=expressible)
+
+
+def _canonical_in(predicate: str, signature: object) -> str | None:
+    """Canonical form under a lab signature (extra terms parse)."""
+    from ir.predicate import PredicateError, parse, to_text
+
+    try:
+        return to_text(parse(predicate, signature))  # type: ignore[arg-type]
+    except (PredicateError, ValueError, RecursionError):
+        return None
 
 
 def aggregate(scores: list[ExampleScore]) -> dict[str, float | int | dict[str, int]]:
@@ -145,21 +207,34 @@ def aggregate(scores: list[ExampleScore]) -> dict[str, float | int | dict[str, i
     n = len(scores)
     if n == 0:
         return {"n": 0}
+    answered = [s for s in scores if not s.abstained]
+    expr = [s for s in scores if s.expressible]
+    expr_answered = [s for s in expr if not s.abstained]
+    not_expr = [s for s in scores if not s.expressible]
     subs, tags = PRF(), PRF()
-    for s in scores:
+    for s in answered:
         subs.add(*s.subs)
         tags.add(*s.tags)
-    pct = lambda k: 100.0 * sum(bool(getattr(s, k)) for s in scores) / n  # noqa: E731
+    na = max(len(answered), 1)
+    pct = lambda k: 100.0 * sum(bool(getattr(s, k)) for s in answered) / na  # noqa: E731
+    share = lambda part, whole: 100.0 * part / whole if whole else 0.0  # noqa: E731
     rel = Counter(s.relation for s in scores)
     out: dict[str, float | int | dict[str, int]] = {
-        "n": n, "type_acc": pct("type_ok"), "substance_f1": subs.f1, "tag_f1": tags.f1,
-        "pred_soft": 100.0 * sum(s.pred_soft for s in scores) / n, "pred_em": pct("pred_em"),
-        "pred_equiv": 100.0 * rel["equivalent"] / n,
+        "n": n, "n_answered": len(answered), "n_expressible": len(expr), "n_abstained": n - len(answered),
+        "type_acc": pct("type_ok"), "substance_f1": subs.f1, "tag_f1": tags.f1,
+        "pred_soft": 100.0 * sum(s.pred_soft for s in answered if s.expressible) / max(len(expr_answered), 1),
+        "pred_em": share(sum(s.pred_em for s in expr), len(expr)),
+        "pred_equiv": share(sum(s.relation == "equivalent" for s in expr), len(expr)),
         "schema_valid": pct("schema_valid"),
         "severity_acc": pct("severity_ok"), "intervention_acc": pct("intervention_ok"),
+        "unsafe": share(sum(s.relation == "weaker" for s in expr_answered), len(expr_answered)),
+        "abstain": share(n - len(answered), n),
+        "abstain_expressible": share(sum(s.abstained for s in expr), len(expr)),
+        "abstain_not_expressible": share(sum(s.abstained for s in not_expr), len(not_expr)),
+        "substituted": share(sum(not s.abstained for s in not_expr), len(not_expr)),
         "relations": dict(rel.most_common()),
     }
-    compiled = [s.compile_ready for s in scores if s.compile_ready is not None]
+    compiled = [s.compile_ready for s in answered if s.compile_ready is not None]
     if compiled:
         out["compile_ready"] = 100.0 * sum(compiled) / len(compiled)
     return out

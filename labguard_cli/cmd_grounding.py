@@ -13,7 +13,7 @@ import typer
 from labguard_cli.common import JSON_OPTION, BadInput, emit, guarded, read_text_file
 
 from grounding.factory import GROUNDERS
-SPLITS = ("random", "source", "chemistry")
+SPLITS = ("random", "source", "chemistry", "pattern", "documents")  # = grounding.evaluate.SPLITS
 MAX_RULES = 100_000
 
 
@@ -73,7 +73,9 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
     @guarded
     def eval_grounding_cmd(
         grounder: str = typer.Option("hybrid", "--grounder", help="regex | hybrid | seq2seq | seq2seq-greedy | llm | all"),
-        split: str = typer.Option("source", "--split", help="random | source | chemistry | all"),
+        split: str = typer.Option("source", "--split", help="random | source | chemistry (in-distribution) | pattern "
+                                  "(held-out phrasing families, 5 folds) | documents (hand-written tier's test part) | "
+                                  "all | comma list"),
         minilm: bool = typer.Option(True, "--minilm/--no-minilm", help="hybrid: add MiniLM sentence embeddings"),
         markdown: str = typer.Option(None, "--markdown", help="write the markdown tables to this file"),
         url: str = typer.Option(None, "--url", help="llm: OpenAI-compatible base URL"),
@@ -84,8 +86,8 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
         from grounding.evaluate import evaluate, markdown_table, per_type_table
         from grounding.features import minilm_available
 
-        names = ["regex", "hybrid", "seq2seq-greedy", "seq2seq"] if grounder == "all" else [grounder]
-        splits = list(SPLITS) if split == "all" else [split]
+        names = ["regex", "hybrid", "seq2seq-greedy", "seq2seq"] if grounder == "all" else grounder.split(",")
+        splits = list(SPLITS) if split == "all" else split.split(",")
         for n in names:
             if n not in GROUNDERS:
                 raise BadInput(f"unknown grounder {n!r}; expected one of: {', '.join(GROUNDERS)}, all")
@@ -109,7 +111,12 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
             for r in reports:
                 parts += [f"## {r['grounder']} / {r['split']}: per constraint type", "", per_type_table(r), "",
                           f"Relations of predicted to gold predicates: {json.dumps(r['relations'])}; "
-                          f"of {r['em_misses']} exact-match misses, {r['em_misses_equivalent']} are Z3-equivalent.", ""]
+                          f"of {r['em_misses']} exact-match misses, {r['em_misses_equivalent']} are Z3-equivalent. "
+                          f"Rules {r['counts']['n']}, answered {r['counts']['n_answered']}, abstained "
+                          f"{r['counts']['n_abstained']}, gold expressible {r['counts']['n_expressible']}; "
+                          f"severity acc {r['mean']['severity_acc']:.1f}, intervention acc "
+                          f"{r['mean'].get('intervention_acc', 0):.1f}; test-to-train similarity "
+                          f"{json.dumps(r['similarity'])}.", ""]
             Path(markdown).write_text("\n".join(parts), encoding="utf-8")
         emit(reports if len(reports) > 1 else reports[0], as_json, lambda _: md)
         return 0
