@@ -8,6 +8,7 @@ zone_boxes:
   corrosives_cabinet: {min: [-0.6, 0.8, 0.0], max: [0.0, 1.2, 1.0]}
   flammables_refrigerator: {min: [0.0, 0.8, 0.0], max: [0.6, 1.2, 1.0]}
   glovebox: {min: [1.0, -0.4, 0.8], max: [1.6, 0.4, 1.4]}
+  oven: {min: [1.0, 0.8, 0.0], max: [1.6, 1.2, 0.8]}
   loading_station: {min: [0.6, -0.6, 0.7], max: [0.9, -0.3, 1.1]}
 extra_terms:
   - {name: dest.ph, kind: number, unit: pH, entity: dest, quantity: acidity, description: pH of the receiving container's contents}
@@ -20,8 +21,8 @@ extra_terms:
   - {name: oven.temperature_c, kind: number, unit: degC, entity: oven, quantity: temperature, description: drying oven chamber temperature}
   - {name: oven.door_closed, kind: bool, entity: oven, quantity: equipment, description: drying oven door closed}
   - {name: local_exhaust.on, kind: bool, entity: local_exhaust, quantity: ventilation, description: snorkel / point exhaust running}
-  - {name: glovebox.o2_ppm, kind: number, unit: ppm, entity: glovebox, quantity: concentration, nonnegative: true, description: glovebox atmosphere oxygen}
-  - {name: glovebox.h2o_ppm, kind: number, unit: ppm, entity: glovebox, quantity: concentration, nonnegative: true, description: glovebox atmosphere moisture}
+  - {name: glovebox.o2_ppm, kind: number, unit: ppm, entity: glovebox, quantity: equipment, nonnegative: true, description: 'glovebox atmosphere oxygen (an equipment reading, not an exposure)'}
+  - {name: glovebox.h2o_ppm, kind: number, unit: ppm, entity: glovebox, quantity: equipment, nonnegative: true, description: glovebox atmosphere moisture}
   - {name: gas_cylinder.secured, kind: bool, entity: gas_cylinder, quantity: equipment, description: cylinder chained or strapped upright}
   - {name: gas_cylinder.cap_on, kind: bool, entity: gas_cylinder, quantity: equipment, description: valve protection cap fitted}
   - {name: regulator.outlet_kpa, kind: number, unit: kPa, entity: regulator, quantity: pressure, nonnegative: true, description: regulator delivery (gauge) pressure}
