@@ -6,7 +6,9 @@ A skeleton is a sentence with its fillers masked: numbers with their units (`50 
 zones, waste streams, materials; `grounding/lexicon.py` and `bench/seeds/surface.py`) ->
 `<slot>`, action words (`pouring`, `transfer`, ...) -> `<act>`; a list of masks (`<sub>,
 <sub> and <sub>`) collapses to one. Two texts share a skeleton when any of their sentences
-masks to the same token string: the same sentence frame with other fillers.
+masks to the same token string: the same sentence frame with other fillers. Skeletons with
+fewer than MIN_WORDS literal (unmasked) words are headings, not frames ("Ethyl acetate.",
+"Reactivity:", "<sub> <num>"), and are ignored.
 
 Similarity: TF-IDF over word 1-3 grams (fit on the union of both sides), cosine of each test
 text to its nearest training text.
@@ -29,6 +31,7 @@ UNITS = ("%", "percent", "per cent", "ppm", "ppb", "parts per million", "parts p
          "meters", "metres", "n", "newtons", "newton", "kn", "lbf", "kgf", "psi", "kpa", "bar", "mbar", "pa",
          "rpm", "rcf", "x g", "deg/s", "degrees per second", "s", "sec", "seconds", "min", "minutes", "h", "hr",
          "hours", "days", "weeks", "months", "g", "kg", "mg", "lb", "lbs", "pounds", "w", "kw", "v", "ph")
+MIN_WORDS = 3
 _SEP = r"(?:\s*(?:,|and|or|and/or|/|&)\s*)+"
 
 
@@ -113,8 +116,13 @@ def skeleton(sentence: str) -> str:
 
 
 def skeletons(text: str) -> frozenset[str]:
-    """The skeletons of every sentence of a text."""
-    return frozenset(sk for sk in (skeleton(s) for s in sentences(text)) if sk)
+    """The skeletons of every sentence of a text (headings of < MIN_WORDS literal words left out)."""
+    out = set()
+    for s in sentences(text):
+        sk = skeleton(s)
+        if sum(not w.startswith("<") for w in sk.split()) >= MIN_WORDS:
+            out.add(sk)
+    return frozenset(out)
 
 
 def skeleton_overlap(test_texts: Sequence[str], train_texts: Sequence[str]) -> float:
