@@ -17,6 +17,7 @@ extra_terms:
   - {name: dest.vented, kind: bool, entity: dest, quantity: container, description: closed with a vented (pressure-relieving) cap}
   - {name: dest.days_accumulating, kind: number, unit: d, entity: dest, quantity: time, nonnegative: true, description: days since waste was first added to the container}
   - {name: held.days_since_opened, kind: number, unit: d, entity: held, quantity: time, nonnegative: true, description: days since the held container was first opened}
+  - {name: dest.days_since_opened, kind: number, unit: d, entity: dest, quantity: time, nonnegative: true, description: days since the receiving container was first opened}
   - {name: held.peroxide_ppm, kind: number, unit: ppm, entity: held, quantity: concentration, nonnegative: true, description: last peroxide test strip reading of the held container}
   - {name: oven.temperature_c, kind: number, unit: degC, entity: oven, quantity: temperature, description: drying oven chamber temperature}
   - {name: oven.door_closed, kind: bool, entity: oven, quantity: equipment, description: drying oven door closed}
