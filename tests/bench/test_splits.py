@@ -41,3 +41,38 @@ def test_chemistry_split_holds_out_hydrochloric_acid(corpus):
 def test_unknown_split(corpus):
     with pytest.raises(ValueError):
         get_split("nope", corpus)
+
+
+def test_templated_rows_record_their_pattern(corpus):
+    from bench.seeds.phrasings import PHRASINGS
+
+    for e in corpus:
+        if e.template is None:
+            assert e.pattern is None
+        elif e.pattern != "ghs_lead":
+            tpl, k = e.pattern.split("#")
+            assert tpl == e.template and 0 <= int(k) < len(PHRASINGS[tpl])
+
+
+def test_pattern_folds_hold_out_families_skeletons_and_seeds(corpus):
+    from bench.skeleton import skeletons
+    from bench.splits import family_of
+
+    folds = get_split("pattern", corpus)
+    assert len(folds) == 5
+    assert sorted(e.id for f in folds for e in f.test) == sorted(e.id for e in corpus)
+    for f in folds:
+        assert len(f.train) >= 250
+        assert not {family_of(e) for e in f.train} & {family_of(e) for e in f.test}
+        assert not {e.seed_id for e in f.train} & {e.seed_id for e in f.test}
+        seen = set().union(*(skeletons(e.text) for e in f.train))
+        assert not any(skeletons(e.text) & seen for e in f.test)
+    assert [e.id for e in get_split("pattern", corpus)[0].test] == [e.id for e in folds[0].test]
+
+
+def test_pattern_families_group_shared_frames():
+    from bench.splits import pattern_families
+
+    fam = pattern_families()
+    assert fam["tp_target#0"] == fam["tp_target_sub#0"]  # "Do not heat (anything|X) {cmp} {n}"
+    assert len(set(fam.values())) >= 100
