@@ -2,8 +2,9 @@
 report mean ± std over folds, per constraint type, in the paper's table layout.
 
 Splits: the corpus splits of `bench.splits` (random, source, chemistry: in-distribution;
-pattern: held-out phrasing families) and `documents` (train on the corpus plus the documents
-tier's train part, test on its test part, under the tier's lab signature). Beside every
+pattern: held-out phrasing families), `documents` (train on the corpus plus the documents
+tier's train part, test on its test part, under the tier's lab signature) and
+`documents-corpus` (the same test part, training on the corpus alone). Beside every
 score the report gives the test-to-train similarity (`bench.skeleton.similarity_report`:
 nearest-neighbour TF-IDF cosine, share of test texts with a training sentence skeleton).
 A grounder may abstain (`grounding.base.Abstention`); abstentions are counted (Abstain)."""
@@ -23,7 +24,7 @@ from grounding.base import as_result
 from grounding.metrics import ExampleScore, Gold, aggregate, score_example
 from ir.spec import Spec
 
-SPLITS = (*CORPUS_SPLITS, "documents")
+SPLITS = (*CORPUS_SPLITS, "documents", "documents-corpus")
 IN_DISTRIBUTION = ("random", "source", "chemistry")
 TABLE_COLUMNS = ("type_acc", "substance_f1", "tag_f1", "severity_acc", "pred_soft", "pred_em", "pred_equiv",
                  "unsafe", "abstain", "schema_valid", "compile_ready")
@@ -197,14 +198,15 @@ def builder(name: str, **opts: object) -> Builder:
     raise ValueError(f"unknown grounder {name!r}; expected regex, hybrid, seq2seq, seq2seq-greedy or llm")
 
 
-def documents_folds(examples: list[Example] | None = None) -> list[Fold]:
-    """One fold: train = the corpus + the documents tier's train rules that the core signature
-    expresses (every grounder can train on those), test = the tier's test part."""
+def documents_folds(examples: list[Example] | None = None, tier_train: bool = True) -> list[Fold]:
+    """One fold: train = the corpus (+ with `tier_train` the documents tier's train rules that
+    the core signature expresses: every grounder can train on those), test = the tier's test part."""
     from bench.documents import load_documents
     from ir.predicate import PredicateError, parse
 
     train: list[Example] = list(examples if examples is not None else load_corpus())
-    for r in load_documents("train"):
+    name = "documents:test" if tier_train else "documents:test (corpus training)"
+    for r in load_documents("train") if tier_train else ():
         if r.predicate is None:
             continue
         try:
@@ -212,16 +214,16 @@ def documents_folds(examples: list[Example] | None = None) -> list[Fold]:
         except PredicateError:
             continue  # needs a lab term: not trainable by a core-signature grounder
         train.append(r.to_example())
-    return [Fold("documents:test", tuple(train), tuple(load_documents("test")))]  # type: ignore[arg-type]
+    return [Fold(name, tuple(train), tuple(load_documents("test")))]  # type: ignore[arg-type]
 
 
 def evaluate(grounder: str, split: str, examples: list[Example] | None = None, **opts: object) -> dict:
     """Train, ground and score one grounder on one split (see SPLITS)."""
     signature = None
-    if split == "documents":
+    if split in ("documents", "documents-corpus"):
         from bench.documents import lab_signature
 
-        folds = documents_folds(examples)
+        folds = documents_folds(examples, tier_train=split == "documents")
         signature = lab_signature()
     else:
         folds = get_split(split, examples if examples is not None else load_corpus())

@@ -13,7 +13,7 @@ import typer
 from labguard_cli.common import JSON_OPTION, BadInput, emit, guarded, read_text_file
 
 from grounding.factory import GROUNDERS
-SPLITS = ("random", "source", "chemistry", "pattern", "documents")  # = grounding.evaluate.SPLITS
+SPLITS = ("random", "source", "chemistry", "pattern", "documents", "documents-corpus")  # = grounding.evaluate.SPLITS
 MAX_RULES = 100_000
 
 
@@ -74,7 +74,8 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
     def eval_grounding_cmd(
         grounder: str = typer.Option("hybrid", "--grounder", help="regex | hybrid | seq2seq | seq2seq-greedy | llm | all"),
         split: str = typer.Option("source", "--split", help="random | source | chemistry (in-distribution) | pattern "
-                                  "(held-out phrasing families, 5 folds) | documents (hand-written tier's test part) | "
+                                  "(held-out phrasing families, 5 folds) | documents (hand-written tier's test part; train on "
+                                  "corpus + tier train) | documents-corpus (same test, corpus training only) | "
                                   "all | comma list"),
         minilm: bool = typer.Option(True, "--minilm/--no-minilm", help="hybrid: add MiniLM sentence embeddings"),
         markdown: str = typer.Option(None, "--markdown", help="write the markdown tables to this file"),
