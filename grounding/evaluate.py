@@ -217,8 +217,24 @@ def documents_folds(examples: list[Example] | None = None, tier_train: bool = Tr
     return [Fold(name, tuple(train), tuple(load_documents("test")))]  # type: ignore[arg-type]
 
 
-def evaluate(grounder: str, split: str, examples: list[Example] | None = None, **opts: object) -> dict:
-    """Train, ground and score one grounder on one split (see SPLITS)."""
+def subsample_train(folds: list[Fold], n: int, repeats: int = 3) -> list[Fold]:
+    """Each fold `repeats` times with its training part cut to `n` examples (seeds 0..repeats-1):
+    a training-size control (does a split score lower only because it trains on less?)."""
+    import random
+
+    out = []
+    for f in folds:
+        if n > len(f.train):
+            raise ValueError(f"fold {f.name} has {len(f.train)} training examples, fewer than {n}")
+        for seed in range(repeats):
+            out.append(Fold(f"{f.name}/n{n}:{seed}", tuple(random.Random(seed).sample(list(f.train), n)), f.test))
+    return out
+
+
+def evaluate(grounder: str, split: str, examples: list[Example] | None = None, train_size: int = 0,
+             train_repeats: int = 3, **opts: object) -> dict:
+    """Train, ground and score one grounder on one split (see SPLITS); `train_size` > 0 cuts
+    every fold's training part to that many examples, `train_repeats` times (subsample_train)."""
     signature = None
     if split in ("documents", "documents-corpus"):
         from bench.documents import lab_signature
@@ -227,12 +243,14 @@ def evaluate(grounder: str, split: str, examples: list[Example] | None = None, *
         signature = lab_signature()
     else:
         folds = get_split(split, examples if examples is not None else load_corpus())
+    if train_size:
+        folds = subsample_train(folds, train_size, train_repeats)
     build = builder(grounder, **opts)
     check = _compile_check() if signature is None else _compile_check_under(signature)
     results = [run_fold(f, build, check, signature) for f in folds]
     out = summarize(results)
-    out.update({"grounder": grounder, "split": split,
-                "distribution": "in-distribution" if split in IN_DISTRIBUTION else "held-out"})
+    out.update({"grounder": grounder, "split": split + (f"/n{train_size}" if train_size else ""),
+                "distribution": "in-distribution" if split in IN_DISTRIBUTION else "held-out", "train_size": train_size or None})
     return out
 
 

@@ -78,6 +78,9 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
                                   "corpus + tier train) | documents-corpus (same test, corpus training only) | "
                                   "all | comma list"),
         minilm: bool = typer.Option(True, "--minilm/--no-minilm", help="hybrid: add MiniLM sentence embeddings"),
+        train_size: int = typer.Option(0, "--train-size", min=0, help="size control: cut each fold's training part "
+                                       "to N examples (0: all), --train-repeats random draws"),
+        train_repeats: int = typer.Option(3, "--train-repeats", min=1, max=10, help="draws per fold with --train-size"),
         markdown: str = typer.Option(None, "--markdown", help="write the markdown tables to this file"),
         url: str = typer.Option(None, "--url", help="llm: OpenAI-compatible base URL"),
         model: str = typer.Option(None, "--model", help="llm: model name"),
@@ -103,7 +106,12 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
                     opts["use_minilm"] = minilm and minilm_available()
                 if n == "llm":
                     opts.update({k: v for k, v in (("url", url), ("model", model)) if v})
-                reports.append(evaluate(n, s, **opts))
+                try:
+                    reports.append(evaluate(n, s, train_size=train_size, train_repeats=train_repeats, **opts))
+                except ValueError as e:
+                    if train_size:
+                        raise BadInput(str(e)) from None
+                    raise
         for r in reports:
             r.pop("per_type_scores", None)
         md = markdown_table(reports)
