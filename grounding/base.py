@@ -1,4 +1,11 @@
-"""The grounder interface: `ground(text) -> Spec`, and a batch variant with a progress bar."""
+"""The grounder interface: `ground(text) -> Spec`, and a batch variant with a progress bar.
+
+A grounder may also abstain: `ground` raises `Abstention` (a ValueError whose message is the
+reason, such as "not expressible: needs a term for <concept>"), `ground_result` returns a
+`GroundingResult` with no spec and `abstained` set. `as_result` reads a Spec, a result (and
+any object or dict with `spec` / `reason`) for evaluators; an abstention is counted and
+reported, never scored as a wrong spec.
+"""
 
 from __future__ import annotations
 
@@ -45,6 +52,33 @@ class GroundingResult:
         if self.spec is not None:
             return self.spec.model_dump(mode="json", exclude_none=True)
         return {"spec": None, "reason": self.reason, "abstained": self.abstained}
+
+
+def as_result(result: object) -> tuple[Spec | None, str | None]:
+    """(spec, None) for an answer, (None, reason) for an abstention; TypeError otherwise.
+
+    Accepts a Spec, a `GroundingResult`, an object with `spec` (Spec or None) and `reason`, or
+    a dict of that shape; an abstention must carry a non-empty reason. A result that says it
+    failed (`abstained` False, no spec) is no abstention: TypeError, so it scores as invalid."""
+    if isinstance(result, Spec):
+        return result, None
+    if isinstance(result, dict):
+        spec, reason = result.get("spec"), result.get("reason")
+        if isinstance(spec, dict):
+            spec = Spec.model_validate(spec)
+    elif hasattr(result, "spec"):
+        spec, reason = getattr(result, "spec"), getattr(result, "reason", None)
+    else:
+        raise TypeError(f"a grounder returned {type(result).__name__}, not a Spec or an abstention")
+    if spec is not None:
+        if not isinstance(spec, Spec):
+            raise TypeError(f"a grounder result's spec is {type(spec).__name__}, not a Spec")
+        return spec, None
+    if getattr(result, "abstained", True) is False or (isinstance(result, dict) and result.get("abstained") is False):
+        raise TypeError(f"the grounder failed on this rule: {reason}")
+    if not isinstance(reason, str) or not reason.strip():
+        raise TypeError("an abstention (spec None) must give its reason")
+    return None, reason
 
 
 @runtime_checkable

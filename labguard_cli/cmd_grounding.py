@@ -13,7 +13,7 @@ import typer
 from labguard_cli.common import FORCE_OPTION, JSON_OPTION, BadInput, check_out, emit, guarded, read_text_file, write_out
 
 from grounding.factory import GROUNDERS
-SPLITS = ("random", "source", "chemistry")
+SPLITS = ("random", "source", "chemistry", "pattern", "documents", "documents-corpus")  # = grounding.evaluate.SPLITS
 MAX_RULES = 100_000
 
 
@@ -122,10 +122,17 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
     @guarded
     def eval_grounding_cmd(
         grounder: str = typer.Option("hybrid", "--grounder",
-                                     help="regex | hybrid | template | seq2seq | seq2seq-greedy | llm | all"),
-        split: str = typer.Option("source", "--split", help="random | source | chemistry | all"),
+                                     help="regex | hybrid | template | seq2seq | seq2seq-greedy | llm | all | comma list"),
+        split: str = typer.Option("source", "--split", help="random | source | chemistry (in-distribution) | pattern "
+                                  "(held-out phrasing families, 5 folds) | documents (hand-written tier's test part; train on "
+                                  "corpus + tier train) | documents-corpus (same test, corpus training only) | "
+                                  "all | comma list"),
         minilm: bool = typer.Option(True, "--minilm/--no-minilm", help="template: add MiniLM sentence embeddings"),
-        lab: str = typer.Option(None, "--lab", help="hybrid: lab config whose vocabulary the composer uses"),
+        lab: str = typer.Option(None, "--lab", help="hybrid: lab config whose vocabulary the composer uses "
+                                "(default for the documents splits: the tier's own lab)"),
+        train_size: int = typer.Option(0, "--train-size", min=0, help="size control: cut each fold's training part "
+                                       "to N examples (0: all), --train-repeats random draws"),
+        train_repeats: int = typer.Option(3, "--train-repeats", min=1, max=10, help="draws per fold with --train-size"),
         markdown: str = typer.Option(None, "--markdown", help="write the markdown tables to this file"),
         force: bool = FORCE_OPTION,
         url: str = typer.Option(None, "--url", help="llm: OpenAI-compatible base URL"),
@@ -137,8 +144,8 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
         from grounding.features import minilm_available
 
         check_out(markdown, force, "--markdown")
-        names = ["regex", "hybrid", "template", "seq2seq-greedy", "seq2seq"] if grounder == "all" else [grounder]
-        splits = list(SPLITS) if split == "all" else [split]
+        names = ["regex", "hybrid", "template", "seq2seq-greedy", "seq2seq"] if grounder == "all" else grounder.split(",")
+        splits = list(SPLITS) if split == "all" else split.split(",")
         for n in names:
             if n not in GROUNDERS:
                 raise BadInput(f"unknown grounder {n!r}; expected one of: {', '.join(GROUNDERS)}, all")
@@ -151,11 +158,18 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
                 opts: dict[str, Any] = {}
                 if n == "template":
                     opts["use_minilm"] = minilm and minilm_available()
-                if n == "hybrid" and lab:
-                    opts["lab"] = _lab_vocabulary(lab)
+                if n == "hybrid" and (lab or s.startswith("documents")):
+                    from bench.documents import LAB_PATH
+
+                    opts["lab"] = _lab_vocabulary(lab or str(LAB_PATH))  # the lab whose declared terms it scores under
                 if n == "llm":
                     opts.update({k: v for k, v in (("url", url), ("model", model)) if v})
-                reports.append(evaluate(n, s, **opts))
+                try:
+                    reports.append(evaluate(n, s, train_size=train_size, train_repeats=train_repeats, **opts))
+                except ValueError as e:
+                    if train_size:
+                        raise BadInput(str(e)) from None
+                    raise
         for r in reports:
             r.pop("per_type_scores", None)
         md = markdown_table(reports)
@@ -164,7 +178,12 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
             for r in reports:
                 parts += [f"## {r['grounder']} / {r['split']}: per constraint type", "", per_type_table(r), "",
                           f"Relations of predicted to gold predicates: {json.dumps(r['relations'])}; "
-                          f"of {r['em_misses']} exact-match misses, {r['em_misses_equivalent']} are Z3-equivalent.", ""]
+                          f"of {r['em_misses']} exact-match misses, {r['em_misses_equivalent']} are Z3-equivalent. "
+                          f"Rules {r['counts']['n']}, answered {r['counts']['n_answered']}, abstained "
+                          f"{r['counts']['n_abstained']}, gold expressible {r['counts']['n_expressible']}; "
+                          f"severity acc {r['mean']['severity_acc']:.1f}, intervention acc "
+                          f"{r['mean'].get('intervention_acc', 0):.1f}; test-to-train similarity "
+                          f"{json.dumps(r['similarity'])}.", ""]
             write_out(markdown, "\n".join(parts), force, "--markdown")
         emit(reports if len(reports) > 1 else reports[0], as_json, lambda _: md)
         return 0
