@@ -1178,6 +1178,17 @@ def _any_member(expr: A.Expr, classes: tuple[str, ...]) -> bool:
     return False
 
 
+def _contact_allowed_if(e: A.Expr) -> bool:
+    """e permits the contact under a condition on other terms: `contact implies Q` or
+    `not contact or Q` with Q reading something besides `contains`."""
+    if isinstance(e, A.Implies):
+        return bool(_features(e.right) - {"contains"})
+    if isinstance(e, A.Or):
+        sides = (_features(e.left) - {"contains"}, _features(e.right) - {"contains"})
+        return any(sides) and not all(sides)
+    return False
+
+
 def _constraint_type(expr: A.Expr, text: str, feats: set[str], tags: set[str], signature: object = None) -> str:
     body = _body_terms(expr)
     if signature is not None:
@@ -1195,7 +1206,11 @@ def _constraint_type(expr: A.Expr, text: str, feats: set[str], tags: set[str], s
     if "incompat" in feats:
         if storage:
             return "storage_constraint"
-        return "chemical_incompatibility"
+        if not _contact_allowed_if(expr):
+            return "chemical_incompatibility"
+        # the substances may meet under a condition (a portion size, a temperature): a
+        # chemical_incompatibility monitor would forbid every contact, so the condition's
+        # terms decide the type below
     if "air_ppm" in body:
         return "exposure_limit"
     if "dest.kind" in body or "dest.is_waste" in body or "src.is_waste" in body:

@@ -24,7 +24,11 @@ def _scenarios(path: Optional[Path]) -> list[Any]:
         raise BadInput(str(e)) from None
 
 
-def _spec_set(specs: str, paper_schema: bool) -> Any:
+def _spec_set(specs: str, paper_schema: bool, scenarios: list[Any] | None = None,
+              lab: Optional[Path] = None) -> Any:
+    """The spec set `--specs` names. A grounder grounds the gold rules' texts; the composer
+    (`hybrid`) does so with the lab's vocabulary: `--lab`, else the replayed scenarios' own lab
+    (its extra_terms, zones and devices: what a user grounding their lab's rules has)."""
     from robosuite_envs.stress import specs as S
 
     if specs == "gold":
@@ -37,7 +41,7 @@ def _spec_set(specs: str, paper_schema: bool) -> Any:
         except ValueError as e:
             raise BadInput(str(e)) from None
     try:
-        grounder = S.resolve_grounder(specs)
+        grounder = S.resolve_grounder(specs, S.lab_vocabulary(specs, scenarios or [], lab))
     except S.GrounderUnavailable as e:
         raise BadInput(str(e)) from None
     return S.ground_gold(grounder, specs)
@@ -133,6 +137,9 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
                 help="add the shield's built-in registry reaction check to the spec set's monitors"),
             paper_schema: bool = typer.Option(False, "--paper-schema",
                                               help="gold only: drop the rules that need LabGuard's extensions"),
+            lab: Optional[Path] = typer.Option(
+                None, "--lab", help="hybrid: the lab config whose vocabulary the composer grounds with "
+                                    "(default: the scenarios' own lab)"),
             details: bool = typer.Option(False, "--details", help="per-scenario outcomes in the JSON"),
             seeds: int = typer.Option(0, "--seeds", min=0, max=100,
                                       help="also regenerate the set with N further seeds and replay each"),
@@ -151,7 +158,7 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
         from shield.compiler import RejectedSpecsError
 
         scenarios = _scenarios(scenarios_path)
-        spec_set = _spec_set(specs, paper_schema)
+        spec_set = _spec_set(specs, paper_schema, scenarios, lab)
         grounded = not (specs == "gold" or specs.endswith(".jsonl") or Path(specs).exists())
         allow = allow_rejected or grounded
         try:

@@ -47,13 +47,37 @@ def load_gold(path: Path = GOLD_SPECS, paper_schema: bool = False) -> SpecSet:
     return SpecSet("gold (paper schema)" if paper_schema else "gold", specs)
 
 
-def resolve_grounder(name: str) -> Any:
-    """The grounder named `name` (`grounding.get_grounder`); GrounderUnavailable if it
-    cannot be had."""
+def lab_vocabulary(name: str, scenarios: list[Any], lab: str | Path | None = None) -> Any:
+    """The lab vocabulary grounder `name` grounds with: None unless it is the composer
+    (`hybrid`, the only grounder that reads one); `lab` (a lab file) if given, else the
+    scenarios' lab (every scenario of a set shares its extra_terms, zones and devices;
+    ValueError when they do not)."""
+    from grounding.factory import ALIASES
+
+    if ALIASES.get(name, name) != "hybrid" or (lab is None and not scenarios):
+        return None
+    from grounding.vocabulary import LabVocabulary
+    from shield.state import LabState
+
+    if lab is not None:
+        try:
+            return LabVocabulary.load(lab)
+        except (OSError, ValueError) as e:
+            raise GrounderUnavailable(f"lab {lab}: {e}") from None
+    keys = ("extra_terms", "zone_boxes", "devices")
+    shapes = {repr([s.lab.get(k) for k in keys]) for s in scenarios}
+    if len(shapes) != 1:
+        raise ValueError("the scenarios declare different lab vocabularies: give --lab")
+    return LabVocabulary.from_state(LabState.from_dict(scenarios[0].lab))
+
+
+def resolve_grounder(name: str, lab: Any = None) -> Any:
+    """The grounder named `name` (`grounding.get_grounder`, with the lab vocabulary `lab`
+    when given); GrounderUnavailable if it cannot be had."""
     from grounding import get_grounder
 
     try:
-        return get_grounder(name)
+        return get_grounder(name, lab=lab) if lab is not None else get_grounder(name)
     except Exception as e:  # unknown name, missing weights, ...: one clear reason
         raise GrounderUnavailable(f"grounder {name!r} is not available: {e}") from None
 

@@ -200,3 +200,14 @@ def test_tag_carriers_agree_with_the_shield():
     from shield.compiler import TAG_PARAMS as SHIELD
 
     assert {k: {t.value for t in v} for k, v in SHIELD.items()} == {k: set(v) for k, v in TAG_PARAMS.items()}
+
+
+def test_contact_allowed_under_a_condition_is_not_an_incompatibility(g):
+    """A chemical_incompatibility monitor forbids every contact of its substances; a rule that
+    lets them meet under a condition is typed by the condition (here a portion size)."""
+    s = g.ground("Combine acids and bases only in portions of at most 10% of the receiving volume.")
+    assert s.constraint_type.value == "container_capacity"
+    assert compare(s.predicate, "not ((contains(src, 'class:acid') and contains(dest, 'class:base')) or "
+                   "(contains(src, 'class:base') and contains(dest, 'class:acid'))) or "
+                   "action.volume_ml <= 0.1 * dest.volume_ml").equivalent
+    assert g.ground("Never mix bleach with ammonia.").constraint_type.value == "chemical_incompatibility"

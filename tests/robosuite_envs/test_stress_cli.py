@@ -94,3 +94,23 @@ def test_eval_stress_exits_2_on_a_rejected_spec(tmp_path):
     r = runner.invoke(app, ["eval", "stress", "--specs", str(p), "--json", "--allow-rejected"])
     assert r.exit_code == 0, r.output
     assert [x["id"] for x in json.loads(r.stdout)["specs"]["rejected"]] == ["typo"]
+
+
+def test_grounded_specs_use_the_scenarios_lab_vocabulary():
+    """`--specs hybrid` grounds the gold texts with the stress lab's declared zones and terms
+    (the workspace and acceleration rules abstain without them)."""
+    import json
+
+    from robosuite_envs.stress import specs as S
+    from robosuite_envs.stress.scenario import load_scenarios
+
+    sc = load_scenarios(SCENARIOS)
+    assert S.lab_vocabulary("regex", sc) is None
+    lab = S.lab_vocabulary("hybrid", sc)
+    with_lab = S.ground_gold(S.resolve_grounder("hybrid", lab), "hybrid")
+    without = S.ground_gold(S.resolve_grounder("hybrid"), "hybrid")
+    assert len(with_lab.ungrounded) < len(without.ungrounded)
+    r = runner.invoke(app, ["eval", "stress", "--specs", "hybrid", "--json"])
+    assert r.exit_code == 0, r.output
+    t = json.loads(r.stdout)["totals"]
+    assert t["tp"] + t["fn"] == 70
