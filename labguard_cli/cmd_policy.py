@@ -11,13 +11,34 @@ from labguard_cli.common import JSON_OPTION, BadInput, emit, guarded
 
 
 def _train_human(r: dict[str, Any]) -> str:
-    return (f"trained ACT for {r['task']}: {r['episodes']} demos, {r['windows']} windows, "
-            f"{r['steps']} steps in {r['train_time_s']} s, final L1 {r['final_l1']:.4f}, "
-            f"{r['params']} params, checkpoint {r['checkpoint']} ({r['checkpoint_bytes'] / 1e6:.2f} MB)")
+    val = f", held-out L1 {r['final_val_l1']:.4f}" if r.get("final_val_l1") is not None else ""
+    return (f"trained {r.get('algo', 'act').upper()} for {r['task']} ({r.get('obs')} obs, {r['state_dim']} dims): "
+            f"{r['episodes']} demos (+{r.get('val_episodes', 0)} held out), {r['windows']} windows, "
+            f"{r['steps']} steps = {r['epochs']} epochs in {r['train_time_s']} s, final L1 {r['final_l1']:.4f}{val}, "
+            f"{r['params']} params, checkpoint {r['checkpoint']} ({r['checkpoint_bytes'] / 1e6:.2f} MB), "
+            f"history {r.get('history')}")
 
 
 def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
              train_app: typer.Typer, registry_app: typer.Typer) -> None:
+
+    def _train(algo: str, **kw: Any) -> int:
+        from pydantic import ValidationError
+
+        from policy.training import TrainRequest, run_training
+
+        as_json = kw.pop("as_json")
+        try:
+            req = TrainRequest(algo=algo, progress=not as_json, **kw)
+        except ValidationError as e:
+            err = e.errors()[0]
+            raise BadInput(f"{'.'.join(map(str, err['loc']))}: {err['msg']}") from None
+        try:
+            res = run_training(req)
+        except ValueError as e:
+            raise BadInput(str(e)) from None
+        emit(res, as_json, _train_human)
+        return 0
 
     @train_app.command("act")
     @guarded
@@ -25,31 +46,90 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
         task: str = typer.Option(..., "--task", help="lab task, e.g. PourLiquid"),
         demos: Optional[Path] = typer.Option(None, "--demos", help="demonstrations (.hdf5 robomimic-style or .npz)"),
         record: int = typer.Option(50, "--record", help="scripted demos to record when none exist"),
-        steps: int = typer.Option(2000, "--steps", help="gradient steps"),
+        dart: float = typer.Option(0.0, "--dart", help="DART noise std on the executed motion while recording"),
+        obs: str = typer.Option("object", "--obs", help="observation: object (object-centric) or keys (all low-dim keys)"),
+        steps: int = typer.Option(2000, "--steps", help="gradient steps (overridden by --epochs)"),
+        epochs: Optional[float] = typer.Option(None, "--epochs", help="passes over the training windows"),
         batch: int = typer.Option(64, "--batch"),
         chunk: int = typer.Option(20, "--chunk", help="action chunk size K"),
         hidden: int = typer.Option(128, "--hidden"),
         kl: float = typer.Option(10.0, "--kl", help="KL weight beta"),
         lr: float = typer.Option(1e-4, "--lr"),
+        ensemble_k: float = typer.Option(0.01, "--ensemble-k", help="temporal-ensemble weight k (exp(-k i))"),
+        gripper: str = typer.Option("binary", "--gripper", help="binary (latched, hysteresis) or regress"),
+        hysteresis: float = typer.Option(0.5, "--hysteresis", help="gripper latch threshold"),
         seed: int = typer.Option(0, "--seed"),
-        out: Optional[Path] = typer.Option(None, "--out", help="checkpoint path (default policy/checkpoints/act_<task>.pt)"),
+        out: Optional[Path] = typer.Option(None, "--out", help="checkpoint FILE.pt or DIR (default runs/checkpoints/act_<task>.pt)"),
+        force: bool = typer.Option(False, "--force", help="allow overwriting a committed checkpoint"),
         threads: int = typer.Option(1, "--threads", help="torch CPU threads (the machine is shared)"),
         synthetic: bool = typer.Option(False, "--synthetic", help="train on toy reaching demos (no envs)"),
         as_json: bool = JSON_OPTION,
     ) -> int:
-        """Train an ACT policy on a task's scripted demonstrations (progress bar, checkpoints)."""
-        from pydantic import ValidationError
+        """Train an ACT policy on a task's scripted demonstrations (recorded if missing)."""
+        return _train("act", task=task, demos=demos, record_episodes=record, dart_sigma=dart, obs=obs, steps=steps,
+                      epochs=epochs, batch_size=batch, chunk_size=chunk, hidden_dim=hidden, kl_weight=kl, lr=lr,
+                      ensemble_k=ensemble_k, gripper=gripper, hysteresis=hysteresis, seed=seed, out=out,
+                      force=force, threads=threads, synthetic=synthetic, as_json=as_json)
 
-        from policy.training import TrainRequest, run_training
-
+    @train_app.command("bc")
+    @guarded
+    def train_bc_cmd(
+        task: str = typer.Option(..., "--task", help="lab task, e.g. PourLiquid"),
+        demos: Optional[Path] = typer.Option(None, "--demos", help="demonstrations (.hdf5 robomimic-style or .npz)"),
+        record: int = typer.Option(50, "--record", help="scripted demos to record when none exist"),
+        dart: float = typer.Option(0.0, "--dart", help="DART noise std on the executed motion while recording"),
+        obs: str = typer.Option("object", "--obs", help="observation: object or keys"),
+        steps: int = typer.Option(2000, "--steps", help="gradient steps (overridden by --epochs)"),
+        epochs: Optional[float] = typer.Option(None, "--epochs", help="passes over the training windows"),
+        batch: int = typer.Option(100, "--batch"),
+        hidden: str = typer.Option("256,256", "--hidden", help="MLP hidden sizes, comma-separated"),
+        lr: float = typer.Option(1e-3, "--lr"),
+        gripper: str = typer.Option("binary", "--gripper", help="binary (latched, hysteresis) or regress"),
+        hysteresis: float = typer.Option(0.5, "--hysteresis", help="gripper latch threshold"),
+        seed: int = typer.Option(0, "--seed"),
+        out: Optional[Path] = typer.Option(None, "--out", help="checkpoint FILE.pt or DIR (default runs/checkpoints/bc_<task>.pt)"),
+        force: bool = typer.Option(False, "--force", help="allow overwriting a committed checkpoint"),
+        threads: int = typer.Option(1, "--threads", help="torch CPU threads"),
+        synthetic: bool = typer.Option(False, "--synthetic", help="train on toy reaching demos (no envs)"),
+        as_json: bool = JSON_OPTION,
+    ) -> int:
+        """Train the BC-MLP baseline (robomimic-style) on the same demonstrations as ACT."""
         try:
-            req = TrainRequest(task=task, demos=demos, record_episodes=record, steps=steps, batch_size=batch,
-                               chunk_size=chunk, hidden_dim=hidden, kl_weight=kl, lr=lr, seed=seed, out=out,
-                               threads=threads, synthetic=synthetic, progress=not as_json)
-        except ValidationError as e:
-            err = e.errors()[0]
-            raise BadInput(f"{'.'.join(map(str, err['loc']))}: {err['msg']}") from None
-        emit(run_training(req), as_json, _train_human)
+            sizes = tuple(int(h) for h in hidden.split(",") if h.strip())
+        except ValueError:
+            raise BadInput(f"--hidden {hidden!r}: expected comma-separated integers") from None
+        return _train("bc", task=task, demos=demos, record_episodes=record, dart_sigma=dart, obs=obs, steps=steps,
+                      epochs=epochs, batch_size=batch, bc_hidden=sizes, lr=lr, gripper=gripper,
+                      hysteresis=hysteresis, seed=seed, out=out, force=force, threads=threads,
+                      synthetic=synthetic, as_json=as_json)
+
+    @eval_app.command("policy")
+    @guarded
+    def eval_policy_cmd(
+        task: str = typer.Option(..., "--task", help="lab task"),
+        checkpoint: list[Path] = typer.Option(..., "--checkpoint", help="ACT or BC-MLP checkpoint (repeatable)"),
+        seeds: int = typer.Option(3, "--seeds", help="evaluation seeds 0..N-1 (episode seed 1000 s + e)"),
+        episodes: int = typer.Option(5, "--episodes", help="episodes per seed"),
+        ensemble_k: Optional[float] = typer.Option(None, "--ensemble-k", help="override ACT's ensembling weight"),
+        max_steps: Optional[int] = typer.Option(None, "--max-steps"),
+        out: Optional[Path] = typer.Option(None, "--out", help="write the full results JSON here"),
+        as_json: bool = JSON_OPTION,
+    ) -> int:
+        """Unshielded success rate of learned checkpoints (same evaluation seeds for each)."""
+        import json as _json
+
+        from policy.learn_eval import evaluate, table
+
+        if not 1 <= seeds <= 100 or not 1 <= episodes <= 1000:
+            raise BadInput("--seeds must lie in [1, 100] and --episodes in [1, 1000]")
+        if ensemble_k is not None and not 0 <= ensemble_k <= 10:
+            raise BadInput("--ensemble-k must lie in [0, 10]")
+        res = evaluate(task, [str(c) for c in checkpoint], list(range(seeds)), episodes, ensemble_k, max_steps,
+                       progress=not as_json)
+        if out is not None:
+            out.parent.mkdir(parents=True, exist_ok=True)
+            out.write_text(_json.dumps(res, indent=1))
+        emit(res, as_json, table)
         return 0
 
     @eval_app.command("runtime")

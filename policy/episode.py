@@ -60,12 +60,12 @@ def build_policy(job: dict[str, Any], env: Any) -> Any:
 
     kind = job.get("policy", "act")
     base_kind = job.get("base", "act") if kind == "perturbed" else kind
-    if base_kind == "act":
-        from policy.act.runner import ACTPolicy
+    if base_kind == "act":  # any learned checkpoint: ACT or BC-MLP, by its format tag
+        from policy.learned import load_policy
 
         ck = str(job.get("checkpoint") or default_checkpoint(job["task"]))
         if ck not in _POLICIES:
-            _POLICIES[ck] = ACTPolicy.from_checkpoint(ck)
+            _POLICIES[ck] = load_policy(ck)
         base = _POLICIES[ck]
     elif base_kind == "scripted":
         from policy.envs_adapter import make_expert

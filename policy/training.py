@@ -1,28 +1,47 @@
-"""`labguard train act` behind the CLI: find (or record) a task's demonstrations, train ACT,
-write the checkpoint, report the numbers.
+"""`labguard train act|bc` behind the CLI: one command per task from scripted demos to a
+checkpoint with its loss history.
 
-Demonstrations are looked up in order: --demos FILE; runs/demos/<task>.hdf5 / .npz; else
-recorded with the task's scripted expert (`policy.demos`) into runs/demos/<task>.hdf5.
+    demos   --demos FILE, else runs/demos/<task>_n<N>_dart<sigma>_s<seed>.hdf5, recorded there
+            first with the task's scripted expert (`policy.demos`, DART noise `--dart`)
+    obs     `object` (object-centric features, per-feature std floors, clipping) or `keys`
+            (the original: every low-dim key, std floored at 1e-2, no clipping)
+    split   the last `val_fraction` of the episodes are held out (their L1 is logged)
+    train   ACT (`policy.act.train`) or BC-MLP (`policy.bc.train`); `--epochs E` sets
+            steps = ceil(E * windows / batch)
+    write   <out>.pt, <out>.history.json (loss history + summary), <out>.history.png
+
+The checkpoint's meta records the observation spec (`obs_spec`) and the gripper output
+(`action`), so every checkpoint, old or new, is evaluated with the observation it was trained
+on. The committed checkpoints (policy/checkpoints/) are never overwritten without `force`.
 """
 
 from __future__ import annotations
 
+import json
+import math
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal, Sequence
 
+import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 CHECKPOINT_DIR = Path(__file__).parent / "checkpoints"
 DEMO_DIR = Path("runs") / "demos"
+RUN_DIR = Path("runs") / "checkpoints"
+GRIPPER_DIM = 6  # OSC_POSE: dx dy dz droll dpitch dyaw gripper
 
 
 class TrainRequest(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     task: str = Field(min_length=1, max_length=100, pattern=r"^[A-Za-z0-9_\-]+$")
+    algo: Literal["act", "bc"] = "act"
     demos: Path | None = None
-    record_episodes: int = Field(50, gt=0, le=1000)
+    record_episodes: int = Field(50, gt=0, le=5000)
+    dart_sigma: float = Field(0.0, ge=0.0, le=1.0)
+    obs: Literal["object", "keys"] = "object"
     steps: int = Field(2000, gt=0, le=1_000_000)
+    epochs: float | None = Field(None, gt=0.0, le=100_000.0)
     batch_size: int = Field(64, gt=0, le=4096)
     chunk_size: int = Field(20, gt=0, le=200)
     hidden_dim: int = Field(128, gt=0, le=1024)
@@ -30,60 +49,197 @@ class TrainRequest(BaseModel):
     enc_layers: int = Field(2, gt=0, le=8)
     kl_weight: float = Field(10.0, ge=0.0)
     lr: float = Field(1e-4, gt=0.0, le=1.0)
-    seed: int = 0
+    bc_hidden: tuple[int, ...] = Field((256, 256), min_length=1, max_length=8)
+    gripper: Literal["binary", "regress"] = "binary"
+    hysteresis: float = Field(0.5, ge=0.0, lt=1.0)
+    ensemble_k: float = Field(0.01, ge=0.0, le=10.0)
+    val_fraction: float = Field(0.1, ge=0.0, lt=0.5)
+    seed: int = Field(0, ge=0, le=10_000)
     out: Path | None = None
+    force: bool = False
     threads: int | None = Field(1, gt=0, le=64)
     progress: bool = True
     synthetic: bool = False   # train on the toy reaching demos (no envs needed)
 
 
-def checkpoint_path(task: str) -> Path:
-    return CHECKPOINT_DIR / f"act_{task}.pt"
+def checkpoint_path(task: str, algo: str = "act") -> Path:
+    """The committed checkpoint of a task (read by `eval runtime` by default)."""
+    return CHECKPOINT_DIR / f"{algo}_{task}.pt"
 
 
-def find_demos(task: str) -> Path | None:
-    for ext in (".hdf5", ".h5", ".npz"):
-        p = DEMO_DIR / f"{task}{ext}"
-        if p.is_file():
-            return p
-    return None
+def output_path(req: TrainRequest) -> Path:
+    """--out FILE.pt, or --out DIR (-> DIR/<algo>_<task>.pt), or runs/checkpoints/<algo>_<task>.pt.
+    Refuses to overwrite a committed checkpoint unless `force`."""
+    name = f"{req.algo}_{req.task}.pt"
+    out = req.out if req.out is not None else RUN_DIR / name
+    if out.suffix != ".pt":
+        out = out / name
+    committed = CHECKPOINT_DIR.resolve()
+    if out.exists() and not req.force and committed in out.resolve().parents:
+        raise ValueError(f"{out} is a committed checkpoint; pass --force to overwrite it")
+    return out
 
 
-def record_demos(task: str, episodes: int, seed: int, progress: bool = True) -> Path:
-    """Record scripted-expert demos into runs/demos/<task>.hdf5 (policy.demos)."""
+def demo_file(task: str, n: int, dart: float, seed: int) -> Path:
+    return DEMO_DIR / f"{task}_n{n}_dart{dart:g}_s{seed}.hdf5"
+
+
+def find_demos(task: str, n: int = 50, dart: float = 0.0, seed: int = 0) -> Path | None:
+    p = demo_file(task, n, dart, seed)
+    return p if p.is_file() else None
+
+
+def record_demos(task: str, episodes: int, seed: int, progress: bool = True, dart: float = 0.0) -> Path:
+    """Record scripted-expert demos (policy.demos) into `demo_file(...)`."""
     from policy.demos import record_with_expert
     from policy.envs_adapter import Unavailable
 
-    out = DEMO_DIR / f"{task}.hdf5"
+    out = demo_file(task, episodes, dart, seed)
     try:
-        record_with_expert(task, episodes, out, seed=seed, progress=progress)
+        record_with_expert(task, episodes, out, seed=seed, progress=progress, dart_sigma=dart,
+                           max_tries=(6 if dart > 0 else 2) * episodes)
     except Unavailable as e:
         raise ValueError(f"no demonstrations for {task} and none can be recorded: {e}") from None
     return out
 
 
-def run_training(req: TrainRequest) -> dict[str, Any]:
-    from policy.act.config import ACTConfig
-    from policy.act.data import load_demos, synthetic_episodes
-    from policy.act.train import train_act
+def load_episodes(path: Path, obs: str) -> tuple[list[Any], Any, dict[str, Any]]:
+    """-> (episodes, ObsSpec or None, file attrs). HDF5 with obs/ groups: features by the
+    requested observation; npz or flat `states`: the stored vectors (obs must be 'keys')."""
+    from policy.act.data import Episode, load_demos, low_dim_keys
+    from policy.demos import load_raw_hdf5
+    from policy.obs import ObsSpec
 
+    if path.suffix in (".hdf5", ".h5"):
+        try:
+            raw, attrs = load_raw_hdf5(path)
+        except ValueError:
+            raw, attrs = [], {}
+        if raw:
+            first = raw[0][0]
+            spec = ObsSpec.object_centric(first) if obs == "object" else ObsSpec.from_keys(low_dim_keys(list(first)))
+            return [Episode(spec.build_batch(o), a) for o, a in raw], spec, attrs
+    if obs == "object":
+        raise ValueError(f"{path}: the object-centric observation needs per-key obs/ groups (HDF5)")
+    eps, keys = load_demos(path)
+    return eps, (ObsSpec.from_keys(keys) if keys else None), {}
+
+
+def split(episodes: Sequence[Any], fraction: float) -> tuple[list[Any], list[Any]]:
+    """The last ceil(fraction * n) episodes held out (none when fewer than 5 episodes)."""
+    n = len(episodes)
+    k = math.ceil(fraction * n) if n >= 5 and fraction > 0 else 0
+    return list(episodes[:n - k]), list(episodes[n - k:])
+
+
+def fit_normalizer(train: Sequence[Any], spec: Any) -> Any:
+    from policy.act.data import STD_FLOOR, Normalizer
+    from policy.obs import CLIP, OBJECT
+
+    if spec is not None and spec.kind == OBJECT:
+        _names, floors = spec.feature_names_and_floors()
+        return Normalizer.fit(train, obs_floor=floors, obs_clip=CLIP)
+    return Normalizer.fit(train, obs_floor=STD_FLOOR)
+
+
+def convergence(history: list[dict[str, float]], key: str) -> dict[str, Any]:
+    """Relative change of `key` over the last 20 % of training (mean of the last tenth vs the
+    tenth before the final fifth): < 5 % reads as converged."""
+    vals = [h[key] for h in history if h.get(key) is not None]
+    if len(vals) < 10:
+        return {"key": key, "converged": None}
+    m = max(1, len(vals) // 10)
+    late, earlier = float(np.mean(vals[-m:])), float(np.mean(vals[-3 * m:-2 * m]))
+    rel = (earlier - late) / max(abs(earlier), 1e-9)
+    return {"key": key, "last": late, "rel_drop_last_20pct": round(rel, 4), "converged": bool(abs(rel) < 0.05)}
+
+
+def write_history(out: Path, history: list[dict[str, float]], summary: dict[str, Any]) -> tuple[Path, Path]:
+    """<out>.history.json and a PNG plot of the training (and held-out) loss."""
+    jp = out.with_suffix(".history.json")
+    jp.write_text(json.dumps({"summary": summary, "history": history}, indent=1))
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6, 3.6))
+    ep = [h["epoch"] for h in history]
+    ax.plot(ep, [h["l1"] for h in history], label="train L1")
+    if any("val_l1" in h for h in history):
+        ax.plot([h["epoch"] for h in history if "val_l1" in h], [h["val_l1"] for h in history if "val_l1" in h],
+                label="held-out L1 (z = 0)" if summary.get("algo") == "act" else "held-out L1")
+    if summary.get("algo") == "act":
+        ax.plot(ep, [h["kl"] for h in history], label="KL", alpha=0.6)
+    ax.set_yscale("log")
+    ax.set_xlabel("epoch")
+    ax.set_ylabel("loss (normalised units)")
+    ax.set_title(f"{summary.get('algo')} {summary.get('task')} ({summary.get('obs')} obs)")
+    ax.legend()
+    fig.tight_layout()
+    pp = out.with_suffix(".history.png")
+    fig.savefig(pp, dpi=100)
+    plt.close(fig)
+    return jp, pp
+
+
+def run_training(req: TrainRequest) -> dict[str, Any]:
+    from policy.act.data import synthetic_episodes
+
+    out = output_path(req)
+    dart = req.dart_sigma
     if req.synthetic:
-        episodes, source, keys = synthetic_episodes(50, seed=req.seed), "synthetic", []
+        episodes, source, spec = synthetic_episodes(50, seed=req.seed), "synthetic", None
     else:
-        path = req.demos or find_demos(req.task) or record_demos(req.task, req.record_episodes, req.seed, req.progress)
-        (episodes, keys), source = load_demos(path), str(path)
-    cfg = ACTConfig(state_dim=episodes[0].obs.shape[1], action_dim=episodes[0].actions.shape[1],
-                    chunk_size=req.chunk_size, hidden_dim=req.hidden_dim, ff_dim=req.ff_dim,
-                    enc_layers=req.enc_layers, kl_weight=req.kl_weight, lr=req.lr,
-                    batch_size=req.batch_size, steps=req.steps,
-                    warmup_steps=min(100, req.steps // 10))
-    out = req.out or checkpoint_path(req.task)
-    res = train_act(episodes, cfg, seed=req.seed, out=out, progress=req.progress,
-                    meta={"task": req.task, "demos": source, "obs_keys": keys}, threads=req.threads)
-    size = Path(out).stat().st_size
-    n_params = sum(p.numel() for p in res.model.parameters())
-    return {"task": req.task, "checkpoint": str(out), "checkpoint_bytes": size, "params": n_params,
-            "episodes": len(episodes), "windows": sum(len(e.actions) for e in episodes),
-            "steps": cfg.steps, "train_time_s": round(res.train_time_s, 1), "seed": req.seed,
-            "final_l1": res.history[-1]["l1"], "final_kl": res.history[-1]["kl"], "demos": source,
-            "config": cfg.model_dump(mode="json")}
+        path = (req.demos or find_demos(req.task, req.record_episodes, req.dart_sigma, req.seed)
+                or record_demos(req.task, req.record_episodes, req.seed, req.progress, req.dart_sigma))
+        episodes, spec, attrs = load_episodes(Path(path), req.obs)
+        source = str(path)
+        if "dart_sigma" in attrs:  # the noise the demos were actually recorded with
+            dart = float(attrs["dart_sigma"])
+    train, val = split(episodes, req.val_fraction)
+    norm = fit_normalizer(train, spec)
+    S, A = train[0].obs.shape[1], train[0].actions.shape[1]
+    windows = sum(len(e.actions) for e in train)
+    batch = req.batch_size
+    steps = req.steps if req.epochs is None else max(1, math.ceil(req.epochs * windows / min(batch, windows)))
+    if steps > 1_000_000:
+        raise ValueError(f"{req.epochs} epochs is {steps} steps, over the 1,000,000-step limit")
+    meta: dict[str, Any] = {"task": req.task, "algo": req.algo, "demos": source,
+                            "obs_spec": spec.to_dict() if spec is not None else None,
+                            "obs_keys": list(spec.keys) if spec is not None and spec.kind == "keys" else [],
+                            "dart_sigma": dart, "n_val_episodes": len(val)}
+    if req.gripper == "binary" and A > GRIPPER_DIM and not req.synthetic:
+        meta["action"] = {"gripper": "binary", "gripper_dim": GRIPPER_DIM, "hysteresis": req.hysteresis}
+    if req.algo == "act":
+        from policy.act.config import ACTConfig
+        from policy.act.train import train_act
+
+        cfg: Any = ACTConfig(state_dim=S, action_dim=A, chunk_size=req.chunk_size, hidden_dim=req.hidden_dim,
+                             ff_dim=req.ff_dim, enc_layers=req.enc_layers, kl_weight=req.kl_weight, lr=req.lr,
+                             batch_size=batch, steps=steps, warmup_steps=min(100, steps // 10),
+                             ensemble_k=req.ensemble_k)
+        res: Any = train_act(train, cfg, seed=req.seed, out=out, progress=req.progress, meta=meta,
+                             threads=req.threads, norm=norm, val=val or None,
+                             eval_every=max(1, steps // 200))
+    else:
+        from policy.bc.model import BCConfig
+        from policy.bc.train import train_bc
+
+        cfg = BCConfig(state_dim=S, action_dim=A, hidden=req.bc_hidden, lr=req.lr, batch_size=batch, steps=steps,
+                       warmup_steps=min(100, steps // 10))
+        res = train_bc(train, cfg, seed=req.seed, out=out, norm=norm, val=val or None,
+                       eval_every=max(1, steps // 200), meta=meta, threads=req.threads, progress=req.progress)
+    last = res.history[-1]
+    summary = {"task": req.task, "algo": req.algo, "obs": req.obs if spec is not None else "flat",
+               "checkpoint": str(out), "checkpoint_bytes": out.stat().st_size,
+               "params": sum(p.numel() for p in res.model.parameters()), "state_dim": S,
+               "episodes": len(train), "val_episodes": len(val), "windows": windows, "steps": cfg.steps,
+               "epochs": round(cfg.steps * min(batch, windows) / windows, 2),
+               "train_time_s": round(res.train_time_s, 1), "seed": req.seed, "dart_sigma": dart,
+               "final_l1": last["l1"], "final_kl": last.get("kl"), "final_val_l1": last.get("val_l1"),
+               "convergence": convergence(res.history, "val_l1" if val else "l1"), "demos": source,
+               "config": cfg.model_dump(mode="json")}
+    jp, pp = write_history(out, res.history, summary)
+    summary["history"], summary["plot"] = str(jp), str(pp)
+    return summary

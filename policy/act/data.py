@@ -3,7 +3,8 @@
 An `Episode` is a pair of arrays obs (T, S) and actions (T, A). Window t of an episode is
 (obs[t], actions[t : t+K]); steps past the end are padded with the last action and flagged in
 `is_pad` so the L1 loss ignores them (as ACT). Normalisation: x' = (x - mean) / std per
-dimension over all demonstrations, std floored at 1e-2.
+dimension over all demonstrations, std floored at 1e-2 (or at a per-feature floor, the
+object-centric observation's physical scales), and optionally clipped to +-obs_clip.
 
 File formats read (untrusted input: no pickle, size-limited):
 - robomimic-style HDF5: data/demo_*/actions (T, A), data/demo_*/obs/<key> (T, ...);
@@ -47,16 +48,27 @@ class Normalizer:
     obs_std: np.ndarray
     act_mean: np.ndarray
     act_std: np.ndarray
+    obs_clip: float | None = None   # normalised states clipped to +-obs_clip (None: no clipping)
 
     @classmethod
-    def fit(cls, episodes: Sequence[Episode]) -> "Normalizer":
+    def fit(cls, episodes: Sequence[Episode], obs_floor: float | np.ndarray = STD_FLOOR,
+            obs_clip: float | None = None) -> "Normalizer":
+        """obs_floor: a scalar or one floor per state dimension (std = max(std, floor))."""
         obs = np.concatenate([e.obs for e in episodes])
         act = np.concatenate([e.actions for e in episodes])
-        return cls(obs.mean(0), np.maximum(obs.std(0), STD_FLOOR),
-                   act.mean(0), np.maximum(act.std(0), STD_FLOOR))
+        floor = np.broadcast_to(np.asarray(obs_floor, dtype=np.float64), obs.shape[1:])
+        if not (np.isfinite(floor).all() and (floor > 0).all()):
+            raise ValueError("observation std floors must be positive and finite")
+        if obs_clip is not None and not obs_clip > 0:
+            raise ValueError("obs_clip must be positive")
+        return cls(obs.mean(0), np.maximum(obs.std(0), floor),
+                   act.mean(0), np.maximum(act.std(0), STD_FLOOR), obs_clip)
 
     def norm_obs(self, x: np.ndarray) -> np.ndarray:
-        return ((x - self.obs_mean) / self.obs_std).astype(np.float32)
+        z = (x - self.obs_mean) / self.obs_std
+        if self.obs_clip is not None:
+            z = np.clip(z, -self.obs_clip, self.obs_clip)
+        return z.astype(np.float32)
 
     def norm_act(self, a: np.ndarray) -> np.ndarray:
         return ((a - self.act_mean) / self.act_std).astype(np.float32)
@@ -64,12 +76,20 @@ class Normalizer:
     def denorm_act(self, a: np.ndarray) -> np.ndarray:
         return a * self.act_std + self.act_mean
 
-    def to_dict(self) -> dict[str, list[float]]:
-        return {k: [float(v) for v in getattr(self, k)] for k in ("obs_mean", "obs_std", "act_mean", "act_std")}
+    def to_dict(self) -> dict[str, Any]:
+        d: dict[str, Any] = {k: [float(v) for v in getattr(self, k)]
+                             for k in ("obs_mean", "obs_std", "act_mean", "act_std")}
+        if self.obs_clip is not None:
+            d["obs_clip"] = float(self.obs_clip)
+        return d
 
     @classmethod
     def from_dict(cls, d: dict) -> "Normalizer":
-        return cls(*(np.asarray(d[k], dtype=np.float64) for k in ("obs_mean", "obs_std", "act_mean", "act_std")))
+        arrs = [np.asarray(d[k], dtype=np.float64) for k in ("obs_mean", "obs_std", "act_mean", "act_std")]
+        if arrs[0].shape != arrs[1].shape or arrs[2].shape != arrs[3].shape or arrs[0].ndim != 1:
+            raise ValueError("normalizer: mean/std lengths differ")
+        clip = d.get("obs_clip")
+        return cls(*arrs, None if clip is None else float(clip))
 
 
 def make_windows(episodes: Sequence[Episode], chunk: int, norm: Normalizer

@@ -41,18 +41,42 @@ def lr_at(step: int, cfg: ACTConfig) -> float:
     return cfg.lr * warm * max(cos, 0.01)
 
 
+@torch.no_grad()
+def val_l1(model: ACT, S: torch.Tensor, C: torch.Tensor, P: torch.Tensor, batch: int = 512) -> float:
+    """Mean L1 (normalised units) of the z = 0 prediction over unpadded chunk steps."""
+    was = model.training
+    model.eval()
+    tot, cnt = 0.0, 0.0
+    for i in range(0, len(S), batch):
+        a_hat, _, _ = model(S[i:i + batch])
+        valid = (~P[i:i + batch]).unsqueeze(-1).to(a_hat.dtype)
+        tot += float((torch.abs(a_hat - C[i:i + batch]) * valid).sum())
+        cnt += float(valid.sum()) * a_hat.shape[-1]
+    model.train(was)
+    return tot / max(cnt, 1.0)
+
+
 def train_act(episodes: Sequence[Episode], cfg: ACTConfig, seed: int = 0,
               out: str | Path | None = None, ckpt_every: int = 1000, progress: bool = True,
               meta: dict[str, Any] | None = None, threads: int | None = None,
-              log: Callable[[str], None] | None = None) -> TrainResult:
-    """Train on the demonstrations; write `out` (and `out` every `ckpt_every` steps)."""
+              log: Callable[[str], None] | None = None, norm: Normalizer | None = None,
+              val: Sequence[Episode] | None = None, eval_every: int = 50) -> TrainResult:
+    """Train on the demonstrations; write `out` (and `out` every `ckpt_every` steps).
+    norm: a pre-fitted normaliser (default: fitted on `episodes`, std floored at 1e-2).
+    val: held-out episodes; their L1 at z = 0 (the inference-time prediction) is logged as
+    `val_l1` every `eval_every` steps. History rows: step, epoch (samples seen / windows),
+    loss, l1, kl, lr[, val_l1]."""
     if threads:
         torch.set_num_threads(threads)
     seed_everything(seed)
-    norm = Normalizer.fit(episodes)
+    norm = norm or Normalizer.fit(episodes)
     states, chunks, pads = make_windows(episodes, cfg.chunk_size, norm)
     S, C, P = torch.from_numpy(states), torch.from_numpy(chunks), torch.from_numpy(pads)
     n = len(S)
+    V = None
+    if val:
+        vs, vc, vp = make_windows(val, cfg.chunk_size, norm)
+        V = (torch.from_numpy(vs), torch.from_numpy(vc), torch.from_numpy(vp))
     model = ACT(cfg)
     model.train()
     opt = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
@@ -77,8 +101,12 @@ def train_act(episodes: Sequence[Episode], cfg: ACTConfig, seed: int = 0,
         torch.nn.utils.clip_grad_norm_(model.parameters(), cfg.grad_clip)
         opt.step()
         ema = stats["loss"] if ema is None else 0.98 * ema + 0.02 * stats["loss"]
-        if step % 50 == 0 or step == cfg.steps - 1:
-            history.append({"step": step, **stats, "lr": lr_at(step, cfg)})
+        if step % eval_every == 0 or step == cfg.steps - 1:
+            row = {"step": step, "epoch": round((step + 1) * min(cfg.batch_size, n) / n, 3), **stats,
+                   "lr": lr_at(step, cfg)}
+            if V is not None:
+                row["val_l1"] = val_l1(model, *V)
+            history.append(row)
         if bar is not None:
             bar.update(1)
             if step % 20 == 0:
@@ -96,5 +124,7 @@ def train_act(episodes: Sequence[Episode], cfg: ACTConfig, seed: int = 0,
         save_checkpoint(ckpt, model, norm, {**meta, "steps_done": cfg.steps, "seed": seed,
                                             "train_time_s": round(elapsed, 2),
                                             "n_episodes": len(episodes), "n_windows": n,
-                                            "final_l1": history[-1]["l1"] if history else None})
+                                            "final_l1": history[-1]["l1"] if history else None,
+                                            "epochs": round(cfg.steps * min(cfg.batch_size, n) / n, 2),
+                                            "final_val_l1": history[-1].get("val_l1") if history else None})
     return TrainResult(model, norm, history, elapsed, ckpt)

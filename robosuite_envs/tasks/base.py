@@ -4,7 +4,9 @@ A task declares its objects (`_build_objects`), where they stand (`_layout`), wh
 containers hold (`_initial_chemistry`) and when it is solved (`_check_success`). The base
 places everything on reset, keeps the chemistry layer in step with the physics (in
 `_post_action`, once per control step), detects which object the gripper holds, and exposes
-observations: proprioception, object poses, and a `chem-state` vector
+observations: proprioception, object poses (`<name>_pos`/`_quat`; fixtures, which have no
+joints, `<name>_pos` only), `grasped` (1 while both finger pads hold a graspable object, as of
+the previous control step), and a `chem-state` vector
 ([volume_ml, temperature_c, fill_fraction] per container, [on, temperature_c, setpoint_c]
 of the hot plate, spilled_ml).
 """
@@ -345,11 +347,13 @@ class LabEnv(ManipulationEnv):
         sensors: dict[str, Callable[[Any], np.ndarray]] = {}
         for n in self.lab_objects:
             o = self.lab_objects[n]
-            if not o.joints:
-                continue
 
             def pos_fn(obs_cache: Any, _n: str = n) -> np.ndarray:
                 return self.body_pos(_n)
+
+            if not o.joints:  # a fixture (pad, hot plate, sink, fixed vessel): randomised, static
+                sensors[f"{n}_pos"] = pos_fn
+                continue
 
             def quat_fn(obs_cache: Any, _n: str = n) -> np.ndarray:
                 q = np.array(self.sim.data.body_xquat[self._body_ids[_n]])
@@ -360,6 +364,12 @@ class LabEnv(ManipulationEnv):
 
         def chem_fn(obs_cache: Any) -> np.ndarray:
             return self.chemistry_vector()
+
+        def grasped_fn(obs_cache: Any) -> np.ndarray:
+            # both finger pads on a graspable object (`held`, as of the previous control step)
+            return np.array([1.0 if self.held is not None else 0.0])
+
+        sensors["grasped"] = grasped_fn
 
         sensors.update(self._task_observables())
         for name, fn in sensors.items():

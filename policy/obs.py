@@ -1,0 +1,258 @@
+"""The policy's observation: which state vector a learned policy sees, built from a robosuite
+observation dict, and recorded in its checkpoint (`ObsSpec.to_dict`) so that evaluation builds
+exactly the same vector.
+
+Two kinds:
+- `keys` (the original, `labguard-act/1` checkpoints without `obs_spec`): the listed low-dim
+  keys flattened and concatenated (54-77 dims of joint angles, velocities, poses, chemistry).
+- `object/1`: object-centric features, each with a physical floor scale for normalisation
+  (a feature constant in the demos is read in units of its floor, never of a vanishing std):
+
+  | feature | dims | floor |
+  |---|---|---|
+  | end-effector position (m) | 3 | 0.02 |
+  | end-effector rotation: x and z columns of R | 6 | 0.05 |
+  | gripper opening: finger q0 - q1 (m) | 1 | 0.005 |
+  | grasped flag (both pads on a graspable object) | 1 | 0.5 |
+  | per object o: p_o; p_o - p_eef; up axis R_o e_z | 9 | 0.02, 0.01, 0.05 |
+  | per object pair i < j: p_j - p_i | 3 | 0.01 |
+  | per fixture f: p_f; p_f - p_eef; p_f - p_o per object | 6 + 3 n_obj | 0.02, 0.01, 0.01 |
+  | per container: fill fraction; share of all liquid; (T - 22) / 100 | 3 | 0.02 |
+  | hot plate: on; (T - 22) / 100; setpoint / 100 | 3 | 0.5, 0.02, 0.02 |
+  | spilled share of all liquid | 1 | 0.02 |
+  | task extras (hinge angle, shake reversals, button), raw | k | 0.1 |
+
+  The phase cue is read from state, not time: the grasped flag, the object's height and up
+  axis (lifted / tilted), the liquid shares (how much has been poured), the task extras.
+
+Objects are the `<name>_pos` keys with a `<name>_quat` (free bodies); fixtures the
+`<name>_pos` keys without one (pads, hot plate, sink, fixed vessels): `LabEnv` observes both.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+KEYS, OBJECT = "keys", "object/1"
+MAX_NAMES = 32
+NAME_RE = re.compile(r"^[A-Za-z0-9_\-]{1,100}$")
+AMBIENT_C = 22.0
+CLIP = 5.0  # normalised object-centric features are clipped to +-CLIP
+
+
+def _names(v: Any, what: str) -> list[str]:
+    if not isinstance(v, (list, tuple)) or len(v) > MAX_NAMES:
+        raise ValueError(f"obs spec {what}: expected a list of at most {MAX_NAMES} names")
+    out = [str(x) for x in v]
+    bad = [x for x in out if not NAME_RE.match(x)]
+    if bad:
+        raise ValueError(f"obs spec {what}: bad names {bad}")
+    if len(set(out)) != len(out):
+        raise ValueError(f"obs spec {what}: duplicated names")
+    return out
+
+
+@dataclass(frozen=True)
+class ObsSpec:
+    kind: str
+    keys: tuple[str, ...] = ()            # kind == keys
+    objects: tuple[str, ...] = ()         # kind == object/1
+    fixtures: tuple[str, ...] = ()
+    n_containers: int = 0
+    extras: tuple[str, ...] = ()
+    grasped: bool = False                 # the `grasped` flag is observed (LabEnv has it)
+
+    # ----- construction ------------------------------------------------------------------
+    @classmethod
+    def from_keys(cls, keys: Sequence[str]) -> "ObsSpec":
+        return cls(KEYS, keys=tuple(str(k) for k in keys))
+
+    @classmethod
+    def object_centric(cls, obs: Mapping[str, Any]) -> "ObsSpec":
+        """Infer the object-centric spec from one observation dict (or its keys -> shapes)."""
+        ks = set(obs)
+        for k in ("robot0_eef_pos", "robot0_eef_quat", "robot0_gripper_qpos", "chem_state"):
+            if k not in ks:
+                raise ValueError(f"an object-centric observation needs {k!r}; the observation has {sorted(ks)}")
+        pos = sorted(k[:-4] for k in ks if k.endswith("_pos") and not k.startswith("robot"))
+        objects = tuple(n for n in pos if f"{n}_quat" in ks)
+        fixtures = tuple(n for n in pos if f"{n}_quat" not in ks)
+        chem = int(np.asarray(obs["chem_state"]).shape[-1])
+        if chem < 4 or (chem - 4) % 3:
+            raise ValueError(f"chem_state has {chem} entries; expected 3 per container + 4")
+        skip = {"chem_state", "grasped"}
+        extras = tuple(sorted(k for k in ks if not k.startswith("robot") and k not in skip
+                              and not k.endswith(("_pos", "_quat", "-state"))
+                              and not any(t in k for t in ("image", "depth", "segmentation"))))
+        return cls(OBJECT, objects=objects, fixtures=fixtures, n_containers=(chem - 4) // 3, extras=extras,
+                   grasped="grasped" in ks)
+
+    def to_dict(self) -> dict[str, Any]:
+        if self.kind == KEYS:
+            return {"kind": KEYS, "keys": list(self.keys)}
+        return {"kind": OBJECT, "objects": list(self.objects), "fixtures": list(self.fixtures),
+                "n_containers": self.n_containers, "extras": list(self.extras), "grasped": self.grasped}
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> "ObsSpec":
+        if not isinstance(d, Mapping):
+            raise ValueError("obs spec must be a mapping")
+        kind = d.get("kind")
+        if kind == KEYS:
+            keys = d.get("keys") or []
+            if not isinstance(keys, list) or len(keys) > 512:
+                raise ValueError("obs spec keys: expected a list of at most 512 names")
+            return cls(KEYS, keys=tuple(str(k) for k in keys))
+        if kind == OBJECT:
+            unknown = set(d) - {"kind", "objects", "fixtures", "n_containers", "extras", "grasped"}
+            if unknown:
+                raise ValueError(f"obs spec: unknown fields {sorted(unknown)}")
+            n = d.get("n_containers", 0)
+            if not isinstance(n, int) or not 0 <= n <= MAX_NAMES:
+                raise ValueError(f"obs spec n_containers must be an int in [0, {MAX_NAMES}]")
+            return cls(OBJECT, objects=tuple(_names(d.get("objects", []), "objects")),
+                       fixtures=tuple(_names(d.get("fixtures", []), "fixtures")), n_containers=n,
+                       extras=tuple(_names(d.get("extras", []), "extras")), grasped=bool(d.get("grasped", False)))
+        raise ValueError(f"unknown obs spec kind {kind!r} (expected {KEYS!r} or {OBJECT!r})")
+
+    @classmethod
+    def from_meta(cls, meta: Mapping[str, Any]) -> "ObsSpec | None":
+        """A checkpoint's spec: meta['obs_spec'], else the legacy meta['obs_keys'] (None when the
+        policy was trained on flat state vectors)."""
+        if meta.get("obs_spec") is not None:
+            return cls.from_dict(meta["obs_spec"])
+        keys = meta.get("obs_keys")
+        return cls(KEYS, keys=tuple(str(k) for k in keys)) if keys else None
+
+    # ----- features --------------------------------------------------------------------
+    def required_keys(self) -> list[str]:
+        if self.kind == KEYS:
+            return list(self.keys)
+        ks = ["robot0_eef_pos", "robot0_eef_quat", "robot0_gripper_qpos", "chem_state"]
+        ks += [f"{n}_{s}" for n in self.objects for s in ("pos", "quat")]
+        ks += [f"{n}_pos" for n in self.fixtures] + list(self.extras)
+        return ks + (["grasped"] if self.grasped else [])
+
+    def feature_names_and_floors(self) -> tuple[list[str], np.ndarray]:
+        if self.kind == KEYS:
+            raise ValueError("a keys spec has no named features")
+        names: list[str] = []
+        floors: list[float] = []
+
+        def add(label: str, n: int, floor: float) -> None:
+            names.extend(f"{label}[{i}]" if n > 1 else label for i in range(n))
+            floors.extend([floor] * n)
+
+        add("eef_pos", 3, 0.02)
+        add("eef_rot_xz", 6, 0.05)
+        add("gripper_opening", 1, 0.005)
+        add("grasped", 1, 0.5)
+        for o in self.objects:
+            add(f"{o}.pos", 3, 0.02)
+            add(f"{o}-eef", 3, 0.01)
+            add(f"{o}.up", 3, 0.05)
+        for i, a in enumerate(self.objects):
+            for b in self.objects[i + 1:]:
+                add(f"{b}-{a}", 3, 0.01)
+        for f in self.fixtures:
+            add(f"{f}.pos", 3, 0.02)
+            add(f"{f}-eef", 3, 0.01)
+            for o in self.objects:
+                add(f"{f}-{o}", 3, 0.01)
+        for c in range(self.n_containers):
+            add(f"container{c}.fill", 1, 0.02)
+            add(f"container{c}.share", 1, 0.02)
+            add(f"container{c}.temp", 1, 0.02)
+        add("hotplate.on", 1, 0.5)
+        add("hotplate.temp", 1, 0.02)
+        add("hotplate.setpoint", 1, 0.02)
+        add("spilled_share", 1, 0.02)
+        for e in self.extras:
+            add(e, 1, 0.1)
+        return names, np.asarray(floors, dtype=np.float64)
+
+    def build(self, obs: Mapping[str, Any]) -> np.ndarray:
+        """One observation dict -> the state vector (S,)."""
+        return self.build_batch({k: np.asarray(obs[k])[None] for k in self._present(obs)})[0]
+
+    def _present(self, obs: Mapping[str, Any]) -> list[str]:
+        need = self.required_keys()
+        missing = [k for k in need if k not in obs]
+        if missing:
+            raise ValueError(f"observation lacks keys {missing}")
+        return need
+
+    def build_batch(self, obs: Mapping[str, np.ndarray]) -> np.ndarray:
+        """Arrays (T, ...) per key -> states (T, S), float64."""
+        need = self._present(obs)
+        T = len(np.asarray(obs[need[0]]))
+        get = {k: np.asarray(obs[k], dtype=np.float64).reshape(T, -1) for k in need}
+        if self.kind == KEYS:
+            return np.concatenate([get[k] for k in self.keys], axis=1)
+        eef = get["robot0_eef_pos"]
+        cols: list[np.ndarray] = [eef, _rot_xz(get["robot0_eef_quat"])]
+        q = get["robot0_gripper_qpos"]
+        cols.append((q[:, :1] - q[:, 1:2]) if q.shape[1] >= 2 else q[:, :1])
+        cols.append(get["grasped"][:, :1] if self.grasped else np.zeros((T, 1)))
+        pos = {o: get[f"{o}_pos"] for o in self.objects}
+        for o in self.objects:
+            cols += [pos[o], pos[o] - eef, _up(get[f"{o}_quat"])]
+        for i, a in enumerate(self.objects):
+            for b in self.objects[i + 1:]:
+                cols.append(pos[b] - pos[a])
+        for f in self.fixtures:
+            pf = get[f"{f}_pos"]
+            cols += [pf, pf - eef] + [pf - pos[o] for o in self.objects]
+        chem = get["chem_state"]
+        nc = self.n_containers
+        if chem.shape[1] != 3 * nc + 4:
+            raise ValueError(f"chem_state has {chem.shape[1]} entries, the spec expects {3 * nc + 4}")
+        vol = chem[:, 0:3 * nc:3]
+        spilled = chem[:, -1:]
+        total = np.maximum(vol.sum(axis=1, keepdims=True) + spilled, 1e-6)
+        for c in range(nc):
+            cols += [chem[:, 3 * c + 2:3 * c + 3], vol[:, c:c + 1] / total,
+                     (chem[:, 3 * c + 1:3 * c + 2] - AMBIENT_C) / 100.0]
+        hp = chem[:, 3 * nc:3 * nc + 3]
+        cols += [hp[:, :1], (hp[:, 1:2] - AMBIENT_C) / 100.0, hp[:, 2:3] / 100.0, spilled / total]
+        cols += [get[e][:, :1] for e in self.extras]
+        out = np.concatenate(cols, axis=1)
+        if not np.isfinite(out).all():
+            raise ValueError("non-finite observation feature")
+        return out
+
+    @property
+    def dim(self) -> int | None:
+        return None if self.kind == KEYS else len(self.feature_names_and_floors()[0])
+
+
+def _quat_xyzw_to_mat(q: np.ndarray) -> np.ndarray:
+    """(T, 4) unit quaternions x, y, z, w -> (T, 3, 3)."""
+    q = q / np.maximum(np.linalg.norm(q, axis=1, keepdims=True), 1e-12)
+    x, y, z, w = q[:, 0], q[:, 1], q[:, 2], q[:, 3]
+    return np.stack([
+        np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], -1),
+        np.stack([2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], -1),
+        np.stack([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], -1)], 1)
+
+
+def _rot_xz(q: np.ndarray) -> np.ndarray:
+    R = _quat_xyzw_to_mat(q)
+    return np.concatenate([R[:, :, 0], R[:, :, 2]], axis=1)
+
+
+def _up(q: np.ndarray) -> np.ndarray:
+    return _quat_xyzw_to_mat(q)[:, :, 2]
+
+
+def featurize(obs: Any, spec: ObsSpec | None) -> np.ndarray:
+    """A robosuite observation dict (built with `spec`) or a flat state array -> (S,)."""
+    if isinstance(obs, Mapping):
+        if spec is None:
+            raise ValueError("a dict observation needs the checkpoint's observation spec")
+        return spec.build(obs)
+    return np.asarray(obs, dtype=np.float64).reshape(-1)

@@ -1,0 +1,212 @@
+"""The learning pipeline: object-centric observation, normaliser floors/clipping, the gripper
+latch, DART demos (labels clean), BC-MLP end to end, old checkpoints still loading."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+import torch
+
+from policy.act.data import Episode, Normalizer, synthetic_episodes
+from policy.demos import dart_action, record_with_expert
+from policy.envs_adapter import register_env
+from policy.gripper import GripperLatch, latch_from_meta
+from policy.obs import CLIP, KEYS, OBJECT, ObsSpec, featurize
+from tests.policy.toy_reach import ToyReachEnv, ToyReachExpert, expert_action
+
+CK_DIR = Path(__file__).resolve().parents[2] / "policy" / "checkpoints"
+
+
+def _obs(beaker=(0.1, 0.0, 0.85), pad=(0.0, -0.1, 0.8), chem=(40.0, 22.0, 0.4, 0.0, 22.0, 0.0, 0.0)) -> dict:
+    return {"robot0_eef_pos": np.array([0.0, 0.0, 1.0]), "robot0_eef_quat": np.array([1.0, 0.0, 0.0, 0.0]),
+            "robot0_gripper_qpos": np.array([0.03, -0.03]), "robot0_joint_pos": np.zeros(7),
+            "beaker_pos": np.array(beaker), "beaker_quat": np.array([0.0, 0.0, 0.0, 1.0]),
+            "target_pad_pos": np.array(pad), "chem_state": np.array(chem), "grasped": np.array([1.0])}
+
+
+def test_object_centric_spec_and_object_move_moves_its_features() -> None:
+    spec = ObsSpec.object_centric(_obs())
+    assert spec.kind == OBJECT and spec.objects == ("beaker",) and spec.fixtures == ("target_pad",)
+    assert spec.n_containers == 1 and spec.extras == ()
+    names, floors = spec.feature_names_and_floors()
+    x0, x1 = spec.build(_obs()), spec.build(_obs(beaker=(0.11, 0.0, 0.85)))
+    assert x0.shape == (len(names),) == floors.shape
+    moved = {names[i] for i in np.flatnonzero(np.abs(x1 - x0) > 1e-12)}
+    # the beaker's position, beaker - eef and pad - beaker move, by the 1 cm, nothing else
+    assert moved == {"beaker.pos[0]", "beaker-eef[0]", "target_pad-beaker[0]"}
+    d = (x1 - x0)[[names.index(n) for n in sorted(moved)]]
+    assert np.allclose(np.abs(d), 0.01)
+    # grasped flag and gripper opening are read; chemistry as fractions
+    assert x0[names.index("grasped")] == 1.0 and x0[names.index("gripper_opening")] == pytest.approx(0.06)
+    assert x0[names.index("container0.share")] == pytest.approx(1.0)
+    x2 = spec.build(_obs(chem=(30.0, 22.0, 0.3, 0.0, 22.0, 0.0, 10.0)))  # 10 mL of 40 spilled
+    assert x2[names.index("spilled_share")] == pytest.approx(0.25)
+
+
+def test_spec_round_trip_and_bad_input() -> None:
+    spec = ObsSpec.object_centric(_obs())
+    assert ObsSpec.from_dict(json.loads(json.dumps(spec.to_dict()))) == spec
+    assert ObsSpec.from_meta({"obs_spec": spec.to_dict()}) == spec
+    legacy = ObsSpec.from_meta({"obs_keys": ["chem_state", "robot0_eef_pos"]})
+    assert legacy.kind == KEYS and legacy.build(_obs()).shape == (10,)
+    assert ObsSpec.from_meta({}) is None
+    for bad in ({"kind": "pickle"}, {"kind": OBJECT, "objects": ["a b"]}, {"kind": OBJECT, "evil": 1},
+                {"kind": OBJECT, "objects": ["a", "a"]}, {"kind": OBJECT, "n_containers": -1}):
+        with pytest.raises(ValueError):
+            ObsSpec.from_dict(bad)
+    o = _obs()
+    del o["beaker_quat"], o["target_pad_pos"]
+    with pytest.raises(ValueError, match="lacks keys"):
+        spec.build(o)
+    with pytest.raises(ValueError):
+        featurize(_obs(), None)
+    o = _obs()
+    o["beaker_pos"] = np.array([np.nan, 0.0, 0.0])
+    with pytest.raises(ValueError, match="non-finite"):
+        spec.build(o)
+
+
+def test_normaliser_floors_and_clipping() -> None:
+    spec = ObsSpec.object_centric(_obs())
+    names, floors = spec.feature_names_and_floors()
+    # demos in which the spilled share and the beaker's up axis never change
+    rng = np.random.default_rng(0)
+    eps = [Episode(np.stack([spec.build(_obs(beaker=(0.1 + rng.normal(0, 0.02), 0.0, 0.85))) for _ in range(20)]),
+                   rng.normal(size=(20, 7))) for _ in range(3)]
+    norm = Normalizer.fit(eps, obs_floor=floors, obs_clip=CLIP)
+    i_sp, i_up = names.index("spilled_share"), names.index("beaker.up[0]")
+    assert norm.obs_std[i_sp] == pytest.approx(0.02) and norm.obs_std[i_up] == pytest.approx(0.05)
+    # a 1 mL spill of 40 (2.5 %) reads 1.25 units, not 100 sigma; a large one is clipped
+    small = spec.build(_obs(chem=(39.0, 22.0, 0.39, 0.0, 22.0, 0.0, 1.0)))
+    assert norm.norm_obs(small)[i_sp] == pytest.approx(1.25, rel=1e-5)
+    big = spec.build(_obs(chem=(0.0, 22.0, 0.0, 0.0, 22.0, 0.0, 40.0)))
+    assert norm.norm_obs(big)[i_sp] == pytest.approx(CLIP)
+    assert np.abs(norm.norm_obs(big)).max() <= CLIP
+    # round trip keeps the clip; the legacy normaliser (no clip) is unchanged
+    back = Normalizer.from_dict(json.loads(json.dumps(norm.to_dict())))
+    assert back.obs_clip == CLIP and np.allclose(back.norm_obs(big), norm.norm_obs(big))
+    legacy = Normalizer.fit(eps)
+    assert legacy.obs_clip is None and legacy.obs_std[i_sp] == pytest.approx(0.01)
+    assert legacy.norm_obs(big)[i_sp] == pytest.approx(100.0, rel=1e-4)
+    with pytest.raises(ValueError):
+        Normalizer.fit(eps, obs_floor=0.0)
+
+
+def test_gripper_latch_hysteresis() -> None:
+    g = GripperLatch(threshold=0.5)
+    assert [g(v) for v in (-0.005, 0.3, 0.6, 0.2, -0.4, -0.6, 0.0, float("nan"))] == \
+        [-1.0, -1.0, 1.0, 1.0, 1.0, -1.0, -1.0, -1.0]
+    g.state = 1.0
+    assert g(float("nan")) == 1.0  # a NaN never toggles
+    g.reset()
+    assert g.state == -1.0
+    a = g.apply(np.array([0.1, 0, 0, 0, 0, 0, 0.9]), 6)
+    assert a[6] == 1.0 and a[0] == 0.1
+    with pytest.raises(ValueError):
+        GripperLatch(threshold=1.5)
+    assert latch_from_meta({})[0] is None
+    latch, dim = latch_from_meta({"action": {"gripper": "binary", "gripper_dim": 6, "hysteresis": 0.3}})
+    assert dim == 6 and latch.threshold == 0.3
+
+
+def test_dart_action_noises_motion_only() -> None:
+    rng = np.random.default_rng(0)
+    clean = np.array([0.5, -0.2, 0.0, 0.0, 0.1, 0.0, 1.0])
+    x = dart_action(clean, 0.1, rng)
+    assert not np.allclose(x[:6], clean[:6]) and x[6] == 1.0 and np.abs(x).max() <= 1.0
+    assert np.array_equal(dart_action(clean, 0.0, rng), clean)
+
+
+@pytest.fixture()
+def toy_demos(tmp_path: Path) -> Path:
+    register_env("ToyReach", ToyReachEnv, ToyReachExpert)
+    out = tmp_path / "reach.hdf5"
+    r = record_with_expert("ToyReach", 30, out, seed=0, progress=False, dart_sigma=0.3)
+    assert r["demos"] == 30 and r["dart_sigma"] == 0.3
+    return out
+
+
+def test_dart_demos_keep_the_experts_clean_labels(toy_demos: Path) -> None:
+    with h5py.File(toy_demos, "r") as f:
+        assert f["data"].attrs["dart_sigma"] == 0.3
+        spec = ObsSpec.from_dict(json.loads(f["data"].attrs["obs_spec"]))
+        assert spec.objects == ("cube",)
+        differs = 0
+        for name in f["data"]:
+            g = f["data"][name]
+            obs = {k: np.asarray(g["obs"][k]) for k in g["obs"]}
+            labels, executed = np.asarray(g["actions"]), np.asarray(g["executed_actions"])
+            for t in range(len(labels)):
+                o = {k: v[t] for k, v in obs.items()}
+                # the label is the expert's action at the recorded (perturbed) state
+                assert np.allclose(labels[t], expert_action(o), atol=1e-6)
+            differs += int(np.abs(executed[:, :6] - labels[:, :6]).max() > 1e-3)
+            assert np.array_equal(executed[:, 6], labels[:, 6])
+            assert int(g.attrs["seed"]) >= 100_000  # disjoint from the evaluation seeds
+        assert differs == len(f["data"])
+
+
+def test_bc_mlp_trains_on_toy_demos_and_solves_the_task(toy_demos: Path, tmp_path: Path) -> None:
+    from policy.bc.checkpoint import load_checkpoint
+    from policy.learn_eval import evaluate
+    from policy.training import TrainRequest, run_training
+
+    r = run_training(TrainRequest(task="ToyReach", algo="bc", demos=toy_demos, steps=1500, lr=1e-3,
+                                  batch_size=64, out=tmp_path / "bc", progress=False))
+    hist = json.loads(Path(r["history"]).read_text())
+    assert Path(r["plot"]).is_file() and hist["summary"]["algo"] == "bc"
+    first, last = hist["history"][0], hist["history"][-1]
+    assert last["l2"] < 0.2 * first["l2"] and last["val_l1"] < first["val_l1"]
+    assert r["dart_sigma"] == 0.3 and r["val_episodes"] == 3 and r["epochs"] > 0
+    loaded = load_checkpoint(r["checkpoint"])
+    assert loaded.meta["obs_spec"]["kind"] == OBJECT and loaded.normalizer.obs_clip == CLIP
+    assert loaded.meta["action"]["gripper"] == "binary"
+    res = evaluate("ToyReach", [r["checkpoint"]], seeds=[0, 1], episodes=5)["results"][r["checkpoint"]]
+    assert res["sr_mean"] >= 80.0, res["sr_per_seed"]
+
+
+def test_bc_checkpoint_rejects_mismatched_weights(tmp_path: Path) -> None:
+    from policy.bc.checkpoint import load_checkpoint, save_checkpoint
+    from policy.bc.model import BCConfig, BCMLP
+    from policy.bc.train import train_bc
+
+    eps = synthetic_episodes(4, length=10)
+    res = train_bc(eps, BCConfig(state_dim=6, action_dim=3, hidden=(8,), steps=5), out=tmp_path / "b.pt")
+    assert load_checkpoint(tmp_path / "b.pt").cfg.hidden == (8,)
+    blob = torch.load(tmp_path / "b.pt", weights_only=True)
+    blob["state_dict"]["net.0.weight"] = torch.zeros(9, 6)
+    torch.save(blob, tmp_path / "bad.pt")
+    with pytest.raises(ValueError, match="does not match"):
+        load_checkpoint(tmp_path / "bad.pt")
+    save_checkpoint(tmp_path / "c.pt", BCMLP(BCConfig(state_dim=6, action_dim=3, hidden=(8,))), res.normalizer)
+    (tmp_path / "junk.pt").write_bytes(b"junk")
+    with pytest.raises(ValueError):
+        load_checkpoint(tmp_path / "junk.pt")
+
+
+def test_act_pipeline_records_spec_and_committed_checkpoints_still_load(toy_demos: Path, tmp_path: Path) -> None:
+    from policy.learned import load_policy
+    from policy.training import TrainRequest, output_path, run_training
+
+    r = run_training(TrainRequest(task="ToyReach", demos=toy_demos, steps=4, batch_size=8, hidden_dim=32,
+                                  ff_dim=32, chunk_size=4, out=tmp_path / "act.pt", progress=False))
+    pol = load_policy(r["checkpoint"])
+    assert pol.name == "act" and pol.spec.kind == OBJECT and pol.latch is not None
+    pol.reset()
+    a = pol.act(ToyReachEnv(0).reset())
+    assert a.shape == (7,) and a[6] in (-1.0, 1.0)
+    assert json.loads(Path(r["history"]).read_text())["history"][0]["epoch"] > 0
+    # a committed (legacy, key-list) checkpoint loads and runs on its own observation keys
+    old = sorted(CK_DIR.glob("act_*.pt"))
+    if old:
+        legacy = load_policy(old[0])
+        assert legacy.spec is None or legacy.spec.kind == KEYS
+        assert legacy.latch is None  # legacy checkpoints keep their regressed gripper
+    # the committed checkpoints are never overwritten without --force
+    if (CK_DIR / "act_Pick.pt").is_file():
+        with pytest.raises(ValueError, match="--force"):
+            output_path(TrainRequest(task="Pick", out=CK_DIR))
