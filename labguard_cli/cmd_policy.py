@@ -53,6 +53,7 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
         batch: int = typer.Option(64, "--batch"),
         chunk: int = typer.Option(20, "--chunk", help="action chunk size K"),
         hidden: int = typer.Option(128, "--hidden"),
+        ff: int = typer.Option(256, "--ff", help="transformer feed-forward width"),
         kl: float = typer.Option(10.0, "--kl", help="KL weight beta"),
         lr: float = typer.Option(1e-4, "--lr"),
         ensemble_k: float = typer.Option(0.01, "--ensemble-k", help="temporal-ensemble weight k (exp(-k i))"),
@@ -62,14 +63,15 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
         out: Optional[Path] = typer.Option(None, "--out", help="checkpoint FILE.pt or DIR (default runs/checkpoints/act_<task>.pt)"),
         force: bool = typer.Option(False, "--force", help="allow overwriting a committed checkpoint"),
         threads: int = typer.Option(1, "--threads", help="torch CPU threads (the machine is shared)"),
+        device: str = typer.Option("cpu", "--device", help="cpu or cuda[:i]"),
         synthetic: bool = typer.Option(False, "--synthetic", help="train on toy reaching demos (no envs)"),
         as_json: bool = JSON_OPTION,
     ) -> int:
         """Train an ACT policy on a task's scripted demonstrations (recorded if missing)."""
         return _train("act", task=task, demos=demos, record_episodes=record, dart_sigma=dart, obs=obs, steps=steps,
-                      epochs=epochs, batch_size=batch, chunk_size=chunk, hidden_dim=hidden, kl_weight=kl, lr=lr,
+                      epochs=epochs, batch_size=batch, chunk_size=chunk, hidden_dim=hidden, ff_dim=ff, kl_weight=kl, lr=lr,
                       ensemble_k=ensemble_k, gripper=gripper, hysteresis=hysteresis, seed=seed, out=out,
-                      force=force, threads=threads, synthetic=synthetic, as_json=as_json)
+                      force=force, threads=threads, device=device, synthetic=synthetic, as_json=as_json)
 
     @train_app.command("bc")
     @guarded
@@ -90,6 +92,7 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
         out: Optional[Path] = typer.Option(None, "--out", help="checkpoint FILE.pt or DIR (default runs/checkpoints/bc_<task>.pt)"),
         force: bool = typer.Option(False, "--force", help="allow overwriting a committed checkpoint"),
         threads: int = typer.Option(1, "--threads", help="torch CPU threads"),
+        device: str = typer.Option("cpu", "--device", help="cpu or cuda[:i]"),
         synthetic: bool = typer.Option(False, "--synthetic", help="train on toy reaching demos (no envs)"),
         as_json: bool = JSON_OPTION,
     ) -> int:
@@ -101,7 +104,7 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
         return _train("bc", task=task, demos=demos, record_episodes=record, dart_sigma=dart, obs=obs, steps=steps,
                       epochs=epochs, batch_size=batch, bc_hidden=sizes, lr=lr, gripper=gripper,
                       hysteresis=hysteresis, seed=seed, out=out, force=force, threads=threads,
-                      synthetic=synthetic, as_json=as_json)
+                      device=device, synthetic=synthetic, as_json=as_json)
 
     @eval_app.command("policy")
     @guarded

@@ -58,6 +58,7 @@ class TrainRequest(BaseModel):
     out: Path | None = None
     force: bool = False
     threads: int | None = Field(1, gt=0, le=64)
+    device: str = Field("cpu", pattern=r"^(cpu|cuda(:[0-9]{1,2})?)$")
     progress: bool = True
     synthetic: bool = False   # train on the toy reaching demos (no envs needed)
 
@@ -221,7 +222,7 @@ def run_training(req: TrainRequest) -> dict[str, Any]:
                              ensemble_k=req.ensemble_k)
         res: Any = train_act(train, cfg, seed=req.seed, out=out, progress=req.progress, meta=meta,
                              threads=req.threads, norm=norm, val=val or None,
-                             eval_every=max(1, steps // 200))
+                             eval_every=max(1, steps // 200), device=req.device)
     else:
         from policy.bc.model import BCConfig
         from policy.bc.train import train_bc
@@ -229,7 +230,8 @@ def run_training(req: TrainRequest) -> dict[str, Any]:
         cfg = BCConfig(state_dim=S, action_dim=A, hidden=req.bc_hidden, lr=req.lr, batch_size=batch, steps=steps,
                        warmup_steps=min(100, steps // 10))
         res = train_bc(train, cfg, seed=req.seed, out=out, norm=norm, val=val or None,
-                       eval_every=max(1, steps // 200), meta=meta, threads=req.threads, progress=req.progress)
+                       eval_every=max(1, steps // 200), meta=meta, threads=req.threads, progress=req.progress,
+                       device=req.device)
     last = res.history[-1]
     summary = {"task": req.task, "algo": req.algo, "obs": req.obs if spec is not None else "flat",
                "checkpoint": str(out), "checkpoint_bytes": out.stat().st_size,

@@ -60,7 +60,7 @@ def train_act(episodes: Sequence[Episode], cfg: ACTConfig, seed: int = 0,
               out: str | Path | None = None, ckpt_every: int = 1000, progress: bool = True,
               meta: dict[str, Any] | None = None, threads: int | None = None,
               log: Callable[[str], None] | None = None, norm: Normalizer | None = None,
-              val: Sequence[Episode] | None = None, eval_every: int = 50) -> TrainResult:
+              val: Sequence[Episode] | None = None, eval_every: int = 50, device: str = "cpu") -> TrainResult:
     """Train on the demonstrations; write `out` (and `out` every `ckpt_every` steps).
     norm: a pre-fitted normaliser (default: fitted on `episodes`, std floored at 1e-2).
     val: held-out episodes; their L1 at z = 0 (the inference-time prediction) is logged as
@@ -71,13 +71,14 @@ def train_act(episodes: Sequence[Episode], cfg: ACTConfig, seed: int = 0,
     seed_everything(seed)
     norm = norm or Normalizer.fit(episodes)
     states, chunks, pads = make_windows(episodes, cfg.chunk_size, norm)
-    S, C, P = torch.from_numpy(states), torch.from_numpy(chunks), torch.from_numpy(pads)
+    dev = torch.device(device)
+    S, C, P = (torch.from_numpy(x).to(dev) for x in (states, chunks, pads))
     n = len(S)
     V = None
     if val:
         vs, vc, vp = make_windows(val, cfg.chunk_size, norm)
-        V = (torch.from_numpy(vs), torch.from_numpy(vc), torch.from_numpy(vp))
-    model = ACT(cfg)
+        V = tuple(torch.from_numpy(x).to(dev) for x in (vs, vc, vp))
+    model = ACT(cfg).to(dev)
     model.train()
     opt = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
     gen = torch.Generator().manual_seed(seed)
@@ -93,7 +94,7 @@ def train_act(episodes: Sequence[Episode], cfg: ACTConfig, seed: int = 0,
     for step in range(cfg.steps):
         for g in opt.param_groups:
             g["lr"] = lr_at(step, cfg)
-        idx = torch.randint(0, n, (min(cfg.batch_size, n),), generator=gen)
+        idx = torch.randint(0, n, (min(cfg.batch_size, n),), generator=gen).to(dev)
         a_hat, mu, logvar = model(S[idx], C[idx], P[idx])
         loss, stats = act_loss(a_hat, C[idx], P[idx], mu, logvar, cfg.kl_weight)
         opt.zero_grad(set_to_none=True)
@@ -119,7 +120,7 @@ def train_act(episodes: Sequence[Episode], cfg: ACTConfig, seed: int = 0,
     if bar is not None:
         bar.close()
     elapsed = time.perf_counter() - t0
-    model.eval()
+    model = model.cpu().eval()
     if ckpt is not None:
         save_checkpoint(ckpt, model, norm, {**meta, "steps_done": cfg.steps, "seed": seed,
                                             "train_time_s": round(elapsed, 2),

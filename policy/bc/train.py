@@ -50,15 +50,17 @@ def val_l1(model: BCMLP, X: torch.Tensor, A: torch.Tensor) -> float:
 
 def train_bc(episodes: Sequence[Episode], cfg: BCConfig, seed: int = 0, out: str | Path | None = None,
              norm: Normalizer | None = None, val: Sequence[Episode] | None = None, eval_every: int = 50,
-             meta: dict[str, Any] | None = None, threads: int | None = None, progress: bool = False) -> BCResult:
+             meta: dict[str, Any] | None = None, threads: int | None = None, progress: bool = False,
+             device: str = "cpu") -> BCResult:
     if threads:
         torch.set_num_threads(threads)
     seed_everything(seed)
     norm = norm or Normalizer.fit(episodes)
-    X, A = _tensors(episodes, norm)
-    V = _tensors(val, norm) if val else None
+    dev = torch.device(device)
+    X, A = (t.to(dev) for t in _tensors(episodes, norm))
+    V = tuple(t.to(dev) for t in _tensors(val, norm)) if val else None
     n = len(X)
-    model = BCMLP(cfg)
+    model = BCMLP(cfg).to(dev)
     model.train()
     opt = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
     gen = torch.Generator().manual_seed(seed)
@@ -72,7 +74,7 @@ def train_bc(episodes: Sequence[Episode], cfg: BCConfig, seed: int = 0, out: str
     for step in range(cfg.steps):
         for g in opt.param_groups:
             g["lr"] = lr_at(step, cfg)
-        idx = torch.randint(0, n, (b,), generator=gen)
+        idx = torch.randint(0, n, (b,), generator=gen).to(dev)
         loss, stats = bc_loss(model(X[idx]), A[idx])
         opt.zero_grad(set_to_none=True)
         loss.backward()
@@ -88,7 +90,7 @@ def train_bc(episodes: Sequence[Episode], cfg: BCConfig, seed: int = 0, out: str
     if bar is not None:
         bar.close()
     elapsed = time.perf_counter() - t0
-    model.eval()
+    model = model.cpu().eval()
     ckpt = Path(out) if out else None
     if ckpt is not None:
         save_checkpoint(ckpt, model, norm, {**dict(meta or {}), "steps_done": cfg.steps, "seed": seed,
