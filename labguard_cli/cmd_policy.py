@@ -114,6 +114,7 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
         seeds: int = typer.Option(3, "--seeds", help="evaluation seeds 0..N-1 (episode seed 1000 s + e)"),
         episodes: int = typer.Option(5, "--episodes", help="episodes per seed"),
         ensemble_k: Optional[float] = typer.Option(None, "--ensemble-k", help="override ACT's ensembling weight"),
+        hysteresis: Optional[float] = typer.Option(None, "--hysteresis", help="override the gripper latch threshold"),
         max_steps: Optional[int] = typer.Option(None, "--max-steps"),
         out: Optional[Path] = typer.Option(None, "--out", help="write the full results JSON here"),
         as_json: bool = JSON_OPTION,
@@ -127,8 +128,10 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
             raise BadInput("--seeds must lie in [1, 100] and --episodes in [1, 1000]")
         if ensemble_k is not None and not 0 <= ensemble_k <= 10:
             raise BadInput("--ensemble-k must lie in [0, 10]")
+        if hysteresis is not None and not 0 <= hysteresis < 1:
+            raise BadInput("--hysteresis must lie in [0, 1)")
         res = evaluate(task, [str(c) for c in checkpoint], list(range(seeds)), episodes, ensemble_k, max_steps,
-                       progress=not as_json)
+                       progress=not as_json, hysteresis=hysteresis)
         if out is not None:
             out.parent.mkdir(parents=True, exist_ok=True)
             out.write_text(_json.dumps(res, indent=1))

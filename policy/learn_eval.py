@@ -43,7 +43,8 @@ def rollout(task: str, policy: Any, ep_seed: int, max_steps: int | None = None) 
 
 
 def evaluate(task: str, checkpoints: Sequence[str | Path], seeds: Sequence[int], episodes: int,
-             ensemble_k: float | None = None, max_steps: int | None = None, progress: bool = False) -> dict[str, Any]:
+             ensemble_k: float | None = None, max_steps: int | None = None, progress: bool = False,
+             hysteresis: float | None = None) -> dict[str, Any]:
     import torch
 
     from policy.learned import load_policy
@@ -54,7 +55,7 @@ def evaluate(task: str, checkpoints: Sequence[str | Path], seeds: Sequence[int],
     out: dict[str, Any] = {"task": task, "seeds": list(seeds), "episodes": episodes,
                            "episode_seeds": [1000 * s + e for s in seeds for e in range(episodes)], "results": {}}
     for ck in checkpoints:
-        pol = load_policy(ck, ensemble_k=ensemble_k)
+        pol = load_policy(ck, ensemble_k=ensemble_k, hysteresis=hysteresis)
         per_seed, eps = [], []
         for s in seeds:
             rs = [rollout(task, pol, 1000 * s + e, max_steps) for e in range(episodes)]

@@ -27,8 +27,18 @@ def checkpoint_format(path: str | Path) -> str:
     return fmt
 
 
-def load_policy(path: str | Path, ensemble_k: float | None = None) -> Any:
-    """-> ACTPolicy or BCPolicy. `ensemble_k` overrides an ACT checkpoint's ensembling weight."""
+def load_policy(path: str | Path, ensemble_k: float | None = None, hysteresis: float | None = None) -> Any:
+    """-> ACTPolicy or BCPolicy. `ensemble_k` overrides an ACT checkpoint's ensembling weight,
+    `hysteresis` the gripper latch's threshold (checkpoints with a binary gripper only)."""
+    pol = _load(path, ensemble_k)
+    if hysteresis is not None and pol.latch is not None:
+        from policy.gripper import GripperLatch
+
+        pol.latch = GripperLatch(hysteresis)
+    return pol
+
+
+def _load(path: str | Path, ensemble_k: float | None) -> Any:
     from policy.act.checkpoint import FORMAT as ACT_FORMAT
     from policy.bc.checkpoint import FORMAT as BC_FORMAT
 
