@@ -210,3 +210,17 @@ def test_act_pipeline_records_spec_and_committed_checkpoints_still_load(toy_demo
     if (CK_DIR / "act_Pick.pt").is_file():
         with pytest.raises(ValueError, match="--force"):
             output_path(TrainRequest(task="Pick", out=CK_DIR))
+
+
+def test_v2_bc_checkpoint_runs_through_the_runtime_episode() -> None:
+    """The committed BC-MLP checkpoint goes through `policy.episode` (format dispatch) on the
+    real env, unshielded, a few steps: the observation spec it recorded matches the env's."""
+    ck = CK_DIR / "v2" / "bc_Pick.pt"
+    if not ck.is_file():
+        pytest.skip("no v2 checkpoint")
+    pytest.importorskip("robosuite")
+    from policy.episode import run_episode
+
+    res = run_episode({"task": "Pick", "config": "none", "seed": 0, "episode": 0, "policy": "act",
+                       "checkpoint": str(ck), "max_steps": 5})
+    assert res.error is None and res.steps == 5 and res.policy
