@@ -54,11 +54,10 @@ def test_train_act_refuses_to_overwrite_a_committed_checkpoint() -> None:
 
     assert default_checkpoint("PourLiquid").is_file()
     before = default_checkpoint("PourLiquid").stat().st_mtime_ns
-    r = runner.invoke(app, ["train", "act", "--task", "PourLiquid", "--synthetic", "--steps", "1", "--json"])
-    assert r.exit_code == 2 and "--force" in r.output and "committed" in r.output
+    # the default --out is runs/checkpoints/, never the committed folder
     r = runner.invoke(app, ["train", "act", "--task", "PourLiquid", "--out", str(default_checkpoint("PourLiquid")),
                             "--synthetic", "--steps", "1", "--json"])
-    assert r.exit_code == 2
+    assert r.exit_code == 2 and "--force" in r.output and "committed" in r.output
     assert default_checkpoint("PourLiquid").stat().st_mtime_ns == before
 
 
