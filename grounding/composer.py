@@ -39,6 +39,10 @@ AIR_CAS = "132259-10-0"
 _METAL_MATERIAL_RE = re.compile(r"alumin(?:i)?um|copper|iron|steel|lead|zinc|brass|tin|nickel|silver|Al|Cu|Fe|Zn|Pb", re.I)
 _PRODUCT_RE = re.compile(r"\b(?:releas|liberat|form|produc|evolv|generat|emit|yield)\w*\s+(?:[\w-]+\s+){0,2}$|"
                          r"\bgiv\w*\s+off\s+(?:[\w-]+\s+){0,2}$", re.I)
+_REACTION_RE = re.compile(r"\b(?:react\w*|incompatib\w*|contact\w*|in\s+contact|violent\w*|ignit\w*\s+(?:on|in)\s+contact|"
+                          r"catalys\w*|decompos\w*\s+(?:on|in|with)|materials\s+to\s+avoid|(?:forms?|liberat\w*|releas\w*|evolv\w*)"
+                          r"\s+(?:\w+\s+){0,3}(?:gas|fumes?|vapou?rs?|explosive|peroxides?)|explo\w*\s+with|"
+                          r"hazardous\s+reactions?|(?:risk|danger)\s+of\s+(?:explosion|fire|ignition))\b", re.I)
 _SENT_RE = re.compile(r"(?<=[.;!?])\s+(?=[A-Z(\"'])|(?<=[;])\s*")
 _COMMA_RE = re.compile(r",|\s-\s|\s–\s|:")
 _MARKER_RE = re.compile(
@@ -166,11 +170,12 @@ def _clauses(s: str) -> list[Clause]:
         nxt = marks[i + 1].start() if i + 1 < len(marks) else len(s)
         comma = _COMMA_RE.search(s, m.end())
         end = nxt
-        if comma and comma.start() < nxt and (m.start() == 0 or s[:m.start()].rstrip().endswith(",") or
+        opens = m.start() == 0 or s[:m.start()].rstrip().endswith((",", ":"))  # a heading "X work: before ..." opens too
+        if comma and comma.start() < nxt and (opens or
                                               _COMMA_RE.search(s[:m.start()]) is None and m.start() < 3):
             end = comma.start()
         # "when handling X, wear Y": the clause ends at the comma even when the marker opens the sentence
-        if (m.start() <= 2 or marks[0].start() <= 2) and comma and comma.start() < nxt:
+        if (m.start() <= 2 or marks[0].start() <= 2 or opens) and comma and comma.start() < nxt:
             end = comma.start()
         if m.start() > 2 and not _VERB_BEFORE_RE.search(s[:m.start()]):
             modal = re.search(r"\b(?:must|shall|should|may|cannot|can't|(?:is|are)\s+(?:capped|limited|restricted|kept|held|set|"
@@ -545,7 +550,14 @@ class Composer:
         inherited = False
         if not subs and refers:
             subs, inherited = list(prev_subs), True
-        if not _states_rule(s):
+        # a hazardous-reaction statement ("contact with acids liberates HCN", "reacts violently
+        # with water", "incompatible with ammonia") about the document's subject (an SDS heading)
+        # states the incompatibility rule of section 10, though it reads as a description
+        subject_lead = self._subject_lead(s, subs)
+        if subject_lead:
+            refers = True
+            prev_subs = subject_lead + [x for x in prev_subs if x not in subject_lead]
+        if not _states_rule(s) and not subject_lead:
             return Frame(None), subs, set()
         clauses = _clauses(s)
         before_tags = set().union(*[_named_tags(s[c.start:c.end]) for c in clauses if c.kind != "main"]) \
@@ -764,8 +776,34 @@ class Composer:
                     out.append((x, y) if negated else (y, x))
         return list(dict.fromkeys(out))
 
+    def _heading_subject(self, first: str) -> list[Sub]:
+        """The substance a document is about: the one its first sentence opens with when that
+        opening is a heading ("Sodium cyanide.", "Acetone, 7.1 ...:", "Chromium(VI) oxide (chromic acid): ...")."""
+        subs = self.substances(first)
+        if not subs or subs[0].start > 2:
+            return []
+        head = re.match(r"[^.:;,]*[.:;,]", first)
+        if head is None and len(first.split()) > 6:
+            return []
+        span_end = head.end() if head else len(first)
+        return [x for x in subs if x.start < span_end and not x.ids[0].startswith("class:")][:2]
+
+    def _subject_lead(self, s: str, subs: list[Sub]) -> list[Sub]:
+        """The document subject's mentions, when sentence s states a hazardous reaction of it
+        with other substances named in s and does not name the subject itself first."""
+        if not self._subject or not _REACTION_RE.search(s):
+            return []
+        subj_ids = {x.ids for x in self._subject}
+        others = [x for x in subs if x.ids not in subj_ids and not _PRODUCT_RE.search(s[:x.start])]
+        if not others:
+            return []
+        if subs and subs[0].ids in subj_ids and not re.match(r"\s*$", s[:subs[0].start]) is None:
+            return []  # "Sodium reacts with water": the sentence names its own subject
+        return [Sub(x.ids, -1, -1) for x in self._subject]
+
     # ------------------------------------------------------------------ the whole rule
     _negative_order_stated = False
+    _subject: list[Sub] = []
 
     def compose(self, text: str, id: str | None = None) -> Spec:
         sents = _sentences(text)
@@ -777,6 +815,7 @@ class Composer:
         feats: set[str] = set()
         needs: list[str] = []
         prev: list[Sub] = []
+        self._subject = self._heading_subject(sents[0]) if sents else []
         for i, s in enumerate(sents):
             fr, subs, t = self.sentence(s, prev, i == 0)
             needs += fr.needs
