@@ -43,7 +43,7 @@ _REACTION_RE = re.compile(r"\b(?:react\w*|incompatib\w*|contact\w*|in\s+contact|
                           r"catalys\w*|decompos\w*\s+(?:on|in|with)|materials\s+to\s+avoid|(?:forms?|liberat\w*|releas\w*|evolv\w*)"
                           r"\s+(?:\w+\s+){0,3}(?:gas|fumes?|vapou?rs?|explosive|peroxides?)|explo\w*\s+with|"
                           r"hazardous\s+reactions?|(?:risk|danger)\s+of\s+(?:explosion|fire|ignition))\b", re.I)
-_SENT_RE = re.compile(r"(?<=[.;!?])\s+(?=[A-Z(\"'])|(?<=[;])\s*")
+_SENT_RE = re.compile(r"(?<=[.;!?])\s+(?=[A-Z(\"']|\d+(?:\.\d+)+\s*:)|(?<=[;])\s*")
 _COMMA_RE = re.compile(r",|\s-\s|\s–\s|:")
 _MARKER_RE = re.compile(
     r"\b(?P<m>(?:only\s+)?(?:while|when|whilst)\s+wearing|only\s+(?:if|when|whenever|while|after|once|with|in|inside|within|under|in\s+a|when\s+using)|"
@@ -229,7 +229,10 @@ class Composer:
                     s[:m.start], re.I):
                 continue  # "hexane is highly flammable": a property of the named substance
             if _PRODUCT_RE.search(s[:m.start]):
-                continue  # "releases chlorine", "liberates hydrogen": a product, not a reagent the rule is about
+                continue
+            if m.id.startswith("class:") and re.match(r"(?:\s+and\s+\w+)?\s+(?:gas|fumes?|vapou?rs?|mixtures?|products?)\b", s[m.end:], re.I) \
+                    and re.search(r"\b(?:releas|liberat|form|produc|evolv|generat|emit|yield)\w*\b", s[:m.start], re.I):
+                continue  # "liberates HCN, a highly toxic and flammable gas": the product's hazard, not a reagent  # "releases chlorine", "liberates hydrogen": a product, not a reagent the rule is about
             sol = re.match(r"\s+solutions?\b", s[m.end:])
             if sol:
                 try:
