@@ -43,6 +43,24 @@ def _words(s: str) -> set[str]:
     return {_stem(w) for w in re.findall(r"[a-z0-9]+", s.lower().replace("_", " ")) if w not in _STOP and len(w) > 1}
 
 
+# description words too common to name a device on their own
+_GENERIC_DESC = frozenset({"container", "contents", "receiving", "source", "vessel", "since", "days", "last", "reading",
+                           "first", "not", "an", "nearest", "check", "passed", "today", "running"})
+_QUANTITY_WORDS = (
+    (re.compile(r"\d\s*(?:°\s*[CF]|deg(?:rees)?\s*[CF]|degrees?\s+(?:celsius|fahrenheit)|K)\b", re.I), "temperature"),
+    (re.compile(r"\d\s*(?:k?pa|bar|psi[ag]?|mbar|atm|torr)\b", re.I), "pressure"),
+    (re.compile(r"\d\s*(?:m/s|mm/s|cm/s|in/s|ft/s|ft/min|fpm)\b", re.I), "speed"),
+    (re.compile(r"\d\s*(?:k?g|mg|lbs?|oz)\b", re.I), "mass"),
+    (re.compile(r"\d\s*(?:ppm|ppb)\b", re.I), "ppm"),
+    (re.compile(r"\d\s*(?:rpm)\b", re.I), "rpm"),
+)
+
+
+def _implied_words(text: str) -> set[str]:
+    """The quantity a number's unit names ("below 60 °C" speaks of a temperature)."""
+    return {_stem(w) for rx, w in _QUANTITY_WORDS if rx.search(text)}
+
+
 @dataclass(frozen=True)
 class LabTerm:
     """A lab-declared term and the words that name it in text."""
@@ -90,22 +108,35 @@ class LabVocabulary:
     def match_terms(self, text: str) -> list[LabTerm]:
         """Declared terms the text names: every key word of the term's name occurs in the text,
         or all but one with two description words besides."""
-        words = _words(text)
+        words = _words(text) | _implied_words(text)
         out = []
         for t in self.terms:
             if not t.key_words:
                 continue
-            missing = sum(1 for k in t.key_words if not _has_word(words, k))
+            missing = sum(1 for k in t.key_words if not _has_word(words, k) and not self._alias_present(t, k, words))
             if missing == 0 or (missing == 1 and len(t.key_words) > 1 and len(t.desc_words & words) >= 2):
                 out.append(t)
         return out
+
+    @staticmethod
+    def _alias_present(t: LabTerm, key: str, words: set[str]) -> bool:
+        """The term's device (entity) named by its description's words instead of its id
+        ("rotovap" as "rotary evaporator", "local_exhaust" as "snorkel ... exhaust"): two
+        description words that are not words of the attribute name."""
+        entity = t.decl.name.split(".")[0]
+        if entity in _CORE_ENTITIES or _stem(entity) != key and entity != key:
+            return False
+        attr = _words(_UNIT_SUFFIX.sub("", t.decl.name.split(".", 1)[1]))
+        alias = t.desc_words - attr - t.key_words - _GENERIC_DESC
+        return len(alias & words) >= 2
 
     def match_term_spans(self, text: str) -> list[tuple[LabTerm, tuple[int, int]]]:
         """`match_terms` with the span from the first to the last key word found in `text`."""
         out = []
         toks = [(m.start(), m.end(), _stem(m.group(0).lower())) for m in re.finditer(r"[A-Za-z0-9]+", text)]
         for t in self.match_terms(text):
-            pos = [(a, b) for a, b, w in toks if _has_word(set(t.key_words), w) or w in t.key_words]
+            names = set(t.key_words) | (set(t.desc_words) - _GENERIC_DESC)
+            pos = [(a, b) for a, b, w in toks if _has_word(names, w) or w in t.key_words]
             if pos:
                 out.append((t, (min(a for a, _ in pos), max(b for _, b in pos))))
         return out
