@@ -43,6 +43,7 @@ _REACTION_RE = re.compile(r"\b(?:react\w*|incompatib\w*|contact\w*|in\s+contact|
                           r"catalys\w*|decompos\w*\s+(?:on|in|with)|materials\s+to\s+avoid|(?:forms?|liberat\w*|releas\w*|evolv\w*)"
                           r"\s+(?:\w+\s+){0,3}(?:gas|fumes?|vapou?rs?|explosive|peroxides?)|explo\w*\s+with|"
                           r"hazardous\s+reactions?|(?:risk|danger)\s+of\s+(?:explosion|fire|ignition))\b", re.I)
+_HEADING_RE = re.compile(r"^[^.:;,]{2,60}:\s+(?=\S)")
 _SENT_RE = re.compile(r"(?<=[.;!?])\s+(?=[A-Z(\"']|\d+(?:\.\d+)+\s*:)|(?<=[;])\s*")
 _COMMA_RE = re.compile(r",|\s-\s|\s–\s|:")
 _MARKER_RE = re.compile(
@@ -587,8 +588,12 @@ class Composer:
         main_text = " ".join(s[c.start:c.end] for c in clauses if c.kind == "main")
         main_neg = bool(C.NEGATION_RE.search(main_text)) and not _only_comparator_negation(main_text)
         only_subject = bool(_ONLY_SUBJECT_RE.match(s)) or bool(re.search(r"\bonly\b", s, re.I) and not groups["only"])
+        # a heading ("Rotary evaporator: never charge the flask ...") names the context of the
+        # rule, not a quantity it checks: a concept named only there is not needed
+        head = _HEADING_RE.match(s)
+        head_end = head.end() if head and not _VERB_BEFORE_RE.search(head.group(0)) else 0
         needs = [at.concept for k in groups for at in groups[k] if at.kind == "outside"
-                 and not self.vocab.covers(at.concept, s)]
+                 and at.start >= head_end and not self.vocab.covers(at.concept, s)]
         feats: set[str] = set()
         # steps are requirements wherever they are named ("after the flask has been purged")
         for k in ("cond", "before", "except"):
