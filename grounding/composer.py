@@ -43,6 +43,7 @@ _REACTION_RE = re.compile(r"\b(?:react\w*|incompatib\w*|contact\w*|in\s+contact|
                           r"catalys\w*|decompos\w*\s+(?:on|in|with)|materials\s+to\s+avoid|(?:forms?|liberat\w*|releas\w*|evolv\w*)"
                           r"\s+(?:\w+\s+){0,3}(?:gas|fumes?|vapou?rs?|explosive|peroxides?)|explo\w*\s+with|"
                           r"hazardous\s+reactions?|(?:risk|danger)\s+of\s+(?:explosion|fire|ignition))\b", re.I)
+_COORD_PRED_RE = re.compile(r"\s(?:and|but|or|;)\s+(?=(?:never|do\s+not|don't|always|must|keep|avoid)\b)", re.I)
 _HEADING_RE = re.compile(r"^[^.:;,]{2,60}:\s+(?=\S)")
 _SENT_RE = re.compile(r"(?<=[.;!?])\s+(?=[A-Z(\"']|\d+(?:\.\d+)+\s*:)|(?<=[;])\s*")
 _COMMA_RE = re.compile(r",|\s-\s|\s–\s|:")
@@ -169,6 +170,9 @@ def _clauses(s: str) -> list[Clause]:
         kind = ("only" if word.startswith(("only", "until")) or word.endswith("wearing") or permit else "except" if word.startswith(("unless", "except", "other"))
                 else "before" if word.startswith(("before", "prior")) else "cond")
         nxt = marks[i + 1].start() if i + 1 < len(marks) else len(s)
+        coord = _COORD_PRED_RE.search(s, m.end(), nxt)
+        if coord:
+            nxt = coord.start()  # "... while working and never bring X together with Y": a new predicate
         comma = _COMMA_RE.search(s, m.end())
         end = nxt
         opens = m.start() == 0 or s[:m.start()].rstrip().endswith((",", ":"))  # a heading "X work: before ..." opens too
@@ -911,7 +915,19 @@ def _states_rule(s: str) -> bool:
         return True  # a permission under a limit or a condition ("may be opened after quenching")
     if strong or _OBLIGATION_RE.search(s):
         return True
+    if _LIMIT_WORD_RE.search(s) and find_quantities(s):
+        return True  # "maximum programmed speed is 1 m/s", "rated to 15,000 rpm": a stated limit
+    if _NORMATIVE_PASSIVE_RE.search(s) and not re.search(r"\b(?:react|liberat|releas|decompos|form|produc|evolv)\w*", s, re.I):
+        return True  # "containers are labelled ...", "stock solutions are carried only capped": a document's norm
     return not _DESCRIPTIVE_RE.search(s)
+
+
+_LIMIT_WORD_RE = re.compile(r"\b(?:maximum|max\.?|minimum|min\.?|rated\s+(?:to|for|at)|limit\w*|up\s+to|at\s+most|at\s+least|"
+                            r"not\s+to\s+exceed|no\s+more\s+than|no\s+less\s+than)\b", re.I)
+_NORMATIVE_PASSIVE_RE = re.compile(r"\b(?:is|are)\s+(?:always\s+|only\s+|kept\s+|to\s+be\s+)?(?:\w+ly\s+)?"
+                                   r"(?:labell?ed|capped|closed|sealed|stored|kept|carried|moved|transported|filled|"
+                                   r"dated|vented|grounded|bonded|secured|chained|strapped|segregated|collected|"
+                                   r"poured|added|heated|opened|handled|dispensed|placed|worn|used|operated|run|set|held)\b", re.I)
 
 
 _DESCRIPTIVE_RE = re.compile(r"\b(?:is|are|was|were|has|have|can|may|will|causes?|reacts?|forms?|releases?|liberates?|"
