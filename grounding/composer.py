@@ -170,7 +170,7 @@ def _clauses(s: str) -> list[Clause]:
         kind = ("only" if word.startswith(("only", "until")) or word.endswith("wearing") or permit else "except" if word.startswith(("unless", "except", "other"))
                 else "before" if word.startswith(("before", "prior")) else "cond")
         nxt = marks[i + 1].start() if i + 1 < len(marks) else len(s)
-        coord = _COORD_PRED_RE.search(s, m.end(), nxt)
+        coord = _COORD_PRED_RE.search(s, m.end(), nxt) if kind != "only" else None
         if coord:
             nxt = coord.start()  # "... while working and never bring X together with Y": a new predicate
         comma = _COMMA_RE.search(s, m.end())
