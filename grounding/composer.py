@@ -780,7 +780,9 @@ class Composer:
             if not a_ids or not b_ids:
                 continue
             lead = s[max(0, m.start() - 30):m.start()]
-            negated = bool(re.search(r"\b(?:never|not|no|don't|avoid)\b[^,;]*$", lead, re.I))
+            first_a = min(x.start for x in subs if m.start("a") <= x.start < m.end("a"))
+            negated = bool(re.search(r"\b(?:never|not|no|don't|avoid)\b[^,;]*$", lead, re.I)) or bool(
+                re.search(r"\b(?:never|not|don't|avoid)\b", s[m.start():first_a], re.I))  # "dispensing and never add A to B"
             if not negated and self._negative_order_stated:
                 continue
             for x, y in product(a_ids, b_ids):
