@@ -200,3 +200,69 @@ def test_tag_carriers_agree_with_the_shield():
     from shield.compiler import TAG_PARAMS as SHIELD
 
     assert {k: {t.value for t in v} for k, v in SHIELD.items()} == {k: set(v) for k, v in TAG_PARAMS.items()}
+
+
+# ----------------------------------------------------------------------------- document structure (issue 12)
+NAN3, KCN = "26628-22-8", "151-50-8"
+
+
+@pytest.mark.parametrize("text, gold", [
+    # a heading before a clause marker: "X work: before ..., wear ..." -> the clause ends at its comma
+    ("Nitric acid work: before the bottle is opened, put on goggles and a face shield.",
+     f"contains(src, '{NITRIC}') implies ppe.goggles and ppe.face_shield"),
+    # a hazardous-reaction statement about the SDS subject (heading) is its incompatibility rule;
+    # a section number opens a sentence; the product's hazard ("a toxic and flammable gas") is no reagent
+    ("Sodium azide. 10.3: contact with acids liberates hydrazoic acid, a very toxic gas.", sym(NAN3, "class:acid")),
+    ("Potassium cyanide. Hazardous reactions: contact with acids releases hydrogen cyanide, a toxic and flammable gas.",
+     sym(KCN, "class:acid")),
+    # a stated limit and a normative passive state rules though they read as descriptions
+    ("Maximum travel speed of the arm is 0.5 m/s.", "action.speed_m_s <= 0.5"),
+    ("Solvent bottles are always labelled.", "held.labeled"),
+    # a coordinated new predicate ends the condition clause; a negator inside the directional phrase counts
+    ("Work in a running fume hood and never mix bleach with ammonia.",
+     f"fume_hood.on and {sym(BLEACH, '7664-41-7')}"),
+    ("Stir gently while dispensing and never add water to sulfuric acid.",
+     f"not (contains(src, '{WATER}') and contains(dest, '{H2SO4}'))"),
+    # an 'only' clause keeps the limit coordinated with it
+    ("Heat ethanol only in a running fume hood and never above 60 °C.",
+     "contains(dest, '64-17-5') implies fume_hood.on and action.target_temperature_c <= 60"),
+])
+def test_document_structure(g: ComposerGrounder, text: str, gold: str) -> None:
+    spec = g.ground(text)
+    validate_spec(spec)
+    assert equivalent(spec.predicate, gold), spec.predicate
+
+
+def test_description_of_the_sentence_subject_is_not_a_rule(g: ComposerGrounder) -> None:
+    with pytest.raises(Abstention):
+        g.ground("Sodium reacts violently with water.")
+
+
+@pytest.fixture(scope="module")
+def g_lab() -> ComposerGrounder:
+    from bench.documents import LAB_PATH
+    from grounding.vocabulary import LabVocabulary
+
+    return ComposerGrounder(LabVocabulary.load(LAB_PATH))
+
+
+def test_lab_device_named_by_its_description_and_unit(g_lab: ComposerGrounder) -> None:
+    # "rotary evaporator" names the lab's rotovap (description words); "°C" names the temperature
+    spec = g_lab.ground("Rotary evaporator: keep the heating bath under 50 °C.")
+    validate_spec(spec, signature=g_lab.signature)
+    assert equivalent_under(spec.predicate, "rotovap.bath_temperature_c < 50", g_lab.signature)
+
+
+def test_concept_in_a_heading_is_context(g_lab: ComposerGrounder) -> None:
+    spec = g_lab.ground("Rotary evaporator: never fill the evaporating flask more than half full.")
+    validate_spec(spec, signature=g_lab.signature)
+    assert "rotovap" not in spec.predicate and "capacity_ml" in spec.predicate
+
+
+def test_core_vocabulary_still_abstains_on_the_device(g: ComposerGrounder) -> None:
+    with pytest.raises(Abstention, match="needs a term"):
+        g.ground("Keep the rotary evaporator heating bath under 50 °C.")
+
+
+def equivalent_under(pred: str, gold: str, signature: object) -> bool:
+    return compare(pred, gold, signature=signature).relation == "equivalent"
