@@ -395,9 +395,12 @@ class Composer:
                     bool(re.search(r"\b(?:stor\w*|kept|keep|collect\w*|transport\w*|carr\w*)\b", s, re.I))
                 out.append(Atom("material", a + st, A.BoolLit(not neg), not (neg or required), container="material",
                                 term=",".join(vals)))  # type: ignore[arg-type]
+        device_spans = self.vocab.device_hits(seg)
         for st, en, concept in C.hits(seg, _OUTSIDE_PLURAL):
             if any(x <= st < y or st <= x < en for x, y in lab_spans):
                 continue
+            if any(x < en and st < y for x, y, _ in list(lab_zone_hits) + device_spans):
+                continue  # "out of the oven": a zone or device the lab declares, not a concept it lacks
             out.append(Atom("outside", a + st, None, concept=str(concept)))
         uniq: list[Atom] = []
         for at in out:
@@ -596,8 +599,12 @@ class Composer:
         # rule, not a quantity it checks: a concept named only there is not needed
         head = _HEADING_RE.match(s)
         head_end = head.end() if head and not _VERB_BEFORE_RE.search(head.group(0)) else 0
+        # a parenthesis gives examples or a specification ("face shield (8-inch minimum)",
+        # "ignition sources (hot plates, heat guns)"): a concept named only there is not needed
+        parens = [(m.start(), m.end()) for m in re.finditer(r"\([^()]*\)", s)]
         needs = [at.concept for k in groups for at in groups[k] if at.kind == "outside"
-                 and at.start >= head_end and not self.vocab.covers(at.concept, s)]
+                 and at.start >= head_end and not any(x <= at.start < y for x, y in parens)
+                 and not self.vocab.covers(at.concept, s)]
         feats: set[str] = set()
         # steps are requirements wherever they are named ("after the flask has been purged")
         for k in ("cond", "before", "except"):

@@ -150,6 +150,14 @@ class LabVocabulary:
                 return True
         return any(_words(d) & tw and _words(d) & cw for d in self.devices)
 
+    def device_hits(self, text: str) -> list[tuple[int, int, str]]:
+        """Lab devices named in the text (device name with `_` as a space, plural allowed)."""
+        out = []
+        for d in self.devices:
+            pat = r"\b" + r"[\s_-]+".join(re.escape(w) for w in d.lower().split("_")) + r"s?\b"
+            out += [(m.start(), m.end(), d) for m in re.finditer(pat, text.lower())]
+        return sorted(out)
+
     def zone_hits(self, text: str) -> list[tuple[int, int, str]]:
         """Lab zones named in the text (zone name with `_` as a space; a trailing `zone`,
         `area` or `keepout` word may be left out; people words stand for each other, but an
