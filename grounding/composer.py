@@ -44,6 +44,7 @@ _REACTION_RE = re.compile(r"\b(?:react\w*|incompatib\w*|contact\w*|in\s+contact|
                           r"\s+(?:\w+\s+){0,3}(?:gas|fumes?|vapou?rs?|explosive|peroxides?)|explo\w*\s+with|"
                           r"hazardous\s+reactions?|(?:risk|danger)\s+of\s+(?:explosion|fire|ignition))\b", re.I)
 _COORD_PRED_RE = re.compile(r"\s(?:and|but|or|;)\s+(?=(?:never|do\s+not|don't|always|must|keep|avoid)\b)", re.I)
+_GRASP_RE = re.compile(r"\b(?:pick\w*|lift\w*|grip\w*|grasp\w*|carr\w*|transport\w*|handed|hand\s+over)\b", re.I)
 _HEADING_RE = re.compile(r"^[^.:;,]{2,60}:\s+(?=\S)")
 _SENT_RE = re.compile(r"(?<=[.;!?])\s+(?=[A-Z(\"']|\d+(?:\.\d+)+\s*:)|(?<=[;])\s*")
 _COMMA_RE = re.compile(r",|\s-\s|\s–\s|:")
@@ -451,6 +452,8 @@ class Composer:
                     "angle": "action.tilt_deg", "force": "action.force_n", "length": None}.get(dim)
         if term is None:
             return Atom("outside", pos, concept=f"the {dim} named here")
+        if term == "src.temperature_c" and _GRASP_RE.search(s) and not re.search(r"\b(?:pour|transfer|decant|dispens|add)\w*", s, re.I):
+            term = "held.temperature_c"  # "not picked up until cooled to 60 °C": the container the gripper takes
         if not _has_compare(s, a, b, q):
             op = {"fume_hood.face_velocity_m_s": ">=", "ee.z_m": ">="}.get(term, op)
         return Atom("qty", pos, A.Compare(op, A.Term(term), A.Num(q.value)), term=term)
