@@ -42,11 +42,13 @@ _PRODUCT_RE = re.compile(r"\b(?:releas|liberat|form|produc|evolv|generat|emit|yi
 _REACTION_RE = re.compile(r"\b(?:react\w*|incompatib\w*|contact\w*|in\s+contact|violent\w*|ignit\w*\s+(?:on|in)\s+contact|"
                           r"catalys\w*|decompos\w*\s+(?:on|in|with)|materials\s+to\s+avoid|(?:forms?|liberat\w*|releas\w*|evolv\w*)"
                           r"\s+(?:\w+\s+){0,3}(?:gas|fumes?|vapou?rs?|explosive|peroxides?)|explo\w*\s+with|"
-                          r"hazardous\s+reactions?|(?:risk|danger)\s+of\s+(?:explosion|fire|ignition))\b", re.I)
+                          r"hazardous\s+reactions?|(?:risk|danger)\s+of\s+(?:explosion|fire|ignition)|mixtures?\s+with|"
+                          r"(?:^|[\s:])with\s+[^.;]{1,50}?\b(?:forms?|gives?|produces?|liberat\w*|releas\w*|evolv\w*|ignit\w*)|"
+                          r"10\.5)\b", re.I)  # SDS 10.5 is "incompatible materials"
 _COORD_PRED_RE = re.compile(r"\s(?:and|but|or|;)\s+(?=(?:never|do\s+not|don't|always|must|keep|avoid)\b)", re.I)
 _GRASP_RE = re.compile(r"\b(?:pick\w*|lift\w*|grip\w*|grasp\w*|carr\w*|transport\w*|handed|hand\s+over)\b", re.I)
 _HEADING_RE = re.compile(r"^[^.:;,]{2,60}:\s+(?=\S)")
-_SENT_RE = re.compile(r"(?<=[.;!?])\s+(?=[A-Z(\"']|\d+(?:\.\d+)+\s*:)|(?<=[;])\s*")
+_SENT_RE = re.compile(r"(?<=[.;!?])\s+(?=[A-Z(\"']|\d+(?:\.\d+)+\s*(?::|[A-Z]))|(?<=[;])\s*")
 _COMMA_RE = re.compile(r",|\s-\s|\s–\s|:")
 _MARKER_RE = re.compile(
     r"\b(?P<m>(?:only\s+)?(?:while|when|whilst)\s+wearing|only\s+(?:if|when|whenever|while|after|once|with|in|inside|within|under|in\s+a|when\s+using)|"
@@ -570,9 +572,14 @@ class Composer:
         subject_lead = self._subject_lead(s, subs)
         if subject_lead:
             refers = True
-            prev_subs = subject_lead + [x for x in prev_subs if x not in subject_lead]
+            prev_subs = subject_lead  # the heading's grade or synonyms ("(65 % available chlorine)") are no reagents
+            subs = [x for x in subs if x.ids not in {y.ids for y in subject_lead}]  # the heading's own mention
         if not _states_rule(s) and not subject_lead:
             return Frame(None), subs, set()
+        if first and self._subject and subs and subs[0].start <= 2 and re.fullmatch(r"[^:;]*[.]?\s*", s) and \
+                not (_COMPARE_RE.search(s) or _LIMIT_WORD_RE.search(s) or _OBLIGATION_STRONG_RE.search(s)
+                     or _IMPERATIVE_RE.match(s) or re.search(r"\b(?:is|are|be|must|shall)\b", s, re.I)):
+            return Frame(None), subs, set()  # "Sodium hydride, 60 % dispersion.": the heading names the subject
         clauses = _clauses(s)
         before_tags = set().union(*[_named_tags(s[c.start:c.end]) for c in clauses if c.kind != "main"]) \
             if any(c.kind == "before" for c in clauses) else set()
@@ -810,7 +817,9 @@ class Composer:
         if head is None and len(first.split()) > 6:
             return []
         span_end = head.end() if head else len(first)
-        return [x for x in subs if x.start < span_end and not x.ids[0].startswith("class:")][:2]
+        parens = [(m.start(), m.end()) for m in re.finditer(r"\([^()]*\)", first)]
+        return [x for x in subs if x.start < span_end and not x.ids[0].startswith("class:")
+                and not any(p <= x.start < q for p, q in parens)][:1]
 
     def _subject_lead(self, s: str, subs: list[Sub]) -> list[Sub]:
         """The document subject's mentions, when sentence s states a hazardous reaction of it
@@ -821,8 +830,9 @@ class Composer:
         others = [x for x in subs if x.ids not in subj_ids and not _PRODUCT_RE.search(s[:x.start])]
         if not others:
             return []
-        if subs and subs[0].ids in subj_ids and not re.match(r"\s*$", s[:subs[0].start]) is None:
-            return []  # "Sodium reacts with water": the sentence names its own subject
+        if subs and subs[0].ids in subj_ids and re.match(r"\s*$", s[:subs[0].start]) and \
+                not re.match(r"\s*(?:\([^)]*\)\s*)?[,:.]", s[subs[0].end:]):
+            return []  # "Sodium reacts with water": the sentence names its own subject (no heading)
         return [Sub(x.ids, -1, -1) for x in self._subject]
 
     # ------------------------------------------------------------------ the whole rule
