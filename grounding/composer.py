@@ -814,9 +814,9 @@ class Composer:
         if not subs or subs[0].start > 2:
             return []
         head = re.match(r"[^.:;,]*[.:;,]", first)
-        if head is None and len(first.split()) > 6:
-            return []
-        span_end = head.end() if head else len(first)
+        if head is None or len(head.group(0).split()) > 6 or (head.group(0).endswith(".") and self._n_sents < 2):
+            return []  # no heading: a sentence that opens with a substance ("Chloroform goes into ...")
+        span_end = head.end()
         parens = [(m.start(), m.end()) for m in re.finditer(r"\([^()]*\)", first)]
         return [x for x in subs if x.start < span_end and not x.ids[0].startswith("class:")
                 and not any(p <= x.start < q for p, q in parens)][:1]
@@ -838,6 +838,7 @@ class Composer:
     # ------------------------------------------------------------------ the whole rule
     _negative_order_stated = False
     _subject: list[Sub] = []
+    _n_sents = 0
 
     def compose(self, text: str, id: str | None = None) -> Spec:
         sents = _sentences(text)
@@ -849,6 +850,7 @@ class Composer:
         feats: set[str] = set()
         needs: list[str] = []
         prev: list[Sub] = []
+        self._n_sents = len(sents)
         self._subject = self._heading_subject(sents[0]) if sents else []
         for i, s in enumerate(sents):
             fr, subs, t = self.sentence(s, prev, i == 0)
