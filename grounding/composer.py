@@ -867,6 +867,12 @@ class Composer:
         if not exprs:
             raise Abstention("not expressible: no checkable condition found in the text")
         expr = A.conjoin(list(dict.fromkeys(exprs)))
+        subject_ids = [i for x in self._subject for i in x.ids]
+        if subject_ids and not set(subject_ids) & set(_ordered_substances(expr)):
+            # an SDS / SOP section headed by its substance ("Acetone, 7.1 Handling: ..."): every
+            # rule of the section is about containers of that substance
+            expr = _implies([_contains_any(self._subject, _substance_role(text, tags))], expr)
+            feats |= _features(expr)
         ctype = _constraint_type(expr, text, feats, tags, self.vocab.signature)
         scope = _scope(ctype, expr, text, tags)
         subs = _ordered_substances(expr)
@@ -902,6 +908,7 @@ _OBLIGATION_RE = re.compile(
     r"protect|maintain|evacuate|halt|discard|drain|lower|raise|mix|combine|dispense|decant|spin|balance|ground|bond|"
     r"wash|rinse|clean|weigh|tare|calibrate)\b", re.I)
 _OBLIGATION_STRONG_RE = re.compile(r"\b(?:must|shall|never|not|only|always|required?|requires|should|avoid|ensure|keep|"
+                                   r"ha(?:s|ve)\s+to\s+be|(?:is|are)\s+to\s+be|needs?\s+to\s+be|"
                                    r"mandatory|compulsory|obligatory|necessary|needed|essential|"
                                    r"do\s+not|don't|limit\w*|stop|prohibited|forbidden)\b", re.I)
 _IMPERATIVE_RE = re.compile(r"^\s*(?:keep|wear|use|store|limit|stop|stay|leave|collect|dispose|label|cap|close|vent|purge|"
@@ -909,7 +916,8 @@ _IMPERATIVE_RE = re.compile(r"^\s*(?:keep|wear|use|store|limit|stop|stay|leave|c
                             r"inspect|check|place|put|handle|work|provide|fill|pour|add|heat|transfer|carry|transport|"
                             r"move|grip|tilt|press|start|run|set|operate|open|segregate|separate|protect|maintain|"
                             r"evacuate|halt|discard|drain|lower|raise|mix|combine|dispense|decant|spin|balance|ground|"
-                            r"bond|wash|rinse|clean|weigh|tare|calibrate|avoid|ensure|do|never|always|only)\b", re.I)
+                            r"bond|wash|rinse|clean|weigh|tare|calibrate|avoid|ensure|do|never|always|only|let|wait|"
+                            r"make\s+sure|cool|test|date|flush|tighten|charge)\b", re.I)
 _PERMISSION_RE = re.compile(r"\b(?:may|can|could|might|will)\b(?!\s+not)", re.I)
 _LIST_HEADER_RE = re.compile(r"^\s*(?:(?:section\s+)?\d+(?:\.\d+)*\.?\s*)?(?:incompatib\w*|materials\s+to\s+avoid)(?:\s+\w+){0,2}\s*:", re.I)
 _STOPPED_RE = re.compile(r"\b(?:rotor|centrifuge|spindle)\s+(?:has\s+|have\s+)?(?:stopped|come\s+to\s+(?:a\s+)?(?:complete\s+|full\s+)?(?:stop|rest)|"

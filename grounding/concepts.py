@@ -171,7 +171,7 @@ ZONES: list[tuple[str, str]] = [
     (r"hot\s*plate\s+area|heating\s+(?:zone|station)", "hotplate_area"),
 ]
 STEPS: list[tuple[str, str]] = [
-    (r"purg\w*\s+with\s+(?:dry\s+)?(?:nitrogen|argon|inert\s+gas)|purg(?:e|ed|ing)|flush(?:ed|ing)?\s+with\s+(?:nitrogen|argon|inert)|inert(?:ed|ing)|under\s+(?:an?\s+)?(?:nitrogen|argon|inert)",
+    (r"purg\w*\s+with\s+(?:dry\s+)?(?:nitrogen|argon|inert\s+gas)|purg(?:e|ed|ing)|flush(?:ed|ing)?\s+with\s+(?:dry\s+|clean\s+)?(?:nitrogen|argon|inert)|inert(?:ed|ing)|under\s+(?:an?\s+)?(?:nitrogen|argon|inert)",
      "purge_with_nitrogen"),
     (r"ground(?:ed|ing)?(?:\s+and\s+bond(?:ed|ing)?)?|bond(?:ed|ing)?|earth(?:ed|ing)", "ground_container"),
     (r"tar(?:e|ed|ing)|zero(?:ed|ing)?\s+the\s+balance", "tare_balance"),
