@@ -659,6 +659,10 @@ class Composer:
         if incompat is not None:
             Q.insert(0, incompat)
         role = _substance_role(s, tags)
+        if incompat is None and Q:
+            q_roles = {t.split(".")[0] for q in Q for t in _features(q)} & {"src", "dest", "held"}
+            if q_roles == {"held"} and not (groups["cond"] or groups["before"]):
+                role = "held"  # "keep the container closed": the substance is in the container the rule reads
         rsub = _contains_any(main_subs, role) if main_subs else None
         cond = exprs(groups["cond"])
         cond_subs = [x for x in subs_in["cond"] if not set(x.ids) & ppm_subs]
@@ -871,7 +875,9 @@ class Composer:
         if subject_ids and not set(subject_ids) & set(_ordered_substances(expr)):
             # an SDS / SOP section headed by its substance ("Acetone, 7.1 Handling: ..."): every
             # rule of the section is about containers of that substance
-            expr = _implies([_contains_any(self._subject, _substance_role(text, tags))], expr)
+            roles = {t.split(".")[0] for t in _body_terms(expr)} & {"src", "dest", "held"}
+            role = "held" if roles == {"held"} else _substance_role(text, tags)  # the container the rule reads
+            expr = _implies([_contains_any(self._subject, role)], expr)
             feats |= _features(expr)
         ctype = _constraint_type(expr, text, feats, tags, self.vocab.signature)
         scope = _scope(ctype, expr, text, tags)

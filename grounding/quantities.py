@@ -177,6 +177,9 @@ def to_unit(q: Quantity, unit: str | None) -> float | None:
         return None
 
 
+_RANGE_LEAD_RE = re.compile(r"(?:\bbetween\s+|\bfrom\s+)?(?P<lo>\d+(?:[.,]\d+)?)\s*(?:and|to|-|–)\s*$", re.I)
+
+
 def find_quantities(text: str) -> list[Quantity]:
     """Every quantity in `text`, leftmost first, spans not overlapping."""
     found: list[Quantity] = []
@@ -196,6 +199,15 @@ def find_quantities(text: str) -> list[Quantity]:
             except Exception:  # pint could not convert: leave the number out rather than guess
                 continue
         head = bool(dim == "fraction" and _HEADSPACE_RE.match(text[m.end():m.end() + 30]))
+        rng = _RANGE_LEAD_RE.search(text, max(0, m.start() - 40), m.start())
+        if rng and dim not in ("fraction", "rcf") and not any(q.start <= rng.start("lo") < q.end for q in found):
+            lo = parse_number(rng.group("lo"))
+            try:  # "between 80 and 120 fpm", "2-8 °C", "15 to 25 °C": the unit is shared by both ends
+                if lo is not None:
+                    found.append(Quantity(clean(convert(lo, unit, CANONICAL[dim])), dim, rng.start("lo"), rng.end("lo"),
+                                          rng.group("lo")))
+            except Exception:  # pint could not convert the lower end: leave it out
+                pass
         found.append(Quantity(clean(value), dim, m.start(), m.end(), m.group(0), head))
     for m in _FRACTION_RE.finditer(text):
         if any(q.start <= m.start() < q.end for q in found):
@@ -217,4 +229,37 @@ def find_quantities(text: str) -> list[Quantity]:
                 except Exception:  # pint could not convert: read it as a plain fraction
                     pass
         found.append(Quantity(clean(n * frac), "fraction", m.start(), m.end(), m.group(0), head))
-    return sorted(found, key=lambda q: q.start)
+    return _drop_restatements(text, sorted(found, key=lambda q: q.start))
+
+
+def _drop_restatements(text: str, qs: list[Quantity]) -> list[Quantity]:
+    """A parenthesis that restates the quantities before it in another unit ("80 to 120 fpm
+    (0.4 to 0.6 m/s)", "18 in (46 cm)") says one limit twice: keep the side written in the
+    canonical (SI) unit, the one a rule's author converted to."""
+    out = list(qs)
+    for pm in re.finditer(r"\(([^()]*)\)", text):
+        inner = [q for q in out if pm.start() < q.start < pm.end()]
+        if not inner:
+            continue
+        dim = inner[0].dimension
+        before = [q for q in out if q.end <= pm.start() and q.dimension == dim and
+                  re.fullmatch(r"[\s\d.,]*(?:(?:and|to|or)\s+[\d.,]+\s*)?", text[q.end:pm.start()].replace(q.surface, ""))]
+        if not before or any(q.dimension != dim for q in inner) or dim in ("fraction", "rcf"):
+            continue
+        tail = before[-1]
+        lead = [q for q in out if q.end <= pm.start() and q.dimension == dim and tail.start - q.end <= 20 and q is not tail
+                and re.fullmatch(r"\s*(?:and|to|-|–)\s*", text[q.end:tail.start])]
+        outer = lead + [tail]
+        if text[pm.start() - 1:pm.start()].strip() or pm.start() - tail.end > 2:
+            continue
+        unit_bearing = lambda qs_: [q for q in qs_ if not re.fullmatch(r"[\d.,]+", q.surface)]  # noqa: E731
+        inner_si = all(_is_canonical(q) for q in unit_bearing(inner))
+        drop = outer if inner_si and not all(_is_canonical(q) for q in unit_bearing(outer)) else inner
+        out = [q for q in out if q not in drop]
+    return out
+
+
+def _is_canonical(q: Quantity) -> bool:
+    """The quantity is written in a metric (SI-family) unit."""
+    return bool(re.search(r"(?:°\s*C|\bdeg(?:rees)?\s*C\b|\b(?:m|cm|mm|km|mL|ml|L|l|g|kg|mg|N|kN|Pa|kPa|MPa|bar|mbar)\b|"
+                          r"m/s|mm/s|cm/s|celsius|met(?:er|re)s?|lit(?:er|re)s?|grams?|newtons?|pascals?)", q.surface, re.I))

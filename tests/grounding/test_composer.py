@@ -266,3 +266,15 @@ def test_core_vocabulary_still_abstains_on_the_device(g: ComposerGrounder) -> No
 
 def equivalent_under(pred: str, gold: str, signature: object) -> bool:
     return compare(pred, gold, signature=signature).relation == "equivalent"
+
+
+@pytest.mark.parametrize("text, gold", [
+    # a section headed by its substance restricts the section's rules to containers of it
+    ("Toluene, 7.1 Handling: keep the container tightly closed.", "contains(held, '108-88-3') implies held.lidded"),
+    # a range shares its unit
+    ("Heating targets must lie between 30 and 40 °C.",
+     "action.target_temperature_c >= 30 and action.target_temperature_c <= 40"),
+])
+def test_heading_subject_and_ranges(g: ComposerGrounder, text: str, gold: str) -> None:
+    spec = g.ground(text)
+    assert equivalent(spec.predicate, gold), spec.predicate

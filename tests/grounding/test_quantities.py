@@ -40,3 +40,15 @@ def test_number_words(text, value):
 def test_articles_are_not_numbers():
     assert [q.dimension for q in find_quantities("an 18-inch sash")] == ["length"]
     assert find_quantities("Heat a sample") == []
+
+
+def test_range_shares_its_unit_and_a_parenthesis_restating_it_counts_once() -> None:
+    from grounding.quantities import find_quantities
+
+    qs = find_quantities("use the hood when the face velocity lies between 80 and 120 fpm (0.4 to 0.6 m/s)")
+    assert [(q.dimension, q.value) for q in qs] == [("speed", 0.4), ("speed", 0.6)]  # the SI side is kept
+    assert [q.value for q in find_quantities("Store at 2-8 °C.")] == [2.0, 8.0]
+    assert [q.value for q in find_quantities("keep the sash below 18 in (46 cm)")] == [0.46]
+    assert [q.value for q in find_quantities("heat to 60 °C (140 °F)")] == [60.0]
+    # two quantities that are not a restatement both stay
+    assert [q.value for q in find_quantities("add 10 mL to 50 mL (the rest) of water")] == [10.0, 50.0]
