@@ -942,7 +942,8 @@ def _states_rule(s: str) -> bool:
     """The sentence states a rule: not a bare permission or possibility ("capped vials may
     move at full speed", "the plate can reach 540 °C") and not a description ("sodium reacts
     violently with water"), unless a limit or an obligation word is in it."""
-    strong = bool(_OBLIGATION_STRONG_RE.search(s) or _IMPERATIVE_RE.match(s))
+    strong = bool(_OBLIGATION_STRONG_RE.search(s) or _IMPERATIVE_RE.match(s)) or any(
+        _IMPERATIVE_RE.match(s, m.end()) for m in re.finditer(r"^[^,;:]{1,60}[,;:]\s*", s))  # "After refluxing, let ..."
     if re.search(r"\b(?:can|could|might|will)\b(?!\s+not)", s, re.I) and not strong:
         return False  # a possibility ("the plate can reach 540 °C")
     limit = bool(_COMPARE_RE.search(s) and find_quantities(s)) or bool(
@@ -961,6 +962,7 @@ def _states_rule(s: str) -> bool:
 
 
 _LIMIT_WORD_RE = re.compile(r"\b(?:maximum|max\.?|minimum|min\.?|rated\s+(?:to|for|at)|limit\w*|up\s+to|at\s+most|at\s+least|"
+                            r"or\s+(?:less|lower|below|under|fewer|slower|more|higher|above|greater|faster)|"
                             r"not\s+to\s+exceed|no\s+more\s+than|no\s+less\s+than)\b", re.I)
 _NORMATIVE_PASSIVE_RE = re.compile(r"\b(?:is|are)\s+(?:always\s+|only\s+|kept\s+|to\s+be\s+)?(?:\w+ly\s+)?"
                                    r"(?:labell?ed|capped|closed|sealed|stored|kept|carried|moved|transported|filled|"
