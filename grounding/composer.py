@@ -870,7 +870,7 @@ class Composer:
             raise Abstention(f"not expressible: needs a term for {needs[0]}")
         if not exprs:
             raise Abstention("not expressible: no checkable condition found in the text")
-        expr = A.conjoin(list(dict.fromkeys(exprs)))
+        expr = _consistent(A.conjoin(list(dict.fromkeys(exprs))))
         subject_ids = [i for x in self._subject for i in x.ids]
         if subject_ids and not set(subject_ids) & set(_ordered_substances(expr)):
             # an SDS / SOP section headed by its substance ("Acetone, 7.1 Handling: ..."): every
@@ -1048,6 +1048,31 @@ def _resolve_anaphora(s: str, subs: list[Sub], prev: list[Sub]) -> list[Sub]:
                 continue
         out.append(x)
     return out
+
+
+def _conjuncts(e: A.Expr) -> list[A.Expr]:
+    return _conjuncts(e.left) + _conjuncts(e.right) if isinstance(e, A.And) else [e]
+
+
+def _consistent(e: A.Expr) -> A.Expr:
+    """Drop a conjunct that contradicts another of the same requirement: a state and its
+    negation (the negated one is the rule: "keep away from hot surfaces" mentions the hot plate
+    as the hazard), a limit and its complement (the first stated is the rule; the other is the
+    text's description of the unsafe state). A contradiction would block every action."""
+    if isinstance(e, A.Implies):
+        return A.Implies(e.left, _consistent(e.right))
+    parts = list(dict.fromkeys(_conjuncts(e)))
+    if len(parts) < 2:
+        return e
+    out: list[A.Expr] = []
+    for p in parts:
+        if any(isinstance(q, A.Not) and q.operand == p for q in parts):
+            continue
+        if isinstance(p, A.Compare) and any(isinstance(q, A.Compare) and q.left == p.left and q.right == p.right and
+                                            COMPLEMENT.get(q.op) == p.op for q in out):
+            continue
+        out.append(p)
+    return A.conjoin(out) if out else e
 
 
 def _round(v: float) -> float:
