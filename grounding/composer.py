@@ -1394,10 +1394,10 @@ _TYPE_ORDER = ("equipment_check", "storage_constraint", "spill_prevention", "che
 
 def _refit_type(spec: Spec, vocab: LabVocabulary) -> Spec | None:
     for t in _TYPE_ORDER:
-        cand = spec.model_copy(update={"constraint_type": t})
         try:
-            validate_spec(Spec.model_validate(cand.model_dump()), signature=vocab.signature)
-            return Spec.model_validate(cand.model_dump())
+            cand = Spec.model_validate({**spec.model_dump(), "constraint_type": t})
+            validate_spec(cand, signature=vocab.signature)
+            return cand
         except (SpecValidationError, ValueError):
             continue
     return None

@@ -67,6 +67,10 @@ _UNITS: list[tuple[str, str, str]] = [
     (r"in\.|inch(?:es)?|\"|”", "inch", "length"),
     (r"ft(?![a-z/])|feet|foot", "foot", "length"),
     (r"m(?![a-z/])|met(?:er|re)s?", "meter", "length"),
+    (r"years?|yrs?(?![a-z])", "calendar_year", "time"),
+    (r"months?(?![a-z])", "calendar_month", "time"),
+    (r"weeks?(?![a-z])|wks?(?![a-z])", "week", "time"),
+    (r"days?(?![a-z])", "day", "time"),
     (r"h(?![a-z])|hrs?|hours?", "hour", "time"),
     (r"min(?:ute)?s?(?![a-z])", "minute", "time"),
     (r"s(?![a-z])|secs?|seconds?", "second", "time"),
@@ -153,6 +157,10 @@ def _ureg():  # type: ignore[no-untyped-def]
     ureg = pint.UnitRegistry(autoconvert_offset_to_baseunit=True)
     ureg.define("ppm = 1 = parts_per_million")
     ureg.define("ppb = 0.001 ppm")
+    # shelf lives and accumulation limits count calendar time: a year is 365 days, a month 30
+    # (pint's mean year of 365.25 d would put "one year" a quarter day past the stated limit)
+    ureg.define("calendar_year = 365 * day")
+    ureg.define("calendar_month = 30 * day")
     return ureg
 
 

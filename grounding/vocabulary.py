@@ -53,6 +53,8 @@ _QUANTITY_WORDS = (
     (re.compile(r"\d\s*(?:k?g|mg|lbs?|oz)\b", re.I), "mass"),
     (re.compile(r"\d\s*(?:ppm|ppb)\b", re.I), "ppm"),
     (re.compile(r"\d\s*(?:rpm)\b", re.I), "rpm"),
+    (re.compile(r"\b(?:\d+|one|two|three|four|five|six|seven|eight|nine|ten|eleven|twelve|eighteen|twenty|thirty|ninety)"
+                r"[\s-]*(?:days?|weeks?|months?|years?)\b", re.I), "days"),
 )
 
 
