@@ -551,6 +551,7 @@ class Composer:
     # ------------------------------------------------------------------ one sentence
     def sentence(self, s: str, prev_subs: list[Sub], first: bool) -> tuple[Frame, list[Sub], set[str]]:
         """One sentence's predicate (None when it states no checkable requirement)."""
+        raw = s
         s = _SECTION_RE.sub("", _EXPLAIN_RE.split(s, maxsplit=1)[0])
         if _ADVISORY_ALT_RE.search(s) and not C.NEGATION_RE.search(s):
             return Frame(None), self.substances(s), set()  # "use a water bath instead": an alternative, not a check
@@ -569,7 +570,7 @@ class Composer:
         # a hazardous-reaction statement ("contact with acids liberates HCN", "reacts violently
         # with water", "incompatible with ammonia") about the document's subject (an SDS heading)
         # states the incompatibility rule of section 10, though it reads as a description
-        subject_lead = self._subject_lead(s, subs)
+        subject_lead = self._subject_lead(s, subs, raw)
         if subject_lead:
             refers = True
             prev_subs = subject_lead  # the heading's grade or synonyms ("(65 % available chlorine)") are no reagents
@@ -645,7 +646,7 @@ class Composer:
         main_subs = [x for x in subs_in["main"] if not set(x.ids) & ppm_subs]
         incompat = None
         pool = main_subs
-        if refers and not inherited and prev_subs and main_subs:
+        if refers and (not inherited or subject_lead) and prev_subs and main_subs:
             pool = [x for x in prev_subs if x.ids not in [y.ids for y in main_subs]] + main_subs
         lead = [x for x in pool if x not in main_subs]
         if len({x.ids for x in pool}) >= 2 and _incompat_cue(s, main_subs, bool(lead)):
@@ -825,10 +826,11 @@ class Composer:
         return [x for x in subs if x.start < span_end and not x.ids[0].startswith("class:")
                 and not any(p <= x.start < q for p, q in parens)][:1]
 
-    def _subject_lead(self, s: str, subs: list[Sub]) -> list[Sub]:
-        """The document subject's mentions, when sentence s states a hazardous reaction of it
-        with other substances named in s and does not name the subject itself first."""
-        if not self._subject or not _REACTION_RE.search(s):
+    def _subject_lead(self, s: str, subs: list[Sub], raw: str = "") -> list[Sub]:
+        """The document subject's mentions, when sentence s (`raw`: before its section number
+        and title were cut, "10.5 Incompatible materials: ...") states a hazardous reaction of
+        it with other substances named in s and does not name the subject itself first."""
+        if not self._subject or not (_REACTION_RE.search(s) or _REACTION_RE.search(raw)):
             return []
         subj_ids = {x.ids for x in self._subject}
         others = [x for x in subs if x.ids not in subj_ids and not _PRODUCT_RE.search(s[:x.start])]
@@ -872,7 +874,7 @@ class Composer:
             raise Abstention("not expressible: no checkable condition found in the text")
         expr = _consistent(A.conjoin(list(dict.fromkeys(exprs))))
         subject_ids = [i for x in self._subject for i in x.ids]
-        if subject_ids and not set(subject_ids) & set(_ordered_substances(expr)):
+        if subject_ids and not set(subject_ids) & set(_ordered_substances(expr)) and "incompat" not in feats:
             # an SDS / SOP section headed by its substance ("Acetone, 7.1 Handling: ..."): every
             # rule of the section is about containers of that substance
             roles = {t.split(".")[0] for t in _body_terms(expr)} & {"src", "dest", "held"}
