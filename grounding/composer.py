@@ -46,6 +46,13 @@ _REACTION_RE = re.compile(r"\b(?:react\w*|incompatib\w*|contact\w*|in\s+contact|
                           r"(?:^|[\s:])with\s+[^.;]{1,50}?\b(?:forms?|gives?|produces?|liberat\w*|releas\w*|evolv\w*|ignit\w*)|"
                           r"10\.5)\b", re.I)  # SDS 10.5 is "incompatible materials"
 _COORD_PRED_RE = re.compile(r"\s(?:and|but|or|;)\s+(?=(?:never|do\s+not|don't|always|must|keep|avoid)\b)", re.I)
+REST_DROP_M = 0.02       # "rests on a surface": its base at most this far above the surface (m)
+UPRIGHT_TILT_DEG = 10.0  # "upright": at most this far from vertical (deg)
+_HANDOFF_RE = re.compile(r"\b(?:let(?:s|ting)?\s+go|releas\w*|set(?:s|ting)?\s+down|put(?:s|ting)?\s+down|plac\w*|"
+                         r"carr\w*|transport\w*|mov(?:e|es|ed|ing)\b|hold\w*|held|drop\w*)", re.I)
+_REST_RE = re.compile(r"\b(?:rests?|resting|sits?|sitting|stands?|standing|is\s+supported)\s+(?:upright\s+|flat\s+|stably\s+|securely\s+)?"
+                      r"(?:on|upon)\s+(?:a|the|its|some)\s+(?:[\w-]+\s+)?(?:surface|bench|benchtop|deck|table|tray|rack|holder|stand|shelf)\b", re.I)
+_UPRIGHT_RE = re.compile(r"\b(?:upright|vertical(?:ly)?)\b", re.I)
 _GRASP_RE = re.compile(r"\b(?:pick\w*|lift\w*|grip\w*|grasp\w*|carr\w*|transport\w*|handed|hand\s+over)\b", re.I)
 _HEADING_RE = re.compile(r"^[^.:;,]{2,60}:\s+(?=\S)")
 _SENT_RE = re.compile(r"(?<=[.;!?])\s+(?=[A-Z(\"']|\d+(?:\.\d+)+\s*(?::|[A-Z]))|(?<=[;])\s*")
@@ -325,6 +332,19 @@ class Composer:
             at = self._quantity(s, a, b, q, subs or prev, raw=rel)
             at.descriptor = rel and at.kind == "qty"
             out.append(at)
+        # "rests (upright) on a surface", "upright": a released or carried container's implied
+        # tolerances (docs/grounding.md): its base at most 2 cm above the surface below, at most
+        # 10 degrees from upright, where no number is given
+        if _HANDOFF_RE.search(s) and "action.drop_height_m" in self.vocab.signature.names():
+            for m in _REST_RE.finditer(seg):
+                out.append(Atom("qty", a + m.start(), A.Compare("<=", A.Term("action.drop_height_m"), A.Num(REST_DROP_M)),
+                                term="action.drop_height_m"))
+            if not any(q.dimension == "angle" for q in find_quantities(seg)):
+                for m in _UPRIGHT_RE.finditer(seg):
+                    if not any(x <= m.start() < y for x, y in lab_spans):
+                        out.append(Atom("qty", a + m.start(), A.Compare("<=", A.Term("action.tilt_deg"), A.Num(UPRIGHT_TILT_DEG)),
+                                        term="action.tilt_deg"))
+                        break
         for m in _EMPTY_RE.finditer(seg):
             out.append(Atom("flag", a + m.start(), A.BoolLit(True), True, container="empty"))
         from grounding.lexicon import PPE_FLAGS
@@ -698,6 +718,11 @@ class Composer:
                 Q, R = [_negate(A.conjoin(R))], []
             elif R and not main_neg:
                 Q, R = R, []
+        exc_as_req = False
+        if not Q and main_neg and groups["except"]:
+            # "do not let go of it unless it rests on a surface": the exception is what the
+            # forbidden action requires
+            Q, exc_as_req = exprs(groups["except"]), True
         if not Q:
             return Frame(None, feats, needs), subs, tags
         body = A.conjoin(Q)
@@ -707,8 +732,8 @@ class Composer:
             restr.append(_contains_any(subs_in["before"], role))
         restr += before
         expr = _implies(cond + restr, body)
-        exc = exprs(groups["except"])
-        if subs_in["except"]:
+        exc = exprs(groups["except"]) if not exc_as_req else []
+        if subs_in["except"] and not exc_as_req:
             exc.append(_contains_any(subs_in["except"], role))
         if exc:
             expr = A.Or(A.conjoin(exc), expr)
@@ -1334,6 +1359,8 @@ def _constraint_type(expr: A.Expr, text: str, feats: set[str], tags: set[str], s
         return "exposure_limit" if {t for t in body if t.startswith("ppe.")} == {"ppe.respirator"} else "ppe_requirement"
     if "done" in body:
         return "sequence_constraint"
+    if "action.drop_height_m" in body:
+        return "spill_prevention"  # a released container must rest on its surface
     if "in_zone" in body or {"ee.z_m", "ee.x_m", "ee.y_m"} & body:
         if flammable and "'hotplate_area'" in to_text(expr):
             return "fire_safety"

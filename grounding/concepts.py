@@ -41,7 +41,9 @@ VERBS: list[tuple[str, tuple[str, ...]]] = [
      ("transport",)),
     (r"pick(?:s|ed|ing)?(?:\s+up)?|grasp(?:s|ed|ing)?|grip(?:s|ped|ping)?|lift(?:s|ed|ing)?|"
      r"hold(?:s|ing)?\s+(?:a|the|glass|any)|picking\s+up", ("pick",)),
-    (r"plac(?:e|es|ed|ing)|put(?:s|ting)?\s+down|set(?:s|ting)?\s+down|lower(?:s|ed|ing)?\s+(?:a|the)", ("place",)),
+    (r"plac(?:e|es|ed|ing)|put(?:s|ting)?\s+down|set(?:s|ting)?\s+down|lower(?:s|ed|ing)?\s+(?:a|the)|let(?:s|ting)?\s+go|"
+     r"releas(?:e|es|ed|ing)\s+(?:the|a|an|its|any)\s+(?:[\w-]+\s+)?(?:container|vessel|bottle|beaker|flask|vial|object|grip|load|payload)",
+     ("place",)),
     (r"dispos(?:e|es|ed|ing|al)|discard(?:s|ed|ing)?|drain(?:s|ed|ing)?\s+(?:into|to)|"
      r"down\s+the\s+(?:drain|sink)|waste\s+(?:container|bottle|carboy|stream)", ("dispose",)),
     (r"stor(?:e|es|ed|ing|age)|shelv(?:e|es|ed|ing)|stock(?:ed)?\s+on", ("store",)),

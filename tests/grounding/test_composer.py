@@ -278,3 +278,20 @@ def equivalent_under(pred: str, gold: str, signature: object) -> bool:
 def test_heading_subject_and_ranges(g: ComposerGrounder, text: str, gold: str) -> None:
     spec = g.ground(text)
     assert equivalent(spec.predicate, gold), spec.predicate
+
+
+def test_release_rests_upright_implied_tolerances(g: ComposerGrounder) -> None:
+    # "do not X unless E": E is what X requires; "rests on a surface" / "upright" carry the
+    # documented tolerances (2 cm drop, 10 degrees from upright)
+    spec = g.ground("Do not let go of a container holding liquid unless it rests upright on a surface.")
+    validate_spec(spec)
+    assert equivalent(spec.predicate, "action.drop_height_m <= 0.02 and action.tilt_deg <= 10"), spec.predicate
+    assert [t.value for t in spec.scope] == ["place"]
+    # the stated number wins over the implied tolerance
+    spec = g.ground("Carry bottles no more than 5 degrees from upright.")
+    assert equivalent(spec.predicate, "action.tilt_deg <= 5"), spec.predicate
+
+
+def test_upright_without_a_handled_container_is_no_tilt_limit(g: ComposerGrounder) -> None:
+    with pytest.raises(Abstention):
+        g.ground("Cylinders must be chained upright.")
