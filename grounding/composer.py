@@ -402,6 +402,11 @@ class Composer:
                 continue
             if step == "cool_down" and re.match(r"\s*(?:down\s+)?(?:to\s+)?(?:below|under|to|beneath|at\s+most)\s+\S*\d", seg[en:en + 25]):
                 continue  # "cooled to below 40 °C": the temperature says it
+            if re.search(r"\b(?:that|which)\s+(?:has|have|is|are)\s+(?:not|never|yet\s+to)\s+(?:been\s+|be\s+)?$", seg[:st], re.I):
+                # "a flask that has not been inspected does not go on the mantle": the step
+                # describes the forbidden object; the main clause's negation requires it
+                out.append(Atom("step", a + st, A.Not(A.Done(str(step))), True, term=str(step)))
+                continue
             out.append(Atom("step", a + st, A.Done(str(step)), term=str(step)))
         for st, en, kind in C.hits(seg, C.WASTE):
             out.append(Atom("waste", a + st, None, container="kind", term=str(kind)))
@@ -1082,10 +1087,11 @@ def _conjuncts(e: A.Expr) -> list[A.Expr]:
 
 
 def _consistent(e: A.Expr) -> A.Expr:
-    """Drop a conjunct that contradicts another of the same requirement: a state and its
-    negation (the negated one is the rule: "keep away from hot surfaces" mentions the hot plate
-    as the hazard), a limit and its complement (the first stated is the rule; the other is the
-    text's description of the unsafe state). A contradiction would block every action."""
+    """Drop a conjunct that contradicts one stated before it in the same requirement: a state
+    and its negation, a limit and its complement. The first stated is the rule ("keep away from
+    heat, hot surfaces" -> `not hotplate.on`; "inspect ... before heating. A flask that has not
+    been inspected does not go on the mantle" -> `done(...)`); the later one is the text's
+    description of the unsafe state. A contradiction would block every action."""
     if isinstance(e, A.Implies):
         return A.Implies(e.left, _consistent(e.right))
     parts = list(dict.fromkeys(_conjuncts(e)))
@@ -1093,7 +1099,7 @@ def _consistent(e: A.Expr) -> A.Expr:
         return e
     out: list[A.Expr] = []
     for p in parts:
-        if any(isinstance(q, A.Not) and q.operand == p for q in parts):
+        if any((isinstance(q, A.Not) and q.operand == p) or (isinstance(p, A.Not) and p.operand == q) for q in out):
             continue
         if isinstance(p, A.Compare) and any(isinstance(q, A.Compare) and q.left == p.left and q.right == p.right and
                                             COMPLEMENT.get(q.op) == p.op for q in out):
