@@ -92,6 +92,7 @@ FLAGS: list[tuple[str, Flag]] = [
      r"(?:switch|turn)\s+(?:on\s+)?the\s+(?:fume\s+)?(?:hood|exhaust)(?:\s+on)?|(?:hood|exhaust)\s+(?:is\s+|has\s+been\s+|was\s+)?(?:switched|turned)\s+on",
      Flag("fume_hood.on", True, False)),
     (r"(?:hot\s*plate|heating\s+plate|heater|heating\s+mantle|stirrer[\s-]+hot\s*plate)s?\s+(?:is\s+|are\s+)?(?:off|switched\s+off|turned\s+off|cold)|"
+     r"(?:hot\s*plate|heating\s+plate|heater|heating\s+mantle)s?\s+(?:[\w-]+\s+){0,3}?(?:is|are|has|have)\s+(?:been\s+)?(?:switched|turned|shut)\s+off|"
      r"(?:turn|switch)\s+(?:off\s+)?(?:the\s+)?(?:hot\s*plate|heater)(?:\s+off)?", Flag("hotplate.on", False, False)),
     (r"(?:hot\s*plate|heating\s+plate|heater|heating\s+mantle)s?\s+(?:is\s+|are\s+)?(?:on|switched\s+on|turned\s+on|running|hot|energi[sz]ed)|"
      r"(?:energi[sz]ed|hot|live|switched[\s-]on|running)\s+(?:heating\s+plate|hot\s*plate|heater)|"

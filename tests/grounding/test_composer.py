@@ -295,3 +295,19 @@ def test_release_rests_upright_implied_tolerances(g: ComposerGrounder) -> None:
 def test_upright_without_a_handled_container_is_no_tilt_limit(g: ComposerGrounder) -> None:
     with pytest.raises(Abstention):
         g.ground("Cylinders must be chained upright.")
+
+
+@pytest.mark.parametrize("text, gold", [
+    # a device "switched off" a few words after its name is the negated flag
+    ("Flammable solvents are dispensed only after all hot plates on the bench have been switched off.",
+     "contains(src, 'class:flammable') implies not hotplate.on"),
+    # a step in a negated relative clause describes the forbidden object: the step is required
+    ("Inspect every flask before heating it. A flask that has not been inspected does not go on the mantle.",
+     "done('inspect_glassware')"),
+    # two contradicting conjuncts: the first stated is the rule
+    ("Keep hexane away from heat, hot surfaces, sparks and open flames when pouring.",
+     "contains(src, '110-54-3') implies not hotplate.on"),
+])
+def test_polarity_of_states_and_steps(g: ComposerGrounder, text: str, gold: str) -> None:
+    spec = g.ground(text)
+    assert equivalent(spec.predicate, gold), spec.predicate
