@@ -117,8 +117,9 @@ class LabVocabulary:
                 continue
             missing = sum(1 for k in t.key_words if not _has_word(words, k) and not self._alias_present(t, k, words))
             if missing == 0 or (missing == 1 and len(t.key_words) > 1 and len(t.desc_words & words) >= 2):
-                out.append(t)
-        return out
+                out.append((missing, -len((t.key_words | t.desc_words) & words), len(out), t))
+        # the best-named term first: all its name's words, then the most of its words in the text
+        return [t for *_, t in sorted(out, key=lambda x: x[:3])]
 
     @staticmethod
     def _alias_present(t: LabTerm, key: str, words: set[str]) -> bool:
