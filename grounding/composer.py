@@ -825,21 +825,32 @@ class Composer:
         for m in _DIRECTIONAL_RE.finditer(s):
             a_ids = [i for x in subs if m.start("a") <= x.start < m.end("a") for i in x.ids]
             b_span_end = m.end("b")
-            nxt = re.search(r"[,;]|\bnever\b|\bnot\b|\band\b\s+(?:never|not)", s[m.start("b"):b_span_end])
+            nxt = re.search(r"[,;]|\bnever\b|\bnot\b|\band\b\s+(?:never|not)|\b(?:or|and|nor)\b(?=[^;.,]{1,40}\b(?:to|into|onto)\b)",
+                            s[m.start("b"):b_span_end])
             if nxt:
                 b_span_end = m.start("b") + nxt.start()
             b_ids = [i for x in subs if m.start("b") <= x.start < b_span_end for i in x.ids]
             if not a_ids or not b_ids:
                 continue
-            lead = s[max(0, m.start() - 30):m.start()]
+            lead = s[max(0, m.start() - 40):m.start()]
             first_a = min(x.start for x in subs if m.start("a") <= x.start < m.end("a"))
-            negated = bool(re.search(r"\b(?:never|not|no|don't|avoid)\b[^,;]*$", lead, re.I)) or bool(
+            negated = bool(re.search(r"\b(?:never|not|no|don't|avoid|reject\w*|refus\w*|prevent\w*|block\w*|forbid\w*|"
+                                     r"prohibit\w*)\b[^,;]*$", lead, re.I)) or bool(
                 re.search(r"\b(?:never|not|don't|avoid)\b", s[m.start():first_a], re.I))  # "dispensing and never add A to B"
             if not negated and self._negative_order_stated:
                 continue
             for x, y in product(a_ids, b_ids):
                 if x != y:
                     out.append((x, y) if negated else (y, x))
+            # "pour an acid into a base or a base into an acid": a coordinated order, same verb
+            co = re.match(r"\s*,?\s*(?:or|and|nor)\s+(?P<a>[^;.,]{1,40}?)\b(?:to|into|onto)\b(?P<b>[^;.,]{1,40})", s[b_span_end:])
+            if co:
+                off = b_span_end
+                a2 = [i for x in self.substances(s[off + co.start("a"):off + co.end("a")]) for i in x.ids]
+                b2 = [i for x in self.substances(s[off + co.start("b"):off + co.end("b")]) for i in x.ids]
+                for x, y in product(a2, b2):
+                    if x != y:
+                        out.append((x, y) if negated else (y, x))
         return list(dict.fromkeys(out))
 
     def _heading_subject(self, first: str) -> list[Sub]:

@@ -68,7 +68,7 @@ class Flag:
 
 FLAGS: list[tuple[str, Flag]] = [
     (r"lid\s+(?:is\s+)?(?:open|unlatched|raised)|open\s+lid|unlatched", Flag("centrifuge.lid_closed", False, False)),
-    (r"lid\s+(?:is\s+)?(?:closed|latched|shut|locked|securely\s+closed)|(?:close|latch|lock)\s+the\s+lid|"
+    (r"lid\s+(?:is\s+|has\s+(?:been\s+)?)?(?:clicked\s+|snapped\s+|been\s+)?(?:closed|latched|shut|locked|securely\s+closed)|(?:close|latch|lock)\s+the\s+lid|"
      r"lid\s+(?:closed|latched)", Flag("centrifuge.lid_closed", True, False)),
     (r"remov(?:e|es|ing)\s+(?:the\s+)?(?:cap|lid|stopper|closure)|un(?:capped|covered|sealed|stoppered|lidded)|open(?=\s+" + CONTAINER_NOUN + r")|"
      r"without\s+(?:a\s+|its\s+)?(?:lid|cap|cover|stopper)|lid\s+(?:is\s+)?(?:off|removed)|cap\s+(?:is\s+)?(?:off|removed)",

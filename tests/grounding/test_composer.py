@@ -311,3 +311,17 @@ def test_upright_without_a_handled_container_is_no_tilt_limit(g: ComposerGrounde
 def test_polarity_of_states_and_steps(g: ComposerGrounder, text: str, gold: str) -> None:
     spec = g.ground(text)
     assert equivalent(spec.predicate, gold), spec.predicate
+
+
+@pytest.mark.parametrize("text, gold", [
+    # a coordinated second order shares the verb; a rejecting subject negates the order
+    ("Never pour an acid into a base or a base into an acid.", sym("class:acid", "class:base", "src", "dest")),
+    ("The scheduler rejects any step that would pour an acid into a base.",
+     "not (contains(src, 'class:acid') and contains(dest, 'class:base'))"),
+    # a lid that "has clicked shut" is closed
+    ("Start the run only once the rotor is balanced and the lid has clicked shut.",
+     "centrifuge.balanced and centrifuge.lid_closed"),
+])
+def test_directional_orders_and_lid(g: ComposerGrounder, text: str, gold: str) -> None:
+    spec = g.ground(text)
+    assert equivalent(spec.predicate, gold), spec.predicate
