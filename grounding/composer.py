@@ -634,7 +634,10 @@ class Composer:
         # a heading ("Rotary evaporator: never charge the flask ...") names the context of the
         # rule, not a quantity it checks: a concept named only there is not needed
         head = _HEADING_RE.match(s)
-        head_end = head.end() if head and not _VERB_BEFORE_RE.search(head.group(0)) else 0
+        # only a device the lab declares: without it, a quantity of the heading's device ("Rotary
+        # evaporator: the bath temperature ...") has no term, and a core term would substitute
+        head_end = head.end() if head and not _VERB_BEFORE_RE.search(head.group(0)) and (
+            self.vocab.names_device(head.group(0)) or self.vocab.match_terms(head.group(0))) else 0
         # a parenthesis gives examples or a specification ("face shield (8-inch minimum)",
         # "ignition sources (hot plates, heat guns)"): a concept named only there is not needed
         parens = [(m.start(), m.end()) for m in re.finditer(r"\([^()]*\)", s)]

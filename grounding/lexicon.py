@@ -105,7 +105,7 @@ CLASSES: dict[str, str] = {
     "alcohols": "class:flammable", "ketones": "class:flammable", "ethers": "class:flammable",
     "organic liquids": "class:flammable", "organic materials": "class:flammable", "organic matter": "class:flammable",
     "organic compounds": "class:flammable", "organic substances": "class:flammable", "organics": "class:flammable",
-    "solvents": "class:flammable", "oils": "class:flammable", "combustibles": "class:flammable",
+    "combustibles": "class:flammable",
     "combustible material": "class:flammable", "flammable materials": "class:flammable",
     "combustible substances": "class:flammable",
     "water-reactive": "class:water_reactive", "water reactive": "class:water_reactive",

@@ -153,6 +153,13 @@ class LabVocabulary:
                 return True
         return any(_words(d) & tw and _words(d) & cw for d in self.devices)
 
+    def names_device(self, text: str) -> bool:
+        """The text names a device the lab declares, by its name or its terms' description words."""
+        if self.device_hits(text):
+            return True
+        words = _words(text)
+        return any(self._alias_present(t, _stem(t.decl.name.split(".")[0]), words) for t in self.terms)
+
     def device_hits(self, text: str) -> list[tuple[int, int, str]]:
         """Lab devices named in the text (device name with `_` as a space, plural allowed)."""
         out = []

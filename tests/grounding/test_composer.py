@@ -325,3 +325,9 @@ def test_polarity_of_states_and_steps(g: ComposerGrounder, text: str, gold: str)
 def test_directional_orders_and_lid(g: ComposerGrounder, text: str, gold: str) -> None:
     spec = g.ground(text)
     assert equivalent(spec.predicate, gold), spec.predicate
+
+
+def test_heading_device_the_lab_lacks_still_needs_a_term(g: ComposerGrounder) -> None:
+    # without a lab rotovap, the bath temperature has no term: no core term substitutes
+    with pytest.raises(Abstention, match="needs a term"):
+        g.ground("Rotary evaporator: the bath temperature should not exceed 60 °C for ethanol.")
