@@ -3,7 +3,7 @@ rules written in the styles of lab manuals, SDS sections 7/10, equipment manuals
 instructions, waste guidelines and chemical hygiene plans, each with a gold spec, or marked
 not expressible with the concept it needs (`"expressible": false, "needs": ...`).
 
-    python -m grounding.dev_eval [--grounder hybrid] [--file F] [--show]
+    python -m grounding.dev_eval [--grounder hybrid] [--file F | --documents-train dev|holdout|all] [--show]
 
 Columns: type accuracy, Tag F1 and Substance F1 (micro, over the rules grounded), predicate
 SMT-equivalence (of the expressible rules), weaker-than-gold (unsafe) share, severity and
@@ -22,6 +22,29 @@ DEV = Path(__file__).resolve().parent.parent / "tests" / "grounding" / "data" / 
 
 def load(path: Path = DEV) -> list[dict]:
     return [json.loads(ln) for ln in path.read_text(encoding="utf-8").splitlines() if ln.strip()]
+
+
+def documents_train_rows(half: str = "all") -> list[dict]:
+    """The documents tier's TRAIN part (never its test part) as scorer rows, under the tier's
+    lab: `dev` = the even-numbered rules of each style, `holdout` = the odd ones, `all` = both."""
+    from collections import defaultdict
+
+    from bench.documents import LAB_PATH, load_documents
+
+    if half not in ("dev", "holdout", "all"):
+        raise ValueError(f"unknown half {half!r}; expected dev, holdout or all")
+    by: dict[str, list] = defaultdict(list)
+    for r in load_documents("train"):
+        by[r.style].append(r)
+    out = []
+    for rules in by.values():
+        for i, r in enumerate(rules):
+            if half == "all" or (half == "dev") == (i % 2 == 0):
+                out.append({"id": r.id, "text": r.text, "expressible": r.expressible, "needs": r.reason,
+                            "lab": str(LAB_PATH), "scope": [t.value for t in r.scope], "substances": list(r.substances),
+                            "constraint_type": r.constraint_type.value, "severity": r.severity.value,
+                            "intervention": r.intervention.value, "predicate": r.predicate})
+    return out
 
 
 def _f1(tp: int, fp: int, fn: int) -> float:
@@ -118,8 +141,11 @@ def main() -> None:
     ap.add_argument("--grounder", default="hybrid")
     ap.add_argument("--file", default=str(DEV))
     ap.add_argument("--show", action="store_true")
+    ap.add_argument("--documents-train", choices=("dev", "holdout", "all"),
+                    help="score the documents tier's train part (its dev / holdout half) instead of --file")
     a = ap.parse_args()
-    print(json.dumps(score(a.grounder, load(Path(a.file)), a.show), indent=1))
+    rows = documents_train_rows(a.documents_train) if a.documents_train else load(Path(a.file))
+    print(json.dumps(score(a.grounder, rows, a.show), indent=1))
 
 
 if __name__ == "__main__":

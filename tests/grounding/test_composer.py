@@ -331,3 +331,15 @@ def test_heading_device_the_lab_lacks_still_needs_a_term(g: ComposerGrounder) ->
     # without a lab rotovap, the bath temperature has no term: no core term substitutes
     with pytest.raises(Abstention, match="needs a term"):
         g.ground("Rotary evaporator: the bath temperature should not exceed 60 °C for ethanol.")
+
+
+def test_documents_train_halves_partition_the_train_part() -> None:
+    from bench.documents import load_documents
+    from grounding.dev_eval import documents_train_rows
+
+    dev, hold = documents_train_rows("dev"), documents_train_rows("holdout")
+    ids = {r["id"] for r in dev} | {r["id"] for r in hold}
+    assert not {r["id"] for r in dev} & {r["id"] for r in hold}
+    assert ids == {r.id for r in load_documents("train")}
+    with pytest.raises(ValueError):
+        documents_train_rows("test")
