@@ -47,6 +47,25 @@ def documents_train_rows(half: str = "all") -> list[dict]:
     return out
 
 
+def documents_train_eval(half: str = "all", grounder_name: str = "hybrid") -> dict[str, Any]:
+    """`labguard eval grounding`'s metrics (grounding.evaluate) on a half of the documents tier's
+    train part, the grounder built with the tier's lab (as the documents split builds it)."""
+    from bench.documents import LAB_PATH, lab_signature, load_documents
+    from bench.splits import Fold
+    from grounding.evaluate import _compile_check_under, builder, run_fold, summarize
+    from grounding.vocabulary import LabVocabulary
+
+    keep = {r["id"] for r in documents_train_rows(half)}
+    rules = tuple(r for r in load_documents("train") if r.id in keep)
+    sig = lab_signature()
+    opts = {"lab": LabVocabulary.load(LAB_PATH)} if grounder_name in ("hybrid", "composer") else {}
+    res = run_fold(Fold(f"documents:train/{half}", (), rules), builder(grounder_name, **opts),  # type: ignore[arg-type]
+                   _compile_check_under(sig), sig, similarity=False)
+    out = summarize([res])["mean"]
+    return {"grounder": grounder_name, "half": half, "rules": len(rules), **{k: round(v, 1) for k, v in out.items()
+                                                                          if isinstance(v, (int, float))}}
+
+
 def _f1(tp: int, fp: int, fn: int) -> float:
     return 2 * tp / (2 * tp + fp + fn) if tp + fp + fn else 1.0
 
@@ -143,7 +162,12 @@ def main() -> None:
     ap.add_argument("--show", action="store_true")
     ap.add_argument("--documents-train", choices=("dev", "holdout", "all"),
                     help="score the documents tier's train part (its dev / holdout half) instead of --file")
+    ap.add_argument("--eval-metrics", action="store_true",
+                    help="with --documents-train: labguard eval grounding's metrics (grounding.evaluate) instead")
     a = ap.parse_args()
+    if a.eval_metrics and a.documents_train:
+        print(json.dumps(documents_train_eval(a.documents_train, a.grounder), indent=1))
+        return
     rows = documents_train_rows(a.documents_train) if a.documents_train else load(Path(a.file))
     print(json.dumps(score(a.grounder, rows, a.show), indent=1))
 
