@@ -94,7 +94,8 @@ _GROUP_SEP_RE = re.compile(r"\b(?:with|from|to|into|onto|near|beside|next\s+to|a
 _DIRECTIONAL_RE = re.compile(r"\b(?:add\w*|pour\w*|introduc\w*|dispens\w*|run)\b(?P<a>[^;.]{1,60}?)\b(?:to|into|onto)\b(?P<b>[^;.]{1,60})",
                              re.I)
 _STORAGE_RE = re.compile(r"\b(?:stor\w*|shel(?:f|ves|ved)|cabinet|segregat\w*|stock\w*|kept\s+in|"
-                         r"(?:keep|kept)\s+(?:[\w-]+\s+){0,4}separated)\b", re.I)
+                         r"(?:keep|kept)\s+(?:[\w-]+\s+){0,4}separated|keep\s+(?:only\s+)?in|unsuitable\s+(?:container|material)\w*|"
+                         r"original\s+container|container\s+materials?|shelf\s+life)\b", re.I)
 _FIRE_RE = re.compile(r"\b(?:ignition|flames?|sparks?|fire|hot\s+surfaces?|heat\s+sources?|burners?)\b", re.I)
 _WASTE_RE = re.compile(r"\b(?:waste|dispos\w*|discard\w*|drain|sink|sewer)\b", re.I)
 _CARRY_RE = re.compile(r"\b(?:carr\w*|transport\w*|mov\w*|bring\w*|convey\w*|relocat\w*|travel\w*)\b", re.I)
@@ -1361,6 +1362,11 @@ def _constraint_type(expr: A.Expr, text: str, feats: set[str], tags: set[str], s
         core = Signature.core()
         for name in sorted(body):
             decl = signature.get(name) if name not in core else None  # type: ignore[attr-defined]
+            if decl is not None and decl.quantity.value == "time" and decl.entity in ("held", "src", "dest"):
+                # a container's age: its waste accumulation, else its shelf life in storage
+                if _WASTE_RE.search(text) and decl.entity == "dest":
+                    return "waste_handling"
+                return "storage_constraint"
             if decl is not None and decl.quantity.value in _QUANTITY_TYPE:
                 return _QUANTITY_TYPE[decl.quantity.value]
     allf = _features(expr)
@@ -1421,7 +1427,7 @@ def _constraint_type(expr: A.Expr, text: str, feats: set[str], tags: set[str], s
     if any(t.endswith(".labeled") for t in body):
         return "waste_handling" if _WASTE_RE.search(text) else "storage_constraint" if storage else "equipment_check"
     if any(t.endswith(".material") for t in allf):
-        return "storage_constraint" if storage else "equipment_check"
+        return "waste_handling" if _WASTE_RE.search(text) else "storage_constraint" if storage else "equipment_check"
     if "contains" in allf:
         if flammable and (fire_words or "heat" in tags or "hotplate.on" in allf):
             return "fire_safety"
