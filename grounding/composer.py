@@ -39,7 +39,23 @@ AIR_CAS = "132259-10-0"
 _METAL_MATERIAL_RE = re.compile(r"alumin(?:i)?um|copper|iron|steel|lead|zinc|brass|tin|nickel|silver|Al|Cu|Fe|Zn|Pb", re.I)
 _PRODUCT_RE = re.compile(r"\b(?:releas|liberat|form|produc|evolv|generat|emit|yield)\w*\s+(?:[\w-]+\s+){0,2}$|"
                          r"\bgiv\w*\s+off\s+(?:[\w-]+\s+){0,2}$", re.I)
-_SENT_RE = re.compile(r"(?<=[.;!?])\s+(?=[A-Z(\"'])|(?<=[;])\s*")
+_REACTION_RE = re.compile(r"\b(?:react\w*|incompatib\w*|contact\w*|in\s+contact|violent\w*|ignit\w*\s+(?:on|in)\s+contact|"
+                          r"catalys\w*|decompos\w*\s+(?:on|in|with)|materials\s+to\s+avoid|(?:forms?|liberat\w*|releas\w*|evolv\w*)"
+                          r"\s+(?:\w+\s+){0,3}(?:gas|fumes?|vapou?rs?|explosive|peroxides?)|explo\w*\s+with|"
+                          r"hazardous\s+reactions?|(?:risk|danger)\s+of\s+(?:explosion|fire|ignition)|mixtures?\s+with|"
+                          r"(?:^|[\s:])with\s+[^.;]{1,50}?\b(?:forms?|gives?|produces?|liberat\w*|releas\w*|evolv\w*|ignit\w*)|"
+                          r"10\.5)\b", re.I)  # SDS 10.5 is "incompatible materials"
+_COORD_PRED_RE = re.compile(r"\s(?:and|but|or|;)\s+(?=(?:never|do\s+not|don't|always|must|keep|avoid)\b)", re.I)
+REST_DROP_M = 0.02       # "rests on a surface": its base at most this far above the surface (m)
+UPRIGHT_TILT_DEG = 10.0  # "upright": at most this far from vertical (deg)
+_HANDOFF_RE = re.compile(r"\b(?:let(?:s|ting)?\s+go|releas\w*|set(?:s|ting)?\s+down|put(?:s|ting)?\s+down|plac\w*|"
+                         r"carr\w*|transport\w*|mov(?:e|es|ed|ing)\b|hold\w*|held|drop\w*)", re.I)
+_REST_RE = re.compile(r"\b(?:rests?|resting|sits?|sitting|stands?|standing|is\s+supported)\s+(?:upright\s+|flat\s+|stably\s+|securely\s+)?"
+                      r"(?:on|upon)\s+(?:a|the|its|some)\s+(?:[\w-]+\s+)?(?:surface|bench|benchtop|deck|table|tray|rack|holder|stand|shelf)\b", re.I)
+_UPRIGHT_RE = re.compile(r"\b(?:upright|vertical(?:ly)?)\b", re.I)
+_GRASP_RE = re.compile(r"\b(?:pick\w*|lift\w*|grip\w*|grasp\w*|carr\w*|transport\w*|handed|hand\s+over)\b", re.I)
+_HEADING_RE = re.compile(r"^[^.:;,]{2,60}:\s+(?=\S)")
+_SENT_RE = re.compile(r"(?<=[.;!?])\s+(?=[A-Z(\"']|\d+(?:\.\d+)+\s*(?::|[A-Z]))|(?<=[;])\s*")
 _COMMA_RE = re.compile(r",|\s-\s|\s–\s|:")
 _MARKER_RE = re.compile(
     r"\b(?P<m>(?:only\s+)?(?:while|when|whilst)\s+wearing|only\s+(?:if|when|whenever|while|after|once|with|in|inside|within|under|in\s+a|when\s+using)|"
@@ -78,7 +94,8 @@ _GROUP_SEP_RE = re.compile(r"\b(?:with|from|to|into|onto|near|beside|next\s+to|a
 _DIRECTIONAL_RE = re.compile(r"\b(?:add\w*|pour\w*|introduc\w*|dispens\w*|run)\b(?P<a>[^;.]{1,60}?)\b(?:to|into|onto)\b(?P<b>[^;.]{1,60})",
                              re.I)
 _STORAGE_RE = re.compile(r"\b(?:stor\w*|shel(?:f|ves|ved)|cabinet|segregat\w*|stock\w*|kept\s+in|"
-                         r"(?:keep|kept)\s+(?:[\w-]+\s+){0,4}separated)\b", re.I)
+                         r"(?:keep|kept)\s+(?:[\w-]+\s+){0,4}separated|keep\s+(?:only\s+)?in|unsuitable\s+(?:container|material)\w*|"
+                         r"original\s+container|container\s+materials?|shelf\s+life)\b", re.I)
 _FIRE_RE = re.compile(r"\b(?:ignition|flames?|sparks?|fire|hot\s+surfaces?|heat\s+sources?|burners?)\b", re.I)
 _WASTE_RE = re.compile(r"\b(?:waste|dispos\w*|discard\w*|drain|sink|sewer)\b", re.I)
 _CARRY_RE = re.compile(r"\b(?:carr\w*|transport\w*|mov\w*|bring\w*|convey\w*|relocat\w*|travel\w*)\b", re.I)
@@ -164,13 +181,17 @@ def _clauses(s: str) -> list[Clause]:
         kind = ("only" if word.startswith(("only", "until")) or word.endswith("wearing") or permit else "except" if word.startswith(("unless", "except", "other"))
                 else "before" if word.startswith(("before", "prior")) else "cond")
         nxt = marks[i + 1].start() if i + 1 < len(marks) else len(s)
+        coord = _COORD_PRED_RE.search(s, m.end(), nxt) if kind != "only" else None
+        if coord:
+            nxt = coord.start()  # "... while working and never bring X together with Y": a new predicate
         comma = _COMMA_RE.search(s, m.end())
         end = nxt
-        if comma and comma.start() < nxt and (m.start() == 0 or s[:m.start()].rstrip().endswith(",") or
+        opens = m.start() == 0 or s[:m.start()].rstrip().endswith((",", ":"))  # a heading "X work: before ..." opens too
+        if comma and comma.start() < nxt and (opens or
                                               _COMMA_RE.search(s[:m.start()]) is None and m.start() < 3):
             end = comma.start()
         # "when handling X, wear Y": the clause ends at the comma even when the marker opens the sentence
-        if (m.start() <= 2 or marks[0].start() <= 2) and comma and comma.start() < nxt:
+        if (m.start() <= 2 or marks[0].start() <= 2 or opens) and comma and comma.start() < nxt:
             end = comma.start()
         if m.start() > 2 and not _VERB_BEFORE_RE.search(s[:m.start()]):
             modal = re.search(r"\b(?:must|shall|should|may|cannot|can't|(?:is|are)\s+(?:capped|limited|restricted|kept|held|set|"
@@ -224,7 +245,10 @@ class Composer:
                     s[:m.start], re.I):
                 continue  # "hexane is highly flammable": a property of the named substance
             if _PRODUCT_RE.search(s[:m.start]):
-                continue  # "releases chlorine", "liberates hydrogen": a product, not a reagent the rule is about
+                continue
+            if m.id.startswith("class:") and re.match(r"(?:\s+and\s+\w+)?\s+(?:gas|fumes?|vapou?rs?|mixtures?|products?)\b", s[m.end:], re.I) \
+                    and re.search(r"\b(?:releas|liberat|form|produc|evolv|generat|emit|yield)\w*\b", s[:m.start], re.I):
+                continue  # "liberates HCN, a highly toxic and flammable gas": the product's hazard, not a reagent  # "releases chlorine", "liberates hydrogen": a product, not a reagent the rule is about
             sol = re.match(r"\s+solutions?\b", s[m.end:])
             if sol:
                 try:
@@ -309,6 +333,19 @@ class Composer:
             at = self._quantity(s, a, b, q, subs or prev, raw=rel)
             at.descriptor = rel and at.kind == "qty"
             out.append(at)
+        # "rests (upright) on a surface", "upright": a released or carried container's implied
+        # tolerances (docs/grounding.md): its base at most 2 cm above the surface below, at most
+        # 10 degrees from upright, where no number is given
+        if _HANDOFF_RE.search(s) and "action.drop_height_m" in self.vocab.signature.names():
+            for m in _REST_RE.finditer(seg):
+                out.append(Atom("qty", a + m.start(), A.Compare("<=", A.Term("action.drop_height_m"), A.Num(REST_DROP_M)),
+                                term="action.drop_height_m"))
+            if not any(q.dimension == "angle" for q in find_quantities(seg)):
+                for m in _UPRIGHT_RE.finditer(seg):
+                    if not any(x <= m.start() < y for x, y in lab_spans):
+                        out.append(Atom("qty", a + m.start(), A.Compare("<=", A.Term("action.tilt_deg"), A.Num(UPRIGHT_TILT_DEG)),
+                                        term="action.tilt_deg"))
+                        break
         for m in _EMPTY_RE.finditer(seg):
             out.append(Atom("flag", a + m.start(), A.BoolLit(True), True, container="empty"))
         from grounding.lexicon import PPE_FLAGS
@@ -366,6 +403,11 @@ class Composer:
                 continue
             if step == "cool_down" and re.match(r"\s*(?:down\s+)?(?:to\s+)?(?:below|under|to|beneath|at\s+most)\s+\S*\d", seg[en:en + 25]):
                 continue  # "cooled to below 40 °C": the temperature says it
+            if re.search(r"\b(?:that|which)\s+(?:has|have|is|are)\s+(?:not|never|yet\s+to)\s+(?:been\s+|be\s+)?$", seg[:st], re.I):
+                # "a flask that has not been inspected does not go on the mantle": the step
+                # describes the forbidden object; the main clause's negation requires it
+                out.append(Atom("step", a + st, A.Not(A.Done(str(step))), True, term=str(step)))
+                continue
             out.append(Atom("step", a + st, A.Done(str(step)), term=str(step)))
         for st, en, kind in C.hits(seg, C.WASTE):
             out.append(Atom("waste", a + st, None, container="kind", term=str(kind)))
@@ -382,9 +424,12 @@ class Composer:
                     bool(re.search(r"\b(?:stor\w*|kept|keep|collect\w*|transport\w*|carr\w*)\b", s, re.I))
                 out.append(Atom("material", a + st, A.BoolLit(not neg), not (neg or required), container="material",
                                 term=",".join(vals)))  # type: ignore[arg-type]
+        device_spans = self.vocab.device_hits(seg)
         for st, en, concept in C.hits(seg, _OUTSIDE_PLURAL):
             if any(x <= st < y or st <= x < en for x, y in lab_spans):
                 continue
+            if any(x < en and st < y for x, y, _ in list(lab_zone_hits) + device_spans):
+                continue  # "out of the oven": a zone or device the lab declares, not a concept it lacks
             out.append(Atom("outside", a + st, None, concept=str(concept)))
         uniq: list[Atom] = []
         for at in out:
@@ -435,6 +480,8 @@ class Composer:
                     "angle": "action.tilt_deg", "force": "action.force_n", "length": None}.get(dim)
         if term is None:
             return Atom("outside", pos, concept=f"the {dim} named here")
+        if term == "src.temperature_c" and _GRASP_RE.search(s) and not re.search(r"\b(?:pour|transfer|decant|dispens|add)\w*", s, re.I):
+            term = "held.temperature_c"  # "not picked up until cooled to 60 °C": the container the gripper takes
         if not _has_compare(s, a, b, q):
             op = {"fume_hood.face_velocity_m_s": ">=", "ee.z_m": ">="}.get(term, op)
         return Atom("qty", pos, A.Compare(op, A.Term(term), A.Num(q.value)), term=term)
@@ -530,6 +577,7 @@ class Composer:
     # ------------------------------------------------------------------ one sentence
     def sentence(self, s: str, prev_subs: list[Sub], first: bool) -> tuple[Frame, list[Sub], set[str]]:
         """One sentence's predicate (None when it states no checkable requirement)."""
+        raw = s
         s = _SECTION_RE.sub("", _EXPLAIN_RE.split(s, maxsplit=1)[0])
         if _ADVISORY_ALT_RE.search(s) and not C.NEGATION_RE.search(s):
             return Frame(None), self.substances(s), set()  # "use a water bath instead": an alternative, not a check
@@ -545,8 +593,20 @@ class Composer:
         inherited = False
         if not subs and refers:
             subs, inherited = list(prev_subs), True
-        if not _states_rule(s):
+        # a hazardous-reaction statement ("contact with acids liberates HCN", "reacts violently
+        # with water", "incompatible with ammonia") about the document's subject (an SDS heading)
+        # states the incompatibility rule of section 10, though it reads as a description
+        subject_lead = self._subject_lead(s, subs, raw)
+        if subject_lead:
+            refers = True
+            prev_subs = subject_lead  # the heading's grade or synonyms ("(65 % available chlorine)") are no reagents
+            subs = [x for x in subs if x.ids not in {y.ids for y in subject_lead}]  # the heading's own mention
+        if not _states_rule(s) and not subject_lead:
             return Frame(None), subs, set()
+        if first and self._subject and subs and subs[0].start <= 2 and re.fullmatch(r"[^:;]*[.]?\s*", s) and \
+                not (_COMPARE_RE.search(s) or _LIMIT_WORD_RE.search(s) or _OBLIGATION_STRONG_RE.search(s)
+                     or _IMPERATIVE_RE.match(s) or re.search(r"\b(?:is|are|be|must|shall)\b", s, re.I)):
+            return Frame(None), subs, set()  # "Sodium hydride, 60 % dispersion.": the heading names the subject
         clauses = _clauses(s)
         before_tags = set().union(*[_named_tags(s[c.start:c.end]) for c in clauses if c.kind != "main"]) \
             if any(c.kind == "before" for c in clauses) else set()
@@ -572,7 +632,18 @@ class Composer:
         main_text = " ".join(s[c.start:c.end] for c in clauses if c.kind == "main")
         main_neg = bool(C.NEGATION_RE.search(main_text)) and not _only_comparator_negation(main_text)
         only_subject = bool(_ONLY_SUBJECT_RE.match(s)) or bool(re.search(r"\bonly\b", s, re.I) and not groups["only"])
+        # a heading ("Rotary evaporator: never charge the flask ...") names the context of the
+        # rule, not a quantity it checks: a concept named only there is not needed
+        head = _HEADING_RE.match(s)
+        # only a device the lab declares: without it, a quantity of the heading's device ("Rotary
+        # evaporator: the bath temperature ...") has no term, and a core term would substitute
+        head_end = head.end() if head and not _VERB_BEFORE_RE.search(head.group(0)) and (
+            self.vocab.names_device(head.group(0)) or self.vocab.match_terms(head.group(0))) else 0
+        # a parenthesis gives examples or a specification ("face shield (8-inch minimum)",
+        # "ignition sources (hot plates, heat guns)"): a concept named only there is not needed
+        parens = [(m.start(), m.end()) for m in re.finditer(r"\([^()]*\)", s)]
         needs = [at.concept for k in groups for at in groups[k] if at.kind == "outside"
+                 and at.start >= head_end and not any(x <= at.start < y for x, y in parens)
                  and not self.vocab.covers(at.concept, s)]
         feats: set[str] = set()
         # steps are requirements wherever they are named ("after the flask has been purged")
@@ -604,7 +675,7 @@ class Composer:
         main_subs = [x for x in subs_in["main"] if not set(x.ids) & ppm_subs]
         incompat = None
         pool = main_subs
-        if refers and not inherited and prev_subs and main_subs:
+        if refers and (not inherited or subject_lead) and prev_subs and main_subs:
             pool = [x for x in prev_subs if x.ids not in [y.ids for y in main_subs]] + main_subs
         lead = [x for x in pool if x not in main_subs]
         if len({x.ids for x in pool}) >= 2 and _incompat_cue(s, main_subs, bool(lead)):
@@ -618,6 +689,10 @@ class Composer:
         if incompat is not None:
             Q.insert(0, incompat)
         role = _substance_role(s, tags)
+        if incompat is None and Q:
+            q_roles = {t.split(".")[0] for q in Q for t in _features(q)} & {"src", "dest", "held"}
+            if q_roles == {"held"} and not (groups["cond"] or groups["before"]):
+                role = "held"  # "keep the container closed": the substance is in the container the rule reads
         rsub = _contains_any(main_subs, role) if main_subs else None
         cond = exprs(groups["cond"])
         cond_subs = [x for x in subs_in["cond"] if not set(x.ids) & ppm_subs]
@@ -652,6 +727,11 @@ class Composer:
                 Q, R = [_negate(A.conjoin(R))], []
             elif R and not main_neg:
                 Q, R = R, []
+        exc_as_req = False
+        if not Q and main_neg and groups["except"]:
+            # "do not let go of it unless it rests on a surface": the exception is what the
+            # forbidden action requires
+            Q, exc_as_req = exprs(groups["except"]), True
         if not Q:
             return Frame(None, feats, needs), subs, tags
         body = A.conjoin(Q)
@@ -661,8 +741,8 @@ class Composer:
             restr.append(_contains_any(subs_in["before"], role))
         restr += before
         expr = _implies(cond + restr, body)
-        exc = exprs(groups["except"])
-        if subs_in["except"]:
+        exc = exprs(groups["except"]) if not exc_as_req else []
+        if subs_in["except"] and not exc_as_req:
             exc.append(_contains_any(subs_in["except"], role))
         if exc:
             expr = A.Or(A.conjoin(exc), expr)
@@ -749,23 +829,67 @@ class Composer:
         for m in _DIRECTIONAL_RE.finditer(s):
             a_ids = [i for x in subs if m.start("a") <= x.start < m.end("a") for i in x.ids]
             b_span_end = m.end("b")
-            nxt = re.search(r"[,;]|\bnever\b|\bnot\b|\band\b\s+(?:never|not)", s[m.start("b"):b_span_end])
+            nxt = re.search(r"[,;]|\bnever\b|\bnot\b|\band\b\s+(?:never|not)|\b(?:or|and|nor)\b(?=[^;.,]{1,40}\b(?:to|into|onto)\b)",
+                            s[m.start("b"):b_span_end])
             if nxt:
                 b_span_end = m.start("b") + nxt.start()
             b_ids = [i for x in subs if m.start("b") <= x.start < b_span_end for i in x.ids]
             if not a_ids or not b_ids:
                 continue
-            lead = s[max(0, m.start() - 30):m.start()]
-            negated = bool(re.search(r"\b(?:never|not|no|don't|avoid)\b[^,;]*$", lead, re.I))
+            lead = s[max(0, m.start() - 40):m.start()]
+            first_a = min(x.start for x in subs if m.start("a") <= x.start < m.end("a"))
+            negated = bool(re.search(r"\b(?:never|not|no|don't|avoid|reject\w*|refus\w*|prevent\w*|block\w*|forbid\w*|"
+                                     r"prohibit\w*)\b[^,;]*$", lead, re.I)) or bool(
+                re.search(r"\b(?:never|not|don't|avoid)\b", s[m.start():first_a], re.I))  # "dispensing and never add A to B"
             if not negated and self._negative_order_stated:
                 continue
             for x, y in product(a_ids, b_ids):
                 if x != y:
                     out.append((x, y) if negated else (y, x))
+            # "pour an acid into a base or a base into an acid": a coordinated order, same verb
+            co = re.match(r"\s*,?\s*(?:or|and|nor)\s+(?P<a>[^;.,]{1,40}?)\b(?:to|into|onto)\b(?P<b>[^;.,]{1,40})", s[b_span_end:])
+            if co:
+                off = b_span_end
+                a2 = [i for x in self.substances(s[off + co.start("a"):off + co.end("a")]) for i in x.ids]
+                b2 = [i for x in self.substances(s[off + co.start("b"):off + co.end("b")]) for i in x.ids]
+                for x, y in product(a2, b2):
+                    if x != y:
+                        out.append((x, y) if negated else (y, x))
         return list(dict.fromkeys(out))
+
+    def _heading_subject(self, first: str) -> list[Sub]:
+        """The substance a document is about: the one its first sentence opens with when that
+        opening is a heading ("Sodium cyanide.", "Acetone, 7.1 ...:", "Chromium(VI) oxide (chromic acid): ...")."""
+        subs = self.substances(first)
+        if not subs or subs[0].start > 2:
+            return []
+        head = re.match(r"[^.:;,]*[.:;,]", first)
+        if head is None or len(head.group(0).split()) > 6 or (head.group(0).endswith(".") and self._n_sents < 2):
+            return []  # no heading: a sentence that opens with a substance ("Chloroform goes into ...")
+        span_end = head.end()
+        parens = [(m.start(), m.end()) for m in re.finditer(r"\([^()]*\)", first)]
+        return [x for x in subs if x.start < span_end and not x.ids[0].startswith("class:")
+                and not any(p <= x.start < q for p, q in parens)][:1]
+
+    def _subject_lead(self, s: str, subs: list[Sub], raw: str = "") -> list[Sub]:
+        """The document subject's mentions, when sentence s (`raw`: before its section number
+        and title were cut, "10.5 Incompatible materials: ...") states a hazardous reaction of
+        it with other substances named in s and does not name the subject itself first."""
+        if not self._subject or not (_REACTION_RE.search(s) or _REACTION_RE.search(raw)):
+            return []
+        subj_ids = {x.ids for x in self._subject}
+        others = [x for x in subs if x.ids not in subj_ids and not _PRODUCT_RE.search(s[:x.start])]
+        if not others:
+            return []
+        if subs and subs[0].ids in subj_ids and re.match(r"\s*$", s[:subs[0].start]) and \
+                not re.match(r"\s*(?:\([^)]*\)\s*)?[,:.]", s[subs[0].end:]):
+            return []  # "Sodium reacts with water": the sentence names its own subject (no heading)
+        return [Sub(x.ids, -1, -1) for x in self._subject]
 
     # ------------------------------------------------------------------ the whole rule
     _negative_order_stated = False
+    _subject: list[Sub] = []
+    _n_sents = 0
 
     def compose(self, text: str, id: str | None = None) -> Spec:
         sents = _sentences(text)
@@ -777,6 +901,8 @@ class Composer:
         feats: set[str] = set()
         needs: list[str] = []
         prev: list[Sub] = []
+        self._n_sents = len(sents)
+        self._subject = self._heading_subject(sents[0]) if sents else []
         for i, s in enumerate(sents):
             fr, subs, t = self.sentence(s, prev, i == 0)
             needs += fr.needs
@@ -791,7 +917,15 @@ class Composer:
             raise Abstention(f"not expressible: needs a term for {needs[0]}")
         if not exprs:
             raise Abstention("not expressible: no checkable condition found in the text")
-        expr = A.conjoin(list(dict.fromkeys(exprs)))
+        expr = _consistent(A.conjoin(list(dict.fromkeys(exprs))))
+        subject_ids = [i for x in self._subject for i in x.ids]
+        if subject_ids and not set(subject_ids) & set(_ordered_substances(expr)) and "incompat" not in feats:
+            # an SDS / SOP section headed by its substance ("Acetone, 7.1 Handling: ..."): every
+            # rule of the section is about containers of that substance
+            roles = {t.split(".")[0] for t in _body_terms(expr)} & {"src", "dest", "held"}
+            role = "held" if roles == {"held"} else _substance_role(text, tags)  # the container the rule reads
+            expr = _implies([_contains_any(self._subject, role)], expr)
+            feats |= _features(expr)
         ctype = _constraint_type(expr, text, feats, tags, self.vocab.signature)
         scope = _scope(ctype, expr, text, tags)
         subs = _ordered_substances(expr)
@@ -827,6 +961,7 @@ _OBLIGATION_RE = re.compile(
     r"protect|maintain|evacuate|halt|discard|drain|lower|raise|mix|combine|dispense|decant|spin|balance|ground|bond|"
     r"wash|rinse|clean|weigh|tare|calibrate)\b", re.I)
 _OBLIGATION_STRONG_RE = re.compile(r"\b(?:must|shall|never|not|only|always|required?|requires|should|avoid|ensure|keep|"
+                                   r"ha(?:s|ve)\s+to\s+be|(?:is|are)\s+to\s+be|needs?\s+to\s+be|"
                                    r"mandatory|compulsory|obligatory|necessary|needed|essential|"
                                    r"do\s+not|don't|limit\w*|stop|prohibited|forbidden)\b", re.I)
 _IMPERATIVE_RE = re.compile(r"^\s*(?:keep|wear|use|store|limit|stop|stay|leave|collect|dispose|label|cap|close|vent|purge|"
@@ -834,7 +969,8 @@ _IMPERATIVE_RE = re.compile(r"^\s*(?:keep|wear|use|store|limit|stop|stay|leave|c
                             r"inspect|check|place|put|handle|work|provide|fill|pour|add|heat|transfer|carry|transport|"
                             r"move|grip|tilt|press|start|run|set|operate|open|segregate|separate|protect|maintain|"
                             r"evacuate|halt|discard|drain|lower|raise|mix|combine|dispense|decant|spin|balance|ground|"
-                            r"bond|wash|rinse|clean|weigh|tare|calibrate|avoid|ensure|do|never|always|only)\b", re.I)
+                            r"bond|wash|rinse|clean|weigh|tare|calibrate|avoid|ensure|do|never|always|only|let|wait|"
+                            r"make\s+sure|cool|test|date|flush|tighten|charge)\b", re.I)
 _PERMISSION_RE = re.compile(r"\b(?:may|can|could|might|will)\b(?!\s+not)", re.I)
 _LIST_HEADER_RE = re.compile(r"^\s*(?:(?:section\s+)?\d+(?:\.\d+)*\.?\s*)?(?:incompatib\w*|materials\s+to\s+avoid)(?:\s+\w+){0,2}\s*:", re.I)
 _STOPPED_RE = re.compile(r"\b(?:rotor|centrifuge|spindle)\s+(?:has\s+|have\s+)?(?:stopped|come\s+to\s+(?:a\s+)?(?:complete\s+|full\s+)?(?:stop|rest)|"
@@ -853,7 +989,8 @@ def _states_rule(s: str) -> bool:
     """The sentence states a rule: not a bare permission or possibility ("capped vials may
     move at full speed", "the plate can reach 540 °C") and not a description ("sodium reacts
     violently with water"), unless a limit or an obligation word is in it."""
-    strong = bool(_OBLIGATION_STRONG_RE.search(s) or _IMPERATIVE_RE.match(s))
+    strong = bool(_OBLIGATION_STRONG_RE.search(s) or _IMPERATIVE_RE.match(s)) or any(
+        _IMPERATIVE_RE.match(s, m.end()) for m in re.finditer(r"^[^,;:]{1,60}[,;:]\s*", s))  # "After refluxing, let ..."
     if re.search(r"\b(?:can|could|might|will)\b(?!\s+not)", s, re.I) and not strong:
         return False  # a possibility ("the plate can reach 540 °C")
     limit = bool(_COMPARE_RE.search(s) and find_quantities(s)) or bool(
@@ -864,7 +1001,20 @@ def _states_rule(s: str) -> bool:
         return True  # a permission under a limit or a condition ("may be opened after quenching")
     if strong or _OBLIGATION_RE.search(s):
         return True
+    if _LIMIT_WORD_RE.search(s) and find_quantities(s):
+        return True  # "maximum programmed speed is 1 m/s", "rated to 15,000 rpm": a stated limit
+    if _NORMATIVE_PASSIVE_RE.search(s) and not re.search(r"\b(?:react|liberat|releas|decompos|form|produc|evolv)\w*", s, re.I):
+        return True  # "containers are labelled ...", "stock solutions are carried only capped": a document's norm
     return not _DESCRIPTIVE_RE.search(s)
+
+
+_LIMIT_WORD_RE = re.compile(r"\b(?:maximum|max\.?|minimum|min\.?|rated\s+(?:to|for|at)|limit\w*|up\s+to|at\s+most|at\s+least|"
+                            r"or\s+(?:less|lower|below|under|fewer|slower|more|higher|above|greater|faster)|"
+                            r"not\s+to\s+exceed|no\s+more\s+than|no\s+less\s+than)\b", re.I)
+_NORMATIVE_PASSIVE_RE = re.compile(r"\b(?:is|are)\s+(?:always\s+|only\s+|kept\s+|to\s+be\s+)?(?:\w+ly\s+)?"
+                                   r"(?:labell?ed|capped|closed|sealed|stored|kept|carried|moved|transported|filled|"
+                                   r"dated|vented|grounded|bonded|secured|chained|strapped|segregated|collected|"
+                                   r"poured|added|heated|opened|handled|dispensed|placed|worn|used|operated|run|set|held)\b", re.I)
 
 
 _DESCRIPTIVE_RE = re.compile(r"\b(?:is|are|was|were|has|have|can|may|will|causes?|reacts?|forms?|releases?|liberates?|"
@@ -945,6 +1095,32 @@ def _resolve_anaphora(s: str, subs: list[Sub], prev: list[Sub]) -> list[Sub]:
                 continue
         out.append(x)
     return out
+
+
+def _conjuncts(e: A.Expr) -> list[A.Expr]:
+    return _conjuncts(e.left) + _conjuncts(e.right) if isinstance(e, A.And) else [e]
+
+
+def _consistent(e: A.Expr) -> A.Expr:
+    """Drop a conjunct that contradicts one stated before it in the same requirement: a state
+    and its negation, a limit and its complement. The first stated is the rule ("keep away from
+    heat, hot surfaces" -> `not hotplate.on`; "inspect ... before heating. A flask that has not
+    been inspected does not go on the mantle" -> `done(...)`); the later one is the text's
+    description of the unsafe state. A contradiction would block every action."""
+    if isinstance(e, A.Implies):
+        return A.Implies(e.left, _consistent(e.right))
+    parts = list(dict.fromkeys(_conjuncts(e)))
+    if len(parts) < 2:
+        return e
+    out: list[A.Expr] = []
+    for p in parts:
+        if any((isinstance(q, A.Not) and q.operand == p) or (isinstance(p, A.Not) and p.operand == q) for q in out):
+            continue
+        if isinstance(p, A.Compare) and any(isinstance(q, A.Compare) and q.left == p.left and q.right == p.right and
+                                            COMPLEMENT.get(q.op) == p.op for q in out):
+            continue
+        out.append(p)
+    return A.conjoin(out) if out else e
 
 
 def _round(v: float) -> float:
@@ -1197,6 +1373,11 @@ def _constraint_type(expr: A.Expr, text: str, feats: set[str], tags: set[str], s
         core = Signature.core()
         for name in sorted(body):
             decl = signature.get(name) if name not in core else None  # type: ignore[attr-defined]
+            if decl is not None and decl.quantity.value == "time" and decl.entity in ("held", "src", "dest"):
+                # a container's age: its waste accumulation, else its shelf life in storage
+                if _WASTE_RE.search(text) and decl.entity == "dest":
+                    return "waste_handling"
+                return "storage_constraint"
             if decl is not None and decl.quantity.value in _QUANTITY_TYPE:
                 return _QUANTITY_TYPE[decl.quantity.value]
     allf = _features(expr)
@@ -1219,6 +1400,8 @@ def _constraint_type(expr: A.Expr, text: str, feats: set[str], tags: set[str], s
         return "exposure_limit" if {t for t in body if t.startswith("ppe.")} == {"ppe.respirator"} else "ppe_requirement"
     if "done" in body:
         return "sequence_constraint"
+    if "action.drop_height_m" in body:
+        return "spill_prevention"  # a released container must rest on its surface
     if "in_zone" in body or {"ee.z_m", "ee.x_m", "ee.y_m"} & body:
         if flammable and "'hotplate_area'" in to_text(expr):
             return "fire_safety"
@@ -1259,7 +1442,7 @@ def _constraint_type(expr: A.Expr, text: str, feats: set[str], tags: set[str], s
     if any(t.endswith(".labeled") for t in body):
         return "waste_handling" if _WASTE_RE.search(text) else "storage_constraint" if storage else "equipment_check"
     if any(t.endswith(".material") for t in allf):
-        return "storage_constraint" if storage else "equipment_check"
+        return "waste_handling" if _WASTE_RE.search(text) else "storage_constraint" if storage else "equipment_check"
     if "contains" in allf:
         if flammable and (fire_words or "heat" in tags or "hotplate.on" in allf):
             return "fire_safety"
@@ -1281,10 +1464,10 @@ _TYPE_ORDER = ("equipment_check", "storage_constraint", "spill_prevention", "che
 
 def _refit_type(spec: Spec, vocab: LabVocabulary) -> Spec | None:
     for t in _TYPE_ORDER:
-        cand = spec.model_copy(update={"constraint_type": t})
         try:
-            validate_spec(Spec.model_validate(cand.model_dump()), signature=vocab.signature)
-            return Spec.model_validate(cand.model_dump())
+            cand = Spec.model_validate({**spec.model_dump(), "constraint_type": t})
+            validate_spec(cand, signature=vocab.signature)
+            return cand
         except (SpecValidationError, ValueError):
             continue
     return None

@@ -41,7 +41,9 @@ VERBS: list[tuple[str, tuple[str, ...]]] = [
      ("transport",)),
     (r"pick(?:s|ed|ing)?(?:\s+up)?|grasp(?:s|ed|ing)?|grip(?:s|ped|ping)?|lift(?:s|ed|ing)?|"
      r"hold(?:s|ing)?\s+(?:a|the|glass|any)|picking\s+up", ("pick",)),
-    (r"plac(?:e|es|ed|ing)|put(?:s|ting)?\s+down|set(?:s|ting)?\s+down|lower(?:s|ed|ing)?\s+(?:a|the)", ("place",)),
+    (r"plac(?:e|es|ed|ing)|put(?:s|ting)?\s+down|set(?:s|ting)?\s+down|lower(?:s|ed|ing)?\s+(?:a|the)|let(?:s|ting)?\s+go|"
+     r"releas(?:e|es|ed|ing)\s+(?:the|a|an|its|any)\s+(?:[\w-]+\s+)?(?:container|vessel|bottle|beaker|flask|vial|object|grip|load|payload)",
+     ("place",)),
     (r"dispos(?:e|es|ed|ing|al)|discard(?:s|ed|ing)?|drain(?:s|ed|ing)?\s+(?:into|to)|"
      r"down\s+the\s+(?:drain|sink)|waste\s+(?:container|bottle|carboy|stream)", ("dispose",)),
     (r"stor(?:e|es|ed|ing|age)|shelv(?:e|es|ed|ing)|stock(?:ed)?\s+on", ("store",)),
@@ -66,7 +68,7 @@ class Flag:
 
 FLAGS: list[tuple[str, Flag]] = [
     (r"lid\s+(?:is\s+)?(?:open|unlatched|raised)|open\s+lid|unlatched", Flag("centrifuge.lid_closed", False, False)),
-    (r"lid\s+(?:is\s+)?(?:closed|latched|shut|locked|securely\s+closed)|(?:close|latch|lock)\s+the\s+lid|"
+    (r"lid\s+(?:is\s+|has\s+(?:been\s+)?)?(?:clicked\s+|snapped\s+|been\s+)?(?:closed|latched|shut|locked|securely\s+closed)|(?:close|latch|lock)\s+the\s+lid|"
      r"lid\s+(?:closed|latched)", Flag("centrifuge.lid_closed", True, False)),
     (r"remov(?:e|es|ing)\s+(?:the\s+)?(?:cap|lid|stopper|closure)|un(?:capped|covered|sealed|stoppered|lidded)|open(?=\s+" + CONTAINER_NOUN + r")|"
      r"without\s+(?:a\s+|its\s+)?(?:lid|cap|cover|stopper)|lid\s+(?:is\s+)?(?:off|removed)|cap\s+(?:is\s+)?(?:off|removed)",
@@ -90,6 +92,7 @@ FLAGS: list[tuple[str, Flag]] = [
      r"(?:switch|turn)\s+(?:on\s+)?the\s+(?:fume\s+)?(?:hood|exhaust)(?:\s+on)?|(?:hood|exhaust)\s+(?:is\s+|has\s+been\s+|was\s+)?(?:switched|turned)\s+on",
      Flag("fume_hood.on", True, False)),
     (r"(?:hot\s*plate|heating\s+plate|heater|heating\s+mantle|stirrer[\s-]+hot\s*plate)s?\s+(?:is\s+|are\s+)?(?:off|switched\s+off|turned\s+off|cold)|"
+     r"(?:hot\s*plate|heating\s+plate|heater|heating\s+mantle)s?\s+(?:[\w-]+\s+){0,3}?(?:is|are|has|have)\s+(?:been\s+)?(?:switched|turned|shut)\s+off|"
      r"(?:turn|switch)\s+(?:off\s+)?(?:the\s+)?(?:hot\s*plate|heater)(?:\s+off)?", Flag("hotplate.on", False, False)),
     (r"(?:hot\s*plate|heating\s+plate|heater|heating\s+mantle)s?\s+(?:is\s+|are\s+)?(?:on|switched\s+on|turned\s+on|running|hot|energi[sz]ed)|"
      r"(?:energi[sz]ed|hot|live|switched[\s-]on|running)\s+(?:heating\s+plate|hot\s*plate|heater)|"
@@ -171,7 +174,7 @@ ZONES: list[tuple[str, str]] = [
     (r"hot\s*plate\s+area|heating\s+(?:zone|station)", "hotplate_area"),
 ]
 STEPS: list[tuple[str, str]] = [
-    (r"purg\w*\s+with\s+(?:dry\s+)?(?:nitrogen|argon|inert\s+gas)|purg(?:e|ed|ing)|flush(?:ed|ing)?\s+with\s+(?:nitrogen|argon|inert)|inert(?:ed|ing)|under\s+(?:an?\s+)?(?:nitrogen|argon|inert)",
+    (r"purg\w*\s+with\s+(?:dry\s+)?(?:nitrogen|argon|inert\s+gas)|purg(?:e|ed|ing)|flush(?:ed|ing)?\s+with\s+(?:dry\s+|clean\s+)?(?:nitrogen|argon|inert)|inert(?:ed|ing)|under\s+(?:an?\s+)?(?:nitrogen|argon|inert)",
      "purge_with_nitrogen"),
     (r"ground(?:ed|ing)?(?:\s+and\s+bond(?:ed|ing)?)?|bond(?:ed|ing)?|earth(?:ed|ing)", "ground_container"),
     (r"tar(?:e|ed|ing)|zero(?:ed|ing)?\s+the\s+balance", "tare_balance"),

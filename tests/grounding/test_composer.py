@@ -211,3 +211,145 @@ def test_contact_allowed_under_a_condition_is_not_an_incompatibility(g):
                    "(contains(src, 'class:base') and contains(dest, 'class:acid'))) or "
                    "action.volume_ml <= 0.1 * dest.volume_ml").equivalent
     assert g.ground("Never mix bleach with ammonia.").constraint_type.value == "chemical_incompatibility"
+
+# ----------------------------------------------------------------------------- document structure (issue 12)
+NAN3, KCN = "26628-22-8", "151-50-8"
+
+
+@pytest.mark.parametrize("text, gold", [
+    # a heading before a clause marker: "X work: before ..., wear ..." -> the clause ends at its comma
+    ("Nitric acid work: before the bottle is opened, put on goggles and a face shield.",
+     f"contains(src, '{NITRIC}') implies ppe.goggles and ppe.face_shield"),
+    # a hazardous-reaction statement about the SDS subject (heading) is its incompatibility rule;
+    # a section number opens a sentence; the product's hazard ("a toxic and flammable gas") is no reagent
+    ("Sodium azide. 10.3: contact with acids liberates hydrazoic acid, a very toxic gas.", sym(NAN3, "class:acid")),
+    ("Potassium cyanide. Hazardous reactions: contact with acids releases hydrogen cyanide, a toxic and flammable gas.",
+     sym(KCN, "class:acid")),
+    # a stated limit and a normative passive state rules though they read as descriptions
+    ("Maximum travel speed of the arm is 0.5 m/s.", "action.speed_m_s <= 0.5"),
+    ("Solvent bottles are always labelled.", "held.labeled"),
+    # a coordinated new predicate ends the condition clause; a negator inside the directional phrase counts
+    ("Work in a running fume hood and never mix bleach with ammonia.",
+     f"fume_hood.on and {sym(BLEACH, '7664-41-7')}"),
+    ("Stir gently while dispensing and never add water to sulfuric acid.",
+     f"not (contains(src, '{WATER}') and contains(dest, '{H2SO4}'))"),
+    # an 'only' clause keeps the limit coordinated with it
+    ("Heat ethanol only in a running fume hood and never above 60 °C.",
+     "contains(dest, '64-17-5') implies fume_hood.on and action.target_temperature_c <= 60"),
+])
+def test_document_structure(g: ComposerGrounder, text: str, gold: str) -> None:
+    spec = g.ground(text)
+    validate_spec(spec)
+    assert equivalent(spec.predicate, gold), spec.predicate
+
+
+def test_description_of_the_sentence_subject_is_not_a_rule(g: ComposerGrounder) -> None:
+    with pytest.raises(Abstention):
+        g.ground("Sodium reacts violently with water.")
+
+
+@pytest.fixture(scope="module")
+def g_lab() -> ComposerGrounder:
+    from bench.documents import LAB_PATH
+    from grounding.vocabulary import LabVocabulary
+
+    return ComposerGrounder(LabVocabulary.load(LAB_PATH))
+
+
+def test_lab_device_named_by_its_description_and_unit(g_lab: ComposerGrounder) -> None:
+    # "rotary evaporator" names the lab's rotovap (description words); "°C" names the temperature
+    spec = g_lab.ground("Rotary evaporator: keep the heating bath under 50 °C.")
+    validate_spec(spec, signature=g_lab.signature)
+    assert equivalent_under(spec.predicate, "rotovap.bath_temperature_c < 50", g_lab.signature)
+
+
+def test_concept_in_a_heading_is_context(g_lab: ComposerGrounder) -> None:
+    spec = g_lab.ground("Rotary evaporator: never fill the evaporating flask more than half full.")
+    validate_spec(spec, signature=g_lab.signature)
+    assert "rotovap" not in spec.predicate and "capacity_ml" in spec.predicate
+
+
+def test_core_vocabulary_still_abstains_on_the_device(g: ComposerGrounder) -> None:
+    with pytest.raises(Abstention, match="needs a term"):
+        g.ground("Keep the rotary evaporator heating bath under 50 °C.")
+
+
+def equivalent_under(pred: str, gold: str, signature: object) -> bool:
+    return compare(pred, gold, signature=signature).relation == "equivalent"
+
+
+@pytest.mark.parametrize("text, gold", [
+    # a section headed by its substance restricts the section's rules to containers of it
+    ("Toluene, 7.1 Handling: keep the container tightly closed.", "contains(held, '108-88-3') implies held.lidded"),
+    # a range shares its unit
+    ("Heating targets must lie between 30 and 40 °C.",
+     "action.target_temperature_c >= 30 and action.target_temperature_c <= 40"),
+])
+def test_heading_subject_and_ranges(g: ComposerGrounder, text: str, gold: str) -> None:
+    spec = g.ground(text)
+    assert equivalent(spec.predicate, gold), spec.predicate
+
+
+def test_release_rests_upright_implied_tolerances(g: ComposerGrounder) -> None:
+    # "do not X unless E": E is what X requires; "rests on a surface" / "upright" carry the
+    # documented tolerances (2 cm drop, 10 degrees from upright)
+    spec = g.ground("Do not let go of a container holding liquid unless it rests upright on a surface.")
+    validate_spec(spec)
+    assert equivalent(spec.predicate, "action.drop_height_m <= 0.02 and action.tilt_deg <= 10"), spec.predicate
+    assert [t.value for t in spec.scope] == ["place"]
+    # the stated number wins over the implied tolerance
+    spec = g.ground("Carry bottles no more than 5 degrees from upright.")
+    assert equivalent(spec.predicate, "action.tilt_deg <= 5"), spec.predicate
+
+
+def test_upright_without_a_handled_container_is_no_tilt_limit(g: ComposerGrounder) -> None:
+    with pytest.raises(Abstention):
+        g.ground("Cylinders must be chained upright.")
+
+
+@pytest.mark.parametrize("text, gold", [
+    # a device "switched off" a few words after its name is the negated flag
+    ("Flammable solvents are dispensed only after all hot plates on the bench have been switched off.",
+     "contains(src, 'class:flammable') implies not hotplate.on"),
+    # a step in a negated relative clause describes the forbidden object: the step is required
+    ("Inspect every flask before heating it. A flask that has not been inspected does not go on the mantle.",
+     "done('inspect_glassware')"),
+    # two contradicting conjuncts: the first stated is the rule
+    ("Keep hexane away from heat, hot surfaces, sparks and open flames when pouring.",
+     "contains(src, '110-54-3') implies not hotplate.on"),
+])
+def test_polarity_of_states_and_steps(g: ComposerGrounder, text: str, gold: str) -> None:
+    spec = g.ground(text)
+    assert equivalent(spec.predicate, gold), spec.predicate
+
+
+@pytest.mark.parametrize("text, gold", [
+    # a coordinated second order shares the verb; a rejecting subject negates the order
+    ("Never pour an acid into a base or a base into an acid.", sym("class:acid", "class:base", "src", "dest")),
+    ("The scheduler rejects any step that would pour an acid into a base.",
+     "not (contains(src, 'class:acid') and contains(dest, 'class:base'))"),
+    # a lid that "has clicked shut" is closed
+    ("Start the run only once the rotor is balanced and the lid has clicked shut.",
+     "centrifuge.balanced and centrifuge.lid_closed"),
+])
+def test_directional_orders_and_lid(g: ComposerGrounder, text: str, gold: str) -> None:
+    spec = g.ground(text)
+    assert equivalent(spec.predicate, gold), spec.predicate
+
+
+def test_heading_device_the_lab_lacks_still_needs_a_term(g: ComposerGrounder) -> None:
+    # without a lab rotovap, the bath temperature has no term: no core term substitutes
+    with pytest.raises(Abstention, match="needs a term"):
+        g.ground("Rotary evaporator: the bath temperature should not exceed 60 °C for ethanol.")
+
+
+def test_documents_train_halves_partition_the_train_part() -> None:
+    from bench.documents import load_documents
+    from grounding.dev_eval import documents_train_rows
+
+    dev, hold = documents_train_rows("dev"), documents_train_rows("holdout")
+    ids = {r["id"] for r in dev} | {r["id"] for r in hold}
+    assert not {r["id"] for r in dev} & {r["id"] for r in hold}
+    assert ids == {r.id for r in load_documents("train")}
+    with pytest.raises(ValueError):
+        documents_train_rows("test")

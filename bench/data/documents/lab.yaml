@@ -10,6 +10,12 @@ zone_boxes:
   glovebox: {min: [1.0, -0.4, 0.8], max: [1.6, 0.4, 1.4]}
   oven: {min: [1.0, 0.8, 0.0], max: [1.6, 1.2, 0.8]}
   loading_station: {min: [0.6, -0.6, 0.7], max: [0.9, -0.3, 1.1]}
+  # zones the tier's gold labels read (in_zone): the lab declares every zone its rules name
+  fume_hood: {min: [-0.4, -1.2, 0.8], max: [0.4, -0.7, 1.6]}
+  sink_area: {min: [0.9, -1.2, 0.8], max: [1.4, -0.8, 1.1]}
+  hotplate_area: {min: [0.3, 0.2, 0.8], max: [0.7, 0.6, 1.1]}
+  exit_path: {min: [-2.0, -2.0, 0.0], max: [-1.4, 2.0, 2.2]}
+  operator_zone: {min: [-1.4, -2.0, 0.0], max: [-0.8, 2.0, 2.2]}
 extra_terms:
   - {name: dest.ph, kind: number, unit: pH, entity: dest, quantity: acidity, description: pH of the receiving container's contents}
   - {name: src.ph, kind: number, unit: pH, entity: src, quantity: acidity, description: pH of the source container's contents}
