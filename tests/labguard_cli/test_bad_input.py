@@ -5,9 +5,7 @@ and numeric options out of range (negative, zero, huge, NaN, not an int) all exi
 from __future__ import annotations
 
 import os
-import signal
 from pathlib import Path
-from typing import Any, Iterator
 
 import pytest
 
@@ -17,18 +15,7 @@ ROOT = Path(__file__).resolve().parents[2]
 EX = ROOT / "examples"
 
 
-@pytest.fixture(autouse=True)
-def ten_seconds() -> Iterator[None]:
-    def boom(*_: Any) -> None:
-        raise TimeoutError("a CLI call ran past its 10 s bound (a hang)")
-
-    old = signal.signal(signal.SIGALRM, boom)
-    signal.alarm(10)
-    try:
-        yield
-    finally:
-        signal.alarm(0)
-        signal.signal(signal.SIGALRM, old)
+pytestmark = pytest.mark.usefixtures("ten_seconds")  # tests/conftest.py: a hang fails
 
 
 @pytest.fixture

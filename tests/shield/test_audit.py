@@ -14,7 +14,7 @@ import subprocess
 import sys
 import time
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any
 
 import pytest
 from shieldkit import make_state
@@ -30,18 +30,7 @@ EXAMPLES = ROOT / "examples"
 SAFE = Act("pour", src="acid", dest="water", volume_ml=5)
 
 
-@pytest.fixture(autouse=True)
-def ten_seconds() -> Iterator[None]:
-    def boom(*_: Any) -> None:
-        raise TimeoutError("audit test ran past its 10 s bound (a hang)")
-
-    old = signal.signal(signal.SIGALRM, boom)
-    signal.alarm(10)
-    try:
-        yield
-    finally:
-        signal.alarm(0)
-        signal.signal(signal.SIGALRM, old)
+pytestmark = pytest.mark.usefixtures("ten_seconds")  # tests/conftest.py: a hang fails
 
 
 def _shield(**kw: Any) -> Shield:
