@@ -7,18 +7,16 @@ test folder is put on `sys.path` here.
 
 from __future__ import annotations
 
+import signal
 import sys
 from pathlib import Path
+from typing import Any, Iterator
+
+import pytest
 
 for _folder in sorted(p for p in Path(__file__).parent.iterdir() if p.is_dir() and not p.name.startswith((".", "_"))):
     if str(_folder) not in sys.path:
         sys.path.append(str(_folder))
-
-
-import signal
-from typing import Any, Iterator
-
-import pytest
 
 
 @pytest.fixture
