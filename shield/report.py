@@ -3,7 +3,7 @@
 `compile_readers(meaning)` lists the meaning's atoms in pre-order (terms, `contains`,
 `done`, `in_zone`, `air_ppm`), each once, with the env call that reads it; `read(readers,
 env)` gathers {atom: value} from them (`"<missing>"` for one that raises, under the term's
-name or the atom's node type), at most `MAX_VALUES` entries, non-finite floats as strings.
+name or the atom as written), at most `MAX_VALUES` entries, non-finite floats as strings.
 This is what walking the AST on every violation gave, without the walk.
 """
 
@@ -25,16 +25,20 @@ def _reader(node: A.Expr) -> Reader | None:
         return True, node.name, node.name, getter_for(node.name)
     if isinstance(node, A.Contains):
         role, sub = node.container, node.substance
-        return False, f"contains({role}, '{sub}')", "Contains", lambda env: env.contains(role, sub)
+        key = f"contains({role}, '{sub}')"
+        return False, key, key, lambda env: env.contains(role, sub)
     if isinstance(node, A.Done):
         step = node.step
-        return False, f"done('{step}')", "Done", lambda env: env.done(step)
+        key = f"done('{step}')"
+        return False, key, key, lambda env: env.done(step)
     if isinstance(node, A.InZone):
         ent, zone = node.entity, node.zone
-        return False, f"in_zone({ent}, '{zone}')", "InZone", lambda env: env.in_zone(ent, zone)
+        key = f"in_zone({ent}, '{zone}')"
+        return False, key, key, lambda env: env.in_zone(ent, zone)
     if isinstance(node, A.AirPpm):
         cas = node.substance
-        return False, f"air_ppm('{cas}')", "AirPpm", lambda env: env.air_ppm(cas)
+        key = f"air_ppm('{cas}')"
+        return False, key, key, lambda env: env.air_ppm(cas)
     return None
 
 

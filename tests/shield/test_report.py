@@ -12,6 +12,7 @@ from shieldkit import make_state
 
 from ir.enums import Intervention, Severity, Verdict
 from ir.predicate import ast as A
+from ir.predicate.printer import to_text
 from shield.action import SemanticAction as Act
 from shield.decision import Decision, Violation
 from shield.env import StateEnv
@@ -37,7 +38,7 @@ def walk_values(meaning: A.Expr, env: StateEnv) -> dict[str, Any]:
             elif isinstance(node, A.AirPpm):
                 out[f"air_ppm('{node.substance}')"] = env.air_ppm(node.substance)
         except Exception:
-            key = node.name if isinstance(node, A.Term) else type(node).__name__
+            key = node.name if isinstance(node, A.Term) else to_text(node)  # the atom as written
             out.setdefault(key, "<missing>")
         if len(out) >= 24:
             break
