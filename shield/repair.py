@@ -82,6 +82,10 @@ class FieldRepair:
     stagings, and below the sides and the varying comparisons as indices into them."""
     side_ix: tuple[tuple[int, int], ...] = ()
     varying_ix: tuple[tuple[str, int, int], ...] = ()
+    single: tuple[Any, int, int] | None = None
+    """(compare, i, j) when x is read by one comparison only, `stagings[i] op stagings[j]`,
+    which is also the only conjunct that reads it: the repair is then one root and the
+    best-first test of its candidates (`_single_repair`), no candidate lists."""
 
     @property
     def staged(self) -> bool:
@@ -139,10 +143,13 @@ class RepairPlan:
 
                 side_ix = [(ix(l), ix(r)) for l, r in sides]  # type: ignore[arg-type]
                 varying_ix = [(v.op, ix(v.left), ix(v.right)) for v in varying]  # type: ignore[union-attr]
+            single = None
+            if len(side_ix) == 1 and len(varying_ix) == 1 and varying_ix[0][1:] == side_ix[0]:
+                single = (_CMP[varying_ix[0][0]], *side_ix[0])
             fields.append(FieldRepair(field, sides,  # type: ignore[arg-type]
                                       tuple((compile_expr(n.left), compile_expr(n.right)) for n in cmps),
                                       tuple(fixed), tuple(varying), tuple(stagings), tuple(side_ix),
-                                      tuple(varying_ix)))
+                                      tuple(varying_ix), single))
         return cls(monitor.fn(*key), monitor.REPAIR_MODE, tuple(fields))
 
 
@@ -259,6 +266,12 @@ def repair_action(monitor: "Monitor", action: SemanticAction, state: LabState, r
         if not fixed_ok:
             continue
         probe = penv = None
+        single = fr.single
+        if single is not None:
+            c = _single_repair(single, fr.stagings, env, x0, reduce)
+            if c is not None:
+                return with_field(action, f, c), {f: (x0, c)}
+            continue
         if fr.staged:  # the constant parts once, on the proposal's env (they do not read x)
             consts = [st.consts(env) for st in fr.stagings]
             cs = _staged_roots(fr, consts, x0)
@@ -284,6 +297,45 @@ def repair_action(monitor: "Monitor", action: SemanticAction, state: LabState, r
                 continue
             if ok:  # the probe now is the repaired action; nothing mutates it after this
                 return probe, {f: (x0, c)}  # type: ignore[return-value]
+    return None
+
+
+def _single_repair(single: tuple[Any, int, int], stagings: tuple[Staged, ...], env: StateEnv,
+                   x0: float, reduce: bool) -> float | None:
+    """The repair of a field read by one comparison `L(x) op R(x)` only (`FieldRepair.single`):
+    the same candidates as `_staged_roots` (the root x* of g = L - R from g(x0), g(x0 + 1),
+    g(x0 + 2), x* -/+ delta, x* rounded down/up to 1e-6, x* where that is exact, and 0), tried
+    best-first with `_feasible`'s test (one evaluation of the comparison each), so the
+    same answer as the general staged search, without its lists and sets."""
+    cmp, i, j = single
+    ls, rs = stagings[i], stagings[j]
+    cl = ls.consts(env)
+    cr = cl if i == j else rs.consts(env)
+    if cl is None or cr is None:  # the comparison raises for every x: nothing is feasible
+        return None
+    lv, rv = ls.value, rs.value
+    cands = {0.0}
+    x2 = x0 + 2.0
+    if -_INF < x2 < _INF:
+        try:
+            g0 = _num_g(lv(cl, x0), rv(cr, x0))
+            g1 = _num_g(lv(cl, x0 + 1.0), rv(cr, x0 + 1.0))
+            g2 = _num_g(lv(cl, x2), rv(cr, x2))
+        except Exception:
+            pass
+        else:
+            _boundary(cands, x0, g0, g1, g2)
+    if reduce:
+        order = sorted((c for c in cands if 0.0 <= c <= x0), reverse=True)
+    else:
+        order = sorted(cands, key=lambda c: (abs(c - x0), c))
+    for c in order:
+        if -_INF < c < _INF:
+            try:
+                if cmp(lv(cl, c), rv(cr, c)):
+                    return c
+            except Exception:
+                pass
     return None
 
 

@@ -86,6 +86,7 @@ class Shield:
         self._index: dict[Key, list[tuple[Monitor, Fn]]] = {}
         self._plans: dict[Key, list[Fn]] = {}
         self._covers: dict[Key, tuple[list[frozenset[int]], list[frozenset[str]]]] = {}
+        self._owner_cache: dict[Key, tuple[list[frozenset[int]], list[tuple[Monitor, ...]]]] = {}
         """per key: each active monitor's plan entries, each entry's action parameters"""
         for tag in ActionTag:
             self._index[(tag, None, None)] = [(m, m.fn(tag)) for m in self.monitors if tag in m.scope]
@@ -155,6 +156,18 @@ class Shield:
             except Exception:
                 out.add(i)
         return out
+
+    def _owners(self, key: tuple[ActionTag, str | None, str | None], covers: list[frozenset[int]],
+                pairs: list[tuple[Monitor, Fn]], i: int) -> tuple[Monitor, ...]:
+        """The monitors (in order) whose conjuncts went into plan entry i (cached per key)."""
+        hit = self._owner_cache.get(key)
+        if hit is None or hit[0] is not covers:
+            n = max((max(c) for c in covers if c), default=-1) + 1
+            hit = (covers, [tuple(m for (m, _), c in zip(pairs, covers) if j in c) for j in range(n)])
+            self._bound(self._owner_cache)
+            self._owner_cache[key] = hit
+        owners = hit[1]
+        return owners[i] if i < len(owners) else ()
 
     @staticmethod
     def _bound(cache: dict) -> None:
@@ -296,6 +309,14 @@ class Shield:
             # entries that read no repaired parameter keep their value; the others are
             # evaluated on the repaired action
             moved = [i for i, r in enumerate(entry_reads) if not r.isdisjoint(changed_fields)]
+            if verified is not None:
+                # an entry that only the verified monitor's conjuncts went into is read by no
+                # other monitor: not evaluated, and kept as failed (so the verified monitor is
+                # evaluated in full if a later round needs it)
+                own = [i for i in moved if self._owners(key, covers, pairs, i) == (verified,)]
+                if own:
+                    moved = [i for i in moved if i not in own]
+                    bad = bad | set(own)
             bad = (bad - set(moved)) | self._failed_entries(key, renv, moved)
             still: list[tuple[Monitor, str, Exception | None]] = []
             for (m, fn), cover in zip(pairs, covers):
