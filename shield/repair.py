@@ -260,10 +260,14 @@ def repair_action(monitor: "Monitor", action: SemanticAction, state: LabState, r
         if x0 is None or not math.isfinite(x0):
             continue
         try:  # a conjunct without x that does not hold: no value of x is feasible
-            fixed_ok = all(g(env) for g in fr.fixed)
+            for g in fr.fixed:
+                if not g(env):
+                    break
+            else:
+                g = None
         except Exception:
-            fixed_ok = False
-        if not fixed_ok:
+            continue
+        if g is not None:
             continue
         probe = penv = None
         single = fr.single

@@ -86,6 +86,7 @@ class Shield:
         self._index: dict[Key, list[tuple[Monitor, Fn]]] = {}
         self._plans: dict[Key, list[Fn]] = {}
         self._covers: dict[Key, tuple[list[frozenset[int]], list[frozenset[str]]]] = {}
+        self._moved: dict[tuple[Key, frozenset[str]], list[int]] = {}
         self._owner_cache: dict[Key, tuple[list[frozenset[int]], list[tuple[Monitor, ...]]]] = {}
         """per key: each active monitor's plan entries, each entry's action parameters"""
         for tag in ActionTag:
@@ -308,7 +309,13 @@ class Shield:
             renv = env_like(renv, state, repaired, self.registry)
             # entries that read no repaired parameter keep their value; the others are
             # evaluated on the repaired action
-            moved = [i for i, r in enumerate(entry_reads) if not r.isdisjoint(changed_fields)]
+            mkey = (key, frozenset(changed_fields))
+            moved = self._moved.get(mkey)  # type: ignore[assignment]
+            if moved is None:
+                if len(self._moved) > 4096:
+                    self._moved.clear()
+                moved = self._moved[mkey] = [i for i, r in enumerate(entry_reads)
+                                             if not r.isdisjoint(changed_fields)]
             if verified is not None:
                 # an entry that only the verified monitor's conjuncts went into is read by no
                 # other monitor: not evaluated, and kept as failed (so the verified monitor is
@@ -343,8 +350,10 @@ class Shield:
                                 _perf() - t0, n)
             to_repair = [m for m, _, _ in still if m.intervention == Intervention.MODIFY]
             if not to_repair:
-                vs = tuple(_with_repair(v, repairs) if v.intervention == Intervention.MODIFY else v
-                           for v in violations)
+                for v in violations:  # built in this call, not shared: set in place
+                    if v.intervention == Intervention.MODIFY:
+                        v.repair = repairs
+                vs = tuple(violations)
                 return Decision(Verdict.MODIFY, repaired, action, vs, _repaired(repairs),
                                 _perf() - t0, n)
         v = _fault("shield", UNREPAIRABLE, f"repairs did not converge in {self.max_repair_rounds} rounds")
@@ -616,10 +625,6 @@ def _summary(vs: list[Violation], prefix: str = "") -> Any:
 def _repaired(repairs: dict[str, list[float]]) -> Any:
     """The reason of a modify (built when first read)."""
     return lambda: "repaired " + ", ".join(f"{k} {a:g} -> {b:g}" for k, (a, b) in repairs.items())
-
-
-def _with_repair(v: Violation, repairs: dict[str, list[float]]) -> Violation:
-    return v.with_repair(repairs)
 
 
 def _replace(d: Decision, **kw: Any) -> Decision:

@@ -173,3 +173,56 @@ def test_repairs_do_not_depend_on_the_order_of_the_monitors(registry: Any, order
     sh = Shield.from_specs([_cap(i, c) for i, c in enumerate(order)], registry=registry, reaction_tracking=False)
     d = sh.filter(Act("pour", src="acid", dest="water", volume_ml=400), make_state(containers__water__capacity_ml=500))
     assert d.verdict.value == "modify" and d.action.volume_ml == pytest.approx(0.8 * 500 - 150)
+
+
+SINGLE_TEMPLATES = [  # one comparison reads the field, and it is the only conjunct that does
+    ("container_capacity", "dest.volume_ml + action.volume_ml <= dest.capacity_ml * {a}", "pour"),
+    ("container_capacity", "(dest.volume_ml + action.volume_ml) / dest.capacity_ml < {a} and dest.temperature_c < {b}", "pour"),
+    ("container_capacity", "action.volume_ml <= {b}", "pour"),
+    ("container_capacity", "action.volume_ml * {a} <= dest.capacity_ml - dest.volume_ml", "pour"),
+    ("container_capacity", "-(action.volume_ml - {b}) >= -{a} * 100", "pour"),
+    ("velocity_limit", "action.speed_m_s * 2 - {a} <= {b} / 100", "pour"),
+    ("temperature_constraint", "action.target_temperature_c <= {b} + {a} * 50", "heat"),
+    ("temperature_constraint", "action.target_temperature_c >= {b}", "heat"),
+    ("force_limit", "action.force_n < {a} * 20", "pick"),
+]
+
+
+def _general_plan(plan: Any) -> Any:
+    """The same compiled repair with the single-comparison kernel switched off."""
+    import dataclasses
+
+    return dataclasses.replace(plan, fields=tuple(dataclasses.replace(f, single=None) for f in plan.fields))
+
+
+@settings(max_examples=300, deadline=None)
+@given(t=st.sampled_from(SINGLE_TEMPLATES), a=st.floats(0.05, 1.5), b=st.floats(0, 200),
+       vol=st.one_of(st.none(), st.floats(0, 300)), cap=st.sampled_from([0.0, 100.0, 250.0, None]),
+       x=st.one_of(st.floats(0, 400), st.floats(-1e6, 1e6), st.sampled_from([1e308, 0.0, 75.0])),
+       temp=st.floats(0, 120))
+@example(t=SINGLE_TEMPLATES[0], a=0.9, b=0.0, vol=150.0, cap=250.0, x=100.0, temp=20.0)
+@example(t=SINGLE_TEMPLATES[0], a=0.9, b=0.0, vol=137.3, cap=250.0, x=100.0, temp=20.0)  # bound not a short decimal
+def test_single_comparison_kernel_is_the_probing_search(registry: Any, t: tuple[str, str, str], a: float,
+                                                        b: float, vol: float | None, cap: float | None,
+                                                        x: float, temp: float) -> None:
+    """Where the kernel applies (`FieldRepair.single`), its repair is the general staged
+    search's and the reference full scan's, bit for bit (or the same "no repair")."""
+    ctype, pred, tag = t
+    m = compile_spec(spec(ctype, pred.format(a=round(a, 3), b=round(b, 3)), [tag]), registry)
+    state = make_state(containers__water__volume_ml=vol, containers__water__capacity_ml=cap,
+                       containers__water__temperature_c=temp)
+    acts = {"pour": Act("pour", src="acid", dest="water", volume_ml=x, speed_m_s=x / 400, tilt_rate_deg_s=x / 4),
+            "heat": Act("heat", dest="water", target_temperature_c=x / 2),
+            "pick": Act("pick", src="water", force_n=x / 10, speed_m_s=0.05)}
+    action = acts[tag]
+    key = action_key(action)
+    plan = m.repair_plan(key)
+    assert plan.fields and all(f.single is not None for f in plan.fields)  # the kernel applies
+    got = repair_action(m, action, state, registry)
+    want = reference_repair(m, action, state, registry)
+    m._repairs[key] = _general_plan(plan)
+    try:
+        general = repair_action(m, action, state, registry)
+    finally:
+        m._repairs[key] = plan
+    assert got == general == want
