@@ -86,8 +86,7 @@ class Shield:
         self._index: dict[Key, list[tuple[Monitor, Fn]]] = {}
         self._plans: dict[Key, list[Fn]] = {}
         self._covers: dict[Key, tuple[list[frozenset[int]], list[frozenset[str]]]] = {}
-        self._moved: dict[tuple[Key, frozenset[str]], list[int]] = {}
-        self._owner_cache: dict[Key, tuple[list[frozenset[int]], list[tuple[Monitor, ...]]]] = {}
+        self._recheck: dict[tuple[Key, frozenset[str], Monitor | None], Any] = {}
         """per key: each active monitor's plan entries, each entry's action parameters"""
         for tag in ActionTag:
             self._index[(tag, None, None)] = [(m, m.fn(tag)) for m in self.monitors if tag in m.scope]
@@ -158,17 +157,23 @@ class Shield:
                 out.add(i)
         return out
 
-    def _owners(self, key: tuple[ActionTag, str | None, str | None], covers: list[frozenset[int]],
-                pairs: list[tuple[Monitor, Fn]], i: int) -> tuple[Monitor, ...]:
-        """The monitors (in order) whose conjuncts went into plan entry i (cached per key)."""
-        hit = self._owner_cache.get(key)
-        if hit is None or hit[0] is not covers:
-            n = max((max(c) for c in covers if c), default=-1) + 1
-            hit = (covers, [tuple(m for (m, _), c in zip(pairs, covers) if j in c) for j in range(n)])
-            self._bound(self._owner_cache)
-            self._owner_cache[key] = hit
-        owners = hit[1]
-        return owners[i] if i < len(owners) else ()
+    def _recheck_entries(self, rkey: tuple[Any, frozenset[str], Monitor | None],
+                         covers: list[frozenset[int]], entry_reads: list[frozenset[str]],
+                         pairs: list[tuple[Monitor, Fn]]) -> tuple[Any, list[int], frozenset[int], frozenset[int]]:
+        """Which plan entries a repair of the fields rkey[1] moves, for the re-check (cached per
+        key, fields and verified monitor): (covers, the moved entries to evaluate, the same as
+        a set, `own`). `own`: moved entries that only the verified monitor's conjuncts went
+        into; no other monitor reads them, so they are not evaluated and stay marked failed
+        (a later round then evaluates that monitor in full if it needs it)."""
+        _, fields, verified = rkey
+        moved = [i for i, r in enumerate(entry_reads) if not r.isdisjoint(fields)]
+        own = frozenset(i for i in moved if verified is not None and
+                        tuple(m for (m, _), c in zip(pairs, covers) if i in c) == (verified,))
+        evaluate = [i for i in moved if i not in own]
+        if len(self._recheck) > 4096:
+            self._recheck.clear()
+        hit = self._recheck[rkey] = (covers, evaluate, frozenset(evaluate), own)
+        return hit
 
     @staticmethod
     def _bound(cache: dict) -> None:
@@ -309,22 +314,12 @@ class Shield:
             renv = env_like(renv, state, repaired, self.registry)
             # entries that read no repaired parameter keep their value; the others are
             # evaluated on the repaired action
-            mkey = (key, frozenset(changed_fields))
-            moved = self._moved.get(mkey)  # type: ignore[assignment]
-            if moved is None:
-                if len(self._moved) > 4096:
-                    self._moved.clear()
-                moved = self._moved[mkey] = [i for i, r in enumerate(entry_reads)
-                                             if not r.isdisjoint(changed_fields)]
-            if verified is not None:
-                # an entry that only the verified monitor's conjuncts went into is read by no
-                # other monitor: not evaluated, and kept as failed (so the verified monitor is
-                # evaluated in full if a later round needs it)
-                own = [i for i in moved if self._owners(key, covers, pairs, i) == (verified,)]
-                if own:
-                    moved = [i for i in moved if i not in own]
-                    bad = bad | set(own)
-            bad = (bad - set(moved)) | self._failed_entries(key, renv, moved)
+            rkey = (key, frozenset(changed_fields), verified)
+            hit = self._recheck.get(rkey)
+            if hit is None or hit[0] is not covers:
+                hit = self._recheck_entries(rkey, covers, entry_reads, pairs)
+            evaluate, own = hit[1], hit[2]
+            bad = ((bad - hit[3]) | own) | self._failed_entries(key, renv, evaluate)
             still: list[tuple[Monitor, str, Exception | None]] = []
             for (m, fn), cover in zip(pairs, covers):
                 # the monitor just repaired holds on the repaired action (its search evaluated
