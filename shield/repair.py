@@ -319,18 +319,22 @@ def _single_repair(single: tuple[Any, int, int], stagings: tuple[Staged, ...], e
         return None
     lv, rv = ls.value, rs.value
     cands = {0.0}
-    x2 = x0 + 2.0
+    x1, x2 = x0 + 1.0, x0 + 2.0
     if -_INF < x2 < _INF:
         try:
-            g0 = _num_g(lv(cl, x0), rv(cr, x0))
-            g1 = _num_g(lv(cl, x0 + 1.0), rv(cr, x0 + 1.0))
-            g2 = _num_g(lv(cl, x2), rv(cr, x2))
+            a0, b0, a1, b1, a2, b2 = lv(cl, x0), rv(cr, x0), lv(cl, x1), rv(cr, x1), lv(cl, x2), rv(cr, x2)
+            if a0.__class__ is float and b0.__class__ is float and a1.__class__ is float \
+                    and b1.__class__ is float and a2.__class__ is float and b2.__class__ is float:
+                g0, g1, g2 = a0 - b0, a1 - b1, a2 - b2  # `_num_g` on floats
+            else:
+                g0, g1, g2 = _num_g(a0, b0), _num_g(a1, b1), _num_g(a2, b2)
         except Exception:
             pass
         else:
             _boundary(cands, x0, g0, g1, g2)
     if reduce:
-        order = sorted((c for c in cands if 0.0 <= c <= x0), reverse=True)
+        order = [c for c in cands if 0.0 <= c <= x0]
+        order.sort(reverse=True)
     else:
         order = sorted(cands, key=lambda c: (abs(c - x0), c))
     for c in order:
