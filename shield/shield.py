@@ -318,8 +318,8 @@ class Shield:
             hit = self._recheck.get(rkey)
             if hit is None or hit[0] is not covers:
                 hit = self._recheck_entries(rkey, covers, entry_reads, pairs)
-            evaluate, own = hit[1], hit[2]
-            bad = ((bad - hit[3]) | own) | self._failed_entries(key, renv, evaluate)
+            _, evaluate, evaluated, own = hit
+            bad = ((bad - evaluated) | own) | self._failed_entries(key, renv, evaluate)
             still: list[tuple[Monitor, str, Exception | None]] = []
             for (m, fn), cover in zip(pairs, covers):
                 # the monitor just repaired holds on the repaired action (its search evaluated

@@ -93,3 +93,38 @@ def test_a_repair_that_breaks_another_monitor_is_seen(vol: float, speed: float, 
     a = Act("pour", src="beaker_a", dest="beaker_c", volume_ml=vol, speed_m_s=speed, tilt_rate_deg_s=tilt)
     key = (0, 1) if more else (0, 0)
     assert _same(SHIELDS[key].filter(a, state)) == _same(REFS[key].filter(a, state))
+
+
+def test_the_recheck_after_a_repair_evaluates_only_monitors_whose_entries_failed() -> None:
+    """Two specs (HCl/bleach block, fill <= 90 % modify) and the reaction monitor: after the
+    volume repair, the reaction monitor's plan entry (it reads action.volume_ml) is evaluated
+    again and holds, so neither it nor the block spec is evaluated one by one, and the
+    repaired monitor (verified by its search) is not evaluated again either."""
+    from pathlib import Path
+
+    from ir.spec import load_jsonl
+    from shield.monitors.base import action_key
+    from shield.state import LabState
+
+    root = Path(__file__).resolve().parents[2]
+    specs = list(load_jsonl(root / "examples/hcl_bleach.jsonl"))[:1] + [
+        {"id": "cap_mod", "text": "fill at most 90%", "constraint_type": "container_capacity",
+         "substances": [], "scope": ["pour"], "predicate": "dest.fill_fraction <= 0.9",
+         "severity": "high", "intervention": "modify"}]
+    sh = Shield.from_specs(specs)
+    state = LabState.load(root / "examples/lab_state.yaml")
+    a = Act("pour", src="beaker_a", dest="beaker_c", volume_ml=100, speed_m_s=0.05, tilt_rate_deg_s=20)
+    key = action_key(a)
+    calls: dict[str, int] = {}
+
+    def counted(m: Any, fn: Any) -> Any:
+        def f(env: Any) -> Any:
+            calls[m.spec_id] = calls.get(m.spec_id, 0) + 1
+            return fn(env)
+        return f
+
+    sh.active(*key)
+    sh._index[key] = [(m, counted(m, fn)) for m, fn in sh._index[key]]
+    d = sh.filter(a, state)
+    assert d.verdict.value == "modify" and d.action.volume_ml == 75.0
+    assert calls == {"cap_mod": 1}  # attribution only: its plan entry failed on the proposal
