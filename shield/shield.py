@@ -86,8 +86,9 @@ class Shield:
         self._index: dict[Key, list[tuple[Monitor, Fn]]] = {}
         self._plans: dict[Key, list[Fn]] = {}
         self._covers: dict[Key, tuple[list[frozenset[int]], list[frozenset[str]]]] = {}
-        self._recheck: dict[tuple[Key, frozenset[str], Monitor | None], Any] = {}
         """per key: each active monitor's plan entries, each entry's action parameters"""
+        self._recheck: dict[tuple[Key, frozenset[str], Monitor | None], Any] = {}
+        """per (key, repaired fields, verified monitor): the re-check's entries (`_recheck_entries`)"""
         for tag in ActionTag:
             self._index[(tag, None, None)] = [(m, m.fn(tag)) for m in self.monitors if tag in m.scope]
             self.plan(tag)
