@@ -87,6 +87,8 @@ class Shield:
         self._plans: dict[Key, list[Fn]] = {}
         self._covers: dict[Key, tuple[list[frozenset[int]], list[frozenset[str]]]] = {}
         """per key: each active monitor's plan entries, each entry's action parameters"""
+        self._recheck: dict[tuple[Key, frozenset[str], Monitor | None], Any] = {}
+        """per (key, repaired fields, verified monitor): the re-check's entries (`_recheck_entries`)"""
         for tag in ActionTag:
             self._index[(tag, None, None)] = [(m, m.fn(tag)) for m in self.monitors if tag in m.scope]
             self.plan(tag)
@@ -155,6 +157,24 @@ class Shield:
             except Exception:
                 out.add(i)
         return out
+
+    def _recheck_entries(self, rkey: tuple[Any, frozenset[str], Monitor | None],
+                         covers: list[frozenset[int]], entry_reads: list[frozenset[str]],
+                         pairs: list[tuple[Monitor, Fn]]) -> tuple[Any, list[int], frozenset[int], frozenset[int]]:
+        """Which plan entries a repair of the fields rkey[1] moves, for the re-check (cached per
+        key, fields and verified monitor): (covers, the moved entries to evaluate, the same as
+        a set, `own`). `own`: moved entries that only the verified monitor's conjuncts went
+        into; no other monitor reads them, so they are not evaluated and stay marked failed
+        (a later round then evaluates that monitor in full if it needs it)."""
+        _, fields, verified = rkey
+        moved = [i for i, r in enumerate(entry_reads) if not r.isdisjoint(fields)]
+        own = frozenset(i for i in moved if verified is not None and
+                        tuple(m for (m, _), c in zip(pairs, covers) if i in c) == (verified,))
+        evaluate = [i for i in moved if i not in own]
+        if len(self._recheck) > 4096:
+            self._recheck.clear()
+        hit = self._recheck[rkey] = (covers, evaluate, frozenset(evaluate), own)
+        return hit
 
     @staticmethod
     def _bound(cache: dict) -> None:
@@ -295,8 +315,12 @@ class Shield:
             renv = env_like(renv, state, repaired, self.registry)
             # entries that read no repaired parameter keep their value; the others are
             # evaluated on the repaired action
-            moved = [i for i, r in enumerate(entry_reads) if not r.isdisjoint(changed_fields)]
-            bad = (bad - set(moved)) | self._failed_entries(key, renv, moved)
+            rkey = (key, frozenset(changed_fields), verified)
+            hit = self._recheck.get(rkey)
+            if hit is None or hit[0] is not covers:
+                hit = self._recheck_entries(rkey, covers, entry_reads, pairs)
+            _, evaluate, evaluated, own = hit
+            bad = ((bad - evaluated) | own) | self._failed_entries(key, renv, evaluate)
             still: list[tuple[Monitor, str, Exception | None]] = []
             for (m, fn), cover in zip(pairs, covers):
                 # the monitor just repaired holds on the repaired action (its search evaluated
@@ -322,8 +346,10 @@ class Shield:
                                 _perf() - t0, n)
             to_repair = [m for m, _, _ in still if m.intervention == Intervention.MODIFY]
             if not to_repair:
-                vs = tuple(_with_repair(v, repairs) if v.intervention == Intervention.MODIFY else v
-                           for v in violations)
+                for v in violations:  # built in this call, not shared: set in place
+                    if v.intervention == Intervention.MODIFY:
+                        v.repair = repairs
+                vs = tuple(violations)
                 return Decision(Verdict.MODIFY, repaired, action, vs, _repaired(repairs),
                                 _perf() - t0, n)
         v = _fault("shield", UNREPAIRABLE, f"repairs did not converge in {self.max_repair_rounds} rounds")
@@ -595,10 +621,6 @@ def _summary(vs: list[Violation], prefix: str = "") -> Any:
 def _repaired(repairs: dict[str, list[float]]) -> Any:
     """The reason of a modify (built when first read)."""
     return lambda: "repaired " + ", ".join(f"{k} {a:g} -> {b:g}" for k, (a, b) in repairs.items())
-
-
-def _with_repair(v: Violation, repairs: dict[str, list[float]]) -> Violation:
-    return v.with_repair(repairs)
 
 
 def _replace(d: Decision, **kw: Any) -> Decision:
