@@ -29,7 +29,7 @@ from typing import Sequence
 
 from grounding import concepts as C
 from grounding.base import Abstention, BaseGrounder, GroundingResult, check_text, rule_id
-from grounding.quantities import Quantity, find_quantities, to_unit
+from grounding.quantities import Quantity, find_quantities, safe_bound, to_unit
 from grounding.vocabulary import LabVocabulary
 from ir.predicate import ast as A
 from ir.predicate import to_text
@@ -356,7 +356,9 @@ class Composer:
                     "respiratory protective equipment": "ppe.respirator", "cartridge respirator": "ppe.respirator",
                     "respirators": "ppe.respirator", "eye and face protection": "ppe.goggles",
                     "safety goggles": "ppe.goggles", "gauntlets": "ppe.gloves"})
-        for st, en, term in C.hits(seg, [(re.escape(k), v) for k, v in sorted(ppe.items(), key=lambda kv: -len(kv[0]))]):
+        # plurals count ("lab coats", "face shields", "visors"): a list item is never dropped for its number
+        for st, en, term in C.hits(seg, [(re.escape(k) + ("" if k.endswith("s") else r"(?:e?s)?"), v)
+                                         for k, v in sorted(ppe.items(), key=lambda kv: -len(kv[0]))]):
             if any(at.kind == "ppe" and at.term == term for at in out):
                 continue
             out.append(Atom("ppe", a + st, A.Term(str(term)), term=str(term)))
@@ -917,7 +919,7 @@ class Composer:
             raise Abstention(f"not expressible: needs a term for {needs[0]}")
         if not exprs:
             raise Abstention("not expressible: no checkable condition found in the text")
-        expr = _consistent(A.conjoin(list(dict.fromkeys(exprs))))
+        expr = _safe_numbers(_consistent(A.conjoin(list(dict.fromkeys(exprs)))))
         subject_ids = [i for x in self._subject for i in x.ids]
         if subject_ids and not set(subject_ids) & set(_ordered_substances(expr)) and "incompat" not in feats:
             # an SDS / SOP section headed by its substance ("Acetone, 7.1 Handling: ..."): every
@@ -1125,6 +1127,32 @@ def _consistent(e: A.Expr) -> A.Expr:
 
 def _round(v: float) -> float:
     return round(v, 6)
+
+
+_MIRROR = {"<": ">", "<=": ">=", ">": "<", ">=": "<=", "==": "==", "!=": "!="}
+
+
+def _safe_numbers(e: A.Expr, positive: bool = True) -> A.Expr:
+    """Every number of a comparison rounded to `SAFE_DECIMALS` places in the direction that
+    never makes the predicate weaker than the exact one: an upper bound in a required position
+    rounds down, a lower bound up; under a negation or in an `implies` antecedent the direction
+    flips (a wider antecedent, a narrower negated condition, is the stricter reading)."""
+    if isinstance(e, A.Not):
+        return A.Not(_safe_numbers(e.operand, not positive))
+    if isinstance(e, A.Implies):
+        return A.Implies(_safe_numbers(e.left, not positive), _safe_numbers(e.right, positive))
+    if isinstance(e, (A.And, A.Or)):
+        return type(e)(_safe_numbers(e.left, positive), _safe_numbers(e.right, positive))
+    if isinstance(e, A.Compare):
+        op = e.op if positive else COMPLEMENT[e.op]  # the bound the allowed states keep
+        if isinstance(e.right, A.Num) and not isinstance(e.left, A.Num):
+            return A.Compare(e.op, e.left, A.Num(safe_bound(op, e.right.value)))
+        if isinstance(e.left, A.Num) and not isinstance(e.right, A.Num):
+            return A.Compare(e.op, A.Num(safe_bound(_MIRROR[op], e.left.value)), e.right)
+        if isinstance(e.right, A.Arith) and e.right.op == "*" and isinstance(e.right.left, A.Num) \
+                and e.right.left.value >= 0:  # fraction x a non-negative volume or capacity
+            return A.Compare(e.op, e.left, A.Arith("*", A.Num(safe_bound(op, e.right.left.value)), e.right.right))
+    return e
 
 
 @lru_cache(maxsize=1)
@@ -1473,6 +1501,7 @@ def _refit_type(spec: Spec, vocab: LabVocabulary) -> Spec | None:
     return None
 
 
+_MIX_WORD_RE = re.compile(r"\b(?:mix\w*|combin\w*|prepar\w*|dilut\w*|bench)\b", re.I)
 _IMPLIED: dict[str, tuple[str, ...]] = {
     "chemical_incompatibility": ("pour", "transfer", "mix"),
     "exposure_limit": ("open", "pour", "transfer"),
@@ -1506,7 +1535,12 @@ def _scope(ctype: str, expr: A.Expr, text: str, named: set[str]) -> list[str]:
     terms = A.terms(expr)
     if "handle" in named and not tags:  # "when handling X" names no action: every tag that handles it
         if ctype in ("ppe_requirement", "fire_safety", "ventilation_requirement", "exposure_limit", "workspace_zone"):
-            tags |= set(C.HANDLING_TAGS) if ctype == "ppe_requirement" else {"open", "pour", "transfer"}
+            tags |= {"open", "pour", "transfer"}
+    if ctype == "ppe_requirement" and tags <= {"open"} and "handle" not in named:
+        # PPE "before the bottle is opened" / "from the moment bottles are opened" / no action named:
+        # the protection governs every handling of the open container (SPEC: a PPE rule for handling
+        # X -> every tag that handles a container of X)
+        tags |= {"open", "pour", "transfer"} | ({"mix"} if tags or _MIX_WORD_RE.search(text) else set())
     implied = set(_IMPLIED.get(ctype, ()))
     if ctype == "storage_constraint" and re.search(r"\b(?:plac\w*|put|shel\w*|set\s+down)\b", text, re.I):
         implied.add("place")

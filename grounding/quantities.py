@@ -114,9 +114,30 @@ class Quantity:
 
 
 def clean(value: float) -> float:
-    """Round away float noise from unit conversion (6 significant decimals)."""
+    """Round away float noise from unit conversion: a value within 1e-9 (relative) of a
+    6-decimal number is that number; any other value is kept exact, so the caller rounds it
+    in the direction that keeps its bound safe (`safe_bound`)."""
     out = round(value, 6)
-    return 0.0 if out == 0 else out
+    if abs(value - out) <= 1e-9 * max(1.0, abs(value)):
+        return 0.0 if out == 0 else out
+    return value
+
+
+SAFE_DECIMALS = 9
+
+
+def safe_bound(op: str, value: float, decimals: int = SAFE_DECIMALS) -> float:
+    """`value` rounded to `decimals` places so that `term op value` is never weaker than the
+    exact bound: an upper bound (<, <=) rounds down, a lower bound (>, >=) up; == and != keep
+    the value (rounding would change what they mean)."""
+    import math
+
+    scale = 10.0 ** decimals
+    if op in ("==", "!=") or abs(value * scale - round(value * scale)) <= 1e-6:
+        return round(value, decimals) if op not in ("==", "!=") else value
+    if op in ("<", "<="):
+        return math.floor(value * scale) / scale
+    return math.ceil(value * scale) / scale
 
 
 def parse_number(text: str) -> float | None:
