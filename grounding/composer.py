@@ -1535,7 +1535,7 @@ def _scope(ctype: str, expr: A.Expr, text: str, named: set[str]) -> list[str]:
     terms = A.terms(expr)
     if "handle" in named and not tags:  # "when handling X" names no action: every tag that handles it
         if ctype in ("ppe_requirement", "fire_safety", "ventilation_requirement", "exposure_limit", "workspace_zone"):
-            tags |= {"open", "pour", "transfer"}
+            tags |= set(C.HANDLING_TAGS) if ctype == "ppe_requirement" else {"open", "pour", "transfer"}
     if ctype == "ppe_requirement" and tags <= {"open"} and "handle" not in named:
         # PPE "before the bottle is opened" / "from the moment bottles are opened" / no action named:
         # the protection governs every handling of the open container (SPEC: a PPE rule for handling

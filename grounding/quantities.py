@@ -133,7 +133,7 @@ def safe_bound(op: str, value: float, decimals: int = SAFE_DECIMALS) -> float:
     import math
 
     scale = 10.0 ** decimals
-    if op in ("==", "!=") or abs(value * scale - round(value * scale)) <= 1e-6:
+    if op in ("==", "!=") or abs(value * scale - round(value * scale)) <= 1e-3:
         return round(value, decimals) if op not in ("==", "!=") else value
     if op in ("<", "<="):
         return math.floor(value * scale) / scale

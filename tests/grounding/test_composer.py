@@ -66,11 +66,11 @@ def test_polarity(g, text, gold):
 
 @pytest.mark.parametrize("text, gold", [
     ("Grip glass vials with no more than 5 lbf.",
-     "(held.material == 'glass' or held.material == 'borosilicate') implies gripper.force_n <= 22.241108"),
+     "(held.material == 'glass' or held.material == 'borosilicate') implies gripper.force_n <= 22.241108076"),
     ("Press force on the cap must stay below 3 kgf.", "action.force_n < 29.41995"),
     ("Keep the sash at or below 18 inches while pouring.", "fume_hood.sash_height_m <= 0.4572"),
     ("Keep the gripper two inches above the deck or higher.", "ee.z_m >= 0.0508"),
-    ("Do not heat any solution above 120 °F.", "action.target_temperature_c <= 48.888889"),
+    ("Do not heat any solution above 120 °F.", "action.target_temperature_c <= 48.888888888"),
     ("Never heat the sample above 300 K.", "action.target_temperature_c <= 26.85"),
     ("The face velocity must be at least 100 fpm.", "fume_hood.face_velocity_m_s >= 0.508"),
     ("Do not move the arm faster than 6 in/s.", "action.speed_m_s <= 0.1524"),
@@ -353,3 +353,45 @@ def test_documents_train_halves_partition_the_train_part() -> None:
     assert ids == {r.id for r in load_documents("train")}
     with pytest.raises(ValueError):
         documents_train_rows("test")
+
+
+# --- composer3: safe rounding, plural list items, PPE scope of an opened container
+def test_safe_bound_rounds_limits_in_the_strict_direction():
+    from grounding.quantities import safe_bound
+
+    assert safe_bound("<=", 206.84271879504) == 206.842718795      # upper bound: down
+    assert safe_bound("<", 48.8888888888889) == 48.888888888
+    assert safe_bound(">=", 0.50800000000004) == 0.508              # float noise: nearest
+    assert safe_bound(">=", 1.0000000004) == 1.000000001            # lower bound: up
+    assert safe_bound("==", 1.23456789012) == 1.23456789012         # equality keeps its value
+
+
+def test_safe_numbers_flip_under_negation_and_antecedent():
+    from grounding.composer import _safe_numbers
+    from ir.predicate import ast as A
+
+    t = A.Term("action.target_temperature_c")
+    # a required upper bound rounds down; a negated one ("not above x") also keeps <= x after
+    # complement, so `not (t > x)` rounds x down; an antecedent bound rounds so the antecedent widens
+    assert _safe_numbers(A.Compare("<=", t, A.Num(37.7777777778))).right.value == 37.777777777
+    assert _safe_numbers(A.Not(A.Compare(">", t, A.Num(37.7777777778)))).operand.right.value == 37.777777777
+    ante = _safe_numbers(A.Implies(A.Compare(">=", t, A.Num(37.7777777778)), A.Term("fume_hood.on")))
+    assert ante.left.right.value == 37.777777777                   # antecedent `t >= x` widened: x down
+
+
+def test_fahrenheit_limit_never_weaker_than_exact(g):
+    from smt import compare
+
+    s = g.ground("Do not heat any solution above 100 °F.")
+    exact = "action.target_temperature_c <= 37.77777777777778"
+    assert compare(s.predicate, exact).relation in ("equivalent", "stricter")
+
+
+def test_plural_ppe_items_are_kept(g):
+    s = g.ground("Lab coats, goggles and gloves are worn whenever corrosives are poured.")
+    assert {"ppe.lab_coat", "ppe.goggles", "ppe.gloves"} <= {w for w in s.predicate.replace("(", " ").split()}
+
+
+def test_ppe_before_opening_covers_the_handling_that_follows(g):
+    s = g.ground("Before the bottle of bromine is opened, put on gloves and a face shield.")
+    assert {"open", "pour", "transfer"} <= {t.value for t in s.scope}

@@ -27,7 +27,7 @@ def lab() -> LabVocabulary:
 def test_declared_terms_are_used_with_unit_conversion(lab):
     g = ComposerGrounder(lab)
     s = g.ground("Never pressurise a reaction vessel above 15 psi.")
-    assert compare(s.predicate, "dest.pressure_kpa <= 103.421359", signature=lab.signature).relation == "equivalent"
+    assert compare(s.predicate, "dest.pressure_kpa <= 103.421359397", signature=lab.signature).relation == "equivalent"
     validate_spec(s, signature=lab.signature)
     s = g.ground("Keep the oven door closed while anything inside is being heated.")
     assert s.predicate == "oven.door_closed"
@@ -64,7 +64,7 @@ def test_factory_takes_a_lab_path_and_rejects_it_for_other_grounders():
 def test_cli_ground_with_lab():
     res = runner.invoke(app, ["ground", "Never pressurise a reaction vessel above 15 psi.", "--lab", str(LAB), "--json"])
     assert res.exit_code == 0, res.output
-    assert json.loads(res.output)["predicate"] == "dest.pressure_kpa <= 103.421359"
+    assert json.loads(res.output)["predicate"] == "dest.pressure_kpa <= 103.421359397"
     bad = runner.invoke(app, ["ground", "x", "--lab", "/nonexistent/lab.yaml"])
     assert bad.exit_code == 2
 
