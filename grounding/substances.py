@@ -16,6 +16,7 @@ from grounding.lexicon import CLASSES, WASTE_KINDS, find_phrases
 
 _TOKEN = re.compile(r"[A-Za-z0-9][A-Za-z0-9,'\-+]*[A-Za-z0-9]|[A-Za-z0-9]")
 MAX_SPAN = 6
+_GAP = re.compile(r"[\s\-]+")  # what may stand between the words of one substance name
 _STOP = frozenset({"a", "an", "the", "in", "on", "at", "to", "of", "no", "do", "be", "is", "as", "or", "and",
                    "it", "if", "by", "i", "am", "he", "me", "us", "we", "so", "up", "go"})
 
@@ -65,6 +66,8 @@ def find_substances(text: str) -> list[Mention]:
         hit: tuple[int, str] | None = None
         for n in range(min(MAX_SPAN, len(toks) - i), 0, -1):
             span = toks[i:i + n]
+            if any(not _GAP.fullmatch(text[x[2]:y[1]]) for x, y in zip(span, span[1:])):
+                continue  # a name never spans punctuation: "m/s, and" is not "sand"
             surface = text[span[0][1]:span[-1][2]]
             key = normalize(surface)
             cas = idx.names.get(key) if key not in _STOP else None

@@ -395,3 +395,11 @@ def test_plural_ppe_items_are_kept(g):
 def test_ppe_before_opening_covers_the_handling_that_follows(g):
     s = g.ground("Before the bottle of bromine is opened, put on gloves and a face shield.")
     assert {"open", "pour", "transfer"} <= {t.value for t in s.scope}
+
+
+def test_substance_name_never_spans_punctuation(g):
+    from grounding.substances import find_substances
+
+    assert find_substances("kept under 0.2 m/s, and under 0.1 m/s") == []   # not "sand" (silica)
+    s = g.ground("Speed while carrying bottles must be kept under 0.2 m/s, and under 0.1 m/s when open.")
+    assert "contains" not in s.predicate
