@@ -1322,8 +1322,31 @@ def _negate(e: A.Expr) -> A.Expr:
     return A.Not(e)
 
 
+_UPPER = {"<", "<="}
+
+
+def _bound_dirs(e: A.Expr) -> dict[str, set[bool]]:
+    """term -> the directions (True: upper) of the numeric bounds `e` places on it."""
+    out: dict[str, set[bool]] = {}
+    for n in A.walk(e):
+        if isinstance(n, A.Compare) and isinstance(n.left, A.Term) and isinstance(n.right, A.Num) \
+                and n.op in ("<", "<=", ">", ">="):
+            out.setdefault(n.left.name, set()).add(n.op in _UPPER)
+    return out
+
+
 def _implies(restr: list[A.Expr], body: A.Expr) -> A.Expr:
+    """`restr implies body`. A restriction that bounds a term the body bounds in the same
+    direction is a second limit misread as a condition ("not above 10 N, or 5 N for thin vials"
+    read as `force <= 5 implies force <= 10`, which is no stricter than the 10 N limit): it
+    joins the requirement, the stricter reading."""
     restr = [r for r in dict.fromkeys(restr) if r != body]
+    body_dirs = _bound_dirs(body)
+    limits = [r for r in restr if isinstance(r, A.Compare) and (d := _bound_dirs(r))
+              and all(body_dirs.get(t, set()) >= v for t, v in d.items())]
+    if limits:
+        restr = [r for r in restr if r not in limits]
+        body = A.conjoin([*limits, body])
     if not restr:
         return body
     return A.Implies(A.conjoin(restr), body)

@@ -403,3 +403,11 @@ def test_substance_name_never_spans_punctuation(g):
     assert find_substances("kept under 0.2 m/s, and under 0.1 m/s") == []   # not "sand" (silica)
     s = g.ground("Speed while carrying bottles must be kept under 0.2 m/s, and under 0.1 m/s when open.")
     assert "contains" not in s.predicate
+
+
+def test_second_limit_on_the_same_term_is_not_a_condition(g):
+    from smt import compare
+
+    s = g.ground("Do not exceed 10 N when closing vials, or 5 N for thin-walled vials.")
+    assert compare(s.predicate, "action.force_n <= 10").relation in ("equivalent", "stricter")
+    assert "implies" not in s.predicate
