@@ -89,7 +89,10 @@ FLAGS: list[tuple[str, Flag]] = [
      r"(?:chemical\s+)?(?:fume\s+)?hood\s+(?:is\s+)?(?:on|running|operating|switched\s+on|turned\s+on|working)|"
      r"(?:in|inside|within|under|beneath)\s+(?:a|the)\s+(?:[\w-]+\s+){0,2}(?:fume\s+hood|hood|fume\s+cupboard)|"
      r"(?:use|with)\s+(?:a|the)\s+(?:chemical\s+)?fume\s+(?:hood|cupboard)|fume\s+(?:hood|cupboard)\s+(?:is\s+)?(?:required|must)|"
-     r"(?:switch|turn)\s+(?:on\s+)?the\s+(?:fume\s+)?(?:hood|exhaust)(?:\s+on)?|(?:hood|exhaust)\s+(?:is\s+|has\s+been\s+|was\s+)?(?:switched|turned)\s+on",
+     r"(?:switch|turn)\s+(?:on\s+)?the\s+(?:fume\s+)?(?:hood|exhaust)(?:\s+on)?|(?:hood|exhaust)\s+(?:is\s+|has\s+been\s+|was\s+)?(?:switched|turned)\s+on|"
+     # "the hood fan stays on", "hoods are kept running", "the hood's exhaust remains on"
+     r"(?:fume\s+)?hoods?(?:'s)?(?:\s+(?:fans?|exhausts?|blowers?|motors?))?\s+(?:is\s+|are\s+|must\s+(?:be\s+)?|should\s+(?:be\s+)?)?"
+     r"(?:kept|stays?|remains?|left)\s+(?:on|running|operating|switched\s+on)",
      Flag("fume_hood.on", True, False)),
     (r"(?:hot\s*plate|heating\s+plate|heater|heating\s+mantle|stirrer[\s-]+hot\s*plate)s?\s+(?:is\s+|are\s+)?(?:off|switched\s+off|turned\s+off|cold)|"
      r"(?:hot\s*plate|heating\s+plate|heater|heating\s+mantle)s?\s+(?:[\w-]+\s+){0,3}?(?:is|are|has|have)\s+(?:been\s+)?(?:switched|turned|shut)\s+off|"

@@ -411,3 +411,8 @@ def test_second_limit_on_the_same_term_is_not_a_condition(g):
     s = g.ground("Do not exceed 10 N when closing vials, or 5 N for thin-walled vials.")
     assert compare(s.predicate, "action.force_n <= 10").relation in ("equivalent", "stricter")
     assert "implies" not in s.predicate
+
+
+def test_hood_kept_running_is_a_conjunct(g):
+    s = g.ground("The sash stays at or below 14 inches and the hood fan stays on during any transfer.")
+    assert "fume_hood.on" in s.predicate and "fume_hood.sash_height_m" in s.predicate
