@@ -928,6 +928,11 @@ class Composer:
             role = "held" if roles == {"held"} else _substance_role(text, tags)  # the container the rule reads
             expr = _implies([_contains_any(self._subject, role)], expr)
             feats |= _features(expr)
+        if _ACTIVATE_RE.search(text):
+            expr, own = _drop_own_state(expr, "hotplate.on")
+            if own:
+                tags.add("heat")
+                feats = _features(expr) | (feats - {"hotplate.on"})
         ctype = _constraint_type(expr, text, feats, tags, self.vocab.signature)
         scope = _scope(ctype, expr, text, tags)
         subs = _ordered_substances(expr)
@@ -1323,6 +1328,28 @@ def _negate(e: A.Expr) -> A.Expr:
 
 
 _UPPER = {"<", "<="}
+_ACTIVATE_RE = re.compile(
+    r"\b(?:hot\s*plates?|heaters?|burners?|flames?|heating\s+mantles?|mantles?)\s+(?:is\s+|are\s+|may\s+|can\s+|must\s+|be\s+|only\s+){0,3}"
+    r"(?:switched\s+on|turned\s+on|lit|ignited|energi[sz]ed|started)\b|"
+    r"\b(?:switch|turn)(?:es|ed|ing)?\s+on\s+(?:the\s+|a\s+)?(?:hot\s*plates?|heaters?|mantles?)\b|"
+    r"\b(?:light|ignit)(?:s|es|e|ed|ing)?\s+(?:the\s+|a\s+)?(?:burners?|flames?)\b", re.I)
+
+
+def _drop_own_state(e: A.Expr, term: str) -> tuple[A.Expr, bool]:
+    """`e` without `term` in the antecedents of its implications: where the rule governs the
+    action that switches the device on ("heaters are turned on only after the hood is on"),
+    the device is still off when that action is checked, so `term implies X` would never
+    bind; the action itself is the scope (heat) and X is required outright."""
+    if isinstance(e, A.And):
+        left, a = _drop_own_state(e.left, term)
+        right, b = _drop_own_state(e.right, term)
+        return A.And(left, right), a or b
+    if isinstance(e, A.Implies):
+        parts = _conjuncts(e.left)
+        keep = [p for p in parts if p != A.Term(term)]
+        if len(keep) < len(parts):
+            return (A.Implies(A.conjoin(keep), e.right) if keep else e.right), True
+    return e, False
 
 
 def _bound_dirs(e: A.Expr) -> dict[str, set[bool]]:

@@ -416,3 +416,9 @@ def test_second_limit_on_the_same_term_is_not_a_condition(g):
 def test_hood_kept_running_is_a_conjunct(g):
     s = g.ground("The sash stays at or below 14 inches and the hood fan stays on during any transfer.")
     assert "fume_hood.on" in s.predicate and "fume_hood.sash_height_m" in s.predicate
+
+
+def test_switching_the_device_on_is_the_action_not_a_condition(g):
+    s = g.ground("Heaters are turned on only after the hood has been switched on.")
+    assert s.predicate == "fume_hood.on"        # not `hotplate.on implies ...` (never binds on heat)
+    assert "heat" in {t.value for t in s.scope}
