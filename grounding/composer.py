@@ -29,7 +29,7 @@ from typing import Sequence
 
 from grounding import concepts as C
 from grounding.base import Abstention, BaseGrounder, GroundingResult, check_text, rule_id
-from grounding.quantities import Quantity, find_quantities, safe_bound, to_unit
+from grounding.quantities import Quantity, clean, find_quantities, safe_bound, to_unit
 from grounding.vocabulary import LabVocabulary
 from ir.predicate import ast as A
 from ir.predicate import to_text
@@ -928,7 +928,7 @@ class Composer:
             role = "held" if roles == {"held"} else _substance_role(text, tags)  # the container the rule reads
             expr = _implies([_contains_any(self._subject, role)], expr)
             feats |= _features(expr)
-        if _ACTIVATE_RE.search(text):
+        if _activation_stated(text):
             expr, own = _drop_own_state(expr, "hotplate.on")
             if own:
                 tags.add("heat")
@@ -1131,7 +1131,8 @@ def _consistent(e: A.Expr) -> A.Expr:
 
 
 def _round(v: float) -> float:
-    return round(v, 6)
+    """Float noise removed only: the bound's rounding direction is `_safe_numbers`'s."""
+    return clean(v)
 
 
 _MIRROR = {"<": ">", "<=": ">=", ">": "<", ">=": "<=", "==": "==", "!=": "!="}
@@ -1333,6 +1334,15 @@ _ACTIVATE_RE = re.compile(
     r"(?:switched\s+on|turned\s+on|lit|ignited|energi[sz]ed|started)\b|"
     r"\b(?:switch|turn)(?:es|ed|ing)?\s+on\s+(?:the\s+|a\s+)?(?:hot\s*plates?|heaters?|mantles?)\b|"
     r"\b(?:light|ignit)(?:s|es|e|ed|ing)?\s+(?:the\s+|a\s+)?(?:burners?|flames?)\b", re.I)
+
+
+_STATE_LEAD_RE = re.compile(r"\b(?:while|when|whenever|if|unless|as\s+long\s+as|with|once|after|until)\b(?:(?!\b(?:only|may|must)\b)[^,;:.]){0,40}$", re.I)
+
+
+def _activation_stated(text: str) -> bool:
+    """The rule governs switching the heater on ("heaters are turned on only after ..."), not
+    a state it is in ("while the hot plate is switched on")."""
+    return any(not _STATE_LEAD_RE.search(text[:m.start()]) for m in _ACTIVATE_RE.finditer(text))
 
 
 def _drop_own_state(e: A.Expr, term: str) -> tuple[A.Expr, bool]:

@@ -79,7 +79,7 @@ FLAGS: list[tuple[str, Flag]] = [
      r"(?!\s+(?:and\s+)?latched)", Flag("lidded", True, True)),
     (r"un-?label(?:l)?ed|without\s+(?:a\s+)?labels?|missing\s+(?:a\s+)?labels?", Flag("labeled", False, True)),
     (r"label(?:l)?ed|bear(?:s|ing)?\s+(?:a\s+)?(?:content\s+)?labels?|carr(?:y|ies)\s+(?:a\s+)?(?:content\s+)?labels?|"
-     r"ha(?:s|ve)\s+(?:a\s+)?(?:content\s+)?labels?|label(?=\s+(?:(?:any|the|all|every|each|a)\s+)?(?:[\w-]+\s+){0,2}" + CONTAINER_NOUN + r")",
+     r"ha(?:s|ve)\s+(?:a\s+)?(?:content\s+)?labels?|labels?\s+(?:is\s+|are\s+)?(?:attached|affixed|on|in\s+place|present|legible|intact)|label(?=\s+(?:(?:any|the|all|every|each|a)\s+)?(?:[\w-]+\s+){0,2}" + CONTAINER_NOUN + r")",
      Flag("labeled", True, True)),
     (r"unbalanced|imbalanced|out\s+of\s+balance|unevenly\s+loaded", Flag("centrifuge.balanced", False, False)),
     (r"balanced|evenly\s+loaded|counterbalanced|balance\s+the\s+(?:rotor|load|tubes)", Flag("centrifuge.balanced", True, False)),

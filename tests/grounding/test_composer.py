@@ -422,3 +422,18 @@ def test_switching_the_device_on_is_the_action_not_a_condition(g):
     s = g.ground("Heaters are turned on only after the hood has been switched on.")
     assert s.predicate == "fume_hood.on"        # not `hotplate.on implies ...` (never binds on heat)
     assert "heat" in {t.value for t in s.scope}
+
+
+def test_state_while_switched_on_stays_a_condition(g):
+    s = g.ground("Do not handle toluene while the hot plate is switched on in any pouring step.")
+    assert "hotplate.on" in s.predicate
+
+
+def test_fraction_limits_round_down(g):
+    s = g.ground("Do not exceed two-thirds of the flask volume when heating.")
+    assert "0.666666666" in s.predicate                     # never 0.666667 (above two-thirds)
+
+
+def test_label_attached_is_a_conjunct(g):
+    s = g.ground("Before transporting any waste bottle, make sure its cap is on and its label is attached.")
+    assert "held.lidded" in s.predicate and "held.labeled" in s.predicate
