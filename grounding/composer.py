@@ -804,6 +804,9 @@ class Composer:
         pairs = list(dict.fromkeys(p for p in pairs if p[0] != p[1] and not _member_pair(*p)))
         if not pairs:
             return None
+        unread = _unread_list_item(s, subs)
+        if unread is not None:  # a dropped list item would leave its pairs allowed: never weaker
+            raise Abstention(f"not expressible: could not read the list item '{unread}'")
         parts = []
         for x, y in pairs:
             parts.append(A.Not(A.Or(A.And(A.Contains(b_role, x), A.Contains(a_role, y)),
@@ -1275,6 +1278,72 @@ _LOCATION_CUE_RE = re.compile(r"\b(?:away\s+from|out\s+of|separat\w*\s+from|apar
 _MIXING_VERB_RE = re.compile(r"\b(?:mix\w*|combin\w*|contact\w*|incompatib\w*|react\w*|together|in\s+the\s+same|"
                              r"apart|separately|separated|segregat\w*|"
                              r"touch\w*|come\s+into)\b", re.I)
+
+
+_ITEM_SPLIT_RE = re.compile(r"\s*,\s*(?:(?:and|or|nor)\s+)?|\s+(?:and|or|nor|and/or)\s+", re.I)
+_ITEM_LEAD_RE = re.compile(r"^(?:(?:any|all|other|the|a|an|strong|concentrated|dilute|such|as|including|with|from|"
+                           r"finely|divided|powdered|most|common|certain|some|many|various|e\.g\.)\s+)+", re.I)
+_ITEM_END_RE = re.compile(r"[.;:!?()]|\s[-–—]\s|\b(?:because|since|as\s+they|which|that|must|are|is|be|should|"
+                          r"never|in\s+(?:either|any|the)|into|together|during|when|while|unless|except)\b", re.I)
+_NOT_AN_ITEM_RE = re.compile(r"^(?:the\s+like|like|etc|so\s+on|similar|others?|mixtures?|vessels?|containers?|bottles?|"
+                             r"cabinets?|shelves|shelf|areas?|rooms?|times?|steps?|ways?|orders?|amounts?|quantities|"
+                             r"solutions?|liquids?|materials?|substances?|chemicals?|compounds?|reagents?|products?|"
+                             r"residues?|wastes?|salts?|sources?|heat|water)$", re.I)
+
+
+_EQUIPMENT_NOUN_RE = re.compile(r"^(?:baths?|mantles?|plates?|hotplates?|flames?|burners?|heaters?|ovens?|hoods?|"
+                                r"elements?|surfaces?|sparks?|tools?|carts?|trays?|racks?|benches?|sinks?|drains?)$", re.I)
+
+
+def _unread_list_item(s: str, subs: list[Sub]) -> str | None:
+    """A noun item of the substance list the text coordinates ("oxidizers with reducing agents,
+    organic compounds or metal powders") that names no substance or class the registry knows:
+    reading the rule without it would allow the pairs it forbids."""
+    if len(subs) < 2:
+        return None
+    first = min(x.start for x in subs)
+    stop = _ITEM_END_RE.search(s, max(x.end for x in subs))
+    end = stop.start() if stop else len(s)
+    # a parenthesis gives examples of the class before it ("water-reactive waste (sodium,
+    # hydrides)"): the class covers them
+    s = re.sub(r"\([^()]*\)", lambda m: " " * len(m.group(0)), s)
+    region = s[first:end]
+    pieces = _ITEM_SPLIT_RE.split(region)
+    # a list of things that are not substances ("steam baths, water baths or oil baths"): an
+    # item sharing its head noun with an item that names a substance
+    heads: set[str] = set()
+    pos = first
+    for piece in pieces:
+        at = s.find(piece, pos) if piece else pos
+        pos = at + len(piece)
+        if len(piece.split()) > 1 and any(x.start < pos and at < x.end for x in subs):
+            heads.add(piece.split()[-1].lower())
+    pos = first
+    for piece in pieces:
+        start = s.find(piece, pos) if piece else pos
+        pos = start + len(piece)
+        if not piece.strip():
+            continue
+        inside = [x for x in subs if x.start < start + len(piece) and start < x.end]
+        if inside:  # "peroxide away from metals": the item the piece's preposition introduces
+            tail = re.search(r"\b(?:with|from|to|near|beside)\s+([A-Za-z][A-Za-z\s-]{0,40})$",
+                             s[max(x.end for x in inside):start + len(piece)], re.I)
+            if not tail:
+                continue
+            piece = tail.group(1)
+            start = start + len(piece)  # past the substance: an item after it
+        words = _ITEM_LEAD_RE.sub("", piece.strip()).split()
+        if not 1 <= len(words) <= 3 or not all(re.fullmatch(r"[A-Za-z][A-Za-z-]*", w) for w in words):
+            continue
+        head = words[-1].lower()
+        if head in heads and len(words) > 1 or _EQUIPMENT_NOUN_RE.match(head):
+            continue
+        if _NOT_AN_ITEM_RE.match(" ".join(words)) or not (head.endswith("s") or head in ("powder", "dust", "metal")):
+            continue
+        if start <= first or start >= max(x.end for x in subs) and not re.match(r"\s*,?\s*(?:and|or|nor)?\s*$", s[max(x.end for x in subs):start]):
+            continue
+        return " ".join(words)
+    return None
 
 
 def _incompat_cue(s: str, subs: list[Sub], referent: bool = False) -> bool:

@@ -437,3 +437,24 @@ def test_fraction_limits_round_down(g):
 def test_label_attached_is_a_conjunct(g):
     s = g.ground("Before transporting any waste bottle, make sure its cap is on and its label is attached.")
     assert "held.lidded" in s.predicate and "held.labeled" in s.predicate
+
+
+@pytest.mark.parametrize("text", [
+    "Never mix oxidizers with reducing agents, organic compounds or metal powders.",
+    "Keep hydrogen peroxide above 30 % away from metals and flammables.",
+])
+def test_unread_incompatibility_list_item_abstains(g, text):
+    from grounding.base import Abstention
+
+    with pytest.raises(Abstention, match="could not read the list item"):
+        g.ground(text)
+
+
+def test_class_examples_and_equipment_lists_are_not_unread_items(g):
+    from grounding.composer import _unread_list_item
+
+    c = g.composer
+    t = "Water-reactive waste (sodium, potassium, hydrides) is never placed in a container with rinse water."
+    assert _unread_list_item(t, c.substances(t)) is None
+    t = "Flammable liquids are heated with steam baths, water baths or oil baths."
+    assert _unread_list_item(t, c.substances(t)) is None
