@@ -922,7 +922,7 @@ class Composer:
             raise Abstention(f"not expressible: needs a term for {needs[0]}")
         if not exprs:
             raise Abstention("not expressible: no checkable condition found in the text")
-        expr = _safe_numbers(_consistent(A.conjoin(list(dict.fromkeys(exprs)))))
+        expr = _safe_numbers(_consistent(_general_limit_out(A.conjoin(list(dict.fromkeys(exprs))))))
         subject_ids = [i for x in self._subject for i in x.ids]
         if subject_ids and not set(subject_ids) & set(_ordered_substances(expr)) and "incompat" not in feats:
             # an SDS / SOP section headed by its substance ("Acetone, 7.1 Handling: ..."): every
@@ -1398,6 +1398,33 @@ def _negate(e: A.Expr) -> A.Expr:
 
 
 _UPPER = {"<", "<="}
+
+
+def _general_limit_out(e: A.Expr) -> A.Expr:
+    """`R implies (x <= a and x <= b)` with a > b: two limits on one term under one condition
+    are a general limit and a stricter one for the condition ("never more than 250 mL, and
+    never more than 100 mL of acid"): the looser holds for every action, `R implies x <= b`.
+    Reading both under R would leave every other action unlimited."""
+    if isinstance(e, A.And):
+        return A.And(_general_limit_out(e.left), _general_limit_out(e.right))
+    if not isinstance(e, A.Implies):
+        return e
+    parts = _conjuncts(e.right)
+    bounds: dict[tuple[str, bool], list[A.Compare]] = {}
+    for p in parts:
+        if isinstance(p, A.Compare) and isinstance(p.left, A.Term) and isinstance(p.right, A.Num) \
+                and p.op in ("<", "<=", ">", ">="):
+            bounds.setdefault((p.left.name, p.op in _UPPER), []).append(p)
+    general: list[A.Expr] = []
+    for (_, upper), cs in bounds.items():
+        if len({c.right.value for c in cs}) < 2:  # type: ignore[union-attr]
+            continue
+        loose = max(cs, key=lambda c: c.right.value if upper else -c.right.value)  # type: ignore[union-attr]
+        general.append(loose)
+    if not general:
+        return e
+    rest = [p for p in parts if p not in general]
+    return A.conjoin([*general, A.Implies(e.left, A.conjoin(rest))])
 _ACTIVATE_RE = re.compile(
     r"\b(?:hot\s*plates?|heaters?|burners?|flames?|heating\s+mantles?|mantles?)\s+(?:is\s+|are\s+|may\s+|can\s+|must\s+|be\s+|only\s+){0,3}"
     r"(?:switched\s+on|turned\s+on|lit|ignited|energi[sz]ed|started)\b|"

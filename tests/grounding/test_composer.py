@@ -458,3 +458,9 @@ def test_class_examples_and_equipment_lists_are_not_unread_items(g):
     assert _unread_list_item(t, c.substances(t)) is None
     t = "Flammable liquids are heated with steam baths, water baths or oil baths."
     assert _unread_list_item(t, c.substances(t)) is None
+
+
+def test_general_limit_is_not_read_under_the_special_condition(g):
+    s = g.ground("Never pour more than 250 mL at a time, and never more than 100 mL of concentrated acid.")
+    gold = "action.volume_ml <= 250 and (contains(src, 'class:acid') implies action.volume_ml <= 100)"
+    assert compare(s.predicate, gold).relation == "equivalent"
