@@ -1301,6 +1301,10 @@ def _unread_list_item(s: str, subs: list[Sub]) -> str | None:
     reading the rule without it would allow the pairs it forbids."""
     if len(subs) < 2:
         return None
+    from grounding.substances import find_substances
+
+    # every mention counts as read, a repeated class too ("organic solvents or other flammable liquids")
+    subs = [*subs, *(Sub((m.id,), m.start, m.end) for m in find_substances(s))]
     first = min(x.start for x in subs)
     stop = _ITEM_END_RE.search(s, max(x.end for x in subs))
     end = stop.start() if stop else len(s)

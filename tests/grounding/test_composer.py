@@ -464,3 +464,8 @@ def test_general_limit_is_not_read_under_the_special_condition(g):
     s = g.ground("Never pour more than 250 mL at a time, and never more than 100 mL of concentrated acid.")
     gold = "action.volume_ml <= 250 and (contains(src, 'class:acid') implies action.volume_ml <= 100)"
     assert compare(s.predicate, gold).relation == "equivalent"
+
+
+def test_repeated_class_in_a_list_is_read(g):
+    s = g.ground("Do not mix nitric acid with organic solvents or other flammable liquids.")
+    assert "class:flammable" in s.predicate
