@@ -303,6 +303,11 @@ class Composer:
             if f.term == "fume_hood.on" and f.positive and not re.search(r"\b(?:running|on|operating|working)\b", seg[st:en], re.I) \
                     and kind == "cond":
                 continue  # "while dispensing in the hood": a location, not a condition on the hood
+            if f.container and f.term == "lidded" and (
+                    re.match(r"\s+(?:\w+\s+)?" + _NOT_A_CONTAINER, seg[en:en + 30], re.I)
+                    or re.search(_NOT_A_CONTAINER + r"s?\s+(?:(?:is|are|must|should|be|been|stays?|remains?|kept|"
+                                 r"fully|always)\s+){0,3}$", seg[:st], re.I)):
+                continue  # "behind the closed sash", "lab coats stay closed": not a container's lid
             after = seg[en:en + 40]
             descriptor = f.container and bool(re.match(r"\s*(?:\w+\s+){0,2}" + C.CONTAINER_NOUN, after, re.I)) \
                 and not re.match(r"(?:cap|close|seal|label|stopper|remove|lid)\b", seg[st:en], re.I) \
@@ -574,6 +579,12 @@ class Composer:
         if re.search(r"\b(?:not|never)\s+(?:to\s+)?(?:exceed|go\s+(?:above|over|beyond))", clause, re.I):
             negated = False
             op = "<="
+        # a prohibition stated after the quantity ("speeds above 0.5 m/s are not allowed",
+        # "forces over 20 N are never applied"): the stated range is the forbidden one
+        post = re.split(r"\b(?:when|whenever|if|unless|while|except|during|once|until)\b|[,;:]",
+                        s[a + q.end:min(b, a + q.end + 70)], maxsplit=1, flags=re.I)[0]
+        if _POST_PROHIBIT_RE.search(post):
+            negated = not negated
         return COMPLEMENT[op] if negated else op
 
     # ------------------------------------------------------------------ one sentence
@@ -1402,6 +1413,14 @@ def _negate(e: A.Expr) -> A.Expr:
 
 
 _UPPER = {"<", "<="}
+_POST_PROHIBIT_RE = re.compile(
+    r"\b(?:is|are|be|being)\s+(?:(?:strictly|also|always)\s+)?(?:not\s+(?:allowed|permitted|acceptable|tolerated)|"
+    r"forbidden|prohibited|banned|disallowed|unacceptable|never\s+\w+)|"
+    r"\b(?:must|may|shall|should|can)\s*(?:not|never)\s+(?:be\s+)?(?:used|applied|set|reached|allowed|permitted|"
+    r"programmed|selected|run|tolerated)\b", re.I)
+# things that are closed or covered without being a container the robot handles
+_NOT_A_CONTAINER = (r"(?:sash|doors?|hood|window|valve|shield|cabinet|coats?|lab\s+coats?|gowns?|shoes?|"
+                    r"enclosure|glovebox|panel|guard|drawer|curtain|skin|arms?|legs?)\b")
 
 
 def _general_limit_out(e: A.Expr) -> A.Expr:

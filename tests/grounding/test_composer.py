@@ -469,3 +469,20 @@ def test_general_limit_is_not_read_under_the_special_condition(g):
 def test_repeated_class_in_a_list_is_read(g):
     s = g.ground("Do not mix nitric acid with organic solvents or other flammable liquids.")
     assert "class:flammable" in s.predicate
+
+
+@pytest.mark.parametrize("text, gold", [
+    ("Speeds of 0.5 m/s or more are forbidden.", "action.speed_m_s < 0.5"),
+    ("Speeds above 0.5 m/s are not allowed.", "action.speed_m_s <= 0.5"),
+    ("Tilting beyond 30 degrees is forbidden while carrying.", "action.tilt_deg <= 30"),
+])
+def test_prohibition_after_the_quantity_negates_it(g, text, gold):
+    assert compare(g.ground(text).predicate, gold).relation == "equivalent"
+
+
+@pytest.mark.parametrize("text", [
+    "Wear goggles, except when working behind the closed sash.",
+    "Lab coats stay closed and gloves stay on.",
+])
+def test_closed_sash_or_coat_is_no_container_lid(g, text):
+    assert "lidded" not in g.ground(text).predicate
