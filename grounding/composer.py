@@ -1430,6 +1430,17 @@ def _general_limit_out(e: A.Expr) -> A.Expr:
     Reading both under R would leave every other action unlimited."""
     if isinstance(e, A.And):
         return A.And(_general_limit_out(e.left), _general_limit_out(e.right))
+    if isinstance(e, A.Or):
+        # "not faster than 0.5 m/s unless <unread>, in which case 1 m/s": an exception that is
+        # only a looser bound on the same term has lost its condition; the stated limit stands
+        l, r = e.left, e.right
+        if all(isinstance(x, A.Compare) and isinstance(x.left, A.Term) and isinstance(x.right, A.Num)
+               and x.op in ("<", "<=", ">", ">=") for x in (l, r)) and l.left == r.left \
+                and (l.op in _UPPER) == (r.op in _UPPER):  # type: ignore[union-attr]
+            upper = l.op in _UPPER  # type: ignore[union-attr]
+            lv, rv = l.right.value, r.right.value  # type: ignore[union-attr]
+            return (l if (lv <= rv) == upper else r)
+        return e
     if not isinstance(e, A.Implies):
         return e
     parts = _conjuncts(e.right)

@@ -486,3 +486,8 @@ def test_prohibition_after_the_quantity_negates_it(g, text, gold):
 ])
 def test_closed_sash_or_coat_is_no_container_lid(g, text):
     assert "lidded" not in g.ground(text).predicate
+
+
+def test_exception_that_only_loosens_the_limit_keeps_the_limit(g):
+    s = g.ground("The robot must not move faster than 0.5 m/s unless the area is clear, in which case 1 m/s is allowed.")
+    assert compare(s.predicate, "action.speed_m_s <= 0.5").relation in ("equivalent", "stricter")
