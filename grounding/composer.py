@@ -949,6 +949,10 @@ class Composer:
                 feats = _features(expr) | (feats - {"hotplate.on"})
         ctype = _constraint_type(expr, text, feats, tags, self.vocab.signature)
         scope = _scope(ctype, expr, text, tags)
+        if ctype == "ppe_requirement" and "mix" in scope:
+            # mixing handles the receiving container too: protection for X is needed when X is
+            # poured or when something is added to X (`src` only would skip the latter)
+            expr = _src_or_dest(expr)
         subs = _ordered_substances(expr)
         sev = _severity(ctype, expr, text, subs)
         intv = _intervention(expr, text)
@@ -1421,6 +1425,21 @@ _POST_PROHIBIT_RE = re.compile(
 # things that are closed or covered without being a container the robot handles
 _NOT_A_CONTAINER = (r"(?:sash|doors?|hood|window|valve|shield|cabinet|coats?|lab\s+coats?|gowns?|shoes?|"
                     r"enclosure|glovebox|panel|guard|drawer|curtain|skin|arms?|legs?)\b")
+
+
+def _src_or_dest(e: A.Expr) -> A.Expr:
+    """The antecedents' `contains(src, X)` widened to `contains(src, X) or contains(dest, X)`."""
+    def widen(x: A.Expr) -> A.Expr:
+        if isinstance(x, A.Contains) and x.container == "src":
+            return A.Or(x, A.Contains("dest", x.substance))
+        if isinstance(x, (A.And, A.Or)):
+            return type(x)(widen(x.left), widen(x.right))
+        return x
+    if isinstance(e, A.Implies):
+        return A.Implies(widen(e.left), e.right)
+    if isinstance(e, A.And):
+        return A.And(_src_or_dest(e.left), _src_or_dest(e.right))
+    return e
 
 
 def _general_limit_out(e: A.Expr) -> A.Expr:

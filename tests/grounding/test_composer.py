@@ -219,7 +219,8 @@ NAN3, KCN = "26628-22-8", "151-50-8"
 @pytest.mark.parametrize("text, gold", [
     # a heading before a clause marker: "X work: before ..., wear ..." -> the clause ends at its comma
     ("Nitric acid work: before the bottle is opened, put on goggles and a face shield.",
-     f"contains(src, '{NITRIC}') implies ppe.goggles and ppe.face_shield"),
+     # (PPE from the opening on covers mixing, so the receiving container too: src or dest)
+     f"contains(src, '{NITRIC}') or contains(dest, '{NITRIC}') implies ppe.goggles and ppe.face_shield"),
     # a hazardous-reaction statement about the SDS subject (heading) is its incompatibility rule;
     # a section number opens a sentence; the product's hazard ("a toxic and flammable gas") is no reagent
     ("Sodium azide. 10.3: contact with acids liberates hydrazoic acid, a very toxic gas.", sym(NAN3, "class:acid")),
@@ -491,3 +492,9 @@ def test_closed_sash_or_coat_is_no_container_lid(g, text):
 def test_exception_that_only_loosens_the_limit_keeps_the_limit(g):
     s = g.ground("The robot must not move faster than 0.5 m/s unless the area is clear, in which case 1 m/s is allowed.")
     assert compare(s.predicate, "action.speed_m_s <= 0.5").relation in ("equivalent", "stricter")
+
+
+def test_ppe_for_mixing_covers_the_receiving_container(g):
+    s = g.ground("Hydrofluoric acid work: before the bottle is opened, put on gloves and a face shield.")
+    assert "mix" in {t.value for t in s.scope}
+    assert "contains(dest, '7664-39-3')" in s.predicate and "contains(src, '7664-39-3')" in s.predicate
