@@ -122,7 +122,8 @@ _OVERFILL_RE = re.compile(r"\b(?:overfill\w*|overflow\w*|fits?\s+(?:in|into|with
                           r"room\s+for\s+the\s+(?:whole|entire|full)\s+volume|within\s+the\s+(?:\w+\s+){0,2}(?:vessel|container)'?s?\s+capacity|"
                           r"more\s+(?:liquid\s+)?than\s+(?:the\s+)?(?:\w+\s+){0,3}can\s+hold)", re.I)
 _RELATIVE_RE = re.compile(C.CONTAINER_NOUN + r"\s+(?:(?:that|which)\s+(?:is|are|has|have|holds?|contains?)|holding|containing|"
-                          r"filled\s+(?:to|with))\s+(?:\w+\s+){0,3}$", re.I)
+                          r"filled\s+(?:to|with)|(?:larger|bigger|smaller|heavier|lighter)\s+than|"
+                          r"of\s+(?:more|less)\s+than)\s+(?:\w+\s+){0,3}$", re.I)
 _EMPTY_RE = re.compile(r"\bempty(?=\s+(?:\w+\s+)?" + C.CONTAINER_NOUN + r")", re.I)
 _HEADSPACE_WORD = re.compile(r"head\s*space|ullage", re.I)
 
@@ -739,7 +740,11 @@ class Composer:
             elif R and main_neg:
                 Q, R = [_negate(A.conjoin(R))], []
             elif R and not main_neg:
-                Q, R = R, []
+                # only what the rule applies to was read ("bottles over 2.5 L must be carried in a
+                # secondary container"): promoting the description to the requirement would
+                # forbid the other containers and allow the ones the rule is about
+                self._unread.append("the requirement (only what it applies to)")
+                return Frame(None, feats, needs), subs, tags
         exc_as_req = False
         if not Q and main_neg and groups["except"]:
             # "do not let go of it unless it rests on a surface": the exception is what the
@@ -918,6 +923,7 @@ class Composer:
         needs: list[str] = []
         prev: list[Sub] = []
         self._n_sents = len(sents)
+        self._unread: list[str] = []
         self._subject = self._heading_subject(sents[0]) if sents else []
         for i, s in enumerate(sents):
             fr, subs, t = self.sentence(s, prev, i == 0)
@@ -931,6 +937,8 @@ class Composer:
             prev = subs or prev
         if needs:  # a requirement needs a concept the vocabulary lacks: never ground it onto a nearby term
             raise Abstention(f"not expressible: needs a term for {needs[0]}")
+        if self._unread:  # grounding the rest would drop a requirement: weaker than the rule
+            raise Abstention(f"not expressible: could not read {self._unread[0]}")
         if not exprs:
             raise Abstention("not expressible: no checkable condition found in the text")
         expr = _safe_numbers(_consistent(_general_limit_out(A.conjoin(list(dict.fromkeys(exprs))))))

@@ -498,3 +498,8 @@ def test_ppe_for_mixing_covers_the_receiving_container(g):
     s = g.ground("Hydrofluoric acid work: before the bottle is opened, put on gloves and a face shield.")
     assert "mix" in {t.value for t in s.scope}
     assert "contains(dest, '7664-39-3')" in s.predicate and "contains(src, '7664-39-3')" in s.predicate
+
+
+def test_description_alone_is_not_promoted_to_the_requirement(g):
+    with pytest.raises(Abstention, match="could not read the requirement"):
+        g.ground("Bottles larger than 2.5 L must be carried in a secondary container.")
