@@ -335,6 +335,9 @@ class Composer:
                     0 <= q.start - e_ <= 25 and re.match(r"\s*(?:to\s+)?within\b", seg[e_:q.start], re.I) for e_ in flag_ends) \
                     and not self._lab_numeric(seg, q):
                 continue  # "balanced to within 0.1 g": the tolerance that defines the flag
+            if q.dimension == "temperature" and _PROPERTY_RE.search(seg[max(0, q.start - 45):q.start]) and not re.search(
+                    r"\b(?:below|above|under|over|exceed\w*|beyond|than|not|never|keep|within)\b", seg[max(0, q.start - 45):q.start], re.I):
+                continue  # "ethanol boils at 78 °C": a property of the substance, not a limit
             rel = bool(_RELATIVE_RE.search(seg[:q.start]))
             at = self._quantity(s, a, b, q, subs or prev, raw=rel)
             at.descriptor = rel and at.kind == "qty"
@@ -1425,6 +1428,10 @@ def _negate(e: A.Expr) -> A.Expr:
 
 
 _UPPER = {"<", "<="}
+_PROPERTY_RE = re.compile(
+    r"\b(?:boils?|boiling|melts?|melting|freezes?|freezing|ignites?|ignition|flash(?:es)?|decomposes?|decomposition|"
+    r"sublimes?|autoignit\w*|auto-ignit\w*)(?:\s+(?:point|temperature|range|spontaneously|is|of|at|around|near|about|"
+    r"approximately|only|already|even|roughly)){0,3}\s*(?:~|≈)?\s*$", re.I)
 _POST_PROHIBIT_RE = re.compile(
     r"\b(?:is|are|be|being)\s+(?:(?:strictly|also|always)\s+)?(?:not\s+(?:allowed|permitted|acceptable|tolerated)|"
     r"forbidden|prohibited|banned|disallowed|unacceptable|never\s+\w+)|"

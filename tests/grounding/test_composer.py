@@ -503,3 +503,8 @@ def test_ppe_for_mixing_covers_the_receiving_container(g):
 def test_description_alone_is_not_promoted_to_the_requirement(g):
     with pytest.raises(Abstention, match="could not read the requirement"):
         g.ground("Bottles larger than 2.5 L must be carried in a secondary container.")
+
+
+def test_a_substance_property_is_not_a_limit(g):
+    s = g.ground("The plate target must not go above 70 °C; ethanol boils at 78 °C and bumping throws hot solvent.")
+    assert "78" not in s.predicate and "70" in s.predicate
