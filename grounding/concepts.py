@@ -112,7 +112,7 @@ NUMERIC: dict[str, list[tuple[str, str]]] = {
          "hotplate.setpoint_c"),
         (r"hot\s*plate|heating\s+plate|plate\s+surface|heating\s+surface|surface\s+temperature|heating\s+mantle|heater", "hotplate.temperature_c"),
         (r"(?:heat|warm|boil|reflux)\w*\b(?:(?!\b(?:into|onto)\b).){0,60}?(?:above|over|beyond|past|to|exceed|higher|more|hotter|in\s+excess)|"
-         r"heating\s+(?:target|temperature)|target\s+temperature|bath\s+temperature", "action.target_temperature_c"),
+         r"heating\s+(?:target|temperature)|target\s+temperature|bath\s+temperature|(?:plate|heater|mantle|bath)\s+target|target\s+(?:of|for)\s+the\s+(?:plate|heater|bath)", "action.target_temperature_c"),
         (r"(?:into|onto|to)\s+(?:a|an|the|any)?\s*(?:\w+\s+){0,2}" + CONTAINER_NOUN + r"\s+(?:that\s+is\s+|which\s+is\s+)?"
          r"(?:hotter|warmer|above|over|at)", "dest.temperature_c"),
         (r"(?:pour|transfer|decant|dispens|handl|add)\w*\s+(?:\w+\s+){0,3}(?:hotter|warmer|above|over)|"
