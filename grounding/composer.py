@@ -282,6 +282,12 @@ class Composer:
         out: list[Atom] = []
         lab_spans: list[tuple[int, int]] = []
         for t, (st, en) in self.vocab.match_term_spans(seg):
+            if t.decl.entity == "balance" and re.search(r"\b(?:centrifug\w*|rotor)\b", s, re.I):
+                # "the balance check" of a centrifuge rule is the rotor's load balance, not the
+                # weighing balance
+                lab_spans.append((st, en))
+                out.append(Atom("flag", a + st, A.Term("centrifuge.balanced"), False, term="centrifuge.balanced"))
+                continue
             lab_spans.append((st, en))
             if t.decl.kind.value == "number" and not find_quantities(seg) and \
                     re.search(r"\b(?:clear|clearance|away|apart|distance|gap)\b", seg, re.I):
@@ -309,6 +315,14 @@ class Composer:
                     or re.search(_NOT_A_CONTAINER + r"s?\s+(?:(?:is|are|must|should|be|been|stays?|remains?|kept|"
                                  r"fully|always)\s+){0,3}$", seg[:st], re.I)):
                 continue  # "behind the closed sash", "lab coats stay closed": not a container's lid
+            if f.container and f.term == "lidded" and re.search(r"\bcentrifug\w*", s, re.I) \
+                    and re.search(r"\blids?\b", seg[max(0, st - 30):en + 5], re.I):
+                # "the lid (sensor) reads closed" in a centrifuge rule: the centrifuge's lid
+                negl = _local_negator(seg, st)
+                e = A.Term("centrifuge.lid_closed")
+                flag_ends.append(en)
+                out.append(Atom("flag", a + st, e if f.positive != negl else A.Not(e), False, term="centrifuge.lid_closed"))
+                continue
             after = seg[en:en + 40]
             descriptor = f.container and bool(re.match(r"\s*(?:\w+\s+){0,2}" + C.CONTAINER_NOUN, after, re.I)) \
                 and not re.match(r"(?:cap|close|seal|label|stopper|remove|lid)\b", seg[st:en], re.I) \

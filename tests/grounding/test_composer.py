@@ -508,3 +508,8 @@ def test_description_alone_is_not_promoted_to_the_requirement(g):
 def test_a_substance_property_is_not_a_limit(g):
     s = g.ground("The plate target must not go above 70 °C; ethanol boils at 78 °C and bumping throws hot solvent.")
     assert "78" not in s.predicate and "70" in s.predicate
+
+
+def test_centrifuge_lid_and_balance_check_read_the_centrifuge(g):
+    s = g.ground("Before the centrifuge is started, the lid has to be closed and the rotor balanced.")
+    assert compare(s.predicate, "centrifuge.lid_closed and centrifuge.balanced").relation == "equivalent"
