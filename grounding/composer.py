@@ -1225,7 +1225,10 @@ def _class_is_not_substance(s: str, start: int, end: int) -> bool:
 
 
 def _has_compare(s: str, a: int, b: int, q: Quantity) -> bool:
+    """A comparison stated with the number, a range ("between 0.4 and 0.6 m/s") included."""
     pos = a + q.start
+    if re.search(r"\b(?:between|from)\s+\S+\s*(?:\S+\s+)?(?:and|to|-|–)\s*$|\b(?:between|from)\s*$", s[max(a, pos - 30):pos], re.I):
+        return True
     return bool(list(_COMPARE_RE.finditer(s[max(a, pos - 48):pos]))) or bool(
         _COMPARE_RE.search(s[a + q.end:min(b, a + q.end + 14)]))
 

@@ -97,7 +97,7 @@ _FRACTION_RE = re.compile(
     r"(?<![\w-])(?P<num>(?:a|an|one|two|three|four|five|six|seven|eight|nine)[\s-]+)?"
     r"(?P<frac>half|thirds?|quarters?|fourths?|fifths?|tenths?)(?![\w-])", re.IGNORECASE)
 _OF_UNIT_RE = re.compile(rf"\s+(?:of\s+)?(?:a|an|one)\s+(?:{_UNIT_ALT})(?![\w²³^])", re.IGNORECASE)
-_HEADSPACE_RE = re.compile(r"^\s*(?:of\s+)?(?:free\s+|empty\s+|vapou?r\s+)?(?:head\s*space|ullage|"
+_HEADSPACE_RE = re.compile(r"^\s*(?:of\s+)?(?:free\s+|empty\s+|vapou?r\s+)?(?:head\s*space|ullage|empty\b|"
                            r"(?:free|empty)\s+(?:space|volume))", re.IGNORECASE)
 
 

@@ -513,3 +513,14 @@ def test_a_substance_property_is_not_a_limit(g):
 def test_centrifuge_lid_and_balance_check_read_the_centrifuge(g):
     s = g.ground("Before the centrifuge is started, the lid has to be closed and the rotor balanced.")
     assert compare(s.predicate, "centrifuge.lid_closed and centrifuge.balanced").relation == "equivalent"
+
+
+def test_range_keeps_its_upper_bound_for_a_lower_bounded_term(g):
+    s = g.ground("Keep the face velocity between 0.4 and 0.6 m/s.")
+    gold = "fume_hood.face_velocity_m_s >= 0.4 and fume_hood.face_velocity_m_s <= 0.6"
+    assert compare(s.predicate, gold).relation == "equivalent"
+
+
+def test_percent_empty_is_headspace(g):
+    s = g.ground("Beakers must be at least 20 % empty before adding reagent.")
+    assert compare(s.predicate, "dest.fill_fraction <= 0.8").relation == "equivalent"
