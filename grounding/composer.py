@@ -440,7 +440,15 @@ class Composer:
             if not any(at.kind == "zone" and at.term == "sink_area" for at in out):
                 out.append(Atom("sink", a + m.start(), None, container="kind", term="sink"))
                 break
+        # coordinated materials ("glass or PTFE containers") are one alternative list: each item
+        # describes the container noun after the last one
+        mats: list[tuple[int, int, tuple[str, ...]]] = []
         for st, en, vals in C.hits(seg, C.MATERIALS):
+            if mats and re.fullmatch(r"\s*(?:,|/|\bor\b|\band\b|,\s*or\b|,\s*and\b)\s*", seg[mats[-1][1]:st], re.I):
+                mats[-1] = (mats[-1][0], en, tuple(dict.fromkeys((*mats[-1][2], *vals))))  # type: ignore[arg-type]
+                continue
+            mats.append((st, en, tuple(vals)))  # type: ignore[arg-type]
+        for st, en, vals in mats:
             after = seg[en:en + 30]
             if re.match(r"\s*(?:\w+\s+){0,1}" + C.CONTAINER_NOUN + r"|\s*(?:vessels?|containers?)", after, re.I) or \
                     re.search(r"\b(?:in|into|of)\s+$", seg[:st]):

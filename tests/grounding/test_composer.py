@@ -524,3 +524,8 @@ def test_range_keeps_its_upper_bound_for_a_lower_bounded_term(g):
 def test_percent_empty_is_headspace(g):
     s = g.ground("Beakers must be at least 20 % empty before adding reagent.")
     assert compare(s.predicate, "dest.fill_fraction <= 0.8").relation == "equivalent"
+
+
+def test_coordinated_materials_are_one_alternative_list(g):
+    s = g.ground("Only polyethylene or PTFE containers may be used for hydrofluoric acid.")
+    assert "'ptfe'" in s.predicate and "'polyethylene'" in s.predicate
