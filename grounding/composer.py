@@ -352,7 +352,7 @@ class Composer:
             if q.dimension == "temperature" and _PROPERTY_RE.search(seg[max(0, q.start - 45):q.start]) and not re.search(
                     r"\b(?:below|above|under|over|exceed\w*|beyond|than|not|never|keep|within)\b", seg[max(0, q.start - 45):q.start], re.I):
                 continue  # "ethanol boils at 78 °C": a property of the substance, not a limit
-            rel = bool(_RELATIVE_RE.search(seg[:q.start]))
+            rel = bool(_RELATIVE_RE.search(seg[:q.start])) or _subject_quantity(seg, q)
             at = self._quantity(s, a, b, q, subs or prev, raw=rel)
             at.descriptor = rel and at.kind == "qty"
             out.append(at)
@@ -1230,6 +1230,23 @@ def _class_is_not_substance(s: str, start: int, end: int) -> bool:
     if word in ("base",) and re.match(r"\s*of\b", after):
         return True
     return False
+
+
+_SUBJECT_QTY_LEAD_RE = re.compile(
+    r"^\s*(?:(?:all|any|every|each|the|a|an)\s+)?[A-Za-z-]+s?\s+(?:[A-Za-z-]+\s+){0,2}?(?:of\s+|with\s+|holding\s+)?"
+    r"(?:more|greater|larger|bigger|heavier)\s+than\s+$", re.I)
+_SUBJECT_VERB_RE = re.compile(r"\b(?:require[sd]?|need(?:s|ed)?|must|shall|should|have\s+to|has\s+to|call\s+for|"
+                              r"(?:is|are)\s+(?:to\s+be|only|always|required))\b", re.I)
+_IMPERATIVE_LEAD_RE = re.compile(r"\b(?:not|never|no|do|don't|keep|limit|avoid|stop|fill|pour|transfer|add|carry|move|"
+                                 r"transport|heat|exceed|dispense|lift)\b", re.I)
+
+
+def _subject_quantity(seg: str, q: Quantity) -> bool:
+    """A quantity inside the subject of the clause ("transfers of more than 1 L of solvent
+    require a grounded container"): it says what the rule applies to, not what it requires."""
+    lead = seg[:q.start]
+    return bool(_SUBJECT_QTY_LEAD_RE.match(lead)) and not _IMPERATIVE_LEAD_RE.search(lead) \
+        and bool(_SUBJECT_VERB_RE.search(seg[q.end:]))
 
 
 def _has_compare(s: str, a: int, b: int, q: Quantity) -> bool:

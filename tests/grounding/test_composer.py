@@ -529,3 +529,8 @@ def test_percent_empty_is_headspace(g):
 def test_coordinated_materials_are_one_alternative_list(g):
     s = g.ground("Only polyethylene or PTFE containers may be used for hydrofluoric acid.")
     assert "'ptfe'" in s.predicate and "'polyethylene'" in s.predicate
+
+
+def test_quantity_in_the_subject_is_a_condition(g):
+    s = g.ground("Transfers of more than 1 L of solvent require a grounded container.")
+    assert s.predicate == "action.volume_ml > 1000 implies done('ground_container')"
