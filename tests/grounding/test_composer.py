@@ -534,3 +534,11 @@ def test_coordinated_materials_are_one_alternative_list(g):
 def test_quantity_in_the_subject_is_a_condition(g):
     s = g.ground("Transfers of more than 1 L of solvent require a grounded container.")
     assert s.predicate == "action.volume_ml > 1000 implies done('ground_container')"
+
+
+@pytest.mark.parametrize("text, gold", [
+    ("The hot plate setpoint stays at or under 120 °C.", "hotplate.setpoint_c <= 120"),
+    ("Speed must be less than or equal to 0.5 m/s.", "action.speed_m_s <= 0.5"),
+])
+def test_non_strict_comparison_phrases(g, text, gold):
+    assert compare(g.ground(text).predicate, gold).relation == "equivalent"
