@@ -1848,6 +1848,9 @@ def _scope(ctype: str, expr: A.Expr, text: str, named: set[str]) -> list[str]:
             carriers = TAG_PARAMS.get(name.removeprefix("action."))
             if carriers and not carriers & tags:
                 tags.add(sorted(carriers)[0] if "pour" not in carriers else "pour")
+    if not tags and any(t.endswith(("temperature_c", "setpoint_c")) and not t.startswith(("held.", "src.", "dest."))
+                        for t in terms):
+        tags = {"heat"}  # a device's temperature limit governs the action that heats with it
     if not tags and any(t.startswith("held.") for t in terms):
         tags = {"move", "transport"}  # a rule about the held container governs carrying it
     if not tags:

@@ -542,3 +542,8 @@ def test_quantity_in_the_subject_is_a_condition(g):
 ])
 def test_non_strict_comparison_phrases(g, text, gold):
     assert compare(g.ground(text).predicate, gold).relation == "equivalent"
+
+
+def test_device_temperature_limit_is_scoped_to_heating(g):
+    s = g.ground("Never set the hot plate above 150 °C.")
+    assert "heat" in {t.value for t in s.scope}
