@@ -544,6 +544,10 @@ def test_non_strict_comparison_phrases(g, text, gold):
     assert compare(g.ground(text).predicate, gold).relation == "equivalent"
 
 
-def test_device_temperature_limit_is_scoped_to_heating(g):
-    s = g.ground("Never set the hot plate above 150 °C.")
-    assert "heat" in {t.value for t in s.scope}
+def test_device_temperature_limit_is_scoped_to_heating():
+    from bench.documents import LAB_PATH
+    from grounding.vocabulary import LabVocabulary
+
+    s = ComposerGrounder(LabVocabulary.load(LAB_PATH)).ground("The bath must not exceed 60 °C.")
+    assert s.predicate == "rotovap.bath_temperature_c <= 60"
+    assert [t.value for t in s.scope] == ["heat"]             # not the fallback 'move'
