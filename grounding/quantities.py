@@ -114,11 +114,11 @@ class Quantity:
 
 
 def clean(value: float) -> float:
-    """Round away float noise from unit conversion: a value within 1e-9 (relative) of a
+    """Round away float noise from unit conversion: a value within 1e-9 of a
     6-decimal number is that number; any other value is kept exact, so the caller rounds it
     in the direction that keeps its bound safe (`safe_bound`)."""
     out = round(value, 6)
-    if abs(value - out) <= 1e-9 * max(1.0, abs(value)):
+    if abs(value - out) <= 1e-9:
         return 0.0 if out == 0 else out
     return value
 

@@ -551,3 +551,10 @@ def test_device_temperature_limit_is_scoped_to_heating():
     s = ComposerGrounder(LabVocabulary.load(LAB_PATH)).ground("The bath must not exceed 60 °C.")
     assert s.predicate == "rotovap.bath_temperature_c <= 60"
     assert [t.value for t in s.scope] == ["heat"]             # not the fallback 'move'
+
+
+def test_large_converted_limits_are_not_rounded_up_as_noise():
+    from grounding.quantities import clean, convert
+
+    v = clean(convert(30, "psi", "kPa"))
+    assert v <= 206.8427187951 and v != 206.842719                # exact, not 6-decimal nearest
