@@ -955,6 +955,11 @@ class Composer:
         self._subject = self._heading_subject(sents[0]) if sents else []
         for i, s in enumerate(sents):
             fr, subs, t = self.sentence(s, prev, i == 0)
+            if _HOOD_SUBJECT_RE.match(s) and _ELIDED_ON_RE.search(s) and fr.expr is not None \
+                    and not isinstance(fr.expr, A.BoolLit) and "fume_hood.on" not in _features(fr.expr):
+                # "Fume hoods are used with the sash below 18 in and are kept running ...": the
+                # second predicate's elided subject is the hood
+                fr = Frame(A.And(fr.expr, A.Term("fume_hood.on")), fr.features | {"fume_hood.on"}, fr.needs)
             needs += fr.needs
             if fr.expr is not None and not isinstance(fr.expr, A.BoolLit):
                 exprs.append(fr.expr)
@@ -1473,6 +1478,9 @@ def _negate(e: A.Expr) -> A.Expr:
 
 
 _UPPER = {"<", "<="}
+_HOOD_SUBJECT_RE = re.compile(r"^\s*(?:the\s+|all\s+|every\s+|each\s+)?(?:chemical\s+)?(?:fume\s+)?hoods?\b", re.I)
+_ELIDED_ON_RE = re.compile(r"\b(?:and|but)\s+(?:is|are|must\s+be|should\s+be|shall\s+be)\s+(?:always\s+)?(?:kept|left)?\s*"
+                           r"(?:on|running|operating|switched\s+on)\b", re.I)
 _PROPERTY_RE = re.compile(
     r"\b(?:boils?|boiling|melts?|melting|freezes?|freezing|ignites?|ignition|flash(?:es)?|decomposes?|decomposition|"
     r"sublimes?|autoignit\w*|auto-ignit\w*)(?:\s+(?:point|temperature|range|spontaneously|is|of|at|around|near|about|"

@@ -558,3 +558,8 @@ def test_large_converted_limits_are_not_rounded_up_as_noise():
 
     v = clean(convert(30, "psi", "kPa"))
     assert v <= 206.8427187951 and v != 206.842719                # exact, not 6-decimal nearest
+
+
+def test_elided_hood_subject_keeps_the_running_conjunct(g):
+    s = g.ground("Hoods are used with the sash below 40 cm and are kept running during transfers.")
+    assert "fume_hood.on" in s.predicate and "fume_hood.sash_height_m" in s.predicate
