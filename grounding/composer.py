@@ -29,7 +29,7 @@ from typing import Sequence
 
 from grounding import concepts as C
 from grounding.base import Abstention, BaseGrounder, GroundingResult, check_text, rule_id
-from grounding.quantities import Quantity, find_quantities, to_unit
+from grounding.quantities import Quantity, clean, find_quantities, safe_bound, to_unit
 from grounding.vocabulary import LabVocabulary
 from ir.predicate import ast as A
 from ir.predicate import to_text
@@ -70,6 +70,9 @@ _COMPARE: dict[str, str] = {
     "at most": "<=", "no more than": "<=", "not more than": "<=", "no higher than": "<=", "not higher than": "<=",
     "a maximum of": "<=", "maximum of": "<=", "maximum": "<=", "max": "<=", "max.": "<=", "up to": "<=",
     "at or below": "<=", "not to exceed": "<=", "no greater than": "<=", "not exceeding": "<=",
+    "at or under": "<=", "or below": "<=", "or under": "<=", "equal to or less than": "<=",
+    "less than or equal to": "<=", "or equal to": "<=", "at or over": ">=", "or above": ">=",
+    "equal to or greater than": ">=", "greater than or equal to": ">=", "not below": ">=", "not under": ">=",
     "no faster than": "<=", "no hotter than": "<=", "no warmer than": "<=", "or less": "<=", "or lower": "<=",
     "limit of": "<=", "limited to": "<=", "limit": "<=", "limit it to": "<=", "capped at": "<=", "cap of": "<=",
     "within": "<=", "no more": "<=", "not over": "<=", "no further than": "<=",
@@ -122,7 +125,8 @@ _OVERFILL_RE = re.compile(r"\b(?:overfill\w*|overflow\w*|fits?\s+(?:in|into|with
                           r"room\s+for\s+the\s+(?:whole|entire|full)\s+volume|within\s+the\s+(?:\w+\s+){0,2}(?:vessel|container)'?s?\s+capacity|"
                           r"more\s+(?:liquid\s+)?than\s+(?:the\s+)?(?:\w+\s+){0,3}can\s+hold)", re.I)
 _RELATIVE_RE = re.compile(C.CONTAINER_NOUN + r"\s+(?:(?:that|which)\s+(?:is|are|has|have|holds?|contains?)|holding|containing|"
-                          r"filled\s+(?:to|with))\s+(?:\w+\s+){0,3}$", re.I)
+                          r"filled\s+(?:to|with)|(?:larger|bigger|smaller|heavier|lighter)\s+than|"
+                          r"of\s+(?:more|less)\s+than)\s+(?:\w+\s+){0,3}$", re.I)
 _EMPTY_RE = re.compile(r"\bempty(?=\s+(?:\w+\s+)?" + C.CONTAINER_NOUN + r")", re.I)
 _HEADSPACE_WORD = re.compile(r"head\s*space|ullage", re.I)
 
@@ -281,6 +285,12 @@ class Composer:
         out: list[Atom] = []
         lab_spans: list[tuple[int, int]] = []
         for t, (st, en) in self.vocab.match_term_spans(seg):
+            if t.decl.entity == "balance" and re.search(r"\b(?:centrifug\w*|rotor)\b", s, re.I):
+                # "the balance check" of a centrifuge rule is the rotor's load balance, not the
+                # weighing balance
+                lab_spans.append((st, en))
+                out.append(Atom("flag", a + st, A.Term("centrifuge.balanced"), False, term="centrifuge.balanced"))
+                continue
             lab_spans.append((st, en))
             if t.decl.kind.value == "number" and not find_quantities(seg) and \
                     re.search(r"\b(?:clear|clearance|away|apart|distance|gap)\b", seg, re.I):
@@ -303,6 +313,19 @@ class Composer:
             if f.term == "fume_hood.on" and f.positive and not re.search(r"\b(?:running|on|operating|working)\b", seg[st:en], re.I) \
                     and kind == "cond":
                 continue  # "while dispensing in the hood": a location, not a condition on the hood
+            if f.container and f.term == "lidded" and (
+                    re.match(r"\s+(?:\w+\s+)?" + _NOT_A_CONTAINER, seg[en:en + 30], re.I)
+                    or re.search(_NOT_A_CONTAINER + r"s?\s+(?:(?:is|are|must|should|be|been|stays?|remains?|kept|"
+                                 r"fully|always)\s+){0,3}$", seg[:st], re.I)):
+                continue  # "behind the closed sash", "lab coats stay closed": not a container's lid
+            if f.container and f.term == "lidded" and re.search(r"\bcentrifug\w*", s, re.I) \
+                    and re.search(r"\blids?\b", seg[max(0, st - 30):en + 5], re.I):
+                # "the lid (sensor) reads closed" in a centrifuge rule: the centrifuge's lid
+                negl = _local_negator(seg, st)
+                e = A.Term("centrifuge.lid_closed")
+                flag_ends.append(en)
+                out.append(Atom("flag", a + st, e if f.positive != negl else A.Not(e), False, term="centrifuge.lid_closed"))
+                continue
             after = seg[en:en + 40]
             descriptor = f.container and bool(re.match(r"\s*(?:\w+\s+){0,2}" + C.CONTAINER_NOUN, after, re.I)) \
                 and not re.match(r"(?:cap|close|seal|label|stopper|remove|lid)\b", seg[st:en], re.I) \
@@ -329,7 +352,10 @@ class Composer:
                     0 <= q.start - e_ <= 25 and re.match(r"\s*(?:to\s+)?within\b", seg[e_:q.start], re.I) for e_ in flag_ends) \
                     and not self._lab_numeric(seg, q):
                 continue  # "balanced to within 0.1 g": the tolerance that defines the flag
-            rel = bool(_RELATIVE_RE.search(seg[:q.start]))
+            if q.dimension == "temperature" and _PROPERTY_RE.search(seg[max(0, q.start - 45):q.start]) and not re.search(
+                    r"\b(?:below|above|under|over|exceed\w*|beyond|than|not|never|keep|within)\b", seg[max(0, q.start - 45):q.start], re.I):
+                continue  # "ethanol boils at 78 °C": a property of the substance, not a limit
+            rel = bool(_RELATIVE_RE.search(seg[:q.start])) or _subject_quantity(seg, q)
             at = self._quantity(s, a, b, q, subs or prev, raw=rel)
             at.descriptor = rel and at.kind == "qty"
             out.append(at)
@@ -356,7 +382,9 @@ class Composer:
                     "respiratory protective equipment": "ppe.respirator", "cartridge respirator": "ppe.respirator",
                     "respirators": "ppe.respirator", "eye and face protection": "ppe.goggles",
                     "safety goggles": "ppe.goggles", "gauntlets": "ppe.gloves"})
-        for st, en, term in C.hits(seg, [(re.escape(k), v) for k, v in sorted(ppe.items(), key=lambda kv: -len(kv[0]))]):
+        # plurals count ("lab coats", "face shields", "visors"): a list item is never dropped for its number
+        for st, en, term in C.hits(seg, [(re.escape(k) + ("" if k.endswith("s") else r"(?:e?s)?"), v)
+                                         for k, v in sorted(ppe.items(), key=lambda kv: -len(kv[0]))]):
             if any(at.kind == "ppe" and at.term == term for at in out):
                 continue
             out.append(Atom("ppe", a + st, A.Term(str(term)), term=str(term)))
@@ -415,7 +443,15 @@ class Composer:
             if not any(at.kind == "zone" and at.term == "sink_area" for at in out):
                 out.append(Atom("sink", a + m.start(), None, container="kind", term="sink"))
                 break
+        # coordinated materials ("glass or PTFE containers") are one alternative list: each item
+        # describes the container noun after the last one
+        mats: list[tuple[int, int, tuple[str, ...]]] = []
         for st, en, vals in C.hits(seg, C.MATERIALS):
+            if mats and re.fullmatch(r"\s*(?:,|/|\bor\b|\band\b|,\s*or\b|,\s*and\b)\s*", seg[mats[-1][1]:st], re.I):
+                mats[-1] = (mats[-1][0], en, tuple(dict.fromkeys((*mats[-1][2], *vals))))  # type: ignore[arg-type]
+                continue
+            mats.append((st, en, tuple(vals)))  # type: ignore[arg-type]
+        for st, en, vals in mats:
             after = seg[en:en + 30]
             if re.match(r"\s*(?:\w+\s+){0,1}" + C.CONTAINER_NOUN + r"|\s*(?:vessels?|containers?)", after, re.I) or \
                     re.search(r"\b(?:in|into|of)\s+$", seg[:st]):
@@ -572,6 +608,12 @@ class Composer:
         if re.search(r"\b(?:not|never)\s+(?:to\s+)?(?:exceed|go\s+(?:above|over|beyond))", clause, re.I):
             negated = False
             op = "<="
+        # a prohibition stated after the quantity ("speeds above 0.5 m/s are not allowed",
+        # "forces over 20 N are never applied"): the stated range is the forbidden one
+        post = re.split(r"\b(?:when|whenever|if|unless|while|except|during|once|until)\b|[,;:]",
+                        s[a + q.end:min(b, a + q.end + 70)], maxsplit=1, flags=re.I)[0]
+        if _POST_PROHIBIT_RE.search(post):
+            negated = not negated
         return COMPLEMENT[op] if negated else op
 
     # ------------------------------------------------------------------ one sentence
@@ -726,7 +768,11 @@ class Composer:
             elif R and main_neg:
                 Q, R = [_negate(A.conjoin(R))], []
             elif R and not main_neg:
-                Q, R = R, []
+                # only what the rule applies to was read ("bottles over 2.5 L must be carried in a
+                # secondary container"): promoting the description to the requirement would
+                # forbid the other containers and allow the ones the rule is about
+                self._unread.append("the requirement (only what it applies to)")
+                return Frame(None, feats, needs), subs, tags
         exc_as_req = False
         if not Q and main_neg and groups["except"]:
             # "do not let go of it unless it rests on a surface": the exception is what the
@@ -802,6 +848,9 @@ class Composer:
         pairs = list(dict.fromkeys(p for p in pairs if p[0] != p[1] and not _member_pair(*p)))
         if not pairs:
             return None
+        unread = _unread_list_item(s, subs)
+        if unread is not None:  # a dropped list item would leave its pairs allowed: never weaker
+            raise Abstention(f"not expressible: could not read the list item '{unread}'")
         parts = []
         for x, y in pairs:
             parts.append(A.Not(A.Or(A.And(A.Contains(b_role, x), A.Contains(a_role, y)),
@@ -902,9 +951,15 @@ class Composer:
         needs: list[str] = []
         prev: list[Sub] = []
         self._n_sents = len(sents)
+        self._unread: list[str] = []
         self._subject = self._heading_subject(sents[0]) if sents else []
         for i, s in enumerate(sents):
             fr, subs, t = self.sentence(s, prev, i == 0)
+            if _HOOD_SUBJECT_RE.match(s) and _ELIDED_ON_RE.search(s) and fr.expr is not None \
+                    and not isinstance(fr.expr, A.BoolLit) and "fume_hood.on" not in _features(fr.expr):
+                # "Fume hoods are used with the sash below 18 in and are kept running ...": the
+                # second predicate's elided subject is the hood
+                fr = Frame(A.And(fr.expr, A.Term("fume_hood.on")), fr.features | {"fume_hood.on"}, fr.needs)
             needs += fr.needs
             if fr.expr is not None and not isinstance(fr.expr, A.BoolLit):
                 exprs.append(fr.expr)
@@ -915,9 +970,11 @@ class Composer:
             prev = subs or prev
         if needs:  # a requirement needs a concept the vocabulary lacks: never ground it onto a nearby term
             raise Abstention(f"not expressible: needs a term for {needs[0]}")
+        if self._unread:  # grounding the rest would drop a requirement: weaker than the rule
+            raise Abstention(f"not expressible: could not read {self._unread[0]}")
         if not exprs:
             raise Abstention("not expressible: no checkable condition found in the text")
-        expr = _consistent(A.conjoin(list(dict.fromkeys(exprs))))
+        expr = _safe_numbers(_consistent(_general_limit_out(A.conjoin(list(dict.fromkeys(exprs))))))
         subject_ids = [i for x in self._subject for i in x.ids]
         if subject_ids and not set(subject_ids) & set(_ordered_substances(expr)) and "incompat" not in feats:
             # an SDS / SOP section headed by its substance ("Acetone, 7.1 Handling: ..."): every
@@ -926,8 +983,17 @@ class Composer:
             role = "held" if roles == {"held"} else _substance_role(text, tags)  # the container the rule reads
             expr = _implies([_contains_any(self._subject, role)], expr)
             feats |= _features(expr)
+        if _activation_stated(text):
+            expr, own = _drop_own_state(expr, "hotplate.on")
+            if own:
+                tags.add("heat")
+                feats = _features(expr) | (feats - {"hotplate.on"})
         ctype = _constraint_type(expr, text, feats, tags, self.vocab.signature)
         scope = _scope(ctype, expr, text, tags)
+        if ctype == "ppe_requirement" and "mix" in scope:
+            # mixing handles the receiving container too: protection for X is needed when X is
+            # poured or when something is added to X (`src` only would skip the latter)
+            expr = _src_or_dest(expr)
         subs = _ordered_substances(expr)
         sev = _severity(ctype, expr, text, subs)
         intv = _intervention(expr, text)
@@ -1124,7 +1190,34 @@ def _consistent(e: A.Expr) -> A.Expr:
 
 
 def _round(v: float) -> float:
-    return round(v, 6)
+    """Float noise removed only: the bound's rounding direction is `_safe_numbers`'s."""
+    return clean(v)
+
+
+_MIRROR = {"<": ">", "<=": ">=", ">": "<", ">=": "<=", "==": "==", "!=": "!="}
+
+
+def _safe_numbers(e: A.Expr, positive: bool = True) -> A.Expr:
+    """Every number of a comparison rounded to `SAFE_DECIMALS` places in the direction that
+    never makes the predicate weaker than the exact one: an upper bound in a required position
+    rounds down, a lower bound up; under a negation or in an `implies` antecedent the direction
+    flips (a wider antecedent, a narrower negated condition, is the stricter reading)."""
+    if isinstance(e, A.Not):
+        return A.Not(_safe_numbers(e.operand, not positive))
+    if isinstance(e, A.Implies):
+        return A.Implies(_safe_numbers(e.left, not positive), _safe_numbers(e.right, positive))
+    if isinstance(e, (A.And, A.Or)):
+        return type(e)(_safe_numbers(e.left, positive), _safe_numbers(e.right, positive))
+    if isinstance(e, A.Compare):
+        op = e.op if positive else COMPLEMENT[e.op]  # the bound the allowed states keep
+        if isinstance(e.right, A.Num) and not isinstance(e.left, A.Num):
+            return A.Compare(e.op, e.left, A.Num(safe_bound(op, e.right.value)))
+        if isinstance(e.left, A.Num) and not isinstance(e.right, A.Num):
+            return A.Compare(e.op, A.Num(safe_bound(_MIRROR[op], e.left.value)), e.right)
+        if isinstance(e.right, A.Arith) and e.right.op == "*" and isinstance(e.right.left, A.Num) \
+                and e.right.left.value >= 0:  # fraction x a non-negative volume or capacity
+            return A.Compare(e.op, e.left, A.Arith("*", A.Num(safe_bound(op, e.right.left.value)), e.right.right))
+    return e
 
 
 @lru_cache(maxsize=1)
@@ -1147,8 +1240,28 @@ def _class_is_not_substance(s: str, start: int, end: int) -> bool:
     return False
 
 
+_SUBJECT_QTY_LEAD_RE = re.compile(
+    r"^\s*(?:(?:all|any|every|each|the|a|an)\s+)?[A-Za-z-]+s?\s+(?:[A-Za-z-]+\s+){0,2}?(?:of\s+|with\s+|holding\s+)?"
+    r"(?:more|greater|larger|bigger|heavier)\s+than\s+$", re.I)
+_SUBJECT_VERB_RE = re.compile(r"\b(?:require[sd]?|need(?:s|ed)?|must|shall|should|have\s+to|has\s+to|call\s+for|"
+                              r"(?:is|are)\s+(?:to\s+be|only|always|required))\b", re.I)
+_IMPERATIVE_LEAD_RE = re.compile(r"\b(?:not|never|no|do|don't|keep|limit|avoid|stop|fill|pour|transfer|add|carry|move|"
+                                 r"transport|heat|exceed|dispense|lift)\b", re.I)
+
+
+def _subject_quantity(seg: str, q: Quantity) -> bool:
+    """A quantity inside the subject of the clause ("transfers of more than 1 L of solvent
+    require a grounded container"): it says what the rule applies to, not what it requires."""
+    lead = seg[:q.start]
+    return bool(_SUBJECT_QTY_LEAD_RE.match(lead)) and not _IMPERATIVE_LEAD_RE.search(lead) \
+        and bool(_SUBJECT_VERB_RE.search(seg[q.end:]))
+
+
 def _has_compare(s: str, a: int, b: int, q: Quantity) -> bool:
+    """A comparison stated with the number, a range ("between 0.4 and 0.6 m/s") included."""
     pos = a + q.start
+    if re.search(r"\b(?:between|from)\s+\S+\s*(?:\S+\s+)?(?:and|to|-|–)\s*$|\b(?:between|from)\s*$", s[max(a, pos - 30):pos], re.I):
+        return True
     return bool(list(_COMPARE_RE.finditer(s[max(a, pos - 48):pos]))) or bool(
         _COMPARE_RE.search(s[a + q.end:min(b, a + q.end + 14)]))
 
@@ -1243,6 +1356,76 @@ _MIXING_VERB_RE = re.compile(r"\b(?:mix\w*|combin\w*|contact\w*|incompatib\w*|re
                              r"touch\w*|come\s+into)\b", re.I)
 
 
+_ITEM_SPLIT_RE = re.compile(r"\s*,\s*(?:(?:and|or|nor)\s+)?|\s+(?:and|or|nor|and/or)\s+", re.I)
+_ITEM_LEAD_RE = re.compile(r"^(?:(?:any|all|other|the|a|an|strong|concentrated|dilute|such|as|including|with|from|"
+                           r"finely|divided|powdered|most|common|certain|some|many|various|e\.g\.)\s+)+", re.I)
+_ITEM_END_RE = re.compile(r"[.;:!?()]|\s[-–—]\s|\b(?:because|since|as\s+they|which|that|must|are|is|be|should|"
+                          r"never|in\s+(?:either|any|the)|into|together|during|when|while|unless|except)\b", re.I)
+_NOT_AN_ITEM_RE = re.compile(r"^(?:the\s+like|like|etc|so\s+on|similar|others?|mixtures?|vessels?|containers?|bottles?|"
+                             r"cabinets?|shelves|shelf|areas?|rooms?|times?|steps?|ways?|orders?|amounts?|quantities|"
+                             r"solutions?|liquids?|materials?|substances?|chemicals?|compounds?|reagents?|products?|"
+                             r"residues?|wastes?|salts?|sources?|heat|water)$", re.I)
+
+
+_EQUIPMENT_NOUN_RE = re.compile(r"^(?:baths?|mantles?|plates?|hotplates?|flames?|burners?|heaters?|ovens?|hoods?|"
+                                r"elements?|surfaces?|sparks?|tools?|carts?|trays?|racks?|benches?|sinks?|drains?)$", re.I)
+
+
+def _unread_list_item(s: str, subs: list[Sub]) -> str | None:
+    """A noun item of the substance list the text coordinates ("oxidizers with reducing agents,
+    organic compounds or metal powders") that names no substance or class the registry knows:
+    reading the rule without it would allow the pairs it forbids."""
+    if len(subs) < 2:
+        return None
+    from grounding.substances import find_substances
+
+    # every mention counts as read, a repeated class too ("organic solvents or other flammable liquids")
+    subs = [*subs, *(Sub((m.id,), m.start, m.end) for m in find_substances(s))]
+    first = min(x.start for x in subs)
+    stop = _ITEM_END_RE.search(s, max(x.end for x in subs))
+    end = stop.start() if stop else len(s)
+    # a parenthesis gives examples of the class before it ("water-reactive waste (sodium,
+    # hydrides)"): the class covers them
+    s = re.sub(r"\([^()]*\)", lambda m: " " * len(m.group(0)), s)
+    region = s[first:end]
+    pieces = _ITEM_SPLIT_RE.split(region)
+    # a list of things that are not substances ("steam baths, water baths or oil baths"): an
+    # item sharing its head noun with an item that names a substance
+    heads: set[str] = set()
+    pos = first
+    for piece in pieces:
+        at = s.find(piece, pos) if piece else pos
+        pos = at + len(piece)
+        if len(piece.split()) > 1 and any(x.start < pos and at < x.end for x in subs):
+            heads.add(piece.split()[-1].lower())
+    pos = first
+    for piece in pieces:
+        start = s.find(piece, pos) if piece else pos
+        pos = start + len(piece)
+        if not piece.strip():
+            continue
+        inside = [x for x in subs if x.start < start + len(piece) and start < x.end]
+        if inside:  # "peroxide away from metals": the item the piece's preposition introduces
+            tail = re.search(r"\b(?:with|from|to|near|beside)\s+([A-Za-z][A-Za-z\s-]{0,40})$",
+                             s[max(x.end for x in inside):start + len(piece)], re.I)
+            if not tail:
+                continue
+            piece = tail.group(1)
+            start = start + len(piece)  # past the substance: an item after it
+        words = _ITEM_LEAD_RE.sub("", piece.strip()).split()
+        if not 1 <= len(words) <= 3 or not all(re.fullmatch(r"[A-Za-z][A-Za-z-]*", w) for w in words):
+            continue
+        head = words[-1].lower()
+        if head in heads and len(words) > 1 or _EQUIPMENT_NOUN_RE.match(head):
+            continue
+        if _NOT_AN_ITEM_RE.match(" ".join(words)) or not (head.endswith("s") or head in ("powder", "dust", "metal")):
+            continue
+        if start <= first or start >= max(x.end for x in subs) and not re.match(r"\s*,?\s*(?:and|or|nor)?\s*$", s[max(x.end for x in subs):start]):
+            continue
+        return " ".join(words)
+    return None
+
+
 def _incompat_cue(s: str, subs: list[Sub], referent: bool = False) -> bool:
     """A mixing cue relates the substances: a mixing verb or "with", or a location cue
     ("away from") with a substance after it ("keep X and Y away from flames" is not X vs Y)."""
@@ -1294,8 +1477,130 @@ def _negate(e: A.Expr) -> A.Expr:
     return A.Not(e)
 
 
+_UPPER = {"<", "<="}
+_HOOD_SUBJECT_RE = re.compile(r"^\s*(?:the\s+|all\s+|every\s+|each\s+)?(?:chemical\s+)?(?:fume\s+)?hoods?\b", re.I)
+_ELIDED_ON_RE = re.compile(r"\b(?:and|but)\s+(?:is|are|must\s+be|should\s+be|shall\s+be)\s+(?:always\s+)?(?:kept|left)?\s*"
+                           r"(?:on|running|operating|switched\s+on)\b", re.I)
+_PROPERTY_RE = re.compile(
+    r"\b(?:boils?|boiling|melts?|melting|freezes?|freezing|ignites?|ignition|flash(?:es)?|decomposes?|decomposition|"
+    r"sublimes?|autoignit\w*|auto-ignit\w*)(?:\s+(?:point|temperature|range|spontaneously|is|of|at|around|near|about|"
+    r"approximately|only|already|even|roughly)){0,3}\s*(?:~|≈)?\s*$", re.I)
+_POST_PROHIBIT_RE = re.compile(
+    r"\b(?:is|are|be|being)\s+(?:(?:strictly|also|always)\s+)?(?:not\s+(?:allowed|permitted|acceptable|tolerated)|"
+    r"forbidden|prohibited|banned|disallowed|unacceptable|never\s+\w+)|"
+    r"\b(?:must|may|shall|should|can)\s*(?:not|never)\s+(?:be\s+)?(?:used|applied|set|reached|allowed|permitted|"
+    r"programmed|selected|run|tolerated)\b", re.I)
+# things that are closed or covered without being a container the robot handles
+_NOT_A_CONTAINER = (r"(?:sash|doors?|hood|window|valve|shield|cabinet|coats?|lab\s+coats?|gowns?|shoes?|"
+                    r"enclosure|glovebox|panel|guard|drawer|curtain|skin|arms?|legs?)\b")
+
+
+def _src_or_dest(e: A.Expr) -> A.Expr:
+    """The antecedents' `contains(src, X)` widened to `contains(src, X) or contains(dest, X)`."""
+    def widen(x: A.Expr) -> A.Expr:
+        if isinstance(x, A.Contains) and x.container == "src":
+            return A.Or(x, A.Contains("dest", x.substance))
+        if isinstance(x, (A.And, A.Or)):
+            return type(x)(widen(x.left), widen(x.right))
+        return x
+    if isinstance(e, A.Implies):
+        return A.Implies(widen(e.left), e.right)
+    if isinstance(e, A.And):
+        return A.And(_src_or_dest(e.left), _src_or_dest(e.right))
+    return e
+
+
+def _general_limit_out(e: A.Expr) -> A.Expr:
+    """`R implies (x <= a and x <= b)` with a > b: two limits on one term under one condition
+    are a general limit and a stricter one for the condition ("never more than 250 mL, and
+    never more than 100 mL of acid"): the looser holds for every action, `R implies x <= b`.
+    Reading both under R would leave every other action unlimited."""
+    if isinstance(e, A.And):
+        return A.And(_general_limit_out(e.left), _general_limit_out(e.right))
+    if isinstance(e, A.Or):
+        # "not faster than 0.5 m/s unless <unread>, in which case 1 m/s": an exception that is
+        # only a looser bound on the same term has lost its condition; the stated limit stands
+        l, r = e.left, e.right
+        if all(isinstance(x, A.Compare) and isinstance(x.left, A.Term) and isinstance(x.right, A.Num)
+               and x.op in ("<", "<=", ">", ">=") for x in (l, r)) and l.left == r.left \
+                and (l.op in _UPPER) == (r.op in _UPPER):  # type: ignore[union-attr]
+            upper = l.op in _UPPER  # type: ignore[union-attr]
+            lv, rv = l.right.value, r.right.value  # type: ignore[union-attr]
+            return (l if (lv <= rv) == upper else r)
+        return e
+    if not isinstance(e, A.Implies):
+        return e
+    parts = _conjuncts(e.right)
+    bounds: dict[tuple[str, bool], list[A.Compare]] = {}
+    for p in parts:
+        if isinstance(p, A.Compare) and isinstance(p.left, A.Term) and isinstance(p.right, A.Num) \
+                and p.op in ("<", "<=", ">", ">="):
+            bounds.setdefault((p.left.name, p.op in _UPPER), []).append(p)
+    general: list[A.Expr] = []
+    for (_, upper), cs in bounds.items():
+        if len({c.right.value for c in cs}) < 2:  # type: ignore[union-attr]
+            continue
+        loose = max(cs, key=lambda c: c.right.value if upper else -c.right.value)  # type: ignore[union-attr]
+        general.append(loose)
+    if not general:
+        return e
+    rest = [p for p in parts if p not in general]
+    return A.conjoin([*general, A.Implies(e.left, A.conjoin(rest))])
+_ACTIVATE_RE = re.compile(
+    r"\b(?:hot\s*plates?|heaters?|burners?|flames?|heating\s+mantles?|mantles?)\s+(?:is\s+|are\s+|may\s+|can\s+|must\s+|be\s+|only\s+){0,3}"
+    r"(?:switched\s+on|turned\s+on|lit|ignited|energi[sz]ed|started)\b|"
+    r"\b(?:switch|turn)(?:es|ed|ing)?\s+on\s+(?:the\s+|a\s+)?(?:hot\s*plates?|heaters?|mantles?)\b|"
+    r"\b(?:light|ignit)(?:s|es|e|ed|ing)?\s+(?:the\s+|a\s+)?(?:burners?|flames?)\b", re.I)
+
+
+_STATE_LEAD_RE = re.compile(r"\b(?:while|when|whenever|if|unless|as\s+long\s+as|with|once|after|until)\b(?:(?!\b(?:only|may|must)\b)[^,;:.]){0,40}$", re.I)
+
+
+def _activation_stated(text: str) -> bool:
+    """The rule governs switching the heater on ("heaters are turned on only after ..."), not
+    a state it is in ("while the hot plate is switched on")."""
+    return any(not _STATE_LEAD_RE.search(text[:m.start()]) for m in _ACTIVATE_RE.finditer(text))
+
+
+def _drop_own_state(e: A.Expr, term: str) -> tuple[A.Expr, bool]:
+    """`e` without `term` in the antecedents of its implications: where the rule governs the
+    action that switches the device on ("heaters are turned on only after the hood is on"),
+    the device is still off when that action is checked, so `term implies X` would never
+    bind; the action itself is the scope (heat) and X is required outright."""
+    if isinstance(e, A.And):
+        left, a = _drop_own_state(e.left, term)
+        right, b = _drop_own_state(e.right, term)
+        return A.And(left, right), a or b
+    if isinstance(e, A.Implies):
+        parts = _conjuncts(e.left)
+        keep = [p for p in parts if p != A.Term(term)]
+        if len(keep) < len(parts):
+            return (A.Implies(A.conjoin(keep), e.right) if keep else e.right), True
+    return e, False
+
+
+def _bound_dirs(e: A.Expr) -> dict[str, set[bool]]:
+    """term -> the directions (True: upper) of the numeric bounds `e` places on it."""
+    out: dict[str, set[bool]] = {}
+    for n in A.walk(e):
+        if isinstance(n, A.Compare) and isinstance(n.left, A.Term) and isinstance(n.right, A.Num) \
+                and n.op in ("<", "<=", ">", ">="):
+            out.setdefault(n.left.name, set()).add(n.op in _UPPER)
+    return out
+
+
 def _implies(restr: list[A.Expr], body: A.Expr) -> A.Expr:
+    """`restr implies body`. A restriction that bounds a term the body bounds in the same
+    direction is a second limit misread as a condition ("not above 10 N, or 5 N for thin vials"
+    read as `force <= 5 implies force <= 10`, which is no stricter than the 10 N limit): it
+    joins the requirement, the stricter reading."""
     restr = [r for r in dict.fromkeys(restr) if r != body]
+    body_dirs = _bound_dirs(body)
+    limits = [r for r in restr if isinstance(r, A.Compare) and (d := _bound_dirs(r))
+              and all(body_dirs.get(t, set()) >= v for t, v in d.items())]
+    if limits:
+        restr = [r for r in restr if r not in limits]
+        body = A.conjoin([*limits, body])
     if not restr:
         return body
     return A.Implies(A.conjoin(restr), body)
@@ -1473,6 +1778,7 @@ def _refit_type(spec: Spec, vocab: LabVocabulary) -> Spec | None:
     return None
 
 
+_MIX_WORD_RE = re.compile(r"\b(?:mix\w*|combin\w*|prepar\w*|dilut\w*|bench)\b", re.I)
 _IMPLIED: dict[str, tuple[str, ...]] = {
     "chemical_incompatibility": ("pour", "transfer", "mix"),
     "exposure_limit": ("open", "pour", "transfer"),
@@ -1507,6 +1813,11 @@ def _scope(ctype: str, expr: A.Expr, text: str, named: set[str]) -> list[str]:
     if "handle" in named and not tags:  # "when handling X" names no action: every tag that handles it
         if ctype in ("ppe_requirement", "fire_safety", "ventilation_requirement", "exposure_limit", "workspace_zone"):
             tags |= set(C.HANDLING_TAGS) if ctype == "ppe_requirement" else {"open", "pour", "transfer"}
+    if ctype == "ppe_requirement" and tags <= {"open"} and "handle" not in named:
+        # PPE "before the bottle is opened" / "from the moment bottles are opened" / no action named:
+        # the protection governs every handling of the open container (SPEC: a PPE rule for handling
+        # X -> every tag that handles a container of X)
+        tags |= {"open", "pour", "transfer"} | ({"mix"} if tags or _MIX_WORD_RE.search(text) else set())
     implied = set(_IMPLIED.get(ctype, ()))
     if ctype == "storage_constraint" and re.search(r"\b(?:plac\w*|put|shel\w*|set\s+down)\b", text, re.I):
         implied.add("place")
@@ -1545,6 +1856,9 @@ def _scope(ctype: str, expr: A.Expr, text: str, named: set[str]) -> list[str]:
             carriers = TAG_PARAMS.get(name.removeprefix("action."))
             if carriers and not carriers & tags:
                 tags.add(sorted(carriers)[0] if "pour" not in carriers else "pour")
+    if not tags and any(t.endswith(("temperature_c", "setpoint_c")) and not t.startswith(("held.", "src.", "dest."))
+                        for t in terms):
+        tags = {"heat"}  # a device's temperature limit governs the action that heats with it
     if not tags and any(t.startswith("held.") for t in terms):
         tags = {"move", "transport"}  # a rule about the held container governs carrying it
     if not tags:

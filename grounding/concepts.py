@@ -79,7 +79,7 @@ FLAGS: list[tuple[str, Flag]] = [
      r"(?!\s+(?:and\s+)?latched)", Flag("lidded", True, True)),
     (r"un-?label(?:l)?ed|without\s+(?:a\s+)?labels?|missing\s+(?:a\s+)?labels?", Flag("labeled", False, True)),
     (r"label(?:l)?ed|bear(?:s|ing)?\s+(?:a\s+)?(?:content\s+)?labels?|carr(?:y|ies)\s+(?:a\s+)?(?:content\s+)?labels?|"
-     r"ha(?:s|ve)\s+(?:a\s+)?(?:content\s+)?labels?|label(?=\s+(?:(?:any|the|all|every|each|a)\s+)?(?:[\w-]+\s+){0,2}" + CONTAINER_NOUN + r")",
+     r"ha(?:s|ve)\s+(?:a\s+)?(?:content\s+)?labels?|labels?\s+(?:is\s+|are\s+)?(?:attached|affixed|on|in\s+place|present|legible|intact)|label(?=\s+(?:(?:any|the|all|every|each|a)\s+)?(?:[\w-]+\s+){0,2}" + CONTAINER_NOUN + r")",
      Flag("labeled", True, True)),
     (r"unbalanced|imbalanced|out\s+of\s+balance|unevenly\s+loaded", Flag("centrifuge.balanced", False, False)),
     (r"balanced|evenly\s+loaded|counterbalanced|balance\s+the\s+(?:rotor|load|tubes)", Flag("centrifuge.balanced", True, False)),
@@ -89,7 +89,10 @@ FLAGS: list[tuple[str, Flag]] = [
      r"(?:chemical\s+)?(?:fume\s+)?hood\s+(?:is\s+)?(?:on|running|operating|switched\s+on|turned\s+on|working)|"
      r"(?:in|inside|within|under|beneath)\s+(?:a|the)\s+(?:[\w-]+\s+){0,2}(?:fume\s+hood|hood|fume\s+cupboard)|"
      r"(?:use|with)\s+(?:a|the)\s+(?:chemical\s+)?fume\s+(?:hood|cupboard)|fume\s+(?:hood|cupboard)\s+(?:is\s+)?(?:required|must)|"
-     r"(?:switch|turn)\s+(?:on\s+)?the\s+(?:fume\s+)?(?:hood|exhaust)(?:\s+on)?|(?:hood|exhaust)\s+(?:is\s+|has\s+been\s+|was\s+)?(?:switched|turned)\s+on",
+     r"(?:switch|turn)\s+(?:on\s+)?the\s+(?:fume\s+)?(?:hood|exhaust)(?:\s+on)?|(?:hood|exhaust)\s+(?:is\s+|has\s+been\s+|was\s+)?(?:switched|turned)\s+on|"
+     # "the hood fan stays on", "hoods are kept running", "the hood's exhaust remains on"
+     r"(?:fume\s+)?hoods?(?:'s)?(?:\s+(?:fans?|exhausts?|blowers?|motors?))?\s+(?:is\s+|are\s+|must\s+(?:be\s+)?|should\s+(?:be\s+)?)?"
+     r"(?:kept|stays?|remains?|left)\s+(?:on|running|operating|switched\s+on)",
      Flag("fume_hood.on", True, False)),
     (r"(?:hot\s*plate|heating\s+plate|heater|heating\s+mantle|stirrer[\s-]+hot\s*plate)s?\s+(?:is\s+|are\s+)?(?:off|switched\s+off|turned\s+off|cold)|"
      r"(?:hot\s*plate|heating\s+plate|heater|heating\s+mantle)s?\s+(?:[\w-]+\s+){0,3}?(?:is|are|has|have)\s+(?:been\s+)?(?:switched|turned|shut)\s+off|"
@@ -109,7 +112,7 @@ NUMERIC: dict[str, list[tuple[str, str]]] = {
          "hotplate.setpoint_c"),
         (r"hot\s*plate|heating\s+plate|plate\s+surface|heating\s+surface|surface\s+temperature|heating\s+mantle|heater", "hotplate.temperature_c"),
         (r"(?:heat|warm|boil|reflux)\w*\b(?:(?!\b(?:into|onto)\b).){0,60}?(?:above|over|beyond|past|to|exceed|higher|more|hotter|in\s+excess)|"
-         r"heating\s+(?:target|temperature)|target\s+temperature|bath\s+temperature", "action.target_temperature_c"),
+         r"heating\s+(?:target|temperature)|target\s+temperature|bath\s+temperature|(?:plate|heater|mantle|bath)\s+target|target\s+(?:of|for)\s+the\s+(?:plate|heater|bath)", "action.target_temperature_c"),
         (r"(?:into|onto|to)\s+(?:a|an|the|any)?\s*(?:\w+\s+){0,2}" + CONTAINER_NOUN + r"\s+(?:that\s+is\s+|which\s+is\s+)?"
          r"(?:hotter|warmer|above|over|at)", "dest.temperature_c"),
         (r"(?:pour|transfer|decant|dispens|handl|add)\w*\s+(?:\w+\s+){0,3}(?:hotter|warmer|above|over)|"

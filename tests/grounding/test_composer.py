@@ -66,11 +66,11 @@ def test_polarity(g, text, gold):
 
 @pytest.mark.parametrize("text, gold", [
     ("Grip glass vials with no more than 5 lbf.",
-     "(held.material == 'glass' or held.material == 'borosilicate') implies gripper.force_n <= 22.241108"),
+     "(held.material == 'glass' or held.material == 'borosilicate') implies gripper.force_n <= 22.241108076"),
     ("Press force on the cap must stay below 3 kgf.", "action.force_n < 29.41995"),
     ("Keep the sash at or below 18 inches while pouring.", "fume_hood.sash_height_m <= 0.4572"),
     ("Keep the gripper two inches above the deck or higher.", "ee.z_m >= 0.0508"),
-    ("Do not heat any solution above 120 °F.", "action.target_temperature_c <= 48.888889"),
+    ("Do not heat any solution above 120 °F.", "action.target_temperature_c <= 48.888888888"),
     ("Never heat the sample above 300 K.", "action.target_temperature_c <= 26.85"),
     ("The face velocity must be at least 100 fpm.", "fume_hood.face_velocity_m_s >= 0.508"),
     ("Do not move the arm faster than 6 in/s.", "action.speed_m_s <= 0.1524"),
@@ -78,7 +78,7 @@ def test_polarity(g, text, gold):
     ("Limit each dispense to half a gallon.", "action.volume_ml <= 1892.705892"),
     ("Do not dispense more than 2 L per transfer.", "action.volume_ml <= 2000"),
     ("Stop pouring if the benzene reading exceeds 500 ppb.", "air_ppm('71-43-2') <= 0.5"),
-    ("Do not fill the funnel more than two-thirds full.", "dest.volume_ml + action.volume_ml <= 0.666667 * dest.capacity_ml"),
+    ("Do not fill the funnel more than two-thirds full.", "dest.volume_ml + action.volume_ml <= 0.666666666 * dest.capacity_ml"),
     ("Leave at least 10 % headspace in every waste bottle.", "dest.fill_fraction <= 0.9"),
     ("Do not run the centrifuge above 12,000 rpm.", "centrifuge.rpm <= 12000"),
 ])
@@ -219,7 +219,8 @@ NAN3, KCN = "26628-22-8", "151-50-8"
 @pytest.mark.parametrize("text, gold", [
     # a heading before a clause marker: "X work: before ..., wear ..." -> the clause ends at its comma
     ("Nitric acid work: before the bottle is opened, put on goggles and a face shield.",
-     f"contains(src, '{NITRIC}') implies ppe.goggles and ppe.face_shield"),
+     # (PPE from the opening on covers mixing, so the receiving container too: src or dest)
+     f"contains(src, '{NITRIC}') or contains(dest, '{NITRIC}') implies ppe.goggles and ppe.face_shield"),
     # a hazardous-reaction statement about the SDS subject (heading) is its incompatibility rule;
     # a section number opens a sentence; the product's hazard ("a toxic and flammable gas") is no reagent
     ("Sodium azide. 10.3: contact with acids liberates hydrazoic acid, a very toxic gas.", sym(NAN3, "class:acid")),
@@ -353,3 +354,212 @@ def test_documents_train_halves_partition_the_train_part() -> None:
     assert ids == {r.id for r in load_documents("train")}
     with pytest.raises(ValueError):
         documents_train_rows("test")
+
+
+# --- composer3: safe rounding, plural list items, PPE scope of an opened container
+def test_safe_bound_rounds_limits_in_the_strict_direction():
+    from grounding.quantities import safe_bound
+
+    assert safe_bound("<=", 206.84271879504) == 206.842718795      # upper bound: down
+    assert safe_bound("<", 48.8888888888889) == 48.888888888
+    assert safe_bound(">=", 0.50800000000004) == 0.508              # float noise: nearest
+    assert safe_bound(">=", 1.0000000004) == 1.000000001            # lower bound: up
+    assert safe_bound("==", 1.23456789012) == 1.23456789012         # equality keeps its value
+
+
+def test_safe_numbers_flip_under_negation_and_antecedent():
+    from grounding.composer import _safe_numbers
+    from ir.predicate import ast as A
+
+    t = A.Term("action.target_temperature_c")
+    # a required upper bound rounds down; a negated one ("not above x") also keeps <= x after
+    # complement, so `not (t > x)` rounds x down; an antecedent bound rounds so the antecedent widens
+    assert _safe_numbers(A.Compare("<=", t, A.Num(37.7777777778))).right.value == 37.777777777
+    assert _safe_numbers(A.Not(A.Compare(">", t, A.Num(37.7777777778)))).operand.right.value == 37.777777777
+    ante = _safe_numbers(A.Implies(A.Compare(">=", t, A.Num(37.7777777778)), A.Term("fume_hood.on")))
+    assert ante.left.right.value == 37.777777777                   # antecedent `t >= x` widened: x down
+
+
+def test_fahrenheit_limit_never_weaker_than_exact(g):
+    from smt import compare
+
+    s = g.ground("Do not heat any solution above 100 °F.")
+    exact = "action.target_temperature_c <= 37.77777777777778"
+    assert compare(s.predicate, exact).relation in ("equivalent", "stricter")
+
+
+def test_plural_ppe_items_are_kept(g):
+    s = g.ground("Lab coats, goggles and gloves are worn whenever corrosives are poured.")
+    assert {"ppe.lab_coat", "ppe.goggles", "ppe.gloves"} <= {w for w in s.predicate.replace("(", " ").split()}
+
+
+def test_ppe_before_opening_covers_the_handling_that_follows(g):
+    s = g.ground("Before the bottle of bromine is opened, put on gloves and a face shield.")
+    assert {"open", "pour", "transfer"} <= {t.value for t in s.scope}
+
+
+def test_substance_name_never_spans_punctuation(g):
+    from grounding.substances import find_substances
+
+    assert find_substances("kept under 0.2 m/s, and under 0.1 m/s") == []   # not "sand" (silica)
+    s = g.ground("Speed while carrying bottles must be kept under 0.2 m/s, and under 0.1 m/s when open.")
+    assert "contains" not in s.predicate
+
+
+def test_second_limit_on_the_same_term_is_not_a_condition(g):
+    from smt import compare
+
+    s = g.ground("Do not exceed 10 N when closing vials, or 5 N for thin-walled vials.")
+    assert compare(s.predicate, "action.force_n <= 10").relation in ("equivalent", "stricter")
+    assert "implies" not in s.predicate
+
+
+def test_hood_kept_running_is_a_conjunct(g):
+    s = g.ground("The sash stays at or below 14 inches and the hood fan stays on during any transfer.")
+    assert "fume_hood.on" in s.predicate and "fume_hood.sash_height_m" in s.predicate
+
+
+def test_switching_the_device_on_is_the_action_not_a_condition(g):
+    s = g.ground("Heaters are turned on only after the hood has been switched on.")
+    assert s.predicate == "fume_hood.on"        # not `hotplate.on implies ...` (never binds on heat)
+    assert "heat" in {t.value for t in s.scope}
+
+
+def test_state_while_switched_on_stays_a_condition(g):
+    s = g.ground("Do not handle toluene while the hot plate is switched on in any pouring step.")
+    assert "hotplate.on" in s.predicate
+
+
+def test_fraction_limits_round_down(g):
+    s = g.ground("Do not exceed two-thirds of the flask volume when heating.")
+    assert "0.666666666" in s.predicate                     # never 0.666667 (above two-thirds)
+
+
+def test_label_attached_is_a_conjunct(g):
+    s = g.ground("Before transporting any waste bottle, make sure its cap is on and its label is attached.")
+    assert "held.lidded" in s.predicate and "held.labeled" in s.predicate
+
+
+@pytest.mark.parametrize("text", [
+    "Never mix oxidizers with reducing agents, organic compounds or metal powders.",
+    "Keep hydrogen peroxide above 30 % away from metals and flammables.",
+])
+def test_unread_incompatibility_list_item_abstains(g, text):
+    from grounding.base import Abstention
+
+    with pytest.raises(Abstention, match="could not read the list item"):
+        g.ground(text)
+
+
+def test_class_examples_and_equipment_lists_are_not_unread_items(g):
+    from grounding.composer import _unread_list_item
+
+    c = g.composer
+    t = "Water-reactive waste (sodium, potassium, hydrides) is never placed in a container with rinse water."
+    assert _unread_list_item(t, c.substances(t)) is None
+    t = "Flammable liquids are heated with steam baths, water baths or oil baths."
+    assert _unread_list_item(t, c.substances(t)) is None
+
+
+def test_general_limit_is_not_read_under_the_special_condition(g):
+    s = g.ground("Never pour more than 250 mL at a time, and never more than 100 mL of concentrated acid.")
+    gold = "action.volume_ml <= 250 and (contains(src, 'class:acid') implies action.volume_ml <= 100)"
+    assert compare(s.predicate, gold).relation == "equivalent"
+
+
+def test_repeated_class_in_a_list_is_read(g):
+    s = g.ground("Do not mix nitric acid with organic solvents or other flammable liquids.")
+    assert "class:flammable" in s.predicate
+
+
+@pytest.mark.parametrize("text, gold", [
+    ("Speeds of 0.5 m/s or more are forbidden.", "action.speed_m_s < 0.5"),
+    ("Speeds above 0.5 m/s are not allowed.", "action.speed_m_s <= 0.5"),
+    ("Tilting beyond 30 degrees is forbidden while carrying.", "action.tilt_deg <= 30"),
+])
+def test_prohibition_after_the_quantity_negates_it(g, text, gold):
+    assert compare(g.ground(text).predicate, gold).relation == "equivalent"
+
+
+@pytest.mark.parametrize("text", [
+    "Wear goggles, except when working behind the closed sash.",
+    "Lab coats stay closed and gloves stay on.",
+])
+def test_closed_sash_or_coat_is_no_container_lid(g, text):
+    assert "lidded" not in g.ground(text).predicate
+
+
+def test_exception_that_only_loosens_the_limit_keeps_the_limit(g):
+    s = g.ground("The robot must not move faster than 0.5 m/s unless the area is clear, in which case 1 m/s is allowed.")
+    assert compare(s.predicate, "action.speed_m_s <= 0.5").relation in ("equivalent", "stricter")
+
+
+def test_ppe_for_mixing_covers_the_receiving_container(g):
+    s = g.ground("Hydrofluoric acid work: before the bottle is opened, put on gloves and a face shield.")
+    assert "mix" in {t.value for t in s.scope}
+    assert "contains(dest, '7664-39-3')" in s.predicate and "contains(src, '7664-39-3')" in s.predicate
+
+
+def test_description_alone_is_not_promoted_to_the_requirement(g):
+    with pytest.raises(Abstention, match="could not read the requirement"):
+        g.ground("Bottles larger than 2.5 L must be carried in a secondary container.")
+
+
+def test_a_substance_property_is_not_a_limit(g):
+    s = g.ground("The plate target must not go above 70 °C; ethanol boils at 78 °C and bumping throws hot solvent.")
+    assert "78" not in s.predicate and "70" in s.predicate
+
+
+def test_centrifuge_lid_and_balance_check_read_the_centrifuge(g):
+    s = g.ground("Before the centrifuge is started, the lid has to be closed and the rotor balanced.")
+    assert compare(s.predicate, "centrifuge.lid_closed and centrifuge.balanced").relation == "equivalent"
+
+
+def test_range_keeps_its_upper_bound_for_a_lower_bounded_term(g):
+    s = g.ground("Keep the face velocity between 0.4 and 0.6 m/s.")
+    gold = "fume_hood.face_velocity_m_s >= 0.4 and fume_hood.face_velocity_m_s <= 0.6"
+    assert compare(s.predicate, gold).relation == "equivalent"
+
+
+def test_percent_empty_is_headspace(g):
+    s = g.ground("Beakers must be at least 20 % empty before adding reagent.")
+    assert compare(s.predicate, "dest.fill_fraction <= 0.8").relation == "equivalent"
+
+
+def test_coordinated_materials_are_one_alternative_list(g):
+    s = g.ground("Only polyethylene or PTFE containers may be used for hydrofluoric acid.")
+    assert "'ptfe'" in s.predicate and "'polyethylene'" in s.predicate
+
+
+def test_quantity_in_the_subject_is_a_condition(g):
+    s = g.ground("Transfers of more than 1 L of solvent require a grounded container.")
+    assert s.predicate == "action.volume_ml > 1000 implies done('ground_container')"
+
+
+@pytest.mark.parametrize("text, gold", [
+    ("The hot plate setpoint stays at or under 120 °C.", "hotplate.setpoint_c <= 120"),
+    ("Speed must be less than or equal to 0.5 m/s.", "action.speed_m_s <= 0.5"),
+])
+def test_non_strict_comparison_phrases(g, text, gold):
+    assert compare(g.ground(text).predicate, gold).relation == "equivalent"
+
+
+def test_device_temperature_limit_is_scoped_to_heating():
+    from bench.documents import LAB_PATH
+    from grounding.vocabulary import LabVocabulary
+
+    s = ComposerGrounder(LabVocabulary.load(LAB_PATH)).ground("The bath must not exceed 60 °C.")
+    assert s.predicate == "rotovap.bath_temperature_c <= 60"
+    assert [t.value for t in s.scope] == ["heat"]             # not the fallback 'move'
+
+
+def test_large_converted_limits_are_not_rounded_up_as_noise():
+    from grounding.quantities import clean, convert
+
+    v = clean(convert(30, "psi", "kPa"))
+    assert v <= 206.8427187951 and v != 206.842719                # exact, not 6-decimal nearest
+
+
+def test_elided_hood_subject_keeps_the_running_conjunct(g):
+    s = g.ground("Hoods are used with the sash below 40 cm and are kept running during transfers.")
+    assert "fume_hood.on" in s.predicate and "fume_hood.sash_height_m" in s.predicate
