@@ -296,10 +296,10 @@ class Shield:
                 if repaired is not action:
                     if fns is None:
                         fns = {id(p): fn for p, fn in pairs}
-                    try:  # an earlier repair may already satisfy it
-                        if fns[id(m)](renv):
+                    try:  # an earlier repair may already satisfy it (a real True only)
+                        if _holds(fns[id(m)](renv)):
                             continue
-                    except Exception:
+                    except Exception:  # it raised on the repaired action: repair it as planned
                         pass
                 r = m.repair(repaired, state, self.registry, renv)
                 if r is None:
