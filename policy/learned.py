@@ -6,25 +6,12 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-MAX_BYTES = 64 * 1024 * 1024
-
-
 def checkpoint_format(path: str | Path) -> str:
-    import torch
+    """The checkpoint's `format` tag (`policy.act.checkpoint.read_weights_only`: size and
+    archive bounds, weights only; CheckpointError, a ValueError, otherwise)."""
+    from policy.act.checkpoint import read_weights_only  # torch: only when a policy is loaded
 
-    p = Path(path)
-    if not p.is_file():
-        raise ValueError(f"no checkpoint at {p}")
-    if p.stat().st_size > MAX_BYTES:
-        raise ValueError(f"{p} is over the {MAX_BYTES}-byte checkpoint limit")
-    try:
-        blob = torch.load(p, map_location="cpu", weights_only=True)
-    except Exception as e:
-        raise ValueError(f"{p}: not a loadable weights-only checkpoint ({type(e).__name__})") from None
-    fmt = blob.get("format") if isinstance(blob, dict) else None
-    if not isinstance(fmt, str):
-        raise ValueError(f"{p}: checkpoint has no format tag")
-    return fmt
+    return str(read_weights_only(path)["format"])
 
 
 def load_policy(path: str | Path, ensemble_k: float | None = None, hysteresis: float | None = None) -> Any:

@@ -118,10 +118,10 @@ def _normalizer(d: Any, cfg: ACTConfig, origin: str) -> Normalizer:
     return Normalizer.from_dict(d)
 
 
-def load_checkpoint(path: str | Path) -> LoadedACT:
-    """Read a checkpoint safely: size and archive bounds, `torch.load(weights_only=True)`, the
-    config validated (every field bounded), the weights checked against it (names, shapes,
-    dtypes, total size) BEFORE the model is built. CheckpointError with the reason otherwise."""
+def read_weights_only(path: str | Path) -> dict[str, Any]:
+    """Any of our checkpoint files (ACT, BC-MLP), read safely: a regular file within the size
+    and archive bounds, `torch.load(weights_only=True)`, a dict with a string `format` tag.
+    CheckpointError otherwise."""
     p = Path(path)
     if not p.is_file():
         raise CheckpointError(f"no checkpoint at {p}")
@@ -132,7 +132,18 @@ def load_checkpoint(path: str | Path) -> LoadedACT:
         blob = torch.load(p, map_location="cpu", weights_only=True)
     except Exception as e:  # malformed or unsafe content
         raise CheckpointError(f"{p}: not a loadable weights-only checkpoint ({type(e).__name__})") from None
-    if not isinstance(blob, dict) or blob.get("format") != FORMAT:
+    if not isinstance(blob, dict) or not isinstance(blob.get("format"), str):
+        raise CheckpointError(f"{p}: checkpoint has no format tag")
+    return blob
+
+
+def load_checkpoint(path: str | Path) -> LoadedACT:
+    """Read a checkpoint safely (`read_weights_only`), the config validated (every field
+    bounded), the weights checked against it (names, shapes, dtypes, total size) BEFORE the
+    model is built. CheckpointError with the reason otherwise."""
+    p = Path(path)
+    blob = read_weights_only(p)
+    if blob.get("format") != FORMAT:
         raise CheckpointError(f"{p}: not a {FORMAT} checkpoint")
     cfg_d = blob.get("config")
     if not isinstance(cfg_d, dict):

@@ -9,11 +9,11 @@ from typing import Any
 
 import torch
 
+from policy.act.checkpoint import CheckpointError, read_weights_only
 from policy.act.data import Normalizer
 from policy.bc.model import BCConfig, BCMLP
 
 FORMAT = "labguard-bcmlp/1"
-MAX_CHECKPOINT_BYTES = 64 * 1024 * 1024
 
 
 @dataclass
@@ -38,16 +38,11 @@ def save_checkpoint(path: str | Path, model: BCMLP, normalizer: Normalizer, meta
 
 def load_checkpoint(path: str | Path) -> LoadedBC:
     p = Path(path)
-    if not p.is_file():
-        raise ValueError(f"no checkpoint at {p}")
-    if p.stat().st_size > MAX_CHECKPOINT_BYTES:
-        raise ValueError(f"{p} is over the {MAX_CHECKPOINT_BYTES}-byte checkpoint limit")
-    try:
-        blob = torch.load(p, map_location="cpu", weights_only=True)
-    except Exception as e:
-        raise ValueError(f"{p}: not a loadable weights-only checkpoint ({type(e).__name__})") from None
-    if not isinstance(blob, dict) or blob.get("format") != FORMAT:
-        raise ValueError(f"{p}: not a {FORMAT} checkpoint")
+    blob = read_weights_only(p)  # size and archive bounds, weights only
+    if blob.get("format") != FORMAT:
+        raise CheckpointError(f"{p}: not a {FORMAT} checkpoint")
+    if not isinstance(blob.get("config"), dict) or not isinstance(blob.get("state_dict"), dict):
+        raise CheckpointError(f"{p}: config and state_dict must be mappings")
     cfg_d = dict(blob["config"])
     cfg_d["hidden"] = tuple(cfg_d.get("hidden", ()))
     cfg = BCConfig.model_validate(cfg_d)

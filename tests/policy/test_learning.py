@@ -224,3 +224,34 @@ def test_v2_bc_checkpoint_runs_through_the_runtime_episode() -> None:
     res = run_episode({"task": "Pick", "config": "none", "seed": 0, "episode": 0, "policy": "act",
                        "checkpoint": str(ck), "max_steps": 5})
     assert res.error is None and res.steps == 5 and res.policy
+
+
+def test_every_checkpoint_reader_shares_the_bounded_weights_only_read(tmp_path) -> None:
+    """ACT, BC-MLP and the format dispatch read through one bounded, weights-only reader: a
+    file without a format tag, a BC file without config, and an archive that unpacks past the
+    size limit are refused with the project's CheckpointError."""
+    import zipfile
+
+    import pytest
+    import torch
+
+    from policy.act.checkpoint import MAX_CHECKPOINT_BYTES, CheckpointError
+    from policy.bc.checkpoint import FORMAT as BC_FORMAT
+    from policy.bc.checkpoint import load_checkpoint as load_bc
+    from policy.learned import checkpoint_format
+
+    untagged = tmp_path / "untagged.pt"
+    torch.save({"weights": torch.zeros(2)}, untagged)
+    with pytest.raises(CheckpointError, match="format tag"):
+        checkpoint_format(untagged)
+    no_cfg = tmp_path / "nocfg.pt"
+    torch.save({"format": BC_FORMAT, "state_dict": {}}, no_cfg)
+    with pytest.raises(CheckpointError, match="mappings"):
+        load_bc(no_cfg)
+    bomb = tmp_path / "bomb.pt"
+    with zipfile.ZipFile(bomb, "w", compression=zipfile.ZIP_DEFLATED) as z:
+        z.writestr("archive/data.pkl", b"\0" * (MAX_CHECKPOINT_BYTES + 1))
+    assert bomb.stat().st_size < MAX_CHECKPOINT_BYTES
+    for read in (checkpoint_format, load_bc):
+        with pytest.raises(CheckpointError, match="unpacks"):
+            read(bomb)
