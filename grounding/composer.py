@@ -1839,11 +1839,7 @@ def _scope(ctype: str, expr: A.Expr, text: str, named: set[str]) -> list[str]:
     if {"action.speed_m_s", "ee.speed_m_s"} & terms and tags & {"move", "transport"}:
         tags |= {"move", "transport"}  # carrying speed: move and transport
     if {"action.speed_m_s", "ee.speed_m_s"} & terms and not tags & {"move", "transport", "pick", "place"}:
-        tags |= {"move", "transport"} if _CARRY_RE.search(text) or not tags else set()
-        if not tags & {"move", "transport"}:
-            tags |= {"move", "transport"}
-    if ctype == "velocity_limit" and tags & {"transport"} and "move" not in tags and not re.search(r"\bmov", text, re.I):
-        pass
+        tags |= {"move", "transport"}  # a speed limit naming no motion governs the motions
     if "gripper.force_n" in terms and not tags & {"pick", "place", "transport"}:
         tags.add("pick")
     if "action.force_n" in terms and not tags:
