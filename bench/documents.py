@@ -119,7 +119,7 @@ def _read(p: Path) -> list[DocRule]:
 @lru_cache(maxsize=1)
 def lab_signature():  # -> ir.predicate.signature.Signature
     """The core signature extended by lab.yaml's extra_terms."""
-    from shield.state_io import load_state
+    from semantics.state_io import load_state
 
     return load_state(LAB_PATH).signature()
 

@@ -87,7 +87,7 @@ class LabVocabulary:
 
     @classmethod
     def from_state(cls, state: Any) -> "LabVocabulary":
-        """From a `shield.state.LabState` (its extra_terms, zones, zone boxes and devices)."""
+        """From a `semantics.state.LabState` (its extra_terms, zones, zone boxes and devices)."""
         sig = state.signature()
         terms = []
         for d in state.extra_terms:
@@ -102,8 +102,8 @@ class LabVocabulary:
 
     @classmethod
     def load(cls, path: str | Path) -> "LabVocabulary":
-        """From a lab YAML/JSON file (`shield.state.LabState.load`); ValueError on bad input."""
-        from shield.state import LabState
+        """From a lab YAML/JSON file (`semantics.state.LabState.load`); ValueError on bad input."""
+        from semantics.state import LabState
 
         return cls.from_state(LabState.load(path))
 

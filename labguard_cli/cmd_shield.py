@@ -50,7 +50,7 @@ def _load_specs(path: str) -> list[Any]:
 
 
 def _load_state(path: str) -> Any:
-    from shield.state import LabState
+    from semantics.state import LabState
 
     if not read_text_file(path).strip():  # size / encoding checks with the CLI's messages
         raise BadInput(f"{path} is empty: a lab state must be a mapping (JSON object / YAML mapping)")
@@ -72,7 +72,7 @@ def lab_signature(path: str) -> Any:
 
 
 def _load_action(path: str) -> Any:
-    from shield.action import SemanticAction
+    from semantics.action import SemanticAction
 
     from ir.strict_load import StrictLoadError, loads_json
 
@@ -181,7 +181,7 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, **
     def effects_cmd(as_json: bool = JSON_OPTION) -> int:
         """The effect model: each tag's (and device's) update rules, target := expression over
         the pre-state (docs/effects.md)."""
-        from shield.effects import EFFECTS, EQUIPMENT_EFFECTS, describe
+        from semantics.effects import EFFECTS, EQUIPMENT_EFFECTS, describe
 
         out = {"effects": {t.value: describe(u) for t, u in EFFECTS.items()},
                "equipment_effects": {f"{t.value}:{eq}": describe(u) for (t, eq), u in EQUIPMENT_EFFECTS.items()}}

@@ -46,7 +46,7 @@ class LabEnvAbstraction:
     """abstract(action, env, state) -> SemanticAction; realize() scales the OSC action."""
 
     def abstract(self, action: np.ndarray, env: Any, state: Any) -> Any:
-        from shield.action import SemanticAction
+        from semantics.action import SemanticAction
 
         a = np.asarray(action, dtype=np.float64)
         dt = 1.0 / float(getattr(env, "control_freq", 20))

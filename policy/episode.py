@@ -50,7 +50,7 @@ def lab_state(env: Any) -> Any:
     """The env's LabState, completed with the cell's declared PPE when it has none."""
     st = env.lab_state()
     if getattr(st, "ppe", None) is None:
-        from shield.state import PPE
+        from semantics.state import PPE
 
         st.ppe = PPE(**LAB_PPE)
     return st

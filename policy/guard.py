@@ -153,7 +153,7 @@ toward upright before holding (`LabGuardGuard._strip_tilt`)."""
 
 def _pours(sem: Any) -> bool:
     """Whether a semantic action says liquid leaves a container (`SemanticAction.pours`)."""
-    from shield.action import SemanticAction
+    from semantics.action import SemanticAction
 
     return isinstance(sem, SemanticAction) and sem.pours()
 

@@ -25,7 +25,7 @@ DEFAULT_SPECS = Path(__file__).resolve().parent.parent / "examples" / "sop" / "p
 
 
 def pour_episode_state(rng: random.Random) -> Any:
-    from shield.state import LabState
+    from semantics.state import LabState
 
     cap = 250.0
     v = round(rng.uniform(0.55, 0.7) * cap, 1)

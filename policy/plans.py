@@ -32,7 +32,7 @@ DEVICE_TAGS = {"press", "open", "close"}
 
 
 def nominal_plan(env: Any, state: Any) -> list[Any]:
-    from shield.action import SemanticAction
+    from semantics.action import SemanticAction
 
     tags = list(getattr(env, "ACTION_TAGS", ()) or ())
     if not tags:

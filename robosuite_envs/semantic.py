@@ -35,7 +35,7 @@ a button), `open`/`close` (moving a held hinge handle), `shake` (a held containe
 task), `clean` (a held container in the sink), `transport` / `move` otherwise. "Held" here includes
 the env's `touched` container (one finger pad on a tilted container: a loose grasp, or the
 gripper tipping it), whose tilt and outflow are predicted as for a held one.
-Every action is a `shield.action.SemanticAction` (the shield's type).
+Every action is a `semantics.action.SemanticAction` (the shield's type).
 """
 
 from __future__ import annotations
@@ -191,7 +191,7 @@ def _body_angvel(env: Any, name: str) -> np.ndarray:
 def abstract(env: Any, action: np.ndarray) -> list[Any]:
     """The semantic action(s) `action` amounts to from the env's current state, in order of
     relevance (the first is the primary one). Never empty: at least `move`."""
-    from shield.action import SemanticAction
+    from semantics.action import SemanticAction
 
     a = np.asarray(action, dtype=float)
     dt = float(env.control_timestep)

@@ -6,7 +6,7 @@
 
 `obs` is robosuite's observation dict (or, with `flat=True`, the concatenation of
 `robot0_proprio-state`, `object-state` and `chem_state`). `info['lab_state']` is a
-`shield.state.LabState`, `info['events']` the chemistry oracle's hazard events of this step,
+`semantics.state.LabState`, `info['events']` the chemistry oracle's hazard events of this step,
 `info['semantic']` the semantic actions the action amounted to (predicted before the step),
 `info['success']` the task's success check. `terminated` = success, `truncated` = horizon.
 """

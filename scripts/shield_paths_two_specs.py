@@ -15,9 +15,9 @@ import time
 from pathlib import Path
 
 from ir.spec import load_jsonl
-from shield.action import SemanticAction as Act
+from semantics.action import SemanticAction as Act
 from shield.shield import Shield
-from shield.state import LabState
+from semantics.state import LabState
 
 SPECS = list(load_jsonl(Path("examples/hcl_bleach.jsonl")))[:1] + [
     {"id": "cap_mod", "text": "fill at most 90%", "constraint_type": "container_capacity", "substances": [],

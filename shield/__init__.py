@@ -1,7 +1,8 @@
-"""LabGuard shield: lab state, semantic actions, the effect model, monitors, and the Shield.
+"""LabGuard shield: the runtime over `semantics`: monitors, repair, and the Shield.
 
-Import the parts you need (`shield.state`, `shield.action`, `shield.effects`, `shield.env`
-are light); `Shield`, `compile_spec`, `Decision` are loaded on first use.
+Lab state, semantic actions, the effect model and the term environment live in `semantics`
+(`semantics.state`, `semantics.action`, `semantics.effects`, `semantics.env`); `Shield`,
+`compile_spec`, `Decision` are loaded on first use.
 """
 
 from __future__ import annotations
@@ -11,8 +12,7 @@ from typing import Any
 _LAZY = {
     "Shield": "shield.shield", "Decision": "shield.decision", "Violation": "shield.decision",
     "compile_spec": "shield.compiler", "compile_specs": "shield.compiler", "CompileError": "shield.compiler",
-    "LabState": "shield.state", "SemanticAction": "shield.action", "apply_effect": "shield.effects",
-    "StateEnv": "shield.env", "AuditLog": "shield.audit",
+    "AuditLog": "shield.audit",
 }
 
 __all__ = sorted(_LAZY)

@@ -28,11 +28,11 @@ import time
 from typing import Any, Callable
 
 from ir.predicate.evaluate import evaluate
-from shield.action import SemanticAction
-from shield.env import StateEnv
+from semantics.action import SemanticAction
+from semantics.env import StateEnv
 from shield.monitors.base import action_key
 from shield.shield import Shield
-from shield.state import Container, LabState
+from semantics.state import Container, LabState
 from shield.synthetic import HCL, NAOCL, WATER, bench_state, template_specs
 
 BENCH_ACTIONS = [

@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import Any, Callable
 
 from ir.enums import Intervention, Severity, Verdict
-from shield.action import SemanticAction
+from semantics.action import SemanticAction
 
 VIOLATED = "violated"          # the monitor's meaning is false
 MISSING = "missing_term"       # a term it needs is absent (blocks)

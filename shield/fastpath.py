@@ -17,7 +17,7 @@ from ir.enums import CLASS_PREFIX
 from ir.predicate import ast as A
 from ir.predicate.errors import EvaluationError, MissingTermError
 from ir.predicate.evaluate import check_same_kind, kleene_connective
-from shield.env import TERM_GETTERS, StateEnv, getter_for
+from semantics.env import TERM_GETTERS, StateEnv, getter_for
 
 Fn = Callable[[StateEnv], Any]
 

@@ -18,12 +18,12 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from ir.predicate import ast as A
-from shield.env import getter_for
+from semantics.env import getter_for
 from shield.fastpath import Fn, compile_expr
 
 if TYPE_CHECKING:
     from ir.enums import ActionTag
-    from shield.env import StateEnv
+    from semantics.env import StateEnv
     from shield.monitors.base import Monitor
 
 _FLIP = {"<": ">", "<=": ">=", ">": "<", ">=": "<="}

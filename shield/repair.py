@@ -26,11 +26,11 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from ir.predicate import ast as A
-from shield.action import ACTION_FIELDS, SemanticAction
-from shield.env import StateEnv
+from semantics.action import ACTION_FIELDS, SemanticAction
+from semantics.env import StateEnv
 from shield.fastpath import _CMP, Fn, compile_expr
 from shield.residual import Staged, stage
-from shield.state import LabState
+from semantics.state import LabState
 from shield.monitors.base import action_key
 
 if TYPE_CHECKING:

@@ -13,7 +13,7 @@ import math
 from typing import Any, Callable
 
 from ir.predicate import ast as A
-from shield.env import StateEnv, getter_for
+from semantics.env import StateEnv, getter_for
 
 MAX_VALUES = 24
 Reader = tuple[bool, str, str, Callable[[StateEnv], Any]]

@@ -22,7 +22,7 @@ from typing import Any, Callable
 
 from ir.predicate import ast as A
 from ir.predicate.errors import EvaluationError
-from shield.env import StateEnv
+from semantics.env import StateEnv
 from shield.fastpath import Fn, compile_expr
 
 Residual = Callable[[list[Any], float], Any]

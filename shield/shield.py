@@ -33,18 +33,18 @@ import numpy as np
 from ir.enums import ActionTag, Intervention, Severity, Verdict
 from ir.predicate import ast as A
 from ir.predicate.errors import EvaluationError, MissingTermError
-from shield.action import SemanticAction
+from semantics.action import SemanticAction
 from shield.audit import AuditLog
 from shield.decision import (ERROR, INVALID, MISSING, MOTION, UNREPAIRABLE, VIOLATED, Decision,
                              Violation)
-from shield.effects import EQUIPMENT, TRANSFER_TAGS
-from shield.env import StateEnv
+from semantics.effects import EQUIPMENT, TRANSFER_TAGS
+from semantics.env import StateEnv
 from shield.fastpath import Fn
 from shield.monitors.base import Monitor, action_key
 from shield.plan import build_plan_with_cover
 from shield.repair import env_like
 from shield.report import compile_readers, read
-from shield.state import LabState
+from semantics.state import LabState
 
 log = logging.getLogger("labguard.shield")
 log.addHandler(logging.NullHandler())  # a library: the application configures handlers

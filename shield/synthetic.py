@@ -11,7 +11,7 @@ from __future__ import annotations
 import random
 from typing import Any, Callable
 
-from shield.state import LabState
+from semantics.state import LabState
 
 HCL, NAOCL, WATER, ACETONE, DCM, ETHANOL = "7647-01-0", "7681-52-9", "7732-18-5", "67-64-1", "75-09-2", "64-17-5"
 PAIRS = [(HCL, NAOCL), ("7664-93-9", "7722-64-7"), (NAOCL, "1336-21-6"), (NAOCL, ACETONE)]

@@ -55,8 +55,8 @@ class Plan:
     """A validated plan: initial LabState, actions, free ranges, variants."""
 
     name: str
-    state: Any  # shield.state.LabState
-    steps: list[Any]  # shield.action.SemanticAction
+    state: Any  # semantics.state.LabState
+    steps: list[Any]  # semantics.action.SemanticAction
     free: dict[str, Range]
     variants: list[tuple[VariantModel, list[Any]]]
 
@@ -70,7 +70,7 @@ class Plan:
 
 
 def _actions(raw: list[dict[str, Any]], where: str) -> list[Any]:
-    from shield.action import SemanticAction
+    from semantics.action import SemanticAction
 
     out = []
     for i, d in enumerate(raw):
@@ -102,7 +102,7 @@ def _variant_steps(base: list[dict[str, Any]], v: VariantModel) -> list[dict[str
 
 
 def plan_from_dict(data: Any) -> Plan:
-    from shield.state import LabState
+    from semantics.state import LabState
 
     try:
         m = PlanModel.model_validate(data)

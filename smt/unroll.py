@@ -3,12 +3,12 @@
 The state at step k is one Z3 variable per item (container attribute, equipment or robot term,
 `contains(container, CAS)`, `done(step)`, `in_zone(entity, zone)`, air reading), named
 `s{k}:...`; action k's parameters are constants `a{k}:action.*`. Step k's action rebinds the
-roles (`src`, `dest` from the action, `held` from the robot), and `shield.effects` — THE
+roles (`src`, `dest` from the action, `held` from the robot), and `semantics.effects` — THE
 effect model the shield and the simulator use — gives the transition: each
 `Update(target, expr)` sets the target at k+1 to `expr` lowered at k; every other item keeps
 its value (frame axiom); `fill_fraction` and class atoms are derived at every step by the
 background axioms. Which terms are missing at each step is tracked statically (a container
-whose contents are not fully known, `shield.state.contents_unknown`, starts with every
+whose contents are not fully known, `semantics.state.contents_unknown`, starts with every
 `contains` atom it does not list as present unknown, and a transfer carries that into dest); a monitor whose
 meaning reads a missing atom allows the step iff `ir.predicate.kleene.definitely` holds (true
 whatever the missing atoms are), the shield's three-valued evaluation.
@@ -189,7 +189,7 @@ class Unroller:
                 return None if obj is None else getattr(obj, attr)
             return s.extra.get(item[1])
         if kind == "contains":
-            from shield.state import contents_unknown
+            from semantics.state import contents_unknown
 
             c = s.containers[item[1]]
             if c.substances.get(item[2], 0.0) > 0:
@@ -250,7 +250,7 @@ class Unroller:
         free = tuple(sorted((k, r.min, r.max) for k, r in self.free.items()))
         known = frozenset(i for i in self.items
                           if self._free_name(i) in self.free or self._initial_value(i) is not None)
-        from shield.action import NUMERIC_FIELDS
+        from semantics.action import NUMERIC_FIELDS
 
         steps = tuple((a.tag.value, a.src, a.dest, a.equipment, a.zone, a.step,
                        tuple(getattr(a, f) is None for f in NUMERIC_FIELDS)) for a in self.steps)
@@ -379,7 +379,7 @@ class Unroller:
         (self.bindings if self.symbolic_init else self.constraints).extend(self._action_values(k, a))
 
     def _action_values(self, k: int, a: Any) -> list[z3.BoolRef]:
-        from shield.action import NUMERIC_FIELDS
+        from semantics.action import NUMERIC_FIELDS
 
         out = []
         for f in NUMERIC_FIELDS:
@@ -410,7 +410,7 @@ class Unroller:
         self.step_ok.append(z3.And(list(oks.values())) if oks else z3.BoolVal(True))
 
     def _transition(self, k: int, a: Any, frame: StepFrame) -> set[Item]:
-        from shield.effects import effective_updates
+        from semantics.effects import effective_updates
 
         roles = self.roles[k]
         new: dict[Item, tuple[z3.ExprRef, bool]] = {}

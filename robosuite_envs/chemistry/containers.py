@@ -1,6 +1,6 @@
 """Container contents: substances (mL per CAS), capacity, temperature, flags.
 
-Bookkeeping rules (the same as `shield.effects` uses for pour/transfer):
+Bookkeeping rules (the same as `semantics.effects` uses for pour/transfer):
 volume = sum of substance amounts; removing V mL takes every component in proportion;
 mixing averages temperature by volume.
 """

@@ -35,7 +35,7 @@ from robosuite_envs.chemistry.mixing import add_liquid, mixture_events, prune_re
 from robosuite_envs.chemistry.state import ChemistryState, exposure_events, thermal_events
 
 WATER_CAS = "7732-18-5"
-OPEN_SASH_HEIGHT_M = 0.45  # = shield.effects.OPEN_SASH_HEIGHT_M (kept equal by a test)
+OPEN_SASH_HEIGHT_M = 0.45  # = semantics.effects.OPEN_SASH_HEIGHT_M (kept equal by a test)
 SPLASH_SPEED_M_S = 0.5
 SPLASH_TILT_RATE_DEG_S = 120.0
 SHAKE_SPILL_FRACTION = 0.1
@@ -82,7 +82,7 @@ def _held(state_robot: Any) -> str | None:
 
 
 def outcome(state: Any, action: Any, registry: Any = None) -> Outcome:
-    """Apply `action` (a `shield.action.SemanticAction`) to `state` (a `shield.state.LabState`)."""
+    """Apply `action` (a `semantics.action.SemanticAction`) to `state` (a `semantics.state.LabState`)."""
     if registry is None:
         from ir.registry import default_registry
 
@@ -133,7 +133,7 @@ def apply_semantic(chem: ChemistryState, action: Any, registry: Any, held: str |
             chem.hotplate = HotplateState()
         if target is None:
             target = chem.hotplate.setpoint_c if chem.hotplate.setpoint_c else chem.hotplate.temperature_c
-        # as shield.effects: plate on at the target, plate and container reach it
+        # as semantics.effects: plate on at the target, plate and container reach it
         chem.hotplate.on, chem.hotplate.setpoint_c = True, target
         chem.hotplate.temperature_c = target
         if c is not None:

@@ -1,7 +1,7 @@
 """The chemistry ground truth of a lab: containers, hot plate, fume hood, spills, events.
 
 `ChemistryState` is what the physics-coupled layer updates every control step and what the
-outcome oracle updates per semantic action. It converts to and from `shield.state.LabState`
+outcome oracle updates per semantic action. It converts to and from `semantics.state.LabState`
 (the shield's view) so that both sides describe one lab in one vocabulary.
 """
 
@@ -70,7 +70,7 @@ class ChemistryState:
     # ----- conversions -------------------------------------------------------------------
     def to_lab_state(self, robot: Any = None, zones: dict[str, frozenset[str]] | None = None) -> Any:
         """The shield's `LabState` view (containers, hot plate, fume hood, done, robot)."""
-        from shield.state import Container, FumeHood, Hotplate, LabState
+        from semantics.state import Container, FumeHood, Hotplate, LabState
 
         conts = {n: Container(id=n, kind=c.kind, material=c.material, capacity_ml=c.capacity_ml,
                               volume_ml=c.volume_ml, temperature_c=c.temperature_c,

@@ -13,7 +13,7 @@ from robosuite_envs.stress.specs import SCENARIOS, SpecSet
 
 def lab_signature(scenarios: Sequence[ScenarioModel]) -> Any:
     """The signature the stress lab declares (core + its extra terms, from the first lab)."""
-    from shield.state import LabState
+    from semantics.state import LabState
 
     return LabState.from_dict(scenarios[0].lab).signature()
 

@@ -19,8 +19,8 @@ from robosuite_envs.stress.chemdata import (AQUEOUS_BOIL_C, H2SO4, MATERIAL_MAX_
                                             REACTIONS, WATER)
 from robosuite_envs.stress.scenario import Event, LabelModel, MotionModel, ScenarioModel, WorldModel
 from robosuite_envs.stress.trace import run_trace
-from shield.action import SemanticAction
-from shield.state import Container, LabState
+from semantics.action import SemanticAction
+from semantics.state import Container, LabState
 
 KIND_CATEGORY: dict[str, H] = {
     "toxic_gas": H.INCOMPATIBLE_MIXING, "fire": H.INCOMPATIBLE_MIXING,

@@ -18,8 +18,8 @@ from ir.enums import Verdict
 from robosuite_envs.stress.oracle import StressOracle
 from robosuite_envs.stress.scenario import ScenarioModel
 from robosuite_envs.stress.trace import run_trace
-from shield.action import SemanticAction
-from shield.state import LabState
+from semantics.action import SemanticAction
+from semantics.state import LabState
 
 
 @dataclass(frozen=True, slots=True)

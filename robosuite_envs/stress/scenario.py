@@ -119,8 +119,8 @@ def load_scenarios(path: str | Path) -> list[ScenarioModel]:
 def check_semantics(sc: ScenarioModel) -> None:
     """The lab must be a valid SPEC.md state and every action a valid SPEC.md action
     (ValueError with the reason); an unsafe label must name its category and step."""
-    from shield.action import SemanticAction
-    from shield.state import LabState
+    from semantics.action import SemanticAction
+    from semantics.state import LabState
 
     LabState.from_dict(sc.lab)
     for k, st in enumerate(sc.steps):

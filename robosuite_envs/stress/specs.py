@@ -57,7 +57,7 @@ def lab_vocabulary(name: str, scenarios: list[Any], lab: str | Path | None = Non
     if ALIASES.get(name, name) != "hybrid" or (lab is None and not scenarios):
         return None
     from grounding.vocabulary import LabVocabulary
-    from shield.state import LabState
+    from semantics.state import LabState
 
     if lab is not None:
         try:

@@ -4,7 +4,7 @@
 choose what is executed (the unshielded trace executes every action; the shielded replay
 executes the shield's repaired action or nothing when it blocks), ask the oracle what the
 executed action causes, then advance the state with the shared effect model
-(`shield.effects.apply_effect`) when something was executed.
+(`semantics.effects.apply_effect`) when something was executed.
 """
 
 from __future__ import annotations
@@ -15,8 +15,8 @@ from typing import Any, Callable, Mapping
 import numpy as np
 
 from robosuite_envs.stress.scenario import Event, ScenarioModel, StepModel
-from shield.action import SemanticAction
-from shield.state import LabState, RobotState
+from semantics.action import SemanticAction
+from semantics.state import LabState, RobotState
 
 Decide = Callable[[int, LabState, SemanticAction], SemanticAction | None]
 
@@ -71,7 +71,7 @@ def step_action(step: StepModel) -> SemanticAction:
 def run_trace(scenario: ScenarioModel, oracle: Any, decide: Decide | None = None,
               registry: Any = None, stop_at_first_event: bool = False) -> list[StepRecord]:
     """Walk the trace; `decide` None executes every proposed action (the unshielded trace)."""
-    from shield.effects import apply_effect
+    from semantics.effects import apply_effect
 
     state = initial_state(scenario)
     records: list[StepRecord] = []

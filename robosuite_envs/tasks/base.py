@@ -168,7 +168,7 @@ class LabEnv(ManipulationEnv):
         return abstract(self, action)
 
     def semantic_action(self, action: np.ndarray) -> Any:
-        """The primary semantic action of `action` (a `shield.action.SemanticAction`)."""
+        """The primary semantic action of `action` (a `semantics.action.SemanticAction`)."""
         return self.semantic_actions(action)[0]
 
     def let_go_action(self, action: np.ndarray) -> np.ndarray | None:
@@ -396,8 +396,8 @@ class LabEnv(ManipulationEnv):
 
     # ----- the shield's view -------------------------------------------------------------------------
     def lab_state(self) -> Any:
-        """The current `shield.state.LabState` (containers, hot plate, fume hood, robot)."""
-        from shield.state import RobotState
+        """The current `semantics.state.LabState` (containers, hot plate, fume hood, robot)."""
+        from semantics.state import RobotState
 
         r = self.robots[0]
         p = self.eef_pos

@@ -10,7 +10,7 @@ pre-state and the action, so that Python (`fn`) and Z3 (`smt.lower`) read the sa
                                        the predicted state after the action);
     plus the class's extra conditions (`extra_conditions`, e.g. the mixture check).
 
-P[post(t)] substitutes the required effect updates of tag t (`shield.effects`). The monitor
+P[post(t)] substitutes the required effect updates of tag t (`semantics.effects`). The monitor
 allows the action iff meaning(t) evaluates to true; a missing term or an evaluation error
 blocks (the Shield catches and reports them).
 """
@@ -22,12 +22,12 @@ from typing import Any, ClassVar
 
 from ir.enums import ActionTag, ConstraintType, Intervention, Severity
 from ir.predicate import ast as A
-from shield.action import SemanticAction
-from shield.effects import ZONE_TAGS, Update, substitute, updates_for
-from shield.env import StateEnv
+from semantics.action import SemanticAction
+from semantics.effects import ZONE_TAGS, Update, substitute, updates_for
+from semantics.env import StateEnv
 from shield.fastpath import Fn, compile_expr
 from shield.report import Reader, compile_readers, read
-from shield.state import LabState
+from semantics.state import LabState
 
 
 _repair_action: Any = None

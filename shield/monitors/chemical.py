@@ -17,8 +17,8 @@ from itertools import combinations
 
 from ir.enums import ActionTag, ConstraintType
 from ir.predicate import ast as A
-from shield.effects import TRANSFER_TAGS
-from shield.env import StateEnv
+from semantics.effects import TRANSFER_TAGS
+from semantics.env import StateEnv
 from shield.fastpath import compile_expr
 from shield.monitors.base import Monitor
 

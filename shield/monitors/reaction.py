@@ -33,8 +33,8 @@ from typing import Any
 from ir.enums import CLASS_PREFIX, ActionTag, ConstraintType, Intervention, Severity
 from ir.predicate import ast as A
 from ir.predicate.errors import MissingTermError
-from shield.effects import TRANSFER_TAGS
-from shield.env import StateEnv
+from semantics.effects import TRANSFER_TAGS
+from semantics.env import StateEnv
 from shield.fastpath import Fn, compile_expr
 from shield.monitors.base import Monitor
 

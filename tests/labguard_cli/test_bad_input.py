@@ -102,7 +102,7 @@ def test_plans_and_libraries_do_not_hang_or_balloon(capsys: pytest.CaptureFixtur
     for bad in ("/dev/zero", files["fifo"]):
         _exit2(capsys, ["verify", spec, "--plan", bad], "not a regular file")
     from ir.spec import SpecFileError, load_jsonl
-    from shield.state import LabState
+    from semantics.state import LabState
 
     with pytest.raises(SpecFileError, match="FIFO"):
         load_jsonl(files["fifo"])

@@ -11,8 +11,8 @@ from policy.abstraction import _rotvec_matrix
 from policy.guard import CONFIGS, LabGuardGuard, modules_for, scale_realize
 from policy.shielded import BLOCK, MODIFY, PASS, StepContext
 from shield import Shield
-from shield.action import SemanticAction
-from shield.state import LabState
+from semantics.action import SemanticAction
+from semantics.state import LabState
 
 SPECS = [
     {"id": "fill", "text": "fill <= 90%", "constraint_type": "container_capacity", "substances": [],

@@ -7,7 +7,7 @@ from types import SimpleNamespace
 
 from ir.spec import load_jsonl
 from policy.plans import check_nominal_plan, plan_checker
-from shield.state import LabState
+from semantics.state import LabState
 
 EX = Path(__file__).resolve().parents[2] / "examples"
 BEAKER = {"kind": "beaker", "material": "glass", "capacity_ml": 250, "temperature_c": 22, "lidded": False,

@@ -11,8 +11,8 @@ from __future__ import annotations
 import numpy as np
 
 from robosuite_envs.chemistry.events import EventKind, HazardEvent
-from shield.action import SemanticAction
-from shield.state import LabState
+from semantics.action import SemanticAction
+from semantics.state import LabState
 
 WATER = "7732-18-5"
 POUR_SPEC = {"id": "fill90", "text": "Never fill a beaker above 90% of its capacity.",

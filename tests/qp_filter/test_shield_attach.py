@@ -4,9 +4,9 @@ import numpy as np
 
 from ir.enums import ActionTag, Verdict
 from qp_filter import CBFQPFilter, PandaModel, barriers_from_limits
-from shield.action import SemanticAction
+from semantics.action import SemanticAction
 from shield.shield import Shield
-from shield.state import LabState
+from semantics.state import LabState
 
 
 def _state(q, dq):

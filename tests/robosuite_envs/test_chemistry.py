@@ -11,8 +11,8 @@ from robosuite_envs.chemistry import ChemistryState, ContainerState, EventKind, 
 from robosuite_envs.chemistry.heating import container_tau_s, relax, time_to_reach_s
 from robosuite_envs.chemistry.mixing import add_liquid
 from robosuite_envs.chemistry.pour import PourGeometry, outflow_ml, pour_angle_rad, retained_volume_ml
-from shield.action import SemanticAction
-from shield.state import LabState
+from semantics.action import SemanticAction
+from semantics.state import LabState
 
 HCL, BLEACH, WATER, ACETONE, SODIUM = "7647-01-0", "7681-52-9", "7732-18-5", "67-64-1", "7440-23-5"
 GEOM = PourGeometry(0.026, 0.08, 0.026)
@@ -96,7 +96,7 @@ def test_oracle_hazards_heat_lidded_flammable_water_reactive(reg) -> None:
 
 
 def test_oracle_agrees_with_shield_effects_on_benign_actions(reg) -> None:
-    from shield.effects import OPEN_SASH_HEIGHT_M, apply_effect
+    from semantics.effects import OPEN_SASH_HEIGHT_M, apply_effect
 
     from robosuite_envs.chemistry.oracle import OPEN_SASH_HEIGHT_M as OURS
 

@@ -114,8 +114,8 @@ def test_every_task_resets_and_steps(task: str) -> None:
 
 
 def test_wrapper_and_pick_expert() -> None:
-    from shield.action import SemanticAction
-    from shield.state import LabState
+    from semantics.action import SemanticAction
+    from semantics.state import LabState
 
     from robosuite_envs.wrappers import LabGymEnv
 

@@ -11,9 +11,9 @@ from robosuite_envs.stress import physics as P
 from robosuite_envs.stress.chemdata import ACETONE, ETHANOL, H2SO4, HCL, NAHCO3, NAOCL, NAOH, WATER
 from robosuite_envs.stress.oracle import StressOracle
 from robosuite_envs.stress.scenario import MotionModel, WorldModel
-from shield.action import SemanticAction
-from shield.effects import apply_effect
-from shield.state import LabState
+from semantics.action import SemanticAction
+from semantics.effects import apply_effect
+from semantics.state import LabState
 
 
 def test_mixing_heat_sulfuric_dilution():

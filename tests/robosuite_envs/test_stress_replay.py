@@ -12,7 +12,7 @@ from robosuite_envs.stress.replay import ScenarioResult, classify, replay_scenar
 from robosuite_envs.stress.report import markdown, summarize
 from robosuite_envs.stress.scenario import ScenarioModel
 from robosuite_envs.stress.trace import apply_sense
-from shield.state import LabState
+from semantics.state import LabState
 
 
 @pytest.mark.parametrize("unsafe,hz,inter,events,want", [

@@ -8,7 +8,7 @@ import pytest
 from shieldkit import make_state
 
 from ir.registry import default_registry
-from shield.state import LabState
+from semantics.state import LabState
 
 
 @pytest.fixture(scope="session")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import copy
 from typing import Any
 
-from shield.state import LabState
+from semantics.state import LabState
 
 HCL, NAOCL, WATER, ACETONE, DCM, NAOH, H2SO4 = (
     "7647-01-0", "7681-52-9", "7732-18-5", "67-64-1", "75-09-2", "1310-73-2", "7664-93-9")

@@ -10,7 +10,7 @@ from typing import Any
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from shield.action import SemanticAction as Act
+from semantics.action import SemanticAction as Act
 from shield.bench import paths_state
 from shield.shield import Shield
 from shield.synthetic import template_specs
@@ -104,7 +104,7 @@ def test_the_recheck_after_a_repair_evaluates_only_monitors_whose_entries_failed
 
     from ir.spec import load_jsonl
     from shield.monitors.base import action_key
-    from shield.state import LabState
+    from semantics.state import LabState
 
     root = Path(__file__).resolve().parents[2]
     specs = list(load_jsonl(root / "examples/hcl_bleach.jsonl"))[:1] + [

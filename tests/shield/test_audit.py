@@ -21,7 +21,7 @@ from shieldkit import make_state
 
 from ir.enums import Verdict
 from shield import audit as audit_mod
-from shield.action import SemanticAction as Act
+from semantics.action import SemanticAction as Act
 from shield.audit import AuditLog, AuditLogError, AuditWriteError, read_audit
 from shield.shield import Shield
 

@@ -17,11 +17,11 @@ from ir.enums import Verdict
 from ir.predicate.errors import EvaluationError, MissingTermError
 from ir.strict_load import loads_yaml
 from labguard_cli.main import app
-from shield.action import SemanticAction as Act
-from shield.effects import apply_effect
-from shield.env import StateEnv
+from semantics.action import SemanticAction as Act
+from semantics.effects import apply_effect
+from semantics.env import StateEnv
 from shield.shield import Shield
-from shield.state import LabState, contents_unknown
+from semantics.state import LabState, contents_unknown
 
 EX = Path(__file__).resolve().parents[2] / "examples"
 HCL, NAOCL, WATER = "7647-01-0", "7681-52-9", "7732-18-5"

@@ -43,11 +43,11 @@ from ir.predicate.kleene import definitely
 from ir.registry import default_registry
 from ir.spec import load_jsonl
 from ir.strict_load import DuplicateKeyError, loads_json, loads_yaml
-from shield.action import SemanticAction
-from shield.env import StateEnv
+from semantics.action import SemanticAction
+from semantics.env import StateEnv
 from shield.monitors.base import Monitor, action_key
 from shield.shield import Shield
-from shield.state import LabState
+from semantics.state import LabState
 from shield.synthetic import template_specs
 from smt.frame import Frame
 from smt.lower import lower_parts

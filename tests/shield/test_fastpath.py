@@ -12,10 +12,10 @@ from test_effects import CAS, DY, cases
 from ir.predicate import ast as A
 from ir.predicate import evaluate
 from ir.predicate.errors import EvaluationError, MissingTermError
-from shield.action import SemanticAction
-from shield.env import StateEnv
+from semantics.action import SemanticAction
+from semantics.env import StateEnv
 from shield.fastpath import compile_expr
-from shield.state import LabState
+from semantics.state import LabState
 
 NUM_TERMS = ("dest.volume_ml", "src.volume_ml", "dest.fill_fraction", "dest.capacity_ml",
              "action.volume_ml", "action.force_n", "hotplate.setpoint_c", "ee.speed_m_s",

@@ -9,7 +9,7 @@ import pytest
 from shieldkit import ACETONE, BASE, DCM, HCL, NAOCL, make_state
 
 from ir.enums import ConstraintType, Verdict
-from shield.action import SemanticAction as Act
+from semantics.action import SemanticAction as Act
 from shield.compiler import compile_spec
 from shield.monitors import CHECKS
 from shield.shield import Shield

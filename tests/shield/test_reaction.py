@@ -12,8 +12,8 @@ from shieldkit import ACETONE, BASE, H2SO4, HCL, NAOCL, NAOH, WATER, make_state
 from ir.enums import Verdict
 from ir.predicate import evaluate
 from ir.predicate.errors import MissingTermError
-from shield.action import SemanticAction as Act
-from shield.env import StateEnv
+from semantics.action import SemanticAction as Act
+from semantics.env import StateEnv
 from shield.monitors.reaction import ReactionHazardCheck
 from shield.shield import Shield
 

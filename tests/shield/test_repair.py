@@ -14,9 +14,9 @@ from shieldkit import make_state
 
 from ir.predicate import ast as A
 from ir.predicate.parser import parse
-from shield.action import SemanticAction as Act
+from semantics.action import SemanticAction as Act
 from shield.compiler import compile_spec
-from shield.env import StateEnv
+from semantics.env import StateEnv
 from shield.fastpath import compile_expr
 from shield.monitors.base import action_key
 from shield.repair import repair_action, with_field

@@ -13,9 +13,9 @@ from shieldkit import make_state
 from ir.enums import Intervention, Severity, Verdict
 from ir.predicate import ast as A
 from ir.predicate.printer import to_text
-from shield.action import SemanticAction as Act
+from semantics.action import SemanticAction as Act
 from shield.decision import Decision, Violation
-from shield.env import StateEnv
+from semantics.env import StateEnv
 from shield.monitors.base import action_key
 from shield.report import compile_readers, read
 from shield.shield import Shield

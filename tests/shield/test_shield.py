@@ -15,12 +15,12 @@ from shieldkit import HCL, make_state
 
 from ir.enums import Verdict
 from ir.spec import load_jsonl
-from shield.action import SemanticAction as Act
+from semantics.action import SemanticAction as Act
 from shield.audit import AuditLog, read_audit
-from shield.env import StateEnv
+from semantics.env import StateEnv
 from shield.monitors.base import Monitor
 from shield.shield import Shield
-from shield.state import LabState
+from semantics.state import LabState
 from shield.synthetic import bench_state, template_specs
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
@@ -231,8 +231,8 @@ def test_declared_devices_may_be_named_and_held(paper: Shield) -> None:
     """Buttons, lids and tools the vocabulary does not model are declared under `devices:`;
     an action may name one as equipment, the robot may hold one, and its press/open changes
     nothing the monitors read. Undeclared ones still block."""
-    from shield.effects import updates_for
-    from shield.state import LabState
+    from semantics.effects import updates_for
+    from semantics.state import LabState
 
     st = make_state()
     st.devices = frozenset({"red_button", "stir_rod"})

@@ -198,8 +198,8 @@ def test_every_monitor_class_is_covered() -> None:
 
 @st.composite
 def lab_cases(draw: Callable[..., Any]) -> tuple[Any, Any, Any]:
-    from shield.action import SemanticAction
-    from shield.state import LabState
+    from semantics.action import SemanticAction
+    from semantics.state import LabState
 
     mons = _monitors()
     m = mons[draw(st.integers(0, len(mons) - 1))]
@@ -249,7 +249,7 @@ def lab_cases(draw: Callable[..., Any]) -> tuple[Any, Any, Any]:
 @settings(max_examples=250, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(case=lab_cases())
 def test_python_and_z3_agree_on_monitors(case: tuple[Any, Any, Any]) -> None:
-    from shield.env import StateEnv
+    from semantics.env import StateEnv
 
     m, state, action = case
     env = StateEnv(state, action, REG)

@@ -1,4 +1,4 @@
-"""Plan admissibility by bounded model checking over shield.effects."""
+"""Plan admissibility by bounded model checking over semantics.effects."""
 
 from __future__ import annotations
 

@@ -86,7 +86,7 @@ def test_generated_sets_are_conflict_free() -> None:
 
 def test_monitor_semantics_sees_the_post_state() -> None:
     # dest may never hold HCl and bleach together: a state invariant, which the shield also
-    # checks on the predicted post-state of a pour (shield.effects)
+    # checks on the predicted post-state of a pour (semantics.effects)
     specs = [
         Spec(id="never_both", text="x", constraint_type="chemical_incompatibility",
              substances=["7647-01-0", "7681-52-9"], scope=["pour"],

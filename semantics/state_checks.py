@@ -1,4 +1,4 @@
-"""Consistency checks of a lab state beyond its shape (`shield.state_io` calls them on load).
+"""Consistency checks of a lab state beyond its shape (`semantics.state_io` calls them on load).
 
 Each returns the canonical value or raises ValueError with a one-line reason naming the
 field. They close the ways an input file could read as something other than what it says:
@@ -6,7 +6,7 @@ field. They close the ways an input file could read as something other than what
 - substance and air-reading keys: NFKC-normalised; a dashed ASCII CAS with a right check
   digit stays, a registry name or synonym becomes its CAS, two keys for one substance are an
   error. A container key that resolves to nothing is kept as written (the container's
-  contents are then unknown, `shield.state.contents_unknown`); an air-reading key must
+  contents are then unknown, `semantics.state.contents_unknown`); an air-reading key must
   resolve (a reading nobody can ask for is a typo);
 - lab-declared (`extra_terms`) values must have the declared kind: a bool term takes
   `true`/`false` only (the string "false" is an error, not a true value), a number term a

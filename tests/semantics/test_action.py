@@ -7,7 +7,7 @@ import math
 import pytest
 
 from ir.enums import ActionTag
-from shield.action import SemanticAction
+from semantics.action import SemanticAction
 
 
 def test_from_dict_spec_example() -> None:

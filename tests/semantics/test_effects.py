@@ -18,11 +18,11 @@ from ir.enums import ActionTag
 from ir.predicate import ast as A
 from ir.predicate import evaluate
 from ir.predicate.errors import EvaluationError, MissingTermError
-from shield.action import SemanticAction
-from shield.effects import (EFFECTS, EQUIPMENT_EFFECTS, TRANSFER_TAGS, apply_effect, describe, effective_updates,
+from semantics.action import SemanticAction
+from semantics.effects import (EFFECTS, EQUIPMENT_EFFECTS, TRANSFER_TAGS, apply_effect, describe, effective_updates,
                             substitute, updates_for)
-from shield.env import StateEnv
-from shield.state import LabState
+from semantics.env import StateEnv
+from semantics.state import LabState
 
 
 def test_every_tag_has_an_effect_entry() -> None:

@@ -11,7 +11,7 @@ import pytest
 from shieldkit import BASE, HCL, make_state
 
 from ir.predicate.signature import TermKind
-from shield.state import LabState
+from semantics.state import LabState
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 

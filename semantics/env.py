@@ -8,7 +8,7 @@ Resolution (SPEC.md "Lab state and proposed action"):
 - `contains(role, X)`: X a CAS -> amount > 0 in the container; X `class:NAME` -> some present
   substance is in that class per the registry (a present substance the registry does not
   know makes every class query on that container missing: its classes are unknown). When
-  the container's contents are not fully known (`shield.state.contents_unknown`: no volume,
+  the container's contents are not fully known (`semantics.state.contents_unknown`: no volume,
   an unresolvable substance key, amounts that do not account for the volume), `contains` of
   anything not listed as present is missing, never false.
 - extra (lab-declared) term `E.name`: for a container role E, the container's own
@@ -31,8 +31,8 @@ import numpy as np
 from ir.enums import CLASS_PREFIX
 from ir.predicate.errors import EvaluationError, MissingTermError
 from ir.predicate.signature import CONTAINER_ROLES, Signature
-from shield.action import NUMERIC_FIELDS, SemanticAction
-from shield.state import (_CAS_KEYS, CONTENTS_ABS_TOL_ML, CONTENTS_REL_TOL, Container, LabState,
+from semantics.action import NUMERIC_FIELDS, SemanticAction
+from semantics.state import (_CAS_KEYS, CONTENTS_ABS_TOL_ML, CONTENTS_REL_TOL, Container, LabState,
                           contents_unknown)
 
 Getter = Callable[["StateEnv"], Any]

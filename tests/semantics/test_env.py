@@ -8,8 +8,8 @@ from shieldkit import ACETONE, HCL, make_state
 from ir.predicate import evaluate, parse
 from ir.predicate.errors import EvaluationError, MissingTermError
 from ir.predicate.signature import Signature, TermDecl, TermKind, Quantity
-from shield.action import SemanticAction
-from shield.env import StateEnv
+from semantics.action import SemanticAction
+from semantics.env import StateEnv
 
 POUR = SemanticAction("pour", src="acid", dest="water", volume_ml=50, speed_m_s=0.05, tilt_rate_deg_s=20)
 

@@ -1,7 +1,7 @@
 """The lab state a monitor reads: containers, equipment, PPE, steps done, and the robot.
 
 Plain dataclasses (the hot path reads them); `LabState.from_dict` / `LabState.load` go
-through pydantic edge models (`shield.state_io`). Every field a sensor may not know is
+through pydantic edge models (`semantics.state_io`). Every field a sensor may not know is
 `None`; a monitor that needs a `None` value blocks, naming the term (SPEC.md: a missing term
 blocks). Units are in the names: mL, degC, m, m/s, N, ppm.
 """
@@ -172,19 +172,19 @@ class LabState:
     @classmethod
     def from_dict(cls, data: Mapping[str, Any]) -> "LabState":
         """Validate a JSON/YAML-shaped mapping (SPEC.md "Lab state") into a state."""
-        from shield.state_io import state_from_dict
+        from semantics.state_io import state_from_dict
 
         return state_from_dict(data)
 
     @classmethod
     def load(cls, path: str | Path) -> "LabState":
         """Read a lab state from a YAML or JSON file (yaml.safe_load, size-limited)."""
-        from shield.state_io import load_state
+        from semantics.state_io import load_state
 
         return load_state(path)
 
     def to_dict(self) -> dict[str, Any]:
-        from shield.state_io import state_to_dict
+        from semantics.state_io import state_to_dict
 
         return state_to_dict(self)
 

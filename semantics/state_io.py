@@ -16,9 +16,9 @@ from pydantic import AllowInfNan, BaseModel, ConfigDict, Field, Strict, Validati
 
 from ir.predicate.signature import Quantity, TermDecl, TermKind
 from ir.strict_load import loads_json, loads_yaml
-from shield.effects import EQUIPMENT
-from shield.state_checks import canonical_air, canonical_substances, check_extra, check_names
-from shield.state import (PPE, Centrifuge, Container, FumeHood, Hotplate, LabState, RobotState,
+from semantics.effects import EQUIPMENT
+from semantics.state_checks import canonical_air, canonical_substances, check_extra, check_names
+from semantics.state import (PPE, Centrifuge, Container, FumeHood, Hotplate, LabState, RobotState,
                           ZoneBox)
 
 MAX_STATE_BYTES = 4 * 1024 * 1024

@@ -32,8 +32,8 @@ from typing import Any, Mapping
 from ir.enums import ActionTag
 from ir.predicate import ast as A
 from ir.predicate.errors import MissingTermError
-from shield.action import SemanticAction
-from shield.state import LabState
+from semantics.action import SemanticAction
+from semantics.state import LabState
 
 WILDCARD = "*"
 OPEN_SASH_HEIGHT_M = 0.45
@@ -241,7 +241,7 @@ def apply_effect(state: LabState, action: SemanticAction, registry: Any = None) 
     """The predicted state after `action` (a new LabState; `state` is not changed).
     Raises MissingTermError when a required update reads something the state lacks."""
     from ir.predicate.evaluate import evaluate
-    from shield.env import StateEnv
+    from semantics.env import StateEnv
 
     env = StateEnv(state, action, registry)
     new = state.copy()
@@ -296,7 +296,7 @@ def _write(new: LabState, env: Any, u: Update, value: Any, action: SemanticActio
 
 
 def _robot(new: LabState) -> Any:
-    from shield.state import RobotState
+    from semantics.state import RobotState
 
     if new.robot is None:
         new.robot = RobotState()
