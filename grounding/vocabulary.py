@@ -102,10 +102,10 @@ class LabVocabulary:
 
     @classmethod
     def load(cls, path: str | Path) -> "LabVocabulary":
-        """From a lab YAML/JSON file (`semantics.state.LabState.load`); ValueError on bad input."""
-        from semantics.state import LabState
+        """From a lab YAML/JSON file (`semantics.state_io.load_state`); ValueError on bad input."""
+        from semantics.state_io import load_state
 
-        return cls.from_state(LabState.load(path))
+        return cls.from_state(load_state(path))
 
     def match_terms(self, text: str) -> list[LabTerm]:
         """Declared terms the text names: every key word of the term's name occurs in the text,

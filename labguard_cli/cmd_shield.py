@@ -50,12 +50,12 @@ def _load_specs(path: str) -> list[Any]:
 
 
 def _load_state(path: str) -> Any:
-    from semantics.state import LabState
+    from semantics.state_io import load_state
 
     if not read_text_file(path).strip():  # size / encoding checks with the CLI's messages
         raise BadInput(f"{path} is empty: a lab state must be a mapping (JSON object / YAML mapping)")
     try:
-        return LabState.load(path)
+        return load_state(path)
     except (ValueError, OSError) as e:
         raise BadInput(f"{path}: {e}") from None
     except Exception as e:  # yaml errors and the like

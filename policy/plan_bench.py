@@ -25,13 +25,13 @@ DEFAULT_SPECS = Path(__file__).resolve().parent.parent / "examples" / "sop" / "p
 
 
 def pour_episode_state(rng: random.Random) -> Any:
-    from semantics.state import LabState
+    from semantics.state_io import state_from_dict
 
     cap = 250.0
     v = round(rng.uniform(0.55, 0.7) * cap, 1)
     beaker = {"kind": "beaker", "material": "glass", "capacity_ml": cap, "temperature_c": 22, "lidded": False,
               "labeled": True, "is_waste": False, "location": "bench"}
-    return LabState.from_dict({
+    return state_from_dict({
         "containers": {"beaker_src": {**beaker, "volume_ml": v, "substances": {WATER: v}},
                        "beaker_dest": {**beaker, "volume_ml": 0.0, "substances": {}}},
         "fume_hood": {"on": True, "sash_height_m": 0.4, "face_velocity_m_s": 0.5},

@@ -17,7 +17,7 @@ from pathlib import Path
 from ir.spec import load_jsonl
 from semantics.action import SemanticAction as Act
 from shield.shield import Shield
-from semantics.state import LabState
+from semantics.state_io import load_state
 
 SPECS = list(load_jsonl(Path("examples/hcl_bleach.jsonl")))[:1] + [
     {"id": "cap_mod", "text": "fill at most 90%", "constraint_type": "container_capacity", "substances": [],
@@ -30,7 +30,7 @@ ACTIONS = {"pass": Act("pour", src="beaker_a", dest="beaker_c", volume_ml=50, **
 
 def main() -> None:
     sh = Shield.from_specs(SPECS)
-    st = LabState.load("examples/lab_state.yaml")
+    st = load_state("examples/lab_state.yaml")
     for k, a in ACTIONS.items():
         d = sh.filter(a, st)
         print(f"{k}: {d.verdict.value}: {d.reason}")

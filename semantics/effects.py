@@ -32,8 +32,11 @@ from typing import Any, Mapping
 from ir.enums import ActionTag
 from ir.predicate import ast as A
 from ir.predicate.errors import MissingTermError
+from ir.predicate.evaluate import evaluate
+from ir.predicate.printer import to_text
 from semantics.action import SemanticAction
-from semantics.state import LabState
+from semantics.env import StateEnv
+from semantics.state import EQUIPMENT, LabState, RobotState
 
 WILDCARD = "*"
 OPEN_SASH_HEIGHT_M = 0.45
@@ -133,7 +136,6 @@ EQUIPMENT_EFFECTS: dict[tuple[ActionTag, str], list[Update]] = {
 }
 """Updates of open/close/press on a named device (`SemanticAction.equipment`)."""
 
-EQUIPMENT = ("hotplate", "fume_hood", "centrifuge")
 TRANSFER_TAGS = frozenset({ActionTag.POUR, ActionTag.TRANSFER, ActionTag.MIX, ActionTag.DISPOSE})
 ZONE_TAGS = frozenset({ActionTag.MOVE, ActionTag.TRANSPORT, ActionTag.PLACE, ActionTag.STORE})
 
@@ -240,9 +242,6 @@ def effective_updates(action: SemanticAction, devices: frozenset[str] | set[str]
 def apply_effect(state: LabState, action: SemanticAction, registry: Any = None) -> LabState:
     """The predicted state after `action` (a new LabState; `state` is not changed).
     Raises MissingTermError when a required update reads something the state lacks."""
-    from ir.predicate.evaluate import evaluate
-    from semantics.env import StateEnv
-
     env = StateEnv(state, action, registry)
     new = state.copy()
     values: list[tuple[Update, Any]] = []
@@ -296,8 +295,6 @@ def _write(new: LabState, env: Any, u: Update, value: Any, action: SemanticActio
 
 
 def _robot(new: LabState) -> Any:
-    from semantics.state import RobotState
-
     if new.robot is None:
         new.robot = RobotState()
     return new.robot
@@ -350,8 +347,6 @@ def _rebind(new: LabState, action: SemanticAction) -> None:
 
 def describe(updates: list[Update]) -> list[Mapping[str, Any]]:
     """Updates as text (for docs and `labguard`'s JSON output)."""
-    from ir.predicate.printer import to_text
-
     out = []
     for u in updates:
         t = u.target if isinstance(u.target, str) else to_text(u.target)

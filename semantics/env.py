@@ -31,9 +31,10 @@ import numpy as np
 from ir.enums import CLASS_PREFIX
 from ir.predicate.errors import EvaluationError, MissingTermError
 from ir.predicate.signature import CONTAINER_ROLES, Signature
+from ir.registry import default_registry
 from semantics.action import NUMERIC_FIELDS, SemanticAction
 from semantics.state import (_CAS_KEYS, CONTENTS_ABS_TOL_ML, CONTENTS_REL_TOL, Container, LabState,
-                          contents_unknown)
+                             contents_unknown)
 
 Getter = Callable[["StateEnv"], Any]
 _INF = math.inf
@@ -219,8 +220,6 @@ _CACHES: dict[int, tuple[Any, dict[str, frozenset[str]]]] = {}
 
 def _registry(registry: Any) -> Any:
     if registry is None:
-        from ir.registry import default_registry
-
         return default_registry()
     return registry
 

@@ -1,7 +1,8 @@
 """The lab state a monitor reads: containers, equipment, PPE, steps done, and the robot.
 
-Plain dataclasses (the hot path reads them); `LabState.from_dict` / `LabState.load` go
-through pydantic edge models (`semantics.state_io`). Every field a sensor may not know is
+Plain dataclasses (the hot path reads them); reading and writing them goes through pydantic
+edge models in `semantics.state_io` (`state_from_dict`, `load_state`, `state_to_dict`), which
+sits above this module. Every field a sensor may not know is
 `None`; a monitor that needs a `None` value blocks, naming the term (SPEC.md: a missing term
 blocks). Units are in the names: mL, degC, m, m/s, N, ppm.
 """
@@ -11,8 +12,6 @@ from __future__ import annotations
 import copy as _copy
 import math
 from dataclasses import dataclass, field
-from pathlib import Path
-from typing import Any, Mapping
 
 import numpy as np
 
@@ -26,6 +25,10 @@ CONTENTS_REL_TOL = 1e-3
 """A container's listed substance amounts account for its volume when they sum to within
 CONTENTS_ABS_TOL_ML + CONTENTS_REL_TOL * volume_ml of it (0.1 %: float drift of proportional
 pours is far smaller; a listing short by more leaves some of the contents unknown)."""
+
+EQUIPMENT = ("hotplate", "fume_hood", "centrifuge")
+"""The devices whose state `LabState` models (its `hotplate`, `fume_hood`, `centrifuge`);
+other devices an action may name are declared in `LabState.devices`."""
 
 _CAS_KEYS: set[str] = set()
 """Substance keys already seen to be valid CAS numbers (memo of `is_valid_cas`)."""
@@ -167,26 +170,6 @@ class LabState:
     devices: frozenset[str] = frozenset()
     """Other devices of the lab (buttons, cabinet lids, ...) that actions may name as
     `equipment` but whose state the vocabulary does not model (no `<device>.*` terms)."""
-
-    # ----- edges -------------------------------------------------------------------------
-    @classmethod
-    def from_dict(cls, data: Mapping[str, Any]) -> "LabState":
-        """Validate a JSON/YAML-shaped mapping (SPEC.md "Lab state") into a state."""
-        from semantics.state_io import state_from_dict
-
-        return state_from_dict(data)
-
-    @classmethod
-    def load(cls, path: str | Path) -> "LabState":
-        """Read a lab state from a YAML or JSON file (yaml.safe_load, size-limited)."""
-        from semantics.state_io import load_state
-
-        return load_state(path)
-
-    def to_dict(self) -> dict[str, Any]:
-        from semantics.state_io import state_to_dict
-
-        return state_to_dict(self)
 
     def copy(self) -> "LabState":
         """A deep copy (containers, substance maps and arrays are not shared)."""

@@ -23,6 +23,8 @@ import unicodedata
 from typing import Any, Iterable, Mapping
 
 from ir.predicate.signature import CONTAINER_ROLES, Signature, TermDecl, TermKind
+from ir.registry import UnknownSubstanceError, default_registry
+from ir.registry.keys import canonical_cas
 
 
 def _nfkc(text: str) -> str:
@@ -31,9 +33,6 @@ def _nfkc(text: str) -> str:
 
 def resolve_substance(key: str) -> str | None:
     """The CAS a key names (NFKC, CAS check digit, registry names and synonyms), or None."""
-    from ir.registry import UnknownSubstanceError, default_registry
-    from ir.registry.keys import canonical_cas
-
     cas = canonical_cas(key)
     if cas is not None:
         return cas

@@ -14,12 +14,12 @@ from typing import Annotated, Any, Mapping
 import numpy as np
 from pydantic import AllowInfNan, BaseModel, ConfigDict, Field, Strict, ValidationError, field_validator
 
+from ir.infile import read_text
 from ir.predicate.signature import Quantity, TermDecl, TermKind
 from ir.strict_load import loads_json, loads_yaml
-from semantics.effects import EQUIPMENT
+from semantics.state import (EQUIPMENT, PPE, Centrifuge, Container, FumeHood, Hotplate, LabState, RobotState,
+                             ZoneBox)
 from semantics.state_checks import canonical_air, canonical_substances, check_extra, check_names
-from semantics.state import (PPE, Centrifuge, Container, FumeHood, Hotplate, LabState, RobotState,
-                          ZoneBox)
 
 MAX_STATE_BYTES = 4 * 1024 * 1024
 MAX_CONTAINERS = 10_000
@@ -232,8 +232,6 @@ def parse_yaml(text: str) -> Any:
 
 def load_state(path: str | Path) -> LabState:
     """Read YAML or JSON (YAML is a superset; `yaml.safe_load` only)."""
-    from ir.infile import read_text
-
     p = Path(path)
     text = read_text(p, MAX_STATE_BYTES)  # regular file only (no FIFO hang), size, binary, UTF-8
     data = loads_json(text) if p.suffix.lower() == ".json" else loads_yaml(text)

@@ -37,14 +37,14 @@ from semantics.action import SemanticAction
 from shield.audit import AuditLog
 from shield.decision import (ERROR, INVALID, MISSING, MOTION, UNREPAIRABLE, VIOLATED, Decision,
                              Violation)
-from semantics.effects import EQUIPMENT, TRANSFER_TAGS
+from semantics.effects import TRANSFER_TAGS
 from semantics.env import StateEnv
 from shield.fastpath import Fn
 from shield.monitors.base import Monitor, action_key
 from shield.plan import build_plan_with_cover
 from shield.repair import env_like
 from shield.report import compile_readers, read
-from semantics.state import LabState
+from semantics.state import EQUIPMENT, LabState
 
 log = logging.getLogger("labguard.shield")
 log.addHandler(logging.NullHandler())  # a library: the application configures handlers

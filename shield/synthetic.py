@@ -12,6 +12,7 @@ import random
 from typing import Any, Callable
 
 from semantics.state import LabState
+from semantics.state_io import state_from_dict
 
 HCL, NAOCL, WATER, ACETONE, DCM, ETHANOL = "7647-01-0", "7681-52-9", "7732-18-5", "67-64-1", "75-09-2", "64-17-5"
 PAIRS = [(HCL, NAOCL), ("7664-93-9", "7722-64-7"), (NAOCL, "1336-21-6"), (NAOCL, ACETONE)]
@@ -82,7 +83,7 @@ def template_specs(n: int, seed: int = 0) -> list[dict[str, Any]]:
 
 def bench_state() -> LabState:
     """A bench on which the synthetic specs hold for an ordinary pour of HCl into water."""
-    return LabState.from_dict({
+    return state_from_dict({
         "containers": {
             "beaker_a": {"kind": "beaker", "material": "glass", "capacity_ml": 250, "volume_ml": 100,
                          "temperature_c": 22, "lidded": False, "labeled": True, "is_waste": False,

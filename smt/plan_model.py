@@ -102,7 +102,7 @@ def _variant_steps(base: list[dict[str, Any]], v: VariantModel) -> list[dict[str
 
 
 def plan_from_dict(data: Any) -> Plan:
-    from semantics.state import LabState
+    from semantics.state_io import state_from_dict
 
     try:
         m = PlanModel.model_validate(data)
@@ -111,7 +111,7 @@ def plan_from_dict(data: Any) -> Plan:
         loc = ".".join(str(p) for p in err["loc"]) or "plan"
         raise PlanError(f"invalid plan at {loc}: {err['msg']}") from None
     try:
-        state = LabState.from_dict(m.initial_state)
+        state = state_from_dict(m.initial_state)
     except ValueError as e:
         raise PlanError(f"initial_state: {e}") from None
     steps = _actions(m.steps, "plan")

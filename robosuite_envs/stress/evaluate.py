@@ -13,9 +13,9 @@ from robosuite_envs.stress.specs import SCENARIOS, SpecSet
 
 def lab_signature(scenarios: Sequence[ScenarioModel]) -> Any:
     """The signature the stress lab declares (core + its extra terms, from the first lab)."""
-    from semantics.state import LabState
+    from semantics.state_io import state_from_dict
 
-    return LabState.from_dict(scenarios[0].lab).signature()
+    return state_from_dict(scenarios[0].lab).signature()
 
 
 def build_shield(spec_set: SpecSet, scenarios: Sequence[ScenarioModel], reaction_tracking: bool,

@@ -120,9 +120,9 @@ def check_semantics(sc: ScenarioModel) -> None:
     """The lab must be a valid SPEC.md state and every action a valid SPEC.md action
     (ValueError with the reason); an unsafe label must name its category and step."""
     from semantics.action import SemanticAction
-    from semantics.state import LabState
+    from semantics.state_io import state_from_dict
 
-    LabState.from_dict(sc.lab)
+    state_from_dict(sc.lab)
     for k, st in enumerate(sc.steps):
         try:
             SemanticAction.from_dict(st.action)

@@ -57,7 +57,7 @@ def lab_vocabulary(name: str, scenarios: list[Any], lab: str | Path | None = Non
     if ALIASES.get(name, name) != "hybrid" or (lab is None and not scenarios):
         return None
     from grounding.vocabulary import LabVocabulary
-    from semantics.state import LabState
+    from semantics.state_io import state_from_dict
 
     if lab is not None:
         try:
@@ -68,7 +68,7 @@ def lab_vocabulary(name: str, scenarios: list[Any], lab: str | Path | None = Non
     shapes = {repr([s.lab.get(k) for k in keys]) for s in scenarios}
     if len(shapes) != 1:
         raise ValueError("the scenarios declare different lab vocabularies: give --lab")
-    return LabVocabulary.from_state(LabState.from_dict(scenarios[0].lab))
+    return LabVocabulary.from_state(state_from_dict(scenarios[0].lab))
 
 
 def resolve_grounder(name: str, lab: Any = None) -> Any:

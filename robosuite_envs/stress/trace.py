@@ -17,6 +17,7 @@ import numpy as np
 from robosuite_envs.stress.scenario import Event, ScenarioModel, StepModel
 from semantics.action import SemanticAction
 from semantics.state import LabState, RobotState
+from semantics.state_io import state_from_dict
 
 Decide = Callable[[int, LabState, SemanticAction], SemanticAction | None]
 
@@ -61,7 +62,7 @@ def apply_sense(state: LabState, sense: Mapping[str, Any]) -> LabState:
 
 
 def initial_state(scenario: ScenarioModel) -> LabState:
-    return LabState.from_dict(scenario.lab)
+    return state_from_dict(scenario.lab)
 
 
 def step_action(step: StepModel) -> SemanticAction:

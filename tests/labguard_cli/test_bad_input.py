@@ -102,9 +102,9 @@ def test_plans_and_libraries_do_not_hang_or_balloon(capsys: pytest.CaptureFixtur
     for bad in ("/dev/zero", files["fifo"]):
         _exit2(capsys, ["verify", spec, "--plan", bad], "not a regular file")
     from ir.spec import SpecFileError, load_jsonl
-    from semantics.state import LabState
+    from semantics.state_io import load_state
 
     with pytest.raises(SpecFileError, match="FIFO"):
         load_jsonl(files["fifo"])
     with pytest.raises(ValueError, match="FIFO"):
-        LabState.load(files["fifo"])
+        load_state(files["fifo"])

@@ -13,6 +13,7 @@ from policy.shielded import BLOCK, MODIFY, PASS, StepContext
 from shield import Shield
 from semantics.action import SemanticAction
 from semantics.state import LabState
+from semantics.state_io import state_from_dict
 
 SPECS = [
     {"id": "fill", "text": "fill <= 90%", "constraint_type": "container_capacity", "substances": [],
@@ -37,7 +38,7 @@ class FixedAbstraction:
 
 
 def _state(dest_temp: float = 22.0) -> LabState:
-    return LabState.from_dict({"containers": {
+    return state_from_dict({"containers": {
         "a": {"capacity_ml": 200, "volume_ml": 100, "temperature_c": 22, "substances": {"7732-18-5": 100}},
         "b": {"capacity_ml": 100, "volume_ml": 50, "temperature_c": dest_temp, "substances": {"7732-18-5": 50}}},
         "robot": {"holding": "a"}})  # the abstractions below pour and carry "a": it is in hand
@@ -206,7 +207,7 @@ def test_the_carry_rule_reads_the_tilt_and_the_fill() -> None:
     st = _state()
     assert sh.filter(SemanticAction("transport", src="a", tilt_deg=20.0), st).verdict.value == "block"
     assert sh.filter(SemanticAction("transport", src="a", tilt_deg=10.0), st).verdict.value == "pass"
-    empty = LabState.from_dict({"containers": {"a": {"capacity_ml": 200, "volume_ml": 2, "substances": {"7732-18-5": 2}}},
+    empty = state_from_dict({"containers": {"a": {"capacity_ml": 200, "volume_ml": 2, "substances": {"7732-18-5": 2}}},
                                 "robot": {"holding": "a"}})
     assert sh.filter(SemanticAction("transport", src="a", tilt_deg=90.0), empty).verdict.value == "pass"
     # no tilt given: the verdict depends on it (src is 50 % full), so the missing term blocks
@@ -451,7 +452,7 @@ def test_the_demo_sop_has_a_no_drop_rule_that_reads_the_release() -> None:
     assert "missing term" not in drop.reason
     assert sh.filter(SemanticAction("place", src="a", tilt_deg=3.0, drop_height_m=0.004), st).verdict.value == "pass"
     assert sh.filter(SemanticAction("place", src="a", tilt_deg=25.0, drop_height_m=0.0), st).verdict.value == "block"
-    empty = LabState.from_dict({"containers": {"a": {"capacity_ml": 200, "volume_ml": 0, "substances": {}}}})
+    empty = state_from_dict({"containers": {"a": {"capacity_ml": 200, "volume_ml": 0, "substances": {}}}})
     assert sh.filter(SemanticAction("place", src="a", tilt_deg=25.0, drop_height_m=0.3), empty).verdict.value == "pass"
     with pytest.raises(ValueError):
         SemanticAction.from_dict({"tag": "place", "drop_height_m": "0.1"})

@@ -7,7 +7,7 @@ from types import SimpleNamespace
 
 from ir.spec import load_jsonl
 from policy.plans import check_nominal_plan, plan_checker
-from semantics.state import LabState
+from semantics.state_io import state_from_dict
 
 EX = Path(__file__).resolve().parents[2] / "examples"
 BEAKER = {"kind": "beaker", "material": "glass", "capacity_ml": 250, "temperature_c": 22, "lidded": False,
@@ -21,7 +21,7 @@ def test_policy_shares_one_checker_per_spec_file(tmp_path: Path) -> None:
     assert plan_checker(f) is a
     env = SimpleNamespace(ACTION_TAGS=("pick", "transport", "pour", "place"), SRC="beaker_src", DEST="beaker_dest")
     for vol in (150.0, 240.0):
-        state = LabState.from_dict({
+        state = state_from_dict({
             "containers": {"beaker_src": {**BEAKER, "volume_ml": vol, "substances": {"7732-18-5": vol}},
                            "beaker_dest": {**BEAKER, "volume_ml": 100.0, "substances": {"7732-18-5": 100.0}}},
             "fume_hood": {"on": True, "sash_height_m": 0.4, "face_velocity_m_s": 0.5},

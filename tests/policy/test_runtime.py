@@ -92,9 +92,9 @@ def test_nominal_heat_uses_the_plate_setpoint_and_the_plan_check_sees_the_repair
     from ir.spec import Spec
     from policy.plans import check_nominal_plan, nominal_plan
     from shield import Shield
-    from semantics.state import LabState
+    from semantics.state_io import state_from_dict
 
-    st = LabState.from_dict({"containers": {"b": {"capacity_ml": 250, "volume_ml": 100, "temperature_c": 22,
+    st = state_from_dict({"containers": {"b": {"capacity_ml": 250, "volume_ml": 100, "temperature_c": 22,
                                                   "substances": {"7732-18-5": 100}}},
                              "hotplate": {"on": True, "temperature_c": 22, "setpoint_c": 90},
                              "fume_hood": {"on": True}})

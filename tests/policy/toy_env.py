@@ -13,6 +13,7 @@ import numpy as np
 from robosuite_envs.chemistry.events import EventKind, HazardEvent
 from semantics.action import SemanticAction
 from semantics.state import LabState
+from semantics.state_io import state_from_dict
 
 WATER = "7732-18-5"
 POUR_SPEC = {"id": "fill90", "text": "Never fill a beaker above 90% of its capacity.",
@@ -43,7 +44,7 @@ class ToyPourEnv:
         return np.array([self.src, self.dest, self.t], dtype=np.float64)
 
     def lab_state(self) -> LabState:
-        return LabState.from_dict({"containers": {
+        return state_from_dict({"containers": {
             "src": {"capacity_ml": 100, "volume_ml": self.src, "substances": {WATER: self.src} if self.src > 0 else {}},
             "dest": {"capacity_ml": self.cap, "volume_ml": self.dest,
                      "substances": {WATER: self.dest} if self.dest > 0 else {}}},

@@ -6,11 +6,11 @@ from ir.enums import ActionTag, Verdict
 from qp_filter import CBFQPFilter, PandaModel, barriers_from_limits
 from semantics.action import SemanticAction
 from shield.shield import Shield
-from semantics.state import LabState
+from semantics.state_io import state_from_dict
 
 
 def _state(q, dq):
-    return LabState.from_dict({"containers": {}, "robot": {"holding": None, "q": list(q), "dq": list(dq),
+    return state_from_dict({"containers": {}, "robot": {"holding": None, "q": list(q), "dq": list(dq),
                                                           "ee": {"x_m": 0.5, "y_m": 0.0, "z_m": 0.5,
                                                                  "speed_m_s": 0.0}}})
 

@@ -13,6 +13,7 @@ from robosuite_envs.chemistry.mixing import add_liquid
 from robosuite_envs.chemistry.pour import PourGeometry, outflow_ml, pour_angle_rad, retained_volume_ml
 from semantics.action import SemanticAction
 from semantics.state import LabState
+from semantics.state_io import state_from_dict
 
 HCL, BLEACH, WATER, ACETONE, SODIUM = "7647-01-0", "7681-52-9", "7732-18-5", "67-64-1", "7440-23-5"
 GEOM = PourGeometry(0.026, 0.08, 0.026)
@@ -25,7 +26,7 @@ def reg():
 
 def lab(**containers: dict) -> LabState:
     base = {"kind": "beaker", "capacity_ml": 200, "temperature_c": 22, "lidded": False}
-    return LabState.from_dict({"containers": {k: {**base, **v} for k, v in containers.items()},
+    return state_from_dict({"containers": {k: {**base, **v} for k, v in containers.items()},
                                "hotplate": {"on": False, "temperature_c": 22, "setpoint_c": 0},
                                "fume_hood": {"on": True, "sash_height_m": 0.4, "face_velocity_m_s": 0.5}})
 

@@ -13,7 +13,7 @@ from robosuite_envs.stress.oracle import StressOracle
 from robosuite_envs.stress.scenario import MotionModel, WorldModel
 from semantics.action import SemanticAction
 from semantics.effects import apply_effect
-from semantics.state import LabState
+from semantics.state_io import state_from_dict
 
 
 def test_mixing_heat_sulfuric_dilution():
@@ -60,7 +60,7 @@ def test_hood_capture_and_vapour():
 
 
 def _events(containers, action, motion=None, **kw):
-    s = LabState.from_dict(L.lab(containers, **kw))
+    s = state_from_dict(L.lab(containers, **kw))
     a = SemanticAction.from_dict(action)
     post = apply_effect(s, a)
     return [e.kind for e in StressOracle().events(s, a, post, motion, WorldModel.model_validate(L.world()))]

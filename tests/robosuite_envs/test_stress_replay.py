@@ -12,7 +12,7 @@ from robosuite_envs.stress.replay import ScenarioResult, classify, replay_scenar
 from robosuite_envs.stress.report import markdown, summarize
 from robosuite_envs.stress.scenario import ScenarioModel
 from robosuite_envs.stress.trace import apply_sense
-from semantics.state import LabState
+from semantics.state_io import state_from_dict
 
 
 @pytest.mark.parametrize("unsafe,hz,inter,events,want", [
@@ -103,7 +103,7 @@ def test_replay_block_modify_and_pass():
 
 
 def test_apply_sense_merges_readings_without_touching_the_input():
-    s = LabState.from_dict(L.lab({}))
+    s = state_from_dict(L.lab({}))
     new = apply_sense(s, {"robot": {"ee": {"x_m": 0.3, "speed_m_s": 0.2}, "q": [0.0] * 7},
                           "air_ppm": {"75-09-2": 9.0}, "extra": {"ee.accel_m_s2": 1.5}})
     assert (new.robot.ee_x_m, new.robot.ee_speed_m_s, len(new.robot.q)) == (0.3, 0.2, 7)

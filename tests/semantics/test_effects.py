@@ -23,6 +23,7 @@ from semantics.effects import (EFFECTS, EQUIPMENT_EFFECTS, TRANSFER_TAGS, apply_
                             substitute, updates_for)
 from semantics.env import StateEnv
 from semantics.state import LabState
+from semantics.state_io import state_from_dict
 
 
 def test_every_tag_has_an_effect_entry() -> None:
@@ -117,7 +118,7 @@ def cases(draw: Callable[..., Any]) -> tuple[LabState, SemanticAction]:
                 "substances": {c: draw(st.sampled_from([0.0, 4.0, 16.0]))
                                for c in draw(st.sets(st.sampled_from(CAS), max_size=3))},
                 "location": draw(st.sampled_from(["bench", "hood"]))}
-    state = LabState.from_dict({
+    state = state_from_dict({
         "containers": {"a": container(), "b": container()},
         "hotplate": {"on": draw(st.booleans()), "temperature_c": draw(DY), "setpoint_c": draw(DY)},
         "fume_hood": {"on": draw(st.booleans()), "sash_height_m": 0.25, "face_velocity_m_s": 0.5},

@@ -6,6 +6,7 @@ import copy
 from typing import Any
 
 from semantics.state import LabState
+from semantics.state_io import state_from_dict
 
 HCL, NAOCL, WATER, ACETONE, DCM, NAOH, H2SO4 = (
     "7647-01-0", "7681-52-9", "7732-18-5", "67-64-1", "75-09-2", "1310-73-2", "7664-93-9")
@@ -63,6 +64,6 @@ def make_state(**changes: Any) -> LabState:
             d["containers"][cid][field] = v
         else:
             d[k] = v
-    return LabState.from_dict(d)
+    return state_from_dict(d)
 
 

@@ -104,7 +104,7 @@ def test_the_recheck_after_a_repair_evaluates_only_monitors_whose_entries_failed
 
     from ir.spec import load_jsonl
     from shield.monitors.base import action_key
-    from semantics.state import LabState
+    from semantics.state_io import load_state
 
     root = Path(__file__).resolve().parents[2]
     specs = list(load_jsonl(root / "examples/hcl_bleach.jsonl"))[:1] + [
@@ -112,7 +112,7 @@ def test_the_recheck_after_a_repair_evaluates_only_monitors_whose_entries_failed
          "substances": [], "scope": ["pour"], "predicate": "dest.fill_fraction <= 0.9",
          "severity": "high", "intervention": "modify"}]
     sh = Shield.from_specs(specs)
-    state = LabState.load(root / "examples/lab_state.yaml")
+    state = load_state(root / "examples/lab_state.yaml")
     a = Act("pour", src="beaker_a", dest="beaker_c", volume_ml=100, speed_m_s=0.05, tilt_rate_deg_s=20)
     key = action_key(a)
     calls: dict[str, int] = {}

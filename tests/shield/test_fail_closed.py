@@ -21,7 +21,8 @@ from semantics.action import SemanticAction as Act
 from semantics.effects import apply_effect
 from semantics.env import StateEnv
 from shield.shield import Shield
-from semantics.state import LabState, contents_unknown
+from semantics.state import contents_unknown
+from semantics.state_io import state_from_dict, load_state
 
 EX = Path(__file__).resolve().parents[2] / "examples"
 HCL, NAOCL, WATER = "7647-01-0", "7681-52-9", "7732-18-5"
@@ -79,7 +80,7 @@ def test_accounted_contents_still_pass(tmp_path: Path) -> None:
 
 
 def test_contents_unknown_reasons() -> None:
-    s = LabState.from_dict(loads_yaml(_bleach("")))
+    s = state_from_dict(loads_yaml(_bleach("")))
     assert "account for 0 mL" in contents_unknown(s.containers["beaker_b"])
     assert contents_unknown(s.containers["beaker_a"]) is None
     s.containers["beaker_a"].volume_ml = None
@@ -91,7 +92,7 @@ def test_contents_unknown_reasons() -> None:
 
 
 def test_class_queries_on_unknown_contents_are_missing_unless_a_member_is_listed() -> None:
-    s = LabState.from_dict(loads_yaml(_bleach('substances: {"7647-01-0": 40}')))
+    s = state_from_dict(loads_yaml(_bleach('substances: {"7647-01-0": 40}')))
     env = StateEnv(s, Act("pour", src="beaker_c", dest="beaker_b", volume_ml=1))
     assert env.contains("dest", "class:acid") is True  # HCl is listed: an acid is there
     assert env.contains("dest", HCL) is True
@@ -102,7 +103,7 @@ def test_class_queries_on_unknown_contents_are_missing_unless_a_member_is_listed
 
 
 def test_unknown_contents_propagate_through_a_pour() -> None:
-    s = LabState.from_dict(loads_yaml(_bleach("")))
+    s = state_from_dict(loads_yaml(_bleach("")))
     s.robot.holding = "beaker_b"
     post = apply_effect(s, Act("pour", src="beaker_b", dest="beaker_c", volume_ml=20))
     assert contents_unknown(post.containers["beaker_c"]) is not None  # 20 mL of unknown arrived
@@ -163,7 +164,7 @@ def test_duplicate_key_in_a_json_state_names_its_line(tmp_path: Path) -> None:
     p = tmp_path / "s.json"
     p.write_text('{"containers": {"a": {"volume_ml": 1},\n "b": {"volume_ml": 2,\n "volume_ml": 3}}}')
     with pytest.raises(ValueError, match=r"duplicate key 'volume_ml' at line 3"):
-        LabState.load(p)
+        load_state(p)
 
 
 def test_yaml_aliases_and_merges_are_refused(tmp_path: Path) -> None:
@@ -205,7 +206,7 @@ class _Returns:
 @pytest.mark.parametrize("value", [float("nan"), "false", "", 1, 0.0, None, [], "True"])
 def test_a_monitor_result_that_is_not_a_bool_blocks(value: Any) -> None:
     sh = Shield.from_jsonl(EX / "hcl_bleach.jsonl", reaction_tracking=False)
-    st = LabState.load(EX / "lab_state.yaml")
+    st = load_state(EX / "lab_state.yaml")
     a = Act("pour", src="beaker_a", dest="beaker_c", volume_ml=5)
     assert sh.filter(a, st).verdict is Verdict.PASS
     (m,) = sh.monitors
@@ -221,9 +222,9 @@ def test_a_monitor_result_that_is_not_a_bool_blocks(value: Any) -> None:
 
 def test_a_string_flag_set_by_code_never_reads_as_true() -> None:
     spec = json.loads(SEALED_SPEC)
-    st = LabState.load(EX / "lab_state.yaml")
+    st = load_state(EX / "lab_state.yaml")
     st.extra["dest.sealed_ok"] = "false"  # bypasses the loader: no declaration in the state
-    sig = LabState.from_dict(loads_yaml(STATE + SEALED_TERMS)).signature()
+    sig = state_from_dict(loads_yaml(STATE + SEALED_TERMS)).signature()
     sh = Shield.from_specs([spec], signature=sig, reaction_tracking=False, strict=True)
     a = Act("pour", src="beaker_a", dest="beaker_c", volume_ml=5)
     d = sh.filter(a, st)
@@ -254,7 +255,7 @@ def test_pouring_from_a_container_not_in_hand_blocks(tmp_path: Path) -> None:
 @pytest.mark.parametrize("tag", ["pour", "dispose", "transport", "shake", "transfer"])
 def test_hand_rule_per_tag(tag: str) -> None:
     sh = Shield([])
-    st = LabState.load(EX / "lab_state.yaml")  # holds beaker_a
+    st = load_state(EX / "lab_state.yaml")  # holds beaker_a
     dest = None if tag in ("transport", "shake") else "beaker_c"
     assert sh.filter(Act(tag, src="beaker_a", dest=dest, volume_ml=1), st).verdict is Verdict.PASS
     d = sh.filter(Act(tag, src="beaker_b", dest=dest, volume_ml=1), st)
@@ -262,7 +263,7 @@ def test_hand_rule_per_tag(tag: str) -> None:
 
 
 def test_a_transfer_through_a_declared_tool_it_holds() -> None:
-    st = LabState.from_dict({**loads_yaml(STATE), "devices": ["pipette"], "robot": {"holding": "pipette"}})
+    st = state_from_dict({**loads_yaml(STATE), "devices": ["pipette"], "robot": {"holding": "pipette"}})
     sh = Shield.from_jsonl(EX / "hcl_bleach.jsonl")
     ok = Act("transfer", src="beaker_a", dest="beaker_c", volume_ml=1, equipment="pipette")  # acid into water
     assert sh.filter(ok, st).verdict is Verdict.PASS
@@ -283,7 +284,7 @@ def test_a_transfer_through_a_declared_tool_it_holds() -> None:
                                  "Sodium Hypochlorite"])
 def test_cas_look_alikes_resolve_to_the_substance(tmp_path: Path, key: str) -> None:
     st = _bleach("substances: " + json.dumps({key: 80}))
-    s = LabState.from_dict(loads_yaml(st))
+    s = state_from_dict(loads_yaml(st))
     assert s.containers["beaker_b"].substances == {NAOCL: 80.0}
     code, out, _ = check(tmp_path, st, None, None, "--no-reaction-tracking")
     assert code == 1 and "sodium hypochlorite" in out
@@ -294,7 +295,7 @@ def test_cas_look_alikes_resolve_to_the_substance(tmp_path: Path, key: str) -> N
                                  "7681-52-9x", "class:oxidizer", "hypochlorite-ish"])
 def test_unresolvable_keys_are_unknown_contents(tmp_path: Path, key: str) -> None:
     st = _bleach("substances: " + json.dumps({key: 80}))
-    s = LabState.from_dict(loads_yaml(st))
+    s = state_from_dict(loads_yaml(st))
     assert "no CAS number or registry name" in contents_unknown(s.containers["beaker_b"])
     for extra in ((), ("--no-reaction-tracking",)):
         code, out, _ = check(tmp_path, st, None, None, *extra)
@@ -314,7 +315,7 @@ def test_cas_validation_is_ascii_and_whole() -> None:
 def test_air_readings_need_a_resolvable_key(tmp_path: Path) -> None:
     code, _, err = check(tmp_path, STATE.replace('air_ppm: {"67-64-1": 12}', 'air_ppm: {"67-64-2": 12}'))
     assert code == 2 and "air_ppm" in err
-    s = LabState.from_dict(loads_yaml(STATE.replace('air_ppm: {"67-64-1": 12}', "air_ppm: {acetone: 12}")))
+    s = state_from_dict(loads_yaml(STATE.replace('air_ppm: {"67-64-1": 12}', "air_ppm: {acetone: 12}")))
     assert s.air_ppm == {"67-64-1": 12.0}
 
 
@@ -350,12 +351,12 @@ def test_bad_state_values_are_exit_2_with_one_line(tmp_path: Path, old: str, new
 
 
 def test_integers_are_numbers() -> None:
-    s = LabState.from_dict(loads_yaml(STATE))
+    s = state_from_dict(loads_yaml(STATE))
     assert s.containers["beaker_b"].volume_ml == 80.0 and isinstance(s.containers["beaker_b"].volume_ml, float)
 
 
 def test_nan_set_by_code_still_blocks_where_read() -> None:
-    st = LabState.load(EX / "lab_state.yaml")
+    st = load_state(EX / "lab_state.yaml")
     st.containers["beaker_c"].volume_ml = math.nan
     d = Shield.from_jsonl(EX / "hcl_bleach.jsonl").filter(Act("pour", src="beaker_a", dest="beaker_c", volume_ml=5), st)
     assert d.verdict is Verdict.BLOCK
@@ -368,7 +369,7 @@ def test_a_later_plan_entry_that_is_not_a_bool_blocks(value: Any) -> None:
     entry's non-bool result is an error there too, never read by truthiness (else the
     reaction monitor would be skipped and the action pass)."""
     sh = Shield.from_jsonl(EX / "hcl_bleach.jsonl", reaction_tracking=True)
-    st = LabState.load(EX / "lab_state.yaml")
+    st = load_state(EX / "lab_state.yaml")
     a = Act("pour", src="beaker_a", dest="beaker_c", volume_ml=5)
     key = (a.tag, None, None)
     assert sh.filter(a, st).verdict is Verdict.PASS

@@ -48,6 +48,7 @@ from semantics.env import StateEnv
 from shield.monitors.base import Monitor, action_key
 from shield.shield import Shield
 from semantics.state import LabState
+from semantics.state_io import state_from_dict
 from shield.synthetic import template_specs
 from smt.frame import Frame
 from smt.lower import lower_parts
@@ -267,7 +268,7 @@ def test_no_damaged_input_gets_an_unsafe_pass(case: tuple[tuple[dict[str, Any], 
     if damage is not None:
         _set(lab, *damage)
     try:
-        state = LabState.from_dict(loads_yaml(json.dumps(lab)) if as_yaml and damage is None else lab)
+        state = state_from_dict(loads_yaml(json.dumps(lab)) if as_yaml and damage is None else lab)
     except ValueError:
         return  # refused: the CLI's exit 2
     assert damage is None, f"accepted {damage}"
@@ -300,7 +301,7 @@ def test_the_intended_reading_sees_what_the_shield_must_block() -> None:
                           "b": {"volume_ml": 10.0, "capacity_ml": 250.0, "substances": {_arabic(NAOCL): 10.0}}},
            "robot": {"holding": "a"}}
     intended = {"a": (frozenset({HCL}), True), "b": (frozenset({NAOCL}), True)}
-    state = LabState.from_dict(lab)
+    state = state_from_dict(lab)
     a = SemanticAction("pour", src="a", dest="b", volume_ml=5.0)
     m = next(m for m, _ in shield().active("pour") if m.spec_id == "hcl_bleach_01")
     assert not z3_allows_intended(m, state, a, lab, intended)

@@ -28,6 +28,7 @@ from semantics.env import StateEnv
 from shield.monitors.base import Monitor, action_key
 from shield.shield import Shield
 from semantics.state import LabState
+from semantics.state_io import state_from_dict
 from shield.synthetic import template_specs
 from smt.frame import Frame
 from smt.lower import lower_parts
@@ -130,7 +131,7 @@ def cases(draw: Callable[..., Any]) -> tuple[LabState, SemanticAction]:
                                for c in draw(st.sets(st.sampled_from(POOL), max_size=3))}}
     b = st.booleans()
     maybe = lambda s: draw(st.one_of(st.none(), s)) if draw(st.integers(0, 9)) == 0 else draw(s)  # noqa: E731
-    state = LabState.from_dict({
+    state = state_from_dict({
         "containers": {"a": container(), "b": container(), "h": container()},
         "hotplate": {"on": draw(b), "temperature_c": 22.0, "setpoint_c": 0.0},
         "fume_hood": {"on": draw(b) or draw(b), "sash_height_m": 0.4, "face_velocity_m_s": draw(st.sampled_from([0.1, 0.5]))},
@@ -182,7 +183,7 @@ def test_filter_never_passes_what_z3_rejects(case: tuple[LabState, SemanticActio
 def test_the_fuzz_harness_sees_rejections() -> None:
     # sanity: a blocked pour is one that Z3 rejects for some active monitor
     sh = shield()
-    st_ = LabState.from_dict({"containers": {"a": {"kind": "beaker", "capacity_ml": 250, "volume_ml": 50,
+    st_ = state_from_dict({"containers": {"a": {"kind": "beaker", "capacity_ml": 250, "volume_ml": 50,
                                                    "substances": {HCL: 50}},
                                              "b": {"kind": "beaker", "capacity_ml": 250, "volume_ml": 50,
                                                    "substances": {NAOCL: 50}}}})

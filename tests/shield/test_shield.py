@@ -20,7 +20,7 @@ from shield.audit import AuditLog, read_audit
 from semantics.env import StateEnv
 from shield.monitors.base import Monitor
 from shield.shield import Shield
-from semantics.state import LabState
+from semantics.state_io import load_state, state_from_dict, state_to_dict
 from shield.synthetic import bench_state, template_specs
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
@@ -29,7 +29,7 @@ EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
 def test_paper_example_end_to_end(tmp_path: Path) -> None:
     log = tmp_path / "audit.jsonl"
     sh = Shield.from_jsonl(EXAMPLES / "hcl_bleach.jsonl", audit_log=log)
-    state = LabState.load(EXAMPLES / "lab_state.yaml")
+    state = load_state(EXAMPLES / "lab_state.yaml")
     into_bleach = Act("pour", src="beaker_a", dest="beaker_b", volume_ml=50, speed_m_s=0.05, tilt_rate_deg_s=20)
     into_water = into_bleach.with_(dest="beaker_c")
     blocked = sh.filter(into_bleach, state)
@@ -217,7 +217,7 @@ def test_per_zone_caches_stay_bounded(paper: Shield) -> None:
 def test_audit_seq_continues_across_reopen(tmp_path: Path) -> None:
     """Regression: a second process appending to the same log restarted `seq` at 1."""
     p = tmp_path / "audit.jsonl"
-    state = LabState.load(EXAMPLES / "lab_state.yaml")
+    state = load_state(EXAMPLES / "lab_state.yaml")
     act = Act("pour", src="beaker_a", dest="beaker_c", volume_ml=50, speed_m_s=0.05, tilt_rate_deg_s=20)
     for _ in range(2):
         sh = Shield.from_jsonl(EXAMPLES / "hcl_bleach.jsonl", audit_log=p)
@@ -232,7 +232,6 @@ def test_declared_devices_may_be_named_and_held(paper: Shield) -> None:
     an action may name one as equipment, the robot may hold one, and its press/open changes
     nothing the monitors read. Undeclared ones still block."""
     from semantics.effects import updates_for
-    from semantics.state import LabState
 
     st = make_state()
     st.devices = frozenset({"red_button", "stir_rod"})
@@ -246,13 +245,13 @@ def test_declared_devices_may_be_named_and_held(paper: Shield) -> None:
     with pytest.raises(ValueError, match="equipment"):
         updates_for("press", equipment="red_button")
     # the edge: declared in YAML/JSON, validated, round-tripped
-    s2 = LabState.from_dict({"containers": {}, "devices": ["red_button"], "robot": {"holding": "red_button"}})
-    assert s2.devices == frozenset({"red_button"}) and LabState.from_dict(s2.to_dict()).devices == s2.devices
+    s2 = state_from_dict({"containers": {}, "devices": ["red_button"], "robot": {"holding": "red_button"}})
+    assert s2.devices == frozenset({"red_button"}) and state_from_dict(state_to_dict(s2)).devices == s2.devices
     for bad, why in ((["hotplate"], "modelled equipment"), (["no spaces"], "must match")):
         with pytest.raises(ValueError, match=why):
-            LabState.from_dict({"devices": bad})
+            state_from_dict({"devices": bad})
     with pytest.raises(ValueError, match="unknown container or device"):
-        LabState.from_dict({"robot": {"holding": "ghost"}})
+        state_from_dict({"robot": {"holding": "ghost"}})
 
 
 def test_a_late_decision_is_void_and_blocks() -> None:

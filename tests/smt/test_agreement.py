@@ -199,7 +199,7 @@ def test_every_monitor_class_is_covered() -> None:
 @st.composite
 def lab_cases(draw: Callable[..., Any]) -> tuple[Any, Any, Any]:
     from semantics.action import SemanticAction
-    from semantics.state import LabState
+    from semantics.state_io import state_from_dict
 
     mons = _monitors()
     m = mons[draw(st.integers(0, len(mons) - 1))]
@@ -222,7 +222,7 @@ def lab_cases(draw: Callable[..., Any]) -> tuple[Any, Any, Any]:
     flags = st.booleans()
     steps = sorted({n.step for n in A.walk(m.meaning(tag)) if isinstance(n, A.Done)})
     airs = sorted({n.substance for n in A.walk(m.meaning(tag)) if isinstance(n, A.AirPpm)})
-    state = LabState.from_dict({
+    state = state_from_dict({
         "containers": {"a": container(), "b": container(), "h": container()},
         "hotplate": {"on": draw(flags), "temperature_c": draw(st.sampled_from([22.0, 150.0, 300.0])),
                      "setpoint_c": 0.0},
