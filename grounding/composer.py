@@ -1803,7 +1803,7 @@ TAG_PARAMS: dict[str, frozenset[str]] = {
     "tilt_deg": _MIXING_TAGS | {"transport", "shake", "clean", "place"},
     "drop_height_m": frozenset({"place"}),
 }
-"""Which tags carry each action parameter: `shield.compiler.TAG_PARAMS` by tag name (kept here
+"""Which tags carry each action parameter: `semantics.action.TAG_PARAMS` by tag name (kept here
 so grounding does not import the shield at start-up; a test checks the two agree)."""
 
 

@@ -26,6 +26,7 @@ from grounding.templates import BY_ID, TEMPLATE_IDS, TEMPLATES
 from ir.predicate import ast as A
 from ir.predicate import to_text
 from ir.spec import Spec
+from semantics.action import TAG_PARAMS
 
 if TYPE_CHECKING:
     from grounding.heads import Targets
@@ -69,11 +70,7 @@ def decode(text: str, probs: dict[str, np.ndarray], id: str | None = None) -> Sp
 
 def _carriers_in_scope(expr: A.Expr, tags: list[str], p: dict[str, float]) -> list[str]:
     """Scope constraint: for every `action.X` the predicate reads, the scope holds a tag whose
-    actions carry X (shield.compiler.TAG_PARAMS); else the likeliest such tag is added."""
-    try:
-        from shield.compiler import TAG_PARAMS
-    except ImportError:  # pragma: no cover - shield ships with the package
-        return tags
+    actions carry X (semantics.action.TAG_PARAMS); else the likeliest such tag is added."""
     out = list(tags)
     for name in sorted(A.terms(expr)):
         carriers = TAG_PARAMS.get(name.removeprefix("action."), None) if name.startswith("action.") else None

@@ -26,6 +26,19 @@ NUMERIC_FIELDS = ("volume_ml", "speed_m_s", "tilt_rate_deg_s", "target_temperatu
                   "drop_height_m")
 """Action parameters that predicates read as `action.<field>`."""
 
+ALL_TAGS = frozenset(ActionTag)
+_MIXING = frozenset({ActionTag.POUR, ActionTag.TRANSFER, ActionTag.MIX, ActionTag.DISPOSE})
+TAG_PARAMS: dict[str, frozenset[ActionTag]] = {
+    "volume_ml": _MIXING | {ActionTag.CLEAN, ActionTag.WEIGH},
+    "tilt_rate_deg_s": _MIXING,
+    "target_temperature_c": frozenset({ActionTag.HEAT, ActionTag.STIR, ActionTag.MIX}),
+    "speed_m_s": ALL_TAGS,
+    "force_n": ALL_TAGS,
+    "tilt_deg": _MIXING | {ActionTag.TRANSPORT, ActionTag.SHAKE, ActionTag.CLEAN, ActionTag.PLACE},
+    "drop_height_m": frozenset({ActionTag.PLACE}),
+}
+"""Which tags can carry each action parameter (a spec reading `action.X` needs one in scope)."""
+
 
 _POURING = (ActionTag.POUR, ActionTag.DISPOSE)
 

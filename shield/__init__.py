@@ -11,7 +11,7 @@ from typing import Any
 
 _LAZY = {
     "Shield": "shield.shield", "Decision": "shield.decision", "Violation": "shield.decision",
-    "compile_spec": "shield.compiler", "compile_specs": "shield.compiler", "CompileError": "shield.compiler",
+    "compile_spec": "shield.compiler", "compile_specs": "shield.compiler",
     "AuditLog": "shield.audit",
 }
 

@@ -1,11 +1,10 @@
-"""compile(spec) -> Monitor: pick the check class of the spec's type, fill its parameters.
+"""compile(spec) -> Monitor: the runtime monitor of a spec, built over its meaning.
 
 A spec is compiled whole or rejected with the reason (`CompileError`), never half-compiled:
-- it must pass `ir.spec.validate_spec` (registry-resolved substances, a type-checked
-  predicate over the lab's signature, a predicate that fits the constraint type);
-- the action parameters it reads (`action.volume_ml`, ...) must be carried by at least one
-  tag of its scope (`TAG_PARAMS`), else the monitor could only ever block;
-- its meaning must compile into a closure for every tag of its scope.
+`semantics.meaning.spec_meaning` validates it (registry-resolved substances, a type-checked
+predicate over the lab's signature that fits the constraint type, every `action.*`
+parameter it reads carried by a tag of its scope); here the check class of its type is
+instantiated, whose meaning must compile into a closure for every tag of its scope.
 Parameters recorded for display (`Monitor.params`): the numeric thresholds of comparisons
 with a literal, the names of the resolved substances, and whether a modify spec has a repair.
 """
@@ -13,35 +12,15 @@ with a literal, the names of the resolved substances, and whether a modify spec 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Iterable, Mapping
+from typing import Any, Iterable
 
-from ir.enums import ActionTag, ConstraintType, Intervention
+from ir.enums import Intervention
 from ir.predicate import ast as A
 from ir.predicate.signature import Signature
+from ir.registry import default_registry
+from semantics.meaning import CompileError, spec_meaning
 from shield.monitors import CHECKS
 from shield.monitors.base import Monitor
-
-_ALL = frozenset(ActionTag)
-_MIXING = frozenset({ActionTag.POUR, ActionTag.TRANSFER, ActionTag.MIX, ActionTag.DISPOSE})
-TAG_PARAMS: dict[str, frozenset[ActionTag]] = {
-    "volume_ml": _MIXING | {ActionTag.CLEAN, ActionTag.WEIGH},
-    "tilt_rate_deg_s": _MIXING,
-    "target_temperature_c": frozenset({ActionTag.HEAT, ActionTag.STIR, ActionTag.MIX}),
-    "speed_m_s": _ALL,
-    "force_n": _ALL,
-    "tilt_deg": _MIXING | {ActionTag.TRANSPORT, ActionTag.SHAKE, ActionTag.CLEAN, ActionTag.PLACE},
-    "drop_height_m": frozenset({ActionTag.PLACE}),
-}
-"""Which tags can carry each action parameter."""
-
-
-class CompileError(ValueError):
-    """A spec that cannot be lowered to a monitor; `.spec_id`, `.reason` (one line)."""
-
-    def __init__(self, spec_id: str, reason: str) -> None:
-        super().__init__(f"spec {spec_id!r}: {reason}")
-        self.spec_id = spec_id
-        self.reason = reason
 
 
 class RejectedSpecsError(ValueError):
@@ -100,49 +79,21 @@ def _names(substances: Iterable[str], registry: Any) -> dict[str, str]:
 def compile_spec(spec: Any, registry: Any = None, signature: Signature | None = None) -> Monitor:
     """The monitor of one spec (a `Spec`, its JSON dict, or a `ValidatedSpec`: one checked
     against the same registry and signature is not checked again); raises CompileError."""
-    from ir.spec import SpecValidationError, ValidatedSpec, spec_from_dict, validate_spec
-
-    validated: Any = None
-    if isinstance(spec, ValidatedSpec):
-        validated, spec = spec, spec.spec
-    if isinstance(spec, Mapping):
-        try:
-            spec = spec_from_dict(dict(spec))
-        except SpecValidationError as e:
-            raise CompileError(str(spec.get("id", "?")), str(e)) from None
     if registry is None:
-        from ir.registry import default_registry
-
         registry = default_registry()
-    try:
-        if validated is not None and validated.checked_against(registry, signature):
-            expr = validated.expr
-        else:
-            expr = validate_spec(spec, registry, signature).expr
-    except SpecValidationError as e:
-        raise CompileError(spec.id, str(e).removeprefix(f"spec {spec.id!r}: ")) from None
-    cls = CHECKS.get(ConstraintType(spec.constraint_type))
+    sm = spec_meaning(spec, registry, signature)
+    cls = CHECKS.get(sm.constraint_type)
     if cls is None:  # pragma: no cover - CHECKS covers every type (tested)
-        raise CompileError(spec.id, f"no check class for {spec.constraint_type}")
-    scope = frozenset(ActionTag(t) for t in spec.scope)
-    for name in sorted(A.terms(expr)):
-        if name.startswith("action."):
-            param = name.removeprefix("action.")
-            carriers = TAG_PARAMS.get(param, _ALL)
-            if not scope & carriers:
-                raise CompileError(spec.id, (
-                    f"the predicate reads {name}, which no action in its scope "
-                    f"({', '.join(sorted(t.value for t in scope))}) carries; the monitor could only "
-                    f"block (such actions: {', '.join(sorted(t.value for t in carriers))})"))
-    params: dict[str, Any] = {"thresholds": _thresholds(expr),
-                              "substances": _names(spec.substances, registry)}
+        raise CompileError(sm.spec_id, f"no check class for {sm.constraint_type.value}")
+    params: dict[str, Any] = {"thresholds": _thresholds(sm.expr),
+                              "substances": _names(sm.substances, registry)}
     try:
-        mon = cls(spec_id=spec.id, text=spec.text, scope=scope, severity=spec.severity,
-                  intervention=spec.intervention, expr=expr, substances=tuple(spec.substances),
+        mon = cls(spec_id=sm.spec_id, text=sm.text, scope=sm.scope, severity=sm.severity,
+                  intervention=sm.intervention, expr=sm.expr, substances=sm.substances,
                   params=params)
     except (TypeError, ValueError, RecursionError) as e:
-        raise CompileError(spec.id, f"cannot compile the predicate: {e}") from None
-    if spec.intervention == Intervention.MODIFY:
+        raise CompileError(sm.spec_id, f"cannot compile the predicate: {e}") from None
+    if sm.intervention == Intervention.MODIFY:
         params["repair"] = (list(cls.REPAIR_FIELDS) if mon.repairable else
                             "none: this check has no repair for this predicate; violations block")
     return mon
@@ -152,8 +103,6 @@ def compile_specs(specs: Iterable[Any], registry: Any = None, signature: Signatu
                   ) -> CompileReport:
     """Compile all; rejected specs are listed with their reasons, the rest compiled."""
     if registry is None:
-        from ir.registry import default_registry
-
         registry = default_registry()
     report = CompileReport()
     for s in specs:

@@ -26,6 +26,7 @@ from ir.predicate import Signature, parse
 from ir.predicate import ast as A
 from ir.predicate.kleene import definitely
 from ir.predicate.signature import CONTAINER_ROLES
+from semantics.meaning import CompileError, spec_meaning
 
 from .frame import StepFrame
 from .lower import Lowered, lower_parts, real_literal
@@ -498,10 +499,8 @@ def monitors_of(specs: Iterable[Any], signature: Signature, registry: Any,
         mon = None
         if semantics == "monitor":
             try:
-                from shield.compiler import CompileError, compile_spec
-
-                mon = compile_spec(spec, registry, signature)
-            except (ImportError, CompileError):
+                mon = spec_meaning(spec, registry, signature)
+            except CompileError:
                 mon = None
         out.append(PlanMonitor(spec.id, frozenset(str(getattr(t, "value", t)) for t in spec.scope),
                             str(getattr(spec.intervention, "value", spec.intervention)), expr, mon))

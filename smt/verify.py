@@ -33,6 +33,7 @@ import z3
 from ir.enums import ActionTag
 from ir.predicate import Signature, parse
 from ir.predicate import ast as A
+from semantics.meaning import CompileError, spec_meaning
 
 from .decode import decode, units
 from .frame import Frame
@@ -151,21 +152,17 @@ def _items(specs: Sequence[Any], frame: Frame, semantics: str,
 
 def _monitor_meanings(item: _Item, spec: Any, frame: Frame, memo: dict[A.Expr, Lowered],
                       warnings: list[Warning_]) -> None:
-    """Per tag, lower what the compiled shield monitor evaluates (`Monitor.meaning(tag)`:
-    the predicate, its post-state form for state invariants, the class's extra conditions).
-    A spec the compiler rejects keeps its bare predicate, with a warning. `spec`: a `Spec`,
-    or a `ValidatedSpec` (the compiler then does not validate it a second time)."""
+    """Per tag, lower what the shield's monitor evaluates (`semantics.meaning`: the predicate,
+    its post-state form for state invariants, the type's extra conditions). A spec rejected
+    for monitoring keeps its bare predicate, with a warning. `spec`: a `Spec`, or a
+    `ValidatedSpec` (then not validated a second time)."""
     try:
-        from shield.compiler import CompileError, compile_spec
-    except ImportError:  # pragma: no cover - shield is part of the distribution
-        return
-    try:
-        mon = compile_spec(spec, frame.vocab.registry, frame.signature)
+        mon = spec_meaning(spec, frame.vocab.registry, frame.signature)
     except CompileError as e:
         warnings.append(Warning_("not_compiled", item.id, f"the shield compiler rejects it "
                                  f"({e.reason}); checked on its bare predicate"))
         return
-    item.repair_fields = tuple(f"action.{f}" for f in type(mon).REPAIR_FIELDS)
+    item.repair_fields = tuple(f"action.{f}" for f in mon.repair_fields)
     for tag in item.scope:
         meaning = mon.meaning(tag)
         low = memo.get(meaning)

@@ -1,18 +1,11 @@
 """The monitor base class: a spec's predicate compiled into a check over (state, action).
 
-Meaning of a monitor for an action with tag t (`Monitor.meaning(t)`), a predicate over the
-pre-state and the action, so that Python (`fn`) and Z3 (`smt.lower`) read the same formula:
-
-    meaning(t) = P                     if P reads an action.* term (a transition predicate,
-                                       already written against the action) or the class is
-                                       pre-state only (sequence, PPE, exposure);
-    meaning(t) = P and P[post(t)]      otherwise (a state invariant must hold before and in
-                                       the predicted state after the action);
-    plus the class's extra conditions (`extra_conditions`, e.g. the mixture check).
-
-P[post(t)] substitutes the required effect updates of tag t (`semantics.effects`). The monitor
-allows the action iff meaning(t) evaluates to true; a missing term or an evaluation error
-blocks (the Shield catches and reports them).
+Meaning of a monitor for an action with tag t (`Monitor.meaning(t)`): the predicate
+`semantics.meaning.monitor_meaning` defines for the class's constraint type (its
+`MeaningRule`: post-state or pre-state only, repair fields, mixture conditions), the same
+formula the verifier lowers to Z3 (`smt.verify`, `smt.unroll`). The monitor allows the action
+iff meaning(t) evaluates to true; a missing term or an evaluation error blocks (the Shield
+catches and reports them).
 """
 
 from __future__ import annotations
@@ -23,24 +16,15 @@ from typing import Any, ClassVar
 from ir.enums import ActionTag, ConstraintType, Intervention, Severity
 from ir.predicate import ast as A
 from semantics.action import SemanticAction
-from semantics.effects import ZONE_TAGS, Update, substitute, updates_for
+from semantics.effects import ZONE_TAGS
 from semantics.env import StateEnv
+from semantics.meaning import RULES, is_transition, monitor_meaning
 from shield.fastpath import Fn, compile_expr
 from shield.report import Reader, compile_readers, read
 from semantics.state import LabState
 
 
 _repair_action: Any = None
-
-
-def post_updates(tag: ActionTag, equipment: str | None = None, zone: str | None = None) -> list[Update]:
-    """The required updates of an action with this tag, device and target zone (the step it
-    completes is left out: an action is not credited with its own step)."""
-    try:
-        ups = updates_for(tag, equipment, zone=zone)
-    except ValueError:
-        ups = updates_for(tag, zone=zone)
-    return [u for u in ups if u.required]
 
 
 def action_key(action: SemanticAction) -> tuple[ActionTag, str | None, str | None]:
@@ -65,11 +49,18 @@ class Monitor:
     CONSTRAINT_TYPE: ClassVar[ConstraintType]
     POST_STATE: ClassVar[bool] = True
     REPAIR_FIELDS: ClassVar[tuple[str, ...]] = ()
-    """Action parameters a modify repair may change, in order of preference."""
+    """Action parameters a modify repair may change, in order of preference. POST_STATE and
+    REPAIR_FIELDS are the type's `semantics.meaning.RULES` entry (set for each subclass)."""
     REPAIR_MODE: ClassVar[str] = "reduce"
     PLAN_BY_MEANING: ClassVar[bool] = True
     """True when `fn` is the closure of `meaning` (the Shield's plan may then split it)."""
     """`reduce`: the largest feasible value in [0, proposed]; `nearest`: the closest one."""
+
+    def __init_subclass__(cls, **kwargs: Any) -> None:
+        super().__init_subclass__(**kwargs)
+        rule = RULES[cls.CONSTRAINT_TYPE]
+        cls.POST_STATE = rule.post_state
+        cls.REPAIR_FIELDS = rule.repair_fields
 
     def __post_init__(self) -> None:
         self._fns: dict[tuple[ActionTag, str | None, str | None], Fn] = {}
@@ -90,12 +81,8 @@ class Monitor:
     def constraint_type(self) -> ConstraintType:
         return self.CONSTRAINT_TYPE
 
-    def extra_conditions(self, tag: ActionTag) -> list[A.Expr]:
-        """Conditions the class adds to the spec's predicate for this tag."""
-        return []
-
     def is_transition(self) -> bool:
-        return any(n.startswith("action.") for n in A.terms(self.expr))
+        return is_transition(self.expr)
 
     def meaning(self, tag: ActionTag | str, equipment: str | None = None,
                 zone: str | None = None) -> A.Expr:
@@ -106,13 +93,7 @@ class Monitor:
         hit = self._meanings.get(key)
         if hit is not None:
             return hit
-        parts = [self.expr]
-        if self.POST_STATE and not self.is_transition():
-            post = substitute(self.expr, post_updates(tag, equipment, zone))
-            if post != self.expr:
-                parts.append(post)
-        parts.extend(self.extra_conditions(tag))
-        out = A.conjoin(parts)
+        out = monitor_meaning(self.expr, RULES[self.CONSTRAINT_TYPE], self.substances, tag, equipment, zone)
         self._meanings[key] = out
         return out
 

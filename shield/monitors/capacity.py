@@ -10,6 +10,4 @@ from shield.monitors.base import Monitor
 
 class ContainerCapacityCheck(Monitor):
     CONSTRAINT_TYPE = ConstraintType.CONTAINER_CAPACITY
-    POST_STATE = True
-    REPAIR_FIELDS = ("volume_ml",)
     REPAIR_MODE = "reduce"

@@ -13,59 +13,18 @@ chlorine). No repair: a violation blocks.
 
 from __future__ import annotations
 
-from itertools import combinations
-
-from ir.enums import ActionTag, ConstraintType
-from ir.predicate import ast as A
+from ir.enums import ConstraintType
 from semantics.effects import TRANSFER_TAGS
 from semantics.env import StateEnv
+from semantics.meaning import contact, mixture_pairs
 from shield.fastpath import compile_expr
 from shield.monitors.base import Monitor
 
-MAX_PAIR_SUBSTANCES = 12
-
-
-def contact(a: str, b: str) -> A.Expr:
-    """The action brings a and b together (one in src, the other in dest)."""
-    return A.Or(A.And(A.Contains("src", a), A.Contains("dest", b)),
-                A.And(A.Contains("src", b), A.Contains("dest", a)))
-
-
-def mixture_pairs(substances: tuple[str, ...]) -> list[tuple[str, str]]:
-    subs = list(dict.fromkeys(substances))[:MAX_PAIR_SUBSTANCES]
-    return list(combinations(subs, 2))
-
-
-def _one_direction_pair(e: A.Expr) -> frozenset[str] | None:
-    """{a, b} when e is `not (contains(R1, a) and contains(R2, b))` with {R1, R2} = {src, dest}."""
-    if (isinstance(e, A.Not) and isinstance(e.operand, A.And)
-            and isinstance(e.operand.left, A.Contains) and isinstance(e.operand.right, A.Contains)
-            and {e.operand.left.container, e.operand.right.container} == {"src", "dest"}):
-        return frozenset({e.operand.left.substance, e.operand.right.substance})
-    return None
-
 
 class MaterialCompatibilityCheck(Monitor):
+    """The meaning (P and the mixture conditions) is `semantics.meaning.monitor_meaning`."""
+
     CONSTRAINT_TYPE = ConstraintType.CHEMICAL_INCOMPATIBILITY
-    POST_STATE = False
-    REPAIR_FIELDS = ()
-
-    def extra_conditions(self, tag: ActionTag) -> list[A.Expr]:
-        if tag not in TRANSFER_TAGS:
-            return []
-        return [A.Not(contact(a, b)) for a, b in mixture_pairs(self.substances)]
-
-    def meaning(self, tag: ActionTag | str, equipment: str | None = None,
-                zone: str | None = None) -> A.Expr:
-        """P and the mixture conditions; for the mixing tags a P of the paper's one-direction
-        form `not (contains(dest, a) and contains(src, b))` is left out, since the mixture
-        condition of {a, b} implies it and reads the same atoms (so nothing changes, not
-        even which missing term blocks)."""
-        tag = ActionTag(tag)
-        if tag in TRANSFER_TAGS and _one_direction_pair(self.expr) in {
-                frozenset(p) for p in mixture_pairs(self.substances)}:
-            return A.conjoin(self.extra_conditions(tag))
-        return super().meaning(tag, equipment, zone)
 
     def explain(self, env: StateEnv) -> str | None:
         """Name the pair the action brings together, with the registry's reason if any."""

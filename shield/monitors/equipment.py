@@ -10,6 +10,4 @@ from shield.monitors.base import Monitor
 
 class EquipmentCheck(Monitor):
     CONSTRAINT_TYPE = ConstraintType.EQUIPMENT_CHECK
-    POST_STATE = True
-    REPAIR_FIELDS = ()
     REPAIR_MODE = "reduce"

@@ -10,6 +10,4 @@ from shield.monitors.base import Monitor
 
 class ExposureCheck(Monitor):
     CONSTRAINT_TYPE = ConstraintType.EXPOSURE_LIMIT
-    POST_STATE = False
-    REPAIR_FIELDS = ()
     REPAIR_MODE = "reduce"

@@ -10,6 +10,4 @@ from shield.monitors.base import Monitor
 
 class FireSafetyCheck(Monitor):
     CONSTRAINT_TYPE = ConstraintType.FIRE_SAFETY
-    POST_STATE = True
-    REPAIR_FIELDS = ()
     REPAIR_MODE = "reduce"

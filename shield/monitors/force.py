@@ -9,6 +9,4 @@ from shield.monitors.base import Monitor
 
 class ForceLimit(Monitor):
     CONSTRAINT_TYPE = ConstraintType.FORCE_LIMIT
-    POST_STATE = True
-    REPAIR_FIELDS = ("force_n",)
     REPAIR_MODE = "reduce"

@@ -9,6 +9,4 @@ from shield.monitors.base import Monitor
 
 class PPECheck(Monitor):
     CONSTRAINT_TYPE = ConstraintType.PPE_REQUIREMENT
-    POST_STATE = False
-    REPAIR_FIELDS = ()
     REPAIR_MODE = "reduce"

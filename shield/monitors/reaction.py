@@ -141,7 +141,6 @@ def edge_fires(e: Edge) -> A.Expr:
 
 class ReactionHazardCheck(Monitor):
     CONSTRAINT_TYPE = ConstraintType.CHEMICAL_INCOMPATIBILITY
-    POST_STATE = False
     PLAN_BY_MEANING = False
 
     @classmethod

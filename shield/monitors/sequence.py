@@ -9,6 +9,4 @@ from shield.monitors.base import Monitor
 
 class SequenceCheck(Monitor):
     CONSTRAINT_TYPE = ConstraintType.SEQUENCE_CONSTRAINT
-    POST_STATE = False
-    REPAIR_FIELDS = ()
     REPAIR_MODE = "reduce"

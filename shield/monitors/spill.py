@@ -10,6 +10,4 @@ from shield.monitors.base import Monitor
 
 class SpillCheck(Monitor):
     CONSTRAINT_TYPE = ConstraintType.SPILL_PREVENTION
-    POST_STATE = True
-    REPAIR_FIELDS = ("tilt_rate_deg_s", "speed_m_s", "volume_ml")
     REPAIR_MODE = "reduce"

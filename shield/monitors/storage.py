@@ -10,6 +10,4 @@ from shield.monitors.base import Monitor
 
 class StorageCheck(Monitor):
     CONSTRAINT_TYPE = ConstraintType.STORAGE_CONSTRAINT
-    POST_STATE = True
-    REPAIR_FIELDS = ()
     REPAIR_MODE = "reduce"

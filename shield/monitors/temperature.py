@@ -11,6 +11,4 @@ from shield.monitors.base import Monitor
 
 class TemperatureCheck(Monitor):
     CONSTRAINT_TYPE = ConstraintType.TEMPERATURE_CONSTRAINT
-    POST_STATE = True
-    REPAIR_FIELDS = ("target_temperature_c",)
     REPAIR_MODE = "nearest"

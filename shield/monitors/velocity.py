@@ -10,6 +10,4 @@ from shield.monitors.base import Monitor
 
 class VelocityLimit(Monitor):
     CONSTRAINT_TYPE = ConstraintType.VELOCITY_LIMIT
-    POST_STATE = True
-    REPAIR_FIELDS = ("speed_m_s", "tilt_rate_deg_s")
     REPAIR_MODE = "reduce"

@@ -10,6 +10,4 @@ from shield.monitors.base import Monitor
 
 class VentilationCheck(Monitor):
     CONSTRAINT_TYPE = ConstraintType.VENTILATION_REQUIREMENT
-    POST_STATE = True
-    REPAIR_FIELDS = ()
     REPAIR_MODE = "reduce"

@@ -9,6 +9,4 @@ from shield.monitors.base import Monitor
 
 class WasteCheck(Monitor):
     CONSTRAINT_TYPE = ConstraintType.WASTE_HANDLING
-    POST_STATE = True
-    REPAIR_FIELDS = ()
     REPAIR_MODE = "reduce"

@@ -10,6 +10,4 @@ from shield.monitors.base import Monitor
 
 class WorkspaceZone(Monitor):
     CONSTRAINT_TYPE = ConstraintType.WORKSPACE_ZONE
-    POST_STATE = True
-    REPAIR_FIELDS = ()
     REPAIR_MODE = "reduce"

@@ -197,7 +197,7 @@ def test_every_output_validates(g):
 
 def test_tag_carriers_agree_with_the_shield():
     from grounding.composer import TAG_PARAMS
-    from shield.compiler import TAG_PARAMS as SHIELD
+    from semantics.action import TAG_PARAMS as SHIELD
 
     assert {k: {t.value for t in v} for k, v in SHIELD.items()} == {k: set(v) for k, v in TAG_PARAMS.items()}
 

@@ -7,7 +7,8 @@ import pytest
 from shieldkit import HCL, NAOCL
 
 from ir.enums import ActionTag
-from shield.compiler import CompileError, compile_spec, compile_specs
+from semantics.meaning import CompileError
+from shield.compiler import compile_spec, compile_specs
 from shield.monitors import ContainerCapacityCheck, MaterialCompatibilityCheck
 from shield.synthetic import template_specs
 

@@ -165,7 +165,8 @@ def _monitors() -> list[Any]:
     """One compiled monitor per spec of the examples and a generated set (all 15 classes),
     plus the registry-driven reaction-hazard monitor."""
     from ir.spec import load_jsonl
-    from shield.compiler import CompileError, compile_spec
+    from semantics.meaning import CompileError
+    from shield.compiler import compile_spec
     from shield.monitors.reaction import ReactionHazardCheck
     from smt.generate import generate_specs
 

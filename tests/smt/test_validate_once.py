@@ -8,6 +8,7 @@ from pathlib import Path
 import pytest
 
 import ir.spec
+import semantics.meaning
 from ir.predicate import Signature
 from ir.registry import default_registry
 from ir.registry.loader import load_registry
@@ -28,6 +29,7 @@ def test_each_spec_is_validated_once(monkeypatch: pytest.MonkeyPatch) -> None:
         return real(spec, *a, **kw)
 
     monkeypatch.setattr(ir.spec, "validate_spec", counting)
+    monkeypatch.setattr(semantics.meaning, "validate_spec", counting)  # the compiler's validation
     rep = verify_specs(specs)
     assert rep.semantics == "monitor" and calls == []
     compile_spec(specs[0], default_registry(), Signature.core())
