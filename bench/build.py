@@ -22,7 +22,7 @@ from bench.seeds import surface as S
 from bench.seeds.phrasings import CMP_NEG, CMP_POS, PHRASINGS
 from bench.seeds.rows import ALL_ROWS, Row
 from bench.seeds.substances import form
-from grounding.templates import BY_ID, Slots
+from bench.templates import BY_ID, Slots
 from ir.enums import ActionTag
 from ir.predicate import ast as A
 from ir.predicate import parse, to_text

@@ -3,7 +3,7 @@
 A skeleton is a sentence with its fillers masked: numbers with their units (`50 ppm`,
 `18-inch`, `two-thirds`) -> `<num>`, substance names, synonyms and formulas of the registry
 -> `<sub>`, substance classes -> `<cls>`, lexicon slot phrases (PPE, equipment flags, steps,
-zones, waste streams, materials; `grounding/lexicon.py` and `bench/seeds/surface.py`) ->
+zones, waste streams, materials; `bench/lexicon.py` and `bench/seeds/surface.py`) ->
 `<slot>`, action words (`pouring`, `transfer`, ...) -> `<act>`; a list of masks (`<sub>,
 <sub> and <sub>`) collapses to one. Two texts share a skeleton when any of their sentences
 masks to the same token string: the same sentence frame with other fillers. Skeletons with
@@ -19,6 +19,10 @@ from __future__ import annotations
 import re
 from functools import lru_cache
 from typing import Iterable, Sequence
+
+from bench import lexicon as L
+from bench.seeds import surface as S
+from ir.registry import default_registry
 
 NUMBER_WORDS = ("zero", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten",
                 "eleven", "twelve", "fifteen", "twenty", "thirty", "forty", "fifty", "sixty", "seventy",
@@ -38,10 +42,6 @@ _SEP = r"(?:\s*(?:,|and|or|and/or|/|&)\s*)+"
 @lru_cache(maxsize=1)
 def _phrase_tables() -> list[tuple[str, tuple[str, ...]]]:
     """(mask, phrases) in masking order: substances before classes before slots before actions."""
-    from bench.seeds import surface as S
-    from grounding import lexicon as L
-    from ir.registry import default_registry
-
     reg = default_registry()
     subs = {n for n, _ in reg.names() if len(n) > 1}
     classes = set(L.CLASSES)
@@ -63,8 +63,6 @@ def _phrase_tables() -> list[tuple[str, tuple[str, ...]]]:
 @lru_cache(maxsize=1)
 def _formula_rx() -> re.Pattern[str]:
     """Formulas (`NaOCl`, `H2SO4`, `NO`), matched case-sensitively so `no` stays a word."""
-    from ir.registry import default_registry
-
     forms = {f for f in (getattr(e, "formula", None) for e in default_registry().all()) if f and len(f) > 1}
     alts = "|".join(re.escape(f) for f in sorted(forms, key=len, reverse=True))
     return re.compile(r"(?<![\w<-])(?:" + alts + r")(?![\w>-])")

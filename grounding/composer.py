@@ -374,7 +374,7 @@ class Composer:
                         break
         for m in _EMPTY_RE.finditer(seg):
             out.append(Atom("flag", a + m.start(), A.BoolLit(True), True, container="empty"))
-        from grounding.lexicon import PPE_FLAGS
+        from bench.lexicon import PPE_FLAGS
 
         ppe = dict(PPE_FLAGS)
         ppe.update({"splash goggles": "ppe.goggles", "chemical goggles": "ppe.goggles", "apron": "ppe.lab_coat",

@@ -14,7 +14,7 @@ import numpy as np
 import torch
 from torch import nn
 
-from grounding.templates import TEMPLATE_IDS
+from bench.templates import TEMPLATE_IDS
 from ir.enums import ActionTag, ConstraintType, Intervention, Severity
 
 TYPES = tuple(t.value for t in ConstraintType)

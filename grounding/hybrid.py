@@ -6,7 +6,7 @@ Decoding is constrained by construction: the predicate is chosen as
 
     argmax over templates t feasible for the extracted slots of  log p(type(t)) + log p(t)
 
-and built as an AST from the template (grounding.templates), so it parses, type-checks and
+and built as an AST from the template (bench.templates), so it parses, type-checks and
 fits its constraint type; substances come only from the registry. Every output validates.
 """
 
@@ -22,7 +22,7 @@ import numpy as np
 from grounding.base import BaseGrounder, check_text, rule_id
 from grounding.features import Featurizer, minilm_available
 from grounding.slots import extract
-from grounding.templates import BY_ID, TEMPLATE_IDS, TEMPLATES
+from bench.templates import BY_ID, TEMPLATE_IDS, TEMPLATES
 from ir.predicate import ast as A
 from ir.predicate import to_text
 from ir.spec import Spec

@@ -3,7 +3,7 @@
 Substances come from the registry (grounding.substances), numbers from grounding.units
 (already converted to the term's unit), the comparison from the phrase nearest before the
 number (complemented when the sentence negates it: "do not heat above 80 °C" -> `<= 80`),
-flags, steps, zones, waste streams and materials from grounding.lexicon.
+flags, steps, zones, waste streams and materials from bench.lexicon.
 """
 
 from __future__ import annotations
@@ -11,9 +11,9 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass, field
 
-from grounding import lexicon as L
+from bench import lexicon as L
 from grounding.substances import Mention, find_substances, unique_ids
-from grounding.templates import Slots, Template
+from bench.templates import Slots, Template
 from grounding.units import Quantity, find_quantities
 
 _CLAUSE_END = re.compile(r"[.;:!?](?:\s|$)")

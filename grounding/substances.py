@@ -12,7 +12,7 @@ import re
 from dataclasses import dataclass
 from functools import lru_cache
 
-from grounding.lexicon import CLASSES, WASTE_KINDS, find_phrases
+from bench.lexicon import CLASSES, WASTE_KINDS, find_phrases
 
 _TOKEN = re.compile(r"[A-Za-z0-9][A-Za-z0-9,'\-+]*[A-Za-z0-9]|[A-Za-z0-9]")
 MAX_SPAN = 6

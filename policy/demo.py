@@ -24,11 +24,14 @@ from pathlib import Path
 from typing import Any, Callable
 
 from grounding.base import Abstention
+from ir.infile import read_text
 
 ROOT = Path(__file__).resolve().parent.parent
 SOP = ROOT / "examples" / "sop" / "pour_heat_sop.txt"
 GOLD = ROOT / "examples" / "sop" / "pour_heat_specs.jsonl"
 DEMO_TASKS = ("PourLiquid", "HeatLiquid")
+MAX_SOP_BYTES = 8 * 1024 * 1024
+"""An SOP file is read up to this size (the CLI's limit for untrusted input files)."""
 
 
 @dataclass
@@ -43,9 +46,11 @@ class Stage:
 
 
 def read_rules(path: Path) -> list[str]:
-    from labguard_cli.common import read_text_file
-
-    return [ln.strip() for ln in read_text_file(path).splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
+    """The rule lines of an SOP text file (blank and `#` lines left out); `ir.infile.InputError`
+    (a ValueError, one line) for a file that is not a regular UTF-8 text file within
+    MAX_SOP_BYTES."""
+    text = read_text(path, MAX_SOP_BYTES)
+    return [ln.strip() for ln in text.splitlines() if ln.strip() and not ln.lstrip().startswith("#")]
 
 
 def stage_ground(rules: list[str], grounder_name: str, out_dir: Path) -> tuple[Stage, list[Any]]:

@@ -145,26 +145,34 @@ def updates_for(tag: ActionTag | str, equipment: str | None = None, step: str | 
     """All updates of an action with this tag, device, step name and target zone. `devices`:
     the lab's other declared devices (no modelled state: only the step and zone updates)."""
     tag = ActionTag(tag)
-    if equipment is not None and (tag, equipment) in EQUIPMENT_EFFECTS:
-        out = list(EQUIPMENT_EFFECTS[(tag, equipment)])
-    elif equipment is not None and equipment in devices and tag not in TRANSFER_TAGS:
-        out = []  # a declared device without modelled state: nothing the vocabulary sees changes
-    elif equipment is not None and tag in TRANSFER_TAGS:
-        out = list(EFFECTS[tag])  # a transfer through a tool (pipette, cannula) moves the liquid
-    elif equipment is not None and tag in (ActionTag.OPEN, ActionTag.CLOSE, ActionTag.PRESS):
-        raise ValueError(f"unknown equipment {equipment!r} (known: {', '.join(EQUIPMENT)})")
-    else:
-        out = list(EFFECTS[tag])
+    out = _device_updates(tag, equipment, devices)
     if zone is not None and tag in ZONE_TAGS:
-        if tag in (ActionTag.MOVE, ActionTag.TRANSPORT):
-            out.append(Update(A.InZone("ee", zone), A.BoolLit(True), exclusive=True))
-        if tag in (ActionTag.TRANSPORT, ActionTag.PLACE):
-            out.append(Update(A.InZone("held", zone), A.BoolLit(True), exclusive=True))
-        if tag == ActionTag.STORE:
-            out.append(Update(A.InZone("src", zone), A.BoolLit(True), exclusive=True))
+        out.extend(Update(A.InZone(entity, zone), A.BoolLit(True), exclusive=True)
+                   for entity in _ZONE_ENTITIES[tag])
     if step is not None:
         out.append(Update(A.Done(step), A.BoolLit(True)))
     return out
+
+
+_ZONE_ENTITIES: dict[ActionTag, tuple[str, ...]] = {
+    ActionTag.MOVE: ("ee",), ActionTag.TRANSPORT: ("ee", "held"), ActionTag.PLACE: ("held",),
+    ActionTag.STORE: ("src",)}
+"""What a zone-targeted action puts into its target zone."""
+
+
+def _device_updates(tag: ActionTag, equipment: str | None, devices: frozenset[str] | set[str]) -> list[Update]:
+    """The tag's own updates, or those of the named device."""
+    if equipment is None:
+        return list(EFFECTS[tag])
+    if (tag, equipment) in EQUIPMENT_EFFECTS:
+        return list(EQUIPMENT_EFFECTS[(tag, equipment)])
+    if tag in TRANSFER_TAGS:
+        return list(EFFECTS[tag])  # a transfer through a tool (pipette, cannula) moves the liquid
+    if equipment in devices:
+        return []  # a declared device without modelled state: nothing the vocabulary sees changes
+    if tag in (ActionTag.OPEN, ActionTag.CLOSE, ActionTag.PRESS):
+        raise ValueError(f"unknown equipment {equipment!r} (known: {', '.join(EQUIPMENT)})")
+    return list(EFFECTS[tag])
 
 
 def action_updates(action: SemanticAction, devices: frozenset[str] | set[str] = frozenset()) -> list[Update]:
@@ -347,7 +355,7 @@ def _rebind(new: LabState, action: SemanticAction) -> None:
 
 def describe(updates: list[Update]) -> list[Mapping[str, Any]]:
     """Updates as text (for docs and `labguard`'s JSON output)."""
-    out = []
+    out: list[Mapping[str, Any]] = []
     for u in updates:
         t = u.target if isinstance(u.target, str) else to_text(u.target)
         out.append({"target": t, "expr": to_text(u.expr), "required": u.required,

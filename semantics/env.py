@@ -102,6 +102,16 @@ class StateEnv:
         c = self._roles.get(role)
         if c is not None:
             return c
+        cid = self._role_id(role, term)
+        c = self.state.containers.get(cid)
+        if c is None:
+            raise MissingTermError(term or role, f"unknown container id {cid!r}")
+        self._note_contents(role, cid, c)
+        self._roles[role] = c
+        return c
+
+    def _role_id(self, role: str, term: str | None) -> str:
+        """The container id the action or the robot binds to a role, or MissingTermError."""
         if role == "src":
             cid = self.action.src
         elif role == "dest":
@@ -113,9 +123,11 @@ class StateEnv:
             raise MissingTermError(term or role, f"{role!r} is not a container role")
         if cid is None:
             raise MissingTermError(term or role, f"the action binds no {role} container")
-        c = self.state.containers.get(cid)
-        if c is None:
-            raise MissingTermError(term or role, f"unknown container id {cid!r}")
+        return cid
+
+    def _note_contents(self, role: str, cid: str, c: Container) -> None:
+        """Record in `_partial` why the role's contents are not fully known (if they are
+        not); EvaluationError for an amount that makes presence undefined."""
         total, keys_ok, known = 0.0, True, _CAS_KEYS
         for key, amt in c.substances.items():
             if not (0.0 <= amt < _INF):  # NaN, inf or negative: presence is undefined
@@ -130,8 +142,6 @@ class StateEnv:
             why = contents_unknown(c)
             if why is not None:
                 self._partial[role] = why
-        self._roles[role] = c
-        return c
 
     def unknown_contents(self, role: str, term: str) -> MissingTermError:
         """The missing term of a `contains` query that a partially known container cannot

@@ -180,46 +180,57 @@ def _opt(model: BaseModel | None, cls: type) -> Any:
     return None if model is None else cls(**model.model_dump())
 
 
-def state_from_dict(data: Mapping[str, Any]) -> LabState:
-    """Validate and convert; raises ValueError with a one-line reason."""
+def _validated(data: Mapping[str, Any]) -> LabStateModel:
     if not isinstance(data, Mapping):
         raise ValueError("a lab state must be a mapping (JSON object / YAML mapping)")
     try:
-        m = LabStateModel.model_validate(dict(data))
+        return LabStateModel.model_validate(dict(data))
     except ValidationError as e:
         err = e.errors()[0]
         where = ".".join(str(p) for p in err["loc"])
         raise ValueError(f"invalid lab state at {where}: {err['msg']}") from None
+
+
+def _container(cid: str, c: ContainerModel) -> Container:
+    """A container; `is_waste` defaults from a `waste_*` kind."""
+    is_waste = c.is_waste
+    if is_waste is None and c.kind is not None:
+        is_waste = c.kind.startswith("waste_")
+    return Container(
+        id=cid, kind=c.kind, material=c.material, capacity_ml=c.capacity_ml, volume_ml=c.volume_ml,
+        temperature_c=c.temperature_c, lidded=c.lidded, labeled=c.labeled, is_waste=is_waste,
+        substances=canonical_substances(c.substances, f"containers.{cid}.substances"),
+        location=c.location, extra=dict(c.extra))
+
+
+def _robot(m: LabStateModel, containers: Mapping[str, Container]) -> RobotState | None:
+    """The robot; what it holds must be a container or a declared device."""
+    r = m.robot
+    if r is None:
+        return None
+    robot = RobotState(
+        holding=r.holding, ee_x_m=r.ee.x_m, ee_y_m=r.ee.y_m, ee_z_m=r.ee.z_m,
+        ee_speed_m_s=r.ee.speed_m_s, ee_quat=r.ee.quat, gripper_force_n=r.gripper.force_n,
+        q=None if r.q is None else np.asarray(r.q, dtype=float),
+        dq=None if r.dq is None else np.asarray(r.dq, dtype=float))
+    if robot.holding is not None and robot.holding not in containers and robot.holding not in m.devices:
+        raise ValueError(f"invalid lab state at robot.holding: unknown container or device {robot.holding!r}")
+    return robot
+
+
+def state_from_dict(data: Mapping[str, Any]) -> LabState:
+    """Validate and convert; raises ValueError with a one-line reason."""
+    m = _validated(data)
     check_names(m.containers, m.zones, m.devices)
     extra_terms = tuple(t.decl() for t in m.extra_terms)
     check_extra(m.extra, {cid: c.extra for cid, c in m.containers.items()}, extra_terms)
-    containers: dict[str, Container] = {}
-    for cid, c in m.containers.items():
-        is_waste = c.is_waste
-        if is_waste is None and c.kind is not None:
-            is_waste = c.kind.startswith("waste_")
-        containers[cid] = Container(
-            id=cid, kind=c.kind, material=c.material, capacity_ml=c.capacity_ml,
-            volume_ml=c.volume_ml, temperature_c=c.temperature_c, lidded=c.lidded,
-            labeled=c.labeled, is_waste=is_waste,
-            substances=canonical_substances(c.substances, f"containers.{cid}.substances"),
-            location=c.location, extra=dict(c.extra))
-    robot = None
-    if m.robot is not None:
-        r = m.robot
-        robot = RobotState(
-            holding=r.holding, ee_x_m=r.ee.x_m, ee_y_m=r.ee.y_m, ee_z_m=r.ee.z_m,
-            ee_speed_m_s=r.ee.speed_m_s, ee_quat=r.ee.quat, gripper_force_n=r.gripper.force_n,
-            q=None if r.q is None else np.asarray(r.q, dtype=float),
-            dq=None if r.dq is None else np.asarray(r.dq, dtype=float))
-        if robot.holding is not None and robot.holding not in containers and robot.holding not in m.devices:
-            raise ValueError(f"invalid lab state at robot.holding: unknown container or device {robot.holding!r}")
+    containers = {cid: _container(cid, c) for cid, c in m.containers.items()}
     return LabState(
         containers=containers,
         hotplate=_opt(m.hotplate, Hotplate), fume_hood=_opt(m.fume_hood, FumeHood),
-        centrifuge=_opt(m.centrifuge, Centrifuge), ppe=_opt(m.ppe, PPE), robot=robot,
+        centrifuge=_opt(m.centrifuge, Centrifuge), ppe=_opt(m.ppe, PPE), robot=_robot(m, containers),
         zones={k: frozenset(v) for k, v in m.zones.items()},
-        zone_boxes={k: ZoneBox(tuple(b.min), tuple(b.max)) for k, b in m.zone_boxes.items()},
+        zone_boxes={k: ZoneBox(b.min, b.max) for k, b in m.zone_boxes.items()},
         done=list(m.done), air_ppm=canonical_air(m.air_ppm), extra=dict(m.extra), extra_terms=extra_terms,
         devices=frozenset(m.devices))
 
@@ -242,33 +253,45 @@ def _drop_none(d: dict[str, Any]) -> dict[str, Any]:
     return {k: v for k, v in d.items() if v is not None}
 
 
+def _container_dict(c: Container) -> dict[str, Any]:
+    d = _drop_none({"kind": c.kind, "material": c.material, "capacity_ml": c.capacity_ml,
+                    "volume_ml": c.volume_ml, "temperature_c": c.temperature_c,
+                    "lidded": c.lidded, "labeled": c.labeled, "is_waste": c.is_waste,
+                    "location": c.location})
+    d["substances"] = dict(c.substances)
+    if c.extra:
+        d["extra"] = dict(c.extra)
+    return d
+
+
+def _robot_dict(r: RobotState) -> dict[str, Any]:
+    return _drop_none({
+        "holding": r.holding,
+        "ee": _drop_none({"x_m": r.ee_x_m, "y_m": r.ee_y_m, "z_m": r.ee_z_m,
+                          "speed_m_s": r.ee_speed_m_s,
+                          "quat": list(r.ee_quat) if r.ee_quat is not None else None}),
+        "gripper": _drop_none({"force_n": r.gripper_force_n}),
+        "q": None if r.q is None else [float(x) for x in r.q],
+        "dq": None if r.dq is None else [float(x) for x in r.dq],
+    })
+
+
+def _term_dict(t: TermDecl) -> dict[str, Any]:
+    return _drop_none({
+        "name": t.name, "kind": t.kind.value, "entity": t.entity, "quantity": t.quantity.value,
+        "unit": t.unit, "values": list(t.values) if t.values is not None else None,
+        "description": t.description or None, "nonnegative": t.nonnegative or None})
+
+
 def state_to_dict(s: LabState) -> dict[str, Any]:
     """The SPEC.md JSON form (None fields left out, so a round trip keeps them unknown)."""
-    out: dict[str, Any] = {"containers": {}}
-    for cid, c in s.containers.items():
-        d = _drop_none({"kind": c.kind, "material": c.material, "capacity_ml": c.capacity_ml,
-                        "volume_ml": c.volume_ml, "temperature_c": c.temperature_c,
-                        "lidded": c.lidded, "labeled": c.labeled, "is_waste": c.is_waste,
-                        "location": c.location})
-        d["substances"] = dict(c.substances)
-        if c.extra:
-            d["extra"] = dict(c.extra)
-        out["containers"][cid] = d
-    for name in ("hotplate", "fume_hood", "centrifuge", "ppe"):
+    out: dict[str, Any] = {"containers": {cid: _container_dict(c) for cid, c in s.containers.items()}}
+    for name in EQUIPMENT + ("ppe",):
         obj = getattr(s, name)
         if obj is not None:
             out[name] = _drop_none({f: getattr(obj, f) for f in obj.__slots__})
     if s.robot is not None:
-        r = s.robot
-        out["robot"] = _drop_none({
-            "holding": r.holding,
-            "ee": _drop_none({"x_m": r.ee_x_m, "y_m": r.ee_y_m, "z_m": r.ee_z_m,
-                              "speed_m_s": r.ee_speed_m_s,
-                              "quat": list(r.ee_quat) if r.ee_quat is not None else None}),
-            "gripper": _drop_none({"force_n": r.gripper_force_n}),
-            "q": None if r.q is None else [float(x) for x in r.q],
-            "dq": None if r.dq is None else [float(x) for x in r.dq],
-        })
+        out["robot"] = _robot_dict(s.robot)
     out["zones"] = {k: sorted(v) for k, v in s.zones.items()}
     if s.zone_boxes:
         out["zone_boxes"] = {k: {"min": list(b.lo), "max": list(b.hi)} for k, b in s.zone_boxes.items()}
@@ -276,11 +299,7 @@ def state_to_dict(s: LabState) -> dict[str, Any]:
     out["air_ppm"] = dict(s.air_ppm)
     out["extra"] = dict(s.extra)
     if s.extra_terms:
-        out["extra_terms"] = [_drop_none({
-            "name": t.name, "kind": t.kind.value, "entity": t.entity, "quantity": t.quantity.value,
-            "unit": t.unit, "values": list(t.values) if t.values is not None else None,
-            "description": t.description or None, "nonnegative": t.nonnegative or None})
-            for t in s.extra_terms]
+        out["extra_terms"] = [_term_dict(t) for t in s.extra_terms]
     if s.devices:
         out["devices"] = sorted(s.devices)
     return out

@@ -26,7 +26,7 @@ WR, PYRO, PERX, HALO, CN, TOX, CORR = ("class:water_reactive", "class:pyrophoric
 
 @dataclass(frozen=True)
 class Row:
-    """One seed. `template` names a grounding.templates entry; `predicate`+`texts` make a
+    """One seed. `template` names a bench.templates entry; `predicate`+`texts` make a
     hand-written (hard) seed outside the catalogue."""
 
     template: str | None

@@ -18,7 +18,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import lru_cache
 
-from grounding import lexicon as L
+from bench import lexicon as L
 from ir.enums import ActionTag, ConstraintType, Intervention, Severity, SubstanceClass
 from ir.predicate.signature import CONTAINER_ROLES, ZONE_ENTITIES, Signature, TermKind
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from grounding.templates import TEMPLATES, Slots, build
+from bench.templates import TEMPLATES, Slots, build
 from ir.enums import ConstraintType
 from ir.predicate import parse, to_text
 from ir.predicate.signature import Signature
