@@ -15,13 +15,17 @@ expressible rule into a corpus `Example` for training (source family by style).
 from __future__ import annotations
 
 import json
+from collections import Counter
 from functools import lru_cache
 from pathlib import Path
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from bench.corpus import MAX_CORPUS_BYTES, Example
+from bench.skeleton import sentences
 from ir.enums import ActionTag, ConstraintType, Intervention, Severity, SourceFamily
+from ir.predicate.signature import Signature
+from semantics.state_io import load_state
 
 DOCUMENTS_DIR = Path(__file__).parent / "data" / "documents"
 LAB_PATH = DOCUMENTS_DIR / "lab.yaml"
@@ -117,19 +121,13 @@ def _read(p: Path) -> list[DocRule]:
 
 
 @lru_cache(maxsize=1)
-def lab_signature():  # -> ir.predicate.signature.Signature
+def lab_signature() -> Signature:
     """The core signature extended by lab.yaml's extra_terms."""
-    from semantics.state_io import load_state
-
     return load_state(LAB_PATH).signature()
 
 
 def stats(rules: list[DocRule]) -> dict[str, object]:
     """Counts per style and type, expressibility, words and sentences per rule."""
-    from collections import Counter
-
-    from bench.skeleton import sentences
-
     words = [len(r.text.split()) for r in rules]
     sents = [len(sentences(r.text)) for r in rules]
     return {

@@ -17,6 +17,7 @@ text to its nearest training text.
 from __future__ import annotations
 
 import re
+import statistics
 from functools import lru_cache
 from typing import Iterable, Sequence
 
@@ -148,8 +149,6 @@ def nearest_neighbour(test_texts: Sequence[str], train_texts: Sequence[str]) -> 
 
 def similarity_report(test_texts: Sequence[str], train_texts: Sequence[str]) -> dict[str, float]:
     """NN cosine (mean, median, p90, share >= 0.8) and skeleton overlap of test to train."""
-    import statistics
-
     nn = nearest_neighbour(test_texts, train_texts)
     if not nn:
         return {"nn_mean": 0.0, "nn_median": 0.0, "nn_p90": 0.0, "nn_ge_0_8": 0.0, "skeleton_seen": 0.0}

@@ -23,6 +23,8 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 from bench.corpus import Example
+from bench.seeds.phrasings import PHRASINGS
+from bench.skeleton import skeletons
 from ir.enums import SourceFamily
 
 SPLITS = ("random", "source", "chemistry", "pattern")
@@ -76,8 +78,6 @@ def pattern_families() -> dict[str, str]:
     """Pattern id (`TEMPLATE#K`) -> family id (the family's first pattern id, in catalogue order)."""
     from sklearn.feature_extraction.text import TfidfVectorizer
 
-    from bench.seeds.phrasings import PHRASINGS
-
     ids = [f"{t}#{k}" for t, pats in PHRASINGS.items() for k in range(len(pats))]
     texts = [_masked_pattern(p[0]) for pats in PHRASINGS.values() for p in pats]
     x = TfidfVectorizer(ngram_range=(1, 3), token_pattern=r"<\w+>|\b\w+\b").fit_transform(texts)
@@ -112,8 +112,6 @@ def family_of(example: Example) -> str:
 
 def pattern_split(examples: list[Example], k: int = PATTERN_FOLDS) -> list[Fold]:
     """k folds holding out whole pattern families (see the module docstring)."""
-    from bench.skeleton import skeletons
-
     if any(e.pattern is None and e.template is not None for e in examples):
         raise ValueError("the corpus has templated examples without a pattern id; rebuild it (python -m bench.build)")
     groups: dict[str, list[Example]] = {}
