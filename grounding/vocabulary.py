@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from ir.predicate.signature import Signature, TermDecl
+from semantics.state_io import load_state
 
 _UNIT_SUFFIX = re.compile(r"_(?:m|mm|cm|c|f|k|ml|l|s|min|h|n|kpa|pa|bar|psi|ppm|ppb|rpm|g|kg|pct|m_s|m_s2|deg|deg_s)$")
 _STOP = frozenset({"the", "a", "an", "of", "in", "on", "is", "to", "and", "or", "per", "for", "its", "at", "by",
@@ -103,8 +104,6 @@ class LabVocabulary:
     @classmethod
     def load(cls, path: str | Path) -> "LabVocabulary":
         """From a lab YAML/JSON file (`semantics.state_io.load_state`); ValueError on bad input."""
-        from semantics.state_io import load_state
-
         return cls.from_state(load_state(path))
 
     def match_terms(self, text: str) -> list[LabTerm]:
