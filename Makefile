@@ -1,7 +1,9 @@
-.PHONY: setup test demo
+.PHONY: setup test lint demo
 setup:
 	scripts/bootstrap.sh
 test: setup
 	.venv/bin/python -m pytest
+lint: setup
+	.venv/bin/lint-imports
 demo: setup
 	.venv/bin/labguard demo

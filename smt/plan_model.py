@@ -12,6 +12,8 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from ir.strict_load import StrictLoadError, loads_yaml
+from semantics.action import SemanticAction
+from semantics.state_io import state_from_dict
 
 MAX_PLAN_BYTES = 1024 * 1024
 MAX_STEPS = 200
@@ -70,8 +72,6 @@ class Plan:
 
 
 def _actions(raw: list[dict[str, Any]], where: str) -> list[Any]:
-    from semantics.action import SemanticAction
-
     out = []
     for i, d in enumerate(raw):
         try:
@@ -102,8 +102,6 @@ def _variant_steps(base: list[dict[str, Any]], v: VariantModel) -> list[dict[str
 
 
 def plan_from_dict(data: Any) -> Plan:
-    from semantics.state_io import state_from_dict
-
     try:
         m = PlanModel.model_validate(data)
     except ValidationError as e:

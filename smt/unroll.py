@@ -26,7 +26,10 @@ from ir.predicate import Signature, parse
 from ir.predicate import ast as A
 from ir.predicate.kleene import definitely
 from ir.predicate.signature import CONTAINER_ROLES
+from semantics.action import NUMERIC_FIELDS
+from semantics.effects import effective_updates
 from semantics.meaning import CompileError, spec_meaning
+from semantics.state import contents_unknown
 
 from .frame import StepFrame
 from .lower import Lowered, lower_parts, real_literal
@@ -190,8 +193,6 @@ class Unroller:
                 return None if obj is None else getattr(obj, attr)
             return s.extra.get(item[1])
         if kind == "contains":
-            from semantics.state import contents_unknown
-
             c = s.containers[item[1]]
             if c.substances.get(item[2], 0.0) > 0:
                 return True
@@ -251,8 +252,6 @@ class Unroller:
         free = tuple(sorted((k, r.min, r.max) for k, r in self.free.items()))
         known = frozenset(i for i in self.items
                           if self._free_name(i) in self.free or self._initial_value(i) is not None)
-        from semantics.action import NUMERIC_FIELDS
-
         steps = tuple((a.tag.value, a.src, a.dest, a.equipment, a.zone, a.step,
                        tuple(getattr(a, f) is None for f in NUMERIC_FIELDS)) for a in self.steps)
         robot = self.state.robot
@@ -380,8 +379,6 @@ class Unroller:
         (self.bindings if self.symbolic_init else self.constraints).extend(self._action_values(k, a))
 
     def _action_values(self, k: int, a: Any) -> list[z3.BoolRef]:
-        from semantics.action import NUMERIC_FIELDS
-
         out = []
         for f in NUMERIC_FIELDS:
             val = getattr(a, f)
@@ -411,8 +408,6 @@ class Unroller:
         self.step_ok.append(z3.And(list(oks.values())) if oks else z3.BoolVal(True))
 
     def _transition(self, k: int, a: Any, frame: StepFrame) -> set[Item]:
-        from semantics.effects import effective_updates
-
         roles = self.roles[k]
         new: dict[Item, tuple[z3.ExprRef, bool]] = {}
         for u in effective_updates(a, getattr(self.state, "devices", frozenset())):
