@@ -58,6 +58,8 @@ class Monitor:
 
     def __init_subclass__(cls, **kwargs: Any) -> None:
         super().__init_subclass__(**kwargs)
+        if not hasattr(cls, "CONSTRAINT_TYPE"):  # an intermediate base: its subclasses set it
+            return
         rule = RULES[cls.CONSTRAINT_TYPE]
         cls.POST_STATE = rule.post_state
         cls.REPAIR_FIELDS = rule.repair_fields
