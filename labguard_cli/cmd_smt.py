@@ -177,7 +177,7 @@ def register(app: typer.Typer, bench_app: typer.Typer, **_: typer.Typer) -> None
         as_json: bool = JSON_OPTION,
     ) -> int:
         """Proof time vs number of monitors (median of runs) and equivalence time per pair."""
-        from smt.bench import run_bench
+        from smt.timing import run_bench
 
         if source not in ("auto", "corpus", "generator"):
             raise BadInput(f"--source must be auto, corpus or generator, not {source!r}")

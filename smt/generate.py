@@ -14,7 +14,8 @@ from __future__ import annotations
 import random
 from typing import Any, Callable
 
-from ir.enums import CLASS_PREFIX
+from ir.enums import CLASS_PREFIX, Severity
+from ir.spec import Spec
 
 FALLBACK_CAS = ("7647-01-0", "7681-52-9", "67-64-1", "64-17-5", "7697-37-2", "1310-73-2",
                 "7664-93-9", "67-56-1", "108-88-3", "75-09-2", "7722-84-1", "1336-21-6",
@@ -189,15 +190,13 @@ def substance_pool(registry: Any) -> list[str]:
     return list(FALLBACK_CAS)
 
 
-def generate_specs(n: int, seed: int = 0, registry: Any = None) -> list[Any]:
+def generate_specs(n: int, seed: int = 0, registry: Any = None) -> list[Spec]:
     """`n` specs (ir.spec.Spec) drawn from the templates; deterministic per seed."""
-    from ir.spec import Spec
-
     r = random.Random(seed)
     cas = substance_pool(registry)
     out = []
     for i in range(n):
         d = TEMPLATES[r.randrange(len(TEMPLATES))](r, cas)
         d["substances"] = [s for s in d["substances"] if s.startswith(CLASS_PREFIX) or s in cas]
-        out.append(Spec(id=f"gen{i:05d}", severity="medium", **d))
+        out.append(Spec(id=f"gen{i:05d}", severity=Severity.MEDIUM, **d))
     return out
