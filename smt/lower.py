@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Optional
+from typing import Any, Callable, Optional
 
 import z3
 
@@ -66,54 +66,60 @@ class _Lowerer:
         self.keys: set[str] = set()
 
     def run(self, e: A.Expr) -> tuple[z3.ExprRef, Def]:
-        f = self.frame
-        if isinstance(e, A.Num):
-            return real_literal(e.value), None
-        if isinstance(e, A.BoolLit):
-            return z3.BoolVal(e.value), None
-        if isinstance(e, A.Str):
-            return z3.IntVal(f.vocab.string_code(e.value)), None
-        if isinstance(e, A.Term):
-            v = f.term(e.name)
-            self.keys.add(f.term_key(e.name))
-            return v, None
-        if isinstance(e, A.Contains):
-            self.keys.add(f.contains_key(e.container, e.substance))
-            return f.contains(e.container, e.substance), None
-        if isinstance(e, A.Done):
-            self.keys.add(f.done_key(e.step))
-            return f.done(e.step), None
-        if isinstance(e, A.InZone):
-            self.keys.add(f.zone_key(e.entity, e.zone))
-            return f.in_zone(e.entity, e.zone), None
-        if isinstance(e, A.AirPpm):
-            self.keys.add(f.air_key(e.substance))
-            return f.air_ppm(e.substance), None
-        if isinstance(e, A.Neg):
-            v, d = self.run(e.operand)
-            self._need_real(v, "-")
-            return -v, d  # type: ignore[operator]
-        if isinstance(e, A.Not):
-            v, d = self.run(e.operand)
-            self._need_bool(v, "not")
-            return z3.Not(v), d
-        if isinstance(e, A.Arith):
-            return self._arith(e)
-        if isinstance(e, A.Compare):
-            return self._compare(e)
-        if isinstance(e, (A.And, A.Or, A.Implies)):
-            lv, ld = self.run(e.left)
-            rv, rd = self.run(e.right)
-            self._need_bool(lv, type(e).__name__.lower())
-            self._need_bool(rv, type(e).__name__.lower())
-            if isinstance(e, A.And):
-                val = z3.And(lv, rv)
-            elif isinstance(e, A.Or):
-                val = z3.Or(lv, rv)
-            else:
-                val = z3.Implies(lv, rv)
-            return val, _and(ld, rd)
-        raise LoweringError(f"predicate node {type(e).__name__} has no Z3 lowering")
+        """(value, definedness) of `e`; a node kind with no lowering raises LoweringError."""
+        handler = _HANDLERS.get(type(e))
+        if handler is None:
+            raise LoweringError(f"predicate node {type(e).__name__} has no Z3 lowering")
+        return handler(self, e)
+
+    # atoms: always defined; each records the key of the variable it reads
+    def _num(self, e: A.Num) -> tuple[z3.ExprRef, Def]:
+        return real_literal(e.value), None
+
+    def _bool(self, e: A.BoolLit) -> tuple[z3.ExprRef, Def]:
+        return z3.BoolVal(e.value), None
+
+    def _str(self, e: A.Str) -> tuple[z3.ExprRef, Def]:
+        return z3.IntVal(self.frame.vocab.string_code(e.value)), None
+
+    def _term(self, e: A.Term) -> tuple[z3.ExprRef, Def]:
+        v = self.frame.term(e.name)
+        self.keys.add(self.frame.term_key(e.name))
+        return v, None
+
+    def _contains(self, e: A.Contains) -> tuple[z3.ExprRef, Def]:
+        self.keys.add(self.frame.contains_key(e.container, e.substance))
+        return self.frame.contains(e.container, e.substance), None
+
+    def _done(self, e: A.Done) -> tuple[z3.ExprRef, Def]:
+        self.keys.add(self.frame.done_key(e.step))
+        return self.frame.done(e.step), None
+
+    def _in_zone(self, e: A.InZone) -> tuple[z3.ExprRef, Def]:
+        self.keys.add(self.frame.zone_key(e.entity, e.zone))
+        return self.frame.in_zone(e.entity, e.zone), None
+
+    def _air_ppm(self, e: A.AirPpm) -> tuple[z3.ExprRef, Def]:
+        self.keys.add(self.frame.air_key(e.substance))
+        return self.frame.air_ppm(e.substance), None
+
+    # operators
+    def _neg(self, e: A.Neg) -> tuple[z3.ExprRef, Def]:
+        v, d = self.run(e.operand)
+        self._need_real(v, "-")
+        return -v, d  # type: ignore[operator]  # z3.ExprRef: checked to be real above
+
+    def _not(self, e: A.Not) -> tuple[z3.ExprRef, Def]:
+        v, d = self.run(e.operand)
+        self._need_bool(v, "not")
+        return z3.Not(v), d
+
+    def _connective(self, e: A.And | A.Or | A.Implies) -> tuple[z3.ExprRef, Def]:
+        lv, ld = self.run(e.left)
+        rv, rd = self.run(e.right)
+        self._need_bool(lv, type(e).__name__.lower())
+        self._need_bool(rv, type(e).__name__.lower())
+        return _CONNECTIVES[type(e)](lv, rv), _and(ld, rd)
 
     def _arith(self, e: A.Arith) -> tuple[z3.ExprRef, Def]:
         lv, ld = self.run(e.left)
@@ -161,6 +167,19 @@ class _Lowerer:
             raise LoweringError(f"operator {op!r} needs booleans, got {v.sort()}")
 
 
+_HANDLERS: dict[type, Callable[[_Lowerer, Any], tuple[z3.ExprRef, Def]]] = {
+    A.Num: _Lowerer._num, A.BoolLit: _Lowerer._bool, A.Str: _Lowerer._str, A.Term: _Lowerer._term,
+    A.Contains: _Lowerer._contains, A.Done: _Lowerer._done, A.InZone: _Lowerer._in_zone,
+    A.AirPpm: _Lowerer._air_ppm, A.Neg: _Lowerer._neg, A.Not: _Lowerer._not,
+    A.Arith: _Lowerer._arith, A.Compare: _Lowerer._compare,
+    A.And: _Lowerer._connective, A.Or: _Lowerer._connective, A.Implies: _Lowerer._connective,
+}
+"""The lowering of each predicate node kind."""
+
+_CONNECTIVES: dict[type, Callable[[z3.BoolRef, z3.BoolRef], z3.BoolRef]] = {
+    A.And: z3.And, A.Or: z3.Or, A.Implies: z3.Implies}
+
+
 def lower_parts(expr: A.Expr, frame: Frame) -> Lowered:
     """Value, definedness and the keys of the variables the expression reads."""
     lw = _Lowerer(frame)
@@ -168,9 +187,10 @@ def lower_parts(expr: A.Expr, frame: Frame) -> Lowered:
     return Lowered(v, z3.BoolVal(True) if d is None else d, frozenset(lw.keys))
 
 
-def lower(expr: A.Expr, ctx: Frame) -> z3.ExprRef:
-    """A boolean predicate -> its *allowed* formula (defined and true); a number -> its value."""
-    low = lower_parts(expr, ctx)
+def lower(expr: A.Expr, frame: Frame) -> z3.ExprRef:
+    """A boolean predicate -> its *allowed* formula (defined and true); a number -> its value.
+    `frame` says which Z3 variables the predicate's atoms name (not a `z3.Context`)."""
+    low = lower_parts(expr, frame)
     if z3.is_bool(low.value):
         return low.allowed
     return low.value

@@ -90,6 +90,7 @@ class _Checker:
         self.s = z3.Solver()
         self.s.set("timeout", int(timeout_ms))
         self.s.add(u.constraints)
+        self._model: z3.ModelRef | None = None  # of the last satisfiable query
         self.post_axioms: list[z3.BoolRef] = []  # axioms of state k (k >= 1), index k-1
         by_step: dict[int, list[z3.BoolRef]] = {}
         for key, axs in u.vocab.axioms.items():
@@ -123,8 +124,13 @@ class _Checker:
         self.s.pop()
         return res
 
+    def _last_model(self) -> z3.ModelRef:
+        if self._model is None:
+            raise RuntimeError("no model: the last query was not satisfiable")
+        return self._model
+
     def witness(self) -> dict[str, Any]:
-        m = self._model
+        m = self._last_model()
         out: dict[str, Any] = {}
         for name, v in sorted(self.u.free_vars.items()):
             val = m.eval(v, model_completion=True)
@@ -132,7 +138,7 @@ class _Checker:
         return out
 
     def violated(self, k: int) -> list[str]:
-        m = self._model
+        m = self._last_model()
         return sorted(i for i, f in self.u.mon_ok[k].items()
                       if not z3.is_true(m.eval(f, model_completion=True)))
 
@@ -225,8 +231,25 @@ def _check_variant(v: VariantModel, acts: list[Any], monitors: list[PlanMonitor]
     return _variant_outcome(v, acts, monitors, u, c)
 
 
+def _stopped(expect: str) -> str:
+    return "blocked" if expect == "block" else "stopped"
+
+
+def _expected_stop(v: VariantModel, monitors: list[PlanMonitor], u: Unroller) -> tuple[z3.BoolRef, list[str]]:
+    """What must fail at step k for the variant to be stopped as expected (`expect: block`:
+    the block monitors; `intervene`: any enforcing one), and the monitors that count."""
+    k = v.expect_block_at
+    oks = u.mon_ok[k]
+    if v.expect != "block":
+        return u.step_ok[k], list(oks)
+    kinds = {m.id: m.intervention for m in monitors}
+    blocking = [i for i in oks if kinds[i] == "block"]
+    return (z3.And([oks[i] for i in blocking]) if oks else z3.BoolVal(True)), blocking
+
+
 def _variant_outcome(v: VariantModel, acts: list[Any], monitors: list[PlanMonitor], u: Unroller,
                      c: _Checker) -> VariantOutcome:
+    """Steps 0..k-1 pass for every allowed initial state, and step k never does."""
     k = v.expect_block_at
     outs, bad, unknown = _run_steps(c, u, k)
     if unknown:
@@ -237,30 +260,19 @@ def _variant_outcome(v: VariantModel, acts: list[Any], monitors: list[PlanMonito
                               f"stopped too early, at step {bad} ({o.tag}) by {', '.join(o.violated)}",
                               o.violated, o.witness)
     prefix = [u.step_ok[j] for j in range(k)]
-    kinds = {m.id: m.intervention for m in monitors}
-    oks = u.mon_ok[k]
-    if v.expect == "block":
-        target = z3.And([f for i, f in oks.items() if kinds[i] == "block"]) if oks else z3.BoolVal(True)
-    else:
-        target = u.step_ok[k]
+    target, counted = _expected_stop(v, monitors, u)
     res = c.sat(*prefix, target)
     if res == z3.unknown:
         return VariantOutcome(v.name, k, False, f"unknown at step {k}: {c.s.reason_unknown()}")
     if res == z3.sat:
         return VariantOutcome(v.name, k, False,
                               f"step {k} ({acts[k].tag.value}) is not always "
-                              f"{'blocked' if v.expect == 'block' else 'stopped'}: it passes in the witness",
+                              f"{_stopped(v.expect)}: it passes in the witness",
                               [], c.witness())
-    always = []
-    for i, f in oks.items():
-        if v.expect == "block" and kinds[i] != "block":
-            continue
-        if c.sat(*prefix, f) == z3.unsat:
-            always.append(i)
+    always = [i for i in counted if c.sat(*prefix, u.mon_ok[k][i]) == z3.unsat]
     by = ", ".join(always) if always else "a combination of monitors"
     return VariantOutcome(v.name, k, True,
-                          f"{'blocked' if v.expect == 'block' else 'stopped'} at step {k} "
-                          f"({acts[k].tag.value}) by {by}, and not before",
+                          f"{_stopped(v.expect)} at step {k} ({acts[k].tag.value}) by {by}, and not before",
                           always)
 
 

@@ -11,6 +11,7 @@ from typing import Any, Literal
 import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
+from ir.infile import InputError, read_capped
 from ir.strict_load import StrictLoadError, loads_yaml
 
 MAX_PLAN_BYTES = 1024 * 1024
@@ -123,8 +124,6 @@ def plan_from_dict(data: Any) -> Plan:
 
 def load_plan(path: str | Path) -> Plan:
     """Read a plan YAML/JSON file (yaml.safe_load, size-limited)."""
-    from ir.infile import InputError, read_capped
-
     try:
         raw = read_capped(path, MAX_PLAN_BYTES)  # regular file only, never more than the limit
     except InputError as e:
