@@ -17,12 +17,13 @@ whatever the missing atoms are), the shield's three-valued evaluation.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Callable, Iterable
+from collections.abc import Callable, Iterable, Iterator
+from typing import Any
 
 import z3
 
 from ir.enums import CLASS_PREFIX
-from ir.predicate import Signature, parse
+from ir.predicate import Signature, parse, to_text
 from ir.predicate import ast as A
 from ir.predicate.kleene import definitely
 from ir.predicate.signature import CONTAINER_ROLES
@@ -119,6 +120,8 @@ class Unroller:
         return sorted(subs)
 
     def _items(self) -> list[Item]:
+        """The state variables: container attributes and contents, global terms, and the
+        steps, zone memberships and air readings the state, the actions or a monitor name."""
         items: list[Item] = []
         for cid in sorted(self.state.containers):
             items += [("term", cid, a) for a in CONTAINER_ATTRS]
@@ -126,30 +129,42 @@ class Unroller:
             items += [("contains", cid, s) for s in self.substances]
         items += [("global", n) for n in GLOBAL_TERMS]
         items += [("global", n) for n in sorted(self.state.extra) if n.split(".")[0] not in CONTAINER_ROLES]
-        steps = set(self.state.done) | {a.step for a in self.steps if a.step}
-        zones: set[tuple[str, str]] = set()
-        for ent, zs in self.state.zones.items():
-            zones.update((ent, z) for z in zs)
-        for c in self.state.containers.values():
-            if c.location:
-                zones.add((c.id, c.location))
-        air = set(self.state.air_ppm)
-        for m in self.monitors:
-            for n in (n for e in m.all_meanings(self.steps) for n in A.walk(e)):
-                if isinstance(n, A.Done):
-                    steps.add(n.step)
-                elif isinstance(n, A.AirPpm):
-                    air.add(n.substance)
-                elif isinstance(n, A.InZone):
-                    ents = ["ee"] if n.entity == "ee" else list(self.state.containers)
-                    zones.update((e, n.zone) for e in ents)
-        for a in self.steps:
-            if a.zone:
-                zones.update((e, a.zone) for e in ["ee", *self.state.containers])
+        steps, zones, air = self._named_flags()
         items += [("done", s) for s in sorted(steps)]
         items += [("zone", e, z) for e, z in sorted(zones)]
         items += [("air", s) for s in sorted(air)]
         return items
+
+    def _named_flags(self) -> tuple[set[str], set[tuple[str, str]], set[str]]:
+        """Steps, (entity, zone) pairs and air substances: those of `_plan_flags`, and those a
+        monitor's meaning reads (`in_zone` of a role: any container)."""
+        steps, zones, air = self._plan_flags()
+        for n in self._meaning_nodes():
+            if isinstance(n, A.Done):
+                steps.add(n.step)
+            elif isinstance(n, A.AirPpm):
+                air.add(n.substance)
+            elif isinstance(n, A.InZone):
+                ents = ["ee"] if n.entity == "ee" else list(self.state.containers)
+                zones.update((e, n.zone) for e in ents)
+        return steps, zones, air
+
+    def _plan_flags(self) -> tuple[set[str], set[tuple[str, str]], set[str]]:
+        """The state's steps, zones (and each container's location) and air readings, plus
+        the steps the actions complete and the zones they move to (any entity may be moved)."""
+        steps = set(self.state.done) | {a.step for a in self.steps if a.step}
+        zones = {(ent, z) for ent, zs in self.state.zones.items() for z in zs}
+        zones.update((c.id, c.location) for c in self.state.containers.values() if c.location)
+        for a in self.steps:
+            if a.zone:
+                zones.update((e, a.zone) for e in ["ee", *self.state.containers])
+        return steps, zones, set(self.state.air_ppm)
+
+    def _meaning_nodes(self) -> Iterator[A.Expr]:
+        """Every node of every monitor's meanings on this plan's actions."""
+        for m in self.monitors:
+            for e in m.all_meanings(self.steps):
+                yield from A.walk(e)
 
     def var(self, k: int, item: Item) -> z3.ExprRef:
         p = f"s{k}:"
@@ -216,9 +231,9 @@ class Unroller:
 
     def _init(self) -> set[Item]:
         known = {self._free_name(i) for i in self.items} - {None}
-        for name in self.free:
-            if name not in known:
-                raise PlanError(f"free: {name!r} is not a term of this plan's state "
+        for free_name in self.free:
+            if free_name not in known:
+                raise PlanError(f"free: {free_name!r} is not a term of this plan's state "
                                 f"(write CONTAINER.ATTR or e.g. hotplate.temperature_c)")
         defined: set[Item] = set()
         for item in self.items:
@@ -299,27 +314,9 @@ class Unroller:
     def _atom_item(self, node: A.Expr, roles: dict[str, str]) -> list[Item] | str | None:
         """Items an atom reads; a string names a missing role binding; None: always defined."""
         if isinstance(node, A.Term):
-            ent, attr = node.name.split(".", 1)
-            if ent == "action":
-                return None
-            if ent in CONTAINER_ROLES:
-                if ent not in roles:
-                    return node.name
-                if attr == "fill_fraction":
-                    return [("term", roles[ent], "volume_ml"), ("term", roles[ent], "capacity_ml")]
-                return [("term", roles[ent], attr)]
-            return [("global", node.name)]
+            return self._term_items(node.name, roles)
         if isinstance(node, A.Contains):
-            if node.container not in roles:
-                return f"contains({node.container}, ...)"
-            cid = roles[node.container]
-            if not node.substance.startswith(CLASS_PREFIX):
-                return [("contains", cid, node.substance)]
-            # a class atom is the `or` of its members (vocab axioms): unknown when any is;
-            # a class with no member here reads every substance of the container
-            members = set(self.vocab.members().get(node.substance[len(CLASS_PREFIX):], ()))
-            items = [("contains", cid, x) for x in self.substances if x in members]
-            return items or [("contains", cid, x) for x in self.substances]
+            return self._contains_items(node, roles)
         if isinstance(node, A.InZone):
             if node.entity == "ee":
                 return [("zone", "ee", node.zone)]
@@ -329,6 +326,31 @@ class Unroller:
         if isinstance(node, A.AirPpm):
             return [("air", node.substance)]
         return None
+
+    @staticmethod
+    def _term_items(name: str, roles: dict[str, str]) -> list[Item] | str | None:
+        ent, attr = name.split(".", 1)
+        if ent == "action":
+            return None
+        if ent not in CONTAINER_ROLES:
+            return [("global", name)]
+        if ent not in roles:
+            return name
+        if attr == "fill_fraction":
+            return [("term", roles[ent], "volume_ml"), ("term", roles[ent], "capacity_ml")]
+        return [("term", roles[ent], attr)]
+
+    def _contains_items(self, node: A.Contains, roles: dict[str, str]) -> list[Item] | str:
+        if node.container not in roles:
+            return f"contains({node.container}, ...)"
+        cid = roles[node.container]
+        if not node.substance.startswith(CLASS_PREFIX):
+            return [("contains", cid, node.substance)]
+        # a class atom is the `or` of its members (vocab axioms): unknown when any is;
+        # a class with no member here reads every substance of the container
+        members = set(self.vocab.members().get(node.substance[len(CLASS_PREFIX):], ()))
+        items: list[Item] = [("contains", cid, x) for x in self.substances if x in members]
+        return items or [("contains", cid, x) for x in self.substances]
 
     def _unknown(self, k: int, action: Any) -> Callable[[A.Expr], bool]:
         """Whether a node is an atom that reads a value missing at step k."""
@@ -340,7 +362,7 @@ class Unroller:
             got = self._atom_item(n, roles)
             if isinstance(got, str):
                 return True
-            return bool(got) and any(it not in defined for it in got)
+            return got is not None and any(it not in defined for it in got)
 
         return unknown
 
@@ -410,50 +432,63 @@ class Unroller:
         self.step_ok.append(z3.And(list(oks.values())) if oks else z3.BoolVal(True))
 
     def _transition(self, k: int, a: Any, frame: StepFrame) -> set[Item]:
+        """Constrain state k+1 by action k's effects (`shield.effects`); every other item
+        keeps its value. Returns the items defined at k+1."""
         from shield.effects import effective_updates
 
-        roles = self.roles[k]
         new: dict[Item, tuple[z3.ExprRef, bool]] = {}
         for u in effective_updates(a, getattr(self.state, "devices", frozenset())):
-            t = u.target
-            targets: list[tuple[Item, A.Expr]] = []
-            if isinstance(t, str):
-                ent, attr = t.split(".", 1)
-                if attr == "fill_fraction":
-                    continue  # derived by the axiom at every step
-                if ent in CONTAINER_ROLES:
-                    if ent not in roles:
-                        if u.required:
-                            raise PlanError(f"step {k} ({a.tag.value}): the action binds no {ent} "
-                                            f"container, which its effect {t} needs")
-                        continue
-                    targets.append((("term", roles[ent], attr), u.expr))
-                else:
-                    targets.append((("global", t), u.expr))
-            elif isinstance(t, A.Contains):
-                if t.container not in roles:
-                    continue
-                for s in self.substances:
-                    targets.append((("contains", roles[t.container], s), _instantiate(u.expr, s)))
-            elif isinstance(t, A.Done):
-                targets.append((("done", t.step), u.expr))
-            elif isinstance(t, A.InZone):
-                ent = "ee" if t.entity == "ee" else roles.get(t.entity)
-                if ent is None:
-                    continue
-                targets.append((("zone", ent, t.zone), u.expr))
-                if u.exclusive:
-                    for it in self.items:
-                        if it[0] == "zone" and it[1] == ent and it[2] != t.zone:
-                            new[it] = (z3.BoolVal(False), True)
-            for item, expr in targets:
+            for item, expr in self._targets(k, a, u, new):
                 if item not in self.items:
                     continue
                 low: Lowered = lower_parts(expr, frame)
-                ok = not self._missing(expr, k, a)
-                new[item] = (low.value, ok)
+                new[item] = (low.value, not self._missing(expr, k, a))
                 if not z3.is_true(low.defined):
                     self.step_ok[k] = z3.And(self.step_ok[k], low.defined)
+        return self._next_state(k, new)
+
+    def _targets(self, k: int, a: Any, u: Any, new: dict[Item, tuple[z3.ExprRef, bool]]
+                 ) -> list[tuple[Item, A.Expr]]:
+        """The items one update `u` writes at step k, with the expression each gets (an
+        exclusive zone move also clears the entity's other zones in `new`)."""
+        t = u.target
+        roles = self.roles[k]
+        if isinstance(t, str):
+            return self._term_targets(k, a, u)
+        if isinstance(t, A.Contains):
+            if t.container not in roles:
+                return []
+            return [(("contains", roles[t.container], s), _instantiate(u.expr, s)) for s in self.substances]
+        if isinstance(t, A.Done):
+            return [(("done", t.step), u.expr)]
+        if isinstance(t, A.InZone):
+            ent = "ee" if t.entity == "ee" else roles.get(t.entity)
+            if ent is None:
+                return []
+            if u.exclusive:
+                for it in self.items:
+                    if it[0] == "zone" and it[1] == ent and it[2] != t.zone:
+                        new[it] = (z3.BoolVal(False), True)
+            return [(("zone", ent, t.zone), u.expr)]
+        return []
+
+    def _term_targets(self, k: int, a: Any, u: Any) -> list[tuple[Item, A.Expr]]:
+        """A term update: a role's container attribute or a global term (fill fractions are
+        derived by the axioms at every step, never written)."""
+        ent, attr = u.target.split(".", 1)
+        if attr == "fill_fraction":
+            return []
+        if ent not in CONTAINER_ROLES:
+            return [(("global", u.target), u.expr)]
+        if ent in self.roles[k]:
+            return [(("term", self.roles[k][ent], attr), u.expr)]
+        if u.required:
+            raise PlanError(f"step {k} ({a.tag.value}): the action binds no {ent} "
+                            f"container, which its effect {u.target} needs")
+        return []
+
+    def _next_state(self, k: int, new: dict[Item, tuple[z3.ExprRef, bool]]) -> set[Item]:
+        """Equalities of state k+1 (written items, frame axiom for the rest); defined items."""
         defined: set[Item] = set()
         for item in self.items:
             nxt = self.var(k + 1, item)
@@ -470,8 +505,6 @@ class Unroller:
 
 
 def _show(n: A.Expr) -> str:
-    from ir.predicate import to_text
-
     return to_text(n)
 
 
