@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 import operator
 from dataclasses import dataclass, field
-from typing import Callable, Mapping, Protocol
+from typing import Any, Callable, Mapping, Protocol
 
 from ir.enums import CLASS_PREFIX
 from ir.predicate import ast as A
@@ -85,9 +85,12 @@ class DictEnv:
         return float(self.air.get(substance, 0.0))
 
 
-_CMP: dict[str, Callable[[object, object], bool]] = {
+_CMP: dict[str, Callable[[Any, Any], bool]] = {
     "<": operator.lt, "<=": operator.le, ">": operator.gt, ">=": operator.ge,
     "==": operator.eq, "!=": operator.ne,
+}
+_ARITH: dict[str, Callable[[float, float], float]] = {
+    "+": operator.add, "-": operator.sub, "*": operator.mul, "/": operator.truediv,
 }
 
 
@@ -102,60 +105,84 @@ def _num(v: Value, what: str) -> float:
 
 def evaluate(e: A.Expr, env: Env) -> Value:
     """Value of `e` in `env` (bool for predicates)."""
-    if isinstance(e, A.Num):
-        return e.value
-    if isinstance(e, A.Str):
-        return e.value
-    if isinstance(e, A.BoolLit):
-        return e.value
-    if isinstance(e, A.Term):
-        v = env.term(e.name)
-        if isinstance(v, (int, float)) and not isinstance(v, bool):
-            return _num(v, e.name)
-        return v
-    if isinstance(e, A.Contains):
-        return bool(env.contains(e.container, e.substance))
-    if isinstance(e, A.Done):
-        return bool(env.done(e.step))
-    if isinstance(e, A.InZone):
-        return bool(env.in_zone(e.entity, e.zone))
-    if isinstance(e, A.AirPpm):
-        return _num(env.air_ppm(e.substance), f"air_ppm('{e.substance}')")
-    if isinstance(e, A.Neg):
-        return -_num(evaluate(e.operand, env), "operand of -")
-    if isinstance(e, A.Arith):
-        a, b = _known(e.left, env), _known(e.right, env)
-        if not isinstance(a, MissingTermError):
-            a = _num(a, f"left of {e.op}")
-        if not isinstance(b, MissingTermError):
-            b = _num(b, f"right of {e.op}")
-        if e.op == "/" and b == 0.0:
-            raise EvaluationError("division by zero")  # whatever the dividend: an error
-        if isinstance(a, MissingTermError):
-            raise a
-        if isinstance(b, MissingTermError):
-            raise b
-        if e.op == "+":
-            return a + b
-        if e.op == "-":
-            return a - b
-        if e.op == "*":
-            return a * b
-        return a / b
-    if isinstance(e, A.Compare):
-        left, right = _known(e.left, env), _known(e.right, env)
-        if isinstance(left, MissingTermError):
-            raise left
-        if isinstance(right, MissingTermError):
-            raise right
-        check_same_kind(left, right)
-        return _CMP[e.op](left, right)
-    if isinstance(e, A.Not):
-        return not _bool(evaluate(e.operand, env))
-    if isinstance(e, (A.And, A.Or, A.Implies)):
-        left, right = _cond(e.left, env), _cond(e.right, env)
-        return kleene_connective(e, left, right)
-    raise TypeError(f"not a predicate AST node: {type(e).__name__}")
+    rule = _RULES.get(type(e))
+    if rule is None:
+        raise TypeError(f"not a predicate AST node: {type(e).__name__}")
+    return rule(e, env)
+
+
+# one rule per node kind (`_RULES`); atoms read the env, operators evaluate their operands
+def _literal(e: A.Num | A.Str | A.BoolLit, env: Env) -> Value:
+    return e.value
+
+
+def _term(e: A.Term, env: Env) -> Value:
+    v = env.term(e.name)
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        return _num(v, e.name)
+    return v
+
+
+def _contains(e: A.Contains, env: Env) -> Value:
+    return bool(env.contains(e.container, e.substance))
+
+
+def _done(e: A.Done, env: Env) -> Value:
+    return bool(env.done(e.step))
+
+
+def _in_zone(e: A.InZone, env: Env) -> Value:
+    return bool(env.in_zone(e.entity, e.zone))
+
+
+def _air_ppm(e: A.AirPpm, env: Env) -> Value:
+    return _num(env.air_ppm(e.substance), f"air_ppm('{e.substance}')")
+
+
+def _neg(e: A.Neg, env: Env) -> Value:
+    return -_num(evaluate(e.operand, env), "operand of -")
+
+
+def _arith(e: A.Arith, env: Env) -> Value:
+    """Both operands evaluated (errors first, then the left-most missing term); x / 0 is an
+    error whatever the dividend."""
+    a, b = _known(e.left, env), _known(e.right, env)
+    if not isinstance(a, MissingTermError):
+        a = _num(a, f"left of {e.op}")
+    if not isinstance(b, MissingTermError):
+        b = _num(b, f"right of {e.op}")
+    if e.op == "/" and b == 0.0:
+        raise EvaluationError("division by zero")  # whatever the dividend: an error
+    if isinstance(a, MissingTermError):
+        raise a
+    if isinstance(b, MissingTermError):
+        raise b
+    return _ARITH.get(e.op, operator.truediv)(a, b)
+
+
+def _compare(e: A.Compare, env: Env) -> Value:
+    left, right = _known(e.left, env), _known(e.right, env)
+    if isinstance(left, MissingTermError):
+        raise left
+    if isinstance(right, MissingTermError):
+        raise right
+    check_same_kind(left, right)
+    return _CMP[e.op](left, right)
+
+
+def _not(e: A.Not, env: Env) -> Value:
+    return not _bool(evaluate(e.operand, env))
+
+
+def _connective(e: A.And | A.Or | A.Implies, env: Env) -> Value:
+    return kleene_connective(e, _cond(e.left, env), _cond(e.right, env))
+
+
+_RULES: dict[type, Callable[[Any, Env], Value]] = {
+    A.Num: _literal, A.Str: _literal, A.BoolLit: _literal, A.Term: _term, A.Contains: _contains,
+    A.Done: _done, A.InZone: _in_zone, A.AirPpm: _air_ppm, A.Neg: _neg, A.Arith: _arith,
+    A.Compare: _compare, A.Not: _not, A.And: _connective, A.Or: _connective, A.Implies: _connective,
+}
 
 
 def _known(e: A.Expr, env: Env) -> Value | MissingTermError:
@@ -173,28 +200,50 @@ def _cond(e: A.Expr, env: Env) -> bool | MissingTermError:
     return v if isinstance(v, MissingTermError) else _bool(v)
 
 
-def kleene_connective(e: A.And | A.Or | A.Implies, left: bool | MissingTermError,
-                      right: bool | MissingTermError) -> bool:
+Truth = bool | MissingTermError
+"""A condition's value, or the missing term that makes it unknown."""
+
+
+def _unknown(left: Truth, right: Truth) -> MissingTermError:
+    """The left-most missing term of an unknown result."""
+    if isinstance(left, MissingTermError):
+        return left
+    if isinstance(right, MissingTermError):
+        return right
+    raise TypeError("neither side is unknown")
+
+
+def _and3(left: Truth, right: Truth) -> bool:
+    if not left or not right:  # a known false side (a MissingTermError is truthy)
+        return False
+    if isinstance(left, MissingTermError) or isinstance(right, MissingTermError):
+        raise _unknown(left, right)
+    return left and right
+
+
+def _or3(left: Truth, right: Truth) -> bool:
+    if (left and not isinstance(left, MissingTermError)) or (right and not isinstance(right, MissingTermError)):
+        return True
+    if isinstance(left, MissingTermError) or isinstance(right, MissingTermError):
+        raise _unknown(left, right)
+    return left or right
+
+
+def _implies3(left: Truth, right: Truth) -> bool:
+    if not left or (right and not isinstance(right, MissingTermError)):
+        return True
+    if isinstance(left, MissingTermError) or isinstance(right, MissingTermError):
+        raise _unknown(left, right)
+    return (not left) or right
+
+
+_KLEENE: dict[type, Callable[[Truth, Truth], bool]] = {A.And: _and3, A.Or: _or3, A.Implies: _implies3}
+
+
+def kleene_connective(e: A.And | A.Or | A.Implies, left: Truth, right: Truth) -> bool:
     """Kleene's strong `and`/`or`/`implies` of two values that may be unknown (a
     MissingTermError); an unknown result raises the left-most missing term."""
-    lm, rm = isinstance(left, MissingTermError), isinstance(right, MissingTermError)
-    if isinstance(e, A.And):
-        if (not lm and not left) or (not rm and not right):
-            return False
-    elif isinstance(e, A.Or):
-        if (not lm and left) or (not rm and right):
-            return True
-    elif (not lm and not left) or (not rm and right):
-        return True
-    if lm:
-        raise left
-    if rm:
-        raise right
-    if isinstance(e, A.And):
-        return left and right
-    if isinstance(e, A.Or):
-        return left or right
-    return (not left) or right
+    return _KLEENE[type(e)](left, right)
 
 
 def check_same_kind(a: Value, b: Value) -> None:
