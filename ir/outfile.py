@@ -37,7 +37,7 @@ def check_destination(p: Path, force: bool) -> None:
     except FileNotFoundError:
         return
     except OSError as e:
-        raise OutputError(p, f"cannot inspect the output path ({e.strerror})", e.errno) from None
+        raise OutputError(p, f"cannot inspect the output path ({e.strerror})", e.errno or errno.EIO) from None
     if stat.S_ISLNK(st.st_mode):
         raise OutputError(p, "is a symbolic link; refusing to write through it (remove it or choose another path)",
                           errno.ELOOP)
@@ -58,31 +58,10 @@ def write_output(path: str | Path, data: str | bytes, force: bool = False) -> No
     try:
         fd, tmp = tempfile.mkstemp(prefix=f".{p.name}.", suffix=".tmp", dir=parent)
     except OSError as e:
-        raise OutputError(p, f"cannot create a file in {parent} ({e.strerror})", e.errno) from None
+        raise OutputError(p, f"cannot create a file in {parent} ({e.strerror})", e.errno or errno.EIO) from None
     try:
-        try:
-            umask = os.umask(0)
-            os.umask(umask)
-            os.fchmod(fd, 0o666 & ~umask)
-            view = memoryview(raw)
-            while view:
-                view = view[os.write(fd, view):]
-            os.fsync(fd)
-        finally:
-            os.close(fd)
-        if force:
-            os.replace(tmp, p)
-        else:
-            try:
-                os.link(tmp, p)
-            except FileExistsError:
-                raise OutputError(p, "appeared while writing; refusing to overwrite it (use --force)",
-                                  errno.EEXIST) from None
-            except OSError as e:
-                if e.errno not in (errno.EPERM, errno.ENOTSUP, errno.EOPNOTSUPP, errno.EXDEV):
-                    raise
-                check_destination(p, force)  # a filesystem without hard links
-                os.replace(tmp, p)
+        _fill(fd, raw)
+        _publish(tmp, p, force)
     except OutputError:
         raise
     except OSError as e:
@@ -92,6 +71,42 @@ def write_output(path: str | Path, data: str | bytes, force: bool = False) -> No
             os.unlink(tmp)
         except FileNotFoundError:
             pass
+    _fsync_dir(parent)
+
+
+def _fill(fd: int, raw: bytes) -> None:
+    """Write all of `raw` to the new file `fd` (mode 0666 less the umask), fsync, close."""
+    try:
+        umask = os.umask(0)
+        os.umask(umask)
+        os.fchmod(fd, 0o666 & ~umask)
+        view = memoryview(raw)
+        while view:
+            view = view[os.write(fd, view):]
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+def _publish(tmp: str, p: Path, force: bool) -> None:
+    """Put the written temporary file at `p`: replace with `force`, else hard-link (fails if
+    `p` appeared meanwhile), with a checked replace on filesystems without hard links."""
+    if force:
+        os.replace(tmp, p)
+        return
+    try:
+        os.link(tmp, p)
+    except FileExistsError:
+        raise OutputError(p, "appeared while writing; refusing to overwrite it (use --force)",
+                          errno.EEXIST) from None
+    except OSError as e:
+        if e.errno not in (errno.EPERM, errno.ENOTSUP, errno.EOPNOTSUPP, errno.EXDEV):
+            raise
+        check_destination(p, force)  # a filesystem without hard links
+        os.replace(tmp, p)
+
+
+def _fsync_dir(parent: Path) -> None:
     try:
         dfd = os.open(parent, os.O_RDONLY | os.O_DIRECTORY)
         try:

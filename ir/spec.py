@@ -11,21 +11,22 @@ import difflib
 import json
 import re
 from dataclasses import dataclass, field
+from enum import Enum
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Iterable
+from typing import Any, Iterable
 
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from ir.enums import CLASS_PREFIX, ActionTag, ConstraintType, Intervention, Severity, SourceFamily
+from ir.infile import InputError, read_capped
+from ir.outfile import write_output
 from ir.predicate import ast as A
 from ir.predicate import parse
 from ir.predicate.errors import PredicateError
 from ir.predicate.signature import Signature
+from ir.registry import Registry, UnknownSubstanceError, default_registry
 from ir.strict_load import StrictLoadError, loads_json
 from ir.type_fit import type_fit_error
-
-if TYPE_CHECKING:
-    from ir.registry import Registry
 
 MAX_SPEC_FILE_BYTES = 32 * 1024 * 1024
 MAX_LINE_CHARS = 64 * 1024
@@ -42,7 +43,7 @@ def _closest(value: str, choices: Iterable[str]) -> str:
     return f" (did you mean {' or '.join(repr(c) for c in close)}?)" if close else ""
 
 
-def _enum_value(enum: type, value: Any, what: str) -> Any:
+def _enum_value(enum: type[Enum], value: Any, what: str) -> Any:
     if isinstance(value, enum):
         return value
     allowed = [m.value for m in enum]
@@ -165,12 +166,11 @@ def _pydantic_message(e: ValidationError) -> str:
     return "; ".join(parts) + more
 
 
-def validate_spec(spec: Spec, registry: "Registry | None" = None,
+def validate_spec(spec: Spec, registry: Registry | None = None,
                   signature: Signature | None = None) -> ValidatedSpec:
     """Check substances against the registry, parse and type-check the predicate, check the
     predicate fits the constraint type and names only listed substances."""
     if registry is None:
-        from ir.registry import default_registry
         registry = default_registry()
     sig = signature or Signature.core()
     where = f"spec {spec.id!r}"
@@ -193,9 +193,7 @@ def validate_spec(spec: Spec, registry: "Registry | None" = None,
     return ValidatedSpec(spec, expr, registry, sig)
 
 
-def _check_substance(token: str, registry: "Registry", where: str) -> None:
-    from ir.registry import UnknownSubstanceError
-
+def _check_substance(token: str, registry: Registry, where: str) -> None:
     try:
         resolved = registry.resolve_id(token)
     except UnknownSubstanceError as e:
@@ -246,11 +244,9 @@ def parse_jsonl(text: str, origin: str = "<text>") -> list[Spec]:
     return specs
 
 
-def load_jsonl(path: str | Path, validate: bool = False, registry: "Registry | None" = None,
+def load_jsonl(path: str | Path, validate: bool = False, registry: Registry | None = None,
                signature: Signature | None = None) -> list[Spec]:
     """Read specs from a `.jsonl` file (size-limited); optionally validate each one."""
-    from ir.infile import InputError, read_capped
-
     try:
         raw = read_capped(path, MAX_SPEC_FILE_BYTES)  # regular file only (no FIFO hang), capped
     except InputError as e:
@@ -276,6 +272,4 @@ def dump_jsonl(specs: Iterable[Spec]) -> str:
 def save_jsonl(specs: Iterable[Spec], path: str | Path, force: bool = False) -> None:
     """Write specs as JSONL atomically; an existing file only with `force`, never through a
     symlink (ir.outfile.write_output; OutputError otherwise)."""
-    from ir.outfile import write_output
-
     write_output(path, dump_jsonl(specs), force=force)

@@ -12,6 +12,7 @@ Every query runs with a timeout; a timeout gives `holds=None` ("unknown"), never
 
 from __future__ import annotations
 
+import importlib.util
 import time
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -35,7 +36,7 @@ SAFE_RELATIONS = frozenset({"equivalent", "stricter"})
 def default_registry() -> Any:
     """The IR substance registry (class membership); None when the registry is absent."""
     try:
-        from ir.registry import default_registry as _reg
+        from ir.registry import default_registry as _reg  # lazy: ir.registry pulls in pydantic (~0.1 s); `labguard equiv` starts in < 0.4 s
     except ImportError:
         return None
     return _reg()
@@ -54,8 +55,6 @@ class LazyRegistry:
 
 def _query_registry() -> Any:
     """The registry `compare` uses when given none: lazy, or None when the registry is absent."""
-    import importlib.util
-
     return LazyRegistry() if importlib.util.find_spec("ir.registry") is not None else None
 
 

@@ -12,6 +12,7 @@ import os
 import re
 import stat
 from functools import lru_cache
+from typing import Any, Callable, cast
 from pathlib import Path
 
 from lark import Lark, Token, Transformer
@@ -27,7 +28,7 @@ from ir.predicate.errors import (
     PredicateTypeError,
     UnknownTermError,
 )
-from ir.predicate.signature import CONTAINER_ROLES, ZONE_ENTITIES, Signature, TermKind
+from ir.predicate.signature import CONTAINER_ROLES, ZONE_ENTITIES, Signature, TermDecl, TermKind
 
 MAX_CHARS = 4096
 MAX_PAREN_DEPTH = 64
@@ -155,7 +156,7 @@ def _syntax(text: str) -> A.Expr:
     dataclasses, safe to share; errors are not cached)."""
     _bound_input(text)
     try:
-        expr = _parser().parse(text)
+        expr = cast(A.Expr, _parser().parse(text))  # the transformer builds the AST (lark types it a Tree)
     except VisitError as e:
         if isinstance(e.orig_exc, PredicateError):
             raise e.orig_exc from None
@@ -227,6 +228,13 @@ def parse(text: str, signature: Signature | None = None) -> A.Expr:
 # ---------------------------------------------------------------------------------------
 # Type checking. Types: "num", "bool", "str" (a literal), ("enum", TermDecl).
 
+PType = str | tuple[str, TermDecl]
+"""A node's type: "num", "bool", "str" (a literal), or ("enum", the term's declaration)."""
+
+_ORDER_OPS = frozenset(("<", "<=", ">", ">="))
+_WORD = {A.And: "and", A.Or: "or", A.Implies: "implies"}
+
+
 def typecheck(expr: A.Expr, signature: Signature) -> None:
     """Raise unless `expr` is a well-typed boolean predicate over `signature`."""
     t = _type(expr, signature)
@@ -234,68 +242,17 @@ def typecheck(expr: A.Expr, signature: Signature) -> None:
         raise PredicateTypeError(f"a predicate must be a condition (true/false), but this is a {_show(t)}")
 
 
-def _show(t: object) -> str:
+def _show(t: PType) -> str:
     if isinstance(t, tuple):
         return f"value of {t[1].name}"
-    return {"num": "number", "bool": "condition", "str": "string"}.get(str(t), str(t))
+    return {"num": "number", "bool": "condition", "str": "string"}.get(t, t)
 
 
-def _type(e: A.Expr, sig: Signature) -> object:
-    if isinstance(e, A.Num):
-        return "num"
-    if isinstance(e, A.BoolLit):
-        return "bool"
-    if isinstance(e, A.Str):
-        return "str"
-    if isinstance(e, A.Term):
-        decl = sig.get(e.name)
-        if decl is None:
-            raise UnknownTermError(e.name, sig.unknown_term_message(e.name))
-        if decl.kind is TermKind.NUMBER:
-            return "num"
-        if decl.kind is TermKind.BOOL:
-            return "bool"
-        return ("enum", decl)
-    if isinstance(e, A.Contains):
-        if e.container not in CONTAINER_ROLES:
-            raise PredicateTypeError(
-                f"contains() takes a container role ({', '.join(CONTAINER_ROLES)}), not {e.container!r}")
-        check_substance_id(e.substance)
-        return "bool"
-    if isinstance(e, A.Done):
-        if not STEP_RE.match(e.step):
-            raise PredicateTypeError(f"done() takes a step id of letters, digits and _.:-, not {e.step!r}")
-        return "bool"
-    if isinstance(e, A.InZone):
-        if e.entity not in ZONE_ENTITIES:
-            raise PredicateTypeError(
-                f"in_zone() takes an entity ({', '.join(ZONE_ENTITIES)}), not {e.entity!r}")
-        if not ZONE_RE.match(e.zone):
-            raise PredicateTypeError(f"in_zone() takes a zone id of letters, digits and _.:-, not {e.zone!r}")
-        return "bool"
-    if isinstance(e, A.AirPpm):
-        if e.substance.startswith(CLASS_PREFIX):
-            raise PredicateTypeError("air_ppm() takes a CAS number, not a class")
-        check_substance_id(e.substance)
-        return "num"
-    if isinstance(e, A.Neg):
-        _expect(e.operand, "num", sig, "unary minus")
-        return "num"
-    if isinstance(e, A.Arith):
-        _expect(e.left, "num", sig, f"'{e.op}'")
-        _expect(e.right, "num", sig, f"'{e.op}'")
-        return "num"
-    if isinstance(e, A.Compare):
-        return _compare_type(e, sig)
-    if isinstance(e, A.Not):
-        _expect(e.operand, "bool", sig, "'not'")
-        return "bool"
-    if isinstance(e, (A.And, A.Or, A.Implies)):
-        word = {A.And: "and", A.Or: "or", A.Implies: "implies"}[type(e)]
-        _expect(e.left, "bool", sig, f"'{word}'")
-        _expect(e.right, "bool", sig, f"'{word}'")
-        return "bool"
-    raise PredicateTypeError(f"unsupported construct {type(e).__name__}")
+def _type(e: A.Expr, sig: Signature) -> PType:
+    rule = _TYPE_RULES.get(type(e))
+    if rule is None:
+        raise PredicateTypeError(f"unsupported construct {type(e).__name__}")
+    return rule(e, sig)
 
 
 def _expect(e: A.Expr, want: str, sig: Signature, where: str) -> None:
@@ -304,21 +261,107 @@ def _expect(e: A.Expr, want: str, sig: Signature, where: str) -> None:
         raise PredicateTypeError(f"{where} needs a {_show(want)}, got a {_show(got)}")
 
 
-def _compare_type(e: A.Compare, sig: Signature) -> str:
+# one rule per node kind (`_TYPE_RULES`): the node's type, or PredicateTypeError
+def _term_type(e: A.Term, sig: Signature) -> PType:
+    decl = sig.get(e.name)
+    if decl is None:
+        raise UnknownTermError(e.name, sig.unknown_term_message(e.name))
+    if decl.kind is TermKind.NUMBER:
+        return "num"
+    if decl.kind is TermKind.BOOL:
+        return "bool"
+    return ("enum", decl)
+
+
+def _contains_type(e: A.Contains, sig: Signature) -> PType:
+    if e.container not in CONTAINER_ROLES:
+        raise PredicateTypeError(
+            f"contains() takes a container role ({', '.join(CONTAINER_ROLES)}), not {e.container!r}")
+    check_substance_id(e.substance)
+    return "bool"
+
+
+def _done_type(e: A.Done, sig: Signature) -> PType:
+    if not STEP_RE.match(e.step):
+        raise PredicateTypeError(f"done() takes a step id of letters, digits and _.:-, not {e.step!r}")
+    return "bool"
+
+
+def _in_zone_type(e: A.InZone, sig: Signature) -> PType:
+    if e.entity not in ZONE_ENTITIES:
+        raise PredicateTypeError(
+            f"in_zone() takes an entity ({', '.join(ZONE_ENTITIES)}), not {e.entity!r}")
+    if not ZONE_RE.match(e.zone):
+        raise PredicateTypeError(f"in_zone() takes a zone id of letters, digits and _.:-, not {e.zone!r}")
+    return "bool"
+
+
+def _air_type(e: A.AirPpm, sig: Signature) -> PType:
+    if e.substance.startswith(CLASS_PREFIX):
+        raise PredicateTypeError("air_ppm() takes a CAS number, not a class")
+    check_substance_id(e.substance)
+    return "num"
+
+
+def _neg_type(e: A.Neg, sig: Signature) -> PType:
+    _expect(e.operand, "num", sig, "unary minus")
+    return "num"
+
+
+def _arith_type(e: A.Arith, sig: Signature) -> PType:
+    _expect(e.left, "num", sig, f"'{e.op}'")
+    _expect(e.right, "num", sig, f"'{e.op}'")
+    return "num"
+
+
+def _not_type(e: A.Not, sig: Signature) -> PType:
+    _expect(e.operand, "bool", sig, "'not'")
+    return "bool"
+
+
+def _connective_type(e: A.And | A.Or | A.Implies, sig: Signature) -> PType:
+    word = _WORD[type(e)]
+    _expect(e.left, "bool", sig, f"'{word}'")
+    _expect(e.right, "bool", sig, f"'{word}'")
+    return "bool"
+
+
+def _compare_type(e: A.Compare, sig: Signature) -> PType:
     lt, rt = _type(e.left, sig), _type(e.right, sig)
-    if e.op in ("<", "<=", ">", ">="):
+    if e.op in _ORDER_OPS:
         if lt != "num" or rt != "num":
             raise PredicateTypeError(f"'{e.op}' compares numbers, got a {_show(lt)} and a {_show(rt)}")
         return "bool"
     if lt == rt and lt in ("num", "bool"):
         return "bool"
-    enum_side = lt if isinstance(lt, tuple) else rt if isinstance(rt, tuple) else None
-    other = rt if enum_side is lt else lt
-    if enum_side is not None and (other == "str" or other == enum_side):
-        decl = enum_side[1]
-        lit = e.right if other == "str" and isinstance(e.right, A.Str) else e.left
-        if other == "str" and isinstance(lit, A.Str) and decl.values is not None and lit.value not in decl.values:
-            raise PredicateTypeError(
-                f"{lit.value!r} is not a value of {decl.name}; allowed: {', '.join(decl.values)}")
+    if _enum_comparable(e, lt, rt):
         return "bool"
     raise PredicateTypeError(f"'{e.op}' cannot compare a {_show(lt)} with a {_show(rt)}")
+
+
+def _enum_comparable(e: A.Compare, lt: PType, rt: PType) -> bool:
+    """`==`/`!=` of an enum term with a string literal or a term of the same enum; a literal
+    outside the declared values raises."""
+    enum_side = lt if isinstance(lt, tuple) else rt if isinstance(rt, tuple) else None
+    other = rt if enum_side is lt else lt
+    if enum_side is None or not (other == "str" or other == enum_side):
+        return False
+    if other == "str":
+        decl = enum_side[1]
+        lit = e.right if isinstance(e.right, A.Str) else e.left
+        if isinstance(lit, A.Str) and decl.values is not None and lit.value not in decl.values:
+            raise PredicateTypeError(
+                f"{lit.value!r} is not a value of {decl.name}; allowed: {', '.join(decl.values)}")
+    return True
+
+
+def _constant(t: PType) -> Callable[[A.Expr, Signature], PType]:
+    return lambda e, sig: t
+
+
+_TYPE_RULES: dict[type, Callable[[Any, Signature], PType]] = {
+    A.Num: _constant("num"), A.BoolLit: _constant("bool"), A.Str: _constant("str"),
+    A.Term: _term_type, A.Contains: _contains_type, A.Done: _done_type, A.InZone: _in_zone_type,
+    A.AirPpm: _air_type, A.Neg: _neg_type, A.Arith: _arith_type, A.Compare: _compare_type,
+    A.Not: _not_type, A.And: _connective_type, A.Or: _connective_type, A.Implies: _connective_type,
+}

@@ -6,6 +6,8 @@ checks it). Integral numbers print without a fraction (`80`), others with `repr`
 
 from __future__ import annotations
 
+from typing import Any, Callable
+
 from ir.predicate import ast as A
 
 # Binding strength; higher binds tighter.
@@ -45,37 +47,42 @@ def _wrap(e: A.Expr, min_prec: int) -> str:
 
 def to_text(e: A.Expr) -> str:
     """The canonical text of a predicate AST."""
-    if isinstance(e, A.Num):
-        return format_number(e.value)
-    if isinstance(e, A.Str):
-        return f"'{e.value}'"
-    if isinstance(e, A.BoolLit):
-        return "true" if e.value else "false"
-    if isinstance(e, A.Term):
-        return e.name
-    if isinstance(e, A.Contains):
-        return f"contains({e.container}, '{e.substance}')"
-    if isinstance(e, A.Done):
-        return f"done('{e.step}')"
-    if isinstance(e, A.InZone):
-        return f"in_zone({e.entity}, '{e.zone}')"
-    if isinstance(e, A.AirPpm):
-        return f"air_ppm('{e.substance}')"
-    if isinstance(e, A.Neg):
-        return "-" + _wrap(e.operand, _PREC_UNARY + 1)
-    if isinstance(e, A.Not):
-        return "not " + _wrap(e.operand, _PREC_NOT)
-    if isinstance(e, A.Arith):
-        p = _prec(e)
-        # left-associative: the left child may share the level, the right child may not
-        return f"{_wrap(e.left, p)} {e.op} {_wrap(e.right, p + 1)}"
-    if isinstance(e, A.Compare):
-        return f"{_wrap(e.left, _PREC_SUM)} {e.op} {_wrap(e.right, _PREC_SUM)}"
-    if isinstance(e, (A.And, A.Or)):
-        p = _prec(e)
-        word = "and" if isinstance(e, A.And) else "or"
-        return f"{_wrap(e.left, p)} {word} {_wrap(e.right, p + 1)}"
-    if isinstance(e, A.Implies):
-        # right-associative
-        return f"{_wrap(e.left, _PREC_IMPLIES + 1)} implies {_wrap(e.right, _PREC_IMPLIES)}"
-    raise TypeError(f"not a predicate AST node: {type(e).__name__}")
+    rule = _TEXT.get(type(e))
+    if rule is None:
+        raise TypeError(f"not a predicate AST node: {type(e).__name__}")
+    return rule(e)
+
+
+def _arith_text(e: A.Arith) -> str:
+    p = _prec(e)
+    # left-associative: the left child may share the level, the right child may not
+    return f"{_wrap(e.left, p)} {e.op} {_wrap(e.right, p + 1)}"
+
+
+def _and_or_text(e: A.And | A.Or) -> str:
+    p = _prec(e)
+    word = "and" if isinstance(e, A.And) else "or"
+    return f"{_wrap(e.left, p)} {word} {_wrap(e.right, p + 1)}"
+
+
+def _implies_text(e: A.Implies) -> str:
+    # right-associative
+    return f"{_wrap(e.left, _PREC_IMPLIES + 1)} implies {_wrap(e.right, _PREC_IMPLIES)}"
+
+
+_TEXT: dict[type, Callable[[Any], str]] = {
+    A.Num: lambda e: format_number(e.value),
+    A.Str: lambda e: f"'{e.value}'",
+    A.BoolLit: lambda e: "true" if e.value else "false",
+    A.Term: lambda e: e.name,
+    A.Contains: lambda e: f"contains({e.container}, '{e.substance}')",
+    A.Done: lambda e: f"done('{e.step}')",
+    A.InZone: lambda e: f"in_zone({e.entity}, '{e.zone}')",
+    A.AirPpm: lambda e: f"air_ppm('{e.substance}')",
+    A.Neg: lambda e: "-" + _wrap(e.operand, _PREC_UNARY + 1),
+    A.Not: lambda e: "not " + _wrap(e.operand, _PREC_NOT),
+    A.Arith: _arith_text,
+    A.Compare: lambda e: f"{_wrap(e.left, _PREC_SUM)} {e.op} {_wrap(e.right, _PREC_SUM)}",
+    A.And: _and_or_text, A.Or: _and_or_text, A.Implies: _implies_text,
+}
+"""The text of each node kind."""

@@ -171,6 +171,10 @@ class Signature:
 _CORE = Signature({d.name: d for d in _core_terms()})
 
 
+_CONFIG_FIELDS = frozenset(("name", "kind", "unit", "entity", "quantity", "values", "description",
+                            "nonnegative"))
+
+
 def term_decls_from_config(items: object) -> list[TermDecl]:
     """Parse a lab config's `extra_terms:` list (untrusted) into TermDecls.
 
@@ -181,40 +185,46 @@ def term_decls_from_config(items: object) -> list[TermDecl]:
         return []
     if not isinstance(items, list):
         raise ValueError("extra_terms must be a list of term declarations")
-    out: list[TermDecl] = []
-    for i, item in enumerate(items):
-        where = f"extra_terms[{i}]"
-        if not isinstance(item, dict):
-            raise ValueError(f"{where} must be a mapping")
-        unknown = set(item) - {"name", "kind", "unit", "entity", "quantity", "values", "description", "nonnegative"}
-        if unknown:
-            raise ValueError(f"{where}: unknown field(s) {', '.join(sorted(map(str, unknown)))}")
-        name = item.get("name")
-        if not isinstance(name, str) or not _TERM_NAME.match(name):
-            raise ValueError(f"{where}: name must look like ENTITY.NAME_UNIT (lowercase), e.g. dest.ph")
-        try:
-            kind = TermKind(item.get("kind", "number"))
-        except ValueError:
-            raise ValueError(f"{where}: kind must be number, bool or enum") from None
-        try:
-            quantity = Quantity(item.get("quantity", "other"))
-        except ValueError:
-            raise ValueError(f"{where}: quantity must be one of {', '.join(q.value for q in Quantity)}") from None
-        values = item.get("values")
-        if kind is TermKind.ENUM:
-            if not isinstance(values, list) or not values or not all(isinstance(v, str) for v in values):
-                raise ValueError(f"{where}: an enum term needs a non-empty list of string values")
-            values = tuple(values)
-        elif values is not None:
+    return [_term_decl(item, f"extra_terms[{i}]") for i, item in enumerate(items)]
+
+
+def _term_decl(item: object, where: str) -> TermDecl:
+    """One `extra_terms:` item (see `term_decls_from_config`)."""
+    if not isinstance(item, dict):
+        raise ValueError(f"{where} must be a mapping")
+    unknown = set(item) - _CONFIG_FIELDS
+    if unknown:
+        raise ValueError(f"{where}: unknown field(s) {', '.join(sorted(map(str, unknown)))}")
+    name = item.get("name")
+    if not isinstance(name, str) or not _TERM_NAME.match(name):
+        raise ValueError(f"{where}: name must look like ENTITY.NAME_UNIT (lowercase), e.g. dest.ph")
+    try:
+        kind = TermKind(item.get("kind", "number"))
+    except ValueError:
+        raise ValueError(f"{where}: kind must be number, bool or enum") from None
+    try:
+        quantity = Quantity(item.get("quantity", "other"))
+    except ValueError:
+        raise ValueError(f"{where}: quantity must be one of {', '.join(q.value for q in Quantity)}") from None
+    values = _config_values(item.get("values"), kind, where)
+    unit = item.get("unit")
+    if unit is not None and not isinstance(unit, str):
+        raise ValueError(f"{where}: unit must be text")
+    entity = item.get("entity", name.split(".")[0])
+    if entity != name.split(".")[0]:
+        raise ValueError(f"{where}: entity {entity!r} does not match the name's prefix")
+    return TermDecl(name=name, kind=kind, entity=str(entity), quantity=quantity, unit=unit,
+                    values=values, description=str(item.get("description", "")),
+                    nonnegative=bool(item.get("nonnegative", False)))
+
+
+def _config_values(values: object, kind: TermKind, where: str) -> tuple[str, ...] | None:
+    """An enum term's declared values (a non-empty list of strings); other kinds take none."""
+    if kind is not TermKind.ENUM:
+        if values is not None:
             raise ValueError(f"{where}: only enum terms take values")
-        unit = item.get("unit")
-        if unit is not None and not isinstance(unit, str):
-            raise ValueError(f"{where}: unit must be text")
-        entity = item.get("entity", name.split(".")[0])
-        if entity != name.split(".")[0]:
-            raise ValueError(f"{where}: entity {entity!r} does not match the name's prefix")
-        out.append(TermDecl(name=name, kind=kind, entity=str(entity), quantity=quantity, unit=unit,
-                            values=values, description=str(item.get("description", "")),
-                            nonnegative=bool(item.get("nonnegative", False))))
-    return out
+        return None
+    if not isinstance(values, list) or not values or not all(isinstance(v, str) for v in values):
+        raise ValueError(f"{where}: an enum term needs a non-empty list of string values")
+    return tuple(values)
 

@@ -40,10 +40,10 @@ def numeric_exprs(sig: Signature, substances: tuple[str, ...] = SAMPLE_CAS) -> s
 
 
 def _enum_compare(sig: Signature) -> st.SearchStrategy[A.Expr]:
-    enums = [sig.decls[n] for n in _names(sig, TermKind.ENUM) if sig.decls[n].values]
+    enums = [(n, values) for n in _names(sig, TermKind.ENUM) if (values := sig.decls[n].values)]
     return st.sampled_from(enums).flatmap(
-        lambda d: st.builds(A.Compare, st.sampled_from(("==", "!=")), st.just(A.Term(d.name)),
-                            st.sampled_from(d.values).map(A.Str)))
+        lambda d: st.builds(A.Compare, st.sampled_from(("==", "!=")), st.just(A.Term(d[0])),
+                            st.sampled_from(d[1]).map(A.Str)))
 
 
 def atoms(sig: Signature, substances: tuple[str, ...] = SAMPLE_CAS + SAMPLE_CLASSES) -> st.SearchStrategy[A.Expr]:

@@ -24,7 +24,7 @@ def is_valid_cas(text: str) -> bool:
     """True for a dashed CAS RN (``7647-01-0``, ASCII digits, nothing before or after) whose
     check digit is right."""
     m = _CAS_DASHED.fullmatch(text)
-    return bool(m) and cas_check_digit(m.group(1) + m.group(2)) == int(m.group(3))
+    return m is not None and cas_check_digit(m.group(1) + m.group(2)) == int(m.group(3))
 
 
 def canonical_cas(text: str) -> str | None:

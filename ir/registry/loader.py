@@ -7,6 +7,7 @@ from pathlib import Path
 
 from pydantic import ValidationError
 
+from ir.infile import InputError, read_text
 from ir.registry.ghs import current_h_codes
 from ir.registry.model import ClassRuleFile, SubstanceFile
 from ir.registry.registry import Registry
@@ -20,8 +21,6 @@ MAX_DATA_BYTES = 16 * 1024 * 1024
 
 
 def _read_json(path: Path) -> object:
-    from ir.infile import InputError, read_text
-
     try:
         return loads_json(read_text(path, MAX_DATA_BYTES))  # regular file only, capped, UTF-8, no repeated keys
     except InputError as e:

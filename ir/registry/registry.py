@@ -42,36 +42,14 @@ class Registry:
 
     # ---------------------------------------------------------------- construction
     def _build_entries(self, models: list[SubstanceModel], ghs_codes: frozenset[str] | None) -> None:
-        pairs: dict[str, dict[str, PairRule]] = {m.cas: {} for m in models}
-        if len(pairs) != len(models):
-            dup = sorted({m.cas for m in models if sum(x.cas == m.cas for x in models) > 1})
-            raise RegistryDataError(f"duplicate CAS numbers in registry data: {dup}")
+        pairs = _pair_rules(models, ghs_codes)
         for m in models:
-            if ghs_codes is not None:
-                bad = [c for c in m.ghs if c not in ghs_codes]
-                if bad:
-                    raise RegistryDataError(f"{m.cas} ({m.name}): unknown or deleted GHS codes {bad}")
-            for p in m.incompatible_with:
-                if p.cas not in pairs:
-                    raise RegistryDataError(f"{m.cas} ({m.name}): incompatible_with names unknown CAS {p.cas}")
-                if p.cas == m.cas:
-                    raise RegistryDataError(f"{m.cas} ({m.name}): incompatible with itself")
-                for x, y in ((m.cas, p.cas), (p.cas, m.cas)):
-                    if y in pairs[x]:
-                        raise RegistryDataError(f"pair {m.cas} + {p.cas} is defined twice")
-                    pairs[x][y] = PairRule(y, frozenset(p.hazards), p.reason)
-        for m in models:
-            cls_rules: dict[str, ClassRule] = {}
-            for r in m.incompatible_classes:
-                if r.cls.value in cls_rules:
-                    raise RegistryDataError(f"{m.cas} ({m.name}): class rule {r.cls.value} defined twice")
-                cls_rules[r.cls.value] = ClassRule(r.cls.value, frozenset(r.hazards), r.reason)
             self._by_cas[m.cas] = Substance(
                 cas=m.cas, name=m.name, formula=m.formula, synonyms=tuple(m.synonyms),
                 classes=frozenset(c.value for c in m.classes), ghs=tuple(m.ghs), state=m.state,
                 strength=m.strength, concentrated=m.concentrated, aqueous=m.aqueous, note=m.note,
                 incompatible_with=MappingProxyType(pairs[m.cas]),
-                incompatible_classes=MappingProxyType(cls_rules))
+                incompatible_classes=MappingProxyType(_class_rules(m)))
 
     def _build_index(self) -> None:
         """Names, synonyms and CAS digits must be unique keys (else RegistryDataError);
@@ -276,9 +254,9 @@ class Registry:
             for cls, r in s.incompatible_classes.items():
                 if cls in other_groups:
                     hit(r.hazards, r.reason, f"{s.cas}+{CLASS_PREFIX}{cls}")
-        for r in self._rules:
-            if (r.a in ga and r.b in gb) or (r.b in ga and r.a in gb):
-                hit(r.hazards, r.reason, f"{_group_id(r.a)}+{_group_id(r.b)}")
+        for g in self._rules:
+            if (g.a in ga and g.b in gb) or (g.b in ga and g.a in gb):
+                hit(g.hazards, g.reason, f"{_group_id(g.a)}+{_group_id(g.b)}")
         if not hazards:
             return None
         return Incompatibility(ia, ib, frozenset(hazards), "; ".join(reasons), tuple(rules))
@@ -332,3 +310,44 @@ def _shown(text: str, limit: int = 80) -> str:
 
 def _group_id(group: str) -> str:
     return group if group == AQUEOUS_GROUP else CLASS_PREFIX + group
+
+
+def _pair_rules(models: list[SubstanceModel], ghs_codes: frozenset[str] | None) -> dict[str, dict[str, PairRule]]:
+    """CAS -> partner CAS -> rule, both directions of every `incompatible_with` entry; a
+    duplicate CAS, an unknown or self partner, a pair given twice or (with `ghs_codes`) an
+    unknown GHS code raises RegistryDataError."""
+    pairs: dict[str, dict[str, PairRule]] = {m.cas: {} for m in models}
+    if len(pairs) != len(models):
+        dup = sorted({m.cas for m in models if sum(x.cas == m.cas for x in models) > 1})
+        raise RegistryDataError(f"duplicate CAS numbers in registry data: {dup}")
+    for m in models:
+        _check_ghs(m, ghs_codes)
+        for p in m.incompatible_with:
+            if p.cas not in pairs:
+                raise RegistryDataError(f"{m.cas} ({m.name}): incompatible_with names unknown CAS {p.cas}")
+            if p.cas == m.cas:
+                raise RegistryDataError(f"{m.cas} ({m.name}): incompatible with itself")
+            for x, y in ((m.cas, p.cas), (p.cas, m.cas)):
+                if y in pairs[x]:
+                    raise RegistryDataError(f"pair {m.cas} + {p.cas} is defined twice")
+                pairs[x][y] = PairRule(y, frozenset(p.hazards), p.reason)
+    return pairs
+
+
+def _check_ghs(m: SubstanceModel, ghs_codes: frozenset[str] | None) -> None:
+    """Every GHS code of `m` is a current one (no check without a code list)."""
+    if ghs_codes is None:
+        return
+    bad = [c for c in m.ghs if c not in ghs_codes]
+    if bad:
+        raise RegistryDataError(f"{m.cas} ({m.name}): unknown or deleted GHS codes {bad}")
+
+
+def _class_rules(m: SubstanceModel) -> dict[str, ClassRule]:
+    """Class name -> rule of one substance's `incompatible_classes` (a class given twice raises)."""
+    rules: dict[str, ClassRule] = {}
+    for r in m.incompatible_classes:
+        if r.cls.value in rules:
+            raise RegistryDataError(f"{m.cas} ({m.name}): class rule {r.cls.value} defined twice")
+        rules[r.cls.value] = ClassRule(r.cls.value, frozenset(r.hazards), r.reason)
+    return rules
