@@ -14,10 +14,10 @@ Value = bool | float | str | None
 def real_value(v: z3.ExprRef) -> float:
     """A model's real value as a float (algebraic numbers to 12 decimals)."""
     if z3.is_rational_value(v):
-        frac = v.as_fraction()  # type: ignore[attr-defined]
+        frac = v.as_fraction()
         return float(frac.numerator) / float(frac.denominator)
     if z3.is_algebraic_value(v):
-        return float(v.as_decimal(12).rstrip("?"))  # type: ignore[attr-defined]
+        return float(v.as_decimal(12).rstrip("?"))
     raise ValueError(f"model value {v} is not a number")
 
 
@@ -39,7 +39,7 @@ def decode(model: z3.ModelRef, vocab: Vocabulary, keys: Iterable[str]) -> dict[s
             if key in direct or z3.is_true(val):
                 out[key] = z3.is_true(val)
         else:
-            code = val.as_long()  # type: ignore[attr-defined]
+            code = val.as_long()
             s = vocab.string_of(code)
             out[key] = s if s is not None else f"<a value other than {sorted(vocab.strings)}>"
     return out

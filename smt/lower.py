@@ -40,7 +40,7 @@ class Lowered:
     @property
     def allowed(self) -> z3.BoolRef:
         if z3.is_true(self.defined):
-            return self.value  # type: ignore[return-value]
+            return self.value
         return z3.And(self.defined, self.value)
 
 
@@ -107,7 +107,7 @@ class _Lowerer:
     def _neg(self, e: A.Neg) -> tuple[z3.ExprRef, Def]:
         v, d = self.run(e.operand)
         self._need_real(v, "-")
-        return -v, d  # type: ignore[operator]  # z3.ExprRef: checked to be real above
+        return -v, d
 
     def _not(self, e: A.Not) -> tuple[z3.ExprRef, Def]:
         v, d = self.run(e.operand)
@@ -128,16 +128,16 @@ class _Lowerer:
         self._need_real(rv, e.op)
         d = _and(ld, rd)
         if e.op == "+":
-            return lv + rv, d  # type: ignore[operator]
+            return lv + rv, d
         if e.op == "-":
-            return lv - rv, d  # type: ignore[operator]
+            return lv - rv, d
         if e.op == "*":
-            return lv * rv, d  # type: ignore[operator]
+            return lv * rv, d
         if e.op == "/":
-            nonzero = rv != 0  # type: ignore[operator]
-            if z3.is_rational_value(rv) and rv.as_fraction() != 0:  # type: ignore[attr-defined]
+            nonzero = rv != 0
+            if z3.is_rational_value(rv) and rv.as_fraction() != 0:
                 nonzero = None
-            return lv / rv, _and(d, nonzero)  # type: ignore[operator]
+            return lv / rv, _and(d, nonzero)
         raise LoweringError(f"arithmetic operator {e.op!r} has no Z3 lowering")
 
     def _compare(self, e: A.Compare) -> tuple[z3.ExprRef, Def]:

@@ -17,6 +17,7 @@ whatever the missing atoms are), the shield's three-valued evaluation.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from collections.abc import Callable, Iterable, Iterator
 from typing import Any
 
@@ -87,7 +88,8 @@ class Unroller:
                  symbolic_init: bool = False) -> None:
         self.symbolic_init = symbolic_init
         self.bindings: list[z3.BoolRef] = []
-        self._bound: dict[tuple[Any, ...], z3.BoolRef] = {}
+        # most initial values recur from plan to plan: each equality is built once
+        self._initial_eq = lru_cache(maxsize=50_000)(self._build_initial_eq)
         self.monitors = monitors
         self.state = state
         self.steps = steps
@@ -277,9 +279,6 @@ class Unroller:
         """The initial-value and action-parameter equalities of (state, steps), a plan of
         this unroller's shape (checked by the caller), over this unroller's variables."""
         out: list[z3.BoolRef] = []
-        memo = self._bound
-        if len(memo) > 50_000:
-            memo.clear()
         for item in self.items:
             name = self._free_name(item)
             if name is not None and name in self.free:
@@ -287,15 +286,17 @@ class Unroller:
             val = self._initial_value(item, state)
             if val is None:
                 continue
-            key = (item, type(val), val)
-            eq = memo.get(key)
-            if eq is None:  # most initial values recur from plan to plan: built once
-                v = self.var(0, item)
-                eq = memo[key] = (v if val else z3.Not(v)) if z3.is_bool(v) else v == self._const(v, val)
-            out.append(eq)
+            out.append(self._initial_eq(item, type(val).__name__, val))
         for k, a in enumerate(steps):
             out.extend(self._action_values(k, a))
         return out
+
+    def _build_initial_eq(self, item: Item, kind: str, val: Any) -> z3.BoolRef:
+        """`s0:item == val` (`kind`, the value's type name, keeps 1, 1.0 and True apart in the cache)."""
+        v = self.var(0, item)
+        if z3.is_bool(v):
+            return v if val else z3.Not(v)
+        return v == self._const(v, val)
 
     def _const(self, v: z3.ExprRef, val: Any) -> z3.ExprRef:
         if z3.is_bool(v):

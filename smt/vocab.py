@@ -167,17 +167,17 @@ class Vocabulary:
         """`contains(container, substance)`, with the class-membership axioms."""
         key = contains_key(container, substance)
         if key in self.vars:
-            return self.vars[key]  # type: ignore[return-value]
+            return self.vars[key]
         v = self._new(key, VarInfo(key, "bool"))
         if substance.startswith(CLASS_PREFIX):
             if self.registry is None:  # no registry: the class atom is an open, free Bool
-                return v  # type: ignore[return-value]
+                return v
             members = self.members().get(substance[len(CLASS_PREFIX):], ())
             atoms = [self.contains(container, cas) for cas in members]
             self.axioms[key].append(v == z3.Or(atoms) if atoms else z3.Not(v))
             for cas in members:
                 self._link(key, contains_key(container, cas))
-        return v  # type: ignore[return-value]
+        return v
 
     def members(self) -> dict[str, tuple[str, ...]]:
         if self._members is None:
@@ -187,16 +187,16 @@ class Vocabulary:
     def flag(self, key: str) -> z3.BoolRef:
         """A free Bool (`done(...)`, `in_zone(...)`)."""
         if key in self.vars:
-            return self.vars[key]  # type: ignore[return-value]
-        return self._new(key, VarInfo(key, "bool"))  # type: ignore[return-value]
+            return self.vars[key]
+        return self._new(key, VarInfo(key, "bool"))
 
     def air(self, key: str) -> z3.ArithRef:
         """`air_ppm(...)`: a Real >= 0, unit ppm."""
         if key in self.vars:
-            return self.vars[key]  # type: ignore[return-value]
+            return self.vars[key]
         v = self._new(key, VarInfo(key, "real", "ppm"))
         self.axioms[key].append(v >= 0)
-        return v  # type: ignore[return-value]
+        return v
 
     # ------------------------------------------------------------------ closures
     def closure(self, keys: Iterable[str]) -> set[str]:
