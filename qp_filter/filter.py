@@ -7,11 +7,13 @@ Each barrier row  a ddq >= b  becomes, with ddq = M^-1 (tau - bias),
     (a M^-1) tau >= b + a M^-1 bias,
 normalised to a unit row so one tolerance (N m) fits all. If u_ref already satisfies every
 row and the torque box it is returned unchanged (status "pass"): first by the certified
-acceleration-space test (`_passes`, no torque rows built), else by the torque-row check.
-Otherwise the QP is solved: the warm active set, a cold-start active set, then OSQP
-(`qp.SlackQP`; screened to a row subset when the rows are many); the true row residuals of
-the answer are checked on every row, and any failure or any needed slack yields the braking
-fallback (status "brake"), never an exception. `FilterResult.path` names what answered.
+nominal test (`_nominal_passes`: margins a ddq_ref - b at ddq_ref = M^-1 (u_ref - bias), no
+torque rows built), else by the torque-row check. Otherwise the QP is solved: the warm
+active set, a cold-start active set, then OSQP (`qp.SlackQP`; screened to a row subset when
+the rows are many); the true row residuals of the answer are checked on every row, and any
+failure or any needed slack yields the braking fallback (status "brake"), never an
+exception. `FilterResult.path` names what answered. One Pinocchio pass per call
+(`RobotModel.dynamics`); the pass test and the QP read the same terms.
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ from __future__ import annotations
 import math
 import numbers
 import time
+from dataclasses import dataclass
 from typing import Sequence
 
 import numpy as np
@@ -30,9 +33,54 @@ from qp_filter.brake import brake_torque
 from qp_filter.model import RobotModel
 from qp_filter.qp import OSQP_INF, QPSettings, SlackQP
 from qp_filter.result import BRAKE, MODIFIED, PASS, FilterResult
-
+from qp_filter.terms import Terms
 
 _NONE = np.zeros(0, dtype=np.intp)
+_Solved = tuple[np.ndarray, float, str, bool, str, SlackQP | None]
+"""(tau, slack, solver status, hard QP solved?, path, the OSQP problem used or None)."""
+
+
+def _deadline(deadline_s: object) -> float | None:
+    """The validated per-call budget (s), or None."""
+    if deadline_s is None:
+        return None
+    if isinstance(deadline_s, (bool, np.bool_)) or not isinstance(deadline_s, numbers.Real):
+        raise TypeError(f"deadline_s must be a number of seconds or None, got "
+                        f"{type(deadline_s).__name__} {deadline_s!r}")
+    if not (deadline_s > 0 and np.isfinite(deadline_s)):
+        raise ValueError(f"deadline_s must be a positive number of seconds, got {deadline_s!r}")
+    return float(deadline_s)
+
+
+@dataclass
+class _AffineRows:
+    """State-affine rows (joint limits): constant A, and [h; b; A ddq - b] = W [q; dq; ddq] + c.
+
+    `sl` is where the k rows sit in the stacked system (a slice when contiguous)."""
+
+    sl: slice | np.ndarray
+    k: int
+    A: np.ndarray
+    W: np.ndarray
+    c: np.ndarray
+
+    @classmethod
+    def build(cls, barriers: Sequence[Barrier], slices: Sequence[slice], n: int) -> "_AffineRows | None":
+        parts = [(sl, a) for b, sl in zip(barriers, slices) if (a := b.affine()) is not None]
+        if not parts:
+            return None
+        rows = np.concatenate([np.arange(sl.start, sl.stop) for sl, _ in parts])
+        k = rows.size
+        A = np.vstack([a[0] for _, a in parts])
+        W = np.zeros((3 * k, 3 * n))
+        W[:k, :2 * n] = np.vstack([a[1] for _, a in parts])
+        W[k:2 * k, :2 * n] = np.vstack([a[3] for _, a in parts])
+        W[2 * k:, :2 * n] = -W[k:2 * k, :2 * n]
+        W[2 * k:, 2 * n:] = A
+        cb = np.concatenate([a[4] for _, a in parts])
+        c = np.concatenate([a[2] for _, a in parts] + [cb, -cb])
+        contiguous = np.array_equal(rows, np.arange(rows[0], rows[-1] + 1))
+        return cls(slice(int(rows[0]), int(rows[-1]) + 1) if contiguous else rows, k, A, W, c)
 
 
 class CBFQPFilter:
@@ -45,66 +93,24 @@ class CBFQPFilter:
         than that is void and the braking fallback is returned instead (status "brake",
         reason "deadline missed ..."). None: no deadline.
 
-        `pass_test`: try the cheap acceleration-space test first (see `_filter`); it never
+        `pass_test`: try the certified nominal test first (see `_nominal_passes`); it never
         changes an answer, only how fast a pass is found. `screen_rows` / `screen_capacity`:
         with more than `screen_capacity` rows, OSQP first gets the `screen_rows` rows of
         smallest margin at u_ref (plus the last active ones), every other row is checked on
         its answer and violated ones are added (up to `screen_capacity`), else the full QP."""
-        if deadline_s is not None:
-            if isinstance(deadline_s, (bool, np.bool_)) or not isinstance(deadline_s, numbers.Real):
-                raise TypeError(f"deadline_s must be a number of seconds or None, got "
-                                f"{type(deadline_s).__name__} {deadline_s!r}")
-            if not (deadline_s > 0 and np.isfinite(deadline_s)):
-                raise ValueError(f"deadline_s must be a positive number of seconds, got {deadline_s!r}")
-            deadline_s = float(deadline_s)
+        self.deadline_s = _deadline(deadline_s)
         if not 1 <= screen_rows <= screen_capacity:
             raise ValueError(f"need 1 <= screen_rows <= screen_capacity, got {screen_rows}, {screen_capacity}")
-        self.deadline_s = deadline_s
         self.model = model
         self.barriers = list(barriers)
-        self.n = n = model.nv
+        self.n = model.nv
         self.torque = torque_limits or TorqueLimits(tuple(model.tau_max))
         self.frames = tuple(dict.fromkeys(f for b in self.barriers for f in b.frames))
         for f in self.frames:
             if f not in model.points:
                 raise ValueError(f"barrier needs point {f!r}; register it with model.add_point")
-        self.m = m = sum(b.size for b in self.barriers)
-        if self.m == 0:
-            raise ValueError("the filter needs at least one barrier row")
-        self._slices, i = [], 0
-        for b in self.barriers:
-            self._slices.append(slice(i, i + b.size))
-            i += b.size
-        self.names = [nm for b in self.barriers for nm in b.row_names()]
-        # acceleration-space rows A ddq >= b and barrier values h, one preallocated view per barrier
-        self._A = np.zeros((m, n))
-        self._b = np.zeros(m)
-        self._h = np.zeros(m)
-        # state-affine barriers (joint limits): A written once here, [h; b] = L [q; dq] + c per step
-        aff = [(sl, b.affine()) for b, sl in zip(self.barriers, self._slices)]
-        aff_rows = [np.arange(sl.start, sl.stop) for sl, a in aff if a is not None]
-        self._aff_rows = np.concatenate(aff_rows) if aff_rows else None
-        if aff_rows:
-            parts = [a for _, a in aff if a is not None]
-            self._A[self._aff_rows] = np.vstack([p[0] for p in parts])
-            self._aff_L = np.vstack([p[1] for p in parts] + [p[3] for p in parts])
-            self._aff_c = np.concatenate([p[2] for p in parts] + [p[4] for p in parts])
-            r = self._aff_rows
-            self._aff_sl = slice(int(r[0]), int(r[-1]) + 1) if np.array_equal(r, np.arange(r[0], r[-1] + 1)) else r
-        self._views = [(b, self._A[sl], self._b[sl], self._h[sl]) for (b, sl), (_, a)
-                       in zip(zip(self.barriers, self._slices), aff) if a is None]
-        self._lo, self._hi = self.torque.lower, self.torque.upper
-        self._umax = float(np.abs(np.r_[self._lo, self._hi]).max())
-        # torque-space stacked system C tau >= d: C = [A M^-1 / |.|; I; -I], d = [lb; lo; -hi]
-        self._C = np.zeros((m + 2 * n, n))
-        self._C[m:m + n] = np.eye(n)
-        self._C[m + n:] = -np.eye(n)
-        self._d = np.r_[np.zeros(m), self._lo, -self._hi]
-        self._AM, self._lb = self._C[:m], self._d[:m]
-        self.qp = SlackQP(n, m, self._lo, self._hi, settings)
-        self.screen_rows, self.screen_capacity = int(screen_rows), int(screen_capacity)
-        self.qp_screen = (SlackQP(n, self.screen_capacity, self._lo, self._hi, settings)
-                          if m > self.screen_capacity else None)
+        self._layout_rows()
+        self._torque_system(settings, int(screen_rows), int(screen_capacity))
         self.feas_tol, self.active_tol = float(feas_tol), float(active_tol)
         self.skip_if_safe, self.brake_gain = bool(skip_if_safe), float(brake_gain)
         self.pass_test = bool(pass_test)
@@ -113,35 +119,98 @@ class CBFQPFilter:
         self.saturate_reference = bool(saturate_reference)
         self._t_terms = 0.0
         # exact KKT solve on the previous step's active set; OSQP only when that fails
-        self.active_guess = ActiveSetGuess(m, n) if warm_active_set else None
-        self.cold_moves = 3 * n
-        self.tau_names = [f"tau{j + 1}_{s}" for s in ("min", "max") for j in range(n)]
-        self._all_names = self.names + self.tau_names
-        self._active_thr = np.r_[np.full(m, self.active_tol), np.full(2 * n, 1e-6)]
-        self._last_terms: object = None
+        self.active_guess = ActiveSetGuess(self.m, self.n) if warm_active_set else None
+        self.cold_moves = 3 * self.n
+        self._active_thr = np.r_[np.full(self.m, self.active_tol), np.full(2 * self.n, 1e-6)]
+        self._last_terms: Terms | None = None
         self.screen_stats = {"screened": 0, "added_rows": 0, "full": 0}
 
+    def _layout_rows(self) -> None:
+        """Row slices, names, the acceleration-space buffers A ddq >= b, h, and the nominal
+        margins, one preallocated view per barrier; constant affine rows written once."""
+        n = self.n
+        self.m = m = sum(b.size for b in self.barriers)
+        if m == 0:
+            raise ValueError("the filter needs at least one barrier row")
+        self._slices: list[slice] = []
+        i = 0
+        for b in self.barriers:
+            self._slices.append(slice(i, i + b.size))
+            i += b.size
+        self.names = [nm for b in self.barriers for nm in b.row_names()]
+        self.tau_names = [f"tau{j + 1}_{s}" for s in ("min", "max") for j in range(n)]
+        self._all_names = self.names + self.tau_names
+        self._A, self._b, self._h, self._mn = np.zeros((m, n)), np.zeros(m), np.zeros(m), np.zeros(m)
+        self._z = np.zeros(3 * n)  # [q; dq; ddq_ref] (first [q; dq; u_ref] for the finiteness check)
+        self._aff = _AffineRows.build(self.barriers, self._slices, n)
+        if self._aff is not None:
+            self._A[self._aff.sl] = self._aff.A
+        self._views = [(b, self._A[sl], self._b[sl], self._h[sl], self._mn[sl])
+                       for b, sl in zip(self.barriers, self._slices) if b.affine() is None]
+        self._need_pose = any(b.nominal_needs_pose for b, *_ in self._views)
+        self._slot = self.model.slots(self.frames)
+
+    def _torque_system(self, settings: QPSettings, screen_rows: int, screen_capacity: int) -> None:
+        """C tau >= d with C = [A M^-1 / |.|; I; -I], d = [lb; lo; -hi], and the OSQP problems."""
+        m, n = self.m, self.n
+        self._lo, self._hi = self.torque.lower, self.torque.upper
+        self._umax = float(np.abs(np.r_[self._lo, self._hi]).max())
+        self._C = np.zeros((m + 2 * n, n))
+        self._C[m:m + n] = np.eye(n)
+        self._C[m + n:] = -np.eye(n)
+        self._d = np.r_[np.zeros(m), self._lo, -self._hi]
+        self._AM, self._lb = self._C[:m], self._d[:m]
+        self.qp = SlackQP(n, m, self._lo, self._hi, settings)
+        self.screen_rows, self.screen_capacity = screen_rows, screen_capacity
+        self.qp_screen = SlackQP(n, screen_capacity, self._lo, self._hi, settings) if m > screen_capacity else None
+
     # ------------------------------------------------------------------ helpers
-    def _fill(self, q: np.ndarray, dq: np.ndarray) -> object:
-        """Pinocchio terms, then every barrier's acceleration-space rows into the buffers."""
+    def _dynamics(self, q: np.ndarray, dq: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(M^-1, bias, K = [J | V | A0] of the filter's points): the step's one Pinocchio pass."""
         t0 = time.perf_counter()
-        t = self.model.compute(q, dq, self.frames)
+        Minv, bias = self.model.dynamics(q, dq)
+        K = self.model.frame_motion(self.frames, dq)
         self._t_terms = time.perf_counter() - t0
-        if self._aff_rows is not None:
-            hb = self._aff_L @ np.concatenate((q, dq))
-            hb += self._aff_c
-            k, sl = self._aff_rows.size, self._aff_sl
-            self._h[sl] = hb[:k]
-            self._b[sl] = hb[k:]
-        for bar, A, b, h in self._views:
+        return Minv, bias, K
+
+    def _affine(self, q: np.ndarray, dq: np.ndarray, ddq: np.ndarray) -> np.ndarray | None:
+        """[h; b; A ddq - b] of the state-affine rows (one product), None when there are none."""
+        aff = self._aff
+        if aff is None:
+            return None
+        z = self._z
+        np.concatenate((q, dq, ddq), out=z)
+        y = aff.W @ z
+        y += aff.c
+        return y
+
+    def _store_affine(self, y: np.ndarray | None) -> None:
+        """The affine rows' h and b from `_affine` into the row buffers."""
+        if y is not None and self._aff is not None:
+            k, sl = self._aff.k, self._aff.sl
+            self._h[sl], self._b[sl] = y[:k], y[k:2 * k]
+
+    def _full_terms(self, q: np.ndarray, dq: np.ndarray, K: np.ndarray, Minv: np.ndarray,
+                    bias: np.ndarray) -> Terms:
+        """The step's full terms (poses, M) from the same Pinocchio pass, and every
+        non-affine barrier's rows into the buffers."""
+        t = self.model.terms(q, dq, self.frames, K, Minv, bias)
+        for bar, A, b, h, _ in self._views:
             bar.fill(t, A, b, h)
         return t
 
-    def _torque_rows(self, t: object) -> None:
+    def _fill(self, q: np.ndarray, dq: np.ndarray) -> Terms:
+        """Pinocchio terms, then every barrier's acceleration-space rows into the buffers."""
+        q, dq = _vec(q), _vec(dq)
+        Minv, bias, K = self._dynamics(q, dq)
+        self._store_affine(self._affine(q, dq, np.zeros(self.n)))
+        return self._full_terms(q, dq, K, Minv, bias)
+
+    def _torque_rows(self, t: Terms) -> None:
         """C[:m], d[:m] <- the unit-normalised torque rows (a M^-1) tau >= b + a M^-1 bias."""
         AM, lb = self._AM, self._lb
-        np.matmul(self._A, t.Minv, out=AM)  # type: ignore[attr-defined]
-        np.matmul(AM, t.bias, out=lb)  # type: ignore[attr-defined]
+        np.matmul(self._A, t.Minv, out=AM)
+        np.matmul(AM, t.bias, out=lb)
         lb += self._b
         nrm = np.sqrt(np.add.reduce(AM * AM, axis=1))
         flat = nrm < 1e-9
@@ -155,7 +224,7 @@ class CBFQPFilter:
             AM /= nrm[:, None]
             lb /= nrm
 
-    def rows(self, q: np.ndarray, dq: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, object]:
+    def rows(self, q: np.ndarray, dq: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, Terms]:
         """Torque-space rows (A tau >= lb, unit rows), barrier values h, and the terms (copies)."""
         t = self._fill(q, dq)
         self._torque_rows(t)
@@ -171,99 +240,142 @@ class CBFQPFilter:
         r = self._filter(q, dq, u_ref, t0)
         if self.deadline_s is not None and r.status != BRAKE and time.perf_counter() - t0 > self.deadline_s:
             took = time.perf_counter() - t0
-            late = self._brake(self._last_terms, np.asarray(dq, float).reshape(-1), t0,
+            dq = np.asarray(dq, float).reshape(-1)
+            terms = self._last_terms or self._terms_or_none(q, dq)
+            late = self._brake(terms, dq, t0,
                                f"deadline missed: {took * 1e6:.0f} us > {self.deadline_s * 1e6:.0f} us", "deadline")
             late.min_barrier, late.timings = r.min_barrier, r.timings
             return late
         return r
 
+    def _finite(self, q: np.ndarray, dq: np.ndarray, u: np.ndarray) -> bool:
+        """All entries finite: one sum (finite iff every term is, barring overflow, which the
+        exact check then decides)."""
+        z = self._z
+        np.concatenate((q, dq, u), out=z)
+        return math.isfinite(float(np.add.reduce(z))) or bool(np.isfinite(z).all())
+
     def _filter(self, q: np.ndarray, dq: np.ndarray, u_ref: np.ndarray, t0: float) -> FilterResult:
         q, dq, u_ref = _vec(q), _vec(dq), _vec(u_ref)
         if q.size != self.n or dq.size != self.n or u_ref.size != self.n:
             raise ValueError(f"q, dq, u_ref must have {self.n} entries each")
-        terms = None
+        terms: Terms | None = None
         self._last_terms = None
         try:
-            if not np.isfinite(np.concatenate((q, dq, u_ref))).all():
+            if not self._finite(q, dq, u_ref):
                 return self._brake(None, dq, t0, "non-finite input", "invalid_input")
             if self.saturate_reference:
                 u_ref = np.minimum(np.maximum(u_ref, self._lo), self._hi)
-            terms = self._fill(q, dq)
-            self._last_terms = terms
+            Minv, bias, K = self._dynamics(q, dq)
             in_box = self.saturate_reference or bool((np.abs(u_ref) <= self._hi).all())  # symmetric box
-            h_min = float(self._h.min())
-            if self.skip_if_safe and in_box and self.pass_test and self._passes(terms, u_ref):
-                t1 = time.perf_counter()
-                return FilterResult(u=u_ref.copy(), status=PASS, solve_time_s=t1 - t0, solver_status="skipped",
-                                    min_barrier=h_min, path="pass test",
-                                    timings={"terms": self._t_terms, "build": t1 - t0 - self._t_terms, "solve": 0.0})
-            self._torque_rows(terms)
-            A, lb = self._AM, self._lb
-            t1 = time.perf_counter()
-            if not math.isfinite(float(A.sum()) + float(lb.sum())):  # any NaN / inf (or overflow): brake
-                return self._brake(terms, dq, t0, "non-finite barrier rows", "invalid_rows")
-            if self.skip_if_safe and in_box and (A @ u_ref - lb).min() >= 0.0:
-                return FilterResult(u=u_ref.copy(), status=PASS, solve_time_s=time.perf_counter() - t0,
-                                    solver_status="skipped", min_barrier=h_min, path="pass",
-                                    timings={"terms": self._t_terms, "build": t1 - t0 - self._t_terms,
-                                             "solve": 0.0})
-            tau, slack, sstat, ok, path, qp = self._solve(u_ref)
-            tau = np.minimum(np.maximum(tau, self._lo), self._hi)
-            full = self._C @ tau  # [A tau - lb; tau - lo; hi - tau]: every row and bound at once
-            full -= self._d
-            resid = full[:self.m]
-            unmet = (resid < -self.feas_tol).nonzero()[0]
-            if ok and unmet.size and qp is not None:  # ADMM + polish not accurate enough: tighten once
-                tau2, ok2 = qp.refine()
-                tau2 = np.minimum(np.maximum(tau2, self._lo), self._hi)
-                full2 = self._C @ tau2 - self._d
-                if ok2 and full2[:self.m].min() > resid.min():
-                    tau, full = tau2, full2
-                    resid = full[:self.m]
-                    unmet = (resid < -self.feas_tol).nonzero()[0]
-                    sstat += "; refined"
-                    if self.active_guess is not None and qp is self.qp:
-                        self.active_guess.set_from_duals(qp.last_y)
-            t2 = time.perf_counter()
-            timings = {"terms": self._t_terms, "build": t1 - t0 - self._t_terms, "solve": t2 - t1}
-            if not ok or unmet.size:
-                why = (f"hard CBF-QP not solved ({sstat}), least violation {slack:.3g}" if not ok
-                       else f"{unmet.size} barrier row(s) unmet by the solution (worst {resid.min():.3g} N m)")
-                r = self._brake(terms, dq, t0, why, sstat)
-                r.unmet = tuple(self.names[i] for i in unmet)
-                r.slack = slack
-                r.min_barrier = h_min
-                r.timings = timings
-                return r
-            names = self._all_names  # rows (binding within active_tol), then torque bounds (1e-6)
-            active = [names[i] for i in (full <= self._active_thr).nonzero()[0]]
-            return FilterResult(u=tau, status=MODIFIED, active=tuple(active), slack=slack,
-                                solve_time_s=time.perf_counter() - t0, solver_status=sstat,
-                                min_barrier=h_min, timings=timings, path=path)
+            if self.skip_if_safe and in_box and self.pass_test:
+                passed, h_min, y = self._nominal_passes(q, dq, u_ref, Minv, bias, K)
+                if passed:
+                    return self._pass(u_ref, t0, h_min, "pass test")
+                self._store_affine(y)
+            else:
+                self._store_affine(self._affine(q, dq, np.zeros(self.n)))
+            terms = self._last_terms = self._full_terms(q, dq, K, Minv, bias)
+            return self._decide(terms, u_ref, in_box, t0)
         except Exception as e:  # fail safe: any error inside the filter brakes
             return self._brake(terms, dq, t0, f"{type(e).__name__}: {e}", "error")
 
-    def _passes(self, t: object, u_ref: np.ndarray) -> bool:
-        """Cheap certified pass test, in acceleration space (no torque rows, no normalisation).
+    def _pass(self, u_ref: np.ndarray, t0: float, h_min: float, path: str, t1: float | None = None) -> FilterResult:
+        t2 = time.perf_counter()
+        build = (t2 if t1 is None else t1) - t0 - self._t_terms
+        return FilterResult(u=u_ref.copy(), status=PASS, solve_time_s=t2 - t0, solver_status="skipped",
+                            min_barrier=h_min, path=path, timings={"terms": self._t_terms, "build": build, "solve": 0.0})
+
+    def _nominal_passes(self, q: np.ndarray, dq: np.ndarray, u_ref: np.ndarray, Minv: np.ndarray,
+                        bias: np.ndarray, K: np.ndarray) -> tuple[bool, float, np.ndarray | None]:
+        """Certified pass test at the nominal command, before any torque row is built.
 
         Every row is affine in the torque: a_i ddq >= b_i with ddq = M^-1 (u - bias). At
-        ddq_ref = M^-1 (u_ref - bias) the row margin a_i ddq_ref - b_i equals the torque row's
+        ddq_ref = M^-1 (u_ref - bias) the margin a_i ddq_ref - b_i equals the torque row's
         margin times its norm |a_i M^-1| > 0, so margins >= delta on every row mean u_ref is
         feasible for the hard QP, hence its optimum (the objective |tau - u_ref|^2 is 0 there
         and positive elsewhere). delta = 1e-9 (1 + |b| + |M^-1| (|u_ref| + |bias|)) (max
         norms) dominates the rounding of both evaluations by orders of magnitude, so a pass
-        here is a pass of the torque-row check as well; anything closer goes to that check."""
-        Minv, bias, b = t.Minv, t.bias, self._b  # type: ignore[attr-defined]
-        marg = self._A @ (Minv @ (u_ref - bias))
-        marg -= b
-        # |M^-1|max = max diag (SPD), |u_ref| <= tau_max (u_ref is in the box here)
-        scale = 1.0 + max(b.max(), -b.min()) + Minv.diagonal().max() * (self._umax + max(bias.max(), -bias.min()))
-        return bool(marg.min() >= 1e-9 * scale)  # NaN anywhere: False
+        here is a pass of the torque-row check as well; anything closer goes to that check.
+        The margins come straight from each barrier (`Barrier.nominal`): the affine joint rows
+        in one product, the speed rows from s^T [J | s | a0]. A NaN anywhere fails the test.
+        Returns (passed, min h, the affine rows' [h; b; margin])."""
+        ddq = Minv @ (u_ref - bias)
+        y = self._affine(q, dq, ddq)
+        mins: list[float] = []
+        hmins: list[float] = []
+        bmax = 0.0
+        if y is not None:
+            k = y.shape[0] // 3
+            mins.append(float(y[2 * k:].min()))
+            hmins.append(float(y[:k].min()))
+            bmax = float(np.abs(y).max())  # >= max |b| of these rows
+        if self._views:
+            t = (self.model.terms(q, dq, self.frames, K, Minv, bias) if self._need_pose
+                 else Terms.stacked(q, dq, self._slot, None, K, None, Minv, bias))
+            for bar, _, _, h, mn in self._views:
+                bmax = max(bmax, bar.nominal(t, ddq, mn, h))
+                mins.append(float(mn.min()))
+                hmins.append(float(h.min()))
+        # |M^-1|max = max entry = max diagonal entry (SPD); |u_ref| <= tau_max (u_ref is in the box)
+        delta = 1e-9 * (1.0 + bmax + float(Minv.max()) * (self._umax + float(np.abs(bias).max())))
+        return all(x >= delta for x in mins), min(hmins), y
 
-    def _solve(self, u_ref: np.ndarray) -> tuple[np.ndarray, float, str, bool, str, SlackQP | None]:
-        """(tau, slack, status, hard QP solved?, path, the OSQP problem used or None): the warm
-        active-set KKT point when it verifies, else OSQP, screened when the rows are many
-        (its duals then seed the next step's guess)."""
+    def passes_nominal(self, q: np.ndarray, dq: np.ndarray, u_ref: np.ndarray) -> bool:
+        """The certified nominal test alone at (q, dq, u_ref) (u_ref taken as is)."""
+        q, dq, u_ref = _vec(q), _vec(dq), _vec(u_ref)
+        Minv, bias, K = self._dynamics(q, dq)
+        return self._nominal_passes(q, dq, u_ref, Minv, bias, K)[0]
+
+    def _decide(self, terms: Terms, u_ref: np.ndarray, in_box: bool, t0: float) -> FilterResult:
+        """The torque-row check, else the QP, its answer verified on every row and bound."""
+        self._torque_rows(terms)
+        A, lb, h_min = self._AM, self._lb, float(self._h.min())
+        t1 = time.perf_counter()
+        if not math.isfinite(float(A.sum()) + float(lb.sum())):  # any NaN / inf (or overflow): brake
+            return self._brake(terms, terms.dq, t0, "non-finite barrier rows", "invalid_rows")
+        if self.skip_if_safe and in_box and (A @ u_ref - lb).min() >= 0.0:
+            return self._pass(u_ref, t0, h_min, "pass", t1)
+        tau, slack, sstat, ok, path, qp = self._solve(u_ref)
+        tau, full, sstat = self._verify(tau, sstat, ok, qp)
+        resid = full[:self.m]
+        unmet = (resid < -self.feas_tol).nonzero()[0]
+        timings = {"terms": self._t_terms, "build": t1 - t0 - self._t_terms, "solve": time.perf_counter() - t1}
+        if not ok or unmet.size:
+            why = (f"hard CBF-QP not solved ({sstat}), least violation {slack:.3g}" if not ok
+                   else f"{unmet.size} barrier row(s) unmet by the solution (worst {resid.min():.3g} N m)")
+            r = self._brake(terms, terms.dq, t0, why, sstat)
+            r.unmet = tuple(self.names[i] for i in unmet)
+            r.slack, r.min_barrier, r.timings = slack, h_min, timings
+            return r
+        names = self._all_names  # rows (binding within active_tol), then torque bounds (1e-6)
+        active = tuple(names[i] for i in (full <= self._active_thr).nonzero()[0])
+        return FilterResult(u=tau, status=MODIFIED, active=active, slack=slack,
+                            solve_time_s=time.perf_counter() - t0, solver_status=sstat,
+                            min_barrier=h_min, timings=timings, path=path)
+
+    def _verify(self, tau: np.ndarray, sstat: str, ok: bool,
+                qp: SlackQP | None) -> tuple[np.ndarray, np.ndarray, str]:
+        """tau clipped to the box and every row and bound at it ([A tau - lb; tau - lo; hi - tau]);
+        an OSQP answer that misses a row by more than feas_tol is refined once (eps 1e-8)."""
+        tau = np.minimum(np.maximum(tau, self._lo), self._hi)
+        full = self._C @ tau
+        full -= self._d
+        resid = full[:self.m]
+        if not (ok and qp is not None and (resid < -self.feas_tol).any()):
+            return tau, full, sstat
+        tau2, ok2 = qp.refine()
+        tau2 = np.minimum(np.maximum(tau2, self._lo), self._hi)
+        full2 = self._C @ tau2 - self._d
+        if not (ok2 and full2[:self.m].min() > resid.min()):
+            return tau, full, sstat
+        if self.active_guess is not None and qp is self.qp:
+            self.active_guess.set_from_duals(qp.last_y)
+        return tau2, full2, sstat + "; refined"
+
+    def _solve(self, u_ref: np.ndarray) -> _Solved:
+        """The warm active-set KKT point when it verifies, else OSQP, screened when the rows are
+        many (its duals then seed the next step's guess)."""
         g = self.active_guess
         if g is not None:
             tau = g.solve_stacked(self._C, self._d, u_ref)
@@ -283,8 +395,7 @@ class CBFQPFilter:
             g.set_from_duals(self.qp.last_y if ok else None)
         return tau, slack, sstat, ok, "osqp", self.qp
 
-    def _solve_screened(self, u_ref: np.ndarray,
-                        margin: np.ndarray) -> tuple[np.ndarray, float, str, bool, str, SlackQP | None] | None:
+    def _solve_screened(self, u_ref: np.ndarray, margin: np.ndarray) -> _Solved | None:
         """OSQP on a subset S of the rows: the screen_rows smallest margins at u_ref and the last
         active rows. The subset QP is a relaxation (fewer constraints), so if its optimum meets
         every other row it is the full QP's optimum. Rows it violates are added and it is
@@ -312,28 +423,36 @@ class CBFQPFilter:
             if bad.size and not new.size:
                 return None  # the subset's own rows missed: the full QP (with refinement) decides
             if not new.size:
-                self.screen_stats["screened"] += 1
-                if g is not None and qp.last_y is not None:
-                    y = np.zeros(m + self.n + 1)
-                    y[sel] = qp.last_y[:k]
-                    y[m:] = qp.last_y[cap:]
-                    g.set_from_duals(y)
+                self._seed_from_screen(sel, qp)
                 return tau, slack, sstat + f" (screened {k} of {m} rows)", True, "osqp screened", None
             self.screen_stats["added_rows"] += int(new.size)
             sel = np.concatenate((sel, new[np.argsort(resid[new])]))
         return None
 
+    def _seed_from_screen(self, sel: np.ndarray, qp: SlackQP) -> None:
+        """The next step's active-set guess from a screened solve's duals (rows of S, the box)."""
+        self.screen_stats["screened"] += 1
+        g, m = self.active_guess, self.m
+        if g is not None and qp.last_y is not None:
+            y = np.zeros(m + self.n + 1)
+            y[sel] = qp.last_y[:sel.size]
+            y[m:] = qp.last_y[self.screen_capacity:]
+            g.set_from_duals(y)
+
     def brake(self, q: np.ndarray, dq: np.ndarray) -> FilterResult:
         """The braking command alone (Shield calls this when a semantic monitor blocks)."""
         t0 = time.perf_counter()
-        try:
-            terms = self.model.compute(np.asarray(q, float), np.asarray(dq, float))
-        except Exception:
-            terms = None
-        return self._brake(terms, np.asarray(dq, float), t0, "brake requested", "brake")
+        return self._brake(self._terms_or_none(q, dq), np.asarray(dq, float), t0, "brake requested", "brake")
 
-    def _brake(self, terms: object, dq: np.ndarray, t0: float, reason: str, sstat: str) -> FilterResult:
-        u = brake_torque(terms, dq, self.torque.upper, k=self.brake_gain)  # type: ignore[arg-type]
+    def _terms_or_none(self, q: np.ndarray, dq: np.ndarray) -> Terms | None:
+        """Dynamics terms for the brake (None when they cannot be computed: pure damping)."""
+        try:
+            return self.model.compute(np.asarray(q, float), np.asarray(dq, float))
+        except Exception:
+            return None
+
+    def _brake(self, terms: Terms | None, dq: np.ndarray, t0: float, reason: str, sstat: str) -> FilterResult:
+        u = brake_torque(terms, dq, self.torque.upper, k=self.brake_gain)
         return FilterResult(u=u, status=BRAKE, solve_time_s=time.perf_counter() - t0, solver_status=sstat,
                             reason=reason)
 

@@ -26,6 +26,13 @@ class PointFrame:
     offset: tuple[float, float, float]
 
 
+def _f64(x: np.ndarray) -> np.ndarray:
+    """x as a float64 array (no copy when it already is one)."""
+    if type(x) is np.ndarray and x.dtype == np.float64:
+        return x
+    return np.asarray(x, float)
+
+
 def robosuite_panda_xml() -> Path:
     """Path of robosuite's bare Panda MJCF (arm only, no gripper, no mount)."""
     import importlib.util
@@ -113,39 +120,66 @@ class RobotModel:
         Frames come stacked (`Terms.P/R/J/V/A0`, one slot per distinct point: two names for the
         same body and offset share one): per frame one pose, one `getFrameJacobian` and one
         `getFrameClassicalAcceleration` call (LOCAL_WORLD_ALIGNED), velocities V = J dq for
-        all frames in one batched product."""
-        pin = self._pin
-        m, d = self.pin_model, self._data
-        if type(q) is not np.ndarray or q.dtype != np.float64:
-            q = np.asarray(q, float)
-        if type(dq) is not np.ndarray or dq.dtype != np.float64:
-            dq = np.asarray(dq, float)
-        pin.computeAllTerms(m, d, q, dq)  # fills the upper triangle of d.M
-        M_upper = d.M.copy()
-        pin.cholesky.decompose(m, d)
-        Minv = pin.cholesky.computeMinv(m, d)
-        bias = d.nle + self.damping * dq
+        all frames in one batched product. Same as `dynamics` + `frame_motion` + `terms`."""
+        q, dq = _f64(q), _f64(dq)
         key = frames if isinstance(frames, tuple) else tuple(frames)
-        plan = self._plans.get(key)
-        if plan is None:
-            plan = self._plan(key)
-        fids, slot = plan
-        if fids:
-            pin.updateFramePlacements(m, d)
-            lwa = self._lwa
-            oMf, jac, acc = d.oMf, pin.getFrameJacobian, pin.getFrameClassicalAcceleration
-            nv = self.nv
-            H = np.array([oMf[i].homogeneous for i in fids])
-            K = np.empty((len(fids), 6, nv + 2))  # [J | V | A0] per frame
-            K[:, :, :nv] = np.array([jac(m, d, i, lwa) for i in fids])
-            K[:, :, nv + 1] = np.array([acc(m, d, i, lwa).vector for i in fids])
-            np.matmul(K[:, :, :nv], dq, out=K[:, :, nv])
+        Minv, bias = self.dynamics(q, dq)
+        K = self.frame_motion(key, dq)
+        return self.terms(q, dq, key, K, Minv, bias)
+
+    def dynamics(self, q: np.ndarray, dq: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(M^-1, bias) at (q, dq): the step's one Pinocchio pass (`computeAllTerms`, whose
+        results stay in the model's data for `frame_motion` and `terms`) and the Cholesky of M.
+        q, dq: float64 vectors."""
+        pin, m, d = self._pin, self.pin_model, self._data
+        pin.computeAllTerms(m, d, q, dq)  # fills the upper triangle of d.M
+        pin.cholesky.decompose(m, d)
+        bias = d.nle + self.damping * dq
+        return pin.cholesky.computeMinv(m, d), bias
+
+    def frame_motion(self, frames: tuple[str, ...], dq: np.ndarray) -> np.ndarray:
+        """K (F x 6 x (nv + 2)) = [J | V | A0] of the distinct points among `frames`, from the
+        last `dynamics` pass: per frame one `getFrameJacobian` and one
+        `getFrameClassicalAcceleration` (LOCAL_WORLD_ALIGNED), V = J dq batched."""
+        fids = self._plan(frames)[0]
+        nv = self.nv
+        if not fids:
+            return np.zeros((0, 6, nv + 2))
+        m, d, lwa = self.pin_model, self._data, self._lwa
+        jac, acc = self._pin.getFrameJacobian, self._pin.getFrameClassicalAcceleration
+        K = np.empty((len(fids), 6, nv + 2))
+        for k, i in enumerate(fids):
+            K[k, :, :nv] = jac(m, d, i, lwa)
+            K[k, :, nv + 1] = acc(m, d, i, lwa).vector
+        if len(fids) <= 2:  # a strided batched product costs more than one or two small ones
+            for k in range(len(fids)):
+                K[k, :, nv] = K[k, :, :nv] @ dq
         else:
-            H, K = np.zeros((0, 4, 4)), np.zeros((0, 6, self.nv + 2))
-        return Terms.stacked(q, dq, slot, H, K, M_upper, Minv, bias)
+            K[:, :, nv] = np.matmul(K[:, :, :nv], dq)
+        return K
+
+    def terms(self, q: np.ndarray, dq: np.ndarray, frames: tuple[str, ...], K: np.ndarray,
+              Minv: np.ndarray, bias: np.ndarray) -> Terms:
+        """The step's `Terms` from the last `dynamics` pass: adds the frame poses and M."""
+        fids, slot = self._plan(frames)
+        d = self._data
+        if fids:
+            self._pin.updateFramePlacements(self.pin_model, d)
+            oMf = d.oMf
+            H = np.array([oMf[i].homogeneous for i in fids])
+        else:
+            H = np.zeros((0, 4, 4))
+        return Terms.stacked(q, dq, slot, H, K, d.M.copy(), Minv, bias)
+
+    def slots(self, frames: tuple[str, ...]) -> dict[str, int]:
+        """name -> row of the stacked frame arrays that `frame_motion(frames, ...)` returns."""
+        return self._plan(frames)[1]
 
     def _plan(self, frames: tuple[str, ...]) -> tuple[list[int], dict[str, int]]:
-        """Pinocchio frame ids of the distinct points among `frames`, and name -> slot."""
+        """Pinocchio frame ids of the distinct points among `frames`, and name -> slot (cached)."""
+        plan = self._plans.get(frames)
+        if plan is not None:
+            return plan
         fids: list[int] = []
         slot: dict[str, int] = {}
         for name in frames:

@@ -79,14 +79,15 @@ class Terms:
         self.slot: dict[str, int] | None = None
 
     @classmethod
-    def stacked(cls, q: np.ndarray, dq: np.ndarray, slot: dict[str, int], H: np.ndarray, K: np.ndarray,
-                M_upper: np.ndarray, Minv: np.ndarray, bias: np.ndarray) -> "Terms":
+    def stacked(cls, q: np.ndarray, dq: np.ndarray, slot: dict[str, int], H: np.ndarray | None, K: np.ndarray,
+                M_upper: np.ndarray | None, Minv: np.ndarray, bias: np.ndarray) -> "Terms":
         """Terms from stacked frame arrays: H (F, 4, 4) homogeneous poses, K = [J | V | A0];
-        M given by its upper triangle (mirrored when `M` is first read)."""
+        M given by its upper triangle (mirrored when `M` is first read). H and M may be None
+        (motion-only terms for the filter's pass test: no poses, no M)."""
         t = cls(q, dq, None, None, Minv, bias)
         t._M_upper = M_upper
         t.slot = slot
-        t.P, t._H, t.K = H[:, :3, 3], H, K
+        t.P, t._H, t.K = (None if H is None else H[:, :3, 3]), H, K
         t._frames = None  # made on first access
         return t
 

@@ -48,7 +48,7 @@ def test_pass_test_implies_the_qp_returns_u_ref(panda, seed, spread, speed):
     dq = rng.uniform(-1, 1, 7) * speed * pm.v_max
     t = f._fill(q, dq)
     u = np.clip(t.bias + rng.normal(scale=spread, size=7), f.torque.lower, f.torque.upper)
-    if not f._passes(t, u):
+    if not f.passes_nominal(q, dq, u):
         return
     A, lb, _, _ = f.rows(q, dq)
     assert (A @ u - lb).min() >= 0.0
