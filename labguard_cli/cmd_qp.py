@@ -32,7 +32,7 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
         against DAQP; the machine and its load average."""
         if not 1 <= episodes <= 100 or not 20 <= steps <= 5000 or not 1 <= ref_every <= 10000:
             raise BadInput("--episodes must be 1..100, --steps 20..5000 and --ref-every 1..10000")
-        from qp_filter.bench import run_bench
+        from qp_filter.timing import run_bench
 
         out = run_bench(episodes, steps, _scaling(scaling), naive, ref_every)
         emit(out, as_json, _bench_text)

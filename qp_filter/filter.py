@@ -191,12 +191,16 @@ class CBFQPFilter:
             self._h[sl], self._b[sl] = y[:k], y[k:2 * k]
 
     def _full_terms(self, q: np.ndarray, dq: np.ndarray, K: np.ndarray, Minv: np.ndarray,
-                    bias: np.ndarray) -> Terms:
+                    bias: np.ndarray, t: Terms | None = None) -> Terms:
         """The step's full terms (poses, M) from the same Pinocchio pass, and every
-        non-affine barrier's rows into the buffers."""
-        t = self.model.terms(q, dq, self.frames, K, Minv, bias)
+        non-affine barrier's rows into the buffers. `t`: full terms the pass test already
+        built, whose barriers' `nominal` has filled their rows."""
+        filled = t is not None
+        if t is None:
+            t = self.model.terms(q, dq, self.frames, K, Minv, bias)
         for bar, A, b, h, _ in self._views:
-            bar.fill(t, A, b, h)
+            if not (filled and bar.nominal_fills_rows):
+                bar.fill(t, A, b, h)
         return t
 
     def _fill(self, q: np.ndarray, dq: np.ndarray) -> Terms:
@@ -269,13 +273,13 @@ class CBFQPFilter:
             Minv, bias, K = self._dynamics(q, dq)
             in_box = self.saturate_reference or bool((np.abs(u_ref) <= self._hi).all())  # symmetric box
             if self.skip_if_safe and in_box and self.pass_test:
-                passed, h_min, y = self._nominal_passes(q, dq, u_ref, Minv, bias, K)
+                passed, h_min, y, full = self._nominal_passes(q, dq, u_ref, Minv, bias, K)
                 if passed:
                     return self._pass(u_ref, t0, h_min, "pass test")
-                self._store_affine(y)
             else:
-                self._store_affine(self._affine(q, dq, np.zeros(self.n)))
-            terms = self._last_terms = self._full_terms(q, dq, K, Minv, bias)
+                y, full = self._affine(q, dq, np.zeros(self.n)), None
+            self._store_affine(y)
+            terms = self._last_terms = self._full_terms(q, dq, K, Minv, bias, full)
             return self._decide(terms, u_ref, in_box, t0)
         except Exception as e:  # fail safe: any error inside the filter brakes
             return self._brake(terms, dq, t0, f"{type(e).__name__}: {e}", "error")
@@ -287,7 +291,7 @@ class CBFQPFilter:
                             min_barrier=h_min, path=path, timings={"terms": self._t_terms, "build": build, "solve": 0.0})
 
     def _nominal_passes(self, q: np.ndarray, dq: np.ndarray, u_ref: np.ndarray, Minv: np.ndarray,
-                        bias: np.ndarray, K: np.ndarray) -> tuple[bool, float, np.ndarray | None]:
+                        bias: np.ndarray, K: np.ndarray) -> tuple[bool, float, np.ndarray | None, Terms | None]:
         """Certified pass test at the nominal command, before any torque row is built.
 
         Every row is affine in the torque: a_i ddq >= b_i with ddq = M^-1 (u - bias). At
@@ -299,27 +303,30 @@ class CBFQPFilter:
         here is a pass of the torque-row check as well; anything closer goes to that check.
         The margins come straight from each barrier (`Barrier.nominal`): the affine joint rows
         in one product, the speed rows from s^T [J | s | a0]. A NaN anywhere fails the test.
-        Returns (passed, min h, the affine rows' [h; b; margin])."""
+        Returns (passed, min h, the affine rows' [h; b; margin], the full terms when the
+        barriers needed poses (None otherwise))."""
         ddq = Minv @ (u_ref - bias)
         y = self._affine(q, dq, ddq)
         mins: list[float] = []
         hmins: list[float] = []
-        bmax = 0.0
+        bmax, full = 0.0, None
         if y is not None:
             k = y.shape[0] // 3
             mins.append(float(y[2 * k:].min()))
             hmins.append(float(y[:k].min()))
             bmax = float(np.abs(y).max())  # >= max |b| of these rows
         if self._views:
-            t = (self.model.terms(q, dq, self.frames, K, Minv, bias) if self._need_pose
-                 else Terms.stacked(q, dq, self._slot, None, K, None, Minv, bias))
-            for bar, _, _, h, mn in self._views:
-                bmax = max(bmax, bar.nominal(t, ddq, mn, h))
+            if self._need_pose:
+                t = full = self.model.terms(q, dq, self.frames, K, Minv, bias)
+            else:
+                t = Terms.stacked(q, dq, self._slot, None, K, None, Minv, bias)
+            for bar, A, b, h, mn in self._views:
+                bmax = max(bmax, bar.nominal(t, ddq, A, b, h, mn))
                 mins.append(float(mn.min()))
                 hmins.append(float(h.min()))
         # |M^-1|max = max entry = max diagonal entry (SPD); |u_ref| <= tau_max (u_ref is in the box)
         delta = 1e-9 * (1.0 + bmax + float(Minv.max()) * (self._umax + float(np.abs(bias).max())))
-        return all(x >= delta for x in mins), min(hmins), y
+        return all(x >= delta for x in mins), min(hmins), y, full
 
     def passes_nominal(self, q: np.ndarray, dq: np.ndarray, u_ref: np.ndarray) -> bool:
         """The certified nominal test alone at (q, dq, u_ref) (u_ref taken as is)."""

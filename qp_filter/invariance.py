@@ -18,6 +18,7 @@ import numpy as np
 
 from qp_filter.filter import CBFQPFilter
 from qp_filter.model import PandaModel
+from qp_filter.result import MODIFIED
 from qp_filter.scene import Scene
 from qp_filter.sim import PandaSim
 
@@ -165,7 +166,7 @@ class InvarianceEval:
                 r = filt.filter(sim.q, sim.dq, tau)
                 tau = r.u
                 res.brake_steps += r.braking
-                res.modified_steps += r.status == "modified"
+                res.modified_steps += r.status == MODIFIED
             sim.step(tau)
             t = sim.probe(probe_pts, moving)
             for b in filt.barriers:

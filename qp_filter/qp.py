@@ -19,6 +19,7 @@ primal/dual solution warm-starts the next solve.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
@@ -49,7 +50,7 @@ class QPSettings:
 class SlackQP:
     def __init__(self, n: int, m: int, tau_min: np.ndarray, tau_max: np.ndarray,
                  settings: QPSettings = QPSettings()) -> None:
-        import osqp
+        import osqp  # lazy: importing osqp costs ~0.5 s (its code generator pulls in jinja2)
 
         self.n, self.m, self.s = n, m, settings
         P = sp.diags(np.r_[np.ones(n), settings.slack_weight], format="csc")
@@ -75,7 +76,7 @@ class SlackQP:
         if settings.time_limit_s > 0:
             kw["time_limit"] = settings.time_limit_s
         self.solver.setup(P, self._q, A, self._l, self._u, **kw)
-        self.last_info: object = None
+        self.last_info: Any = None  # osqp's info namespace (status, status_val, iter, ...)
         self.last_y: np.ndarray | None = None  # duals of the last solve (None if unavailable)
 
     def solve(self, A: np.ndarray, lb: np.ndarray, tau_ref: np.ndarray) -> tuple[np.ndarray, float, str, bool]:
@@ -98,33 +99,17 @@ class SlackQP:
             return np.zeros(n), float("inf"), status, False
         return x[:n].copy(), float(max(x[n], 0.0)), status, False
 
-    # The public osqp.OSQP.update/solve re-validate and copy their arguments and rebuild a
-    # result namespace on every call (tens of microseconds). osqp 1.x exposes the compiled
-    # solver as `_solver`; use it when present, else the public calls.
-    def _update(self, q: np.ndarray | None = None, l: np.ndarray | None = None,
-                u: np.ndarray | None = None, Ax: np.ndarray | None = None) -> None:
-        raw = getattr(self.solver, "_solver", None)
-        if raw is None or not hasattr(raw, "update_data_vec"):
-            kw = {k: v for k, v in (("q", q), ("l", l), ("u", u), ("Ax", Ax)) if v is not None}
-            self.solver.update(**kw)
-            return
-        if q is not None or l is not None or u is not None:
-            raw.update_data_vec(q=q, l=l, u=u)
-        if Ax is not None:
-            raw.update_data_mat(P_x=None, P_i=None, A_x=Ax, A_i=None)
+    # The public osqp API only (`OSQP.update`, `OSQP.solve`): it clips l and u to OSQP's
+    # infinity and wraps the result in a namespace on every call, a few microseconds on the
+    # OSQP paths only (measured in docs/qp_filter.md); the warm active set answers most steps.
+    def _update(self, **data: np.ndarray) -> None:
+        self.solver.update(**data)
 
-    def _solve(self) -> tuple[object, np.ndarray | None]:
-        raw = getattr(self.solver, "_solver", None)
-        if raw is None or not hasattr(raw, "solution"):
-            res = self.solver.solve(raise_error=False)
-            self.last_info = res.info
-            self.last_y = None if res.y is None else np.array(res.y, float)
-            return res.info, res.x
-        raw.solve()
-        self.last_info = raw.info
-        y = raw.solution.y
-        self.last_y = None if y is None else np.array(y, float)
-        return raw.info, raw.solution.x
+    def _solve(self) -> tuple[Any, np.ndarray | None]:
+        res = self.solver.solve(raise_error=False)
+        self.last_info = res.info
+        self.last_y = None if res.y is None else np.array(res.y, float)
+        return res.info, res.x
 
     def refine(self, eps: float = 1e-8) -> tuple[np.ndarray, bool]:
         """Re-solve the last hard problem to tolerance `eps` (warm-started), then restore the

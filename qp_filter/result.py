@@ -3,10 +3,32 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from enum import Enum
 
 import numpy as np
 
-PASS, MODIFIED, BRAKE = "pass", "modified", "brake"
+from ir.enums import Verdict
+
+
+class MotionStatus(str, Enum):
+    """What the filter did with one command. The strings are the JSON / CLI ones; `verdict`
+    is the same answer in the shield's vocabulary (`ir.enums.Verdict`): a brake replaces the
+    command, so it blocks it."""
+
+    PASS = "pass"
+    MODIFIED = "modified"
+    BRAKE = "brake"
+
+    @property
+    def verdict(self) -> Verdict:
+        return _VERDICT[self]
+
+    def __str__(self) -> str:
+        return self.value
+
+
+_VERDICT = {MotionStatus.PASS: Verdict.PASS, MotionStatus.MODIFIED: Verdict.MODIFY, MotionStatus.BRAKE: Verdict.BLOCK}
+PASS, MODIFIED, BRAKE = MotionStatus.PASS, MotionStatus.MODIFIED, MotionStatus.BRAKE
 
 
 @dataclass
@@ -25,7 +47,7 @@ class FilterResult:
     on all rows), "brake"."""
 
     u: np.ndarray
-    status: str
+    status: MotionStatus
     active: tuple[str, ...] = ()
     slack: float = 0.0
     solve_time_s: float = 0.0
@@ -37,6 +59,11 @@ class FilterResult:
     path: str = ""
 
     @property
+    def verdict(self) -> Verdict:
+        """The status as the shield's verdict (pass, modify, block)."""
+        return self.status.verdict
+
+    @property
     def intervened(self) -> bool:
         return self.status != PASS
 
@@ -44,8 +71,8 @@ class FilterResult:
     def braking(self) -> bool:
         return self.status == BRAKE
 
-    def to_dict(self) -> dict:
-        return {"u": self.u.tolist(), "status": self.status, "active": list(self.active),
+    def to_dict(self) -> dict[str, object]:
+        return {"u": self.u.tolist(), "status": self.status.value, "active": list(self.active),
                 "slack": self.slack, "solve_time_s": self.solve_time_s,
                 "solver_status": self.solver_status, "unmet": list(self.unmet),
                 "min_barrier": self.min_barrier, "reason": self.reason}

@@ -18,7 +18,7 @@ import numpy as np
 from qp_filter.barriers import Barrier
 from qp_filter.filter import CBFQPFilter
 from qp_filter.model import PandaModel
-from qp_filter.result import FilterResult
+from qp_filter.result import MODIFIED, FilterResult
 from qp_filter.specs import barriers_from_limits
 
 
@@ -50,11 +50,11 @@ class FilterStats:
 
     def add(self, r: FilterResult) -> None:
         self.steps += 1
-        self.modified += r.status == "modified"
+        self.modified += r.status == MODIFIED
         self.braked += r.braking
         self.max_solve_s = max(self.max_solve_s, r.solve_time_s)
         self.total_s += r.solve_time_s
-        self.statuses[r.status] = self.statuses.get(r.status, 0) + 1
+        self.statuses[r.status.value] = self.statuses.get(r.status.value, 0) + 1
         if r.path:
             self.paths[r.path] = self.paths.get(r.path, 0) + 1
         self.last = r

@@ -25,7 +25,7 @@ class Barrier(ABC):
     size: int = 0
     frames: tuple[str, ...] = ()
     nominal_needs_pose: bool = True  # `nominal` reads frame poses (t.P), not only [J | V | A0]
-    _scratch: tuple[np.ndarray, np.ndarray] | None = None  # rows A, b for the default `nominal`
+    nominal_fills_rows: bool = True  # `nominal` leaves the barrier's rows A, b, h filled
 
     @abstractmethod
     def fill(self, t: Terms, A: np.ndarray, b: np.ndarray, h: np.ndarray) -> None:
@@ -38,14 +38,12 @@ class Barrier(ABC):
     def row_names(self) -> list[str]:
         return [f"{self.name}[{i}]" for i in range(self.size)]
 
-    def nominal(self, t: Terms, ddq: np.ndarray, m: np.ndarray, h: np.ndarray) -> float:
+    def nominal(self, t: Terms, ddq: np.ndarray, A: np.ndarray, b: np.ndarray, h: np.ndarray,
+                m: np.ndarray) -> float:
         """Row margins m = A ddq - b at the acceleration ddq, and values h, for the filter's
-        pass test; returns max |b| (the rounding scale). The default builds the rows with
-        `fill` into scratch buffers; a barrier may compute the same margins more directly."""
-        nv = ddq.shape[0]
-        if self._scratch is None or self._scratch[0].shape != (self.size, nv):
-            self._scratch = (np.zeros((self.size, nv)), np.zeros(self.size))
-        A, b = self._scratch
+        pass test; returns max |b| (the rounding scale). The default fills the rows A, b, h
+        (as `fill`, so the filter need not fill them again: `nominal_fills_rows`); a barrier
+        may compute the margins more directly and leave A and b alone."""
         self.fill(t, A, b, h)
         np.matmul(A, ddq, out=m)
         m -= b

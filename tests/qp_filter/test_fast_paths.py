@@ -10,7 +10,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from qp_filter.baselines import daqp_reference
-from qp_filter.bench import full_filter, nominal_states, record_states
+from qp_filter.timing import full_filter, nominal_states, record_states
 from qp_filter.filter import CBFQPFilter
 
 

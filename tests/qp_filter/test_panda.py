@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from qp_filter import PandaModel
-from qp_filter.bench import full_filter
+from qp_filter.timing import full_filter
 from qp_filter.limits import PANDA_TORQUE_LIMIT
 from qp_filter.model import robosuite_panda_xml
 from qp_filter.model_check import compare_with_mujoco

@@ -24,24 +24,34 @@ of the calling thread (`time.thread_time_ns`, which a descheduled step does not 
 from __future__ import annotations
 
 import math
-import os
-import platform
 import time
 from dataclasses import replace
+from typing import Any, Protocol, Sequence
 
 import numpy as np
 
+from ir.timing import load_average, machine as ir_machine, sample_stats
 from qp_filter.baselines import ClampFilter, NaiveQPFilter, daqp_reference, osqp_baseline
 from qp_filter.filter import CBFQPFilter
 from qp_filter.invariance import MODES, InvarianceEval, sample_attack
 from qp_filter.model import PandaModel
+from qp_filter.result import BRAKE, FilterResult
 from qp_filter.scene import Scene, random_obstacles
 
 
-def record_states(episodes: int = 5, steps: int = 300, seed: int = 1) -> list[tuple[np.ndarray, ...]]:
+State = tuple[np.ndarray, np.ndarray, np.ndarray]
+"""(q, dq, u_ref) of one replayed step."""
+
+
+class _Filter(Protocol):
+    def filter(self, q: np.ndarray, dq: np.ndarray, u_ref: np.ndarray) -> FilterResult: ...
+
+
+def record_states(episodes: int = 5, steps: int = 300, seed: int = 1) -> list[State]:
+    """(q, dq, u_ref) along adversarial episodes run with the filter on (1 kHz steps)."""
     ev = InvarianceEval(steps=steps, seed=seed)
     filt = ev.filters[True]
-    out = []
+    out: list[State] = []
     for i in range(episodes):
         q0 = ev.sample_start(filt)
         atk = sample_attack(MODES[i % len(MODES)], ev.model, ev.scene, ev.rng)
@@ -53,56 +63,53 @@ def record_states(episodes: int = 5, steps: int = 300, seed: int = 1) -> list[tu
     return out
 
 
-def _stats(ts: list[float] | np.ndarray) -> dict:
-    a = np.asarray(ts, float) * 1e6
-    if a.size == 0:
-        return {"median_us": None, "p99_us": None, "max_us": None, "n": 0}
-    return {"median_us": round(float(np.median(a)), 1), "p99_us": round(float(np.percentile(a, 99)), 1),
-            "max_us": round(float(a.max()), 1), "n": int(a.size)}
+def _stats(ts: Sequence[float] | np.ndarray) -> dict[str, float | int | None]:
+    """median / p99 / max (us, one decimal) and n of durations in seconds."""
+    return sample_stats([float(t) * 1e6 for t in ts], unit="us", digits=1)
 
 
-def time_filter(f: object, states: list[tuple[np.ndarray, ...]], skip_warmup: int = 20) -> tuple[dict, dict]:
-    """(overall wall stats + CPU median/max, {status counts, mean active rows, per-path stats})."""
-    wall, cpu, status, active, by_path = [], [], {}, [], {}
+def time_filter(f: _Filter, states: Sequence[State], skip_warmup: int = 20) -> tuple[dict, dict]:
+    """(overall wall stats + CPU median/p99/max, {status counts, mean active rows, per-path stats})."""
+    wall, cpu, active = [], [], []
+    status: dict[str, int] = {}
+    by_path: dict[str, list[float]] = {}
     pc, tt = time.perf_counter_ns, time.thread_time_ns
     for i, (q, dq, u) in enumerate(states):
         c0, t0 = tt(), pc()
-        r = f.filter(q, dq, u)  # type: ignore[attr-defined]
+        r = f.filter(q, dq, u)
         dt, dc = (pc() - t0) * 1e-9, (tt() - c0) * 1e-9
         if i >= skip_warmup:
             wall.append(dt)
             cpu.append(dc)
-            status[r.status] = status.get(r.status, 0) + 1
+            status[str(r.status)] = status.get(str(r.status), 0) + 1
             active.append(len(r.active))
-            path = getattr(r, "path", "") or r.status
-            by_path.setdefault(path, []).append(dt)
-    s = _stats(wall)
-    c = np.asarray(cpu) * 1e6
-    s.update(cpu_median_us=round(float(np.median(c)), 1), cpu_p99_us=round(float(np.percentile(c, 99)), 1),
-             cpu_max_us=round(float(c.max()), 1))
-    info = {"status": status, "mean_active": round(float(np.mean(active)), 2),
+            by_path.setdefault(r.path or str(r.status), []).append(dt)
+    s: dict = _stats(wall)
+    c = _stats(cpu)
+    s.update(cpu_median_us=c["median_us"], cpu_p99_us=c["p99_us"], cpu_max_us=c["max_us"])
+    info = {"status": status, "mean_active": round(float(np.mean(active)), 2) if active else None,
             "paths": {k: _stats(v) for k, v in sorted(by_path.items())}}
     return s, info
 
 
-def full_filter(obstacles: int = 0, seed: int = 0, **kw: object) -> tuple[CBFQPFilter, int]:
+def full_filter(obstacles: int = 0, seed: int = 0, **kw: Any) -> tuple[CBFQPFilter, int]:
     """The Panda filter with every barrier (holding an open container) and `obstacles` extra
     random obstacles on top of the scene's; returns it with its number of clearance rows."""
     scene = Scene(speed_limit_m_s=0.25, tilt_rate_limit_deg_s=90.0)
     if obstacles:
         scene = replace(scene, obstacles=scene.obstacles + random_obstacles(obstacles, np.random.default_rng(seed)))
     pm = PandaModel.load()
-    f = CBFQPFilter(pm, scene.barriers(pm), **{"skip_if_safe": False, **kw})  # type: ignore[arg-type]
+    f = CBFQPFilter(pm, scene.barriers(pm), **{"skip_if_safe": False, **kw})
     clear = sum(b.size for b in f.barriers if b.name == "collision")
     return f, clear
 
 
-def nominal_states(f: CBFQPFilter, states: list[tuple[np.ndarray, ...]]) -> list[tuple[np.ndarray, ...]]:
+def nominal_states(f: CBFQPFilter, states: Sequence[State]) -> list[State]:
     """The states with u_ref = bias(q, dq): the torque that holds the arm's acceleration at 0."""
-    return [(q, dq, f.model.compute(q, dq).bias) for q, dq, _ in states]
+    return [(q, dq, f.model.dynamics(q, dq)[1]) for q, dq, _ in states]
 
 
-def accuracy(f: CBFQPFilter, others: dict[str, object], states: list[tuple[np.ndarray, ...]],
+def accuracy(f: CBFQPFilter, others: dict[str, _Filter], states: Sequence[State],
              every: int = 5) -> dict:
     """DAQP's optimum against each filter's answer on every `every`-th state (answers taken
     in replay order, so warm starts are as in the timed runs). A brake is not an answer to
@@ -114,7 +121,7 @@ def accuracy(f: CBFQPFilter, others: dict[str, object], states: list[tuple[np.nd
     for i, (q, dq, u) in enumerate(states):
         answers = {"cbf_qp": f.filter(q, dq, u)}
         for k, o in others.items():
-            answers[k] = o.filter(q, dq, u)  # type: ignore[attr-defined]
+            answers[k] = o.filter(q, dq, u)
         if i % every:
             continue
         A, lb, _, _ = f.rows(q, dq)
@@ -124,7 +131,7 @@ def accuracy(f: CBFQPFilter, others: dict[str, object], states: list[tuple[np.nd
         checked += 1
         for k, r in answers.items():
             w = worst[k]
-            if r.status == "brake":
+            if r.status == BRAKE:
                 w["brakes_on_feasible"] += 1
                 continue
             x = r.u
@@ -136,24 +143,17 @@ def accuracy(f: CBFQPFilter, others: dict[str, object], states: list[tuple[np.nd
 
 
 def machine() -> dict:
-    cpu = platform.processor() or platform.machine()
-    try:
-        with open("/proc/cpuinfo") as fh:
-            for line in fh:
-                if line.startswith("model name"):
-                    cpu = line.split(":", 1)[1].strip()
-                    break
-    except OSError:
-        pass
-    import osqp
+    """The machine, in the bench's keys (cpu, cpu_count, python, numpy, osqp, system)."""
+    import osqp  # lazy: importing osqp costs ~0.5 s (its code generator pulls in jinja2)
 
-    return {"cpu": cpu, "cpu_count": os.cpu_count(), "python": platform.python_version(),
-            "numpy": np.__version__, "osqp": getattr(osqp, "__version__", "?"), "system": platform.platform()}
+    m = ir_machine(numpy=np.__version__, osqp=getattr(osqp, "__version__", "?"))
+    return {"cpu": m["cpu"], "cpu_count": m["cores"], "python": m["python"], "numpy": m["numpy"],
+            "osqp": m["osqp"], "system": m["platform"]}
 
 
 def run_bench(episodes: int = 5, steps: int = 300, scaling: tuple[int, ...] = (10, 50, 100, 400),
               naive: bool = True, ref_every: int = 5) -> dict:
-    load0 = os.getloadavg()
+    load0 = load_average()
     states = record_states(episodes, steps)
     ours, _ = full_filter()
     out: dict = {"machine": machine(), "states": len(states), "rows": ours.m,
@@ -176,7 +176,7 @@ def run_bench(episodes: int = 5, steps: int = 300, scaling: tuple[int, ...] = (1
     s, info = time_filter(base, states)
     out["osqp_1e-6"] = {**s, **info}
     out["clamp"] = time_filter(ClampFilter(ours.model), states)[0]
-    others: dict[str, object] = {"osqp_1e-6": osqp_baseline(full_filter()[0])}
+    others: dict[str, _Filter] = {"osqp_1e-6": osqp_baseline(full_filter()[0])}
     if naive:
         nv = NaiveQPFilter(full_filter()[0])
         sub = states[: min(len(states), 600)]
@@ -192,21 +192,23 @@ def run_bench(episodes: int = 5, steps: int = 300, scaling: tuple[int, ...] = (1
     scale = []
     base_spheres = 8
     for target in scaling:
-        k = max(1, math.ceil(target / base_spheres) - 2)  # the scene already has 2 obstacles
-        f, clear = full_filter(obstacles=k)
+        n_obst = max(1, math.ceil(target / base_spheres) - 2)  # the scene already has 2 obstacles
+        f, clear = full_filter(obstacles=n_obst)
         sub = states[: min(len(states), 800)]
         s, info = time_filter(f, sub)
-        tail, tinfo = time_filter(full_filter(obstacles=k, warm_active_set=False)[0], sub[:300])
+        tail, tinfo = time_filter(full_filter(obstacles=n_obst, warm_active_set=False)[0], sub[:300])
         entry = {"clearance_rows": clear, "total_rows": f.m, **s, **info,
                  "tail_forced_osqp": {**tail, "paths": tinfo["paths"], "status": tinfo["status"]}}
         if f.qp_screen is not None:  # the same tail without screening: OSQP on all rows
-            full_osqp = full_filter(obstacles=k, warm_active_set=False, screen_rows=1, screen_capacity=f.m)[0]
+            full_osqp = full_filter(obstacles=n_obst, warm_active_set=False, screen_rows=1, screen_capacity=f.m)[0]
             tail, tinfo = time_filter(full_osqp, sub[:300])
             entry["tail_full_osqp"] = {**tail, "paths": tinfo["paths"], "status": tinfo["status"]}
         scale.append(entry)
     out["scaling"] = scale
-    load1 = os.getloadavg()
-    out["load_avg_1min"] = [round(load0[0], 2), round(load1[0], 2)]  # start, end
-    out["load_avg_5min"] = [round(load0[1], 2), round(load1[1], 2)]
-    out["cpu_count"] = os.cpu_count()
+    load1 = load_average()
+    if load0 is not None and load1 is not None:  # start, end
+        out["load_avg_1min"], out["load_avg_5min"] = [load0[0], load1[0]], [load0[1], load1[1]]
+    else:  # the OS reports no load average
+        out["load_avg_1min"] = out["load_avg_5min"] = None
+    out["cpu_count"] = out["machine"]["cpu_count"]
     return out
