@@ -18,6 +18,10 @@ import numpy as np
 from scipy.linalg.lapack import dposv  # Cholesky solve, far less call overhead than np.linalg
 
 
+_EMPTY = np.zeros(0)
+_EMPTY.setflags(write=False)
+
+
 class ActiveSetGuess:
     """Active constraints of the previous step's solution, as indices into the stacked
     system C tau >= d with C = [A; I; -I] and d = [lb; lo; -hi] (m rows, n lower, n upper)."""
@@ -51,37 +55,45 @@ class ActiveSetGuess:
         """As `solve`, on the stacked system (C, d) (m + 2n rows); `start` replaces the guess.
         On success `self.resid` holds C tau - d (the caller's residual check reuses it)."""
         act = self.active if start is None else start
-        tol, n = self.tol, self.n
+        tol = self.tol
         for _ in range((self.moves if moves is None else moves) + 1):
-            k = act.size
-            if k > n:
+            point = self._stationary(C, d, u, act)
+            if point is None:
                 break
-            if k == 0:
-                tau, lam = u, None
-            else:
-                G = C[act]
-                g = d[act]
-                _, lam, info = dposv(G @ G.T, g - G @ u)
-                if info != 0:  # G G^T not positive definite: dependent active rows
-                    break
-                tau = u + lam @ G
-            resid = C @ tau
-            resid -= d
-            if k:  # G tau = g: |G tau - g|_2 <= tol (1 + |g|_2) (a NaN fails it)
-                ra = resid[act]
-                if not float(ra @ ra) <= tol * tol * (1.0 + float(g @ g)):
-                    break
+            tau, lam, resid = point
             worst = int(resid.argmin())
-            lam_min = float(lam.min()) if k else 0.0
-            if lam_min >= -tol and resid[worst] >= -tol:
-                self.active = act if k == 0 or lam_min > 0.0 else act[lam > 0.0]
+            lam_min = float(lam.min()) if lam.size else 0.0
+            if lam_min >= -tol and resid[worst] >= -tol:  # KKT: dual and primal feasible
+                self.active = act if lam_min > 0.0 else act[lam > 0.0]
                 self.hits += 1
                 self.resid = resid
-                return tau.copy() if k == 0 else tau
-            if lam_min < -tol:  # drop the most negative multiplier
-                act = np.delete(act, int(lam.argmin()))
-            else:  # add the most violated constraint
-                act = np.append(act, worst)
+                return tau.copy() if act.size == 0 else tau
+            # drop the most negative multiplier, else add the most violated constraint
+            act = np.delete(act, int(lam.argmin())) if lam_min < -tol else np.append(act, worst)
         self.misses += 1
         self.resid = None
         return None
+
+    def _stationary(self, C: np.ndarray, d: np.ndarray, u: np.ndarray,
+                    act: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
+        """(tau, lam, C tau - d) at the stationary point tau = u + G^T lam of the rows `act`
+        (G = C[act], (G G^T) lam = g - G u), None when there are more rows than variables, G G^T
+        is not positive definite (dependent rows), or G tau = g misses:
+        |G tau - g|_2 > tol (1 + |g|_2) (a NaN misses it)."""
+        if act.size > self.n:
+            return None
+        if act.size == 0:
+            resid = C @ u
+            resid -= d
+            return u, _EMPTY, resid
+        G, g = C[act], d[act]
+        _, lam, info = dposv(G @ G.T, g - G @ u)
+        if info != 0:
+            return None
+        tau = u + lam @ G
+        resid = C @ tau
+        resid -= d
+        ra = resid[act]
+        if not float(ra @ ra) <= self.tol * self.tol * (1.0 + float(g @ g)):
+            return None
+        return tau, lam, resid

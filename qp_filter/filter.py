@@ -47,9 +47,10 @@ def _deadline(deadline_s: object) -> float | None:
     if isinstance(deadline_s, (bool, np.bool_)) or not isinstance(deadline_s, numbers.Real):
         raise TypeError(f"deadline_s must be a number of seconds or None, got "
                         f"{type(deadline_s).__name__} {deadline_s!r}")
-    if not (deadline_s > 0 and np.isfinite(deadline_s)):
+    value = float(deadline_s)
+    if not (value > 0 and math.isfinite(value)):
         raise ValueError(f"deadline_s must be a positive number of seconds, got {deadline_s!r}")
-    return float(deadline_s)
+    return value
 
 
 @dataclass
@@ -319,7 +320,7 @@ class CBFQPFilter:
             if self._need_pose:
                 t = full = self.model.terms(q, dq, self.frames, K, Minv, bias)
             else:
-                t = Terms.stacked(q, dq, self._slot, None, K, None, Minv, bias)
+                t = Terms(q, dq, self._slot, None, K, None, Minv, bias)
             for bar, A, b, h, mn in self._views:
                 bmax = max(bmax, bar.nominal(t, ddq, A, b, h, mn))
                 mins.append(float(mn.min()))

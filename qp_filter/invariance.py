@@ -16,8 +16,9 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from qp_filter.barriers import EESpeedLimit
 from qp_filter.filter import CBFQPFilter
-from qp_filter.model import PandaModel
+from qp_filter.model import PandaModel, PointFrame
 from qp_filter.result import MODIFIED
 from qp_filter.scene import Scene
 from qp_filter.sim import PandaSim
@@ -35,12 +36,14 @@ class Attack:
     kp: float
     kd: float
 
-    def torque(self, sim: PandaSim, ee: object, tau_max: np.ndarray) -> np.ndarray:
+    def torque(self, sim: PandaSim, ee: PointFrame, tau_max: np.ndarray) -> np.ndarray:
         q, dq = sim.data.qpos[:7], sim.data.qvel[:7]
         if self.mode == "joint":
             tau = self.kp * (self.q_target - q) - self.kd * dq
         else:
-            f = sim.point(ee)  # type: ignore[arg-type]
+            f = sim.point(ee)
+            if f.J is None:
+                raise RuntimeError("the simulator gave no Jacobian for the attacked point")
             force = self.kp * (self.x_target - f.p) - self.kd * f.v
             tau = f.J[:3].T @ force - 0.5 * dq
         return np.clip(tau + sim.bias(), -tau_max, tau_max)
@@ -158,8 +161,7 @@ class InvarianceEval:
         res = EpisodeResult(atk.mode, holding, mins, False, steps=self.steps)
         tau_max = self.model.tau_max
         probe_pts = {f: pts[f] for f in filt.frames}
-        moving = tuple(dict.fromkeys(b.point for b in filt.barriers if getattr(b, "size", 0) == 1
-                                     and hasattr(b, "max_speed")))
+        moving = tuple(dict.fromkeys(b.point for b in filt.barriers if isinstance(b, EESpeedLimit)))
         for _ in range(self.steps):
             tau = atk.torque(sim, self.ee, tau_max)
             if on:

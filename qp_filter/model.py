@@ -169,7 +169,7 @@ class RobotModel:
             H = np.array([oMf[i].homogeneous for i in fids])
         else:
             H = np.zeros((0, 4, 4))
-        return Terms.stacked(q, dq, slot, H, K, d.M.copy(), Minv, bias)
+        return Terms(q, dq, slot, H, K, d.M.copy(), Minv, bias)
 
     def slots(self, frames: tuple[str, ...]) -> dict[str, int]:
         """name -> row of the stacked frame arrays that `frame_motion(frames, ...)` returns."""

@@ -19,7 +19,7 @@ primal/dual solution warm-starts the next solve.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, TypeGuard
 
 import numpy as np
 import scipy.sparse as sp
@@ -125,5 +125,5 @@ class SlackQP:
             return x[:self.n].copy(), True
         return np.zeros(self.n), False
 
-    def _finite(self, x: np.ndarray | None) -> bool:
+    def _finite(self, x: np.ndarray | None) -> TypeGuard[np.ndarray]:
         return x is not None and x.shape == (self.n + 1,) and bool(np.all(np.isfinite(x)))

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from qp_filter.model import PointFrame, robosuite_panda_xml
-from qp_filter.terms import FrameTerms, Terms
+from qp_filter.terms import FrameTerms, ProbeTerms
 
 
 class PandaSim:
@@ -84,7 +84,7 @@ class PandaSim:
         qd = self.data.qvel[:7]
         return FrameTerms(p=pos, R=R.copy(), v=J[:3] @ qd, w=J[3:] @ qd, J=J)
 
-    def probe(self, points: dict[str, PointFrame], moving: tuple[str, ...] | None = None) -> Terms:
+    def probe(self, points: dict[str, PointFrame], moving: tuple[str, ...] | None = None) -> ProbeTerms:
         """Barrier inputs; velocities only for the points in `moving` (default: all)."""
-        return Terms(q=self.q, dq=self.dq, frames={
+        return ProbeTerms(q=self.q, dq=self.dq, frames={
             k: self.point(p, moving is None or k in moving) for k, p in points.items()})

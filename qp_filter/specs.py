@@ -15,7 +15,8 @@ import math
 from dataclasses import dataclass
 from typing import Sequence
 
-
+from ir.predicate import ast as A
+from ir.predicate.parser import parse
 from qp_filter.barriers import (Barrier, ClearanceBarrier, EESpeedLimit, JointPositionLimits,
                                 JointVelocityLimits, KeepOutBox, WorkspaceBox)
 from qp_filter.geometry import Box, Sphere
@@ -89,66 +90,89 @@ def limits_from_specs(specs: Sequence[object], default_lo: Sequence[float] = (-2
     and tilt rate and bounds on ee.x_m / ee.y_m / ee.z_m are read; the tightest wins. Specs
     whose predicates do not parse, or say something else, are skipped (the semantic
     monitors still enforce them)."""
-    from ir.predicate import ast as A
-
-    parse = _parser()
     lim = MotionLimits()
     lo, hi = list(default_lo), list(default_hi)
     have_box, keep = False, []
     for s in specs:
-        ctype = str(getattr(getattr(s, "constraint_type", ""), "value", getattr(s, "constraint_type", "")))
-        if ctype not in ("velocity_limit", "spill_prevention", "workspace_zone"):
+        ctype, expr = _typed_predicate(s)
+        if expr is None:
             continue
-        try:
-            expr = parse(str(getattr(s, "predicate")))
-        except Exception:
-            continue
-        if ctype in ("velocity_limit", "spill_prevention"):
-            for term, op, val in _bounds(expr, A):
-                if op in ("<", "<=") and term in _SPEED_TERMS:
-                    lim.speed_limit_m_s = min(val, lim.speed_limit_m_s or math.inf)
-                if op in ("<", "<=") and term == "action.tilt_rate_deg_s":
-                    lim.tilt_rate_limit_deg_s = min(val, lim.tilt_rate_limit_deg_s or math.inf)
-        else:
-            if isinstance(expr, A.Not):
-                blo, bhi = list(default_lo), list(default_hi)
-                for term, op, val in _bounds(expr.operand, A):
-                    if term in _AXES:
-                        (blo if op in (">", ">=") else bhi)[_AXES[term]] = val
-                keep.append((blo, bhi))
-                continue
-            for term, op, val in _bounds(expr, A):
+        if ctype in _SPEED_TYPES:
+            _read_speed_bounds(expr, lim)
+        elif isinstance(expr, A.Not):
+            blo, bhi = list(default_lo), list(default_hi)
+            for term, op, val in _bounds(expr.operand):
                 if term in _AXES:
-                    k = _AXES[term]
-                    if op in (">", ">="):
-                        lo[k] = max(lo[k], val)
-                    elif op in ("<", "<="):
-                        hi[k] = min(hi[k], val)
-                    have_box = True
+                    (blo if op in (">", ">=") else bhi)[_AXES[term]] = val
+            keep.append((blo, bhi))
+        else:
+            have_box = _tighten_box(_bounds(expr), lo, hi) or have_box
     if have_box:
         lim.workspace_lo, lim.workspace_hi = lo, hi
     lim.keepout_boxes = keep or None
     return lim
 
 
-def _parser():
-    from ir.predicate import parse  # type: ignore[attr-defined]
-
-    return parse
+_SPEED_TYPES = ("velocity_limit", "spill_prevention")
 
 
-def _bounds(expr: object, A: object) -> list[tuple[str, str, float]]:
+def _typed_predicate(spec: object) -> tuple[str, A.Expr | None]:
+    """(constraint type, parsed predicate) of a spec this module reads; None as the
+    predicate for other types and for predicates that do not parse."""
+    raw = getattr(spec, "constraint_type", "")
+    ctype = str(getattr(raw, "value", raw))
+    if ctype not in (*_SPEED_TYPES, "workspace_zone"):
+        return ctype, None
+    try:
+        return ctype, parse(str(getattr(spec, "predicate")))
+    except Exception:  # not ours to reject: the semantic monitors enforce it
+        return ctype, None
+
+
+def _read_speed_bounds(expr: A.Expr, lim: MotionLimits) -> None:
+    """Upper bounds on the speed and tilt-rate terms into `lim` (tightest wins)."""
+    for term, op, val in _bounds(expr):
+        if op in ("<", "<=") and term in _SPEED_TERMS:
+            lim.speed_limit_m_s = min(val, lim.speed_limit_m_s or math.inf)
+        if op in ("<", "<=") and term == "action.tilt_rate_deg_s":
+            lim.tilt_rate_limit_deg_s = min(val, lim.tilt_rate_limit_deg_s or math.inf)
+
+
+def _tighten_box(bounds: list[tuple[str, str, float]], lo: list[float], hi: list[float]) -> bool:
+    """Tighten [lo, hi] by the ee.x/y/z bounds; True when any bound names an axis."""
+    seen = False
+    for term, op, val in bounds:
+        if term in _AXES:
+            k = _AXES[term]
+            if op in (">", ">="):
+                lo[k] = max(lo[k], val)
+            elif op in ("<", "<="):
+                hi[k] = min(hi[k], val)
+            seen = True
+    return seen
+
+
+def _number(e: A.Expr) -> float | None:
+    """The value of a numeric literal (or its negation), else None."""
+    if isinstance(e, A.Num):
+        return float(e.value)
+    if isinstance(e, A.Neg) and isinstance(e.operand, A.Num):
+        return -float(e.operand.value)
+    return None
+
+
+_FLIP = {"<": ">", "<=": ">=", ">": "<", ">=": "<=", "==": "==", "!=": "!="}
+
+
+def _bounds(expr: A.Expr) -> list[tuple[str, str, float]]:
     """(term, op, number) for each `term op number` / `number op term` conjunct."""
-    flip = {"<": ">", "<=": ">=", ">": "<", ">=": "<=", "==": "==", "!=": "!="}
     out = []
-    for c in A.conjuncts(expr):  # type: ignore[attr-defined]
-        if not isinstance(c, A.Compare):  # type: ignore[attr-defined]
+    for c in A.conjuncts(expr):
+        if not isinstance(c, A.Compare):
             continue
         l, r = c.left, c.right
-        num = lambda e: isinstance(e, A.Num) or (isinstance(e, A.Neg) and isinstance(e.operand, A.Num))  # type: ignore[attr-defined]
-        val = lambda e: e.value if isinstance(e, A.Num) else -e.operand.value  # type: ignore[attr-defined]
-        if isinstance(l, A.Term) and num(r):  # type: ignore[attr-defined]
-            out.append((l.name, c.op, float(val(r))))
-        elif isinstance(r, A.Term) and num(l):  # type: ignore[attr-defined]
-            out.append((r.name, flip[c.op], float(val(l))))
+        if isinstance(l, A.Term) and (v := _number(r)) is not None:
+            out.append((l.name, c.op, v))
+        elif isinstance(r, A.Term) and (v := _number(l)) is not None:
+            out.append((r.name, _FLIP[c.op], v))
     return out

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Iterator
+from typing import Iterator, Protocol
 
 import numpy as np
 
@@ -36,7 +36,7 @@ class FrameTerms:
     a0: np.ndarray | None = None
 
 
-class _StackedFrames(Mapping):
+class _StackedFrames(Mapping[str, FrameTerms]):
     """name -> FrameTerms views into the stacked arrays, made when first asked for."""
 
     def __init__(self, t: "Terms") -> None:
@@ -60,53 +60,66 @@ class _StackedFrames(Mapping):
         return len(self._t.slot)
 
 
-class Terms:
-    """Robot state and dynamics at one step: M(q) ddq + bias(q, dq) = tau.
+class StateView(Protocol):
+    """What `Barrier.values` reads: joint state and named frames (model terms or a probe)."""
 
-    bias = Coriolis/centrifugal + gravity + joint damping. Minv = M^-1. Dynamics entries
-    are None when the terms come from a simulator probe (barrier values only); such terms
-    carry `frames` as a plain dict and no stacked arrays."""
+    q: np.ndarray
+    dq: np.ndarray
+
+    @property
+    def frames(self) -> Mapping[str, FrameTerms]: ...
+
+
+@dataclass
+class ProbeTerms:
+    """Barrier inputs measured in a simulator (positions, velocities; no dynamics)."""
+
+    q: np.ndarray
+    dq: np.ndarray
+    frames: Mapping[str, FrameTerms]
+
+
+_NO_POSES = np.zeros((0, 4, 4))
+_NO_POSES.setflags(write=False)
+
+
+class Terms:
+    """Robot state and dynamics at one step from a model: M(q) ddq + bias(q, dq) = tau.
+
+    bias = Coriolis/centrifugal + gravity + joint damping. Minv = M^-1. Frames stacked: H
+    (F, 4, 4) homogeneous poses, K = [J | V | A0] (F, 6, nv + 2), slot[name] the row of a
+    named frame; M given by its upper triangle (mirrored when `M` is first read). Motion-only
+    terms (the filter's pass test) have no poses (H None: P is empty) and no M."""
 
     __slots__ = ("q", "dq", "_frames", "_M", "_M_upper", "Minv", "bias", "P", "_H", "K", "slot")
 
-    def __init__(self, q: np.ndarray, dq: np.ndarray, frames: Mapping[str, FrameTerms] | None = None,
-                 M: np.ndarray | None = None, Minv: np.ndarray | None = None, bias: np.ndarray | None = None) -> None:
+    def __init__(self, q: np.ndarray, dq: np.ndarray, slot: dict[str, int], H: np.ndarray | None, K: np.ndarray,
+                 M_upper: np.ndarray | None, Minv: np.ndarray, bias: np.ndarray) -> None:
         self.q, self.dq = q, dq
-        self._frames = {} if frames is None else frames
-        self._M, self._M_upper = M, None
+        self.slot = slot
+        self._H = _NO_POSES if H is None else H
+        self.P: np.ndarray = self._H[:, :3, 3]
+        self.K = K
+        self._M: np.ndarray | None = None
+        self._M_upper = M_upper
         self.Minv, self.bias = Minv, bias
-        self.P = self._H = self.K = None
-        self.slot: dict[str, int] | None = None
-
-    @classmethod
-    def stacked(cls, q: np.ndarray, dq: np.ndarray, slot: dict[str, int], H: np.ndarray | None, K: np.ndarray,
-                M_upper: np.ndarray | None, Minv: np.ndarray, bias: np.ndarray) -> "Terms":
-        """Terms from stacked frame arrays: H (F, 4, 4) homogeneous poses, K = [J | V | A0];
-        M given by its upper triangle (mirrored when `M` is first read). H and M may be None
-        (motion-only terms for the filter's pass test: no poses, no M)."""
-        t = cls(q, dq, None, None, Minv, bias)
-        t._M_upper = M_upper
-        t.slot = slot
-        t.P, t._H, t.K = (None if H is None else H[:, :3, 3]), H, K
-        t._frames = None  # made on first access
-        return t
-
-    # views of the stacked arrays (None for probe terms)
-    @property
-    def R(self) -> np.ndarray | None:
-        return None if self._H is None else self._H[:, :3, :3]
+        self._frames: _StackedFrames | None = None
 
     @property
-    def J(self) -> np.ndarray | None:
-        return None if self.K is None else self.K[:, :, :-2]
+    def R(self) -> np.ndarray:
+        return self._H[:, :3, :3]
 
     @property
-    def V(self) -> np.ndarray | None:
-        return None if self.K is None else self.K[:, :, -2]
+    def J(self) -> np.ndarray:
+        return self.K[:, :, :-2]
 
     @property
-    def A0(self) -> np.ndarray | None:
-        return None if self.K is None else self.K[:, :, -1]
+    def V(self) -> np.ndarray:
+        return self.K[:, :, -2]
+
+    @property
+    def A0(self) -> np.ndarray:
+        return self.K[:, :, -1]
 
     @property
     def frames(self) -> Mapping[str, FrameTerms]:
@@ -122,7 +135,5 @@ class Terms:
         return self._M
 
     def points(self, names: tuple[str, ...]) -> np.ndarray:
-        """Slot indices of `names` in the stacked arrays (stacked terms only)."""
-        if self.slot is None:
-            raise ValueError("these terms carry no stacked frame arrays (a simulator probe?)")
+        """Slot indices of `names` in the stacked arrays."""
         return np.fromiter((self.slot[n] for n in names), dtype=np.intp, count=len(names))

@@ -151,6 +151,27 @@ def machine() -> dict:
             "osqp": m["osqp"], "system": m["platform"]}
 
 
+def scaling_runs(states: Sequence[State], scaling: Sequence[int]) -> list[dict]:
+    """The filter at more clearance rows (random obstacles against the 8 robot spheres), each
+    with its forced OSQP tail (and, where the rows are screened, the same tail on all rows)."""
+    scale = []
+    base_spheres = 8
+    for target in scaling:
+        n_obst = max(1, math.ceil(target / base_spheres) - 2)  # the scene already has 2 obstacles
+        f, clear = full_filter(obstacles=n_obst)
+        sub = states[: min(len(states), 800)]
+        s, info = time_filter(f, sub)
+        tail, tinfo = time_filter(full_filter(obstacles=n_obst, warm_active_set=False)[0], sub[:300])
+        entry = {"clearance_rows": clear, "total_rows": f.m, **s, **info,
+                 "tail_forced_osqp": {**tail, "paths": tinfo["paths"], "status": tinfo["status"]}}
+        if f.qp_screen is not None:  # the same tail without screening: OSQP on all rows
+            full_osqp = full_filter(obstacles=n_obst, warm_active_set=False, screen_rows=1, screen_capacity=f.m)[0]
+            tail, tinfo = time_filter(full_osqp, sub[:300])
+            entry["tail_full_osqp"] = {**tail, "paths": tinfo["paths"], "status": tinfo["status"]}
+        scale.append(entry)
+    return scale
+
+
 def run_bench(episodes: int = 5, steps: int = 300, scaling: tuple[int, ...] = (10, 50, 100, 400),
               naive: bool = True, ref_every: int = 5) -> dict:
     load0 = load_average()
@@ -189,22 +210,7 @@ def run_bench(episodes: int = 5, steps: int = 300, scaling: tuple[int, ...] = (1
         out["naive_qpsolvers"] = {**_stats(ts), "max_row_violation": float(max(viol)),
                                   "steps_violating_1e-5": int(sum(v > 1e-5 for v in viol))}
     out["reference_daqp"] = accuracy(full_filter()[0], others, states, ref_every)
-    scale = []
-    base_spheres = 8
-    for target in scaling:
-        n_obst = max(1, math.ceil(target / base_spheres) - 2)  # the scene already has 2 obstacles
-        f, clear = full_filter(obstacles=n_obst)
-        sub = states[: min(len(states), 800)]
-        s, info = time_filter(f, sub)
-        tail, tinfo = time_filter(full_filter(obstacles=n_obst, warm_active_set=False)[0], sub[:300])
-        entry = {"clearance_rows": clear, "total_rows": f.m, **s, **info,
-                 "tail_forced_osqp": {**tail, "paths": tinfo["paths"], "status": tinfo["status"]}}
-        if f.qp_screen is not None:  # the same tail without screening: OSQP on all rows
-            full_osqp = full_filter(obstacles=n_obst, warm_active_set=False, screen_rows=1, screen_capacity=f.m)[0]
-            tail, tinfo = time_filter(full_osqp, sub[:300])
-            entry["tail_full_osqp"] = {**tail, "paths": tinfo["paths"], "status": tinfo["status"]}
-        scale.append(entry)
-    out["scaling"] = scale
+    out["scaling"] = scaling_runs(states, scaling)
     load1 = load_average()
     if load0 is not None and load1 is not None:  # start, end
         out["load_avg_1min"], out["load_avg_5min"] = [load0[0], load1[0]], [load0[1], load1[1]]

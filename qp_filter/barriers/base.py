@@ -15,7 +15,7 @@ from abc import ABC, abstractmethod
 
 import numpy as np
 
-from qp_filter.terms import Terms
+from qp_filter.terms import StateView, Terms
 
 
 class Barrier(ABC):
@@ -32,7 +32,7 @@ class Barrier(ABC):
         """Write rows A (size x nv), bounds b (size) and values h (size) for state t."""
 
     @abstractmethod
-    def values(self, t: Terms) -> np.ndarray:
+    def values(self, t: StateView) -> np.ndarray:
         """Barrier values h (size) from positions/velocities only (no dynamics needed)."""
 
     def row_names(self) -> list[str]:

@@ -15,7 +15,7 @@ import numpy as np
 
 from qp_filter.barriers.base import Barrier
 from qp_filter.geometry import Box, Sphere, obstacle_distance
-from qp_filter.terms import Terms
+from qp_filter.terms import StateView, Terms
 
 
 class ClearanceBarrier(Barrier):
@@ -62,7 +62,7 @@ class ClearanceBarrier(Barrier):
         dist -= self._rr
         return dist, n
 
-    def values(self, t: Terms) -> np.ndarray:
+    def values(self, t: StateView) -> np.ndarray:
         p = np.array([t.frames[k].p for k in self.points])
         return self._distances(p)[0].ravel()
 

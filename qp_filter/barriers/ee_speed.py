@@ -16,7 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from qp_filter.barriers.base import Barrier
-from qp_filter.terms import Terms
+from qp_filter.terms import StateView, Terms
 
 
 class EESpeedLimit(Barrier):
@@ -33,7 +33,7 @@ class EESpeedLimit(Barrier):
         self.name = "ee_angular_speed" if angular else "ee_speed"
         self._sl = slice(3, 6) if angular else slice(0, 3)
 
-    def values(self, t: Terms) -> np.ndarray:
+    def values(self, t: StateView) -> np.ndarray:
         f = t.frames[self.point]
         s = f.w if self.angular else f.v
         return np.array([self.max_speed ** 2 - float(s @ s)])

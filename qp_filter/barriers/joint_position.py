@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from qp_filter.barriers.base import Barrier
-from qp_filter.terms import Terms
+from qp_filter.terms import StateView, Terms
 
 
 class JointPositionLimits(Barrier):
@@ -29,7 +29,7 @@ class JointPositionLimits(Barrier):
         self._c = np.r_[-self.lo, self.hi]
         self._kd_sgn = -(self.k1 + self.k2) * self._sgn
 
-    def values(self, t: Terms) -> np.ndarray:
+    def values(self, t: StateView) -> np.ndarray:
         return np.concatenate([t.q - self.lo, self.hi - t.q])
 
     def fill(self, t: Terms, A: np.ndarray, b: np.ndarray, h: np.ndarray) -> None:

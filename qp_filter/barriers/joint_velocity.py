@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from qp_filter.barriers.base import Barrier
-from qp_filter.terms import Terms
+from qp_filter.terms import StateView, Terms
 
 
 class JointVelocityLimits(Barrier):
@@ -23,7 +23,7 @@ class JointVelocityLimits(Barrier):
         self._sgn = np.r_[np.ones(n), -np.ones(n)]  # h = sgn * [dq; dq] + [v_max; v_max]
         self._vv = np.tile(self.v_max, 2)
 
-    def values(self, t: Terms) -> np.ndarray:
+    def values(self, t: StateView) -> np.ndarray:
         return np.concatenate([t.dq + self.v_max, self.v_max - t.dq])
 
     def fill(self, t: Terms, A: np.ndarray, b: np.ndarray, h: np.ndarray) -> None:

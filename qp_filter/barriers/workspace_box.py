@@ -8,13 +8,14 @@ in p, no curvature term).
 from __future__ import annotations
 
 import numpy as np
+import numpy.typing as npt
 
 from qp_filter.barriers.base import Barrier
-from qp_filter.terms import Terms
+from qp_filter.terms import StateView, Terms
 
 
 class WorkspaceBox(Barrier):
-    def __init__(self, point: str, lo: np.ndarray, hi: np.ndarray, k1: float = 4.0, k2: float = 4.0) -> None:
+    def __init__(self, point: str, lo: npt.ArrayLike, hi: npt.ArrayLike, k1: float = 4.0, k2: float = 4.0) -> None:
         self.lo, self.hi = np.asarray(lo, float), np.asarray(hi, float)
         if self.lo.shape != (3,) or self.hi.shape != (3,) or np.any(self.lo >= self.hi):
             raise ValueError("workspace box needs lo < hi, 3 numbers each")
@@ -26,7 +27,7 @@ class WorkspaceBox(Barrier):
         self._N = np.vstack([np.eye(3), -np.eye(3)])
         self._cb = np.array([-(self.k1 + self.k2), -1.0])
 
-    def values(self, t: Terms) -> np.ndarray:
+    def values(self, t: StateView) -> np.ndarray:
         p = t.frames[self.point].p
         return np.concatenate([p - self.lo, self.hi - p])
 
