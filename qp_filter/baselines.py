@@ -47,7 +47,7 @@ class NaiveQPFilter:
         self.last_violation = 0.0
 
     def filter(self, q: np.ndarray, dq: np.ndarray, u_ref: np.ndarray) -> FilterResult:
-        import qpsolvers
+        import qpsolvers  # lazy: ~0.6 s to import, only the naive baseline needs it
 
         t0 = time.perf_counter()
         A, lb, h, terms = self.ref.rows(q, dq)
@@ -77,7 +77,7 @@ def daqp_reference(A: np.ndarray, lb: np.ndarray, u: np.ndarray, lo: np.ndarray,
     """argmin 1/2 |tau - u|^2 s.t. A tau >= lb, lo <= tau <= hi by DAQP; None if it fails
     (or DAQP is not installed)."""
     try:
-        import daqp
+        import daqp  # lazy: optional dependency (the `bench` extra), accuracy reference only
     except ImportError:
         return None
     n = u.size

@@ -8,13 +8,19 @@ and, for each registered frame, position, velocity, Jacobian and drift accelerat
 
 from __future__ import annotations
 
+import importlib.util
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from qp_filter.limits import PANDA_JOINT_NAMES, PANDA_TORQUE_LIMIT, PANDA_VELOCITY_LIMIT
 from qp_filter.terms import Terms
+
+if TYPE_CHECKING:  # annotations only (neither library ships type information)
+    import mujoco
+    import pinocchio
 
 
 @dataclass(frozen=True)
@@ -26,6 +32,12 @@ class PointFrame:
     offset: tuple[float, float, float]
 
 
+def _xyz(v: tuple[float, float, float] | np.ndarray) -> tuple[float, float, float]:
+    """Three floats (an offset in metres); ValueError for another length."""
+    x, y, z = (float(c) for c in v)
+    return x, y, z
+
+
 def _f64(x: np.ndarray) -> np.ndarray:
     """x as a float64 array (no copy when it already is one)."""
     if type(x) is np.ndarray and x.dtype == np.float64:
@@ -35,8 +47,6 @@ def _f64(x: np.ndarray) -> np.ndarray:
 
 def robosuite_panda_xml() -> Path:
     """Path of robosuite's bare Panda MJCF (arm only, no gripper, no mount)."""
-    import importlib.util
-
     spec = importlib.util.find_spec("robosuite")  # locate without importing (slow, noisy)
     if spec is None or spec.origin is None:
         raise FileNotFoundError("robosuite is not installed")
@@ -46,9 +56,9 @@ def robosuite_panda_xml() -> Path:
 class RobotModel:
     """Pinocchio model + limits. Units: rad, rad/s, N m, m."""
 
-    def __init__(self, model: "object", q_min: np.ndarray, q_max: np.ndarray,
+    def __init__(self, model: pinocchio.Model, q_min: np.ndarray, q_max: np.ndarray,
                  v_max: np.ndarray, tau_max: np.ndarray, damping: np.ndarray | None = None) -> None:
-        import pinocchio as pin
+        import pinocchio as pin  # lazy: heavy dependency (~0.5 s to import)
 
         self.pin_model = model
         self.nv = int(model.nv)
@@ -79,13 +89,13 @@ class RobotModel:
         """Register a point frame on `body`; returns its name (idempotent)."""
         pin = self._pin
         if name in self.points:
-            if self.points[name] != PointFrame(name, body, tuple(offset)):
+            if self.points[name] != PointFrame(name, body, _xyz(offset)):
                 raise ValueError(f"point {name!r} already registered differently")
             return name
         m = self.pin_model
         if not m.existFrame(body):
             raise ValueError(f"model has no body frame {body!r}")
-        same = PointFrame(name, body, tuple(float(x) for x in offset))
+        same = PointFrame(name, body, _xyz(offset))
         for other in self.points.values():  # same body and offset: share the Pinocchio frame
             if (other.body, other.offset) == (same.body, same.offset):
                 self.points[name] = same
@@ -95,7 +105,7 @@ class RobotModel:
         placement = parent.placement * pin.SE3(np.eye(3), np.asarray(offset, float))
         m.addFrame(pin.Frame(f"pt:{name}", parent.parentJoint, m.getFrameId(body), placement,
                              pin.FrameType.OP_FRAME))
-        self.points[name] = PointFrame(name, body, tuple(float(x) for x in offset))
+        self.points[name] = same
         self._frame_ids[name] = m.getFrameId(f"pt:{name}")
         self._data = m.createData()
         return name
@@ -207,7 +217,7 @@ class PandaModel(RobotModel):
     @classmethod
     def load(cls, xml: str | Path | None = None, damping: bool = True) -> "PandaModel":
         """Load robot.xml. `damping` takes the MJCF joint damping (0.1 / 0.01 N m s/rad)."""
-        import pinocchio as pin
+        import pinocchio as pin  # lazy: heavy dependency (~0.5 s to import)
 
         path = Path(xml) if xml is not None else robosuite_panda_xml()
         model = pin.buildModelFromMJCF(str(path))
@@ -222,14 +232,14 @@ class PandaModel(RobotModel):
         return pm
 
     @classmethod
-    def for_mujoco(cls, mj_model: "object", prefix: str = "", xml: str | Path | None = None,
-                   mj_data: "object | None" = None) -> "PandaModel":
+    def for_mujoco(cls, mj_model: mujoco.MjModel, prefix: str = "", xml: str | Path | None = None,
+                   mj_data: mujoco.MjData | None = None) -> "PandaModel":
         """The Panda as a given MuJoCo model simulates it (e.g. a robosuite env's).
 
         Copies armature and damping of the arm joints and lumps every body below the hand
         (gripper, fingers at their current opening, a welded object) into one rigid payload
         on the hand, computed at `mj_data`'s configuration (default: the model's qpos0)."""
-        import mujoco
+        import mujoco  # lazy: heavy dependency (~0.9 s to import)
 
         pm = cls.load(xml, damping=False)
         for a in range(mj_model.nu):  # the env's own motor limits, where tighter
@@ -253,7 +263,7 @@ class PandaModel(RobotModel):
 
 def _mjcf_damping_and_ctrl(path: Path) -> tuple[np.ndarray, np.ndarray]:
     """Joint damping (N m s/rad) and motor torque range (N m) of the MJCF's arm joints."""
-    import mujoco
+    import mujoco  # lazy: heavy dependency (~0.9 s to import)
 
     mj = mujoco.MjModel.from_xml_path(str(path))
     jids = [mujoco.mj_name2id(mj, mujoco.mjtObj.mjOBJ_JOINT, n) for n in PANDA_JOINT_NAMES]
@@ -266,13 +276,13 @@ def _mjcf_damping_and_ctrl(path: Path) -> tuple[np.ndarray, np.ndarray]:
     return damp, ctrl
 
 
-def subtree_payload(mj_model: "object", root: int, data: "object | None" = None
+def subtree_payload(mj_model: mujoco.MjModel, root: int, data: mujoco.MjData | None = None
                     ) -> tuple[float, np.ndarray, np.ndarray] | None:
     """Mass, COM and COM inertia (in `root`'s frame) of all bodies strictly below `root`.
 
     Parallel-axis sum over the bodies' world inertias at `data`'s qpos (default: qpos0),
     with kinematics recomputed on a scratch MjData (the caller's data may be stale)."""
-    import mujoco
+    import mujoco  # lazy: heavy dependency (~0.9 s to import)
 
     work = mujoco.MjData(mj_model)  # fresh kinematics at data's qpos; data itself untouched
     if data is not None:
@@ -295,7 +305,7 @@ def subtree_payload(mj_model: "object", root: int, data: "object | None" = None
     return total, R0.T @ (c_world - p0), R0.T @ I_world @ R0
 
 
-def _is_below(mj_model: "object", body: int, root: int) -> bool:
+def _is_below(mj_model: mujoco.MjModel, body: int, root: int) -> bool:
     while body > 0:
         body = int(mj_model.body_parentid[body])
         if body == root:

@@ -11,11 +11,15 @@ robosuite's arenas do) are not modelled; their largest size is reported as
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from qp_filter.limits import PANDA_JOINT_NAMES
 from qp_filter.model import RobotModel
+
+if TYPE_CHECKING:  # annotations only (mujoco ships no type information)
+    import mujoco
 
 
 @dataclass
@@ -30,15 +34,15 @@ class MatchReport:
     def ok(self, tol: float = 1e-8) -> bool:
         return max(self.fk_err_m, self.mass_rel_err) < tol and self.bias_err < tol * 1e3
 
-    def to_dict(self) -> dict:
+    def to_dict(self) -> dict[str, float | int]:
         return {"samples": self.samples, "fk_err_m": self.fk_err_m, "mass_err": self.mass_err,
                 "mass_rel_err": self.mass_rel_err, "bias_err_nm": self.bias_err,
                 "unmodelled_passive_nm": self.unmodelled_passive}
 
 
-def compare_with_mujoco(pm: RobotModel, mj_model: "object", mj_data: "object | None" = None, prefix: str = "",
+def compare_with_mujoco(pm: RobotModel, mj_model: mujoco.MjModel, mj_data: mujoco.MjData | None = None, prefix: str = "",
                         samples: int = 20, seed: int = 0, point: str = "ee", base_body: str = "base") -> MatchReport:
-    import mujoco
+    import mujoco  # lazy: heavy dependency (~0.9 s to import)
 
     d = mj_data if mj_data is not None else mujoco.MjData(mj_model)
     jids = [mujoco.mj_name2id(mj_model, mujoco.mjtObj.mjOBJ_JOINT, prefix + n) for n in PANDA_JOINT_NAMES]
@@ -66,9 +70,12 @@ def compare_with_mujoco(pm: RobotModel, mj_model: "object", mj_data: "object | N
             Rb, pb = d.xmat[base].reshape(3, 3), d.xpos[base]
             p_mj = Rb.T @ (d.xpos[bid] + d.xmat[bid].reshape(3, 3) @ np.asarray(pt.offset) - pb)
             t = pm.compute(q, dq, (point,))
+            M_pin = t.M
+            if M_pin is None:
+                raise RuntimeError("the model's terms carry no mass matrix")
             fk = max(fk, float(np.abs(t.frames[point].p - p_mj).max()))
-            me = max(me, float(np.abs(t.M - Mm).max()))
-            mr = max(mr, float(np.abs(t.M - Mm).max() / np.abs(Mm).max()))
+            me = max(me, float(np.abs(M_pin - Mm).max()))
+            mr = max(mr, float(np.abs(M_pin - Mm).max() / np.abs(Mm).max()))
             be = max(be, float(np.abs(t.bias - bias_mj).max()))
     finally:
         d.qpos[:], d.qvel[:] = saved_q, saved_v

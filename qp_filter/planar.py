@@ -15,7 +15,7 @@ from qp_filter.model import RobotModel
 def planar_two_link(l1: float = 1.0, l2: float = 1.0, m1: float = 1.0, m2: float = 1.0,
                     q_lim: float = 2.5, v_max: float = 2.0, tau_max: float = 50.0,
                     gravity: bool = False) -> RobotModel:
-    import pinocchio as pin
+    import pinocchio as pin  # lazy: heavy dependency (~0.5 s to import)
 
     model = pin.Model()
     model.gravity.linear = np.array([0.0, -9.81, 0.0]) if gravity else np.zeros(3)

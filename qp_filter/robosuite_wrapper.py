@@ -24,7 +24,7 @@ from qp_filter.specs import barriers_from_limits
 
 def make_lift_env(**kw: Any) -> Any:
     """A state-only robosuite Panda Lift env (no renderer, no cameras)."""
-    import robosuite as suite
+    import robosuite as suite  # lazy: heavy dependency (~3.6 s to import)
 
     opts = dict(robots="Panda", has_renderer=False, has_offscreen_renderer=False, use_camera_obs=False,
                 control_freq=20, horizon=200)

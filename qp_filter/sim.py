@@ -15,7 +15,7 @@ from qp_filter.terms import FrameTerms, ProbeTerms
 
 class PandaSim:
     def __init__(self, dt: float = 1e-3, xml: str | None = None, prefix: str = "") -> None:
-        import mujoco
+        import mujoco  # lazy: heavy dependency (~0.9 s to import)
 
         self._mj = mujoco
         self.model = mujoco.MjModel.from_xml_path(str(xml or robosuite_panda_xml()))
