@@ -148,7 +148,7 @@ class CBFQPFilter:
             self._A[self._aff.sl] = self._aff.A
         self._views = [(b, self._A[sl], self._b[sl], self._h[sl], self._mn[sl])
                        for b, sl in zip(self.barriers, self._slices) if b.affine() is None]
-        self._need_pose = any(b.nominal_needs_pose for b, *_ in self._views)
+        self._direct = all(b.direct_nominal for b, *_ in self._views)
         self._slot = self.model.slots(self.frames)
 
     def _torque_system(self, settings: QPSettings, screen_rows: int, screen_capacity: int) -> None:
@@ -192,16 +192,12 @@ class CBFQPFilter:
             self._h[sl], self._b[sl] = y[:k], y[k:2 * k]
 
     def _full_terms(self, q: np.ndarray, dq: np.ndarray, K: np.ndarray, Minv: np.ndarray,
-                    bias: np.ndarray, t: Terms | None = None) -> Terms:
+                    bias: np.ndarray) -> Terms:
         """The step's full terms (poses, M) from the same Pinocchio pass, and every
-        non-affine barrier's rows into the buffers. `t`: full terms the pass test already
-        built, whose barriers' `nominal` has filled their rows."""
-        filled = t is not None
-        if t is None:
-            t = self.model.terms(q, dq, self.frames, K, Minv, bias)
+        non-affine barrier's rows into the buffers."""
+        t = self.model.terms(q, dq, self.frames, K, Minv, bias)
         for bar, A, b, h, _ in self._views:
-            if not (filled and bar.nominal_fills_rows):
-                bar.fill(t, A, b, h)
+            bar.fill(t, A, b, h)
         return t
 
     def _fill(self, q: np.ndarray, dq: np.ndarray) -> Terms:
@@ -280,7 +276,7 @@ class CBFQPFilter:
             else:
                 y, full = self._affine(q, dq, np.zeros(self.n)), None
             self._store_affine(y)
-            terms = self._last_terms = self._full_terms(q, dq, K, Minv, bias, full)
+            terms = self._last_terms = full if full is not None else self._full_terms(q, dq, K, Minv, bias)
             return self._decide(terms, u_ref, in_box, t0)
         except Exception as e:  # fail safe: any error inside the filter brakes
             return self._brake(terms, dq, t0, f"{type(e).__name__}: {e}", "error")
@@ -302,32 +298,42 @@ class CBFQPFilter:
         and positive elsewhere). delta = 1e-9 (1 + |b| + |M^-1| (|u_ref| + |bias|)) (max
         norms) dominates the rounding of both evaluations by orders of magnitude, so a pass
         here is a pass of the torque-row check as well; anything closer goes to that check.
-        The margins come straight from each barrier (`Barrier.nominal`): the affine joint rows
-        in one product, the speed rows from s^T [J | s | a0]. A NaN anywhere fails the test.
-        Returns (passed, min h, the affine rows' [h; b; margin], the full terms when the
-        barriers needed poses (None otherwise))."""
+        When every non-affine barrier has a `direct_nominal` margin (joint limits and speed caps,
+        the robosuite lab set) the margins come without building any row: the affine joint
+        rows in one product, the speed rows from s^T [J | s | a0]; otherwise the rows are
+        built (as the QP needs them anyway if the test fails) and margins = A ddq_ref - b in
+        one product. A NaN anywhere fails the test. Returns (passed, min h, the affine rows'
+        [h; b; margin], the full terms with every row filled, or None when no row was built)."""
         ddq = Minv @ (u_ref - bias)
         y = self._affine(q, dq, ddq)
+        if not self._direct:  # the rows themselves (kept for the QP if the test fails)
+            self._store_affine(y)
+            full = self._full_terms(q, dq, K, Minv, bias)
+            mn, b = self._A @ ddq, self._b
+            mn -= b
+            delta = self._delta(max(b.max(), -b.min()), Minv, bias)
+            return bool(mn.min() >= delta), float(self._h.min()), y, full
         mins: list[float] = []
         hmins: list[float] = []
-        bmax, full = 0.0, None
+        bmax = 0.0
         if y is not None:
             k = y.shape[0] // 3
             mins.append(float(y[2 * k:].min()))
             hmins.append(float(y[:k].min()))
             bmax = float(np.abs(y).max())  # >= max |b| of these rows
         if self._views:
-            if self._need_pose:
-                t = full = self.model.terms(q, dq, self.frames, K, Minv, bias)
-            else:
-                t = Terms(q, dq, self._slot, None, K, None, Minv, bias)
-            for bar, A, b, h, mn in self._views:
-                bmax = max(bmax, bar.nominal(t, ddq, A, b, h, mn))
+            t = Terms(q, dq, self._slot, None, K, None, Minv, bias)
+            for bar, _, _, h, mn in self._views:
+                bmax = max(bmax, bar.nominal(t, ddq, h, mn))
                 mins.append(float(mn.min()))
                 hmins.append(float(h.min()))
-        # |M^-1|max = max entry = max diagonal entry (SPD); |u_ref| <= tau_max (u_ref is in the box)
-        delta = 1e-9 * (1.0 + bmax + float(Minv.max()) * (self._umax + float(np.abs(bias).max())))
-        return all(x >= delta for x in mins), min(hmins), y, full
+        delta = self._delta(bmax, Minv, bias)
+        return all(x >= delta for x in mins), min(hmins), y, None
+
+    def _delta(self, bmax: float, Minv: np.ndarray, bias: np.ndarray) -> float:
+        """The pass test's rounding margin 1e-9 (1 + |b| + |M^-1| (tau_max + |bias|)) (max norms;
+        |M^-1|max is M^-1's largest entry, on its diagonal as M^-1 is SPD)."""
+        return 1e-9 * (1.0 + float(bmax) + float(Minv.max()) * (self._umax + float(np.abs(bias).max())))
 
     def passes_nominal(self, q: np.ndarray, dq: np.ndarray, u_ref: np.ndarray) -> bool:
         """The certified nominal test alone at (q, dq, u_ref) (u_ref taken as is)."""

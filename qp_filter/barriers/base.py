@@ -24,8 +24,7 @@ class Barrier(ABC):
     name: str = "barrier"
     size: int = 0
     frames: tuple[str, ...] = ()
-    nominal_needs_pose: bool = True  # `nominal` reads frame poses (t.P), not only [J | V | A0]
-    nominal_fills_rows: bool = True  # `nominal` leaves the barrier's rows A, b, h filled
+    direct_nominal: bool = False  # `nominal` gives the pass test's margins from motion-only terms
 
     @abstractmethod
     def fill(self, t: Terms, A: np.ndarray, b: np.ndarray, h: np.ndarray) -> None:
@@ -38,16 +37,12 @@ class Barrier(ABC):
     def row_names(self) -> list[str]:
         return [f"{self.name}[{i}]" for i in range(self.size)]
 
-    def nominal(self, t: Terms, ddq: np.ndarray, A: np.ndarray, b: np.ndarray, h: np.ndarray,
-                m: np.ndarray) -> float:
-        """Row margins m = A ddq - b at the acceleration ddq, and values h, for the filter's
-        pass test; returns max |b| (the rounding scale). The default fills the rows A, b, h
-        (as `fill`, so the filter need not fill them again: `nominal_fills_rows`); a barrier
-        may compute the margins more directly and leave A and b alone."""
-        self.fill(t, A, b, h)
-        np.matmul(A, ddq, out=m)
-        m -= b
-        return float(np.abs(b).max()) if self.size else 0.0
+    def nominal(self, t: Terms, ddq: np.ndarray, h: np.ndarray, m: np.ndarray) -> float:
+        """For barriers with `direct_nominal`: the row margins m = A ddq - b at the
+        acceleration ddq and the values h, computed from the motion-only terms t (frame
+        [J | V | A0], no poses) without building the rows; returns max |b| (the rounding
+        scale of the filter's pass test). Other barriers' margins come from their rows."""
+        raise NotImplementedError(f"{type(self).__name__} has no direct nominal margin")
 
     def affine(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
         """For barriers whose rows A are constant and whose h and b are affine in x = [q; dq]:

@@ -20,8 +20,7 @@ from qp_filter.terms import StateView, Terms
 
 
 class EESpeedLimit(Barrier):
-    nominal_needs_pose = False
-    nominal_fills_rows = False
+    direct_nominal = True
     def __init__(self, point: str, max_speed: float, k: float = 20.0, angular: bool = False,
                  backoff: float = 0.05) -> None:
         if max_speed <= 0 or not 0.0 <= backoff < 1.0:
@@ -47,8 +46,7 @@ class EESpeedLimit(Barrier):
         np.multiply(r[:nv], -2.0, out=A[0])
         b[0] = 2.0 * sa - self.k * (self.s_eff2 - ss)
 
-    def nominal(self, t: Terms, ddq: np.ndarray, A: np.ndarray, b: np.ndarray, h: np.ndarray,
-                m: np.ndarray) -> float:
+    def nominal(self, t: Terms, ddq: np.ndarray, h: np.ndarray, m: np.ndarray) -> float:
         """The row's margin at ddq, -2 s^T (J ddq + a0) + k h_eff, from one product s^T [J | s | a0]."""
         K = t.K[t.slot[self.point], self._sl]
         nv = ddq.shape[0]
