@@ -15,8 +15,9 @@ The answer is the same optimum OSQP's polish step computes, without the ADMM ite
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg.lapack import dposv  # Cholesky solve, far less call overhead than np.linalg
-
+from scipy.linalg.lapack import (
+    dposv,  # Cholesky solve, far less call overhead than np.linalg
+)
 
 _EMPTY = np.zeros(0)
 _EMPTY.setflags(write=False)

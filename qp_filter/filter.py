@@ -21,8 +21,8 @@ from __future__ import annotations
 import math
 import numbers
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 import numpy as np
 
@@ -66,7 +66,7 @@ class _AffineRows:
     c: np.ndarray
 
     @classmethod
-    def build(cls, barriers: Sequence[Barrier], slices: Sequence[slice], n: int) -> "_AffineRows | None":
+    def build(cls, barriers: Sequence[Barrier], slices: Sequence[slice], n: int) -> _AffineRows | None:
         parts = [(sl, a) for b, sl in zip(barriers, slices) if (a := b.affine()) is not None]
         if not parts:
             return None

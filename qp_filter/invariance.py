@@ -173,8 +173,7 @@ class InvarianceEval:
             t = sim.probe(probe_pts, moving)
             for b in filt.barriers:
                 v = float(b.values(t).min())
-                if v < mins[b.name]:
-                    mins[b.name] = v
+                mins[b.name] = min(mins[b.name], v)
         res.violated = min(mins.values()) < -self.tol
         return res
 

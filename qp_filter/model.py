@@ -215,7 +215,7 @@ class PandaModel(RobotModel):
     EE_OFFSET = (0.0, 0.0, 0.1)  # grasp point between the fingertips, 0.1 m out of the flange
 
     @classmethod
-    def load(cls, xml: str | Path | None = None, damping: bool = True) -> "PandaModel":
+    def load(cls, xml: str | Path | None = None, damping: bool = True) -> PandaModel:
         """Load robot.xml. `damping` takes the MJCF joint damping (0.1 / 0.01 N m s/rad)."""
         import pinocchio as pin  # lazy: heavy dependency (~0.5 s to import)
 
@@ -233,7 +233,7 @@ class PandaModel(RobotModel):
 
     @classmethod
     def for_mujoco(cls, mj_model: mujoco.MjModel, prefix: str = "", xml: str | Path | None = None,
-                   mj_data: mujoco.MjData | None = None) -> "PandaModel":
+                   mj_data: mujoco.MjData | None = None) -> PandaModel:
         """The Panda as a given MuJoCo model simulates it (e.g. a robosuite env's).
 
         Copies armature and damping of the arm joints and lumps every body below the hand

@@ -12,13 +12,20 @@ Joint position / velocity barriers come from the model's limits and are always p
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Sequence
 
 from ir.predicate import ast as A
 from ir.predicate.parser import parse
-from qp_filter.barriers import (Barrier, ClearanceBarrier, EESpeedLimit, JointPositionLimits,
-                                JointVelocityLimits, KeepOutBox, WorkspaceBox)
+from qp_filter.barriers import (
+    Barrier,
+    ClearanceBarrier,
+    EESpeedLimit,
+    JointPositionLimits,
+    JointVelocityLimits,
+    KeepOutBox,
+    WorkspaceBox,
+)
 from qp_filter.geometry import Box, Sphere
 from qp_filter.model import RobotModel
 
@@ -121,10 +128,11 @@ def _typed_predicate(spec: object) -> tuple[str, A.Expr | None]:
     predicate for other types and for predicates that do not parse."""
     raw = getattr(spec, "constraint_type", "")
     ctype = str(getattr(raw, "value", raw))
-    if ctype not in (*_SPEED_TYPES, "workspace_zone"):
+    text = getattr(spec, "predicate", None)
+    if ctype not in (*_SPEED_TYPES, "workspace_zone") or text is None:
         return ctype, None
     try:
-        return ctype, parse(str(getattr(spec, "predicate")))
+        return ctype, parse(str(text))
     except Exception:  # not ours to reject: the semantic monitors enforce it
         return ctype, None
 

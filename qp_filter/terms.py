@@ -16,9 +16,9 @@ built on first access.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
-from typing import Iterator, Protocol
+from typing import Protocol
 
 import numpy as np
 
@@ -39,7 +39,7 @@ class FrameTerms:
 class _StackedFrames(Mapping[str, FrameTerms]):
     """name -> FrameTerms views into the stacked arrays, made when first asked for."""
 
-    def __init__(self, t: "Terms") -> None:
+    def __init__(self, t: Terms) -> None:
         self._t = t
         self._made: dict[str, FrameTerms] = {}
 
@@ -91,7 +91,7 @@ class Terms:
     named frame; M given by its upper triangle (mirrored when `M` is first read). Motion-only
     terms (the filter's pass test) have no poses (H None: P is empty) and no M."""
 
-    __slots__ = ("q", "dq", "_frames", "_M", "_M_upper", "Minv", "bias", "P", "_H", "K", "slot")
+    __slots__ = ("K", "Minv", "P", "_H", "_M", "_M_upper", "_frames", "bias", "dq", "q", "slot")
 
     def __init__(self, q: np.ndarray, dq: np.ndarray, slot: dict[str, int], H: np.ndarray | None, K: np.ndarray,
                  M_upper: np.ndarray | None, Minv: np.ndarray, bias: np.ndarray) -> None:

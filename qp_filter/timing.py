@@ -25,19 +25,25 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Sequence
 from dataclasses import replace
-from typing import Any, Protocol, Sequence
+from typing import Any, Protocol
 
 import numpy as np
 
-from ir.timing import load_average, machine as ir_machine, sample_stats
-from qp_filter.baselines import ClampFilter, NaiveQPFilter, daqp_reference, osqp_baseline
+from ir.timing import load_average, sample_stats
+from ir.timing import machine as ir_machine
+from qp_filter.baselines import (
+    ClampFilter,
+    NaiveQPFilter,
+    daqp_reference,
+    osqp_baseline,
+)
 from qp_filter.filter import CBFQPFilter
 from qp_filter.invariance import MODES, InvarianceEval, sample_attack
 from qp_filter.model import PandaModel
 from qp_filter.result import BRAKE, FilterResult
 from qp_filter.scene import Scene, random_obstacles
-
 
 State = tuple[np.ndarray, np.ndarray, np.ndarray]
 """(q, dq, u_ref) of one replayed step."""

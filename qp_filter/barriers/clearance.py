@@ -9,7 +9,7 @@ implies the exact high-order CBF condition (conservative). One row per (sphere, 
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
