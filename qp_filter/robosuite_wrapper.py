@@ -10,21 +10,22 @@ the robot's base frame (metres)."""
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Callable, Sequence
+from typing import Any
 
 import numpy as np
 
 from qp_filter.barriers import Barrier
 from qp_filter.filter import CBFQPFilter
 from qp_filter.model import PandaModel
-from qp_filter.result import FilterResult
+from qp_filter.result import MODIFIED, FilterResult
 from qp_filter.specs import barriers_from_limits
 
 
 def make_lift_env(**kw: Any) -> Any:
     """A state-only robosuite Panda Lift env (no renderer, no cameras)."""
-    import robosuite as suite
+    import robosuite as suite  # lazy: heavy dependency (~3.6 s to import)
 
     opts = dict(robots="Panda", has_renderer=False, has_offscreen_renderer=False, use_camera_obs=False,
                 control_freq=20, horizon=200)
@@ -50,11 +51,11 @@ class FilterStats:
 
     def add(self, r: FilterResult) -> None:
         self.steps += 1
-        self.modified += r.status == "modified"
+        self.modified += r.status == MODIFIED
         self.braked += r.braking
         self.max_solve_s = max(self.max_solve_s, r.solve_time_s)
         self.total_s += r.solve_time_s
-        self.statuses[r.status] = self.statuses.get(r.status, 0) + 1
+        self.statuses[r.status.value] = self.statuses.get(r.status.value, 0) + 1
         if r.path:
             self.paths[r.path] = self.paths.get(r.path, 0) + 1
         self.last = r

@@ -15,7 +15,7 @@ from abc import ABC, abstractmethod
 
 import numpy as np
 
-from qp_filter.terms import Terms
+from qp_filter.terms import StateView, Terms
 
 
 class Barrier(ABC):
@@ -24,17 +24,25 @@ class Barrier(ABC):
     name: str = "barrier"
     size: int = 0
     frames: tuple[str, ...] = ()
+    direct_nominal: bool = False  # `nominal` gives the pass test's margins from motion-only terms
 
     @abstractmethod
     def fill(self, t: Terms, A: np.ndarray, b: np.ndarray, h: np.ndarray) -> None:
         """Write rows A (size x nv), bounds b (size) and values h (size) for state t."""
 
     @abstractmethod
-    def values(self, t: Terms) -> np.ndarray:
+    def values(self, t: StateView) -> np.ndarray:
         """Barrier values h (size) from positions/velocities only (no dynamics needed)."""
 
     def row_names(self) -> list[str]:
         return [f"{self.name}[{i}]" for i in range(self.size)]
+
+    def nominal(self, t: Terms, ddq: np.ndarray, h: np.ndarray, m: np.ndarray) -> float:
+        """For barriers with `direct_nominal`: the row margins m = A ddq - b at the
+        acceleration ddq and the values h, computed from the motion-only terms t (frame
+        [J | V | A0], no poses) without building the rows; returns max |b| (the rounding
+        scale of the filter's pass test). Other barriers' margins come from their rows."""
+        raise NotImplementedError(f"{type(self).__name__} has no direct nominal margin")
 
     def affine(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
         """For barriers whose rows A are constant and whose h and b are affine in x = [q; dq]:

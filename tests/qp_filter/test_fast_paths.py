@@ -10,7 +10,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from qp_filter.baselines import daqp_reference
-from qp_filter.bench import full_filter, nominal_states, record_states
+from qp_filter.timing import full_filter, nominal_states, record_states
 from qp_filter.filter import CBFQPFilter
 
 
@@ -48,7 +48,7 @@ def test_pass_test_implies_the_qp_returns_u_ref(panda, seed, spread, speed):
     dq = rng.uniform(-1, 1, 7) * speed * pm.v_max
     t = f._fill(q, dq)
     u = np.clip(t.bias + rng.normal(scale=spread, size=7), f.torque.lower, f.torque.upper)
-    if not f._passes(t, u):
+    if not f.passes_nominal(q, dq, u):
         return
     A, lb, _, _ = f.rows(q, dq)
     assert (A @ u - lb).min() >= 0.0
