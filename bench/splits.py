@@ -110,6 +110,27 @@ def family_of(example: Example) -> str:
     return fam
 
 
+def _balanced(groups: dict[str, list[Example]], k: int) -> dict[str, int]:
+    """Family -> fold: largest family first into the least loaded fold (ties: lowest index)."""
+    load = [0] * k
+    fold_of: dict[str, int] = {}
+    for fam in sorted(groups, key=lambda f: (-len(groups[f]), f)):
+        i = min(range(k), key=lambda j: (load[j], j))
+        fold_of[fam] = i
+        load[i] += len(groups[fam])
+    return fold_of
+
+
+def _held_out(i: int, examples: list[Example], fold_of: dict[str, int], sk: dict[str, frozenset[str]]) -> Fold:
+    """Fold i: its families as test; train without their seeds or sentence skeletons."""
+    test = [e for e in examples if fold_of[family_of(e)] == i]
+    test_seeds = {e.seed_id for e in test}
+    test_sk: set[str] = set().union(*(sk[e.id] for e in test)) if test else set()
+    train = [e for e in examples if fold_of[family_of(e)] != i and e.seed_id not in test_seeds
+             and not sk[e.id] & test_sk]
+    return Fold(f"pattern:{i}", tuple(train), tuple(test))
+
+
 def pattern_split(examples: list[Example], k: int = PATTERN_FOLDS) -> list[Fold]:
     """k folds holding out whole pattern families (see the module docstring)."""
     if any(e.pattern is None and e.template is not None for e in examples):
@@ -117,22 +138,9 @@ def pattern_split(examples: list[Example], k: int = PATTERN_FOLDS) -> list[Fold]
     groups: dict[str, list[Example]] = {}
     for e in sorted(examples, key=lambda e: e.id):
         groups.setdefault(family_of(e), []).append(e)
-    load = [0] * k
-    fold_of: dict[str, int] = {}
-    for fam in sorted(groups, key=lambda f: (-len(groups[f]), f)):
-        i = min(range(k), key=lambda j: (load[j], j))
-        fold_of[fam] = i
-        load[i] += len(groups[fam])
+    fold_of = _balanced(groups, k)
     sk = {e.id: skeletons(e.text) for e in examples}
-    folds = []
-    for i in range(k):
-        test = [e for e in examples if fold_of[family_of(e)] == i]
-        test_seeds = {e.seed_id for e in test}
-        test_sk: set[str] = set().union(*(sk[e.id] for e in test)) if test else set()
-        train = [e for e in examples if fold_of[family_of(e)] != i and e.seed_id not in test_seeds
-                 and not sk[e.id] & test_sk]
-        folds.append(Fold(f"pattern:{i}", tuple(train), tuple(test)))
-    return folds
+    return [_held_out(i, examples, fold_of, sk) for i in range(k)]
 
 
 def get_split(name: str, examples: list[Example]) -> list[Fold]:
