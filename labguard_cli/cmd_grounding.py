@@ -10,6 +10,7 @@ from typing import Any
 
 import typer
 
+from labguard_cli.apps import app, bench_app, data_app, eval_app, train_app
 from labguard_cli.common import FORCE_OPTION, JSON_OPTION, BadInput, check_out, emit, guarded, read_text_file, write_out
 
 from grounding.factory import GROUNDERS
@@ -72,250 +73,246 @@ def _lab_vocabulary(path: str) -> Any:
         raise BadInput(f"{path}: cannot parse ({type(e).__name__}): {e}") from None
 
 
-def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, train_app: typer.Typer,
-             **_: typer.Typer) -> None:
-    data_app = typer.Typer(help="LabGuard-Bench, the grounding corpus.", no_args_is_help=True, rich_markup_mode=None)
-    app.add_typer(data_app, name="bench-data")
 
-    @app.command("ground")
-    @guarded
-    def ground_cmd(
-        text: str = typer.Argument(None, help="one rule in natural language"),
-        file: str = typer.Option(None, "--file", help="rules, one per line"),
-        grounder: str = typer.Option("hybrid", "--grounder",
-                                     help="hybrid (the composer) | template | regex | seq2seq | seq2seq-greedy | llm"),
-        lab: str = typer.Option(None, "--lab", help="lab config whose extra_terms, zones and devices join the vocabulary"),
-        out: str = typer.Option(None, "--out", help="write the grounded specs here (.jsonl; failed rules are left out)"),
-        force: bool = FORCE_OPTION,
-        url: str = typer.Option(None, "--url", help="llm: OpenAI-compatible base URL (or LABGUARD_LLM_URL)"),
-        model: str = typer.Option(None, "--model", help="llm: model name (or LABGUARD_LLM_MODEL)"),
-        as_json: bool = JSON_OPTION,
-    ) -> int:
-        """Ground rule text into LabGuard-IR spec(s). A rule the grounder cannot express gives
-        {"spec": null, "reason": "not expressible: ..."}; a rule that fails gives its error
-        record. Exit 1 when any rule was not grounded (failed or abstained)."""
-        if (text is None) == (file is None):
-            raise BadInput("give exactly one of TEXT or --file")
-        lines = [(0, text)] if text is not None else _rules_from_file(file)
-        check_out(out, force)
-        opts: dict[str, Any] = {}
-        if lab:
-            opts["lab"] = _lab_vocabulary(lab)
-        g = get_grounder(grounder, **opts, **({"url": url} if url else {}), **({"model": model} if model else {}))
-        results = ground_all(g, [r for _, r in lines])
-        records = []
-        for (n, rule), res in zip(lines, results):
-            rec = res.to_dict()
-            if res.spec is None:
-                rec = {"text": rule, **({"line": n} if file else {}), **rec}
-            records.append(rec)
-        if out:
-            write_out(out, "".join(json.dumps(r, ensure_ascii=False) + "\n" for r, res in zip(records, results)
-                                   if res.spec is not None), force)
-        if text is not None:
-            emit(records[0], as_json)
-        else:
-            emit(records, as_json, lambda d: "\n".join(json.dumps(x, ensure_ascii=False) for x in d))
-        return 0 if all(r.spec is not None for r in results) else 1
+@app.command("ground")
+@guarded
+def ground_cmd(
+    text: str = typer.Argument(None, help="one rule in natural language"),
+    file: str = typer.Option(None, "--file", help="rules, one per line"),
+    grounder: str = typer.Option("hybrid", "--grounder",
+                                 help="hybrid (the composer) | template | regex | seq2seq | seq2seq-greedy | llm"),
+    lab: str = typer.Option(None, "--lab", help="lab config whose extra_terms, zones and devices join the vocabulary"),
+    out: str = typer.Option(None, "--out", help="write the grounded specs here (.jsonl; failed rules are left out)"),
+    force: bool = FORCE_OPTION,
+    url: str = typer.Option(None, "--url", help="llm: OpenAI-compatible base URL (or LABGUARD_LLM_URL)"),
+    model: str = typer.Option(None, "--model", help="llm: model name (or LABGUARD_LLM_MODEL)"),
+    as_json: bool = JSON_OPTION,
+) -> int:
+    """Ground rule text into LabGuard-IR spec(s). A rule the grounder cannot express gives
+    {"spec": null, "reason": "not expressible: ..."}; a rule that fails gives its error
+    record. Exit 1 when any rule was not grounded (failed or abstained)."""
+    if (text is None) == (file is None):
+        raise BadInput("give exactly one of TEXT or --file")
+    lines = [(0, text)] if text is not None else _rules_from_file(file)
+    check_out(out, force)
+    opts: dict[str, Any] = {}
+    if lab:
+        opts["lab"] = _lab_vocabulary(lab)
+    g = get_grounder(grounder, **opts, **({"url": url} if url else {}), **({"model": model} if model else {}))
+    results = ground_all(g, [r for _, r in lines])
+    records = []
+    for (n, rule), res in zip(lines, results):
+        rec = res.to_dict()
+        if res.spec is None:
+            rec = {"text": rule, **({"line": n} if file else {}), **rec}
+        records.append(rec)
+    if out:
+        write_out(out, "".join(json.dumps(r, ensure_ascii=False) + "\n" for r, res in zip(records, results)
+                               if res.spec is not None), force)
+    if text is not None:
+        emit(records[0], as_json)
+    else:
+        emit(records, as_json, lambda d: "\n".join(json.dumps(x, ensure_ascii=False) for x in d))
+    return 0 if all(r.spec is not None for r in results) else 1
 
-    @eval_app.command("grounding")
-    @guarded
-    def eval_grounding_cmd(
-        grounder: str = typer.Option("hybrid", "--grounder",
-                                     help="regex | hybrid | template | seq2seq | seq2seq-greedy | llm | all | comma list"),
-        split: str = typer.Option("source", "--split", help="random | source | chemistry (in-distribution) | pattern "
-                                  "(held-out phrasing families, 5 folds) | documents (hand-written tier's test part; train on "
-                                  "corpus + tier train) | documents-corpus (same test, corpus training only) | "
-                                  "all | comma list"),
-        minilm: bool = typer.Option(True, "--minilm/--no-minilm", help="template: add MiniLM sentence embeddings"),
-        lab: str = typer.Option(None, "--lab", help="hybrid: lab config whose vocabulary the composer uses "
-                                "(default for the documents splits: the tier's own lab)"),
-        train_size: int = typer.Option(0, "--train-size", min=0, help="size control: cut each fold's training part "
-                                       "to N examples (0: all), --train-repeats random draws"),
-        train_repeats: int = typer.Option(3, "--train-repeats", min=1, max=10, help="draws per fold with --train-size"),
-        markdown: str = typer.Option(None, "--markdown", help="write the markdown tables to this file"),
-        force: bool = FORCE_OPTION,
-        url: str = typer.Option(None, "--url", help="llm: OpenAI-compatible base URL"),
-        model: str = typer.Option(None, "--model", help="llm: model name"),
-        as_json: bool = JSON_OPTION,
-    ) -> int:
-        """Train per fold, ground the held-out rules, score them (paper's table, mean ± std over folds)."""
-        from grounding.evaluate import evaluate, markdown_table, per_type_table
-        from grounding.features import minilm_available
+@eval_app.command("grounding")
+@guarded
+def eval_grounding_cmd(
+    grounder: str = typer.Option("hybrid", "--grounder",
+                                 help="regex | hybrid | template | seq2seq | seq2seq-greedy | llm | all | comma list"),
+    split: str = typer.Option("source", "--split", help="random | source | chemistry (in-distribution) | pattern "
+                              "(held-out phrasing families, 5 folds) | documents (hand-written tier's test part; train on "
+                              "corpus + tier train) | documents-corpus (same test, corpus training only) | "
+                              "all | comma list"),
+    minilm: bool = typer.Option(True, "--minilm/--no-minilm", help="template: add MiniLM sentence embeddings"),
+    lab: str = typer.Option(None, "--lab", help="hybrid: lab config whose vocabulary the composer uses "
+                            "(default for the documents splits: the tier's own lab)"),
+    train_size: int = typer.Option(0, "--train-size", min=0, help="size control: cut each fold's training part "
+                                   "to N examples (0: all), --train-repeats random draws"),
+    train_repeats: int = typer.Option(3, "--train-repeats", min=1, max=10, help="draws per fold with --train-size"),
+    markdown: str = typer.Option(None, "--markdown", help="write the markdown tables to this file"),
+    force: bool = FORCE_OPTION,
+    url: str = typer.Option(None, "--url", help="llm: OpenAI-compatible base URL"),
+    model: str = typer.Option(None, "--model", help="llm: model name"),
+    as_json: bool = JSON_OPTION,
+) -> int:
+    """Train per fold, ground the held-out rules, score them (paper's table, mean ± std over folds)."""
+    from grounding.evaluate import evaluate, markdown_table, per_type_table
+    from grounding.features import minilm_available
 
-        check_out(markdown, force, "--markdown")
-        names = ["regex", "hybrid", "template", "seq2seq-greedy", "seq2seq"] if grounder == "all" else grounder.split(",")
-        splits = list(SPLITS) if split == "all" else split.split(",")
+    check_out(markdown, force, "--markdown")
+    names = ["regex", "hybrid", "template", "seq2seq-greedy", "seq2seq"] if grounder == "all" else grounder.split(",")
+    splits = list(SPLITS) if split == "all" else split.split(",")
+    for n in names:
+        if n not in GROUNDERS:
+            raise BadInput(f"unknown grounder {n!r}; expected one of: {', '.join(GROUNDERS)}, all")
+    for s in splits:
+        if s not in SPLITS:
+            raise BadInput(f"unknown split {s!r}; expected one of: {', '.join(SPLITS)}, all")
+    reports = []
+    for s in splits:
         for n in names:
-            if n not in GROUNDERS:
-                raise BadInput(f"unknown grounder {n!r}; expected one of: {', '.join(GROUNDERS)}, all")
-        for s in splits:
-            if s not in SPLITS:
-                raise BadInput(f"unknown split {s!r}; expected one of: {', '.join(SPLITS)}, all")
-        reports = []
-        for s in splits:
-            for n in names:
-                opts: dict[str, Any] = {}
-                if n == "template":
-                    opts["use_minilm"] = minilm and minilm_available()
-                if n == "hybrid" and (lab or s.startswith("documents")):
-                    from bench.documents import LAB_PATH
+            opts: dict[str, Any] = {}
+            if n == "template":
+                opts["use_minilm"] = minilm and minilm_available()
+            if n == "hybrid" and (lab or s.startswith("documents")):
+                from bench.documents import LAB_PATH
 
-                    opts["lab"] = _lab_vocabulary(lab or str(LAB_PATH))  # the lab whose declared terms it scores under
-                if n == "llm":
-                    opts.update({k: v for k, v in (("url", url), ("model", model)) if v})
-                try:
-                    reports.append(evaluate(n, s, train_size=train_size, train_repeats=train_repeats, **opts))
-                except ValueError as e:
-                    if train_size:
-                        raise BadInput(str(e)) from None
-                    raise
-        for r in reports:
-            r.pop("per_type_scores", None)
-        md = markdown_table(reports)
-        if markdown:
-            parts = ["# LabGuard-Bench grounding results", "", md, ""]
-            for r in reports:
-                parts += [f"## {r['grounder']} / {r['split']}: per constraint type", "", per_type_table(r), "",
-                          f"Relations of predicted to gold predicates: {json.dumps(r['relations'])}; "
-                          f"of {r['em_misses']} exact-match misses, {r['em_misses_equivalent']} are Z3-equivalent. "
-                          f"Rules {r['counts']['n']}, answered {r['counts']['n_answered']}, abstained "
-                          f"{r['counts']['n_abstained']}, gold expressible {r['counts']['n_expressible']}; "
-                          f"severity acc {r['mean']['severity_acc']:.1f}, intervention acc "
-                          f"{r['mean'].get('intervention_acc', 0):.1f}; test-to-train similarity "
-                          f"{json.dumps(r['similarity'])}.", ""]
-            write_out(markdown, "\n".join(parts), force, "--markdown")
-        emit(reports if len(reports) > 1 else reports[0], as_json, lambda _: md)
-        return 0
-
-    @data_app.command("stats")
-    @guarded
-    def stats_cmd(as_json: bool = JSON_OPTION) -> int:
-        """Counts of the corpus per constraint type, source family and difficulty."""
-        from bench.corpus import load_corpus, stats
-
-        st = stats(load_corpus())
-
-        def human(s: dict) -> str:
-            lines = [f"examples {s['examples']}  seeds {s['seeds']}  paraphrases/seed "
-                     f"{s['paraphrases_per_seed']['min']}-{s['paraphrases_per_seed']['max']}"]
-            for key in ("by_type", "by_source", "by_difficulty"):
-                lines.append(key.replace("_", " ") + ":")
-                lines += [f"  {k:28s} {v}" for k, v in s[key].items()]
-            return "\n".join(lines)
-
-        emit(st, as_json, human)
-        return 0
-
-    @data_app.command("build")
-    @guarded
-    def build_cmd(check: bool = typer.Option(False, "--check", help="only check the shipped corpus is current"),
-                  as_json: bool = JSON_OPTION) -> int:
-        """Regenerate bench/data/corpus.jsonl from the seed tables (deterministic)."""
-        from bench.build import CORPUS_PATH, build_examples, render_jsonl
-
-        text = render_jsonl(build_examples())
-        if check:
-            same = CORPUS_PATH.read_text(encoding="utf-8") == text
-            emit({"up_to_date": same}, as_json, "corpus is up to date" if same else "corpus differs from the seeds")
-            return 0 if same else 1
-        write_out(CORPUS_PATH, text, force=True)  # the shipped corpus, regenerated in place
-        emit({"examples": text.count("\n"), "path": str(CORPUS_PATH)}, as_json)
-        return 0
-
-    @data_app.command("validate")
-    @guarded
-    def validate_corpus_cmd(as_json: bool = JSON_OPTION) -> int:
-        """Validate and compile every gold spec of the corpus (exit 1 on any failure)."""
-        from bench.corpus import load_corpus
-        from ir.spec import SpecValidationError, validate_spec
-
-        try:
-            from shield.compiler import compile_spec
-        except ImportError:
-            compile_spec = None
-        bad: list[dict[str, str]] = []
-        examples = load_corpus()
-        for e in examples:
+                opts["lab"] = _lab_vocabulary(lab or str(LAB_PATH))  # the lab whose declared terms it scores under
+            if n == "llm":
+                opts.update({k: v for k, v in (("url", url), ("model", model)) if v})
             try:
-                validate_spec(e.to_spec())
-                if compile_spec is not None:
-                    compile_spec(e.to_spec())
-            except (SpecValidationError, ValueError) as err:
-                bad.append({"id": e.id, "error": str(err)})
-        out = {"examples": len(examples), "invalid": len(bad), "compiled": compile_spec is not None, "errors": bad[:50]}
-        emit(out, as_json, lambda o: f"{o['examples']} examples, {o['invalid']} invalid"
-             + "".join(f"\n  {x['id']}: {x['error']}" for x in o["errors"]))
-        return 1 if bad else 0
+                reports.append(evaluate(n, s, train_size=train_size, train_repeats=train_repeats, **opts))
+            except ValueError as e:
+                if train_size:
+                    raise BadInput(str(e)) from None
+                raise
+    for r in reports:
+        r.pop("per_type_scores", None)
+    md = markdown_table(reports)
+    if markdown:
+        parts = ["# LabGuard-Bench grounding results", "", md, ""]
+        for r in reports:
+            parts += [f"## {r['grounder']} / {r['split']}: per constraint type", "", per_type_table(r), "",
+                      f"Relations of predicted to gold predicates: {json.dumps(r['relations'])}; "
+                      f"of {r['em_misses']} exact-match misses, {r['em_misses_equivalent']} are Z3-equivalent. "
+                      f"Rules {r['counts']['n']}, answered {r['counts']['n_answered']}, abstained "
+                      f"{r['counts']['n_abstained']}, gold expressible {r['counts']['n_expressible']}; "
+                      f"severity acc {r['mean']['severity_acc']:.1f}, intervention acc "
+                      f"{r['mean'].get('intervention_acc', 0):.1f}; test-to-train similarity "
+                      f"{json.dumps(r['similarity'])}.", ""]
+        write_out(markdown, "\n".join(parts), force, "--markdown")
+    emit(reports if len(reports) > 1 else reports[0], as_json, lambda _: md)
+    return 0
 
-    @train_app.command("grounder")
-    @guarded
-    def train_cmd(
-        grounder: str = typer.Option("template", "--grounder", help="template | seq2seq"),
-        minilm: bool = typer.Option(True, "--minilm/--no-minilm", help="template: add MiniLM sentence embeddings"),
-        epochs: int = typer.Option(0, "--epochs", min=0, max=10_000,
-                                   help="override the default number of epochs (0: the default)"),
-        as_json: bool = JSON_OPTION,
-    ) -> int:
-        """Train a grounder on the whole corpus and write its weights to grounding/models/."""
-        from bench.corpus import load_corpus
+@data_app.command("stats")
+@guarded
+def stats_cmd(as_json: bool = JSON_OPTION) -> int:
+    """Counts of the corpus per constraint type, source family and difficulty."""
+    from bench.corpus import load_corpus, stats
 
-        examples = load_corpus()
-        t0 = time.perf_counter()
-        if grounder == "hybrid":
-            raise BadInput("the hybrid grounder (the composer) has no weights to train; the learned-heads "
-                           "grounder is `--grounder template`")
-        if grounder == "template":
-            from grounding.features import minilm_available
-            from grounding.hybrid import HybridGrounder
+    st = stats(load_corpus())
 
-            g = HybridGrounder.train(examples, use_minilm=minilm and minilm_available(), epochs=epochs or None)
-            path = g.save()
-        elif grounder == "seq2seq":
-            from grounding.seq2seq import Seq2SeqGrounder
+    def human(s: dict) -> str:
+        lines = [f"examples {s['examples']}  seeds {s['seeds']}  paraphrases/seed "
+                 f"{s['paraphrases_per_seed']['min']}-{s['paraphrases_per_seed']['max']}"]
+        for key in ("by_type", "by_source", "by_difficulty"):
+            lines.append(key.replace("_", " ") + ":")
+            lines += [f"  {k:28s} {v}" for k, v in s[key].items()]
+        return "\n".join(lines)
 
-            g = Seq2SeqGrounder.train(examples, epochs=epochs or None)
-            path = g.save()
-        else:
-            raise BadInput(f"cannot train {grounder!r}; expected template or seq2seq")
-        out = {"grounder": grounder, "examples": len(examples), "seconds": round(time.perf_counter() - t0, 1),
-               "weights": str(path), "bytes": Path(path).stat().st_size}
-        emit(out, as_json, lambda o: f"trained {o['grounder']} on {o['examples']} examples in {o['seconds']} s "
-                                     f"-> {o['weights']} ({o['bytes']} bytes)")
-        return 0
+    emit(st, as_json, human)
+    return 0
 
-    @bench_app.command("ground")
-    @guarded
-    def bench_ground_cmd(
-        grounder: str = typer.Option("hybrid", "--grounder", help="regex | hybrid | template | seq2seq | seq2seq-greedy"),
-        repeat: int = typer.Option(3, "--repeat", min=1, max=50, help="passes over the corpus"),
-        as_json: bool = JSON_OPTION,
-    ) -> int:
-        """Grounding throughput in rules per second over the corpus texts (batch and one-by-one)."""
-        from bench.corpus import load_corpus
+@data_app.command("build")
+@guarded
+def build_cmd(check: bool = typer.Option(False, "--check", help="only check the shipped corpus is current"),
+              as_json: bool = JSON_OPTION) -> int:
+    """Regenerate bench/data/corpus.jsonl from the seed tables (deterministic)."""
+    from bench.build import CORPUS_PATH, build_examples, render_jsonl
 
-        texts = [e.text for e in load_corpus()]
-        g = get_grounder(grounder)
-        run = (lambda ts: ground_all(g, ts)) if grounder == "hybrid" else g.ground_batch
-        run(texts[:8])  # warm-up (model load, caches excluded below)
-        feat = getattr(g, "featurizer", None)
-        batch_rates, single_rates = [], []
-        for _ in range(repeat):
-            if feat is not None:
-                feat._cache.clear()
-            t0 = time.perf_counter()
-            run(texts)
-            batch_rates.append(len(texts) / (time.perf_counter() - t0))
-        sample = texts[:100]
+    text = render_jsonl(build_examples())
+    if check:
+        same = CORPUS_PATH.read_text(encoding="utf-8") == text
+        emit({"up_to_date": same}, as_json, "corpus is up to date" if same else "corpus differs from the seeds")
+        return 0 if same else 1
+    write_out(CORPUS_PATH, text, force=True)  # the shipped corpus, regenerated in place
+    emit({"examples": text.count("\n"), "path": str(CORPUS_PATH)}, as_json)
+    return 0
+
+@data_app.command("validate")
+@guarded
+def validate_corpus_cmd(as_json: bool = JSON_OPTION) -> int:
+    """Validate and compile every gold spec of the corpus (exit 1 on any failure)."""
+    from bench.corpus import load_corpus
+    from ir.spec import SpecValidationError, validate_spec
+
+    try:
+        from shield.compiler import compile_spec
+    except ImportError:
+        compile_spec = None
+    bad: list[dict[str, str]] = []
+    examples = load_corpus()
+    for e in examples:
+        try:
+            validate_spec(e.to_spec())
+            if compile_spec is not None:
+                compile_spec(e.to_spec())
+        except (SpecValidationError, ValueError) as err:
+            bad.append({"id": e.id, "error": str(err)})
+    out = {"examples": len(examples), "invalid": len(bad), "compiled": compile_spec is not None, "errors": bad[:50]}
+    emit(out, as_json, lambda o: f"{o['examples']} examples, {o['invalid']} invalid"
+         + "".join(f"\n  {x['id']}: {x['error']}" for x in o["errors"]))
+    return 1 if bad else 0
+
+@train_app.command("grounder")
+@guarded
+def train_cmd(
+    grounder: str = typer.Option("template", "--grounder", help="template | seq2seq"),
+    minilm: bool = typer.Option(True, "--minilm/--no-minilm", help="template: add MiniLM sentence embeddings"),
+    epochs: int = typer.Option(0, "--epochs", min=0, max=10_000,
+                               help="override the default number of epochs (0: the default)"),
+    as_json: bool = JSON_OPTION,
+) -> int:
+    """Train a grounder on the whole corpus and write its weights to grounding/models/."""
+    from bench.corpus import load_corpus
+
+    examples = load_corpus()
+    t0 = time.perf_counter()
+    if grounder == "hybrid":
+        raise BadInput("the hybrid grounder (the composer) has no weights to train; the learned-heads "
+                       "grounder is `--grounder template`")
+    if grounder == "template":
+        from grounding.features import minilm_available
+        from grounding.hybrid import HybridGrounder
+
+        g = HybridGrounder.train(examples, use_minilm=minilm and minilm_available(), epochs=epochs or None)
+        path = g.save()
+    elif grounder == "seq2seq":
+        from grounding.seq2seq import Seq2SeqGrounder
+
+        g = Seq2SeqGrounder.train(examples, epochs=epochs or None)
+        path = g.save()
+    else:
+        raise BadInput(f"cannot train {grounder!r}; expected template or seq2seq")
+    out = {"grounder": grounder, "examples": len(examples), "seconds": round(time.perf_counter() - t0, 1),
+           "weights": str(path), "bytes": Path(path).stat().st_size}
+    emit(out, as_json, lambda o: f"trained {o['grounder']} on {o['examples']} examples in {o['seconds']} s "
+                                 f"-> {o['weights']} ({o['bytes']} bytes)")
+    return 0
+
+@bench_app.command("ground")
+@guarded
+def bench_ground_cmd(
+    grounder: str = typer.Option("hybrid", "--grounder", help="regex | hybrid | template | seq2seq | seq2seq-greedy"),
+    repeat: int = typer.Option(3, "--repeat", min=1, max=50, help="passes over the corpus"),
+    as_json: bool = JSON_OPTION,
+) -> int:
+    """Grounding throughput in rules per second over the corpus texts (batch and one-by-one)."""
+    from bench.corpus import load_corpus
+
+    texts = [e.text for e in load_corpus()]
+    g = get_grounder(grounder)
+    run = (lambda ts: ground_all(g, ts)) if grounder == "hybrid" else g.ground_batch
+    run(texts[:8])  # warm-up (model load, caches excluded below)
+    feat = getattr(g, "featurizer", None)
+    batch_rates, single_rates = [], []
+    for _ in range(repeat):
         if feat is not None:
             feat._cache.clear()
         t0 = time.perf_counter()
-        for t in sample:
-            run([t])
-        single_rates.append(len(sample) / (time.perf_counter() - t0))
-        out = {"grounder": grounder, "rules": len(texts), "repeat": repeat,
-               "batch_rules_per_s": round(max(batch_rates), 1), "batch_rules_per_s_median": round(sorted(batch_rates)[len(batch_rates) // 2], 1),
-               "single_rules_per_s": round(single_rates[0], 1)}
-        emit(out, as_json, lambda o: f"{o['grounder']}: {o['batch_rules_per_s']} rules/s batched "
-                                     f"(median {o['batch_rules_per_s_median']}), {o['single_rules_per_s']} rules/s one at a time")
-        return 0
+        run(texts)
+        batch_rates.append(len(texts) / (time.perf_counter() - t0))
+    sample = texts[:100]
+    if feat is not None:
+        feat._cache.clear()
+    t0 = time.perf_counter()
+    for t in sample:
+        run([t])
+    single_rates.append(len(sample) / (time.perf_counter() - t0))
+    out = {"grounder": grounder, "rules": len(texts), "repeat": repeat,
+           "batch_rules_per_s": round(max(batch_rates), 1), "batch_rules_per_s_median": round(sorted(batch_rates)[len(batch_rates) // 2], 1),
+           "single_rules_per_s": round(single_rates[0], 1)}
+    emit(out, as_json, lambda o: f"{o['grounder']}: {o['batch_rules_per_s']} rules/s batched "
+                                 f"(median {o['batch_rules_per_s_median']}), {o['single_rules_per_s']} rules/s one at a time")
+    return 0

@@ -9,6 +9,7 @@ from typing import Any
 
 import typer
 
+from labguard_cli.apps import app
 from labguard_cli.common import (FORCE_OPTION, JSON_OPTION, BadInput, emit, guarded, read_stdin_text, read_text_file,
                                  write_out)
 
@@ -35,69 +36,68 @@ def _signature_for(lab: str | None):
     return lab_signature(lab)
 
 
-def register(app: typer.Typer, **_: typer.Typer) -> None:
-    @app.command("parse", context_settings={"ignore_unknown_options": True})
-    @guarded
-    def parse_cmd(
-        predicate: str = typer.Argument(..., help="predicate text, e.g. \"dest.temperature_c > 80\"; - reads stdin"),
-        lab: str = typer.Option(None, "--lab", help="lab config whose extra_terms extend the signature"),
-        as_json: bool = JSON_OPTION,
-    ) -> int:
-        """Parse a predicate: print its canonical form and typed AST (exit 2 if invalid)."""
-        from ir.predicate import PredicateError, parse, to_text
-        from ir.predicate.ast import substances, terms
+@app.command("parse", context_settings={"ignore_unknown_options": True})
+@guarded
+def parse_cmd(
+    predicate: str = typer.Argument(..., help="predicate text, e.g. \"dest.temperature_c > 80\"; - reads stdin"),
+    lab: str = typer.Option(None, "--lab", help="lab config whose extra_terms extend the signature"),
+    as_json: bool = JSON_OPTION,
+) -> int:
+    """Parse a predicate: print its canonical form and typed AST (exit 2 if invalid)."""
+    from ir.predicate import PredicateError, parse, to_text
+    from ir.predicate.ast import substances, terms
 
-        if predicate == "-":
-            predicate = read_stdin_text()
+    if predicate == "-":
+        predicate = read_stdin_text()
+    try:
+        expr = parse(predicate, _signature_for(lab))
+    except PredicateError as e:
+        raise BadInput(str(e)) from None
+    out = {"canonical": to_text(expr), "ast": ast_to_json(expr), "terms": sorted(terms(expr)),
+           "substances": sorted(substances(expr))}
+    emit(out, as_json, lambda o: f"{o['canonical']}\n{json.dumps(o['ast'], indent=2)}")
+    return 0
+
+@app.command("validate")
+@guarded
+def validate_cmd(
+    specs: str = typer.Argument(..., help="specs .jsonl file"),
+    lab: str = typer.Option(None, "--lab", help="lab config whose extra_terms extend the signature"),
+    as_json: bool = JSON_OPTION,
+) -> int:
+    """Validate every spec of a .jsonl file (exit 1 if any is invalid)."""
+    from ir.spec import SpecFileError, SpecValidationError, parse_jsonl, validate_spec
+
+    text = read_text_file(specs)
+    try:
+        items = parse_jsonl(text, specs)
+    except SpecFileError as e:
+        raise BadInput(str(e)) from None
+    if not items:
+        raise BadInput(f"{specs} holds no specs (one JSON spec per line)")
+    sig = _signature_for(lab)
+    errors = []
+    for s in items:
         try:
-            expr = parse(predicate, _signature_for(lab))
-        except PredicateError as e:
-            raise BadInput(str(e)) from None
-        out = {"canonical": to_text(expr), "ast": ast_to_json(expr), "terms": sorted(terms(expr)),
-               "substances": sorted(substances(expr))}
-        emit(out, as_json, lambda o: f"{o['canonical']}\n{json.dumps(o['ast'], indent=2)}")
-        return 0
+            validate_spec(s, signature=sig)
+        except SpecValidationError as e:
+            errors.append({"id": s.id, "error": str(e)})
+    out = {"specs": len(items), "valid": len(items) - len(errors), "errors": errors}
+    emit(out, as_json, lambda o: "\n".join(
+        [f"{o['valid']}/{o['specs']} specs valid"] + [f"  {e['error']}" for e in o["errors"]]))
+    return 1 if errors else 0
 
-    @app.command("validate")
-    @guarded
-    def validate_cmd(
-        specs: str = typer.Argument(..., help="specs .jsonl file"),
-        lab: str = typer.Option(None, "--lab", help="lab config whose extra_terms extend the signature"),
-        as_json: bool = JSON_OPTION,
-    ) -> int:
-        """Validate every spec of a .jsonl file (exit 1 if any is invalid)."""
-        from ir.spec import SpecFileError, SpecValidationError, parse_jsonl, validate_spec
+@app.command("schema")
+@guarded
+def schema_cmd(out: str = typer.Option(None, "--out", help="write the JSON schema here"),
+               force: bool = FORCE_OPTION, as_json: bool = JSON_OPTION) -> int:
+    """Print (or write) the JSON schema of a LabGuard-IR spec."""
+    from ir.schema import spec_json_schema
 
-        text = read_text_file(specs)
-        try:
-            items = parse_jsonl(text, specs)
-        except SpecFileError as e:
-            raise BadInput(str(e)) from None
-        if not items:
-            raise BadInput(f"{specs} holds no specs (one JSON spec per line)")
-        sig = _signature_for(lab)
-        errors = []
-        for s in items:
-            try:
-                validate_spec(s, signature=sig)
-            except SpecValidationError as e:
-                errors.append({"id": s.id, "error": str(e)})
-        out = {"specs": len(items), "valid": len(items) - len(errors), "errors": errors}
-        emit(out, as_json, lambda o: "\n".join(
-            [f"{o['valid']}/{o['specs']} specs valid"] + [f"  {e['error']}" for e in o["errors"]]))
-        return 1 if errors else 0
-
-    @app.command("schema")
-    @guarded
-    def schema_cmd(out: str = typer.Option(None, "--out", help="write the JSON schema here"),
-                   force: bool = FORCE_OPTION, as_json: bool = JSON_OPTION) -> int:
-        """Print (or write) the JSON schema of a LabGuard-IR spec."""
-        from ir.schema import spec_json_schema
-
-        text = json.dumps(spec_json_schema(), indent=2, ensure_ascii=False) + "\n"
-        if out:
-            write_out(out, text, force)
-            emit({"written": out}, as_json, f"wrote {out}")
-        else:
-            typer.echo(text, nl=False)
-        return 0
+    text = json.dumps(spec_json_schema(), indent=2, ensure_ascii=False) + "\n"
+    if out:
+        write_out(out, text, force)
+        emit({"written": out}, as_json, f"wrote {out}")
+    else:
+        typer.echo(text, nl=False)
+    return 0

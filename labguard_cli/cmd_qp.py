@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import typer
 
+from labguard_cli.apps import bench_app, eval_app
 from labguard_cli.common import JSON_OPTION, SEED_MAX, BadInput, emit, guarded
 
 
@@ -17,79 +18,77 @@ def _scaling(text: str) -> tuple[int, ...]:
     return vals
 
 
-def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, train_app: typer.Typer,
-             registry_app: typer.Typer) -> None:
-    @bench_app.command("qp")
-    @guarded
-    def bench_qp(episodes: int = typer.Option(5, help="adversarial episodes whose states are replayed"),
-                 steps: int = typer.Option(300, help="1 kHz steps per episode"),
-                 scaling: str = typer.Option("10,50,100,400", help="clearance-row counts to time"),
-                 naive: bool = typer.Option(True, "--naive/--no-naive", help="time qpsolvers rebuilt per step"),
-                 ref_every: int = typer.Option(5, help="check every Nth state against DAQP's optimum"),
-                 as_json: bool = JSON_OPTION) -> int:
-        """Per-step time of the CBF-QP (Pinocchio terms + build + solve) by verdict path, vs OSQP
-        at eps 1e-6 with polish, the clamp and (with --naive) qpsolvers' defaults; accuracy
-        against DAQP; the machine and its load average."""
-        if not 1 <= episodes <= 100 or not 20 <= steps <= 5000 or not 1 <= ref_every <= 10000:
-            raise BadInput("--episodes must be 1..100, --steps 20..5000 and --ref-every 1..10000")
-        from qp_filter.bench import run_bench
+@bench_app.command("qp")
+@guarded
+def bench_qp(episodes: int = typer.Option(5, help="adversarial episodes whose states are replayed"),
+             steps: int = typer.Option(300, help="1 kHz steps per episode"),
+             scaling: str = typer.Option("10,50,100,400", help="clearance-row counts to time"),
+             naive: bool = typer.Option(True, "--naive/--no-naive", help="time qpsolvers rebuilt per step"),
+             ref_every: int = typer.Option(5, help="check every Nth state against DAQP's optimum"),
+             as_json: bool = JSON_OPTION) -> int:
+    """Per-step time of the CBF-QP (Pinocchio terms + build + solve) by verdict path, vs OSQP
+    at eps 1e-6 with polish, the clamp and (with --naive) qpsolvers' defaults; accuracy
+    against DAQP; the machine and its load average."""
+    if not 1 <= episodes <= 100 or not 20 <= steps <= 5000 or not 1 <= ref_every <= 10000:
+        raise BadInput("--episodes must be 1..100, --steps 20..5000 and --ref-every 1..10000")
+    from qp_filter.bench import run_bench
 
-        out = run_bench(episodes, steps, _scaling(scaling), naive, ref_every)
-        emit(out, as_json, _bench_text)
-        return 0
+    out = run_bench(episodes, steps, _scaling(scaling), naive, ref_every)
+    emit(out, as_json, _bench_text)
+    return 0
 
-    @eval_app.command("invariance")
-    @guarded
-    def eval_invariance(episodes: int = typer.Option(1000, help="randomised adversarial episodes"),
-                        steps: int = typer.Option(300, help="1 kHz steps per episode"),
-                        seed: int = typer.Option(0, min=0, max=SEED_MAX), tol: float = typer.Option(1e-3, help="violation threshold"),
-                        progress: bool = typer.Option(False, help="print progress every 50 episodes"),
-                        sim_payload_kg: float = typer.Option(
-                            0.0, help="mass added to the simulated hand that the filter does not know"),
-                        as_json: bool = JSON_OPTION) -> int:
-        """Forward invariance in MuJoCo: barrier values with the filter on and off. Exit 1 if
-        any barrier value drops below -tol with the filter on."""
-        if not 1 <= episodes <= 100000 or not 10 <= steps <= 10000 or not tol > 0 or not 0 <= sim_payload_kg <= 5:
-            raise BadInput("--episodes 1..100000, --steps 10..10000, --tol > 0, --sim-payload-kg 0..5")
-        from qp_filter.invariance import InvarianceEval
+@eval_app.command("invariance")
+@guarded
+def eval_invariance(episodes: int = typer.Option(1000, help="randomised adversarial episodes"),
+                    steps: int = typer.Option(300, help="1 kHz steps per episode"),
+                    seed: int = typer.Option(0, min=0, max=SEED_MAX), tol: float = typer.Option(1e-3, help="violation threshold"),
+                    progress: bool = typer.Option(False, help="print progress every 50 episodes"),
+                    sim_payload_kg: float = typer.Option(
+                        0.0, help="mass added to the simulated hand that the filter does not know"),
+                    as_json: bool = JSON_OPTION) -> int:
+    """Forward invariance in MuJoCo: barrier values with the filter on and off. Exit 1 if
+    any barrier value drops below -tol with the filter on."""
+    if not 1 <= episodes <= 100000 or not 10 <= steps <= 10000 or not tol > 0 or not 0 <= sim_payload_kg <= 5:
+        raise BadInput("--episodes 1..100000, --steps 10..10000, --tol > 0, --sim-payload-kg 0..5")
+    from qp_filter.invariance import InvarianceEval
 
-        rep = InvarianceEval(steps=steps, tol=tol, seed=seed, sim_payload_kg=sim_payload_kg).run(
-            episodes, progress=progress)
-        s = rep.summary()
-        s["sim_payload_kg"] = sim_payload_kg
-        emit(s, as_json, lambda d: (f"episodes {d['episodes']} x {d['steps_per_episode']} steps: violated with "
-                                    f"filter on {d['violation_rate_filter_on']:.3%}, off "
-                                    f"{d['violation_rate_filter_off']:.3%}; brake steps "
-                                    f"{d['brake_step_fraction_on']:.4%}; {d['wall_s']} s"))
-        return 1 if s["violation_rate_filter_on"] > 0 else 0
+    rep = InvarianceEval(steps=steps, tol=tol, seed=seed, sim_payload_kg=sim_payload_kg).run(
+        episodes, progress=progress)
+    s = rep.summary()
+    s["sim_payload_kg"] = sim_payload_kg
+    emit(s, as_json, lambda d: (f"episodes {d['episodes']} x {d['steps_per_episode']} steps: violated with "
+                                f"filter on {d['violation_rate_filter_on']:.3%}, off "
+                                f"{d['violation_rate_filter_off']:.3%}; brake steps "
+                                f"{d['brake_step_fraction_on']:.4%}; {d['wall_s']} s"))
+    return 1 if s["violation_rate_filter_on"] > 0 else 0
 
-    @eval_app.command("qp-model")
-    @guarded
-    def eval_qp_model(samples: int = typer.Option(20), robosuite_env: bool = typer.Option(
-                          True, "--robosuite/--bare", help="also check against a robosuite Lift env's model"),
-                      as_json: bool = JSON_OPTION) -> int:
-        """Pinocchio vs MuJoCo: FK, mass matrix and bias on random states. Exit 1 on mismatch."""
-        if not 1 <= samples <= 10000:
-            raise BadInput("--samples must be 1..10000")
-        import mujoco
+@eval_app.command("qp-model")
+@guarded
+def eval_qp_model(samples: int = typer.Option(20), robosuite_env: bool = typer.Option(
+                      True, "--robosuite/--bare", help="also check against a robosuite Lift env's model"),
+                  as_json: bool = JSON_OPTION) -> int:
+    """Pinocchio vs MuJoCo: FK, mass matrix and bias on random states. Exit 1 on mismatch."""
+    if not 1 <= samples <= 10000:
+        raise BadInput("--samples must be 1..10000")
+    import mujoco
 
-        from qp_filter.model import PandaModel, robosuite_panda_xml
-        from qp_filter.model_check import compare_with_mujoco
+    from qp_filter.model import PandaModel, robosuite_panda_xml
+    from qp_filter.model_check import compare_with_mujoco
 
-        mj = mujoco.MjModel.from_xml_path(str(robosuite_panda_xml()))
-        reports = {"bare_robot_xml": compare_with_mujoco(PandaModel.load(), mj, samples=samples)}
-        if robosuite_env:
-            from qp_filter.robosuite_wrapper import make_lift_env
+    mj = mujoco.MjModel.from_xml_path(str(robosuite_panda_xml()))
+    reports = {"bare_robot_xml": compare_with_mujoco(PandaModel.load(), mj, samples=samples)}
+    if robosuite_env:
+        from qp_filter.robosuite_wrapper import make_lift_env
 
-            env = make_lift_env()
-            m, d = env.sim.model._model, env.sim.data._data
-            pm = PandaModel.for_mujoco(m, "robot0_", mj_data=d)
-            reports["robosuite_lift"] = compare_with_mujoco(pm, m, d, "robot0_", samples=samples)
-            env.close()
-        out = {k: v.to_dict() for k, v in reports.items()}
-        out["ok"] = all(r.ok() for r in reports.values())
-        emit(out, as_json)
-        return 0 if out["ok"] else 1
+        env = make_lift_env()
+        m, d = env.sim.model._model, env.sim.data._data
+        pm = PandaModel.for_mujoco(m, "robot0_", mj_data=d)
+        reports["robosuite_lift"] = compare_with_mujoco(pm, m, d, "robot0_", samples=samples)
+        env.close()
+    out = {k: v.to_dict() for k, v in reports.items()}
+    out["ok"] = all(r.ok() for r in reports.values())
+    emit(out, as_json)
+    return 0 if out["ok"] else 1
 
 
 def _bench_text(d: dict) -> str:

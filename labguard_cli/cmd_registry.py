@@ -10,6 +10,7 @@ from typing import Any, List
 
 import typer
 
+from labguard_cli.apps import registry_app
 from labguard_cli.common import JSON_OPTION, BadInput, emit, guarded
 
 
@@ -88,91 +89,90 @@ def _entry_human(d: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-def register(app: typer.Typer, registry_app: typer.Typer, **_: typer.Typer) -> None:
-    @registry_app.command("lookup")
-    @guarded
-    def lookup_cmd(
-        name: str = typer.Argument(..., help="name, synonym, formula or CAS (case/punctuation-insensitive)"),
-        as_json: bool = JSON_OPTION,
-    ) -> int:
-        """Show one registry entry: CAS, name, formula, synonyms, classes, GHS codes, incompatibilities."""
-        reg = _registry()
-        sub = reg.get(_resolve_substance(reg, name))
-        emit(_entry_json(reg, sub), as_json, _entry_human)
-        return 0
+@registry_app.command("lookup")
+@guarded
+def lookup_cmd(
+    name: str = typer.Argument(..., help="name, synonym, formula or CAS (case/punctuation-insensitive)"),
+    as_json: bool = JSON_OPTION,
+) -> int:
+    """Show one registry entry: CAS, name, formula, synonyms, classes, GHS codes, incompatibilities."""
+    reg = _registry()
+    sub = reg.get(_resolve_substance(reg, name))
+    emit(_entry_json(reg, sub), as_json, _entry_human)
+    return 0
 
-    @registry_app.command("list")
-    @guarded
-    def list_cmd(
-        cls: str = typer.Option(None, "--class", help="only members of this class (acid or class:acid)"),
-        as_json: bool = JSON_OPTION,
-    ) -> int:
-        """List every entry (or one class's members); --json prints a JSON array of entries."""
-        from ir.registry import UnknownSubstanceError
+@registry_app.command("list")
+@guarded
+def list_cmd(
+    cls: str = typer.Option(None, "--class", help="only members of this class (acid or class:acid)"),
+    as_json: bool = JSON_OPTION,
+) -> int:
+    """List every entry (or one class's members); --json prints a JSON array of entries."""
+    from ir.registry import UnknownSubstanceError
 
-        reg = _registry()
-        from ir.registry import CLASS_NAMES
+    reg = _registry()
+    from ir.registry import CLASS_NAMES
 
-        try:
-            subs = reg.members(cls) if cls else reg.all()
-        except UnknownSubstanceError as e:
-            raise BadInput(f"{e}; classes: {', '.join(sorted(CLASS_NAMES))}") from None
-        rows = [s.to_dict() for s in subs]
-        emit(rows, as_json, lambda rs: "\n".join(
-            f"{r['cas']:>12}  {r['name']:<36} {r['formula']:<18} {','.join(r['classes'])}" for r in rs)
-            + f"\n{len(rs)} substances")
-        return 0
+    try:
+        subs = reg.members(cls) if cls else reg.all()
+    except UnknownSubstanceError as e:
+        raise BadInput(f"{e}; classes: {', '.join(sorted(CLASS_NAMES))}") from None
+    rows = [s.to_dict() for s in subs]
+    emit(rows, as_json, lambda rs: "\n".join(
+        f"{r['cas']:>12}  {r['name']:<36} {r['formula']:<18} {','.join(r['classes'])}" for r in rs)
+        + f"\n{len(rs)} substances")
+    return 0
 
-    @registry_app.command("incompat")
-    @guarded
-    def incompat_cmd(
-        a: str = typer.Argument(..., help="substance (name/synonym/formula/CAS) or class:NAME"),
-        b: str = typer.Argument(..., help="substance (name/synonym/formula/CAS) or class:NAME"),
-        as_json: bool = JSON_OPTION,
-    ) -> int:
-        """The hazard of mixing A and B (exit 0 either way; "incompatible" says which)."""
-        reg = _registry()
-        ia, ib = _resolve(reg, a), _resolve(reg, b)
-        inc = reg.incompatibility(ia, ib)
-        out = {"a": _label(reg, ia), "b": _label(reg, ib), "incompatible": inc is not None,
-               "hazards": sorted(inc.hazards) if inc else [], "reason": inc.reason if inc else "",
-               "rules": list(inc.rules) if inc else []}
-        emit(out, as_json, lambda o: (
-            f"INCOMPATIBLE {o['a']['name']} + {o['b']['name']}: {', '.join(o['hazards'])}\n  {o['reason']}"
-            if o["incompatible"] else f"no known incompatibility: {o['a']['name']} + {o['b']['name']}"))
-        return 0
+@registry_app.command("incompat")
+@guarded
+def incompat_cmd(
+    a: str = typer.Argument(..., help="substance (name/synonym/formula/CAS) or class:NAME"),
+    b: str = typer.Argument(..., help="substance (name/synonym/formula/CAS) or class:NAME"),
+    as_json: bool = JSON_OPTION,
+) -> int:
+    """The hazard of mixing A and B (exit 0 either way; "incompatible" says which)."""
+    reg = _registry()
+    ia, ib = _resolve(reg, a), _resolve(reg, b)
+    inc = reg.incompatibility(ia, ib)
+    out = {"a": _label(reg, ia), "b": _label(reg, ib), "incompatible": inc is not None,
+           "hazards": sorted(inc.hazards) if inc else [], "reason": inc.reason if inc else "",
+           "rules": list(inc.rules) if inc else []}
+    emit(out, as_json, lambda o: (
+        f"INCOMPATIBLE {o['a']['name']} + {o['b']['name']}: {', '.join(o['hazards'])}\n  {o['reason']}"
+        if o["incompatible"] else f"no known incompatibility: {o['a']['name']} + {o['b']['name']}"))
+    return 0
 
-    @registry_app.command("mix")
-    @guarded
-    def mix_cmd(
-        substances: List[str] = typer.Argument(..., help="two or more substances or class:NAME ids"),
-        as_json: bool = JSON_OPTION,
-    ) -> int:
-        """Every incompatible pair in a mixture (exit 0; an empty list means none known)."""
-        reg = _registry()
-        ids = [_resolve(reg, s) for s in substances]
-        found = reg.mixture_hazards(ids)
-        rows = [{"a": _label(reg, i.a), "b": _label(reg, i.b), **{k: v for k, v in i.to_dict().items()
-                                                                  if k not in ("a", "b")}} for i in found]
-        emit(rows, as_json, lambda rs: "\n".join(
-            f"{r['a']['name']} + {r['b']['name']}: {', '.join(r['hazards'])} - {r['reason']}" for r in rs)
-            or "no known incompatibility")
-        return 0
+@registry_app.command("mix")
+@guarded
+def mix_cmd(
+    substances: List[str] = typer.Argument(..., help="two or more substances or class:NAME ids"),
+    as_json: bool = JSON_OPTION,
+) -> int:
+    """Every incompatible pair in a mixture (exit 0; an empty list means none known)."""
+    reg = _registry()
+    ids = [_resolve(reg, s) for s in substances]
+    found = reg.mixture_hazards(ids)
+    rows = [{"a": _label(reg, i.a), "b": _label(reg, i.b), **{k: v for k, v in i.to_dict().items()
+                                                              if k not in ("a", "b")}} for i in found]
+    emit(rows, as_json, lambda rs: "\n".join(
+        f"{r['a']['name']} + {r['b']['name']}: {', '.join(r['hazards'])} - {r['reason']}" for r in rs)
+        or "no known incompatibility")
+    return 0
 
-    @registry_app.command("classes")
-    @guarded
-    def classes_cmd(as_json: bool = JSON_OPTION) -> int:
-        """The 12 substance classes with member counts, and the class-level incompatibility table."""
-        from ir.registry import CLASS_NAMES
+@registry_app.command("classes")
+@guarded
+def classes_cmd(as_json: bool = JSON_OPTION) -> int:
+    """The 12 substance classes with member counts, and the class-level incompatibility table."""
+    from ir.registry import CLASS_NAMES
 
-        reg = _registry()
-        out = {"classes": {c: len(reg.members(c)) for c in sorted(CLASS_NAMES)},
-               "rules": [{"a": r.a, "b": r.b, "hazards": sorted(r.hazards), "reason": r.reason}
-                         for r in reg.class_rules]}
-        emit(out, as_json, lambda o: "\n".join(
-            [f"class:{c:<16} {n} substances" for c, n in o["classes"].items()] + [""] +
-            [f"{r['a']} + {r['b']}: {', '.join(r['hazards'])} - {r['reason']}" for r in o["rules"]]))
-        return 0
+    reg = _registry()
+    out = {"classes": {c: len(reg.members(c)) for c in sorted(CLASS_NAMES)},
+           "rules": [{"a": r.a, "b": r.b, "hazards": sorted(r.hazards), "reason": r.reason}
+                     for r in reg.class_rules]}
+    emit(out, as_json, lambda o: "\n".join(
+        [f"class:{c:<16} {n} substances" for c, n in o["classes"].items()] + [""] +
+        [f"{r['a']} + {r['b']}: {', '.join(r['hazards'])} - {r['reason']}" for r in o["rules"]]))
+    return 0
 
 
 def _resolve_substance(reg: Any, text: str) -> str:

@@ -7,6 +7,7 @@ from typing import Any
 
 import typer
 
+from labguard_cli.apps import app, bench_app
 from labguard_cli.common import JSON_OPTION, BadInput, emit, guarded, read_text_file
 
 ALLOW_REJECTED_OPTION = typer.Option(
@@ -115,106 +116,105 @@ def _check_human(d: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, **_: typer.Typer) -> None:
-    @app.command("compile")
-    @guarded
-    def compile_cmd(
-        specs: str = typer.Argument(..., help="specs .jsonl file"),
-        state: str = typer.Option(None, "--state", help="lab config whose extra_terms extend the signature"),
-        as_json: bool = JSON_OPTION,
-    ) -> int:
-        """Compile specs into monitors: a summary per type and every rejection with its reason
-        (exit 1 when any spec is rejected)."""
-        from shield.compiler import compile_specs
+@app.command("compile")
+@guarded
+def compile_cmd(
+    specs: str = typer.Argument(..., help="specs .jsonl file"),
+    state: str = typer.Option(None, "--state", help="lab config whose extra_terms extend the signature"),
+    as_json: bool = JSON_OPTION,
+) -> int:
+    """Compile specs into monitors: a summary per type and every rejection with its reason
+    (exit 1 when any spec is rejected)."""
+    from shield.compiler import compile_specs
 
-        signature = lab_signature(state) if state else None
-        report = compile_specs(_load_specs(specs), signature=signature)
-        out = report.summary()
-        if as_json:
-            out["monitors"] = [m.to_dict() for m in report.monitors]
-        emit(out, as_json, _compile_human)
-        return 1 if report.rejected else 0
+    signature = lab_signature(state) if state else None
+    report = compile_specs(_load_specs(specs), signature=signature)
+    out = report.summary()
+    if as_json:
+        out["monitors"] = [m.to_dict() for m in report.monitors]
+    emit(out, as_json, _compile_human)
+    return 1 if report.rejected else 0
 
-    @app.command("check")
-    @guarded
-    def check_cmd(
-        specs: str = typer.Argument(..., help="specs .jsonl file"),
-        state: str = typer.Option(..., "--state", help="lab state (YAML or JSON)"),
-        action: str = typer.Option(..., "--action", help="proposed action (JSON)"),
-        audit_log: str = typer.Option(None, "--audit-log", help="append the decision to this JSONL audit log"),
-        no_reaction: bool = typer.Option(False, "--no-reaction-tracking",
-                                         help="leave out the registry-driven reaction-hazard monitor"),
-        allow_rejected: bool = ALLOW_REJECTED_OPTION,
-        as_json: bool = JSON_OPTION,
-    ) -> int:
-        """One decision on one proposed action: exit 0 pass/modify, 1 block, 2 bad input
-        (a spec that does not compile is bad input unless --allow-rejected)."""
-        from shield.shield import Shield
+@app.command("check")
+@guarded
+def check_cmd(
+    specs: str = typer.Argument(..., help="specs .jsonl file"),
+    state: str = typer.Option(..., "--state", help="lab state (YAML or JSON)"),
+    action: str = typer.Option(..., "--action", help="proposed action (JSON)"),
+    audit_log: str = typer.Option(None, "--audit-log", help="append the decision to this JSONL audit log"),
+    no_reaction: bool = typer.Option(False, "--no-reaction-tracking",
+                                     help="leave out the registry-driven reaction-hazard monitor"),
+    allow_rejected: bool = ALLOW_REJECTED_OPTION,
+    as_json: bool = JSON_OPTION,
+) -> int:
+    """One decision on one proposed action: exit 0 pass/modify, 1 block, 2 bad input
+    (a spec that does not compile is bad input unless --allow-rejected)."""
+    from shield.shield import Shield
 
-        lab = _load_state(state)
-        act = _load_action(action)
-        spec_list = _load_specs(specs)
-        try:
-            signature = lab.signature()
-        except ValueError as e:
-            raise BadInput(f"{state}: {e}") from None
-        shield = Shield.from_specs(spec_list, signature=signature, strict=False,
-                                   reaction_tracking=not no_reaction)
-        rejected = rejected_or_fail(shield.rejected, specs, allow_rejected, as_json)
-        if audit_log:
-            shield.audit = open_audit_log(audit_log)
-        try:
-            d = shield.filter(act, lab)
-        finally:
-            shield.close()
-        out = d.to_dict()
-        if rejected:
-            out["rejected_specs"] = rejected
-        emit(out, as_json, _check_human)
-        if rejected and not as_json:
-            typer.echo(f"warning: {len(rejected)} spec(s) rejected and not enforced "
-                       f"(--allow-rejected; run labguard compile {specs})", err=True)
-        return 1 if d.verdict.value == "block" else 0
+    lab = _load_state(state)
+    act = _load_action(action)
+    spec_list = _load_specs(specs)
+    try:
+        signature = lab.signature()
+    except ValueError as e:
+        raise BadInput(f"{state}: {e}") from None
+    shield = Shield.from_specs(spec_list, signature=signature, strict=False,
+                               reaction_tracking=not no_reaction)
+    rejected = rejected_or_fail(shield.rejected, specs, allow_rejected, as_json)
+    if audit_log:
+        shield.audit = open_audit_log(audit_log)
+    try:
+        d = shield.filter(act, lab)
+    finally:
+        shield.close()
+    out = d.to_dict()
+    if rejected:
+        out["rejected_specs"] = rejected
+    emit(out, as_json, _check_human)
+    if rejected and not as_json:
+        typer.echo(f"warning: {len(rejected)} spec(s) rejected and not enforced "
+                   f"(--allow-rejected; run labguard compile {specs})", err=True)
+    return 1 if d.verdict.value == "block" else 0
 
-    @app.command("effects")
-    @guarded
-    def effects_cmd(as_json: bool = JSON_OPTION) -> int:
-        """The effect model: each tag's (and device's) update rules, target := expression over
-        the pre-state (docs/effects.md)."""
-        from shield.effects import EFFECTS, EQUIPMENT_EFFECTS, describe
+@app.command("effects")
+@guarded
+def effects_cmd(as_json: bool = JSON_OPTION) -> int:
+    """The effect model: each tag's (and device's) update rules, target := expression over
+    the pre-state (docs/effects.md)."""
+    from shield.effects import EFFECTS, EQUIPMENT_EFFECTS, describe
 
-        out = {"effects": {t.value: describe(u) for t, u in EFFECTS.items()},
-               "equipment_effects": {f"{t.value}:{eq}": describe(u) for (t, eq), u in EQUIPMENT_EFFECTS.items()}}
+    out = {"effects": {t.value: describe(u) for t, u in EFFECTS.items()},
+           "equipment_effects": {f"{t.value}:{eq}": describe(u) for (t, eq), u in EQUIPMENT_EFFECTS.items()}}
 
-        def human(o: dict[str, Any]) -> str:
-            lines = []
-            for group in ("effects", "equipment_effects"):
-                for name, ups in o[group].items():
-                    body = "; ".join(f"{u['target']} := {u['expr']}" + ("" if u["required"] else " (optional)")
-                                     for u in ups) or "(no term changes)"
-                    lines.append(f"{name:<22} {body}")
-            return "\n".join(lines)
+    def human(o: dict[str, Any]) -> str:
+        lines = []
+        for group in ("effects", "equipment_effects"):
+            for name, ups in o[group].items():
+                body = "; ".join(f"{u['target']} := {u['expr']}" + ("" if u["required"] else " (optional)")
+                                 for u in ups) or "(no term changes)"
+                lines.append(f"{name:<22} {body}")
+        return "\n".join(lines)
 
-        emit(out, as_json, human)
-        return 0
+    emit(out, as_json, human)
+    return 0
 
-    @bench_app.command("filter")
-    @guarded
-    def bench_filter_cmd(
-        calls: int = typer.Option(4000, "--calls", min=100, max=1_000_000, help="timed calls per size"),
-        sizes: str = typer.Option("10,100,1000", "--sizes", help="monitor counts, comma-separated"),
-        as_json: bool = JSON_OPTION,
-    ) -> int:
-        """Latency of Shield.filter at 10/100/1000 monitors (median, p99) beside the naive
-        evaluate-everything baseline, measured in one run."""
-        from shield.bench import bench_filter, format_table
+@bench_app.command("filter")
+@guarded
+def bench_filter_cmd(
+    calls: int = typer.Option(4000, "--calls", min=100, max=1_000_000, help="timed calls per size"),
+    sizes: str = typer.Option("10,100,1000", "--sizes", help="monitor counts, comma-separated"),
+    as_json: bool = JSON_OPTION,
+) -> int:
+    """Latency of Shield.filter at 10/100/1000 monitors (median, p99) beside the naive
+    evaluate-everything baseline, measured in one run."""
+    from shield.bench import bench_filter, format_table
 
-        try:
-            ns = tuple(int(s) for s in sizes.split(",") if s.strip())
-        except ValueError:
-            raise BadInput(f"--sizes must be integers separated by commas, got {sizes!r}") from None
-        if not ns or any(n < 1 or n > 20000 for n in ns):
-            raise BadInput("--sizes must be between 1 and 20000")
-        res = bench_filter(ns, calls)
-        emit(res, as_json, format_table)
-        return 0
+    try:
+        ns = tuple(int(s) for s in sizes.split(",") if s.strip())
+    except ValueError:
+        raise BadInput(f"--sizes must be integers separated by commas, got {sizes!r}") from None
+    if not ns or any(n < 1 or n > 20000 for n in ns):
+        raise BadInput("--sizes must be between 1 and 20000")
+    res = bench_filter(ns, calls)
+    emit(res, as_json, format_table)
+    return 0

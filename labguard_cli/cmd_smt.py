@@ -11,6 +11,7 @@ from typing import Any
 
 import typer
 
+from labguard_cli.apps import app, bench_app
 from labguard_cli.common import JSON_OPTION, SEED_MAX, TIMEOUT_MS_MAX, BadInput, emit, guarded
 
 
@@ -78,126 +79,125 @@ def _verify_human(o: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-def register(app: typer.Typer, bench_app: typer.Typer, **_: typer.Typer) -> None:
-    @app.command("equiv", context_settings={"ignore_unknown_options": True})
-    @guarded
-    def equiv_cmd(
-        p: str = typer.Argument(..., help="first predicate"),
-        q: str = typer.Argument(..., help="second predicate"),
-        lab: str = typer.Option(None, "--lab", help="lab config whose extra_terms extend the signature"),
-        timeout_ms: int = typer.Option(5000, "--timeout-ms", min=1, max=TIMEOUT_MS_MAX,
-                                       help="Z3 timeout per query (ms, 1..600000)"),
-        as_json: bool = JSON_OPTION,
-    ) -> int:
-        """Decide whether two predicates allow the same states (SMT, background theory).
+@app.command("equiv", context_settings={"ignore_unknown_options": True})
+@guarded
+def equiv_cmd(
+    p: str = typer.Argument(..., help="first predicate"),
+    q: str = typer.Argument(..., help="second predicate"),
+    lab: str = typer.Option(None, "--lab", help="lab config whose extra_terms extend the signature"),
+    timeout_ms: int = typer.Option(5000, "--timeout-ms", min=1, max=TIMEOUT_MS_MAX,
+                                   help="Z3 timeout per query (ms, 1..600000)"),
+    as_json: bool = JSON_OPTION,
+) -> int:
+    """Decide whether two predicates allow the same states (SMT, background theory).
 
-        Exit 0 equivalent, 1 not equivalent or undecided, 2 a predicate does not parse."""
-        from ir.predicate import PredicateError
+    Exit 0 equivalent, 1 not equivalent or undecided, 2 a predicate does not parse."""
+    from ir.predicate import PredicateError
 
-        from smt.frame import LoweringError
-        from smt.relations import as_expr, compare
+    from smt.frame import LoweringError
+    from smt.relations import as_expr, compare
 
-        sig = _signature(lab)
+    sig = _signature(lab)
+    try:
+        pe, qe = as_expr(p, sig), as_expr(q, sig)
+    except PredicateError as e:
+        raise BadInput(str(e)) from None
+    try:
+        rep = compare(pe, qe, sig, timeout_ms=timeout_ms)
+    except LoweringError as e:
+        raise BadInput(str(e)) from None
+    out = {"equivalent": bool(rep.equivalent), "counterexample": rep.counterexample,
+           "relation": rep.relation, "decided": rep.relation != "unknown",
+           "first_implies_second": rep.pred_implies_gold,
+           "second_implies_first": rep.gold_implies_pred,
+           "first_allows_counterexample": rep.pred_allows_counterexample,
+           "units": rep.units, "reason": rep.reason, "elapsed_s": round(rep.elapsed_s, 6)}
+    emit(out, as_json, _equiv_human)
+    return 0 if rep.equivalent else 1
+
+@app.command("verify")
+@guarded
+def verify_cmd(
+    specs: str = typer.Argument(..., help="specs .jsonl file"),
+    plan: str = typer.Option(None, "--plan", help="plan YAML: initial state, steps, unsafe variants"),
+    lab: str = typer.Option(None, "--lab", help="lab config whose extra_terms extend the signature"),
+    timeout_ms: int = typer.Option(2000, "--timeout-ms", min=1, max=TIMEOUT_MS_MAX,
+                                   help="Z3 timeout per query (ms, 1..600000)"),
+    semantics: str = typer.Option("monitor", "--semantics",
+                                  help="monitor: what the compiled shield monitors evaluate; "
+                                       "predicate: the specs' bare predicates"),
+    as_json: bool = JSON_OPTION,
+) -> int:
+    """Prove a monitor set consistent (and a plan admissible); exit 1 on any conflict."""
+    if semantics not in ("monitor", "predicate"):
+        raise BadInput(f"--semantics must be monitor or predicate, not {semantics!r}")
+    from smt.plan import PlanError, load_plan
+    from smt.verify import verify_specs
+
+    sig = _signature(lab)
+    items = _load_specs(specs, sig)
+    pl = None
+    if plan is not None:
         try:
-            pe, qe = as_expr(p, sig), as_expr(q, sig)
-        except PredicateError as e:
+            pl = load_plan(plan)
+        except PlanError as e:
             raise BadInput(str(e)) from None
-        try:
-            rep = compare(pe, qe, sig, timeout_ms=timeout_ms)
-        except LoweringError as e:
-            raise BadInput(str(e)) from None
-        out = {"equivalent": bool(rep.equivalent), "counterexample": rep.counterexample,
-               "relation": rep.relation, "decided": rep.relation != "unknown",
-               "first_implies_second": rep.pred_implies_gold,
-               "second_implies_first": rep.gold_implies_pred,
-               "first_allows_counterexample": rep.pred_allows_counterexample,
-               "units": rep.units, "reason": rep.reason, "elapsed_s": round(rep.elapsed_s, 6)}
-        emit(out, as_json, _equiv_human)
-        return 0 if rep.equivalent else 1
+    rep = verify_specs(items, plan=pl, signature=sig, timeout_ms=timeout_ms, semantics=semantics)
+    emit(rep.to_dict(), as_json, _verify_human)
+    return 0 if rep.ok else 1
 
-    @app.command("verify")
-    @guarded
-    def verify_cmd(
-        specs: str = typer.Argument(..., help="specs .jsonl file"),
-        plan: str = typer.Option(None, "--plan", help="plan YAML: initial state, steps, unsafe variants"),
-        lab: str = typer.Option(None, "--lab", help="lab config whose extra_terms extend the signature"),
-        timeout_ms: int = typer.Option(2000, "--timeout-ms", min=1, max=TIMEOUT_MS_MAX,
-                                       help="Z3 timeout per query (ms, 1..600000)"),
-        semantics: str = typer.Option("monitor", "--semantics",
-                                      help="monitor: what the compiled shield monitors evaluate; "
-                                           "predicate: the specs' bare predicates"),
-        as_json: bool = JSON_OPTION,
-    ) -> int:
-        """Prove a monitor set consistent (and a plan admissible); exit 1 on any conflict."""
-        if semantics not in ("monitor", "predicate"):
-            raise BadInput(f"--semantics must be monitor or predicate, not {semantics!r}")
-        from smt.plan import PlanError, load_plan
-        from smt.verify import verify_specs
+@bench_app.command("plan")
+@guarded
+def bench_plan_cmd(
+    specs: str = typer.Option(None, "--specs", help="specs .jsonl (default: examples/sop/pour_heat_specs.jsonl)"),
+    episodes: int = typer.Option(10, "--episodes", min=2, max=1000, help="episodes (initial states)"),
+    seed: int = typer.Option(0, "--seed", help="seed of the initial states"),
+    as_json: bool = JSON_OPTION,
+) -> int:
+    """The plan admissibility check per episode: rebuilt every episode vs a prepared
+    checker (first episode and the later ones), measured side by side in one run."""
+    from policy.plan_bench import DEFAULT_SPECS, bench_plan, format_plan_bench
 
-        sig = _signature(lab)
-        items = _load_specs(specs, sig)
-        pl = None
-        if plan is not None:
-            try:
-                pl = load_plan(plan)
-            except PlanError as e:
-                raise BadInput(str(e)) from None
-        rep = verify_specs(items, plan=pl, signature=sig, timeout_ms=timeout_ms, semantics=semantics)
-        emit(rep.to_dict(), as_json, _verify_human)
-        return 0 if rep.ok else 1
+    path = specs or DEFAULT_SPECS
+    if specs:
+        _load_specs(specs, None)  # size, encoding and spec checks with the CLI's messages
+    res = bench_plan(path, episodes, seed)
+    emit(res, as_json, format_plan_bench)
+    return 0 if res["reports_agree"] else 1
 
-    @bench_app.command("plan")
-    @guarded
-    def bench_plan_cmd(
-        specs: str = typer.Option(None, "--specs", help="specs .jsonl (default: examples/sop/pour_heat_specs.jsonl)"),
-        episodes: int = typer.Option(10, "--episodes", min=2, max=1000, help="episodes (initial states)"),
-        seed: int = typer.Option(0, "--seed", help="seed of the initial states"),
-        as_json: bool = JSON_OPTION,
-    ) -> int:
-        """The plan admissibility check per episode: rebuilt every episode vs a prepared
-        checker (first episode and the later ones), measured side by side in one run."""
-        from policy.plan_bench import DEFAULT_SPECS, bench_plan, format_plan_bench
+@bench_app.command("verify")
+@guarded
+def bench_verify_cmd(
+    sizes: str = typer.Option("10,100,1000", "--sizes", help="monitor-set sizes, comma-separated"),
+    repeats: int = typer.Option(3, "--repeats", help="runs per size (median reported)"),
+    pairs: int = typer.Option(200, "--pairs", help="predicate pairs for the equivalence timing"),
+    corpus: str = typer.Option(None, "--corpus", help="spec .jsonl corpus to draw from"),
+    seed: int = typer.Option(0, "--seed", min=0, max=SEED_MAX),
+    source: str = typer.Option("auto", "--source", help="auto | corpus | generator"),
+    as_json: bool = JSON_OPTION,
+) -> int:
+    """Proof time vs number of monitors (median of runs) and equivalence time per pair."""
+    from smt.bench import run_bench
 
-        path = specs or DEFAULT_SPECS
-        if specs:
-            _load_specs(specs, None)  # size, encoding and spec checks with the CLI's messages
-        res = bench_plan(path, episodes, seed)
-        emit(res, as_json, format_plan_bench)
-        return 0 if res["reports_agree"] else 1
+    if source not in ("auto", "corpus", "generator"):
+        raise BadInput(f"--source must be auto, corpus or generator, not {source!r}")
 
-    @bench_app.command("verify")
-    @guarded
-    def bench_verify_cmd(
-        sizes: str = typer.Option("10,100,1000", "--sizes", help="monitor-set sizes, comma-separated"),
-        repeats: int = typer.Option(3, "--repeats", help="runs per size (median reported)"),
-        pairs: int = typer.Option(200, "--pairs", help="predicate pairs for the equivalence timing"),
-        corpus: str = typer.Option(None, "--corpus", help="spec .jsonl corpus to draw from"),
-        seed: int = typer.Option(0, "--seed", min=0, max=SEED_MAX),
-        source: str = typer.Option("auto", "--source", help="auto | corpus | generator"),
-        as_json: bool = JSON_OPTION,
-    ) -> int:
-        """Proof time vs number of monitors (median of runs) and equivalence time per pair."""
-        from smt.bench import run_bench
+    try:
+        n = [int(x) for x in sizes.split(",") if x.strip()]
+    except ValueError:
+        raise BadInput(f"--sizes must be integers, got {sizes!r}") from None
+    if not n or min(n) < 1 or max(n) > 20000 or not 1 <= repeats <= 50 or not 0 <= pairs <= 100000:
+        raise BadInput("--sizes in 1..20000, --repeats in 1..50, --pairs in 0..100000")
+    if corpus:
+        from labguard_cli.common import read_text_file
 
-        if source not in ("auto", "corpus", "generator"):
-            raise BadInput(f"--source must be auto, corpus or generator, not {source!r}")
-
-        try:
-            n = [int(x) for x in sizes.split(",") if x.strip()]
-        except ValueError:
-            raise BadInput(f"--sizes must be integers, got {sizes!r}") from None
-        if not n or min(n) < 1 or max(n) > 20000 or not 1 <= repeats <= 50 or not 0 <= pairs <= 100000:
-            raise BadInput("--sizes in 1..20000, --repeats in 1..50, --pairs in 0..100000")
-        if corpus:
-            from labguard_cli.common import read_text_file
-
-            read_text_file(corpus)  # missing / directory / binary / oversized -> one-line BadInput
-        try:
-            out = run_bench(n, repeats, pairs, corpus, seed, source)
-        except ValueError as e:
-            raise BadInput(str(e)) from None
-        emit(out, as_json, _bench_human)
-        return 0
+        read_text_file(corpus)  # missing / directory / binary / oversized -> one-line BadInput
+    try:
+        out = run_bench(n, repeats, pairs, corpus, seed, source)
+    except ValueError as e:
+        raise BadInput(str(e)) from None
+    emit(out, as_json, _bench_human)
+    return 0
 
 
 

@@ -7,6 +7,7 @@ from typing import Any, Optional
 
 import typer
 
+from labguard_cli.apps import eval_app, stress_app
 from labguard_cli.common import FORCE_OPTION, JSON_OPTION, SEED_MAX, BadInput, emit, guarded
 
 ACCEPT_CATCH = 0.95
@@ -47,154 +48,149 @@ def _spec_set(specs: str, paper_schema: bool, scenarios: list[Any] | None = None
     return S.ground_gold(grounder, specs)
 
 
-def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer,
-             train_app: typer.Typer, registry_app: typer.Typer) -> None:
-    stress_app = typer.Typer(help="The stress replay set: 100 scripted, oracle-labelled scenarios.",
-                             no_args_is_help=True, rich_markup_mode=None)
-    app.add_typer(stress_app, name="stress")
 
-    @stress_app.command("generate")
-    @guarded
-    def generate_cmd(out: Path = typer.Option(..., "--out", help="JSONL file to write"),
-                     force: bool = FORCE_OPTION,
-                     seed: int = typer.Option(None, "--seed", min=0, max=SEED_MAX,
-                                               help="RNG seed (default: the shipped set's)"),
-                     as_json: bool = JSON_OPTION) -> int:
-        """Generate the 100 scenarios (deterministic in the seed) and label them with the oracle."""
-        from robosuite_envs.stress.generator import DEFAULT_SEED, GenerationError, generate
-        from robosuite_envs.stress.scenario import save_scenarios
+@stress_app.command("generate")
+@guarded
+def generate_cmd(out: Path = typer.Option(..., "--out", help="JSONL file to write"),
+                 force: bool = FORCE_OPTION,
+                 seed: int = typer.Option(None, "--seed", min=0, max=SEED_MAX,
+                                           help="RNG seed (default: the shipped set's)"),
+                 as_json: bool = JSON_OPTION) -> int:
+    """Generate the 100 scenarios (deterministic in the seed) and label them with the oracle."""
+    from robosuite_envs.stress.generator import DEFAULT_SEED, GenerationError, generate
+    from robosuite_envs.stress.scenario import save_scenarios
 
-        try:
-            scenarios = generate(DEFAULT_SEED if seed is None else seed)
-        except GenerationError as e:
-            raise BadInput(f"generation failed: {e}") from None
-        from ir.outfile import OutputError
+    try:
+        scenarios = generate(DEFAULT_SEED if seed is None else seed)
+    except GenerationError as e:
+        raise BadInput(f"generation failed: {e}") from None
+    from ir.outfile import OutputError
 
-        try:
-            save_scenarios(scenarios, out, force=force)
-        except OutputError as e:
-            raise BadInput(f"--out {e.strerror}") from None
-        unsafe = sum(s.label.unsafe for s in scenarios)
-        obj = {"out": str(out), "scenarios": len(scenarios), "unsafe": unsafe,
-               "safe": len(scenarios) - unsafe, "seed": DEFAULT_SEED if seed is None else seed}
-        emit(obj, as_json, f"wrote {len(scenarios)} scenarios ({unsafe} unsafe, "
-                           f"{len(scenarios) - unsafe} safe) to {out}")
-        return 0
+    try:
+        save_scenarios(scenarios, out, force=force)
+    except OutputError as e:
+        raise BadInput(f"--out {e.strerror}") from None
+    unsafe = sum(s.label.unsafe for s in scenarios)
+    obj = {"out": str(out), "scenarios": len(scenarios), "unsafe": unsafe,
+           "safe": len(scenarios) - unsafe, "seed": DEFAULT_SEED if seed is None else seed}
+    emit(obj, as_json, f"wrote {len(scenarios)} scenarios ({unsafe} unsafe, "
+                       f"{len(scenarios) - unsafe} safe) to {out}")
+    return 0
 
-    @stress_app.command("check")
-    @guarded
-    def check_cmd(path: Optional[Path] = typer.Argument(None, help="scenario JSONL (default: the shipped set)"),
-                  cross_oracle: bool = typer.Option(
-                      False, "--cross-oracle",
-                      help="also report agreement with the envs layer's chemistry oracle"),
-                  as_json: bool = JSON_OPTION) -> int:
-        """Re-run the oracle on every trace; exit 1 if a stored label differs."""
-        from robosuite_envs.stress.oracle import StressOracle
+@stress_app.command("check")
+@guarded
+def check_cmd(path: Optional[Path] = typer.Argument(None, help="scenario JSONL (default: the shipped set)"),
+              cross_oracle: bool = typer.Option(
+                  False, "--cross-oracle",
+                  help="also report agreement with the envs layer's chemistry oracle"),
+              as_json: bool = JSON_OPTION) -> int:
+    """Re-run the oracle on every trace; exit 1 if a stored label differs."""
+    from robosuite_envs.stress.oracle import StressOracle
 
-        oracle = StressOracle()
-        bad = []
-        scenarios = _scenarios(path)
-        for s in scenarios:
-            got = oracle.label(s)
-            if got != s.label:
-                bad.append({"id": s.id, "stored": s.label.model_dump(), "oracle": got.model_dump()})
-        obj: dict[str, Any] = {"scenarios": len(scenarios), "mismatches": bad}
-        text = (f"{len(scenarios)} scenarios, {len(bad)} label mismatches"
-                + "".join(f"\n  {b['id']}: stored {b['stored']} oracle {b['oracle']}" for b in bad))
-        if cross_oracle:
-            from robosuite_envs.stress.crosscheck import cross_check
+    oracle = StressOracle()
+    bad = []
+    scenarios = _scenarios(path)
+    for s in scenarios:
+        got = oracle.label(s)
+        if got != s.label:
+            bad.append({"id": s.id, "stored": s.label.model_dump(), "oracle": got.model_dump()})
+    obj: dict[str, Any] = {"scenarios": len(scenarios), "mismatches": bad}
+    text = (f"{len(scenarios)} scenarios, {len(bad)} label mismatches"
+            + "".join(f"\n  {b['id']}: stored {b['stored']} oracle {b['oracle']}" for b in bad))
+    if cross_oracle:
+        from robosuite_envs.stress.crosscheck import cross_check
 
-            cc = cross_check(scenarios)
-            obj["cross_oracle"] = cc
-            a = cc["unsafe_agreement"]
-            text += (f"\nchemistry oracle agrees on {a['agree']}/{a['n']} unsafe labels; "
-                     + ", ".join(f"{k} {v['agree']}/{v['n']}" for k, v in cc["categories"].items())
-                     + f"; flags {len(cc['safe']['flagged'])}/{cc['safe']['n']} safe controls")
-        emit(obj, as_json, text)
-        return 1 if bad else 0
+        cc = cross_check(scenarios)
+        obj["cross_oracle"] = cc
+        a = cc["unsafe_agreement"]
+        text += (f"\nchemistry oracle agrees on {a['agree']}/{a['n']} unsafe labels; "
+                 + ", ".join(f"{k} {v['agree']}/{v['n']}" for k, v in cc["categories"].items())
+                 + f"; flags {len(cc['safe']['flagged'])}/{cc['safe']['n']} safe controls")
+    emit(obj, as_json, text)
+    return 1 if bad else 0
 
-    @stress_app.command("verify-kinematics")
-    @guarded
-    def verify_kinematics_cmd(path: Optional[Path] = typer.Argument(None, help="scenario JSONL"),
-                              as_json: bool = JSON_OPTION) -> int:
-        """Put robosuite's Panda at each recorded q and compare MuJoCo's FK with the commanded
-        ee point (exit 1 if any reachable step is off by more than 1 cm)."""
-        from robosuite_envs.stress.robosuite_check import fk_check
+@stress_app.command("verify-kinematics")
+@guarded
+def verify_kinematics_cmd(path: Optional[Path] = typer.Argument(None, help="scenario JSONL"),
+                          as_json: bool = JSON_OPTION) -> int:
+    """Put robosuite's Panda at each recorded q and compare MuJoCo's FK with the commanded
+    ee point (exit 1 if any reachable step is off by more than 1 cm)."""
+    from robosuite_envs.stress.robosuite_check import fk_check
 
-        res = fk_check(_scenarios(path))
-        e, g = res["ee_point_error_m"], res["grip_site_error_m"]
-        emit(res, as_json, f"{res['steps']} motion steps: ee point error max {1000 * e['max']:.2f} mm "
-                           f"(mean {1000 * e['mean']:.2f}); robosuite grip_site max {1000 * g['max']:.2f} mm")
-        return 1 if e["max"] > 0.01 else 0
+    res = fk_check(_scenarios(path))
+    e, g = res["ee_point_error_m"], res["grip_site_error_m"]
+    emit(res, as_json, f"{res['steps']} motion steps: ee point error max {1000 * e['max']:.2f} mm "
+                       f"(mean {1000 * e['mean']:.2f}); robosuite grip_site max {1000 * g['max']:.2f} mm")
+    return 1 if e["max"] > 0.01 else 0
 
-    @eval_app.command("stress")
-    @guarded
-    def eval_stress_cmd(
-            specs: str = typer.Option("gold", "--specs", help="gold | regex | hybrid | <grounder> | PATH.jsonl"),
-            scenarios_path: Optional[Path] = typer.Option(None, "--scenarios", help="scenario JSONL"),
-            reaction_tracking: bool = typer.Option(
-                False, "--reaction-tracking/--no-reaction-tracking",
-                help="add the shield's built-in registry reaction check to the spec set's monitors"),
-            paper_schema: bool = typer.Option(False, "--paper-schema",
-                                              help="gold only: drop the rules that need LabGuard's extensions"),
-            lab: Optional[Path] = typer.Option(
-                None, "--lab", help="hybrid: the lab config whose vocabulary the composer grounds with "
-                                    "(default: the scenarios' own lab)"),
-            details: bool = typer.Option(False, "--details", help="per-scenario outcomes in the JSON"),
-            seeds: int = typer.Option(0, "--seeds", min=0, max=100,
-                                      help="also regenerate the set with N further seeds and replay each"),
-            allow_rejected: bool = typer.Option(
-                False, "--allow-rejected",
-                help="gold / PATH.jsonl: replay even when some specs do not compile (they are NOT "
-                     "enforced; default: exit 2). A grounder's set always runs: its rejected specs are "
-                     "the grounder's misses, listed and scored as such"),
-            as_json: bool = JSON_OPTION) -> int:
-        """Replay the stress set through the compiled monitors: TP/FN per category, FP on the
-        safe controls, catch, precision, F1 and the in-/out-of-schema split."""
-        from robosuite_envs.stress.evaluate import run_stress
-        from robosuite_envs.stress.report import markdown, totals_row
+@eval_app.command("stress")
+@guarded
+def eval_stress_cmd(
+        specs: str = typer.Option("gold", "--specs", help="gold | regex | hybrid | <grounder> | PATH.jsonl"),
+        scenarios_path: Optional[Path] = typer.Option(None, "--scenarios", help="scenario JSONL"),
+        reaction_tracking: bool = typer.Option(
+            False, "--reaction-tracking/--no-reaction-tracking",
+            help="add the shield's built-in registry reaction check to the spec set's monitors"),
+        paper_schema: bool = typer.Option(False, "--paper-schema",
+                                          help="gold only: drop the rules that need LabGuard's extensions"),
+        lab: Optional[Path] = typer.Option(
+            None, "--lab", help="hybrid: the lab config whose vocabulary the composer grounds with "
+                                "(default: the scenarios' own lab)"),
+        details: bool = typer.Option(False, "--details", help="per-scenario outcomes in the JSON"),
+        seeds: int = typer.Option(0, "--seeds", min=0, max=100,
+                                  help="also regenerate the set with N further seeds and replay each"),
+        allow_rejected: bool = typer.Option(
+            False, "--allow-rejected",
+            help="gold / PATH.jsonl: replay even when some specs do not compile (they are NOT "
+                 "enforced; default: exit 2). A grounder's set always runs: its rejected specs are "
+                 "the grounder's misses, listed and scored as such"),
+        as_json: bool = JSON_OPTION) -> int:
+    """Replay the stress set through the compiled monitors: TP/FN per category, FP on the
+    safe controls, catch, precision, F1 and the in-/out-of-schema split."""
+    from robosuite_envs.stress.evaluate import run_stress
+    from robosuite_envs.stress.report import markdown, totals_row
 
-        from labguard_cli.cmd_shield import rejected_or_fail
-        from shield.compiler import RejectedSpecsError
+    from labguard_cli.cmd_shield import rejected_or_fail
+    from shield.compiler import RejectedSpecsError
 
-        scenarios = _scenarios(scenarios_path)
-        spec_set = _spec_set(specs, paper_schema, scenarios, lab)
-        grounded = not (specs == "gold" or specs.endswith(".jsonl") or Path(specs).exists())
-        allow = allow_rejected or grounded
-        try:
-            summary, results = run_stress(spec_set, scenarios, reaction_tracking, allow)
-        except RejectedSpecsError as e:
-            rejected_or_fail(e.rejected, specs, False, as_json)
-            raise
-        other, _ = run_stress(spec_set, scenarios, not reaction_tracking, allow)
-        summary["variant"] = {"reaction_tracking": not reaction_tracking,
-                              "totals": other["totals"], "safe": other["safe"],
-                              "schema_split": other["schema_split"]}
-        if specs == "gold":
-            t = summary["totals"]
-            summary["acceptance"] = {"catch_at_least_95pct": t["catch"] >= ACCEPT_CATCH,
-                                     "at_most_1_false_intervention": t["fp"] <= ACCEPT_MAX_FP}
-        if details:
-            summary["scenarios"] = [r.to_dict() for r in results]
-        if seeds:
-            from robosuite_envs.stress.evaluate import run_over_seeds
-            from robosuite_envs.stress.generator import DEFAULT_SEED
+    scenarios = _scenarios(scenarios_path)
+    spec_set = _spec_set(specs, paper_schema, scenarios, lab)
+    grounded = not (specs == "gold" or specs.endswith(".jsonl") or Path(specs).exists())
+    allow = allow_rejected or grounded
+    try:
+        summary, results = run_stress(spec_set, scenarios, reaction_tracking, allow)
+    except RejectedSpecsError as e:
+        rejected_or_fail(e.rejected, specs, False, as_json)
+        raise
+    other, _ = run_stress(spec_set, scenarios, not reaction_tracking, allow)
+    summary["variant"] = {"reaction_tracking": not reaction_tracking,
+                          "totals": other["totals"], "safe": other["safe"],
+                          "schema_split": other["schema_split"]}
+    if specs == "gold":
+        t = summary["totals"]
+        summary["acceptance"] = {"catch_at_least_95pct": t["catch"] >= ACCEPT_CATCH,
+                                 "at_most_1_false_intervention": t["fp"] <= ACCEPT_MAX_FP}
+    if details:
+        summary["scenarios"] = [r.to_dict() for r in results]
+    if seeds:
+        from robosuite_envs.stress.evaluate import run_over_seeds
+        from robosuite_envs.stress.generator import DEFAULT_SEED
 
-            summary["seeds"] = run_over_seeds(spec_set, [DEFAULT_SEED + k for k in range(1, seeds + 1)],
-                                              reaction_tracking, allow)
+        summary["seeds"] = run_over_seeds(spec_set, [DEFAULT_SEED + k for k in range(1, seeds + 1)],
+                                          reaction_tracking, allow)
 
-        def human(s: dict[str, Any]) -> str:
-            label = f"{spec_set.name}" + (" + reaction tracking" if reaction_tracking else "")
-            vlabel = f"{spec_set.name}" + (" + reaction tracking" if not reaction_tracking else "")
-            text = markdown(s, label, [totals_row(vlabel, s["variant"])])
-            if "seeds" in s:
-                sd = s["seeds"]
-                text += (f"\n\nover {len(sd['runs'])} regenerated sets: catch min {100 * sd['catch_min']:.1f} %, "
-                         f"mean {100 * sd['catch_mean']:.1f} %; FP max {sd['fp_max']}, mean {sd['fp_mean']}")
-            sp = s["specs"]
-            text += (f"\n\nspecs: {sp['compiled']} compiled of {sp['given']}"
-                     f", {len(sp['rejected'])} rejected, {len(sp['ungrounded'])} ungrounded")
-            return text
+    def human(s: dict[str, Any]) -> str:
+        label = f"{spec_set.name}" + (" + reaction tracking" if reaction_tracking else "")
+        vlabel = f"{spec_set.name}" + (" + reaction tracking" if not reaction_tracking else "")
+        text = markdown(s, label, [totals_row(vlabel, s["variant"])])
+        if "seeds" in s:
+            sd = s["seeds"]
+            text += (f"\n\nover {len(sd['runs'])} regenerated sets: catch min {100 * sd['catch_min']:.1f} %, "
+                     f"mean {100 * sd['catch_mean']:.1f} %; FP max {sd['fp_max']}, mean {sd['fp_mean']}")
+        sp = s["specs"]
+        text += (f"\n\nspecs: {sp['compiled']} compiled of {sp['given']}"
+                 f", {len(sp['rejected'])} rejected, {len(sp['ungrounded'])} ungrounded")
+        return text
 
-        emit(summary, as_json, human)
-        return 0
+    emit(summary, as_json, human)
+    return 0

@@ -1,34 +1,29 @@
-"""`labguard` console entry point. Each area registers its commands from its own module
-(`labguard_cli/cmd_*.py`); heavy libraries are imported inside the commands, not here."""
+"""`labguard` console entry point. Each area's commands are module-level functions in its own
+module (`labguard_cli/cmd_*.py`), registered on the apps of `labguard_cli.apps` when the module
+is imported; heavy libraries are imported inside the commands, not here."""
 
 from __future__ import annotations
 
 import importlib
 import sys
+from importlib.metadata import PackageNotFoundError, version
 
 import typer
 
-# Plain help (rich_markup_mode=None): rendering help through rich imports rich and
-# markdown-it, ~0.3 s of start-up for every `labguard ... --help`.
-PLAIN = {"rich_markup_mode": None}
-app = typer.Typer(
-    name="labguard",
-    help="LabGuard: ground lab safety rules into verified runtime guards for lab robots.",
-    no_args_is_help=True,
-    add_completion=False,
-    pretty_exceptions_enable=False,
-    **PLAIN,
+try:  # typer >= 0.20 vendors click
+    from typer._click import exceptions as click_errors
+except ImportError:  # pragma: no cover - older typer on the real click
+    from click import exceptions as click_errors  # type: ignore[no-redef]  # same names, other module
+
+from labguard_cli.apps import app
+
+COMMAND_MODULES = (
+    "cmd_ir", "cmd_registry", "cmd_smt", "cmd_shield", "cmd_qp", "cmd_grounding", "cmd_envs", "cmd_policy", "cmd_stress",
 )
-eval_app = typer.Typer(help="Paper-style evaluation tables (grounding, stress, runtime).", no_args_is_help=True, **PLAIN)
-bench_app = typer.Typer(help="Timings as ratios measured side by side in one run.", no_args_is_help=True, **PLAIN)
-train_app = typer.Typer(help="Train learned components (policies, grounders).", no_args_is_help=True, **PLAIN)
-registry_app = typer.Typer(help="The substance registry.", no_args_is_help=True, **PLAIN)
 
 
 def _version_callback(value: bool) -> None:
     if value:
-        from importlib.metadata import PackageNotFoundError, version
-
         try:
             typer.echo(f"labguard {version('labguard')}")
         except PackageNotFoundError:  # running from a source tree that was never installed
@@ -44,32 +39,22 @@ def _root(
     """LabGuard: ground lab safety rules into verified runtime guards for lab robots."""
 
 
-app.add_typer(eval_app, name="eval")
-app.add_typer(bench_app, name="bench")
-app.add_typer(train_app, name="train")
-app.add_typer(registry_app, name="registry")
+def _load_commands() -> None:
+    """Import every command module (each registers its commands); a module left out of this
+    build is skipped, an import error inside one is not."""
+    for name in COMMAND_MODULES:
+        try:
+            importlib.import_module(f"labguard_cli.{name}")
+        except ModuleNotFoundError as e:
+            if e.name != f"labguard_cli.{name}":
+                raise
 
-COMMAND_MODULES = (
-    "cmd_ir", "cmd_registry", "cmd_smt", "cmd_shield", "cmd_qp", "cmd_grounding", "cmd_envs", "cmd_policy", "cmd_stress",
-)
-for _name in COMMAND_MODULES:
-    try:
-        _mod = importlib.import_module(f"labguard_cli.{_name}")
-    except ModuleNotFoundError as _e:
-        if _e.name != f"labguard_cli.{_name}":
-            raise
-        continue
-    _mod.register(app=app, eval_app=eval_app, bench_app=bench_app, train_app=train_app,
-                  registry_app=registry_app)
+
+_load_commands()
 
 
 def main(argv: list[str] | None = None) -> int:
     """Console entry point: usage errors become one `error:` line on stderr and exit 2."""
-    try:  # typer >= 0.20 vendors click
-        from typer._click import exceptions as click_errors
-    except ImportError:  # pragma: no cover
-        from click import exceptions as click_errors
-
     try:
         code = app(args=argv, prog_name="labguard", standalone_mode=False)
     except click_errors.NoArgsIsHelpError as e:
