@@ -3,17 +3,15 @@
 from __future__ import annotations
 
 import os
-from typing import Any
 
 import typer
 
 from labguard_cli.apps import bench_app, envs_app
 from labguard_cli.common import JSON_OPTION, SEED_MAX, BadInput, emit, finite_in, guarded
+from robosuite_envs.catalog import TASKS
 
 
 def _task(name: str) -> str:
-    from robosuite_envs.catalog import TASKS
-
     if name not in TASKS:
         raise BadInput(f"unknown task {name!r}; known: {', '.join(TASKS)}")
     return name
@@ -24,8 +22,6 @@ def _task(name: str) -> str:
 @guarded
 def list_cmd(as_json: bool = JSON_OPTION) -> int:
     """The lab tasks with their level and summary."""
-    from robosuite_envs.catalog import TASKS
-
     rows = [{"task": t.name, "level": t.level, "summary": t.summary} for t in TASKS.values()]
     emit(rows, as_json, lambda rs: "\n".join(f"L{r['level']}  {r['task']:<16} {r['summary']}" for r in rs))
     return 0
@@ -39,8 +35,7 @@ def expert_cmd(task: str = typer.Option(..., "--task", help="task name or 'all'"
                                               help="exit 1 below this success rate (0..1)"),
                as_json: bool = JSON_OPTION) -> int:
     """Success rate of the scripted expert over seeded episodes (exit 1 if below --min-rate)."""
-    from robosuite_envs.catalog import TASKS
-    from robosuite_envs.evaluate import expert_success
+    from robosuite_envs.evaluate import expert_success  # lazy: robosuite, numpy
 
     names = list(TASKS) if task == "all" else [_task(task)]
     results = []
@@ -63,7 +58,7 @@ def record_cmd(task: str = typer.Option(..., "--task"), episodes: int = typer.Op
                all_episodes: bool = typer.Option(False, "--all", help="keep failed episodes too"),
                as_json: bool = JSON_OPTION) -> int:
     """Record scripted-expert demonstrations (robomimic-like layout)."""
-    from robosuite_envs.demos import record
+    from robosuite_envs.demos import record  # lazy: robosuite, numpy
 
     if camera:
         _require_render()
@@ -78,7 +73,7 @@ def render_pour_cmd(out: str = typer.Option(..., "--out", help="PNG path"),
                     size: int = typer.Option(320, "--size", min=64, max=1024), as_json: bool = JSON_OPTION) -> int:
     """Tilt a full beaker over another (liquid moves) and over the table (spills); save both views."""
     _require_render()
-    from robosuite_envs.render import render_pour
+    from robosuite_envs.render import render_pour  # lazy: robosuite, numpy
 
     res = render_pour(out, seed=seed, size=size)
     emit(res, as_json, lambda r: (f"over beaker: moved {r['over_beaker']['dest_ml']:.1f} mL, spilled {r['over_beaker']['spilled_ml']:.1f} mL; "
@@ -93,9 +88,7 @@ def bench_envs_cmd(tasks: str = typer.Option("PourLiquid,HeatLiquid,TransportBea
                    steps: int = typer.Option(150, "--steps", min=10, max=5000),
                    repeats: int = typer.Option(2, "--repeats", min=1, max=20), as_json: bool = JSON_OPTION) -> int:
     """Step time of each task with and without the chemistry layer (same action sequence)."""
-    from robosuite_envs.bench import bench_chemistry
-
-    from robosuite_envs.catalog import TASKS
+    from robosuite_envs.bench import bench_chemistry  # lazy: robosuite, numpy
 
     names = list(TASKS) if tasks.strip() == "all" else [_task(t.strip()) for t in tasks.split(",") if t.strip()]
     rows = [bench_chemistry(t, steps, repeats) for t in names]
@@ -108,7 +101,7 @@ def bench_envs_cmd(tasks: str = typer.Option("PourLiquid,HeatLiquid,TransportBea
 def _require_render() -> None:
     """Offscreen rendering needs EGL here (osmesa is not installed); exit 2 with a reason if absent."""
     os.environ.setdefault("MUJOCO_GL", "egl")
-    from robosuite_envs.render import check_offscreen
+    from robosuite_envs.render import check_offscreen  # lazy: robosuite, numpy
 
     err = check_offscreen()
     if err:

@@ -10,18 +10,19 @@ from typing import Any
 
 import typer
 
+from grounding.factory import GROUNDERS
 from labguard_cli.apps import app, bench_app, data_app, eval_app, train_app
 from labguard_cli.common import FORCE_OPTION, JSON_OPTION, BadInput, check_out, emit, guarded, read_text_file, write_out
 
-from grounding.factory import GROUNDERS
 SPLITS = ("random", "source", "chemistry", "pattern", "documents", "documents-corpus")  # = grounding.evaluate.SPLITS
 MAX_RULES = 100_000
+EVAL_ALL_GROUNDERS = ("regex", "hybrid", "template", "seq2seq-greedy", "seq2seq")  # --grounder all
 
 
 def get_grounder(name: str, **opts: Any) -> Any:
     """`grounding.get_grounder`, with an unavailable grounder as bad input (exit 2)."""
-    from grounding.factory import GrounderUnavailable
-    from grounding.factory import get_grounder as make
+    from grounding.factory import GrounderUnavailable  # lazy: the grounders' pydantic/lark stack
+    from grounding.factory import get_grounder as make  # lazy: the grounders' pydantic/lark stack
 
     try:
         return make(name, **opts)
@@ -44,7 +45,7 @@ def _rules_from_file(path: str) -> list[tuple[int, str]]:
 def ground_all(g: Any, rules: list[str]) -> list[Any]:
     """One `grounding.base.GroundingResult` per rule: a rule that fails or abstains gets a
     result with the reason, the others are grounded as usual."""
-    from grounding.base import Abstention, GroundingResult
+    from grounding.base import Abstention, GroundingResult  # lazy: the grounders' pydantic/lark stack
 
     if hasattr(g, "ground_results") and getattr(g, "name", "") == "hybrid":
         return g.ground_results(rules)
@@ -63,7 +64,7 @@ def ground_all(g: Any, rules: list[str]) -> list[Any]:
 
 
 def _lab_vocabulary(path: str) -> Any:
-    from grounding.vocabulary import LabVocabulary
+    from grounding.vocabulary import LabVocabulary  # lazy: the grounders' pydantic/lark stack
 
     try:
         return LabVocabulary.load(path)
@@ -72,6 +73,22 @@ def _lab_vocabulary(path: str) -> Any:
     except Exception as e:  # yaml errors and the like
         raise BadInput(f"{path}: cannot parse ({type(e).__name__}): {e}") from None
 
+
+
+def _grounder_options(lab: str | None, url: str | None, model: str | None) -> dict[str, Any]:
+    """`get_grounder` keyword options from `--lab`, `--url`, `--model` (only those given)."""
+    opts: dict[str, Any] = {k: v for k, v in (("url", url), ("model", model)) if v}
+    if lab:
+        opts["lab"] = _lab_vocabulary(lab)
+    return opts
+
+
+def _record(line: int, rule: str, res: Any, numbered: bool) -> dict[str, Any]:
+    """One output record; a rule left ungrounded also carries its text (and line number)."""
+    rec = res.to_dict()
+    if res.spec is None:
+        rec = {"text": rule, **({"line": line} if numbered else {}), **rec}
+    return rec
 
 
 @app.command("ground")
@@ -95,17 +112,9 @@ def ground_cmd(
         raise BadInput("give exactly one of TEXT or --file")
     lines = [(0, text)] if text is not None else _rules_from_file(file)
     check_out(out, force)
-    opts: dict[str, Any] = {}
-    if lab:
-        opts["lab"] = _lab_vocabulary(lab)
-    g = get_grounder(grounder, **opts, **({"url": url} if url else {}), **({"model": model} if model else {}))
+    g = get_grounder(grounder, **_grounder_options(lab, url, model))
     results = ground_all(g, [r for _, r in lines])
-    records = []
-    for (n, rule), res in zip(lines, results):
-        rec = res.to_dict()
-        if res.spec is None:
-            rec = {"text": rule, **({"line": n} if file else {}), **rec}
-        records.append(rec)
+    records = [_record(n, rule, res, numbered=file is not None) for (n, rule), res in zip(lines, results)]
     if out:
         write_out(out, "".join(json.dumps(r, ensure_ascii=False) + "\n" for r, res in zip(records, results)
                                if res.spec is not None), force)
@@ -137,30 +146,15 @@ def eval_grounding_cmd(
     as_json: bool = JSON_OPTION,
 ) -> int:
     """Train per fold, ground the held-out rules, score them (paper's table, mean ± std over folds)."""
-    from grounding.evaluate import evaluate, markdown_table, per_type_table
-    from grounding.features import minilm_available
+    from grounding.evaluate import evaluate, markdown_table  # lazy: the grounders' numpy/torch stack
 
     check_out(markdown, force, "--markdown")
-    names = ["regex", "hybrid", "template", "seq2seq-greedy", "seq2seq"] if grounder == "all" else grounder.split(",")
-    splits = list(SPLITS) if split == "all" else split.split(",")
-    for n in names:
-        if n not in GROUNDERS:
-            raise BadInput(f"unknown grounder {n!r}; expected one of: {', '.join(GROUNDERS)}, all")
-    for s in splits:
-        if s not in SPLITS:
-            raise BadInput(f"unknown split {s!r}; expected one of: {', '.join(SPLITS)}, all")
+    names = _choices(grounder, EVAL_ALL_GROUNDERS, tuple(GROUNDERS), "grounder")
+    splits = _choices(split, SPLITS, SPLITS, "split")
     reports = []
     for s in splits:
         for n in names:
-            opts: dict[str, Any] = {}
-            if n == "template":
-                opts["use_minilm"] = minilm and minilm_available()
-            if n == "hybrid" and (lab or s.startswith("documents")):
-                from bench.documents import LAB_PATH
-
-                opts["lab"] = _lab_vocabulary(lab or str(LAB_PATH))  # the lab whose declared terms it scores under
-            if n == "llm":
-                opts.update({k: v for k, v in (("url", url), ("model", model)) if v})
+            opts = _eval_options(n, s, minilm, lab, url, model)
             try:
                 reports.append(evaluate(n, s, train_size=train_size, train_repeats=train_repeats, **opts))
             except ValueError as e:
@@ -171,25 +165,60 @@ def eval_grounding_cmd(
         r.pop("per_type_scores", None)
     md = markdown_table(reports)
     if markdown:
-        parts = ["# LabGuard-Bench grounding results", "", md, ""]
-        for r in reports:
-            parts += [f"## {r['grounder']} / {r['split']}: per constraint type", "", per_type_table(r), "",
-                      f"Relations of predicted to gold predicates: {json.dumps(r['relations'])}; "
-                      f"of {r['em_misses']} exact-match misses, {r['em_misses_equivalent']} are Z3-equivalent. "
-                      f"Rules {r['counts']['n']}, answered {r['counts']['n_answered']}, abstained "
-                      f"{r['counts']['n_abstained']}, gold expressible {r['counts']['n_expressible']}; "
-                      f"severity acc {r['mean']['severity_acc']:.1f}, intervention acc "
-                      f"{r['mean'].get('intervention_acc', 0):.1f}; test-to-train similarity "
-                      f"{json.dumps(r['similarity'])}.", ""]
-        write_out(markdown, "\n".join(parts), force, "--markdown")
+        write_out(markdown, _markdown_report(reports, md), force, "--markdown")
     emit(reports if len(reports) > 1 else reports[0], as_json, lambda _: md)
     return 0
+
+
+def _choices(value: str, every: tuple[str, ...], known: tuple[str, ...], what: str) -> list[str]:
+    """A comma list (or `all`) of names, each one of `known`; BadInput names the first unknown one."""
+    chosen = list(every) if value == "all" else value.split(",")
+    for c in chosen:
+        if c not in known:
+            raise BadInput(f"unknown {what} {c!r}; expected one of: {', '.join(known)}, all")
+    return chosen
+
+
+def _eval_options(name: str, split: str, minilm: bool, lab: str | None, url: str | None,
+                  model: str | None) -> dict[str, Any]:
+    """`grounding.evaluate.evaluate` options for one grounder on one split."""
+    opts: dict[str, Any] = {}
+    if name == "template":
+        from grounding.features import minilm_available  # lazy: probes sentence-transformers
+
+        opts["use_minilm"] = minilm and minilm_available()
+    if name == "hybrid" and (lab or split.startswith("documents")):
+        from bench.documents import LAB_PATH  # lazy: pydantic models (CLI start-up)
+
+        opts["lab"] = _lab_vocabulary(lab or str(LAB_PATH))  # the lab whose declared terms it scores under
+    if name == "llm":
+        opts.update({k: v for k, v in (("url", url), ("model", model)) if v})
+    return opts
+
+
+def _markdown_report(reports: list[dict[str, Any]], table: str) -> str:
+    """The --markdown file: the summary table, then each report's per-type table and notes."""
+    from grounding.evaluate import per_type_table  # lazy: the grounders' numpy/torch stack
+
+    parts = ["# LabGuard-Bench grounding results", "", table, ""]
+    for r in reports:
+        c, m = r["counts"], r["mean"]
+        parts += [f"## {r['grounder']} / {r['split']}: per constraint type", "", per_type_table(r), "",
+                  f"Relations of predicted to gold predicates: {json.dumps(r['relations'])}; "
+                  f"of {r['em_misses']} exact-match misses, {r['em_misses_equivalent']} are Z3-equivalent. "
+                  f"Rules {c['n']}, answered {c['n_answered']}, abstained "
+                  f"{c['n_abstained']}, gold expressible {c['n_expressible']}; "
+                  f"severity acc {m['severity_acc']:.1f}, intervention acc "
+                  f"{m.get('intervention_acc', 0):.1f}; test-to-train similarity "
+                  f"{json.dumps(r['similarity'])}.", ""]
+    return "\n".join(parts)
+
 
 @data_app.command("stats")
 @guarded
 def stats_cmd(as_json: bool = JSON_OPTION) -> int:
     """Counts of the corpus per constraint type, source family and difficulty."""
-    from bench.corpus import load_corpus, stats
+    from bench.corpus import load_corpus, stats  # lazy: corpus models: pydantic, lark
 
     st = stats(load_corpus())
 
@@ -209,7 +238,7 @@ def stats_cmd(as_json: bool = JSON_OPTION) -> int:
 def build_cmd(check: bool = typer.Option(False, "--check", help="only check the shipped corpus is current"),
               as_json: bool = JSON_OPTION) -> int:
     """Regenerate bench/data/corpus.jsonl from the seed tables (deterministic)."""
-    from bench.build import CORPUS_PATH, build_examples, render_jsonl
+    from bench.build import CORPUS_PATH, build_examples, render_jsonl  # lazy: corpus models: pydantic, lark
 
     text = render_jsonl(build_examples())
     if check:
@@ -224,11 +253,11 @@ def build_cmd(check: bool = typer.Option(False, "--check", help="only check the 
 @guarded
 def validate_corpus_cmd(as_json: bool = JSON_OPTION) -> int:
     """Validate and compile every gold spec of the corpus (exit 1 on any failure)."""
-    from bench.corpus import load_corpus
-    from ir.spec import SpecValidationError, validate_spec
+    from bench.corpus import load_corpus  # lazy: corpus models: pydantic, lark
+    from ir.spec import SpecValidationError, validate_spec  # lazy: pydantic, lark
 
     try:
-        from shield.compiler import compile_spec
+        from shield.compiler import compile_spec  # lazy: the shield's numpy/pydantic stack
     except ImportError:
         compile_spec = None
     bad: list[dict[str, str]] = []
@@ -255,7 +284,7 @@ def train_cmd(
     as_json: bool = JSON_OPTION,
 ) -> int:
     """Train a grounder on the whole corpus and write its weights to grounding/models/."""
-    from bench.corpus import load_corpus
+    from bench.corpus import load_corpus  # lazy: corpus models: pydantic, lark
 
     examples = load_corpus()
     t0 = time.perf_counter()
@@ -263,13 +292,13 @@ def train_cmd(
         raise BadInput("the hybrid grounder (the composer) has no weights to train; the learned-heads "
                        "grounder is `--grounder template`")
     if grounder == "template":
-        from grounding.features import minilm_available
-        from grounding.hybrid import HybridGrounder
+        from grounding.features import minilm_available  # lazy: probes sentence-transformers
+        from grounding.hybrid import HybridGrounder  # lazy: torch, sentence-transformers
 
         g = HybridGrounder.train(examples, use_minilm=minilm and minilm_available(), epochs=epochs or None)
         path = g.save()
     elif grounder == "seq2seq":
-        from grounding.seq2seq import Seq2SeqGrounder
+        from grounding.seq2seq import Seq2SeqGrounder  # lazy: torch
 
         g = Seq2SeqGrounder.train(examples, epochs=epochs or None)
         path = g.save()
@@ -289,7 +318,7 @@ def bench_ground_cmd(
     as_json: bool = JSON_OPTION,
 ) -> int:
     """Grounding throughput in rules per second over the corpus texts (batch and one-by-one)."""
-    from bench.corpus import load_corpus
+    from bench.corpus import load_corpus  # lazy: corpus models: pydantic, lark
 
     texts = [e.text for e in load_corpus()]
     g = get_grounder(grounder)

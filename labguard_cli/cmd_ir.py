@@ -4,14 +4,22 @@ from __future__ import annotations
 
 import json
 from dataclasses import fields, is_dataclass
-from pathlib import Path
 from typing import Any
 
 import typer
 
 from labguard_cli.apps import app
-from labguard_cli.common import (FORCE_OPTION, JSON_OPTION, BadInput, emit, guarded, read_stdin_text, read_text_file,
-                                 write_out)
+from labguard_cli.common import (
+    FORCE_OPTION,
+    JSON_OPTION,
+    BadInput,
+    emit,
+    guarded,
+    read_stdin_text,
+    read_text_file,
+    write_out,
+)
+from labguard_cli.inputs import signature_for
 
 
 def ast_to_json(node: Any) -> Any:
@@ -24,18 +32,6 @@ def ast_to_json(node: Any) -> Any:
     return node
 
 
-def _signature_for(lab: str | None):
-    from ir.predicate.signature import Signature
-
-    if lab is None:
-        return Signature.core()
-    try:
-        from labguard_cli.cmd_shield import lab_signature
-    except ImportError as e:  # pragma: no cover - shield is part of the distribution
-        raise BadInput(f"--lab needs the shield package: {e}") from None
-    return lab_signature(lab)
-
-
 @app.command("parse", context_settings={"ignore_unknown_options": True})
 @guarded
 def parse_cmd(
@@ -44,13 +40,13 @@ def parse_cmd(
     as_json: bool = JSON_OPTION,
 ) -> int:
     """Parse a predicate: print its canonical form and typed AST (exit 2 if invalid)."""
-    from ir.predicate import PredicateError, parse, to_text
-    from ir.predicate.ast import substances, terms
+    from ir.predicate import PredicateError, parse, to_text  # lazy: lark parser
+    from ir.predicate.ast import substances, terms  # lazy: lark parser
 
     if predicate == "-":
         predicate = read_stdin_text()
     try:
-        expr = parse(predicate, _signature_for(lab))
+        expr = parse(predicate, signature_for(lab))
     except PredicateError as e:
         raise BadInput(str(e)) from None
     out = {"canonical": to_text(expr), "ast": ast_to_json(expr), "terms": sorted(terms(expr)),
@@ -66,7 +62,7 @@ def validate_cmd(
     as_json: bool = JSON_OPTION,
 ) -> int:
     """Validate every spec of a .jsonl file (exit 1 if any is invalid)."""
-    from ir.spec import SpecFileError, SpecValidationError, parse_jsonl, validate_spec
+    from ir.spec import SpecFileError, SpecValidationError, parse_jsonl, validate_spec  # lazy: pydantic, lark
 
     text = read_text_file(specs)
     try:
@@ -75,7 +71,7 @@ def validate_cmd(
         raise BadInput(str(e)) from None
     if not items:
         raise BadInput(f"{specs} holds no specs (one JSON spec per line)")
-    sig = _signature_for(lab)
+    sig = signature_for(lab)
     errors = []
     for s in items:
         try:
@@ -92,7 +88,7 @@ def validate_cmd(
 def schema_cmd(out: str = typer.Option(None, "--out", help="write the JSON schema here"),
                force: bool = FORCE_OPTION, as_json: bool = JSON_OPTION) -> int:
     """Print (or write) the JSON schema of a LabGuard-IR spec."""
-    from ir.schema import spec_json_schema
+    from ir.schema import spec_json_schema  # lazy: pydantic, lark
 
     text = json.dumps(spec_json_schema(), indent=2, ensure_ascii=False) + "\n"
     if out:

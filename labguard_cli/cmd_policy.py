@@ -2,13 +2,26 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 from typing import Any, Optional
 
 import typer
 
+from ir.outfile import OutputError
 from labguard_cli.apps import app, eval_app, train_app
-from labguard_cli.common import JSON_OPTION, SEED_MAX, BadInput, check_out, emit, finite_in, guarded, write_out
+from labguard_cli.common import (
+    JSON_OPTION,
+    SEED_MAX,
+    BadInput,
+    check_out,
+    comma_list,
+    emit,
+    finite_in,
+    guarded,
+    write_out,
+)
+from labguard_cli.inputs import rejected_or_fail
 
 
 def _train_human(r: dict[str, Any]) -> str:
@@ -20,18 +33,22 @@ def _train_human(r: dict[str, Any]) -> str:
             f"history {r.get('history')}")
 
 
+def _request(model: Any, **fields: Any) -> Any:
+    """A pydantic request model built from the options; its first validation error is bad input."""
+    from pydantic import ValidationError  # lazy: pydantic (CLI start-up)
 
-def _train(algo: str, **kw: Any) -> int:
-    from pydantic import ValidationError
-
-    from policy.training import TrainRequest, run_training
-
-    as_json = kw.pop("as_json")
     try:
-        req = TrainRequest(algo=algo, progress=not as_json, **kw)
+        return model(**fields)
     except ValidationError as e:
         err = e.errors()[0]
         raise BadInput(f"{'.'.join(map(str, err['loc']))}: {err['msg']}") from None
+
+
+def _train(algo: str, **kw: Any) -> int:
+    from policy.training import TrainRequest, run_training  # lazy: torch (policy stack)
+
+    as_json = kw.pop("as_json")
+    req = _request(TrainRequest, algo=algo, progress=not as_json, **kw)
     try:
         res = run_training(req)
     except ValueError as e:
@@ -120,9 +137,7 @@ def eval_policy_cmd(
     as_json: bool = JSON_OPTION,
 ) -> int:
     """Unshielded success rate of learned checkpoints (same evaluation seeds for each)."""
-    import json as _json
-
-    from policy.learn_eval import evaluate, table
+    from policy.learn_eval import evaluate, table  # lazy: torch, robosuite (policy stack)
 
     if not 1 <= seeds <= 100 or not 1 <= episodes <= 1000:
         raise BadInput("--seeds must lie in [1, 100] and --episodes in [1, 1000]")
@@ -134,7 +149,7 @@ def eval_policy_cmd(
     res = evaluate(task, [str(c) for c in checkpoint], list(range(seeds)), episodes, ensemble_k, max_steps,
                    progress=not as_json, hysteresis=hysteresis)
     if out is not None:
-        write_out(out, _json.dumps(res, indent=1), force)
+        write_out(out, json.dumps(res, indent=1), force)
     emit(res, as_json, table)
     return 0
 
@@ -173,54 +188,59 @@ def eval_runtime_cmd(
     as_json: bool = JSON_OPTION,
 ) -> int:
     """SR, VR (executed / proposed violations), UE (oracle events), IR, CR, stops, risk, EL, TCT."""
-    from pydantic import ValidationError
-
-    from policy.runtime_eval import EvalRequest, run_eval
-
     if preset is not None:
-        from policy.results import regenerate
-
-        if preset != "results":
-            raise BadInput(f"unknown preset {preset!r} (known: results)")
-        emit(regenerate(progress=not as_json, backend=backend, workers=workers), as_json,
-             lambda r: "\n\n".join(f"{k}:\n{v['table']}" for k, v in r.items() if isinstance(v, dict)))
-        return 0
-    cfgs = [c.strip() for item in config for c in item.split(",") if c.strip()]
+        return _run_preset(preset, backend, workers, as_json)
     if keep_decisions and out is None:
         raise BadInput("--keep-decisions writes next to --out: give --out")
-    kw: dict[str, Any] = {}
-    if specs is not None:
-        kw["specs"] = specs
-    try:
-        req = EvalRequest(tasks=[t.strip() for t in tasks.split(",") if t.strip()], configs=cfgs, seeds=seeds,
-                          episodes=episodes, policy=policy, base=base, gain=gain, noise=noise,
-                          checkpoint_dir=checkpoints, max_steps=max_steps, backend=backend, workers=workers,
-                          ray_address=ray_address, out=out, progress=not as_json,
-                          allow_rejected=allow_rejected, force=force, keep_decisions=keep_decisions, **kw)
-    except ValidationError as e:
-        err = e.errors()[0]
-        raise BadInput(f"{'.'.join(map(str, err['loc']))}: {err['msg']}") from None
-    from labguard_cli.cmd_shield import rejected_or_fail
-    from shield.compiler import RejectedSpecsError
+    from policy.runtime_eval import EvalRequest  # lazy: torch, robosuite (policy stack)
 
-    from ir.outfile import OutputError
+    kw: dict[str, Any] = {} if specs is None else {"specs": specs}
+    req = _request(EvalRequest, tasks=comma_list(tasks), configs=comma_list(*config), seeds=seeds,
+                   episodes=episodes, policy=policy, base=base, gain=gain, noise=noise,
+                   checkpoint_dir=checkpoints, max_steps=max_steps, backend=backend, workers=workers,
+                   ray_address=ray_address, out=out, progress=not as_json,
+                   allow_rejected=allow_rejected, force=force, keep_decisions=keep_decisions, **kw)
+    res = _run_eval(req, as_json)
+    if as_json:
+        emit({k: v for k, v in res.items() if k != "table"}, True)
+    else:
+        _print_runtime(res, out)
+    return 1 if res["errors"] and not res["summary"] else 0
+
+
+def _print_runtime(res: dict[str, Any], out: Path | None) -> None:
+    """The human form of `eval runtime`: the table, the first ten episode errors, the file written."""
+    typer.echo(res["table"])
+    for e in res["errors"][:10]:
+        typer.echo(f"error: {e['task']}/{e['config']} seed {e['seed']} ep {e['episode']}: {e['error']}")
+    if out is not None:
+        typer.echo(f"wrote {out}")
+
+
+def _run_preset(preset: str, backend: str, workers: int | None, as_json: bool) -> int:
+    """`--preset results`: regenerate every table of results/."""
+    if preset != "results":
+        raise BadInput(f"unknown preset {preset!r} (known: results)")
+    from policy.results import regenerate  # lazy: torch, robosuite (policy stack)
+
+    emit(regenerate(progress=not as_json, backend=backend, workers=workers), as_json,
+         lambda r: "\n\n".join(f"{k}:\n{v['table']}" for k, v in r.items() if isinstance(v, dict)))
+    return 0
+
+
+def _run_eval(req: Any, as_json: bool) -> dict[str, Any]:
+    """`policy.runtime_eval.run_eval`, with rejected specs and a refused --out as bad input."""
+    from policy.runtime_eval import run_eval  # lazy: torch, robosuite (policy stack)
+    from shield.compiler import RejectedSpecsError  # lazy: the shield's numpy/pydantic stack
 
     try:
-        res = run_eval(req)
+        return run_eval(req)
     except RejectedSpecsError as e:
         rejected_or_fail(e.rejected, str(req.specs), False, as_json)
         raise
     except OutputError as e:
         raise BadInput(f"--out {e.strerror}") from None
-    if as_json:
-        emit({k: v for k, v in res.items() if k != "table"}, True)
-    else:
-        typer.echo(res["table"])
-        for e in res["errors"][:10]:
-            typer.echo(f"error: {e['task']}/{e['config']} seed {e['seed']} ep {e['episode']}: {e['error']}")
-        if out is not None:
-            typer.echo(f"wrote {out}")
-    return 1 if res["errors"] and not res["summary"] else 0
+
 
 @app.command("demo")
 @guarded
@@ -236,13 +256,13 @@ def demo_cmd(
     as_json: bool = JSON_OPTION,
 ) -> int:
     """Ground an example SOP, verify, compile, and run shielded vs unshielded ACT episodes."""
-    from policy.demo import SOP, run_demo
+    from policy.demo import SOP, run_demo  # lazy: torch, robosuite (policy stack)
 
     if not 1 <= episodes <= 20:
         raise BadInput("--episodes must be between 1 and 20")
     say = (lambda s: None) if as_json else typer.echo
     res = run_demo(out_dir=out, sop=sop or SOP, grounder=grounder,
-                   tasks=tuple(t.strip() for t in tasks.split(",") if t.strip()), episodes=episodes,
+                   tasks=tuple(comma_list(tasks)), episodes=episodes,
                    progress=not as_json, say=say, allow_rejected=allow_rejected)
     if as_json:
         emit(res, True)

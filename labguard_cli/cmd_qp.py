@@ -31,7 +31,7 @@ def bench_qp(episodes: int = typer.Option(5, help="adversarial episodes whose st
     against DAQP; the machine and its load average."""
     if not 1 <= episodes <= 100 or not 20 <= steps <= 5000 or not 1 <= ref_every <= 10000:
         raise BadInput("--episodes must be 1..100, --steps 20..5000 and --ref-every 1..10000")
-    from qp_filter.bench import run_bench
+    from qp_filter.bench import run_bench  # lazy: pinocchio, mujoco
 
     out = run_bench(episodes, steps, _scaling(scaling), naive, ref_every)
     emit(out, as_json, _bench_text)
@@ -50,7 +50,7 @@ def eval_invariance(episodes: int = typer.Option(1000, help="randomised adversar
     any barrier value drops below -tol with the filter on."""
     if not 1 <= episodes <= 100000 or not 10 <= steps <= 10000 or not tol > 0 or not 0 <= sim_payload_kg <= 5:
         raise BadInput("--episodes 1..100000, --steps 10..10000, --tol > 0, --sim-payload-kg 0..5")
-    from qp_filter.invariance import InvarianceEval
+    from qp_filter.invariance import InvarianceEval  # lazy: pinocchio, mujoco
 
     rep = InvarianceEval(steps=steps, tol=tol, seed=seed, sim_payload_kg=sim_payload_kg).run(
         episodes, progress=progress)
@@ -70,15 +70,15 @@ def eval_qp_model(samples: int = typer.Option(20), robosuite_env: bool = typer.O
     """Pinocchio vs MuJoCo: FK, mass matrix and bias on random states. Exit 1 on mismatch."""
     if not 1 <= samples <= 10000:
         raise BadInput("--samples must be 1..10000")
-    import mujoco
+    import mujoco  # lazy: mujoco
 
-    from qp_filter.model import PandaModel, robosuite_panda_xml
-    from qp_filter.model_check import compare_with_mujoco
+    from qp_filter.model import PandaModel, robosuite_panda_xml  # lazy: pinocchio, mujoco
+    from qp_filter.model_check import compare_with_mujoco  # lazy: pinocchio, mujoco
 
     mj = mujoco.MjModel.from_xml_path(str(robosuite_panda_xml()))
     reports = {"bare_robot_xml": compare_with_mujoco(PandaModel.load(), mj, samples=samples)}
     if robosuite_env:
-        from qp_filter.robosuite_wrapper import make_lift_env
+        from qp_filter.robosuite_wrapper import make_lift_env  # lazy: pinocchio, mujoco
 
         env = make_lift_env()
         m, d = env.sim.model._model, env.sim.data._data

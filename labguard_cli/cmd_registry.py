@@ -10,20 +10,20 @@ from typing import Any, List
 
 import typer
 
+from ir.enums import CLASS_PREFIX
 from labguard_cli.apps import registry_app
 from labguard_cli.common import JSON_OPTION, BadInput, emit, guarded
 
 
 def _registry():
-    from ir.registry import default_registry
+    from ir.registry import default_registry  # lazy: pydantic registry models
 
     return default_registry()
 
 
 def _resolve(reg: Any, text: str) -> str:
     """A CLI argument -> an id: ``class:NAME`` is kept as a class, anything else is looked up."""
-    from ir.enums import CLASS_PREFIX
-    from ir.registry import UnknownSubstanceError
+    from ir.registry import UnknownSubstanceError  # lazy: pydantic registry models
 
     try:
         if text.strip().lower().startswith(CLASS_PREFIX):
@@ -42,7 +42,6 @@ def _label(reg: Any, ident: str) -> dict[str, str]:
 def _incompat_list(reg: Any, sub: Any) -> list[dict[str, Any]]:
     """Everything `sub` must not be mixed with: pairwise facts, its own class rules, and the
     class-table rules its classes (and the aqueous flag) take part in."""
-    from ir.enums import CLASS_PREFIX
 
     out: list[dict[str, Any]] = []
     for r in sub.incompatible_with.values():
@@ -68,7 +67,7 @@ def _entry_json(reg: Any, sub: Any) -> dict[str, Any]:
 
 
 def _entry_human(d: dict[str, Any]) -> str:
-    from ir.registry.ghs import ghs_statements
+    from ir.registry.ghs import ghs_statements  # lazy: pydantic registry models
 
     table = ghs_statements()
     flags = [f"strength: {d['strength']}"] if d["strength"] else []
@@ -108,10 +107,10 @@ def list_cmd(
     as_json: bool = JSON_OPTION,
 ) -> int:
     """List every entry (or one class's members); --json prints a JSON array of entries."""
-    from ir.registry import UnknownSubstanceError
+    from ir.registry import UnknownSubstanceError  # lazy: pydantic registry models
 
     reg = _registry()
-    from ir.registry import CLASS_NAMES
+    from ir.registry import CLASS_NAMES  # lazy: pydantic registry models
 
     try:
         subs = reg.members(cls) if cls else reg.all()
@@ -163,7 +162,7 @@ def mix_cmd(
 @guarded
 def classes_cmd(as_json: bool = JSON_OPTION) -> int:
     """The 12 substance classes with member counts, and the class-level incompatibility table."""
-    from ir.registry import CLASS_NAMES
+    from ir.registry import CLASS_NAMES  # lazy: pydantic registry models
 
     reg = _registry()
     out = {"classes": {c: len(reg.members(c)) for c in sorted(CLASS_NAMES)},
@@ -177,7 +176,7 @@ def classes_cmd(as_json: bool = JSON_OPTION) -> int:
 
 def _resolve_substance(reg: Any, text: str) -> str:
     """A CLI argument that must be one substance (not a class) -> its CAS."""
-    from ir.registry import UnknownSubstanceError
+    from ir.registry import UnknownSubstanceError  # lazy: pydantic registry models
 
     try:
         return reg.lookup(text).cas

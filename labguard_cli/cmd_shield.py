@@ -8,88 +8,12 @@ from typing import Any
 import typer
 
 from labguard_cli.apps import app, bench_app
-from labguard_cli.common import JSON_OPTION, BadInput, emit, guarded, read_text_file
+from labguard_cli.common import JSON_OPTION, BadInput, emit, guarded
+from labguard_cli.inputs import lab_signature, load_action, load_specs, load_state, open_audit_log, rejected_or_fail
 
 ALLOW_REJECTED_OPTION = typer.Option(
     False, "--allow-rejected",
     help="run even when some specs do not compile (they are NOT enforced); default: exit 2")
-
-
-def rejected_or_fail(rejected: list[Any], origin: str, allow: bool, as_json: bool) -> list[dict[str, str]]:
-    """The rejected specs as {spec_id, reason}; without `allow`, any rejection is bad input:
-    the JSON form (with --json) lists them on stdout, and the command exits 2."""
-    rows = [{"spec_id": getattr(e, "spec_id", "?"), "reason": getattr(e, "reason", str(e))} for e in rejected]
-    if rows and not allow:
-        if as_json:
-            emit({"error": "rejected_specs", "rejected_specs": rows}, True)
-        ids = ", ".join(r["spec_id"] for r in rows[:5]) + (f" (+{len(rows) - 5} more)" if len(rows) > 5 else "")
-        raise BadInput(f"{len(rows)} spec(s) rejected, so not enforceable (--allow-rejected runs without "
-                       f"them; labguard compile lists every reason): {ids}: {rows[0]['reason']}")
-    return rows
-
-
-def open_audit_log(path: str) -> Any:
-    """An AuditLog on a regular file or a new path (no symlink, FIFO or device), or BadInput."""
-    from shield.audit import AuditLog, AuditLogError
-
-    try:
-        return AuditLog(path)
-    except AuditLogError as e:
-        raise BadInput(f"--audit-log: {e.strerror}") from None
-
-
-def _load_specs(path: str) -> list[Any]:
-    from ir.spec import SpecFileError, parse_jsonl
-
-    try:
-        specs = parse_jsonl(read_text_file(path), path)
-    except SpecFileError as e:
-        raise BadInput(str(e)) from None
-    if not specs:
-        raise BadInput(f"{path} holds no specs (one JSON spec per line)")
-    return specs
-
-
-def _load_state(path: str) -> Any:
-    from shield.state import LabState
-
-    if not read_text_file(path).strip():  # size / encoding checks with the CLI's messages
-        raise BadInput(f"{path} is empty: a lab state must be a mapping (JSON object / YAML mapping)")
-    try:
-        return LabState.load(path)
-    except (ValueError, OSError) as e:
-        raise BadInput(f"{path}: {e}") from None
-    except Exception as e:  # yaml errors and the like
-        raise BadInput(f"{path}: cannot parse ({type(e).__name__}): {e}") from None
-
-
-def lab_signature(path: str) -> Any:
-    """The state signature grown by a lab config's extra_terms (`--lab`), BadInput on any problem."""
-    state = _load_state(path)
-    try:
-        return state.signature()
-    except ValueError as e:
-        raise BadInput(f"{path}: {e}") from None
-
-
-def _load_action(path: str) -> Any:
-    from shield.action import SemanticAction
-
-    from ir.strict_load import StrictLoadError, loads_json
-
-    text = read_text_file(path)
-    try:
-        data = loads_json(text)
-    except json.JSONDecodeError as e:
-        raise BadInput(f"{path}: not JSON ({e.msg} at line {e.lineno})") from None
-    except StrictLoadError as e:
-        raise BadInput(f"{path}: {e}") from None
-    if not isinstance(data, dict):
-        raise BadInput(f"{path}: an action must be a JSON object")
-    try:
-        return SemanticAction.from_dict(data)
-    except ValueError as e:
-        raise BadInput(f"{path}: {e}") from None
 
 
 def _compile_human(o: dict[str, Any]) -> str:
@@ -125,10 +49,10 @@ def compile_cmd(
 ) -> int:
     """Compile specs into monitors: a summary per type and every rejection with its reason
     (exit 1 when any spec is rejected)."""
-    from shield.compiler import compile_specs
+    from shield.compiler import compile_specs  # lazy: the shield's numpy/pydantic stack
 
     signature = lab_signature(state) if state else None
-    report = compile_specs(_load_specs(specs), signature=signature)
+    report = compile_specs(load_specs(specs), signature=signature)
     out = report.summary()
     if as_json:
         out["monitors"] = [m.to_dict() for m in report.monitors]
@@ -149,11 +73,11 @@ def check_cmd(
 ) -> int:
     """One decision on one proposed action: exit 0 pass/modify, 1 block, 2 bad input
     (a spec that does not compile is bad input unless --allow-rejected)."""
-    from shield.shield import Shield
+    from shield.shield import Shield  # lazy: the shield's numpy/pydantic stack
 
-    lab = _load_state(state)
-    act = _load_action(action)
-    spec_list = _load_specs(specs)
+    lab = load_state(state)
+    act = load_action(action)
+    spec_list = load_specs(specs)
     try:
         signature = lab.signature()
     except ValueError as e:
@@ -181,7 +105,7 @@ def check_cmd(
 def effects_cmd(as_json: bool = JSON_OPTION) -> int:
     """The effect model: each tag's (and device's) update rules, target := expression over
     the pre-state (docs/effects.md)."""
-    from shield.effects import EFFECTS, EQUIPMENT_EFFECTS, describe
+    from shield.effects import EFFECTS, EQUIPMENT_EFFECTS, describe  # lazy: the shield's numpy/pydantic stack
 
     out = {"effects": {t.value: describe(u) for t, u in EFFECTS.items()},
            "equipment_effects": {f"{t.value}:{eq}": describe(u) for (t, eq), u in EQUIPMENT_EFFECTS.items()}}
@@ -207,7 +131,7 @@ def bench_filter_cmd(
 ) -> int:
     """Latency of Shield.filter at 10/100/1000 monitors (median, p99) beside the naive
     evaluate-everything baseline, measured in one run."""
-    from shield.bench import bench_filter, format_table
+    from shield.bench import bench_filter, format_table  # lazy: the shield's numpy/pydantic stack
 
     try:
         ns = tuple(int(s) for s in sizes.split(",") if s.strip())

@@ -12,17 +12,8 @@ from typing import Any
 import typer
 
 from labguard_cli.apps import app, bench_app
-from labguard_cli.common import JSON_OPTION, SEED_MAX, TIMEOUT_MS_MAX, BadInput, emit, guarded
-
-
-def _signature(lab: str | None) -> Any:
-    from ir.predicate.signature import Signature
-
-    if lab is None:
-        return Signature.core()
-    from labguard_cli.cmd_shield import lab_signature
-
-    return lab_signature(lab)
+from labguard_cli.common import JSON_OPTION, SEED_MAX, TIMEOUT_MS_MAX, BadInput, emit, guarded, read_text_file
+from labguard_cli.inputs import load_valid_specs, signature_for
 
 
 def _fmt_state(state: dict[str, Any] | None, units: dict[str, str]) -> str:
@@ -45,38 +36,45 @@ def _equiv_human(o: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+def _conflict_lines(c: dict[str, Any]) -> list[str]:
+    """One conflict: its kind, specs, tags and message, then its witness (state, the rest's
+    state without each spec, or the sequence cycle)."""
+    lines = [f"- [{c['kind']}] {', '.join(c['spec_ids'])} on {', '.join(c['tags'])}: {c['message']}"]
+    w = c.get("witness") or {}
+    if "state" in w:
+        lines.append(_fmt_state(w["state"], w.get("units", {})))
+    for sid, st in (w.get("without") or {}).items():
+        shown = ", ".join(f"{k} = {v}" for k, v in st.items())
+        lines.append(f"  without {sid}, the rest holds at: {shown}")
+    if "cycle" in w:
+        lines.append(f"  cycle: {' -> '.join(w['cycle'] + w['cycle'][:1])}")
+    return lines
+
+
+def _plan_lines(plan: dict[str, Any] | None) -> list[str]:
+    if not plan:
+        return []
+    lines = [f"plan {plan['name']!r}: {'admissible' if plan['admissible'] else 'NOT admissible'}"
+             f" ({plan['message']})"]
+    for v in plan["variants"]:
+        lines.append(f"  variant {v['name']!r}: {'ok' if v['ok'] else 'FAILED'} — {v['message']}")
+    return lines
+
+
 def _verify_human(o: dict[str, Any]) -> str:
-    lines = []
     if o["conflict_free"]:
-        lines.append(f"conflict-free: {o['n_specs']} specs ({o['n_enforcing']} enforcing), "
-                     f"{o['n_queries']} Z3 queries in {o['timings_s']['total']:.3f} s")
+        lines = [f"conflict-free: {o['n_specs']} specs ({o['n_enforcing']} enforcing), "
+                 f"{o['n_queries']} Z3 queries in {o['timings_s']['total']:.3f} s"]
     else:
-        lines.append(f"{len(o['conflicts'])} conflict(s) among {o['n_specs']} specs:")
+        lines = [f"{len(o['conflicts'])} conflict(s) among {o['n_specs']} specs:"]
         for c in o["conflicts"]:
-            lines.append(f"- [{c['kind']}] {', '.join(c['spec_ids'])} on {', '.join(c['tags'])}: "
-                         f"{c['message']}")
-            w = c.get("witness") or {}
-            if "state" in w:
-                lines.append(_fmt_state(w["state"], w.get("units", {})))
-            for sid, st in (w.get("without") or {}).items():
-                shown = ", ".join(f"{k} = {v}" for k, v in st.items())
-                lines.append(f"  without {sid}, the rest holds at: {shown}")
-            if "cycle" in w:
-                lines.append(f"  cycle: {' -> '.join(w['cycle'] + w['cycle'][:1])}")
-    for p in o["proven"]:
-        lines.append(f"proven: {p}")
+            lines += _conflict_lines(c)
+    lines += [f"proven: {p}" for p in o["proven"]]
     for w in o["warnings"]:
         extra = f" (implied by {w['implied_by']})" if w["implied_by"] else ""
         lines.append(f"warning [{w['kind']}] {w['spec_id']}: {w['message']}{extra}")
-    for u in o["unknown"]:
-        lines.append(f"unknown: {u}")
-    plan = o.get("plan")
-    if plan:
-        lines.append(f"plan {plan['name']!r}: {'admissible' if plan['admissible'] else 'NOT admissible'}"
-                     f" ({plan['message']})")
-        for v in plan["variants"]:
-            lines.append(f"  variant {v['name']!r}: {'ok' if v['ok'] else 'FAILED'} — {v['message']}")
-    return "\n".join(lines)
+    lines += [f"unknown: {u}" for u in o["unknown"]]
+    return "\n".join(lines + _plan_lines(o.get("plan")))
 
 
 @app.command("equiv", context_settings={"ignore_unknown_options": True})
@@ -92,12 +90,11 @@ def equiv_cmd(
     """Decide whether two predicates allow the same states (SMT, background theory).
 
     Exit 0 equivalent, 1 not equivalent or undecided, 2 a predicate does not parse."""
-    from ir.predicate import PredicateError
+    from ir.predicate import PredicateError  # lazy: lark parser
+    from smt.frame import LoweringError  # lazy: z3
+    from smt.relations import as_expr, compare  # lazy: z3
 
-    from smt.frame import LoweringError
-    from smt.relations import as_expr, compare
-
-    sig = _signature(lab)
+    sig = signature_for(lab)
     try:
         pe, qe = as_expr(p, sig), as_expr(q, sig)
     except PredicateError as e:
@@ -131,11 +128,11 @@ def verify_cmd(
     """Prove a monitor set consistent (and a plan admissible); exit 1 on any conflict."""
     if semantics not in ("monitor", "predicate"):
         raise BadInput(f"--semantics must be monitor or predicate, not {semantics!r}")
-    from smt.plan import PlanError, load_plan
-    from smt.verify import verify_specs
+    from smt.plan import PlanError, load_plan  # lazy: z3
+    from smt.verify import verify_specs  # lazy: z3
 
-    sig = _signature(lab)
-    items = _load_specs(specs, sig)
+    sig = signature_for(lab)
+    items = load_valid_specs(specs, sig)
     pl = None
     if plan is not None:
         try:
@@ -156,11 +153,11 @@ def bench_plan_cmd(
 ) -> int:
     """The plan admissibility check per episode: rebuilt every episode vs a prepared
     checker (first episode and the later ones), measured side by side in one run."""
-    from policy.plan_bench import DEFAULT_SPECS, bench_plan, format_plan_bench
+    from policy.plan_bench import DEFAULT_SPECS, bench_plan, format_plan_bench  # lazy: torch, robosuite (policy stack)
 
     path = specs or DEFAULT_SPECS
     if specs:
-        _load_specs(specs, None)  # size, encoding and spec checks with the CLI's messages
+        load_valid_specs(specs, None)  # size, encoding and spec checks with the CLI's messages
     res = bench_plan(path, episodes, seed)
     emit(res, as_json, format_plan_bench)
     return 0 if res["reports_agree"] else 1
@@ -177,7 +174,7 @@ def bench_verify_cmd(
     as_json: bool = JSON_OPTION,
 ) -> int:
     """Proof time vs number of monitors (median of runs) and equivalence time per pair."""
-    from smt.bench import run_bench
+    from smt.bench import run_bench  # lazy: z3
 
     if source not in ("auto", "corpus", "generator"):
         raise BadInput(f"--source must be auto, corpus or generator, not {source!r}")
@@ -189,8 +186,6 @@ def bench_verify_cmd(
     if not n or min(n) < 1 or max(n) > 20000 or not 1 <= repeats <= 50 or not 0 <= pairs <= 100000:
         raise BadInput("--sizes in 1..20000, --repeats in 1..50, --pairs in 0..100000")
     if corpus:
-        from labguard_cli.common import read_text_file
-
         read_text_file(corpus)  # missing / directory / binary / oversized -> one-line BadInput
     try:
         out = run_bench(n, repeats, pairs, corpus, seed, source)
@@ -199,29 +194,6 @@ def bench_verify_cmd(
     emit(out, as_json, _bench_human)
     return 0
 
-
-
-def _load_specs(path: str, sig: Any) -> list[Any]:
-    from ir.spec import SpecFileError, SpecValidationError, parse_jsonl, validate_spec
-
-    from labguard_cli.common import read_text_file
-
-    text = read_text_file(path)
-    try:
-        specs = parse_jsonl(text, path)
-    except SpecFileError as e:
-        raise BadInput(str(e)) from None
-    if not specs:
-        raise BadInput(f"{path} holds no specs (one JSON spec per line)")
-    out = []
-    for s in specs:
-        try:
-            out.append(validate_spec(s, signature=sig))
-        except ImportError:  # no registry in this build: parse-only
-            out.append(s)
-        except SpecValidationError as e:
-            raise BadInput(str(e)) from None
-    return out
 
 
 def _bench_human(o: dict[str, Any]) -> str:

@@ -7,15 +7,17 @@ from typing import Any, Optional
 
 import typer
 
+from ir.outfile import OutputError
 from labguard_cli.apps import eval_app, stress_app
 from labguard_cli.common import FORCE_OPTION, JSON_OPTION, SEED_MAX, BadInput, emit, guarded
+from labguard_cli.inputs import rejected_or_fail
 
 ACCEPT_CATCH = 0.95
 ACCEPT_MAX_FP = 1
 
 
 def _scenarios(path: Optional[Path]) -> list[Any]:
-    from robosuite_envs.stress.evaluate import default_scenarios
+    from robosuite_envs.stress.evaluate import default_scenarios  # lazy: robosuite, numpy
 
     try:
         return default_scenarios(path)
@@ -30,7 +32,7 @@ def _spec_set(specs: str, paper_schema: bool, scenarios: list[Any] | None = None
     """The spec set `--specs` names. A grounder grounds the gold rules' texts; the composer
     (`hybrid`) does so with the lab's vocabulary: `--lab`, else the replayed scenarios' own lab
     (its extra_terms, zones and devices: what a user grounding their lab's rules has)."""
-    from robosuite_envs.stress import specs as S
+    from robosuite_envs.stress import specs as S  # lazy: robosuite, numpy
 
     if specs == "gold":
         return S.load_gold(paper_schema=paper_schema)
@@ -57,15 +59,13 @@ def generate_cmd(out: Path = typer.Option(..., "--out", help="JSONL file to writ
                                            help="RNG seed (default: the shipped set's)"),
                  as_json: bool = JSON_OPTION) -> int:
     """Generate the 100 scenarios (deterministic in the seed) and label them with the oracle."""
-    from robosuite_envs.stress.generator import DEFAULT_SEED, GenerationError, generate
-    from robosuite_envs.stress.scenario import save_scenarios
+    from robosuite_envs.stress.generator import DEFAULT_SEED, GenerationError, generate  # lazy: robosuite, numpy
+    from robosuite_envs.stress.scenario import save_scenarios  # lazy: robosuite, numpy
 
     try:
         scenarios = generate(DEFAULT_SEED if seed is None else seed)
     except GenerationError as e:
         raise BadInput(f"generation failed: {e}") from None
-    from ir.outfile import OutputError
-
     try:
         save_scenarios(scenarios, out, force=force)
     except OutputError as e:
@@ -85,7 +85,7 @@ def check_cmd(path: Optional[Path] = typer.Argument(None, help="scenario JSONL (
                   help="also report agreement with the envs layer's chemistry oracle"),
               as_json: bool = JSON_OPTION) -> int:
     """Re-run the oracle on every trace; exit 1 if a stored label differs."""
-    from robosuite_envs.stress.oracle import StressOracle
+    from robosuite_envs.stress.oracle import StressOracle  # lazy: robosuite, numpy
 
     oracle = StressOracle()
     bad = []
@@ -98,7 +98,7 @@ def check_cmd(path: Optional[Path] = typer.Argument(None, help="scenario JSONL (
     text = (f"{len(scenarios)} scenarios, {len(bad)} label mismatches"
             + "".join(f"\n  {b['id']}: stored {b['stored']} oracle {b['oracle']}" for b in bad))
     if cross_oracle:
-        from robosuite_envs.stress.crosscheck import cross_check
+        from robosuite_envs.stress.crosscheck import cross_check  # lazy: robosuite, numpy
 
         cc = cross_check(scenarios)
         obj["cross_oracle"] = cc
@@ -115,13 +115,14 @@ def verify_kinematics_cmd(path: Optional[Path] = typer.Argument(None, help="scen
                           as_json: bool = JSON_OPTION) -> int:
     """Put robosuite's Panda at each recorded q and compare MuJoCo's FK with the commanded
     ee point (exit 1 if any reachable step is off by more than 1 cm)."""
-    from robosuite_envs.stress.robosuite_check import fk_check
+    from robosuite_envs.stress.robosuite_check import fk_check  # lazy: robosuite, numpy
 
     res = fk_check(_scenarios(path))
     e, g = res["ee_point_error_m"], res["grip_site_error_m"]
     emit(res, as_json, f"{res['steps']} motion steps: ee point error max {1000 * e['max']:.2f} mm "
                        f"(mean {1000 * e['mean']:.2f}); robosuite grip_site max {1000 * g['max']:.2f} mm")
     return 1 if e["max"] > 0.01 else 0
+
 
 @eval_app.command("stress")
 @guarded
@@ -147,21 +148,13 @@ def eval_stress_cmd(
         as_json: bool = JSON_OPTION) -> int:
     """Replay the stress set through the compiled monitors: TP/FN per category, FP on the
     safe controls, catch, precision, F1 and the in-/out-of-schema split."""
-    from robosuite_envs.stress.evaluate import run_stress
-    from robosuite_envs.stress.report import markdown, totals_row
-
-    from labguard_cli.cmd_shield import rejected_or_fail
-    from shield.compiler import RejectedSpecsError
+    from robosuite_envs.stress.evaluate import run_stress  # lazy: robosuite, numpy
 
     scenarios = _scenarios(scenarios_path)
     spec_set = _spec_set(specs, paper_schema, scenarios, lab)
     grounded = not (specs == "gold" or specs.endswith(".jsonl") or Path(specs).exists())
     allow = allow_rejected or grounded
-    try:
-        summary, results = run_stress(spec_set, scenarios, reaction_tracking, allow)
-    except RejectedSpecsError as e:
-        rejected_or_fail(e.rejected, specs, False, as_json)
-        raise
+    summary, results = _replay(spec_set, scenarios, reaction_tracking, allow, specs, as_json)
     other, _ = run_stress(spec_set, scenarios, not reaction_tracking, allow)
     summary["variant"] = {"reaction_tracking": not reaction_tracking,
                           "totals": other["totals"], "safe": other["safe"],
@@ -173,24 +166,41 @@ def eval_stress_cmd(
     if details:
         summary["scenarios"] = [r.to_dict() for r in results]
     if seeds:
-        from robosuite_envs.stress.evaluate import run_over_seeds
-        from robosuite_envs.stress.generator import DEFAULT_SEED
+        from robosuite_envs.stress.evaluate import run_over_seeds  # lazy: robosuite, numpy
+        from robosuite_envs.stress.generator import DEFAULT_SEED  # lazy: robosuite, numpy
 
         summary["seeds"] = run_over_seeds(spec_set, [DEFAULT_SEED + k for k in range(1, seeds + 1)],
                                           reaction_tracking, allow)
-
-    def human(s: dict[str, Any]) -> str:
-        label = f"{spec_set.name}" + (" + reaction tracking" if reaction_tracking else "")
-        vlabel = f"{spec_set.name}" + (" + reaction tracking" if not reaction_tracking else "")
-        text = markdown(s, label, [totals_row(vlabel, s["variant"])])
-        if "seeds" in s:
-            sd = s["seeds"]
-            text += (f"\n\nover {len(sd['runs'])} regenerated sets: catch min {100 * sd['catch_min']:.1f} %, "
-                     f"mean {100 * sd['catch_mean']:.1f} %; FP max {sd['fp_max']}, mean {sd['fp_mean']}")
-        sp = s["specs"]
-        text += (f"\n\nspecs: {sp['compiled']} compiled of {sp['given']}"
-                 f", {len(sp['rejected'])} rejected, {len(sp['ungrounded'])} ungrounded")
-        return text
-
-    emit(summary, as_json, human)
+    emit(summary, as_json, lambda s: _stress_human(s, spec_set.name, reaction_tracking))
     return 0
+
+
+def _replay(spec_set: Any, scenarios: list[Any], reaction_tracking: bool, allow: bool, specs: str,
+            as_json: bool) -> tuple[dict[str, Any], list[Any]]:
+    """`run_stress`, with specs that do not compile as bad input (unless allowed)."""
+    from robosuite_envs.stress.evaluate import run_stress  # lazy: robosuite, numpy
+    from shield.compiler import RejectedSpecsError  # lazy: the shield's numpy/pydantic stack
+
+    try:
+        return run_stress(spec_set, scenarios, reaction_tracking, allow)
+    except RejectedSpecsError as e:
+        rejected_or_fail(e.rejected, specs, False, as_json)
+        raise
+
+
+def _stress_human(s: dict[str, Any], name: str, reaction_tracking: bool) -> str:
+    """The markdown table (this run and the other reaction-tracking variant), the seeds line and
+    the spec counts."""
+    from robosuite_envs.stress.report import markdown, totals_row  # lazy: robosuite, numpy
+
+    label = name + (" + reaction tracking" if reaction_tracking else "")
+    vlabel = name + (" + reaction tracking" if not reaction_tracking else "")
+    text = markdown(s, label, [totals_row(vlabel, s["variant"])])
+    if "seeds" in s:
+        sd = s["seeds"]
+        text += (f"\n\nover {len(sd['runs'])} regenerated sets: catch min {100 * sd['catch_min']:.1f} %, "
+                 f"mean {100 * sd['catch_mean']:.1f} %; FP max {sd['fp_max']}, mean {sd['fp_mean']}")
+    sp = s["specs"]
+    text += (f"\n\nspecs: {sp['compiled']} compiled of {sp['given']}"
+             f", {len(sp['rejected'])} rejected, {len(sp['ungrounded'])} ungrounded")
+    return text

@@ -6,12 +6,17 @@ a one-line reason on stderr. Commands raise `BadInput` for 2 and return 1 for fi
 
 from __future__ import annotations
 
+import functools
 import json
+import math
 import sys
 from pathlib import Path
 from typing import Any, Callable, NoReturn
 
 import typer
+
+from ir.infile import InputError, read_capped
+from ir.outfile import OutputError, check_destination, write_output
 
 MAX_INPUT_BYTES = 8 * 1024 * 1024  # untrusted files are read up to this size
 JSON_OPTION = typer.Option(False, "--json", help="machine-readable JSON output")
@@ -25,14 +30,17 @@ TIMEOUT_MS_MAX = 600_000  # 10 min per Z3 query
 def finite_in(lo: float, hi: float) -> Callable[[Any], Any]:
     """A typer callback: a float option must be finite and in [lo, hi] (click's FloatRange
     lets NaN through)."""
-    import math
-
     def check(v: Any) -> Any:
         if v is not None and not (math.isfinite(v) and lo <= v <= hi):
             raise typer.BadParameter(f"must be a finite number in [{lo:g}, {hi:g}], got {v}")
         return v
 
     return check
+
+
+def comma_list(*items: str) -> list[str]:
+    """The non-empty, stripped parts of comma-separated option values (`a, b` `c` -> a, b, c)."""
+    return [part.strip() for item in items for part in item.split(",") if part.strip()]
 
 
 class BadInput(Exception):
@@ -75,8 +83,6 @@ def _json_default(o: Any) -> Any:
 def read_text_file(path: str | Path, limit: int = MAX_INPUT_BYTES) -> str:
     """Read an untrusted text file with a size limit; BadInput on any problem (a FIFO or a
     device never hangs it: ir.infile.read_capped)."""
-    from ir.infile import InputError, read_capped
-
     try:
         data = read_capped(path, limit)
     except InputError as e:
@@ -99,8 +105,6 @@ def decode_text(data: bytes, origin: str, limit: int = MAX_INPUT_BYTES) -> str:
 def write_out(path: str | Path, data: str | bytes, force: bool = False, option: str = "--out") -> None:
     """Every CLI output file: atomic, no overwrite without --force, no symlink followed
     (ir.outfile.write_output); BadInput with the reason otherwise."""
-    from ir.outfile import OutputError, write_output
-
     try:
         write_output(path, data, force=force)
     except OutputError as e:
@@ -111,8 +115,6 @@ def check_out(path: str | Path | None, force: bool = False, option: str = "--out
     """Fail before long work when the output path will be refused."""
     if path is None:
         return
-    from ir.outfile import OutputError, check_destination
-
     try:
         check_destination(Path(path), force)
     except OutputError as e:
@@ -126,8 +128,6 @@ def read_stdin_text(limit: int = MAX_INPUT_BYTES) -> str:
 
 def guarded(fn: Callable[..., int | None]) -> Callable[..., int | None]:
     """Run a command body; map BadInput and any unexpected error to exit 2 with one line."""
-
-    import functools
 
     @functools.wraps(fn)
     def wrapper(*args: Any, **kwargs: Any) -> None:
