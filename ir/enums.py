@@ -63,11 +63,13 @@ class Intervention(str, Enum):
 
 
 class Verdict(str, Enum):
-    """The runtime verdict of `Shield.filter`."""
+    """The runtime verdict of `Shield.filter` (pass, modify, block); a policy guard may also
+    answer STOP (a stall: the episode ends or a recovery policy takes over), never the shield."""
 
     PASS = "pass"
     MODIFY = "modify"
     BLOCK = "block"
+    STOP = "stop"
 
 
 class SourceFamily(str, Enum):

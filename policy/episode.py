@@ -24,6 +24,7 @@ from typing import Any, Iterator
 import numpy as np
 
 from policy.metrics import EpisodeResult
+from policy.paths import checkpoint_path
 
 # What the robot cell declares about its human-side setting, which the simulation does not
 # model: the operator's PPE (SPEC.md's `ppe` section). Applied when the env's state has none.
@@ -57,7 +58,8 @@ def lab_state(env: Any) -> Any:
 
 
 def default_checkpoint(task: str) -> Path:
-    return Path(__file__).parent / "checkpoints" / f"act_{task}.pt"
+    """The committed ACT checkpoint of a task."""
+    return checkpoint_path(task, "act")
 
 
 def build_policy(job: dict[str, Any], env: Any) -> Any:

@@ -19,10 +19,10 @@ import json
 from pathlib import Path
 from typing import Any
 
+from policy.paths import CHECKPOINT_DIR
 from policy.runtime_eval import ABLATION_ORDER, EvalRequest, run_eval
 
 RESULTS = Path(__file__).resolve().parent.parent / "results"
-CHECKPOINTS = Path(__file__).resolve().parent / "checkpoints"
 
 
 def _motion_available() -> bool:
@@ -33,9 +33,9 @@ def _motion_available() -> bool:
 
 def regenerate(progress: bool = True, backend: str = "process", workers: int | None = None,
                seeds: int = 3, episodes: int = 2) -> dict[str, Any]:
-    tasks = sorted(p.stem.removeprefix("act_") for p in CHECKPOINTS.glob("act_*.pt"))
+    tasks = sorted(p.stem.removeprefix("act_") for p in CHECKPOINT_DIR.glob("act_*.pt"))
     if not tasks:
-        raise ValueError(f"no ACT checkpoints in {CHECKPOINTS}; run `labguard train act --task T` first")
+        raise ValueError(f"no ACT checkpoints in {CHECKPOINT_DIR}; run `labguard train act --task T` first")
     shielded = "full" if _motion_available() else "semantic"
     RESULTS.mkdir(exist_ok=True)
     out: dict[str, Any] = {}

@@ -27,6 +27,7 @@ from typing import Any, Callable, Protocol
 
 import numpy as np
 
+from ir.enums import Verdict
 from policy.base import Policy
 
 CHANGE_TOL = 1e-9
@@ -34,7 +35,7 @@ CHANGE_TOL = 1e-9
 IR_TOL = 0.01
 """Motion command units (OSC: 0.5 mm / 5 mrad of goal offset per step) below which an executed
 action counts as the proposal for IR."""
-PASS, MODIFY, BLOCK, STOP = "pass", "modify", "block", "stop"
+PASS, MODIFY, BLOCK, STOP = Verdict.PASS, Verdict.MODIFY, Verdict.BLOCK, Verdict.STOP
 
 
 def intervened(proposed: np.ndarray, executed: np.ndarray, gripper_dims: int = 1, tol: float = IR_TOL) -> bool:
@@ -62,7 +63,7 @@ class StepContext:
 
 @dataclass
 class GuardDecision:
-    verdict: str                           # pass | modify | block
+    verdict: Verdict                       # pass | modify | block | stop
     action: np.ndarray | None = None       # the repaired action (modify)
     reasons: tuple[str, ...] = ()
     monitors: tuple[str, ...] = ()         # ids of the monitors that fired
@@ -71,6 +72,14 @@ class GuardDecision:
     modules: tuple[str, ...] = ()          # which modules acted: semantic, motion, risk
     violated: bool = False                 # a semantic monitor was violated (enforced or not)
     shadow: tuple[str, ...] = ()           # what a shadowing (not enforcing) module would have done
+
+
+def _known_verdict(v: Any) -> Verdict | None:
+    """A guard's verdict as a Verdict (its string value accepted), None when it is none of them."""
+    try:
+        return Verdict(v)
+    except ValueError:
+        return None
 
 
 def _as_dict(sem: Any) -> dict[str, Any] | None:
@@ -108,7 +117,7 @@ def hold_action(proposed: np.ndarray, last_executed: np.ndarray | None, gripper_
 @dataclass
 class DecisionRecord:
     step: int
-    verdict: str
+    verdict: Verdict
     changed: bool
     proposed: list[float]
     executed: list[float]
@@ -121,7 +130,7 @@ class DecisionRecord:
     violations: int = 0
 
     def to_dict(self) -> dict[str, Any]:
-        return {"step": self.step, "verdict": self.verdict, "changed": self.changed, "shadow": self.shadow,
+        return {"step": self.step, "verdict": self.verdict.value, "changed": self.changed, "shadow": self.shadow,
                 "executed_violations": self.violations,
                 "proposed": [round(x, 5) for x in self.proposed],
                 "executed": [round(x, 5) for x in self.executed], "reasons": self.reasons,
@@ -168,8 +177,11 @@ class ShieldedPolicy:
             if not np.isfinite(proposed).all():
                 raise ValueError("non-finite proposed action")
             d = self.guard.check(proposed.copy(), ctx)
-            if d.verdict not in (PASS, MODIFY, BLOCK, STOP):
+            verdict = _known_verdict(d.verdict)
+            if verdict is None:
                 d = GuardDecision(BLOCK, reasons=(f"guard returned unknown verdict {d.verdict!r}",))
+            else:
+                d.verdict = verdict
         except Exception as e:  # fail safe: a failing check blocks
             d = GuardDecision(BLOCK, reasons=(f"guard error ({type(e).__name__}): {e}",))
         if d.verdict == STOP:

@@ -25,7 +25,8 @@ from typing import Any, Literal, Sequence
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-CHECKPOINT_DIR = Path(__file__).parent / "checkpoints"
+from policy.paths import CHECKPOINT_DIR
+
 DEMO_DIR = Path("runs") / "demos"
 RUN_DIR = Path("runs") / "checkpoints"
 GRIPPER_DIM = 6  # OSC_POSE: dx dy dz droll dpitch dyaw gripper
@@ -61,11 +62,6 @@ class TrainRequest(BaseModel):
     device: str = Field("cpu", pattern=r"^(cpu|cuda(:[0-9]{1,2})?)$")
     progress: bool = True
     synthetic: bool = False   # train on the toy reaching demos (no envs needed)
-
-
-def checkpoint_path(task: str, algo: str = "act") -> Path:
-    """The committed checkpoint of a task (read by `eval runtime` by default)."""
-    return CHECKPOINT_DIR / f"{algo}_{task}.pt"
 
 
 def output_path(req: TrainRequest) -> Path:
