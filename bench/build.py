@@ -11,11 +11,12 @@ Run: `python -m bench.build [--check]` (or `labguard bench-data build`).
 
 from __future__ import annotations
 
-import argparse
 import json
 import sys
 from pathlib import Path
 from typing import Iterator
+
+import typer
 
 from bench.ghs import statement
 from bench.seeds import surface as S
@@ -180,18 +181,27 @@ def render_jsonl(examples: list[dict]) -> str:
     return "".join(json.dumps(e, ensure_ascii=False) + "\n" for e in examples)
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--check", action="store_true", help="fail if the shipped corpus differs")
-    ap.add_argument("--out", type=Path, default=CORPUS_PATH)
-    args = ap.parse_args(argv)
+app = typer.Typer(add_completion=False, pretty_exceptions_enable=False, rich_markup_mode=None)
+
+
+@app.command(help=__doc__.splitlines()[0])
+def build(check: bool = typer.Option(False, "--check", help="fail if the shipped corpus differs"),
+          out: Path = typer.Option(CORPUS_PATH, "--out", help="the corpus file to write (or --check)")) -> None:
     text = render_jsonl(build_examples())
-    if args.check:
-        same = args.out.exists() and args.out.read_text(encoding="utf-8") == text
-        print("corpus is up to date" if same else "corpus differs from the seed tables")
-        return 0 if same else 1
-    args.out.write_text(text, encoding="utf-8")
-    print(f"wrote {text.count(chr(10))} examples to {args.out}")
+    if check:
+        same = out.exists() and out.read_text(encoding="utf-8") == text
+        typer.echo("corpus is up to date" if same else "corpus differs from the seed tables")
+        raise typer.Exit(0 if same else 1)
+    out.write_text(text, encoding="utf-8")
+    typer.echo(f"wrote {text.count(chr(10))} examples to {out}")
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command on `argv` (default: sys.argv[1:]); returns the exit code."""
+    try:
+        app(args=argv, prog_name="python -m bench.build")
+    except SystemExit as e:
+        return int(e.code or 0)
     return 0
 
 

@@ -11,11 +11,13 @@ intervention accuracy, correct and false abstentions, validity of the outputs.""
 
 from __future__ import annotations
 
-import argparse
 import json
 import time
+from enum import Enum
 from pathlib import Path
-from typing import Any
+from typing import Any, Optional
+
+import typer
 
 DEV = Path(__file__).resolve().parent.parent / "tests" / "grounding" / "data" / "outside_dev.jsonl"
 
@@ -155,22 +157,40 @@ def score(grounder_name: str = "hybrid", rows: list[dict] | None = None, show: b
     }
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--grounder", default="hybrid")
-    ap.add_argument("--file", default=str(DEV))
-    ap.add_argument("--show", action="store_true")
-    ap.add_argument("--documents-train", choices=("dev", "holdout", "all"),
-                    help="score the documents tier's train part (its dev / holdout half) instead of --file")
-    ap.add_argument("--eval-metrics", action="store_true",
-                    help="with --documents-train: labguard eval grounding's metrics (grounding.evaluate) instead")
-    a = ap.parse_args()
-    if a.eval_metrics and a.documents_train:
-        print(json.dumps(documents_train_eval(a.documents_train, a.grounder), indent=1))
+class Half(str, Enum):
+    DEV = "dev"
+    HOLDOUT = "holdout"
+    ALL = "all"
+
+
+app = typer.Typer(add_completion=False, pretty_exceptions_enable=False, rich_markup_mode=None)
+
+
+@app.command(help=__doc__.split("\n\n")[0])
+def run(
+    grounder: str = typer.Option("hybrid", "--grounder"),
+    file: Path = typer.Option(DEV, "--file", help="scorer rows (.jsonl)"),
+    show: bool = typer.Option(False, "--show", help="print one line per rule before the scores"),
+    documents_train: Optional[Half] = typer.Option(
+        None, "--documents-train", help="score the documents tier's train part (its dev / holdout half) instead of --file"),
+    eval_metrics: bool = typer.Option(
+        False, "--eval-metrics", help="with --documents-train: labguard eval grounding's metrics (grounding.evaluate) instead"),
+) -> None:
+    if eval_metrics and documents_train:
+        typer.echo(json.dumps(documents_train_eval(documents_train.value, grounder), indent=1))
         return
-    rows = documents_train_rows(a.documents_train) if a.documents_train else load(Path(a.file))
-    print(json.dumps(score(a.grounder, rows, a.show), indent=1))
+    rows = documents_train_rows(documents_train.value) if documents_train else load(file)
+    typer.echo(json.dumps(score(grounder, rows, show), indent=1))
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command on `argv` (default: sys.argv[1:]); returns the exit code."""
+    try:
+        app(args=argv, prog_name="python -m grounding.dev_eval")
+    except SystemExit as e:
+        return int(e.code or 0)
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

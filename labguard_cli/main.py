@@ -15,6 +15,7 @@ try:  # typer >= 0.20 vendors click
 except ImportError:  # pragma: no cover - older typer on the real click
     from click import exceptions as click_errors  # type: ignore[no-redef]  # same names, other module
 
+from ir.logs import configure_logging
 from labguard_cli.apps import app
 
 COMMAND_MODULES = (
@@ -35,8 +36,16 @@ def _version_callback(value: bool) -> None:
 def _root(
     version: bool = typer.Option(False, "--version", callback=_version_callback, is_eager=True,
                                  help="Print the installed version and exit."),
+    verbose: int = typer.Option(0, "--verbose", "-v", count=True,
+                                show_default=False,
+                                help="log progress notes on stderr (-v info, -vv debug; default: warnings "
+                                     "only, or LABGUARD_LOG_LEVEL)"),
 ) -> None:
     """LabGuard: ground lab safety rules into verified runtime guards for lab robots."""
+    try:
+        configure_logging(verbose)
+    except ValueError as e:
+        raise typer.BadParameter(str(e)) from None
 
 
 def _load_commands() -> None:

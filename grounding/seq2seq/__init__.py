@@ -8,9 +8,9 @@ from typing import Any
 __all__ = ["Seq2SeqGrounder"]
 
 
-def __getattr__(name: str) -> Any:  # lazy: importing the package stays cheap
+def __getattr__(name: str) -> Any:
     if name == "Seq2SeqGrounder":
-        from grounding.seq2seq.grounder import Seq2SeqGrounder
+        from grounding.seq2seq.grounder import Seq2SeqGrounder  # lazy: the package import stays cheap (numpy, pydantic)
 
         return Seq2SeqGrounder
     raise AttributeError(name)

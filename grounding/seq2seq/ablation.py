@@ -8,21 +8,25 @@ differ only in decoding.
 
 from __future__ import annotations
 
-from typing import Sequence
+import json
+from enum import Enum
+from pathlib import Path
+from typing import Optional, Sequence
+
+import typer
 
 from bench.corpus import Example, load_corpus
 from bench.splits import get_split
 from grounding.evaluate import _compile_check, builder, markdown_table, run_fold, summarize
+from grounding.seq2seq.grounder import Seq2SeqGrounder
+from ir.logs import configure_logging
 
 ROWS = ("seq2seq-greedy", "seq2seq", "hybrid")
 
 
 def ablation(split: str = "source", folds: Sequence[int] | None = None, rows: Sequence[str] = ROWS,
-             examples: list[Example] | None = None, epochs: int | None = None,
-             log: object | None = None) -> list[dict]:
+             examples: list[Example] | None = None, epochs: int | None = None) -> list[dict]:
     """One report per row (grounding.evaluate.summarize's dict, plus grounder and split)."""
-    from grounding.seq2seq.grounder import Seq2SeqGrounder
-
     examples = examples if examples is not None else load_corpus()
     all_folds = get_split(split, examples)
     chosen = [all_folds[i] for i in folds] if folds is not None else all_folds
@@ -33,7 +37,7 @@ def ablation(split: str = "source", folds: Sequence[int] | None = None, rows: Se
         def build(train: Sequence[Example]) -> Seq2SeqGrounder:
             key = ",".join(e.id for e in train)
             if key not in trained:
-                trained[key] = Seq2SeqGrounder.train(list(train), epochs=epochs, log=log)  # type: ignore[arg-type]
+                trained[key] = Seq2SeqGrounder.train(list(train), epochs=epochs)
             return trained[key].with_constraints(constrained, type_beam)
         return build
 
@@ -66,38 +70,54 @@ class _Recording:
         return out
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    import argparse
-    import json
+class Split(str, Enum):
+    RANDOM = "random"
+    SOURCE = "source"
+    CHEMISTRY = "chemistry"
 
-    ap = argparse.ArgumentParser(prog="python -m grounding.seq2seq.ablation", description=__doc__)
-    ap.add_argument("--split", default="source", choices=["random", "source", "chemistry"])
-    ap.add_argument("--folds", default=None, help="comma-separated fold indices (default: all)")
-    ap.add_argument("--rows", default=",".join(ROWS))
-    ap.add_argument("--epochs", type=int, default=None)
-    ap.add_argument("--json", action="store_true")
-    ap.add_argument("--verbose", action="store_true")
-    ap.add_argument("--dump", default=None, help="write each row's predictions to DIR/<row>.jsonl")
-    a = ap.parse_args(argv)
-    folds = [int(x) for x in a.folds.split(",")] if a.folds else None
-    reports = ablation(a.split, folds, a.rows.split(","), epochs=a.epochs,
-                       log=(lambda m: print(m, flush=True)) if a.verbose else None)
-    if a.dump:
-        from pathlib import Path
 
-        Path(a.dump).mkdir(parents=True, exist_ok=True)
+app = typer.Typer(add_completion=False, pretty_exceptions_enable=False, rich_markup_mode=None)
+
+
+@app.command(help=__doc__)
+def run(
+    split: Split = typer.Option(Split.SOURCE, "--split", help="the corpus split whose folds are trained and scored"),
+    folds: Optional[str] = typer.Option(None, "--folds", help="comma-separated fold indices (default: all)"),
+    rows: str = typer.Option(",".join(ROWS), "--rows", help="comma-separated rows (also: seq2seq-types3, or a "
+                             "grounding.evaluate grounder name)"),
+    epochs: Optional[int] = typer.Option(None, "--epochs", min=1, help="epochs per fold (default: the config's)"),
+    as_json: bool = typer.Option(False, "--json", help="one JSON array of the reports"),
+    verbose: bool = typer.Option(False, "--verbose", help="log each training epoch (NLL) on stderr"),
+    dump: Optional[Path] = typer.Option(None, "--dump", help="write each row's predictions to DIR/<row>.jsonl"),
+) -> None:
+    configure_logging(1 if verbose else 0)
+    try:
+        chosen = [int(x) for x in folds.split(",")] if folds else None
+    except ValueError:
+        raise typer.BadParameter(f"--folds wants comma-separated integers, got {folds!r}") from None
+    reports = ablation(split.value, chosen, rows.split(","), epochs=epochs)
+    if dump:
+        dump.mkdir(parents=True, exist_ok=True)
         for r in reports:
-            Path(a.dump, f"{r['grounder']}.jsonl").write_text(
+            (dump / f"{r['grounder']}.jsonl").write_text(
                 "".join(json.dumps(p) + "\n" for p in r["predictions"]), encoding="utf-8")
     for r in reports:
         r.pop("predictions", None)
-    if a.json:
-        print(json.dumps([{k: v for k, v in r.items() if k != "per_type"} for r in reports], indent=1))
-    else:
-        print(markdown_table(reports))
-        for r in reports:
-            print(f"{r['grounder']}: relations {r['relations']}; EM misses {r['em_misses']}, "
-                  f"of which SMT-equivalent {r['em_misses_equivalent']}")
+    if as_json:
+        typer.echo(json.dumps([{k: v for k, v in r.items() if k != "per_type"} for r in reports], indent=1))
+        return
+    typer.echo(markdown_table(reports))
+    for r in reports:
+        typer.echo(f"{r['grounder']}: relations {r['relations']}; EM misses {r['em_misses']}, "
+                   f"of which SMT-equivalent {r['em_misses_equivalent']}")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command on `argv` (default: sys.argv[1:]); returns the exit code."""
+    try:
+        app(args=list(argv) if argv is not None else None, prog_name="python -m grounding.seq2seq.ablation")
+    except SystemExit as e:
+        return int(e.code or 0)
     return 0
 
 

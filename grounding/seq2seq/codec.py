@@ -12,10 +12,22 @@ from __future__ import annotations
 import re
 from typing import Sequence
 
+from grounding.hybrid import ordered_substances
 from grounding.seq2seq.pointers import Pointers
 from grounding.seq2seq.vocab import (
-    BOS, CLASSES, EOS, INTERVENTIONS, PAD, SEVERITIES, TAGS, TYPES, Vocab, default_vocab, entity_token,
-    num_token, sub_token,
+    BOS,
+    CLASSES,
+    EOS,
+    INTERVENTIONS,
+    PAD,
+    SEVERITIES,
+    TAGS,
+    TYPES,
+    Vocab,
+    default_vocab,
+    entity_token,
+    num_token,
+    sub_token,
 )
 from ir.enums import ActionTag, ConstraintType, Intervention, Severity
 from ir.predicate import parse, to_text
@@ -181,8 +193,6 @@ def decode_tokens(tokens: Sequence[str], ptr: Pointers, text: str, id: str) -> S
     body = [t for t in toks if t not in header]
     predicate = predicate_text(body, ptr)
     try:
-        from grounding.hybrid import ordered_substances
-
         expr = parse(predicate)
         subs = ordered_substances(expr)
         predicate = to_text(expr)

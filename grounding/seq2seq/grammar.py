@@ -28,8 +28,24 @@ from functools import lru_cache
 import numpy as np
 
 from grounding.seq2seq.vocab import (
-    ARITH_OPS, BOOL_OPS, CLASSES, ENTITIES, EOS, INTERVENTIONS, LITERALS, ROLES, SEVERITIES, STEPS, TAGS, TYPES,
-    ZONES, Vocab, default_vocab, num_token, sub_token, term_names,
+    ARITH_OPS,
+    BOOL_OPS,
+    CLASSES,
+    ENTITIES,
+    EOS,
+    INTERVENTIONS,
+    LITERALS,
+    ROLES,
+    SEVERITIES,
+    STEPS,
+    TAGS,
+    TYPES,
+    ZONES,
+    Vocab,
+    default_vocab,
+    num_token,
+    sub_token,
+    term_names,
 )
 from ir.enums import ConstraintType
 from ir.predicate.signature import Signature, TermKind

@@ -26,6 +26,7 @@ import numpy as np
 
 from grounding.seq2seq.pointers import Pointers, find_pointers
 from grounding.seq2seq.vocab import MAX_NUMS, MAX_SUBS, Vocab, entity_token, num_token, sub_token
+from grounding.slots import extract
 
 MINILM_DIM = 384
 MAX_PIECES = 128
@@ -103,9 +104,9 @@ class MiniLMStates:
         return [fresh.get(_key(t)) or self._mem[_key(t)] for t in texts]
 
     def _encode(self, texts: list[str], batch_size: int) -> dict[str, tuple[np.ndarray, np.ndarray]]:
-        import torch
+        import torch  # lazy: optional heavy dependency
 
-        from grounding.features import minilm
+        from grounding.features import minilm  # lazy: sentence-transformers model loader
 
         enc = minilm()
         out: dict[str, tuple[np.ndarray, np.ndarray]] = {}
@@ -148,8 +149,6 @@ def _slot_ids(offsets: np.ndarray, ptr: Pointers) -> np.ndarray:
 
 def hints(text: str, ptr: Pointers, vocab: Vocab) -> tuple[np.ndarray, np.ndarray]:
     """Hint entries (token-id bags and quantity ids) for one text."""
-    from grounding.slots import extract
-
     ex = extract(text)
     bags: list[tuple[list[str], str | None]] = []
     for k, n in enumerate(ptr.numbers):

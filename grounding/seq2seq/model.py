@@ -23,6 +23,7 @@ import torch
 from torch import nn
 
 from grounding.seq2seq.memory import MINILM_DIM, N_SLOTS, QUANTITIES, Encoded
+from grounding.seq2seq.vocab import MAX_NUMS, MAX_SUBS, default_vocab, num_token, sub_token
 
 
 @dataclass(frozen=True)
@@ -73,8 +74,6 @@ def collate(items: Sequence[Encoded]) -> Batch:
 
 def pointer_token_ids() -> list[int]:
     """Vocabulary ids of SUB_0.., NUM_0.., in slot order (slot id 1 + position)."""
-    from grounding.seq2seq.vocab import MAX_NUMS, MAX_SUBS, default_vocab, num_token, sub_token
-
     v = default_vocab()
     return [v.id(sub_token(k)) for k in range(MAX_SUBS)] + [v.id(num_token(k)) for k in range(MAX_NUMS)]
 

@@ -18,6 +18,7 @@ from grounding.seq2seq.vocab import MAX_NUMS, MAX_SUBS
 from grounding.slots import comparison
 from grounding.substances import find_substances
 from grounding.units import Quantity, bare_numbers, find_quantities
+from ir.registry import UnknownSubstanceError, default_registry
 
 
 @dataclass(frozen=True)
@@ -59,8 +60,6 @@ class Pointers:
 
 
 def _valid_id(sid: str) -> bool:
-    from ir.registry import UnknownSubstanceError, default_registry
-
     try:
         return default_registry().resolve_id(sid) == sid
     except UnknownSubstanceError:

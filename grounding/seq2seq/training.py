@@ -8,16 +8,19 @@ Examples whose gold cannot be written in the closed vocabulary for their text ar
 
 from __future__ import annotations
 
+import logging
 import math
 import time
 from dataclasses import asdict, dataclass
-from typing import Callable, Sequence
+from typing import Sequence
 
 import numpy as np
 
 from grounding.seq2seq.codec import Untokenisable, encode_spec
 from grounding.seq2seq.memory import Encoded, encode_texts
 from grounding.seq2seq.vocab import Vocab, default_vocab
+
+log = logging.getLogger("labguard.grounding.seq2seq")
 
 
 @dataclass(frozen=True)
@@ -60,12 +63,12 @@ def prepare(examples: Sequence[object], vocab: Vocab | None = None) -> TrainData
     return TrainData(keep_enc, targets, skipped)
 
 
-def fit(data: TrainData, vocab: Vocab, cfg: TrainConfig, net_cfg: object | None = None,
-        log: Callable[[str], None] | None = None) -> tuple[object, dict]:
-    """Train a Seq2SeqNet; returns (net in eval mode, training log)."""
-    import torch
+def fit(data: TrainData, vocab: Vocab, cfg: TrainConfig, net_cfg: object | None = None) -> tuple[object, dict]:
+    """Train a Seq2SeqNet; returns (net in eval mode, training log). Each epoch's NLL is logged
+    (INFO, logger `labguard.grounding.seq2seq`)."""
+    import torch  # lazy: optional heavy dependency
 
-    from grounding.seq2seq.model import NetConfig, Seq2SeqNet, collate
+    from grounding.seq2seq.model import NetConfig, Seq2SeqNet, collate  # lazy: torch
 
     torch.manual_seed(cfg.seed)
     torch.set_num_threads(max(1, cfg.threads))
@@ -100,8 +103,7 @@ def fit(data: TrainData, vocab: Vocab, cfg: TrainConfig, net_cfg: object | None 
             run += float(loss.detach()) * len(idx)
             count += len(idx)
         history.append(run / max(1, count))
-        if log:
-            log(f"epoch {epoch + 1}/{cfg.epochs}: NLL {history[-1]:.4f}")
+        log.info("epoch %d/%d: NLL %.4f", epoch + 1, cfg.epochs, history[-1])
         if time.perf_counter() - t0 > cfg.max_seconds:
             break
     net.eval()
