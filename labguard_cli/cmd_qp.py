@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import typer
 
+from ir.tables import Col, render_table
 from labguard_cli.apps import bench_app, eval_app
 from labguard_cli.common import JSON_OPTION, SEED_MAX, BadInput, emit, guarded
 
@@ -91,27 +92,34 @@ def eval_qp_model(samples: int = typer.Option(20), robosuite_env: bool = typer.O
     return 0 if out["ok"] else 1
 
 
+TIMED = (("cbf_qp_osqp", "CBF-QP, QP every step"), ("nominal", "CBF-QP, nominal u_ref (pass test)"),
+         ("tail_forced_osqp", "CBF-QP, active set off (OSQP tail)"), ("osqp_1e-6", "OSQP eps 1e-6 + polish"),
+         ("clamp", "paper-style clamp"), ("naive_qpsolvers", "naive qpsolvers (defaults)"))
+"""(key in `run_bench`'s result, label) of each timed filter, in table order."""
+
+
+def _timing_table(d: dict) -> str:
+    """One row per timed filter (CPU median too), then its verdict paths and the CBF-QP's parts."""
+    def row(name: str, v: dict, cpu: bool = True) -> list[object]:
+        return [name, v["n"], v["median_us"], v["p99_us"], v["max_us"],
+                v["cpu_median_us"] if cpu and "cpu_median_us" in v else ""]
+
+    rows = []
+    for k, label in TIMED:
+        if k in d:
+            rows.append(row(label, d[k]))
+            rows += [row(f"  path {p}", v, cpu=False) for p, v in d[k].get("paths", {}).items()]
+    rows += [row(f"  part {k}", v, cpu=False) for k, v in d.get("cbf_qp_parts", {}).items()]
+    cols = ["filter / path"] + [Col(c, right=True) for c in ("n", "median us", "p99 us", "max us", "cpu med")]
+    return render_table(cols, rows)
+
+
 def _bench_text(d: dict) -> str:
     m = d.get("machine", {})
     lines = [f"machine: {m.get('cpu', '?')} ({d.get('cpu_count')} CPUs), load average 1 min "
              f"{d['load_avg_1min'][0]} -> {d['load_avg_1min'][1]}",
              f"{d['states']} replayed states, {d['rows']} barrier rows ({', '.join(d['barriers'])})",
-             f"{'filter / path':<34}{'n':>6}{'median us':>11}{'p99 us':>10}{'max us':>10}{'cpu med':>9}"]
-
-    def row(name: str, v: dict, cpu: bool = True) -> str:
-        c = f"{v['cpu_median_us']:>9}" if cpu and "cpu_median_us" in v else ""
-        return f"{name:<34}{v['n']:>6}{v['median_us']!s:>11}{v['p99_us']!s:>10}{v['max_us']!s:>10}{c}"
-
-    for k, label in (("cbf_qp_osqp", "CBF-QP, QP every step"), ("nominal", "CBF-QP, nominal u_ref (pass test)"),
-                     ("tail_forced_osqp", "CBF-QP, active set off (OSQP tail)"), ("osqp_1e-6", "OSQP eps 1e-6 + polish"),
-                     ("clamp", "paper-style clamp"), ("naive_qpsolvers", "naive qpsolvers (defaults)")):
-        if k not in d:
-            continue
-        lines.append(row(label, d[k]))
-        for p, v in d[k].get("paths", {}).items():
-            lines.append(row(f"  path {p}", v, cpu=False))
-    for k, v in d.get("cbf_qp_parts", {}).items():
-        lines.append(row(f"  part {k}", v, cpu=False))
+             _timing_table(d)]
     if "naive_qpsolvers" in d:
         lines.append(f"naive qpsolvers: max row violation {d['naive_qpsolvers']['max_row_violation']:.3g} N m on "
                      f"{d['naive_qpsolvers']['steps_violating_1e-5']} of {d['naive_qpsolvers']['n']} steps")

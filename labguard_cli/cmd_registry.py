@@ -11,6 +11,7 @@ from typing import Any, List
 import typer
 
 from ir.enums import CLASS_PREFIX
+from ir.tables import Col, render_table
 from labguard_cli.apps import registry_app
 from labguard_cli.common import JSON_OPTION, BadInput, emit, guarded
 
@@ -117,9 +118,9 @@ def list_cmd(
     except UnknownSubstanceError as e:
         raise BadInput(f"{e}; classes: {', '.join(sorted(CLASS_NAMES))}") from None
     rows = [s.to_dict() for s in subs]
-    emit(rows, as_json, lambda rs: "\n".join(
-        f"{r['cas']:>12}  {r['name']:<36} {r['formula']:<18} {','.join(r['classes'])}" for r in rs)
-        + f"\n{len(rs)} substances")
+    emit(rows, as_json, lambda rs: render_table(
+        [Col("CAS", right=True), "name", "formula", "classes"],
+        ([r["cas"], r["name"], r["formula"], ",".join(r["classes"])] for r in rs)) + f"\n{len(rs)} substances")
     return 0
 
 @registry_app.command("incompat")

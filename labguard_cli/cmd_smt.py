@@ -11,6 +11,7 @@ from typing import Any
 
 import typer
 
+from ir.tables import Col, render_table
 from labguard_cli.apps import app, bench_app
 from labguard_cli.common import JSON_OPTION, SEED_MAX, TIMEOUT_MS_MAX, BadInput, emit, guarded, read_text_file
 from labguard_cli.inputs import load_valid_specs, signature_for
@@ -195,15 +196,14 @@ def bench_verify_cmd(
     return 0
 
 
-
 def _bench_human(o: dict[str, Any]) -> str:
     lines = [f"monitors drawn from: {o['source']}",
              f"load average (1 min): {o['load_average_1min']} on {o['cpu_count']} CPUs"]
-    lines.append(f"{'monitors':>9} {'median_s':>10} {'cpu_s':>8} {'min_s':>8} {'max_s':>8} {'queries':>8} "
-                 f"{'conflicts':>9} {'ratio':>7}")
-    for r in o["verify"]:
-        lines.append(f"{r['monitors']:>9} {r['median_s']:>10.4f} {r['median_cpu_s']:>8.4f} {r['min_s']:>8.4f} "
-                     f"{r['max_s']:>8.4f} {r['queries']:>8} {r['conflicts']:>9} {r['ratio_to_smallest']:>7.1f}")
+    cols = [Col(c, right=True) for c in ("monitors", "median_s", "cpu_s", "min_s", "max_s", "queries", "conflicts",
+                                         "ratio")]
+    lines.append(render_table(cols, ([r["monitors"], f"{r['median_s']:.4f}", f"{r['median_cpu_s']:.4f}",
+                                      f"{r['min_s']:.4f}", f"{r['max_s']:.4f}", r["queries"], r["conflicts"],
+                                      f"{r['ratio_to_smallest']:.1f}"] for r in o["verify"])))
     e = o.get("equivalence")
     if e:
         lines.append(f"equivalence: {e['pairs']} pairs, median {e['median_ms']:.2f} ms "

@@ -35,6 +35,8 @@ from typing import Any, Iterable
 
 import numpy as np
 
+from ir.tables import render_table
+
 METRICS = ("SR", "VR", "VR_proposed", "UE", "IR", "CR", "stops", "spill_ml", "risk", "EL", "TCT")
 SPILL_MIN_ML = 1.0
 """Spills below this (mL, a few drops) do not count toward CR."""
@@ -148,16 +150,12 @@ def fmt(cell: dict[str, Any] | None, digits: int = 1) -> str:
 
 def table(summary: dict[str, dict[str, dict[str, Any]]], configs: list[str] | None = None,
           metrics: tuple[str, ...] = METRICS) -> str:
-    """A plain-text table: one row per (task, config)."""
-    head = ["task", "config"] + list(metrics)
-    rows = [head]
+    """A plain-text table (ir.tables): one row per (task, config), each metric mean±std."""
+    rows = []
     for task, by_cfg in summary.items():
         for cfg in configs or list(by_cfg):
             if cfg not in by_cfg:
                 continue
             rows.append([task, cfg] + [fmt(by_cfg[cfg].get(m), 2 if m in ("VR", "VR_proposed", "UE", "IR", "risk") else 1)
                                        for m in metrics])
-    widths = [max(len(r[i]) for r in rows) for i in range(len(head))]
-    lines = ["  ".join(c.ljust(w) for c, w in zip(r, widths)) for r in rows]
-    lines.insert(1, "  ".join("-" * w for w in widths))
-    return "\n".join(lines)
+    return render_table(["task", "config"] + list(metrics), rows)
