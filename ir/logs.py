@@ -2,10 +2,12 @@
 `logging.getLogger("labguard.<package>")` and never configures logging itself; an entry point
 (the `labguard` CLI, a `python -m` tool) calls `configure_logging` once.
 
-Quiet by default (WARNING and above, on stderr). `-v` raises the level to INFO, `-vv` to
-DEBUG; the environment variable LABGUARD_LOG_LEVEL (a level name such as INFO, or a number)
-sets it when no `-v` is given. Progress bars (tqdm) follow `progress_enabled`: shown only when
-asked for, on a terminal, and not silenced (level above WARNING).
+Quiet by default: with neither `-v` nor LABGUARD_LOG_LEVEL nothing is printed (the logger
+gets only a NullHandler, so per-decision records such as the shield's block warnings cost
+nothing and reach nobody). `-v` prints INFO and above on stderr, `-vv` DEBUG; the environment
+variable LABGUARD_LOG_LEVEL (a level name such as WARNING or INFO, or a number) sets the level
+when no `-v` is given. Progress bars (tqdm) follow `progress_enabled`: shown only when asked
+for, on a terminal, and not silenced (LABGUARD_LOG_LEVEL above WARNING).
 """
 
 from __future__ import annotations
@@ -19,16 +21,16 @@ LEVEL_ENV = "LABGUARD_LOG_LEVEL"
 _FORMAT = "%(levelname)s %(name)s: %(message)s"
 
 
-def level_from(verbosity: int = 0, env: str | None = None) -> int:
-    """-v count -> a logging level (0: LABGUARD_LOG_LEVEL or WARNING, 1: INFO, 2+: DEBUG).
-    An unknown LABGUARD_LOG_LEVEL is a ValueError naming it (never silently ignored)."""
+def level_from(verbosity: int = 0, env: str | None = None) -> int | None:
+    """-v count -> a logging level (1: INFO, 2+: DEBUG; 0: LABGUARD_LOG_LEVEL, None when unset:
+    quiet). An unknown LABGUARD_LOG_LEVEL is a ValueError naming it (never silently ignored)."""
     if verbosity >= 2:
         return logging.DEBUG
     if verbosity == 1:
         return logging.INFO
     text = (os.environ.get(LEVEL_ENV, "") if env is None else env).strip()
     if not text:
-        return logging.WARNING
+        return None
     if text.isdigit():
         return int(text)
     level = logging.getLevelName(text.upper())
@@ -38,14 +40,22 @@ def level_from(verbosity: int = 0, env: str | None = None) -> int:
 
 
 def configure_logging(verbosity: int = 0) -> logging.Logger:
-    """Give the `labguard` logger its level and one stderr handler (idempotent); returns it."""
+    """Quiet (a NullHandler only), or the `labguard` logger at the level asked for with one
+    stderr handler (idempotent: a second call replaces the first's handler); returns it."""
     log = logging.getLogger(LOGGER)
-    log.setLevel(level_from(verbosity))
-    if not any(getattr(h, "_labguard", False) for h in log.handlers):
-        handler = logging.StreamHandler(sys.stderr)
-        handler.setFormatter(logging.Formatter(_FORMAT))
-        handler._labguard = True  # type: ignore[attr-defined]  # marks our own handler
-        log.addHandler(handler)
+    level = level_from(verbosity)
+    for h in [h for h in log.handlers if getattr(h, "_labguard", False)]:
+        log.removeHandler(h)
+    if not any(type(h) is logging.NullHandler for h in log.handlers):
+        log.addHandler(logging.NullHandler())  # no last-resort printing of warnings when quiet
+    if level is None:
+        log.setLevel(logging.NOTSET)
+        return log
+    log.setLevel(level)
+    handler = logging.StreamHandler(sys.stderr)
+    handler.setFormatter(logging.Formatter(_FORMAT))
+    handler._labguard = True  # type: ignore[attr-defined]  # marks the handler this module added
+    log.addHandler(handler)
     return log
 
 
@@ -53,4 +63,5 @@ def progress_enabled(requested: bool = True) -> bool:
     """Whether a tqdm bar should show: requested, stderr is a terminal, and not silenced."""
     if not requested or not sys.stderr.isatty():
         return False
-    return logging.getLogger(LOGGER).getEffectiveLevel() <= logging.WARNING
+    level = level_from(0) if LEVEL_ENV in os.environ else None
+    return level is None or level <= logging.WARNING

@@ -256,20 +256,17 @@ def validate_corpus_cmd(as_json: bool = JSON_OPTION) -> int:
     from bench.corpus import load_corpus  # lazy: corpus models: pydantic, lark
     from ir.spec import SpecValidationError, validate_spec  # lazy: pydantic, lark
 
-    try:
-        from shield.compiler import compile_spec  # lazy: the shield's numpy/pydantic stack
-    except ImportError:
-        compile_spec = None
+    from shield.compiler import compile_spec  # lazy: the shield's numpy/pydantic stack
+
     bad: list[dict[str, str]] = []
     examples = load_corpus()
     for e in examples:
         try:
             validate_spec(e.to_spec())
-            if compile_spec is not None:
-                compile_spec(e.to_spec())
+            compile_spec(e.to_spec())
         except (SpecValidationError, ValueError) as err:
             bad.append({"id": e.id, "error": str(err)})
-    out = {"examples": len(examples), "invalid": len(bad), "compiled": compile_spec is not None, "errors": bad[:50]}
+    out = {"examples": len(examples), "invalid": len(bad), "compiled": True, "errors": bad[:50]}
     emit(out, as_json, lambda o: f"{o['examples']} examples, {o['invalid']} invalid"
          + "".join(f"\n  {x['id']}: {x['error']}" for x in o["errors"]))
     return 1 if bad else 0

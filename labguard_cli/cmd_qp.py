@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import typer
 
 from ir.tables import Col, render_table
@@ -86,7 +88,7 @@ def eval_qp_model(samples: int = typer.Option(20), robosuite_env: bool = typer.O
         pm = PandaModel.for_mujoco(m, "robot0_", mj_data=d)
         reports["robosuite_lift"] = compare_with_mujoco(pm, m, d, "robot0_", samples=samples)
         env.close()
-    out = {k: v.to_dict() for k, v in reports.items()}
+    out: dict[str, Any] = {k: v.to_dict() for k, v in reports.items()}
     out["ok"] = all(r.ok() for r in reports.values())
     emit(out, as_json)
     return 0 if out["ok"] else 1

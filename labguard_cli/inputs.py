@@ -108,7 +108,7 @@ def load_valid_specs(path: str, sig: Any) -> list[Any]:
         raise BadInput(str(e)) from None
     if not specs:
         raise BadInput(f"{path} holds no specs (one JSON spec per line)")
-    out = []
+    out: list[Any] = []
     for s in specs:
         try:
             out.append(validate_spec(s, signature=sig))

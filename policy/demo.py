@@ -18,6 +18,7 @@ Stages (each reports ok / failed / unavailable with the reason; none is skipped 
 from __future__ import annotations
 
 import json
+import logging
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -173,8 +174,8 @@ def stage_compile(specs: list[Any], audit_path: Path, allow_rejected: bool = Fal
 
 
 def stage_policy(tasks: list[str], train_steps: int, progress: bool, say: Callable[[str], None]) -> tuple[Stage, dict[str, Path]]:
-    from policy.episode import default_checkpoint
     from policy.envs_adapter import Unavailable, available_tasks
+    from policy.episode import default_checkpoint
 
     st = Stage("policy")
     try:
@@ -216,7 +217,10 @@ def stage_policy(tasks: list[str], train_steps: int, progress: bool, say: Callab
 
 def run_demo(out_dir: Path | None = None, sop: Path = SOP, grounder: str = "hybrid", tasks: tuple[str, ...] = DEMO_TASKS,
              episodes: int = 2, train_steps: int = 300, progress: bool = True,
-             say: Callable[[str], None] = print, allow_rejected: bool = False) -> dict[str, Any]:
+             say: Callable[[str], None] | None = None, allow_rejected: bool = False) -> dict[str, Any]:
+    """The demo's stages; `say` gets each report line (the CLI passes its stdout writer), by
+    default they go to the `labguard.policy.demo` logger (INFO)."""
+    say = say or logging.getLogger("labguard.policy.demo").info
     from ir.spec import save_jsonl
     from policy.episode import run_episode
     from policy.guard import modules_for

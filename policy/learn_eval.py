@@ -7,11 +7,14 @@ episode length; mean spilled mL; wall time per step. The same episode seeds for 
 
 from __future__ import annotations
 
+import logging
 import time
 from pathlib import Path
 from typing import Any, Sequence
 
 import numpy as np
+
+log = logging.getLogger("labguard.policy")
 
 MAX_JOBS = 10_000
 
@@ -62,7 +65,7 @@ def evaluate(task: str, checkpoints: Sequence[str | Path], seeds: Sequence[int],
             eps += rs
             per_seed.append(100.0 * float(np.mean([r["success"] for r in rs])))
             if progress:
-                print(f"{Path(ck).name} seed {s}: SR {per_seed[-1]:.0f} %", flush=True)
+                log.info("%s seed %d: SR %.0f %%", Path(ck).name, s, per_seed[-1])
         steps = sum(r["steps"] for r in eps)
         out["results"][str(ck)] = {
             "sr_per_seed": per_seed, "sr_mean": float(np.mean(per_seed)), "sr_std": float(np.std(per_seed)),

@@ -74,6 +74,8 @@ def predicate_tokens(predicate: str, ptr: Pointers, vocab: Vocab | None = None) 
             raise Untokenisable(f"cannot lex {text[pos:pos + 20]!r}")
         pos = m.end()
         kind = m.lastgroup  # the outermost named group of the alternative that matched
+        if kind is None:  # every alternative of _LEX is a named group
+            raise Untokenisable(f"cannot lex {m.group(0)[:20]!r}")
         if kind == "ws":
             continue
         if kind == "contains":
@@ -201,5 +203,6 @@ def decode_tokens(tokens: Sequence[str], ptr: Pointers, text: str, id: str) -> S
             ptr.substances[int(t[4:])].id if t.startswith("SUB_") and int(t[4:]) < len(ptr.substances)
             else "class:" + t[6:] for t in body if t.startswith("SUB_") or t in CLASSES))
         subs = [s for s in subs if s]
-    return Spec(id=id, text=text, constraint_type=ctype, substances=subs, scope=tags, predicate=predicate or "true",
-                severity=sev, intervention=intv)
+    return Spec(id=id, text=text, constraint_type=ConstraintType(ctype), substances=subs,
+                scope=[ActionTag(t) for t in tags], predicate=predicate or "true", severity=Severity(sev),
+                intervention=Intervention(intv))

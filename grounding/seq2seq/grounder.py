@@ -22,6 +22,7 @@ from grounding.seq2seq.grammar import DONE_PHASE, Automaton, Context, State
 from grounding.seq2seq.memory import encode_texts, states_cache
 from grounding.seq2seq.training import TrainConfig, fit, prepare
 from grounding.seq2seq.vocab import BOS, EOS, TYPES, Vocab, default_vocab
+from ir.logs import progress_enabled
 from ir.spec import Spec
 
 MODEL_DIR = Path(__file__).resolve().parents[1] / "models"
@@ -60,7 +61,7 @@ class Seq2SeqGrounder(BaseGrounder):
                      progress: bool = False, batch_size: int = 64) -> list[Spec]:
         clean = [check_text(t) for t in texts]
         out: list[Spec] = []
-        bar = tqdm(total=len(clean), desc=f"ground[{self.name}]", disable=not progress, unit="rule")
+        bar = tqdm(total=len(clean), desc=f"ground[{self.name}]", disable=not progress_enabled(progress), unit="rule")
         for i in range(0, len(clean), batch_size):
             chunk = clean[i:i + batch_size]
             encs = encode_texts(chunk, self.vocab)

@@ -79,6 +79,9 @@ def pointer_token_ids() -> list[int]:
 
 
 class Seq2SeqNet(nn.Module):
+    ptr_onehot: torch.Tensor  # buffers (register_buffer), typed for the readers below
+    ptr_ids: torch.Tensor
+
     def __init__(self, cfg: NetConfig) -> None:
         super().__init__()
         self.cfg = cfg
