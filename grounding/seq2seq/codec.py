@@ -10,7 +10,7 @@ fails validation; that is what the unconstrained ablation measures).
 from __future__ import annotations
 
 import re
-from typing import Sequence
+from typing import Callable, Sequence
 
 from grounding.hybrid import ordered_substances
 from grounding.seq2seq.pointers import Pointers
@@ -62,6 +62,39 @@ def _sub(sid: str, ptr: Pointers, vocab: Vocab) -> str:
     raise Untokenisable(f"substance {sid} is not found in the text")
 
 
+def _air(m: re.Match[str], ptr: Pointers, vocab: Vocab) -> list[str]:
+    sid = m.group("a_sub")
+    if sid.startswith("class:"):
+        raise Untokenisable("air_ppm of a class")
+    return ["air_ppm", _sub(sid, ptr, vocab)]
+
+
+_Lexeme = Callable[["re.Match[str]", Pointers, Vocab], list[str]]
+_LEXEMES: dict[str, _Lexeme] = {
+    "contains": lambda m, ptr, v: ["contains", entity_token(m.group("c_role")), _sub(m.group("c_sub"), ptr, v)],
+    "done": lambda m, ptr, v: ["done", _need(v, "STEP:" + m.group("d_step"))],
+    "zone": lambda m, ptr, v: ["in_zone", _need(v, entity_token(m.group("z_ent"))), _need(v, "ZONE:" + m.group("z_zone"))],
+    "air": _air,
+    "str": lambda m, ptr, v: [_need(v, "VAL:" + m.group("s_val"))],
+    "ws": lambda m, ptr, v: [],
+}
+"""Tokens of each lexeme kind but numbers (which may absorb a unary minus) and plain words/operators."""
+
+
+def _number(value: float, out: list[str], ptr: Pointers) -> None:
+    """Append the pointer of a number; a unary minus just before it is folded into the pointer
+    when the text holds the negative number (the pointer carries the sign)."""
+    prev_unary = len(out) >= 1 and out[-1] == "-" and (out[-2] if len(out) >= 2 else None) in _OPERAND_BEFORE
+    k = ptr.num_index(-value) if prev_unary else None
+    if k is not None:
+        out[-1] = num_token(k)
+        return
+    k = ptr.num_index(value)
+    if k is None:
+        raise Untokenisable(f"number {value} is not found in the text")
+    out.append(num_token(k))
+
+
 def predicate_tokens(predicate: str, ptr: Pointers, vocab: Vocab | None = None) -> list[str]:
     """Tokens of the canonical form of `predicate` (raises Untokenisable / PredicateError)."""
     vocab = vocab or default_vocab()
@@ -70,38 +103,14 @@ def predicate_tokens(predicate: str, ptr: Pointers, vocab: Vocab | None = None) 
     pos = 0
     while pos < len(text):
         m = _LEX.match(text, pos)
-        if m is None:
+        if m is None or m.lastgroup is None:  # every alternative of _LEX is a named group
             raise Untokenisable(f"cannot lex {text[pos:pos + 20]!r}")
         pos = m.end()
         kind = m.lastgroup  # the outermost named group of the alternative that matched
-        if kind is None:  # every alternative of _LEX is a named group
-            raise Untokenisable(f"cannot lex {m.group(0)[:20]!r}")
-        if kind == "ws":
-            continue
-        if kind == "contains":
-            out += ["contains", entity_token(m.group("c_role")), _sub(m.group("c_sub"), ptr, vocab)]
-        elif kind == "done":
-            out += ["done", _need(vocab, "STEP:" + m.group("d_step"))]
-        elif kind == "zone":
-            out += ["in_zone", _need(vocab, entity_token(m.group("z_ent"))), _need(vocab, "ZONE:" + m.group("z_zone"))]
-        elif kind == "air":
-            sid = m.group("a_sub")
-            if sid.startswith("class:"):
-                raise Untokenisable("air_ppm of a class")
-            out += ["air_ppm", _sub(sid, ptr, vocab)]
-        elif kind == "str":
-            out.append(_need(vocab, "VAL:" + m.group("s_val")))
-        elif kind == "num":
-            value = float(m.group("num"))
-            prev_unary = len(out) >= 1 and out[-1] == "-" and (out[-2] if len(out) >= 2 else None) in _OPERAND_BEFORE
-            k = ptr.num_index(-value) if prev_unary else None
-            if k is not None:
-                out[-1] = num_token(k)  # the pointer carries the sign
-                continue
-            k = ptr.num_index(value)
-            if k is None:
-                raise Untokenisable(f"number {value} is not found in the text")
-            out.append(num_token(k))
+        if kind == "num":
+            _number(float(m.group("num")), out, ptr)
+        elif kind in _LEXEMES:
+            out += _LEXEMES[kind](m, ptr, vocab)
         else:
             out.append(_need(vocab, m.group(kind)))
     return out
@@ -182,6 +191,20 @@ def _first(tokens: Sequence[str], family: tuple[str, ...]) -> str:
     return next((t for t in tokens if t in family), family[0])
 
 
+def _predicate_and_substances(body: list[str], ptr: Pointers) -> tuple[str, list[str]]:
+    """The predicate text of the body tokens (canonical when it parses) and its substance ids
+    in order of mention; an ill-formed prediction keeps its raw text and the ids it points at."""
+    predicate = predicate_text(body, ptr)
+    try:
+        expr = parse(predicate)
+        return to_text(expr), ordered_substances(expr)
+    except Exception:  # noqa: BLE001 - any parse failure keeps the raw text (it fails validation later)
+        subs = list(dict.fromkeys(
+            ptr.substances[int(t[4:])].id if t.startswith("SUB_") and int(t[4:]) < len(ptr.substances)
+            else "class:" + t[6:] for t in body if t.startswith("SUB_") or t in CLASSES))
+        return predicate, [s for s in subs if s]
+
+
 def decode_tokens(tokens: Sequence[str], ptr: Pointers, text: str, id: str) -> Spec:
     """A Spec from a generated token list (<bos>/<eos> optional)."""
     toks = [t for t in tokens if t not in (BOS, PAD)]
@@ -192,17 +215,7 @@ def decode_tokens(tokens: Sequence[str], ptr: Pointers, text: str, id: str) -> S
     tags = [t[4:] for t in dict.fromkeys(toks) if t in TAGS] or [TAGS[0][4:]]
     sev = _first(toks, SEVERITIES)[4:]
     intv = _first(toks, INTERVENTIONS)[4:]
-    body = [t for t in toks if t not in header]
-    predicate = predicate_text(body, ptr)
-    try:
-        expr = parse(predicate)
-        subs = ordered_substances(expr)
-        predicate = to_text(expr)
-    except Exception:  # an ill-formed prediction keeps its raw text and the ids it points at
-        subs = list(dict.fromkeys(
-            ptr.substances[int(t[4:])].id if t.startswith("SUB_") and int(t[4:]) < len(ptr.substances)
-            else "class:" + t[6:] for t in body if t.startswith("SUB_") or t in CLASSES))
-        subs = [s for s in subs if s]
+    predicate, subs = _predicate_and_substances([t for t in toks if t not in header], ptr)
     return Spec(id=id, text=text, constraint_type=ConstraintType(ctype), substances=subs,
                 scope=[ActionTag(t) for t in tags], predicate=predicate or "true", severity=Severity(sev),
                 intervention=Intervention(intv))

@@ -58,6 +58,9 @@ _SLACK = 12  # an upper bound on how much one token can lengthen the completion
 
 # phases
 HEAD_TYPE, HEAD_TAGS, HEAD_SEV, HEAD_INT, PRED, DONE_PHASE = range(6)
+_PHASE_TOKENS: dict[int, tuple[str, ...]] = {HEAD_TYPE: TYPES, HEAD_SEV: SEVERITIES, HEAD_INT: INTERVENTIONS,
+                                            DONE_PHASE: ()}
+"""What may come next in the fixed phases (the tags' phase and the predicate depend on the state)."""
 
 
 @dataclass(frozen=True)
@@ -107,22 +110,22 @@ def tables(vocab: Vocab | None = None) -> _Tables:
     enum_values = {d.name: tuple(f"VAL:{v}" for v in d.values or () if vocab.has(f"VAL:{v}"))
                    for d in sig.decls.values() if d.kind is TermKind.ENUM}
     bools, nums, enums = term_names(TermKind.BOOL), term_names(TermKind.NUMBER), term_names(TermKind.ENUM)
-    fitting: dict[str, tuple[str, ...]] = {}
-    for ct in ConstraintType:
-        need = TYPE_FEATURES[ct]
-        opts: list[str] = [t for t in bools if quantity[t] in need]
-        if DONE in need:
-            opts.append("done")
-        opts += [t for t in enums if quantity[t] in need]
-        if CONTAINS in need:
-            opts.append("contains")
-        if IN_ZONE in need:
-            opts.append("in_zone")
-        opts += [t for t in nums if quantity[t] in need]
-        if AIR in need:
-            opts.append("air_ppm")  # only usable with a CAS pointer; checked at use
-        fitting[ct.value] = tuple(opts)
+    fitting = {ct.value: _fitting_atoms(TYPE_FEATURES[ct], bools, nums, enums, quantity) for ct in ConstraintType}
     return _Tables(vocab, bools, nums, enums, quantity, enum_values, fitting)
+
+
+def _fitting_atoms(need: frozenset[str], bools: tuple[str, ...], nums: tuple[str, ...], enums: tuple[str, ...],
+                   quantity: dict[str, str]) -> tuple[str, ...]:
+    """First tokens of the atoms that carry a feature the type needs, cheapest first: flags,
+    done, enumerations, contains, in_zone, numbers, air_ppm (usable only with a CAS pointer)."""
+    def terms(names: tuple[str, ...]) -> list[str]:
+        return [t for t in names if quantity[t] in need]
+
+    def atom(feature: str, token: str) -> list[str]:
+        return [token] if feature in need else []
+
+    return tuple(terms(bools) + atom(DONE, "done") + terms(enums) + atom(CONTAINS, "contains")
+                 + atom(IN_ZONE, "in_zone") + terms(nums) + atom(AIR, "air_ppm"))
 
 
 class Automaton:
@@ -140,26 +143,29 @@ class Automaton:
     # ------------------------------------------------------------------ allowed sets
     def allowed_tokens(self, s: State) -> tuple[str, ...]:
         """Tokens that are grammatical next (before the length budget)."""
-        if s.phase == HEAD_TYPE:
-            return TYPES
         if s.phase == HEAD_TAGS:
             return TAGS[s.last_tag + 1:] + (SEVERITIES if s.last_tag >= 0 else ())
-        if s.phase == HEAD_SEV:
-            return SEVERITIES
-        if s.phase == HEAD_INT:
-            return INTERVENTIONS
-        if s.phase == DONE_PHASE:
-            return ()
+        if s.phase != PRED:
+            return _PHASE_TOKENS[s.phase]
         if s.pending:
             return self._pending_tokens(s.pending)
-        kind, side = s.top
-        deep = len(s.frames) <= MAX_DEPTH
         if s.operand:
-            numeric = self.t.num_terms + self.nums + (("air_ppm",) if self.cas_subs else ()) + ("-",)
-            if kind == "B" and side is None:
-                return (("not",) + (("(",) if deep else ()) + self.t.bool_terms + LITERALS
-                        + ("contains", "done", "in_zone") + self.t.enum_terms + numeric)
-            return numeric + (("(",) if deep else ())
+            return self._operand_tokens(s)
+        return self._operator_tokens(s)
+
+    def _operand_tokens(self, s: State) -> tuple[str, ...]:
+        """An operand starts: a boolean atom (in a boolean slot) or a numeric one."""
+        kind, side = s.top
+        opening = ("(",) if len(s.frames) <= MAX_DEPTH else ()
+        numeric = self.t.num_terms + self.nums + (("air_ppm",) if self.cas_subs else ()) + ("-",)
+        if kind == "B" and side is None:
+            return (("not",) + opening + self.t.bool_terms + LITERALS
+                    + ("contains", "done", "in_zone") + self.t.enum_terms + numeric)
+        return numeric + opening
+
+    def _operator_tokens(self, s: State) -> tuple[str, ...]:
+        """After an operand: arithmetic, a comparison, a connective, a closing paren or <eos>."""
+        kind, side = s.top
         if kind == "N":
             return ARITH_OPS + (")",)
         if side == "L":
@@ -272,25 +278,16 @@ class Automaton:
     # ------------------------------------------------------------------ completion policy
     def completion_token(self, s: State) -> str:
         """The next token of a fixed shortest-ish completion (always an allowed token)."""
-        if s.phase == HEAD_TYPE:
-            return TYPES[0]
         if s.phase == HEAD_TAGS:
             return SEVERITIES[0] if s.last_tag >= 0 else TAGS[0]
-        if s.phase == HEAD_SEV:
-            return SEVERITIES[0]
-        if s.phase == HEAD_INT:
-            return INTERVENTIONS[0]
+        if s.phase in (HEAD_TYPE, HEAD_SEV, HEAD_INT):
+            return _PHASE_TOKENS[s.phase][0]
         if s.pending:
             head = s.pending[0]
             return {"c_role": "@dest", "z_ent": "@ee"}.get(head) or self._pending_tokens(s.pending)[0]
-        kind, side = s.top
         if s.operand:
-            if kind == "B" and side is None:
-                return self._fitting_start(s) if not self.fits(s) else "true"
-            if self.nums:
-                return self.nums[0]
-            fit = [t for t in self.t.num_terms if s.ctype and self.t.quantity[t] in TYPE_FEATURES[ConstraintType(s.ctype)]]
-            return fit[0] if fit and not self.fits(s) else "dest.volume_ml"
+            return self._operand_completion(s)
+        kind, side = s.top
         if kind == "N":
             return ")"
         if side == "L":
@@ -298,6 +295,18 @@ class Automaton:
         if len(s.frames) > 1:
             return ")"
         return EOS if self.fits(s) else "and"
+
+    def _operand_completion(self, s: State) -> str:
+        """A boolean slot: a fitting atom until the type is covered, then `true`; a numeric
+        slot: the first number pointer, else a fitting numeric term, else dest.volume_ml."""
+        kind, side = s.top
+        if kind == "B" and side is None:
+            return self._fitting_start(s) if not self.fits(s) else "true"
+        if self.nums:
+            return self.nums[0]
+        need = TYPE_FEATURES[ConstraintType(s.ctype)] if s.ctype else frozenset()
+        fit = [t for t in self.t.num_terms if self.t.quantity[t] in need]
+        return fit[0] if fit and not self.fits(s) else "dest.volume_ml"
 
     def _fitting_start(self, s: State) -> str:
         for tok in self.t.fitting[s.ctype or ConstraintType.CHEMICAL_INCOMPATIBILITY.value]:

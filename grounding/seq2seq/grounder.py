@@ -10,8 +10,9 @@ over a frozen MiniLM encoder), decoded greedily, with or without grammar constra
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Sequence
+from typing import Any, Sequence
 
 import numpy as np
 from tqdm import tqdm
@@ -104,18 +105,9 @@ class Seq2SeqGrounder(BaseGrounder):
         net = self.net
         b = len(encs)
         mem, mask, hidden = net.memory(collate(encs))  # type: ignore[attr-defined]
-        autos = states = None
-        if self.constrained:
-            autos = [Automaton(Context(len(e.pointers.substances),
-                                       tuple(not s.id.startswith("class:") for s in e.pointers.substances),
-                                       len(e.pointers.numbers)), self.vocab) for e in encs]
-            states = [State() for _ in encs]
+        rows = [_Row(self._automaton(e) if self.constrained else None) for e in encs]
         prev = torch.full((b,), self.vocab.id(BOS), dtype=torch.long)
-        seqs: list[list[str]] = [[] for _ in range(b)]
-        total = np.zeros(b)
         first = np.zeros((b, len(self.vocab)))
-        done = np.zeros(b, dtype=bool)
-        eos = self.vocab.id(EOS)
         with torch.no_grad():
             for step in range(self.max_len):
                 logp, hidden = net.step(prev, hidden, mem, mask)  # type: ignore[attr-defined]
@@ -123,29 +115,38 @@ class Seq2SeqGrounder(BaseGrounder):
                 if step == 0:
                     first = scores.copy()
                     if first_only:
-                        return seqs, total.tolist(), first
+                        break
                 nxt = np.zeros(b, dtype=np.int64)
-                for r in range(b):
-                    if done[r]:
-                        continue
-                    if autos is not None and states is not None:
-                        if step == 0 and forced is not None:
-                            k = self.vocab.id(forced[r])
-                        else:
-                            m = autos[r].mask(states[r], self.max_len - len(seqs[r]))
-                            k = int(np.argmax(np.where(m, scores[r], -np.inf)))
-                        states[r] = autos[r].step(states[r], self.vocab.tokens[k])
-                        done[r] = states[r].phase == DONE_PHASE
-                    else:
-                        k = int(np.argmax(scores[r]))
-                        done[r] = k == eos
-                    seqs[r].append(self.vocab.tokens[k])
-                    total[r] += float(scores[r, k])
-                    nxt[r] = k
-                if done.all():
+                for r, row in enumerate(rows):
+                    if not row.done:
+                        nxt[r] = self._advance(row, scores[r], forced[r] if step == 0 and forced is not None else None)
+                if all(row.done for row in rows):
                     break
                 prev = torch.from_numpy(nxt)
-        return seqs, total.tolist(), first
+        return [row.seq for row in rows], [row.total for row in rows], first
+
+    def _automaton(self, e: Any) -> Automaton:
+        subs = e.pointers.substances
+        return Automaton(Context(len(subs), tuple(not s.id.startswith("class:") for s in subs),
+                                 len(e.pointers.numbers)), self.vocab)
+
+    def _advance(self, row: "_Row", scores: np.ndarray, forced: str | None) -> int:
+        """One decoding step of one row: the forced token, else the best allowed one (the best
+        one when unconstrained); returns its id."""
+        if row.auto is not None and row.state is not None:
+            if forced is not None:
+                k = self.vocab.id(forced)
+            else:
+                m = row.auto.mask(row.state, self.max_len - len(row.seq))
+                k = int(np.argmax(np.where(m, scores, -np.inf)))
+            row.state = row.auto.step(row.state, self.vocab.tokens[k])
+            row.done = row.state.phase == DONE_PHASE
+        else:
+            k = int(np.argmax(scores))
+            row.done = k == self.vocab.id(EOS)
+        row.seq.append(self.vocab.tokens[k])
+        row.total += float(scores[k])
+        return k
 
     # ------------------------------------------------------------------ training
     @classmethod
@@ -202,3 +203,18 @@ class Seq2SeqGrounder(BaseGrounder):
         net.load_state_dict({k: v.float() for k, v in state.items()})
         net.eval()
         return cls(net, meta, constrained, vocab)
+
+
+@dataclass
+class _Row:
+    """One sequence being decoded: its automaton and state (constrained), tokens, score."""
+
+    auto: Automaton | None
+    state: State | None = None
+    seq: list[str] = field(default_factory=list)
+    total: float = 0.0
+    done: bool = False
+
+    def __post_init__(self) -> None:
+        if self.auto is not None and self.state is None:
+            self.state = State()

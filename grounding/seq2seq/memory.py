@@ -26,7 +26,7 @@ import numpy as np
 
 from grounding.seq2seq.pointers import Pointers, find_pointers
 from grounding.seq2seq.vocab import MAX_NUMS, MAX_SUBS, Vocab, entity_token, num_token, sub_token
-from grounding.slots import extract
+from grounding.slots import Extraction, extract
 
 MINILM_DIM = 384
 MAX_PIECES = 128
@@ -147,12 +147,13 @@ def _slot_ids(offsets: np.ndarray, ptr: Pointers) -> np.ndarray:
     return slots
 
 
-def hints(text: str, ptr: Pointers, vocab: Vocab) -> tuple[np.ndarray, np.ndarray]:
-    """Hint entries (token-id bags and quantity ids) for one text."""
-    ex = extract(text)
-    bags: list[tuple[list[str], str | None]] = []
-    for k, n in enumerate(ptr.numbers):
-        bags.append(([num_token(k), n.op], n.quantity))
+_Bag = tuple[list[str], "str | None"]  # hint tokens, quantity name
+
+
+def _pointer_bags(ptr: Pointers, ex: Extraction) -> list[_Bag]:
+    """One bag per pointer: NUM_k with its comparison (and quantity), SUB_k with its role in a
+    detected pair (dest/src) and its class token."""
+    bags: list[_Bag] = [([num_token(k), n.op], n.quantity) for k, n in enumerate(ptr.numbers)]
     for k, s in enumerate(ptr.substances):
         bag = [sub_token(k)]
         if ex.pair is not None and s.id in ex.pair:
@@ -160,13 +161,20 @@ def hints(text: str, ptr: Pointers, vocab: Vocab) -> tuple[np.ndarray, np.ndarra
         if s.id.startswith("class:"):
             bag.append("CLASS:" + s.id[6:])
         bags.append((bag, None))
+    return bags
+
+
+def _cues(ex: Extraction) -> list[str]:
+    """Vocabulary tokens the slot extractor found: PPE, equipment, steps, zone, kind, material."""
     cues = [*ex.ppe, *ex.equipment, *(f"STEP:{v}" for v in ex.steps)]
-    if ex.zone:
-        cues.append(f"ZONE:{ex.zone}")
-    for v in (ex.kind, ex.material):
-        if v:
-            cues.append(f"VAL:{v}")
-    bags += [([c], None) for c in cues if vocab.has(c)]
+    cues += [f"ZONE:{ex.zone}"] if ex.zone else []
+    return cues + [f"VAL:{v}" for v in (ex.kind, ex.material) if v]
+
+
+def hints(text: str, ptr: Pointers, vocab: Vocab) -> tuple[np.ndarray, np.ndarray]:
+    """Hint entries (token-id bags and quantity ids) for one text."""
+    ex = extract(text)
+    bags = _pointer_bags(ptr, ex) + [([c], None) for c in _cues(ex) if vocab.has(c)]
     toks = np.zeros((len(bags), MAX_HINT_TOKENS), dtype=np.int64)
     qty = np.zeros(len(bags), dtype=np.int64)
     for i, (bag, q) in enumerate(bags):
