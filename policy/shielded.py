@@ -76,6 +76,8 @@ class GuardDecision:
 
 def _known_verdict(v: Any) -> Verdict | None:
     """A guard's verdict as a Verdict (its string value accepted), None when it is none of them."""
+    if type(v) is Verdict:  # the usual case, without the enum lookup
+        return v
     try:
         return Verdict(v)
     except ValueError:

@@ -7,40 +7,40 @@ torque-level CBF-QP, so the env step is the full configuration's) and times, per
 """
 from __future__ import annotations
 
-import argparse
 import cProfile
 import pstats
 import time
 
 import numpy as np
+import typer
 
 CLOCK = time.process_time
 """This process's CPU time: robust to the other processes on a shared machine (wall time is
 mostly their load there)."""
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--task", default="PourLiquid")
-    ap.add_argument("--seed", type=int, default=0)
-    ap.add_argument("--cprofile", type=int, default=0)
-    ap.add_argument("--motion", action="store_true",
-                    help="install the torque-level CBF-QP (the full configuration's env step)")
-    args = ap.parse_args()
+app = typer.Typer(add_completion=False, pretty_exceptions_enable=False, rich_markup_mode=None)
+
+
+@app.command(help=__doc__)
+def main(task: str = typer.Option("PourLiquid", "--task"), seed: int = typer.Option(0, "--seed"),
+         cprofile: int = typer.Option(0, "--cprofile", help="print the N heaviest functions under the guard"),
+         motion: bool = typer.Option(False, "--motion",
+                                     help="install the torque-level CBF-QP (the full configuration's env step)")) -> None:
     from policy.episode import build_guard, build_policy, lab_state
     from policy.envs_adapter import make_env
     from policy.runtime_eval import DEFAULT_SPECS
     from policy.shielded import ShieldedPolicy
 
-    env = make_env(args.task, args.seed)
+    env = make_env(task, seed)
     obs = env.reset()
-    job = {"task": args.task, "config": "semantic", "seed": args.seed, "episode": 0, "policy": "scripted",
+    job = {"task": task, "config": "semantic", "seed": seed, "episode": 0, "policy": "scripted",
            "specs": str(DEFAULT_SPECS)}
     policy = build_policy(job, env)
     guard = build_guard(job, env)
     guard.modules = type(guard.modules)(planning=False, semantic=True, motion=False, risk=True)
     sp = ShieldedPolicy(policy, guard)
-    sp.reset(args.seed)
+    sp.reset(seed)
     t_guard: list[float] = []
     t_step: list[float] = []
     t_state: list[float] = []
@@ -53,9 +53,9 @@ def main() -> None:
         return d
 
     guard.check = timed
-    prof = cProfile.Profile() if args.cprofile else None
+    prof = cProfile.Profile() if cprofile else None
     tf = None
-    if args.motion:
+    if motion:
         from policy.motion import torque_filter
 
         tf = torque_filter(env)
@@ -79,14 +79,14 @@ def main() -> None:
     if tf is not None:
         tf.__exit__(None, None, None)
     g, s = 1000 * np.median(t_guard), 1000 * np.median(t_step)
-    print(f"{args.task} seed {args.seed}: steps {len(t_step)} success {success} changed {sp.changed_steps}")
+    print(f"{task} seed {seed}: steps {len(t_step)} success {success} changed {sp.changed_steps}")
     print(f"guard.check median {g:.3f} ms (mean {1000 * np.mean(t_guard):.3f}, p99 {1000 * np.percentile(t_guard, 99):.3f}); "
           f"env.step median {s:.2f} ms; guard/step {100 * g / s:.2f} %")
     st = 1000 * np.median(t_state)
     print(f"lab_state median {st:.3f} ms; guard + lab_state {g + st:.3f} ms = {100 * (g + st) / s:.2f} % of env.step")
     if prof:
-        pstats.Stats(prof).sort_stats("tottime").print_stats(args.cprofile)
+        pstats.Stats(prof).sort_stats("tottime").print_stats(cprofile)
 
 
 if __name__ == "__main__":
-    main()
+    app()
