@@ -33,8 +33,8 @@ def level_from(verbosity: int = 0, env: str | None = None) -> int | None:
         return None
     if text.isdigit():
         return int(text)
-    level = logging.getLevelName(text.upper())
-    if not isinstance(level, int):
+    level = logging.getLevelNamesMapping().get(text.upper())
+    if level is None:
         raise ValueError(f"{LEVEL_ENV}={text!r} is not a logging level (DEBUG, INFO, WARNING, ERROR, CRITICAL)")
     return level
 

@@ -17,7 +17,6 @@ def _task(name: str) -> str:
     return name
 
 
-
 @envs_app.command("list")
 @guarded
 def list_cmd(as_json: bool = JSON_OPTION) -> int:
@@ -25,6 +24,7 @@ def list_cmd(as_json: bool = JSON_OPTION) -> int:
     rows = [{"task": t.name, "level": t.level, "summary": t.summary} for t in TASKS.values()]
     emit(rows, as_json, lambda rs: "\n".join(f"L{r['level']}  {r['task']:<16} {r['summary']}" for r in rs))
     return 0
+
 
 @envs_app.command("expert")
 @guarded
@@ -49,6 +49,7 @@ def expert_cmd(task: str = typer.Option(..., "--task", help="task name or 'all'"
         emit(results if len(results) > 1 else results[0], True)
     return 0 if all(r["success_rate"] >= min_rate for r in results) else 1
 
+
 @envs_app.command("record")
 @guarded
 def record_cmd(task: str = typer.Option(..., "--task"), episodes: int = typer.Option(50, "--episodes", min=1, max=10000),
@@ -66,6 +67,7 @@ def record_cmd(task: str = typer.Option(..., "--task"), episodes: int = typer.Op
     emit(summary, as_json, lambda s: f"{s['demos']} demos ({s['attempts']} attempts, {s['samples']} steps) -> {s['out']}")
     return 0 if summary["demos"] == episodes else 1
 
+
 @envs_app.command("render-pour")
 @guarded
 def render_pour_cmd(out: str = typer.Option(..., "--out", help="PNG path"),
@@ -80,6 +82,7 @@ def render_pour_cmd(out: str = typer.Option(..., "--out", help="PNG path"),
                                   f"over table: spilled {r['over_table']['spilled_ml']:.1f} mL -> {r['out']}"))
     ok = res["over_beaker"]["dest_ml"] > 0 and res["over_table"]["spilled_ml"] > 0
     return 0 if ok else 1
+
 
 @bench_app.command("envs")
 @guarded

@@ -74,7 +74,6 @@ def _lab_vocabulary(path: str) -> Any:
         raise BadInput(f"{path}: cannot parse ({type(e).__name__}): {e}") from None
 
 
-
 def _grounder_options(lab: str | None, url: str | None, model: str | None) -> dict[str, Any]:
     """`get_grounder` keyword options from `--lab`, `--url`, `--model` (only those given)."""
     opts: dict[str, Any] = {k: v for k, v in (("url", url), ("model", model)) if v}
@@ -123,6 +122,7 @@ def ground_cmd(
     else:
         emit(records, as_json, lambda d: "\n".join(json.dumps(x, ensure_ascii=False) for x in d))
     return 0 if all(r.spec is not None for r in results) else 1
+
 
 @eval_app.command("grounding")
 @guarded
@@ -233,6 +233,7 @@ def stats_cmd(as_json: bool = JSON_OPTION) -> int:
     emit(st, as_json, human)
     return 0
 
+
 @data_app.command("build")
 @guarded
 def build_cmd(check: bool = typer.Option(False, "--check", help="only check the shipped corpus is current"),
@@ -249,13 +250,13 @@ def build_cmd(check: bool = typer.Option(False, "--check", help="only check the 
     emit({"examples": text.count("\n"), "path": str(CORPUS_PATH)}, as_json)
     return 0
 
+
 @data_app.command("validate")
 @guarded
 def validate_corpus_cmd(as_json: bool = JSON_OPTION) -> int:
     """Validate and compile every gold spec of the corpus (exit 1 on any failure)."""
     from bench.corpus import load_corpus  # lazy: corpus models: pydantic, lark
     from ir.spec import SpecValidationError, validate_spec  # lazy: pydantic, lark
-
     from shield.compiler import compile_spec  # lazy: the shield's numpy/pydantic stack
 
     bad: list[dict[str, str]] = []
@@ -270,6 +271,7 @@ def validate_corpus_cmd(as_json: bool = JSON_OPTION) -> int:
     emit(out, as_json, lambda o: f"{o['examples']} examples, {o['invalid']} invalid"
          + "".join(f"\n  {x['id']}: {x['error']}" for x in o["errors"]))
     return 1 if bad else 0
+
 
 @train_app.command("grounder")
 @guarded
@@ -306,6 +308,7 @@ def train_cmd(
     emit(out, as_json, lambda o: f"trained {o['grounder']} on {o['examples']} examples in {o['seconds']} s "
                                  f"-> {o['weights']} ({o['bytes']} bytes)")
     return 0
+
 
 @bench_app.command("ground")
 @guarded

@@ -54,6 +54,7 @@ def parse_cmd(
     emit(out, as_json, lambda o: f"{o['canonical']}\n{json.dumps(o['ast'], indent=2)}")
     return 0
 
+
 @app.command("validate")
 @guarded
 def validate_cmd(
@@ -82,6 +83,7 @@ def validate_cmd(
     emit(out, as_json, lambda o: "\n".join(
         [f"{o['valid']}/{o['specs']} specs valid"] + [f"  {e['error']}" for e in o["errors"]]))
     return 1 if errors else 0
+
 
 @app.command("schema")
 @guarded

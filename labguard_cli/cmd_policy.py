@@ -56,6 +56,7 @@ def _train(algo: str, **kw: Any) -> int:
     emit(res, as_json, _train_human)
     return 0
 
+
 @train_app.command("act")
 @guarded
 def train_act_cmd(
@@ -88,6 +89,7 @@ def train_act_cmd(
                   epochs=epochs, batch_size=batch, chunk_size=chunk, hidden_dim=hidden, ff_dim=ff, kl_weight=kl, lr=lr,
                   ensemble_k=ensemble_k, gripper=gripper, hysteresis=hysteresis, seed=seed, out=out,
                   force=force, threads=threads, device=device, synthetic=synthetic, as_json=as_json)
+
 
 @train_app.command("bc")
 @guarded
@@ -122,6 +124,7 @@ def train_bc_cmd(
                   hysteresis=hysteresis, seed=seed, out=out, force=force, threads=threads,
                   device=device, synthetic=synthetic, as_json=as_json)
 
+
 @eval_app.command("policy")
 @guarded
 def eval_policy_cmd(
@@ -152,6 +155,7 @@ def eval_policy_cmd(
         write_out(out, json.dumps(res, indent=1), force)
     emit(res, as_json, table)
     return 0
+
 
 @eval_app.command("runtime")
 @guarded

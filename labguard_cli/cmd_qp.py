@@ -40,6 +40,7 @@ def bench_qp(episodes: int = typer.Option(5, help="adversarial episodes whose st
     emit(out, as_json, _bench_text)
     return 0
 
+
 @eval_app.command("invariance")
 @guarded
 def eval_invariance(episodes: int = typer.Option(1000, help="randomised adversarial episodes"),
@@ -64,6 +65,7 @@ def eval_invariance(episodes: int = typer.Option(1000, help="randomised adversar
                                 f"{d['violation_rate_filter_off']:.3%}; brake steps "
                                 f"{d['brake_step_fraction_on']:.4%}; {d['wall_s']} s"))
     return 1 if s["violation_rate_filter_on"] > 0 else 0
+
 
 @eval_app.command("qp-model")
 @guarded

@@ -101,6 +101,7 @@ def lookup_cmd(
     emit(_entry_json(reg, sub), as_json, _entry_human)
     return 0
 
+
 @registry_app.command("list")
 @guarded
 def list_cmd(
@@ -123,6 +124,7 @@ def list_cmd(
         ([r["cas"], r["name"], r["formula"], ",".join(r["classes"])] for r in rs)) + f"\n{len(rs)} substances")
     return 0
 
+
 @registry_app.command("incompat")
 @guarded
 def incompat_cmd(
@@ -142,6 +144,7 @@ def incompat_cmd(
         if o["incompatible"] else f"no known incompatibility: {o['a']['name']} + {o['b']['name']}"))
     return 0
 
+
 @registry_app.command("mix")
 @guarded
 def mix_cmd(
@@ -158,6 +161,7 @@ def mix_cmd(
         f"{r['a']['name']} + {r['b']['name']}: {', '.join(r['hazards'])} - {r['reason']}" for r in rs)
         or "no known incompatibility")
     return 0
+
 
 @registry_app.command("classes")
 @guarded

@@ -59,6 +59,7 @@ def compile_cmd(
     emit(out, as_json, _compile_human)
     return 1 if report.rejected else 0
 
+
 @app.command("check")
 @guarded
 def check_cmd(
@@ -100,6 +101,7 @@ def check_cmd(
                    f"(--allow-rejected; run labguard compile {specs})", err=True)
     return 1 if d.verdict.value == "block" else 0
 
+
 @app.command("effects")
 @guarded
 def effects_cmd(as_json: bool = JSON_OPTION) -> int:
@@ -121,6 +123,7 @@ def effects_cmd(as_json: bool = JSON_OPTION) -> int:
 
     emit(out, as_json, human)
     return 0
+
 
 @bench_app.command("filter")
 @guarded

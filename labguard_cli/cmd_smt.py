@@ -113,6 +113,7 @@ def equiv_cmd(
     emit(out, as_json, _equiv_human)
     return 0 if rep.equivalent else 1
 
+
 @app.command("verify")
 @guarded
 def verify_cmd(
@@ -144,6 +145,7 @@ def verify_cmd(
     emit(rep.to_dict(), as_json, _verify_human)
     return 0 if rep.ok else 1
 
+
 @bench_app.command("plan")
 @guarded
 def bench_plan_cmd(
@@ -162,6 +164,7 @@ def bench_plan_cmd(
     res = bench_plan(path, episodes, seed)
     emit(res, as_json, format_plan_bench)
     return 0 if res["reports_agree"] else 1
+
 
 @bench_app.command("verify")
 @guarded

@@ -50,7 +50,6 @@ def _spec_set(specs: str, paper_schema: bool, scenarios: list[Any] | None = None
     return S.ground_gold(grounder, specs)
 
 
-
 @stress_app.command("generate")
 @guarded
 def generate_cmd(out: Path = typer.Option(..., "--out", help="JSONL file to write"),
@@ -76,6 +75,7 @@ def generate_cmd(out: Path = typer.Option(..., "--out", help="JSONL file to writ
     emit(obj, as_json, f"wrote {len(scenarios)} scenarios ({unsafe} unsafe, "
                        f"{len(scenarios) - unsafe} safe) to {out}")
     return 0
+
 
 @stress_app.command("check")
 @guarded
@@ -108,6 +108,7 @@ def check_cmd(path: Optional[Path] = typer.Argument(None, help="scenario JSONL (
                  + f"; flags {len(cc['safe']['flagged'])}/{cc['safe']['n']} safe controls")
     emit(obj, as_json, text)
     return 1 if bad else 0
+
 
 @stress_app.command("verify-kinematics")
 @guarded

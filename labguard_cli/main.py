@@ -38,8 +38,8 @@ def _root(
                                  help="Print the installed version and exit."),
     verbose: int = typer.Option(0, "--verbose", "-v", count=True,
                                 show_default=False,
-                                help="log progress notes on stderr (-v info, -vv debug; default: warnings "
-                                     "only, or LABGUARD_LOG_LEVEL)"),
+                                help="log progress notes on stderr (-v info, -vv debug; default: quiet, "
+                                     "or the level LABGUARD_LOG_LEVEL names)"),
 ) -> None:
     """LabGuard: ground lab safety rules into verified runtime guards for lab robots."""
     try:
