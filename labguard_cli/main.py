@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import importlib
 import sys
-from importlib.metadata import PackageNotFoundError, version
 
 import typer
 
@@ -25,6 +24,8 @@ COMMAND_MODULES = (
 
 def _version_callback(value: bool) -> None:
     if value:
+        from importlib.metadata import PackageNotFoundError, version  # lazy: email, zipfile, csv: ~20 ms of start-up
+
         try:
             typer.echo(f"labguard {version('labguard')}")
         except PackageNotFoundError:  # running from a source tree that was never installed
