@@ -14,19 +14,22 @@ from pathlib import Path
 from typing import Optional, Sequence
 
 import typer
+from tqdm import tqdm
 
 from bench.corpus import Example, load_corpus
 from bench.splits import get_split
 from grounding.evaluate import _compile_check, builder, markdown_table, run_fold, summarize
 from grounding.seq2seq.grounder import Seq2SeqGrounder
-from ir.logs import configure_logging
+from ir.logs import configure_logging, progress_enabled
 
 ROWS = ("seq2seq-greedy", "seq2seq", "hybrid")
 
 
 def ablation(split: str = "source", folds: Sequence[int] | None = None, rows: Sequence[str] = ROWS,
-             examples: list[Example] | None = None, epochs: int | None = None) -> list[dict]:
-    """One report per row (grounding.evaluate.summarize's dict, plus grounder and split)."""
+             examples: list[Example] | None = None, epochs: int | None = None,
+             progress: bool = False) -> list[dict]:
+    """One report per row (grounding.evaluate.summarize's dict, plus grounder and split);
+    `progress`: a tqdm bar over each row's folds (on a terminal only)."""
     examples = examples if examples is not None else load_corpus()
     all_folds = get_split(split, examples)
     chosen = [all_folds[i] for i in folds] if folds is not None else all_folds
@@ -50,7 +53,8 @@ def ablation(split: str = "source", folds: Sequence[int] | None = None, rows: Se
         def build(train: Sequence[Example], inner=inner, preds=preds):  # type: ignore[no-untyped-def]
             return _Recording(inner(train), preds)
 
-        results = [run_fold(f, build, check) for f in chosen]
+        folds_bar = tqdm(chosen, desc=f"ablation[{row}]", unit="fold", disable=not progress_enabled(progress))
+        results = [run_fold(f, build, check) for f in folds_bar]
         rep = summarize(results)
         rep.update({"grounder": row, "split": split if folds is None else f"{split}[{','.join(map(str, folds))}]"})
         rep["predictions"] = preds
@@ -68,6 +72,12 @@ class _Recording:
         out = self.inner.ground_batch(texts, ids)  # type: ignore[attr-defined]
         self.sink.extend(s.model_dump(mode="json", exclude_none=True) for s in out)
         return out
+
+    def ground(self, text, id=None):  # type: ignore[no-untyped-def]
+        """One rule (run_fold's one-by-one fallback after an abstention in a batch)."""
+        spec = self.inner.ground(text, id)  # type: ignore[attr-defined]
+        self.sink.append(spec.model_dump(mode="json", exclude_none=True))
+        return spec
 
 
 class Split(str, Enum):
@@ -95,7 +105,7 @@ def run(
         chosen = [int(x) for x in folds.split(",")] if folds else None
     except ValueError:
         raise typer.BadParameter(f"--folds wants comma-separated integers, got {folds!r}") from None
-    reports = ablation(split.value, chosen, rows.split(","), epochs=epochs)
+    reports = ablation(split.value, chosen, rows.split(","), epochs=epochs, progress=True)
     if dump:
         dump.mkdir(parents=True, exist_ok=True)
         for r in reports:
