@@ -25,6 +25,7 @@ from bench.seeds.rows import ALL_ROWS, Row
 from bench.seeds.substances import form
 from grounding.templates import BY_ID, Slots
 from ir.enums import ActionTag
+from ir.outfile import OutputError, write_output
 from ir.predicate import ast as A
 from ir.predicate import parse, to_text
 
@@ -192,7 +193,10 @@ def build(check: bool = typer.Option(False, "--check", help="fail if the shipped
         same = out.exists() and out.read_text(encoding="utf-8") == text
         typer.echo("corpus is up to date" if same else "corpus differs from the seed tables")
         raise typer.Exit(0 if same else 1)
-    out.write_text(text, encoding="utf-8")
+    try:
+        write_output(out, text, force=True)  # atomic; never through a symlink
+    except OutputError as e:
+        raise typer.BadParameter(f"--out {e.strerror}") from None
     typer.echo(f"wrote {text.count(chr(10))} examples to {out}")
 
 
