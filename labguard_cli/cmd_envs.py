@@ -6,9 +6,11 @@ import os
 
 import typer
 
-from labguard_cli.apps import bench_app, envs_app
+from labguard_cli.apps import add_group, bench_app
 from labguard_cli.common import JSON_OPTION, SEED_MAX, BadInput, emit, finite_in, guarded
 from robosuite_envs.catalog import TASKS
+
+envs_app = add_group("envs", "Robosuite lab tasks: list, scripted experts, demos, renders.")
 
 
 def _task(name: str) -> str:

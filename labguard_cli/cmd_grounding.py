@@ -11,8 +11,10 @@ from typing import Any
 import typer
 
 from grounding.factory import GROUNDERS
-from labguard_cli.apps import app, bench_app, data_app, eval_app, train_app
+from labguard_cli.apps import add_group, app, bench_app, eval_app, train_app
 from labguard_cli.common import FORCE_OPTION, JSON_OPTION, BadInput, check_out, emit, guarded, read_text_file, write_out
+
+data_app = add_group("bench-data", "LabGuard-Bench, the grounding corpus.")
 
 SPLITS = ("random", "source", "chemistry", "pattern", "documents", "documents-corpus")  # = grounding.evaluate.SPLITS
 MAX_RULES = 100_000

@@ -8,9 +8,11 @@ from typing import Any, Optional
 import typer
 
 from ir.outfile import OutputError
-from labguard_cli.apps import eval_app, stress_app
+from labguard_cli.apps import add_group, eval_app
 from labguard_cli.common import FORCE_OPTION, JSON_OPTION, SEED_MAX, BadInput, emit, guarded
 from labguard_cli.inputs import rejected_or_fail
+
+stress_app = add_group("stress", "The stress replay set: 100 scripted, oracle-labelled scenarios.")
 
 ACCEPT_CATCH = 0.95
 ACCEPT_MAX_FP = 1
