@@ -11,17 +11,10 @@ from typing import Any
 
 import typer
 
-from labguard_cli.common import JSON_OPTION, SEED_MAX, TIMEOUT_MS_MAX, BadInput, emit, guarded
-
-
-def _signature(lab: str | None) -> Any:
-    from ir.predicate.signature import Signature
-
-    if lab is None:
-        return Signature.core()
-    from labguard_cli.cmd_shield import lab_signature
-
-    return lab_signature(lab)
+from ir.tables import Col, render_table
+from labguard_cli.apps import app, bench_app
+from labguard_cli.common import JSON_OPTION, SEED_MAX, TIMEOUT_MS_MAX, BadInput, emit, guarded, read_text_file
+from labguard_cli.inputs import load_valid_specs, signature_for
 
 
 def _fmt_state(state: dict[str, Any] | None, units: dict[str, str]) -> str:
@@ -44,194 +37,176 @@ def _equiv_human(o: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+def _conflict_lines(c: dict[str, Any]) -> list[str]:
+    """One conflict: its kind, specs, tags and message, then its witness (state, the rest's
+    state without each spec, or the sequence cycle)."""
+    lines = [f"- [{c['kind']}] {', '.join(c['spec_ids'])} on {', '.join(c['tags'])}: {c['message']}"]
+    w = c.get("witness") or {}
+    if "state" in w:
+        lines.append(_fmt_state(w["state"], w.get("units", {})))
+    for sid, st in (w.get("without") or {}).items():
+        shown = ", ".join(f"{k} = {v}" for k, v in st.items())
+        lines.append(f"  without {sid}, the rest holds at: {shown}")
+    if "cycle" in w:
+        lines.append(f"  cycle: {' -> '.join(w['cycle'] + w['cycle'][:1])}")
+    return lines
+
+
+def _plan_lines(plan: dict[str, Any] | None) -> list[str]:
+    if not plan:
+        return []
+    lines = [f"plan {plan['name']!r}: {'admissible' if plan['admissible'] else 'NOT admissible'}"
+             f" ({plan['message']})"]
+    for v in plan["variants"]:
+        lines.append(f"  variant {v['name']!r}: {'ok' if v['ok'] else 'FAILED'} — {v['message']}")
+    return lines
+
+
 def _verify_human(o: dict[str, Any]) -> str:
-    lines = []
     if o["conflict_free"]:
-        lines.append(f"conflict-free: {o['n_specs']} specs ({o['n_enforcing']} enforcing), "
-                     f"{o['n_queries']} Z3 queries in {o['timings_s']['total']:.3f} s")
+        lines = [f"conflict-free: {o['n_specs']} specs ({o['n_enforcing']} enforcing), "
+                 f"{o['n_queries']} Z3 queries in {o['timings_s']['total']:.3f} s"]
     else:
-        lines.append(f"{len(o['conflicts'])} conflict(s) among {o['n_specs']} specs:")
+        lines = [f"{len(o['conflicts'])} conflict(s) among {o['n_specs']} specs:"]
         for c in o["conflicts"]:
-            lines.append(f"- [{c['kind']}] {', '.join(c['spec_ids'])} on {', '.join(c['tags'])}: "
-                         f"{c['message']}")
-            w = c.get("witness") or {}
-            if "state" in w:
-                lines.append(_fmt_state(w["state"], w.get("units", {})))
-            for sid, st in (w.get("without") or {}).items():
-                shown = ", ".join(f"{k} = {v}" for k, v in st.items())
-                lines.append(f"  without {sid}, the rest holds at: {shown}")
-            if "cycle" in w:
-                lines.append(f"  cycle: {' -> '.join(w['cycle'] + w['cycle'][:1])}")
-    for p in o["proven"]:
-        lines.append(f"proven: {p}")
+            lines += _conflict_lines(c)
+    lines += [f"proven: {p}" for p in o["proven"]]
     for w in o["warnings"]:
         extra = f" (implied by {w['implied_by']})" if w["implied_by"] else ""
         lines.append(f"warning [{w['kind']}] {w['spec_id']}: {w['message']}{extra}")
-    for u in o["unknown"]:
-        lines.append(f"unknown: {u}")
-    plan = o.get("plan")
-    if plan:
-        lines.append(f"plan {plan['name']!r}: {'admissible' if plan['admissible'] else 'NOT admissible'}"
-                     f" ({plan['message']})")
-        for v in plan["variants"]:
-            lines.append(f"  variant {v['name']!r}: {'ok' if v['ok'] else 'FAILED'} — {v['message']}")
-    return "\n".join(lines)
+    lines += [f"unknown: {u}" for u in o["unknown"]]
+    return "\n".join(lines + _plan_lines(o.get("plan")))
 
 
-def register(app: typer.Typer, bench_app: typer.Typer, **_: typer.Typer) -> None:
-    @app.command("equiv", context_settings={"ignore_unknown_options": True})
-    @guarded
-    def equiv_cmd(
-        p: str = typer.Argument(..., help="first predicate"),
-        q: str = typer.Argument(..., help="second predicate"),
-        lab: str = typer.Option(None, "--lab", help="lab config whose extra_terms extend the signature"),
-        timeout_ms: int = typer.Option(5000, "--timeout-ms", min=1, max=TIMEOUT_MS_MAX,
-                                       help="Z3 timeout per query (ms, 1..600000)"),
-        as_json: bool = JSON_OPTION,
-    ) -> int:
-        """Decide whether two predicates allow the same states (SMT, background theory).
+@app.command("equiv", context_settings={"ignore_unknown_options": True})
+@guarded
+def equiv_cmd(
+    p: str = typer.Argument(..., help="first predicate"),
+    q: str = typer.Argument(..., help="second predicate"),
+    lab: str = typer.Option(None, "--lab", help="lab config whose extra_terms extend the signature"),
+    timeout_ms: int = typer.Option(5000, "--timeout-ms", min=1, max=TIMEOUT_MS_MAX,
+                                   help="Z3 timeout per query (ms, 1..600000)"),
+    as_json: bool = JSON_OPTION,
+) -> int:
+    """Decide whether two predicates allow the same states (SMT, background theory).
 
-        Exit 0 equivalent, 1 not equivalent or undecided, 2 a predicate does not parse."""
-        from ir.predicate import PredicateError
+    Exit 0 equivalent, 1 not equivalent or undecided, 2 a predicate does not parse."""
+    from ir.predicate import PredicateError  # lazy: lark parser
+    from smt.frame import LoweringError  # lazy: z3
+    from smt.relations import as_expr, compare  # lazy: z3
 
-        from smt.frame import LoweringError
-        from smt.relations import as_expr, compare
-
-        sig = _signature(lab)
-        try:
-            pe, qe = as_expr(p, sig), as_expr(q, sig)
-        except PredicateError as e:
-            raise BadInput(str(e)) from None
-        try:
-            rep = compare(pe, qe, sig, timeout_ms=timeout_ms)
-        except LoweringError as e:
-            raise BadInput(str(e)) from None
-        out = {"equivalent": bool(rep.equivalent), "counterexample": rep.counterexample,
-               "relation": rep.relation, "decided": rep.relation != "unknown",
-               "first_implies_second": rep.pred_implies_gold,
-               "second_implies_first": rep.gold_implies_pred,
-               "first_allows_counterexample": rep.pred_allows_counterexample,
-               "units": rep.units, "reason": rep.reason, "elapsed_s": round(rep.elapsed_s, 6)}
-        emit(out, as_json, _equiv_human)
-        return 0 if rep.equivalent else 1
-
-    @app.command("verify")
-    @guarded
-    def verify_cmd(
-        specs: str = typer.Argument(..., help="specs .jsonl file"),
-        plan: str = typer.Option(None, "--plan", help="plan YAML: initial state, steps, unsafe variants"),
-        lab: str = typer.Option(None, "--lab", help="lab config whose extra_terms extend the signature"),
-        timeout_ms: int = typer.Option(2000, "--timeout-ms", min=1, max=TIMEOUT_MS_MAX,
-                                       help="Z3 timeout per query (ms, 1..600000)"),
-        semantics: str = typer.Option("monitor", "--semantics",
-                                      help="monitor: what the compiled shield monitors evaluate; "
-                                           "predicate: the specs' bare predicates"),
-        as_json: bool = JSON_OPTION,
-    ) -> int:
-        """Prove a monitor set consistent (and a plan admissible); exit 1 on any conflict."""
-        if semantics not in ("monitor", "predicate"):
-            raise BadInput(f"--semantics must be monitor or predicate, not {semantics!r}")
-        from smt.plan import PlanError, load_plan
-        from smt.verify import verify_specs
-
-        sig = _signature(lab)
-        items = _load_specs(specs, sig)
-        pl = None
-        if plan is not None:
-            try:
-                pl = load_plan(plan)
-            except PlanError as e:
-                raise BadInput(str(e)) from None
-        rep = verify_specs(items, plan=pl, signature=sig, timeout_ms=timeout_ms, semantics=semantics)
-        emit(rep.to_dict(), as_json, _verify_human)
-        return 0 if rep.ok else 1
-
-    @bench_app.command("plan")
-    @guarded
-    def bench_plan_cmd(
-        specs: str = typer.Option(None, "--specs", help="specs .jsonl (default: examples/sop/pour_heat_specs.jsonl)"),
-        episodes: int = typer.Option(10, "--episodes", min=2, max=1000, help="episodes (initial states)"),
-        seed: int = typer.Option(0, "--seed", help="seed of the initial states"),
-        as_json: bool = JSON_OPTION,
-    ) -> int:
-        """The plan admissibility check per episode: rebuilt every episode vs a prepared
-        checker (first episode and the later ones), measured side by side in one run."""
-        from policy.plan_bench import DEFAULT_SPECS, bench_plan, format_plan_bench
-
-        path = specs or DEFAULT_SPECS
-        if specs:
-            _load_specs(specs, None)  # size, encoding and spec checks with the CLI's messages
-        res = bench_plan(path, episodes, seed)
-        emit(res, as_json, format_plan_bench)
-        return 0 if res["reports_agree"] else 1
-
-    @bench_app.command("verify")
-    @guarded
-    def bench_verify_cmd(
-        sizes: str = typer.Option("10,100,1000", "--sizes", help="monitor-set sizes, comma-separated"),
-        repeats: int = typer.Option(3, "--repeats", help="runs per size (median reported)"),
-        pairs: int = typer.Option(200, "--pairs", help="predicate pairs for the equivalence timing"),
-        corpus: str = typer.Option(None, "--corpus", help="spec .jsonl corpus to draw from"),
-        seed: int = typer.Option(0, "--seed", min=0, max=SEED_MAX),
-        source: str = typer.Option("auto", "--source", help="auto | corpus | generator"),
-        as_json: bool = JSON_OPTION,
-    ) -> int:
-        """Proof time vs number of monitors (median of runs) and equivalence time per pair."""
-        from smt.timing import run_bench
-
-        if source not in ("auto", "corpus", "generator"):
-            raise BadInput(f"--source must be auto, corpus or generator, not {source!r}")
-
-        try:
-            n = [int(x) for x in sizes.split(",") if x.strip()]
-        except ValueError:
-            raise BadInput(f"--sizes must be integers, got {sizes!r}") from None
-        if not n or min(n) < 1 or max(n) > 20000 or not 1 <= repeats <= 50 or not 0 <= pairs <= 100000:
-            raise BadInput("--sizes in 1..20000, --repeats in 1..50, --pairs in 0..100000")
-        if corpus:
-            from labguard_cli.common import read_text_file
-
-            read_text_file(corpus)  # missing / directory / binary / oversized -> one-line BadInput
-        try:
-            out = run_bench(n, repeats, pairs, corpus, seed, source)
-        except ValueError as e:
-            raise BadInput(str(e)) from None
-        emit(out, as_json, _bench_human)
-        return 0
-
-
-
-def _load_specs(path: str, sig: Any) -> list[Any]:
-    from ir.spec import SpecFileError, SpecValidationError, parse_jsonl, validate_spec
-
-    from labguard_cli.common import read_text_file
-
-    text = read_text_file(path)
+    sig = signature_for(lab)
     try:
-        specs = parse_jsonl(text, path)
-    except SpecFileError as e:
+        pe, qe = as_expr(p, sig), as_expr(q, sig)
+    except PredicateError as e:
         raise BadInput(str(e)) from None
-    if not specs:
-        raise BadInput(f"{path} holds no specs (one JSON spec per line)")
-    out = []
-    for s in specs:
+    try:
+        rep = compare(pe, qe, sig, timeout_ms=timeout_ms)
+    except LoweringError as e:
+        raise BadInput(str(e)) from None
+    out = {"equivalent": bool(rep.equivalent), "counterexample": rep.counterexample,
+           "relation": rep.relation, "decided": rep.relation != "unknown",
+           "first_implies_second": rep.pred_implies_gold,
+           "second_implies_first": rep.gold_implies_pred,
+           "first_allows_counterexample": rep.pred_allows_counterexample,
+           "units": rep.units, "reason": rep.reason, "elapsed_s": round(rep.elapsed_s, 6)}
+    emit(out, as_json, _equiv_human)
+    return 0 if rep.equivalent else 1
+
+
+@app.command("verify")
+@guarded
+def verify_cmd(
+    specs: str = typer.Argument(..., help="specs .jsonl file"),
+    plan: str = typer.Option(None, "--plan", help="plan YAML: initial state, steps, unsafe variants"),
+    lab: str = typer.Option(None, "--lab", help="lab config whose extra_terms extend the signature"),
+    timeout_ms: int = typer.Option(2000, "--timeout-ms", min=1, max=TIMEOUT_MS_MAX,
+                                   help="Z3 timeout per query (ms, 1..600000)"),
+    semantics: str = typer.Option("monitor", "--semantics",
+                                  help="monitor: what the compiled shield monitors evaluate; "
+                                       "predicate: the specs' bare predicates"),
+    as_json: bool = JSON_OPTION,
+) -> int:
+    """Prove a monitor set consistent (and a plan admissible); exit 1 on any conflict."""
+    if semantics not in ("monitor", "predicate"):
+        raise BadInput(f"--semantics must be monitor or predicate, not {semantics!r}")
+    from smt.plan import PlanError, load_plan  # lazy: z3
+    from smt.verify import verify_specs  # lazy: z3
+
+    sig = signature_for(lab)
+    items = load_valid_specs(specs, sig)
+    pl = None
+    if plan is not None:
         try:
-            out.append(validate_spec(s, signature=sig))
-        except ImportError:  # no registry in this build: parse-only
-            out.append(s)
-        except SpecValidationError as e:
+            pl = load_plan(plan)
+        except PlanError as e:
             raise BadInput(str(e)) from None
-    return out
+    rep = verify_specs(items, plan=pl, signature=sig, timeout_ms=timeout_ms, semantics=semantics)
+    emit(rep.to_dict(), as_json, _verify_human)
+    return 0 if rep.ok else 1
+
+
+@bench_app.command("plan")
+@guarded
+def bench_plan_cmd(
+    specs: str = typer.Option(None, "--specs", help="specs .jsonl (default: examples/sop/pour_heat_specs.jsonl)"),
+    episodes: int = typer.Option(10, "--episodes", min=2, max=1000, help="episodes (initial states)"),
+    seed: int = typer.Option(0, "--seed", help="seed of the initial states"),
+    as_json: bool = JSON_OPTION,
+) -> int:
+    """The plan admissibility check per episode: rebuilt every episode vs a prepared
+    checker (first episode and the later ones), measured side by side in one run."""
+    from policy.plan_bench import DEFAULT_SPECS, bench_plan, format_plan_bench  # lazy: torch, robosuite (policy stack)
+
+    path = specs or DEFAULT_SPECS
+    if specs:
+        load_valid_specs(specs, None)  # size, encoding and spec checks with the CLI's messages
+    res = bench_plan(path, episodes, seed)
+    emit(res, as_json, format_plan_bench)
+    return 0 if res["reports_agree"] else 1
+
+
+@bench_app.command("verify")
+@guarded
+def bench_verify_cmd(
+    sizes: str = typer.Option("10,100,1000", "--sizes", help="monitor-set sizes, comma-separated"),
+    repeats: int = typer.Option(3, "--repeats", help="runs per size (median reported)"),
+    pairs: int = typer.Option(200, "--pairs", help="predicate pairs for the equivalence timing"),
+    corpus: str = typer.Option(None, "--corpus", help="spec .jsonl corpus to draw from"),
+    seed: int = typer.Option(0, "--seed", min=0, max=SEED_MAX),
+    source: str = typer.Option("auto", "--source", help="auto | corpus | generator"),
+    as_json: bool = JSON_OPTION,
+) -> int:
+    """Proof time vs number of monitors (median of runs) and equivalence time per pair."""
+    from smt.timing import run_bench  # lazy: z3
+
+    if source not in ("auto", "corpus", "generator"):
+        raise BadInput(f"--source must be auto, corpus or generator, not {source!r}")
+
+    try:
+        n = [int(x) for x in sizes.split(",") if x.strip()]
+    except ValueError:
+        raise BadInput(f"--sizes must be integers, got {sizes!r}") from None
+    if not n or min(n) < 1 or max(n) > 20000 or not 1 <= repeats <= 50 or not 0 <= pairs <= 100000:
+        raise BadInput("--sizes in 1..20000, --repeats in 1..50, --pairs in 0..100000")
+    if corpus:
+        read_text_file(corpus)  # missing / directory / binary / oversized -> one-line BadInput
+    try:
+        out = run_bench(n, repeats, pairs, corpus, seed, source)
+    except ValueError as e:
+        raise BadInput(str(e)) from None
+    emit(out, as_json, _bench_human)
+    return 0
 
 
 def _bench_human(o: dict[str, Any]) -> str:
     lines = [f"monitors drawn from: {o['source']}",
              f"load average (1 min): {o['load_average_1min']} on {o['cpu_count']} CPUs"]
-    lines.append(f"{'monitors':>9} {'median_s':>10} {'cpu_s':>8} {'min_s':>8} {'max_s':>8} {'queries':>8} "
-                 f"{'conflicts':>9} {'ratio':>7}")
-    for r in o["verify"]:
-        lines.append(f"{r['monitors']:>9} {r['median_s']:>10.4f} {r['median_cpu_s']:>8.4f} {r['min_s']:>8.4f} "
-                     f"{r['max_s']:>8.4f} {r['queries']:>8} {r['conflicts']:>9} {r['ratio_to_smallest']:>7.1f}")
+    cols = [Col(c, right=True) for c in ("monitors", "median_s", "cpu_s", "min_s", "max_s", "queries", "conflicts",
+                                         "ratio")]
+    lines.append(render_table(cols, ([r["monitors"], f"{r['median_s']:.4f}", f"{r['median_cpu_s']:.4f}",
+                                      f"{r['min_s']:.4f}", f"{r['max_s']:.4f}", r["queries"], r["conflicts"],
+                                      f"{r['ratio_to_smallest']:.1f}"] for r in o["verify"])))
     e = o.get("equivalence")
     if e:
         lines.append(f"equivalence: {e['pairs']} pairs, median {e['median_ms']:.2f} ms "

@@ -23,6 +23,7 @@ import torch
 from torch import nn
 
 from grounding.seq2seq.memory import MINILM_DIM, N_SLOTS, QUANTITIES, Encoded
+from grounding.seq2seq.vocab import MAX_NUMS, MAX_SUBS, default_vocab, num_token, sub_token
 
 
 @dataclass(frozen=True)
@@ -73,13 +74,14 @@ def collate(items: Sequence[Encoded]) -> Batch:
 
 def pointer_token_ids() -> list[int]:
     """Vocabulary ids of SUB_0.., NUM_0.., in slot order (slot id 1 + position)."""
-    from grounding.seq2seq.vocab import MAX_NUMS, MAX_SUBS, default_vocab, num_token, sub_token
-
     v = default_vocab()
     return [v.id(sub_token(k)) for k in range(MAX_SUBS)] + [v.id(num_token(k)) for k in range(MAX_NUMS)]
 
 
 class Seq2SeqNet(nn.Module):
+    ptr_onehot: torch.Tensor  # buffers (register_buffer), typed for the readers below
+    ptr_ids: torch.Tensor
+
     def __init__(self, cfg: NetConfig) -> None:
         super().__init__()
         self.cfg = cfg
