@@ -6,9 +6,10 @@ values fixed; where g is linear in x (checked at three points) its root
 x* = x0 - g(x0) / (g(x0 + 1) - g(x0)) is a candidate boundary. Candidates x*, x* -/+ delta
 (delta = 1e-9 max(1, |x*|)), x* rounded down/up to 1e-6, and 0 are each checked against the
 monitor's whole meaning (x* itself only when it is a 6-decimal number: a boundary computed in
-floats may sit a rounding error on the wrong side in exact arithmetic, which Z3 uses); the repair is the best feasible one: the largest in [0, x0] for
-`reduce` monitors, the nearest to x0 for `nearest` ones. No candidate feasible -> no repair
-(the Shield then blocks). The Shield re-checks the repaired action against every monitor.
+floats may sit a rounding error on the wrong side in exact arithmetic, which Z3 uses); the
+repair is the best feasible one: the largest in [0, x0] for `reduce` monitors, the nearest to
+x0 for `nearest` ones. No candidate feasible -> no repair (the Shield then blocks). The Shield
+re-checks the repaired action against every monitor.
 
 Compiled once per monitor and action key (`RepairPlan`, built when the monitor is compiled):
 the repairable fields the meaning reads and, per field, the closures of both sides of every
@@ -22,23 +23,37 @@ for `nearest`, the smaller of two equally near).
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
 from ir.predicate import ast as A
 from shield.action import ACTION_FIELDS, SemanticAction
 from shield.env import StateEnv
 from shield.fastpath import _CMP, Fn, compile_expr
-from shield.residual import Staged, stage
+from shield.keys import ActionKey, action_key
+from shield.residual import Residual, Staged, stage
 from shield.state import LabState
-from shield.monitors.base import action_key
-
-if TYPE_CHECKING:
-    from shield.monitors.base import Monitor
 
 _new = object.__new__
 _INF = math.inf
 _set = object.__setattr__
+Repair = tuple[SemanticAction, dict[str, tuple[float, float]]]
+"""A repaired action and {field: (proposed, repaired)}."""
+Compare = Callable[[Any, Any], bool]
+
+
+class Repairable(Protocol):
+    """What a repair needs of a monitor (`shield.monitors.base.Monitor` satisfies it)."""
+
+    REPAIR_FIELDS: tuple[str, ...]
+    REPAIR_MODE: str
+
+    def meaning(self, tag: Any, equipment: str | None = None, zone: str | None = None) -> A.Expr: ...
+
+    def fn(self, tag: Any, equipment: str | None = None, zone: str | None = None) -> Fn: ...
+
+    def repair_plan(self, key: ActionKey) -> "RepairPlan": ...
 
 
 def with_field(action: SemanticAction, field: str, x: float) -> SemanticAction:
@@ -82,7 +97,7 @@ class FieldRepair:
     stagings, and below the sides and the varying comparisons as indices into them."""
     side_ix: tuple[tuple[int, int], ...] = ()
     varying_ix: tuple[tuple[str, int, int], ...] = ()
-    single: tuple[Any, int, int] | None = None
+    single: tuple[Compare, int, int] | None = None
     """(compare, i, j) when x is read by one comparison only, `stagings[i] op stagings[j]`,
     which is also the only conjunct that reads it: the repair is then one root and the
     best-first test of its candidates (`_single_repair`), no candidate lists."""
@@ -101,65 +116,84 @@ class RepairPlan:
     fields: tuple[FieldRepair, ...]
 
     @classmethod
-    def build(cls, monitor: "Monitor", key: tuple[Any, str | None, str | None]) -> "RepairPlan":
+    def build(cls, monitor: Repairable, key: ActionKey) -> "RepairPlan":
         meaning = monitor.meaning(*key)
         read = A.terms(meaning)
-        fields = []
-        for field in monitor.REPAIR_FIELDS:
-            name = f"action.{field}"
-            if name not in read:
-                continue
-            staged: dict[A.Compare, tuple[Staged | None, Staged | None]] = {}
-
-            def pair(n: A.Compare) -> tuple[Staged | None, Staged | None]:
-                hit = staged.get(n)
-                if hit is None:
-                    hit = staged[n] = (stage(n.left, name), stage(n.right, name))
-                return hit
-
-            cmps = [n for n in A.walk(meaning) if isinstance(n, A.Compare) and name in A.terms(n)]
-            pairs = [pair(n) for n in cmps]
-            sides = None if any(l is None or r is None for l, r in pairs) else tuple(pairs)
-            fixed: list[Fn] = []
-            varying: list[StagedCompare | Fn] = []
-            for c in A.conjuncts(meaning):
-                if name not in A.terms(c):
-                    fixed.append(compile_expr(c))
-                    continue
-                sl, sr = pair(c) if isinstance(c, A.Compare) else (None, None)
-                varying.append(StagedCompare(c.op, sl, sr) if sl is not None and sr is not None  # type: ignore[union-attr]
-                               else compile_expr(c))
-            stagings: list[Staged] = []
-            side_ix: list[tuple[int, int]] = []
-            varying_ix: list[tuple[str, int, int]] = []
-            if sides is not None and all(isinstance(v, StagedCompare) for v in varying):
-                where: dict[int, int] = {}
-
-                def ix(st: Staged) -> int:
-                    if id(st) not in where:
-                        where[id(st)] = len(stagings)
-                        stagings.append(st)
-                    return where[id(st)]
-
-                side_ix = [(ix(l), ix(r)) for l, r in sides]  # type: ignore[arg-type]
-                varying_ix = [(v.op, ix(v.left), ix(v.right)) for v in varying]  # type: ignore[union-attr]
-            single = None
-            if len(side_ix) == 1 and len(varying_ix) == 1 and varying_ix[0][1:] == side_ix[0]:
-                single = (_CMP[varying_ix[0][0]], *side_ix[0])
-            fields.append(FieldRepair(field, sides,  # type: ignore[arg-type]
-                                      tuple((compile_expr(n.left), compile_expr(n.right)) for n in cmps),
-                                      tuple(fixed), tuple(varying), tuple(stagings), tuple(side_ix),
-                                      tuple(varying_ix), single))
-        return cls(monitor.fn(*key), monitor.REPAIR_MODE, tuple(fields))
+        fields = tuple(_field_repair(meaning, f) for f in monitor.REPAIR_FIELDS if f"action.{f}" in read)
+        return cls(monitor.fn(*key), monitor.REPAIR_MODE, fields)
 
 
-def _g(left: Fn, right: Fn, env: StateEnv) -> float:
-    a, b = left(env), right(env)
-    if isinstance(a, (bool, str)) or isinstance(b, (bool, str)):
-        raise TypeError("not a numeric comparison")
-    return float(a) - float(b)
+# ----- compiling one field ---------------------------------------------------------------
+class _Stager:
+    """The (left, right) stagings of the comparisons that read one term, each staged once."""
+
+    def __init__(self, name: str) -> None:
+        self.name = name
+        self._seen: dict[A.Compare, tuple[Staged | None, Staged | None]] = {}
+
+    def pair(self, n: A.Compare) -> tuple[Staged | None, Staged | None]:
+        hit = self._seen.get(n)
+        if hit is None:
+            hit = self._seen[n] = (stage(n.left, self.name), stage(n.right, self.name))
+        return hit
 
 
+def _field_repair(meaning: A.Expr, field: str) -> FieldRepair:
+    name = f"action.{field}"
+    stager = _Stager(name)
+    cmps = [n for n in A.walk(meaning) if isinstance(n, A.Compare) and name in A.terms(n)]
+    pairs = [stager.pair(n) for n in cmps]
+    sides = _fully_staged(pairs)
+    fixed: list[Fn] = []
+    varying: list[StagedCompare | Fn] = []
+    for c in A.conjuncts(meaning):
+        if name not in A.terms(c):
+            fixed.append(compile_expr(c))
+            continue
+        sl, sr = stager.pair(c) if isinstance(c, A.Compare) else (None, None)
+        varying.append(StagedCompare(c.op, sl, sr) if isinstance(c, A.Compare) and sl is not None
+                       and sr is not None else compile_expr(c))
+    stagings, side_ix, varying_ix = _indexed(sides, varying)
+    single = None
+    if len(side_ix) == 1 and len(varying_ix) == 1 and varying_ix[0][1:] == side_ix[0]:
+        single = (_CMP[varying_ix[0][0]], *side_ix[0])
+    closures = tuple((compile_expr(n.left), compile_expr(n.right)) for n in cmps)
+    return FieldRepair(field, sides, closures, tuple(fixed), tuple(varying), stagings, side_ix,
+                       varying_ix, single)
+
+
+def _fully_staged(pairs: list[tuple[Staged | None, Staged | None]]
+                  ) -> tuple[tuple[Staged, Staged], ...] | None:
+    out: list[tuple[Staged, Staged]] = []
+    for left, right in pairs:
+        if left is None or right is None:
+            return None
+        out.append((left, right))
+    return tuple(out)
+
+
+def _indexed(sides: tuple[tuple[Staged, Staged], ...] | None, varying: list[StagedCompare | Fn]
+             ) -> tuple[tuple[Staged, ...], tuple[tuple[int, int], ...], tuple[tuple[str, int, int], ...]]:
+    """(distinct stagings, sides as indices, varying comparisons as (op, i, j)) when the field
+    is fully staged, else empty tuples."""
+    staged = [v for v in varying if isinstance(v, StagedCompare)]
+    if sides is None or len(staged) != len(varying):
+        return (), (), ()
+    stagings: list[Staged] = []
+    where: dict[int, int] = {}
+
+    def ix(st: Staged) -> int:
+        if id(st) not in where:
+            where[id(st)] = len(stagings)
+            stagings.append(st)
+        return where[id(st)]
+
+    side_ix = tuple((ix(left), ix(right)) for left, right in sides)
+    varying_ix = tuple((v.op, ix(v.left), ix(v.right)) for v in staged)
+    return tuple(stagings), side_ix, varying_ix
+
+
+# ----- candidates ------------------------------------------------------------------------
 def _boundary(out: set[float], x0: float, g0: float, g1: float, g2: float) -> None:
     """Add the candidates of one comparison with g(x0), g(x0 + 1), g(x0 + 2) (module doc)."""
     slope = g1 - g0
@@ -173,6 +207,16 @@ def _boundary(out: set[float], x0: float, g0: float, g1: float, g2: float) -> No
     out.update({root - delta, root + delta, lo, hi})
     if lo == hi:  # the boundary is a short decimal: exact enough to use as it is
         out.add(root)
+
+
+def _num_g(lv: Any, rv: Any) -> float:
+    if isinstance(lv, (bool, str)) or isinstance(rv, (bool, str)):
+        raise TypeError("not a numeric comparison")
+    return float(lv) - float(rv)
+
+
+def _g(left: Fn, right: Fn, env: StateEnv) -> float:
+    return _num_g(left(env), right(env))
 
 
 def _roots(fr: FieldRepair, probe: SemanticAction, env: StateEnv, x0: float) -> list[float]:
@@ -193,12 +237,6 @@ def _roots(fr: FieldRepair, probe: SemanticAction, env: StateEnv, x0: float) -> 
     return sorted(out)
 
 
-def _num_g(lv: Any, rv: Any) -> float:
-    if isinstance(lv, (bool, str)) or isinstance(rv, (bool, str)):
-        raise TypeError("not a numeric comparison")
-    return float(lv) - float(rv)
-
-
 def _staged_roots(fr: FieldRepair, consts: list[list[Any] | None], x0: float) -> list[float]:
     """`_roots` on the stagings (the same numbers, without an env per probe value)."""
     out: set[float] = {0.0}
@@ -210,27 +248,28 @@ def _staged_roots(fr: FieldRepair, consts: list[list[Any] | None], x0: float) ->
         cl, cr = consts[i], consts[j]
         if cl is None or cr is None:
             continue
-        l, r = st[i].value, st[j].value
+        lv, rv = st[i].value, st[j].value
         try:
-            g0 = _num_g(l(cl, x0), r(cr, x0))
-            g1 = _num_g(l(cl, x1), r(cr, x1))
-            g2 = _num_g(l(cl, x2), r(cr, x2))
+            g0 = _num_g(lv(cl, x0), rv(cr, x0))
+            g1 = _num_g(lv(cl, x1), rv(cr, x1))
+            g2 = _num_g(lv(cl, x2), rv(cr, x2))
         except Exception:
             continue
         _boundary(out, x0, g0, g1, g2)
     return sorted(out)
 
 
-def candidates(meaning: A.Expr, field: str, action: SemanticAction, state: LabState,
-               registry: Any, x0: float) -> list[float]:
-    """Boundary values of x = action.<field> of the linear comparisons that read it."""
-    name = f"action.{field}"
-    sides = tuple((compile_expr(n.left), compile_expr(n.right)) for n in A.walk(meaning)
-                  if isinstance(n, A.Compare) and name in A.terms(n))
-    probe = with_field(action, field, x0)
-    return _roots(FieldRepair(field, sides), probe, StateEnv(state, probe, registry), x0)
+def _best_first(cands: list[float] | set[float], x0: float, reduce: bool) -> list[float]:
+    """Candidates in the order they are tried: `reduce`: those in [0, x0], largest first;
+    else the nearest to x0 first (the smaller of two equally near)."""
+    if reduce:
+        out = [c for c in cands if 0.0 <= c <= x0]
+        out.sort(reverse=True)
+        return out
+    return sorted(cands, key=lambda c: (abs(c - x0), c))
 
 
+# ----- the search ------------------------------------------------------------------------
 def env_like(env: StateEnv | None, state: LabState, action: SemanticAction,
              registry: Any) -> StateEnv:
     """An env over (state, action) that keeps the roles env resolved when action binds the
@@ -245,72 +284,80 @@ def env_like(env: StateEnv | None, state: LabState, action: SemanticAction,
     return out
 
 
-def repair_action(monitor: "Monitor", action: SemanticAction, state: LabState, registry: Any = None,
-                  env: StateEnv | None = None
-                  ) -> tuple[SemanticAction, dict[str, tuple[float, float]]] | None:
+def repair_action(monitor: Repairable, action: SemanticAction, state: LabState, registry: Any = None,
+                  env: StateEnv | None = None) -> Repair | None:
     """The repaired action and {field: (proposed, repaired)}, or None when none is found.
     `env`: an env over (state, action), if the caller has one (its resolved roles are reused)."""
-    plan: RepairPlan = monitor.repair_plan(action_key(action))
-    reduce = plan.mode == "reduce"
+    plan = monitor.repair_plan(action_key(action))
     if env is None or env.action is not action or env.state is not state or env.registry is not registry:
         env = StateEnv(state, action, registry)
+    reduce = plan.mode == "reduce"
     for fr in plan.fields:
-        f = fr.field
-        x0 = getattr(action, f)
-        if x0 is None or not math.isfinite(x0):
+        x0 = getattr(action, fr.field)
+        if x0 is None or not math.isfinite(x0) or not _fixed_hold(fr.fixed, env):
             continue
-        try:  # a conjunct without x that does not hold: no value of x is feasible
-            for g in fr.fixed:
-                if not g(env):
-                    break
-            else:
-                g = None
-        except Exception:
-            continue
-        if g is not None:
-            continue
-        probe = penv = None
-        single = fr.single
-        if single is not None:
-            c = _single_repair(single, fr.stagings, env, x0, reduce)
-            if c is not None:
-                return with_field(action, f, c), {f: (x0, c)}
-            continue
-        if fr.staged:  # the constant parts once, on the proposal's env (they do not read x)
-            consts = [st.consts(env) for st in fr.stagings]
-            cs = _staged_roots(fr, consts, x0)
-            varying = [(op, fr.stagings[i].value, consts[i], fr.stagings[j].value, consts[j])
-                       for op, i, j in fr.varying_ix]
+        if fr.single is not None:
+            c = _single_repair(fr.single, fr.stagings, env, x0, reduce)
+            out = None if c is None else (with_field(action, fr.field, c), {fr.field: (x0, c)})
+        elif fr.staged:
+            out = _staged_search(fr, action, env, x0, reduce)
         else:
-            probe = with_field(action, f, x0)  # private: mutated in place while searching
-            penv = env_like(env, state, probe, registry)
-            cs = _roots(fr, probe, penv, x0)
-        if reduce:
-            order = [c for c in reversed(cs) if 0.0 <= c <= x0]
-        else:
-            order = sorted(cs, key=lambda c: (abs(c - x0), c))
-        for c in order:
-            if fr.staged:
-                if _feasible(varying, c):
-                    return with_field(action, f, c), {f: (x0, c)}
-                continue
-            _set(probe, f, c)
-            try:
-                ok = plan.check(penv)
-            except Exception:
-                continue
-            if ok:  # the probe now is the repaired action; nothing mutates it after this
-                return probe, {f: (x0, c)}  # type: ignore[return-value]
+            out = _probe_search(plan.check, fr, action, state, registry, env, x0, reduce)
+        if out is not None:
+            return out
     return None
 
 
-def _single_repair(single: tuple[Any, int, int], stagings: tuple[Staged, ...], env: StateEnv,
+def _fixed_hold(fixed: tuple[Fn, ...], env: StateEnv) -> bool:
+    """Every conjunct without x holds (truthy) on env; one that is false or raises leaves no
+    value of x feasible."""
+    try:
+        for g in fixed:
+            if not g(env):
+                return False
+    except Exception:
+        return False
+    return True
+
+
+def _staged_search(fr: FieldRepair, action: SemanticAction, env: StateEnv, x0: float,
+                   reduce: bool) -> Repair | None:
+    """The constant parts once, on the proposal's env (they do not read x); then each
+    candidate tested on the residuals."""
+    consts = [st.consts(env) for st in fr.stagings]
+    cs = _staged_roots(fr, consts, x0)
+    st = fr.stagings
+    varying = [(op, st[i].value, consts[i], st[j].value, consts[j]) for op, i, j in fr.varying_ix]
+    for c in _best_first(cs, x0, reduce):
+        if _feasible(varying, c):
+            return with_field(action, fr.field, c), {fr.field: (x0, c)}
+    return None
+
+
+def _probe_search(check: Fn, fr: FieldRepair, action: SemanticAction, state: LabState, registry: Any,
+                  env: StateEnv, x0: float, reduce: bool) -> Repair | None:
+    """The closures on a private probe action, mutated in place while searching."""
+    f = fr.field
+    probe = with_field(action, f, x0)
+    penv = env_like(env, state, probe, registry)
+    for c in _best_first(_roots(fr, probe, penv, x0), x0, reduce):
+        _set(probe, f, c)
+        try:
+            ok = check(penv)
+        except Exception:
+            continue
+        if ok:  # the probe now is the repaired action; nothing mutates it after this
+            return probe, {f: (x0, c)}
+    return None
+
+
+def _single_repair(single: tuple[Compare, int, int], stagings: tuple[Staged, ...], env: StateEnv,
                    x0: float, reduce: bool) -> float | None:
     """The repair of a field read by one comparison `L(x) op R(x)` only (`FieldRepair.single`):
     the same candidates as `_staged_roots` (the root x* of g = L - R from g(x0), g(x0 + 1),
     g(x0 + 2), x* -/+ delta, x* rounded down/up to 1e-6, x* where that is exact, and 0), tried
     best-first with `_feasible`'s test (one evaluation of the comparison each), so the
-    same answer as the general staged search, without its lists and sets."""
+    same answer as the general staged search, without its lists."""
     cmp, i, j = single
     ls, rs = stagings[i], stagings[j]
     cl = ls.consts(env)
@@ -319,25 +366,8 @@ def _single_repair(single: tuple[Any, int, int], stagings: tuple[Staged, ...], e
         return None
     lv, rv = ls.value, rs.value
     cands = {0.0}
-    x1, x2 = x0 + 1.0, x0 + 2.0
-    if -_INF < x2 < _INF:
-        try:
-            a0, b0, a1, b1, a2, b2 = lv(cl, x0), rv(cr, x0), lv(cl, x1), rv(cr, x1), lv(cl, x2), rv(cr, x2)
-            if a0.__class__ is float and b0.__class__ is float and a1.__class__ is float \
-                    and b1.__class__ is float and a2.__class__ is float and b2.__class__ is float:
-                g0, g1, g2 = a0 - b0, a1 - b1, a2 - b2  # `_num_g` on floats
-            else:
-                g0, g1, g2 = _num_g(a0, b0), _num_g(a1, b1), _num_g(a2, b2)
-        except Exception:
-            pass
-        else:
-            _boundary(cands, x0, g0, g1, g2)
-    if reduce:
-        order = [c for c in cands if 0.0 <= c <= x0]
-        order.sort(reverse=True)
-    else:
-        order = sorted(cands, key=lambda c: (abs(c - x0), c))
-    for c in order:
+    _single_boundary(cands, lv, cl, rv, cr, x0)
+    for c in _best_first(cands, x0, reduce):
         if -_INF < c < _INF:
             try:
                 if cmp(lv(cl, c), rv(cr, c)):
@@ -345,6 +375,25 @@ def _single_repair(single: tuple[Any, int, int], stagings: tuple[Staged, ...], e
             except Exception:
                 pass
     return None
+
+
+def _single_boundary(cands: set[float], lv: Residual, cl: list[Any], rv: Residual, cr: list[Any],
+                     x0: float) -> None:
+    """`_boundary` of g = L - R from its values at x0, x0 + 1, x0 + 2 (none when x0 + 2
+    overflows or a side raises)."""
+    x1, x2 = x0 + 1.0, x0 + 2.0
+    if not (-_INF < x2 < _INF):
+        return
+    try:
+        a0, b0, a1, b1, a2, b2 = lv(cl, x0), rv(cr, x0), lv(cl, x1), rv(cr, x1), lv(cl, x2), rv(cr, x2)
+        if a0.__class__ is float and b0.__class__ is float and a1.__class__ is float \
+                and b1.__class__ is float and a2.__class__ is float and b2.__class__ is float:
+            g0, g1, g2 = a0 - b0, a1 - b1, a2 - b2  # `_num_g` on floats
+        else:
+            g0, g1, g2 = _num_g(a0, b0), _num_g(a1, b1), _num_g(a2, b2)
+    except Exception:
+        return
+    _boundary(cands, x0, g0, g1, g2)
 
 
 def _feasible(varying: list[tuple[str, Any, Any, Any, Any]], x: float) -> bool:

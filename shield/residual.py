@@ -12,6 +12,12 @@ raises), division by zero (Python's ZeroDivisionError), a non-finite nested resu
 caller checks x finite once (the action getter's check). Only *whether* it raises matters
 to a repair (a candidate whose check raises is not feasible), not which error. Other shapes
 are not staged (`stage` returns None); the repair then evaluates the full closures.
+
+A residual in which x is read once, through a chain of `-` and of + - * / with a constant
+part on the other side (`(dest.volume_ml + x) / dest.capacity_ml`, `x * 2 - c`, ...), is
+precompiled into that chain of steps (`Step`) and run by one loop (`_run_chain`): the same
+operations on the same operands in the same order, the same finiteness checks, one Python
+call per value instead of one per node.
 """
 
 from __future__ import annotations
@@ -46,10 +52,47 @@ class Staged:
 
     def consts(self, env: StateEnv) -> list[Any] | None:
         """The constant parts on env; None when one raises (then e raises for every x)."""
+        parts = self.parts
         try:
-            return [f(env) for f in self.parts]
+            if len(parts) == 1:
+                return [parts[0](env)]
+            if len(parts) == 2:
+                return [parts[0](env), parts[1](env)]
+            return [f(env) for f in parts]
         except Exception:
             return None
+
+
+_ADD, _SUB, _MUL, _DIV, _NEG = range(5)
+_STEP_OF = {"+": _ADD, "-": _SUB, "*": _MUL, "/": _DIV}
+Step = tuple[int, int, bool, bool]
+"""(operation, constant part index, x's side is the left operand, check x's side finite
+first): one node of a chain, applied to the value v computed so far from x."""
+
+
+def _chain_of(steps: tuple[Step, ...]) -> Residual:
+    """The residual of a chain: each step's operation on v (the value so far from x) and its
+    constant part, with the residual's finiteness check on v where it has one."""
+    def run(c: list[Any], x: float) -> Any:
+        v: Any = x
+        for op, i, x_left, check in steps:
+            if check and not (-_INF < v < _INF):
+                raise EvaluationError(f"{v} is not a finite number")
+            if op == _NEG:
+                v = -v
+                continue
+            k = c[i]
+            if op == _ADD:
+                v = v + k if x_left else k + v
+            elif op == _SUB:
+                v = v - k if x_left else k - v
+            elif op == _MUL:
+                v = v * k if x_left else k * v
+            else:
+                v = v / k if x_left else k / v
+        return v
+
+    return run
 
 
 def _reads(e: A.Expr, name: str) -> bool:
@@ -88,6 +131,7 @@ def _as_fn(o: Operand) -> Residual:
 
 
 def stage(e: A.Expr, name: str) -> Staged | None:
+    """e staged for the term `name`, or None for a shape that is not (module doc)."""
     parts: list[Fn] = []
 
     def const(sub: A.Expr, checked: bool) -> Operand:
@@ -127,4 +171,38 @@ def stage(e: A.Expr, name: str) -> Staged | None:
     top = go(e, False)
     if top is None:
         return None
+    steps = _chain(e, name, parts_before=[])
+    if steps is not None and len(steps) > 1:
+        return Staged(tuple(parts), _chain_of(tuple(steps)))
     return Staged(tuple(parts), _as_fn(top))
+
+
+def _chain(e: A.Expr, name: str, parts_before: list[int]) -> list[Step] | None:
+    """The steps from x out to e when x is read once along a path of `-` and arithmetic with
+    a constant operand (the constant parts numbered in `stage`'s order), else None.
+    `parts_before`: a one-element counter of the constant parts `stage` made before e."""
+    if not parts_before:
+        parts_before.append(0)
+    if isinstance(e, A.Term) and e.name == name:
+        return []
+    if isinstance(e, A.Neg):
+        inner = _chain(e.operand, name, parts_before)
+        return None if inner is None else inner + [(_NEG, -1, True, True)]
+    if not isinstance(e, A.Arith):
+        return None
+    left_x, right_x = _reads(e.left, name), _reads(e.right, name)
+    if left_x == right_x:
+        return None
+    if left_x:
+        inner = _chain(e.left, name, parts_before)
+        k = parts_before[0]  # the right operand is the next constant part
+        parts_before[0] += 1
+        nested = isinstance(e.left, (A.Arith, A.Neg))
+    else:
+        k = parts_before[0]
+        parts_before[0] += 1
+        inner = _chain(e.right, name, parts_before)
+        nested = isinstance(e.right, (A.Arith, A.Neg))
+    if inner is None:
+        return None
+    return inner + [(_STEP_OF[e.op], k, left_x, nested)]

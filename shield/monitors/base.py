@@ -22,31 +22,18 @@ from typing import Any, ClassVar
 
 from ir.enums import ActionTag, ConstraintType, Intervention, Severity
 from ir.predicate import ast as A
+from ir.predicate.printer import to_text
 from shield.action import SemanticAction
-from shield.effects import ZONE_TAGS, Update, substitute, updates_for
+from shield.effects import substitute
 from shield.env import StateEnv
 from shield.fastpath import Fn, compile_expr
+from shield.keys import ActionKey, action_key, post_updates
+from shield.repair import Repair, RepairPlan, repair_action
 from shield.report import Reader, compile_readers, read
 from shield.state import LabState
+from shield.verdicts import as_verdict, not_a_verdict
 
-
-_repair_action: Any = None
-
-
-def post_updates(tag: ActionTag, equipment: str | None = None, zone: str | None = None) -> list[Update]:
-    """The required updates of an action with this tag, device and target zone (the step it
-    completes is left out: an action is not credited with its own step)."""
-    try:
-        ups = updates_for(tag, equipment, zone=zone)
-    except ValueError:
-        ups = updates_for(tag, zone=zone)
-    return [u for u in ups if u.required]
-
-
-def action_key(action: SemanticAction) -> tuple[ActionTag, str | None, str | None]:
-    """What a monitor's meaning depends on besides the state: tag, device, target zone."""
-    zone = action.zone if action.tag in ZONE_TAGS else None
-    return action.tag, action.equipment, zone
+__all__ = ["Monitor", "action_key", "post_updates"]
 
 
 @dataclass(eq=False)
@@ -67,15 +54,15 @@ class Monitor:
     REPAIR_FIELDS: ClassVar[tuple[str, ...]] = ()
     """Action parameters a modify repair may change, in order of preference."""
     REPAIR_MODE: ClassVar[str] = "reduce"
+    """`reduce`: the largest feasible value in [0, proposed]; `nearest`: the closest one."""
     PLAN_BY_MEANING: ClassVar[bool] = True
     """True when `fn` is the closure of `meaning` (the Shield's plan may then split it)."""
-    """`reduce`: the largest feasible value in [0, proposed]; `nearest`: the closest one."""
 
     def __post_init__(self) -> None:
-        self._fns: dict[tuple[ActionTag, str | None, str | None], Fn] = {}
-        self._meanings: dict[tuple[ActionTag, str | None, str | None], A.Expr] = {}
-        self._readers: dict[tuple[ActionTag, str | None, str | None], tuple[Reader, ...]] = {}
-        self._repairs: dict[tuple[ActionTag, str | None, str | None], Any] = {}
+        self._fns: dict[ActionKey, Fn] = {}
+        self._meanings: dict[ActionKey, A.Expr] = {}
+        self._readers: dict[ActionKey, tuple[Reader, ...]] = {}
+        self._repairs: dict[ActionKey, RepairPlan] = {}
         for tag in self.scope:
             self.fn(tag)
             if self.intervention == Intervention.MODIFY and self.REPAIR_FIELDS:
@@ -129,8 +116,6 @@ class Monitor:
             f = self._fns[key] = compile_expr(self.meaning(tag, equipment, zone))
         return f
 
-
-
     def reads_only_meaning(self) -> bool:
         """True when `fn` is the closure of `meaning` (so it reads only the meaning's terms)."""
         return self.PLAN_BY_MEANING and type(self).fn is Monitor.fn
@@ -138,8 +123,6 @@ class Monitor:
     def check(self, state: LabState, action: SemanticAction, registry: Any = None) -> bool:
         """True when the action is allowed (raises MissingTermError / EvaluationError, also
         for a result that is not a real bool)."""
-        from shield.shield import as_verdict, not_a_verdict
-
         r = as_verdict(self.fn(*action_key(action))(StateEnv(state, action, registry)))
         if r is True or r is False:
             return r
@@ -172,23 +155,17 @@ class Monitor:
 
     # ----- repair -----------------------------------------------------------------------
     def repair(self, action: SemanticAction, state: LabState, registry: Any = None,
-               env: StateEnv | None = None
-               ) -> tuple[SemanticAction, dict[str, tuple[float, float]]] | None:
+               env: StateEnv | None = None) -> Repair | None:
         """A repaired action that satisfies this monitor, and what changed, or None. `env`:
         the caller's env over (state, action), whose resolved roles the search reuses."""
         if not self.REPAIR_FIELDS:
             return None
-        global _repair_action
-        if _repair_action is None:  # shield.repair imports this module: bound on first use
-            from shield.repair import repair_action as _repair_action
-        return _repair_action(self, action, state, registry, env)
+        return repair_action(self, action, state, registry, env)
 
-    def repair_plan(self, key: tuple[ActionTag, str | None, str | None]) -> Any:
+    def repair_plan(self, key: ActionKey) -> RepairPlan:
         """The compiled repair of `meaning(*key)` (`shield.repair.RepairPlan`, cached)."""
         plan = self._repairs.get(key)
         if plan is None:
-            from shield.repair import RepairPlan
-
             plan = self._repairs[key] = RepairPlan.build(self, key)
         return plan
 
@@ -201,8 +178,6 @@ class Monitor:
 
     # ----- description ------------------------------------------------------------------
     def to_dict(self) -> dict[str, Any]:
-        from ir.predicate.printer import to_text
-
         return {
             "spec_id": self.spec_id, "check": self.check_name,
             "constraint_type": self.constraint_type.value,
