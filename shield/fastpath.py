@@ -195,6 +195,70 @@ def _operand(e: A.Expr, what: str) -> Fn:
 
 
 def _arith(e: A.Arith) -> Fn:
+    generic = _arith_generic(e)
+    return _fast_arith(e, generic) or generic
+
+
+_OPS: dict[str, Callable[[Any, Any], Any]] = {"+": operator.add, "-": operator.sub, "*": operator.mul,
+                                             "/": operator.truediv}
+
+
+def _leaf(e: A.Expr) -> Fn | None:
+    """The getter of a core term (it checks its own kind and finiteness) or a finite literal."""
+    if isinstance(e, A.Term) and e.name in TERM_GETTERS:
+        return TERM_GETTERS[e.name]
+    if isinstance(e, A.Num) and -_INF < e.value < _INF:
+        v = e.value
+        return lambda env: v
+    return None
+
+
+def _fast_arith(e: A.Arith, generic: Fn) -> Fn | None:
+    """`a op b` and `(a op1 b) op2 c` over core terms and finite literals in one closure: the
+    same operations in the same order; whenever a value raises, is non-finite where the
+    generic closure checks it, or a divisor is 0, the generic closure (`_arith_generic`)
+    evaluates it instead and decides how it fails (Kleene's missing terms included)."""
+    outer = _OPS[e.op]
+    div = e.op == "/"
+    b = _leaf(e.right)
+    if b is None:
+        return None
+    a = _leaf(e.left)
+    if a is not None:
+        def binary(env: StateEnv) -> Any:
+            try:
+                x, y = a(env), b(env)
+                if not div or y != 0.0:
+                    return outer(x, y)
+            except Exception:
+                pass
+            return generic(env)
+
+        return binary
+    if not isinstance(e.left, A.Arith):
+        return None
+    a, a2 = _leaf(e.left.left), _leaf(e.left.right)
+    if a is None or a2 is None:
+        return None
+    inner, inner_div = _OPS[e.left.op], e.left.op == "/"
+
+    def nested(env: StateEnv) -> Any:
+        try:
+            x, y = a(env), a2(env)
+            if not inner_div or y != 0.0:
+                v = inner(x, y)
+                if -_INF < v < _INF:  # the generic closure checks a nested operand finite
+                    w = b(env)
+                    if not div or w != 0.0:
+                        return outer(v, w)
+        except Exception:
+            pass
+        return generic(env)
+
+    return nested
+
+
+def _arith_generic(e: A.Arith) -> Fn:
     op = e.op
     l, r = _operand(e.left, f"left of {op}"), _operand(e.right, f"right of {op}")
     fn = {"+": operator.add, "-": operator.sub, "*": operator.mul}.get(op)
@@ -249,6 +313,12 @@ def _compare(e: A.Compare) -> Fn:
         return lambda env: cmp(g(env), c)
     if isinstance(e.right, A.Term) and isinstance(e.left, (A.Num, A.Str, A.BoolLit)):
         g, c = _typed(e.right.name, e.left.value), e.left.value
+        return lambda env: cmp(c, g(env))
+    if isinstance(e.left, A.Arith) and isinstance(e.right, A.Num):  # a literal never raises
+        g, c = compile_expr(e.left), e.right.value
+        return lambda env: cmp(g(env), c)
+    if isinstance(e.right, A.Arith) and isinstance(e.left, A.Num):
+        g, c = compile_expr(e.right), e.left.value
         return lambda env: cmp(c, g(env))
     extra = any(isinstance(x, A.Term) and x.name not in TERM_GETTERS for x in (e.left, e.right))
     if isinstance(e.left, A.Term) and isinstance(e.right, A.Term):

@@ -37,6 +37,7 @@ from shield.state import LabState
 
 _new = object.__new__
 _INF = math.inf
+_isclose, _floor, _ceil = math.isclose, math.floor, math.ceil
 _set = object.__setattr__
 Repair = tuple[SemanticAction, dict[str, tuple[float, float]]]
 """A repaired action and {field: (proposed, repaired)}."""
@@ -197,14 +198,17 @@ def _indexed(sides: tuple[tuple[Staged, Staged], ...] | None, varying: list[Stag
 def _boundary(out: set[float], x0: float, g0: float, g1: float, g2: float) -> None:
     """Add the candidates of one comparison with g(x0), g(x0 + 1), g(x0 + 2) (module doc)."""
     slope = g1 - g0
-    if slope == 0 or not math.isclose(g2 - g1, slope, rel_tol=1e-9, abs_tol=1e-12):
+    if slope == 0 or not _isclose(g2 - g1, slope, rel_tol=1e-9, abs_tol=1e-12):
         return
     root = x0 - g0 / slope
-    if not math.isfinite(root):
+    if not -_INF < root < _INF:
         return
-    delta = 1e-9 * max(1.0, abs(root))
-    lo, hi = math.floor(root * 1e6) / 1e6, math.ceil(root * 1e6) / 1e6
-    out.update({root - delta, root + delta, lo, hi})
+    delta = 1e-9 * (root if root > 1.0 else -root if root < -1.0 else 1.0)  # 1e-9 max(1, |root|)
+    lo, hi = _floor(root * 1e6) / 1e6, _ceil(root * 1e6) / 1e6
+    out.add(root - delta)
+    out.add(root + delta)
+    out.add(lo)
+    out.add(hi)
     if lo == hi:  # the boundary is a short decimal: exact enough to use as it is
         out.add(root)
 
@@ -263,9 +267,7 @@ def _best_first(cands: list[float] | set[float], x0: float, reduce: bool) -> lis
     """Candidates in the order they are tried: `reduce`: those in [0, x0], largest first;
     else the nearest to x0 first (the smaller of two equally near)."""
     if reduce:
-        out = [c for c in cands if 0.0 <= c <= x0]
-        out.sort(reverse=True)
-        return out
+        return [c for c in sorted(cands, reverse=True) if 0.0 <= c <= x0]
     return sorted(cands, key=lambda c: (abs(c - x0), c))
 
 
