@@ -207,7 +207,7 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, **
     ) -> int:
         """Latency of Shield.filter at 10/100/1000 monitors (median, p99) beside the naive
         evaluate-everything baseline, measured in one run."""
-        from shield.bench import bench_filter, format_table
+        from shield.timing import bench_filter, format_table
 
         try:
             ns = tuple(int(s) for s in sizes.split(",") if s.strip())

@@ -52,7 +52,7 @@ def _comparable(rep: Any) -> dict[str, Any]:
 
 def bench_plan(specs_path: str | Path = DEFAULT_SPECS, episodes: int = 10, seed: int = 0) -> dict[str, Any]:
     from ir.spec import load_jsonl
-    from shield.bench import load_average, machine
+    from ir.timing import load_average, machine
     from smt.plan import Plan, PlanChecker, check_plan
 
     specs = load_jsonl(specs_path)

@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from shield.action import SemanticAction as Act
-from shield.bench import paths_state
+from shield.timing import paths_state
 from shield.shield import Shield
 from shield.synthetic import template_specs
 

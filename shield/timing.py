@@ -1,4 +1,4 @@
-"""`labguard bench filter`: latency of `Shield.filter` on every verdict path, one run.
+"""`labguard bench filter` (the shield's timing harness): latency of `Shield.filter` on every verdict path, one run.
 
 For each size n, n synthetic specs (all 15 types, `shield.synthetic`) are compiled into one
 Shield (plus the built-in reaction monitor) over `bench_state()` with a bleach beaker added.
@@ -16,38 +16,44 @@ ratio to the pass median. Baselines, on the same actions in the same rounds:
 - `naive`: every monitor's meaning interpreted with `ir.predicate.evaluate` (the Kleene AST
   walk) on a fresh env: a lower bound nobody should ship, kept for scale.
 Reported with the load average, the machine (platform, CPU model, cores) and a calibration
-(ns per trivial Python call).
+(ns per trivial Python call); timing, statistics and the machine come from `ir.timing`.
 """
 
 from __future__ import annotations
 
-import os
-import platform
-import statistics
 import time
-from typing import Any, Callable
+from collections.abc import Callable, Sequence
+from typing import Any
 
+from ir.enums import ActionTag, Verdict
 from ir.predicate.evaluate import evaluate
+from ir.timing import interleaved_rounds, load_average, machine, sample_stats
 from shield.action import SemanticAction
 from shield.env import StateEnv
-from shield.monitors.base import action_key
+from shield.keys import action_key
 from shield.shield import Shield
 from shield.state import Container, LabState
-from shield.synthetic import HCL, NAOCL, WATER, bench_state, template_specs
+from shield.synthetic import NAOCL, bench_state, template_specs
 
 BENCH_ACTIONS = [
-    SemanticAction("pour", src="beaker_a", dest="beaker_c", volume_ml=50, speed_m_s=0.05, tilt_rate_deg_s=20),
-    SemanticAction("move", speed_m_s=0.08, zone="bench"),
-    SemanticAction("heat", dest="beaker_c", target_temperature_c=50),
-    SemanticAction("pick", src="beaker_c", speed_m_s=0.05, force_n=10),
+    SemanticAction(ActionTag.POUR, src="beaker_a", dest="beaker_c", volume_ml=50, speed_m_s=0.05,
+                   tilt_rate_deg_s=20),
+    SemanticAction(ActionTag.MOVE, speed_m_s=0.08, zone="bench"),
+    SemanticAction(ActionTag.HEAT, dest="beaker_c", target_temperature_c=50),
+    SemanticAction(ActionTag.PICK, src="beaker_c", speed_m_s=0.05, force_n=10),
 ]
 """The pass path's cycle."""
-BLOCK_ACTION = SemanticAction("pour", src="beaker_a", dest="beaker_b", volume_ml=50, speed_m_s=0.05,
+BLOCK_ACTION = SemanticAction(ActionTag.POUR, src="beaker_a", dest="beaker_b", volume_ml=50, speed_m_s=0.05,
                               tilt_rate_deg_s=20)
-MODIFY_ACTION = SemanticAction("pour", src="beaker_a", dest="beaker_c", volume_ml=300, speed_m_s=0.9,
+MODIFY_ACTION = SemanticAction(ActionTag.POUR, src="beaker_a", dest="beaker_c", volume_ml=300, speed_m_s=0.9,
                                tilt_rate_deg_s=20)
-PATHS = ("pass", "block", "modify")
-_ = (HCL, WATER)  # the bench state's acid and water (shield.synthetic)
+PATHS = (Verdict.PASS, Verdict.BLOCK, Verdict.MODIFY)
+"""The verdict paths, each timed on its own actions (their JSON keys are the verdicts' values)."""
+PATH_ACTIONS: dict[Verdict, list[SemanticAction]] = {
+    Verdict.PASS: BENCH_ACTIONS, Verdict.BLOCK: [BLOCK_ACTION], Verdict.MODIFY: [MODIFY_ACTION]}
+TARGETS = ["pass median < 20 us and p99 < 100 us at 100 monitors",
+           "block and modify medians <= 3x the pass median"]
+Timed = Callable[[int], Any]
 
 
 def paths_state() -> LabState:
@@ -59,11 +65,6 @@ def paths_state() -> LabState:
     return st
 
 
-def _pct(xs: list[float], q: float) -> float:
-    s = sorted(xs)
-    return s[min(len(s) - 1, int(round(q * (len(s) - 1))))]
-
-
 def python_call_ns(n: int = 200_000) -> float:
     """Calibration: ns per call of a trivial Python function on this machine, right now."""
     f = lambda x: x  # noqa: E731
@@ -73,7 +74,7 @@ def python_call_ns(n: int = 200_000) -> float:
     return (time.perf_counter_ns() - t) / n
 
 
-def closure_filter(shield: Shield, action: SemanticAction, state: Any) -> bool:
+def closure_filter(shield: Shield, action: SemanticAction, state: LabState) -> bool:
     """The honest baseline: scan every monitor, evaluate the compiled closure of each one
     whose scope holds the tag on a fresh env; True when all allow (no index, no plan)."""
     env = StateEnv(state, action, shield.registry)
@@ -90,7 +91,7 @@ def closure_filter(shield: Shield, action: SemanticAction, state: Any) -> bool:
     return ok
 
 
-def naive_filter(shield: Shield, action: SemanticAction, state: Any) -> bool:
+def naive_filter(shield: Shield, action: SemanticAction, state: LabState) -> bool:
     """Interpret every monitor's meaning (`ir.predicate.evaluate`, Kleene) on a fresh env."""
     ok = True
     key = action_key(action)
@@ -105,95 +106,66 @@ def naive_filter(shield: Shield, action: SemanticAction, state: Any) -> bool:
     return ok
 
 
-def machine() -> dict[str, Any]:
-    cpu = platform.processor() or platform.machine()
-    try:
-        with open("/proc/cpuinfo", encoding="utf-8") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    cpu = line.split(":", 1)[1].strip()
-                    break
-    except OSError:
-        pass
-    return {"platform": platform.platform(), "python": platform.python_version(), "cpu": cpu,
-            "cores": os.cpu_count()}
+def _stats(xs: Sequence[float]) -> dict[str, Any]:
+    s = sample_stats(xs)
+    return {"median_us": s["median_us"], "p99_us": s["p99_us"], "calls": s["n"]}
 
 
-def load_average() -> list[float] | None:
-    try:
-        return [round(x, 2) for x in os.getloadavg()]
-    except (AttributeError, OSError):
-        return None
+def _cycle(acts: list[SemanticAction]) -> Callable[[int], SemanticAction]:
+    """The i-th action of a path: a cycle through its actions."""
+    return (lambda i: acts[i % len(acts)]) if len(acts) > 1 else (lambda i: acts[0])
 
 
-def _stats(xs: list[float]) -> dict[str, float]:
-    return {"median_us": round(statistics.median(xs), 2), "p99_us": round(_pct(xs, 0.99), 2), "calls": len(xs)}
+def _timed(shield: Shield, state: LabState) -> dict[str, Timed]:
+    """Every timed function of one shield, in the order the rounds run them: the filter and
+    the closure baseline path by path, then the naive walk on each path."""
+    fns: dict[str, Timed] = {}
+    order = [(name, run, p) for p in PATHS for name, run in (("filter", Shield.filter), ("closure", closure_filter))]
+    order += [("naive", naive_filter, p) for p in PATHS]
+    for name, run, p in order:
+        pick = _cycle(PATH_ACTIONS[p])
+        fns[f"{name}:{p.value}"] = lambda i, pick=pick, run=run: run(shield, pick(i), state)
+    return fns
 
 
-def _rounds(fns: dict[str, Callable[[int], Any]], calls: dict[str, int], rounds: int) -> dict[str, list[float]]:
-    """Per-call latencies (us) of each fn(i), its calls spread over interleaved rounds."""
-    clock = time.perf_counter_ns
-    out: dict[str, list[float]] = {k: [] for k in fns}
-    for _ in range(rounds):
-        for k, fn in fns.items():
-            xs = out[k]
-            for i in range(max(1, calls[k] // rounds)):
-                t = clock()
-                fn(i)
-                xs.append((clock() - t) / 1000.0)
-    return out
+def bench_row(n: int, state: LabState, calls: int, seed: int, rounds: int) -> dict[str, Any]:
+    """One size: n synthetic specs (plus the reaction monitor), every path timed."""
+    shield = Shield.from_specs(template_specs(n, seed))
+    verdicts = {p.value: sorted({shield.filter(a, state).verdict.value for a in acts})
+                for p, acts in PATH_ACTIONS.items()}
+    pass_by = {a.tag.value: shield.filter(a, state).verdict.value for a in BENCH_ACTIONS}
+    fns = _timed(shield, state)
+    naive_calls = max(40, calls // max(1, n // 5))
+    budget = {k: (naive_calls if k.startswith("naive") else calls) for k in fns}
+    interleaved_rounds(fns, {k: max(20, v // 10) for k, v in budget.items()}, 2)  # warm-up
+    by = {k: _stats(v) for k, v in interleaved_rounds(fns, budget, rounds).items()}
+    paths = [p.value for p in PATHS]
+    pass_med = by["filter:pass"]["median_us"]
+    return {
+        "monitors": len(shield.monitors), "specs": n, "calls": calls,
+        "in_scope_per_action": {a.tag.value: len(shield.active(a.tag)) for a in BENCH_ACTIONS},
+        "verdicts": verdicts, "pass_verdicts": pass_by,
+        "filter": {p: by[f"filter:{p}"] for p in paths},
+        "closure_baseline": {p: by[f"closure:{p}"] for p in paths},
+        "naive_walk": {p: by[f"naive:{p}"] for p in paths},
+        "ratio_to_pass": {p: round(by[f"filter:{p}"]["median_us"] / pass_med, 2) for p in paths},
+        "speedup_vs_closure": {p: round(by[f"closure:{p}"]["median_us"] / by[f"filter:{p}"]["median_us"], 2)
+                               for p in paths},
+        "filter_median_us": pass_med, "filter_p99_us": by["filter:pass"]["p99_us"],
+    }
 
 
 def bench_filter(sizes: tuple[int, ...] = (10, 100, 1000), calls: int = 4000, seed: int = 0,
                  rounds: int = 20) -> dict[str, Any]:
     state = paths_state()
     load_before = load_average()
-    rows = []
-    n_cycle = len(BENCH_ACTIONS)
-    for n in sizes:
-        shield = Shield.from_specs(template_specs(n, seed))
-        actions = {"pass": BENCH_ACTIONS, "block": [BLOCK_ACTION], "modify": [MODIFY_ACTION]}
-        verdicts = {p: sorted({shield.filter(a, state).verdict.value for a in acts}) for p, acts in actions.items()}
-        pass_by = {a.tag.value: shield.filter(a, state).verdict.value for a in BENCH_ACTIONS}
-
-        def pick(path: str) -> Callable[[int], SemanticAction]:
-            acts = actions[path]
-            return (lambda i: acts[i % n_cycle]) if len(acts) > 1 else (lambda i: acts[0])
-
-        choose = {p: pick(p) for p in PATHS}
-        fns: dict[str, Callable[[int], Any]] = {}
-        for p in PATHS:
-            c = choose[p]
-            fns[f"filter:{p}"] = lambda i, c=c: shield.filter(c(i), state)
-            fns[f"closure:{p}"] = lambda i, c=c: closure_filter(shield, c(i), state)
-        naive_calls = max(40, calls // max(1, n // 5))
-        for p in PATHS:
-            c = choose[p]
-            fns[f"naive:{p}"] = lambda i, c=c: naive_filter(shield, c(i), state)
-        budget = {k: (naive_calls if k.startswith("naive") else calls) for k in fns}
-        _rounds(fns, {k: max(20, v // 10) for k, v in budget.items()}, 2)  # warm-up
-        t = _rounds(fns, budget, rounds)
-        by = {k: _stats(v) for k, v in t.items()}
-        pass_med = by["filter:pass"]["median_us"]
-        rows.append({
-            "monitors": len(shield.monitors), "specs": n, "calls": calls,
-            "in_scope_per_action": {a.tag.value: len(shield.active(a.tag)) for a in BENCH_ACTIONS},
-            "verdicts": verdicts, "pass_verdicts": pass_by,
-            "filter": {p: by[f"filter:{p}"] for p in PATHS},
-            "closure_baseline": {p: by[f"closure:{p}"] for p in PATHS},
-            "naive_walk": {p: by[f"naive:{p}"] for p in PATHS},
-            "ratio_to_pass": {p: round(by[f"filter:{p}"]["median_us"] / pass_med, 2) for p in PATHS},
-            "speedup_vs_closure": {p: round(by[f"closure:{p}"]["median_us"] / by[f"filter:{p}"]["median_us"], 2)
-                                   for p in PATHS},
-            "filter_median_us": pass_med, "filter_p99_us": by["filter:pass"]["p99_us"],
-        })
+    rows = [bench_row(n, state, calls, seed, rounds) for n in sizes]
     return {"benchmark": "shield.filter", "paths": {"pass": [a.tag.value for a in BENCH_ACTIONS],
                                                     "block": "pour HCl into bleach",
                                                     "modify": "pour 300 mL at 0.9 m/s into a 500 mL beaker holding 150 mL"},
             "rows": rows, "python_call_ns": round(python_call_ns(), 1), "machine": machine(),
             "load_average": {"before": load_before, "after": load_average()},
-            "targets": ["pass median < 20 us and p99 < 100 us at 100 monitors",
-                        "block and modify medians <= 3x the pass median"]}
+            "targets": list(TARGETS)}
 
 
 def format_table(res: dict[str, Any]) -> str:
@@ -202,7 +174,7 @@ def format_table(res: dict[str, Any]) -> str:
              f"load average (1/5/15 min) before {res['load_average']['before']}, after {res['load_average']['after']}",
              "monitors  path    filter median/p99 (us)  closure baseline median/p99  naive walk median  x pass  vs closure"]
     for r in res["rows"]:
-        for p in PATHS:
+        for p in (p.value for p in PATHS):
             f, c, nv = r["filter"][p], r["closure_baseline"][p], r["naive_walk"][p]
             lines.append(f"{r['monitors']:>8}  {p:<6}  {f['median_us']:>10.2f} / {f['p99_us']:<9.2f}  "
                          f"{c['median_us']:>10.2f} / {c['p99_us']:<11.2f}  {nv['median_us']:>12.1f}  "
