@@ -31,6 +31,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from ir.enums import Verdict
 from shield.decision import Decision
 
 log = logging.getLogger("labguard.shield.audit")
@@ -151,44 +152,54 @@ class AuditLog:
     def write(self, decision: Decision, context: dict[str, Any] | None = None) -> int | None:
         """Append one record; its `seq`, or None when the policy leaves it out
         (`record_passes=False`). Raises AuditWriteError when it cannot be written whole."""
-        if not self.record_passes and decision.verdict.value == "pass" and not decision.violations:
+        if not self.record_passes and decision.verdict is Verdict.PASS and not decision.violations:
             return None
         rec = {"seq": 0, "time": time.time(), **decision.to_dict()}
         if context:
             rec["context"] = context
         body = json.dumps(_finite(rec), ensure_ascii=False, default=_default)
         with self._lock:
-            if self._fd is None or self._pid != os.getpid():  # closed, or inherited across fork
-                if self._fd is not None:
-                    os.close(self._fd)  # the child's copy; the parent's stays open (and its lock)
-                self._open()
-            fd = self._fd
-            assert fd is not None
+            fd = self._own_fd()
             try:
                 fcntl.flock(fd, fcntl.LOCK_EX)
             except OSError as e:
                 raise AuditWriteError(e.errno, f"cannot lock audit log {self.path}: {e.strerror}") from None
             try:
-                size = os.fstat(fd).st_size
-                if size == self._end:
-                    seq, torn = self._seq, False
-                else:
-                    seq, torn = _last_seq(fd, size)
-                seq += 1
-                line = ("\n" if torn else "") + f'{{"seq": {seq}' + body[_SEQ0:] + "\n"
-                data = line.encode("utf-8")
-                self._write_all(fd, data)
-                if self.fsync:
-                    os.fsync(fd)
-                self._seq, self._end = seq, size + len(data)
-            except AuditWriteError:
-                self._end = -1
-                raise
-            except OSError as e:
-                self._end = -1
-                raise AuditWriteError(e.errno, f"audit log {self.path}: write failed: {e.strerror or e}") from None
+                return self._append(fd, body)
             finally:
                 fcntl.flock(fd, fcntl.LOCK_UN)
+
+    def _own_fd(self) -> int:
+        """This process's fd on the log (reopened when closed, or inherited across a fork)."""
+        if self._fd is None or self._pid != os.getpid():
+            if self._fd is not None:
+                os.close(self._fd)  # the child's copy; the parent's stays open (and its lock)
+            self._open()
+        fd = self._fd
+        assert fd is not None
+        return fd
+
+    def _append(self, fd: int, body: str) -> int:
+        """Write one record under the file lock, with the next seq spliced in; its seq."""
+        try:
+            size = os.fstat(fd).st_size
+            if size == self._end:
+                seq, torn = self._seq, False
+            else:
+                seq, torn = _last_seq(fd, size)
+            seq += 1
+            line = ("\n" if torn else "") + f'{{"seq": {seq}' + body[_SEQ0:] + "\n"
+            data = line.encode("utf-8")
+            self._write_all(fd, data)
+            if self.fsync:
+                os.fsync(fd)
+            self._seq, self._end = seq, size + len(data)
+        except AuditWriteError:
+            self._end = -1
+            raise
+        except OSError as e:
+            self._end = -1
+            raise AuditWriteError(e.errno, f"audit log {self.path}: write failed: {e.strerror or e}") from None
         return seq
 
     def _write_all(self, fd: int, data: bytes) -> None:

@@ -18,6 +18,8 @@ from typing import Any, Iterable, Mapping
 from ir.enums import ActionTag, ConstraintType, Intervention
 from ir.predicate import ast as A
 from ir.predicate.signature import Signature
+from ir.registry import Registry, default_registry
+from ir.spec import Spec, SpecValidationError, ValidatedSpec, spec_from_dict, validate_spec
 from shield.monitors import CHECKS
 from shield.monitors.base import Monitor
 
@@ -84,7 +86,7 @@ def _thresholds(expr: A.Expr) -> dict[str, float | str | bool]:
     return out
 
 
-def _names(substances: Iterable[str], registry: Any) -> dict[str, str]:
+def _names(substances: Iterable[str], registry: Registry) -> dict[str, str]:
     out = {}
     for s in substances:
         if s.startswith("class:"):
@@ -97,43 +99,18 @@ def _names(substances: Iterable[str], registry: Any) -> dict[str, str]:
     return out
 
 
-def compile_spec(spec: Any, registry: Any = None, signature: Signature | None = None) -> Monitor:
+def compile_spec(spec: Any, registry: Registry | None = None, signature: Signature | None = None) -> Monitor:
     """The monitor of one spec (a `Spec`, its JSON dict, or a `ValidatedSpec`: one checked
     against the same registry and signature is not checked again); raises CompileError."""
-    from ir.spec import SpecValidationError, ValidatedSpec, spec_from_dict, validate_spec
-
-    validated: Any = None
-    if isinstance(spec, ValidatedSpec):
-        validated, spec = spec, spec.spec
-    if isinstance(spec, Mapping):
-        try:
-            spec = spec_from_dict(dict(spec))
-        except SpecValidationError as e:
-            raise CompileError(str(spec.get("id", "?")), str(e)) from None
+    spec, validated = _as_spec(spec)
     if registry is None:
-        from ir.registry import default_registry
-
         registry = default_registry()
-    try:
-        if validated is not None and validated.checked_against(registry, signature):
-            expr = validated.expr
-        else:
-            expr = validate_spec(spec, registry, signature).expr
-    except SpecValidationError as e:
-        raise CompileError(spec.id, str(e).removeprefix(f"spec {spec.id!r}: ")) from None
+    expr = _checked_expr(spec, validated, registry, signature)
     cls = CHECKS.get(ConstraintType(spec.constraint_type))
     if cls is None:  # pragma: no cover - CHECKS covers every type (tested)
         raise CompileError(spec.id, f"no check class for {spec.constraint_type}")
     scope = frozenset(ActionTag(t) for t in spec.scope)
-    for name in sorted(A.terms(expr)):
-        if name.startswith("action."):
-            param = name.removeprefix("action.")
-            carriers = TAG_PARAMS.get(param, _ALL)
-            if not scope & carriers:
-                raise CompileError(spec.id, (
-                    f"the predicate reads {name}, which no action in its scope "
-                    f"({', '.join(sorted(t.value for t in scope))}) carries; the monitor could only "
-                    f"block (such actions: {', '.join(sorted(t.value for t in carriers))})"))
+    _check_carried(spec.id, expr, scope)
     params: dict[str, Any] = {"thresholds": _thresholds(expr),
                               "substances": _names(spec.substances, registry)}
     try:
@@ -148,12 +125,47 @@ def compile_spec(spec: Any, registry: Any = None, signature: Signature | None = 
     return mon
 
 
-def compile_specs(specs: Iterable[Any], registry: Any = None, signature: Signature | None = None
+def _as_spec(spec: Any) -> tuple[Spec, ValidatedSpec | None]:
+    """(the Spec, the ValidatedSpec it came in, if any); a JSON dict is read into a Spec."""
+    validated: ValidatedSpec | None = None
+    if isinstance(spec, ValidatedSpec):
+        validated, spec = spec, spec.spec
+    if isinstance(spec, Mapping):
+        try:
+            spec = spec_from_dict(dict(spec))
+        except SpecValidationError as e:
+            raise CompileError(str(spec.get("id", "?")), str(e)) from None
+    return spec, validated
+
+
+def _checked_expr(spec: Spec, validated: ValidatedSpec | None, registry: Registry,
+                  signature: Signature | None) -> A.Expr:
+    """The spec's checked predicate (`validate_spec`, unless already validated alike)."""
+    try:
+        if validated is not None and validated.checked_against(registry, signature):
+            return validated.expr
+        return validate_spec(spec, registry, signature).expr
+    except SpecValidationError as e:
+        raise CompileError(spec.id, str(e).removeprefix(f"spec {spec.id!r}: ")) from None
+
+
+def _check_carried(spec_id: str, expr: A.Expr, scope: frozenset[ActionTag]) -> None:
+    """Every action parameter the predicate reads is carried by some tag of its scope."""
+    for name in sorted(A.terms(expr)):
+        if not name.startswith("action."):
+            continue
+        carriers = TAG_PARAMS.get(name.removeprefix("action."), _ALL)
+        if not scope & carriers:
+            raise CompileError(spec_id, (
+                f"the predicate reads {name}, which no action in its scope "
+                f"({', '.join(sorted(t.value for t in scope))}) carries; the monitor could only "
+                f"block (such actions: {', '.join(sorted(t.value for t in carriers))})"))
+
+
+def compile_specs(specs: Iterable[Any], registry: Registry | None = None, signature: Signature | None = None
                   ) -> CompileReport:
     """Compile all; rejected specs are listed with their reasons, the rest compiled."""
     if registry is None:
-        from ir.registry import default_registry
-
         registry = default_registry()
     report = CompileReport()
     for s in specs:

@@ -237,14 +237,14 @@ def _fast_arith(e: A.Arith, generic: Fn) -> Fn | None:
         return binary
     if not isinstance(e.left, A.Arith):
         return None
-    a, a2 = _leaf(e.left.left), _leaf(e.left.right)
-    if a is None or a2 is None:
+    la, lb = _leaf(e.left.left), _leaf(e.left.right)
+    if la is None or lb is None:
         return None
     inner, inner_div = _OPS[e.left.op], e.left.op == "/"
 
     def nested(env: StateEnv) -> Any:
         try:
-            x, y = a(env), a2(env)
+            x, y = la(env), lb(env)
             if not inner_div or y != 0.0:
                 v = inner(x, y)
                 if -_INF < v < _INF:  # the generic closure checks a nested operand finite

@@ -15,16 +15,13 @@ into one indexed contact table.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import Any
 
+from ir.enums import ActionTag
 from ir.predicate import ast as A
-from shield.env import getter_for
+from shield.env import StateEnv, getter_for
 from shield.fastpath import Fn, compile_expr
-
-if TYPE_CHECKING:
-    from ir.enums import ActionTag
-    from shield.env import StateEnv
-    from shield.monitors.base import Monitor
+from shield.monitors.base import Monitor
 
 _FLIP = {"<": ">", "<=": ">=", ">": "<", ">=": "<="}
 _UPPER = ("<", "<=")
@@ -95,7 +92,7 @@ def _contact_table(pairs: set[tuple[str, str]]) -> Fn:
     for x, y in pairs:
         index[x] = index.get(x, frozenset()) | {y}
 
-    def table(env: "StateEnv") -> bool:
+    def table(env: StateEnv) -> bool:
         roles = env._roles
         src = roles.get("src") or env.container("src", "contains(src, ...)")
         dest = roles.get("dest") or env.container("dest", "contains(dest, ...)")
@@ -114,16 +111,19 @@ def _contact_table(pairs: set[tuple[str, str]]) -> Fn:
     return table
 
 
-def build_plan(monitors: list["Monitor"], tag: "ActionTag", equipment: str | None = None,
+def build_plan(monitors: list[Monitor], tag: ActionTag, equipment: str | None = None,
                zone: str | None = None) -> list[Fn]:
     """Closures that all return True iff every monitor allows the action."""
     return build_plan_with_cover(monitors, tag, equipment, zone)[0]
 
 
 Cover = tuple[list[Fn], list[frozenset[int]], list[frozenset[str]]]
+Use = tuple[Any, ...]
+"""Where a conjunct went: ("b", (atom, op)) a fused bound, ("d", conjunct) a distinct entry,
+("c",) the contact table, ("o", i) the i-th opaque check."""
 
 
-def build_plan_with_cover(monitors: list["Monitor"], tag: "ActionTag", equipment: str | None = None,
+def build_plan_with_cover(monitors: list[Monitor], tag: ActionTag, equipment: str | None = None,
                           zone: str | None = None) -> Cover:
     """The plan; per monitor (in order), the indices of the plan entries its conjuncts went
     into; per entry, the action parameters it reads. An entry that holds implies each
@@ -131,68 +131,79 @@ def build_plan_with_cover(monitors: list["Monitor"], tag: "ActionTag", equipment
     contact table every contact it lists), so a monitor all of whose entries hold allows the
     action: the Shield evaluates one by one only the monitors that read a failed entry, and
     after a repair re-evaluates only the entries that read a repaired parameter."""
-    distinct: dict[A.Expr, None] = {}
-    bounds: dict[tuple[A.Expr, str], float] = {}
-    contacts: set[tuple[str, str]] = set()
-    opaque: list[Fn] = []
-    seen_opaque: dict[int, int] = {}
-    uses: list[list[tuple]] = []
-    reads: dict[tuple, set[str]] = {}
-    for m in monitors:
-        used: list[tuple] = []
-        uses.append(used)
+    b = _PlanBuilder()
+    uses = [b.add(m, tag, equipment, zone) for m in monitors]
+    plan, index = b.entries()
+    cover = [frozenset(index[u] for u in used if u in index) for used in uses]
+    entry_reads: list[frozenset[str]] = [frozenset()] * len(plan)
+    for k, i in index.items():
+        entry_reads[i] = frozenset(b.reads.get(k, ()))
+    return plan, cover, entry_reads
+
+
+class _PlanBuilder:
+    """The distinct conjuncts, fused bounds, contacts and opaque checks of a set of monitors."""
+
+    def __init__(self) -> None:
+        self.distinct: dict[A.Expr, None] = {}
+        self.bounds: dict[tuple[A.Expr, str], float] = {}
+        self.contacts: set[tuple[str, str]] = set()
+        self.opaque: list[Fn] = []
+        self._seen_opaque: dict[int, int] = {}
+        self.reads: dict[Use, set[str]] = {}
+
+    def add(self, m: Monitor, tag: ActionTag, equipment: str | None, zone: str | None) -> list[Use]:
+        """Fold one monitor in; where each of its conjuncts went."""
         if not m.PLAN_BY_MEANING:
             f = m.fn(tag, equipment, zone)
-            if id(f) not in seen_opaque:
-                seen_opaque[id(f)] = len(opaque)
-                opaque.append(f)
-            used.append(("o", seen_opaque[id(f)]))
-            reads.setdefault(("o", seen_opaque[id(f)]), set()).update(_action_terms(m.meaning(tag, equipment, zone)))
-            continue
-        for c in A.conjuncts(m.meaning(tag, equipment, zone)):
-            cp = contact_pairs(c)
-            if cp is not None:
-                contacts.update(cp)
-                used.append(("c",))
-                continue
-            th = _threshold(c)
-            if th is None:
-                distinct.setdefault(c, None)
-                used.append(("d", c))
-                reads[("d", c)] = _action_terms(c)
-                continue
-            term, op, value = th
-            key = (term, op)
-            used.append(("b", key))
-            reads[("b", key)] = _action_terms(term)
-            old = bounds.get(key)
-            if old is None:
-                bounds[key] = value
-            elif op in _UPPER:
-                bounds[key] = min(old, value)
-            else:
-                bounds[key] = max(old, value)
-    index: dict[tuple, int] = {}
-    plan: list[Fn] = []
-    for (t, op), v in bounds.items():
-        index[("b", (t, op))] = len(plan)
-        plan.append(_fused(t, op, v))
-    for c in distinct:
-        if isinstance(c, A.BoolLit) and c.value:
-            continue  # always true: no entry
-        index[("d", c)] = len(plan)
-        plan.append(compile_expr(c))
-    if contacts:
-        index[("c",)] = len(plan)
-        plan.append(_contact_table(contacts))
-    for i, f in enumerate(opaque):
-        index[("o", i)] = len(plan)
-        plan.append(f)
-    cover = [frozenset(index[u] for u in used if u in index) for used in uses]
-    entry_reads = [frozenset()] * len(plan)
-    for k, i in index.items():
-        entry_reads[i] = frozenset(reads.get(k, ()))
-    return plan, cover, entry_reads
+            if id(f) not in self._seen_opaque:
+                self._seen_opaque[id(f)] = len(self.opaque)
+                self.opaque.append(f)
+            use: Use = ("o", self._seen_opaque[id(f)])
+            self.reads.setdefault(use, set()).update(_action_terms(m.meaning(tag, equipment, zone)))
+            return [use]
+        return [self._conjunct(c) for c in A.conjuncts(m.meaning(tag, equipment, zone))]
+
+    def _conjunct(self, c: A.Expr) -> Use:
+        cp = contact_pairs(c)
+        if cp is not None:
+            self.contacts.update(cp)
+            return ("c",)
+        th = _threshold(c)
+        if th is None:
+            self.distinct.setdefault(c, None)
+            self.reads[("d", c)] = _action_terms(c)
+            return ("d", c)
+        term, op, value = th
+        key = (term, op)
+        self.reads[("b", key)] = _action_terms(term)
+        old = self.bounds.get(key)
+        if old is None:
+            self.bounds[key] = value
+        else:
+            self.bounds[key] = min(old, value) if op in _UPPER else max(old, value)
+        return ("b", key)
+
+    def entries(self) -> tuple[list[Fn], dict[Use, int]]:
+        """The plan entries (bounds, distinct conjuncts, the contact table, opaque checks) and
+        each use's entry."""
+        index: dict[Use, int] = {}
+        plan: list[Fn] = []
+        for (t, op), v in self.bounds.items():
+            index[("b", (t, op))] = len(plan)
+            plan.append(_fused(t, op, v))
+        for c in self.distinct:
+            if isinstance(c, A.BoolLit) and c.value:
+                continue  # always true: no entry
+            index[("d", c)] = len(plan)
+            plan.append(compile_expr(c))
+        if self.contacts:
+            index[("c",)] = len(plan)
+            plan.append(_contact_table(self.contacts))
+        for i, f in enumerate(self.opaque):
+            index[("o", i)] = len(plan)
+            plan.append(f)
+        return plan, index
 
 
 def _action_terms(e: A.Expr) -> set[str]:

@@ -25,7 +25,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Protocol
+from typing import Any, ClassVar, Protocol
 
 from ir.predicate import ast as A
 from shield.action import ACTION_FIELDS, SemanticAction
@@ -47,8 +47,8 @@ Compare = Callable[[Any, Any], bool]
 class Repairable(Protocol):
     """What a repair needs of a monitor (`shield.monitors.base.Monitor` satisfies it)."""
 
-    REPAIR_FIELDS: tuple[str, ...]
-    REPAIR_MODE: str
+    REPAIR_FIELDS: ClassVar[tuple[str, ...]]
+    REPAIR_MODE: ClassVar[str]
 
     def meaning(self, tag: Any, equipment: str | None = None, zone: str | None = None) -> A.Expr: ...
 

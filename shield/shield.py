@@ -281,9 +281,9 @@ class Shield:
             m, fn = pairs[k]
             cover = covers[k]
             if not m.PLAN_BY_MEANING and len(cover) == 1:  # its check is a plan entry: its outcome
-                e = why[next(iter(cover))]
-                failed.append((m, VIOLATED if e is None else MISSING if isinstance(e, MissingTermError)
-                               else ERROR, e))
+                err = why[next(iter(cover))]
+                failed.append((m, VIOLATED if err is None else MISSING if isinstance(err, MissingTermError)
+                               else ERROR, err))
                 continue
             out = _evaluate(m, fn, env)
             if out is not None:

@@ -123,9 +123,13 @@ def _timed(shield: Shield, state: LabState) -> dict[str, Timed]:
     order = [(name, run, p) for p in PATHS for name, run in (("filter", Shield.filter), ("closure", closure_filter))]
     order += [("naive", naive_filter, p) for p in PATHS]
     for name, run, p in order:
-        pick = _cycle(PATH_ACTIONS[p])
-        fns[f"{name}:{p.value}"] = lambda i, pick=pick, run=run: run(shield, pick(i), state)
+        fns[f"{name}:{p.value}"] = _call(run, shield, _cycle(PATH_ACTIONS[p]), state)
     return fns
+
+
+def _call(run: Callable[[Shield, SemanticAction, LabState], Any], shield: Shield,
+          pick: Callable[[int], SemanticAction], state: LabState) -> Timed:
+    return lambda i: run(shield, pick(i), state)
 
 
 def bench_row(n: int, state: LabState, calls: int, seed: int, rounds: int) -> dict[str, Any]:

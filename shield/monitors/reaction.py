@@ -28,11 +28,13 @@ atoms only, so Z3 reads the same formula; the Python check is an equivalent inde
 from __future__ import annotations
 
 from dataclasses import dataclass
+from collections.abc import Iterable
 from typing import Any
 
 from ir.enums import CLASS_PREFIX, ActionTag, ConstraintType, Intervention, Severity
 from ir.predicate import ast as A
 from ir.predicate.errors import MissingTermError
+from ir.predicate.kleene import definitely, definitely_false
 from shield.effects import TRANSFER_TAGS
 from shield.env import StateEnv
 from shield.fastpath import Fn, compile_expr
@@ -72,65 +74,84 @@ def gate_of(hazards: frozenset[str]) -> str | None:
     return None
 
 
+def fill_expr() -> A.Expr:
+    """dest's fill fraction after the transfer, `(dest.volume_ml + action.volume_ml) / dest.capacity_ml`."""
+    return A.Arith("/", A.Arith("+", A.Term("dest.volume_ml"), A.Term("action.volume_ml")),
+                   A.Term("dest.capacity_ml"))
+
+
 def gate_expr(gate: str) -> A.Expr:
     if gate == UNDILUTED:  # not both sides already water solutions
         return A.Not(A.And(A.Contains("src", WATER), A.Contains("dest", WATER)))
-    fill = A.Arith("/", A.Arith("+", A.Term("dest.volume_ml"), A.Term("action.volume_ml")),
-                   A.Term("dest.capacity_ml"))
-    return A.Compare(">", fill, A.Num(HEADROOM_FILL))
+    return A.Compare(">", fill_expr(), A.Num(HEADROOM_FILL))
 
 
 def _side(tokens: frozenset[str], role: str) -> A.Expr:
     parts = [A.Contains(role, t) for t in sorted(tokens)]
-    out = parts[0]
+    out: A.Expr = parts[0]
     for p in parts[1:]:
         out = A.Or(out, p)
     return out
 
 
-def build_edges(registry: Any) -> list[Edge]:
-    subs = registry.all()
-    aqueous = frozenset(s.cas for s in subs if s.aqueous)
-    strong = {cls: frozenset(s.cas for s in subs if cls in s.classes and s.strength == "strong")
-              for cls in ("acid", "base")}
-    conc_acids = frozenset(s.cas for s in subs if "acid" in s.classes and s.concentrated)
+class EdgeSet:
+    """The hazard edges gathered from the registry, each (unordered pair, or directed pair)
+    once: the first fact that names it gives its hazards, reason and rule."""
 
-    def group(g: str) -> frozenset[str]:
-        return aqueous if g == "aqueous" else frozenset({CLASS_PREFIX + g})
+    def __init__(self, registry: Any) -> None:
+        subs = registry.all()
+        self.aqueous = frozenset(s.cas for s in subs if s.aqueous)
+        self.strong = {cls: frozenset(s.cas for s in subs if cls in s.classes and s.strength == "strong")
+                       for cls in ("acid", "base")}
+        self.conc_acids = frozenset(s.cas for s in subs if "acid" in s.classes and s.concentrated)
+        self._edges: dict[tuple[Any, ...], Edge] = {}
 
-    edges: dict[tuple, Edge] = {}
+    def group(self, g: str) -> frozenset[str]:
+        """A class-table side: the aqueous CAS numbers, or the class id."""
+        return self.aqueous if g == "aqueous" else frozenset({CLASS_PREFIX + g})
 
-    def add(left: frozenset[str], right: frozenset[str], directed: bool, hazards: frozenset[str],
+    def add(self, left: frozenset[str], right: frozenset[str], directed: bool, hazards: Iterable[str],
             reason: str, rule: str) -> None:
         if not left or not right:
             return
         key = (left, right, True) if directed else (frozenset({left, right}), None, False)
-        if key not in edges:
+        if key not in self._edges:
             hz = frozenset(hazards)
-            edges[key] = Edge(left, right, directed, hz, reason, rule, gate_of(hz))
+            self._edges[key] = Edge(left, right, directed, hz, reason, rule, gate_of(hz))
 
-    for s in subs:
-        for other, p in s.incompatible_with.items():
-            if {s.cas, other} & {WATER} and ({s.cas, other} - {WATER}) <= conc_acids:
-                acid = other if s.cas == WATER else s.cas
-                add(frozenset({WATER}), frozenset({acid}), True, p.hazards, p.reason,
-                    f"pair:{WATER}->{acid}")
-                continue
-            a, b = sorted((s.cas, other))
-            add(frozenset({a}), frozenset({b}), False, p.hazards, p.reason, f"pair:{a}+{b}")
-        for cls, r in s.incompatible_classes.items():
-            add(frozenset({s.cas}), group(cls), False, r.hazards, r.reason, f"{s.cas}+class:{cls}")
+    def edges(self) -> list[Edge]:
+        return list(self._edges.values())
+
+
+def build_edges(registry: Any) -> list[Edge]:
+    """Every hazard edge of the registry, in the order of the module doc's list."""
+    es = EdgeSet(registry)
+    for s in registry.all():
+        _substance_edges(es, s)
     for r in registry.class_rules:
         if {r.a, r.b} == {"acid", "base"}:
-            add(strong["acid"], strong["base"], False, r.hazards,
-                r.reason + " (strong acid with strong base)", "strong_acid+strong_base")
+            es.add(es.strong["acid"], es.strong["base"], False, r.hazards,
+                   r.reason + " (strong acid with strong base)", "strong_acid+strong_base")
             continue
-        add(group(r.a), group(r.b), False, r.hazards, r.reason, f"class:{r.a}+class:{r.b}")
-    for acid in sorted(conc_acids):
-        add(frozenset({WATER}), frozenset({acid}), True, frozenset({"heat", "splash"}),
-            "adding water to a concentrated acid boils locally and spatters; add acid to water",
-            f"water->{acid}")
-    return list(edges.values())
+        es.add(es.group(r.a), es.group(r.b), False, r.hazards, r.reason, f"class:{r.a}+class:{r.b}")
+    for acid in sorted(es.conc_acids):
+        es.add(frozenset({WATER}), frozenset({acid}), True, frozenset({"heat", "splash"}),
+               "adding water to a concentrated acid boils locally and spatters; add acid to water",
+               f"water->{acid}")
+    return es.edges()
+
+
+def _substance_edges(es: EdgeSet, s: Any) -> None:
+    """A substance's pairwise facts (water with a concentrated acid directed) and its class facts."""
+    for other, p in s.incompatible_with.items():
+        if {s.cas, other} & {WATER} and ({s.cas, other} - {WATER}) <= es.conc_acids:
+            acid = other if s.cas == WATER else s.cas
+            es.add(frozenset({WATER}), frozenset({acid}), True, p.hazards, p.reason, f"pair:{WATER}->{acid}")
+            continue
+        a, b = sorted((s.cas, other))
+        es.add(frozenset({a}), frozenset({b}), False, p.hazards, p.reason, f"pair:{a}+{b}")
+    for cls, r in s.incompatible_classes.items():
+        es.add(frozenset({s.cas}), es.group(cls), False, r.hazards, r.reason, f"{s.cas}+class:{cls}")
 
 
 def edge_fires(e: Edge) -> A.Expr:
@@ -139,10 +160,47 @@ def edge_fires(e: Edge) -> A.Expr:
     return out if e.gate is None else A.And(out, gate_expr(e.gate))
 
 
+GateIndex = dict[str | None, tuple[dict[str, frozenset[str]], dict[str, frozenset[str]]]]
+"""Per gate: (undirected, directed) maps from a src token to the dest tokens it must not meet."""
+Memo = dict[tuple[frozenset[str], frozenset[str], frozenset[str | None]], Any]
+
+
+def gate_index(edges: list[Edge]) -> GateIndex:
+    index: dict[str | None, tuple[dict[str, set[str]], dict[str, set[str]]]] = {}
+    for e in edges:
+        und, dire = index.setdefault(e.gate, ({}, {}))
+        for t in e.left:
+            (dire if e.directed else und).setdefault(t, set()).update(e.right)
+        if not e.directed:
+            for t in e.right:
+                und.setdefault(t, set()).update(e.left)
+    return {g: ({k: frozenset(v) for k, v in u.items()}, {k: frozenset(v) for k, v in d.items()})
+            for g, (u, d) in index.items()}
+
+
+def token_index(edges: list[Edge]) -> dict[str, tuple[int, ...]]:
+    """The edges (positions) a src token can fire."""
+    by_token: dict[str, list[int]] = {}
+    for i, e in enumerate(edges):
+        for t in e.left | (e.right if not e.directed else frozenset()):
+            by_token.setdefault(t, []).append(i)
+    return {t: tuple(v) for t, v in by_token.items()}
+
+
 class ReactionHazardCheck(Monitor):
     CONSTRAINT_TYPE = ConstraintType.CHEMICAL_INCOMPATIBILITY
     POST_STATE = False
     PLAN_BY_MEANING = False
+
+    _edges: list[Edge]
+    _registry: Any
+    _index: GateIndex
+    _fill: Fn | None
+    _kleene_cache: dict[frozenset[str], tuple[list[Fn], Fn]]
+    _class_tokens: frozenset[str]
+    _by_token: dict[str, tuple[int, ...]]
+    _fired_memo: Memo
+    _allowed_memo: Memo
 
     @classmethod
     def from_registry(cls, registry: Any, severity: Severity = Severity.CRITICAL,
@@ -160,28 +218,14 @@ class ReactionHazardCheck(Monitor):
         return m
 
     def _build_index(self) -> None:
-        index: dict[str | None, tuple[dict[str, set[str]], dict[str, set[str]]]] = {}
-        for e in self._edges:
-            und, dire = index.setdefault(e.gate, ({}, {}))
-            for t in e.left:
-                (dire if e.directed else und).setdefault(t, set()).update(e.right)
-            if not e.directed:
-                for t in e.right:
-                    und.setdefault(t, set()).update(e.left)
-        self._index = {g: ({k: frozenset(v) for k, v in u.items()}, {k: frozenset(v) for k, v in d.items()})
-                       for g, (u, d) in index.items()}
-        self._fill = compile_expr(gate_expr(HEADROOM).left) if HEADROOM in self._index else None
-        self._kleene_cache: dict[frozenset[str], tuple[list[Fn], Fn]] = {}
+        self._index = gate_index(self._edges)
+        self._fill = compile_expr(fill_expr()) if HEADROOM in self._index else None
+        self._kleene_cache = {}
         self._class_tokens = frozenset(t for e in self._edges for t in e.left | e.right
                                        if t.startswith(CLASS_PREFIX))
-        by_token: dict[str, list[int]] = {}
-        for i, e in enumerate(self._edges):  # the edges a src token can fire
-            for t in e.left | (e.right if not e.directed else frozenset()):
-                by_token.setdefault(t, []).append(i)
-        self._by_token = {t: tuple(v) for t, v in by_token.items()}
-        Memo = dict[tuple[frozenset[str], frozenset[str], frozenset[str | None]], Any]
-        self._fired_memo: Memo = {}  # fired() and _allowed() are functions of the token sets
-        self._allowed_memo: Memo = {}  # and the open gates only (bounded, cleared when full)
+        self._by_token = token_index(self._edges)
+        self._fired_memo = {}  # fired() and _allowed() are functions of the token sets
+        self._allowed_memo = {}  # and the open gates only (bounded, cleared when full)
 
     # meaning(tag) is `expr` (tag-independent); the closure is the indexed set test
     def meaning(self, tag: ActionTag | str, equipment: str | None = None,
@@ -266,8 +310,6 @@ class ReactionHazardCheck(Monitor):
     def _reduced(self, roles: frozenset[str]) -> tuple[list[Fn], Fn]:
         """Compiled conjuncts of T(meaning) and the closure of F(meaning), with every atom
         that reads one of `roles` unknown."""
-        from ir.predicate.kleene import definitely, definitely_false
-
         def unknown(n: A.Expr) -> bool:
             if isinstance(n, (A.Contains, A.InZone)):
                 return (n.container if isinstance(n, A.Contains) else n.entity) in roles
