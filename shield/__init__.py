@@ -1,11 +1,13 @@
 """LabGuard shield: lab state, semantic actions, the effect model, monitors, and the Shield.
 
 Import the parts you need (`shield.state`, `shield.action`, `shield.effects`, `shield.env`
-are light); `Shield`, `compile_spec`, `Decision` are loaded on first use.
+are light); `Shield`, `compile_spec`, `Decision` are loaded on first use (PEP 562: importing
+`shield` alone must not pull numpy, lark and the registry into a CLI's start-up).
 """
 
 from __future__ import annotations
 
+import importlib
 from typing import Any
 
 _LAZY = {
@@ -22,6 +24,4 @@ def __getattr__(name: str) -> Any:
     mod = _LAZY.get(name)
     if mod is None:
         raise AttributeError(f"module 'shield' has no attribute {name!r}")
-    import importlib
-
     return getattr(importlib.import_module(mod), name)

@@ -19,6 +19,8 @@ from shield.violations import fault
 log = logging.getLogger("labguard.shield")
 _perf = time.perf_counter
 Command = Sequence[float] | np.ndarray
+BRAKE_STATUS = "brake"
+"""The status of a motion filter's answer that is its braking fallback (qp_filter.result.BRAKE)."""
 
 
 class MotionResult(Protocol):
@@ -64,9 +66,9 @@ def apply_motion(mf: MotionFilter | None, d: Decision, state: LabState, command:
             raise ValueError("the motion filter returned a non-finite command")
     except Exception as e:
         return motion_block(d, f"motion filter failed ({type(e).__name__}): {e}", t0)
-    status = str(getattr(res, "status", "")) or None
+    status = str(getattr(res, "status", "")) or None  # the motion filter's own vocabulary
     return d.replace(command=tuple(float(x) for x in out), motion_status=status,
-                     brake=status == "brake", elapsed_s=_perf() - t0)
+                     brake=status == BRAKE_STATUS, elapsed_s=_perf() - t0)
 
 
 def _brake(mf: MotionFilter | None, q: Any, dq: Any) -> tuple[float, ...] | None:

@@ -164,9 +164,10 @@ def bench_filter(sizes: tuple[int, ...] = (10, 100, 1000), calls: int = 4000, se
     state = paths_state()
     load_before = load_average()
     rows = [bench_row(n, state, calls, seed, rounds) for n in sizes]
-    return {"benchmark": "shield.filter", "paths": {"pass": [a.tag.value for a in BENCH_ACTIONS],
-                                                    "block": "pour HCl into bleach",
-                                                    "modify": "pour 300 mL at 0.9 m/s into a 500 mL beaker holding 150 mL"},
+    paths = {Verdict.PASS.value: [a.tag.value for a in BENCH_ACTIONS],
+             Verdict.BLOCK.value: "pour HCl into bleach",
+             Verdict.MODIFY.value: "pour 300 mL at 0.9 m/s into a 500 mL beaker holding 150 mL"}
+    return {"benchmark": "shield.filter", "paths": paths,
             "rows": rows, "python_call_ns": round(python_call_ns(), 1), "machine": machine(),
             "load_average": {"before": load_before, "after": load_average()},
             "targets": list(TARGETS)}
