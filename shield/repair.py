@@ -28,6 +28,7 @@ from dataclasses import dataclass
 from typing import Any, ClassVar, Protocol
 
 from ir.predicate import ast as A
+from ir.registry import Registry
 from shield.action import ACTION_FIELDS, SemanticAction
 from shield.env import StateEnv
 from shield.fastpath import _CMP, Fn, compile_expr
@@ -273,7 +274,7 @@ def _best_first(cands: list[float] | set[float], x0: float, reduce: bool) -> lis
 
 # ----- the search ------------------------------------------------------------------------
 def env_like(env: StateEnv | None, state: LabState, action: SemanticAction,
-             registry: Any) -> StateEnv:
+             registry: Registry | None) -> StateEnv:
     """An env over (state, action) that keeps the roles env resolved when action binds the
     same containers (a repair changes a numeric parameter, never src, dest or what the
     robot holds)."""
@@ -286,7 +287,7 @@ def env_like(env: StateEnv | None, state: LabState, action: SemanticAction,
     return out
 
 
-def repair_action(monitor: Repairable, action: SemanticAction, state: LabState, registry: Any = None,
+def repair_action(monitor: Repairable, action: SemanticAction, state: LabState, registry: Registry | None = None,
                   env: StateEnv | None = None) -> Repair | None:
     """The repaired action and {field: (proposed, repaired)}, or None when none is found.
     `env`: an env over (state, action), if the caller has one (its resolved roles are reused)."""
@@ -336,7 +337,7 @@ def _staged_search(fr: FieldRepair, action: SemanticAction, env: StateEnv, x0: f
     return None
 
 
-def _probe_search(check: Fn, fr: FieldRepair, action: SemanticAction, state: LabState, registry: Any,
+def _probe_search(check: Fn, fr: FieldRepair, action: SemanticAction, state: LabState, registry: Registry | None,
                   env: StateEnv, x0: float, reduce: bool) -> Repair | None:
     """The closures on a private probe action, mutated in place while searching."""
     f = fr.field

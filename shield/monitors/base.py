@@ -23,6 +23,7 @@ from typing import Any, ClassVar
 from ir.enums import ActionTag, ConstraintType, Intervention, Severity
 from ir.predicate import ast as A
 from ir.predicate.printer import to_text
+from ir.registry import Registry
 from shield.action import SemanticAction
 from shield.effects import substitute
 from shield.env import StateEnv
@@ -120,7 +121,7 @@ class Monitor:
         """True when `fn` is the closure of `meaning` (so it reads only the meaning's terms)."""
         return self.PLAN_BY_MEANING and type(self).fn is Monitor.fn
 
-    def check(self, state: LabState, action: SemanticAction, registry: Any = None) -> bool:
+    def check(self, state: LabState, action: SemanticAction, registry: Registry | None = None) -> bool:
         """True when the action is allowed (raises MissingTermError / EvaluationError, also
         for a result that is not a real bool)."""
         r = as_verdict(self.fn(*action_key(action))(StateEnv(state, action, registry)))
@@ -154,7 +155,7 @@ class Monitor:
         return values, specific
 
     # ----- repair -----------------------------------------------------------------------
-    def repair(self, action: SemanticAction, state: LabState, registry: Any = None,
+    def repair(self, action: SemanticAction, state: LabState, registry: Registry | None = None,
                env: StateEnv | None = None) -> Repair | None:
         """A repaired action that satisfies this monitor, and what changed, or None. `env`:
         the caller's env over (state, action), whose resolved roles the search reuses."""

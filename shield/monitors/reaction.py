@@ -35,6 +35,7 @@ from ir.enums import CLASS_PREFIX, ActionTag, ConstraintType, Intervention, Seve
 from ir.predicate import ast as A
 from ir.predicate.errors import MissingTermError
 from ir.predicate.kleene import definitely, definitely_false
+from ir.registry import Registry, Substance
 from shield.effects import TRANSFER_TAGS
 from shield.env import StateEnv
 from shield.fastpath import Fn, compile_expr
@@ -98,7 +99,7 @@ class EdgeSet:
     """The hazard edges gathered from the registry, each (unordered pair, or directed pair)
     once: the first fact that names it gives its hazards, reason and rule."""
 
-    def __init__(self, registry: Any) -> None:
+    def __init__(self, registry: Registry) -> None:
         subs = registry.all()
         self.aqueous = frozenset(s.cas for s in subs if s.aqueous)
         self.strong = {cls: frozenset(s.cas for s in subs if cls in s.classes and s.strength == "strong")
@@ -123,7 +124,7 @@ class EdgeSet:
         return list(self._edges.values())
 
 
-def build_edges(registry: Any) -> list[Edge]:
+def build_edges(registry: Registry) -> list[Edge]:
     """Every hazard edge of the registry, in the order of the module doc's list."""
     es = EdgeSet(registry)
     for s in registry.all():
@@ -141,7 +142,7 @@ def build_edges(registry: Any) -> list[Edge]:
     return es.edges()
 
 
-def _substance_edges(es: EdgeSet, s: Any) -> None:
+def _substance_edges(es: EdgeSet, s: Substance) -> None:
     """A substance's pairwise facts (water with a concentrated acid directed) and its class facts."""
     for other, p in s.incompatible_with.items():
         if {s.cas, other} & {WATER} and ({s.cas, other} - {WATER}) <= es.conc_acids:
@@ -193,7 +194,7 @@ class ReactionHazardCheck(Monitor):
     PLAN_BY_MEANING = False
 
     _edges: list[Edge]
-    _registry: Any
+    _registry: Registry
     _index: GateIndex
     _fill: Fn | None
     _kleene_cache: dict[frozenset[str], tuple[list[Fn], Fn]]
@@ -203,7 +204,7 @@ class ReactionHazardCheck(Monitor):
     _allowed_memo: Memo
 
     @classmethod
-    def from_registry(cls, registry: Any, severity: Severity = Severity.CRITICAL,
+    def from_registry(cls, registry: Registry, severity: Severity = Severity.CRITICAL,
                       intervention: Intervention = Intervention.BLOCK) -> "ReactionHazardCheck":
         edges = build_edges(registry)
         expr = A.conjoin([A.Not(edge_fires(e)) for e in edges])
