@@ -288,16 +288,27 @@ def env_like(env: StateEnv | None, state: LabState, action: SemanticAction,
 
 
 def repair_action(monitor: Repairable, action: SemanticAction, state: LabState, registry: Registry | None = None,
-                  env: StateEnv | None = None) -> Repair | None:
+                  env: StateEnv | None = None, key: ActionKey | None = None) -> Repair | None:
     """The repaired action and {field: (proposed, repaired)}, or None when none is found.
-    `env`: an env over (state, action), if the caller has one (its resolved roles are reused)."""
-    plan = monitor.repair_plan(action_key(action))
+    `env`: an env over (state, action), if the caller has one (its resolved roles are reused);
+    `key`: the action's key, if the caller has it."""
+    plan = monitor.repair_plan(action_key(action) if key is None else key)
     if env is None or env.action is not action or env.state is not state or env.registry is not registry:
         env = StateEnv(state, action, registry)
     reduce = plan.mode == "reduce"
     for fr in plan.fields:
         x0 = getattr(action, fr.field)
-        if x0 is None or not math.isfinite(x0) or not _fixed_hold(fr.fixed, env):
+        if x0 is None or not math.isfinite(x0):
+            continue
+        feasible = True  # a conjunct without x that is false or raises: no value of x is
+        try:
+            for g in fr.fixed:
+                if not g(env):
+                    feasible = False
+                    break
+        except Exception:
+            feasible = False
+        if not feasible:
             continue
         if fr.single is not None:
             c = _single_repair(fr.single, fr.stagings, env, x0, reduce)
@@ -309,18 +320,6 @@ def repair_action(monitor: Repairable, action: SemanticAction, state: LabState, 
         if out is not None:
             return out
     return None
-
-
-def _fixed_hold(fixed: tuple[Fn, ...], env: StateEnv) -> bool:
-    """Every conjunct without x holds (truthy) on env; one that is false or raises leaves no
-    value of x feasible."""
-    try:
-        for g in fixed:
-            if not g(env):
-                return False
-    except Exception:
-        return False
-    return True
 
 
 def _staged_search(fr: FieldRepair, action: SemanticAction, env: StateEnv, x0: float,
@@ -360,13 +359,16 @@ def _single_repair(single: tuple[Compare, int, int], stagings: tuple[Staged, ...
     the same candidates as `_staged_roots` (the root x* of g = L - R from g(x0), g(x0 + 1),
     g(x0 + 2), x* -/+ delta, x* rounded down/up to 1e-6, x* where that is exact, and 0), tried
     best-first with `_feasible`'s test (one evaluation of the comparison each), so the
-    same answer as the general staged search, without its lists."""
+    same answer as the general staged search, without its lists. A right side that does not
+    read x (`Staged.fixed`) is its constant part, read once (`_fixed_right`)."""
     cmp, i, j = single
     ls, rs = stagings[i], stagings[j]
     cl = ls.consts(env)
     cr = cl if i == j else rs.consts(env)
     if cl is None or cr is None:  # the comparison raises for every x: nothing is feasible
         return None
+    if rs.fixed:
+        return _fixed_right(cmp, ls.value, cl, cr[0], x0, reduce)
     lv, rv = ls.value, rs.value
     cands = {0.0}
     _single_boundary(cands, lv, cl, rv, cr, x0)
@@ -377,6 +379,33 @@ def _single_repair(single: tuple[Compare, int, int], stagings: tuple[Staged, ...
                     return c
             except Exception:
                 pass
+    return None
+
+
+def _fixed_right(cmp: Compare, lv: Residual, cl: list[Any], b: Any, x0: float, reduce: bool) -> float | None:
+    """`_single_repair` of `L(x) op b` for a constant b: the same numbers, b read once."""
+    cands = {0.0}
+    x1, x2 = x0 + 1.0, x0 + 2.0
+    gs: tuple[float, float, float] | None = None
+    if -_INF < x2 < _INF:
+        try:
+            a0, a1, a2 = lv(cl, x0), lv(cl, x1), lv(cl, x2)
+            if a0.__class__ is float and a1.__class__ is float and a2.__class__ is float and b.__class__ is float:
+                gs = a0 - b, a1 - b, a2 - b  # `_num_g` on floats
+            else:
+                gs = _num_g(a0, b), _num_g(a1, b), _num_g(a2, b)
+        except Exception:
+            pass
+    if gs is not None:
+        _boundary(cands, x0, *gs)
+    for c in (sorted(cands, reverse=True) if reduce else sorted(cands, key=lambda c: (abs(c - x0), c))):
+        if (reduce and not 0.0 <= c <= x0) or not -_INF < c < _INF:
+            continue
+        try:
+            if cmp(lv(cl, c), b):
+                return c
+        except Exception:
+            pass
     return None
 
 

@@ -49,9 +49,15 @@ class Staged:
 
     parts: tuple[Fn, ...]
     value: Residual
+    fixed: bool = False
+    """e does not read x: value(c, x) is c[0], its only constant part."""
+    literals: tuple[Any, ...] | None = None
+    """The constant parts when every one is a finite number literal (consts needs no env)."""
 
     def consts(self, env: StateEnv) -> list[Any] | None:
         """The constant parts on env; None when one raises (then e raises for every x)."""
+        if self.literals is not None:
+            return list(self.literals)
         parts = self.parts
         try:
             if len(parts) == 1:
@@ -133,9 +139,12 @@ def _as_fn(o: Operand) -> Residual:
 def stage(e: A.Expr, name: str) -> Staged | None:
     """e staged for the term `name`, or None for a shape that is not (module doc)."""
     parts: list[Fn] = []
+    literals: list[Any] = []
 
     def const(sub: A.Expr, checked: bool) -> Operand:
         """A part without x; `checked`: an arithmetic operand, which fastpath checks finite."""
+        if isinstance(sub, A.Num) and -_INF < sub.value < _INF:
+            literals.append(sub.value)
         f = compile_expr(sub)
         if checked and not isinstance(sub, (A.Term, A.AirPpm)) and not (
                 isinstance(sub, A.Num) and -_INF < sub.value < _INF):
@@ -171,10 +180,13 @@ def stage(e: A.Expr, name: str) -> Staged | None:
     top = go(e, False)
     if top is None:
         return None
+    lits = tuple(literals) if len(literals) == len(parts) else None
+    if top[0] == "c":
+        return Staged(tuple(parts), _as_fn(top), fixed=True, literals=lits)
     steps = _chain(e, name, parts_before=[])
     if steps is not None and len(steps) > 1:
-        return Staged(tuple(parts), _chain_of(tuple(steps)))
-    return Staged(tuple(parts), _as_fn(top))
+        return Staged(tuple(parts), _chain_of(tuple(steps)), literals=lits)
+    return Staged(tuple(parts), _as_fn(top), literals=lits)
 
 
 def _chain(e: A.Expr, name: str, parts_before: list[int]) -> list[Step] | None:

@@ -296,13 +296,19 @@ class Shield:
                    pairs: Pairs, failed: list[Failure], t0: float, bad: set[int]) -> Decision:
         """Block on a violated block monitor (or an error), repair violated modify monitors;
         `bad`: the plan entries that fail on the action."""
-        violations = [violation(m, kind, e, env) for m, kind, e in failed]
-        blocking = [v for (m, kind, _), v in zip(failed, violations)
-                    if kind != VIOLATED or m.intervention == Intervention.BLOCK]
+        violations: list[Violation] = []
+        blocking: list[Violation] = []
+        to_repair: list[Monitor] = []
+        for m, kind, e in failed:
+            v = violation(m, kind, e, env)
+            violations.append(v)
+            if kind != VIOLATED or m.intervention == Intervention.BLOCK:
+                blocking.append(v)
+            elif m.intervention == Intervention.MODIFY:
+                to_repair.append(m)
         n = len(pairs)
         if blocking:
             return Decision(_BLOCK, None, action, tuple(violations), summary(blocking), _perf() - t0, n)
-        to_repair = [m for m, _, _ in failed if m.intervention == Intervention.MODIFY]
         if not to_repair:  # only log monitors were violated
             return Decision(_PASS, action, action, tuple(violations), "", _perf() - t0, n)
         return self._repair(action, state, env, key, pairs, violations, to_repair, t0, bad)
@@ -318,7 +324,7 @@ class Shield:
         covers, entry_reads = self._covers[key]
         n = len(pairs)
         for _ in range(self.max_repair_rounds):
-            step = self._repair_round(action, repaired_action, renv, state, pairs, to_repair, repairs)
+            step = self._repair_round(action, key, repaired_action, renv, state, pairs, to_repair, repairs)
             if isinstance(step, Violation):
                 return Decision(_BLOCK, None, action, tuple(violations) + (step,), step.message, _perf() - t0, n)
             repaired_action, renv, verified, changed = step
@@ -332,12 +338,12 @@ class Shield:
             _, evaluate, evaluated, own = hit
             bad = ((bad - evaluated) | own) | self._failed_entries(key, renv, evaluate)
             still = self._still_failing(key, pairs, covers, bad, verified, renv)
-            hard = [(m, k, e) for m, k, e in still if k != VIOLATED or m.intervention == Intervention.BLOCK]
+            hard = [] if not still else [(m, k, e) for m, k, e in still if k != VIOLATED or m.intervention == Intervention.BLOCK]
             if hard:
                 extra = tuple(violation(m, k, e, renv, after_repair=True) for m, k, e in hard)
                 return Decision(_BLOCK, None, action, tuple(violations) + extra,
                                 summary(list(extra), "the repaired action violates "), _perf() - t0, n)
-            to_repair = [m for m, _, _ in still if m.intervention == Intervention.MODIFY]
+            to_repair = [m for m, _, _ in still if m.intervention == Intervention.MODIFY] if still else []
             if not to_repair:
                 for v in violations:  # built in this call, not shared: set in place
                     if v.intervention == Intervention.MODIFY:
@@ -347,7 +353,7 @@ class Shield:
         v = fault("shield", UNREPAIRABLE, f"repairs did not converge in {self.max_repair_rounds} rounds")
         return Decision(_BLOCK, None, action, tuple(violations) + (v,), v.message, _perf() - t0, n)
 
-    def _repair_round(self, action: SemanticAction, current: SemanticAction, renv: StateEnv,
+    def _repair_round(self, action: SemanticAction, key: ActionKey, current: SemanticAction, renv: StateEnv,
                       state: LabState, pairs: Pairs, to_repair: list[Monitor], repairs: dict[str, list[float]]
                       ) -> Violation | tuple[SemanticAction, StateEnv, Monitor | None, set[str]]:
         """Repair each monitor of `to_repair` in turn on the current action: (the repaired
@@ -365,7 +371,7 @@ class Shield:
                     fns = {id(p): fn for p, fn in pairs}
                 if _holds_safely(fns[id(m)], renv):  # an earlier repair may already satisfy it
                     continue
-            r = m.repair(current, state, self.registry, renv)
+            r = m.repair(current, state, self.registry, renv, key)
             if r is None:
                 return fault(m.spec_id, UNREPAIRABLE, f"{m.check_name} found no repair that satisfies {m.spec_id}", m)
             current, changed = r

@@ -156,12 +156,13 @@ class Monitor:
 
     # ----- repair -----------------------------------------------------------------------
     def repair(self, action: SemanticAction, state: LabState, registry: Registry | None = None,
-               env: StateEnv | None = None) -> Repair | None:
+               env: StateEnv | None = None, key: ActionKey | None = None) -> Repair | None:
         """A repaired action that satisfies this monitor, and what changed, or None. `env`:
-        the caller's env over (state, action), whose resolved roles the search reuses."""
+        the caller's env over (state, action), whose resolved roles the search reuses; `key`:
+        the action's key (`keys.action_key`), if the caller has it."""
         if not self.REPAIR_FIELDS:
             return None
-        return repair_action(self, action, state, registry, env)
+        return repair_action(self, action, state, registry, env, key)
 
     def repair_plan(self, key: ActionKey) -> RepairPlan:
         """The compiled repair of `meaning(*key)` (`shield.repair.RepairPlan`, cached)."""
