@@ -119,7 +119,22 @@ _KNOWN: dict[type, Callable[[Any, Any], Any]] = {
 
 
 def _connective(e: A.And | A.Or | A.Implies, l: Fn, r: Fn, known: Callable[[Any, Any], Any]) -> Fn:
-    """`l op r` in Kleene's logic: both sides evaluated; `known` when neither is missing."""
+    """`l op r` in Kleene's logic: both sides evaluated; `known` when neither is missing
+    (`and` and `or` inline it)."""
+    if isinstance(e, A.And):
+        def conj(env: StateEnv) -> Any:
+            try:
+                a = l(env)
+            except MissingTermError as m:
+                return kleene_connective(e, m, _or_missing(r, env))
+            try:
+                b = r(env)
+            except MissingTermError as m:
+                return kleene_connective(e, a, m)
+            return a and b
+
+        return conj
+
     def connective(env: StateEnv) -> Any:
         try:
             a = l(env)

@@ -364,6 +364,8 @@ def _single_repair(single: tuple[Compare, int, int], stagings: tuple[Staged, ...
     cmp, i, j = single
     ls, rs = stagings[i], stagings[j]
     cl = ls.consts(env)
+    if rs.fixed and rs.literals is not None and i != j:  # `L(x) op c`, c a number literal
+        return None if cl is None else _fixed_right(cmp, ls.value, cl, rs.literals[0], x0, reduce)
     cr = cl if i == j else rs.consts(env)
     if cl is None or cr is None:  # the comparison raises for every x: nothing is feasible
         return None

@@ -172,7 +172,11 @@ class Shield:
         """Positions, in order, of the active monitors that read a failed plan entry (only
         those can fail: `shield.plan`)."""
         if len(covers) <= SMALL:
-            return [k for k, cover in enumerate(covers) if not cover.isdisjoint(bad)]
+            out: list[int] = []
+            for k, cover in enumerate(covers):
+                if not cover.isdisjoint(bad):
+                    out.append(k)
+            return out
         readers = self._readers_of(key, covers)
         return sorted({k for i in bad if i < len(readers) for k in readers[i]})
 
@@ -182,7 +186,8 @@ class Shield:
         out: set[int] = set()
         for i in which:
             try:
-                if not holds(plan[i](env)):
+                r = plan[i](env)
+                if not (r is True or (r.__class__ is _NP_BOOL and r)):  # `verdicts.holds`
                     out.add(i)
             except Exception:
                 out.add(i)
@@ -250,8 +255,8 @@ class Shield:
             for f in plan:
                 r = f(env)
                 if not (r is True or (r.__class__ is _NP_BOOL and r)):
-                    if as_verdict(r) is not False:  # not a real bool: an error, never a truth value
-                        raised = not_a_verdict(r)
+                    if not (r is False or r.__class__ is _NP_BOOL):  # not a real bool: an error,
+                        raised = not_a_verdict(r)  # never a truth value (`verdicts.as_verdict`)
                     break
             else:
                 n = self._index.get(key)
@@ -269,7 +274,7 @@ class Shield:
         for i in range(first + 1, len(plan)):
             try:
                 r = plan[i](env)
-                if not holds(r):
+                if not (r is True or (r.__class__ is _NP_BOOL and r)):
                     why[i] = None if as_verdict(r) is False else not_a_verdict(r)
             except Exception as e:
                 why[i] = e
@@ -375,7 +380,7 @@ class Shield:
             if r is None:
                 return fault(m.spec_id, UNREPAIRABLE, f"{m.check_name} found no repair that satisfies {m.spec_id}", m)
             current, changed = r
-            verified = m if m.reads_only_meaning() and type(m).repair is Monitor.repair else None
+            verified = m if m.repair_verifies else None
             for k, (old, new) in changed.items():
                 repairs[k] = [repairs.get(k, [old])[0], new]
                 changed_fields.add(k)
@@ -479,7 +484,7 @@ def _evaluate(m: Monitor, fn: Fn, env: StateEnv) -> Failure | None:
         r = fn(env)
         if r is True or (r.__class__ is _NP_BOOL and r):
             return None
-        return (m, VIOLATED, None) if as_verdict(r) is False else (m, ERROR, not_a_verdict(r))
+        return (m, VIOLATED, None) if r is False or r.__class__ is _NP_BOOL else (m, ERROR, not_a_verdict(r))
     except MissingTermError as e:
         return m, MISSING, e
     except Exception as e:

@@ -20,7 +20,8 @@ def violation(m: Monitor, kind: str, e: Exception | None, env: StateEnv,
               after_repair: bool = False) -> Violation:
     """The violation of monitor m on env; its message and values are rendered when first
     read (`render`), from this env."""
-    return Violation(m.spec_id, m.check_name, m.CONSTRAINT_TYPE.value, m.severity,
+    check, ctype = m.label
+    return Violation(m.spec_id, check, ctype, m.severity,
                      m.intervention if kind == VIOLATED else Intervention.BLOCK, kind,
                      render=lambda: render(m, kind, e, env, after_repair))
 

@@ -60,6 +60,12 @@ class Monitor:
     """True when `fn` is the closure of `meaning` (the Shield's plan may then split it)."""
 
     def __post_init__(self) -> None:
+        cls = type(self)
+        self.label = (cls.__name__, cls.CONSTRAINT_TYPE.value)
+        """(check name, constraint type) as a violation names them."""
+        self.repair_verifies = cls.PLAN_BY_MEANING and cls.fn is Monitor.fn and cls.repair is Monitor.repair
+        """A repaired action this monitor returns satisfies it: its search evaluated its whole
+        meaning there (so a re-check need not evaluate it again)."""
         self._fns: dict[ActionKey, Fn] = {}
         self._meanings: dict[ActionKey, A.Expr] = {}
         self._readers: dict[ActionKey, tuple[Reader, ...]] = {}
