@@ -255,10 +255,15 @@ class ReactionHazardCheck(Monitor):
                        fill is not None and fill > HEADROOM_FILL)]
 
     def _check(self, env: StateEnv) -> bool:
+        toks = env._tokens
+        src, dest = toks.get("src"), toks.get("dest")  # known once resolved (`_tokens`), as is
+        fill = self._fill  # a role's partial contents
         try:
-            src = self._tokens(env, "src")
-            dest = self._tokens(env, "dest")
-            gates = self._open_gates(env, src, dest)
+            if src is None or dest is None or "src" in env._partial or "dest" in env._partial:
+                src = self._tokens(env, "src")
+                dest = self._tokens(env, "dest")
+            gates = _GATES[(not (WATER in src and WATER in dest),  # `_open_gates`, inline
+                            fill is not None and fill(env) > HEADROOM_FILL)]
         except MissingTermError:
             return self._kleene_check(env)
         key = (src, dest, gates)
