@@ -19,7 +19,8 @@ from ir.enums import ActionTag, ConstraintType, Intervention
 from ir.predicate import ast as A
 from ir.predicate.signature import Signature
 from ir.registry import Registry, default_registry
-from ir.spec import Spec, SpecValidationError, ValidatedSpec, spec_from_dict, validate_spec
+from ir import spec as ir_spec
+from ir.spec import Spec, SpecValidationError, ValidatedSpec, spec_from_dict
 from shield.monitors import CHECKS
 from shield.monitors.base import Monitor
 
@@ -144,7 +145,7 @@ def _checked_expr(spec: Spec, validated: ValidatedSpec | None, registry: Registr
     try:
         if validated is not None and validated.checked_against(registry, signature):
             return validated.expr
-        return validate_spec(spec, registry, signature).expr
+        return ir_spec.validate_spec(spec, registry, signature).expr  # looked up per call (tests count it)
     except SpecValidationError as e:
         raise CompileError(spec.id, str(e).removeprefix(f"spec {spec.id!r}: ")) from None
 
