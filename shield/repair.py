@@ -300,15 +300,7 @@ def repair_action(monitor: Repairable, action: SemanticAction, state: LabState, 
         x0 = getattr(action, fr.field)
         if x0 is None or not math.isfinite(x0):
             continue
-        feasible = True  # a conjunct without x that is false or raises: no value of x is
-        try:
-            for g in fr.fixed:
-                if not g(env):
-                    feasible = False
-                    break
-        except Exception:
-            feasible = False
-        if not feasible:
+        if not _fixed_hold(fr.fixed, env):
             continue
         if fr.single is not None:
             c = _single_repair(fr.single, fr.stagings, env, x0, reduce)
@@ -320,6 +312,18 @@ def repair_action(monitor: Repairable, action: SemanticAction, state: LabState, 
         if out is not None:
             return out
     return None
+
+
+def _fixed_hold(fixed: tuple[Fn, ...], env: StateEnv) -> bool:
+    """Every conjunct without x holds (truthy) on env; one that is false or raises leaves no
+    value of x feasible."""
+    try:
+        for g in fixed:
+            if not g(env):
+                return False
+    except Exception:
+        return False
+    return True
 
 
 def _staged_search(fr: FieldRepair, action: SemanticAction, env: StateEnv, x0: float,

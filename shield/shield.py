@@ -326,7 +326,7 @@ class Shield:
         have changed; a modify when nothing is left to repair, a block on anything else."""
         repaired_action, renv = action, env
         repairs: dict[str, list[float]] = {}
-        covers, entry_reads = self._covers[key]
+        covers = self._covers[key][0]
         n = len(pairs)
         for _ in range(self.max_repair_rounds):
             step = self._repair_round(action, key, repaired_action, renv, state, pairs, to_repair, repairs)
@@ -334,21 +334,14 @@ class Shield:
                 return Decision(_BLOCK, None, action, tuple(violations) + (step,), step.message, _perf() - t0, n)
             repaired_action, renv, verified, changed = step
             renv = env_like(renv, state, repaired_action, self.registry)
-            # entries that read no repaired parameter keep their value; the others are
-            # evaluated on the repaired action
-            rkey = (key, frozenset(changed), verified)
-            hit = self._recheck.get(rkey)
-            if hit is None or hit[0] is not covers:
-                hit = self._recheck_entries(rkey, covers, entry_reads, pairs)
-            _, evaluate, evaluated, own = hit
-            bad = ((bad - evaluated) | own) | self._failed_entries(key, renv, evaluate)
+            bad = self._rechecked(key, pairs, bad, changed, verified, renv)
             still = self._still_failing(key, pairs, covers, bad, verified, renv)
-            hard = [] if not still else [(m, k, e) for m, k, e in still if k != VIOLATED or m.intervention == Intervention.BLOCK]
+            hard = [(m, k, e) for m, k, e in still if k != VIOLATED or m.intervention == Intervention.BLOCK]
             if hard:
                 extra = tuple(violation(m, k, e, renv, after_repair=True) for m, k, e in hard)
                 return Decision(_BLOCK, None, action, tuple(violations) + extra,
                                 summary(list(extra), "the repaired action violates "), _perf() - t0, n)
-            to_repair = [m for m, _, _ in still if m.intervention == Intervention.MODIFY] if still else []
+            to_repair = [m for m, _, _ in still if m.intervention == Intervention.MODIFY]
             if not to_repair:
                 for v in violations:  # built in this call, not shared: set in place
                     if v.intervention == Intervention.MODIFY:
@@ -357,6 +350,18 @@ class Shield:
                                 _perf() - t0, n)
         v = fault("shield", UNREPAIRABLE, f"repairs did not converge in {self.max_repair_rounds} rounds")
         return Decision(_BLOCK, None, action, tuple(violations) + (v,), v.message, _perf() - t0, n)
+
+    def _rechecked(self, key: ActionKey, pairs: Pairs, bad: set[int], changed: set[str],
+                   verified: Monitor | None, renv: StateEnv) -> set[int]:
+        """The plan entries that fail on the repaired action: entries that read no repaired
+        parameter keep their outcome, the others are evaluated on it (`_recheck_entries`)."""
+        covers, entry_reads = self._covers[key]
+        rkey = (key, frozenset(changed), verified)
+        hit = self._recheck.get(rkey)
+        if hit is None or hit[0] is not covers:
+            hit = self._recheck_entries(rkey, covers, entry_reads, pairs)
+        _, evaluate, evaluated, own = hit
+        return ((bad - evaluated) | own) | self._failed_entries(key, renv, evaluate)
 
     def _repair_round(self, action: SemanticAction, key: ActionKey, current: SemanticAction, renv: StateEnv,
                       state: LabState, pairs: Pairs, to_repair: list[Monitor], repairs: dict[str, list[float]]
