@@ -168,17 +168,18 @@ class Shield:
             hit = self._readers[key] = (covers, tuple(tuple(b) for b in by))
         return hit[1]
 
-    def _suspects(self, key: ActionKey, covers: list[frozenset[int]], bad: set[int] | frozenset[int]) -> list[int]:
-        """Positions, in order, of the active monitors that read a failed plan entry (only
-        those can fail: `shield.plan`)."""
+    def _suspects(self, key: ActionKey, covers: list[frozenset[int]], bad: set[int] | frozenset[int],
+                  n: int) -> list[int]:
+        """Positions, in order, of the first n active monitors that read a failed plan entry
+        (only those can fail: `shield.plan`)."""
         if len(covers) <= SMALL:
             out: list[int] = []
             for k, cover in enumerate(covers):
-                if not cover.isdisjoint(bad):
+                if k < n and not cover.isdisjoint(bad):
                     out.append(k)
             return out
         readers = self._readers_of(key, covers)
-        return sorted({k for i in bad if i < len(readers) for k in readers[i]})
+        return sorted({k for i in bad if i < len(readers) for k in readers[i] if k < n})
 
     def _failed_entries(self, key: ActionKey, env: StateEnv, which: Iterable[int]) -> set[int]:
         """Which of the plan entries `which` do not hold on env (false or raise)."""
@@ -204,7 +205,7 @@ class Shield:
         moved = [i for i, r in enumerate(entry_reads) if not r.isdisjoint(fields)]
         readers = self._readers_of(key, covers)
         own = frozenset(i for i in moved if verified is not None and i < len(readers)
-                        and tuple(pairs[k][0] for k in readers[i]) == (verified,))
+                        and tuple(pairs[k][0] for k in readers[i] if k < len(pairs)) == (verified,))
         evaluate = [i for i in moved if i not in own]
         if len(self._recheck) > 4096:
             self._recheck.clear()
@@ -282,7 +283,7 @@ class Shield:
         pairs = self._pairs(key)
         covers = self._covers[key][0]
         failed: list[Failure] = []
-        for k in self._suspects(key, covers, bad):
+        for k in self._suspects(key, covers, bad, len(pairs)):
             m, fn = pairs[k]
             cover = covers[k]
             if not m.PLAN_BY_MEANING and len(cover) == 1:  # its check is a plan entry: its outcome
@@ -397,7 +398,7 @@ class Shield:
         on it (its search evaluated its meaning there), and so does one whose plan entries
         all hold."""
         still: list[Failure] = []
-        for k in self._suspects(key, covers, bad):
+        for k in self._suspects(key, covers, bad, len(pairs)):
             m, fn = pairs[k]
             if m is verified:
                 continue
