@@ -134,7 +134,7 @@ def bench_filter_cmd(
 ) -> int:
     """Latency of Shield.filter at 10/100/1000 monitors (median, p99) beside the naive
     evaluate-everything baseline, measured in one run."""
-    from shield.bench import bench_filter, format_table  # lazy: the numpy/pydantic stack
+    from shield.timing import bench_filter, format_table  # lazy: the numpy/pydantic stack
 
     try:
         ns = tuple(int(s) for s in sizes.split(",") if s.strip())

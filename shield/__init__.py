@@ -2,11 +2,13 @@
 
 Lab state, semantic actions, the effect model and the term environment live in `semantics`
 (`semantics.state`, `semantics.action`, `semantics.effects`, `semantics.env`); `Shield`,
-`compile_spec`, `Decision` are loaded on first use.
+`compile_spec`, `Decision` are loaded on first use (PEP 562: importing `shield` alone must not
+pull numpy, lark and the registry into a CLI's start-up).
 """
 
 from __future__ import annotations
 
+import importlib
 from typing import Any
 
 _LAZY = {
@@ -22,6 +24,4 @@ def __getattr__(name: str) -> Any:
     mod = _LAZY.get(name)
     if mod is None:
         raise AttributeError(f"module 'shield' has no attribute {name!r}")
-    import importlib
-
     return getattr(importlib.import_module(mod), name)

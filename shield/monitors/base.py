@@ -15,22 +15,19 @@ from typing import Any, ClassVar
 
 from ir.enums import ActionTag, ConstraintType, Intervention, Severity
 from ir.predicate import ast as A
+from ir.predicate.printer import to_text
+from ir.registry import Registry
 from semantics.action import SemanticAction
-from semantics.effects import ZONE_TAGS
 from semantics.env import StateEnv
-from semantics.meaning import RULES, is_transition, monitor_meaning
 from shield.fastpath import Fn, compile_expr
+from semantics.meaning import RULES, is_transition, monitor_meaning
+from shield.keys import ActionKey, action_key
+from shield.repair import Repair, RepairPlan, repair_action
 from shield.report import Reader, compile_readers, read
 from semantics.state import LabState
+from shield.verdicts import as_verdict, not_a_verdict
 
-
-_repair_action: Any = None
-
-
-def action_key(action: SemanticAction) -> tuple[ActionTag, str | None, str | None]:
-    """What a monitor's meaning depends on besides the state: tag, device, target zone."""
-    zone = action.zone if action.tag in ZONE_TAGS else None
-    return action.tag, action.equipment, zone
+__all__ = ["Monitor", "action_key"]
 
 
 @dataclass(eq=False)
@@ -52,9 +49,9 @@ class Monitor:
     """Action parameters a modify repair may change, in order of preference. POST_STATE and
     REPAIR_FIELDS are the type's `semantics.meaning.RULES` entry (set for each subclass)."""
     REPAIR_MODE: ClassVar[str] = "reduce"
+    """`reduce`: the largest feasible value in [0, proposed]; `nearest`: the closest one."""
     PLAN_BY_MEANING: ClassVar[bool] = True
     """True when `fn` is the closure of `meaning` (the Shield's plan may then split it)."""
-    """`reduce`: the largest feasible value in [0, proposed]; `nearest`: the closest one."""
 
     def __init_subclass__(cls, **kwargs: Any) -> None:
         super().__init_subclass__(**kwargs)
@@ -65,10 +62,16 @@ class Monitor:
         cls.REPAIR_FIELDS = rule.repair_fields
 
     def __post_init__(self) -> None:
-        self._fns: dict[tuple[ActionTag, str | None, str | None], Fn] = {}
-        self._meanings: dict[tuple[ActionTag, str | None, str | None], A.Expr] = {}
-        self._readers: dict[tuple[ActionTag, str | None, str | None], tuple[Reader, ...]] = {}
-        self._repairs: dict[tuple[ActionTag, str | None, str | None], Any] = {}
+        cls = type(self)
+        self.label = (cls.__name__, cls.CONSTRAINT_TYPE.value)
+        """(check name, constraint type) as a violation names them."""
+        self.repair_verifies = cls.PLAN_BY_MEANING and cls.fn is Monitor.fn and cls.repair is Monitor.repair
+        """A repaired action this monitor returns satisfies it: its search evaluated its whole
+        meaning there (so a re-check need not evaluate it again)."""
+        self._fns: dict[ActionKey, Fn] = {}
+        self._meanings: dict[ActionKey, A.Expr] = {}
+        self._readers: dict[ActionKey, tuple[Reader, ...]] = {}
+        self._repairs: dict[ActionKey, RepairPlan] = {}
         for tag in self.scope:
             self.fn(tag)
             if self.intervention == Intervention.MODIFY and self.REPAIR_FIELDS:
@@ -112,17 +115,13 @@ class Monitor:
             f = self._fns[key] = compile_expr(self.meaning(tag, equipment, zone))
         return f
 
-
-
     def reads_only_meaning(self) -> bool:
         """True when `fn` is the closure of `meaning` (so it reads only the meaning's terms)."""
         return self.PLAN_BY_MEANING and type(self).fn is Monitor.fn
 
-    def check(self, state: LabState, action: SemanticAction, registry: Any = None) -> bool:
+    def check(self, state: LabState, action: SemanticAction, registry: Registry | None = None) -> bool:
         """True when the action is allowed (raises MissingTermError / EvaluationError, also
         for a result that is not a real bool)."""
-        from shield.shield import as_verdict, not_a_verdict
-
         r = as_verdict(self.fn(*action_key(action))(StateEnv(state, action, registry)))
         if r is True or r is False:
             return r
@@ -154,24 +153,19 @@ class Monitor:
         return values, specific
 
     # ----- repair -----------------------------------------------------------------------
-    def repair(self, action: SemanticAction, state: LabState, registry: Any = None,
-               env: StateEnv | None = None
-               ) -> tuple[SemanticAction, dict[str, tuple[float, float]]] | None:
+    def repair(self, action: SemanticAction, state: LabState, registry: Registry | None = None,
+               env: StateEnv | None = None, key: ActionKey | None = None) -> Repair | None:
         """A repaired action that satisfies this monitor, and what changed, or None. `env`:
-        the caller's env over (state, action), whose resolved roles the search reuses."""
+        the caller's env over (state, action), whose resolved roles the search reuses; `key`:
+        the action's key (`keys.action_key`), if the caller has it."""
         if not self.REPAIR_FIELDS:
             return None
-        global _repair_action
-        if _repair_action is None:  # shield.repair imports this module: bound on first use
-            from shield.repair import repair_action as _repair_action
-        return _repair_action(self, action, state, registry, env)
+        return repair_action(self, action, state, registry, env, key)
 
-    def repair_plan(self, key: tuple[ActionTag, str | None, str | None]) -> Any:
+    def repair_plan(self, key: ActionKey) -> RepairPlan:
         """The compiled repair of `meaning(*key)` (`shield.repair.RepairPlan`, cached)."""
         plan = self._repairs.get(key)
         if plan is None:
-            from shield.repair import RepairPlan
-
             plan = self._repairs[key] = RepairPlan.build(self, key)
         return plan
 
@@ -184,8 +178,6 @@ class Monitor:
 
     # ----- description ------------------------------------------------------------------
     def to_dict(self) -> dict[str, Any]:
-        from ir.predicate.printer import to_text
-
         return {
             "spec_id": self.spec_id, "check": self.check_name,
             "constraint_type": self.constraint_type.value,
