@@ -1,9 +1,11 @@
 .PHONY: setup test lint demo
 setup:
 	scripts/bootstrap.sh
-test: setup
+# The tests start with the static gates: the import layers contract and mypy on the core packages.
+test: setup lint
 	.venv/bin/python -m pytest
 lint: setup
-	.venv/bin/lint-imports
+	.venv/bin/lint-imports --no-cache
+	.venv/bin/mypy
 demo: setup
 	.venv/bin/labguard demo
