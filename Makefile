@@ -7,5 +7,6 @@ test: setup lint
 lint: setup
 	.venv/bin/lint-imports --no-cache
 	.venv/bin/mypy
+	.venv/bin/ruff check ir semantics shield smt qp_filter bench labguard_cli
 demo: setup
 	.venv/bin/labguard demo

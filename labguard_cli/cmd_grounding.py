@@ -115,9 +115,9 @@ def ground_cmd(
     check_out(out, force)
     g = get_grounder(grounder, **_grounder_options(lab, url, model))
     results = ground_all(g, [r for _, r in lines])
-    records = [_record(n, rule, res, numbered=file is not None) for (n, rule), res in zip(lines, results)]
+    records = [_record(n, rule, res, numbered=file is not None) for (n, rule), res in zip(lines, results, strict=True)]
     if out:
-        write_out(out, "".join(json.dumps(r, ensure_ascii=False) + "\n" for r, res in zip(records, results)
+        write_out(out, "".join(json.dumps(r, ensure_ascii=False) + "\n" for r, res in zip(records, results, strict=True)
                                if res.spec is not None), force)
     if text is not None:
         emit(records[0], as_json)

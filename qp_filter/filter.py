@@ -67,7 +67,7 @@ class _AffineRows:
 
     @classmethod
     def build(cls, barriers: Sequence[Barrier], slices: Sequence[slice], n: int) -> _AffineRows | None:
-        parts = [(sl, a) for b, sl in zip(barriers, slices) if (a := b.affine()) is not None]
+        parts = [(sl, a) for b, sl in zip(barriers, slices, strict=True) if (a := b.affine()) is not None]
         if not parts:
             return None
         rows = np.concatenate([np.arange(sl.start, sl.stop) for sl, _ in parts])
@@ -147,7 +147,7 @@ class CBFQPFilter:
         if self._aff is not None:
             self._A[self._aff.sl] = self._aff.A
         self._views = [(b, self._A[sl], self._b[sl], self._h[sl], self._mn[sl])
-                       for b, sl in zip(self.barriers, self._slices) if b.affine() is None]
+                       for b, sl in zip(self.barriers, self._slices, strict=True) if b.affine() is None]
         self._direct = all(b.direct_nominal for b, *_ in self._views)
         self._slot = self.model.slots(self.frames)
 

@@ -298,7 +298,7 @@ def subtree_payload(mj_model: mujoco.MjModel, root: int, data: mujoco.MjData | N
     coms = np.array([data.xipos[b] for b in kids])
     c_world = (masses[:, None] * coms).sum(0) / total
     I_world = np.zeros((3, 3))
-    for b, mb, cb in zip(kids, masses, coms):
+    for b, mb, cb in zip(kids, masses, coms, strict=True):
         Rb = data.ximat[b].reshape(3, 3)
         r = cb - c_world
         I_world += Rb @ np.diag(mj_model.body_inertia[b]) @ Rb.T + mb * (r @ r * np.eye(3) - np.outer(r, r))

@@ -93,7 +93,7 @@ def run_sequences(ctx: VerifyContext, step_producers: dict[str, set[str]] | None
                 _item_edges(ctx, it, step_producers, edges)
         found = cycles(edges)
         for cycle in found:
-            ids = sorted({sid for a, b in zip(cycle, cycle[1:] + cycle[:1]) for sid in edges[(a, b)]})
+            ids = sorted({sid for a, b in zip(cycle, cycle[1:] + cycle[:1], strict=True) for sid in edges[(a, b)]})
             path = " -> ".join(cycle + cycle[:1])
             ctx.report.conflicts.append(Conflict(
                 "sequence_cycle", ids, cycle,
