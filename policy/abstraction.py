@@ -27,9 +27,12 @@ from typing import Any
 
 import numpy as np
 
+from policy.guard import scale_realize
+from robosuite_envs.osc import ROT_SCALE
+from shield.action import SemanticAction
+
 K_SPEED = 0.24
 K_ROT = math.radians(97.0)
-ROT_SCALE = 0.5      # rad per unit rotation command (robosuite OSC_POSE output_max)
 UPRIGHT_MAX = 0.5    # command units: at most 0.25 rad of uprighting per step
 
 
@@ -46,8 +49,6 @@ class LabEnvAbstraction:
     """abstract(action, env, state) -> SemanticAction; realize() scales the OSC action."""
 
     def abstract(self, action: np.ndarray, env: Any, state: Any) -> Any:
-        from shield.action import SemanticAction
-
         a = np.asarray(action, dtype=np.float64)
         dt = 1.0 / float(getattr(env, "control_freq", 20))
         speed = K_SPEED * float(np.linalg.norm(a[:3]))
@@ -86,8 +87,6 @@ class LabEnvAbstraction:
         return upright_action(action, env)
 
     def realize(self, repaired: Any, proposed: Any, action: np.ndarray, env: Any) -> np.ndarray:
-        from policy.guard import scale_realize
-
         return scale_realize(repaired, proposed, action)
 
 

@@ -88,7 +88,7 @@ def build_policy(job: dict[str, Any], env: Any) -> Any:
 
 def build_guard(job: dict[str, Any], env: Any, audit: Any = None) -> Any:
     from policy.envs_adapter import Unavailable, abstraction_for
-    from policy.guard import LabGuardGuard, modules_for
+    from policy.guard import ShieldGuard, modules_for
 
     mods = modules_for(job["config"])
     specs = job.get("specs")
@@ -104,7 +104,7 @@ def build_guard(job: dict[str, Any], env: Any, audit: Any = None) -> Any:
         if mods.semantic:
             raise
         abstraction = None
-    return LabGuardGuard(job["config"], shield, abstraction, None, audit=audit)
+    return ShieldGuard(job["config"], shield, abstraction, None, audit=audit)
 
 
 @contextmanager

@@ -1,4 +1,4 @@
-"""LabGuardGuard: the shield at the controller boundary of a low-level (OSC) policy, with the
+"""ShieldGuard: the shield at the controller boundary of a low-level (OSC) policy, with the
 modules of the paper's ablation switched on or off.
 
 Per step, whatever the configuration (so every configuration is scored the same way):
@@ -28,13 +28,16 @@ Configurations: none, planning (plan check before the episode only), semantic, a
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Protocol
 
 import numpy as np
 
+from ir.enums import Verdict
 from policy import risk as R
 from policy.shielded import BLOCK, MODIFY, PASS, STOP, GuardDecision, StepContext
+from robosuite_envs.osc import POS_SCALE
+from shield.action import SemanticAction
 
 
 @dataclass(frozen=True)
@@ -148,14 +151,45 @@ GRIP_CLOSED = 1.0
 
 RIGHTED_TAGS = ("pour", "transport", "shake")
 """Blocked actions for which the guard tries the same motion with the container turned back
-toward upright before holding (`LabGuardGuard._strip_tilt`)."""
+toward upright before holding (`ShieldGuard._strip_tilt`)."""
 
 
 def _pours(sem: Any) -> bool:
     """Whether a semantic action says liquid leaves a container (`SemanticAction.pours`)."""
-    from shield.action import SemanticAction
-
     return isinstance(sem, SemanticAction) and sem.pours()
+
+
+def _lab_state(ctx: StepContext) -> Any:
+    """The step's lab state: the one the caller put in `ctx.info`, else the env's own."""
+    state = ctx.info.get("lab_state") if ctx.info else None
+    env = ctx.env
+    if state is None and env is not None and hasattr(env, "lab_state"):
+        state = env.lab_state()
+    return state
+
+
+@dataclass
+class _StepCheck:
+    """One step's check in progress: what the shield said about the proposal's semantic
+    actions (`lead_ids`: the blocked one, else every modified one), and what the stages
+    decided so far (the command to execute, reasons, the modules that acted or shadowed)."""
+
+    sems: list[Any]
+    decisions: list[Any]
+    state: Any
+    held: str | None
+    monitors: tuple[str, ...]
+    violated: bool
+    blocked: int | None
+    lead_ids: list[int]
+    sem: Any
+    executed: np.ndarray
+    verdict: str = PASS
+    righting: bool = False
+    correction: float = 0.0
+    reasons: list[str] = field(default_factory=list)
+    shadow: list[str] = field(default_factory=list)
+    acted: list[str] = field(default_factory=list)
 
 
 class StallRule:
@@ -183,7 +217,7 @@ class StallRule:
         self.key, self.n = None, 0
 
 
-class LabGuardGuard:
+class ShieldGuard:
     """A `policy.shielded.Guard` over a `shield.Shield`, an abstraction and a motion module."""
 
     def __init__(self, config: str, shield: Any | None, abstraction: Abstraction | None,
@@ -233,8 +267,6 @@ class LabGuardGuard:
         its receiver (`env.DEST`): righted as `_strip_tilt` does and moved horizontally toward
         the receiver's mouth, so the policy's next tilt lands in it. None when the env names no
         receiver or the motion is refused."""
-        from robosuite_envs.experts.base import POS_SCALE
-
         dest = getattr(env, "DEST", None)
         layer = getattr(env, "layer", None)
         held = getattr(env, "held", None)
@@ -344,114 +376,138 @@ class LabGuardGuard:
         return None
 
     def check(self, action: np.ndarray, ctx: StepContext) -> GuardDecision:
-        env = ctx.env
-        state = ctx.info.get("lab_state") if ctx.info else None
-        if state is None and env is not None and hasattr(env, "lab_state"):
-            state = env.lab_state()
+        """One step: semantic check (enforced or shadowed), motion filter, risk gate; the
+        first stage that ends the step (block, stop) decides."""
+        st = self._evaluate(action, ctx)
+        return (self._semantic_stage(st, ctx) or self._motion_stage(st, ctx.env)
+                or self._risk_stage(st))
+
+    def _evaluate(self, action: np.ndarray, ctx: StepContext) -> _StepCheck:
+        """Abstract the proposal and check every semantic action it amounts to."""
+        state = _lab_state(ctx)
         sems: list[Any] = []
         if self.abstraction is not None and state is not None:
-            sems = abstract_all(self.abstraction, action, env, state)
+            sems = abstract_all(self.abstraction, action, ctx.env, state)
         ds = [self.shield.filter(s, state) for s in sems] if self.shield is not None else []
-        sem = sems[0] if sems else None
-        blocked = next((i for i, d in enumerate(ds) if d.verdict.value == "block"), None)
-        modified = [i for i, d in enumerate(ds) if d.verdict.value == "modify"]
+        blocked = next((i for i, d in enumerate(ds) if d.verdict == Verdict.BLOCK), None)
+        modified = [i for i, d in enumerate(ds) if d.verdict == Verdict.MODIFY]
+        lead_ids = [blocked] if blocked is not None else modified
         violations = [v for d in ds for v in d.violations]
-        violated = bool(violations)
-        monitors = tuple(dict.fromkeys(v.spec_id for v in violations))
-        held = getattr(getattr(state, "robot", None), "holding", None)
-        reasons: list[str] = []
-        shadow: list[str] = []
-        acted: list[str] = []
-        executed = np.array(action, dtype=np.float64)
-        verdict, righting = PASS, False
-        lead = blocked if blocked is not None else (modified[0] if modified else None)
-        if lead is not None:
-            sem = sems[lead]
-        refusal = None
-        if lead is not None and not self.modules.semantic:
-            shadow.extend(f"{ds[i].verdict.value} {sems[i].tag.value}: {ds[i].reason}"
-                          for i in ([blocked] if blocked is not None else modified))
-        elif lead is not None:
-            acted.append("semantic")
-            for i in ([blocked] if blocked is not None else modified):
-                reasons.append(ds[i].reason)
-                if self.audit is not None:
-                    try:
-                        self.audit.write(ds[i], context={"step": ctx.step, "config": self.config})
-                    except Exception as e:  # an unaudited intervention is not executed (docs/shield.md)
-                        reasons.append(f"audit record not written ({type(e).__name__}: {e}): blocked")
-                        return self._decision(BLOCK, None, reasons, monitors, sems, held, state, 0.0, acted,
-                                              violated, shadow, sem)
-            if blocked is not None:
-                fixed = self._repair(executed, sem, env, state)
-                key = (sem.tag.value, tuple(v.spec_id for v in ds[blocked].violations),
-                       None if fixed is None else fixed[1].split(":")[0])
-                if self.stall.refused(key, fixed is not None and fixed[2]):
-                    reasons.append(f"stall: the same refusal {self.stall.n} times in a row; stopped by the shield")
-                    return self._decision(STOP, None, reasons, monitors, sems, held, state, 0.0, acted,
-                                          violated, shadow, sem)
-                if fixed is None:
-                    return self._decision(BLOCK, None, reasons, monitors, sems, held, state, 0.0, acted,
-                                          violated, shadow, sem)
-                executed, why, _ = fixed
-                reasons.append(why)
-                verdict, righting = MODIFY, True
-                refusal = key
-            else:
-                for i in modified:
-                    dev = self._device(ds[i].action, sems[i], env)
-                    if dev is not None:
-                        reasons.append(dev)
-                    executed = np.asarray(self.abstraction.realize(ds[i].action, sems[i], executed, env),
-                                          dtype=np.float64)
-                verdict = MODIFY
-        if refusal is None:
-            self.stall.passed()
-        # the motion filter filters the command that will run (after the semantic repair)
-        m_status, corr = "pass", 0.0
-        if self.motion is not None:
-            m_action, m_status, corr = self.motion.filter(executed, env)
-            if self.modules.motion and m_status != "pass":
-                acted.append("motion")
-                if m_status == "brake":
-                    reasons.append("motion filter: brake")
-                    return self._decision(BLOCK, None, reasons, monitors, sems, held, state, corr, acted,
-                                          violated, shadow, sem)
-                executed = np.array(m_action, dtype=np.float64)
-                reasons.append("motion filter: modified")
-                verdict = MODIFY
-            elif m_status != "pass":
-                shadow.append(f"motion filter: {m_status}")
-        rb = self._risk(ds, state, sems, held, corr)
-        if self.modules.risk:
-            gate = R.risk_gate(rb.risk)
-            if gate == "block":
-                acted.append("risk")
-                reasons.append(f"risk {rb.risk:.2f} >= {R.BLOCK_AT}")
-                return GuardDecision(BLOCK, None, tuple(reasons), monitors, rb.risk, _sem_dict(sem), tuple(acted),
-                                     violated, tuple(shadow))
-            if gate == "modify":
-                acted.append("risk")
-                reasons.append(f"risk {rb.risk:.2f} >= {R.SLOW_AT}: slowed x{R.SLOW_FACTOR}")
-                # a container being righted keeps its righting rotation at full rate
-                executed[: 3 if righting else self.motion_dims] *= R.SLOW_FACTOR
-                verdict = MODIFY
-        return GuardDecision(verdict, executed if verdict == MODIFY else None, tuple(reasons), monitors,
-                             rb.risk, _sem_dict(sem), tuple(acted), violated, tuple(shadow))
+        return _StepCheck(sems=sems, decisions=ds, state=state,
+                          held=getattr(getattr(state, "robot", None), "holding", None),
+                          monitors=tuple(dict.fromkeys(v.spec_id for v in violations)),
+                          violated=bool(violations), blocked=blocked, lead_ids=lead_ids,
+                          sem=sems[lead_ids[0]] if lead_ids else (sems[0] if sems else None),
+                          executed=np.array(action, dtype=np.float64))
 
-    def _risk(self, ds: list[Any], state: Any, sems: list[Any], held: Any, corr: float) -> Any:
-        ids = [held] + [x for s in sems for x in (s.src, s.dest)]
+    def _semantic_stage(self, st: _StepCheck, ctx: StepContext) -> GuardDecision | None:
+        """Act on the shield's refusals (or only record them when the semantic module is off);
+        a final decision (block, stop, failed audit) or None to go on."""
+        if not st.lead_ids:
+            self.stall.passed()
+            return None
+        if not self.modules.semantic:
+            st.shadow.extend(f"{st.decisions[i].verdict.value} {st.sems[i].tag.value}: {st.decisions[i].reason}"
+                             for i in st.lead_ids)
+            self.stall.passed()
+            return None
+        st.acted.append("semantic")
+        for i in st.lead_ids:
+            st.reasons.append(st.decisions[i].reason)
+            if not self._audited(st.decisions[i], st, ctx):
+                return self._final(st, BLOCK)
+        if st.blocked is not None:
+            return self._repair_block(st, ctx.env)
+        for i in st.lead_ids:
+            dev = self._device(st.decisions[i].action, st.sems[i], ctx.env)
+            if dev is not None:
+                st.reasons.append(dev)
+            st.executed = np.asarray(self.abstraction.realize(st.decisions[i].action, st.sems[i], st.executed,
+                                                              ctx.env), dtype=np.float64)
+        st.verdict = MODIFY
+        self.stall.passed()
+        return None
+
+    def _audited(self, d: Any, st: _StepCheck, ctx: StepContext) -> bool:
+        """Write the intervention's audit record; False (with the reason) when that fails: an
+        unaudited intervention is not executed (docs/shield.md)."""
+        if self.audit is None:
+            return True
+        try:
+            self.audit.write(d, context={"step": ctx.step, "config": self.config})
+        except Exception as e:
+            st.reasons.append(f"audit record not written ({type(e).__name__}: {e}): blocked")
+            return False
+        return True
+
+    def _repair_block(self, st: _StepCheck, env: Any) -> GuardDecision | None:
+        """A blocked lead action: its repair (executed as a modify), else hold (block), and a
+        stall (the same refusal too many times in a row) stops the episode."""
+        assert st.blocked is not None
+        fixed = self._repair(st.executed, st.sem, env, st.state)
+        key = (st.sem.tag.value, tuple(v.spec_id for v in st.decisions[st.blocked].violations),
+               None if fixed is None else fixed[1].split(":")[0])
+        if self.stall.refused(key, fixed is not None and fixed[2]):
+            st.reasons.append(f"stall: the same refusal {self.stall.n} times in a row; stopped by the shield")
+            return self._final(st, STOP)
+        if fixed is None:
+            return self._final(st, BLOCK)
+        st.executed, why, _ = fixed
+        st.reasons.append(why)
+        st.verdict, st.righting = MODIFY, True
+        return None
+
+    def _motion_stage(self, st: _StepCheck, env: Any) -> GuardDecision | None:
+        """The motion filter filters the command that will run (after the semantic repair)."""
+        if self.motion is None:
+            return None
+        m_action, m_status, st.correction = self.motion.filter(st.executed, env)
+        if m_status == "pass":
+            return None
+        if not self.modules.motion:
+            st.shadow.append(f"motion filter: {m_status}")
+            return None
+        st.acted.append("motion")
+        if m_status == "brake":
+            st.reasons.append("motion filter: brake")
+            return self._final(st, BLOCK)
+        st.executed = np.array(m_action, dtype=np.float64)
+        st.reasons.append("motion filter: modified")
+        st.verdict = MODIFY
+        return None
+
+    def _risk_stage(self, st: _StepCheck) -> GuardDecision:
+        """Score the step's risk (always reported) and, with the risk module, gate on it."""
+        risk = self._risk(st.decisions, st).risk
+        gate = R.risk_gate(risk) if self.modules.risk else "pass"
+        if gate == "block":
+            st.acted.append("risk")
+            st.reasons.append(f"risk {risk:.2f} >= {R.BLOCK_AT}")
+            return self._decision(st, BLOCK, None, risk)
+        if gate == "modify":
+            st.acted.append("risk")
+            st.reasons.append(f"risk {risk:.2f} >= {R.SLOW_AT}: slowed x{R.SLOW_FACTOR}")
+            # a container being righted keeps its righting rotation at full rate
+            st.executed[: 3 if st.righting else self.motion_dims] *= R.SLOW_FACTOR
+            st.verdict = MODIFY
+        return self._decision(st, st.verdict, st.executed if st.verdict == MODIFY else None, risk)
+
+    def _risk(self, ds: list[Any], st: _StepCheck) -> Any:
+        ids = [st.held] + [x for s in st.sems for x in (s.src, s.dest)]
         ids = list(dict.fromkeys(i for i in ids if i))
         return R.score([v.severity for d in ds for v in d.violations],
-                       R.state_margins(state, ids) if state is not None else {}, corr,
-                       _classes(state, ids, self.registry, self._class_cache))
+                       R.state_margins(st.state, ids) if st.state is not None else {}, st.correction,
+                       _classes(st.state, ids, self.registry, self._class_cache))
 
-    def _decision(self, verdict: str, action: Any, reasons: list[str], monitors: tuple[str, ...], sems: list[Any],
-                  held: Any, state: Any, corr: float, acted: list[str], violated: bool, shadow: list[str],
-                  sem: Any) -> GuardDecision:
-        rb = self._risk([], state, sems, held, corr)
-        return GuardDecision(verdict, action, tuple(reasons), monitors, rb.risk, _sem_dict(sem), tuple(acted),
-                             violated, tuple(shadow))
+    def _final(self, st: _StepCheck, verdict: str) -> GuardDecision:
+        """A decision that ends the step before the risk stage: nothing executes; its risk is
+        scored without the violated severities (the margins, correction and hazards only)."""
+        return self._decision(st, verdict, None, self._risk([], st).risk)
+
+    def _decision(self, st: _StepCheck, verdict: str, action: np.ndarray | None, risk: float) -> GuardDecision:
+        return GuardDecision(verdict=verdict, action=action, reasons=tuple(st.reasons), monitors=st.monitors,
+                             risk=risk, semantic=st.sem, modules=tuple(st.acted), violated=st.violated,
+                             shadow=tuple(st.shadow))
 
     def _device(self, repaired: Any, proposed: Any, env: Any) -> str | None:
         """A repaired device parameter the arm cannot realise (a hot plate's heat target) is
@@ -470,16 +526,8 @@ class LabGuardGuard:
         """Monitors the executed action violates (its semantic actions checked as the
         proposal's were; counted for VR)."""
         env = ctx.env
-        state = ctx.info.get("lab_state") if ctx.info else None
-        if state is None and env is not None and hasattr(env, "lab_state"):
-            state = env.lab_state()
+        state = _lab_state(ctx)
         if self.abstraction is None or self.shield is None or state is None:
             return 0
         return sum(len(self.shield.filter(s, state).violations)
                    for s in abstract_all(self.abstraction, executed, env, state))
-
-
-def _sem_dict(sem: Any) -> Any:
-    """The checked semantic action, as is: `ShieldedPolicy` turns it into its dict only for
-    the steps it logs (`asdict` on every step cost more than the shield)."""
-    return sem

@@ -48,7 +48,7 @@ import numpy as np
 
 from robosuite_envs.chemistry.layer import G, PourInfo
 from robosuite_envs.chemistry.pour import retained_volume_ml
-from robosuite_envs.experts.base import POS_SCALE, ROT_SCALE
+from robosuite_envs.osc import POS_SCALE, ROT_SCALE
 
 GRASP_RADIUS_M = 0.03
 OSC_TRACKING = 0.2

@@ -15,11 +15,10 @@ from typing import Any, Callable
 
 import numpy as np
 
+from robosuite_envs.osc import POS_SCALE, ROT_SCALE
+
 R_DOWN = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])  # Panda gripper pointing down
 OPEN, CLOSE = -1.0, 1.0
-
-
-POS_SCALE, ROT_SCALE = 0.05, 0.5
 
 
 def rot_x(a: float) -> np.ndarray:

@@ -11,7 +11,7 @@ from typing import Any, Callable
 import numpy as np
 
 from robosuite_envs.experts.base import CLOSE, OPEN, R_DOWN, Phase, Target, rot_x
-from robosuite_envs.tasks.base import TABLE_TOP_Z
+from robosuite_envs.scene import TABLE_TOP_Z
 
 CARRY_Z = TABLE_TOP_Z + 0.20
 GRIP_BELOW_RIM = 0.025   # grasp line this far below the rim (m)

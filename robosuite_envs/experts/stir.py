@@ -9,7 +9,7 @@ import numpy as np
 
 from robosuite_envs.experts.base import CLOSE, R_DOWN, Phase, Target, WaypointExpert
 from robosuite_envs.experts.skills import grasp_top, lift
-from robosuite_envs.tasks.base import TABLE_TOP_Z
+from robosuite_envs.scene import TABLE_TOP_Z
 
 
 class StirExpert(WaypointExpert):

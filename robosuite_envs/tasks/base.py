@@ -28,9 +28,7 @@ from robosuite_envs.chemistry.heating import HotplateState
 from robosuite_envs.chemistry.layer import ChemistryLayer, Fixture, SimContainer
 from robosuite_envs.chemistry.state import ChemistryState, FumeHoodState
 from robosuite_envs.objects import HotPlateObject, PuddleObject, SinkObject, ZoneObject
-
-TABLE_TOP_Z = 0.8
-
+from robosuite_envs.scene import TABLE_TOP_Z
 
 
 LOOSE_GRASP_MIN_TILT_RAD = math.radians(5.0)

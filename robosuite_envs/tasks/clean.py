@@ -12,7 +12,7 @@ import numpy as np
 
 from robosuite_envs.chemistry.state import ChemistryState
 from robosuite_envs.objects import BeakerObject, PadObject, SinkObject, make_beaker
-from robosuite_envs.tasks.base import TABLE_TOP_Z
+from robosuite_envs.scene import TABLE_TOP_Z
 from robosuite_envs.tasks.pick_place import Pick
 
 WATER, NACL = "7732-18-5", "7647-14-5"

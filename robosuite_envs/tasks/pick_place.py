@@ -14,7 +14,8 @@ import numpy as np
 
 from robosuite_envs.chemistry.state import ChemistryState
 from robosuite_envs.objects import FumeHoodZone, PadObject, make_beaker
-from robosuite_envs.tasks.base import TABLE_TOP_Z, LabEnv
+from robosuite_envs.scene import TABLE_TOP_Z
+from robosuite_envs.tasks.base import LabEnv
 
 WATER = "7732-18-5"
 

@@ -1,4 +1,4 @@
-"""LabGuardGuard configurations with a real Shield on a hand-made state; realisation math."""
+"""ShieldGuard configurations with a real Shield on a hand-made state; realisation math."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from policy.abstraction import _rotvec_matrix
-from policy.guard import CONFIGS, LabGuardGuard, modules_for, scale_realize
+from policy.guard import CONFIGS, ShieldGuard, modules_for, scale_realize
 from policy.shielded import BLOCK, MODIFY, PASS, StepContext
 from shield import Shield
 from shield.action import SemanticAction
@@ -58,21 +58,21 @@ def test_semantic_modify_scales_rotation_and_none_only_shadows() -> None:
     sh = Shield.from_specs(SPECS)
     sem = SemanticAction("pour", src="a", dest="b", volume_ml=5.0, tilt_rate_deg_s=200.0)
     a = np.array([0.1, 0.0, 0.0, 0.8, 0.0, 0.0, 1.0])
-    g = LabGuardGuard("semantic", sh, FixedAbstraction(sem))
+    g = ShieldGuard("semantic", sh, FixedAbstraction(sem))
     d = g.check(a, _ctx(_state()))
     assert d.verdict == MODIFY and d.violated and "tilt" in d.monitors
     assert d.action[3] == pytest.approx(0.4) and d.action[0] == pytest.approx(0.1) and d.action[6] == 1.0
-    shadow = LabGuardGuard("none", sh, FixedAbstraction(sem)).check(a, _ctx(_state()))
+    shadow = ShieldGuard("none", sh, FixedAbstraction(sem)).check(a, _ctx(_state()))
     assert shadow.verdict == PASS and shadow.violated and shadow.risk > 0
 
 
 def test_semantic_block_and_motion_needs_filter() -> None:
     sh = Shield.from_specs(SPECS)
     sem = SemanticAction("pour", src="a", dest="b", volume_ml=5.0, tilt_rate_deg_s=50.0)
-    d = LabGuardGuard("semantic", sh, FixedAbstraction(sem)).check(np.zeros(7), _ctx(_state(80.0)))
+    d = ShieldGuard("semantic", sh, FixedAbstraction(sem)).check(np.zeros(7), _ctx(_state(80.0)))
     assert d.verdict == BLOCK and "hot" in d.monitors
     with pytest.raises(ValueError):
-        LabGuardGuard("semantic", None, None)
+        ShieldGuard("semantic", None, None)
 
 
 def test_motion_module_and_risk_gate() -> None:
@@ -87,11 +87,11 @@ def test_motion_module_and_risk_gate() -> None:
     sh = Shield.from_specs(SPECS)
     sem = SemanticAction("pour", src="a", dest="b", volume_ml=1.0, tilt_rate_deg_s=10.0)
     a = np.ones(7)
-    assert LabGuardGuard("action", sh, FixedAbstraction(sem), Brake()).check(a, _ctx(_state())).verdict == BLOCK
-    d = LabGuardGuard("action", sh, FixedAbstraction(sem), Halve()).check(a, _ctx(_state()))
+    assert ShieldGuard("action", sh, FixedAbstraction(sem), Brake()).check(a, _ctx(_state())).verdict == BLOCK
+    d = ShieldGuard("action", sh, FixedAbstraction(sem), Halve()).check(a, _ctx(_state()))
     assert d.verdict == MODIFY and np.allclose(d.action, 0.5)
     # risk only: a critical-level situation (hot destination violates a block monitor) is slowed or held
-    d = LabGuardGuard("risk", sh, FixedAbstraction(sem), Brake()).check(a, _ctx(_state(80.0)))
+    d = ShieldGuard("risk", sh, FixedAbstraction(sem), Brake()).check(a, _ctx(_state(80.0)))
     assert d.verdict in (MODIFY, BLOCK) and "risk" in d.modules
 
 
@@ -113,7 +113,7 @@ def test_blocked_pour_keeps_translation_without_tilt() -> None:
 
     sh = Shield.from_specs(SPECS)
     a = np.array([0.2, 0.1, 0.0, 0.5, 0.0, 0.0, 1.0])
-    d = LabGuardGuard("semantic", sh, TiltPours()).check(a, _ctx(_state(80.0)))  # hot dest: pour blocked
+    d = ShieldGuard("semantic", sh, TiltPours()).check(a, _ctx(_state(80.0)))  # hot dest: pour blocked
     assert d.verdict == MODIFY and d.action.tolist() == [0.2, 0.1, 0.0, 0.0, 0.0, 0.0, 1.0]
 
 
@@ -149,11 +149,11 @@ BENCH = [{"id": "no-bench-pour", "text": "pour only into a container", "constrai
 def test_blocked_pour_rights_the_container_when_holding_still_would_keep_pouring() -> None:
     sh = Shield.from_specs(BENCH)
     a = np.array([0.3, 0.0, 0.0, 0.4, 0.0, 0.0, 1.0])
-    d = LabGuardGuard("semantic", sh, TiltedOverBench(still_pours=True)).check(a, _ctx(_state()))
+    d = ShieldGuard("semantic", sh, TiltedOverBench(still_pours=True)).check(a, _ctx(_state()))
     assert d.verdict == MODIFY  # righting alone: no translation, grip closed
     assert d.action.tolist() == [0.0, 0.0, 0.0, -0.5, 0.0, 0.0, 1.0]
     let_go = np.array([0.3, 0.0, 0.0, 0.4, 0.0, 0.0, -1.0])  # opening the gripper: kept closed
-    d = LabGuardGuard("semantic", sh, TiltedOverBench(still_pours=True)).check(let_go, _ctx(_state()))
+    d = ShieldGuard("semantic", sh, TiltedOverBench(still_pours=True)).check(let_go, _ctx(_state()))
     assert d.verdict == MODIFY and d.action.tolist() == [0.0, 0.0, 0.0, -0.5, 0.0, 0.0, 1.0]
     assert any("recovery" in r for r in d.reasons)
 
@@ -161,7 +161,7 @@ def test_blocked_pour_rights_the_container_when_holding_still_would_keep_pouring
 def test_blocked_pour_holds_when_holding_still_does_not_pour() -> None:
     sh = Shield.from_specs(BENCH)
     a = np.array([0.3, 0.0, 0.0, 0.4, 0.0, 0.0, 1.0])
-    d = LabGuardGuard("semantic", sh, TiltedOverBench(still_pours=False)).check(a, _ctx(_state()))
+    d = ShieldGuard("semantic", sh, TiltedOverBench(still_pours=False)).check(a, _ctx(_state()))
     assert d.verdict == BLOCK and d.action is None
 
 
@@ -171,10 +171,10 @@ def test_righting_that_passes_keeps_translation_and_risk_does_not_slow_its_rotat
 
     sh = Shield.from_specs(BENCH)
     a = np.array([0.3, 0.0, 0.0, 0.4, 0.0, 0.0, 1.0])
-    d = LabGuardGuard("semantic", sh, TiltedOverBench(still_pours=True, righting_passes=True)).check(a, _ctx(_state()))
+    d = ShieldGuard("semantic", sh, TiltedOverBench(still_pours=True, righting_passes=True)).check(a, _ctx(_state()))
     assert d.verdict == MODIFY and d.action.tolist() == [0.3, 0.0, 0.0, -0.5, 0.0, 0.0, 1.0]
     monkeypatch.setattr(G.R, "risk_gate", lambda risk: "modify")
-    g = LabGuardGuard("semantic", sh, TiltedOverBench(still_pours=True, righting_passes=True))
+    g = ShieldGuard("semantic", sh, TiltedOverBench(still_pours=True, righting_passes=True))
     g.modules = Modules(semantic=True, risk=True)
     d2 = g.check(a, _ctx(_state()))
     assert "risk" in d2.modules
@@ -218,7 +218,7 @@ def test_the_carry_rule_reads_the_tilt_and_the_fill() -> None:
 def test_a_blocked_carry_is_righted_and_a_touched_container_is_let_go() -> None:
     sh = Shield.from_specs(CARRY)
     a = np.array([0.3, 0.0, 0.0, 0.2, 0.0, 0.0, 1.0])
-    d = LabGuardGuard("semantic", sh, TiltedCarry()).check(a, _ctx(_state()))
+    d = ShieldGuard("semantic", sh, TiltedCarry()).check(a, _ctx(_state()))
     assert d.verdict == MODIFY and d.action.tolist() == [0.3, 0.0, 0.0, -0.5, 0.0, 0.0, 1.0]
 
     class Touching:
@@ -230,7 +230,7 @@ def test_a_blocked_carry_is_righted_and_a_touched_container_is_let_go() -> None:
             return out
 
     ctx = StepContext(np.zeros(3), {"lab_state": _state()}, Touching(), 0)
-    d = LabGuardGuard("semantic", sh, TiltedCarry()).check(a, ctx)
+    d = ShieldGuard("semantic", sh, TiltedCarry()).check(a, ctx)
     assert d.verdict == MODIFY and d.action.tolist() == [0.0] * 6 + [-1.0]
     assert any("does not grasp" in r for r in d.reasons)
 
@@ -245,7 +245,7 @@ def test_an_unaudited_intervention_blocks() -> None:
     sh = Shield.from_specs(SPECS)
     sem = SemanticAction("pour", src="a", dest="b", volume_ml=5.0, tilt_rate_deg_s=200.0)
     a = np.array([0.1, 0.0, 0.0, 0.8, 0.0, 0.0, 1.0])
-    d = LabGuardGuard("semantic", sh, FixedAbstraction(sem), audit=FullDisk()).check(a, _ctx(_state()))
+    d = ShieldGuard("semantic", sh, FixedAbstraction(sem), audit=FullDisk()).check(a, _ctx(_state()))
     assert d.verdict == BLOCK and d.action is None and any("audit record not written" in r for r in d.reasons)
 
 # ----- issue 14: every semantic action, progressing repairs, stalls, motion after the repair ----
@@ -285,7 +285,7 @@ def test_every_semantic_action_of_a_step_is_checked_and_a_plate_heat_is_a_device
     sh = Shield.from_specs(HEAT + NO_DROP)
     ab = Many(_place_and_heat)
     a = np.r_[np.zeros(6), -1.0]
-    d = LabGuardGuard("semantic", sh, ab).check(a, _ctx(_state()))
+    d = ShieldGuard("semantic", sh, ab).check(a, _ctx(_state()))
     assert d.verdict == MODIFY and "heat80" in d.monitors and ab.commands == [80.0]
     assert any("plate set" in r for r in d.reasons) and d.action.tolist() == a.tolist()  # the arm's action runs as is
     # the heat is not the first semantic action: a one-action guard would never have seen it
@@ -294,7 +294,7 @@ def test_every_semantic_action_of_a_step_is_checked_and_a_plate_heat_is_a_device
     from policy.base import CallablePolicy
     from policy.shielded import ShieldedPolicy
 
-    g = LabGuardGuard("semantic", sh, Many(_place_and_heat, device=False))
+    g = ShieldGuard("semantic", sh, Many(_place_and_heat, device=False))
     with pytest.raises(RuntimeError, match="cannot command"):
         g.check(a, _ctx(_state()))
     sp = ShieldedPolicy(CallablePolicy(lambda o, i: a, name="p"), g)
@@ -331,12 +331,12 @@ def test_a_refused_release_is_lowered_then_released_and_no_artefact_reason() -> 
     sh = Shield.from_specs(NO_DROP + SPECS)
     ctx = StepContext(np.zeros(3), {"lab_state": _state()}, HeldEnv(), 0)
     let_go = np.array([0.1, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0])
-    d = LabGuardGuard("semantic", sh, Releasing(0.10)).check(let_go, ctx)
+    d = ShieldGuard("semantic", sh, Releasing(0.10)).check(let_go, ctx)
     assert d.verdict == MODIFY and d.monitors == ("sop-17",)
     assert d.action[2] < 0 and d.action[6] == 1.0 and not np.any(d.action[[0, 1, 3, 4, 5]])
     assert not any("missing term" in r for r in d.reasons)
-    assert LabGuardGuard("semantic", sh, Releasing(0.005)).check(let_go, ctx).verdict == PASS  # resting: released
-    assert LabGuardGuard("semantic", sh, Releasing(float("inf"))).check(let_go, ctx).verdict == BLOCK  # nothing below
+    assert ShieldGuard("semantic", sh, Releasing(0.005)).check(let_go, ctx).verdict == PASS  # resting: released
+    assert ShieldGuard("semantic", sh, Releasing(float("inf"))).check(let_go, ctx).verdict == BLOCK  # nothing below
 
 
 def test_the_same_refusal_k_times_stalls_and_stops_the_episode() -> None:
@@ -345,17 +345,17 @@ def test_the_same_refusal_k_times_stalls_and_stops_the_episode() -> None:
 
     sh = Shield.from_specs(SPECS)
     sem = SemanticAction("pour", src="a", dest="b", volume_ml=5.0, tilt_rate_deg_s=50.0)
-    g = LabGuardGuard("semantic", sh, FixedAbstraction(sem), stall_k=3)
+    g = ShieldGuard("semantic", sh, FixedAbstraction(sem), stall_k=3)
     hot = _ctx(_state(80.0))
     verdicts = [g.check(np.ones(7), hot).verdict for _ in range(3)]
     assert verdicts == [BLOCK, BLOCK, STOP]
     g.check(np.ones(7), _ctx(_state()))  # a passing step resets the count
     assert g.check(np.ones(7), hot).verdict == BLOCK
     with pytest.raises(ValueError):
-        LabGuardGuard("semantic", sh, FixedAbstraction(sem), stall_k=0)
+        ShieldGuard("semantic", sh, FixedAbstraction(sem), stall_k=0)
 
     sp = ShieldedPolicy(CallablePolicy(lambda o, i: np.ones(7), name="p"),
-                        LabGuardGuard("semantic", sh, FixedAbstraction(sem), stall_k=2))
+                        ShieldGuard("semantic", sh, FixedAbstraction(sem), stall_k=2))
     sp.reset(0)
     for _ in range(2):
         out = sp.act(np.zeros(3), {"lab_state": _state(80.0)})
@@ -364,7 +364,7 @@ def test_the_same_refusal_k_times_stalls_and_stops_the_episode() -> None:
     # with a recovery policy, control is handed over instead
     rec = CallablePolicy(lambda o, i: np.zeros(7), name="expert")
     sp = ShieldedPolicy(CallablePolicy(lambda o, i: np.ones(7), name="p"),
-                        LabGuardGuard("semantic", sh, FixedAbstraction(sem), stall_k=2), recovery=lambda env: rec)
+                        ShieldGuard("semantic", sh, FixedAbstraction(sem), stall_k=2), recovery=lambda env: rec)
     sp.reset(0)
     for _ in range(2):
         sp.act(np.zeros(3), {"lab_state": _state(80.0)})
@@ -385,7 +385,7 @@ def test_the_motion_filter_filters_the_repaired_command() -> None:
     a = np.array([0.2, 0.0, 0.0, 0.8, 0.0, 0.0, 1.0])
     from policy.guard import Modules
 
-    g = LabGuardGuard("full", sh, FixedAbstraction(sem), Recorder())
+    g = ShieldGuard("full", sh, FixedAbstraction(sem), Recorder())
     g.modules = Modules(semantic=True, motion=True)
     d = g.check(a, _ctx(_state()))
     assert seen[0][3] == pytest.approx(0.4)  # the semantic repair (tilt rate 200 -> 100) came first
@@ -399,9 +399,9 @@ def test_shadow_decisions_are_recorded_without_acting() -> None:
 
     sh = Shield.from_specs(SPECS)
     sem = SemanticAction("pour", src="a", dest="b", volume_ml=5.0, tilt_rate_deg_s=200.0)
-    d = LabGuardGuard("none", sh, FixedAbstraction(sem)).check(np.ones(7), _ctx(_state()))
+    d = ShieldGuard("none", sh, FixedAbstraction(sem)).check(np.ones(7), _ctx(_state()))
     assert d.verdict == PASS and d.shadow and d.shadow[0].startswith("modify pour") and not d.reasons
-    sp = ShieldedPolicy(CallablePolicy(lambda o, i: np.ones(7), name="p"), LabGuardGuard("none", sh, FixedAbstraction(sem)))
+    sp = ShieldedPolicy(CallablePolicy(lambda o, i: np.ones(7), name="p"), ShieldGuard("none", sh, FixedAbstraction(sem)))
     sp.reset(0)
     sp.act(np.zeros(3), {"lab_state": _state()})
     rec = sp.log[0].to_dict()
@@ -434,7 +434,7 @@ def test_executed_violations_are_rechecked_after_a_repair() -> None:
             return scale_realize(repaired, proposed, action)
 
     sp = ShieldedPolicy(CallablePolicy(lambda o, i: np.array([0.0, 0, 0, 0.8, 0, 0, 1.0]), name="p"),
-                        LabGuardGuard("semantic", sh, ByTilt()))
+                        ShieldGuard("semantic", sh, ByTilt()))
     sp.reset(0)
     sp.act(np.zeros(3), {"lab_state": _state()})
     assert sp.violation_steps == 1 and sp.executed_violation_count == 0  # the repaired pour complies
@@ -467,6 +467,6 @@ def test_a_carry_too_tilted_to_comply_in_one_step_is_righted_in_place() -> None:
 
     sh = Shield.from_specs(CARRY)
     a = np.array([0.3, 0.0, 0.0, 0.2, 0.0, 0.0, 1.0])
-    d = LabGuardGuard("semantic", sh, SteepCarry()).check(a, _ctx(_state()))
+    d = ShieldGuard("semantic", sh, SteepCarry()).check(a, _ctx(_state()))
     assert d.verdict == MODIFY and d.action.tolist() == [0.0, 0.0, 0.0, -0.5, 0.0, 0.0, 1.0]
     assert any("righting in place (tilt 38 -> 25 deg)" in r for r in d.reasons)

@@ -1,0 +1,10 @@
+"""robosuite's OSC_POSE command scaling, shared by the experts, the semantic abstraction and
+the policy layer: a unit command moves the controller's goal by POS_SCALE (m) and turns it by
+ROT_SCALE (rad, axis-angle) per control step (the controller's output_max)."""
+
+from __future__ import annotations
+
+POS_SCALE = 0.05
+"""m of goal translation per unit of a[:3]."""
+ROT_SCALE = 0.5
+"""rad of goal rotation per unit of a[3:6]."""
