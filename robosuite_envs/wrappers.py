@@ -57,9 +57,7 @@ class LabGymEnv:
         a = np.clip(np.asarray(action, dtype=np.float64), self.action_low, self.action_high)
         sem = []
         if self.semantic:
-            from robosuite_envs.semantic import abstract
-
-            sem = abstract(self.env, a)
+            sem = self.env.semantic_actions(a)
         obs, reward, done, _ = self.env.step(a)
         self._t += 1
         success = bool(self.env._check_success())

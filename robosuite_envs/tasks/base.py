@@ -17,11 +17,13 @@ import math
 from typing import Any, Callable
 
 import numpy as np
+import robosuite.utils.transform_utils as T
 from robosuite.environments.manipulation.manipulation_env import ManipulationEnv
 from robosuite.models.arenas import TableArena
 from robosuite.models.tasks import ManipulationTask
 from robosuite.utils.observables import Observable, sensor
 
+from ir.registry import default_registry
 from robosuite_envs.chemistry.containers import AMBIENT_C, ContainerState
 from robosuite_envs.chemistry.events import HazardEvent
 from robosuite_envs.chemistry.heating import HotplateState
@@ -29,6 +31,8 @@ from robosuite_envs.chemistry.layer import ChemistryLayer, Fixture, SimContainer
 from robosuite_envs.chemistry.state import ChemistryState, FumeHoodState
 from robosuite_envs.objects import HotPlateObject, PuddleObject, SinkObject, ZoneObject
 from robosuite_envs.scene import TABLE_TOP_Z
+from robosuite_envs.semantic import LET_GO_MAX_DROP_M, abstract, release_drop_m
+from shield.state import RobotState
 
 
 LOOSE_GRASP_MIN_TILT_RAD = math.radians(5.0)
@@ -136,8 +140,6 @@ class LabEnv(ManipulationEnv):
     @property
     def registry(self) -> Any:
         if self._registry is None:
-            from ir.registry import default_registry
-
             self._registry = default_registry()
         return self._registry
 
@@ -161,8 +163,6 @@ class LabEnv(ManipulationEnv):
 
     def semantic_actions(self, action: np.ndarray) -> list[Any]:
         """The semantic actions `action` amounts to, one step ahead (`robosuite_envs.semantic`)."""
-        from robosuite_envs.semantic import abstract
-
         return abstract(self, action)
 
     def semantic_action(self, action: np.ndarray) -> Any:
@@ -173,8 +173,6 @@ class LabEnv(ManipulationEnv):
         """For a `touched` container (tipped by the gripper, not grasped) that still stands on
         a surface: no motion and the gripper opened, so it can settle back on its base. None
         when there is no such container (a lifted one would fall)."""
-        from robosuite_envs.semantic import LET_GO_MAX_DROP_M, release_drop_m
-
         name = self.touched
         if self.held is not None or name is None or release_drop_m(self, name) > LET_GO_MAX_DROP_M:
             return None
@@ -395,8 +393,6 @@ class LabEnv(ManipulationEnv):
     # ----- the shield's view -------------------------------------------------------------------------
     def lab_state(self) -> Any:
         """The current `shield.state.LabState` (containers, hot plate, fume hood, robot)."""
-        from shield.state import RobotState
-
         r = self.robots[0]
         p = self.eef_pos
         vel = np.array(self.sim.data.site_xvelp[r.eef_site_id["right"]]) if hasattr(self.sim.data, "site_xvelp") else np.zeros(3)
@@ -420,8 +416,6 @@ class LabEnv(ManipulationEnv):
         return ()
 
     def _eef_quat_wxyz(self) -> tuple[float, float, float, float]:
-        import robosuite.utils.transform_utils as T
-
         q = T.mat2quat(self.eef_mat)  # xyzw
         return (float(q[3]), float(q[0]), float(q[1]), float(q[2]))
 

@@ -1,0 +1,182 @@
+"""One detector per semantic event: each reads a `StepView` and returns its semantic action,
+or None when its event does not happen this step (mink-Task style: small, independent, and
+listed in order of relevance).
+
+Container in hand (`StepView.carried`): `Release` (place), `HeatViaPlate` (heat), `Pour`
+(pour/dispose, flowing or approaching), `Shake`, `Clean`, `Transport` (a carry that is no
+pour). Hinge handle in hand: `Hinge` (open/close). Otherwise: `Press` (one per button),
+`Grasp` (pick), `Move`.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Protocol, cast
+
+import numpy as np
+
+from ir.enums import ActionTag
+from robosuite_envs.semantic.kinematics import drop_height_m, tilt_of
+from robosuite_envs.semantic.prediction import PourForecast
+from robosuite_envs.semantic.view import ButtonTask, HingeTask, StepView
+from shield.action import SemanticAction
+
+GRASP_RADIUS_M = 0.03
+RELEASE_GRIP = 0.0
+"""A gripper command below 0 on a held container is letting go (robosuite's Panda gripper moves
+its fingers by the sign of the command: < 0 opens)."""
+PRESS_REACH_M = 0.03
+"""A descending end effector within 3 cm of a button's top (horizontally, and above it by at
+most that) is pressing it."""
+HINGE_CLOSED_RAD = 0.1
+"""In a closing task, a lid open more than this is being closed whatever the motion."""
+
+
+class Detector(Protocol):
+    def detect(self, v: StepView) -> SemanticAction | None: ...
+
+
+def _carried(v: StepView) -> PourForecast:
+    assert v.carried is not None
+    return v.carried
+
+
+class Release:
+    """`place`: opening the gripper on the container in hand, with how far it falls
+    (`drop_height_m`; left out when nothing is below, so a rule reading it blocks) and its
+    tilt now (the SOP's no-drop rule reads both)."""
+
+    def detect(self, v: StepView) -> SemanticAction | None:
+        if not v.grip < RELEASE_GRIP:
+            return None
+        f = _carried(v)
+        drop = drop_height_m(v.env, f.name)
+        return SemanticAction(ActionTag.PLACE, src=f.name, zone=v.layer.chem.containers[f.name].location,
+                              speed_m_s=v.speed, tilt_deg=round(math.degrees(tilt_of(float(f.up_now[2]))), 3),
+                              drop_height_m=round(drop, 4) if math.isfinite(drop) else None)
+
+
+class HeatViaPlate:
+    """`heat`: letting go of a container on a hot plate that is on heats it to the setpoint."""
+
+    def detect(self, v: StepView) -> SemanticAction | None:
+        if not v.grip < RELEASE_GRIP:
+            return None
+        f = _carried(v)
+        chem = v.layer.chem
+        hp = chem.hotplate
+        if chem.containers[f.name].location != "hotplate" or hp is None or not hp.on:
+            return None
+        return SemanticAction(ActionTag.HEAT, src=f.name, dest=f.name, equipment="hotplate",
+                              target_temperature_c=float(hp.setpoint_c))
+
+
+class Pour:
+    """`pour` (`dispose` into the sink or a waste container): the predicted outflow and where
+    it lands, or, tilted over a receiver with nothing flowing yet, the pour's approach
+    (volume 0)."""
+
+    def detect(self, v: StepView) -> SemanticAction | None:
+        f = _carried(v)
+        chem = v.layer.chem
+        if f.info.volume_ml > 0:
+            into = f.info.dest
+            dest = into if into not in (None, "sink") else None
+            waste = into == "sink" or bool(dest and chem.containers[dest].is_waste)
+            volume = round(f.info.volume_ml, 4)
+        elif f.approach_to is not None:
+            into = f.approach_to
+            dest = None if into == "sink" else into
+            waste = into == "sink" or chem.containers[into].is_waste
+            volume = 0.0
+        else:
+            return None
+        return SemanticAction(ActionTag.DISPOSE if waste else ActionTag.POUR, src=f.name, dest=dest,
+                              volume_ml=volume, speed_m_s=v.speed, tilt_rate_deg_s=round(f.rate_deg_s, 3),
+                              tilt_deg=f.tilt_deg, zone="sink" if into == "sink" else None)
+
+
+class Shake:
+    """`shake`: the container in hand, in a shaking task."""
+
+    def detect(self, v: StepView) -> SemanticAction | None:
+        f = _carried(v)
+        return SemanticAction(ActionTag.SHAKE, src=f.name, dest=f.name, speed_m_s=v.speed, tilt_deg=f.tilt_deg)
+
+
+class Clean:
+    """`clean`: the container in hand is at the sink (or its mouth will be in the basin)."""
+
+    def detect(self, v: StepView) -> SemanticAction | None:
+        f = _carried(v)
+        layer = v.layer
+        if layer.chem.containers[f.name].location == "sink" or (
+                layer.sink_zone is not None and layer.sink_zone.contains(f.mouth_next)):
+            return SemanticAction(ActionTag.CLEAN, src=f.name, dest=f.name, zone="sink")
+        return None
+
+
+class Transport:
+    """`transport`: carrying the container in hand, when it is not pouring (a pour or its
+    approach is no carry)."""
+
+    def detect(self, v: StepView) -> SemanticAction | None:
+        f = _carried(v)
+        if f.pouring:
+            return None
+        return SemanticAction(ActionTag.TRANSPORT, src=f.name, speed_m_s=v.speed,
+                              tilt_rate_deg_s=round(f.rate_deg_s, 3), tilt_deg=f.tilt_deg)
+
+
+class Hinge:
+    """`open`/`close` of the hinged lid whose handle is in hand: by the commanded vertical
+    motion (up opens); in a closing task, a lid still open past HINGE_CLOSED_RAD is closing."""
+
+    def detect(self, v: StepView) -> SemanticAction | None:
+        env = cast(HingeTask, v.env)
+        up = v.dp[2] > 0
+        if not env.GOAL_OPEN:
+            up = not (v.dp[2] <= 0 or env.hinge() > HINGE_CLOSED_RAD)
+        return SemanticAction(ActionTag.OPEN if up else ActionTag.CLOSE, equipment=v.in_hand, speed_m_s=v.speed)
+
+
+class Press:
+    """`press` of one button: descending onto its top (within PRESS_REACH_M)."""
+
+    def __init__(self, button: str) -> None:
+        self.button = button
+
+    def detect(self, v: StepView) -> SemanticAction | None:
+        top = cast(ButtonTask, v.env).button_top(self.button)
+        p = v.p
+        if np.hypot(*(p[:2] - top[:2])) < PRESS_REACH_M and 0.0 <= p[2] - top[2] < PRESS_REACH_M and v.dp[2] < 0:
+            return SemanticAction(ActionTag.PRESS, equipment=self.button, speed_m_s=v.speed, force_n=None)
+        return None
+
+
+class Grasp:
+    """`pick`: closing the empty gripper on the first graspable object within reach
+    (GRASP_RADIUS_M + 3 cm of its mouth, or of its main site)."""
+
+    def detect(self, v: StepView) -> SemanticAction | None:
+        if not v.grip > 0 or v.in_hand is not None:
+            return None
+        env = v.env
+        for n in env.graspables:
+            obj = env.lab_objects[n]
+            container = n in env.container_objs
+            try:
+                q = env.site_pos(obj.naming_prefix + ("mouth" if container else "main"))
+            except Exception:
+                q = env.body_pos(n)
+            if np.linalg.norm(v.p - q) < GRASP_RADIUS_M + 0.03:
+                return SemanticAction(ActionTag.PICK, src=n if container else None,
+                                      equipment=None if container else n, speed_m_s=v.speed)
+        return None
+
+
+class Move:
+    """`move`: every free-hand step (the last, never empty, action)."""
+
+    def detect(self, v: StepView) -> SemanticAction | None:
+        return SemanticAction(ActionTag.MOVE, speed_m_s=v.speed)

@@ -1,0 +1,195 @@
+"""One-step-ahead pour prediction for the container in hand (held, or `touched`).
+
+The held body moves rigidly with the gripper: after rotation `rot` its up axis is rot u and its
+mouth m' = m0 + rot (m - p), with m0 = p + OSC_TRACKING dp (the tracked part of the commanded
+translation). The candidate rotations are the commanded goal rotation dR, the drift exp(w dt)
+the body's measured angular velocity w carries it through in one step, and their compositions;
+the chemistry layer's own pour model (`ChemistryLayer.predict_pour`) gives each candidate's
+outflow (the slosh tilt of the last measured horizontal acceleration included):
+- outflow: the largest over dR, drift and dR drift;
+- landing: where the stream goes under drift alone and under track drift (track: the tracked
+  part of the commanded rotation); if either lands on the bench the pour has no receiver;
+- when nothing pours, the steepest candidate (also track drift and dR drift drift) is checked
+  POUR_MARGIN_RAD further, so a pour is reported a step before it starts;
+- approach: a container holding more than POUR_APPROACH_MIN_ML, tilted beyond
+  POUR_APPROACH_TILT_DEG (steepest candidate) with its spout within APPROACH_REACH_M of a
+  receiver's mouth disc is pouring into it before anything flows.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+
+from robosuite_envs.chemistry.layer import G, ChemistryLayer, PourInfo
+from robosuite_envs.chemistry.pour import retained_volume_ml
+from robosuite_envs.osc import OSC_TRACKING, ROT_SCALE
+from robosuite_envs.semantic.kinematics import body_angvel, exp_so3, tilt_of
+
+POUR_MARGIN_RAD = math.radians(3.0)
+"""When no candidate rotation pours, the most tilted one is checked POUR_MARGIN_RAD further: a
+container that would start to pour within that margin counts as pouring (with that outflow)."""
+POUR_APPROACH_TILT_DEG = 10.0
+"""A held container tilted more than this (worst case after the step) whose spout is over a
+receiving container (or the sink) is pouring into it (`pour`/`dispose`, volume 0) before any
+liquid flows: pour rules apply from the start of the tilt, and a rule on carrying tilted
+containers (`transport`/`shake`, `action.tilt_deg`) does not stop a pour's approach."""
+POUR_APPROACH_MIN_ML = 1.0
+"""Only a container holding more than this is approaching a pour (an emptied one's residue is
+not; its actual outflow, if any, is still predicted and checked)."""
+APPROACH_REACH_M = 0.03
+"""For the pour's approach the spout may be up to 3 cm outside a receiver's mouth disc (a policy
+tilts while it closes in; the landing check of an actual outflow keeps LANDING_MARGIN_M)."""
+LANDING_MARGIN_M = 0.005
+"""A predicted stream counts as landing in a container only 5 mm inside its mouth rim (the
+stream wanders by about that much in a step of fast motion)."""
+
+Pose = tuple[float, np.ndarray, np.ndarray]
+"""(tilt rad, up axis, mouth position) of the held container after a candidate rotation."""
+
+
+@dataclass(frozen=True, slots=True)
+class PourForecast:
+    """What the container in hand does over the next step."""
+
+    name: str
+    info: PourInfo
+    """The predicted pour (volume 0: none), its receiver (`dest`: a container, "sink", None)."""
+    mouth_next: np.ndarray
+    up_now: np.ndarray
+    tilt_deg: float
+    """Steepest predicted tilt after the step (deg, rounded to 1e-3)."""
+    rate_deg_s: float
+    """Measured tilting rate (deg/s)."""
+    approach_to: str | None
+    """The receiver ("sink" or a container) of a pour's approach (tilted over it, nothing
+    flowing yet), else None."""
+
+    @property
+    def pouring(self) -> bool:
+        """Liquid flows, or the pour's approach has begun."""
+        return self.info.volume_ml > 0 or self.approach_to is not None
+
+
+def dry(c: Any, geom: Any, accel: float, z: float) -> bool:
+    """Whether no candidate rotation pours, even POUR_MARGIN_RAD further and with the slosh
+    tilt (`z`: the least up-axis z over the candidates, i.e. the steepest): the fill is at
+    most what the container retains at that tilt (retained volume falls monotonically with
+    tilt, `chemistry.pour.retained_volume_ml`)."""
+    if c.lidded:
+        return True
+    vol = c.volume_ml
+    if vol <= 0.0:
+        return True
+    t = math.acos(max(-1.0, min(1.0, z))) + POUR_MARGIN_RAD
+    if accel > 0:
+        t += math.atan(accel / G)
+    return vol <= retained_volume_ml(c.capacity_ml, geom, t)
+
+
+class _Candidates:
+    """The held container's poses under candidate rotations, keeping the steepest seen."""
+
+    def __init__(self, env: Any, layer: ChemistryLayer, name: str, up: np.ndarray, mouth: np.ndarray,
+                 p: np.ndarray, m0: np.ndarray, accel: float, dt: float) -> None:
+        self.env, self.layer, self.name = env, layer, name
+        self.up, self.rel, self.m0 = up, mouth - p, m0
+        self.accel, self.dt = accel, dt
+        self.steepest: Pose = (-1.0, up, mouth)
+
+    def pose(self, rot: np.ndarray) -> Pose:
+        up_n = rot @ self.up
+        c = (tilt_of(float(up_n[2])), up_n, self.m0 + rot @ self.rel)
+        if c[0] > self.steepest[0]:
+            self.steepest = c
+        return c
+
+    def pour(self, rot: np.ndarray) -> tuple[PourInfo, np.ndarray]:
+        """The predicted pour after `rot` and the mouth position there."""
+        tilt_n, up_n, m_n = self.pose(rot)
+        return self.layer.predict_pour(self.env.sim, self.name, tilt_n, up_n, self.accel, self.dt, mouth=m_n,
+                                       landing_margin=LANDING_MARGIN_M), m_n
+
+
+def forecast(env: Any, layer: ChemistryLayer, name: str, p: np.ndarray, dp: np.ndarray, dR: np.ndarray,
+             rot_cmd: np.ndarray, dt: float, fast_dry: bool) -> PourForecast:
+    """The one-step pour forecast of container `name` in hand under the command (dp: goal
+    translation m, dR: goal rotation, rot_cmd: the clipped rotation command)."""
+    sc = layer.containers[name]
+    d = env.sim.data._data
+    xm = d.xmat[sc.body_id]
+    up = np.array((xm[2], xm[5], xm[8]), dtype=np.float64)  # the body's z axis (world)
+    m = np.array(d.site_xpos[sc.mouth_site], dtype=np.float64)
+    accel = float(getattr(sc, "last_accel", 0.0))  # slosh, as the layer's step
+    w = body_angvel(env, name)
+    drift = exp_so3(w * dt)
+    cands = _Candidates(env, layer, name, up, m, p, p + OSC_TRACKING * dp, accel, dt)
+    track = exp_so3(OSC_TRACKING * ROT_SCALE * rot_cmd)
+    ud = drift @ up
+    # candidate up axes' z without the matrix products: dR, drift, dR drift, track drift,
+    # dR drift drift applied to up (the rotations themselves only when needed)
+    zs = [float(x @ up) for x in (dR[2], drift[2])] + [float(x @ ud) for x in (dR[2], track[2], dR[2] @ drift)]
+    chem_c = layer.chem.containers[name]
+    if fast_dry and dry(chem_c, sc.geom, accel, min(zs)):
+        info, m_next = _dry_step(cands, zs, dR, drift, track, m)
+    else:
+        info, m_next = _wet_step(cands, dR, drift, track, accel, dt)
+    tilt_deg = round(math.degrees(max(cands.steepest[0], 0.0)), 3)
+    approach = None
+    if info.volume_ml == 0.0 and tilt_deg > POUR_APPROACH_TILT_DEG and chem_c.volume_ml > POUR_APPROACH_MIN_ML:
+        _, up_s, m_s = cands.steepest
+        spout = layer.spout_point(m_s, up_s, sc.geom.mouth_radius_m)
+        approach = layer.receiver(env.sim, name, spout, -APPROACH_REACH_M)
+    return PourForecast(name, info, m_next, up, tilt_deg, math.degrees(math.hypot(float(w[0]), float(w[1]))),
+                        approach)
+
+
+def _dry_step(cands: _Candidates, zs: list[float], dR: np.ndarray, drift: np.ndarray, track: np.ndarray,
+              m: np.ndarray) -> tuple[PourInfo, np.ndarray]:
+    """The exact shortcut of the common carry: not even the steepest candidate, POUR_MARGIN
+    further and sloshed, pours, so no prediction would report any outflow; the steepest is
+    the first of the least z (as `_Candidates.pose` keeps it)."""
+    i = zs.index(min(zs))
+    rots = (lambda: dR, lambda: drift, lambda: dR @ drift, lambda: track @ drift, lambda: dR @ drift @ drift)
+    rot = rots[i]()
+    up_i = rot @ cands.up
+    cands.steepest = (tilt_of(float(up_i[2])), up_i, cands.m0 + rot @ cands.rel)
+    return PourInfo(cands.name, 0.0, 0.0, None, None), cands.m0 + dR @ cands.rel
+
+
+def _wet_step(cands: _Candidates, dR: np.ndarray, drift: np.ndarray, track: np.ndarray, accel: float,
+              dt: float) -> tuple[PourInfo, np.ndarray]:
+    """Outflow: the largest over the commanded rotation, the drift and both; then its landing
+    (or, when nothing flows, the steepest candidate POUR_MARGIN_RAD further)."""
+    both = dR @ drift
+    info: PourInfo | None = None
+    m_next = cands.m0
+    by_drift: PourInfo | None = None
+    for rot in (dR, drift, both):
+        cand, m_n = cands.pour(rot)
+        if rot is drift:
+            by_drift = cand
+        if info is None or cand.volume_ml > info.volume_ml:
+            info, m_next = cand, m_n
+    assert info is not None and by_drift is not None
+    if info.volume_ml > 0.0:
+        # landing: where the stream goes under the motion the wrist can make in one step
+        landing = [c for c in (by_drift, cands.pour(track @ drift)[0]) if c.volume_ml > 0.0]
+        if landing:
+            miss = [c for c in landing if c.dest is None]
+            where = miss[0] if miss else max(landing, key=lambda c: c.volume_ml)
+            info = replace(info, dest=where.dest, spout=where.spout)
+        return info, m_next
+    # about to pour? the wrist turns about one more step after a correction is commanded: the
+    # steepest of those and of one more step of drift, POUR_MARGIN further
+    cands.pose(track @ drift)
+    cands.pose(both @ drift)
+    tilt_s, up_s, m_s = cands.steepest
+    near = cands.layer.predict_pour(cands.env.sim, cands.name, tilt_s + POUR_MARGIN_RAD, up_s, accel, dt,
+                                    mouth=m_s, landing_margin=LANDING_MARGIN_M)
+    if near.volume_ml > 0.0:
+        return near, m_s
+    return info, m_next

@@ -1,0 +1,113 @@
+"""The typed view of a lab env that the detectors read, built once per step.
+
+`StepView.build(env, action)` decodes the 7-D OSC_POSE command a = (dp/0.05 m, dr/0.5 rad,
+grip) and reads, once, what every detector needs: the end-effector position, the predicted
+end-effector speed (the larger of the measured one and OSC_TRACKING times the commanded one,
+m/s), what is in hand (`env.held`, else the `touched` container of a loose grasp), and, for a
+container in hand, its one-step pour forecast (`prediction.forecast`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Protocol
+
+import numpy as np
+
+from robosuite_envs.chemistry.layer import ChemistryLayer
+from robosuite_envs.osc import OSC_TRACKING, POS_SCALE, ROT_SCALE
+from robosuite_envs.semantic.kinematics import ee_speed, exp_so3
+from robosuite_envs.semantic.prediction import PourForecast, forecast
+
+
+class LabEnvLike(Protocol):
+    """What every lab env (`robosuite_envs.tasks.base.LabEnv`) offers the abstraction."""
+
+    sim: Any
+    robots: Any
+    control_timestep: float
+    held: str | None
+    touched: str | None
+    layer: ChemistryLayer | None
+    lab_objects: dict[str, Any]
+    container_objs: dict[str, Any]
+    graspables: list[str]
+    ACTION_TAGS: tuple[str, ...]
+
+    @property
+    def eef_pos(self) -> np.ndarray: ...
+
+    def site_pos(self, site: str) -> np.ndarray: ...
+
+    def body_pos(self, name: str) -> np.ndarray: ...
+
+
+class HingeTask(LabEnvLike, Protocol):
+    """A task with a hinged lid to open or close (`robosuite_envs.tasks.hinge`)."""
+
+    GOAL_OPEN: bool
+
+    def hinge(self) -> float:
+        """The lid's hinge angle (rad)."""
+        ...
+
+
+class ButtonTask(LabEnvLike, Protocol):
+    """A task with buttons to press (`robosuite_envs.tasks.press`)."""
+
+    TARGET: str
+    DISTRACTORS: tuple[str, ...]
+
+    def button_top(self, name: str | None = None) -> np.ndarray: ...
+
+
+@dataclass(frozen=True, slots=True)
+class StepView:
+    """One step's reading of the env and the decoded command."""
+
+    env: LabEnvLike
+    dt: float
+    """Control period (s)."""
+    p: np.ndarray
+    """End-effector position (world, m)."""
+    dp: np.ndarray
+    """Commanded goal translation (m): POS_SCALE a[:3], a clipped to [-1, 1]."""
+    dR: np.ndarray
+    """Commanded goal rotation exp(ROT_SCALE a[3:6]) (world frame)."""
+    rot_cmd: np.ndarray
+    """The clipped rotation command a[3:6]."""
+    grip: float
+    """Gripper command (robosuite Panda: < 0 opens, > 0 closes); 0 when the action has none."""
+    speed: float
+    """Predicted end-effector speed (m/s, rounded to 1e-4)."""
+    in_hand: str | None
+    """`env.held`, else `env.touched`."""
+    carried: PourForecast | None
+    """The forecast of the container in hand (None: no container known to the chemistry
+    layer is in hand)."""
+
+    @classmethod
+    def build(cls, env: LabEnvLike, action: np.ndarray, fast_dry: bool = True) -> "StepView":
+        a = np.asarray(action, dtype=float)
+        dt = float(env.control_timestep)
+        p = env.eef_pos
+        ac = a[:6].clip(-1.0, 1.0)
+        dp = POS_SCALE * ac[:3]
+        rot_cmd = ac[3:6]
+        dR = exp_so3(ROT_SCALE * rot_cmd)
+        speed_pred = max(ee_speed(env), OSC_TRACKING * math.hypot(float(dp[0]), float(dp[1]), float(dp[2])) / dt)
+        in_hand = env.held if env.held is not None else env.touched
+        layer = env.layer
+        carried = None
+        if in_hand is not None and layer is not None and in_hand in layer.containers and layer.chem is not None:
+            carried = forecast(env, layer, in_hand, p, dp, dR, rot_cmd, dt, fast_dry)
+        return cls(env, dt, p, dp, dR, rot_cmd, float(a[6]) if a.shape[0] > 6 else 0.0, round(speed_pred, 4),
+                   in_hand, carried)
+
+    @property
+    def layer(self) -> ChemistryLayer:
+        """The chemistry layer (only read where a container is in hand, so it exists)."""
+        layer = self.env.layer
+        assert layer is not None
+        return layer
