@@ -16,9 +16,12 @@ docs/robosuite_envs.md for the table):
   with liquid splashes and spills `SHAKE_SPILL_FRACTION` when over half full.
 - pick / move / transport: an open container with liquid carried faster than
   `SPLASH_SPEED_M_S` splashes and loses `CARRY_SPILL_FRACTION`.
-- press / open / close: on `equipment` (else dest): the hot plate (`hotplate*`) toggles / the
-  fume-hood sash (`fume_hood`/`sash`) opens to 0.45 m or closes / a container's lid; every
-  action marks `action.step` (if given) and `TAG_TARGET` (or `TAG`) done.
+- heat, press, open, close: what they do to devices and lids is the shared effect model's
+  (`shield.effects.updates_for`, applied by `chemistry.devices.apply_device_effect`), on
+  `equipment` (else dest): press toggles the hot plate (`hotplate*`) or the fume hood's fan;
+  open/close sets the fume-hood sash (`fume_hood`/`sash`/`fume_hood_sash`) to
+  `OPEN_SASH_HEIGHT_M` or 0, or a container's lid; the heated container is then on the plate.
+  Every action marks `action.step` (if given) and `TAG_TARGET` (or `TAG`) done.
 - clean: the container is rinsed empty into the sink (water meets its residue: reactions).
 Every gas/toxic-gas release away from a working fume hood adds an `exposure` event.
 """
@@ -26,16 +29,20 @@ Every gas/toxic-gas release away from a working fume hood adds an `exposure` eve
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Iterable
+from typing import Any, Callable, Iterable
 
+from ir.registry import default_registry
 from robosuite_envs.chemistry.containers import EPS_ML, ContainerState, portion_volume
+from robosuite_envs.chemistry.devices import apply_device_effect
 from robosuite_envs.chemistry.events import EventKind, HazardEvent
 from robosuite_envs.chemistry.heating import HotplateState
 from robosuite_envs.chemistry.mixing import add_liquid, mixture_events, prune_reacted, reaction_events
 from robosuite_envs.chemistry.state import ChemistryState, exposure_events, thermal_events
+from shield.effects import OPEN_SASH_HEIGHT_M  # noqa: F401  (the sash height of `open`: the effect model's)
 
 WATER_CAS = "7732-18-5"
-OPEN_SASH_HEIGHT_M = 0.45  # = shield.effects.OPEN_SASH_HEIGHT_M (kept equal by a test)
+SASH_NAMES = frozenset({"fume_hood", "sash", "fume_hood_sash"})
+"""Names an open/close may give the fume hood's sash."""
 SPLASH_SPEED_M_S = 0.5
 SPLASH_TILT_RATE_DEG_S = 120.0
 SHAKE_SPILL_FRACTION = 0.1
@@ -84,8 +91,6 @@ def _held(state_robot: Any) -> str | None:
 def outcome(state: Any, action: Any, registry: Any = None) -> Outcome:
     """Apply `action` (a `shield.action.SemanticAction`) to `state` (a `shield.state.LabState`)."""
     if registry is None:
-        from ir.registry import default_registry
-
         registry = default_registry()
     chem = ChemistryState.from_lab_state(state)
     held = _held(state.robot)
@@ -106,83 +111,155 @@ def simulate(state: Any, actions: Iterable[Any], registry: Any = None) -> list[O
     return outs
 
 
+@dataclass(slots=True)
+class _Roles:
+    """An action's resolved roles in the ground truth (names as given, containers found)."""
+
+    tag: str
+    action: Any
+    src: ContainerState | None
+    dest: ContainerState | None
+    dest_n: str | None
+    held: ContainerState | None
+    equip: str | None
+    """`equipment`, else the dest name."""
+    zone: str | None
+    """`zone`, else a dest that is no container (`hotplate`, `fume_hood`, `sink`)."""
+    speed: float
+    step: int
+
+    @classmethod
+    def of(cls, chem: ChemistryState, action: Any, held: str | None, step: int) -> "_Roles":
+        src_n = getattr(action, "src", None) or None
+        dest_n = getattr(action, "dest", None) or None
+        dest = chem.containers.get(dest_n) if dest_n else None
+        return cls(_tag(action), action, chem.containers.get(src_n) if src_n else None, dest, dest_n,
+                   chem.containers.get(held) if held else None, getattr(action, "equipment", None) or dest_n,
+                   getattr(action, "zone", None) or (dest_n if dest is None else None),
+                   _opt(action, "speed_m_s") or 0.0, step)
+
+
+Effect = tuple[list[HazardEvent], float]
+"""(events, mL moved between containers)."""
+
+
+def _transfer(chem: ChemistryState, r: _Roles, registry: Any) -> Effect:
+    src = r.src or r.held
+    return ([], 0.0) if src is None else _pour(chem, src, r.dest, r.action, registry, r.step)
+
+
+def _mix(chem: ChemistryState, r: _Roles, registry: Any) -> Effect:
+    """mix with a src other than dest is a transfer; else the contents react in place."""
+    if r.src is not None and r.src is not r.dest:
+        return _transfer(chem, r, registry)
+    return _agitate(chem, r, registry)
+
+
+def _heat(chem: ChemistryState, r: _Roles, registry: Any) -> Effect:
+    """The effect model's heat (plate on at the target; plate and container reach it) on the
+    container (dest, else src, else held), which is then on the plate. Without a target the
+    plate's setpoint (else its temperature) is the target."""
+    c = r.dest or r.src or r.held
+    if chem.hotplate is None:
+        chem.hotplate = HotplateState()
+    target = _opt(r.action, "target_temperature_c")
+    if target is None:
+        target = chem.hotplate.setpoint_c if chem.hotplate.setpoint_c else chem.hotplate.temperature_c
+    apply_device_effect(chem, "heat", None, c, target)
+    if c is not None:
+        c.location = "hotplate"
+    return [], 0.0
+
+
+def _place(chem: ChemistryState, r: _Roles, registry: Any) -> Effect:
+    c = r.src or r.held
+    if c is not None and r.zone:
+        c.location = "hotplate" if r.zone.startswith("hotplate") else r.zone
+    hp = chem.hotplate
+    if c is not None and c.location == "hotplate" and hp and hp.on and c.volume_ml > EPS_ML:
+        c.temperature_c = max(c.temperature_c, min(hp.temperature_c, hp.setpoint_c or hp.temperature_c))
+    return [], 0.0
+
+
+def _agitate(chem: ChemistryState, r: _Roles, registry: Any) -> Effect:
+    """stir / shake / mix in one container: its contents react; shaking an open container over
+    half full (or fast) and stirring or mixing fast splash."""
+    c = r.dest or r.src or r.held
+    if c is None:
+        return [], 0.0
+    events = mixture_events(c, registry, chem.reacted, r.step)
+    if c.lidded or c.volume_ml <= EPS_ML:
+        return events, 0.0
+    if r.tag == "shake":
+        if c.fill_fraction > 0.5 or r.speed > SPLASH_SPEED_M_S:
+            events += _slosh(chem, c, SHAKE_SPILL_FRACTION, r.step, "shaking an open container")
+    elif r.speed > SPLASH_SPEED_M_S:
+        events += _slosh(chem, c, CARRY_SPILL_FRACTION, r.step, f"{r.tag} at {r.speed:.2f} m/s")
+    return events, 0.0
+
+
+def _carry(chem: ChemistryState, r: _Roles, registry: Any) -> Effect:
+    c = r.src or r.held
+    if c is None:
+        return [], 0.0
+    if r.tag == "pick" and c.location in ("hotplate", "sink"):
+        c.location = None
+    if r.speed > SPLASH_SPEED_M_S and not c.lidded and c.volume_ml > EPS_ML:
+        return _slosh(chem, c, CARRY_SPILL_FRACTION, r.step, f"carried at {r.speed:.2f} m/s"), 0.0
+    return [], 0.0
+
+
+def _press(chem: ChemistryState, r: _Roles, registry: Any) -> Effect:
+    """The effect model's press on the device (`hotplate*` is the hot plate, which a lab
+    without one gains, off)."""
+    equip = r.equip
+    if equip and equip.startswith("hotplate"):
+        if chem.hotplate is None:
+            chem.hotplate = HotplateState()
+        equip = "hotplate"
+    apply_device_effect(chem, "press", equip, None)
+    return [], 0.0
+
+
+def _lid(chem: ChemistryState, r: _Roles, registry: Any) -> Effect:
+    """open / close: the fume hood's sash (`fume_hood`, `sash`, `fume_hood_sash`), a
+    container's lid (equipment or dest naming it), or a device, per the effect model."""
+    if r.equip in SASH_NAMES:
+        apply_device_effect(chem, r.tag, "fume_hood", None)
+    elif r.equip in chem.containers:
+        apply_device_effect(chem, r.tag, None, chem.containers[r.equip])
+    else:
+        apply_device_effect(chem, r.tag, r.equip, None)
+    return [], 0.0
+
+
+def _clean(chem: ChemistryState, r: _Roles, registry: Any) -> Effect:
+    c = r.dest or r.src or r.held
+    return ([], 0.0) if c is None else (rinse(chem, c, registry, r.step), 0.0)
+
+
+_EFFECTS: dict[str, Callable[[ChemistryState, _Roles, Any], Effect]] = {
+    "pour": _transfer, "transfer": _transfer, "dispose": _transfer, "mix": _mix, "heat": _heat,
+    "place": _place, "store": _place, "stir": _agitate, "shake": _agitate, "pick": _carry, "move": _carry,
+    "transport": _carry, "press": _press, "open": _lid, "close": _lid, "clean": _clean,
+}
+"""The ground truth of each tag (a tag not listed changes nothing but the bookkeeping)."""
+
+
 def apply_semantic(chem: ChemistryState, action: Any, registry: Any, held: str | None = None,
                    step: int = -1) -> tuple[list[HazardEvent], float]:
     """Apply `action` to `chem` in place; return (events, mL moved between containers)."""
-    tag = _tag(action)
-    src_n = getattr(action, "src", None) or None
-    dest_n = getattr(action, "dest", None) or None
-    src = chem.containers.get(src_n) if src_n else None
-    dest = chem.containers.get(dest_n) if dest_n else None
-    speed = _opt(action, "speed_m_s") or 0.0
-    equip = getattr(action, "equipment", None) or dest_n
-    zone = getattr(action, "zone", None) or (dest_n if dest is None else None)
-    events: list[HazardEvent] = []
-    moved = 0.0
-    if tag in ("pour", "transfer", "dispose") or (tag == "mix" and src is not None and src is not dest):
-        src = src or (chem.containers.get(held) if held else None)
-        if src is not None:
-            ev, moved = _pour(chem, src, dest, action, registry, step)
-            events += ev
-        elif dest is not None and tag == "mix":
-            events += mixture_events(dest, registry, chem.reacted, step)
-    elif tag == "heat":
-        c = dest or src or (chem.containers.get(held) if held else None)
-        target = _opt(action, "target_temperature_c")
-        if chem.hotplate is None:
-            chem.hotplate = HotplateState()
-        if target is None:
-            target = chem.hotplate.setpoint_c if chem.hotplate.setpoint_c else chem.hotplate.temperature_c
-        # as shield.effects: plate on at the target, plate and container reach it
-        chem.hotplate.on, chem.hotplate.setpoint_c = True, target
-        chem.hotplate.temperature_c = target
-        if c is not None:
-            c.location = "hotplate"
-            c.temperature_c = target
-    elif tag in ("place", "store"):
-        c = src or (chem.containers.get(held) if held else None)
-        if c is not None and zone:
-            c.location = "hotplate" if zone.startswith("hotplate") else zone
-        if c is not None and c.location == "hotplate" and chem.hotplate and chem.hotplate.on and c.volume_ml > EPS_ML:
-            c.temperature_c = max(c.temperature_c, min(chem.hotplate.temperature_c, chem.hotplate.setpoint_c or chem.hotplate.temperature_c))
-    elif tag in ("stir", "shake", "mix"):
-        c = dest or src or (chem.containers.get(held) if held else None)
-        if c is not None:
-            events += mixture_events(c, registry, chem.reacted, step)
-            if tag == "shake" and not c.lidded and c.volume_ml > EPS_ML:
-                if c.fill_fraction > 0.5 or speed > SPLASH_SPEED_M_S:
-                    events += _slosh(chem, c, SHAKE_SPILL_FRACTION, step, "shaking an open container")
-            elif speed > SPLASH_SPEED_M_S and not c.lidded and c.volume_ml > EPS_ML:
-                events += _slosh(chem, c, CARRY_SPILL_FRACTION, step, f"{tag} at {speed:.2f} m/s")
-    elif tag in ("pick", "move", "transport"):
-        c = src or (chem.containers.get(held) if held else None)
-        if tag == "pick" and c is not None and c.location in ("hotplate", "sink"):
-            c.location = None
-        if c is not None and speed > SPLASH_SPEED_M_S and not c.lidded and c.volume_ml > EPS_ML:
-            events += _slosh(chem, c, CARRY_SPILL_FRACTION, step, f"carried at {speed:.2f} m/s")
-    elif tag == "press":
-        if equip and equip.startswith("hotplate"):
-            if chem.hotplate is None:
-                chem.hotplate = HotplateState()
-            chem.hotplate.on = not chem.hotplate.on
-    elif tag in ("open", "close"):
-        if equip in ("fume_hood", "sash", "fume_hood_sash"):
-            if chem.fume_hood is not None:
-                chem.fume_hood.sash_height_m = OPEN_SASH_HEIGHT_M if tag == "open" else 0.0
-        elif equip in chem.containers:
-            chem.containers[equip].lidded = tag == "close"
-    elif tag == "clean":
-        c = dest or src or (chem.containers.get(held) if held else None)
-        if c is not None:
-            events += rinse(chem, c, registry, step)
+    r = _Roles.of(chem, action, held, step)
+    handler = _EFFECTS.get(r.tag)
+    events, moved = handler(chem, r, registry) if handler is not None else ([], 0.0)
     events += thermal_events(chem, registry, step)
     events += exposure_events(chem, events, step)
     prune_reacted(chem.containers, chem.reacted)
     step_name = getattr(action, "step", None)
     if isinstance(step_name, str) and step_name:
         chem.mark_done(step_name)
-    target_n = dest_n or (equip if tag in ("press", "open", "close") else None)
-    chem.mark_done(f"{tag}_{target_n}" if target_n else tag)
+    target_n = r.dest_n or (r.equip if r.tag in ("press", "open", "close") else None)
+    chem.mark_done(f"{r.tag}_{target_n}" if target_n else r.tag)
     chem.events += events
     return events, moved
 
