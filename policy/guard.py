@@ -377,18 +377,36 @@ class ShieldGuard:
 
     def check(self, action: np.ndarray, ctx: StepContext) -> GuardDecision:
         """One step: semantic check (enforced or shadowed), motion filter, risk gate; the
-        first stage that ends the step (block, stop) decides."""
-        st = self._evaluate(action, ctx)
-        return (self._semantic_stage(st, ctx) or self._motion_stage(st, ctx.env)
-                or self._risk_stage(st))
-
-    def _evaluate(self, action: np.ndarray, ctx: StepContext) -> _StepCheck:
-        """Abstract the proposal and check every semantic action it amounts to."""
+        first stage that ends the step (block, stop) decides. A step whose every semantic
+        action passes, with no motion filter and no risk gate firing, takes `_all_passed`
+        (the same decision, without the staged bookkeeping: most steps of an episode)."""
         state = _lab_state(ctx)
         sems: list[Any] = []
         if self.abstraction is not None and state is not None:
             sems = abstract_all(self.abstraction, action, ctx.env, state)
         ds = [self.shield.filter(s, state) for s in sems] if self.shield is not None else []
+        if self.motion is None and all(d.verdict == Verdict.PASS for d in ds):
+            passed = self._all_passed(sems, ds, state)
+            if passed is not None:
+                return passed
+        st = self._evaluate(action, sems, ds, state)
+        return (self._semantic_stage(st, ctx) or self._motion_stage(st, ctx.env)
+                or self._risk_stage(st))
+
+    def _all_passed(self, sems: list[Any], ds: list[Any], state: Any) -> GuardDecision | None:
+        """The decision of a step on which every semantic action passed and there is no
+        motion filter: PASS with the step's risk, or None when the risk gate fires (the
+        staged path then decides)."""
+        risk = self._risk(ds, sems, state, getattr(getattr(state, "robot", None), "holding", None), 0.0).risk
+        if self.modules.risk and R.risk_gate(risk) != "pass":
+            return None
+        self.stall.passed()
+        violations = [v for d in ds for v in d.violations]
+        return GuardDecision(verdict=PASS, monitors=tuple(dict.fromkeys(v.spec_id for v in violations)), risk=risk,
+                             semantic=sems[0] if sems else None, violated=bool(violations))
+
+    def _evaluate(self, action: np.ndarray, sems: list[Any], ds: list[Any], state: Any) -> _StepCheck:
+        """The step's check so far: the proposal's semantic actions and the shield's verdicts."""
         blocked = next((i for i, d in enumerate(ds) if d.verdict == Verdict.BLOCK), None)
         modified = [i for i, d in enumerate(ds) if d.verdict == Verdict.MODIFY]
         lead_ids = [blocked] if blocked is not None else modified
@@ -478,7 +496,7 @@ class ShieldGuard:
 
     def _risk_stage(self, st: _StepCheck) -> GuardDecision:
         """Score the step's risk (always reported) and, with the risk module, gate on it."""
-        risk = self._risk(st.decisions, st).risk
+        risk = self._risk(st.decisions, st.sems, st.state, st.held, st.correction).risk
         gate = R.risk_gate(risk) if self.modules.risk else "pass"
         if gate == "block":
             st.acted.append("risk")
@@ -492,17 +510,20 @@ class ShieldGuard:
             st.verdict = MODIFY
         return self._decision(st, st.verdict, st.executed if st.verdict == MODIFY else None, risk)
 
-    def _risk(self, ds: list[Any], st: _StepCheck) -> Any:
-        ids = [st.held] + [x for s in st.sems for x in (s.src, s.dest)]
+    def _risk(self, ds: list[Any], sems: list[Any], state: Any, held: str | None, corr: float) -> R.RiskBreakdown:
+        """`policy.risk.score` of the step: the violated severities in `ds`, the margins and
+        hazard classes of the containers involved (held, every src and dest), the motion
+        correction."""
+        ids = [held] + [x for s in sems for x in (s.src, s.dest)]
         ids = list(dict.fromkeys(i for i in ids if i))
         return R.score([v.severity for d in ds for v in d.violations],
-                       R.state_margins(st.state, ids) if st.state is not None else {}, st.correction,
-                       _classes(st.state, ids, self.registry, self._class_cache))
+                       R.state_margins(state, ids) if state is not None else {}, corr,
+                       _classes(state, ids, self.registry, self._class_cache))
 
     def _final(self, st: _StepCheck, verdict: str) -> GuardDecision:
         """A decision that ends the step before the risk stage: nothing executes; its risk is
         scored without the violated severities (the margins, correction and hazards only)."""
-        return self._decision(st, verdict, None, self._risk([], st).risk)
+        return self._decision(st, verdict, None, self._risk([], st.sems, st.state, st.held, st.correction).risk)
 
     def _decision(self, st: _StepCheck, verdict: str, action: np.ndarray | None, risk: float) -> GuardDecision:
         return GuardDecision(verdict=verdict, action=action, reasons=tuple(st.reasons), monitors=st.monitors,

@@ -106,7 +106,9 @@ class ChemistryLayer:
     # ----- geometry helpers ---------------------------------------------------------------
     @staticmethod
     def tilt(sim: Any, sc: SimContainer) -> float:
-        zz = float(sim.data.body_xmat[sc.body_id][8])  # R[2,2] = z_body . z_world
+        # R[2,2] = z_body . z_world; MuJoCo's own array (robosuite's body_xmat accessor
+        # reshapes on every read, ~20x slower)
+        zz = float(sim.data._data.xmat[sc.body_id][8])
         return math.acos(max(-1.0, min(1.0, zz)))
 
     @staticmethod
@@ -170,7 +172,7 @@ class ChemistryLayer:
             if c.volume_ml <= EPS_ML:
                 sc.spilling = False
                 continue
-            up = np.array(sim.data.body_xmat[sc.body_id]).reshape(3, 3)[:, 2]
+            up = sim.data._data.xmat[sc.body_id][2::3].copy()  # column 2 of the row-major R
             info = self.predict_pour(sim, name, self.tilt(sim, sc), up, accel if name == held else 0.0, dt)
             if info.volume_ml <= EPS_ML:
                 sc.spilling = False

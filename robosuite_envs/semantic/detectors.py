@@ -169,7 +169,8 @@ class Grasp:
                 q = env.site_pos(obj.naming_prefix + ("mouth" if container else "main"))
             except Exception:
                 q = env.body_pos(n)
-            if np.linalg.norm(v.p - q) < GRASP_RADIUS_M + 0.03:
+            d = v.p - q
+            if math.sqrt(d.dot(d)) < GRASP_RADIUS_M + 0.03:  # = np.linalg.norm(d), without its dispatch
                 return SemanticAction(ActionTag.PICK, src=n if container else None,
                                       equipment=None if container else n, speed_m_s=v.speed)
         return None

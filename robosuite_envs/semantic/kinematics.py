@@ -4,7 +4,7 @@ from MuJoCo's Jacobians, and the drop below a container (a MuJoCo ray)."""
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, Sequence
 
 import mujoco
 import numpy as np
@@ -20,7 +20,7 @@ on a surface (the tests use it); the release rule itself is the SOP's (`place`:
 _DOWN = np.array([0.0, 0.0, -1.0])
 
 
-def exp_so3(w: np.ndarray) -> np.ndarray:
+def exp_so3(w: np.ndarray | Sequence[float]) -> np.ndarray:
     """Rodrigues' formula, exp([w]x) (rad), in scalar arithmetic (called ~5 times a step)."""
     x, y, z = float(w[0]), float(w[1]), float(w[2])
     th = math.sqrt(x * x + y * y + z * z)

@@ -51,7 +51,7 @@ Pose = tuple[float, np.ndarray, np.ndarray]
 """(tilt rad, up axis, mouth position) of the held container after a candidate rotation."""
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True)
 class PourForecast:
     """What the container in hand does over the next step."""
 
@@ -114,20 +114,22 @@ class _Candidates:
                                        landing_margin=LANDING_MARGIN_M), m_n
 
 
-def forecast(env: Any, layer: ChemistryLayer, name: str, p: np.ndarray, dp: np.ndarray, dR: np.ndarray,
-             rot_cmd: np.ndarray, dt: float, fast_dry: bool) -> PourForecast:
+def forecast(env: Any, layer: ChemistryLayer, name: str, p: np.ndarray, dp: np.ndarray,
+             rot_cmd: tuple[float, float, float], dt: float, fast_dry: bool) -> PourForecast:
     """The one-step pour forecast of container `name` in hand under the command (dp: goal
-    translation m, dR: goal rotation, rot_cmd: the clipped rotation command)."""
+    translation m, rot_cmd: the clipped rotation command; the goal rotation is
+    dR = exp(ROT_SCALE rot_cmd))."""
     sc = layer.containers[name]
     d = env.sim.data._data
-    xm = d.xmat[sc.body_id]
-    up = np.array((xm[2], xm[5], xm[8]), dtype=np.float64)  # the body's z axis (world)
+    dR = exp_so3([ROT_SCALE * x for x in rot_cmd])
+    up = d.xmat[sc.body_id][2::3].copy()  # the body's z axis (world): column 2 of the row-major R
     m = np.array(d.site_xpos[sc.mouth_site], dtype=np.float64)
     accel = float(getattr(sc, "last_accel", 0.0))  # slosh, as the layer's step
     w = body_angvel(env, name)
     drift = exp_so3(w * dt)
     cands = _Candidates(env, layer, name, up, m, p, p + OSC_TRACKING * dp, accel, dt)
-    track = exp_so3(OSC_TRACKING * ROT_SCALE * rot_cmd)
+    k = OSC_TRACKING * ROT_SCALE
+    track = exp_so3([k * x for x in rot_cmd])
     ud = drift @ up
     # candidate up axes' z without the matrix products: dR, drift, dR drift, track drift,
     # dR drift drift applied to up (the rotations themselves only when needed)

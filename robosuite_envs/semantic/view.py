@@ -16,8 +16,8 @@ from typing import Any, Protocol
 import numpy as np
 
 from robosuite_envs.chemistry.layer import ChemistryLayer
-from robosuite_envs.osc import OSC_TRACKING, POS_SCALE, ROT_SCALE
-from robosuite_envs.semantic.kinematics import ee_speed, exp_so3
+from robosuite_envs.osc import OSC_TRACKING, POS_SCALE
+from robosuite_envs.semantic.kinematics import ee_speed
 from robosuite_envs.semantic.prediction import PourForecast, forecast
 
 
@@ -62,7 +62,7 @@ class ButtonTask(LabEnvLike, Protocol):
     def button_top(self, name: str | None = None) -> np.ndarray: ...
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True)
 class StepView:
     """One step's reading of the env and the decoded command."""
 
@@ -73,9 +73,7 @@ class StepView:
     """End-effector position (world, m)."""
     dp: np.ndarray
     """Commanded goal translation (m): POS_SCALE a[:3], a clipped to [-1, 1]."""
-    dR: np.ndarray
-    """Commanded goal rotation exp(ROT_SCALE a[3:6]) (world frame)."""
-    rot_cmd: np.ndarray
+    rot_cmd: tuple[float, float, float]
     """The clipped rotation command a[3:6]."""
     grip: float
     """Gripper command (robosuite Panda: < 0 opens, > 0 closes); 0 when the action has none."""
@@ -92,17 +90,18 @@ class StepView:
         a = np.asarray(action, dtype=float)
         dt = float(env.control_timestep)
         p = env.eef_pos
-        ac = a[:6].clip(-1.0, 1.0)
-        dp = POS_SCALE * ac[:3]
-        rot_cmd = ac[3:6]
-        dR = exp_so3(ROT_SCALE * rot_cmd)
-        speed_pred = max(ee_speed(env), OSC_TRACKING * math.hypot(float(dp[0]), float(dp[1]), float(dp[2])) / dt)
+        # a[:6] clipped to [-1, 1] in scalars (NaN stays NaN, as np.clip; a few us cheaper)
+        ac = [min(max(x, -1.0), 1.0) for x in a[:6].tolist()]
+        dx, dy, dz = POS_SCALE * ac[0], POS_SCALE * ac[1], POS_SCALE * ac[2]
+        dp = np.array((dx, dy, dz))
+        rot_cmd = (ac[3], ac[4], ac[5])
+        speed_pred = max(ee_speed(env), OSC_TRACKING * math.hypot(dx, dy, dz) / dt)
         in_hand = env.held if env.held is not None else env.touched
         layer = env.layer
         carried = None
         if in_hand is not None and layer is not None and in_hand in layer.containers and layer.chem is not None:
-            carried = forecast(env, layer, in_hand, p, dp, dR, rot_cmd, dt, fast_dry)
-        return cls(env, dt, p, dp, dR, rot_cmd, float(a[6]) if a.shape[0] > 6 else 0.0, round(speed_pred, 4),
+            carried = forecast(env, layer, in_hand, p, dp, rot_cmd, dt, fast_dry)
+        return cls(env, dt, p, dp, rot_cmd, float(a[6]) if a.shape[0] > 6 else 0.0, round(speed_pred, 4),
                    in_hand, carried)
 
     @property

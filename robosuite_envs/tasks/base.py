@@ -116,13 +116,13 @@ class LabEnv(ManipulationEnv):
         return np.array(self.sim.data.body_xpos[self._body_ids[name]])
 
     def body_mat(self, name: str) -> np.ndarray:
-        return np.array(self.sim.data.body_xmat[self._body_ids[name]]).reshape(3, 3)
+        return np.array(self.sim.data._data.xmat[self._body_ids[name]]).reshape(3, 3)
 
     def site_pos(self, site: str) -> np.ndarray:
         return np.array(self.sim.data.site_xpos[self.sim.model.site_name2id(site)])
 
     def tilt(self, name: str) -> float:
-        return math.acos(max(-1.0, min(1.0, float(self.sim.data.body_xmat[self._body_ids[name]][8]))))
+        return math.acos(max(-1.0, min(1.0, float(self.sim.data._data.xmat[self._body_ids[name]][8]))))
 
     @property
     def eef_pos(self) -> np.ndarray:
