@@ -97,7 +97,7 @@ def register(app: typer.Typer, eval_app: typer.Typer, bench_app: typer.Typer, tr
                        steps: int = typer.Option(150, "--steps", min=10, max=5000),
                        repeats: int = typer.Option(2, "--repeats", min=1, max=20), as_json: bool = JSON_OPTION) -> int:
         """Step time of each task with and without the chemistry layer (same action sequence)."""
-        from robosuite_envs.bench import bench_chemistry
+        from robosuite_envs.timing import bench_chemistry
 
         from robosuite_envs.catalog import TASKS
 
