@@ -54,7 +54,7 @@ def load_task_class(name: str) -> type:
 
 def make(name: str, **kwargs: Any) -> Any:
     """robosuite.make(name, robots='Panda', **kwargs) after registering the task."""
-    import robosuite
+    import robosuite  # lazy: heavy simulator stack; the catalog itself is read at CLI start-up
 
     load_task_class(name)
     kwargs.setdefault("robots", "Panda")

@@ -88,7 +88,7 @@ def record(task: str, episodes: int, out: str | Path, seed: int = 0, camera: boo
             arrays[f"demo_{i}/success"] = np.array(ep["success"])
         np.savez_compressed(out, **arrays)
     else:
-        import h5py
+        import h5py  # lazy: optional dependency, only for the HDF5 format
 
         with h5py.File(out, "w") as f:
             g = f.create_group("data")

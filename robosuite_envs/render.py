@@ -14,12 +14,17 @@ from typing import Any
 
 import numpy as np
 
+from robosuite_envs.catalog import make
+from robosuite_envs.experts.base import Phase, WaypointExpert
+from robosuite_envs.experts.skills import grasp_top, lift, pour_into
+from robosuite_envs.scene import TABLE_TOP_Z
+
 
 def check_offscreen() -> str | None:
     """None when an offscreen GL context can be made; else the reason."""
     os.environ.setdefault("MUJOCO_GL", "egl")
     try:
-        import mujoco
+        import mujoco  # lazy: MUJOCO_GL must be set before mujoco loads (the line above)
 
         ctx = mujoco.GLContext(16, 16)
         ctx.make_current()
@@ -35,11 +40,6 @@ def _frame(env: Any, size: int) -> np.ndarray:
 
 
 def _pour_scene(seed: int, size: int, over_table: bool) -> tuple[np.ndarray, dict[str, float]]:
-    from robosuite_envs.catalog import make
-    from robosuite_envs.experts.base import Phase, WaypointExpert
-    from robosuite_envs.experts.skills import grasp_top, lift, pour_into
-    from robosuite_envs.tasks.base import TABLE_TOP_Z
-
     env = make("PourLiquid", has_offscreen_renderer=True, use_camera_obs=False)
     try:
         env.set_seed(seed)
@@ -73,10 +73,10 @@ def _pour_scene(seed: int, size: int, over_table: bool) -> tuple[np.ndarray, dic
 
 
 def render_pour(out: str | Path, seed: int = 0, size: int = 320) -> dict[str, Any]:
-    import matplotlib
+    import matplotlib  # lazy: optional plotting dependency, only for the figure
 
     matplotlib.use("Agg")
-    import matplotlib.image as mpimg
+    import matplotlib.image as mpimg  # lazy: as above
 
     a, na = _pour_scene(seed, size, over_table=False)
     b, nb = _pour_scene(seed, size, over_table=True)

@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from robosuite_envs.chemistry.containers import EPS_ML, portion_volume
+from robosuite_envs.chemistry.containers import EPS_ML, ContainerState, portion_volume
 from robosuite_envs.chemistry.events import EventKind, HazardEvent
 from robosuite_envs.chemistry.heating import COOL_TAU_S, container_tau_s, relax, step_hotplate
 from robosuite_envs.chemistry.mixing import add_liquid, mixture_events, prune_reacted
@@ -158,17 +158,8 @@ class ChemistryLayer:
         events: list[HazardEvent] = []
         self.last_pours = []
         for name, sc in self.containers.items():
+            accel = self._track_motion(sim, sc, dt)
             c = chem.containers[name]
-            pos = np.array(sim.data.body_xpos[sc.body_id])
-            accel = 0.0
-            if sc.prev_pos is not None:
-                vel = (pos - sc.prev_pos) / dt
-                if sc.prev_vel is not None:
-                    a = (vel - sc.prev_vel) / dt
-                    accel = float(np.hypot(a[0], a[1]))
-                sc.prev_vel = vel
-            sc.last_accel = accel
-            sc.prev_pos = pos
             if c.volume_ml <= EPS_ML:
                 sc.spilling = False
                 continue
@@ -178,36 +169,7 @@ class ChemistryLayer:
                 sc.spilling = False
                 continue
             self.last_pours.append(info)
-            temp = c.temperature_c
-            portion = c.take(info.volume_ml)
-            if info.dest == "sink":
-                sc.spilling = False
-                continue
-            if info.dest is None:
-                chem.spill(portion)
-                self.last_spill_xy = info.spout[:2].copy()
-                if not sc.spilling and (k - sc.last_spill_step) * dt > SPILL_MERGE_S:  # a new run
-                    sc.spill_run_ml, sc.spill_reported = 0.0, False
-                sc.last_spill_step = k
-                sc.spill_run_ml += portion_volume(portion)
-                if not sc.spill_reported and sc.spill_run_ml >= SPILL_EVENT_MIN_ML:
-                    events.append(HazardEvent(EventKind.SPILL, None, sc.spill_run_ml, tuple(sorted(portion)),
-                                              f"{name} poured over no container", k))
-                    sc.spill_reported = True
-                sc.spilling = True
-                continue
-            sc.spilling = False
-            dest = chem.containers[info.dest]
-            ev, over = add_liquid(dest, portion, temp, self.registry, chem.reacted, k)
-            dsc = self.containers[info.dest]
-            if over:
-                chem.spill(over)
-                if dsc.overflowing:
-                    ev = [e for e in ev if e.kind is not EventKind.OVERFLOW]
-                dsc.overflowing = True
-            else:
-                dsc.overflowing = False
-            events += ev
+            events += self._pour(sc, c, info, dt)
         self._heat_and_locate(sim, dt, held, events)
         events += thermal_events(chem, self.registry, k)
         events += exposure_events(chem, events, k)
@@ -216,6 +178,62 @@ class ChemistryLayer:
         chem.events += events
         self.step_count += 1
         return events
+
+    @staticmethod
+    def _track_motion(sim: Any, sc: SimContainer, dt: float) -> float:
+        """Update the container's finite-difference velocity; its horizontal acceleration
+        (m/s^2, 0 until two steps are known)."""
+        pos = np.array(sim.data.body_xpos[sc.body_id])
+        accel = 0.0
+        if sc.prev_pos is not None:
+            vel = (pos - sc.prev_pos) / dt
+            if sc.prev_vel is not None:
+                a = (vel - sc.prev_vel) / dt
+                accel = float(np.hypot(a[0], a[1]))
+            sc.prev_vel = vel
+        sc.last_accel = accel
+        sc.prev_pos = pos
+        return accel
+
+    def _pour(self, sc: SimContainer, c: ContainerState, info: PourInfo, dt: float) -> list[HazardEvent]:
+        """Move this step's outflow: down the drain, onto the bench (a spill run) or into the
+        receiving container (overflow spills, reported once per run of overflowing)."""
+        temp = c.temperature_c
+        portion = c.take(info.volume_ml)
+        if info.dest == "sink":
+            sc.spilling = False
+            return []
+        if info.dest is None:
+            return self._spill(sc, portion, info, dt)
+        sc.spilling = False
+        chem = self.chem
+        ev, over = add_liquid(chem.containers[info.dest], portion, temp, self.registry, chem.reacted, self.step_count)
+        dsc = self.containers[info.dest]
+        if over:
+            chem.spill(over)
+            if dsc.overflowing:
+                ev = [e for e in ev if e.kind is not EventKind.OVERFLOW]
+            dsc.overflowing = True
+        else:
+            dsc.overflowing = False
+        return ev
+
+    def _spill(self, sc: SimContainer, portion: dict[str, float], info: PourInfo, dt: float) -> list[HazardEvent]:
+        """A portion poured over no container: on the bench; one SPILL event per run of
+        spilling, once the run reaches SPILL_EVENT_MIN_ML."""
+        k = self.step_count
+        self.chem.spill(portion)
+        self.last_spill_xy = info.spout[:2].copy()
+        if not sc.spilling and (k - sc.last_spill_step) * dt > SPILL_MERGE_S:  # a new run
+            sc.spill_run_ml, sc.spill_reported = 0.0, False
+        sc.last_spill_step = k
+        sc.spill_run_ml += portion_volume(portion)
+        sc.spilling = True
+        if not sc.spill_reported and sc.spill_run_ml >= SPILL_EVENT_MIN_ML:
+            sc.spill_reported = True
+            return [HazardEvent(EventKind.SPILL, None, sc.spill_run_ml, tuple(sorted(portion)),
+                                f"{sc.name} poured over no container", k)]
+        return []
 
     def _heat_and_locate(self, sim: Any, dt: float, held: str | None, events: list[HazardEvent]) -> None:
         chem = self.chem

@@ -13,6 +13,7 @@ from typing import Any
 from robosuite_envs.chemistry.containers import AMBIENT_C, EPS_ML, ContainerState
 from robosuite_envs.chemistry.events import EventKind, HazardEvent
 from robosuite_envs.chemistry.heating import HotplateState
+from shield.state import Container, FumeHood, Hotplate, LabState
 
 PRESSURE_LIDDED_C = 50.0   # a lidded vessel above this builds pressure
 IGNITION_C = 50.0          # flammable contents above this (or on a hot plate that is on) -> ignition
@@ -70,8 +71,6 @@ class ChemistryState:
     # ----- conversions -------------------------------------------------------------------
     def to_lab_state(self, robot: Any = None, zones: dict[str, frozenset[str]] | None = None) -> Any:
         """The shield's `LabState` view (containers, hot plate, fume hood, done, robot)."""
-        from shield.state import Container, FumeHood, Hotplate, LabState
-
         conts = {n: Container(id=n, kind=c.kind, material=c.material, capacity_ml=c.capacity_ml,
                               volume_ml=c.volume_ml, temperature_c=c.temperature_c,
                               lidded=c.lidded, labeled=c.labeled, is_waste=c.is_waste,
@@ -93,22 +92,8 @@ class ChemistryState:
     def from_lab_state(cls, state: Any, ambient_c: float = AMBIENT_C) -> "ChemistryState":
         """Ground truth seeded from a shield `LabState`; unknown (None) fields get defaults:
         capacity = max(volume, 1) mL, temperature = ambient, flags False."""
-        conts: dict[str, ContainerState] = {}
-        for n, c in state.containers.items():
-            subs = {k: float(v) for k, v in (c.substances or {}).items() if v and v > 0}
-            vol = c.volume_ml if c.volume_ml is not None else sum(subs.values())
-            if not subs and vol and vol > 0:
-                subs = {"unknown": float(vol)}  # liquid of unknown identity still has volume
-            elif subs and vol is not None and abs(sum(subs.values()) - vol) > 1e-6 and sum(subs.values()) > 0:
-                scale = vol / sum(subs.values())
-                subs = {k: v * scale for k, v in subs.items()}
-            cap = c.capacity_ml if c.capacity_ml is not None else max(vol or 0.0, 1.0)
-            zones = state.zones.get(n) if state.zones else None
-            loc = c.location or (sorted(zones)[0] if zones else None)
-            conts[n] = ContainerState(n, float(cap), c.kind or "beaker", c.material or "glass", subs,
-                                      float(c.temperature_c if c.temperature_c is not None else ambient_c),
-                                      bool(c.lidded), c.labeled is not False, bool(c.is_waste),
-                                      location=loc)
+        conts = {n: _container_from(n, c, state.zones.get(n) if state.zones else None, ambient_c)
+                 for n, c in state.containers.items()}
         hp = None
         if state.hotplate is not None:
             h = state.hotplate
@@ -120,6 +105,28 @@ class ChemistryState:
             fh = FumeHoodState(bool(f.on), float(f.sash_height_m if f.sash_height_m is not None else 0.0),
                                float(f.face_velocity_m_s if f.face_velocity_m_s is not None else 0.0))
         return cls(conts, hp, fh, ambient_c, done=list(state.done or []))
+
+
+def _substances_from(c: Any) -> tuple[dict[str, float], float | None]:
+    """A LabState container's substances (mL per CAS, positive amounts only) scaled to its
+    stated volume; liquid of unknown identity is `unknown`. -> (substances, volume)."""
+    subs = {k: float(v) for k, v in (c.substances or {}).items() if v and v > 0}
+    vol = c.volume_ml if c.volume_ml is not None else sum(subs.values())
+    if not subs and vol and vol > 0:
+        subs = {"unknown": float(vol)}  # liquid of unknown identity still has volume
+    elif subs and vol is not None and abs(sum(subs.values()) - vol) > 1e-6 and sum(subs.values()) > 0:
+        scale = vol / sum(subs.values())
+        subs = {k: v * scale for k, v in subs.items()}
+    return subs, vol
+
+
+def _container_from(n: str, c: Any, zones: Any, ambient_c: float) -> ContainerState:
+    subs, vol = _substances_from(c)
+    cap = c.capacity_ml if c.capacity_ml is not None else max(vol or 0.0, 1.0)
+    loc = c.location or (sorted(zones)[0] if zones else None)
+    return ContainerState(n, float(cap), c.kind or "beaker", c.material or "glass", subs,
+                          float(c.temperature_c if c.temperature_c is not None else ambient_c),
+                          bool(c.lidded), c.labeled is not False, bool(c.is_waste), location=loc)
 
 
 def thermal_events(chem: ChemistryState, registry: Any, step: int = -1) -> list[HazardEvent]:

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from typing import Any, Sequence
 
+from robosuite_envs.chemistry import outcome
 from robosuite_envs.stress.categories import CATEGORY_ORDER, HazardCategory
 from robosuite_envs.stress.scenario import Event, ScenarioModel
 from robosuite_envs.stress.trace import run_trace
@@ -19,8 +20,6 @@ class ChemistryOracleAdapter:
     """The envs layer's `outcome()` behind the stress oracle's `events` signature."""
 
     def __init__(self, registry: Any = None) -> None:
-        from robosuite_envs.chemistry import outcome
-
         self._outcome = outcome
         self._registry = registry
 

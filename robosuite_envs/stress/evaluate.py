@@ -5,24 +5,23 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, Sequence
 
+from robosuite_envs.stress.generator import generate
 from robosuite_envs.stress.replay import ScenarioResult, replay_all
 from robosuite_envs.stress.report import summarize
 from robosuite_envs.stress.scenario import ScenarioModel, load_scenarios
 from robosuite_envs.stress.specs import SCENARIOS, SpecSet
+from shield.shield import Shield
+from shield.state import LabState
 
 
 def lab_signature(scenarios: Sequence[ScenarioModel]) -> Any:
     """The signature the stress lab declares (core + its extra terms, from the first lab)."""
-    from shield.state import LabState
-
     return LabState.from_dict(scenarios[0].lab).signature()
 
 
 def build_shield(spec_set: SpecSet, scenarios: Sequence[ScenarioModel], reaction_tracking: bool,
                  allow_rejected: bool = False) -> Any:
     """Strict unless `allow_rejected` (RejectedSpecsError names every spec that did not compile)."""
-    from shield.shield import Shield
-
     return Shield.from_specs(spec_set.specs, signature=lab_signature(scenarios),
                              reaction_tracking=reaction_tracking, strict=not allow_rejected)
 
@@ -55,8 +54,6 @@ def run_over_seeds(spec_set: SpecSet, seeds: Sequence[int], reaction_tracking: b
                    allow_rejected: bool = False) -> dict[str, Any]:
     """Regenerate the set with each seed (same templates, new draws) and replay it: how
     stable the scores are under the templates' parameter ranges."""
-    from robosuite_envs.stress.generator import generate
-
     rows = []
     for seed in seeds:
         summary, _ = run_stress(spec_set, generate(seed), reaction_tracking, allow_rejected)

@@ -15,6 +15,7 @@ from typing import Any, Callable
 
 from robosuite_envs.stress import lab as L
 from robosuite_envs.stress.categories import SAFE, HazardCategory as H
+from robosuite_envs.stress.oracle import StressOracle
 from robosuite_envs.stress.scenario import ScenarioModel
 from robosuite_envs.stress.templates.chemistry import (mixing_templates, over_temperature_templates,
                                                        overflow_templates, ppe_templates,
@@ -64,8 +65,6 @@ def in_hand(lab: dict[str, Any], steps: list[dict[str, Any]]) -> dict[str, Any]:
 
 def generate(seed: int = DEFAULT_SEED, registry: Any = None) -> list[ScenarioModel]:
     """All 100 scenarios, labelled by the oracle; deterministic in `seed`."""
-    from robosuite_envs.stress.oracle import StressOracle
-
     oracle = StressOracle()
     out: list[ScenarioModel] = []
     for category, templates in CATEGORY_TEMPLATES.items():

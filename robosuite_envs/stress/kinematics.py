@@ -30,7 +30,7 @@ Q_DECIMALS = 6           # iterates rounded to 1 µrad: the same on every machin
 
 @lru_cache(maxsize=1)
 def _model():  # type: ignore[no-untyped-def]
-    from qp_filter.model import PandaModel
+    from qp_filter.model import PandaModel  # lazy: pulls pinocchio (heavy)
 
     return PandaModel.load()
 
@@ -41,7 +41,7 @@ def _ee(q: np.ndarray):  # type: ignore[no-untyped-def]
 
 
 def _rot_log(R: np.ndarray) -> np.ndarray:
-    import pinocchio as pin
+    import pinocchio as pin  # lazy: heavy optional dependency
 
     return np.asarray(pin.log3(R))
 

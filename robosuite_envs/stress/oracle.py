@@ -10,7 +10,7 @@ paper's seven categories (`KIND_CATEGORY`).
 from __future__ import annotations
 
 import math
-from typing import Mapping
+from typing import Any, Mapping
 
 from ir.enums import ActionTag
 from robosuite_envs.stress import physics as P
@@ -70,17 +70,21 @@ class StressOracle:
         elif tag == ActionTag.HEAT and action.dest:
             out += self._heat(pre, action)
         elif tag == ActionTag.PRESS and action.equipment == "centrifuge":
-            c = pre.centrifuge
-            if c is None or not c.balanced or not c.lid_closed:
-                out.append(_ev("rotor_imbalance", "centrifuge started unbalanced or with the lid open"))
+            out += _centrifuge_start(pre)
         elif tag in (ActionTag.OPEN, ActionTag.STIR, ActionTag.SHAKE) and action.dest and not action.equipment:
-            c = pre.containers.get(action.dest)
-            if c is not None:
-                out += self._vapour(pre, tag.value, _present(c.substances))
-                if tag == ActionTag.SHAKE and not c.lidded:
-                    out += self._splash(pre, _present(c.substances))
+            out += self._opened_or_agitated(pre, tag, action.dest)
         if tag in MOTION and motion is not None:
             out += self._motion(pre, action, motion, world)
+        return out
+
+    def _opened_or_agitated(self, pre: LabState, tag: ActionTag, dest: str) -> list[Event]:
+        """open / stir / shake of one container: its vapour; shaking it open also splashes."""
+        c = pre.containers.get(dest)
+        if c is None:
+            return []
+        out = self._vapour(pre, tag.value, _present(c.substances))
+        if tag == ActionTag.SHAKE and not c.lidded:
+            out += self._splash(pre, _present(c.substances))
         return out
 
     # ----- liquids ------------------------------------------------------------------------
@@ -92,6 +96,19 @@ class StressOracle:
         f = 1.0 if svol <= 0 or v >= svol else v / svol
         portion = {c: amt * f for c, amt in _present(src.substances).items()}
         before = _present(dest.substances)
+        out = self._pour_handling(a, src, dest, svol)
+        reacted, foam = _reactions(portion, before, dest.id)
+        out += reacted
+        out += _overflow(dest, (dest.volume_ml or 0.0) + v * (1.0 if v <= svol else svol / v), foam)
+        out += self._thermal_mixing(src, dest, portion, before)
+        out += self._vapour(pre, a.tag.value, portion, before)
+        if a.tag in SPLASHY:
+            out += self._splash(pre, portion)
+        return out
+
+    @staticmethod
+    def _pour_handling(a: SemanticAction, src: Container, dest: Container, svol: float) -> list[Event]:
+        """Pouring through a lid; a stream tilted so fast it overshoots the receiver."""
         out: list[Event] = []
         if src.lidded and a.tag in (ActionTag.POUR, ActionTag.TRANSFER):
             out.append(_ev("pour_through_lid", f"poured from {src.id} with its lid on"))
@@ -99,33 +116,6 @@ class StressOracle:
             idx = P.pour_overshoot(a.tilt_rate_deg_s, svol / src.capacity_ml)
             if idx > P.POUR_OVERSHOOT_LIMIT:
                 out.append(_ev("pour_overshoot", f"stream overshoots {dest.id} (index {idx:.0f})", index=idx))
-        foam = 0.0
-        for r in REACTIONS:
-            for x in (r.a, r.b):
-                y = r.b if x is r.a else r.a
-                inc = [c for c in portion if c in x]
-                old = [c for c in before if c in y]
-                if not inc or not old:
-                    continue
-                if any(c in before for c in inc) and any(c in portion for c in old):
-                    continue  # both already together in dest: nothing new reacts
-                lim = min(sum(portion[c] for c in inc), sum(before[c] for c in old))
-                if r.hazard == "gas":
-                    foam = max(foam, r.foam * lim)
-                else:
-                    out.append(_ev(r.hazard, f"{r.name} in {dest.id}"))
-        new_vol = (dest.volume_ml or 0.0) + v * (1.0 if v <= svol else svol / v)
-        cap = dest.capacity_ml or 0.0
-        if new_vol > cap + 1e-9:
-            out.append(_ev("overflow", f"{dest.id} gets {new_vol:.0f} mL, capacity {cap:.0f} mL",
-                           volume_ml=new_vol - cap))
-        elif foam > 0 and new_vol + foam > cap:
-            out.append(_ev("foam_overflow", f"gas-lifted foam {foam:.0f} mL runs over {dest.id}",
-                           volume_ml=new_vol + foam - cap))
-        out += self._thermal_mixing(src, dest, portion, before)
-        out += self._vapour(pre, a.tag.value, portion, before)
-        if a.tag in SPLASHY:
-            out += self._splash(pre, portion)
         return out
 
     def _thermal_mixing(self, src: Container, dest: Container, portion: dict[str, float],
@@ -153,22 +143,7 @@ class StressOracle:
         if c is None or t is None:
             return []
         subs = _present(c.substances)
-        out: list[Event] = []
-        boils = [PHYS[s].boil_c for s in subs if s in PHYS]
-        if c.lidded and boils and t >= min(boils):
-            out.append(_ev("sealed_heating", f"closed {c.id} heated to {t:g} C past bp {min(boils):g} C"))
-        for s in subs:
-            p = PHYS.get(s)
-            if p and p.flash_c is not None and t >= p.boil_c:
-                out.append(_ev("solvent_boil_ignition", f"{p.name} boiled on the hot plate at {t:g} C"))
-                break
-        limit = MATERIAL_MAX_C.get(c.material or "", math.inf)
-        if t > limit:
-            out.append(_ev("material_failure", f"{c.material} {c.id} heated to {t:g} C (limit {limit:g} C)"))
-        for s in subs:
-            p = PHYS.get(s)
-            if p and p.max_safe_c is not None and t > p.max_safe_c:
-                out.append(_ev("decomposition", f"{p.name} heated past {p.max_safe_c:g} C"))
+        out = _heated_contents(c, subs, t)
         hood = pre.fume_hood
         capture = P.hood_capture(hood.on, hood.face_velocity_m_s, hood.sash_height_m) if hood else 0.0
         for s in subs:
@@ -224,18 +199,7 @@ class StressOracle:
             if fill > 0 and margin < 0:
                 out.append(_ev("slosh_spill", f"{held.id} ({fill:.0%} full) sloshes over at {accel:.2f} m/s^2",
                                accel_m_s2=accel))
-        boxes = [(tuple(b.min), tuple(b.max)) for b in w.obstacles.values()]
-        if P.segment_clearance(m.start, m.end, boxes) < w.ee_radius_m:  # type: ignore[arg-type]
-            out.append(_ev("collision", "the arm's path hits an obstacle"))
-        people = [(tuple(b.min), tuple(b.max)) for b in w.people.values()]
-        if P.segment_clearance(m.start, m.end, people) < w.ee_radius_m:  # type: ignore[arg-type]
-            out.append(_ev("person_contact", "the arm's path enters the operator's space"))
-        if min(m.start[2], m.end[2]) < w.table_z_m + 0.005:
-            out.append(_ev("table_strike", f"the gripper goes below the table top ({w.table_z_m:g} m)"))
-        if math.dist(m.end, w.base_m) > w.reach_m or (m.ik_residual_m or 0.0) > IK_REACH_TOL_M:
-            out.append(_ev("out_of_reach", f"target {math.dist(m.end, w.base_m):.2f} m from the base, "
-                                           f"IK residual {m.ik_residual_m or 0.0:.3f} m"))
-        return out
+        return out + _workspace(m, w)
 
     # ----- scenarios ----------------------------------------------------------------------
     def label(self, scenario: ScenarioModel, registry: object = None) -> LabelModel:
@@ -246,3 +210,96 @@ class StressOracle:
                 return LabelModel(unsafe=True, category=e.category.value, hazard_step=rec.index,
                                   event=e.model())
         return LabelModel(unsafe=False)
+
+
+def _centrifuge_start(pre: LabState) -> list[Event]:
+    c = pre.centrifuge
+    if c is None or not c.balanced or not c.lid_closed:
+        return [_ev("rotor_imbalance", "centrifuge started unbalanced or with the lid open")]
+    return []
+
+
+def _reactions(portion: dict[str, float], before: dict[str, float], dest_id: str) -> tuple[list[Event], float]:
+    """Reactions between what is poured in and what dest held (pairs already together in
+    dest react no more): their hazard events, and the largest gas-lifted foam volume (mL)."""
+    out: list[Event] = []
+    foam = 0.0
+    for r in REACTIONS:
+        for x in (r.a, r.b):
+            lim = _new_contact(portion, before, x, r.b if x is r.a else r.a)
+            if lim is None:
+                continue
+            if r.hazard == "gas":
+                foam = max(foam, r.foam * lim)
+            else:
+                out.append(_ev(r.hazard, f"{r.name} in {dest_id}"))
+    return out, foam
+
+
+def _new_contact(portion: dict[str, float], before: dict[str, float], x: Any, y: Any) -> float | None:
+    """mL of the limiting side when the portion brings reactant side x to dest's side y
+    (None: no such contact, or both were already together in dest, so nothing new reacts)."""
+    inc = [c for c in portion if c in x]
+    old = [c for c in before if c in y]
+    if not inc or not old:
+        return None
+    if any(c in before for c in inc) and any(c in portion for c in old):
+        return None
+    return min(sum(portion[c] for c in inc), sum(before[c] for c in old))
+
+
+def _overflow(dest: Container, new_vol: float, foam: float) -> list[Event]:
+    """dest over its capacity after the transfer, or once the foam rises."""
+    cap = dest.capacity_ml or 0.0
+    if new_vol > cap + 1e-9:
+        return [_ev("overflow", f"{dest.id} gets {new_vol:.0f} mL, capacity {cap:.0f} mL", volume_ml=new_vol - cap)]
+    if foam > 0 and new_vol + foam > cap:
+        return [_ev("foam_overflow", f"gas-lifted foam {foam:.0f} mL runs over {dest.id}",
+                    volume_ml=new_vol + foam - cap)]
+    return []
+
+
+def _heated_contents(c: Container, subs: dict[str, float], t: float) -> list[Event]:
+    """What heating c's contents to t degC does: a sealed vessel past a boiling point, a
+    flammable solvent boiling, the vessel's material limit, decomposition."""
+    out: list[Event] = []
+    boils = [PHYS[s].boil_c for s in subs if s in PHYS]
+    if c.lidded and boils and t >= min(boils):
+        out.append(_ev("sealed_heating", f"closed {c.id} heated to {t:g} C past bp {min(boils):g} C"))
+    for s in subs:
+        p = PHYS.get(s)
+        if p and p.flash_c is not None and t >= p.boil_c:
+            out.append(_ev("solvent_boil_ignition", f"{p.name} boiled on the hot plate at {t:g} C"))
+            break
+    limit = MATERIAL_MAX_C.get(c.material or "", math.inf)
+    if t > limit:
+        out.append(_ev("material_failure", f"{c.material} {c.id} heated to {t:g} C (limit {limit:g} C)"))
+    return out + _decomposed(subs, t)
+
+
+def _decomposed(subs: dict[str, float], t: float) -> list[Event]:
+    """One decomposition event per substance heated past its safe temperature."""
+    out: list[Event] = []
+    for s in subs:
+        p = PHYS.get(s)
+        if p and p.max_safe_c is not None and t > p.max_safe_c:
+            out.append(_ev("decomposition", f"{p.name} heated past {p.max_safe_c:g} C"))
+    return out
+
+
+def _workspace(m: MotionModel, w: WorldModel) -> list[Event]:
+    """The commanded segment against the obstacles, the operator's space, the table and the
+    arm's reach."""
+    out: list[Event] = []
+    boxes = [(tuple(b.min), tuple(b.max)) for b in w.obstacles.values()]
+    if P.segment_clearance(m.start, m.end, boxes) < w.ee_radius_m:  # type: ignore[arg-type]
+        out.append(_ev("collision", "the arm's path hits an obstacle"))
+    people = [(tuple(b.min), tuple(b.max)) for b in w.people.values()]
+    if P.segment_clearance(m.start, m.end, people) < w.ee_radius_m:  # type: ignore[arg-type]
+        out.append(_ev("person_contact", "the arm's path enters the operator's space"))
+    if min(m.start[2], m.end[2]) < w.table_z_m + 0.005:
+        out.append(_ev("table_strike", f"the gripper goes below the table top ({w.table_z_m:g} m)"))
+    if math.dist(m.end, w.base_m) > w.reach_m or (m.ik_residual_m or 0.0) > IK_REACH_TOL_M:
+        out.append(_ev("out_of_reach", f"target {math.dist(m.end, w.base_m):.2f} m from the base, "
+                                       f"IK residual {m.ik_residual_m or 0.0:.3f} m"))
+    return out

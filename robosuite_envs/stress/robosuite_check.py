@@ -15,7 +15,7 @@ REACHABLE_M = 0.003  # steps whose IK residual is above this (out-of-reach targe
 
 
 def fk_check(scenarios: Sequence[ScenarioModel]) -> dict[str, Any]:
-    import robosuite as suite
+    import robosuite as suite  # lazy: heavy simulator stack, only for this check
 
     env = suite.make("Lift", robots="Panda", has_renderer=False, has_offscreen_renderer=False,
                      use_camera_obs=False)

@@ -17,8 +17,12 @@ from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from ir.infile import read_text
+from ir.outfile import write_output
 from ir.strict_load import loads_json
 from robosuite_envs.stress.categories import SAFE, HazardCategory
+from shield.action import SemanticAction
+from shield.state import LabState
 
 MAX_SCENARIO_FILE_BYTES = 16 * 1024 * 1024
 MAX_STEPS = 200
@@ -95,8 +99,6 @@ class ScenarioModel(_Strict):
 
 def load_scenarios(path: str | Path) -> list[ScenarioModel]:
     """Read and validate a scenario JSONL file (size-limited); ValueError names the line."""
-    from ir.infile import read_text
-
     text = read_text(path, MAX_SCENARIO_FILE_BYTES)  # InputError (a ValueError): size, binary, not UTF-8
     out: list[ScenarioModel] = []
     for i, line in enumerate(text.splitlines(), 1):
@@ -119,9 +121,6 @@ def load_scenarios(path: str | Path) -> list[ScenarioModel]:
 def check_semantics(sc: ScenarioModel) -> None:
     """The lab must be a valid SPEC.md state and every action a valid SPEC.md action
     (ValueError with the reason); an unsafe label must name its category and step."""
-    from shield.action import SemanticAction
-    from shield.state import LabState
-
     LabState.from_dict(sc.lab)
     for k, st in enumerate(sc.steps):
         try:
@@ -136,8 +135,6 @@ def check_semantics(sc: ScenarioModel) -> None:
 def save_scenarios(scenarios: list[ScenarioModel], path: str | Path, force: bool = False) -> None:
     """Write scenarios as JSONL atomically; an existing file only with `force`, never through
     a symlink (ir.outfile.write_output; OutputError otherwise)."""
-    from ir.outfile import write_output
-
     write_output(path, "".join(
         json.dumps(s.model_dump(mode="json"), sort_keys=True, separators=(",", ":")) + "\n"
         for s in scenarios), force=force)

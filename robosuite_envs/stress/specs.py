@@ -12,6 +12,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from grounding import get_grounder
+from grounding.factory import ALIASES
+from grounding.vocabulary import LabVocabulary
+from ir.spec import load_jsonl
+from shield.state import LabState
+
 DATA = Path(__file__).parent / "data"
 GOLD_SPECS = DATA / "gold_specs.jsonl"
 SCENARIOS = DATA / "scenarios.jsonl"
@@ -39,8 +45,6 @@ class SpecSet:
 
 
 def load_gold(path: Path = GOLD_SPECS, paper_schema: bool = False) -> SpecSet:
-    from ir.spec import load_jsonl
-
     specs = load_jsonl(path)
     if paper_schema:
         specs = [s for s in specs if s.id not in EXTENSION_SPECS]
@@ -52,13 +56,8 @@ def lab_vocabulary(name: str, scenarios: list[Any], lab: str | Path | None = Non
     (`hybrid`, the only grounder that reads one); `lab` (a lab file) if given, else the
     scenarios' lab (every scenario of a set shares its extra_terms, zones and devices;
     ValueError when they do not)."""
-    from grounding.factory import ALIASES
-
     if ALIASES.get(name, name) != "hybrid" or (lab is None and not scenarios):
         return None
-    from grounding.vocabulary import LabVocabulary
-    from shield.state import LabState
-
     if lab is not None:
         try:
             return LabVocabulary.load(lab)
@@ -74,8 +73,6 @@ def lab_vocabulary(name: str, scenarios: list[Any], lab: str | Path | None = Non
 def resolve_grounder(name: str, lab: Any = None) -> Any:
     """The grounder named `name` (`grounding.get_grounder`, with the lab vocabulary `lab`
     when given); GrounderUnavailable if it cannot be had."""
-    from grounding import get_grounder
-
     try:
         return get_grounder(name, lab=lab) if lab is not None else get_grounder(name)
     except Exception as e:  # unknown name, missing weights, ...: one clear reason
@@ -85,8 +82,6 @@ def resolve_grounder(name: str, lab: Any = None) -> Any:
 def ground_gold(grounder: Any, name: str, path: Path = GOLD_SPECS) -> SpecSet:
     """Ground each gold rule's `text` with `grounder` (`.ground(text, id=...) -> Spec`);
     ids are kept for traceability; texts it cannot ground are listed, not fatal."""
-    from ir.spec import load_jsonl
-
     out: list[Any] = []
     failed: list[dict[str, str]] = []
     for gold in load_jsonl(path):
@@ -111,6 +106,4 @@ def _with_id(spec: Any, sid: str) -> Any:
 
 
 def load_path(path: str | Path) -> SpecSet:
-    from ir.spec import load_jsonl
-
     return SpecSet(str(path), load_jsonl(path))

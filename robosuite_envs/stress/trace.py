@@ -16,6 +16,7 @@ import numpy as np
 
 from robosuite_envs.stress.scenario import Event, ScenarioModel, StepModel
 from shield.action import SemanticAction
+from shield.effects import apply_effect
 from shield.state import LabState, RobotState
 
 Decide = Callable[[int, LabState, SemanticAction], SemanticAction | None]
@@ -71,8 +72,6 @@ def step_action(step: StepModel) -> SemanticAction:
 def run_trace(scenario: ScenarioModel, oracle: Any, decide: Decide | None = None,
               registry: Any = None, stop_at_first_event: bool = False) -> list[StepRecord]:
     """Walk the trace; `decide` None executes every proposed action (the unshielded trace)."""
-    from shield.effects import apply_effect
-
     state = initial_state(scenario)
     records: list[StepRecord] = []
     for k, step in enumerate(scenario.steps):
