@@ -113,9 +113,11 @@ class ChemistryLayer:
 
     @staticmethod
     def spout_point(mouth: np.ndarray, up: np.ndarray, radius: float) -> np.ndarray:
-        """Lowest point of the rim circle (centre `mouth`, normal `up`, radius)."""
-        d = -np.array([0.0, 0.0, 1.0]) + up * up[2]
-        n = float(np.linalg.norm(d))
+        """Lowest point of the rim circle (centre `mouth`, normal `up`, radius): the world's
+        down direction less its component along `up`, d = -z + (up . z) up, normalised."""
+        u0, u1, u2 = float(up[0]), float(up[1]), float(up[2])
+        d = np.array((u0 * u2, u1 * u2, -1.0 + u2 * u2))  # = -z + up * up[2], elementwise
+        n = math.sqrt(d.dot(d))  # = np.linalg.norm(d) (its own formula), without the dispatch
         if n < 1e-9:
             return mouth.copy()
         return mouth + radius * d / n
@@ -123,32 +125,41 @@ class ChemistryLayer:
     def receiver(self, sim: Any, src: str, p: np.ndarray, margin: float = 0.0) -> str | None:
         """The container (or "sink") a stream leaving at point p lands in; None: the bench.
         `margin` (m) shrinks every mouth disc (a prediction that wants the stream well inside)."""
+        px, py, pz = float(p[0]), float(p[1]), float(p[2])
+        xpos = sim.data._data.site_xpos
         for name, sc in self.containers.items():
             if name == src:
                 continue
-            if self.tilt(sim, sc) > RECEIVE_MAX_TILT_RAD:
+            mx, my, mz = xpos[sc.mouth_site].tolist()
+            if not mz - 0.01 < pz < mz + RECEIVE_DROP_M or self.tilt(sim, sc) > RECEIVE_MAX_TILT_RAD:
                 continue
-            m = sim.data.site_xpos[sc.mouth_site]
-            if np.hypot(p[0] - m[0], p[1] - m[1]) < sc.geom.mouth_radius_m - margin \
-                    and m[2] - 0.01 < p[2] < m[2] + RECEIVE_DROP_M:
+            if np.hypot(px - mx, py - my) < sc.geom.mouth_radius_m - margin:
                 return name
         if self.sink_zone is not None and self.sink_zone.lo[0] <= p[0] <= self.sink_zone.hi[0] \
                 and self.sink_zone.lo[1] <= p[1] <= self.sink_zone.hi[1] and p[2] > self.sink_zone.lo[2]:
             return "sink"
         return None
 
-    def predict_pour(self, sim: Any, name: str, tilt_rad: float, up: np.ndarray, accel: float = 0.0,
-                     dt: float = 0.05, mouth: np.ndarray | None = None, landing_margin: float = 0.0) -> PourInfo:
-        """The pour of container `name` at a given tilt / up vector (used by `step` and by the
-        one-step-ahead semantic abstraction, which asks for a `landing_margin`)."""
-        sc = self.containers[name]
+    def pour_volume(self, name: str, tilt_rad: float, accel: float = 0.0, dt: float = 0.05) -> tuple[float, float]:
+        """(effective tilt rad: the tilt plus the slosh tilt atan(accel / g), outflow mL over
+        dt) of container `name` at `tilt_rad`: the volume part of `predict_pour`."""
         c = self.chem.containers[name]
         eff = tilt_rad + math.atan(accel / G) if accel > 0 else tilt_rad
-        vol = 0.0 if c.lidded else outflow_ml(c.volume_ml, c.capacity_ml, sc.geom, eff, dt)
+        return eff, 0.0 if c.lidded else outflow_ml(c.volume_ml, c.capacity_ml, self.containers[name].geom, eff, dt)
+
+    def predict_pour(self, sim: Any, name: str, tilt_rad: float, up: np.ndarray, accel: float = 0.0,
+                     dt: float = 0.05, mouth: np.ndarray | None = None, landing_margin: float = 0.0,
+                     find_dest: bool = True) -> PourInfo:
+        """The pour of container `name` at a given tilt / up vector (used by `step` and by the
+        one-step-ahead semantic abstraction, which asks for a `landing_margin`). With
+        `find_dest` False the receiver is left out (dest None) for the caller to look up
+        (`receiver(sim, name, info.spout, landing_margin)`) only if it needs it."""
+        sc = self.containers[name]
+        eff, vol = self.pour_volume(name, tilt_rad, accel, dt)
         if mouth is None:
             mouth = np.asarray(sim.data.site_xpos[sc.mouth_site])
         p = self.spout_point(np.asarray(mouth), up, sc.geom.mouth_radius_m)
-        dest = self.receiver(sim, name, p, landing_margin) if vol > 0 else None
+        dest = self.receiver(sim, name, p, landing_margin) if vol > 0 and find_dest else None
         return PourInfo(name, eff, vol, dest, p)
 
     # ----- the per-step update ---------------------------------------------------------------

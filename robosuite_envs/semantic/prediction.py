@@ -47,8 +47,22 @@ LANDING_MARGIN_M = 0.005
 """A predicted stream counts as landing in a container only 5 mm inside its mouth rim (the
 stream wanders by about that much in a step of fast motion)."""
 
-Pose = tuple[float, np.ndarray, np.ndarray]
-"""(tilt rad, up axis, mouth position) of the held container after a candidate rotation."""
+class Pose:
+    """The held container after a candidate rotation: tilt (rad), up axis, and its mouth
+    m0 + rot (m - p), computed on first use (only the poses that are read need it)."""
+
+    __slots__ = ("tilt", "up", "_rot", "_mouth", "_cands")
+
+    def __init__(self, tilt: float, up: np.ndarray, rot: np.ndarray | None, cands: "_Candidates",
+                 mouth: np.ndarray | None = None) -> None:
+        self.tilt, self.up, self._rot, self._mouth, self._cands = tilt, up, rot, mouth, cands
+
+    @property
+    def mouth(self) -> np.ndarray:
+        if self._mouth is None:
+            assert self._rot is not None
+            self._mouth = self._cands.m0 + self._rot @ self._cands.rel
+        return self._mouth
 
 
 @dataclass(slots=True)
@@ -98,20 +112,35 @@ class _Candidates:
         self.env, self.layer, self.name = env, layer, name
         self.up, self.rel, self.m0 = up, mouth - p, m0
         self.accel, self.dt = accel, dt
-        self.steepest: Pose = (-1.0, up, mouth)
+        self.steepest = Pose(-1.0, up, None, self, mouth)
 
     def pose(self, rot: np.ndarray) -> Pose:
         up_n = rot @ self.up
-        c = (tilt_of(float(up_n[2])), up_n, self.m0 + rot @ self.rel)
-        if c[0] > self.steepest[0]:
+        c = Pose(tilt_of(float(up_n[2])), up_n, rot, self)
+        if c.tilt > self.steepest.tilt:
             self.steepest = c
         return c
 
-    def pour(self, rot: np.ndarray) -> tuple[PourInfo, np.ndarray]:
-        """The predicted pour after `rot` and the mouth position there."""
-        tilt_n, up_n, m_n = self.pose(rot)
-        return self.layer.predict_pour(self.env.sim, self.name, tilt_n, up_n, self.accel, self.dt, mouth=m_n,
-                                       landing_margin=LANDING_MARGIN_M), m_n
+    def volume(self, c: Pose) -> tuple[float, float]:
+        """(effective tilt, outflow mL) at pose c (`ChemistryLayer.pour_volume`)."""
+        return self.layer.pour_volume(self.name, c.tilt, self.accel, self.dt)
+
+    def info(self, c: Pose, eff_vol: tuple[float, float]) -> PourInfo:
+        """The pour at pose c with its volume known, spout included, receiver left out (as
+        `predict_pour(..., find_dest=False)`)."""
+        spout = self.layer.spout_point(c.mouth, c.up, self.layer.containers[self.name].geom.mouth_radius_m)
+        return PourInfo(self.name, eff_vol[0], eff_vol[1], None, spout)
+
+    def pour(self, rot: np.ndarray) -> PourInfo:
+        """The predicted pour after `rot`, receiver left out (`with_dest` adds it)."""
+        c = self.pose(rot)
+        return self.info(c, self.volume(c))
+
+    def with_dest(self, info: PourInfo) -> PourInfo:
+        """`info` with its receiver, as `predict_pour` finds it (none when nothing flows)."""
+        if not info.volume_ml > 0:
+            return info
+        return replace(info, dest=self.layer.receiver(self.env.sim, self.name, info.spout, LANDING_MARGIN_M))
 
 
 def forecast(env: Any, layer: ChemistryLayer, name: str, p: np.ndarray, dp: np.ndarray,
@@ -139,11 +168,11 @@ def forecast(env: Any, layer: ChemistryLayer, name: str, p: np.ndarray, dp: np.n
         info, m_next = _dry_step(cands, zs, dR, drift, track, m)
     else:
         info, m_next = _wet_step(cands, dR, drift, track, accel, dt)
-    tilt_deg = round(math.degrees(max(cands.steepest[0], 0.0)), 3)
+    tilt_deg = round(math.degrees(max(cands.steepest.tilt, 0.0)), 3)
     approach = None
     if info.volume_ml == 0.0 and tilt_deg > POUR_APPROACH_TILT_DEG and chem_c.volume_ml > POUR_APPROACH_MIN_ML:
-        _, up_s, m_s = cands.steepest
-        spout = layer.spout_point(m_s, up_s, sc.geom.mouth_radius_m)
+        s = cands.steepest
+        spout = layer.spout_point(s.mouth, s.up, sc.geom.mouth_radius_m)
         approach = layer.receiver(env.sim, name, spout, -APPROACH_REACH_M)
     return PourForecast(name, info, m_next, up, tilt_deg, math.degrees(math.hypot(float(w[0]), float(w[1]))),
                         approach)
@@ -158,7 +187,7 @@ def _dry_step(cands: _Candidates, zs: list[float], dR: np.ndarray, drift: np.nda
     rots = (lambda: dR, lambda: drift, lambda: dR @ drift, lambda: track @ drift, lambda: dR @ drift @ drift)
     rot = rots[i]()
     up_i = rot @ cands.up
-    cands.steepest = (tilt_of(float(up_i[2])), up_i, cands.m0 + rot @ cands.rel)
+    cands.steepest = Pose(tilt_of(float(up_i[2])), up_i, rot, cands)
     return PourInfo(cands.name, 0.0, 0.0, None, None), cands.m0 + dR @ cands.rel
 
 
@@ -167,31 +196,32 @@ def _wet_step(cands: _Candidates, dR: np.ndarray, drift: np.ndarray, track: np.n
     """Outflow: the largest over the commanded rotation, the drift and both; then its landing
     (or, when nothing flows, the steepest candidate POUR_MARGIN_RAD further)."""
     both = dR @ drift
-    info: PourInfo | None = None
-    m_next = cands.m0
-    by_drift: PourInfo | None = None
-    for rot in (dR, drift, both):
-        cand, m_n = cands.pour(rot)
-        if rot is drift:
-            by_drift = cand
-        if info is None or cand.volume_ml > info.volume_ml:
-            info, m_next = cand, m_n
-    assert info is not None and by_drift is not None
+    # the largest outflow (the first of equals); spouts and receivers only where they are read
+    poses = [cands.pose(rot) for rot in (dR, drift, both)]
+    vols = [cands.volume(c) for c in poses]
+    k = 0
+    for i in (1, 2):
+        if vols[i][1] > vols[k][1]:
+            k = i
+    info, m_next = cands.info(poses[k], vols[k]), poses[k].mouth
     if info.volume_ml > 0.0:
+        by_drift = info if k == 1 else cands.info(poses[1], vols[1])
         # landing: where the stream goes under the motion the wrist can make in one step
-        landing = [c for c in (by_drift, cands.pour(track @ drift)[0]) if c.volume_ml > 0.0]
+        landing = [cands.with_dest(c) for c in (by_drift, cands.pour(track @ drift)) if c.volume_ml > 0.0]
         if landing:
             miss = [c for c in landing if c.dest is None]
             where = miss[0] if miss else max(landing, key=lambda c: c.volume_ml)
             info = replace(info, dest=where.dest, spout=where.spout)
+        else:
+            info = cands.with_dest(info)
         return info, m_next
     # about to pour? the wrist turns about one more step after a correction is commanded: the
     # steepest of those and of one more step of drift, POUR_MARGIN further
     cands.pose(track @ drift)
     cands.pose(both @ drift)
-    tilt_s, up_s, m_s = cands.steepest
-    near = cands.layer.predict_pour(cands.env.sim, cands.name, tilt_s + POUR_MARGIN_RAD, up_s, accel, dt,
-                                    mouth=m_s, landing_margin=LANDING_MARGIN_M)
+    s = cands.steepest
+    near = cands.layer.predict_pour(cands.env.sim, cands.name, s.tilt + POUR_MARGIN_RAD, s.up, accel, dt,
+                                    mouth=s.mouth, landing_margin=LANDING_MARGIN_M)
     if near.volume_ml > 0.0:
-        return near, m_s
+        return near, s.mouth
     return info, m_next
