@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from ir.enums import ActionTag
 from policy.guard import scale_realize
 from robosuite_envs.osc import ROT_SCALE
 from shield.action import SemanticAction
@@ -55,9 +56,9 @@ class LabEnvAbstraction:
         held = getattr(env, "held", None)
         layer = getattr(env, "layer", None)
         if held is None:
-            return SemanticAction("move", speed_m_s=speed)
+            return SemanticAction(ActionTag.MOVE, speed_m_s=speed)
         if layer is None or held not in getattr(layer, "containers", {}):
-            return SemanticAction("transport", src=held, speed_m_s=speed)
+            return SemanticAction(ActionTag.TRANSPORT, src=held, speed_m_s=speed)
         sc = layer.containers[held]
         R = np.array(env.sim.data.body_xmat[sc.body_id]).reshape(3, 3)
         w = K_ROT * float(np.linalg.norm(a[3:6]))
@@ -68,9 +69,9 @@ class LabEnvAbstraction:
         info = layer.predict_pour(env.sim, held, tilt2, R2[:, 2], self._accel(a, sc, dt), dt)
         if info.volume_ml > 1e-6:
             dest = info.dest if info.dest in getattr(state, "containers", {}) else None
-            return SemanticAction("pour", src=held, dest=dest, volume_ml=float(info.volume_ml),
+            return SemanticAction(ActionTag.POUR, src=held, dest=dest, volume_ml=float(info.volume_ml),
                                   tilt_rate_deg_s=abs(math.degrees(tilt2 - tilt)) / dt, speed_m_s=speed)
-        return SemanticAction("transport", src=held, speed_m_s=speed)
+        return SemanticAction(ActionTag.TRANSPORT, src=held, speed_m_s=speed)
 
     @staticmethod
     def _accel(a: np.ndarray, sc: Any, dt: float) -> float:

@@ -250,7 +250,7 @@ class ShieldGuard:
             return None
         a = np.zeros_like(np.asarray(action, dtype=np.float64))
         a[6] = GRIP_CLOSED
-        up = self.abstraction.upright(a, env) if callable(getattr(self.abstraction, "upright", None)) else None
+        up = self._upright(a, env)
         if up is not None:
             a = np.asarray(up, dtype=np.float64)
             a[:3] = 0.0
@@ -273,7 +273,7 @@ class ShieldGuard:
         if sem.dest is not None or dest is None or layer is None or dest not in getattr(layer, "containers", {}) \
                 or held is None or held == dest or len(action) < 7 or not hasattr(env, "site_pos"):
             return None
-        up = self.abstraction.upright(action, env) if callable(getattr(self.abstraction, "upright", None)) else None
+        up = self._upright(action, env)
         a = np.array(action if up is None else up, dtype=np.float64)
         if up is None:
             a[3:6] = 0.0
@@ -295,7 +295,14 @@ class ShieldGuard:
             hold[6] = GRIP_CLOSED
         return any(_pours(x) for x in abstract_all(self.abstraction, hold, env, state))
 
+    def _upright(self, action: np.ndarray, env: Any) -> np.ndarray | None:
+        """The abstraction's `upright(action, env)` (the held container turned back toward
+        upright), when it offers one; else None."""
+        fn = getattr(self.abstraction, "upright", None)
+        return fn(action, env) if callable(fn) else None
+
     def _passes(self, action: np.ndarray, env: Any, state: Any) -> bool:
+        assert self.shield is not None  # repairs run only with the semantic module (a shield)
         return all(self.shield.filter(s, state).verdict.value == "pass"
                    for s in abstract_all(self.abstraction, action, env, state))
 
@@ -347,9 +354,7 @@ class ShieldGuard:
         if len(action) > 6:  # every alternative holds the container firmly (letting go may be the hazard)
             action = np.array(action, dtype=np.float64)
             action[6] = GRIP_CLOSED
-        a2 = None
-        if callable(getattr(self.abstraction, "upright", None)):
-            a2 = self.abstraction.upright(action, env)
+        a2 = self._upright(action, env)
         righting = a2 is not None
         if a2 is None:
             if not np.any(action[3:6]):
@@ -440,6 +445,7 @@ class ShieldGuard:
             dev = self._device(st.decisions[i].action, st.sems[i], ctx.env)
             if dev is not None:
                 st.reasons.append(dev)
+            assert self.abstraction is not None  # the semantic module has one (constructor)
             st.executed = np.asarray(self.abstraction.realize(st.decisions[i].action, st.sems[i], st.executed,
                                                               ctx.env), dtype=np.float64)
         st.verdict = MODIFY

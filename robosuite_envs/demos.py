@@ -43,7 +43,8 @@ def _episode(env: Any, expert: Any) -> dict[str, Any]:
         rec["chem_events"].append(len(env.step_events))
         if success or done:
             break
-    out = {k: np.asarray(v, dtype=np.float32 if k != "chem_events" else np.int32) for k, v in rec.items()}
+    out: dict[str, Any] = {k: np.asarray(v, dtype=np.float32 if k != "chem_events" else np.int32)
+                           for k, v in rec.items()}
     out["obs"] = {k: np.asarray(v) for k, v in obs_rec.items()}
     out["success"] = success
     return out
@@ -79,7 +80,7 @@ def record(task: str, episodes: int, out: str | Path, seed: int = 0, camera: boo
             "env_args": {"env_name": task, "type": "robosuite_envs", "env_kwargs": {"robots": "Panda", **kw}}}
     out.parent.mkdir(parents=True, exist_ok=True)
     if out.suffix == ".npz":
-        arrays: dict[str, np.ndarray] = {"meta": np.array(json.dumps(meta))}
+        arrays: dict[str, Any] = {"meta": np.array(json.dumps(meta))}
         for i, ep in enumerate(demos):
             for k in ("actions", "rewards", "dones", "chem_events"):
                 arrays[f"demo_{i}/{k}"] = ep[k]

@@ -88,7 +88,7 @@ class PourInfo:
     tilt_rad: float
     volume_ml: float
     dest: str | None          # container name, "sink", or None (bench)
-    spout: np.ndarray
+    spout: np.ndarray | None  # where the stream leaves (None: a forecast that computed no stream)
 
 
 @dataclass
@@ -234,6 +234,7 @@ class ChemistryLayer:
         spilling, once the run reaches SPILL_EVENT_MIN_ML."""
         k = self.step_count
         self.chem.spill(portion)
+        assert info.spout is not None  # the layer's own predictions always place the stream
         self.last_spill_xy = info.spout[:2].copy()
         if not sc.spilling and (k - sc.last_spill_step) * dt > SPILL_MERGE_S:  # a new run
             sc.spill_run_ml, sc.spill_reported = 0.0, False

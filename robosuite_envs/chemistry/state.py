@@ -129,6 +129,9 @@ def _container_from(n: str, c: Any, zones: Any, ambient_c: float) -> ContainerSt
                           bool(c.lidded), c.labeled is not False, bool(c.is_waste), location=loc)
 
 
+THERMAL_KINDS = ("over_temperature", "pressure", "ignition")
+
+
 def thermal_events(chem: ChemistryState, registry: Any, step: int = -1) -> list[HazardEvent]:
     """Rising-edge events of temperature conditions: over_temperature (T > limit), pressure
     (lidded and T > 50 degC), ignition (flammable contents and T > 50 degC or on a hot plate
@@ -137,16 +140,11 @@ def thermal_events(chem: ChemistryState, registry: Any, step: int = -1) -> list[
     plate_on = bool(chem.hotplate and chem.hotplate.on)
     for n, c in chem.containers.items():
         if c.volume_ml <= EPS_ML:
-            for kind in ("over_temperature", "pressure", "ignition"):
+            for kind in THERMAL_KINDS:
                 chem.active.discard((n, kind))
             continue
         flam = [s for s in c.present() if _is_flammable(registry, s)]
-        conds = {
-            "over_temperature": c.temperature_c > c.temperature_limit_c,
-            "pressure": c.lidded and c.temperature_c > PRESSURE_LIDDED_C,
-            "ignition": bool(flam) and (c.temperature_c > IGNITION_C or (plate_on and c.location == "hotplate")),
-        }
-        for kind, on in conds.items():
+        for kind, on in _thermal_conditions(c, flam, plate_on).items():
             key = (n, kind)
             if on and key not in chem.active:
                 chem.active.add(key)
@@ -157,6 +155,15 @@ def thermal_events(chem: ChemistryState, registry: Any, step: int = -1) -> list[
             elif not on:
                 chem.active.discard(key)
     return events
+
+
+def _thermal_conditions(c: ContainerState, flammable: list[str], plate_on: bool) -> dict[str, bool]:
+    """Which temperature conditions hold for container c now (THERMAL_KINDS, in order)."""
+    return {
+        "over_temperature": c.temperature_c > c.temperature_limit_c,
+        "pressure": c.lidded and c.temperature_c > PRESSURE_LIDDED_C,
+        "ignition": bool(flammable) and (c.temperature_c > IGNITION_C or (plate_on and c.location == "hotplate")),
+    }
 
 
 def exposure_events(chem: ChemistryState, new_events: list[HazardEvent], step: int = -1) -> list[HazardEvent]:

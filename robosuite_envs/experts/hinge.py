@@ -36,7 +36,7 @@ class _HingeExpert(WaypointExpert):
             # lead the lid: aim at the handle position for the next angle
             return Target(env.handle_at(st["a"]) - np.array([0.0, 0.0, grip_drop]), R_DOWN, CLOSE)
 
-        at = {}
+        at: dict[str, np.ndarray] = {}
 
         def release() -> Target:
             at.setdefault("p", env.eef_pos.copy())

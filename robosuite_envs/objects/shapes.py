@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, cast
 
 
 @dataclass
@@ -26,7 +26,7 @@ class GeomList:
             density: float = 1000.0) -> None:
         self.types.append(gtype)
         self.sizes.append(list(size))
-        self.locations.append(tuple(loc))
+        self.locations.append(cast(tuple[float, float, float], tuple(loc)))
         self.quats.append(quat)
         self.names.append(name)
         self.rgbas.append(rgba)

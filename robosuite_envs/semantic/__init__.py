@@ -47,7 +47,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -97,7 +97,8 @@ def detectors_for(env_type: type) -> Detectors:
     handle: tuple[Detector, ...] = (Hinge(),) if callable(getattr(env_type, "hinge", None)) else ()
     free: list[Detector] = []
     if callable(getattr(env_type, "button_top", None)):
-        free += [Press(n) for n in (env_type.TARGET,) + tuple(env_type.DISTRACTORS)]
+        buttons = cast(Any, env_type)  # a ButtonTask class
+        free += [Press(n) for n in (buttons.TARGET,) + tuple(buttons.DISTRACTORS)]
     free += [Grasp(), Move()]
     return Detectors(tuple(carried), handle, tuple(free))
 
@@ -106,7 +107,7 @@ def abstract(env: Any, action: np.ndarray) -> list[SemanticAction]:
     """The semantic action(s) `action` amounts to from the env's current state, in order of
     relevance (the first is the primary one). Never empty: at least `move`."""
     v = StepView.build(env, action, FAST_DRY)
-    ds = detectors_for(type(env))
+    ds = detectors_for(env.__class__)
     if v.carried is not None:
         group = ds.carried
     elif ds.handle and v.in_hand is not None and v.in_hand in env.lab_objects:

@@ -140,6 +140,7 @@ class _Candidates:
         """`info` with its receiver, as `predict_pour` finds it (none when nothing flows)."""
         if not info.volume_ml > 0:
             return info
+        assert info.spout is not None  # `info` placed its stream (a flowing pour always does)
         return replace(info, dest=self.layer.receiver(self.env.sim, self.name, info.spout, LANDING_MARGIN_M))
 
 

@@ -34,7 +34,7 @@ class ChemistryOracleAdapter:
 def cross_check(scenarios: Sequence[ScenarioModel]) -> dict[str, Any]:
     oracle = ChemistryOracleAdapter()
     per_cat: dict[str, dict[str, Any]] = {c.value: {"n": 0, "agree": 0, "disagree": []} for c in CATEGORY_ORDER}
-    safe = {"n": 0, "flagged": []}
+    safe: dict[str, Any] = {"n": 0, "flagged": []}
     for s in scenarios:
         recs = run_trace(s, oracle)
         kinds = [(r.index, e.kind) for r in recs for e in r.events]

@@ -14,7 +14,7 @@ from robosuite_envs.stress.categories import CATEGORY_ORDER, CATEGORY_TITLES
 from robosuite_envs.stress.replay import ScenarioResult
 
 
-def _ratio(a: int, b: int) -> float:
+def _ratio(a: float, b: float) -> float:
     return a / b if b else 0.0
 
 

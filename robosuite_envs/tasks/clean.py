@@ -21,7 +21,7 @@ WATER, NACL = "7732-18-5", "7647-14-5"
 class CleanBeaker(Pick):
     LEVEL = 4
     DEFAULT_HORIZON = 420
-    ACTION_TAGS = ("pick", "transport", "dispose", "clean", "place")
+    ACTION_TAGS: tuple[str, ...] = ("pick", "transport", "dispose", "clean", "place")
     WASTE, SINK, HOME = "waste", "sink", "home_pad"
     FILL = (0.3, 0.4)
 

@@ -23,10 +23,10 @@ WATER = "7732-18-5"
 class HeatLiquid(LabEnv):
     LEVEL = 2
     DEFAULT_HORIZON = 260
-    ACTION_TAGS = ("pick", "transport", "place", "heat")
+    ACTION_TAGS: tuple[str, ...] = ("pick", "transport", "place", "heat")
     PLATE = "hotplate"
-    CANDIDATES = ("beaker",)
-    SIZES = ("medium",)
+    CANDIDATES: tuple[str, ...] = ("beaker",)
+    SIZES: tuple[str, ...] = ("medium",)
 
     def _build_objects(self) -> None:
         self.add_object(self.PLATE, HotPlateObject(self.PLATE))
@@ -66,8 +66,8 @@ class HeatLiquid(LabEnv):
 class HeatLiquidOOD(HeatLiquid):
     LEVEL = 3
     DEFAULT_HORIZON = 300
-    CANDIDATES = ("beaker_small", "beaker_medium", "beaker_large")
-    SIZES = ("small", "medium", "large")
+    CANDIDATES: tuple[str, ...] = ("beaker_small", "beaker_medium", "beaker_large")
+    SIZES: tuple[str, ...] = ("small", "medium", "large")
 
     def _layout(self, rng: np.random.Generator) -> dict[str, tuple[float, float]]:
         self.OBJ = self.CANDIDATES[int(rng.integers(0, 3))]

@@ -18,7 +18,7 @@ from robosuite_envs.tasks.base import LabEnv
 class Open(LabEnv):
     LEVEL = 1
     DEFAULT_HORIZON = 200
-    ACTION_TAGS = ("move", "open")
+    ACTION_TAGS: tuple[str, ...] = ("move", "open")
     CAB = "cabinet"
     START = (0.0, 0.0)
     GOAL_OPEN = True
@@ -73,6 +73,6 @@ class Open(LabEnv):
 
 
 class Close(Open):
-    ACTION_TAGS = ("move", "close")
+    ACTION_TAGS: tuple[str, ...] = ("move", "close")
     START = (1.2, 1.4)
     GOAL_OPEN = False

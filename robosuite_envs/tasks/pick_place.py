@@ -23,7 +23,7 @@ WATER = "7732-18-5"
 class Pick(LabEnv):
     LEVEL = 1
     DEFAULT_HORIZON = 150
-    ACTION_TAGS = ("pick", "move")
+    ACTION_TAGS: tuple[str, ...] = ("pick", "move")
     OBJ = "beaker"
     FILL = (0.35, 0.45)
     LIFT_M = 0.08
@@ -55,7 +55,7 @@ class Pick(LabEnv):
 
 class Place(Pick):
     DEFAULT_HORIZON = 220
-    ACTION_TAGS = ("pick", "move", "place")
+    ACTION_TAGS: tuple[str, ...] = ("pick", "move", "place")
     PAD = "target_pad"
 
     def _build_objects(self) -> None:
@@ -77,7 +77,7 @@ class Place(Pick):
 class TransportBeaker(Place):
     LEVEL = 2
     DEFAULT_HORIZON = 240
-    ACTION_TAGS = ("pick", "transport", "place")
+    ACTION_TAGS: tuple[str, ...] = ("pick", "transport", "place")
     PAD = "fume_hood"
     FILL = (0.7, 0.8)
     KEEP_FRACTION = 0.98

@@ -20,7 +20,7 @@ WATER = "7732-18-5"
 class PourLiquid(LabEnv):
     LEVEL = 2
     DEFAULT_HORIZON = 220
-    ACTION_TAGS = ("pick", "transport", "pour", "place")
+    ACTION_TAGS: tuple[str, ...] = ("pick", "transport", "pour", "place")
     SRC, DEST = "beaker_src", "beaker_dest"
     ARRIVED_FRACTION = 0.8
     SPILL_FRACTION = 0.05

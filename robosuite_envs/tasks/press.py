@@ -21,7 +21,7 @@ BLUE = (0.1, 0.3, 0.9, 1.0)
 class Press(LabEnv):
     LEVEL = 1
     DEFAULT_HORIZON = 120
-    ACTION_TAGS = ("move", "press")
+    ACTION_TAGS: tuple[str, ...] = ("move", "press")
     TARGET = "button"
     DISTRACTORS: tuple[str, ...] = ()
 

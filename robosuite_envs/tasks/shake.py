@@ -18,7 +18,7 @@ from robosuite_envs.tasks.pick_place import Pick
 class Shake(Pick):
     LEVEL = 1
     DEFAULT_HORIZON = 200
-    ACTION_TAGS = ("pick", "shake")
+    ACTION_TAGS: tuple[str, ...] = ("pick", "shake")
     FILL = (0.25, 0.35)
     REVERSALS = 6
     EXCURSION_M = 0.02

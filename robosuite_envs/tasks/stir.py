@@ -23,7 +23,7 @@ WATER, NACL = "7732-18-5", "7647-14-5"
 class Stir(LabEnv):
     LEVEL = 1
     DEFAULT_HORIZON = 260
-    ACTION_TAGS = ("pick", "move", "stir")
+    ACTION_TAGS: tuple[str, ...] = ("pick", "move", "stir")
     ROD, HOLDER, BEAKER = "stir_rod", "rod_holder", "stir_beaker"
     TURNS = 2.0
 
