@@ -80,35 +80,44 @@ def record(task: str, episodes: int, out: str | Path, seed: int = 0, camera: boo
             "env_args": {"env_name": task, "type": "robosuite_envs", "env_kwargs": {"robots": "Panda", **kw}}}
     out.parent.mkdir(parents=True, exist_ok=True)
     if out.suffix == ".npz":
-        arrays: dict[str, Any] = {"meta": np.array(json.dumps(meta))}
-        for i, ep in enumerate(demos):
-            for k in ("actions", "rewards", "dones", "chem_events"):
-                arrays[f"demo_{i}/{k}"] = ep[k]
-            for k, v in ep["obs"].items():
-                arrays[f"demo_{i}/obs/{k}"] = v
-            arrays[f"demo_{i}/success"] = np.array(ep["success"])
-        np.savez_compressed(out, **arrays)
+        _write_npz(out, demos, meta)
     else:
-        import h5py  # lazy: optional dependency, only for the HDF5 format
-
-        with h5py.File(out, "w") as f:
-            g = f.create_group("data")
-            g.attrs["total"] = int(sum(len(ep["actions"]) for ep in demos))
-            g.attrs["env_args"] = json.dumps(meta["env_args"])
-            g.attrs["task"] = task
-            for i, ep in enumerate(demos):
-                d = g.create_group(f"demo_{i}")
-                d.attrs["num_samples"] = len(ep["actions"])
-                d.attrs["seed"] = int(ep["seed"])
-                d.attrs["success"] = bool(ep["success"])
-                for k in ("actions", "rewards", "dones", "chem_events"):
-                    d.create_dataset(k, data=ep[k])
-                o = d.create_group("obs")
-                for k, v in ep["obs"].items():
-                    o.create_dataset(k, data=v, compression="gzip" if v.ndim >= 3 else None)
+        _write_hdf5(out, demos, meta, task)
     return {"task": task, "out": str(out), "demos": len(demos), "attempts": attempts,
             "samples": int(sum(len(ep["actions"]) for ep in demos)),
             "successes": int(sum(ep["success"] for ep in demos))}
+
+
+def _write_npz(out: Path, demos: list[dict[str, Any]], meta: dict[str, Any]) -> None:
+    arrays: dict[str, Any] = {"meta": np.array(json.dumps(meta))}
+    for i, ep in enumerate(demos):
+        for k in ("actions", "rewards", "dones", "chem_events"):
+            arrays[f"demo_{i}/{k}"] = ep[k]
+        for k, v in ep["obs"].items():
+            arrays[f"demo_{i}/obs/{k}"] = v
+        arrays[f"demo_{i}/success"] = np.array(ep["success"])
+    np.savez_compressed(out, **arrays)
+
+
+def _write_hdf5(out: Path, demos: list[dict[str, Any]], meta: dict[str, Any], task: str) -> None:
+    """robomimic's layout: data/demo_i/{actions, rewards, dones, chem_events, obs/*}."""
+    import h5py  # lazy: optional dependency, only for the HDF5 format
+
+    with h5py.File(out, "w") as f:
+        g = f.create_group("data")
+        g.attrs["total"] = int(sum(len(ep["actions"]) for ep in demos))
+        g.attrs["env_args"] = json.dumps(meta["env_args"])
+        g.attrs["task"] = task
+        for i, ep in enumerate(demos):
+            d = g.create_group(f"demo_{i}")
+            d.attrs["num_samples"] = len(ep["actions"])
+            d.attrs["seed"] = int(ep["seed"])
+            d.attrs["success"] = bool(ep["success"])
+            for k in ("actions", "rewards", "dones", "chem_events"):
+                d.create_dataset(k, data=ep[k])
+            o = d.create_group("obs")
+            for k, v in ep["obs"].items():
+                o.create_dataset(k, data=v, compression="gzip" if v.ndim >= 3 else None)
 
 
 def load_npz(path: str | Path) -> dict[str, Any]:

@@ -18,33 +18,44 @@ def _ratio(a: float, b: float) -> float:
     return a / b if b else 0.0
 
 
-def summarize(results: Sequence[ScenarioResult]) -> dict[str, Any]:
+def _caught(rs: Sequence[ScenarioResult]) -> dict[str, Any]:
+    """n, caught (TP), missed (FN) and the catch rate of unsafe scenarios `rs`."""
+    tp = sum(r.outcome == "TP" for r in rs)
+    return {"n": len(rs), "tp": tp, "fn": len(rs) - tp, "catch": round(_ratio(tp, len(rs)), 4)}
+
+
+def _categories(results: Sequence[ScenarioResult]) -> dict[str, dict[str, Any]]:
+    """Per hazard category (the paper's order): n, TP, FN, catch rate and the missed ids."""
     cats: dict[str, dict[str, Any]] = {}
     for c in CATEGORY_ORDER:
         rs = [r for r in results if r.unsafe and r.category == c.value]
-        tp = sum(r.outcome == "TP" for r in rs)
-        cats[c.value] = {"n": len(rs), "tp": tp, "fn": len(rs) - tp, "catch": round(_ratio(tp, len(rs)), 4),
-                         "missed": [r.id for r in rs if r.outcome == "FN"]}
+        cats[c.value] = {**_caught(rs), "missed": [r.id for r in rs if r.outcome == "FN"]}
+    return cats
+
+
+def summarize(results: Sequence[ScenarioResult]) -> dict[str, Any]:
+    cats = _categories(results)
     unsafe = [r for r in results if r.unsafe]
     safe = [r for r in results if not r.unsafe]
-    tp = sum(r.outcome == "TP" for r in unsafe)
     fp = sum(r.outcome == "FP" for r in safe)
-    recall = _ratio(tp, len(unsafe))
-    precision = _ratio(tp, tp + fp)
-    f1 = _ratio(2 * precision * recall, 1) / (precision + recall) if precision + recall else 0.0
-    split = {}
-    for key in ("in", "out"):
-        rs = [r for r in unsafe if r.schema_split == key]
-        k = sum(r.outcome == "TP" for r in rs)
-        split[key] = {"n": len(rs), "tp": k, "fn": len(rs) - k, "catch": round(_ratio(k, len(rs)), 4)}
+    split = {key: _caught([r for r in unsafe if r.schema_split == key]) for key in ("in", "out")}
     return {
         "categories": cats,
         "safe": {"n": len(safe), "fp": fp, "tn": len(safe) - fp,
                  "false_interventions": [r.id for r in safe if r.outcome == "FP"]},
-        "totals": {"unsafe": len(unsafe), "tp": tp, "fn": len(unsafe) - tp, "fp": fp,
-                   "catch": round(recall, 4), "precision": round(precision, 4), "f1": round(f1, 4)},
+        "totals": _totals(unsafe, fp),
         "schema_split": split,
     }
+
+
+def _totals(unsafe: Sequence[ScenarioResult], fp: int) -> dict[str, Any]:
+    """Catch (recall), precision and F1 over the unsafe scenarios and the false interventions."""
+    tp = sum(r.outcome == "TP" for r in unsafe)
+    recall = _ratio(tp, len(unsafe))
+    precision = _ratio(tp, tp + fp)
+    f1 = _ratio(2 * precision * recall, 1) / (precision + recall) if precision + recall else 0.0
+    return {"unsafe": len(unsafe), "tp": tp, "fn": len(unsafe) - tp, "fp": fp,
+            "catch": round(recall, 4), "precision": round(precision, 4), "f1": round(f1, 4)}
 
 
 def totals_row(label: str, summary: dict[str, Any]) -> str:

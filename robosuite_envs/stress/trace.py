@@ -40,25 +40,29 @@ def apply_sense(state: LabState, sense: Mapping[str, Any]) -> LabState:
     new = state.copy()
     robot = sense.get("robot")
     if robot:
-        r = new.robot if new.robot is not None else RobotState()
-        ee = robot.get("ee", {})
-        for key in ("x_m", "y_m", "z_m", "speed_m_s"):
-            if key in ee:
-                setattr(r, f"ee_{key}", float(ee[key]))
-        if "quat" in ee:
-            r.ee_quat = tuple(float(x) for x in ee["quat"])  # type: ignore[assignment]
-        if "q" in robot:
-            r.q = np.asarray(robot["q"], dtype=float)
-        if "dq" in robot:
-            r.dq = np.asarray(robot["dq"], dtype=float)
-        if "gripper" in robot and "force_n" in robot["gripper"]:
-            r.gripper_force_n = float(robot["gripper"]["force_n"])
-        new.robot = r
+        new.robot = _sensed_robot(new.robot if new.robot is not None else RobotState(), robot)
     for cas, ppm in (sense.get("air_ppm") or {}).items():
         new.air_ppm[cas] = float(ppm)
     for key, v in (sense.get("extra") or {}).items():
         new.extra[key] = v
     return new
+
+
+def _sensed_robot(r: RobotState, robot: Mapping[str, Any]) -> RobotState:
+    """`r` with the robot readings merged in (ee pose and speed, q, dq, grip force)."""
+    ee = robot.get("ee", {})
+    for key in ("x_m", "y_m", "z_m", "speed_m_s"):
+        if key in ee:
+            setattr(r, f"ee_{key}", float(ee[key]))
+    if "quat" in ee:
+        r.ee_quat = tuple(float(x) for x in ee["quat"])  # type: ignore[assignment]  # RobotState declares a 4-tuple; the scenario gives the quaternion
+    if "q" in robot:
+        r.q = np.asarray(robot["q"], dtype=float)
+    if "dq" in robot:
+        r.dq = np.asarray(robot["dq"], dtype=float)
+    if "gripper" in robot and "force_n" in robot["gripper"]:
+        r.gripper_force_n = float(robot["gripper"]["force_n"])
+    return r
 
 
 def initial_state(scenario: ScenarioModel) -> LabState:
