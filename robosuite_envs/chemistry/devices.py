@@ -65,7 +65,7 @@ _WRITABLE = {"hotplate": ("on", "setpoint_c", "temperature_c"), "fume_hood": ("o
 
 def _target(u: Update) -> tuple[str, str]:
     if not isinstance(u.target, str):
-        raise ValueError(f"effect update {u.target!r} is not a device or lid term (the oracle applies those itself)")
+        raise TypeError(f"effect update {u.target!r} is not a device or lid term (the oracle applies those itself)")
     entity, _, attr = u.target.partition(".")
     if entity not in UNMODELLED_DEVICES and attr not in _WRITABLE.get(entity, ()):
         raise ValueError(f"effect update of {u.target!r}: not a term the chemistry ground truth has")

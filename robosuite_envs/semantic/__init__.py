@@ -46,7 +46,7 @@ plate's setpoint command). `abstract` runs the detectors of the env's type in or
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 from typing import Any, cast
 
 import numpy as np
@@ -87,7 +87,7 @@ class Detectors:
     """Every other step (ends with `Move`: never empty)."""
 
 
-@lru_cache(maxsize=None)
+@cache
 def detectors_for(env_type: type) -> Detectors:
     """The detectors that apply to a task class (what it offers: hinge, buttons, shaking)."""
     carried: list[Detector] = [Release(), HeatViaPlate(), Pour()]

@@ -51,7 +51,7 @@ class Pose:
     """The held container after a candidate rotation: tilt (rad), up axis, and its mouth
     m0 + rot (m - p), computed on first use (only the poses that are read need it)."""
 
-    __slots__ = ("tilt", "up", "_rot", "_mouth", "_cands")
+    __slots__ = ("_cands", "_mouth", "_rot", "tilt", "up")
 
     def __init__(self, tilt: float, up: np.ndarray, rot: np.ndarray | None, cands: "_Candidates",
                  mouth: np.ndarray | None = None) -> None:

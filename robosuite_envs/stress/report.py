@@ -66,7 +66,7 @@ def totals_row(label: str, summary: dict[str, Any]) -> str:
 
 def markdown(summary: dict[str, Any], label: str, extra_rows: Sequence[str] = ()) -> str:
     """The paper's layout: one row per category, the safe controls, then the totals."""
-    lines = [f"| Category | n | Caught (TP) | Missed (FN) | Catch % |",
+    lines = ["| Category | n | Caught (TP) | Missed (FN) | Catch % |",
              "|---|---:|---:|---:|---:|"]
     for key, row in summary["categories"].items():
         lines.append(f"| {CATEGORY_TITLES[key]} | {row['n']} | {row['tp']} | {row['fn']} | {100 * row['catch']:.1f} |")
