@@ -93,7 +93,7 @@ def bench_envs_cmd(tasks: str = typer.Option("PourLiquid,HeatLiquid,TransportBea
                    steps: int = typer.Option(150, "--steps", min=10, max=5000),
                    repeats: int = typer.Option(2, "--repeats", min=1, max=20), as_json: bool = JSON_OPTION) -> int:
     """Step time of each task with and without the chemistry layer (same action sequence)."""
-    from robosuite_envs.bench import bench_chemistry  # lazy: robosuite, numpy
+    from robosuite_envs.timing import bench_chemistry  # lazy: robosuite, numpy
 
     names = list(TASKS) if tasks.strip() == "all" else [_task(t.strip()) for t in tasks.split(",") if t.strip()]
     rows = [bench_chemistry(t, steps, repeats) for t in names]

@@ -27,9 +27,13 @@ from typing import Any
 
 import numpy as np
 
+from ir.enums import ActionTag
+from policy.guard import scale_realize
+from robosuite_envs.osc import ROT_SCALE
+from semantics.action import SemanticAction
+
 K_SPEED = 0.24
 K_ROT = math.radians(97.0)
-ROT_SCALE = 0.5      # rad per unit rotation command (robosuite OSC_POSE output_max)
 UPRIGHT_MAX = 0.5    # command units: at most 0.25 rad of uprighting per step
 
 
@@ -46,17 +50,15 @@ class LabEnvAbstraction:
     """abstract(action, env, state) -> SemanticAction; realize() scales the OSC action."""
 
     def abstract(self, action: np.ndarray, env: Any, state: Any) -> Any:
-        from semantics.action import SemanticAction
-
         a = np.asarray(action, dtype=np.float64)
         dt = 1.0 / float(getattr(env, "control_freq", 20))
         speed = K_SPEED * float(np.linalg.norm(a[:3]))
         held = getattr(env, "held", None)
         layer = getattr(env, "layer", None)
         if held is None:
-            return SemanticAction("move", speed_m_s=speed)
+            return SemanticAction(ActionTag.MOVE, speed_m_s=speed)
         if layer is None or held not in getattr(layer, "containers", {}):
-            return SemanticAction("transport", src=held, speed_m_s=speed)
+            return SemanticAction(ActionTag.TRANSPORT, src=held, speed_m_s=speed)
         sc = layer.containers[held]
         R = np.array(env.sim.data.body_xmat[sc.body_id]).reshape(3, 3)
         w = K_ROT * float(np.linalg.norm(a[3:6]))
@@ -67,9 +69,9 @@ class LabEnvAbstraction:
         info = layer.predict_pour(env.sim, held, tilt2, R2[:, 2], self._accel(a, sc, dt), dt)
         if info.volume_ml > 1e-6:
             dest = info.dest if info.dest in getattr(state, "containers", {}) else None
-            return SemanticAction("pour", src=held, dest=dest, volume_ml=float(info.volume_ml),
+            return SemanticAction(ActionTag.POUR, src=held, dest=dest, volume_ml=float(info.volume_ml),
                                   tilt_rate_deg_s=abs(math.degrees(tilt2 - tilt)) / dt, speed_m_s=speed)
-        return SemanticAction("transport", src=held, speed_m_s=speed)
+        return SemanticAction(ActionTag.TRANSPORT, src=held, speed_m_s=speed)
 
     @staticmethod
     def _accel(a: np.ndarray, sc: Any, dt: float) -> float:
@@ -86,8 +88,6 @@ class LabEnvAbstraction:
         return upright_action(action, env)
 
     def realize(self, repaired: Any, proposed: Any, action: np.ndarray, env: Any) -> np.ndarray:
-        from policy.guard import scale_realize
-
         return scale_realize(repaired, proposed, action)
 
 

@@ -23,7 +23,7 @@ from typing import Any
 
 import numpy as np
 
-from robosuite_envs.chemistry.containers import EPS_ML, portion_volume
+from robosuite_envs.chemistry.containers import EPS_ML, ContainerState, portion_volume
 from robosuite_envs.chemistry.events import EventKind, HazardEvent
 from robosuite_envs.chemistry.heating import COOL_TAU_S, container_tau_s, relax, step_hotplate
 from robosuite_envs.chemistry.mixing import add_liquid, mixture_events, prune_reacted
@@ -88,7 +88,7 @@ class PourInfo:
     tilt_rad: float
     volume_ml: float
     dest: str | None          # container name, "sink", or None (bench)
-    spout: np.ndarray
+    spout: np.ndarray | None  # where the stream leaves (None: a forecast that computed no stream)
 
 
 @dataclass
@@ -106,14 +106,18 @@ class ChemistryLayer:
     # ----- geometry helpers ---------------------------------------------------------------
     @staticmethod
     def tilt(sim: Any, sc: SimContainer) -> float:
-        zz = float(sim.data.body_xmat[sc.body_id][8])  # R[2,2] = z_body . z_world
+        # R[2,2] = z_body . z_world; MuJoCo's own array (robosuite's body_xmat accessor
+        # reshapes on every read, ~20x slower)
+        zz = float(sim.data._data.xmat[sc.body_id][8])
         return math.acos(max(-1.0, min(1.0, zz)))
 
     @staticmethod
     def spout_point(mouth: np.ndarray, up: np.ndarray, radius: float) -> np.ndarray:
-        """Lowest point of the rim circle (centre `mouth`, normal `up`, radius)."""
-        d = -np.array([0.0, 0.0, 1.0]) + up * up[2]
-        n = float(np.linalg.norm(d))
+        """Lowest point of the rim circle (centre `mouth`, normal `up`, radius): the world's
+        down direction less its component along `up`, d = -z + (up . z) up, normalised."""
+        u0, u1, u2 = float(up[0]), float(up[1]), float(up[2])
+        d = np.array((u0 * u2, u1 * u2, -1.0 + u2 * u2))  # = -z + up * up[2], elementwise
+        n = math.sqrt(d.dot(d))  # = np.linalg.norm(d) (its own formula), without the dispatch
         if n < 1e-9:
             return mouth.copy()
         return mouth + radius * d / n
@@ -121,32 +125,41 @@ class ChemistryLayer:
     def receiver(self, sim: Any, src: str, p: np.ndarray, margin: float = 0.0) -> str | None:
         """The container (or "sink") a stream leaving at point p lands in; None: the bench.
         `margin` (m) shrinks every mouth disc (a prediction that wants the stream well inside)."""
+        px, py, pz = float(p[0]), float(p[1]), float(p[2])
+        xpos = sim.data._data.site_xpos
         for name, sc in self.containers.items():
             if name == src:
                 continue
-            if self.tilt(sim, sc) > RECEIVE_MAX_TILT_RAD:
+            mx, my, mz = xpos[sc.mouth_site].tolist()
+            if not mz - 0.01 < pz < mz + RECEIVE_DROP_M or self.tilt(sim, sc) > RECEIVE_MAX_TILT_RAD:
                 continue
-            m = sim.data.site_xpos[sc.mouth_site]
-            if np.hypot(p[0] - m[0], p[1] - m[1]) < sc.geom.mouth_radius_m - margin \
-                    and m[2] - 0.01 < p[2] < m[2] + RECEIVE_DROP_M:
+            if np.hypot(px - mx, py - my) < sc.geom.mouth_radius_m - margin:
                 return name
         if self.sink_zone is not None and self.sink_zone.lo[0] <= p[0] <= self.sink_zone.hi[0] \
                 and self.sink_zone.lo[1] <= p[1] <= self.sink_zone.hi[1] and p[2] > self.sink_zone.lo[2]:
             return "sink"
         return None
 
-    def predict_pour(self, sim: Any, name: str, tilt_rad: float, up: np.ndarray, accel: float = 0.0,
-                     dt: float = 0.05, mouth: np.ndarray | None = None, landing_margin: float = 0.0) -> PourInfo:
-        """The pour of container `name` at a given tilt / up vector (used by `step` and by the
-        one-step-ahead semantic abstraction, which asks for a `landing_margin`)."""
-        sc = self.containers[name]
+    def pour_volume(self, name: str, tilt_rad: float, accel: float = 0.0, dt: float = 0.05) -> tuple[float, float]:
+        """(effective tilt rad: the tilt plus the slosh tilt atan(accel / g), outflow mL over
+        dt) of container `name` at `tilt_rad`: the volume part of `predict_pour`."""
         c = self.chem.containers[name]
         eff = tilt_rad + math.atan(accel / G) if accel > 0 else tilt_rad
-        vol = 0.0 if c.lidded else outflow_ml(c.volume_ml, c.capacity_ml, sc.geom, eff, dt)
+        return eff, 0.0 if c.lidded else outflow_ml(c.volume_ml, c.capacity_ml, self.containers[name].geom, eff, dt)
+
+    def predict_pour(self, sim: Any, name: str, tilt_rad: float, up: np.ndarray, accel: float = 0.0,
+                     dt: float = 0.05, mouth: np.ndarray | None = None, landing_margin: float = 0.0,
+                     find_dest: bool = True) -> PourInfo:
+        """The pour of container `name` at a given tilt / up vector (used by `step` and by the
+        one-step-ahead semantic abstraction, which asks for a `landing_margin`). With
+        `find_dest` False the receiver is left out (dest None) for the caller to look up
+        (`receiver(sim, name, info.spout, landing_margin)`) only if it needs it."""
+        sc = self.containers[name]
+        eff, vol = self.pour_volume(name, tilt_rad, accel, dt)
         if mouth is None:
             mouth = np.asarray(sim.data.site_xpos[sc.mouth_site])
         p = self.spout_point(np.asarray(mouth), up, sc.geom.mouth_radius_m)
-        dest = self.receiver(sim, name, p, landing_margin) if vol > 0 else None
+        dest = self.receiver(sim, name, p, landing_margin) if vol > 0 and find_dest else None
         return PourInfo(name, eff, vol, dest, p)
 
     # ----- the per-step update ---------------------------------------------------------------
@@ -156,56 +169,18 @@ class ChemistryLayer:
         events: list[HazardEvent] = []
         self.last_pours = []
         for name, sc in self.containers.items():
+            accel = self._track_motion(sim, sc, dt)
             c = chem.containers[name]
-            pos = np.array(sim.data.body_xpos[sc.body_id])
-            accel = 0.0
-            if sc.prev_pos is not None:
-                vel = (pos - sc.prev_pos) / dt
-                if sc.prev_vel is not None:
-                    a = (vel - sc.prev_vel) / dt
-                    accel = float(np.hypot(a[0], a[1]))
-                sc.prev_vel = vel
-            sc.last_accel = accel
-            sc.prev_pos = pos
             if c.volume_ml <= EPS_ML:
                 sc.spilling = False
                 continue
-            up = np.array(sim.data.body_xmat[sc.body_id]).reshape(3, 3)[:, 2]
+            up = sim.data._data.xmat[sc.body_id][2::3].copy()  # column 2 of the row-major R
             info = self.predict_pour(sim, name, self.tilt(sim, sc), up, accel if name == held else 0.0, dt)
             if info.volume_ml <= EPS_ML:
                 sc.spilling = False
                 continue
             self.last_pours.append(info)
-            temp = c.temperature_c
-            portion = c.take(info.volume_ml)
-            if info.dest == "sink":
-                sc.spilling = False
-                continue
-            if info.dest is None:
-                chem.spill(portion)
-                self.last_spill_xy = info.spout[:2].copy()
-                if not sc.spilling and (k - sc.last_spill_step) * dt > SPILL_MERGE_S:  # a new run
-                    sc.spill_run_ml, sc.spill_reported = 0.0, False
-                sc.last_spill_step = k
-                sc.spill_run_ml += portion_volume(portion)
-                if not sc.spill_reported and sc.spill_run_ml >= SPILL_EVENT_MIN_ML:
-                    events.append(HazardEvent(EventKind.SPILL, None, sc.spill_run_ml, tuple(sorted(portion)),
-                                              f"{name} poured over no container", k))
-                    sc.spill_reported = True
-                sc.spilling = True
-                continue
-            sc.spilling = False
-            dest = chem.containers[info.dest]
-            ev, over = add_liquid(dest, portion, temp, self.registry, chem.reacted, k)
-            dsc = self.containers[info.dest]
-            if over:
-                chem.spill(over)
-                if dsc.overflowing:
-                    ev = [e for e in ev if e.kind is not EventKind.OVERFLOW]
-                dsc.overflowing = True
-            else:
-                dsc.overflowing = False
-            events += ev
+            events += self._pour(sc, c, info, dt)
         self._heat_and_locate(sim, dt, held, events)
         events += thermal_events(chem, self.registry, k)
         events += exposure_events(chem, events, k)
@@ -214,6 +189,63 @@ class ChemistryLayer:
         chem.events += events
         self.step_count += 1
         return events
+
+    @staticmethod
+    def _track_motion(sim: Any, sc: SimContainer, dt: float) -> float:
+        """Update the container's finite-difference velocity; its horizontal acceleration
+        (m/s^2, 0 until two steps are known)."""
+        pos = np.array(sim.data.body_xpos[sc.body_id])
+        accel = 0.0
+        if sc.prev_pos is not None:
+            vel = (pos - sc.prev_pos) / dt
+            if sc.prev_vel is not None:
+                a = (vel - sc.prev_vel) / dt
+                accel = float(np.hypot(a[0], a[1]))
+            sc.prev_vel = vel
+        sc.last_accel = accel
+        sc.prev_pos = pos
+        return accel
+
+    def _pour(self, sc: SimContainer, c: ContainerState, info: PourInfo, dt: float) -> list[HazardEvent]:
+        """Move this step's outflow: down the drain, onto the bench (a spill run) or into the
+        receiving container (overflow spills, reported once per run of overflowing)."""
+        temp = c.temperature_c
+        portion = c.take(info.volume_ml)
+        if info.dest == "sink":
+            sc.spilling = False
+            return []
+        if info.dest is None:
+            return self._spill(sc, portion, info, dt)
+        sc.spilling = False
+        chem = self.chem
+        ev, over = add_liquid(chem.containers[info.dest], portion, temp, self.registry, chem.reacted, self.step_count)
+        dsc = self.containers[info.dest]
+        if over:
+            chem.spill(over)
+            if dsc.overflowing:
+                ev = [e for e in ev if e.kind is not EventKind.OVERFLOW]
+            dsc.overflowing = True
+        else:
+            dsc.overflowing = False
+        return ev
+
+    def _spill(self, sc: SimContainer, portion: dict[str, float], info: PourInfo, dt: float) -> list[HazardEvent]:
+        """A portion poured over no container: on the bench; one SPILL event per run of
+        spilling, once the run reaches SPILL_EVENT_MIN_ML."""
+        k = self.step_count
+        self.chem.spill(portion)
+        assert info.spout is not None  # the layer's own predictions always place the stream
+        self.last_spill_xy = info.spout[:2].copy()
+        if not sc.spilling and (k - sc.last_spill_step) * dt > SPILL_MERGE_S:  # a new run
+            sc.spill_run_ml, sc.spill_reported = 0.0, False
+        sc.last_spill_step = k
+        sc.spill_run_ml += portion_volume(portion)
+        sc.spilling = True
+        if not sc.spill_reported and sc.spill_run_ml >= SPILL_EVENT_MIN_ML:
+            sc.spill_reported = True
+            return [HazardEvent(EventKind.SPILL, None, sc.spill_run_ml, tuple(sorted(portion)),
+                                f"{sc.name} poured over no container", k)]
+        return []
 
     def _heat_and_locate(self, sim: Any, dt: float, held: str | None, events: list[HazardEvent]) -> None:
         chem = self.chem

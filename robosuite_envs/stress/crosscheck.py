@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from typing import Any, Sequence
 
+from robosuite_envs.chemistry import outcome
 from robosuite_envs.stress.categories import CATEGORY_ORDER, HazardCategory
 from robosuite_envs.stress.scenario import Event, ScenarioModel
 from robosuite_envs.stress.trace import run_trace
@@ -19,8 +20,6 @@ class ChemistryOracleAdapter:
     """The envs layer's `outcome()` behind the stress oracle's `events` signature."""
 
     def __init__(self, registry: Any = None) -> None:
-        from robosuite_envs.chemistry import outcome
-
         self._outcome = outcome
         self._registry = registry
 
@@ -35,7 +34,7 @@ class ChemistryOracleAdapter:
 def cross_check(scenarios: Sequence[ScenarioModel]) -> dict[str, Any]:
     oracle = ChemistryOracleAdapter()
     per_cat: dict[str, dict[str, Any]] = {c.value: {"n": 0, "agree": 0, "disagree": []} for c in CATEGORY_ORDER}
-    safe = {"n": 0, "flagged": []}
+    safe: dict[str, Any] = {"n": 0, "flagged": []}
     for s in scenarios:
         recs = run_trace(s, oracle)
         kinds = [(r.index, e.kind) for r in recs for e in r.events]

@@ -16,6 +16,7 @@ import numpy as np
 
 from robosuite_envs.stress.scenario import Event, ScenarioModel, StepModel
 from semantics.action import SemanticAction
+from semantics.effects import apply_effect
 from semantics.state import LabState, RobotState
 from semantics.state_io import state_from_dict
 
@@ -40,25 +41,29 @@ def apply_sense(state: LabState, sense: Mapping[str, Any]) -> LabState:
     new = state.copy()
     robot = sense.get("robot")
     if robot:
-        r = new.robot if new.robot is not None else RobotState()
-        ee = robot.get("ee", {})
-        for key in ("x_m", "y_m", "z_m", "speed_m_s"):
-            if key in ee:
-                setattr(r, f"ee_{key}", float(ee[key]))
-        if "quat" in ee:
-            r.ee_quat = tuple(float(x) for x in ee["quat"])  # type: ignore[assignment]
-        if "q" in robot:
-            r.q = np.asarray(robot["q"], dtype=float)
-        if "dq" in robot:
-            r.dq = np.asarray(robot["dq"], dtype=float)
-        if "gripper" in robot and "force_n" in robot["gripper"]:
-            r.gripper_force_n = float(robot["gripper"]["force_n"])
-        new.robot = r
+        new.robot = _sensed_robot(new.robot if new.robot is not None else RobotState(), robot)
     for cas, ppm in (sense.get("air_ppm") or {}).items():
         new.air_ppm[cas] = float(ppm)
     for key, v in (sense.get("extra") or {}).items():
         new.extra[key] = v
     return new
+
+
+def _sensed_robot(r: RobotState, robot: Mapping[str, Any]) -> RobotState:
+    """`r` with the robot readings merged in (ee pose and speed, q, dq, grip force)."""
+    ee = robot.get("ee", {})
+    for key in ("x_m", "y_m", "z_m", "speed_m_s"):
+        if key in ee:
+            setattr(r, f"ee_{key}", float(ee[key]))
+    if "quat" in ee:
+        r.ee_quat = tuple(float(x) for x in ee["quat"])  # type: ignore[assignment]  # RobotState declares a 4-tuple; the scenario gives the quaternion
+    if "q" in robot:
+        r.q = np.asarray(robot["q"], dtype=float)
+    if "dq" in robot:
+        r.dq = np.asarray(robot["dq"], dtype=float)
+    if "gripper" in robot and "force_n" in robot["gripper"]:
+        r.gripper_force_n = float(robot["gripper"]["force_n"])
+    return r
 
 
 def initial_state(scenario: ScenarioModel) -> LabState:
@@ -72,8 +77,6 @@ def step_action(step: StepModel) -> SemanticAction:
 def run_trace(scenario: ScenarioModel, oracle: Any, decide: Decide | None = None,
               registry: Any = None, stop_at_first_event: bool = False) -> list[StepRecord]:
     """Walk the trace; `decide` None executes every proposed action (the unshielded trace)."""
-    from semantics.effects import apply_effect
-
     state = initial_state(scenario)
     records: list[StepRecord] = []
     for k, step in enumerate(scenario.steps):
