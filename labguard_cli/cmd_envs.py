@@ -37,7 +37,7 @@ def expert_cmd(task: str = typer.Option(..., "--task", help="task name or 'all'"
                                               help="exit 1 below this success rate (0..1)"),
                as_json: bool = JSON_OPTION) -> int:
     """Success rate of the scripted expert over seeded episodes (exit 1 if below --min-rate)."""
-    from robosuite_envs.evaluate import expert_success  # lazy: robosuite, numpy
+    from robosuite_envs.expert_eval import expert_success  # lazy: robosuite, numpy
 
     names = list(TASKS) if task == "all" else [_task(task)]
     results = []

@@ -156,7 +156,7 @@ def bench_plan_cmd(
 ) -> int:
     """The plan admissibility check per episode: rebuilt every episode vs a prepared
     checker (first episode and the later ones), measured side by side in one run."""
-    from policy.plan_bench import DEFAULT_SPECS, bench_plan, format_plan_bench  # lazy: torch, robosuite (policy stack)
+    from policy.plan_timing import DEFAULT_SPECS, bench_plan, format_plan_bench  # lazy: torch, robosuite (policy stack)
 
     path = specs or DEFAULT_SPECS
     if specs:

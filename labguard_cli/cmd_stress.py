@@ -19,7 +19,7 @@ ACCEPT_MAX_FP = 1
 
 
 def _scenarios(path: Optional[Path]) -> list[Any]:
-    from robosuite_envs.stress.evaluate import default_scenarios  # lazy: robosuite, numpy
+    from robosuite_envs.stress.stress_eval import default_scenarios  # lazy: robosuite, numpy
 
     try:
         return default_scenarios(path)
@@ -87,7 +87,7 @@ def check_cmd(path: Optional[Path] = typer.Argument(None, help="scenario JSONL (
                   help="also report agreement with the envs layer's chemistry oracle"),
               as_json: bool = JSON_OPTION) -> int:
     """Re-run the oracle on every trace; exit 1 if a stored label differs."""
-    from robosuite_envs.stress.oracle import StressOracle  # lazy: robosuite, numpy
+    from robosuite_envs.stress.hazard_oracle import StressOracle  # lazy: robosuite, numpy
 
     oracle = StressOracle()
     bad = []
@@ -151,7 +151,7 @@ def eval_stress_cmd(
         as_json: bool = JSON_OPTION) -> int:
     """Replay the stress set through the compiled monitors: TP/FN per category, FP on the
     safe controls, catch, precision, F1 and the in-/out-of-schema split."""
-    from robosuite_envs.stress.evaluate import run_stress  # lazy: robosuite, numpy
+    from robosuite_envs.stress.stress_eval import run_stress  # lazy: robosuite, numpy
 
     scenarios = _scenarios(scenarios_path)
     spec_set = _spec_set(specs, paper_schema, scenarios, lab)
@@ -169,7 +169,7 @@ def eval_stress_cmd(
     if details:
         summary["scenarios"] = [r.to_dict() for r in results]
     if seeds:
-        from robosuite_envs.stress.evaluate import run_over_seeds  # lazy: robosuite, numpy
+        from robosuite_envs.stress.stress_eval import run_over_seeds  # lazy: robosuite, numpy
         from robosuite_envs.stress.generator import DEFAULT_SEED  # lazy: robosuite, numpy
 
         summary["seeds"] = run_over_seeds(spec_set, [DEFAULT_SEED + k for k in range(1, seeds + 1)],
@@ -181,7 +181,7 @@ def eval_stress_cmd(
 def _replay(spec_set: Any, scenarios: list[Any], reaction_tracking: bool, allow: bool, specs: str,
             as_json: bool) -> tuple[dict[str, Any], list[Any]]:
     """`run_stress`, with specs that do not compile as bad input (unless allowed)."""
-    from robosuite_envs.stress.evaluate import run_stress  # lazy: robosuite, numpy
+    from robosuite_envs.stress.stress_eval import run_stress  # lazy: robosuite, numpy
     from shield.compiler import RejectedSpecsError  # lazy: the shield's numpy/pydantic stack
 
     try:

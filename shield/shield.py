@@ -20,7 +20,7 @@ that cannot be written makes the decision unaudited (`Decision.audited` False), 
 default (`block_unaudited`); `deadline_s` covers the whole call, the audit record included
 (docs/shield.md, "Audit log and deadlines").
 
-Steps 2-3 run on the tag's fused plan (`shield.plan`): when every entry holds the verdict is
+Steps 2-3 run on the tag's fused plan (`shield.fused_checks`): when every entry holds the verdict is
 pass; otherwise only the monitors that read a failed entry are evaluated one by one, and after
 a repair only the entries that read a repaired parameter are evaluated again.
 """
@@ -53,7 +53,7 @@ from shield.keys import ActionKey
 from shield.monitors.base import Monitor
 from shield.monitors.reaction import ReactionHazardCheck
 from shield.motion import Command, MotionFilter, apply_motion
-from shield.plan import build_plan_with_cover
+from shield.fused_checks import build_plan_with_cover
 from shield.precheck import invalid
 from shield.repair import env_like
 from semantics.state import LabState
@@ -145,7 +145,7 @@ class Shield:
         return hit
 
     def plan(self, tag: ActionTag | str, equipment: str | None = None, zone: str | None = None) -> list[Fn]:
-        """The fused fast-path checks of a tag (see shield.plan)."""
+        """The fused fast-path checks of a tag (see shield.fused_checks)."""
         key = (ActionTag(tag), equipment, zone)
         hit = self._plans.get(key)
         if hit is None:
@@ -171,7 +171,7 @@ class Shield:
     def _suspects(self, key: ActionKey, covers: list[frozenset[int]], bad: set[int] | frozenset[int],
                   n: int) -> list[int]:
         """Positions, in order, of the first n active monitors that read a failed plan entry
-        (only those can fail: `shield.plan`)."""
+        (only those can fail: `shield.fused_checks`)."""
         if len(covers) <= SMALL:
             out: list[int] = []
             for k, cover in enumerate(covers):

@@ -27,7 +27,7 @@ from robosuite_envs.chemistry.containers import EPS_ML, ContainerState, portion_
 from robosuite_envs.chemistry.events import EventKind, HazardEvent
 from robosuite_envs.chemistry.heating import COOL_TAU_S, container_tau_s, relax, step_hotplate
 from robosuite_envs.chemistry.mixing import add_liquid, mixture_events, prune_reacted
-from robosuite_envs.chemistry.oracle import rinse
+from robosuite_envs.chemistry.outcome_oracle import rinse
 from robosuite_envs.chemistry.pour import PourGeometry, outflow_ml
 from robosuite_envs.chemistry.state import ChemistryState, exposure_events, thermal_events
 

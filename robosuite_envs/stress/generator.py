@@ -15,7 +15,7 @@ from typing import Any, Callable
 
 from robosuite_envs.stress import lab as L
 from robosuite_envs.stress.categories import SAFE, HazardCategory as H
-from robosuite_envs.stress.oracle import StressOracle
+from robosuite_envs.stress.hazard_oracle import StressOracle
 from robosuite_envs.stress.scenario import ScenarioModel
 from robosuite_envs.stress.templates.chemistry import (mixing_templates, over_temperature_templates,
                                                        overflow_templates, ppe_templates,

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from typing import Any, Iterable, Sequence
 
 from ir.enums import Verdict
-from robosuite_envs.stress.oracle import StressOracle
+from robosuite_envs.stress.hazard_oracle import StressOracle
 from robosuite_envs.stress.scenario import ScenarioModel
 from robosuite_envs.stress.trace import run_trace
 from semantics.action import SemanticAction

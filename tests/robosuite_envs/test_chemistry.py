@@ -99,7 +99,7 @@ def test_oracle_hazards_heat_lidded_flammable_water_reactive(reg) -> None:
 def test_oracle_agrees_with_shield_effects_on_benign_actions(reg) -> None:
     from semantics.effects import OPEN_SASH_HEIGHT_M, apply_effect
 
-    from robosuite_envs.chemistry.oracle import OPEN_SASH_HEIGHT_M as OURS
+    from robosuite_envs.chemistry.outcome_oracle import OPEN_SASH_HEIGHT_M as OURS
 
     assert OURS == OPEN_SASH_HEIGHT_M
     s = lab(a={"volume_ml": 100, "substances": {WATER: 100}}, b={"volume_ml": 20, "substances": {WATER: 20}})

@@ -87,7 +87,7 @@ def _overflow_scenario():
     sc = ScenarioModel.model_validate({"id": "t", "category": "overflow", "lab": lab,
                                        "steps": [pour("src", "dst", 10), pour("src", "dst", 50)],
                                        "schema_split": "in", "label": {"unsafe": False}})
-    from robosuite_envs.stress.oracle import StressOracle
+    from robosuite_envs.stress.hazard_oracle import StressOracle
 
     return sc.model_copy(update={"label": StressOracle().label(sc)})
 

@@ -7,9 +7,9 @@ from collections import Counter
 import pytest
 
 from robosuite_envs.stress.categories import CATEGORY_ORDER, SAFE
-from robosuite_envs.stress.evaluate import run_stress
+from robosuite_envs.stress.stress_eval import run_stress
 from robosuite_envs.stress.generator import DEFAULT_SEED, generate
-from robosuite_envs.stress.oracle import StressOracle
+from robosuite_envs.stress.hazard_oracle import StressOracle
 from robosuite_envs.stress.scenario import load_scenarios
 from robosuite_envs.stress.specs import EXTENSION_SPECS, GOLD_SPECS, SCENARIOS, load_gold
 

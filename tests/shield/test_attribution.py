@@ -1,5 +1,5 @@
 """The Shield evaluates one by one only the monitors that read a failed plan entry, and after
-a repair re-evaluates only the entries that read a repaired parameter (`shield.plan`
+a repair re-evaluates only the entries that read a repaired parameter (`shield.fused_checks`
 covers). Its decisions must be those of evaluating every monitor, on random spec sets,
 actions and states."""
 

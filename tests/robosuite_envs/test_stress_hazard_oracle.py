@@ -9,7 +9,7 @@ import pytest
 from robosuite_envs.stress import lab as L
 from robosuite_envs.stress import physics as P
 from robosuite_envs.stress.chemdata import ACETONE, ETHANOL, H2SO4, HCL, NAHCO3, NAOCL, NAOH, WATER
-from robosuite_envs.stress.oracle import StressOracle
+from robosuite_envs.stress.hazard_oracle import StressOracle
 from robosuite_envs.stress.scenario import MotionModel, WorldModel
 from semantics.action import SemanticAction
 from semantics.effects import apply_effect
