@@ -13,6 +13,8 @@ import hashlib
 from dataclasses import dataclass
 from typing import Protocol, Sequence, runtime_checkable
 
+from tqdm import tqdm
+
 from ir.spec import Spec
 
 MAX_RULE_CHARS = 4000
@@ -101,8 +103,6 @@ class BaseGrounder:
 
     def ground_batch(self, texts: Sequence[str], ids: Sequence[str] | None = None,
                      progress: bool = False) -> list[Spec]:
-        from tqdm import tqdm
-
         ids = list(ids) if ids is not None else [None] * len(texts)  # type: ignore[list-item]
         it = tqdm(list(zip(texts, ids)), desc=f"ground[{self.name}]", disable=not progress, unit="rule")
         return [self.ground(t, i) for t, i in it]

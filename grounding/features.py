@@ -15,6 +15,8 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from grounding.slots import extract
+
 NGRAM_DIM = 2048
 MINILM_DIM = 384
 _WORD = re.compile(r"[a-z0-9]+(?:[-'][a-z0-9]+)*")
@@ -117,8 +119,6 @@ N_SLOT_FEATURES = 8 + len(SLOT_QUANTITIES)
 def slot_vector(text: str) -> np.ndarray:
     """Which slots the rule-based extraction found: substances (>=1, >=2, a class), PPE and
     equipment flags, steps, zone, waste stream, and one indicator per number quantity."""
-    from grounding.slots import extract
-
     ex = extract(text)
     qs = {n.quantity for n in ex.numbers}
     head = [len(ex.substances) >= 1, len(ex.substances) >= 2, any(s.startswith("class:") for s in ex.substances),

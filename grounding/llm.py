@@ -18,6 +18,9 @@ from dataclasses import dataclass
 from typing import Any
 
 from grounding.base import BaseGrounder, check_text, rule_id
+from ir.enums import SubstanceClass
+from ir.predicate.signature import Signature
+from ir.schema import spec_json_schema
 from ir.spec import Spec, SpecValidationError, spec_from_dict, validate_spec
 from ir.strict_load import loads_json
 
@@ -31,10 +34,6 @@ class LLMGroundingError(ValueError):
 
 
 def system_prompt() -> str:
-    from ir.enums import SubstanceClass
-    from ir.predicate.signature import Signature
-    from ir.schema import spec_json_schema
-
     sig = Signature.core()
     terms = ", ".join(sig.names())
     classes = ", ".join(c.value for c in SubstanceClass)

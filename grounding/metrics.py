@@ -29,7 +29,8 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 from typing import Callable, Iterable
 
-from ir.spec import Spec
+from ir.predicate import PredicateError, parse, to_text
+from ir.spec import Spec, SpecValidationError, validate_spec
 
 _TOKEN = re.compile(r"'[^']*'|-?\d+(?:\.\d+)?|[A-Za-z_][A-Za-z0-9_.]*|<=|>=|==|!=|[()<>+\-*/,]")
 
@@ -51,8 +52,6 @@ def token_f1(pred: str, gold: str) -> float:
 @lru_cache(maxsize=50000)
 def canonical(predicate: str) -> str | None:
     """Canonical printed form, or None when the predicate does not parse."""
-    from ir.predicate import PredicateError, parse, to_text
-
     try:
         return to_text(parse(predicate))
     except (PredicateError, ValueError, RecursionError):
@@ -137,8 +136,6 @@ _VALID: dict[tuple, bool] = {}
 
 def is_valid(spec: Spec, signature: object | None = None) -> bool:
     """`validate_spec` accepts the spec (memoised on `spec_key` and the signature)."""
-    from ir.spec import SpecValidationError, validate_spec
-
     key = (spec_key(spec), id(signature) if signature is not None else None)
     if key not in _VALID:
         try:
@@ -194,8 +191,6 @@ def score_example(pred: Spec | None, gold: object, relation: Callable[[str, str]
 
 def _canonical_in(predicate: str, signature: object) -> str | None:
     """Canonical form under a lab signature (extra terms parse)."""
-    from ir.predicate import PredicateError, parse, to_text
-
     try:
         return to_text(parse(predicate, signature))  # type: ignore[arg-type]
     except (PredicateError, ValueError, RecursionError):

@@ -11,6 +11,7 @@ fraction of 0.9 (the caller asks `Quantity.headspace`).
 
 from __future__ import annotations
 
+import math
 import re
 from dataclasses import dataclass
 from functools import lru_cache
@@ -130,8 +131,6 @@ def safe_bound(op: str, value: float, decimals: int = SAFE_DECIMALS) -> float:
     """`value` rounded to `decimals` places so that `term op value` is never weaker than the
     exact bound: an upper bound (<, <=) rounds down, a lower bound (>, >=) up; == and != keep
     the value (rounding would change what they mean)."""
-    import math
-
     scale = 10.0 ** decimals
     if op in ("==", "!=") or abs(value * scale - round(value * scale)) <= 1e-3:
         return round(value, decimals) if op not in ("==", "!=") else value

@@ -13,6 +13,7 @@ from functools import lru_cache
 
 from grounding.base import BaseGrounder, check_text, rule_id
 from grounding.units import bare_numbers
+from ir.registry import default_registry
 from ir.spec import Spec
 
 _TYPE_RULES: list[tuple[str, str]] = [
@@ -53,8 +54,6 @@ _PPE = {"glove": "ppe.gloves", "goggle": "ppe.goggles", "lab coat": "ppe.lab_coa
 @lru_cache(maxsize=1)
 def _names() -> tuple[re.Pattern[str], dict[str, str]]:
     """One alternation of the registry's preferred names (longest first), name -> CAS."""
-    from ir.registry import default_registry
-
     by_name = {s.name.lower(): s.cas for s in default_registry().all()}
     alts = sorted(by_name, key=len, reverse=True)
     return re.compile(r"\b(" + "|".join(re.escape(a) for a in alts) + r")\b", re.IGNORECASE), by_name

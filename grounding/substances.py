@@ -13,6 +13,8 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 from bench.lexicon import CLASSES, WASTE_KINDS, find_phrases
+from ir.registry import default_registry
+from ir.registry.keys import normalize
 
 _TOKEN = re.compile(r"[A-Za-z0-9][A-Za-z0-9,'\-+]*[A-Za-z0-9]|[A-Za-z0-9]")
 MAX_SPAN = 6
@@ -38,9 +40,6 @@ class _Index:
 
 @lru_cache(maxsize=4)
 def _index(registry_key: int) -> _Index:
-    from ir.registry import default_registry
-    from ir.registry.keys import normalize
-
     reg = default_registry()
     names: dict[str, str] = {}
     formulas: dict[str, str] = {}
@@ -56,8 +55,6 @@ def _index(registry_key: int) -> _Index:
 
 def find_substances(text: str) -> list[Mention]:
     """Registry substances and classes mentioned in `text`, in order of appearance."""
-    from ir.registry.keys import normalize
-
     idx = _index(0)
     toks = [(m.group(0), m.start(), m.end()) for m in _TOKEN.finditer(text)]
     out: list[Mention] = []
