@@ -27,12 +27,17 @@ from functools import lru_cache
 from itertools import combinations, product
 from typing import Sequence
 
+from bench.lexicon import PPE_FLAGS
 from grounding import concepts as C
 from grounding.base import Abstention, BaseGrounder, GroundingResult, check_text, rule_id
 from grounding.quantities import Quantity, clean, find_quantities, safe_bound, to_unit
+from grounding.substances import find_substances
 from grounding.vocabulary import LabVocabulary
 from ir.predicate import ast as A
 from ir.predicate import to_text
+from ir.predicate.signature import Quantity as SigQ
+from ir.predicate.signature import Signature
+from ir.registry import default_registry
 from ir.spec import Spec, SpecValidationError, validate_spec
 
 AIR_CAS = "132259-10-0"
@@ -232,8 +237,6 @@ class Composer:
 
     # ------------------------------------------------------------------ substances
     def substances(self, s: str) -> list[Sub]:
-        from grounding.substances import find_substances
-
         out: list[Sub] = []
         taken: list[tuple[int, int]] = []
         for start, end, comps in C.hits(s, list(_mixtures().items())):
@@ -256,8 +259,6 @@ class Composer:
             sol = re.match(r"\s+solutions?\b", s[m.end:])
             if sol:
                 try:
-                    from ir.registry import default_registry
-
                     cas = default_registry().lookup(s[m.start:m.end] + " solution").cas
                     m = type(m)(cas, m.start, m.end + sol.end())
                 except Exception:  # noqa: BLE001 - no solution entry: keep the substance itself
@@ -374,8 +375,6 @@ class Composer:
                         break
         for m in _EMPTY_RE.finditer(seg):
             out.append(Atom("flag", a + m.start(), A.BoolLit(True), True, container="empty"))
-        from bench.lexicon import PPE_FLAGS
-
         ppe = dict(PPE_FLAGS)
         ppe.update({"splash goggles": "ppe.goggles", "chemical goggles": "ppe.goggles", "apron": "ppe.lab_coat",
                     "chemical-resistant apron": "ppe.lab_coat", "coat": "ppe.lab_coat", "face-shield": "ppe.face_shield",
@@ -567,8 +566,6 @@ class Composer:
         return Atom("qty", pos, A.Compare(op, A.Term("action.volume_ml"), A.Num(q.value)), term="action.volume_ml")
 
     def _lab_numeric(self, ctx: str, q: Quantity) -> tuple[str, float] | None:
-        from ir.predicate.signature import Quantity as SigQ
-
         dim_to_q = {"pressure": SigQ.PRESSURE, "time": SigQ.TIME, "mass": SigQ.MASS, "length": SigQ.LENGTH,
                     "temperature": SigQ.TEMPERATURE, "speed": SigQ.SPEED, "force": SigQ.FORCE,
                     "concentration": SigQ.CONCENTRATION, "volume": SigQ.VOLUME, "fraction": SigQ.FRACTION}
@@ -1147,8 +1144,6 @@ def _resolve_anaphora(s: str, subs: list[Sub], prev: list[Sub]) -> list[Sub]:
     """"the acid" after a named acid is that acid, not the whole class."""
     if not prev:
         return subs
-    from ir.registry import default_registry
-
     reg = default_registry()
     out = []
     for x in subs:
@@ -1223,8 +1218,6 @@ def _safe_numbers(e: A.Expr, positive: bool = True) -> A.Expr:
 @lru_cache(maxsize=1)
 def _mixtures() -> dict[str, tuple[str, ...]]:
     """Named mixtures (concepts.MIXTURES) with their components' CAS numbers."""
-    from ir.registry import default_registry
-
     reg = default_registry()
     return {pat: tuple(reg.lookup(n).cas for n in names) for pat, names in C.MIXTURES.items()}
 
@@ -1377,8 +1370,6 @@ def _unread_list_item(s: str, subs: list[Sub]) -> str | None:
     reading the rule without it would allow the pairs it forbids."""
     if len(subs) < 2:
         return None
-    from grounding.substances import find_substances
-
     # every mention counts as read, a repeated class too ("organic solvents or other flammable liquids")
     subs = [*subs, *(Sub((m.id,), m.start, m.end) for m in find_substances(s))]
     first = min(x.start for x in subs)
@@ -1440,8 +1431,6 @@ def _incompat_cue(s: str, subs: list[Sub], referent: bool = False) -> bool:
 
 def _member_pair(x: str, y: str) -> bool:
     """A substance and a class it belongs to ("water-reactive metals such as sodium")."""
-    from ir.registry import default_registry
-
     reg = default_registry()
     for a_, b_ in ((x, y), (y, x)):
         if a_.startswith("class:") and not b_.startswith("class:"):
@@ -1644,8 +1633,6 @@ _QUANTITY_TYPE = {"concentration": "exposure_limit", "pressure": "equipment_chec
 
 def _any_member(expr: A.Expr, classes: tuple[str, ...]) -> bool:
     """The predicate names a substance of one of the classes (or the class itself)."""
-    from ir.registry import default_registry
-
     reg = default_registry()
     for sub in A.substances(expr):
         if sub.removeprefix("class:") in classes:
@@ -1673,8 +1660,6 @@ def _contact_allowed_if(e: A.Expr) -> bool:
 def _constraint_type(expr: A.Expr, text: str, feats: set[str], tags: set[str], signature: object = None) -> str:
     body = _body_terms(expr)
     if signature is not None:
-        from ir.predicate.signature import Signature
-
         core = Signature.core()
         for name in sorted(body):
             decl = signature.get(name) if name not in core else None  # type: ignore[attr-defined]
@@ -1874,8 +1859,6 @@ def _ordered_substances(expr: A.Expr) -> list[str]:
 def _severity(ctype: str, expr: A.Expr, text: str, subs: list[str]) -> str:
     """Worst credible outcome: GHS codes of the named substances, the hazard of an
     incompatible pair (registry), the hazard words of the text, else the type's default."""
-    from ir.registry import default_registry
-
     reg = default_registry()
     level = 0
     codes: set[str] = set()

@@ -14,8 +14,17 @@ from __future__ import annotations
 import argparse
 import json
 import time
+from collections import defaultdict
 from pathlib import Path
 from typing import Any
+
+from bench.documents import LAB_PATH, lab_signature, load_documents
+from bench.splits import Fold
+from grounding.evaluate import _compile_check_under, builder, run_fold, summarize
+from grounding.factory import get_grounder
+from grounding.vocabulary import LabVocabulary
+from ir.spec import validate_spec
+from smt import compare
 
 DEV = Path(__file__).resolve().parent.parent / "tests" / "grounding" / "data" / "outside_dev.jsonl"
 
@@ -27,10 +36,6 @@ def load(path: Path = DEV) -> list[dict]:
 def documents_train_rows(half: str = "all") -> list[dict]:
     """The documents tier's TRAIN part (never its test part) as scorer rows, under the tier's
     lab: `dev` = the even-numbered rules of each style, `holdout` = the odd ones, `all` = both."""
-    from collections import defaultdict
-
-    from bench.documents import LAB_PATH, load_documents
-
     if half not in ("dev", "holdout", "all"):
         raise ValueError(f"unknown half {half!r}; expected dev, holdout or all")
     by: dict[str, list] = defaultdict(list)
@@ -50,11 +55,6 @@ def documents_train_rows(half: str = "all") -> list[dict]:
 def documents_train_eval(half: str = "all", grounder_name: str = "hybrid") -> dict[str, Any]:
     """`labguard eval grounding`'s metrics (grounding.evaluate) on a half of the documents tier's
     train part, the grounder built with the tier's lab (as the documents split builds it)."""
-    from bench.documents import LAB_PATH, lab_signature, load_documents
-    from bench.splits import Fold
-    from grounding.evaluate import _compile_check_under, builder, run_fold, summarize
-    from grounding.vocabulary import LabVocabulary
-
     keep = {r["id"] for r in documents_train_rows(half)}
     rules = tuple(r for r in load_documents("train") if r.id in keep)
     sig = lab_signature()
@@ -71,11 +71,6 @@ def _f1(tp: int, fp: int, fn: int) -> float:
 
 
 def score(grounder_name: str = "hybrid", rows: list[dict] | None = None, show: bool = False) -> dict[str, Any]:
-    from grounding.factory import get_grounder
-    from grounding.vocabulary import LabVocabulary
-    from ir.spec import validate_spec
-    from smt import compare
-
     rows = rows if rows is not None else load()
     labs: dict[str, Any] = {}
     n_expr = sum(r["expressible"] for r in rows)

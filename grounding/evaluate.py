@@ -12,6 +12,8 @@ with no spec and `abstained`); abstentions are counted (Abstain)."""
 
 from __future__ import annotations
 
+import inspect
+import random
 import statistics
 import time
 from dataclasses import dataclass, field
@@ -19,11 +21,22 @@ from functools import lru_cache
 from typing import Callable, Sequence
 
 from bench.corpus import Example, load_corpus
+from bench.documents import lab_signature, load_documents
+from bench.skeleton import similarity_report
 from bench.splits import SPLITS as CORPUS_SPLITS
 from bench.splits import Fold, get_split
 from grounding.base import Abstention, GroundingResult, as_result
-from grounding.metrics import ExampleScore, Gold, aggregate, score_example
+from grounding.composer import ComposerGrounder
+from grounding.features import Featurizer, minilm_available
+from grounding.hybrid import HybridGrounder
+from grounding.llm import LLMGrounder
+from grounding.metrics import ExampleScore, Gold, aggregate, score_example, spec_key
+from grounding.regex_grounder import RegexGrounder
+from grounding.seq2seq import Seq2SeqGrounder
+from ir.predicate import PredicateError, parse
 from ir.spec import Spec
+from shield.compiler import compile_spec
+from smt import relation
 
 SPLITS = (*CORPUS_SPLITS, "documents", "documents-corpus")
 IN_DISTRIBUTION = ("random", "source", "chemistry")
@@ -37,8 +50,6 @@ SIMILARITY_TITLES = {"nn_mean": "NN cos", "skeleton_seen": "Skel seen"}
 
 @lru_cache(maxsize=20000)
 def _relation(pred: str, gold: str) -> str:
-    from smt import relation
-
     return relation(pred, gold)
 
 
@@ -46,7 +57,6 @@ def _relation_under(signature: object | None) -> Callable[[str, str], str]:
     """`smt.relation` under a lab signature (memoised per signature)."""
     if signature is None:
         return _relation
-    from smt import relation
 
     @lru_cache(maxsize=20000)
     def rel(pred: str, gold: str) -> str:
@@ -56,13 +66,6 @@ def _relation_under(signature: object | None) -> Callable[[str, str], str]:
 
 
 def _compile_check() -> Callable[[Spec], bool] | None:
-    try:
-        from shield.compiler import compile_spec
-    except ImportError:
-        return None
-
-    from grounding.metrics import spec_key
-
     memo: dict[tuple, bool] = {}
 
     def check(spec: Spec) -> bool:
@@ -99,8 +102,6 @@ def run_fold(fold: Fold, build: Builder, compile_check: Callable[[Spec], bool] |
 
     Test items are corpus `Example`s or documents-tier `DocRule`s (gold predicate None =
     not expressible). Grounder results may be Specs or abstentions (`grounding.base`)."""
-    from bench.skeleton import similarity_report
-
     t0 = time.perf_counter()
     grounder = build(fold.train)
     t1 = time.perf_counter()
@@ -173,24 +174,15 @@ def summarize(results: list[FoldResult]) -> dict:
 def builder(name: str, **opts: object) -> Builder:
     """How to obtain a grounder for a fold: learned ones train on the fold's training set."""
     if name == "regex":
-        from grounding.regex_grounder import RegexGrounder
-
         return lambda train: RegexGrounder()
     if name in ("hybrid", "composer"):
-        from grounding.composer import ComposerGrounder
-
         lab = opts.get("lab")
         return lambda train: ComposerGrounder(lab)  # type: ignore[arg-type]  # rule-based: nothing to train
     if name == "template":
-        from grounding.features import Featurizer, minilm_available
-        from grounding.hybrid import HybridGrounder
-
         use = opts.get("use_minilm")
         feat = Featurizer(minilm_available() if use is None else bool(use))
         return lambda train: HybridGrounder.train(list(train), featurizer=feat)
     if name.startswith("seq2seq"):
-        from grounding.seq2seq import Seq2SeqGrounder
-
         constrained = name != "seq2seq-greedy"
 
         def build(train: Sequence[Example]) -> object:
@@ -201,8 +193,6 @@ def builder(name: str, **opts: object) -> Builder:
 
         return build
     if name == "llm":
-        from grounding.llm import LLMGrounder
-
         return lambda train: LLMGrounder.from_env(**opts)  # type: ignore[arg-type]
     raise ValueError(f"unknown grounder {name!r}; expected regex, hybrid, template, seq2seq, seq2seq-greedy or llm")
 
@@ -210,9 +200,6 @@ def builder(name: str, **opts: object) -> Builder:
 def documents_folds(examples: list[Example] | None = None, tier_train: bool = True) -> list[Fold]:
     """One fold: train = the corpus (+ with `tier_train` the documents tier's train rules that
     the core signature expresses: every grounder can train on those), test = the tier's test part."""
-    from bench.documents import load_documents
-    from ir.predicate import PredicateError, parse
-
     train: list[Example] = list(examples if examples is not None else load_corpus())
     name = "documents:test" if tier_train else "documents:test (corpus training)"
     for r in load_documents("train") if tier_train else ():
@@ -229,8 +216,6 @@ def documents_folds(examples: list[Example] | None = None, tier_train: bool = Tr
 def subsample_train(folds: list[Fold], n: int, repeats: int = 3) -> list[Fold]:
     """Each fold `repeats` times with its training part cut to `n` examples (seeds 0..repeats-1):
     a training-size control (does a split score lower only because it trains on less?)."""
-    import random
-
     out = []
     for f in folds:
         if n > len(f.train):
@@ -246,8 +231,6 @@ def evaluate(grounder: str, split: str, examples: list[Example] | None = None, t
     every fold's training part to that many examples, `train_repeats` times (subsample_train)."""
     signature = None
     if split in ("documents", "documents-corpus"):
-        from bench.documents import lab_signature
-
         folds = documents_folds(examples, tier_train=split == "documents")
         signature = lab_signature()
     else:
@@ -265,16 +248,9 @@ def evaluate(grounder: str, split: str, examples: list[Example] | None = None, t
 
 def _compile_check_under(signature: object) -> Callable[[Spec], bool] | None:
     """Compile readiness under a lab signature (a compiler without a signature argument: None)."""
-    import inspect
-
-    try:
-        from shield.compiler import compile_spec
-    except ImportError:
-        return None
     if "signature" not in inspect.signature(compile_spec).parameters:
         return None
     memo: dict[tuple, bool] = {}
-    from grounding.metrics import spec_key
 
     def check(spec: Spec) -> bool:
         key = spec_key(spec)
