@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Sequence
 
 import numpy as np
+from tqdm import tqdm
 
 from grounding.base import BaseGrounder, check_text, rule_id
 from grounding.features import Featurizer, minilm_available
@@ -46,7 +47,7 @@ def ordered_substances(expr: A.Expr) -> list[str]:
 
 def decode(text: str, probs: dict[str, np.ndarray], id: str | None = None) -> Spec:
     """One spec from head probabilities (one row) and the rule-based slots of `text`."""
-    from grounding.heads import INTERVENTIONS, SEVERITIES, TAGS, TYPES
+    from grounding.heads import INTERVENTIONS, SEVERITIES, TAGS, TYPES  # lazy: torch (grounding.heads)
 
     ex = extract(text)
     type_logp = {t: math.log(max(float(p), 1e-12)) for t, p in zip(TYPES, probs["type"])}
@@ -96,9 +97,7 @@ class HybridGrounder(BaseGrounder):
 
     def ground_batch(self, texts: Sequence[str], ids: Sequence[str] | None = None,
                      progress: bool = False, batch_size: int = 256) -> list[Spec]:
-        from tqdm import tqdm
-
-        from grounding.heads import predict
+        from grounding.heads import predict  # lazy: torch (grounding.heads)
 
         clean = [check_text(t) for t in texts]
         out: list[Spec] = []
@@ -118,7 +117,7 @@ class HybridGrounder(BaseGrounder):
     def train(cls, examples: Sequence[object], use_minilm: bool | None = None, seed: int = 0,
               epochs: int | None = None, featurizer: Featurizer | None = None) -> "HybridGrounder":
         """Fit the heads on corpus examples (bench.corpus.Example)."""
-        from grounding.heads import TrainConfig, train_heads
+        from grounding.heads import TrainConfig, train_heads  # lazy: torch (grounding.heads)
 
         if featurizer is None:
             featurizer = Featurizer(minilm_available() if use_minilm is None else use_minilm)
@@ -145,7 +144,7 @@ class HybridGrounder(BaseGrounder):
         """Load a saved model (torch.load with weights_only=True; size-limited)."""
         import torch
 
-        from grounding.heads import HeadsNet
+        from grounding.heads import HeadsNet  # lazy: torch (grounding.heads)
 
         pt, cfg_path = directory / f"{name}.pt", directory / f"{name}.json"
         if not pt.exists() or not cfg_path.exists():
@@ -168,7 +167,7 @@ class HybridGrounder(BaseGrounder):
 
 def targets(examples: Sequence[object]) -> "Targets":
     """Label arrays for the five heads."""
-    from grounding.heads import INTERVENTIONS, SEVERITIES, TAGS, TYPES, Targets
+    from grounding.heads import INTERVENTIONS, SEVERITIES, TAGS, TYPES, Targets  # lazy: torch (grounding.heads)
 
     tpl_index = {t: i for i, t in enumerate(TEMPLATE_IDS)}
     tags = np.zeros((len(examples), len(TAGS)), dtype=np.float32)
