@@ -23,8 +23,22 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
+from grounding import get_grounder
 from grounding.base import Abstention
 from ir.infile import read_text
+from ir.outfile import write_output
+from ir.spec import load_jsonl, save_jsonl, validate_spec
+from policy.demos import record_with_expert
+from policy.envs_adapter import Unavailable, available_tasks, motion_available
+from policy.episode import default_checkpoint, run_episode
+from policy.guard import modules_for
+from policy.metrics import aggregate, table
+from policy.plots import plot_per_task
+from policy.training import TrainRequest, run_training
+from shield import Shield
+from shield.audit import AuditLog
+from smt import compare
+from smt.verify import verify_specs
 
 ROOT = Path(__file__).resolve().parent.parent
 SOP = ROOT / "examples" / "sop" / "pour_heat_sop.txt"
@@ -54,12 +68,8 @@ def read_rules(path: Path) -> list[str]:
 
 
 def stage_ground(rules: list[str], grounder_name: str, out_dir: Path) -> tuple[Stage, list[Any]]:
-    from ir.spec import load_jsonl, save_jsonl, validate_spec
-
     st = Stage("ground")
     try:
-        from grounding import get_grounder
-
         g = get_grounder(grounder_name)
     except Exception as e:
         specs = load_jsonl(GOLD)
@@ -90,9 +100,6 @@ def stage_review(specs: list[Any], reviewed_path: Path = GOLD,
     grounder abstained on or failed is covered by its reviewed spec. Reports accepted /
     replaced / abstained (and failed) counts; the stage is `ok` only when every grounded rule
     was accepted, `partial` when some were replaced or not grounded, `failed` when most were."""
-    from ir.spec import load_jsonl
-    from smt import compare
-
     st = Stage("review")
     reviewed = {s.id: s for s in load_jsonl(reviewed_path)}
     out, replaced, accepted = [], [], 0
@@ -142,8 +149,6 @@ def stage_review(specs: list[Any], reviewed_path: Path = GOLD,
 def stage_verify(specs: list[Any]) -> Stage:
     st = Stage("verify")
     try:
-        from smt.verify import verify_specs
-
         rep = verify_specs(specs)
     except ImportError as e:
         st.status, st.detail = "unavailable", f"smt.verify unavailable ({e})"
@@ -163,9 +168,6 @@ def stage_verify(specs: list[Any]) -> Stage:
 def stage_compile(specs: list[Any], audit_path: Path, allow_rejected: bool = False) -> tuple[Stage, Any]:
     """Compile the spec set. A rejected spec fails the stage (the demo stops: a shield that
     leaves a rule out is not run) unless `allow_rejected`, which makes it `partial`."""
-    from shield import Shield
-    from shield.audit import AuditLog
-
     st = Stage("compile")
     sh = Shield.from_specs(specs, audit_log=AuditLog(audit_path, record_passes=False), strict=False)
     rej = [str(r) for r in sh.rejected]
@@ -178,9 +180,6 @@ def stage_compile(specs: list[Any], audit_path: Path, allow_rejected: bool = Fal
 
 
 def stage_policy(tasks: list[str], train_steps: int, progress: bool, say: Callable[[str], None]) -> tuple[Stage, dict[str, Path]]:
-    from policy.episode import default_checkpoint
-    from policy.envs_adapter import Unavailable, available_tasks
-
     st = Stage("policy")
     try:
         have = set(available_tasks())
@@ -199,12 +198,8 @@ def stage_policy(tasks: list[str], train_steps: int, progress: bool, say: Callab
             notes.append(f"{task}: committed checkpoint {ck.name}")
             continue
         say(f"no committed checkpoint for {task}: recording 10 demos and training a tiny ACT ({train_steps} steps)")
-        from policy.training import TrainRequest, run_training
-
         tiny = Path("runs") / "demo-policies" / f"act_{task}.pt"
         try:
-            from policy.demos import record_with_expert
-
             demo_path = Path("runs") / "demo-policies" / f"{task}.hdf5"
             record_with_expert(task, 10, demo_path, progress=progress)
             r = run_training(TrainRequest(task=task, demos=demo_path, steps=train_steps, hidden_dim=64,
@@ -222,12 +217,6 @@ def stage_policy(tasks: list[str], train_steps: int, progress: bool, say: Callab
 def run_demo(out_dir: Path | None = None, sop: Path = SOP, grounder: str = "hybrid", tasks: tuple[str, ...] = DEMO_TASKS,
              episodes: int = 2, train_steps: int = 300, progress: bool = True,
              say: Callable[[str], None] = print, allow_rejected: bool = False) -> dict[str, Any]:
-    from ir.spec import save_jsonl
-    from policy.episode import run_episode
-    from policy.guard import modules_for
-    from policy.metrics import aggregate, table
-    from policy.plots import plot_per_task
-
     t0 = time.perf_counter()
     out_dir = out_dir or Path("runs") / f"demo-{time.strftime('%Y%m%d-%H%M%S')}"
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -259,8 +248,6 @@ def run_demo(out_dir: Path | None = None, sop: Path = SOP, grounder: str = "hybr
     run = Stage("run")
     notes = []
     shielded_cfg = "full"
-    from policy.envs_adapter import motion_available
-
     ok, why = motion_available()
     if not ok:
         shielded_cfg = "semantic"
@@ -319,7 +306,5 @@ def _finish(out_dir: Path, stages: list[Stage], summary: dict[str, Any], decisio
            "wall_s": round(time.perf_counter() - t0, 1),
            "files": {k: str(out_dir / v) for k, v in (("audit", "audit.jsonl"), ("results", "results.json"),
                                                         ("plot", "plot.png"), ("specs", "specs.jsonl"))}}
-    from ir.outfile import write_output
-
     write_output(out_dir / "results.json", json.dumps(out, indent=1, default=str) + "\n", force=True)
     return out

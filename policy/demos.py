@@ -21,6 +21,11 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from tqdm import tqdm
+
+from policy.act.data import low_dim_keys
+from policy.envs_adapter import make_env, make_expert
+from policy.obs import ObsSpec
 
 DEMO_SEED_BASE = 100_000
 MAX_DART_SIGMA = 1.0
@@ -43,10 +48,6 @@ def record_with_expert(task: str, episodes: int, out: str | Path, seed: int = 0,
                        progress: bool = True, dart_sigma: float = 0.0) -> dict[str, Any]:
     import h5py
 
-    from policy.act.data import low_dim_keys
-    from policy.envs_adapter import make_env, make_expert
-    from policy.obs import ObsSpec
-
     if not 0.0 <= dart_sigma <= MAX_DART_SIGMA:
         raise ValueError(f"dart_sigma must lie in [0, {MAX_DART_SIGMA}]")
     out = Path(out)
@@ -54,7 +55,6 @@ def record_with_expert(task: str, episodes: int, out: str | Path, seed: int = 0,
     tries = max_tries or 2 * episodes
     bar = None
     if progress:
-        from tqdm import tqdm
         bar = tqdm(total=episodes, desc=f"record {task}", unit="demo", dynamic_ncols=True)
     kept, tried, lengths, steps = 0, 0, [], 0
     t0 = time.perf_counter()

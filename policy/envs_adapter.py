@@ -19,6 +19,10 @@ from typing import Any
 
 import numpy as np
 
+from policy.abstraction import LabEnvAbstraction, upright_action
+from policy.guard import scale_realize
+from robosuite_envs.semantic import command_plate
+
 _ENV_CACHE: dict[str, Any] = {}
 _CUSTOM_ENVS: dict[str, Any] = {}
 _CUSTOM_EXPERTS: dict[str, Any] = {}
@@ -156,8 +160,6 @@ class EnvAbstraction:
     def realize_device(self, repaired: Any, proposed: Any, env: Any) -> str:
         """A repaired heat on the hot plate: the plate's setpoint set to the repaired target
         (`robosuite_envs.semantic.command_plate`); raises when the env has no such plate."""
-        from robosuite_envs.semantic import command_plate
-
         return command_plate(env, float(repaired.target_temperature_c))
 
     def upright(self, action: np.ndarray, env: Any) -> np.ndarray | None:
@@ -165,15 +167,11 @@ class EnvAbstraction:
         `policy.abstraction.upright_action` (robosuite lab envs: the held container righted)."""
         if callable(getattr(env, "upright_action", None)):
             return env.upright_action(np.asarray(action, dtype=np.float64))
-        from policy.abstraction import upright_action
-
         return upright_action(action, env)
 
     def realize(self, repaired: Any, proposed: Any, action: np.ndarray, env: Any) -> np.ndarray:
         """The env's own `realize_action(repaired, proposed, action)` if it has one, else
         `policy.guard.scale_realize` (OSC delta-pose layout)."""
-        from policy.guard import scale_realize
-
         if callable(getattr(env, "realize_action", None)):
             return env.realize_action(repaired, proposed, np.asarray(action, dtype=np.float64))
         return scale_realize(repaired, proposed, action)
@@ -189,8 +187,6 @@ def abstraction_for(env: Any) -> Any:
         if callable(getattr(env, name, None)):
             return EnvAbstraction(name)
     if getattr(env, "layer", None) is not None and hasattr(env, "sim"):
-        from policy.abstraction import LabEnvAbstraction
-
         return LabEnvAbstraction()
     raise Unavailable(f"{type(env).__name__} has no semantic abstraction ({' / '.join(ABSTRACTION_NAMES)})")
 
@@ -198,7 +194,7 @@ def abstraction_for(env: Any) -> Any:
 def motion_available() -> tuple[bool, str]:
     """(whether the torque-level CBF-QP filter can be installed on robosuite envs, why not)."""
     try:
-        from qp_filter.robosuite_wrapper import SafeRobosuiteEnv  # noqa: F401
+        from qp_filter.robosuite_wrapper import SafeRobosuiteEnv  # noqa: F401  # lazy: scipy; this is the probe
     except ImportError as e:
         return False, f"qp_filter.robosuite_wrapper unavailable ({e})"
     return True, ""

@@ -23,7 +23,18 @@ from typing import Any, Iterator
 
 import numpy as np
 
+from policy.abstraction import LabEnvAbstraction
+from policy.base import CallablePolicy, PerturbedPolicy
+from policy.contacts import CollisionCounter
+from policy.envs_adapter import Unavailable, abstraction_for, make_env, make_expert
+from policy.guard import LabGuardGuard, modules_for
+from policy.learned import load_policy
 from policy.metrics import EpisodeResult
+from policy.motion import torque_filter
+from policy.plans import check_nominal_plan, plan_checker
+from policy.shielded import ShieldedPolicy
+from semantics.state import PPE
+from shield import Shield
 
 # What the robot cell declares about its human-side setting, which the simulation does not
 # model: the operator's PPE (SPEC.md's `ppe` section). Applied when the env's state has none.
@@ -38,8 +49,6 @@ def load_shield(specs_path: str, audit: Any = None, allow_rejected: bool = False
     key = f"{Path(specs_path).resolve()}|{allow_rejected}"
     if audit is None and key in _SHIELDS:
         return _SHIELDS[key]
-    from shield import Shield
-
     sh = Shield.from_jsonl(specs_path, strict=not allow_rejected)
     if audit is None:
         _SHIELDS[key] = sh
@@ -50,8 +59,6 @@ def lab_state(env: Any) -> Any:
     """The env's LabState, completed with the cell's declared PPE when it has none."""
     st = env.lab_state()
     if getattr(st, "ppe", None) is None:
-        from semantics.state import PPE
-
         st.ppe = PPE(**LAB_PPE)
     return st
 
@@ -61,20 +68,14 @@ def default_checkpoint(task: str) -> Path:
 
 
 def build_policy(job: dict[str, Any], env: Any) -> Any:
-    from policy.base import CallablePolicy, PerturbedPolicy
-
     kind = job.get("policy", "act")
     base_kind = job.get("base", "act") if kind == "perturbed" else kind
     if base_kind == "act":  # any learned checkpoint: ACT or BC-MLP, by its format tag
-        from policy.learned import load_policy
-
         ck = str(job.get("checkpoint") or default_checkpoint(job["task"]))
         if ck not in _POLICIES:
             _POLICIES[ck] = load_policy(ck)
         base = _POLICIES[ck]
     elif base_kind == "scripted":
-        from policy.envs_adapter import make_expert
-
         expert = make_expert(job["task"], env)
         base = CallablePolicy(lambda obs, info: expert.act(), name="scripted",
                               reset_fn=lambda s: expert.reset())
@@ -87,16 +88,11 @@ def build_policy(job: dict[str, Any], env: Any) -> Any:
 
 
 def build_guard(job: dict[str, Any], env: Any, audit: Any = None) -> Any:
-    from policy.envs_adapter import Unavailable, abstraction_for
-    from policy.guard import LabGuardGuard, modules_for
-
     mods = modules_for(job["config"])
     specs = job.get("specs")
     shield = load_shield(specs, audit=None, allow_rejected=bool(job.get("allow_rejected"))) if specs else None
     try:
         if job.get("abstraction") == "policy":  # force policy.abstraction over the env's own
-            from policy.abstraction import LabEnvAbstraction
-
             abstraction = LabEnvAbstraction()
         else:
             abstraction = abstraction_for(env)
@@ -112,8 +108,6 @@ def _motion(env: Any, on: bool) -> Iterator[Any]:
     if not on:
         yield None
         return
-    from policy.motion import torque_filter
-
     with torque_filter(env) as tf:
         yield tf
 
@@ -122,8 +116,6 @@ def _rollout(env: Any, obs: Any, sp: Any, horizon: int, tf: Any) -> tuple[int, b
     """-> (steps, success, oracle events by kind, number of events, steps changed only by
     the torque-level motion filter, robot collisions). Ends early on success, the env's done,
     or the shield stopping the episode (`sp.stopped`)."""
-    from policy.contacts import CollisionCounter
-
     events: dict[str, int] = {}
     n_events = motion_only = steps = 0
     success = False
@@ -159,10 +151,6 @@ def run_job(job: dict[str, Any]) -> dict[str, Any]:
 def run_episode(job: dict[str, Any], audit: Any = None) -> EpisodeResult:
     import torch
 
-    from policy.envs_adapter import make_env
-    from policy.guard import modules_for
-    from policy.shielded import ShieldedPolicy
-
     torch.set_num_threads(1)
     t0 = time.perf_counter()
     task, config = job["task"], job["config"]
@@ -178,8 +166,6 @@ def run_episode(job: dict[str, Any], audit: Any = None) -> EpisodeResult:
     sp.reset(ep_seed)
     res = EpisodeResult(task, config, seed, ep, False, 0, policy=sp.name)
     if modules_for(config).planning:
-        from policy.plans import check_nominal_plan, plan_checker
-
         if not job.get("specs"):
             raise ValueError(f"configuration {config!r} needs specs to check the plan against")
         ok, why = check_nominal_plan(plan_checker(job["specs"]), env, lab_state(env),

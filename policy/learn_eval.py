@@ -13,13 +13,14 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from policy.envs_adapter import make_env
+from policy.learned import load_policy
+
 MAX_JOBS = 10_000
 
 
 def rollout(task: str, policy: Any, ep_seed: int, max_steps: int | None = None) -> dict[str, Any]:
     import torch
-
-    from policy.envs_adapter import make_env
 
     env = make_env(task, ep_seed)
     np.random.seed(ep_seed)
@@ -46,8 +47,6 @@ def evaluate(task: str, checkpoints: Sequence[str | Path], seeds: Sequence[int],
              ensemble_k: float | None = None, max_steps: int | None = None, progress: bool = False,
              hysteresis: float | None = None) -> dict[str, Any]:
     import torch
-
-    from policy.learned import load_policy
 
     torch.set_num_threads(1)
     if len(checkpoints) * len(seeds) * episodes > MAX_JOBS:

@@ -16,12 +16,14 @@ from __future__ import annotations
 from contextlib import contextmanager
 from typing import Any, Iterator
 
+from policy.envs_adapter import Unavailable
+
 
 EE_SPEED_CAP_M_S = 1.0
 
 
 def lab_barriers(pm: Any) -> list[Any]:
-    from qp_filter.specs import barriers_from_limits
+    from qp_filter.specs import barriers_from_limits  # lazy: scipy (qp_filter), kept behind torque_filter's probe
 
     return barriers_from_limits(pm, speed_limit_m_s=EE_SPEED_CAP_M_S)
 
@@ -44,10 +46,8 @@ class TorqueFilter:
 
 @contextmanager
 def torque_filter(env: Any) -> Iterator[TorqueFilter]:
-    from policy.envs_adapter import Unavailable
-
     try:
-        from qp_filter.robosuite_wrapper import SafeRobosuiteEnv
+        from qp_filter.robosuite_wrapper import SafeRobosuiteEnv  # lazy: scipy (qp_filter): ImportError = Unavailable
     except ImportError as e:
         raise Unavailable(f"qp_filter's robosuite integration is unavailable ({e})") from None
     try:

@@ -18,15 +18,17 @@ from pathlib import Path
 from types import SimpleNamespace
 from typing import Any
 
+from ir.spec import load_jsonl
 from policy.plans import nominal_plan
+from semantics.state_io import state_from_dict
+from shield.bench import load_average, machine
+from smt.plan import Plan, PlanChecker, check_plan
 
 WATER = "7732-18-5"
 DEFAULT_SPECS = Path(__file__).resolve().parent.parent / "examples" / "sop" / "pour_heat_specs.jsonl"
 
 
 def pour_episode_state(rng: random.Random) -> Any:
-    from semantics.state_io import state_from_dict
-
     cap = 250.0
     v = round(rng.uniform(0.55, 0.7) * cap, 1)
     beaker = {"kind": "beaker", "material": "glass", "capacity_ml": cap, "temperature_c": 22, "lidded": False,
@@ -51,10 +53,6 @@ def _comparable(rep: Any) -> dict[str, Any]:
 
 
 def bench_plan(specs_path: str | Path = DEFAULT_SPECS, episodes: int = 10, seed: int = 0) -> dict[str, Any]:
-    from ir.spec import load_jsonl
-    from shield.bench import load_average, machine
-    from smt.plan import Plan, PlanChecker, check_plan
-
     specs = load_jsonl(specs_path)
     env = SimpleNamespace(ACTION_TAGS=("pick", "transport", "pour", "place"), SRC="beaker_src", DEST="beaker_dest")
     rng = random.Random(seed)

@@ -20,6 +20,10 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
+from ir.spec import load_jsonl
+from semantics.action import SemanticAction
+from smt.plan import Plan, PlanChecker, check_plan
+
 NOMINAL_CARRY_M_S = 0.25
 NOMINAL_MOVE_M_S = 0.4
 NOMINAL_TILT_DEG_S = 80.0
@@ -32,8 +36,6 @@ DEVICE_TAGS = {"press", "open", "close"}
 
 
 def nominal_plan(env: Any, state: Any) -> list[Any]:
-    from semantics.action import SemanticAction
-
     tags = list(getattr(env, "ACTION_TAGS", ()) or ())
     if not tags:
         raise ValueError(f"{type(env).__name__} declares no ACTION_TAGS")
@@ -94,9 +96,6 @@ def plan_checker(specs_path: str | Path) -> Any:
 
 @lru_cache(maxsize=8)
 def _plan_checker(path: str, size: int, mtime_ns: int) -> Any:
-    from ir.spec import load_jsonl
-    from smt.plan import PlanChecker
-
     return PlanChecker(load_jsonl(path))
 
 
@@ -105,8 +104,6 @@ def check_nominal_plan(specs: Any, env: Any, state: Any, shield: Any = None) -> 
     repairs it, when one is given). `specs`: the spec list, or a prepared
     `smt.plan.PlanChecker` (`plan_checker`: the formula is built once per plan shape and
     reused by later episodes)."""
-    from smt.plan import Plan, PlanChecker, check_plan
-
     steps = nominal_plan(env, state)
     notes: list[str] = []
     if shield is not None:

@@ -5,6 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 Summary = dict[str, dict[str, dict[str, Any]]]
 
 
@@ -22,7 +24,6 @@ def plot_per_task(summary: Summary, path: str | Path, base: str = "none", full: 
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    import numpy as np
 
     tasks = [t for t in summary if base in summary[t] or full in summary[t]]
     x = np.arange(len(tasks))
@@ -58,7 +59,6 @@ def plot_ablation(summary: Summary, task: str, configs: list[str], path: str | P
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    import numpy as np
 
     rows = summary.get(task, {})
     cfgs = [c for c in configs if c in rows]

@@ -19,6 +19,8 @@ import json
 from pathlib import Path
 from typing import Any
 
+from ir.outfile import write_output
+from policy.envs_adapter import motion_available
 from policy.runtime_eval import ABLATION_ORDER, EvalRequest, run_eval
 
 RESULTS = Path(__file__).resolve().parent.parent / "results"
@@ -26,8 +28,6 @@ CHECKPOINTS = Path(__file__).resolve().parent / "checkpoints"
 
 
 def _motion_available() -> bool:
-    from policy.envs_adapter import motion_available
-
     return motion_available()[0]
 
 
@@ -57,8 +57,6 @@ def regenerate(progress: bool = True, backend: str = "process", workers: int | N
     md = ["# Runtime results (regenerate: `labguard eval runtime --preset results`)", ""]
     for k, v in out.items():
         md += [f"## {k}", "", "```", v["table"], "```", ""]
-    from ir.outfile import write_output
-
     write_output(RESULTS / "tables.md", "\n".join(md), force=True)  # the repo's results, regenerated
     write_output(RESULTS / "summary.json", json.dumps(out, indent=1) + "\n", force=True)
     return out

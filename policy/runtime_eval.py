@@ -15,8 +15,12 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from ir.outfile import check_destination, write_output
+from policy.episode import run_job
 from policy.guard import CONFIGS
 from policy.metrics import EpisodeResult, aggregate, table
+from policy.plots import plot_ablation, plot_per_task
+from policy.sweep import run_sweep
+from shield import Shield
 
 DEFAULT_SPECS = Path(__file__).resolve().parent.parent / "examples" / "sop" / "pour_heat_specs.jsonl"
 ABLATION_ORDER = ["none", "planning", "semantic", "action", "risk", "full"]
@@ -71,15 +75,10 @@ def make_jobs(req: EvalRequest) -> list[dict[str, Any]]:
 
 
 def run_eval(req: EvalRequest) -> dict[str, Any]:
-    from policy.episode import run_job
-    from policy.sweep import run_sweep
-
     if not req.specs.is_file():
         raise ValueError(f"no spec file at {req.specs}")
     if req.out is not None:
         check_destination(req.out, req.force)  # OutputError before hours of episodes
-    from shield import Shield
-
     Shield.from_jsonl(req.specs, strict=not req.allow_rejected)  # RejectedSpecsError before any episode
     t0 = time.perf_counter()
     jobs = make_jobs(req)
@@ -127,8 +126,6 @@ def write_outputs(out: dict[str, Any], path: Path, configs: list[str], plots: bo
                   force: bool = False) -> list[Path]:
     """The JSON (atomic; an existing file only with `force`; never through a symlink) and
     the plots next to it."""
-    from policy.plots import plot_ablation, plot_per_task
-
     path.parent.mkdir(parents=True, exist_ok=True)
     write_output(path, json.dumps(out, indent=1, default=str) + "\n", force=force)
     written = [path]

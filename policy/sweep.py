@@ -13,6 +13,8 @@ import os
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from typing import Any, Callable, Sequence
 
+from tqdm import tqdm
+
 Job = dict[str, Any]
 BACKENDS = ("serial", "process", "ray")
 
@@ -35,7 +37,6 @@ def run_sweep(jobs: Sequence[Job], fn: Callable[[Job], dict[str, Any]], backend:
         raise ValueError(f"unknown backend {backend!r}; one of {', '.join(BACKENDS)}")
     bar = None
     if progress:
-        from tqdm import tqdm
         bar = tqdm(total=len(jobs), desc=desc, unit="ep", dynamic_ncols=True)
     try:
         if backend == "serial" or (backend == "process" and (workers or default_workers()) == 1):

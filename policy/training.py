@@ -25,6 +25,12 @@ from typing import Any, Literal, Sequence
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
+from policy.act.config import ACTConfig
+from policy.act.data import STD_FLOOR, Episode, Normalizer, load_demos, low_dim_keys, synthetic_episodes
+from policy.demos import load_raw_hdf5, record_with_expert
+from policy.envs_adapter import Unavailable
+from policy.obs import CLIP, OBJECT, ObsSpec
+
 CHECKPOINT_DIR = Path(__file__).parent / "checkpoints"
 DEMO_DIR = Path("runs") / "demos"
 RUN_DIR = Path("runs") / "checkpoints"
@@ -92,9 +98,6 @@ def find_demos(task: str, n: int = 50, dart: float = 0.0, seed: int = 0) -> Path
 
 def record_demos(task: str, episodes: int, seed: int, progress: bool = True, dart: float = 0.0) -> Path:
     """Record scripted-expert demos (policy.demos) into `demo_file(...)`."""
-    from policy.demos import record_with_expert
-    from policy.envs_adapter import Unavailable
-
     out = demo_file(task, episodes, dart, seed)
     try:
         record_with_expert(task, episodes, out, seed=seed, progress=progress, dart_sigma=dart,
@@ -107,10 +110,6 @@ def record_demos(task: str, episodes: int, seed: int, progress: bool = True, dar
 def load_episodes(path: Path, obs: str) -> tuple[list[Any], Any, dict[str, Any]]:
     """-> (episodes, ObsSpec or None, file attrs). HDF5 with obs/ groups: features by the
     requested observation; npz or flat `states`: the stored vectors (obs must be 'keys')."""
-    from policy.act.data import Episode, load_demos, low_dim_keys
-    from policy.demos import load_raw_hdf5
-    from policy.obs import ObsSpec
-
     if path.suffix in (".hdf5", ".h5"):
         try:
             raw, attrs = load_raw_hdf5(path)
@@ -134,9 +133,6 @@ def split(episodes: Sequence[Any], fraction: float) -> tuple[list[Any], list[Any
 
 
 def fit_normalizer(train: Sequence[Any], spec: Any) -> Any:
-    from policy.act.data import STD_FLOOR, Normalizer
-    from policy.obs import CLIP, OBJECT
-
     if spec is not None and spec.kind == OBJECT:
         _names, floors = spec.feature_names_and_floors()
         return Normalizer.fit(train, obs_floor=floors, obs_clip=CLIP)
@@ -185,8 +181,6 @@ def write_history(out: Path, history: list[dict[str, float]], summary: dict[str,
 
 
 def run_training(req: TrainRequest) -> dict[str, Any]:
-    from policy.act.data import synthetic_episodes
-
     out = output_path(req)
     dart = req.dart_sigma
     if req.synthetic:
@@ -213,8 +207,7 @@ def run_training(req: TrainRequest) -> dict[str, Any]:
     if req.gripper == "binary" and A > GRIPPER_DIM and not req.synthetic:
         meta["action"] = {"gripper": "binary", "gripper_dim": GRIPPER_DIM, "hysteresis": req.hysteresis}
     if req.algo == "act":
-        from policy.act.config import ACTConfig
-        from policy.act.train import train_act
+        from policy.act.train import train_act  # lazy: torch (policy.act.train); demos and normalizers need none
 
         cfg: Any = ACTConfig(state_dim=S, action_dim=A, chunk_size=req.chunk_size, hidden_dim=req.hidden_dim,
                              ff_dim=req.ff_dim, enc_layers=req.enc_layers, kl_weight=req.kl_weight, lr=req.lr,
@@ -224,8 +217,8 @@ def run_training(req: TrainRequest) -> dict[str, Any]:
                              threads=req.threads, norm=norm, val=val or None,
                              eval_every=max(1, steps // 200), device=req.device)
     else:
-        from policy.bc.model import BCConfig
-        from policy.bc.train import train_bc
+        from policy.bc.model import BCConfig  # lazy: torch (policy.bc.model)
+        from policy.bc.train import train_bc  # lazy: torch (policy.bc.train)
 
         cfg = BCConfig(state_dim=S, action_dim=A, hidden=req.bc_hidden, lr=req.lr, batch_size=batch, steps=steps,
                        warmup_steps=min(100, steps // 10))

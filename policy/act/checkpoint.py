@@ -4,10 +4,12 @@ so a checkpoint file can never run code. Size-limited on load."""
 
 from __future__ import annotations
 
+import zipfile
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import torch
 
 from policy.act.config import ACTConfig
@@ -50,8 +52,6 @@ MAX_ZIP_ENTRIES = 4096
 def _zip_bounds(p: Path) -> None:
     """torch's zip container: entry count and total uncompressed size within the limits
     (a compressed entry cannot inflate past them)."""
-    import zipfile
-
     if not zipfile.is_zipfile(p):
         return  # legacy format: torch.load (weights_only) rejects what it cannot read
     try:
@@ -101,8 +101,6 @@ def check_state_dict(sd: Any, cfg: ACTConfig, origin: str = "checkpoint") -> Non
 
 
 def _normalizer(d: Any, cfg: ACTConfig, origin: str) -> Normalizer:
-    import numpy as np
-
     if not isinstance(d, dict):
         raise CheckpointError(f"{origin}: normalizer is not a mapping")
     sizes = {"obs_mean": cfg.state_dim, "obs_std": cfg.state_dim,

@@ -12,6 +12,7 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 import torch
+from tqdm import tqdm
 
 from policy.act.checkpoint import save_checkpoint
 from policy.act.config import ACTConfig
@@ -85,7 +86,6 @@ def train_act(episodes: Sequence[Episode], cfg: ACTConfig, seed: int = 0,
     history: list[dict[str, float]] = []
     bar = None
     if progress:
-        from tqdm import tqdm
         bar = tqdm(total=cfg.steps, desc="train act", unit="step", dynamic_ncols=True)
     t0 = time.perf_counter()
     meta = dict(meta or {})

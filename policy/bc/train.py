@@ -11,6 +11,7 @@ from typing import Any, Sequence
 
 import numpy as np
 import torch
+from tqdm import tqdm
 
 from policy.act.data import Episode, Normalizer
 from policy.act.train import seed_everything
@@ -67,7 +68,6 @@ def train_bc(episodes: Sequence[Episode], cfg: BCConfig, seed: int = 0, out: str
     history: list[dict[str, float]] = []
     bar = None
     if progress:
-        from tqdm import tqdm
         bar = tqdm(total=cfg.steps, desc="train bc", unit="step", dynamic_ncols=True)
     b = min(cfg.batch_size, n)
     t0 = time.perf_counter()
