@@ -30,6 +30,7 @@ from qp_filter.active_set import ActiveSetGuess
 from qp_filter.barriers.base import Barrier
 from qp_filter.barriers.torque_limits import TorqueLimits
 from qp_filter.brake import brake_torque
+from qp_filter.dwell import DwellCertificate
 from qp_filter.model import RobotModel
 from qp_filter.qp import OSQP_INF, QPSettings, SlackQP
 from qp_filter.result import BRAKE, MODIFIED, PASS, FilterResult
@@ -89,7 +90,7 @@ class CBFQPFilter:
                  settings: QPSettings = QPSettings(), feas_tol: float = 1e-5, active_tol: float = 1e-4,
                  skip_if_safe: bool = True, brake_gain: float = 8.0, saturate_reference: bool = False,
                  warm_active_set: bool = True, deadline_s: float | None = None, pass_test: bool = True,
-                 screen_rows: int = 24, screen_capacity: int = 64) -> None:
+                 screen_rows: int = 24, screen_capacity: int = 64, dwell: bool = True) -> None:
         """`deadline_s`: the control period's budget for one `filter` call (s); an answer later
         than that is void and the braking fallback is returned instead (status "brake",
         reason "deadline missed ..."). None: no deadline.
@@ -98,7 +99,11 @@ class CBFQPFilter:
         changes an answer, only how fast a pass is found. `screen_rows` / `screen_capacity`:
         with more than `screen_capacity` rows, OSQP first gets the `screen_rows` rows of
         smallest margin at u_ref (plus the last active ones), every other row is checked on
-        its answer and violated ones are added (up to `screen_capacity`), else the full QP."""
+        its answer and violated ones are added (up to `screen_capacity`), else the full QP.
+
+        `dwell`: between full evaluations, certify passes without dynamics where the barrier
+        set allows it (`qp_filter.dwell`, joint limits and speed caps only); like the pass
+        test it never changes an answer."""
         self.deadline_s = _deadline(deadline_s)
         if not 1 <= screen_rows <= screen_capacity:
             raise ValueError(f"need 1 <= screen_rows <= screen_capacity, got {screen_rows}, {screen_capacity}")
@@ -125,6 +130,12 @@ class CBFQPFilter:
         self._active_thr = np.r_[np.full(self.m, self.active_tol), np.full(2 * self.n, 1e-6)]
         self._last_terms: Terms | None = None
         self.screen_stats = {"screened": 0, "added_rows": 0, "full": 0}
+        self.dwell = self._make_dwell() if dwell and self.pass_test and self.skip_if_safe else None
+
+    def _make_dwell(self) -> DwellCertificate | None:
+        aff = self._aff
+        W, c = (aff.W, aff.c) if aff is not None else (None, None)
+        return DwellCertificate.build(self.model, self.barriers, self._slot, W, c, self._umax)
 
     def _layout_rows(self) -> None:
         """Row slices, names, the acceleration-space buffers A ddq >= b, h, and the nominal
@@ -267,8 +278,15 @@ class CBFQPFilter:
                 return self._brake(None, dq, t0, "non-finite input", "invalid_input")
             if self.saturate_reference:
                 u_ref = np.minimum(np.maximum(u_ref, self._lo), self._hi)
-            Minv, bias, K = self._dynamics(q, dq)
             in_box = self.saturate_reference or bool((np.abs(u_ref) <= self._hi).all())  # symmetric box
+            if self.dwell is not None and in_box:
+                h_cert = self.dwell.certify(q, dq, u_ref, self._z[:2 * self.n])  # [q; dq] from _finite
+                if h_cert is not None:
+                    self._t_terms = 0.0
+                    return self._pass(u_ref, t0, h_cert, "certified dwell")
+            Minv, bias, K = self._dynamics(q, dq)
+            if self.dwell is not None:
+                self.dwell.anchor(q, dq, K)
             if self.skip_if_safe and in_box and self.pass_test:
                 passed, h_min, y, full = self._nominal_passes(q, dq, u_ref, Minv, bias, K)
                 if passed:

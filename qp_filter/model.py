@@ -53,6 +53,9 @@ def robosuite_panda_xml() -> Path:
     return Path(spec.origin).parent / "models/assets/robots/panda/robot.xml"
 
 
+_REVOLUTE = frozenset({"JointModelRX", "JointModelRY", "JointModelRZ"})
+
+
 class RobotModel:
     """Pinocchio model + limits. Units: rad, rad/s, N m, m."""
 
@@ -201,6 +204,37 @@ class RobotModel:
             slot[name] = fids.index(fid)
         self._plans[frames] = (fids, slot)
         return fids, slot
+
+    def acceleration(self, q: np.ndarray, dq: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(ddq, bias) at (q, dq) under torque tau, without M^-1: ddq = M^-1 (tau - bias) by one
+        ABA pass (`pin.aba` with tau - D dq; the armature is in the model) and bias = nle + D dq
+        by one RNEA pass (`pin.nonLinearEffects`). Same numbers as `dynamics` up to rounding
+        (~1e-13 rad/s^2); reads and overwrites the same `pin.Data`."""
+        m, d, pin = self.pin_model, self._data, self._pin
+        damp = self.damping * dq
+        ddq = pin.aba(m, d, q, dq, tau - damp)
+        bias = pin.nonLinearEffects(m, d, q, dq) + damp
+        return ddq, bias
+
+    def point_chain(self, name: str) -> tuple[list[int], list[float], float]:
+        """For registered point `name`: the 0-based velocity indices of the revolute joints it
+        hangs from (root first), the lengths |joint placement translation| of each of those
+        joints after the first (m, constant in the parent joint's frame), and the point's
+        distance from its own joint's origin (m). Raises ValueError for a non-serial chain or a
+        joint that is not a one-dof revolute joint (then no reach bound is given)."""
+        m = self.pin_model
+        fr = m.frames[self._frame_ids[name]]
+        joints: list[int] = []
+        j = int(fr.parentJoint)
+        while j > 0:
+            jm = m.joints[j]
+            if jm.nv != 1 or jm.nq != 1 or "Revolute" not in jm.shortname() and jm.shortname() not in _REVOLUTE:
+                raise ValueError(f"joint {m.names[j]} ({jm.shortname()}) is not a one-dof revolute joint")
+            joints.append(j)
+            j = int(m.parents[j])
+        joints.reverse()
+        lengths = [float(np.linalg.norm(m.jointPlacements[j].translation)) for j in joints[1:]]
+        return [int(m.joints[j].idx_v) for j in joints], lengths, float(np.linalg.norm(fr.placement.translation))
 
     def forward_dynamics(self, q: np.ndarray, dq: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """ddq = M^-1 (tau - bias)."""
