@@ -4,8 +4,8 @@ without M^-1, frame Jacobians or rows (docs/qp_filter.md, "Dwell certificate").
 Applies when every barrier is a joint limit (state-affine rows, `Barrier.affine`) or an
 `EESpeedLimit` (the lab set of `policy.motion`). At a full evaluation the filter anchors the
 certificate at (q0, dq0) with the exact point velocities v0 (the V column of K). At each of
-the next `max_calls` calls, with the state inside the envelope |q - q0| <= q_radius,
-|dq - dq0| <= dq_radius (inf-norms, one comparison), it evaluates the command's exact
+the next `max_calls` calls, with the state inside the envelope |[q; dq] - [q0; dq0]|inf <=
+`radius` (one comparison), it evaluates the command's exact
 ddq = M^-1 (u - bias) by one ABA pass and then
 - joint rows: their exact margins (the same product W [q; dq; ddq] + c the direct pass
   test uses);
@@ -18,7 +18,12 @@ If every margin (bound) is >= `safety` x delta_bar, where delta_bar >= the pass 
 rounding margin delta, the full filter's pass test would pass too, so the call returns u
 with status pass (path "certified dwell"). Otherwise (or outside the envelope, or after
 max_calls) the caller runs the full filter, which re-anchors. A non-finite input never gets
-here (the caller brakes first).
+here (the caller brakes first). The rounding scale delta_bar needs no M^-1 or bias:
+|M^-1|max <= 1 / min armature (M = M_rigid + diag(armature), M_rigid PSD), |bias| =
+|u - M ddq| <= u_max + m_max |ddq|_1 (`mass_bound`), and the joint rows' |h|, |b| over the
+envelope from the anchor's values and their Lipschitz constant. min_barrier on this path is a
+lower bound of min h (anchor's joint h minus its Lipschitz change over the envelope, speed
+h >= s_max^2 - V^2), not the exact value.
 """
 
 from __future__ import annotations
@@ -62,46 +67,92 @@ class ReachBound:
         return cls(r, C)
 
 
+def mass_bound(model: RobotModel) -> float:
+    """A q-independent bound on every entry of M(q) (kg m^2), revolute joints:
+    M_jj = armature_j + sum over the bodies l below joint j of z_j^T I_l z_j + m_l |z_j x (c_l - o_j)|^2
+         <= armature_j + sum_l (lambda_max(I_l) + m_l (d(j, l) + |c_l|)^2),
+    with d(j, l) the sum of the joint-placement lengths from joint j down to joint l and c_l
+    the body's centre of mass in joint l's frame; |M_jk| <= sqrt(M_jj M_kk) (M is SPD)."""
+    m = model.pin_model
+    arm = np.asarray(m.armature, float)
+    best = 0.0
+    for j in range(1, m.njoints):
+        total = float(arm[m.joints[j].idx_v])
+        for ll in m.subtrees[j]:
+            d, i = 0.0, int(ll)
+            while i != j:
+                d += float(np.linalg.norm(m.jointPlacements[i].translation))
+                i = int(m.parents[i])
+            inert = m.inertias[ll]
+            lam = float(np.linalg.eigvalsh(np.asarray(inert.inertia)).max())
+            total += lam + float(inert.mass) * (d + float(np.linalg.norm(inert.lever))) ** 2
+        best = max(best, total)
+    return best
+
+
 @dataclass
 class _SpeedCert:
-    """One speed barrier's bounds and its anchor: |s0| and g0 = [C |dq0|; r] (so that
-    V = |s0| + g0 . |[q; dq] - [q0; dq0]|)."""
+    """One speed barrier's bounds and where its quantities sit in the fused product."""
 
     bar: EESpeedLimit
     slot: int
     bound: ReachBound
-    s0: float = 0.0
-    g0: np.ndarray | None = None
+    row: int = 0  # out[row] = V, out[row + 1] = r . |ddq|, out[row + 2 : row + 2 + n] = C |dq|
 
 
 class DwellCertificate:
-    """The certificate of one filter (its barriers, model and joint-row product)."""
+    """The certificate of one filter: its joint-row product, speed bounds and model.
+
+    One product per call: out = B z with z = [q; dq; ddq; 1; |dq|; |ddq|; w] (w = |x - x0|, 2n),
+    whose rows are the joint rows' margins A ddq - b = W_m [q; dq; ddq] + c_m, per speed barrier
+    V = |s0| + [C |dq0|; r] . w (rewritten at each anchor), r . |ddq| and C |dq|, and last
+    sum |ddq|. `z[:3n]` doubles as the filter's [q; dq; u] finiteness buffer."""
 
     def __init__(self, model: RobotModel, W: np.ndarray | None, c: np.ndarray | None,
-                 speeds: list[_SpeedCert], umax: float, max_calls: int, q_radius: float,
-                 dq_radius: float, safety: float) -> None:
-        self.model, self.W, self.c, self.speeds = model, W, c, speeds
-        self.n = model.nv
-        self.max_calls = int(max_calls)
-        self.radius = np.r_[np.full(self.n, float(q_radius)), np.full(self.n, float(dq_radius))]
-        self.safety = float(safety)
+                 speeds: list[_SpeedCert], umax: float, max_calls: int, radius: float,
+                 safety: float) -> None:
+        n = self.n = model.nv
+        self.model, self.speeds = model, speeds
+        self.max_calls, self.radius, self.safety = int(max_calls), float(radius), float(safety)
         self.umax = float(umax)  # the filter's largest |torque bound| (N m)
-        self._z0: np.ndarray | None = None
+        self.m_max = mass_bound(model)
+        self.k = 0 if W is None else W.shape[0] // 3
+        self.B = self._layout(W, c)
+        self._hb = None if W is None or c is None else (W[:2 * self.k, :2 * n], c[:2 * self.k])
+        # Lipschitz constant (inf-norms) of [h; b] in x, and max row |A|_1 of the joint rows
+        self._lip = 0.0 if self._hb is None else float(np.abs(self._hb[0]).sum(axis=1).max())
+        self._arow = 0.0 if W is None else float(np.abs(W[2 * self.k:, 2 * n:]).sum(axis=1).max())
+        self.z = np.zeros(7 * n + 1)
+        self.z[3 * n] = 1.0
+        self._x0: np.ndarray | None = None
         self._left = 0
-        self._zz = np.zeros(3 * self.n)
-        self._w = np.zeros(2 * self.n)
-        self._inv_arm = np.inf
+        self._inv_arm, self._bwin, self._hwin = np.inf, np.inf, -np.inf
         self.stats = {"anchored": 0, "certified": 0, "outside": 0, "refused": 0, "expired": 0}
+
+    def _layout(self, W: np.ndarray | None, c: np.ndarray | None) -> np.ndarray:
+        """B: the joint margin rows, then per speed barrier its n + 2 rows, then sum |ddq|."""
+        n, k = self.n, self.k
+        B = np.zeros((k + len(self.speeds) * (n + 2) + 1, 7 * n + 1))
+        if W is not None and c is not None:
+            B[:k, :3 * n], B[:k, 3 * n] = W[2 * k:], c[2 * k:]
+        row = k
+        for sc in self.speeds:
+            sc.row = row
+            B[row + 1, 4 * n + 1:5 * n + 1] = sc.bound.r
+            B[row + 2:row + 2 + n, 3 * n + 1:4 * n + 1] = sc.bound.C
+            row += n + 2
+        B[row, 4 * n + 1:5 * n + 1] = 1.0
+        return B
 
     @classmethod
     def build(cls, model: RobotModel, barriers: Sequence[Barrier], slot: dict[str, int],
-              W: np.ndarray | None, c: np.ndarray | None, umax: float, max_calls: int = 25, q_radius: float = 0.05,
-              dq_radius: float = 0.5, safety: float = 10.0) -> DwellCertificate | None:
+              W: np.ndarray | None, c: np.ndarray | None, umax: float, max_calls: int = 25,
+              radius: float = 0.2, safety: float = 10.0) -> DwellCertificate | None:
         """None when some barrier cannot be certified (not affine and not an EESpeedLimit), the
         model has no positive armature (delta_bar needs |M^-1|max <= 1 / min armature), or a
         speed point's chain is not serial-revolute."""
-        if not max_calls >= 1:
-            raise ValueError(f"max_calls must be >= 1, got {max_calls}")
+        if not (max_calls >= 1 and radius > 0 and safety >= 1):
+            raise ValueError(f"need max_calls >= 1, radius > 0, safety >= 1; got {max_calls}, {radius}, {safety}")
         arm = np.asarray(model.pin_model.armature, float)
         if arm.shape != (model.nv,) or not float(arm.min()) > 0.0:
             return None
@@ -116,80 +167,84 @@ class DwellCertificate:
             except ValueError:
                 return None
             speeds.append(_SpeedCert(b, slot[b.point], bound))
-        return cls(model, W, c, speeds, umax, max_calls, q_radius, dq_radius, safety)
+        return cls(model, W, c, speeds, umax, max_calls, radius, safety)
 
     def invalidate(self) -> None:
-        self._z0, self._left = None, 0
+        """End the window: the next call is evaluated in full (and re-anchors)."""
+        self._x0, self._left = None, 0
 
     def anchor(self, q: np.ndarray, dq: np.ndarray, K: np.ndarray) -> None:
         """Start a window at the fully evaluated state (q, dq) with its frame terms K."""
-        if not (np.isfinite(K).all() and np.isfinite(q).all() and np.isfinite(dq).all()):
-            self.invalidate()
-            return
-        n = self.n
-        adq = np.abs(dq)
-        for sc in self.speeds:
-            rows = slice(3, 6) if sc.bar.angular else slice(0, 3)
-            sc.s0 = float(np.linalg.norm(K[sc.slot, rows, n]))
-            sc.g0 = np.r_[sc.bound.C @ adq, sc.bound.r]
         arm_min = float(np.min(self.model.pin_model.armature))
-        if not arm_min > 0.0:  # the armature was changed since `build`: no bound on M^-1
+        if not (arm_min > 0.0 and np.isfinite(K).all() and np.isfinite(q).all() and np.isfinite(dq).all()):
             self.invalidate()
             return
         # |M^-1|max <= 1 / min armature: M = M_rigid (PSD) + diag(armature) >= min(armature) I
         self._inv_arm = 1.0 / arm_min
-        self._z0 = np.concatenate((q, dq))
+        n, adq, B = self.n, np.abs(dq), self.B
+        for sc in self.speeds:
+            rows = slice(3, 6) if sc.bar.angular else slice(0, 3)
+            B[sc.row, 3 * n] = float(np.linalg.norm(K[sc.slot, rows, n]))  # |s0|
+            B[sc.row, 5 * n + 1:] = np.r_[sc.bound.C @ adq, sc.bound.r]
+        x0 = self._x0 = np.concatenate((q, dq))
+        self._bwin, self._hwin = 0.0, np.inf
+        if self._hb is not None:  # |h|, |b| <= anchor's + lip * radius inside the envelope
+            hb = self._hb[0] @ x0 + self._hb[1]
+            self._bwin = float(np.abs(hb).max()) + self._lip * self.radius
+            self._hwin = float(hb[:self.k].min()) - self._lip * self.radius
         self._left = self.max_calls
         self.stats["anchored"] += 1
 
-    def certify(self, q: np.ndarray, dq: np.ndarray, u: np.ndarray, x: np.ndarray) -> float | None:
-        """min h (exact joint values, speed values bounded below) when the call is certified
-        to pass, else None. x = [q; dq] (a view the caller already has); u in the torque box
-        and finite inputs are the caller's duty."""
-        z0 = self._z0
-        if z0 is None:
+    def certify(self, q: np.ndarray, dq: np.ndarray, u: np.ndarray) -> float | None:
+        """A lower bound of min h when the call is certified to pass, else None. Expects
+        z[:2n] = [q; dq] (the filter's finiteness check writes it), u in the torque box and
+        finite inputs (the caller's duty)."""
+        x0 = self._x0
+        if x0 is None:
             return None
         if self._left <= 0:
             self.stats["expired"] += 1
             self.invalidate()
             return None
-        w = self._w
-        np.subtract(x, z0, out=w)
+        n, z = self.n, self.z
+        w = z[5 * n + 1:]
+        np.subtract(z[:2 * n], x0, out=w)
         np.abs(w, out=w)
-        if not (w <= self.radius).all():
+        if not w.max() <= self.radius:  # a jump (reset, teleport) or drift: re-anchor
             self.stats["outside"] += 1
             self.invalidate()
             return None
         self._left -= 1
-        ddq, bias = self.model.acceleration(q, dq, u)
-        worst, bmax, hmin = self._margins(q, dq, ddq, w)
-        delta_bar = 1e-9 * (1.0 + bmax + (self.umax + float(np.abs(bias).max())) * self._inv_arm)
+        z[2 * n:3 * n] = self.model.acceleration(q, dq, u)
+        np.abs(z[n:3 * n], out=z[3 * n + 1:5 * n + 1])
+        out = self.B @ z
+        worst, bmax, hmin = self._margins(out)
+        # the pass test's delta <= delta_bar: |b| <= bmax, |M^-1|max <= 1 / min armature,
+        # |bias| = |u - M ddq| <= umax + m_max sum |ddq|
+        bias_max = self.umax + self.m_max * float(out[-1])
+        delta_bar = 1e-9 * (1.0 + bmax + (self.umax + bias_max) * self._inv_arm)
         if not worst >= self.safety * delta_bar:  # NaN fails too
             self.stats["refused"] += 1
             return None
         self.stats["certified"] += 1
         return hmin
 
-    def _margins(self, q: np.ndarray, dq: np.ndarray, ddq: np.ndarray,
-                 w: np.ndarray) -> tuple[float, float, float]:
-        """(smallest margin or margin bound, max |b| bound, min h or its bound) over all rows."""
-        worst, bmax, hmin = np.inf, 0.0, np.inf
-        if self.W is not None and self.c is not None:
-            z = self._zz
-            np.concatenate((q, dq, ddq), out=z)
-            y = self.W @ z
-            y += self.c
-            k = y.shape[0] // 3
-            worst, hmin, bmax = float(y[2 * k:].min()), float(y[:k].min()), float(np.abs(y).max())
-        if self.speeds:
-            adq, add = np.abs(dq), np.abs(ddq)
-            for sc in self.speeds:
-                assert sc.g0 is not None
-                bar, rb = sc.bar, sc.bound
-                V = sc.s0 + float(sc.g0 @ w)
-                A0 = float(adq @ (rb.C @ adq))
-                G = float(rb.r @ add) + A0
-                worst = min(worst, bar.k * (bar.s_eff2 - V * V) - 2.0 * V * G)
-                bmax = max(bmax, 2.0 * V * A0 + bar.k * (bar.s_eff2 + V * V))
-                hmin = min(hmin, bar.max_speed ** 2 - V * V)
+    def _margins(self, out: np.ndarray) -> tuple[float, float, float]:
+        """From out = B z: (smallest margin or margin bound, max |b| bound, min h bound).
+        Joint rows: exact margins; |A ddq - b| <= |A|_1 |ddq|inf + |b|. Speed row: margin >=
+        k (s_eff^2 - V^2) - 2 V G with G = r . |ddq| + A0, A0 = |dq| . C |dq| >= |a0|, and
+        |b| = |2 s^T a0 - k h_eff| <= 2 V A0 + k (s_eff^2 + V^2)."""
+        k, n = self.k, self.n
+        sum_ddq = float(out[-1])
+        worst = float(out[:k].min()) if k else np.inf
+        bmax, hmin = self._bwin + self._arow * sum_ddq, self._hwin
+        adq = self.z[3 * n + 1:4 * n + 1]
+        for sc in self.speeds:
+            bar, i = sc.bar, sc.row
+            V = float(out[i])
+            A0 = float(adq @ out[i + 2:i + 2 + n])
+            G = float(out[i + 1]) + A0
+            worst = min(worst, bar.k * (bar.s_eff2 - V * V) - 2.0 * V * G)
+            bmax = max(bmax, 2.0 * V * A0 + bar.k * (bar.s_eff2 + V * V))
+            hmin = min(hmin, bar.max_speed ** 2 - V * V)
         return worst, bmax, hmin

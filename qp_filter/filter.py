@@ -131,6 +131,8 @@ class CBFQPFilter:
         self._last_terms: Terms | None = None
         self.screen_stats = {"screened": 0, "added_rows": 0, "full": 0}
         self.dwell = self._make_dwell() if dwell and self.pass_test and self.skip_if_safe else None
+        if self.dwell is not None:  # [q; dq; u] of the finiteness check lands where the certificate reads it
+            self._z = self.dwell.z[:3 * self.n]
 
     def _make_dwell(self) -> DwellCertificate | None:
         aff = self._aff
@@ -280,7 +282,7 @@ class CBFQPFilter:
                 u_ref = np.minimum(np.maximum(u_ref, self._lo), self._hi)
             in_box = self.saturate_reference or bool((np.abs(u_ref) <= self._hi).all())  # symmetric box
             if self.dwell is not None and in_box:
-                h_cert = self.dwell.certify(q, dq, u_ref, self._z[:2 * self.n])  # [q; dq] from _finite
+                h_cert = self.dwell.certify(q, dq, u_ref)  # reads [q; dq] that _finite wrote
                 if h_cert is not None:
                     self._t_terms = 0.0
                     return self._pass(u_ref, t0, h_cert, "certified dwell")

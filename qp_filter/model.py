@@ -205,16 +205,11 @@ class RobotModel:
         self._plans[frames] = (fids, slot)
         return fids, slot
 
-    def acceleration(self, q: np.ndarray, dq: np.ndarray, tau: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """(ddq, bias) at (q, dq) under torque tau, without M^-1: ddq = M^-1 (tau - bias) by one
-        ABA pass (`pin.aba` with tau - D dq; the armature is in the model) and bias = nle + D dq
-        by one RNEA pass (`pin.nonLinearEffects`). Same numbers as `dynamics` up to rounding
+    def acceleration(self, q: np.ndarray, dq: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """ddq = M^-1 (tau - bias) at (q, dq) without forming M^-1: one ABA pass (`pin.aba` with
+        tau - D dq; the armature is in the model). Same numbers as `dynamics` up to rounding
         (~1e-13 rad/s^2); reads and overwrites the same `pin.Data`."""
-        m, d, pin = self.pin_model, self._data, self._pin
-        damp = self.damping * dq
-        ddq = pin.aba(m, d, q, dq, tau - damp)
-        bias = pin.nonLinearEffects(m, d, q, dq) + damp
-        return ddq, bias
+        return self._pin.aba(self.pin_model, self._data, q, dq, tau - self.damping * dq)
 
     def point_chain(self, name: str) -> tuple[list[int], list[float], float]:
         """For registered point `name`: the 0-based velocity indices of the revolute joints it
@@ -228,7 +223,8 @@ class RobotModel:
         j = int(fr.parentJoint)
         while j > 0:
             jm = m.joints[j]
-            if jm.nv != 1 or jm.nq != 1 or "Revolute" not in jm.shortname() and jm.shortname() not in _REVOLUTE:
+            revolute = jm.shortname() in _REVOLUTE or "RevoluteUnaligned" in jm.shortname()
+            if jm.nv != 1 or jm.nq != 1 or not revolute:
                 raise ValueError(f"joint {m.names[j]} ({jm.shortname()}) is not a one-dof revolute joint")
             joints.append(j)
             j = int(m.parents[j])
