@@ -281,11 +281,9 @@ class CBFQPFilter:
             if self.saturate_reference:
                 u_ref = np.minimum(np.maximum(u_ref, self._lo), self._hi)
             in_box = self.saturate_reference or bool((np.abs(u_ref) <= self._hi).all())  # symmetric box
-            if self.dwell is not None and in_box:
-                h_cert = self.dwell.certify(q, dq, u_ref)  # reads [q; dq] that _finite wrote
-                if h_cert is not None:
-                    self._t_terms = 0.0
-                    return self._pass(u_ref, t0, h_cert, "certified dwell")
+            certified = self._certified(q, dq, u_ref, in_box, t0)
+            if certified is not None:
+                return certified
             Minv, bias, K = self._dynamics(q, dq)
             if self.dwell is not None:
                 self.dwell.anchor(q, dq, K)
@@ -300,6 +298,18 @@ class CBFQPFilter:
             return self._decide(terms, u_ref, in_box, t0)
         except Exception as e:  # fail safe: any error inside the filter brakes
             return self._brake(terms, dq, t0, f"{type(e).__name__}: {e}", "error")
+
+    def _certified(self, q: np.ndarray, dq: np.ndarray, u_ref: np.ndarray, in_box: bool,
+                   t0: float) -> FilterResult | None:
+        """The dwell certificate's pass (`qp_filter.dwell`: the verdict the full pass test would
+        give, without M^-1 or frame terms), or None: then the full evaluation decides."""
+        if self.dwell is None or not in_box:
+            return None
+        h_cert = self.dwell.certify(q, dq, u_ref)  # reads the [q; dq] that _finite wrote
+        if h_cert is None:
+            return None
+        self._t_terms = 0.0
+        return self._pass(u_ref, t0, h_cert, "certified dwell")
 
     def _pass(self, u_ref: np.ndarray, t0: float, h_min: float, path: str, t1: float | None = None) -> FilterResult:
         t2 = time.perf_counter()
