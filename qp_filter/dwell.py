@@ -3,7 +3,7 @@ without M^-1, frame Jacobians or rows (docs/qp_filter.md, "Dwell certificate").
 
 Applies when every barrier is a joint limit (state-affine rows, `Barrier.affine`) or an
 `EESpeedLimit` (the lab set of `policy.motion`). At a full evaluation the filter anchors the
-certificate at (q0, dq0) with the exact point velocities v0 (the V column of K). At each of
+certificate at (q0, dq0) with the speed points' Jacobians J(q0) (from K). At each of
 the next `max_calls` calls, with the state inside the envelope |[q; dq] - [q0; dq0]|inf <=
 `radius` (one comparison), it evaluates the command's exact
 ddq = M^-1 (u - bias) by one ABA pass and then
@@ -12,8 +12,9 @@ ddq = M^-1 (u - bias) by one ABA pass and then
 - speed rows (h_eff = s_eff^2 - |s|^2, margin -2 s^T (J ddq + a0) + k h_eff): the lower bound
   k (s_eff^2 - V^2) - 2 V G with |s| <= V and |J ddq + a0| <= G from q-independent
   kinematic bounds of the serial revolute chain (`ReachBound`):
-      |J(q) x| <= r . |x|,   |J(q) - J(q0)| x| <= |q - q0| . (C |x|),   |a0| <= |dq| . (C |dq|),
-  so V = |s0| + r . |dq - dq0| + |q - q0| . (C |dq0|),  G = r . |ddq| + |dq| . (C |dq|).
+      |J(q) x| <= r . |x|,   |(J(q) - J(q0)) x| <= |q - q0| . (C |x|),   |a0| <= |dq| . (C |dq|),
+  so |s| = |J(q) dq| <= V = |J(q0) dq| + |q - q0|inf 1^T C |dq| and |J ddq + a0| <= G =
+  |J(q0) ddq| + |q - q0|inf 1^T C |ddq| + |dq| . (C |dq|), with J(q0) stored at the anchor.
 If every margin (bound) is >= `safety` x delta_bar, where delta_bar >= the pass test's own
 rounding margin delta, the full filter's pass test would pass too, so the call returns u
 with status pass (path "certified dwell"). Otherwise (or outside the envelope, or after
@@ -28,6 +29,7 @@ h >= s_max^2 - V^2), not the exact value.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -97,7 +99,7 @@ class _SpeedCert:
     bar: EESpeedLimit
     slot: int
     bound: ReachBound
-    row: int = 0  # out[row] = V, out[row + 1] = r . |ddq|, out[row + 2 : row + 2 + n] = C |dq|
+    row: int = 0  # out[row:] = J(q0) dq (3), J(q0) ddq (3), 1^T C |dq|, 1^T C |ddq|, C |dq| (n)
 
 
 class DwellCertificate:
@@ -105,7 +107,7 @@ class DwellCertificate:
 
     One product per call: out = B z with z = [q; dq; ddq; 1; |dq|; |ddq|; w] (w = |x - x0|, 2n),
     whose rows are the joint rows' margins A ddq - b = W_m [q; dq; ddq] + c_m, per speed barrier
-    V = |s0| + [C |dq0|; r] . w (rewritten at each anchor), r . |ddq| and C |dq|, and last
+    J(q0) dq and J(q0) ddq (rewritten at each anchor), 1^T C |dq|, 1^T C |ddq| and C |dq|, and last
     sum |ddq|. `z[:3n]` doubles as the filter's [q; dq; u] finiteness buffer."""
 
     def __init__(self, model: RobotModel, W: np.ndarray | None, c: np.ndarray | None,
@@ -132,21 +134,23 @@ class DwellCertificate:
     def _layout(self, W: np.ndarray | None, c: np.ndarray | None) -> np.ndarray:
         """B: the joint margin rows, then per speed barrier its n + 2 rows, then sum |ddq|."""
         n, k = self.n, self.k
-        B = np.zeros((k + len(self.speeds) * (n + 2) + 1, 7 * n + 1))
+        B = np.zeros((k + len(self.speeds) * (n + 8) + 1, 7 * n + 1))
         if W is not None and c is not None:
             B[:k, :3 * n], B[:k, 3 * n] = W[2 * k:], c[2 * k:]
         row = k
         for sc in self.speeds:
             sc.row = row
-            B[row + 1, 4 * n + 1:5 * n + 1] = sc.bound.r
-            B[row + 2:row + 2 + n, 3 * n + 1:4 * n + 1] = sc.bound.C
-            row += n + 2
+            csum = sc.bound.C.sum(axis=0)
+            B[row + 6, 3 * n + 1:4 * n + 1] = csum
+            B[row + 7, 4 * n + 1:5 * n + 1] = csum
+            B[row + 8:row + 8 + n, 3 * n + 1:4 * n + 1] = sc.bound.C
+            row += n + 8
         B[row, 4 * n + 1:5 * n + 1] = 1.0
         return B
 
     @classmethod
     def build(cls, model: RobotModel, barriers: Sequence[Barrier], slot: dict[str, int],
-              W: np.ndarray | None, c: np.ndarray | None, umax: float, max_calls: int = 25,
+              W: np.ndarray | None, c: np.ndarray | None, umax: float, max_calls: int = 100,
               radius: float = 0.2, safety: float = 10.0) -> DwellCertificate | None:
         """None when some barrier cannot be certified (not affine and not an EESpeedLimit), the
         model has no positive armature (delta_bar needs |M^-1|max <= 1 / min armature), or a
@@ -181,11 +185,11 @@ class DwellCertificate:
             return
         # |M^-1|max <= 1 / min armature: M = M_rigid (PSD) + diag(armature) >= min(armature) I
         self._inv_arm = 1.0 / arm_min
-        n, adq, B = self.n, np.abs(dq), self.B
+        n, B = self.n, self.B
         for sc in self.speeds:
             rows = slice(3, 6) if sc.bar.angular else slice(0, 3)
-            B[sc.row, 3 * n] = float(np.linalg.norm(K[sc.slot, rows, n]))  # |s0|
-            B[sc.row, 5 * n + 1:] = np.r_[sc.bound.C @ adq, sc.bound.r]
+            B[sc.row:sc.row + 3, n:2 * n] = K[sc.slot, rows, :n]  # J(q0) on dq
+            B[sc.row + 3:sc.row + 6, 2 * n:3 * n] = K[sc.slot, rows, :n]  # J(q0) on ddq
         x0 = self._x0 = np.concatenate((q, dq))
         self._bwin, self._hwin = 0.0, np.inf
         if self._hb is not None:  # |h|, |b| <= anchor's + lip * radius inside the envelope
@@ -210,7 +214,8 @@ class DwellCertificate:
         w = z[5 * n + 1:]
         np.subtract(z[:2 * n], x0, out=w)
         np.abs(w, out=w)
-        if not w.max() <= self.radius:  # a jump (reset, teleport) or drift: re-anchor
+        wmax = float(w.max())
+        if not wmax <= self.radius:  # a jump (reset, teleport) or drift: re-anchor
             self.stats["outside"] += 1
             self.invalidate()
             return None
@@ -218,7 +223,7 @@ class DwellCertificate:
         z[2 * n:3 * n] = self.model.acceleration(q, dq, u)
         np.abs(z[n:3 * n], out=z[3 * n + 1:5 * n + 1])
         out = self.B @ z
-        worst, bmax, hmin = self._margins(out)
+        worst, bmax, hmin = self._margins(out, float(w[:n].max()))
         # the pass test's delta <= delta_bar: |b| <= bmax, |M^-1|max <= 1 / min armature,
         # |bias| = |u - M ddq| <= umax + m_max sum |ddq|
         bias_max = self.umax + self.m_max * float(out[-1])
@@ -229,10 +234,11 @@ class DwellCertificate:
         self.stats["certified"] += 1
         return hmin
 
-    def _margins(self, out: np.ndarray) -> tuple[float, float, float]:
-        """From out = B z: (smallest margin or margin bound, max |b| bound, min h bound).
+    def _margins(self, out: np.ndarray, wq: float) -> tuple[float, float, float]:
+        """From out = B z and wq = |q - q0|inf: (smallest margin or margin bound, max |b|
+        bound, min h bound).
         Joint rows: exact margins; |A ddq - b| <= |A|_1 |ddq|inf + |b|. Speed row: margin >=
-        k (s_eff^2 - V^2) - 2 V G with G = r . |ddq| + A0, A0 = |dq| . C |dq| >= |a0|, and
+        k (s_eff^2 - V^2) - 2 V G (module docstring), A0 = |dq| . C |dq| >= |a0|, and
         |b| = |2 s^T a0 - k h_eff| <= 2 V A0 + k (s_eff^2 + V^2)."""
         k, n = self.k, self.n
         sum_ddq = float(out[-1])
@@ -241,9 +247,10 @@ class DwellCertificate:
         adq = self.z[3 * n + 1:4 * n + 1]
         for sc in self.speeds:
             bar, i = sc.bar, sc.row
-            V = float(out[i])
-            A0 = float(adq @ out[i + 2:i + 2 + n])
-            G = float(out[i + 1]) + A0
+            s0, s1, s2, a0, a1, a2, cdq, cddq = out[i:i + 8].tolist()
+            V = math.sqrt(s0 * s0 + s1 * s1 + s2 * s2) + wq * cdq
+            A0 = float(adq @ out[i + 8:i + 8 + n])
+            G = math.sqrt(a0 * a0 + a1 * a1 + a2 * a2) + wq * cddq + A0
             worst = min(worst, bar.k * (bar.s_eff2 - V * V) - 2.0 * V * G)
             bmax = max(bmax, 2.0 * V * A0 + bar.k * (bar.s_eff2 + V * V))
             hmin = min(hmin, bar.max_speed ** 2 - V * V)

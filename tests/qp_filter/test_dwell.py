@@ -68,6 +68,11 @@ def test_kinematic_and_mass_bounds_hold(pm, seed):
         assert np.linalg.norm(t.K[0, rows, 8]) <= np.abs(dq) @ rb.C @ np.abs(dq) + 1e-12
         dv = np.linalg.norm(J @ dq - J0 @ dq0)
         assert dv <= rb.r @ np.abs(dq - dq0) + np.abs(q - q0) @ rb.C @ np.abs(dq0) + 1e-12
+        V = np.linalg.norm(J0 @ dq) + np.abs(q - q0).max() * (rb.C.sum(axis=0) @ np.abs(dq))
+        assert np.linalg.norm(J @ dq) <= V + 1e-12  # the certificate's speed bound
+        ddq = rng.normal(scale=10.0, size=7)
+        G = np.linalg.norm(J0 @ ddq) + np.abs(q - q0).max() * (rb.C.sum(axis=0) @ np.abs(ddq))
+        assert np.linalg.norm(J @ ddq) <= G + 1e-12  # and its acceleration bound (a0 aside)
     M = np.linalg.inv(pm.dynamics(q, dq)[0])
     assert np.abs(M).max() <= m_max
 
@@ -99,6 +104,7 @@ def test_certified_verdict_equals_the_full_filters(pm, seed, acc, near, step):
 def test_certificate_is_issued_on_slow_nominal_motion(pm):
     """Not vacuous: along a slow gravity-compensated drift most calls are certified."""
     f, g = _pair(pm)
+    f.dwell.max_calls = 25
     rng = np.random.default_rng(5)
     q, dq = (pm.q_min + pm.q_max) / 2, np.zeros(7)
     paths = []
