@@ -13,7 +13,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from qp_filter import CBFQPFilter, PandaModel, barriers_from_limits
-from qp_filter.dwell import ReachBound, mass_bound
+from qp_filter.dwell import DwellCertificate, ReachBound, mass_bound
 from qp_filter.result import BRAKE, PASS
 
 CERT = "certified dwell"
@@ -186,8 +186,6 @@ def test_nothing_at_the_speed_cap_is_certified(pm):
 
 
 def test_window_parameters_are_validated(pm):
-    from qp_filter.dwell import DwellCertificate
-
     f = _lab(pm)
     with pytest.raises(ValueError):
         DwellCertificate.build(pm, f.barriers, f._slot, None, None, 80.0, max_calls=0)
