@@ -191,3 +191,36 @@ def test_window_parameters_are_validated(pm):
         DwellCertificate.build(pm, f.barriers, f._slot, None, None, 80.0, max_calls=0)
     with pytest.raises(ValueError):
         DwellCertificate.build(pm, f.barriers, f._slot, None, None, 80.0, radius=0.0)
+
+
+def test_out_of_box_commands_are_handled_as_by_the_full_filter(pm):
+    """Without saturation an out-of-box command is never certified (the full filter decides);
+    with saturation the clipped command is certified and equals the full filter's answer."""
+    q, dq = (pm.q_min + pm.q_max) / 2, np.zeros(7)
+    u = _command(pm, q, dq, np.zeros(7))
+    u[5] = 50.0  # beyond the 12 N m wrist limit
+    bars = barriers_from_limits(pm, speed_limit_m_s=1.0)
+    f, g = CBFQPFilter(pm, bars), CBFQPFilter(pm, bars, dwell=False)
+    f.filter(q, dq, _command(pm, q, dq, np.zeros(7)))
+    a, b = f.filter(q, dq, u), g.filter(q, dq, u)
+    assert a.path != CERT and a.status == b.status and np.allclose(a.u, b.u, atol=1e-9)
+    fs, gs = _pair(pm)
+    fs.filter(q, dq, _command(pm, q, dq, np.zeros(7)))
+    a, b = fs.filter(q, dq, u), gs.filter(q, dq, u)
+    assert a.path == CERT and b.status == PASS and np.array_equal(a.u, b.u) and a.u[5] == 12.0
+
+
+def test_a_changed_speed_limit_inside_a_window_is_read_at_once(pm):
+    """Barrier parameters are read at each call by both paths: a lowered speed cap inside a
+    window is not certified past, and both filters agree."""
+    f, g = _pair(pm)
+    q, dq = (pm.q_min + pm.q_max) / 2, np.zeros(7)
+    dq[1] = 0.3
+    u = _command(pm, q, dq, np.zeros(7))
+    f.filter(q, dq, u)
+    assert f.filter(q, dq, u).path == CERT
+    for filt in (f, g):
+        bar = next(b for b in filt.barriers if b.name == "ee_speed")
+        bar.max_speed, bar.s_eff2 = 0.05, (0.95 * 0.05) ** 2
+    a, b = f.filter(q, dq, u), g.filter(q, dq, u)
+    assert a.path != CERT and a.status == b.status != PASS and np.allclose(a.u, b.u, atol=1e-9)
