@@ -21,6 +21,15 @@ Two kinds:
   | hot plate: on; (T - 22) / 100; setpoint / 100 | 3 | 0.5, 0.02, 0.02 |
   | spilled share of all liquid | 1 | 0.02 |
   | task extras (hinge angle, shake reversals, button), raw | k | 0.1 |
+  | motion (`object/1` with `motion`): end-effector step p_eef(t) - p_eef(t-1) | 3 | 0.002 |
+  | motion: per object, displacement since the episode began p_o(t) - p_o(0) | 3 | 0.01 |
+
+  The motion features are the only ones that need the episode's history: the direction the
+  arm is moving (a side-to-side shake passes every position twice, once each way, so position
+  alone cannot say which way the next swing goes) and where the object started (the shake's
+  centre once it is lifted). A whole episode's rows are built at once in training
+  (`build_batch` reads consecutive rows as one episode); at run time `ObsHistory` keeps the
+  episode's first and previous observation and builds the same rows.
 
   The phase cue is read from state, not time: the grasped flag, the object's height and up
   axis (lifted / tilted), the liquid shares (how much has been poured), the task extras.
@@ -65,6 +74,7 @@ class ObsSpec:
     n_containers: int = 0
     extras: tuple[str, ...] = ()
     grasped: bool = False                 # the `grasped` flag is observed (LabEnv has it)
+    motion: bool = False                  # append the history features (eef step, object displacement)
 
     # ----- construction ------------------------------------------------------------------
     @classmethod
@@ -72,7 +82,7 @@ class ObsSpec:
         return cls(KEYS, keys=tuple(str(k) for k in keys))
 
     @classmethod
-    def object_centric(cls, obs: Mapping[str, Any]) -> "ObsSpec":
+    def object_centric(cls, obs: Mapping[str, Any], motion: bool = False) -> "ObsSpec":
         """Infer the object-centric spec from one observation dict (or its keys -> shapes)."""
         ks = set(obs)
         for k in ("robot0_eef_pos", "robot0_eef_quat", "robot0_gripper_qpos", "chem_state"):
@@ -89,13 +99,16 @@ class ObsSpec:
                               and not k.endswith(("_pos", "_quat", "-state"))
                               and not any(t in k for t in ("image", "depth", "segmentation"))))
         return cls(OBJECT, objects=objects, fixtures=fixtures, n_containers=(chem - 4) // 3, extras=extras,
-                   grasped="grasped" in ks)
+                   grasped="grasped" in ks, motion=bool(motion))
 
     def to_dict(self) -> dict[str, Any]:
         if self.kind == KEYS:
             return {"kind": KEYS, "keys": list(self.keys)}
-        return {"kind": OBJECT, "objects": list(self.objects), "fixtures": list(self.fixtures),
-                "n_containers": self.n_containers, "extras": list(self.extras), "grasped": self.grasped}
+        d: dict[str, Any] = {"kind": OBJECT, "objects": list(self.objects), "fixtures": list(self.fixtures),
+                             "n_containers": self.n_containers, "extras": list(self.extras), "grasped": self.grasped}
+        if self.motion:  # written only when set: the specs of earlier checkpoints stay as they were
+            d["motion"] = True
+        return d
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> "ObsSpec":
@@ -108,15 +121,19 @@ class ObsSpec:
                 raise ValueError("obs spec keys: expected a list of at most 512 names")
             return cls(KEYS, keys=tuple(str(k) for k in keys))
         if kind == OBJECT:
-            unknown = set(d) - {"kind", "objects", "fixtures", "n_containers", "extras", "grasped"}
+            unknown = set(d) - {"kind", "objects", "fixtures", "n_containers", "extras", "grasped", "motion"}
             if unknown:
                 raise ValueError(f"obs spec: unknown fields {sorted(unknown)}")
             n = d.get("n_containers", 0)
             if not isinstance(n, int) or not 0 <= n <= MAX_NAMES:
                 raise ValueError(f"obs spec n_containers must be an int in [0, {MAX_NAMES}]")
+            motion = d.get("motion", False)
+            if not isinstance(motion, bool):
+                raise ValueError("obs spec motion must be a bool")
             return cls(OBJECT, objects=tuple(_names(d.get("objects", []), "objects")),
                        fixtures=tuple(_names(d.get("fixtures", []), "fixtures")), n_containers=n,
-                       extras=tuple(_names(d.get("extras", []), "extras")), grasped=bool(d.get("grasped", False)))
+                       extras=tuple(_names(d.get("extras", []), "extras")), grasped=bool(d.get("grasped", False)),
+                       motion=motion)
         raise ValueError(f"unknown obs spec kind {kind!r} (expected {KEYS!r} or {OBJECT!r})")
 
     @classmethod
@@ -173,10 +190,15 @@ class ObsSpec:
         add("spilled_share", 1, 0.02)
         for e in self.extras:
             add(e, 1, 0.1)
+        if self.motion:
+            add("eef_step", 3, 0.002)
+            for o in self.objects:
+                add(f"{o}.moved", 3, 0.01)
         return names, np.asarray(floors, dtype=np.float64)
 
     def build(self, obs: Mapping[str, Any]) -> np.ndarray:
-        """One observation dict -> the state vector (S,)."""
+        """One observation dict -> the state vector (S,). A `motion` spec reads it as the first
+        step of an episode (no motion yet); later steps need `ObsHistory`."""
         return self.build_batch({k: np.asarray(obs[k])[None] for k in self._present(obs)})[0]
 
     def _present(self, obs: Mapping[str, Any]) -> list[str]:
@@ -220,6 +242,8 @@ class ObsSpec:
         hp = chem[:, 3 * nc:3 * nc + 3]
         cols += [hp[:, :1], (hp[:, 1:2] - AMBIENT_C) / 100.0, hp[:, 2:3] / 100.0, spilled / total]
         cols += [get[e][:, :1] for e in self.extras]
+        if self.motion:
+            cols += _motion_cols(eef, [pos[o] for o in self.objects])
         out = np.concatenate(cols, axis=1)
         if not np.isfinite(out).all():
             raise ValueError("non-finite observation feature")
@@ -249,10 +273,44 @@ def _up(q: np.ndarray) -> np.ndarray:
     return _quat_xyzw_to_mat(q)[:, :, 2]
 
 
-def featurize(obs: Any, spec: ObsSpec | None) -> np.ndarray:
-    """A robosuite observation dict (built with `spec`) or a flat state array -> (S,)."""
+def _motion_cols(eef: np.ndarray, positions: Sequence[np.ndarray]) -> list[np.ndarray]:
+    """Rows of one episode -> the eef step (zero on the first row) and each object's
+    displacement from its first row."""
+    step = np.zeros_like(eef)
+    step[1:] = eef[1:] - eef[:-1]
+    return [step] + [p - p[:1] for p in positions]
+
+
+class ObsHistory:
+    """Run-time builder for a `motion` spec: keeps the episode's first and previous
+    observation (the keys the spec reads) and builds the rows [first, previous, current] with
+    `build_batch`, so the motion features are computed exactly as in training. `reset()` at
+    every episode start; call once per environment step."""
+
+    def __init__(self, spec: ObsSpec) -> None:
+        self.spec = spec
+        self._rows: list[dict[str, np.ndarray]] = []
+
+    def reset(self) -> None:
+        self._rows = []
+
+    def __call__(self, obs: Mapping[str, Any]) -> np.ndarray:
+        row = {k: np.asarray(obs[k], dtype=np.float64) for k in self.spec._present(obs)}
+        rows = self._rows + [row]
+        x = self.spec.build_batch({k: np.stack([r[k] for r in rows]) for k in row})[-1]
+        self._rows = [rows[0], row]  # the first stays first; the current becomes the previous
+        return x
+
+
+def featurize(obs: Any, spec: ObsSpec | None, history: ObsHistory | None = None) -> np.ndarray:
+    """A robosuite observation dict (built with `spec`, through `history` where the spec has
+    motion features) or a flat state array -> (S,)."""
     if isinstance(obs, Mapping):
         if spec is None:
             raise ValueError("a dict observation needs the checkpoint's observation spec")
+        if spec.motion:
+            if history is None:
+                raise ValueError("a spec with motion features needs the episode's ObsHistory")
+            return history(obs)
         return spec.build(obs)
     return np.asarray(obs, dtype=np.float64).reshape(-1)

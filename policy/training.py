@@ -39,7 +39,7 @@ class TrainRequest(BaseModel):
     demos: Path | None = None
     record_episodes: int = Field(50, gt=0, le=5000)
     dart_sigma: float = Field(0.0, ge=0.0, le=1.0)
-    obs: Literal["object", "keys"] = "object"
+    obs: Literal["object", "motion", "keys"] = "object"   # motion: object + history features (policy/obs.py)
     steps: int = Field(2000, gt=0, le=1_000_000)
     epochs: float | None = Field(None, gt=0.0, le=100_000.0)
     batch_size: int = Field(64, gt=0, le=4096)
@@ -118,9 +118,10 @@ def load_episodes(path: Path, obs: str) -> tuple[list[Any], Any, dict[str, Any]]
             raw, attrs = [], {}
         if raw:
             first = raw[0][0]
-            spec = ObsSpec.object_centric(first) if obs == "object" else ObsSpec.from_keys(low_dim_keys(list(first)))
+            spec = (ObsSpec.object_centric(first, motion=obs == "motion") if obs in ("object", "motion")
+                    else ObsSpec.from_keys(low_dim_keys(list(first))))
             return [Episode(spec.build_batch(o), a) for o, a in raw], spec, attrs
-    if obs == "object":
+    if obs in ("object", "motion"):
         raise ValueError(f"{path}: the object-centric observation needs per-key obs/ groups (HDF5)")
     eps, keys = load_demos(path)
     return eps, (ObsSpec.from_keys(keys) if keys else None), {}

@@ -15,7 +15,7 @@ import torch
 from policy.act.checkpoint import LoadedACT, load_checkpoint
 from policy.act.ensemble import TemporalEnsembler
 from policy.gripper import latch_from_meta
-from policy.obs import ObsSpec, featurize
+from policy.obs import ObsHistory, ObsSpec, featurize
 
 
 class ACTPolicy:
@@ -33,6 +33,7 @@ class ACTPolicy:
             raise ValueError("ensemble_k must be finite and >= 0")
         self.ens = TemporalEnsembler(loaded.cfg.chunk_size, k)
         self.spec = ObsSpec.from_meta(loaded.meta)
+        self.history = ObsHistory(self.spec) if self.spec is not None and self.spec.motion else None
         self.latch, self.gripper_dim = latch_from_meta(loaded.meta)
         self._chunk: np.ndarray | None = None
 
@@ -46,6 +47,8 @@ class ACTPolicy:
 
     def reset(self, seed: int | None = None) -> None:
         self.ens.reset()
+        if self.history is not None:
+            self.history.reset()
         self._chunk = None
         if self.latch is not None:
             self.latch.reset()
@@ -54,7 +57,7 @@ class ACTPolicy:
     def predict_chunk(self, obs: Any) -> np.ndarray:
         """raw state (S,) or robosuite obs dict (built by the checkpoint's observation spec) ->
         (K, A) raw actions."""
-        state = featurize(obs, self.spec)
+        state = featurize(obs, self.spec, self.history)
         if state.shape[0] != self.loaded.cfg.state_dim:
             raise ValueError(f"state has {state.shape[0]} dims, the policy expects {self.loaded.cfg.state_dim}")
         x = torch.from_numpy(self.norm.norm_obs(state))[None]

@@ -11,7 +11,7 @@ import torch
 
 from policy.bc.checkpoint import LoadedBC, load_checkpoint
 from policy.gripper import latch_from_meta
-from policy.obs import ObsSpec, featurize
+from policy.obs import ObsHistory, ObsSpec, featurize
 
 
 class BCPolicy:
@@ -22,6 +22,7 @@ class BCPolicy:
         self.model = loaded.model.eval()
         self.norm = loaded.normalizer
         self.spec = ObsSpec.from_meta(loaded.meta)
+        self.history = ObsHistory(self.spec) if self.spec is not None and self.spec.motion else None
         self.latch, self.gripper_dim = latch_from_meta(loaded.meta)
 
     @classmethod
@@ -33,12 +34,14 @@ class BCPolicy:
         return self.loaded.meta
 
     def reset(self, seed: int | None = None) -> None:
+        if self.history is not None:
+            self.history.reset()
         if self.latch is not None:
             self.latch.reset()
 
     @torch.no_grad()
     def act(self, obs: Any, info: dict | None = None) -> np.ndarray:
-        state = featurize(obs, self.spec)
+        state = featurize(obs, self.spec, self.history)
         if state.shape[0] != self.loaded.cfg.state_dim:
             raise ValueError(f"state has {state.shape[0]} dims, the policy expects {self.loaded.cfg.state_dim}")
         a = self.norm.denorm_act(self.model(torch.from_numpy(self.norm.norm_obs(state))[None])[0].numpy()

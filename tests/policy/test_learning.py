@@ -15,7 +15,7 @@ from policy.act.data import Episode, Normalizer, synthetic_episodes
 from policy.demos import dart_action, record_with_expert
 from policy.envs_adapter import register_env
 from policy.gripper import GripperLatch, latch_from_meta
-from policy.obs import CLIP, KEYS, OBJECT, ObsSpec, featurize
+from policy.obs import CLIP, KEYS, OBJECT, ObsHistory, ObsSpec, featurize
 from tests.policy.toy_reach import ToyReachEnv, ToyReachExpert, expert_action
 
 CK_DIR = Path(__file__).resolve().parents[2] / "policy" / "checkpoints"
@@ -68,6 +68,35 @@ def test_spec_round_trip_and_bad_input() -> None:
     o["beaker_pos"] = np.array([np.nan, 0.0, 0.0])
     with pytest.raises(ValueError, match="non-finite"):
         spec.build(o)
+
+
+def test_motion_features_match_between_training_rows_and_the_run_time_history() -> None:
+    spec = ObsSpec.object_centric(_obs(), motion=True)
+    assert spec.motion and ObsSpec.from_dict(json.loads(json.dumps(spec.to_dict()))) == spec
+    assert "motion" not in ObsSpec.object_centric(_obs()).to_dict()  # earlier specs are written as before
+    names, floors = spec.feature_names_and_floors()
+    assert names[-6:] == ["eef_step[0]", "eef_step[1]", "eef_step[2]", "beaker.moved[0]", "beaker.moved[1]",
+                          "beaker.moved[2]"]
+    # one episode: the arm swings in y with the beaker in hand
+    ys = [0.0, 0.01, 0.03, 0.02, -0.01]
+    episode = []
+    for y in ys:
+        o = _obs(beaker=(0.1, y, 0.9))
+        o["robot0_eef_pos"] = np.array([0.1, y, 1.0])
+        episode.append(o)
+    rows = spec.build_batch({k: np.stack([o[k] for o in episode]) for k in spec.required_keys()})
+    hist = ObsHistory(spec)
+    live = np.stack([featurize(o, spec, hist) for o in episode])
+    assert np.allclose(rows, live)
+    step_y, moved_y = names.index("eef_step[1]"), names.index("beaker.moved[1]")
+    assert np.allclose(live[:, step_y], [0.0, 0.01, 0.02, -0.01, -0.03])  # the direction of the swing
+    assert np.allclose(live[:, moved_y], ys)                             # where it is from its start
+    hist.reset()  # a new episode starts from no motion
+    assert np.allclose(featurize(episode[3], spec, hist)[-6:], 0.0)
+    with pytest.raises(ValueError, match="ObsHistory"):
+        featurize(episode[0], spec)
+    with pytest.raises(ValueError, match="motion"):
+        ObsSpec.from_dict({**spec.to_dict(), "motion": 1})
 
 
 def test_normaliser_floors_and_clipping() -> None:
