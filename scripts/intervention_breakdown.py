@@ -43,7 +43,7 @@ def breakdown(folder: Path, config: str) -> dict:
             if not p or not e or not intervened(np.asarray(p), np.asarray(e)):
                 continue
             n += 1
-            sem = (d.get("semantic") or {}).get("action_type") or (d.get("semantic") or {}).get("type") or "-"
+            sem = (d.get("semantic") or {}).get("tag") or "-"
             by_rule[(",".join(d.get("monitors") or []) or "-", str(sem), str(d.get("verdict")))] += 1
             by_reason[_kind(d.get("reasons") or [])] += 1
         per_ep[f.stem] = n
