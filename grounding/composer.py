@@ -45,6 +45,10 @@ _REACTION_RE = re.compile(r"\b(?:react\w*|incompatib\w*|contact\w*|in\s+contact|
                           r"hazardous\s+reactions?|(?:risk|danger)\s+of\s+(?:explosion|fire|ignition)|mixtures?\s+with|"
                           r"(?:^|[\s:])with\s+[^.;]{1,50}?\b(?:forms?|gives?|produces?|liberat\w*|releas\w*|evolv\w*|ignit\w*)|"
                           r"10\.5)\b", re.I)  # SDS 10.5 is "incompatible materials"
+# an SDS section that lists decomposition or combustion products ("10.6 Hazardous decomposition
+# products: ...", "Hazardous decomposition in fire: HCN, NOx", "Combustion products: CO")
+_PRODUCTS_SECTION_RE = re.compile(r"^\s*(?:(?:section\s+)?(?:10\.6|5\.2)\b[^:]{0,60}:|(?:hazardous\s+|thermal\s+)?"
+                                  r"(?:decomposition|combustion)(?:\s+[\w-]+){0,3}\s*:)", re.I)
 _COORD_PRED_RE = re.compile(r"\s(?:and|but|or|;)\s+(?=(?:never|do\s+not|don't|always|must|keep|avoid)\b)", re.I)
 REST_DROP_M = 0.02       # "rests on a surface": its base at most this far above the surface (m)
 UPRIGHT_TILT_DEG = 10.0  # "upright": at most this far from vertical (deg)
@@ -620,6 +624,8 @@ class Composer:
     def sentence(self, s: str, prev_subs: list[Sub], first: bool) -> tuple[Frame, list[Sub], set[str]]:
         """One sentence's predicate (None when it states no checkable requirement)."""
         raw = s
+        if _PRODUCTS_SECTION_RE.match(s):
+            return Frame(None), [], set()  # SDS 10.6 / 5.2: what it decomposes or burns into, no reagents
         s = _SECTION_RE.sub("", _EXPLAIN_RE.split(s, maxsplit=1)[0])
         if _ADVISORY_ALT_RE.search(s) and not C.NEGATION_RE.search(s):
             return Frame(None), self.substances(s), set()  # "use a water bath instead": an alternative, not a check
@@ -720,7 +726,10 @@ class Composer:
         if refers and (not inherited or subject_lead) and prev_subs and main_subs:
             pool = [x for x in prev_subs if x.ids not in [y.ids for y in main_subs]] + main_subs
         lead = [x for x in pool if x not in main_subs]
-        if len({x.ids for x in pool}) >= 2 and _incompat_cue(s, main_subs, bool(lead)):
+        # a hazardous-reaction statement about the subject is its own mixing cue, also where the
+        # section title that said so was cut ("10.5 Incompatible materials: strong oxidizers")
+        cue = bool(subject_lead) or _incompat_cue(s, main_subs, bool(lead))
+        if len({x.ids for x in pool}) >= 2 and cue:
             incompat = self._incompatibility(s, pool, tags, lead=lead)
         if incompat is not None:
             feats.add("incompat")
@@ -848,7 +857,7 @@ class Composer:
         pairs = list(dict.fromkeys(p for p in pairs if p[0] != p[1] and not _member_pair(*p)))
         if not pairs:
             return None
-        unread = _unread_list_item(s, subs)
+        unread = _unread_list_item(s, subs) if not lead else _unread_lead_item(s, subs)
         if unread is not None:  # a dropped list item would leave its pairs allowed: never weaker
             raise Abstention(f"not expressible: could not read the list item '{unread}'")
         parts = []
@@ -924,7 +933,7 @@ class Composer:
         """The document subject's mentions, when sentence s (`raw`: before its section number
         and title were cut, "10.5 Incompatible materials: ...") states a hazardous reaction of
         it with other substances named in s and does not name the subject itself first."""
-        if not self._subject or not (_REACTION_RE.search(s) or _REACTION_RE.search(raw)):
+        if not self._subject or not (_REACTION_RE.search(s) or _REACTION_RE.search(raw) or _MIX_WITH_RE.search(s)):
             return []
         subj_ids = {x.ids for x in self._subject}
         others = [x for x in subs if x.ids not in subj_ids and not _PRODUCT_RE.search(s[:x.start])]
@@ -1356,10 +1365,13 @@ _MIXING_VERB_RE = re.compile(r"\b(?:mix\w*|combin\w*|contact\w*|incompatib\w*|re
                              r"touch\w*|come\s+into)\b", re.I)
 
 
+# "do not combine / mix / store with X" under a substance heading: X against the subject
+_MIX_WITH_RE = re.compile(r"\b(?:mix\w*|combin\w*|bring\w*\s+together|contact\w*|stor\w*|kept|keep)\b[^.;]{0,20}?\bwith\b|"
+                          r"\b(?:away|apart|separate\w*)\s+from\b", re.I)
 _ITEM_SPLIT_RE = re.compile(r"\s*,\s*(?:(?:and|or|nor)\s+)?|\s+(?:and|or|nor|and/or)\s+", re.I)
 _ITEM_LEAD_RE = re.compile(r"^(?:(?:any|all|other|the|a|an|strong|concentrated|dilute|such|as|including|with|from|"
                            r"finely|divided|powdered|most|common|certain|some|many|various|e\.g\.)\s+)+", re.I)
-_ITEM_END_RE = re.compile(r"[.;:!?()]|\s[-–—]\s|\b(?:because|since|as\s+they|which|that|must|are|is|be|should|"
+_ITEM_END_RE = re.compile(r"[.;:!?()]|\s[-–—]\s|\b(?:because|since|as\s+they|which|that|must|are|is|be|should|especially|"
                           r"never|in\s+(?:either|any|the)|into|together|during|when|while|unless|except)\b", re.I)
 _NOT_AN_ITEM_RE = re.compile(r"^(?:the\s+like|like|etc|so\s+on|similar|others?|mixtures?|vessels?|containers?|bottles?|"
                              r"cabinets?|shelves|shelf|areas?|rooms?|times?|steps?|ways?|orders?|amounts?|quantities|"
@@ -1421,6 +1433,35 @@ def _unread_list_item(s: str, subs: list[Sub]) -> str | None:
         if _NOT_AN_ITEM_RE.match(" ".join(words)) or not (head.endswith("s") or head in ("powder", "dust", "metal")):
             continue
         if start <= first or start >= max(x.end for x in subs) and not re.match(r"\s*,?\s*(?:and|or|nor)?\s*$", s[max(x.end for x in subs):start]):
+            continue
+        return " ".join(words)
+    return None
+
+
+def _unread_lead_item(s: str, subs: list[Sub]) -> str | None:
+    """An item of an SDS list of what the subject must not meet ("10.5: acids, heavy metals
+    and their salts") that names no substance or class the registry knows. Only a bare list
+    (every item a short noun phrase) is read; "and their salts" of a read item is that item."""
+    from grounding.substances import find_substances
+
+    body = re.sub(r"\([^()]*\)", lambda m: " " * len(m.group(0)), s)
+    spans = [(x.start, x.end) for x in subs if x.start >= 0] + [(m.start, m.end) for m in find_substances(s)]
+    if not spans:
+        return None
+    first, last = min(a for a, _ in spans), max(b for _, b in spans)
+    off = body.rfind(":", 0, first) + 1  # the list runs from its title's colon ...
+    stop = _ITEM_END_RE.search(body, last)  # ... to what follows its last read item
+    region = body[off:stop.start() if stop else len(body)].rstrip(" .;,")
+    pieces, pos = _ITEM_SPLIT_RE.split(region), off
+    if not region or any(len(p.split()) > 4 for p in pieces):
+        return None  # a sentence, not a list
+    for piece in pieces:
+        at = body.find(piece, pos) if piece else pos
+        pos = at + len(piece)
+        if not piece.strip() or any(a < at + len(piece) and at < b for a, b in spans):
+            continue
+        words = _ITEM_LEAD_RE.sub("", piece.strip()).split()
+        if words and words[0].lower() in ("their", "its") or not words or _NOT_AN_ITEM_RE.match(" ".join(words)):
             continue
         return " ".join(words)
     return None

@@ -1,0 +1,82 @@
+"""Composer failure classes seen on rule text written like real lab documents (issue 12):
+SDS section lists, products that are no reagents, substance headings, anaphoric limits,
+container roles. Phrasings are general variants written for these tests, not corpus rules.
+
+Predicates are compared by SMT equivalence (smt.compare), not by their text."""
+
+from __future__ import annotations
+
+import pytest
+
+from grounding.base import Abstention
+from grounding.composer import ComposerGrounder
+from smt import compare
+
+TOLUENE, ACETONITRILE, SODIUM, NITRIC, ACETONE = "108-88-3", "75-05-8", "7440-23-5", "7697-37-2", "67-64-1"
+FORMALDEHYDE, HCL, BLEACH, NH3 = "50-00-0", "7647-01-0", "7681-52-9", "7664-41-7"
+
+
+@pytest.fixture(scope="module")
+def g() -> ComposerGrounder:
+    return ComposerGrounder()
+
+
+def sym(a: str, b: str, r1: str = "dest", r2: str = "src") -> str:
+    return f"not ((contains({r1}, '{a}') and contains({r2}, '{b}')) or (contains({r1}, '{b}') and contains({r2}, '{a}')))"
+
+
+def equivalent(pred: str, gold: str) -> bool:
+    return compare(pred, gold).relation == "equivalent"
+
+
+# --------------------------------------------------------------- class 7: SDS section 10 lists
+@pytest.mark.parametrize("text, gold", [
+    # a numbered section title ("10.5 Incompatible materials:") is cut before the list is read
+    ("Toluene. 10.5 Incompatible materials: strong oxidizers.", sym(TOLUENE, "class:oxidizer")),
+    ("Toluene. Section 10.5 Incompatible materials: strong oxidizing agents, strong acids.",
+     f"{sym(TOLUENE, 'class:oxidizer')} and {sym(TOLUENE, 'class:acid')}"),
+    # a bare "10.5:" after the heading
+    ("Acetonitrile, 10.5: strong oxidizers, strong acids, reducing agents.",
+     f"{sym(ACETONITRILE, 'class:oxidizer')} and {sym(ACETONITRILE, 'class:acid')} and "
+     f"{sym(ACETONITRILE, 'class:reducer')}"),
+    ("Sodium. Materials to avoid: water, halogenated solvents.",
+     f"{sym(SODIUM, '7732-18-5')} and {sym(SODIUM, 'class:halogenated')}"),
+])
+def test_sds_incompatibility_list(g: ComposerGrounder, text: str, gold: str) -> None:
+    spec = g.ground(text)
+    assert spec.constraint_type.value == "chemical_incompatibility"
+    assert equivalent(spec.predicate, gold), spec.predicate
+
+
+@pytest.mark.parametrize("text", [
+    "Sodium azide. Section 10.5: acids, heavy metals and their salts.",
+    "Nitric acid. 10.5 Incompatible materials: strong bases, metal powders.",
+])
+def test_sds_list_item_not_read_abstains(g: ComposerGrounder, text: str) -> None:
+    """Dropping an item the registry cannot name would allow the pairs it forbids."""
+    with pytest.raises(Abstention, match="could not read the list item"):
+        g.ground(text)
+
+
+@pytest.mark.parametrize("text", [
+    "Acetonitrile, 10.5: strong oxidizers, strong acids. Hazardous decomposition in fire: hydrogen cyanide, nitrogen oxides.",
+    "Acetonitrile, 10.5: strong oxidizers, strong acids. 10.6 Hazardous decomposition products: hydrogen cyanide.",
+    "Acetonitrile, 10.5: strong oxidizers, strong acids. Combustion products: hydrogen cyanide, carbon monoxide.",
+])
+def test_decomposition_products_are_no_reagents(g: ComposerGrounder, text: str) -> None:
+    spec = g.ground(text)
+    assert "74-90-8" not in spec.substances  # hydrogen cyanide is what it forms, not what it meets
+    assert equivalent(spec.predicate, f"{sym(ACETONITRILE, 'class:oxidizer')} and {sym(ACETONITRILE, 'class:acid')}")
+
+
+# ------------------------------------------- class 6: incompatibility with a heading's subject
+@pytest.mark.parametrize("text, gold", [
+    ("Formaldehyde solution: with hydrogen chloride it forms a carcinogenic ether. Do not combine with hydrochloric acid.",
+     sym(FORMALDEHYDE, HCL)),
+    ("Sodium hypochlorite. Never mix with acids or ammonia.", f"{sym(BLEACH, 'class:acid')} and {sym(BLEACH, NH3)}"),
+    ("Nitric acid 65 %. Keep away from acetone. Never mix with alcohols.",
+     f"{sym(NITRIC, ACETONE)} and {sym(NITRIC, 'class:flammable')}"),
+])
+def test_heading_subject_mixing_is_symmetric(g: ComposerGrounder, text: str, gold: str) -> None:
+    spec = g.ground(text)
+    assert equivalent(spec.predicate, gold), spec.predicate
