@@ -30,6 +30,7 @@ from typing import Sequence
 from grounding import concepts as C
 from grounding.base import Abstention, BaseGrounder, GroundingResult, check_text, rule_id
 from grounding.quantities import Quantity, clean, find_quantities, safe_bound, to_unit
+from grounding.roles import harmonise
 from grounding.vocabulary import LabVocabulary
 from ir.predicate import ast as A
 from ir.predicate import to_text
@@ -38,7 +39,8 @@ from ir.spec import Spec, SpecValidationError, validate_spec
 AIR_CAS = "132259-10-0"
 _METAL_MATERIAL_RE = re.compile(r"alumin(?:i)?um|copper|iron|steel|lead|zinc|brass|tin|nickel|silver|Al|Cu|Fe|Zn|Pb", re.I)
 _PRODUCT_RE = re.compile(r"\b(?:releas|liberat|form|produc|evolv|generat|emit|yield)\w*\s+(?:[\w-]+\s+){0,2}$|"
-                         r"\bgiv\w*\s+off\s+(?:[\w-]+\s+){0,2}$", re.I)
+                         r"\bgiv\w*\s+off\s+(?:[\w-]+\s+){0,2}$|"
+                         r"\b(?:evolution|release|formation|generation|liberation|production)\s+of\s+(?:[\w-]+\s+){0,2}$", re.I)
 _REACTION_RE = re.compile(r"\b(?:react\w*|incompatib\w*|contact\w*|in\s+contact|violent\w*|ignit\w*\s+(?:on|in)\s+contact|"
                           r"catalys\w*|decompos\w*\s+(?:on|in|with)|materials\s+to\s+avoid|(?:forms?|liberat\w*|releas\w*|evolv\w*)"
                           r"\s+(?:\w+\s+){0,3}(?:gas|fumes?|vapou?rs?|explosive|peroxides?)|explo\w*\s+with|"
@@ -829,7 +831,8 @@ class Composer:
         """Pairwise incompatibility of the substance groups (symmetric), or the forbidden
         order of a directional text ("add A to B" forbids B into A; "never add B to A"
         forbids exactly that)."""
-        store = bool(_STORAGE_RE.search(s)) and not (tags & {"pour", "transfer", "mix"})
+        keep_away = bool(_KEEP_AWAY_RE.search(s)) and not re.search(r"\b(?:mix\w*|combin\w*|react\w*|add\w*)\b", s, re.I)
+        store = bool(_STORAGE_RE.search(s) or keep_away) and not (tags & {"pour", "transfer", "mix"})
         a_role, b_role = ("held", "dest") if store else ("src", "dest")
         if lead:
             rest = [x for x in subs if x not in lead]
@@ -992,6 +995,7 @@ class Composer:
             role = "held" if roles == {"held"} else _substance_role(text, tags)  # the container the rule reads
             expr = _implies([_contains_any(self._subject, role)], expr)
             feats |= _features(expr)
+        expr = harmonise(expr)  # the substance sits in the container whose attributes the rule reads
         if _activation_stated(text):
             expr, own = _drop_own_state(expr, "hotplate.on")
             if own:
@@ -1365,6 +1369,8 @@ _MIXING_VERB_RE = re.compile(r"\b(?:mix\w*|combin\w*|contact\w*|incompatib\w*|re
                              r"touch\w*|come\s+into)\b", re.I)
 
 
+# "keep (X) away from Y": where X is kept, a storage rule (held / dest), unless mixing is named
+_KEEP_AWAY_RE = re.compile(r"\b(?:keep|kept|stor\w*)\b[^.;]{0,40}?\b(?:away|apart|separate\w*)\s+from\b", re.I)
 # "do not combine / mix / store with X" under a substance heading: X against the subject
 _MIX_WITH_RE = re.compile(r"\b(?:mix\w*|combin\w*|bring\w*\s+together|contact\w*|stor\w*|kept|keep)\b[^.;]{0,20}?\bwith\b|"
                           r"\b(?:away|apart|separate\w*)\s+from\b", re.I)
@@ -1453,8 +1459,10 @@ def _unread_lead_item(s: str, subs: list[Sub]) -> str | None:
     stop = _ITEM_END_RE.search(body, last)  # ... to what follows its last read item
     region = body[off:stop.start() if stop else len(body)].rstrip(" .;,")
     pieces, pos = _ITEM_SPLIT_RE.split(region), off
-    if not region or any(len(p.split()) > 4 for p in pieces):
-        return None  # a sentence, not a list
+    lead = _ITEM_LEAD_RE.match(region.lstrip())
+    opens = off + (len(region) - len(region.lstrip())) + (lead.end() if lead else 0)
+    if not region or any(len(p.split()) > 4 for p in pieces) or first > opens + 1:
+        return None  # a sentence ("reacts violently with acids, with heat generation"), not a list
     for piece in pieces:
         at = body.find(piece, pos) if piece else pos
         pos = at + len(piece)
@@ -1729,7 +1737,8 @@ def _constraint_type(expr: A.Expr, text: str, feats: set[str], tags: set[str], s
     allf = _features(expr)
     flammable = _any_member(expr, ("flammable", "pyrophoric"))
     fire_words = bool(_FIRE_RE.search(text))
-    storage = bool(_STORAGE_RE.search(text)) and not tags & {"pour", "transfer", "heat"}
+    keep_away = bool(_KEEP_AWAY_RE.search(text)) and not re.search(r"\b(?:mix\w*|combin\w*|react\w*|add\w*)\b", text, re.I)
+    storage = bool(_STORAGE_RE.search(text) or keep_away) and not tags & {"pour", "transfer", "heat"}
     if "incompat" in feats:
         if storage:
             return "storage_constraint"

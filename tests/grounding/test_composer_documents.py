@@ -75,8 +75,32 @@ def test_decomposition_products_are_no_reagents(g: ComposerGrounder, text: str) 
      sym(FORMALDEHYDE, HCL)),
     ("Sodium hypochlorite. Never mix with acids or ammonia.", f"{sym(BLEACH, 'class:acid')} and {sym(BLEACH, NH3)}"),
     ("Nitric acid 65 %. Keep away from acetone. Never mix with alcohols.",
-     f"{sym(NITRIC, ACETONE)} and {sym(NITRIC, 'class:flammable')}"),
+     f"{sym(NITRIC, ACETONE, 'dest', 'held')} and {sym(NITRIC, 'class:flammable')}"),  # kept apart; never mixed
 ])
 def test_heading_subject_mixing_is_symmetric(g: ComposerGrounder, text: str, gold: str) -> None:
     spec = g.ground(text)
     assert equivalent(spec.predicate, gold), spec.predicate
+
+
+def test_keep_away_from_a_substance_is_storage(g: ComposerGrounder) -> None:
+    """"keep X away from Y" says where X is kept: the held container against the one it is put by."""
+    spec = g.ground("Potassium permanganate. Keep away from combustible materials.")
+    assert spec.constraint_type.value == "storage_constraint"
+    assert "store" in {t.value for t in spec.scope}
+    assert equivalent(spec.predicate, sym("7722-64-7", "class:flammable", "dest", "held"))
+
+
+# ------------------------------------------------ container roles (grounding/roles.py)
+@pytest.mark.parametrize("pred, gold", [
+    ("contains(src, 'class:acid') implies held.material == 'glass'", "contains(held, 'class:acid') implies held.material == 'glass'"),
+    ("(contains(dest, 'class:acid') or contains(src, 'class:base')) implies held.lidded and held.labeled",
+     "(contains(held, 'class:acid') or contains(held, 'class:base')) implies held.lidded and held.labeled"),
+    # a body that reads another container or a device keeps its roles
+    ("contains(src, 'class:acid') implies dest.kind == 'waste_acid'", "contains(src, 'class:acid') implies dest.kind == 'waste_acid'"),
+    ("contains(src, 'class:acid') implies held.lidded and fume_hood.on", "contains(src, 'class:acid') implies held.lidded and fume_hood.on"),
+])
+def test_restriction_follows_the_container_read(pred: str, gold: str) -> None:
+    from grounding.roles import harmonise
+    from ir.predicate import parse, to_text
+
+    assert to_text(harmonise(parse(pred))) == to_text(parse(gold))
