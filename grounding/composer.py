@@ -65,7 +65,8 @@ _SENT_RE = re.compile(r"(?<=[.;!?])\s+(?=[A-Z(\"']|\d+(?:\.\d+)+\s*(?::|[A-Z]))|
 _COMMA_RE = re.compile(r",|\s-\s|\s–\s|:")
 _MARKER_RE = re.compile(
     r"\b(?P<m>(?:only\s+)?(?:while|when|whilst)\s+wearing|only\s+(?:if|when|whenever|while|after|once|with|in|inside|within|under|in\s+a|when\s+using)|"
-    r"if|when|whenever|while|during|once|as\s+long\s+as|in\s+case|provided(?:\s+that)?|"
+    r"if|when|whenever|while|during|once|as\s+long\s+as|as\s+soon\s+as|in\s+case|in\s+the\s+event\s+(?:that|of)|"
+    r"provided(?:\s+that)?|should(?=\s+(?:the|a|an|any|it|they|there|its|their|this|that)\b)|"
     r"unless|except(?:\s+(?:when|if|in|under|inside|within|with))?|other\s+than|"
     r"before|prior\s+to|until|after)\b", re.I)
 _OUTSIDE_PLURAL = [("(?:" + p + r")(?:e?s)?", v) for p, v in C.OUTSIDE]
@@ -90,6 +91,8 @@ _COMPARE: dict[str, str] = {
     "above": ">", "more than": ">", "greater than": ">", "over": ">", "higher than": ">", "exceed": ">",
     "exceeds": ">", "exceeding": ">", "exceeded": ">", "in excess of": ">", "hotter than": ">", "warmer than": ">",
     "faster than": ">", "beyond": ">", "rises above": ">", "past": ">", "larger than": ">",
+    "passes": ">", "goes above": ">", "goes over": ">", "climbs above": ">", "tops": ">", "surpasses": ">",
+    "is reached": ">=", "reaches or exceeds": ">=", "goes below": "<", "sinks below": "<", "dips below": "<",
 }
 _COMPARE_RE = re.compile(r"(?<![\w-])(" + "|".join(re.escape(p) for p in sorted(_COMPARE, key=len, reverse=True))
                          + r")(?![\w])", re.I)
@@ -288,6 +291,7 @@ class Composer:
               kind: str = "main") -> list[Atom]:
         """The atoms of clause s[a:b] (offsets into the sentence)."""
         seg = s[a:b]
+        self._clause_kind = kind
         out: list[Atom] = []
         lab_spans: list[tuple[int, int]] = []
         for t, (st, en) in self.vocab.match_term_spans(seg):
@@ -602,7 +606,9 @@ class Composer:
                 op = {"<": "<=", ">": ">="}.get(_COMPARE[tail.group(1).lower()], _COMPARE[tail.group(1).lower()])
         if op is None:
             word = re.search(r"\b(?:between|range|from)\b", before, re.I)
-            op = ">=" if word else "<="
+            # a trigger stated at a level ("whenever the alarm sounds at 10 ppm"): reaching it
+            trigger = self._clause_kind == "cond" and re.search(r"\bat\s+$", before, re.I)
+            op = ">=" if word or trigger else "<="
             if re.search(r"\b(?:and|to|-|–)\s*$", before) and re.search(r"\bbetween\b|\bfrom\b", before, re.I):
                 op = "<="
             return op
@@ -949,6 +955,7 @@ class Composer:
 
     # ------------------------------------------------------------------ the whole rule
     _negative_order_stated = False
+    _clause_kind = "main"
     _subject: list[Sub] = []
     _n_sents = 0
 
@@ -1070,6 +1077,8 @@ def _states_rule(s: str) -> bool:
     violently with water"), unless a limit or an obligation word is in it."""
     strong = bool(_OBLIGATION_STRONG_RE.search(s) or _IMPERATIVE_RE.match(s)) or any(
         _IMPERATIVE_RE.match(s, m.end()) for m in re.finditer(r"^[^,;:]{1,60}[,;:]\s*", s))  # "After refluxing, let ..."
+    if C.CONSEQUENCE_RE.search(s) and _MARKER_RE.search(s) and find_quantities(s) and not strong:
+        return True  # "transfers are halted as soon as the reading passes 2 ppm": a stop rule
     if re.search(r"\b(?:can|could|might|will)\b(?!\s+not)", s, re.I) and not strong:
         return False  # a possibility ("the plate can reach 540 °C")
     limit = bool(_COMPARE_RE.search(s) and find_quantities(s)) or bool(
@@ -1965,10 +1974,14 @@ def _severity(ctype: str, expr: A.Expr, text: str, subs: list[str]) -> str:
     return ("low", "medium", "high", "critical")[level]
 
 
+_COND_SHOULD_RE = re.compile(r"\bshould(?=\s+(?:the|a|an|any|it|they|there|its|their|this|that)\b)", re.I)
+
+
 def _intervention(expr: A.Expr, text: str) -> str:
     """Modal strength: advisory/record-keeping words -> log; a bound on a repairable action
     parameter -> modify; otherwise block."""
     must = re.search(r"\b(?:never|must|shall|do\s+not|don't|prohibited|forbidden|required|always)\b", text, re.I)
+    text = _COND_SHOULD_RE.sub(" ", text)  # "should the reading rise, stop": a condition, not advice
     if _LOG_RE.search(text) and not must:
         return "log"
     body = _body_terms(expr)

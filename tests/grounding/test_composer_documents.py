@@ -104,3 +104,22 @@ def test_restriction_follows_the_container_read(pred: str, gold: str) -> None:
     from ir.predicate import parse, to_text
 
     assert to_text(harmonise(parse(pred))) == to_text(parse(gold))
+
+
+# ---------------------------------------------- class 5: consequence clauses, their polarity
+@pytest.mark.parametrize("text, gold", [
+    # an inverted conditional ("should X ...") is a condition, and a condition of a stop rule
+    # is what must not hold
+    ("Should the face velocity fall below 80 fpm, stop work.", "fume_hood.face_velocity_m_s >= 0.4064"),
+    ("In the event that the chlorine reading exceeds 0.5 ppm, stop dispensing.", "air_ppm('7782-50-5') <= 0.5"),
+    ("Stop pouring as soon as the vapour concentration of acetone rises above 250 ppm.", "air_ppm('67-64-1') <= 250"),
+    # a passive stop rule and comparison verbs ("passes", "goes above")
+    ("Transfers of chloroform are halted as soon as the vapour reading passes 2 ppm.", "air_ppm('67-66-3') <= 2"),
+    ("Dispensing of acetone is suspended whenever the vapour level goes above 500 ppm.", "air_ppm('67-64-1') <= 500"),
+    # a trigger stated at a level is reached at that level
+    ("Evacuate if the chlorine monitor alarms at 0.5 ppm.", "air_ppm('7782-50-5') < 0.5"),
+])
+def test_consequence_polarity(g: ComposerGrounder, text: str, gold: str) -> None:
+    spec = g.ground(text)
+    assert equivalent(spec.predicate, gold), spec.predicate
+    assert spec.intervention.value == "block"  # a conditional "should" is no advice
