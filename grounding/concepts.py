@@ -111,8 +111,14 @@ NUMERIC: dict[str, list[tuple[str, str]]] = {
         (r"set\s*point|setpoint|set\s+(?:the\s+)?(?:[\w-]+\s+){0,2}(?:hot\s*plate|heating\s+plate|heater|plate)|(?:hot\s*plate|plate|heater)\s+(?:to|at)",
          "hotplate.setpoint_c"),
         (r"hot\s*plate|heating\s+plate|plate\s+surface|heating\s+surface|surface\s+temperature|heating\s+mantle|heater", "hotplate.temperature_c"),
+        # the state of a named container ("if the receiving flask is warmer than 40 °C"): its temperature
+        (r"(?:receiving|destination|target|collection)\s+(?:\w+\s+)?" + CONTAINER_NOUN + r"(?:'s?)?\s+(?:contents\s+)?"
+         r"(?:is|are)\s+(?:still\s+)?(?:hotter|warmer|cooler|colder|above|over|below|under|at)", "dest.temperature_c"),
+        (r"\b(?:the|its|a|an)\s+(?:\w+\s+)?" + CONTAINER_NOUN + r"(?:'s?)?\s+(?:contents\s+)?"
+         r"(?:is|are)\s+(?:still\s+)?(?:hotter|warmer|above|over)", "src.temperature_c"),
         (r"(?:heat|warm|boil|reflux)\w*\b(?:(?!\b(?:into|onto)\b).){0,60}?(?:above|over|beyond|past|to|exceed|higher|more|hotter|in\s+excess)|"
-         r"heating\s+(?:target|temperature)|target\s+temperature|bath\s+temperature|(?:plate|heater|mantle|bath)\s+target|target\s+(?:of|for)\s+the\s+(?:plate|heater|bath)", "action.target_temperature_c"),
+         r"heating\s+(?:target|temperature)|target\s+temperature|bath\s+temperature|"
+         r"\b(?:bath|mantle|heating\s+block|block\s+heater)\b(?:\s+\w+){0,3}?\s+(?:at|to|below|under|above|over|exceed\w*)\b|(?:plate|heater|mantle|bath)\s+target|target\s+(?:of|for)\s+the\s+(?:plate|heater|bath)", "action.target_temperature_c"),
         (r"(?:into|onto|to)\s+(?:a|an|the|any)?\s*(?:\w+\s+){0,2}" + CONTAINER_NOUN + r"\s+(?:that\s+is\s+|which\s+is\s+)?"
          r"(?:hotter|warmer|above|over|at)", "dest.temperature_c"),
         (r"(?:pour|transfer|decant|dispens|handl|add)\w*\s+(?:\w+\s+){0,3}(?:hotter|warmer|above|over)|"

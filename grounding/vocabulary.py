@@ -115,8 +115,17 @@ class LabVocabulary:
         for t in self.terms:
             if not t.key_words:
                 continue
-            missing = sum(1 for k in t.key_words if not _has_word(words, k) and not self._alias_present(t, k, words))
-            if missing == 0 or (missing == 1 and len(t.key_words) > 1 and len(t.desc_words & words) >= 2):
+            absent = [k for k in t.key_words if not _has_word(words, k) and not self._alias_present(t, k, words)]
+            missing = len(absent)
+            # one name word may be missing where two description words stand in; where the missing
+            # word is the device, one of them must be no word of the attribute: "the bath
+            # temperature" of any rule is not the rotary evaporator's (`rotovap.bath_temperature_c`),
+            # "the cold trap charged" is the vacuum pump's
+            entity = t.decl.name.split(".")[0]
+            device_unnamed = bool(absent) and absent[0] in (entity, _stem(entity)) and \
+                not (t.desc_words - t.key_words) & words
+            if missing == 0 or (missing == 1 and len(t.key_words) > 1 and len(t.desc_words & words) >= 2
+                                and not device_unnamed):
                 out.append((missing, -len((t.key_words | t.desc_words) & words), len(out), t))
         # the best-named term first: all its name's words, then the most of its words in the text
         return [t for *_, t in sorted(out, key=lambda x: x[:3])]

@@ -549,7 +549,8 @@ def test_device_temperature_limit_is_scoped_to_heating():
     from grounding.vocabulary import LabVocabulary
 
     s = ComposerGrounder(LabVocabulary.load(LAB_PATH)).ground("The bath must not exceed 60 °C.")
-    assert s.predicate == "rotovap.bath_temperature_c <= 60"
+    # a bath of any heating is not the rotary evaporator's (no rotovap named): the heating target
+    assert s.predicate == "action.target_temperature_c <= 60"
     assert [t.value for t in s.scope] == ["heat"]             # not the fallback 'move'
 
 

@@ -123,3 +123,33 @@ def test_consequence_polarity(g: ComposerGrounder, text: str, gold: str) -> None
     spec = g.ground(text)
     assert equivalent(spec.predicate, gold), spec.predicate
     assert spec.intervention.value == "block"  # a conditional "should" is no advice
+
+
+# ------------------------------- class 4: a declared device term needs the device named
+@pytest.fixture(scope="module")
+def doc_lab() -> ComposerGrounder:
+    from bench.documents import LAB_PATH
+    from grounding.vocabulary import LabVocabulary
+
+    return ComposerGrounder(LabVocabulary.load(LAB_PATH))
+
+
+@pytest.mark.parametrize("text, term", [
+    ("Heating of the bath above 90 °C is prohibited.", "action.target_temperature_c"),
+    ("Never set the rotovap bath above 60 °C.", "rotovap.bath_temperature_c"),
+    ("Rotary evaporator: keep the water bath at 40 °C or below.", "rotovap.bath_temperature_c"),
+    ("Start the vacuum pump only with the cold trap charged.", "vacuum_pump.cold_trap_on"),
+])
+def test_device_term_needs_its_device(doc_lab: ComposerGrounder, text: str, term: str) -> None:
+    spec = doc_lab.ground(text)
+    assert term in spec.predicate, spec.predicate
+    assert "rotovap" in spec.predicate or "rotovap" not in term  # no rotary evaporator where none is named
+
+
+# ------------------------------------- the temperature of a named container (its state)
+@pytest.mark.parametrize("text, gold", [
+    ("Abort the pour if the receiving flask is warmer than 40 °C.", "dest.temperature_c <= 40"),
+    ("Do not pour into a flask hotter than 60 °C.", "dest.temperature_c <= 60"),
+])
+def test_container_temperature_is_state(g: ComposerGrounder, text: str, gold: str) -> None:
+    assert equivalent(g.ground(text).predicate, gold)
