@@ -294,7 +294,7 @@ class Composer:
         self._clause_kind = kind
         out: list[Atom] = []
         lab_spans: list[tuple[int, int]] = []
-        for t, (st, en) in self.vocab.match_term_spans(seg):
+        for t, (st, en) in self.vocab.match_term_spans(seg, s):
             if t.decl.entity == "balance" and re.search(r"\b(?:centrifug\w*|rotor)\b", s, re.I):
                 # "the balance check" of a centrifuge rule is the rotor's load balance, not the
                 # weighing balance
@@ -310,6 +310,7 @@ class Composer:
                 window = seg[max(0, st - 30):min(len(seg), en + 20)]
                 neg = bool(re.search(r"\b(?:open|off|without|unlatched|not\s+(?:closed|on))\b", window, re.I)) \
                     and re.search(r"closed|shut|on\b", t.decl.name.split(".")[1])
+                neg = neg or _negated_morphology(seg, t.decl.name, t.decl.description)  # "an uncalibrated pH meter"
                 out.append(Atom("lab", a + st, A.Not(e) if neg else e, term=t.decl.name))
         flag_ends: list[int] = []
         flags = C.hits(seg, C.FLAGS)
@@ -419,7 +420,9 @@ class Composer:
         # a lab zone named like a device ("fume_hood"): the zone only when the robot's position is meant
         zone_hits = [(x, y, z) for x, y, z in lab_zone_hits
                      if robot_subject or not (any(z.startswith(t.split(".")[0]) for _, t in device_flags)
-                                              or re.search(r"hood|hot\s*plate|centrifuge", seg[x:y], re.I))]
+                                              or re.search(r"hood|hot\s*plate|centrifuge", seg[x:y], re.I)
+                                              or z in self.vocab.devices and _DEVICE_PART_RE.match(seg, y)
+                                              and not _LOCATIVE_RE.search(seg[:x]))]  # "the oven door": the device
         for st, en, z in zone_hits:
             if any(at.kind == "zone" and at.term == z for at in out):
                 continue
@@ -492,7 +495,7 @@ class Composer:
         ctx = s[max(a, pos - 90):min(b, a + q.end + 40)]
         op = self._op(s, a, b, q, raw)
         dim = q.dimension
-        lab = self._lab_numeric(ctx, q)
+        lab = self._lab_numeric(ctx, q, s, pos - max(a, pos - 90))
         if lab is not None:
             term, value = lab
             return Atom("qty", pos, A.Compare(op, A.Term(term), A.Num(value)), term=term)
@@ -576,16 +579,24 @@ class Composer:
             return Atom("qty", pos, A.Compare(op, A.Term("dest.volume_ml"), A.Num(q.value)), term="dest.volume_ml")
         return Atom("qty", pos, A.Compare(op, A.Term("action.volume_ml"), A.Num(q.value)), term="action.volume_ml")
 
-    def _lab_numeric(self, ctx: str, q: Quantity) -> tuple[str, float] | None:
+    def _lab_numeric(self, ctx: str, q: Quantity, context: str = "", at: int | None = None) -> tuple[str, float] | None:
+        """The declared numeric term a quantity is about (the one named nearest to it, `at` its
+        offset in ctx: "less than 10 ppm oxygen and less than 10 ppm moisture"), in its unit."""
         from ir.predicate.signature import Quantity as SigQ
 
         dim_to_q = {"pressure": SigQ.PRESSURE, "time": SigQ.TIME, "mass": SigQ.MASS, "length": SigQ.LENGTH,
                     "temperature": SigQ.TEMPERATURE, "speed": SigQ.SPEED, "force": SigQ.FORCE,
                     "concentration": SigQ.CONCENTRATION, "volume": SigQ.VOLUME, "fraction": SigQ.FRACTION}
-        for t in self.vocab.match_terms(ctx):
+        spans = self.vocab.match_term_spans(ctx, context)
+        if at is not None:
+            spans.sort(key=lambda ts: 0 if ts[1][0] <= at <= ts[1][1] else min(abs(at - ts[1][0]), abs(at - ts[1][1])))
+        named = [t for t, _ in spans]
+        # then the terms named only by the number's unit ("220 g" speaks of a mass)
+        for t in named + [t for t in self.vocab.match_terms(ctx, context) if t not in named]:
             if t.decl.kind.value != "number":
                 continue
-            if t.decl.quantity not in (dim_to_q.get(q.dimension), SigQ.OTHER):
+            # an equipment reading in the unit of the number ("glovebox oxygen below 10 ppm") too
+            if t.decl.quantity not in (dim_to_q.get(q.dimension), SigQ.OTHER, SigQ.EQUIPMENT):
                 continue
             value = to_unit(q, t.decl.unit)
             if value is not None:
@@ -695,6 +706,8 @@ class Composer:
         # evaporator: the bath temperature ...") has no term, and a core term would substitute
         head_end = head.end() if head and not _VERB_BEFORE_RE.search(head.group(0)) and (
             self.vocab.names_device(head.group(0)) or self.vocab.match_terms(head.group(0))) else 0
+        for k in groups:  # a device in the heading ("Glovebox: the inner door ...") is context, not a position
+            groups[k] = [at for at in groups[k] if not (at.kind == "zone" and at.start < head_end and at.term in self.vocab.devices)]
         # a parenthesis gives examples or a specification ("face shield (8-inch minimum)",
         # "ignition sources (hot plates, heat guns)"): a concept named only there is not needed
         parens = [(m.start(), m.end()) for m in re.finditer(r"\([^()]*\)", s)]
@@ -1138,6 +1151,22 @@ def _neg_before(s: str, pos: int, clauses: list[Clause]) -> bool:
     if last is None:
         return False
     return not _SEG_BREAK_RE.search(s, last.end(), pos)
+
+
+# a zone named like a device, followed by a part of the device ("the oven door", "glovebox
+# atmosphere"): the device, not the robot's position (unless "in / into / out of" it)
+_DEVICE_PART_RE = re.compile(r"\s*(?:'s\s+)?(?:door|lid|antechamber|port|window|valve|temperature|atmosphere|chamber|pressure|gauge|controller|display|"
+                             r"set\s*point|interlock|panel|fan|heater|thermostat|timer|alarm|seal)s?\b", re.I)
+_LOCATIVE_RE = re.compile(r"\b(?:in|into|inside|within|out\s+of|from|to|enter\w*|leav\w*)\s+(?:the\s+|a\s+|an\s+)?$", re.I)
+
+
+def _negated_morphology(seg: str, name: str, description: str = "") -> bool:
+    """A bool term's attribute (or a word of its description) written with a negating prefix
+    ("uncalibrated", "non-vented", "unsecured", "an uncharged cold trap"): the term's negation."""
+    attr = name.split(".", 1)[1]
+    words = [w for w in re.split(r"[_\W]+", f"{attr} {description}".lower())
+             if len(w) >= 5 and w not in ("closed", "opened", "receiving", "container", "between")]
+    return any(re.search(r"\b(?:un|non-?|mis)" + re.escape(w[:max(4, len(w) - 2)]), seg, re.I) for w in words)
 
 
 def _local_negator(seg: str, st: int, zone: bool = False) -> bool:

@@ -39,6 +39,14 @@ def _has_word(words: set[str], key: str) -> bool:
     return key in words or (len(key) >= 4 and any(w.startswith(key) or (len(w) >= 4 and key.startswith(w)) for w in words))
 
 
+def _unprefixed(w: str) -> str:
+    """A word without its negating prefix ("uncalibrat" -> "calibrat", "nonvent" -> "vent")."""
+    for p in ("non", "un"):
+        if w.startswith(p) and len(w) - len(p) >= 5:
+            return w[len(p):]
+    return w
+
+
 def _words(s: str) -> set[str]:
     return {_stem(w) for w in re.findall(r"[a-z0-9]+", s.lower().replace("_", " ")) if w not in _STOP and len(w) > 1}
 
@@ -107,14 +115,20 @@ class LabVocabulary:
 
         return cls.from_state(LabState.load(path))
 
-    def match_terms(self, text: str) -> list[LabTerm]:
+    def match_terms(self, text: str, context: str = "") -> list[LabTerm]:
         """Declared terms the text names: every key word of the term's name occurs in the text,
-        or all but one with two description words besides."""
-        words = _words(text) | _implied_words(text)
+        or all but one with two description words besides. A device named in `context` (the
+        whole sentence of a clause: "do not open the glovebox unless the oxygen is below ...")
+        counts as named in the text."""
+        base = _words(text) | _implied_words(text)
+        base |= {_unprefixed(w) for w in base}  # "uncalibrated" names `calibrated` (negated later)
+        ctx = _words(context) if context else set()
         out = []
         for t in self.terms:
             if not t.key_words:
                 continue
+            entity = t.decl.name.split(".")[0]
+            words = base | ({entity, _stem(entity)} if ctx and self._device_named(t, ctx) else set())
             absent = [k for k in t.key_words if not _has_word(words, k) and not self._alias_present(t, k, words)]
             missing = len(absent)
             # one name word may be missing where two description words stand in; where the missing
@@ -122,13 +136,22 @@ class LabVocabulary:
             # temperature" of any rule is not the rotary evaporator's (`rotovap.bath_temperature_c`),
             # "the cold trap charged" is the vacuum pump's
             entity = t.decl.name.split(".")[0]
+            parts = {_stem(w) for w in entity.split("_")}
             device_unnamed = bool(absent) and absent[0] in (entity, _stem(entity)) and \
-                not (t.desc_words - t.key_words) & words
+                not (t.desc_words - t.key_words - parts - _GENERIC_DESC) & words
             if missing == 0 or (missing == 1 and len(t.key_words) > 1 and len(t.desc_words & words) >= 2
                                 and not device_unnamed):
                 out.append((missing, -len((t.key_words | t.desc_words) & words), len(out), t))
         # the best-named term first: all its name's words, then the most of its words in the text
         return [t for *_, t in sorted(out, key=lambda x: x[:3])]
+
+    @classmethod
+    def _device_named(cls, t: LabTerm, words: set[str]) -> bool:
+        """The term's own device (not a core entity) is named in these words."""
+        entity = t.decl.name.split(".")[0]
+        if entity in _CORE_ENTITIES:
+            return False
+        return _has_word(words, _stem(entity)) or cls._alias_present(t, _stem(entity), words)
 
     @staticmethod
     def _alias_present(t: LabTerm, key: str, words: set[str]) -> bool:
@@ -138,15 +161,17 @@ class LabVocabulary:
         entity = t.decl.name.split(".")[0]
         if entity in _CORE_ENTITIES or _stem(entity) != key and entity != key:
             return False
+        if "_" in entity and all(_has_word(words, _stem(w)) for w in entity.split("_")):
+            return True  # the device's own name in words ("gas cylinder" for `gas_cylinder`)
         attr = _words(_UNIT_SUFFIX.sub("", t.decl.name.split(".", 1)[1]))
         alias = t.desc_words - attr - t.key_words - _GENERIC_DESC
         return len(alias & words) >= 2
 
-    def match_term_spans(self, text: str) -> list[tuple[LabTerm, tuple[int, int]]]:
+    def match_term_spans(self, text: str, context: str = "") -> list[tuple[LabTerm, tuple[int, int]]]:
         """`match_terms` with the span from the first to the last key word found in `text`."""
         out = []
-        toks = [(m.start(), m.end(), _stem(m.group(0).lower())) for m in re.finditer(r"[A-Za-z0-9]+", text)]
-        for t in self.match_terms(text):
+        toks = [(m.start(), m.end(), _unprefixed(_stem(m.group(0).lower()))) for m in re.finditer(r"[A-Za-z0-9]+", text)]
+        for t in self.match_terms(text, context):
             names = set(t.key_words) | (set(t.desc_words) - _GENERIC_DESC)
             pos = [(a, b) for a, b, w in toks if _has_word(names, w) or w in t.key_words]
             if pos:

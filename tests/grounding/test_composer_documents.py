@@ -153,3 +153,35 @@ def test_device_term_needs_its_device(doc_lab: ComposerGrounder, text: str, term
 ])
 def test_container_temperature_is_state(g: ComposerGrounder, text: str, gold: str) -> None:
     assert equivalent(g.ground(text).predicate, gold)
+
+
+# ------------------------------------ class 8: negated morphology of declared bool terms
+@pytest.mark.parametrize("text, gold", [
+    ("Never use an uncalibrated pH meter.", "ph_meter.calibrated"),
+    ("Do not weigh on an uncalibrated balance.", "balance.calibrated"),
+    ("Uncalibrated balances are not used for weighing.", "balance.calibrated"),
+    ("Never move an unsecured gas cylinder.", "gas_cylinder.secured"),
+    ("Do not start the pump with an uncharged cold trap.", "vacuum_pump.cold_trap_on"),
+])
+def test_negated_morphology_of_lab_terms(doc_lab: ComposerGrounder, text: str, gold: str) -> None:
+    spec = doc_lab.ground(text)
+    assert equivalent_under(doc_lab, spec.predicate, gold), spec.predicate
+
+
+def equivalent_under(g: ComposerGrounder, pred: str, gold: str) -> bool:
+    return compare(pred, gold, signature=g.composer.vocab.signature).relation == "equivalent"
+
+
+# ------------------- declared terms: the device named elsewhere in the sentence, the nearest term
+@pytest.mark.parametrize("text, gold", [
+    # the device is named in the main clause, its reading in the exception
+    ("Do not open the glovebox antechamber unless the oxygen level is below 10 ppm.", "glovebox.o2_ppm < 10"),
+    # two readings: each number goes with the term named next to it; the heading device is no position
+    ("Glovebox: the inner door is opened only when the box shows less than 10 ppm oxygen and less than "
+     "10 ppm moisture.", "glovebox.o2_ppm < 10 and glovebox.h2o_ppm < 10"),
+    # a device's part ("the oven door") is the device, not the oven as a zone
+    ("The oven door must be closed while heating.", "oven.door_closed"),
+])
+def test_declared_terms_in_context(doc_lab: ComposerGrounder, text: str, gold: str) -> None:
+    spec = doc_lab.ground(text)
+    assert equivalent_under(doc_lab, spec.predicate, gold), spec.predicate
