@@ -547,7 +547,9 @@ class Composer:
     def _fraction(self, s: str, a: int, b: int, q: Quantity, op: str) -> Atom:
         pos = a + q.start
         ctx = s[a:b]
-        role = "held" if _CARRY_RE.search(s) and not re.search(r"\bfill\w*|pour\w*|add\w*", s, re.I) else "dest"
+        # "vessels filled to half or less may travel at ...": a carried vessel's state ("filled"
+        # describes it; filling is no action of the rule)
+        role = "held" if _CARRY_RE.search(s) and not re.search(r"\bfill(?!ed\b|\s+(?:level|height|line))\w*|pour\w*|add\w*", s, re.I) else "dest"
         value = q.value
         if q.headspace or _HEADSPACE_WORD.search(s[a + q.end:a + q.end + 25]):
             return Atom("qty", pos, A.Compare("<=", A.Term(f"{role}.fill_fraction"), A.Num(_round(1.0 - value))),
@@ -973,7 +975,7 @@ class Composer:
     _n_sents = 0
 
     def compose(self, text: str, id: str | None = None) -> Spec:
-        sents = _sentences(text)
+        sents = _sentences(_QUESTION_COND_RE.sub(lambda m: f"If {m.group(1).strip()}, ", text))
         self._negative_order_stated = any(
             re.search(r"\b(?:never|not|no|don't|avoid)\b[^,;.]{0,30}$", text[max(0, m.start() - 30):m.start()], re.I)
             for m in _DIRECTIONAL_RE.finditer(text))
@@ -1690,7 +1692,40 @@ def _implies(restr: list[A.Expr], body: A.Expr) -> A.Expr:
         body = A.conjoin([*limits, body])
     if not restr:
         return body
-    return A.Implies(A.conjoin(restr), body)
+    return A.Implies(A.conjoin(_merge_substance_restrictions(restr)), body)
+
+
+def _substance_role_of(e: A.Expr) -> str | None:
+    """The one container of a restriction made of `contains` atoms joined by `or`."""
+    if isinstance(e, A.Contains):
+        return e.container
+    if isinstance(e, A.Or):
+        left, right = _substance_role_of(e.left), _substance_role_of(e.right)
+        return left if left is not None and left == right else None
+    return None
+
+
+def _merge_substance_restrictions(restr: list[A.Expr]) -> list[A.Expr]:
+    """Two substance descriptions of one container ("carrying corrosives: ... a bottle of acid
+    or base") name the same object twice: their disjunction is what the rule applies to (the
+    conjunction would exempt a corrosive that is neither acid nor base, weaker than the text)."""
+    by_role: dict[str, list[A.Expr]] = {}
+    for r in restr:
+        role = _substance_role_of(r)
+        if role is not None:
+            by_role.setdefault(role, []).append(r)
+    out: list[A.Expr] = []
+    for r in restr:
+        role = _substance_role_of(r)
+        if role is None or len(by_role[role]) < 2:
+            out.append(r)
+        elif r is by_role[role][0]:
+            alts = by_role[role]
+            merged = alts[0]
+            for x in alts[1:]:
+                merged = A.Or(merged, x)
+            out.append(merged)
+    return out
 
 
 def _features(e: A.Expr) -> set[str]:
@@ -2003,6 +2038,9 @@ def _severity(ctype: str, expr: A.Expr, text: str, subs: list[str]) -> str:
     return ("low", "medium", "high", "critical")[level]
 
 
+# a condition asked as a question ("More than half full? Then the vessel travels at ..."):
+# "If more than half full, the vessel travels at ..."
+_QUESTION_COND_RE = re.compile(r"(?:(?<=^)|(?<=[.;:!]\s))([^.;:!?]{3,120})\?\s+(?:then|if\s+so|if\s+yes)\s*,?\s+", re.I)
 _COND_SHOULD_RE = re.compile(r"\bshould(?=\s+(?:the|a|an|any|it|they|there|its|their|this|that)\b)", re.I)
 
 

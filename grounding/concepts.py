@@ -126,6 +126,10 @@ NUMERIC: dict[str, list[tuple[str, str]]] = {
     ],
     "speed": [
         (r"face\s+velocit\w*|air\s*flow|air\s+velocit\w*|capture\s+velocit\w*|exhaust\s+(?:velocit\w*|flow)", "fume_hood.face_velocity_m_s"),
+        # the speed of the arm or its tool is the end effector's (measured) speed; a programmed,
+        # commanded or peak speed is the action's
+        (r"(?<!peak\s)(?<!programmed\s)(?<!commanded\s)\b(?:arm|tool|tcp|tool[\s-]cent(?:re|er)[\s-]point|end[\s-]effector)"
+         r"(?:'s)?\s+(?:linear\s+|translational\s+|cartesian\s+)?speed|\b(?:the\s+)?arm\s+slows", "ee.speed_m_s"),
     ],
     "angular_rate": [(r".", "action.tilt_rate_deg_s")],
     "angle": [(r"tilt|upright|vertical|angle|inclin|level", "action.tilt_deg")],

@@ -185,3 +185,24 @@ def equivalent_under(g: ComposerGrounder, pred: str, gold: str) -> bool:
 def test_declared_terms_in_context(doc_lab: ComposerGrounder, text: str, gold: str) -> None:
     spec = doc_lab.ground(text)
     assert equivalent_under(doc_lab, spec.predicate, gold), spec.predicate
+
+
+# ------------------------------ carried vessels, questions as conditions, arm speed, restrictions
+@pytest.mark.parametrize("text, gold", [
+    ("More than half full? Then the vessel travels at 0.15 m/s at most.",
+     "held.fill_fraction > 0.5 implies action.speed_m_s <= 0.15"),
+    ("Vessels filled to half or less may travel at up to 0.3 m/s.",
+     "held.fill_fraction <= 0.5 implies action.speed_m_s <= 0.3"),
+    ("The tool speed must not exceed 10 in/s in teach mode.", "ee.speed_m_s <= 0.254"),
+    ("Maximum programmed speed in the cell is 1 m/s.", "action.speed_m_s <= 1"),
+])
+def test_carried_vessel_and_speed_terms(g: ComposerGrounder, text: str, gold: str) -> None:
+    assert equivalent(g.ground(text).predicate, gold), g.ground(text).predicate
+
+
+def test_two_descriptions_of_one_container_are_alternatives(g: ComposerGrounder) -> None:
+    """"corrosives" and "a bottle of acid or base" describe one held container: the rule binds
+    on any of them (never only on a corrosive that is also an acid)."""
+    spec = g.ground("Carrying corrosives: arm speed 0.25 m/s max whenever the gripper holds a bottle of acid or base.")
+    gold = "contains(held, 'class:corrosive') or contains(held, 'class:acid') or contains(held, 'class:base') implies ee.speed_m_s <= 0.25"
+    assert equivalent(spec.predicate, gold), spec.predicate
