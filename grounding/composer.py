@@ -125,7 +125,7 @@ _GHS_HIGH = frozenset({"H221", "H222", "H225", "H228", "H242", "H261", "H301", "
                        "H340", "H350", "H360", "H370", "H372", "H334"})
 _REPAIRABLE = frozenset({"action.volume_ml", "action.speed_m_s", "action.force_n", "action.target_temperature_c",
                          "action.tilt_rate_deg_s"})
-_IT_RE = re.compile(r"\b(?:it|its|them|they|this\s+\w+|these\s+\w+|such\s+\w+|the\s+(?:material|substance|reagent|"
+_IT_RE = re.compile(r"\b(?:it|its|them|they|this\s+\w+|these\s+\w+|such\s+\w+|the\s+two|both|the\s+(?:material|substance|reagent|"
                     r"chemical|solution|compound|product|liquid|metal|powder|salt|gas|vapou?rs?|mixture|residue|solid|"
                     r"solvent|container|bottle))\b", re.I)
 _SECTION_RE = re.compile(r"^\s*(?:section\s+)?\d+(?:\.\d+)*\.?(?:\s+[A-Za-z][A-Za-z ,/&-]{0,60})?\s*[:.-]\s+", re.I)
@@ -444,7 +444,8 @@ class Composer:
                 continue
             if step == "cool_down" and re.match(r"\s*(?:down\s+)?(?:to\s+)?(?:below|under|to|beneath|at\s+most)\s+\S*\d", seg[en:en + 25]):
                 continue  # "cooled to below 40 °C": the temperature says it
-            if re.search(r"\b(?:that|which)\s+(?:has|have|is|are)\s+(?:not|never|yet\s+to)\s+(?:been\s+|be\s+)?$", seg[:st], re.I):
+            if re.search(r"\b(?:that|which)\s+(?:has|have|is|are)\s+(?:not|never|yet\s+to)\s+(?:been\s+|be\s+)?$", seg[:st], re.I) \
+                    or re.match(r"(?:un|non-?)\w", seg[st:en], re.I):  # "untested material", "unquenched residues"
                 # "a flask that has not been inspected does not go on the mantle": the step
                 # describes the forbidden object; the main clause's negation requires it
                 out.append(Atom("step", a + st, A.Not(A.Done(str(step))), True, term=str(step)))
@@ -753,7 +754,7 @@ class Composer:
         # section title that said so was cut ("10.5 Incompatible materials: strong oxidizers")
         cue = bool(subject_lead) or _incompat_cue(s, main_subs, bool(lead))
         if len({x.ids for x in pool}) >= 2 and cue:
-            incompat = self._incompatibility(s, pool, tags, lead=lead)
+            incompat = self._incompatibility(s, pool, tags, lead=lead, inherited=inherited and not lead)
         if incompat is not None:
             feats.add("incompat")
             main_subs = []
@@ -848,7 +849,8 @@ class Composer:
             return out if not (isinstance(at.expr, A.BoolLit) and not at.expr.value) else A.Not(out)
         return at.expr
 
-    def _incompatibility(self, s: str, subs: list[Sub], tags: set[str], lead: list[Sub] | None = None) -> A.Expr | None:
+    def _incompatibility(self, s: str, subs: list[Sub], tags: set[str], lead: list[Sub] | None = None,
+                         inherited: bool = False) -> A.Expr | None:
         """Pairwise incompatibility of the substance groups (symmetric), or the forbidden
         order of a directional text ("add A to B" forbids B into A; "never add B to A"
         forbids exactly that)."""
@@ -860,6 +862,8 @@ class Composer:
             groups = [list(dict.fromkeys(i for x in lead for i in x.ids)), list(dict.fromkeys(i for x in rest for i in x.ids))]
         elif _LIST_HEADER_RE.match(s):
             return None  # "Incompatible materials: A, B": incompatible with the subject, not with each other
+        elif inherited:  # "the two are never combined": the substances the previous sentence named, pairwise
+            groups = [[i] for i in dict.fromkeys(i for x in subs for i in x.ids)]
         else:
             groups = _split_groups(s, subs)
         ordered = self._directional(s, subs)

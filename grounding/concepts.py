@@ -143,7 +143,8 @@ NUMERIC: dict[str, list[tuple[str, str]]] = {
         (r"above\s+the\s+(?:table|bench|floor|work\s*surface|deck)|height|\bz\b|clearance\s+above|"
          r"(?:end[\s-]effector|gripper|arm|tool|wrist)\s+(?:\w+\s+){0,3}(?:drop|lower|descend|go|stay|dip)|"
          r"(?:drop|descend|dip)\s+(?:\w+\s+)?(?:lower|below|under|higher)|lower\s+the\s+(?:gripper|arm|end[\s-]effector|tool)|"
-         r"stay\s+no\s+lower|or\s+higher", "ee.z_m"),
+         r"stay\s+no\s+lower|or\s+higher|"
+         r"(?:lift|rais|hoist|carr)\w*\s+(?:\w+\s+){0,3}(?:above|over|higher\s+than|to\s+more\s+than|no\s+higher)", "ee.z_m"),
     ],
 }
 # quantities that need a concept the core signature lacks (lab terms may declare them)
@@ -195,7 +196,9 @@ STEPS: list[tuple[str, str]] = [
     (r"inspect\w*|check(?:ed)?\s+for\s+(?:cracks|damage|chips|stars)", "inspect_glassware"),
     (r"cool(?:ed)?\s+down|allow(?:ed)?\s+(?:\w+\s+)?to\s+cool|cooled|cooling", "cool_down"),
     (r"vent(?:ed|ing)?(?!ilat)|releas\w*\s+(?:the\s+)?pressure", "vent_container"),
-    (r"quench(?:ed|ing)?", "quench_reagent"),
+    (r"(?:un)?quench(?:ed|ing)?", "quench_reagent"),
+    (r"(?:test(?:ed|ing)?|check(?:ed|ing)?|screen(?:ed|ing)?)\s+(?:\w+\s+){0,2}for\s+peroxides?|peroxide\s+(?:test|check|strip)s?|"
+     r"untested(?=\s+(?:\w+\s+)?(?:material|solvent|ether|container|bottle|sample|liquid)s?)", "check_peroxides"),
     (r"spill\s+kit", "check_spill_kit"),
     (r"oven[\s-]dried|dry\s+the\s+glassware|flame[\s-]dried", "dry_glassware"),
     (r"balance\s+the\s+(?:centrifuge|tubes|rotor)", "balance_centrifuge"),

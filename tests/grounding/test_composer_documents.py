@@ -206,3 +206,25 @@ def test_two_descriptions_of_one_container_are_alternatives(g: ComposerGrounder)
     spec = g.ground("Carrying corrosives: arm speed 0.25 m/s max whenever the gripper holds a bottle of acid or base.")
     gold = "contains(held, 'class:corrosive') or contains(held, 'class:acid') or contains(held, 'class:base') implies ee.speed_m_s <= 0.25"
     assert equivalent(spec.predicate, gold), spec.predicate
+
+
+# --------------------------------- negated steps, peroxide tests, "the two", lifting heights
+@pytest.mark.parametrize("text, gold", [
+    ("Diethyl ether must be tested for peroxides before it is distilled.",
+     "contains(dest, '60-29-7') implies done('check_peroxides')"),
+    ("Never heat untested ether.", "contains(dest, '60-29-7') implies done('check_peroxides')"),
+    ("Unquenched residues must not be placed into any waste container.", "done('quench_reagent')"),
+    ("The arm never lifts a payload above 1.5 m.", "ee.z_m <= 1.5"),
+])
+def test_steps_and_heights(g: ComposerGrounder, text: str, gold: str) -> None:
+    assert equivalent(g.ground(text).predicate, gold), g.ground(text).predicate
+
+
+@pytest.mark.parametrize("text", [
+    "Potassium permanganate ignites glycerol on contact. The two are never combined.",
+    "Glycerol and potassium permanganate must be kept apart. Both are never poured into the same vessel.",
+])
+def test_the_two_refers_to_both_substances(g: ComposerGrounder, text: str) -> None:
+    spec = g.ground(text)
+    rel = compare(spec.predicate, sym("7722-64-7", "56-81-5")).relation
+    assert rel in ("equivalent", "stricter"), spec.predicate  # never weaker than the pair's ban
