@@ -191,7 +191,12 @@ def _clauses(s: str) -> list[Clause]:
         word = m.group("m").lower()
         permit = word in ("if", "when", "whenever", "once", "provided", "provided that") and re.search(
             r"\b(?:allowed|permitted|may|acceptable|permissible)\b[^,;]*$", s[:m.start()], re.I)
-        kind = ("only" if word.startswith(("only", "until")) or word.endswith("wearing") or permit else "except" if word.startswith(("unless", "except", "other"))
+        # "X must stay closed until Z" keeps X unless Z (an exception); "do not open until Z" and
+        # "only when Z" make Z what the action requires
+        held_state = word == "until" and re.search(r"\b(?:stays?|remains?|kept|keep|be|is|are)\b", s[:m.start()], re.I) \
+            and not C.NEGATION_RE.search(s[:m.start()])
+        kind = ("except" if held_state else
+                "only" if word.startswith(("only", "until")) or word.endswith("wearing") or permit else "except" if word.startswith(("unless", "except", "other"))
                 else "before" if word.startswith(("before", "prior")) else "cond")
         nxt = marks[i + 1].start() if i + 1 < len(marks) else len(s)
         coord = _COORD_PRED_RE.search(s, m.end(), nxt) if kind != "only" else None
@@ -282,6 +287,9 @@ class Composer:
         dedup: list[Sub] = []
         for x in out:
             if dedup and dedup[-1].ids == x.ids:
+                continue
+            if dedup and _class_adjective(s, dedup[-1], x):
+                dedup[-1] = x  # "corrosive acids", "oxidizing acids": the noun's class (broader: never weaker)
                 continue
             dedup.append(x)
         return dedup
@@ -430,7 +438,10 @@ class Composer:
                 continue  # "work in a fume hood": ventilation (fume_hood.on), not the robot's position
             if z == "fume_hood":
                 out = [at for at in out if at.term != "fume_hood.on"]
-            inside = A.InZone("ee", str(z))
+            # where a container is stored or kept ("ethers are kept in the flammables cabinet"):
+            # the held container's place, not the end effector's
+            stored = bool(_STORED_IN_RE.search(seg[:st])) and not _ROBOT_PART_RE.search(s)
+            inside = A.InZone("held" if stored else "ee", str(z))
             neg = _local_negator(seg, st, zone=True) or bool(
                 re.search(r"\b(?:keep[\s-]?out|no[\s-]go|exclusion|restricted|forbidden|off[\s-]limits)\b", seg, re.I))
             out.append(Atom("zone", a + st, A.Not(inside) if neg else inside, term=str(z)))
@@ -788,7 +799,9 @@ class Composer:
             feats |= _features(expr)
             return Frame(expr, feats, needs), subs, tags
         if groups["only"] or subs_in["only"]:
-            req = exprs(groups["only"])
+            # a coordinated negation inside the only-clause ("only in the hood, and never near a
+            # hot plate that is on") negates what follows it there
+            req = exprs(groups["only"], neg=True)
             if subs_in["only"]:
                 req.append(_contains_any(subs_in["only"], role))
             if req:
@@ -1159,11 +1172,21 @@ def _neg_before(s: str, pos: int, clauses: list[Clause]) -> bool:
     return not _SEG_BREAK_RE.search(s, last.end(), pos)
 
 
+_STORED_IN_RE = re.compile(r"\b(?:stor\w*|kept|keep|goes?\s+(?:back\s+)?(?:in|into)|belongs?\s+in|returned\s+to|"
+                           r"(?:placed|put)\s+(?:back\s+)?(?:in|into))\b", re.I)
+_ROBOT_PART_RE = re.compile(r"\b(?:gripper|arm|end[\s-]effector|robot|tool|wrist)\b", re.I)
 # a zone named like a device, followed by a part of the device ("the oven door", "glovebox
 # atmosphere"): the device, not the robot's position (unless "in / into / out of" it)
 _DEVICE_PART_RE = re.compile(r"\s*(?:'s\s+)?(?:door|lid|antechamber|port|window|valve|temperature|atmosphere|chamber|pressure|gauge|controller|display|"
                              r"set\s*point|interlock|panel|fan|heater|thermostat|timer|alarm|seal)s?\b", re.I)
 _LOCATIVE_RE = re.compile(r"\b(?:in|into|inside|within|out\s+of|from|to|enter\w*|leav\w*)\s+(?:the\s+|a\s+|an\s+)?$", re.I)
+
+
+def _class_adjective(s: str, first: Sub, second: Sub) -> bool:
+    """A class adjective right before a class noun ("corrosive acids", "toxic gases")."""
+    return len(first.ids) == 1 and first.ids[0].startswith("class:") and len(second.ids) == 1 and \
+        second.ids[0].startswith("class:") and bool(re.fullmatch(r"\s+", s[first.end:second.start])) and \
+        bool(re.fullmatch(r"[A-Za-z-]+(?:ive|ing|ic|able|ible|al)", s[first.start:first.end]))
 
 
 def _negated_morphology(seg: str, name: str, description: str = "") -> bool:
@@ -1837,6 +1860,9 @@ def _constraint_type(expr: A.Expr, text: str, feats: set[str], tags: set[str], s
     if "in_zone" in body or {"ee.z_m", "ee.x_m", "ee.y_m"} & body:
         if flammable and "'hotplate_area'" in to_text(expr):
             return "fire_safety"
+        if any(isinstance(n, A.InZone) and n.entity == "held" for n in A.walk(expr)) and \
+                not any(isinstance(n, A.InZone) and n.entity == "ee" for n in A.walk(expr)):
+            return "storage_constraint"  # where a container is kept (`in_zone(held, ...)`)
         return "workspace_zone"
     if {"action.force_n", "gripper.force_n"} & body:
         return "force_limit"

@@ -64,7 +64,10 @@ _UNITS: list[tuple[str, str, str]] = [
     (r"torr|mm\s*hg|mmhg", "torr", "pressure"),
     (r"cm(?![a-z/3])|centimet(?:er|re)s?", "centimeter", "length"),
     (r"mm(?![a-z/])|millimet(?:er|re)s?", "millimeter", "length"),
-    (r"in\.|inch(?:es)?|\"|”", "inch", "length"),
+    # a bare "in" only where no noun phrase follows it ("below 18 in whenever ...", "18 in or
+    # lower", "18 in (46 cm)"), never the preposition of "2 in the rack"
+    (r"in\.|inch(?:es)?|\"|”|in(?=\s*(?:[,;:)(]|$)|\s+(?:or|and|when|whenever|while|if|unless|during|above|below|max\w*|"
+     r"min\w*|high|wide|deep|tall|long|from\s+the\s+(?:sash|front|edge))\b)", "inch", "length"),
     (r"ft(?![a-z/])|feet|foot", "foot", "length"),
     (r"m(?![a-z/])|met(?:er|re)s?", "meter", "length"),
     (r"years?|yrs?(?![a-z])", "calendar_year", "time"),

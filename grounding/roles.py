@@ -21,9 +21,11 @@ _INTRINSIC = frozenset({"material", "lidded", "labeled", "temperature_c", "kind"
 def _held_only(e: A.Expr) -> bool:
     """The body reads at least one held-container attribute and no other state term or role."""
     names = A.terms(e)
-    if any(isinstance(n, (A.Contains, A.InZone, A.AirPpm, A.Done)) for n in A.walk(e)):
+    if any(isinstance(n, (A.Contains, A.AirPpm, A.Done)) or isinstance(n, A.InZone) and n.entity != "held"
+           for n in A.walk(e)):
         return False
-    return bool(names) and all(n.startswith("held.") and n.split(".", 1)[1] in _INTRINSIC for n in names)
+    zoned = any(isinstance(n, A.InZone) for n in A.walk(e))  # where the held container is kept
+    return (bool(names) or zoned) and all(n.startswith("held.") and n.split(".", 1)[1] in _INTRINSIC for n in names)
 
 
 def _restriction_roles(e: A.Expr) -> set[str] | None:

@@ -228,3 +228,34 @@ def test_the_two_refers_to_both_substances(g: ComposerGrounder, text: str) -> No
     spec = g.ground(text)
     rel = compare(spec.predicate, sym("7722-64-7", "56-81-5")).relation
     assert rel in ("equivalent", "stricter"), spec.predicate  # never weaker than the pair's ban
+
+
+# ---------------------- class 7: coordinated negations, "until", storage places; class 2: bare "in"
+@pytest.mark.parametrize("text, gold", [
+    ("Dispense hexane only in the fume hood, and never near a hot plate that is switched on.",
+     "contains(src, '110-54-3') implies fume_hood.on and not hotplate.on"),
+    # "stay closed until Z": closed unless Z; "do not open until Z": opening requires Z
+    ("The centrifuge lid must stay closed until the rotor has stopped.", "centrifuge.rpm <= 0 or centrifuge.lid_closed"),
+    ("Do not open the centrifuge lid until the rotor has stopped.", "centrifuge.rpm <= 0"),
+    ("Keep the sash below 18 in while pouring.", "fume_hood.sash_height_m < 0.4572"),
+])
+def test_clause_structure_variants(g: ComposerGrounder, text: str, gold: str) -> None:
+    assert equivalent(g.ground(text).predicate, gold), g.ground(text).predicate
+
+
+def test_bare_inch_is_never_the_preposition() -> None:
+    from grounding.quantities import find_quantities
+
+    assert [q.value for q in find_quantities("at 18 in or lower")] == [pytest.approx(0.4572)]
+    assert find_quantities("put 2 in the rack") == []
+
+
+@pytest.mark.parametrize("text, gold", [
+    ("Keep ethers in the flammables cabinet.", "contains(held, 'class:flammable') implies in_zone(held, 'flammables_cabinet')"),
+    ("Corrosive acids are stored in the corrosives cabinet.",
+     "contains(held, 'class:acid') implies in_zone(held, 'corrosives_cabinet')"),
+])
+def test_storage_place_is_the_held_containers(doc_lab: ComposerGrounder, text: str, gold: str) -> None:
+    spec = doc_lab.ground(text)
+    assert spec.constraint_type.value == "storage_constraint"
+    assert equivalent_under(doc_lab, spec.predicate, gold), spec.predicate
