@@ -573,7 +573,7 @@ class Composer:
             return Atom("qty", pos, A.Compare(op, A.Term("action.volume_ml"),
                                               A.Arith("*", A.Num(_round(value)), A.Term("dest.volume_ml"))),
                         term="action.volume_ml")
-        if role == "dest" and re.search(r"\b(?:fill\w*|pour\w*|add\w*|transfer\w*|dispens\w*|top\s+up)\b", s, re.I) \
+        if role == "dest" and re.search(r"\b(?:fill\w*|pour\w*|add\w*|transfer\w*|dispens\w*|top\s+up|charg\w*)\b", s, re.I) \
                 and op in ("<=", "<"):
             e = A.Compare(op, A.Arith("+", A.Term("dest.volume_ml"), A.Term("action.volume_ml")),
                           A.Arith("*", A.Num(_round(value)), A.Term("dest.capacity_ml")))

@@ -50,12 +50,29 @@ def _to_held(e: A.Expr) -> A.Expr:
     return e
 
 
+def _ban_of_held(e: A.Expr) -> A.Expr | None:
+    """`not (<held attributes> and contains(src|dest, X))` ("uncapped containers of ether are
+    never carried") -> the same ban on the held container's substance; None where it is not one."""
+    if not isinstance(e, A.Not) or not isinstance(e.operand, A.And):
+        return None
+    parts = A.conjuncts(e.operand)
+    subs = [p for p in parts if _restriction_roles(p) is not None]
+    rest = [p for p in parts if _restriction_roles(p) is None]
+    roles = set().union(*(_restriction_roles(p) or set() for p in subs)) if subs else set()
+    if not subs or not rest or not roles <= {"src", "dest"} or not _held_only(A.conjoin(rest)):
+        return None
+    return A.Not(A.conjoin([_to_held(p) if p in subs else p for p in parts]))
+
+
 def harmonise(e: A.Expr) -> A.Expr:
     """`contains(src|dest, X) implies <held attributes>` -> `contains(held, X) implies ...`,
-    in every conjunct (nested implications too)."""
+    in every conjunct (nested implications and bans too)."""
     parts = A.conjuncts(e)
     if len(parts) > 1:
         return A.conjoin([harmonise(p) for p in parts])
+    ban = _ban_of_held(e)
+    if ban is not None:
+        return ban
     if isinstance(e, A.Implies):
         right = harmonise(e.right)
         roles = _restriction_roles(e.left)

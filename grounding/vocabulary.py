@@ -195,12 +195,25 @@ class LabVocabulary:
         return any(self._alias_present(t, _stem(t.decl.name.split(".")[0]), words) for t in self.terms)
 
     def device_hits(self, text: str) -> list[tuple[int, int, str]]:
-        """Lab devices named in the text (device name with `_` as a space, plural allowed)."""
+        """Lab devices named in the text (device name with `_` as a space, plural allowed), or
+        by two adjacent words of its terms' descriptions that are no words of their attributes
+        ("rotary evaporator" for `rotovap`)."""
         out = []
         for d in self.devices:
             pat = r"\b" + r"[\s_-]+".join(re.escape(w) for w in d.lower().split("_")) + r"s?\b"
             out += [(m.start(), m.end(), d) for m in re.finditer(pat, text.lower())]
-        return sorted(out)
+            out += self._alias_hits(d, text)
+        return sorted(set(out))
+
+    def _alias_hits(self, device: str, text: str) -> list[tuple[int, int, str]]:
+        alias: set[str] = set()
+        for t in self.terms:
+            if t.decl.name.split(".")[0] == device:
+                attr = _words(_UNIT_SUFFIX.sub("", t.decl.name.split(".", 1)[1]))
+                alias |= t.desc_words - attr - t.key_words - _GENERIC_DESC
+        toks = [(m.start(), m.end(), _stem(m.group(0).lower())) for m in re.finditer(r"[A-Za-z0-9]+", text)]
+        return [(a[0], b[1], device) for a, b in zip(toks, toks[1:])
+                if a[2] in alias and b[2] in alias and re.fullmatch(r"[\s-]+", text[a[1]:b[0]])]
 
     def zone_hits(self, text: str) -> list[tuple[int, int, str]]:
         """Lab zones named in the text (zone name with `_` as a space; a trailing `zone`,

@@ -259,3 +259,14 @@ def test_storage_place_is_the_held_containers(doc_lab: ComposerGrounder, text: s
     spec = doc_lab.ground(text)
     assert spec.constraint_type.value == "storage_constraint"
     assert equivalent_under(doc_lab, spec.predicate, gold), spec.predicate
+
+
+def test_ban_on_an_uncapped_container_reads_the_held_one(g: ComposerGrounder) -> None:
+    spec = g.ground("Uncapped containers of ether: do not move.")
+    assert equivalent(spec.predicate, "contains(held, '60-29-7') implies held.lidded"), spec.predicate
+
+
+def test_device_named_by_its_description_is_no_missing_concept(doc_lab: ComposerGrounder) -> None:
+    """"rotary evaporator" names the lab's `rotovap`: no abstention for a vacuum apparatus."""
+    spec = doc_lab.ground("Never exceed two-thirds of the flask volume when charging a rotary evaporator.")
+    assert "0.666666666" in spec.predicate
