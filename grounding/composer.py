@@ -316,9 +316,9 @@ class Composer:
             if t.decl.kind.value == "bool":
                 e: A.Expr = A.Term(t.decl.name)
                 window = seg[max(0, st - 30):min(len(seg), en + 20)]
-                neg = bool(re.search(r"\b(?:open|off|without|unlatched|not\s+(?:closed|on))\b", window, re.I)) \
-                    and re.search(r"closed|shut|on\b", t.decl.name.split(".")[1])
-                neg = neg or _negated_morphology(seg, t.decl.name, t.decl.description)  # "an uncalibrated pH meter"
+                neg = bool(re.search(r"\b(?:open|off|without|unlatched|not\s+(?:closed|on))\b", window, re.I)
+                           and re.search(r"closed|shut|on\b", t.decl.name.split(".")[1])) \
+                    or _negated_morphology(seg, t.decl.name, t.decl.description)  # "an uncalibrated pH meter"
                 out.append(Atom("lab", a + st, A.Not(e) if neg else e, term=t.decl.name))
         flag_ends: list[int] = []
         flags = C.hits(seg, C.FLAGS)
@@ -1511,10 +1511,10 @@ def _unread_list_item(s: str, subs: list[Sub]) -> str | None:
     return None
 
 
-def _unread_lead_item(s: str, subs: list[Sub]) -> str | None:
-    """An item of an SDS list of what the subject must not meet ("10.5: acids, heavy metals
-    and their salts") that names no substance or class the registry knows. Only a bare list
-    (every item a short noun phrase) is read; "and their salts" of a read item is that item."""
+def _lead_list(s: str, subs: list[Sub]) -> tuple[str, int, str, list[tuple[int, int]]] | None:
+    """The bare list of an SDS sentence about its subject: (text with parentheses blanked,
+    offset of the list, the list, spans of the substances read in it); None for a sentence
+    ("reacts violently with acids, with heat generation") that is no list."""
     from grounding.substances import find_substances
 
     body = re.sub(r"\([^()]*\)", lambda m: " " * len(m.group(0)), s)
@@ -1525,18 +1525,28 @@ def _unread_lead_item(s: str, subs: list[Sub]) -> str | None:
     off = body.rfind(":", 0, first) + 1  # the list runs from its title's colon ...
     stop = _ITEM_END_RE.search(body, last)  # ... to what follows its last read item
     region = body[off:stop.start() if stop else len(body)].rstrip(" .;,")
-    pieces, pos = _ITEM_SPLIT_RE.split(region), off
     lead = _ITEM_LEAD_RE.match(region.lstrip())
     opens = off + (len(region) - len(region.lstrip())) + (lead.end() if lead else 0)
-    if not region or any(len(p.split()) > 4 for p in pieces) or first > opens + 1:
-        return None  # a sentence ("reacts violently with acids, with heat generation"), not a list
-    for piece in pieces:
+    if not region or any(len(p.split()) > 4 for p in _ITEM_SPLIT_RE.split(region)) or first > opens + 1:
+        return None
+    return body, off, region, spans
+
+
+def _unread_lead_item(s: str, subs: list[Sub]) -> str | None:
+    """An item of an SDS list of what the subject must not meet ("10.5: acids, heavy metals
+    and their salts") that names no substance or class the registry knows. Only a bare list
+    (every item a short noun phrase) is read; "and their salts" of a read item is that item."""
+    found = _lead_list(s, subs)
+    if found is None:
+        return None
+    body, pos, region, spans = found
+    for piece in _ITEM_SPLIT_RE.split(region):
         at = body.find(piece, pos) if piece else pos
         pos = at + len(piece)
         if not piece.strip() or any(a < at + len(piece) and at < b for a, b in spans):
             continue
         words = _ITEM_LEAD_RE.sub("", piece.strip()).split()
-        if words and words[0].lower() in ("their", "its") or not words or _NOT_AN_ITEM_RE.match(" ".join(words)):
+        if not words or words[0].lower() in ("their", "its") or _NOT_AN_ITEM_RE.match(" ".join(words)):
             continue
         return " ".join(words)
     return None

@@ -56,12 +56,17 @@ def _ban_of_held(e: A.Expr) -> A.Expr | None:
     if not isinstance(e, A.Not) or not isinstance(e.operand, A.And):
         return None
     parts = A.conjuncts(e.operand)
-    subs = [p for p in parts if _restriction_roles(p) is not None]
-    rest = [p for p in parts if _restriction_roles(p) is None]
-    roles = set().union(*(_restriction_roles(p) or set() for p in subs)) if subs else set()
-    if not subs or not rest or not roles <= {"src", "dest"} or not _held_only(A.conjoin(rest)):
+    roles: set[str] = set()
+    rest = []
+    for p in parts:
+        r = _restriction_roles(p)
+        if r is None:
+            rest.append(p)
+        else:
+            roles |= r
+    if not roles or not rest or not roles <= {"src", "dest"} or not _held_only(A.conjoin(rest)):
         return None
-    return A.Not(A.conjoin([_to_held(p) if p in subs else p for p in parts]))
+    return A.Not(A.conjoin([p if p in rest else _to_held(p) for p in parts]))
 
 
 def harmonise(e: A.Expr) -> A.Expr:

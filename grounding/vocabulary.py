@@ -123,27 +123,34 @@ class LabVocabulary:
         base = _words(text) | _implied_words(text)
         base |= {_unprefixed(w) for w in base}  # "uncalibrated" names `calibrated` (negated later)
         ctx = _words(context) if context else set()
-        out = []
+        out: list[tuple[int, int, int, LabTerm]] = []
         for t in self.terms:
             if not t.key_words:
                 continue
             entity = t.decl.name.split(".")[0]
             words = base | ({entity, _stem(entity)} if ctx and self._device_named(t, ctx) else set())
-            absent = [k for k in t.key_words if not _has_word(words, k) and not self._alias_present(t, k, words)]
-            missing = len(absent)
-            # one name word may be missing where two description words stand in; where the missing
-            # word is the device, one of them must be no word of the attribute: "the bath
-            # temperature" of any rule is not the rotary evaporator's (`rotovap.bath_temperature_c`),
-            # "the cold trap charged" is the vacuum pump's
-            entity = t.decl.name.split(".")[0]
-            parts = {_stem(w) for w in entity.split("_")}
-            device_unnamed = bool(absent) and absent[0] in (entity, _stem(entity)) and \
-                not (t.desc_words - t.key_words - parts - _GENERIC_DESC) & words
-            if missing == 0 or (missing == 1 and len(t.key_words) > 1 and len(t.desc_words & words) >= 2
-                                and not device_unnamed):
+            missing = self._missing(t, words)
+            if missing is not None:
                 out.append((missing, -len((t.key_words | t.desc_words) & words), len(out), t))
         # the best-named term first: all its name's words, then the most of its words in the text
         return [t for *_, t in sorted(out, key=lambda x: x[:3])]
+
+    def _missing(self, t: LabTerm, words: set[str]) -> int | None:
+        """How many of the term's name words the text lacks (0 or 1), None when it does not name it.
+        One may be missing where two description words stand in; where the missing word is the
+        device, one of them must be no word of the attribute or device name: "the bath
+        temperature" of any rule is not the rotary evaporator's (`rotovap.bath_temperature_c`),
+        "the cold trap charged" is the vacuum pump's."""
+        absent = [k for k in t.key_words if not _has_word(words, k) and not self._alias_present(t, k, words)]
+        if not absent:
+            return 0
+        if len(absent) > 1 or len(t.key_words) < 2 or len(t.desc_words & words) < 2:
+            return None
+        entity = t.decl.name.split(".")[0]
+        parts = {_stem(w) for w in entity.split("_")}
+        if absent[0] in (entity, _stem(entity)) and not (t.desc_words - t.key_words - parts - _GENERIC_DESC) & words:
+            return None
+        return 1
 
     @classmethod
     def _device_named(cls, t: LabTerm, words: set[str]) -> bool:
