@@ -434,6 +434,8 @@ class Composer:
         for st, en, z in zone_hits:
             if any(at.kind == "zone" and at.term == z for at in out):
                 continue
+            if any(x <= st < y for x, y, _ in step_hits):
+                continue  # "oven-dried glassware": a step, not a place
             if z == "fume_hood" and not robot_subject:
                 continue  # "work in a fume hood": ventilation (fume_hood.on), not the robot's position
             if z == "fume_hood":
@@ -456,7 +458,7 @@ class Composer:
             if step == "cool_down" and re.match(r"\s*(?:down\s+)?(?:to\s+)?(?:below|under|to|beneath|at\s+most)\s+\S*\d", seg[en:en + 25]):
                 continue  # "cooled to below 40 °C": the temperature says it
             if re.search(r"\b(?:that|which)\s+(?:has|have|is|are)\s+(?:not|never|yet\s+to)\s+(?:been\s+|be\s+)?$", seg[:st], re.I) \
-                    or re.match(r"(?:un|non-?)\w", seg[st:en], re.I):  # "untested material", "unquenched residues"
+                    or re.match(r"(?:un|non-?)(?!der)\w+ed\b", seg[st:en], re.I):  # "untested material", "unquenched residues"
                 # "a flask that has not been inspected does not go on the mantle": the step
                 # describes the forbidden object; the main clause's negation requires it
                 out.append(Atom("step", a + st, A.Not(A.Done(str(step))), True, term=str(step)))

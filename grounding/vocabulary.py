@@ -34,9 +34,20 @@ def _stem(w: str) -> str:
     return w
 
 
+_ENDINGS = frozenset({"", "s", "es", "e", "ed", "d", "ing", "er", "ers", "ion", "ions", "ation", "ations", "eration",
+                      "erat", "erom", "ise", "ize", "ised", "ized", "ure", "ures", "ur", "al", "ly", "ity", "ment", "able",
+                      "ibl", "iv", "ive", "or", "ors", "ant"})
+
+
 def _has_word(words: set[str], key: str) -> bool:
-    """`key` is one of the words, or a prefix of one (at least 4 letters: "accel" in "acceleration")."""
-    return key in words or (len(key) >= 4 and any(w.startswith(key) or (len(w) >= 4 and key.startswith(w)) for w in words))
+    """`key` is one of the words, or a prefix of one (at least 4 letters: "accel" in
+    "acceleration") that leaves an ending ("vent" is not in "ventilation")."""
+    if key in words:
+        return True
+    if len(key) < 4:
+        return False
+    return any(w.startswith(key) and w[len(key):] in _ENDINGS or len(w) >= 4 and key.startswith(w) and key[len(w):] in _ENDINGS
+               for w in words)
 
 
 def _unprefixed(w: str) -> str:
@@ -129,13 +140,13 @@ class LabVocabulary:
                 continue
             entity = t.decl.name.split(".")[0]
             words = base | ({entity, _stem(entity)} if ctx and self._device_named(t, ctx) else set())
-            missing = self._missing(t, words)
+            missing = self._missing(t, words, base - _implied_words(text))
             if missing is not None:
                 out.append((missing, -len((t.key_words | t.desc_words) & words), len(out), t))
         # the best-named term first: all its name's words, then the most of its words in the text
         return [t for *_, t in sorted(out, key=lambda x: x[:3])]
 
-    def _missing(self, t: LabTerm, words: set[str]) -> int | None:
+    def _missing(self, t: LabTerm, words: set[str], literal: set[str] | None = None) -> int | None:
         """How many of the term's name words the text lacks (0 or 1), None when it does not name it.
         One may be missing where two description words stand in; where the missing word is the
         device, one of them must be no word of the attribute or device name: "the bath
@@ -147,8 +158,16 @@ class LabVocabulary:
         if len(absent) > 1 or len(t.key_words) < 2 or len(t.desc_words & words) < 2:
             return None
         entity = t.decl.name.split(".")[0]
+        if absent[0] not in (entity, _stem(entity)):
+            return 1
+        # the device itself is not named: its attribute must be, in words of the text (not only
+        # by a number's unit: "warming above 40 °C" is no oven temperature), beside a
+        # description word that is no word of the attribute or the device name
         parts = {_stem(w) for w in entity.split("_")}
-        if absent[0] in (entity, _stem(entity)) and not (t.desc_words - t.key_words - parts - _GENERIC_DESC) & words:
+        said = literal if literal is not None else words
+        if not any(_has_word(said, k) for k in t.key_words if k not in (entity, _stem(entity))):
+            return None
+        if not (t.desc_words - t.key_words - parts - _GENERIC_DESC) & words:
             return None
         return 1
 

@@ -270,3 +270,21 @@ def test_device_named_by_its_description_is_no_missing_concept(doc_lab: Composer
     """"rotary evaporator" names the lab's `rotovap`: no abstention for a vacuum apparatus."""
     spec = doc_lab.ground("Never exceed two-thirds of the flask volume when charging a rotary evaporator.")
     assert "0.666666666" in spec.predicate
+
+
+# ---------------------------------- class 4: lab-term words must name the term, not a neighbour
+@pytest.mark.parametrize("text, absent", [
+    # "ventilation" / "ventilated" is no vented cap (`dest.vented`)
+    ("Use toluene only with adequate exhaust ventilation, in a running fume hood.", "dest.vented"),
+    # a temperature named only by its unit and a process word is no oven temperature
+    ("Picric acid: avoid warming above 40 °C and any drying of the material.", "oven.temperature_c"),
+    # "oven-dried" is a step, not the oven as a place
+    ("Glassware is oven-dried and cooled under nitrogen before the bottle is opened.", "in_zone"),
+])
+def test_no_neighbouring_term(doc_lab: ComposerGrounder, text: str, absent: str) -> None:
+    assert absent not in doc_lab.ground(text).predicate
+
+
+def test_under_is_no_negated_participle(g: ComposerGrounder) -> None:
+    spec = g.ground("Glassware is oven-dried and cooled under nitrogen before the bottle is opened.")
+    assert "not done" not in spec.predicate
