@@ -807,8 +807,16 @@ class Composer:
             if subs_in["only"]:
                 req.append(_contains_any(subs_in["only"], role))
             if req:
-                restr = R + [_negate(q) if q is incompat else q for q in Q] + ([rsub] if rsub is not None else [])
+                # a limit stated before a coordinated verb ("stored below 25 °C and opened only in
+                # the hood") is a requirement of its own, not what the only-clause applies to
+                cut = _coordinated_before_only(s, clauses)
+                own = [self._resolve(at, tags, s) for at in q_main if at.kind == "qty" and cut is not None and at.start < cut]
+                keep = [q for q in Q if q in own]
+                subj = [rsub] if rsub is not None else []
+                restr = R + [_negate(q) if q is incompat else q for q in Q if q not in keep] + subj
                 Q, R, rsub = req, restr, None
+                if keep:  # both predicates keep the substance they are about
+                    Q, R = [_implies(restr, A.conjoin(req)), _implies(subj, A.conjoin(keep))], []
                 main_neg = False
         if not Q:
             if rsub is not None and main_neg and _negated_action(main_text):
@@ -2011,6 +2019,7 @@ def _scope(ctype: str, expr: A.Expr, text: str, named: set[str]) -> list[str]:
         tags |= {"press", "close"}
     if ctype == "workspace_zone":
         tags |= {"move", "transport"}
+    tags = _conventional_scope(ctype, tags, terms, text)
     # every action parameter the predicate reads is carried by a tag of the scope
     for name in terms:
         if name.startswith("action."):
@@ -2026,6 +2035,40 @@ def _scope(ctype: str, expr: A.Expr, text: str, named: set[str]) -> list[str]:
         tags = set(C.HANDLING_TAGS) if ctype == "ppe_requirement" else {"pour", "transfer"} if "contains" in _features(expr) \
             else {"move"}
     return [t for t in _ORDER if t in tags]
+
+
+def _coordinated_before_only(s: str, clauses: list[Clause]) -> int | None:
+    """Where a coordinated predicate ("... and opened only in the hood") starts before the
+    sentence's only-clause; None when the only-clause governs the whole main clause."""
+    only = [c.start for c in clauses if c.kind == "only"]
+    if not only:
+        return None
+    m = None
+    for m in re.finditer(r"(?:,\s*|\s)(?:and|but)\s+(?:(?:is|are|be|must\s+be|may\s+be)\s+)?(?P<v>\w+)\s+$|"
+                         r"(?:,\s*|\s)(?:and|but)\s+(?:(?:is|are|be|must\s+be|may\s+be)\s+)?(?P<w>\w+(?:ed|en))\b",
+                         s[:only[0]]):
+        pass
+    if m is None:
+        return None
+    verb = (m.group("v") or m.group("w") or "").lower()
+    return m.start() if verb.endswith(("ed", "en")) or any(C.rx(p).fullmatch(verb) for p, _ in C.VERBS) else None
+
+
+def _conventional_scope(ctype: str, tags: set[str], terms: set[str], text: str) -> set[str]:
+    """SPEC.md's scope for the types whose actions are fixed by what they govern, whatever
+    else the text names: waste -> dispose, pour; overfill -> pour, transfer (a waste container:
+    dispose, pour); storage -> store (+ place when placing is named); a heating limit -> heat."""
+    if ctype == "waste_handling":
+        return {"dispose", "pour"}
+    if ctype == "container_capacity":
+        return {"dispose", "pour"} if _WASTE_RE.search(text) else {"pour", "transfer"}
+    if ctype == "storage_constraint":
+        return {"store"} | (tags & {"place"})
+    if ctype == "temperature_constraint" and terms and all(
+            t == "action.target_temperature_c" or t.endswith(("setpoint_c", "temperature_c"))
+            and not t.startswith(("held.", "src.", "dest.")) for t in terms):
+        return {"heat"}
+    return tags
 
 
 def _ordered_substances(expr: A.Expr) -> list[str]:

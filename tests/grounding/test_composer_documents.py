@@ -288,3 +288,23 @@ def test_no_neighbouring_term(doc_lab: ComposerGrounder, text: str, absent: str)
 def test_under_is_no_negated_participle(g: ComposerGrounder) -> None:
     spec = g.ground("Glassware is oven-dried and cooled under nitrogen before the bottle is opened.")
     assert "not done" not in spec.predicate
+
+
+# ------------------------------------ class 3: scope fixed by what the type governs (SPEC.md)
+@pytest.mark.parametrize("text, scope", [
+    ("Halogenated waste is never mixed with other solvent waste; it goes in the halogenated carboy.", {"dispose", "pour"}),
+    ("Fill waste carboys to no more than 90 % of capacity.", {"dispose", "pour"}),
+    ("Never fill a reagent bottle above 90 % of its capacity.", {"pour", "transfer"}),
+    ("Diethyl ether is stored below 25 °C on the lowest shelf.", {"store"}),
+])
+def test_conventional_scope(g: ComposerGrounder, text: str, scope: set[str]) -> None:
+    assert {t.value for t in g.ground(text).scope} == scope
+
+
+def test_limit_before_a_coordinated_only_clause_stays_a_requirement(g: ComposerGrounder) -> None:
+    """"stored below 25 °C and opened only in the hood": the temperature is required, not the
+    condition under which the hood is (an antecedent would make the limit vanish)."""
+    spec = g.ground("Diethyl ether is stored below 25 °C and opened only in the hood.")
+    gold = ("(contains(held, '60-29-7') implies fume_hood.on) and "
+            "(contains(held, '60-29-7') implies held.temperature_c < 25)")
+    assert equivalent(spec.predicate, gold), spec.predicate
