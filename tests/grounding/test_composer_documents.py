@@ -295,7 +295,7 @@ def test_under_is_no_negated_participle(g: ComposerGrounder) -> None:
     ("Halogenated waste is never mixed with other solvent waste; it goes in the halogenated carboy.", {"dispose", "pour"}),
     ("Fill waste carboys to no more than 90 % of capacity.", {"dispose", "pour"}),
     ("Never fill a reagent bottle above 90 % of its capacity.", {"pour", "transfer"}),
-    ("Diethyl ether is stored below 25 °C on the lowest shelf.", {"store"}),
+    ("Diethyl ether is stored below 25 °C, away from light.", {"store"}),
 ])
 def test_conventional_scope(g: ComposerGrounder, text: str, scope: set[str]) -> None:
     assert {t.value for t in g.ground(text).scope} == scope
