@@ -318,7 +318,8 @@ class Composer:
                 window = seg[max(0, st - 30):min(len(seg), en + 20)]
                 neg = bool(re.search(r"\b(?:open|off|without|unlatched|not\s+(?:closed|on))\b", window, re.I)
                            and re.search(r"closed|shut|on\b", t.decl.name.split(".")[1])) \
-                    or _negated_morphology(seg, t.decl.name, t.decl.description)  # "an uncalibrated pH meter"
+                    or _negated_morphology(seg, t.decl.name, t.decl.description) \
+                    or _antonym_state(window, t.decl.name)  # "an uncalibrated pH meter", "the curtain is interrupted"
                 out.append(Atom("lab", a + st, A.Not(e) if neg else e, term=t.decl.name))
         flag_ends: list[int] = []
         flags = C.hits(seg, C.FLAGS)
@@ -369,8 +370,10 @@ class Composer:
                 continue  # "30 % hydrogen peroxide": the grade of the substance, not a fill level
             if q.dimension in C.NUMERIC_CONCEPT and any(
                     0 <= q.start - e_ <= 25 and re.match(r"\s*(?:to\s+)?within\b", seg[e_:q.start], re.I) for e_ in flag_ends) \
-                    and not self._lab_numeric(seg, q):
-                continue  # "balanced to within 0.1 g": the tolerance that defines the flag
+                    and not (self._lab_numeric(seg, q) and self.vocab.match_term_spans(seg[max(0, q.start - 40):q.end + 20])):
+                # "balanced to within 0.1 g": the tolerance that defines the flag (a declared term
+                # named by its words, not only by the unit, still reads the number)
+                continue
             if q.dimension == "temperature" and _PROPERTY_RE.search(seg[max(0, q.start - 45):q.start]) and not re.search(
                     r"\b(?:below|above|under|over|exceed\w*|beyond|than|not|never|keep|within)\b", seg[max(0, q.start - 45):q.start], re.I):
                 continue  # "ethanol boils at 78 °C": a property of the substance, not a limit
@@ -1190,6 +1193,19 @@ _ROBOT_PART_RE = re.compile(r"\b(?:gripper|arm|end[\s-]effector|robot|tool|wrist
 _DEVICE_PART_RE = re.compile(r"\s*(?:'s\s+)?(?:door|lid|antechamber|port|window|valve|temperature|atmosphere|chamber|pressure|gauge|controller|display|"
                              r"set\s*point|interlock|panel|fan|heater|thermostat|timer|alarm|seal)s?\b", re.I)
 _LOCATIVE_RE = re.compile(r"\b(?:in|into|inside|within|out\s+of|from|to|enter\w*|leav\w*)\s+(?:the\s+|a\s+|an\s+)?$", re.I)
+
+
+# states that deny a bool attribute: "the light curtain is interrupted" is not `clear`
+_ANTONYMS = {"clear": r"interrupt\w*|block\w*|broken|obstruct\w*|tripped|breached|not\s+clear",
+             "secured": r"loose|free[\s-]standing|unchained|unstrapped|not\s+secured",
+             "calibrated": r"out\s+of\s+calibration|not\s+calibrated|calibration\s+(?:has\s+)?(?:expired|failed)",
+             "on": r"switched\s+off|turned\s+off|not\s+running|stopped"}
+
+
+def _antonym_state(window: str, name: str) -> bool:
+    last = name.split(".", 1)[1].split("_")[-1]
+    pat = _ANTONYMS.get(last)
+    return bool(pat and re.search(r"\b(?:" + pat + r")\b", window, re.I))
 
 
 def _class_adjective(s: str, first: Sub, second: Sub) -> bool:

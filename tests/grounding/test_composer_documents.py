@@ -308,3 +308,15 @@ def test_limit_before_a_coordinated_only_clause_stays_a_requirement(g: ComposerG
     gold = ("(contains(held, '60-29-7') implies fume_hood.on) and "
             "(contains(held, '60-29-7') implies held.temperature_c < 25)")
     assert equivalent(spec.predicate, gold), spec.predicate
+
+
+@pytest.mark.parametrize("text, gold", [
+    # a state that denies the term ("interrupted" is not clear) in a stop rule: the term must hold
+    ("When the light curtain is interrupted, the arm must stop.", "light_curtain.clear"),
+    ("Do not use the balance when it is out of calibration.", "balance.calibrated"),
+    # a tolerance that defines a flag is no limit on a declared mass term
+    ("Centrifuge tubes must be balanced to within 0.1 g before spinning.", "centrifuge.balanced"),
+])
+def test_antonym_states_and_tolerances(doc_lab: ComposerGrounder, text: str, gold: str) -> None:
+    spec = doc_lab.ground(text)
+    assert equivalent_under(doc_lab, spec.predicate, gold), spec.predicate
