@@ -654,7 +654,7 @@ class Composer:
         # "forces over 20 N are never applied"): the stated range is the forbidden one
         post = re.split(r"\b(?:when|whenever|if|unless|while|except|during|once|until)\b|[,;:]",
                         s[a + q.end:min(b, a + q.end + 70)], maxsplit=1, flags=re.I)[0]
-        if _POST_PROHIBIT_RE.search(post):
+        if _POST_PROHIBIT_RE.search(post) or _SUBJECT_BAN_RE.match(post):
             negated = not negated
         return COMPLEMENT[op] if negated else op
 
@@ -1116,12 +1116,18 @@ _SUBJECT_NEG_RE = re.compile(r"\b(?:must|shall|may|should|can|is|are)\s+(?:not|n
 _PASSIVE_BAN_RE = re.compile(r"\b(?:is|are|be)\s+(?:strictly\s+)?(?:prohibited|forbidden|banned|not\s+(?:permitted|allowed))\b", re.I)
 
 
+_NO_REQUIREMENT_RE = re.compile(r"\b(?:is|are)\s+not\s+(?:required|needed|necessary|mandatory)\b|\b(?:is|are)\s+optional\b|"
+                                r"\bneed\s+not\b|\bdo(?:es)?\s+not\s+(?:need|require)\b", re.I)
+
+
 def _states_rule(s: str) -> bool:
     """The sentence states a rule: not a bare permission or possibility ("capped vials may
     move at full speed", "the plate can reach 540 °C") and not a description ("sodium reacts
     violently with water"), unless a limit or an obligation word is in it."""
     strong = bool(_OBLIGATION_STRONG_RE.search(s) or _IMPERATIVE_RE.match(s)) or any(
         _IMPERATIVE_RE.match(s, m.end()) for m in re.finditer(r"^[^,;:]{1,60}[,;:]\s*", s))  # "After refluxing, let ..."
+    if _NO_REQUIREMENT_RE.search(s):
+        return False  # "gloves are not required for sealed containers": an exemption, no check
     if C.CONSEQUENCE_RE.search(s) and _MARKER_RE.search(s) and find_quantities(s) and not strong:
         return True  # "transfers are halted as soon as the reading passes 2 ppm": a stop rule
     if re.search(r"\b(?:can|could|might|will)\b(?!\s+not)", s, re.I) and not strong:
@@ -1642,6 +1648,10 @@ _POST_PROHIBIT_RE = re.compile(
     r"forbidden|prohibited|banned|disallowed|unacceptable|never\s+\w+)|"
     r"\b(?:must|may|shall|should|can)\s*(?:not|never)\s+(?:be\s+)?(?:used|applied|set|reached|allowed|permitted|"
     r"programmed|selected|run|tolerated)\b", re.I)
+# the quantity describes the subject of a passive ban ("waste solvents exceeding 10 L are not
+# stored in the lab", "loads heavier than 2 kg are never lifted"): the stated range is banned;
+# only right after the quantity, never in a purpose clause ("... so the pellet is not disturbed")
+_SUBJECT_BAN_RE = re.compile(r"^\s*(?:of\s+[\w-]+\s+)?(?:[\w-]+\s+){0,2}?(?:is|are)\s+(?:not|never)\s+(?:\w+ly\s+)?\w+(?:ed|en)\b", re.I)
 # things that are closed or covered without being a container the robot handles
 _NOT_A_CONTAINER = (r"(?:sash|doors?|hood|window|valve|shield|cabinet|coats?|lab\s+coats?|gowns?|shoes?|"
                     r"enclosure|glovebox|panel|guard|drawer|curtain|skin|arms?|legs?)\b")

@@ -320,3 +320,21 @@ def test_limit_before_a_coordinated_only_clause_stays_a_requirement(g: ComposerG
 def test_antonym_states_and_tolerances(doc_lab: ComposerGrounder, text: str, gold: str) -> None:
     spec = doc_lab.ground(text)
     assert equivalent_under(doc_lab, spec.predicate, gold), spec.predicate
+
+
+@pytest.mark.parametrize("text, gold", [
+    # a quantity describing the subject of a passive ban: the stated range is the banned one
+    ("Waste solvents exceeding 10 L are not stored in the lab.", "held.volume_ml <= 10000"),
+    ("Flasks larger than 2 L are not heated on the hot plate.", "dest.capacity_ml <= 2000"),
+    # a negation in a purpose clause after the limit does not flip it
+    ("Tip the bottle no faster than ten degrees per second so the pellet is not disturbed.",
+     "action.tilt_rate_deg_s <= 10"),
+])
+def test_passive_ban_of_a_described_subject(g: ComposerGrounder, text: str, gold: str) -> None:
+    assert equivalent(g.ground(text).predicate, gold), g.ground(text).predicate
+
+
+def test_an_exemption_states_no_rule(g: ComposerGrounder) -> None:
+    """"not required" exempts; grounding it as a ban on gloves would block a safe state."""
+    with pytest.raises(Abstention):
+        g.ground("Gloves are not required for sealed containers.")
