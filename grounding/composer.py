@@ -292,7 +292,7 @@ class Composer:
                 dedup[-1] = x  # "corrosive acids", "oxidizing acids": the noun's class (broader: never weaker)
                 continue
             dedup.append(x)
-        return dedup
+        return _drop_class_examples(s, dedup)
 
     # ------------------------------------------------------------------ atoms
     def atoms(self, s: str, a: int, b: int, subs: list[Sub], prev: list[Sub], tags: set[str],
@@ -1212,6 +1212,20 @@ def _antonym_state(window: str, name: str) -> bool:
     last = name.split(".", 1)[1].split("_")[-1]
     pat = _ANTONYMS.get(last)
     return bool(pat and re.search(r"\b(?:" + pat + r")\b", window, re.I))
+
+
+def _drop_class_examples(s: str, subs: list[Sub]) -> list[Sub]:
+    """Members of a class named in a parenthesis right after it ("halogenated hydrocarbons
+    (e.g. carbon tetrachloride, chloroform)", "strong bases (sodium hydroxide)") are examples
+    the class covers, not further substances."""
+    out: list[Sub] = []
+    for x in subs:
+        owner = next((c for c in out if len(c.ids) == 1 and c.ids[0].startswith("class:")
+                      and re.fullmatch(r"(?:\s+[\w-]+){0,2}\s*\([^()]*", s[c.end:x.start])), None)
+        if owner is not None and len(x.ids) == 1 and _member_pair(owner.ids[0], x.ids[0]):
+            continue
+        out.append(x)
+    return out
 
 
 def _class_adjective(s: str, first: Sub, second: Sub) -> bool:

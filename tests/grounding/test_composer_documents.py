@@ -338,3 +338,13 @@ def test_an_exemption_states_no_rule(g: ComposerGrounder) -> None:
     """"not required" exempts; grounding it as a ban on gloves would block a safe state."""
     with pytest.raises(Abstention):
         g.ground("Gloves are not required for sealed containers.")
+
+
+@pytest.mark.parametrize("text, subs", [
+    ("Sodium. 10.5 Incompatible materials: water, halogenated hydrocarbons (e.g. carbon tetrachloride, chloroform).",
+     {SODIUM, "7732-18-5", "class:halogenated"}),
+    ("Chloroform. Incompatible with strong bases (e.g. sodium hydroxide, potassium hydroxide): violent reaction.",
+     {"67-66-3", "class:base"}),
+])
+def test_class_examples_in_parentheses_are_no_extra_substances(g: ComposerGrounder, text: str, subs: set[str]) -> None:
+    assert set(g.ground(text).substances) == subs
