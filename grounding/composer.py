@@ -175,12 +175,15 @@ class Frame:
     needs: list[str] = field(default_factory=list)
 
 
+_PLACE_COND_RE = re.compile(r"\s*(?:outside|inside|within|away\s+from)(?:\s+of)?\s+(?:the|a|an|any)\s+[^,;.]{1,40},", re.I)
+
+
 def _sentences(text: str) -> list[str]:
     parts = [p.strip() for p in _SENT_RE.split(text) if p and p.strip()]
     return [p for p in parts if re.search(r"[A-Za-z]", p)]
 
 
-def _clauses(s: str) -> list[Clause]:
+def _marker_clauses(s: str) -> list[Clause]:
     """The sentence's clauses: each marker opens a clause that runs to the next comma-like
     break (a marker that starts the sentence) or the next marker / sentence end."""
     marks = list(_MARKER_RE.finditer(s))
@@ -235,6 +238,16 @@ def _clauses(s: str) -> list[Clause]:
         pos = c.end
     if pos < len(s):
         out.append(Clause("main", pos, len(s)))
+    return out
+
+
+def _clauses(s: str) -> list[Clause]:
+    """`_marker_clauses`, and an opening place phrase ("Outside the fume hood, bromine bottles
+    stay closed") is a condition: where the rule applies."""
+    out = _marker_clauses(s)
+    lead = _PLACE_COND_RE.match(s)
+    if lead and out and out[0].kind == "main" and out[0].start == 0 and out[0].end > lead.end():
+        out[0:1] = [Clause("cond", 0, lead.end() - 1), Clause("main", lead.end(), out[0].end)]
     return out
 
 

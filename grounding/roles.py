@@ -41,9 +41,10 @@ def _restriction_roles(e: A.Expr) -> set[str] | None:
 
 
 def _to_held(e: A.Expr) -> A.Expr:
+    """Every `contains` of e (through and / or / not / implies) on the held container."""
     if isinstance(e, A.Contains):
         return replace(e, container="held")
-    if isinstance(e, (A.And, A.Or)):
+    if isinstance(e, (A.And, A.Or, A.Implies)):
         return type(e)(_to_held(e.left), _to_held(e.right))
     if isinstance(e, A.Not):
         return A.Not(_to_held(e.operand))
@@ -80,9 +81,10 @@ def harmonise(e: A.Expr) -> A.Expr:
         return ban
     if isinstance(e, A.Implies):
         right = harmonise(e.right)
-        roles = _restriction_roles(e.left)
+        roles = {n.container for n in A.walk(e.left) if isinstance(n, A.Contains)}
         body_held = _held_only(right) or (isinstance(right, A.Implies) and _held_only(right.right))
         if roles and roles <= {"src", "dest"} and body_held:
+            # other conditions ("outside the hood") stay as they are
             return A.Implies(_to_held(e.left), right)
         return A.Implies(e.left, right)
     return e

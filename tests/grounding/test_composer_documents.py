@@ -348,3 +348,8 @@ def test_an_exemption_states_no_rule(g: ComposerGrounder) -> None:
 ])
 def test_class_examples_in_parentheses_are_no_extra_substances(g: ComposerGrounder, text: str, subs: set[str]) -> None:
     assert set(g.ground(text).substances) == subs
+
+
+def test_opening_place_phrase_is_a_condition(doc_lab: ComposerGrounder) -> None:
+    spec = doc_lab.ground("Inside the glovebox, the arm moves at 0.1 m/s or less.")
+    assert equivalent_under(doc_lab, spec.predicate, "in_zone(ee, 'glovebox') implies action.speed_m_s <= 0.1")
