@@ -495,6 +495,8 @@ class Composer:
                 continue
             mats.append((st, en, tuple(vals)))  # type: ignore[arg-type]
         for st, en, vals in mats:
+            if re.search(r"\b(?:secondary\s+container|carrier|tray|tub|overpack|bin|rack)s?\s+(?:made\s+)?of\s+$", seg[:st], re.I):
+                continue  # "inside a secondary container of glass": another object's material
             after = seg[en:en + 30]
             if re.match(r"\s*(?:\w+\s+){0,1}" + C.CONTAINER_NOUN + r"|\s*(?:vessels?|containers?)", after, re.I) or \
                     re.search(r"\b(?:in|into|of)\s+$", seg[:st]):

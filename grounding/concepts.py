@@ -173,7 +173,6 @@ OUTSIDE: list[tuple[str, str]] = [
     (r"oven(?![\s-]dried)|furnace|autoclave|oil\s+bath|sand\s+bath|water\s+bath|heat\s+gun", "the heating device"),
     (r"vacuum|desiccator|rotary\s+evaporator|rotovap", "vacuum apparatus"),
     (r"gas\s+cylinder|compressed\s+gas|regulator", "gas cylinder"),
-    (r"secondary\s+containment|spill\s+tray|drip\s+tray", "secondary containment"),
 ]
 
 # --------------------------------------------------------------------------- zones, steps
@@ -200,6 +199,9 @@ STEPS: list[tuple[str, str]] = [
     (r"(?:test(?:ed|ing)?|check(?:ed|ing)?|screen(?:ed|ing)?)\s+(?:\w+\s+){0,2}for\s+peroxides?|peroxide\s+(?:test|check|strip)s?|"
      r"untested(?=\s+(?:\w+\s+)?(?:material|solvent|ether|container|bottle|sample|liquid)s?)", "check_peroxides"),
     (r"spill\s+kit", "check_spill_kit"),
+    # a container placed in secondary containment before it is handled (a step, as both corpora label it)
+    (r"(?:in|into|inside|within)\s+(?:an?\s+|the\s+|its\s+)?(?:[\w-]+\s+)?(?:secondary\s+(?:containment|container)|spill\s+tray|drip\s+tray)|"
+     r"(?:secondary\s+containment|spill\s+tray|drip\s+tray)\s+is\s+in\s+place", "place_secondary_containment"),
     (r"oven[\s-]dried|dry\s+the\s+glassware|flame[\s-]dried", "dry_glassware"),
     (r"balance\s+the\s+(?:centrifuge|tubes|rotor)", "balance_centrifuge"),
     (r"open(?:ed)?\s+the\s+(?:fume\s+)?hood|rais(?:e|ed)\s+the\s+sash|sash\s+(?:has\s+been\s+|is\s+)?raised|"

@@ -502,7 +502,9 @@ def test_ppe_for_mixing_covers_the_receiving_container(g):
 
 def test_description_alone_is_not_promoted_to_the_requirement(g):
     with pytest.raises(Abstention, match="could not read the requirement"):
-        g.ground("Bottles larger than 2.5 L must be carried in a secondary container.")
+        # (a secondary container is a readable step now, done('place_secondary_containment'), as
+        # both corpora label it; a padded sleeve is not)
+        g.ground("Bottles larger than 2.5 L must be carried in a padded sleeve.")
 
 
 def test_a_substance_property_is_not_a_limit(g):

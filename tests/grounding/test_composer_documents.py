@@ -353,3 +353,19 @@ def test_class_examples_in_parentheses_are_no_extra_substances(g: ComposerGround
 def test_opening_place_phrase_is_a_condition(doc_lab: ComposerGrounder) -> None:
     spec = doc_lab.ground("Inside the glovebox, the arm moves at 0.1 m/s or less.")
     assert equivalent_under(doc_lab, spec.predicate, "in_zone(ee, 'glovebox') implies action.speed_m_s <= 0.1")
+
+
+@pytest.mark.parametrize("text, gold", [
+    ("Before pouring, make sure the bottle sits in secondary containment.", "done('place_secondary_containment')"),
+    ("Pouring is allowed only after a spill tray is in place.", "done('place_secondary_containment')"),
+    # the material of the secondary container is not the bottle's
+    ("Perchloric acid 70 %. Bottles are transported closed, inside a secondary container of glass or polyethylene.",
+     "contains(held, '7601-90-3') implies held.lidded and done('place_secondary_containment')"),
+])
+def test_secondary_containment_is_a_step(g: ComposerGrounder, text: str, gold: str) -> None:
+    assert equivalent(g.ground(text).predicate, gold), g.ground(text).predicate
+
+
+def test_secondary_container_named_as_a_thing_is_no_requirement(g: ComposerGrounder) -> None:
+    spec = g.ground("All containers, including secondary containers, are labelled with the full chemical name.")
+    assert "place_secondary_containment" not in spec.predicate
