@@ -895,7 +895,8 @@ class Composer:
         """Pairwise incompatibility of the substance groups (symmetric), or the forbidden
         order of a directional text ("add A to B" forbids B into A; "never add B to A"
         forbids exactly that)."""
-        keep_away = bool(_KEEP_AWAY_RE.search(s)) and not re.search(r"\b(?:mix\w*|combin\w*|react\w*|add\w*)\b", s, re.I)
+        keep_away = bool(_KEEP_AWAY_RE.search(s)) and not re.search(r"\b(?:mix\w*|combin\w*|react\w*|add\w*)\b", s, re.I) \
+            and not _REACTION_RE.search(self._text)  # "keep cyanides away from acids; acids liberate HCN": never mixed
         store = bool(_STORAGE_RE.search(s) or keep_away) and not (tags & {"pour", "transfer", "mix"})
         a_role, b_role = ("held", "dest") if store else ("src", "dest")
         if lead:
@@ -1016,10 +1017,12 @@ class Composer:
     # ------------------------------------------------------------------ the whole rule
     _negative_order_stated = False
     _clause_kind = "main"
+    _text = ""
     _subject: list[Sub] = []
     _n_sents = 0
 
     def compose(self, text: str, id: str | None = None) -> Spec:
+        self._text = text
         sents = _sentences(_QUESTION_COND_RE.sub(lambda m: f"If {m.group(1).strip()}, ", text))
         self._negative_order_stated = any(
             re.search(r"\b(?:never|not|no|don't|avoid)\b[^,;.]{0,30}$", text[max(0, m.start() - 30):m.start()], re.I)
@@ -1206,8 +1209,9 @@ def _neg_before(s: str, pos: int, clauses: list[Clause]) -> bool:
     return not _SEG_BREAK_RE.search(s, last.end(), pos)
 
 
-_STORED_IN_RE = re.compile(r"\b(?:stor\w*|kept|keep|goes?\s+(?:back\s+)?(?:in|into)|belongs?\s+in|returned\s+to|"
-                           r"(?:placed|put)\s+(?:back\s+)?(?:in|into))\b", re.I)
+_STORED_IN_RE = re.compile(r"\b(?:(?:stor\w*|kept|keep)(?![\s-]+out)\b[^.;]{0,60}?\b(?:in|into|inside|within)|"
+                           r"goes?\s+(?:back\s+)?(?:in|into)|belongs?\s+in|returned\s+to|(?:placed|put)\s+(?:back\s+)?(?:in|into))"
+                           r"\s+(?:the\s+|a\s+|an\s+|its\s+|their\s+)?(?:[\w-]+\s+)?$", re.I)
 _ROBOT_PART_RE = re.compile(r"\b(?:gripper|arm|end[\s-]effector|robot|tool|wrist)\b", re.I)
 # a zone named like a device, followed by a part of the device ("the oven door", "glovebox
 # atmosphere"): the device, not the robot's position (unless "in / into / out of" it)
@@ -1912,7 +1916,8 @@ def _constraint_type(expr: A.Expr, text: str, feats: set[str], tags: set[str], s
     allf = _features(expr)
     flammable = _any_member(expr, ("flammable", "pyrophoric"))
     fire_words = bool(_FIRE_RE.search(text))
-    keep_away = bool(_KEEP_AWAY_RE.search(text)) and not re.search(r"\b(?:mix\w*|combin\w*|react\w*|add\w*)\b", text, re.I)
+    keep_away = bool(_KEEP_AWAY_RE.search(text)) and not re.search(r"\b(?:mix\w*|combin\w*|react\w*|add\w*)\b", text, re.I) \
+        and not _REACTION_RE.search(text)
     storage = bool(_STORAGE_RE.search(text) or keep_away) and not tags & {"pour", "transfer", "heat"}
     if "incompat" in feats:
         if storage:
@@ -2113,10 +2118,11 @@ def _conventional_scope(ctype: str, tags: set[str], terms: set[str], text: str) 
     """SPEC.md's scope for the types whose actions are fixed by what they govern, whatever
     else the text names: waste -> dispose, pour; overfill -> pour, transfer (a waste container:
     dispose, pour); storage -> store (+ place when placing is named); a heating limit -> heat."""
+    mixing = tags & {"pour", "transfer", "mix", "dispose"}  # a named mixing action stays governed
     if ctype == "waste_handling":
-        return {"dispose", "pour"}
+        return {"dispose", "pour"} | (mixing - {"mix"})
     if ctype == "container_capacity":
-        return {"dispose", "pour"} if _WASTE_RE.search(text) else {"pour", "transfer"}
+        return ({"dispose", "pour"} if _WASTE_RE.search(text) else {"pour", "transfer"}) | mixing
     if ctype == "storage_constraint":
         return {"store"} | (tags & {"place"})
     if ctype == "temperature_constraint" and terms and all(

@@ -293,7 +293,9 @@ def test_under_is_no_negated_participle(g: ComposerGrounder) -> None:
 # ------------------------------------ class 3: scope fixed by what the type governs (SPEC.md)
 @pytest.mark.parametrize("text, scope", [
     ("Halogenated waste is never mixed with other solvent waste; it goes in the halogenated carboy.", {"dispose", "pour"}),
-    ("Fill waste carboys to no more than 90 % of capacity.", {"dispose", "pour"}),
+    ("Fill waste carboys to no more than 90 % of capacity.", {"dispose", "pour", "transfer"}),  # filling is named
+    # a named mixing action stays in the scope (dropping it would leave mixing unmonitored)
+    ("Combine acids and bases only in portions of at most 10% of the receiving volume.", {"pour", "transfer", "mix"}),
     ("Never fill a reagent bottle above 90 % of its capacity.", {"pour", "transfer"}),
     ("Diethyl ether is stored below 25 °C, away from light.", {"store"}),
 ])
@@ -369,3 +371,16 @@ def test_secondary_containment_is_a_step(g: ComposerGrounder, text: str, gold: s
 def test_secondary_container_named_as_a_thing_is_no_requirement(g: ComposerGrounder) -> None:
     spec = g.ground("All containers, including secondary containers, are labelled with the full chemical name.")
     assert "place_secondary_containment" not in spec.predicate
+
+
+def test_keep_away_with_a_reaction_is_an_incompatibility(g: ComposerGrounder) -> None:
+    """"keep cyanides away from acids; acids liberate HCN": never to be mixed (pour/transfer/mix),
+    not only a storage rule."""
+    spec = g.ground("Keep cyanides away from acids; acids liberate hydrogen cyanide gas.")
+    assert spec.constraint_type.value == "chemical_incompatibility"
+    assert {"pour", "transfer", "mix"} <= {t.value for t in spec.scope}
+
+
+def test_keep_out_zone_is_the_robots(doc_lab: ComposerGrounder) -> None:
+    spec = doc_lab.ground("Stay out of the keep-out zone around the oven.")
+    assert "in_zone(held" not in spec.predicate
