@@ -2117,7 +2117,8 @@ def _coordinated_before_only(s: str, clauses: list[Clause]) -> int | None:
 def _conventional_scope(ctype: str, tags: set[str], terms: set[str], text: str) -> set[str]:
     """SPEC.md's scope for the types whose actions are fixed by what they govern, whatever
     else the text names: waste -> dispose, pour; overfill -> pour, transfer (a waste container:
-    dispose, pour); storage -> store (+ place when placing is named); a heating limit -> heat."""
+    dispose, pour); storage -> store (+ place when placing is named); a heating limit -> heat.
+    A named pour, transfer, mix or dispose is never dropped (it would leave that action unmonitored)."""
     mixing = tags & {"pour", "transfer", "mix", "dispose"}  # a named mixing action stays governed
     if ctype == "waste_handling":
         return {"dispose", "pour"} | (mixing - {"mix"})
@@ -2128,7 +2129,7 @@ def _conventional_scope(ctype: str, tags: set[str], terms: set[str], text: str) 
     if ctype == "temperature_constraint" and terms and all(
             t == "action.target_temperature_c" or t.endswith(("setpoint_c", "temperature_c"))
             and not t.startswith(("held.", "src.", "dest.")) for t in terms):
-        return {"heat"}
+        return {"heat"} | (tags - {"move", "transport", "pick", "place", "stir"})  # a named pour stays governed
     return tags
 
 

@@ -384,3 +384,8 @@ def test_keep_away_with_a_reaction_is_an_incompatibility(g: ComposerGrounder) ->
 def test_keep_out_zone_is_the_robots(doc_lab: ComposerGrounder) -> None:
     spec = doc_lab.ground("Stay out of the keep-out zone around the oven.")
     assert "in_zone(held" not in spec.predicate
+
+
+def test_named_pour_stays_in_a_heating_limit_scope(g: ComposerGrounder) -> None:
+    spec = g.ground("Do not pour into the beaker while the hot plate is above 100 °C.")
+    assert {"pour", "heat"} <= {t.value for t in spec.scope}
