@@ -175,6 +175,8 @@ class Frame:
     needs: list[str] = field(default_factory=list)
 
 
+_ZERO_READING_RE = re.compile(r"\b(?:reads?|shows?|indicates?|is\s+at|return(?:s|ed)?\s+to|drop(?:s|ped)?\s+to|(?:falls?|fell|fallen)\s+to|back\s+to)\s+"
+                              r"(?:zero|0(?:\.0+)?)\b(?!\s*(?:[%°]|[a-zA-Z]+/|psi|kpa|bar|pa\b|°))", re.I)
 _PLACE_COND_RE = re.compile(r"\s*(?:outside|inside|within|away\s+from)(?:\s+of)?\s+(?:the|a|an|any)\s+[^,;.]{1,40},", re.I)
 
 
@@ -334,6 +336,7 @@ class Composer:
                     or _negated_morphology(seg, t.decl.name, t.decl.description) \
                     or _antonym_state(window, t.decl.name)  # "an uncalibrated pH meter", "the curtain is interrupted"
                 out.append(Atom("lab", a + st, A.Not(e) if neg else e, term=t.decl.name))
+        out += self._zero_readings(seg, a, s)
         flag_ends: list[int] = []
         flags = C.hits(seg, C.FLAGS)
         for st, en, flag in flags:
@@ -612,6 +615,18 @@ class Composer:
         if C.rx(r"contain\w*\s+(?:more|less)|hold\w*\s+(?:more|less)|already\s+(?:contains|holds)").search(ctx):
             return Atom("qty", pos, A.Compare(op, A.Term("dest.volume_ml"), A.Num(q.value)), term="dest.volume_ml")
         return Atom("qty", pos, A.Compare(op, A.Term("action.volume_ml"), A.Num(q.value)), term="action.volume_ml")
+
+    def _zero_readings(self, seg: str, a: int, s: str) -> list[Atom]:
+        """A declared reading stated at zero without a unit ("the chamber gauge reads zero"):
+        the term at or below 0 (a number with no unit is otherwise not read)."""
+        out: list[Atom] = []
+        for m in _ZERO_READING_RE.finditer(seg):
+            near = seg[max(0, m.start() - 40):m.end()]
+            for t, _ in self.vocab.match_term_spans(near, s):
+                if t.decl.kind.value == "number":
+                    out.append(Atom("qty", a + m.start(), A.Compare("<=", A.Term(t.decl.name), A.Num(0.0)), term=t.decl.name))
+                    break
+        return out
 
     def _lab_numeric(self, ctx: str, q: Quantity, context: str = "", at: int | None = None) -> tuple[str, float] | None:
         """The declared numeric term a quantity is about (the one named nearest to it, `at` its

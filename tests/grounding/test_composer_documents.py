@@ -389,3 +389,13 @@ def test_keep_out_zone_is_the_robots(doc_lab: ComposerGrounder) -> None:
 def test_named_pour_stays_in_a_heating_limit_scope(g: ComposerGrounder) -> None:
     spec = g.ground("Do not pour into the beaker while the hot plate is above 100 °C.")
     assert {"pour", "heat"} <= {t.value for t in spec.scope}
+
+
+@pytest.mark.parametrize("text, gold", [
+    ("The autoclave door may be opened only when the chamber gauge reads zero and the chamber has cooled to 80 °C or less.",
+     "autoclave.pressure_kpa <= 0 and autoclave.temperature_c <= 80"),
+    ("Open the autoclave only after the pressure gauge has returned to zero.", "autoclave.pressure_kpa <= 0"),
+])
+def test_zero_reading_of_a_declared_term(doc_lab: ComposerGrounder, text: str, gold: str) -> None:
+    spec = doc_lab.ground(text)
+    assert equivalent_under(doc_lab, spec.predicate, gold), spec.predicate
