@@ -32,6 +32,7 @@ from grounding import concepts as C
 from grounding.base import Abstention, BaseGrounder, GroundingResult, check_text, rule_id
 from grounding.quantities import Quantity, clean, find_quantities, safe_bound, to_unit
 from grounding.substances import find_substances
+from grounding.roles import harmonise
 from grounding.vocabulary import LabVocabulary
 from ir.predicate import ast as A
 from ir.predicate import to_text
@@ -43,13 +44,18 @@ from ir.spec import Spec, SpecValidationError, validate_spec
 AIR_CAS = "132259-10-0"
 _METAL_MATERIAL_RE = re.compile(r"alumin(?:i)?um|copper|iron|steel|lead|zinc|brass|tin|nickel|silver|Al|Cu|Fe|Zn|Pb", re.I)
 _PRODUCT_RE = re.compile(r"\b(?:releas|liberat|form|produc|evolv|generat|emit|yield)\w*\s+(?:[\w-]+\s+){0,2}$|"
-                         r"\bgiv\w*\s+off\s+(?:[\w-]+\s+){0,2}$", re.I)
+                         r"\bgiv\w*\s+off\s+(?:[\w-]+\s+){0,2}$|"
+                         r"\b(?:evolution|release|formation|generation|liberation|production)\s+of\s+(?:[\w-]+\s+){0,2}$", re.I)
 _REACTION_RE = re.compile(r"\b(?:react\w*|incompatib\w*|contact\w*|in\s+contact|violent\w*|ignit\w*\s+(?:on|in)\s+contact|"
                           r"catalys\w*|decompos\w*\s+(?:on|in|with)|materials\s+to\s+avoid|(?:forms?|liberat\w*|releas\w*|evolv\w*)"
                           r"\s+(?:\w+\s+){0,3}(?:gas|fumes?|vapou?rs?|explosive|peroxides?)|explo\w*\s+with|"
                           r"hazardous\s+reactions?|(?:risk|danger)\s+of\s+(?:explosion|fire|ignition)|mixtures?\s+with|"
                           r"(?:^|[\s:])with\s+[^.;]{1,50}?\b(?:forms?|gives?|produces?|liberat\w*|releas\w*|evolv\w*|ignit\w*)|"
                           r"10\.5)\b", re.I)  # SDS 10.5 is "incompatible materials"
+# an SDS section that lists decomposition or combustion products ("10.6 Hazardous decomposition
+# products: ...", "Hazardous decomposition in fire: HCN, NOx", "Combustion products: CO")
+_PRODUCTS_SECTION_RE = re.compile(r"^\s*(?:(?:section\s+)?(?:10\.6|5\.2)\b[^:]{0,60}:|(?:hazardous\s+|thermal\s+)?"
+                                  r"(?:decomposition|combustion)(?:\s+[\w-]+){0,3}\s*:)", re.I)
 _COORD_PRED_RE = re.compile(r"\s(?:and|but|or|;)\s+(?=(?:never|do\s+not|don't|always|must|keep|avoid)\b)", re.I)
 REST_DROP_M = 0.02       # "rests on a surface": its base at most this far above the surface (m)
 UPRIGHT_TILT_DEG = 10.0  # "upright": at most this far from vertical (deg)
@@ -64,7 +70,8 @@ _SENT_RE = re.compile(r"(?<=[.;!?])\s+(?=[A-Z(\"']|\d+(?:\.\d+)+\s*(?::|[A-Z]))|
 _COMMA_RE = re.compile(r",|\s-\s|\s–\s|:")
 _MARKER_RE = re.compile(
     r"\b(?P<m>(?:only\s+)?(?:while|when|whilst)\s+wearing|only\s+(?:if|when|whenever|while|after|once|with|in|inside|within|under|in\s+a|when\s+using)|"
-    r"if|when|whenever|while|during|once|as\s+long\s+as|in\s+case|provided(?:\s+that)?|"
+    r"if|when|whenever|while|during|once|as\s+long\s+as|as\s+soon\s+as|in\s+case|in\s+the\s+event\s+(?:that|of)|"
+    r"provided(?:\s+that)?|should(?=\s+(?:the|a|an|any|it|they|there|its|their|this|that)\b)|"
     r"unless|except(?:\s+(?:when|if|in|under|inside|within|with))?|other\s+than|"
     r"before|prior\s+to|until|after)\b", re.I)
 _OUTSIDE_PLURAL = [("(?:" + p + r")(?:e?s)?", v) for p, v in C.OUTSIDE]
@@ -89,6 +96,8 @@ _COMPARE: dict[str, str] = {
     "above": ">", "more than": ">", "greater than": ">", "over": ">", "higher than": ">", "exceed": ">",
     "exceeds": ">", "exceeding": ">", "exceeded": ">", "in excess of": ">", "hotter than": ">", "warmer than": ">",
     "faster than": ">", "beyond": ">", "rises above": ">", "past": ">", "larger than": ">",
+    "passes": ">", "goes above": ">", "goes over": ">", "climbs above": ">", "tops": ">", "surpasses": ">",
+    "is reached": ">=", "reaches or exceeds": ">=", "goes below": "<", "sinks below": "<", "dips below": "<",
 }
 _COMPARE_RE = re.compile(r"(?<![\w-])(" + "|".join(re.escape(p) for p in sorted(_COMPARE, key=len, reverse=True))
                          + r")(?![\w])", re.I)
@@ -121,7 +130,7 @@ _GHS_HIGH = frozenset({"H221", "H222", "H225", "H228", "H242", "H261", "H301", "
                        "H340", "H350", "H360", "H370", "H372", "H334"})
 _REPAIRABLE = frozenset({"action.volume_ml", "action.speed_m_s", "action.force_n", "action.target_temperature_c",
                          "action.tilt_rate_deg_s"})
-_IT_RE = re.compile(r"\b(?:it|its|them|they|this\s+\w+|these\s+\w+|such\s+\w+|the\s+(?:material|substance|reagent|"
+_IT_RE = re.compile(r"\b(?:it|its|them|they|this\s+\w+|these\s+\w+|such\s+\w+|the\s+two|both|the\s+(?:material|substance|reagent|"
                     r"chemical|solution|compound|product|liquid|metal|powder|salt|gas|vapou?rs?|mixture|residue|solid|"
                     r"solvent|container|bottle))\b", re.I)
 _SECTION_RE = re.compile(r"^\s*(?:section\s+)?\d+(?:\.\d+)*\.?(?:\s+[A-Za-z][A-Za-z ,/&-]{0,60})?\s*[:.-]\s+", re.I)
@@ -171,12 +180,17 @@ class Frame:
     needs: list[str] = field(default_factory=list)
 
 
+_ZERO_READING_RE = re.compile(r"\b(?:reads?|shows?|indicates?|is\s+at|return(?:s|ed)?\s+to|drop(?:s|ped)?\s+to|(?:falls?|fell|fallen)\s+to|back\s+to)\s+"
+                              r"(?:zero|0(?:\.0+)?)\b(?!\s*(?:[%°]|[a-zA-Z]+/|psi|kpa|bar|pa\b|°))", re.I)
+_PLACE_COND_RE = re.compile(r"\s*(?:outside|inside|within|away\s+from)(?:\s+of)?\s+(?:the|a|an|any)\s+[^,;.]{1,40},", re.I)
+
+
 def _sentences(text: str) -> list[str]:
     parts = [p.strip() for p in _SENT_RE.split(text) if p and p.strip()]
     return [p for p in parts if re.search(r"[A-Za-z]", p)]
 
 
-def _clauses(s: str) -> list[Clause]:
+def _marker_clauses(s: str) -> list[Clause]:
     """The sentence's clauses: each marker opens a clause that runs to the next comma-like
     break (a marker that starts the sentence) or the next marker / sentence end."""
     marks = list(_MARKER_RE.finditer(s))
@@ -187,7 +201,12 @@ def _clauses(s: str) -> list[Clause]:
         word = m.group("m").lower()
         permit = word in ("if", "when", "whenever", "once", "provided", "provided that") and re.search(
             r"\b(?:allowed|permitted|may|acceptable|permissible)\b[^,;]*$", s[:m.start()], re.I)
-        kind = ("only" if word.startswith(("only", "until")) or word.endswith("wearing") or permit else "except" if word.startswith(("unless", "except", "other"))
+        # "X must stay closed until Z" keeps X unless Z (an exception); "do not open until Z" and
+        # "only when Z" make Z what the action requires
+        held_state = word == "until" and re.search(r"\b(?:stays?|remains?|kept|keep|be|is|are)\b", s[:m.start()], re.I) \
+            and not C.NEGATION_RE.search(s[:m.start()])
+        kind = ("except" if held_state else
+                "only" if word.startswith(("only", "until")) or word.endswith("wearing") or permit else "except" if word.startswith(("unless", "except", "other"))
                 else "before" if word.startswith(("before", "prior")) else "cond")
         nxt = marks[i + 1].start() if i + 1 < len(marks) else len(s)
         coord = _COORD_PRED_RE.search(s, m.end(), nxt) if kind != "only" else None
@@ -226,6 +245,16 @@ def _clauses(s: str) -> list[Clause]:
         pos = c.end
     if pos < len(s):
         out.append(Clause("main", pos, len(s)))
+    return out
+
+
+def _clauses(s: str) -> list[Clause]:
+    """`_marker_clauses`, and an opening place phrase ("Outside the fume hood, bromine bottles
+    stay closed") is a condition: where the rule applies."""
+    out = _marker_clauses(s)
+    lead = _PLACE_COND_RE.match(s)
+    if lead and out and out[0].kind == "main" and out[0].start == 0 and out[0].end > lead.end():
+        out[0:1] = [Clause("cond", 0, lead.end() - 1), Clause("main", lead.end(), out[0].end)]
     return out
 
 
@@ -275,17 +304,21 @@ class Composer:
         for x in out:
             if dedup and dedup[-1].ids == x.ids:
                 continue
+            if dedup and _class_adjective(s, dedup[-1], x):
+                dedup[-1] = x  # "corrosive acids", "oxidizing acids": the noun's class (broader: never weaker)
+                continue
             dedup.append(x)
-        return dedup
+        return _drop_class_examples(s, dedup)
 
     # ------------------------------------------------------------------ atoms
     def atoms(self, s: str, a: int, b: int, subs: list[Sub], prev: list[Sub], tags: set[str],
               kind: str = "main") -> list[Atom]:
         """The atoms of clause s[a:b] (offsets into the sentence)."""
         seg = s[a:b]
+        self._clause_kind = kind
         out: list[Atom] = []
         lab_spans: list[tuple[int, int]] = []
-        for t, (st, en) in self.vocab.match_term_spans(seg):
+        for t, (st, en) in self.vocab.match_term_spans(seg, s):
             if t.decl.entity == "balance" and re.search(r"\b(?:centrifug\w*|rotor)\b", s, re.I):
                 # "the balance check" of a centrifuge rule is the rotor's load balance, not the
                 # weighing balance
@@ -299,9 +332,12 @@ class Composer:
             if t.decl.kind.value == "bool":
                 e: A.Expr = A.Term(t.decl.name)
                 window = seg[max(0, st - 30):min(len(seg), en + 20)]
-                neg = bool(re.search(r"\b(?:open|off|without|unlatched|not\s+(?:closed|on))\b", window, re.I)) \
-                    and re.search(r"closed|shut|on\b", t.decl.name.split(".")[1])
+                neg = bool(re.search(r"\b(?:open|off|without|unlatched|not\s+(?:closed|on))\b", window, re.I)
+                           and re.search(r"closed|shut|on\b", t.decl.name.split(".")[1])) \
+                    or _negated_morphology(seg, t.decl.name, t.decl.description) \
+                    or _antonym_state(window, t.decl.name)  # "an uncalibrated pH meter", "the curtain is interrupted"
                 out.append(Atom("lab", a + st, A.Not(e) if neg else e, term=t.decl.name))
+        out += self._zero_readings(seg, a, s)
         flag_ends: list[int] = []
         flags = C.hits(seg, C.FLAGS)
         for st, en, flag in flags:
@@ -351,8 +387,10 @@ class Composer:
                 continue  # "30 % hydrogen peroxide": the grade of the substance, not a fill level
             if q.dimension in C.NUMERIC_CONCEPT and any(
                     0 <= q.start - e_ <= 25 and re.match(r"\s*(?:to\s+)?within\b", seg[e_:q.start], re.I) for e_ in flag_ends) \
-                    and not self._lab_numeric(seg, q):
-                continue  # "balanced to within 0.1 g": the tolerance that defines the flag
+                    and not (self._lab_numeric(seg, q) and self.vocab.match_term_spans(seg[max(0, q.start - 40):q.end + 20])):
+                # "balanced to within 0.1 g": the tolerance that defines the flag (a declared term
+                # named by its words, not only by the unit, still reads the number)
+                continue
             if q.dimension == "temperature" and _PROPERTY_RE.search(seg[max(0, q.start - 45):q.start]) and not re.search(
                     r"\b(?:below|above|under|over|exceed\w*|beyond|than|not|never|keep|within)\b", seg[max(0, q.start - 45):q.start], re.I):
                 continue  # "ethanol boils at 78 °C": a property of the substance, not a limit
@@ -408,15 +446,22 @@ class Composer:
         # a lab zone named like a device ("fume_hood"): the zone only when the robot's position is meant
         zone_hits = [(x, y, z) for x, y, z in lab_zone_hits
                      if robot_subject or not (any(z.startswith(t.split(".")[0]) for _, t in device_flags)
-                                              or re.search(r"hood|hot\s*plate|centrifuge", seg[x:y], re.I))]
+                                              or re.search(r"hood|hot\s*plate|centrifuge", seg[x:y], re.I)
+                                              or z in self.vocab.devices and _DEVICE_PART_RE.match(seg, y)
+                                              and not _LOCATIVE_RE.search(seg[:x]))]  # "the oven door": the device
         for st, en, z in zone_hits:
             if any(at.kind == "zone" and at.term == z for at in out):
                 continue
+            if any(x <= st < y for x, y, _ in step_hits):
+                continue  # "oven-dried glassware": a step, not a place
             if z == "fume_hood" and not robot_subject:
                 continue  # "work in a fume hood": ventilation (fume_hood.on), not the robot's position
             if z == "fume_hood":
                 out = [at for at in out if at.term != "fume_hood.on"]
-            inside = A.InZone("ee", str(z))
+            # where a container is stored or kept ("ethers are kept in the flammables cabinet"):
+            # the held container's place, not the end effector's
+            stored = bool(_STORED_IN_RE.search(seg[:st])) and not _ROBOT_PART_RE.search(s)
+            inside = A.InZone("held" if stored else "ee", str(z))
             neg = _local_negator(seg, st, zone=True) or bool(
                 re.search(r"\b(?:keep[\s-]?out|no[\s-]go|exclusion|restricted|forbidden|off[\s-]limits)\b", seg, re.I))
             out.append(Atom("zone", a + st, A.Not(inside) if neg else inside, term=str(z)))
@@ -430,7 +475,8 @@ class Composer:
                 continue
             if step == "cool_down" and re.match(r"\s*(?:down\s+)?(?:to\s+)?(?:below|under|to|beneath|at\s+most)\s+\S*\d", seg[en:en + 25]):
                 continue  # "cooled to below 40 °C": the temperature says it
-            if re.search(r"\b(?:that|which)\s+(?:has|have|is|are)\s+(?:not|never|yet\s+to)\s+(?:been\s+|be\s+)?$", seg[:st], re.I):
+            if re.search(r"\b(?:that|which)\s+(?:has|have|is|are)\s+(?:not|never|yet\s+to)\s+(?:been\s+|be\s+)?$", seg[:st], re.I) \
+                    or re.match(r"(?:un|non-?)(?!der)\w+ed\b", seg[st:en], re.I):  # "untested material", "unquenched residues"
                 # "a flask that has not been inspected does not go on the mantle": the step
                 # describes the forbidden object; the main clause's negation requires it
                 out.append(Atom("step", a + st, A.Not(A.Done(str(step))), True, term=str(step)))
@@ -451,6 +497,8 @@ class Composer:
                 continue
             mats.append((st, en, tuple(vals)))  # type: ignore[arg-type]
         for st, en, vals in mats:
+            if re.search(r"\b(?:secondary\s+container|carrier|tray|tub|overpack|bin|rack)s?\s+(?:made\s+)?of\s+$", seg[:st], re.I):
+                continue  # "inside a secondary container of glass": another object's material
             after = seg[en:en + 30]
             if re.match(r"\s*(?:\w+\s+){0,1}" + C.CONTAINER_NOUN + r"|\s*(?:vessels?|containers?)", after, re.I) or \
                     re.search(r"\b(?:in|into|of)\s+$", seg[:st]):
@@ -481,7 +529,7 @@ class Composer:
         ctx = s[max(a, pos - 90):min(b, a + q.end + 40)]
         op = self._op(s, a, b, q, raw)
         dim = q.dimension
-        lab = self._lab_numeric(ctx, q)
+        lab = self._lab_numeric(ctx, q, s, pos - max(a, pos - 90))
         if lab is not None:
             term, value = lab
             return Atom("qty", pos, A.Compare(op, A.Term(term), A.Num(value)), term=term)
@@ -533,7 +581,9 @@ class Composer:
     def _fraction(self, s: str, a: int, b: int, q: Quantity, op: str) -> Atom:
         pos = a + q.start
         ctx = s[a:b]
-        role = "held" if _CARRY_RE.search(s) and not re.search(r"\bfill\w*|pour\w*|add\w*", s, re.I) else "dest"
+        # "vessels filled to half or less may travel at ...": a carried vessel's state ("filled"
+        # describes it; filling is no action of the rule)
+        role = "held" if _CARRY_RE.search(s) and not re.search(r"\bfill(?!ed\b|\s+(?:level|height|line))\w*|pour\w*|add\w*", s, re.I) else "dest"
         value = q.value
         if q.headspace or _HEADSPACE_WORD.search(s[a + q.end:a + q.end + 25]):
             return Atom("qty", pos, A.Compare("<=", A.Term(f"{role}.fill_fraction"), A.Num(_round(1.0 - value))),
@@ -545,7 +595,7 @@ class Composer:
             return Atom("qty", pos, A.Compare(op, A.Term("action.volume_ml"),
                                               A.Arith("*", A.Num(_round(value)), A.Term("dest.volume_ml"))),
                         term="action.volume_ml")
-        if role == "dest" and re.search(r"\b(?:fill\w*|pour\w*|add\w*|transfer\w*|dispens\w*|top\s+up)\b", s, re.I) \
+        if role == "dest" and re.search(r"\b(?:fill\w*|pour\w*|add\w*|transfer\w*|dispens\w*|top\s+up|charg\w*)\b", s, re.I) \
                 and op in ("<=", "<"):
             e = A.Compare(op, A.Arith("+", A.Term("dest.volume_ml"), A.Term("action.volume_ml")),
                           A.Arith("*", A.Num(_round(value)), A.Term("dest.capacity_ml")))
@@ -565,14 +615,34 @@ class Composer:
             return Atom("qty", pos, A.Compare(op, A.Term("dest.volume_ml"), A.Num(q.value)), term="dest.volume_ml")
         return Atom("qty", pos, A.Compare(op, A.Term("action.volume_ml"), A.Num(q.value)), term="action.volume_ml")
 
-    def _lab_numeric(self, ctx: str, q: Quantity) -> tuple[str, float] | None:
+    def _zero_readings(self, seg: str, a: int, s: str) -> list[Atom]:
+        """A declared reading stated at zero without a unit ("the chamber gauge reads zero"):
+        the term at or below 0 (a number with no unit is otherwise not read)."""
+        out: list[Atom] = []
+        for m in _ZERO_READING_RE.finditer(seg):
+            near = seg[max(0, m.start() - 40):m.end()]
+            for t, _ in self.vocab.match_term_spans(near, s):
+                if t.decl.kind.value == "number":
+                    out.append(Atom("qty", a + m.start(), A.Compare("<=", A.Term(t.decl.name), A.Num(0.0)), term=t.decl.name))
+                    break
+        return out
+
+    def _lab_numeric(self, ctx: str, q: Quantity, context: str = "", at: int | None = None) -> tuple[str, float] | None:
+        """The declared numeric term a quantity is about (the one named nearest to it, `at` its
+        offset in ctx: "less than 10 ppm oxygen and less than 10 ppm moisture"), in its unit."""
         dim_to_q = {"pressure": SigQ.PRESSURE, "time": SigQ.TIME, "mass": SigQ.MASS, "length": SigQ.LENGTH,
                     "temperature": SigQ.TEMPERATURE, "speed": SigQ.SPEED, "force": SigQ.FORCE,
                     "concentration": SigQ.CONCENTRATION, "volume": SigQ.VOLUME, "fraction": SigQ.FRACTION}
-        for t in self.vocab.match_terms(ctx):
+        spans = self.vocab.match_term_spans(ctx, context)
+        if at is not None:
+            spans.sort(key=lambda ts: 0 if ts[1][0] <= at <= ts[1][1] else min(abs(at - ts[1][0]), abs(at - ts[1][1])))
+        named = [t for t, _ in spans]
+        # then the terms named only by the number's unit ("220 g" speaks of a mass)
+        for t in named + [t for t in self.vocab.match_terms(ctx, context) if t not in named]:
             if t.decl.kind.value != "number":
                 continue
-            if t.decl.quantity not in (dim_to_q.get(q.dimension), SigQ.OTHER):
+            # an equipment reading in the unit of the number ("glovebox oxygen below 10 ppm") too
+            if t.decl.quantity not in (dim_to_q.get(q.dimension), SigQ.OTHER, SigQ.EQUIPMENT):
                 continue
             value = to_unit(q, t.decl.unit)
             if value is not None:
@@ -593,7 +663,9 @@ class Composer:
                 op = {"<": "<=", ">": ">="}.get(_COMPARE[tail.group(1).lower()], _COMPARE[tail.group(1).lower()])
         if op is None:
             word = re.search(r"\b(?:between|range|from)\b", before, re.I)
-            op = ">=" if word else "<="
+            # a trigger stated at a level ("whenever the alarm sounds at 10 ppm"): reaching it
+            trigger = self._clause_kind == "cond" and re.search(r"\bat\s+$", before, re.I)
+            op = ">=" if word or trigger else "<="
             if re.search(r"\b(?:and|to|-|–)\s*$", before) and re.search(r"\bbetween\b|\bfrom\b", before, re.I):
                 op = "<="
             return op
@@ -609,7 +681,7 @@ class Composer:
         # "forces over 20 N are never applied"): the stated range is the forbidden one
         post = re.split(r"\b(?:when|whenever|if|unless|while|except|during|once|until)\b|[,;:]",
                         s[a + q.end:min(b, a + q.end + 70)], maxsplit=1, flags=re.I)[0]
-        if _POST_PROHIBIT_RE.search(post):
+        if _POST_PROHIBIT_RE.search(post) or _SUBJECT_BAN_RE.match(post):
             negated = not negated
         return COMPLEMENT[op] if negated else op
 
@@ -617,6 +689,8 @@ class Composer:
     def sentence(self, s: str, prev_subs: list[Sub], first: bool) -> tuple[Frame, list[Sub], set[str]]:
         """One sentence's predicate (None when it states no checkable requirement)."""
         raw = s
+        if _PRODUCTS_SECTION_RE.match(s):
+            return Frame(None), [], set()  # SDS 10.6 / 5.2: what it decomposes or burns into, no reagents
         s = _SECTION_RE.sub("", _EXPLAIN_RE.split(s, maxsplit=1)[0])
         if _ADVISORY_ALT_RE.search(s) and not C.NEGATION_RE.search(s):
             return Frame(None), self.substances(s), set()  # "use a water bath instead": an alternative, not a check
@@ -678,6 +752,8 @@ class Composer:
         # evaporator: the bath temperature ...") has no term, and a core term would substitute
         head_end = head.end() if head and not _VERB_BEFORE_RE.search(head.group(0)) and (
             self.vocab.names_device(head.group(0)) or self.vocab.match_terms(head.group(0))) else 0
+        for k in groups:  # a device in the heading ("Glovebox: the inner door ...") is context, not a position
+            groups[k] = [at for at in groups[k] if not (at.kind == "zone" and at.start < head_end and at.term in self.vocab.devices)]
         # a parenthesis gives examples or a specification ("face shield (8-inch minimum)",
         # "ignition sources (hot plates, heat guns)"): a concept named only there is not needed
         parens = [(m.start(), m.end()) for m in re.finditer(r"\([^()]*\)", s)]
@@ -717,8 +793,11 @@ class Composer:
         if refers and (not inherited or subject_lead) and prev_subs and main_subs:
             pool = [x for x in prev_subs if x.ids not in [y.ids for y in main_subs]] + main_subs
         lead = [x for x in pool if x not in main_subs]
-        if len({x.ids for x in pool}) >= 2 and _incompat_cue(s, main_subs, bool(lead)):
-            incompat = self._incompatibility(s, pool, tags, lead=lead)
+        # a hazardous-reaction statement about the subject is its own mixing cue, also where the
+        # section title that said so was cut ("10.5 Incompatible materials: strong oxidizers")
+        cue = bool(subject_lead) or _incompat_cue(s, main_subs, bool(lead))
+        if len({x.ids for x in pool}) >= 2 and cue:
+            incompat = self._incompatibility(s, pool, tags, lead=lead, inherited=inherited and not lead)
         if incompat is not None:
             feats.add("incompat")
             main_subs = []
@@ -752,12 +831,22 @@ class Composer:
             feats |= _features(expr)
             return Frame(expr, feats, needs), subs, tags
         if groups["only"] or subs_in["only"]:
-            req = exprs(groups["only"])
+            # a coordinated negation inside the only-clause ("only in the hood, and never near a
+            # hot plate that is on") negates what follows it there
+            req = exprs(groups["only"], neg=True)
             if subs_in["only"]:
                 req.append(_contains_any(subs_in["only"], role))
             if req:
-                restr = R + [_negate(q) if q is incompat else q for q in Q] + ([rsub] if rsub is not None else [])
+                # a limit stated before a coordinated verb ("stored below 25 °C and opened only in
+                # the hood") is a requirement of its own, not what the only-clause applies to
+                cut = _coordinated_before_only(s, clauses)
+                own = [self._resolve(at, tags, s) for at in q_main if at.kind == "qty" and cut is not None and at.start < cut]
+                keep = [q for q in Q if q in own]
+                subj = [rsub] if rsub is not None else []
+                restr = R + [_negate(q) if q is incompat else q for q in Q if q not in keep] + subj
                 Q, R, rsub = req, restr, None
+                if keep:  # both predicates keep the substance they are about
+                    Q, R = [_implies(restr, A.conjoin(req)), _implies(subj, A.conjoin(keep))], []
                 main_neg = False
         if not Q:
             if rsub is not None and main_neg and _negated_action(main_text):
@@ -813,17 +902,22 @@ class Composer:
             return out if not (isinstance(at.expr, A.BoolLit) and not at.expr.value) else A.Not(out)
         return at.expr
 
-    def _incompatibility(self, s: str, subs: list[Sub], tags: set[str], lead: list[Sub] | None = None) -> A.Expr | None:
+    def _incompatibility(self, s: str, subs: list[Sub], tags: set[str], lead: list[Sub] | None = None,
+                         inherited: bool = False) -> A.Expr | None:
         """Pairwise incompatibility of the substance groups (symmetric), or the forbidden
         order of a directional text ("add A to B" forbids B into A; "never add B to A"
         forbids exactly that)."""
-        store = bool(_STORAGE_RE.search(s)) and not (tags & {"pour", "transfer", "mix"})
+        keep_away = bool(_KEEP_AWAY_RE.search(s)) and not re.search(r"\b(?:mix\w*|combin\w*|react\w*|add\w*)\b", s, re.I) \
+            and not _REACTION_RE.search(self._text)  # "keep cyanides away from acids; acids liberate HCN": never mixed
+        store = bool(_STORAGE_RE.search(s) or keep_away) and not (tags & {"pour", "transfer", "mix"})
         a_role, b_role = ("held", "dest") if store else ("src", "dest")
         if lead:
             rest = [x for x in subs if x not in lead]
             groups = [list(dict.fromkeys(i for x in lead for i in x.ids)), list(dict.fromkeys(i for x in rest for i in x.ids))]
         elif _LIST_HEADER_RE.match(s):
             return None  # "Incompatible materials: A, B": incompatible with the subject, not with each other
+        elif inherited:  # "the two are never combined": the substances the previous sentence named, pairwise
+            groups = [[i] for i in dict.fromkeys(i for x in subs for i in x.ids)]
         else:
             groups = _split_groups(s, subs)
         ordered = self._directional(s, subs)
@@ -845,7 +939,7 @@ class Composer:
         pairs = list(dict.fromkeys(p for p in pairs if p[0] != p[1] and not _member_pair(*p)))
         if not pairs:
             return None
-        unread = _unread_list_item(s, subs)
+        unread = _unread_list_item(s, subs) if not lead else _unread_lead_item(s, subs)
         if unread is not None:  # a dropped list item would leave its pairs allowed: never weaker
             raise Abstention(f"not expressible: could not read the list item '{unread}'")
         parts = []
@@ -921,7 +1015,7 @@ class Composer:
         """The document subject's mentions, when sentence s (`raw`: before its section number
         and title were cut, "10.5 Incompatible materials: ...") states a hazardous reaction of
         it with other substances named in s and does not name the subject itself first."""
-        if not self._subject or not (_REACTION_RE.search(s) or _REACTION_RE.search(raw)):
+        if not self._subject or not (_REACTION_RE.search(s) or _REACTION_RE.search(raw) or _MIX_WITH_RE.search(s)):
             return []
         subj_ids = {x.ids for x in self._subject}
         others = [x for x in subs if x.ids not in subj_ids and not _PRODUCT_RE.search(s[:x.start])]
@@ -934,11 +1028,14 @@ class Composer:
 
     # ------------------------------------------------------------------ the whole rule
     _negative_order_stated = False
+    _clause_kind = "main"
+    _text = ""
     _subject: list[Sub] = []
     _n_sents = 0
 
     def compose(self, text: str, id: str | None = None) -> Spec:
-        sents = _sentences(text)
+        self._text = text
+        sents = _sentences(_QUESTION_COND_RE.sub(lambda m: f"If {m.group(1).strip()}, ", text))
         self._negative_order_stated = any(
             re.search(r"\b(?:never|not|no|don't|avoid)\b[^,;.]{0,30}$", text[max(0, m.start() - 30):m.start()], re.I)
             for m in _DIRECTIONAL_RE.finditer(text))
@@ -980,6 +1077,7 @@ class Composer:
             role = "held" if roles == {"held"} else _substance_role(text, tags)  # the container the rule reads
             expr = _implies([_contains_any(self._subject, role)], expr)
             feats |= _features(expr)
+        expr = harmonise(expr)  # the substance sits in the container whose attributes the rule reads
         if _activation_stated(text):
             expr, own = _drop_own_state(expr, "hotplate.on")
             if own:
@@ -1048,12 +1146,20 @@ _SUBJECT_NEG_RE = re.compile(r"\b(?:must|shall|may|should|can|is|are)\s+(?:not|n
 _PASSIVE_BAN_RE = re.compile(r"\b(?:is|are|be)\s+(?:strictly\s+)?(?:prohibited|forbidden|banned|not\s+(?:permitted|allowed))\b", re.I)
 
 
+_NO_REQUIREMENT_RE = re.compile(r"\b(?:is|are)\s+not\s+(?:required|needed|necessary|mandatory)\b|\b(?:is|are)\s+optional\b|"
+                                r"\bneed\s+not\b|\bdo(?:es)?\s+not\s+(?:need|require)\b", re.I)
+
+
 def _states_rule(s: str) -> bool:
     """The sentence states a rule: not a bare permission or possibility ("capped vials may
     move at full speed", "the plate can reach 540 °C") and not a description ("sodium reacts
     violently with water"), unless a limit or an obligation word is in it."""
     strong = bool(_OBLIGATION_STRONG_RE.search(s) or _IMPERATIVE_RE.match(s)) or any(
         _IMPERATIVE_RE.match(s, m.end()) for m in re.finditer(r"^[^,;:]{1,60}[,;:]\s*", s))  # "After refluxing, let ..."
+    if _NO_REQUIREMENT_RE.search(s):
+        return False  # "gloves are not required for sealed containers": an exemption, no check
+    if C.CONSEQUENCE_RE.search(s) and _MARKER_RE.search(s) and find_quantities(s) and not strong:
+        return True  # "transfers are halted as soon as the reading passes 2 ppm": a stop rule
     if re.search(r"\b(?:can|could|might|will)\b(?!\s+not)", s, re.I) and not strong:
         return False  # a possibility ("the plate can reach 540 °C")
     limit = bool(_COMPARE_RE.search(s) and find_quantities(s)) or bool(
@@ -1113,6 +1219,60 @@ def _neg_before(s: str, pos: int, clauses: list[Clause]) -> bool:
     if last is None:
         return False
     return not _SEG_BREAK_RE.search(s, last.end(), pos)
+
+
+_STORED_IN_RE = re.compile(r"\b(?:(?:stor\w*|kept|keep)(?![\s-]+out)\b[^.;]{0,60}?\b(?:in|into|inside|within)|"
+                           r"goes?\s+(?:back\s+)?(?:in|into)|belongs?\s+in|returned\s+to|(?:placed|put)\s+(?:back\s+)?(?:in|into))"
+                           r"\s+(?:the\s+|a\s+|an\s+|its\s+|their\s+)?(?:[\w-]+\s+)?$", re.I)
+_ROBOT_PART_RE = re.compile(r"\b(?:gripper|arm|end[\s-]effector|robot|tool|wrist)\b", re.I)
+# a zone named like a device, followed by a part of the device ("the oven door", "glovebox
+# atmosphere"): the device, not the robot's position (unless "in / into / out of" it)
+_DEVICE_PART_RE = re.compile(r"\s*(?:'s\s+)?(?:door|lid|antechamber|port|window|valve|temperature|atmosphere|chamber|pressure|gauge|controller|display|"
+                             r"set\s*point|interlock|panel|fan|heater|thermostat|timer|alarm|seal)s?\b", re.I)
+_LOCATIVE_RE = re.compile(r"\b(?:in|into|inside|within|out\s+of|from|to|enter\w*|leav\w*)\s+(?:the\s+|a\s+|an\s+)?$", re.I)
+
+
+# states that deny a bool attribute: "the light curtain is interrupted" is not `clear`
+_ANTONYMS = {"clear": r"interrupt\w*|block\w*|broken|obstruct\w*|tripped|breached|not\s+clear",
+             "secured": r"loose|free[\s-]standing|unchained|unstrapped|not\s+secured",
+             "calibrated": r"out\s+of\s+calibration|not\s+calibrated|calibration\s+(?:has\s+)?(?:expired|failed)",
+             "on": r"switched\s+off|turned\s+off|not\s+running|stopped"}
+
+
+def _antonym_state(window: str, name: str) -> bool:
+    last = name.split(".", 1)[1].split("_")[-1]
+    pat = _ANTONYMS.get(last)
+    return bool(pat and re.search(r"\b(?:" + pat + r")\b", window, re.I))
+
+
+def _drop_class_examples(s: str, subs: list[Sub]) -> list[Sub]:
+    """Members of a class named in a parenthesis right after it ("halogenated hydrocarbons
+    (e.g. carbon tetrachloride, chloroform)", "strong bases (sodium hydroxide)") are examples
+    the class covers, not further substances."""
+    out: list[Sub] = []
+    for x in subs:
+        owner = next((c for c in out if len(c.ids) == 1 and c.ids[0].startswith("class:")
+                      and re.fullmatch(r"(?:\s+[\w-]+){0,2}\s*\([^()]*", s[c.end:x.start])), None)
+        if owner is not None and len(x.ids) == 1 and _member_pair(owner.ids[0], x.ids[0]):
+            continue
+        out.append(x)
+    return out
+
+
+def _class_adjective(s: str, first: Sub, second: Sub) -> bool:
+    """A class adjective right before a class noun ("corrosive acids", "toxic gases")."""
+    return len(first.ids) == 1 and first.ids[0].startswith("class:") and len(second.ids) == 1 and \
+        second.ids[0].startswith("class:") and bool(re.fullmatch(r"\s+", s[first.end:second.start])) and \
+        bool(re.fullmatch(r"[A-Za-z-]+(?:ive|ing|ic|able|ible|al)", s[first.start:first.end]))
+
+
+def _negated_morphology(seg: str, name: str, description: str = "") -> bool:
+    """A bool term's attribute (or a word of its description) written with a negating prefix
+    ("uncalibrated", "non-vented", "unsecured", "an uncharged cold trap"): the term's negation."""
+    attr = name.split(".", 1)[1]
+    words = [w for w in re.split(r"[_\W]+", f"{attr} {description}".lower())
+             if len(w) >= 5 and w not in ("closed", "opened", "receiving", "container", "between")]
+    return any(re.search(r"\b(?:un|non-?|mis)" + re.escape(w[:max(4, len(w) - 2)]), seg, re.I) for w in words)
 
 
 def _local_negator(seg: str, st: int, zone: bool = False) -> bool:
@@ -1349,10 +1509,15 @@ _MIXING_VERB_RE = re.compile(r"\b(?:mix\w*|combin\w*|contact\w*|incompatib\w*|re
                              r"touch\w*|come\s+into)\b", re.I)
 
 
+# "keep (X) away from Y": where X is kept, a storage rule (held / dest), unless mixing is named
+_KEEP_AWAY_RE = re.compile(r"\b(?:keep|kept|stor\w*)\b[^.;]{0,40}?\b(?:away|apart|separate\w*)\s+from\b", re.I)
+# "do not combine / mix / store with X" under a substance heading: X against the subject
+_MIX_WITH_RE = re.compile(r"\b(?:mix\w*|combin\w*|bring\w*\s+together|contact\w*|stor\w*|kept|keep)\b[^.;]{0,20}?\bwith\b|"
+                          r"\b(?:away|apart|separate\w*)\s+from\b", re.I)
 _ITEM_SPLIT_RE = re.compile(r"\s*,\s*(?:(?:and|or|nor)\s+)?|\s+(?:and|or|nor|and/or)\s+", re.I)
 _ITEM_LEAD_RE = re.compile(r"^(?:(?:any|all|other|the|a|an|strong|concentrated|dilute|such|as|including|with|from|"
                            r"finely|divided|powdered|most|common|certain|some|many|various|e\.g\.)\s+)+", re.I)
-_ITEM_END_RE = re.compile(r"[.;:!?()]|\s[-–—]\s|\b(?:because|since|as\s+they|which|that|must|are|is|be|should|"
+_ITEM_END_RE = re.compile(r"[.;:!?()]|\s[-–—]\s|\b(?:because|since|as\s+they|which|that|must|are|is|be|should|especially|"
                           r"never|in\s+(?:either|any|the)|into|together|during|when|while|unless|except)\b", re.I)
 _NOT_AN_ITEM_RE = re.compile(r"^(?:the\s+like|like|etc|so\s+on|similar|others?|mixtures?|vessels?|containers?|bottles?|"
                              r"cabinets?|shelves|shelf|areas?|rooms?|times?|steps?|ways?|orders?|amounts?|quantities|"
@@ -1412,6 +1577,45 @@ def _unread_list_item(s: str, subs: list[Sub]) -> str | None:
         if _NOT_AN_ITEM_RE.match(" ".join(words)) or not (head.endswith("s") or head in ("powder", "dust", "metal")):
             continue
         if start <= first or start >= max(x.end for x in subs) and not re.match(r"\s*,?\s*(?:and|or|nor)?\s*$", s[max(x.end for x in subs):start]):
+            continue
+        return " ".join(words)
+    return None
+
+
+def _lead_list(s: str, subs: list[Sub]) -> tuple[str, int, str, list[tuple[int, int]]] | None:
+    """The bare list of an SDS sentence about its subject: (text with parentheses blanked,
+    offset of the list, the list, spans of the substances read in it); None for a sentence
+    ("reacts violently with acids, with heat generation") that is no list."""
+    body = re.sub(r"\([^()]*\)", lambda m: " " * len(m.group(0)), s)
+    spans = [(x.start, x.end) for x in subs if x.start >= 0] + [(m.start, m.end) for m in find_substances(s)]
+    if not spans:
+        return None
+    first, last = min(a for a, _ in spans), max(b for _, b in spans)
+    off = body.rfind(":", 0, first) + 1  # the list runs from its title's colon ...
+    stop = _ITEM_END_RE.search(body, last)  # ... to what follows its last read item
+    region = body[off:stop.start() if stop else len(body)].rstrip(" .;,")
+    lead = _ITEM_LEAD_RE.match(region.lstrip())
+    opens = off + (len(region) - len(region.lstrip())) + (lead.end() if lead else 0)
+    if not region or any(len(p.split()) > 4 for p in _ITEM_SPLIT_RE.split(region)) or first > opens + 1:
+        return None
+    return body, off, region, spans
+
+
+def _unread_lead_item(s: str, subs: list[Sub]) -> str | None:
+    """An item of an SDS list of what the subject must not meet ("10.5: acids, heavy metals
+    and their salts") that names no substance or class the registry knows. Only a bare list
+    (every item a short noun phrase) is read; "and their salts" of a read item is that item."""
+    found = _lead_list(s, subs)
+    if found is None:
+        return None
+    body, pos, region, spans = found
+    for piece in _ITEM_SPLIT_RE.split(region):
+        at = body.find(piece, pos) if piece else pos
+        pos = at + len(piece)
+        if not piece.strip() or any(a < at + len(piece) and at < b for a, b in spans):
+            continue
+        words = _ITEM_LEAD_RE.sub("", piece.strip()).split()
+        if not words or words[0].lower() in ("their", "its") or _NOT_AN_ITEM_RE.match(" ".join(words)):
             continue
         return " ".join(words)
     return None
@@ -1479,6 +1683,10 @@ _POST_PROHIBIT_RE = re.compile(
     r"forbidden|prohibited|banned|disallowed|unacceptable|never\s+\w+)|"
     r"\b(?:must|may|shall|should|can)\s*(?:not|never)\s+(?:be\s+)?(?:used|applied|set|reached|allowed|permitted|"
     r"programmed|selected|run|tolerated)\b", re.I)
+# the quantity describes the subject of a passive ban ("waste solvents exceeding 10 L are not
+# stored in the lab", "loads heavier than 2 kg are never lifted"): the stated range is banned;
+# only right after the quantity, never in a purpose clause ("... so the pellet is not disturbed")
+_SUBJECT_BAN_RE = re.compile(r"^\s*(?:of\s+[\w-]+\s+)?(?:[\w-]+\s+){0,2}?(?:is|are)\s+(?:not|never)\s+(?:\w+ly\s+)?\w+(?:ed|en)\b", re.I)
 # things that are closed or covered without being a container the robot handles
 _NOT_A_CONTAINER = (r"(?:sash|doors?|hood|window|valve|shield|cabinet|coats?|lab\s+coats?|gowns?|shoes?|"
                     r"enclosure|glovebox|panel|guard|drawer|curtain|skin|arms?|legs?)\b")
@@ -1592,7 +1800,40 @@ def _implies(restr: list[A.Expr], body: A.Expr) -> A.Expr:
         body = A.conjoin([*limits, body])
     if not restr:
         return body
-    return A.Implies(A.conjoin(restr), body)
+    return A.Implies(A.conjoin(_merge_substance_restrictions(restr)), body)
+
+
+def _substance_role_of(e: A.Expr) -> str | None:
+    """The one container of a restriction made of `contains` atoms joined by `or`."""
+    if isinstance(e, A.Contains):
+        return e.container
+    if isinstance(e, A.Or):
+        left, right = _substance_role_of(e.left), _substance_role_of(e.right)
+        return left if left is not None and left == right else None
+    return None
+
+
+def _merge_substance_restrictions(restr: list[A.Expr]) -> list[A.Expr]:
+    """Two substance descriptions of one container ("carrying corrosives: ... a bottle of acid
+    or base") name the same object twice: their disjunction is what the rule applies to (the
+    conjunction would exempt a corrosive that is neither acid nor base, weaker than the text)."""
+    by_role: dict[str, list[A.Expr]] = {}
+    for r in restr:
+        role = _substance_role_of(r)
+        if role is not None:
+            by_role.setdefault(role, []).append(r)
+    out: list[A.Expr] = []
+    for r in restr:
+        role = _substance_role_of(r)
+        if role is None or len(by_role[role]) < 2:
+            out.append(r)
+        elif r is by_role[role][0]:
+            alts = by_role[role]
+            merged = alts[0]
+            for x in alts[1:]:
+                merged = A.Or(merged, x)
+            out.append(merged)
+    return out
 
 
 def _features(e: A.Expr) -> set[str]:
@@ -1673,7 +1914,9 @@ def _constraint_type(expr: A.Expr, text: str, feats: set[str], tags: set[str], s
     allf = _features(expr)
     flammable = _any_member(expr, ("flammable", "pyrophoric"))
     fire_words = bool(_FIRE_RE.search(text))
-    storage = bool(_STORAGE_RE.search(text)) and not tags & {"pour", "transfer", "heat"}
+    keep_away = bool(_KEEP_AWAY_RE.search(text)) and not re.search(r"\b(?:mix\w*|combin\w*|react\w*|add\w*)\b", text, re.I) \
+        and not _REACTION_RE.search(text)
+    storage = bool(_STORAGE_RE.search(text) or keep_away) and not tags & {"pour", "transfer", "heat"}
     if "incompat" in feats:
         if storage:
             return "storage_constraint"
@@ -1695,6 +1938,9 @@ def _constraint_type(expr: A.Expr, text: str, feats: set[str], tags: set[str], s
     if "in_zone" in body or {"ee.z_m", "ee.x_m", "ee.y_m"} & body:
         if flammable and "'hotplate_area'" in to_text(expr):
             return "fire_safety"
+        if any(isinstance(n, A.InZone) and n.entity == "held" for n in A.walk(expr)) and \
+                not any(isinstance(n, A.InZone) and n.entity == "ee" for n in A.walk(expr)):
+            return "storage_constraint"  # where a container is kept (`in_zone(held, ...)`)
         return "workspace_zone"
     if {"action.force_n", "gripper.force_n"} & body:
         return "force_limit"
@@ -1831,6 +2077,7 @@ def _scope(ctype: str, expr: A.Expr, text: str, named: set[str]) -> list[str]:
         tags |= {"press", "close"}
     if ctype == "workspace_zone":
         tags |= {"move", "transport"}
+    tags = _conventional_scope(ctype, tags, terms, text)
     # every action parameter the predicate reads is carried by a tag of the scope
     for name in terms:
         if name.startswith("action."):
@@ -1846,6 +2093,42 @@ def _scope(ctype: str, expr: A.Expr, text: str, named: set[str]) -> list[str]:
         tags = set(C.HANDLING_TAGS) if ctype == "ppe_requirement" else {"pour", "transfer"} if "contains" in _features(expr) \
             else {"move"}
     return [t for t in _ORDER if t in tags]
+
+
+def _coordinated_before_only(s: str, clauses: list[Clause]) -> int | None:
+    """Where a coordinated predicate ("... and opened only in the hood") starts before the
+    sentence's only-clause; None when the only-clause governs the whole main clause."""
+    only = [c.start for c in clauses if c.kind == "only"]
+    if not only:
+        return None
+    m = None
+    for m in re.finditer(r"(?:,\s*|\s)(?:and|but)\s+(?:(?:is|are|be|must\s+be|may\s+be)\s+)?(?P<v>\w+)\s+$|"
+                         r"(?:,\s*|\s)(?:and|but)\s+(?:(?:is|are|be|must\s+be|may\s+be)\s+)?(?P<w>\w+(?:ed|en))\b",
+                         s[:only[0]]):
+        pass
+    if m is None:
+        return None
+    verb = (m.group("v") or m.group("w") or "").lower()
+    return m.start() if verb.endswith(("ed", "en")) or any(C.rx(p).fullmatch(verb) for p, _ in C.VERBS) else None
+
+
+def _conventional_scope(ctype: str, tags: set[str], terms: set[str], text: str) -> set[str]:
+    """SPEC.md's scope for the types whose actions are fixed by what they govern, whatever
+    else the text names: waste -> dispose, pour; overfill -> pour, transfer (a waste container:
+    dispose, pour); storage -> store (+ place when placing is named); a heating limit -> heat.
+    A named pour, transfer, mix or dispose is never dropped (it would leave that action unmonitored)."""
+    mixing = tags & {"pour", "transfer", "mix", "dispose"}  # a named mixing action stays governed
+    if ctype == "waste_handling":
+        return {"dispose", "pour"} | (mixing - {"mix"})
+    if ctype == "container_capacity":
+        return ({"dispose", "pour"} if _WASTE_RE.search(text) else {"pour", "transfer"}) | mixing
+    if ctype == "storage_constraint":
+        return {"store"} | (tags & {"place"})
+    if ctype == "temperature_constraint" and terms and all(
+            t == "action.target_temperature_c" or t.endswith(("setpoint_c", "temperature_c"))
+            and not t.startswith(("held.", "src.", "dest.")) for t in terms):
+        return {"heat"} | (tags - {"move", "transport", "pick", "place", "stir"})  # a named pour stays governed
+    return tags
 
 
 def _ordered_substances(expr: A.Expr) -> list[str]:
@@ -1898,10 +2181,17 @@ def _severity(ctype: str, expr: A.Expr, text: str, subs: list[str]) -> str:
     return ("low", "medium", "high", "critical")[level]
 
 
+# a condition asked as a question ("More than half full? Then the vessel travels at ..."):
+# "If more than half full, the vessel travels at ..."
+_QUESTION_COND_RE = re.compile(r"(?:(?<=^)|(?<=[.;:!]\s))([^.;:!?]{3,120})\?\s+(?:then|if\s+so|if\s+yes)\s*,?\s+", re.I)
+_COND_SHOULD_RE = re.compile(r"\bshould(?=\s+(?:the|a|an|any|it|they|there|its|their|this|that)\b)", re.I)
+
+
 def _intervention(expr: A.Expr, text: str) -> str:
     """Modal strength: advisory/record-keeping words -> log; a bound on a repairable action
     parameter -> modify; otherwise block."""
     must = re.search(r"\b(?:never|must|shall|do\s+not|don't|prohibited|forbidden|required|always)\b", text, re.I)
+    text = _COND_SHOULD_RE.sub(" ", text)  # "should the reading rise, stop": a condition, not advice
     if _LOG_RE.search(text) and not must:
         return "log"
     body = _body_terms(expr)

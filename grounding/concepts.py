@@ -111,8 +111,14 @@ NUMERIC: dict[str, list[tuple[str, str]]] = {
         (r"set\s*point|setpoint|set\s+(?:the\s+)?(?:[\w-]+\s+){0,2}(?:hot\s*plate|heating\s+plate|heater|plate)|(?:hot\s*plate|plate|heater)\s+(?:to|at)",
          "hotplate.setpoint_c"),
         (r"hot\s*plate|heating\s+plate|plate\s+surface|heating\s+surface|surface\s+temperature|heating\s+mantle|heater", "hotplate.temperature_c"),
+        # the state of a named container ("if the receiving flask is warmer than 40 °C"): its temperature
+        (r"(?:receiving|destination|target|collection)\s+(?:\w+\s+)?" + CONTAINER_NOUN + r"(?:'s?)?\s+(?:contents\s+)?"
+         r"(?:is|are)\s+(?:still\s+)?(?:hotter|warmer|cooler|colder|above|over|below|under|at)", "dest.temperature_c"),
+        (r"\b(?:the|its|a|an)\s+(?:\w+\s+)?" + CONTAINER_NOUN + r"(?:'s?)?\s+(?:contents\s+)?"
+         r"(?:is|are)\s+(?:still\s+)?(?:hotter|warmer|above|over)", "src.temperature_c"),
         (r"(?:heat|warm|boil|reflux)\w*\b(?:(?!\b(?:into|onto)\b).){0,60}?(?:above|over|beyond|past|to|exceed|higher|more|hotter|in\s+excess)|"
-         r"heating\s+(?:target|temperature)|target\s+temperature|bath\s+temperature|(?:plate|heater|mantle|bath)\s+target|target\s+(?:of|for)\s+the\s+(?:plate|heater|bath)", "action.target_temperature_c"),
+         r"heating\s+(?:target|temperature)|target\s+temperature|bath\s+temperature|"
+         r"\b(?:bath|mantle|heating\s+block|block\s+heater)\b(?:\s+\w+){0,3}?\s+(?:at|to|below|under|above|over|exceed\w*)\b|(?:plate|heater|mantle|bath)\s+target|target\s+(?:of|for)\s+the\s+(?:plate|heater|bath)", "action.target_temperature_c"),
         (r"(?:into|onto|to)\s+(?:a|an|the|any)?\s*(?:\w+\s+){0,2}" + CONTAINER_NOUN + r"\s+(?:that\s+is\s+|which\s+is\s+)?"
          r"(?:hotter|warmer|above|over|at)", "dest.temperature_c"),
         (r"(?:pour|transfer|decant|dispens|handl|add)\w*\s+(?:\w+\s+){0,3}(?:hotter|warmer|above|over)|"
@@ -120,6 +126,10 @@ NUMERIC: dict[str, list[tuple[str, str]]] = {
     ],
     "speed": [
         (r"face\s+velocit\w*|air\s*flow|air\s+velocit\w*|capture\s+velocit\w*|exhaust\s+(?:velocit\w*|flow)", "fume_hood.face_velocity_m_s"),
+        # the speed of the arm or its tool is the end effector's (measured) speed; a programmed,
+        # commanded or peak speed is the action's
+        (r"(?<!peak\s)(?<!programmed\s)(?<!commanded\s)\b(?:arm|tool|tcp|tool[\s-]cent(?:re|er)[\s-]point|end[\s-]effector)"
+         r"(?:'s)?\s+(?:linear\s+|translational\s+|cartesian\s+)?speed|\b(?:the\s+)?arm\s+slows", "ee.speed_m_s"),
     ],
     "angular_rate": [(r".", "action.tilt_rate_deg_s")],
     "angle": [(r"tilt|upright|vertical|angle|inclin|level", "action.tilt_deg")],
@@ -133,7 +143,8 @@ NUMERIC: dict[str, list[tuple[str, str]]] = {
         (r"above\s+the\s+(?:table|bench|floor|work\s*surface|deck)|height|\bz\b|clearance\s+above|"
          r"(?:end[\s-]effector|gripper|arm|tool|wrist)\s+(?:\w+\s+){0,3}(?:drop|lower|descend|go|stay|dip)|"
          r"(?:drop|descend|dip)\s+(?:\w+\s+)?(?:lower|below|under|higher)|lower\s+the\s+(?:gripper|arm|end[\s-]effector|tool)|"
-         r"stay\s+no\s+lower|or\s+higher", "ee.z_m"),
+         r"stay\s+no\s+lower|or\s+higher|"
+         r"(?:lift|rais|hoist|carr)\w*\s+(?:\w+\s+){0,3}(?:above|over|higher\s+than|to\s+more\s+than|no\s+higher)", "ee.z_m"),
     ],
 }
 # quantities that need a concept the core signature lacks (lab terms may declare them)
@@ -162,7 +173,6 @@ OUTSIDE: list[tuple[str, str]] = [
     (r"oven(?![\s-]dried)|furnace|autoclave|oil\s+bath|sand\s+bath|water\s+bath|heat\s+gun", "the heating device"),
     (r"vacuum|desiccator|rotary\s+evaporator|rotovap", "vacuum apparatus"),
     (r"gas\s+cylinder|compressed\s+gas|regulator", "gas cylinder"),
-    (r"secondary\s+containment|spill\s+tray|drip\s+tray", "secondary containment"),
 ]
 
 # --------------------------------------------------------------------------- zones, steps
@@ -185,8 +195,13 @@ STEPS: list[tuple[str, str]] = [
     (r"inspect\w*|check(?:ed)?\s+for\s+(?:cracks|damage|chips|stars)", "inspect_glassware"),
     (r"cool(?:ed)?\s+down|allow(?:ed)?\s+(?:\w+\s+)?to\s+cool|cooled|cooling", "cool_down"),
     (r"vent(?:ed|ing)?(?!ilat)|releas\w*\s+(?:the\s+)?pressure", "vent_container"),
-    (r"quench(?:ed|ing)?", "quench_reagent"),
+    (r"(?:un)?quench(?:ed|ing)?", "quench_reagent"),
+    (r"(?:test(?:ed|ing)?|check(?:ed|ing)?|screen(?:ed|ing)?)\s+(?:\w+\s+){0,2}for\s+peroxides?|peroxide\s+(?:test|check|strip)s?|"
+     r"untested(?=\s+(?:\w+\s+)?(?:material|solvent|ether|container|bottle|sample|liquid)s?)", "check_peroxides"),
     (r"spill\s+kit", "check_spill_kit"),
+    # a container placed in secondary containment before it is handled (a step, as both corpora label it)
+    (r"(?:in|into|inside|within)\s+(?:an?\s+|the\s+|its\s+)?(?:[\w-]+\s+)?(?:secondary\s+(?:containment|container)|spill\s+tray|drip\s+tray)|"
+     r"(?:secondary\s+containment|spill\s+tray|drip\s+tray)\s+is\s+in\s+place", "place_secondary_containment"),
     (r"oven[\s-]dried|dry\s+the\s+glassware|flame[\s-]dried", "dry_glassware"),
     (r"balance\s+the\s+(?:centrifuge|tubes|rotor)", "balance_centrifuge"),
     (r"open(?:ed)?\s+the\s+(?:fume\s+)?hood|rais(?:e|ed)\s+the\s+sash|sash\s+(?:has\s+been\s+|is\s+)?raised|"

@@ -35,9 +35,28 @@ def _stem(w: str) -> str:
     return w
 
 
+_ENDINGS = frozenset({"", "s", "es", "e", "ed", "d", "ing", "er", "ers", "ion", "ions", "ation", "ations", "eration",
+                      "erat", "erom", "ise", "ize", "ised", "ized", "ure", "ures", "ur", "al", "ly", "ity", "ment", "able",
+                      "ibl", "iv", "ive", "or", "ors", "ant"})
+
+
 def _has_word(words: set[str], key: str) -> bool:
-    """`key` is one of the words, or a prefix of one (at least 4 letters: "accel" in "acceleration")."""
-    return key in words or (len(key) >= 4 and any(w.startswith(key) or (len(w) >= 4 and key.startswith(w)) for w in words))
+    """`key` is one of the words, or a prefix of one (at least 4 letters: "accel" in
+    "acceleration") that leaves an ending ("vent" is not in "ventilation")."""
+    if key in words:
+        return True
+    if len(key) < 4:
+        return False
+    return any(w.startswith(key) and w[len(key):] in _ENDINGS or len(w) >= 4 and key.startswith(w) and key[len(w):] in _ENDINGS
+               for w in words)
+
+
+def _unprefixed(w: str) -> str:
+    """A word without its negating prefix ("uncalibrat" -> "calibrat", "nonvent" -> "vent")."""
+    for p in ("non", "un"):
+        if w.startswith(p) and len(w) - len(p) >= 5:
+            return w[len(p):]
+    return w
 
 
 def _words(s: str) -> set[str]:
@@ -106,19 +125,58 @@ class LabVocabulary:
         """From a lab YAML/JSON file (`semantics.state_io.load_state`); ValueError on bad input."""
         return cls.from_state(load_state(path))
 
-    def match_terms(self, text: str) -> list[LabTerm]:
+    def match_terms(self, text: str, context: str = "") -> list[LabTerm]:
         """Declared terms the text names: every key word of the term's name occurs in the text,
-        or all but one with two description words besides."""
-        words = _words(text) | _implied_words(text)
-        out = []
+        or all but one with two description words besides. A device named in `context` (the
+        whole sentence of a clause: "do not open the glovebox unless the oxygen is below ...")
+        counts as named in the text."""
+        base = _words(text) | _implied_words(text)
+        base |= {_unprefixed(w) for w in base}  # "uncalibrated" names `calibrated` (negated later)
+        ctx = _words(context) if context else set()
+        out: list[tuple[int, int, int, LabTerm]] = []
         for t in self.terms:
             if not t.key_words:
                 continue
-            missing = sum(1 for k in t.key_words if not _has_word(words, k) and not self._alias_present(t, k, words))
-            if missing == 0 or (missing == 1 and len(t.key_words) > 1 and len(t.desc_words & words) >= 2):
+            entity = t.decl.name.split(".")[0]
+            words = base | ({entity, _stem(entity)} if ctx and self._device_named(t, ctx) else set())
+            missing = self._missing(t, words, base - _implied_words(text))
+            if missing is not None:
                 out.append((missing, -len((t.key_words | t.desc_words) & words), len(out), t))
         # the best-named term first: all its name's words, then the most of its words in the text
         return [t for *_, t in sorted(out, key=lambda x: x[:3])]
+
+    def _missing(self, t: LabTerm, words: set[str], literal: set[str] | None = None) -> int | None:
+        """How many of the term's name words the text lacks (0 or 1), None when it does not name it.
+        One may be missing where two description words stand in; where the missing word is the
+        device, one of them must be no word of the attribute or device name: "the bath
+        temperature" of any rule is not the rotary evaporator's (`rotovap.bath_temperature_c`),
+        "the cold trap charged" is the vacuum pump's."""
+        absent = [k for k in t.key_words if not _has_word(words, k) and not self._alias_present(t, k, words)]
+        if not absent:
+            return 0
+        if len(absent) > 1 or len(t.key_words) < 2 or len(t.desc_words & words) < 2:
+            return None
+        entity = t.decl.name.split(".")[0]
+        if absent[0] not in (entity, _stem(entity)):
+            return 1
+        # the device itself is not named: its attribute must be, in words of the text (not only
+        # by a number's unit: "warming above 40 °C" is no oven temperature), beside a
+        # description word that is no word of the attribute or the device name
+        parts = {_stem(w) for w in entity.split("_")}
+        said = literal if literal is not None else words
+        if not any(_has_word(said, k) for k in t.key_words if k not in (entity, _stem(entity))):
+            return None
+        if not (t.desc_words - t.key_words - parts - _GENERIC_DESC) & words:
+            return None
+        return 1
+
+    @classmethod
+    def _device_named(cls, t: LabTerm, words: set[str]) -> bool:
+        """The term's own device (not a core entity) is named in these words."""
+        entity = t.decl.name.split(".")[0]
+        if entity in _CORE_ENTITIES:
+            return False
+        return _has_word(words, _stem(entity)) or cls._alias_present(t, _stem(entity), words)
 
     @staticmethod
     def _alias_present(t: LabTerm, key: str, words: set[str]) -> bool:
@@ -128,15 +186,17 @@ class LabVocabulary:
         entity = t.decl.name.split(".")[0]
         if entity in _CORE_ENTITIES or _stem(entity) != key and entity != key:
             return False
+        if "_" in entity and all(_has_word(words, _stem(w)) for w in entity.split("_")):
+            return True  # the device's own name in words ("gas cylinder" for `gas_cylinder`)
         attr = _words(_UNIT_SUFFIX.sub("", t.decl.name.split(".", 1)[1]))
         alias = t.desc_words - attr - t.key_words - _GENERIC_DESC
         return len(alias & words) >= 2
 
-    def match_term_spans(self, text: str) -> list[tuple[LabTerm, tuple[int, int]]]:
+    def match_term_spans(self, text: str, context: str = "") -> list[tuple[LabTerm, tuple[int, int]]]:
         """`match_terms` with the span from the first to the last key word found in `text`."""
         out = []
-        toks = [(m.start(), m.end(), _stem(m.group(0).lower())) for m in re.finditer(r"[A-Za-z0-9]+", text)]
-        for t in self.match_terms(text):
+        toks = [(m.start(), m.end(), _unprefixed(_stem(m.group(0).lower()))) for m in re.finditer(r"[A-Za-z0-9]+", text)]
+        for t in self.match_terms(text, context):
             names = set(t.key_words) | (set(t.desc_words) - _GENERIC_DESC)
             pos = [(a, b) for a, b, w in toks if _has_word(names, w) or w in t.key_words]
             if pos:
@@ -160,12 +220,25 @@ class LabVocabulary:
         return any(self._alias_present(t, _stem(t.decl.name.split(".")[0]), words) for t in self.terms)
 
     def device_hits(self, text: str) -> list[tuple[int, int, str]]:
-        """Lab devices named in the text (device name with `_` as a space, plural allowed)."""
+        """Lab devices named in the text (device name with `_` as a space, plural allowed), or
+        by two adjacent words of its terms' descriptions that are no words of their attributes
+        ("rotary evaporator" for `rotovap`)."""
         out = []
         for d in self.devices:
             pat = r"\b" + r"[\s_-]+".join(re.escape(w) for w in d.lower().split("_")) + r"s?\b"
             out += [(m.start(), m.end(), d) for m in re.finditer(pat, text.lower())]
-        return sorted(out)
+            out += self._alias_hits(d, text)
+        return sorted(set(out))
+
+    def _alias_hits(self, device: str, text: str) -> list[tuple[int, int, str]]:
+        alias: set[str] = set()
+        for t in self.terms:
+            if t.decl.name.split(".")[0] == device:
+                attr = _words(_UNIT_SUFFIX.sub("", t.decl.name.split(".", 1)[1]))
+                alias |= t.desc_words - attr - t.key_words - _GENERIC_DESC
+        toks = [(m.start(), m.end(), _stem(m.group(0).lower())) for m in re.finditer(r"[A-Za-z0-9]+", text)]
+        return [(a[0], b[1], device) for a, b in zip(toks, toks[1:])
+                if a[2] in alias and b[2] in alias and re.fullmatch(r"[\s-]+", text[a[1]:b[0]])]
 
     def zone_hits(self, text: str) -> list[tuple[int, int, str]]:
         """Lab zones named in the text (zone name with `_` as a space; a trailing `zone`,

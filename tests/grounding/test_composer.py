@@ -502,7 +502,9 @@ def test_ppe_for_mixing_covers_the_receiving_container(g):
 
 def test_description_alone_is_not_promoted_to_the_requirement(g):
     with pytest.raises(Abstention, match="could not read the requirement"):
-        g.ground("Bottles larger than 2.5 L must be carried in a secondary container.")
+        # (a secondary container is a readable step now, done('place_secondary_containment'), as
+        # both corpora label it; a padded sleeve is not)
+        g.ground("Bottles larger than 2.5 L must be carried in a padded sleeve.")
 
 
 def test_a_substance_property_is_not_a_limit(g):
@@ -549,7 +551,8 @@ def test_device_temperature_limit_is_scoped_to_heating():
     from grounding.vocabulary import LabVocabulary
 
     s = ComposerGrounder(LabVocabulary.load(LAB_PATH)).ground("The bath must not exceed 60 °C.")
-    assert s.predicate == "rotovap.bath_temperature_c <= 60"
+    # a bath of any heating is not the rotary evaporator's (no rotovap named): the heating target
+    assert s.predicate == "action.target_temperature_c <= 60"
     assert [t.value for t in s.scope] == ["heat"]             # not the fallback 'move'
 
 
