@@ -31,6 +31,7 @@ from grounding import concepts as C
 from grounding.base import Abstention, BaseGrounder, GroundingResult, check_text, rule_id
 from grounding.quantities import Quantity, clean, find_quantities, safe_bound, to_unit
 from grounding.roles import harmonise
+from grounding.substances import find_substances
 from grounding.vocabulary import LabVocabulary
 from ir.predicate import ast as A
 from ir.predicate import to_text
@@ -261,8 +262,6 @@ class Composer:
 
     # ------------------------------------------------------------------ substances
     def substances(self, s: str) -> list[Sub]:
-        from grounding.substances import find_substances
-
         out: list[Sub] = []
         taken: list[tuple[int, int]] = []
         for start, end, comps in C.hits(s, list(_mixtures().items())):
@@ -1542,8 +1541,6 @@ def _unread_list_item(s: str, subs: list[Sub]) -> str | None:
     reading the rule without it would allow the pairs it forbids."""
     if len(subs) < 2:
         return None
-    from grounding.substances import find_substances
-
     # every mention counts as read, a repeated class too ("organic solvents or other flammable liquids")
     subs = [*subs, *(Sub((m.id,), m.start, m.end) for m in find_substances(s))]
     first = min(x.start for x in subs)
@@ -1595,8 +1592,6 @@ def _lead_list(s: str, subs: list[Sub]) -> tuple[str, int, str, list[tuple[int, 
     """The bare list of an SDS sentence about its subject: (text with parentheses blanked,
     offset of the list, the list, spans of the substances read in it); None for a sentence
     ("reacts violently with acids, with heat generation") that is no list."""
-    from grounding.substances import find_substances
-
     body = re.sub(r"\([^()]*\)", lambda m: " " * len(m.group(0)), s)
     spans = [(x.start, x.end) for x in subs if x.start >= 0] + [(m.start, m.end) for m in find_substances(s)]
     if not spans:
