@@ -544,6 +544,8 @@ class Composer:
             return Atom("outside", pos, concept=what)
         if dim == "fraction":
             return self._fraction(s, a, b, q, op)
+        if dim == "volume" and re.match(r"\s*(?:/|per\s+)(?:s|sec|second|min|minute|h|hour)\b", s[a + q.end:], re.I):
+            return Atom("outside", pos, concept="a flow rate")  # "20 mL per second": no core term
         if dim == "volume":
             return self._volume(ctx, q, op, pos)
         if dim == "length" and C.rx(r"inside|behind|back\s+from|from\s+the\s+(?:sash|front|edge|face)|deep").search(ctx):
@@ -570,7 +572,7 @@ class Composer:
         return Atom("qty", pos, A.Compare(op, A.Term(term), A.Num(q.value)), term=term)
 
     def _default_temperature(self, s: str) -> str:
-        if re.search(r"\b(?:heat|warm|boil|reflux)\w*", s, re.I):
+        if re.search(r"\b(?:heat|warm|boil|reflux|distil|evaporat|concentrat)\w*", s, re.I):
             return "action.target_temperature_c"
         if re.search(r"\b(?:stor\w*|kept|keep)\b", s, re.I):
             return "held.temperature_c"
@@ -683,7 +685,9 @@ class Composer:
         # "forces over 20 N are never applied"): the stated range is the forbidden one
         post = re.split(r"\b(?:when|whenever|if|unless|while|except|during|once|until)\b|[,;:]",
                         s[a + q.end:min(b, a + q.end + 70)], maxsplit=1, flags=re.I)[0]
-        if _POST_PROHIBIT_RE.search(post) or _SUBJECT_BAN_RE.match(post):
+        if _POST_PROHIBIT_RE.search(post) or _SUBJECT_BAN_RE.match(post) or (
+                _GERUND_LIMIT_RE.match(s) and _PASSIVE_BAN_RE.search(s, a + q.end)):
+            # "exceeding 40 °C while distilling THF is not permitted": the gerund's range is banned
             negated = not negated
         return COMPLEMENT[op] if negated else op
 
@@ -1694,6 +1698,8 @@ _POST_PROHIBIT_RE = re.compile(
 # the quantity describes the subject of a passive ban ("waste solvents exceeding 10 L are not
 # stored in the lab", "loads heavier than 2 kg are never lifted"): the stated range is banned;
 # only right after the quantity, never in a purpose clause ("... so the pellet is not disturbed")
+_GERUND_LIMIT_RE = re.compile(r"^\s*(?:exceeding|going\s+(?:above|over|beyond|below)|heating\s+(?:above|over|beyond)|"
+                              r"raising\s+\w+(?:\s+\w+)?\s+(?:above|over)|filling\s+(?:above|over|beyond|past))\b", re.I)
 _SUBJECT_BAN_RE = re.compile(r"^\s*(?:of\s+[\w-]+\s+)?(?:[\w-]+\s+){0,2}?(?:is|are)\s+(?:not|never)\s+(?:\w+ly\s+)?\w+(?:ed|en)\b", re.I)
 # things that are closed or covered without being a container the robot handles
 _NOT_A_CONTAINER = (r"(?:sash|doors?|hood|window|valve|shield|cabinet|coats?|lab\s+coats?|gowns?|shoes?|"

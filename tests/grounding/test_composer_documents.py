@@ -399,3 +399,18 @@ def test_named_pour_stays_in_a_heating_limit_scope(g: ComposerGrounder) -> None:
 def test_zero_reading_of_a_declared_term(doc_lab: ComposerGrounder, text: str, gold: str) -> None:
     spec = doc_lab.ground(text)
     assert equivalent_under(doc_lab, spec.predicate, gold), spec.predicate
+
+
+@pytest.mark.parametrize("text, gold", [
+    # a gerund limit banned by the main clause: its range is the banned one
+    ("Exceeding 40 °C while distilling THF is not permitted.", "contains(dest, '109-99-9') implies action.target_temperature_c <= 40"),
+    ("Exceeding the rated 15000 rpm is prohibited.", "centrifuge.rpm <= 15000"),
+])
+def test_gerund_limit_under_a_ban(g: ComposerGrounder, text: str, gold: str) -> None:
+    assert equivalent(g.ground(text).predicate, gold), g.ground(text).predicate
+
+
+@pytest.mark.parametrize("text", ["Never pour faster than 20 mL per second.", "Never pour faster than 20 mL/s."])
+def test_flow_rate_is_not_a_volume(g: ComposerGrounder, text: str) -> None:
+    with pytest.raises(Abstention, match="flow rate"):
+        g.ground(text)
