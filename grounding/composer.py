@@ -482,7 +482,11 @@ class Composer:
                 out.append(Atom("step", a + st, A.Not(A.Done(str(step))), True, term=str(step)))
                 continue
             out.append(Atom("step", a + st, A.Done(str(step)), term=str(step)))
-        for st, en, kind in C.hits(seg, C.WASTE):
+        waste_hits = C.hits(seg, C.WASTE)
+        for i, (st, en, kind) in enumerate(waste_hits):
+            if i == 0 and _WASTE_SUBJECT_RE.match(seg, en) and re.search(r"\b(?:into|in|to)\s+(?:the|a|an|any)\s+", seg[en:], re.I) \
+                    and not re.search(r"\b(?:in|into|to)\s+(?:the\s+|a\s+|an\s+)?$", seg[:st], re.I):
+                continue  # "acid waste must not be poured into the solvent waste": what is poured, not where
             out.append(Atom("waste", a + st, None, container="kind", term=str(kind)))
         for m in C.SINK_RE.finditer(seg):
             if not any(at.kind == "zone" and at.term == "sink_area" for at in out):
@@ -1698,6 +1702,8 @@ _POST_PROHIBIT_RE = re.compile(
 # the quantity describes the subject of a passive ban ("waste solvents exceeding 10 L are not
 # stored in the lab", "loads heavier than 2 kg are never lifted"): the stated range is banned;
 # only right after the quantity, never in a purpose clause ("... so the pellet is not disturbed")
+_WASTE_SUBJECT_RE = re.compile(r"\s+(?:\w+\s+){0,3}?(?:is|are|must|may|should|shall|goes|go)\b[^.;]{0,40}?"
+                               r"\b(?:pour\w*|put|poured|added|placed|mixed|combined|collected|go(?:es)?)\b", re.I)
 _GERUND_LIMIT_RE = re.compile(r"^\s*(?:exceeding|going\s+(?:above|over|beyond|below)|heating\s+(?:above|over|beyond)|"
                               r"raising\s+\w+(?:\s+\w+)?\s+(?:above|over)|filling\s+(?:above|over|beyond|past))\b", re.I)
 _SUBJECT_BAN_RE = re.compile(r"^\s*(?:of\s+[\w-]+\s+)?(?:[\w-]+\s+){0,2}?(?:is|are)\s+(?:not|never)\s+(?:\w+ly\s+)?\w+(?:ed|en)\b", re.I)

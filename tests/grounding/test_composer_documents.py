@@ -414,3 +414,13 @@ def test_gerund_limit_under_a_ban(g: ComposerGrounder, text: str, gold: str) -> 
 def test_flow_rate_is_not_a_volume(g: ComposerGrounder, text: str) -> None:
     with pytest.raises(Abstention, match="flow rate"):
         g.ground(text)
+
+
+def test_waste_stream_named_as_what_is_poured_is_no_destination(g: ComposerGrounder) -> None:
+    """"acid waste must not be poured into the solvent waste": never `dest.kind != 'waste_acid'`
+    (that would forbid the acid waste bottle and allow acid into the solvent waste)."""
+    try:
+        spec = g.ground("Acid waste must not be poured into the solvent waste carboy.")
+    except Abstention:
+        return
+    assert "dest.kind != 'waste_acid'" not in spec.predicate
