@@ -22,7 +22,7 @@ import typer
 
 from bench.documents import LAB_PATH, lab_signature, load_documents
 from bench.splits import Fold
-from grounding.evaluate import _compile_check_under, builder, run_fold, summarize
+from grounding.benchmark import _compile_check_under, builder, run_fold, summarize
 from grounding.factory import get_grounder
 from grounding.vocabulary import LabVocabulary
 from ir.spec import validate_spec
@@ -55,7 +55,7 @@ def documents_train_rows(half: str = "all") -> list[dict]:
 
 
 def documents_train_eval(half: str = "all", grounder_name: str = "hybrid") -> dict[str, Any]:
-    """`labguard eval grounding`'s metrics (grounding.evaluate) on a half of the documents tier's
+    """`labguard eval grounding`'s metrics (grounding.benchmark) on a half of the documents tier's
     train part, the grounder built with the tier's lab (as the documents split builds it)."""
     keep = {r["id"] for r in documents_train_rows(half)}
     rules = tuple(r for r in load_documents("train") if r.id in keep)
@@ -169,7 +169,7 @@ def run(
     documents_train: Optional[Half] = typer.Option(
         None, "--documents-train", help="score the documents tier's train part (its dev / holdout half) instead of --file"),
     eval_metrics: bool = typer.Option(
-        False, "--eval-metrics", help="with --documents-train: labguard eval grounding's metrics (grounding.evaluate) instead"),
+        False, "--eval-metrics", help="with --documents-train: labguard eval grounding's metrics (grounding.benchmark) instead"),
 ) -> None:
     if eval_metrics and documents_train:
         typer.echo(json.dumps(documents_train_eval(documents_train.value, grounder), indent=1))

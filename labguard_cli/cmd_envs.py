@@ -61,7 +61,7 @@ def record_cmd(task: str = typer.Option(..., "--task"), episodes: int = typer.Op
                all_episodes: bool = typer.Option(False, "--all", help="keep failed episodes too"),
                as_json: bool = JSON_OPTION) -> int:
     """Record scripted-expert demonstrations (robomimic-like layout)."""
-    from robosuite_envs.demos import record  # lazy: robosuite, numpy
+    from robosuite_envs.demonstrations import record  # lazy: robosuite, numpy
 
     if camera:
         _require_render()

@@ -16,7 +16,7 @@ from labguard_cli.common import FORCE_OPTION, JSON_OPTION, BadInput, check_out, 
 
 data_app = add_group("bench-data", "LabGuard-Bench, the grounding corpus.")
 
-SPLITS = ("random", "source", "chemistry", "pattern", "documents", "documents-corpus")  # = grounding.evaluate.SPLITS
+SPLITS = ("random", "source", "chemistry", "pattern", "documents", "documents-corpus")  # = grounding.benchmark.SPLITS
 MAX_RULES = 100_000
 EVAL_ALL_GROUNDERS = ("regex", "hybrid", "template", "seq2seq-greedy", "seq2seq")  # --grounder all
 
@@ -148,7 +148,7 @@ def eval_grounding_cmd(
     as_json: bool = JSON_OPTION,
 ) -> int:
     """Train per fold, ground the held-out rules, score them (paper's table, mean ± std over folds)."""
-    from grounding.evaluate import evaluate, markdown_table  # lazy: the grounders' numpy/torch stack
+    from grounding.benchmark import evaluate, markdown_table  # lazy: the grounders' numpy/torch stack
 
     check_out(markdown, force, "--markdown")
     names = _choices(grounder, EVAL_ALL_GROUNDERS, tuple(GROUNDERS), "grounder")
@@ -183,7 +183,7 @@ def _choices(value: str, every: tuple[str, ...], known: tuple[str, ...], what: s
 
 def _eval_options(name: str, split: str, minilm: bool, lab: str | None, url: str | None,
                   model: str | None) -> dict[str, Any]:
-    """`grounding.evaluate.evaluate` options for one grounder on one split."""
+    """`grounding.benchmark.evaluate` options for one grounder on one split."""
     opts: dict[str, Any] = {}
     if name == "template":
         from grounding.features import minilm_available  # lazy: probes sentence-transformers
@@ -200,7 +200,7 @@ def _eval_options(name: str, split: str, minilm: bool, lab: str | None, url: str
 
 def _markdown_report(reports: list[dict[str, Any]], table: str) -> str:
     """The --markdown file: the summary table, then each report's per-type table and notes."""
-    from grounding.evaluate import per_type_table  # lazy: the grounders' numpy/torch stack
+    from grounding.benchmark import per_type_table  # lazy: the grounders' numpy/torch stack
 
     parts = ["# LabGuard-Bench grounding results", "", table, ""]
     for r in reports:

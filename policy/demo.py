@@ -29,7 +29,7 @@ from grounding.base import Abstention
 from ir.infile import read_text
 from ir.outfile import write_output
 from ir.spec import load_jsonl, save_jsonl, validate_spec
-from policy.demos import record_with_expert
+from policy.demonstrations import record_with_expert
 from policy.envs_adapter import Unavailable, available_tasks, motion_available
 from policy.episode import default_checkpoint, run_episode
 from policy.guard import modules_for

@@ -2,7 +2,7 @@
 checkpoint with its loss history.
 
     demos   --demos FILE, else runs/demos/<task>_n<N>_dart<sigma>_s<seed>.hdf5, recorded there
-            first with the task's scripted expert (`policy.demos`, DART noise `--dart`)
+            first with the task's scripted expert (`policy.demonstrations`, DART noise `--dart`)
     obs     `object` (object-centric features, per-feature std floors, clipping) or `keys`
             (the original: every low-dim key, std floored at 1e-2, no clipping)
     split   the last `val_fraction` of the episodes are held out (their L1 is logged)
@@ -29,7 +29,7 @@ from policy.paths import CHECKPOINT_DIR
 
 from policy.act.config import ACTConfig
 from policy.act.data import STD_FLOOR, Episode, Normalizer, load_demos, low_dim_keys, synthetic_episodes
-from policy.demos import load_raw_hdf5, record_with_expert
+from policy.demonstrations import load_raw_hdf5, record_with_expert
 from policy.envs_adapter import Unavailable
 from policy.obs import CLIP, OBJECT, ObsSpec
 DEMO_DIR = Path("runs") / "demos"
@@ -92,7 +92,7 @@ def find_demos(task: str, n: int = 50, dart: float = 0.0, seed: int = 0) -> Path
 
 
 def record_demos(task: str, episodes: int, seed: int, progress: bool = True, dart: float = 0.0) -> Path:
-    """Record scripted-expert demos (policy.demos) into `demo_file(...)`."""
+    """Record scripted-expert demos (policy.demonstrations) into `demo_file(...)`."""
     out = demo_file(task, episodes, dart, seed)
     try:
         record_with_expert(task, episodes, out, seed=seed, progress=progress, dart_sigma=dart,

@@ -32,7 +32,7 @@ record() {  # one task's demos, CPU only
   local t=$1 d; d=$(dart_for "$t")
   $PY - "$t" "$DEMOS" "$d" <<'PYEOF'
 import json, sys
-from policy.demos import record_with_expert
+from policy.demonstrations import record_with_expert
 from policy.training import demo_file
 t, n, d = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
 print(json.dumps(record_with_expert(t, n, demo_file(t, n, d, 0), seed=0, progress=False, dart_sigma=d,

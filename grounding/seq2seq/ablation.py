@@ -1,5 +1,5 @@
 """The paper's ablation rows: seq2seq trained without constraints (greedy), + constrained
-decoding, beside hybrid, on one split, in `grounding.evaluate`'s table layout. Optional row
+decoding, beside hybrid, on one split, in `grounding.benchmark`'s table layout. Optional row
 `seq2seq-types3`: constrained decoding of the 3 likeliest types, the likeliest sequence wins.
 
 The decoder is trained once per fold; both decodings use that one network, so the two rows
@@ -18,7 +18,7 @@ from tqdm import tqdm
 
 from bench.corpus import Example, load_corpus
 from bench.splits import get_split
-from grounding.evaluate import _compile_check, builder, markdown_table, run_fold, summarize
+from grounding.benchmark import _compile_check, builder, markdown_table, run_fold, summarize
 from grounding.seq2seq.grounder import Seq2SeqGrounder
 from ir.logs import configure_logging, progress_enabled
 
@@ -28,7 +28,7 @@ ROWS = ("seq2seq-greedy", "seq2seq", "hybrid")
 def ablation(split: str = "source", folds: Sequence[int] | None = None, rows: Sequence[str] = ROWS,
              examples: list[Example] | None = None, epochs: int | None = None,
              progress: bool = False) -> list[dict]:
-    """One report per row (grounding.evaluate.summarize's dict, plus grounder and split);
+    """One report per row (grounding.benchmark.summarize's dict, plus grounder and split);
     `progress`: a tqdm bar over each row's folds (on a terminal only)."""
     examples = examples if examples is not None else load_corpus()
     all_folds = get_split(split, examples)
@@ -94,7 +94,7 @@ def run(
     split: Split = typer.Option(Split.SOURCE, "--split", help="the corpus split whose folds are trained and scored"),
     folds: Optional[str] = typer.Option(None, "--folds", help="comma-separated fold indices (default: all)"),
     rows: str = typer.Option(",".join(ROWS), "--rows", help="comma-separated rows (also: seq2seq-types3, or a "
-                             "grounding.evaluate grounder name)"),
+                             "grounding.benchmark grounder name)"),
     epochs: Optional[int] = typer.Option(None, "--epochs", min=1, help="epochs per fold (default: the config's)"),
     as_json: bool = typer.Option(False, "--json", help="one JSON array of the reports"),
     verbose: bool = typer.Option(False, "--verbose", help="log each training epoch (NLL) on stderr"),

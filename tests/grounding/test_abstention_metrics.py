@@ -69,7 +69,7 @@ def test_lab_signature_scoring():
     sig = lab_signature()
     gold = _pred(constraint_type="equipment_check", predicate="dest.pressure_kpa <= 200", id="g")
     pred = _pred(gold, predicate="200 >= dest.pressure_kpa")
-    from grounding.evaluate import _relation_under
+    from grounding.benchmark import _relation_under
 
     s = score_example(pred, gold, _relation_under(sig), None, sig)
     assert s.schema_valid and not s.pred_em and s.relation == "equivalent"
@@ -82,7 +82,7 @@ def test_lab_signature_scoring():
 def test_run_fold_with_an_abstaining_grounder():
     from bench.corpus import load_corpus
     from bench.splits import Fold
-    from grounding.evaluate import run_fold, summarize
+    from grounding.benchmark import run_fold, summarize
 
     class Abstaining:
         def ground_batch(self, texts, ids=None, progress=False):

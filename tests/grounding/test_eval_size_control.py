@@ -6,7 +6,7 @@ import pytest
 
 from bench.corpus import load_corpus
 from bench.splits import get_split
-from grounding.evaluate import subsample_train
+from grounding.benchmark import subsample_train
 
 
 def test_subsample_train_is_fixed_and_keeps_the_test_part():

@@ -70,7 +70,7 @@ def test_cli_ground_with_lab():
 
 
 def test_eval_builder_passes_the_lab_to_the_composer(lab):
-    from grounding.evaluate import builder
+    from grounding.benchmark import builder
 
     g = builder("hybrid", lab=lab)([])
     assert g.signature.get("glovebox.o2_ppm") is not None

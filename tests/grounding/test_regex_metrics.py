@@ -71,7 +71,7 @@ def test_real_smt_relation_breakdown():
 def test_rejected_rules_score_as_invalid():
     from bench.corpus import load_corpus
     from bench.splits import Fold
-    from grounding.evaluate import run_fold
+    from grounding.benchmark import run_fold
 
     class Rejecting:
         def ground(self, text, id=None):

@@ -12,7 +12,7 @@ import pytest
 import torch
 
 from policy.act.data import Episode, Normalizer, synthetic_episodes
-from policy.demos import dart_action, record_with_expert
+from policy.demonstrations import dart_action, record_with_expert
 from policy.envs_adapter import register_env
 from policy.gripper import GripperLatch, latch_from_meta
 from policy.obs import CLIP, KEYS, OBJECT, ObsHistory, ObsSpec, featurize

@@ -139,7 +139,7 @@ def test_wrapper_and_pick_expert() -> None:
 def test_record_demos_npz_and_hdf5(tmp_path) -> None:
     import h5py
 
-    from robosuite_envs.demos import load_npz, record
+    from robosuite_envs.demonstrations import load_npz, record
 
     s = record("Pick", 1, tmp_path / "d.npz", seed=3)
     assert s["demos"] == 1
