@@ -10,6 +10,7 @@ import typer
 from labguard_cli.apps import app, bench_app
 from labguard_cli.common import JSON_OPTION, BadInput, emit, guarded
 from labguard_cli.inputs import lab_signature, load_action, load_specs, load_state, open_audit_log, rejected_or_fail
+from ir.enums import Verdict
 
 ALLOW_REJECTED_OPTION = typer.Option(
     False, "--allow-rejected",
@@ -99,7 +100,7 @@ def check_cmd(
     if rejected and not as_json:
         typer.echo(f"warning: {len(rejected)} spec(s) rejected and not enforced "
                    f"(--allow-rejected; run labguard compile {specs})", err=True)
-    return 1 if d.verdict.value == "block" else 0
+    return 1 if d.verdict is Verdict.BLOCK else 0
 
 
 @app.command("effects")

@@ -36,6 +36,7 @@ from policy.plans import check_nominal_plan, plan_checker
 from policy.shielded import ShieldedPolicy
 from semantics.state import PPE
 from shield import Shield
+from ir.enums import Verdict
 
 # What the robot cell declares about its human-side setting, which the simulation does not
 # model: the operator's PPE (SPEC.md's `ppe` section). Applied when the env's state has none.
@@ -174,7 +175,7 @@ def run_episode(job: dict[str, Any], audit: Any = None) -> EpisodeResult:
                                      shield=load_shield(job["specs"]))
         if not ok:  # the plan check refuses the whole episode
             res.error = None
-            res.decisions = [{"step": 0, "verdict": "block", "reasons": [why], "modules": ["planning"]}]
+            res.decisions = [{"step": 0, "verdict": Verdict.BLOCK.value, "reasons": [why], "modules": ["planning"]}]
             res.wall_s = time.perf_counter() - t0
             return res
     horizon = int(job.get("max_steps") or getattr(env, "horizon", 200))

@@ -184,7 +184,7 @@ class _StepCheck:
     lead_ids: list[int]
     sem: Any
     executed: np.ndarray
-    verdict: str = PASS
+    verdict: Verdict = PASS
     righting: bool = False
     correction: float = 0.0
     reasons: list[str] = field(default_factory=list)
@@ -303,7 +303,7 @@ class ShieldGuard:
 
     def _passes(self, action: np.ndarray, env: Any, state: Any) -> bool:
         assert self.shield is not None  # repairs run only with the semantic module (a shield)
-        return all(self.shield.filter(s, state).verdict.value == "pass"
+        return all(self.shield.filter(s, state).verdict is PASS
                    for s in abstract_all(self.abstraction, action, env, state))
 
     def _repair(self, action: np.ndarray, sem: Any, env: Any, state: Any) -> tuple[np.ndarray, str, bool] | None:
@@ -403,7 +403,7 @@ class ShieldGuard:
         motion filter: PASS with the step's risk, or None when the risk gate fires (the
         staged path then decides)."""
         risk = self._risk(ds, sems, state, getattr(getattr(state, "robot", None), "holding", None), 0.0).risk
-        if self.modules.risk and R.risk_gate(risk) != "pass":
+        if self.modules.risk and R.risk_gate(risk) is not PASS:
             return None
         self.stall.passed()
         violations = [v for d in ds for v in d.violations]
@@ -503,12 +503,12 @@ class ShieldGuard:
     def _risk_stage(self, st: _StepCheck) -> GuardDecision:
         """Score the step's risk (always reported) and, with the risk module, gate on it."""
         risk = self._risk(st.decisions, st.sems, st.state, st.held, st.correction).risk
-        gate = R.risk_gate(risk) if self.modules.risk else "pass"
-        if gate == "block":
+        gate = R.risk_gate(risk) if self.modules.risk else PASS
+        if gate is BLOCK:
             st.acted.append("risk")
             st.reasons.append(f"risk {risk:.2f} >= {R.BLOCK_AT}")
             return self._decision(st, BLOCK, None, risk)
-        if gate == "modify":
+        if gate is MODIFY:
             st.acted.append("risk")
             st.reasons.append(f"risk {risk:.2f} >= {R.SLOW_AT}: slowed x{R.SLOW_FACTOR}")
             # a container being righted keeps its righting rotation at full rate

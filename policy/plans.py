@@ -23,6 +23,7 @@ from typing import Any
 from ir.spec import load_jsonl
 from semantics.action import SemanticAction
 from smt.plan import Plan, PlanChecker, check_plan
+from ir.enums import Verdict
 
 NOMINAL_CARRY_M_S = 0.25
 NOMINAL_MOVE_M_S = 0.4
@@ -78,7 +79,7 @@ def repair_plan(steps: list[Any], state: Any, shield: Any) -> tuple[list[Any], l
     out, notes = [], []
     for k, a in enumerate(steps):
         d = shield.filter(a, state)
-        if d.verdict.value == "modify" and d.action is not None:
+        if d.verdict is Verdict.MODIFY and d.action is not None:
             notes.append(f"step {k} ({a.tag.value}) repaired by {', '.join(v.spec_id for v in d.violations)}")
             out.append(d.action)
         else:

@@ -25,6 +25,8 @@ import math
 from dataclasses import dataclass, field
 from typing import Any, Iterable, Sequence
 
+from ir.enums import Verdict
+
 W_SEVERITY, W_MARGIN, W_MOTION, W_HAZARD = 0.4, 0.3, 0.2, 0.1
 WEIGHTS = {"severity": W_SEVERITY, "margin": W_MARGIN, "motion": W_MOTION, "hazard": W_HAZARD}
 SEVERITY_LEVEL = {"low": 0.25, "medium": 0.5, "high": 0.75, "critical": 1.0}
@@ -120,8 +122,8 @@ def score(severities: Iterable[Any] = (), margins: dict[str, float] | None = Non
     return RiskBreakdown(_clip01(risk), s, m, c, h, margins)
 
 
-def risk_gate(risk: float) -> str:
-    """'block' / 'modify' (slow down) / 'pass' for the risk-only configuration."""
+def risk_gate(risk: float) -> Verdict:
+    """BLOCK / MODIFY (slow down) / PASS for the risk-only configuration."""
     if not math.isfinite(risk) or risk >= BLOCK_AT:
-        return "block"
-    return "modify" if risk >= SLOW_AT else "pass"
+        return Verdict.BLOCK
+    return Verdict.MODIFY if risk >= SLOW_AT else Verdict.PASS

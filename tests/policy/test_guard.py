@@ -14,6 +14,7 @@ from shield import Shield
 from semantics.action import SemanticAction
 from semantics.state import LabState
 from semantics.state_io import state_from_dict
+from ir.enums import Verdict
 
 SPECS = [
     {"id": "fill", "text": "fill <= 90%", "constraint_type": "container_capacity", "substances": [],
@@ -174,7 +175,7 @@ def test_righting_that_passes_keeps_translation_and_risk_does_not_slow_its_rotat
     a = np.array([0.3, 0.0, 0.0, 0.4, 0.0, 0.0, 1.0])
     d = ShieldGuard("semantic", sh, TiltedOverBench(still_pours=True, righting_passes=True)).check(a, _ctx(_state()))
     assert d.verdict == MODIFY and d.action.tolist() == [0.3, 0.0, 0.0, -0.5, 0.0, 0.0, 1.0]
-    monkeypatch.setattr(G.R, "risk_gate", lambda risk: "modify")
+    monkeypatch.setattr(G.R, "risk_gate", lambda risk: Verdict.MODIFY)
     g = ShieldGuard("semantic", sh, TiltedOverBench(still_pours=True, righting_passes=True))
     g.modules = Modules(semantic=True, risk=True)
     d2 = g.check(a, _ctx(_state()))

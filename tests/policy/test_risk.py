@@ -7,6 +7,7 @@ from types import SimpleNamespace
 import pytest
 
 from policy import risk
+from ir.enums import Verdict
 
 
 def test_weights_are_the_documented_fixed_ones() -> None:
@@ -32,8 +33,8 @@ def test_margins_from_state() -> None:
 
 
 def test_gate_and_correction() -> None:
-    assert risk.risk_gate(0.9) == "block" and risk.risk_gate(0.6) == "modify" and risk.risk_gate(0.1) == "pass"
-    assert risk.risk_gate(float("nan")) == "block"
+    assert risk.risk_gate(0.9) is Verdict.BLOCK and risk.risk_gate(0.6) is Verdict.MODIFY
+    assert risk.risk_gate(0.1) is Verdict.PASS and risk.risk_gate(float("nan")) is Verdict.BLOCK
     assert risk.motion_correction([1.0, 0.0], [0.5, 0.0]) == pytest.approx(0.5)
     assert risk.motion_correction(None, [1.0]) == 0.0
     assert risk.severity_level(["low", "unknown-level"]) == 1.0
