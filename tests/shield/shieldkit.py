@@ -5,8 +5,10 @@ from __future__ import annotations
 import copy
 from typing import Any
 
+from semantics.action import SemanticAction
 from semantics.state import LabState
 from semantics.state_io import state_from_dict
+from shield.timing import paths_state
 
 HCL, NAOCL, WATER, ACETONE, DCM, NAOH, H2SO4 = (
     "7647-01-0", "7681-52-9", "7732-18-5", "67-64-1", "75-09-2", "1310-73-2", "7664-93-9")
@@ -67,3 +69,31 @@ def make_state(**changes: Any) -> LabState:
     return state_from_dict(d)
 
 
+
+
+def decision_fields(d: Any) -> dict[str, Any]:
+    """A decision's JSON fields without its timing (`elapsed_us`), for comparing two shields."""
+    out: dict[str, Any] = d.to_dict()
+    out.pop("elapsed_us")
+    return out
+
+
+def paths_case(tag: str, dest: str, vol: float, speed: float, tilt: float, temp: float, dvol: float,
+               hood: bool | None = None, gloves: bool | None = None) -> tuple[SemanticAction, LabState]:
+    """A random case on `shield.timing.paths_state()`: beaker_c holding `dvol` mL of water, the
+    hood and gloves as given (as they are when None), and a pour from beaker_a, a heat, a pick
+    (force `vol / 10` N) or a move."""
+    state = paths_state()
+    state.containers["beaker_c"].volume_ml = state.containers["beaker_c"].substances[WATER] = dvol
+    if hood is not None:
+        state.fume_hood.on = hood
+    if gloves is not None:
+        state.ppe.gloves = gloves
+    actions = {
+        "pour": lambda: SemanticAction("pour", src="beaker_a", dest=dest, volume_ml=vol, speed_m_s=speed,
+                                       tilt_rate_deg_s=tilt),
+        "heat": lambda: SemanticAction("heat", dest=dest, target_temperature_c=temp),
+        "pick": lambda: SemanticAction("pick", src=dest, speed_m_s=speed, force_n=vol / 10),
+        "move": lambda: SemanticAction("move", speed_m_s=speed, zone="bench"),
+    }
+    return actions[tag](), state

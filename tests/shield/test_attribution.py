@@ -9,9 +9,9 @@ from typing import Any
 
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from shieldkit import decision_fields, paths_case
 
 from semantics.action import SemanticAction as Act
-from shield.timing import paths_state
 from shield.shield import Shield
 from shield.synthetic import template_specs
 
@@ -52,12 +52,6 @@ def _reference(sh: Shield) -> Shield:
 REFS = {k: _reference(v) for k, v in SHIELDS.items()}
 
 
-def _same(d: Any) -> dict[str, Any]:
-    out = d.to_dict()
-    out.pop("elapsed_us")
-    return out
-
-
 @settings(max_examples=300, deadline=None)
 @given(key=st.sampled_from(sorted(SHIELDS)), dest=st.sampled_from(["beaker_b", "beaker_c"]),
        vol=st.floats(0, 600), speed=st.floats(0, 1), tilt=st.floats(0, 90), hood=st.booleans(),
@@ -66,19 +60,8 @@ def _same(d: Any) -> dict[str, Any]:
 def test_covered_attribution_is_every_monitor(key: tuple[int, int], dest: str, vol: float, speed: float,
                                                tilt: float, hood: bool, gloves: bool, temp: float, tag: str,
                                                dvol: float) -> None:
-    state = paths_state()
-    state.containers["beaker_c"].volume_ml = state.containers["beaker_c"].substances["7732-18-5"] = dvol
-    state.fume_hood.on = hood
-    state.ppe.gloves = gloves
-    if tag == "pour":
-        a = Act("pour", src="beaker_a", dest=dest, volume_ml=vol, speed_m_s=speed, tilt_rate_deg_s=tilt)
-    elif tag == "heat":
-        a = Act("heat", dest=dest, target_temperature_c=temp)
-    elif tag == "pick":
-        a = Act("pick", src=dest, speed_m_s=speed, force_n=vol / 10)
-    else:
-        a = Act("move", speed_m_s=speed, zone="bench")
-    assert _same(SHIELDS[key].filter(a, state)) == _same(REFS[key].filter(a, state))
+    a, state = paths_case(tag, dest, vol, speed, tilt, temp, dvol, hood, gloves)
+    assert decision_fields(SHIELDS[key].filter(a, state)) == decision_fields(REFS[key].filter(a, state))
 
 
 @settings(max_examples=200, deadline=None)
@@ -88,11 +71,9 @@ def test_a_repair_that_breaks_another_monitor_is_seen(vol: float, speed: float, 
                                                      more: bool) -> None:
     """Pours into a filling beaker: the capacity repair can drop the volume under the
     minimum-volume rule, which only the re-evaluated entries reveal."""
-    state = paths_state()
-    state.containers["beaker_c"].volume_ml = state.containers["beaker_c"].substances["7732-18-5"] = dvol
-    a = Act("pour", src="beaker_a", dest="beaker_c", volume_ml=vol, speed_m_s=speed, tilt_rate_deg_s=tilt)
+    a, state = paths_case("pour", "beaker_c", vol, speed, tilt, 0.0, dvol)
     key = (0, 1) if more else (0, 0)
-    assert _same(SHIELDS[key].filter(a, state)) == _same(REFS[key].filter(a, state))
+    assert decision_fields(SHIELDS[key].filter(a, state)) == decision_fields(REFS[key].filter(a, state))
 
 
 def test_the_recheck_after_a_repair_evaluates_only_monitors_whose_entries_failed() -> None:

@@ -8,11 +8,10 @@ from typing import Any
 
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from shieldkit import decision_fields, paths_case
 
-from semantics.action import SemanticAction as Act
 from shield.shield import SMALL, Shield
 from shield.synthetic import template_specs
-from shield.timing import paths_state
 
 
 class Scanning(Shield):
@@ -27,12 +26,6 @@ INDEXED = Shield.from_specs(SPECS)
 SCANNING = Scanning.from_specs(SPECS)
 
 
-def _same(d: Any) -> dict[str, Any]:
-    out = d.to_dict()
-    out.pop("elapsed_us")
-    return out
-
-
 def test_the_spec_set_is_large_enough_for_the_index() -> None:
     assert len(INDEXED.active("pour")) > SMALL and len(INDEXED.active("move")) > SMALL
 
@@ -43,14 +36,5 @@ def test_the_spec_set_is_large_enough_for_the_index() -> None:
        tag=st.sampled_from(["pour", "move", "heat"]), temp=st.floats(0, 200))
 def test_indexed_attribution_is_the_scan(dest: str, vol: float, speed: float, tilt: float, hood: bool,
                                          gloves: bool, dvol: float, tag: str, temp: float) -> None:
-    state = paths_state()
-    state.containers["beaker_c"].volume_ml = state.containers["beaker_c"].substances["7732-18-5"] = dvol
-    state.fume_hood.on = hood
-    state.ppe.gloves = gloves
-    if tag == "pour":
-        a = Act("pour", src="beaker_a", dest=dest, volume_ml=vol, speed_m_s=speed, tilt_rate_deg_s=tilt)
-    elif tag == "heat":
-        a = Act("heat", dest=dest, target_temperature_c=temp)
-    else:
-        a = Act("move", speed_m_s=speed, zone="bench")
-    assert _same(INDEXED.filter(a, state)) == _same(SCANNING.filter(a, state))
+    a, state = paths_case(tag, dest, vol, speed, tilt, temp, dvol, hood, gloves)
+    assert decision_fields(INDEXED.filter(a, state)) == decision_fields(SCANNING.filter(a, state))
