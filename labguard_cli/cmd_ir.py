@@ -12,14 +12,15 @@ from labguard_cli.apps import app
 from labguard_cli.common import (
     FORCE_OPTION,
     JSON_OPTION,
+    SPECS_ARGUMENT,
+    LAB_OPTION,
     BadInput,
     emit,
     guarded,
     read_stdin_text,
-    read_text_file,
     write_out,
 )
-from labguard_cli.inputs import signature_for
+from labguard_cli.inputs import read_spec_items, signature_for
 
 
 def ast_to_json(node: Any) -> Any:
@@ -36,7 +37,7 @@ def ast_to_json(node: Any) -> Any:
 @guarded
 def parse_cmd(
     predicate: str = typer.Argument(..., help="predicate text, e.g. \"dest.temperature_c > 80\"; - reads stdin"),
-    lab: str = typer.Option(None, "--lab", help="lab config whose extra_terms extend the signature"),
+    lab: str = LAB_OPTION,
     as_json: bool = JSON_OPTION,
 ) -> int:
     """Parse a predicate: print its canonical form and typed AST (exit 2 if invalid)."""
@@ -58,20 +59,14 @@ def parse_cmd(
 @app.command("validate")
 @guarded
 def validate_cmd(
-    specs: str = typer.Argument(..., help="specs .jsonl file"),
-    lab: str = typer.Option(None, "--lab", help="lab config whose extra_terms extend the signature"),
+    specs: str = SPECS_ARGUMENT,
+    lab: str = LAB_OPTION,
     as_json: bool = JSON_OPTION,
 ) -> int:
     """Validate every spec of a .jsonl file (exit 1 if any is invalid)."""
-    from ir.spec import SpecFileError, SpecValidationError, parse_jsonl, validate_spec  # lazy: pydantic, lark
+    from ir.spec import SpecValidationError, validate_spec  # lazy: pydantic, lark
 
-    text = read_text_file(specs)
-    try:
-        items = parse_jsonl(text, specs)
-    except SpecFileError as e:
-        raise BadInput(str(e)) from None
-    if not items:
-        raise BadInput(f"{specs} holds no specs (one JSON spec per line)")
+    items = read_spec_items(specs)
     sig = signature_for(lab)
     errors = []
     for s in items:

@@ -8,7 +8,7 @@ from typing import Any
 import typer
 
 from labguard_cli.apps import app, bench_app
-from labguard_cli.common import JSON_OPTION, BadInput, emit, guarded
+from labguard_cli.common import JSON_OPTION, SPECS_ARGUMENT, BadInput, emit, guarded
 from labguard_cli.inputs import lab_signature, load_action, load_specs, load_state, open_audit_log, rejected_or_fail
 
 ALLOW_REJECTED_OPTION = typer.Option(
@@ -43,7 +43,7 @@ def _check_human(d: dict[str, Any]) -> str:
 @app.command("compile")
 @guarded
 def compile_cmd(
-    specs: str = typer.Argument(..., help="specs .jsonl file"),
+    specs: str = SPECS_ARGUMENT,
     state: str = typer.Option(None, "--state", help="lab config whose extra_terms extend the signature"),
     as_json: bool = JSON_OPTION,
 ) -> int:
@@ -63,7 +63,7 @@ def compile_cmd(
 @app.command("check")
 @guarded
 def check_cmd(
-    specs: str = typer.Argument(..., help="specs .jsonl file"),
+    specs: str = SPECS_ARGUMENT,
     state: str = typer.Option(..., "--state", help="lab state (YAML or JSON)"),
     action: str = typer.Option(..., "--action", help="proposed action (JSON)"),
     audit_log: str = typer.Option(None, "--audit-log", help="append the decision to this JSONL audit log"),

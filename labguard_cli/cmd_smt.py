@@ -13,7 +13,17 @@ import typer
 
 from ir.tables import Col, render_table
 from labguard_cli.apps import app, bench_app
-from labguard_cli.common import JSON_OPTION, SEED_MAX, TIMEOUT_MS_MAX, BadInput, emit, guarded, read_text_file
+from labguard_cli.common import (
+    JSON_OPTION,
+    SPECS_ARGUMENT,
+    LAB_OPTION,
+    SEED_MAX,
+    TIMEOUT_MS_MAX,
+    BadInput,
+    emit,
+    guarded,
+    read_text_file,
+)
 from labguard_cli.inputs import load_valid_specs, signature_for
 
 
@@ -83,7 +93,7 @@ def _verify_human(o: dict[str, Any]) -> str:
 def equiv_cmd(
     p: str = typer.Argument(..., help="first predicate"),
     q: str = typer.Argument(..., help="second predicate"),
-    lab: str = typer.Option(None, "--lab", help="lab config whose extra_terms extend the signature"),
+    lab: str = LAB_OPTION,
     timeout_ms: int = typer.Option(5000, "--timeout-ms", min=1, max=TIMEOUT_MS_MAX,
                                    help="Z3 timeout per query (ms, 1..600000)"),
     as_json: bool = JSON_OPTION,
@@ -117,9 +127,9 @@ def equiv_cmd(
 @app.command("verify")
 @guarded
 def verify_cmd(
-    specs: str = typer.Argument(..., help="specs .jsonl file"),
+    specs: str = SPECS_ARGUMENT,
     plan: str = typer.Option(None, "--plan", help="plan YAML: initial state, steps, unsafe variants"),
-    lab: str = typer.Option(None, "--lab", help="lab config whose extra_terms extend the signature"),
+    lab: str = LAB_OPTION,
     timeout_ms: int = typer.Option(2000, "--timeout-ms", min=1, max=TIMEOUT_MS_MAX,
                                    help="Z3 timeout per query (ms, 1..600000)"),
     semantics: str = typer.Option("monitor", "--semantics",

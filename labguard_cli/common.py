@@ -21,6 +21,8 @@ from ir.outfile import OutputError, check_destination, write_output
 MAX_INPUT_BYTES = 8 * 1024 * 1024  # untrusted files are read up to this size
 JSON_OPTION = typer.Option(False, "--json", help="machine-readable JSON output")
 FORCE_OPTION = typer.Option(False, "--force", help="overwrite an existing output file (never through a symlink)")
+LAB_OPTION = typer.Option(None, "--lab", help="lab config whose extra_terms extend the signature")
+SPECS_ARGUMENT = typer.Argument(..., help="specs .jsonl file")
 
 
 SEED_MAX = 2**32 - 1  # numpy's seed range; every --seed is 0..SEED_MAX

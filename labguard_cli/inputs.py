@@ -97,9 +97,9 @@ def load_action(path: str) -> Any:
         raise BadInput(f"{path}: {e}") from None
 
 
-def load_valid_specs(path: str, sig: Any) -> list[Any]:
-    """The specs of a .jsonl file, each validated against `sig`; BadInput on the first invalid one."""
-    from ir.spec import SpecFileError, SpecValidationError, parse_jsonl, validate_spec  # lazy: pydantic, lark
+def read_spec_items(path: str) -> list[Any]:
+    """The specs of a .jsonl file, parsed but not validated; BadInput on a bad line or none."""
+    from ir.spec import SpecFileError, parse_jsonl  # lazy: pydantic, lark
 
     text = read_text_file(path)
     try:
@@ -108,6 +108,14 @@ def load_valid_specs(path: str, sig: Any) -> list[Any]:
         raise BadInput(str(e)) from None
     if not specs:
         raise BadInput(f"{path} holds no specs (one JSON spec per line)")
+    return specs
+
+
+def load_valid_specs(path: str, sig: Any) -> list[Any]:
+    """The specs of a .jsonl file, each validated against `sig`; BadInput on the first invalid one."""
+    from ir.spec import SpecValidationError, validate_spec  # lazy: pydantic, lark
+
+    specs = read_spec_items(path)
     out: list[Any] = []
     for s in specs:
         try:
