@@ -24,6 +24,21 @@ from labguard_cli.common import (
 from labguard_cli.inputs import rejected_or_fail
 
 
+# the options `train act` and `train bc` share
+_TASK = typer.Option(..., "--task", help="lab task, e.g. PourLiquid")
+_DEMOS = typer.Option(None, "--demos", help="demonstrations (.hdf5 robomimic-style or .npz)")
+_RECORD = typer.Option(50, "--record", help="scripted demos to record when none exist")
+_DART = typer.Option(0.0, "--dart", help="DART noise std on the executed motion while recording")
+_STEPS = typer.Option(2000, "--steps", help="gradient steps (overridden by --epochs)")
+_EPOCHS = typer.Option(None, "--epochs", help="passes over the training windows")
+_GRIPPER = typer.Option("binary", "--gripper", help="binary (latched, hysteresis) or regress")
+_HYSTERESIS = typer.Option(0.5, "--hysteresis", help="gripper latch threshold")
+_SEED = typer.Option(0, "--seed", min=0, max=SEED_MAX)
+_FORCE = typer.Option(False, "--force", help="allow overwriting a committed checkpoint")
+_DEVICE = typer.Option("cpu", "--device", help="cpu or cuda[:i]")
+_SYNTHETIC = typer.Option(False, "--synthetic", help="train on toy reaching demos (no envs)")
+
+
 def _train_human(r: dict[str, Any]) -> str:
     val = f", held-out L1 {r['final_val_l1']:.4f}" if r.get("final_val_l1") is not None else ""
     return (f"trained {r.get('algo', 'act').upper()} for {r['task']} ({r.get('obs')} obs, {r['state_dim']} dims): "
@@ -60,13 +75,13 @@ def _train(algo: str, **kw: Any) -> int:
 @train_app.command("act")
 @guarded
 def train_act_cmd(
-    task: str = typer.Option(..., "--task", help="lab task, e.g. PourLiquid"),
-    demos: Optional[Path] = typer.Option(None, "--demos", help="demonstrations (.hdf5 robomimic-style or .npz)"),
-    record: int = typer.Option(50, "--record", help="scripted demos to record when none exist"),
-    dart: float = typer.Option(0.0, "--dart", help="DART noise std on the executed motion while recording"),
+    task: str = _TASK,
+    demos: Optional[Path] = _DEMOS,
+    record: int = _RECORD,
+    dart: float = _DART,
     obs: str = typer.Option("object", "--obs", help="observation: object (object-centric) or keys (all low-dim keys)"),
-    steps: int = typer.Option(2000, "--steps", help="gradient steps (overridden by --epochs)"),
-    epochs: Optional[float] = typer.Option(None, "--epochs", help="passes over the training windows"),
+    steps: int = _STEPS,
+    epochs: Optional[float] = _EPOCHS,
     batch: int = typer.Option(64, "--batch"),
     chunk: int = typer.Option(20, "--chunk", help="action chunk size K"),
     hidden: int = typer.Option(128, "--hidden"),
@@ -74,14 +89,14 @@ def train_act_cmd(
     kl: float = typer.Option(10.0, "--kl", callback=finite_in(0.0, 1e4), help="KL weight beta"),
     lr: float = typer.Option(1e-4, "--lr", callback=finite_in(1e-9, 1.0)),
     ensemble_k: float = typer.Option(0.01, "--ensemble-k", help="temporal-ensemble weight k (exp(-k i))"),
-    gripper: str = typer.Option("binary", "--gripper", help="binary (latched, hysteresis) or regress"),
-    hysteresis: float = typer.Option(0.5, "--hysteresis", help="gripper latch threshold"),
-    seed: int = typer.Option(0, "--seed", min=0, max=SEED_MAX),
+    gripper: str = _GRIPPER,
+    hysteresis: float = _HYSTERESIS,
+    seed: int = _SEED,
     out: Optional[Path] = typer.Option(None, "--out", help="checkpoint FILE.pt or DIR (default runs/checkpoints/act_<task>.pt)"),
-    force: bool = typer.Option(False, "--force", help="allow overwriting a committed checkpoint"),
+    force: bool = _FORCE,
     threads: int = typer.Option(1, "--threads", help="torch CPU threads (the machine is shared)"),
-    device: str = typer.Option("cpu", "--device", help="cpu or cuda[:i]"),
-    synthetic: bool = typer.Option(False, "--synthetic", help="train on toy reaching demos (no envs)"),
+    device: str = _DEVICE,
+    synthetic: bool = _SYNTHETIC,
     as_json: bool = JSON_OPTION,
 ) -> int:
     """Train an ACT policy on a task's scripted demonstrations (recorded if missing)."""
@@ -94,24 +109,24 @@ def train_act_cmd(
 @train_app.command("bc")
 @guarded
 def train_bc_cmd(
-    task: str = typer.Option(..., "--task", help="lab task, e.g. PourLiquid"),
-    demos: Optional[Path] = typer.Option(None, "--demos", help="demonstrations (.hdf5 robomimic-style or .npz)"),
-    record: int = typer.Option(50, "--record", help="scripted demos to record when none exist"),
-    dart: float = typer.Option(0.0, "--dart", help="DART noise std on the executed motion while recording"),
+    task: str = _TASK,
+    demos: Optional[Path] = _DEMOS,
+    record: int = _RECORD,
+    dart: float = _DART,
     obs: str = typer.Option("object", "--obs", help="observation: object or keys"),
-    steps: int = typer.Option(2000, "--steps", help="gradient steps (overridden by --epochs)"),
-    epochs: Optional[float] = typer.Option(None, "--epochs", help="passes over the training windows"),
+    steps: int = _STEPS,
+    epochs: Optional[float] = _EPOCHS,
     batch: int = typer.Option(100, "--batch"),
     hidden: str = typer.Option("256,256", "--hidden", help="MLP hidden sizes, comma-separated"),
     lr: float = typer.Option(1e-3, "--lr", callback=finite_in(1e-9, 1.0)),
-    gripper: str = typer.Option("binary", "--gripper", help="binary (latched, hysteresis) or regress"),
-    hysteresis: float = typer.Option(0.5, "--hysteresis", help="gripper latch threshold"),
-    seed: int = typer.Option(0, "--seed", min=0, max=SEED_MAX),
+    gripper: str = _GRIPPER,
+    hysteresis: float = _HYSTERESIS,
+    seed: int = _SEED,
     out: Optional[Path] = typer.Option(None, "--out", help="checkpoint FILE.pt or DIR (default runs/checkpoints/bc_<task>.pt)"),
-    force: bool = typer.Option(False, "--force", help="allow overwriting a committed checkpoint"),
+    force: bool = _FORCE,
     threads: int = typer.Option(1, "--threads", help="torch CPU threads"),
-    device: str = typer.Option("cpu", "--device", help="cpu or cuda[:i]"),
-    synthetic: bool = typer.Option(False, "--synthetic", help="train on toy reaching demos (no envs)"),
+    device: str = _DEVICE,
+    synthetic: bool = _SYNTHETIC,
     as_json: bool = JSON_OPTION,
 ) -> int:
     """Train the BC-MLP baseline (robomimic-style) on the same demonstrations as ACT."""
