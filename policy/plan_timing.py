@@ -43,15 +43,6 @@ def pour_episode_state(rng: random.Random) -> Any:
         "zones": {"ee": ["bench"]}})
 
 
-def _comparable(rep: Any) -> dict[str, Any]:
-    d = rep.to_dict()
-    d.pop("elapsed_s")
-    for part in d["steps"] + d["variants"]:
-        if part["witness"] is not None:
-            part["witness"] = sorted(part["witness"])
-    return d
-
-
 def bench_plan(specs_path: str | Path = DEFAULT_SPECS, episodes: int = 10, seed: int = 0) -> dict[str, Any]:
     specs = load_jsonl(specs_path)
     env = SimpleNamespace(ACTION_TAGS=("pick", "transport", "pour", "place"), SRC="beaker_src", DEST="beaker_dest")
@@ -68,7 +59,7 @@ def bench_plan(specs_path: str | Path = DEFAULT_SPECS, episodes: int = 10, seed:
         t = time.perf_counter()
         b = checker.check(plan)
         prepared_s.append(time.perf_counter() - t)
-        agree = agree and _comparable(a) == _comparable(b)
+        agree = agree and a.comparable() == b.comparable()
         admissible.append(a.ok)
 
     def summary(xs: list[float]) -> dict[str, float | None]:

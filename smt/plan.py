@@ -83,6 +83,16 @@ class PlanReport:
                 "variants": [v.to_dict() for v in self.variants],
                 "elapsed_s": round(self.elapsed_s, 6)}
 
+    def comparable(self) -> dict[str, Any]:
+        """`to_dict()` without the timing, each witness by the items it names (two checks of one
+        plan give a model of the same query, not necessarily the same model)."""
+        d = self.to_dict()
+        d.pop("elapsed_s")
+        for part in d["steps"] + d["variants"]:
+            if part["witness"] is not None:
+                part["witness"] = sorted(part["witness"])
+        return d
+
 
 class _Checker:
     def __init__(self, u: Unroller, timeout_ms: int) -> None:

@@ -18,17 +18,6 @@ from smt.plan import PlanChecker, PlanError, check_plan, plan_from_dict
 EX = Path(__file__).resolve().parents[2] / "examples"
 
 
-def _comparable(rep: Any) -> dict[str, Any]:
-    """The report without timing; witnesses by the items they name (a witness is a model of
-    the same query, not necessarily the same model)."""
-    d = rep.to_dict()
-    d.pop("elapsed_s")
-    for part in d["steps"] + d["variants"]:
-        if part["witness"] is not None:
-            part["witness"] = sorted(part["witness"])
-    return d
-
-
 def _heat_plans(rng: random.Random) -> list[dict[str, Any]]:
     base = yaml.safe_load((EX / "conflict" / "pour_heat_plan.yaml").read_text())
     out = []
@@ -86,8 +75,8 @@ def test_prepared_checker_reports_what_a_fresh_check_does(specs_file: str, plans
     seen = set()
     for d in plans(rng) * 2:  # every plan twice: the second time its shape is cached
         plan = plan_from_dict(d)
-        want = _comparable(check_plan(specs, plan))
-        assert _comparable(checker.check(plan_from_dict(d))) == want
+        want = check_plan(specs, plan).comparable()
+        assert checker.check(plan_from_dict(d)).comparable() == want
         seen.add((want["admissible"], want["ok"]))
     assert len(seen) > 1  # both admissible and refused plans were compared
 
