@@ -5,6 +5,8 @@ Timings are never asserted in tests; these helpers only measure and describe.
 """
 from __future__ import annotations
 
+import math
+import numbers
 import os
 import platform
 import statistics
@@ -12,7 +14,20 @@ import time
 from collections.abc import Callable, Sequence
 from typing import Any
 
-__all__ = ["machine", "load_average", "sample_stats", "time_calls", "interleaved_rounds"]
+__all__ = ["deadline_seconds", "machine", "load_average", "sample_stats", "time_calls", "interleaved_rounds"]
+
+
+def deadline_seconds(deadline_s: object) -> float | None:
+    """A per-call budget (s) checked: a positive, finite real number (not a bool), or None."""
+    if deadline_s is None:
+        return None
+    if isinstance(deadline_s, bool) or not isinstance(deadline_s, numbers.Real):
+        raise TypeError(f"deadline_s must be a number of seconds or None, got {type(deadline_s).__name__} "
+                        f"{deadline_s!r}")
+    x = float(deadline_s)
+    if not (x > 0 and math.isfinite(x)):
+        raise ValueError(f"deadline_s must be a positive, finite number of seconds, got {deadline_s!r}")
+    return x
 
 
 def _cpu_model() -> str:

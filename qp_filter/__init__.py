@@ -7,27 +7,14 @@
 Heavy imports (pinocchio, osqp, mujoco) happen inside the functions that need them.
 """
 
-from qp_filter.barriers import (
-                                Barrier,
-                                ClearanceBarrier,
-                                EESpeedLimit,
-                                JointPositionLimits,
-                                JointVelocityLimits,
-                                KeepOutBox,
-                                TorqueLimits,
-                                WorkspaceBox,
-)
+from qp_filter.barriers import (Barrier, ClearanceBarrier, EESpeedLimit, JointPositionLimits, JointVelocityLimits,
+                                KeepOutBox, TorqueLimits, WorkspaceBox)
 from qp_filter.filter import CBFQPFilter
 from qp_filter.geometry import Box, Sphere
 from qp_filter.model import PandaModel, RobotModel
 from qp_filter.qp import QPSettings
 from qp_filter.result import FilterResult
-from qp_filter.specs import (
-                                CBFGains,
-                                MotionLimits,
-                                barriers_from_limits,
-                                limits_from_specs,
-)
+from qp_filter.specs import CBFGains, MotionLimits, barriers_from_limits, limits_from_specs
 
 __all__ = ["Barrier", "Box", "CBFGains", "CBFQPFilter", "ClearanceBarrier", "EESpeedLimit", "FilterResult",
            "JointPositionLimits", "JointVelocityLimits", "KeepOutBox", "MotionLimits", "PandaModel",

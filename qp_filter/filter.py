@@ -21,13 +21,13 @@ speed caps only) proves the pass test's verdict from one ABA pass (path "certifi
 from __future__ import annotations
 
 import math
-import numbers
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
+from ir.timing import deadline_seconds
 from qp_filter.active_set import ActiveSetGuess
 from qp_filter.barriers.base import Barrier
 from qp_filter.barriers.torque_limits import TorqueLimits
@@ -41,19 +41,6 @@ from qp_filter.terms import Terms
 _NONE = np.zeros(0, dtype=np.intp)
 _Solved = tuple[np.ndarray, float, str, bool, str, SlackQP | None]
 """(tau, slack, solver status, hard QP solved?, path, the OSQP problem used or None)."""
-
-
-def _deadline(deadline_s: object) -> float | None:
-    """The validated per-call budget (s), or None."""
-    if deadline_s is None:
-        return None
-    if isinstance(deadline_s, (bool, np.bool_)) or not isinstance(deadline_s, numbers.Real):
-        raise TypeError(f"deadline_s must be a number of seconds or None, got "
-                        f"{type(deadline_s).__name__} {deadline_s!r}")
-    value = float(deadline_s)
-    if not (value > 0 and math.isfinite(value)):
-        raise ValueError(f"deadline_s must be a positive number of seconds, got {deadline_s!r}")
-    return value
 
 
 @dataclass
@@ -106,7 +93,7 @@ class CBFQPFilter:
         `dwell`: between full evaluations, certify passes without dynamics where the barrier
         set allows it (`qp_filter.dwell`, joint limits and speed caps only); like the pass
         test it never changes an answer."""
-        self.deadline_s = _deadline(deadline_s)
+        self.deadline_s = deadline_seconds(deadline_s)
         if not 1 <= screen_rows <= screen_capacity:
             raise ValueError(f"need 1 <= screen_rows <= screen_capacity, got {screen_rows}, {screen_capacity}")
         self.model = model

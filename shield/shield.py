@@ -29,7 +29,6 @@ from __future__ import annotations
 
 import logging
 import math
-import numbers
 import time
 from collections.abc import Iterable, Sequence
 from pathlib import Path
@@ -41,6 +40,7 @@ from ir.enums import ActionTag, Intervention, Verdict
 from ir.predicate.errors import MissingTermError
 from ir.registry import Registry, default_registry
 from ir.spec import load_jsonl
+from ir.timing import deadline_seconds
 from semantics.action import SemanticAction
 from shield.audit import AuditLog
 from shield.compiler import CompileError, RejectedSpecsError, compile_specs
@@ -88,7 +88,7 @@ class Shield:
         (with the motion filter's brake when there is a low-level command), and says why.
         None: no deadline. `block_unaudited`: a decision whose audit record cannot be written
         blocks (default); False lets it stand, marked `audited=False`."""
-        self.deadline_s = _deadline(deadline_s)
+        self.deadline_s = deadline_seconds(deadline_s)
         if type(max_repair_rounds) is not int or not 1 <= max_repair_rounds <= 100:
             raise ValueError(f"max_repair_rounds must be an int in [1, 100], got {max_repair_rounds!r}")
         self.block_unaudited = bool(block_unaudited)
@@ -503,16 +503,3 @@ def _holds_safely(fn: Fn, env: StateEnv) -> bool:
         return holds(fn(env))
     except Exception:
         return False
-
-
-def _deadline(deadline_s: object) -> float | None:
-    """A positive, finite number of seconds (not a bool), or None."""
-    if deadline_s is None:
-        return None
-    if isinstance(deadline_s, bool) or not isinstance(deadline_s, numbers.Real):
-        raise TypeError(f"deadline_s must be a number of seconds or None, got {type(deadline_s).__name__} "
-                        f"{deadline_s!r}")
-    x = float(deadline_s)
-    if not (x > 0 and math.isfinite(x)):
-        raise ValueError(f"deadline_s must be a positive, finite number of seconds, got {deadline_s!r}")
-    return x
