@@ -83,25 +83,25 @@ class _Lowerer:
         return z3.IntVal(self.frame.vocab.string_code(e.value)), None
 
     def _term(self, e: A.Term) -> tuple[z3.ExprRef, Def]:
-        v = self.frame.term(e.name)
-        self.keys.add(self.frame.term_key(e.name))
-        return v, None
+        return self._read(self.frame.term_key(e.name), self.frame.term(e.name))
+
+    def _read(self, key: str, value: z3.ExprRef) -> tuple[z3.ExprRef, Def]:
+        """An atom's variable, its state key recorded as read."""
+        self.keys.add(key)
+        return value, None
 
     def _contains(self, e: A.Contains) -> tuple[z3.ExprRef, Def]:
-        self.keys.add(self.frame.contains_key(e.container, e.substance))
-        return self.frame.contains(e.container, e.substance), None
+        f = self.frame
+        return self._read(f.contains_key(e.container, e.substance), f.contains(e.container, e.substance))
 
     def _done(self, e: A.Done) -> tuple[z3.ExprRef, Def]:
-        self.keys.add(self.frame.done_key(e.step))
-        return self.frame.done(e.step), None
+        return self._read(self.frame.done_key(e.step), self.frame.done(e.step))
 
     def _in_zone(self, e: A.InZone) -> tuple[z3.ExprRef, Def]:
-        self.keys.add(self.frame.zone_key(e.entity, e.zone))
-        return self.frame.in_zone(e.entity, e.zone), None
+        return self._read(self.frame.zone_key(e.entity, e.zone), self.frame.in_zone(e.entity, e.zone))
 
     def _air_ppm(self, e: A.AirPpm) -> tuple[z3.ExprRef, Def]:
-        self.keys.add(self.frame.air_key(e.substance))
-        return self.frame.air_ppm(e.substance), None
+        return self._read(self.frame.air_key(e.substance), self.frame.air_ppm(e.substance))
 
     # operators
     def _neg(self, e: A.Neg) -> tuple[z3.ExprRef, Def]:
