@@ -24,6 +24,7 @@ from bench.seeds.phrasings import CMP_NEG, CMP_POS, PHRASINGS
 from bench.seeds.rows import ALL_ROWS, Row
 from bench.seeds.substances import form
 from bench.templates import BY_ID, Slots
+from ir.entry import run_app
 from ir.enums import ActionTag
 from ir.outfile import OutputError, write_output
 from ir.predicate import ast as A
@@ -202,11 +203,7 @@ def build(check: bool = typer.Option(False, "--check", help="fail if the shipped
 
 def main(argv: list[str] | None = None) -> int:
     """Run the command on `argv` (default: sys.argv[1:]); returns the exit code."""
-    try:
-        app(args=argv, prog_name="python -m bench.build")
-    except SystemExit as e:
-        return int(e.code or 0)
-    return 0
+    return run_app(app, argv, "python -m bench.build")
 
 
 if __name__ == "__main__":

@@ -25,6 +25,7 @@ from bench.splits import Fold
 from grounding.evaluate import _compile_check_under, builder, run_fold, summarize
 from grounding.factory import get_grounder
 from grounding.vocabulary import LabVocabulary
+from ir.entry import run_app
 from ir.spec import validate_spec
 from smt import compare
 
@@ -180,11 +181,7 @@ def run(
 
 def main(argv: list[str] | None = None) -> int:
     """Run the command on `argv` (default: sys.argv[1:]); returns the exit code."""
-    try:
-        app(args=argv, prog_name="python -m grounding.dev_eval")
-    except SystemExit as e:
-        return int(e.code or 0)
-    return 0
+    return run_app(app, argv, "python -m grounding.dev_eval")
 
 
 if __name__ == "__main__":

@@ -20,6 +20,7 @@ from bench.corpus import Example, load_corpus
 from bench.splits import get_split
 from grounding.evaluate import _compile_check, builder, markdown_table, run_fold, summarize
 from grounding.seq2seq.grounder import Seq2SeqGrounder
+from ir.entry import run_app
 from ir.logs import configure_logging, progress_enabled
 
 ROWS = ("seq2seq-greedy", "seq2seq", "hybrid")
@@ -124,11 +125,7 @@ def run(
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command on `argv` (default: sys.argv[1:]); returns the exit code."""
-    try:
-        app(args=list(argv) if argv is not None else None, prog_name="python -m grounding.seq2seq.ablation")
-    except SystemExit as e:
-        return int(e.code or 0)
-    return 0
+    return run_app(app, argv, "python -m grounding.seq2seq.ablation")
 
 
 if __name__ == "__main__":

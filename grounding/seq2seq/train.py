@@ -12,6 +12,7 @@ import typer
 
 from bench.corpus import load_corpus
 from grounding.seq2seq.grounder import MODEL_DIR, MODEL_NAME, Seq2SeqGrounder
+from ir.entry import run_app
 from ir.logs import configure_logging
 
 app = typer.Typer(add_completion=False, pretty_exceptions_enable=False, rich_markup_mode=None)
@@ -36,11 +37,7 @@ def train(
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command on `argv` (default: sys.argv[1:]); returns the exit code."""
-    try:
-        app(args=list(argv) if argv is not None else None, prog_name="python -m grounding.seq2seq.train")
-    except SystemExit as e:
-        return int(e.code or 0)
-    return 0
+    return run_app(app, argv, "python -m grounding.seq2seq.train")
 
 
 if __name__ == "__main__":
