@@ -14,6 +14,7 @@ import ast
 import os
 import subprocess
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
 import grimp
@@ -102,12 +103,13 @@ def oversized_in(text: str, name: str) -> list[str]:
     return out
 
 
-def oversized_functions(packages: tuple[str, ...]) -> list[str]:
-    return [line for p in _sources(packages) for line in oversized_in(p.read_text(encoding="utf-8"), _rel(p))]
+def findings(check: Callable[[str, str], list[str]], packages: tuple[str, ...]) -> list[str]:
+    """`check(text, name)` over every source file of `packages`: the lines it reports."""
+    return [line for p in _sources(packages) for line in check(p.read_text(encoding="utf-8"), _rel(p))]
 
 
 def test_functions_are_small_in_the_core_packages() -> None:
-    bad = oversized_functions(CORE)
+    bad = findings(oversized_in, CORE)
     assert not bad, (f"{len(bad)} functions over {MAX_LINES} lines or CC {MAX_CC}:\n" + "\n".join(bad))
 
 
@@ -153,12 +155,8 @@ def unexplained_in(text: str, name: str) -> list[str]:
     return out
 
 
-def unexplained_lazy_imports(packages: tuple[str, ...]) -> list[str]:
-    return [line for p in _sources(packages) for line in unexplained_in(p.read_text(encoding="utf-8"), _rel(p))]
-
-
 def test_function_level_imports_are_heavy_or_explained() -> None:
-    bad = unexplained_lazy_imports(PACKAGES)
+    bad = findings(unexplained_in, PACKAGES)
     assert not bad, (f"{len(bad)} function-level imports neither of an optional heavy module "
                      f"({', '.join(sorted(HEAVY))}) nor with a `{LAZY_TAG} <reason>` comment "
                      "(hoist them, or say why they stay):\n" + "\n".join(bad))
