@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import inspect
 import json
+import typing
 from pathlib import Path
+from collections.abc import Callable
 from typing import Any, Optional
 
 import typer
@@ -24,19 +27,37 @@ from labguard_cli.common import (
 from labguard_cli.inputs import rejected_or_fail
 
 
-# the options `train act` and `train bc` share
-_TASK = typer.Option(..., "--task", help="lab task, e.g. PourLiquid")
-_DEMOS = typer.Option(None, "--demos", help="demonstrations (.hdf5 robomimic-style or .npz)")
-_RECORD = typer.Option(50, "--record", help="scripted demos to record when none exist")
-_DART = typer.Option(0.0, "--dart", help="DART noise std on the executed motion while recording")
-_STEPS = typer.Option(2000, "--steps", help="gradient steps (overridden by --epochs)")
-_EPOCHS = typer.Option(None, "--epochs", help="passes over the training windows")
-_GRIPPER = typer.Option("binary", "--gripper", help="binary (latched, hysteresis) or regress")
-_HYSTERESIS = typer.Option(0.5, "--hysteresis", help="gripper latch threshold")
-_SEED = typer.Option(0, "--seed", min=0, max=SEED_MAX)
-_FORCE = typer.Option(False, "--force", help="allow overwriting a committed checkpoint")
-_DEVICE = typer.Option("cpu", "--device", help="cpu or cuda[:i]")
-_SYNTHETIC = typer.Option(False, "--synthetic", help="train on toy reaching demos (no envs)")
+# the options `train act` and `train bc` share: (parameter, its type, the option); `record` and
+# `dart` fill TrainRequest's record_episodes and dart_sigma
+_SHARED: tuple[tuple[str, Any, Any], ...] = (
+    ("task", str, typer.Option(..., "--task", help="lab task, e.g. PourLiquid")),
+    ("demos", Optional[Path], typer.Option(None, "--demos", help="demonstrations (.hdf5 robomimic-style or .npz)")),
+    ("record", int, typer.Option(50, "--record", help="scripted demos to record when none exist")),
+    ("dart", float, typer.Option(0.0, "--dart", help="DART noise std on the executed motion while recording")),
+    ("steps", int, typer.Option(2000, "--steps", help="gradient steps (overridden by --epochs)")),
+    ("epochs", Optional[float], typer.Option(None, "--epochs", help="passes over the training windows")),
+    ("gripper", str, typer.Option("binary", "--gripper", help="binary (latched, hysteresis) or regress")),
+    ("hysteresis", float, typer.Option(0.5, "--hysteresis", help="gripper latch threshold")),
+    ("seed", int, typer.Option(0, "--seed", min=0, max=SEED_MAX)),
+    ("force", bool, typer.Option(False, "--force", help="allow overwriting a committed checkpoint")),
+    ("device", str, typer.Option("cpu", "--device", help="cpu or cuda[:i]")),
+    ("synthetic", bool, typer.Option(False, "--synthetic", help="train on toy reaching demos (no envs)")),
+)
+_REQUEST_FIELD = {"record": "record_episodes", "dart": "dart_sigma"}
+
+
+def _train_options(fn: Callable[..., int]) -> Callable[..., int]:
+    """`fn(own options..., **shared)` with the `_SHARED` options (and --json) in its signature,
+    which typer reads: the shared ones first, --json last."""
+    sig = inspect.signature(fn)
+    own = [p.replace(kind=inspect.Parameter.KEYWORD_ONLY) for p in sig.parameters.values()
+           if p.kind is not inspect.Parameter.VAR_KEYWORD]
+    shared = [inspect.Parameter(name, inspect.Parameter.KEYWORD_ONLY, default=opt, annotation=kind)
+              for name, kind, opt in _SHARED]
+    as_json = inspect.Parameter("as_json", inspect.Parameter.KEYWORD_ONLY, default=JSON_OPTION, annotation=bool)
+    fn.__signature__ = sig.replace(parameters=[*shared, *own, as_json])  # type: ignore[attr-defined]  # read by typer
+    fn.__annotations__ = {**{name: kind for name, kind, _ in _SHARED}, **typing.get_type_hints(fn), "as_json": bool}
+    return fn
 
 
 def _train_human(r: dict[str, Any]) -> str:
@@ -63,6 +84,7 @@ def _train(algo: str, **kw: Any) -> int:
     from policy.training import TrainRequest, run_training  # lazy: torch (policy stack)
 
     as_json = kw.pop("as_json")
+    kw = {_REQUEST_FIELD.get(k, k): v for k, v in kw.items()}
     req = _request(TrainRequest, algo=algo, progress=not as_json, **kw)
     try:
         res = run_training(req)
@@ -74,14 +96,9 @@ def _train(algo: str, **kw: Any) -> int:
 
 @train_app.command("act")
 @guarded
+@_train_options
 def train_act_cmd(
-    task: str = _TASK,
-    demos: Optional[Path] = _DEMOS,
-    record: int = _RECORD,
-    dart: float = _DART,
     obs: str = typer.Option("object", "--obs", help="observation: object (object-centric) or keys (all low-dim keys)"),
-    steps: int = _STEPS,
-    epochs: Optional[float] = _EPOCHS,
     batch: int = typer.Option(64, "--batch"),
     chunk: int = typer.Option(20, "--chunk", help="action chunk size K"),
     hidden: int = typer.Option(128, "--hidden"),
@@ -89,55 +106,33 @@ def train_act_cmd(
     kl: float = typer.Option(10.0, "--kl", callback=finite_in(0.0, 1e4), help="KL weight beta"),
     lr: float = typer.Option(1e-4, "--lr", callback=finite_in(1e-9, 1.0)),
     ensemble_k: float = typer.Option(0.01, "--ensemble-k", help="temporal-ensemble weight k (exp(-k i))"),
-    gripper: str = _GRIPPER,
-    hysteresis: float = _HYSTERESIS,
-    seed: int = _SEED,
     out: Optional[Path] = typer.Option(None, "--out", help="checkpoint FILE.pt or DIR (default runs/checkpoints/act_<task>.pt)"),
-    force: bool = _FORCE,
     threads: int = typer.Option(1, "--threads", help="torch CPU threads (the machine is shared)"),
-    device: str = _DEVICE,
-    synthetic: bool = _SYNTHETIC,
-    as_json: bool = JSON_OPTION,
+    **shared: Any,
 ) -> int:
     """Train an ACT policy on a task's scripted demonstrations (recorded if missing)."""
-    return _train("act", task=task, demos=demos, record_episodes=record, dart_sigma=dart, obs=obs, steps=steps,
-                  epochs=epochs, batch_size=batch, chunk_size=chunk, hidden_dim=hidden, ff_dim=ff, kl_weight=kl, lr=lr,
-                  ensemble_k=ensemble_k, gripper=gripper, hysteresis=hysteresis, seed=seed, out=out,
-                  force=force, threads=threads, device=device, synthetic=synthetic, as_json=as_json)
+    return _train("act", obs=obs, batch_size=batch, chunk_size=chunk, hidden_dim=hidden, ff_dim=ff, kl_weight=kl,
+                  lr=lr, ensemble_k=ensemble_k, out=out, threads=threads, **shared)
 
 
 @train_app.command("bc")
 @guarded
+@_train_options
 def train_bc_cmd(
-    task: str = _TASK,
-    demos: Optional[Path] = _DEMOS,
-    record: int = _RECORD,
-    dart: float = _DART,
     obs: str = typer.Option("object", "--obs", help="observation: object or keys"),
-    steps: int = _STEPS,
-    epochs: Optional[float] = _EPOCHS,
     batch: int = typer.Option(100, "--batch"),
     hidden: str = typer.Option("256,256", "--hidden", help="MLP hidden sizes, comma-separated"),
     lr: float = typer.Option(1e-3, "--lr", callback=finite_in(1e-9, 1.0)),
-    gripper: str = _GRIPPER,
-    hysteresis: float = _HYSTERESIS,
-    seed: int = _SEED,
     out: Optional[Path] = typer.Option(None, "--out", help="checkpoint FILE.pt or DIR (default runs/checkpoints/bc_<task>.pt)"),
-    force: bool = _FORCE,
     threads: int = typer.Option(1, "--threads", help="torch CPU threads"),
-    device: str = _DEVICE,
-    synthetic: bool = _SYNTHETIC,
-    as_json: bool = JSON_OPTION,
+    **shared: Any,
 ) -> int:
     """Train the BC-MLP baseline (robomimic-style) on the same demonstrations as ACT."""
     try:
         sizes = tuple(int(h) for h in hidden.split(",") if h.strip())
     except ValueError:
         raise BadInput(f"--hidden {hidden!r}: expected comma-separated integers") from None
-    return _train("bc", task=task, demos=demos, record_episodes=record, dart_sigma=dart, obs=obs, steps=steps,
-                  epochs=epochs, batch_size=batch, bc_hidden=sizes, lr=lr, gripper=gripper,
-                  hysteresis=hysteresis, seed=seed, out=out, force=force, threads=threads,
-                  device=device, synthetic=synthetic, as_json=as_json)
+    return _train("bc", obs=obs, batch_size=batch, bc_hidden=sizes, lr=lr, out=out, threads=threads, **shared)
 
 
 @eval_app.command("policy")
