@@ -76,9 +76,19 @@ def _lab_vocabulary(path: str) -> Any:
         raise BadInput(f"{path}: cannot parse ({type(e).__name__}): {e}") from None
 
 
+# the llm grounder's endpoint (its own defaults: LABGUARD_LLM_URL, LABGUARD_LLM_MODEL)
+_URL_OPTION = typer.Option(None, "--url", help="llm: OpenAI-compatible base URL (or LABGUARD_LLM_URL)")
+_MODEL_OPTION = typer.Option(None, "--model", help="llm: model name (or LABGUARD_LLM_MODEL)")
+
+
+def _llm_options(url: str | None, model: str | None) -> dict[str, Any]:
+    """The llm grounder's options from `--url`, `--model` (only those given)."""
+    return {k: v for k, v in (("url", url), ("model", model)) if v}
+
+
 def _grounder_options(lab: str | None, url: str | None, model: str | None) -> dict[str, Any]:
     """`get_grounder` keyword options from `--lab`, `--url`, `--model` (only those given)."""
-    opts: dict[str, Any] = {k: v for k, v in (("url", url), ("model", model)) if v}
+    opts = _llm_options(url, model)
     if lab:
         opts["lab"] = _lab_vocabulary(lab)
     return opts
@@ -102,8 +112,8 @@ def ground_cmd(
     lab: str = typer.Option(None, "--lab", help="lab config whose extra_terms, zones and devices join the vocabulary"),
     out: str = typer.Option(None, "--out", help="write the grounded specs here (.jsonl; failed rules are left out)"),
     force: bool = FORCE_OPTION,
-    url: str = typer.Option(None, "--url", help="llm: OpenAI-compatible base URL (or LABGUARD_LLM_URL)"),
-    model: str = typer.Option(None, "--model", help="llm: model name (or LABGUARD_LLM_MODEL)"),
+    url: str = _URL_OPTION,
+    model: str = _MODEL_OPTION,
     as_json: bool = JSON_OPTION,
 ) -> int:
     """Ground rule text into LabGuard-IR spec(s). A rule the grounder cannot express gives
@@ -143,8 +153,8 @@ def eval_grounding_cmd(
     train_repeats: int = typer.Option(3, "--train-repeats", min=1, max=10, help="draws per fold with --train-size"),
     markdown: str = typer.Option(None, "--markdown", help="write the markdown tables to this file"),
     force: bool = FORCE_OPTION,
-    url: str = typer.Option(None, "--url", help="llm: OpenAI-compatible base URL"),
-    model: str = typer.Option(None, "--model", help="llm: model name"),
+    url: str = _URL_OPTION,
+    model: str = _MODEL_OPTION,
     as_json: bool = JSON_OPTION,
 ) -> int:
     """Train per fold, ground the held-out rules, score them (paper's table, mean ± std over folds)."""
@@ -194,7 +204,7 @@ def _eval_options(name: str, split: str, minilm: bool, lab: str | None, url: str
 
         opts["lab"] = _lab_vocabulary(lab or str(LAB_PATH))  # the lab whose declared terms it scores under
     if name == "llm":
-        opts.update({k: v for k, v in (("url", url), ("model", model)) if v})
+        opts.update(_llm_options(url, model))
     return opts
 
 
