@@ -1,4 +1,20 @@
-from ir.timing import interleaved_rounds, load_average, machine, sample_stats, time_calls
+import math
+
+import numpy as np
+import pytest
+
+from ir.timing import deadline_seconds, interleaved_rounds, load_average, machine, sample_stats, time_calls
+
+
+def test_deadline_seconds_takes_positive_finite_reals_or_none() -> None:
+    assert deadline_seconds(None) is None
+    assert deadline_seconds(2) == 2.0 and deadline_seconds(np.float32(0.5)) == 0.5
+    for bad in (0, -1.0, math.inf, math.nan):
+        with pytest.raises(ValueError, match="deadline_s"):
+            deadline_seconds(bad)
+    for bad in (True, np.bool_(True), "1", [1.0]):
+        with pytest.raises(TypeError, match="deadline_s"):
+            deadline_seconds(bad)
 
 
 def test_sample_stats_orders_and_counts() -> None:
