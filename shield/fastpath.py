@@ -120,31 +120,33 @@ _KNOWN: dict[type, Callable[[Any, Any], Any]] = {
 
 def _connective(e: A.And | A.Or | A.Implies, l: Fn, r: Fn, known: Callable[[Any, Any], Any]) -> Fn:
     """`l op r` in Kleene's logic: both sides evaluated; `known` when neither is missing
-    (`and` inlines it), `_kleene_missing` when one is."""
+    (`and` and `or` inline it)."""
     if isinstance(e, A.And):
         def conj(env: StateEnv) -> Any:
             try:
-                a, b = l(env), r(env)
-            except MissingTermError:
-                return _kleene_missing(e, l, r, env)
+                a = l(env)
+            except MissingTermError as m:
+                return kleene_connective(e, m, _or_missing(r, env))
+            try:
+                b = r(env)
+            except MissingTermError as m:
+                return kleene_connective(e, a, m)
             return a and b
 
         return conj
 
     def connective(env: StateEnv) -> Any:
         try:
-            a, b = l(env), r(env)
-        except MissingTermError:
-            return _kleene_missing(e, l, r, env)
+            a = l(env)
+        except MissingTermError as m:
+            return kleene_connective(e, m, _or_missing(r, env))
+        try:
+            b = r(env)
+        except MissingTermError as m:
+            return kleene_connective(e, a, m)
         return known(a, b)
 
     return connective
-
-
-def _kleene_missing(e: A.And | A.Or | A.Implies, l: Fn, r: Fn, env: StateEnv) -> Any:
-    """The connective once a side raised a missing term: both sides again (they are pure
-    functions of env), each a value or its MissingTermError, combined in Kleene's logic."""
-    return kleene_connective(e, _or_missing(l, env), _or_missing(r, env))
 
 
 def _contains(role: str, sub: str) -> Fn:
