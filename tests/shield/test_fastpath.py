@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from typing import Any
 
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from test_effects import CAS, DY, cases
@@ -63,3 +64,29 @@ def test_closures_mean_what_evaluate_means(p: A.Expr, case: tuple[LabState, Sema
     want = _run(lambda: evaluate(p, StateEnv(state, action, registry)))
     got = _run(lambda: fn(StateEnv(state, action, registry)))
     assert got == want
+
+
+class _CountingEnv:
+    """An env whose every air reading is missing; counts the reads."""
+
+    def __init__(self) -> None:
+        self.reads = 0
+
+    def air_ppm(self, cas: str) -> float:
+        self.reads += 1
+        raise MissingTermError(f"air_ppm('{cas}')")
+
+
+def test_a_missing_term_deep_in_a_connective_chain_is_read_once_per_leaf() -> None:
+    """Kleene evaluation with a missing term stays linear in the predicate's size: each leaf is
+    evaluated once (re-evaluating both sides at every level is exponential in the depth)."""
+    depth = 12
+    leaf = A.Compare("<=", A.AirPpm("67-64-1"), A.Num(50.0))
+    for node in (A.And, A.Or, A.Implies):
+        e: A.Expr = leaf
+        for _ in range(depth):
+            e = node(leaf, e)
+        env = _CountingEnv()
+        with pytest.raises(MissingTermError):
+            compile_expr(e)(env)
+        assert env.reads == depth + 1, (node.__name__, env.reads)
