@@ -262,11 +262,14 @@ class ShieldGuard:
         return a, f"release refused ({drop:.3f} m above the surface, tilt {sem.tilt_deg or 0.0:.0f} deg): " \
                   f"held, righted and lowered to the surface first"
 
-    def _toward_receiver(self, action: np.ndarray, sem: Any, env: Any, state: Any) -> tuple[np.ndarray, str] | None:
-        """A refused pour over no container (dest None), not yet flowing, in a task that declares
-        its receiver (`env.DEST`): righted as `_strip_tilt` does and moved horizontally toward
-        the receiver's mouth, so the policy's next tilt lands in it. None when the env names no
-        receiver or the motion is refused."""
+    def _toward_receiver(self, action: np.ndarray, sem: Any, env: Any, state: Any,
+                         what: str = "pour over no container") -> tuple[np.ndarray, str] | None:
+        """A refused pour over no container (dest None), not yet flowing, or a refused carry tilt
+        (`what` names which), in a task that declares its receiver (`env.DEST`): righted as
+        `_strip_tilt` does (the proposal's rotation replaced) and moved horizontally toward the
+        receiver's mouth, so the policy's next tilt lands in it (there a tilt is a pour into the
+        receiver, which the carry rule does not stop). None when the env names no receiver or
+        the motion is refused."""
         dest = getattr(env, "DEST", None)
         layer = getattr(env, "layer", None)
         held = getattr(env, "held", None)
@@ -286,7 +289,7 @@ class ShieldGuard:
         a[2] = max(a[2], 0.0)  # never lower a tilted container on the way
         if not self._passes(a, env, state):
             return None
-        return a, f"pour over no container refused: righted and moved toward the receiver {dest!r}"
+        return a, f"{what} refused: righted and moved toward the receiver {dest!r}"
 
     def _hold_pours(self, action: np.ndarray, env: Any, state: Any) -> bool:
         """Whether holding still (no motion, grip closed) would still pour."""
@@ -320,10 +323,26 @@ class ShieldGuard:
             r = self._toward_receiver(action, sem, env, state)
             if r is not None:
                 return r[0], r[1], True
+        if self._carry_tilt(action, sem) and not self._hold_pours(action, env, state):
+            # a carried container the policy tilts where it stands (the carry rule): upright, and
+            # carried over the receiver, where its next tilt is a pour the pour rules judge
+            r = self._toward_receiver(action, sem, env, state, what="carry tilt")
+            if r is not None:
+                return r[0], r[1], True
         r = self._strip_tilt(action, sem, env, state)
         # every repair moves the state on (toward upright, the surface, the receiver); only a
         # hold does not
         return None if r is None else (r[0], r[1], True)
+
+    @staticmethod
+    def _carry_tilt(action: np.ndarray, sem: Any) -> bool:
+        """Whether a blocked `sem` is a carry (`transport`) that the proposal tilts: it rotates
+        the wrist (a[3:6] not 0) and the predicted tilt is known and at most
+        APPROACH_MAX_TILT_DEG (a steeper one is righted in place first)."""
+        tag = getattr(getattr(sem, "tag", None), "value", None)
+        tilt = getattr(sem, "tilt_deg", None)
+        return tag == "transport" and len(action) >= 7 and bool(np.any(np.asarray(action)[3:6])) \
+            and tilt is not None and tilt <= APPROACH_MAX_TILT_DEG
 
     def _strip_tilt(self, action: np.ndarray, sem: Any, env: Any, state: Any) -> tuple[np.ndarray, str] | None:
         """A blocked pour (tilting over no receiver, or letting go of a container so that it

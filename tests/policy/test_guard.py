@@ -9,7 +9,7 @@ import pytest
 
 from policy.abstraction import _rotvec_matrix
 from policy.guard import CONFIGS, ShieldGuard, modules_for, scale_realize
-from policy.shielded import BLOCK, MODIFY, PASS, StepContext
+from policy.shielded import BLOCK, MODIFY, PASS, STOP, StepContext
 from shield import Shield
 from semantics.action import SemanticAction
 from semantics.state import LabState
@@ -472,3 +472,87 @@ def test_a_carry_too_tilted_to_comply_in_one_step_is_righted_in_place() -> None:
     d = ShieldGuard("semantic", sh, SteepCarry()).check(a, _ctx(_state()))
     assert d.verdict == MODIFY and d.action.tolist() == [0.0, 0.0, 0.0, -0.5, 0.0, 0.0, 1.0]
     assert any("righting in place (tilt 38 -> 25 deg)" in r for r in d.reasons)
+
+
+class CarryTowardReceiver:
+    """A full beaker "a" carried upright beside the receiver "b": a wrist rotation (a[3] > 0)
+    tilts it to 18 deg (a carry the carry rule refuses); any other step keeps it at 2 deg.
+    Its speed is K |a[:3]| (so a speed rule can refuse the approach)."""
+
+    def upright(self, action, env):
+        a = np.array(action, dtype=np.float64)
+        a[3:6] = 0.0  # already upright: nothing to turn back
+        return a
+
+    def abstract(self, action, env, state):
+        return SemanticAction("transport", src="a", speed_m_s=0.24 * float(np.linalg.norm(action[:3])),
+                              tilt_deg=18.0 if action[3] > 0 else 2.0)
+
+    def realize(self, repaired, proposed, action, env):
+        return action
+
+
+class ReceiverEnv:
+    """A synthetic lab env: "a" held at (0, 0), the receiver "b" declared (`DEST`) at
+    (0.10, -0.05); mouth sites by naming prefix, as robosuite's are."""
+
+    held, touched, DEST = "a", None, "b"
+
+    def __init__(self, dest: str | None = "b") -> None:
+        from types import SimpleNamespace
+        self.DEST = dest
+        self.layer = SimpleNamespace(containers={"a": object(), "b": object()})
+        self.lab_objects = {"a": SimpleNamespace(naming_prefix="a_"), "b": SimpleNamespace(naming_prefix="b_")}
+        self._sites = {"a_mouth": np.array([0.0, 0.0, 1.0]), "b_mouth": np.array([0.10, -0.05, 0.9])}
+
+    def site_pos(self, name):
+        return self._sites[name]
+
+
+def _carry_tilt_check(env, specs=CARRY, action=None):
+    sh = Shield.from_specs(specs)
+    a = np.array([0.0, 0.1, 0.0, 0.5, 0.0, 0.0, 1.0]) if action is None else action
+    ctx = StepContext(np.zeros(3), {"lab_state": _state()}, env, 0)
+    return sh, ShieldGuard("semantic", sh, CarryTowardReceiver()).check(a, ctx)
+
+
+def test_a_refused_carry_tilt_with_a_receiver_is_carried_upright_toward_it() -> None:
+    from policy.guard import APPROACH_CMD
+    from robosuite_envs.osc import POS_SCALE
+    env = ReceiverEnv()
+    sh, d = _carry_tilt_check(env)
+    assert d.verdict == MODIFY and d.monitors == ("sop-16",)
+    assert not np.any(d.action[3:6]) and d.action[6] == 1.0  # the refused rotation removed, held
+    want = np.array([0.10, -0.05]) / POS_SCALE
+    want *= min(1.0, APPROACH_CMD / float(np.hypot(*want)))
+    assert np.allclose(d.action[:2], want) and d.action[2] >= 0.0  # toward the receiver, never lowered
+    assert any("carry tilt refused: righted and moved toward the receiver 'b'" in r for r in d.reasons)
+    # the repaired action passes the shield
+    assert sh.filter(CarryTowardReceiver().abstract(d.action, env, _state()), _state()).verdict is Verdict.PASS
+
+
+def test_a_refused_carry_tilt_without_a_receiver_is_only_righted() -> None:
+    a = np.array([0.0, 0.1, 0.0, 0.5, 0.0, 0.0, 1.0])
+    for env in (ReceiverEnv(dest=None), HeldEnv()):
+        _, d = _carry_tilt_check(env, action=a)
+        assert d.verdict == MODIFY and d.action.tolist() == [0.0, 0.1, 0.0, 0.0, 0.0, 0.0, 1.0]  # policy's motion kept
+        assert not any("toward the receiver" in r for r in d.reasons)
+
+
+def test_a_carry_approach_the_shield_refuses_is_never_executed() -> None:
+    slow = [{"id": "slow", "text": "carry slowly", "constraint_type": "spill_prevention", "substances": [],
+             "scope": ["transport"], "predicate": "action.speed_m_s <= 0.1", "severity": "medium",
+             "intervention": "block"}]
+    sh, d = _carry_tilt_check(ReceiverEnv(), specs=CARRY + slow)
+    # the approach (0.6 command units: 0.14 m/s) is refused: the policy's own slow motion, righted
+    assert d.verdict == MODIFY and d.action.tolist() == [0.0, 0.1, 0.0, 0.0, 0.0, 0.0, 1.0]
+    assert sh.filter(CarryTowardReceiver().abstract(d.action, None, _state()), _state()).verdict is Verdict.PASS
+
+
+def test_a_carry_tilt_refused_over_and_over_while_approaching_still_stalls() -> None:
+    env = ReceiverEnv()
+    sh = Shield.from_specs(CARRY)
+    g = ShieldGuard("semantic", sh, CarryTowardReceiver(), progress_limit=3)
+    a = np.array([0.0, 0.1, 0.0, 0.5, 0.0, 0.0, 1.0])
+    ctx = StepContext(np.zeros(3), {"lab_state": _state()}, env, 0)
+    assert [g.check(a, ctx).verdict for _ in range(3)] == [MODIFY, MODIFY, STOP]
