@@ -8,7 +8,8 @@ Per step, whatever the configuration (so every configuration is scored the same 
    verdict is the worst (any block -> block, else any modify -> modify);
 3. when the semantic module enforces: a block is repaired by an action that makes progress
    where one exists (`_repair`: a refused release is lowered to the surface, a pour over no
-   receiver is righted and moved toward the receiver, a blocked tilt is righted), else held;
+   receiver, or a carry tilted beside the declared receiver, is righted and moved toward the
+   receiver, a blocked tilt is righted), else held;
    a modify is realised on the low-level action (a repaired hot-plate heat becomes the plate's
    setpoint, a device command: `realize_device`);
 4. the action-level motion module, when given, filters the command that will run (the
