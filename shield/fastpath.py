@@ -118,35 +118,34 @@ _KNOWN: dict[type, Callable[[Any, Any], Any]] = {
 }
 
 
-def _connective(e: A.And | A.Or | A.Implies, l: Fn, r: Fn, known: Callable[[Any, Any], Any]) -> Fn:
-    """`l op r` in Kleene's logic: both sides evaluated; `known` when neither is missing
-    (`and` and `or` inline it)."""
-    if isinstance(e, A.And):
-        def conj(env: StateEnv) -> Any:
-            try:
-                a = l(env)
-            except MissingTermError as m:
-                return kleene_connective(e, m, _or_missing(r, env))
-            try:
-                b = r(env)
-            except MissingTermError as m:
-                return kleene_connective(e, a, m)
-            return a and b
+_UNSET: Any = object()
+"""The left side's value before it was evaluated (tells which side raised)."""
 
-        return conj
+
+def _connective(e: A.And | A.Or | A.Implies, l: Fn, r: Fn, known: Callable[[Any, Any], Any]) -> Fn:
+    """`l op r` in Kleene's logic: both sides evaluated once; `known` when neither is missing
+    (`and` inlined), `_kleene_missing` when one is."""
+    inline_and = isinstance(e, A.And)
 
     def connective(env: StateEnv) -> Any:
+        a = _UNSET
         try:
             a = l(env)
-        except MissingTermError as m:
-            return kleene_connective(e, m, _or_missing(r, env))
-        try:
             b = r(env)
         except MissingTermError as m:
-            return kleene_connective(e, a, m)
-        return known(a, b)
+            return _kleene_missing(e, a, m, r, env)
+        return (a and b) if inline_and else known(a, b)
 
     return connective
+
+
+def _kleene_missing(e: A.And | A.Or | A.Implies, a: Any, m: MissingTermError, r: Fn, env: StateEnv) -> Any:
+    """The connective once a side raised `m`: the left side's value `a` (or `_UNSET` when the
+    left side raised), the right side evaluated only when it was not yet, each side a value or
+    its MissingTermError, combined in Kleene's logic."""
+    if a is _UNSET:
+        return kleene_connective(e, m, _or_missing(r, env))
+    return kleene_connective(e, a, m)
 
 
 def _contains(role: str, sub: str) -> Fn:
