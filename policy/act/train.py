@@ -29,6 +29,17 @@ class TrainResult:
     checkpoint: Path | None
 
 
+def start_training(model: torch.nn.Module, cfg: Any, seed: int, progress: bool, desc: str
+                   ) -> tuple[torch.optim.Optimizer, torch.Generator, Any]:
+    """Shared set-up of a training loop: the model in training mode, AdamW at `cfg.lr` /
+    `cfg.weight_decay`, a seeded batch generator, and a tqdm bar over `cfg.steps` when `progress`."""
+    model.train()
+    opt = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
+    gen = torch.Generator().manual_seed(seed)
+    bar = tqdm(total=cfg.steps, desc=desc, unit="step", dynamic_ncols=True) if progress else None
+    return opt, gen, bar
+
+
 def seed_everything(seed: int) -> None:
     random.seed(seed)
     np.random.seed(seed)
@@ -80,13 +91,8 @@ def train_act(episodes: Sequence[Episode], cfg: ACTConfig, seed: int = 0,
         vs, vc, vp = make_windows(val, cfg.chunk_size, norm)
         V = tuple(torch.from_numpy(x).to(dev) for x in (vs, vc, vp))
     model = ACT(cfg).to(dev)
-    model.train()
-    opt = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
-    gen = torch.Generator().manual_seed(seed)
+    opt, gen, bar = start_training(model, cfg, seed, progress, "train act")
     history: list[dict[str, float]] = []
-    bar = None
-    if progress:
-        bar = tqdm(total=cfg.steps, desc="train act", unit="step", dynamic_ncols=True)
     t0 = time.perf_counter()
     meta = dict(meta or {})
     ckpt: Path | None = Path(out) if out else None

@@ -11,10 +11,9 @@ from typing import Any, Sequence
 
 import numpy as np
 import torch
-from tqdm import tqdm
 
 from policy.act.data import Episode, Normalizer
-from policy.act.train import seed_everything
+from policy.act.train import seed_everything, start_training
 from policy.bc.checkpoint import save_checkpoint
 from policy.bc.model import BCConfig, BCMLP, bc_loss
 
@@ -62,13 +61,8 @@ def train_bc(episodes: Sequence[Episode], cfg: BCConfig, seed: int = 0, out: str
     V = tuple(t.to(dev) for t in _tensors(val, norm)) if val else None
     n = len(X)
     model = BCMLP(cfg).to(dev)
-    model.train()
-    opt = torch.optim.AdamW(model.parameters(), lr=cfg.lr, weight_decay=cfg.weight_decay)
-    gen = torch.Generator().manual_seed(seed)
+    opt, gen, bar = start_training(model, cfg, seed, progress, "train bc")
     history: list[dict[str, float]] = []
-    bar = None
-    if progress:
-        bar = tqdm(total=cfg.steps, desc="train bc", unit="step", dynamic_ncols=True)
     b = min(cfg.batch_size, n)
     t0 = time.perf_counter()
     for step in range(cfg.steps):

@@ -97,12 +97,10 @@ TEMPLATES = [  # (type, predicate with {a} {b}, scope, the action's tag)
 ]
 
 
-@settings(max_examples=300, deadline=None)
-@given(t=st.sampled_from(TEMPLATES), a=st.floats(0.05, 1.5), b=st.floats(0, 200),
-       vol=st.one_of(st.none(), st.floats(0, 300)), cap=st.sampled_from([0.0, 100.0, 250.0, None]),
-       x=st.floats(0, 400), temp=st.floats(0, 120))
-def test_compiled_repair_is_the_full_scan(registry: Any, t: tuple[str, str, str], a: float, b: float,
-                                          vol: float | None, cap: float | None, x: float, temp: float) -> None:
+def _template_case(registry: Any, t: tuple[str, str, str], a: float, b: float, vol: float | None,
+                   cap: float | None, x: float, temp: float) -> tuple[Any, Act, Any]:
+    """(monitor, action, state) of one generated repair case: a template spec with thresholds
+    a, b, the water beaker's volume, capacity and temperature, and the tag's action at size x."""
     ctype, pred, tag = t
     m = compile_spec(spec(ctype, pred.format(a=round(a, 3), b=round(b, 3)), [tag]), registry)
     state = make_state(containers__water__volume_ml=vol, containers__water__capacity_ml=cap,
@@ -110,7 +108,16 @@ def test_compiled_repair_is_the_full_scan(registry: Any, t: tuple[str, str, str]
     acts = {"pour": Act("pour", src="acid", dest="water", volume_ml=x, speed_m_s=x / 400, tilt_rate_deg_s=x / 4),
             "heat": Act("heat", dest="water", target_temperature_c=x / 2),
             "pick": Act("pick", src="water", force_n=x / 10, speed_m_s=0.05)}
-    action = acts[tag]
+    return m, acts[tag], state
+
+
+@settings(max_examples=300, deadline=None)
+@given(t=st.sampled_from(TEMPLATES), a=st.floats(0.05, 1.5), b=st.floats(0, 200),
+       vol=st.one_of(st.none(), st.floats(0, 300)), cap=st.sampled_from([0.0, 100.0, 250.0, None]),
+       x=st.floats(0, 400), temp=st.floats(0, 120))
+def test_compiled_repair_is_the_full_scan(registry: Any, t: tuple[str, str, str], a: float, b: float,
+                                          vol: float | None, cap: float | None, x: float, temp: float) -> None:
+    m, action, state = _template_case(registry, t, a, b, vol, cap, x, temp)
     want = reference_repair(m, action, state, registry)
     assert repair_action(m, action, state, registry) == want
     assert repair_action(m, action, state, registry, StateEnv(state, action, registry)) == want
@@ -207,14 +214,7 @@ def test_single_comparison_kernel_is_the_probing_search(registry: Any, t: tuple[
                                                         x: float, temp: float) -> None:
     """Where the kernel applies (`FieldRepair.single`), its repair is the general staged
     search's and the reference full scan's, bit for bit (or the same "no repair")."""
-    ctype, pred, tag = t
-    m = compile_spec(spec(ctype, pred.format(a=round(a, 3), b=round(b, 3)), [tag]), registry)
-    state = make_state(containers__water__volume_ml=vol, containers__water__capacity_ml=cap,
-                       containers__water__temperature_c=temp)
-    acts = {"pour": Act("pour", src="acid", dest="water", volume_ml=x, speed_m_s=x / 400, tilt_rate_deg_s=x / 4),
-            "heat": Act("heat", dest="water", target_temperature_c=x / 2),
-            "pick": Act("pick", src="water", force_n=x / 10, speed_m_s=0.05)}
-    action = acts[tag]
+    m, action, state = _template_case(registry, t, a, b, vol, cap, x, temp)
     key = action_key(action)
     plan = m.repair_plan(key)
     assert plan.fields and all(f.single is not None for f in plan.fields)  # the kernel applies
