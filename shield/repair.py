@@ -34,6 +34,7 @@ from semantics.env import StateEnv
 from shield.fastpath import _CMP, Fn, compile_expr
 from shield.keys import ActionKey, action_key
 from shield.residual import Residual, Staged, stage
+from shield.verdicts import holds
 from semantics.state import LabState
 
 _new = object.__new__
@@ -315,11 +316,11 @@ def repair_action(monitor: Repairable, action: SemanticAction, state: LabState, 
 
 
 def _fixed_hold(fixed: tuple[Fn, ...], env: StateEnv) -> bool:
-    """Every conjunct without x holds (truthy) on env; one that is false or raises leaves no
-    value of x feasible."""
+    """Every conjunct without x holds (a real True) on env; one that is false, not a bool or
+    raises leaves no value of x feasible."""
     try:
         for g in fixed:
-            if not g(env):
+            if not holds(g(env)):
                 return False
     except Exception:
         return False
@@ -352,7 +353,8 @@ def _probe_search(check: Fn, fr: FieldRepair, action: SemanticAction, state: Lab
             ok = check(penv)
         except Exception:
             continue
-        if ok:  # the probe now is the repaired action; nothing mutates it after this
+        if holds(ok):  # a real True only (the Shield trusts a verifying repair); the probe is now
+            # the repaired action, and nothing mutates it after this
             return probe, {f: (x0, c)}
     return None
 

@@ -226,3 +226,18 @@ def test_single_comparison_kernel_is_the_probing_search(registry: Any, t: tuple[
     finally:
         m._repairs[key] = plan
     assert got == general == want
+
+
+@pytest.mark.parametrize("verdict", [float("nan"), 1, "yes", object()])
+def test_a_repair_search_accepts_only_a_real_true(registry: Any, verdict: Any) -> None:
+    """The Shield trusts a verifying monitor's repair without evaluating it again, so the
+    search must not read a truthy non-bool result (NaN, 1, a string) as 'holds': no repair."""
+    from shield.repair import _field_repair, _fixed_hold, _probe_search
+
+    state = make_state(containers__water__volume_ml=200, containers__water__capacity_ml=250)
+    action = Act("pour", src="acid", dest="water", volume_ml=100)
+    env = StateEnv(state, action, registry)
+    fr = _field_repair(parse("dest.volume_ml + action.volume_ml <= dest.capacity_ml"), "volume_ml")
+    assert _probe_search(lambda e: verdict, fr, action, state, registry, env, 100.0, True) is None
+    assert _fixed_hold((lambda e: verdict,), env) is False
+    assert _fixed_hold((lambda e: True,), env) is True
