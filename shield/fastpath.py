@@ -40,7 +40,7 @@ def compile_expr(e: A.Expr) -> Fn:
         value = e.value
         return lambda env: value
     if isinstance(e, A.Term):  # reached in a condition's place only (values: `_value_fn`)
-        return _typed(e.name, True)
+        return typed_getter(e.name, True)
     if isinstance(e, A.Contains):
         return _contains(e.container, e.substance)
     if isinstance(e, A.Done):
@@ -69,7 +69,7 @@ def compile_expr(e: A.Expr) -> Fn:
     raise TypeError(f"not a predicate AST node: {type(e).__name__}")
 
 
-def _typed(name: str, like: Any) -> Fn:
+def typed_getter(name: str, like: Any) -> Fn:
     """The getter of a term whose value must have the type of `like` (a bool for a
     condition, a float for a number, a str for an enum value). Core getters check their
     kind themselves; a lab-declared term's value is checked here, so that the string
@@ -202,7 +202,7 @@ def _operand(e: A.Expr, what: str) -> Fn:
     """An arithmetic operand checked finite as `evaluate` does. Terms and `air_ppm` readings
     are checked by their getters and literals are finite, so only nested arithmetic (which
     can overflow) and non-finite literals get a wrapper."""
-    f = _typed(e.name, 0.0) if isinstance(e, A.Term) else compile_expr(e)
+    f = typed_getter(e.name, 0.0) if isinstance(e, A.Term) else compile_expr(e)
     if isinstance(e, (A.Term, A.AirPpm)) or (isinstance(e, A.Num) and -_INF < e.value < _INF):
         return f
     return lambda env: _finite(f(env), what)
@@ -323,10 +323,10 @@ def _pair_of(l: Fn, r: Fn, cmp: Callable[[Any, Any], bool], kinds: bool = False)
 def _compare(e: A.Compare) -> Fn:
     cmp = _CMP[e.op]
     if isinstance(e.left, A.Term) and isinstance(e.right, (A.Num, A.Str, A.BoolLit)):
-        g, c = _typed(e.left.name, e.right.value), e.right.value
+        g, c = typed_getter(e.left.name, e.right.value), e.right.value
         return lambda env: cmp(g(env), c)
     if isinstance(e.right, A.Term) and isinstance(e.left, (A.Num, A.Str, A.BoolLit)):
-        g, c = _typed(e.right.name, e.left.value), e.left.value
+        g, c = typed_getter(e.right.name, e.left.value), e.left.value
         return lambda env: cmp(c, g(env))
     if isinstance(e.left, A.Arith) and isinstance(e.right, A.Num):  # a literal never raises
         g, c = compile_expr(e.left), e.right.value

@@ -19,8 +19,8 @@ from typing import Any
 
 from ir.enums import ActionTag
 from ir.predicate import ast as A
-from semantics.env import StateEnv, getter_for
-from shield.fastpath import Fn, compile_expr
+from semantics.env import StateEnv
+from shield.fastpath import Fn, compile_expr, typed_getter
 from shield.monitors.base import Monitor
 
 _FLIP = {"<": ">", "<=": ">=", ">": "<", ">=": "<="}
@@ -41,7 +41,9 @@ def _threshold(e: A.Expr) -> tuple[A.Expr, str, float] | None:
 
 
 def _fused(atom: A.Expr, op: str, c: float) -> Fn:
-    g = getter_for(atom.name) if isinstance(atom, A.Term) else compile_expr(atom)
+    """`atom op c`, with the getter the conjunct's own closure uses (`fastpath._compare`: a
+    lab-declared term must hold a number, so a bool there raises as it does in the monitor)."""
+    g = typed_getter(atom.name, c) if isinstance(atom, A.Term) else compile_expr(atom)
     if op == "<=":
         return lambda env: g(env) <= c
     if op == "<":

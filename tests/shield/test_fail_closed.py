@@ -242,6 +242,26 @@ def test_a_string_flag_set_by_code_never_reads_as_true() -> None:
     assert Shield.from_specs([hot], reaction_tracking=False, strict=True).filter(a, st).verdict is Verdict.BLOCK
 
 
+@pytest.mark.parametrize("value", [True, False])
+def test_a_bool_in_a_number_extra_term_blocks_on_the_fused_plan(value: bool) -> None:
+    """The plan fuses `dest.ph <= 8` into a bound entry: it must read the term as the
+    monitor's own closure does (a number), so a bool set by code (no declaration in the
+    state) blocks there too instead of comparing as 0/1 and passing."""
+    terms = "extra_terms: [{name: dest.ph, kind: number, unit: '1', quantity: container}]\n"
+    sig = state_from_dict(loads_yaml(STATE + terms)).signature()
+    spec = {"id": "ph", "text": "ph at most 8", "constraint_type": "equipment_check", "substances": [],
+            "scope": ["pour"], "predicate": "dest.ph <= 8", "severity": "high", "intervention": "block"}
+    sh = Shield.from_specs([spec], signature=sig, reaction_tracking=False, strict=True)
+    st = load_state(EX / "lab_state.yaml")
+    a = Act("pour", src="beaker_a", dest="beaker_c", volume_ml=5)
+    assert sh.filter(a, st).verdict is Verdict.PASS  # dest.ph 7.0
+    st.extra["dest.ph"] = value
+    d = sh.filter(a, st)
+    assert d.verdict is Verdict.BLOCK and "not a number" in d.reason
+    with pytest.raises(EvaluationError, match="not a number"):
+        sh.monitors[0].check(st, a, sh.registry)
+
+
 # ----- 5. src vs robot.holding ------------------------------------------------------------------
 def test_pouring_from_a_container_not_in_hand_blocks(tmp_path: Path) -> None:
     # holding the HCl beaker, the action names the water beaker as src and pours into bleach
