@@ -119,7 +119,7 @@ def build_plan(monitors: list[Monitor], tag: ActionTag, equipment: str | None = 
     return build_plan_with_cover(monitors, tag, equipment, zone)[0]
 
 
-Cover = tuple[list[Fn], list[frozenset[int]], list[frozenset[str]]]
+Cover = tuple[list[Fn], list[frozenset[int]], list[frozenset[str]], list[bool]]
 Use = tuple[Any, ...]
 """Where a conjunct went: ("b", (atom, op)) a fused bound, ("d", conjunct) a distinct entry,
 ("c",) the contact table, ("o", i) the i-th opaque check."""
@@ -128,19 +128,25 @@ Use = tuple[Any, ...]
 def build_plan_with_cover(monitors: list[Monitor], tag: ActionTag, equipment: str | None = None,
                           zone: str | None = None) -> Cover:
     """The plan; per monitor (in order), the indices of the plan entries its conjuncts went
-    into; per entry, the action parameters it reads. An entry that holds implies each
-    conjunct folded into it holds (a fused bound `t <= min c` implies every `t <= c`; the
-    contact table every contact it lists), so a monitor all of whose entries hold allows the
-    action: the Shield evaluates one by one only the monitors that read a failed entry, and
-    after a repair re-evaluates only the entries that read a repaired parameter."""
+    into; per entry, the action parameters it reads, and whether it is exact. An entry that
+    holds implies each conjunct folded into it holds (a fused bound `t <= min c` implies
+    every `t <= c`; the contact table every contact it lists), so a monitor all of whose
+    entries hold allows the action: the Shield evaluates one by one only the monitors that
+    read a failed entry, and after a repair re-evaluates only the entries that read a
+    repaired parameter. Exact: a fused bound or a distinct conjunct, whose real-bool result
+    is the conjunction of the conjuncts folded into it, each evaluated by its own closure
+    (the same getter: `fastpath.typed_getter`); the contact table (which stops at the first
+    contact) and opaque checks are not."""
     b = _PlanBuilder()
     uses = [b.add(m, tag, equipment, zone) for m in monitors]
     plan, index = b.entries()
     cover = [frozenset(index[u] for u in used if u in index) for used in uses]
     entry_reads: list[frozenset[str]] = [frozenset()] * len(plan)
+    exact = [False] * len(plan)
     for k, i in index.items():
         entry_reads[i] = frozenset(b.reads.get(k, ()))
-    return plan, cover, entry_reads
+        exact[i] = k[0] in ("b", "d")
+    return plan, cover, entry_reads, exact
 
 
 class _PlanBuilder:

@@ -27,6 +27,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, ClassVar, Protocol
 
+import numpy as np
+
 from ir.predicate import ast as A
 from ir.registry import Registry
 from semantics.action import ACTION_FIELDS, SemanticAction
@@ -44,6 +46,9 @@ _set = object.__setattr__
 Repair = tuple[SemanticAction, dict[str, tuple[float, float]]]
 """A repaired action and {field: (proposed, repaired)}."""
 Compare = Callable[[Any, Any], bool]
+Kernel = Callable[[StateEnv, float, bool], "float | None"]
+"""A precompiled single-bound repair: (env, x0, reduce) -> the repaired x or None."""
+_NP_BOOL = np.bool_
 
 
 class Repairable(Protocol):
@@ -104,6 +109,12 @@ class FieldRepair:
     """(compare, i, j) when x is read by one comparison only, `stagings[i] op stagings[j]`,
     which is also the only conjunct that reads it: the repair is then one root and the
     best-first test of its candidates (`_single_repair`), no candidate lists."""
+    kernel: Kernel | None = None
+    """`single` with a number literal on the right (`L(x) op c`: a bound such as
+    `(dest.volume_ml + action.volume_ml) / dest.capacity_ml <= 0.9`), precompiled
+    (`_bound_kernel`): the same repair as `_single_repair`, with fewer steps."""
+    changed: frozenset[str] = frozenset()
+    """{field}: what a repair of it changes (the Shield's re-check key)."""
 
     @property
     def staged(self) -> bool:
@@ -124,6 +135,33 @@ class RepairPlan:
         read = A.terms(meaning)
         fields = tuple(_field_repair(meaning, f) for f in monitor.REPAIR_FIELDS if f"action.{f}" in read)
         return cls(monitor.fn(*key), monitor.REPAIR_MODE, fields)
+
+    def solve(self, action: SemanticAction, env: StateEnv, verified: bool = False) -> Repair | None:
+        """The repaired action and {field: (proposed, repaired)}, or None (module doc); env is
+        an env over (state, action), whose resolved roles the search reuses. Fields in order
+        of preference: the first one with a feasible value. `verified`: the caller accepts
+        the repair only where the monitor's check holds on it (`Shield`); with one field the
+        conjuncts that do not read it are then not evaluated first (if one fails, no value
+        is feasible, and the check fails on any repair found: the same "no repair")."""
+        reduce = self.mode == "reduce"
+        precheck = not verified or len(self.fields) != 1
+        for fr in self.fields:
+            x0 = getattr(action, fr.field)
+            if x0 is None or not math.isfinite(x0):
+                continue
+            if precheck and fr.fixed and not _fixed_hold(fr.fixed, env):
+                continue
+            if fr.single is not None:
+                k = fr.kernel
+                c = k(env, x0, reduce) if k is not None else _single_repair(fr.single, fr.stagings, env, x0, reduce)
+                out = None if c is None else (with_field(action, fr.field, c), {fr.field: (x0, c)})
+            elif fr.staged:
+                out = _staged_search(fr, action, env, x0, reduce)
+            else:
+                out = _probe_search(self.check, fr, action, env.state, env.registry, env, x0, reduce)
+            if out is not None:
+                return out
+        return None
 
 
 # ----- compiling one field ---------------------------------------------------------------
@@ -161,8 +199,42 @@ def _field_repair(meaning: A.Expr, field: str) -> FieldRepair:
     if len(side_ix) == 1 and len(varying_ix) == 1 and varying_ix[0][1:] == side_ix[0]:
         single = (_CMP[varying_ix[0][0]], *side_ix[0])
     closures = tuple((compile_expr(n.left), compile_expr(n.right)) for n in cmps)
+    kernel = None
+    if single is not None and single[1] != single[2]:
+        right = stagings[single[2]]
+        if right.fixed and right.literals is not None:
+            kernel = _bound_kernel(single[0], stagings[single[1]], right.literals[0])
     return FieldRepair(field, sides, closures, tuple(fixed), tuple(varying), stagings, side_ix,
-                       varying_ix, single)
+                       varying_ix, single, kernel, frozenset((field,)))
+
+
+def _bound_kernel(cmp: Compare, left: Staged, b: Any) -> Kernel:
+    """The repair of `L(x) op b`, b a number literal: `_single_repair`'s branch for it, with
+    L's constant parts read inline (the same values as `Staged.consts`: None, no repair,
+    when one raises)."""
+    lv, parts, literals = left.value, left.parts, left.literals
+    if literals is not None:
+        def from_literals(env: StateEnv, x0: float, reduce: bool) -> float | None:
+            return _fixed_right(cmp, lv, list(literals), b, x0, reduce)
+
+        return from_literals
+    if len(parts) == 2:
+        p0, p1 = parts
+
+        def from_two(env: StateEnv, x0: float, reduce: bool) -> float | None:
+            try:
+                cl = [p0(env), p1(env)]
+            except Exception:
+                return None
+            return _fixed_right(cmp, lv, cl, b, x0, reduce)
+
+        return from_two
+
+    def from_parts(env: StateEnv, x0: float, reduce: bool) -> float | None:
+        cl = left.consts(env)
+        return None if cl is None else _fixed_right(cmp, lv, cl, b, x0, reduce)
+
+    return from_parts
 
 
 def _fully_staged(pairs: list[tuple[Staged | None, Staged | None]]
@@ -276,15 +348,17 @@ def _best_first(cands: list[float] | set[float], x0: float, reduce: bool) -> lis
 # ----- the search ------------------------------------------------------------------------
 def env_like(env: StateEnv | None, state: LabState, action: SemanticAction,
              registry: Registry | None) -> StateEnv:
-    """An env over (state, action) that keeps the roles env resolved when action binds the
-    same containers (a repair changes a numeric parameter, never src, dest or what the
-    robot holds)."""
-    out = StateEnv(state, action, registry)
-    if env is not None and env.state is state and env.registry is registry \
-            and env.action.src == action.src and env.action.dest == action.dest:
-        out._roles = dict(env._roles)
-        out._tokens = dict(env._tokens)
-        out._class_cache = env._class_cache
+    """An env over (state, action) that shares the roles env resolved (and what it noted
+    about them: class tokens, partially known contents) when action binds the same
+    containers: a repair changes a numeric parameter, never src, dest or what the robot
+    holds, so both envs resolve every role to the same container of the same state."""
+    if env is None or env.state is not state or env.registry is not registry \
+            or env.action.src != action.src or env.action.dest != action.dest:
+        return StateEnv(state, action, registry)
+    out = _new(StateEnv)
+    out.state, out.action, out.registry, out.signature = state, action, registry, None
+    out._roles, out._tokens, out._partial = env._roles, env._tokens, env._partial
+    out._class_cache = env._class_cache
     return out
 
 
@@ -296,23 +370,7 @@ def repair_action(monitor: Repairable, action: SemanticAction, state: LabState, 
     plan = monitor.repair_plan(action_key(action) if key is None else key)
     if env is None or env.action is not action or env.state is not state or env.registry is not registry:
         env = StateEnv(state, action, registry)
-    reduce = plan.mode == "reduce"
-    for fr in plan.fields:
-        x0 = getattr(action, fr.field)
-        if x0 is None or not math.isfinite(x0):
-            continue
-        if not _fixed_hold(fr.fixed, env):
-            continue
-        if fr.single is not None:
-            c = _single_repair(fr.single, fr.stagings, env, x0, reduce)
-            out = None if c is None else (with_field(action, fr.field, c), {fr.field: (x0, c)})
-        elif fr.staged:
-            out = _staged_search(fr, action, env, x0, reduce)
-        else:
-            out = _probe_search(plan.check, fr, action, state, registry, env, x0, reduce)
-        if out is not None:
-            return out
-    return None
+    return plan.solve(action, env)
 
 
 def _fixed_hold(fixed: tuple[Fn, ...], env: StateEnv) -> bool:
@@ -320,7 +378,8 @@ def _fixed_hold(fixed: tuple[Fn, ...], env: StateEnv) -> bool:
     raises leaves no value of x feasible."""
     try:
         for g in fixed:
-            if not holds(g(env)):
+            r = g(env)
+            if not (r is True or (r.__class__ is _NP_BOOL and r)):  # `verdicts.holds`
                 return False
     except Exception:
         return False

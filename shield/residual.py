@@ -15,9 +15,9 @@ are not staged (`stage` returns None); the repair then evaluates the full closur
 
 A residual in which x is read once, through a chain of `-` and of + - * / with a constant
 part on the other side (`(dest.volume_ml + x) / dest.capacity_ml`, `x * 2 - c`, ...), is
-precompiled into that chain of steps (`Step`) and run by one loop (`_run_chain`): the same
-operations on the same operands in the same order, the same finiteness checks, one Python
-call per value instead of one per node.
+precompiled into that chain of steps (`Step`) and run by one loop (`_chain_of`; two
+arithmetic steps unrolled, `_chain2`): the same operations on the same operands in the same
+order, the same finiteness checks, one Python call per value instead of one per node.
 """
 
 from __future__ import annotations
@@ -97,6 +97,29 @@ def _chain_of(steps: tuple[Step, ...]) -> Residual:
             else:
                 v = v / k if x_left else k / v
         return v
+
+    return run
+
+
+_FN_OF: dict[int, Callable[[Any, Any], Any]] = {_ADD: operator.add, _SUB: operator.sub,
+                                                _MUL: operator.mul, _DIV: operator.truediv}
+
+
+def _chain2(first: Step, second: Step) -> Residual:
+    """`_chain_of` for two arithmetic steps (no `-x`), unrolled: the same operations on the
+    same operands in the same order, the same finiteness checks (a repair's kernel runs
+    it several times per call: `(dest.volume_ml + x) / dest.capacity_ml`)."""
+    op0, i0, left0, check0 = first
+    op1, i1, left1, check1 = second
+    f0, f1 = _FN_OF[op0], _FN_OF[op1]
+
+    def run(c: list[Any], x: float) -> Any:
+        if check0 and not (-_INF < x < _INF):
+            raise EvaluationError(f"{x} is not a finite number")
+        v = f0(x, c[i0]) if left0 else f0(c[i0], x)
+        if check1 and not (-_INF < v < _INF):
+            raise EvaluationError(f"{v} is not a finite number")
+        return f1(v, c[i1]) if left1 else f1(c[i1], v)
 
     return run
 
@@ -184,6 +207,8 @@ def stage(e: A.Expr, name: str) -> Staged | None:
     if top[0] == "c":
         return Staged(tuple(parts), _as_fn(top), fixed=True, literals=lits)
     steps = _chain(e, name, parts_before=[])
+    if steps is not None and len(steps) == 2 and _NEG not in (steps[0][0], steps[1][0]):
+        return Staged(tuple(parts), _chain2(steps[0], steps[1]), literals=lits)
     if steps is not None and len(steps) > 1:
         return Staged(tuple(parts), _chain_of(tuple(steps)), literals=lits)
     return Staged(tuple(parts), _as_fn(top), literals=lits)

@@ -55,7 +55,7 @@ from shield.monitors.reaction import ReactionHazardCheck
 from shield.motion import Command, MotionFilter, apply_motion
 from shield.fused_checks import build_plan_with_cover
 from shield.precheck import invalid
-from shield.repair import env_like
+from shield.repair import env_like, with_field
 from semantics.state import LabState
 from shield.verdicts import as_verdict, holds, not_a_verdict
 from shield.violations import Failure, fault, repaired, summary, violation
@@ -73,6 +73,9 @@ Recheck = tuple[list[frozenset[int]], list[int], frozenset[int], frozenset[int]]
 """(covers, moved entries to evaluate, the same as a set, moved entries only the verified
 monitor reads): `Shield._recheck_entries`."""
 RecheckKey = tuple[ActionKey, frozenset[str], "Monitor | None"]
+Decided = tuple[list[frozenset[int]], tuple[bool, ...]]
+"""Per key: the covers, and per active monitor whether its plan entries decide it
+(`Shield._plan_decided`)."""
 SMALL = 32
 """Up to this many active monitors the attribution scans them all; above, it goes through the
 per-entry index of the monitors that read each entry (`_readers_of`)."""
@@ -105,6 +108,9 @@ class Shield:
         """per key: the covers it was built from, and per plan entry the monitors that read it"""
         self._recheck: dict[RecheckKey, Recheck] = {}
         """per (key, repaired fields, verified monitor): the re-check's entries"""
+        self._decided: dict[ActionKey, Decided] = {}
+        self._fn_of: dict[ActionKey, tuple[Pairs, dict[int, Fn]]] = {}
+        """per key: the pairs, and each monitor's compiled check by id (`_fns_of`)"""
         for tag in ActionTag:
             self._index[(tag, None, None)] = [(m, m.fn(tag)) for m in self.monitors if tag in m.scope]
             self.plan(tag)
@@ -151,9 +157,32 @@ class Shield:
         if hit is None:
             self._bound(self._plans)
             self._bound(self._covers)
-            hit, cover, reads = build_plan_with_cover([m for m, _ in self._pairs(key)], *key)
+            self._bound(self._decided)
+            hit, cover, reads, exact = build_plan_with_cover([m for m, _ in self._pairs(key)], *key)
             self._plans[key], self._covers[key] = hit, (cover, reads)
+            self._decided[key] = (cover, self._plan_decided(key, cover, exact))
         return hit
+
+    def _plan_decided(self, key: ActionKey, covers: list[frozenset[int]], exact: list[bool]) -> tuple[bool, ...]:
+        """Per active monitor: whether its plan entries decide its outcome. So when its check
+        is its meaning's closure and each of its entries is exact (`fused_checks`) and read by
+        it alone: the entries are then its conjuncts, so when each returned a real bool and
+        one is false, its check is false (no need to evaluate it to know it is violated)."""
+        readers = self._readers_of(key, covers)
+        out = []
+        for k, (m, _) in enumerate(self._pairs(key)):
+            cover = covers[k] if k < len(covers) else frozenset()
+            out.append(bool(cover) and m.reads_only_meaning()
+                       and all(i < len(exact) and exact[i] and readers[i] == (k,) for i in cover))
+        return tuple(out)
+
+    def _fns_of(self, key: ActionKey, pairs: Pairs) -> dict[int, Fn]:
+        """Each active monitor's compiled check, by the monitor's id (cached per pairs list)."""
+        hit = self._fn_of.get(key)
+        if hit is None or hit[0] is not pairs:
+            self._bound(self._fn_of)
+            hit = self._fn_of[key] = (pairs, {id(m): fn for m, fn in pairs})
+        return hit[1]
 
     def _readers_of(self, key: ActionKey, covers: list[frozenset[int]]) -> tuple[tuple[int, ...], ...]:
         """Per plan entry, the positions of the active monitors whose conjuncts went into it."""
@@ -282,10 +311,15 @@ class Shield:
         bad = set(why)
         pairs = self._pairs(key)
         covers = self._covers[key][0]
+        decided = self._decided.get(key)
+        by_plan = decided[1] if decided is not None and decided[0] is covers else ()
         failed: list[Failure] = []
         for k in self._suspects(key, covers, bad, len(pairs)):
             m, fn = pairs[k]
             cover = covers[k]
+            if k < len(by_plan) and by_plan[k] and _all_real_bools(why, cover):
+                failed.append((m, VIOLATED, None))  # one of its conjuncts is false, none raised
+                continue
             if not m.PLAN_BY_MEANING and len(cover) == 1:  # its check is a plan entry: its outcome
                 err = why[next(iter(cover))]
                 failed.append((m, VIOLATED if err is None else MISSING if isinstance(err, MissingTermError)
@@ -317,7 +351,46 @@ class Shield:
             return Decision(_BLOCK, None, action, tuple(violations), summary(blocking), _perf() - t0, n)
         if not to_repair:  # only log monitors were violated
             return Decision(_PASS, action, action, tuple(violations), "", _perf() - t0, n)
+        if len(to_repair) == 1:
+            d = self._bound_repair(action, state, env, key, pairs, violations, to_repair[0], t0, bad)
+            if d is not None:
+                return d
         return self._repair(action, state, env, key, pairs, violations, to_repair, t0, bad)
+
+    def _bound_repair(self, action: SemanticAction, state: LabState, env: StateEnv, key: ActionKey,
+                      pairs: Pairs, violations: list[Violation], m: Monitor, t0: float,
+                      bad: set[int]) -> Decision | None:
+        """`_repair` of one violated monitor whose repair is one precompiled bound kernel
+        (`shield.repair.FieldRepair.kernel`: a meaning with one repairable field, read by one
+        `L(x) op c`), its steps in line: the kernel's value, the monitor's check on the
+        repaired action (a real True, else no repair: block), the re-check of the entries that
+        read the field. None where the general rounds would do more (no value found, another
+        entry fails on the repaired action): `_repair` then decides, from the start."""
+        rp = m._repairs.get(key) or m.repair_plan(key)
+        fr = rp.fields[0] if len(rp.fields) == 1 else None
+        if fr is None or fr.kernel is None or not m.repair_verifies:
+            return None
+        x0 = getattr(action, fr.field)
+        if x0 is None or not math.isfinite(x0):
+            return None
+        c = fr.kernel(env, x0, rp.mode == "reduce")
+        if c is None:
+            return None
+        new = with_field(action, fr.field, c)
+        renv = env_like(env, state, new, self.registry)
+        hit = self._fn_of.get(key)
+        fns = hit[1] if hit is not None and hit[0] is pairs else self._fns_of(key, pairs)
+        if not _holds_safely(fns[id(m)], renv):
+            v = _no_repair(m)
+            return Decision(_BLOCK, None, action, tuple(violations) + (v,), v.message, _perf() - t0, len(pairs))
+        bad, own = self._rechecked(key, pairs, bad, fr.changed, m, renv)
+        if not bad <= own:
+            return None
+        repairs = {fr.field: [x0, c]}
+        for v in violations:
+            if v.intervention == Intervention.MODIFY:
+                v.repair = repairs
+        return Decision(_MODIFY, new, action, tuple(violations), repaired(repairs), _perf() - t0, len(pairs))
 
     # ----- repair -----------------------------------------------------------------------
     def _repair(self, action: SemanticAction, state: LabState, env: StateEnv, key: ActionKey,
@@ -334,16 +407,18 @@ class Shield:
             if isinstance(step, Violation):
                 return Decision(_BLOCK, None, action, tuple(violations) + (step,), step.message, _perf() - t0, n)
             repaired_action, renv, verified, changed = step
-            renv = env_like(renv, state, repaired_action, self.registry)
-            bad = self._rechecked(key, pairs, bad, changed, verified, renv)
-            still = self._still_failing(key, pairs, covers, bad, verified, renv)
-            hard = [(m, k, e) for m, k, e in still if k != VIOLATED or m.intervention == Intervention.BLOCK]
-            if hard:
-                extra = tuple(violation(m, k, e, renv, after_repair=True) for m, k, e in hard)
-                return Decision(_BLOCK, None, action, tuple(violations) + extra,
-                                summary(list(extra), "the repaired action violates "), _perf() - t0, n)
-            to_repair = [m for m, _, _ in still if m.intervention == Intervention.MODIFY]
-            if not to_repair:
+            bad, own = self._rechecked(key, pairs, bad, changed, verified, renv)
+            # failing entries that only the verified monitor reads: nothing else to evaluate
+            still = [] if verified is not None and bad <= own else \
+                self._still_failing(key, pairs, covers, bad, verified, renv)
+            if still:
+                hard = [(m, k, e) for m, k, e in still if k != VIOLATED or m.intervention == Intervention.BLOCK]
+                if hard:
+                    extra = tuple(violation(m, k, e, renv, after_repair=True) for m, k, e in hard)
+                    return Decision(_BLOCK, None, action, tuple(violations) + extra,
+                                    summary(list(extra), "the repaired action violates "), _perf() - t0, n)
+                to_repair = [m for m, _, _ in still if m.intervention == Intervention.MODIFY]
+            if not still or not to_repair:
                 for v in violations:  # built in this call, not shared: set in place
                     if v.intervention == Intervention.MODIFY:
                         v.repair = repairs
@@ -352,44 +427,58 @@ class Shield:
         v = fault("shield", UNREPAIRABLE, f"repairs did not converge in {self.max_repair_rounds} rounds")
         return Decision(_BLOCK, None, action, tuple(violations) + (v,), v.message, _perf() - t0, n)
 
-    def _rechecked(self, key: ActionKey, pairs: Pairs, bad: set[int], changed: set[str],
-                   verified: Monitor | None, renv: StateEnv) -> set[int]:
+    def _rechecked(self, key: ActionKey, pairs: Pairs, bad: set[int], changed: set[str] | frozenset[str],
+                   verified: Monitor | None, renv: StateEnv) -> tuple[set[int], frozenset[int]]:
         """The plan entries that fail on the repaired action: entries that read no repaired
-        parameter keep their outcome, the others are evaluated on it (`_recheck_entries`)."""
+        parameter keep their outcome, the others are evaluated on it (`_recheck_entries`);
+        and the moved entries that only the verified monitor reads (not evaluated)."""
         covers, entry_reads = self._covers[key]
         rkey = (key, frozenset(changed), verified)
         hit = self._recheck.get(rkey)
         if hit is None or hit[0] is not covers:
             hit = self._recheck_entries(rkey, covers, entry_reads, pairs)
         _, evaluate, evaluated, own = hit
-        return ((bad - evaluated) | own) | self._failed_entries(key, renv, evaluate)
+        out = (bad - evaluated) | own
+        if evaluate:
+            out |= self._failed_entries(key, renv, evaluate)
+        return out, own
 
     def _repair_round(self, action: SemanticAction, key: ActionKey, current: SemanticAction, renv: StateEnv,
                       state: LabState, pairs: Pairs, to_repair: list[Monitor], repairs: dict[str, list[float]]
                       ) -> Violation | tuple[SemanticAction, StateEnv, Monitor | None, set[str]]:
         """Repair each monitor of `to_repair` in turn on the current action: (the repaired
-        action, an env over the last one searched, the monitor whose search checked the final
-        action or None, the fields changed), or the violation of a monitor with no repair.
+        action, an env over it, the monitor whose check verified the final action or None, the
+        fields changed), or the violation of a monitor with no repair. The repair of a
+        monitor that verifies its repairs (`Monitor.repair_verifies`) is accepted only when
+        its own check returns a real True on the repaired action (fail closed: one evaluation,
+        which the re-check then trusts); others are re-checked after the round.
         `repairs` gathers {field: [proposed, repaired]}."""
         verified: Monitor | None = None
         changed_fields: set[str] = set()
-        fns: dict[int, Fn] | None = None
+        hit = self._fn_of.get(key)
+        fns = hit[1] if hit is not None and hit[0] is pairs else self._fns_of(key, pairs)
         for m in to_repair:
             if current is not renv.action:
                 renv = env_like(renv, state, current, self.registry)
-            if current is not action:
-                if fns is None:
-                    fns = {id(p): fn for p, fn in pairs}
-                if _holds_safely(fns[id(m)], renv):  # an earlier repair may already satisfy it
-                    continue
-            r = m.repair(current, state, self.registry, renv, key)
-            if r is None:
-                return fault(m.spec_id, UNREPAIRABLE, f"{m.check_name} found no repair that satisfies {m.spec_id}", m)
+            fn = fns[id(m)]
+            if current is not action and _holds_safely(fn, renv):  # an earlier repair may already satisfy it
+                continue
+            if m.repair_verifies:  # `Monitor.repair`, its plan's search, checked below
+                rp = m._repairs.get(key)
+                r = (rp if rp is not None else m.repair_plan(key)).solve(current, renv, True)
+            else:
+                r = m.repair(current, state, self.registry, renv, key)
+            if r is not None:
+                renv = env_like(renv, state, r[0], self.registry)
+            if r is None or (m.repair_verifies and not _holds_safely(fn, renv)):
+                return _no_repair(m)
             current, changed = r
             verified = m if m.repair_verifies else None
             for k, (old, new) in changed.items():
                 repairs[k] = [repairs.get(k, [old])[0], new]
                 changed_fields.add(k)
+        if current is not renv.action:
+            renv = env_like(renv, state, current, self.registry)
         return current, renv, verified, changed_fields
 
     def _still_failing(self, key: ActionKey, pairs: Pairs, covers: list[frozenset[int]], bad: set[int],
@@ -495,6 +584,18 @@ def _evaluate(m: Monitor, fn: Fn, env: StateEnv) -> Failure | None:
         return m, MISSING, e
     except Exception as e:
         return m, ERROR, e
+
+
+def _no_repair(m: Monitor) -> Violation:
+    return fault(m.spec_id, UNREPAIRABLE, f"{m.check_name} found no repair that satisfies {m.spec_id}", m)
+
+
+def _all_real_bools(why: dict[int, Exception | None], cover: frozenset[int]) -> bool:
+    """Every entry of cover held or was a real False (`why` None), none raised."""
+    for i in cover:
+        if why.get(i) is not None:
+            return False
+    return True
 
 
 def _holds_safely(fn: Fn, env: StateEnv) -> bool:

@@ -38,10 +38,17 @@ SHIELDS[(0, 1)] = Shield.from_specs(INTERACTING + template_specs(30, 2))
 
 
 class EveryMonitor(Shield):
-    """The reference: every plan entry counts as failed, so every monitor is evaluated."""
+    """The reference: every plan entry counts as failed, so every monitor is evaluated (none
+    is decided by its plan entries alone, and every repair goes through the general rounds)."""
 
     def _failed_entries(self, key: Any, env: Any, which: Any) -> set[int]:
         return set(range(len(self.plan(*key))))
+
+    def _plan_decided(self, key: Any, covers: Any, exact: Any) -> tuple[bool, ...]:
+        return (False,) * len(covers)
+
+    def _bound_repair(self, *args: Any) -> None:
+        return None
 
 
 def _reference(sh: Shield) -> Shield:
