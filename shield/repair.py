@@ -199,13 +199,19 @@ def _field_repair(meaning: A.Expr, field: str) -> FieldRepair:
     if len(side_ix) == 1 and len(varying_ix) == 1 and varying_ix[0][1:] == side_ix[0]:
         single = (_CMP[varying_ix[0][0]], *side_ix[0])
     closures = tuple((compile_expr(n.left), compile_expr(n.right)) for n in cmps)
-    kernel = None
-    if single is not None and single[1] != single[2]:
-        right = stagings[single[2]]
-        if right.fixed and right.literals is not None:
-            kernel = _bound_kernel(single[0], stagings[single[1]], right.literals[0])
+    kernel = _kernel_of(single, stagings)
     return FieldRepair(field, sides, closures, tuple(fixed), tuple(varying), stagings, side_ix,
                        varying_ix, single, kernel, frozenset((field,)))
+
+
+def _kernel_of(single: tuple[Compare, int, int] | None, stagings: tuple[Staged, ...]) -> Kernel | None:
+    """The precompiled kernel of `single` when its right side is a number literal."""
+    if single is None or single[1] == single[2]:
+        return None
+    right = stagings[single[2]]
+    if not right.fixed or right.literals is None:
+        return None
+    return _bound_kernel(single[0], stagings[single[1]], right.literals[0])
 
 
 def _bound_kernel(cmp: Compare, left: Staged, b: Any) -> Kernel:
@@ -271,20 +277,23 @@ def _indexed(sides: tuple[tuple[Staged, Staged], ...] | None, varying: list[Stag
 # ----- candidates ------------------------------------------------------------------------
 def _boundary(out: set[float], x0: float, g0: float, g1: float, g2: float) -> None:
     """Add the candidates of one comparison with g(x0), g(x0 + 1), g(x0 + 2) (module doc)."""
+    out.update(_bounds(x0, g0, g1, g2))
+
+
+def _bounds(x0: float, g0: float, g1: float, g2: float) -> tuple[float, ...]:
+    """The candidates of one comparison with g(x0), g(x0 + 1), g(x0 + 2) (module doc):
+    none where g is not linear (to 1e-9) or its root is not finite."""
     slope = g1 - g0
     if slope == 0 or not _isclose(g2 - g1, slope, rel_tol=1e-9, abs_tol=1e-12):
-        return
+        return ()
     root = x0 - g0 / slope
     if not -_INF < root < _INF:
-        return
+        return ()
     delta = 1e-9 * (root if root > 1.0 else -root if root < -1.0 else 1.0)  # 1e-9 max(1, |root|)
     lo, hi = _floor(root * 1e6) / 1e6, _ceil(root * 1e6) / 1e6
-    out.add(root - delta)
-    out.add(root + delta)
-    out.add(lo)
-    out.add(hi)
     if lo == hi:  # the boundary is a short decimal: exact enough to use as it is
-        out.add(root)
+        return root - delta, root + delta, lo, root
+    return root - delta, root + delta, lo, hi
 
 
 def _num_g(lv: Any, rv: Any) -> float:
@@ -451,20 +460,18 @@ def _single_repair(single: tuple[Compare, int, int], stagings: tuple[Staged, ...
 
 def _fixed_right(cmp: Compare, lv: Residual, cl: list[Any], b: Any, x0: float, reduce: bool) -> float | None:
     """`_single_repair` of `L(x) op b` for a constant b: the same numbers, b read once."""
-    cands = {0.0}
-    x1, x2 = x0 + 1.0, x0 + 2.0
     gs: tuple[float, float, float] | None = None
+    x2 = x0 + 2.0
     if -_INF < x2 < _INF:
         try:
-            a0, a1, a2 = lv(cl, x0), lv(cl, x1), lv(cl, x2)
+            a0, a1, a2 = lv(cl, x0), lv(cl, x0 + 1.0), lv(cl, x2)
             if a0.__class__ is float and a1.__class__ is float and a2.__class__ is float and b.__class__ is float:
                 gs = a0 - b, a1 - b, a2 - b  # `_num_g` on floats
             else:
                 gs = _num_g(a0, b), _num_g(a1, b), _num_g(a2, b)
         except Exception:
             pass
-    if gs is not None:
-        _boundary(cands, x0, *gs)
+    cands = {0.0} if gs is None else {0.0, *_bounds(x0, *gs)}
     for c in (sorted(cands, reverse=True) if reduce else sorted(cands, key=lambda c: (abs(c - x0), c))):
         if (reduce and not 0.0 <= c <= x0) or not -_INF < c < _INF:
             continue

@@ -300,14 +300,7 @@ class Shield:
                    plan: list[Fn], first: int, raised: Exception | None, t0: float) -> Decision:
         """Plan entry `first` failed (false, or `raised`): the later entries are evaluated to
         know which monitors can fail, and those monitors one by one."""
-        why: dict[int, Exception | None] = {first: raised}  # failed entries: None (false) or the error
-        for i in range(first + 1, len(plan)):
-            try:
-                r = plan[i](env)
-                if not (r is True or (r.__class__ is _NP_BOOL and r)):
-                    why[i] = None if as_verdict(r) is False else not_a_verdict(r)
-            except Exception as e:
-                why[i] = e
+        why = _failures_from(plan, first, raised, env)
         bad = set(why)
         pairs = self._pairs(key)
         covers = self._covers[key][0]
@@ -320,12 +313,8 @@ class Shield:
             if k < len(by_plan) and by_plan[k] and _all_real_bools(why, cover):
                 failed.append((m, VIOLATED, None))  # one of its conjuncts is false, none raised
                 continue
-            if not m.PLAN_BY_MEANING and len(cover) == 1:  # its check is a plan entry: its outcome
-                err = why[next(iter(cover))]
-                failed.append((m, VIOLATED if err is None else MISSING if isinstance(err, MissingTermError)
-                               else ERROR, err))
-                continue
-            out = _evaluate(m, fn, env)
+            out = _entry_outcome(m, why, cover) if not m.PLAN_BY_MEANING and len(cover) == 1 else \
+                _evaluate(m, fn, env)
             if out is not None:
                 failed.append(out)
         if not failed:
@@ -411,14 +400,13 @@ class Shield:
             # failing entries that only the verified monitor reads: nothing else to evaluate
             still = [] if verified is not None and bad <= own else \
                 self._still_failing(key, pairs, covers, bad, verified, renv)
-            if still:
-                hard = [(m, k, e) for m, k, e in still if k != VIOLATED or m.intervention == Intervention.BLOCK]
-                if hard:
-                    extra = tuple(violation(m, k, e, renv, after_repair=True) for m, k, e in hard)
-                    return Decision(_BLOCK, None, action, tuple(violations) + extra,
-                                    summary(list(extra), "the repaired action violates "), _perf() - t0, n)
-                to_repair = [m for m, _, _ in still if m.intervention == Intervention.MODIFY]
-            if not still or not to_repair:
+            hard = [(m, k, e) for m, k, e in still if k != VIOLATED or m.intervention == Intervention.BLOCK]
+            if hard:
+                extra = tuple(violation(m, k, e, renv, after_repair=True) for m, k, e in hard)
+                return Decision(_BLOCK, None, action, tuple(violations) + extra,
+                                summary(list(extra), "the repaired action violates "), _perf() - t0, n)
+            to_repair = [m for m, _, _ in still if m.intervention == Intervention.MODIFY]
+            if not to_repair:
                 for v in violations:  # built in this call, not shared: set in place
                     if v.intervention == Intervention.MODIFY:
                         v.repair = repairs
@@ -463,16 +451,10 @@ class Shield:
             fn = fns[id(m)]
             if current is not action and _holds_safely(fn, renv):  # an earlier repair may already satisfy it
                 continue
-            if m.repair_verifies:  # `Monitor.repair`, its plan's search, checked below
-                rp = m._repairs.get(key)
-                r = (rp if rp is not None else m.repair_plan(key)).solve(current, renv, True)
-            else:
-                r = m.repair(current, state, self.registry, renv, key)
-            if r is not None:
-                renv = env_like(renv, state, r[0], self.registry)
-            if r is None or (m.repair_verifies and not _holds_safely(fn, renv)):
-                return _no_repair(m)
-            current, changed = r
+            r = self._repair_one(m, fn, current, state, renv, key)
+            if isinstance(r, Violation):
+                return r
+            current, changed, renv = r
             verified = m if m.repair_verifies else None
             for k, (old, new) in changed.items():
                 repairs[k] = [repairs.get(k, [old])[0], new]
@@ -480,6 +462,24 @@ class Shield:
         if current is not renv.action:
             renv = env_like(renv, state, current, self.registry)
         return current, renv, verified, changed_fields
+
+    def _repair_one(self, m: Monitor, fn: Fn, current: SemanticAction, state: LabState, renv: StateEnv,
+                    key: ActionKey) -> Violation | tuple[SemanticAction, dict[str, tuple[float, float]], StateEnv]:
+        """Monitor m's repair of the current action (renv is an env over it): (the repaired
+        action, what changed, an env over it), or the violation of no repair. A verifying
+        monitor's repair (`Monitor.repair`: its plan's search) counts only where its own check
+        fn returns a real True on the repaired action (fail closed: a NaN, an error or a
+        false there is no repair)."""
+        if m.repair_verifies:
+            r = (m._repairs.get(key) or m.repair_plan(key)).solve(current, renv, True)
+        else:
+            r = m.repair(current, state, self.registry, renv, key)
+        if r is None:
+            return _no_repair(m)
+        renv = env_like(renv, state, r[0], self.registry)
+        if m.repair_verifies and not _holds_safely(fn, renv):
+            return _no_repair(m)
+        return r[0], r[1], renv
 
     def _still_failing(self, key: ActionKey, pairs: Pairs, covers: list[frozenset[int]], bad: set[int],
                        verified: Monitor | None, renv: StateEnv) -> list[Failure]:
@@ -584,6 +584,27 @@ def _evaluate(m: Monitor, fn: Fn, env: StateEnv) -> Failure | None:
         return m, MISSING, e
     except Exception as e:
         return m, ERROR, e
+
+
+def _failures_from(plan: list[Fn], first: int, raised: Exception | None, env: StateEnv
+                   ) -> dict[int, Exception | None]:
+    """The failed plan entries, from `first` on (it failed: false, or `raised`): None for a
+    false entry, else the error (a result that is not a real bool is one)."""
+    why: dict[int, Exception | None] = {first: raised}
+    for i in range(first + 1, len(plan)):
+        try:
+            r = plan[i](env)
+            if not (r is True or (r.__class__ is _NP_BOOL and r)):
+                why[i] = None if as_verdict(r) is False else not_a_verdict(r)
+        except Exception as e:
+            why[i] = e
+    return why
+
+
+def _entry_outcome(m: Monitor, why: dict[int, Exception | None], cover: frozenset[int]) -> Failure:
+    """How a monitor whose check is its one plan entry fails: that entry's outcome."""
+    err = why[next(iter(cover))]
+    return m, VIOLATED if err is None else MISSING if isinstance(err, MissingTermError) else ERROR, err
 
 
 def _no_repair(m: Monitor) -> Violation:
