@@ -18,6 +18,7 @@ MOTION = "motion"              # the motion filter raised or could not run (bloc
 Render = Callable[[], "tuple[str, dict[str, Any]]"]
 """Builds a violation's (message, values) when they are first read."""
 
+_new = object.__new__
 _VFIELDS = ("spec_id", "check", "constraint_type", "severity", "intervention", "kind", "message",
             "values", "repair")
 
@@ -33,6 +34,7 @@ class Violation:
 
     __slots__ = ("spec_id", "check", "constraint_type", "severity", "intervention", "kind",
                  "_message", "_values", "repair", "_render")
+    _values: dict[str, Any] | None  # None only while `_render` is set (`deferred`)
 
     def __init__(self, spec_id: str, check: str, constraint_type: str, severity: Severity,
                  intervention: Intervention, kind: str, message: str = "",
@@ -68,6 +70,8 @@ class Violation:
     def values(self) -> dict[str, Any]:
         if self._render is not None:
             self._realise()
+        if self._values is None:
+            self._values = {}
         return self._values
 
     def __getstate__(self) -> dict[str, Any]:  # pickled rendered (a render closure is not)
@@ -75,6 +79,18 @@ class Violation:
 
     def __setstate__(self, state: dict[str, Any]) -> None:
         self.__init__(**state)  # type: ignore[misc]
+
+    @classmethod
+    def deferred(cls, spec_id: str, check: str, constraint_type: str, severity: Severity,
+                 intervention: Intervention, kind: str, render: Render) -> "Violation":
+        """A violation whose message and values `render` builds on first read: the
+        constructor the Shield uses on every block or modify, without `__init__`'s keyword
+        handling (one per violated monitor: 100 of them on a 1000-spec modify)."""
+        v = _new(cls)
+        v.spec_id, v.check, v.constraint_type, v.severity = spec_id, check, constraint_type, severity
+        v.intervention, v.kind, v._message, v._values = intervention, kind, "", None
+        v.repair, v._render = None, render
+        return v
 
     def with_repair(self, repair: dict[str, list[float]] | None) -> "Violation":
         """A copy with `repair` set (still rendered on demand)."""

@@ -21,9 +21,9 @@ def violation(m: Monitor, kind: str, e: Exception | None, env: StateEnv,
     """The violation of monitor m on env; its message and values are rendered when first
     read (`render`), from this env."""
     check, ctype = m.label
-    return Violation(m.spec_id, check, ctype, m.severity,
-                     m.intervention if kind == VIOLATED else Intervention.BLOCK, kind,
-                     render=lambda: render(m, kind, e, env, after_repair))
+    return Violation.deferred(m.spec_id, check, ctype, m.severity,
+                              m.intervention if kind == VIOLATED else Intervention.BLOCK, kind,
+                              lambda: render(m, kind, e, env, after_repair))
 
 
 def render(m: Monitor, kind: str, e: Exception | None, env: StateEnv,
