@@ -9,14 +9,15 @@ from shield.decision import Decision
 
 log = logging.getLogger("labguard.shield")
 log.addHandler(logging.NullHandler())  # a library: the application configures handlers
+_BLOCK, _MODIFY = Verdict.BLOCK, Verdict.MODIFY  # an enum member read through its class is a lookup
 
 
 def log_decision(d: Decision) -> None:
     """Block: WARNING; modify and a pass with logged violations: INFO."""
-    if d.verdict is Verdict.BLOCK:
+    if d.verdict is _BLOCK:
         if log.isEnabledFor(logging.WARNING) and heard(logging.WARNING):
             log.warning("block %s: %s", describe(d), d.reason)
-    elif d.verdict is Verdict.MODIFY:
+    elif d.verdict is _MODIFY:
         if log.isEnabledFor(logging.INFO) and heard(logging.INFO):
             log.info("modify %s: %s", describe(d), d.reason)
     elif d.violations and log.isEnabledFor(logging.INFO) and heard(logging.INFO):

@@ -55,7 +55,7 @@ from shield.monitors.reaction import ReactionHazardCheck
 from shield.motion import Command, MotionFilter, apply_motion
 from shield.fused_checks import build_plan_with_cover
 from shield.precheck import invalid
-from shield.repair import env_like, with_field
+from shield.repair import FieldRepair, env_like, with_field
 from semantics.state import LabState
 from shield.verdicts import as_verdict, holds, not_a_verdict
 from shield.violations import Failure, fault, repaired, summary, violation
@@ -66,12 +66,14 @@ log = logging.getLogger("labguard.shield")
 _perf = time.perf_counter
 _NP_BOOL = np.bool_
 _BLOCK, _PASS, _MODIFY = Verdict.BLOCK, Verdict.PASS, Verdict.MODIFY
+_I_BLOCK, _I_MODIFY = Intervention.BLOCK, Intervention.MODIFY
+"""Module constants: an enum member read through its class costs a lookup each time."""
 Pairs = list[tuple[Monitor, Fn]]
 Cover = tuple[list[frozenset[int]], list[frozenset[str]]]
 """Per key: each active monitor's plan entries, and each entry's action parameters."""
-Recheck = tuple[list[frozenset[int]], list[int], frozenset[int], frozenset[int]]
+Recheck = tuple[list[frozenset[int]], list[int], frozenset[int], frozenset[int], frozenset[int]]
 """(covers, moved entries to evaluate, the same as a set, moved entries only the verified
-monitor reads): `Shield._recheck_entries`."""
+monitor reads, every moved entry): `Shield._recheck_entries`."""
 RecheckKey = tuple[ActionKey, frozenset[str], "Monitor | None"]
 Decided = tuple[list[frozenset[int]], tuple[bool, ...]]
 """Per key: the covers, and per active monitor whether its plan entries decide it
@@ -238,7 +240,7 @@ class Shield:
         evaluate = [i for i in moved if i not in own]
         if len(self._recheck) > 4096:
             self._recheck.clear()
-        hit = self._recheck[rkey] = (covers, evaluate, frozenset(evaluate), own)
+        hit = self._recheck[rkey] = (covers, evaluate, frozenset(evaluate), own, frozenset(moved))
         return hit
 
     @staticmethod
@@ -331,9 +333,9 @@ class Shield:
         for m, kind, e in failed:
             v = violation(m, kind, e, env)
             violations.append(v)
-            if kind != VIOLATED or m.intervention == Intervention.BLOCK:
+            if kind != VIOLATED or m.intervention == _I_BLOCK:
                 blocking.append(v)
-            elif m.intervention == Intervention.MODIFY:
+            elif m.intervention == _I_MODIFY:
                 to_repair.append(m)
         n = len(pairs)
         if blocking:
@@ -355,16 +357,10 @@ class Shield:
         repaired action (a real True, else no repair: block), the re-check of the entries that
         read the field. None where the general rounds would do more (no value found, another
         entry fails on the repaired action): `_repair` then decides, from the start."""
-        rp = m._repairs.get(key) or m.repair_plan(key)
-        fr = rp.fields[0] if len(rp.fields) == 1 else None
-        if fr is None or fr.kernel is None or not m.repair_verifies:
+        found = _bound_value(m, key, action, env)
+        if found is None:
             return None
-        x0 = getattr(action, fr.field)
-        if x0 is None or not math.isfinite(x0):
-            return None
-        c = fr.kernel(env, x0, rp.mode == "reduce")
-        if c is None:
-            return None
+        fr, x0, c = found
         new = with_field(action, fr.field, c)
         renv = env_like(env, state, new, self.registry)
         hit = self._fn_of.get(key)
@@ -372,14 +368,25 @@ class Shield:
         if not _holds_safely(fns[id(m)], renv):
             v = _no_repair(m)
             return Decision(_BLOCK, None, action, tuple(violations) + (v,), v.message, _perf() - t0, len(pairs))
-        bad, own = self._rechecked(key, pairs, bad, fr.changed, m, renv)
-        if not bad <= own:
+        if not self._moved_hold(key, pairs, fr.changed, m, bad, renv):
             return None
         repairs = {fr.field: [x0, c]}
         for v in violations:
-            if v.intervention == Intervention.MODIFY:
+            if v.intervention == _I_MODIFY:
                 v.repair = repairs
         return Decision(_MODIFY, new, action, tuple(violations), repaired(repairs), _perf() - t0, len(pairs))
+
+    def _moved_hold(self, key: ActionKey, pairs: Pairs, changed: frozenset[str], m: Monitor, bad: set[int],
+                    renv: StateEnv) -> bool:
+        """`_rechecked` of a repair of `changed` verified by m, asked whether nothing else
+        fails: so iff every failing entry reads a changed field (those that only m reads are
+        not evaluated again: m's check held) and every moved entry evaluated holds on renv."""
+        rkey = (key, changed, m)
+        hit = self._recheck.get(rkey)
+        covers, entry_reads = self._covers[key]
+        if hit is None or hit[0] is not covers:
+            hit = self._recheck_entries(rkey, covers, entry_reads, pairs)
+        return bad <= hit[4] and _all_hold(self._plans.get(key) or self.plan(*key), hit[1], renv)
 
     # ----- repair -----------------------------------------------------------------------
     def _repair(self, action: SemanticAction, state: LabState, env: StateEnv, key: ActionKey,
@@ -400,15 +407,15 @@ class Shield:
             # failing entries that only the verified monitor reads: nothing else to evaluate
             still = [] if verified is not None and bad <= own else \
                 self._still_failing(key, pairs, covers, bad, verified, renv)
-            hard = [(m, k, e) for m, k, e in still if k != VIOLATED or m.intervention == Intervention.BLOCK]
+            hard = [(m, k, e) for m, k, e in still if k != VIOLATED or m.intervention == _I_BLOCK]
             if hard:
                 extra = tuple(violation(m, k, e, renv, after_repair=True) for m, k, e in hard)
                 return Decision(_BLOCK, None, action, tuple(violations) + extra,
                                 summary(list(extra), "the repaired action violates "), _perf() - t0, n)
-            to_repair = [m for m, _, _ in still if m.intervention == Intervention.MODIFY]
+            to_repair = [m for m, _, _ in still if m.intervention == _I_MODIFY]
             if not to_repair:
                 for v in violations:  # built in this call, not shared: set in place
-                    if v.intervention == Intervention.MODIFY:
+                    if v.intervention == _I_MODIFY:
                         v.repair = repairs
                 return Decision(_MODIFY, repaired_action, action, tuple(violations), repaired(repairs),
                                 _perf() - t0, n)
@@ -425,7 +432,7 @@ class Shield:
         hit = self._recheck.get(rkey)
         if hit is None or hit[0] is not covers:
             hit = self._recheck_entries(rkey, covers, entry_reads, pairs)
-        _, evaluate, evaluated, own = hit
+        _, evaluate, evaluated, own, _ = hit
         out = (bad - evaluated) | own
         if evaluate:
             out |= self._failed_entries(key, renv, evaluate)
@@ -605,6 +612,33 @@ def _entry_outcome(m: Monitor, why: dict[int, Exception | None], cover: frozense
     """How a monitor whose check is its one plan entry fails: that entry's outcome."""
     err = why[next(iter(cover))]
     return m, VIOLATED if err is None else MISSING if isinstance(err, MissingTermError) else ERROR, err
+
+
+def _bound_value(m: Monitor, key: ActionKey, action: SemanticAction, env: StateEnv
+                 ) -> tuple[FieldRepair, float, float] | None:
+    """(the field, its proposed value, the kernel's repaired value) when m verifies its
+    repairs and its plan is one field with a bound kernel that finds a value, else None."""
+    rp = m._repairs.get(key) or m.repair_plan(key)
+    fr = rp.fields[0] if len(rp.fields) == 1 else None
+    if fr is None or fr.kernel is None or not m.repair_verifies:
+        return None
+    x0 = getattr(action, fr.field)
+    if x0 is None or not math.isfinite(x0):
+        return None
+    c = fr.kernel(env, x0, rp.mode == "reduce")
+    return None if c is None else (fr, x0, c)
+
+
+def _all_hold(plan: list[Fn], which: list[int], env: StateEnv) -> bool:
+    """Every plan entry of `which` returns a real True on env (none raises)."""
+    try:
+        for i in which:
+            r = plan[i](env)
+            if not (r is True or (r.__class__ is _NP_BOOL and r)):
+                return False
+    except Exception:
+        return False
+    return True
 
 
 def _no_repair(m: Monitor) -> Violation:

@@ -12,6 +12,7 @@ from shield.decision import ERROR, MISSING, VIOLATED, Violation
 from semantics.env import StateEnv
 from shield.monitors.base import Monitor
 
+_I_BLOCK = Intervention.BLOCK
 Failure = tuple[Monitor, str, "Exception | None"]
 """A monitor that did not allow the action: (monitor, kind, what it raised or None)."""
 
@@ -22,7 +23,7 @@ def violation(m: Monitor, kind: str, e: Exception | None, env: StateEnv,
     read (`render`), from this env."""
     check, ctype = m.label
     return Violation.deferred(m.spec_id, check, ctype, m.severity,
-                              m.intervention if kind == VIOLATED else Intervention.BLOCK, kind,
+                              m.intervention if kind == VIOLATED else _I_BLOCK, kind,
                               lambda: render(m, kind, e, env, after_repair))
 
 
