@@ -86,8 +86,9 @@ def test_a_repair_that_breaks_another_monitor_is_seen(vol: float, speed: float, 
 def test_the_recheck_after_a_repair_evaluates_only_monitors_whose_entries_failed() -> None:
     """Two specs (HCl/bleach block, fill <= 90 % modify) and the reaction monitor: after the
     volume repair, the reaction monitor's plan entry (it reads action.volume_ml) is evaluated
-    again and holds, so neither it nor the block spec is evaluated one by one, and the
-    repaired monitor (verified by its search) is not evaluated again either."""
+    again and holds, so neither it nor the block spec is evaluated one by one. The repaired
+    monitor's check runs once: its violation is decided by its own plan entries (exact, read by
+    it alone), and its check verifies the repaired action (not evaluated again after that)."""
     from pathlib import Path
 
     from ir.spec import load_jsonl
@@ -115,4 +116,4 @@ def test_the_recheck_after_a_repair_evaluates_only_monitors_whose_entries_failed
     sh._index[key] = [(m, counted(m, fn)) for m, fn in sh._index[key]]
     d = sh.filter(a, state)
     assert d.verdict.value == "modify" and d.action.volume_ml == 75.0
-    assert calls == {"cap_mod": 1}  # attribution only: its plan entry failed on the proposal
+    assert calls == {"cap_mod": 1}  # the verification of its repair, once
