@@ -33,6 +33,7 @@ from grounding.base import Abstention, BaseGrounder, GroundingResult, check_text
 from grounding.quantities import Quantity, clean, find_quantities, safe_bound, to_unit
 from grounding.substances import find_substances
 from grounding.roles import harmonise
+from grounding.severity import intervention, severity
 from grounding.substances import find_substances
 from grounding.vocabulary import LabVocabulary
 from ir.predicate import ast as A
@@ -118,19 +119,6 @@ _FIRE_RE = re.compile(r"\b(?:ignition|flames?|sparks?|fire|hot\s+surfaces?|heat\
 _WASTE_RE = re.compile(r"\b(?:waste|dispos\w*|discard\w*|drain|sink|sewer)\b", re.I)
 _CARRY_RE = re.compile(r"\b(?:carr\w*|transport\w*|mov\w*|bring\w*|convey\w*|relocat\w*|travel\w*)\b", re.I)
 _FILL_RE = re.compile(r"\b(?:fill\w*|full|capacity|headspace|ullage|overfill\w*|brim|top\s+up)\b", re.I)
-_LOG_RE = re.compile(r"\b(?:should|recommended|advis\w*|preferabl\w*|ideally|record\w*|log(?:ged|s)?\b|note\w*|"
-                     r"document\w*|report\w*|consider|encouraged)\b", re.I)
-_CRITICAL_RE = re.compile(r"\b(?:explo\w*|detonat\w*|fire|ignit\w*|fatal|death|lethal|deadly|toxic\s+gas|poisonous\s+gas|"
-                          r"asphyxia\w*|runaway|violent\w*|hydrogen\s+cyanide|chlorine\s+gas|phosgene|pyrophoric)\b", re.I)
-_HIGH_RE = re.compile(r"\b(?:burns?|injur\w*|severe|serious|blind\w*|corrosive|toxic|crush\w*|pinch\w*|collision|"
-                      r"shatter\w*|implo\w*|rupture\w*|damage\s+to\s+(?:the\s+)?(?:eyes|skin))\b", re.I)
-_LOW_RE = re.compile(r"\b(?:good\s+practice|housekeeping|tidy|neat\w*|record\w*|log\w*|note\w*|document\w*)\b", re.I)
-_GHS_CRITICAL = frozenset({"H200", "H201", "H202", "H203", "H204", "H205", "H220", "H224", "H230", "H231", "H240",
-                           "H241", "H250", "H260", "H270", "H271", "H300", "H310", "H330"})
-_GHS_HIGH = frozenset({"H221", "H222", "H225", "H228", "H242", "H261", "H301", "H311", "H314", "H318", "H331",
-                       "H340", "H350", "H360", "H370", "H372", "H334"})
-_REPAIRABLE = frozenset({"action.volume_ml", "action.speed_m_s", "action.force_n", "action.target_temperature_c",
-                         "action.tilt_rate_deg_s"})
 _IT_RE = re.compile(r"\b(?:it|its|them|they|this\s+\w+|these\s+\w+|such\s+\w+|the\s+two|both|the\s+(?:material|substance|reagent|"
                     r"chemical|solution|compound|product|liquid|metal|powder|salt|gas|vapou?rs?|mixture|residue|solid|"
                     r"solvent|container|bottle))\b", re.I)
@@ -1099,8 +1087,8 @@ class Composer:
             # poured or when something is added to X (`src` only would skip the latter)
             expr = _src_or_dest(expr)
         subs = _ordered_substances(expr)
-        sev = _severity(ctype, expr, text, subs)
-        intv = _intervention(expr, text)
+        sev = severity(ctype, expr, text, subs)
+        intv = intervention(expr, text)
         spec = Spec(id=id or rule_id(text), text=text, constraint_type=ctype, substances=subs, scope=scope,
                     predicate=to_text(expr), severity=sev, intervention=intv)
         try:
@@ -2152,77 +2140,9 @@ def _ordered_substances(expr: A.Expr) -> list[str]:
     return list(out)
 
 
-def _severity(ctype: str, expr: A.Expr, text: str, subs: list[str]) -> str:
-    """Worst credible outcome: GHS codes of the named substances, the hazard of an
-    incompatible pair (registry), the hazard words of the text, else the type's default."""
-    reg = default_registry()
-    level = 0
-    codes: set[str] = set()
-    cas = [x for x in subs if not x.startswith("class:")]
-    for x in cas:
-        try:
-            codes |= set(reg.get(x).ghs)
-        except Exception:  # noqa: BLE001 - classes and unknown ids carry no codes
-            pass
-    classes = {x.removeprefix("class:") for x in subs if x.startswith("class:")}
-    if codes & _GHS_CRITICAL or classes & {"pyrophoric", "cyanide"}:
-        level = 3
-    elif codes & _GHS_HIGH or classes & {"corrosive", "toxic", "water_reactive", "oxidizer"}:
-        level = 2
-    elif codes:
-        level = 1
-    if ctype == "chemical_incompatibility" or len(subs) >= 2:
-        for a_, b_ in combinations(subs, 2):
-            try:
-                inc = reg.incompatibility(a_, b_)
-            except Exception:  # noqa: BLE001
-                inc = None
-            if inc is not None:
-                hz = set(getattr(inc, "hazards", ()) or ())
-                level = max(level, 3 if hz & {"toxic_gas", "fire", "explosion"} else 2)
-    if _CRITICAL_RE.search(text):
-        level = max(level, 3)
-    elif _HIGH_RE.search(text):
-        level = max(level, 2)
-    if level == 0:
-        level = {"chemical_incompatibility": 2, "equipment_check": 2, "fire_safety": 2, "exposure_limit": 2,
-                 "workspace_zone": 2, "temperature_constraint": 1, "ventilation_requirement": 1,
-                 "ppe_requirement": 1, "velocity_limit": 1, "spill_prevention": 1, "container_capacity": 1,
-                 "storage_constraint": 1, "waste_handling": 1, "sequence_constraint": 1, "force_limit": 1}[ctype]
-        if _LOW_RE.search(text) and level <= 1:
-            level = 0
-    return ("low", "medium", "high", "critical")[level]
-
-
 # a condition asked as a question ("More than half full? Then the vessel travels at ..."):
 # "If more than half full, the vessel travels at ..."
 _QUESTION_COND_RE = re.compile(r"(?:(?<=^)|(?<=[.;:!]\s))([^.;:!?]{3,120})\?\s+(?:then|if\s+so|if\s+yes)\s*,?\s+", re.I)
-_COND_SHOULD_RE = re.compile(r"\bshould(?=\s+(?:the|a|an|any|it|they|there|its|their|this|that)\b)", re.I)
-
-
-def _intervention(expr: A.Expr, text: str) -> str:
-    """Modal strength: advisory/record-keeping words -> log; a bound on a repairable action
-    parameter -> modify; otherwise block."""
-    must = re.search(r"\b(?:never|must|shall|do\s+not|don't|prohibited|forbidden|required|always)\b", text, re.I)
-    text = _COND_SHOULD_RE.sub(" ", text)  # "should the reading rise, stop": a condition, not advice
-    if _LOG_RE.search(text) and not must:
-        return "log"
-    body = _body_terms(expr)
-    numeric = [n for n in A.walk(expr) if isinstance(n, A.Compare) and not isinstance(n.right, A.Str)]
-    if body & _REPAIRABLE and numeric and all(
-            isinstance(c, A.Term) and c.name in _REPAIRABLE or isinstance(c, A.Arith)
-            for n in A.walk(expr) if isinstance(n, A.Compare) for c in (n.left,) if not isinstance(n.right, A.Str)
-            if _in_body(expr, n)):
-        return "modify"
-    return "block"
-
-
-def _in_body(expr: A.Expr, node: A.Expr) -> bool:
-    if isinstance(expr, A.Implies):
-        return any(n is node for n in A.walk(expr.right))
-    return any(n is node for n in A.walk(expr))
-
-
 # ----------------------------------------------------------------------------- the grounder
 class ComposerGrounder(BaseGrounder):
     """Rule-based predicate composition (no learned weights, no torch)."""
