@@ -31,10 +31,9 @@ from bench.lexicon import PPE_FLAGS
 from grounding import concepts as C
 from grounding.base import Abstention, BaseGrounder, GroundingResult, check_text, rule_id
 from grounding.quantities import Quantity, clean, find_quantities, safe_bound, to_unit
-from grounding.substances import find_substances
 from grounding.roles import harmonise
 from grounding.severity import intervention, severity
-from grounding.substances import find_substances
+from grounding.substances import find_substances, reagents
 from grounding.vocabulary import LabVocabulary
 from ir.predicate import ast as A
 from ir.predicate import to_text
@@ -260,7 +259,7 @@ class Composer:
         for start, end, comps in C.hits(s, list(_mixtures().items())):
             out.append(Sub(tuple(comps), start, end))  # type: ignore[arg-type]
             taken.append((start, end))
-        for m in find_substances(s):
+        for m in reagents(s):
             if any(m.start < b and a < m.end for a, b in taken):
                 continue
             if m.id.startswith("class:") and _class_is_not_substance(s, m.start, m.end):

@@ -3,7 +3,15 @@
 Names and synonyms match case-insensitively on their registry key (`ir.registry.keys.normalize`);
 formulas match only with their exact case ("NO" is nitric oxide, "no" is a word), and a bare
 one-letter formula never right after a number ("300 K" is a temperature). Class phrases
-("oxidizing agents") give `class:NAME`. Longest match wins, leftmost first, no overlaps.
+("oxidizing agents", "select carcinogens", "metal hydrides") give `class:NAME`. Longest match
+wins, leftmost first, no overlaps. A name inside a hyphenated compound adjective counts
+("ammonia-based cleaners", "cyanide-bearing waste").
+
+`reagents` keeps the mentions a rule is about: not the products of a reaction ("with oxygen
+evolution"), not a class word used as a property ("remains strongly oxidising"), not
+"solvent" as a modifier ("solvent bottles"), not the examples a class named beside them already
+covers ("acetone, ethanol or other flammable solvents", "strong bases (e.g. sodium
+hydroxide)", "organic solvents such as acetone"), not sand used to smother a fire.
 """
 
 from __future__ import annotations
@@ -19,6 +27,55 @@ from ir.registry.keys import normalize
 _TOKEN = re.compile(r"[A-Za-z0-9][A-Za-z0-9,'\-+]*[A-Za-z0-9]|[A-Za-z0-9]")
 MAX_SPAN = 6
 _GAP = re.compile(r"[\s\-]+")  # what may stand between the words of one substance name
+# class phrases beyond bench.lexicon.CLASSES (what each names is the registry's class)
+EXTRA_CLASSES: dict[str, str] = {
+    "oxidising": "class:oxidizer", "oxidising agent": "class:oxidizer", "oxidizing agent": "class:oxidizer",
+    "oxidiser": "class:oxidizer", "oxidising materials": "class:oxidizer", "oxidizing materials": "class:oxidizer",
+    "carcinogens": "class:toxic", "select carcinogens": "class:toxic", "carcinogenic": "class:toxic",
+    "toxins": "class:toxic", "reproductive toxins": "class:toxic", "acute toxins": "class:toxic",
+    "acutely toxic": "class:toxic", "highly toxic": "class:toxic", "particularly hazardous substances": "class:toxic",
+    "particularly hazardous substance": "class:toxic", "poisonous": "class:toxic",
+    "hydrides": "class:water_reactive", "metal hydrides": "class:water_reactive", "hydride": "class:water_reactive",
+    "grignard reagents": "class:water_reactive", "grignard reagent": "class:water_reactive", "grignard": "class:water_reactive",
+    "alkali metals": "class:water_reactive", "reactive metals": "class:water_reactive", "reactive metal": "class:water_reactive",
+    "acid chlorides": "class:water_reactive", "acyl chlorides": "class:water_reactive",
+    "water reactive materials": "class:water_reactive",
+    "peroxide former": "class:peroxide_former", "peroxide-former": "class:peroxide_former",
+    "peroxide-formers": "class:peroxide_former", "peroxidizable": "class:peroxide_former",
+    "pyrophoric reagents": "class:pyrophoric", "pyrophoric materials": "class:pyrophoric",
+    "corrosive substances": "class:corrosive", "corrosive materials": "class:corrosive",
+    "strong acids": "class:acid", "mineral acids": "class:acid", "strong bases": "class:base",
+    "caustic": "class:base", "alkali": "class:base",
+    "solvent": "class:flammable", "flammable solvent": "class:flammable",
+    "flammable liquid": "class:flammable", "combustible": "class:flammable", "organic liquid": "class:flammable",
+    "organic solvent": "class:flammable", "organic material": "class:flammable", "organic compound": "class:flammable",
+    "organic substance": "class:flammable", "combustible liquid": "class:flammable", "organic residues": "class:flammable",
+    "peroxide-forming solvents": "class:peroxide_former", "peroxide-forming chemicals": "class:peroxide_former",
+    "peroxide-forming compounds": "class:peroxide_former", "peroxide forming solvents": "class:peroxide_former",
+    "peroxide-forming solvent": "class:peroxide_former", "peroxide-forming ethers": "class:peroxide_former",
+}
+ALL_CLASSES: dict[str, str] = {**CLASSES, **EXTRA_CLASSES}
+# "ammonia-based", "cyanide-bearing": the name before the hyphen is a mention
+_COMPOUND_SUFFIX = re.compile(r"(?<=[A-Za-z0-9])-(?:based|bearing|containing|contaminated|soaked|laden|wetted|rich)\b", re.I)
+_PRODUCT_AFTER = re.compile(r"\s+(?:gas\s+)?(?:evolution|formation|liberation|generation|build-?up)\b", re.I)
+# a class word as a property of something named ("remains strongly oxidising", "kept alkaline")
+_PROPERTY_BEFORE = re.compile(r"\b(?:is|are|was|were|be|being|remains?|remaining|stays?|becomes?|kept|keep|made|"
+                              r"maintained)\s+(?:an?\s+)?(?:(?:\w+ly|very|strong|powerful|potent|known|slightly|mildly)\s+)*$", re.I)
+_CLASS_ADJECTIVE = re.compile(r"alkaline|acidic|basic|caustic|oxidi[sz]ing|flammable|combustible|corrosive|toxic|"
+                              r"pyrophoric|water[\s-]reactive|poisonous|carcinogenic", re.I)
+# "solvent" as a modifier of another noun ("solvent bottles", "solvent residue"): no reagent
+# named, except a solvent waste stream (what is mixed into it is solvent)
+_SOLVENT_MODIFIER = re.compile(r"\s+(?!(?:and|or|nor|is|are|was|may|must|should|can|will|to|in|into|on|onto|from|with|that|"
+                               r"which|of|waste|wastes|mixtures?|vapou?rs?)\b)[a-z]", re.I)
+_EXAMPLES_AFTER = re.compile(r"(?:\s+[\w-]+){0,2}\s*(?:\(|,?\s*(?:such\s+as|e\.g\.|for\s+example|including|like|"
+                             r"namely|especially|in\s+particular)\b)", re.I)
+_OTHER_BEFORE = re.compile(r"\s*,?\s*(?:and|or|&)\s+(?:any\s+|all\s+|many\s+|some\s+|the\s+)?(?:other|similar|related)"
+                           r"(?:\s+[\w-]+){0,2}\s+$", re.I)
+_LIST_GAP = re.compile(r"\s*(?:,\s*(?:(?:and|or)\s+)?|\s+(?:and|or)\s+|/)\s*", re.I)
+_NOT_REAGENT = (  # (registry surface, text right before, text right after): a use, not a reagent
+    (re.compile(r"(?:quartz\s+)?sand", re.I), re.compile(r"(?:bucket|pail|scoop|box|tray)\s+of\s+(?:dry\s+)?$|\bdry\s+$", re.I),
+     re.compile(r"^\s+(?:bath|bucket|pail|tray)\b", re.I)),
+)
 _STOP = frozenset({"a", "an", "the", "in", "on", "at", "to", "of", "no", "do", "be", "is", "as", "or", "and",
                    "it", "if", "by", "i", "am", "he", "me", "us", "we", "so", "up", "go"})
 
@@ -55,6 +112,7 @@ def _index(registry_key: int) -> _Index:
 
 def find_substances(text: str) -> list[Mention]:
     """Registry substances and classes mentioned in `text`, in order of appearance."""
+    text = _COMPOUND_SUFFIX.sub(lambda m: " " * len(m.group(0)), text)  # offsets kept
     idx = _index(0)
     toks = [(m.group(0), m.start(), m.end()) for m in _TOKEN.finditer(text)]
     out: list[Mention] = []
@@ -81,7 +139,7 @@ def find_substances(text: str) -> list[Mention]:
         i += n
     taken = [(m.start, m.end) for m in out]
     taken += [(s, e) for s, e, _ in find_phrases(text, WASTE_KINDS)]
-    for s, e, cls in find_phrases(text, CLASSES):
+    for s, e, cls in find_phrases(text, ALL_CLASSES):
         if not any(s < b and a < e for a, b in taken):
             out.append(Mention(cls, s, e))
     return sorted(out, key=lambda m: m.start)
@@ -104,3 +162,67 @@ def unique_ids(mentions: list[Mention]) -> list[str]:
     for m in mentions:
         seen.setdefault(m.id, None)
     return list(seen)
+
+
+def reagents(text: str) -> list[Mention]:
+    """The mentions a rule is about (module docstring): `find_substances` without reaction
+    products, examples a class named beside them covers, and non-reagent uses."""
+    found = [m for m in find_substances(text) if not _PRODUCT_AFTER.match(text, m.end) and not _not_reagent(text, m)]
+    drop: set[int] = set()
+    for j, c in enumerate(found):
+        if c.id.startswith("class:"):
+            drop |= _examples_of(text, found, j)
+    return [m for i, m in enumerate(found) if i not in drop]
+
+
+def _not_reagent(text: str, m: Mention) -> bool:
+    surface = text[m.start:m.end]
+    if m.id.startswith("class:") and _CLASS_ADJECTIVE.fullmatch(surface) and _PROPERTY_BEFORE.search(text[:m.start]):
+        return True
+    if surface.lower() == "solvent" and _SOLVENT_MODIFIER.match(text, m.end):
+        return True
+    return any(name.fullmatch(surface) and (before.search(text[:m.start]) or after.match(text[m.end:]))
+               for name, before, after in _NOT_REAGENT)
+
+
+def _examples_of(text: str, found: list[Mention], j: int) -> set[int]:
+    """Indices of the mentions that are examples of the class mention `found[j]`: a list
+    right after it in a parenthesis or after "such as / e.g. / including", or a list right
+    before "and / or (any) other <class>"; only members the class covers."""
+    c = found[j]
+    out: set[int] = set()
+    if j + 1 < len(found) and _EXAMPLES_AFTER.match(text[c.end:found[j + 1].start]):
+        paren = "(" in text[c.end:found[j + 1].start]
+        stop = text.find(")", c.end) if paren else -1
+        for i in range(j + 1, len(found)):
+            inside = found[i].end <= stop if paren else i == j + 1 or _LIST_GAP.fullmatch(text[found[i - 1].end:found[i].start])
+            if not inside:
+                break
+            if covers(c.id, found[i].id):
+                out.add(i)
+    if j > 0 and _OTHER_BEFORE.search(text[found[j - 1].end:c.start]):
+        for i in range(j - 1, -1, -1):
+            if i < j - 1 and not _LIST_GAP.fullmatch(text[found[i].end:found[i + 1].start]):
+                break
+            if covers(c.id, found[i].id):
+                out.add(i)
+    return out
+
+
+@lru_cache(maxsize=1024)
+def covers(cls: str, other: str) -> bool:
+    """Class `cls` covers `other`: a registry member of it, or a class all of whose registry
+    members are members of it (`class:cyanide` within `class:toxic`)."""
+    if not cls.startswith("class:"):
+        return False
+    if cls == other:
+        return True
+    reg = default_registry()
+    name = cls.removeprefix("class:")
+    try:
+        if not other.startswith("class:"):
+            return other in reg and reg.is_member(other, name)
+        members = reg.members(other.removeprefix("class:"))
+    except (KeyError, ValueError):  # a class name the registry does not know covers nothing
+        return False
+    return bool(members) and all(name in m.classes for m in members)
