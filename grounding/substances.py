@@ -35,7 +35,7 @@ EXTRA_CLASSES: dict[str, str] = {
     "toxins": "class:toxic", "reproductive toxins": "class:toxic", "acute toxins": "class:toxic",
     "acutely toxic": "class:toxic", "highly toxic": "class:toxic", "particularly hazardous substances": "class:toxic",
     "particularly hazardous substance": "class:toxic", "poisonous": "class:toxic",
-    "hydrides": "class:water_reactive", "metal hydrides": "class:water_reactive", "hydride": "class:water_reactive",
+    "hydrides": "class:water_reactive", "metal hydrides": "class:water_reactive",
     "grignard reagents": "class:water_reactive", "grignard reagent": "class:water_reactive", "grignard": "class:water_reactive",
     "alkali metals": "class:water_reactive", "reactive metals": "class:water_reactive", "reactive metal": "class:water_reactive",
     "acid chlorides": "class:water_reactive", "acyl chlorides": "class:water_reactive",
