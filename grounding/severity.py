@@ -67,7 +67,7 @@ _SERIOUS_TEXT = re.compile(
     r"ruptur\w*|burst\w*|rotor\s+failure|fail(?:s|ure)\b|ignit\w*|fire|flammable|fumes?|toxic\w*|corrosive|"
     r"hot\s+(?:solvent|liquid|acid|oil|glass)|eye\s+damage|penetrat\w*\s+skin)\b", re.I)
 _RECORD_TEXT = re.compile(
-    r"\b(?:record\w*|log(?:ged|s|book|\s+sheet)?|written\s+(?:in|on|down)|document\w*|report\w*|"
+    r"\b(?:record\w*|log(?:ged|s|book|\s+sheet)?|writ(?:e|es|ten)|document\w*|report\w*|"
     r"inventor\w*|pickup|request\w*|housekeeping|good\s+practice|tidy|neat\w*)\b", re.I)
 _PERSON_TEXT = re.compile(
     r"\b(?:person|people|someone|somebody|anyone|operator'?s?\s+(?:hand|body|arm|head)|human\s+(?:body|contact)|"

@@ -118,19 +118,7 @@ def find_substances(text: str) -> list[Mention]:
     out: list[Mention] = []
     i = 0
     while i < len(toks):
-        hit: tuple[int, str] | None = None
-        for n in range(min(MAX_SPAN, len(toks) - i), 0, -1):
-            span = toks[i:i + n]
-            if any(not _GAP.fullmatch(text[x[2]:y[1]]) for x, y in zip(span, span[1:])):
-                continue  # a name never spans punctuation: "m/s, and" is not "sand"
-            surface = text[span[0][1]:span[-1][2]]
-            key = normalize(surface)
-            cas = idx.names.get(key) if key not in _STOP else None
-            if cas is None and n == 1:
-                cas = _formula_hit(idx, span[0][0], text, span[0][1])
-            if cas is not None:
-                hit = (n, cas)
-                break
+        hit = _longest_at(idx, text, toks, i)
         if hit is None:
             i += 1
             continue
@@ -143,6 +131,21 @@ def find_substances(text: str) -> list[Mention]:
         if not any(s < b and a < e for a, b in taken):
             out.append(Mention(cls, s, e))
     return sorted(out, key=lambda m: m.start)
+
+
+def _longest_at(idx: _Index, text: str, toks: list[tuple[str, int, int]], i: int) -> tuple[int, str] | None:
+    """The longest registry name (or a one-token formula) starting at token i: (tokens, id)."""
+    for n in range(min(MAX_SPAN, len(toks) - i), 0, -1):
+        span = toks[i:i + n]
+        if any(not _GAP.fullmatch(text[x[2]:y[1]]) for x, y in zip(span, span[1:])):
+            continue  # a name never spans punctuation: "m/s, and" is not "sand"
+        key = normalize(text[span[0][1]:span[-1][2]])
+        cas = idx.names.get(key) if key not in _STOP else None
+        if cas is None and n == 1:
+            cas = _formula_hit(idx, span[0][0], text, span[0][1])
+        if cas is not None:
+            return n, cas
+    return None
 
 
 def _formula_hit(idx: _Index, token: str, text: str, start: int) -> str | None:
