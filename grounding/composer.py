@@ -32,6 +32,7 @@ from grounding import concepts as C
 from grounding.base import Abstention, BaseGrounder, GroundingResult, check_text, rule_id
 from grounding.quantities import Quantity, clean, find_quantities, safe_bound, to_unit
 from grounding.roles import harmonise
+from grounding.scope import conventional
 from grounding.severity import intervention, severity
 from grounding.substances import find_substances, reagents
 from grounding.vocabulary import LabVocabulary
@@ -1080,7 +1081,7 @@ class Composer:
                 tags.add("heat")
                 feats = _features(expr) | (feats - {"hotplate.on"})
         ctype = _constraint_type(expr, text, feats, tags, self.vocab.signature)
-        scope = _scope(ctype, expr, text, tags)
+        scope = conventional(ctype, _scope(ctype, expr, text, tags), tags, expr, text, _ORDER)
         if ctype == "ppe_requirement" and "mix" in scope:
             # mixing handles the receiving container too: protection for X is needed when X is
             # poured or when something is added to X (`src` only would skip the latter)
