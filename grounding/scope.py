@@ -7,6 +7,8 @@ by every verb in its text (docs/grounding.md "Scope").
   container is dispose, pour and mix;
 - a speed limit for a named non-carrying action ("while pouring, the wrist moves at 5 cm/s or
   slower") governs that action, not the arm's carrying motions;
+- a temperature limit on a container's contents ("keep solutions under 60 °C") governs the
+  heating, not carrying the container, unless carrying is named;
 - a storage rule is store, plus place only when placing is named as an action ("placed on",
   "put on"); a shelf or shelving is where it is stored, not an action.
 """
@@ -36,6 +38,9 @@ def conventional(ctype: str, scope: list[str], named: set[str], expr: A.Expr, te
     elif ctype == "velocity_limit" and named & _OWN_ACTIONS and not named & _CARRYING \
             and not _CARRY_WORDS.search(text):
         tags = (tags - _CARRYING) or tags
+    elif ctype == "temperature_constraint" and tags & {"move", "transport"} and not named & _CARRYING \
+            and not _CARRY_WORDS.search(text):
+        tags = (tags - {"move", "transport"}) | {"heat"}
     elif ctype == "storage_constraint" and "place" in tags and not _PLACING.search(text) \
             and "action.drop_height_m" not in A.terms(expr):  # a drop height is carried by place only
         tags.discard("place")
