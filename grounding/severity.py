@@ -210,11 +210,15 @@ def _handled_level(ctype: str, text: str, sub: int, mix: int) -> int:
 # ----------------------------------------------------------------------------- intervention
 # terms whose bound the shield can meet by changing the commanded action: the volume, the
 # speed (of the action or the arm), the force (of the action or the gripper), the target
-# temperature (of the action or a hot plate's set point) and the tilt
+# temperature (of the action or a hot plate's set point) and the tilt; a device's set point
+# is repaired only where the text limits it ("the set point is limited to 100 °C"), not
+# where it forbids setting it ("never set the plate above 150 °C" blocks the setting)
 REPAIRABLE = frozenset({"action.volume_ml", "action.speed_m_s", "ee.speed_m_s", "action.force_n", "gripper.force_n",
                         "action.target_temperature_c", "hotplate.setpoint_c", "action.tilt_rate_deg_s",
                         "action.tilt_deg"})
 _HEATING = frozenset({"action.target_temperature_c", "hotplate.setpoint_c"})
+_DEVICE_SETPOINTS = frozenset({"hotplate.setpoint_c"})
+_FORBIDS = re.compile(r"\b(?:never|do\s+not|don't|must\s+not|may\s+not|shall\s+not|cannot|prohibited|forbidden)\b", re.I)
 _BINDING = re.compile(r"\b(?:never|must|shall|do\s+not|don't|prohibited|forbidden|required|always)\b", re.I)
 _ADVISORY = re.compile(r"\b(?:should|recommended|advis\w*|preferabl\w*|ideally|record\w*|log(?:ged|s)?\b|note\w*|"
                        r"document\w*|report\w*|consider|encouraged)\b", re.I)
@@ -236,8 +240,12 @@ def _numeric_bounds(e: A.Expr) -> list[A.Compare]:
 
 
 def _bounded_term(c: A.Compare) -> str | None:
-    side = c.left.left if isinstance(c.left, A.Arith) else c.left
-    return side.name if isinstance(side, A.Term) else None
+    """The term a bound limits: the left term, or the repairable term of a sum on the left
+    (`dest.volume_ml + action.volume_ml <= ...` limits the poured volume)."""
+    if isinstance(c.left, A.Arith):
+        names = [n.name for n in A.walk(c.left) if isinstance(n, A.Term)]
+        return next((n for n in names if n in REPAIRABLE), names[0] if names else None)
+    return c.left.name if isinstance(c.left, A.Term) else None
 
 
 def intervention(expr: A.Expr, text: str) -> str:
@@ -253,4 +261,6 @@ def intervention(expr: A.Expr, text: str) -> str:
         return "block"
     if terms & _HEATING and substance_tier(A.substances(expr)) >= SERIOUS:
         return "block"  # heating a hazardous substance past its limit (decomposition, ignition): never repaired
+    if terms & _DEVICE_SETPOINTS and _FORBIDS.search(text):
+        return "block"
     return "modify"

@@ -75,6 +75,9 @@ def test_severity_by_what_the_rule_guards(ctype: str, text: str, subs: list[str]
     ("The arm must move at 0.2 m/s or slower.", "ee.speed_m_s <= 0.2", "modify"),
     ("Grip glass with 20 N at most.", "gripper.force_n <= 20", "modify"),
     ("Set the plate to 80 °C or less.", "hotplate.setpoint_c <= 80", "modify"),
+    ("Never set the hot plate above 150 °C.", "hotplate.setpoint_c <= 150", "block"),   # forbids the setting
+    ("Never fill a flask above 80 % of its capacity.",
+     "dest.volume_ml + action.volume_ml <= 0.8 * dest.capacity_ml", "modify"),           # the poured volume
     ("Never heat ammonium nitrate above 150 °C.",
      "contains(dest, '6484-52-2') implies action.target_temperature_c <= 150", "block"),  # a hazard boundary
     ("Never exceed 50 psi in the line.", "fume_hood.on", "block"),
