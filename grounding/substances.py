@@ -8,7 +8,7 @@ wins, leftmost first, no overlaps. A name inside a hyphenated compound adjective
 ("ammonia-based cleaners", "cyanide-bearing waste").
 
 `reagents` keeps the mentions a rule is about: not the products of a reaction ("with oxygen
-evolution"), not a class word used as a property ("remains strongly oxidising"), not
+evolution", "as the acetic acid formed increases"), not a class word used as a property ("remains strongly oxidising"), not
 "solvent" as a modifier ("solvent bottles"), not the examples a class named beside them already
 covers ("acetone, ethanol or other flammable solvents", "strong bases (e.g. sodium
 hydroxide)", "organic solvents such as acetone"), not sand used to smother a fire.
@@ -58,6 +58,10 @@ ALL_CLASSES: dict[str, str] = {**CLASSES, **EXTRA_CLASSES}
 # "ammonia-based", "cyanide-bearing": the name before the hyphen is a mention
 _COMPOUND_SUFFIX = re.compile(r"(?<=[A-Za-z0-9])-(?:based|bearing|containing|contaminated|soaked|laden|wetted|rich)\b", re.I)
 _PRODUCT_AFTER = re.compile(r"\s+(?:gas\s+)?(?:evolution|formation|liberation|generation|build-?up)\b", re.I)
+# "as the acetic acid formed increases ...": a participle after "the X" names a product
+# ("phosgene generated in situ" without the article is the rule's subject)
+_PRODUCT_PARTICIPLE = re.compile(r"\s+(?:formed|produced|evolved|liberated|generated|released)\s+(?!in\b|by\b|from\b)\w", re.I)
+_THE_BEFORE = re.compile(r"\bthe\s+$", re.I)
 # a class word as a property of something named ("remains strongly oxidising", "kept alkaline")
 _PROPERTY_BEFORE = re.compile(r"\b(?:is|are|was|were|be|being|remains?|remaining|stays?|becomes?|kept|keep|made|"
                               r"maintained)\s+(?:an?\s+)?(?:(?:\w+ly|very|strong|powerful|potent|known|slightly|mildly)\s+)*$", re.I)
@@ -170,12 +174,17 @@ def unique_ids(mentions: list[Mention]) -> list[str]:
 def reagents(text: str) -> list[Mention]:
     """The mentions a rule is about (module docstring): `find_substances` without reaction
     products, examples a class named beside them covers, and non-reagent uses."""
-    found = [m for m in find_substances(text) if not _PRODUCT_AFTER.match(text, m.end) and not _not_reagent(text, m)]
+    found = [m for m in find_substances(text) if not _product(text, m) and not _not_reagent(text, m)]
     drop: set[int] = set()
     for j, c in enumerate(found):
         if c.id.startswith("class:"):
             drop |= _examples_of(text, found, j)
     return [m for i, m in enumerate(found) if i not in drop]
+
+
+def _product(text: str, m: Mention) -> bool:
+    return bool(_PRODUCT_AFTER.match(text, m.end)
+                or _PRODUCT_PARTICIPLE.match(text, m.end) and _THE_BEFORE.search(text[:m.start]))
 
 
 def _not_reagent(text: str, m: Mention) -> bool:

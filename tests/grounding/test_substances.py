@@ -56,6 +56,10 @@ def test_a_non_member_beside_a_class_is_kept() -> None:
 
 def test_products_and_properties_are_no_reagents() -> None:
     assert ids("Hydrogen peroxide decomposes on rust with oxygen evolution.") == ["7722-84-1"]
+    assert ids("Acetyl chloride reacts with water, faster as the hydrogen chloride formed dissolves.") == \
+        ["75-36-5", "7732-18-5"]
+    assert ids("Phosgene generated in situ is monitored at the hood.") == ["75-44-5"]   # the subject, no product
+    assert ids("Permanganate and glycerol are never combined.") == ["7722-64-7", "56-81-5"]
     assert ids("Chromic acid cleaning mixture stays strongly oxidising.") == ["1333-82-0"]
     assert ids("Carts loaded with solvent bottles are pushed slowly.") == []
     assert ids("A bucket of dry sand is kept next to the pyrophorics.") == ["class:pyrophoric"]
