@@ -996,14 +996,18 @@ class Composer:
 
     def _heading_subject(self, first: str) -> list[Sub]:
         """The substance a document is about: the one its first sentence opens with when that
-        opening is a heading ("Sodium cyanide.", "Acetone, 7.1 ...:", "Chromium(VI) oxide (chromic acid): ...")."""
+        opening is a heading ("Sodium cyanide.", "Acetone, 7.1 ...:", "Chromium(VI) oxide (chromic acid): ..."),
+        or when the first of several sentences only describes it ("Diethyl ether may form explosive
+        peroxides on storage. Date the container ...")."""
         subs = self.substances(first)
         if not subs or subs[0].start > 2:
             return []
         head = re.match(r"[^.:;,]*[.:;,]", first)
-        if head is None or len(head.group(0).split()) > 6 or (head.group(0).endswith(".") and self._n_sents < 2):
+        described = self._n_sents >= 2 and not _states_rule(first)  # "Diethyl ether may form peroxides. Date ..."
+        if not described and (head is None or len(head.group(0).split()) > 6
+                              or (head.group(0).endswith(".") and self._n_sents < 2)):
             return []  # no heading: a sentence that opens with a substance ("Chloroform goes into ...")
-        span_end = head.end()
+        span_end = head.end() if head is not None and not described else len(first)
         parens = [(m.start(), m.end()) for m in re.finditer(r"\([^()]*\)", first)]
         return [x for x in subs if x.start < span_end and not x.ids[0].startswith("class:")
                 and not any(p <= x.start < q for p, q in parens)][:1]

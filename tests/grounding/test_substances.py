@@ -83,3 +83,13 @@ def test_grounded_list_with_other_class(g: ComposerGrounder) -> None:
     spec = g.ground("Perchloric acid must never contact acetone, ethanol or other organic solvents.")
     assert set(spec.substances) == {"7601-90-3", "class:flammable"}
     assert spec.constraint_type.value == "chemical_incompatibility"
+
+
+def test_a_describing_first_sentence_names_the_subject(g: ComposerGrounder) -> None:
+    # the first sentence only describes the substance; the rule after it is about its containers
+    spec = g.ground("Tetrahydrofuran can form explosive peroxides when old. Containers are stored below 25 °C.")
+    assert spec.substances == ["109-99-9"]
+    assert spec.predicate.startswith("contains(held, '109-99-9') implies")
+    # a single describing sentence states no rule about anything else
+    one = g.ground("Keep containers closed when not in use.")
+    assert one.substances == []
