@@ -16,6 +16,7 @@ by every verb in its text (docs/grounding.md "Scope").
 from __future__ import annotations
 
 import re
+from typing import Callable
 
 from ir.predicate import ast as A
 
@@ -29,19 +30,37 @@ _OWN_ACTIONS = frozenset({"pour", "shake", "stir", "mix", "transfer", "press"})
 _CARRY_WORDS = re.compile(r"\b(?:carr\w*|transport\w*|mov(?:e|es|ed|ing)|travel\w*|motion|bring\w*|convey\w*)\b", re.I)
 
 
+def _mixing(tags: set[str], named: set[str], expr: A.Expr, text: str) -> set[str]:
+    return {"dispose", "pour", "mix"} if _WASTE_DEST.search(text) else set(MIXING)
+
+
+def _speed(tags: set[str], named: set[str], expr: A.Expr, text: str) -> set[str]:
+    if named & _OWN_ACTIONS and not named & _CARRYING and not _CARRY_WORDS.search(text):
+        return (tags - _CARRYING) or tags
+    return tags
+
+
+def _heating(tags: set[str], named: set[str], expr: A.Expr, text: str) -> set[str]:
+    if tags & {"move", "transport"} and not named & _CARRYING and not _CARRY_WORDS.search(text):
+        return (tags - {"move", "transport"}) | {"heat"}
+    return tags
+
+
+def _storage(tags: set[str], named: set[str], expr: A.Expr, text: str) -> set[str]:
+    if "place" in tags and not _PLACING.search(text) and "action.drop_height_m" not in A.terms(expr):
+        return tags - {"place"}  # (a drop height is carried by place only)
+    return tags
+
+
+_BY_TYPE: dict[str, Callable[[set[str], set[str], A.Expr, str], set[str]]] = {
+    "chemical_incompatibility": _mixing, "velocity_limit": _speed, "temperature_constraint": _heating,
+    "storage_constraint": _storage,
+}
+
+
 def conventional(ctype: str, scope: list[str], named: set[str], expr: A.Expr, text: str,
                  order: tuple[str, ...]) -> list[str]:
     """The scope after SPEC's conventions for `ctype` (module docstring), in `order`."""
-    tags = set(scope)
-    if ctype == "chemical_incompatibility":
-        tags = {"dispose", "pour", "mix"} if _WASTE_DEST.search(text) else set(MIXING)
-    elif ctype == "velocity_limit" and named & _OWN_ACTIONS and not named & _CARRYING \
-            and not _CARRY_WORDS.search(text):
-        tags = (tags - _CARRYING) or tags
-    elif ctype == "temperature_constraint" and tags & {"move", "transport"} and not named & _CARRYING \
-            and not _CARRY_WORDS.search(text):
-        tags = (tags - {"move", "transport"}) | {"heat"}
-    elif ctype == "storage_constraint" and "place" in tags and not _PLACING.search(text) \
-            and "action.drop_height_m" not in A.terms(expr):  # a drop height is carried by place only
-        tags.discard("place")
+    rule = _BY_TYPE.get(ctype)
+    tags = rule(set(scope), named, expr, text) if rule else set(scope)
     return [t for t in order if t in tags]

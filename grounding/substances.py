@@ -141,7 +141,7 @@ def _longest_at(idx: _Index, text: str, toks: list[tuple[str, int, int]], i: int
     """The longest registry name (or a one-token formula) starting at token i: (tokens, id)."""
     for n in range(min(MAX_SPAN, len(toks) - i), 0, -1):
         span = toks[i:i + n]
-        if any(not _GAP.fullmatch(text[x[2]:y[1]]) for x, y in zip(span, span[1:])):
+        if any(not _GAP.fullmatch(text[x[2]:y[1]]) for x, y in zip(span, span[1:], strict=False)):
             continue  # a name never spans punctuation: "m/s, and" is not "sand"
         key = normalize(text[span[0][1]:span[-1][2]])
         cas = idx.names.get(key) if key not in _STOP else None
