@@ -1000,9 +1000,12 @@ class Composer:
         or when the first of several sentences only describes it ("Diethyl ether may form explosive
         peroxides on storage. Date the container ...")."""
         subs = self.substances(first)
-        if not subs or subs[0].start > 2:
-            return []
         head = re.match(r"[^.:;,]*[.:;,]", first)
+        if subs and subs[0].start > 2 and head is not None and head.group(0).endswith(":") \
+                and len(head.group(0).split()) <= 5 and subs[0].end <= head.end():
+            subs = [x for x in subs if x.end <= head.end()]  # "Recrystallisation from ethanol: ..."
+        elif not subs or subs[0].start > 2:
+            return []
         described = self._n_sents >= 2 and not _states_rule(first)  # "Diethyl ether may form peroxides. Date ..."
         if not described and (head is None or len(head.group(0).split()) > 6
                               or (head.group(0).endswith(".") and self._n_sents < 2)):

@@ -93,3 +93,8 @@ def test_a_describing_first_sentence_names_the_subject(g: ComposerGrounder) -> N
     # a single describing sentence states no rule about anything else
     one = g.ground("Keep containers closed when not in use.")
     assert one.substances == []
+
+
+def test_a_substance_inside_a_short_heading_is_the_subject(g: ComposerGrounder) -> None:
+    spec = g.ground("Extraction with hexane: keep the receiving flask capped when it is not being filled.")
+    assert "110-54-3" in spec.substances
