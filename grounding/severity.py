@@ -74,15 +74,16 @@ _PERSON_TEXT = re.compile(
     r"personnel\s+(?:inside|in\s+the\s+cell)|(?:hand|body|finger)s?\s+(?:of|in)\s+the|against\s+(?:an?\s+)?(?:operator|person))\b",
     re.I)
 _STORED_ENERGY_TEXT = re.compile(
-    r"\b(?:rotors?|centrifug\w*|cylinders?|pressur\w*|psi|kpa|bar|vacuum|autoclave|superheat\w*|interlock\w*|"
-    r"guard\s+door|light\s+curtain|e-?stop|emergency\s+stop|implo\w*|rated)\b", re.I)
+    r"\b(?:rotors?|(?:micro|ultra)?centrifug\w*|rpm|cylinders?|pressur\w*|psi|kpa|bar|vacuum|autoclave|superheat\w*|"
+    r"interlock\w*|guard\s+door|light\s+curtain|e-?stop|emergency\s+stop|implo\w*|rated|"
+    r"(?:sealed|closed|stoppered)\s+(?:container|vessel|system|tube|flask)s?)\b", re.I)
 _HEAT_HARM_TEXT = re.compile(
-    r"\b(?:boil\w*|bump\w*|reflux\w*|superheat\w*|scald\w*|thermal\s+shock|decompos\w*|exotherm\w*|"
+    r"\b(?:boil\w*|reflux\w*|superheat\w*|scald\w*|thermal\s+shock|decompos\w*|exotherm\w*|"
     r"pressure|stopper|vent\w*|solvent|chars?|smoke\w*|pick\w*\s+up|grip\w*|gripper)\b", re.I)
 # the outcome of skipping each required step (sequence rules): what the step prevents
 STEP_LEVEL: dict[str, int] = {
     "place_secondary_containment": MEDIUM, "check_spill_kit": MEDIUM, "calibrate_sensor": MEDIUM,
-    "tare_balance": LOW, "inspect_glassware": HIGH, "purge_with_nitrogen": HIGH, "ground_container": HIGH,
+    "tare_balance": LOW, "inspect_glassware": MEDIUM, "purge_with_nitrogen": HIGH, "ground_container": HIGH,
     "check_peroxides": HIGH, "dry_glassware": HIGH, "cool_down": HIGH, "vent_container": HIGH,
     "balance_centrifuge": HIGH, "open_fume_hood": HIGH, "quench_reagent": CRITICAL,
 }
@@ -91,7 +92,7 @@ _BASE: dict[str, int] = {
     "container_capacity": MEDIUM, "spill_prevention": MEDIUM, "force_limit": MEDIUM,
     "velocity_limit": MEDIUM, "equipment_check": MEDIUM, "temperature_constraint": MEDIUM,
     "storage_constraint": MEDIUM, "waste_handling": MEDIUM, "ppe_requirement": MEDIUM,
-    "ventilation_requirement": HIGH, "exposure_limit": HIGH, "workspace_zone": HIGH,
+    "ventilation_requirement": MEDIUM, "exposure_limit": HIGH, "workspace_zone": HIGH,
     "sequence_constraint": HIGH, "fire_safety": HIGH, "chemical_incompatibility": HIGH,
 }
 _SPILL_TYPES = frozenset({"container_capacity", "spill_prevention"})
@@ -155,16 +156,24 @@ def severity(ctype: str, expr: A.Expr, text: str, subs: list[str]) -> str:
     elif ctype in _MACHINE_TYPES:
         level = _machine_level(ctype, text, sub)
     elif ctype in _AIR_TYPES:
-        level = CRITICAL if sub >= CATASTROPHIC else HIGH
+        level = CRITICAL if sub >= CATASTROPHIC or ctype == "fire_safety" and _extremely_flammable(subs) else HIGH if sub >= SERIOUS or ctype != "ventilation_requirement" \
+            else MEDIUM  # a hood rule naming no hazardous substance: exposure to what the hood holds
     elif ctype == "temperature_constraint":
         level = _heating_level(text, sub)
     elif ctype == "sequence_constraint":
-        level = _sequence_level(expr, sub)
+        level = max(_sequence_level(expr, sub), HIGH if _STORED_ENERGY_TEXT.search(text) else LOW)
     elif ctype in _HANDLED_TYPES:
         level = _handled_level(ctype, text, sub, mix)
     if _RECORD_TEXT.search(text) and not (sub or mix or text_tier(text)):
         level = LOW  # record-keeping, housekeeping: no hazard named
     return LEVELS[level]
+
+
+def _extremely_flammable(ids: Iterable[str]) -> bool:
+    """A named substance whose GHS statements call it extremely flammable (H220, H222, H224)."""
+    reg = default_registry()
+    return any(x in reg and any(ghs_statements().get(c, "").lower().startswith("extremely flammable")
+                                for c in reg.get(x).ghs) for x in ids if not x.startswith("class:"))
 
 
 def _machine_level(ctype: str, text: str, sub: int) -> int:
@@ -200,7 +209,7 @@ def _handled_level(ctype: str, text: str, sub: int, mix: int) -> int:
     said = text_tier(text)
     if said >= CATASTROPHIC or mix >= CATASTROPHIC and ctype == "waste_handling":
         return CRITICAL
-    if ctype == "ppe_requirement" and sub >= CATASTROPHIC:
+    if ctype in ("ppe_requirement", "storage_constraint") and sub >= CATASTROPHIC:
         return CRITICAL
     if sub >= SERIOUS or mix >= SERIOUS or said >= SERIOUS:
         return HIGH

@@ -191,6 +191,9 @@ def _not_reagent(text: str, m: Mention) -> bool:
     surface = text[m.start:m.end]
     if m.id.startswith("class:") and _CLASS_ADJECTIVE.fullmatch(surface) and _PROPERTY_BEFORE.search(text[:m.start]):
         return True
+    if m.id.startswith("class:") and re.match(r"\s+(?:solvent\s+)?wastes?\s+(?:container|bottle|can|carboy|stream|drum|jug)s?\b",
+                                            text[m.end:], re.I):
+        return True  # "the organic solvent waste container": a waste stream, not a reagent
     if surface.lower() == "solvent" and _SOLVENT_MODIFIER.match(text, m.end):
         return True
     return any(name.fullmatch(surface) and (before.search(text[:m.start]) or after.match(text[m.end:]))
