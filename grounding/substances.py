@@ -11,7 +11,7 @@ wins, leftmost first, no overlaps. A name inside a hyphenated compound adjective
 evolution", "as the acetic acid formed increases"), not a class word used as a property ("remains strongly oxidising"), not
 "solvent" as a modifier ("solvent bottles"), not the examples a class named beside them already
 covers ("acetone, ethanol or other flammable solvents", "strong bases (e.g. sodium
-hydroxide)", "organic solvents such as acetone"), not sand used to smother a fire.
+hydroxide)"; a "such as" example stays), not sand used to smother a fire.
 """
 
 from __future__ import annotations
@@ -71,8 +71,10 @@ _CLASS_ADJECTIVE = re.compile(r"alkaline|acidic|basic|caustic|oxidi[sz]ing|flamm
 # named, except a solvent waste stream (what is mixed into it is solvent)
 _SOLVENT_MODIFIER = re.compile(r"\s+(?!(?:and|or|nor|is|are|was|may|must|should|can|will|to|in|into|on|onto|from|with|that|"
                                r"which|of|waste|wastes|mixtures?|vapou?rs?)\b)[a-z]", re.I)
-_EXAMPLES_AFTER = re.compile(r"(?:\s+[\w-]+){0,2}\s*(?:\(|,?\s*(?:such\s+as|e\.g\.|for\s+example|including|like|"
-                             r"namely|especially|in\s+particular)\b)", re.I)
+# a parenthesis right after the class ("strong bases (e.g. sodium hydroxide)"); a "such as"
+# list stays named beside its class, as both corpora label it ("pyrophoric reagents such as
+# tert-butyllithium": the class and the example)
+_EXAMPLES_AFTER = re.compile(r"(?:\s+[\w-]+){0,2}\s*\(", re.I)
 _OTHER_BEFORE = re.compile(r"\s*,?\s*(?:and|or|&)\s+(?:any\s+|all\s+|many\s+|some\s+|the\s+)?(?:other|similar|related)"
                            r"(?:\s+[\w-]+){0,2}\s+$", re.I)
 _LIST_GAP = re.compile(r"\s*(?:,\s*(?:(?:and|or)\s+)?|\s+(?:and|or)\s+|/)\s*", re.I)
@@ -202,19 +204,13 @@ def _not_reagent(text: str, m: Mention) -> bool:
 
 def _examples_of(text: str, found: list[Mention], j: int) -> set[int]:
     """Indices of the mentions that are examples of the class mention `found[j]`: a list
-    right after it in a parenthesis or after "such as / e.g. / including", or a list right
-    before "and / or (any) other <class>"; only members the class covers."""
+    right after it in a parenthesis, or a list right before "and / or (any) other <class>";
+    only members the class covers."""
     c = found[j]
     out: set[int] = set()
     if j + 1 < len(found) and _EXAMPLES_AFTER.match(text[c.end:found[j + 1].start]):
-        paren = "(" in text[c.end:found[j + 1].start]
-        stop = text.find(")", c.end) if paren else -1
-        for i in range(j + 1, len(found)):
-            inside = found[i].end <= stop if paren else i == j + 1 or _LIST_GAP.fullmatch(text[found[i - 1].end:found[i].start])
-            if not inside:
-                break
-            if covers(c.id, found[i].id):
-                out.add(i)
+        stop = text.find(")", c.end)
+        out |= {i for i in range(j + 1, len(found)) if (stop < 0 or found[i].end <= stop) and covers(c.id, found[i].id)}
     if j > 0 and _OTHER_BEFORE.search(text[found[j - 1].end:c.start]):
         for i in range(j - 1, -1, -1):
             if i < j - 1 and not _LIST_GAP.fullmatch(text[found[i].end:found[i + 1].start]):

@@ -41,7 +41,8 @@ def test_name_inside_a_hyphenated_compound(text: str, expected: list[str]) -> No
     ("Handle n-butyllithium and other pyrophoric reagents in the glovebox.", ["class:pyrophoric"]),
     # after the class, in a parenthesis or after "such as"
     ("Strong bases (sodium hydroxide, potassium hydroxide) are stored low.", ["class:base"]),
-    ("Organic solvents such as toluene or hexane never go down the drain.", ["class:flammable"]),
+    # a "such as" example stays named beside its class (both corpora label it so)
+    ("Organic solvents such as toluene never go down the drain.", ["class:flammable", "108-88-3"]),
     # a class inside a broader class is an example too (every cyanide in the registry is toxic)
     ("Highly toxic residues (cyanides, azides) are collected separately.", ["class:toxic"]),
 ])
@@ -51,7 +52,7 @@ def test_examples_a_class_covers_are_dropped(text: str, expected: list[str]) -> 
 
 def test_a_non_member_beside_a_class_is_kept() -> None:
     # water is no flammable solvent: it stays a reagent of its own
-    assert ids("Flammable solvents such as acetone and water are stored apart.") == ["class:flammable", "7732-18-5"]
+    assert ids("Flammable solvents (acetone) and water are stored apart.") == ["class:flammable", "7732-18-5"]
 
 
 def test_products_and_properties_are_no_reagents() -> None:
