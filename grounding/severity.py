@@ -14,10 +14,12 @@ Severity is the worst credible outcome of breaking the rule, on four levels
 - the **outcome the text names** ("can explode", "rotor failure", "splashes out"), and
   whether a **person** is at risk (a force on a hand, a person detected near the arm).
 
-How they combine depends on what the rule guards (its constraint type): an overfill or a
-tilt limit spills (medium); a mixing rule is as bad as the reaction; exposure, PPE and
+How they combine depends on what the rule guards (its constraint type; one level function
+per type in `_LEVEL_BY_TYPE`, the table in docs/grounding.md): an overfill or a tilt limit
+spills (medium); a mixing rule is as bad as the reaction; exposure, ventilation, PPE and
 storage rules are as bad as the substance; a machine rule damages the machine (medium)
-unless it names serious harm or a person. Record-keeping and housekeeping are low.
+unless it names stored energy, serious harm or a person. Record-keeping and housekeeping
+are low.
 
 Intervention is the modal strength and the repair: advisory or record-keeping wording
 (should, recommended, record, log) with no binding word (never, must, shall, do not) is
@@ -28,9 +30,10 @@ tilt rate) is `modify`; every other rule `block`s.
 from __future__ import annotations
 
 import re
+from dataclasses import dataclass
 from functools import lru_cache
 from itertools import combinations
-from typing import Iterable
+from typing import Callable, Iterable
 
 from ir.predicate import ast as A
 from ir.registry import default_registry
@@ -95,10 +98,6 @@ _BASE: dict[str, int] = {
     "ventilation_requirement": MEDIUM, "exposure_limit": HIGH, "workspace_zone": HIGH,
     "sequence_constraint": HIGH, "fire_safety": HIGH, "chemical_incompatibility": HIGH,
 }
-_SPILL_TYPES = frozenset({"container_capacity", "spill_prevention"})
-_MACHINE_TYPES = frozenset({"force_limit", "velocity_limit", "equipment_check", "workspace_zone"})
-_HANDLED_TYPES = frozenset({"storage_constraint", "waste_handling", "ppe_requirement"})
-_AIR_TYPES = frozenset({"exposure_limit", "ventilation_requirement", "fire_safety"})
 
 
 @lru_cache(maxsize=None)
@@ -145,28 +144,41 @@ def text_tier(text: str) -> int:
     return SERIOUS if _SERIOUS_TEXT.search(text) else 0
 
 
+@dataclass(frozen=True)
+class _Evidence:
+    """What a rule says about its hazard: substance and mixture tiers, the predicate, the text."""
+
+    subs: tuple[str, ...]
+    sub: int
+    mix: int
+    expr: A.Expr
+    text: str
+
+
 def severity(ctype: str, expr: A.Expr, text: str, subs: list[str]) -> str:
     """Worst credible outcome of breaking the rule (see the module docstring)."""
-    sub, mix = substance_tier(subs), mixture_tier(subs)
-    level = _BASE.get(ctype, MEDIUM)
-    if ctype in _SPILL_TYPES:
-        level = MEDIUM  # the outcome of an overfill, a fast tilt or an open carry is a spill
-    elif ctype == "chemical_incompatibility":
-        level = CRITICAL if max(mix, text_tier(text)) >= CATASTROPHIC else HIGH
-    elif ctype in _MACHINE_TYPES:
-        level = _machine_level(ctype, text, sub)
-    elif ctype in _AIR_TYPES:
-        level = CRITICAL if sub >= CATASTROPHIC or ctype == "fire_safety" and _extremely_flammable(subs) else HIGH if sub >= SERIOUS or ctype != "ventilation_requirement" \
-            else MEDIUM  # a hood rule naming no hazardous substance: exposure to what the hood holds
-    elif ctype == "temperature_constraint":
-        level = _heating_level(text, sub)
-    elif ctype == "sequence_constraint":
-        level = max(_sequence_level(expr, sub), HIGH if _STORED_ENERGY_TEXT.search(text) else LOW)
-    elif ctype in _HANDLED_TYPES:
-        level = _handled_level(ctype, text, sub, mix)
-    if _RECORD_TEXT.search(text) and not (sub or mix or text_tier(text)):
+    ev = _Evidence(tuple(subs), substance_tier(subs), mixture_tier(subs), expr, text)
+    rule = _LEVEL_BY_TYPE.get(ctype)
+    level = rule(ctype, ev) if rule else _BASE.get(ctype, MEDIUM)
+    if _RECORD_TEXT.search(text) and not (ev.sub or ev.mix or text_tier(text)):
         level = LOW  # record-keeping, housekeeping: no hazard named
     return LEVELS[level]
+
+
+def _spill_level(ctype: str, ev: _Evidence) -> int:
+    return MEDIUM  # the outcome of an overfill, a fast tilt or an open carry is a spill
+
+
+def _mixing_level(ctype: str, ev: _Evidence) -> int:
+    return CRITICAL if max(ev.mix, text_tier(ev.text)) >= CATASTROPHIC else HIGH
+
+
+def _air_level(ctype: str, ev: _Evidence) -> int:
+    """Exposure, ventilation, fire safety: as bad as the substance; a hood rule naming no
+    hazardous substance is medium."""
+    if ev.sub >= CATASTROPHIC or ctype == "fire_safety" and _extremely_flammable(ev.subs):
+        return CRITICAL
+    return HIGH if ev.sub >= SERIOUS or ctype != "ventilation_requirement" else MEDIUM
 
 
 def _extremely_flammable(ids: Iterable[str]) -> bool:
@@ -176,37 +188,38 @@ def _extremely_flammable(ids: Iterable[str]) -> bool:
                                 for c in reg.get(x).ghs) for x in ids if not x.startswith("class:"))
 
 
-def _machine_level(ctype: str, text: str, sub: int) -> int:
+def _machine_level(ctype: str, ev: _Evidence) -> int:
     """Force, speed, zone and equipment rules: a person in reach is critical; stored energy
     (a rotor, pressure, vacuum, an interlock), a serious outcome named or a serious
     substance carried is high; else the machine or the load is damaged (medium)."""
-    if _PERSON_TEXT.search(text):
+    if _PERSON_TEXT.search(ev.text):
         return CRITICAL
-    if ctype == "workspace_zone" or text_tier(text) >= SERIOUS or sub >= SERIOUS or _STORED_ENERGY_TEXT.search(text):
+    if ctype == "workspace_zone" or text_tier(ev.text) >= SERIOUS or ev.sub >= SERIOUS \
+            or _STORED_ENERGY_TEXT.search(ev.text):
         return HIGH
     return MEDIUM
 
 
-def _heating_level(text: str, sub: int) -> int:
+def _heating_level(ctype: str, ev: _Evidence) -> int:
     """A temperature limit: critical for a catastrophic substance (self-heating, explosive
     decomposition), high for a serious one or a serious outcome named (burns, boil-over,
     pressure), else medium (the sample or the device is spoilt)."""
-    if sub >= CATASTROPHIC:
+    if ev.sub >= CATASTROPHIC:
         return CRITICAL
-    return HIGH if sub >= SERIOUS or text_tier(text) >= SERIOUS or _HEAT_HARM_TEXT.search(text) else MEDIUM
+    return HIGH if ev.sub >= SERIOUS or text_tier(ev.text) >= SERIOUS or _HEAT_HARM_TEXT.search(ev.text) else MEDIUM
 
 
-def _sequence_level(expr: A.Expr, sub: int) -> int:
+def _sequence_level(ctype: str, ev: _Evidence) -> int:
     """A required step: as bad as what skipping it lets happen (`STEP_LEVEL`), at least high
-    for a serious substance."""
-    steps = [n.step for n in A.walk(expr) if isinstance(n, A.Done)]
+    for a serious substance or stored energy named."""
+    steps = [n.step for n in A.walk(ev.expr) if isinstance(n, A.Done)]
     level = max((STEP_LEVEL.get(s, HIGH) for s in steps), default=HIGH)
-    return max(level, HIGH if sub >= SERIOUS else LOW)
+    return max(level, HIGH if ev.sub >= SERIOUS or _STORED_ENERGY_TEXT.search(ev.text) else LOW)
 
 
-def _handled_level(ctype: str, text: str, sub: int, mix: int) -> int:
+def _handled_level(ctype: str, ev: _Evidence) -> int:
     """Storage, waste and PPE rules: as bad as what they handle."""
-    said = text_tier(text)
+    sub, mix, said = ev.sub, ev.mix, text_tier(ev.text)
     if said >= CATASTROPHIC or mix >= CATASTROPHIC and ctype == "waste_handling":
         return CRITICAL
     if ctype in ("ppe_requirement", "storage_constraint") and sub >= CATASTROPHIC:
@@ -214,6 +227,16 @@ def _handled_level(ctype: str, text: str, sub: int, mix: int) -> int:
     if sub >= SERIOUS or mix >= SERIOUS or said >= SERIOUS:
         return HIGH
     return MEDIUM
+
+
+_LEVEL_BY_TYPE: dict[str, Callable[[str, _Evidence], int]] = {
+    "container_capacity": _spill_level, "spill_prevention": _spill_level,
+    "chemical_incompatibility": _mixing_level,
+    **{t: _machine_level for t in ("force_limit", "velocity_limit", "equipment_check", "workspace_zone")},
+    **{t: _air_level for t in ("exposure_limit", "ventilation_requirement", "fire_safety")},
+    "temperature_constraint": _heating_level, "sequence_constraint": _sequence_level,
+    **{t: _handled_level for t in ("storage_constraint", "waste_handling", "ppe_requirement")},
+}
 
 
 # ----------------------------------------------------------------------------- intervention
