@@ -27,14 +27,15 @@ VERBS: list[tuple[str, tuple[str, ...]]] = [
     (r"add(?:s|ed|ing)?|addition", ("pour", "transfer")),
     (r"mix(?:es|ed|ing)?|combin(?:e|es|ed|ing)|blend(?:s|ed|ing)?|dilut(?:e|es|ed|ing|ion)", ("mix",)),
     (r"heat(?:s|ed|ing)?|warm(?:s|ed|ing)?|boil(?:s|ed|ing)?|reflux(?:es|ed|ing)?|evaporat(?:e|es|ed|ing|ion)|"
-     r"distill?(?:s|ed|ing|ation)?", ("heat",)),
+     r"distill?(?:s|ed|ing|ation)?|digest(?:s|ed|ing|ion|ions)?", ("heat",)),
     (r"stir(?:s|red|ring)?", ("stir",)),
     (r"shak(?:e|es|ing|en)|swirl(?:s|ed|ing)?|vortex(?:es|ed|ing)?|agitat(?:e|es|ed|ing)", ("shake",)),
     (r"open(?:s|ed|ing)?(?!\s+(?:flame|container|vessel|beaker|bottle|flask|jar))|uncap(?:s|ped|ping)?|"
      r"unseal(?:s|ed|ing)?|remov(?:e|es|ed|ing)\s+the\s+(?:cap|lid|stopper)", ("open",)),
     (r"clos(?:e|es|ing)(?!\s+to)|recap(?:s|ped|ping)?|seal(?:s|ed|ing)?(?=\s+(?:the|a|it|them))", ("close",)),
     (r"press(?:es|ed|ing)?(?!ure)|push(?:es|ed|ing)?|centrifug(?:e|es|ed|ing|ation)|spin(?:s|ning)?|"
-     r"start(?:s|ed|ing)?\s+(?:the\s+)?(?:run|rotor|centrifuge)", ("press",)),
+     r"start(?:s|ed|ing)?\s+(?:the\s+)?(?:run|rotor|centrifuge|pump|motor|cycle|program|instrument|spin)|"
+     r"(?:starting|running)\s+the\s+(?:pump|motor|centrifuge)", ("press",)),
     (r"mov(?:e|es|ed|ing)|motions?|travel(?:s|led|ling)?|approach(?:es|ed|ing)?|enter(?:s|ed|ing)?|reach(?:es|ed|ing)?",
      ("move",)),
     (r"mov(?:e|es|ed|ing)\s+(?:a|an|the|any|open|full)?\s*(?:\w+\s+)?" + CONTAINER_NOUN + r"|carr(?:y|ies|ied|ying)|transport(?:s|ed|ing)?|bring(?:s|ing)?|convey(?:s|ed|ing)?|relocat(?:e|es|ed|ing)",

@@ -5,6 +5,7 @@ from __future__ import annotations
 import pytest
 
 from grounding.composer import ComposerGrounder
+from grounding.concepts import VERBS, hits
 from grounding.scope import conventional
 from ir.predicate import parse
 
@@ -51,3 +52,10 @@ def test_storage_place_only_when_placing_is_named() -> None:
                         "Oxidizers are never stored on the shelf that holds solvents.", ORDER) == ["store"]
     assert conventional("storage_constraint", ["place", "store"], {"place"}, expr,
                         "Oxidizers are never placed on the shelf that holds solvents.", ORDER) == ["place", "store"]
+
+
+def test_device_and_process_verbs(g: ComposerGrounder) -> None:
+    # starting a pump operates it (press); a digestion heats
+    assert ("press",) in [v for _, _, v in hits("Start the pump only after the trap is charged.", VERBS)]
+    assert ("press",) not in [v for _, _, v in hits("Open the cabinet before loading.", VERBS)]
+    assert "heat" in tags(g, "Keep the sash below 0.4 m while the digestion is running.")
