@@ -32,6 +32,7 @@ from qp_filter.active_set import ActiveSetGuess
 from qp_filter.barriers.base import Barrier
 from qp_filter.barriers.torque_limits import TorqueLimits
 from qp_filter.brake import brake_torque
+from qp_filter.compiled_pass import CompiledPassTest
 from qp_filter.dwell import DwellCertificate
 from qp_filter.model import RobotModel
 from qp_filter.qp import OSQP_INF, QPSettings, SlackQP
@@ -79,7 +80,8 @@ class CBFQPFilter:
                  settings: QPSettings = QPSettings(), feas_tol: float = 1e-5, active_tol: float = 1e-4,
                  skip_if_safe: bool = True, brake_gain: float = 8.0, saturate_reference: bool = False,
                  warm_active_set: bool = True, deadline_s: float | None = None, pass_test: bool = True,
-                 screen_rows: int = 24, screen_capacity: int = 64, dwell: bool = True) -> None:
+                 screen_rows: int = 24, screen_capacity: int = 64, dwell: bool = True,
+                 compiled: bool = True) -> None:
         """`deadline_s`: the control period's budget for one `filter` call (s); an answer later
         than that is void and the braking fallback is returned instead (status "brake",
         reason "deadline missed ..."). None: no deadline.
@@ -92,7 +94,11 @@ class CBFQPFilter:
 
         `dwell`: between full evaluations, certify passes without dynamics where the barrier
         set allows it (`qp_filter.dwell`, joint limits and speed caps only); like the pass
-        test it never changes an answer."""
+        test it never changes an answer.
+
+        `compiled`: run the direct pass test as one compiled call first where the set, the model
+        and numba allow it (`qp_filter.compiled_pass`: joint limits and speed caps on a model
+        with armature); it never changes an answer either."""
         self.deadline_s = deadline_seconds(deadline_s)
         if not 1 <= screen_rows <= screen_capacity:
             raise ValueError(f"need 1 <= screen_rows <= screen_capacity, got {screen_rows}, {screen_capacity}")
@@ -122,11 +128,17 @@ class CBFQPFilter:
         self.dwell = self._make_dwell() if dwell and self.pass_test and self.skip_if_safe else None
         if self.dwell is not None:  # [q; dq; u] of the finiteness check lands where the certificate reads it
             self._z = self.dwell.z[:3 * self.n]
+        self.compiled = self._make_compiled() if compiled and self.pass_test and self.skip_if_safe else None
 
     def _make_dwell(self) -> DwellCertificate | None:
         aff = self._aff
         W, c = (aff.W, aff.c) if aff is not None else (None, None)
         return DwellCertificate.build(self.model, self.barriers, self._slot, W, c, self._umax)
+
+    def _make_compiled(self) -> CompiledPassTest | None:
+        aff = self._aff
+        W, c = (aff.W, aff.c) if aff is not None else (None, None)
+        return CompiledPassTest.build(self.model, self.barriers, W, c, self._lo, self._hi, self.saturate_reference)
 
     def _layout_rows(self) -> None:
         """Row slices, names, the acceleration-space buffers A ddq >= b, h, and the nominal
@@ -240,7 +252,10 @@ class CBFQPFilter:
     # --------------------------------------------------------------------- main
     def filter(self, q: np.ndarray, dq: np.ndarray, u_ref: np.ndarray) -> FilterResult:
         t0 = time.perf_counter()
-        r = self._filter(q, dq, u_ref, t0)
+        cp = self.compiled
+        r = None if cp is None else self._compiled_pass(cp, q, dq, u_ref, t0)
+        if r is None:
+            r = self._filter(q, dq, u_ref, t0)
         if self.deadline_s is not None and r.status != BRAKE and time.perf_counter() - t0 > self.deadline_s:
             took = time.perf_counter() - t0
             dq = np.asarray(dq, float).reshape(-1)
@@ -250,6 +265,21 @@ class CBFQPFilter:
             late.min_barrier, late.timings = r.min_barrier, r.timings
             return late
         return r
+
+    def _compiled_pass(self, cp: CompiledPassTest, q: np.ndarray, dq: np.ndarray, u_ref: np.ndarray,
+                       t0: float) -> FilterResult | None:
+        """The compiled pass test's pass (`qp_filter.compiled_pass`), or None: the numpy path
+        then decides (a refusal, a non-finite or out-of-box input, a non-float64 vector)."""
+        try:
+            if cp.speeds:
+                cp.sync()
+            code, h = cp.kernel(q, dq, u_ref, *cp.kargs)
+        except Exception:  # e.g. not float64 vectors (numba's dispatch): the full path converts and decides
+            return None
+        if code != CompiledPassTest.CERTIFIED:
+            return None
+        self._t_terms = 0.0
+        return self._pass(cp.ub, t0, h, "compiled pass test")
 
     def _finite(self, q: np.ndarray, dq: np.ndarray, u: np.ndarray) -> bool:
         """All entries finite: one sum (finite iff every term is, barring overflow, which the

@@ -232,6 +232,13 @@ class RobotModel:
         lengths = [float(np.linalg.norm(m.jointPlacements[j].translation)) for j in joints[1:]]
         return [int(m.joints[j].idx_v) for j in joints], lengths, float(np.linalg.norm(fr.placement.translation))
 
+    def point_placement(self, name: str) -> tuple[int, np.ndarray]:
+        """(velocity index of the joint point `name` hangs from, its offset in that joint's
+        frame (m)): where a joint-space recursion finds the point."""
+        m = self.pin_model
+        fr = m.frames[self._frame_ids[name]]
+        return int(m.joints[int(fr.parentJoint)].idx_v), np.asarray(fr.placement.translation, float).copy()
+
     def forward_dynamics(self, q: np.ndarray, dq: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """ddq = M^-1 (tau - bias)."""
         t = self.compute(q, dq)

@@ -1,0 +1,104 @@
+"""The certified pass test in one compiled call, for joint limits and speed caps (the barrier
+set `policy.motion` installs in the robosuite lab tasks).
+
+Why: inside a robosuite env step the numpy pass test (or the dwell certificate's call) is
+~25-45 Python-level numpy and Pinocchio calls, each 1.5-20 us with the caches cold between
+MuJoCo substeps, so the filter took 14-20 % of an env step (docs/qp_filter.md).
+`CompiledPassTest` runs the direct pass test of `CBFQPFilter._nominal_passes` as one numba
+call (`pass_kernel.certify`), on the filter's own model (the Pinocchio model's chain data,
+inertias with the lumped payload, armature, damping):
+
+- ddq = M^-1 (u - bias) by the articulated body algorithm (`pass_kernel.aba`, what
+  `pinocchio.aba` computes; agreement with the filter's M^-1 (u - bias) is tested);
+- joint rows: their exact [h; b; margin] = W [q; dq; ddq] + c (the filter's affine rows);
+- speed rows: the point's velocity s and classical acceleration J ddq + a0 from the same
+  recursion, margin -2 s^T (J ddq + a0) + k h_eff, exact as in `EESpeedLimit.nominal`.
+
+Verdict: every margin >= safety x delta_bar (safety 10), with delta_bar >= the pass test's
+own delta = 1e-9 (1 + |b| + |M^-1|max (tau_max + |bias|)) bounded without M^-1 or the bias:
+|M^-1|max <= 1 / min armature, |bias| = |u - M ddq| <= tau_max + m_max |ddq|_1
+(`dwell.mass_bound`), |b| of a speed row <= 2 |s| (|J ddq + a0| + sum_k r_k |ddq_k|) + k |h_eff|.
+The margins are the pass test's margins computed by another exact recursion, so they differ
+by rounding (~1e-13) far below 9 delta_bar; a pass here is then a pass of the full test, so
+u_ref is the QP's optimum and is returned (path "compiled pass test", min_barrier exact).
+Anything else (a margin below the threshold, NaN, a non-finite input, an out-of-box command
+without saturation, a non-float64 input) goes to the numpy path, which decides as before.
+Built only when every barrier is a joint limit or an `EESpeedLimit`, the model has positive
+armature, is a serial chain of axis-aligned revolute joints, and numba imports (a robosuite
+dependency); otherwise None. Speed parameters are read at each call (`sync`); the chain data
+is copied at construction (rebuild the filter after changing the model).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+import numpy as np
+
+from qp_filter.barriers.base import Barrier
+from qp_filter.barriers.ee_speed import EESpeedLimit
+from qp_filter.chain import SerialChain
+from qp_filter.dwell import ReachBound, mass_bound
+from qp_filter.model import RobotModel
+
+SAFETY = 10.0
+
+
+class CompiledPassTest:
+    """`kernel(q, dq, u, *kargs)` -> (code, min h) with `ub` the compared command; codes as in
+    `pass_kernel` (CERTIFIED = 0, REFUSED = 1, NOT_APPLICABLE = 2)."""
+
+    CERTIFIED, REFUSED, NOT_APPLICABLE = 0, 1, 2
+
+    def __init__(self, kernel: Callable[..., tuple[int, float]], kargs: tuple[np.ndarray, ...],
+                 speeds: list[EESpeedLimit], SP: np.ndarray, ub: np.ndarray) -> None:
+        self.kernel, self.kargs, self.speeds, self.SP, self.ub = kernel, kargs, speeds, SP, ub
+        self._keys = [(np.nan, np.nan, np.nan)] * len(speeds)
+        self.sync()
+
+    @classmethod
+    def build(cls, model: RobotModel, barriers: Sequence[Barrier], W: np.ndarray | None, c: np.ndarray | None,
+              lo: np.ndarray, hi: np.ndarray, saturate: bool) -> CompiledPassTest | None:
+        """None when the set, the model or the environment does not allow it (module docstring)."""
+        speeds = [b for b in barriers if b.affine() is None]
+        arm = np.asarray(model.pin_model.armature, float)
+        if any(type(b) is not EESpeedLimit for b in speeds) or arm.shape != (model.nv,) or not arm.min() > 0.0:
+            return None
+        chain = SerialChain.of(model)
+        if chain is None:
+            return None
+        try:
+            from qp_filter import pass_kernel  # lazy: numba (~0.4 s; a robosuite dependency)
+        except ImportError:
+            return None
+        n = model.nv
+        SP = np.zeros((len(speeds), pass_kernel.SP_FIXED + n))
+        for i, b in enumerate(speeds):
+            assert isinstance(b, EESpeedLimit)
+            j, r = model.point_placement(b.point)
+            SP[i, 0], SP[i, 1:4], SP[i, 4] = j, r, float(b.angular)
+            SP[i, pass_kernel.SP_FIXED:] = ReachBound.of_point(model, b.point, b.angular).r
+        consts = np.array([1.0 / arm.min(), float(np.abs(np.r_[lo, hi]).max()), mass_bound(model), SAFETY,
+                           1.0 if saturate else 0.0])
+        P = pass_kernel.pack(chain.R_p, chain.p_p, chain.I6, chain.armature, model.damping, lo, hi,
+                             chain.gravity, consts)
+        Wk = np.zeros((0, 3 * n)) if W is None else np.ascontiguousarray(W, float)
+        ck = np.zeros(0) if c is None else np.ascontiguousarray(c, float)
+        ub = np.zeros(n)
+        kargs = (ub, P, chain.axis, Wk, ck, SP, np.zeros(4 * n + 12), pass_kernel.workspace(n))
+        return cls(pass_kernel.certify, kargs, [b for b in speeds if isinstance(b, EESpeedLimit)], SP, ub)
+
+    def sync(self) -> None:
+        """Copy the speed barriers' parameters (s_max, s_eff^2, k) into SP where they changed."""
+        keys = self._keys
+        for i, b in enumerate(self.speeds):
+            key = (b.max_speed, b.s_eff2, b.k)
+            if key != keys[i]:
+                self.SP[i, 5:8] = key
+                keys[i] = key
+
+    def __call__(self, q: np.ndarray, dq: np.ndarray, u: np.ndarray) -> tuple[int, float]:
+        """(code, min h) for (q, dq, u); `ub` then holds the compared command."""
+        self.sync()
+        code, h = self.kernel(q, dq, u, *self.kargs)
+        return int(code), float(h)
