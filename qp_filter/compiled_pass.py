@@ -25,7 +25,8 @@ Anything else (a margin below the threshold, NaN, a non-finite input, an out-of-
 without saturation, a non-float64 input) goes to the numpy path, which decides as before.
 Built only when every barrier is a joint limit or an `EESpeedLimit`, the model has positive
 armature, is a serial chain of axis-aligned revolute joints, and numba imports (a robosuite
-dependency); otherwise None. Speed parameters are read at each call (`sync`); the chain data
+dependency); otherwise None. Speed parameters are read at each call (each `EESpeedLimit` mirrors
+them into the kernel's parameters, `EESpeedLimit.mirror`); the chain data
 is copied at construction (rebuild the filter after changing the model).
 """
 
@@ -53,8 +54,8 @@ class CompiledPassTest:
     def __init__(self, kernel: Callable[..., tuple[int, float]], kargs: tuple[np.ndarray, ...],
                  speeds: list[EESpeedLimit], SP: np.ndarray, ub: np.ndarray) -> None:
         self.kernel, self.kargs, self.speeds, self.SP, self.ub = kernel, kargs, speeds, SP, ub
-        self._keys = [(np.nan, np.nan, np.nan)] * len(speeds)
-        self.sync()
+        for i, b in enumerate(speeds):  # (s_max, s_eff^2, k) live in the kernel's parameters
+            b.mirror(SP[i, 5:8])
 
     @classmethod
     def build(cls, model: RobotModel, barriers: Sequence[Barrier], W: np.ndarray | None, c: np.ndarray | None,
@@ -80,25 +81,16 @@ class CompiledPassTest:
             SP[i, pass_kernel.SP_FIXED:] = ReachBound.of_point(model, b.point, b.angular).r
         consts = np.array([1.0 / arm.min(), float(np.abs(np.r_[lo, hi]).max()), mass_bound(model), SAFETY,
                            1.0 if saturate else 0.0])
-        P = pass_kernel.pack(chain.R_p, chain.p_p, chain.I6, chain.armature, model.damping, lo, hi,
-                             chain.gravity, consts)
-        Wk = np.zeros((0, 3 * n)) if W is None else np.ascontiguousarray(W, float)
-        ck = np.zeros(0) if c is None else np.ascontiguousarray(c, float)
-        ub = np.zeros(n)
-        kargs = (ub, P, chain.axis, Wk, ck, SP, np.zeros(4 * n + 12), pass_kernel.workspace(n))
-        return cls(pass_kernel.certify, kargs, [b for b in speeds if isinstance(b, EESpeedLimit)], SP, ub)
-
-    def sync(self) -> None:
-        """Copy the speed barriers' parameters (s_max, s_eff^2, k) into SP where they changed."""
-        keys = self._keys
-        for i, b in enumerate(self.speeds):
-            key = (b.max_speed, b.s_eff2, b.k)
-            if key != keys[i]:
-                self.SP[i, 5:8] = key
-                keys[i] = key
+        parts = (chain.R_p, chain.p_p, chain.I6, chain.armature, model.damping, lo, hi, chain.gravity)
+        Wk = np.zeros((0, 3 * n)) if W is None else np.asarray(W, float)
+        ck = np.zeros(0) if c is None else np.asarray(c, float)
+        P, I = pass_kernel.pack(parts, chain.axis, consts, Wk, ck, SP)
+        S = pass_kernel.scratch(n)
+        sp_view = P[P.size - SP.size:].reshape(SP.shape)  # the packed copy the kernel reads
+        return cls(pass_kernel.certify, (P, I, S), [b for b in speeds if isinstance(b, EESpeedLimit)], sp_view,
+                   S[:n])
 
     def __call__(self, q: np.ndarray, dq: np.ndarray, u: np.ndarray) -> tuple[int, float]:
         """(code, min h) for (q, dq, u); `ub` then holds the compared command."""
-        self.sync()
         code, h = self.kernel(q, dq, u, *self.kargs)
         return int(code), float(h)

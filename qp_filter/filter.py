@@ -253,33 +253,35 @@ class CBFQPFilter:
     def filter(self, q: np.ndarray, dq: np.ndarray, u_ref: np.ndarray) -> FilterResult:
         t0 = time.perf_counter()
         cp = self.compiled
-        r = None if cp is None else self._compiled_pass(cp, q, dq, u_ref, t0)
-        if r is None:
-            r = self._filter(q, dq, u_ref, t0)
+        if cp is not None:  # the compiled pass test first (`qp_filter.compiled_pass`), inlined: hot path
+            try:
+                code, h = cp.kernel(q, dq, u_ref, *cp.kargs)
+            except Exception:  # e.g. not float64 vectors (numba's dispatch): the full path converts and decides
+                code, h = CompiledPassTest.NOT_APPLICABLE, math.nan
+            if code == CompiledPassTest.CERTIFIED:
+                took = time.perf_counter() - t0
+                r = FilterResult(u=cp.ub.copy(), status=PASS, solve_time_s=took, solver_status="skipped",
+                                 min_barrier=h, path="compiled pass test",
+                                 timings={"terms": 0.0, "build": took, "solve": 0.0})
+                if self.deadline_s is None or took <= self.deadline_s:
+                    return r
+                self._last_terms = None  # the brake recomputes this state's terms
+                return self._late(r, q, dq, t0)
+        r = self._filter(q, dq, u_ref, t0)
         if self.deadline_s is not None and r.status != BRAKE and time.perf_counter() - t0 > self.deadline_s:
-            took = time.perf_counter() - t0
-            dq = np.asarray(dq, float).reshape(-1)
-            terms = self._last_terms or self._terms_or_none(q, dq)
-            late = self._brake(terms, dq, t0,
-                               f"deadline missed: {took * 1e6:.0f} us > {self.deadline_s * 1e6:.0f} us", "deadline")
-            late.min_barrier, late.timings = r.min_barrier, r.timings
-            return late
+            return self._late(r, q, dq, t0)
         return r
 
-    def _compiled_pass(self, cp: CompiledPassTest, q: np.ndarray, dq: np.ndarray, u_ref: np.ndarray,
-                       t0: float) -> FilterResult | None:
-        """The compiled pass test's pass (`qp_filter.compiled_pass`), or None: the numpy path
-        then decides (a refusal, a non-finite or out-of-box input, a non-float64 vector)."""
-        try:
-            if cp.speeds:
-                cp.sync()
-            code, h = cp.kernel(q, dq, u_ref, *cp.kargs)
-        except Exception:  # e.g. not float64 vectors (numba's dispatch): the full path converts and decides
-            return None
-        if code != CompiledPassTest.CERTIFIED:
-            return None
-        self._t_terms = 0.0
-        return self._pass(cp.ub, t0, h, "compiled pass test")
+    def _late(self, r: FilterResult, q: np.ndarray, dq: np.ndarray, t0: float) -> FilterResult:
+        """An answer past the deadline is void: the braking fallback instead (status brake)."""
+        took = time.perf_counter() - t0
+        deadline = self.deadline_s if self.deadline_s is not None else 0.0
+        dq = np.asarray(dq, float).reshape(-1)
+        terms = self._last_terms or self._terms_or_none(q, dq)
+        late = self._brake(terms, dq, t0, f"deadline missed: {took * 1e6:.0f} us > {deadline * 1e6:.0f} us",
+                           "deadline")
+        late.min_barrier, late.timings = r.min_barrier, r.timings
+        return late
 
     def _finite(self, q: np.ndarray, dq: np.ndarray, u: np.ndarray) -> bool:
         """All entries finite: one sum (finite iff every term is, barring overflow, which the

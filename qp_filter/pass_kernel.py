@@ -233,24 +233,46 @@ CERTIFIED, REFUSED, NOT_APPLICABLE = 0, 1, 2
 SP_FIXED = 8  # speed row: joint, r (3), angular, s_max, s_eff^2, k, then the reach bound r_k (n)
 
 
-def pack(R_p: np.ndarray, p_p: np.ndarray, I6: np.ndarray, armature: np.ndarray, damping: np.ndarray,
-         lo: np.ndarray, hi: np.ndarray, gravity: np.ndarray, consts: np.ndarray) -> np.ndarray:
-    """The kernel's float parameters in one vector (read back by `_unpack`): the chain, the
-    viscous damping D, the torque box, gravity, then [1 / min armature, max |tau bound|,
-    m_max, safety, saturate]."""
-    parts = (R_p, p_p, I6, armature, damping, lo, hi, gravity, consts)
-    return np.ascontiguousarray(np.concatenate([np.asarray(a, float).ravel() for a in parts]))
+HEAD = 4  # I starts with n, 3k (affine rows), nnz (their nonzeros), number of speed rows
+
+
+def pack(chain: tuple[np.ndarray, ...], axis: np.ndarray, consts: np.ndarray, W: np.ndarray, c: np.ndarray,
+         SP: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The kernel's parameters as one float vector P and one int vector I (read back by
+    `_unpack`). chain = (R_p, p_p, I6, armature, damping, lo, hi, gravity); consts = [1 / min
+    armature, max |tau bound|, m_max, safety, saturate]; the affine rows [h; b; margin] =
+    W z + c go in as CSR (W's nonzeros: the joint rows touch one or two entries each); SP: one
+    row per speed barrier (SP_FIXED + n)."""
+    n = int(chain[3].shape[0])
+    nz = [np.flatnonzero(row) for row in W]
+    cols = np.concatenate(nz) if nz else np.zeros(0, dtype=np.int64)
+    vals = np.concatenate([W[r, ix] for r, ix in enumerate(nz)]) if nz else np.zeros(0)
+    rowptr = np.r_[0, np.cumsum([ix.size for ix in nz])].astype(np.int64)
+    floats = [np.asarray(a, float).ravel() for a in (*chain, consts, c, vals, SP)]
+    P = np.ascontiguousarray(np.concatenate(floats))
+    I = np.r_[n, W.shape[0], cols.size, SP.shape[0], rowptr, cols, axis].astype(np.int64)
+    return P, np.ascontiguousarray(I)
 
 
 @njit(cache=True, nogil=True)
-def _unpack(P, n):  # type: ignore[no-untyped-def]
-    """Views of `pack`'s vector: R_p, p_p, I6, armature, damping, lo, hi, gravity, consts."""
+def _unpack(P, I):  # type: ignore[no-untyped-def]
+    """Views of `pack`'s vectors: R_p, p_p, I6, armature, damping, lo, hi, gravity, consts, c,
+    vals, SP, rowptr, cols."""
+    n, k3, nnz, ns = I[0], I[1], I[2], I[3]
     R_p = P[:9 * n].reshape((n, 3, 3))
     p_p = P[9 * n:12 * n].reshape((n, 3))
     I6 = P[12 * n:48 * n].reshape((n, 6, 6))
     o = 48 * n
-    return (R_p, p_p, I6, P[o:o + n], P[o + n:o + 2 * n], P[o + 2 * n:o + 3 * n], P[o + 3 * n:o + 4 * n],
-            P[o + 4 * n:o + 4 * n + 3], P[o + 4 * n + 3:])
+    arm, damp, lo, hi = P[o:o + n], P[o + n:o + 2 * n], P[o + 2 * n:o + 3 * n], P[o + 3 * n:o + 4 * n]
+    o += 4 * n
+    grav, consts = P[o:o + 3], P[o + 3:o + 8]
+    o += 8
+    c, vals = P[o:o + k3], P[o + k3:o + k3 + nnz]
+    o += k3 + nnz
+    SP = P[o:o + ns * (SP_FIXED + n)].reshape((ns, SP_FIXED + n))
+    rowptr = I[HEAD:HEAD + k3 + 1]
+    cols = I[HEAD + k3 + 1:HEAD + k3 + 1 + nnz]
+    return R_p, p_p, I6, arm, damp, lo, hi, grav, consts, c, vals, SP, rowptr, cols
 
 
 @njit(cache=True, nogil=True)
@@ -305,15 +327,16 @@ def body_motion(ws, n, j, r, gravity, out):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True, nogil=True)
-def _joint_rows(W, c, z):  # type: ignore[no-untyped-def]
-    """[h; b; margin] = W z + c of the k affine joint rows: (min margin, min h, max |.|)."""
-    k3, m = W.shape
+def _joint_rows(rowptr, cols, vals, c, z):  # type: ignore[no-untyped-def]
+    """[h; b; margin] = W z + c of the k affine joint rows (W as CSR): (min margin, min h,
+    max |.|)."""
+    k3 = c.shape[0]
     k = k3 // 3
     worst, hmin, bmax = math.inf, math.inf, 0.0
     for r in range(k3):
         acc = c[r]
-        for s in range(m):
-            acc += W[r, s] * z[s]
+        for t in range(rowptr[r], rowptr[r + 1]):
+            acc += vals[t] * z[cols[t]]
         if r < k:
             hmin = min(hmin, acc)
         elif r >= 2 * k:
@@ -348,15 +371,17 @@ def _speed_rows(SP, ws, n, gravity, ddq, mo):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True, nogil=True)
-def certify(q, dq, u, ub, P, axis, W, c, SP, z, ws):  # type: ignore[no-untyped-def]
-    """The compiled pass test: (code, min h); ub <- the compared command. CERTIFIED when every
+def certify(q, dq, u, P, I, S):  # type: ignore[no-untyped-def]
+    """The compiled pass test: (code, min h); S[:n] <- the compared command. CERTIFIED when every
     row's margin at ddq = M^-1 (ub - bias) is >= safety x delta_bar, REFUSED otherwise (NaN
     included), NOT_APPLICABLE for a wrong size, a non-finite input or an out-of-box command
-    without saturation (the filter's full path decides those). z: 4n + 12 scratch."""
-    n = axis.shape[0]
+    without saturation (the filter's full path decides those). P, I from `pack`; S from
+    `scratch(n)`."""
+    n = I[0]
     if q.shape[0] != n or dq.shape[0] != n or u.shape[0] != n:
         return NOT_APPLICABLE, math.nan
-    R_p, p_p, I6, arm, damp, lo, hi, grav, K = _unpack(P, n)
+    R_p, p_p, I6, arm, damp, lo, hi, grav, K, c, vals, SP, rowptr, cols = _unpack(P, I)
+    ub, z, ws = S[:n], S[n:5 * n + 12], S[5 * n + 12:]
     if not _admit(q, dq, u, ub, lo, hi, K[C_SAT] != 0.0):
         return NOT_APPLICABLE, math.nan
     tau = z[3 * n:4 * n]
@@ -364,10 +389,9 @@ def certify(q, dq, u, ub, P, axis, W, c, SP, z, ws):  # type: ignore[no-untyped-
         z[j], z[n + j] = q[j], dq[j]
         tau[j] = ub[j] - damp[j] * dq[j]
     ddq = z[2 * n:3 * n]
+    axis = I[HEAD + I[1] + 1 + I[2]:HEAD + I[1] + 1 + I[2] + n]
     aba(R_p, p_p, axis, I6, arm, grav, q, dq, tau, ddq, ws)
-    worst, hmin, bmax = math.inf, math.inf, 0.0
-    if W.shape[0]:
-        worst, hmin, bmax = _joint_rows(W, c, z)
+    worst, hmin, bmax = _joint_rows(rowptr, cols, vals, c, z)
     w2, h2, b2 = _speed_rows(SP, ws, n, grav, ddq, z[4 * n:4 * n + 12])
     sum_ddq = 0.0
     for j in range(n):
@@ -376,3 +400,8 @@ def certify(q, dq, u, ub, P, axis, W, c, SP, z, ws):  # type: ignore[no-untyped-
     delta_bar = 1e-9 * (1.0 + max(bmax, b2) + (2.0 * K[C_UMAX] + K[C_MMAX] * sum_ddq) * K[C_INV_ARM])
     ok = min(worst, w2) >= K[C_SAFETY] * delta_bar
     return (CERTIFIED if ok else REFUSED), min(hmin, h2)
+
+
+def scratch(n: int) -> np.ndarray:
+    """`certify`'s scratch vector: the compared command (n), z = [q; dq; ddq; tau] plus 12, ws."""
+    return np.zeros(5 * n + 12 + workspace(n).size)

@@ -31,7 +31,7 @@ _VERDICT = {MotionStatus.PASS: Verdict.PASS, MotionStatus.MODIFIED: Verdict.MODI
 PASS, MODIFIED, BRAKE = MotionStatus.PASS, MotionStatus.MODIFIED, MotionStatus.BRAKE
 
 
-@dataclass
+@dataclass(slots=True)
 class FilterResult:
     """u: the torque to apply (N m), always within the torque limits.
 

@@ -19,8 +19,13 @@ from qp_filter.barriers.base import Barrier
 from qp_filter.terms import StateView, Terms
 
 
+_PARAMS = ("max_speed", "s_eff2", "k")
+
+
 class EESpeedLimit(Barrier):
     direct_nominal = True
+    _mirrors: list[np.ndarray]
+
     def __init__(self, point: str, max_speed: float, k: float = 20.0, angular: bool = False,
                  backoff: float = 0.05) -> None:
         if max_speed <= 0 or not 0.0 <= backoff < 1.0:
@@ -31,6 +36,26 @@ class EESpeedLimit(Barrier):
         self.size = 1
         self.name = "ee_angular_speed" if angular else "ee_speed"
         self._sl = slice(3, 6) if angular else slice(0, 3)
+
+    def __setattr__(self, name: str, value: object) -> None:
+        """Attributes as usual; a change of max_speed, s_eff2 or k is also written into every
+        registered mirror (`mirror`), so compiled kernels read the live parameters."""
+        object.__setattr__(self, name, value)
+        if name in _PARAMS:
+            for target in self.__dict__.get("_mirrors", ()):
+                self._write(target)
+
+    def mirror(self, target: np.ndarray) -> None:
+        """Keep target (3 floats) = (max_speed, s_eff2, k) from now on."""
+        if "_mirrors" not in self.__dict__:
+            object.__setattr__(self, "_mirrors", [])
+        self._mirrors.append(target)
+        self._write(target)
+
+    def _write(self, target: np.ndarray) -> None:
+        d = self.__dict__
+        if all(p in d for p in _PARAMS):
+            target[:] = (d["max_speed"], d["s_eff2"], d["k"])
 
     def values(self, t: StateView) -> np.ndarray:
         f = t.frames[self.point]
