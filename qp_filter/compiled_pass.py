@@ -61,9 +61,9 @@ class CompiledPassTest:
     def build(cls, model: RobotModel, barriers: Sequence[Barrier], W: np.ndarray | None, c: np.ndarray | None,
               lo: np.ndarray, hi: np.ndarray, saturate: bool) -> CompiledPassTest | None:
         """None when the set, the model or the environment does not allow it (module docstring)."""
-        speeds = [b for b in barriers if b.affine() is None]
+        speeds = _speed_barriers(barriers)
         arm = np.asarray(model.pin_model.armature, float)
-        if any(type(b) is not EESpeedLimit for b in speeds) or arm.shape != (model.nv,) or not arm.min() > 0.0:
+        if speeds is None or arm.shape != (model.nv,) or not arm.min() > 0.0:
             return None
         chain = SerialChain.of(model)
         if chain is None:
@@ -73,12 +73,7 @@ class CompiledPassTest:
         except ImportError:
             return None
         n = model.nv
-        SP = np.zeros((len(speeds), pass_kernel.SP_FIXED + n))
-        for i, b in enumerate(speeds):
-            assert isinstance(b, EESpeedLimit)
-            j, r = model.point_placement(b.point)
-            SP[i, 0], SP[i, 1:4], SP[i, 4] = j, r, float(b.angular)
-            SP[i, pass_kernel.SP_FIXED:] = ReachBound.of_point(model, b.point, b.angular).r
+        SP = _speed_table(model, speeds, pass_kernel.SP_FIXED)
         consts = np.array([1.0 / arm.min(), float(np.abs(np.r_[lo, hi]).max()), mass_bound(model), SAFETY,
                            1.0 if saturate else 0.0])
         parts = (chain.R_p, chain.p_p, chain.I6, chain.armature, model.damping, lo, hi, chain.gravity)
@@ -87,10 +82,34 @@ class CompiledPassTest:
         P, I = pass_kernel.pack(parts, chain.axis, consts, Wk, ck, SP)
         S = pass_kernel.scratch(n)
         sp_view = P[P.size - SP.size:].reshape(SP.shape)  # the packed copy the kernel reads
-        return cls(pass_kernel.certify, (P, I, S), [b for b in speeds if isinstance(b, EESpeedLimit)], sp_view,
-                   S[:n])
+        return cls(pass_kernel.certify, (P, I, S), speeds, sp_view, S[:n])
 
     def __call__(self, q: np.ndarray, dq: np.ndarray, u: np.ndarray) -> tuple[int, float]:
         """(code, min h) for (q, dq, u); `ub` then holds the compared command."""
         code, h = self.kernel(q, dq, u, *self.kargs)
         return int(code), float(h)
+
+
+def _speed_barriers(barriers: Sequence[Barrier]) -> list[EESpeedLimit] | None:
+    """The non-affine barriers when all are `EESpeedLimit`s, else None."""
+    out: list[EESpeedLimit] = []
+    for b in barriers:
+        if b.affine() is not None:
+            continue
+        if type(b) is not EESpeedLimit:
+            return None
+        assert isinstance(b, EESpeedLimit)
+        out.append(b)
+    return out
+
+
+def _speed_table(model: RobotModel, speeds: list[EESpeedLimit], fixed: int) -> np.ndarray:
+    """One row per speed barrier: its point's joint and offset, angular flag, the parameters
+    (filled by the barrier's mirror) and the point's reach bound r_k (`dwell.ReachBound`)."""
+    SP = np.zeros((len(speeds), fixed + model.nv))
+    for i, b in enumerate(speeds):
+        j, r = model.point_placement(b.point)
+        SP[i, 0], SP[i, 1:4], SP[i, 4] = j, r, float(b.angular)
+        SP[i, 5:8] = (b.max_speed, b.s_eff2, b.k)
+        SP[i, fixed:] = ReachBound.of_point(model, b.point, b.angular).r
+    return SP

@@ -370,7 +370,12 @@ def _speed_rows(SP, ws, n, gravity, ddq, mo):  # type: ignore[no-untyped-def]
     return worst, hmin, bmax
 
 
-@njit(cache=True, nogil=True)
+# float64 vectors only (any stride): other inputs raise TypeError at dispatch (no compilation
+# at run time) and the filter's numpy path converts and decides them
+_SIG = "Tuple((int64, float64))(float64[:], float64[:], float64[:], float64[::1], int64[::1], float64[::1])"
+
+
+@njit(_SIG, cache=True, nogil=True)
 def certify(q, dq, u, P, I, S):  # type: ignore[no-untyped-def]
     """The compiled pass test: (code, min h); S[:n] <- the compared command. CERTIFIED when every
     row's margin at ddq = M^-1 (ub - bias) is >= safety x delta_bar, REFUSED otherwise (NaN

@@ -28,9 +28,10 @@ def pm() -> PandaModel:
 
 
 def _lab(pm: PandaModel, **kw: Any) -> CBFQPFilter:
-    """Joint limits and a linear and an angular speed cap (certifiable set)."""
+    """Joint limits and a linear and an angular speed cap (certifiable set); the compiled pass
+    test (which would answer these calls first, tests/qp_filter/test_compiled_pass.py) off."""
     bars = barriers_from_limits(pm, speed_limit_m_s=1.0, tilt_rate_limit_deg_s=120.0)
-    return CBFQPFilter(pm, bars, saturate_reference=True, **kw)
+    return CBFQPFilter(pm, bars, saturate_reference=True, compiled=False, **kw)
 
 
 def _pair(pm: PandaModel) -> tuple[CBFQPFilter, CBFQPFilter]:
@@ -200,7 +201,7 @@ def test_out_of_box_commands_are_handled_as_by_the_full_filter(pm):
     u = _command(pm, q, dq, np.zeros(7))
     u[5] = 50.0  # beyond the 12 N m wrist limit
     bars = barriers_from_limits(pm, speed_limit_m_s=1.0)
-    f, g = CBFQPFilter(pm, bars), CBFQPFilter(pm, bars, dwell=False)
+    f, g = CBFQPFilter(pm, bars, compiled=False), CBFQPFilter(pm, bars, dwell=False, compiled=False)
     f.filter(q, dq, _command(pm, q, dq, np.zeros(7)))
     a, b = f.filter(q, dq, u), g.filter(q, dq, u)
     assert a.path != CERT and a.status == b.status and np.allclose(a.u, b.u, atol=1e-9)
