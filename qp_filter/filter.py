@@ -40,6 +40,7 @@ from qp_filter.result import BRAKE, MODIFIED, PASS, FilterResult
 from qp_filter.terms import Terms
 
 _NONE = np.zeros(0, dtype=np.intp)
+_CERTIFIED = CompiledPassTest.CERTIFIED
 _Solved = tuple[np.ndarray, float, str, bool, str, SlackQP | None]
 """(tau, slack, solver status, hard QP solved?, path, the OSQP problem used or None)."""
 
@@ -258,11 +259,12 @@ class CBFQPFilter:
                 code, h = cp.kernel(q, dq, u_ref, *cp.kargs)
             except Exception:  # e.g. not float64 vectors (numba's dispatch): the full path converts and decides
                 code, h = CompiledPassTest.NOT_APPLICABLE, math.nan
-            if code == CompiledPassTest.CERTIFIED:
+            if code == _CERTIFIED:
                 took = time.perf_counter() - t0
-                r = FilterResult(u=cp.ub.copy(), status=PASS, solve_time_s=took, solver_status="skipped",
-                                 min_barrier=h, path="compiled pass test",
-                                 timings={"terms": 0.0, "build": took, "solve": 0.0})
+                # positional (cheaper than keywords): u, status, active, slack, solve_time_s,
+                # solver_status, unmet, min_barrier, reason, timings, path
+                r = FilterResult(cp.ub.copy(), PASS, (), 0.0, took, "skipped", (), h, "",
+                                 {"terms": 0.0, "build": took, "solve": 0.0}, "compiled pass test")
                 if self.deadline_s is None or took <= self.deadline_s:
                     return r
                 self._last_terms = None  # the brake recomputes this state's terms
