@@ -12,8 +12,10 @@ torque rows built), else by the torque-row check. Otherwise the QP is solved: th
 active set, a cold-start active set, then OSQP (`qp.SlackQP`; screened to a row subset when
 the rows are many); the true row residuals of the answer are checked on every row, and any
 failure or any needed slack yields the braking fallback (status "brake"), never an
-exception. Between full evaluations, the dwell certificate (`qp_filter.dwell`, joint limits and
-speed caps only) proves the pass test's verdict from one ABA pass (path "certified dwell").
+exception. For joint limits and speed caps the pass test runs first as one compiled call
+(`qp_filter.compiled_pass`, path "compiled pass test"). Between full evaluations, the dwell
+certificate (`qp_filter.dwell`, joint limits and speed caps only) proves the pass test's
+verdict from one ABA pass (path "certified dwell").
 `FilterResult.path` names what answered. One Pinocchio pass per call
 (`RobotModel.dynamics`); the pass test and the QP read the same terms.
 """

@@ -41,7 +41,8 @@ class FilterResult:
     active: names of rows (and torque bounds) binding at u; slack: the largest slack the QP
     needed (normalised units, N m); unmet: rows that u_ref / the QP could not satisfy;
     solve_time_s: the whole call (Pinocchio terms + build + solve); timings: the parts.
-    path: which part of the filter decided: "certified dwell" (the dwell certificate proved
+    path: which part of the filter decided: "compiled pass test" (the direct pass test as one
+    compiled call, `qp_filter.compiled_pass`; min_barrier exact), "certified dwell" (the dwell certificate proved
     the pass test's verdict from one ABA pass, `qp_filter.dwell`; min_barrier is then a lower
     bound), "pass test" (the nominal command met every row in the cheap acceleration-space
     test), "pass" (it met every torque row), "active set"

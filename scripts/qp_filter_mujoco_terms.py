@@ -5,7 +5,8 @@ call, first (so as cache-cold as the filter itself) one candidate operation is t
 (thread CPU time): an empty call, `pin.aba`, `mujoco.mj_solveM` (the substep's factor in
 data.qLD), `np.linalg.solve` on the OSC controller's 7x7 arm mass matrix. Then the
 accelerations both MuJoCo routes give for the clipped command are compared with the filter's
-own ddq = M^-1 (u - bias):
+own ddq = M^-1 (u - bias). Also printed: what a dynamics-free window bound would face, |dq|_1,
+the per-call command step |u - u_prev|inf and the joint rows' exact margins (rad/s^2):
     PYTHONPATH=$PWD .venv/bin/python scripts/qp_filter_mujoco_terms.py --steps 120
 """
 from __future__ import annotations
@@ -38,6 +39,10 @@ def main() -> None:
     expert.reset()
     err_block: list[float] = []
     err_tree: list[float] = []
+    dq1: list[float] = []
+    du: list[float] = []
+    margin: list[float] = []
+    prev: list[np.ndarray] = []
     with torque_filter(env) as tf:
         filt = tf.wrapper.filter
         inner = filt.filter
@@ -67,6 +72,12 @@ def main() -> None:
             y[0, vidx] = uc - b_mj
             mujoco.mj_solveM(mjm, mjd, x, y)
             err_tree.append(float(np.abs(x[0, vidx] - ref).max()))
+            dq1.append(float(np.abs(dq).sum()))
+            if prev:
+                du.append(float(np.abs(uc - prev[0]).max()))
+            prev[:] = [uc]
+            y_aff = filt._affine(q, dq, ref)
+            margin.append(float(y_aff[2 * (y_aff.size // 3):].min()))
             return inner(q, dq, u)
 
         filt.filter = probe
@@ -79,6 +90,8 @@ def main() -> None:
                       "first_in_call_cpu_median_us": {k: round(statistics.median(v) / 1e3, 2) for k, v in times.items()},
                       "arm_block_solve_vs_filter_ddq_p50_p99_max": pct(err_block),
                       "mj_solveM_tree_vs_filter_ddq_p50_p99_max": pct(err_tree),
+                      "dq_l1_p50_p99_max": pct(dq1), "du_inf_p50_p99_max": pct(du),
+                      "joint_row_margin_min_p1_p50": [round(float(v), 4) for v in np.percentile(margin, [0, 1, 50])],
                       "load_average": [round(v, 2) for v in os.getloadavg()]}))
 
 
