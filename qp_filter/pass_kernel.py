@@ -27,9 +27,9 @@ import numpy as np
 from numba import njit  # lazy: this whole module is imported lazily (numba, ~0.4 s)
 
 # numpy's error model: no ZeroDivisionError branches (D >= min armature > 0 is checked at build)
-_JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
+_jit = njit(cache=True, nogil=True, error_model="numpy")
 
-@njit(**_JIT)
+@_jit
 def _joint_rotation(axis: int, q: float, Rp: np.ndarray, R: np.ndarray) -> None:
     """R <- Rp Rj(q) for a rotation by q about coordinate axis `axis` (0 x, 1 y, 2 z)."""
     c, s = math.cos(q), math.sin(q)
@@ -40,7 +40,7 @@ def _joint_rotation(axis: int, q: float, Rp: np.ndarray, R: np.ndarray) -> None:
         R[r, b] = -s * Rp[r, a] + c * Rp[r, b]
 
 
-@njit(**_JIT)
+@_jit
 def _motion_in_child(R: np.ndarray, p: np.ndarray, m: np.ndarray, out: np.ndarray) -> None:
     """out <- (R^T (v - p x w); R^T w) for m = (v; w) given in the parent frame."""
     w0, w1, w2 = m[3], m[4], m[5]
@@ -52,7 +52,7 @@ def _motion_in_child(R: np.ndarray, p: np.ndarray, m: np.ndarray, out: np.ndarra
         out[3 + r] = R[0, r] * w0 + R[1, r] * w1 + R[2, r] * w2
 
 
-@njit(**_JIT)
+@_jit
 def _force_to_parent(R: np.ndarray, p: np.ndarray, f: np.ndarray, acc: np.ndarray) -> None:
     """acc += (R f; R n + p x (R f)) for f = (f; n) given in the child frame."""
     g0 = R[0, 0] * f[0] + R[0, 1] * f[1] + R[0, 2] * f[2]
@@ -68,7 +68,7 @@ def _force_to_parent(R: np.ndarray, p: np.ndarray, f: np.ndarray, acc: np.ndarra
     acc[5] += p[0] * g1 - p[1] * g0
 
 
-@njit(**_JIT)
+@_jit
 def _congruence_add(R: np.ndarray, p: np.ndarray, Ia: np.ndarray, IA: np.ndarray, X: np.ndarray,
                     Y: np.ndarray) -> None:
     """IA += X^T Ia X with X the 6x6 parent -> child motion transform [[R^T, -R^T [p]x], [0, R^T]]
@@ -96,7 +96,7 @@ def _congruence_add(R: np.ndarray, p: np.ndarray, Ia: np.ndarray, IA: np.ndarray
             IA[r, c] += acc
 
 
-@njit(**_JIT)
+@_jit
 def _cross_terms(i: int, ax: int, qd: float, v: np.ndarray, I6: np.ndarray, c: np.ndarray,
                  pA: np.ndarray, h: np.ndarray) -> None:
     """c[i] = v x (S qd) (S = e_{3+ax}) and pA[i] = v x* (I6 v) for body i's velocity v
@@ -123,7 +123,7 @@ def _cross_terms(i: int, ax: int, qd: float, v: np.ndarray, I6: np.ndarray, c: n
     pA[i, 5] = v[3] * h[4] - v[4] * h[3] + v[0] * h[1] - v[1] * h[0]
 
 
-@njit(**_JIT)
+@_jit
 def _forward_pass(R_p, p_p, axis, I6, q, dq, R, v, c, pA, h):  # type: ignore[no-untyped-def]
     """Pass 1: joint rotations, spatial velocities, bias accelerations c = v x S dq, and the
     bodies' bias forces pA = v x* (I v) as the initial articulated ones."""
@@ -146,7 +146,7 @@ def workspace(n: int) -> np.ndarray:
     return np.zeros(n * WS_ROWS + 3 * 36 + 12)
 
 
-@njit(**_JIT)
+@_jit
 def _carve(ws, n):  # type: ignore[no-untyped-def]
     """Views of the workspace: R, v, c, pA, U, IA, D, uu, A, R0, Ia, X, Y, pa, a."""
     R = ws[:9 * n].reshape((n, 3, 3))
@@ -168,7 +168,7 @@ def _carve(ws, n):  # type: ignore[no-untyped-def]
     return R, v, c, pA, U, IA, D, uu, A, R0, Ia, X, Y, ws[o + 108:o + 114], ws[o + 114:o + 120]
 
 
-@njit(**_JIT)
+@_jit
 def aba(R_p, p_p, axis, I6, armature, gravity, q, dq, tau, ddq, ws):  # type: ignore[no-untyped-def]
     """ddq <- M^-1 (tau - nle(q, dq)) on a serial chain (armature on M's diagonal); ws from
     `workspace(n)` keeps the local rotations R, body velocities v and (gravity-offset)
@@ -194,7 +194,7 @@ def aba(R_p, p_p, axis, I6, armature, gravity, q, dq, tau, ddq, ws):  # type: ig
         _world_rotation(R0, R, i)
 
 
-@njit(**_JIT)
+@_jit
 def _world_rotation(R0, R, i):  # type: ignore[no-untyped-def]
     """R0[i] <- R0[i - 1] R[i] (R0[0] = R[0])."""
     if i == 0:
@@ -205,7 +205,7 @@ def _world_rotation(R0, R, i):  # type: ignore[no-untyped-def]
             R0[i, r, c] = R0[i - 1, r, 0] * R[i, 0, c] + R0[i - 1, r, 1] * R[i, 1, c] + R0[i - 1, r, 2] * R[i, 2, c]
 
 
-@njit(**_JIT)
+@_jit
 def _backward_pass(R, p_p, axis, I6, armature, tau, c, IA, pA, U, D, uu, Ia, X, Y, pa):  # type: ignore[no-untyped-def]
     """Pass 2, leaf to root, with one running articulated inertia IA (6x6; a serial chain):
     U = IA S, D = S^T U + armature, u = tau - S^T pA; Ia = IA - U U^T / D and pa = pA + Ia c +
@@ -259,7 +259,7 @@ def pack(chain: tuple[np.ndarray, ...], axis: np.ndarray, consts: np.ndarray, W:
     return P, np.ascontiguousarray(I)
 
 
-@njit(**_JIT)
+@_jit
 def _unpack(P, I):  # type: ignore[no-untyped-def]
     """Views of `pack`'s vectors: R_p, p_p, I6, armature, damping, lo, hi, gravity, consts, c,
     vals, SP, rowptr, cols."""
@@ -280,7 +280,7 @@ def _unpack(P, I):  # type: ignore[no-untyped-def]
     return R_p, p_p, I6, arm, damp, lo, hi, grav, consts, c, vals, SP, rowptr, cols
 
 
-@njit(**_JIT)
+@_jit
 def _admit(q, dq, u, ub, lo, hi, sat):  # type: ignore[no-untyped-def]
     """ub <- the command the filter compares (clipped to [lo, hi] when `sat`); False when an
     input is not finite or (without saturation) |u| exceeds the symmetric box."""
@@ -297,19 +297,19 @@ def _admit(q, dq, u, ub, lo, hi, sat):  # type: ignore[no-untyped-def]
     return True
 
 
-@njit(**_JIT)
+@_jit
 def _cross(a0, a1, a2, b0, b1, b2):  # type: ignore[no-untyped-def]
     return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
 
 
-@njit(**_JIT)
+@_jit
 def _rotate(R, x0, x1, x2, out, o):  # type: ignore[no-untyped-def]
     """out[o:o + 3] <- R x."""
     for r in range(3):
         out[o + r] = R[r, 0] * x0 + R[r, 1] * x1 + R[r, 2] * x2
 
 
-@njit(**_JIT)
+@_jit
 def body_motion(ws, n, j, r, gravity, out):  # type: ignore[no-untyped-def]
     """After `aba`: out <- [point velocity; angular velocity; classical acceleration of the
     point; angular acceleration] (world-aligned) of point r (joint j's frame), i.e. Pinocchio's
@@ -331,7 +331,7 @@ def body_motion(ws, n, j, r, gravity, out):  # type: ignore[no-untyped-def]
     _rotate(Rj, A[j, 3], A[j, 4], A[j, 5], out, 9)
 
 
-@njit(**_JIT)
+@_jit
 def _joint_rows(rowptr, cols, vals, c, z):  # type: ignore[no-untyped-def]
     """[h; b; margin] = W z + c of the k affine joint rows (W as CSR): (min margin, min h,
     max |.|)."""
@@ -350,7 +350,7 @@ def _joint_rows(rowptr, cols, vals, c, z):  # type: ignore[no-untyped-def]
     return worst, hmin, bmax
 
 
-@njit(**_JIT)
+@_jit
 def _speed_rows(SP, ws, n, gravity, ddq, mo):  # type: ignore[no-untyped-def]
     """Per speed barrier (rows of SP): margin -2 s^T (J ddq + a0) + k (s_eff^2 - |s|^2), h =
     s_max^2 - |s|^2 and a bound of |b| = |2 s^T a0 - k h_eff| with |a0| <= |J ddq + a0| +
@@ -380,7 +380,7 @@ def _speed_rows(SP, ws, n, gravity, ddq, mo):  # type: ignore[no-untyped-def]
 _SIG = "Tuple((int64, float64))(float64[:], float64[:], float64[:], float64[::1], int64[::1], float64[::1])"
 
 
-@njit(_SIG, **_JIT)
+@njit(_SIG, cache=True, nogil=True, error_model="numpy")
 def certify(q, dq, u, P, I, S):  # type: ignore[no-untyped-def]
     """The compiled pass test: (code, min h); S[:n] <- the compared command. CERTIFIED when every
     row's margin at ddq = M^-1 (ub - bias) is >= safety x delta_bar, REFUSED otherwise (NaN
