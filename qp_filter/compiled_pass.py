@@ -26,8 +26,10 @@ without saturation, a non-float64 input) goes to the numpy path, which decides a
 Built only when every barrier is a joint limit or an `EESpeedLimit`, the model has positive
 armature, is a serial chain of axis-aligned revolute joints, and numba imports (a robosuite
 dependency); otherwise None. Speed parameters are read at each call (each `EESpeedLimit` mirrors
-them into the kernel's parameters, `EESpeedLimit.mirror`); the chain data
-is copied at construction (rebuild the filter after changing the model).
+them into the kernel's parameters, `EESpeedLimit.mirror`). The chain data is a copy, tagged
+with the model's `version`: the filter rebuilds it at the first call after `set_armature`,
+`attach_payload`, `add_point` or a damping assignment (edits of `pin_model` itself must call
+`model.changed()`).
 """
 
 from __future__ import annotations
@@ -54,8 +56,15 @@ class CompiledPassTest:
     def __init__(self, kernel: Callable[..., tuple[int, float]], kargs: tuple[np.ndarray, ...],
                  speeds: list[EESpeedLimit], SP: np.ndarray, ub: np.ndarray) -> None:
         self.kernel, self.kargs, self.speeds, self.SP, self.ub = kernel, kargs, speeds, SP, ub
-        for i, b in enumerate(speeds):  # (s_max, s_eff^2, k) live in the kernel's parameters
-            b.mirror(SP[i, 5:8])
+        self.version = -1  # the model version this copy was made from (`build` sets it)
+        self._rows = [SP[i, 5:8] for i in range(len(speeds))]
+        for b, row in zip(speeds, self._rows, strict=True):  # (s_max, s_eff^2, k) live in the kernel's parameters
+            b.mirror(row)
+
+    def release(self) -> None:
+        """Detach from the speed barriers (before this copy is replaced)."""
+        for b, row in zip(self.speeds, self._rows, strict=True):
+            b.unmirror(row)
 
     @classmethod
     def build(cls, model: RobotModel, barriers: Sequence[Barrier], W: np.ndarray | None, c: np.ndarray | None,
@@ -82,7 +91,9 @@ class CompiledPassTest:
         P, I = pass_kernel.pack(parts, chain.axis, consts, Wk, ck, SP)
         S = pass_kernel.scratch(n)
         sp_view = P[P.size - SP.size:].reshape(SP.shape)  # the packed copy the kernel reads
-        return cls(pass_kernel.certify, (P, I, S), speeds, sp_view, S[:n])
+        out = cls(pass_kernel.certify, (P, I, S), speeds, sp_view, S[:n])
+        out.version = model.version
+        return out
 
     def __call__(self, q: np.ndarray, dq: np.ndarray, u: np.ndarray) -> tuple[int, float]:
         """(code, min h) for (q, dq, u); `ub` then holds the compared command."""

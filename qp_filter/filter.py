@@ -256,6 +256,9 @@ class CBFQPFilter:
     def filter(self, q: np.ndarray, dq: np.ndarray, u_ref: np.ndarray) -> FilterResult:
         t0 = time.perf_counter()
         cp = self.compiled
+        if cp is not None and cp.version != self.model.version:  # the model changed: a fresh copy
+            cp.release()
+            cp = self.compiled = self._make_compiled()
         if cp is not None:  # the compiled pass test first (`qp_filter.compiled_pass`), inlined: hot path
             try:
                 code, h = cp.kernel(q, dq, u_ref, *cp.kargs)

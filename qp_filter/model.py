@@ -69,7 +69,8 @@ class RobotModel:
         self.q_max = np.asarray(q_max, float).copy()
         self.v_max = np.asarray(v_max, float).copy()
         self.tau_max = np.asarray(tau_max, float).copy()
-        self.damping = np.zeros(self.nv) if damping is None else np.asarray(damping, float).copy()
+        self.version = 0  # bumped by every change of the dynamics (`changed`): copies can tell
+        self._damping = np.zeros(self.nv) if damping is None else np.asarray(damping, float).copy()
         for arr in (self.q_min, self.q_max, self.v_max, self.tau_max, self.damping):
             if arr.shape != (self.nv,):
                 raise ValueError(f"limit vector of shape {arr.shape}, expected ({self.nv},)")
@@ -83,10 +84,30 @@ class RobotModel:
         self._lwa = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
     # ----------------------------------------------------------------- structure
+    @property
+    def damping(self) -> np.ndarray:
+        """Viscous joint damping D (N m s/rad), in bias = nle + D dq; set it by assignment."""
+        return self._damping
+
+    @damping.setter
+    def damping(self, value: np.ndarray) -> None:
+        d = np.asarray(value, float).copy()
+        if d.shape != (self.nv,):
+            raise ValueError(f"damping of shape {d.shape}, expected ({self.nv},)")
+        self._damping = d
+        self.changed()
+
+    def changed(self) -> None:
+        """Mark the dynamics as changed (armature, payload, points, damping): filters that keep
+        a compiled copy of the model (`qp_filter.compiled_pass`) rebuild it at their next call.
+        Call it after editing `pin_model` directly."""
+        self.version += 1
+
     def set_armature(self, armature: np.ndarray) -> None:
         """Rotor inertia added to M's diagonal (kg m^2), as MuJoCo's `dof_armature`."""
         self.pin_model.armature = np.asarray(armature, float).copy()
         self._data = self.pin_model.createData()
+        self.changed()
 
     def add_point(self, name: str, body: str, offset: tuple[float, float, float] = (0.0, 0.0, 0.0)) -> str:
         """Register a point frame on `body`; returns its name (idempotent)."""
@@ -111,6 +132,7 @@ class RobotModel:
         self.points[name] = same
         self._frame_ids[name] = m.getFrameId(f"pt:{name}")
         self._data = m.createData()
+        self.changed()
         return name
 
     def attach_payload(self, body: str, mass: float, com: np.ndarray, inertia: np.ndarray) -> None:
@@ -123,6 +145,7 @@ class RobotModel:
         inert = pin.Inertia(float(mass), np.asarray(com, float), np.asarray(inertia, float))
         m.appendBodyToJoint(fr.parentJoint, inert, fr.placement)
         self._data = m.createData()
+        self.changed()
 
     # ------------------------------------------------------------------ per step
     def compute(self, q: np.ndarray, dq: np.ndarray, frames: tuple[str, ...] | list[str] = ()) -> Terms:

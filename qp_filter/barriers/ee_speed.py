@@ -52,6 +52,10 @@ class EESpeedLimit(Barrier):
         self._mirrors.append(target)
         self._write(target)
 
+    def unmirror(self, target: np.ndarray) -> None:
+        """Stop updating target (the same array object `mirror` got)."""
+        self._mirrors[:] = [t for t in self.__dict__.get("_mirrors", ()) if t is not target]
+
     def _write(self, target: np.ndarray) -> None:
         d = self.__dict__
         if all(p in d for p in _PARAMS):

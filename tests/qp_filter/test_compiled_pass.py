@@ -197,3 +197,31 @@ def test_codes_of_the_kernel(pm):
     far = q.copy()
     far[1] = pm.q_max[1] + 0.1  # beyond the limit: h < 0, the margin is negative
     assert cp(far, dq, _command(pm, far, dq, np.zeros(7)))[0] == CompiledPassTest.REFUSED
+
+
+def test_a_changed_model_is_copied_again(pm):
+    """A payload attached after construction (and a damping assignment) reaches the compiled
+    copy at the next call: verdicts still equal the full filter's, which reads the model anew."""
+    m = PandaModel.load()
+    m.set_armature(np.array([5.0 / (i + 1) for i in range(7)]))
+    f, g = _pair(m)
+    old = f.compiled
+    q, dq = (m.q_min + m.q_max) / 2, np.full(7, 0.2)
+    u = _command(m, q, dq, np.zeros(7))
+    assert f.filter(q, dq, u).path == COMPILED
+    m.attach_payload("right_hand", 3.0, np.array([0.0, 0.0, 0.1]), np.diag([0.01, 0.01, 0.01]))
+    m.damping = np.full(7, 0.5)
+    rng = np.random.default_rng(3)
+    for _ in range(30):
+        uu = u + rng.normal(scale=3.0, size=7)
+        a, b = f.filter(q, dq, uu), g.filter(q, dq, uu)
+        assert a.status == b.status and np.allclose(a.u, b.u, atol=1e-9)
+        if a.path == COMPILED:
+            assert abs(a.min_barrier - b.min_barrier) <= 1e-9
+    assert f.compiled is not old and f.compiled is not None and f.compiled.version == m.version
+    f.compiled(q, dq, u)  # its ddq (scratch S[3n:4n], after ub and [q; dq]) is the new model's
+    Minv, bias = m.dynamics(q, dq)
+    S = f.compiled.kargs[2]
+    np.testing.assert_allclose(S[21:28], Minv @ (u - bias), rtol=1e-9, atol=1e-9)
+    bar = next(b for b in f.barriers if b.name == "ee_speed")
+    assert len(bar._mirrors) == 1  # the old copy let go of the barrier
