@@ -298,6 +298,22 @@ def _admit(q, dq, u, ub, lo, hi, sat):  # type: ignore[no-untyped-def]
 
 
 @_jit
+def _fmin(a, b):  # type: ignore[no-untyped-def]
+    """min that keeps a NaN (Python's and numba's min(inf, nan) is inf: a NaN margin would vanish)."""
+    if a != a or b != b:
+        return math.nan
+    return a if a <= b else b
+
+
+@_jit
+def _fmax(a, b):  # type: ignore[no-untyped-def]
+    """max that keeps a NaN."""
+    if a != a or b != b:
+        return math.nan
+    return a if a >= b else b
+
+
+@_jit
 def _cross(a0, a1, a2, b0, b1, b2):  # type: ignore[no-untyped-def]
     return a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
 
@@ -343,10 +359,10 @@ def _joint_rows(rowptr, cols, vals, c, z):  # type: ignore[no-untyped-def]
         for t in range(rowptr[r], rowptr[r + 1]):
             acc += vals[t] * z[cols[t]]
         if r < k:
-            hmin = min(hmin, acc)
+            hmin = _fmin(hmin, acc)
         elif r >= 2 * k:
-            worst = min(worst, acc)
-        bmax = max(bmax, abs(acc))
+            worst = _fmin(worst, acc)
+        bmax = _fmax(bmax, abs(acc))
     return worst, hmin, bmax
 
 
@@ -369,9 +385,9 @@ def _speed_rows(SP, ws, n, gravity, ddq, mo):  # type: ignore[no-untyped-def]
         for kk in range(n):
             jd += SP[i, SP_FIXED + kk] * abs(ddq[kk])
         smax, se2, gain = SP[i, 5], SP[i, 6], SP[i, 7]
-        worst = min(worst, -2.0 * sa + gain * (se2 - ss))
-        hmin = min(hmin, smax * smax - ss)
-        bmax = max(bmax, 2.0 * math.sqrt(ss) * (math.sqrt(aa) + jd) + gain * abs(se2 - ss))
+        worst = _fmin(worst, -2.0 * sa + gain * (se2 - ss))
+        hmin = _fmin(hmin, smax * smax - ss)
+        bmax = _fmax(bmax, 2.0 * math.sqrt(ss) * (math.sqrt(aa) + jd) + gain * abs(se2 - ss))
     return worst, hmin, bmax
 
 
@@ -407,9 +423,9 @@ def certify(q, dq, u, P, I, S):  # type: ignore[no-untyped-def]
     for j in range(n):
         sum_ddq += abs(ddq[j])
     # the pass test's delta <= delta_bar: |M^-1|max <= 1 / min armature, |bias| <= umax + m_max sum |ddq|
-    delta_bar = 1e-9 * (1.0 + max(bmax, b2) + (2.0 * K[C_UMAX] + K[C_MMAX] * sum_ddq) * K[C_INV_ARM])
-    ok = min(worst, w2) >= K[C_SAFETY] * delta_bar
-    return (CERTIFIED if ok else REFUSED), min(hmin, h2)
+    delta_bar = 1e-9 * (1.0 + _fmax(bmax, b2) + (2.0 * K[C_UMAX] + K[C_MMAX] * sum_ddq) * K[C_INV_ARM])
+    ok = _fmin(worst, w2) >= K[C_SAFETY] * delta_bar  # any NaN: False
+    return (CERTIFIED if ok else REFUSED), _fmin(hmin, h2)
 
 
 def scratch(n: int) -> np.ndarray:

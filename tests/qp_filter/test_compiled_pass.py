@@ -225,3 +225,21 @@ def test_a_changed_model_is_copied_again(pm):
     np.testing.assert_allclose(S[21:28], Minv @ (u - bias), rtol=1e-9, atol=1e-9)
     bar = next(b for b in f.barriers if b.name == "ee_speed")
     assert len(bar._mirrors) == 1  # the old copy let go of the barrier
+
+
+@pytest.mark.parametrize("field", ["max_speed", "s_eff2", "k"])
+def test_a_nan_speed_parameter_is_decided_as_by_the_full_filter(pm, field):
+    """A NaN margin (s_eff2 or k NaN) must not vanish in a min (min(inf, nan) is inf in Python
+    and numba): the numpy path refuses it, so must the kernel. max_speed enters h only (the
+    rows use s_eff2), so there both pass. Both filters agree either way."""
+    f, g = _pair(pm)
+    q, dq = (pm.q_min + pm.q_max) / 2, np.zeros(7)
+    dq[1] = 0.3
+    u = _command(pm, q, dq, np.zeros(7))
+    assert f.filter(q, dq, u).path == COMPILED
+    for filt in (f, g):
+        bar = next(b for b in filt.barriers if b.name == "ee_speed")  # the first speed row
+        setattr(bar, field, float("nan"))
+    a, b = f.filter(q, dq, u), g.filter(q, dq, u)
+    assert a.status == b.status and np.allclose(a.u, b.u, atol=1e-9, equal_nan=True)
+    assert (a.path == COMPILED) == (field == "max_speed")
