@@ -251,7 +251,9 @@ class DwellCertificate:
             V = math.sqrt(s0 * s0 + s1 * s1 + s2 * s2) + wq * cdq
             A0 = float(adq @ out[i + 8:i + 8 + n])
             G = math.sqrt(a0 * a0 + a1 * a1 + a2 * a2) + wq * cddq + A0
-            worst = min(worst, bar.k * (bar.s_eff2 - V * V) - 2.0 * V * G)
-            bmax = max(bmax, 2.0 * V * A0 + bar.k * (bar.s_eff2 + V * V))
+            m = bar.k * (bar.s_eff2 - V * V) - 2.0 * V * G
+            worst = m if (m != m or m < worst) else worst  # keeps a NaN (min(x, nan) is x)
+            bb = 2.0 * V * A0 + bar.k * (bar.s_eff2 + V * V)
+            bmax = bb if (bb != bb or bb > bmax) else bmax
             hmin = min(hmin, bar.max_speed ** 2 - V * V)
         return worst, bmax, hmin

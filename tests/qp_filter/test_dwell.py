@@ -225,3 +225,19 @@ def test_a_changed_speed_limit_inside_a_window_is_read_at_once(pm):
         bar.max_speed, bar.s_eff2 = 0.05, (0.95 * 0.05) ** 2
     a, b = f.filter(q, dq, u), g.filter(q, dq, u)
     assert a.path != CERT and a.status == b.status != PASS and np.allclose(a.u, b.u, atol=1e-9)
+
+
+@pytest.mark.parametrize("field", ["s_eff2", "k"])
+def test_a_nan_speed_parameter_inside_a_window_is_not_certified(pm, field):
+    """A NaN speed bound must not vanish in a min (Python's min(x, nan) is x): not certified,
+    and both filters agree."""
+    f, g = _pair(pm)
+    q, dq = (pm.q_min + pm.q_max) / 2, np.zeros(7)
+    dq[1] = 0.3
+    u = _command(pm, q, dq, np.zeros(7))
+    f.filter(q, dq, u)
+    assert f.filter(q, dq, u).path == CERT
+    for filt in (f, g):
+        setattr(next(b for b in filt.barriers if b.name == "ee_speed"), field, float("nan"))
+    a, b = f.filter(q, dq, u), g.filter(q, dq, u)
+    assert a.path != CERT and a.status == b.status and np.allclose(a.u, b.u, atol=1e-9, equal_nan=True)
