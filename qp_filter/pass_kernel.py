@@ -331,6 +331,12 @@ def body_motion(ws, n, j, r, gravity, out):  # type: ignore[no-untyped-def]
     point; angular acceleration] (world-aligned) of point r (joint j's frame), i.e. Pinocchio's
     LOCAL_WORLD_ALIGNED frame velocity and classical acceleration at the computed ddq."""
     _, v, _, _, _, _, _, _, A, R0, _, _, _, _, _ = _carve(ws, n)
+    _point_motion(v, A, R0, j, r, gravity, out)
+
+
+@_jit
+def _point_motion(v, A, R0, j, r, gravity, out):  # type: ignore[no-untyped-def]
+    """`body_motion` on the workspace's views v (velocities), A (ABA's accelerations), R0."""
     Rj = R0[j]
     w0, w1, w2 = v[j, 3], v[j, 4], v[j, 5]
     c0, c1, c2 = _cross(w0, w1, w2, r[0], r[1], r[2])
@@ -372,8 +378,11 @@ def _speed_rows(SP, ws, n, gravity, ddq, mo):  # type: ignore[no-untyped-def]
     s_max^2 - |s|^2 and a bound of |b| = |2 s^T a0 - k h_eff| with |a0| <= |J ddq + a0| +
     sum_k r_k |ddq_k| (`dwell.ReachBound`); folded as (min margin, min h, max |b| bound)."""
     worst, hmin, bmax = math.inf, math.inf, 0.0
+    _, v, _, _, _, _, _, _, A, R0, _, _, _, _, _ = _carve(ws, n)
     for i in range(SP.shape[0]):
-        body_motion(ws, n, int(SP[i, 0]), SP[i, 1:4], gravity, mo)
+        if i == 0 or not (SP[i, 0] == SP[i - 1, 0] and SP[i, 1] == SP[i - 1, 1] and SP[i, 2] == SP[i - 1, 2]
+                          and SP[i, 3] == SP[i - 1, 3]):  # a new point (linear and angular caps share one)
+            _point_motion(v, A, R0, int(SP[i, 0]), SP[i, 1:4], gravity, mo)
         o = 3 if SP[i, 4] != 0.0 else 0  # angular: [w; dw/dt], else [v_p; a_p]
         ss, sa, aa = 0.0, 0.0, 0.0
         for r in range(3):
