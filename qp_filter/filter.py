@@ -12,8 +12,10 @@ torque rows built), else by the torque-row check. Otherwise the QP is solved: th
 active set, a cold-start active set, then OSQP (`qp.SlackQP`; screened to a row subset when
 the rows are many); the true row residuals of the answer are checked on every row, and any
 failure or any needed slack yields the braking fallback (status "brake"), never an
-exception. Between full evaluations, the dwell certificate (`qp_filter.dwell`, joint limits and
-speed caps only) proves the pass test's verdict from one ABA pass (path "certified dwell").
+exception. For joint limits and speed caps the pass test runs first as one compiled call
+(`qp_filter.compiled_pass`, path "compiled pass test"). Between full evaluations, the dwell
+certificate (`qp_filter.dwell`, joint limits and speed caps only) proves the pass test's
+verdict from one ABA pass (path "certified dwell").
 `FilterResult.path` names what answered. One Pinocchio pass per call
 (`RobotModel.dynamics`); the pass test and the QP read the same terms.
 """
@@ -32,6 +34,7 @@ from qp_filter.active_set import ActiveSetGuess
 from qp_filter.barriers.base import Barrier
 from qp_filter.barriers.torque_limits import TorqueLimits
 from qp_filter.brake import brake_torque
+from qp_filter.compiled_pass import CompiledPassTest
 from qp_filter.dwell import DwellCertificate
 from qp_filter.model import RobotModel
 from qp_filter.qp import OSQP_INF, QPSettings, SlackQP
@@ -39,6 +42,7 @@ from qp_filter.result import BRAKE, MODIFIED, PASS, FilterResult
 from qp_filter.terms import Terms
 
 _NONE = np.zeros(0, dtype=np.intp)
+_CERTIFIED = CompiledPassTest.CERTIFIED
 _Solved = tuple[np.ndarray, float, str, bool, str, SlackQP | None]
 """(tau, slack, solver status, hard QP solved?, path, the OSQP problem used or None)."""
 
@@ -79,7 +83,8 @@ class CBFQPFilter:
                  settings: QPSettings = QPSettings(), feas_tol: float = 1e-5, active_tol: float = 1e-4,
                  skip_if_safe: bool = True, brake_gain: float = 8.0, saturate_reference: bool = False,
                  warm_active_set: bool = True, deadline_s: float | None = None, pass_test: bool = True,
-                 screen_rows: int = 24, screen_capacity: int = 64, dwell: bool = True) -> None:
+                 screen_rows: int = 24, screen_capacity: int = 64, dwell: bool = True,
+                 compiled: bool = True) -> None:
         """`deadline_s`: the control period's budget for one `filter` call (s); an answer later
         than that is void and the braking fallback is returned instead (status "brake",
         reason "deadline missed ..."). None: no deadline.
@@ -92,7 +97,11 @@ class CBFQPFilter:
 
         `dwell`: between full evaluations, certify passes without dynamics where the barrier
         set allows it (`qp_filter.dwell`, joint limits and speed caps only); like the pass
-        test it never changes an answer."""
+        test it never changes an answer.
+
+        `compiled`: run the direct pass test as one compiled call first where the set, the model
+        and numba allow it (`qp_filter.compiled_pass`: joint limits and speed caps on a model
+        with armature); it never changes an answer either."""
         self.deadline_s = deadline_seconds(deadline_s)
         if not 1 <= screen_rows <= screen_capacity:
             raise ValueError(f"need 1 <= screen_rows <= screen_capacity, got {screen_rows}, {screen_capacity}")
@@ -122,11 +131,17 @@ class CBFQPFilter:
         self.dwell = self._make_dwell() if dwell and self.pass_test and self.skip_if_safe else None
         if self.dwell is not None:  # [q; dq; u] of the finiteness check lands where the certificate reads it
             self._z = self.dwell.z[:3 * self.n]
+        self.compiled = self._make_compiled() if compiled and self.pass_test and self.skip_if_safe else None
 
     def _make_dwell(self) -> DwellCertificate | None:
         aff = self._aff
         W, c = (aff.W, aff.c) if aff is not None else (None, None)
         return DwellCertificate.build(self.model, self.barriers, self._slot, W, c, self._umax)
+
+    def _make_compiled(self) -> CompiledPassTest | None:
+        aff = self._aff
+        W, c = (aff.W, aff.c) if aff is not None else (None, None)
+        return CompiledPassTest.build(self.model, self.barriers, W, c, self._lo, self._hi, self.saturate_reference)
 
     def _layout_rows(self) -> None:
         """Row slices, names, the acceleration-space buffers A ddq >= b, h, and the nominal
@@ -240,16 +255,40 @@ class CBFQPFilter:
     # --------------------------------------------------------------------- main
     def filter(self, q: np.ndarray, dq: np.ndarray, u_ref: np.ndarray) -> FilterResult:
         t0 = time.perf_counter()
+        cp = self.compiled
+        if cp is not None and cp.version != self.model.version:  # the model changed: a fresh copy
+            cp.release()
+            cp = self.compiled = self._make_compiled()
+        if cp is not None:  # the compiled pass test first (`qp_filter.compiled_pass`), inlined: hot path
+            try:
+                code, h = cp.kernel(q, dq, u_ref, *cp.kargs)
+            except Exception:  # e.g. not float64 vectors (numba's dispatch): the full path converts and decides
+                code, h = CompiledPassTest.NOT_APPLICABLE, math.nan
+            if code == _CERTIFIED:
+                took = time.perf_counter() - t0
+                # positional (cheaper than keywords): u, status, active, slack, solve_time_s,
+                # solver_status, unmet, min_barrier, reason, timings, path
+                r = FilterResult(cp.ub.copy(), PASS, (), 0.0, took, "skipped", (), h, "",
+                                 {"terms": 0.0, "build": took, "solve": 0.0}, "compiled pass test")
+                if self.deadline_s is None or took <= self.deadline_s:
+                    return r
+                self._last_terms = None  # the brake recomputes this state's terms
+                return self._late(r, q, dq, t0)
         r = self._filter(q, dq, u_ref, t0)
         if self.deadline_s is not None and r.status != BRAKE and time.perf_counter() - t0 > self.deadline_s:
-            took = time.perf_counter() - t0
-            dq = np.asarray(dq, float).reshape(-1)
-            terms = self._last_terms or self._terms_or_none(q, dq)
-            late = self._brake(terms, dq, t0,
-                               f"deadline missed: {took * 1e6:.0f} us > {self.deadline_s * 1e6:.0f} us", "deadline")
-            late.min_barrier, late.timings = r.min_barrier, r.timings
-            return late
+            return self._late(r, q, dq, t0)
         return r
+
+    def _late(self, r: FilterResult, q: np.ndarray, dq: np.ndarray, t0: float) -> FilterResult:
+        """An answer past the deadline is void: the braking fallback instead (status brake)."""
+        took = time.perf_counter() - t0
+        deadline = self.deadline_s if self.deadline_s is not None else 0.0
+        dq = np.asarray(dq, float).reshape(-1)
+        terms = self._last_terms or self._terms_or_none(q, dq)
+        late = self._brake(terms, dq, t0, f"deadline missed: {took * 1e6:.0f} us > {deadline * 1e6:.0f} us",
+                           "deadline")
+        late.min_barrier, late.timings = r.min_barrier, r.timings
+        return late
 
     def _finite(self, q: np.ndarray, dq: np.ndarray, u: np.ndarray) -> bool:
         """All entries finite: one sum (finite iff every term is, barring overflow, which the

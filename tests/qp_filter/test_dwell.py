@@ -28,9 +28,10 @@ def pm() -> PandaModel:
 
 
 def _lab(pm: PandaModel, **kw: Any) -> CBFQPFilter:
-    """Joint limits and a linear and an angular speed cap (certifiable set)."""
+    """Joint limits and a linear and an angular speed cap (certifiable set); the compiled pass
+    test (which would answer these calls first, tests/qp_filter/test_compiled_pass.py) off."""
     bars = barriers_from_limits(pm, speed_limit_m_s=1.0, tilt_rate_limit_deg_s=120.0)
-    return CBFQPFilter(pm, bars, saturate_reference=True, **kw)
+    return CBFQPFilter(pm, bars, saturate_reference=True, compiled=False, **kw)
 
 
 def _pair(pm: PandaModel) -> tuple[CBFQPFilter, CBFQPFilter]:
@@ -200,7 +201,7 @@ def test_out_of_box_commands_are_handled_as_by_the_full_filter(pm):
     u = _command(pm, q, dq, np.zeros(7))
     u[5] = 50.0  # beyond the 12 N m wrist limit
     bars = barriers_from_limits(pm, speed_limit_m_s=1.0)
-    f, g = CBFQPFilter(pm, bars), CBFQPFilter(pm, bars, dwell=False)
+    f, g = CBFQPFilter(pm, bars, compiled=False), CBFQPFilter(pm, bars, dwell=False, compiled=False)
     f.filter(q, dq, _command(pm, q, dq, np.zeros(7)))
     a, b = f.filter(q, dq, u), g.filter(q, dq, u)
     assert a.path != CERT and a.status == b.status and np.allclose(a.u, b.u, atol=1e-9)
@@ -224,3 +225,19 @@ def test_a_changed_speed_limit_inside_a_window_is_read_at_once(pm):
         bar.max_speed, bar.s_eff2 = 0.05, (0.95 * 0.05) ** 2
     a, b = f.filter(q, dq, u), g.filter(q, dq, u)
     assert a.path != CERT and a.status == b.status != PASS and np.allclose(a.u, b.u, atol=1e-9)
+
+
+@pytest.mark.parametrize("field", ["s_eff2", "k"])
+def test_a_nan_speed_parameter_inside_a_window_is_not_certified(pm, field):
+    """A NaN speed bound must not vanish in a min (Python's min(x, nan) is x): not certified,
+    and both filters agree."""
+    f, g = _pair(pm)
+    q, dq = (pm.q_min + pm.q_max) / 2, np.zeros(7)
+    dq[1] = 0.3
+    u = _command(pm, q, dq, np.zeros(7))
+    f.filter(q, dq, u)
+    assert f.filter(q, dq, u).path == CERT
+    for filt in (f, g):
+        setattr(next(b for b in filt.barriers if b.name == "ee_speed"), field, float("nan"))
+    a, b = f.filter(q, dq, u), g.filter(q, dq, u)
+    assert a.path != CERT and a.status == b.status and np.allclose(a.u, b.u, atol=1e-9, equal_nan=True)
