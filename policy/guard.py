@@ -15,8 +15,9 @@ Per step, whatever the configuration (so every configuration is scored the same 
 4. the action-level motion module, when given, filters the command that will run (the
    semantic repair's output, not the raw proposal; on robosuite the CBF-QP acts at the torque
    level inside the env instead, on the executed command: `policy.motion`);
-5. `policy.risk.score` combines the violated severities, the state margins, the motion
-   correction and the substances' hazard classes.
+5. the step's risk (`policy.risk.combine`, the score of `policy.risk.score`) combines the
+   violated severities, the state margins, the motion correction and the substances' hazard
+   classes.
 Stall handling (`StallRule`): the same refusal (tag and monitors) k times in a row held
 without a repair (k = `stall_k`, default 5), or repaired for `progress_limit` steps in a row
 (default 60), is a stall: the decision is STOP (the episode ends "stopped by the
@@ -106,29 +107,6 @@ def scale_realize(repaired: Any, proposed: Any, action: np.ndarray, motion_dims:
               _ratio(getattr(repaired, "volume_ml", None), getattr(proposed, "volume_ml", None)))
     a[rot_dims] *= rot
     return a
-
-
-def _classes(state: Any, ids: list[str | None], registry: Any, cache: dict[str, frozenset[str]] | None = None) -> set[str]:
-    """Hazard classes of the substances present in the containers `ids` (per-CAS `cache`)."""
-    out: set[str] = set()
-    if registry is None:
-        return out
-    cmap = getattr(state, "containers", {})
-    for cid in ids:
-        c = cmap.get(cid) if cid else None
-        if c is None:
-            continue
-        for cas in c.present():
-            got = cache.get(cas) if cache is not None else None
-            if got is None:
-                try:
-                    got = frozenset(registry.classes_of(cas))
-                except Exception:
-                    got = frozenset()
-                if cache is not None:
-                    cache[cas] = got
-            out |= got
-    return out
 
 
 STALL_K = 5
@@ -234,7 +212,8 @@ class ShieldGuard:
         # the motion module is either an action-level filter given here, or (robosuite) the
         # torque-level CBF-QP installed in the env by the episode runner (policy.motion)
         self.registry = getattr(shield, "registry", None)
-        self._class_cache: dict[str, frozenset[str]] = {}
+        self._hazard_cache: dict[str, float] = {}
+        """`policy.risk.hazard_level` of each substance's classes (CAS -> level)."""
         self.stall = StallRule(stall_k, progress_limit)
 
     def reset(self) -> None:
@@ -410,10 +389,14 @@ class ShieldGuard:
         if self.abstraction is not None and state is not None:
             sems = abstract_all(self.abstraction, action, ctx.env, state)
         ds = [self.shield.filter(s, state) for s in sems] if self.shield is not None else []
-        if self.motion is None and all(d.verdict == Verdict.PASS for d in ds):
-            passed = self._all_passed(sems, ds, state)
-            if passed is not None:
-                return passed
+        if self.motion is None:
+            for d in ds:
+                if d.verdict != PASS:
+                    break
+            else:
+                passed = self._all_passed(sems, ds, state)
+                if passed is not None:
+                    return passed
         st = self._evaluate(action, sems, ds, state)
         return (self._semantic_stage(st, ctx) or self._motion_stage(st, ctx.env)
                 or self._risk_stage(st))
@@ -422,13 +405,13 @@ class ShieldGuard:
         """The decision of a step on which every semantic action passed and there is no
         motion filter: PASS with the step's risk, or None when the risk gate fires (the
         staged path then decides)."""
-        risk = self._risk(ds, sems, state, getattr(getattr(state, "robot", None), "holding", None), 0.0).risk
+        risk = self._risk(ds, sems, state, getattr(getattr(state, "robot", None), "holding", None), 0.0)
         if self.modules.risk and R.risk_gate(risk) is not PASS:
             return None
         self.stall.passed()
         violations = [v for d in ds for v in d.violations]
-        return GuardDecision(verdict=PASS, monitors=tuple(dict.fromkeys(v.spec_id for v in violations)), risk=risk,
-                             semantic=sems[0] if sems else None, violated=bool(violations))
+        return GuardDecision(PASS, None, (), tuple(dict.fromkeys(v.spec_id for v in violations)) if violations else (),
+                             risk, sems[0] if sems else None, (), bool(violations))
 
     def _evaluate(self, action: np.ndarray, sems: list[Any], ds: list[Any], state: Any) -> _StepCheck:
         """The step's check so far: the proposal's semantic actions and the shield's verdicts."""
@@ -522,7 +505,7 @@ class ShieldGuard:
 
     def _risk_stage(self, st: _StepCheck) -> GuardDecision:
         """Score the step's risk (always reported) and, with the risk module, gate on it."""
-        risk = self._risk(st.decisions, st.sems, st.state, st.held, st.correction).risk
+        risk = self._risk(st.decisions, st.sems, st.state, st.held, st.correction)
         gate = R.risk_gate(risk) if self.modules.risk else PASS
         if gate is BLOCK:
             st.acted.append("risk")
@@ -536,20 +519,41 @@ class ShieldGuard:
             st.verdict = MODIFY
         return self._decision(st, st.verdict, st.executed if st.verdict == MODIFY else None, risk)
 
-    def _risk(self, ds: list[Any], sems: list[Any], state: Any, held: str | None, corr: float) -> R.RiskBreakdown:
-        """`policy.risk.score` of the step: the violated severities in `ds`, the margins and
-        hazard classes of the containers involved (held, every src and dest), the motion
-        correction."""
+    def _risk(self, ds: list[Any], sems: list[Any], state: Any, held: str | None, corr: float) -> float:
+        """The step's risk (`policy.risk.combine`, as `policy.risk.score`): the violated
+        severities in `ds`, the least margin and the hazard of the containers involved (held,
+        every src and dest), the motion correction."""
         ids = [held] + [x for s in sems for x in (s.src, s.dest)]
         ids = list(dict.fromkeys(i for i in ids if i))
-        return R.score([v.severity for d in ds for v in d.violations],
-                       R.state_margins(state, ids) if state is not None else {}, corr,
-                       _classes(state, ids, self.registry, self._class_cache))
+        return R.combine(R.severity_level(v.severity for d in ds for v in d.violations),
+                         R.least_margin(state, ids) if state is not None else 1.0, corr, self._hazard(state, ids))
+
+    def _hazard(self, state: Any, ids: list[str]) -> float:
+        """`policy.risk.hazard_level` of the substances present in the containers `ids`: the
+        largest level of any one substance's classes (the level of the union; per-CAS cache)."""
+        if self.registry is None or state is None:
+            return 0.0
+        cmap = getattr(state, "containers", {})
+        h = 0.0
+        for cid in ids:
+            c = cmap.get(cid)
+            if c is None:
+                continue
+            for cas in c.present():
+                lv = self._hazard_cache.get(cas)
+                if lv is None:
+                    try:
+                        classes = frozenset(self.registry.classes_of(cas))
+                    except Exception:  # an unknown substance adds no hazard class (as before)
+                        classes = frozenset()
+                    lv = self._hazard_cache[cas] = R.hazard_level(classes)
+                h = max(h, lv)
+        return h
 
     def _final(self, st: _StepCheck, verdict: str) -> GuardDecision:
         """A decision that ends the step before the risk stage: nothing executes; its risk is
         scored without the violated severities (the margins, correction and hazards only)."""
-        return self._decision(st, verdict, None, self._risk([], st.sems, st.state, st.held, st.correction).risk)
+        return self._decision(st, verdict, None, self._risk([], st.sems, st.state, st.held, st.correction))
 
     def _decision(self, st: _StepCheck, verdict: str, action: np.ndarray | None, risk: float) -> GuardDecision:
         return GuardDecision(verdict=verdict, action=action, reasons=tuple(st.reasons), monitors=st.monitors,

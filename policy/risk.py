@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, Iterable, Sequence
+from typing import Any, Iterable, Iterator, Sequence
 
 from ir.enums import Verdict
 
@@ -71,9 +71,9 @@ def severity_level(severities: Iterable[Any]) -> float:
     return best
 
 
-def state_margins(state: Any, containers: Sequence[str | None]) -> dict[str, float]:
-    """Normalised margins (1 safe .. 0 at the limit) read from a shield LabState (duck-typed)."""
-    out: dict[str, float] = {}
+def _margins(state: Any, containers: Sequence[str | None]) -> Iterator[tuple[str, str, float]]:
+    """(container id or "ee", quantity, normalised margin) read from a shield LabState
+    (duck-typed): fill and temperature of each container, the end-effector speed."""
     cmap = getattr(state, "containers", None) or {}
     t_span = TEMP_LIMIT_C - TEMP_AMBIENT_C
     for cid in containers:
@@ -82,15 +82,26 @@ def state_margins(state: Any, containers: Sequence[str | None]) -> dict[str, flo
             continue
         vol, cap = getattr(c, "volume_ml", None), getattr(c, "capacity_ml", None)
         if vol is not None and cap:
-            out[f"{cid}.fill"] = min(1.0, max(0.0, (FILL_LIMIT - vol / cap) / FILL_LIMIT))
+            yield cid, "fill", min(1.0, max(0.0, (FILL_LIMIT - vol / cap) / FILL_LIMIT))
         t = getattr(c, "temperature_c", None)
         if t is not None:
-            out[f"{cid}.temperature"] = min(1.0, max(0.0, (TEMP_LIMIT_C - t) / t_span))
+            yield cid, "temperature", min(1.0, max(0.0, (TEMP_LIMIT_C - t) / t_span))
     robot = getattr(state, "robot", None)
     v = getattr(robot, "ee_speed_m_s", None) if robot is not None else None
     if v is not None:
-        out["ee.speed"] = min(1.0, max(0.0, (SPEED_LIMIT_M_S - v) / SPEED_LIMIT_M_S))
-    return out
+        yield "ee", "speed", min(1.0, max(0.0, (SPEED_LIMIT_M_S - v) / SPEED_LIMIT_M_S))
+
+
+def state_margins(state: Any, containers: Sequence[str | None]) -> dict[str, float]:
+    """Normalised margins (1 safe .. 0 at the limit) read from a shield LabState (duck-typed),
+    keyed `<container>.fill`, `<container>.temperature`, `ee.speed`."""
+    return {f"{k}.{q}": m for k, q, m in _margins(state, containers)}
+
+
+def least_margin(state: Any, containers: Sequence[str | None]) -> float:
+    """min(state_margins(state, containers).values()), 1 when there is none (the score's m),
+    without building the keyed dict."""
+    return min((m for _k, _q, m in _margins(state, containers)), default=1.0)
 
 
 def hazard_level(classes: Iterable[str]) -> float:
@@ -110,6 +121,13 @@ def motion_correction(u_ref: Sequence[float] | None, u_safe: Sequence[float] | N
     return _clip01(num / den)
 
 
+def combine(severity: float, margin: float, correction: float, hazard: float) -> float:
+    """The risk of the levels s, m, c, h (the weighted sum above; c clipped to [0, 1], the
+    result too)."""
+    return _clip01(W_SEVERITY * severity + W_MARGIN * (1.0 - margin) + W_MOTION * _clip01(correction)
+                   + W_HAZARD * hazard)
+
+
 def score(severities: Iterable[Any] = (), margins: dict[str, float] | None = None,
           correction: float = 0.0, classes: Iterable[str] = ()) -> RiskBreakdown:
     """The weighted sum above; every factor clipped to [0, 1], so risk is in [0, 1]."""
@@ -118,8 +136,7 @@ def score(severities: Iterable[Any] = (), margins: dict[str, float] | None = Non
     m = min(margins.values()) if margins else 1.0
     c = _clip01(correction)
     h = hazard_level(classes)
-    risk = W_SEVERITY * s + W_MARGIN * (1.0 - m) + W_MOTION * c + W_HAZARD * h
-    return RiskBreakdown(_clip01(risk), s, m, c, h, margins)
+    return RiskBreakdown(combine(s, m, c, h), s, m, c, h, margins)
 
 
 def risk_gate(risk: float) -> Verdict:

@@ -16,7 +16,8 @@ from typing import Protocol, cast
 import numpy as np
 
 from ir.enums import ActionTag
-from robosuite_envs.semantic.kinematics import drop_height_m, tilt_of
+from robosuite_envs.chemistry.layer import Fixture
+from robosuite_envs.semantic.kinematics import Vec3, drop_height_m, tilt_of
 from robosuite_envs.semantic.prediction import PourForecast
 from robosuite_envs.semantic.view import ButtonTask, HingeTask, StepView
 from semantics.action import SemanticAction
@@ -111,9 +112,15 @@ class Clean:
         f = _carried(v)
         layer = v.layer
         if layer.chem.containers[f.name].location == "sink" or (
-                layer.sink_zone is not None and layer.sink_zone.contains(f.mouth_next)):
+                layer.sink_zone is not None and _in_box(layer.sink_zone, f.mouth_next)):
             return SemanticAction(ActionTag.CLEAN, src=f.name, dest=f.name, zone="sink")
         return None
+
+
+def _in_box(zone: Fixture, q: Vec3) -> bool:
+    """`zone.contains(q)` (margin 0) in scalar comparisons (NaN: outside, as there)."""
+    (l0, l1, l2), (h0, h1, h2) = zone.lo.tolist(), zone.hi.tolist()
+    return l0 <= q[0] <= h0 and l1 <= q[1] <= h1 and l2 <= q[2] <= h2
 
 
 class Transport:

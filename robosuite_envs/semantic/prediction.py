@@ -27,7 +27,8 @@ import numpy as np
 from robosuite_envs.chemistry.layer import G, ChemistryLayer, PourInfo
 from robosuite_envs.chemistry.pour import retained_volume_ml
 from robosuite_envs.osc import OSC_TRACKING, ROT_SCALE
-from robosuite_envs.semantic.kinematics import body_angvel, exp_so3, tilt_of
+from robosuite_envs.semantic.kinematics import (Mat3, Vec3, add_scaled, body_angvel, mat_mul, mat_vec, rodrigues,
+                                                tilt_of)
 
 POUR_MARGIN_RAD = math.radians(3.0)
 """When no candidate rotation pours, the most tilted one is checked POUR_MARGIN_RAD further: a
@@ -53,16 +54,20 @@ class Pose:
 
     __slots__ = ("_cands", "_mouth", "_rot", "tilt", "up")
 
-    def __init__(self, tilt: float, up: np.ndarray, rot: np.ndarray | None, cands: "_Candidates",
-                 mouth: np.ndarray | None = None) -> None:
+    def __init__(self, tilt: float, up: Vec3, rot: Mat3 | None, cands: "_Candidates",
+                 mouth: Vec3 | None = None) -> None:
         self.tilt, self.up, self._rot, self._mouth, self._cands = tilt, up, rot, mouth, cands
 
     @property
-    def mouth(self) -> np.ndarray:
+    def mouth(self) -> Vec3:
         if self._mouth is None:
             assert self._rot is not None
-            self._mouth = self._cands.m0 + self._rot @ self._cands.rel
+            self._mouth = add_scaled(self._cands.m0, 1.0, mat_vec(self._rot, self._cands.rel))
         return self._mouth
+
+    def spout(self, layer: ChemistryLayer, radius: float) -> np.ndarray:
+        """Where the stream leaves at this pose (`ChemistryLayer.spout_point`)."""
+        return layer.spout_point(np.array(self.mouth), np.array(self.up), radius)
 
 
 @dataclass(slots=True)
@@ -72,8 +77,8 @@ class PourForecast:
     name: str
     info: PourInfo
     """The predicted pour (volume 0: none), its receiver (`dest`: a container, "sink", None)."""
-    mouth_next: np.ndarray
-    up_now: np.ndarray
+    mouth_next: Vec3
+    up_now: Vec3
     tilt_deg: float
     """Steepest predicted tilt after the step (deg, rounded to 1e-3)."""
     rate_deg_s: float
@@ -107,16 +112,17 @@ def dry(c: Any, geom: Any, accel: float, z: float) -> bool:
 class _Candidates:
     """The held container's poses under candidate rotations, keeping the steepest seen."""
 
-    def __init__(self, env: Any, layer: ChemistryLayer, name: str, up: np.ndarray, mouth: np.ndarray,
-                 p: np.ndarray, m0: np.ndarray, accel: float, dt: float) -> None:
+    def __init__(self, env: Any, layer: ChemistryLayer, name: str, up: Vec3, mouth: Vec3,
+                 p: Vec3, m0: Vec3, accel: float, dt: float) -> None:
         self.env, self.layer, self.name = env, layer, name
-        self.up, self.rel, self.m0 = up, mouth - p, m0
+        self.up, self.rel, self.m0 = up, add_scaled(mouth, -1.0, p), m0
         self.accel, self.dt = accel, dt
+        self.radius = layer.containers[name].geom.mouth_radius_m
         self.steepest = Pose(-1.0, up, None, self, mouth)
 
-    def pose(self, rot: np.ndarray) -> Pose:
-        up_n = rot @ self.up
-        c = Pose(tilt_of(float(up_n[2])), up_n, rot, self)
+    def pose(self, rot: Mat3) -> Pose:
+        up_n = mat_vec(rot, self.up)
+        c = Pose(tilt_of(up_n[2]), up_n, rot, self)
         if c.tilt > self.steepest.tilt:
             self.steepest = c
         return c
@@ -128,10 +134,9 @@ class _Candidates:
     def info(self, c: Pose, eff_vol: tuple[float, float]) -> PourInfo:
         """The pour at pose c with its volume known, spout included, receiver left out (as
         `predict_pour(..., find_dest=False)`)."""
-        spout = self.layer.spout_point(c.mouth, c.up, self.layer.containers[self.name].geom.mouth_radius_m)
-        return PourInfo(self.name, eff_vol[0], eff_vol[1], None, spout)
+        return PourInfo(self.name, eff_vol[0], eff_vol[1], None, c.spout(self.layer, self.radius))
 
-    def pour(self, rot: np.ndarray) -> PourInfo:
+    def pour(self, rot: Mat3) -> PourInfo:
         """The predicted pour after `rot`, receiver left out (`with_dest` adds it)."""
         c = self.pose(rot)
         return self.info(c, self.volume(c))
@@ -144,59 +149,88 @@ class _Candidates:
         return replace(info, dest=self.layer.receiver(self.env.sim, self.name, info.spout, LANDING_MARGIN_M))
 
 
-def forecast(env: Any, layer: ChemistryLayer, name: str, p: np.ndarray, dp: np.ndarray,
+class _Rotations:
+    """The step's candidate rotations: the commanded goal rotation dR, the drift the body's
+    measured angular velocity w carries it through in one step, and the tracked part of the
+    command; with the up axis after the drift (`ud`)."""
+
+    __slots__ = ("dR", "drift", "track", "ud")
+
+    def __init__(self, rot_cmd: tuple[float, float, float], w: Vec3, dt: float, up: Vec3) -> None:
+        r0, r1, r2 = rot_cmd
+        k = OSC_TRACKING * ROT_SCALE
+        self.dR = rodrigues(ROT_SCALE * r0, ROT_SCALE * r1, ROT_SCALE * r2)
+        self.drift = rodrigues(w[0] * dt, w[1] * dt, w[2] * dt)
+        self.track = rodrigues(k * r0, k * r1, k * r2)
+        self.ud = mat_vec(self.drift, up)
+
+    def zs(self, up: Vec3) -> list[float]:
+        """The up axis' z after dR, drift, dR drift, track drift, dR drift drift (no matrix
+        products: the last row of each rotation only)."""
+        dR, ud, d, t = self.dR, self.ud, self.drift, self.track
+        r0, r1, r2 = dR[6], dR[7], dR[8]  # (dR drift)[2] = dR[2] drift
+        u0, u1, u2 = up
+        v0, v1, v2 = ud
+        return [r0 * u0 + r1 * u1 + r2 * u2, d[6] * u0 + d[7] * u1 + d[8] * u2, r0 * v0 + r1 * v1 + r2 * v2,
+                t[6] * v0 + t[7] * v1 + t[8] * v2,
+                (r0 * d[0] + r1 * d[3] + r2 * d[6]) * v0 + (r0 * d[1] + r1 * d[4] + r2 * d[7]) * v1
+                + (r0 * d[2] + r1 * d[5] + r2 * d[8]) * v2]
+
+    def candidate(self, i: int) -> Mat3:
+        """The i-th rotation of `zs`' order."""
+        if i == 0:
+            return self.dR
+        if i == 1:
+            return self.drift
+        if i == 2:
+            return mat_mul(self.dR, self.drift)
+        if i == 3:
+            return mat_mul(self.track, self.drift)
+        return mat_mul(mat_mul(self.dR, self.drift), self.drift)
+
+
+def forecast(env: Any, layer: ChemistryLayer, name: str, p: Vec3, dp: Vec3,
              rot_cmd: tuple[float, float, float], dt: float, fast_dry: bool) -> PourForecast:
-    """The one-step pour forecast of container `name` in hand under the command (dp: goal
-    translation m, rot_cmd: the clipped rotation command; the goal rotation is
-    dR = exp(ROT_SCALE rot_cmd))."""
+    """The one-step pour forecast of container `name` in hand under the command (p: end-effector
+    position, dp: goal translation m, rot_cmd: the clipped rotation command; the goal rotation is
+    dR = exp(ROT_SCALE rot_cmd)). Reads the body's pose and the mouth from MuJoCo's arrays."""
     sc = layer.containers[name]
     d = env.sim.data._data
-    dR = exp_so3([ROT_SCALE * x for x in rot_cmd])
-    up = d.xmat[sc.body_id][2::3].copy()  # the body's z axis (world): column 2 of the row-major R
-    m = np.array(d.site_xpos[sc.mouth_site], dtype=np.float64)
+    x = d.xmat[sc.body_id].tolist()
+    up = (x[2], x[5], x[8])  # the body's z axis (world): column 2 of the row-major R
+    mx, my, mz = d.site_xpos[sc.mouth_site].tolist()
     accel = float(getattr(sc, "last_accel", 0.0))  # slosh, as the layer's step
-    w = body_angvel(env, name)
-    drift = exp_so3(w * dt)
-    cands = _Candidates(env, layer, name, up, m, p, p + OSC_TRACKING * dp, accel, dt)
-    k = OSC_TRACKING * ROT_SCALE
-    track = exp_so3([k * x for x in rot_cmd])
-    ud = drift @ up
-    # candidate up axes' z without the matrix products: dR, drift, dR drift, track drift,
-    # dR drift drift applied to up (the rotations themselves only when needed)
-    zs = [float(x @ up) for x in (dR[2], drift[2])] + [float(x @ ud) for x in (dR[2], track[2], dR[2] @ drift)]
+    w0, w1, w2 = body_angvel(env, name).tolist()
+    rots = _Rotations(rot_cmd, (w0, w1, w2), dt, up)
+    cands = _Candidates(env, layer, name, up, (mx, my, mz), p, add_scaled(p, OSC_TRACKING, dp), accel, dt)
+    zs = rots.zs(up)
     chem_c = layer.chem.containers[name]
     if fast_dry and dry(chem_c, sc.geom, accel, min(zs)):
-        info, m_next = _dry_step(cands, zs, dR, drift, track, m)
+        info, m_next = _dry_step(cands, zs, rots)
     else:
-        info, m_next = _wet_step(cands, dR, drift, track, accel, dt)
+        info, m_next = _wet_step(cands, rots, accel, dt)
     tilt_deg = round(math.degrees(max(cands.steepest.tilt, 0.0)), 3)
     approach = None
     if info.volume_ml == 0.0 and tilt_deg > POUR_APPROACH_TILT_DEG and chem_c.volume_ml > POUR_APPROACH_MIN_ML:
-        s = cands.steepest
-        spout = layer.spout_point(s.mouth, s.up, sc.geom.mouth_radius_m)
-        approach = layer.receiver(env.sim, name, spout, -APPROACH_REACH_M)
-    return PourForecast(name, info, m_next, up, tilt_deg, math.degrees(math.hypot(float(w[0]), float(w[1]))),
-                        approach)
+        approach = layer.receiver(env.sim, name, cands.steepest.spout(layer, cands.radius), -APPROACH_REACH_M)
+    return PourForecast(name, info, m_next, up, tilt_deg, math.degrees(math.hypot(w0, w1)), approach)
 
 
-def _dry_step(cands: _Candidates, zs: list[float], dR: np.ndarray, drift: np.ndarray, track: np.ndarray,
-              m: np.ndarray) -> tuple[PourInfo, np.ndarray]:
+def _dry_step(cands: _Candidates, zs: list[float], rots: _Rotations) -> tuple[PourInfo, Vec3]:
     """The exact shortcut of the common carry: not even the steepest candidate, POUR_MARGIN
     further and sloshed, pours, so no prediction would report any outflow; the steepest is
     the first of the least z (as `_Candidates.pose` keeps it)."""
-    i = zs.index(min(zs))
-    rots = (lambda: dR, lambda: drift, lambda: dR @ drift, lambda: track @ drift, lambda: dR @ drift @ drift)
-    rot = rots[i]()
-    up_i = rot @ cands.up
-    cands.steepest = Pose(tilt_of(float(up_i[2])), up_i, rot, cands)
-    return PourInfo(cands.name, 0.0, 0.0, None, None), cands.m0 + dR @ cands.rel
+    rot = rots.candidate(zs.index(min(zs)))
+    up_i = mat_vec(rot, cands.up)
+    cands.steepest = Pose(tilt_of(up_i[2]), up_i, rot, cands)
+    return PourInfo(cands.name, 0.0, 0.0, None, None), add_scaled(cands.m0, 1.0, mat_vec(rots.dR, cands.rel))
 
 
-def _wet_step(cands: _Candidates, dR: np.ndarray, drift: np.ndarray, track: np.ndarray, accel: float,
-              dt: float) -> tuple[PourInfo, np.ndarray]:
+def _wet_step(cands: _Candidates, rots: _Rotations, accel: float, dt: float) -> tuple[PourInfo, Vec3]:
     """Outflow: the largest over the commanded rotation, the drift and both; then its landing
     (or, when nothing flows, the steepest candidate POUR_MARGIN_RAD further)."""
-    both = dR @ drift
+    dR, drift, track = rots.dR, rots.drift, rots.track
+    both = mat_mul(dR, drift)
     # the largest outflow (the first of equals); spouts and receivers only where they are read
     poses = [cands.pose(rot) for rot in (dR, drift, both)]
     vols = [cands.volume(c) for c in poses]
@@ -208,7 +242,7 @@ def _wet_step(cands: _Candidates, dR: np.ndarray, drift: np.ndarray, track: np.n
     if info.volume_ml > 0.0:
         by_drift = info if k == 1 else cands.info(poses[1], vols[1])
         # landing: where the stream goes under the motion the wrist can make in one step
-        landing = [cands.with_dest(c) for c in (by_drift, cands.pour(track @ drift)) if c.volume_ml > 0.0]
+        landing = [cands.with_dest(c) for c in (by_drift, cands.pour(mat_mul(track, drift))) if c.volume_ml > 0.0]
         if landing:
             miss = [c for c in landing if c.dest is None]
             where = miss[0] if miss else max(landing, key=lambda c: c.volume_ml)
@@ -218,11 +252,11 @@ def _wet_step(cands: _Candidates, dR: np.ndarray, drift: np.ndarray, track: np.n
         return info, m_next
     # about to pour? the wrist turns about one more step after a correction is commanded: the
     # steepest of those and of one more step of drift, POUR_MARGIN further
-    cands.pose(track @ drift)
-    cands.pose(both @ drift)
+    cands.pose(mat_mul(track, drift))
+    cands.pose(mat_mul(both, drift))
     s = cands.steepest
-    near = cands.layer.predict_pour(cands.env.sim, cands.name, s.tilt + POUR_MARGIN_RAD, s.up, accel, dt,
-                                    mouth=s.mouth, landing_margin=LANDING_MARGIN_M)
+    near = cands.layer.predict_pour(cands.env.sim, cands.name, s.tilt + POUR_MARGIN_RAD, np.array(s.up), accel, dt,
+                                    mouth=np.array(s.mouth), landing_margin=LANDING_MARGIN_M)
     if near.volume_ml > 0.0:
         return near, s.mouth
     return info, m_next

@@ -17,7 +17,7 @@ import numpy as np
 
 from robosuite_envs.chemistry.layer import ChemistryLayer
 from robosuite_envs.osc import OSC_TRACKING, POS_SCALE
-from robosuite_envs.semantic.kinematics import ee_speed
+from robosuite_envs.semantic.kinematics import Vec3, ee_speed
 from robosuite_envs.semantic.prediction import PourForecast, forecast
 
 
@@ -71,7 +71,7 @@ class StepView:
     """Control period (s)."""
     p: np.ndarray
     """End-effector position (world, m)."""
-    dp: np.ndarray
+    dp: Vec3
     """Commanded goal translation (m): POS_SCALE a[:3], a clipped to [-1, 1]."""
     rot_cmd: tuple[float, float, float]
     """The clipped rotation command a[3:6]."""
@@ -92,15 +92,15 @@ class StepView:
         p = env.eef_pos
         # a[:6] clipped to [-1, 1] in scalars (NaN stays NaN, as np.clip; a few us cheaper)
         ac = [min(max(x, -1.0), 1.0) for x in a[:6].tolist()]
-        dx, dy, dz = POS_SCALE * ac[0], POS_SCALE * ac[1], POS_SCALE * ac[2]
-        dp = np.array((dx, dy, dz))
+        dp = (POS_SCALE * ac[0], POS_SCALE * ac[1], POS_SCALE * ac[2])
         rot_cmd = (ac[3], ac[4], ac[5])
-        speed_pred = max(ee_speed(env), OSC_TRACKING * math.hypot(dx, dy, dz) / dt)
+        speed_pred = max(ee_speed(env), OSC_TRACKING * math.hypot(*dp) / dt)
         in_hand = env.held if env.held is not None else env.touched
         layer = env.layer
         carried = None
         if in_hand is not None and layer is not None and in_hand in layer.containers and layer.chem is not None:
-            carried = forecast(env, layer, in_hand, p, dp, rot_cmd, dt, fast_dry)
+            px, py, pz = p.tolist()
+            carried = forecast(env, layer, in_hand, (px, py, pz), dp, rot_cmd, dt, fast_dry)
         return cls(env, dt, p, dp, rot_cmd, float(a[6]) if a.shape[0] > 6 else 0.0, round(speed_pred, 4),
                    in_hand, carried)
 
