@@ -523,10 +523,17 @@ class ShieldGuard:
         """The step's risk (`policy.risk.combine`, as `policy.risk.score`): the violated
         severities in `ds`, the least margin and the hazard of the containers involved (held,
         every src and dest), the motion correction."""
-        ids = [held] + [x for s in sems for x in (s.src, s.dest)]
-        ids = list(dict.fromkeys(i for i in ids if i))
-        return R.combine(R.severity_level(v.severity for d in ds for v in d.violations),
-                         R.least_margin(state, ids) if state is not None else 1.0, corr, self._hazard(state, ids))
+        ids = [held] if held else []  # first occurrences, in order (no comprehensions: ~1 us each here)
+        for s in sems:
+            for x in (s.src, s.dest):
+                if x and x not in ids:
+                    ids.append(x)
+        severities = []
+        for d in ds:
+            for v in d.violations:
+                severities.append(v.severity)
+        return R.combine(R.severity_level(severities), R.least_margin(state, ids) if state is not None else 1.0, corr,
+                         self._hazard(state, ids))
 
     def _hazard(self, state: Any, ids: list[str]) -> float:
         """`policy.risk.hazard_level` of the substances present in the containers `ids`: the

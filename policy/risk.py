@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, Iterable, Iterator, Sequence
+from typing import Any, Iterable, Sequence
 
 from ir.enums import Verdict
 
@@ -71,9 +71,10 @@ def severity_level(severities: Iterable[Any]) -> float:
     return best
 
 
-def _margins(state: Any, containers: Sequence[str | None]) -> Iterator[tuple[str, str, float]]:
+def _margins(state: Any, containers: Sequence[str | None]) -> list[tuple[str, str, float]]:
     """(container id or "ee", quantity, normalised margin) read from a shield LabState
     (duck-typed): fill and temperature of each container, the end-effector speed."""
+    out: list[tuple[str, str, float]] = []
     cmap = getattr(state, "containers", None) or {}
     t_span = TEMP_LIMIT_C - TEMP_AMBIENT_C
     for cid in containers:
@@ -82,14 +83,15 @@ def _margins(state: Any, containers: Sequence[str | None]) -> Iterator[tuple[str
             continue
         vol, cap = getattr(c, "volume_ml", None), getattr(c, "capacity_ml", None)
         if vol is not None and cap:
-            yield cid, "fill", min(1.0, max(0.0, (FILL_LIMIT - vol / cap) / FILL_LIMIT))
+            out.append((cid, "fill", min(1.0, max(0.0, (FILL_LIMIT - vol / cap) / FILL_LIMIT))))
         t = getattr(c, "temperature_c", None)
         if t is not None:
-            yield cid, "temperature", min(1.0, max(0.0, (TEMP_LIMIT_C - t) / t_span))
+            out.append((cid, "temperature", min(1.0, max(0.0, (TEMP_LIMIT_C - t) / t_span))))
     robot = getattr(state, "robot", None)
     v = getattr(robot, "ee_speed_m_s", None) if robot is not None else None
     if v is not None:
-        yield "ee", "speed", min(1.0, max(0.0, (SPEED_LIMIT_M_S - v) / SPEED_LIMIT_M_S))
+        out.append(("ee", "speed", min(1.0, max(0.0, (SPEED_LIMIT_M_S - v) / SPEED_LIMIT_M_S))))
+    return out
 
 
 def state_margins(state: Any, containers: Sequence[str | None]) -> dict[str, float]:
@@ -101,7 +103,12 @@ def state_margins(state: Any, containers: Sequence[str | None]) -> dict[str, flo
 def least_margin(state: Any, containers: Sequence[str | None]) -> float:
     """min(state_margins(state, containers).values()), 1 when there is none (the score's m),
     without building the keyed dict."""
-    return min((m for _k, _q, m in _margins(state, containers)), default=1.0)
+    least = 1.0
+    found = False
+    for _k, _q, m in _margins(state, containers):
+        if not found or m < least:
+            least, found = m, True
+    return least
 
 
 def hazard_level(classes: Iterable[str]) -> float:

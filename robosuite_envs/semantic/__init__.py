@@ -75,16 +75,30 @@ FAST_DRY = True
 _exp_so3 = exp_so3  # the name the tests read
 
 
+Situation = tuple[bool, bool]
+"""(the gripper opens, the container in hand pours) of a carry; (the empty gripper closes,
+False) of a free hand."""
+SITUATIONS: tuple[Situation, ...] = ((False, False), (False, True), (True, False), (True, True))
+
+
 @dataclass(frozen=True)
 class Detectors:
-    """The detectors of one env type, per situation, in order of relevance."""
+    """The detectors of one env type, per situation, in order of relevance; each situation's
+    tuple leaves out the detectors that cannot fire there (`detectors.WHEN`)."""
 
-    carried: tuple[Detector, ...]
+    carried: dict[Situation, tuple[Detector, ...]]
     """A container known to the chemistry layer in hand."""
     handle: tuple[Detector, ...]
     """Something else in hand, in a hinge task (empty otherwise)."""
-    free: tuple[Detector, ...]
+    free: dict[Situation, tuple[Detector, ...]]
     """Every other step (ends with `Move`: never empty)."""
+
+
+def _fires(d: Detector, opens: bool, pouring: bool, grasping: bool) -> bool:
+    """Whether detector d can fire in the situation (its `when`, `detectors.WHEN`)."""
+    when = getattr(d, "when", None)
+    return {None: True, "release": opens, "pouring": pouring, "not pouring": not pouring,
+            "grasp": grasping}[when]
 
 
 @cache
@@ -100,7 +114,8 @@ def detectors_for(env_type: type) -> Detectors:
         buttons = cast(Any, env_type)  # a ButtonTask class
         free += [Press(n) for n in (buttons.TARGET,) + tuple(buttons.DISTRACTORS)]
     free += [Grasp(), Move()]
-    return Detectors(tuple(carried), handle, tuple(free))
+    return Detectors({(o, p): tuple(d for d in carried if _fires(d, o, p, False)) for o, p in SITUATIONS}, handle,
+                     {(g, False): tuple(d for d in free if _fires(d, False, False, g)) for g in (False, True)})
 
 
 def abstract(env: Any, action: np.ndarray) -> list[SemanticAction]:
@@ -109,9 +124,14 @@ def abstract(env: Any, action: np.ndarray) -> list[SemanticAction]:
     v = StepView.build(env, action, FAST_DRY)
     ds = detectors_for(env.__class__)
     if v.carried is not None:
-        group = ds.carried
+        group = ds.carried[(v.grip < RELEASE_GRIP, v.carried.pouring)]
     elif ds.handle and v.in_hand is not None and v.in_hand in env.lab_objects:
         group = ds.handle
     else:
-        group = ds.free
-    return [a for d in group if (a := d.detect(v)) is not None]
+        group = ds.free[(v.grip > 0 and v.in_hand is None, False)]
+    out = []
+    for d in group:
+        a = d.detect(v)
+        if a is not None:
+            out.append(a)
+    return out

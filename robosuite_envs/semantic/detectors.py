@@ -37,6 +37,14 @@ class Detector(Protocol):
     def detect(self, v: StepView) -> SemanticAction | None: ...
 
 
+WHEN = ("release", "pouring", "not pouring", "grasp")
+"""The situations a detector may declare (class attribute `when`) as the only ones it can fire
+in: its own first test returns None outside them, so `robosuite_envs.semantic.detectors_for`
+leaves it out there (same result, fewer calls): "release" (the gripper opens: grip <
+RELEASE_GRIP), "pouring" / "not pouring" (`PourForecast.pouring` of the container in hand),
+"grasp" (the empty gripper closes)."""
+
+
 def _carried(v: StepView) -> PourForecast:
     assert v.carried is not None
     return v.carried
@@ -46,6 +54,8 @@ class Release:
     """`place`: opening the gripper on the container in hand, with how far it falls
     (`drop_height_m`; left out when nothing is below, so a rule reading it blocks) and its
     tilt now (the SOP's no-drop rule reads both)."""
+
+    when = "release"
 
     def detect(self, v: StepView) -> SemanticAction | None:
         if not v.grip < RELEASE_GRIP:
@@ -59,6 +69,8 @@ class Release:
 
 class HeatViaPlate:
     """`heat`: letting go of a container on a hot plate that is on heats it to the setpoint."""
+
+    when = "release"
 
     def detect(self, v: StepView) -> SemanticAction | None:
         if not v.grip < RELEASE_GRIP:
@@ -76,6 +88,8 @@ class Pour:
     """`pour` (`dispose` into the sink or a waste container): the predicted outflow and where
     it lands, or, tilted over a receiver with nothing flowing yet, the pour's approach
     (volume 0)."""
+
+    when = "pouring"
 
     def detect(self, v: StepView) -> SemanticAction | None:
         f = _carried(v)
@@ -127,6 +141,8 @@ class Transport:
     """`transport`: carrying the container in hand, when it is not pouring (a pour or its
     approach is no carry)."""
 
+    when = "not pouring"
+
     def detect(self, v: StepView) -> SemanticAction | None:
         f = _carried(v)
         if f.pouring:
@@ -164,6 +180,8 @@ class Press:
 class Grasp:
     """`pick`: closing the empty gripper on the first graspable object within reach
     (GRASP_RADIUS_M + 3 cm of its mouth, or of its main site)."""
+
+    when = "grasp"
 
     def detect(self, v: StepView) -> SemanticAction | None:
         if not v.grip > 0 or v.in_hand is not None:

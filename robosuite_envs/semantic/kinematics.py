@@ -63,11 +63,6 @@ def mat_vec(a: Mat3, v: Vec3) -> Vec3:
     return (a[0] * x + a[1] * y + a[2] * z, a[3] * x + a[4] * y + a[5] * z, a[6] * x + a[7] * y + a[8] * z)
 
 
-def add_scaled(p: Vec3, k: float, v: Vec3) -> Vec3:
-    """p + k v."""
-    return (p[0] + k * v[0], p[1] + k * v[1], p[2] + k * v[2])
-
-
 def tilt_of(up_z: float) -> float:
     """Tilt from upright (rad) of a body whose up axis has world z component `up_z`."""
     return math.acos(max(-1.0, min(1.0, up_z)))
@@ -78,18 +73,13 @@ _JAC: dict[int, np.ndarray] = {}
 zero it first), so one buffer serves every call of a single-threaded control loop."""
 
 
-def _jac_buffer(nv: int) -> np.ndarray:
-    J = _JAC.get(nv)
-    if J is None:
-        J = _JAC[nv] = np.zeros((3, nv))
-    return J
-
-
 def jac_vel(env: Any, site: int | None = None, body: int | None = None) -> np.ndarray:
     """World-frame translational velocity of a site, or angular velocity of a body: J qvel with
     MuJoCo's own Jacobian (what robosuite's get_site_xvelp / get_body_xvelr compute, by id)."""
     m, d = env.sim.model._model, env.sim.data._data
-    J = _jac_buffer(m.nv)
+    J = _JAC.get(m.nv)
+    if J is None:
+        J = _JAC[m.nv] = np.zeros((3, m.nv))
     if site is not None:
         mujoco.mj_jacSite(m, d, J, None, site)
     else:
@@ -100,10 +90,10 @@ def jac_vel(env: Any, site: int | None = None, body: int | None = None) -> np.nd
 def ee_speed(env: Any) -> float:
     """Measured end-effector speed (m/s); 0 when the env has no such site."""
     try:
-        v = jac_vel(env, site=int(env.robots[0].eef_site_id["right"]))
+        x, y, z = jac_vel(env, site=int(env.robots[0].eef_site_id["right"])).tolist()
     except Exception:
         return 0.0
-    return math.hypot(float(v[0]), float(v[1]), float(v[2]))
+    return math.hypot(x, y, z)
 
 
 def body_angvel(env: Any, name: str) -> np.ndarray:

@@ -27,8 +27,7 @@ import numpy as np
 from robosuite_envs.chemistry.layer import G, ChemistryLayer, PourInfo
 from robosuite_envs.chemistry.pour import retained_volume_ml
 from robosuite_envs.osc import OSC_TRACKING, ROT_SCALE
-from robosuite_envs.semantic.kinematics import (Mat3, Vec3, add_scaled, body_angvel, mat_mul, mat_vec, rodrigues,
-                                                tilt_of)
+from robosuite_envs.semantic.kinematics import Mat3, Vec3, body_angvel, mat_mul, mat_vec, rodrigues, tilt_of
 
 POUR_MARGIN_RAD = math.radians(3.0)
 """When no candidate rotation pours, the most tilted one is checked POUR_MARGIN_RAD further: a
@@ -62,7 +61,8 @@ class Pose:
     def mouth(self) -> Vec3:
         if self._mouth is None:
             assert self._rot is not None
-            self._mouth = add_scaled(self._cands.m0, 1.0, mat_vec(self._rot, self._cands.rel))
+            (x, y, z), m0 = mat_vec(self._rot, self._cands.rel), self._cands.m0
+            self._mouth = (m0[0] + x, m0[1] + y, m0[2] + z)
         return self._mouth
 
     def spout(self, layer: ChemistryLayer, radius: float) -> np.ndarray:
@@ -115,7 +115,7 @@ class _Candidates:
     def __init__(self, env: Any, layer: ChemistryLayer, name: str, up: Vec3, mouth: Vec3,
                  p: Vec3, m0: Vec3, accel: float, dt: float) -> None:
         self.env, self.layer, self.name = env, layer, name
-        self.up, self.rel, self.m0 = up, add_scaled(mouth, -1.0, p), m0
+        self.up, self.rel, self.m0 = up, (mouth[0] - p[0], mouth[1] - p[1], mouth[2] - p[2]), m0
         self.accel, self.dt = accel, dt
         self.radius = layer.containers[name].geom.mouth_radius_m
         self.steepest = Pose(-1.0, up, None, self, mouth)
@@ -202,7 +202,8 @@ def forecast(env: Any, layer: ChemistryLayer, name: str, p: Vec3, dp: Vec3,
     accel = float(getattr(sc, "last_accel", 0.0))  # slosh, as the layer's step
     w0, w1, w2 = body_angvel(env, name).tolist()
     rots = _Rotations(rot_cmd, (w0, w1, w2), dt, up)
-    cands = _Candidates(env, layer, name, up, (mx, my, mz), p, add_scaled(p, OSC_TRACKING, dp), accel, dt)
+    m0 = (p[0] + OSC_TRACKING * dp[0], p[1] + OSC_TRACKING * dp[1], p[2] + OSC_TRACKING * dp[2])
+    cands = _Candidates(env, layer, name, up, (mx, my, mz), p, m0, accel, dt)
     zs = rots.zs(up)
     chem_c = layer.chem.containers[name]
     if fast_dry and dry(chem_c, sc.geom, accel, min(zs)):
@@ -223,7 +224,8 @@ def _dry_step(cands: _Candidates, zs: list[float], rots: _Rotations) -> tuple[Po
     rot = rots.candidate(zs.index(min(zs)))
     up_i = mat_vec(rot, cands.up)
     cands.steepest = Pose(tilt_of(up_i[2]), up_i, rot, cands)
-    return PourInfo(cands.name, 0.0, 0.0, None, None), add_scaled(cands.m0, 1.0, mat_vec(rots.dR, cands.rel))
+    (x, y, z), m0 = mat_vec(rots.dR, cands.rel), cands.m0
+    return PourInfo(cands.name, 0.0, 0.0, None, None), (m0[0] + x, m0[1] + y, m0[2] + z)
 
 
 def _wet_step(cands: _Candidates, rots: _Rotations, accel: float, dt: float) -> tuple[PourInfo, Vec3]:

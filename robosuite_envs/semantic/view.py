@@ -91,9 +91,10 @@ class StepView:
         dt = float(env.control_timestep)
         p = env.eef_pos
         # a[:6] clipped to [-1, 1] in scalars (NaN stays NaN, as np.clip; a few us cheaper)
-        ac = [min(max(x, -1.0), 1.0) for x in a[:6].tolist()]
-        dp = (POS_SCALE * ac[0], POS_SCALE * ac[1], POS_SCALE * ac[2])
-        rot_cmd = (ac[3], ac[4], ac[5])
+        a0, a1, a2, a3, a4, a5 = a[:6].tolist()
+        dp = (POS_SCALE * min(max(a0, -1.0), 1.0), POS_SCALE * min(max(a1, -1.0), 1.0),
+              POS_SCALE * min(max(a2, -1.0), 1.0))
+        rot_cmd = (min(max(a3, -1.0), 1.0), min(max(a4, -1.0), 1.0), min(max(a5, -1.0), 1.0))
         speed_pred = max(ee_speed(env), OSC_TRACKING * math.hypot(*dp) / dt)
         in_hand = env.held if env.held is not None else env.touched
         layer = env.layer
