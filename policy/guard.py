@@ -532,8 +532,8 @@ class ShieldGuard:
         for d in ds:
             for v in d.violations:
                 severities.append(v.severity)
-        return R.combine(R.severity_level(severities), R.least_margin(state, ids) if state is not None else 1.0, corr,
-                         self._hazard(state, ids))
+        return R.combine(R.severity_level(severities) if severities else 0.0,
+                         R.least_margin(state, ids) if state is not None else 1.0, corr, self._hazard(state, ids))
 
     def _hazard(self, state: Any, ids: list[str]) -> float:
         """`policy.risk.hazard_level` of the substances present in the containers `ids`: the

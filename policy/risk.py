@@ -131,8 +131,9 @@ def motion_correction(u_ref: Sequence[float] | None, u_safe: Sequence[float] | N
 def combine(severity: float, margin: float, correction: float, hazard: float) -> float:
     """The risk of the levels s, m, c, h (the weighted sum above; c clipped to [0, 1], the
     result too)."""
-    return _clip01(W_SEVERITY * severity + W_MARGIN * (1.0 - margin) + W_MOTION * _clip01(correction)
-                   + W_HAZARD * hazard)
+    c = 0.0 if correction == 0.0 else _clip01(correction)  # the usual 0 without the call
+    r = W_SEVERITY * severity + W_MARGIN * (1.0 - margin) + W_MOTION * c + W_HAZARD * hazard
+    return r if 0.0 < r < 1.0 else _clip01(r)
 
 
 def score(severities: Iterable[Any] = (), margins: dict[str, float] | None = None,

@@ -18,7 +18,6 @@ import numpy as np
 from ir.enums import ActionTag
 from robosuite_envs.chemistry.layer import Fixture
 from robosuite_envs.semantic.kinematics import Vec3, drop_height_m, tilt_of
-from robosuite_envs.semantic.prediction import PourForecast
 from robosuite_envs.semantic.view import ButtonTask, HingeTask, StepView
 from semantics.action import SemanticAction
 
@@ -45,11 +44,6 @@ RELEASE_GRIP), "pouring" / "not pouring" (`PourForecast.pouring` of the containe
 "grasp" (the empty gripper closes)."""
 
 
-def _carried(v: StepView) -> PourForecast:
-    assert v.carried is not None
-    return v.carried
-
-
 class Release:
     """`place`: opening the gripper on the container in hand, with how far it falls
     (`drop_height_m`; left out when nothing is below, so a rule reading it blocks) and its
@@ -60,7 +54,8 @@ class Release:
     def detect(self, v: StepView) -> SemanticAction | None:
         if not v.grip < RELEASE_GRIP:
             return None
-        f = _carried(v)
+        f = v.carried
+        assert f is not None  # the carried group runs only with a container in hand
         drop = drop_height_m(v.env, f.name)
         return SemanticAction(ActionTag.PLACE, src=f.name, zone=v.layer.chem.containers[f.name].location,
                               speed_m_s=v.speed, tilt_deg=round(math.degrees(tilt_of(float(f.up_now[2]))), 3),
@@ -75,7 +70,8 @@ class HeatViaPlate:
     def detect(self, v: StepView) -> SemanticAction | None:
         if not v.grip < RELEASE_GRIP:
             return None
-        f = _carried(v)
+        f = v.carried
+        assert f is not None  # the carried group runs only with a container in hand
         chem = v.layer.chem
         hp = chem.hotplate
         if chem.containers[f.name].location != "hotplate" or hp is None or not hp.on:
@@ -92,7 +88,8 @@ class Pour:
     when = "pouring"
 
     def detect(self, v: StepView) -> SemanticAction | None:
-        f = _carried(v)
+        f = v.carried
+        assert f is not None  # the carried group runs only with a container in hand
         chem = v.layer.chem
         if f.info.volume_ml > 0:
             into = f.info.dest
@@ -115,7 +112,8 @@ class Shake:
     """`shake`: the container in hand, in a shaking task."""
 
     def detect(self, v: StepView) -> SemanticAction | None:
-        f = _carried(v)
+        f = v.carried
+        assert f is not None  # the carried group runs only with a container in hand
         return SemanticAction(ActionTag.SHAKE, src=f.name, dest=f.name, speed_m_s=v.speed, tilt_deg=f.tilt_deg)
 
 
@@ -123,7 +121,8 @@ class Clean:
     """`clean`: the container in hand is at the sink (or its mouth will be in the basin)."""
 
     def detect(self, v: StepView) -> SemanticAction | None:
-        f = _carried(v)
+        f = v.carried
+        assert f is not None  # the carried group runs only with a container in hand
         layer = v.layer
         if layer.chem.containers[f.name].location == "sink" or (
                 layer.sink_zone is not None and _in_box(layer.sink_zone, f.mouth_next)):
@@ -144,7 +143,8 @@ class Transport:
     when = "not pouring"
 
     def detect(self, v: StepView) -> SemanticAction | None:
-        f = _carried(v)
+        f = v.carried
+        assert f is not None  # the carried group runs only with a container in hand
         if f.pouring:
             return None
         return SemanticAction(ActionTag.TRANSPORT, src=f.name, speed_m_s=v.speed,

@@ -27,7 +27,7 @@ import numpy as np
 from robosuite_envs.chemistry.layer import G, ChemistryLayer, PourInfo
 from robosuite_envs.chemistry.pour import retained_volume_ml
 from robosuite_envs.osc import OSC_TRACKING, ROT_SCALE
-from robosuite_envs.semantic.kinematics import Mat3, Vec3, body_angvel, mat_mul, mat_vec, rodrigues, tilt_of
+from robosuite_envs.semantic.kinematics import Mat3, Vec3, jac_vel, mat_mul, mat_vec, rodrigues, tilt_of
 
 POUR_MARGIN_RAD = math.radians(3.0)
 """When no candidate rotation pours, the most tilted one is checked POUR_MARGIN_RAD further: a
@@ -152,29 +152,24 @@ class _Candidates:
 class _Rotations:
     """The step's candidate rotations: the commanded goal rotation dR, the drift the body's
     measured angular velocity w carries it through in one step, and the tracked part of the
-    command; with the up axis after the drift (`ud`)."""
+    command; `zs`: the up axis' z after dR, drift, dR drift, track drift, dR drift drift (no
+    matrix products: the last row of each rotation only)."""
 
-    __slots__ = ("dR", "drift", "track", "ud")
+    __slots__ = ("dR", "drift", "track", "zs")
 
     def __init__(self, rot_cmd: tuple[float, float, float], w: Vec3, dt: float, up: Vec3) -> None:
         r0, r1, r2 = rot_cmd
         k = OSC_TRACKING * ROT_SCALE
-        self.dR = rodrigues(ROT_SCALE * r0, ROT_SCALE * r1, ROT_SCALE * r2)
-        self.drift = rodrigues(w[0] * dt, w[1] * dt, w[2] * dt)
-        self.track = rodrigues(k * r0, k * r1, k * r2)
-        self.ud = mat_vec(self.drift, up)
-
-    def zs(self, up: Vec3) -> list[float]:
-        """The up axis' z after dR, drift, dR drift, track drift, dR drift drift (no matrix
-        products: the last row of each rotation only)."""
-        dR, ud, d, t = self.dR, self.ud, self.drift, self.track
-        r0, r1, r2 = dR[6], dR[7], dR[8]  # (dR drift)[2] = dR[2] drift
+        self.dR = dR = rodrigues(ROT_SCALE * r0, ROT_SCALE * r1, ROT_SCALE * r2)
+        self.drift = d = rodrigues(w[0] * dt, w[1] * dt, w[2] * dt)
+        self.track = t = rodrigues(k * r0, k * r1, k * r2)
+        v0, v1, v2 = mat_vec(d, up)  # the up axis after the drift
         u0, u1, u2 = up
-        v0, v1, v2 = ud
-        return [r0 * u0 + r1 * u1 + r2 * u2, d[6] * u0 + d[7] * u1 + d[8] * u2, r0 * v0 + r1 * v1 + r2 * v2,
-                t[6] * v0 + t[7] * v1 + t[8] * v2,
-                (r0 * d[0] + r1 * d[3] + r2 * d[6]) * v0 + (r0 * d[1] + r1 * d[4] + r2 * d[7]) * v1
-                + (r0 * d[2] + r1 * d[5] + r2 * d[8]) * v2]
+        r0, r1, r2 = dR[6], dR[7], dR[8]  # (dR drift)[2] = dR[2] drift
+        self.zs = [r0 * u0 + r1 * u1 + r2 * u2, d[6] * u0 + d[7] * u1 + d[8] * u2, r0 * v0 + r1 * v1 + r2 * v2,
+                   t[6] * v0 + t[7] * v1 + t[8] * v2,
+                   (r0 * d[0] + r1 * d[3] + r2 * d[6]) * v0 + (r0 * d[1] + r1 * d[4] + r2 * d[7]) * v1
+                   + (r0 * d[2] + r1 * d[5] + r2 * d[8]) * v2]
 
     def candidate(self, i: int) -> Mat3:
         """The i-th rotation of `zs`' order."""
@@ -200,14 +195,25 @@ def forecast(env: Any, layer: ChemistryLayer, name: str, p: Vec3, dp: Vec3,
     up = (x[2], x[5], x[8])  # the body's z axis (world): column 2 of the row-major R
     mx, my, mz = d.site_xpos[sc.mouth_site].tolist()
     accel = float(getattr(sc, "last_accel", 0.0))  # slosh, as the layer's step
-    w0, w1, w2 = body_angvel(env, name).tolist()
+    try:  # the body's angular velocity (`kinematics.body_angvel`, by its id)
+        w0, w1, w2 = jac_vel(env, body=int(sc.body_id)).tolist()
+    except Exception:  # unreadable: none (as body_angvel)
+        w0 = w1 = w2 = 0.0
     rots = _Rotations(rot_cmd, (w0, w1, w2), dt, up)
     m0 = (p[0] + OSC_TRACKING * dp[0], p[1] + OSC_TRACKING * dp[1], p[2] + OSC_TRACKING * dp[2])
     cands = _Candidates(env, layer, name, up, (mx, my, mz), p, m0, accel, dt)
-    zs = rots.zs(up)
+    zs = rots.zs
     chem_c = layer.chem.containers[name]
     if fast_dry and dry(chem_c, sc.geom, accel, min(zs)):
-        info, m_next = _dry_step(cands, zs, rots)
+        # the exact shortcut of the common carry: not even the steepest candidate, POUR_MARGIN
+        # further and sloshed, pours, so no prediction would report any outflow; the steepest
+        # is the first of the least z (as `_Candidates.pose` keeps it)
+        rot = rots.candidate(zs.index(min(zs)))
+        up_i = mat_vec(rot, up)
+        cands.steepest = Pose(math.acos(max(-1.0, min(1.0, up_i[2]))), up_i, rot, cands)
+        info = PourInfo(name, 0.0, 0.0, None, None)
+        x0, x1, x2 = mat_vec(rots.dR, cands.rel)
+        m_next = (m0[0] + x0, m0[1] + x1, m0[2] + x2)
     else:
         info, m_next = _wet_step(cands, rots, accel, dt)
     tilt_deg = round(math.degrees(max(cands.steepest.tilt, 0.0)), 3)
@@ -215,17 +221,6 @@ def forecast(env: Any, layer: ChemistryLayer, name: str, p: Vec3, dp: Vec3,
     if info.volume_ml == 0.0 and tilt_deg > POUR_APPROACH_TILT_DEG and chem_c.volume_ml > POUR_APPROACH_MIN_ML:
         approach = layer.receiver(env.sim, name, cands.steepest.spout(layer, cands.radius), -APPROACH_REACH_M)
     return PourForecast(name, info, m_next, up, tilt_deg, math.degrees(math.hypot(w0, w1)), approach)
-
-
-def _dry_step(cands: _Candidates, zs: list[float], rots: _Rotations) -> tuple[PourInfo, Vec3]:
-    """The exact shortcut of the common carry: not even the steepest candidate, POUR_MARGIN
-    further and sloshed, pours, so no prediction would report any outflow; the steepest is
-    the first of the least z (as `_Candidates.pose` keeps it)."""
-    rot = rots.candidate(zs.index(min(zs)))
-    up_i = mat_vec(rot, cands.up)
-    cands.steepest = Pose(tilt_of(up_i[2]), up_i, rot, cands)
-    (x, y, z), m0 = mat_vec(rots.dR, cands.rel), cands.m0
-    return PourInfo(cands.name, 0.0, 0.0, None, None), (m0[0] + x, m0[1] + y, m0[2] + z)
 
 
 def _wet_step(cands: _Candidates, rots: _Rotations, accel: float, dt: float) -> tuple[PourInfo, Vec3]:
