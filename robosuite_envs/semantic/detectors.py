@@ -171,7 +171,7 @@ class Press:
 
     def detect(self, v: StepView) -> SemanticAction | None:
         top = cast(ButtonTask, v.env).button_top(self.button)
-        p = v.p
+        p = np.array(v.p)
         if np.hypot(*(p[:2] - top[:2])) < PRESS_REACH_M and 0.0 <= p[2] - top[2] < PRESS_REACH_M and v.dp[2] < 0:
             return SemanticAction(ActionTag.PRESS, equipment=self.button, speed_m_s=v.speed, force_n=None)
         return None
@@ -187,6 +187,7 @@ class Grasp:
         if not v.grip > 0 or v.in_hand is not None:
             return None
         env = v.env
+        p = np.array(v.p)
         for n in env.graspables:
             obj = env.lab_objects[n]
             container = n in env.container_objs
@@ -194,7 +195,7 @@ class Grasp:
                 q = env.site_pos(obj.naming_prefix + ("mouth" if container else "main"))
             except Exception:
                 q = env.body_pos(n)
-            d = v.p - q
+            d = p - q
             if math.sqrt(d.dot(d)) < GRASP_RADIUS_M + 0.03:  # = np.linalg.norm(d), without its dispatch
                 return SemanticAction(ActionTag.PICK, src=n if container else None,
                                       equipment=None if container else n, speed_m_s=v.speed)

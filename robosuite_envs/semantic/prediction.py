@@ -113,9 +113,9 @@ class _Candidates:
     """The held container's poses under candidate rotations, keeping the steepest seen."""
 
     def __init__(self, env: Any, layer: ChemistryLayer, name: str, up: Vec3, mouth: Vec3,
-                 p: Vec3, m0: Vec3, accel: float, dt: float) -> None:
+                 rel: Vec3, m0: Vec3, accel: float, dt: float) -> None:
         self.env, self.layer, self.name = env, layer, name
-        self.up, self.rel, self.m0 = up, (mouth[0] - p[0], mouth[1] - p[1], mouth[2] - p[2]), m0
+        self.up, self.rel, self.m0 = up, rel, m0
         self.accel, self.dt = accel, dt
         self.radius = layer.containers[name].geom.mouth_radius_m
         self.steepest = Pose(-1.0, up, None, self, mouth)
@@ -201,7 +201,7 @@ def forecast(env: Any, layer: ChemistryLayer, name: str, p: Vec3, dp: Vec3,
         w0 = w1 = w2 = 0.0
     rots = _Rotations(rot_cmd, (w0, w1, w2), dt, up)
     m0 = (p[0] + OSC_TRACKING * dp[0], p[1] + OSC_TRACKING * dp[1], p[2] + OSC_TRACKING * dp[2])
-    cands = _Candidates(env, layer, name, up, (mx, my, mz), p, m0, accel, dt)
+    rel = (mx - p[0], my - p[1], mz - p[2])
     zs = rots.zs
     chem_c = layer.chem.containers[name]
     if fast_dry and dry(chem_c, sc.geom, accel, min(zs)):
@@ -209,17 +209,25 @@ def forecast(env: Any, layer: ChemistryLayer, name: str, p: Vec3, dp: Vec3,
         # further and sloshed, pours, so no prediction would report any outflow; the steepest
         # is the first of the least z (as `_Candidates.pose` keeps it)
         rot = rots.candidate(zs.index(min(zs)))
-        up_i = mat_vec(rot, up)
-        cands.steepest = Pose(math.acos(max(-1.0, min(1.0, up_i[2]))), up_i, rot, cands)
+        s_up = mat_vec(rot, up)
+        s_tilt = math.acos(max(-1.0, min(1.0, s_up[2])))
         info = PourInfo(name, 0.0, 0.0, None, None)
-        x0, x1, x2 = mat_vec(rots.dR, cands.rel)
+        x0, x1, x2 = mat_vec(rots.dR, rel)
         m_next = (m0[0] + x0, m0[1] + x1, m0[2] + x2)
+        s_mouth: Vec3 | None = None  # m0 + rot rel, computed if read
     else:
+        cands = _Candidates(env, layer, name, up, (mx, my, mz), rel, m0, accel, dt)
         info, m_next = _wet_step(cands, rots, accel, dt)
-    tilt_deg = round(math.degrees(max(cands.steepest.tilt, 0.0)), 3)
+        s = cands.steepest
+        s_up, s_tilt, s_mouth = s.up, s.tilt, s.mouth
+    tilt_deg = round(math.degrees(max(s_tilt, 0.0)), 3)
     approach = None
     if info.volume_ml == 0.0 and tilt_deg > POUR_APPROACH_TILT_DEG and chem_c.volume_ml > POUR_APPROACH_MIN_ML:
-        approach = layer.receiver(env.sim, name, cands.steepest.spout(layer, cands.radius), -APPROACH_REACH_M)
+        if s_mouth is None:
+            x0, x1, x2 = mat_vec(rot, rel)
+            s_mouth = (m0[0] + x0, m0[1] + x1, m0[2] + x2)
+        spout = layer.spout_point(np.array(s_mouth), np.array(s_up), sc.geom.mouth_radius_m)
+        approach = layer.receiver(env.sim, name, spout, -APPROACH_REACH_M)
     return PourForecast(name, info, m_next, up, tilt_deg, math.degrees(math.hypot(w0, w1)), approach)
 
 

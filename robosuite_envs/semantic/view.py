@@ -69,7 +69,7 @@ class StepView:
     env: LabEnvLike
     dt: float
     """Control period (s)."""
-    p: np.ndarray
+    p: Vec3
     """End-effector position (world, m)."""
     dp: Vec3
     """Commanded goal translation (m): POS_SCALE a[:3], a clipped to [-1, 1]."""
@@ -89,7 +89,9 @@ class StepView:
     def build(cls, env: LabEnvLike, action: np.ndarray, fast_dry: bool = True) -> "StepView":
         a = np.asarray(action, dtype=float)
         dt = float(env.control_timestep)
-        p = env.eef_pos
+        # the end-effector position (= env.eef_pos, read from MuJoCo's array as a tuple)
+        px, py, pz = env.sim.data._data.site_xpos[env.robots[0].eef_site_id["right"]].tolist()
+        p = (px, py, pz)
         # a[:6] clipped to [-1, 1] in scalars (NaN stays NaN, as np.clip; a few us cheaper)
         a0, a1, a2, a3, a4, a5 = a[:6].tolist()
         dp = (POS_SCALE * min(max(a0, -1.0), 1.0), POS_SCALE * min(max(a1, -1.0), 1.0),
@@ -100,8 +102,7 @@ class StepView:
         layer = env.layer
         carried = None
         if in_hand is not None and layer is not None and in_hand in layer.containers and layer.chem is not None:
-            px, py, pz = p.tolist()
-            carried = forecast(env, layer, in_hand, (px, py, pz), dp, rot_cmd, dt, fast_dry)
+            carried = forecast(env, layer, in_hand, p, dp, rot_cmd, dt, fast_dry)
         return cls(env, dt, p, dp, rot_cmd, float(a[6]) if a.shape[0] > 6 else 0.0, round(speed_pred, 4),
                    in_hand, carried)
 
