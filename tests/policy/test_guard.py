@@ -3,18 +3,22 @@
 from __future__ import annotations
 
 import math
+from types import SimpleNamespace as NS
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from policy.abstraction import _rotvec_matrix
+from policy import risk as RISK
 from policy.guard import CONFIGS, ShieldGuard, modules_for, scale_realize
 from policy.shielded import BLOCK, MODIFY, PASS, STOP, StepContext
 from shield import Shield
 from semantics.action import SemanticAction
 from semantics.state import LabState
 from semantics.state_io import state_from_dict
-from ir.enums import Verdict
+from ir.enums import ActionTag, Verdict
 
 SPECS = [
     {"id": "fill", "text": "fill <= 90%", "constraint_type": "container_capacity", "substances": [],
@@ -556,3 +560,52 @@ def test_a_carry_tilt_refused_over_and_over_while_approaching_still_stalls() -> 
     a = np.array([0.0, 0.1, 0.0, 0.5, 0.0, 0.0, 1.0])
     ctx = StepContext(np.zeros(3), {"lab_state": _state()}, env, 0)
     assert [g.check(a, ctx).verdict for _ in range(3)] == [MODIFY, MODIFY, STOP]
+
+
+class _Registry:
+    """Hazard classes per CAS; an unknown CAS raises (the guard then counts no class for it)."""
+
+    TABLE = {"64-17-5": ("class:flammable",), "7664-93-9": ("class:acid", "class:corrosive"),
+             "7722-84-1": ("class:oxidizer",), "7732-18-5": ()}
+
+    def classes_of(self, cas: str) -> tuple[str, ...]:
+        return self.TABLE[cas]
+
+
+def _reference_risk(ds, sems, state, held, corr, registry) -> float:
+    """The step's risk as the guard computed it before (policy.risk.score over the keyed margins
+    and the union of the hazard classes)."""
+    ids = list(dict.fromkeys(i for i in [held] + [x for s in sems for x in (s.src, s.dest)] if i))
+    classes: set[str] = set()
+    for cid in ids:
+        c = state.containers.get(cid)
+        for cas in (c.present() if c is not None else []):
+            try:
+                classes |= set(registry.classes_of(cas))
+            except KeyError:
+                pass
+    return RISK.score([v.severity for d in ds for v in d.violations], RISK.state_margins(state, ids), corr, classes).risk
+
+
+_cas = st.sampled_from(["64-17-5", "7664-93-9", "7722-84-1", "7732-18-5", "unknown-1"])
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.dictionaries(st.sampled_from(["a", "b", "c"]),
+                       st.tuples(st.dictionaries(_cas, st.floats(0.0, 100.0), max_size=3), st.floats(0.0, 300.0),
+                                 st.floats(1.0, 300.0), st.floats(0.0, 150.0)), max_size=3),
+       st.lists(st.tuples(st.sampled_from(["a", "b", "c", "x", None]), st.sampled_from(["a", "b", "c", "x", None])),
+                min_size=1, max_size=3),
+       st.sampled_from(["a", "b", None]), st.floats(0.0, 1.0),
+       st.lists(st.lists(st.sampled_from(["low", "medium", "high", "critical"]), max_size=2), max_size=3),
+       st.floats(0.0, 2.0))
+def test_the_guards_risk_is_the_score_it_replaced(cmap, pairs, held, speed, sevs, corr) -> None:
+    state = NS(containers={k: NS(substances=s, volume_ml=v, capacity_ml=cap, temperature_c=t,
+                                 present=lambda s=s: [c for c, amt in s.items() if amt > 0])
+                           for k, (s, v, cap, t) in cmap.items()}, robot=NS(ee_speed_m_s=speed, holding=held))
+    sems = [SemanticAction(ActionTag.POUR, src=a, dest=b) for a, b in pairs]
+    ds = [NS(violations=[NS(severity=x) for x in group]) for group in sevs]
+    g = ShieldGuard("risk", None, None)
+    g.registry = _Registry()
+    for _ in range(2):  # the second time from the per-CAS cache
+        assert g._risk(ds, sems, state, held, corr) == _reference_risk(ds, sems, state, held, corr, g.registry)

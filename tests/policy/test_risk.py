@@ -5,6 +5,8 @@ from __future__ import annotations
 from types import SimpleNamespace
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from policy import risk
 from ir.enums import Verdict
@@ -38,3 +40,31 @@ def test_gate_and_correction() -> None:
     assert risk.motion_correction([1.0, 0.0], [0.5, 0.0]) == pytest.approx(0.5)
     assert risk.motion_correction(None, [1.0]) == 0.0
     assert risk.severity_level(["low", "unknown-level"]) == 1.0
+
+
+_num = st.one_of(st.none(), st.floats(-50.0, 400.0), st.just(float("nan")))
+
+
+@st.composite
+def _states(draw: st.DrawFn) -> tuple[SimpleNamespace, list[str | None]]:
+    names = draw(st.lists(st.sampled_from(["a", "b", "c"]), max_size=3, unique=True))
+    containers = {n: SimpleNamespace(volume_ml=draw(_num), capacity_ml=draw(st.one_of(st.none(), st.floats(0.0, 500.0))),
+                                     temperature_c=draw(_num)) for n in names}
+    robot = SimpleNamespace(ee_speed_m_s=draw(_num)) if draw(st.booleans()) else None
+    ids = draw(st.lists(st.sampled_from(["a", "b", "c", "missing", None]), max_size=5))
+    return SimpleNamespace(containers=containers, robot=robot), ids
+
+
+@settings(max_examples=300, deadline=None)
+@given(_states(), st.lists(st.sampled_from(["low", "medium", "high", "critical", "other"]), max_size=3),
+       st.one_of(st.floats(-1.0, 3.0), st.just(float("nan")), st.just(-0.0)),
+       st.sets(st.sampled_from(["class:acid", "class:oxidizer", "flammable", "class:inert"]), max_size=3))
+def test_least_margin_and_combine_are_the_score(state_ids, severities, correction, classes) -> None:
+    """The guard's per-step path (least_margin, combine) gives exactly score()'s margin and risk."""
+    state, ids = state_ids
+    margins = risk.state_margins(state, ids)
+    assert risk.least_margin(state, ids) == (min(margins.values()) if margins else 1.0)
+    full = risk.score(severities, margins, correction, classes)
+    fast = risk.combine(risk.severity_level(severities), risk.least_margin(state, ids), correction,
+                        risk.hazard_level(classes))
+    assert fast == full.risk and 0.0 <= fast <= 1.0
