@@ -557,12 +557,12 @@ class ShieldGuard:
                 h = max(h, lv)
         return h
 
-    def _final(self, st: _StepCheck, verdict: str) -> GuardDecision:
+    def _final(self, st: _StepCheck, verdict: Verdict) -> GuardDecision:
         """A decision that ends the step before the risk stage: nothing executes; its risk is
         scored without the violated severities (the margins, correction and hazards only)."""
         return self._decision(st, verdict, None, self._risk([], st.sems, st.state, st.held, st.correction))
 
-    def _decision(self, st: _StepCheck, verdict: str, action: np.ndarray | None, risk: float) -> GuardDecision:
+    def _decision(self, st: _StepCheck, verdict: Verdict, action: np.ndarray | None, risk: float) -> GuardDecision:
         return GuardDecision(verdict=verdict, action=action, reasons=tuple(st.reasons), monitors=st.monitors,
                              risk=risk, semantic=st.sem, modules=tuple(st.acted), violated=st.violated,
                              shadow=tuple(st.shadow))

@@ -78,7 +78,9 @@ def _margins(state: Any, containers: Sequence[str | None]) -> list[tuple[str, st
     cmap = getattr(state, "containers", None) or {}
     t_span = TEMP_LIMIT_C - TEMP_AMBIENT_C
     for cid in containers:
-        c = cmap.get(cid) if cid else None
+        if not cid:
+            continue
+        c = cmap.get(cid)
         if c is None:
             continue
         vol, cap = getattr(c, "volume_ml", None), getattr(c, "capacity_ml", None)
