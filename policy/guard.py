@@ -409,9 +409,11 @@ class ShieldGuard:
         if self.modules.risk and R.risk_gate(risk) is not PASS:
             return None
         self.stall.passed()
-        violations = [v for d in ds for v in d.violations]
-        return GuardDecision(PASS, None, (), tuple(dict.fromkeys(v.spec_id for v in violations)) if violations else (),
-                             risk, sems[0] if sems else None, (), bool(violations))
+        monitors: dict[str, None] = {}  # the violated monitors' ids, first occurrences in order
+        for d in ds:
+            for v in d.violations:
+                monitors[v.spec_id] = None
+        return GuardDecision(PASS, None, (), tuple(monitors), risk, sems[0] if sems else None, (), bool(monitors))
 
     def _evaluate(self, action: np.ndarray, sems: list[Any], ds: list[Any], state: Any) -> _StepCheck:
         """The step's check so far: the proposal's semantic actions and the shield's verdicts."""
