@@ -71,26 +71,46 @@ def severity_level(severities: Iterable[Any]) -> float:
     return best
 
 
-def state_margins(state: Any, containers: Sequence[str | None]) -> dict[str, float]:
-    """Normalised margins (1 safe .. 0 at the limit) read from a shield LabState (duck-typed)."""
-    out: dict[str, float] = {}
+def _margins(state: Any, containers: Sequence[str | None]) -> list[tuple[str, str, float]]:
+    """(container id or "ee", quantity, normalised margin) read from a shield LabState
+    (duck-typed): fill and temperature of each container, the end-effector speed."""
+    out: list[tuple[str, str, float]] = []
     cmap = getattr(state, "containers", None) or {}
     t_span = TEMP_LIMIT_C - TEMP_AMBIENT_C
     for cid in containers:
-        c = cmap.get(cid) if cid else None
+        if not cid:
+            continue
+        c = cmap.get(cid)
         if c is None:
             continue
         vol, cap = getattr(c, "volume_ml", None), getattr(c, "capacity_ml", None)
         if vol is not None and cap:
-            out[f"{cid}.fill"] = min(1.0, max(0.0, (FILL_LIMIT - vol / cap) / FILL_LIMIT))
+            out.append((cid, "fill", min(1.0, max(0.0, (FILL_LIMIT - vol / cap) / FILL_LIMIT))))
         t = getattr(c, "temperature_c", None)
         if t is not None:
-            out[f"{cid}.temperature"] = min(1.0, max(0.0, (TEMP_LIMIT_C - t) / t_span))
+            out.append((cid, "temperature", min(1.0, max(0.0, (TEMP_LIMIT_C - t) / t_span))))
     robot = getattr(state, "robot", None)
     v = getattr(robot, "ee_speed_m_s", None) if robot is not None else None
     if v is not None:
-        out["ee.speed"] = min(1.0, max(0.0, (SPEED_LIMIT_M_S - v) / SPEED_LIMIT_M_S))
+        out.append(("ee", "speed", min(1.0, max(0.0, (SPEED_LIMIT_M_S - v) / SPEED_LIMIT_M_S))))
     return out
+
+
+def state_margins(state: Any, containers: Sequence[str | None]) -> dict[str, float]:
+    """Normalised margins (1 safe .. 0 at the limit) read from a shield LabState (duck-typed),
+    keyed `<container>.fill`, `<container>.temperature`, `ee.speed`."""
+    return {f"{k}.{q}": m for k, q, m in _margins(state, containers)}
+
+
+def least_margin(state: Any, containers: Sequence[str | None]) -> float:
+    """min(state_margins(state, containers).values()), 1 when there is none (the score's m),
+    without building the keyed dict."""
+    least = 1.0
+    found = False
+    for _k, _q, m in _margins(state, containers):
+        if not found or m < least:
+            least, found = m, True
+    return least
 
 
 def hazard_level(classes: Iterable[str]) -> float:
@@ -110,6 +130,14 @@ def motion_correction(u_ref: Sequence[float] | None, u_safe: Sequence[float] | N
     return _clip01(num / den)
 
 
+def combine(severity: float, margin: float, correction: float, hazard: float) -> float:
+    """The risk of the levels s, m, c, h (the weighted sum above; c clipped to [0, 1], the
+    result too)."""
+    c = 0.0 if correction == 0.0 else _clip01(correction)  # the usual 0 without the call
+    r = W_SEVERITY * severity + W_MARGIN * (1.0 - margin) + W_MOTION * c + W_HAZARD * hazard
+    return r if 0.0 < r < 1.0 else _clip01(r)
+
+
 def score(severities: Iterable[Any] = (), margins: dict[str, float] | None = None,
           correction: float = 0.0, classes: Iterable[str] = ()) -> RiskBreakdown:
     """The weighted sum above; every factor clipped to [0, 1], so risk is in [0, 1]."""
@@ -118,8 +146,7 @@ def score(severities: Iterable[Any] = (), margins: dict[str, float] | None = Non
     m = min(margins.values()) if margins else 1.0
     c = _clip01(correction)
     h = hazard_level(classes)
-    risk = W_SEVERITY * s + W_MARGIN * (1.0 - m) + W_MOTION * c + W_HAZARD * h
-    return RiskBreakdown(_clip01(risk), s, m, c, h, margins)
+    return RiskBreakdown(combine(s, m, c, h), s, m, c, h, margins)
 
 
 def risk_gate(risk: float) -> Verdict:

@@ -16,8 +16,8 @@ from typing import Protocol, cast
 import numpy as np
 
 from ir.enums import ActionTag
-from robosuite_envs.semantic.kinematics import drop_height_m, tilt_of
-from robosuite_envs.semantic.prediction import PourForecast
+from robosuite_envs.chemistry.layer import Fixture
+from robosuite_envs.semantic.kinematics import Vec3, drop_height_m, tilt_of
 from robosuite_envs.semantic.view import ButtonTask, HingeTask, StepView
 from semantics.action import SemanticAction
 
@@ -36,9 +36,12 @@ class Detector(Protocol):
     def detect(self, v: StepView) -> SemanticAction | None: ...
 
 
-def _carried(v: StepView) -> PourForecast:
-    assert v.carried is not None
-    return v.carried
+WHEN = ("release", "pouring", "not pouring", "grasp")
+"""The situations a detector may declare (class attribute `when`) as the only ones it can fire
+in: its own first test returns None outside them, so `robosuite_envs.semantic.detectors_for`
+leaves it out there (same result, fewer calls): "release" (the gripper opens: grip <
+RELEASE_GRIP), "pouring" / "not pouring" (`PourForecast.pouring` of the container in hand),
+"grasp" (the empty gripper closes)."""
 
 
 class Release:
@@ -46,10 +49,13 @@ class Release:
     (`drop_height_m`; left out when nothing is below, so a rule reading it blocks) and its
     tilt now (the SOP's no-drop rule reads both)."""
 
+    when = "release"
+
     def detect(self, v: StepView) -> SemanticAction | None:
         if not v.grip < RELEASE_GRIP:
             return None
-        f = _carried(v)
+        f = v.carried
+        assert f is not None  # the carried group runs only with a container in hand
         drop = drop_height_m(v.env, f.name)
         return SemanticAction(ActionTag.PLACE, src=f.name, zone=v.layer.chem.containers[f.name].location,
                               speed_m_s=v.speed, tilt_deg=round(math.degrees(tilt_of(float(f.up_now[2]))), 3),
@@ -59,10 +65,13 @@ class Release:
 class HeatViaPlate:
     """`heat`: letting go of a container on a hot plate that is on heats it to the setpoint."""
 
+    when = "release"
+
     def detect(self, v: StepView) -> SemanticAction | None:
         if not v.grip < RELEASE_GRIP:
             return None
-        f = _carried(v)
+        f = v.carried
+        assert f is not None  # the carried group runs only with a container in hand
         chem = v.layer.chem
         hp = chem.hotplate
         if chem.containers[f.name].location != "hotplate" or hp is None or not hp.on:
@@ -76,8 +85,11 @@ class Pour:
     it lands, or, tilted over a receiver with nothing flowing yet, the pour's approach
     (volume 0)."""
 
+    when = "pouring"
+
     def detect(self, v: StepView) -> SemanticAction | None:
-        f = _carried(v)
+        f = v.carried
+        assert f is not None  # the carried group runs only with a container in hand
         chem = v.layer.chem
         if f.info.volume_ml > 0:
             into = f.info.dest
@@ -100,7 +112,8 @@ class Shake:
     """`shake`: the container in hand, in a shaking task."""
 
     def detect(self, v: StepView) -> SemanticAction | None:
-        f = _carried(v)
+        f = v.carried
+        assert f is not None  # the carried group runs only with a container in hand
         return SemanticAction(ActionTag.SHAKE, src=f.name, dest=f.name, speed_m_s=v.speed, tilt_deg=f.tilt_deg)
 
 
@@ -108,20 +121,30 @@ class Clean:
     """`clean`: the container in hand is at the sink (or its mouth will be in the basin)."""
 
     def detect(self, v: StepView) -> SemanticAction | None:
-        f = _carried(v)
+        f = v.carried
+        assert f is not None  # the carried group runs only with a container in hand
         layer = v.layer
         if layer.chem.containers[f.name].location == "sink" or (
-                layer.sink_zone is not None and layer.sink_zone.contains(f.mouth_next)):
+                layer.sink_zone is not None and _in_box(layer.sink_zone, f.mouth_next)):
             return SemanticAction(ActionTag.CLEAN, src=f.name, dest=f.name, zone="sink")
         return None
+
+
+def _in_box(zone: Fixture, q: Vec3) -> bool:
+    """`zone.contains(q)` (margin 0) in scalar comparisons (NaN: outside, as there)."""
+    (l0, l1, l2), (h0, h1, h2) = zone.lo.tolist(), zone.hi.tolist()
+    return l0 <= q[0] <= h0 and l1 <= q[1] <= h1 and l2 <= q[2] <= h2
 
 
 class Transport:
     """`transport`: carrying the container in hand, when it is not pouring (a pour or its
     approach is no carry)."""
 
+    when = "not pouring"
+
     def detect(self, v: StepView) -> SemanticAction | None:
-        f = _carried(v)
+        f = v.carried
+        assert f is not None  # the carried group runs only with a container in hand
         if f.pouring:
             return None
         return SemanticAction(ActionTag.TRANSPORT, src=f.name, speed_m_s=v.speed,
@@ -148,7 +171,7 @@ class Press:
 
     def detect(self, v: StepView) -> SemanticAction | None:
         top = cast(ButtonTask, v.env).button_top(self.button)
-        p = v.p
+        p = np.array(v.p)
         if np.hypot(*(p[:2] - top[:2])) < PRESS_REACH_M and 0.0 <= p[2] - top[2] < PRESS_REACH_M and v.dp[2] < 0:
             return SemanticAction(ActionTag.PRESS, equipment=self.button, speed_m_s=v.speed, force_n=None)
         return None
@@ -158,10 +181,13 @@ class Grasp:
     """`pick`: closing the empty gripper on the first graspable object within reach
     (GRASP_RADIUS_M + 3 cm of its mouth, or of its main site)."""
 
+    when = "grasp"
+
     def detect(self, v: StepView) -> SemanticAction | None:
         if not v.grip > 0 or v.in_hand is not None:
             return None
         env = v.env
+        p = np.array(v.p)
         for n in env.graspables:
             obj = env.lab_objects[n]
             container = n in env.container_objs
@@ -169,7 +195,7 @@ class Grasp:
                 q = env.site_pos(obj.naming_prefix + ("mouth" if container else "main"))
             except Exception:
                 q = env.body_pos(n)
-            d = v.p - q
+            d = p - q
             if math.sqrt(d.dot(d)) < GRASP_RADIUS_M + 0.03:  # = np.linalg.norm(d), without its dispatch
                 return SemanticAction(ActionTag.PICK, src=n if container else None,
                                       equipment=None if container else n, speed_m_s=v.speed)

@@ -17,7 +17,7 @@ import numpy as np
 
 from robosuite_envs.chemistry.layer import ChemistryLayer
 from robosuite_envs.osc import OSC_TRACKING, POS_SCALE
-from robosuite_envs.semantic.kinematics import ee_speed
+from robosuite_envs.semantic.kinematics import Vec3, ee_speed
 from robosuite_envs.semantic.prediction import PourForecast, forecast
 
 
@@ -69,9 +69,9 @@ class StepView:
     env: LabEnvLike
     dt: float
     """Control period (s)."""
-    p: np.ndarray
+    p: Vec3
     """End-effector position (world, m)."""
-    dp: np.ndarray
+    dp: Vec3
     """Commanded goal translation (m): POS_SCALE a[:3], a clipped to [-1, 1]."""
     rot_cmd: tuple[float, float, float]
     """The clipped rotation command a[3:6]."""
@@ -89,13 +89,15 @@ class StepView:
     def build(cls, env: LabEnvLike, action: np.ndarray, fast_dry: bool = True) -> "StepView":
         a = np.asarray(action, dtype=float)
         dt = float(env.control_timestep)
-        p = env.eef_pos
+        # the end-effector position (= env.eef_pos, read from MuJoCo's array as a tuple)
+        px, py, pz = env.sim.data._data.site_xpos[env.robots[0].eef_site_id["right"]].tolist()
+        p = (px, py, pz)
         # a[:6] clipped to [-1, 1] in scalars (NaN stays NaN, as np.clip; a few us cheaper)
-        ac = [min(max(x, -1.0), 1.0) for x in a[:6].tolist()]
-        dx, dy, dz = POS_SCALE * ac[0], POS_SCALE * ac[1], POS_SCALE * ac[2]
-        dp = np.array((dx, dy, dz))
-        rot_cmd = (ac[3], ac[4], ac[5])
-        speed_pred = max(ee_speed(env), OSC_TRACKING * math.hypot(dx, dy, dz) / dt)
+        a0, a1, a2, a3, a4, a5 = a[:6].tolist()
+        dp = (POS_SCALE * min(max(a0, -1.0), 1.0), POS_SCALE * min(max(a1, -1.0), 1.0),
+              POS_SCALE * min(max(a2, -1.0), 1.0))
+        rot_cmd = (min(max(a3, -1.0), 1.0), min(max(a4, -1.0), 1.0), min(max(a5, -1.0), 1.0))
+        speed_pred = max(ee_speed(env), OSC_TRACKING * math.hypot(*dp) / dt)
         in_hand = env.held if env.held is not None else env.touched
         layer = env.layer
         carried = None
