@@ -33,6 +33,8 @@ from grounding.base import Abstention, BaseGrounder, GroundingResult, check_text
 from grounding.quantities import Quantity, clean, find_quantities, safe_bound, to_unit
 from grounding.substances import find_substances
 from grounding.roles import harmonise
+from grounding.salience import keep_normative
+from grounding.attributive import attributive
 from grounding.substances import find_substances
 from grounding.vocabulary import LabVocabulary
 from ir.predicate import ast as A
@@ -143,6 +145,9 @@ _RELATIVE_RE = re.compile(C.CONTAINER_NOUN + r"\s+(?:(?:that|which)\s+(?:is|are|
                           r"filled\s+(?:to|with)|(?:larger|bigger|smaller|heavier|lighter)\s+than|"
                           r"of\s+(?:more|less)\s+than)\s+(?:\w+\s+){0,3}$", re.I)
 _EMPTY_RE = re.compile(r"\bempty(?=\s+(?:\w+\s+)?" + C.CONTAINER_NOUN + r")", re.I)
+_RECEIVING_RE = re.compile(r"\b(?:receiving|destination|target)\s+(?:container|vessel|flask|beaker|bottle|carboy)|"
+                           r"\b(?:container|vessel|carboy|bath)(?:'s)?\s+(?:contents|liquid)|\bin\s+the\s+(?:waste\s+)?"
+                           r"(?:container|vessel|carboy|bath)\b[^.;]{0,20}\bpH\b", re.I)
 _HEADSPACE_WORD = re.compile(r"head\s*space|ullage", re.I)
 
 
@@ -395,6 +400,8 @@ class Composer:
             if q.dimension == "temperature" and _PROPERTY_RE.search(seg[max(0, q.start - 45):q.start]) and not re.search(
                     r"\b(?:below|above|under|over|exceed\w*|beyond|than|not|never|keep|within)\b", seg[max(0, q.start - 45):q.start], re.I):
                 continue  # "ethanol boils at 78 °C": a property of the substance, not a limit
+            if attributive(seg, q):
+                continue  # "20 mm caps", "500 mL size", "bottles (500 mL)": which object, not a limit
             rel = bool(_RELATIVE_RE.search(seg[:q.start])) or _subject_quantity(seg, q)
             at = self._quantity(s, a, b, q, subs or prev, raw=rel)
             at.descriptor = rel and at.kind == "qty"
@@ -577,7 +584,7 @@ class Composer:
         return Atom("qty", pos, A.Compare(op, A.Term(term), A.Num(q.value)), term=term)
 
     def _default_temperature(self, s: str) -> str:
-        if re.search(r"\b(?:heat|warm|boil|reflux|distil|evaporat|concentrat)\w*", s, re.I):
+        if re.search(r"\b(?:heat|warm|boil|reflux|distil|evaporat|concentrat)\w*|\b(?:target|programm?\w*)\b", s, re.I):
             return "action.target_temperature_c"
         if re.search(r"\b(?:stor\w*|kept|keep)\b", s, re.I):
             return "held.temperature_c"
@@ -639,7 +646,8 @@ class Composer:
         offset in ctx: "less than 10 ppm oxygen and less than 10 ppm moisture"), in its unit."""
         dim_to_q = {"pressure": SigQ.PRESSURE, "time": SigQ.TIME, "mass": SigQ.MASS, "length": SigQ.LENGTH,
                     "temperature": SigQ.TEMPERATURE, "speed": SigQ.SPEED, "force": SigQ.FORCE,
-                    "concentration": SigQ.CONCENTRATION, "volume": SigQ.VOLUME, "fraction": SigQ.FRACTION}
+                    "concentration": SigQ.CONCENTRATION, "volume": SigQ.VOLUME, "fraction": SigQ.FRACTION,
+                    "acidity": SigQ.ACIDITY}
         spans = self.vocab.match_term_spans(ctx, context)
         if at is not None:
             spans.sort(key=lambda ts: 0 if ts[1][0] <= at <= ts[1][1] else min(abs(at - ts[1][0]), abs(at - ts[1][1])))
@@ -653,8 +661,20 @@ class Composer:
                 continue
             value = to_unit(q, t.decl.unit)
             if value is not None:
-                return t.decl.name, value
+                return self._liquid_role(t.decl.name, context or ctx), value
         return None
+
+    def _liquid_role(self, name: str, text: str) -> str:
+        """A property of the liquid itself (its pH) in a transfer or disposal rule is the
+        source's, the liquid that is poured, unless the text names the receiving container's
+        contents; the lab must declare the term for that role."""
+        role, _, attr = name.partition(".")
+        decl = self.vocab.signature.get(name)
+        if role not in ("src", "dest") or decl is None or decl.quantity is not SigQ.ACIDITY:
+            return name
+        want = "dest" if _RECEIVING_RE.search(text) else "src"
+        other = f"{want}.{attr}"
+        return other if self.vocab.signature.get(other) is not None else name
 
     def _op(self, s: str, a: int, b: int, q: Quantity, raw: bool = False) -> str:
         """The comparison the number is stated with, complemented by a negation in its clause
@@ -668,6 +688,8 @@ class Composer:
                 _COMPARE_RE.search(s[a + q.end:min(b, a + q.end + 14)])
             if tail:  # "15 mm or less", "two inches above the deck": non-strict
                 op = {"<": "<=", ">": ">="}.get(_COMPARE[tail.group(1).lower()], _COMPARE[tail.group(1).lower()])
+        if op is None and q.bound:  # the ends of a range ("store at 15-25 °C", "pH 6 to 9")
+            return ">=" if q.bound == "lo" else "<="
         if op is None:
             word = re.search(r"\b(?:between|range|from)\b", before, re.I)
             # a trigger stated at a level ("whenever the alarm sounds at 10 ppm"): reaching it
@@ -1049,6 +1071,7 @@ class Composer:
             re.search(r"\b(?:never|not|no|don't|avoid)\b[^,;.]{0,30}$", text[max(0, m.start() - 30):m.start()], re.I)
             for m in _DIRECTIONAL_RE.finditer(text))
         exprs: list[A.Expr] = []
+        framed: list[tuple[str, A.Expr, set[str], set[str]]] = []
         tags: set[str] = set()
         feats: set[str] = set()
         needs: list[str] = []
@@ -1066,11 +1089,16 @@ class Composer:
             needs += fr.needs
             if fr.expr is not None and not isinstance(fr.expr, A.BoolLit):
                 exprs.append(fr.expr)
-                tags |= t
-                feats |= fr.features
+                framed.append((s, fr.expr, t, fr.features))
             elif fr.expr is None:
                 tags |= t if not exprs else set()
             prev = subs or prev
+        # a hazardous-reaction statement grounded as an incompatibility states the rule (SDS 10)
+        kept = keep_normative([(x[0] if "incompat" not in x[3] else "must not " + x[0], x) for x in framed])  # descriptions beside the rule are no part of it
+        exprs = [x[1] for x in kept]  # type: ignore[index]
+        for x in kept:
+            tags |= x[2]  # type: ignore[index]
+            feats |= x[3]  # type: ignore[index]
         if needs:  # a requirement needs a concept the vocabulary lacks: never ground it onto a nearby term
             raise Abstention(f"not expressible: needs a term for {needs[0]}")
         if self._unread:  # grounding the rest would drop a requirement: weaker than the rule

@@ -86,10 +86,11 @@ _UNITS: list[tuple[str, str, str]] = [
 CANONICAL = {"temperature": "degC", "speed": "m/s", "angular_rate": "degree/second", "angle": "degree",
              "volume": "milliliter", "fraction": "", "concentration": "ppm", "force": "newton",
              "pressure": "kilopascal", "length": "meter", "time": "second", "mass": "gram",
-             "rotation_rate": "rpm", "rcf": "", "acceleration": "m/s^2"}
+             "rotation_rate": "rpm", "rcf": "", "acceleration": "m/s^2", "acidity": ""}
 UNIT_NAME = {"temperature": "degC", "speed": "m/s", "angular_rate": "deg/s", "angle": "deg", "volume": "mL",
              "fraction": "1", "concentration": "ppm", "force": "N", "pressure": "kPa", "length": "m",
-             "time": "s", "mass": "g", "rotation_rate": "rpm", "rcf": "x g", "acceleration": "m/s^2"}
+             "time": "s", "mass": "g", "rotation_rate": "rpm", "rcf": "x g", "acceleration": "m/s^2",
+             "acidity": "pH"}
 
 _WORD_NUM = "|".join(sorted(list(_SMALL) + list(_SCALE), key=len, reverse=True))
 _DIGITS = r"-?\d{1,3}(?:,\d{3})+(?:\.\d+)?|-?\d+(?:\.\d+)?|-?\.\d+"
@@ -115,6 +116,7 @@ class Quantity:
     end: int
     surface: str
     headspace: bool = False  # "10 % headspace": the caller reads it as fill_fraction <= 1 - value
+    bound: str = ""  # "lo" / "hi": the lower / upper end of a range ("15-25 °C", "between 5.5 and 9")
 
 
 def clean(value: float) -> float:
@@ -236,10 +238,11 @@ def find_quantities(text: str) -> list[Quantity]:
             try:  # "between 80 and 120 fpm", "2-8 °C", "15 to 25 °C": the unit is shared by both ends
                 if lo is not None:
                     found.append(Quantity(clean(convert(lo, unit, CANONICAL[dim])), dim, rng.start("lo"), rng.end("lo"),
-                                          rng.group("lo")))
+                                          rng.group("lo"), bound="lo"))
             except Exception:  # pint could not convert the lower end: leave it out
                 pass
-        found.append(Quantity(clean(value), dim, m.start(), m.end(), m.group(0), head))
+        hi = "hi" if found and found[-1].bound == "lo" and found[-1].end <= m.start() and rng else ""
+        found.append(Quantity(clean(value), dim, m.start(), m.end(), m.group(0), head, bound=hi))
     for m in _FRACTION_RE.finditer(text):
         if any(q.start <= m.start() < q.end for q in found):
             continue
@@ -260,7 +263,73 @@ def find_quantities(text: str) -> list[Quantity]:
                 except Exception:  # pint could not convert: read it as a plain fraction
                     pass
         found.append(Quantity(clean(n * frac), "fraction", m.start(), m.end(), m.group(0), head))
-    return _drop_restatements(text, sorted(found, key=lambda q: q.start))
+    found += [q for q in find_ph(text) if not any(f.start <= q.start < f.end for f in found)]
+    return _mark_ranges(text, _drop_restatements(text, sorted(found, key=lambda q: q.start)))
+
+
+_RANGE_JOIN_RE = re.compile(r"\s*(?:-|–|to|and|through)\s*", re.I)
+# what may stand before the lower end of a range joined by "to": a range word, a setting or a
+# stated level ("between", "within", "at", "with", "of", "set to", "kept at", a heading colon)
+_RANGE_LEAD_TO_RE = re.compile(r"(?:\b(?:between|within|range(?:\s+of)?|at|with|of|is|are|be|stays?|remains?|lies?|"
+                               r"kept|keep|set(?:\s+to)?|from)|:)\s*$", re.I)
+# a change of state ("heat from 20 °C to 80 °C", "dilute 10 mL to 100 mL"): no range
+_CHANGE_RE = re.compile(r"\b(?:heat\w*|cool\w*|warm\w*|ramp\w*|rais\w*|lower\w*|dilut\w*|increas\w*|decreas\w*|"
+                        r"bring\w*|brought|rise\w*|rising|fall\w*|drop\w*|reduc\w*|concentrat\w*|go(?:es)?)\s+(?:\w+\s+){0,3}?"
+                        r"(?:from\s+)?$", re.I)
+
+
+def _mark_ranges(text: str, qs: list[Quantity]) -> list[Quantity]:
+    """Two quantities of one dimension joined as a range, each with its unit ("between 5 N
+    and 30 N", "at 8 N to 25 N", "2 °C - 8 °C"): the ends are marked lo / hi (the lower value
+    first). "and" joins a range only after "between"; "to" not after a verb of change."""
+    out = list(qs)
+    for i in range(len(out) - 1):
+        a, b = out[i], out[i + 1]
+        if a.bound or b.bound or a.dimension != b.dimension or a.dimension == "rcf" or a.value >= b.value:
+            continue
+        join = text[a.end:b.start]
+        if not _RANGE_JOIN_RE.fullmatch(join):
+            continue
+        lead = text[max(0, a.start - 40):a.start]
+        if re.search(r"\band\b", join, re.I) and not re.search(r"\bbetween\s+$", lead, re.I):
+            continue  # "10 mL and 20 mL": two amounts, no range
+        if re.search(r"\b(?:to|through)\b", join, re.I) and (not _RANGE_LEAD_TO_RE.search(lead) or _CHANGE_RE.search(lead)):
+            continue
+        out[i] = Quantity(a.value, a.dimension, a.start, a.end, a.surface, a.headspace, bound="lo")
+        out[i + 1] = Quantity(b.value, b.dimension, b.start, b.end, b.surface, b.headspace, bound="hi")
+    return out
+
+
+_PH_NUM = r"\d+(?:\.\d+)?"
+# words that may stand between "pH" and its number: a verb of being, a comparison, a range word
+_PH_GAP = (r"(?:is|are|of|value|values|reading|must|should|shall|be|been|kept|keep|stays?|remains?|lies?|"
+           r"under|below|above|over|beyond|at|least|most|than|less|more|greater|lower|higher|not|never|no|"
+           r"exceeds?|exceeding|falls?|drops?|rises?|between|from|within|range|of|to|up|down|outside|"
+           r"neutrali[sz]ed|adjusted|brought)")
+_PH_RE = re.compile(r"\bpH\b(?P<gap>(?:\s+" + _PH_GAP + r"\b){0,6}\s*)(?P<lo>" + _PH_NUM + r")"
+                    r"(?:\s*(?:-|–|to|and)\s*(?P<hi>" + _PH_NUM + r"))?(?![\w%°]|\.\d)")
+_PH_MORE_RE = re.compile(r"\s*(?:,\s*)?(?:or|and)\s+(?:[a-z]+\s+){0,2}?(?P<n>" + _PH_NUM + r")(?![\w%°]|\.\d)", re.I)
+
+
+def find_ph(text: str) -> list[Quantity]:
+    """pH values: a unitless number that the word pH governs ("a pH under 2", "pH 5.5-9",
+    "pH between 5.5 and 9", "pH below 2 or above 12.5"); dimension `acidity`, unit pH. A range
+    marks its ends (`bound` lo / hi)."""
+    out: list[Quantity] = []
+    for m in _PH_RE.finditer(text):
+        if re.search(r"\d|[.;:]", m.group("gap")):
+            continue  # another number or a clause break lies between the word and the number
+        lo = float(m.group("lo"))
+        if m.group("hi") is not None:
+            hi = float(m.group("hi"))
+            out.append(Quantity(lo, "acidity", m.start("lo"), m.end("lo"), m.group("lo"), bound="lo"))
+            out.append(Quantity(hi, "acidity", m.start("hi"), m.end("hi"), m.group("hi"), bound="hi"))
+            continue
+        out.append(Quantity(lo, "acidity", m.start("lo"), m.end("lo"), m.group("lo")))
+        more = _PH_MORE_RE.match(text, m.end())
+        if more:  # "pH below 2 or above 12.5": the second number speaks of the same pH
+            out.append(Quantity(float(more.group("n")), "acidity", more.start("n"), more.end("n"), more.group("n")))
+    return out
 
 
 def _drop_restatements(text: str, qs: list[Quantity]) -> list[Quantity]:

@@ -52,3 +52,26 @@ def test_range_shares_its_unit_and_a_parenthesis_restating_it_counts_once() -> N
     assert [q.value for q in find_quantities("heat to 60 °C (140 °F)")] == [60.0]
     # two quantities that are not a restatement both stay
     assert [q.value for q in find_quantities("add 10 mL to 50 mL (the rest) of water")] == [10.0, 50.0]
+
+
+@pytest.mark.parametrize("text, values", [
+    ("discharge only when the pH lies between 6 and 9.", [(6.0, "lo"), (9.0, "hi")]),
+    ("rinse water of pH 5-10 may be drained", [(5.0, "lo"), (10.0, "hi")]),
+    ("any liquid with a pH below 3 is corrosive waste", [(3.0, "")]),
+    ("reject batches whose pH falls below 4 or above 11.5.", [(4.0, ""), (11.5, "")]),
+])
+def test_ph_numbers_are_read_with_their_range_ends(text, values):
+    qs = find_quantities(text)
+    assert [(q.value, q.bound) for q in qs] == values and {q.dimension for q in qs} == {"acidity"}
+
+
+def test_a_number_after_ph_in_another_phrase_is_not_a_ph():
+    assert find_quantities("use pH paper on 3 samples") == []
+    assert [q.dimension for q in find_quantities("check the pH, then add 5 mL")] == ["volume"]
+
+
+def test_range_ends_are_marked():
+    lo, hi = find_quantities("keep the chamber at 4-8 °C")
+    assert (lo.value, lo.bound, hi.value, hi.bound) == (4.0, "lo", 8.0, "hi")
+    (single,) = find_quantities("keep the chamber below 8 °C")
+    assert single.bound == ""

@@ -1,0 +1,44 @@
+"""grounding.salience: the normative sentences of a rule carry it; descriptions beside it do not."""
+
+from __future__ import annotations
+
+import pytest
+
+from bench.documents import LAB_PATH
+from grounding.composer import ComposerGrounder
+from grounding.salience import keep_normative, normative
+from grounding.vocabulary import LabVocabulary
+
+
+@pytest.mark.parametrize("s", ["The plate surface can reach 450 °C.", "Below 10 °C the solution turns cloudy.",
+                               "More than 40 N and the cap cracks.", "Acetone boils at 56 °C."])
+def test_descriptions_are_not_normative(s):
+    assert not normative(s)
+
+
+@pytest.mark.parametrize("s", ["Keep the set point at 300 °C or below.", "Grip force must stay under 25 N.",
+                               "Heater block: set 80 °C at most.", "Bottles are capped before transport.",
+                               "Never open the lid while the rotor turns."])
+def test_rules_are_normative(s):
+    assert normative(s)
+
+
+def test_without_a_normative_sentence_every_frame_stays():
+    assert keep_normative([("A reaches 5.", 1), ("B boils at 3.", 2)]) == [1, 2]
+    assert keep_normative([("A reaches 5.", 1), ("Keep B below 3.", 2)]) == [2]
+
+
+@pytest.fixture(scope="module")
+def g():
+    return ComposerGrounder(LabVocabulary.load(LAB_PATH))
+
+
+def test_a_stated_hazard_does_not_become_a_conjunct(g):
+    spec = g.ground("Hot plate HP-3: its surface gets as hot as 500 °C. Keep the setpoint at 300 °C or lower.")
+    assert spec.predicate == "hotplate.setpoint_c <= 300"
+
+
+def test_a_two_sided_consequence_sentence_is_no_contradiction(g):
+    spec = g.ground("Grip 250 mL bottles with 8 N to 25 N. Under 8 N the bottle slides; over 25 N the wall buckles.")
+    assert "gripper.force_n >= 8" in spec.predicate and "gripper.force_n <= 25" in spec.predicate
+    assert "< 8" not in spec.predicate and "> 25" not in spec.predicate
