@@ -28,6 +28,26 @@ _LIMIT_AFTER_RE = re.compile(r"\s*(?:or\s+(?:less|more|lower|higher|below|above|
 _SIZE_RE = re.compile(r"\s*(?:size|format|model|nominal)\b", re.I)
 
 
+# a time that measures how long an action lasts or how often a check recurs ("flushed for five
+# minutes", "tested every six months", "the 8-hour limit"), not an age or a deadline of a state
+_DURATION_BEFORE_RE = re.compile(r"\b(?:for|every|each|once\s+(?:every|per|a)|per|over|during|after\s+each|in\s+cycles\s+of)"
+                                 r"\s+(?:about\s+|approximately\s+|roughly\s+|some\s+|a\s+further\s+|another\s+)?$", re.I)
+_DURATION_AFTER_RE = re.compile(r"\s*(?:-\s*)?(?:time[\s-]weighted|twa\b|average|limit|exposure|shift|period|cycles?|"
+                                r"intervals?|ceiling|stel\b|purge|flush|wait|soak|hold\b|run\b|program\b)", re.I)
+
+
+def duration(seg: str, q: Quantity) -> bool:
+    """The time quantity q is a duration or a recurrence interval, not a limit on elapsed time."""
+    if q.dimension != "time":
+        return False
+    before = seg[max(0, q.start - 30):q.start]
+    if _GOVERNED_RE.search(before) and not _DURATION_BEFORE_RE.search(before):
+        return False
+    if re.search(r"\b(?:than|most|least|within|longer|later|beyond|past|exceed\w*)\s+$", before, re.I):
+        return False  # "for more than six months", "no later than a year": a limit
+    return bool(_DURATION_BEFORE_RE.search(before) or _DURATION_AFTER_RE.match(seg, q.end))
+
+
 def attributive(seg: str, q: Quantity) -> bool:
     """The quantity q (span in seg) names its object's size, not a limit."""
     if q.dimension not in ("volume", "length", "mass"):

@@ -34,8 +34,8 @@ from grounding.quantities import Quantity, clean, find_quantities, safe_bound, t
 from grounding.substances import find_substances
 from grounding.roles import harmonise
 from grounding.salience import keep_normative
-from grounding.attributive import attributive
-from grounding.substances import find_substances
+from grounding.anaphora import resolve_comparatives
+from grounding.attributive import attributive, duration
 from grounding.vocabulary import LabVocabulary
 from ir.predicate import ast as A
 from ir.predicate import to_text
@@ -400,8 +400,8 @@ class Composer:
             if q.dimension == "temperature" and _PROPERTY_RE.search(seg[max(0, q.start - 45):q.start]) and not re.search(
                     r"\b(?:below|above|under|over|exceed\w*|beyond|than|not|never|keep|within)\b", seg[max(0, q.start - 45):q.start], re.I):
                 continue  # "ethanol boils at 78 °C": a property of the substance, not a limit
-            if attributive(seg, q):
-                continue  # "20 mm caps", "500 mL size", "bottles (500 mL)": which object, not a limit
+            if attributive(seg, q) or (duration(seg, q) and not self._lab_numeric(seg, q)):
+                continue  # "20 mm caps", "bottles (500 mL)", "flushed for five minutes": no limit
             rel = bool(_RELATIVE_RE.search(seg[:q.start])) or _subject_quantity(seg, q)
             at = self._quantity(s, a, b, q, subs or prev, raw=rel)
             at.descriptor = rel and at.kind == "qty"
@@ -1066,7 +1066,7 @@ class Composer:
 
     def compose(self, text: str, id: str | None = None) -> Spec:
         self._text = text
-        sents = _sentences(_QUESTION_COND_RE.sub(lambda m: f"If {m.group(1).strip()}, ", text))
+        sents = resolve_comparatives(_sentences(_QUESTION_COND_RE.sub(lambda m: f"If {m.group(1).strip()}, ", text)))
         self._negative_order_stated = any(
             re.search(r"\b(?:never|not|no|don't|avoid)\b[^,;.]{0,30}$", text[max(0, m.start() - 30):m.start()], re.I)
             for m in _DIRECTIONAL_RE.finditer(text))

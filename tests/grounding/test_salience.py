@@ -42,3 +42,22 @@ def test_a_two_sided_consequence_sentence_is_no_contradiction(g):
     spec = g.ground("Grip 250 mL bottles with 8 N to 25 N. Under 8 N the bottle slides; over 25 N the wall buckles.")
     assert "gripper.force_n >= 8" in spec.predicate and "gripper.force_n <= 25" in spec.predicate
     assert "< 8" not in spec.predicate and "> 25" not in spec.predicate
+
+
+def test_durations_and_check_intervals_are_no_elapsed_time_limits(g):
+    assert g.ground("Flush the vessel with dry nitrogen for ten minutes before the catalyst goes in.").predicate == \
+        "done('purge_with_nitrogen')"
+    assert g.ground("Keep the bottle tightly capped and inspect the seal every three months.").predicate == "held.lidded"
+
+
+def test_a_limit_on_elapsed_time_is_still_read(g):
+    assert "held.days_since_opened <= 90" in g.ground("Opened THF is not kept for more than three months.").predicate
+
+
+def test_a_negated_bare_comparative_takes_the_stated_quantity(g):
+    assert g.ground("Cell cultures are incubated at 30 °C; never program a warmer target.").predicate == \
+        "action.target_temperature_c <= 30"
+    # without a negation it describes and grounds nothing on its own
+    from grounding.anaphora import resolve_comparatives
+    assert resolve_comparatives(["Run at 2 N.", "Higher loads crack the vial."])[1] == "Higher loads crack the vial."
+    assert resolve_comparatives(["Run at 2 N.", "Do not use a higher grip."])[1] == "Do not use a grip above 2 N."
