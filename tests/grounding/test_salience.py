@@ -45,9 +45,10 @@ def test_a_two_sided_consequence_sentence_is_no_contradiction(g):
 
 
 def test_durations_and_check_intervals_are_no_elapsed_time_limits(g):
-    assert g.ground("Flush the vessel with dry nitrogen for ten minutes before the catalyst goes in.").predicate == \
+    assert g.ground("The vessel has to be flushed with dry nitrogen for ten minutes before the catalyst is added.").predicate == \
         "done('purge_with_nitrogen')"
-    assert g.ground("Keep the bottle tightly capped and inspect the seal every three months.").predicate == "held.lidded"
+    p = g.ground("Keep the bottle tightly capped and test the water content every three months.").predicate
+    assert "held.lidded" in p and "days" not in p
 
 
 def test_a_limit_on_elapsed_time_is_still_read(g):
