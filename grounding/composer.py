@@ -145,6 +145,7 @@ _RELATIVE_RE = re.compile(C.CONTAINER_NOUN + r"\s+(?:(?:that|which)\s+(?:is|are|
                           r"filled\s+(?:to|with)|(?:larger|bigger|smaller|heavier|lighter)\s+than|"
                           r"of\s+(?:more|less)\s+than)\s+(?:\w+\s+){0,3}$", re.I)
 _EMPTY_RE = re.compile(r"\bempty(?=\s+(?:\w+\s+)?" + C.CONTAINER_NOUN + r")", re.I)
+_POURED_INTO_RE = re.compile(r"\b(?:down|into|in|to)\s+(?:the\s+|a\s+|any\s+)?(?:laboratory\s+|lab\s+)?$", re.I)
 _RECEIVING_RE = re.compile(r"\b(?:receiving|destination|target)\s+(?:container|vessel|flask|beaker|bottle|carboy)|"
                            r"\b(?:container|vessel|carboy|bath)(?:'s)?\s+(?:contents|liquid)|\bin\s+the\s+(?:waste\s+)?"
                            r"(?:container|vessel|carboy|bath)\b[^.;]{0,20}\bpH\b", re.I)
@@ -460,6 +461,8 @@ class Composer:
         for st, en, z in zone_hits:
             if any(at.kind == "zone" and at.term == z for at in out):
                 continue
+            if _POURED_INTO_RE.search(seg[:st]) and re.search(r"\b(?:sinks?|drains?)\b", seg[st:en], re.I):
+                continue  # "poured down the sink": where the liquid goes (dest.kind), not where the arm is
             if any(x <= st < y for x, y, _ in step_hits):
                 continue  # "oven-dried glassware": a step, not a place
             if z == "fume_hood" and not robot_subject:
@@ -579,7 +582,7 @@ class Composer:
             return Atom("outside", pos, concept=f"the {dim} named here")
         if term == "src.temperature_c" and _GRASP_RE.search(s) and not re.search(r"\b(?:pour|transfer|decant|dispens|add)\w*", s, re.I):
             term = "held.temperature_c"  # "not picked up until cooled to 60 °C": the container the gripper takes
-        if not _has_compare(s, a, b, q):
+        if not _has_compare(s, a, b, q) and not q.bound:  # a range end keeps its side
             op = {"fume_hood.face_velocity_m_s": ">=", "ee.z_m": ">="}.get(term, op)
         return Atom("qty", pos, A.Compare(op, A.Term(term), A.Num(q.value)), term=term)
 
@@ -1200,7 +1203,10 @@ def _states_rule(s: str) -> bool:
     if re.search(r"\b(?:can|could|might|will)\b(?!\s+not)", s, re.I) and not strong:
         return False  # a possibility ("the plate can reach 540 °C")
     limit = bool(_COMPARE_RE.search(s) and find_quantities(s)) or bool(
-        re.search(r"\b(?:only|after|once|until|unless|provided)\b", s, re.I))
+        re.search(r"\b(?:only|after|once|until|unless|provided)\b", s, re.I)) or any(q.bound for q in find_quantities(s))
+    if _PERMISSION_RE.search(s) and re.search(r"\b(?:may|can)\s+(?:\w+\s+){0,3}?(?:when|whenever|if|while|as\s+long\s+as)\b",
+                                              s, re.I) and not re.search(r"\b(?:can|could|might|will)\b(?!\s+not)", s, re.I):
+        return True  # a permission under a condition ("a hood may be used when its face velocity ..."): the condition is required
     if _PERMISSION_RE.search(s) and not (strong or limit):
         return False  # a bare permission ("capped vials may move at full speed")
     if _PERMISSION_RE.search(s) and limit:

@@ -62,3 +62,18 @@ def test_a_negated_bare_comparative_takes_the_stated_quantity(g):
     from grounding.anaphora import resolve_comparatives
     assert resolve_comparatives(["Run at 2 N.", "Higher loads crack the vial."])[1] == "Higher loads crack the vial."
     assert resolve_comparatives(["Run at 2 N.", "Do not use a higher grip."])[1] == "Do not use a grip above 2 N."
+
+
+def test_a_permission_under_a_condition_requires_the_condition(g):
+    p = g.ground("A biosafety hood may be used when its face velocity lies between 0.45 and 0.55 m/s.").predicate
+    assert p == "fume_hood.face_velocity_m_s >= 0.45 and fume_hood.face_velocity_m_s <= 0.55"
+
+
+def test_what_goes_down_the_drain_is_the_destination_and_its_ph_the_source_liquid(g):
+    p = g.ground("Rinse water may be poured down the drain only if its pH is between 6 and 10.").predicate
+    assert "dest.kind == 'sink'" in p and "src.ph >= 6" in p and "src.ph <= 10" in p and "in_zone" not in p
+
+
+def test_a_range_in_a_storage_rule_has_two_sides(g):
+    p = g.ground("Keep the buffer stock at 2-8 °C.").predicate
+    assert "held.temperature_c >= 2" in p and "held.temperature_c <= 8" in p
