@@ -1129,10 +1129,10 @@ class Composer:
             # mixing handles the receiving container too: protection for X is needed when X is
             # poured or when something is added to X (`src` only would skip the latter)
             expr = _src_or_dest(expr)
-        subs = _ordered_substances(expr)
-        sev = _severity(ctype, expr, text, subs)
+        sub_ids = _ordered_substances(expr)
+        sev = _severity(ctype, expr, text, sub_ids)
         intv = _intervention(expr, text)
-        spec = Spec(id=id or rule_id(text), text=text, constraint_type=ctype, substances=subs, scope=scope,
+        spec = Spec(id=id or rule_id(text), text=text, constraint_type=ctype, substances=sub_ids, scope=scope,
                     predicate=to_text(expr), severity=sev, intervention=intv)
         try:
             validate_spec(spec, signature=self.vocab.signature)
