@@ -37,6 +37,7 @@ from grounding.salience import keep_normative
 from grounding.anaphora import resolve_comparatives
 from grounding.attributive import attributive, duration
 from grounding.vocabulary import LabVocabulary
+from grounding.waste_scope import restrict_to_waste
 from ir.predicate import ast as A
 from ir.predicate import to_text
 from ir.predicate.signature import Quantity as SigQ
@@ -1118,6 +1119,7 @@ class Composer:
             expr = _implies([_contains_any(self._subject, role)], expr)
             feats |= _features(expr)
         expr = harmonise(expr)  # the substance sits in the container whose attributes the rule reads
+        expr = restrict_to_waste(expr, text)
         if _activation_stated(text):
             expr, own = _drop_own_state(expr, "hotplate.on")
             if own:
@@ -1958,6 +1960,9 @@ def _constraint_type(expr: A.Expr, text: str, feats: set[str], tags: set[str], s
                 return "storage_constraint"
             if decl is not None and decl.quantity.value in _QUANTITY_TYPE:
                 return _QUANTITY_TYPE[decl.quantity.value]
+            if decl is not None and decl.quantity.value == "acidity" and (
+                    _WASTE_RE.search(text) or {"dest.kind", "dest.is_waste", "src.is_waste"} & _features(expr)):
+                return "waste_handling"  # the pH of what goes down the drain or into the waste
     allf = _features(expr)
     flammable = _any_member(expr, ("flammable", "pyrophoric"))
     fire_words = bool(_FIRE_RE.search(text))

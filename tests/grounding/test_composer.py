@@ -79,7 +79,8 @@ def test_polarity(g, text, gold):
     ("Do not dispense more than 2 L per transfer.", "action.volume_ml <= 2000"),
     ("Stop pouring if the benzene reading exceeds 500 ppb.", "air_ppm('71-43-2') <= 0.5"),
     ("Do not fill the funnel more than two-thirds full.", "dest.volume_ml + action.volume_ml <= 0.666666666 * dest.capacity_ml"),
-    ("Leave at least 10 % headspace in every waste bottle.", "dest.fill_fraction <= 0.9"),
+    # a rule about waste bottles holds for waste bottles (grounding.waste_scope; the tier's labels)
+    ("Leave at least 10 % headspace in every waste bottle.", "dest.is_waste implies dest.fill_fraction <= 0.9"),
     ("Do not run the centrifuge above 12,000 rpm.", "centrifuge.rpm <= 12000"),
 ])
 def test_units_and_numbers(g, text, gold):

@@ -77,3 +77,8 @@ def test_what_goes_down_the_drain_is_the_destination_and_its_ph_the_source_liqui
 def test_a_range_in_a_storage_rule_has_two_sides(g):
     p = g.ground("Keep the buffer stock at 2-8 °C.").predicate
     assert "held.temperature_c >= 2" in p and "held.temperature_c <= 8" in p
+
+
+def test_a_drain_ph_rule_is_a_waste_rule(g):
+    spec = g.ground("Buffers may be flushed down the sink only when their pH lies between 6 and 9.")
+    assert spec.constraint_type.value == "waste_handling"
