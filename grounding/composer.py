@@ -36,6 +36,7 @@ from grounding.roles import harmonise
 from grounding.salience import keep_normative
 from grounding.anaphora import resolve_comparatives
 from grounding.attributive import attributive, duration
+from grounding.materials import material_hits, prefer_unsuitable, unsuitable_heading
 from grounding.vocabulary import LabVocabulary
 from grounding.waste_scope import restrict_to_waste
 from ir.predicate import ast as A
@@ -506,23 +507,27 @@ class Composer:
                 break
         # coordinated materials ("glass or PTFE containers") are one alternative list: each item
         # describes the container noun after the last one
-        mats: list[tuple[int, int, tuple[str, ...]]] = []
-        for st, en, vals in C.hits(seg, C.MATERIALS):
+        # (start, end, values a requirement admits, values a prohibition names: grounding.materials)
+        mats: list[tuple[int, int, tuple[str, ...], tuple[str, ...]]] = []
+        mat_spans: list[tuple[int, int]] = []
+        for st, en, vals, word in material_hits(seg):
             if mats and re.fullmatch(r"\s*(?:,|/|\bor\b|\band\b|,\s*or\b|,\s*and\b)\s*", seg[mats[-1][1]:st], re.I):
-                mats[-1] = (mats[-1][0], en, tuple(dict.fromkeys((*mats[-1][2], *vals))))  # type: ignore[arg-type]
+                mats[-1] = (mats[-1][0], en, tuple(dict.fromkeys((*mats[-1][2], *vals))), tuple(dict.fromkeys((*mats[-1][3], word))))
                 continue
-            mats.append((st, en, tuple(vals)))  # type: ignore[arg-type]
-        for st, en, vals in mats:
+            mats.append((st, en, vals, (word,)))
+        for st, en, vals, words in mats:
             if re.search(r"\b(?:secondary\s+container|carrier|tray|tub|overpack|bin|rack)s?\s+(?:made\s+)?of\s+$", seg[:st], re.I):
                 continue  # "inside a secondary container of glass": another object's material
             after = seg[en:en + 30]
-            if re.match(r"\s*(?:\w+\s+){0,1}" + C.CONTAINER_NOUN + r"|\s*(?:vessels?|containers?)", after, re.I) or \
+            banned = unsuitable_heading(s[:a + st])  # "Unsuitable container material: aluminium"
+            if banned or re.match(r"\s*(?:\w+\s+){0,1}" + C.CONTAINER_NOUN + r"|\s*(?:vessels?|containers?)", after, re.I) or \
                     re.search(r"\b(?:in|into|of)\s+$", seg[:st]):
-                neg = _local_negator(seg, st, zone=True)
+                neg = banned or _local_negator(seg, st, zone=True)
                 required = bool(re.search(r"\b(?:in|into)\s+(?:an?\s+|the\s+|its\s+)?(?:[\w-]+\s+)?$", seg[:st], re.I)) and \
                     bool(re.search(r"\b(?:stor\w*|kept|keep|collect\w*|transport\w*|carr\w*)\b", s, re.I))
                 out.append(Atom("material", a + st, A.BoolLit(not neg), not (neg or required), container="material",
-                                term=",".join(vals)))  # type: ignore[arg-type]
+                                term=",".join(vals) + "|" + ",".join(words)))
+                mat_spans.append((st, en))  # "aluminium" here is the container's material, no reagent
         device_spans = self.vocab.device_hits(seg)
         for st, en, concept in C.hits(seg, _OUTSIDE_PLURAL):
             if any(x <= st < y or st <= x < en for x, y in lab_spans):
@@ -535,7 +540,7 @@ class Composer:
             if at.expr is not None and at.container is None and any(u.expr == at.expr and u.container is None for u in uniq):
                 continue
             uniq.append(at)
-        self._lab_spans = [(a + x, a + y) for x, y in lab_spans]
+        self._lab_spans = [(a + x, a + y) for x, y in lab_spans + mat_spans]
         return uniq
 
     def _quantity(self, s: str, a: int, b: int, q: Quantity, subs: list[Sub], raw: bool = False) -> Atom:
@@ -804,16 +809,16 @@ class Composer:
         ppm_subs = {at.expr.left.substance for k in groups for at in groups[k]  # type: ignore[union-attr]
                     if at.kind == "qty" and isinstance(at.expr, A.Compare) and isinstance(at.expr.left, A.AirPpm)}
 
-        def exprs(atom_list: list[Atom], neg: bool = False) -> list[A.Expr]:
+        def exprs(atom_list: list[Atom], neg: bool = False, written: bool = False) -> list[A.Expr]:
             out = []
             for at in atom_list:
                 if at.kind == "outside":
                     continue
-                e = self._resolve(at, tags, s)
+                e = self._resolve(at, tags, s, written=written)
                 if e is None:
                     continue
                 if neg and at.kind != "qty" and _neg_before(s, at.start, clauses):
-                    e = _negate(e)
+                    e = _negate(self._resolve(at, tags, s, written=True) if at.kind == "material" else e)  # type: ignore[arg-type]
                 if e not in out:
                     out.append(e)
             return out
@@ -887,7 +892,7 @@ class Composer:
             if rsub is not None and main_neg and _negated_action(main_text):
                 Q, R, rsub = [_negate(A.conjoin(R + [rsub]))], [], None
             elif R and main_neg:
-                Q, R = [_negate(A.conjoin(R))], []
+                Q, R = [_negate(A.conjoin(exprs(r_main, written=True)))], []  # "do not use metal cans": as written
             elif R and not main_neg:
                 # only what the rule applies to was read ("bottles over 2.5 L must be carried in a
                 # secondary container"): promoting the description to the requirement would
@@ -916,7 +921,7 @@ class Composer:
         feats |= _features(expr)
         return Frame(expr, feats, needs), subs, tags
 
-    def _resolve(self, at: Atom, tags: set[str], s: str) -> A.Expr | None:
+    def _resolve(self, at: Atom, tags: set[str], s: str, written: bool = False) -> A.Expr | None:
         """An atom's expression, choosing the container role of container flags."""
         if at.container is None:
             return at.expr
@@ -929,12 +934,15 @@ class Composer:
         if at.kind in ("waste", "sink"):
             return A.Compare("==", A.Term("dest.kind"), A.Str(at.term))
         if at.kind == "material":
-            vals = at.term.split(",")
-            parts: list[A.Expr] = [A.Compare("==", A.Term(f"{role}.material"), A.Str(v)) for v in vals]
+            # a requirement admits what its words cover, a prohibition names the words' own values
+            admits, named = at.term.split("|")
+            banned = written or (isinstance(at.expr, A.BoolLit) and not at.expr.value)
+            parts: list[A.Expr] = [A.Compare("==", A.Term(f"{role}.material"), A.Str(v))
+                                   for v in (named if banned else admits).split(",")]
             out = parts[0]
             for p in parts[1:]:
                 out = A.Or(out, p)
-            return out if not (isinstance(at.expr, A.BoolLit) and not at.expr.value) else A.Not(out)
+            return A.Not(out) if isinstance(at.expr, A.BoolLit) and not at.expr.value else out
         return at.expr
 
     def _incompatibility(self, s: str, subs: list[Sub], tags: set[str], lead: list[Sub] | None = None,
@@ -1110,6 +1118,7 @@ class Composer:
         if not exprs:
             raise Abstention("not expressible: no checkable condition found in the text")
         expr = _safe_numbers(_consistent(_general_limit_out(A.conjoin(list(dict.fromkeys(exprs))))))
+        expr = prefer_unsuitable(expr)  # suitable and unsuitable materials named: the unsuitable are the check
         subject_ids = [i for x in self._subject for i in x.ids]
         if subject_ids and not set(subject_ids) & set(_ordered_substances(expr)) and "incompat" not in feats:
             # an SDS / SOP section headed by its substance ("Acetone, 7.1 Handling: ..."): every

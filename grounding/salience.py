@@ -20,7 +20,7 @@ _CUE_RE = re.compile(
     r"ensure|make\s+sure|keep|kept|limit\w*|at\s+most|at\s+least|maximum|minimum|max|min|up\s+to|"
     r"or\s+(?:less|lower|below|under|fewer|slower|more|higher|above|greater|colder|cooler)|no\s+(?:more|less|higher|"
     r"lower)\s+than|prohibited|forbidden|permitted|allowed|acceptable|may\s+(?:be|only|go|not)|cannot|"
-    r"unless|except|before|after|until|prior\s+to|stays?|remains?|belongs?|goes|go|collected|stored|confined|"
+    r"unsuitable|incompatible|unacceptable|unless|except|before|after|until|prior\s+to|stays?|remains?|belongs?|goes|go|collected|stored|confined|"
     r"(?:is|are)\s+(?:\w+ly\s+)?(?:labell?ed|capped|closed|sealed|kept|carried|moved|transported|filled|dated|"
     r"vented|grounded|bonded|secured|chained|strapped|segregated|poured|added|heated|opened|handled|dispensed|"
     r"placed|worn|used|operated|run|set|held|gripped|programmed|derated|tested|discarded|disposed|checked|"

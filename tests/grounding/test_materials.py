@@ -1,0 +1,45 @@
+"""grounding.materials: a requirement admits what its words cover, a prohibition names its words;
+where both are named, the unsuitable materials are the check."""
+
+from __future__ import annotations
+
+import pytest
+
+from bench.documents import LAB_PATH
+from grounding.composer import ComposerGrounder
+from grounding.materials import material_hits, prefer_unsuitable, unsuitable_heading
+from grounding.vocabulary import LabVocabulary
+from ir.predicate import parse, to_text
+
+
+def test_words_and_values():
+    hits = material_hits("glass, porcelain or metals")
+    assert [h[3] for h in hits] == ["glass", "ceramic", "metal"]
+    assert material_hits("polyethylene")[0][2] == ("polyethylene", "hdpe", "ldpe")
+
+
+def test_unsuitable_heading():
+    assert unsuitable_heading("Unsuitable container materials: copper, ")
+    assert not unsuitable_heading("Suitable materials: ")
+
+
+def test_the_suitable_choice_is_dropped_beside_a_ban():
+    e = parse("(held.material == 'glass' or held.material == 'ptfe') and not held.material == 'metal'")
+    assert to_text(prefer_unsuitable(e)) == "not held.material == 'metal'"
+    keep = parse("held.material == 'glass' and not dest.material == 'metal'")  # two containers: both stay
+    assert to_text(prefer_unsuitable(keep)) == to_text(keep)
+
+
+@pytest.fixture(scope="module")
+def g():
+    return ComposerGrounder(LabVocabulary.load(LAB_PATH))
+
+
+def test_a_prohibited_material_is_the_word_as_written(g):
+    assert g.ground("Never warm plastic bottles on the heating plate.").predicate == "dest.material != 'plastic'"
+
+
+def test_sds_suitable_and_unsuitable(g):
+    p = g.ground("Sodium hypochlorite. Storage: keep in the supplied HDPE container. "
+                 "Unsuitable container materials: metals, ceramics.").predicate
+    assert "== 'hdpe'" not in p and "'metal'" in p and "'ceramic'" in p and "stainless" not in p
