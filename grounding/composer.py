@@ -51,6 +51,11 @@ _METAL_MATERIAL_RE = re.compile(r"alumin(?:i)?um|copper|iron|steel|lead|zinc|bra
 _PRODUCT_RE = re.compile(r"\b(?:releas|liberat|form|produc|evolv|generat|emit|yield)\w*\s+(?:[\w-]+\s+){0,2}$|"
                          r"\bgiv\w*\s+off\s+(?:[\w-]+\s+){0,2}$|"
                          r"\b(?:evolution|release|formation|generation|liberation|production)\s+of\s+(?:[\w-]+\s+){0,2}$", re.I)
+# a product named before its verb or noun of formation ("with oxygen evolution", "the acetic acid
+# formed increases ...", "hydrogen gas is released")
+_PRODUCT_AFTER_RE = re.compile(r"\s+(?:gas\s+|vapou?r\s+|fumes?\s+)?(?:evolution|formation|release|liberation|generation|"
+                               r"build-?up|(?:that\s+is\s+|which\s+is\s+|being\s+|is\s+|are\s+)?(?:formed|evolved|released|"
+                               r"liberated|generated|produced|given\s+off))\b", re.I)
 _REACTION_RE = re.compile(r"\b(?:react\w*|incompatib\w*|contact\w*|in\s+contact|violent\w*|ignit\w*\s+(?:on|in)\s+contact|"
                           r"catalys\w*|decompos\w*\s+(?:on|in|with)|materials\s+to\s+avoid|(?:forms?|liberat\w*|releas\w*|evolv\w*)"
                           r"\s+(?:\w+\s+){0,3}(?:gas|fumes?|vapou?rs?|explosive|peroxides?)|explo\w*\s+with|"
@@ -289,8 +294,9 @@ class Composer:
                     r"\b(?:is|are|being)\s+(?:an?\s+)?(?:(?:very|highly|extremely|also|strong|powerful|potent|known)\s+)*$",
                     s[:m.start], re.I):
                 continue  # "hexane is highly flammable": a property of the named substance
-            if _PRODUCT_RE.search(s[:m.start]):
-                continue
+            if _PRODUCT_RE.search(s[:m.start]) or (_PRODUCT_AFTER_RE.match(s, m.end) and s[:m.start].strip()
+                                                     and not re.match(r"\s+\w+\s+in\s+situ", s[m.end:], re.I)):
+                continue  # "releases chlorine", "with oxygen evolution", "the acetic acid formed": a product
             if m.id.startswith("class:") and re.match(r"(?:\s+and\s+\w+)?\s+(?:gas|fumes?|vapou?rs?|mixtures?|products?)\b", s[m.end:], re.I) \
                     and re.search(r"\b(?:releas|liberat|form|produc|evolv|generat|emit|yield)\w*\b", s[:m.start], re.I):
                 continue  # "liberates HCN, a highly toxic and flammable gas": the product's hazard, not a reagent  # "releases chlorine", "liberates hydrogen": a product, not a reagent the rule is about

@@ -43,3 +43,10 @@ def test_sds_suitable_and_unsuitable(g):
     p = g.ground("Sodium hypochlorite. Storage: keep in the supplied HDPE container. "
                  "Unsuitable container materials: metals, ceramics.").predicate
     assert "== 'hdpe'" not in p and "'metal'" in p and "'ceramic'" in p and "stainless" not in p
+
+
+def test_a_product_named_before_its_formation_is_no_reagent(g):
+    p = g.ground("Sodium borohydride. Reacts with acids, with hydrogen evolution.").predicate
+    assert "1333-74-0" not in p and "class:acid" in p  # hydrogen is what forms, not what it must not meet
+    p = g.ground("Chlorine generated in situ: stop the transfer if the reading exceeds 0.5 ppm.").predicate
+    assert "air_ppm('7782-50-5') <= 0.5" in p  # the rule's own subject, though "generated" follows it
