@@ -33,7 +33,7 @@ from grounding.base import Abstention, BaseGrounder, GroundingResult, check_text
 from grounding.quantities import Quantity, clean, find_quantities, safe_bound, to_unit
 from grounding.substances import find_substances
 from grounding.roles import harmonise
-from grounding.salience import keep_normative
+from grounding.salience import keep_normative, normative
 from grounding.anaphora import resolve_comparatives
 from grounding.attributive import attributive, duration
 from grounding.materials import material_hits, prefer_unsuitable, unsuitable_heading
@@ -1050,8 +1050,19 @@ class Composer:
         """The substance a document is about: the one its first sentence opens with when that
         opening is a heading ("Sodium cyanide.", "Acetone, 7.1 ...:", "Chromium(VI) oxide (chromic acid): ...")."""
         subs = self.substances(first)
-        if not subs or subs[0].start > 2:
+        if not subs:
             return []
+        colon = re.match(r"[^.:;]{2,60}:", first)
+        if subs[0].start > 2:
+            # a heading that names one substance after the activity ("Recrystallisation from
+            # ethanol: ...", "Work with benzene:"): the section is about that substance
+            named = [x for x in subs if colon and x.end <= colon.end() and not x.ids[0].startswith("class:")]
+            if colon and len(colon.group(0).split()) <= 6 and len({x.ids for x in named}) == 1 and \
+                    not _VERB_BEFORE_RE.search(colon.group(0)):
+                return named[:1]
+            return []
+        if self._n_sents >= 2 and not normative(first) and not subs[0].ids[0].startswith("class:"):
+            return subs[:1]  # "Potassium forms a peroxide crust on storage. Containers are dated ...": the topic
         head = re.match(r"[^.:;,]*[.:;,]", first)
         if head is None or len(head.group(0).split()) > 6 or (head.group(0).endswith(".") and self._n_sents < 2):
             return []  # no heading: a sentence that opens with a substance ("Chloroform goes into ...")

@@ -228,6 +228,8 @@ def find_quantities(text: str) -> list[Quantity]:
             value = num
         else:
             try:
+                if unit == "calendar_month" and num >= 12 and num % 12 == 0:
+                    num, unit = num / 12, "calendar_year"  # "twelve months" is a year (365 d), not 360 d
                 value = convert(num, unit, CANONICAL[dim])
             except Exception:  # pint could not convert: leave the number out rather than guess
                 continue

@@ -75,3 +75,9 @@ def test_range_ends_are_marked():
     assert (lo.value, lo.bound, hi.value, hi.bound) == (4.0, "lo", 8.0, "hi")
     (single,) = find_quantities("keep the chamber below 8 °C")
     assert single.bound == ""
+
+
+def test_whole_years_of_months_count_as_years():
+    assert find_quantities("twelve months")[0].value == 365 * 86400.0
+    assert find_quantities("24 months")[0].value == 2 * 365 * 86400.0
+    assert find_quantities("six months")[0].value == 180 * 86400.0

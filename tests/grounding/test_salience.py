@@ -82,3 +82,10 @@ def test_a_range_in_a_storage_rule_has_two_sides(g):
 def test_a_drain_ph_rule_is_a_waste_rule(g):
     spec = g.ground("Buffers may be flushed down the sink only when their pH lies between 6 and 9.")
     assert spec.constraint_type.value == "waste_handling"
+
+
+def test_the_substance_a_heading_or_an_opening_description_names_is_the_topic(g):
+    p = g.ground("Distillation of toluene: the mantle target stays at 120 °C or lower.").predicate
+    assert p == "contains(dest, '108-88-3') implies action.target_temperature_c <= 120"
+    p = g.ground("Sodium metal reacts with moisture in the air. Opened containers are kept tightly capped.").predicate
+    assert p.startswith("contains(held, '7440-23-5') implies") and "held.lidded" in p
