@@ -108,13 +108,20 @@ _COMPARE: dict[str, str] = {
     "faster than": ">", "beyond": ">", "rises above": ">", "past": ">", "larger than": ">",
     "passes": ">", "goes above": ">", "goes over": ">", "climbs above": ">", "tops": ">", "surpasses": ">",
     "is reached": ">=", "reaches or exceeds": ">=", "goes below": "<", "sinks below": "<", "dips below": "<",
+    # comparatives of force, mass, size and distance ("no harder than 4 lbf", "no closer than 1 m")
+    "no harder than": "<=", "no stronger than": "<=", "no tighter than": "<=", "no heavier than": "<=",
+    "no larger than": "<=", "no bigger than": "<=", "no longer than": "<=", "no quicker than": "<=",
+    "no deeper than": "<=", "no closer than": ">=", "no nearer than": ">=", "harder than": ">", "stronger than": ">",
+    "tighter than": ">", "heavier than": ">", "longer than": ">", "bigger than": ">", "quicker than": ">",
+    "closer than": "<", "nearer than": "<", "smaller than": "<", "lighter than": "<", "shorter than": "<",
 }
 _COMPARE_RE = re.compile(r"(?<![\w-])(" + "|".join(re.escape(p) for p in sorted(_COMPARE, key=len, reverse=True))
                          + r")(?![\w])", re.I)
 COMPLEMENT = {"<=": ">", "<": ">=", ">=": "<", ">": "<=", "==": "!=", "!=": "=="}
 _INCOMPAT_RE = re.compile(r"\b(?:apart|separately|mix\w*|combin\w*|contact\w*|incompatib\w*|react\w*|away\s+from|separat\w*|"
                           r"segregat\w*|apart\s+from|together|in\s+the\s+same|with|add\w*|pour\w*|introduc\w*|"
-                          r"expos\w*\s+to|come\s+into|touch\w*|near|next\s+to|beside|adjacent|out\s+of|contain(?:s|ing|ed)?|hold(?:s|ing)?)\b", re.I)
+                          r"expos\w*\s+to|come\s+into|touch\w*|near|next\s+to|beside|adjacent|out\s+of|contain(?:s|ing|ed)?|hold(?:s|ing)?|"
+                          r"meets?|meeting)\b", re.I)
 _GROUP_SEP_RE = re.compile(r"\b(?:with|from|to|into|onto|near|beside|next\s+to|adjacent\s+to|against|and\s+other|"
                            r"out\s+of|containing|holding|that\s+(?:holds?|contains?)|"
                            r"or\s+other|in\s+contact\s+with|contact\w*|touch\w*|meet|reach|react\w*)\b", re.I)
@@ -541,6 +548,10 @@ class Composer:
             if any(x < en and st < y for x, y, _ in list(lab_zone_hits) + device_spans):
                 continue  # "out of the oven": a zone or device the lab declares, not a concept it lacks
             out.append(Atom("outside", a + st, None, concept=str(concept)))
+        if any(at.kind == "qty" and at.term.endswith("person_distance_m") for at in out):
+            # "no closer than 1 m to a person": the person is what the distance is measured to, not a zone
+            out = [at for at in out if not (at.kind == "zone" and re.match(r"(?:person|people|human|operator|worker|staff)",
+                                                                             s[at.start:], re.I))]
         uniq: list[Atom] = []
         for at in out:
             if at.expr is not None and at.container is None and any(u.expr == at.expr and u.container is None for u in uniq):
@@ -578,6 +589,9 @@ class Composer:
         if dim == "length" and C.rx(r"inside|behind|back\s+from|from\s+the\s+(?:sash|front|edge|face)|deep").search(ctx):
             return Atom("outside", pos, concept="working distance inside the hood")
         if dim == "length" and C.rx(r"person|operator|human|people|worker|staff").search(ctx):
+            declared = self._person_distance(q)
+            if declared is not None:  # the lab's separation term ("no closer than 1 m to a person")
+                return Atom("qty", pos, A.Compare(op, A.Term(declared[0]), A.Num(declared[1])), term=declared[0])
             return Atom("outside", pos, concept="distance to a person")
         if dim in ("force", "speed", "length") and C.rx(r"(?:on|to|against)\s+(?:a|the|any)\s+(?:person|human|operator|worker|body)|"
                                                          r"(?:person|human|operator|worker)s?(?:'s)?\s+(?:body|hand|arm)").search(ctx):
@@ -598,6 +612,17 @@ class Composer:
             op = {"fume_hood.face_velocity_m_s": ">=", "ee.z_m": ">="}.get(term, op)
         return Atom("qty", pos, A.Compare(op, A.Term(term), A.Num(q.value)), term=term)
 
+    def _person_distance(self, q: Quantity) -> tuple[str, float] | None:
+        """The lab's declared distance-to-a-person term (a length whose name or description
+        speaks of a person), with q in its unit."""
+        people = {"person", "people", "human", "operator", "worker", "staff"}
+        for t in self.vocab.terms:
+            if t.decl.kind.value == "number" and t.decl.quantity is SigQ.LENGTH and (t.key_words | t.desc_words) & people:
+                value = to_unit(q, t.decl.unit)
+                if value is not None:
+                    return t.decl.name, value
+        return None
+
     def _default_temperature(self, s: str) -> str:
         if re.search(r"\b(?:heat|warm|boil|reflux|distil|evaporat|concentrat)\w*|\b(?:target|programm?\w*)\b", s, re.I):
             return "action.target_temperature_c"
@@ -614,7 +639,9 @@ class Composer:
         # describes it; filling is no action of the rule)
         role = "held" if _CARRY_RE.search(s) and not re.search(r"\bfill(?!ed\b|\s+(?:level|height|line))\w*|pour\w*|add\w*", s, re.I) else "dest"
         value = q.value
-        if q.headspace or _HEADSPACE_WORD.search(s[a + q.end:a + q.end + 25]):
+        left_free = bool(re.match(r"[^,;.]{0,30}?\b(?:empty|free|unfilled|open\s+space)\b", s[a + q.end:]) and
+                         re.search(r"\b(?:leave|leaving|keep|keeping|allow|provide|maintain)\b", s[a:a + q.start], re.I))
+        if q.headspace or left_free or _HEADSPACE_WORD.search(s[a + q.end:a + q.end + 25]):  # "leave a fifth of it empty"
             return Atom("qty", pos, A.Compare("<=", A.Term(f"{role}.fill_fraction"), A.Num(_round(1.0 - value))),
                         term=f"{role}.fill_fraction")
         if not _has_compare(s, a, b, q):
@@ -1577,7 +1604,7 @@ _LOCATION_CUE_RE = re.compile(r"\b(?:away\s+from|out\s+of|separat\w*\s+from|apar
                               r"contain(?:s|ing|ed)?|hold(?:s|ing)?)\b", re.I)
 _MIXING_VERB_RE = re.compile(r"\b(?:mix\w*|combin\w*|contact\w*|incompatib\w*|react\w*|together|in\s+the\s+same|"
                              r"apart|separately|separated|segregat\w*|"
-                             r"touch\w*|come\s+into)\b", re.I)
+                             r"touch\w*|come\s+into|meets?|meeting)\b", re.I)
 
 
 # "keep (X) away from Y": where X is kept, a storage rule (held / dest), unless mixing is named

@@ -50,3 +50,18 @@ def test_a_product_named_before_its_formation_is_no_reagent(g):
     assert "1333-74-0" not in p and "class:acid" in p  # hydrogen is what forms, not what it must not meet
     p = g.ground("Chlorine generated in situ: stop the transfer if the reading exceeds 0.5 ppm.").predicate
     assert "air_ppm('7782-50-5') <= 0.5" in p  # the rule's own subject, though "generated" follows it
+
+
+def test_a_fraction_left_empty_is_headspace(g):
+    assert g.ground("Always leave a third of the jug empty.").predicate.startswith("dest.fill_fraction <= 0.666")
+
+
+def test_meet_is_a_mixing_verb(g):
+    p = g.ground("Sodium hypochlorite must never meet acids.").predicate
+    assert "class:acid" in p and p.startswith("not (")
+
+
+def test_comparatives_of_force_and_distance(g):
+    assert g.ground("Grip force: no harder than 10 N.").predicate.endswith("<= 10")
+    p = g.ground("The tool must keep no nearer than 0.8 m to any worker.").predicate
+    assert p == "ee.person_distance_m >= 0.8"  # the lab's separation term, no operator zone
