@@ -159,6 +159,10 @@ _RELATIVE_RE = re.compile(C.CONTAINER_NOUN + r"\s+(?:(?:that|which)\s+(?:is|are|
                           r"filled\s+(?:to|with)|(?:larger|bigger|smaller|heavier|lighter)\s+than|"
                           r"of\s+(?:more|less)\s+than)\s+(?:\w+\s+){0,3}$", re.I)
 _EMPTY_RE = re.compile(r"\bempty(?=\s+(?:\w+\s+)?" + C.CONTAINER_NOUN + r")", re.I)
+_CONTAINER_TEMP_RE = re.compile(C.CONTAINER_NOUN + r"(?:'s?)?\s+(?:contents\s+|liquid\s+)?temperature\b|"
+                                r"\btemperature\s+of\s+(?:the|its|a|each)\s+(?:[\w-]+\s+)?" + C.CONTAINER_NOUN + r"|" +
+                                C.CONTAINER_NOUN + r"\s+(?:[\w-]+\s+)?(?:return|cool|come|reach)\w*\s+(?:down\s+|back\s+)?to\b",
+                                re.I)
 _POURED_INTO_RE = re.compile(r"\b(?:down|into|in|to)\s+(?:the\s+|a\s+|any\s+)?(?:laboratory\s+|lab\s+)?$", re.I)
 _RECEIVING_RE = re.compile(r"\b(?:receiving|destination|target)\s+(?:container|vessel|flask|beaker|bottle|carboy)|"
                            r"\b(?:container|vessel|carboy|bath)(?:'s)?\s+(?:contents|liquid)|\bin\s+the\s+(?:waste\s+)?"
@@ -596,8 +600,8 @@ class Composer:
         if dim in ("force", "speed", "length") and C.rx(r"(?:on|to|against)\s+(?:a|the|any)\s+(?:person|human|operator|worker|body)|"
                                                          r"(?:person|human|operator|worker)s?(?:'s)?\s+(?:body|hand|arm)").search(ctx):
             return Atom("outside", pos, concept=f"{dim} on a person")
-        term = None
-        for pat, t in C.NUMERIC.get(dim, []):
+        term = self._container_temperature(s, a, b) if dim == "temperature" else None
+        for pat, t in ([] if term else C.NUMERIC.get(dim, [])):
             if C.rx(pat).search(s[max(a, pos - 90):min(b, a + q.end + 25)]) or (pat == "." and True):
                 term = t
                 break
@@ -611,6 +615,19 @@ class Composer:
         if not _has_compare(s, a, b, q) and not q.bound:  # a range end keeps its side
             op = {"fume_hood.face_velocity_m_s": ">=", "ee.z_m": ">="}.get(term, op)
         return Atom("qty", pos, A.Compare(op, A.Term(term), A.Num(q.value)), term=term)
+
+    @staticmethod
+    def _container_temperature(s: str, a: int, b: int) -> str | None:
+        """A temperature the clause states of a named container ("the flask temperature",
+        "let the vessels cool to 40 °C", "the flask returns to room temperature"): that container's
+        temperature, the one poured from (`src`), carried (`held`), or else worked on (`dest`)."""
+        if not _CONTAINER_TEMP_RE.search(s, a, b):
+            return None
+        if re.search(r"\b(?:pour|transfer|decant|dispens)\w*", s, re.I):
+            return "src.temperature_c"
+        if (_CARRY_RE.search(s) or _GRASP_RE.search(s)) and not re.search(r"\b(?:heat|warm|boil|reflux|vent|open)\w*", s, re.I):
+            return "held.temperature_c"
+        return "dest.temperature_c"
 
     def _person_distance(self, q: Quantity) -> tuple[str, float] | None:
         """The lab's declared distance-to-a-person term (a length whose name or description
@@ -941,7 +958,8 @@ class Composer:
             return Frame(None, feats, needs), subs, tags
         body = A.conjoin(Q)
         restr = R + ([rsub] if rsub is not None else [])
-        before = exprs(groups["before"])
+        # "before venting and opening them": the actions the rule precedes (its scope), no state of a container
+        before = exprs([at for at in groups["before"] if not (at.kind in ("flag", "lab") and re.match(r"[a-z]+ing\b", s[at.start:], re.I))])
         if subs_in["before"]:
             restr.append(_contains_any(subs_in["before"], role))
         restr += before
@@ -1493,7 +1511,11 @@ def _class_is_not_substance(s: str, start: int, end: int) -> bool:
 
 _SUBJECT_QTY_LEAD_RE = re.compile(
     r"^\s*(?:(?:all|any|every|each|the|a|an)\s+)?[A-Za-z-]+s?\s+(?:[A-Za-z-]+\s+){0,2}?(?:of\s+|with\s+|holding\s+)?"
-    r"(?:more|greater|larger|bigger|heavier)\s+than\s+$", re.I)
+    r"(?P<cmp>(?:more|greater|larger|bigger|heavier)\s+than|over|above|exceeding|in\s+excess\s+of|of\s+at\s+least)\s+$", re.I)
+# the verb of a subject that a quantity restricts ("bottles over 4 L are carried in a carrier",
+# "flammable liquids over 4 L go into the cabinet"): a norm stated of the subject
+_SUBJECT_PASSIVE_RE = re.compile(r"^\s*(?:[\w-]+\s+){0,3}?(?:(?:is|are)\s+(?:always\s+|only\s+|never\s+|not\s+)?(?:\w+ly\s+)?"
+                                 r"\w+(?:ed|en|wn|pt|ld)\b|(?:go|goes|belong|belongs|stay|stays|travel|travels|sit|sits)\b)", re.I)
 _SUBJECT_VERB_RE = re.compile(r"\b(?:require[sd]?|need(?:s|ed)?|must|shall|should|have\s+to|has\s+to|call\s+for|"
                               r"(?:is|are)\s+(?:to\s+be|only|always|required))\b", re.I)
 _IMPERATIVE_LEAD_RE = re.compile(r"\b(?:not|never|no|do|don't|keep|limit|avoid|stop|fill|pour|transfer|add|carry|move|"
@@ -1504,8 +1526,13 @@ def _subject_quantity(seg: str, q: Quantity) -> bool:
     """A quantity inside the subject of the clause ("transfers of more than 1 L of solvent
     require a grounded container"): it says what the rule applies to, not what it requires."""
     lead = seg[:q.start]
-    return bool(_SUBJECT_QTY_LEAD_RE.match(lead)) and not _IMPERATIVE_LEAD_RE.search(lead) \
-        and bool(_SUBJECT_VERB_RE.search(seg[q.end:]))
+    m = _SUBJECT_QTY_LEAD_RE.match(lead)
+    if m is None or _IMPERATIVE_LEAD_RE.search(lead):
+        return False
+    if _SUBJECT_PASSIVE_RE.match(seg[q.end:]):
+        return True  # "bottles over 4 L are carried in a carrier"
+    # "transfers of more than 1 L require ..." (a reading "above 500 ppb requires evacuation" is a trigger)
+    return m.group("cmp").lower().endswith("than") and bool(_SUBJECT_VERB_RE.search(seg[q.end:]))
 
 
 def _has_compare(s: str, a: int, b: int, q: Quantity) -> bool:

@@ -65,3 +65,15 @@ def test_comparatives_of_force_and_distance(g):
     assert g.ground("Grip force: no harder than 10 N.").predicate.endswith("<= 10")
     p = g.ground("The tool must keep no nearer than 0.8 m to any worker.").predicate
     assert p == "ee.person_distance_m >= 0.8"  # the lab's separation term, no operator zone
+
+
+def test_a_quantity_restricting_the_subject_is_no_requirement(g):
+    p = g.ground("Solvent cans over 10 L are kept in the flammables cabinet.").predicate
+    assert "> 10000" in p and "implies in_zone(held, 'flammables_cabinet')" in p
+
+
+def test_a_named_container_temperature(g):
+    assert g.ground("Halt the distillation if the pot temperature of the flask climbs above 120 °C.").predicate == \
+        "dest.temperature_c <= 120"
+    assert g.ground("Wait until the reactor vessels cool to 35 °C or lower before uncapping them.").predicate == \
+        "dest.temperature_c <= 35"  # "before uncapping": the action the rule precedes, no lid state
