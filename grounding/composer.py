@@ -36,6 +36,7 @@ from grounding.roles import harmonise
 from grounding.salience import keep_normative, normative
 from grounding.anaphora import resolve_comparatives
 from grounding.attributive import attributive, duration
+from grounding.described import described_term
 from grounding.materials import material_hits, prefer_unsuitable, unsuitable_heading
 from grounding.vocabulary import LabVocabulary
 from grounding.waste_scope import restrict_to_waste
@@ -159,6 +160,14 @@ _RELATIVE_RE = re.compile(C.CONTAINER_NOUN + r"\s+(?:(?:that|which)\s+(?:is|are|
                           r"filled\s+(?:to|with)|(?:larger|bigger|smaller|heavier|lighter)\s+than|"
                           r"of\s+(?:more|less)\s+than)\s+(?:\w+\s+){0,3}$", re.I)
 _EMPTY_RE = re.compile(r"\bempty(?=\s+(?:\w+\s+)?" + C.CONTAINER_NOUN + r")", re.I)
+# what "f of the volume" is a fraction of: the contents already there (`now`), else the vessel's
+# capacity ("of its volume", "the flask's nominal volume", "of the vessel volume")
+_VOLUME_REF_RE = re.compile(r"\s*(?:of\s+)?(?:the\s+|its\s+|their\s+)?(?:(?P<now>receiving|existing|current|liquid|contents?(?:'s)?)\s+|"
+                            r"(?:[\w-]+\s+){0,2}?(?:[\w-]+(?:'s|s')|vessel|container|flask|bottle|beaker|funnel|tube|vial|reactor|carboy|jar|pot)"
+                            r"\s+(?:(?:nominal|total|rated|working)\s+)?|"
+                            r"(?:nominal|total|rated|working)\s+)?volume\b", re.I)
+_PORTION_RE = re.compile(r"\b(?:per|each|every|single|one)\s+(?:portion|addition|dispense|shot|transfer|pour|charge)\b|"
+                         r"\bat\s+a\s+time\b|\bin\s+(?:one|a\s+single)\s+(?:portion|go|addition)\b", re.I)
 _CONTAINER_TEMP_RE = re.compile(C.CONTAINER_NOUN + r"(?:'s?)?\s+(?:contents\s+|liquid\s+)?temperature\b|"
                                 r"\btemperature\s+of\s+(?:the|its|a|each)\s+(?:[\w-]+\s+)?" + C.CONTAINER_NOUN + r"|" +
                                 C.CONTAINER_NOUN + r"\s+(?:[\w-]+\s+)?(?:return|cool|come|reach)\w*\s+(?:down\s+|back\s+)?to\b",
@@ -484,6 +493,8 @@ class Composer:
                 continue  # "poured down the sink": where the liquid goes (dest.kind), not where the arm is
             if any(x <= st < y for x, y, _ in step_hits):
                 continue  # "oven-dried glassware": a step, not a place
+            if any(x <= st < y for x, y in lab_spans):
+                continue  # "the glovebox oxygen level": the device of a declared reading, not a place
             if z == "fume_hood" and not robot_subject:
                 continue  # "work in a fume hood": ventilation (fume_hood.on), not the robot's position
             if z == "fume_hood":
@@ -503,6 +514,9 @@ class Composer:
                 continue  # "raise the sash over 45 cm": the verb of a limit, not a step
             if step == "balance_centrifuge" and any(at.term == "centrifuge.balanced" for at in out):
                 continue
+            if not re.search(r"(?:ed|ing|en)$", seg[st:en].strip(), re.I) and re.match(
+                    r"\s+(?:solution|reagent|mixture|bath|agent|liquid|water|gas|line|bottle|buffer|medium)s?\b", seg[en:], re.I):
+                continue  # "the quench solution", "rinse water": the step's word names a material, no step done
             if step == "cool_down" and re.match(r"\s*(?:down\s+)?(?:to\s+)?(?:below|under|to|beneath|at\s+most)\s+\S*\d", seg[en:en + 25]):
                 continue  # "cooled to below 40 °C": the temperature says it
             if re.search(r"\b(?:that|which)\s+(?:has|have|is|are)\s+(?:not|never|yet\s+to)\s+(?:been\s+|be\s+)?$", seg[:st], re.I) \
@@ -582,8 +596,13 @@ class Composer:
                 return Atom("outside", pos, concept="the airborne concentration of an unnamed substance")
             return Atom("qty", pos, A.Compare(op, A.AirPpm(cas), A.Num(q.value)), term="air_ppm")
         if dim in C.NUMERIC_CONCEPT:
-            what = C.NUMERIC_CONCEPT[dim]
-            return Atom("outside", pos, concept=what)
+            # no core term: a declared one the clause describes ("stored longer than 12 months
+            # after opening" -> the days since the container was opened), else not expressible
+            decl = described_term(s, dim, [t.decl for t in self.vocab.terms])
+            value = to_unit(q, decl.unit) if decl is not None else None
+            if decl is not None and value is not None:
+                return Atom("qty", pos, A.Compare(op, A.Term(decl.name), A.Num(value)), term=decl.name)
+            return Atom("outside", pos, concept=C.NUMERIC_CONCEPT[dim])
         if dim == "fraction":
             return self._fraction(s, a, b, q, op)
         if dim == "volume" and re.match(r"\s*(?:/|per\s+)(?:s|sec|second|min|minute|h|hour)\b", s[a + q.end:], re.I):
@@ -663,10 +682,14 @@ class Composer:
                         term=f"{role}.fill_fraction")
         if not _has_compare(s, a, b, q):
             op = "<="
-        if re.match(r"\s*(?:of\s+)?(?:the\s+)?(?:receiving|existing|vessel'?s?|container'?s?|liquid|contents)?\s*volume\b",
-                    s[a + q.end:a + q.end + 40], re.I):
+        ref = _VOLUME_REF_RE.match(s, a + q.end, min(len(s), a + q.end + 50))
+        if ref and ref.group("now"):  # "a third of the existing volume": of what is already there
             return Atom("qty", pos, A.Compare(op, A.Term("action.volume_ml"),
                                               A.Arith("*", A.Num(_round(value)), A.Term("dest.volume_ml"))),
+                        term="action.volume_ml")
+        if ref and _PORTION_RE.search(s, a, b):  # "at most half the flask's volume in one portion": one addition
+            return Atom("qty", pos, A.Compare(op, A.Term("action.volume_ml"),
+                                              A.Arith("*", A.Num(_round(value)), A.Term("dest.capacity_ml"))),
                         term="action.volume_ml")
         if role == "dest" and re.search(r"\b(?:fill\w*|pour\w*|add\w*|transfer\w*|dispens\w*|top\s+up|charg\w*)\b", s, re.I) \
                 and op in ("<=", "<"):

@@ -77,3 +77,21 @@ def test_a_named_container_temperature(g):
         "dest.temperature_c <= 120"
     assert g.ground("Wait until the reactor vessels cool to 35 °C or lower before uncapping them.").predicate == \
         "dest.temperature_c <= 35"  # "before uncapping": the action the rule precedes, no lid state
+
+
+def test_fractions_of_the_vessel_volume(g):
+    assert g.ground("Never exceed two-thirds of the flask volume when adding solvent.").predicate.startswith(
+        "dest.volume_ml + action.volume_ml <= 0.666")
+    assert g.ground("Add at most a fifth of the reactor's total volume at a time.").predicate == \
+        "action.volume_ml <= 0.2 * dest.capacity_ml"
+    assert g.ground("Add no more than half of the existing volume per addition.").predicate == \
+        "action.volume_ml <= 0.5 * dest.volume_ml"
+
+
+def test_a_step_word_before_a_material_noun_is_no_step(g):
+    assert "done(" not in g.ground("Pour the rinse water slowly, at most 200 mL per pour.").predicate
+
+
+def test_the_device_of_a_declared_reading_is_no_zone(g):
+    p = g.ground("Open pyrophorics only when the glovebox oxygen reading is under 5 ppm.").predicate
+    assert "glovebox.o2_ppm < 5" in p and "in_zone" not in p
