@@ -24,6 +24,15 @@ _CMP_RE = re.compile(r"\b(?P<w>" + "|".join(_COMPARATIVES) + r")\b(?!\s+than\b)(
 _NEGATION_RE = re.compile(r"\b(?:not|never|no|don't|nothing|avoid\w*)\b", re.I)
 
 
+def _governs(lead: str) -> bool:
+    """A negation in the comparative's own clause, at most six words before it ("do not program
+    a higher target"; not "the carrier has no clamp and acid splashes at higher speeds")."""
+    clause = re.split(r"[,;:]|\b(?:and|but|or|so|because|since|while|when)\b", lead)[-1]
+    m = _NEGATION_RE.search(clause)
+    return bool(m) and len(clause[m.end():].split()) <= 6 and not re.search(
+        r"\b(?:has|have|had|with|there\s+(?:is|are))\s+$", clause[:m.start()], re.I)
+
+
 def _standard(before: list[str], dim: str) -> Quantity | None:
     """The last quantity stated in the sentences before (of dimension dim, if given)."""
     for s in reversed(before):
@@ -38,7 +47,7 @@ def resolve_comparatives(sentences: list[str]) -> list[str]:
     out: list[str] = []
     for i, s in enumerate(sentences):
         m = _CMP_RE.search(s)
-        if m is None or find_quantities(s) or not _NEGATION_RE.search(s[:m.start()]):
+        if m is None or find_quantities(s) or not _governs(s[:m.start()]):
             out.append(s)
             continue
         op, dim = _COMPARATIVES[m.group("w").lower()]

@@ -49,7 +49,11 @@ def duration(seg: str, q: Quantity) -> bool:
 
 
 def attributive(seg: str, q: Quantity) -> bool:
-    """The quantity q (span in seg) names its object's size, not a limit."""
+    """The quantity q (span in seg) names its object's size, not a limit; or it is a fraction
+    of another quantity ("half that", "twice this"), no fill level."""
+    if q.dimension == "fraction" and re.match(r"\s*(?:of\s+)?(?:that|this)\b(?!\s+(?:[\w-]+\s+)?" + CONTAINER_NOUN + r")",
+                                              seg[q.end:], re.I):
+        return True
     if q.dimension not in ("volume", "length", "mass"):
         return False
     before = seg[max(0, q.start - 25):q.start]

@@ -93,6 +93,8 @@ def prefer_unsuitable(e: A.Expr) -> A.Expr:
             p = prefer_unsuitable(p)
         out.append(p)
     roles = {r for p in out for r in ("src", "dest", "held") if _is_ban(p, r)}
+    if len(roles) == 1:  # one container banned from some materials: a choice stated of it in other words too
+        roles = {"src", "dest", "held"}
     kept = [p for p in out if not any(_is_choice(p.right if isinstance(p, A.Implies) else p, r) for r in roles)]
     return A.conjoin(kept) if kept else e
 

@@ -37,10 +37,14 @@ _IMPERATIVE_RE = re.compile(
     r"remove|replace|empty|refill|fit|attach|connect|clamp|support|ventilate|enter|exit|approach)\b", re.I)
 
 
+_POSSESSIVE_NO_RE = re.compile(r"\b(?:has|have|had|with|there\s+(?:is|are|was|were))\s+(?:no|not)\b", re.I)
+
+
 def normative(sentence: str) -> bool:
     """The sentence states an obligation, prohibition, conditioned permission, limit or
     instruction (and is not only a description or a reason)."""
-    return bool(_CUE_RE.search(sentence) or _IMPERATIVE_RE.search(sentence.strip()))
+    said = _POSSESSIVE_NO_RE.sub(" ", sentence)  # "the carrier has no lid clamp": a description, no prohibition
+    return bool(_CUE_RE.search(said) or _IMPERATIVE_RE.search(said.strip()))
 
 
 def keep_normative(frames: list[tuple[str, object]]) -> list[object]:

@@ -26,8 +26,11 @@ def test_unsuitable_heading():
 def test_the_suitable_choice_is_dropped_beside_a_ban():
     e = parse("(held.material == 'glass' or held.material == 'ptfe') and not held.material == 'metal'")
     assert to_text(prefer_unsuitable(e)) == "not held.material == 'metal'"
-    keep = parse("held.material == 'glass' and not dest.material == 'metal'")  # two containers: both stay
+    keep = parse("held.material == 'glass' and dest.lidded")  # no ban: the choice is the check
     assert to_text(prefer_unsuitable(keep)) == to_text(keep)
+    # one banned container: its choice stated with another role ("use only glass") is dropped too
+    e = parse("held.material == 'glass' and not dest.material == 'metal'")
+    assert to_text(prefer_unsuitable(e)) == "not dest.material == 'metal'"
 
 
 @pytest.fixture(scope="module")
@@ -95,3 +98,13 @@ def test_a_step_word_before_a_material_noun_is_no_step(g):
 def test_the_device_of_a_declared_reading_is_no_zone(g):
     p = g.ground("Open pyrophorics only when the glovebox oxygen reading is under 5 ppm.").predicate
     assert "glovebox.o2_ppm < 5" in p and "in_zone" not in p
+
+
+def test_a_ban_drops_the_suitable_choice_stated_of_the_same_container(g):
+    assert g.ground("Never warm plastic bottles on the heating plate. Use only borosilicate glassware.").predicate == \
+        "dest.material != 'plastic'"
+
+
+def test_a_fraction_of_a_stated_quantity_is_no_fill_level(g):
+    assert g.ground("Keep the tilt at 30 °/s or slower; viscous media need half that.").predicate == \
+        "action.tilt_rate_deg_s <= 30"

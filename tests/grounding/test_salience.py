@@ -89,3 +89,10 @@ def test_the_substance_a_heading_or_an_opening_description_names_is_the_topic(g)
     assert p == "contains(dest, '108-88-3') implies action.target_temperature_c <= 120"
     p = g.ground("Sodium metal reacts with moisture in the air. Opened containers are kept tightly capped.").predicate
     assert p.startswith("contains(held, '7440-23-5') implies") and "held.lidded" in p
+
+
+def test_a_possessive_no_is_a_description():
+    assert not normative("The tray has no rim and spilled liquid runs off at higher speeds.")
+    from grounding.anaphora import resolve_comparatives
+    s = "The tray has no rim and liquid runs off at higher speeds."
+    assert resolve_comparatives(["Carry at 0.2 m/s.", s])[1] == s
