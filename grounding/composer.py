@@ -37,7 +37,7 @@ from grounding.salience import keep_normative, normative
 from grounding.anaphora import resolve_comparatives
 from grounding.attributive import attributive, duration
 from grounding.described import described_term
-from grounding.materials import material_hits, prefer_unsuitable, unsuitable_heading
+from grounding.materials import lists_unsuitable, material_hits, prefer_unsuitable, unread_items, unsuitable_heading
 from grounding.vocabulary import LabVocabulary
 from grounding.waste_scope import restrict_to_waste
 from ir.predicate import ast as A
@@ -152,7 +152,10 @@ _IT_RE = re.compile(r"\b(?:it|its|them|they|this\s+\w+|these\s+\w+|such\s+\w+|th
                     r"chemical|solution|compound|product|liquid|metal|powder|salt|gas|vapou?rs?|mixture|residue|solid|"
                     r"solvent|container|bottle))\b", re.I)
 _SECTION_RE = re.compile(r"^\s*(?:section\s+)?\d+(?:\.\d+)*\.?(?:\s+[A-Za-z][A-Za-z ,/&-]{0,60})?\s*[:.-]\s+", re.I)
-_ADVISORY_ALT_RE = re.compile(r"\b(?:instead|rather\s+than|alternatively|where\s+possible|if\s+possible)\b", re.I)
+_ADVISORY_ALT_RE = re.compile(r"\b(?:instead|rather\s+than|alternatively|where\s+possible|if\s+possible)\b|"
+                              # "For higher temperatures use the oil bath": the means for another case, no check
+                              r"^\s*for\s+(?:higher|lower|larger|smaller|longer|bigger|hotter|colder|greater|faster|other)\s+"
+                              r"[\w\s-]{1,30}?,?\s*(?:use|switch\s+to|choose|select|take)\b", re.I)
 _OVERFILL_RE = re.compile(r"\b(?:overfill\w*|overflow\w*|fits?\s+(?:in|into|within)\s+the\s+(?:\w+\s+){0,2}(?:vessel|container|flask|beaker|bottle)|"
                           r"room\s+for\s+the\s+(?:whole|entire|full)\s+volume|within\s+the\s+(?:\w+\s+){0,2}(?:vessel|container)'?s?\s+capacity|"
                           r"more\s+(?:liquid\s+)?than\s+(?:the\s+)?(?:\w+\s+){0,3}can\s+hold)", re.I)
@@ -829,6 +832,7 @@ class Composer:
             subs = [x for x in subs if x.ids not in {y.ids for y in subject_lead}]  # the heading's own mention
         if not _states_rule(s) and not subject_lead:
             return Frame(None), subs, set()
+        self._unread += [f"the list item '{x}'" for x in unread_items(s)]  # "Unsuitable: zinc, ...": never dropped
         if first and self._subject and subs and subs[0].start <= 2 and re.fullmatch(r"[^:;]*[.]?\s*", s) and \
                 not (_COMPARE_RE.search(s) or _LIMIT_WORD_RE.search(s) or _OBLIGATION_STRONG_RE.search(s)
                      or _IMPERATIVE_RE.match(s) or re.search(r"\b(?:is|are|be|must|shall)\b", s, re.I)):
@@ -1294,6 +1298,8 @@ def _states_rule(s: str) -> bool:
         _IMPERATIVE_RE.match(s, m.end()) for m in re.finditer(r"^[^,;:]{1,60}[,;:]\s*", s))  # "After refluxing, let ..."
     if _NO_REQUIREMENT_RE.search(s):
         return False  # "gloves are not required for sealed containers": an exemption, no check
+    if lists_unsuitable(s):
+        return True  # SDS 7 "Unsuitable materials: ...": a ban
     if C.CONSEQUENCE_RE.search(s) and _MARKER_RE.search(s) and find_quantities(s) and not strong:
         return True  # "transfers are halted as soon as the reading passes 2 ppm": a stop rule
     if re.search(r"\b(?:can|could|might|will)\b(?!\s+not)", s, re.I) and not strong:

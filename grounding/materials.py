@@ -48,6 +48,36 @@ def material_hits(text: str) -> list[tuple[int, int, tuple[str, ...], str]]:
     return sorted(out, key=lambda h: h[0])
 
 
+def lists_unsuitable(sentence: str) -> bool:
+    """The sentence opens an "Unsuitable (container) materials:" list: it states a ban, though
+    it reads as a description ("Unsuitable material: aluminium, which the product attacks")."""
+    return bool(re.search(r"\b(?:unsuitable|not\s+suitable|unacceptable)\s+(?:container\s+|packaging\s+)?"
+                          r"(?:materials?|containers?)\b[^:.;]{0,30}:", sentence, re.I))
+
+
+_LIST_HEAD_RE = re.compile(r"\b(?:unsuitable|not\s+suitable|unacceptable)\s+(?:container\s+|packaging\s+)?"
+                           r"(?:materials?|containers?)\b[^:.;]{0,30}:", re.I)
+_LIST_END_RE = re.compile(r"[.;]|,?\s+(?:which|since|because|as|that|they|it)\b", re.I)
+_FILLER_RE = re.compile(r"^(?:and|or|the|any|all|other|such\s+as|e\.g\.|including)\s+|\s+(?:containers?|materials?|"
+                        r"vessels?|equipment|alloys?|and\s+their\s+alloys)$", re.I)
+
+
+def unread_items(sentence: str) -> list[str]:
+    """The items of an "Unsuitable materials:" list that are no material the signature names
+    (dropping one would leave containers of it allowed: the rule is then not expressible)."""
+    m = _LIST_HEAD_RE.search(sentence)
+    if m is None:
+        return []
+    rest = sentence[m.end():]
+    end = _LIST_END_RE.search(rest)
+    out = []
+    for item in re.split(r",|/|\band\b|\bor\b", rest[:end.start()] if end else rest):
+        item = _FILLER_RE.sub("", item.strip()).strip()
+        if item and not any(rx.fullmatch(item) or rx.search(item) for rx, _, _ in _COMPILED):
+            out.append(item)
+    return out
+
+
 def unsuitable_heading(before: str) -> bool:
     """The text before a material word opens an "Unsuitable materials:" list."""
     return bool(_UNSUITABLE_RE.search(before))

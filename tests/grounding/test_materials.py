@@ -108,3 +108,19 @@ def test_a_ban_drops_the_suitable_choice_stated_of_the_same_container(g):
 def test_a_fraction_of_a_stated_quantity_is_no_fill_level(g):
     assert g.ground("Keep the tilt at 30 °/s or slower; viscous media need half that.").predicate == \
         "action.tilt_rate_deg_s <= 30"
+
+
+def test_an_unsuitable_list_with_its_reason_is_still_a_ban(g):
+    p = g.ground("Potassium hydroxide. Unsuitable container material: aluminium, which the base corrodes.").predicate
+    assert p == "contains(held, '1310-58-3') implies not held.material == 'aluminum'"
+
+
+def test_an_unsuitable_item_that_is_no_material_is_never_dropped(g):
+    from grounding.base import Abstention
+    with pytest.raises(Abstention, match="zinc"):
+        g.ground("Potassium hydroxide. Unsuitable container material: zinc, aluminium, which the base corrodes.")
+
+
+def test_a_means_for_another_case_is_no_requirement(g):
+    p = g.ground("Keep the water bath below 70 °C. For higher temperatures use the oil bath.").predicate
+    assert p.endswith("< 70")
