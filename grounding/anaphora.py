@@ -29,7 +29,9 @@ def _governs(lead: str) -> bool:
     a higher target"; not "the carrier has no clamp and acid splashes at higher speeds")."""
     clause = re.split(r"[,;:]|\b(?:and|but|or|so|because|since|while|when)\b", lead)[-1]
     m = _NEGATION_RE.search(clause)
-    return bool(m) and len(clause[m.end():].split()) <= 6 and not re.search(
+    if m is None:
+        return False
+    return len(clause[m.end():].split()) <= 6 and not re.search(
         r"\b(?:has|have|had|with|there\s+(?:is|are))\s+$", clause[:m.start()], re.I)
 
 

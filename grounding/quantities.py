@@ -213,38 +213,61 @@ def to_unit(q: Quantity, unit: str | None) -> float | None:
 _RANGE_LEAD_RE = re.compile(r"(?:\bbetween\s+|\bfrom\s+)?(?P<lo>\d+(?:[.,]\d+)?)\s*(?:and|to|-|–)\s*$", re.I)
 
 
-def find_quantities(text: str) -> list[Quantity]:
-    """Every quantity in `text`, leftmost first, spans not overlapping."""
+def _canonical_value(num: float, unit: str, dim: str) -> float | None:
+    """The number in the canonical unit of its dimension (None where pint cannot convert it)."""
+    if dim == "fraction":
+        return num / 100.0
+    if dim == "rcf":
+        return num
+    if unit == "calendar_month" and num >= 12 and num % 12 == 0:
+        num, unit = num / 12, "calendar_year"  # "twelve months" is a year (365 d), not 360 d
+    try:
+        return convert(num, unit, CANONICAL[dim])
+    except Exception:  # pint could not convert: leave the number out rather than guess
+        return None
+
+
+def _unit_of(m: re.Match[str]) -> tuple[str, str]:
+    """(pint unit, dimension) of the unit alternative a quantity match took."""
+    idx = next(i for i in range(len(_UNITS)) if m.group(f"u{i}") is not None)
+    return _UNITS[idx][1], _UNITS[idx][2]
+
+
+def _range_lead(text: str, m: re.Match[str], unit: str, dim: str, found: list[Quantity]) -> Quantity | None:
+    """The unitless lower end of a range before the match ("between 80 and 120 fpm", "2-8 °C",
+    "15 to 25 °C": the unit is shared by both ends)."""
+    rng = _RANGE_LEAD_RE.search(text, max(0, m.start() - 40), m.start())
+    if not rng or dim in ("fraction", "rcf") or any(q.start <= rng.start("lo") < q.end for q in found):
+        return None
+    lo = parse_number(rng.group("lo"))
+    value = _canonical_value(lo, unit, dim) if lo is not None else None
+    if value is None:
+        return None
+    return Quantity(clean(value), dim, rng.start("lo"), rng.end("lo"), rng.group("lo"), bound="lo")
+
+
+def _unit_quantities(text: str) -> list[Quantity]:
+    """The numbers written with a unit, and the unitless lower ends of their ranges."""
     found: list[Quantity] = []
     for m in _QTY_RE.finditer(text):
         num = parse_number(m.group("num") or m.group("wnum"))
         if num is None:
             continue
-        idx = next(i for i in range(len(_UNITS)) if m.group(f"u{i}") is not None)
-        _, unit, dim = _UNITS[idx]
-        if dim == "fraction":
-            value = num / 100.0
-        elif dim == "rcf":
-            value = num
-        else:
-            try:
-                if unit == "calendar_month" and num >= 12 and num % 12 == 0:
-                    num, unit = num / 12, "calendar_year"  # "twelve months" is a year (365 d), not 360 d
-                value = convert(num, unit, CANONICAL[dim])
-            except Exception:  # pint could not convert: leave the number out rather than guess
-                continue
+        unit, dim = _unit_of(m)
+        value = _canonical_value(num, unit, dim)
+        if value is None:
+            continue
         head = bool(dim == "fraction" and _HEADSPACE_RE.match(text[m.end():m.end() + 30]))
-        rng = _RANGE_LEAD_RE.search(text, max(0, m.start() - 40), m.start())
-        if rng and dim not in ("fraction", "rcf") and not any(q.start <= rng.start("lo") < q.end for q in found):
-            lo = parse_number(rng.group("lo"))
-            try:  # "between 80 and 120 fpm", "2-8 °C", "15 to 25 °C": the unit is shared by both ends
-                if lo is not None:
-                    found.append(Quantity(clean(convert(lo, unit, CANONICAL[dim])), dim, rng.start("lo"), rng.end("lo"),
-                                          rng.group("lo"), bound="lo"))
-            except Exception:  # pint could not convert the lower end: leave it out
-                pass
-        hi = "hi" if found and found[-1].bound == "lo" and found[-1].end <= m.start() and rng else ""
-        found.append(Quantity(clean(value), dim, m.start(), m.end(), m.group(0), head, bound=hi))
+        lo = _range_lead(text, m, unit, dim, found)
+        if lo is not None:
+            found.append(lo)
+        found.append(Quantity(clean(value), dim, m.start(), m.end(), m.group(0), head, bound="hi" if lo else ""))
+    return found
+
+
+def _fraction_quantities(text: str, found: list[Quantity]) -> list[Quantity]:
+    """Fraction words ("half", "two-thirds"), or a fraction of one unit ("half a gallon")."""
+    out: list[Quantity] = []
     for m in _FRACTION_RE.finditer(text):
         if any(q.start <= m.start() < q.end for q in found):
             continue
@@ -252,19 +275,22 @@ def find_quantities(text: str) -> list[Quantity]:
         n = parse_number(m.group("num")) if m.group("num") else 1.0
         if n is None:
             continue
-        head = bool(_HEADSPACE_RE.match(text[m.end():m.end() + 30]))
         unit = _OF_UNIT_RE.match(text, m.end())
-        if unit is not None:  # "half a gallon": a fraction of one unit
-            idx = next(i for i in range(len(_UNITS)) if unit.group(f"u{i}") is not None)
-            _, pu, dim = _UNITS[idx]
-            if dim not in ("fraction", "rcf"):
-                try:
-                    found.append(Quantity(clean(convert(n * frac, pu, CANONICAL[dim])), dim, m.start(), unit.end(),
-                                          text[m.start():unit.end()]))
-                    continue
-                except Exception:  # pint could not convert: read it as a plain fraction
-                    pass
-        found.append(Quantity(clean(n * frac), "fraction", m.start(), m.end(), m.group(0), head))
+        if unit is not None:
+            pu, dim = _unit_of(unit)
+            value = _canonical_value(n * frac, pu, dim) if dim not in ("fraction", "rcf") else None
+            if value is not None:
+                out.append(Quantity(clean(value), dim, m.start(), unit.end(), text[m.start():unit.end()]))
+                continue
+        head = bool(_HEADSPACE_RE.match(text[m.end():m.end() + 30]))
+        out.append(Quantity(clean(n * frac), "fraction", m.start(), m.end(), m.group(0), head))
+    return out
+
+
+def find_quantities(text: str) -> list[Quantity]:
+    """Every quantity in `text`, leftmost first, spans not overlapping."""
+    found = _unit_quantities(text)
+    found += _fraction_quantities(text, found)
     found += [q for q in find_ph(text) if not any(f.start <= q.start < f.end for f in found)]
     return _mark_ranges(text, _drop_restatements(text, sorted(found, key=lambda q: q.start)))
 
