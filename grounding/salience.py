@@ -20,14 +20,15 @@ _CUE_RE = re.compile(
     r"ensure|make\s+sure|keep|kept|limit\w*|at\s+most|at\s+least|maximum|minimum|max|min|up\s+to|"
     r"or\s+(?:less|lower|below|under|fewer|slower|more|higher|above|greater|colder|cooler)|no\s+(?:more|less|higher|"
     r"lower)\s+than|prohibited|forbidden|permitted|allowed|acceptable|may\s+(?:be|only|go|not)|cannot|"
-    r"unsuitable|incompatible|unacceptable|unless|except|before|after|until|prior\s+to|stays?|remains?|belongs?|goes|go|collected|stored|confined|"
+    r"unsuitable|incompatible|unacceptable|unless|except|before|after|until|prior\s+to|wears?|happens?|takes?\s+place|"
+    r"(?:is|are)\s+(?:done|performed|carried\s+out|made|worn|required)|stays?|remains?|belongs?|goes|go|collected|stored|confined|"
     r"(?:is|are)\s+(?:\w+ly\s+)?(?:labell?ed|capped|closed|sealed|kept|carried|moved|transported|filled|dated|"
     r"vented|grounded|bonded|secured|chained|strapped|segregated|poured|added|heated|opened|handled|dispensed|"
     r"placed|worn|used|operated|run|set|held|gripped|programmed|derated|tested|discarded|disposed|checked|"
     r"inspected|calibrated|tared|purged|flushed|dried|cooled|returned|neutrali[sz]ed|quenched|rinsed))\b", re.I)
 # an imperative verb opening the sentence or following a heading ("Drying oven: set ...")
 _IMPERATIVE_RE = re.compile(
-    r"(?:^|^[^.;:]{1,60}:\s*|^(?:for|when|while|before|after|during|if|once|in)\b[^,;:]{1,80},\s*)"
+    r"(?:^|^(?:[^.;:]|\d\.\d){1,60}:\s*|^(?:for|when|while|before|after|during|if|once|in)\b[^,;:]{1,80},\s*)"
     r"(?:please\s+)?(?:keep|wear|use|store|limit|stop|stay|leave|collect|dispose|label|cap|close|vent|purge|turn|"
     r"switch|verify|confirm|check|incubate|allow|confine|lock|latch|secure|inspect|place|put|handle|work|provide|"
     r"fill|pour|add|heat|transfer|carry|transport|move|grip|tilt|press|start|run|set|operate|open|segregate|"

@@ -96,3 +96,8 @@ def test_a_possessive_no_is_a_description():
     from grounding.anaphora import resolve_comparatives
     s = "The tray has no rim and liquid runs off at higher speeds."
     assert resolve_comparatives(["Carry at 0.2 m/s.", s])[1] == s
+
+
+def test_an_imperative_after_a_numbered_heading_is_normative():
+    assert normative("Section 7.2: Store below 25 °C in a dry place.")
+    assert normative("10.4 Conditions to avoid: heat above 50 °C.")
