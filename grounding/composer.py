@@ -175,6 +175,9 @@ _CONTAINER_TEMP_RE = re.compile(C.CONTAINER_NOUN + r"(?:'s?)?\s+(?:contents\s+|l
                                 r"\btemperature\s+of\s+(?:the|its|a|each)\s+(?:[\w-]+\s+)?" + C.CONTAINER_NOUN + r"|" +
                                 C.CONTAINER_NOUN + r"\s+(?:[\w-]+\s+)?(?:return|cool|come|reach)\w*\s+(?:down\s+|back\s+)?to\b",
                                 re.I)
+# "without X" (and the rest of its list: "without goggles, a face shield and gloves") negates X locally
+_WITHOUT_RE = re.compile(r"\bwithout\s+(?:(?:a|an|the|its|their|any|proper|suitable|adequate|first)\s+)?"
+                         r"(?:(?!(?:but|while|when|if|unless|then)\b)[\w-]+(?:\s*,\s*|\s+)){0,9}$", re.I)
 _POURED_INTO_RE = re.compile(r"\b(?:down|into|in|to)\s+(?:the\s+|a\s+|any\s+)?(?:laboratory\s+|lab\s+)?$", re.I)
 _RECEIVING_RE = re.compile(r"\b(?:receiving|destination|target)\s+(?:container|vessel|flask|beaker|bottle|carboy)|"
                            r"\b(?:container|vessel|carboy|bath)(?:'s)?\s+(?:contents|liquid)|\bin\s+the\s+(?:waste\s+)?"
@@ -894,7 +897,10 @@ class Composer:
                 e = self._resolve(at, tags, s, written=written)
                 if e is None:
                     continue
-                if neg and at.kind != "qty" and _neg_before(s, at.start, clauses):
+                negated = neg and at.kind != "qty" and _neg_before(s, at.start, clauses)
+                if at.kind != "qty" and _WITHOUT_RE.search(s[max(0, at.start - 90):at.start]):
+                    negated = not negated  # "without goggles": not X; "never pour without goggles": X required
+                if negated:
                     e = _negate(self._resolve(at, tags, s, written=True) if at.kind == "material" else e)  # type: ignore[arg-type]
                 if e not in out:
                     out.append(e)
@@ -1358,12 +1364,16 @@ def _neg_before(s: str, pos: int, clauses: list[Clause]) -> bool:
     if not C.NEGATION_RE.search(s, start, pos) and _SUBJECT_NEG_RE.search(s, pos, end) and \
             not _VERB_BEFORE_RE.search(s, start, pos):
         return True  # "an unbalanced rotor must not be spun": the subject's state is what is forbidden
-    last = None
-    for m in C.NEGATION_RE.finditer(s, start, pos):
-        last = m
-    if last is None:
+    negs = [m for m in C.NEGATION_RE.finditer(s, start, pos)]
+    if not negs:
         return False
-    return not _SEG_BREAK_RE.search(s, last.end(), pos)
+    last = negs[-1]
+    if _SEG_BREAK_RE.search(s, last.end(), pos):
+        return False
+    if re.fullmatch(r"without", last.group(0).strip(), re.I) and any(
+            not _SEG_BREAK_RE.search(s, m.end(), last.start()) for m in negs[:-1]):
+        return False  # "never pour acid without goggles": the double negation requires the goggles
+    return True
 
 
 _STORED_IN_RE = re.compile(r"\b(?:(?:stor\w*|kept|keep)(?![\s-]+out)\b[^.;]{0,60}?\b(?:in|into|inside|within)|"

@@ -1,0 +1,28 @@
+"""'without X' negates X; under a prohibition the double negation requires X (never inverted)."""
+
+from __future__ import annotations
+
+import pytest
+
+from bench.documents import LAB_PATH
+from grounding.composer import ComposerGrounder
+from grounding.vocabulary import LabVocabulary
+from smt import equivalent
+
+
+@pytest.fixture(scope="module")
+def g():
+    return ComposerGrounder(LabVocabulary.load(LAB_PATH))
+
+
+@pytest.mark.parametrize("text, gold", [
+    ("Never decant bases without goggles.", "contains(src, 'class:base') implies ppe.goggles"),
+    ("Do not spin the rotor without the lid closed.", "centrifuge.lid_closed"),
+    ("Handling phenol without gloves is prohibited.", "ppe.gloves"),
+    ("Never open hydrofluoric acid without goggles, a face shield, gloves and a lab coat.",
+     "ppe.goggles and ppe.face_shield and ppe.gloves and ppe.lab_coat"),
+])
+def test_double_negation_requires_the_item(g, text, gold):
+    p = g.ground(text).predicate
+    body = p.split(" implies ", 1)[1] if " implies " in p and " implies " not in gold else p
+    assert equivalent(body, gold), p
