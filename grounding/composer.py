@@ -900,6 +900,8 @@ class Composer:
                 negated = neg and at.kind != "qty" and _neg_before(s, at.start, clauses)
                 if at.kind != "qty" and _WITHOUT_RE.search(s[max(0, at.start - 90):at.start]):
                     negated = not negated  # "without goggles": not X; "never pour without goggles": X required
+                if at.descriptor and at.kind not in ("qty", "step") and _relative_negation(s, at.start):
+                    negated = not negated  # "bottles that are not capped ...": the object lacks the state
                 if negated:
                     e = _negate(self._resolve(at, tags, s, written=True) if at.kind == "material" else e)  # type: ignore[arg-type]
                 if e not in out:
@@ -1353,6 +1355,16 @@ def _completed(s: str, pos: int) -> bool:
                  after, re.I))
 
 
+_RELATIVE_NEG_RE = re.compile(r"\b(?:that|which|who)\s+(?:is|are|was|were|has|have|had)\s+(?:not|never)\s+(?:been\s+|yet\s+(?:been\s+)?)?"
+                              r"(?:\w+ly\s+)?$", re.I)
+
+
+def _relative_negation(s: str, pos: int) -> bool:
+    """A descriptor negated inside its relative clause ("reagents that are not labelled"): the
+    object is the one without the state."""
+    return bool(_RELATIVE_NEG_RE.search(s[max(0, pos - 40):pos]))
+
+
 def _neg_before(s: str, pos: int, clauses: list[Clause]) -> bool:
     """A negation governs the word at `pos`: one stands before it in its clause, with no
     segment break (`; but`, `, only ...`) in between, or the clause is banned as a whole
@@ -1370,6 +1382,10 @@ def _neg_before(s: str, pos: int, clauses: list[Clause]) -> bool:
     last = negs[-1]
     if _SEG_BREAK_RE.search(s, last.end(), pos):
         return False
+    if _relative_negation(s, pos) and len(negs) == 1:
+        # "reagents that are not labelled must not be used": the subject's missing state is what
+        # the prohibition forbids (two negations: the state is required); without a later one, it is negated
+        return not _SUBJECT_NEG_RE.search(s, pos, end)
     if re.fullmatch(r"without", last.group(0).strip(), re.I) and any(
             not _SEG_BREAK_RE.search(s, m.end(), last.start()) for m in negs[:-1]):
         return False  # "never pour acid without goggles": the double negation requires the goggles

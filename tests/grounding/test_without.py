@@ -26,3 +26,12 @@ def test_double_negation_requires_the_item(g, text, gold):
     p = g.ground(text).predicate
     body = p.split(" implies ", 1)[1] if " implies " in p and " implies " not in gold else p
     assert equivalent(body, gold), p
+
+
+@pytest.mark.parametrize("text, gold", [
+    ("Bottles that are not labelled must not be moved.", "held.labeled"),
+    ("Containers which have not been labelled are never carried.", "held.labeled"),
+    ("A vessel that has not been inspected does not go on the hot plate.", "done('inspect_glassware')"),
+])
+def test_a_negated_relative_clause_under_a_prohibition_requires_the_state(g, text, gold):
+    assert equivalent(g.ground(text).predicate, gold)
