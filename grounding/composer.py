@@ -176,6 +176,11 @@ _CONTAINER_TEMP_RE = re.compile(C.CONTAINER_NOUN + r"(?:'s?)?\s+(?:contents\s+|l
                                 C.CONTAINER_NOUN + r"\s+(?:[\w-]+\s+)?(?:return|cool|come|reach)\w*\s+(?:down\s+|back\s+)?to\b",
                                 re.I)
 # "without X" (and the rest of its list: "without goggles, a face shield and gloves") negates X locally
+# a container left in a state ("must not be left open", "never stands open"): its lid flag
+_STATE_FLAGS: list[tuple[str, object]] = [
+    (r"(?:left|stand(?:s|ing)?|remain(?:s|ing)?|stay(?:s|ing)?|sit(?:s|ting)?|kept|lie(?:s)?|lying)\s+(?:wide\s+)?open\b"
+     r"(?!\s+(?:the|a|an|it|them)\b)", C.Flag("lidded", False, True)),
+]
 _WITHOUT_RE = re.compile(r"\bwithout\s+(?:(?:a|an|the|its|their|any|proper|suitable|adequate|first)\s+)?"
                          r"(?:(?!(?:but|while|when|if|unless|then)\b)[\w-]+(?:\s*,\s*|\s+)){0,9}$", re.I)
 _POURED_INTO_RE = re.compile(r"\b(?:down|into|in|to)\s+(?:the\s+|a\s+|any\s+)?(?:laboratory\s+|lab\s+)?$", re.I)
@@ -380,7 +385,7 @@ class Composer:
                 out.append(Atom("lab", a + st, A.Not(e) if neg else e, term=t.decl.name))
         out += self._zero_readings(seg, a, s)
         flag_ends: list[int] = []
-        flags = C.hits(seg, C.FLAGS)
+        flags = C.hits(seg, _STATE_FLAGS + C.FLAGS)
         for st, en, flag in flags:
             if any(x <= st < y or x < en <= y for x, y in lab_spans):
                 continue

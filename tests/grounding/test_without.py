@@ -35,3 +35,8 @@ def test_double_negation_requires_the_item(g, text, gold):
 ])
 def test_a_negated_relative_clause_under_a_prohibition_requires_the_state(g, text, gold):
     assert equivalent(g.ground(text).predicate, gold)
+
+
+def test_a_container_left_open_is_not_lidded(g):
+    p = g.ground("Bottles of acetone must not be left open.").predicate
+    assert p.endswith(".lidded") and "not contains" not in p
