@@ -980,6 +980,10 @@ class Composer:
                 main_neg = False
         if not Q:
             if rsub is not None and main_neg and _negated_action(main_text):
+                tail = _unread_qualifier(main_text, max(x.end for x in main_subs) - min(c.start for c in clauses if c.kind == "main"))
+                if tail:  # "do not store acids above eye level": forbidding the substance would drop "above eye level"
+                    self._unread.append(f"the qualifier '{tail}'")
+                    return Frame(None, feats, needs), subs, tags
                 Q, R, rsub = [_negate(A.conjoin(R + [rsub]))], [], None
             elif R and main_neg:
                 Q, R = [_negate(A.conjoin(exprs(r_main, written=True)))], []  # "do not use metal cans": as written
@@ -1358,6 +1362,21 @@ def _completed(s: str, pos: int) -> bool:
         re.search(r"\b(?:has|have|is|are|been|was|were)\s+(?:\w+\s+)?$", before, re.I)) or bool(
         re.match(r"[\w-]+(?:\s+[\w-]+){0,3}\s+(?:has|have)\s+been\b|[\w-]+(?:\s+[\w-]+){0,3}\s+(?:is|are)\s+(?:in\s+place|done|complete)",
                  after, re.I))
+
+
+_QUALIFIER_RE = re.compile(r"\b(?:above|below|over|under|near|beside|next\s+to|with|on|onto|at|behind|through|during|"
+                           r"outside|inside|within|beyond|without)\s+(?:an?\s+|the\s+|its\s+|their\s+|any\s+)?[\w-]+(?:\s+[\w-]+)?", re.I)
+_HARMLESS_QUALIFIER_RE = re.compile(r"^(?:at\s+(?:any|all)\s+times?|at\s+all|at\s+once|on\s+any\s+account|"
+                                    r"under\s+any\s+circumstances?|in\s+any\s+case|with\s+(?:each|one)\s+other)", re.I)
+
+
+def _unread_qualifier(main: str, after: int) -> str | None:
+    """A prepositional qualifier after the substance of a "do not <verb> X" main clause that
+    no atom read ("above eye level", "with an open flame"): the rule restricts the action to it."""
+    m = _QUALIFIER_RE.search(main, max(0, after))
+    if m is None or _HARMLESS_QUALIFIER_RE.match(m.group(0)):
+        return None
+    return m.group(0)
 
 
 _RELATIVE_NEG_RE = re.compile(r"\b(?:that|which|who)\s+(?:is|are|was|were|has|have|had)\s+(?:not|never)\s+(?:been\s+|yet\s+(?:been\s+)?)?"

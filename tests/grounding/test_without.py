@@ -40,3 +40,10 @@ def test_a_negated_relative_clause_under_a_prohibition_requires_the_state(g, tex
 def test_a_container_left_open_is_not_lidded(g):
     p = g.ground("Bottles of acetone must not be left open.").predicate
     assert p.endswith(".lidded") and "not contains" not in p
+
+
+def test_an_unread_qualifier_of_a_prohibition_is_not_dropped(g):
+    from grounding.base import Abstention
+    with pytest.raises(Abstention, match="qualifier"):
+        g.ground("Never shelve nitric acid above shoulder height.")
+    assert g.ground("Never heat diethyl ether at any time.").predicate == "not contains(dest, '60-29-7')"
