@@ -183,6 +183,9 @@ _STATE_FLAGS: list[tuple[str, object]] = [
 ]
 _WITHOUT_RE = re.compile(r"\bwithout\s+(?:(?:a|an|the|its|their|any|proper|suitable|adequate|first)\s+)?"
                          r"(?:(?!(?:but|while|when|if|unless|then)\b)[\w-]+(?:\s*,\s*|\s+)){0,9}$", re.I)
+_RELATIVE_TEMP_RE = re.compile(r"\s+(?:or\s+more\s+)?(?:below|under|above|over|beneath|short\s+of)\s+(?:the\s+|its\s+|their\s+)?"
+                               r"(?:[\w'-]+\s+){0,3}?(?:boiling|flash|melting|freezing|auto-?ignition|ignition|decomposition|"
+                               r"sadt|smoke)\s*(?:point|temperature)?", re.I)
 _POURED_INTO_RE = re.compile(r"\b(?:down|into|in|to)\s+(?:the\s+|a\s+|any\s+)?(?:laboratory\s+|lab\s+)?$", re.I)
 _RECEIVING_RE = re.compile(r"\b(?:receiving|destination|target)\s+(?:container|vessel|flask|beaker|bottle|carboy)|"
                            r"\b(?:container|vessel|carboy|bath)(?:'s)?\s+(?:contents|liquid)|\bin\s+the\s+(?:waste\s+)?"
@@ -620,6 +623,12 @@ class Composer:
             return Atom("outside", pos, concept="a flow rate")  # "20 mL per second": no core term
         if dim == "volume":
             return self._volume(ctx, q, op, pos)
+        if dim == "temperature" and _RELATIVE_TEMP_RE.match(s, a + q.end):
+            # "10 °C below the boiling point": an offset from a property the signature does not hold
+            return Atom("outside", pos, concept="the substance's boiling, flash or decomposition point")
+        if dim == "length" and re.search(r"\b(?:drop|release|fall)(?:ping)?\s+height|\bheight\s+of\s+(?:the\s+)?(?:drop|fall|release)|"
+                                         r"\bdropp?(?:ed|ing)?\s+from", ctx, re.I) and "action.drop_height_m" in self.vocab.signature.names():
+            return Atom("qty", pos, A.Compare(op, A.Term("action.drop_height_m"), A.Num(q.value)), term="action.drop_height_m")
         if dim == "length" and C.rx(r"inside|behind|back\s+from|from\s+the\s+(?:sash|front|edge|face)|deep").search(ctx):
             return Atom("outside", pos, concept="working distance inside the hood")
         if dim == "length" and C.rx(r"person|operator|human|people|worker|staff").search(ctx):
@@ -691,7 +700,8 @@ class Composer:
         if q.headspace or left_free or _HEADSPACE_WORD.search(s[a + q.end:a + q.end + 25]):  # "leave a fifth of it empty"
             return Atom("qty", pos, A.Compare("<=", A.Term(f"{role}.fill_fraction"), A.Num(_round(1.0 - value))),
                         term=f"{role}.fill_fraction")
-        if not _has_compare(s, a, b, q):
+        reached = self._clause_kind == "cond" and bool(re.match(r"\s*(?:full|filled)\b", s[a + q.end:], re.I))
+        if not _has_compare(s, a, b, q) and not reached:  # "when it is 90 % full": the level reached (>=)
             op = "<="
         ref = _VOLUME_REF_RE.match(s, a + q.end, min(len(s), a + q.end + 50))
         if ref and ref.group("now"):  # "a third of the existing volume": of what is already there
@@ -786,7 +796,8 @@ class Composer:
         if op is None:
             word = re.search(r"\b(?:between|range|from)\b", before, re.I)
             # a trigger stated at a level ("whenever the alarm sounds at 10 ppm"): reaching it
-            trigger = self._clause_kind == "cond" and re.search(r"\bat\s+$", before, re.I)
+            trigger = self._clause_kind == "cond" and (re.search(r"\bat\s+$", before, re.I) or (
+                q.dimension == "fraction" and re.match(r"\s*(?:full|filled)\b", s[a + q.end:], re.I)))  # "when it is 90 % full"
             op = ">=" if word or trigger else "<="
             if re.search(r"\b(?:and|to|-|–)\s*$", before) and re.search(r"\bbetween\b|\bfrom\b", before, re.I):
                 op = "<="

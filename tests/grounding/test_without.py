@@ -47,3 +47,18 @@ def test_an_unread_qualifier_of_a_prohibition_is_not_dropped(g):
     with pytest.raises(Abstention, match="qualifier"):
         g.ground("Never shelve nitric acid above shoulder height.")
     assert g.ground("Never heat diethyl ether at any time.").predicate == "not contains(dest, '60-29-7')"
+
+
+def test_stop_when_full_allows_only_below_the_level(g):
+    p = g.ground("Stop filling when the carboy is 85 % full.").predicate
+    assert equivalent(p, "dest.fill_fraction < 0.85"), p  # never "> 0.85": the consequence keeps polarity
+
+
+def test_an_offset_from_a_boiling_point_is_not_expressible(g):
+    from grounding.base import Abstention
+    with pytest.raises(Abstention, match="boiling"):
+        g.ground("Keep the bath at least 15 °C below the solvent's boiling point.")
+
+
+def test_a_drop_height_reads_the_drop_height_term(g):
+    assert g.ground("Release vials with a drop height of no more than 1 cm.").predicate == "action.drop_height_m <= 0.01"
