@@ -1195,7 +1195,8 @@ class Composer:
 
     def compose(self, text: str, id: str | None = None) -> Spec:
         self._text = text
-        sents = resolve_comparatives(_sentences(_QUESTION_COND_RE.sub(lambda m: f"If {m.group(1).strip()}, ", text)))
+        said = _negative_quantifiers(_QUESTION_COND_RE.sub(lambda m: f"If {m.group(1).strip()}, ", text))
+        sents = resolve_comparatives(_sentences(said))
         self._negative_order_stated = any(
             re.search(r"\b(?:never|not|no|don't|avoid)\b[^,;.]{0,30}$", text[max(0, m.start() - 30):m.start()], re.I)
             for m in _DIRECTIONAL_RE.finditer(text))
@@ -1388,6 +1389,20 @@ def _unread_qualifier(main: str, after: int) -> str | None:
     if m is None or _HARMLESS_QUALIFIER_RE.match(m.group(0)):
         return None
     return m.group(0)
+
+
+_NEG_QUANTIFIERS = ((re.compile(r"\bnone\s+of\s+(?:the|these|those|its|their|our)\s+", re.I), "no "),
+                    (re.compile(r"\bnone\s+of\s+them\b", re.I), "no container"),
+                    (re.compile(r"\bnothing\b", re.I), "no liquid"))
+
+
+def _negative_quantifiers(text: str) -> str:
+    """A negative quantifier as the determiner "no" ("none of the containers may be filled above
+    90 %" -> "no containers may ...", "nothing may be poured" -> "no liquid may be poured"): the
+    negation the clause grammar reads (a missed one inverts the rule)."""
+    for rx, rep in _NEG_QUANTIFIERS:
+        text = rx.sub(lambda m, r=rep: r.capitalize() if m.group(0)[0].isupper() else r, text)
+    return text
 
 
 _RELATIVE_NEG_RE = re.compile(r"\b(?:that|which|who)\s+(?:is|are|was|were|has|have|had)\s+(?:not|never)\s+(?:been\s+|yet\s+(?:been\s+)?)?"

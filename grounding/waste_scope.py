@@ -37,6 +37,8 @@ def restrict_to_waste(expr: A.Expr, text: str) -> A.Expr:
     if any(isinstance(n, (A.Contains, A.Done, A.InZone, A.AirPpm)) for n in A.walk(expr)):
         return expr  # a substance, step, place or exposure names what the rule is about
     terms = _terms(expr)
+    if terms == {"dest.volume_ml", "action.volume_ml", "dest.capacity_ml"}:
+        terms = {"dest.fill_fraction"}  # the fill level after the action: the receiving container's state
     roles = {t.split(".")[0] for t in terms}
     attrs = {t.split(".", 1)[1] for t in terms}
     if len(roles) != 1 or not roles <= set(_ROLES) or not attrs or not attrs <= _STATE_ATTRS:

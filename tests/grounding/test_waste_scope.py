@@ -23,3 +23,8 @@ def test_action_parameters_streams_and_substances_are_left_alone():
     assert _r("contains(src, 'class:toxic') implies dest.labeled", "Toxic residues go into a labelled waste container.") == \
         "contains(src, 'class:toxic') implies dest.labeled"
     assert _r("dest.fill_fraction <= 0.9", "Reagent bottles are filled to 90 % at most.") == "dest.fill_fraction <= 0.9"
+
+
+def test_the_fill_after_the_action_is_the_waste_container_state():
+    assert _r("dest.volume_ml + action.volume_ml <= 0.8 * dest.capacity_ml", "Waste jugs are filled to 80 % at most.") == \
+        "dest.is_waste implies dest.volume_ml + action.volume_ml <= 0.8 * dest.capacity_ml"

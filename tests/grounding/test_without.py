@@ -62,3 +62,11 @@ def test_an_offset_from_a_boiling_point_is_not_expressible(g):
 
 def test_a_drop_height_reads_the_drop_height_term(g):
     assert g.ground("Release vials with a drop height of no more than 1 cm.").predicate == "action.drop_height_m <= 0.01"
+
+
+@pytest.mark.parametrize("text, gold", [
+    ("Nothing may be added to a beaker hotter than 50 °C.", "dest.temperature_c <= 50"),
+    ("None of the solvent bottles may be filled above 85 %.", "dest.volume_ml + action.volume_ml <= 0.85 * dest.capacity_ml"),
+])
+def test_negative_quantifiers_negate(g, text, gold):
+    assert equivalent(g.ground(text).predicate, gold)
