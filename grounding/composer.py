@@ -580,6 +580,13 @@ class Composer:
             if any(x < en and st < y for x, y, _ in list(lab_zone_hits) + device_spans):
                 continue  # "out of the oven": a zone or device the lab declares, not a concept it lacks
             out.append(Atom("outside", a + st, None, concept=str(concept)))
+        zones_here = [at for at in out if at.kind == "zone" and isinstance(at.expr, A.InZone)]
+        if "fume_hood" in self.vocab.zones and zones_here and re.search(
+                r"\bhoods?\s+or\s+(?:in\s+|inside\s+)?(?:an?\s+|the\s+)?[\w-]+|\bor\s+(?:in\s+|inside\s+)?(?:an?\s+|the\s+)?"
+                r"(?:fume\s+)?hoods?\b", seg, re.I):
+            # "in a fume hood or glovebox": the hood is one of the places, like the other
+            out = [Atom("zone", at.start, A.InZone("ee", "fume_hood"), term="fume_hood")
+                   if at.kind == "flag" and at.term == "fume_hood.on" else at for at in out]
         if any(at.kind == "qty" and at.term.endswith("person_distance_m") for at in out):
             # "no closer than 1 m to a person": the person is what the distance is measured to, not a zone
             out = [at for at in out if not (at.kind == "zone" and re.match(r"(?:person|people|human|operator|worker|staff)",
@@ -975,6 +982,9 @@ class Composer:
             # a coordinated negation inside the only-clause ("only in the hood, and never near a
             # hot plate that is on") negates what follows it there
             req = exprs(groups["only"], neg=True)
+            only_c = next((c for c in clauses if c.kind == "only"), None)
+            if only_c is not None and len(req) >= 2 and _alternatives(s[only_c.start:only_c.end]):
+                req = [_disjoin(req)]  # "only in the hood or in the glovebox": either place
             if subs_in["only"]:
                 req.append(_contains_any(subs_in["only"], role))
             if req:
@@ -1403,6 +1413,20 @@ def _negative_quantifiers(text: str) -> str:
     for rx, rep in _NEG_QUANTIFIERS:
         text = rx.sub(lambda m, r=rep: r.capitalize() if m.group(0)[0].isupper() else r, text)
     return text
+
+
+def _alternatives(clause: str) -> bool:
+    """The clause lists alternatives ("in the hood or in the glovebox", "with goggles or a face
+    shield"): an "or" and no "and" joining its requirements, no negation."""
+    return bool(re.search(r"\bor\b", clause, re.I)) and not re.search(r"\band\b|\bnor\b", clause, re.I) \
+        and not C.NEGATION_RE.search(clause)
+
+
+def _disjoin(parts: list[A.Expr]) -> A.Expr:
+    out = parts[0]
+    for p in parts[1:]:
+        out = A.Or(out, p)
+    return out
 
 
 _RELATIVE_NEG_RE = re.compile(r"\b(?:that|which|who)\s+(?:is|are|was|were|has|have|had)\s+(?:not|never)\s+(?:been\s+|yet\s+(?:been\s+)?)?"

@@ -70,3 +70,10 @@ def test_a_drop_height_reads_the_drop_height_term(g):
 ])
 def test_negative_quantifiers_negate(g, text, gold):
     assert equivalent(g.ground(text).predicate, gold)
+
+
+def test_only_with_alternatives_is_a_disjunction(g):
+    p = g.ground("Bromine bottles may be opened only in the hood or in the glovebox.").predicate
+    assert p.endswith("implies in_zone(ee, 'fume_hood') or in_zone(ee, 'glovebox')"), p
+    assert g.ground("Decant only with goggles or a face shield.").predicate == "ppe.goggles or ppe.face_shield"
+    assert "and" in g.ground("Decant acids only with goggles and gloves.").predicate
