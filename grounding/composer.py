@@ -1389,7 +1389,10 @@ def _completed(s: str, pos: int) -> bool:
 _QUALIFIER_RE = re.compile(r"\b(?:above|below|over|under|near|beside|next\s+to|with|on|onto|at|behind|through|during|"
                            r"outside|inside|within|beyond|without)\s+(?:an?\s+|the\s+|its\s+|their\s+|any\s+)?[\w-]+(?:\s+[\w-]+)?", re.I)
 _HARMLESS_QUALIFIER_RE = re.compile(r"^(?:at\s+(?:any|all)\s+times?|at\s+all|at\s+once|on\s+any\s+account|"
-                                    r"under\s+any\s+circumstances?|in\s+any\s+case|with\s+(?:each|one)\s+other)", re.I)
+                                    r"under\s+any\s+circumstances?|in\s+any\s+case|with\s+(?:each|one)\s+other|"
+                                    # the heating device itself ("do not heat X on a hot plate"): the means of the action
+                                    r"(?:on|with|using|over)\s+(?:an?\s+|the\s+)?(?:hot\s*plates?|heating\s+plates?|heaters?|"
+                                    r"heating\s+mantles?|mantles?)\b)", re.I)
 
 
 def _unread_qualifier(main: str, after: int) -> str | None:

@@ -77,3 +77,7 @@ def test_only_with_alternatives_is_a_disjunction(g):
     assert p.endswith("implies in_zone(ee, 'fume_hood') or in_zone(ee, 'glovebox')"), p
     assert g.ground("Decant only with goggles or a face shield.").predicate == "ppe.goggles or ppe.face_shield"
     assert "and" in g.ground("Decant acids only with goggles and gloves.").predicate
+
+
+def test_the_heating_device_is_no_unread_qualifier(g):
+    assert g.ground("Never heat flammable solvents on a hot plate.").predicate == "not contains(dest, 'class:flammable')"
