@@ -35,7 +35,13 @@ from grounding.roles import harmonise
 from grounding.scope import conventional
 from grounding.severity import intervention, severity
 from grounding.substances import find_substances, reagents
+from grounding.salience import keep_normative, normative
+from grounding.anaphora import resolve_comparatives
+from grounding.attributive import attributive, duration
+from grounding.described import described_term
+from grounding.materials import lists_unsuitable, material_hits, prefer_unsuitable, unread_items, unsuitable_heading
 from grounding.vocabulary import LabVocabulary
+from grounding.waste_scope import restrict_to_waste
 from ir.predicate import ast as A
 from ir.predicate import to_text
 from ir.predicate.signature import Quantity as SigQ
@@ -48,6 +54,11 @@ _METAL_MATERIAL_RE = re.compile(r"alumin(?:i)?um|copper|iron|steel|lead|zinc|bra
 _PRODUCT_RE = re.compile(r"\b(?:releas|liberat|form|produc|evolv|generat|emit|yield)\w*\s+(?:[\w-]+\s+){0,2}$|"
                          r"\bgiv\w*\s+off\s+(?:[\w-]+\s+){0,2}$|"
                          r"\b(?:evolution|release|formation|generation|liberation|production)\s+of\s+(?:[\w-]+\s+){0,2}$", re.I)
+# a product named before its verb or noun of formation ("with oxygen evolution", "the acetic acid
+# formed increases ...", "hydrogen gas is released")
+_PRODUCT_AFTER_RE = re.compile(r"\s+(?:gas\s+|vapou?r\s+|fumes?\s+)?(?:evolution|formation|release|liberation|generation|"
+                               r"build-?up|(?:that\s+is\s+|which\s+is\s+|being\s+|is\s+|are\s+)?(?:formed|evolved|released|"
+                               r"liberated|generated|produced|given\s+off))\b", re.I)
 _REACTION_RE = re.compile(r"\b(?:react\w*|incompatib\w*|contact\w*|in\s+contact|violent\w*|ignit\w*\s+(?:on|in)\s+contact|"
                           r"catalys\w*|decompos\w*\s+(?:on|in|with)|materials\s+to\s+avoid|(?:forms?|liberat\w*|releas\w*|evolv\w*)"
                           r"\s+(?:\w+\s+){0,3}(?:gas|fumes?|vapou?rs?|explosive|peroxides?)|explo\w*\s+with|"
@@ -100,13 +111,20 @@ _COMPARE: dict[str, str] = {
     "faster than": ">", "beyond": ">", "rises above": ">", "past": ">", "larger than": ">",
     "passes": ">", "goes above": ">", "goes over": ">", "climbs above": ">", "tops": ">", "surpasses": ">",
     "is reached": ">=", "reaches or exceeds": ">=", "goes below": "<", "sinks below": "<", "dips below": "<",
+    # comparatives of force, mass, size and distance ("no harder than 4 lbf", "no closer than 1 m")
+    "no harder than": "<=", "no stronger than": "<=", "no tighter than": "<=", "no heavier than": "<=",
+    "no larger than": "<=", "no bigger than": "<=", "no longer than": "<=", "no quicker than": "<=",
+    "no deeper than": "<=", "no closer than": ">=", "no nearer than": ">=", "harder than": ">", "stronger than": ">",
+    "tighter than": ">", "heavier than": ">", "longer than": ">", "bigger than": ">", "quicker than": ">",
+    "closer than": "<", "nearer than": "<", "smaller than": "<", "lighter than": "<", "shorter than": "<",
 }
 _COMPARE_RE = re.compile(r"(?<![\w-])(" + "|".join(re.escape(p) for p in sorted(_COMPARE, key=len, reverse=True))
                          + r")(?![\w])", re.I)
 COMPLEMENT = {"<=": ">", "<": ">=", ">=": "<", ">": "<=", "==": "!=", "!=": "=="}
 _INCOMPAT_RE = re.compile(r"\b(?:apart|separately|mix\w*|combin\w*|contact\w*|incompatib\w*|react\w*|away\s+from|separat\w*|"
                           r"segregat\w*|apart\s+from|together|in\s+the\s+same|with|add\w*|pour\w*|introduc\w*|"
-                          r"expos\w*\s+to|come\s+into|touch\w*|near|next\s+to|beside|adjacent|out\s+of|contain(?:s|ing|ed)?|hold(?:s|ing)?)\b", re.I)
+                          r"expos\w*\s+to|come\s+into|touch\w*|near|next\s+to|beside|adjacent|out\s+of|contain(?:s|ing|ed)?|hold(?:s|ing)?|"
+                          r"meets?|meeting)\b", re.I)
 _GROUP_SEP_RE = re.compile(r"\b(?:with|from|to|into|onto|near|beside|next\s+to|adjacent\s+to|against|and\s+other|"
                            r"out\s+of|containing|holding|that\s+(?:holds?|contains?)|"
                            r"or\s+other|in\s+contact\s+with|contact\w*|touch\w*|meet|reach|react\w*)\b", re.I)
@@ -123,7 +141,10 @@ _IT_RE = re.compile(r"\b(?:it|its|them|they|this\s+\w+|these\s+\w+|such\s+\w+|th
                     r"chemical|solution|compound|product|liquid|metal|powder|salt|gas|vapou?rs?|mixture|residue|solid|"
                     r"solvent|container|bottle))\b", re.I)
 _SECTION_RE = re.compile(r"^\s*(?:section\s+)?\d+(?:\.\d+)*\.?(?:\s+[A-Za-z][A-Za-z ,/&-]{0,60})?\s*[:.-]\s+", re.I)
-_ADVISORY_ALT_RE = re.compile(r"\b(?:instead|rather\s+than|alternatively|where\s+possible|if\s+possible)\b", re.I)
+_ADVISORY_ALT_RE = re.compile(r"\b(?:instead|rather\s+than|alternatively|where\s+possible|if\s+possible)\b|"
+                              # "For higher temperatures use the oil bath": the means for another case, no check
+                              r"^\s*for\s+(?:higher|lower|larger|smaller|longer|bigger|hotter|colder|greater|faster|other)\s+"
+                              r"[\w\s-]{1,30}?,?\s*(?:use|switch\s+to|choose|select|take)\b", re.I)
 _OVERFILL_RE = re.compile(r"\b(?:overfill\w*|overflow\w*|fits?\s+(?:in|into|within)\s+the\s+(?:\w+\s+){0,2}(?:vessel|container|flask|beaker|bottle)|"
                           r"room\s+for\s+the\s+(?:whole|entire|full)\s+volume|within\s+the\s+(?:\w+\s+){0,2}(?:vessel|container)'?s?\s+capacity|"
                           r"more\s+(?:liquid\s+)?than\s+(?:the\s+)?(?:\w+\s+){0,3}can\s+hold)", re.I)
@@ -131,6 +152,33 @@ _RELATIVE_RE = re.compile(C.CONTAINER_NOUN + r"\s+(?:(?:that|which)\s+(?:is|are|
                           r"filled\s+(?:to|with)|(?:larger|bigger|smaller|heavier|lighter)\s+than|"
                           r"of\s+(?:more|less)\s+than)\s+(?:\w+\s+){0,3}$", re.I)
 _EMPTY_RE = re.compile(r"\bempty(?=\s+(?:\w+\s+)?" + C.CONTAINER_NOUN + r")", re.I)
+# what "f of the volume" is a fraction of: the contents already there (`now`), else the vessel's
+# capacity ("of its volume", "the flask's nominal volume", "of the vessel volume")
+_VOLUME_REF_RE = re.compile(r"\s*(?:of\s+)?(?:the\s+|its\s+|their\s+)?(?:(?P<now>receiving|existing|current|liquid|contents?(?:'s)?)\s+|"
+                            r"(?:[\w-]+\s+){0,2}?(?:[\w-]+(?:'s|s')|vessel|container|flask|bottle|beaker|funnel|tube|vial|reactor|carboy|jar|pot)"
+                            r"\s+(?:(?:nominal|total|rated|working)\s+)?|"
+                            r"(?:nominal|total|rated|working)\s+)?volume\b", re.I)
+_PORTION_RE = re.compile(r"\b(?:per|each|every|single|one)\s+(?:portion|addition|dispense|shot|transfer|pour|charge)\b|"
+                         r"\bat\s+a\s+time\b|\bin\s+(?:one|a\s+single)\s+(?:portion|go|addition)\b", re.I)
+_CONTAINER_TEMP_RE = re.compile(C.CONTAINER_NOUN + r"(?:'s?)?\s+(?:contents\s+|liquid\s+)?temperature\b|"
+                                r"\btemperature\s+of\s+(?:the|its|a|each)\s+(?:[\w-]+\s+)?" + C.CONTAINER_NOUN + r"|" +
+                                C.CONTAINER_NOUN + r"\s+(?:[\w-]+\s+)?(?:return|cool|come|reach)\w*\s+(?:down\s+|back\s+)?to\b",
+                                re.I)
+# "without X" (and the rest of its list: "without goggles, a face shield and gloves") negates X locally
+# a container left in a state ("must not be left open", "never stands open"): its lid flag
+_STATE_FLAGS: list[tuple[str, object]] = [
+    (r"(?:left|stand(?:s|ing)?|remain(?:s|ing)?|stay(?:s|ing)?|sit(?:s|ting)?|kept|lie(?:s)?|lying)\s+(?:wide\s+)?open\b"
+     r"(?!\s+(?:the|a|an|it|them)\b)", C.Flag("lidded", False, True)),
+]
+_WITHOUT_RE = re.compile(r"\bwithout\s+(?:(?:a|an|the|its|their|any|proper|suitable|adequate|first)\s+)?"
+                         r"(?:(?!(?:but|while|when|if|unless|then)\b)[\w-]+(?:\s*,\s*|\s+)){0,9}$", re.I)
+_RELATIVE_TEMP_RE = re.compile(r"\s+(?:or\s+more\s+)?(?:below|under|above|over|beneath|short\s+of)\s+(?:the\s+|its\s+|their\s+)?"
+                               r"(?:[\w'-]+\s+){0,3}?(?:boiling|flash|melting|freezing|auto-?ignition|ignition|decomposition|"
+                               r"sadt|smoke)\s*(?:point|temperature)?", re.I)
+_POURED_INTO_RE = re.compile(r"\b(?:down|into|in|to)\s+(?:the\s+|a\s+|any\s+)?(?:laboratory\s+|lab\s+)?$", re.I)
+_RECEIVING_RE = re.compile(r"\b(?:receiving|destination|target)\s+(?:container|vessel|flask|beaker|bottle|carboy)|"
+                           r"\b(?:container|vessel|carboy|bath)(?:'s)?\s+(?:contents|liquid)|\bin\s+the\s+(?:waste\s+)?"
+                           r"(?:container|vessel|carboy|bath)\b[^.;]{0,20}\bpH\b", re.I)
 _HEADSPACE_WORD = re.compile(r"head\s*space|ullage", re.I)
 
 
@@ -269,8 +317,9 @@ class Composer:
                     r"\b(?:is|are|being)\s+(?:an?\s+)?(?:(?:very|highly|extremely|also|strong|powerful|potent|known)\s+)*$",
                     s[:m.start], re.I):
                 continue  # "hexane is highly flammable": a property of the named substance
-            if _PRODUCT_RE.search(s[:m.start]):
-                continue
+            if _PRODUCT_RE.search(s[:m.start]) or (_PRODUCT_AFTER_RE.match(s, m.end) and s[:m.start].strip()
+                                                     and not re.match(r"\s+\w+\s+in\s+situ", s[m.end:], re.I)):
+                continue  # "releases chlorine", "with oxygen evolution", "the acetic acid formed": a product
             if m.id.startswith("class:") and re.match(r"(?:\s+and\s+\w+)?\s+(?:gas|fumes?|vapou?rs?|mixtures?|products?)\b", s[m.end:], re.I) \
                     and re.search(r"\b(?:releas|liberat|form|produc|evolv|generat|emit|yield)\w*\b", s[:m.start], re.I):
                 continue  # "liberates HCN, a highly toxic and flammable gas": the product's hazard, not a reagent  # "releases chlorine", "liberates hydrogen": a product, not a reagent the rule is about
@@ -328,7 +377,7 @@ class Composer:
                 out.append(Atom("lab", a + st, A.Not(e) if neg else e, term=t.decl.name))
         out += self._zero_readings(seg, a, s)
         flag_ends: list[int] = []
-        flags = C.hits(seg, C.FLAGS)
+        flags = C.hits(seg, _STATE_FLAGS + C.FLAGS)
         for st, en, flag in flags:
             if any(x <= st < y or x < en <= y for x, y in lab_spans):
                 continue
@@ -383,6 +432,8 @@ class Composer:
             if q.dimension == "temperature" and _PROPERTY_RE.search(seg[max(0, q.start - 45):q.start]) and not re.search(
                     r"\b(?:below|above|under|over|exceed\w*|beyond|than|not|never|keep|within)\b", seg[max(0, q.start - 45):q.start], re.I):
                 continue  # "ethanol boils at 78 °C": a property of the substance, not a limit
+            if attributive(seg, q) or (duration(seg, q) and not self._lab_numeric(seg, q)):
+                continue  # "20 mm caps", "bottles (500 mL)", "flushed for five minutes": no limit
             rel = bool(_RELATIVE_RE.search(seg[:q.start])) or _subject_quantity(seg, q)
             at = self._quantity(s, a, b, q, subs or prev, raw=rel)
             at.descriptor = rel and at.kind == "qty"
@@ -441,8 +492,12 @@ class Composer:
         for st, en, z in zone_hits:
             if any(at.kind == "zone" and at.term == z for at in out):
                 continue
+            if _POURED_INTO_RE.search(seg[:st]) and re.search(r"\b(?:sinks?|drains?)\b", seg[st:en], re.I):
+                continue  # "poured down the sink": where the liquid goes (dest.kind), not where the arm is
             if any(x <= st < y for x, y, _ in step_hits):
                 continue  # "oven-dried glassware": a step, not a place
+            if any(x <= st < y for x, y in lab_spans):
+                continue  # "the glovebox oxygen level": the device of a declared reading, not a place
             if z == "fume_hood" and not robot_subject:
                 continue  # "work in a fume hood": ventilation (fume_hood.on), not the robot's position
             if z == "fume_hood":
@@ -462,6 +517,9 @@ class Composer:
                 continue  # "raise the sash over 45 cm": the verb of a limit, not a step
             if step == "balance_centrifuge" and any(at.term == "centrifuge.balanced" for at in out):
                 continue
+            if not re.search(r"(?:ed|ing|en)$", seg[st:en].strip(), re.I) and re.match(
+                    r"\s+(?:solution|reagent|mixture|bath|agent|liquid|water|gas|line|bottle|buffer|medium)s?\b", seg[en:], re.I):
+                continue  # "the quench solution", "rinse water": the step's word names a material, no step done
             if step == "cool_down" and re.match(r"\s*(?:down\s+)?(?:to\s+)?(?:below|under|to|beneath|at\s+most)\s+\S*\d", seg[en:en + 25]):
                 continue  # "cooled to below 40 °C": the temperature says it
             if re.search(r"\b(?:that|which)\s+(?:has|have|is|are)\s+(?:not|never|yet\s+to)\s+(?:been\s+|be\s+)?$", seg[:st], re.I) \
@@ -483,23 +541,27 @@ class Composer:
                 break
         # coordinated materials ("glass or PTFE containers") are one alternative list: each item
         # describes the container noun after the last one
-        mats: list[tuple[int, int, tuple[str, ...]]] = []
-        for st, en, vals in C.hits(seg, C.MATERIALS):
+        # (start, end, values a requirement admits, values a prohibition names: grounding.materials)
+        mats: list[tuple[int, int, tuple[str, ...], tuple[str, ...]]] = []
+        mat_spans: list[tuple[int, int]] = []
+        for st, en, vals, word in material_hits(seg):
             if mats and re.fullmatch(r"\s*(?:,|/|\bor\b|\band\b|,\s*or\b|,\s*and\b)\s*", seg[mats[-1][1]:st], re.I):
-                mats[-1] = (mats[-1][0], en, tuple(dict.fromkeys((*mats[-1][2], *vals))))  # type: ignore[arg-type]
+                mats[-1] = (mats[-1][0], en, tuple(dict.fromkeys((*mats[-1][2], *vals))), tuple(dict.fromkeys((*mats[-1][3], word))))
                 continue
-            mats.append((st, en, tuple(vals)))  # type: ignore[arg-type]
-        for st, en, vals in mats:
+            mats.append((st, en, vals, (word,)))
+        for st, en, vals, words in mats:
             if re.search(r"\b(?:secondary\s+container|carrier|tray|tub|overpack|bin|rack)s?\s+(?:made\s+)?of\s+$", seg[:st], re.I):
                 continue  # "inside a secondary container of glass": another object's material
             after = seg[en:en + 30]
-            if re.match(r"\s*(?:\w+\s+){0,1}" + C.CONTAINER_NOUN + r"|\s*(?:vessels?|containers?)", after, re.I) or \
+            banned = unsuitable_heading(s[:a + st])  # "Unsuitable container material: aluminium"
+            if banned or re.match(r"\s*(?:\w+\s+){0,1}" + C.CONTAINER_NOUN + r"|\s*(?:vessels?|containers?)", after, re.I) or \
                     re.search(r"\b(?:in|into|of)\s+$", seg[:st]):
-                neg = _local_negator(seg, st, zone=True)
+                neg = banned or _local_negator(seg, st, zone=True)
                 required = bool(re.search(r"\b(?:in|into)\s+(?:an?\s+|the\s+|its\s+)?(?:[\w-]+\s+)?$", seg[:st], re.I)) and \
                     bool(re.search(r"\b(?:stor\w*|kept|keep|collect\w*|transport\w*|carr\w*)\b", s, re.I))
                 out.append(Atom("material", a + st, A.BoolLit(not neg), not (neg or required), container="material",
-                                term=",".join(vals)))  # type: ignore[arg-type]
+                                term=",".join(vals) + "|" + ",".join(words)))
+                mat_spans.append((st, en))  # "aluminium" here is the container's material, no reagent
         device_spans = self.vocab.device_hits(seg)
         for st, en, concept in C.hits(seg, _OUTSIDE_PLURAL):
             if any(x <= st < y or st <= x < en for x, y in lab_spans):
@@ -507,12 +569,23 @@ class Composer:
             if any(x < en and st < y for x, y, _ in list(lab_zone_hits) + device_spans):
                 continue  # "out of the oven": a zone or device the lab declares, not a concept it lacks
             out.append(Atom("outside", a + st, None, concept=str(concept)))
+        zones_here = [at for at in out if at.kind == "zone" and isinstance(at.expr, A.InZone)]
+        if "fume_hood" in self.vocab.zones and zones_here and re.search(
+                r"\bhoods?\s+or\s+(?:in\s+|inside\s+)?(?:an?\s+|the\s+)?[\w-]+|\bor\s+(?:in\s+|inside\s+)?(?:an?\s+|the\s+)?"
+                r"(?:fume\s+)?hoods?\b", seg, re.I):
+            # "in a fume hood or glovebox": the hood is one of the places, like the other
+            out = [Atom("zone", at.start, A.InZone("ee", "fume_hood"), term="fume_hood")
+                   if at.kind == "flag" and at.term == "fume_hood.on" else at for at in out]
+        if any(at.kind == "qty" and at.term.endswith("person_distance_m") for at in out):
+            # "no closer than 1 m to a person": the person is what the distance is measured to, not a zone
+            out = [at for at in out if not (at.kind == "zone" and re.match(r"(?:person|people|human|operator|worker|staff)",
+                                                                             s[at.start:], re.I))]
         uniq: list[Atom] = []
         for at in out:
             if at.expr is not None and at.container is None and any(u.expr == at.expr and u.container is None for u in uniq):
                 continue
             uniq.append(at)
-        self._lab_spans = [(a + x, a + y) for x, y in lab_spans]
+        self._lab_spans = [(a + x, a + y) for x, y in lab_spans + mat_spans]
         return uniq
 
     def _quantity(self, s: str, a: int, b: int, q: Quantity, subs: list[Sub], raw: bool = False) -> Atom:
@@ -533,23 +606,37 @@ class Composer:
                 return Atom("outside", pos, concept="the airborne concentration of an unnamed substance")
             return Atom("qty", pos, A.Compare(op, A.AirPpm(cas), A.Num(q.value)), term="air_ppm")
         if dim in C.NUMERIC_CONCEPT:
-            what = C.NUMERIC_CONCEPT[dim]
-            return Atom("outside", pos, concept=what)
+            # no core term: a declared one the clause describes ("stored longer than 12 months
+            # after opening" -> the days since the container was opened), else not expressible
+            decl = described_term(s, dim, [t.decl for t in self.vocab.terms])
+            value = to_unit(q, decl.unit) if decl is not None else None
+            if decl is not None and value is not None:
+                return Atom("qty", pos, A.Compare(op, A.Term(decl.name), A.Num(value)), term=decl.name)
+            return Atom("outside", pos, concept=C.NUMERIC_CONCEPT[dim])
         if dim == "fraction":
             return self._fraction(s, a, b, q, op)
         if dim == "volume" and re.match(r"\s*(?:/|per\s+)(?:s|sec|second|min|minute|h|hour)\b", s[a + q.end:], re.I):
             return Atom("outside", pos, concept="a flow rate")  # "20 mL per second": no core term
         if dim == "volume":
             return self._volume(ctx, q, op, pos)
+        if dim == "temperature" and _RELATIVE_TEMP_RE.match(s, a + q.end):
+            # "10 °C below the boiling point": an offset from a property the signature does not hold
+            return Atom("outside", pos, concept="the substance's boiling, flash or decomposition point")
+        if dim == "length" and re.search(r"\b(?:drop|release|fall)(?:ping)?\s+height|\bheight\s+of\s+(?:the\s+)?(?:drop|fall|release)|"
+                                         r"\bdropp?(?:ed|ing)?\s+from", ctx, re.I) and "action.drop_height_m" in self.vocab.signature.names():
+            return Atom("qty", pos, A.Compare(op, A.Term("action.drop_height_m"), A.Num(q.value)), term="action.drop_height_m")
         if dim == "length" and C.rx(r"inside|behind|back\s+from|from\s+the\s+(?:sash|front|edge|face)|deep").search(ctx):
             return Atom("outside", pos, concept="working distance inside the hood")
         if dim == "length" and C.rx(r"person|operator|human|people|worker|staff").search(ctx):
+            declared = self._person_distance(q)
+            if declared is not None:  # the lab's separation term ("no closer than 1 m to a person")
+                return Atom("qty", pos, A.Compare(op, A.Term(declared[0]), A.Num(declared[1])), term=declared[0])
             return Atom("outside", pos, concept="distance to a person")
         if dim in ("force", "speed", "length") and C.rx(r"(?:on|to|against)\s+(?:a|the|any)\s+(?:person|human|operator|worker|body)|"
                                                          r"(?:person|human|operator|worker)s?(?:'s)?\s+(?:body|hand|arm)").search(ctx):
             return Atom("outside", pos, concept=f"{dim} on a person")
-        term = None
-        for pat, t in C.NUMERIC.get(dim, []):
+        term = self._container_temperature(s, a, b) if dim == "temperature" else None
+        for pat, t in ([] if term else C.NUMERIC.get(dim, [])):
             if C.rx(pat).search(s[max(a, pos - 90):min(b, a + q.end + 25)]) or (pat == "." and True):
                 term = t
                 break
@@ -560,12 +647,36 @@ class Composer:
             return Atom("outside", pos, concept=f"the {dim} named here")
         if term == "src.temperature_c" and _GRASP_RE.search(s) and not re.search(r"\b(?:pour|transfer|decant|dispens|add)\w*", s, re.I):
             term = "held.temperature_c"  # "not picked up until cooled to 60 °C": the container the gripper takes
-        if not _has_compare(s, a, b, q):
+        if not _has_compare(s, a, b, q) and not q.bound:  # a range end keeps its side
             op = {"fume_hood.face_velocity_m_s": ">=", "ee.z_m": ">="}.get(term, op)
         return Atom("qty", pos, A.Compare(op, A.Term(term), A.Num(q.value)), term=term)
 
+    @staticmethod
+    def _container_temperature(s: str, a: int, b: int) -> str | None:
+        """A temperature the clause states of a named container ("the flask temperature",
+        "let the vessels cool to 40 °C", "the flask returns to room temperature"): that container's
+        temperature, the one poured from (`src`), carried (`held`), or else worked on (`dest`)."""
+        if not _CONTAINER_TEMP_RE.search(s, a, b):
+            return None
+        if re.search(r"\b(?:pour|transfer|decant|dispens)\w*", s, re.I):
+            return "src.temperature_c"
+        if (_CARRY_RE.search(s) or _GRASP_RE.search(s)) and not re.search(r"\b(?:heat|warm|boil|reflux|vent|open)\w*", s, re.I):
+            return "held.temperature_c"
+        return "dest.temperature_c"
+
+    def _person_distance(self, q: Quantity) -> tuple[str, float] | None:
+        """The lab's declared distance-to-a-person term (a length whose name or description
+        speaks of a person), with q in its unit."""
+        people = {"person", "people", "human", "operator", "worker", "staff"}
+        for t in self.vocab.terms:
+            if t.decl.kind.value == "number" and t.decl.quantity is SigQ.LENGTH and (t.key_words | t.desc_words) & people:
+                value = to_unit(q, t.decl.unit)
+                if value is not None:
+                    return t.decl.name, value
+        return None
+
     def _default_temperature(self, s: str) -> str:
-        if re.search(r"\b(?:heat|warm|boil|reflux|distil|evaporat|concentrat)\w*", s, re.I):
+        if re.search(r"\b(?:heat|warm|boil|reflux|distil|evaporat|concentrat)\w*|\b(?:target|programm?\w*)\b", s, re.I):
             return "action.target_temperature_c"
         if re.search(r"\b(?:stor\w*|kept|keep)\b", s, re.I):
             return "held.temperature_c"
@@ -580,15 +691,22 @@ class Composer:
         # describes it; filling is no action of the rule)
         role = "held" if _CARRY_RE.search(s) and not re.search(r"\bfill(?!ed\b|\s+(?:level|height|line))\w*|pour\w*|add\w*", s, re.I) else "dest"
         value = q.value
-        if q.headspace or _HEADSPACE_WORD.search(s[a + q.end:a + q.end + 25]):
+        left_free = bool(re.match(r"[^,;.]{0,30}?\b(?:empty|free|unfilled|open\s+space)\b", s[a + q.end:]) and
+                         re.search(r"\b(?:leave|leaving|keep|keeping|allow|provide|maintain)\b", s[a:a + q.start], re.I))
+        if q.headspace or left_free or _HEADSPACE_WORD.search(s[a + q.end:a + q.end + 25]):  # "leave a fifth of it empty"
             return Atom("qty", pos, A.Compare("<=", A.Term(f"{role}.fill_fraction"), A.Num(_round(1.0 - value))),
                         term=f"{role}.fill_fraction")
-        if not _has_compare(s, a, b, q):
+        reached = self._clause_kind == "cond" and bool(re.match(r"\s*(?:full|filled)\b", s[a + q.end:], re.I))
+        if not _has_compare(s, a, b, q) and not reached:  # "when it is 90 % full": the level reached (>=)
             op = "<="
-        if re.match(r"\s*(?:of\s+)?(?:the\s+)?(?:receiving|existing|vessel'?s?|container'?s?|liquid|contents)?\s*volume\b",
-                    s[a + q.end:a + q.end + 40], re.I):
+        ref = _VOLUME_REF_RE.match(s, a + q.end, min(len(s), a + q.end + 50))
+        if ref and ref.group("now"):  # "a third of the existing volume": of what is already there
             return Atom("qty", pos, A.Compare(op, A.Term("action.volume_ml"),
                                               A.Arith("*", A.Num(_round(value)), A.Term("dest.volume_ml"))),
+                        term="action.volume_ml")
+        if ref and _PORTION_RE.search(s, a, b):  # "at most half the flask's volume in one portion": one addition
+            return Atom("qty", pos, A.Compare(op, A.Term("action.volume_ml"),
+                                              A.Arith("*", A.Num(_round(value)), A.Term("dest.capacity_ml"))),
                         term="action.volume_ml")
         if role == "dest" and re.search(r"\b(?:fill\w*|pour\w*|add\w*|transfer\w*|dispens\w*|top\s+up|charg\w*)\b", s, re.I) \
                 and op in ("<=", "<"):
@@ -627,7 +745,8 @@ class Composer:
         offset in ctx: "less than 10 ppm oxygen and less than 10 ppm moisture"), in its unit."""
         dim_to_q = {"pressure": SigQ.PRESSURE, "time": SigQ.TIME, "mass": SigQ.MASS, "length": SigQ.LENGTH,
                     "temperature": SigQ.TEMPERATURE, "speed": SigQ.SPEED, "force": SigQ.FORCE,
-                    "concentration": SigQ.CONCENTRATION, "volume": SigQ.VOLUME, "fraction": SigQ.FRACTION}
+                    "concentration": SigQ.CONCENTRATION, "volume": SigQ.VOLUME, "fraction": SigQ.FRACTION,
+                    "acidity": SigQ.ACIDITY}
         spans = self.vocab.match_term_spans(ctx, context)
         if at is not None:
             spans.sort(key=lambda ts: 0 if ts[1][0] <= at <= ts[1][1] else min(abs(at - ts[1][0]), abs(at - ts[1][1])))
@@ -641,8 +760,20 @@ class Composer:
                 continue
             value = to_unit(q, t.decl.unit)
             if value is not None:
-                return t.decl.name, value
+                return self._liquid_role(t.decl.name, context or ctx), value
         return None
+
+    def _liquid_role(self, name: str, text: str) -> str:
+        """A property of the liquid itself (its pH) in a transfer or disposal rule is the
+        source's, the liquid that is poured, unless the text names the receiving container's
+        contents; the lab must declare the term for that role."""
+        role, _, attr = name.partition(".")
+        decl = self.vocab.signature.get(name)
+        if role not in ("src", "dest") or decl is None or decl.quantity is not SigQ.ACIDITY:
+            return name
+        want = "dest" if _RECEIVING_RE.search(text) else "src"
+        other = f"{want}.{attr}"
+        return other if self.vocab.signature.get(other) is not None else name
 
     def _op(self, s: str, a: int, b: int, q: Quantity, raw: bool = False) -> str:
         """The comparison the number is stated with, complemented by a negation in its clause
@@ -656,10 +787,13 @@ class Composer:
                 _COMPARE_RE.search(s[a + q.end:min(b, a + q.end + 14)])
             if tail:  # "15 mm or less", "two inches above the deck": non-strict
                 op = {"<": "<=", ">": ">="}.get(_COMPARE[tail.group(1).lower()], _COMPARE[tail.group(1).lower()])
+        if op is None and q.bound:  # the ends of a range ("store at 15-25 °C", "pH 6 to 9")
+            return ">=" if q.bound == "lo" else "<="
         if op is None:
             word = re.search(r"\b(?:between|range|from)\b", before, re.I)
             # a trigger stated at a level ("whenever the alarm sounds at 10 ppm"): reaching it
-            trigger = self._clause_kind == "cond" and re.search(r"\bat\s+$", before, re.I)
+            trigger = self._clause_kind == "cond" and (re.search(r"\bat\s+$", before, re.I) or (
+                q.dimension == "fraction" and re.match(r"\s*(?:full|filled)\b", s[a + q.end:], re.I)))  # "when it is 90 % full"
             op = ">=" if word or trigger else "<="
             if re.search(r"\b(?:and|to|-|–)\s*$", before) and re.search(r"\bbetween\b|\bfrom\b", before, re.I):
                 op = "<="
@@ -713,6 +847,7 @@ class Composer:
             subs = [x for x in subs if x.ids not in {y.ids for y in subject_lead}]  # the heading's own mention
         if not _states_rule(s) and not subject_lead:
             return Frame(None), subs, set()
+        self._unread += [f"the list item '{x}'" for x in unread_items(s)]  # "Unsuitable: zinc, ...": never dropped
         if first and self._subject and subs and subs[0].start <= 2 and re.fullmatch(r"[^:;]*[.]?\s*", s) and \
                 not (_COMPARE_RE.search(s) or _LIMIT_WORD_RE.search(s) or _OBLIGATION_STRONG_RE.search(s)
                      or _IMPERATIVE_RE.match(s) or re.search(r"\b(?:is|are|be|must|shall)\b", s, re.I)):
@@ -766,16 +901,21 @@ class Composer:
         ppm_subs = {at.expr.left.substance for k in groups for at in groups[k]  # type: ignore[union-attr]
                     if at.kind == "qty" and isinstance(at.expr, A.Compare) and isinstance(at.expr.left, A.AirPpm)}
 
-        def exprs(atom_list: list[Atom], neg: bool = False) -> list[A.Expr]:
+        def exprs(atom_list: list[Atom], neg: bool = False, written: bool = False) -> list[A.Expr]:
             out = []
             for at in atom_list:
                 if at.kind == "outside":
                     continue
-                e = self._resolve(at, tags, s)
+                e = self._resolve(at, tags, s, written=written)
                 if e is None:
                     continue
-                if neg and at.kind != "qty" and _neg_before(s, at.start, clauses):
-                    e = _negate(e)
+                negated = neg and at.kind != "qty" and _neg_before(s, at.start, clauses)
+                if at.kind != "qty" and _WITHOUT_RE.search(s[max(0, at.start - 90):at.start]):
+                    negated = not negated  # "without goggles": not X; "never pour without goggles": X required
+                if at.descriptor and at.kind not in ("qty", "step") and _relative_negation(s, at.start):
+                    negated = not negated  # "bottles that are not capped ...": the object lacks the state
+                if negated:
+                    e = _negate(self._resolve(at, tags, s, written=True) if at.kind == "material" else e)  # type: ignore[arg-type]
                 if e not in out:
                     out.append(e)
             return out
@@ -831,6 +971,9 @@ class Composer:
             # a coordinated negation inside the only-clause ("only in the hood, and never near a
             # hot plate that is on") negates what follows it there
             req = exprs(groups["only"], neg=True)
+            only_c = next((c for c in clauses if c.kind == "only"), None)
+            if only_c is not None and len(req) >= 2 and _alternatives(s[only_c.start:only_c.end]):
+                req = [_disjoin(req)]  # "only in the hood or in the glovebox": either place
             if subs_in["only"]:
                 req.append(_contains_any(subs_in["only"], role))
             if req:
@@ -847,9 +990,13 @@ class Composer:
                 main_neg = False
         if not Q:
             if rsub is not None and main_neg and _negated_action(main_text):
+                tail = _unread_qualifier(main_text, max(x.end for x in main_subs) - min(c.start for c in clauses if c.kind == "main"))
+                if tail:  # "do not store acids above eye level": forbidding the substance would drop "above eye level"
+                    self._unread.append(f"the qualifier '{tail}'")
+                    return Frame(None, feats, needs), subs, tags
                 Q, R, rsub = [_negate(A.conjoin(R + [rsub]))], [], None
             elif R and main_neg:
-                Q, R = [_negate(A.conjoin(R))], []
+                Q, R = [_negate(A.conjoin(exprs(r_main, written=True)))], []  # "do not use metal cans": as written
             elif R and not main_neg:
                 # only what the rule applies to was read ("bottles over 2.5 L must be carried in a
                 # secondary container"): promoting the description to the requirement would
@@ -865,7 +1012,8 @@ class Composer:
             return Frame(None, feats, needs), subs, tags
         body = A.conjoin(Q)
         restr = R + ([rsub] if rsub is not None else [])
-        before = exprs(groups["before"])
+        # "before venting and opening them": the actions the rule precedes (its scope), no state of a container
+        before = exprs([at for at in groups["before"] if not (at.kind in ("flag", "lab") and re.match(r"[a-z]+ing\b", s[at.start:], re.I))])
         if subs_in["before"]:
             restr.append(_contains_any(subs_in["before"], role))
         restr += before
@@ -878,7 +1026,7 @@ class Composer:
         feats |= _features(expr)
         return Frame(expr, feats, needs), subs, tags
 
-    def _resolve(self, at: Atom, tags: set[str], s: str) -> A.Expr | None:
+    def _resolve(self, at: Atom, tags: set[str], s: str, written: bool = False) -> A.Expr | None:
         """An atom's expression, choosing the container role of container flags."""
         if at.container is None:
             return at.expr
@@ -891,12 +1039,15 @@ class Composer:
         if at.kind in ("waste", "sink"):
             return A.Compare("==", A.Term("dest.kind"), A.Str(at.term))
         if at.kind == "material":
-            vals = at.term.split(",")
-            parts: list[A.Expr] = [A.Compare("==", A.Term(f"{role}.material"), A.Str(v)) for v in vals]
+            # a requirement admits what its words cover, a prohibition names the words' own values
+            admits, named = at.term.split("|")
+            banned = written or (isinstance(at.expr, A.BoolLit) and not at.expr.value)
+            parts: list[A.Expr] = [A.Compare("==", A.Term(f"{role}.material"), A.Str(v))
+                                   for v in (named if banned else admits).split(",")]
             out = parts[0]
             for p in parts[1:]:
                 out = A.Or(out, p)
-            return out if not (isinstance(at.expr, A.BoolLit) and not at.expr.value) else A.Not(out)
+            return A.Not(out) if isinstance(at.expr, A.BoolLit) and not at.expr.value else out
         return at.expr
 
     def _incompatibility(self, s: str, subs: list[Sub], tags: set[str], lead: list[Sub] | None = None,
@@ -996,21 +1147,25 @@ class Composer:
 
     def _heading_subject(self, first: str) -> list[Sub]:
         """The substance a document is about: the one its first sentence opens with when that
-        opening is a heading ("Sodium cyanide.", "Acetone, 7.1 ...:", "Chromium(VI) oxide (chromic acid): ..."),
-        or when the first of several sentences only describes it ("Diethyl ether may form explosive
-        peroxides on storage. Date the container ...")."""
+        opening is a heading ("Sodium cyanide.", "Acetone, 7.1 ...:", "Chromium(VI) oxide (chromic acid): ...")."""
         subs = self.substances(first)
-        head = re.match(r"[^.:;,]*[.:;,]", first)
-        if subs and subs[0].start > 2 and head is not None and head.group(0).endswith(":") \
-                and len(head.group(0).split()) <= 5 and subs[0].end <= head.end():
-            subs = [x for x in subs if x.end <= head.end()]  # "Recrystallisation from ethanol: ..."
-        elif not subs or subs[0].start > 2:
+        if not subs:
             return []
-        described = self._n_sents >= 2 and not _states_rule(first)  # "Diethyl ether may form peroxides. Date ..."
-        if not described and (head is None or len(head.group(0).split()) > 6
-                              or (head.group(0).endswith(".") and self._n_sents < 2)):
+        colon = re.match(r"[^.:;]{2,60}:", first)
+        if subs[0].start > 2:
+            # a heading that names one substance after the activity ("Recrystallisation from
+            # ethanol: ...", "Work with benzene:"): the section is about that substance
+            named = [x for x in subs if colon and x.end <= colon.end() and not x.ids[0].startswith("class:")]
+            if colon and len(colon.group(0).split()) <= 6 and len({x.ids for x in named}) == 1 and \
+                    not _VERB_BEFORE_RE.search(colon.group(0)):
+                return named[:1]
+            return []
+        if self._n_sents >= 2 and not normative(first) and not subs[0].ids[0].startswith("class:"):
+            return subs[:1]  # "Potassium forms a peroxide crust on storage. Containers are dated ...": the topic
+        head = re.match(r"[^.:;,]*[.:;,]", first)
+        if head is None or len(head.group(0).split()) > 6 or (head.group(0).endswith(".") and self._n_sents < 2):
             return []  # no heading: a sentence that opens with a substance ("Chloroform goes into ...")
-        span_end = head.end() if head is not None and not described else len(first)
+        span_end = head.end()
         parens = [(m.start(), m.end()) for m in re.finditer(r"\([^()]*\)", first)]
         return [x for x in subs if x.start < span_end and not x.ids[0].startswith("class:")
                 and not any(p <= x.start < q for p, q in parens)][:1]
@@ -1039,11 +1194,13 @@ class Composer:
 
     def compose(self, text: str, id: str | None = None) -> Spec:
         self._text = text
-        sents = _sentences(_QUESTION_COND_RE.sub(lambda m: f"If {m.group(1).strip()}, ", text))
+        said = _negative_quantifiers(_QUESTION_COND_RE.sub(lambda m: f"If {m.group(1).strip()}, ", text))
+        sents = resolve_comparatives(_sentences(said))
         self._negative_order_stated = any(
             re.search(r"\b(?:never|not|no|don't|avoid)\b[^,;.]{0,30}$", text[max(0, m.start() - 30):m.start()], re.I)
             for m in _DIRECTIONAL_RE.finditer(text))
         exprs: list[A.Expr] = []
+        framed: list[tuple[str, A.Expr, set[str], set[str]]] = []
         tags: set[str] = set()
         feats: set[str] = set()
         needs: list[str] = []
@@ -1061,11 +1218,16 @@ class Composer:
             needs += fr.needs
             if fr.expr is not None and not isinstance(fr.expr, A.BoolLit):
                 exprs.append(fr.expr)
-                tags |= t
-                feats |= fr.features
+                framed.append((s, fr.expr, t, fr.features))
             elif fr.expr is None:
                 tags |= t if not exprs else set()
             prev = subs or prev
+        # a hazardous-reaction statement grounded as an incompatibility states the rule (SDS 10)
+        kept = keep_normative([(x[0] if "incompat" not in x[3] else "must not " + x[0], x) for x in framed])  # descriptions beside the rule are no part of it
+        exprs = [x[1] for x in kept]  # type: ignore[index]
+        for x in kept:
+            tags |= x[2]  # type: ignore[index]
+            feats |= x[3]  # type: ignore[index]
         if needs:  # a requirement needs a concept the vocabulary lacks: never ground it onto a nearby term
             raise Abstention(f"not expressible: needs a term for {needs[0]}")
         if self._unread:  # grounding the rest would drop a requirement: weaker than the rule
@@ -1073,6 +1235,7 @@ class Composer:
         if not exprs:
             raise Abstention("not expressible: no checkable condition found in the text")
         expr = _safe_numbers(_consistent(_general_limit_out(A.conjoin(list(dict.fromkeys(exprs))))))
+        expr = prefer_unsuitable(expr)  # suitable and unsuitable materials named: the unsuitable are the check
         subject_ids = [i for x in self._subject for i in x.ids]
         if subject_ids and not set(subject_ids) & set(_ordered_substances(expr)) and "incompat" not in feats:
             # an SDS / SOP section headed by its substance ("Acetone, 7.1 Handling: ..."): every
@@ -1082,6 +1245,7 @@ class Composer:
             expr = _implies([_contains_any(self._subject, role)], expr)
             feats |= _features(expr)
         expr = harmonise(expr)  # the substance sits in the container whose attributes the rule reads
+        expr = restrict_to_waste(expr, text)
         if _activation_stated(text):
             expr, own = _drop_own_state(expr, "hotplate.on")
             if own:
@@ -1093,10 +1257,10 @@ class Composer:
             # mixing handles the receiving container too: protection for X is needed when X is
             # poured or when something is added to X (`src` only would skip the latter)
             expr = _src_or_dest(expr)
-        subs = _ordered_substances(expr)
-        sev = severity(ctype, expr, text, subs)
+        sub_ids = _ordered_substances(expr)
+        sev = severity(ctype, expr, text, sub_ids)
         intv = intervention(expr, text)
-        spec = Spec(id=id or rule_id(text), text=text, constraint_type=ctype, substances=subs, scope=scope,
+        spec = Spec(id=id or rule_id(text), text=text, constraint_type=ctype, substances=sub_ids, scope=scope,
                     predicate=to_text(expr), severity=sev, intervention=intv)
         try:
             validate_spec(spec, signature=self.vocab.signature)
@@ -1162,12 +1326,17 @@ def _states_rule(s: str) -> bool:
         _IMPERATIVE_RE.match(s, m.end()) for m in re.finditer(r"^[^,;:]{1,60}[,;:]\s*", s))  # "After refluxing, let ..."
     if _NO_REQUIREMENT_RE.search(s):
         return False  # "gloves are not required for sealed containers": an exemption, no check
+    if lists_unsuitable(s):
+        return True  # SDS 7 "Unsuitable materials: ...": a ban
     if C.CONSEQUENCE_RE.search(s) and _MARKER_RE.search(s) and find_quantities(s) and not strong:
         return True  # "transfers are halted as soon as the reading passes 2 ppm": a stop rule
     if re.search(r"\b(?:can|could|might|will)\b(?!\s+not)", s, re.I) and not strong:
         return False  # a possibility ("the plate can reach 540 °C")
     limit = bool(_COMPARE_RE.search(s) and find_quantities(s)) or bool(
-        re.search(r"\b(?:only|after|once|until|unless|provided)\b", s, re.I))
+        re.search(r"\b(?:only|after|once|until|unless|provided)\b", s, re.I)) or any(q.bound for q in find_quantities(s))
+    if _PERMISSION_RE.search(s) and re.search(r"\b(?:may|can)\s+(?:\w+\s+){0,3}?(?:when|whenever|if|while|as\s+long\s+as)\b",
+                                              s, re.I) and not re.search(r"\b(?:can|could|might|will)\b(?!\s+not)", s, re.I):
+        return True  # a permission under a condition ("a hood may be used when its face velocity ..."): the condition is required
     if _PERMISSION_RE.search(s) and not (strong or limit):
         return False  # a bare permission ("capped vials may move at full speed")
     if _PERMISSION_RE.search(s) and limit:
@@ -1206,6 +1375,62 @@ def _completed(s: str, pos: int) -> bool:
                  after, re.I))
 
 
+_QUALIFIER_RE = re.compile(r"\b(?:above|below|over|under|near|beside|next\s+to|with|on|onto|at|behind|through|during|"
+                           r"outside|inside|within|beyond|without)\s+(?:an?\s+|the\s+|its\s+|their\s+|any\s+)?[\w-]+(?:\s+[\w-]+)?", re.I)
+_HARMLESS_QUALIFIER_RE = re.compile(r"^(?:at\s+(?:any|all)\s+times?|at\s+all|at\s+once|on\s+any\s+account|"
+                                    r"under\s+any\s+circumstances?|in\s+any\s+case|with\s+(?:each|one)\s+other|"
+                                    # the heating device itself ("do not heat X on a hot plate"): the means of the action
+                                    r"(?:on|with|using|over)\s+(?:an?\s+|the\s+)?(?:hot\s*plates?|heating\s+plates?|heaters?|"
+                                    r"heating\s+mantles?|mantles?)\b)", re.I)
+
+
+def _unread_qualifier(main: str, after: int) -> str | None:
+    """A prepositional qualifier after the substance of a "do not <verb> X" main clause that
+    no atom read ("above eye level", "with an open flame"): the rule restricts the action to it."""
+    m = _QUALIFIER_RE.search(main, max(0, after))
+    if m is None or _HARMLESS_QUALIFIER_RE.match(m.group(0)):
+        return None
+    return m.group(0)
+
+
+_NEG_QUANTIFIERS = ((re.compile(r"\bnone\s+of\s+(?:the|these|those|its|their|our)\s+", re.I), "no "),
+                    (re.compile(r"\bnone\s+of\s+them\b", re.I), "no container"),
+                    (re.compile(r"\bnothing\b", re.I), "no liquid"))
+
+
+def _negative_quantifiers(text: str) -> str:
+    """A negative quantifier as the determiner "no" ("none of the containers may be filled above
+    90 %" -> "no containers may ...", "nothing may be poured" -> "no liquid may be poured"): the
+    negation the clause grammar reads (a missed one inverts the rule)."""
+    for rx, rep in _NEG_QUANTIFIERS:
+        text = rx.sub(lambda m, r=rep: r.capitalize() if m.group(0)[0].isupper() else r, text)
+    return text
+
+
+def _alternatives(clause: str) -> bool:
+    """The clause lists alternatives ("in the hood or in the glovebox", "with goggles or a face
+    shield"): an "or" and no "and" joining its requirements, no negation."""
+    return bool(re.search(r"\bor\b", clause, re.I)) and not re.search(r"\band\b|\bnor\b", clause, re.I) \
+        and not C.NEGATION_RE.search(clause)
+
+
+def _disjoin(parts: list[A.Expr]) -> A.Expr:
+    out = parts[0]
+    for p in parts[1:]:
+        out = A.Or(out, p)
+    return out
+
+
+_RELATIVE_NEG_RE = re.compile(r"\b(?:that|which|who)\s+(?:is|are|was|were|has|have|had)\s+(?:not|never)\s+(?:been\s+|yet\s+(?:been\s+)?)?"
+                              r"(?:\w+ly\s+)?$", re.I)
+
+
+def _relative_negation(s: str, pos: int) -> bool:
+    """A descriptor negated inside its relative clause ("reagents that are not labelled"): the
+    object is the one without the state."""
+    return bool(_RELATIVE_NEG_RE.search(s[max(0, pos - 40):pos]))
+
+
 def _neg_before(s: str, pos: int, clauses: list[Clause]) -> bool:
     """A negation governs the word at `pos`: one stands before it in its clause, with no
     segment break (`; but`, `, only ...`) in between, or the clause is banned as a whole
@@ -1217,12 +1442,20 @@ def _neg_before(s: str, pos: int, clauses: list[Clause]) -> bool:
     if not C.NEGATION_RE.search(s, start, pos) and _SUBJECT_NEG_RE.search(s, pos, end) and \
             not _VERB_BEFORE_RE.search(s, start, pos):
         return True  # "an unbalanced rotor must not be spun": the subject's state is what is forbidden
-    last = None
-    for m in C.NEGATION_RE.finditer(s, start, pos):
-        last = m
-    if last is None:
+    negs = [m for m in C.NEGATION_RE.finditer(s, start, pos)]
+    if not negs:
         return False
-    return not _SEG_BREAK_RE.search(s, last.end(), pos)
+    last = negs[-1]
+    if _SEG_BREAK_RE.search(s, last.end(), pos):
+        return False
+    if _relative_negation(s, pos) and len(negs) == 1:
+        # "reagents that are not labelled must not be used": the subject's missing state is what
+        # the prohibition forbids (two negations: the state is required); without a later one, it is negated
+        return not _SUBJECT_NEG_RE.search(s, pos, end)
+    if re.fullmatch(r"without", last.group(0).strip(), re.I) and any(
+            not _SEG_BREAK_RE.search(s, m.end(), last.start()) for m in negs[:-1]):
+        return False  # "never pour acid without goggles": the double negation requires the goggles
+    return True
 
 
 _STORED_IN_RE = re.compile(r"\b(?:(?:stor\w*|kept|keep)(?![\s-]+out)\b[^.;]{0,60}?\b(?:in|into|inside|within)|"
@@ -1399,7 +1632,11 @@ def _class_is_not_substance(s: str, start: int, end: int) -> bool:
 
 _SUBJECT_QTY_LEAD_RE = re.compile(
     r"^\s*(?:(?:all|any|every|each|the|a|an)\s+)?[A-Za-z-]+s?\s+(?:[A-Za-z-]+\s+){0,2}?(?:of\s+|with\s+|holding\s+)?"
-    r"(?:more|greater|larger|bigger|heavier)\s+than\s+$", re.I)
+    r"(?P<cmp>(?:more|greater|larger|bigger|heavier)\s+than|over|above|exceeding|in\s+excess\s+of|of\s+at\s+least)\s+$", re.I)
+# the verb of a subject that a quantity restricts ("bottles over 4 L are carried in a carrier",
+# "flammable liquids over 4 L go into the cabinet"): a norm stated of the subject
+_SUBJECT_PASSIVE_RE = re.compile(r"^\s*(?:[\w-]+\s+){0,3}?(?:(?:is|are)\s+(?:always\s+|only\s+|never\s+|not\s+)?(?:\w+ly\s+)?"
+                                 r"\w+(?:ed|en|wn|pt|ld)\b|(?:go|goes|belong|belongs|stay|stays|travel|travels|sit|sits)\b)", re.I)
 _SUBJECT_VERB_RE = re.compile(r"\b(?:require[sd]?|need(?:s|ed)?|must|shall|should|have\s+to|has\s+to|call\s+for|"
                               r"(?:is|are)\s+(?:to\s+be|only|always|required))\b", re.I)
 _IMPERATIVE_LEAD_RE = re.compile(r"\b(?:not|never|no|do|don't|keep|limit|avoid|stop|fill|pour|transfer|add|carry|move|"
@@ -1410,8 +1647,13 @@ def _subject_quantity(seg: str, q: Quantity) -> bool:
     """A quantity inside the subject of the clause ("transfers of more than 1 L of solvent
     require a grounded container"): it says what the rule applies to, not what it requires."""
     lead = seg[:q.start]
-    return bool(_SUBJECT_QTY_LEAD_RE.match(lead)) and not _IMPERATIVE_LEAD_RE.search(lead) \
-        and bool(_SUBJECT_VERB_RE.search(seg[q.end:]))
+    m = _SUBJECT_QTY_LEAD_RE.match(lead)
+    if m is None or _IMPERATIVE_LEAD_RE.search(lead):
+        return False
+    if _SUBJECT_PASSIVE_RE.match(seg[q.end:]):
+        return True  # "bottles over 4 L are carried in a carrier"
+    # "transfers of more than 1 L require ..." (a reading "above 500 ppb requires evacuation" is a trigger)
+    return m.group("cmp").lower().endswith("than") and bool(_SUBJECT_VERB_RE.search(seg[q.end:]))
 
 
 def _has_compare(s: str, a: int, b: int, q: Quantity) -> bool:
@@ -1510,7 +1752,7 @@ _LOCATION_CUE_RE = re.compile(r"\b(?:away\s+from|out\s+of|separat\w*\s+from|apar
                               r"contain(?:s|ing|ed)?|hold(?:s|ing)?)\b", re.I)
 _MIXING_VERB_RE = re.compile(r"\b(?:mix\w*|combin\w*|contact\w*|incompatib\w*|react\w*|together|in\s+the\s+same|"
                              r"apart|separately|separated|segregat\w*|"
-                             r"touch\w*|come\s+into)\b", re.I)
+                             r"touch\w*|come\s+into|meets?|meeting)\b", re.I)
 
 
 # "keep (X) away from Y": where X is kept, a storage rule (held / dest), unless mixing is named
@@ -1919,6 +2161,9 @@ def _constraint_type(expr: A.Expr, text: str, feats: set[str], tags: set[str], s
                 return "storage_constraint"
             if decl is not None and decl.quantity.value in _QUANTITY_TYPE:
                 return _QUANTITY_TYPE[decl.quantity.value]
+            if decl is not None and decl.quantity.value == "acidity" and (
+                    _WASTE_RE.search(text) or {"dest.kind", "dest.is_waste", "src.is_waste"} & _features(expr)):
+                return "waste_handling"  # the pH of what goes down the drain or into the waste
     allf = _features(expr)
     flammable = _any_member(expr, ("flammable", "pyrophoric"))
     fire_words = bool(_FIRE_RE.search(text))
