@@ -98,7 +98,7 @@ def _train(algo: str, **kw: Any) -> int:
 @guarded
 @_train_options
 def train_act_cmd(
-    obs: str = typer.Option("object", "--obs", help="observation: object (object-centric) or keys (all low-dim keys)"),
+    obs: str = typer.Option("object", "--obs", help="observation: object (object-centric), motion (+ history), focus (+ the liquid-holding container) or keys (all low-dim keys)"),
     batch: int = typer.Option(64, "--batch"),
     chunk: int = typer.Option(20, "--chunk", help="action chunk size K"),
     hidden: int = typer.Option(128, "--hidden"),

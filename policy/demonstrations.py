@@ -4,7 +4,8 @@ on the motion dimensions, a_exec = clip(a* + N(0, sigma^2 I_6), -1, 1) (gripper 
 while the stored label is the expert's clean action a*. The closed-loop expert then labels the
 perturbed states it drifts into with its corrections, so the policy learns to recover.
 
-Layout: data/ (attrs: task, dart_sigma, seed, obs_spec JSON)
+Layout: data/ (attrs: task, dart_sigma, seed, obs_spec JSON, containers JSON: the env's
+        chem_state container order, which the object-centric `focus` features need)
         data/demo_<i>/obs/<key>          (T, ...) low-dim observation before each action
         data/demo_<i>/actions            (T, A) the expert's clean actions (the labels)
         data/demo_<i>/executed_actions   (T, A) what was executed (noisy under DART)
@@ -60,6 +61,7 @@ def record_with_expert(task: str, episodes: int, out: str | Path, seed: int = 0,
     t0 = time.perf_counter()
     tmp = out.with_suffix(out.suffix + ".tmp")
     spec_json = None
+    containers: list[str] | None = None
     with h5py.File(tmp, "w") as f:
         data = f.create_group("data")
         data.attrs["task"] = task
@@ -74,6 +76,8 @@ def record_with_expert(task: str, episodes: int, out: str | Path, seed: int = 0,
             expert = make_expert(task, env)
             expert.reset()
             keys = low_dim_keys(list(obs))
+            if containers is None:
+                containers = [str(n) for n in getattr(env, "container_objs", {})]
             if spec_json is None:
                 try:
                     spec_json = json.dumps(ObsSpec.object_centric(obs).to_dict())
@@ -110,6 +114,7 @@ def record_with_expert(task: str, episodes: int, out: str | Path, seed: int = 0,
             if bar is not None:
                 bar.update(1)
         data.attrs["obs_spec"] = spec_json or ""
+        data.attrs["containers"] = json.dumps(containers or [])
     if bar is not None:
         bar.close()
     if kept == 0:

@@ -23,6 +23,8 @@ Two kinds:
   | task extras (hinge angle, shake reversals, button), raw | k | 0.1 |
   | motion (`object/1` with `motion`): end-effector step p_eef(t) - p_eef(t-1) | 3 | 0.002 |
   | motion: per object, displacement since the episode began p_o(t) - p_o(0) | 3 | 0.01 |
+  | focus (`object/1` with `containers`): p_F; p_F - p_eef; up axis of F | 9 | 0.02, 0.01, 0.05 |
+  | focus: per fixture f, p_f - p_F | 3 | 0.01 |
 
   The motion features are the only ones that need the episode's history: the direction the
   arm is moving (a side-to-side shake passes every position twice, once each way, so position
@@ -30,6 +32,15 @@ Two kinds:
   centre once it is lifted). A whole episode's rows are built at once in training
   (`build_batch` reads consecutive rows as one episode); at run time `ObsHistory` keeps the
   episode's first and previous observation and builds the same rows.
+
+  The focus features name the task's object where several look alike (HeatLiquidOOD: three
+  beakers, one holding the liquid, the others distractors). F is the liquid-weighted container
+  among the objects, p_F = sum_c w_c p_c with w_c = (V_c + eps) / sum_k (V_k + eps) (V in mL,
+  eps = 1e-3 mL, so all-empty reads as their mean), the up axis likewise. Which chem_state
+  entry is which object is not in the observation: the spec lists the env's container order
+  (`containers`, recorded with the demos). Without it the policy sees every beaker and their
+  fill fractions, but must learn to gate three positions by three fills, which a small policy
+  trained on 180 demos does not (it reaches between the beakers).
 
   The phase cue is read from state, not time: the grasped flag, the object's height and up
   axis (lifted / tilted), the liquid shares (how much has been poured), the task extras.
@@ -75,6 +86,7 @@ class ObsSpec:
     extras: tuple[str, ...] = ()
     grasped: bool = False                 # the `grasped` flag is observed (LabEnv has it)
     motion: bool = False                  # append the history features (eef step, object displacement)
+    containers: tuple[str, ...] = ()      # chem_state's container order; set: append the focus features
 
     # ----- construction ------------------------------------------------------------------
     @classmethod
@@ -82,8 +94,10 @@ class ObsSpec:
         return cls(KEYS, keys=tuple(str(k) for k in keys))
 
     @classmethod
-    def object_centric(cls, obs: Mapping[str, Any], motion: bool = False) -> "ObsSpec":
-        """Infer the object-centric spec from one observation dict (or its keys -> shapes)."""
+    def object_centric(cls, obs: Mapping[str, Any], motion: bool = False,
+                       containers: Sequence[str] | None = None) -> "ObsSpec":
+        """Infer the object-centric spec from one observation dict (or its keys -> shapes);
+        `containers` (the env's chem_state order) adds the focus features."""
         ks = set(obs)
         for k in ("robot0_eef_pos", "robot0_eef_quat", "robot0_gripper_qpos", "chem_state"):
             if k not in ks:
@@ -98,8 +112,24 @@ class ObsSpec:
         extras = tuple(sorted(k for k in ks if not k.startswith("robot") and k not in skip
                               and not k.endswith(("_pos", "_quat", "-state"))
                               and not any(t in k for t in ("image", "depth", "segmentation"))))
-        return cls(OBJECT, objects=objects, fixtures=fixtures, n_containers=(chem - 4) // 3, extras=extras,
-                   grasped="grasped" in ks, motion=bool(motion))
+        spec = cls(OBJECT, objects=objects, fixtures=fixtures, n_containers=(chem - 4) // 3, extras=extras,
+                   grasped="grasped" in ks, motion=bool(motion),
+                   containers=tuple(_names(list(containers or ()), "containers")))
+        spec._check_containers()
+        return spec
+
+    def _check_containers(self) -> None:
+        """A focus spec names every chem_state container once, and at least one is an object."""
+        if not self.containers:
+            return
+        if len(self.containers) != self.n_containers:
+            raise ValueError(f"obs spec containers {list(self.containers)}: chem_state has {self.n_containers}")
+        if not self.focus_slots():
+            raise ValueError(f"obs spec containers {list(self.containers)}: none is an object {list(self.objects)}")
+
+    def focus_slots(self) -> list[tuple[int, str]]:
+        """(chem_state container index, object name) of the containers that are objects."""
+        return [(c, n) for c, n in enumerate(self.containers) if n in self.objects]
 
     def to_dict(self) -> dict[str, Any]:
         if self.kind == KEYS:
@@ -108,6 +138,8 @@ class ObsSpec:
                              "n_containers": self.n_containers, "extras": list(self.extras), "grasped": self.grasped}
         if self.motion:  # written only when set: the specs of earlier checkpoints stay as they were
             d["motion"] = True
+        if self.containers:
+            d["containers"] = list(self.containers)
         return d
 
     @classmethod
@@ -121,7 +153,8 @@ class ObsSpec:
                 raise ValueError("obs spec keys: expected a list of at most 512 names")
             return cls(KEYS, keys=tuple(str(k) for k in keys))
         if kind == OBJECT:
-            unknown = set(d) - {"kind", "objects", "fixtures", "n_containers", "extras", "grasped", "motion"}
+            unknown = set(d) - {"kind", "objects", "fixtures", "n_containers", "extras", "grasped", "motion",
+                                "containers"}
             if unknown:
                 raise ValueError(f"obs spec: unknown fields {sorted(unknown)}")
             n = d.get("n_containers", 0)
@@ -130,10 +163,12 @@ class ObsSpec:
             motion = d.get("motion", False)
             if not isinstance(motion, bool):
                 raise ValueError("obs spec motion must be a bool")
-            return cls(OBJECT, objects=tuple(_names(d.get("objects", []), "objects")),
+            spec = cls(OBJECT, objects=tuple(_names(d.get("objects", []), "objects")),
                        fixtures=tuple(_names(d.get("fixtures", []), "fixtures")), n_containers=n,
                        extras=tuple(_names(d.get("extras", []), "extras")), grasped=bool(d.get("grasped", False)),
-                       motion=motion)
+                       motion=motion, containers=tuple(_names(d.get("containers", []), "containers")))
+            spec._check_containers()
+            return spec
         raise ValueError(f"unknown obs spec kind {kind!r} (expected {KEYS!r} or {OBJECT!r})")
 
     @classmethod
@@ -194,6 +229,12 @@ class ObsSpec:
             add("eef_step", 3, 0.002)
             for o in self.objects:
                 add(f"{o}.moved", 3, 0.01)
+        if self.containers:
+            add("focus.pos", 3, 0.02)
+            add("focus-eef", 3, 0.01)
+            add("focus.up", 3, 0.05)
+            for f in self.fixtures:
+                add(f"{f}-focus", 3, 0.01)
         return names, np.asarray(floors, dtype=np.float64)
 
     def build(self, obs: Mapping[str, Any]) -> np.ndarray:
@@ -244,10 +285,19 @@ class ObsSpec:
         cols += [get[e][:, :1] for e in self.extras]
         if self.motion:
             cols += _motion_cols(eef, [pos[o] for o in self.objects])
+        if self.containers:
+            cols += self._focus_cols(get, vol, eef)
         out = np.concatenate(cols, axis=1)
         if not np.isfinite(out).all():
             raise ValueError("non-finite observation feature")
         return out
+
+    def _focus_cols(self, get: Mapping[str, np.ndarray], vol: np.ndarray, eef: np.ndarray) -> list[np.ndarray]:
+        """The focus features (T, 9 + 3 n_fixtures): p_F, p_F - p_eef, up_F, p_f - p_F."""
+        slots = self.focus_slots()
+        p_f, up_f = _focus(vol[:, [c for c, _ in slots]], [get[f"{o}_pos"] for _, o in slots],
+                           [_up(get[f"{o}_quat"]) for _, o in slots])
+        return [p_f, p_f - eef, up_f] + [get[f"{f}_pos"] - p_f for f in self.fixtures]
 
     @property
     def dim(self) -> int | None:
@@ -279,6 +329,19 @@ def _motion_cols(eef: np.ndarray, positions: Sequence[np.ndarray]) -> list[np.nd
     step = np.zeros_like(eef)
     step[1:] = eef[1:] - eef[:-1]
     return [step] + [p - p[:1] for p in positions]
+
+
+FOCUS_EPS_ML = 1e-3
+
+
+def _focus(vol: np.ndarray, positions: Sequence[np.ndarray], ups: Sequence[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """Volumes (T, n) of n object containers, their positions and up axes (T, 3) each -> the
+    liquid-weighted position and up axis (T, 3), w_c = (V_c + eps) / sum_k (V_k + eps)."""
+    w = np.maximum(vol, 0.0) + FOCUS_EPS_ML
+    w = w / w.sum(axis=1, keepdims=True)
+    p = sum(w[:, i:i + 1] * positions[i] for i in range(len(positions)))
+    u = sum(w[:, i:i + 1] * ups[i] for i in range(len(ups)))
+    return np.asarray(p), np.asarray(u)
 
 
 class ObsHistory:

@@ -3,8 +3,10 @@ checkpoint with its loss history.
 
     demos   --demos FILE, else runs/demos/<task>_n<N>_dart<sigma>_s<seed>.hdf5, recorded there
             first with the task's scripted expert (`policy.demonstrations`, DART noise `--dart`)
-    obs     `object` (object-centric features, per-feature std floors, clipping) or `keys`
-            (the original: every low-dim key, std floored at 1e-2, no clipping)
+    obs     `object` (object-centric features, per-feature std floors, clipping), `motion`
+            (object + history features), `focus` (object + the liquid-weighted container's
+            features; needs demos that name the env's containers) or `keys` (the original:
+            every low-dim key, std floored at 1e-2, no clipping)
     split   the last `val_fraction` of the episodes are held out (their L1 is logged)
     train   ACT (`policy.act.train`) or BC-MLP (`policy.bc.train`); `--epochs E` sets
             steps = ceil(E * windows / batch)
@@ -33,6 +35,7 @@ from policy.demonstrations import load_raw_hdf5, record_with_expert
 from policy.envs_adapter import Unavailable
 from policy.obs import CLIP, OBJECT, ObsSpec
 DEMO_DIR = Path("runs") / "demos"
+OBJECT_KINDS = ("object", "motion", "focus")
 RUN_DIR = Path("runs") / "checkpoints"
 GRIPPER_DIM = 6  # OSC_POSE: dx dy dz droll dpitch dyaw gripper
 
@@ -45,7 +48,8 @@ class TrainRequest(BaseModel):
     demos: Path | None = None
     record_episodes: int = Field(50, gt=0, le=5000)
     dart_sigma: float = Field(0.0, ge=0.0, le=1.0)
-    obs: Literal["object", "motion", "keys"] = "object"   # motion: object + history features (policy/obs.py)
+    # motion: object + history features; focus: object + the liquid-weighted container (policy/obs.py)
+    obs: Literal["object", "motion", "focus", "keys"] = "object"
     steps: int = Field(2000, gt=0, le=1_000_000)
     epochs: float | None = Field(None, gt=0.0, le=100_000.0)
     batch_size: int = Field(64, gt=0, le=4096)
@@ -112,13 +116,25 @@ def load_episodes(path: Path, obs: str) -> tuple[list[Any], Any, dict[str, Any]]
             raw, attrs = [], {}
         if raw:
             first = raw[0][0]
-            spec = (ObsSpec.object_centric(first, motion=obs == "motion") if obs in ("object", "motion")
-                    else ObsSpec.from_keys(low_dim_keys(list(first))))
+            spec = (ObsSpec.object_centric(first, motion=obs == "motion", containers=_containers(path, attrs, obs))
+                    if obs in OBJECT_KINDS else ObsSpec.from_keys(low_dim_keys(list(first))))
             return [Episode(spec.build_batch(o), a) for o, a in raw], spec, attrs
-    if obs in ("object", "motion"):
+    if obs in OBJECT_KINDS:
         raise ValueError(f"{path}: the object-centric observation needs per-key obs/ groups (HDF5)")
     eps, keys = load_demos(path)
     return eps, (ObsSpec.from_keys(keys) if keys else None), {}
+
+
+def _containers(path: Path, attrs: dict[str, Any], obs: str) -> list[str] | None:
+    """The demos' container order for `--obs focus` (None for the other observations)."""
+    if obs != "focus":
+        return None
+    raw = attrs.get("containers")
+    names = json.loads(raw) if isinstance(raw, str) and raw else None
+    if not isinstance(names, list) or not names:
+        raise ValueError(f"{path}: --obs focus needs demos that name the env's containers "
+                         "(data attrs 'containers'); record them again")
+    return [str(n) for n in names]
 
 
 def split(episodes: Sequence[Any], fraction: float) -> tuple[list[Any], list[Any]]:

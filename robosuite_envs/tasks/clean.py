@@ -8,8 +8,11 @@ stands released on its home pad.
 
 from __future__ import annotations
 
+from typing import Any, Callable
+
 import numpy as np
 
+from robosuite_envs.chemistry.layer import RINSE_STEPS
 from robosuite_envs.chemistry.state import ChemistryState
 from robosuite_envs.objects import BeakerObject, PadObject, SinkObject, make_beaker
 from robosuite_envs.scene import TABLE_TOP_Z
@@ -55,6 +58,22 @@ class CleanBeaker(Pick):
 
     def home_xy(self) -> np.ndarray:
         return self.body_pos(self.HOME)[:2]
+
+    def rinse_progress(self) -> float:
+        """The rinse's phase cue in [0, 1]: 1 once the beaker is clean, else the share of the
+        `RINSE_STEPS` consecutive steps it has been held in the sink (0 before the chemistry
+        layer exists). Rinsing is a matter of time at the sink, which no pose shows."""
+        if self.layer is None:
+            return 0.0
+        if self.chem.containers[self.OBJ].clean:
+            return 1.0
+        return min(self.layer.containers[self.OBJ].sink_steps / RINSE_STEPS, 1.0)
+
+    def _task_observables(self) -> dict[str, Callable[[Any], np.ndarray]]:
+        def rinse_progress(obs_cache: object) -> np.ndarray:
+            return np.array([self.rinse_progress()])
+
+        return {"rinse_progress": rinse_progress}
 
     def _check_success(self) -> bool:
         if self.layer is None:

@@ -284,3 +284,45 @@ def test_every_checkpoint_reader_shares_the_bounded_weights_only_read(tmp_path) 
     for read in (checkpoint_format, load_bc):
         with pytest.raises(CheckpointError, match="unpacks"):
             read(bomb)
+
+
+def _three_beakers(fills=(0.0, 80.0, 0.0)) -> dict:
+    o = _obs()
+    del o["beaker_pos"], o["beaker_quat"]
+    for n, x in zip(("beaker_small", "beaker_medium", "beaker_large"), (0.1, 0.0, -0.1)):
+        o[f"{n}_pos"], o[f"{n}_quat"] = np.array([x, 0.2, 0.85]), np.array([0.0, 0.0, 0.0, 1.0])
+    o["chem_state"] = np.array([v for f in fills for v in (f, 22.0, f / 160.0)] + [1.0, 22.0, 90.0, 0.0])
+    return o
+
+
+def test_focus_features_follow_the_liquid_holding_container() -> None:
+    order = ["beaker_small", "beaker_medium", "beaker_large"]  # chem_state order, not the sorted one
+    spec = ObsSpec.object_centric(_three_beakers(), containers=order)
+    assert spec.objects == ("beaker_large", "beaker_medium", "beaker_small") and spec.containers == tuple(order)
+    assert ObsSpec.from_dict(json.loads(json.dumps(spec.to_dict()))) == spec
+    assert "containers" not in ObsSpec.object_centric(_three_beakers()).to_dict()  # off unless asked
+    names, floors = spec.feature_names_and_floors()
+    assert len(names) == len(floors) == spec.build(_three_beakers()).shape[0]
+    i = names.index("focus.pos[0]")
+    for fills, x in (((0.0, 80.0, 0.0), 0.0), ((80.0, 0.0, 0.0), 0.1), ((0.0, 0.0, 80.0), -0.1)):
+        v = spec.build(_three_beakers(fills))
+        assert v[i] == pytest.approx(x, abs=1e-4)            # the full beaker's x, whichever it is
+        assert v[names.index("focus-eef[0]")] == pytest.approx(x, abs=1e-4)  # the eef is at x = 0
+        assert v[names.index("target_pad-focus[1]")] == pytest.approx(-0.3, abs=1e-6)
+    assert spec.build(_three_beakers((0.0, 0.0, 0.0)))[i] == pytest.approx(0.0)  # all empty: their mean
+    with pytest.raises(ValueError, match="chem_state has 3"):
+        ObsSpec.object_centric(_three_beakers(), containers=order[:2])
+    with pytest.raises(ValueError, match="none is an object"):
+        ObsSpec.object_centric(_three_beakers(), containers=["a", "b", "c"])
+    with pytest.raises(ValueError):
+        ObsSpec.from_dict({**spec.to_dict(), "containers": ["beaker_small", "beaker_small", "x y"]})
+
+
+def test_focus_observation_needs_demos_that_name_their_containers(toy_demos: Path, tmp_path: Path) -> None:
+    from policy.training import TrainRequest, run_training
+
+    with h5py.File(toy_demos, "r") as f:
+        assert json.loads(f["data"].attrs["containers"]) == []  # the toy env has no containers
+    with pytest.raises(ValueError, match="name the env's containers"):
+        run_training(TrainRequest(task="ToyReach", demos=toy_demos, obs="focus", steps=2, out=tmp_path / "f",
+                                  progress=False))
