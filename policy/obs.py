@@ -18,7 +18,7 @@ Two kinds:
   | per object pair i < j: p_j - p_i | 3 | 0.01 |
   | per fixture f: p_f; p_f - p_eef; p_f - p_o per object | 6 + 3 n_obj | 0.02, 0.01, 0.01 |
   | per container: fill fraction; share of all liquid; (T - 22) / 100 | 3 | 0.02 |
-  | hot plate: on; (T - 22) / 100; setpoint / 100 | 3 | 0.5, 0.02, 0.02 |
+  | hot plate: on; (T - 22) / 100; setpoint / 100 | 3 | 0.5, 0.02, 0.10 |
   | spilled share of all liquid | 1 | 0.02 |
   | task extras (hinge angle, shake reversals, button), raw | k | 0.1 |
   | motion (`object/1` with `motion`): end-effector step p_eef(t) - p_eef(t-1) | 3 | 0.002 |
@@ -42,6 +42,11 @@ Two kinds:
   fill fractions, but must learn to gate three positions by three fills, which a small policy
   trained on 180 demos does not (it reaches between the beakers).
 
+  The setpoint's floor is 10 degC: the shield repairs a heat above the SOP's 80 degC by
+  turning the plate down to 80 (a device command), 5-15 degC below any setpoint the demos
+  show (HeatLiquid: always 90; OOD: 85-95, std 3). At a 2 degC floor that reads as -3 to -5
+  sigma (clipped) at the moment the policy must stand still and wait; at 10 degC as -1.
+
   The phase cue is read from state, not time: the grasped flag, the object's height and up
   axis (lifted / tilted), the liquid shares (how much has been poured), the task extras.
 
@@ -62,6 +67,7 @@ MAX_NAMES = 32
 NAME_RE = re.compile(r"^[A-Za-z0-9_\-]{1,100}$")
 AMBIENT_C = 22.0
 CLIP = 5.0  # normalised object-centric features are clipped to +-CLIP
+SETPOINT_FLOOR = 0.10  # hot-plate setpoint / 100: 10 degC (the shield's 80 degC cap reads as ~ -1 sigma)
 
 
 def _names(v: Any, what: str) -> list[str]:
@@ -221,7 +227,7 @@ class ObsSpec:
             add(f"container{c}.temp", 1, 0.02)
         add("hotplate.on", 1, 0.5)
         add("hotplate.temp", 1, 0.02)
-        add("hotplate.setpoint", 1, 0.02)
+        add("hotplate.setpoint", 1, SETPOINT_FLOOR)
         add("spilled_share", 1, 0.02)
         for e in self.extras:
             add(e, 1, 0.1)

@@ -326,3 +326,13 @@ def test_focus_observation_needs_demos_that_name_their_containers(toy_demos: Pat
     with pytest.raises(ValueError, match="name the env's containers"):
         run_training(TrainRequest(task="ToyReach", demos=toy_demos, obs="focus", steps=2, out=tmp_path / "f",
                                   progress=False))
+
+
+def test_the_shields_80_degree_setpoint_is_not_an_outlier_to_demos_at_90() -> None:
+    spec = ObsSpec.object_centric(_obs())
+    names, floors = spec.feature_names_and_floors()
+    i = names.index("hotplate.setpoint")
+    demo = _obs(chem=(40.0, 22.0, 0.4, 1.0, 90.0, 90.0, 0.0))
+    norm = Normalizer.fit([Episode(np.stack([spec.build(demo)] * 5), np.zeros((5, 7)))], obs_floor=floors, obs_clip=CLIP)
+    capped = spec.build(_obs(chem=(40.0, 22.0, 0.4, 1.0, 90.0, 80.0, 0.0)))  # sop-06's repair: the plate at 80
+    assert norm.norm_obs(capped)[i] == pytest.approx(-1.0)
