@@ -280,3 +280,19 @@ def test_a_tipped_container_the_gripper_does_not_grasp_is_let_go(pour_env) -> No
         assert env.lab_state().robot.holding == env.SRC  # and so does the state the shield reads
     finally:
         env.touched = None
+
+
+def test_clean_beaker_observes_its_rinse_progress() -> None:
+    from robosuite_envs.chemistry.layer import RINSE_STEPS
+
+    env = make("CleanBeaker")
+    try:
+        env.set_seed(0)
+        obs = env.reset()
+        assert float(np.asarray(obs["rinse_progress"]).reshape(-1)[0]) == 0.0  # dirty, not at the sink
+        env.layer.containers[env.OBJ].sink_steps = RINSE_STEPS // 2
+        assert env.rinse_progress() == pytest.approx(0.5)
+        env.chem.containers[env.OBJ].clean = True
+        assert env.rinse_progress() == 1.0
+    finally:
+        env.close()
