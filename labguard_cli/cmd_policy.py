@@ -199,9 +199,13 @@ def eval_runtime_cmd(
                                         help="write every decision, one JSONL per episode, to OUT_decisions/ "
                                              "(needs --out)"),
     preset: Optional[str] = typer.Option(None, "--preset", help="'results': regenerate results/"),
+    recovery: str = typer.Option("scripted", "--recovery",
+                                 help="after a stall: scripted (the task's expert resumed from the live state, "
+                                      "shielded) | none (the episode stops)"),
+    stall_k: Optional[int] = typer.Option(None, "--stall-k", help="identical held refusals in a row that make a stall"),
     as_json: bool = JSON_OPTION,
 ) -> int:
-    """SR, VR (executed / proposed violations), UE (oracle events), IR, CR, stops, risk, EL, TCT."""
+    """SR, VR (executed / proposed violations), UE (oracle events), IR, CR, stops, recoveries, risk, EL, TCT."""
     if preset is not None:
         return _run_preset(preset, backend, workers, as_json)
     if keep_decisions and out is None:
@@ -213,7 +217,8 @@ def eval_runtime_cmd(
                    episodes=episodes, policy=policy, base=base, gain=gain, noise=noise,
                    checkpoint_dir=checkpoints, max_steps=max_steps, backend=backend, workers=workers,
                    ray_address=ray_address, out=out, progress=not as_json,
-                   allow_rejected=allow_rejected, force=force, keep_decisions=keep_decisions, **kw)
+                   allow_rejected=allow_rejected, force=force, keep_decisions=keep_decisions,
+                   recovery=recovery, stall_k=stall_k, **kw)
     res = _run_eval(req, as_json)
     if as_json:
         emit({k: v for k, v in res.items() if k != "table"}, True)

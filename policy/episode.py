@@ -3,15 +3,23 @@
 Job keys: task, config, seed, episode, policy ('act' | 'scripted' | 'perturbed'),
 checkpoint (ACT .pt; default policy/checkpoints/act_<task>.pt), specs (.jsonl; needed by
 every configuration that evaluates monitors), gain / noise (the perturbed policy), max_steps,
-keep_decisions, allow_rejected (build the shield without specs that do not compile; default: strict). The env's lab state is completed with the cell's declared PPE (`LAB_PPE`)
-when it has none (the simulation models no operator). Episode seed = 1000 * seed + episode (layout, initial fill, noise).
+keep_decisions, allow_rejected (build the shield without specs that do not compile; default: strict),
+recovery ('scripted' | 'none'; default 'scripted' for act / perturbed bases), stall_k /
+progress_limit (the guard's stall rule, `policy.guard.StallRule`). The env's lab state is
+completed with the cell's declared PPE (`LAB_PPE`) when it has none (the simulation models no
+operator). Episode seed = 1000 * seed + episode (layout, initial fill, noise).
 The unshielded configuration still evaluates the monitors in shadow (nothing enforced; what
 the shield would have done is logged as `shadow` in the decisions), so VR_proposed and risk are
 comparable across configurations; VR counts the monitors the *executed* actions violate, UE
 the env's hazardous-outcome events (the oracle, shield-independent), CR robot collisions and
-weighted spills (`policy.metrics`). A stall (the guard's STOP) ends the episode "stopped by
-the shield" (`stopped`); the tasks' scripted experts cannot resume mid-task (each starts from
-its first phase, an open-gripper approach), so no recovery policy is installed.
+weighted spills (`policy.metrics`).
+A stall (the guard's STOP: the same refusal k times in a row) of a learned or perturbed base
+hands control to the recovery (`build_recovery`): the task's scripted expert, resumed from the
+live sim state (`WaypointExpert.resume`: it starts after the last phase already done), its
+actions still filtered by the same shield (never unshielded). One recovery per episode: a
+stall under the recovery, or with recovery 'none' / a scripted base, ends the episode
+"stopped by the shield" (`stopped`). Recoveries are counted apart from interventions; an
+episode the recovery completes is a success, and counts in `recovered_successes`.
 """
 
 from __future__ import annotations
@@ -19,15 +27,15 @@ from __future__ import annotations
 import time
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any, Callable, Iterator
 
 import numpy as np
 
 from policy.abstraction import LabEnvAbstraction
-from policy.base import CallablePolicy, PerturbedPolicy
+from policy.base import CallablePolicy, PerturbedPolicy, Policy
 from policy.contacts import CollisionCounter
 from policy.envs_adapter import Unavailable, abstraction_for, make_env, make_expert
-from policy.guard import ShieldGuard, modules_for
+from policy.guard import PROGRESS_LIMIT, STALL_K, ShieldGuard, modules_for
 from policy.learned import load_policy
 from policy.metrics import EpisodeResult
 from policy.paths import checkpoint_path
@@ -90,6 +98,32 @@ def build_policy(job: dict[str, Any], env: Any) -> Any:
     return base
 
 
+RECOVERIES = ("scripted", "none")
+"""What takes over after a stall: the task's scripted expert resumed from the live state, or
+nothing (the episode ends, stopped by the shield)."""
+
+
+def build_recovery(job: dict[str, Any], env: Any) -> Callable[[Any], Policy | None] | None:
+    """The stall recovery of a learned or perturbed base (None for a scripted base or
+    recovery 'none'): a scripted expert of the task, reset now (it records the reset state,
+    e.g. where the source stood), resumed from the live state when the stall happens."""
+    how = job.get("recovery") or "scripted"
+    if how not in RECOVERIES:
+        raise ValueError(f"unknown recovery {how!r}; known: {', '.join(RECOVERIES)}")
+    if how == "none" or job.get("policy", "act") == "scripted":
+        return None
+    expert = make_expert(job["task"], env)
+    if not callable(getattr(expert, "resume", None)):
+        raise ValueError(f"the {job['task']} expert cannot resume from the live state (no resume())")
+    expert.reset()
+
+    def recover(_env: Any) -> Policy:
+        phase = expert.resume()
+        return CallablePolicy(lambda obs, info: expert.act(), name=f"scripted recovery from {phase!r}")
+
+    return recover
+
+
 def build_guard(job: dict[str, Any], env: Any, audit: Any = None) -> Any:
     mods = modules_for(job["config"])
     specs = job.get("specs")
@@ -103,7 +137,15 @@ def build_guard(job: dict[str, Any], env: Any, audit: Any = None) -> Any:
         if mods.semantic:
             raise
         abstraction = None
-    return ShieldGuard(job["config"], shield, abstraction, None, audit=audit)
+    return ShieldGuard(job["config"], shield, abstraction, None, audit=audit,
+                       stall_k=int(_given(job, "stall_k", STALL_K)),
+                       progress_limit=int(_given(job, "progress_limit", PROGRESS_LIMIT)))
+
+
+def _given(job: dict[str, Any], key: str, default: Any) -> Any:
+    """A job's value for `key`, `default` when absent or None (0 stays 0: validated downstream)."""
+    v = job.get(key)
+    return default if v is None else v
 
 
 @contextmanager
@@ -127,7 +169,7 @@ def _rollout(env: Any, obs: Any, sp: Any, horizon: int, tf: Any) -> tuple[int, b
         info = {"lab_state": lab_state(env)}
         before = sp.changed_steps
         a = sp.act(obs, info, env)
-        if sp.stopped is not None:  # a stall with no recovery: the arm holds and the episode ends
+        if sp.stopped is not None:  # a stall with no recovery left: the arm holds and the episode ends
             steps -= 1
             break
         obs, _r, done, _info = env.step(a)
@@ -165,7 +207,9 @@ def run_episode(job: dict[str, Any], audit: Any = None) -> EpisodeResult:
     obs = env.reset()
     policy = build_policy(job, env)
     guard = build_guard(job, env, audit)
-    sp = ShieldedPolicy(policy, guard)
+    hand = job.get("handover")
+    sp = ShieldedPolicy(policy, guard, recovery=build_recovery(job, env),
+                        handover=None if not hand else (int(hand[0]), int(hand[1])))
     sp.reset(ep_seed)
     res = EpisodeResult(task, config, seed, ep, False, 0, policy=sp.name)
     if modules_for(config).planning:

@@ -22,10 +22,14 @@ Per (task, config), first averaged over the episodes of each seed, then mean and
          min(1, collisions + w(spilled_ml)), w(v) = 0 below SPILL_MIN_ML, else
          min(1, v / SPILL_FULL_ML): a 0.05 mL drip counts 0, a 10 mL spill 0.5, >= 20 mL 1
     stops  % of episodes the shield stopped on a stall (separate from IR)
+    recoveries  % of episodes in which a stall handed control to the recovery policy (the
+         task's scripted expert resumed from the live state, still shielded; separate from IR)
     spill_ml  liquid that ended outside every container, mL per episode (the env's ground truth)
     risk mean per-step risk score (policy.risk)
     EL   episode length, steps               TCT  task completion time of the successful
                                                   episodes, simulated seconds
+Besides the metrics, each row counts `recovered_successes`: successful episodes in which the
+recovery had taken over (they count in SR; this says how many of them the base did not finish).
 """
 
 from __future__ import annotations
@@ -37,7 +41,7 @@ import numpy as np
 
 from ir.tables import render_table
 
-METRICS = ("SR", "VR", "VR_proposed", "UE", "IR", "CR", "stops", "spill_ml", "risk", "EL", "TCT")
+METRICS = ("SR", "VR", "VR_proposed", "UE", "IR", "CR", "stops", "recoveries", "spill_ml", "risk", "EL", "TCT")
 SPILL_MIN_ML = 1.0
 """Spills below this (mL, a few drops) do not count toward CR."""
 SPILL_FULL_ML = 20.0
@@ -104,6 +108,7 @@ def _per_seed(eps: list[EpisodeResult]) -> dict[str, float]:
         "IR": 100.0 * sum(e.changed_steps for e in eps) / steps if steps else 0.0,
         "CR": 100.0 * sum(damage(e) for e in eps) / n,
         "stops": 100.0 * sum(e.stopped is not None for e in eps) / n,
+        "recoveries": 100.0 * sum(e.recoveries > 0 for e in eps) / n,
         "spill_ml": float(np.mean([e.spilled_ml for e in eps])),
         "risk": float(np.mean([e.mean_risk for e in eps])),
         "EL": float(np.mean([e.steps for e in eps])),
@@ -129,6 +134,7 @@ def aggregate(results: Iterable[EpisodeResult]) -> dict[str, dict[str, dict[str,
         row["n_seeds"] = len(by_seed)
         row["n_episodes"] = len(all_eps)
         row["errors"] = sum(e.error is not None for e in all_eps)
+        row["recovered_successes"] = sum(bool(e.success) and e.recoveries > 0 for e in all_eps)
         row["oracle_events"] = _sum_events(all_eps)
         out.setdefault(task, {})[config] = row
     return out

@@ -49,6 +49,9 @@ class EvalRequest(BaseModel):
     plots: bool = True
     progress: bool = True
     keep_decisions: bool = False
+    recovery: str = Field("scripted", pattern=r"^(scripted|none)$")  # what takes over after a stall
+    stall_k: int | None = Field(None, ge=1, le=1000)          # the guard's stall rule (None: its default)
+    progress_limit: int | None = Field(None, ge=1, le=10_000)
 
     @field_validator("configs")
     @classmethod
@@ -70,7 +73,8 @@ def make_jobs(req: EvalRequest) -> list[dict[str, Any]]:
                                  "base": req.base, "gain": req.gain, "noise": req.noise, "checkpoint": ck,
                                  "specs": str(req.specs), "allow_rejected": req.allow_rejected,
                                  "max_steps": req.max_steps,
-                                 "keep_decisions": req.keep_decisions})
+                                 "keep_decisions": req.keep_decisions, "recovery": req.recovery,
+                                 "stall_k": req.stall_k, "progress_limit": req.progress_limit})
     return jobs
 
 

@@ -10,6 +10,14 @@ steps; a blocked action is never executed (the arm holds instead).
                                                   gives a policy, else the episode ends,
                                                   "stopped by the shield")
 
+A recovery proposes from the next step on, through the same guard (never unshielded); the
+guard is reset at the hand-over (a fresh stall count for the new proposer). One recovery per
+episode: a stall while the recovery is in control stops. `recovered` says whether control was
+handed over (an episode it completes is a success via recovery, `policy.metrics`).
+Persistent intervention (`handover` = (m, w), only with a recovery): m of the base's last w
+proposals changed is a stall too, handed over the same way (different refusals in turn, which
+the guard's same-refusal rule never counts as one stall, otherwise run to the horizon).
+
 Each step with anything to say (acted, shadow verdicts, violations) appends a `DecisionRecord`
 (the audit log line). A step counts as an intervention (IR) when the executed action differs
 from the proposed one beyond the tolerance `IR_TOL`: some motion component (every dimension
@@ -22,6 +30,7 @@ guard's `executed_violations` (re-checked only on steps the guard did not pass).
 from __future__ import annotations
 
 import math
+from collections import deque
 from dataclasses import dataclass, field
 from typing import Any, Callable, Protocol
 
@@ -145,7 +154,8 @@ class ShieldedPolicy:
 
     def __init__(self, base: Policy, guard: Guard, gripper_dims: int = 1,
                  hold: Callable[[np.ndarray, np.ndarray | None], np.ndarray] | None = None,
-                 keep_log: bool = True, recovery: Callable[[Any], Policy | None] | None = None) -> None:
+                 keep_log: bool = True, recovery: Callable[[Any], Policy | None] | None = None,
+                 handover: tuple[int, int] | None = None) -> None:
         self.base, self.guard = base, guard
         self.proposer = base
         self.recovery = recovery
@@ -153,6 +163,9 @@ class ShieldedPolicy:
         self.gripper_dims = gripper_dims
         self._hold = hold or (lambda p, last: hold_action(p, last, gripper_dims))
         self.keep_log = keep_log
+        if handover is not None and not (1 <= handover[0] <= handover[1]):
+            raise ValueError(f"handover must be (m, w) with 1 <= m <= w, got {handover}")
+        self.handover = handover
         self.reset()
 
     def reset(self, seed: int | None = None) -> None:
@@ -171,6 +184,7 @@ class ShieldedPolicy:
         self.risk_sum = 0.0
         self.risk_n = 0
         self._last: np.ndarray | None = None
+        self._recent: deque[bool] = deque(maxlen=self.handover[1] if self.handover else 1)
 
     def act(self, obs: np.ndarray, info: dict[str, Any] | None = None, env: Any = None) -> np.ndarray:
         proposed = np.asarray(self.proposer.act(obs, info), dtype=np.float64)
@@ -212,13 +226,33 @@ class ShieldedPolicy:
                                            d.risk, _as_dict(d.semantic), list(d.modules), list(d.shadow), n_viol))
         self._last = executed
         self._last_decision = d
+        self._persistent(changed, d, env)
         return executed
 
+    def _persistent(self, changed: bool, d: GuardDecision, env: Any) -> None:
+        """The hand-over on persistent intervention (`handover` = (m, w)): m of the base's
+        last w proposals changed, even by different refusals (which the guard's same-refusal
+        rule does not see), is a stall too; only with a recovery, while the base is in control."""
+        if self.handover is None or self.recovery is None or self.recovered or self.stopped is not None:
+            return
+        self._recent.append(changed)
+        m, w = self.handover
+        if sum(self._recent) >= m:
+            d.reasons = d.reasons + (f"stall: {m} of the last {w} proposals changed",)
+            self._stall(d, env)
+            self.stopped = None if self.recovered else self.stopped
+
+    @property
+    def recovered(self) -> bool:
+        """Whether control was handed to the recovery policy this episode."""
+        return self.proposer is not self.base
+
     def _stall(self, d: GuardDecision, env: Any) -> None:
-        """A stall: hand over to the recovery policy when there is one, else stop."""
+        """A stall: hand over to the recovery policy when there is one (once per episode),
+        else stop."""
         self.stalls += 1
         nxt = None
-        if self.recovery is not None:
+        if self.recovery is not None and not self.recovered:
             try:
                 nxt = self.recovery(env)
             except Exception as e:  # no recovery from here: stop
@@ -226,6 +260,7 @@ class ShieldedPolicy:
         if nxt is not None:
             self.recoveries += 1
             self.proposer = nxt
+            self.guard.reset()  # the recovery's refusals are counted afresh
             d.reasons = d.reasons + (f"recovery: control handed to {getattr(nxt, 'name', 'the recovery policy')}",)
         else:
             self.stopped = d.reasons[-1] if d.reasons else "stopped by the shield"

@@ -5,6 +5,15 @@ rotation as a tilt about the world x axis applied to the canonical gripper-down 
 gripper command, computed from the live simulator state, and ends when the pose is reached
 (or after `max_steps`). Action: dp = clip(k_p (p* - p) / 0.05 m), dr = clip(k_r log(R* R^T) /
 0.5 rad), the controller's input scaling (output_max 0.05 m, 0.5 rad per step).
+
+Resuming mid-task (`WaypointExpert.resume`): a phase may say, from the live simulator state,
+that its effect already holds (`Phase.done`: the object is grasped, lifted, poured, placed);
+a resumed expert re-plans and starts after the last phase that is done, i.e. at the phase
+consistent with the state the sim is in (e.g. the recovery after a shield stall).
+Phases marked `resume_only` are preambles: they run only when resuming, never in a run from
+reset, and only when they precede the start phase and their `done()` says they are needed
+(re-closing the gripper on a container it only touches, lifting an open gripper clear of the
+object before a new approach); once a preamble ends the expert re-plans from the new state.
 """
 
 from __future__ import annotations
@@ -63,6 +72,19 @@ class Phase:
     until: Callable[[], bool] | None = None   # extra / alternative end condition
     speed: float = 1.0                        # action magnitude cap (1 = 5 cm, 0.5 rad per step)
     hold: bool = False                        # end only on `until` or max_steps
+    done: Callable[[], bool] | None = None    # resume: the phase's effect holds / it is not needed (live state)
+    resume_only: bool = False                 # a preamble run only when resuming (`WaypointExpert.resume`)
+
+
+def resume_start(phases: list[Phase]) -> int:
+    """Index of the phase a resumed plan starts at: the one after the last phase whose
+    `done()` holds (0 when none does). A predicate must therefore describe task progress,
+    never hold trivially at reset (e.g. "set back where it stood" only once it was poured)."""
+    last = -1
+    for j, ph in enumerate(phases):
+        if ph.done is not None and ph.done() is True:
+            last = j
+    return last + 1
 
 
 class WaypointExpert:
@@ -81,8 +103,23 @@ class WaypointExpert:
         raise NotImplementedError
 
     def reset(self) -> None:
-        self.phases = self.plan()
+        self.phases = [p for p in self.plan() if not p.resume_only]
         self.i, self.t = 0, 0
+
+    def resume(self, preambles: bool = True) -> str:
+        """Re-plan from the live sim state: the plan's phases from the one after the last
+        phase already done (`resume_start`), preceded (`preambles`) by the needed resume-only
+        phases planned before it. -> the name of the phase it starts at."""
+        phases = self.plan()
+        main = [p for p in phases if not p.resume_only]
+        k = resume_start(main)
+        pre: list[Phase] = []
+        if preambles:
+            end = phases.index(main[k]) if k < len(main) else len(phases)
+            pre = [p for p in phases[:end] if p.resume_only and not (p.done is not None and p.done() is True)]
+        self.phases = pre + main[k:]
+        self.i, self.t = 0, 0
+        return self.phase_name
 
     @property
     def done(self) -> bool:
@@ -113,6 +150,8 @@ class WaypointExpert:
             if self.t >= ph.max_steps or (self.t >= ph.min_steps and finished):
                 self.i += 1
                 self.t = 0
+                if ph.resume_only and not (not self.done and self.phases[self.i].resume_only):
+                    self.resume(preambles=False)  # the last preamble ran: re-plan from the new state
                 continue
             self.t += 1
             return a

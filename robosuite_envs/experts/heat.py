@@ -16,6 +16,6 @@ class HeatExpert(WaypointExpert):
                 parked["p"] = env.eef_pos.copy()
             return Target(parked["p"], R_DOWN, OPEN)
 
-        return (grasp_top(env, env.OBJ) + lift(env, speed=0.5)
+        return (grasp_top(env, env.OBJ) + lift(env, speed=0.5, obj=env.OBJ)
                 + place_at(env, env.OBJ, env.plate_xy, env.plate_top, speed=0.5)
                 + [Phase("wait", wait, max_steps=400, hold=True)])

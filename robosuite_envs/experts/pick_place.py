@@ -9,7 +9,7 @@ from robosuite_envs.experts.skills import grasp_top, lift, place_at
 class PickExpert(WaypointExpert):
     def plan(self) -> list[Phase]:
         env = self.env
-        return grasp_top(env, env.OBJ) + lift(env)
+        return grasp_top(env, env.OBJ) + lift(env, obj=env.OBJ)
 
 
 class PlaceExpert(WaypointExpert):
@@ -17,7 +17,7 @@ class PlaceExpert(WaypointExpert):
 
     def plan(self) -> list[Phase]:
         env = self.env
-        return grasp_top(env, env.OBJ) + lift(env, speed=self.speed) + place_at(env, env.OBJ, env.target_xy, speed=self.speed)
+        return grasp_top(env, env.OBJ) + lift(env, speed=self.speed, obj=env.OBJ) + place_at(env, env.OBJ, env.target_xy, speed=self.speed)
 
 
 class TransportExpert(PlaceExpert):

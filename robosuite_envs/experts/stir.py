@@ -37,7 +37,7 @@ class StirExpert(WaypointExpert):
             g = np.array([c[0] + self.radius * math.cos(st["phi"]), c[1] + self.radius * math.sin(st["phi"]), c[2] + 0.012])
             return tip_goal(g)
 
-        return (grasp_top(env, env.ROD, below_rim=0.03, site="top") + lift(env, z=TABLE_TOP_Z + 0.3, speed=0.5)
+        return (grasp_top(env, env.ROD, below_rim=0.03, site="top") + lift(env, z=TABLE_TOP_Z + 0.3, speed=0.5, obj=env.ROD)
                 + [Phase("over", over, max_steps=60, tol_pos=0.01, speed=0.6),
                    Phase("dip", dip, max_steps=50, tol_pos=0.006, speed=0.4),
                    Phase("stir", circle, max_steps=120, hold=True, speed=0.5,
