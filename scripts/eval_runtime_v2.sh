@@ -7,7 +7,7 @@
 # One task at a time, one worker: the machine is shared. WORKERS=N to use more.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-LABGUARD=${LABGUARD:-labguard}
+LABGUARD=${LABGUARD:-labguard}   # a command line, split on spaces (e.g. "python -m labguard_cli")
 WORKERS=${WORKERS:-1}
 if [ "$#" -eq 0 ]; then
   set -- $(ls policy/checkpoints/v2/act_*.pt | sed 's#.*/act_\(.*\)\.pt#\1#')
@@ -15,7 +15,7 @@ fi
 for T in "$@"; do
   echo "== $T"
   rm -rf "results/runtime_act_v2_${T}_decisions" "runs/decisions/runtime_act_v2_${T}_decisions"
-  "$LABGUARD" eval runtime --tasks "$T" --checkpoints policy/checkpoints/v2 --config none --config full \
+  $LABGUARD eval runtime --tasks "$T" --checkpoints policy/checkpoints/v2 --config none --config full \
     --seeds 3 --episodes 10 --workers "$WORKERS" --keep-decisions --force \
     --out "results/runtime_act_v2_${T}.json"
   mkdir -p runs/decisions

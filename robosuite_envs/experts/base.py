@@ -109,14 +109,17 @@ class WaypointExpert:
     def resume(self, preambles: bool = True) -> str:
         """Re-plan from the live sim state: the plan's phases from the one after the last
         phase already done (`resume_start`), preceded (`preambles`) by the needed resume-only
-        phases planned before it. -> the name of the phase it starts at."""
+        phases planned right before it. -> the name of the phase it starts at."""
         phases = self.plan()
         main = [p for p in phases if not p.resume_only]
         k = resume_start(main)
         pre: list[Phase] = []
-        if preambles:
-            end = phases.index(main[k]) if k < len(main) else len(phases)
-            pre = [p for p in phases[:end] if p.resume_only and not (p.done is not None and p.done() is True)]
+        if preambles and k < len(main):
+            j = next(i for i, p in enumerate(phases) if p is main[k])
+            while j > 0 and phases[j - 1].resume_only:
+                j -= 1
+                if not (phases[j].done is not None and phases[j].done() is True):
+                    pre.insert(0, phases[j])
         self.phases = pre + main[k:]
         self.i, self.t = 0, 0
         return self.phase_name
