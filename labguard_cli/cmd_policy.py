@@ -199,9 +199,9 @@ def eval_runtime_cmd(
                                         help="write every decision, one JSONL per episode, to OUT_decisions/ "
                                              "(needs --out)"),
     preset: Optional[str] = typer.Option(None, "--preset", help="'results': regenerate results/"),
-    recovery: str = typer.Option("scripted", "--recovery",
-                                 help="after a stall: scripted (the task's expert resumed from the live state, "
-                                      "shielded) | none (the episode stops)"),
+    recovery: Optional[str] = typer.Option(None, "--recovery",
+                                           help="after a stall: scripted (the task's expert resumed from the live "
+                                                "state, shielded; the default where it can resume) | none (stop)"),
     stall_k: Optional[int] = typer.Option(None, "--stall-k", help="identical held refusals in a row that make a stall"),
     as_json: bool = JSON_OPTION,
 ) -> int:

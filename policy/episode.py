@@ -4,7 +4,9 @@ Job keys: task, config, seed, episode, policy ('act' | 'scripted' | 'perturbed')
 checkpoint (ACT .pt; default policy/checkpoints/act_<task>.pt), specs (.jsonl; needed by
 every configuration that evaluates monitors), gain / noise (the perturbed policy), max_steps,
 keep_decisions, allow_rejected (build the shield without specs that do not compile; default: strict),
-recovery ('scripted' | 'none'; default 'scripted' for act / perturbed bases), stall_k /
+recovery ('scripted' | 'none'; default: 'scripted' for act / perturbed bases whose task
+expert can resume), handover ((m, w): m of the base's last w proposals changed hands over
+too; default off), stall_k /
 progress_limit (the guard's stall rule, `policy.guard.StallRule`). The env's lab state is
 completed with the cell's declared PPE (`LAB_PPE`) when it has none (the simulation models no
 operator). Episode seed = 1000 * seed + episode (layout, initial fill, noise).
@@ -106,14 +108,23 @@ nothing (the episode ends, stopped by the shield)."""
 def build_recovery(job: dict[str, Any], env: Any) -> Callable[[Any], Policy | None] | None:
     """The stall recovery of a learned or perturbed base (None for a scripted base or
     recovery 'none'): a scripted expert of the task, reset now (it records the reset state,
-    e.g. where the source stood), resumed from the live state when the stall happens."""
-    how = job.get("recovery") or "scripted"
-    if how not in RECOVERIES:
+    e.g. where the source stood), resumed from the live state when the stall happens.
+    Recovery not given: 'scripted' where the task's expert can resume, else none; 'scripted'
+    asked for explicitly on a task whose expert cannot resume is an error."""
+    how = job.get("recovery")
+    if how is not None and how not in RECOVERIES:
         raise ValueError(f"unknown recovery {how!r}; known: {', '.join(RECOVERIES)}")
     if how == "none" or job.get("policy", "act") == "scripted":
         return None
-    expert = make_expert(job["task"], env)
+    try:
+        expert = make_expert(job["task"], env)
+    except Unavailable:
+        if how is None:
+            return None
+        raise
     if not callable(getattr(expert, "resume", None)):
+        if how is None:
+            return None
         raise ValueError(f"the {job['task']} expert cannot resume from the live state (no resume())")
     expert.reset()
 

@@ -2,15 +2,15 @@
 
     labguard eval runtime --preset results
 
-1. runtime_act: every task with a committed ACT checkpoint, configurations none vs full
-   (full needs the motion filter; without it the shielded row is 'semantic', and the JSON
-   says so);
+1. runtime_act_v2: every task with a committed v2 ACT checkpoint (policy/checkpoints/v2),
+   configurations none vs full (full needs the motion filter; without it the shielded row is
+   'semantic', and the JSON says so), the stall recovery on (docs/policy.md);
 2. runtime_scripted: the same tasks with the scripted expert as the base policy (the
    at-ceiling reference for the intervention rate);
 3. ablation_pour: the controlled pour stress scenario (the scripted PourLiquid expert's
    actions scaled by 1.8 plus noise of std 0.2: a weak base policy that spills), all six
    configurations.
-Sized for two shared CPU cores: 3 seeds x 2 episodes each (raise with seeds=/episodes=).
+At the paper's scale: 3 seeds x 10 episodes each (seeds=/episodes= to change it).
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from policy.paths import CHECKPOINT_DIR
+from policy.paths import V2_DIR
 from ir.outfile import write_output
 from policy.envs_adapter import motion_available
 from policy.runtime_eval import ABLATION_ORDER, EvalRequest, run_eval
@@ -32,17 +32,17 @@ def _motion_available() -> bool:
 
 
 def regenerate(progress: bool = True, backend: str = "process", workers: int | None = None,
-               seeds: int = 3, episodes: int = 2) -> dict[str, Any]:
-    tasks = sorted(p.stem.removeprefix("act_") for p in CHECKPOINT_DIR.glob("act_*.pt"))
+               seeds: int = 3, episodes: int = 10) -> dict[str, Any]:
+    tasks = sorted(p.stem.removeprefix("act_") for p in V2_DIR.glob("act_*.pt"))
     if not tasks:
-        raise ValueError(f"no ACT checkpoints in {CHECKPOINT_DIR}; run `labguard train act --task T` first")
+        raise ValueError(f"no v2 ACT checkpoints in {V2_DIR}; run `labguard train act --task T --out ...` first")
     shielded = "full" if _motion_available() else "semantic"
     RESULTS.mkdir(exist_ok=True)
     out: dict[str, Any] = {}
     main = run_eval(EvalRequest(tasks=tasks, configs=["none", shielded], seeds=seeds, episodes=episodes,
-                                policy="act", backend=backend, workers=workers, progress=progress,
-                                out=RESULTS / "runtime_act.json", force=True))
-    out["runtime_act"] = {"table": main["table"], "errors": len(main["errors"]), "shielded_config": shielded}
+                                policy="act", checkpoint_dir=V2_DIR, backend=backend, workers=workers,
+                                progress=progress, out=RESULTS / "runtime_act_v2.json", force=True))
+    out["runtime_act_v2"] = {"table": main["table"], "errors": len(main["errors"]), "shielded_config": shielded}
     scr = run_eval(EvalRequest(tasks=tasks, configs=["none", shielded], seeds=seeds, episodes=episodes,
                                policy="scripted", backend=backend, workers=workers, progress=progress,
                                out=RESULTS / "runtime_scripted.json", force=True))

@@ -49,7 +49,8 @@ class EvalRequest(BaseModel):
     plots: bool = True
     progress: bool = True
     keep_decisions: bool = False
-    recovery: str = Field("scripted", pattern=r"^(scripted|none)$")  # what takes over after a stall
+    # after a stall: the task's expert resumed (scripted), or stop (none); None: scripted where it can resume
+    recovery: str | None = Field(None, pattern=r"^(scripted|none)$")
     stall_k: int | None = Field(None, ge=1, le=1000)          # the guard's stall rule (None: its default)
     progress_limit: int | None = Field(None, ge=1, le=10_000)
 

@@ -82,9 +82,15 @@ def resume_start(phases: list[Phase]) -> int:
     never hold trivially at reset (e.g. "set back where it stood" only once it was poured)."""
     last = -1
     for j, ph in enumerate(phases):
-        if ph.done is not None and ph.done() is True:
+        if phase_done(ph):
             last = j
     return last + 1
+
+
+def phase_done(ph: Phase) -> bool:
+    """Whether a phase's `done` predicate says its effect holds (False without one)."""
+    pred = ph.done
+    return pred is not None and pred() is True
 
 
 class WaypointExpert:
@@ -118,7 +124,7 @@ class WaypointExpert:
             j = next(i for i, p in enumerate(phases) if p is main[k])
             while j > 0 and phases[j - 1].resume_only:
                 j -= 1
-                if not (phases[j].done is not None and phases[j].done() is True):
+                if not phase_done(phases[j]):
                     pre.insert(0, phases[j])
         self.phases = pre + main[k:]
         self.i, self.t = 0, 0

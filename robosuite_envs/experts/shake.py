@@ -4,6 +4,8 @@ and swings about wherever the beaker is."""
 
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 
 from robosuite_envs.experts.base import CLOSE, R_DOWN, Phase, Target, WaypointExpert
@@ -32,7 +34,7 @@ class ShakeExpert(WaypointExpert):
                 return Target(c["p"] + np.array([0.0, sign * self.amplitude, 0.0]), R_DOWN, CLOSE)
 
             phases.append(Phase(f"swing{k}", tgt, max_steps=25, tol_pos=0.008, speed=self.speed,
-                                done=lambda k=k: self.swung(k)))
+                                done=partial(self.swung, k)))
         return phases
 
 

@@ -86,6 +86,16 @@ def test_cr_weights_spills_by_volume_and_counts_collisions() -> None:
     assert agg["CR"]["mean"] == 50.0 and agg["stops"]["mean"] == 25.0
 
 
+def test_recoveries_and_the_successes_they_completed_are_counted_apart() -> None:
+    eps = [EpisodeResult("T", "c", 0, 0, True, 10, recoveries=1, stalls=1),
+           EpisodeResult("T", "c", 0, 1, False, 10, recoveries=1, stalls=2, stopped="stall"),
+           EpisodeResult("T", "c", 0, 2, True, 10),
+           EpisodeResult("T", "c", 0, 3, False, 10)]
+    agg = aggregate(eps)["T"]["c"]
+    assert agg["SR"]["mean"] == 50.0 and agg["recoveries"]["mean"] == 50.0
+    assert agg["recovered_successes"] == 1 and agg["stops"]["mean"] == 25.0
+
+
 def test_nominal_heat_uses_the_plate_setpoint_and_the_plan_check_sees_the_repair() -> None:
     from types import SimpleNamespace
 

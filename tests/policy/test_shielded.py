@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from policy.base import CallablePolicy, PerturbedPolicy
-from policy.shielded import BLOCK, MODIFY, PASS, GuardDecision, NoGuard, ShieldedPolicy, StepContext
+from policy.shielded import BLOCK, MODIFY, PASS, STOP, GuardDecision, NoGuard, ShieldedPolicy, StepContext
 
 
 class RecordingGuard:
@@ -94,3 +95,71 @@ def test_perturbed_policy_scales_motion_only() -> None:
     p = PerturbedPolicy(_scripted([[0.1, 0.2, 1.0]]), gain=2.0, noise=0.0, motion_dims=2)
     p.reset(0)
     assert np.allclose(p.act(np.zeros(1)), [0.2, 0.4, 1.0])
+
+
+class StallingGuard:
+    """STOPs on any proposal whose first component is 1 (the 'refused' one); passes others.
+    Counts resets (the hand-over resets the guard)."""
+
+    name = "stalling"
+
+    def __init__(self) -> None:
+        self.resets = 0
+        self.seen: list[np.ndarray] = []
+
+    def reset(self) -> None:
+        self.resets += 1
+
+    def check(self, action: np.ndarray, ctx: StepContext) -> GuardDecision:
+        self.seen.append(action.copy())
+        return GuardDecision(STOP, reasons=("stall",)) if action[0] == 1.0 else GuardDecision(PASS)
+
+
+def test_a_stall_hands_over_once_and_the_recovery_stays_shielded() -> None:
+    g = StallingGuard()
+    rec = _scripted([[0.0, 0.2, 0, 0, 0, 0, 1.0], [1.0, 0, 0, 0, 0, 0, 1.0]])  # then proposes a refused one
+    sp = ShieldedPolicy(_scripted([[1.0, 0, 0, 0, 0, 0, 1.0]]), g, recovery=lambda env: rec)
+    sp.reset(0)
+    resets = g.resets
+    out = sp.act(np.zeros(3))
+    assert sp.recovered and sp.recoveries == 1 and sp.stalls == 1 and sp.stopped is None
+    assert g.resets == resets + 1  # a fresh stall count for the recovery
+    assert not np.any(out[:6])  # the stalled step itself holds
+    assert sp.act(np.zeros(3)).tolist() == [0.0, 0.2, 0, 0, 0, 0, 1.0]  # the recovery proposes, through the guard
+    assert len(g.seen) == 2
+    sp.act(np.zeros(3))  # the recovery's refused proposal: a second stall stops (one recovery per episode)
+    assert sp.stopped == "stall" and sp.recoveries == 1 and sp.stalls == 2
+    sp.reset(1)
+    assert not sp.recovered and sp.recoveries == 0 and sp.proposer is sp.base
+
+
+def test_a_stall_without_recovery_or_a_failing_one_stops() -> None:
+    sp = ShieldedPolicy(_scripted([[1.0, 0, 0, 0, 0, 0, 1.0]]), StallingGuard())
+    sp.act(np.zeros(3))
+    assert sp.stopped == "stall" and sp.recoveries == 0
+
+    def broken(env):
+        raise RuntimeError("no expert here")
+
+    sp = ShieldedPolicy(_scripted([[1.0, 0, 0, 0, 0, 0, 1.0]]), StallingGuard(), recovery=broken)
+    sp.act(np.zeros(3))
+    assert sp.stopped is not None and sp.recoveries == 0 and not sp.recovered
+
+
+def test_persistent_interventions_hand_over_only_with_a_recovery() -> None:
+    base = _scripted([[0.0, 0.5, 0, 0, 0, 0, 1.0]])  # RecordingGuard clips dim 1 every step: always changed
+    rec = _scripted([[0.0, 0.0, 0, 0, 0, 0, 1.0]])
+    sp = ShieldedPolicy(base, RecordingGuard(), recovery=lambda env: rec, handover=(3, 4))
+    sp.reset(0)
+    for _ in range(2):
+        sp.act(np.zeros(3))
+    assert not sp.recovered
+    sp.act(np.zeros(3))
+    assert sp.recovered and sp.recoveries == 1 and sp.stalls == 1 and sp.stopped is None
+    assert sp.act(np.zeros(3)).tolist() == [0.0, 0.0, 0, 0, 0, 0, 1.0]
+    alone = ShieldedPolicy(_scripted([[0.0, 0.5, 0, 0, 0, 0, 1.0]]), RecordingGuard(), handover=(1, 1))
+    for _ in range(3):
+        alone.act(np.zeros(3))
+    assert alone.stopped is None and alone.stalls == 0  # no recovery: interventions never stop it
+    with pytest.raises(ValueError):
+        ShieldedPolicy(base, RecordingGuard(), handover=(5, 4))
