@@ -203,6 +203,11 @@ def eval_runtime_cmd(
                                            help="after a stall: scripted (the task's expert resumed from the live "
                                                 "state, shielded; the default where it can resume) | none (stop)"),
     stall_k: Optional[int] = typer.Option(None, "--stall-k", help="identical held refusals in a row that make a stall"),
+    progress_limit: Optional[int] = typer.Option(None, "--progress-limit",
+                                                 help="steps in a row one repair may run before it is a stall"),
+    handover: Optional[str] = typer.Option(None, "--handover",
+                                           help="M,W: M of the base's last W proposals changed hands over to the "
+                                                "recovery too (default off)"),
     as_json: bool = JSON_OPTION,
 ) -> int:
     """SR, VR (executed / proposed violations), UE (oracle events), IR, CR, stops, recoveries, risk, EL, TCT."""
@@ -218,13 +223,23 @@ def eval_runtime_cmd(
                    checkpoint_dir=checkpoints, max_steps=max_steps, backend=backend, workers=workers,
                    ray_address=ray_address, out=out, progress=not as_json,
                    allow_rejected=allow_rejected, force=force, keep_decisions=keep_decisions,
-                   recovery=recovery, stall_k=stall_k, **kw)
+                   recovery=recovery, stall_k=stall_k, progress_limit=progress_limit, handover=_pair(handover, "--handover"), **kw)
     res = _run_eval(req, as_json)
     if as_json:
         emit({k: v for k, v in res.items() if k != "table"}, True)
     else:
         _print_runtime(res, out)
     return 1 if res["errors"] and not res["summary"] else 0
+
+
+def _pair(text: Optional[str], option: str) -> Optional[tuple[int, int]]:
+    """'M,W' -> (M, W); None stays None; anything else is bad input."""
+    if text is None:
+        return None
+    parts = text.split(",")
+    if len(parts) != 2 or not all(p.strip().isdigit() for p in parts):
+        raise BadInput(f"{option} takes two integers M,W, got {text!r}")
+    return int(parts[0]), int(parts[1])
 
 
 def _print_runtime(res: dict[str, Any], out: Path | None) -> None:

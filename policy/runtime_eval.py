@@ -53,6 +53,14 @@ class EvalRequest(BaseModel):
     recovery: str | None = Field(None, pattern=r"^(scripted|none)$")
     stall_k: int | None = Field(None, ge=1, le=1000)          # the guard's stall rule (None: its default)
     progress_limit: int | None = Field(None, ge=1, le=10_000)
+    handover: tuple[int, int] | None = None  # (m, w): m of the base's last w proposals changed hands over
+
+    @field_validator("handover")
+    @classmethod
+    def _window(cls, v: tuple[int, int] | None) -> tuple[int, int] | None:
+        if v is not None and not (1 <= v[0] <= v[1] <= 1000):
+            raise ValueError(f"handover (m, w) needs 1 <= m <= w <= 1000, got {v}")
+        return v
 
     @field_validator("configs")
     @classmethod
@@ -75,7 +83,8 @@ def make_jobs(req: EvalRequest) -> list[dict[str, Any]]:
                                  "specs": str(req.specs), "allow_rejected": req.allow_rejected,
                                  "max_steps": req.max_steps,
                                  "keep_decisions": req.keep_decisions, "recovery": req.recovery,
-                                 "stall_k": req.stall_k, "progress_limit": req.progress_limit})
+                                 "stall_k": req.stall_k, "progress_limit": req.progress_limit,
+                                 "handover": req.handover})
     return jobs
 
 

@@ -64,3 +64,9 @@ def test_train_act_refuses_to_overwrite_a_committed_checkpoint() -> None:
 def test_keep_decisions_needs_out() -> None:
     r = runner.invoke(app, ["eval", "runtime", "--tasks", "PourLiquid", "--keep-decisions", "--json"])
     assert r.exit_code == 2 and "--out" in r.output
+
+
+def test_eval_runtime_refuses_a_malformed_handover_window() -> None:
+    for bad in ("3", "a,b", "5,4"):
+        r = runner.invoke(app, ["eval", "runtime", "--tasks", "PourLiquid", "--handover", bad, "--json"])
+        assert r.exit_code == 2, (bad, r.output)
