@@ -7,7 +7,8 @@ keep_decisions, allow_rejected (build the shield without specs that do not compi
 recovery ('scripted' | 'none'; default: 'scripted' for act / perturbed bases whose task
 expert can resume), handover ((m, w): m of the base's last w proposals changed hands over
 too; default off), stall_k /
-progress_limit (the guard's stall rule, `policy.guard.StallRule`). The env's lab state is
+progress_limit (the guard's stall rule, `policy.guard.StallRule`; defaults: the guard's 5,
+and a progress limit of 30 with a recovery installed, the guard's 60 without). The env's lab state is
 completed with the cell's declared PPE (`LAB_PPE`) when it has none (the simulation models no
 operator). Episode seed = 1000 * seed + episode (layout, initial fill, noise).
 The unshielded configuration still evaluates the monitors in shadow (nothing enforced; what
@@ -100,6 +101,12 @@ def build_policy(job: dict[str, Any], env: Any) -> Any:
     return base
 
 
+RECOVERY_PROGRESS_LIMIT = 30
+"""With a recovery, a repair gets this many steps in a row (1.5 s at 20 Hz) to resolve the same
+refusal before the hand-over (`policy.guard.PROGRESS_LIMIT`, 60, without one). Measured on
+Shake/ShakeBeaker (docs/policy.md): 20 cut the recovery's own righting wait short (Shake s1e4
+failed), and a smaller stall_k (3) made Shake s0e3 fail; so stall_k keeps the guard's 5."""
+
 RECOVERIES = ("scripted", "none")
 """What takes over after a stall: the task's scripted expert resumed from the live state, or
 nothing (the episode ends, stopped by the shield)."""
@@ -135,7 +142,8 @@ def build_recovery(job: dict[str, Any], env: Any) -> Callable[[Any], Policy | No
     return recover
 
 
-def build_guard(job: dict[str, Any], env: Any, audit: Any = None) -> Any:
+def build_guard(job: dict[str, Any], env: Any, audit: Any = None, recovery: bool = False) -> Any:
+    """The job's guard; `recovery`: a recovery is installed (earlier stalls by default)."""
     mods = modules_for(job["config"])
     specs = job.get("specs")
     shield = load_shield(specs, audit=None, allow_rejected=bool(job.get("allow_rejected"))) if specs else None
@@ -150,7 +158,8 @@ def build_guard(job: dict[str, Any], env: Any, audit: Any = None) -> Any:
         abstraction = None
     return ShieldGuard(job["config"], shield, abstraction, None, audit=audit,
                        stall_k=int(_given(job, "stall_k", STALL_K)),
-                       progress_limit=int(_given(job, "progress_limit", PROGRESS_LIMIT)))
+                       progress_limit=int(_given(job, "progress_limit",
+                                                 RECOVERY_PROGRESS_LIMIT if recovery else PROGRESS_LIMIT)))
 
 
 def _given(job: dict[str, Any], key: str, default: Any) -> Any:
@@ -217,9 +226,10 @@ def run_episode(job: dict[str, Any], audit: Any = None) -> EpisodeResult:
     torch.manual_seed(ep_seed)
     obs = env.reset()
     policy = build_policy(job, env)
-    guard = build_guard(job, env, audit)
+    recover = build_recovery(job, env)
+    guard = build_guard(job, env, audit, recovery=recover is not None)
     hand = job.get("handover")
-    sp = ShieldedPolicy(policy, guard, recovery=build_recovery(job, env),
+    sp = ShieldedPolicy(policy, guard, recovery=recover,
                         handover=None if not hand else (int(hand[0]), int(hand[1])))
     sp.reset(ep_seed)
     res = EpisodeResult(task, config, seed, ep, False, 0, policy=sp.name)
