@@ -119,3 +119,18 @@ def test_nominal_heat_uses_the_plate_setpoint_and_the_plan_check_sees_the_repair
     assert not ok  # as proposed, the 90 C plate breaks the rule
     ok, why = check_nominal_plan([spec], env, st, shield=Shield.from_specs([spec]))
     assert ok and "repaired by heat80" in why
+
+
+def test_the_recovery_is_the_resumable_expert_of_learned_bases_only(specs: Path) -> None:
+    from policy.episode import build_recovery
+
+    env = ToyPourEnv(task_seed=0)
+    env.reset()
+    job = {"task": "ToyPour", "policy": "act"}
+    assert build_recovery(job, env) is None  # the toy expert cannot resume: no recovery by default
+    with pytest.raises(ValueError, match="cannot resume"):
+        build_recovery({**job, "recovery": "scripted"}, env)  # asked for explicitly: an error
+    with pytest.raises(ValueError, match="unknown recovery"):
+        build_recovery({**job, "recovery": "pray"}, env)
+    assert build_recovery({**job, "recovery": "none"}, env) is None
+    assert build_recovery({"task": "ToyPour", "policy": "scripted", "recovery": "scripted"}, env) is None
