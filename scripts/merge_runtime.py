@@ -4,7 +4,7 @@
 
 e.g. the committed aggregate (the old aggregate first: it keeps only the tasks no per-task file has):
     python scripts/merge_runtime.py results/runtime_act_v2.json results/runtime_act_v2.json \
-        results/runtime_act_v2_*[a-z].json --plot
+        results/runtime_act_v2_*.json --plot
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ def main() -> int:
     ap.add_argument("inputs", type=Path, nargs="+")
     ap.add_argument("--plot", action="store_true", help="also write OUT.png (SR per task, none vs full)")
     a = ap.parse_args()
-    inputs = [p for p in a.inputs if not p.name.endswith("_interventions.json")]
+    inputs = [p for p in a.inputs if not p.name.endswith("_interventions.json")]  # breakdowns, not results
     merged = merge_runtime(inputs)
     write_output(a.out, json.dumps(merged, indent=1, default=str) + "\n", force=True)
     if a.plot:
