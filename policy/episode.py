@@ -243,7 +243,7 @@ def run_episode(job: dict[str, Any], audit: Any = None) -> EpisodeResult:
             res.decisions = [{"step": 0, "verdict": Verdict.BLOCK.value, "reasons": [why], "modules": ["planning"]}]
             res.wall_s = time.perf_counter() - t0
             return res
-    horizon = int(job.get("max_steps") or getattr(env, "horizon", 200))
+    horizon = int(job.get("max_steps") or getattr(env, "horizon", None) or 200)
     with _motion(env, modules_for(config).motion) as tf:
         out = _rollout(env, obs, sp, horizon, tf)
     steps, success, events, n_events, motion_only, collisions = out
