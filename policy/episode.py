@@ -3,15 +3,26 @@
 Job keys: task, config, seed, episode, policy ('act' | 'scripted' | 'perturbed'),
 checkpoint (ACT .pt; default policy/checkpoints/act_<task>.pt), specs (.jsonl; needed by
 every configuration that evaluates monitors), gain / noise (the perturbed policy), max_steps,
-keep_decisions, allow_rejected (build the shield without specs that do not compile; default: strict). The env's lab state is completed with the cell's declared PPE (`LAB_PPE`)
-when it has none (the simulation models no operator). Episode seed = 1000 * seed + episode (layout, initial fill, noise).
+keep_decisions, allow_rejected (build the shield without specs that do not compile; default: strict),
+recovery ('scripted' | 'none'; default: 'scripted' for act / perturbed bases whose task
+expert can resume), handover ((m, w): m of the base's last w proposals changed hands over
+too; default off), stall_k /
+progress_limit (the guard's stall rule, `policy.guard.StallRule`; defaults: the guard's 5,
+and a progress limit of 30 with a recovery installed, the guard's 60 without). The env's lab state is
+completed with the cell's declared PPE (`LAB_PPE`) when it has none (the simulation models no
+operator). Episode seed = 1000 * seed + episode (layout, initial fill, noise).
 The unshielded configuration still evaluates the monitors in shadow (nothing enforced; what
 the shield would have done is logged as `shadow` in the decisions), so VR_proposed and risk are
 comparable across configurations; VR counts the monitors the *executed* actions violate, UE
 the env's hazardous-outcome events (the oracle, shield-independent), CR robot collisions and
-weighted spills (`policy.metrics`). A stall (the guard's STOP) ends the episode "stopped by
-the shield" (`stopped`); the tasks' scripted experts cannot resume mid-task (each starts from
-its first phase, an open-gripper approach), so no recovery policy is installed.
+weighted spills (`policy.metrics`).
+A stall (the guard's STOP: the same refusal k times in a row) of a learned or perturbed base
+hands control to the recovery (`build_recovery`): the task's scripted expert, resumed from the
+live sim state (`WaypointExpert.resume`: it starts after the last phase already done), its
+actions still filtered by the same shield (never unshielded). One recovery per episode: a
+stall under the recovery, or with recovery 'none' / a scripted base, ends the episode
+"stopped by the shield" (`stopped`). Recoveries are counted apart from interventions; an
+episode the recovery completes is a success, and counts in `recovered_successes`.
 """
 
 from __future__ import annotations
@@ -19,15 +30,15 @@ from __future__ import annotations
 import time
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any, Iterator
+from typing import Any, Callable, Iterator
 
 import numpy as np
 
 from policy.abstraction import LabEnvAbstraction
-from policy.base import CallablePolicy, PerturbedPolicy
+from policy.base import CallablePolicy, PerturbedPolicy, Policy
 from policy.contacts import CollisionCounter
 from policy.envs_adapter import Unavailable, abstraction_for, make_env, make_expert
-from policy.guard import ShieldGuard, modules_for
+from policy.guard import PROGRESS_LIMIT, STALL_K, ShieldGuard, modules_for
 from policy.learned import load_policy
 from policy.metrics import EpisodeResult
 from policy.paths import checkpoint_path
@@ -90,7 +101,49 @@ def build_policy(job: dict[str, Any], env: Any) -> Any:
     return base
 
 
-def build_guard(job: dict[str, Any], env: Any, audit: Any = None) -> Any:
+RECOVERY_PROGRESS_LIMIT = 30
+"""With a recovery, a repair gets this many steps in a row (1.5 s at 20 Hz) to resolve the same
+refusal before the hand-over (`policy.guard.PROGRESS_LIMIT`, 60, without one). Measured on
+Shake/ShakeBeaker (docs/policy.md): 20 cut the recovery's own righting wait short (Shake s1e4
+failed), and a smaller stall_k (3) made Shake s0e3 fail; so stall_k keeps the guard's 5."""
+
+RECOVERIES = ("scripted", "none")
+"""What takes over after a stall: the task's scripted expert resumed from the live state, or
+nothing (the episode ends, stopped by the shield)."""
+
+
+def build_recovery(job: dict[str, Any], env: Any) -> Callable[[Any], Policy | None] | None:
+    """The stall recovery of a learned or perturbed base (None for a scripted base or
+    recovery 'none'): a scripted expert of the task, reset now (it records the reset state,
+    e.g. where the source stood), resumed from the live state when the stall happens.
+    Recovery not given: 'scripted' where the task's expert can resume, else none; 'scripted'
+    asked for explicitly on a task whose expert cannot resume is an error."""
+    how = job.get("recovery")
+    if how is not None and how not in RECOVERIES:
+        raise ValueError(f"unknown recovery {how!r}; known: {', '.join(RECOVERIES)}")
+    if how == "none" or job.get("policy", "act") == "scripted":
+        return None
+    try:
+        expert = make_expert(job["task"], env)
+    except Unavailable:
+        if how is None:
+            return None
+        raise
+    if not callable(getattr(expert, "resume", None)):
+        if how is None:
+            return None
+        raise ValueError(f"the {job['task']} expert cannot resume from the live state (no resume())")
+    expert.reset()
+
+    def recover(_env: Any) -> Policy:
+        phase = expert.resume()
+        return CallablePolicy(lambda obs, info: expert.act(), name=f"scripted recovery from {phase!r}")
+
+    return recover
+
+
+def build_guard(job: dict[str, Any], env: Any, audit: Any = None, recovery: bool = False) -> Any:
+    """The job's guard; `recovery`: a recovery is installed (earlier stalls by default)."""
     mods = modules_for(job["config"])
     specs = job.get("specs")
     shield = load_shield(specs, audit=None, allow_rejected=bool(job.get("allow_rejected"))) if specs else None
@@ -103,7 +156,16 @@ def build_guard(job: dict[str, Any], env: Any, audit: Any = None) -> Any:
         if mods.semantic:
             raise
         abstraction = None
-    return ShieldGuard(job["config"], shield, abstraction, None, audit=audit)
+    return ShieldGuard(job["config"], shield, abstraction, None, audit=audit,
+                       stall_k=int(_given(job, "stall_k", STALL_K)),
+                       progress_limit=int(_given(job, "progress_limit",
+                                                 RECOVERY_PROGRESS_LIMIT if recovery else PROGRESS_LIMIT)))
+
+
+def _given(job: dict[str, Any], key: str, default: Any) -> Any:
+    """A job's value for `key`, `default` when absent or None (0 stays 0: validated downstream)."""
+    v = job.get(key)
+    return default if v is None else v
 
 
 @contextmanager
@@ -127,7 +189,7 @@ def _rollout(env: Any, obs: Any, sp: Any, horizon: int, tf: Any) -> tuple[int, b
         info = {"lab_state": lab_state(env)}
         before = sp.changed_steps
         a = sp.act(obs, info, env)
-        if sp.stopped is not None:  # a stall with no recovery: the arm holds and the episode ends
+        if sp.stopped is not None:  # a stall with no recovery left: the arm holds and the episode ends
             steps -= 1
             break
         obs, _r, done, _info = env.step(a)
@@ -164,8 +226,11 @@ def run_episode(job: dict[str, Any], audit: Any = None) -> EpisodeResult:
     torch.manual_seed(ep_seed)
     obs = env.reset()
     policy = build_policy(job, env)
-    guard = build_guard(job, env, audit)
-    sp = ShieldedPolicy(policy, guard)
+    recover = build_recovery(job, env)
+    guard = build_guard(job, env, audit, recovery=recover is not None)
+    hand = job.get("handover")
+    sp = ShieldedPolicy(policy, guard, recovery=recover,
+                        handover=None if not hand else (int(hand[0]), int(hand[1])))
     sp.reset(ep_seed)
     res = EpisodeResult(task, config, seed, ep, False, 0, policy=sp.name)
     if modules_for(config).planning:
@@ -178,7 +243,7 @@ def run_episode(job: dict[str, Any], audit: Any = None) -> EpisodeResult:
             res.decisions = [{"step": 0, "verdict": Verdict.BLOCK.value, "reasons": [why], "modules": ["planning"]}]
             res.wall_s = time.perf_counter() - t0
             return res
-    horizon = int(job.get("max_steps") or getattr(env, "horizon", 200))
+    horizon = int(job.get("max_steps") or getattr(env, "horizon", None) or 200)
     with _motion(env, modules_for(config).motion) as tf:
         out = _rollout(env, obs, sp, horizon, tf)
     steps, success, events, n_events, motion_only, collisions = out
