@@ -339,7 +339,8 @@ class ShieldGuard:
         3. else None: hold.
         A container the gripper only touches (`env.touched`: not grasped, e.g. being tipped
         over) is never "righted" by turning the wrist: the env's `let_go_action` (no motion,
-        gripper open, when it still stands on a surface) if it has one, else hold.
+        gripper open, when it still stands on a surface) if it has one and it passes every
+        monitor (letting go of a tipped container may itself break a rule), else hold.
         Returns (action, reason) or None."""
         tag = getattr(getattr(sem, "tag", None), "value", None)
         if tag not in RIGHTED_TAGS or len(action) < 6:
@@ -348,8 +349,9 @@ class ShieldGuard:
             # touched, not grasped: turning the wrist cannot right it; stop pushing it
             let_go = getattr(env, "let_go_action", None)
             a = let_go(action) if callable(let_go) else None
-            return None if a is None else (a, f"{tag} blocked: a tipped container the gripper does "
-                                              f"not grasp: stop and open the gripper")
+            if a is None or not self._passes(a, env, state):  # a repair is executed only if it passes too
+                return None
+            return a, f"{tag} blocked: a tipped container the gripper does not grasp: stop and open the gripper"
         if len(action) > 6:  # every alternative holds the container firmly (letting go may be the hazard)
             action = np.array(action, dtype=np.float64)
             action[6] = GRIP_CLOSED

@@ -192,6 +192,12 @@ CARRY = [{"id": "sop-16", "text": "carry upright", "constraint_type": "spill_pre
           "severity": "medium", "intervention": "block"}]
 
 
+LET_GO = [{"id": "sop-17", "text": "Do not let go of a container holding liquid unless it rests upright on a surface.",
+           "constraint_type": "spill_prevention", "substances": [], "scope": ["place"],
+           "predicate": "src.volume_ml > 0 implies (action.drop_height_m <= 0.02 and action.tilt_deg <= 10)",
+           "severity": "medium", "intervention": "block"}]
+
+
 class TiltedCarry:
     """A carried container: tilted 20 deg after any step that does not turn it back."""
 
@@ -235,10 +241,25 @@ def test_a_blocked_carry_is_righted_and_a_touched_container_is_let_go() -> None:
             out[6] = -1.0
             return out
 
+    class TouchedTipped(TiltedCarry):
+        """Opening the gripper on the touched container lets go of it, at `tilt` deg."""
+
+        def __init__(self, tilt):
+            self.tilt = tilt
+
+        def abstract(self, action, env, state):
+            if action[6] < 0 and not np.any(action[:6]):
+                return SemanticAction("place", src="a", drop_height_m=0.0, tilt_deg=self.tilt)
+            return super().abstract(action, env, state)
+
+    sh = Shield.from_specs(CARRY + LET_GO)
     ctx = StepContext(np.zeros(3), {"lab_state": _state()}, Touching(), 0)
-    d = ShieldGuard("semantic", sh, TiltedCarry()).check(a, ctx)
+    d = ShieldGuard("semantic", sh, TouchedTipped(5.0)).check(a, ctx)
     assert d.verdict == MODIFY and d.action.tolist() == [0.0] * 6 + [-1.0]
     assert any("does not grasp" in r for r in d.reasons)
+    # letting go of it tilted 30 deg breaks the let-go rule: the guard's own repair is checked too
+    d = ShieldGuard("semantic", sh, TouchedTipped(30.0)).check(a, ctx)
+    assert d.verdict != MODIFY and (d.action is None or d.action[6] >= 0)
 
 
 def test_an_unaudited_intervention_blocks() -> None:
