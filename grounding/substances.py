@@ -46,7 +46,7 @@ EXTRA_CLASSES: dict[str, str] = {
     "corrosive substances": "class:corrosive", "corrosive materials": "class:corrosive",
     "strong acids": "class:acid", "mineral acids": "class:acid", "strong bases": "class:base",
     "caustic": "class:base", "alkali": "class:base",
-    "solvent": "class:flammable", "flammable solvent": "class:flammable",
+    "flammable solvent": "class:flammable",
     "flammable liquid": "class:flammable", "combustible": "class:flammable", "organic liquid": "class:flammable",
     "organic solvent": "class:flammable", "organic material": "class:flammable", "organic compound": "class:flammable",
     "organic substance": "class:flammable", "combustible liquid": "class:flammable", "organic residues": "class:flammable",

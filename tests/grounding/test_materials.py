@@ -83,9 +83,8 @@ def test_a_named_container_temperature(g):
 
 
 def test_fractions_of_the_vessel_volume(g):
-    # "adding solvent" may scope the bound to flammable sources (gsub's solvent class); the bound itself is the fraction
-    p = g.ground("Never exceed two-thirds of the flask volume when adding solvent.").predicate
-    assert p.split(" implies ")[-1].startswith("dest.volume_ml + action.volume_ml <= 0.666")
+    assert g.ground("Never exceed two-thirds of the flask volume when adding solvent.").predicate.startswith(
+        "dest.volume_ml + action.volume_ml <= 0.666")
     assert g.ground("Add at most a fifth of the reactor's total volume at a time.").predicate == \
         "action.volume_ml <= 0.2 * dest.capacity_ml"
     assert g.ground("Add no more than half of the existing volume per addition.").predicate == \
