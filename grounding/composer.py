@@ -2348,19 +2348,20 @@ def _scope(ctype: str, expr: A.Expr, text: str, named: set[str]) -> list[str]:
     return [t for t in _ORDER if t in tags]
 
 
+_COORDINATED_RE = re.compile(r"(?:,\s*|\s)(?:and|but)\s+(?:(?:is|are|be|must\s+be|may\s+be)\s+)?(?P<v>\w+)\s+$|"
+                             r"(?:,\s*|\s)(?:and|but)\s+(?:(?:is|are|be|must\s+be|may\s+be)\s+)?(?P<w>\w+(?:ed|en))\b")
+
+
 def _coordinated_before_only(s: str, clauses: list[Clause]) -> int | None:
     """Where a coordinated predicate ("... and opened only in the hood") starts before the
     sentence's only-clause; None when the only-clause governs the whole main clause."""
     only = [c.start for c in clauses if c.kind == "only"]
     if not only:
         return None
-    m = None
-    for m in re.finditer(r"(?:,\s*|\s)(?:and|but)\s+(?:(?:is|are|be|must\s+be|may\s+be)\s+)?(?P<v>\w+)\s+$|"
-                         r"(?:,\s*|\s)(?:and|but)\s+(?:(?:is|are|be|must\s+be|may\s+be)\s+)?(?P<w>\w+(?:ed|en))\b",
-                         s[:only[0]]):
-        pass
-    if m is None:
+    found = list(_COORDINATED_RE.finditer(s[:only[0]]))
+    if not found:
         return None
+    m = found[-1]  # the coordination nearest the only-clause
     verb = (m.group("v") or m.group("w") or "").lower()
     return m.start() if verb.endswith(("ed", "en")) or any(C.rx(p).fullmatch(verb) for p, _ in C.VERBS) else None
 
