@@ -23,6 +23,7 @@ for `nearest`, the smaller of two equally near).
 from __future__ import annotations
 
 import math
+import operator
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, ClassVar, Protocol
@@ -64,13 +65,23 @@ class Repairable(Protocol):
     def repair_plan(self, key: ActionKey) -> "RepairPlan": ...
 
 
+_VALUES = operator.attrgetter(*ACTION_FIELDS)
+"""All of an action's fields, in `ACTION_FIELDS` order, in one C call."""
+_SLOT_SETTERS: tuple[Callable[[SemanticAction, Any], None], ...] = tuple(
+    getattr(SemanticAction, f).__set__ for f in ACTION_FIELDS)
+"""Each field's slot writer (the slot's member descriptor): it writes the slot directly, as
+`object.__setattr__` does past the frozen `__setattr__`, without looking the name up."""
+_SETTER_OF = dict(zip(ACTION_FIELDS, _SLOT_SETTERS))
+
+
 def with_field(action: SemanticAction, field: str, x: float) -> SemanticAction:
     """`action.with_(**{field: x})` without `dataclasses.replace` (a numeric field: nothing
-    for `__post_init__` to normalise)."""
+    for `__post_init__` to normalise): every slot copied through its descriptor, then the
+    field set."""
     out = _new(SemanticAction)
-    for f in ACTION_FIELDS:
-        _set(out, f, getattr(action, f))
-    _set(out, field, x)
+    for put, v in zip(_SLOT_SETTERS, _VALUES(action)):
+        put(out, v)
+    _SETTER_OF[field](out, x)
     return out
 
 

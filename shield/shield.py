@@ -56,6 +56,7 @@ from shield.motion import Command, MotionFilter, apply_motion
 from shield.fused_checks import build_plan_with_cover
 from shield.precheck import invalid
 from shield.repair import FieldRepair, env_like, with_field
+from shield.solo import SoloRepair, solo_repairs
 from semantics.state import LabState
 from shield.verdicts import as_verdict, holds, not_a_verdict
 from shield.violations import Failure, fault, repaired, summary, violation
@@ -64,6 +65,7 @@ __all__ = ["Shield", "MotionFilter", "as_verdict", "not_a_verdict"]
 
 log = logging.getLogger("labguard.shield")
 _perf = time.perf_counter
+_INF = math.inf
 _NP_BOOL = np.bool_
 _BLOCK, _PASS, _MODIFY = Verdict.BLOCK, Verdict.PASS, Verdict.MODIFY
 _I_BLOCK, _I_MODIFY = Intervention.BLOCK, Intervention.MODIFY
@@ -113,6 +115,8 @@ class Shield:
         self._decided: dict[ActionKey, Decided] = {}
         self._fn_of: dict[ActionKey, tuple[Pairs, dict[int, Fn]]] = {}
         """per key: the pairs, and each monitor's compiled check by id (`_fns_of`)"""
+        self._solo: dict[ActionKey, dict[int, SoloRepair]] = {}
+        """per key: the one-bound repairs by plan entry (`shield.solo`)"""
         for tag in ActionTag:
             self._index[(tag, None, None)] = [(m, m.fn(tag)) for m in self.monitors if tag in m.scope]
             self.plan(tag)
@@ -160,9 +164,13 @@ class Shield:
             self._bound(self._plans)
             self._bound(self._covers)
             self._bound(self._decided)
-            hit, cover, reads, exact = build_plan_with_cover([m for m, _ in self._pairs(key)], *key)
+            self._bound(self._solo)
+            pairs = self._pairs(key)
+            hit, cover, reads, exact = build_plan_with_cover([m for m, _ in pairs], *key)
             self._plans[key], self._covers[key] = hit, (cover, reads)
-            self._decided[key] = (cover, self._plan_decided(key, cover, exact))
+            decided = self._plan_decided(key, cover, exact)
+            self._decided[key] = (cover, decided)
+            self._solo[key] = solo_repairs(pairs, cover, reads, self._readers_of(key, cover), decided, key)
         return hit
 
     def _plan_decided(self, key: ActionKey, covers: list[frozenset[int]], exact: list[bool]) -> tuple[bool, ...]:
@@ -296,13 +304,56 @@ class Shield:
                                 len(n) if n is not None else len(self._pairs(key)))
         except Exception as e:  # the per-monitor path below reports what raised
             raised = e
-        return self._attribute(action, state, env, key, plan, plan.index(f), raised, t0)  # type: ignore[arg-type]
+        first = plan.index(f)  # type: ignore[arg-type]
+        why = _failures_from(plan, first, raised, env)  # the later entries: which monitors can fail
+        if raised is None:
+            solo = self._solo.get(key)
+            q = solo.get(first) if solo else None
+            if q is not None:
+                d = self._solo_modify(q, solo, action, state, env, key, plan, why, t0)  # type: ignore[arg-type]
+                if d is not None:
+                    return d
+        return self._attribute(action, state, env, key, why, t0)
+
+    def _solo_modify(self, q: SoloRepair, solo: dict[int, SoloRepair], action: SemanticAction, state: LabState,
+                     env: StateEnv, key: ActionKey, plan: list[Fn], why: dict[int, Exception | None],
+                     t0: float) -> Decision | None:
+        """`_bound_repair` of q's monitor m when every failed plan entry is a real False of m's
+        entries that read its field (`shield.solo`): then m alone is violated, decided by its
+        entries, as `_attribute` finds. Its steps: the kernel's value, the repaired action, m's
+        check on it (a real True, else no repair: block), the entries of other monitors that
+        read the field (all must hold). None where the general path would do more (another
+        entry failed or raised, the pairs or m's repair plan replaced since q was built, no
+        value, a moved entry failing): `_attribute` then decides, from the failed entries."""
+        for i, e in why.items():
+            if e is not None or solo.get(i) is not q:
+                return None
+        pairs = self._index.get(key)
+        m = q.monitor
+        if pairs is not q.pairs or m._repairs.get(key) is not q.plan:
+            return None
+        x0 = getattr(action, q.field)
+        if x0 is None or not -_INF < x0 < _INF:  # `_bound_value`'s test (the precheck blocks NaN/inf)
+            return None
+        c = q.kernel(env, x0, q.reduce)
+        if c is None:
+            return None
+        violations = (violation(m, VIOLATED, None, env),)
+        new = with_field(action, q.field, c)
+        renv = env_like(env, state, new, self.registry)
+        if not _holds_safely(pairs[q.position][1], renv):
+            v = _no_repair(m)
+            return Decision(_BLOCK, None, action, violations + (v,), v.message, _perf() - t0, len(pairs))
+        if q.recheck and not _all_hold(plan, q.recheck, renv):
+            return None
+        repairs = {q.field: [x0, c]}
+        violations[0].repair = repairs
+        return Decision(_MODIFY, new, action, violations, repaired(repairs), _perf() - t0, len(pairs))
 
     def _attribute(self, action: SemanticAction, state: LabState, env: StateEnv, key: ActionKey,
-                   plan: list[Fn], first: int, raised: Exception | None, t0: float) -> Decision:
-        """Plan entry `first` failed (false, or `raised`): the later entries are evaluated to
-        know which monitors can fail, and those monitors one by one."""
-        why = _failures_from(plan, first, raised, env)
+                   why: dict[int, Exception | None], t0: float) -> Decision:
+        """The failed plan entries `why` (None: false, else what it raised): the monitors that
+        read one are evaluated one by one (those decided by their entries are not)."""
         bad = set(why)
         pairs = self._pairs(key)
         covers = self._covers[key][0]
