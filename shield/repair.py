@@ -35,6 +35,7 @@ from ir.registry import Registry
 from semantics.action import ACTION_FIELDS, SemanticAction
 from semantics.env import StateEnv
 from shield.fastpath import _CMP, Fn, compile_expr
+from shield.kernels import Compare, Kernel, _bounds, _fixed_right, _num_g, kernel_of
 from shield.keys import ActionKey, action_key
 from shield.residual import Residual, Staged, stage
 from shield.verdicts import holds
@@ -42,13 +43,9 @@ from semantics.state import LabState
 
 _new = object.__new__
 _INF = math.inf
-_isclose, _floor, _ceil = math.isclose, math.floor, math.ceil
 _set = object.__setattr__
 Repair = tuple[SemanticAction, dict[str, tuple[float, float]]]
 """A repaired action and {field: (proposed, repaired)}."""
-Compare = Callable[[Any, Any], bool]
-Kernel = Callable[[StateEnv, float, bool], "float | None"]
-"""A precompiled single-bound repair: (env, x0, reduce) -> the repaired x or None."""
 _NP_BOOL = np.bool_
 
 
@@ -71,7 +68,7 @@ _SLOT_SETTERS: tuple[Callable[[SemanticAction, Any], None], ...] = tuple(
     getattr(SemanticAction, f).__set__ for f in ACTION_FIELDS)
 """Each field's slot writer (the slot's member descriptor): it writes the slot directly, as
 `object.__setattr__` does past the frozen `__setattr__`, without looking the name up."""
-_SETTER_OF = dict(zip(ACTION_FIELDS, _SLOT_SETTERS))
+_SETTER_OF = dict(zip(ACTION_FIELDS, _SLOT_SETTERS, strict=True))
 
 
 def with_field(action: SemanticAction, field: str, x: float) -> SemanticAction:
@@ -79,7 +76,7 @@ def with_field(action: SemanticAction, field: str, x: float) -> SemanticAction:
     for `__post_init__` to normalise): every slot copied through its descriptor, then the
     field set."""
     out = _new(SemanticAction)
-    for put, v in zip(_SLOT_SETTERS, _VALUES(action)):
+    for put, v in zip(_SLOT_SETTERS, _VALUES(action), strict=True):
         put(out, v)
     _SETTER_OF[field](out, x)
     return out
@@ -210,48 +207,9 @@ def _field_repair(meaning: A.Expr, field: str) -> FieldRepair:
     if len(side_ix) == 1 and len(varying_ix) == 1 and varying_ix[0][1:] == side_ix[0]:
         single = (_CMP[varying_ix[0][0]], *side_ix[0])
     closures = tuple((compile_expr(n.left), compile_expr(n.right)) for n in cmps)
-    kernel = _kernel_of(single, stagings)
+    kernel = kernel_of(single, stagings)
     return FieldRepair(field, sides, closures, tuple(fixed), tuple(varying), stagings, side_ix,
                        varying_ix, single, kernel, frozenset((field,)))
-
-
-def _kernel_of(single: tuple[Compare, int, int] | None, stagings: tuple[Staged, ...]) -> Kernel | None:
-    """The precompiled kernel of `single` when its right side is a number literal."""
-    if single is None or single[1] == single[2]:
-        return None
-    right = stagings[single[2]]
-    if not right.fixed or right.literals is None:
-        return None
-    return _bound_kernel(single[0], stagings[single[1]], right.literals[0])
-
-
-def _bound_kernel(cmp: Compare, left: Staged, b: Any) -> Kernel:
-    """The repair of `L(x) op b`, b a number literal: `_single_repair`'s branch for it, with
-    L's constant parts read inline (the same values as `Staged.consts`: None, no repair,
-    when one raises)."""
-    lv, parts, literals = left.value, left.parts, left.literals
-    if literals is not None:
-        def from_literals(env: StateEnv, x0: float, reduce: bool) -> float | None:
-            return _fixed_right(cmp, lv, list(literals), b, x0, reduce)
-
-        return from_literals
-    if len(parts) == 2:
-        p0, p1 = parts
-
-        def from_two(env: StateEnv, x0: float, reduce: bool) -> float | None:
-            try:
-                cl = [p0(env), p1(env)]
-            except Exception:
-                return None
-            return _fixed_right(cmp, lv, cl, b, x0, reduce)
-
-        return from_two
-
-    def from_parts(env: StateEnv, x0: float, reduce: bool) -> float | None:
-        cl = left.consts(env)
-        return None if cl is None else _fixed_right(cmp, lv, cl, b, x0, reduce)
-
-    return from_parts
 
 
 def _fully_staged(pairs: list[tuple[Staged | None, Staged | None]]
@@ -289,28 +247,6 @@ def _indexed(sides: tuple[tuple[Staged, Staged], ...] | None, varying: list[Stag
 def _boundary(out: set[float], x0: float, g0: float, g1: float, g2: float) -> None:
     """Add the candidates of one comparison with g(x0), g(x0 + 1), g(x0 + 2) (module doc)."""
     out.update(_bounds(x0, g0, g1, g2))
-
-
-def _bounds(x0: float, g0: float, g1: float, g2: float) -> tuple[float, ...]:
-    """The candidates of one comparison with g(x0), g(x0 + 1), g(x0 + 2) (module doc):
-    none where g is not linear (to 1e-9) or its root is not finite."""
-    slope = g1 - g0
-    if slope == 0 or not _isclose(g2 - g1, slope, rel_tol=1e-9, abs_tol=1e-12):
-        return ()
-    root = x0 - g0 / slope
-    if not -_INF < root < _INF:
-        return ()
-    delta = 1e-9 * (root if root > 1.0 else -root if root < -1.0 else 1.0)  # 1e-9 max(1, |root|)
-    lo, hi = _floor(root * 1e6) / 1e6, _ceil(root * 1e6) / 1e6
-    if lo == hi:  # the boundary is a short decimal: exact enough to use as it is
-        return root - delta, root + delta, lo, root
-    return root - delta, root + delta, lo, hi
-
-
-def _num_g(lv: Any, rv: Any) -> float:
-    if isinstance(lv, (bool, str)) or isinstance(rv, (bool, str)):
-        raise TypeError("not a numeric comparison")
-    return float(lv) - float(rv)
 
 
 def _g(left: Fn, right: Fn, env: StateEnv) -> float:
@@ -466,31 +402,6 @@ def _single_repair(single: tuple[Compare, int, int], stagings: tuple[Staged, ...
                     return c
             except Exception:
                 pass
-    return None
-
-
-def _fixed_right(cmp: Compare, lv: Residual, cl: list[Any], b: Any, x0: float, reduce: bool) -> float | None:
-    """`_single_repair` of `L(x) op b` for a constant b: the same numbers, b read once."""
-    gs: tuple[float, float, float] | None = None
-    x2 = x0 + 2.0
-    if -_INF < x2 < _INF:
-        try:
-            a0, a1, a2 = lv(cl, x0), lv(cl, x0 + 1.0), lv(cl, x2)
-            if a0.__class__ is float and a1.__class__ is float and a2.__class__ is float and b.__class__ is float:
-                gs = a0 - b, a1 - b, a2 - b  # `_num_g` on floats
-            else:
-                gs = _num_g(a0, b), _num_g(a1, b), _num_g(a2, b)
-        except Exception:
-            pass
-    cands = {0.0} if gs is None else {0.0, *_bounds(x0, *gs)}
-    for c in (sorted(cands, reverse=True) if reduce else sorted(cands, key=lambda c: (abs(c - x0), c))):
-        if (reduce and not 0.0 <= c <= x0) or not -_INF < c < _INF:
-            continue
-        try:
-            if cmp(lv(cl, c), b):
-                return c
-        except Exception:
-            pass
     return None
 
 

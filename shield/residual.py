@@ -53,6 +53,10 @@ class Staged:
     """e does not read x: value(c, x) is c[0], its only constant part."""
     literals: tuple[Any, ...] | None = None
     """The constant parts when every one is a finite number literal (consts needs no env)."""
+    chain: tuple[Step, ...] | None = None
+    """The steps from x out to e when e reads x once through at most two arithmetic steps
+    (no `-x`), each with one constant part (part i of step i's index): value runs them
+    (`shield.kernels` evaluates them inline). None for any other shape."""
 
     def consts(self, env: StateEnv) -> list[Any] | None:
         """The constant parts on env; None when one raises (then e raises for every x)."""
@@ -207,11 +211,12 @@ def stage(e: A.Expr, name: str) -> Staged | None:
     if top[0] == "c":
         return Staged(tuple(parts), _as_fn(top), fixed=True, literals=lits)
     steps = _chain(e, name, parts_before=[])
+    short = tuple(steps) if steps is not None and len(steps) <= 2 and all(s[0] != _NEG for s in steps) else None
     if steps is not None and len(steps) == 2 and _NEG not in (steps[0][0], steps[1][0]):
-        return Staged(tuple(parts), _chain2(steps[0], steps[1]), literals=lits)
+        return Staged(tuple(parts), _chain2(steps[0], steps[1]), literals=lits, chain=short)
     if steps is not None and len(steps) > 1:
         return Staged(tuple(parts), _chain_of(tuple(steps)), literals=lits)
-    return Staged(tuple(parts), _as_fn(top), literals=lits)
+    return Staged(tuple(parts), _as_fn(top), literals=lits, chain=short)
 
 
 def _chain(e: A.Expr, name: str, parts_before: list[int]) -> list[Step] | None:

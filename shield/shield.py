@@ -170,7 +170,7 @@ class Shield:
             self._plans[key], self._covers[key] = hit, (cover, reads)
             decided = self._plan_decided(key, cover, exact)
             self._decided[key] = (cover, decided)
-            self._solo[key] = solo_repairs(pairs, cover, reads, self._readers_of(key, cover), decided, key)
+            self._solo[key] = solo_repairs(pairs, cover, reads, decided, key)
         return hit
 
     def _plan_decided(self, key: ActionKey, covers: list[frozenset[int]], exact: list[bool]) -> tuple[bool, ...]:
@@ -277,7 +277,10 @@ class Shield:
             d = Decision(_BLOCK, None, action if isinstance(action, SemanticAction) else None,
                          (fault("shield", ERROR, f"shield error ({type(e).__name__}): {e}"),),
                          f"shield error: {type(e).__name__}", _perf() - t0, 0)
-        return self._record(d, state, command, t0, low_level)
+        if self.audit is not None:
+            d = self._audited(self.audit, d, state, command, t0, low_level)
+        log_decision(d)
+        return d
 
     def _decide(self, action: SemanticAction, state: LabState, t0: float) -> Decision:
         bad = invalid(action, state)
@@ -319,18 +322,21 @@ class Shield:
                      env: StateEnv, key: ActionKey, plan: list[Fn], why: dict[int, Exception | None],
                      t0: float) -> Decision | None:
         """`_bound_repair` of q's monitor m when every failed plan entry is a real False of m's
-        entries that read its field (`shield.solo`): then m alone is violated, decided by its
-        entries, as `_attribute` finds. Its steps: the kernel's value, the repaired action, m's
-        check on it (a real True, else no repair: block), the entries of other monitors that
-        read the field (all must hold). None where the general path would do more (another
-        entry failed or raised, the pairs or m's repair plan replaced since q was built, no
-        value, a moved entry failing): `_attribute` then decides, from the failed entries."""
+        entries that read its field (`shield.solo`): m alone is then violated, decided by its
+        entries, as `_attribute` finds. The kernel's value, the repaired action, and every plan
+        entry that reads the field evaluated on it: all must return a real True. m's entries
+        among them stand for m's check there (m is decided by its entries: its check is their
+        conjunction, and its entries that do not read the field held on the proposal, so
+        they hold on the repair: the same state and roles, the same closures), the others are
+        the re-check. None where the general path may decide otherwise (another entry failed
+        or raised, the pairs or m's repair plan replaced since q was built, no value, a moved
+        entry that does not hold): `_attribute` then decides, from the failed entries, as
+        before (a repair m's check does not allow blocks there, fail closed)."""
         for i, e in why.items():
             if e is not None or solo.get(i) is not q:
                 return None
         pairs = self._index.get(key)
-        m = q.monitor
-        if pairs is not q.pairs or m._repairs.get(key) is not q.plan:
+        if pairs is not q.pairs or q.monitor._repairs.get(key) is not q.plan:
             return None
         x0 = getattr(action, q.field)
         if x0 is None or not -_INF < x0 < _INF:  # `_bound_value`'s test (the precheck blocks NaN/inf)
@@ -338,17 +344,12 @@ class Shield:
         c = q.kernel(env, x0, q.reduce)
         if c is None:
             return None
-        violations = (violation(m, VIOLATED, None, env),)
         new = with_field(action, q.field, c)
-        renv = env_like(env, state, new, self.registry)
-        if not _holds_safely(pairs[q.position][1], renv):
-            v = _no_repair(m)
-            return Decision(_BLOCK, None, action, violations + (v,), v.message, _perf() - t0, len(pairs))
-        if q.recheck and not _all_hold(plan, q.recheck, renv):
+        if not _all_hold(plan, q.moved, env_like(env, state, new, self.registry)):
             return None
-        repairs = {q.field: [x0, c]}
-        violations[0].repair = repairs
-        return Decision(_MODIFY, new, action, violations, repaired(repairs), _perf() - t0, len(pairs))
+        v = violation(q.monitor, VIOLATED, None, env)
+        v.repair = repairs = {q.field: [x0, c]}
+        return Decision(_MODIFY, new, action, (v,), repaired(repairs), _perf() - t0, len(pairs))
 
     def _attribute(self, action: SemanticAction, state: LabState, env: StateEnv, key: ActionKey,
                    why: dict[int, Exception | None], t0: float) -> Decision:
@@ -566,14 +567,6 @@ class Shield:
         blocked = d.replace(verdict=_BLOCK, action=None, violations=d.violations + (v,), reason=why,
                             command=None, brake=False)
         return apply_motion(self.motion_filter, blocked, state, command, t0) if low_level else blocked
-
-    def _record(self, d: Decision, state: LabState, command: Command | None, t0: float,
-                low_level: bool) -> Decision:
-        """Write the audit record and log the decision; the decision to return."""
-        if self.audit is not None:
-            d = self._audited(self.audit, d, state, command, t0, low_level)
-        log_decision(d)
-        return d
 
     def _audited(self, audit: AuditLog, d: Decision, state: LabState, command: Command | None, t0: float,
                  low_level: bool) -> Decision:

@@ -6,12 +6,13 @@ Built with a key's plan (`Shield.plan`), for each active monitor m that
   closure, each of its entries is exact and read by m alone), and
 - has a one-field repair plan whose field has a bound kernel (`FieldRepair.kernel`),
 a `SoloRepair`: which field, which kernel, and which plan entries a repair of that field
-moves that other monitors read too (the re-check). Indexed by m's entries that read the
-field: when every failed entry of a proposal is a real False of such an entry of the same
-m, m alone is violated (no other monitor reads a failed entry, `fused_checks` covers) and
-`Shield._solo_modify` repairs it with the steps of `Shield._bound_repair`, without the
-attribution scan, the per-call cache keys or the kernel's lookups. The decision is the one
-the general path takes; anything else goes there.
+moves. Indexed by m's entries that read the field: when every failed entry of a proposal
+is a real False of such an entry of the same m, m alone is violated (no other monitor reads
+a failed entry, `fused_checks` covers) and `Shield._solo_modify` repairs it with the steps
+of `Shield._bound_repair`, without the attribution scan, the per-call cache keys or the
+kernel's lookups, and with m's check on the repair read from m's moved entries (for a
+decided monitor they are its check: `Shield._solo_modify`). The decision is the one the
+general path takes; anything else goes there.
 """
 
 from __future__ import annotations
@@ -23,7 +24,8 @@ from ir.enums import Intervention
 from shield.fastpath import Fn
 from shield.keys import ActionKey
 from shield.monitors.base import Monitor
-from shield.repair import Kernel, RepairPlan
+from shield.kernels import Kernel
+from shield.repair import RepairPlan
 
 Pairs = list[tuple[Monitor, Fn]]
 
@@ -33,9 +35,9 @@ class SoloRepair:
     """The precompiled modify path of `monitor` (position `position` in `pairs`) for one key.
 
     `plan`: the monitor's repair plan it was built from, `kernel` its one field's kernel
-    (`field`, `reduce`: its mode). `recheck`: the plan entries that read `field` and that
-    another monitor reads too, evaluated on the repaired action (the monitor's own entries
-    are verified by its check there). `pairs` and `plan` are the objects it was built from:
+    (`field`, `reduce`: its mode). `moved`: every plan entry that reads `field` (the
+    monitor's own and other monitors'), evaluated on the repaired action. `pairs` and `plan`
+    are the objects it was built from:
     when the shield's pairs or the monitor's repair plan have been replaced since, it does
     not apply (the general path reads the current ones)."""
 
@@ -46,12 +48,11 @@ class SoloRepair:
     field: str
     kernel: Kernel
     reduce: bool
-    recheck: tuple[int, ...]
+    moved: tuple[int, ...]
 
 
 def solo_repairs(pairs: Pairs, covers: Sequence[frozenset[int]], entry_reads: Sequence[frozenset[str]],
-                 readers: Sequence[tuple[int, ...]], decided: Sequence[bool],
-                 key: ActionKey) -> dict[int, SoloRepair]:
+                 decided: Sequence[bool], key: ActionKey) -> dict[int, SoloRepair]:
     """Per plan entry: the `SoloRepair` of the one monitor whose repairable field it reads,
     where that monitor qualifies (module doc); entries without one are absent."""
     out: dict[int, SoloRepair] = {}
@@ -63,9 +64,8 @@ def solo_repairs(pairs: Pairs, covers: Sequence[frozenset[int]], entry_reads: Se
         fr = plan.fields[0] if len(plan.fields) == 1 else None
         if fr is None or fr.kernel is None:
             continue
-        moved = [i for i, r in enumerate(entry_reads) if fr.field in r]
-        recheck = tuple(i for i in moved if i >= len(readers) or readers[i] != (k,))
-        q = SoloRepair(pairs, k, m, plan, fr.field, fr.kernel, plan.mode == "reduce", recheck)
+        moved = tuple(i for i, r in enumerate(entry_reads) if fr.field in r)
+        q = SoloRepair(pairs, k, m, plan, fr.field, fr.kernel, plan.mode == "reduce", moved)
         for i in covers[k]:
             if fr.field in entry_reads[i]:
                 out[i] = q
