@@ -18,6 +18,7 @@ Other shapes run the residual (`_bound_kernel`).
 from __future__ import annotations
 
 import math
+from bisect import bisect_left as _bisect_left, bisect_right as _bisect_right
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -60,17 +61,17 @@ def _g3(a0: Any, a1: Any, a2: Any, b: Any) -> tuple[float, float, float]:
     return _num_g(a0, b), _num_g(a1, b), _num_g(a2, b)
 
 
-def _ordered(gs: tuple[float, float, float] | None, x0: float, reduce: bool) -> list[float]:
-    """The candidates from the probes' g values (none but 0 when the probes failed), in the
-    order they are tried (each is then tested only where it is finite, and for `reduce` in
-    [0, x0])."""
+def _tried(gs: tuple[float, float, float] | None, x0: float, reduce: bool) -> list[float]:
+    """The candidates from the probes' g values (none but 0 when the probes failed) that are
+    tested, in the order they are: `reduce`: those in [0, x0], largest first (x0 is finite,
+    so they are; a set holds no two equal values, so the slice of the ascending order,
+    reversed, is the descending order); `nearest`: the finite ones, the nearest to x0 first,
+    the smaller of two equally near."""
     cands = {0.0} if gs is None else {0.0, *_bounds(x0, *gs)}
-    return sorted(cands, reverse=True) if reduce else _nearest_first(cands, x0)
-
-
-def _nearest_first(cands: set[float], x0: float) -> list[float]:
-    """`nearest` order: the nearest to x0 first, the smaller of two equally near."""
-    return sorted(cands, key=lambda c: (abs(c - x0), c))
+    if reduce:
+        s = sorted(cands)
+        return s[_bisect_left(s, 0.0):_bisect_right(s, x0)][::-1]
+    return [c for c in sorted(cands, key=lambda c: (abs(c - x0), c)) if -_INF < c < _INF]
 
 
 def _fixed_right(cmp: Compare, lv: Residual, cl: list[Any], b: Any, x0: float, reduce: bool) -> float | None:
@@ -82,9 +83,7 @@ def _fixed_right(cmp: Compare, lv: Residual, cl: list[Any], b: Any, x0: float, r
             gs = _g3(lv(cl, x0), lv(cl, x0 + 1.0), lv(cl, x2), b)
         except Exception:
             pass
-    for c in _ordered(gs, x0, reduce):
-        if (reduce and not 0.0 <= c <= x0) or not -_INF < c < _INF:
-            continue
+    for c in _tried(gs, x0, reduce):
         try:
             if cmp(lv(cl, c), b):
                 return c
@@ -154,7 +153,7 @@ def _chain_kernel(cmp: Compare, chain: tuple[Step, ...], parts: Sequence[Callabl
                 v0 = f0(x0, k0) if left0 else f0(k0, x0)
                 v1 = f0(x1, k0) if left0 else f0(k0, x1)
                 v2 = f0(x2, k0) if left0 else f0(k0, x2)
-                if check1 and not (-_INF < v0 < _INF and -_INF < v1 < _INF and -_INF < v2 < _INF):
+                if check1 and not (v0 - v0 == 0.0 and v1 - v1 == 0.0 and v2 - v2 == 0.0):  # finite (NaN, inf: NaN)
                     raise OverflowError("a nested value is not finite")  # the residual's raise
                 a0, a1, a2 = (f1(v0, k1), f1(v1, k1), f1(v2, k1)) if left1 else (f1(k1, v0), f1(k1, v1), f1(k1, v2))
                 if b_float and a0.__class__ is float and a1.__class__ is float and a2.__class__ is float:
@@ -163,14 +162,11 @@ def _chain_kernel(cmp: Compare, chain: tuple[Step, ...], parts: Sequence[Callabl
                     gs = _g3(a0, a1, a2, b)
             except Exception:
                 pass
-        cands = {0.0} if gs is None else {0.0, *_bounds(x0, *gs)}  # `_ordered`, inline
-        for x in (sorted(cands, reverse=True) if reduce else _nearest_first(cands, x0)):
-            if (reduce and not 0.0 <= x <= x0) or not -_INF < x < _INF:
-                continue
+        for x in _tried(gs, x0, reduce):
             try:
                 v = f0(x, k0) if left0 else f0(k0, x)
-                if check1 and not -_INF < v < _INF:
-                    continue  # the residual raises here: not feasible
+                if check1 and v - v != 0.0:  # not finite: the residual raises here, not feasible
+                    continue
                 if cmp(f1(v, k1) if left1 else f1(k1, v), b):
                     return x
             except Exception:
@@ -205,9 +201,7 @@ def _short_kernel(cmp: Compare, chain: tuple[Step, ...], parts: Sequence[Callabl
                     gs = _g3(f0(k0, x0), f0(k0, x1), f0(k0, x2), b)
             except Exception:
                 pass
-        for x in _ordered(gs, x0, reduce):
-            if (reduce and not 0.0 <= x <= x0) or not -_INF < x < _INF:
-                continue
+        for x in _tried(gs, x0, reduce):
             try:
                 if cmp(x if f0 is None else f0(x, k0) if left0 else f0(k0, x), b):
                     return x

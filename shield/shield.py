@@ -59,7 +59,7 @@ from shield.repair import FieldRepair, env_like, with_field
 from shield.solo import SoloRepair, solo_repairs
 from semantics.state import LabState
 from shield.verdicts import as_verdict, holds, not_a_verdict
-from shield.violations import Failure, fault, repaired, summary, violation
+from shield.violations import Failure, fault, render, repaired, summary, violation
 
 __all__ = ["Shield", "MotionFilter", "as_verdict", "not_a_verdict"]
 
@@ -308,22 +308,22 @@ class Shield:
         except Exception as e:  # the per-monitor path below reports what raised
             raised = e
         first = plan.index(f)  # type: ignore[arg-type]
-        why = _failures_from(plan, first, raised, env)  # the later entries: which monitors can fail
         if raised is None:
             solo = self._solo.get(key)
             q = solo.get(first) if solo else None
             if q is not None:
-                d = self._solo_modify(q, solo, action, state, env, key, plan, why, t0)  # type: ignore[arg-type]
+                d = self._solo_modify(q, solo, action, state, env, key, plan, first, t0)
                 if d is not None:
                     return d
+        why = _failures_from(plan, first, raised, env)  # the later entries: which monitors can fail
         return self._attribute(action, state, env, key, why, t0)
 
     def _solo_modify(self, q: SoloRepair, solo: dict[int, SoloRepair], action: SemanticAction, state: LabState,
-                     env: StateEnv, key: ActionKey, plan: list[Fn], why: dict[int, Exception | None],
-                     t0: float) -> Decision | None:
-        """`_bound_repair` of q's monitor m when every failed plan entry is a real False of m's
-        entries that read its field (`shield.solo`): m alone is then violated, decided by its
-        entries, as `_attribute` finds. The kernel's value, the repaired action, and every plan
+                     env: StateEnv, key: ActionKey, plan: list[Fn], first: int, t0: float) -> Decision | None:
+        """`_bound_repair` of q's monitor m when plan entry `first` (q's) is a real False and
+        every later entry holds or is a real False of m's entries that read its field
+        (`shield.solo`): m alone is then violated, decided by its entries, as `_attribute`
+        finds. The kernel's value, the repaired action, and every plan
         entry that reads the field evaluated on it: all must return a real True. m's entries
         among them stand for m's check there (m is decided by its entries: its check is their
         conjunction, and its entries that do not read the field held on the proposal, so
@@ -332,9 +332,13 @@ class Shield:
         or raised, the pairs or m's repair plan replaced since q was built, no value, a moved
         entry that does not hold): `_attribute` then decides, from the failed entries, as
         before (a repair m's check does not allow blocks there, fail closed)."""
-        for i, e in why.items():
-            if e is not None or solo.get(i) is not q:
-                return None
+        try:  # `_failures_from`, asked only whether every later failure is m's
+            for i in range(first + 1, len(plan)):
+                r = plan[i](env)
+                if not (r is True or (r.__class__ is _NP_BOOL and r)) and (r is not False or solo.get(i) is not q):
+                    return None  # (a numpy False is not q's: `_attribute` reads it as `_failures_from` does)
+        except Exception:
+            return None
         pairs = self._index.get(key)
         if pairs is not q.pairs or q.monitor._repairs.get(key) is not q.plan:
             return None
@@ -347,7 +351,9 @@ class Shield:
         new = with_field(action, q.field, c)
         if not _all_hold(plan, q.moved, env_like(env, state, new, self.registry)):
             return None
-        v = violation(q.monitor, VIOLATED, None, env)
+        m = q.monitor
+        v = Violation.deferred(m.spec_id, q.label[0], q.label[1], m.severity, m.intervention, VIOLATED,
+                               lambda: render(m, VIOLATED, None, env, False))  # `violations.violation`
         v.repair = repairs = {q.field: [x0, c]}
         return Decision(_MODIFY, new, action, (v,), repaired(repairs), _perf() - t0, len(pairs))
 

@@ -49,6 +49,8 @@ class SoloRepair:
     kernel: Kernel
     reduce: bool
     moved: tuple[int, ...]
+    label: tuple[str, str]
+    """The monitor's (check name, constraint type), as its violation names them."""
 
 
 def solo_repairs(pairs: Pairs, covers: Sequence[frozenset[int]], entry_reads: Sequence[frozenset[str]],
@@ -65,7 +67,7 @@ def solo_repairs(pairs: Pairs, covers: Sequence[frozenset[int]], entry_reads: Se
         if fr is None or fr.kernel is None:
             continue
         moved = tuple(i for i, r in enumerate(entry_reads) if fr.field in r)
-        q = SoloRepair(pairs, k, m, plan, fr.field, fr.kernel, plan.mode == "reduce", moved)
+        q = SoloRepair(pairs, k, m, plan, fr.field, fr.kernel, plan.mode == "reduce", moved, m.label)
         for i in covers[k]:
             if fr.field in entry_reads[i]:
                 out[i] = q
