@@ -52,7 +52,7 @@ for line in sys.stdin:
 
 
 def _worker(tree: Path) -> subprocess.Popen[str]:
-    env = dict(os.environ, PYTHONPATH=str(tree))
+    env = dict(os.environ, PYTHONPATH=str(tree), PYTHONDONTWRITEBYTECODE="1")  # a tree is only read
     return subprocess.Popen([sys.executable, "-c", WORKER], cwd=tree, env=env, text=True,
                             stdin=subprocess.PIPE, stdout=subprocess.PIPE)
 

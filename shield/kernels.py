@@ -23,7 +23,7 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 from semantics.env import StateEnv
-from shield.residual import _FN_OF, Residual, Staged, Step
+from shield.residual import _ADD, _DIV, _FN_OF, Residual, Staged, Step
 
 Compare = Callable[[Any, Any], bool]
 Kernel = Callable[[StateEnv, float, bool], "float | None"]
@@ -136,6 +136,8 @@ def _chain_kernel(cmp: Compare, chain: tuple[Step, ...], parts: Sequence[Callabl
     if n < 2:
         return _short_kernel(cmp, chain, parts, b)
     (op0, i0, left0, _), (op1, i1, left1, check1) = chain
+    if (op0, left0, op1, left1, check1) == (_ADD, False, _DIV, True, True):
+        return _sum_ratio_kernel(cmp, parts, i0, i1, b)
     f0, f1 = _FN_OF[op0], _FN_OF[op1]
     p0, p1 = parts
     b_float = b.__class__ is float
@@ -210,3 +212,45 @@ def _short_kernel(cmp: Compare, chain: tuple[Step, ...], parts: Sequence[Callabl
         return None
 
     return short
+
+
+def _sum_ratio_kernel(cmp: Compare, parts: Sequence[Callable[[StateEnv], Any]], i0: int, i1: int,
+                      b: Any) -> Kernel:
+    """`_chain_kernel` for `(k0 + x) / k1 op b`, a fill fraction after a transfer
+    (`(dest.volume_ml + action.volume_ml) / dest.capacity_ml <= 0.9`): the residual's
+    `operator.add(k0, x)` and `operator.truediv(v, k1)` written as `k0 + x` and `v / k1`
+    (the same operations on the same operands in the same order: the same numbers, the same
+    errors), the finiteness check of v between them."""
+    p0, p1 = parts
+    b_float = b.__class__ is float
+
+    def sum_ratio(env: StateEnv, x0: float, reduce: bool) -> float | None:
+        try:  # the constant parts (`Staged.consts`): where one raises, every x raises
+            c = (p0(env), p1(env))
+        except Exception:
+            return None
+        k0, k1 = c[i0], c[i1]
+        gs: tuple[float, float, float] | None = None
+        x2 = x0 + 2.0
+        if -_INF < x2 < _INF:
+            try:
+                v0, v1, v2 = k0 + x0, k0 + (x0 + 1.0), k0 + x2
+                if not (v0 - v0 == 0.0 and v1 - v1 == 0.0 and v2 - v2 == 0.0):  # finite (NaN, inf: NaN)
+                    raise OverflowError("a nested value is not finite")  # the residual's raise
+                a0, a1, a2 = v0 / k1, v1 / k1, v2 / k1
+                if b_float and a0.__class__ is float and a1.__class__ is float and a2.__class__ is float:
+                    gs = a0 - b, a1 - b, a2 - b  # `_g3` on floats, inline
+                else:
+                    gs = _g3(a0, a1, a2, b)
+            except Exception:
+                pass
+        for x in _tried(gs, x0, reduce):
+            try:
+                v = k0 + x
+                if v - v == 0.0 and cmp(v / k1, b):  # v not finite: the residual raises, not feasible
+                    return x
+            except Exception:
+                pass
+        return None
+
+    return sum_ratio

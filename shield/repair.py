@@ -318,6 +318,18 @@ def env_like(env: StateEnv | None, state: LabState, action: SemanticAction,
     return out
 
 
+def repair_env(env: StateEnv, action: SemanticAction) -> StateEnv:
+    """`env_like(env, env.state, action, env.registry)` for an action that differs from
+    `env.action` only in a numeric parameter (`with_field` of it): the case where all of
+    `env_like`'s tests hold by construction (the same state and registry, the same src and
+    dest), so the roles env resolved, and its notes on them, are shared without testing."""
+    out = _new(StateEnv)
+    out.state, out.action, out.registry, out.signature = env.state, action, env.registry, None
+    out._roles, out._tokens, out._partial = env._roles, env._tokens, env._partial
+    out._class_cache = env._class_cache
+    return out
+
+
 def repair_action(monitor: Repairable, action: SemanticAction, state: LabState, registry: Registry | None = None,
                   env: StateEnv | None = None, key: ActionKey | None = None) -> Repair | None:
     """The repaired action and {field: (proposed, repaired)}, or None when none is found.

@@ -55,7 +55,7 @@ from shield.monitors.reaction import ReactionHazardCheck
 from shield.motion import Command, MotionFilter, apply_motion
 from shield.fused_checks import build_plan_with_cover
 from shield.precheck import invalid
-from shield.repair import FieldRepair, env_like, with_field
+from shield.repair import FieldRepair, env_like, repair_env, with_field
 from shield.solo import SoloRepair, solo_repairs
 from semantics.state import LabState
 from shield.verdicts import as_verdict, holds, not_a_verdict
@@ -349,7 +349,7 @@ class Shield:
         if c is None:
             return None
         new = with_field(action, q.field, c)
-        if not _all_hold(plan, q.moved, env_like(env, state, new, self.registry)):
+        if not _all_hold(plan, q.moved, repair_env(env, new)):  # new is action but for q.field
             return None
         m = q.monitor
         v = Violation.deferred(m.spec_id, q.label[0], q.label[1], m.severity, m.intervention, VIOLATED,
