@@ -71,7 +71,7 @@ _SLOT_SETTERS: tuple[Callable[[SemanticAction, Any], None], ...] = tuple(
 _SETTER_OF = dict(zip(ACTION_FIELDS, _SLOT_SETTERS, strict=True))
 
 
-def with_field(action: SemanticAction, field: str, x: float) -> SemanticAction:
+def _with_field_loop(action: SemanticAction, field: str, x: float) -> SemanticAction:
     """`action.with_(**{field: x})` without `dataclasses.replace` (a numeric field: nothing
     for `__post_init__` to normalise): every slot copied through its descriptor, then the
     field set."""
@@ -80,6 +80,40 @@ def with_field(action: SemanticAction, field: str, x: float) -> SemanticAction:
         put(out, v)
     _SETTER_OF[field](out, x)
     return out
+
+
+_S = _SLOT_SETTERS + (_SLOT_SETTERS[0],) * max(0, 14 - len(_SLOT_SETTERS))  # padded: bound below only at 14
+
+
+def _with_field_14(action: SemanticAction, field: str, x: float, _values: Any = _VALUES, _setter_of: Any = _SETTER_OF,
+                   s0: Any = _S[0], s1: Any = _S[1], s2: Any = _S[2], s3: Any = _S[3], s4: Any = _S[4],
+                   s5: Any = _S[5], s6: Any = _S[6], s7: Any = _S[7], s8: Any = _S[8], s9: Any = _S[9],
+                   s10: Any = _S[10], s11: Any = _S[11], s12: Any = _S[12], s13: Any = _S[13]) -> SemanticAction:
+    """`_with_field_loop` unrolled for SemanticAction's 14 fields (the slot writers bound as
+    locals: a repair builds one action per modify, and the loop was half of its cost)."""
+    out = _new(SemanticAction)
+    v0, v1, v2, v3, v4, v5, v6, v7, v8, v9, v10, v11, v12, v13 = _values(action)
+    s0(out, v0)
+    s1(out, v1)
+    s2(out, v2)
+    s3(out, v3)
+    s4(out, v4)
+    s5(out, v5)
+    s6(out, v6)
+    s7(out, v7)
+    s8(out, v8)
+    s9(out, v9)
+    s10(out, v10)
+    s11(out, v11)
+    s12(out, v12)
+    s13(out, v13)
+    _setter_of[field](out, x)
+    return out
+
+
+with_field = _with_field_14 if len(ACTION_FIELDS) == 14 else _with_field_loop
+"""`action.with_(**{field: x})` for a numeric field (the unrolled copy where the action has
+the 14 fields it was written for, else the loop)."""
 
 
 @dataclass(frozen=True)
