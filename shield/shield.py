@@ -307,16 +307,21 @@ class Shield:
                                 len(n) if n is not None else len(self._pairs(key)))
         except Exception as e:  # the per-monitor path below reports what raised
             raised = e
-        first = plan.index(f)  # type: ignore[arg-type]
+        return self._off_plan(action, state, env, key, plan, plan.index(f), raised, t0)  # type: ignore[arg-type]
+
+    def _off_plan(self, action: SemanticAction, state: LabState, env: StateEnv, key: ActionKey, plan: list[Fn],
+                  first: int, raised: Exception | None, t0: float) -> Decision:
+        """Plan entry `first` failed (false, or `raised`): the one-bound modify path where it
+        applies (`_solo_modify`), else the later entries are evaluated to know which
+        monitors can fail, and those monitors one by one (`_attribute`)."""
         if raised is None:
             solo = self._solo.get(key)
-            q = solo.get(first) if solo else None
-            if q is not None:
+            q = solo.get(first) if solo is not None else None
+            if solo is not None and q is not None:
                 d = self._solo_modify(q, solo, action, state, env, key, plan, first, t0)
                 if d is not None:
                     return d
-        why = _failures_from(plan, first, raised, env)  # the later entries: which monitors can fail
-        return self._attribute(action, state, env, key, why, t0)
+        return self._attribute(action, state, env, key, _failures_from(plan, first, raised, env), t0)
 
     def _solo_modify(self, q: SoloRepair, solo: dict[int, SoloRepair], action: SemanticAction, state: LabState,
                      env: StateEnv, key: ActionKey, plan: list[Fn], first: int, t0: float) -> Decision | None:
@@ -679,7 +684,7 @@ def _bound_value(m: Monitor, key: ActionKey, action: SemanticAction, env: StateE
     return None if c is None else (fr, x0, c)
 
 
-def _all_hold(plan: list[Fn], which: list[int], env: StateEnv) -> bool:
+def _all_hold(plan: list[Fn], which: Sequence[int], env: StateEnv) -> bool:
     """Every plan entry of `which` returns a real True on env (none raises)."""
     try:
         for i in which:
