@@ -170,8 +170,16 @@ class Shield:
             self._plans[key], self._covers[key] = hit, (cover, reads)
             decided = self._plan_decided(key, cover, exact)
             self._decided[key] = (cover, decided)
-            self._solo[key] = solo_repairs(pairs, cover, reads, decided, key)
+            self._solo[key] = solo_repairs(pairs, cover, reads, exact, self._readers_of(key, cover), decided, key) \
+                if self._solo_enabled() else {}
         return hit
+
+    def _solo_enabled(self) -> bool:
+        """The one-bound modify path (`_solo_modify`) runs `_bound_repair`'s steps in line,
+        with `_plan_decided`'s attribution: a subclass that replaces either (a reference that
+        takes the general path, as the tests' do) does not get it."""
+        cls = type(self)
+        return cls._bound_repair is Shield._bound_repair and cls._plan_decided is Shield._plan_decided
 
     def _plan_decided(self, key: ActionKey, covers: list[frozenset[int]], exact: list[bool]) -> tuple[bool, ...]:
         """Per active monitor: whether its plan entries decide its outcome. So when its check
@@ -327,25 +335,22 @@ class Shield:
                      env: StateEnv, key: ActionKey, plan: list[Fn], first: int, t0: float) -> Decision | None:
         """`_bound_repair` of q's monitor m when plan entry `first` (q's) is a real False and
         every later entry holds or is a real False of m's entries that read its field
-        (`shield.solo`): m alone is then violated, decided by its entries, as `_attribute`
+        (`shield.solo`), and m alone is violated (decided by its entries, or by its check and
+        those of the other readers of the failed entries: `_alone_violated`), as `_attribute`
         finds. The kernel's value, the repaired action, and every plan
         entry that reads the field evaluated on it: all must return a real True. m's entries
-        among them stand for m's check there (m is decided by its entries: its check is their
-        conjunction, and its entries that do not read the field held on the proposal, so
-        they hold on the repair: the same state and roles, the same closures), the others are
-        the re-check. None where the general path may decide otherwise (another entry failed
+        among them stand for m's check there (its entries are exact, so where they hold each
+        of its conjuncts does; those that do not read the field held on the proposal, so they
+        hold on the repair: the same state and roles, the same closures), the others are the
+        re-check. None where the general path may decide otherwise (another entry failed
         or raised, the pairs or m's repair plan replaced since q was built, no value, a moved
         entry that does not hold): `_attribute` then decides, from the failed entries, as
         before (a repair m's check does not allow blocks there, fail closed)."""
-        try:  # `_failures_from`, asked only whether every later failure is m's
-            for i in range(first + 1, len(plan)):
-                r = plan[i](env)
-                if not (r is True or (r.__class__ is _NP_BOOL and r)) and (r is not False or solo.get(i) is not q):
-                    return None  # (a numpy False is not q's: `_attribute` reads it as `_failures_from` does)
-        except Exception:
-            return None
+        failed = _later_failures(plan, first, solo, q, env)
         pairs = self._index.get(key)
-        if pairs is not q.pairs or q.monitor._repairs.get(key) is not q.plan:
+        if failed is None or pairs is not q.pairs or q.monitor._repairs.get(key) is not q.plan:
+            return None
+        if not q.decided and not _alone_violated(q, pairs, failed, env):
             return None
         x0 = getattr(action, q.field)
         if x0 is None or not -_INF < x0 < _INF:  # `_bound_value`'s test (the precheck blocks NaN/inf)
@@ -694,6 +699,43 @@ def _all_hold(plan: list[Fn], which: Sequence[int], env: StateEnv) -> bool:
     except Exception:
         return False
     return True
+
+
+def _later_failures(plan: list[Fn], first: int, solo: dict[int, SoloRepair], q: SoloRepair,
+                    env: StateEnv) -> list[int] | None:
+    """The failed plan entries, `first` and the later ones (`_failures_from`), where each
+    later one that fails is a real False of q's table; else None (one raised, returned a
+    non-bool or a numpy False, which `_attribute` reads as `_failures_from` does, or is
+    another monitor's)."""
+    failed = [first]
+    try:
+        for i in range(first + 1, len(plan)):
+            r = plan[i](env)
+            if not (r is True or (r.__class__ is _NP_BOOL and r)):
+                if r is not False or solo.get(i) is not q:
+                    return None
+                failed.append(i)
+    except Exception:
+        return None
+    return failed
+
+
+def _alone_violated(q: SoloRepair, pairs: Pairs, failed: list[int], env: StateEnv) -> bool:
+    """Where q's monitor m shares a failed entry: each other monitor that reads a failed
+    entry allows the action (its check returns a real True) and m's check returns a real
+    False (`_attribute`'s `_evaluate` of those suspects, asked whether only m fails)."""
+    try:
+        seen: set[int] = set()
+        for i in failed:
+            for j in q.others.get(i, ()):
+                if j not in seen:
+                    seen.add(j)
+                    r = pairs[j][1](env)
+                    if not (r is True or (r.__class__ is _NP_BOOL and r)):
+                        return False
+        return pairs[q.position][1](env) is False
+    except Exception:
+        return False
 
 
 def _no_repair(m: Monitor) -> Violation:

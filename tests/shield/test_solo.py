@@ -33,6 +33,7 @@ def _pour(volume: float = 400.0, dest: str = "beaker_c") -> Act:
 
 
 def _solo_of(sh: Shield, a: Act) -> dict[int, SoloRepair]:
+    sh.plan(*action_key(a))  # a device's key is planned on first use
     return sh._solo[action_key(a)]
 
 
@@ -187,3 +188,70 @@ def test_a_later_entry_of_another_monitor_failing_goes_to_the_general_path() -> 
     d = sh.filter(a, state)
     assert d.verdict is Verdict.BLOCK and sh.general == 1
     assert decision_fields(d) == decision_fields(ref.filter(a, state))
+
+
+def _heat_spec(sid: str, predicate: str, intervention: str) -> dict[str, Any]:
+    return {"id": sid, "text": sid, "constraint_type": "temperature_constraint", "substances": [],
+            "scope": ["heat"], "predicate": predicate, "severity": "high", "intervention": intervention}
+
+
+SHARED = {  # a modify bound fused with a block monitor's bound on the same term (one plan entry)
+    "looser_block": [_heat_spec("cap80", "action.target_temperature_c <= 80", "modify"),
+                     _heat_spec("max150", "hotplate.setpoint_c <= 150 and action.target_temperature_c <= 150", "block")],
+    "tighter_block": [_heat_spec("cap80", "action.target_temperature_c <= 80", "modify"),
+                      _heat_spec("max60", "action.target_temperature_c <= 60", "block")],
+    "two_modify": [_heat_spec("cap80", "action.target_temperature_c <= 80", "modify"),
+                   _heat_spec("cap70", "action.target_temperature_c <= 70 and action.target_temperature_c >= 20",
+                              "modify")],
+}
+SHARED_SHIELDS = {k: (Spied.from_specs(v), General.from_specs(v)) for k, v in SHARED.items()}
+
+
+def _heat(t: float) -> Act:
+    return Act("heat", dest="beaker_c", equipment="hotplate", target_temperature_c=t)
+
+
+def test_a_bound_shared_with_a_block_monitor_is_in_the_table() -> None:
+    sh = Shield.from_specs(SHARED["looser_block"])
+    solo = _solo_of(sh, _heat(90.0))
+    (i, q), = solo.items()
+    assert q.monitor.spec_id == "cap80" and not q.decided and len(q.others[i]) == 1
+
+
+@settings(max_examples=300, deadline=None)
+@given(which=st.sampled_from(sorted(SHARED)), t=st.one_of(st.floats(0, 300), st.sampled_from([90.0, 70.0, 80.0, 65.0])),
+       setpoint=st.sampled_from([0.0, 100.0, 200.0]))
+def test_a_shared_bound_decides_as_the_general_path(which: str, t: float, setpoint: float) -> None:
+    sh, ref = SHARED_SHIELDS[which]
+    state = paths_state()
+    state.hotplate.setpoint_c = setpoint
+    assert decision_fields(sh.filter(_heat(t), state)) == decision_fields(ref.filter(_heat(t), state))
+
+
+@pytest.mark.parametrize("which, t, solo, verdict", [
+    ("looser_block", 90.0, True, Verdict.MODIFY),  # the modify bound alone is violated: repaired to 80
+    ("tighter_block", 90.0, False, Verdict.BLOCK),  # both violated: the block monitor blocks
+    ("tighter_block", 70.0, False, Verdict.BLOCK),  # only the block monitor's (tighter) bound fails
+    ("two_modify", 75.0, False, Verdict.MODIFY),  # only the other modify monitor is violated
+])
+def test_who_fails_a_shared_bound(which: str, t: float, solo: bool, verdict: Verdict) -> None:
+    sh = Spied.from_specs(SHARED[which])
+    d = sh.filter(_heat(t), paths_state())
+    assert d.verdict is verdict and (sh.general == 0) == solo
+
+
+def test_a_sharing_monitor_that_raises_blocks() -> None:
+    """The block monitor that shares the bound raises on the proposal: never the solo modify."""
+    sh = Spied.from_specs(SHARED["looser_block"])
+    a = _heat(90.0)
+    key = action_key(a)
+    q = next(iter(_solo_of(sh, a).values()))
+    (j,) = q.others[next(iter(q.others))]
+
+    def boom(env: Any) -> bool:
+        raise RuntimeError("monitor bug")
+
+    pairs = sh._pairs(key)
+    pairs[j] = (pairs[j][0], boom)  # in place: the table still applies to these pairs
+    d = sh.filter(a, paths_state())
+    assert d.verdict is Verdict.BLOCK and sh.general == 1
