@@ -17,7 +17,9 @@ Other shapes run the residual (`_bound_kernel`).
 
 from __future__ import annotations
 
+import itertools
 import math
+import operator
 from bisect import bisect_left as _bisect_left, bisect_right as _bisect_right
 from collections.abc import Callable, Sequence
 from typing import Any
@@ -29,7 +31,8 @@ Compare = Callable[[Any, Any], bool]
 Kernel = Callable[[StateEnv, float, bool], "float | None"]
 """A precompiled single-bound repair: (env, x0, reduce) -> the repaired x or None."""
 _INF = math.inf
-_isclose, _floor, _ceil = math.isclose, math.floor, math.ceil
+_isclose, _floor, _ceil, _isfinite = math.isclose, math.floor, math.ceil, math.isfinite
+_sub, _second, _repeat = operator.sub, operator.itemgetter(1), itertools.repeat
 
 
 def _bounds(x0: float, g0: float, g1: float, g2: float) -> tuple[float, ...]:
@@ -71,7 +74,11 @@ def _tried(gs: tuple[float, float, float] | None, x0: float, reduce: bool) -> li
     if reduce:
         s = sorted(cands)
         return s[_bisect_left(s, 0.0):_bisect_right(s, x0)][::-1]
-    return [c for c in sorted(cands, key=lambda c: (abs(c - x0), c)) if -_INF < c < _INF]
+    # the key (|c - x0|, c) decorated in C: the (distance, c) pairs sort as their keys do
+    # (no NaN distance: x0 and every c but an overflowed root -/+ delta are finite, and that
+    # one's distance is inf); every candidate is a float, so `isfinite` is the finite test
+    cl = list(cands)
+    return list(filter(_isfinite, map(_second, sorted(zip(map(abs, map(_sub, cl, _repeat(x0))), cl, strict=True)))))
 
 
 def _fixed_right(cmp: Compare, lv: Residual, cl: list[Any], b: Any, x0: float, reduce: bool) -> float | None:
@@ -183,6 +190,7 @@ def _short_kernel(cmp: Compare, chain: tuple[Step, ...], parts: Sequence[Callabl
     """`_chain_kernel` for L = x (`action.tilt_deg <= 30`) or one step `k op x` / `x op k`."""
     f0, i0, left0 = (_FN_OF[chain[0][0]], chain[0][1], chain[0][2]) if chain else (None, 0, True)
     p0 = parts[0] if chain else None
+    b_float = b.__class__ is float
 
     def short(env: StateEnv, x0: float, reduce: bool) -> float | None:
         k0 = None
@@ -195,12 +203,12 @@ def _short_kernel(cmp: Compare, chain: tuple[Step, ...], parts: Sequence[Callabl
         x1, x2 = x0 + 1.0, x0 + 2.0
         if -_INF < x2 < _INF:
             try:
-                if f0 is None:
-                    gs = _g3(x0, x1, x2, b)
-                elif left0:
-                    gs = _g3(f0(x0, k0), f0(x1, k0), f0(x2, k0), b)
+                a0, a1, a2 = (x0, x1, x2) if f0 is None else (f0(x0, k0), f0(x1, k0), f0(x2, k0)) if left0 \
+                    else (f0(k0, x0), f0(k0, x1), f0(k0, x2))
+                if b_float and a0.__class__ is float and a1.__class__ is float and a2.__class__ is float:
+                    gs = a0 - b, a1 - b, a2 - b  # `_g3` on floats, inline
                 else:
-                    gs = _g3(f0(k0, x0), f0(k0, x1), f0(k0, x2), b)
+                    gs = _g3(a0, a1, a2, b)
             except Exception:
                 pass
         for x in _tried(gs, x0, reduce):
