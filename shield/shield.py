@@ -322,35 +322,39 @@ class Shield:
         """Plan entry `first` failed (false, or `raised`): the one-bound modify path where it
         applies (`_solo_modify`), else the later entries are evaluated to know which
         monitors can fail, and those monitors one by one (`_attribute`)."""
+        why = _failures_from(plan, first, raised, env)  # once: the general path reuses it
         if raised is None:
             solo = self._solo.get(key)
             q = solo.get(first) if solo is not None else None
             if solo is not None and q is not None:
-                d = self._solo_modify(q, solo, action, state, env, key, plan, first, t0)
+                d = self._solo_modify(q, solo, action, state, env, key, plan, why, t0)
                 if d is not None:
                     return d
-        return self._attribute(action, state, env, key, _failures_from(plan, first, raised, env), t0)
+        return self._attribute(action, state, env, key, why, t0)
 
     def _solo_modify(self, q: SoloRepair, solo: dict[int, SoloRepair], action: SemanticAction, state: LabState,
-                     env: StateEnv, key: ActionKey, plan: list[Fn], first: int, t0: float) -> Decision | None:
-        """`_bound_repair` of q's monitor m when plan entry `first` (q's) is a real False and
-        every later entry holds or is a real False of m's entries that read its field
-        (`shield.solo`), and m alone is violated (decided by its entries, or by its check and
-        those of the other readers of the failed entries: `_alone_violated`), as `_attribute`
-        finds. The kernel's value, the repaired action, and every plan
-        entry that reads the field evaluated on it: all must return a real True. m's entries
-        among them stand for m's check there (its entries are exact, so where they hold each
-        of its conjuncts does; those that do not read the field held on the proposal, so they
-        hold on the repair: the same state and roles, the same closures), the others are the
-        re-check. None where the general path may decide otherwise (another entry failed
-        or raised, the pairs or m's repair plan replaced since q was built, no value, a moved
-        entry that does not hold): `_attribute` then decides, from the failed entries, as
-        before (a repair m's check does not allow blocks there, fail closed)."""
-        failed = _later_failures(plan, first, solo, q, env)
+                     env: StateEnv, key: ActionKey, plan: list[Fn], why: dict[int, Exception | None],
+                     t0: float) -> Decision | None:
+        """`_bound_repair` of q's monitor m when every failed plan entry (`why`, from
+        `_failures_from`) is a real False of m's entries that read its field (`shield.solo`)
+        and m alone is violated (decided by its entries, or by its check and those of the
+        other readers of the failed entries: `_alone_violated`), as `_attribute` finds. The
+        kernel's value, the repaired action, and every plan entry that reads the field
+        evaluated on it: all must return a real True. m's entries among them stand for m's
+        check there (its entries are exact, so where they hold each of its conjuncts does;
+        those that do not read the field held on the proposal, so they hold on the repair:
+        the same state and roles, the same closures), the others are the re-check. None
+        where the general path may decide otherwise (another entry failed or raised, the
+        pairs or m's repair plan replaced since q was built, no value, a moved entry that
+        does not hold): `_attribute` then decides from `why`, as before (a repair m's check
+        does not allow blocks there: fail closed)."""
+        for i, e in why.items():
+            if e is not None or solo.get(i) is not q:
+                return None
         pairs = self._index.get(key)
-        if failed is None or pairs is not q.pairs or q.monitor._repairs.get(key) is not q.plan:
+        if pairs is not q.pairs or q.monitor._repairs.get(key) is not q.plan:
             return None
-        if not q.decided and not _alone_violated(q, pairs, failed, env):
+        if not q.decided and not _alone_violated(q, pairs, why, env):
             return None
         x0 = getattr(action, q.field)
         if x0 is None or not -_INF < x0 < _INF:  # `_bound_value`'s test (the precheck blocks NaN/inf)
@@ -701,26 +705,7 @@ def _all_hold(plan: list[Fn], which: Sequence[int], env: StateEnv) -> bool:
     return True
 
 
-def _later_failures(plan: list[Fn], first: int, solo: dict[int, SoloRepair], q: SoloRepair,
-                    env: StateEnv) -> list[int] | None:
-    """The failed plan entries, `first` and the later ones (`_failures_from`), where each
-    later one that fails is a real False of q's table; else None (one raised, returned a
-    non-bool or a numpy False, which `_attribute` reads as `_failures_from` does, or is
-    another monitor's)."""
-    failed = [first]
-    try:
-        for i in range(first + 1, len(plan)):
-            r = plan[i](env)
-            if not (r is True or (r.__class__ is _NP_BOOL and r)):
-                if r is not False or solo.get(i) is not q:
-                    return None
-                failed.append(i)
-    except Exception:
-        return None
-    return failed
-
-
-def _alone_violated(q: SoloRepair, pairs: Pairs, failed: list[int], env: StateEnv) -> bool:
+def _alone_violated(q: SoloRepair, pairs: Pairs, failed: Iterable[int], env: StateEnv) -> bool:
     """Where q's monitor m shares a failed entry: each other monitor that reads a failed
     entry allows the action (its check returns a real True) and m's check returns a real
     False (`_attribute`'s `_evaluate` of those suspects, asked whether only m fails)."""
