@@ -23,6 +23,7 @@ for `nearest`, the smaller of two equally near).
 from __future__ import annotations
 
 import math
+import operator
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, ClassVar, Protocol
@@ -34,6 +35,7 @@ from ir.registry import Registry
 from semantics.action import ACTION_FIELDS, SemanticAction
 from semantics.env import StateEnv
 from shield.fastpath import _CMP, Fn, compile_expr
+from shield.kernels import Compare, Kernel, _bounds, _fixed_right, _num_g, kernel_of
 from shield.keys import ActionKey, action_key
 from shield.residual import Residual, Staged, stage
 from shield.verdicts import holds
@@ -41,13 +43,9 @@ from semantics.state import LabState
 
 _new = object.__new__
 _INF = math.inf
-_isclose, _floor, _ceil = math.isclose, math.floor, math.ceil
 _set = object.__setattr__
 Repair = tuple[SemanticAction, dict[str, tuple[float, float]]]
 """A repaired action and {field: (proposed, repaired)}."""
-Compare = Callable[[Any, Any], bool]
-Kernel = Callable[[StateEnv, float, bool], "float | None"]
-"""A precompiled single-bound repair: (env, x0, reduce) -> the repaired x or None."""
 _NP_BOOL = np.bool_
 
 
@@ -64,14 +62,58 @@ class Repairable(Protocol):
     def repair_plan(self, key: ActionKey) -> "RepairPlan": ...
 
 
-def with_field(action: SemanticAction, field: str, x: float) -> SemanticAction:
+_VALUES = operator.attrgetter(*ACTION_FIELDS)
+"""All of an action's fields, in `ACTION_FIELDS` order, in one C call."""
+_SLOT_SETTERS: tuple[Callable[[SemanticAction, Any], None], ...] = tuple(
+    getattr(SemanticAction, f).__set__ for f in ACTION_FIELDS)
+"""Each field's slot writer (the slot's member descriptor): it writes the slot directly, as
+`object.__setattr__` does past the frozen `__setattr__`, without looking the name up."""
+_SETTER_OF = dict(zip(ACTION_FIELDS, _SLOT_SETTERS, strict=True))
+
+
+def _with_field_loop(action: SemanticAction, field: str, x: float) -> SemanticAction:
     """`action.with_(**{field: x})` without `dataclasses.replace` (a numeric field: nothing
-    for `__post_init__` to normalise)."""
+    for `__post_init__` to normalise): every slot copied through its descriptor, then the
+    field set."""
     out = _new(SemanticAction)
-    for f in ACTION_FIELDS:
-        _set(out, f, getattr(action, f))
-    _set(out, field, x)
+    for put, v in zip(_SLOT_SETTERS, _VALUES(action), strict=True):
+        put(out, v)
+    _SETTER_OF[field](out, x)
     return out
+
+
+_S = _SLOT_SETTERS + (_SLOT_SETTERS[0],) * max(0, 14 - len(_SLOT_SETTERS))  # padded: bound below only at 14
+
+
+def _with_field_14(action: SemanticAction, field: str, x: float, _values: Any = _VALUES, _setter_of: Any = _SETTER_OF,
+                   s0: Any = _S[0], s1: Any = _S[1], s2: Any = _S[2], s3: Any = _S[3], s4: Any = _S[4],
+                   s5: Any = _S[5], s6: Any = _S[6], s7: Any = _S[7], s8: Any = _S[8], s9: Any = _S[9],
+                   s10: Any = _S[10], s11: Any = _S[11], s12: Any = _S[12], s13: Any = _S[13]) -> SemanticAction:
+    """`_with_field_loop` unrolled for SemanticAction's 14 fields (the slot writers bound as
+    locals: a repair builds one action per modify, and the loop was half of its cost)."""
+    out = _new(SemanticAction)
+    v0, v1, v2, v3, v4, v5, v6, v7, v8, v9, v10, v11, v12, v13 = _values(action)
+    s0(out, v0)
+    s1(out, v1)
+    s2(out, v2)
+    s3(out, v3)
+    s4(out, v4)
+    s5(out, v5)
+    s6(out, v6)
+    s7(out, v7)
+    s8(out, v8)
+    s9(out, v9)
+    s10(out, v10)
+    s11(out, v11)
+    s12(out, v12)
+    s13(out, v13)
+    _setter_of[field](out, x)
+    return out
+
+
+with_field = _with_field_14 if len(ACTION_FIELDS) == 14 else _with_field_loop
+"""`action.with_(**{field: x})` for a numeric field (the unrolled copy where the action has
+the 14 fields it was written for, else the loop)."""
 
 
 @dataclass(frozen=True)
@@ -199,48 +241,9 @@ def _field_repair(meaning: A.Expr, field: str) -> FieldRepair:
     if len(side_ix) == 1 and len(varying_ix) == 1 and varying_ix[0][1:] == side_ix[0]:
         single = (_CMP[varying_ix[0][0]], *side_ix[0])
     closures = tuple((compile_expr(n.left), compile_expr(n.right)) for n in cmps)
-    kernel = _kernel_of(single, stagings)
+    kernel = kernel_of(single, stagings)
     return FieldRepair(field, sides, closures, tuple(fixed), tuple(varying), stagings, side_ix,
                        varying_ix, single, kernel, frozenset((field,)))
-
-
-def _kernel_of(single: tuple[Compare, int, int] | None, stagings: tuple[Staged, ...]) -> Kernel | None:
-    """The precompiled kernel of `single` when its right side is a number literal."""
-    if single is None or single[1] == single[2]:
-        return None
-    right = stagings[single[2]]
-    if not right.fixed or right.literals is None:
-        return None
-    return _bound_kernel(single[0], stagings[single[1]], right.literals[0])
-
-
-def _bound_kernel(cmp: Compare, left: Staged, b: Any) -> Kernel:
-    """The repair of `L(x) op b`, b a number literal: `_single_repair`'s branch for it, with
-    L's constant parts read inline (the same values as `Staged.consts`: None, no repair,
-    when one raises)."""
-    lv, parts, literals = left.value, left.parts, left.literals
-    if literals is not None:
-        def from_literals(env: StateEnv, x0: float, reduce: bool) -> float | None:
-            return _fixed_right(cmp, lv, list(literals), b, x0, reduce)
-
-        return from_literals
-    if len(parts) == 2:
-        p0, p1 = parts
-
-        def from_two(env: StateEnv, x0: float, reduce: bool) -> float | None:
-            try:
-                cl = [p0(env), p1(env)]
-            except Exception:
-                return None
-            return _fixed_right(cmp, lv, cl, b, x0, reduce)
-
-        return from_two
-
-    def from_parts(env: StateEnv, x0: float, reduce: bool) -> float | None:
-        cl = left.consts(env)
-        return None if cl is None else _fixed_right(cmp, lv, cl, b, x0, reduce)
-
-    return from_parts
 
 
 def _fully_staged(pairs: list[tuple[Staged | None, Staged | None]]
@@ -278,28 +281,6 @@ def _indexed(sides: tuple[tuple[Staged, Staged], ...] | None, varying: list[Stag
 def _boundary(out: set[float], x0: float, g0: float, g1: float, g2: float) -> None:
     """Add the candidates of one comparison with g(x0), g(x0 + 1), g(x0 + 2) (module doc)."""
     out.update(_bounds(x0, g0, g1, g2))
-
-
-def _bounds(x0: float, g0: float, g1: float, g2: float) -> tuple[float, ...]:
-    """The candidates of one comparison with g(x0), g(x0 + 1), g(x0 + 2) (module doc):
-    none where g is not linear (to 1e-9) or its root is not finite."""
-    slope = g1 - g0
-    if slope == 0 or not _isclose(g2 - g1, slope, rel_tol=1e-9, abs_tol=1e-12):
-        return ()
-    root = x0 - g0 / slope
-    if not -_INF < root < _INF:
-        return ()
-    delta = 1e-9 * (root if root > 1.0 else -root if root < -1.0 else 1.0)  # 1e-9 max(1, |root|)
-    lo, hi = _floor(root * 1e6) / 1e6, _ceil(root * 1e6) / 1e6
-    if lo == hi:  # the boundary is a short decimal: exact enough to use as it is
-        return root - delta, root + delta, lo, root
-    return root - delta, root + delta, lo, hi
-
-
-def _num_g(lv: Any, rv: Any) -> float:
-    if isinstance(lv, (bool, str)) or isinstance(rv, (bool, str)):
-        raise TypeError("not a numeric comparison")
-    return float(lv) - float(rv)
 
 
 def _g(left: Fn, right: Fn, env: StateEnv) -> float:
@@ -366,6 +347,18 @@ def env_like(env: StateEnv | None, state: LabState, action: SemanticAction,
         return StateEnv(state, action, registry)
     out = _new(StateEnv)
     out.state, out.action, out.registry, out.signature = state, action, registry, None
+    out._roles, out._tokens, out._partial = env._roles, env._tokens, env._partial
+    out._class_cache = env._class_cache
+    return out
+
+
+def repair_env(env: StateEnv, action: SemanticAction) -> StateEnv:
+    """`env_like(env, env.state, action, env.registry)` for an action that differs from
+    `env.action` only in a numeric parameter (`with_field` of it): the case where all of
+    `env_like`'s tests hold by construction (the same state and registry, the same src and
+    dest), so the roles env resolved, and its notes on them, are shared without testing."""
+    out = _new(StateEnv)
+    out.state, out.action, out.registry, out.signature = env.state, action, env.registry, None
     out._roles, out._tokens, out._partial = env._roles, env._tokens, env._partial
     out._class_cache = env._class_cache
     return out
@@ -455,31 +448,6 @@ def _single_repair(single: tuple[Compare, int, int], stagings: tuple[Staged, ...
                     return c
             except Exception:
                 pass
-    return None
-
-
-def _fixed_right(cmp: Compare, lv: Residual, cl: list[Any], b: Any, x0: float, reduce: bool) -> float | None:
-    """`_single_repair` of `L(x) op b` for a constant b: the same numbers, b read once."""
-    gs: tuple[float, float, float] | None = None
-    x2 = x0 + 2.0
-    if -_INF < x2 < _INF:
-        try:
-            a0, a1, a2 = lv(cl, x0), lv(cl, x0 + 1.0), lv(cl, x2)
-            if a0.__class__ is float and a1.__class__ is float and a2.__class__ is float and b.__class__ is float:
-                gs = a0 - b, a1 - b, a2 - b  # `_num_g` on floats
-            else:
-                gs = _num_g(a0, b), _num_g(a1, b), _num_g(a2, b)
-        except Exception:
-            pass
-    cands = {0.0} if gs is None else {0.0, *_bounds(x0, *gs)}
-    for c in (sorted(cands, reverse=True) if reduce else sorted(cands, key=lambda c: (abs(c - x0), c))):
-        if (reduce and not 0.0 <= c <= x0) or not -_INF < c < _INF:
-            continue
-        try:
-            if cmp(lv(cl, c), b):
-                return c
-        except Exception:
-            pass
     return None
 
 

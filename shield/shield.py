@@ -55,15 +55,17 @@ from shield.monitors.reaction import ReactionHazardCheck
 from shield.motion import Command, MotionFilter, apply_motion
 from shield.fused_checks import build_plan_with_cover
 from shield.precheck import invalid
-from shield.repair import FieldRepair, env_like, with_field
+from shield.repair import FieldRepair, env_like, repair_env, with_field
+from shield.solo import SoloRepair, solo_repairs
 from semantics.state import LabState
 from shield.verdicts import as_verdict, holds, not_a_verdict
-from shield.violations import Failure, fault, repaired, summary, violation
+from shield.violations import Failure, fault, render, repaired, summary, violation
 
 __all__ = ["Shield", "MotionFilter", "as_verdict", "not_a_verdict"]
 
 log = logging.getLogger("labguard.shield")
 _perf = time.perf_counter
+_INF = math.inf
 _NP_BOOL = np.bool_
 _BLOCK, _PASS, _MODIFY = Verdict.BLOCK, Verdict.PASS, Verdict.MODIFY
 _I_BLOCK, _I_MODIFY = Intervention.BLOCK, Intervention.MODIFY
@@ -113,6 +115,8 @@ class Shield:
         self._decided: dict[ActionKey, Decided] = {}
         self._fn_of: dict[ActionKey, tuple[Pairs, dict[int, Fn]]] = {}
         """per key: the pairs, and each monitor's compiled check by id (`_fns_of`)"""
+        self._solo: dict[ActionKey, dict[int, SoloRepair]] = {}
+        """per key: the one-bound repairs by plan entry (`shield.solo`)"""
         for tag in ActionTag:
             self._index[(tag, None, None)] = [(m, m.fn(tag)) for m in self.monitors if tag in m.scope]
             self.plan(tag)
@@ -160,10 +164,22 @@ class Shield:
             self._bound(self._plans)
             self._bound(self._covers)
             self._bound(self._decided)
-            hit, cover, reads, exact = build_plan_with_cover([m for m, _ in self._pairs(key)], *key)
+            self._bound(self._solo)
+            pairs = self._pairs(key)
+            hit, cover, reads, exact = build_plan_with_cover([m for m, _ in pairs], *key)
             self._plans[key], self._covers[key] = hit, (cover, reads)
-            self._decided[key] = (cover, self._plan_decided(key, cover, exact))
+            decided = self._plan_decided(key, cover, exact)
+            self._decided[key] = (cover, decided)
+            self._solo[key] = solo_repairs(pairs, cover, reads, exact, self._readers_of(key, cover), decided, key) \
+                if self._solo_enabled() else {}
         return hit
+
+    def _solo_enabled(self) -> bool:
+        """The one-bound modify path (`_solo_modify`) runs `_bound_repair`'s steps in line,
+        with `_plan_decided`'s attribution: a subclass that replaces either (a reference that
+        takes the general path, as the tests' do) does not get it."""
+        cls = type(self)
+        return cls._bound_repair is Shield._bound_repair and cls._plan_decided is Shield._plan_decided
 
     def _plan_decided(self, key: ActionKey, covers: list[frozenset[int]], exact: list[bool]) -> tuple[bool, ...]:
         """Per active monitor: whether its plan entries decide its outcome. So when its check
@@ -269,7 +285,10 @@ class Shield:
             d = Decision(_BLOCK, None, action if isinstance(action, SemanticAction) else None,
                          (fault("shield", ERROR, f"shield error ({type(e).__name__}): {e}"),),
                          f"shield error: {type(e).__name__}", _perf() - t0, 0)
-        return self._record(d, state, command, t0, low_level)
+        if self.audit is not None:
+            d = self._audited(self.audit, d, state, command, t0, low_level)
+        log_decision(d)
+        return d
 
     def _decide(self, action: SemanticAction, state: LabState, t0: float) -> Decision:
         bad = invalid(action, state)
@@ -296,13 +315,66 @@ class Shield:
                                 len(n) if n is not None else len(self._pairs(key)))
         except Exception as e:  # the per-monitor path below reports what raised
             raised = e
-        return self._attribute(action, state, env, key, plan, plan.index(f), raised, t0)  # type: ignore[arg-type]
+        return self._off_plan(action, state, env, key, plan, plan.index(f), raised, t0)  # type: ignore[arg-type]
+
+    def _off_plan(self, action: SemanticAction, state: LabState, env: StateEnv, key: ActionKey, plan: list[Fn],
+                  first: int, raised: Exception | None, t0: float) -> Decision:
+        """Plan entry `first` failed (false, or `raised`): the one-bound modify path where it
+        applies (`_solo_modify`), else the later entries are evaluated to know which
+        monitors can fail, and those monitors one by one (`_attribute`)."""
+        why = _failures_from(plan, first, raised, env)  # once: the general path reuses it
+        if raised is None:
+            solo = self._solo.get(key)
+            q = solo.get(first) if solo is not None else None
+            if solo is not None and q is not None:
+                d = self._solo_modify(q, solo, action, state, env, key, plan, why, t0)
+                if d is not None:
+                    return d
+        return self._attribute(action, state, env, key, why, t0)
+
+    def _solo_modify(self, q: SoloRepair, solo: dict[int, SoloRepair], action: SemanticAction, state: LabState,
+                     env: StateEnv, key: ActionKey, plan: list[Fn], why: dict[int, Exception | None],
+                     t0: float) -> Decision | None:
+        """`_bound_repair` of q's monitor m when every failed plan entry (`why`, from
+        `_failures_from`) is a real False of m's entries that read its field (`shield.solo`)
+        and m alone is violated (decided by its entries, or by its check and those of the
+        other readers of the failed entries: `_alone_violated`), as `_attribute` finds. The
+        kernel's value, the repaired action, and every plan entry that reads the field
+        evaluated on it: all must return a real True. m's entries among them stand for m's
+        check there (its entries are exact, so where they hold each of its conjuncts does;
+        those that do not read the field held on the proposal, so they hold on the repair:
+        the same state and roles, the same closures), the others are the re-check. None
+        where the general path may decide otherwise (another entry failed or raised, the
+        pairs or m's repair plan replaced since q was built, no value, a moved entry that
+        does not hold): `_attribute` then decides from `why`, as before (a repair m's check
+        does not allow blocks there: fail closed)."""
+        for i, e in why.items():
+            if e is not None or solo.get(i) is not q:
+                return None
+        pairs = self._index.get(key)
+        if pairs is not q.pairs or q.monitor._repairs.get(key) is not q.plan:
+            return None
+        if not q.decided and not _alone_violated(q, pairs, why, env):
+            return None
+        x0 = getattr(action, q.field)
+        if x0 is None or not -_INF < x0 < _INF:  # `_bound_value`'s test (the precheck blocks NaN/inf)
+            return None
+        c = q.kernel(env, x0, q.reduce)
+        if c is None:
+            return None
+        new = with_field(action, q.field, c)
+        if not _all_hold(plan, q.moved, repair_env(env, new)):  # new is action but for q.field
+            return None
+        m = q.monitor
+        v = Violation.deferred(m.spec_id, q.label[0], q.label[1], m.severity, m.intervention, VIOLATED,
+                               lambda: render(m, VIOLATED, None, env, False))  # `violations.violation`
+        v.repair = repairs = {q.field: [x0, c]}
+        return Decision(_MODIFY, new, action, (v,), repaired(repairs), _perf() - t0, len(pairs))
 
     def _attribute(self, action: SemanticAction, state: LabState, env: StateEnv, key: ActionKey,
-                   plan: list[Fn], first: int, raised: Exception | None, t0: float) -> Decision:
-        """Plan entry `first` failed (false, or `raised`): the later entries are evaluated to
-        know which monitors can fail, and those monitors one by one."""
-        why = _failures_from(plan, first, raised, env)
+                   why: dict[int, Exception | None], t0: float) -> Decision:
+        """The failed plan entries `why` (None: false, else what it raised): the monitors that
+        read one are evaluated one by one (those decided by their entries are not)."""
         bad = set(why)
         pairs = self._pairs(key)
         covers = self._covers[key][0]
@@ -516,14 +588,6 @@ class Shield:
                             command=None, brake=False)
         return apply_motion(self.motion_filter, blocked, state, command, t0) if low_level else blocked
 
-    def _record(self, d: Decision, state: LabState, command: Command | None, t0: float,
-                low_level: bool) -> Decision:
-        """Write the audit record and log the decision; the decision to return."""
-        if self.audit is not None:
-            d = self._audited(self.audit, d, state, command, t0, low_level)
-        log_decision(d)
-        return d
-
     def _audited(self, audit: AuditLog, d: Decision, state: LabState, command: Command | None, t0: float,
                  low_level: bool) -> Decision:
         """The decision once its record is written. A failed write makes it unaudited (a block
@@ -629,7 +693,7 @@ def _bound_value(m: Monitor, key: ActionKey, action: SemanticAction, env: StateE
     return None if c is None else (fr, x0, c)
 
 
-def _all_hold(plan: list[Fn], which: list[int], env: StateEnv) -> bool:
+def _all_hold(plan: list[Fn], which: Sequence[int], env: StateEnv) -> bool:
     """Every plan entry of `which` returns a real True on env (none raises)."""
     try:
         for i in which:
@@ -639,6 +703,24 @@ def _all_hold(plan: list[Fn], which: list[int], env: StateEnv) -> bool:
     except Exception:
         return False
     return True
+
+
+def _alone_violated(q: SoloRepair, pairs: Pairs, failed: Iterable[int], env: StateEnv) -> bool:
+    """Where q's monitor m shares a failed entry: each other monitor that reads a failed
+    entry allows the action (its check returns a real True) and m's check returns a real
+    False (`_attribute`'s `_evaluate` of those suspects, asked whether only m fails)."""
+    try:
+        seen: set[int] = set()
+        for i in failed:
+            for j in q.others.get(i, ()):
+                if j not in seen:
+                    seen.add(j)
+                    r = pairs[j][1](env)
+                    if not (r is True or (r.__class__ is _NP_BOOL and r)):
+                        return False
+        return pairs[q.position][1](env) is False
+    except Exception:
+        return False
 
 
 def _no_repair(m: Monitor) -> Violation:
