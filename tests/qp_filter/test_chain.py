@@ -14,6 +14,7 @@ from qp_filter import PandaModel
 from qp_filter.chain import SerialChain
 
 pass_kernel = pytest.importorskip("qp_filter.pass_kernel")  # numba (a robosuite dependency)
+aba_kernel = pytest.importorskip("qp_filter.aba_kernel")
 pin = pytest.importorskip("pinocchio")
 
 TOL = 1e-9  # relative: |x_kernel - x_pinocchio|inf <= TOL (1 + |x|inf)
@@ -34,10 +35,17 @@ def _state(pm: PandaModel, seed: int) -> tuple[np.ndarray, np.ndarray, np.ndarra
             rng.uniform(-1, 1, 7) * pm.tau_max)
 
 
+def _packed(pm: PandaModel, ch: SerialChain) -> np.ndarray:
+    """The chain as the kernel's parameter vector P (`pass_kernel.pack`, no rows)."""
+    n = 7
+    chain = (ch.R_p, ch.p_p, ch.I6, ch.armature, pm.damping, -pm.tau_max, pm.tau_max, ch.gravity)
+    return pass_kernel.pack(chain, ch.axis, np.zeros(5), np.zeros((0, 3 * n)), np.zeros(0), np.zeros((0, 8 + n)))[0]
+
+
 def _aba(pm: PandaModel, ch: SerialChain, q: np.ndarray, dq: np.ndarray, u: np.ndarray,
          ws: np.ndarray) -> np.ndarray:
     ddq = np.zeros(7)
-    pass_kernel.aba(ch.R_p, ch.p_p, ch.axis, ch.I6, ch.armature, ch.gravity, q, dq, u - pm.damping * dq, ddq, ws)
+    aba_kernel.aba_flat(_packed(pm, ch), ch.axis, q, dq, u - pm.damping * dq, ddq, ws)
     return ddq
 
 
@@ -63,7 +71,7 @@ def test_forward_dynamics_agrees_with_the_filters_model(pm, seed):
     q, dq, u = _state(pm, seed)
     Minv, bias = pm.dynamics(q, dq)
     ref = Minv @ (u - bias)
-    got = _aba(pm, ch, q, dq, u, pass_kernel.workspace(7))
+    got = _aba(pm, ch, q, dq, u, aba_kernel.workspace(7))
     assert np.abs(got - ref).max() <= TOL * (1.0 + np.abs(ref).max())
 
 
@@ -74,11 +82,11 @@ def test_point_motion_agrees_with_pinocchios_frame_queries(pm, seed):
     ddq equals getFrameVelocity / getFrameClassicalAcceleration after forwardKinematics(q, dq, ddq)."""
     ch = SerialChain.of(pm)
     q, dq, u = _state(pm, seed)
-    ws = pass_kernel.workspace(7)
+    ws = aba_kernel.workspace(7)
     ddq = _aba(pm, ch, q, dq, u, ws)
     j, r = pm.point_placement("ee")
     out = np.zeros(12)
-    pass_kernel.body_motion(ws, 7, j, r, ch.gravity, out)
+    aba_kernel.point_motion(ws, 7, j, r[0], r[1], r[2], _packed(pm, ch), out, 0)
     m, d = pm.pin_model, pm.pin_model.createData()
     pin.forwardKinematics(m, d, q, dq, ddq)
     pin.updateFramePlacements(m, d)
@@ -100,8 +108,6 @@ def test_pack_round_trips_the_sparse_joint_rows():
     chain = (np.zeros((n, 3, 3)), np.zeros((n, 3)), np.zeros((n, 6, 6)), np.ones(n), np.zeros(n),
              -np.ones(n), np.ones(n), np.zeros(3))
     P, I = pass_kernel.pack(chain, np.zeros(n, dtype=np.int64), np.zeros(5), W, c, np.zeros((0, 8 + n)))
-    parts = pass_kernel._unpack(P, I)
-    c2, vals, rowptr, cols = parts[9], parts[10], parts[12], parts[13]
     y = W @ z + c
-    worst, hmin, bmax = pass_kernel._joint_rows(rowptr, cols, vals, c2, z)
+    worst, hmin, bmax = pass_kernel._joint_rows(P, I, z, 0)
     np.testing.assert_allclose([worst, hmin, bmax], [y[4:].min(), y[:2].min(), np.abs(y).max()], rtol=1e-14)
