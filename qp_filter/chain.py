@@ -1,10 +1,10 @@
-"""A serial chain of axis-aligned revolute joints, packed for compiled kernels (`dwell_kernel`).
+"""A serial chain of axis-aligned revolute joints, packed for the compiled kernel (`pass_kernel`).
 
 `SerialChain.of(model)` reads a Pinocchio model once: per joint the placement in its parent
 joint's frame (R_p, p_p), the joint axis a (a unit vector of the joint frame: RX, RY or RZ),
 the body's 6x6 spatial inertia in the joint frame (linear rows first, Pinocchio's
 `Inertia.matrix()`, payloads appended with `appendBodyToJoint` included), the rotor armature
-and gravity. Forward dynamics on this data (`dwell_kernel.aba`) is Featherstone's articulated
+and gravity. Forward dynamics on this data (`pass_kernel.aba_flat`) is Featherstone's articulated
 body algorithm, the same recursion `pinocchio.aba` runs, so ddq = M^-1 (tau - nle) with M's
 armature on the diagonal; it agrees with the filter's M^-1 (tau - nle) from `computeAllTerms`
 and Cholesky to rounding (tested on generated states in tests/qp_filter/test_chain.py).

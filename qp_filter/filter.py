@@ -38,7 +38,7 @@ from qp_filter.compiled_pass import CompiledPassTest
 from qp_filter.dwell import DwellCertificate
 from qp_filter.model import RobotModel
 from qp_filter.qp import OSQP_INF, QPSettings, SlackQP
-from qp_filter.result import BRAKE, MODIFIED, PASS, FilterResult
+from qp_filter.result import BRAKE, MODIFIED, PASS, FilterResult, compiled_pass_result
 from qp_filter.terms import Terms
 
 _NONE = np.zeros(0, dtype=np.intp)
@@ -255,10 +255,7 @@ class CBFQPFilter:
     # --------------------------------------------------------------------- main
     def filter(self, q: np.ndarray, dq: np.ndarray, u_ref: np.ndarray) -> FilterResult:
         t0 = time.perf_counter()
-        cp = self.compiled
-        if cp is not None and cp.version != self.model.version:  # the model changed: a fresh copy
-            cp.release()
-            cp = self.compiled = self._make_compiled()
+        cp = self._compiled_now()
         if cp is not None:  # the compiled pass test first (`qp_filter.compiled_pass`), inlined: hot path
             try:
                 code, h = cp.kernel(q, dq, u_ref, *cp.kargs)
@@ -266,10 +263,7 @@ class CBFQPFilter:
                 code, h = CompiledPassTest.NOT_APPLICABLE, math.nan
             if code == _CERTIFIED:
                 took = time.perf_counter() - t0
-                # positional (cheaper than keywords): u, status, active, slack, solve_time_s,
-                # solver_status, unmet, min_barrier, reason, timings, path
-                r = FilterResult(cp.ub.copy(), PASS, (), 0.0, took, "skipped", (), h, "",
-                                 {"terms": 0.0, "build": took, "solve": 0.0}, "compiled pass test")
+                r = compiled_pass_result(cp.ub.copy(), h, took)
                 if self.deadline_s is None or took <= self.deadline_s:
                     return r
                 self._last_terms = None  # the brake recomputes this state's terms
@@ -278,6 +272,30 @@ class CBFQPFilter:
         if self.deadline_s is not None and r.status != BRAKE and time.perf_counter() - t0 > self.deadline_s:
             return self._late(r, q, dq, t0)
         return r
+
+    def _compiled_now(self) -> CompiledPassTest | None:
+        """The compiled pass test for the model as it is now (a fresh copy after a model change)."""
+        cp = self.compiled
+        if cp is not None and cp.version != self.model.version:
+            cp.release()
+            cp = self.compiled = self._make_compiled()
+        return cp
+
+    def compiled_torque(self, q: np.ndarray, dq: np.ndarray, u_ref: np.ndarray) -> tuple[np.ndarray, float] | None:
+        """The compiled pass test alone, for callers that count passes themselves (the robosuite
+        wrapper): (u, min h) exactly as `filter` returns them on its path "compiled pass test"
+        (u a fresh copy of the compared command) when the test certifies this call, else None:
+        then `filter(q, dq, u_ref)` decides the call (it runs the test again). Always None with
+        a deadline (`filter` times the call), without the compiled test, or for inputs the
+        kernel does not take."""
+        cp = self.compiled
+        if cp is None or cp.version != self.model.version or self.deadline_s is not None:
+            return None  # a changed model: `filter` makes the fresh copy
+        try:
+            code, h = cp.kernel(q, dq, u_ref, *cp.kargs)
+        except Exception:  # not float64 vectors: `filter` converts and decides
+            return None
+        return (cp.ub.copy(), h) if code == _CERTIFIED else None
 
     def _late(self, r: FilterResult, q: np.ndarray, dq: np.ndarray, t0: float) -> FilterResult:
         """An answer past the deadline is void: the braking fallback instead (status brake)."""

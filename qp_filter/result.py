@@ -79,3 +79,15 @@ class FilterResult:
                 "slack": self.slack, "solve_time_s": self.solve_time_s,
                 "solver_status": self.solver_status, "unmet": list(self.unmet),
                 "min_barrier": self.min_barrier, "reason": self.reason}
+
+
+COMPILED_PATH = "compiled pass test"
+
+
+def compiled_pass_result(u: np.ndarray, min_h: float, took_s: float) -> FilterResult:
+    """The result of a call the compiled pass test certified (`qp_filter.compiled_pass`): u is
+    the compared command, min_h the exact min barrier value, took_s the call's time (s)."""
+    # positional (cheaper than keywords): u, status, active, slack, solve_time_s, solver_status,
+    # unmet, min_barrier, reason, timings, path
+    return FilterResult(u, PASS, (), 0.0, took_s, "skipped", (), min_h, "",
+                        {"terms": 0.0, "build": took_s, "solve": 0.0}, COMPILED_PATH)

@@ -11,6 +11,7 @@ the robot's base frame (metres)."""
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+import time
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -19,7 +20,7 @@ import numpy as np
 from qp_filter.barriers import Barrier
 from qp_filter.filter import CBFQPFilter
 from qp_filter.model import PandaModel
-from qp_filter.result import MODIFIED, FilterResult
+from qp_filter.result import COMPILED_PATH, MODIFIED, PASS, FilterResult, compiled_pass_result
 from qp_filter.specs import barriers_from_limits
 
 
@@ -40,14 +41,21 @@ def default_barriers(pm: PandaModel) -> list[Barrier]:
 
 @dataclass
 class FilterStats:
+    """Counts of the wrapper's filter calls. A call the compiled pass test certified (the lab
+    tasks' usual call, `CBFQPFilter.compiled_torque`) is counted by `add_compiled_pass` without
+    building its `FilterResult`; `last` builds it on demand, and `statuses` / `paths` fold those
+    passes in (status "pass", path "compiled pass test")."""
+
     steps: int = 0
     modified: int = 0
     braked: int = 0
     max_solve_s: float = 0.0
     total_s: float = 0.0  # wall time spent in filter calls (s)
-    last: FilterResult | None = None
-    statuses: dict[str, int] = field(default_factory=dict)
-    paths: dict[str, int] = field(default_factory=dict)
+    compiled_passes: int = 0
+    _last: FilterResult | None = None
+    _last_compiled: tuple[np.ndarray, float, float] | None = None  # (u, min h, s) when the latest call was one
+    _statuses: dict[str, int] = field(default_factory=dict)
+    _paths: dict[str, int] = field(default_factory=dict)
 
     def add(self, r: FilterResult) -> None:
         self.steps += 1
@@ -55,10 +63,62 @@ class FilterStats:
         self.braked += r.braking
         self.max_solve_s = max(self.max_solve_s, r.solve_time_s)
         self.total_s += r.solve_time_s
-        self.statuses[r.status.value] = self.statuses.get(r.status.value, 0) + 1
+        self._statuses[r.status.value] = self._statuses.get(r.status.value, 0) + 1
         if r.path:
-            self.paths[r.path] = self.paths.get(r.path, 0) + 1
-        self.last = r
+            self._paths[r.path] = self._paths.get(r.path, 0) + 1
+        self._last, self._last_compiled = r, None
+
+    def add_compiled_pass(self, u: np.ndarray, min_h: float, took_s: float) -> None:
+        """A call `CBFQPFilter.compiled_torque` certified (u returned, min h, wall time)."""
+        self.steps += 1
+        self.compiled_passes += 1
+        self.total_s += took_s
+        if took_s > self.max_solve_s:
+            self.max_solve_s = took_s
+        self._last_compiled = (u, min_h, took_s)
+
+    @property
+    def last(self) -> FilterResult | None:
+        """The latest call's result."""
+        if self._last_compiled is not None:
+            self._last, self._last_compiled = compiled_pass_result(*self._last_compiled), None
+        return self._last
+
+    @property
+    def statuses(self) -> dict[str, int]:
+        out = dict(self._statuses)
+        if self.compiled_passes:
+            out[PASS.value] = out.get(PASS.value, 0) + self.compiled_passes
+        return out
+
+    @property
+    def paths(self) -> dict[str, int]:
+        out = dict(self._paths)
+        if self.compiled_passes:
+            out[COMPILED_PATH] = out.get(COMPILED_PATH, 0) + self.compiled_passes
+        return out
+
+
+def _state_reader(sim: Any, qidx: Any, vidx: Any) -> Callable[[], tuple[np.ndarray, np.ndarray]]:
+    """() -> (q, dq) of the arm, read from the sim's MuJoCo data at each call. For contiguous
+    indices (robosuite's arms) two views of `data.qpos` / `data.qvel` are made once and returned
+    each time: MuJoCo allocates an MjData's arrays once (robosuite's MjSim keeps its one MjData for
+    its lifetime), so the views always show the current state. Otherwise a fancy-index copy per
+    call."""
+    qs, vs = _index(qidx), _index(vidx)
+    data = sim.data._data
+    if isinstance(qs, slice) and isinstance(vs, slice):
+        views = (data.qpos[qs], data.qvel[vs])
+        return lambda: views if data is not None else views  # the closure holds the MjData too
+    return lambda: (data.qpos[qs], data.qvel[vs])
+
+
+def _index(idx: Any) -> slice | np.ndarray:
+    """A slice for a contiguous ascending index (a view, no fancy-index copy), else the index."""
+    idx = np.asarray(idx, dtype=np.intp).reshape(-1)
+    if idx.size and np.array_equal(idx, np.arange(idx[0], idx[0] + idx.size)):
+        return slice(int(idx[0]), int(idx[0]) + idx.size)
+    return idx
 
 
 class SafeRobosuiteEnv:
@@ -82,14 +142,20 @@ class SafeRobosuiteEnv:
         self.model = PandaModel.for_mujoco(m, prefix, mj_data=d)
         kw = {"saturate_reference": True, **self._filter_kw}  # robosuite clips to ctrlrange anyway
         self.filter = CBFQPFilter(self.model, list(self._make_barriers(self.model)), **kw)
-        qidx = np.asarray(robot._ref_joint_pos_indexes)
-        vidx = np.asarray(robot._ref_joint_vel_indexes)
         inner = ctrl.run_controller
-        sim, filt, stats = self.env.sim, self.filter, self.stats
+        filt, stats = self.filter, self.stats
+        read = _state_reader(self.env.sim, robot._ref_joint_pos_indexes, robot._ref_joint_vel_indexes)
+        fast, clock = filt.compiled_torque, time.perf_counter
 
         def filtered_run_controller() -> np.ndarray:
             tau_ref = np.asarray(inner(), float)
-            r = filt.filter(sim.data.qpos[qidx], sim.data.qvel[vidx], tau_ref)
+            t0 = clock()
+            q, dq = read()
+            passed = fast(q, dq, tau_ref)  # the kernel copies q, dq; None: filter decides
+            if passed is not None:
+                stats.add_compiled_pass(passed[0], passed[1], clock() - t0)
+                return passed[0]
+            r = filt.filter(np.array(q), np.array(dq), tau_ref)  # copies: nothing keeps MuJoCo's memory
             stats.add(r)
             return r.u
 

@@ -1,9 +1,15 @@
 """The CBF-QP filter's share of an env step (issue 15's "< 5 %" acceptance figure).
 
 Scripted expert on a robosuite lab task with the torque-level filter installed
-(`policy.motion.torque_filter`, every OSC substep through `CBFQPFilter.filter`). Per control
-step it records the calling thread's CPU time of `env.step` and, inside it, of every filter
-call; the share is (filter CPU) / (env.step CPU), which includes the filter itself.
+(`policy.motion.torque_filter`, every OSC substep through the wrapper's filtered
+`run_controller`). Per control step it records the calling thread's CPU time (and wall time)
+of `env.step` and, inside it, of the wrapper's `run_controller` minus the env's own controller
+(OSC) that it calls: that difference is everything the filter adds to a substep (reading q and
+dq from MuJoCo, the filter call on whichever path, the wrapper's counts). share = (that sum) /
+(env.step), which includes it. `filter_call_*` is the older, narrower figure: the time inside
+`CBFQPFilter.filter` calls only (the wrapper of this tree may answer most calls without one:
+then `full_filter_calls` counts the rest). Works on any tree on PYTHONPATH, so old and new can
+be run alternately:
     PYTHONPATH=$PWD .venv/bin/python scripts/qp_filter_share.py --task PourLiquid --steps 40
 """
 from __future__ import annotations
@@ -13,8 +19,73 @@ import json
 import os
 import statistics
 import time
+from collections.abc import Callable
+from typing import Any
 
 CLOCK = time.thread_time_ns  # this thread's CPU time: a descheduled step does not inflate it
+WALL = time.perf_counter_ns
+
+
+class Timed:
+    """Wraps a no-argument callable, summing its CPU and wall time (ns) and counting calls."""
+
+    def __init__(self, fn: Callable[..., Any]) -> None:
+        self.fn, self.cpu, self.wall, self.calls, self.per_call = fn, 0, 0, 0, []  # type: ignore[var-annotated]
+
+    def __call__(self, *a: Any) -> Any:
+        w0, t0 = WALL(), CLOCK()
+        r = self.fn(*a)
+        c = CLOCK() - t0
+        self.wall += WALL() - w0
+        self.cpu += c
+        self.calls += 1
+        self.per_call.append(c)
+        return r
+
+
+def run(task: str, seed: int, steps: int, warmup: int) -> dict[str, Any]:
+    from policy.envs_adapter import make_env, make_expert
+    from policy.motion import torque_filter
+
+    env = make_env(task, seed)
+    env.reset()
+    expert = make_expert(task, env)
+    expert.reset()
+    ctrl = env.robots[0].composite_controller.part_controllers["right"]
+    own = Timed(ctrl.run_controller)  # the env's controller (OSC): the wrapper calls it as its inner
+    ctrl.run_controller = own
+    with torque_filter(env) as tf:
+        outer = Timed(ctrl.run_controller)  # the wrapper's filtered run_controller
+        ctrl.run_controller = outer
+        filt = tf.wrapper.filter
+        call = Timed(filt.filter)
+        filt.filter = call  # an instance attribute: what the wrapper's fallback looks up
+        rows: list[tuple[int, int, int, int, int, int]] = []
+        for k in range(warmup + steps):
+            a = expert.act()
+            before = (outer.cpu - own.cpu, outer.wall - own.wall, call.cpu, outer.calls)
+            w0, t0 = WALL(), CLOCK()
+            _obs, _r, done, _ = env.step(a)
+            c, w = CLOCK() - t0, WALL() - w0
+            if k >= warmup:
+                rows.append((c, w, outer.cpu - own.cpu - before[0], outer.wall - own.wall - before[1],
+                             call.cpu - before[2], outer.calls - before[3]))
+            if done:
+                break
+        del filt.filter
+        stats = tf.wrapper.stats
+        statuses, paths = dict(stats.statuses), dict(stats.paths)
+    step_cpu, step_wall = sum(r[0] for r in rows), sum(r[1] for r in rows)
+    substeps = sum(r[5] for r in rows)
+    return {"task": task, "control_steps": len(rows), "substeps": substeps, "full_filter_calls": call.calls,
+            "env_step_cpu_median_ms": round(statistics.median(r[0] for r in rows) / 1e6, 3),
+            "glue_cpu_mean_us": round(sum(r[2] for r in rows) / max(1, substeps) / 1e3, 2),
+            "share_cpu_pct": round(100 * sum(r[2] for r in rows) / step_cpu, 2),
+            "share_wall_pct": round(100 * sum(r[3] for r in rows) / step_wall, 2),
+            "filter_call_cpu_median_us": round(statistics.median(call.per_call) / 1e3, 1) if call.per_call else None,
+            "filter_call_share_cpu_pct": round(100 * sum(r[4] for r in rows) / step_cpu, 2),
+            "statuses": statuses, "paths": paths, "tree": os.environ.get("PYTHONPATH", ""),
+            "load_average": [round(x, 2) for x in os.getloadavg()]}
 
 
 def main() -> None:
@@ -24,56 +95,7 @@ def main() -> None:
     ap.add_argument("--steps", type=int, default=40, help="control steps timed (after --warmup)")
     ap.add_argument("--warmup", type=int, default=3)
     args = ap.parse_args()
-    from policy.envs_adapter import make_env, make_expert
-    from policy.motion import torque_filter
-
-    env = make_env(args.task, args.seed)
-    env.reset()
-    expert = make_expert(args.task, env)
-    expert.reset()
-    calls: list[int] = []
-    wall_calls: list[int] = []
-    with torque_filter(env) as tf:
-        filt = tf.wrapper.filter
-        inner = filt.filter
-
-        def timed(q, dq, u):  # type: ignore[no-untyped-def]
-            w0, t0 = time.perf_counter_ns(), CLOCK()
-            r = inner(q, dq, u)
-            calls.append(CLOCK() - t0)
-            wall_calls.append(time.perf_counter_ns() - w0)
-            return r
-
-        filt.filter = timed
-        step_cpu: list[int] = []
-        step_wall: list[int] = []
-        filt_cpu: list[int] = []
-        for k in range(args.warmup + args.steps):
-            a = expert.act()
-            n0 = len(calls)
-            w0, t0 = time.perf_counter_ns(), CLOCK()
-            _obs, _r, done, _ = env.step(a)
-            c, w = CLOCK() - t0, time.perf_counter_ns() - w0
-            if k >= args.warmup:
-                step_cpu.append(c)
-                step_wall.append(w)
-                filt_cpu.append(sum(calls[n0:]))
-            else:
-                del calls[n0:], wall_calls[n0:]
-            if done:
-                break
-        del filt.filter
-        stats = dict(tf.wrapper.stats.statuses)
-        paths = dict(tf.wrapper.stats.paths)
-    per_call = calls[-sum(1 for _ in calls):]
-    out = {"task": args.task, "control_steps": len(step_cpu), "filter_calls": len(per_call),
-           "filter_cpu_median_us": round(statistics.median(per_call) / 1e3, 1),
-           "filter_wall_median_us": round(statistics.median(wall_calls) / 1e3, 1),
-           "env_step_cpu_median_ms": round(statistics.median(step_cpu) / 1e6, 3),
-           "share_cpu_pct": round(100 * sum(filt_cpu) / sum(step_cpu), 2),
-           "share_wall_pct": round(100 * sum(wall_calls) / sum(step_wall), 2),
-           "statuses": stats, "paths": paths, "load_average": [round(x, 2) for x in os.getloadavg()]}
-    print(json.dumps(out))
+    print(json.dumps(run(args.task, args.seed, args.steps, args.warmup)))
 
 
 if __name__ == "__main__":

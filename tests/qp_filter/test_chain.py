@@ -14,7 +14,6 @@ from qp_filter import PandaModel
 from qp_filter.chain import SerialChain
 
 pass_kernel = pytest.importorskip("qp_filter.pass_kernel")  # numba (a robosuite dependency)
-aba_kernel = pytest.importorskip("qp_filter.aba_kernel")
 pin = pytest.importorskip("pinocchio")
 
 TOL = 1e-9  # relative: |x_kernel - x_pinocchio|inf <= TOL (1 + |x|inf)
@@ -45,7 +44,7 @@ def _packed(pm: PandaModel, ch: SerialChain) -> np.ndarray:
 def _aba(pm: PandaModel, ch: SerialChain, q: np.ndarray, dq: np.ndarray, u: np.ndarray,
          ws: np.ndarray) -> np.ndarray:
     ddq = np.zeros(7)
-    aba_kernel.aba_flat(_packed(pm, ch), ch.axis, q, dq, u - pm.damping * dq, ddq, ws)
+    pass_kernel.aba_flat(_packed(pm, ch), ch.axis, q, dq, u - pm.damping * dq, ddq, ws)
     return ddq
 
 
@@ -71,7 +70,7 @@ def test_forward_dynamics_agrees_with_the_filters_model(pm, seed):
     q, dq, u = _state(pm, seed)
     Minv, bias = pm.dynamics(q, dq)
     ref = Minv @ (u - bias)
-    got = _aba(pm, ch, q, dq, u, aba_kernel.workspace(7))
+    got = _aba(pm, ch, q, dq, u, pass_kernel.workspace(7))
     assert np.abs(got - ref).max() <= TOL * (1.0 + np.abs(ref).max())
 
 
@@ -82,11 +81,11 @@ def test_point_motion_agrees_with_pinocchios_frame_queries(pm, seed):
     ddq equals getFrameVelocity / getFrameClassicalAcceleration after forwardKinematics(q, dq, ddq)."""
     ch = SerialChain.of(pm)
     q, dq, u = _state(pm, seed)
-    ws = aba_kernel.workspace(7)
+    ws = pass_kernel.workspace(7)
     ddq = _aba(pm, ch, q, dq, u, ws)
     j, r = pm.point_placement("ee")
     out = np.zeros(12)
-    aba_kernel.point_motion(ws, 7, j, r[0], r[1], r[2], _packed(pm, ch), out, 0)
+    pass_kernel.point_motion(ws, 7, j, r[0], r[1], r[2], _packed(pm, ch), out, 0)
     m, d = pm.pin_model, pm.pin_model.createData()
     pin.forwardKinematics(m, d, q, dq, ddq)
     pin.updateFramePlacements(m, d)
