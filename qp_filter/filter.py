@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -288,14 +288,28 @@ class CBFQPFilter:
         then `filter(q, dq, u_ref)` decides the call (it runs the test again). Always None with
         a deadline (`filter` times the call), without the compiled test, or for inputs the
         kernel does not take."""
-        cp = self.compiled
-        if cp is None or cp.version != self.model.version or self.deadline_s is not None:
-            return None  # a changed model: `filter` makes the fresh copy
-        try:
-            code, h = cp.kernel(q, dq, u_ref, *cp.kargs)
-        except Exception:  # not float64 vectors: `filter` converts and decides
-            return None
-        return (cp.ub.copy(), h) if code == _CERTIFIED else None
+        return self.compiled_pass_function()(q, dq, u_ref)
+
+    def compiled_pass_function(self) -> Callable[[np.ndarray, np.ndarray, np.ndarray], tuple[np.ndarray, float] | None]:
+        """`compiled_torque` as a function with the kernel and its arguments bound (the hot loop
+        of the robosuite wrapper). It answers None, as `compiled_torque` would, whenever this
+        filter has a deadline, its compiled copy was replaced or dropped, or the model changed
+        since (then `filter` makes the fresh copy and the caller asks for a new function)."""
+        cp = self._compiled_now()
+        if cp is None or self.deadline_s is not None:
+            return _no_compiled_pass
+        kernel, (P, I, S), ub, model, version = cp.kernel, cp.kargs, cp.ub, self.model, cp.version
+
+        def compiled_pass(q: np.ndarray, dq: np.ndarray, u_ref: np.ndarray) -> tuple[np.ndarray, float] | None:
+            if model.version != version or self.compiled is not cp or self.deadline_s is not None:
+                return None
+            try:
+                code, h = kernel(q, dq, u_ref, P, I, S)
+            except Exception:  # not float64 vectors: `filter` converts and decides
+                return None
+            return (ub.copy(), h) if code == _CERTIFIED else None
+
+        return compiled_pass
 
     def _late(self, r: FilterResult, q: np.ndarray, dq: np.ndarray, t0: float) -> FilterResult:
         """An answer past the deadline is void: the braking fallback instead (status brake)."""
@@ -545,6 +559,11 @@ class CBFQPFilter:
         u = brake_torque(terms, dq, self.torque.upper, k=self.brake_gain)
         return FilterResult(u=u, status=BRAKE, solve_time_s=time.perf_counter() - t0, solver_status=sstat,
                             reason=reason)
+
+
+def _no_compiled_pass(q: np.ndarray, dq: np.ndarray, u_ref: np.ndarray) -> None:
+    """`compiled_pass_function` where the filter has no compiled pass test (or a deadline)."""
+    return None
 
 
 def _vec(x: object) -> np.ndarray:

@@ -145,9 +145,10 @@ class SafeRobosuiteEnv:
         inner = ctrl.run_controller
         filt, stats = self.filter, self.stats
         read = _state_reader(self.env.sim, robot._ref_joint_pos_indexes, robot._ref_joint_vel_indexes)
-        fast, clock = filt.compiled_torque, time.perf_counter
+        fast, clock = filt.compiled_pass_function(), time.perf_counter
 
         def filtered_run_controller() -> np.ndarray:
+            nonlocal fast
             tau_ref = np.asarray(inner(), float)
             t0 = clock()
             q, dq = read()
@@ -157,6 +158,7 @@ class SafeRobosuiteEnv:
                 return passed[0]
             r = filt.filter(np.array(q), np.array(dq), tau_ref)  # copies: nothing keeps MuJoCo's memory
             stats.add(r)
+            fast = filt.compiled_pass_function()  # the compiled copy may have been renewed
             return r.u
 
         ctrl.run_controller = filtered_run_controller

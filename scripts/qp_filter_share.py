@@ -9,7 +9,8 @@ dq from MuJoCo, the filter call on whichever path, the wrapper's counts). share 
 (env.step), which includes it. `filter_call_*` is the older, narrower figure: the time inside
 `CBFQPFilter.filter` calls only (the wrapper of this tree may answer most calls without one:
 then `full_filter_calls` counts the rest). Works on any tree on PYTHONPATH, so old and new can
-be run alternately:
+be run alternately (`--calibrate` runs the same harness without the filter: its "glue" is
+the harness's own cost per substep, included, not subtracted, in the shares):
     PYTHONPATH=$PWD .venv/bin/python scripts/qp_filter_share.py --task PourLiquid --steps 40
 """
 from __future__ import annotations
@@ -43,7 +44,7 @@ class Timed:
         return r
 
 
-def run(task: str, seed: int, steps: int, warmup: int) -> dict[str, Any]:
+def run(task: str, seed: int, steps: int, warmup: int, calibrate: bool = False) -> dict[str, Any]:
     from policy.envs_adapter import make_env, make_expert
     from policy.motion import torque_filter
 
@@ -55,7 +56,9 @@ def run(task: str, seed: int, steps: int, warmup: int) -> dict[str, Any]:
     own = Timed(ctrl.run_controller)  # the env's controller (OSC): the wrapper calls it as its inner
     ctrl.run_controller = own
     with torque_filter(env) as tf:
-        outer = Timed(ctrl.run_controller)  # the wrapper's filtered run_controller
+        # the wrapper's filtered run_controller; --calibrate: the env's own one again (no filter),
+        # so that the "glue" measured is the timing harness's own cost
+        outer = Timed(own if calibrate else ctrl.run_controller)
         ctrl.run_controller = outer
         filt = tf.wrapper.filter
         call = Timed(filt.filter)
@@ -84,7 +87,7 @@ def run(task: str, seed: int, steps: int, warmup: int) -> dict[str, Any]:
             "share_wall_pct": round(100 * sum(r[3] for r in rows) / step_wall, 2),
             "filter_call_cpu_median_us": round(statistics.median(call.per_call) / 1e3, 1) if call.per_call else None,
             "filter_call_share_cpu_pct": round(100 * sum(r[4] for r in rows) / step_cpu, 2),
-            "statuses": statuses, "paths": paths, "tree": os.environ.get("PYTHONPATH", ""),
+            "statuses": statuses, "paths": paths, "tree": os.environ.get("PYTHONPATH", ""), "calibrate": calibrate,
             "load_average": [round(x, 2) for x in os.getloadavg()]}
 
 
@@ -94,8 +97,9 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--steps", type=int, default=40, help="control steps timed (after --warmup)")
     ap.add_argument("--warmup", type=int, default=3)
+    ap.add_argument("--calibrate", action="store_true", help="no filter: the harness's own cost as 'glue'")
     args = ap.parse_args()
-    print(json.dumps(run(args.task, args.seed, args.steps, args.warmup)))
+    print(json.dumps(run(args.task, args.seed, args.steps, args.warmup, args.calibrate)))
 
 
 if __name__ == "__main__":
