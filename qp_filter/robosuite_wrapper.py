@@ -39,7 +39,7 @@ def default_barriers(pm: PandaModel) -> list[Barrier]:
     return barriers_from_limits(pm, workspace_box=((-0.1, -0.6, -0.14), (0.95, 0.6, 0.9)))
 
 
-@dataclass
+@dataclass(slots=True)
 class FilterStats:
     """Counts of the wrapper's filter calls. A call the compiled pass test certified (the lab
     tasks' usual call, `CBFQPFilter.compiled_torque`) is counted by `add_compiled_pass` without
@@ -154,8 +154,9 @@ class SafeRobosuiteEnv:
             q, dq = read()
             passed = fast(q, dq, tau_ref)  # the kernel copies q, dq; None: filter decides
             if passed is not None:
-                stats.add_compiled_pass(passed[0], passed[1], clock() - t0)
-                return passed[0]
+                u, h = passed
+                stats.add_compiled_pass(u, h, clock() - t0)
+                return u
             r = filt.filter(np.array(q), np.array(dq), tau_ref)  # copies: nothing keeps MuJoCo's memory
             stats.add(r)
             fast = filt.compiled_pass_function()  # the compiled copy may have been renewed

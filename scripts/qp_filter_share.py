@@ -30,8 +30,9 @@ WALL = time.perf_counter_ns
 class Timed:
     """Wraps a no-argument callable, summing its CPU and wall time (ns) and counting calls."""
 
-    def __init__(self, fn: Callable[..., Any]) -> None:
-        self.fn, self.cpu, self.wall, self.calls, self.per_call = fn, 0, 0, 0, []  # type: ignore[var-annotated]
+    def __init__(self, fn: Callable[..., Any], keep: bool = False) -> None:
+        self.fn, self.cpu, self.wall, self.calls = fn, 0, 0, 0
+        self.per_call: list[int] | None = [] if keep else None  # each call's CPU time (ns) when kept
 
     def __call__(self, *a: Any) -> Any:
         w0, t0 = WALL(), CLOCK()
@@ -40,7 +41,8 @@ class Timed:
         self.wall += WALL() - w0
         self.cpu += c
         self.calls += 1
-        self.per_call.append(c)
+        if self.per_call is not None:
+            self.per_call.append(c)
         return r
 
 
@@ -61,7 +63,7 @@ def run(task: str, seed: int, steps: int, warmup: int, calibrate: bool = False) 
         outer = Timed(own if calibrate else ctrl.run_controller)
         ctrl.run_controller = outer
         filt = tf.wrapper.filter
-        call = Timed(filt.filter)
+        call = Timed(filt.filter, keep=True)
         filt.filter = call  # an instance attribute: what the wrapper's fallback looks up
         rows: list[tuple[int, int, int, int, int, int]] = []
         for k in range(warmup + steps):
