@@ -87,6 +87,9 @@ def run(task: str, seed: int, steps: int, warmup: int, calibrate: bool = False) 
             "glue_cpu_mean_us": round(sum(r[2] for r in rows) / max(1, substeps) / 1e3, 2),
             "share_cpu_pct": round(100 * sum(r[2] for r in rows) / step_cpu, 2),
             "share_wall_pct": round(100 * sum(r[3] for r in rows) / step_wall, 2),
+            # per control step (glue / env.step, CPU), median over the steps: the cache-cold steps
+            # after a descheduling weigh less than in the ratio of sums
+            "share_cpu_step_median_pct": round(100 * statistics.median(r[2] / r[0] for r in rows), 2),
             "filter_call_cpu_median_us": round(statistics.median(call.per_call) / 1e3, 1) if call.per_call else None,
             "filter_call_share_cpu_pct": round(100 * sum(r[4] for r in rows) / step_cpu, 2),
             "statuses": statuses, "paths": paths, "tree": os.environ.get("PYTHONPATH", ""), "calibrate": calibrate,
