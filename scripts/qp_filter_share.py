@@ -3,10 +3,11 @@
 Scripted expert on a robosuite lab task with the torque-level filter installed
 (`policy.motion.torque_filter`, every OSC substep through the wrapper's filtered
 `run_controller`). Per control step it records the calling thread's CPU time (and wall time)
-of `env.step` and, inside it, of the wrapper's `run_controller` minus the env's own controller
-(OSC) that it calls: that difference is everything the filter adds to a substep (reading q and
-dq from MuJoCo, the filter call on whichever path, the wrapper's counts). share = (that sum) /
-(env.step), which includes it. `filter_call_*` is the older, narrower figure: the time inside
+of `env.step` and, inside it, from the return of the env's own controller (OSC), which the
+wrapper's `run_controller` calls first, to the return of the wrapper's `run_controller`: that
+is everything the filter adds to a substep (reading q and dq from MuJoCo, the filter call on
+whichever path, the wrapper's counts; only the call into the wrapper before the controller
+runs, a Python call, is outside). share = (that sum) / (env.step), which includes it. `filter_call_*` is the older, narrower figure: the time inside
 `CBFQPFilter.filter` calls only (the wrapper of this tree may answer most calls without one:
 then `full_filter_calls` counts the rest). Works on any tree on PYTHONPATH, so old and new can
 be run alternately (`--calibrate` runs the same harness without the filter: its "glue" is
@@ -46,6 +47,31 @@ class Timed:
         return r
 
 
+class Glue:
+    """The time from the env's own controller returning to the wrapper's run_controller
+    returning, summed (ns): everything the filter adds to a substep after the torque
+    reference exists. Two clock pairs per substep (one when the inner controller returns, one
+    when the wrapper returns), so the harness adds little inside the measured interval."""
+
+    def __init__(self, own: Callable[[], Any]) -> None:
+        self.own, self.cpu, self.wall, self.calls, self._c, self._w = own, 0, 0, 0, 0, 0
+
+    def inner(self) -> Any:
+        r = self.own()
+        self._c, self._w = CLOCK(), WALL()
+        return r
+
+    def wrap(self, outer: Callable[[], Any]) -> Callable[[], Any]:
+        def timed() -> Any:
+            r = outer()
+            c, w = CLOCK(), WALL()
+            self.cpu += c - self._c
+            self.wall += w - self._w
+            self.calls += 1
+            return r
+        return timed
+
+
 def run(task: str, seed: int, steps: int, warmup: int, calibrate: bool = False) -> dict[str, Any]:
     from policy.envs_adapter import make_env, make_expert
     from policy.motion import torque_filter
@@ -55,26 +81,25 @@ def run(task: str, seed: int, steps: int, warmup: int, calibrate: bool = False) 
     expert = make_expert(task, env)
     expert.reset()
     ctrl = env.robots[0].composite_controller.part_controllers["right"]
-    own = Timed(ctrl.run_controller)  # the env's controller (OSC): the wrapper calls it as its inner
-    ctrl.run_controller = own
+    glue = Glue(ctrl.run_controller)  # the env's controller (OSC): the wrapper calls it as its inner
+    ctrl.run_controller = glue.inner
     with torque_filter(env) as tf:
         # the wrapper's filtered run_controller; --calibrate: the env's own one again (no filter),
         # so that the "glue" measured is the timing harness's own cost
-        outer = Timed(own if calibrate else ctrl.run_controller)
-        ctrl.run_controller = outer
+        ctrl.run_controller = glue.wrap(glue.inner if calibrate else ctrl.run_controller)
         filt = tf.wrapper.filter
         call = Timed(filt.filter, keep=True)
         filt.filter = call  # an instance attribute: what the wrapper's fallback looks up
         rows: list[tuple[int, int, int, int, int, int]] = []
         for k in range(warmup + steps):
             a = expert.act()
-            before = (outer.cpu - own.cpu, outer.wall - own.wall, call.cpu, outer.calls)
+            before = (glue.cpu, glue.wall, call.cpu, glue.calls)
             w0, t0 = WALL(), CLOCK()
             _obs, _r, done, _ = env.step(a)
             c, w = CLOCK() - t0, WALL() - w0
             if k >= warmup:
-                rows.append((c, w, outer.cpu - own.cpu - before[0], outer.wall - own.wall - before[1],
-                             call.cpu - before[2], outer.calls - before[3]))
+                rows.append((c, w, glue.cpu - before[0], glue.wall - before[1], call.cpu - before[2],
+                             glue.calls - before[3]))
             if done:
                 break
         del filt.filter
