@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -38,7 +38,7 @@ from qp_filter.compiled_pass import CompiledPassTest
 from qp_filter.dwell import DwellCertificate
 from qp_filter.model import RobotModel
 from qp_filter.qp import OSQP_INF, QPSettings, SlackQP
-from qp_filter.result import BRAKE, MODIFIED, PASS, FilterResult
+from qp_filter.result import BRAKE, MODIFIED, PASS, FilterResult, compiled_pass_result
 from qp_filter.terms import Terms
 
 _NONE = np.zeros(0, dtype=np.intp)
@@ -255,10 +255,7 @@ class CBFQPFilter:
     # --------------------------------------------------------------------- main
     def filter(self, q: np.ndarray, dq: np.ndarray, u_ref: np.ndarray) -> FilterResult:
         t0 = time.perf_counter()
-        cp = self.compiled
-        if cp is not None and cp.version != self.model.version:  # the model changed: a fresh copy
-            cp.release()
-            cp = self.compiled = self._make_compiled()
+        cp = self._compiled_now()
         if cp is not None:  # the compiled pass test first (`qp_filter.compiled_pass`), inlined: hot path
             try:
                 code, h = cp.kernel(q, dq, u_ref, *cp.kargs)
@@ -266,10 +263,7 @@ class CBFQPFilter:
                 code, h = CompiledPassTest.NOT_APPLICABLE, math.nan
             if code == _CERTIFIED:
                 took = time.perf_counter() - t0
-                # positional (cheaper than keywords): u, status, active, slack, solve_time_s,
-                # solver_status, unmet, min_barrier, reason, timings, path
-                r = FilterResult(cp.ub.copy(), PASS, (), 0.0, took, "skipped", (), h, "",
-                                 {"terms": 0.0, "build": took, "solve": 0.0}, "compiled pass test")
+                r = compiled_pass_result(cp.ub.copy(), h, took)
                 if self.deadline_s is None or took <= self.deadline_s:
                     return r
                 self._last_terms = None  # the brake recomputes this state's terms
@@ -278,6 +272,44 @@ class CBFQPFilter:
         if self.deadline_s is not None and r.status != BRAKE and time.perf_counter() - t0 > self.deadline_s:
             return self._late(r, q, dq, t0)
         return r
+
+    def _compiled_now(self) -> CompiledPassTest | None:
+        """The compiled pass test for the model as it is now (a fresh copy after a model change)."""
+        cp = self.compiled
+        if cp is not None and cp.version != self.model.version:
+            cp.release()
+            cp = self.compiled = self._make_compiled()
+        return cp
+
+    def compiled_torque(self, q: np.ndarray, dq: np.ndarray, u_ref: np.ndarray) -> tuple[np.ndarray, float] | None:
+        """The compiled pass test alone, for callers that count passes themselves (the robosuite
+        wrapper): (u, min h) exactly as `filter` returns them on its path "compiled pass test"
+        (u a fresh copy of the compared command) when the test certifies this call, else None:
+        then `filter(q, dq, u_ref)` decides the call (it runs the test again). Always None with
+        a deadline (`filter` times the call), without the compiled test, or for inputs the
+        kernel does not take."""
+        return self.compiled_pass_function()(q, dq, u_ref)
+
+    def compiled_pass_function(self) -> Callable[[np.ndarray, np.ndarray, np.ndarray], tuple[np.ndarray, float] | None]:
+        """`compiled_torque` as a function with the kernel and its arguments bound (the hot loop
+        of the robosuite wrapper). It answers None, as `compiled_torque` would, whenever this
+        filter has a deadline, its compiled copy was replaced or dropped, or the model changed
+        since (then `filter` makes the fresh copy and the caller asks for a new function)."""
+        cp = self._compiled_now()
+        if cp is None or self.deadline_s is not None:
+            return _no_compiled_pass
+        kernel, (P, I, S), ub, model, version = cp.kernel, cp.kargs, cp.ub, self.model, cp.version
+
+        def compiled_pass(q: np.ndarray, dq: np.ndarray, u_ref: np.ndarray) -> tuple[np.ndarray, float] | None:
+            if model.version != version or self.compiled is not cp or self.deadline_s is not None:
+                return None
+            try:
+                code, h = kernel(q, dq, u_ref, P, I, S)
+            except Exception:  # not float64 vectors: `filter` converts and decides
+                return None
+            return (ub.copy(), h) if code == _CERTIFIED else None
+
+        return compiled_pass
 
     def _late(self, r: FilterResult, q: np.ndarray, dq: np.ndarray, t0: float) -> FilterResult:
         """An answer past the deadline is void: the braking fallback instead (status brake)."""
@@ -527,6 +559,11 @@ class CBFQPFilter:
         u = brake_torque(terms, dq, self.torque.upper, k=self.brake_gain)
         return FilterResult(u=u, status=BRAKE, solve_time_s=time.perf_counter() - t0, solver_status=sstat,
                             reason=reason)
+
+
+def _no_compiled_pass(q: np.ndarray, dq: np.ndarray, u_ref: np.ndarray) -> None:
+    """`compiled_pass_function` where the filter has no compiled pass test (or a deadline)."""
+    return None
 
 
 def _vec(x: object) -> np.ndarray:
