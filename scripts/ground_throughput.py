@@ -1,0 +1,135 @@
+"""Batch grounding throughput of the hybrid (composer) grounder on the documents tier's TRAIN
+part or the corpus, and a dump of every output for before/after identity checks.
+
+    python scripts/ground_throughput.py rate --source documents|corpus [--profile N]
+    python scripts/ground_throughput.py dump --out F.jsonl
+    python scripts/ground_throughput.py compare --base DIR [--source documents] [--rounds 4]
+
+`rate` grounds every rule once in a fresh process (caches cold, after a warm-up on 8 corpus
+texts not counted), as `labguard ground --file` does (`ground_all`); documents rules with the
+tier's lab (bench/data/documents/lab.yaml). Only the train part of the documents tier is read
+(never test.jsonl). `compare` alternates `rate` runs of the code under `--base` (e.g. an
+unpacked older commit) and of this checkout, each in a fresh process, and prints both rates
+with the load average. `dump` writes one JSON record per rule (documents train and corpus,
+each with and without the documents lab, then tests/grounding/data/outside_dev.jsonl under
+its rows' labs), the record `labguard ground` prints."""
+
+from __future__ import annotations
+
+import argparse
+import cProfile
+import json
+import os
+import pstats
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def _texts(source: str) -> list[str]:
+    if source == "documents":
+        from bench.documents import load_documents
+
+        return [r.text for r in load_documents("train")]
+    if source == "corpus":
+        from bench.corpus import load_corpus
+
+        return [e.text for e in load_corpus()]
+    raise SystemExit(f"unknown source {source!r}; expected documents or corpus")
+
+
+def _grounder(lab: bool):  # type: ignore[no-untyped-def]
+    from bench.documents import LAB_PATH
+    from grounding.factory import get_grounder
+    from grounding.vocabulary import LabVocabulary
+
+    return get_grounder("hybrid", lab=LabVocabulary.load(LAB_PATH)) if lab else get_grounder("hybrid")
+
+
+def rate(source: str, profile: int = 0) -> dict:
+    from bench.corpus import load_corpus
+    from labguard_cli.cmd_grounding import ground_all
+
+    texts = _texts(source)
+    g = _grounder(source == "documents")
+    warm = [e.text for e in load_corpus()[-8:]]
+    ground_all(g, warm)
+    prof = cProfile.Profile() if profile else None
+    t0 = time.perf_counter()
+    if prof:
+        prof.enable()
+    ground_all(g, texts)
+    if prof:
+        prof.disable()
+    dt = time.perf_counter() - t0
+    if prof:
+        st = pstats.Stats(prof, stream=sys.stderr).sort_stats("cumulative")
+        st.print_stats(profile)
+        st.sort_stats("tottime").print_stats(profile)
+    return {"source": source, "rules": len(texts), "seconds": round(dt, 3), "rules_per_s": round(len(texts) / dt, 1)}
+
+
+def dump(out: Path) -> int:
+    from labguard_cli.cmd_grounding import ground_all
+
+    from grounding.dev_eval import DEV, load
+    from grounding.factory import get_grounder
+
+    n = 0
+    with out.open("w", encoding="utf-8") as fh:
+        def write(source: str, lab: object, texts: list[str], g: object) -> None:
+            nonlocal n
+            for t, res in zip(texts, ground_all(g, texts), strict=True):
+                rec = {"source": source, "lab": str(lab), "text": t, **res.to_dict()}
+                fh.write(json.dumps(rec, ensure_ascii=False, sort_keys=True) + "\n")
+                n += 1
+
+        for source, lab in (("documents", True), ("documents", False), ("corpus", False), ("corpus", True)):
+            write(source, lab, _texts(source), _grounder(lab))
+        for row in load():  # the outside-style development rows, each under its own lab (if any)
+            lab_path = DEV.parent / row["lab"] if row.get("lab") else None
+            write("outside_dev", lab_path, [row["text"]], get_grounder("hybrid", lab=lab_path))
+    return n
+
+
+def compare(base: Path, source: str, rounds: int) -> dict:
+    runs: dict[str, list[float]] = {"base": [], "new": []}
+    for _ in range(rounds):
+        for name, root in (("base", base), ("new", ROOT)):
+            env = {**os.environ, "PYTHONPATH": str(root)}
+            p = subprocess.run([sys.executable, str(ROOT / "scripts" / "ground_throughput.py"), "rate", "--source", source],
+                               cwd=root, env=env, capture_output=True, text=True, check=True)
+            runs[name].append(json.loads(p.stdout.strip().splitlines()[-1])["rules_per_s"])
+    med = {k: sorted(v)[len(v) // 2] for k, v in runs.items()}
+    return {"source": source, "rounds": rounds, "base_rules_per_s": runs["base"], "new_rules_per_s": runs["new"],
+            "median_base": med["base"], "median_new": med["new"], "speedup": round(med["new"] / med["base"], 2),
+            "load_average": [round(x, 2) for x in os.getloadavg()]}
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    sub = ap.add_subparsers(dest="cmd", required=True)
+    r = sub.add_parser("rate")
+    r.add_argument("--source", default="documents", choices=("documents", "corpus"))
+    r.add_argument("--profile", type=int, default=0, help="print the N top cProfile rows (stderr)")
+    d = sub.add_parser("dump")
+    d.add_argument("--out", type=Path, required=True)
+    c = sub.add_parser("compare")
+    c.add_argument("--base", type=Path, required=True)
+    c.add_argument("--source", default="documents", choices=("documents", "corpus"))
+    c.add_argument("--rounds", type=int, default=4)
+    a = ap.parse_args()
+    if a.cmd == "rate":
+        print(json.dumps(rate(a.source, a.profile)))
+    elif a.cmd == "dump":
+        print(json.dumps({"records": dump(a.out), "out": str(a.out)}))
+    else:
+        print(json.dumps(compare(a.base.resolve(), a.source, a.rounds)))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
