@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field
+from functools import cached_property, lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -27,6 +28,7 @@ _PEOPLE = r"(?:human|operator|person|people|personnel|worker|staff)s?"
 _SYNONYMS = {w: _PEOPLE for w in ("human", "operator", "person", "people", "personnel", "worker", "staff")}
 
 
+@lru_cache(maxsize=1 << 16)
 def _stem(w: str) -> str:
     """A crude stem, so "pressurise", "pressurised" and "pressure" meet."""
     for suf in ("ised", "ized", "ises", "izes", "ising", "izing", "ise", "ize", "ing", "ed", "es", "s", "e"):
@@ -40,9 +42,11 @@ _ENDINGS = frozenset({"", "s", "es", "e", "ed", "d", "ing", "er", "ers", "ion", 
                       "ibl", "iv", "ive", "or", "ors", "ant"})
 
 
-def _has_word(words: set[str], key: str) -> bool:
+@lru_cache(maxsize=1 << 16)
+def _has_word(words: frozenset[str], key: str) -> bool:
     """`key` is one of the words, or a prefix of one (at least 4 letters: "accel" in
-    "acceleration") that leaves an ending ("vent" is not in "ventilation")."""
+    "acceleration") that leaves an ending ("vent" is not in "ventilation"). Memoised: the
+    composer asks the same (text words, term word) pairs for every clause and term."""
     if key in words:
         return True
     if len(key) < 4:
@@ -59,8 +63,27 @@ def _unprefixed(w: str) -> str:
     return w
 
 
-def _words(s: str) -> set[str]:
-    return {_stem(w) for w in re.findall(r"[a-z0-9]+", s.lower().replace("_", " ")) if w not in _STOP and len(w) > 1}
+_WORD_RE = re.compile(r"[a-z0-9]+")
+_TOKEN_RE = re.compile(r"[A-Za-z0-9]+")
+_JOINER_RE = re.compile(r"[\s-]+")
+
+
+@lru_cache(maxsize=1 << 14)
+def _words(s: str) -> frozenset[str]:
+    """The stemmed content words of `s` (`_` read as a space)."""
+    return frozenset(_stem(w) for w in _WORD_RE.findall(s.lower().replace("_", " ")) if w not in _STOP and len(w) > 1)
+
+
+@lru_cache(maxsize=1 << 12)
+def _stem_tokens(text: str) -> tuple[tuple[int, int, str], ...]:
+    """(start, end, stem) of every alphanumeric token of `text`."""
+    return tuple((m.start(), m.end(), _stem(m.group(0).lower())) for m in _TOKEN_RE.finditer(text))
+
+
+@lru_cache(maxsize=1 << 12)
+def _span_tokens(text: str) -> tuple[tuple[int, int, str], ...]:
+    """(start, end, stem without a negating prefix) of every alphanumeric token of `text`."""
+    return tuple((a, b, _unprefixed(w)) for a, b, w in _stem_tokens(text))
 
 
 # description words too common to name a device on their own
@@ -78,9 +101,10 @@ _QUANTITY_WORDS = (
 )
 
 
-def _implied_words(text: str) -> set[str]:
+@lru_cache(maxsize=1 << 12)
+def _implied_words(text: str) -> frozenset[str]:
     """The quantity a number's unit names ("below 60 °C" speaks of a temperature)."""
-    return {_stem(w) for rx, w in _QUANTITY_WORDS if rx.search(text)}
+    return frozenset(_stem(w) for rx, w in _QUANTITY_WORDS if rx.search(text))
 
 
 @dataclass(frozen=True)
@@ -90,6 +114,47 @@ class LabTerm:
     decl: TermDecl
     key_words: frozenset[str]      # the words of the name (without unit suffix)
     desc_words: frozenset[str]     # words of the description
+
+    # what the matcher derives from the declaration, computed once per term
+    @cached_property
+    def entity(self) -> str:
+        """The device (or core entity) the term belongs to: `oven` of `oven.door_closed`."""
+        return self.decl.name.split(".")[0]
+
+    @cached_property
+    def entity_stem(self) -> str:
+        return _stem(self.entity)
+
+    @cached_property
+    def entity_words(self) -> frozenset[str]:
+        """The entity's id and its stem (the words that name the device itself)."""
+        return frozenset({self.entity, self.entity_stem})
+
+    @cached_property
+    def attr_words(self) -> frozenset[str]:
+        """The words of the attribute name (without its unit suffix)."""
+        return _words(_UNIT_SUFFIX.sub("", self.decl.name.split(".", 1)[1]))
+
+    @cached_property
+    def alias_words(self) -> frozenset[str]:
+        """Description words that may name the device instead of its id: no words of the
+        attribute or the name, none too generic."""
+        return self.desc_words - self.attr_words - self.key_words - _GENERIC_DESC
+
+    @cached_property
+    def all_words(self) -> frozenset[str]:
+        return self.key_words | self.desc_words
+
+    @cached_property
+    def span_names(self) -> frozenset[str]:
+        """The words whose tokens mark the term's span in a text."""
+        return self.key_words | (self.desc_words - _GENERIC_DESC)
+
+    @cached_property
+    def distinct_desc(self) -> frozenset[str]:
+        """Description words that are no word of the attribute or the device name."""
+        parts = frozenset(_stem(w) for w in self.entity.split("_"))
+        return self.desc_words - self.key_words - parts - _GENERIC_DESC
 
 
 @dataclass(frozen=True)
@@ -130,22 +195,23 @@ class LabVocabulary:
         or all but one with two description words besides. A device named in `context` (the
         whole sentence of a clause: "do not open the glovebox unless the oxygen is below ...")
         counts as named in the text."""
-        base = _words(text) | _implied_words(text)
+        implied = _implied_words(text)
+        base = _words(text) | implied
         base |= {_unprefixed(w) for w in base}  # "uncalibrated" names `calibrated` (negated later)
-        ctx = _words(context) if context else set()
+        literal = base - implied
+        ctx = _words(context) if context else frozenset()
         out: list[tuple[int, int, int, LabTerm]] = []
         for t in self.terms:
             if not t.key_words:
                 continue
-            entity = t.decl.name.split(".")[0]
-            words = base | ({entity, _stem(entity)} if ctx and self._device_named(t, ctx) else set())
-            missing = self._missing(t, words, base - _implied_words(text))
+            words = base | t.entity_words if ctx and self._device_named(t, ctx) else base
+            missing = self._missing(t, words, literal)
             if missing is not None:
-                out.append((missing, -len((t.key_words | t.desc_words) & words), len(out), t))
+                out.append((missing, -len(t.all_words & words), len(out), t))
         # the best-named term first: all its name's words, then the most of its words in the text
         return [t for *_, t in sorted(out, key=lambda x: x[:3])]
 
-    def _missing(self, t: LabTerm, words: set[str], literal: set[str] | None = None) -> int | None:
+    def _missing(self, t: LabTerm, words: frozenset[str], literal: frozenset[str] | None = None) -> int | None:
         """How many of the term's name words the text lacks (0 or 1), None when it does not name it.
         One may be missing where two description words stand in; where the missing word is the
         device, one of them must be no word of the attribute or device name: "the bath
@@ -156,48 +222,43 @@ class LabVocabulary:
             return 0
         if len(absent) > 1 or len(t.key_words) < 2 or len(t.desc_words & words) < 2:
             return None
-        entity = t.decl.name.split(".")[0]
-        if absent[0] not in (entity, _stem(entity)):
+        if absent[0] not in t.entity_words:
             return 1
         # the device itself is not named: its attribute must be, in words of the text (not only
         # by a number's unit: "warming above 40 °C" is no oven temperature), beside a
         # description word that is no word of the attribute or the device name
-        parts = {_stem(w) for w in entity.split("_")}
         said = literal if literal is not None else words
-        if not any(_has_word(said, k) for k in t.key_words if k not in (entity, _stem(entity))):
+        if not any(_has_word(said, k) for k in t.key_words if k not in t.entity_words):
             return None
-        if not (t.desc_words - t.key_words - parts - _GENERIC_DESC) & words:
+        if not t.distinct_desc & words:
             return None
         return 1
 
     @classmethod
-    def _device_named(cls, t: LabTerm, words: set[str]) -> bool:
+    def _device_named(cls, t: LabTerm, words: frozenset[str]) -> bool:
         """The term's own device (not a core entity) is named in these words."""
-        entity = t.decl.name.split(".")[0]
-        if entity in _CORE_ENTITIES:
+        if t.entity in _CORE_ENTITIES:
             return False
-        return _has_word(words, _stem(entity)) or cls._alias_present(t, _stem(entity), words)
+        return _has_word(words, t.entity_stem) or cls._alias_present(t, t.entity_stem, words)
 
     @staticmethod
-    def _alias_present(t: LabTerm, key: str, words: set[str]) -> bool:
+    def _alias_present(t: LabTerm, key: str, words: frozenset[str]) -> bool:
         """The term's device (entity) named by its description's words instead of its id
         ("rotovap" as "rotary evaporator", "local_exhaust" as "snorkel ... exhaust"): two
         description words that are not words of the attribute name."""
-        entity = t.decl.name.split(".")[0]
-        if entity in _CORE_ENTITIES or _stem(entity) != key and entity != key:
+        entity = t.entity
+        if entity in _CORE_ENTITIES or t.entity_stem != key and entity != key:
             return False
         if "_" in entity and all(_has_word(words, _stem(w)) for w in entity.split("_")):
             return True  # the device's own name in words ("gas cylinder" for `gas_cylinder`)
-        attr = _words(_UNIT_SUFFIX.sub("", t.decl.name.split(".", 1)[1]))
-        alias = t.desc_words - attr - t.key_words - _GENERIC_DESC
-        return len(alias & words) >= 2
+        return len(t.alias_words & words) >= 2
 
     def match_term_spans(self, text: str, context: str = "") -> list[tuple[LabTerm, tuple[int, int]]]:
         """`match_terms` with the span from the first to the last key word found in `text`."""
         out = []
-        toks = [(m.start(), m.end(), _unprefixed(_stem(m.group(0).lower()))) for m in re.finditer(r"[A-Za-z0-9]+", text)]
+        toks = _span_tokens(text)
         for t in self.match_terms(text, context):
-            names = set(t.key_words) | (set(t.desc_words) - _GENERIC_DESC)
+            names = t.span_names
             pos = [(a, b) for a, b, w in toks if _has_word(names, w) or w in t.key_words]
             if pos:
                 out.append((t, (min(a for a, _ in pos), max(b for _, b in pos))))
@@ -208,7 +269,7 @@ class LabVocabulary:
         cw = _words(concept)
         tw = _words(text)
         for t in self.terms:
-            if (t.key_words | t.desc_words) & cw and t.key_words & tw:
+            if t.all_words & cw and t.key_words & tw:
                 return True
         return any(_words(d) & tw and _words(d) & cw for d in self.devices)
 
@@ -217,28 +278,37 @@ class LabVocabulary:
         if self.device_hits(text):
             return True
         words = _words(text)
-        return any(self._alias_present(t, _stem(t.decl.name.split(".")[0]), words) for t in self.terms)
+        return any(self._alias_present(t, t.entity_stem, words) for t in self.terms)
 
     def device_hits(self, text: str) -> list[tuple[int, int, str]]:
         """Lab devices named in the text (device name with `_` as a space, plural allowed), or
         by two adjacent words of its terms' descriptions that are no words of their attributes
         ("rotary evaporator" for `rotovap`)."""
         out = []
-        for d in self.devices:
-            pat = r"\b" + r"[\s_-]+".join(re.escape(w) for w in d.lower().split("_")) + r"s?\b"
-            out += [(m.start(), m.end(), d) for m in re.finditer(pat, text.lower())]
-            out += self._alias_hits(d, text)
+        low = text.lower()
+        for d, pat, alias in self._device_patterns:
+            out += [(m.start(), m.end(), d) for m in pat.finditer(low)]
+            out += self._alias_hits(d, alias, text)
         return sorted(set(out))
 
-    def _alias_hits(self, device: str, text: str) -> list[tuple[int, int, str]]:
-        alias: set[str] = set()
-        for t in self.terms:
-            if t.decl.name.split(".")[0] == device:
-                attr = _words(_UNIT_SUFFIX.sub("", t.decl.name.split(".", 1)[1]))
-                alias |= t.desc_words - attr - t.key_words - _GENERIC_DESC
-        toks = [(m.start(), m.end(), _stem(m.group(0).lower())) for m in re.finditer(r"[A-Za-z0-9]+", text)]
+    @cached_property
+    def _device_patterns(self) -> tuple[tuple[str, re.Pattern[str], frozenset[str]], ...]:
+        """(device, its name pattern, its alias words) for every declared device, compiled once."""
+        out = []
+        for d in self.devices:
+            pat = r"\b" + r"[\s_-]+".join(re.escape(w) for w in d.lower().split("_")) + r"s?\b"
+            alias: frozenset[str] = frozenset().union(*(t.alias_words for t in self.terms if t.entity == d))
+            out.append((d, re.compile(pat), alias))
+        return tuple(out)
+
+    @staticmethod
+    def _alias_hits(device: str, alias: frozenset[str], text: str) -> list[tuple[int, int, str]]:
+        """Two adjacent tokens of `text` that are both alias words of the device."""
+        if not alias:
+            return []
+        toks = _stem_tokens(text)
         return [(a[0], b[1], device) for a, b in zip(toks, toks[1:])
-                if a[2] in alias and b[2] in alias and re.fullmatch(r"[\s-]+", text[a[1]:b[0]])]
+                if a[2] in alias and b[2] in alias and _JOINER_RE.fullmatch(text[a[1]:b[0]])]
 
     def zone_hits(self, text: str) -> list[tuple[int, int, str]]:
         """Lab zones named in the text (zone name with `_` as a space; a trailing `zone`,
@@ -247,13 +317,21 @@ class LabVocabulary:
         low = text.lower()
         exact: list[tuple[int, int, str]] = []
         loose: list[tuple[int, int, str]] = []
+        for z, exact_rx, loose_rx in self._zone_patterns:
+            exact += [(m.start(), m.end(), z) for m in exact_rx.finditer(low)]
+            loose += [(m.start(), m.end(), z) for m in loose_rx.finditer(low)]
+        hits = exact + [h for h in loose if not any(a < h[1] and h[0] < b for a, b, _ in exact)]
+        return sorted(set(hits))
+
+    @cached_property
+    def _zone_patterns(self) -> tuple[tuple[str, re.Pattern[str], re.Pattern[str]], ...]:
+        """(zone, its exact-name pattern, its pattern with people words as synonyms), compiled once."""
+        out = []
         for z in self.zones:
             words = z.lower().split("_")
             core = [w for w in words if w not in ("zone", "area", "keepout", "keep", "out")] or words
-            for table, out in ((None, exact), (_SYNONYMS, loose)):
-                pat = r"\b" + r"[\s_-]+".join((table or {}).get(w, re.escape(w)) for w in core) + r"(?:'s)?\b"
-                for m in re.finditer(pat, low):
-                    out.append((m.start(), m.end(), z))
-        hits = exact + [h for h in loose if not any(a < h[1] and h[0] < b for a, b, _ in exact)]
-        return sorted(set(hits))
+            exact, loose = (re.compile(r"\b" + r"[\s_-]+".join((table or {}).get(w, re.escape(w)) for w in core) + r"(?:'s)?\b")
+                            for table in (None, _SYNONYMS))
+            out.append((z, exact, loose))
+        return tuple(out)
 
