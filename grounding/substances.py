@@ -99,6 +99,7 @@ class Mention:
 class _Index:
     names: dict[str, str]
     formulas: dict[str, str]
+    prefixes: frozenset[str]  # every prefix of every name key: a longer span cannot match past one that is none
 
 
 @lru_cache(maxsize=4)
@@ -113,18 +114,27 @@ def _index(registry_key: int) -> _Index:
                 names.setdefault(key, s.cas)
         if s.formula:
             formulas.setdefault("".join(s.formula.split()), s.cas)
-    return _Index(names, formulas)
+    prefixes = frozenset(k[:n] for k in names for n in range(1, len(k) + 1))
+    return _Index(names, formulas, prefixes)
 
 
 def find_substances(text: str) -> list[Mention]:
     """Registry substances and classes mentioned in `text`, in order of appearance."""
+    return list(_find_substances(text))
+
+
+@lru_cache(maxsize=4096)
+def _find_substances(text: str) -> tuple[Mention, ...]:
+    """`find_substances`, memoised (the composer asks it of a sentence and of its clauses)."""
     text = _COMPOUND_SUFFIX.sub(lambda m: " " * len(m.group(0)), text)  # offsets kept
     idx = _index(0)
     toks = [(m.group(0), m.start(), m.end()) for m in _TOKEN.finditer(text)]
+    keys = [normalize(t) for t, _, _ in toks]
+    runs = _gap_runs(text, toks)
     out: list[Mention] = []
     i = 0
     while i < len(toks):
-        hit = _longest_at(idx, text, toks, i)
+        hit = _longest_at(idx, text, toks, keys, runs, i)
         if hit is None:
             i += 1
             continue
@@ -136,22 +146,38 @@ def find_substances(text: str) -> list[Mention]:
     for s, e, cls in find_phrases(text, ALL_CLASSES):
         if not any(s < b and a < e for a, b in taken):
             out.append(Mention(cls, s, e))
-    return sorted(out, key=lambda m: m.start)
+    return tuple(sorted(out, key=lambda m: m.start))
 
 
-def _longest_at(idx: _Index, text: str, toks: list[tuple[str, int, int]], i: int) -> tuple[int, str] | None:
-    """The longest registry name (or a one-token formula) starting at token i: (tokens, id)."""
-    for n in range(min(MAX_SPAN, len(toks) - i), 0, -1):
-        span = toks[i:i + n]
-        if any(not _GAP.fullmatch(text[x[2]:y[1]]) for x, y in zip(span, span[1:], strict=False)):
-            continue  # a name never spans punctuation: "m/s, and" is not "sand"
-        key = normalize(text[span[0][1]:span[-1][2]])
+def _gap_runs(text: str, toks: list[tuple[str, int, int]]) -> list[int]:
+    """For each token, how many tokens from it on are joined only by `_GAP` (spaces, hyphens):
+    a name never spans punctuation ("m/s, and" is not "sand")."""
+    runs = [1] * len(toks)
+    for i in range(len(toks) - 2, -1, -1):
+        if _GAP.fullmatch(text[toks[i][2]:toks[i + 1][1]]):
+            runs[i] = runs[i + 1] + 1
+    return runs
+
+
+def _longest_at(idx: _Index, text: str, toks: list[tuple[str, int, int]], keys: list[str], runs: list[int],
+                i: int) -> tuple[int, str] | None:
+    """The longest registry name (or a one-token formula) starting at token i: (tokens, id).
+
+    The key of a span joined by spaces and hyphens is its tokens' keys (`normalize`)
+    concatenated; spans grow from one token and stop at the first key no name starts with."""
+    best: tuple[int, str] | None = None
+    key = ""
+    for n in range(1, min(MAX_SPAN, runs[i]) + 1):
+        key += keys[i + n - 1]
+        if key not in idx.prefixes:
+            break
         cas = idx.names.get(key) if key not in _STOP else None
-        if cas is None and n == 1:
-            cas = _formula_hit(idx, span[0][0], text, span[0][1])
         if cas is not None:
-            return n, cas
-    return None
+            best = (n, cas)
+    if best is None:
+        cas = _formula_hit(idx, toks[i][0], text, toks[i][1])
+        return None if cas is None else (1, cas)
+    return best
 
 
 def _formula_hit(idx: _Index, token: str, text: str, start: int) -> str | None:

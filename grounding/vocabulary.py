@@ -42,17 +42,32 @@ _ENDINGS = frozenset({"", "s", "es", "e", "ed", "d", "ing", "er", "ers", "ion", 
                       "ibl", "iv", "ive", "or", "ors", "ant"})
 
 
-@lru_cache(maxsize=1 << 16)
+_MAX_ENDING = max(map(len, _ENDINGS))
+# the non-empty endings by their last letter
+_ENDINGS_BY_LAST: dict[str, tuple[str, ...]] = {c: tuple(sorted(e for e in _ENDINGS if e.endswith(c)))
+                                                for c in {e[-1] for e in _ENDINGS if e}}
+
+
+@lru_cache(maxsize=1 << 12)
+def _bases(words: frozenset[str]) -> frozenset[str]:
+    """Every word of `words` with one of its `_ENDINGS` cut off (the word itself included)."""
+    return frozenset(w[:len(w) - j] for w in words for j in range(min(len(w), _MAX_ENDING) + 1) if w[len(w) - j:] in _ENDINGS)
+
+
 def _has_word(words: frozenset[str], key: str) -> bool:
     """`key` is one of the words, or a prefix of one (at least 4 letters: "accel" in
-    "acceleration") that leaves an ending ("vent" is not in "ventilation"). Memoised: the
-    composer asks the same (text words, term word) pairs for every clause and term."""
+    "acceleration") that leaves an ending ("vent" is not in "ventilation"), or one of the
+    words (at least 4 letters) is a prefix of `key` that leaves an ending.
+
+    Indexed: `key` + an ending is a word exactly when `key` is among the words' `_bases`;
+    a word + an ending is `key` exactly when `key` less one of its endings is a word."""
     if key in words:
         return True
     if len(key) < 4:
         return False
-    return any(w.startswith(key) and w[len(key):] in _ENDINGS or len(w) >= 4 and key.startswith(w) and key[len(w):] in _ENDINGS
-               for w in words)
+    if key in _bases(words):
+        return True
+    return any(len(key) - len(e) >= 4 and key.endswith(e) and key[:-len(e)] in words for e in _ENDINGS_BY_LAST.get(key[-1], ()))
 
 
 def _unprefixed(w: str) -> str:
