@@ -21,6 +21,7 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 from bench.lexicon import CLASSES, WASTE_KINDS, find_phrases
+from grounding.memo import memoised
 from ir.registry import default_registry
 from ir.registry.keys import normalize
 
@@ -123,7 +124,7 @@ def find_substances(text: str) -> list[Mention]:
     return list(_find_substances(text))
 
 
-@lru_cache(maxsize=4096)
+@memoised(4096)
 def _find_substances(text: str) -> tuple[Mention, ...]:
     """`find_substances`, memoised (the composer asks it of a sentence and of its clauses)."""
     text = _COMPOUND_SUFFIX.sub(lambda m: " " * len(m.group(0)), text)  # offsets kept

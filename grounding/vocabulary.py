@@ -11,10 +11,11 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field
-from functools import cached_property, lru_cache
+from functools import cached_property
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
+from grounding.memo import memoised
 from ir.predicate.signature import Signature, TermDecl
 from semantics.state_io import load_state
 
@@ -28,7 +29,7 @@ _PEOPLE = r"(?:human|operator|person|people|personnel|worker|staff)s?"
 _SYNONYMS = {w: _PEOPLE for w in ("human", "operator", "person", "people", "personnel", "worker", "staff")}
 
 
-@lru_cache(maxsize=1 << 16)
+@memoised(1 << 16)
 def _stem(w: str) -> str:
     """A crude stem, so "pressurise", "pressurised" and "pressure" meet."""
     for suf in ("ised", "ized", "ises", "izes", "ising", "izing", "ise", "ize", "ing", "ed", "es", "s", "e"):
@@ -48,7 +49,7 @@ _ENDINGS_BY_LAST: dict[str, tuple[str, ...]] = {c: tuple(sorted(e for e in _ENDI
                                                 for c in {e[-1] for e in _ENDINGS if e}}
 
 
-@lru_cache(maxsize=1 << 12)
+@memoised(1 << 12)
 def _bases(words: frozenset[str]) -> frozenset[str]:
     """Every word of `words` with one of its `_ENDINGS` cut off (the word itself included)."""
     return frozenset(w[:len(w) - j] for w in words for j in range(min(len(w), _MAX_ENDING) + 1) if w[len(w) - j:] in _ENDINGS)
@@ -83,19 +84,19 @@ _TOKEN_RE = re.compile(r"[A-Za-z0-9]+")
 _JOINER_RE = re.compile(r"[\s-]+")
 
 
-@lru_cache(maxsize=1 << 14)
+@memoised(1 << 14)
 def _words(s: str) -> frozenset[str]:
     """The stemmed content words of `s` (`_` read as a space)."""
     return frozenset(_stem(w) for w in _WORD_RE.findall(s.lower().replace("_", " ")) if w not in _STOP and len(w) > 1)
 
 
-@lru_cache(maxsize=1 << 12)
+@memoised(1 << 12)
 def _stem_tokens(text: str) -> tuple[tuple[int, int, str], ...]:
     """(start, end, stem) of every alphanumeric token of `text`."""
     return tuple((m.start(), m.end(), _stem(m.group(0).lower())) for m in _TOKEN_RE.finditer(text))
 
 
-@lru_cache(maxsize=1 << 12)
+@memoised(1 << 12)
 def _span_tokens(text: str) -> tuple[tuple[int, int, str], ...]:
     """(start, end, stem without a negating prefix) of every alphanumeric token of `text`."""
     return tuple((a, b, _unprefixed(w)) for a, b, w in _stem_tokens(text))
@@ -116,7 +117,7 @@ _QUANTITY_WORDS = (
 )
 
 
-@lru_cache(maxsize=1 << 12)
+@memoised(1 << 12)
 def _implied_words(text: str) -> frozenset[str]:
     """The quantity a number's unit names ("below 60 °C" speaks of a temperature)."""
     return frozenset(_stem(w) for rx, w in _QUANTITY_WORDS if rx.search(text))
@@ -210,6 +211,15 @@ class LabVocabulary:
         or all but one with two description words besides. A device named in `context` (the
         whole sentence of a clause: "do not open the glovebox unless the oxygen is below ...")
         counts as named in the text."""
+        return list(self._match_memo(text, context))
+
+    @cached_property
+    def _match_memo(self) -> Callable[[str, str], tuple[LabTerm, ...]]:
+        """`_match_terms` memoised per vocabulary (the composer asks it of a clause and of
+        the spans around each of its quantities)."""
+        return memoised(2048)(self._match_terms)
+
+    def _match_terms(self, text: str, context: str) -> tuple[LabTerm, ...]:
         implied = _implied_words(text)
         base = _words(text) | implied
         base |= {_unprefixed(w) for w in base}  # "uncalibrated" names `calibrated` (negated later)
@@ -224,7 +234,7 @@ class LabVocabulary:
             if missing is not None:
                 out.append((missing, -len(t.all_words & words), len(out), t))
         # the best-named term first: all its name's words, then the most of its words in the text
-        return [t for *_, t in sorted(out, key=lambda x: x[:3])]
+        return tuple(t for *_, t in sorted(out, key=lambda x: x[:3]))
 
     def _missing(self, t: LabTerm, words: frozenset[str], literal: frozenset[str] | None = None) -> int | None:
         """How many of the term's name words the text lacks (0 or 1), None when it does not name it.

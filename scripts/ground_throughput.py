@@ -5,8 +5,8 @@ part or the corpus, and a dump of every output for before/after identity checks.
     python scripts/ground_throughput.py dump --out F.jsonl
     python scripts/ground_throughput.py compare --base DIR [--source documents] [--rounds 4]
 
-`rate` grounds every rule once in a fresh process (caches cold, after a warm-up on 8 corpus
-texts not counted), as `labguard ground --file` does (`ground_all`); documents rules with the
+`rate` grounds every rule once in a fresh process (memo caches emptied after a warm-up on 8
+corpus texts and one unit conversion, not counted; `--cold` leaves pint's start-up in), as `labguard ground --file` does (`ground_all`); documents rules with the
 tier's lab (bench/data/documents/lab.yaml). Only the train part of the documents tier is read
 (never test.jsonl). `compare` alternates `rate` runs of the code under `--base` (e.g. an
 unpacked older commit) and of this checkout, each in a fresh process, and prints both rates
@@ -49,14 +49,31 @@ def _grounder(lab: bool):  # type: ignore[no-untyped-def]
     return get_grounder("hybrid", lab=LabVocabulary.load(LAB_PATH)) if lab else get_grounder("hybrid")
 
 
-def rate(source: str, profile: int = 0) -> dict:
+# a warm-up rule whose number pint converts (the unit registry's one-off start-up is excluded
+# from the timed pass unless --cold)
+UNIT_WARMUP = "Never heat the ethanol bath above 140 °F."
+
+
+def _clear_memos() -> None:
+    """Empty the grounders' memo caches where the code under test has them (grounding.memo)."""
+    try:
+        from grounding.memo import clear
+    except ImportError:  # an older checkout without memo caches
+        return
+    clear()
+
+
+def rate(source: str, profile: int = 0, cold: bool = False) -> dict:
     from bench.corpus import load_corpus
     from labguard_cli.cmd_grounding import ground_all
 
     texts = _texts(source)
+    t0 = time.perf_counter()
     g = _grounder(source == "documents")
-    warm = [e.text for e in load_corpus()[-8:]]
+    warm = [e.text for e in load_corpus()[-8:]] + ([] if cold else [UNIT_WARMUP])
     ground_all(g, warm)
+    warmup_s = time.perf_counter() - t0
+    _clear_memos()
     prof = cProfile.Profile() if profile else None
     t0 = time.perf_counter()
     if prof:
@@ -69,7 +86,8 @@ def rate(source: str, profile: int = 0) -> dict:
         st = pstats.Stats(prof, stream=sys.stderr).sort_stats("cumulative")
         st.print_stats(profile)
         st.sort_stats("tottime").print_stats(profile)
-    return {"source": source, "rules": len(texts), "seconds": round(dt, 3), "rules_per_s": round(len(texts) / dt, 1)}
+    return {"source": source, "rules": len(texts), "cold": cold, "warmup_s": round(warmup_s, 3), "seconds": round(dt, 3),
+            "rules_per_s": round(len(texts) / dt, 1)}
 
 
 def dump(out: Path) -> int:
@@ -95,16 +113,16 @@ def dump(out: Path) -> int:
     return n
 
 
-def compare(base: Path, source: str, rounds: int) -> dict:
+def compare(base: Path, source: str, rounds: int, cold: bool = False) -> dict:
     runs: dict[str, list[float]] = {"base": [], "new": []}
     for _ in range(rounds):
         for name, root in (("base", base), ("new", ROOT)):
             env = {**os.environ, "PYTHONPATH": str(root)}
-            p = subprocess.run([sys.executable, str(ROOT / "scripts" / "ground_throughput.py"), "rate", "--source", source],
-                               cwd=root, env=env, capture_output=True, text=True, check=True)
+            p = subprocess.run([sys.executable, str(ROOT / "scripts" / "ground_throughput.py"), "rate", "--source", source,
+                                *(["--cold"] if cold else [])], cwd=root, env=env, capture_output=True, text=True, check=True)
             runs[name].append(json.loads(p.stdout.strip().splitlines()[-1])["rules_per_s"])
     med = {k: sorted(v)[len(v) // 2] for k, v in runs.items()}
-    return {"source": source, "rounds": rounds, "base_rules_per_s": runs["base"], "new_rules_per_s": runs["new"],
+    return {"source": source, "cold": cold, "rounds": rounds, "base_rules_per_s": runs["base"], "new_rules_per_s": runs["new"],
             "median_base": med["base"], "median_new": med["new"], "speedup": round(med["new"] / med["base"], 2),
             "load_average": [round(x, 2) for x in os.getloadavg()]}
 
@@ -115,19 +133,21 @@ def main() -> int:
     r = sub.add_parser("rate")
     r.add_argument("--source", default="documents", choices=("documents", "corpus"))
     r.add_argument("--profile", type=int, default=0, help="print the N top cProfile rows (stderr)")
+    r.add_argument("--cold", action="store_true", help="time the unit registry's start-up too")
     d = sub.add_parser("dump")
     d.add_argument("--out", type=Path, required=True)
     c = sub.add_parser("compare")
     c.add_argument("--base", type=Path, required=True)
     c.add_argument("--source", default="documents", choices=("documents", "corpus"))
     c.add_argument("--rounds", type=int, default=4)
+    c.add_argument("--cold", action="store_true", help="time the unit registry's start-up too")
     a = ap.parse_args()
     if a.cmd == "rate":
-        print(json.dumps(rate(a.source, a.profile)))
+        print(json.dumps(rate(a.source, a.profile, a.cold)))
     elif a.cmd == "dump":
         print(json.dumps({"records": dump(a.out), "out": str(a.out)}))
     else:
-        print(json.dumps(compare(a.base.resolve(), a.source, a.rounds)))
+        print(json.dumps(compare(a.base.resolve(), a.source, a.rounds, a.cold)))
     return 0
 
 
