@@ -34,7 +34,7 @@ from grounding.quantities import Quantity, clean, find_quantities, safe_bound, t
 from grounding.roles import harmonise
 from grounding.scope import conventional
 from grounding.severity import intervention, severity
-from grounding.substances import find_substances, reagents
+from grounding.substances import find_substances, reagents, registry_cas
 from grounding.salience import keep_normative, normative
 from grounding.anaphora import resolve_comparatives
 from grounding.attributive import attributive, duration
@@ -325,11 +325,9 @@ class Composer:
                 continue  # "liberates HCN, a highly toxic and flammable gas": the product's hazard, not a reagent  # "releases chlorine", "liberates hydrogen": a product, not a reagent the rule is about
             sol = re.match(r"\s+solutions?\b", s[m.end:])
             if sol:
-                try:
-                    cas = default_registry().lookup(s[m.start:m.end] + " solution").cas
+                cas = registry_cas(s[m.start:m.end] + " solution")  # None: no solution entry, keep the substance itself
+                if cas is not None:
                     m = type(m)(cas, m.start, m.end + sol.end())
-                except Exception:  # noqa: BLE001 - no solution entry: keep the substance itself
-                    pass
             if _METAL_MATERIAL_RE.fullmatch(s[m.start:m.end]) and re.match(
                     r"\s+(?:[\w-]+\s+)?(?:containers?|bottles?|vessels?|cans?|drums?|spatulas?|tools?|foil|trays?|pans?)\b",
                     s[m.end:], re.I):

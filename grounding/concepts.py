@@ -252,8 +252,33 @@ def rx(pattern: str) -> re.Pattern[str]:
     return re.compile(r"(?<![\w-])(?:" + pattern + r")(?![\w])", re.I)
 
 
+# what would change an alternation's meaning against its patterns alone: backreferences by
+# number or name, conditional groups (a combined pattern with a repeated group name fails to
+# compile and is left uncombined too)
+_UNCOMBINABLE_RE = re.compile(r"\\[1-9]|\(\?P=|\(\?\(")
+
+
+@lru_cache(maxsize=1024)
+def _any_of(patterns: tuple[str, ...]) -> re.Pattern[str] | None:
+    """One `rx` pattern that matches wherever one of `patterns` does (their alternation inside
+    the same boundaries), a one-scan test that a table has no hit; None where the patterns
+    cannot be combined without changing what they match."""
+    if len(patterns) < 2 or any(_UNCOMBINABLE_RE.search(p) for p in patterns):
+        return None
+    try:
+        return re.compile(r"(?<![\w-])(?:" + "|".join(f"(?:{p})" for p in patterns) + r")(?![\w])", re.I)
+    except re.error:
+        return None
+
+
 def hits(text: str, table: list[tuple[str, object]]) -> list[tuple[int, int, object]]:
-    """(start, end, value) of every table entry in `text`; earlier entries win overlaps."""
+    """(start, end, value) of every table entry in `text`; earlier entries win overlaps.
+
+    A table none of whose patterns occurs (most tables, for most clauses) is answered by one
+    scan of their alternation (`_any_of`) instead of one scan per pattern."""
+    anyp = _any_of(tuple(p for p, _ in table))
+    if anyp is not None and anyp.search(text) is None:
+        return []
     out: list[tuple[int, int, object]] = []
     for pat, val in table:
         for m in rx(pat).finditer(text):

@@ -22,8 +22,8 @@ from functools import lru_cache
 
 from bench.lexicon import CLASSES, WASTE_KINDS, find_phrases
 from grounding.memo import memoised
-from ir.registry import default_registry
-from ir.registry.keys import normalize
+from ir.registry import UnknownSubstanceError, default_registry
+from ir.registry.keys import cas_from_text, normalize
 
 _TOKEN = re.compile(r"[A-Za-z0-9][A-Za-z0-9,'\-+]*[A-Za-z0-9]|[A-Za-z0-9]")
 MAX_SPAN = 6
@@ -117,6 +117,27 @@ def _index(registry_key: int) -> _Index:
             formulas.setdefault("".join(s.formula.split()), s.cas)
     prefixes = frozenset(k[:n] for k in names for n in range(1, len(k) + 1))
     return _Index(names, formulas, prefixes)
+
+
+@lru_cache(maxsize=4)
+def _registry_keys(registry_key: int) -> frozenset[str]:
+    """Every key `Registry.lookup` may know: the normalised names, synonyms, CAS numbers and
+    formulas of all entries (a superset of its index)."""
+    return frozenset(k for s in default_registry().all() for k in map(normalize, (s.name, *s.synonyms, s.cas, s.formula or ""))
+                     if k)
+
+
+@memoised(1024)
+def registry_cas(text: str) -> str | None:
+    """The CAS of the one registry entry `text` names (`Registry.lookup`), None where lookup
+    finds none (or several). Text that is no registry key is answered at once, without the
+    closest-name suggestions lookup's error computes (a difflib scan of every name)."""
+    if normalize(text) not in _registry_keys(0) and cas_from_text(text) is None:
+        return None
+    try:
+        return default_registry().lookup(text).cas
+    except UnknownSubstanceError:  # AmbiguousSubstanceError too
+        return None
 
 
 def find_substances(text: str) -> list[Mention]:
