@@ -44,15 +44,16 @@ _ENDINGS = frozenset({"", "s", "es", "e", "ed", "d", "ing", "er", "ers", "ion", 
 
 
 _MAX_ENDING = max(map(len, _ENDINGS))
-# the non-empty endings by their last letter
-_ENDINGS_BY_LAST: dict[str, tuple[str, ...]] = {c: tuple(sorted(e for e in _ENDINGS if e.endswith(c)))
-                                                for c in {e[-1] for e in _ENDINGS if e}}
-
-
 @memoised(1 << 12)
 def _bases(words: frozenset[str]) -> frozenset[str]:
     """Every word of `words` with one of its `_ENDINGS` cut off (the word itself included)."""
     return frozenset(w[:len(w) - j] for w in words for j in range(min(len(w), _MAX_ENDING) + 1) if w[len(w) - j:] in _ENDINGS)
+
+
+@memoised(1 << 14)
+def _key_stems(key: str) -> tuple[str, ...]:
+    """`key` with one of its non-empty `_ENDINGS` cut off, where at least 4 letters stay."""
+    return tuple(key[:-len(e)] for e in sorted(_ENDINGS) if e and len(key) - len(e) >= 4 and key.endswith(e))
 
 
 def _has_word(words: frozenset[str], key: str) -> bool:
@@ -61,14 +62,12 @@ def _has_word(words: frozenset[str], key: str) -> bool:
     words (at least 4 letters) is a prefix of `key` that leaves an ending.
 
     Indexed: `key` + an ending is a word exactly when `key` is among the words' `_bases`;
-    a word + an ending is `key` exactly when `key` less one of its endings is a word."""
+    a word + an ending is `key` exactly when one of `_key_stems(key)` is a word."""
     if key in words:
         return True
     if len(key) < 4:
         return False
-    if key in _bases(words):
-        return True
-    return any(len(key) - len(e) >= 4 and key.endswith(e) and key[:-len(e)] in words for e in _ENDINGS_BY_LAST.get(key[-1], ()))
+    return key in _bases(words) or not words.isdisjoint(_key_stems(key))
 
 
 def _unprefixed(w: str) -> str:
@@ -242,7 +241,8 @@ class LabVocabulary:
         device, one of them must be no word of the attribute or device name: "the bath
         temperature" of any rule is not the rotary evaporator's (`rotovap.bath_temperature_c`),
         "the cold trap charged" is the vacuum pump's."""
-        absent = [k for k in t.key_words if not _has_word(words, k) and not self._alias_present(t, k, words)]
+        absent = [k for k in t.key_words if not _has_word(words, k)
+                  and not (k in t.entity_words and self._alias_present(t, k, words))]  # only the device has aliases
         if not absent:
             return 0
         if len(absent) > 1 or len(t.key_words) < 2 or len(t.desc_words & words) < 2:
