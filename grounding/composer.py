@@ -1680,7 +1680,7 @@ def _named_tags(s: str) -> set[str]:
     """Action tags the text names; a verb form used as a noun ("away from heat", "a cool
     place") does not count."""
     out: set[str] = set()
-    for pat, tags in C.VERBS:
+    for pat, tags in C.candidates(s, C.VERBS):  # the verbs whose pattern may occur in s
         for m in C.rx(pat).finditer(s):
             if m.group(0).lower() in ("heat", "place", "store", "storage", "open", "motion", "addition", "disposal") \
                     and _NOUN_LEAD.search(s[:m.start()]) and not re.search(r"\b(?:to|not|never)\s+$", s[:m.start()], re.I):

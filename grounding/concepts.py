@@ -12,6 +12,9 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import Sequence, TypeVar
+
+from grounding.prefilter import probe, table_filter
 
 CONTAINER_NOUN = (r"(?:containers?|vessels?|bottles?|beakers?|flasks?|jars?|vials?|tubes?|cans?|carboys?|"
                   r"glassware|receptacles?|cylinders?|reagents?|samples?|solutions?|liquids?|chemicals?|drums?|systems?|apparatus|"
@@ -252,35 +255,22 @@ def rx(pattern: str) -> re.Pattern[str]:
     return re.compile(r"(?<![\w-])(?:" + pattern + r")(?![\w])", re.I)
 
 
-# what would change an alternation's meaning against its patterns alone: backreferences by
-# number or name, conditional groups (a combined pattern with a repeated group name fails to
-# compile and is left uncombined too)
-_UNCOMBINABLE_RE = re.compile(r"\\[1-9]|\(\?P=|\(\?\(")
+_E = TypeVar("_E")
 
 
-@lru_cache(maxsize=1024)
-def _any_of(patterns: tuple[str, ...]) -> re.Pattern[str] | None:
-    """One `rx` pattern that matches wherever one of `patterns` does (their alternation inside
-    the same boundaries), a one-scan test that a table has no hit; None where the patterns
-    cannot be combined without changing what they match."""
-    if len(patterns) < 2 or any(_UNCOMBINABLE_RE.search(p) for p in patterns):
-        return None
-    try:
-        return re.compile(r"(?<![\w-])(?:" + "|".join(f"(?:{p})" for p in patterns) + r")(?![\w])", re.I)
-    except re.error:
-        return None
+def candidates(text: str, table: Sequence[tuple[str, _E]]) -> list[tuple[str, _E]]:
+    """The entries of a (pattern, value) table whose `rx` pattern may occur in `text`, in table
+    order: the others cannot match (grounding.prefilter), so scanning only these finds the same."""
+    return [table[i] for i in table_filter(tuple(p for p, _ in table)).candidates(probe(text))]
 
 
 def hits(text: str, table: list[tuple[str, object]]) -> list[tuple[int, int, object]]:
     """(start, end, value) of every table entry in `text`; earlier entries win overlaps.
 
-    A table none of whose patterns occurs (most tables, for most clauses) is answered by one
-    scan of their alternation (`_any_of`) instead of one scan per pattern."""
-    anyp = _any_of(tuple(p for p, _ in table))
-    if anyp is not None and anyp.search(text) is None:
-        return []
+    An entry whose pattern cannot occur (no literal it needs is in the text: grounding.prefilter)
+    is not scanned: most entries, for most clauses."""
     out: list[tuple[int, int, object]] = []
-    for pat, val in table:
+    for pat, val in candidates(text, table):
         for m in rx(pat).finditer(text):
             if any(m.start() < e and s < m.end() for s, e, _ in out):
                 continue

@@ -311,19 +311,22 @@ class LabVocabulary:
         ("rotary evaporator" for `rotovap`)."""
         out = []
         low = text.lower()
-        for d, pat, alias in self._device_patterns:
-            out += [(m.start(), m.end(), d) for m in pat.finditer(low)]
+        for d, pat, need, alias in self._device_patterns:
+            if all(w in low for w in need):  # the name's words, each a literal of the pattern
+                out += [(m.start(), m.end(), d) for m in pat.finditer(low)]
             out += self._alias_hits(d, alias, text)
         return sorted(set(out))
 
     @cached_property
-    def _device_patterns(self) -> tuple[tuple[str, re.Pattern[str], frozenset[str]], ...]:
-        """(device, its name pattern, its alias words) for every declared device, compiled once."""
+    def _device_patterns(self) -> tuple[tuple[str, re.Pattern[str], tuple[str, ...], frozenset[str]], ...]:
+        """(device, its name pattern, the words the pattern needs, its alias words) for every
+        declared device, compiled once."""
         out = []
         for d in self.devices:
-            pat = r"\b" + r"[\s_-]+".join(re.escape(w) for w in d.lower().split("_")) + r"s?\b"
+            words = tuple(d.lower().split("_"))
+            pat = r"\b" + r"[\s_-]+".join(re.escape(w) for w in words) + r"s?\b"
             alias: frozenset[str] = frozenset().union(*(t.alias_words for t in self.terms if t.entity == d))
-            out.append((d, re.compile(pat), alias))
+            out.append((d, re.compile(pat), words, alias))
         return tuple(out)
 
     @staticmethod
@@ -342,21 +345,24 @@ class LabVocabulary:
         low = text.lower()
         exact: list[tuple[int, int, str]] = []
         loose: list[tuple[int, int, str]] = []
-        for z, exact_rx, loose_rx in self._zone_patterns:
-            exact += [(m.start(), m.end(), z) for m in exact_rx.finditer(low)]
-            loose += [(m.start(), m.end(), z) for m in loose_rx.finditer(low)]
+        for z, exact_rx, loose_rx, need_exact, need_loose in self._zone_patterns:
+            if all(w in low for w in need_exact):  # the words each pattern needs literally
+                exact += [(m.start(), m.end(), z) for m in exact_rx.finditer(low)]
+            if all(w in low for w in need_loose):
+                loose += [(m.start(), m.end(), z) for m in loose_rx.finditer(low)]
         hits = exact + [h for h in loose if not any(a < h[1] and h[0] < b for a, b, _ in exact)]
         return sorted(set(hits))
 
     @cached_property
-    def _zone_patterns(self) -> tuple[tuple[str, re.Pattern[str], re.Pattern[str]], ...]:
-        """(zone, its exact-name pattern, its pattern with people words as synonyms), compiled once."""
+    def _zone_patterns(self) -> tuple[tuple[str, re.Pattern[str], re.Pattern[str], tuple[str, ...], tuple[str, ...]], ...]:
+        """(zone, its exact-name pattern, its pattern with people words as synonyms, the words
+        each needs literally), compiled once."""
         out = []
         for z in self.zones:
             words = z.lower().split("_")
             core = [w for w in words if w not in ("zone", "area", "keepout", "keep", "out")] or words
             exact, loose = (re.compile(r"\b" + r"[\s_-]+".join((table or {}).get(w, re.escape(w)) for w in core) + r"(?:'s)?\b")
                             for table in (None, _SYNONYMS))
-            out.append((z, exact, loose))
+            out.append((z, exact, loose, tuple(core), tuple(w for w in core if w not in _SYNONYMS)))
         return tuple(out)
 
