@@ -122,6 +122,32 @@ def _implied_words(text: str) -> frozenset[str]:
     return frozenset(_stem(w) for rx, w in _QUANTITY_WORDS if rx.search(text))
 
 
+class _KeyIndex:
+    """Which of a fixed set of key words a set of text words names (`_has_word`), found word
+    by word: a text word names itself, itself less an ending (4 letters or more left), and
+    every key of which it is a stem (`_key_stems`). Memoised per word."""
+
+    def __init__(self, keys: frozenset[str]) -> None:
+        self.keys = keys
+        by_stem: dict[str, set[str]] = {}
+        for k in keys:
+            for st in _key_stems(k):
+                by_stem.setdefault(st, set()).add(k)
+        self._by_stem = {st: frozenset(ks) for st, ks in by_stem.items()}
+        self._named_by_word = memoised(1 << 14)(self._named_by)
+
+    def _named_by(self, w: str) -> frozenset[str]:
+        out = {w[:len(w) - j] for j in range(1, min(len(w), _MAX_ENDING) + 1)
+               if len(w) - j >= 4 and w[len(w) - j:] in _ENDINGS} & self.keys
+        if w in self.keys:
+            out.add(w)
+        return frozenset(out | self._by_stem.get(w, frozenset()))
+
+    def named(self, words: frozenset[str]) -> frozenset[str]:
+        """The keys `k` with `_has_word(words, k)`."""
+        return frozenset().union(*map(self._named_by_word, words))
+
+
 @dataclass(frozen=True)
 class LabTerm:
     """A lab-declared term and the words that name it in text."""
@@ -139,6 +165,11 @@ class LabTerm:
     @cached_property
     def entity_stem(self) -> str:
         return _stem(self.entity)
+
+    @cached_property
+    def entity_part_stems(self) -> tuple[str, ...]:
+        """The stems of the words of the device's name (`gas`, `cylind` of `gas_cylinder`)."""
+        return tuple(_stem(w) for w in self.entity.split("_"))
 
     @cached_property
     def entity_words(self) -> frozenset[str]:
@@ -224,25 +255,39 @@ class LabVocabulary:
         base |= {_unprefixed(w) for w in base}  # "uncalibrated" names `calibrated` (negated later)
         literal = base - implied
         ctx = _words(context) if context else frozenset()
+        index = self._key_index
+        named_base = index.named(base)
+        named_ctx = index.named(ctx)
         out: list[tuple[int, int, int, LabTerm]] = []
         for t in self.terms:
             if not t.key_words:
                 continue
-            words = base | t.entity_words if ctx and self._device_named(t, ctx) else base
-            missing = self._missing(t, words, literal)
+            words, named = base, named_base
+            if ctx and self._device_named(t, ctx, named_ctx):
+                words, named = base | t.entity_words, named_base | index.named(t.entity_words)
+            missing = self._missing(t, words, literal, named)
             if missing is not None:
                 out.append((missing, -len(t.all_words & words), len(out), t))
         # the best-named term first: all its name's words, then the most of its words in the text
         return tuple(t for *_, t in sorted(out, key=lambda x: x[:3]))
 
-    def _missing(self, t: LabTerm, words: frozenset[str], literal: frozenset[str] | None = None) -> int | None:
+    @cached_property
+    def _key_index(self) -> _KeyIndex:
+        """The `_KeyIndex` of every word the matcher tests: the terms' key words, their devices'
+        stems and the stems of the devices' name parts."""
+        keys = {k for t in self.terms for k in t.key_words}
+        keys |= {t.entity_stem for t in self.terms} | {st for t in self.terms for st in t.entity_part_stems}
+        return _KeyIndex(frozenset(keys))
+
+    def _missing(self, t: LabTerm, words: frozenset[str], literal: frozenset[str] | None = None,
+                 named: frozenset[str] | None = None) -> int | None:
         """How many of the term's name words the text lacks (0 or 1), None when it does not name it.
         One may be missing where two description words stand in; where the missing word is the
         device, one of them must be no word of the attribute or device name: "the bath
         temperature" of any rule is not the rotary evaporator's (`rotovap.bath_temperature_c`),
-        "the cold trap charged" is the vacuum pump's."""
-        absent = [k for k in t.key_words if not _has_word(words, k)
-                  and not (k in t.entity_words and self._alias_present(t, k, words))]  # only the device has aliases
+        "the cold trap charged" is the vacuum pump's. `named`: the keys `words` names, where known."""
+        absent = [k for k in t.key_words if not (k in named if named is not None else _has_word(words, k))
+                  and not (k in t.entity_words and self._alias_present(t, k, words, named))]  # only the device has aliases
         if not absent:
             return 0
         if len(absent) > 1 or len(t.key_words) < 2 or len(t.desc_words & words) < 2:
@@ -260,21 +305,24 @@ class LabVocabulary:
         return 1
 
     @classmethod
-    def _device_named(cls, t: LabTerm, words: frozenset[str]) -> bool:
-        """The term's own device (not a core entity) is named in these words."""
+    def _device_named(cls, t: LabTerm, words: frozenset[str], named: frozenset[str] | None = None) -> bool:
+        """The term's own device (not a core entity) is named in these words (`named`: the
+        keys they name, where known)."""
         if t.entity in _CORE_ENTITIES:
             return False
-        return _has_word(words, t.entity_stem) or cls._alias_present(t, t.entity_stem, words)
+        return (t.entity_stem in named if named is not None else _has_word(words, t.entity_stem)) \
+            or cls._alias_present(t, t.entity_stem, words, named)
 
     @staticmethod
-    def _alias_present(t: LabTerm, key: str, words: frozenset[str]) -> bool:
+    def _alias_present(t: LabTerm, key: str, words: frozenset[str], named: frozenset[str] | None = None) -> bool:
         """The term's device (entity) named by its description's words instead of its id
         ("rotovap" as "rotary evaporator", "local_exhaust" as "snorkel ... exhaust"): two
-        description words that are not words of the attribute name."""
+        description words that are not words of the attribute name. `named`: the keys `words`
+        names, where known."""
         entity = t.entity
         if entity in _CORE_ENTITIES or t.entity_stem != key and entity != key:
             return False
-        if "_" in entity and all(_has_word(words, _stem(w)) for w in entity.split("_")):
+        if "_" in entity and all(st in named if named is not None else _has_word(words, st) for st in t.entity_part_stems):
             return True  # the device's own name in words ("gas cylinder" for `gas_cylinder`)
         return len(t.alias_words & words) >= 2
 
