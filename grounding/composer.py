@@ -451,15 +451,7 @@ class Composer:
                         break
         for m in _EMPTY_RE.finditer(seg):
             out.append(Atom("flag", a + m.start(), A.BoolLit(True), True, container="empty"))
-        ppe = dict(PPE_FLAGS)
-        ppe.update({"splash goggles": "ppe.goggles", "chemical goggles": "ppe.goggles", "apron": "ppe.lab_coat",
-                    "chemical-resistant apron": "ppe.lab_coat", "coat": "ppe.lab_coat", "face-shield": "ppe.face_shield",
-                    "respiratory protective equipment": "ppe.respirator", "cartridge respirator": "ppe.respirator",
-                    "respirators": "ppe.respirator", "eye and face protection": "ppe.goggles",
-                    "safety goggles": "ppe.goggles", "gauntlets": "ppe.gloves"})
-        # plurals count ("lab coats", "face shields", "visors"): a list item is never dropped for its number
-        for st, en, term in C.hits(seg, [(re.escape(k) + ("" if k.endswith("s") else r"(?:e?s)?"), v)
-                                         for k, v in sorted(ppe.items(), key=lambda kv: -len(kv[0]))]):
+        for st, en, term in C.hits(seg, _ppe_table()):
             if any(at.kind == "ppe" and at.term == term for at in out):
                 continue
             out.append(Atom("ppe", a + st, A.Term(str(term)), term=str(term)))
@@ -1608,6 +1600,22 @@ def _safe_numbers(e: A.Expr, positive: bool = True) -> A.Expr:
                 and e.right.left.value >= 0:  # fraction x a non-negative volume or capacity
             return A.Compare(e.op, e.left, A.Arith("*", A.Num(safe_bound(op, e.right.left.value)), e.right.right))
     return e
+
+
+@lru_cache(maxsize=1)
+@lru_cache(maxsize=1)
+def _ppe_table() -> tuple[tuple[str, str], ...]:
+    """The PPE phrases (bench.lexicon.PPE_FLAGS and more) as a `concepts.hits` table, longest
+    first, built once; plurals count ("lab coats", "face shields", "visors"): a list item is
+    never dropped for its number."""
+    ppe = dict(PPE_FLAGS)
+    ppe.update({"splash goggles": "ppe.goggles", "chemical goggles": "ppe.goggles", "apron": "ppe.lab_coat",
+                "chemical-resistant apron": "ppe.lab_coat", "coat": "ppe.lab_coat", "face-shield": "ppe.face_shield",
+                "respiratory protective equipment": "ppe.respirator", "cartridge respirator": "ppe.respirator",
+                "respirators": "ppe.respirator", "eye and face protection": "ppe.goggles",
+                "safety goggles": "ppe.goggles", "gauntlets": "ppe.gloves"})
+    return tuple((re.escape(k) + ("" if k.endswith("s") else r"(?:e?s)?"), v)
+                 for k, v in sorted(ppe.items(), key=lambda kv: -len(kv[0])))
 
 
 @lru_cache(maxsize=1)

@@ -264,7 +264,7 @@ def candidates(text: str, table: Sequence[tuple[str, _E]]) -> list[tuple[str, _E
     return [table[i] for i in table_filter(tuple(p for p, _ in table)).candidates(probe(text))]
 
 
-def hits(text: str, table: list[tuple[str, object]]) -> list[tuple[int, int, object]]:
+def hits(text: str, table: Sequence[tuple[str, object]]) -> list[tuple[int, int, object]]:
     """(start, end, value) of every table entry in `text`; earlier entries win overlaps.
 
     An entry whose pattern cannot occur (no literal it needs is in the text: grounding.prefilter)

@@ -151,7 +151,7 @@ def _find_substances(text: str) -> tuple[Mention, ...]:
     text = _COMPOUND_SUFFIX.sub(lambda m: " " * len(m.group(0)), text)  # offsets kept
     idx = _index(0)
     toks = [(m.group(0), m.start(), m.end()) for m in _TOKEN.finditer(text)]
-    keys = [normalize(t) for t, _, _ in toks]
+    keys = [_token_key(t) for t, _, _ in toks]
     runs = _gap_runs(text, toks)
     out: list[Mention] = []
     i = 0
@@ -169,6 +169,9 @@ def _find_substances(text: str) -> tuple[Mention, ...]:
         if not any(s < b and a < e for a, b in taken):
             out.append(Mention(cls, s, e))
     return tuple(sorted(out, key=lambda m: m.start))
+
+
+_token_key = memoised(1 << 15)(normalize)  # a token's registry key (tokens repeat across rules)
 
 
 def _gap_runs(text: str, toks: list[tuple[str, int, int]]) -> list[int]:
