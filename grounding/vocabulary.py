@@ -286,8 +286,8 @@ class LabVocabulary:
         device, one of them must be no word of the attribute or device name: "the bath
         temperature" of any rule is not the rotary evaporator's (`rotovap.bath_temperature_c`),
         "the cold trap charged" is the vacuum pump's. `named`: the keys `words` names, where known."""
-        absent = [k for k in t.key_words if not (k in named if named is not None else _has_word(words, k))
-                  and not (k in t.entity_words and self._alias_present(t, k, words, named))]  # only the device has aliases
+        unnamed = t.key_words - named if named is not None else [k for k in t.key_words if not _has_word(words, k)]
+        absent = [k for k in unnamed if not (k in t.entity_words and self._alias_present(t, k, words, named))]  # only the device has aliases
         if not absent:
             return 0
         if len(absent) > 1 or len(t.key_words) < 2 or len(t.desc_words & words) < 2:
