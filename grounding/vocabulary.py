@@ -279,15 +279,15 @@ class LabVocabulary:
         keys |= {t.entity_stem for t in self.terms} | {st for t in self.terms for st in t.entity_part_stems}
         return _KeyIndex(frozenset(keys))
 
-    def _missing(self, t: LabTerm, words: frozenset[str], literal: frozenset[str] | None = None,
-                 named: frozenset[str] | None = None) -> int | None:
+    def _missing(self, t: LabTerm, words: frozenset[str], literal: frozenset[str], named: frozenset[str]) -> int | None:
         """How many of the term's name words the text lacks (0 or 1), None when it does not name it.
         One may be missing where two description words stand in; where the missing word is the
         device, one of them must be no word of the attribute or device name: "the bath
         temperature" of any rule is not the rotary evaporator's (`rotovap.bath_temperature_c`),
-        "the cold trap charged" is the vacuum pump's. `named`: the keys `words` names, where known."""
-        unnamed = t.key_words - named if named is not None else [k for k in t.key_words if not _has_word(words, k)]
-        absent = [k for k in unnamed if not (k in t.entity_words and self._alias_present(t, k, words, named))]  # only the device has aliases
+        "the cold trap charged" is the vacuum pump's. `named`: the keys `words` names
+        (`_KeyIndex.named`); `literal`: the text's own words (no unit-implied ones)."""
+        absent = [k for k in t.key_words - named  # only the device has aliases
+                  if not (k in t.entity_words and self._alias_present(t, k, words, named))]
         if not absent:
             return 0
         if len(absent) > 1 or len(t.key_words) < 2 or len(t.desc_words & words) < 2:
@@ -297,32 +297,30 @@ class LabVocabulary:
         # the device itself is not named: its attribute must be, in words of the text (not only
         # by a number's unit: "warming above 40 °C" is no oven temperature), beside a
         # description word that is no word of the attribute or the device name
-        said = literal if literal is not None else words
-        if not any(_has_word(said, k) for k in t.key_words if k not in t.entity_words):
+        if not any(_has_word(literal, k) for k in t.key_words if k not in t.entity_words):
             return None
         if not t.distinct_desc & words:
             return None
         return 1
 
     @classmethod
-    def _device_named(cls, t: LabTerm, words: frozenset[str], named: frozenset[str] | None = None) -> bool:
+    def _device_named(cls, t: LabTerm, words: frozenset[str], named: frozenset[str]) -> bool:
         """The term's own device (not a core entity) is named in these words (`named`: the
-        keys they name, where known)."""
+        keys they name)."""
         if t.entity in _CORE_ENTITIES:
             return False
-        return (t.entity_stem in named if named is not None else _has_word(words, t.entity_stem)) \
-            or cls._alias_present(t, t.entity_stem, words, named)
+        return t.entity_stem in named or cls._alias_present(t, t.entity_stem, words, named)
 
     @staticmethod
-    def _alias_present(t: LabTerm, key: str, words: frozenset[str], named: frozenset[str] | None = None) -> bool:
+    def _alias_present(t: LabTerm, key: str, words: frozenset[str], named: frozenset[str]) -> bool:
         """The term's device (entity) named by its description's words instead of its id
         ("rotovap" as "rotary evaporator", "local_exhaust" as "snorkel ... exhaust"): two
         description words that are not words of the attribute name. `named`: the keys `words`
-        names, where known."""
+        names."""
         entity = t.entity
         if entity in _CORE_ENTITIES or t.entity_stem != key and entity != key:
             return False
-        if "_" in entity and all(st in named if named is not None else _has_word(words, st) for st in t.entity_part_stems):
+        if "_" in entity and all(st in named for st in t.entity_part_stems):
             return True  # the device's own name in words ("gas cylinder" for `gas_cylinder`)
         return len(t.alias_words & words) >= 2
 
@@ -351,7 +349,8 @@ class LabVocabulary:
         if self.device_hits(text):
             return True
         words = _words(text)
-        return any(self._alias_present(t, t.entity_stem, words) for t in self.terms)
+        named = self._key_index.named(words)
+        return any(self._alias_present(t, t.entity_stem, words, named) for t in self.terms)
 
     def device_hits(self, text: str) -> list[tuple[int, int, str]]:
         """Lab devices named in the text (device name with `_` as a space, plural allowed), or
