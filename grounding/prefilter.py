@@ -10,8 +10,8 @@ rules out never changes a result:
 - anchors come from runs of literal characters the pattern must match: a sequence needs
   every item, a group its content, an alternation one of its branches (the union of theirs),
   a repeat with a minimum of one its item, a positive lookaround its content (in the text);
-  anything else (classes, `\\w`, optional parts, negative lookarounds) adds none; a literal
-  run with a non-ASCII character is not used (Unicode case folding has extra equivalences);
+  anything else (classes, `\\w`, optional parts, negative lookarounds) adds none; of a literal
+  run only its longest ASCII stretch is used (Unicode case folding has extra equivalences);
 - `probe(text)` is the text lower-cased, each non-ASCII character that case-insensitively
   matches an ASCII letter (the Kelvin sign, the long s, the dotted and dotless i) replaced
   by that letter, so an ASCII literal occurs in the probe wherever `re.I` could match it.
@@ -28,6 +28,7 @@ from typing import Any
 
 from grounding.memo import memoised
 
+_NON_ASCII_RE = re.compile(r"[^\x00-\x7f]")
 _REPEATS = (_sre.MAX_REPEAT, _sre.MIN_REPEAT, _sre.POSSESSIVE_REPEAT)
 Anchors = frozenset[str]
 
@@ -41,8 +42,10 @@ def _stronger(a: Anchors | None, b: Anchors | None) -> Anchors | None:
 
 
 def _literal(chars: list[str]) -> Anchors | None:
-    run = "".join(chars)
-    return frozenset({run.lower()}) if run and run.isascii() else None
+    """A run of literal characters: its longest ASCII stretch (a non-ASCII character may
+    match others under Unicode case folding)."""
+    best = max(_NON_ASCII_RE.split("".join(chars)), key=len)
+    return frozenset({best.lower()}) if best else None
 
 
 def _required(items: Any) -> Anchors | None:
