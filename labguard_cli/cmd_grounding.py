@@ -327,26 +327,33 @@ def train_cmd(
 def bench_ground_cmd(
     grounder: str = typer.Option("hybrid", "--grounder", help="regex | hybrid | template | seq2seq | seq2seq-greedy"),
     repeat: int = typer.Option(3, "--repeat", min=1, max=50, help="passes over the corpus"),
+    source: str = typer.Option("corpus", "--source", help="corpus (the 844 corpus rules) | documents (the documents "
+                               "tier's train part: long rules, grounded with its lab)"),
     as_json: bool = JSON_OPTION,
 ) -> int:
-    """Grounding throughput in rules per second over the corpus texts (batch and one-by-one)."""
-    from bench.corpus import load_corpus  # lazy: corpus models: pydantic, lark
+    """Grounding throughput in rules per second over the corpus texts, or the documents tier's
+    train part (`--source documents`), batched and one at a time; every pass with cold memo caches."""
+    from grounding.memo import clear as clear_memos  # lazy: the grounders' pydantic/lark stack
 
-    texts = [e.text for e in load_corpus()]
-    g = get_grounder(grounder)
+    texts, opts = _bench_texts(source, grounder)
+    g = get_grounder(grounder, **opts)
     run = (lambda ts: ground_all(g, ts)) if grounder == "hybrid" else g.ground_batch
     run(texts[:8])  # warm-up (model load, caches excluded below)
     feat = getattr(g, "featurizer", None)
-    batch_rates, single_rates = [], []
-    for _ in range(repeat):
+
+    def cold() -> None:  # every pass grounds text it has not seen: no cache hits are timed
+        clear_memos()
         if feat is not None:
             feat._cache.clear()
+
+    batch_rates, single_rates = [], []
+    for _ in range(repeat):
+        cold()
         t0 = time.perf_counter()
         run(texts)
         batch_rates.append(len(texts) / (time.perf_counter() - t0))
     sample = texts[:100]
-    if feat is not None:
-        feat._cache.clear()
+    cold()
     t0 = time.perf_counter()
     for t in sample:
         run([t])
@@ -354,6 +361,23 @@ def bench_ground_cmd(
     out = {"grounder": grounder, "rules": len(texts), "repeat": repeat,
            "batch_rules_per_s": round(max(batch_rates), 1), "batch_rules_per_s_median": round(sorted(batch_rates)[len(batch_rates) // 2], 1),
            "single_rules_per_s": round(single_rates[0], 1)}
-    emit(out, as_json, lambda o: f"{o['grounder']}: {o['batch_rules_per_s']} rules/s batched "
+    if source != "corpus":
+        out = {"source": source, **out}
+    emit(out, as_json, lambda o: f"{o['grounder']}{' (' + source + ')' if source != 'corpus' else ''}: "
+                                 f"{o['batch_rules_per_s']} rules/s batched "
                                  f"(median {o['batch_rules_per_s_median']}), {o['single_rules_per_s']} rules/s one at a time")
     return 0
+
+
+def _bench_texts(source: str, grounder: str) -> tuple[list[str], dict[str, Any]]:
+    """`labguard bench ground`'s rule texts and grounder options for `--source`: the corpus,
+    or the documents tier's train part (never its test part) with the tier's lab (hybrid only)."""
+    if source == "corpus":
+        from bench.corpus import load_corpus  # lazy: corpus models: pydantic, lark
+
+        return [e.text for e in load_corpus()], {}
+    if source == "documents":
+        from bench.documents import LAB_PATH, load_documents  # lazy: corpus models: pydantic, lark
+
+        return [r.text for r in load_documents("train")], ({"lab": _lab_vocabulary(str(LAB_PATH))} if grounder == "hybrid" else {})
+    raise BadInput(f"unknown --source {source!r}; expected corpus or documents")
