@@ -17,7 +17,6 @@ from typing import Any, Callable
 
 from grounding.memo import memoised
 from ir.predicate.signature import Signature, TermDecl
-from semantics.state_io import load_state
 
 _UNIT_SUFFIX = re.compile(r"_(?:m|mm|cm|c|f|k|ml|l|s|min|h|n|kpa|pa|bar|psi|ppm|ppb|rpm|g|kg|pct|m_s|m_s2|deg|deg_s)$")
 _STOP = frozenset({"the", "a", "an", "of", "in", "on", "is", "to", "and", "or", "per", "for", "its", "at", "by",
@@ -234,6 +233,8 @@ class LabVocabulary:
     @classmethod
     def load(cls, path: str | Path) -> "LabVocabulary":
         """From a lab YAML/JSON file (`semantics.state_io.load_state`); ValueError on bad input."""
+        from semantics.state_io import load_state  # lazy: numpy (semantics.state_io); a rule without a lab needs neither
+
         return cls.from_state(load_state(path))
 
     def match_terms(self, text: str, context: str = "") -> list[LabTerm]:
