@@ -22,6 +22,7 @@ from functools import lru_cache
 
 from bench.lexicon import CLASSES, WASTE_KINDS, find_phrases
 from grounding.memo import memoised
+from grounding.prefilter import TableFilter, probe
 from ir.registry import UnknownSubstanceError, default_registry
 from ir.registry.keys import cas_from_text, normalize
 
@@ -56,6 +57,7 @@ EXTRA_CLASSES: dict[str, str] = {
     "peroxide-forming solvent": "class:peroxide_former", "peroxide-forming ethers": "class:peroxide_former",
 }
 ALL_CLASSES: dict[str, str] = {**CLASSES, **EXTRA_CLASSES}
+_PHRASE_TABLES = {id(ALL_CLASSES): ALL_CLASSES, id(WASTE_KINDS): WASTE_KINDS}  # the tables `_phrases` prefilters
 # "ammonia-based", "cyanide-bearing": the name before the hyphen is a mention
 _COMPOUND_SUFFIX = re.compile(r"(?<=[A-Za-z0-9])-(?:based|bearing|containing|contaminated|soaked|laden|wetted|rich)\b", re.I)
 _PRODUCT_AFTER = re.compile(r"\s+(?:gas\s+)?(?:evolution|formation|liberation|generation|build-?up)\b", re.I)
@@ -156,6 +158,9 @@ def _find_substances(text: str) -> tuple[Mention, ...]:
     out: list[Mention] = []
     i = 0
     while i < len(toks):
+        if keys[i] not in idx.prefixes and toks[i][0] not in idx.formulas:
+            i += 1  # no name starts with this token and it is no formula: the common case
+            continue
         hit = _longest_at(idx, text, toks, keys, runs, i)
         if hit is None:
             i += 1
@@ -164,14 +169,28 @@ def _find_substances(text: str) -> tuple[Mention, ...]:
         out.append(Mention(cas, toks[i][1], toks[i + n - 1][2]))
         i += n
     taken = [(m.start, m.end) for m in out]
-    taken += [(s, e) for s, e, _ in find_phrases(text, WASTE_KINDS)]
-    for s, e, cls in find_phrases(text, ALL_CLASSES):
+    taken += [(s, e) for s, e, _ in _phrases(text, WASTE_KINDS)]
+    for s, e, cls in _phrases(text, ALL_CLASSES):
         if not any(s < b and a < e for a, b in taken):
             out.append(Mention(cls, s, e))
     return tuple(sorted(out, key=lambda m: m.start))
 
 
 _token_key = memoised(1 << 15)(normalize)  # a token's registry key (tokens repeat across rules)
+
+
+@lru_cache(maxsize=8)
+def _phrase_filter(table_id: int) -> TableFilter:
+    """The prefilter of a phrase table (`bench.lexicon.find_phrases` matches its phrases as
+    escaped literals), by `id` of one of this module's constant tables."""
+    return TableFilter(tuple(re.escape(p) for p in _PHRASE_TABLES[table_id]))
+
+
+def _phrases(text: str, table: dict[str, str]) -> list[tuple[int, int, str]]:
+    """`find_phrases(text, table)`, without its scan where no phrase of the table can occur."""
+    if not _phrase_filter(id(table)).candidates(probe(text)):
+        return []
+    return find_phrases(text, table)
 
 
 def _gap_runs(text: str, toks: list[tuple[str, int, int]]) -> list[int]:
