@@ -132,29 +132,40 @@ def trigrams(text_probe: str) -> frozenset[str]:
 class TableFilter:
     """The prefilter of a whole table of patterns: which of them may match a text.
 
-    Entries whose anchors all have 3 or more characters are first tested by their anchors'
-    leading trigrams against the text's (one set operation for the whole table, the common
-    answer being "none"), the others by their anchors directly."""
+    Entries whose anchors all have 3 or more characters are found through their anchors'
+    leading trigrams (one set intersection with the text's for the whole table, the common
+    answer being "none"), then confirmed by an anchor itself; the others are tested by their
+    anchors directly."""
 
-    __slots__ = ("requirements", "grams", "all_grams", "always")
+    __slots__ = ("requirements", "all_grams", "by_gram", "always")
 
     def __init__(self, patterns: tuple[str, ...]) -> None:
         self.requirements = tuple(anchors(p) for p in patterns)
-        self.grams = tuple(frozenset(a[:3] for a in r) if r is not None and min(map(len, r)) >= 3 else None
-                           for r in self.requirements)
-        self.all_grams: frozenset[str] = frozenset().union(*(g for g in self.grams if g is not None))
-        self.always = any(g is None for g in self.grams)  # some entry has no trigram test
+        by_gram: dict[str, list[int]] = {}
+        always: list[int] = []  # entries without a trigram test
+        for i, r in enumerate(self.requirements):
+            if r is None or min(map(len, r)) < 3:
+                always.append(i)
+                continue
+            for g in {a[:3] for a in r}:
+                by_gram.setdefault(g, []).append(i)
+        self.by_gram = {g: tuple(ix) for g, ix in by_gram.items()}
+        self.all_grams = frozenset(self.by_gram)
+        self.always = tuple(always)
 
     def candidates(self, text_probe: str | None) -> list[int]:
         """Indices of the entries that may match the text of `text_probe`, in table order."""
         if text_probe is None:
             return list(range(len(self.requirements)))
-        tg = trigrams(text_probe)
-        if not self.always and self.all_grams.isdisjoint(tg):
+        found = self.all_grams & trigrams(text_probe)
+        if not found and not self.always:
             return []
+        idx = set(self.always)
+        for g in found:
+            idx.update(self.by_gram[g])
         has = text_probe.__contains__
-        return [i for i, (r, g) in enumerate(zip(self.requirements, self.grams))
-                if r is None or (g is None or not g.isdisjoint(tg)) and any(map(has, r))]
+        reqs = self.requirements
+        return [i for i in sorted(idx) if reqs[i] is None or any(map(has, reqs[i]))]  # type: ignore[arg-type]
 
 
 @lru_cache(maxsize=1024)
