@@ -11,8 +11,9 @@ tier's lab (bench/data/documents/lab.yaml). Only the train part of the documents
 (never test.jsonl). `compare` alternates `rate` runs of the code under `--base` (e.g. an
 unpacked older commit) and of this checkout, each in a fresh process, and prints both rates
 with the load average. `dump` writes one JSON record per rule (documents train and corpus,
-each with and without the documents lab, then tests/grounding/data/outside_dev.jsonl under
-its rows' labs), the record `labguard ground` prints."""
+each with no lab, the documents lab, the corpus lab and the dev lab; the outside-style sets
+of tests/grounding/data under their rows' labs; the stress replay's gold rules under the
+scenarios' lab), the record `labguard ground` prints."""
 
 from __future__ import annotations
 
@@ -107,10 +108,29 @@ def dump(out: Path) -> int:
 
         for source, lab in (("documents", True), ("documents", False), ("corpus", False), ("corpus", True)):
             write(source, lab, _texts(source), _grounder(lab))
-        for row in load():  # the outside-style development rows, each under its own lab (if any)
-            lab_path = DEV.parent / row["lab"] if row.get("lab") else None
-            write("outside_dev", lab_path, [row["text"]], get_grounder("hybrid", lab=lab_path))
+        for lab_file in (ROOT / "grounding" / "data" / "corpus_lab.yaml", DEV.parent / "dev_lab.yaml"):
+            g = get_grounder("hybrid", lab=lab_file)
+            for source in ("documents", "corpus"):
+                write(source, lab_file.name, _texts(source), g)
+        for part in ("dev", "holdout", "blind"):  # the outside-style sets, each row under its own lab (if any)
+            for row in load(DEV.parent / f"outside_{part}.jsonl"):
+                lab_path = DEV.parent / row["lab"] if row.get("lab") else None
+                write(f"outside_{part}", row.get("lab"), [row["text"]], get_grounder("hybrid", lab=lab_path))
+        write("stress_gold", "stress lab", *_stress_gold())
     return n
+
+
+def _stress_gold() -> tuple[list[str], object]:
+    """The stress replay's gold rule texts and the composer with the scenarios' lab (as
+    `labguard eval stress --specs hybrid` grounds them)."""
+    from grounding.composer import ComposerGrounder
+    from grounding.vocabulary import LabVocabulary
+    from semantics.state_io import state_from_dict
+
+    data = ROOT / "robosuite_envs" / "stress" / "data"
+    texts = [json.loads(ln)["text"] for ln in (data / "gold_specs.jsonl").read_text(encoding="utf-8").splitlines() if ln.strip()]
+    lab = json.loads((data / "scenarios.jsonl").read_text(encoding="utf-8").splitlines()[0])["lab"]
+    return texts, ComposerGrounder(LabVocabulary.from_state(state_from_dict(lab)))
 
 
 def compare(base: Path, source: str, rounds: int, cold: bool = False) -> dict:
