@@ -24,6 +24,7 @@ from grounding.base import BaseGrounder, check_text, rule_id
 from grounding.features import Featurizer, minilm_available
 from grounding.slots import extract
 from bench.templates import BY_ID, TEMPLATE_IDS, TEMPLATES
+from ir.enums import ActionTag, Intervention, Severity
 from ir.predicate import ast as A
 from ir.predicate import to_text
 from ir.spec import Spec
@@ -65,8 +66,9 @@ def decode(text: str, probs: dict[str, np.ndarray], id: str | None = None) -> Sp
     tags = [tag for tag, p in zip(TAGS, probs["tags"]) if p >= 0.5] or [TAGS[int(np.argmax(probs["tags"]))]]
     tags = _carriers_in_scope(expr, tags, dict(zip(TAGS, probs["tags"])))
     return Spec(id=id or rule_id(text), text=text, constraint_type=tpl.ctype, substances=ordered_substances(expr),
-                scope=tags, predicate=to_text(expr), severity=SEVERITIES[int(np.argmax(probs["severity"]))],
-                intervention=INTERVENTIONS[int(np.argmax(probs["intervention"]))])
+                scope=[ActionTag(t) for t in tags], predicate=to_text(expr),
+                severity=Severity(SEVERITIES[int(np.argmax(probs["severity"]))]),
+                intervention=Intervention(INTERVENTIONS[int(np.argmax(probs["intervention"]))]))
 
 
 def _carriers_in_scope(expr: A.Expr, tags: list[str], p: dict[str, float]) -> list[str]:
