@@ -5,7 +5,8 @@ of its clauses, for every term of the lab): the word set of a text, its substanc
 whether a word set names a term's key word. `memoised(maxsize)` is `functools.lru_cache`
 (bounded: untrusted input cannot grow it without limit) whose cache is registered, so that
 `clear()` empties every one, e.g. before each pass of a throughput bench that must not time
-cache hits. Only functions of immutable arguments whose answer depends on nothing else
+cache hits. The bounds are sized for reuse within a rule and across a few hundred rules (a
+few tens of MB at most when every entry holds a long text's words). Only functions of immutable arguments whose answer depends on nothing else
 (no clock, no mutable state) may be memoised; callers get tuples or frozensets back, never
 a shared mutable object.
 """

@@ -122,7 +122,7 @@ def may_match(pattern: str, text_probe: str | None) -> bool:
     return req is None or any(a in text_probe for a in req)
 
 
-@memoised(4096)
+@memoised(1024)
 def trigrams(text_probe: str) -> frozenset[str]:
     """Every 3-character substring of a probe (an anchor of 3 or more characters occurs only
     where its first three do)."""

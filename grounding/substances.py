@@ -147,7 +147,7 @@ def find_substances(text: str) -> list[Mention]:
     return list(_find_substances(text))
 
 
-@memoised(4096)
+@memoised(1024)
 def _find_substances(text: str) -> tuple[Mention, ...]:
     """`find_substances`, memoised (the composer asks it of a sentence and of its clauses)."""
     text = _COMPOUND_SUFFIX.sub(lambda m: " " * len(m.group(0)), text)  # offsets kept

@@ -43,7 +43,7 @@ _ENDINGS = frozenset({"", "s", "es", "e", "ed", "d", "ing", "er", "ers", "ion", 
 
 
 _MAX_ENDING = max(map(len, _ENDINGS))
-@memoised(1 << 12)
+@memoised(1 << 10)
 def _bases(words: frozenset[str]) -> frozenset[str]:
     """Every word of `words` with one of its `_ENDINGS` cut off (the word itself included)."""
     return frozenset(w[:len(w) - j] for w in words for j in range(min(len(w), _MAX_ENDING) + 1) if w[len(w) - j:] in _ENDINGS)
@@ -82,19 +82,19 @@ _TOKEN_RE = re.compile(r"[A-Za-z0-9]+")
 _JOINER_RE = re.compile(r"[\s-]+")
 
 
-@memoised(1 << 14)
+@memoised(1 << 12)
 def _words(s: str) -> frozenset[str]:
     """The stemmed content words of `s` (`_` read as a space)."""
     return frozenset(_stem(w) for w in _WORD_RE.findall(s.lower().replace("_", " ")) if w not in _STOP and len(w) > 1)
 
 
-@memoised(1 << 12)
+@memoised(1 << 10)
 def _stem_tokens(text: str) -> tuple[tuple[int, int, str], ...]:
     """(start, end, stem) of every alphanumeric token of `text`."""
     return tuple((m.start(), m.end(), _stem(m.group(0).lower())) for m in _TOKEN_RE.finditer(text))
 
 
-@memoised(1 << 12)
+@memoised(1 << 10)
 def _span_tokens(text: str) -> tuple[tuple[int, int, str], ...]:
     """(start, end, stem without a negating prefix) of every alphanumeric token of `text`."""
     return tuple((a, b, _unprefixed(w)) for a, b, w in _stem_tokens(text))
