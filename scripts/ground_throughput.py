@@ -5,7 +5,7 @@ part or the corpus, and a dump of every output for before/after identity checks.
     python scripts/ground_throughput.py dump --out F.jsonl
     python scripts/ground_throughput.py compare --base DIR [--source documents] [--rounds 4]
 
-`rate` grounds every rule once in a fresh process (memo caches emptied after a warm-up on 8
+`rate` grounds every rule once (`--passes N`: N times) in a fresh process (memo caches emptied after a warm-up on 8
 corpus texts and one unit conversion, not counted; `--cold` leaves pint's start-up in), as `labguard ground --file` does (`ground_all`); documents rules with the
 tier's lab (bench/data/documents/lab.yaml). Only the train part of the documents tier is read
 (never test.jsonl). `compare` alternates `rate` runs of the code under `--base` (e.g. an
@@ -64,7 +64,7 @@ def _clear_memos() -> None:
     clear()
 
 
-def rate(source: str, profile: int = 0, cold: bool = False) -> dict:
+def rate(source: str, profile: int = 0, cold: bool = False, passes: int = 1) -> dict:
     from bench.corpus import load_corpus
     from labguard_cli.cmd_grounding import ground_all
 
@@ -74,21 +74,27 @@ def rate(source: str, profile: int = 0, cold: bool = False) -> dict:
     warm = [e.text for e in load_corpus()[-8:]] + ([] if cold else [UNIT_WARMUP])
     ground_all(g, warm)
     warmup_s = time.perf_counter() - t0
-    _clear_memos()
     prof = cProfile.Profile() if profile else None
-    t0 = time.perf_counter()
-    if prof:
-        prof.enable()
-    ground_all(g, texts)
-    if prof:
-        prof.disable()
-    dt = time.perf_counter() - t0
+    times = []
+    for _ in range(passes):  # pass 1 has the one-off regex compiles in it, later ones only cold memos
+        _clear_memos()
+        t0 = time.perf_counter()
+        if prof:
+            prof.enable()
+        ground_all(g, texts)
+        if prof:
+            prof.disable()
+        times.append(time.perf_counter() - t0)
+    dt = times[0]
     if prof:
         st = pstats.Stats(prof, stream=sys.stderr).sort_stats("cumulative")
         st.print_stats(profile)
         st.sort_stats("tottime").print_stats(profile)
-    return {"source": source, "rules": len(texts), "cold": cold, "warmup_s": round(warmup_s, 3), "seconds": round(dt, 3),
-            "rules_per_s": round(len(texts) / dt, 1)}
+    out = {"source": source, "rules": len(texts), "cold": cold, "warmup_s": round(warmup_s, 3), "seconds": round(dt, 3),
+           "rules_per_s": round(len(texts) / dt, 1)}
+    if passes > 1:
+        out["later_passes_rules_per_s"] = [round(len(texts) / t, 1) for t in times[1:]]
+    return out
 
 
 def dump(out: Path) -> int:
@@ -133,16 +139,21 @@ def _stress_gold() -> tuple[list[str], object]:
     return texts, ComposerGrounder(LabVocabulary.from_state(state_from_dict(lab)))
 
 
-def compare(base: Path, source: str, rounds: int, cold: bool = False) -> dict:
+def compare(base: Path, source: str, rounds: int, cold: bool = False, passes: int = 1) -> dict:
     runs: dict[str, list[float]] = {"base": [], "new": []}
+    later: dict[str, list[float]] = {"base": [], "new": []}
     for _ in range(rounds):
         for name, root in (("base", base), ("new", ROOT)):
             env = {**os.environ, "PYTHONPATH": str(root)}
             p = subprocess.run([sys.executable, str(ROOT / "scripts" / "ground_throughput.py"), "rate", "--source", source,
-                                *(["--cold"] if cold else [])], cwd=root, env=env, capture_output=True, text=True, check=True)
-            runs[name].append(json.loads(p.stdout.strip().splitlines()[-1])["rules_per_s"])
+                                *(["--cold"] if cold else []), "--passes", str(passes)],
+                               cwd=root, env=env, capture_output=True, text=True, check=True)
+            res = json.loads(p.stdout.strip().splitlines()[-1])
+            runs[name].append(res["rules_per_s"])
+            later[name] += res.get("later_passes_rules_per_s", [])
     med = {k: sorted(v)[len(v) // 2] for k, v in runs.items()}
-    return {"source": source, "cold": cold, "rounds": rounds, "base_rules_per_s": runs["base"], "new_rules_per_s": runs["new"],
+    steady = {f"later_passes_{k}_median": sorted(v)[len(v) // 2] for k, v in later.items() if v}
+    return {**steady, "source": source, "cold": cold, "rounds": rounds, "base_rules_per_s": runs["base"], "new_rules_per_s": runs["new"],
             "median_base": med["base"], "median_new": med["new"], "speedup": round(med["new"] / med["base"], 2),
             "load_average": [round(x, 2) for x in os.getloadavg()]}
 
@@ -154,6 +165,7 @@ def main() -> int:
     r.add_argument("--source", default="documents", choices=("documents", "corpus"))
     r.add_argument("--profile", type=int, default=0, help="print the N top cProfile rows (stderr)")
     r.add_argument("--cold", action="store_true", help="time the unit registry's start-up too")
+    r.add_argument("--passes", type=int, default=1, help="passes over the rules (memos emptied before each)")
     d = sub.add_parser("dump")
     d.add_argument("--out", type=Path, required=True)
     c = sub.add_parser("compare")
@@ -161,13 +173,14 @@ def main() -> int:
     c.add_argument("--source", default="documents", choices=("documents", "corpus"))
     c.add_argument("--rounds", type=int, default=4)
     c.add_argument("--cold", action="store_true", help="time the unit registry's start-up too")
+    c.add_argument("--passes", type=int, default=1, help="passes per run (memos emptied before each)")
     a = ap.parse_args()
     if a.cmd == "rate":
-        print(json.dumps(rate(a.source, a.profile, a.cold)))
+        print(json.dumps(rate(a.source, a.profile, a.cold, a.passes)))
     elif a.cmd == "dump":
         print(json.dumps({"records": dump(a.out), "out": str(a.out)}))
     else:
-        print(json.dumps(compare(a.base.resolve(), a.source, a.rounds, a.cold)))
+        print(json.dumps(compare(a.base.resolve(), a.source, a.rounds, a.cold, a.passes)))
     return 0
 
 
