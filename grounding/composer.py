@@ -1603,7 +1603,6 @@ def _safe_numbers(e: A.Expr, positive: bool = True) -> A.Expr:
 
 
 @lru_cache(maxsize=1)
-@lru_cache(maxsize=1)
 def _ppe_table() -> tuple[tuple[str, str], ...]:
     """The PPE phrases (bench.lexicon.PPE_FLAGS and more) as a `concepts.hits` table, longest
     first, built once; plurals count ("lab coats", "face shields", "visors"): a list item is
