@@ -10,7 +10,7 @@ covers is "not expressible" (the grounder abstains), never a nearby core term.
 from __future__ import annotations
 
 import re
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from functools import cached_property
 from pathlib import Path
 from typing import Any, Callable
@@ -210,6 +210,10 @@ class LabVocabulary:
     terms: tuple[LabTerm, ...] = ()
     zones: tuple[str, ...] = ()
     devices: tuple[str, ...] = ()
+
+    def __getstate__(self) -> dict[str, Any]:
+        """The declared fields only (pickle, copy): the derived indexes and memos are rebuilt on use."""
+        return {f.name: getattr(self, f.name) for f in fields(self)}
 
     @classmethod
     def core(cls) -> "LabVocabulary":

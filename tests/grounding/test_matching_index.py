@@ -61,6 +61,16 @@ def test_match_terms_is_memoised_per_vocabulary_and_returns_fresh_lists(lab: Lab
     assert lab.match_terms(text) == first[:-1]
 
 
+def test_a_used_vocabulary_still_pickles_and_copies(lab: LabVocabulary) -> None:
+    import copy
+    import pickle
+
+    text = "Open the oven door only once the oven temperature is below 50 °C."
+    names = [t.decl.name for t in lab.match_terms(text)]  # builds its memo and key index
+    for other in (pickle.loads(pickle.dumps(lab)), copy.deepcopy(lab)):
+        assert other == lab and [t.decl.name for t in other.match_terms(text)] == names
+
+
 def test_device_and_zone_hits_need_their_words(lab: LabVocabulary) -> None:
     assert lab.device_hits("Vent the Gas Cylinders first.") == [(9, 22, "gas_cylinder")]
     assert lab.device_hits("nothing declared here") == []
