@@ -34,7 +34,7 @@ from grounding.quantities import Quantity, clean, find_quantities, safe_bound, t
 from grounding.roles import harmonise
 from grounding.scope import conventional
 from grounding.severity import intervention, severity
-from grounding.substances import find_substances, reagents
+from grounding.substances import find_substances, reagents, registry_cas
 from grounding.salience import keep_normative, normative
 from grounding.anaphora import resolve_comparatives
 from grounding.attributive import attributive, duration
@@ -325,11 +325,9 @@ class Composer:
                 continue  # "liberates HCN, a highly toxic and flammable gas": the product's hazard, not a reagent  # "releases chlorine", "liberates hydrogen": a product, not a reagent the rule is about
             sol = re.match(r"\s+solutions?\b", s[m.end:])
             if sol:
-                try:
-                    cas = default_registry().lookup(s[m.start:m.end] + " solution").cas
+                cas = registry_cas(s[m.start:m.end] + " solution")  # None: no solution entry, keep the substance itself
+                if cas is not None:
                     m = type(m)(cas, m.start, m.end + sol.end())
-                except Exception:  # noqa: BLE001 - no solution entry: keep the substance itself
-                    pass
             if _METAL_MATERIAL_RE.fullmatch(s[m.start:m.end]) and re.match(
                     r"\s+(?:[\w-]+\s+)?(?:containers?|bottles?|vessels?|cans?|drums?|spatulas?|tools?|foil|trays?|pans?)\b",
                     s[m.end:], re.I):
@@ -453,15 +451,7 @@ class Composer:
                         break
         for m in _EMPTY_RE.finditer(seg):
             out.append(Atom("flag", a + m.start(), A.BoolLit(True), True, container="empty"))
-        ppe = dict(PPE_FLAGS)
-        ppe.update({"splash goggles": "ppe.goggles", "chemical goggles": "ppe.goggles", "apron": "ppe.lab_coat",
-                    "chemical-resistant apron": "ppe.lab_coat", "coat": "ppe.lab_coat", "face-shield": "ppe.face_shield",
-                    "respiratory protective equipment": "ppe.respirator", "cartridge respirator": "ppe.respirator",
-                    "respirators": "ppe.respirator", "eye and face protection": "ppe.goggles",
-                    "safety goggles": "ppe.goggles", "gauntlets": "ppe.gloves"})
-        # plurals count ("lab coats", "face shields", "visors"): a list item is never dropped for its number
-        for st, en, term in C.hits(seg, [(re.escape(k) + ("" if k.endswith("s") else r"(?:e?s)?"), v)
-                                         for k, v in sorted(ppe.items(), key=lambda kv: -len(kv[0]))]):
+        for st, en, term in C.hits(seg, _ppe_table()):
             if any(at.kind == "ppe" and at.term == term for at in out):
                 continue
             out.append(Atom("ppe", a + st, A.Term(str(term)), term=str(term)))
@@ -1613,6 +1603,21 @@ def _safe_numbers(e: A.Expr, positive: bool = True) -> A.Expr:
 
 
 @lru_cache(maxsize=1)
+def _ppe_table() -> tuple[tuple[str, str], ...]:
+    """The PPE phrases (bench.lexicon.PPE_FLAGS and more) as a `concepts.hits` table, longest
+    first, built once; plurals count ("lab coats", "face shields", "visors"): a list item is
+    never dropped for its number."""
+    ppe = dict(PPE_FLAGS)
+    ppe.update({"splash goggles": "ppe.goggles", "chemical goggles": "ppe.goggles", "apron": "ppe.lab_coat",
+                "chemical-resistant apron": "ppe.lab_coat", "coat": "ppe.lab_coat", "face-shield": "ppe.face_shield",
+                "respiratory protective equipment": "ppe.respirator", "cartridge respirator": "ppe.respirator",
+                "respirators": "ppe.respirator", "eye and face protection": "ppe.goggles",
+                "safety goggles": "ppe.goggles", "gauntlets": "ppe.gloves"})
+    return tuple((re.escape(k) + ("" if k.endswith("s") else r"(?:e?s)?"), v)
+                 for k, v in sorted(ppe.items(), key=lambda kv: -len(kv[0])))
+
+
+@lru_cache(maxsize=1)
 def _mixtures() -> dict[str, tuple[str, ...]]:
     """Named mixtures (concepts.MIXTURES) with their components' CAS numbers."""
     reg = default_registry()
@@ -1682,7 +1687,7 @@ def _named_tags(s: str) -> set[str]:
     """Action tags the text names; a verb form used as a noun ("away from heat", "a cool
     place") does not count."""
     out: set[str] = set()
-    for pat, tags in C.VERBS:
+    for pat, tags in C.candidates(s, C.VERBS):  # the verbs whose pattern may occur in s
         for m in C.rx(pat).finditer(s):
             if m.group(0).lower() in ("heat", "place", "store", "storage", "open", "motion", "addition", "disposal") \
                     and _NOUN_LEAD.search(s[:m.start()]) and not re.search(r"\b(?:to|not|never)\s+$", s[:m.start()], re.I):

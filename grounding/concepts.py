@@ -12,6 +12,9 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import Sequence, TypeVar
+
+from grounding.prefilter import probe, table_filter
 
 CONTAINER_NOUN = (r"(?:containers?|vessels?|bottles?|beakers?|flasks?|jars?|vials?|tubes?|cans?|carboys?|"
                   r"glassware|receptacles?|cylinders?|reagents?|samples?|solutions?|liquids?|chemicals?|drums?|systems?|apparatus|"
@@ -252,10 +255,22 @@ def rx(pattern: str) -> re.Pattern[str]:
     return re.compile(r"(?<![\w-])(?:" + pattern + r")(?![\w])", re.I)
 
 
-def hits(text: str, table: list[tuple[str, object]]) -> list[tuple[int, int, object]]:
-    """(start, end, value) of every table entry in `text`; earlier entries win overlaps."""
+_E = TypeVar("_E")
+
+
+def candidates(text: str, table: Sequence[tuple[str, _E]]) -> list[tuple[str, _E]]:
+    """The entries of a (pattern, value) table whose `rx` pattern may occur in `text`, in table
+    order: the others cannot match (grounding.prefilter), so scanning only these finds the same."""
+    return [table[i] for i in table_filter(tuple(p for p, _ in table)).candidates(probe(text))]
+
+
+def hits(text: str, table: Sequence[tuple[str, object]]) -> list[tuple[int, int, object]]:
+    """(start, end, value) of every table entry in `text`; earlier entries win overlaps.
+
+    An entry whose pattern cannot occur (no literal it needs is in the text: grounding.prefilter)
+    is not scanned: most entries, for most clauses."""
     out: list[tuple[int, int, object]] = []
-    for pat, val in table:
+    for pat, val in candidates(text, table):
         for m in rx(pat).finditer(text):
             if any(m.start() < e and s < m.end() for s, e, _ in out):
                 continue

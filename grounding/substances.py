@@ -21,8 +21,10 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 from bench.lexicon import CLASSES, WASTE_KINDS, find_phrases
-from ir.registry import default_registry
-from ir.registry.keys import normalize
+from grounding.memo import memoised
+from grounding.prefilter import TableFilter, probe
+from ir.registry import UnknownSubstanceError, default_registry
+from ir.registry.keys import cas_from_text, normalize
 
 _TOKEN = re.compile(r"[A-Za-z0-9][A-Za-z0-9,'\-+]*[A-Za-z0-9]|[A-Za-z0-9]")
 MAX_SPAN = 6
@@ -55,6 +57,7 @@ EXTRA_CLASSES: dict[str, str] = {
     "peroxide-forming solvent": "class:peroxide_former", "peroxide-forming ethers": "class:peroxide_former",
 }
 ALL_CLASSES: dict[str, str] = {**CLASSES, **EXTRA_CLASSES}
+_PHRASE_TABLES = {id(ALL_CLASSES): ALL_CLASSES, id(WASTE_KINDS): WASTE_KINDS}  # the tables `_phrases` prefilters
 # "ammonia-based", "cyanide-bearing": the name before the hyphen is a mention
 _COMPOUND_SUFFIX = re.compile(r"(?<=[A-Za-z0-9])-(?:based|bearing|containing|contaminated|soaked|laden|wetted|rich)\b", re.I)
 _PRODUCT_AFTER = re.compile(r"\s+(?:gas\s+)?(?:evolution|formation|liberation|generation|build-?up)\b", re.I)
@@ -99,6 +102,7 @@ class Mention:
 class _Index:
     names: dict[str, str]
     formulas: dict[str, str]
+    prefixes: frozenset[str]  # every prefix of every name key: a longer span cannot match past one that is none
 
 
 @lru_cache(maxsize=4)
@@ -113,18 +117,51 @@ def _index(registry_key: int) -> _Index:
                 names.setdefault(key, s.cas)
         if s.formula:
             formulas.setdefault("".join(s.formula.split()), s.cas)
-    return _Index(names, formulas)
+    prefixes = frozenset(k[:n] for k in names for n in range(1, len(k) + 1))
+    return _Index(names, formulas, prefixes)
+
+
+@lru_cache(maxsize=4)
+def _registry_keys(registry_key: int) -> frozenset[str]:
+    """Every key `Registry.lookup` may know: the normalised names, synonyms, CAS numbers and
+    formulas of all entries (a superset of its index)."""
+    return frozenset(k for s in default_registry().all() for k in map(normalize, (s.name, *s.synonyms, s.cas, s.formula or ""))
+                     if k)
+
+
+@memoised(1024)
+def registry_cas(text: str) -> str | None:
+    """The CAS of the one registry entry `text` names (`Registry.lookup`), None where lookup
+    finds none (or several). Text that is no registry key is answered at once, without the
+    closest-name suggestions lookup's error computes (a difflib scan of every name)."""
+    if normalize(text) not in _registry_keys(0) and cas_from_text(text) is None:
+        return None
+    try:
+        return default_registry().lookup(text).cas
+    except UnknownSubstanceError:  # AmbiguousSubstanceError too
+        return None
 
 
 def find_substances(text: str) -> list[Mention]:
     """Registry substances and classes mentioned in `text`, in order of appearance."""
+    return list(_find_substances(text))
+
+
+@memoised(1024)
+def _find_substances(text: str) -> tuple[Mention, ...]:
+    """`find_substances`, memoised (the composer asks it of a sentence and of its clauses)."""
     text = _COMPOUND_SUFFIX.sub(lambda m: " " * len(m.group(0)), text)  # offsets kept
     idx = _index(0)
     toks = [(m.group(0), m.start(), m.end()) for m in _TOKEN.finditer(text)]
+    keys = [_token_key(t) for t, _, _ in toks]
+    runs = _gap_runs(text, toks)
     out: list[Mention] = []
     i = 0
     while i < len(toks):
-        hit = _longest_at(idx, text, toks, i)
+        if keys[i] not in idx.prefixes and toks[i][0] not in idx.formulas:
+            i += 1  # no name starts with this token and it is no formula: the common case
+            continue
+        hit = _longest_at(idx, text, toks, keys, runs, i)
         if hit is None:
             i += 1
             continue
@@ -132,26 +169,59 @@ def find_substances(text: str) -> list[Mention]:
         out.append(Mention(cas, toks[i][1], toks[i + n - 1][2]))
         i += n
     taken = [(m.start, m.end) for m in out]
-    taken += [(s, e) for s, e, _ in find_phrases(text, WASTE_KINDS)]
-    for s, e, cls in find_phrases(text, ALL_CLASSES):
+    taken += [(s, e) for s, e, _ in _phrases(text, WASTE_KINDS)]
+    for s, e, cls in _phrases(text, ALL_CLASSES):
         if not any(s < b and a < e for a, b in taken):
             out.append(Mention(cls, s, e))
-    return sorted(out, key=lambda m: m.start)
+    return tuple(sorted(out, key=lambda m: m.start))
 
 
-def _longest_at(idx: _Index, text: str, toks: list[tuple[str, int, int]], i: int) -> tuple[int, str] | None:
-    """The longest registry name (or a one-token formula) starting at token i: (tokens, id)."""
-    for n in range(min(MAX_SPAN, len(toks) - i), 0, -1):
-        span = toks[i:i + n]
-        if any(not _GAP.fullmatch(text[x[2]:y[1]]) for x, y in zip(span, span[1:], strict=False)):
-            continue  # a name never spans punctuation: "m/s, and" is not "sand"
-        key = normalize(text[span[0][1]:span[-1][2]])
+_token_key = memoised(1 << 15)(normalize)  # a token's registry key (tokens repeat across rules)
+
+
+@lru_cache(maxsize=8)
+def _phrase_filter(table_id: int) -> TableFilter:
+    """The prefilter of a phrase table (`bench.lexicon.find_phrases` matches its phrases as
+    escaped literals), by `id` of one of this module's constant tables."""
+    return TableFilter(tuple(re.escape(p) for p in _PHRASE_TABLES[table_id]))
+
+
+def _phrases(text: str, table: dict[str, str]) -> list[tuple[int, int, str]]:
+    """`find_phrases(text, table)`, without its scan where no phrase of the table can occur."""
+    if not _phrase_filter(id(table)).candidates(probe(text)):
+        return []
+    return find_phrases(text, table)
+
+
+def _gap_runs(text: str, toks: list[tuple[str, int, int]]) -> list[int]:
+    """For each token, how many tokens from it on are joined only by `_GAP` (spaces, hyphens):
+    a name never spans punctuation ("m/s, and" is not "sand")."""
+    runs = [1] * len(toks)
+    for i in range(len(toks) - 2, -1, -1):
+        if _GAP.fullmatch(text[toks[i][2]:toks[i + 1][1]]):
+            runs[i] = runs[i + 1] + 1
+    return runs
+
+
+def _longest_at(idx: _Index, text: str, toks: list[tuple[str, int, int]], keys: list[str], runs: list[int],
+                i: int) -> tuple[int, str] | None:
+    """The longest registry name (or a one-token formula) starting at token i: (tokens, id).
+
+    The key of a span joined by spaces and hyphens is its tokens' keys (`normalize`)
+    concatenated; spans grow from one token and stop at the first key no name starts with."""
+    best: tuple[int, str] | None = None
+    key = ""
+    for n in range(1, min(MAX_SPAN, runs[i]) + 1):
+        key += keys[i + n - 1]
+        if key not in idx.prefixes:
+            break
         cas = idx.names.get(key) if key not in _STOP else None
-        if cas is None and n == 1:
-            cas = _formula_hit(idx, span[0][0], text, span[0][1])
         if cas is not None:
-            return n, cas
-    return None
+            best = (n, cas)
+    if best is None:
+        cas = _formula_hit(idx, toks[i][0], text, toks[i][1])
+        return None if cas is None else (1, cas)
+    return best
 
 
 def _formula_hit(idx: _Index, token: str, text: str, start: int) -> str | None:
