@@ -38,6 +38,7 @@ from grounding.substances import find_substances, reagents
 from grounding.salience import keep_normative, normative
 from grounding.anaphora import resolve_comparatives
 from grounding.attributive import attributive, duration
+from grounding.coverage import lost_part
 from grounding.described import described_term
 from grounding.materials import lists_unsuitable, material_hits, prefer_unsuitable, unread_items, unsuitable_heading
 from grounding.vocabulary import LabVocabulary
@@ -334,6 +335,8 @@ class Composer:
                     r"\s+(?:[\w-]+\s+)?(?:containers?|bottles?|vessels?|cans?|drums?|spatulas?|tools?|foil|trays?|pans?)\b",
                     s[m.end:], re.I):
                 continue  # "aluminium bottles": a container material, not a substance in it
+            if re.match(r"\s+(?:content|level|concentration|activity)\b", s[m.end:], re.I) and m.id == "7732-18-5":
+                continue  # "test the water content": a property measured, not water in the container
             if m.id == AIR_CAS and not re.search(r"\b(?:compressed|dry|breathing|instrument)\s+$", s[:m.start], re.I):
                 continue  # "air reading", "in the air", "airflow": the atmosphere, not a reagent
             out.append(Sub((m.id,), m.start, m.end))
@@ -1192,7 +1195,9 @@ class Composer:
     _subject: list[Sub] = []
     _n_sents = 0
 
-    def compose(self, text: str, id: str | None = None) -> Spec:
+    def compose(self, text: str, id: str | None = None, check: bool = True) -> Spec:
+        """The spec of `text`; with `check`, abstains when the spec does not hold every part the
+        text states (grounding/coverage.py)."""
         self._text = text
         said = _negative_quantifiers(_QUESTION_COND_RE.sub(lambda m: f"If {m.group(1).strip()}, ", text))
         sents = resolve_comparatives(_sentences(said))
@@ -1223,7 +1228,8 @@ class Composer:
                 tags |= t if not exprs else set()
             prev = subs or prev
         # a hazardous-reaction statement grounded as an incompatibility states the rule (SDS 10)
-        kept = keep_normative([(x[0] if "incompat" not in x[3] else "must not " + x[0], x) for x in framed])  # descriptions beside the rule are no part of it
+        kept = keep_normative([(x[0] if "incompat" not in x[3] else "must not " + x[0], x) for x in framed],  # descriptions beside the rule are no part of it
+                              fallback=check)  # a reduced rule (grounding/coverage.py) never falls back on its descriptions
         exprs = [x[1] for x in kept]  # type: ignore[index]
         for x in kept:
             tags |= x[2]  # type: ignore[index]
@@ -1269,7 +1275,20 @@ class Composer:
             if fitted is None:
                 raise Abstention(f"not expressible: the composed predicate does not validate ({e})") from None
             spec = fitted
+        if check:
+            self._check_parts(sents, spec)
         return spec
+
+    def _check_parts(self, sents: list[str], spec: Spec) -> None:
+        """Abstain when a requirement part of the rule is not held by the spec."""
+        def ground(reduced: str) -> Spec | None:
+            try:
+                return self.compose(reduced, check=False)
+            except ValueError:  # the reduced rule abstains: no evidence
+                return None
+        part = lost_part(sents, spec, ground, self.vocab.signature)
+        if part is not None:
+            raise Abstention(f"not expressible: could not read the requirement '{part.strip(' ,;')}' so that the spec holds it")
 
 
 # ----------------------------------------------------------------------------- helpers

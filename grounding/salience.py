@@ -48,8 +48,8 @@ def normative(sentence: str) -> bool:
     return bool(_CUE_RE.search(said) or _IMPERATIVE_RE.search(said.strip()))
 
 
-def keep_normative(frames: list[tuple[str, object]]) -> list[object]:
+def keep_normative(frames: list[tuple[str, object]], fallback: bool = True) -> list[object]:
     """The grounded predicates of a rule's sentences (`(sentence, predicate)` in order): those of
-    its normative sentences where at least one grounded, else all of them."""
+    its normative sentences where at least one grounded, else (with `fallback`) all of them."""
     kept = [e for s, e in frames if normative(s)]
-    return kept if kept else [e for _, e in frames]
+    return kept if kept or not fallback else [e for _, e in frames]

@@ -1,0 +1,57 @@
+"""Alternatives under a prohibition or in a condition, each left out in turn.
+
+"Do not pour waste into a container that is more than 90 % full or that is not labelled"
+forbids both cases; "if the reading exceeds 50 ppm or the alarm sounds, stop" stops on either.
+An alternative joined by "or" inside a negation's scope or inside a condition only widens the
+cases the rule covers, so the rule with one alternative left out is implied by the whole
+(`without_alternatives` returns those sentences). Alternatives that a requirement offers
+("wear goggles or a face shield"), that an exception or an only-clause offers ("unless capped
+or vented") or a comparative idiom ("0.5 m/s or less") are not taken: leaving one of those
+out would make the rule stricter, not weaker.
+"""
+
+from __future__ import annotations
+
+import re
+
+_OR_RE = re.compile(r"(?:,\s*|\s+)or\s+(?!(?:less|more|lower|higher|below|above|under|over|fewer|greater|smaller|larger|"
+                    r"colder|warmer|hotter|cooler|slower|faster|so|not|equal|otherwise|else|thereabouts)\b)", re.I)
+_NEGATOR_RE = re.compile(r"\b(?:never|not|no|nor|don't|doesn't|cannot|prohibit\w*|forbid\w*|avoid\w*|nothing|none)\b", re.I)
+_CONDITION_RE = re.compile(r"(?:^|[,;:]\s*)(?:if|when|whenever|should|in\s+(?:the\s+)?(?:case|event)\s+(?:of|that)|as\s+soon\s+as)\b[^,;:]*$",
+                           re.I)
+# words after which an alternative belongs to an exception, a requirement or a purpose, not to the ban
+_BLOCK_RE = re.compile(r"\b(?:unless|except|only|without|until|instead|rather|other\s+than|but|either|whether|so\s+that|"
+                       r"provided|use|wear|keep|store|collect|choose|select|prefer)\b|[;:()]|\.(?!\d)", re.I)
+_END_RE = re.compile(r"\s*(?:,|;|\.(?!\d)|\(|\)|\b(?:or|and|unless|except|if|when|while|because|since|as|which)\b)",
+                     re.I)
+# ", or bumping carries solution into the condenser": "or else", a consequence, no alternative
+_OTHERWISE_RE = re.compile(r"^,\s*or\s+(?:[\w-]+\s+){0,3}?(?:will|would|can|could|may|might|risks?|\w+(?:es|ts|ks|ls|rs|ds|ps|ns))\b", re.I)
+_MAX = 3
+
+
+def _in_scope(s: str, pos: int) -> bool:
+    """The "or" at `pos` is inside a negation's scope or inside a condition clause."""
+    lead = s[:pos]
+    if _CONDITION_RE.search(lead):
+        return True
+    neg = list(_NEGATOR_RE.finditer(lead))
+    return bool(neg) and not _BLOCK_RE.search(lead, neg[-1].end())
+
+
+def without_alternatives(s: str) -> list[tuple[str, str]]:
+    """`(alternative, the sentence without it)` for each alternative the rule only widens by."""
+    out = []
+    for m in _OR_RE.finditer(s):
+        if len(out) >= _MAX:
+            break
+        if re.search(r"\d\s*$", s[:m.start()]) and re.match(r"\d", s[m.end():]):
+            continue  # "2 or 3 bottles": a number range
+        if not _in_scope(s, m.start()) or _OTHERWISE_RE.match(s[m.start():]):
+            continue
+        end = _END_RE.search(s, m.end() + 1)
+        stop = end.start() if end else len(s)
+        alt = s[m.start():stop]
+        if not alt.strip() or stop <= m.end():
+            continue
+        out.append((alt.strip(" ,"), (s[:m.start()] + s[stop:]).strip()))
+    return out

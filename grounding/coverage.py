@@ -1,0 +1,64 @@
+"""Soundness check of a composed spec: the whole must hold every part the text states.
+
+Dropping a requirement conjunct from a rule, or an alternative from a prohibition or a
+condition, gives a rule the original implies (grounding/coordination.py,
+grounding/alternatives.py). So if W is the spec composed from the whole rule and P_i the spec
+composed from such a reduced rule, a spec that is not weaker than the rule has W |= P_i. A
+failed entailment (Z3 finds a state W allows and P_i forbids) means some part of the rule
+was lost or attached to the wrong clause when the whole was composed (after aligning the
+part's terms with the whole's reading, grounding/alignment.py): a monitor built from W
+would let that state through, so the composer abstains instead (naming the part).
+
+A reduced rule that the composer cannot ground (it abstains) gives no evidence, nor does a
+solver timeout; the check only ever turns an answer into an abstention, never changes it.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Callable
+
+from grounding.alignment import align
+from grounding.alternatives import without_alternatives
+from grounding.coordination import requirement_parts
+from grounding.entailment import entails
+from ir.predicate import parse, to_text
+from ir.spec import Spec
+
+MAX_VARIANTS = 6
+
+
+def variants(sentences: list[str]) -> list[tuple[str, str]]:
+    """`(the part, the rule text stating it)` for every reduced rule the whole implies."""
+    out: list[tuple[str, str]] = []
+    for i, s in enumerate(sentences):
+        for part, reduced in requirement_parts(s) + without_alternatives(s):
+            if reduced.strip() and reduced != s:
+                out.append((part, " ".join(sentences[:i] + [reduced] + sentences[i + 1:])))
+    return out[:MAX_VARIANTS]
+
+
+def _other_reading(whole: Spec, reduced: Spec) -> bool:
+    """The reduced rule was read as another kind of rule: an incompatibility needs its mixing
+    cue and its list, and a part without them reads the same substances as something else
+    ("do not add nitric acid to a bottle that held organic waste": a waste stream alone)."""
+    incompat = "chemical_incompatibility"
+    return whole.constraint_type.value == incompat and reduced.constraint_type.value != incompat
+
+
+def lost_part(sentences: list[str], spec: Spec, ground: Callable[[str], Spec | None],
+              signature: Any = None) -> str | None:
+    """The first part of the rule that the composed `spec` does not hold, or None.
+    `ground(text)` is the spec the composer gives a reduced rule (None: it abstains)."""
+    whole = spec.predicate
+    for part, text in variants(sentences):
+        got = ground(text)
+        if got is None or got.predicate == whole or _other_reading(spec, got):
+            continue
+        reduced = got.predicate
+        try:
+            aligned = to_text(align(parse(reduced, signature), parse(whole, signature)))
+        except ValueError:  # a predicate that does not parse: no evidence
+            continue
+        if entails(whole, aligned, signature) is False:
+            return part
+    return None
