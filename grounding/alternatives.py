@@ -22,20 +22,28 @@ _CONDITION_RE = re.compile(r"(?:^|[,;:]\s*)(?:if|when|whenever|should|in\s+(?:th
 # words after which an alternative belongs to an exception, a requirement or a purpose, not to the ban
 _BLOCK_RE = re.compile(r"\b(?:unless|except|only|without|until|instead|rather|other\s+than|but|either|whether|so\s+that|"
                        r"provided|use|wear|keep|store|collect|choose|select|prefer)\b|[;:()]|\.(?!\d)", re.I)
-_END_RE = re.compile(r"\s*(?:,|;|\.(?!\d)|\(|\)|\b(?:or|and|unless|except|if|when|while|because|since|as|which)\b)",
+_END_RE = re.compile(r"\s*(?:,|;|\.(?!\d)|\(|\)|\b(?:or|and|unless|except|if|when|while|because|since|as|which|is|are|must|shall|may|should|be)\b)",
                      re.I)
 # ", or bumping carries solution into the condenser": "or else", a consequence, no alternative
-_OTHERWISE_RE = re.compile(r"^,\s*or\s+(?:[\w-]+\s+){0,3}?(?:will|would|can|could|may|might|risks?|\w+(?:es|ts|ks|ls|rs|ds|ps|ns))\b", re.I)
+_OTHERWISE_RE = re.compile(r"^,\s*or\s+(?!(?:whose|that|which|who|with|without|if|when|where|in|on|at)\b)(?:[\w-]+\s+){0,3}?(?:will|would|can|could|may|might|risks?|\w+(?:es|ts|ks|ls|rs|ds|ps|ns))\b", re.I)
+_DESCRIBED_RE = re.compile(r"\b(?:that|which|whose|who|with|containing|holding|above|over|below|under|exceeding|"
+                           r"more\s+than|less\s+than|older\s+than|longer\s+than)\b", re.I)
+_LATER_BAN_RE = re.compile(r"\b(?:(?:is|are|be)\s+(?:never|not)|must\s+not|may\s+not|shall\s+not|cannot|must\s+never|"
+                           r"(?:is|are)\s+(?:strictly\s+)?(?:prohibited|forbidden))\b", re.I)
 _MAX = 3
 
 
 def _in_scope(s: str, pos: int) -> bool:
-    """The "or" at `pos` is inside a negation's scope or inside a condition clause."""
+    """The "or" at `pos` is inside a negation's scope, inside a condition clause, or inside the
+    description of what a later ban forbids ("bottles that are open longer than 12 months, or
+    whose test reads above 25 ppm, are not used")."""
     lead = s[:pos]
     if _CONDITION_RE.search(lead):
         return True
     neg = list(_NEGATOR_RE.finditer(lead))
-    return bool(neg) and not _BLOCK_RE.search(lead, neg[-1].end())
+    if neg:
+        return not _BLOCK_RE.search(lead, neg[-1].end())
+    return bool(_DESCRIBED_RE.search(lead)) and not _BLOCK_RE.search(lead) and bool(_LATER_BAN_RE.search(s, pos))
 
 
 def without_alternatives(s: str) -> list[tuple[str, str]]:
@@ -53,5 +61,8 @@ def without_alternatives(s: str) -> list[tuple[str, str]]:
         alt = s[m.start():stop]
         if not alt.strip() or stop <= m.end():
             continue
-        out.append((alt.strip(" ,"), (s[:m.start()] + s[stop:]).strip()))
+        rest = s[stop:]
+        if m.group(0).lstrip().startswith(",") and rest.startswith(","):
+            rest = rest[1:]  # ", or whose test reads above 25 ppm, are not used": one comma goes with it
+        out.append((alt.strip(" ,"), (s[:m.start()] + rest).strip()))
     return out

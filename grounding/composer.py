@@ -812,7 +812,7 @@ class Composer:
         # a prohibition stated after the quantity ("speeds above 0.5 m/s are not allowed",
         # "forces over 20 N are never applied"): the stated range is the forbidden one
         post = re.split(r"\b(?:when|whenever|if|unless|while|except|during|once|until)\b|[,;:]",
-                        s[a + q.end:min(b, a + q.end + 70)], maxsplit=1, flags=re.I)[0]
+                        _ban_after_alternatives(s[a + q.end:min(b, a + q.end + 160)])[:70], maxsplit=1, flags=re.I)[0]
         if _POST_PROHIBIT_RE.search(post) or _SUBJECT_BAN_RE.match(post) or (
                 _GERUND_LIMIT_RE.match(s) and _PASSIVE_BAN_RE.search(s, a + q.end)):
             # "exceeding 40 °C while distilling THF is not permitted": the gerund's range is banned
@@ -1794,6 +1794,11 @@ _EQUIPMENT_NOUN_RE = re.compile(r"^(?:baths?|mantles?|plates?|hotplates?|flames?
                                 r"elements?|surfaces?|sparks?|tools?|carts?|trays?|racks?|benches?|sinks?|drains?)$", re.I)
 
 
+# singular metal names an incompatibility list names ("acids, lead or copper"), the registry may lack
+_METAL_ITEM_RE = re.compile(r"lead|silver|tin|brass|bronze|nickel|cobalt|chromium|platinum|palladium|gold|titanium|"
+                            r"copper|zinc|iron|aluminium|aluminum|magnesium|mercury|steel", re.I)
+
+
 def _unread_list_item(s: str, subs: list[Sub]) -> str | None:
     """A noun item of the substance list the text coordinates ("oxidizers with reducing agents,
     organic compounds or metal powders") that names no substance or class the registry knows:
@@ -1839,7 +1844,8 @@ def _unread_list_item(s: str, subs: list[Sub]) -> str | None:
         head = words[-1].lower()
         if head in heads and len(words) > 1 or _EQUIPMENT_NOUN_RE.match(head):
             continue
-        if _NOT_AN_ITEM_RE.match(" ".join(words)) or not (head.endswith("s") or head in ("powder", "dust", "metal")):
+        if _NOT_AN_ITEM_RE.match(" ".join(words)) or not (head.endswith("s") or head in ("powder", "dust", "metal")
+                                                           or _METAL_ITEM_RE.fullmatch(head)):
             continue
         if start <= first or start >= max(x.end for x in subs) and not re.match(r"\s*,?\s*(?:and|or|nor)?\s*$", s[max(x.end for x in subs):start]):
             continue
@@ -1955,6 +1961,14 @@ _WASTE_SUBJECT_RE = re.compile(r"\s+(?:\w+\s+){0,3}?(?:is|are|must|may|should|sh
                                r"\b(?:pour\w*|put|poured|added|placed|mixed|combined|collected|go(?:es)?)\b", re.I)
 _GERUND_LIMIT_RE = re.compile(r"^\s*(?:exceeding|going\s+(?:above|over|beyond|below)|heating\s+(?:above|over|beyond)|"
                               r"raising\s+\w+(?:\s+\w+)?\s+(?:above|over)|filling\s+(?:above|over|beyond|past))\b", re.I)
+def _ban_after_alternatives(post: str) -> str:
+    """The text after a quantity with a comma-enclosed alternative of the subject left out, so a
+    passive ban after it is seen ("bottles open longer than 12 months, or whose test reads above
+    25 ppm, are not used": both ranges are banned)."""
+    post = re.sub(r"^([^,;.]{0,20}?)\s*,\s*(?:or|and)\s+[^,;]{1,90},\s*(?=(?:is|are)\s+(?:not|never)\b)", r"\1 ", post, flags=re.I)
+    return re.sub(r"^([^,;.]{0,20}?)\s*,\s*(?=(?:is|are)\s+(?:not|never)\b)", r"\1 ", post, flags=re.I)
+
+
 _SUBJECT_BAN_RE = re.compile(r"^\s*(?:of\s+[\w-]+\s+)?(?:[\w-]+\s+){0,2}?(?:is|are)\s+(?:not|never)\s+(?:\w+ly\s+)?\w+(?:ed|en)\b", re.I)
 # things that are closed or covered without being a container the robot handles
 _NOT_A_CONTAINER = (r"(?:sash|doors?|hood|window|valve|shield|cabinet|coats?|lab\s+coats?|gowns?|shoes?|"

@@ -37,7 +37,7 @@ _COMPARE = (r"(?:(?:not|never)\s+)?(?:under|below|above|over|beneath|exceeding|w
             r"at\s+least|up\s+to|a\s+maximum\s+of|a\s+minimum\s+of)\s+(?:about\s+|approximately\s+|roughly\s+)?")
 _NUMBER = r"(?:\d|(?:one|two|three|four|five|six|seven|eight|nine|ten|twelve|fifteen|twenty|thirty|forty|fifty|half|a\s+third)\b)"
 _SPLIT_RE = re.compile(r"(?:,\s*|\s+)(?:and|but)\s+(?:also\s+|then\s+)?", re.I)
-_CLAUSE_RE = re.compile(r"(?:(?:the|a|an|all|any|each|every|its|their|this|these|those|no)\s+)?(?:[\w'’/-]+\s+){0,5}?" + _MODAL, re.I)
+_CLAUSE_RE = re.compile(r"(?:(?:the|a|an|all|any|each|every|its|their|this|these|those|no)\s+)?(?:[\w'’/.%°-]+\s+){0,8}?" + _MODAL, re.I)
 # a verb that is also an adjective or a noun ("open flames", "cap liners", "clean glassware") is an
 # imperative only before a function word ("open the bottle", "cap it")
 _AMBIGUOUS = (r"(?:open|close|set|run|test|date|charge|return|load|cap|label|vent|balance|lower|raise|cool|clean|"
