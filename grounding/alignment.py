@@ -59,8 +59,32 @@ def _rebuild(e: A.Expr, f: Callable[[A.Expr], A.Expr]) -> A.Expr:
     return e
 
 
+_ROLES = ("src", "dest", "held")
+
+
+def _roles(e: A.Expr) -> set[str]:
+    out = {n.container for n in A.walk(e) if isinstance(n, A.Contains)}
+    out |= {n.name.split(".", 1)[0] for n in A.walk(e) if isinstance(n, A.Term)}
+    return out & set(_ROLES)
+
+
+def _rename_role(e: A.Expr, old: str, new: str) -> A.Expr:
+    def f(a: A.Expr) -> A.Expr:
+        if isinstance(a, A.Contains) and a.container == old:
+            return A.Contains(new, a.substance)
+        if isinstance(a, A.Term) and a.name.startswith(old + "."):
+            return A.Term(new + a.name[len(old):])
+        return a
+    return _rebuild(e, f)
+
+
 def align(part: A.Expr, whole: A.Expr) -> A.Expr:
-    """`part` with each atom the whole lacks renamed to the whole's single atom of its family."""
+    """`part` with each atom the whole lacks renamed to the whole's single atom of its family;
+    first, a container role only the part uses becomes the one role only the whole uses (a
+    keeping rule's `held` against `dest` is a mixing rule's `src` against `dest`)."""
+    mine, theirs = _roles(part), _roles(whole)
+    if len(mine - theirs) == 1 and len(theirs - mine) == 1:
+        part = _rename_role(part, next(iter(mine - theirs)), next(iter(theirs - mine)))
     have = _atoms(whole)
     by_family: dict[Hashable, set[A.Expr]] = defaultdict(set)
     for a in have:

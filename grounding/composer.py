@@ -408,7 +408,7 @@ class Composer:
             descriptor = f.container and bool(re.match(r"\s*(?:\w+\s+){0,2}" + C.CONTAINER_NOUN, after, re.I)) \
                 and not re.match(r"(?:cap|close|seal|label|stopper|remove|lid)\b", seg[st:en], re.I) \
                 and not re.search(r"\b(?:in|into)\s+(?:a|an|the|its|their)?\s*(?:tightly\s+|properly\s+|securely\s+)?$",
-                                  seg[:st], re.I)
+                                  seg[:st], re.I) or f.container and _relative_descriptor(seg, st, en)
             negl = _local_negator(seg, st)
             flag_ends.append(en)
             if f.container:
@@ -805,7 +805,9 @@ class Composer:
             return op
         clause = s[a:pos]
         spans = [(m.start(), m.end()) for m in _COMPARE_RE.finditer(clause)]
-        negated = any(not any(x <= m.start() < y for x, y in spans) for m in C.NEGATION_RE.finditer(clause))
+        # a negator inside a comparative ("no more than") is the comparative's; one that only
+        # starts on a comparative word ("under no circumstances") negates the clause
+        negated = any(not any(x <= m.start() and m.end() <= y for x, y in spans) for m in C.NEGATION_RE.finditer(clause))
         if re.search(r"\b(?:not|never)\s+(?:to\s+)?(?:exceed|go\s+(?:above|over|beyond))", clause, re.I):
             negated = False
             op = "<="
@@ -943,7 +945,7 @@ class Composer:
             main_subs = []
             q_main = [at for at in q_main if at.kind not in ("waste", "sink")]  # "oxidizing waste such as H2O2"
         Q = exprs(q_main, neg=main_neg)
-        R = exprs(r_main)
+        R = _join_descriptors(s, r_main, exprs(r_main))
         if incompat is not None:
             Q.insert(0, incompat)
         role = _substance_role(s, tags)
@@ -999,7 +1001,7 @@ class Composer:
                     return Frame(None, feats, needs), subs, tags
                 Q, R, rsub = [_negate(A.conjoin(R + [rsub]))], [], None
             elif R and main_neg:
-                Q, R = [_negate(A.conjoin(exprs(r_main, written=True)))], []  # "do not use metal cans": as written
+                Q, R = [_negate(A.conjoin(_join_descriptors(s, r_main, exprs(r_main, written=True))))], []  # "do not use metal cans": as written
             elif R and not main_neg:
                 # only what the rule applies to was read ("bottles over 2.5 L must be carried in a
                 # secondary container"): promoting the description to the requirement would
@@ -1442,6 +1444,27 @@ def _disjoin(parts: list[A.Expr]) -> A.Expr:
 
 _RELATIVE_NEG_RE = re.compile(r"\b(?:that|which|who)\s+(?:is|are|was|were|has|have|had)\s+(?:not|never)\s+(?:been\s+|yet\s+(?:been\s+)?)?"
                               r"(?:\w+ly\s+)?$", re.I)
+
+
+_REL_LEAD_RE = re.compile(C.CONTAINER_NOUN + r"(?:\s+of\s+[\w\s-]{1,40}?)?\s+(?:that|which)\s+(?:is|are)\s+(?:[\w-]+\s+(?:or|and)\s+)?(?:\w+ly\s+)?$", re.I)
+_REL_MODAL_RE = re.compile(r"(?:\s+(?:or|and)\s+[\w-]+)?\s*(?:,\s*)?(?:must|shall|may|should|cannot|can't|(?:is|are)\s+(?:not|never))\b", re.I)
+
+
+def _relative_descriptor(seg: str, st: int, en: int) -> bool:
+    """A state in a relative clause of the object before its ban or requirement ("bottles of
+    acetone that are uncapped must not be moved"): it describes the object."""
+    return bool(_REL_LEAD_RE.search(seg[max(0, st - 80):st])) and bool(_REL_MODAL_RE.match(seg, en))
+
+
+def _join_descriptors(s: str, atoms: list[Atom], exprs: list[A.Expr]) -> list[A.Expr]:
+    """The descriptors' expressions; consecutive one-word descriptors joined by "or"
+    ("uncapped or unlabelled bottles", "bottles that are uncapped or unlabelled") are one
+    disjunction: either describes the object."""
+    starts = sorted(at.start for at in atoms)
+    if len(exprs) < 2 or len(exprs) != len(atoms) or not all(
+            re.fullmatch(r"[\w-]+\s*,?\s+or\s+", s[x:y], re.I) for x, y in zip(starts, starts[1:])):
+        return exprs
+    return [_disjoin(exprs)]
 
 
 def _relative_negation(s: str, pos: int) -> bool:

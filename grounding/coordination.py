@@ -47,6 +47,7 @@ _FUNCTION = (r"(?:the|a|an|it|them|its|their|all|any|every|each|this|these|those
              r"immediately|only)\b")
 _VP_RE = re.compile(r"(?:never|do\s+not|don't|always)\s+" + _VERBS + r"|(?!" + _AMBIGUOUS + r"\b)" + _VERBS + r"|"
                     + _AMBIGUOUS + r"\s+" + _FUNCTION, re.I)
+_VERB_START_RE = re.compile(r"(?:(?:never|do\s+not|don't|always|please)\s+)?" + _VERBS, re.I)  # an imperative opening the sentence
 _LIMIT_RE = re.compile(_COMPARE + _NUMBER, re.I)
 _COMPARE_RE = re.compile(r"\b" + _COMPARE + r"(?=" + _NUMBER + ")", re.I)
 _LEAD_RE = re.compile(r"^(?:[^.:;,]{2,60}:\s+)?(?:(?:if|when|whenever|while|during|before|after|once|for|in|on|with|outside|"
@@ -110,7 +111,7 @@ def requirement_parts(s: str) -> list[tuple[str, str]]:
     tail_m = _TAIL_RE.search(body, cuts[-1][1])
     tail = tail_m.group(0) if tail_m else ""
     first = body[:cuts[0][0]]
-    verb_led = bool(_VP_RE.match(first[len(lead_text):]))
+    verb_led = bool(_VERB_START_RE.match(first[len(lead_text):]))
     parts = [(first, _sentence(first, tail, end))]
     for j, (_, start, kind) in enumerate(cuts):
         stop = cuts[j + 1][0] if j + 1 < len(cuts) else len(body)
