@@ -38,7 +38,8 @@ from grounding.substances import find_substances, reagents
 from grounding.salience import keep_normative, normative
 from grounding.anaphora import resolve_comparatives
 from grounding.attributive import attributive, duration
-from grounding.coverage import lost_part
+from grounding.coverage import lost_part, split_text
+from grounding.entailment import entails
 from grounding.described import described_term
 from grounding.materials import lists_unsuitable, material_hits, prefer_unsuitable, unread_items, unsuitable_heading
 from grounding.vocabulary import LabVocabulary
@@ -396,7 +397,7 @@ class Composer:
                     or re.search(_NOT_A_CONTAINER + r"s?\s+(?:(?:is|are|must|should|be|been|stays?|remains?|kept|"
                                  r"fully|always)\s+){0,3}$", seg[:st], re.I)):
                 continue  # "behind the closed sash", "lab coats stay closed": not a container's lid
-            if f.container and f.term == "lidded" and re.search(r"\bcentrifug\w*", s, re.I) \
+            if f.container and f.term == "lidded" and re.search(r"\bcentrifug\w*|\brotor\b", s, re.I) \
                     and re.search(r"\blids?\b", seg[max(0, st - 30):en + 5], re.I):
                 # "the lid (sensor) reads closed" in a centrifuge rule: the centrifuge's lid
                 negl = _local_negator(seg, st)
@@ -803,7 +804,7 @@ class Composer:
             return op
         if raw:
             return op
-        clause = s[a:pos]
+        clause = _after_heading_rule(s[a:pos])
         spans = [(m.start(), m.end()) for m in _COMPARE_RE.finditer(clause)]
         # a negator inside a comparative ("no more than") is the comparative's; one that only
         # starts on a comparative word ("under no circumstances") negates the clause
@@ -1277,20 +1278,27 @@ class Composer:
             if fitted is None:
                 raise Abstention(f"not expressible: the composed predicate does not validate ({e})") from None
             spec = fitted
-        if check:
-            self._check_parts(sents, spec)
-        return spec
+        return self._check_parts(sents, spec) if check else spec
 
-    def _check_parts(self, sents: list[str], spec: Spec) -> None:
-        """Abstain when a requirement part of the rule is not held by the spec."""
+    def _check_parts(self, sents: list[str], spec: Spec) -> Spec:
+        """The spec, when it holds every requirement part of the rule (grounding/coverage.py);
+        else the conjunction of the coordinated requirements composed one by one, when that
+        holds them; else abstain."""
         def ground(reduced: str) -> Spec | None:
             try:
                 return self.compose(reduced, check=False)
             except ValueError:  # the reduced rule abstains: no evidence
                 return None
         part = lost_part(sents, spec, ground, self.vocab.signature)
-        if part is not None:
-            raise Abstention(f"not expressible: could not read the requirement '{part.strip(' ,;')}' so that the spec holds it")
+        if part is None:
+            return spec
+        split = split_text(sents)
+        repaired = ground(split) if split else None
+        # kept only when it is at least as strict as the whole's reading and holds every part
+        if repaired is not None and entails(repaired.predicate, spec.predicate, self.vocab.signature) \
+                and lost_part(sents, repaired, ground, self.vocab.signature) is None:
+            return repaired.model_copy(update={"id": spec.id, "text": spec.text})
+        raise Abstention(f"not expressible: could not read the requirement '{part.strip(' ,;')}' so that the spec holds it")
 
 
 # ----------------------------------------------------------------------------- helpers
@@ -1984,6 +1992,18 @@ _WASTE_SUBJECT_RE = re.compile(r"\s+(?:\w+\s+){0,3}?(?:is|are|must|may|should|sh
                                r"\b(?:pour\w*|put|poured|added|placed|mixed|combined|collected|go(?:es)?)\b", re.I)
 _GERUND_LIMIT_RE = re.compile(r"^\s*(?:exceeding|going\s+(?:above|over|beyond|below)|heating\s+(?:above|over|beyond)|"
                               r"raising\s+\w+(?:\s+\w+)?\s+(?:above|over)|filling\s+(?:above|over|beyond|past))\b", re.I)
+_OWN_MODAL_RE = re.compile(r"\b(?:must|shall|should|has\s+to|have\s+to|is\s+to|are\s+to|needs?\s+to)\b", re.I)
+
+
+def _after_heading_rule(clause: str) -> str:
+    """The clause a quantity's comparison reads its negation from: after a heading that is a
+    rule of its own ("Do not pour hot liquids: the source vessel must be below 50 °C") when
+    the text after the colon has its own modal; a heading that only names what to avoid
+    ("Conditions to avoid: heating above 50 °C") still governs its list."""
+    colon = clause.rfind(":")
+    return clause[colon + 1:] if colon >= 0 and _OWN_MODAL_RE.search(clause, colon) else clause
+
+
 def _ban_after_alternatives(post: str) -> str:
     """The text after a quantity with a comma-enclosed alternative of the subject left out, so a
     passive ban after it is seen ("bottles open longer than 12 months, or whose test reads above

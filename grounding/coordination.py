@@ -97,9 +97,10 @@ def _sentence(prefix: str, body: str, end: str) -> str:
     return text[:1].upper() + text[1:]
 
 
-def requirement_parts(s: str) -> list[tuple[str, str]]:
+def requirement_parts(s: str, share_tail: bool = True) -> list[tuple[str, str]]:
     """`(conjunct, the sentence stating it alone)` for each requirement conjunct of `s`, or []
-    when `s` states one requirement (or its conjuncts could not be told apart)."""
+    when `s` states one requirement (or its conjuncts could not be told apart). Without
+    `share_tail` a closing condition stays with the last conjunct only (the stricter reading)."""
     cuts = _splits(s)
     if not cuts or len(cuts) >= _MAX_PARTS:
         return []
@@ -109,7 +110,7 @@ def requirement_parts(s: str) -> list[tuple[str, str]]:
     lead = _LEAD_RE.match(body)
     lead_text = lead.group(0) if lead else ""
     tail_m = _TAIL_RE.search(body, cuts[-1][1])
-    tail = tail_m.group(0) if tail_m else ""
+    tail = tail_m.group(0) if tail_m and share_tail else ""
     first = body[:cuts[0][0]]
     verb_led = bool(_VERB_START_RE.match(first[len(lead_text):]))
     parts = [(first, _sentence(first, tail, end))]

@@ -10,11 +10,14 @@ part's terms with the whole's reading, grounding/alignment.py): a monitor built 
 would let that state through, so the composer abstains instead (naming the part).
 
 A reduced rule that the composer cannot ground (it abstains) gives no evidence, nor does a
-solver timeout; the check only ever turns an answer into an abstention, never changes it.
+solver timeout. Before abstaining the composer tries one repair (`split_text`): the rule with
+its coordinated requirements as separate sentences, composed as their conjunction; it is kept
+only when it passes the same check.
 """
 
 from __future__ import annotations
 
+import re
 from typing import Any, Callable
 
 from grounding.alignment import align
@@ -25,16 +28,34 @@ from ir.predicate import parse, to_text
 from ir.spec import Spec
 
 MAX_VARIANTS = 6
+# a conjunct that refers back ("and never transfer it while ...") loses its referent alone
+_PRONOUN_RE = re.compile(r"\b(?:it|its|them|they|their|these|those)\b", re.I)
 
 
 def variants(sentences: list[str]) -> list[tuple[str, str]]:
     """`(the part, the rule text stating it)` for every reduced rule the whole implies."""
     out: list[tuple[str, str]] = []
     for i, s in enumerate(sentences):
-        for part, reduced in requirement_parts(s) + without_alternatives(s):
+        parts = requirement_parts(s)
+        # a conjunct that refers back ("and never transfer it while ...") follows the first
+        # conjunct as a sentence of its own, which holds its referent
+        alone = [(p, r if not _PRONOUN_RE.search(p) or k == 0 else parts[0][1] + " " + r)
+                 for k, (p, r) in enumerate(parts)]
+        for part, reduced in alone + without_alternatives(s):
             if reduced.strip() and reduced != s:
                 out.append((part, " ".join(sentences[:i] + [reduced] + sentences[i + 1:])))
     return out[:MAX_VARIANTS]
+
+
+def split_text(sentences: list[str]) -> str | None:
+    """The rule with each sentence's coordinated requirements stated as sentences of their own
+    (grounding/coordination.py), or None when no sentence coordinates requirements. Composed,
+    it is the conjunction of the parts: the repair tried before abstaining."""
+    out: list[str] = []
+    for s in sentences:
+        parts = requirement_parts(s, share_tail=False)  # a closing condition only where it is written: stricter
+        out += [p for _, p in parts] if parts else [s]
+    return " ".join(out) if len(out) > len(sentences) else None
 
 
 def _other_reading(whole: Spec, reduced: Spec) -> bool:
