@@ -30,6 +30,7 @@ _DESCRIBED_RE = re.compile(r"\b(?:that|which|whose|who|with|containing|holding|a
                            r"more\s+than|less\s+than|older\s+than|longer\s+than)\b", re.I)
 _LATER_BAN_RE = re.compile(r"\b(?:(?:is|are|be)\s+(?:never|not)|must\s+not|may\s+not|shall\s+not|cannot|must\s+never|"
                            r"(?:is|are)\s+(?:strictly\s+)?(?:prohibited|forbidden))\b", re.I)
+_END_PUNCT_RE = re.compile(r"\s*(?:,|;|\.(?!\d)|\(|\)|\b(?:or|unless|except|because|since)\b)", re.I)
 _MAX = 3
 
 
@@ -56,7 +57,8 @@ def without_alternatives(s: str) -> list[tuple[str, str]]:
             continue  # "2 or 3 bottles": a number range
         if not _in_scope(s, m.start()) or _OTHERWISE_RE.match(s[m.start():]):
             continue
-        end = _END_RE.search(s, m.end() + 1)
+        # a relative alternative ("or that is not labelled") runs to the end of its clause
+        end = (_END_PUNCT_RE if re.match(r"(?:that|which|whose|who)\b", s[m.end():], re.I) else _END_RE).search(s, m.end() + 1)
         stop = end.start() if end else len(s)
         alt = s[m.start():stop]
         if not alt.strip() or stop <= m.end():

@@ -153,6 +153,10 @@ _OVERFILL_RE = re.compile(r"\b(?:overfill\w*|overflow\w*|fits?\s+(?:in|into|with
 _RELATIVE_RE = re.compile(C.CONTAINER_NOUN + r"\s+(?:(?:that|which)\s+(?:is|are|has|have|holds?|contains?)|holding|containing|"
                           r"filled\s+(?:to|with)|(?:larger|bigger|smaller|heavier|lighter)\s+than|"
                           r"of\s+(?:more|less)\s+than)\s+(?:\w+\s+){0,3}$", re.I)
+# "a face shield is also required for volumes above 1 L": the amounts the requirement applies to
+_FOR_AMOUNT_RE = re.compile(r"\b(?:for|with|when\s+handling)\s+(?:volumes?|quantities|amounts?|transfers?|pours?|batches|"
+                            r"portions?)\s+(?:of\s+)?(?:above|over|greater\s+than|more\s+than|exceeding|larger\s+than|"
+                            r"in\s+excess\s+of|beyond)\s+$", re.I)
 _EMPTY_RE = re.compile(r"\bempty(?=\s+(?:\w+\s+)?" + C.CONTAINER_NOUN + r")", re.I)
 # what "f of the volume" is a fraction of: the contents already there (`now`), else the vessel's
 # capacity ("of its volume", "the flask's nominal volume", "of the vessel volume")
@@ -333,7 +337,9 @@ class Composer:
                 except Exception:  # noqa: BLE001 - no solution entry: keep the substance itself
                     pass
             if _METAL_MATERIAL_RE.fullmatch(s[m.start:m.end]) and re.match(
-                    r"\s+(?:[\w-]+\s+)?(?:containers?|bottles?|vessels?|cans?|drums?|spatulas?|tools?|foil|trays?|pans?)\b",
+                    r"\s+(?:[\w-]+\s+)?(?:containers?|bottles?|vessels?|cans?|drums?|spatulas?|tools?|foil|trays?|pans?|rotors?|"
+                    r"racks?|blocks?|stands?|clamps?|plates?|tongs|lids?|caps?|shel(?:f|ves)|cabinets?|fittings?|tubing|"
+                    r"lines?|pipes?|apparatus|equipment|parts?|baths?)\b",
                     s[m.end:], re.I):
                 continue  # "aluminium bottles": a container material, not a substance in it
             if re.match(r"\s+(?:content|level|concentration|activity)\b", s[m.end:], re.I) and m.id == "7732-18-5":
@@ -438,7 +444,7 @@ class Composer:
                 continue  # "ethanol boils at 78 °C": a property of the substance, not a limit
             if attributive(seg, q) or (duration(seg, q) and not self._lab_numeric(seg, q)):
                 continue  # "20 mm caps", "bottles (500 mL)", "flushed for five minutes": no limit
-            rel = bool(_RELATIVE_RE.search(seg[:q.start])) or _subject_quantity(seg, q)
+            rel = bool(_RELATIVE_RE.search(seg[:q.start]) or _FOR_AMOUNT_RE.search(seg[:q.start])) or _subject_quantity(seg, q)
             at = self._quantity(s, a, b, q, subs or prev, raw=rel)
             at.descriptor = rel and at.kind == "qty"
             out.append(at)
@@ -941,6 +947,9 @@ class Composer:
         cue = bool(subject_lead) or _incompat_cue(s, main_subs, bool(lead))
         if len({x.ids for x in pool}) >= 2 and cue:
             incompat = self._incompatibility(s, pool, tags, lead=lead, inherited=inherited and not lead)
+        if incompat is None and main_subs and not prev_subs and not self._subject and _partnerless_keep_away(s, main_subs):
+            # "Storage: keep away from oxidizing agents" with no subject: what is kept away is unknown
+            self._unread.append("what must be kept away from the substances named")
         if incompat is not None:
             feats.add("incompat")
             main_subs = []
@@ -1456,6 +1465,17 @@ _RELATIVE_NEG_RE = re.compile(r"\b(?:that|which|who)\s+(?:is|are|was|were|has|ha
 
 _REL_LEAD_RE = re.compile(C.CONTAINER_NOUN + r"(?:\s+of\s+[\w\s-]{1,40}?)?\s+(?:that|which)\s+(?:is|are)\s+(?:[\w-]+\s+(?:or|and)\s+)?(?:\w+ly\s+)?$", re.I)
 _REL_MODAL_RE = re.compile(r"(?:\s+(?:or|and)\s+[\w-]+)?\s*(?:,\s*)?(?:must|shall|may|should|cannot|can't|(?:is|are)\s+(?:not|never))\b", re.I)
+
+
+_KEEP_AWAY_LEAD_RE = re.compile(r"^\s*(?:[^.:;]{1,60}:\s*)?(?:keep|store|stored|kept|segregate)\s+(?:away|apart|separate(?:ly)?)\s+from\b|"
+                                r"^\s*(?:[^.:;]{1,60}:\s*)?(?:do\s+not|never)\s+(?:store|keep|mix)\s+(?:with|near|next\s+to|beside)\b", re.I)
+
+
+def _partnerless_keep_away(s: str, subs: list[Sub]) -> bool:
+    """A keep-away rule with no subject ("Keep away from oxidizing agents"): every substance
+    named follows the cue, so the rule's other side is not in the text."""
+    m = _KEEP_AWAY_LEAD_RE.match(s)
+    return m is not None and all(x.start >= m.end() for x in subs)
 
 
 def _relative_descriptor(seg: str, st: int, en: int) -> bool:

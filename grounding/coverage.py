@@ -1,8 +1,9 @@
 """Soundness check of a composed spec: the whole must hold every part the text states.
 
 Dropping a requirement conjunct from a rule, or an alternative from a prohibition or a
-condition, gives a rule the original implies (grounding/coordination.py,
-grounding/alternatives.py). So if W is the spec composed from the whole rule and P_i the spec
+condition, or putting an exception's looser number in place of the main limit, gives a rule
+the original implies (grounding/coordination.py, grounding/alternatives.py,
+grounding/exception_limits.py). So if W is the spec composed from the whole rule and P_i the spec
 composed from such a reduced rule, a spec that is not weaker than the rule has W |= P_i. A
 failed entailment (Z3 finds a state W allows and P_i forbids) means some part of the rule
 was lost or attached to the wrong clause when the whole was composed (after aligning the
@@ -24,6 +25,7 @@ from grounding.alignment import align
 from grounding.alternatives import without_alternatives
 from grounding.coordination import requirement_parts
 from grounding.entailment import entails
+from grounding.exception_limits import loosest_limit
 from ir.predicate import parse, to_text
 from ir.spec import Spec
 
@@ -41,7 +43,7 @@ def variants(sentences: list[str]) -> list[tuple[str, str]]:
         # conjunct as a sentence of its own, which holds its referent
         alone = [(p, r if not _PRONOUN_RE.search(p) or k == 0 else parts[0][1] + " " + r)
                  for k, (p, r) in enumerate(parts)]
-        for part, reduced in alone + without_alternatives(s):
+        for part, reduced in alone + without_alternatives(s) + loosest_limit(s):
             if reduced.strip() and reduced != s:
                 out.append((part, " ".join(sentences[:i] + [reduced] + sentences[i + 1:])))
     return out[:MAX_VARIANTS]
