@@ -22,7 +22,8 @@ _CONDITION_RE = re.compile(r"(?:^|[,;:]\s*)(?:if|when|whenever|should|in\s+(?:th
 # words after which an alternative belongs to an exception, a requirement or a purpose, not to the ban
 _BLOCK_RE = re.compile(r"\b(?:unless|except|only|without|until|instead|rather|other\s+than|but|either|whether|so\s+that|"
                        r"provided|use|wear|keep|store|collect|choose|select|prefer)\b|[;:()]|\.(?!\d)", re.I)
-_END_RE = re.compile(r"\s*(?:,|;|\.(?!\d)|\(|\)|\b(?:or|and|unless|except|if|when|while|because|since|as|which|is|are|must|shall|may|should|be)\b)",
+_END_RE = re.compile(r"\s*(?:,|;|\.(?!\d)|\(|\)|\b(?:or|and|unless|except|if|when|while|because|since|as|which|is|are|must|shall|may|should|be|"
+                     r"on|in|at|above|below|with|into|from|to|near|over|under|during|for|outside|inside)\b)",
                      re.I)
 # ", or bumping carries solution into the condenser": "or else", a consequence, no alternative
 _OTHERWISE_RE = re.compile(r"^,\s*or\s+(?!(?:whose|that|which|who|with|without|if|when|where|in|on|at)\b)(?:[\w-]+\s+){0,3}?(?:will|would|can|could|may|might|risks?|\w+(?:es|ts|ks|ls|rs|ds|ps|ns))\b", re.I)
@@ -57,8 +58,11 @@ def without_alternatives(s: str) -> list[tuple[str, str]]:
             continue  # "2 or 3 bottles": a number range
         if not _in_scope(s, m.start()) or _OTHERWISE_RE.match(s[m.start():]):
             continue
-        # a relative alternative ("or that is not labelled") runs to the end of its clause
-        end = (_END_PUNCT_RE if re.match(r"(?:that|which|whose|who)\b", s[m.end():], re.I) else _END_RE).search(s, m.end() + 1)
+        # a relative or subordinate alternative ("or that is not labelled", "or while the hood is
+        # off") runs to the end of its clause; a noun or a verb ("or alcohols on a hot plate",
+        # "stored or mixed with acids") ends before the phrase it shares with the others
+        clause = re.match(r"(?:that|which|whose|who|while|when|whenever|if|during|after|before|once)\b", s[m.end():], re.I)
+        end = (_END_PUNCT_RE if clause else _END_RE).search(s, m.end() + 1)
         stop = end.start() if end else len(s)
         alt = s[m.start():stop]
         if not alt.strip() or stop <= m.end():

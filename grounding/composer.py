@@ -81,7 +81,7 @@ _REST_RE = re.compile(r"\b(?:rests?|resting|sits?|sitting|stands?|standing|is\s+
 _UPRIGHT_RE = re.compile(r"\b(?:upright|vertical(?:ly)?)\b", re.I)
 _GRASP_RE = re.compile(r"\b(?:pick\w*|lift\w*|grip\w*|grasp\w*|carr\w*|transport\w*|handed|hand\s+over)\b", re.I)
 _HEADING_RE = re.compile(r"^[^.:;,]{2,60}:\s+(?=\S)")
-_SENT_RE = re.compile(r"(?<=[.;!?])\s+(?=[A-Z(\"']|\d+(?:\.\d+)+\s*(?::|[A-Z]))|(?<=[;])\s*")
+_SENT_RE = re.compile(r"(?<=[.;!?])\s+(?=[A-Z(\"']|\d+(?:\.\d+)+\s*(?::|[A-Z]))|(?<=[;])\s*|\s*[•▪◦●■‣]\s*|(?<=[.;:!?])\s+[-–*]\s+")
 _COMMA_RE = re.compile(r",|\s-\s|\s–\s|:")
 _MARKER_RE = re.compile(
     r"\b(?P<m>(?:only\s+)?(?:while|when|whilst)\s+wearing|only\s+(?:if|when|whenever|while|after|once|with|in|inside|within|under|in\s+a|when\s+using)|"
