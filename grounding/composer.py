@@ -31,6 +31,7 @@ from bench.lexicon import PPE_FLAGS
 from grounding import concepts as C
 from grounding.base import Abstention, BaseGrounder, GroundingResult, check_text, rule_id
 from grounding.quantities import Quantity, clean, find_quantities, safe_bound, to_unit
+from grounding.retest import renewable_age_limit
 from grounding.roles import harmonise
 from grounding.scope import conventional
 from grounding.severity import intervention, severity
@@ -391,6 +392,8 @@ class Composer:
         for st, en, flag in flags:
             if any(x <= st < y or x < en <= y for x, y in lab_spans):
                 continue
+            if re.match(r"[\s-]*(?:resistant|retardant|proof|rated|safe)\b", seg[en:], re.I):
+                continue  # "flame-resistant lab coat", "spark-proof tools": a property of equipment, no state
             f: C.Flag = flag  # type: ignore[assignment]
             if f.term == "hotplate.on" and f.positive and "heat" in tags and \
                     re.search(r"\b(?:with|on|over|using|by|under)\s+(?:an?\s+|the\s+)?$", seg[:st], re.I):
@@ -805,6 +808,8 @@ class Composer:
             trigger = self._clause_kind == "cond" and (re.search(r"\bat\s+$", before, re.I) or (
                 q.dimension == "fraction" and re.match(r"\s*(?:full|filled)\b", s[a + q.end:], re.I)))  # "when it is 90 % full"
             op = ">=" if word or trigger else "<="
+            if q.dimension == "time" and re.search(r"\b(?:after|beyond|past)\s+(?:the\s+)?$", before, re.I):
+                op = ">"  # "tested after 6 months": once that much time has passed
             if re.search(r"\b(?:and|to|-|–)\s*$", before) and re.search(r"\bbetween\b|\bfrom\b", before, re.I):
                 op = "<="
             return op
@@ -1262,6 +1267,7 @@ class Composer:
             role = "held" if roles == {"held"} else _substance_role(text, tags)  # the container the rule reads
             expr = _implies([_contains_any(self._subject, role)], expr)
             feats |= _features(expr)
+        expr = renewable_age_limit(expr, text)  # "tested or discarded within 12 months": the test renews the limit
         expr = harmonise(expr)  # the substance sits in the container whose attributes the rule reads
         expr = restrict_to_waste(expr, text)
         if _activation_stated(text):
