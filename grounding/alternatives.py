@@ -58,6 +58,8 @@ def without_alternatives(s: str) -> list[tuple[str, str]]:
             continue  # "2 or 3 bottles": a number range
         if not _in_scope(s, m.start()) or _OTHERWISE_RE.match(s[m.start():]):
             continue
+        if re.match(r"[a-z]+(?:ing|ed)\b", s[m.end():], re.I):
+            continue  # "pouring or transferring ether", "stored or mixed with": another action, not another case
         # a relative or subordinate alternative ("or that is not labelled", "or while the hood is
         # off") runs to the end of its clause; a noun or a verb ("or alcohols on a hot plate",
         # "stored or mixed with acids") ends before the phrase it shares with the others
