@@ -1299,18 +1299,20 @@ class Composer:
         """The spec, when it holds every requirement part of the rule (grounding/coverage.py);
         else the conjunction of the coordinated requirements composed one by one, when that
         holds them; else abstain."""
-        def ground(reduced: str) -> Spec | None:
+        def ground(reduced: str) -> Spec | Abstention:
             try:
                 return self.compose(reduced, check=False)
-            except ValueError:  # the reduced rule abstains: no evidence
-                return None
+            except Abstention as e:
+                return e
+            except ValueError as e:  # a reduced rule that fails otherwise: no reading of it
+                return Abstention(str(e))
         part = lost_part(sents, spec, ground, self.vocab.signature)
         if part is None:
             return spec
         split = split_text(sents)
         repaired = ground(split) if split else None
         # kept only when it is at least as strict as the whole's reading and holds every part
-        if repaired is not None and entails(repaired.predicate, spec.predicate, self.vocab.signature) \
+        if isinstance(repaired, Spec) and entails(repaired.predicate, spec.predicate, self.vocab.signature) \
                 and lost_part(sents, repaired, ground, self.vocab.signature) is None:
             return repaired.model_copy(update={"id": spec.id, "text": spec.text})
         raise Abstention(f"not expressible: could not read the requirement '{part.strip(' ,;')}' so that the spec holds it")

@@ -6,6 +6,7 @@ subject and modal ("..., and carrying speed shall not exceed 0.5 m/s"), a new im
 glass and under 40 N for plastic vessels"). The rule implies each of them, so
 `requirement_parts` returns, for every conjunct, the sentence that states it alone:
 
+- a second only-clause ("only in the hood and only when no hot plate is on") keeps the verb;
 - a verb phrase after a modal ("must be kept wet and must not be moved") keeps the subject;
 - a clause or an imperative keeps the sentence's heading and opening condition
   ("When handling HF, ...") and nothing else of the first conjunct;
@@ -46,16 +47,18 @@ _FUNCTION = (r"(?:the|a|an|it|them|its|their|all|any|every|each|this|these|those
              r"below|above|over|with|within|up|down|off|out|away|from|for|before|after|until|slowly|gently|carefully|"
              r"immediately|only)\b")
 _VP_RE = re.compile(r"(?:never|do\s+not|don't|always)\s+" + _VERBS + r"|(?!" + _AMBIGUOUS + r"\b)" + _VERBS + r"|"
-                    + _AMBIGUOUS + r"\s+" + _FUNCTION, re.I)
+                    + _AMBIGUOUS + r"\s+(?:" + _FUNCTION + r"|\w+ing\b)", re.I)
+_ONLY_RE = re.compile(r"only\s+(?:when|if|while|in|inside|within|with|after|once|under|by|at)\b", re.I)
 _VERB_START_RE = re.compile(r"(?:(?:never|do\s+not|don't|always|please)\s+)?" + _VERBS, re.I)  # an imperative opening the sentence
 _LIMIT_RE = re.compile(_COMPARE + _NUMBER, re.I)
 _COMPARE_RE = re.compile(r"\b" + _COMPARE + r"(?=" + _NUMBER + ")", re.I)
 _LEAD_RE = re.compile(r"^(?:[^.:;,]{2,60}:\s+)?(?:(?:if|when|whenever|while|during|before|after|once|for|in|on|with|outside|"
                       r"inside|where|as\s+long\s+as)\b[^,;:]{1,120},\s*)?", re.I)
-_TAIL_RE = re.compile(r"(?:,\s*|\s+)(?:if|when|whenever|while|during|unless|except|before|after|once|until|as\s+long\s+as)\b[^;]*$",
-                      re.I)
+_TAIL_RE = re.compile(r"(?:,\s*|\s+)(?:if|when|whenever|while|during|unless|as\s+long\s+as)\b[^;]*$", re.I)
 _MODAL_START_RE = re.compile(_MODAL, re.I)
 _AUX_RE = re.compile(r"\b(?:must|shall|should|may|can|cannot|is|are|has|have|will|needs?)\b", re.I)
+_NEG_RE = re.compile(r"\b(?:never|not|no|don't|nothing|avoid\w*|prohibit\w*|forbid\w*)\b", re.I)
+_AMBIGUOUS_START_RE = re.compile(_AMBIGUOUS + r"\b", re.I)
 _MAX_PARTS = 4
 
 
@@ -63,17 +66,27 @@ def _outside_parens(s: str, pos: int) -> bool:
     return s.count("(", 0, pos) <= s.count(")", 0, pos)
 
 
+def _requires(text: str) -> bool:
+    """The text before a conjunct states a requirement: a modal, a negation, a limit, or an
+    imperative opening it (an ambiguous verb only before a function word: "Open flames and hot
+    plates are not used" is one subject)."""
+    body = _LEAD_RE.sub("", text.strip(), count=1)
+    return bool(_MODAL_START_RE.search(text) or _NEG_RE.search(text) or _COMPARE_RE.search(text)
+                or _VP_RE.match(body) or (normative(text) and not _AMBIGUOUS_START_RE.match(body)))
+
+
 def _splits(s: str) -> list[tuple[int, int, str]]:
     """(start of the "and", start of the conjunct, kind) for every requirement conjunct; the
     text before it must state a requirement too ("Gloves and goggles are worn" is one)."""
     out: list[tuple[int, int, str]] = []
     for m in _SPLIT_RE.finditer(s):
-        if not _outside_parens(s, m.start()) or not normative(s[out[-1][1] if out else 0:m.start()]):
+        if not _outside_parens(s, m.start()) or not _requires(s[out[-1][1] if out else 0:m.start()]):
             continue
         rest = s[m.end():]
         clause = _CLAUSE_RE.match(rest)
         kind = ("shared" if clause and _MODAL_START_RE.match(rest) else "clause" if clause
-                else "limit" if _LIMIT_RE.match(rest) else "verb" if _VP_RE.match(rest) else "")
+                else "limit" if _LIMIT_RE.match(rest) else "verb" if _VP_RE.match(rest)
+                else "only" if _ONLY_RE.match(rest) else "")
         if kind:
             out.append((m.start(), m.end(), kind))
     return out
@@ -87,6 +100,9 @@ def _prefix(kind: str, first: str, lead: str, verb_led: bool) -> str | None:
     if kind == "shared":  # "Picric acid must be kept wet and must not be moved": the subject
         aux = _AUX_RE.search(first, len(lead))
         return first[:aux.start()] if aux else None
+    if kind == "only":  # "may be dispensed only in the hood and only when no hot plate is on": the verb
+        own = re.search(r"\bonly\b", first[len(lead):], re.I)
+        return first[:len(lead) + own.start()] if own else None
     if kind == "verb" and not verb_led:
         return None  # "must be stored in glass and never near bases": the verb phrase needs the subject
     return lead

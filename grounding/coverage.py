@@ -10,8 +10,9 @@ was lost or attached to the wrong clause when the whole was composed (after alig
 part's terms with the whole's reading, grounding/alignment.py): a monitor built from W
 would let that state through, so the composer abstains instead (naming the part).
 
-A reduced rule that the composer cannot ground (it abstains) gives no evidence, nor does a
-solver timeout. Before abstaining the composer tries one repair (`split_text`): the rule with
+A reduced rule that the composer cannot ground gives no evidence (nor does a solver timeout),
+except a requirement conjunct it declines for a named reason or whose number it cannot place:
+the whole dropped that requirement. Before abstaining the composer tries one repair (`split_text`): the rule with
 its coordinated requirements as separate sentences, composed as their conjunction; it is kept
 only when it passes the same check.
 """
@@ -19,33 +20,45 @@ only when it passes the same check.
 from __future__ import annotations
 
 import re
+from dataclasses import dataclass
 from typing import Any, Callable
 
 from grounding.alignment import align
+from grounding.base import Abstention
 from grounding.alternatives import without_alternatives
 from grounding.coordination import requirement_parts
 from grounding.entailment import entails
 from grounding.exception_limits import loosest_limit
+from grounding.quantities import find_quantities
 from ir.predicate import parse, to_text
 from ir.spec import Spec
 
 MAX_VARIANTS = 6
 # a conjunct that refers back ("and never transfer it while ...") loses its referent alone
+_NAMED_REASON_RE = re.compile(r"could not read|needs a term for", re.I)
 _PRONOUN_RE = re.compile(r"\b(?:it|its|them|they|their|these|those)\b", re.I)
 
 
-def variants(sentences: list[str]) -> list[tuple[str, str]]:
-    """`(the part, the rule text stating it)` for every reduced rule the whole implies."""
-    out: list[tuple[str, str]] = []
+@dataclass(frozen=True)
+class Variant:
+    part: str         # the words of the rule the reduced rule is about
+    text: str         # the reduced rule
+    requirement: bool  # a requirement conjunct (not an alternative left out, nor a looser limit)
+
+
+def variants(sentences: list[str]) -> list[Variant]:
+    """Every reduced rule the whole implies."""
+    out: list[Variant] = []
     for i, s in enumerate(sentences):
         parts = requirement_parts(s)
         # a conjunct that refers back ("and never transfer it while ...") follows the first
         # conjunct as a sentence of its own, which holds its referent
-        alone = [(p, r if not _PRONOUN_RE.search(p) or k == 0 else parts[0][1] + " " + r)
+        alone = [(p, r if not _PRONOUN_RE.search(p) or k == 0 else parts[0][1] + " " + r, True)
                  for k, (p, r) in enumerate(parts)]
-        for part, reduced in alone + without_alternatives(s) + loosest_limit(s):
+        others = [(p, r, False) for p, r in without_alternatives(s) + loosest_limit(s)]
+        for part, reduced, req in alone + others:
             if reduced.strip() and reduced != s:
-                out.append((part, " ".join(sentences[:i] + [reduced] + sentences[i + 1:])))
+                out.append(Variant(part, " ".join(sentences[:i] + [reduced] + sentences[i + 1:]), req))
     return out[:MAX_VARIANTS]
 
 
@@ -68,20 +81,30 @@ def _other_reading(whole: Spec, reduced: Spec) -> bool:
     return whole.constraint_type.value == incompat and reduced.constraint_type.value != incompat
 
 
-def lost_part(sentences: list[str], spec: Spec, ground: Callable[[str], Spec | None],
+def _unreadable(v: Variant, why: Abstention) -> bool:
+    """A requirement conjunct the composer declines on its own for a named reason (a concept it
+    lacks, a qualifier it cannot read) or one with a number it found nothing for: the whole,
+    which composed without complaint, dropped it."""
+    return v.requirement and (bool(_NAMED_REASON_RE.search(str(why))) or bool(find_quantities(v.part)))
+
+
+def lost_part(sentences: list[str], spec: Spec, ground: Callable[[str], Spec | Abstention],
               signature: Any = None) -> str | None:
     """The first part of the rule that the composed `spec` does not hold, or None.
-    `ground(text)` is the spec the composer gives a reduced rule (None: it abstains)."""
+    `ground(text)` is the spec the composer gives a reduced rule, or its `Abstention`."""
     whole = spec.predicate
-    for part, text in variants(sentences):
-        got = ground(text)
-        if got is None or got.predicate == whole or _other_reading(spec, got):
+    for v in variants(sentences):
+        got = ground(v.text)
+        if isinstance(got, Abstention):
+            if _unreadable(v, got):
+                return v.part
             continue
-        reduced = got.predicate
+        if got.predicate == whole or _other_reading(spec, got):
+            continue
         try:
-            aligned = to_text(align(parse(reduced, signature), parse(whole, signature)))
+            aligned = to_text(align(parse(got.predicate, signature), parse(whole, signature)))
         except ValueError:  # a predicate that does not parse: no evidence
             continue
         if entails(whole, aligned, signature) is False:
-            return part
+            return v.part
     return None
