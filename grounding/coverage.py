@@ -24,6 +24,7 @@ from dataclasses import dataclass
 from typing import Any, Callable
 
 from grounding.alignment import align
+from grounding.attributive import attributive, duration
 from grounding.base import Abstention
 from grounding.alternatives import without_alternatives
 from grounding.coordination import requirement_parts
@@ -84,8 +85,10 @@ def _other_reading(whole: Spec, reduced: Spec) -> bool:
 def _unreadable(v: Variant, why: Abstention) -> bool:
     """A requirement conjunct the composer declines on its own for a named reason (a concept it
     lacks, a qualifier it cannot read) or one with a number it found nothing for: the whole,
-    which composed without complaint, dropped it."""
-    return v.requirement and (bool(_NAMED_REASON_RE.search(str(why))) or bool(find_quantities(v.part)))
+    which composed without complaint, dropped it. A duration or a size that names the object
+    ("every three months", "20 mm caps") is no limit."""
+    limits = [q for q in find_quantities(v.part) if not (attributive(v.part, q) or duration(v.part, q))]
+    return v.requirement and (bool(_NAMED_REASON_RE.search(str(why))) or bool(limits))
 
 
 def lost_part(sentences: list[str], spec: Spec, ground: Callable[[str], Spec | Abstention],
