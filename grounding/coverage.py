@@ -31,6 +31,7 @@ from grounding.coordination import requirement_parts
 from grounding.entailment import entails
 from grounding.exception_limits import loosest_limit
 from grounding.quantities import find_quantities
+from ir.predicate import ast as A
 from ir.predicate import parse, to_text
 from ir.spec import Spec
 
@@ -105,9 +106,11 @@ def lost_part(sentences: list[str], spec: Spec, ground: Callable[[str], Spec | A
         if got.predicate == whole or _other_reading(spec, got):
             continue
         try:
-            aligned = to_text(align(parse(got.predicate, signature), parse(whole, signature)))
+            w, aligned = parse(whole, signature), align(parse(got.predicate, signature), parse(whole, signature))
         except ValueError:  # a predicate that does not parse: no evidence
             continue
-        if entails(whole, aligned, signature) is False:
+        if set(A.conjuncts(aligned)) <= set(A.conjuncts(w)):
+            continue  # every conjunct of the part is one of the whole's: entailed, no solver needed
+        if entails(whole, to_text(aligned), signature) is False:
             return v.part
     return None
