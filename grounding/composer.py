@@ -509,6 +509,8 @@ class Composer:
                 continue  # "poured down the sink": where the liquid goes (dest.kind), not where the arm is
             if any(x <= st < y for x, y, _ in step_hits):
                 continue  # "oven-dried glassware": a step, not a place
+            if _agent_not_place(seg, st, en):
+                continue  # "Staff handling phenol wear gloves": who acts, not where the arm is
             if any(x <= st < y for x, y in lab_spans):
                 continue  # "the glovebox oxygen level": the device of a declared reading, not a place
             if z == "fume_hood" and not robot_subject:
@@ -1484,6 +1486,22 @@ def _partnerless_keep_away(s: str, subs: list[Sub]) -> bool:
     named follows the cue, so the rule's other side is not in the text."""
     m = _KEEP_AWAY_LEAD_RE.match(s)
     return m is not None and all(x.start >= m.end() for x in subs)
+
+
+_PEOPLE_RE = re.compile(r"(?:person|persons|people|human|humans|operator|operators|worker|workers|staff|personnel|employees?|users?)\b", re.I)
+_PERSON_PLACE_BEFORE_RE = re.compile(r"\b(?:in|into|inside|within|out\s+of|from|enter\w*|leav\w*|near|toward\w*|approach\w*|away\s+from|"
+                                     r"clear\s+of|close\s+to|next\s+to|beside|around|reach)\s+(?:the\s+|a\s+|an\s+|any\s+|its\s+)?$", re.I)
+_PERSON_PRESENT_AFTER_RE = re.compile(r"\s*(?:'s\s+|s'\s+)?(?:zone|area|space|region|envelope|side|station|position)\b|"
+                                      r"\s+(?:is|are|stands?|enters?|approaches|comes?|steps?|reaches)\s+(?:\w+\s+)?"
+                                      r"(?:in|inside|within|present|nearby|near|close|into|the\s+cell)\b|\s+(?:is|are)\s+detected", re.I)
+
+
+def _agent_not_place(seg: str, st: int, en: int) -> bool:
+    """A people word that names who acts ("Staff handling phenol wear gloves", "the operator
+    who opens the bottle") rather than a place the arm must keep to or from: no locative
+    before it, no zone word or presence ("an operator is inside the cell") after it."""
+    return bool(_PEOPLE_RE.match(seg, st)) and not _PERSON_PLACE_BEFORE_RE.search(seg[:st]) \
+        and not _PERSON_PRESENT_AFTER_RE.match(seg, en)
 
 
 def _relative_descriptor(seg: str, st: int, en: int) -> bool:
