@@ -42,7 +42,8 @@ from grounding.attributive import attributive, duration
 from grounding.coverage import lost_part, split_text
 from grounding.entailment import entails
 from grounding.described import described_term
-from grounding.materials import lists_unsuitable, material_hits, prefer_unsuitable, unread_items, unsuitable_heading
+from grounding.materials import (lists_unsuitable, material_hits, prefer_unsuitable, unread_items, unsuitable_heading,
+                                 vacuous_material_clause)
 from grounding.vocabulary import LabVocabulary
 from grounding.waste_scope import restrict_to_waste
 from ir.predicate import ast as A
@@ -1261,6 +1262,8 @@ class Composer:
             raise Abstention("not expressible: no checkable condition found in the text")
         expr = _safe_numbers(_consistent(_general_limit_out(A.conjoin(list(dict.fromkeys(exprs))))))
         expr = prefer_unsuitable(expr)  # suitable and unsuitable materials named: the unsuitable are the check
+        if vacuous_material_clause(expr):  # "made of polyethylene or PTFE, never of glass" read as one impossible ban
+            raise Abstention("not expressible: could not read the materials (the requirement as read holds in every state)")
         subject_ids = [i for x in self._subject for i in x.ids]
         if subject_ids and not set(subject_ids) & set(_ordered_substances(expr)) and "incompat" not in feats:
             # an SDS / SOP section headed by its substance ("Acetone, 7.1 Handling: ..."): every

@@ -6,6 +6,8 @@ subject and modal ("..., and carrying speed shall not exceed 0.5 m/s"), a new im
 glass and under 40 N for plastic vessels"). The rule implies each of them, so
 `requirement_parts` returns, for every conjunct, the sentence that states it alone:
 
+- an elliptical object with its own condition after an imperative ("Wear gloves at all times,
+  and a face shield when pouring acid") keeps the verb, and its condition is its own;
 - a second only-clause ("only in the hood and only when no hot plate is on") keeps the verb;
 - a verb phrase after a modal ("must be kept wet and must not be moved") keeps the subject;
 - a clause or an imperative keeps the sentence's heading and opening condition
@@ -49,6 +51,10 @@ _FUNCTION = (r"(?:the|a|an|it|them|its|their|all|any|every|each|this|these|those
 _VP_RE = re.compile(r"(?:never|do\s+not|don't|always)\s+" + _VERBS + r"|(?!" + _AMBIGUOUS + r"\b)" + _VERBS + r"|"
                     + _AMBIGUOUS + r"\s+(?:" + _FUNCTION + r"|\w+ing\b)", re.I)
 _ONLY_RE = re.compile(r"only\s+(?:when|if|while|in|inside|within|with|after|once|under|by|at)\b", re.I)
+# an object with its own condition after an imperative ("..., and a face shield when pouring")
+_ELLIPSIS_RE = re.compile(r"(?:an?|the)\s+(?:[\w-]+\s+){0,3}?(?:when|whenever|if|while|during|for)\b", re.I)
+_OWN_SCOPE_RE = re.compile(r"\b(?:at\s+all\s+times|always|everywhere|in\s+the\s+(?:lab|laboratory)|when|whenever|while|if|during)\b",
+                           re.I)
 _VERB_START_RE = re.compile(r"(?:(?:never|do\s+not|don't|always|please)\s+)?" + _VERBS, re.I)  # an imperative opening the sentence
 _LIMIT_RE = re.compile(_COMPARE + _NUMBER, re.I)
 _COMPARE_RE = re.compile(r"\b" + _COMPARE + r"(?=" + _NUMBER + ")", re.I)
@@ -86,13 +92,13 @@ def _splits(s: str) -> list[tuple[int, int, str]]:
         clause = _CLAUSE_RE.match(rest)
         kind = ("shared" if clause and _MODAL_START_RE.match(rest) else "clause" if clause
                 else "limit" if _LIMIT_RE.match(rest) else "verb" if _VP_RE.match(rest)
-                else "only" if _ONLY_RE.match(rest) else "")
+                else "only" if _ONLY_RE.match(rest) else "ellipsis" if _ELLIPSIS_RE.match(rest) else "")
         if kind:
             out.append((m.start(), m.end(), kind))
     return out
 
 
-def _prefix(kind: str, first: str, lead: str, verb_led: bool) -> str | None:
+def _prefix(kind: str, first: str, lead: str, verb_led: bool, comma: bool = False) -> str | None:
     """What a conjunct of `kind` takes from the first conjunct (None: it cannot stand alone)."""
     if kind == "limit":
         own = _COMPARE_RE.search(first)
@@ -103,6 +109,11 @@ def _prefix(kind: str, first: str, lead: str, verb_led: bool) -> str | None:
     if kind == "only":  # "may be dispensed only in the hood and only when no hot plate is on": the verb
         own = re.search(r"\bonly\b", first[len(lead):], re.I)
         return first[:len(lead) + own.start()] if own else None
+    if kind == "ellipsis":  # "Wear gloves at all times, and a face shield when ...": the verb
+        verb = _VERB_START_RE.match(first, len(lead))
+        # only after a first conjunct with its own scope; else the object ends a list the condition governs
+        own_scope = comma and _OWN_SCOPE_RE.search(first)
+        return first[:verb.end()] + " " if verb and verb_led and own_scope else None
     if kind == "verb" and not verb_led:
         return None  # "must be stored in glass and never near bases": the verb phrase needs the subject
     return lead
@@ -126,14 +137,15 @@ def requirement_parts(s: str, share_tail: bool = True) -> list[tuple[str, str]]:
     lead = _LEAD_RE.match(body)
     lead_text = lead.group(0) if lead else ""
     tail_m = _TAIL_RE.search(body, cuts[-1][1])
-    tail = tail_m.group(0) if tail_m and share_tail else ""
+    # an elliptical object's condition is its own ("and a face shield when handling more than 1 L")
+    tail = tail_m.group(0) if tail_m and share_tail and cuts[-1][2] != "ellipsis" else ""
     first = body[:cuts[0][0]]
     verb_led = bool(_VERB_START_RE.match(first[len(lead_text):]))
     parts = [(first, _sentence(first, tail, end))]
     for j, (_, start, kind) in enumerate(cuts):
         stop = cuts[j + 1][0] if j + 1 < len(cuts) else len(body)
         conj = body[start:stop]
-        prefix = _prefix(kind, first, lead_text, verb_led)
+        prefix = _prefix(kind, first, lead_text, verb_led, body[cuts[j][0]] == ",")
         if prefix is None:
             continue
         parts.append((conj, _sentence(prefix, conj + ("" if j + 1 == len(cuts) else tail), end)))

@@ -133,3 +133,37 @@ def _conjuncts(e: A.Expr) -> list[A.Expr]:
     if isinstance(e, A.And):
         return _conjuncts(e.left) + _conjuncts(e.right)
     return [e]
+
+
+def _enum_values(e: A.Expr) -> tuple[str, frozenset[str]] | None:
+    """(term, values) of `T == 'v'` or a disjunction of such on one term; else None."""
+    if isinstance(e, A.Compare) and e.op == "==" and isinstance(e.left, A.Term) and isinstance(e.right, A.Str):
+        return e.left.name, frozenset({e.right.value})
+    if isinstance(e, A.Or):
+        a, b = _enum_values(e.left), _enum_values(e.right)
+        if a is not None and b is not None and a[0] == b[0]:
+            return a[0], a[1] | b[1]
+    return None
+
+
+def _impossible(e: A.Expr) -> bool:
+    """A conjunction that asks one enumerated term for two disjoint sets of values
+    ("(polyethylene or PTFE) and glass"): no state satisfies it."""
+    if isinstance(e, A.Or):
+        return _impossible(e.left) and _impossible(e.right)
+    allowed: dict[str, frozenset[str]] = {}
+    for p in _conjuncts(e):
+        got = _enum_values(p)
+        if got is not None:
+            allowed[got[0]] = allowed.get(got[0], got[1]) & got[1]
+            if not allowed[got[0]]:
+                return True
+    return False
+
+
+def vacuous_material_clause(e: A.Expr) -> bool:
+    """A ban of an impossible material combination or a condition no container meets: the
+    requirement as read holds in every state, so the materials the rule names were lost
+    ("must be made of polyethylene or PTFE, never of glass" read as one ban)."""
+    return any(isinstance(n, A.Not) and _impossible(n.operand) or isinstance(n, A.Implies) and _impossible(n.left)
+               for n in A.walk(e))
