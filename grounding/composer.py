@@ -1030,7 +1030,7 @@ class Composer:
         if not Q and main_neg and groups["except"]:
             # "do not let go of it unless it rests on a surface": the exception is what the
             # forbidden action requires
-            Q, exc_as_req = exprs(groups["except"]), True
+            Q, exc_as_req = exprs(groups["except"], neg=True), True  # "... unless no ignition source is present"
         if not Q:
             return Frame(None, feats, needs), subs, tags
         body = A.conjoin(Q)
@@ -1041,7 +1041,7 @@ class Composer:
             restr.append(_contains_any(subs_in["before"], role))
         restr += before
         expr = _implies(cond + restr, body)
-        exc = exprs(groups["except"]) if not exc_as_req else []
+        exc = exprs(groups["except"], neg=True) if not exc_as_req else []
         if subs_in["except"] and not exc_as_req:
             exc.append(_contains_any(subs_in["except"], role))
         if exc:
@@ -1742,6 +1742,10 @@ _IMPERATIVE_LEAD_RE = re.compile(r"\b(?:not|never|no|do|don't|keep|limit|avoid|s
                                  r"transport|heat|exceed|dispense|lift)\b", re.I)
 
 
+_AMOUNT_SUBJECT_RE = re.compile(r"^\s*(?:(?:all|any|every|each|the)\s+)?(?:transfers?|pours?|volumes?|quantities|amounts?|batches|"
+                                r"dispenses?|additions?|portions?|containers?|bottles?|vessels?|carboys?)\b", re.I)
+
+
 def _subject_quantity(seg: str, q: Quantity) -> bool:
     """A quantity inside the subject of the clause ("transfers of more than 1 L of solvent
     require a grounded container"): it says what the rule applies to, not what it requires."""
@@ -1752,7 +1756,8 @@ def _subject_quantity(seg: str, q: Quantity) -> bool:
     if _SUBJECT_PASSIVE_RE.match(seg[q.end:]):
         return True  # "bottles over 4 L are carried in a carrier"
     # "transfers of more than 1 L require ..." (a reading "above 500 ppb requires evacuation" is a trigger)
-    return m.group("cmp").lower().endswith("than") and bool(_SUBJECT_VERB_RE.search(seg[q.end:]))
+    amount = m.group("cmp").lower().endswith("than") or bool(_AMOUNT_SUBJECT_RE.match(lead))  # "transfers exceeding 1 L require"
+    return amount and bool(_SUBJECT_VERB_RE.search(seg[q.end:]))
 
 
 def _has_compare(s: str, a: int, b: int, q: Quantity) -> bool:

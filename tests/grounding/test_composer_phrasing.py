@@ -51,6 +51,11 @@ def _same(g: ComposerGrounder, text: str, gold: str) -> None:
     ("Staff handling phenol wear neoprene gloves.", "contains(src, '108-95-2') or contains(dest, '108-95-2') implies ppe.gloves"),
     ("The end-effector speed is limited to 0.1 m/s whenever an operator is inside the cell.",
      "in_zone(ee, 'operator_zone') implies ee.speed_m_s <= 0.1"),
+    # a negation inside an exception that the ban requires
+    ("Pouring of flammable liquids is not permitted unless the fume hood is running and no ignition source is present.",
+     "contains(src, 'class:flammable') implies fume_hood.on and not hotplate.on"),
+    # an amount in the subject says what the rule applies to
+    ("Transfers exceeding 1 L must be performed with the fume hood running.", "action.volume_ml > 1000 implies fume_hood.on"),
     # bullets are sentences
     ("• Never exceed 100 mL per pour when dispensing bromine. • Bromine bottles are opened only in the fume hood.",
      "contains(src, '7726-95-6') implies action.volume_ml <= 100 and fume_hood.on"),
