@@ -50,7 +50,7 @@ def _in_scope(s: str, pos: int) -> bool:
 
 def without_alternatives(s: str) -> list[tuple[str, str]]:
     """`(alternative, the sentence without it)` for each alternative the rule only widens by."""
-    out = []
+    out: list[tuple[str, str]] = []
     for m in _OR_RE.finditer(s):
         if len(out) >= _MAX:
             break
