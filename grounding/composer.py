@@ -30,6 +30,8 @@ from typing import Sequence
 from bench.lexicon import PPE_FLAGS
 from grounding import concepts as C
 from grounding.base import Abstention, BaseGrounder, GroundingResult, check_text, rule_id
+from grounding.phrasing import (after_heading_rule, agent_not_place, ban_after_alternatives, partnerless_keep_away,
+                                relative_descriptor)
 from grounding.quantities import Quantity, clean, find_quantities, safe_bound, to_unit
 from grounding.retest import renewable_age_limit
 from grounding.roles import harmonise
@@ -419,7 +421,7 @@ class Composer:
             descriptor = f.container and bool(re.match(r"\s*(?:\w+\s+){0,2}" + C.CONTAINER_NOUN, after, re.I)) \
                 and not re.match(r"(?:cap|close|seal|label|stopper|remove|lid)\b", seg[st:en], re.I) \
                 and not re.search(r"\b(?:in|into)\s+(?:a|an|the|its|their)?\s*(?:tightly\s+|properly\s+|securely\s+)?$",
-                                  seg[:st], re.I) or f.container and _relative_descriptor(seg, st, en)
+                                  seg[:st], re.I) or f.container and relative_descriptor(seg, st, en)
             negl = _local_negator(seg, st)
             flag_ends.append(en)
             if f.container:
@@ -510,7 +512,7 @@ class Composer:
                 continue  # "poured down the sink": where the liquid goes (dest.kind), not where the arm is
             if any(x <= st < y for x, y, _ in step_hits):
                 continue  # "oven-dried glassware": a step, not a place
-            if _agent_not_place(seg, st, en):
+            if agent_not_place(seg, st, en):
                 continue  # "Staff handling phenol wear gloves": who acts, not where the arm is
             if any(x <= st < y for x, y in lab_spans):
                 continue  # "the glovebox oxygen level": the device of a declared reading, not a place
@@ -818,7 +820,7 @@ class Composer:
             return op
         if raw:
             return op
-        clause = _after_heading_rule(s[a:pos])
+        clause = after_heading_rule(s[a:pos])
         spans = [(m.start(), m.end()) for m in _COMPARE_RE.finditer(clause)]
         # a negator inside a comparative ("no more than") is the comparative's; one that only
         # starts on a comparative word ("under no circumstances") negates the clause
@@ -829,7 +831,7 @@ class Composer:
         # a prohibition stated after the quantity ("speeds above 0.5 m/s are not allowed",
         # "forces over 20 N are never applied"): the stated range is the forbidden one
         post = re.split(r"\b(?:when|whenever|if|unless|while|except|during|once|until)\b|[,;:]",
-                        _ban_after_alternatives(s[a + q.end:min(b, a + q.end + 160)])[:70], maxsplit=1, flags=re.I)[0]
+                        ban_after_alternatives(s[a + q.end:min(b, a + q.end + 160)])[:70], maxsplit=1, flags=re.I)[0]
         if _POST_PROHIBIT_RE.search(post) or _SUBJECT_BAN_RE.match(post) or (
                 _GERUND_LIMIT_RE.match(s) and _PASSIVE_BAN_RE.search(s, a + q.end)):
             # "exceeding 40 °C while distilling THF is not permitted": the gerund's range is banned
@@ -955,7 +957,7 @@ class Composer:
         cue = bool(subject_lead) or _incompat_cue(s, main_subs, bool(lead))
         if len({x.ids for x in pool}) >= 2 and cue:
             incompat = self._incompatibility(s, pool, tags, lead=lead, inherited=inherited and not lead)
-        if incompat is None and main_subs and not prev_subs and not self._subject and _partnerless_keep_away(s, main_subs):
+        if incompat is None and main_subs and not prev_subs and not self._subject and partnerless_keep_away(s, [x.start for x in main_subs]):
             # "Storage: keep away from oxidizing agents" with no subject: what is kept away is unknown
             self._unread.append("what must be kept away from the substances named")
         if incompat is not None:
@@ -1474,43 +1476,6 @@ def _disjoin(parts: list[A.Expr]) -> A.Expr:
 
 _RELATIVE_NEG_RE = re.compile(r"\b(?:that|which|who)\s+(?:is|are|was|were|has|have|had)\s+(?:not|never)\s+(?:been\s+|yet\s+(?:been\s+)?)?"
                               r"(?:\w+ly\s+)?$", re.I)
-
-
-_REL_LEAD_RE = re.compile(C.CONTAINER_NOUN + r"(?:\s+of\s+[\w\s-]{1,40}?)?\s+(?:that|which)\s+(?:is|are)\s+(?:[\w-]+\s+(?:or|and)\s+)?(?:\w+ly\s+)?$", re.I)
-_REL_MODAL_RE = re.compile(r"(?:\s+(?:or|and)\s+[\w-]+)?\s*(?:,\s*)?(?:must|shall|may|should|cannot|can't|(?:is|are)\s+(?:not|never))\b", re.I)
-
-
-_KEEP_AWAY_LEAD_RE = re.compile(r"^\s*(?:[^.:;]{1,60}:\s*)?(?:keep|store|stored|kept|segregate)\s+(?:away|apart|separate(?:ly)?)\s+from\b|"
-                                r"^\s*(?:[^.:;]{1,60}:\s*)?(?:do\s+not|never)\s+(?:store|keep|mix)\s+(?:with|near|next\s+to|beside)\b", re.I)
-
-
-def _partnerless_keep_away(s: str, subs: list[Sub]) -> bool:
-    """A keep-away rule with no subject ("Keep away from oxidizing agents"): every substance
-    named follows the cue, so the rule's other side is not in the text."""
-    m = _KEEP_AWAY_LEAD_RE.match(s)
-    return m is not None and all(x.start >= m.end() for x in subs)
-
-
-_PEOPLE_RE = re.compile(r"(?:person|persons|people|human|humans|operator|operators|worker|workers|staff|personnel|employees?|users?)\b", re.I)
-_PERSON_PLACE_BEFORE_RE = re.compile(r"\b(?:in|into|inside|within|out\s+of|from|enter\w*|leav\w*|near|toward\w*|approach\w*|away\s+from|"
-                                     r"clear\s+of|close\s+to|next\s+to|beside|around|reach)\s+(?:the\s+|a\s+|an\s+|any\s+|its\s+)?$", re.I)
-_PERSON_PRESENT_AFTER_RE = re.compile(r"\s*(?:'s\s+|s'\s+)?(?:zone|area|space|region|envelope|side|station|position)\b|"
-                                      r"\s+(?:is|are|stands?|enters?|approaches|comes?|steps?|reaches)\s+(?:\w+\s+)?"
-                                      r"(?:in|inside|within|present|nearby|near|close|into|the\s+cell)\b|\s+(?:is|are)\s+detected", re.I)
-
-
-def _agent_not_place(seg: str, st: int, en: int) -> bool:
-    """A people word that names who acts ("Staff handling phenol wear gloves", "the operator
-    who opens the bottle") rather than a place the arm must keep to or from: no locative
-    before it, no zone word or presence ("an operator is inside the cell") after it."""
-    return bool(_PEOPLE_RE.match(seg, st)) and not _PERSON_PLACE_BEFORE_RE.search(seg[:st]) \
-        and not _PERSON_PRESENT_AFTER_RE.match(seg, en)
-
-
-def _relative_descriptor(seg: str, st: int, en: int) -> bool:
-    """A state in a relative clause of the object before its ban or requirement ("bottles of
-    acetone that are uncapped must not be moved"): it describes the object."""
-    return bool(_REL_LEAD_RE.search(seg[max(0, st - 80):st])) and bool(_REL_MODAL_RE.match(seg, en))
 
 
 def _join_descriptors(s: str, atoms: list[Atom], exprs: list[A.Expr]) -> list[A.Expr]:
@@ -2046,26 +2011,6 @@ _WASTE_SUBJECT_RE = re.compile(r"\s+(?:\w+\s+){0,3}?(?:is|are|must|may|should|sh
                                r"\b(?:pour\w*|put|poured|added|placed|mixed|combined|collected|go(?:es)?)\b", re.I)
 _GERUND_LIMIT_RE = re.compile(r"^\s*(?:exceeding|going\s+(?:above|over|beyond|below)|heating\s+(?:above|over|beyond)|"
                               r"raising\s+\w+(?:\s+\w+)?\s+(?:above|over)|filling\s+(?:above|over|beyond|past))\b", re.I)
-_OWN_MODAL_RE = re.compile(r"\b(?:must|shall|should|has\s+to|have\s+to|is\s+to|are\s+to|needs?\s+to)\b", re.I)
-
-
-def _after_heading_rule(clause: str) -> str:
-    """The clause a quantity's comparison reads its negation from: after a heading that is a
-    rule of its own ("Do not pour hot liquids: the source vessel must be below 50 °C") when
-    the text after the colon has its own modal; a heading that only names what to avoid
-    ("Conditions to avoid: heating above 50 °C") still governs its list."""
-    colon = clause.rfind(":")
-    return clause[colon + 1:] if colon >= 0 and _OWN_MODAL_RE.search(clause, colon) else clause
-
-
-def _ban_after_alternatives(post: str) -> str:
-    """The text after a quantity with a comma-enclosed alternative of the subject left out, so a
-    passive ban after it is seen ("bottles open longer than 12 months, or whose test reads above
-    25 ppm, are not used": both ranges are banned)."""
-    post = re.sub(r"^([^,;.]{0,20}?)\s*,\s*(?:or|and)\s+[^,;]{1,90},\s*(?=(?:is|are)\s+(?:not|never)\b)", r"\1 ", post, flags=re.I)
-    return re.sub(r"^([^,;.]{0,20}?)\s*,\s*(?=(?:is|are)\s+(?:not|never)\b)", r"\1 ", post, flags=re.I)
-
-
 _SUBJECT_BAN_RE = re.compile(r"^\s*(?:of\s+[\w-]+\s+)?(?:[\w-]+\s+){0,2}?(?:is|are)\s+(?:not|never)\s+(?:\w+ly\s+)?\w+(?:ed|en)\b", re.I)
 # things that are closed or covered without being a container the robot handles
 _NOT_A_CONTAINER = (r"(?:sash|doors?|hood|window|valve|shield|cabinet|coats?|lab\s+coats?|gowns?|shoes?|"
