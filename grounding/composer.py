@@ -1311,8 +1311,8 @@ class Composer:
                 return self.compose(reduced, check=False)
             except Abstention as e:
                 return e
-            except ValueError as e:  # a reduced rule that fails otherwise: no reading of it
-                return Abstention(str(e))
+            except (ValueError, LookupError, AttributeError, TypeError) as e:  # a synthetic reduced text the
+                return Abstention(f"error: {e}")  # composer cannot process: no reading of it, no evidence
         part = lost_part(sents, spec, ground, self.vocab.signature)
         if part is None:
             return spec
