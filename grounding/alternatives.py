@@ -65,6 +65,8 @@ def without_alternatives(s: str) -> list[tuple[str, str]]:
         # "stored or mixed with acids") ends before the phrase it shares with the others
         clause = re.match(r"(?:that|which|whose|who|while|when|whenever|if|during|after|before|once)\b", s[m.end():], re.I)
         end = (_END_PUNCT_RE if clause else _END_RE).search(s, m.end() + 1)
+        if end and re.search(r"\b(?:that|which|who|whose)\s*$", s[m.end():end.start()], re.I):
+            end = _END_PUNCT_RE.search(s, end.start())  # "or glass vessels that are not rated": the relative goes with it
         stop = end.start() if end else len(s)
         alt = s[m.start():stop]
         if not alt.strip() or stop <= m.end():

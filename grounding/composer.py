@@ -56,6 +56,7 @@ from ir.registry import default_registry
 from ir.spec import Spec, SpecValidationError, validate_spec
 
 AIR_CAS = "132259-10-0"
+_ATMOSPHERE_IDS = frozenset({"7732-18-5", "7782-44-7", "7727-37-9", "7440-37-1"})  # water, oxygen, nitrogen, argon
 _METAL_MATERIAL_RE = re.compile(r"alumin(?:i)?um|copper|iron|steel|lead|zinc|brass|tin|nickel|silver|Al|Cu|Fe|Zn|Pb", re.I)
 _PRODUCT_RE = re.compile(r"\b(?:releas|liberat|form|produc|evolv|generat|emit|yield)\w*\s+(?:[\w-]+\s+){0,2}$|"
                          r"\bgiv\w*\s+off\s+(?:[\w-]+\s+){0,2}$|"
@@ -346,8 +347,9 @@ class Composer:
                     r"lines?|pipes?|apparatus|equipment|parts?|baths?)\b",
                     s[m.end:], re.I):
                 continue  # "aluminium bottles": a container material, not a substance in it
-            if re.match(r"\s+(?:content|level|concentration|activity)\b", s[m.end:], re.I) and m.id == "7732-18-5":
-                continue  # "test the water content": a property measured, not water in the container
+            if re.match(r"\s+(?:content|level|concentration|activity|reading|sensor|monitor|analy[sz]er)\b", s[m.end:], re.I) \
+                    and m.id in _ATMOSPHERE_IDS:
+                continue  # "the water content", "the O2 reading": a quantity measured, not a reagent in the container
             if m.id == AIR_CAS and not re.search(r"\b(?:compressed|dry|breathing|instrument)\s+$", s[:m.start], re.I):
                 continue  # "air reading", "in the air", "airflow": the atmosphere, not a reagent
             out.append(Sub((m.id,), m.start, m.end))

@@ -141,6 +141,14 @@ SAFE_OR_ABSTAIN = [
      "contains(dest, '7601-90-3') implies fume_hood.sash_height_m <= 0.45"),
     ("Bottles of acetone that are uncapped or unlabelled must not be moved.",
      "contains(held, '67-64-1') implies held.lidded and held.labeled"),
+    ("Pour liquid nitrogen only into dewars, never into sealed containers or glass vessels that are not rated for "
+     "cryogenic use.", "contains(src, '7727-37-9') implies not dest.lidded and dest.material != 'glass'"),
+    ("Containers of hydrofluoric acid must be made of polyethylene or PTFE, never of glass, and must be kept closed.",
+     "contains(held, '7664-39-3') implies held.material != 'glass' and held.lidded"),
+    ("Wear gloves, goggles and a lab coat at all times in the laboratory, and a face shield when handling more than "
+     "1 L of concentrated acid.", "ppe.gloves and ppe.goggles and ppe.lab_coat"),
+    ("Glovebox SOP: the O2 reading must be below 10 ppm before any container of a pyrophoric solid is opened.",
+     "contains(held, 'class:pyrophoric') implies glovebox.o2_ppm < 10"),
 ]
 
 
