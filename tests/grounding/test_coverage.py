@@ -147,8 +147,8 @@ SAFE_OR_ABSTAIN = [
      "contains(held, '7664-39-3') implies held.material != 'glass' and held.lidded"),
     ("Wear gloves, goggles and a lab coat at all times in the laboratory, and a face shield when handling more than "
      "1 L of concentrated acid.", "ppe.gloves and ppe.goggles and ppe.lab_coat"),
-    ("Glovebox SOP: the O2 reading must be below 10 ppm before any container of a pyrophoric solid is opened.",
-     "contains(held, 'class:pyrophoric') implies glovebox.o2_ppm < 10"),
+    ("Glovebox SOP: the O2 reading must be below 10 ppm before pyrophoric solids are transferred.",
+     "contains(src, 'class:pyrophoric') implies glovebox.o2_ppm < 10"),
 ]
 
 
