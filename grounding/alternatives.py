@@ -48,26 +48,37 @@ def _in_scope(s: str, pos: int) -> bool:
     return bool(_DESCRIBED_RE.search(lead)) and not _BLOCK_RE.search(lead) and bool(_LATER_BAN_RE.search(s, pos))
 
 
+def _taken(s: str, m: re.Match[str]) -> bool:
+    """The "or" at `m` joins an alternative the rule only widens by."""
+    if re.search(r"\d\s*$", s[:m.start()]) and re.match(r"\d", s[m.end():]):
+        return False  # "2 or 3 bottles": a number range
+    if not _in_scope(s, m.start()) or _OTHERWISE_RE.match(s[m.start():]):
+        return False
+    # "pouring or transferring ether", "stored or mixed with": another action, not another case
+    return not re.match(r"[a-z]+(?:ing|ed)\b", s[m.end():], re.I)
+
+
+def _end(s: str, m: re.Match[str]) -> int:
+    """Where the alternative after the "or" at `m` ends: a relative or subordinate alternative
+    ("or that is not labelled", "or while the hood is off") at the end of its clause; a noun or
+    a verb ("or alcohols on a hot plate", "stored or mixed with acids") before the phrase it
+    shares with the others."""
+    clause = re.match(r"(?:that|which|whose|who|while|when|whenever|if|during|after|before|once)\b", s[m.end():], re.I)
+    end = (_END_PUNCT_RE if clause else _END_RE).search(s, m.end() + 1)
+    if end and re.search(r"\b(?:that|which|who|whose)\s*$", s[m.end():end.start()], re.I):
+        end = _END_PUNCT_RE.search(s, end.start())  # "or glass vessels that are not rated": the relative goes with it
+    return end.start() if end else len(s)
+
+
 def without_alternatives(s: str) -> list[tuple[str, str]]:
     """`(alternative, the sentence without it)` for each alternative the rule only widens by."""
     out: list[tuple[str, str]] = []
     for m in _OR_RE.finditer(s):
         if len(out) >= _MAX:
             break
-        if re.search(r"\d\s*$", s[:m.start()]) and re.match(r"\d", s[m.end():]):
-            continue  # "2 or 3 bottles": a number range
-        if not _in_scope(s, m.start()) or _OTHERWISE_RE.match(s[m.start():]):
+        if not _taken(s, m):
             continue
-        if re.match(r"[a-z]+(?:ing|ed)\b", s[m.end():], re.I):
-            continue  # "pouring or transferring ether", "stored or mixed with": another action, not another case
-        # a relative or subordinate alternative ("or that is not labelled", "or while the hood is
-        # off") runs to the end of its clause; a noun or a verb ("or alcohols on a hot plate",
-        # "stored or mixed with acids") ends before the phrase it shares with the others
-        clause = re.match(r"(?:that|which|whose|who|while|when|whenever|if|during|after|before|once)\b", s[m.end():], re.I)
-        end = (_END_PUNCT_RE if clause else _END_RE).search(s, m.end() + 1)
-        if end and re.search(r"\b(?:that|which|who|whose)\s*$", s[m.end():end.start()], re.I):
-            end = _END_PUNCT_RE.search(s, end.start())  # "or glass vessels that are not rated": the relative goes with it
-        stop = end.start() if end else len(s)
+        stop = _end(s, m)
         alt = s[m.start():stop]
         if not alt.strip() or stop <= m.end():
             continue
