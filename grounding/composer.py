@@ -30,7 +30,10 @@ from typing import Sequence
 from bench.lexicon import PPE_FLAGS
 from grounding import concepts as C
 from grounding.base import Abstention, BaseGrounder, GroundingResult, check_text, rule_id
+from grounding.phrasing import (after_heading_rule, agent_not_place, ban_after_alternatives, partnerless_keep_away,
+                                relative_descriptor)
 from grounding.quantities import Quantity, clean, find_quantities, safe_bound, to_unit
+from grounding.retest import renewable_age_limit
 from grounding.roles import harmonise
 from grounding.scope import conventional
 from grounding.severity import intervention, severity
@@ -38,8 +41,11 @@ from grounding.substances import find_substances, reagents, registry_cas
 from grounding.salience import keep_normative, normative
 from grounding.anaphora import resolve_comparatives
 from grounding.attributive import attributive, duration
+from grounding.coverage import lost_part, split_text
+from grounding.entailment import entails
 from grounding.described import described_term
-from grounding.materials import lists_unsuitable, material_hits, prefer_unsuitable, unread_items, unsuitable_heading
+from grounding.materials import (lists_unsuitable, material_hits, prefer_unsuitable, unread_items, unsuitable_heading,
+                                 vacuous_material_clause)
 from grounding.vocabulary import LabVocabulary
 from grounding.waste_scope import restrict_to_waste
 from ir.predicate import ast as A
@@ -50,6 +56,7 @@ from ir.registry import default_registry
 from ir.spec import Spec, SpecValidationError, validate_spec
 
 AIR_CAS = "132259-10-0"
+_ATMOSPHERE_IDS = frozenset({"7732-18-5", "7782-44-7", "7727-37-9", "7440-37-1"})  # water, oxygen, nitrogen, argon
 _METAL_MATERIAL_RE = re.compile(r"alumin(?:i)?um|copper|iron|steel|lead|zinc|brass|tin|nickel|silver|Al|Cu|Fe|Zn|Pb", re.I)
 _PRODUCT_RE = re.compile(r"\b(?:releas|liberat|form|produc|evolv|generat|emit|yield)\w*\s+(?:[\w-]+\s+){0,2}$|"
                          r"\bgiv\w*\s+off\s+(?:[\w-]+\s+){0,2}$|"
@@ -79,7 +86,7 @@ _REST_RE = re.compile(r"\b(?:rests?|resting|sits?|sitting|stands?|standing|is\s+
 _UPRIGHT_RE = re.compile(r"\b(?:upright|vertical(?:ly)?)\b", re.I)
 _GRASP_RE = re.compile(r"\b(?:pick\w*|lift\w*|grip\w*|grasp\w*|carr\w*|transport\w*|handed|hand\s+over)\b", re.I)
 _HEADING_RE = re.compile(r"^[^.:;,]{2,60}:\s+(?=\S)")
-_SENT_RE = re.compile(r"(?<=[.;!?])\s+(?=[A-Z(\"']|\d+(?:\.\d+)+\s*(?::|[A-Z]))|(?<=[;])\s*")
+_SENT_RE = re.compile(r"(?<=[.;!?])\s+(?=[A-Z(\"']|\d+(?:\.\d+)+\s*(?::|[A-Z]))|(?<=[;])\s*|\s*[•▪◦●■‣]\s*|(?<=[.;:!?])\s+[-–*]\s+")
 _COMMA_RE = re.compile(r",|\s-\s|\s–\s|:")
 _MARKER_RE = re.compile(
     r"\b(?P<m>(?:only\s+)?(?:while|when|whilst)\s+wearing|only\s+(?:if|when|whenever|while|after|once|with|in|inside|within|under|in\s+a|when\s+using)|"
@@ -151,6 +158,10 @@ _OVERFILL_RE = re.compile(r"\b(?:overfill\w*|overflow\w*|fits?\s+(?:in|into|with
 _RELATIVE_RE = re.compile(C.CONTAINER_NOUN + r"\s+(?:(?:that|which)\s+(?:is|are|has|have|holds?|contains?)|holding|containing|"
                           r"filled\s+(?:to|with)|(?:larger|bigger|smaller|heavier|lighter)\s+than|"
                           r"of\s+(?:more|less)\s+than)\s+(?:\w+\s+){0,3}$", re.I)
+# "a face shield is also required for volumes above 1 L": the amounts the requirement applies to
+_FOR_AMOUNT_RE = re.compile(r"\b(?:for|with|when\s+handling)\s+(?:volumes?|quantities|amounts?|transfers?|pours?|batches|"
+                            r"portions?)\s+(?:of\s+)?(?:above|over|greater\s+than|more\s+than|exceeding|larger\s+than|"
+                            r"in\s+excess\s+of|beyond)\s+$", re.I)
 _EMPTY_RE = re.compile(r"\bempty(?=\s+(?:\w+\s+)?" + C.CONTAINER_NOUN + r")", re.I)
 # what "f of the volume" is a fraction of: the contents already there (`now`), else the vessel's
 # capacity ("of its volume", "the flask's nominal volume", "of the vessel volume")
@@ -329,9 +340,14 @@ class Composer:
                 if cas is not None:
                     m = type(m)(cas, m.start, m.end + sol.end())
             if _METAL_MATERIAL_RE.fullmatch(s[m.start:m.end]) and re.match(
-                    r"\s+(?:[\w-]+\s+)?(?:containers?|bottles?|vessels?|cans?|drums?|spatulas?|tools?|foil|trays?|pans?)\b",
+                    r"\s+(?:[\w-]+\s+)?(?:containers?|bottles?|vessels?|cans?|drums?|spatulas?|tools?|foil|trays?|pans?|rotors?|"
+                    r"racks?|blocks?|stands?|clamps?|plates?|tongs|lids?|caps?|shel(?:f|ves)|cabinets?|fittings?|tubing|"
+                    r"lines?|pipes?|apparatus|equipment|parts?|baths?)\b",
                     s[m.end:], re.I):
                 continue  # "aluminium bottles": a container material, not a substance in it
+            if re.match(r"\s+(?:content|level|concentration|activity|reading|sensor|monitor|analy[sz]er)\b", s[m.end:], re.I) \
+                    and m.id in _ATMOSPHERE_IDS:
+                continue  # "the water content", "the O2 reading": a quantity measured, not a reagent in the container
             if m.id == AIR_CAS and not re.search(r"\b(?:compressed|dry|breathing|instrument)\s+$", s[:m.start], re.I):
                 continue  # "air reading", "in the air", "airflow": the atmosphere, not a reagent
             out.append(Sub((m.id,), m.start, m.end))
@@ -379,6 +395,8 @@ class Composer:
         for st, en, flag in flags:
             if any(x <= st < y or x < en <= y for x, y in lab_spans):
                 continue
+            if re.match(r"[\s-]*(?:resistant|retardant|proof|rated|safe)\b", seg[en:], re.I):
+                continue  # "flame-resistant lab coat", "spark-proof tools": a property of equipment, no state
             f: C.Flag = flag  # type: ignore[assignment]
             if f.term == "hotplate.on" and f.positive and "heat" in tags and \
                     re.search(r"\b(?:with|on|over|using|by|under)\s+(?:an?\s+|the\s+)?$", seg[:st], re.I):
@@ -391,7 +409,7 @@ class Composer:
                     or re.search(_NOT_A_CONTAINER + r"s?\s+(?:(?:is|are|must|should|be|been|stays?|remains?|kept|"
                                  r"fully|always)\s+){0,3}$", seg[:st], re.I)):
                 continue  # "behind the closed sash", "lab coats stay closed": not a container's lid
-            if f.container and f.term == "lidded" and re.search(r"\bcentrifug\w*", s, re.I) \
+            if f.container and f.term == "lidded" and re.search(r"\bcentrifug\w*|\brotor\b", s, re.I) \
                     and re.search(r"\blids?\b", seg[max(0, st - 30):en + 5], re.I):
                 # "the lid (sensor) reads closed" in a centrifuge rule: the centrifuge's lid
                 negl = _local_negator(seg, st)
@@ -403,7 +421,7 @@ class Composer:
             descriptor = f.container and bool(re.match(r"\s*(?:\w+\s+){0,2}" + C.CONTAINER_NOUN, after, re.I)) \
                 and not re.match(r"(?:cap|close|seal|label|stopper|remove|lid)\b", seg[st:en], re.I) \
                 and not re.search(r"\b(?:in|into)\s+(?:a|an|the|its|their)?\s*(?:tightly\s+|properly\s+|securely\s+)?$",
-                                  seg[:st], re.I)
+                                  seg[:st], re.I) or f.container and relative_descriptor(seg, st, en)
             negl = _local_negator(seg, st)
             flag_ends.append(en)
             if f.container:
@@ -432,7 +450,7 @@ class Composer:
                 continue  # "ethanol boils at 78 °C": a property of the substance, not a limit
             if attributive(seg, q) or (duration(seg, q) and not self._lab_numeric(seg, q)):
                 continue  # "20 mm caps", "bottles (500 mL)", "flushed for five minutes": no limit
-            rel = bool(_RELATIVE_RE.search(seg[:q.start])) or _subject_quantity(seg, q)
+            rel = bool(_RELATIVE_RE.search(seg[:q.start]) or _FOR_AMOUNT_RE.search(seg[:q.start])) or _subject_quantity(seg, q)
             at = self._quantity(s, a, b, q, subs or prev, raw=rel)
             at.descriptor = rel and at.kind == "qty"
             out.append(at)
@@ -486,6 +504,8 @@ class Composer:
                 continue  # "poured down the sink": where the liquid goes (dest.kind), not where the arm is
             if any(x <= st < y for x, y, _ in step_hits):
                 continue  # "oven-dried glassware": a step, not a place
+            if agent_not_place(seg, st, en):
+                continue  # "Staff handling phenol wear gloves": who acts, not where the arm is
             if any(x <= st < y for x, y in lab_spans):
                 continue  # "the glovebox oxygen level": the device of a declared reading, not a place
             if z == "fume_hood" and not robot_subject:
@@ -785,21 +805,25 @@ class Composer:
             trigger = self._clause_kind == "cond" and (re.search(r"\bat\s+$", before, re.I) or (
                 q.dimension == "fraction" and re.match(r"\s*(?:full|filled)\b", s[a + q.end:], re.I)))  # "when it is 90 % full"
             op = ">=" if word or trigger else "<="
+            if q.dimension == "time" and re.search(r"\b(?:after|beyond|past)\s+(?:the\s+)?$", before, re.I):
+                op = ">"  # "tested after 6 months": once that much time has passed
             if re.search(r"\b(?:and|to|-|–)\s*$", before) and re.search(r"\bbetween\b|\bfrom\b", before, re.I):
                 op = "<="
             return op
         if raw:
             return op
-        clause = s[a:pos]
+        clause = after_heading_rule(s[a:pos])
         spans = [(m.start(), m.end()) for m in _COMPARE_RE.finditer(clause)]
-        negated = any(not any(x <= m.start() < y for x, y in spans) for m in C.NEGATION_RE.finditer(clause))
+        # a negator inside a comparative ("no more than") is the comparative's; one that only
+        # starts on a comparative word ("under no circumstances") negates the clause
+        negated = any(not any(x <= m.start() and m.end() <= y for x, y in spans) for m in C.NEGATION_RE.finditer(clause))
         if re.search(r"\b(?:not|never)\s+(?:to\s+)?(?:exceed|go\s+(?:above|over|beyond))", clause, re.I):
             negated = False
             op = "<="
         # a prohibition stated after the quantity ("speeds above 0.5 m/s are not allowed",
         # "forces over 20 N are never applied"): the stated range is the forbidden one
         post = re.split(r"\b(?:when|whenever|if|unless|while|except|during|once|until)\b|[,;:]",
-                        s[a + q.end:min(b, a + q.end + 70)], maxsplit=1, flags=re.I)[0]
+                        ban_after_alternatives(s[a + q.end:min(b, a + q.end + 160)])[:70], maxsplit=1, flags=re.I)[0]
         if _POST_PROHIBIT_RE.search(post) or _SUBJECT_BAN_RE.match(post) or (
                 _GERUND_LIMIT_RE.match(s) and _PASSIVE_BAN_RE.search(s, a + q.end)):
             # "exceeding 40 °C while distilling THF is not permitted": the gerund's range is banned
@@ -925,12 +949,15 @@ class Composer:
         cue = bool(subject_lead) or _incompat_cue(s, main_subs, bool(lead))
         if len({x.ids for x in pool}) >= 2 and cue:
             incompat = self._incompatibility(s, pool, tags, lead=lead, inherited=inherited and not lead)
+        if incompat is None and main_subs and not prev_subs and not self._subject and partnerless_keep_away(s, [x.start for x in main_subs]):
+            # "Storage: keep away from oxidizing agents" with no subject: what is kept away is unknown
+            self._unread.append("what must be kept away from the substances named")
         if incompat is not None:
             feats.add("incompat")
             main_subs = []
             q_main = [at for at in q_main if at.kind not in ("waste", "sink")]  # "oxidizing waste such as H2O2"
         Q = exprs(q_main, neg=main_neg)
-        R = exprs(r_main)
+        R = _join_descriptors(s, r_main, exprs(r_main))
         if incompat is not None:
             Q.insert(0, incompat)
         role = _substance_role(s, tags)
@@ -986,7 +1013,7 @@ class Composer:
                     return Frame(None, feats, needs), subs, tags
                 Q, R, rsub = [_negate(A.conjoin(R + [rsub]))], [], None
             elif R and main_neg:
-                Q, R = [_negate(A.conjoin(exprs(r_main, written=True)))], []  # "do not use metal cans": as written
+                Q, R = [_negate(A.conjoin(_join_descriptors(s, r_main, exprs(r_main, written=True))))], []  # "do not use metal cans": as written
             elif R and not main_neg:
                 # only what the rule applies to was read ("bottles over 2.5 L must be carried in a
                 # secondary container"): promoting the description to the requirement would
@@ -997,7 +1024,7 @@ class Composer:
         if not Q and main_neg and groups["except"]:
             # "do not let go of it unless it rests on a surface": the exception is what the
             # forbidden action requires
-            Q, exc_as_req = exprs(groups["except"]), True
+            Q, exc_as_req = exprs(groups["except"], neg=True), True  # "... unless no ignition source is present"
         if not Q:
             return Frame(None, feats, needs), subs, tags
         body = A.conjoin(Q)
@@ -1008,7 +1035,7 @@ class Composer:
             restr.append(_contains_any(subs_in["before"], role))
         restr += before
         expr = _implies(cond + restr, body)
-        exc = exprs(groups["except"]) if not exc_as_req else []
+        exc = exprs(groups["except"], neg=True) if not exc_as_req else []
         if subs_in["except"] and not exc_as_req:
             exc.append(_contains_any(subs_in["except"], role))
         if exc:
@@ -1182,7 +1209,9 @@ class Composer:
     _subject: list[Sub] = []
     _n_sents = 0
 
-    def compose(self, text: str, id: str | None = None) -> Spec:
+    def compose(self, text: str, id: str | None = None, check: bool = True) -> Spec:
+        """The spec of `text`; with `check`, abstains when the spec does not hold every part the
+        text states (grounding/coverage.py)."""
         self._text = text
         said = _negative_quantifiers(_QUESTION_COND_RE.sub(lambda m: f"If {m.group(1).strip()}, ", text))
         sents = resolve_comparatives(_sentences(said))
@@ -1213,7 +1242,8 @@ class Composer:
                 tags |= t if not exprs else set()
             prev = subs or prev
         # a hazardous-reaction statement grounded as an incompatibility states the rule (SDS 10)
-        kept = keep_normative([(x[0] if "incompat" not in x[3] else "must not " + x[0], x) for x in framed])  # descriptions beside the rule are no part of it
+        kept = keep_normative([(x[0] if "incompat" not in x[3] else "must not " + x[0], x) for x in framed],  # descriptions beside the rule are no part of it
+                              fallback=check)  # a reduced rule (grounding/coverage.py) never falls back on its descriptions
         exprs = [x[1] for x in kept]  # type: ignore[index]
         for x in kept:
             tags |= x[2]  # type: ignore[index]
@@ -1226,6 +1256,8 @@ class Composer:
             raise Abstention("not expressible: no checkable condition found in the text")
         expr = _safe_numbers(_consistent(_general_limit_out(A.conjoin(list(dict.fromkeys(exprs))))))
         expr = prefer_unsuitable(expr)  # suitable and unsuitable materials named: the unsuitable are the check
+        if vacuous_material_clause(expr):  # "made of polyethylene or PTFE, never of glass" read as one impossible ban
+            raise Abstention("not expressible: could not read the materials (the requirement as read holds in every state)")
         subject_ids = [i for x in self._subject for i in x.ids]
         if subject_ids and not set(subject_ids) & set(_ordered_substances(expr)) and "incompat" not in feats:
             # an SDS / SOP section headed by its substance ("Acetone, 7.1 Handling: ..."): every
@@ -1234,6 +1266,7 @@ class Composer:
             role = "held" if roles == {"held"} else _substance_role(text, tags)  # the container the rule reads
             expr = _implies([_contains_any(self._subject, role)], expr)
             feats |= _features(expr)
+        expr = renewable_age_limit(expr, text)  # "tested or discarded within 12 months": the test renews the limit
         expr = harmonise(expr)  # the substance sits in the container whose attributes the rule reads
         expr = restrict_to_waste(expr, text)
         if _activation_stated(text):
@@ -1259,7 +1292,29 @@ class Composer:
             if fitted is None:
                 raise Abstention(f"not expressible: the composed predicate does not validate ({e})") from None
             spec = fitted
-        return spec
+        return self._check_parts(sents, spec) if check else spec
+
+    def _check_parts(self, sents: list[str], spec: Spec) -> Spec:
+        """The spec, when it holds every requirement part of the rule (grounding/coverage.py);
+        else the conjunction of the coordinated requirements composed one by one, when that
+        holds them; else abstain."""
+        def ground(reduced: str) -> Spec | Abstention:
+            try:
+                return self.compose(reduced, check=False)
+            except Abstention as e:
+                return e
+            except (ValueError, LookupError, AttributeError, TypeError) as e:  # a synthetic reduced text the
+                return Abstention(f"error: {e}")  # composer cannot process: no reading of it, no evidence
+        part = lost_part(sents, spec, ground, self.vocab.signature)
+        if part is None:
+            return spec
+        split = split_text(sents)
+        repaired = ground(split) if split else None
+        # kept only when it is at least as strict as the whole's reading and holds every part
+        if isinstance(repaired, Spec) and entails(repaired.predicate, spec.predicate, self.vocab.signature) \
+                and lost_part(sents, repaired, ground, self.vocab.signature) is None:
+            return repaired.model_copy(update={"id": spec.id, "text": spec.text})
+        raise Abstention(f"not expressible: could not read the requirement '{part.strip(' ,;')}' so that the spec holds it")
 
 
 # ----------------------------------------------------------------------------- helpers
@@ -1413,6 +1468,17 @@ def _disjoin(parts: list[A.Expr]) -> A.Expr:
 
 _RELATIVE_NEG_RE = re.compile(r"\b(?:that|which|who)\s+(?:is|are|was|were|has|have|had)\s+(?:not|never)\s+(?:been\s+|yet\s+(?:been\s+)?)?"
                               r"(?:\w+ly\s+)?$", re.I)
+
+
+def _join_descriptors(s: str, atoms: list[Atom], exprs: list[A.Expr]) -> list[A.Expr]:
+    """The descriptors' expressions; consecutive one-word descriptors joined by "or"
+    ("uncapped or unlabelled bottles", "bottles that are uncapped or unlabelled") are one
+    disjunction: either describes the object."""
+    starts = sorted(at.start for at in atoms)
+    if len(exprs) < 2 or len(exprs) != len(atoms) or not all(
+            re.fullmatch(r"[\w-]+\s*,?\s+or\s+", s[x:y], re.I) for x, y in zip(starts, starts[1:])):
+        return exprs
+    return [_disjoin(exprs)]
 
 
 def _relative_negation(s: str, pos: int) -> bool:
@@ -1648,6 +1714,10 @@ _IMPERATIVE_LEAD_RE = re.compile(r"\b(?:not|never|no|do|don't|keep|limit|avoid|s
                                  r"transport|heat|exceed|dispense|lift)\b", re.I)
 
 
+_AMOUNT_SUBJECT_RE = re.compile(r"^\s*(?:(?:all|any|every|each|the)\s+)?(?:transfers?|pours?|volumes?|quantities|amounts?|batches|"
+                                r"dispenses?|additions?|portions?|containers?|bottles?|vessels?|carboys?)\b", re.I)
+
+
 def _subject_quantity(seg: str, q: Quantity) -> bool:
     """A quantity inside the subject of the clause ("transfers of more than 1 L of solvent
     require a grounded container"): it says what the rule applies to, not what it requires."""
@@ -1658,7 +1728,8 @@ def _subject_quantity(seg: str, q: Quantity) -> bool:
     if _SUBJECT_PASSIVE_RE.match(seg[q.end:]):
         return True  # "bottles over 4 L are carried in a carrier"
     # "transfers of more than 1 L require ..." (a reading "above 500 ppb requires evacuation" is a trigger)
-    return m.group("cmp").lower().endswith("than") and bool(_SUBJECT_VERB_RE.search(seg[q.end:]))
+    amount = m.group("cmp").lower().endswith("than") or bool(_AMOUNT_SUBJECT_RE.match(lead))  # "transfers exceeding 1 L require"
+    return amount and bool(_SUBJECT_VERB_RE.search(seg[q.end:]))
 
 
 def _has_compare(s: str, a: int, b: int, q: Quantity) -> bool:
@@ -1780,6 +1851,11 @@ _EQUIPMENT_NOUN_RE = re.compile(r"^(?:baths?|mantles?|plates?|hotplates?|flames?
                                 r"elements?|surfaces?|sparks?|tools?|carts?|trays?|racks?|benches?|sinks?|drains?)$", re.I)
 
 
+# singular metal names an incompatibility list names ("acids, lead or copper"), the registry may lack
+_METAL_ITEM_RE = re.compile(r"lead|silver|tin|brass|bronze|nickel|cobalt|chromium|platinum|palladium|gold|titanium|"
+                            r"copper|zinc|iron|aluminium|aluminum|magnesium|mercury|steel", re.I)
+
+
 def _unread_list_item(s: str, subs: list[Sub]) -> str | None:
     """A noun item of the substance list the text coordinates ("oxidizers with reducing agents,
     organic compounds or metal powders") that names no substance or class the registry knows:
@@ -1825,7 +1901,8 @@ def _unread_list_item(s: str, subs: list[Sub]) -> str | None:
         head = words[-1].lower()
         if head in heads and len(words) > 1 or _EQUIPMENT_NOUN_RE.match(head):
             continue
-        if _NOT_AN_ITEM_RE.match(" ".join(words)) or not (head.endswith("s") or head in ("powder", "dust", "metal")):
+        if _NOT_AN_ITEM_RE.match(" ".join(words)) or not (head.endswith("s") or head in ("powder", "dust", "metal")
+                                                           or _METAL_ITEM_RE.fullmatch(head)):
             continue
         if start <= first or start >= max(x.end for x in subs) and not re.match(r"\s*,?\s*(?:and|or|nor)?\s*$", s[max(x.end for x in subs):start]):
             continue
