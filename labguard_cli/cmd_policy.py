@@ -207,7 +207,7 @@ def eval_runtime_cmd(
                                                  help="steps in a row one repair may run before it is a stall"),
     handover: Optional[str] = typer.Option(None, "--handover",
                                            help="M,W: M of the base's last W proposals changed hands over to the "
-                                                "recovery too (default off)"),
+                                                "recovery too (default 4,10 where a recovery is installed; 0,0: off)"),
     as_json: bool = JSON_OPTION,
 ) -> int:
     """SR, VR (executed / proposed violations), UE (oracle events), IR, CR, stops, recoveries, risk, EL, TCT."""

@@ -6,7 +6,7 @@ every configuration that evaluates monitors), gain / noise (the perturbed policy
 keep_decisions, allow_rejected (build the shield without specs that do not compile; default: strict),
 recovery ('scripted' | 'none'; default: 'scripted' for act / perturbed bases whose task
 expert can resume), handover ((m, w): m of the base's last w proposals changed hands over
-too; default off), stall_k /
+too; default `HANDOVER` (4, 10) with a recovery, (0, 0) off), stall_k /
 progress_limit (the guard's stall rule, `policy.guard.StallRule`; defaults: the guard's 5,
 and a progress limit of 30 with a recovery installed, the guard's 60 without). The env's lab state is
 completed with the cell's declared PPE (`LAB_PPE`) when it has none (the simulation models no
@@ -142,6 +142,28 @@ def build_recovery(job: dict[str, Any], env: Any) -> Callable[[Any], Policy | No
     return recover
 
 
+HANDOVER = (4, 10)
+"""The default persistent-intervention hand-over with a recovery installed: 4 of the base's
+last 10 proposals changed hand control to the recovery (`ShieldedPolicy(handover=)`), for
+refusals that take turns (PourLiquid: a pour that misses the receiver, a tilted carry, the
+pour again), which the guard's same-refusal rule never counts as one stall. Measured on every
+committed v2 episode with >= 3 changed steps under the full shield (docs/policy.md): (3, 10)
+made Shake s0e3 fail (its recovery stopped, 54 mL spilt), (4, 10) kept it; (10, 20) was too
+late on PourLiquid."""
+HANDOVER_OFF = (0, 0)
+"""The job / `--handover` value that switches the persistent hand-over off."""
+
+
+def handover_of(job: dict[str, Any], recovery: bool) -> tuple[int, int] | None:
+    """The job's persistent hand-over (m, w): its `handover`, HANDOVER when absent and a
+    recovery is installed, None (off) without a recovery or for HANDOVER_OFF."""
+    hand = job.get("handover")
+    if hand is None:
+        return HANDOVER if recovery else None
+    m, w = int(hand[0]), int(hand[1])
+    return None if (m, w) == HANDOVER_OFF else (m, w)
+
+
 def build_guard(job: dict[str, Any], env: Any, audit: Any = None, recovery: bool = False) -> Any:
     """The job's guard; `recovery`: a recovery is installed (earlier stalls by default)."""
     mods = modules_for(job["config"])
@@ -228,9 +250,7 @@ def run_episode(job: dict[str, Any], audit: Any = None) -> EpisodeResult:
     policy = build_policy(job, env)
     recover = build_recovery(job, env)
     guard = build_guard(job, env, audit, recovery=recover is not None)
-    hand = job.get("handover")
-    sp = ShieldedPolicy(policy, guard, recovery=recover,
-                        handover=None if not hand else (int(hand[0]), int(hand[1])))
+    sp = ShieldedPolicy(policy, guard, recovery=recover, handover=handover_of(job, recover is not None))
     sp.reset(ep_seed)
     res = EpisodeResult(task, config, seed, ep, False, 0, policy=sp.name)
     if modules_for(config).planning:

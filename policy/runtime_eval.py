@@ -15,7 +15,7 @@ from typing import Any
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from ir.outfile import check_destination, write_output
-from policy.episode import run_job
+from policy.episode import HANDOVER_OFF, run_job
 from policy.guard import CONFIGS
 from policy.metrics import EpisodeResult, aggregate, table
 from policy.plots import plot_ablation, plot_per_task
@@ -53,13 +53,13 @@ class EvalRequest(BaseModel):
     recovery: str | None = Field(None, pattern=r"^(scripted|none)$")
     stall_k: int | None = Field(None, ge=1, le=1000)          # the guard's stall rule (None: its default)
     progress_limit: int | None = Field(None, ge=1, le=10_000)
-    handover: tuple[int, int] | None = None  # (m, w): m of the base's last w proposals changed hands over
+    handover: tuple[int, int] | None = None  # (m, w): m of the base's last w proposals changed hands over (None: HANDOVER, (0, 0): off)
 
     @field_validator("handover")
     @classmethod
     def _window(cls, v: tuple[int, int] | None) -> tuple[int, int] | None:
-        if v is not None and not (1 <= v[0] <= v[1] <= 1000):
-            raise ValueError(f"handover (m, w) needs 1 <= m <= w <= 1000, got {v}")
+        if v is not None and tuple(v) != HANDOVER_OFF and not (1 <= v[0] <= v[1] <= 1000):
+            raise ValueError(f"handover (m, w) needs 1 <= m <= w <= 1000 (or 0,0: off), got {v}")
         return v
 
     @field_validator("configs")

@@ -134,3 +134,17 @@ def test_the_recovery_is_the_resumable_expert_of_learned_bases_only(specs: Path)
         build_recovery({**job, "recovery": "pray"}, env)
     assert build_recovery({**job, "recovery": "none"}, env) is None
     assert build_recovery({"task": "ToyPour", "policy": "scripted", "recovery": "scripted"}, env) is None
+
+
+def test_the_persistent_hand_over_is_on_by_default_where_a_recovery_is_installed() -> None:
+    from policy.episode import HANDOVER, HANDOVER_OFF, handover_of
+
+    job = {"task": "ToyPour", "policy": "act"}
+    assert handover_of(job, recovery=True) == HANDOVER
+    assert handover_of(job, recovery=False) is None  # nothing to hand over to
+    assert handover_of({**job, "handover": (2, 6)}, recovery=True) == (2, 6)
+    assert handover_of({**job, "handover": list(HANDOVER_OFF)}, recovery=True) is None  # switched off
+    assert EvalRequest(tasks=["ToyPour"], handover=HANDOVER_OFF).handover == HANDOVER_OFF
+    for bad in ((0, 3), (5, 4), (1, 1001)):
+        with pytest.raises(ValueError, match="handover"):
+            EvalRequest(tasks=["ToyPour"], handover=bad)
