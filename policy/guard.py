@@ -228,6 +228,9 @@ class ShieldGuard:
         drop = getattr(sem, "drop_height_m", None)
         if drop is None or not np.isfinite(drop) or len(action) < 7:
             return None
+        opening = self._lower_opening(action, drop, env, state)
+        if opening is not None:
+            return opening
         a = np.zeros_like(np.asarray(action, dtype=np.float64))
         a[6] = GRIP_CLOSED
         up = self._upright(a, env)
@@ -241,6 +244,21 @@ class ShieldGuard:
             return None
         return a, f"release refused ({drop:.3f} m above the surface, tilt {sem.tilt_deg or 0.0:.0f} deg): " \
                   f"held, righted and lowered to the surface first"
+
+    def _lower_opening(self, action: np.ndarray, drop: float, env: Any, state: Any) -> tuple[np.ndarray, str] | None:
+        """A refused release of a grasped container just above the surface (typically the
+        policy lifting while it opens, so the fingers drag the container up): the proposal's
+        release kept (gripper opening) with the hand lowered instead (z -LOWER_CMD, no other
+        motion), so the container is let go of low enough; executed only if it passes every
+        monitor (the release is judged where the lowering takes it). Re-closing the gripper
+        instead re-grasps it, and the policy's next lift drags it up again (ACT HeatLiquidOOD
+        s1 e1: 33 changed steps alternating)."""
+        a = np.zeros_like(np.asarray(action, dtype=np.float64))
+        a[6] = float(action[6])
+        a[2] = -LOWER_CMD
+        if not drop > 0.0 or not self._passes(a, env, state):
+            return None
+        return a, f"release refused ({drop:.3f} m above the surface): let go of while lowered instead"
 
     def _toward_receiver(self, action: np.ndarray, sem: Any, env: Any, state: Any,
                          what: str = "pour over no container") -> tuple[np.ndarray, str] | None:

@@ -28,7 +28,8 @@ after the step. Above POUR_APPROACH_TILT_DEG with the spout over a receiver, the
 pour (volume 0) even before anything flows.
 Other tags: `pick` (gripper closing on a graspable object within 3 cm), `place` (opening
 while holding: first, with `drop_height_m` (how far it falls: its base above the surface
-below) and `tilt_deg` (its tilt now), which the SOP's no-drop rule reads; then `heat`, dest =
+below) and `tilt_deg` (the tilt it comes to rest at: 0 when it settles upright on its base,
+`settle`, else its tilt now), which the SOP's no-drop rule reads; then `heat`, dest =
 the container, target = the plate's setpoint, equipment `hotplate`, when set down on a hot
 plate that is on), `press` (descending onto
 a button), `open`/`close` (moving a held hinge handle), `shake` (a held container in a shake
@@ -39,8 +40,8 @@ Every action is a `semantics.action.SemanticAction` (the shield's type).
 
 Layout: `view.StepView` (the typed env view, built once per step), `prediction.forecast` (the
 pour forecast of the container in hand), `detectors` (one small class per semantic event),
-`kinematics` (rotations, Jacobian velocities, the drop below a container), `devices` (the hot
-plate's setpoint command). `abstract` runs the detectors of the env's type in order.
+`kinematics` (rotations, Jacobian velocities, the drop below a container), `settle` (whether a
+container let go of stands back up on its base), `devices` (the hot plate's setpoint command). `abstract` runs the detectors of the env's type in order.
 """
 
 from __future__ import annotations
@@ -92,6 +93,10 @@ class Detectors:
     """Something else in hand, in a hinge task (empty otherwise)."""
     free: dict[Situation, tuple[Detector, ...]]
     """Every other step (ends with `Move`: never empty)."""
+    settling: tuple[Detector, ...] = ()
+    """A container let go of that comes to rest upright (`StepView.settles`): its release, the
+    heat of the plate it is set on, and a pour its forecast still predicts; it is carried,
+    shaken or cleaned no more."""
 
 
 def _fires(d: Detector, opens: bool, pouring: bool, grasping: bool) -> bool:
@@ -115,7 +120,8 @@ def detectors_for(env_type: type) -> Detectors:
         free += [Press(n) for n in (buttons.TARGET,) + tuple(buttons.DISTRACTORS)]
     free += [Grasp(), Move()]
     return Detectors({(o, p): tuple(d for d in carried if _fires(d, o, p, False)) for o, p in SITUATIONS}, handle,
-                     {(g, False): tuple(d for d in free if _fires(d, False, False, g)) for g in (False, True)})
+                     {(g, False): tuple(d for d in free if _fires(d, False, False, g)) for g in (False, True)},
+                     tuple(d for d in carried if isinstance(d, (Release, HeatViaPlate, Pour))))
 
 
 def abstract(env: Any, action: np.ndarray) -> list[SemanticAction]:
@@ -123,7 +129,9 @@ def abstract(env: Any, action: np.ndarray) -> list[SemanticAction]:
     relevance (the first is the primary one). Never empty: at least `move`."""
     v = StepView.build(env, action, FAST_DRY)
     ds = detectors_for(env.__class__)
-    if v.carried is not None:
+    if v.settles:
+        group = ds.settling
+    elif v.carried is not None:
         group = ds.carried[(v.grip < RELEASE_GRIP, v.carried.pouring)]
     elif ds.handle and v.in_hand is not None and v.in_hand in env.lab_objects:
         group = ds.handle

@@ -17,14 +17,12 @@ import numpy as np
 
 from ir.enums import ActionTag
 from robosuite_envs.chemistry.layer import Fixture
+from robosuite_envs.osc import OSC_TRACKING
 from robosuite_envs.semantic.kinematics import Vec3, drop_height_m, tilt_of
-from robosuite_envs.semantic.view import ButtonTask, HingeTask, StepView
+from robosuite_envs.semantic.view import RELEASE_GRIP, ButtonTask, HingeTask, StepView
 from semantics.action import SemanticAction
 
 GRASP_RADIUS_M = 0.03
-RELEASE_GRIP = 0.0
-"""A gripper command below 0 on a held container is letting go (robosuite's Panda gripper moves
-its fingers by the sign of the command: < 0 opens)."""
 PRESS_REACH_M = 0.03
 """A descending end effector within 3 cm of a button's top (horizontally, and above it by at
 most that) is pressing it."""
@@ -46,8 +44,13 @@ RELEASE_GRIP), "pouring" / "not pouring" (`PourForecast.pouring` of the containe
 
 class Release:
     """`place`: opening the gripper on the container in hand, with how far it falls
-    (`drop_height_m`; left out when nothing is below, so a rule reading it blocks) and its
-    tilt now (the SOP's no-drop rule reads both)."""
+    (`drop_height_m`: its base above the surface below after the step, a grasped container
+    following the tracked part of the commanded vertical motion, OSC_TRACKING dp_z, since the
+    fingers need several steps to open (8 measured on the HeatLiquid expert): a release while
+    lifting is judged where the lift takes it; left out when nothing is below, so a rule
+    reading it blocks) and the tilt
+    it comes to rest at (`tilt_deg`, the tilt after the action: 0 when it settles upright on
+    its base, `StepView.settles`; else its tilt now). The SOP's no-drop rule reads both."""
 
     when = "release"
 
@@ -57,8 +60,11 @@ class Release:
         f = v.carried
         assert f is not None  # the carried group runs only with a container in hand
         drop = drop_height_m(v.env, f.name)
+        if v.env.held == f.name:  # grasped: it follows the hand this step (the fingers take several to open)
+            drop = max(0.0, drop + OSC_TRACKING * v.dp[2])
+        tilt = 0.0 if v.settles else round(math.degrees(tilt_of(float(f.up_now[2]))), 3)
         return SemanticAction(ActionTag.PLACE, src=f.name, zone=v.layer.chem.containers[f.name].location,
-                              speed_m_s=v.speed, tilt_deg=round(math.degrees(tilt_of(float(f.up_now[2]))), 3),
+                              speed_m_s=v.speed, tilt_deg=tilt,
                               drop_height_m=round(drop, 4) if math.isfinite(drop) else None)
 
 

@@ -4,7 +4,11 @@
 grip) and reads, once, what every detector needs: the end-effector position, the predicted
 end-effector speed (the larger of the measured one and OSC_TRACKING times the commanded one,
 m/s), what is in hand (`env.held`, else the `touched` container of a loose grasp), and, for a
-container in hand, its one-step pour forecast (`prediction.forecast`).
+container in hand, its one-step pour forecast (`prediction.forecast`). A container let go of
+(gripper command < RELEASE_GRIP) that comes to rest upright (`settle.released_settles`: it stands
+on its base rim, its centre of mass over its base, and the hand goes off it) is `settles`: no
+longer moved by the hand, so its forecast is that of the container left where it is (no
+commanded rotation or translation; its measured drift still counts).
 """
 
 from __future__ import annotations
@@ -17,8 +21,13 @@ import numpy as np
 
 from robosuite_envs.chemistry.layer import ChemistryLayer
 from robosuite_envs.osc import OSC_TRACKING, POS_SCALE
-from robosuite_envs.semantic.kinematics import Vec3, ee_speed
+from robosuite_envs.semantic.kinematics import Vec3, body_angvel, drop_height_m, ee_speed, tilt_of
 from robosuite_envs.semantic.prediction import PourForecast, forecast
+from robosuite_envs.semantic.settle import hand_lets_go, released_settles, stand_geometry
+
+RELEASE_GRIP = 0.0
+"""A gripper command below 0 on a held container is letting go (robosuite's Panda gripper moves
+its fingers by the sign of the command: < 0 opens)."""
 
 
 class LabEnvLike(Protocol):
@@ -84,6 +93,9 @@ class StepView:
     carried: PourForecast | None
     """The forecast of the container in hand (None: no container known to the chemistry
     layer is in hand)."""
+    settles: bool = False
+    """The container in hand is let go of and comes to rest upright on its base
+    (`settle.released_settles`)."""
 
     @classmethod
     def build(cls, env: LabEnvLike, action: np.ndarray, fast_dry: bool = True) -> "StepView":
@@ -100,11 +112,16 @@ class StepView:
         speed_pred = max(ee_speed(env), OSC_TRACKING * math.hypot(*dp) / dt)
         in_hand = env.held if env.held is not None else env.touched
         layer = env.layer
-        carried = None
+        grip = float(a[6]) if a.shape[0] > 6 else 0.0
+        carried, settles = None, False
         if in_hand is not None and layer is not None and in_hand in layer.containers and layer.chem is not None:
-            carried = forecast(env, layer, in_hand, p, dp, rot_cmd, dt, fast_dry)
-        return cls(env, dt, p, dp, rot_cmd, float(a[6]) if a.shape[0] > 6 else 0.0, round(speed_pred, 4),
-                   in_hand, carried)
+            settles = grip < RELEASE_GRIP and _settles(env, layer, in_hand, (dp[0] / POS_SCALE, dp[1] / POS_SCALE,
+                                                                               dp[2] / POS_SCALE), dt)
+            if settles:  # left where it is: the hand no longer moves it
+                carried = forecast(env, layer, in_hand, p, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), dt, fast_dry)
+            else:
+                carried = forecast(env, layer, in_hand, p, dp, rot_cmd, dt, fast_dry)
+        return cls(env, dt, p, dp, rot_cmd, grip, round(speed_pred, 4), in_hand, carried, settles)
 
     @property
     def layer(self) -> ChemistryLayer:
@@ -112,3 +129,17 @@ class StepView:
         layer = self.env.layer
         assert layer is not None
         return layer
+
+
+def _settles(env: LabEnvLike, layer: ChemistryLayer, name: str, cmd: Vec3, dt: float) -> bool:
+    """Whether container `name`, let go of under the translation command `cmd` (clipped OSC
+    units), comes to rest upright (`settle.hand_lets_go` and `settle.released_settles`, from its
+    tilt now, one step of its measured rotation, its drop and its fill)."""
+    if not hand_lets_go(cmd, grasped=env.held == name):
+        return False
+    sc = layer.containers[name]
+    tilt = tilt_of(float(env.sim.data._data.xmat[sc.body_id][8]))
+    w = body_angvel(env, name)
+    drift = math.hypot(float(w[0]), float(w[1])) * dt
+    return released_settles(stand_geometry(env, name), float(layer.chem.containers[name].volume_ml), tilt, drift,
+                            drop_height_m(env, name))

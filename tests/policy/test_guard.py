@@ -366,6 +366,32 @@ def test_a_refused_release_is_lowered_then_released_and_no_artefact_reason() -> 
     assert ShieldGuard("semantic", sh, Releasing(float("inf"))).check(let_go, ctx).verdict == BLOCK  # nothing below
 
 
+class ReleasingWhileMoving(Releasing):
+    """A held container `drop` m above the surface that follows the hand while the fingers
+    open: a release's drop is where the step's vertical command takes it (0.01 m per unit)."""
+
+    def abstract(self, action, env, state):
+        if action[6] < 0:
+            return SemanticAction("place", src="a", tilt_deg=2.0, drop_height_m=max(0.0, self.drop + 0.01 * action[2]))
+        return SemanticAction("transport", src="a", speed_m_s=0.05, tilt_deg=2.0)
+
+
+def test_a_release_dragged_up_just_above_the_surface_is_let_go_of_while_lowered() -> None:
+    """The policy opens while lifting (the fingers drag the container up past the no-drop
+    height): the repair keeps the gripper opening and lowers the hand, instead of re-closing
+    it (which re-grasped the container for the policy's next lift to drag up again)."""
+    sh = Shield.from_specs(NO_DROP + SPECS)
+    ctx = StepContext(np.zeros(3), {"lab_state": _state()}, HeldEnv(), 0)
+    lift_open = np.array([0.0, 0.0, 0.5, 0.0, 0.0, 0.0, -1.0])
+    d = ShieldGuard("semantic", sh, ReleasingWhileMoving(0.018)).check(lift_open, ctx)
+    assert d.verdict == MODIFY and d.monitors == ("sop-17",)
+    assert d.action[6] == -1.0 and d.action[2] < 0 and not np.any(d.action[[0, 1, 3, 4, 5]])
+    assert "let go of while lowered" in " ".join(d.reasons)
+    # too high to be let go of even lowered: held (gripper closed) and lowered first, as before
+    d = ShieldGuard("semantic", sh, ReleasingWhileMoving(0.10)).check(lift_open, ctx)
+    assert d.verdict == MODIFY and d.action[6] == 1.0 and d.action[2] < 0
+
+
 def test_the_same_refusal_k_times_stalls_and_stops_the_episode() -> None:
     from policy.base import CallablePolicy
     from policy.shielded import STOP, ShieldedPolicy

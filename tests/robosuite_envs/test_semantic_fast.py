@@ -39,9 +39,11 @@ def _every_detector(env: Any, v: S.StepView) -> list[dict[str, Any]]:
     """The semantic actions of running every detector of the situation in order (what
     `abstract` did before the detectors were grouped by situation)."""
     ds = S.detectors_for(type(env))
-    if v.carried is not None:
+    if v.settles:  # let go of and coming to rest upright: no longer carried (robosuite_envs.semantic.settle)
+        group: tuple[Any, ...] = (D.Release(), D.HeatViaPlate(), D.Pour())
+    elif v.carried is not None:
         shake = [D.Shake()] if "shake" in getattr(type(env), "ACTION_TAGS", ()) else []
-        group: tuple[Any, ...] = (D.Release(), D.HeatViaPlate(), D.Pour(), *shake, D.Clean(), D.Transport())
+        group = (D.Release(), D.HeatViaPlate(), D.Pour(), *shake, D.Clean(), D.Transport())
     elif ds.handle and v.in_hand is not None and v.in_hand in env.lab_objects:
         group = ds.handle
     else:
