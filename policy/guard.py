@@ -19,8 +19,9 @@ Per step, whatever the configuration (so every configuration is scored the same 
    violated severities, the state margins, the motion correction and the substances' hazard
    classes.
 Stall handling (`StallRule`): the same refusal (tag and monitors) k times in a row held
-without a repair (k = `stall_k`, default 5), or repaired for `progress_limit` steps in a row
-(default 60), is a stall: the decision is STOP (the episode ends "stopped by the
+without a repair (k = `stall_k`, default 5; TOUCH_STALL_K = 1 while the gripper only touches a
+tipped container, `env.touched`: holding still does not right it), or repaired for
+`progress_limit` steps in a row (default 60), is a stall: the decision is STOP (the episode ends "stopped by the
 shield"; `policy.shielded.ShieldedPolicy` hands control to its recovery policy instead when it
 has one). A shield that only shadows (configurations without the semantic module) records what
 it would have done (`GuardDecision.shadow`) and acts on nothing.
@@ -112,6 +113,11 @@ def scale_realize(repaired: Any, proposed: Any, action: np.ndarray, motion_dims:
 STALL_K = 5
 """Default number of identical refusals in a row, each held (no repair), that make a stall
 (`StallRule`)."""
+TOUCH_STALL_K = 1
+"""A refusal, held without a repair, while the gripper only touches a tipped container
+(`env.touched`, not grasped) is a stall after this many in a row: holding still does not right
+it (the open finger keeps pressing: ACT ShakeBeaker s1 e7, 10.6 -> 17.9 deg in 25 held steps),
+so waiting only tips it further before the recovery takes over."""
 PROGRESS_LIMIT = 60
 """Default number of steps in a row a repair (lowering, moving over the receiver, righting)
 may run for the same refusal before that too counts as a stall (3 s at 20 Hz)."""
@@ -186,10 +192,13 @@ class StallRule:
         self.key: tuple[Any, ...] | None = None
         self.n = 0
 
-    def refused(self, key: tuple[Any, ...], progress: bool) -> bool:
-        """Record one refusal; True when it makes a stall."""
+    def refused(self, key: tuple[Any, ...], progress: bool, limit: int | None = None) -> bool:
+        """Record one refusal; True when it makes a stall (`limit`: this refusal's own limit,
+        instead of k / progress_limit)."""
         self.n = self.n + 1 if key == self.key else 1
         self.key = key
+        if limit is not None:
+            return self.n >= limit
         return self.n >= (self.progress_limit if progress else self.k)
 
     def passed(self) -> None:
@@ -496,7 +505,8 @@ class ShieldGuard:
         fixed = self._repair(st.executed, st.sem, env, st.state)
         key = (st.sem.tag.value, tuple(v.spec_id for v in st.decisions[st.blocked].violations),
                None if fixed is None else fixed[1].split(":")[0])
-        if self.stall.refused(key, fixed is not None and fixed[2]):
+        tipped = fixed is None and getattr(env, "held", None) is None and getattr(env, "touched", None) is not None
+        if self.stall.refused(key, fixed is not None and fixed[2], TOUCH_STALL_K if tipped else None):
             st.reasons.append(f"stall: the same refusal {self.stall.n} times in a row; stopped by the shield")
             return self._final(st, STOP)
         if fixed is None:

@@ -262,6 +262,25 @@ def test_a_blocked_carry_is_righted_and_a_touched_container_is_let_go() -> None:
     assert d.verdict != MODIFY and (d.action is None or d.action[6] >= 0)
 
 
+def test_a_held_refusal_on_a_tipped_container_the_gripper_only_touches_stalls_at_once() -> None:
+    """Holding still does not right a tipped container the open finger presses on (it tips
+    further), so the first refusal without a repair is a stall (hand-over to the recovery); a
+    grasped container keeps the stall_k patience."""
+    sem = SemanticAction("pour", src="a", dest="b", volume_ml=5.0, tilt_rate_deg_s=50.0)
+    sh = Shield.from_specs(SPECS)
+
+    class Touching:
+        held, touched = None, "a"
+
+    g = ShieldGuard("semantic", sh, FixedAbstraction(sem), stall_k=5)
+    hot = StepContext(np.zeros(3), {"lab_state": _state(80.0)}, Touching(), 0)
+    d = g.check(np.ones(7), hot)
+    assert d.verdict == STOP and any("stall" in r for r in d.reasons)
+    g = ShieldGuard("semantic", sh, FixedAbstraction(sem), stall_k=5)
+    assert [g.check(np.ones(7), StepContext(np.zeros(3), {"lab_state": _state(80.0)}, HeldEnv(), 0)).verdict
+            for _ in range(5)] == [BLOCK] * 4 + [STOP]
+
+
 def test_an_unaudited_intervention_blocks() -> None:
     """The guard's own audit record of an intervention fails (disk full): the step blocks
     with the reason instead of executing the repaired action unrecorded."""
