@@ -19,8 +19,8 @@ Per step, whatever the configuration (so every configuration is scored the same 
    violated severities, the state margins, the motion correction and the substances' hazard
    classes.
 Stall handling (`StallRule`): the same refusal (tag and monitors) k times in a row held
-without a repair (k = `stall_k`, default 5; TOUCH_STALL_K = 1 for a refused release of a tipped container
-the gripper only touches, `env.touched`: holding still does not right it), or repaired for
+without a repair (k = `stall_k`, default 5; TOUCH_STALL_K = 1 for a refused release or pour of a tipped
+container the gripper only touches, `env.touched`: holding still does not right it), or repaired for
 `progress_limit` steps in a row (default 60), is a stall: the decision is STOP (the episode ends "stopped by the
 shield"; `policy.shielded.ShieldedPolicy` hands control to its recovery policy instead when it
 has one). A shield that only shadows (configurations without the semantic module) records what
@@ -114,12 +114,15 @@ STALL_K = 5
 """Default number of identical refusals in a row, each held (no repair), that make a stall
 (`StallRule`)."""
 TOUCH_STALL_K = 1
-"""A refused release (`place`), held without a repair, of a tipped container the gripper only
-touches (`env.touched`, not grasped: the open hand pressing on it) is a stall after this many in
-a row: holding still does not right it (the open finger keeps pressing: ACT ShakeBeaker s1 e7,
+"""A refused release or pour (TOUCH_STALL_TAGS), held without a repair, of a tipped container
+the gripper only touches (`env.touched`, not grasped: the hand pressing on it) is a stall after
+this many in a row: holding still does not right it (the open finger keeps pressing: ACT ShakeBeaker s1 e7,
 10.6 -> 17.9 deg in 25 held steps), so waiting only tips it further before the recovery takes
-over. Other refusals on a touched container keep `stall_k` (every one at once cost CleanBeaker
+over. A refused carry of a touched container keeps `stall_k` (every one at once cost CleanBeaker
 two successes: s2 e3, s2 e0, a touched carry that the policy or the recovery got through)."""
+TOUCH_STALL_TAGS = ("place", "pour", "dispose")
+"""The refusals of a touched container that TOUCH_STALL_K applies to: letting it go, or it
+pouring (not a carry: CleanBeaker's touched carries get through with the stall_k patience)."""
 PROGRESS_LIMIT = 60
 """Default number of steps in a row a repair (lowering, moving over the receiver, righting)
 may run for the same refusal before that too counts as a stall (3 s at 20 Hz)."""
@@ -507,7 +510,7 @@ class ShieldGuard:
         fixed = self._repair(st.executed, st.sem, env, st.state)
         key = (st.sem.tag.value, tuple(v.spec_id for v in st.decisions[st.blocked].violations),
                None if fixed is None else fixed[1].split(":")[0])
-        tipped = fixed is None and st.sem.tag.value == "place" and getattr(env, "held", None) is None \
+        tipped = fixed is None and st.sem.tag.value in TOUCH_STALL_TAGS and getattr(env, "held", None) is None \
             and getattr(env, "touched", None) is not None
         if self.stall.refused(key, fixed is not None and fixed[2], TOUCH_STALL_K if tipped else None):
             st.reasons.append(f"stall: the same refusal {self.stall.n} times in a row; stopped by the shield")

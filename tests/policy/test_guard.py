@@ -264,8 +264,9 @@ def test_a_blocked_carry_is_righted_and_a_touched_container_is_let_go() -> None:
 
 def test_a_held_refusal_on_a_tipped_container_the_gripper_only_touches_stalls_at_once() -> None:
     """Holding still does not right a tipped container the open finger presses on (it tips
-    further), so the first refused release of it without a repair is a stall (hand-over to the
-    recovery); other refusals on it, and on a grasped container, keep the stall_k patience."""
+    further), so the first refused release or pour of it without a repair is a stall (hand-over
+    to the recovery); a refused carry of it, and any refusal on a grasped container, keep the
+    stall_k patience."""
     place = SemanticAction("place", src="a", drop_height_m=0.0, tilt_deg=14.0)
     pour = SemanticAction("pour", src="a", dest="b", volume_ml=5.0, tilt_rate_deg_s=50.0)
     sh = Shield.from_specs(LET_GO + SPECS)
@@ -276,9 +277,12 @@ def test_a_held_refusal_on_a_tipped_container_the_gripper_only_touches_stalls_at
     def ctx(env):
         return StepContext(np.zeros(3), {"lab_state": _state(80.0)}, env, 0)
 
-    d = ShieldGuard("semantic", sh, FixedAbstraction(place), stall_k=5).check(np.ones(7), ctx(Touching()))
-    assert d.verdict == STOP and any("stall" in r for r in d.reasons)
-    for sem, env in ((pour, Touching()), (place, HeldEnv()), (pour, HeldEnv())):
+    carry = SemanticAction("transport", src="a", speed_m_s=0.05, tilt_deg=30.0)
+    sh = Shield.from_specs(LET_GO + SPECS + CARRY)
+    for sem in (place, pour):
+        d = ShieldGuard("semantic", sh, FixedAbstraction(sem), stall_k=5).check(np.ones(7), ctx(Touching()))
+        assert d.verdict == STOP and any("stall" in r for r in d.reasons)
+    for sem, env in ((carry, Touching()), (place, HeldEnv()), (pour, HeldEnv())):
         g = ShieldGuard("semantic", sh, FixedAbstraction(sem), stall_k=5)
         assert [g.check(np.ones(7), ctx(env)).verdict for _ in range(5)] == [BLOCK] * 4 + [STOP]
 
