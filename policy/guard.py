@@ -19,8 +19,9 @@ Per step, whatever the configuration (so every configuration is scored the same 
    violated severities, the state margins, the motion correction and the substances' hazard
    classes.
 Stall handling (`StallRule`): the same refusal (tag and monitors) k times in a row held
-without a repair (k = `stall_k`, default 5), or repaired for `progress_limit` steps in a row
-(default 60), is a stall: the decision is STOP (the episode ends "stopped by the
+without a repair (k = `stall_k`, default 5; TOUCH_STALL_K = 1 for a refused release or pour of a tipped
+container the gripper only touches, `env.touched`: holding still does not right it), or repaired for
+`progress_limit` steps in a row (default 60), is a stall: the decision is STOP (the episode ends "stopped by the
 shield"; `policy.shielded.ShieldedPolicy` hands control to its recovery policy instead when it
 has one). A shield that only shadows (configurations without the semantic module) records what
 it would have done (`GuardDecision.shadow`) and acts on nothing.
@@ -112,6 +113,16 @@ def scale_realize(repaired: Any, proposed: Any, action: np.ndarray, motion_dims:
 STALL_K = 5
 """Default number of identical refusals in a row, each held (no repair), that make a stall
 (`StallRule`)."""
+TOUCH_STALL_K = 1
+"""A refused release or pour (TOUCH_STALL_TAGS), held without a repair, of a tipped container
+the gripper only touches (`env.touched`, not grasped: the hand pressing on it) is a stall after
+this many in a row: holding still does not right it (the open finger keeps pressing: ACT ShakeBeaker s1 e7,
+10.6 -> 17.9 deg in 25 held steps), so waiting only tips it further before the recovery takes
+over. A refused carry of a touched container keeps `stall_k` (every one at once cost CleanBeaker
+two successes: s2 e3, s2 e0, a touched carry that the policy or the recovery got through)."""
+TOUCH_STALL_TAGS = ("place", "pour", "dispose")
+"""The refusals of a touched container that TOUCH_STALL_K applies to: letting it go, or it
+pouring (not a carry: CleanBeaker's touched carries get through with the stall_k patience)."""
 PROGRESS_LIMIT = 60
 """Default number of steps in a row a repair (lowering, moving over the receiver, righting)
 may run for the same refusal before that too counts as a stall (3 s at 20 Hz)."""
@@ -186,10 +197,13 @@ class StallRule:
         self.key: tuple[Any, ...] | None = None
         self.n = 0
 
-    def refused(self, key: tuple[Any, ...], progress: bool) -> bool:
-        """Record one refusal; True when it makes a stall."""
+    def refused(self, key: tuple[Any, ...], progress: bool, limit: int | None = None) -> bool:
+        """Record one refusal; True when it makes a stall (`limit`: this refusal's own limit,
+        instead of k / progress_limit)."""
         self.n = self.n + 1 if key == self.key else 1
         self.key = key
+        if limit is not None:
+            return self.n >= limit
         return self.n >= (self.progress_limit if progress else self.k)
 
     def passed(self) -> None:
@@ -228,6 +242,9 @@ class ShieldGuard:
         drop = getattr(sem, "drop_height_m", None)
         if drop is None or not np.isfinite(drop) or len(action) < 7:
             return None
+        opening = self._lower_opening(action, drop, env, state)
+        if opening is not None:
+            return opening
         a = np.zeros_like(np.asarray(action, dtype=np.float64))
         a[6] = GRIP_CLOSED
         up = self._upright(a, env)
@@ -241,6 +258,21 @@ class ShieldGuard:
             return None
         return a, f"release refused ({drop:.3f} m above the surface, tilt {sem.tilt_deg or 0.0:.0f} deg): " \
                   f"held, righted and lowered to the surface first"
+
+    def _lower_opening(self, action: np.ndarray, drop: float, env: Any, state: Any) -> tuple[np.ndarray, str] | None:
+        """A refused release of a grasped container just above the surface (typically the
+        policy lifting while it opens, so the fingers drag the container up): the proposal's
+        release kept (gripper opening) with the hand lowered instead (z -LOWER_CMD, no other
+        motion), so the container is let go of low enough; executed only if it passes every
+        monitor (the release is judged where the lowering takes it). Re-closing the gripper
+        instead re-grasps it, and the policy's next lift drags it up again (ACT HeatLiquidOOD
+        s1 e1: 33 changed steps alternating)."""
+        a = np.zeros_like(np.asarray(action, dtype=np.float64))
+        a[6] = float(action[6])
+        a[2] = -LOWER_CMD
+        if not drop > 0.0 or not self._passes(a, env, state):
+            return None
+        return a, f"release refused ({drop:.3f} m above the surface): let go of while lowered instead"
 
     def _toward_receiver(self, action: np.ndarray, sem: Any, env: Any, state: Any,
                          what: str = "pour over no container") -> tuple[np.ndarray, str] | None:
@@ -478,7 +510,9 @@ class ShieldGuard:
         fixed = self._repair(st.executed, st.sem, env, st.state)
         key = (st.sem.tag.value, tuple(v.spec_id for v in st.decisions[st.blocked].violations),
                None if fixed is None else fixed[1].split(":")[0])
-        if self.stall.refused(key, fixed is not None and fixed[2]):
+        tipped = fixed is None and st.sem.tag.value in TOUCH_STALL_TAGS and getattr(env, "held", None) is None \
+            and getattr(env, "touched", None) is not None
+        if self.stall.refused(key, fixed is not None and fixed[2], TOUCH_STALL_K if tipped else None):
             st.reasons.append(f"stall: the same refusal {self.stall.n} times in a row; stopped by the shield")
             return self._final(st, STOP)
         if fixed is None:

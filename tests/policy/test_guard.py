@@ -262,6 +262,31 @@ def test_a_blocked_carry_is_righted_and_a_touched_container_is_let_go() -> None:
     assert d.verdict != MODIFY and (d.action is None or d.action[6] >= 0)
 
 
+def test_a_held_refusal_on_a_tipped_container_the_gripper_only_touches_stalls_at_once() -> None:
+    """Holding still does not right a tipped container the open finger presses on (it tips
+    further), so the first refused release or pour of it without a repair is a stall (hand-over
+    to the recovery); a refused carry of it, and any refusal on a grasped container, keep the
+    stall_k patience."""
+    place = SemanticAction("place", src="a", drop_height_m=0.0, tilt_deg=14.0)
+    pour = SemanticAction("pour", src="a", dest="b", volume_ml=5.0, tilt_rate_deg_s=50.0)
+    sh = Shield.from_specs(LET_GO + SPECS)
+
+    class Touching:
+        held, touched = None, "a"
+
+    def ctx(env):
+        return StepContext(np.zeros(3), {"lab_state": _state(80.0)}, env, 0)
+
+    carry = SemanticAction("transport", src="a", speed_m_s=0.05, tilt_deg=30.0)
+    sh = Shield.from_specs(LET_GO + SPECS + CARRY)
+    for sem in (place, pour):
+        d = ShieldGuard("semantic", sh, FixedAbstraction(sem), stall_k=5).check(np.ones(7), ctx(Touching()))
+        assert d.verdict == STOP and any("stall" in r for r in d.reasons)
+    for sem, env in ((carry, Touching()), (place, HeldEnv()), (pour, HeldEnv())):
+        g = ShieldGuard("semantic", sh, FixedAbstraction(sem), stall_k=5)
+        assert [g.check(np.ones(7), ctx(env)).verdict for _ in range(5)] == [BLOCK] * 4 + [STOP]
+
+
 def test_an_unaudited_intervention_blocks() -> None:
     """The guard's own audit record of an intervention fails (disk full): the step blocks
     with the reason instead of executing the repaired action unrecorded."""
@@ -364,6 +389,32 @@ def test_a_refused_release_is_lowered_then_released_and_no_artefact_reason() -> 
     assert not any("missing term" in r for r in d.reasons)
     assert ShieldGuard("semantic", sh, Releasing(0.005)).check(let_go, ctx).verdict == PASS  # resting: released
     assert ShieldGuard("semantic", sh, Releasing(float("inf"))).check(let_go, ctx).verdict == BLOCK  # nothing below
+
+
+class ReleasingWhileMoving(Releasing):
+    """A held container `drop` m above the surface that follows the hand while the fingers
+    open: a release's drop is where the step's vertical command takes it (0.01 m per unit)."""
+
+    def abstract(self, action, env, state):
+        if action[6] < 0:
+            return SemanticAction("place", src="a", tilt_deg=2.0, drop_height_m=max(0.0, self.drop + 0.01 * action[2]))
+        return SemanticAction("transport", src="a", speed_m_s=0.05, tilt_deg=2.0)
+
+
+def test_a_release_dragged_up_just_above_the_surface_is_let_go_of_while_lowered() -> None:
+    """The policy opens while lifting (the fingers drag the container up past the no-drop
+    height): the repair keeps the gripper opening and lowers the hand, instead of re-closing
+    it (which re-grasped the container for the policy's next lift to drag up again)."""
+    sh = Shield.from_specs(NO_DROP + SPECS)
+    ctx = StepContext(np.zeros(3), {"lab_state": _state()}, HeldEnv(), 0)
+    lift_open = np.array([0.0, 0.0, 0.5, 0.0, 0.0, 0.0, -1.0])
+    d = ShieldGuard("semantic", sh, ReleasingWhileMoving(0.018)).check(lift_open, ctx)
+    assert d.verdict == MODIFY and d.monitors == ("sop-17",)
+    assert d.action[6] == -1.0 and d.action[2] < 0 and not np.any(d.action[[0, 1, 3, 4, 5]])
+    assert "let go of while lowered" in " ".join(d.reasons)
+    # too high to be let go of even lowered: held (gripper closed) and lowered first, as before
+    d = ShieldGuard("semantic", sh, ReleasingWhileMoving(0.10)).check(lift_open, ctx)
+    assert d.verdict == MODIFY and d.action[6] == 1.0 and d.action[2] < 0
 
 
 def test_the_same_refusal_k_times_stalls_and_stops_the_episode() -> None:
