@@ -27,13 +27,16 @@ from labguard_cli.common import (
 from labguard_cli.inputs import rejected_or_fail
 
 
-# the options `train act` and `train bc` share: (parameter, its type, the option); `record` and
-# `dart` fill TrainRequest's record_episodes and dart_sigma
+# the options `train act` and `train bc` share: (parameter, its type, the option); `record`,
+# `dart` and `dart_*` fill TrainRequest's record_episodes, dart_sigma and dart_*_(p|sigma)
 _SHARED: tuple[tuple[str, Any, Any], ...] = (
     ("task", str, typer.Option(..., "--task", help="lab task, e.g. PourLiquid")),
     ("demos", Optional[Path], typer.Option(None, "--demos", help="demonstrations (.hdf5 robomimic-style or .npz)")),
     ("record", int, typer.Option(50, "--record", help="scripted demos to record when none exist")),
     ("dart", float, typer.Option(0.0, "--dart", help="DART noise std on the executed motion while recording")),
+    ("dart_burst", float, typer.Option(0.0, "--dart-burst", help="structured DART: per-step chance of a burst (a held offset, 4-10 steps)")),
+    ("dart_pos", float, typer.Option(0.0, "--dart-pos", help="structured DART: burst offset std on the position commands")),
+    ("dart_rot", float, typer.Option(0.0, "--dart-rot", help="structured DART: burst offset std on the rotation commands")),
     ("steps", int, typer.Option(2000, "--steps", help="gradient steps (overridden by --epochs)")),
     ("epochs", Optional[float], typer.Option(None, "--epochs", help="passes over the training windows")),
     ("gripper", str, typer.Option("binary", "--gripper", help="binary (latched, hysteresis) or regress")),
@@ -43,7 +46,8 @@ _SHARED: tuple[tuple[str, Any, Any], ...] = (
     ("device", str, typer.Option("cpu", "--device", help="cpu or cuda[:i]")),
     ("synthetic", bool, typer.Option(False, "--synthetic", help="train on toy reaching demos (no envs)")),
 )
-_REQUEST_FIELD = {"record": "record_episodes", "dart": "dart_sigma"}
+_REQUEST_FIELD = {"record": "record_episodes", "dart": "dart_sigma", "dart_burst": "dart_burst_p",
+                  "dart_pos": "dart_pos_sigma", "dart_rot": "dart_rot_sigma"}
 
 
 def _train_options(fn: Callable[..., int]) -> Callable[..., int]:

@@ -31,6 +31,7 @@ from policy.paths import CHECKPOINT_DIR
 
 from policy.act.config import ACTConfig
 from policy.act.data import STD_FLOOR, Episode, Normalizer, load_demos, low_dim_keys, synthetic_episodes
+from policy.dart_noise import DriftNoise, noise_from_attrs
 from policy.demonstrations import load_raw_hdf5, record_with_expert
 from policy.envs_adapter import Unavailable
 from policy.obs import CLIP, OBJECT, ObsSpec
@@ -48,6 +49,10 @@ class TrainRequest(BaseModel):
     demos: Path | None = None
     record_episodes: int = Field(50, gt=0, le=5000)
     dart_sigma: float = Field(0.0, ge=0.0, le=1.0)
+    # structured DART (policy.dart_noise): bursts of a held offset on the executed motion
+    dart_burst_p: float = Field(0.0, ge=0.0, le=1.0)
+    dart_pos_sigma: float = Field(0.0, ge=0.0, le=1.0)
+    dart_rot_sigma: float = Field(0.0, ge=0.0, le=1.0)
     # motion: object + history features; focus: object + the liquid-weighted container (policy/obs.py)
     obs: Literal["object", "motion", "focus", "keys"] = "object"
     steps: int = Field(2000, gt=0, le=1_000_000)
@@ -86,21 +91,30 @@ def output_path(req: TrainRequest) -> Path:
     return out
 
 
-def demo_file(task: str, n: int, dart: float, seed: int) -> Path:
-    return DEMO_DIR / f"{task}_n{n}_dart{dart:g}_s{seed}.hdf5"
+def demo_file(task: str, n: int, dart: float, seed: int, noise: DriftNoise | None = None) -> Path:
+    """runs/demos/<task>_n<N>_dart<sigma>[_burst<p>_pos<s>_rot<s>]_s<seed>.hdf5"""
+    burst = (f"_burst{noise.burst_p:g}_pos{noise.pos_sigma:g}_rot{noise.rot_sigma:g}"
+             if noise is not None and noise.bursts else "")
+    return DEMO_DIR / f"{task}_n{n}_dart{dart:g}{burst}_s{seed}.hdf5"
 
 
-def find_demos(task: str, n: int = 50, dart: float = 0.0, seed: int = 0) -> Path | None:
-    p = demo_file(task, n, dart, seed)
+def request_noise(req: TrainRequest) -> DriftNoise:
+    return DriftNoise(req.dart_sigma, req.dart_pos_sigma, req.dart_rot_sigma, req.dart_burst_p)
+
+
+def find_demos(task: str, n: int = 50, dart: float = 0.0, seed: int = 0, noise: DriftNoise | None = None) -> Path | None:
+    p = demo_file(task, n, dart, seed, noise)
     return p if p.is_file() else None
 
 
-def record_demos(task: str, episodes: int, seed: int, progress: bool = True, dart: float = 0.0) -> Path:
+def record_demos(task: str, episodes: int, seed: int, progress: bool = True, dart: float = 0.0,
+                 noise: DriftNoise | None = None) -> Path:
     """Record scripted-expert demos (policy.demonstrations) into `demo_file(...)`."""
-    out = demo_file(task, episodes, dart, seed)
+    out = demo_file(task, episodes, dart, seed, noise)
+    noisy = dart > 0 or (noise is not None and noise.bursts)
     try:
         record_with_expert(task, episodes, out, seed=seed, progress=progress, dart_sigma=dart,
-                           max_tries=(6 if dart > 0 else 2) * episodes)
+                           max_tries=(6 if noisy else 2) * episodes, noise=noise)
     except Unavailable as e:
         raise ValueError(f"no demonstrations for {task} and none can be recorded: {e}") from None
     return out
@@ -195,15 +209,18 @@ def write_history(out: Path, history: list[dict[str, float]], summary: dict[str,
 def run_training(req: TrainRequest) -> dict[str, Any]:
     out = output_path(req)
     dart = req.dart_sigma
+    dart_noise: dict[str, Any] | None = None
     if req.synthetic:
         episodes, source, spec = synthetic_episodes(50, seed=req.seed), "synthetic", None
     else:
-        path = (req.demos or find_demos(req.task, req.record_episodes, req.dart_sigma, req.seed)
-                or record_demos(req.task, req.record_episodes, req.seed, req.progress, req.dart_sigma))
+        noise = request_noise(req)
+        path = (req.demos or find_demos(req.task, req.record_episodes, req.dart_sigma, req.seed, noise)
+                or record_demos(req.task, req.record_episodes, req.seed, req.progress, req.dart_sigma, noise))
         episodes, spec, attrs = load_episodes(Path(path), req.obs)
         source = str(path)
         if "dart_sigma" in attrs:  # the noise the demos were actually recorded with
             dart = float(attrs["dart_sigma"])
+            dart_noise = noise_from_attrs(attrs).to_attrs()
     train, val = split(episodes, req.val_fraction)
     norm = fit_normalizer(train, spec)
     S, A = train[0].obs.shape[1], train[0].actions.shape[1]
@@ -215,7 +232,7 @@ def run_training(req: TrainRequest) -> dict[str, Any]:
     meta: dict[str, Any] = {"task": req.task, "algo": req.algo, "demos": source,
                             "obs_spec": spec.to_dict() if spec is not None else None,
                             "obs_keys": list(spec.keys) if spec is not None and spec.kind == "keys" else [],
-                            "dart_sigma": dart, "n_val_episodes": len(val)}
+                            "dart_sigma": dart, "dart_noise": dart_noise, "n_val_episodes": len(val)}
     if req.gripper == "binary" and A > GRIPPER_DIM and not req.synthetic:
         meta["action"] = {"gripper": "binary", "gripper_dim": GRIPPER_DIM, "hysteresis": req.hysteresis}
     if req.algo == "act":
@@ -243,7 +260,7 @@ def run_training(req: TrainRequest) -> dict[str, Any]:
                "params": sum(p.numel() for p in res.model.parameters()), "state_dim": S,
                "episodes": len(train), "val_episodes": len(val), "windows": windows, "steps": cfg.steps,
                "epochs": round(cfg.steps * min(batch, windows) / windows, 2),
-               "train_time_s": round(res.train_time_s, 1), "seed": req.seed, "dart_sigma": dart,
+               "train_time_s": round(res.train_time_s, 1), "seed": req.seed, "dart_sigma": dart, "dart_noise": dart_noise,
                "final_l1": last["l1"], "final_kl": last.get("kl"), "final_val_l1": last.get("val_l1"),
                "convergence": convergence(res.history, "val_l1" if val else "l1"), "demos": source,
                "config": cfg.model_dump(mode="json")}
