@@ -20,7 +20,7 @@ import json
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Sequence
 
 import numpy as np
 from tqdm import tqdm
@@ -154,7 +154,7 @@ FILE_ATTRS_MUST_AGREE = ("task", "obs_spec", "containers", "dart_sigma", "dart_p
                          "dart_burst_p", "dart_burst_min", "dart_burst_max")
 
 
-def merge_demo_files(inputs: list[str | Path], out: str | Path) -> dict[str, Any]:
+def merge_demo_files(inputs: Sequence[str | Path], out: str | Path) -> dict[str, Any]:
     """Concatenate demo files of one task recorded with different `seed`s (e.g. in parallel
     processes) into `out`, demos renumbered in input order. Refuses files that disagree on the
     task, observation spec, container order or noise, or that share an episode seed."""

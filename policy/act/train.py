@@ -68,6 +68,17 @@ def val_l1(model: ACT, S: torch.Tensor, C: torch.Tensor, P: torch.Tensor, batch:
     return tot / max(cnt, 1.0)
 
 
+VAL_MAX_WINDOWS = 8192  # held-out windows scored per evaluation (an even stride beyond this)
+
+
+def val_subset(*arrays: np.ndarray, cap: int = VAL_MAX_WINDOWS) -> tuple[np.ndarray, ...]:
+    """Every k-th held-out window, k = ceil(n / cap), so each of the 200 evaluations costs at
+    most `cap` forward passes (all of them when n <= cap); the same windows every time."""
+    n = len(arrays[0])
+    k = max(1, math.ceil(n / cap))
+    return tuple(a[::k] for a in arrays)
+
+
 def train_act(episodes: Sequence[Episode], cfg: ACTConfig, seed: int = 0,
               out: str | Path | None = None, ckpt_every: int = 1000, progress: bool = True,
               meta: dict[str, Any] | None = None, threads: int | None = None,
@@ -88,8 +99,7 @@ def train_act(episodes: Sequence[Episode], cfg: ACTConfig, seed: int = 0,
     n = len(S)
     V = None
     if val:
-        vs, vc, vp = make_windows(val, cfg.chunk_size, norm)
-        V = tuple(torch.from_numpy(x).to(dev) for x in (vs, vc, vp))
+        V = tuple(torch.from_numpy(x).to(dev) for x in val_subset(*make_windows(val, cfg.chunk_size, norm)))
     model = ACT(cfg).to(dev)
     opt, gen, bar = start_training(model, cfg, seed, progress, "train act")
     history: list[dict[str, float]] = []
