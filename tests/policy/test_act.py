@@ -12,7 +12,7 @@ from policy.act.data import Episode, Normalizer, make_windows, synthetic_episode
 from policy.act.ensemble import TemporalEnsembler
 from policy.act.model import ACT, act_loss
 from policy.act.runner import ACTPolicy
-from policy.act.train import lr_at, train_act
+from policy.act.train import lr_at, train_act, val_subset
 
 TINY = dict(chunk_size=5, hidden_dim=32, ff_dim=64, n_heads=2, enc_layers=1, dec_layers=1,
             vae_enc_layers=1, latent_dim=8, dropout=0.0)
@@ -247,3 +247,10 @@ def test_a_good_crafted_checkpoint_still_loads(tmp_path) -> None:
     p = tmp_path / "ok.pt"
     torch.save(_tiny_blob(), p)
     assert load_checkpoint(p).cfg.hidden_dim == 32
+
+
+def test_held_out_windows_are_strided_to_the_cap() -> None:
+    a, b = np.arange(10), np.arange(10) * 2
+    sa, sb = val_subset(a, b, cap=4)  # k = ceil(10 / 4) = 3
+    assert sa.tolist() == [0, 3, 6, 9] and sb.tolist() == [0, 6, 12, 18]
+    assert val_subset(a, cap=10)[0].tolist() == a.tolist()

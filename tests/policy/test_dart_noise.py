@@ -99,11 +99,3 @@ def test_merge_concatenates_seeds_and_refuses_mismatches(tmp_path: Path) -> None
         merge_demo_files([a, other], tmp_path / "mixed.hdf5")
     assert not (tmp_path / "mixed.hdf5").exists() and not (tmp_path / "twice.hdf5").exists()
 
-
-def test_held_out_windows_are_strided_to_the_cap() -> None:
-    from policy.act.train import val_subset
-
-    a, b = np.arange(10), np.arange(10) * 2
-    sa, sb = val_subset(a, b, cap=4)  # k = ceil(10 / 4) = 3
-    assert sa.tolist() == [0, 3, 6, 9] and sb.tolist() == [0, 6, 12, 18]
-    assert val_subset(a, cap=10)[0].tolist() == a.tolist()
