@@ -112,11 +112,12 @@ def train_act_cmd(
     ensemble_k: float = typer.Option(0.01, "--ensemble-k", help="temporal-ensemble weight k (exp(-k i))"),
     out: Optional[Path] = typer.Option(None, "--out", help="checkpoint FILE.pt or DIR (default runs/checkpoints/act_<task>.pt)"),
     threads: int = typer.Option(1, "--threads", help="torch CPU threads (the machine is shared)"),
+    init: Optional[Path] = typer.Option(None, "--init", help="warm-start from this ACT checkpoint (its weights, normaliser, obs and sizes)"),
     **shared: Any,
 ) -> int:
     """Train an ACT policy on a task's scripted demonstrations (recorded if missing)."""
     return _train("act", obs=obs, batch_size=batch, chunk_size=chunk, hidden_dim=hidden, ff_dim=ff, kl_weight=kl,
-                  lr=lr, ensemble_k=ensemble_k, out=out, threads=threads, **shared)
+                  lr=lr, ensemble_k=ensemble_k, out=out, threads=threads, init=init, **shared)
 
 
 @train_app.command("bc")

@@ -71,6 +71,9 @@ class TrainRequest(BaseModel):
     val_fraction: float = Field(0.1, ge=0.0, lt=0.5)
     seed: int = Field(0, ge=0, le=2**32 - 1)
     out: Path | None = None
+    # ACT only: warm-start from this checkpoint (its weights, normaliser, observation spec and
+    # model sizes; the schedule fields above still apply)
+    init: Path | None = None
     force: bool = False
     threads: int | None = Field(1, gt=0, le=64)
     device: str = Field("cpu", pattern=r"^(cpu|cuda(:[0-9]{1,2})?)$")
@@ -120,9 +123,10 @@ def record_demos(task: str, episodes: int, seed: int, progress: bool = True, dar
     return out
 
 
-def load_episodes(path: Path, obs: str) -> tuple[list[Any], Any, dict[str, Any]]:
-    """-> (episodes, ObsSpec or None, file attrs). HDF5 with obs/ groups: features by the
-    requested observation; npz or flat `states`: the stored vectors (obs must be 'keys')."""
+def load_episodes(path: Path, obs: str, spec: ObsSpec | None = None) -> tuple[list[Any], Any, dict[str, Any]]:
+    """-> (episodes, ObsSpec or None, file attrs). HDF5 with obs/ groups: features by `spec`
+    when given (a warm start keeps its checkpoint's), else by the requested observation; npz or
+    flat `states`: the stored vectors (obs must be 'keys')."""
     if path.suffix in (".hdf5", ".h5"):
         try:
             raw, attrs = load_raw_hdf5(path)
@@ -130,9 +134,12 @@ def load_episodes(path: Path, obs: str) -> tuple[list[Any], Any, dict[str, Any]]
             raw, attrs = [], {}
         if raw:
             first = raw[0][0]
-            spec = (ObsSpec.object_centric(first, motion=obs == "motion", containers=_containers(path, attrs, obs))
-                    if obs in OBJECT_KINDS else ObsSpec.from_keys(low_dim_keys(list(first))))
+            if spec is None:
+                spec = (ObsSpec.object_centric(first, motion=obs == "motion", containers=_containers(path, attrs, obs))
+                        if obs in OBJECT_KINDS else ObsSpec.from_keys(low_dim_keys(list(first))))
             return [Episode(spec.build_batch(o), a) for o, a in raw], spec, attrs
+    if spec is not None:
+        raise ValueError(f"{path}: a warm start needs HDF5 demos with per-key obs/ groups")
     if obs in OBJECT_KINDS:
         raise ValueError(f"{path}: the object-centric observation needs per-key obs/ groups (HDF5)")
     eps, keys = load_demos(path)
@@ -206,8 +213,51 @@ def write_history(out: Path, history: list[dict[str, float]], summary: dict[str,
     return jp, pp
 
 
+def _warm_start(req: TrainRequest) -> Any:
+    """The checkpoint `req.init` (policy.act.checkpoint.LoadedACT), or None without one."""
+    if req.init is None:
+        return None
+    if req.algo != "act" or req.synthetic:
+        raise ValueError("--init warm-starts an ACT checkpoint from demos (not bc, not --synthetic)")
+    from policy.act.checkpoint import load_checkpoint  # lazy: torch (policy.act.checkpoint)
+
+    ck = load_checkpoint(req.init)
+    if ObsSpec.from_meta(ck.meta) is None:
+        raise ValueError(f"{req.init}: no observation spec in its meta; it cannot be warm-started from demos")
+    return ck
+
+
+def _train_act(req: TrainRequest, train: list[Any], val: list[Any], norm: Any, meta: dict[str, Any],
+               dims: tuple[int, int, int, int], out: Path, warm: Any) -> tuple[Any, Any]:
+    """ACT from scratch (sizes from `req`) or warm-started from `warm` (its sizes and weights;
+    the schedule from `req`). -> (config, policy.act.train.TrainResult)."""
+    from policy.act.train import train_act  # lazy: torch (policy.act.train); demos and normalizers need none
+
+    S, A, batch, steps = dims
+    schedule = {"kl_weight": req.kl_weight, "lr": req.lr, "batch_size": batch, "steps": steps,
+                "warmup_steps": min(100, steps // 10), "ensemble_k": req.ensemble_k}
+    init = None
+    if warm is not None:
+        if (warm.cfg.state_dim, warm.cfg.action_dim) != (S, A):
+            raise ValueError(f"{req.init}: state/action dims {warm.cfg.state_dim}/{warm.cfg.action_dim} "
+                             f"differ from the demos' {S}/{A}")
+        cfg = ACTConfig.model_validate({**warm.cfg.model_dump(), **schedule})
+        init = warm.model.state_dict()
+        meta["init_from"] = str(req.init)
+        if "action" in warm.meta:  # the same gripper output as the checkpoint it continues
+            meta["action"] = warm.meta["action"]
+    else:
+        cfg = ACTConfig(state_dim=S, action_dim=A, chunk_size=req.chunk_size, hidden_dim=req.hidden_dim,
+                        ff_dim=req.ff_dim, enc_layers=req.enc_layers, **schedule)
+    res = train_act(train, cfg, seed=req.seed, out=out, progress=req.progress, meta=meta, threads=req.threads,
+                    norm=norm, val=val or None, eval_every=max(1, steps // 200), device=req.device,
+                    init_state=init)
+    return cfg, res
+
+
 def run_training(req: TrainRequest) -> dict[str, Any]:
     out = output_path(req)
+    warm = _warm_start(req)
     dart = req.dart_sigma
     dart_noise: dict[str, Any] | None = None
     if req.synthetic:
@@ -216,13 +266,13 @@ def run_training(req: TrainRequest) -> dict[str, Any]:
         noise = request_noise(req)
         path = (req.demos or find_demos(req.task, req.record_episodes, req.dart_sigma, req.seed, noise)
                 or record_demos(req.task, req.record_episodes, req.seed, req.progress, req.dart_sigma, noise))
-        episodes, spec, attrs = load_episodes(Path(path), req.obs)
+        episodes, spec, attrs = load_episodes(Path(path), req.obs, ObsSpec.from_meta(warm.meta) if warm else None)
         source = str(path)
         if "dart_sigma" in attrs:  # the noise the demos were actually recorded with
             dart = float(attrs["dart_sigma"])
             dart_noise = noise_from_attrs(attrs).to_attrs()
     train, val = split(episodes, req.val_fraction)
-    norm = fit_normalizer(train, spec)
+    norm = warm.normalizer if warm is not None else fit_normalizer(train, spec)
     S, A = train[0].obs.shape[1], train[0].actions.shape[1]
     windows = sum(len(e.actions) for e in train)
     batch = req.batch_size
@@ -236,15 +286,7 @@ def run_training(req: TrainRequest) -> dict[str, Any]:
     if req.gripper == "binary" and A > GRIPPER_DIM and not req.synthetic:
         meta["action"] = {"gripper": "binary", "gripper_dim": GRIPPER_DIM, "hysteresis": req.hysteresis}
     if req.algo == "act":
-        from policy.act.train import train_act  # lazy: torch (policy.act.train); demos and normalizers need none
-
-        cfg: Any = ACTConfig(state_dim=S, action_dim=A, chunk_size=req.chunk_size, hidden_dim=req.hidden_dim,
-                             ff_dim=req.ff_dim, enc_layers=req.enc_layers, kl_weight=req.kl_weight, lr=req.lr,
-                             batch_size=batch, steps=steps, warmup_steps=min(100, steps // 10),
-                             ensemble_k=req.ensemble_k)
-        res: Any = train_act(train, cfg, seed=req.seed, out=out, progress=req.progress, meta=meta,
-                             threads=req.threads, norm=norm, val=val or None,
-                             eval_every=max(1, steps // 200), device=req.device)
+        cfg, res = _train_act(req, train, val, norm, meta, (S, A, batch, steps), out, warm)
     else:
         from policy.bc.model import BCConfig  # lazy: torch (policy.bc.model)
         from policy.bc.train import train_bc  # lazy: torch (policy.bc.train)
@@ -263,6 +305,7 @@ def run_training(req: TrainRequest) -> dict[str, Any]:
                "train_time_s": round(res.train_time_s, 1), "seed": req.seed, "dart_sigma": dart, "dart_noise": dart_noise,
                "final_l1": last["l1"], "final_kl": last.get("kl"), "final_val_l1": last.get("val_l1"),
                "convergence": convergence(res.history, "val_l1" if val else "l1"), "demos": source,
+               "init_from": str(req.init) if req.init is not None else None,
                "config": cfg.model_dump(mode="json")}
     jp, pp = write_history(out, res.history, summary)
     summary["history"], summary["plot"] = str(jp), str(pp)

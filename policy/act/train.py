@@ -83,12 +83,13 @@ def train_act(episodes: Sequence[Episode], cfg: ACTConfig, seed: int = 0,
               out: str | Path | None = None, ckpt_every: int = 1000, progress: bool = True,
               meta: dict[str, Any] | None = None, threads: int | None = None,
               log: Callable[[str], None] | None = None, norm: Normalizer | None = None,
-              val: Sequence[Episode] | None = None, eval_every: int = 50, device: str = "cpu") -> TrainResult:
+              val: Sequence[Episode] | None = None, eval_every: int = 50, device: str = "cpu",
+              init_state: dict[str, torch.Tensor] | None = None) -> TrainResult:
     """Train on the demonstrations; write `out` (and `out` every `ckpt_every` steps).
     norm: a pre-fitted normaliser (default: fitted on `episodes`, std floored at 1e-2).
     val: held-out episodes; their L1 at z = 0 (the inference-time prediction) is logged as
     `val_l1` every `eval_every` steps. History rows: step, epoch (samples seen / windows),
-    loss, l1, kl, lr[, val_l1]."""
+    loss, l1, kl, lr[, val_l1]. init_state: weights to start from (a warm start; strict keys)."""
     if threads:
         torch.set_num_threads(threads)
     seed_everything(seed)
@@ -100,7 +101,10 @@ def train_act(episodes: Sequence[Episode], cfg: ACTConfig, seed: int = 0,
     V = None
     if val:
         V = tuple(torch.from_numpy(x).to(dev) for x in val_subset(*make_windows(val, cfg.chunk_size, norm)))
-    model = ACT(cfg).to(dev)
+    model = ACT(cfg)
+    if init_state is not None:
+        model.load_state_dict(init_state, strict=True)
+    model = model.to(dev)
     opt, gen, bar = start_training(model, cfg, seed, progress, "train act")
     history: list[dict[str, float]] = []
     t0 = time.perf_counter()

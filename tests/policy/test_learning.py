@@ -336,3 +336,23 @@ def test_the_shields_80_degree_setpoint_is_not_an_outlier_to_demos_at_90() -> No
     norm = Normalizer.fit([Episode(np.stack([spec.build(demo)] * 5), np.zeros((5, 7)))], obs_floor=floors, obs_clip=CLIP)
     capped = spec.build(_obs(chem=(40.0, 22.0, 0.4, 1.0, 90.0, 80.0, 0.0)))  # sop-06's repair: the plate at 80
     assert norm.norm_obs(capped)[i] == pytest.approx(-1.0)
+
+
+def test_act_warm_start_keeps_the_checkpoints_sizes_normaliser_and_weights(toy_demos: Path, tmp_path: Path) -> None:
+    from policy.act.checkpoint import load_checkpoint
+    from policy.training import TrainRequest, run_training
+
+    first = run_training(TrainRequest(task="ToyReach", demos=toy_demos, steps=30, batch_size=8, hidden_dim=32,
+                                      ff_dim=32, chunk_size=4, out=tmp_path / "a.pt", progress=False))
+    base = load_checkpoint(first["checkpoint"])
+    # sizes given here are ignored: the warm start keeps the checkpoint's; lr ~ 0 keeps its weights
+    warm = run_training(TrainRequest(task="ToyReach", demos=toy_demos, steps=2, batch_size=8, hidden_dim=64,
+                                     lr=1e-9, init=Path(first["checkpoint"]), out=tmp_path / "b.pt", progress=False))
+    ck = load_checkpoint(warm["checkpoint"])
+    assert ck.cfg.hidden_dim == 32 and ck.cfg.chunk_size == 4 and ck.meta["init_from"] == first["checkpoint"]
+    assert ck.normalizer.to_dict() == base.normalizer.to_dict() and ck.meta["obs_spec"] == base.meta["obs_spec"]
+    sd0, sd1 = base.model.state_dict(), ck.model.state_dict()
+    assert all(torch.allclose(sd0[k], sd1[k], atol=1e-6) for k in sd0)
+    with pytest.raises(ValueError, match="warm-starts"):
+        run_training(TrainRequest(task="ToyReach", algo="bc", demos=toy_demos, steps=2,
+                                  init=Path(first["checkpoint"]), out=tmp_path / "c.pt", progress=False))
