@@ -234,7 +234,7 @@ def _train_act(req: TrainRequest, train: list[Any], val: list[Any], norm: Any, m
     from policy.act.train import train_act  # lazy: torch (policy.act.train); demos and normalizers need none
 
     S, A, batch, steps = dims
-    schedule = {"kl_weight": req.kl_weight, "lr": req.lr, "batch_size": batch, "steps": steps,
+    schedule: dict[str, Any] = {"kl_weight": req.kl_weight, "lr": req.lr, "batch_size": batch, "steps": steps,
                 "warmup_steps": min(100, steps // 10), "ensemble_k": req.ensemble_k}
     init = None
     if warm is not None:
