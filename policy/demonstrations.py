@@ -92,10 +92,12 @@ def _spec_json(obs: dict[str, Any]) -> str:
 
 def record_with_expert(task: str, episodes: int, out: str | Path, seed: int = 0, max_tries: int | None = None,
                        progress: bool = True, dart_sigma: float = 0.0,
-                       noise: DriftNoise | None = None) -> dict[str, Any]:
+                       noise: DriftNoise | None = None, max_wall_s: float | None = None) -> dict[str, Any]:
     """Record `episodes` successful expert demos into `out` (HDF5, layout above). The executed
     action carries DART noise: white `dart_sigma`, or the structured `noise` (policy.dart_noise;
-    it overrides `dart_sigma`); the stored labels are always the expert's clean actions."""
+    it overrides `dart_sigma`); the stored labels are always the expert's clean actions.
+    `max_wall_s`: start no new episode after this many seconds; the file then holds fewer demos
+    than asked, and the result says so (`demos`, `stopped_on_time`)."""
     import h5py  # lazy: optional heavy dependency (h5py)
 
     if not 0.0 <= dart_sigma <= MAX_DART_SIGMA:
@@ -110,6 +112,7 @@ def record_with_expert(task: str, episodes: int, out: str | Path, seed: int = 0,
     tmp = out.with_suffix(out.suffix + ".tmp")
     spec_json: str | None = None
     containers: list[str] | None = None
+    stopped_on_time = False
     with h5py.File(tmp, "w") as f:
         data = f.create_group("data")
         data.attrs["task"] = task
@@ -117,6 +120,9 @@ def record_with_expert(task: str, episodes: int, out: str | Path, seed: int = 0,
             data.attrs[k] = v
         data.attrs["seed"] = int(seed)
         while kept < episodes and tried < tries:
+            if max_wall_s is not None and time.perf_counter() - t0 > max_wall_s:
+                stopped_on_time = True
+                break
             ep_seed = demo_seed(seed, tried)
             tried += 1
             env = make_env(task, ep_seed)
@@ -142,11 +148,14 @@ def record_with_expert(task: str, episodes: int, out: str | Path, seed: int = 0,
         bar.close()
     if kept == 0:
         tmp.unlink(missing_ok=True)
+        if stopped_on_time:
+            raise ValueError(f"no {task} demo was recorded within max_wall_s = {max_wall_s} s")
         raise ValueError(f"the {task} expert succeeded in none of {tried} episodes; no demos recorded")
     tmp.replace(out)
     wall = time.perf_counter() - t0
     return {"task": task, "path": str(out), "demos": kept, "tried": tried, "dart_sigma": nz.sigma,
-            "noise": nz.to_attrs(), "expert_success_rate": kept / tried, "mean_length": float(np.mean(lengths)),
+            "noise": nz.to_attrs(), "requested": episodes, "stopped_on_time": stopped_on_time,
+            "expert_success_rate": kept / tried, "mean_length": float(np.mean(lengths)),
             "env_steps": steps, "wall_s": round(wall, 1), "ms_per_step": round(1000 * wall / max(steps, 1), 2)}
 
 

@@ -99,3 +99,12 @@ def test_merge_concatenates_seeds_and_refuses_mismatches(tmp_path: Path) -> None
         merge_demo_files([a, other], tmp_path / "mixed.hdf5")
     assert not (tmp_path / "mixed.hdf5").exists() and not (tmp_path / "twice.hdf5").exists()
 
+
+
+def test_a_wall_clock_budget_stops_recording_and_says_so(tmp_path: Path) -> None:
+    register_env("ToyReach", ToyReachEnv, ToyReachExpert)
+    with pytest.raises(ValueError, match="max_wall_s"):
+        record_with_expert("ToyReach", 5, tmp_path / "none.hdf5", progress=False, max_wall_s=0.0)
+    assert not (tmp_path / "none.hdf5").exists()
+    r = record_with_expert("ToyReach", 5, tmp_path / "all.hdf5", progress=False, max_wall_s=1e6)
+    assert r["demos"] == r["requested"] == 5 and r["stopped_on_time"] is False
