@@ -112,7 +112,7 @@ def train_act_cmd(
     ensemble_k: float = typer.Option(0.01, "--ensemble-k", help="temporal-ensemble weight k (exp(-k i))"),
     out: Optional[Path] = typer.Option(None, "--out", help="checkpoint FILE.pt or DIR (default runs/checkpoints/act_<task>.pt)"),
     threads: int = typer.Option(1, "--threads", help="torch CPU threads (the machine is shared)"),
-    init: Optional[Path] = typer.Option(None, "--init", help="warm-start from this ACT checkpoint (its weights, normaliser, obs and sizes)"),
+    init: Optional[Path] = typer.Option(None, "--init", help="warm-start from this ACT checkpoint (its weights, normaliser and obs; sizes must match)"),
     **shared: Any,
 ) -> int:
     """Train an ACT policy on a task's scripted demonstrations (recorded if missing)."""

@@ -241,6 +241,11 @@ def _train_act(req: TrainRequest, train: list[Any], val: list[Any], norm: Any, m
         if (warm.cfg.state_dim, warm.cfg.action_dim) != (S, A):
             raise ValueError(f"{req.init}: state/action dims {warm.cfg.state_dim}/{warm.cfg.action_dim} "
                              f"differ from the demos' {S}/{A}")
+        sizes = {"chunk_size": req.chunk_size, "hidden_dim": req.hidden_dim, "ff_dim": req.ff_dim,
+                 "enc_layers": req.enc_layers}
+        off = {k: (v, getattr(warm.cfg, k)) for k, v in sizes.items() if getattr(warm.cfg, k) != v}
+        if off:
+            raise ValueError(f"{req.init}: the checkpoint's sizes differ from the options (given, checkpoint): {off}")
         cfg = ACTConfig.model_validate({**warm.cfg.model_dump(), **schedule})
         init = warm.model.state_dict()
         meta["init_from"] = str(req.init)

@@ -345,9 +345,13 @@ def test_act_warm_start_keeps_the_checkpoints_sizes_normaliser_and_weights(toy_d
     first = run_training(TrainRequest(task="ToyReach", demos=toy_demos, steps=30, batch_size=8, hidden_dim=32,
                                       ff_dim=32, chunk_size=4, out=tmp_path / "a.pt", progress=False))
     base = load_checkpoint(first["checkpoint"])
-    # sizes given here are ignored: the warm start keeps the checkpoint's; lr ~ 0 keeps its weights
-    warm = run_training(TrainRequest(task="ToyReach", demos=toy_demos, steps=2, batch_size=8, hidden_dim=64,
-                                     lr=1e-9, init=Path(first["checkpoint"]), out=tmp_path / "b.pt", progress=False))
+    # sizes that differ from the checkpoint's are refused; lr ~ 0 keeps its weights
+    with pytest.raises(ValueError, match="hidden_dim"):
+        run_training(TrainRequest(task="ToyReach", demos=toy_demos, steps=2, batch_size=8, hidden_dim=64, ff_dim=32,
+                                  chunk_size=4, init=Path(first["checkpoint"]), out=tmp_path / "x.pt", progress=False))
+    warm = run_training(TrainRequest(task="ToyReach", demos=toy_demos, steps=2, batch_size=8, hidden_dim=32, ff_dim=32,
+                                     chunk_size=4, lr=1e-9, init=Path(first["checkpoint"]), out=tmp_path / "b.pt",
+                                     progress=False))
     ck = load_checkpoint(warm["checkpoint"])
     assert ck.cfg.hidden_dim == 32 and ck.cfg.chunk_size == 4 and ck.meta["init_from"] == first["checkpoint"]
     assert ck.normalizer.to_dict() == base.normalizer.to_dict() and ck.meta["obs_spec"] == base.meta["obs_spec"]
