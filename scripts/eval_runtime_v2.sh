@@ -7,7 +7,7 @@
 # One task at a time, one worker: the machine is shared. WORKERS=N to use more.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-LABGUARD=${LABGUARD:-labguard}   # a command line, split on spaces (e.g. "python -m labguard_cli")
+LABGUARD=${LABGUARD:-labguard}   # a command line, split on spaces (e.g. "python -m labguard_cli"); PYTHON likewise
 WORKERS=${WORKERS:-1}
 if [ "$#" -eq 0 ]; then
   set -- $(ls policy/checkpoints/v2/act_*.pt | sed 's#.*/act_\(.*\)\.pt#\1#')
@@ -20,6 +20,6 @@ for T in "$@"; do
     --out "results/runtime_act_v2_${T}.json"
   mkdir -p runs/decisions
   mv "results/runtime_act_v2_${T}_decisions" runs/decisions/
-  "${PYTHON:-python}" scripts/intervention_breakdown.py "runs/decisions/runtime_act_v2_${T}_decisions" \
+  ${PYTHON:-python} scripts/intervention_breakdown.py "runs/decisions/runtime_act_v2_${T}_decisions" \
     --json "results/runtime_act_v2_${T}_interventions.json"
 done
