@@ -68,16 +68,28 @@ def val_l1(model: ACT, S: torch.Tensor, C: torch.Tensor, P: torch.Tensor, batch:
     return tot / max(cnt, 1.0)
 
 
+VAL_MAX_WINDOWS = 8192  # held-out windows scored per evaluation (an even stride beyond this)
+
+
+def val_subset(*arrays: np.ndarray, cap: int = VAL_MAX_WINDOWS) -> tuple[np.ndarray, ...]:
+    """Every k-th held-out window, k = ceil(n / cap), so each of the 200 evaluations costs at
+    most `cap` forward passes (all of them when n <= cap); the same windows every time."""
+    n = len(arrays[0])
+    k = max(1, math.ceil(n / cap))
+    return tuple(a[::k] for a in arrays)
+
+
 def train_act(episodes: Sequence[Episode], cfg: ACTConfig, seed: int = 0,
               out: str | Path | None = None, ckpt_every: int = 1000, progress: bool = True,
               meta: dict[str, Any] | None = None, threads: int | None = None,
               log: Callable[[str], None] | None = None, norm: Normalizer | None = None,
-              val: Sequence[Episode] | None = None, eval_every: int = 50, device: str = "cpu") -> TrainResult:
+              val: Sequence[Episode] | None = None, eval_every: int = 50, device: str = "cpu",
+              init_state: dict[str, torch.Tensor] | None = None) -> TrainResult:
     """Train on the demonstrations; write `out` (and `out` every `ckpt_every` steps).
     norm: a pre-fitted normaliser (default: fitted on `episodes`, std floored at 1e-2).
     val: held-out episodes; their L1 at z = 0 (the inference-time prediction) is logged as
     `val_l1` every `eval_every` steps. History rows: step, epoch (samples seen / windows),
-    loss, l1, kl, lr[, val_l1]."""
+    loss, l1, kl, lr[, val_l1]. init_state: weights to start from (a warm start; strict keys)."""
     if threads:
         torch.set_num_threads(threads)
     seed_everything(seed)
@@ -88,9 +100,11 @@ def train_act(episodes: Sequence[Episode], cfg: ACTConfig, seed: int = 0,
     n = len(S)
     V = None
     if val:
-        vs, vc, vp = make_windows(val, cfg.chunk_size, norm)
-        V = tuple(torch.from_numpy(x).to(dev) for x in (vs, vc, vp))
-    model = ACT(cfg).to(dev)
+        V = tuple(torch.from_numpy(x).to(dev) for x in val_subset(*make_windows(val, cfg.chunk_size, norm)))
+    model = ACT(cfg)
+    if init_state is not None:
+        model.load_state_dict(init_state, strict=True)
+    model = model.to(dev)
     opt, gen, bar = start_training(model, cfg, seed, progress, "train act")
     history: list[dict[str, float]] = []
     t0 = time.perf_counter()
