@@ -54,9 +54,31 @@ def regenerate(progress: bool = True, backend: str = "process", workers: int | N
                                    workers=workers, progress=progress, out=RESULTS / "ablation_pour.json",
                                    force=True))
         out["ablation_pour"] = {"table": abl["table"], "errors": len(abl["errors"]), "configs": configs}
+    write_tables(out)
+    return out
+
+
+def write_tables(out: dict[str, Any]) -> None:
+    """results/tables.md and summary.json from the sections of `out` (name -> table, errors)."""
     md = ["# Runtime results (regenerate: `labguard eval runtime --preset results`)", ""]
     for k, v in out.items():
         md += [f"## {k}", "", "```", v["table"], "```", ""]
     write_output(RESULTS / "tables.md", "\n".join(md), force=True)  # the repo's results, regenerated
     write_output(RESULTS / "summary.json", json.dumps(out, indent=1) + "\n", force=True)
+
+
+def tables_from_files() -> dict[str, Any]:
+    """tables.md and summary.json rebuilt from the committed result files (runtime_act_v2.json,
+    runtime_scripted.json, ablation_pour.json: each as last written, e.g. per task and merged
+    by scripts/merge_runtime.py), without running anything."""
+    out: dict[str, Any] = {}
+    for name in ("runtime_act_v2", "runtime_scripted", "ablation_pour"):
+        path = RESULTS / f"{name}.json"
+        if not path.is_file():
+            continue
+        d = json.loads(path.read_text())
+        if not isinstance(d, dict) or not isinstance(d.get("table"), str):
+            raise ValueError(f"{path}: no 'table' text to copy")
+        out[name] = {"table": d["table"], "errors": len(d.get("errors") or [])}
+    write_tables(out)
     return out
